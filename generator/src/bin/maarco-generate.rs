@@ -1,0 +1,118 @@
+//! `maarco-generate`: the generator's command line, run by `cargo xtask regenerate`.
+//!
+//! `maarco-generate [--check] [--root DIR]` writes (or checks) `generated/` and
+//! the equation snapshots; `maarco-generate scaling` times the N-link family.
+
+use maarco_generator::optimize::{OpCount, Settings};
+use maarco_generator::regenerate::{build, one_model, stale, write};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Instant;
+
+fn main() -> ExitCode {
+    // SAFETY-free: setting an env var before any thread exists.
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mut check = false;
+    let mut root = PathBuf::from(".");
+    let mut scaling = false;
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--check" => check = true,
+            "scaling" => scaling = true,
+            "--root" => match it.next() {
+                Some(r) => root = PathBuf::from(r),
+                None => {
+                    eprintln!("error: --root needs a directory");
+                    return ExitCode::from(2);
+                }
+            },
+            other => {
+                eprintln!("error: unknown argument `{other}` (expected --check, --root DIR or scaling)");
+                return ExitCode::from(2);
+            }
+        }
+    }
+    if scaling {
+        return run_scaling();
+    }
+    let start = Instant::now();
+    let out = match build(Settings::default()) {
+        Ok(o) => o,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::FAILURE;
+        }
+    };
+    for t in &out.timings {
+        eprintln!(
+            "{:<12} derive {:>8.3} s  simplify {:>8.3} s  optimize {:>8.3} s  emit {:>8.3} s",
+            t.model,
+            t.derive.as_secs_f64(),
+            t.simplify.as_secs_f64(),
+            t.optimize.as_secs_f64(),
+            t.emit.as_secs_f64()
+        );
+    }
+    for (m, f, c) in &out.ops {
+        eprintln!("{m:<12} {f:<20} {c}");
+    }
+    eprintln!("total {:.3} s", start.elapsed().as_secs_f64());
+    if check {
+        let s = stale(&root, &out);
+        if s.is_empty() {
+            eprintln!("generated files are up to date");
+            return ExitCode::SUCCESS;
+        }
+        for p in &s {
+            eprintln!("stale: {} (run `cargo xtask regenerate`)", p.display());
+        }
+        return ExitCode::FAILURE;
+    }
+    match write(&root, &out) {
+        Ok(changed) => {
+            for p in &changed {
+                eprintln!("wrote {}", p.display());
+            }
+            if changed.is_empty() {
+                eprintln!("generated files are up to date");
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run_scaling() -> ExitCode {
+    println!("| N | derive [s] | simplify [s] | optimize [s] | emit [s] | total [s] | ops M | ops f | ops M+f |");
+    println!("|---|---|---|---|---|---|---|---|---|");
+    for n in [2usize, 4, 8, 16, 24] {
+        let model = maarco_generator::models::pendulum::model(n);
+        let t = Instant::now();
+        match one_model(&model, Settings::default()) {
+            Ok((_, _, timing, ops)) => {
+                let get = |name: &str| ops.iter().find(|(f, _)| f == name).map(|(_, c)| *c).unwrap_or_default();
+                let (m, f): (OpCount, OpCount) = (get("mass_matrix"), get("forcing"));
+                println!(
+                    "| {n} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {} | {} | {} |",
+                    timing.derive.as_secs_f64(),
+                    timing.simplify.as_secs_f64(),
+                    timing.optimize.as_secs_f64(),
+                    timing.emit.as_secs_f64(),
+                    t.elapsed().as_secs_f64(),
+                    m.total(),
+                    f.total(),
+                    m.total() + f.total()
+                );
+            }
+            Err(e) => {
+                eprintln!("error: N = {n}: {e}");
+                return ExitCode::FAILURE;
+            }
+        }
+    }
+    ExitCode::SUCCESS
+}

@@ -1,0 +1,29 @@
+//! The MAARCO Kane generator: derives Kane's equations of motion of a model
+//! described in the vocabulary of the paper (frames, points, bodies, forces)
+//! with Symbolica, and emits them as flat, allocation-free `no_std` Rust.
+//!
+//! The pipeline, one module each:
+//! [`model`] (description) → [`kane`] (derivation, through [`names`] and
+//! [`simplify`]) → [`optimize`] (Symbolica's evaluator) → [`emit`], [`module`]
+//! (Rust) → [`regenerate`] (files, `--check`). [`snapshot`] prints the
+//! equations for review.
+//!
+//! All Symbolica work must run in one thread of one process (licence
+//! restriction without a key).
+
+pub mod emit;
+pub mod expr;
+pub mod kane;
+pub mod model;
+pub mod models;
+pub mod module;
+pub mod names;
+pub mod optimize;
+pub mod regenerate;
+pub mod simplify;
+pub mod snapshot;
+pub mod vector;
+
+/// The symbol of the smallest positive `f64`, added to a squared speed where it
+/// divides, so that zero relative velocity gives zero drag rather than `0/0`.
+pub const TINY: &str = "tiny";

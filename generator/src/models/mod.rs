@@ -1,0 +1,4 @@
+//! The models this generator ships.
+
+pub mod maarco;
+pub mod pendulum;

@@ -1,0 +1,51 @@
+//! An N-link planar pendulum, each uniform rod on its own hinge (relative
+//! angles). It proves the Kane machinery is not MAARCO-specific and is the
+//! benchmark family for generator scaling.
+
+use crate::expr::{frac, int, var, zero};
+use crate::model::{angle, half, rz, Model};
+use crate::vector::diag;
+use symbolica::prelude::*;
+
+/// Build the `n`-link pendulum: rods of length `l_k` and mass `m_k` hanging in
+/// the root frame `N` (gravity `-g j_N`), link `k` at angle `q_k` from link `k-1`.
+pub fn model(n: usize) -> Model {
+    let mut m = Model::new(
+        &format!("pendulum{n}"),
+        &format!("Planar {n}-link pendulum of uniform rods on relative hinges (test and benchmark model)."),
+        "N",
+    );
+    let g = m.param("g", frac(981, 100), "gravitational acceleration [m/s^2]");
+    let mut lengths = Vec::new();
+    let mut masses = Vec::new();
+    for k in 1..=n {
+        lengths.push(m.param(&format!("l{k}"), int(1), &format!("length of rod {k} [m]")));
+    }
+    for k in 1..=n {
+        masses.push(m.param(&format!("m{k}"), int(1), &format!("mass of rod {k} [kg]")));
+    }
+    let q: Vec<String> = (1..=n).map(|k| format!("q{k}")).collect();
+    let u: Vec<String> = (1..=n).map(|k| format!("u{k}")).collect();
+    let qr: Vec<&str> = q.iter().map(|s| s.as_str()).collect();
+    let ur: Vec<&str> = u.iter().map(|s| s.as_str()).collect();
+    m.coordinates_and_speeds(&qr, &ur);
+    m.kinematics = u.iter().map(|s| var(s)).collect();
+    let root = m.root();
+    let mut frame = root;
+    let mut hinge = m.fixed_point("hinge0");
+    for k in 0..n {
+        frame = m.frame(&format!("L{}", k + 1), frame, vec![rz(angle(&q[k]))]);
+        let cm = m.point(&format!("cm{}", k + 1), hinge, frame, [zero(), -half(&lengths[k]), zero()]);
+        let i_z = &masses[k] * lengths[k].pow(int(2)) * frac(1, 12);
+        m.body(
+            &format!("rod{}", k + 1),
+            frame,
+            cm,
+            diag([masses[k].clone(), masses[k].clone(), masses[k].clone()]),
+            diag([zero(), zero(), i_z]),
+        );
+        m.constant_force(&format!("rod{}_weight", k + 1), cm, root, [zero(), -(&masses[k] * &g), zero()]);
+        hinge = m.point(&format!("hinge{}", k + 1), cm, frame, [zero(), -half(&lengths[k]), zero()]);
+    }
+    m
+}

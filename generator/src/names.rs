@@ -1,0 +1,233 @@
+//! Named intermediate quantities and calculus through them.
+//!
+//! Kane's method is kept structured by naming what the paper names: each
+//! body's position, velocity, acceleration, each force. A named quantity is a
+//! symbol with a definition in terms of base symbols and earlier names. Time
+//! derivatives and partial derivatives go through the names by the chain rule
+//! and are themselves named (memoized), so the emitted code computes, say, a
+//! position's rate once and every velocity uses it.
+
+use crate::expr::{is_trivial, is_zero, name_of, sym, symbols_of, zero};
+use crate::simplify::TrigPairs;
+use std::collections::HashMap;
+use symbolica::prelude::*;
+
+/// How much simplification a definition gets.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Simplify {
+    /// Expand and reduce trigonometric squares.
+    Full,
+    /// Keep the expression as written (force laws with roots and quotients).
+    AsWritten,
+}
+
+/// A named intermediate quantity.
+#[derive(Clone, Debug)]
+pub struct Quantity {
+    /// Its symbol.
+    pub sym: Symbol,
+    /// Its definition, in base symbols and earlier names.
+    pub def: Atom,
+    /// The stage it belongs to, for reading (e.g. "velocities").
+    pub stage: String,
+}
+
+/// An error of the derivation: a time derivative that the model does not provide.
+#[derive(Debug, Clone)]
+pub struct MissingDerivative(pub String);
+
+/// The table of names, with the time derivatives of base symbols.
+pub struct Names {
+    /// Quantities in creation order (a topological order).
+    pub list: Vec<Quantity>,
+    index: HashMap<Symbol, usize>,
+    used: HashMap<String, usize>,
+    /// Time derivatives of base symbols (absent: constant parameter).
+    base_rates: HashMap<Symbol, Atom>,
+    /// Base symbols whose rate is unknown (reported if ever needed).
+    no_rate: HashMap<Symbol, String>,
+    dt_memo: HashMap<Symbol, Atom>,
+    d_memo: HashMap<(Symbol, Symbol), Atom>,
+    /// Trigonometric pairs for simplification.
+    pub trig: TrigPairs,
+    /// The stage new names are filed under.
+    pub stage: String,
+    /// First missing derivative met, if any.
+    pub missing: Option<MissingDerivative>,
+}
+
+impl Names {
+    /// An empty table.
+    pub fn new(trig: TrigPairs) -> Names {
+        Names {
+            list: Vec::new(),
+            index: HashMap::new(),
+            used: HashMap::new(),
+            base_rates: HashMap::new(),
+            no_rate: HashMap::new(),
+            dt_memo: HashMap::new(),
+            d_memo: HashMap::new(),
+            trig,
+            stage: String::new(),
+            missing: None,
+        }
+    }
+
+    /// Declare `d/dt s = rate` for a base symbol.
+    pub fn set_rate(&mut self, s: Symbol, rate: Atom) {
+        self.base_rates.insert(s, rate);
+    }
+
+    /// Declare that the rate of `s` is not available (e.g. the highest given
+    /// derivative of an input); `why` explains it in the error.
+    pub fn set_no_rate(&mut self, s: Symbol, why: &str) {
+        self.no_rate.insert(s, why.to_string());
+    }
+
+    /// The quantity named by `s`, if `s` is a name.
+    pub fn get(&self, s: Symbol) -> Option<&Quantity> {
+        self.index.get(&s).map(|&i| &self.list[i])
+    }
+
+    /// Simplify `e` as `how` says.
+    pub fn simplify(&self, e: &Atom, how: Simplify) -> Atom {
+        match how {
+            Simplify::Full => self.trig.simplify(e),
+            Simplify::AsWritten => e.clone(),
+        }
+    }
+
+    /// Name `value` as `name` (made unique), unless it is trivial, in which case
+    /// it is returned as is. Returns the expression to use in its place.
+    pub fn define(&mut self, name: &str, value: &Atom, how: Simplify) -> Atom {
+        let value = self.simplify(value, how);
+        if is_trivial(&value) {
+            return value;
+        }
+        let n = self.used.entry(name.to_string()).or_insert(0);
+        *n += 1;
+        let unique = if *n == 1 {
+            name.to_string()
+        } else {
+            format!("{name}_{}", *n - 1)
+        };
+        let s = sym(&unique);
+        self.index.insert(s, self.list.len());
+        self.list.push(Quantity {
+            sym: s,
+            def: value,
+            stage: self.stage.clone(),
+        });
+        Atom::var(s)
+    }
+
+    /// The time derivative of `e`, with generalized-speed rates `u'` taken as zero
+    /// (the `u'` terms of Kane's equations are the partial velocities, handled apart).
+    pub fn dt(&mut self, e: &Atom) -> Atom {
+        let mut total = zero();
+        for s in symbols_of(e) {
+            let rate = self.rate_of(s);
+            if is_zero(&rate) {
+                continue;
+            }
+            total = total + e.derivative(s) * rate;
+        }
+        total
+    }
+
+    fn rate_of(&mut self, s: Symbol) -> Atom {
+        if let Some(r) = self.base_rates.get(&s) {
+            return r.clone();
+        }
+        if let Some(why) = self.no_rate.get(&s) {
+            if self.missing.is_none() {
+                self.missing = Some(MissingDerivative(why.clone()));
+            }
+            return zero();
+        }
+        if let Some(r) = self.dt_memo.get(&s) {
+            return r.clone();
+        }
+        let Some(q) = self.get(s).cloned() else {
+            return zero(); // a parameter or a constant
+        };
+        let rate = self.dt(&q.def);
+        let named = self.define(&format!("{}_dt", name_of(s)), &rate, Simplify::Full);
+        self.dt_memo.insert(s, named.clone());
+        named
+    }
+
+    /// The partial derivative of `e` with respect to the base symbol `x`,
+    /// through the names by the chain rule.
+    pub fn d(&mut self, e: &Atom, x: Symbol) -> Atom {
+        let mut total = zero();
+        for s in symbols_of(e) {
+            let ds = if s == x { Atom::num(1) } else { self.d_of(s, x) };
+            if is_zero(&ds) {
+                continue;
+            }
+            total = total + e.derivative(s) * ds;
+        }
+        self.trig.simplify(&total)
+    }
+
+    fn d_of(&mut self, s: Symbol, x: Symbol) -> Atom {
+        if let Some(r) = self.d_memo.get(&(s, x)) {
+            return r.clone();
+        }
+        let Some(q) = self.get(s).cloned() else {
+            return zero();
+        };
+        let ds = self.d(&q.def, x);
+        let named = self.define(
+            &format!("{}_d_{}", name_of(s), name_of(x)),
+            &ds,
+            Simplify::Full,
+        );
+        self.d_memo.insert((s, x), named.clone());
+        named
+    }
+
+    /// Substitute every name in `e` by its definition, recursively: the flat form.
+    pub fn flatten(&self, e: &Atom) -> Atom {
+        let mut out = e.clone();
+        loop {
+            let syms: Vec<Symbol> = symbols_of(&out)
+                .into_iter()
+                .filter(|s| self.index.contains_key(s))
+                .collect();
+            if syms.is_empty() {
+                return out;
+            }
+            for s in syms {
+                let def = &self.list[self.index[&s]].def;
+                out = out.replace(Atom::var(s)).with(def.clone());
+            }
+        }
+    }
+
+    /// The names `roots` depend on, transitively, in creation order.
+    pub fn closure(&self, roots: &[Atom]) -> Vec<usize> {
+        let mut seen = vec![false; self.list.len()];
+        let mut stack: Vec<usize> = Vec::new();
+        for r in roots {
+            for s in symbols_of(r) {
+                if let Some(&i) = self.index.get(&s) {
+                    stack.push(i);
+                }
+            }
+        }
+        while let Some(i) = stack.pop() {
+            if seen[i] {
+                continue;
+            }
+            seen[i] = true;
+            for s in symbols_of(&self.list[i].def) {
+                if let Some(&j) = self.index.get(&s) {
+                    stack.push(j);
+                }
+            }
+        }
+        (0..self.list.len()).filter(|&i| seen[i]).collect()
+    }
+}

@@ -1,0 +1,185 @@
+//! Common-subexpression elimination and Horner schemes by Symbolica's
+//! `ExpressionEvaluator`, whose instruction list we export for the emitter.
+//!
+//! The named quantities are handed to the optimizer as aliases: it sees the
+//! staged structure as a tree of shared subexpressions rather than one flat
+//! polynomial per output, which is what keeps the operation count low.
+
+use crate::expr::{name_of, symbols_of};
+use crate::names::Names;
+use symbolica::evaluate::{Instruction, Slot};
+use symbolica::prelude::*;
+
+/// Operation counts of an emitted function, counted as the issue counts them:
+/// each binary `+ - * /` one operation, each call one operation.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct OpCount {
+    /// Additions and subtractions.
+    pub add: usize,
+    /// Multiplications (and negations).
+    pub mul: usize,
+    /// Divisions.
+    pub div: usize,
+    /// Square roots.
+    pub sqrt: usize,
+    /// Sine and cosine calls.
+    pub trig: usize,
+}
+
+impl OpCount {
+    /// Everything.
+    pub fn total(&self) -> usize {
+        self.add + self.mul + self.div + self.sqrt + self.trig
+    }
+    /// Sum of two counts.
+    pub fn plus(&self, o: &OpCount) -> OpCount {
+        OpCount {
+            add: self.add + o.add,
+            mul: self.mul + o.mul,
+            div: self.div + o.div,
+            sqrt: self.sqrt + o.sqrt,
+            trig: self.trig + o.trig,
+        }
+    }
+}
+
+impl std::fmt::Display for OpCount {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} ops ({} add/sub, {} mul, {} div, {} sqrt, {} trig)",
+            self.total(),
+            self.add,
+            self.mul,
+            self.div,
+            self.sqrt,
+            self.trig
+        )
+    }
+}
+
+/// One straight-line function body from the optimizer.
+#[derive(Clone, Debug)]
+pub struct Compiled {
+    /// Base symbols read, in parameter-slot order.
+    pub params: Vec<Symbol>,
+    /// The instruction list.
+    pub instructions: Vec<Instruction>,
+    /// Constants addressed by `Slot::Const`.
+    pub constants: Vec<f64>,
+    /// Number of outputs.
+    pub outputs: usize,
+}
+
+/// Optimizer settings we use (single core: Symbolica's licence restriction).
+#[derive(Clone, Copy, Debug)]
+pub struct Settings {
+    /// Horner iterations.
+    pub horner_iterations: usize,
+    /// Common-pair elimination iterations (`None`: Symbolica's default).
+    pub cpe_iterations: Option<usize>,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            horner_iterations: 10,
+            cpe_iterations: None,
+        }
+    }
+}
+
+/// An optimizer failure.
+#[derive(Debug, Clone)]
+pub struct OptimizeError(pub String);
+
+/// Compile `outputs` (in names) into one instruction list.
+pub fn compile(names: &Names, outputs: &[Atom], settings: Settings) -> Result<Compiled, OptimizeError> {
+    let closure = names.closure(outputs);
+    let mut params: Vec<Symbol> = Vec::new();
+    let mut note = |e: &Atom| {
+        for s in symbols_of(e) {
+            if names.get(s).is_none() && s != Symbol::PI && !params.contains(&s) {
+                params.push(s);
+            }
+        }
+    };
+    for o in outputs {
+        note(o);
+    }
+    for &i in &closure {
+        note(&names.list[i].def);
+    }
+    params.sort_by_key(|s| name_of(*s));
+    let aliases: Vec<(Atom, Atom)> = closure
+        .iter()
+        .map(|&i| (Atom::var(names.list[i].sym), names.list[i].def.clone()))
+        .collect();
+    let param_atoms: Vec<Atom> = params.iter().map(|s| Atom::var(*s)).collect();
+    let ev = Atom::evaluator_multiple(outputs, &param_atoms)
+        .add_aliases(aliases)
+        .map_err(|e| OptimizeError(format!("{e:?}")))?
+        .optimization_settings(
+            OptimizationSettings::default()
+                .horner_iterations(settings.horner_iterations)
+                .cpe_iterations(settings.cpe_iterations)
+                .cores(1),
+        )
+        .build()
+        .map_err(|e| OptimizeError(format!("{e:?}")))?;
+    let ev = ev.map_coeff(&|c| c.re.to_f64());
+    let ex = ev.export_instructions();
+    if !ex.sub_evaluators.is_empty() {
+        return Err(OptimizeError("unexpected sub-evaluators".into()));
+    }
+    Ok(Compiled {
+        params,
+        instructions: ex.instructions,
+        constants: ex.constants,
+        outputs: ex.output_count,
+    })
+}
+
+/// Count the operations of `c` as emitted (see [`crate::emit`]).
+pub fn count(c: &Compiled) -> OpCount {
+    let mut n = OpCount::default();
+    let is_const = |s: &Slot, v: f64| matches!(s, Slot::Const(i) if c.constants[*i] == v);
+    for ins in &c.instructions {
+        match ins {
+            Instruction::Add(_, a, _) => n.add += a.len().saturating_sub(1),
+            Instruction::Mul(_, a, _) => {
+                let neg = a.iter().any(|s| is_const(s, -1.0));
+                let others = a.iter().filter(|s| !is_const(s, -1.0)).count();
+                n.mul += others.saturating_sub(1) + usize::from(neg);
+            }
+            Instruction::Pow(_, _, e, _) => {
+                if *e < 0 {
+                    n.div += 1;
+                    n.mul += (e.unsigned_abs() as usize).saturating_sub(1);
+                } else {
+                    n.mul += (*e as usize).saturating_sub(1);
+                }
+            }
+            Instruction::Powf(_, _, e, _) => {
+                n.sqrt += 1;
+                if let Ok(k) = crate::emit::half_integer_power(e, c) {
+                    let whole = (k - 1) / 2;
+                    if whole < 0 {
+                        n.div += 1;
+                    }
+                    n.mul += (whole.unsigned_abs() as usize).saturating_sub(usize::from(whole < 0));
+                }
+            }
+            Instruction::Fun(_, f, _) => {
+                let name = f.0.get_stripped_name();
+                if name.contains("sqrt") {
+                    n.sqrt += 1;
+                } else {
+                    n.trig += 1;
+                }
+            }
+            _ => {}
+        }
+    }
+    n
+}
