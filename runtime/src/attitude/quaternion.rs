@@ -1,0 +1,154 @@
+//! Unit quaternion `[w, x, y, z]` for the chassis attitude.
+//!
+//! The quaternion `q` represents the rotation whose matrix `Rot(q)` maps R-components to
+//! O-components, i.e. `Rot(q) = O[C]R = C^T` with `C = R[C]O`. With the body angular
+//! velocity `w` in R-components, `Rot' = Rot [w]x`, hence `q' = q (x) (0, w) / 2`.
+
+use crate::model::Mat3;
+
+/// A quaternion `[w, x, y, z]` (scalar first).
+pub type Quat = [f64; 4];
+
+/// Hamilton product `a (x) b`.
+pub fn mul(a: &Quat, b: &Quat) -> Quat {
+    [
+        a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+        a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+        a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
+        a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0],
+    ]
+}
+
+/// `q / |q|`; the scalar part is made non-negative (q and -q are the same attitude) only
+/// by [`from_dcm`], never here, so a quaternion trajectory stays continuous.
+pub fn normalize(q: &Quat) -> Quat {
+    let n = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt();
+    [q[0] / n, q[1] / n, q[2] / n, q[3] / n]
+}
+
+/// `q' = q (x) (0, w) / 2`, `w` = body angular velocity in R-components.
+pub fn derivative(q: &Quat, w: &[f64; 3]) -> Quat {
+    let d = mul(q, &[0.0, w[0], w[1], w[2]]);
+    [0.5 * d[0], 0.5 * d[1], 0.5 * d[2], 0.5 * d[3]]
+}
+
+/// `C = R[C]O` of the (not necessarily unit) quaternion: normalizing here makes the
+/// dynamics independent of the small norm drift between renormalizations.
+pub fn to_dcm(q: &Quat) -> Mat3 {
+    let [w, x, y, z] = normalize(q);
+    // Rot(q) (R -> O), then transpose.
+    let rot = Mat3::new(
+        1.0 - 2.0 * (y * y + z * z),
+        2.0 * (x * y - w * z),
+        2.0 * (x * z + w * y),
+        2.0 * (x * y + w * z),
+        1.0 - 2.0 * (x * x + z * z),
+        2.0 * (y * z - w * x),
+        2.0 * (x * z - w * y),
+        2.0 * (y * z + w * x),
+        1.0 - 2.0 * (x * x + y * y),
+    );
+    rot.transpose()
+}
+
+/// The unit quaternion of `C = R[C]O` (Shepperd's method, stable for every attitude),
+/// with a non-negative scalar part.
+pub fn from_dcm(c: &Mat3) -> Quat {
+    let r = c.transpose(); // Rot = O[C]R
+    let tr = r[(0, 0)] + r[(1, 1)] + r[(2, 2)];
+    let q = if tr > r[(0, 0)].max(r[(1, 1)]).max(r[(2, 2)]) {
+        let s = 2.0 * (1.0 + tr).sqrt();
+        [
+            0.25 * s,
+            (r[(2, 1)] - r[(1, 2)]) / s,
+            (r[(0, 2)] - r[(2, 0)]) / s,
+            (r[(1, 0)] - r[(0, 1)]) / s,
+        ]
+    } else if r[(0, 0)] >= r[(1, 1)] && r[(0, 0)] >= r[(2, 2)] {
+        let s = 2.0 * (1.0 + r[(0, 0)] - r[(1, 1)] - r[(2, 2)]).sqrt();
+        [
+            (r[(2, 1)] - r[(1, 2)]) / s,
+            0.25 * s,
+            (r[(0, 1)] + r[(1, 0)]) / s,
+            (r[(0, 2)] + r[(2, 0)]) / s,
+        ]
+    } else if r[(1, 1)] >= r[(2, 2)] {
+        let s = 2.0 * (1.0 + r[(1, 1)] - r[(0, 0)] - r[(2, 2)]).sqrt();
+        [
+            (r[(0, 2)] - r[(2, 0)]) / s,
+            (r[(0, 1)] + r[(1, 0)]) / s,
+            0.25 * s,
+            (r[(1, 2)] + r[(2, 1)]) / s,
+        ]
+    } else {
+        let s = 2.0 * (1.0 + r[(2, 2)] - r[(0, 0)] - r[(1, 1)]).sqrt();
+        [
+            (r[(1, 0)] - r[(0, 1)]) / s,
+            (r[(0, 2)] + r[(2, 0)]) / s,
+            (r[(1, 2)] + r[(2, 1)]) / s,
+            0.25 * s,
+        ]
+    };
+    let q = normalize(&q);
+    if q[0] < 0.0 {
+        [-q[0], -q[1], -q[2], -q[3]]
+    } else {
+        q
+    }
+}
+
+/// Make `q` the sign closest to `prev` (q and -q are the same attitude), for continuous output.
+pub fn align_sign(q: &Quat, prev: &Quat) -> Quat {
+    let dot = q[0] * prev[0] + q[1] * prev[1] + q[2] * prev[2] + q[3] * prev[3];
+    if dot < 0.0 {
+        [-q[0], -q[1], -q[2], -q[3]]
+    } else {
+        *q
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::attitude::euler::{dcm_from_euler, rx, ry, rz};
+
+    #[test]
+    fn dcm_round_trip() {
+        for &(a, b, c) in &[
+            (0.1, 0.2, 0.3),
+            (3.0, -1.4, 2.0),
+            (-2.9, 0.0, -3.1),
+            (1.0, 1.5, 0.0),
+        ] {
+            let m = dcm_from_euler(a, b, c);
+            let q = from_dcm(&m);
+            assert!((to_dcm(&q) - m).norm() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn elementary_rotations() {
+        // A body rotated by +a about k_O: {v}_R = Rz(a) {v}_O; quaternion (cos a/2, 0, 0, sin a/2).
+        let a = 0.7f64;
+        let q = [(a / 2.0).cos(), 0.0, 0.0, (a / 2.0).sin()];
+        assert!((to_dcm(&q) - rz(a)).norm() < 1e-15);
+        let q = [(a / 2.0).cos(), (a / 2.0).sin(), 0.0, 0.0];
+        assert!((to_dcm(&q) - rx(a)).norm() < 1e-15);
+        let q = [(a / 2.0).cos(), 0.0, (a / 2.0).sin(), 0.0];
+        assert!((to_dcm(&q) - ry(a)).norm() < 1e-15);
+    }
+
+    #[test]
+    fn derivative_matches_dcm_rate() {
+        // C' = -[w]x C for w in R-components.
+        let q = from_dcm(&dcm_from_euler(0.3, -0.2, 1.0));
+        let w = [0.3, -0.7, 0.5];
+        let h = 1e-6;
+        let d = derivative(&q, &w);
+        let qp: Quat = std::array::from_fn(|i| q[i] + h * d[i]);
+        let qm: Quat = std::array::from_fn(|i| q[i] - h * d[i]);
+        let cdot = (to_dcm(&qp) - to_dcm(&qm)) / (2.0 * h);
+        let wx = Mat3::new(0.0, -w[2], w[1], w[2], 0.0, -w[0], -w[1], w[0], 0.0);
+        assert!((cdot + wx * to_dcm(&q)).norm() < 1e-8);
+    }
+}

@@ -1,0 +1,194 @@
+//! Carrying out the subcommands.
+
+use super::progress::Progress;
+use super::{Cli, Command};
+use crate::csv::write_csv;
+use crate::eval::{check_params, run_eval};
+use crate::model::RoverModel;
+use crate::outdir::OutDir;
+use crate::paper::paper_cases;
+use crate::plot::{IndexEntry, figure_svg, index_html};
+use crate::scenario::{Scenario, parse_scenario};
+use crate::sim::simulate;
+use crate::summary::summarize;
+use std::io::{Read, Write};
+use std::path::Path;
+
+/// `Ok(exit code)` after running, `Err(message)` for bad input (exit code 2).
+pub fn dispatch<M: RoverModel>(
+    cli: Cli,
+    stdin: &mut dyn Read,
+    stdout: &mut dyn Write,
+    stderr: &mut dyn Write,
+) -> Result<i32, String> {
+    match cli.command {
+        Command::Paper {
+            out,
+            duration,
+            dt,
+            attitude,
+            force,
+        } => {
+            check_times(duration, dt)?;
+            let mut cases = paper_cases(Some(duration), Some(dt));
+            for c in &mut cases {
+                c.config.attitude = attitude;
+            }
+            run_scenarios::<M>(
+                &cases,
+                &out,
+                force,
+                cli.quiet,
+                "MAARCO paper cases (MODEL.md section 10)",
+                stderr,
+            )
+        }
+        Command::Simulate {
+            file,
+            out,
+            force,
+            duration,
+            dt,
+        } => {
+            let shown = file.display().to_string();
+            let src = std::fs::read_to_string(&file).map_err(|e| format!("{shown}: {e}"))?;
+            let mut s = parse_scenario(&shown, &src).map_err(|e| e.to_string())?;
+            if let Some(d) = duration {
+                s.config.duration = d;
+            }
+            if let Some(dt) = dt {
+                s.config.output_interval = dt;
+            }
+            check_times(s.config.duration, s.config.output_interval)?;
+            run_scenarios::<M>(
+                std::slice::from_ref(&s),
+                &out,
+                force,
+                cli.quiet,
+                &format!("MAARCO scenario {}", s.name),
+                stderr,
+            )
+        }
+        Command::Eval { file } => {
+            let mut text = String::new();
+            match &file {
+                Some(f) => {
+                    text =
+                        std::fs::read_to_string(f).map_err(|e| format!("{}: {e}", f.display()))?
+                }
+                None => {
+                    stdin
+                        .read_to_string(&mut text)
+                        .map_err(|e| format!("reading stdin: {e}"))?;
+                }
+            }
+            let json = run_eval::<M>(&text).map_err(|e| match &file {
+                Some(f) => format!("{}: {e}", f.display()),
+                None => format!("<stdin>: {e}"),
+            })?;
+            writeln!(stdout, "{json}").map_err(|e| format!("writing output: {e}"))?;
+            Ok(0)
+        }
+    }
+}
+
+fn check_times(duration: f64, dt: f64) -> Result<(), String> {
+    if !(duration.is_finite() && duration > 0.0) {
+        return Err(format!(
+            "--duration must be a positive number of seconds, found {duration}"
+        ));
+    }
+    if !(dt.is_finite() && dt > 0.0 && dt <= duration) {
+        return Err(format!(
+            "--dt must be in (0, duration = {duration}], found {dt}"
+        ));
+    }
+    Ok(())
+}
+
+/// Simulate each scenario, write `<name>.csv`, `<name>.svg` and `index.html` into `out`.
+pub fn run_scenarios<M: RoverModel>(
+    scenarios: &[Scenario],
+    out: &Path,
+    force: bool,
+    quiet: bool,
+    title: &str,
+    stderr: &mut dyn Write,
+) -> Result<i32, String> {
+    // Validate everything (including derived parameters) before touching the disk.
+    let mut models = Vec::with_capacity(scenarios.len());
+    for s in scenarios {
+        let m = M::from_partial(&s.params);
+        check_params(0, &m.param_values(), &s.params).map_err(|e| {
+            format!(
+                "scenario {}: {}",
+                s.name,
+                e.to_string().trim_start_matches("case 0: ")
+            )
+        })?;
+        models.push(m);
+    }
+    let mut targets: Vec<String> = scenarios
+        .iter()
+        .flat_map(|s| [format!("{}.csv", s.name), format!("{}.svg", s.name)])
+        .collect();
+    targets.push("index.html".into());
+    let mut dir = OutDir::prepare(out, force, &targets).map_err(|e| e.to_string())?;
+
+    let mut entries = Vec::new();
+    let mut failed = false;
+    for (s, m) in scenarios.iter().zip(&models) {
+        let bar = Progress::new(&s.name, s.config.duration, quiet);
+        let outcome = simulate(m, &s.inputs, &s.config, &mut |t| bar.at(t));
+        bar.finish();
+        let reason = outcome.failure.as_ref().map(|f| f.to_string());
+        let mut csv = Vec::new();
+        write_csv(&mut csv, &outcome.samples, reason.as_deref()).map_err(|e| e.to_string())?;
+        let path = dir
+            .write(&format!("{}.csv", s.name), &csv)
+            .map_err(|e| e.to_string())?;
+        match figure_svg(&s.name, &s.description, &outcome.samples) {
+            Ok(svg) => {
+                dir.write(&format!("{}.svg", s.name), svg.as_bytes())
+                    .map_err(|e| e.to_string())?;
+            }
+            Err(e) => {
+                let _ = writeln!(stderr, "warning: {e}");
+            }
+        }
+        if let Some(r) = &reason {
+            failed = true;
+            let _ = writeln!(
+                stderr,
+                "error: {}: {r}; wrote {} rows to {} (marked incomplete)",
+                s.name,
+                outcome.samples.len(),
+                path.display()
+            );
+        } else if !quiet {
+            let _ = writeln!(
+                stderr,
+                "{}: {} rows -> {} ({} steps, {} rejected)",
+                s.name,
+                outcome.samples.len(),
+                path.display(),
+                outcome.stats.accepted,
+                outcome.stats.rejected
+            );
+        }
+        entries.push(IndexEntry {
+            name: s.name.clone(),
+            description: s.description.clone(),
+            summary: summarize(&outcome.samples),
+            failure: reason,
+        });
+    }
+    let html = index_html(title, &entries);
+    let p = dir
+        .write("index.html", html.as_bytes())
+        .map_err(|e| e.to_string())?;
+    if !quiet {
+        let _ = writeln!(stderr, "index: {}", p.display());
+    }
+    Ok(if failed { 1 } else { 0 })
+}

@@ -1,0 +1,157 @@
+//! State derivatives: `M u' = f` solved with a cached fixed-size factorization, plus the
+//! kinematics, for the quaternion and the Euler-angle state layouts.
+
+use crate::attitude::quaternion;
+use crate::integrator::OdeSystem;
+use crate::model::{InputValues, Mat6, RoverModel, Vec6};
+use nalgebra::{Cholesky, Const, LU, SVector};
+
+/// The time-varying inputs of a simulation.
+pub trait InputSchedule {
+    /// All inputs at time `t` (prescribed motions with their analytic derivatives).
+    fn at(&self, t: f64) -> InputValues;
+    /// Times in `(t0, t1)` where an input is not smooth (steps, table knots); the
+    /// integrator is restarted there instead of stepping across a discontinuity.
+    fn breakpoints(&self, _t0: f64, _t1: f64) -> Vec<f64> {
+        Vec::new()
+    }
+}
+
+/// Inputs that never change.
+impl InputSchedule for InputValues {
+    fn at(&self, _t: f64) -> InputValues {
+        *self
+    }
+}
+
+enum Factor {
+    Cholesky(Cholesky<f64, Const<6>>),
+    Lu(LU<f64, Const<6>, Const<6>>),
+}
+
+/// Solves `M u' = f`, refactorizing `M` only when the inputs it depends on
+/// (theta_A, theta_C, x_p, y_p) change; the parameters are fixed per model value,
+/// so one solver belongs to one model. Stack-only (fixed-size nalgebra types).
+pub struct MassSolver {
+    key: Option<[u64; 4]>,
+    factor: Option<Factor>,
+    m: Mat6,
+    /// Number of factorizations done (for tests and statistics).
+    pub factorizations: usize,
+}
+
+impl Default for MassSolver {
+    fn default() -> Self {
+        MassSolver {
+            key: None,
+            factor: None,
+            m: Mat6::zeros(),
+            factorizations: 0,
+        }
+    }
+}
+
+impl MassSolver {
+    /// The mass matrix for `inputs` (from the cache when unchanged).
+    pub fn mass_matrix<M: RoverModel>(&mut self, model: &M, inputs: &InputValues) -> &Mat6 {
+        self.update(model, inputs);
+        &self.m
+    }
+
+    fn update<M: RoverModel>(&mut self, model: &M, inputs: &InputValues) {
+        // Bitwise key: exact reuse only, no tolerance games.
+        let key = inputs.mass_key().map(f64::to_bits);
+        if self.key == Some(key) {
+            return;
+        }
+        self.m = model.mass_matrix(inputs);
+        // Cholesky for the symmetric positive definite M; LU if round-off or a bad
+        // parameter set breaks definiteness.
+        self.factor = Some(match self.m.cholesky() {
+            Some(c) => Factor::Cholesky(c),
+            None => Factor::Lu(self.m.lu()),
+        });
+        self.key = Some(key);
+        self.factorizations += 1;
+    }
+
+    /// `u' = M^-1 f`; NaN if `M` is singular (the integrator reports that as non-finite).
+    pub fn solve<M: RoverModel>(&mut self, model: &M, inputs: &InputValues, f: &Vec6) -> Vec6 {
+        self.update(model, inputs);
+        match self.factor.as_ref() {
+            Some(Factor::Cholesky(c)) => c.solve(f),
+            Some(Factor::Lu(lu)) => lu.solve(f).unwrap_or_else(|| Vec6::repeat(f64::NAN)),
+            None => Vec6::repeat(f64::NAN),
+        }
+    }
+}
+
+/// Quaternion state `[x, y, z, qw, qx, qy, qz, u1..u6]` (13).
+pub struct QuaternionSystem<'a, M: RoverModel, S: InputSchedule> {
+    /// The rover model.
+    pub model: &'a M,
+    /// The inputs.
+    pub inputs: &'a S,
+    /// The cached factorization.
+    pub solver: MassSolver,
+}
+
+impl<M: RoverModel, S: InputSchedule> OdeSystem<13> for QuaternionSystem<'_, M, S> {
+    fn rhs(&mut self, t: f64, y: &SVector<f64, 13>) -> SVector<f64, 13> {
+        let inp = self.inputs.at(t);
+        let q = [y[3], y[4], y[5], y[6]];
+        let c = quaternion::to_dcm(&q);
+        let u: Vec6 = y.fixed_rows::<6>(7).into_owned();
+        let pos = c.transpose() * u.fixed_rows::<3>(0);
+        let qd = quaternion::derivative(&q, &[u[3], u[4], u[5]]);
+        let f = self.model.forcing_at_attitude(&c, &u, &inp);
+        let ud = self.solver.solve(self.model, &inp, &f);
+        let mut d = SVector::<f64, 13>::zeros();
+        d.fixed_rows_mut::<3>(0).copy_from(&pos);
+        for i in 0..4 {
+            d[3 + i] = qd[i];
+        }
+        d.fixed_rows_mut::<6>(7).copy_from(&ud);
+        d
+    }
+
+    /// Renormalize the quaternion after every accepted step.
+    fn project(&mut self, y: &mut SVector<f64, 13>) -> bool {
+        let n = quaternion::normalize(&[y[3], y[4], y[5], y[6]]);
+        let changed = (0..4).any(|i| y[3 + i] != n[i]);
+        for i in 0..4 {
+            y[3 + i] = n[i];
+        }
+        changed
+    }
+}
+
+/// Euler state `[x, y, z, phi, theta, psi, u1..u6]` (12): MODEL.md section 2 literally.
+pub struct EulerSystem<'a, M: RoverModel, S: InputSchedule> {
+    /// The rover model.
+    pub model: &'a M,
+    /// The inputs.
+    pub inputs: &'a S,
+    /// The cached factorization.
+    pub solver: MassSolver,
+}
+
+impl<M: RoverModel, S: InputSchedule> OdeSystem<12> for EulerSystem<'_, M, S> {
+    fn rhs(&mut self, t: f64, y: &SVector<f64, 12>) -> SVector<f64, 12> {
+        let inp = self.inputs.at(t);
+        let q: Vec6 = y.fixed_rows::<6>(0).into_owned();
+        let u: Vec6 = y.fixed_rows::<6>(6).into_owned();
+        let qd = self.model.kinematics(&q, &u);
+        let f = self.model.forcing(&q, &u, &inp);
+        let ud = self.solver.solve(self.model, &inp, &f);
+        let mut d = SVector::<f64, 12>::zeros();
+        d.fixed_rows_mut::<6>(0).copy_from(&qd);
+        d.fixed_rows_mut::<6>(6).copy_from(&ud);
+        d
+    }
+}
+
+/// `T = u^T M u / 2` (includes the added-mass terms of M).
+pub fn kinetic_energy(m: &Mat6, u: &Vec6) -> f64 {
+    0.5 * u.dot(&(m * u))
+}

@@ -1,0 +1,502 @@
+//! Adaptive Dormand-Prince 5(4) with dense output (Hairer, Norsett & Wanner, *Solving ODEs I*,
+//! code DOPRI5).
+//!
+//! Written here rather than taken from a crate because the simulator needs all of: a
+//! const-generic `SVector` state with no heap allocation per step, FSAL, Hairer's error norm
+//! with rtol/atol, the Lund-stabilized PI step control, the standard 4th-order continuous
+//! extension for sampling at fixed output times, a projection hook (quaternion
+//! renormalization) and failures that carry the time and state.
+
+use super::{FailureKind, IntegrationError, OdeSystem, Options, Stats};
+use nalgebra::SVector;
+
+// Butcher tableau.
+const C2: f64 = 1.0 / 5.0;
+const C3: f64 = 3.0 / 10.0;
+const C4: f64 = 4.0 / 5.0;
+const C5: f64 = 8.0 / 9.0;
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+const A71: f64 = 35.0 / 384.0;
+const A73: f64 = 500.0 / 1113.0;
+const A74: f64 = 125.0 / 192.0;
+const A75: f64 = -2187.0 / 6784.0;
+const A76: f64 = 11.0 / 84.0;
+// Error coefficients (5th minus 4th order weights).
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+// Dense output (4th-order continuous extension of DOPRI5).
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
+
+// Step control (Hairer's defaults).
+const SAFE: f64 = 0.9;
+const FAC_MIN: f64 = 0.2; // h may shrink to 1/5 ...
+const FAC_MAX: f64 = 10.0; // ... and grow at most tenfold per step
+const BETA: f64 = 0.04; // Lund stabilization
+/// After this many consecutive non-finite trial steps (each shrinking h tenfold) give up.
+const MAX_NONFINITE_RETRIES: usize = 12;
+
+fn finite<const N: usize>(v: &SVector<f64, N>) -> bool {
+    v.iter().all(|x| x.is_finite())
+}
+
+fn fail<const N: usize>(kind: FailureKind, t: f64, y: &SVector<f64, N>) -> IntegrationError {
+    IntegrationError {
+        kind,
+        t,
+        state: y.iter().copied().collect(),
+    }
+}
+
+/// Hairer's RMS error norm `sqrt(1/N sum (e_i / (atol + rtol max(|y0_i|, |y1_i|)))^2)`.
+fn error_norm<const N: usize>(
+    e: &SVector<f64, N>,
+    y0: &SVector<f64, N>,
+    y1: &SVector<f64, N>,
+    o: &Options,
+) -> f64 {
+    let mut s = 0.0;
+    for i in 0..N {
+        let sk = o.atol + o.rtol * y0[i].abs().max(y1[i].abs());
+        s += (e[i] / sk).powi(2);
+    }
+    (s / N as f64).sqrt()
+}
+
+/// Hairer's automatic initial step size (HINIT, order 5).
+fn initial_step<const N: usize, S: OdeSystem<N>>(
+    sys: &mut S,
+    t: f64,
+    y: &SVector<f64, N>,
+    f0: &SVector<f64, N>,
+    dir: f64,
+    o: &Options,
+    stats: &mut Stats,
+) -> f64 {
+    let mut dnf = 0.0;
+    let mut dny = 0.0;
+    for i in 0..N {
+        let sk = o.atol + o.rtol * y[i].abs();
+        dnf += (f0[i] / sk).powi(2);
+        dny += (y[i] / sk).powi(2);
+    }
+    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+        1e-6
+    } else {
+        (dny / dnf).sqrt() * 0.01
+    };
+    h = h.min(o.h_max);
+    let y1 = y + f0 * (dir * h);
+    let f1 = sys.rhs(t + dir * h, &y1);
+    stats.evaluations += 1;
+    let mut der2 = 0.0;
+    for i in 0..N {
+        let sk = o.atol + o.rtol * y[i].abs();
+        der2 += ((f1[i] - f0[i]) / sk).powi(2);
+    }
+    let der2 = der2.sqrt() / h;
+    let der12 = der2.abs().max(dnf.sqrt());
+    let h1 = if !der12.is_finite() {
+        h * 1e-3
+    } else if der12 <= 1e-15 {
+        1e-6f64.max(h * 1e-3)
+    } else {
+        (0.01 / der12).powf(1.0 / 5.0)
+    };
+    (100.0 * h).min(h1).min(o.h_max)
+}
+
+/// Integrate `sys` from `(t0, y0)` to `t_end` (`t_end >= t0`).
+///
+/// `out_times` (sorted, within `[t0, t_end]`) are sampled with the dense output and passed
+/// to `on_output(t, y)` (the output state is not projected: a system may do that itself);
+/// `t0` itself gives `y0`. `on_step(t)` is called after each accepted step (progress).
+/// Returns the state at `t_end`.
+#[allow(clippy::too_many_arguments)]
+pub fn integrate<const N: usize, S: OdeSystem<N>>(
+    sys: &mut S,
+    t0: f64,
+    y0: SVector<f64, N>,
+    t_end: f64,
+    opts: &Options,
+    out_times: &[f64],
+    mut on_output: impl FnMut(f64, &SVector<f64, N>),
+    mut on_step: impl FnMut(f64),
+    stats: &mut Stats,
+) -> Result<SVector<f64, N>, IntegrationError> {
+    let mut t = t0;
+    let mut y = y0;
+    let mut next_out = 0;
+    while next_out < out_times.len() && out_times[next_out] <= t0 {
+        on_output(out_times[next_out], &y);
+        next_out += 1;
+    }
+    if t_end <= t0 {
+        return Ok(y);
+    }
+    if !finite(&y) {
+        return Err(fail(FailureKind::NonFinite, t, &y));
+    }
+    let mut k1 = sys.rhs(t, &y);
+    stats.evaluations += 1;
+    if !finite(&k1) {
+        return Err(fail(FailureKind::NonFinite, t, &y));
+    }
+    let mut h = match opts.h_init {
+        Some(h) if h > 0.0 => h.min(opts.h_max),
+        _ => initial_step(sys, t, &y, &k1, 1.0, opts, stats),
+    };
+    let mut facold: f64 = 1e-4;
+    let mut reject = false;
+    let mut nonfinite = 0usize;
+    let mut last_reject_nonfinite = false;
+    let mut attempts = 0usize;
+    let expo1 = 0.2 - BETA * 0.75;
+
+    loop {
+        if attempts >= opts.max_steps {
+            return Err(fail(FailureKind::MaxSteps(opts.max_steps), t, &y));
+        }
+        if !(h.is_finite()) || 0.1 * h <= t.abs() * f64::EPSILON || h < f64::MIN_POSITIVE {
+            // Shrinking because of NaN/inf rather than error: report the real cause.
+            let kind = if last_reject_nonfinite {
+                FailureKind::NonFinite
+            } else {
+                FailureKind::StepSizeUnderflow(h)
+            };
+            return Err(fail(kind, t, &y));
+        }
+        let last = t + 1.01 * h >= t_end;
+        if last {
+            h = t_end - t;
+        }
+        attempts += 1;
+
+        let k2 = sys.rhs(t + C2 * h, &(y + k1 * (h * A21)));
+        let k3 = sys.rhs(t + C3 * h, &(y + (k1 * A31 + k2 * A32) * h));
+        let k4 = sys.rhs(t + C4 * h, &(y + (k1 * A41 + k2 * A42 + k3 * A43) * h));
+        let k5 = sys.rhs(
+            t + C5 * h,
+            &(y + (k1 * A51 + k2 * A52 + k3 * A53 + k4 * A54) * h),
+        );
+        let k6 = sys.rhs(
+            t + h,
+            &(y + (k1 * A61 + k2 * A62 + k3 * A63 + k4 * A64 + k5 * A65) * h),
+        );
+        let y1 = y + (k1 * A71 + k3 * A73 + k4 * A74 + k5 * A75 + k6 * A76) * h;
+        let t1 = if last { t_end } else { t + h };
+        let k7 = sys.rhs(t1, &y1);
+        stats.evaluations += 6;
+        let e = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
+        let err = error_norm(&e, &y, &y1, opts);
+
+        if !err.is_finite() || !finite(&y1) || !finite(&k7) {
+            // Possibly just a step too large for the model: shrink and retry, then give up.
+            nonfinite += 1;
+            last_reject_nonfinite = true;
+            stats.rejected += 1;
+            if nonfinite > MAX_NONFINITE_RETRIES {
+                return Err(fail(FailureKind::NonFinite, t, &y));
+            }
+            h *= 0.1;
+            reject = true;
+            continue;
+        }
+        nonfinite = 0;
+
+        let fac11 = err.powf(expo1);
+        if err <= 1.0 {
+            // Accepted: PI (Lund) controller.
+            let fac = (fac11 / facold.powf(BETA) / SAFE).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+            let mut h_new = h / fac;
+            facold = err.max(1e-4);
+            stats.accepted += 1;
+
+            if next_out < out_times.len() && out_times[next_out] <= t1 {
+                // Dense output coefficients (only when an output time falls in this step).
+                let ydiff = y1 - y;
+                let bspl = k1 * h - ydiff;
+                let r4 = ydiff - k7 * h - bspl;
+                let r5 = (k1 * D1 + k3 * D3 + k4 * D4 + k5 * D5 + k6 * D6 + k7 * D7) * h;
+                while next_out < out_times.len() && out_times[next_out] <= t1 {
+                    let to = out_times[next_out];
+                    if to == t1 {
+                        on_output(to, &y1);
+                    } else {
+                        let s = (to - t) / h;
+                        let s1 = 1.0 - s;
+                        let yo = y + (ydiff + (bspl + (r4 + r5 * s1) * s) * s1) * s;
+                        on_output(to, &yo);
+                    }
+                    next_out += 1;
+                }
+            }
+
+            t = t1;
+            y = y1;
+            k1 = k7; // FSAL
+            if sys.project(&mut y) {
+                k1 = sys.rhs(t, &y);
+                stats.evaluations += 1;
+                if !finite(&k1) {
+                    return Err(fail(FailureKind::NonFinite, t, &y));
+                }
+            }
+            on_step(t);
+            if last {
+                return Ok(y);
+            }
+            h_new = h_new.min(opts.h_max);
+            if reject {
+                h_new = h_new.min(h);
+            }
+            reject = false;
+            h = h_new;
+        } else {
+            h /= (1.0 / FAC_MIN).min(fac11 / SAFE);
+            reject = true;
+            last_reject_nonfinite = false;
+            stats.rejected += 1;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector2;
+
+    /// Harmonic oscillator y'' = -y: y = (cos t, -sin t).
+    struct Osc;
+    impl OdeSystem<2> for Osc {
+        fn rhs(&mut self, _t: f64, y: &Vector2<f64>) -> Vector2<f64> {
+            Vector2::new(y[1], -y[0])
+        }
+    }
+
+    type Run = (Vector2<f64>, Vec<(f64, Vector2<f64>)>, Stats);
+
+    fn run(rtol: f64, t_end: f64, outs: &[f64]) -> Run {
+        let o = Options {
+            rtol,
+            atol: rtol * 1e-3,
+            ..Options::default()
+        };
+        let mut samples = Vec::new();
+        let mut st = Stats::default();
+        let y = integrate(
+            &mut Osc,
+            0.0,
+            Vector2::new(1.0, 0.0),
+            t_end,
+            &o,
+            outs,
+            |t, y| samples.push((t, *y)),
+            |_| {},
+            &mut st,
+        )
+        .unwrap();
+        (y, samples, st)
+    }
+
+    #[test]
+    fn order_of_convergence() {
+        // Global error ~ C * tol^(5/6)... measured against work: error vs number of steps
+        // must fall with slope about -5 in log-log (fifth-order method).
+        let mut pts = Vec::new();
+        for k in 0..6 {
+            let tol = 10f64.powi(-4 - k);
+            let (y, _, st) = run(tol, 10.0, &[]);
+            let err = ((y[0] - 10f64.cos()).powi(2) + (y[1] + 10f64.sin()).powi(2)).sqrt();
+            pts.push(((st.accepted as f64).ln(), err.ln(), tol.ln()));
+        }
+        let fit = |xs: &[f64], ys: &[f64]| {
+            let n = xs.len() as f64;
+            let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
+            let sxy: f64 = xs.iter().zip(ys).map(|(x, y)| (x - mx) * (y - my)).sum();
+            let sxx: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
+            sxy / sxx
+        };
+        let ln_n: Vec<f64> = pts.iter().map(|p| p.0).collect();
+        let ln_e: Vec<f64> = pts.iter().map(|p| p.1).collect();
+        let ln_tol: Vec<f64> = pts.iter().map(|p| p.2).collect();
+        let slope_steps = fit(&ln_n, &ln_e);
+        assert!(
+            (-5.8..=-4.2).contains(&slope_steps),
+            "error vs steps slope {slope_steps}"
+        );
+        // And error is proportional to the tolerance (tolerance proportionality).
+        let slope_tol = fit(&ln_tol, &ln_e);
+        assert!(
+            (0.8..=1.2).contains(&slope_tol),
+            "error vs tol slope {slope_tol}"
+        );
+    }
+
+    #[test]
+    fn dense_output_is_accurate() {
+        let outs: Vec<f64> = (0..=200).map(|k| k as f64 * 0.05).collect();
+        for (tol, bound) in [(1e-6, 1e-5), (1e-10, 1e-9)] {
+            let (_, samples, st) = run(tol, 10.0, &outs);
+            assert_eq!(samples.len(), outs.len());
+            if tol == 1e-6 {
+                // Fewer steps than outputs: the samples really come from interpolation.
+                assert!(st.accepted < outs.len() / 2, "{st:?}");
+            }
+            for (t, y) in samples {
+                let e = (y[0] - t.cos()).abs().max((y[1] + t.sin()).abs());
+                assert!(e < bound, "tol {tol} t={t} err {e}");
+            }
+        }
+    }
+
+    #[test]
+    fn exact_decay() {
+        struct Decay;
+        impl OdeSystem<1> for Decay {
+            fn rhs(&mut self, _t: f64, y: &SVector<f64, 1>) -> SVector<f64, 1> {
+                -y
+            }
+        }
+        let mut st = Stats::default();
+        let o = Options::default();
+        let y = integrate(
+            &mut Decay,
+            0.0,
+            SVector::<f64, 1>::new(1.0),
+            5.0,
+            &o,
+            &[],
+            |_, _| {},
+            |_| {},
+            &mut st,
+        )
+        .unwrap();
+        assert!(
+            (y[0] - (-5f64).exp()).abs() < 1e-11,
+            "{}",
+            y[0] - (-5f64).exp()
+        );
+    }
+
+    #[test]
+    fn max_steps_reported() {
+        let o = Options {
+            max_steps: 10,
+            ..Options::default()
+        };
+        let mut st = Stats::default();
+        let e = integrate(
+            &mut Osc,
+            0.0,
+            Vector2::new(1.0, 0.0),
+            100.0,
+            &o,
+            &[],
+            |_, _| {},
+            |_| {},
+            &mut st,
+        )
+        .unwrap_err();
+        assert_eq!(e.kind, FailureKind::MaxSteps(10));
+        assert!(e.t > 0.0 && e.state.len() == 2);
+        assert!(e.to_string().contains("more than 10 steps"));
+    }
+
+    #[test]
+    fn non_finite_reported() {
+        struct Nan;
+        impl OdeSystem<1> for Nan {
+            fn rhs(&mut self, t: f64, y: &SVector<f64, 1>) -> SVector<f64, 1> {
+                if t > 0.5 {
+                    SVector::<f64, 1>::new(f64::NAN)
+                } else {
+                    *y
+                }
+            }
+        }
+        let mut st = Stats::default();
+        let e = integrate(
+            &mut Nan,
+            0.0,
+            SVector::<f64, 1>::new(1.0),
+            1.0,
+            &Options::default(),
+            &[],
+            |_, _| {},
+            |_| {},
+            &mut st,
+        )
+        .unwrap_err();
+        assert_eq!(e.kind, FailureKind::NonFinite, "{e}");
+        assert!(e.t <= 0.5 && e.t > 0.4, "t = {}", e.t);
+        assert!((e.state[0] - e.t.exp()).abs() < 1e-8);
+        let e = integrate(
+            &mut Nan,
+            0.0,
+            SVector::<f64, 1>::new(f64::INFINITY),
+            1.0,
+            &Options::default(),
+            &[],
+            |_, _| {},
+            |_| {},
+            &mut st,
+        )
+        .unwrap_err();
+        assert_eq!((e.kind, e.t), (FailureKind::NonFinite, 0.0));
+    }
+
+    #[test]
+    fn step_size_underflow_reported() {
+        // y' = y^2, y(0) = 1 blows up at t = 1.
+        struct Blow;
+        impl OdeSystem<1> for Blow {
+            fn rhs(&mut self, _t: f64, y: &SVector<f64, 1>) -> SVector<f64, 1> {
+                y.component_mul(y)
+            }
+        }
+        let mut st = Stats::default();
+        let e = integrate(
+            &mut Blow,
+            0.0,
+            SVector::<f64, 1>::new(1.0),
+            2.0,
+            &Options::default(),
+            &[],
+            |_, _| {},
+            |_| {},
+            &mut st,
+        )
+        .unwrap_err();
+        assert!(
+            matches!(
+                e.kind,
+                FailureKind::StepSizeUnderflow(_) | FailureKind::NonFinite
+            ),
+            "{e}"
+        );
+        assert!((e.t - 1.0).abs() < 1e-3, "{e}");
+    }
+}

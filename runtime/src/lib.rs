@@ -1,0 +1,27 @@
+//! `maarco-runtime`: the simulator for the MAARCO rover around the generated Kane's-method
+//! equations (`maarco-generated`), and the `maarco` command-line tool.
+//!
+//! Layout: [`model`] (the trait a rover model implements), [`integrator`] (Dormand-Prince
+//! 5(4)), [`attitude`] (Euler angles, quaternions), [`dynamics`] (`M u' = f` and the
+//! kinematics as an ODE), [`sim`] (one simulation), [`scenario`] (TOML scenario files and
+//! input profiles), [`paper`] (the six paper cases), [`csv`], [`plot`], [`summary`],
+//! [`outdir`] (safe output directories), [`eval`] (the JSON `eval` command), [`cli`].
+//! [`rover`] adapts the generated MAARCO equations to [`model`]; [`toy`] is a small
+//! stand-in model the unit tests of the generic parts use.
+#![warn(missing_docs)]
+
+pub mod attitude;
+pub mod dynamics;
+pub mod integrator;
+pub mod model;
+pub mod sim;
+pub mod toy;
+pub mod rover;
+pub mod cli;
+pub mod csv;
+pub mod eval;
+pub mod outdir;
+pub mod paper;
+pub mod plot;
+pub mod scenario;
+pub mod summary;

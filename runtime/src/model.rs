@@ -1,0 +1,131 @@
+//! The small interface the simulator needs from a rover model.
+//!
+//! Everything in this crate except `rover.rs` is written against [`RoverModel`], so the
+//! integrator, attitude handling, scenarios, CLI and plots are tested with the stand-in
+//! [`crate::toy::ToyRover`] before the generated MAARCO equations exist.
+
+use nalgebra::{SMatrix, SVector};
+
+/// A 6-vector (generalized coordinates or speeds).
+pub type Vec6 = SVector<f64, 6>;
+/// A 6x6 matrix (mass matrix).
+pub type Mat6 = SMatrix<f64, 6, 6>;
+/// A 3x3 matrix (direction cosine matrix).
+pub type Mat3 = SMatrix<f64, 3, 3>;
+
+/// Number of MODEL.md section 5 parameters.
+pub const NPARAM: usize = 33;
+
+/// MODEL.md section 5 parameter names, in the order of `maarco_generated::maarco::Params::NAMES`
+/// (docs/generated-api.md). The rover adapter maps by name, so the order only matters for
+/// [`PartialParams`] indices inside this crate.
+pub const PARAM_NAMES: [&str; NPARAM] = [
+    "rho", "g", "d1", "d2", "d3", "d4", "d5", "d6", "l1", "l2", "l3", "l4", "l5", "l6", "b", "a",
+    "m1", "m2", "m3", "m4", "m5", "m6", "m_rov", "m_px", "m_py", "CD_basic", "CA0", "Cdn", "cm_x",
+    "cm_y", "cm_z", "cI", "k_add",
+];
+
+/// Parameters as given by a user: `None` means "MODEL.md default, or derived from the others".
+pub type PartialParams = [Option<f64>; NPARAM];
+
+/// Index of a parameter name in [`PARAM_NAMES`].
+pub fn param_index(name: &str) -> Option<usize> {
+    PARAM_NAMES.iter().position(|n| *n == name)
+}
+
+/// True for parameters that must be strictly positive to be physically meaningful
+/// (density, masses, lengths, diameters, chassis semi-axes).
+pub fn param_must_be_positive(name: &str) -> bool {
+    // m1..m6, m_rov, m_px, m_py; d1..d6; l1..l6.
+    matches!(name, "rho" | "a" | "b")
+        || name.starts_with('m')
+        || (name.len() == 2 && (name.starts_with('d') || name.starts_with('l')))
+}
+
+/// MODEL.md section 4 inputs at one instant; `vF`, `aF` are O-components.
+/// Same fields as `maarco_generated::maarco::Inputs`.
+#[allow(non_snake_case, missing_docs)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InputValues {
+    pub T2: f64,
+    pub T5: f64,
+    pub B2: f64,
+    pub B5: f64,
+    pub x_p: f64,
+    pub x_p_d: f64,
+    pub x_p_dd: f64,
+    pub y_p: f64,
+    pub y_p_d: f64,
+    pub y_p_dd: f64,
+    pub theta_A: f64,
+    pub theta_A_d: f64,
+    pub theta_A_dd: f64,
+    pub theta_C: f64,
+    pub theta_C_d: f64,
+    pub theta_C_dd: f64,
+    pub vF: [f64; 3],
+    pub aF: [f64; 3],
+}
+
+impl Default for InputValues {
+    /// All zero except the arm angles, which are pi/2 (drives out to the sides).
+    fn default() -> Self {
+        let h = std::f64::consts::FRAC_PI_2;
+        InputValues {
+            T2: 0.0,
+            T5: 0.0,
+            B2: 0.0,
+            B5: 0.0,
+            x_p: 0.0,
+            x_p_d: 0.0,
+            x_p_dd: 0.0,
+            y_p: 0.0,
+            y_p_d: 0.0,
+            y_p_dd: 0.0,
+            theta_A: h,
+            theta_A_d: 0.0,
+            theta_A_dd: 0.0,
+            theta_C: h,
+            theta_C_d: 0.0,
+            theta_C_dd: 0.0,
+            vF: [0.0; 3],
+            aF: [0.0; 3],
+        }
+    }
+}
+
+impl InputValues {
+    /// The inputs the mass matrix depends on; the factorization is reused while these are unchanged.
+    pub fn mass_key(&self) -> [f64; 4] {
+        [self.theta_A, self.theta_C, self.x_p, self.y_p]
+    }
+}
+
+/// A rover model `M(inputs, p) u' = f(attitude, u, inputs, p)`, `q' = W(q) u`.
+///
+/// Parameters are fixed when the model is built, so a model value stands for one parameter set.
+pub trait RoverModel: Sized {
+    /// True for a stand-in that is not the MAARCO model (the CLI warns).
+    const STAND_IN: bool = false;
+    /// Build the model; `None` entries take their MODEL.md default, derived ones computed
+    /// from the given ones.
+    fn from_partial(p: &PartialParams) -> Self;
+    /// The full parameter set (in [`PARAM_NAMES`] order) after defaults and derivations.
+    fn param_values(&self) -> [f64; NPARAM];
+    /// Mass matrix (independent of orientation).
+    fn mass_matrix(&self, inputs: &InputValues) -> Mat6;
+    /// Forcing with the attitude given as R[C]O (`{v}_R = C {v}_O`).
+    fn forcing_at_attitude(&self, c: &Mat3, u: &Vec6, inputs: &InputValues) -> Vec6;
+    /// Forcing with the attitude given by the Euler angles in `q`.
+    fn forcing(&self, q: &Vec6, u: &Vec6, inputs: &InputValues) -> Vec6 {
+        self.forcing_at_attitude(
+            &crate::attitude::euler::dcm_from_euler(q[3], q[4], q[5]),
+            u,
+            inputs,
+        )
+    }
+    /// Kinematic differential equations `q' = W(q) u` (MODEL.md section 2).
+    fn kinematics(&self, q: &Vec6, u: &Vec6) -> Vec6 {
+        crate::attitude::euler::kinematics(q, u)
+    }
+}

@@ -1,0 +1,227 @@
+//! The adapter to the generated MAARCO equations: the ONLY place that uses
+//! `maarco_generated::maarco` (API: docs/generated-api.md).
+//!
+//! Wiring (done by the lead once `generated/` holds the real crate): in `lib.rs` replace
+//! `// mod rover;` by `pub mod rover;`, and in `main.rs` set
+//! `type Model = maarco_runtime::rover::Rover;`.
+
+use crate::model::{InputValues, Mat3, Mat6, NPARAM, PartialParams, RoverModel, Vec6, param_index};
+use maarco_generated::maarco as g;
+
+// The generated parameter list must be MODEL.md section 5 (checked by name in the tests).
+const _: () = assert!(g::Params::COUNT == NPARAM);
+
+/// The MAARCO model of MODEL.md with one parameter set.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rover {
+    /// The generated parameter struct.
+    pub params: g::Params,
+}
+
+/// Runtime inputs to the generated struct (same fields).
+pub fn to_generated(i: &InputValues) -> g::Inputs {
+    g::Inputs {
+        T2: i.T2,
+        T5: i.T5,
+        B2: i.B2,
+        B5: i.B5,
+        x_p: i.x_p,
+        x_p_d: i.x_p_d,
+        x_p_dd: i.x_p_dd,
+        y_p: i.y_p,
+        y_p_d: i.y_p_d,
+        y_p_dd: i.y_p_dd,
+        theta_A: i.theta_A,
+        theta_A_d: i.theta_A_d,
+        theta_A_dd: i.theta_A_dd,
+        theta_C: i.theta_C,
+        theta_C_d: i.theta_C_d,
+        theta_C_dd: i.theta_C_dd,
+        vF: i.vF,
+        aF: i.aF,
+    }
+}
+
+fn index_of(name: &str) -> usize {
+    // Names are checked equal as sets by `tests::names_match`.
+    param_index(name)
+        .unwrap_or_else(|| panic!("generated parameter {name} is not a MODEL.md section 5 name"))
+}
+
+impl RoverModel for Rover {
+    fn from_partial(p: &PartialParams) -> Self {
+        let mut v = [None; g::Params::COUNT];
+        for (k, name) in g::Params::NAMES.iter().enumerate() {
+            v[k] = p[index_of(name)];
+        }
+        Rover {
+            params: g::Params::from_partial(&v),
+        }
+    }
+
+    fn param_values(&self) -> [f64; NPARAM] {
+        let a = self.params.to_array();
+        let mut out = [0.0; NPARAM];
+        for (k, name) in g::Params::NAMES.iter().enumerate() {
+            out[index_of(name)] = a[k];
+        }
+        out
+    }
+
+    fn mass_matrix(&self, inputs: &InputValues) -> Mat6 {
+        // q is unused by MAARCO's M (docs/generated-api.md).
+        let m = g::mass_matrix(&[0.0; 6], &to_generated(inputs), &self.params);
+        Mat6::from_fn(|i, j| m[i][j])
+    }
+
+    fn forcing_at_attitude(&self, c: &Mat3, u: &Vec6, inputs: &InputValues) -> Vec6 {
+        let rows: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| c[(i, j)]));
+        let u: [f64; 6] = (*u).into();
+        Vec6::from(g::forcing_at_attitude(
+            &rows,
+            &u,
+            &to_generated(inputs),
+            &self.params,
+        ))
+    }
+
+    fn forcing(&self, q: &Vec6, u: &Vec6, inputs: &InputValues) -> Vec6 {
+        let (q, u): ([f64; 6], [f64; 6]) = ((*q).into(), (*u).into());
+        Vec6::from(g::forcing(&q, &u, &to_generated(inputs), &self.params))
+    }
+
+    fn kinematics(&self, q: &Vec6, u: &Vec6) -> Vec6 {
+        let (q, u): ([f64; 6], [f64; 6]) = ((*q).into(), (*u).into());
+        Vec6::from(g::kinematics(&q, &u))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::attitude::AttitudeMode;
+    use crate::attitude::euler::{dcm_from_euler, kinematics};
+    use crate::integrator::Options;
+    use crate::model::PARAM_NAMES;
+    use crate::paper::paper_cases;
+    use crate::sim::simulate;
+
+    #[test]
+    fn names_match() {
+        let mut a: Vec<&str> = g::Params::NAMES.to_vec();
+        let mut b: Vec<&str> = PARAM_NAMES.to_vec();
+        a.sort_unstable();
+        b.sort_unstable();
+        assert_eq!(a, b);
+    }
+
+    #[test]
+    fn defaults_and_conventions_agree() {
+        let r = Rover::from_partial(&[None; NPARAM]);
+        assert_eq!(r.params, g::Params::default());
+        assert_eq!(to_generated(&InputValues::default()), g::Inputs::default());
+        let q = Vec6::new(0.1, -0.2, 0.3, 0.4, -0.5, 0.6);
+        let u = Vec6::new(0.3, -0.1, 0.2, 0.05, -0.07, 0.11);
+        let c = g::attitude(&q.into());
+        let ours = dcm_from_euler(q[3], q[4], q[5]);
+        for i in 0..3 {
+            for j in 0..3 {
+                assert!(
+                    (c[i][j] - ours[(i, j)]).abs() < 1e-14,
+                    "R[C]O differs at ({i},{j})"
+                );
+            }
+        }
+        let inp = InputValues {
+            T2: 10.0,
+            T5: 5.0,
+            B2: 6.0,
+            y_p: 0.05,
+            ..InputValues::default()
+        };
+        let f1 = r.forcing(&q, &u, &inp);
+        let f2 = r.forcing_at_attitude(&ours, &u, &inp);
+        assert!((f1 - f2).norm() < 1e-12 * (1.0 + f1.norm()));
+        assert!((r.kinematics(&q, &u) - kinematics(&q, &u)).norm() < 1e-14);
+        let m = r.mass_matrix(&inp);
+        assert!((m - m.transpose()).norm() < 1e-12 * m.norm());
+        assert!(m.cholesky().is_some(), "M must be positive definite");
+    }
+
+    /// MODEL.md derived parameters follow the given ones.
+    #[test]
+    fn derived_parameters_follow() {
+        let mut p = [None; NPARAM];
+        p[param_index("b").unwrap()] = Some(0.2);
+        let r = Rover::from_partial(&p);
+        let v = r.param_values();
+        assert!((v[param_index("a").unwrap()] - 0.1).abs() < 1e-15);
+    }
+
+    fn max_pos_diff(a: &[crate::sim::Sample], b: &[crate::sim::Sample]) -> f64 {
+        assert_eq!(a.len(), b.len());
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (0..3).map(|i| (x.q[i] - y.q[i]).abs()).fold(0.0, f64::max))
+            .fold(0.0, f64::max)
+    }
+
+    /// Quaternion and Euler integration agree where Euler angles are regular (5.1-5.4).
+    #[test]
+    fn quaternion_and_euler_modes_agree() {
+        for s in paper_cases(None, None)
+            .into_iter()
+            .filter(|s| s.name != "pitch_sliding_mass")
+        {
+            let m = Rover::from_partial(&s.params);
+            let mut cfg = s.config.clone();
+            cfg.options = Options {
+                rtol: 1e-11,
+                atol: 1e-13,
+                ..Options::default()
+            };
+            let a = simulate(&m, &s.inputs, &cfg, &mut |_| {});
+            cfg.attitude = AttitudeMode::Euler;
+            let b = simulate(&m, &s.inputs, &cfg, &mut |_| {});
+            assert!(a.failure.is_none() && b.failure.is_none(), "{}", s.name);
+            let mut max = 0.0f64;
+            for (x, y) in a.samples.iter().zip(&b.samples) {
+                for i in 0..6 {
+                    max = max
+                        .max((x.q[i] - y.q[i]).abs())
+                        .max((x.u[i] - y.u[i]).abs());
+                }
+            }
+            assert!(
+                max < 1e-8,
+                "{}: quaternion vs Euler differ by {max}",
+                s.name
+            );
+        }
+    }
+
+    /// The default tolerances give positions converged to 1e-6 in every paper case, and the
+    /// quaternion mode carries 5.5 through |theta| = pi/2.
+    #[test]
+    fn paper_cases_converge_at_default_tolerances() {
+        for s in paper_cases(None, None) {
+            let m = Rover::from_partial(&s.params);
+            let a = simulate(&m, &s.inputs, &s.config, &mut |_| {});
+            let mut tight = s.config.clone();
+            tight.options = Options {
+                rtol: 1e-12,
+                atol: 1e-14,
+                ..Options::default()
+            };
+            let b = simulate(&m, &s.inputs, &tight, &mut |_| {});
+            assert!(a.failure.is_none() && b.failure.is_none(), "{}", s.name);
+            let d = max_pos_diff(&a.samples, &b.samples);
+            assert!(d < 1e-6, "{}: position not converged ({d})", s.name);
+            assert_eq!(
+                a.factorizations, 1,
+                "{}: constant inputs need one factorization",
+                s.name
+            );
+        }
+    }
+}

@@ -1,0 +1,361 @@
+//! Run one simulation: choose the state layout for the attitude mode, integrate piecewise
+//! between input breakpoints, and sample at fixed output times.
+
+use crate::attitude::euler::{dcm_from_euler, euler_from_dcm};
+use crate::attitude::{AttitudeMode, quaternion};
+use crate::dynamics::{EulerSystem, InputSchedule, MassSolver, QuaternionSystem, kinetic_energy};
+use crate::integrator::{IntegrationError, Options, Stats, dopri5};
+use crate::model::{InputValues, RoverModel, Vec6};
+use nalgebra::SVector;
+use std::fmt;
+
+/// What to simulate (besides model and inputs).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimConfig {
+    /// End time [s] (start is 0).
+    pub duration: f64,
+    /// Output sampling interval [s].
+    pub output_interval: f64,
+    /// Integrator settings.
+    pub options: Options,
+    /// Attitude representation.
+    pub attitude: AttitudeMode,
+    /// Initial generalized coordinates `(x, y, z, phi, theta, psi)`.
+    pub q0: [f64; 6],
+    /// Initial generalized speeds `u1..u6`.
+    pub u0: [f64; 6],
+}
+
+impl Default for SimConfig {
+    /// The paper's setting: 20 s, output every 0.05 s, default tolerances, quaternion, at rest.
+    fn default() -> Self {
+        SimConfig {
+            duration: 20.0,
+            output_interval: 0.05,
+            options: Options::default(),
+            attitude: AttitudeMode::Quaternion,
+            q0: [0.0; 6],
+            u0: [0.0; 6],
+        }
+    }
+}
+
+/// One output row.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    /// Time [s].
+    pub t: f64,
+    /// `x, y, z` [m], `phi, theta, psi` [rad] (angles continuous in time, unwrapped).
+    pub q: [f64; 6],
+    /// Attitude quaternion `[qw, qx, qy, qz]` (rotation R -> O, sign continuous).
+    pub quat: [f64; 4],
+    /// Generalized speeds.
+    pub u: [f64; 6],
+    /// The inputs at `t`.
+    pub inputs: InputValues,
+    /// `u^T M u / 2` [J].
+    pub kinetic_energy: f64,
+}
+
+/// An integration failure with the state written out by name.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimFailure {
+    /// The integrator's error (raw state vector).
+    pub error: IntegrationError,
+    /// The attitude mode, which fixes the state layout.
+    pub attitude: AttitudeMode,
+}
+
+impl fmt::Display for SimFailure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let layout = match self.attitude {
+            AttitudeMode::Quaternion => "x, y, z, qw, qx, qy, qz, u1..u6",
+            AttitudeMode::Euler => "x, y, z, phi, theta, psi, u1..u6",
+        };
+        write!(
+            f,
+            "integration failed: {} (state layout: {layout})",
+            self.error
+        )
+    }
+}
+
+/// The result of a simulation: samples up to the end or up to a failure.
+#[derive(Clone, Debug)]
+pub struct SimOutcome {
+    /// Output rows (up to the failure, if any).
+    pub samples: Vec<Sample>,
+    /// Set when the integration stopped early.
+    pub failure: Option<SimFailure>,
+    /// Integrator counters summed over segments.
+    pub stats: Stats,
+    /// Mass-matrix factorizations done.
+    pub factorizations: usize,
+}
+
+/// Output times `k * dt`, `k = 0, 1, ...` up to `duration` (plus `duration` itself when it
+/// is not a multiple of `dt`). Computed as `k * dt`, not accumulated, so they are exact.
+pub fn output_times(duration: f64, dt: f64) -> Vec<f64> {
+    let n = (duration / dt * (1.0 + 1e-12)).floor() as usize;
+    let mut v: Vec<f64> = (0..=n).map(|k| k as f64 * dt).collect();
+    if let Some(&last) = v.last()
+        && duration - last > 1e-9 * dt
+    {
+        v.push(duration);
+    }
+    v
+}
+
+/// Simulate `model` under `inputs`; `progress(t)` is called after each accepted step.
+pub fn simulate<M: RoverModel, S: InputSchedule>(
+    model: &M,
+    inputs: &S,
+    cfg: &SimConfig,
+    progress: &mut dyn FnMut(f64),
+) -> SimOutcome {
+    let times = output_times(cfg.duration, cfg.output_interval);
+    let mut bps: Vec<f64> = inputs.breakpoints(0.0, cfg.duration);
+    bps.retain(|&b| b > 0.0 && b < cfg.duration);
+    bps.sort_by(f64::total_cmp);
+    bps.dedup();
+    bps.push(cfg.duration);
+
+    let mut samples = Vec::with_capacity(times.len());
+    let mut stats = Stats::default();
+    let mut solver = MassSolver::default();
+    let mut mass = MassSolver::default(); // separate cache for output-time energies
+    let mut prev_euler = [cfg.q0[3], cfg.q0[4], cfg.q0[5]];
+    let c0 = dcm_from_euler(cfg.q0[3], cfg.q0[4], cfg.q0[5]);
+    let mut prev_quat = quaternion::from_dcm(&c0);
+    let mut failure = None;
+
+    let mut emit =
+        |t: f64, pos: [f64; 3], euler: Option<[f64; 3]>, quat: Option<[f64; 4]>, u: [f64; 6]| {
+            let (e, qt) = match (euler, quat) {
+                (_, Some(qt)) => {
+                    let qt = quaternion::align_sign(&quaternion::normalize(&qt), &prev_quat);
+                    (
+                        euler_from_dcm(&quaternion::to_dcm(&qt), Some(prev_euler)),
+                        qt,
+                    )
+                }
+                (Some(e), None) => {
+                    let qt = quaternion::align_sign(
+                        &quaternion::from_dcm(&dcm_from_euler(e[0], e[1], e[2])),
+                        &prev_quat,
+                    );
+                    (e, qt)
+                }
+                (None, None) => unreachable!("one attitude form is always given"),
+            };
+            prev_euler = e;
+            prev_quat = qt;
+            let inp = inputs.at(t);
+            let uv = Vec6::from(u);
+            let ke = kinetic_energy(mass.mass_matrix(model, &inp), &uv);
+            samples.push(Sample {
+                t,
+                q: [pos[0], pos[1], pos[2], e[0], e[1], e[2]],
+                quat: qt,
+                u,
+                inputs: inp,
+                kinetic_energy: ke,
+            });
+        };
+
+    // Output times of each segment: (t_a, t_b], plus t = 0 in the first.
+    let seg_times = |ta: f64, tb: f64| -> &[f64] {
+        let lo = times.partition_point(|&t| t < ta || (t == ta && ta > 0.0));
+        let hi = times.partition_point(|&t| t <= tb);
+        &times[lo..hi.max(lo)]
+    };
+
+    match cfg.attitude {
+        AttitudeMode::Quaternion => {
+            let q = quaternion::from_dcm(&c0);
+            let mut y = SVector::<f64, 13>::zeros();
+            for i in 0..3 {
+                y[i] = cfg.q0[i];
+            }
+            for i in 0..4 {
+                y[3 + i] = q[i];
+            }
+            for i in 0..6 {
+                y[7 + i] = cfg.u0[i];
+            }
+            let mut sys = QuaternionSystem {
+                model,
+                inputs,
+                solver: std::mem::take(&mut solver),
+            };
+            let mut ta = 0.0;
+            for &tb in &bps {
+                let r = dopri5::integrate(
+                    &mut sys,
+                    ta,
+                    y,
+                    tb,
+                    &cfg.options,
+                    seg_times(ta, tb),
+                    |t, y| {
+                        emit(
+                            t,
+                            [y[0], y[1], y[2]],
+                            None,
+                            Some([y[3], y[4], y[5], y[6]]),
+                            std::array::from_fn(|i| y[7 + i]),
+                        )
+                    },
+                    &mut *progress,
+                    &mut stats,
+                );
+                match r {
+                    Ok(y1) => y = y1,
+                    Err(e) => {
+                        failure = Some(SimFailure {
+                            error: e,
+                            attitude: cfg.attitude,
+                        });
+                        break;
+                    }
+                }
+                ta = tb;
+            }
+            solver = sys.solver;
+        }
+        AttitudeMode::Euler => {
+            let mut y = SVector::<f64, 12>::zeros();
+            for i in 0..6 {
+                y[i] = cfg.q0[i];
+                y[6 + i] = cfg.u0[i];
+            }
+            let mut sys = EulerSystem {
+                model,
+                inputs,
+                solver: std::mem::take(&mut solver),
+            };
+            let mut ta = 0.0;
+            for &tb in &bps {
+                let r = dopri5::integrate(
+                    &mut sys,
+                    ta,
+                    y,
+                    tb,
+                    &cfg.options,
+                    seg_times(ta, tb),
+                    |t, y| {
+                        emit(
+                            t,
+                            [y[0], y[1], y[2]],
+                            Some([y[3], y[4], y[5]]),
+                            None,
+                            std::array::from_fn(|i| y[6 + i]),
+                        )
+                    },
+                    &mut *progress,
+                    &mut stats,
+                );
+                match r {
+                    Ok(y1) => y = y1,
+                    Err(e) => {
+                        failure = Some(SimFailure {
+                            error: e,
+                            attitude: cfg.attitude,
+                        });
+                        break;
+                    }
+                }
+                ta = tb;
+            }
+            solver = sys.solver;
+        }
+    }
+    SimOutcome {
+        samples,
+        failure,
+        stats,
+        factorizations: solver.factorizations,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::NPARAM;
+    use crate::toy::ToyRover;
+
+    #[test]
+    fn output_times_are_exact_multiples() {
+        let t = output_times(20.0, 0.05);
+        assert_eq!(t.len(), 401);
+        assert_eq!(t[400], 20.0);
+        assert_eq!(t[3], 3.0 * 0.05);
+        assert_eq!(
+            output_times(1.0, 0.3),
+            vec![0.0, 0.3, 0.6, 0.8999999999999999, 1.0]
+        );
+    }
+
+    fn yaw_inputs() -> InputValues {
+        InputValues {
+            T2: 10.0,
+            T5: 5.0,
+            B2: 4.905,
+            B5: 4.905,
+            ..InputValues::default()
+        }
+    }
+
+    #[test]
+    fn quaternion_and_euler_agree_for_toy() {
+        let m = ToyRover::from_partial(&[None; NPARAM]);
+        let cfg = SimConfig {
+            duration: 10.0,
+            ..SimConfig::default()
+        };
+        let a = simulate(&m, &yaw_inputs(), &cfg, &mut |_| {});
+        let b = simulate(
+            &m,
+            &yaw_inputs(),
+            &SimConfig {
+                attitude: AttitudeMode::Euler,
+                ..cfg
+            },
+            &mut |_| {},
+        );
+        assert!(a.failure.is_none() && b.failure.is_none());
+        assert_eq!(a.samples.len(), 201);
+        let mut max = 0.0f64;
+        for (x, y) in a.samples.iter().zip(&b.samples) {
+            for i in 0..6 {
+                max = max
+                    .max((x.q[i] - y.q[i]).abs())
+                    .max((x.u[i] - y.u[i]).abs());
+            }
+            for i in 0..4 {
+                max = max.max((x.quat[i] - y.quat[i]).abs());
+            }
+        }
+        assert!(max < 1e-8, "max difference {max}");
+        // Constant arm angles and slide positions: M factorized once.
+        assert_eq!(a.factorizations, 1);
+        // The rover turns: yaw grows past pi without wrapping.
+        let psi_end = a.samples.last().unwrap().q[5];
+        assert!(psi_end.abs() > 4.0, "psi_end = {psi_end}");
+    }
+
+    #[test]
+    fn failure_keeps_samples_so_far() {
+        let m = ToyRover::from_partial(&[None; NPARAM]);
+        let mut cfg = SimConfig {
+            duration: 10.0,
+            ..SimConfig::default()
+        };
+        cfg.options.max_steps = 30;
+        let out = simulate(&m, &yaw_inputs(), &cfg, &mut |_| {});
+        let f = out.failure.expect("fails");
+        assert!(!out.samples.is_empty() && out.samples.len() < 201);
+        assert!(f.to_string().contains("more than 30 steps"), "{f}");
+        assert!(f.error.t >= out.samples.last().unwrap().t);
+    }
+}

@@ -1,0 +1,299 @@
+//! End-to-end tests of the `maarco` binary (whatever model main.rs wires in). Short
+//! durations keep them fast in debug builds.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+fn maarco(args: &[&str], cwd: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_maarco"))
+        .args(args)
+        .current_dir(cwd)
+        .stdin(Stdio::null())
+        .output()
+        .expect("runs")
+}
+
+fn maarco_stdin(args: &[&str], input: &str) -> Output {
+    use std::io::Write;
+    let mut c = Command::new(env!("CARGO_BIN_EXE_maarco"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("runs");
+    c.stdin.take().unwrap().write_all(input.as_bytes()).unwrap();
+    c.wait_with_output().unwrap()
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("maarco-cli-{}-{name}", std::process::id()));
+    let _ = fs::remove_dir_all(&d);
+    fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+const CASES: [&str; 6] = [
+    "forward_thrust",
+    "rise_buoyancy",
+    "yaw_thrust",
+    "roll_buoyancy",
+    "roll_sliding_mass",
+    "pitch_sliding_mass",
+];
+
+fn scenario(case: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenarios")
+        .join(format!("{case}.toml"))
+        .display()
+        .to_string()
+}
+
+#[test]
+fn paper_writes_everything_and_matches_scenario_files() {
+    let d = tmp("paper");
+    let o = maarco(&["paper", "--out", "p", "--duration", "2", "--quiet"], &d);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        o.stderr.is_empty() || stderr(&o).starts_with("warning: maarco was built without"),
+        "{}",
+        stderr(&o)
+    );
+    let index = fs::read_to_string(d.join("p/index.html")).unwrap();
+    for c in CASES {
+        assert!(index.contains(&format!("{c}.svg")), "index lacks {c}");
+        let csv = fs::read_to_string(d.join(format!("p/{c}.csv"))).unwrap();
+        assert!(csv.starts_with("t,x,y,z,phi,theta,psi,u1,u2,u3,u4,u5,u6,"));
+        assert_eq!(csv.lines().count(), 1 + 41, "{c}: rows at 0, 0.05, ..., 2");
+        assert!(
+            fs::read_to_string(d.join(format!("p/{c}.svg")))
+                .unwrap()
+                .contains("<svg")
+        );
+        // The shipped scenario file reproduces `maarco paper` byte for byte.
+        let o = maarco(
+            &[
+                "simulate",
+                &scenario(c),
+                "--out",
+                "s",
+                "--duration",
+                "2",
+                "--quiet",
+            ],
+            &d,
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+        assert_eq!(
+            csv,
+            fs::read_to_string(d.join(format!("s/{c}.csv"))).unwrap(),
+            "{c}: paper and scenario differ"
+        );
+    }
+    // Running again into our own directory is fine.
+    let o = maarco(&["paper", "--out", "p", "--duration", "0.1", "--quiet"], &d);
+    assert!(o.status.success(), "{}", stderr(&o));
+    fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn foreign_directory_and_user_files_are_protected() {
+    let d = tmp("dirs");
+    fs::create_dir_all(d.join("mine")).unwrap();
+    fs::write(d.join("mine/forward_thrust.csv"), "precious").unwrap();
+    let o = maarco(
+        &["paper", "--out", "mine", "--duration", "0.1", "--quiet"],
+        &d,
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("was not created by maarco") && stderr(&o).contains("--force"),
+        "{}",
+        stderr(&o)
+    );
+    let o = maarco(
+        &[
+            "paper",
+            "--out",
+            "mine",
+            "--duration",
+            "0.1",
+            "--quiet",
+            "--force",
+        ],
+        &d,
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("refusing to overwrite") && stderr(&o).contains("forward_thrust.csv"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(
+        fs::read_to_string(d.join("mine/forward_thrust.csv")).unwrap(),
+        "precious"
+    );
+    fs::remove_file(d.join("mine/forward_thrust.csv")).unwrap();
+    fs::write(d.join("mine/notes.txt"), "keep").unwrap();
+    let o = maarco(
+        &[
+            "paper",
+            "--out",
+            "mine",
+            "--duration",
+            "0.1",
+            "--quiet",
+            "--force",
+        ],
+        &d,
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        fs::read_to_string(d.join("mine/notes.txt")).unwrap(),
+        "keep"
+    );
+    fs::remove_dir_all(&d).unwrap();
+}
+
+fn bad_scenario(name: &str, text: &str, expect: &[&str]) {
+    let d = tmp(name);
+    fs::write(d.join("s.toml"), text).unwrap();
+    let o = maarco(&["simulate", "s.toml", "--out", "o", "--quiet"], &d);
+    assert_eq!(o.status.code(), Some(2), "{name}: {}", stderr(&o));
+    let e = stderr(&o);
+    assert!(!e.contains("panicked"), "{e}");
+    for x in expect {
+        assert!(e.contains(x), "{name}: message lacks {x:?}: {e}");
+    }
+    assert!(
+        !d.join("o").exists(),
+        "{name}: nothing written for bad input"
+    );
+    fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn bad_scenarios_are_reported_with_file_key_and_line() {
+    bad_scenario(
+        "unknown",
+        "duration = 1\n[inputs]\nT7 = 1\n",
+        &["s.toml:3:", "T7"],
+    );
+    bad_scenario(
+        "type",
+        "duration = 1\n[inputs]\nB2 = true\n",
+        &["s.toml:3:", "inputs.B2", "boolean"],
+    );
+    bad_scenario(
+        "nonfinite",
+        "duration = 1\n[params]\nrho = nan\n",
+        &["s.toml:3:", "params.rho", "non-finite"],
+    );
+    bad_scenario(
+        "negative",
+        "duration = -5\n",
+        &["s.toml:1:", "duration", "positive"],
+    );
+    bad_scenario(
+        "tol",
+        "duration = 1\n\nrtol = 0\n",
+        &["s.toml:3:", "rtol", "out of range"],
+    );
+    bad_scenario(
+        "param",
+        "duration = 1\n[params]\nl2 = 0\n",
+        &["s.toml:3:", "params.l2", "positive"],
+    );
+    bad_scenario(
+        "rough",
+        "duration = 1\n[inputs]\nx_p = { table = [[0, 0], [1, 0.05]] }\n",
+        &["s.toml:3:", "inputs.x_p", "derivatives"],
+    );
+    bad_scenario("syntax", "duration = = 1\n", &["s.toml:1:"]);
+    let d = tmp("missing");
+    let o = maarco(&["simulate", "nope.toml", "--quiet"], &d);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("nope.toml"), "{}", stderr(&o));
+}
+
+#[test]
+fn integration_failure_writes_incomplete_output() {
+    let d = tmp("fail");
+    fs::write(
+        d.join("s.toml"),
+        "name = \"short\"\nduration = 5\nmax_steps = 5\n[inputs]\nT2 = 10\nT5 = 5\n",
+    )
+    .unwrap();
+    let o = maarco(&["simulate", "s.toml", "--out", "o", "--quiet"], &d);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("more than 5 steps") && e.contains("at t = ") && e.contains("state"),
+        "{e}"
+    );
+    let csv = fs::read_to_string(d.join("o/short.csv")).unwrap();
+    assert!(
+        csv.lines()
+            .last()
+            .unwrap()
+            .starts_with("# incomplete: integration failed"),
+        "{csv}"
+    );
+    assert!(
+        fs::read_to_string(d.join("o/index.html"))
+            .unwrap()
+            .contains("incomplete")
+    );
+    fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn eval_from_stdin_and_file() {
+    let case =
+        r#"{"q": [0,0,0,0.1,0.2,0.3], "u": [1,0,0,0,0,0.5], "inputs": {"T2": 10, "B2": 4.905}}"#;
+    let o = maarco_stdin(&["eval"], case);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["M"].as_array().unwrap().len(), 6);
+    let o = maarco_stdin(&["eval"], &format!("[{case}, {case}]"));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v.as_array().unwrap().len(), 2);
+    let d = tmp("eval");
+    fs::write(d.join("c.json"), case).unwrap();
+    let o = maarco(&["eval", "c.json"], &d);
+    assert!(o.status.success());
+    // One bad case: an error naming it and no output at all.
+    let o = maarco_stdin(
+        &["eval"],
+        &format!(r#"[{case}, {{"q": [0,0,0,0,0,0], "u": [0,0,0,0,0,0], "params": {{"rho": 0}}}}]"#),
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(o.stdout.is_empty());
+    assert!(
+        stderr(&o).contains("case 1") && stderr(&o).contains("params.rho"),
+        "{}",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn bad_usage_exits_non_zero_without_panic() {
+    let d = tmp("usage");
+    for args in [
+        &["paper", "--duration", "-1"][..],
+        &["paper", "--dt", "0"],
+        &["frobnicate"],
+        &["paper", "--attitude", "rodrigues"],
+    ] {
+        let o = maarco(args, &d);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(!stderr(&o).contains("panicked"));
+    }
+    assert!(!d.join("paper-out").exists());
+}

@@ -1,0 +1,110 @@
+//! `cargo xtask`: the project's automation, in the rust-analyzer style.
+//!
+//! - `cargo xtask regenerate [--check]`: run the generator (Symbolica) to
+//!   rewrite `generated/` and the equation snapshots, or, with `--check`, write
+//!   nothing and fail naming every stale file.
+//! - `cargo xtask test`: every check CI runs (README's test command): formatting,
+//!   clippy, all tests (the generator's serially: Symbolica allows one thread),
+//!   and `regenerate --check`. Installs `m4` (needed to build GMP) when missing.
+//!
+//! The xtask itself never links Symbolica: it runs the generator as a separate
+//! process, so `cargo build` of the workspace never compiles it.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("xtask lives in the workspace")
+        .to_path_buf()
+}
+
+fn run(cmd: &mut Command) -> Result<(), String> {
+    eprintln!("$ {}", describe(cmd));
+    let status = cmd.status().map_err(|e| format!("cannot start `{}`: {e}", describe(cmd)))?;
+    if status.success() {
+        Ok(())
+    } else {
+        Err(format!("`{}` failed ({status})", describe(cmd)))
+    }
+}
+
+fn describe(cmd: &Command) -> String {
+    let mut s = cmd.get_program().to_string_lossy().to_string();
+    for a in cmd.get_args() {
+        s.push(' ');
+        s.push_str(&a.to_string_lossy());
+    }
+    s
+}
+
+fn cargo() -> Command {
+    let mut c = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
+    c.current_dir(root());
+    c.env("SYMBOLICA_HIDE_BANNER", "1");
+    c
+}
+
+fn have(program: &str) -> bool {
+    Command::new("sh")
+        .args(["-c", &format!("command -v {program}")])
+        .output()
+        .map(|o| o.status.success())
+        .unwrap_or(false)
+}
+
+/// GMP's build needs m4; install it with apt-get where we can, else say so.
+fn ensure_m4() -> Result<(), String> {
+    if have("m4") {
+        return Ok(());
+    }
+    if have("apt-get") {
+        eprintln!("m4 is missing (GMP's build needs it): installing it with apt-get");
+        let sudo = if have("id") && String::from_utf8_lossy(&Command::new("id").arg("-u").output().map(|o| o.stdout).unwrap_or_default()).trim() != "0" { "sudo " } else { "" };
+        run(Command::new("sh").args(["-c", &format!("{sudo}apt-get update -qq && {sudo}apt-get install -y -qq m4")]))?;
+        if have("m4") {
+            return Ok(());
+        }
+    }
+    Err("m4 is missing: install it (Debian/Ubuntu: `apt-get install m4`); building GMP for Symbolica needs it".into())
+}
+
+fn regenerate(check: bool) -> Result<(), String> {
+    ensure_m4()?;
+    let mut c = cargo();
+    c.args(["run", "--quiet", "--release", "-p", "maarco-generator", "--bin", "maarco-generate", "--", "--root"]);
+    c.arg(root());
+    if check {
+        c.arg("--check");
+    }
+    run(&mut c)
+}
+
+fn test() -> Result<(), String> {
+    ensure_m4()?;
+    run(cargo().args(["fmt", "--all", "--check"]))?;
+    run(cargo().args(["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"]))?;
+    run(cargo().args(["test", "--workspace", "--exclude", "maarco-generator"]))?;
+    run(cargo().args(["test", "-p", "maarco-generated", "--no-default-features", "--lib"]))?;
+    // One Symbolica thread per machine without a licence: run its tests serially.
+    run(cargo().args(["test", "--release", "-p", "maarco-generator", "--", "--test-threads=1"]))?;
+    regenerate(true)
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let result = match args.iter().map(|s| s.as_str()).collect::<Vec<_>>().as_slice() {
+        ["regenerate"] => regenerate(false),
+        ["regenerate", "--check"] => regenerate(true),
+        ["test"] => test(),
+        _ => Err("usage: cargo xtask regenerate [--check] | cargo xtask test".into()),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
