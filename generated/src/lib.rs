@@ -15,5 +15,7 @@
 extern crate std;
 
 pub mod math;
+#[rustfmt::skip]
 pub mod maarco;
+#[rustfmt::skip]
 pub mod pendulum2;

@@ -5,6 +5,7 @@
 //! target), portable versions: Newton's square root and a reduced Taylor
 //! series for sine and cosine, both within a few ulp of the standard ones
 //! (tested against them).
+#![allow(clippy::excessive_precision)]
 
 /// Square root.
 #[cfg(feature = "std")]
@@ -41,7 +42,11 @@ pub fn portable_sqrt(x: f64) -> f64 {
         return x;
     }
     // Scale subnormals up so the bit guess is good; undo it at the end.
-    let (x, scale) = if x < f64::MIN_POSITIVE { (x * 18014398509481984.0, 1.0 / 134217728.0) } else { (x, 1.0) };
+    let (x, scale) = if x < f64::MIN_POSITIVE {
+        (x * 18014398509481984.0, 1.0 / 134217728.0)
+    } else {
+        (x, 1.0)
+    };
     let mut y = f64::from_bits((x.to_bits() >> 1) + 0x1FF8_0000_0000_0000);
     y = 0.5 * (y + x / y);
     y = 0.5 * (y + x / y);
@@ -62,16 +67,39 @@ pub fn portable_sin_cos(x: f64) -> (f64, f64) {
     const P2: f64 = 6.07710050630396597660e-11;
     const P3: f64 = 2.02226624871116645580e-21;
     let kf = x * core::f64::consts::FRAC_2_PI;
-    let kf = if kf >= 0.0 { (kf + 0.5) as i64 as f64 } else { (kf - 0.5) as i64 as f64 };
+    let kf = if kf >= 0.0 {
+        (kf + 0.5) as i64 as f64
+    } else {
+        (kf - 0.5) as i64 as f64
+    };
     let r = ((x - kf * P1) - kf * P2) - kf * P3;
     let r2 = r * r;
-    // Taylor series to r^17 and r^18: truncation below 1e-19 on |r| <= pi/4.
-    let s = r * (1.0 + r2 * (-1.0 / 6.0 + r2 * (1.0 / 120.0 + r2 * (-1.0 / 5040.0 + r2 * (1.0 / 362880.0
-        + r2 * (-1.0 / 39916800.0 + r2 * (1.0 / 6227020800.0 + r2 * (-1.0 / 1307674368000.0
-        + r2 * (1.0 / 355687428096000.0)))))))));
-    let c = 1.0 + r2 * (-0.5 + r2 * (1.0 / 24.0 + r2 * (-1.0 / 720.0 + r2 * (1.0 / 40320.0
-        + r2 * (-1.0 / 3628800.0 + r2 * (1.0 / 479001600.0 + r2 * (-1.0 / 87178291200.0
-        + r2 * (1.0 / 20922789888000.0 + r2 * (-1.0 / 6402373705728000.0)))))))));
+    // Taylor series to r^17 and r^18 in Horner form: truncation below 1e-19 on |r| <= pi/4.
+    const SIN: [f64; 9] = [
+        1.0,
+        -1.0 / 6.0,
+        1.0 / 120.0,
+        -1.0 / 5040.0,
+        1.0 / 362880.0,
+        -1.0 / 39916800.0,
+        1.0 / 6227020800.0,
+        -1.0 / 1307674368000.0,
+        1.0 / 355687428096000.0,
+    ];
+    const COS: [f64; 10] = [
+        1.0,
+        -0.5,
+        1.0 / 24.0,
+        -1.0 / 720.0,
+        1.0 / 40320.0,
+        -1.0 / 3628800.0,
+        1.0 / 479001600.0,
+        -1.0 / 87178291200.0,
+        1.0 / 20922789888000.0,
+        -1.0 / 6402373705728000.0,
+    ];
+    let s = r * SIN.iter().rev().fold(0.0, |p, c| p * r2 + c);
+    let c = COS.iter().rev().fold(0.0, |p, c| p * r2 + c);
     match (kf as i64).rem_euclid(4) {
         0 => (s, c),
         1 => (c, -s),
@@ -101,8 +129,14 @@ mod tests {
         let mut x = -1000.0_f64;
         while x < 1000.0 {
             let (s, c) = portable_sin_cos(x);
-            assert!((s - x.sin()).abs() < 4e-16 * (1.0 + x.abs() * 1e-3), "sin({x})");
-            assert!((c - x.cos()).abs() < 4e-16 * (1.0 + x.abs() * 1e-3), "cos({x})");
+            assert!(
+                (s - x.sin()).abs() < 4e-16 * (1.0 + x.abs() * 1e-3),
+                "sin({x})"
+            );
+            assert!(
+                (c - x.cos()).abs() < 4e-16 * (1.0 + x.abs() * 1e-3),
+                "cos({x})"
+            );
             x += 0.0137;
         }
     }

@@ -4,7 +4,7 @@
 use crate::expr::name_of;
 use crate::kane::Equations;
 use crate::model::Model;
-use crate::optimize::{count, Compiled, OpCount};
+use crate::optimize::{Compiled, OpCount, count};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::quote;
 use std::collections::HashMap;
@@ -118,7 +118,11 @@ pub fn body(c: &Compiled, src: &Sources) -> Result<(TokenStream, OpCount), EmitE
                     .filter(|s| !is_const(s, -1.0))
                     .map(|s| slot_tokens(s, c))
                     .collect();
-                let prod = if f.is_empty() { quote!(1.0) } else { product(&f) };
+                let prod = if f.is_empty() {
+                    quote!(1.0)
+                } else {
+                    product(&f)
+                };
                 if neg {
                     quote!(let #o = -(#prod);)
                 } else {
@@ -147,9 +151,15 @@ pub fn body(c: &Compiled, src: &Sources) -> Result<(TokenStream, OpCount), EmitE
                 let whole = (k - 1) / 2;
                 let f: Vec<TokenStream> = (0..whole.unsigned_abs()).map(|_| b.clone()).collect();
                 if whole > 0 {
-                    { let pr = product(&f); quote!(let #o = sqrt(#b) * #pr;) }
+                    {
+                        let pr = product(&f);
+                        quote!(let #o = sqrt(#b) * #pr;)
+                    }
                 } else if whole < 0 {
-                    { let pr = product(&f); quote!(let #o = sqrt(#b) / (#pr);) }
+                    {
+                        let pr = product(&f);
+                        quote!(let #o = sqrt(#b) / (#pr);)
+                    }
                 } else {
                     quote!(let #o = sqrt(#b);)
                 }
@@ -186,7 +196,9 @@ pub fn half_integer_power(e: &Slot, c: &Compiled) -> Result<i64, EmitError> {
     };
     let k = (2.0 * v).round();
     if (2.0 * v - k).abs() > 0.0 || (k as i64) % 2 == 0 {
-        return Err(EmitError(format!("unsupported real power {v} (only half-integer powers)")));
+        return Err(EmitError(format!(
+            "unsupported real power {v} (only half-integer powers)"
+        )));
     }
     Ok(k as i64)
 }
@@ -241,7 +253,10 @@ pub fn formula(e: &Atom, names: &dyn Fn(&str) -> TokenStream) -> Result<TokenStr
         AtomView::Mul(m) => {
             let t: Result<Vec<_>, _> = m.iter().map(|x| formula(&x.to_owned(), names)).collect();
             let t = t?;
-            { let pr = product(&t); quote!((#pr)) }
+            {
+                let pr = product(&t);
+                quote!((#pr))
+            }
         }
         AtomView::Pow(p) => {
             let (b, x) = p.get_base_exp();
@@ -250,11 +265,17 @@ pub fn formula(e: &Atom, names: &dyn Fn(&str) -> TokenStream) -> Result<TokenStr
                 AtomView::Num(n) => match n.get_coeff_view() {
                     CoefficientView::Natural(k, 1, 0, _) if k > 0 => {
                         let f: Vec<TokenStream> = (0..k).map(|_| b.clone()).collect();
-                        { let pr = product(&f); quote!((#pr)) }
+                        {
+                            let pr = product(&f);
+                            quote!((#pr))
+                        }
                     }
                     CoefficientView::Natural(k, 1, 0, _) if k < 0 => {
                         let f: Vec<TokenStream> = (0..-k).map(|_| b.clone()).collect();
-                        { let pr = product(&f); quote!((1.0 / (#pr))) }
+                        {
+                            let pr = product(&f);
+                            quote!((1.0 / (#pr)))
+                        }
                     }
                     CoefficientView::Natural(1, 2, 0, _) => quote!(sqrt(#b)),
                     _ => return Err(EmitError(format!("unsupported power {e}"))),

@@ -7,8 +7,8 @@ use crate::model::{Angle, AngularVelocity, ForceContext, FrameId, Model, PointDe
 use crate::names::{Names, Simplify};
 use crate::simplify::TrigPairs;
 use crate::vector::{
-    add, cross, dot, m_identity, map_m, map_v, mul_m, mul_v, scale, sub, transpose, unit, v_zero,
-    M3, V3,
+    M3, V3, add, cross, dot, m_identity, map_m, map_v, mul_m, mul_v, scale, sub, transpose, unit,
+    v_zero,
 };
 use std::collections::HashMap;
 use symbolica::prelude::*;
@@ -153,7 +153,10 @@ impl<'m> Deriver<'m> {
         }
         let up_to = self.ancestors(to);
         let up_from = self.ancestors(from);
-        let lca = *up_to.iter().find(|f| up_from.contains(f)).expect("one root");
+        let lca = *up_to
+            .iter()
+            .find(|f| up_from.contains(f))
+            .expect("one root");
         // to[C]lca = to[C]p1 p1[C]p2 ... ; from[C]lca likewise.
         let down = |chain: &[FrameId], me: &Self| -> M3 {
             let mut m = m_identity();
@@ -178,7 +181,9 @@ impl<'m> Deriver<'m> {
     fn define_v(&mut self, name: &str, v: &V3, how: Simplify) -> V3 {
         let mut out = v_zero();
         for i in 0..3 {
-            out[i] = self.names.define(&format!("{name}_{}", AXES[i]), &v[i], how);
+            out[i] = self
+                .names
+                .define(&format!("{name}_{}", AXES[i]), &v[i], how);
         }
         out
     }
@@ -311,20 +316,21 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
     let mut angles: Vec<String> = Vec::new();
     for f in &model.frames {
         for r in &f.rotations {
-            if let Angle::Var(n) = &r.angle {
-                if !angles.contains(n) {
-                    angles.push(n.clone());
-                }
+            if let Angle::Var(n) = &r.angle
+                && !angles.contains(n)
+            {
+                angles.push(n.clone());
             }
         }
     }
     for k in &model.kinematics {
         for s in symbols_of(k) {
             let n = name_of(s);
-            if let Some(a) = n.strip_prefix("s_").or_else(|| n.strip_prefix("c_")) {
-                if model.declared_symbols().iter().any(|d| d == a) && !angles.iter().any(|x| x == a) {
-                    angles.push(a.to_string());
-                }
+            if let Some(a) = n.strip_prefix("s_").or_else(|| n.strip_prefix("c_"))
+                && model.declared_symbols().iter().any(|d| d == a)
+                && !angles.iter().any(|x| x == a)
+            {
+                angles.push(a.to_string());
             }
         }
     }
@@ -351,7 +357,13 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
     for i in &model.inputs {
         if i.vector {
             for c in &i.chain {
-                names.set_no_rate(sym(c), &format!("input `{}` has no time derivative, but the equations need one", i.name));
+                names.set_no_rate(
+                    sym(c),
+                    &format!(
+                        "input `{}` has no time derivative, but the equations need one",
+                        i.name
+                    ),
+                );
             }
             continue;
         }
@@ -421,13 +433,17 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
     }
     // Attitude symbols rotate with the frame: C' = -[w x] C, w = w_F/parent in F.
     if let Some(att) = &attitude {
-        let fi = model.frames.iter().position(|f| f.attitude).expect("exists");
+        let fi = model
+            .frames
+            .iter()
+            .position(|f| f.attitude)
+            .expect("exists");
         let w = omega[fi].clone();
         for j in 0..3 {
             let col: V3 = std::array::from_fn(|i| Atom::var(att.symbols[i][j]));
             let rate = cross(&col, &w); // -(w x col)
-            for i in 0..3 {
-                names.set_rate(att.symbols[i][j], rate[i].clone());
+            for (i, r) in rate.iter().enumerate() {
+                names.set_rate(att.symbols[i][j], r.clone());
             }
         }
     }
@@ -473,7 +489,10 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         let alpha = d.define_v(&format!("alpha_{}", b.name), &alpha, Simplify::Full);
         d.names.stage = "inertia torques".into();
         let iw = mul_v(&inertia, &w_b);
-        let torque = sub(&scale(&int(-1), &mul_v(&inertia, &alpha)), &cross(&w_b, &iw));
+        let torque = sub(
+            &scale(&int(-1), &mul_v(&inertia, &alpha)),
+            &cross(&w_b, &iw),
+        );
         let torque = d.define_v(&format!("Tstar_{}", b.name), &torque, Simplify::Full);
         bodies.push(BodyTerms {
             cm: b.cm,
@@ -541,13 +560,14 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
 
     // f_r = sum_points R . v_r + sum_bodies T* . w_r ;  M_rs from partials.
     let mut forcing = Vec::new();
+    #[allow(clippy::needless_range_loop)] // r indexes several parallel tables
     for r in 0..n {
         let mut fr = zero();
         for (p, res) in &named_resultant {
-            fr = fr + dot(res, &partial_of_point[p][r]);
+            fr += dot(res, &partial_of_point[p][r]);
         }
         for b in &bodies {
-            fr = fr + dot(&b.torque, &b.partial_w[r]);
+            fr += dot(&b.torque, &b.partial_w[r]);
         }
         forcing.push(d.names.trig.simplify(&fr));
     }
@@ -556,11 +576,11 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         for s in r..n {
             let mut m = zero();
             for b in &bodies {
-                m = m + dot(&b.partial_v[r], &mul_v(&b.mt, &b.partial_v[s]));
-                m = m + dot(&b.partial_w[r], &mul_v(&b.inertia, &b.partial_w[s]));
+                m += dot(&b.partial_v[r], &mul_v(&b.mt, &b.partial_v[s]));
+                m += dot(&b.partial_w[r], &mul_v(&b.inertia, &b.partial_w[s]));
             }
             for (_, pv, mass) in &particles {
-                m = m + mass * &dot(&pv[r], &pv[s]);
+                m += mass * &dot(&pv[r], &pv[s]);
             }
             let m = d.names.trig.simplify(&m);
             mass_matrix[r][s] = m.clone();
@@ -600,7 +620,10 @@ fn validate(model: &Model) -> Result<(), DeriveError> {
     }
     for f in &model.frames {
         if f.attitude && f.parent != Some(model.root()) {
-            return err(format!("attitude frame `{}` must be a child of the root frame", f.name));
+            return err(format!(
+                "attitude frame `{}` must be a child of the root frame",
+                f.name
+            ));
         }
     }
     let w = model.working_frame;
@@ -622,10 +645,10 @@ fn validate(model: &Model) -> Result<(), DeriveError> {
         }
     }
     for (i, p) in model.points.iter().enumerate() {
-        if let PointDef::Offset { parent, .. } = p.def {
-            if parent.0 >= i {
-                return err(format!("point `{}` is measured from a later point", p.name));
-            }
+        if let PointDef::Offset { parent, .. } = p.def
+            && parent.0 >= i
+        {
+            return err(format!("point `{}` is measured from a later point", p.name));
         }
     }
     Ok(())

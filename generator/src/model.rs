@@ -300,7 +300,10 @@ impl Model {
     pub fn coordinates_and_speeds(&mut self, q: &[&str], u: &[&str]) -> (Vec<Atom>, Vec<Atom>) {
         self.coordinates = q.iter().map(|s| s.to_string()).collect();
         self.speeds = u.iter().map(|s| s.to_string()).collect();
-        (q.iter().map(|s| var(s)).collect(), u.iter().map(|s| var(s)).collect())
+        (
+            q.iter().map(|s| var(s)).collect(),
+            u.iter().map(|s| var(s)).collect(),
+        )
     }
 
     /// Add a frame `F[C]parent = rotations`.
@@ -365,7 +368,14 @@ impl Model {
     }
 
     /// Add a rigid body.
-    pub fn body(&mut self, name: &str, frame: FrameId, cm: PointId, translational_mass: M3, inertia: M3) {
+    pub fn body(
+        &mut self,
+        name: &str,
+        frame: FrameId,
+        cm: PointId,
+        translational_mass: M3,
+        inertia: M3,
+    ) {
         self.bodies.push(Body {
             name: name.to_string(),
             frame,

@@ -2,11 +2,11 @@
 //! `mass_matrix`, `forcing` (and `attitude`, `forcing_at_attitude` for a model
 //! with an attitude frame) and `kinematics`.
 
-use crate::emit::{body, format_file, formula, lit, numeric, outputs, EmitError, Sources, HEADER};
+use crate::emit::{EmitError, HEADER, Sources, body, format_file, formula, lit, numeric, outputs};
 use crate::expr::name_of;
 use crate::kane::Equations;
 use crate::model::Model;
-use crate::optimize::{compile, OpCount, Settings};
+use crate::optimize::{OpCount, Settings, compile};
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
 use std::collections::HashMap;
@@ -80,7 +80,8 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
     let mut ops = Vec::new();
     let mut compile_body = |name: &str, outs: &[Atom]| -> Result<TokenStream, EmitError> {
         let t = Instant::now();
-        let c = compile(&eq.names, outs, settings).map_err(|e| EmitError(format!("{name}: {}", e.0)))?;
+        let c = compile(&eq.names, outs, settings)
+            .map_err(|e| EmitError(format!("{name}: {}", e.0)))?;
         optimize_time += t.elapsed();
         let (stmts, n) = body(&c, &src)?;
         ops.push((name.to_string(), n));
@@ -90,6 +91,7 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
     // M: the upper triangle, mirrored.
     let mut upper = Vec::new();
     let mut slot = vec![vec![0usize; nu]; nu];
+    #[allow(clippy::needless_range_loop)] // (r, s) is a matrix position
     for r in 0..nu {
         for s in r..nu {
             slot[r][s] = upper.len();
@@ -123,10 +125,16 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
         let entries: Vec<Atom> = att.dcm.iter().flatten().cloned().collect();
         let a_body = compile_body("attitude", &entries)?;
         let a = outputs(9);
-        let [a0, a1, a2, a3, a4, a5, a6, a7, a8] = [&a[0], &a[1], &a[2], &a[3], &a[4], &a[5], &a[6], &a[7], &a[8]];
+        let [a0, a1, a2, a3, a4, a5, a6, a7, a8] = [
+            &a[0], &a[1], &a[2], &a[3], &a[4], &a[5], &a[6], &a[7], &a[8],
+        ];
         let (fr, pa) = (&att.frames.0, &att.frames.1);
-        let att_doc = format!(" The attitude `{fr}[C]{pa}` (rows: `{fr}`'s unit vectors in `{pa}`; `{{v}}_{fr} = C {{v}}_{pa}`) from the coordinates.");
-        let fa_doc = format!(" The forcing vector `f` with the attitude `{fr}[C]{pa}` given instead of read from `q`: `forcing(q, ..) == forcing_at_attitude(&attitude(q), ..)`. Use it to integrate the attitude as a quaternion.");
+        let att_doc = format!(
+            " The attitude `{fr}[C]{pa}` (rows: `{fr}`'s unit vectors in `{pa}`; `{{v}}_{fr} = C {{v}}_{pa}`) from the coordinates."
+        );
+        let fa_doc = format!(
+            " The forcing vector `f` with the attitude `{fr}[C]{pa}` given instead of read from `q`: `forcing(q, ..) == forcing_at_attitude(&attitude(q), ..)`. Use it to integrate the attitude as a quaternion."
+        );
         quote! {
             #[doc = #att_doc]
             pub fn attitude(q: &[f64; NQ]) -> [[f64; 3]; 3] {
@@ -170,11 +178,17 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
         .iter()
         .filter(|(n, _)| n == "mass_matrix" || n == "forcing")
         .fold(OpCount::default(), |a, (_, c)| a.plus(c));
-    let mut header = format!("//! {}\n//!\n//! Operation counts (each binary `+ - * /` one operation, each call one):\n", model.doc);
+    let mut header = format!(
+        "//! {}\n//!\n//! Operation counts (each binary `+ - * /` one operation, each call one):\n",
+        model.doc
+    );
     for (n, c) in &ops {
         header.push_str(&format!("//! - `{n}`: {c}\n"));
     }
-    header.push_str(&format!("//! - `mass_matrix` and `forcing` together: {}\n", total_mf.total()));
+    header.push_str(&format!(
+        "//! - `mass_matrix` and `forcing` together: {}\n",
+        total_mf.total()
+    ));
     let coords = model.coordinates.join(", ");
     let speeds = model.speeds.join(", ");
     let q_doc = format!(" Number of generalized coordinates: `q = ({coords})`.");
@@ -234,8 +248,9 @@ fn params_tokens(model: &Model) -> Result<TokenStream, EmitError> {
                 quote!(#i)
             })?
         } else {
-            lit(numeric(&p.default)
-                .ok_or_else(|| EmitError(format!("parameter `{}`: default is not a number", p.name)))?)
+            lit(numeric(&p.default).ok_or_else(|| {
+                EmitError(format!("parameter `{}`: default is not a number", p.name))
+            })?)
         };
         resolve.extend(quote!(let #id = match v[#k] { Some(x) => x, None => #default };));
     }
@@ -288,7 +303,9 @@ fn inputs_tokens(model: &Model) -> Result<TokenStream, EmitError> {
                 _ => format!(" Second time derivative of `{}`.", i.name),
             };
             let d = if k == 0 {
-                lit(numeric(&i.default).ok_or_else(|| EmitError(format!("input `{}`: default is not a number", i.name)))?)
+                lit(numeric(&i.default).ok_or_else(|| {
+                    EmitError(format!("input `{}`: default is not a number", i.name))
+                })?)
             } else {
                 lit(0.0)
             };

@@ -130,7 +130,7 @@ impl Names {
             if is_zero(&rate) {
                 continue;
             }
-            total = total + e.derivative(s) * rate;
+            total += e.derivative(s) * rate;
         }
         total
     }
@@ -162,11 +162,15 @@ impl Names {
     pub fn d(&mut self, e: &Atom, x: Symbol) -> Atom {
         let mut total = zero();
         for s in symbols_of(e) {
-            let ds = if s == x { Atom::num(1) } else { self.d_of(s, x) };
+            let ds = if s == x {
+                Atom::num(1)
+            } else {
+                self.d_of(s, x)
+            };
             if is_zero(&ds) {
                 continue;
             }
-            total = total + e.derivative(s) * ds;
+            total += e.derivative(s) * ds;
         }
         self.trig.simplify(&total)
     }

@@ -94,7 +94,11 @@ impl Default for Settings {
 pub struct OptimizeError(pub String);
 
 /// Compile `outputs` (in names) into one instruction list.
-pub fn compile(names: &Names, outputs: &[Atom], settings: Settings) -> Result<Compiled, OptimizeError> {
+pub fn compile(
+    names: &Names,
+    outputs: &[Atom],
+    settings: Settings,
+) -> Result<Compiled, OptimizeError> {
     let closure = names.closure(outputs);
     let mut params: Vec<Symbol> = Vec::new();
     let mut note = |e: &Atom| {

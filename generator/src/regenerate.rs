@@ -44,16 +44,28 @@ pub struct Output {
 
 /// The models written to `generated/`.
 pub fn shipped_models() -> Vec<Model> {
-    vec![crate::models::maarco::model(), crate::models::pendulum::model(2)]
+    vec![
+        crate::models::maarco::model(),
+        crate::models::pendulum::model(2),
+    ]
 }
 
+/// One model's output: module text, snapshot texts by function, timings, op counts.
+pub type ModelOutput = (
+    String,
+    Vec<(String, String)>,
+    Timing,
+    Vec<(String, OpCount)>,
+);
+
 /// Derive, optimize and emit one model; returns its module text and costs.
-pub fn one_model(model: &Model, settings: Settings) -> Result<(String, Vec<(String, String)>, Timing, Vec<(String, OpCount)>), String> {
+pub fn one_model(model: &Model, settings: Settings) -> Result<ModelOutput, String> {
     let t = Instant::now();
     let eq = derive(model).map_err(|e| e.to_string())?;
     let total = t.elapsed();
     let simplify = eq.names.trig.time.get();
-    let m = generate(model, &eq, settings).map_err(|e| format!("model `{}`: {}", model.name, e.0))?;
+    let m =
+        generate(model, &eq, settings).map_err(|e| format!("model `{}`: {}", model.name, e.0))?;
     let snaps = ["mass_matrix", "forcing", "kinematics"]
         .iter()
         .map(|f| (f.to_string(), snapshot::text(model, &eq, f)))
@@ -92,15 +104,16 @@ pub fn build(settings: Settings) -> Result<Output, String> {
         for (f, c) in counts {
             ops.push((model.name.clone(), f, c));
         }
-        mods.push_str(&format!("pub mod {};\n", model.name));
+        // Formatted by prettyplease; rustfmt leaves it alone (and is slow on it).
+        mods.push_str(&format!("#[rustfmt::skip]\npub mod {};\n", model.name));
     }
     files.push(OutFile {
         path: PathBuf::from("generated/src/lib.rs"),
-        contents: format!("{}{mods}", LIB_RS.replace("{HEADER}", HEADER)),
+        contents: rustfmt(&format!("{}{mods}", LIB_RS.replace("{HEADER}", HEADER)))?,
     });
     files.push(OutFile {
         path: PathBuf::from("generated/src/math.rs"),
-        contents: MATH_RS.replace("{HEADER}", HEADER),
+        contents: rustfmt(&MATH_RS.replace("{HEADER}", HEADER))?,
     });
     Ok(Output {
         files,
@@ -109,11 +122,45 @@ pub fn build(settings: Settings) -> Result<Output, String> {
     })
 }
 
+/// Format Rust source with the toolchain's `rustfmt`, so the generated files are
+/// exactly what `cargo fmt` would leave (and `cargo fmt --check` passes on them).
+pub fn rustfmt(text: &str) -> Result<String, String> {
+    use std::io::Write;
+    let mut child =
+        std::process::Command::new(std::env::var("RUSTFMT").unwrap_or_else(|_| "rustfmt".into()))
+            .args(["--edition", "2024", "--emit", "stdout", "--quiet"])
+            .stdin(std::process::Stdio::piped())
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .map_err(|e| {
+                format!("cannot run rustfmt (install it with `rustup component add rustfmt`): {e}")
+            })?;
+    child
+        .stdin
+        .take()
+        .ok_or("rustfmt: no stdin")?
+        .write_all(text.as_bytes())
+        .map_err(|e| format!("rustfmt: {e}"))?;
+    let out = child
+        .wait_with_output()
+        .map_err(|e| format!("rustfmt: {e}"))?;
+    if !out.status.success() {
+        return Err(format!(
+            "rustfmt rejected generated code: {}",
+            String::from_utf8_lossy(&out.stderr)
+        ));
+    }
+    String::from_utf8(out.stdout).map_err(|e| format!("rustfmt: {e}"))
+}
+
 /// Files under `root` that differ from `out` (missing ones included).
 pub fn stale(root: &Path, out: &Output) -> Vec<PathBuf> {
     out.files
         .iter()
-        .filter(|f| std::fs::read_to_string(root.join(&f.path)).ok().as_deref() != Some(f.contents.as_str()))
+        .filter(|f| {
+            std::fs::read_to_string(root.join(&f.path)).ok().as_deref() != Some(f.contents.as_str())
+        })
         .map(|f| f.path.clone())
         .collect()
 }
@@ -125,7 +172,8 @@ pub fn write(root: &Path, out: &Output) -> Result<Vec<PathBuf>, String> {
     for p in &stale {
         let full = root.join(p);
         if let Ok(old) = std::fs::read_to_string(&full) {
-            let generated = old.starts_with(&format!("//! {HEADER}")) || old.contains(&format!("source: generator/tests/equations.rs"));
+            let generated = old.starts_with(&format!("//! {HEADER}"))
+                || old.contains(&"source: generator/tests/equations.rs".to_string());
             if !generated {
                 return Err(format!(
                     "{}: exists and is not a generated file (no `{HEADER}` header); not overwriting it",
@@ -170,6 +218,7 @@ const MATH_RS: &str = r#"//! {HEADER}.
 //! target), portable versions: Newton's square root and a reduced Taylor
 //! series for sine and cosine, both within a few ulp of the standard ones
 //! (tested against them).
+#![allow(clippy::excessive_precision)]
 
 /// Square root.
 #[cfg(feature = "std")]
@@ -230,13 +279,32 @@ pub fn portable_sin_cos(x: f64) -> (f64, f64) {
     let kf = if kf >= 0.0 { (kf + 0.5) as i64 as f64 } else { (kf - 0.5) as i64 as f64 };
     let r = ((x - kf * P1) - kf * P2) - kf * P3;
     let r2 = r * r;
-    // Taylor series to r^17 and r^18: truncation below 1e-19 on |r| <= pi/4.
-    let s = r * (1.0 + r2 * (-1.0 / 6.0 + r2 * (1.0 / 120.0 + r2 * (-1.0 / 5040.0 + r2 * (1.0 / 362880.0
-        + r2 * (-1.0 / 39916800.0 + r2 * (1.0 / 6227020800.0 + r2 * (-1.0 / 1307674368000.0
-        + r2 * (1.0 / 355687428096000.0)))))))));
-    let c = 1.0 + r2 * (-0.5 + r2 * (1.0 / 24.0 + r2 * (-1.0 / 720.0 + r2 * (1.0 / 40320.0
-        + r2 * (-1.0 / 3628800.0 + r2 * (1.0 / 479001600.0 + r2 * (-1.0 / 87178291200.0
-        + r2 * (1.0 / 20922789888000.0 + r2 * (-1.0 / 6402373705728000.0)))))))));
+    // Taylor series to r^17 and r^18 in Horner form: truncation below 1e-19 on |r| <= pi/4.
+    const SIN: [f64; 9] = [
+        1.0,
+        -1.0 / 6.0,
+        1.0 / 120.0,
+        -1.0 / 5040.0,
+        1.0 / 362880.0,
+        -1.0 / 39916800.0,
+        1.0 / 6227020800.0,
+        -1.0 / 1307674368000.0,
+        1.0 / 355687428096000.0,
+    ];
+    const COS: [f64; 10] = [
+        1.0,
+        -0.5,
+        1.0 / 24.0,
+        -1.0 / 720.0,
+        1.0 / 40320.0,
+        -1.0 / 3628800.0,
+        1.0 / 479001600.0,
+        -1.0 / 87178291200.0,
+        1.0 / 20922789888000.0,
+        -1.0 / 6402373705728000.0,
+    ];
+    let s = r * SIN.iter().rev().fold(0.0, |p, c| p * r2 + c);
+    let c = COS.iter().rev().fold(0.0, |p, c| p * r2 + c);
     match (kf as i64).rem_euclid(4) {
         0 => (s, c),
         1 => (c, -s),

@@ -44,7 +44,7 @@ impl TrigPairs {
             AtomView::Add(a) => {
                 let mut sum = Atom::num(0);
                 for t in a.iter() {
-                    sum = sum + self.reduce_term(t);
+                    sum += self.reduce_term(t);
                 }
                 sum
             }
@@ -62,7 +62,7 @@ impl TrigPairs {
             AtomView::Mul(m) => {
                 let mut p = one();
                 for f in m.iter() {
-                    p = p * self.reduce_factor(f);
+                    p *= self.reduce_factor(f);
                 }
                 p
             }
@@ -73,17 +73,15 @@ impl TrigPairs {
     fn reduce_factor(&self, f: AtomView<'_>) -> Atom {
         if let AtomView::Pow(p) = f {
             let (base, exp) = p.get_base_exp();
-            if let (AtomView::Var(v), AtomView::Num(n)) = (base, exp) {
-                if let Some(c) = self.cos_of_sin.get(&v.get_symbol()) {
-                    if let CoefficientView::Natural(k, 1, 0, _) = n.get_coeff_view() {
-                        if k >= 2 {
-                            let s = Atom::var(v.get_symbol());
-                            let c = Atom::var(*c);
-                            let one_minus_c2 = one() - c.pow(int(2));
-                            return s.pow(int(k % 2)) * one_minus_c2.pow(int(k / 2));
-                        }
-                    }
-                }
+            if let (AtomView::Var(v), AtomView::Num(n)) = (base, exp)
+                && let Some(c) = self.cos_of_sin.get(&v.get_symbol())
+                && let CoefficientView::Natural(k, 1, 0, _) = n.get_coeff_view()
+                && k >= 2
+            {
+                let s = Atom::var(v.get_symbol());
+                let c = Atom::var(*c);
+                let one_minus_c2 = one() - c.pow(int(2));
+                return s.pow(int(k % 2)) * one_minus_c2.pow(int(k / 2));
             }
         }
         f.to_owned()

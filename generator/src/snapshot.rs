@@ -39,13 +39,13 @@ pub fn text(model: &Model, eq: &Equations, function: &str) -> String {
         function,
         model.name
     );
-    if function == "forcing" {
-        if let Some(a) = &eq.attitude {
-            t.push_str(&format!(
-                "The attitude {}[C]{} enters as C_{}_{}_ij.\n",
-                a.frames.0, a.frames.1, a.frames.0, a.frames.1
-            ));
-        }
+    if function == "forcing"
+        && let Some(a) = &eq.attitude
+    {
+        t.push_str(&format!(
+            "The attitude {}[C]{} enters as C_{}_{}_ij.\n",
+            a.frames.0, a.frames.1, a.frames.0, a.frames.1
+        ));
     }
     let mut stage = String::new();
     for i in eq.names.closure(&outs) {

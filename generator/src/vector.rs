@@ -57,7 +57,11 @@ pub fn m_identity() -> M3 {
 /// A diagonal matrix.
 pub fn diag(d: [Atom; 3]) -> M3 {
     let [a, b, c] = d;
-    [[a, zero(), zero()], [zero(), b, zero()], [zero(), zero(), c]]
+    [
+        [a, zero(), zero()],
+        [zero(), b, zero()],
+        [zero(), zero(), c],
+    ]
 }
 
 /// `m v`.

@@ -58,6 +58,13 @@ impl MassSolver {
         &self.m
     }
 
+    /// Drop the cached factorization so the next [`solve`](Self::solve) or
+    /// [`mass_matrix`](Self::mass_matrix) rebuilds and refactors `M`. The simulator never
+    /// calls it; it lets benchmarks measure the right-hand side without the cache.
+    pub fn invalidate(&mut self) {
+        self.key = None;
+    }
+
     fn update<M: RoverModel>(&mut self, model: &M, inputs: &InputValues) {
         // Bitwise key: exact reuse only, no tolerance games.
         let key = inputs.mass_key().map(f64::to_bits);

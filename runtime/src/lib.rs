@@ -11,17 +11,17 @@
 #![warn(missing_docs)]
 
 pub mod attitude;
-pub mod dynamics;
-pub mod integrator;
-pub mod model;
-pub mod sim;
-pub mod toy;
-pub mod rover;
 pub mod cli;
 pub mod csv;
+pub mod dynamics;
 pub mod eval;
+pub mod integrator;
+pub mod model;
 pub mod outdir;
 pub mod paper;
 pub mod plot;
+pub mod rover;
 pub mod scenario;
+pub mod sim;
 pub mod summary;
+pub mod toy;

@@ -22,7 +22,9 @@ fn root() -> PathBuf {
 
 fn run(cmd: &mut Command) -> Result<(), String> {
     eprintln!("$ {}", describe(cmd));
-    let status = cmd.status().map_err(|e| format!("cannot start `{}`: {e}", describe(cmd)))?;
+    let status = cmd
+        .status()
+        .map_err(|e| format!("cannot start `{}`: {e}", describe(cmd)))?;
     if status.success() {
         Ok(())
     } else {
@@ -61,8 +63,25 @@ fn ensure_m4() -> Result<(), String> {
     }
     if have("apt-get") {
         eprintln!("m4 is missing (GMP's build needs it): installing it with apt-get");
-        let sudo = if have("id") && String::from_utf8_lossy(&Command::new("id").arg("-u").output().map(|o| o.stdout).unwrap_or_default()).trim() != "0" { "sudo " } else { "" };
-        run(Command::new("sh").args(["-c", &format!("{sudo}apt-get update -qq && {sudo}apt-get install -y -qq m4")]))?;
+        let sudo = if have("id")
+            && String::from_utf8_lossy(
+                &Command::new("id")
+                    .arg("-u")
+                    .output()
+                    .map(|o| o.stdout)
+                    .unwrap_or_default(),
+            )
+            .trim()
+                != "0"
+        {
+            "sudo "
+        } else {
+            ""
+        };
+        run(Command::new("sh").args([
+            "-c",
+            &format!("{sudo}apt-get update -qq && {sudo}apt-get install -y -qq m4"),
+        ]))?;
         if have("m4") {
             return Ok(());
         }
@@ -73,7 +92,17 @@ fn ensure_m4() -> Result<(), String> {
 fn regenerate(check: bool) -> Result<(), String> {
     ensure_m4()?;
     let mut c = cargo();
-    c.args(["run", "--quiet", "--release", "-p", "maarco-generator", "--bin", "maarco-generate", "--", "--root"]);
+    c.args([
+        "run",
+        "--quiet",
+        "--release",
+        "-p",
+        "maarco-generator",
+        "--bin",
+        "maarco-generate",
+        "--",
+        "--root",
+    ]);
     c.arg(root());
     if check {
         c.arg("--check");
@@ -84,17 +113,42 @@ fn regenerate(check: bool) -> Result<(), String> {
 fn test() -> Result<(), String> {
     ensure_m4()?;
     run(cargo().args(["fmt", "--all", "--check"]))?;
-    run(cargo().args(["clippy", "--workspace", "--all-targets", "--", "-D", "warnings"]))?;
+    run(cargo().args([
+        "clippy",
+        "--workspace",
+        "--all-targets",
+        "--",
+        "-D",
+        "warnings",
+    ]))?;
     run(cargo().args(["test", "--workspace", "--exclude", "maarco-generator"]))?;
-    run(cargo().args(["test", "-p", "maarco-generated", "--no-default-features", "--lib"]))?;
+    run(cargo().args([
+        "test",
+        "-p",
+        "maarco-generated",
+        "--no-default-features",
+        "--lib",
+    ]))?;
     // One Symbolica thread per machine without a licence: run its tests serially.
-    run(cargo().args(["test", "--release", "-p", "maarco-generator", "--", "--test-threads=1"]))?;
+    run(cargo().args([
+        "test",
+        "--release",
+        "-p",
+        "maarco-generator",
+        "--",
+        "--test-threads=1",
+    ]))?;
     regenerate(true)
 }
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let result = match args.iter().map(|s| s.as_str()).collect::<Vec<_>>().as_slice() {
+    let result = match args
+        .iter()
+        .map(|s| s.as_str())
+        .collect::<Vec<_>>()
+        .as_slice()
+    {
         ["regenerate"] => regenerate(false),
         ["regenerate", "--check"] => regenerate(true),
         ["test"] => test(),

@@ -28,7 +28,9 @@ fn main() -> ExitCode {
                 }
             },
             other => {
-                eprintln!("error: unknown argument `{other}` (expected --check, --root DIR or scaling)");
+                eprintln!(
+                    "error: unknown argument `{other}` (expected --check, --root DIR or scaling)"
+                );
                 return ExitCode::from(2);
             }
         }
@@ -87,14 +89,21 @@ fn main() -> ExitCode {
 }
 
 fn run_scaling() -> ExitCode {
-    println!("| N | derive [s] | simplify [s] | optimize [s] | emit [s] | total [s] | ops M | ops f | ops M+f |");
+    println!(
+        "| N | derive [s] | simplify [s] | optimize [s] | emit [s] | total [s] | ops M | ops f | ops M+f |"
+    );
     println!("|---|---|---|---|---|---|---|---|---|");
     for n in [2usize, 4, 8, 16, 24] {
         let model = maarco_generator::models::pendulum::model(n);
         let t = Instant::now();
         match one_model(&model, Settings::default()) {
             Ok((_, _, timing, ops)) => {
-                let get = |name: &str| ops.iter().find(|(f, _)| f == name).map(|(_, c)| *c).unwrap_or_default();
+                let get = |name: &str| {
+                    ops.iter()
+                        .find(|(f, _)| f == name)
+                        .map(|(_, c)| *c)
+                        .unwrap_or_default()
+                };
                 let (m, f): (OpCount, OpCount) = (get("mass_matrix"), get("forcing"));
                 println!(
                     "| {n} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {} | {} | {} |",

@@ -2,11 +2,13 @@
 //! paper's equation numbers in brackets). Read it beside MODEL.md: every
 //! frame, point, body and force there has its line here.
 
+use crate::TINY;
 use crate::expr::{frac, int, var, zero};
 use crate::kane::{cos_of, dcm_of, sin_of};
-use crate::model::{angle, half, pi, quarter_turns, rx, ry, rz, ForceContext, FrameId, Model, PointId};
-use crate::vector::{diag, mul_tv, scale, V3};
-use crate::TINY;
+use crate::model::{
+    ForceContext, FrameId, Model, PointId, angle, half, pi, quarter_turns, rx, ry, rz,
+};
+use crate::vector::{V3, diag, mul_tv, scale};
 use symbolica::prelude::*;
 
 /// Build the MAARCO model.
@@ -22,22 +24,50 @@ pub fn model() -> Model {
     let g = m.param("g", frac(981, 100), "gravitational acceleration [m/s^2]");
     let mut d = Vec::new();
     for k in 1..=6 {
-        let v = if k == 2 || k == 5 { frac(635, 10000) } else { frac(127, 10000) };
-        let what = if k == 2 || k == 5 { "helical drive" } else { "arm link" };
-        d.push(m.param(&format!("d{k}"), v, &format!("diameter of body L{k} ({what}) [m]")));
+        let v = if k == 2 || k == 5 {
+            frac(635, 10000)
+        } else {
+            frac(127, 10000)
+        };
+        let what = if k == 2 || k == 5 {
+            "helical drive"
+        } else {
+            "arm link"
+        };
+        d.push(m.param(
+            &format!("d{k}"),
+            v,
+            &format!("diameter of body L{k} ({what}) [m]"),
+        ));
     }
     let mut l = Vec::new();
     for k in 1..=6 {
-        let v = if k == 2 || k == 5 { frac(3175, 10000) } else { frac(254, 1000) };
-        let what = if k == 2 || k == 5 { "helical drive" } else { "arm link" };
-        l.push(m.param(&format!("l{k}"), v, &format!("length of body L{k} ({what}) [m]")));
+        let v = if k == 2 || k == 5 {
+            frac(3175, 10000)
+        } else {
+            frac(254, 1000)
+        };
+        let what = if k == 2 || k == 5 {
+            "helical drive"
+        } else {
+            "arm link"
+        };
+        l.push(m.param(
+            &format!("l{k}"),
+            v,
+            &format!("length of body L{k} ({what}) [m]"),
+        ));
     }
     let b = m.param(
         "b",
         (half(&d[0]) + &l[1] + half(&d[2])) * frac(1, 2),
         "chassis semi-major axis along i_R, (d1/2 + l2 + d3/2)/2 [m]",
     );
-    let a = m.param("a", half(&b), "chassis semi-minor axis along j_R, k_R, b/2 [m]");
+    let a = m.param(
+        "a",
+        half(&b),
+        "chassis semi-minor axis along j_R, k_R, b/2 [m]",
+    );
     let radius = |k: usize| half(&d[k]);
     let volume = |k: usize| pi() * radius(k).pow(int(2)) * &l[k];
     let mut mass = Vec::new();
@@ -45,29 +75,78 @@ pub fn model() -> Model {
         mass.push(m.param(
             &format!("m{}", k + 1),
             &rho * &volume(k),
-            &format!("mass of body L{}, rho pi (d{}/2)^2 l{} [kg]", k + 1, k + 1, k + 1),
+            &format!(
+                "mass of body L{}, rho pi (d{}/2)^2 l{} [kg]",
+                k + 1,
+                k + 1,
+                k + 1
+            ),
         ));
     }
     let v_rov = frac(4, 3) * pi() * a.pow(int(2)) * &b;
-    let m_rov = m.param("m_rov", &rho * &v_rov, "chassis mass, rho (4/3) pi a^2 b [kg]");
+    let m_rov = m.param(
+        "m_rov",
+        &rho * &v_rov,
+        "chassis mass, rho (4/3) pi a^2 b [kg]",
+    );
     let m_px = m.param("m_px", frac(1, 2), "x-direction sliding mass [kg]");
     let m_py = m.param("m_py", frac(1, 2), "y-direction sliding mass [kg]");
-    let cd_basic = m.param("CD_basic", frac(11, 10), "cylinder cross-flow drag coefficient [-]");
+    let cd_basic = m.param(
+        "CD_basic",
+        frac(11, 10),
+        "cylinder cross-flow drag coefficient [-]",
+    );
     let ca0 = m.param("CA0", frac(1, 4), "ellipsoid axial drag coefficient [-]");
-    let cdn = m.param("Cdn", frac(6, 5), "ellipsoid cross-flow drag coefficient [-]");
-    let cm_x = m.param("cm_x", frac(9, 40), "chassis added-mass coefficient along i_R [-]");
-    let cm_y = m.param("cm_y", frac(7, 10), "chassis added-mass coefficient along j_R [-]");
-    let cm_z = m.param("cm_z", frac(7, 10), "chassis added-mass coefficient along k_R [-]");
+    let cdn = m.param(
+        "Cdn",
+        frac(6, 5),
+        "ellipsoid cross-flow drag coefficient [-]",
+    );
+    let cm_x = m.param(
+        "cm_x",
+        frac(9, 40),
+        "chassis added-mass coefficient along i_R [-]",
+    );
+    let cm_y = m.param(
+        "cm_y",
+        frac(7, 10),
+        "chassis added-mass coefficient along j_R [-]",
+    );
+    let cm_z = m.param(
+        "cm_z",
+        frac(7, 10),
+        "chassis added-mass coefficient along k_R [-]",
+    );
     let c_i = m.param("cI", frac(9, 40), "chassis added-inertia coefficient [-]");
     let k_add = m.param("k_add", frac(1, 4), "cylinder added-mass factor (43) [-]");
 
     // ---- Inputs (MODEL.md section 4). ----
     let t2 = m.input("T2", 0, zero(), "net thrust of drive 2 along +i_R [N]");
     let t5 = m.input("T5", 0, zero(), "net thrust of drive 5 along +i_R [N]");
-    let b2 = m.input("B2", 0, zero(), "net ballast buoyancy of drive 2 along +k_O [N]");
-    let b5 = m.input("B5", 0, zero(), "net ballast buoyancy of drive 5 along +k_O [N]");
-    let x_p = m.input("x_p", 2, zero(), "x-direction sliding-mass position along i_R [m]");
-    let y_p = m.input("y_p", 2, zero(), "y-direction sliding-mass position along j_R [m]");
+    let b2 = m.input(
+        "B2",
+        0,
+        zero(),
+        "net ballast buoyancy of drive 2 along +k_O [N]",
+    );
+    let b5 = m.input(
+        "B5",
+        0,
+        zero(),
+        "net ballast buoyancy of drive 5 along +k_O [N]",
+    );
+    let x_p = m.input(
+        "x_p",
+        2,
+        zero(),
+        "x-direction sliding-mass position along i_R [m]",
+    );
+    let y_p = m.input(
+        "y_p",
+        2,
+        zero(),
+        "y-direction sliding-mass position along j_R [m]",
+    );
     let _ = m.input("theta_A", 2, pi() * frac(1, 2), "A-B arm angle [rad]");
     let _ = m.input("theta_C", 2, pi() * frac(1, 2), "C-D arm angle [rad]");
     let v_f = m.vector_input("vF", "flow velocity, O-components [m/s]");
@@ -104,7 +183,12 @@ pub fn model() -> Model {
     // r' = (R[C]O)^T [u1 u2 u3]; Euler rates from body rates (section 2).
     let c_ro = dcm_of(&attitude_rotations);
     let xyz_dot = mul_tv(&c_ro, &[u[0].clone(), u[1].clone(), u[2].clone()]);
-    let (s_ph, c_ph, s_th, c_th) = (sin_of("phi"), cos_of("phi"), sin_of("theta"), cos_of("theta"));
+    let (s_ph, c_ph, s_th, c_th) = (
+        sin_of("phi"),
+        cos_of("phi"),
+        sin_of("theta"),
+        cos_of("theta"),
+    );
     let p = &u[4] * &s_ph + &u[5] * &c_ph;
     m.kinematics = vec![
         xyz_dot[0].clone(),
@@ -120,16 +204,41 @@ pub fn model() -> Model {
     let hinge_a = m.point("A", r_star, r, [-b.clone(), zero(), zero()]);
     let hinge_d = m.point("D", r_star, r, [b.clone(), zero(), zero()]);
     let cm1 = m.point("cm1", hinge_a, l1f, [zero(), -half(&l[0]), zero()]);
-    let cm2 = m.point("cm2", cm1, l2f, [half(&d[0]) + half(&l[1]), -half(&l[0]), zero()]);
-    let cm3 = m.point("cm3", cm2, l3f, [half(&d[2]) + half(&l[1]), half(&l[2]), zero()]);
+    let cm2 = m.point(
+        "cm2",
+        cm1,
+        l2f,
+        [half(&d[0]) + half(&l[1]), -half(&l[0]), zero()],
+    );
+    let cm3 = m.point(
+        "cm3",
+        cm2,
+        l3f,
+        [half(&d[2]) + half(&l[1]), half(&l[2]), zero()],
+    );
     let cm6 = m.point("cm6", hinge_d, l6f, [zero(), -half(&l[5]), zero()]);
-    let cm5 = m.point("cm5", cm6, l5f, [half(&d[5]) + half(&l[4]), -half(&l[5]), zero()]);
-    let cm4 = m.point("cm4", cm5, l4f, [half(&d[3]) + half(&l[4]), half(&l[3]), zero()]);
+    let cm5 = m.point(
+        "cm5",
+        cm6,
+        l5f,
+        [half(&d[5]) + half(&l[4]), -half(&l[5]), zero()],
+    );
+    let cm4 = m.point(
+        "cm4",
+        cm5,
+        l4f,
+        [half(&d[3]) + half(&l[4]), half(&l[3]), zero()],
+    );
     let p_x = m.point("px", r_star, r, [x_p.clone(), zero(), zero()]); // (20)
     let p_y = m.point("py", r_star, r, [zero(), y_p.clone(), zero()]); // (21)
 
     // ---- Bodies and mass properties (section 6). ----
-    let links = [(0usize, l1f, cm1), (2, l3f, cm3), (3, l4f, cm4), (5, l6f, cm6)];
+    let links = [
+        (0usize, l1f, cm1),
+        (2, l3f, cm3),
+        (3, l4f, cm4),
+        (5, l6f, cm6),
+    ];
     let drives = [(1usize, l2f, cm2), (4, l5f, cm5)];
     let added = |k: usize| &mass[k] + &k_add * &rho * &volume(k); // M_k (45, 46)
     for &(k, f, cm) in &links {
@@ -186,10 +295,32 @@ pub fn model() -> Model {
     // Cross-flow drag of links (axis j: normal components i, k) and drives
     // (axis j, k normal to axis i) (27, 28), against the relative velocity (section 9.5, 9.6).
     for &(k, f, cm) in &links {
-        cylinder_drag(&mut m, &format!("L{}", k + 1), cm, f, [0, 2], 1, &rho, &cd_basic, &radius(k) * &l[k], &v_f);
+        cylinder_drag(
+            &mut m,
+            &format!("L{}", k + 1),
+            cm,
+            f,
+            [0, 2],
+            1,
+            &rho,
+            &cd_basic,
+            &radius(k) * &l[k],
+            &v_f,
+        );
     }
     for &(k, f, cm) in &drives {
-        cylinder_drag(&mut m, &format!("L{}", k + 1), cm, f, [1, 2], 0, &rho, &cd_basic, &radius(k) * &l[k], &v_f);
+        cylinder_drag(
+            &mut m,
+            &format!("L{}", k + 1),
+            cm,
+            f,
+            [1, 2],
+            0,
+            &rho,
+            &cd_basic,
+            &radius(k) * &l[k],
+            &v_f,
+        );
     }
     // Chassis drag (37-40) with the direction cosine of section 9.7.
     {
@@ -200,7 +331,11 @@ pub fn model() -> Model {
             let k = c.define("drag_R", frac(-1, 2) * &rho * speed2.pow(frac(1, 2)));
             let s_r = pi() * a.pow(int(2));
             let s_p = pi() * &a * &b;
-            [&k * &ca0 * &s_r * &dv[0], &k * &cdn * &s_p * &dv[1], &k * &cdn * &s_p * &dv[2]]
+            [
+                &k * &ca0 * &s_r * &dv[0],
+                &k * &cdn * &s_p * &dv[1],
+                &k * &cdn * &s_p * &dv[2],
+            ]
         });
     }
     // Net thrust along +i_R and ballast buoyancy along +k_O of drives 2 and 5 (23, section 9.8-9.9).
@@ -215,7 +350,13 @@ pub fn model() -> Model {
 }
 
 /// `dv = v_cm - vF`, components in `frame`, named `dv_<body>`.
-fn relative_velocity(c: &mut dyn ForceContext, body: &str, cm: PointId, frame: FrameId, v_f: &V3) -> V3 {
+fn relative_velocity(
+    c: &mut dyn ForceContext,
+    body: &str,
+    cm: PointId,
+    frame: FrameId,
+    v_f: &V3,
+) -> V3 {
     let v = c.velocity(cm, frame);
     let flow = c.express(v_f, FrameId(0), frame);
     let axes = ["x", "y", "z"];
@@ -238,22 +379,31 @@ fn cylinder_drag(
     v_f: &V3,
 ) {
     let (rho, cd, v_f, body_name) = (rho.clone(), cd.clone(), v_f.clone(), body.to_string());
-    m.force(&format!("{body}_drag"), cm, frame, move |c: &mut dyn ForceContext| {
-        let dv = relative_velocity(c, &body_name, cm, frame, &v_f);
-        let perp2 = c.define(
-            &format!("perp2_{body_name}"),
-            &dv[normal[0]] * &dv[normal[0]] + &dv[normal[1]] * &dv[normal[1]],
-        );
-        let speed2 = c.define(&format!("dv2_{body_name}"), &perp2 + &dv[axial] * &dv[axial]);
-        // sin^2(sigma) |dv_perp| = perp2^(3/2) / |dv|^2; `tiny` keeps 0/0 out at rest.
-        let k = c.define(
-            &format!("drag_{body_name}"),
-            frac(-1, 2) * &rho * &cd * &area * &perp2 * perp2.pow(frac(1, 2)) / (speed2 + var(TINY)),
-        );
-        let mut f = [zero(), zero(), zero()];
-        for &i in &normal {
-            f[i] = &k * &dv[i];
-        }
-        f
-    });
+    m.force(
+        &format!("{body}_drag"),
+        cm,
+        frame,
+        move |c: &mut dyn ForceContext| {
+            let dv = relative_velocity(c, &body_name, cm, frame, &v_f);
+            let perp2 = c.define(
+                &format!("perp2_{body_name}"),
+                &dv[normal[0]] * &dv[normal[0]] + &dv[normal[1]] * &dv[normal[1]],
+            );
+            let speed2 = c.define(
+                &format!("dv2_{body_name}"),
+                &perp2 + &dv[axial] * &dv[axial],
+            );
+            // sin^2(sigma) |dv_perp| = perp2^(3/2) / |dv|^2; `tiny` keeps 0/0 out at rest.
+            let k = c.define(
+                &format!("drag_{body_name}"),
+                frac(-1, 2) * &rho * &cd * &area * &perp2 * perp2.pow(frac(1, 2))
+                    / (speed2 + var(TINY)),
+            );
+            let mut f = [zero(), zero(), zero()];
+            for &i in &normal {
+                f[i] = &k * &dv[i];
+            }
+            f
+        },
+    );
 }

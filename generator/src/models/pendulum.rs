@@ -3,7 +3,7 @@
 //! benchmark family for generator scaling.
 
 use crate::expr::{frac, int, var, zero};
-use crate::model::{angle, half, rz, Model};
+use crate::model::{Model, angle, half, rz};
 use crate::vector::diag;
 use symbolica::prelude::*;
 
@@ -12,7 +12,9 @@ use symbolica::prelude::*;
 pub fn model(n: usize) -> Model {
     let mut m = Model::new(
         &format!("pendulum{n}"),
-        &format!("Planar {n}-link pendulum of uniform rods on relative hinges (test and benchmark model)."),
+        &format!(
+            "Planar {n}-link pendulum of uniform rods on relative hinges (test and benchmark model)."
+        ),
         "N",
     );
     let g = m.param("g", frac(981, 100), "gravitational acceleration [m/s^2]");
@@ -35,7 +37,12 @@ pub fn model(n: usize) -> Model {
     let mut hinge = m.fixed_point("hinge0");
     for k in 0..n {
         frame = m.frame(&format!("L{}", k + 1), frame, vec![rz(angle(&q[k]))]);
-        let cm = m.point(&format!("cm{}", k + 1), hinge, frame, [zero(), -half(&lengths[k]), zero()]);
+        let cm = m.point(
+            &format!("cm{}", k + 1),
+            hinge,
+            frame,
+            [zero(), -half(&lengths[k]), zero()],
+        );
         let i_z = &masses[k] * lengths[k].pow(int(2)) * frac(1, 12);
         m.body(
             &format!("rod{}", k + 1),
@@ -44,8 +51,18 @@ pub fn model(n: usize) -> Model {
             diag([masses[k].clone(), masses[k].clone(), masses[k].clone()]),
             diag([zero(), zero(), i_z]),
         );
-        m.constant_force(&format!("rod{}_weight", k + 1), cm, root, [zero(), -(&masses[k] * &g), zero()]);
-        hinge = m.point(&format!("hinge{}", k + 1), cm, frame, [zero(), -half(&lengths[k]), zero()]);
+        m.constant_force(
+            &format!("rod{}_weight", k + 1),
+            cm,
+            root,
+            [zero(), -(&masses[k] * &g), zero()],
+        );
+        hinge = m.point(
+            &format!("hinge{}", k + 1),
+            cm,
+            frame,
+            [zero(), -half(&lengths[k]), zero()],
+        );
     }
     m
 }

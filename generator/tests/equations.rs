@@ -1,0 +1,135 @@
+//! The generator's tests. Symbolica allows one thread per machine without a
+//! licence, so everything that touches it runs in this one test function.
+//!
+//! Snapshots record the simplified equations for review (`cargo insta review`);
+//! they prove nothing about correctness, which `tests/` checks numerically
+//! against an independent implementation.
+
+use maarco_generator::expr::{frac, int, sym, var};
+use maarco_generator::kane::{cos_of, derive, sin_of};
+use maarco_generator::model::{Model, angle, rx};
+use maarco_generator::names::{Names, Simplify};
+use maarco_generator::optimize::Settings;
+use maarco_generator::regenerate::{build, one_model, shipped_models};
+use maarco_generator::simplify::TrigPairs;
+use maarco_generator::snapshot;
+use maarco_generator::vector::diag;
+use symbolica::prelude::*;
+
+#[test]
+fn generator() {
+    // Symbolica orders terms by symbol creation, so the shipped models are
+    // derived first, exactly as `cargo xtask regenerate` does in a fresh process.
+    equations_snapshots();
+    output_is_deterministic();
+    trig_reduction_is_canonical();
+    time_derivatives_go_through_names();
+    undeclared_symbols_are_reported_by_name();
+    missing_input_derivative_is_reported();
+}
+
+fn trig_reduction_is_canonical() {
+    let mut t = TrigPairs::default();
+    t.add(sym("t_s_a"), sym("t_c_a"));
+    let (s, c) = (var("t_s_a"), var("t_c_a"));
+    // s^3 c + s c^3 = s c (s^2 + c^2) = s c
+    let e = s.pow(int(3)) * &c + &s * c.pow(int(3));
+    assert_eq!(t.simplify(&e), &s * &c);
+    // m s^2 + M c^2 = m + (M - m) c^2
+    let (m, mm) = (var("t_m"), var("t_mm"));
+    let e = &m * s.pow(int(2)) + &mm * c.pow(int(2));
+    assert_eq!(t.simplify(&e), (&m + (&mm - &m) * c.pow(int(2))).expand());
+}
+
+fn time_derivatives_go_through_names() {
+    let mut t = TrigPairs::default();
+    t.add(sym("t_s_b"), sym("t_c_b"));
+    let mut n = Names::new(t);
+    n.set_rate(sym("t_b"), var("t_b_d"));
+    n.set_rate(sym("t_s_b"), var("t_c_b") * var("t_b_d"));
+    n.set_rate(sym("t_c_b"), -(var("t_s_b") * var("t_b_d")));
+    let l = var("t_len");
+    let p = n.define("p", &(&l * var("t_s_b")), Simplify::Full);
+    let dp = n.dt(&p);
+    // d/dt (len sin b) = len cos b b'
+    assert_eq!(
+        n.trig.simplify(&n.flatten(&dp)),
+        (&l * var("t_c_b") * var("t_b_d")).expand()
+    );
+    // The derivative of a name is itself named once and reused.
+    let again = n.dt(&p);
+    assert_eq!(dp, again);
+}
+
+fn one_body_model(extra: Atom) -> Model {
+    let mut m = Model::new("probe", "A probe model.", "N");
+    let mass = m.param("mass", int(1), "mass [kg]");
+    let (_, u) = m.coordinates_and_speeds(&["q1"], &["u1"]);
+    m.kinematics = vec![u[0].clone()];
+    let f = m.frame("B", m.root(), vec![rx(angle("q1"))]);
+    let o = m.fixed_point("o");
+    let cm = m.point("cm", o, f, [int(0), frac(1, 2), int(0)]);
+    m.body(
+        "B",
+        f,
+        cm,
+        diag([mass.clone(), mass.clone(), mass]),
+        diag([int(1), int(1), int(1)]),
+    );
+    m.constant_force("push", cm, f, [int(0), int(0), extra]);
+    m
+}
+
+fn undeclared_symbols_are_reported_by_name() {
+    assert!(derive(&one_body_model(int(1))).is_ok());
+    let err = derive(&one_body_model(var("typo_force")))
+        .err()
+        .expect("must fail");
+    assert!(err.0.contains("typo_force"), "{}", err.0);
+}
+
+fn missing_input_derivative_is_reported() {
+    let mut m = Model::new("probe2", "A probe model.", "N");
+    let _ = m.input("theta", 0, int(0), "angle without derivatives");
+    let (_, u) = m.coordinates_and_speeds(&["q1"], &["u1"]);
+    m.kinematics = vec![u[0].clone()];
+    let f = m.frame("B", m.root(), vec![rx(angle("theta"))]);
+    let o = m.moving_point("o", m.root(), [u[0].clone(), int(0), int(0)]);
+    let cm = m.point("cm", o, f, [int(0), int(1), int(0)]);
+    m.body(
+        "B",
+        f,
+        cm,
+        diag([int(1), int(1), int(1)]),
+        diag([int(1), int(1), int(1)]),
+    );
+    let err = derive(&m).err().expect("needs theta's rate");
+    assert!(err.0.contains("theta"), "{}", err.0);
+    let _ = (sin_of("x"), cos_of("x"));
+}
+
+fn equations_snapshots() {
+    for model in shipped_models() {
+        let eq = derive(&model).expect("shipped models derive");
+        for f in ["mass_matrix", "forcing", "kinematics"] {
+            let name = format!("{}_{f}", model.name);
+            insta::assert_snapshot!(name, snapshot::text(&model, &eq, f));
+        }
+    }
+}
+
+fn output_is_deterministic() {
+    let a = build(Settings::default()).expect("builds");
+    let b = build(Settings::default()).expect("builds");
+    assert_eq!(a.files.len(), b.files.len());
+    for (x, y) in a.files.iter().zip(&b.files) {
+        assert_eq!(x.path, y.path);
+        assert!(
+            x.contents == y.contents,
+            "{} differs between two runs",
+            x.path.display()
+        );
+    }
+    let model = maarco_generator::models::pendulum::model(3);
+    assert!(one_model(&model, Settings::default()).is_ok());
+}

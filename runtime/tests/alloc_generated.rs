@@ -1,0 +1,43 @@
+//! The generated MAARCO functions do not touch the heap.
+
+mod common;
+
+use common::{allocations, assert_counter_works};
+use maarco_generated::maarco as g;
+use std::hint::black_box;
+
+#[test]
+fn generated_functions_do_not_allocate() {
+    assert_counter_works();
+    let p = g::Params::default();
+    let inp = g::Inputs {
+        T2: 10.0,
+        T5: 8.0,
+        B2: 5.2,
+        B5: 4.6,
+        x_p: 0.02,
+        x_p_d: 0.01,
+        y_p: 0.03,
+        y_p_d: -0.02,
+        theta_A: 1.4,
+        theta_A_d: 0.05,
+        theta_C: 1.7,
+        theta_C_d: -0.04,
+        vF: [0.2, -0.1, 0.05],
+        aF: [0.01, 0.02, -0.01],
+        ..g::Inputs::default()
+    };
+    let q = [0.3, -0.2, 0.5, 0.1, -0.15, 0.4];
+    let u = [0.4, 0.05, -0.03, 0.02, -0.04, 0.08];
+    let (sum, n) = allocations(|| {
+        let (q, u, inp, p) = (black_box(&q), black_box(&u), black_box(&inp), black_box(&p));
+        let m = g::mass_matrix(q, inp, p);
+        let f = g::forcing(q, u, inp, p);
+        let c = g::attitude(q);
+        let fa = g::forcing_at_attitude(&c, u, inp, p);
+        let qd = g::kinematics(q, u);
+        m[2][3] + f[1] + fa[4] + qd[5] + c[0][1]
+    });
+    assert!(sum.is_finite());
+    assert_eq!(n, 0, "the generated functions allocated {n} times");
+}

@@ -1,0 +1,99 @@
+//! Whole simulations through the library entry point (`maarco_runtime::sim::simulate`, the
+//! one `maarco paper` uses, without writing files): forward thrust at PyDy's RK45 tolerances
+//! and at the runtime defaults, and all six paper cases at the runtime defaults.
+//!
+//! Run: `cargo bench -p maarco-tests --bench paper` (figures in BENCHMARKS.md).
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use maarco_runtime::integrator::Options;
+use maarco_runtime::model::RoverModel;
+use maarco_runtime::paper::paper_cases;
+use maarco_runtime::rover::Rover;
+use maarco_runtime::scenario::Scenario;
+use maarco_runtime::sim::{SimConfig, SimOutcome, simulate};
+use std::hint::black_box;
+use std::time::Duration;
+
+/// Model, inputs and config of a case, with the runtime's default tolerances (the paper
+/// scenario files use the same values; set here so a change there cannot move the figures).
+fn prepared(s: &Scenario, rtol_atol: Option<(f64, f64)>) -> (Rover, SimConfig) {
+    let mut cfg = s.config.clone();
+    let (rtol, atol) = rtol_atol.unwrap_or((Options::default().rtol, Options::default().atol));
+    cfg.options = Options {
+        rtol,
+        atol,
+        ..Options::default()
+    };
+    (Rover::from_partial(&s.params), cfg)
+}
+
+fn run(s: &Scenario, m: &Rover, cfg: &SimConfig) -> SimOutcome {
+    simulate(black_box(m), &s.inputs, black_box(cfg), &mut |_| {})
+}
+
+fn bench(c: &mut Criterion) {
+    let cases = paper_cases(None, None);
+    let ft = cases
+        .iter()
+        .find(|s| s.name == "forward_thrust")
+        .expect("forward_thrust is a paper case");
+    let loose = prepared(ft, Some((1e-6, 1e-9)));
+    let default = prepared(ft, None);
+    let all: Vec<(Rover, SimConfig)> = cases.iter().map(|s| prepared(s, None)).collect();
+
+    // The work done, printed once for BENCHMARKS.md (PyDy's RK45 needs 458 RHS calls).
+    for (label, (m, cfg)) in [("rtol 1e-6/atol 1e-9", &loose), ("defaults", &default)] {
+        let o = run(ft, m, cfg);
+        assert!(o.failure.is_none());
+        eprintln!(
+            "forward_thrust 20 s, {label}: {} RHS evaluations, {} accepted / {} rejected steps",
+            o.stats.evaluations, o.stats.accepted, o.stats.rejected
+        );
+    }
+    // Both tolerances: a step count that hardly falls with the looser one means the step
+    // size is limited by stability (stiffness), not accuracy.
+    for (s, (m, cfg)) in cases.iter().zip(&all) {
+        let o = run(s, m, cfg);
+        let (lm, lcfg) = prepared(s, Some((1e-6, 1e-9)));
+        let l = run(s, &lm, &lcfg);
+        assert!(o.failure.is_none() && l.failure.is_none(), "{}", s.name);
+        eprintln!(
+            "{}: defaults {} RHS evaluations ({} accepted / {} rejected); \
+             rtol 1e-6/atol 1e-9 {} ({} / {}); {} samples",
+            s.name,
+            o.stats.evaluations,
+            o.stats.accepted,
+            o.stats.rejected,
+            l.stats.evaluations,
+            l.stats.accepted,
+            l.stats.rejected,
+            o.samples.len()
+        );
+    }
+
+    let mut grp = c.benchmark_group("simulate");
+    grp.bench_function("forward_thrust_20s_rtol1e-6_atol1e-9", |b| {
+        b.iter(|| run(ft, &loose.0, &loose.1))
+    });
+    grp.bench_function("forward_thrust_20s_defaults", |b| {
+        b.iter(|| run(ft, &default.0, &default.1))
+    });
+    grp.bench_function("all_six_20s_defaults", |b| {
+        b.iter(|| {
+            for (s, (m, cfg)) in cases.iter().zip(&all) {
+                black_box(run(s, m, cfg));
+            }
+        })
+    });
+    grp.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default()
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(3))
+        .sample_size(30);
+    targets = bench
+}
+criterion_main!(benches);
