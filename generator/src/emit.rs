@@ -4,7 +4,7 @@
 use crate::expr::name_of;
 use crate::kane::Equations;
 use crate::model::Model;
-use crate::optimize::{Compiled, OpCount, count};
+use crate::optimize::{Compiled, OpCount};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::quote;
 use std::collections::HashMap;
@@ -69,10 +69,18 @@ fn lhs(s: &Slot) -> Result<Ident, EmitError> {
 
 /// The statements of a compiled body, binding its base symbols first.
 pub fn body(c: &Compiled, src: &Sources) -> Result<(TokenStream, OpCount), EmitError> {
+    body_with(c, src, &[])
+}
+
+/// The statements of a compiled chunk; `bound` symbols are locals already.
+pub fn body_with(c: &Compiled, src: &Sources, bound: &[String]) -> Result<(TokenStream, OpCount), EmitError> {
     let mut stmts = TokenStream::new();
     let mut trig_done: Vec<String> = Vec::new();
     for p in &c.params {
         let n = name_of(*p);
+        if bound.contains(&n) {
+            continue;
+        }
         let id = ident(&n);
         if let Some((angle, _)) = src.trig.get(&n) {
             if trig_done.contains(angle) {
@@ -102,89 +110,131 @@ pub fn body(c: &Compiled, src: &Sources) -> Result<(TokenStream, OpCount), EmitE
             .ok_or_else(|| EmitError(format!("no source for symbol `{n}`")))?;
         stmts.extend(quote!(let #id = #e;));
     }
-    let is_const = |s: &Slot, v: f64| matches!(s, Slot::Const(i) if c.constants[*i] == v);
+    // Sign propagation: a binding may hold the negation of its true value
+    // (`neg[slot]`), so a negation is never an instruction of its own: it
+    // turns `+` into `-` where the value is summed and flips the sign of
+    // products. Only an output left negated at the end costs a negation.
+    let mut neg: HashMap<Slot, bool> = HashMap::new();
+    let mut n = OpCount::default();
+    let operand = |s: &Slot, neg: &HashMap<Slot, bool>| -> (TokenStream, bool) {
+        match s {
+            Slot::Const(i) => (lit(c.constants[*i].abs()), c.constants[*i] < 0.0),
+            Slot::Param(_) => (slot_tokens(s, c), false),
+            _ => (slot_tokens(s, c), neg.get(s).copied().unwrap_or(false)),
+        }
+    };
     for ins in &c.instructions {
-        let st = match ins {
+        let (o, st, negated) = match ins {
             Instruction::Add(o, a, _) => {
-                let o = lhs(o)?;
-                let terms: Vec<TokenStream> = a.iter().map(|s| slot_tokens(s, c)).collect();
-                quote!(let #o = #(#terms)+*;)
+                let ops: Vec<(TokenStream, bool)> = a.iter().map(|s| operand(s, &neg)).collect();
+                n.add += ops.len().saturating_sub(1);
+                let all_neg = ops.iter().all(|(_, f)| *f);
+                let mut e = TokenStream::new();
+                let mut first = true;
+                // Positive terms first, so no term needs a unary minus.
+                for (t, f) in ops.iter().filter(|(_, f)| !*f || all_neg).chain(ops.iter().filter(|(_, f)| *f && !all_neg)) {
+                    if first {
+                        e.extend(t.clone());
+                        first = false;
+                    } else if *f && !all_neg {
+                        e.extend(quote!(- #t));
+                    } else {
+                        e.extend(quote!(+ #t));
+                    }
+                }
+                (o, e, all_neg)
             }
             Instruction::Mul(o, a, _) => {
-                let o = lhs(o)?;
-                let neg = a.iter().filter(|s| is_const(s, -1.0)).count() % 2 == 1;
-                let f: Vec<TokenStream> = a
-                    .iter()
-                    .filter(|s| !is_const(s, -1.0))
-                    .map(|s| slot_tokens(s, c))
-                    .collect();
-                let prod = if f.is_empty() {
-                    quote!(1.0)
-                } else {
-                    product(&f)
-                };
-                if neg {
-                    quote!(let #o = -(#prod);)
-                } else {
-                    quote!(let #o = #prod;)
+                let mut parity = false;
+                let mut f: Vec<TokenStream> = Vec::new();
+                for s in a {
+                    if matches!(s, Slot::Const(i) if c.constants[*i].abs() == 1.0) {
+                        parity ^= matches!(s, Slot::Const(i) if c.constants[*i] < 0.0);
+                        continue;
+                    }
+                    let (t, fl) = operand(s, &neg);
+                    parity ^= fl;
+                    f.push(t);
                 }
+                n.mul += f.len().saturating_sub(1);
+                let prod = if f.is_empty() { quote!(1.0) } else { product(&f) };
+                (o, prod, parity)
             }
             Instruction::Pow(o, b, e, _) => {
-                let o = lhs(o)?;
-                let b = slot_tokens(b, c);
+                let (b, fl) = operand(b, &neg);
                 let k = e.unsigned_abs() as usize;
                 let f: Vec<TokenStream> = (0..k.max(1)).map(|_| b.clone()).collect();
                 let prod = product(&f);
+                n.mul += k.saturating_sub(1);
+                let odd = fl && k % 2 == 1;
                 if *e < 0 {
-                    quote!(let #o = 1.0 / (#prod);)
+                    n.div += 1;
+                    (o, quote!(1.0 / (#prod)), odd)
                 } else if *e == 0 {
-                    quote!(let #o = 1.0;)
+                    (o, quote!(1.0), false)
                 } else {
-                    quote!(let #o = #prod;)
+                    (o, prod, odd)
                 }
             }
             Instruction::Powf(o, b, e, _) => {
-                let o = lhs(o)?;
                 let k = half_integer_power(e, c)?;
-                let b = slot_tokens(b, c);
+                let (b, fl) = operand(b, &neg);
+                let b = if fl {
+                    n.mul += 1;
+                    quote!((-#b))
+                } else {
+                    b
+                };
+                n.sqrt += 1;
                 // b^(k/2) for odd k: sqrt(b) times an integer power of b.
                 let whole = (k - 1) / 2;
                 let f: Vec<TokenStream> = (0..whole.unsigned_abs()).map(|_| b.clone()).collect();
-                if whole > 0 {
-                    {
-                        let pr = product(&f);
-                        quote!(let #o = sqrt(#b) * #pr;)
-                    }
+                let e = if whole > 0 {
+                    n.mul += f.len();
+                    let pr = product(&f);
+                    quote!(sqrt(#b) * #pr)
                 } else if whole < 0 {
-                    {
-                        let pr = product(&f);
-                        quote!(let #o = sqrt(#b) / (#pr);)
-                    }
+                    n.div += 1;
+                    n.mul += f.len() - 1;
+                    let pr = product(&f);
+                    quote!(sqrt(#b) / (#pr))
                 } else {
-                    quote!(let #o = sqrt(#b);)
-                }
+                    quote!(sqrt(#b))
+                };
+                (o, e, false)
             }
             Instruction::Fun(o, f, _) => {
-                let o = lhs(o)?;
                 let name = f.0.get_stripped_name().to_string();
-                let args: Vec<TokenStream> = f.2.iter().map(|s| slot_tokens(s, c)).collect();
-                if name.contains("sqrt") && args.len() == 1 {
-                    let a = &args[0];
-                    quote!(let #o = sqrt(#a);)
-                } else {
+                if !(name.contains("sqrt") && f.2.len() == 1) {
                     return Err(EmitError(format!("unsupported function `{name}`")));
                 }
+                let (b, fl) = operand(&f.2[0], &neg);
+                if fl {
+                    n.mul += 1;
+                }
+                n.sqrt += 1;
+                let b = if fl { quote!((-#b)) } else { b };
+                (o, quote!(sqrt(#b)), false)
             }
             Instruction::Assign(o, v) => {
-                let o = lhs(o)?;
-                let v = slot_tokens(v, c);
-                quote!(let #o = #v;)
+                let (t, fl) = operand(v, &neg);
+                (o, t, fl)
             }
             other => return Err(EmitError(format!("unsupported instruction `{other}`"))),
         };
-        stmts.extend(st);
+        let id = lhs(o)?;
+        stmts.extend(quote!(let #id = #st;));
+        neg.insert(*o, negated);
     }
-    Ok((stmts, count(c)))
+    for i in 0..c.outputs {
+        let o = Slot::Out(i);
+        if neg.get(&o).copied().unwrap_or(false) {
+            let id = lhs(&o)?;
+            n.mul += 1;
+            stmts.extend(quote!(let #id = -#id;));
+        }
+    }
+    Ok((stmts, n))
 }
 
 /// The exponent of a real power as `k` in `k/2` (odd `k`): the only real powers

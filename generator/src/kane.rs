@@ -178,6 +178,19 @@ impl<'m> Deriver<'m> {
         map_v(&mul_v(&c, v), |e| self.names.trig.simplify(e))
     }
 
+    /// `express`, going through the working frame with a name there: one
+    /// rotation by the (symbolic) attitude instead of one per target frame.
+    fn express_via_w(&mut self, v: &V3, from: FrameId, to: FrameId) -> V3 {
+        let w = self.w;
+        if from == w || to == w || from == to {
+            return self.express(v, from, to);
+        }
+        let in_w = self.express(v, from, w);
+        let name = format!("{}_in_{}", "vec", self.model.frames[w.0].name);
+        let in_w = self.define_v(&name, &in_w, Simplify::Full);
+        self.express(&in_w, w, to)
+    }
+
     fn define_v(&mut self, name: &str, v: &V3, how: Simplify) -> V3 {
         let mut out = v_zero();
         for i in 0..3 {
@@ -274,8 +287,22 @@ impl<'m> Deriver<'m> {
 
     /// `Mt` or `I` of a body, written in W (named, symmetric).
     fn dyadic_in_w(&mut self, name: &str, d: &M3, frame: FrameId) -> M3 {
+        // Name the body-frame entries first, so the rotation works on symbols
+        // (a parameter formula is computed once, not once per rotated entry).
+        let mut body: M3 = std::array::from_fn(|_| v_zero());
+        for i in 0..3 {
+            for j in i..3 {
+                let e = self.names.define(
+                    &format!("{name}_body_{}{}", AXES[i], AXES[j]),
+                    &d[i][j],
+                    Simplify::Full,
+                );
+                body[i][j] = e.clone();
+                body[j][i] = e;
+            }
+        }
         let c = self.dcm(self.w, frame);
-        let m = mul_m(&mul_m(&c, d), &transpose(&c));
+        let m = mul_m(&mul_m(&c, &body), &transpose(&c));
         let mut out: M3 = std::array::from_fn(|_| v_zero());
         for i in 0..3 {
             for j in i..3 {
@@ -301,7 +328,11 @@ impl ForceContext for Ctx<'_, '_> {
         self.0.express(&v, w, frame)
     }
     fn express(&mut self, v: &V3, from: FrameId, to: FrameId) -> V3 {
-        self.0.express(v, from, to)
+        self.0.express_via_w(v, from, to)
+    }
+    fn vector_in(&mut self, name: &str, v: &V3, from: FrameId, to: FrameId) -> V3 {
+        let e = self.0.express_via_w(v, from, to);
+        self.0.define_v(name, &e, Simplify::Full)
     }
     fn define(&mut self, name: &str, value: Atom) -> Atom {
         self.0.names.define(name, &value, Simplify::AsWritten)
@@ -465,44 +496,82 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
     struct BodyTerms {
         cm: PointId,
         partial_v: Vec<V3>,
-        partial_w: Vec<V3>,
         mt: M3,
-        inertia: M3,
         accel: V3,
+    }
+    // Bodies that turn together (same angular velocity, e.g. the three bodies
+    // of one arm) share their rotational terms: their inertias are summed and
+    // one inertia torque serves them all.
+    struct Spin {
+        bodies: Vec<String>,
+        w: V3,
+        partial_w: Vec<V3>,
+        inertia: M3,
         torque: V3,
     }
     let mut bodies = Vec::new();
+    let mut spins: Vec<Spin> = Vec::new();
     for b in &model.bodies {
         let v = d.velocity(b.cm);
         let partial_v = d.partials(&v, &format!("vr_{}", b.name));
         let w_b = d.express(&d.omega[b.frame.0].clone(), b.frame, w);
         d.names.stage = "angular velocities".into();
         let w_b = d.define_v(&format!("w_{}", b.name), &w_b, Simplify::Full);
-        let partial_w = d.partials(&w_b, &format!("wr_{}", b.name));
         d.names.stage = "mass and inertia dyadics in the working frame".into();
         let mt = d.dyadic_in_w(&format!("Mt_{}", b.name), &b.translational_mass, b.frame);
         let inertia = d.dyadic_in_w(&format!("I_{}", b.name), &b.inertia, b.frame);
         d.names.stage = "accelerations (u' = 0)".into();
         let a = d.rate_in_root(&v);
         let accel = d.define_v(&format!("a_{}", b.name), &a, Simplify::Full);
-        let alpha = d.rate_in_root(&w_b);
-        let alpha = d.define_v(&format!("alpha_{}", b.name), &alpha, Simplify::Full);
-        d.names.stage = "inertia torques".into();
-        let iw = mul_v(&inertia, &w_b);
-        let torque = sub(
-            &scale(&int(-1), &mul_v(&inertia, &alpha)),
-            &cross(&w_b, &iw),
-        );
-        let torque = d.define_v(&format!("Tstar_{}", b.name), &torque, Simplify::Full);
         bodies.push(BodyTerms {
             cm: b.cm,
             partial_v,
-            partial_w,
             mt,
-            inertia,
             accel,
-            torque,
         });
+        match spins.iter_mut().find(|s| s.w == w_b) {
+            Some(s) => {
+                s.bodies.push(b.name.clone());
+                s.inertia = std::array::from_fn(|i| std::array::from_fn(|j| &s.inertia[i][j] + &inertia[i][j]));
+            }
+            None => spins.push(Spin {
+                bodies: vec![b.name.clone()],
+                w: w_b.clone(),
+                partial_w: Vec::new(),
+                inertia,
+                torque: v_zero(),
+            }),
+        }
+    }
+    for sp in &mut spins {
+        let label = sp.bodies.join("_");
+        sp.partial_w = d.partials(&sp.w, &format!("wr_{label}"));
+        if sp.bodies.len() > 1 {
+            d.names.stage = "mass and inertia dyadics in the working frame".into();
+            let mut sum: M3 = std::array::from_fn(|_| v_zero());
+            for i in 0..3 {
+                for j in i..3 {
+                    let e = d.names.define(
+                        &format!("I_{label}_{}{}", AXES[i], AXES[j]),
+                        &sp.inertia[i][j],
+                        Simplify::Full,
+                    );
+                    sum[i][j] = e.clone();
+                    sum[j][i] = e;
+                }
+            }
+            sp.inertia = sum;
+        }
+        d.names.stage = "accelerations (u' = 0)".into();
+        let alpha = d.rate_in_root(&sp.w);
+        let alpha = d.define_v(&format!("alpha_{label}"), &alpha, Simplify::Full);
+        d.names.stage = "inertia torques".into();
+        let iw = mul_v(&sp.inertia, &sp.w);
+        let torque = sub(
+            &scale(&int(-1), &mul_v(&sp.inertia, &alpha)),
+            &cross(&sp.w, &iw),
+        );
+        sp.torque = d.define_v(&format!("Tstar_{label}"), &torque, Simplify::Full);
     }
 
     // Resultant force per point: applied forces minus the inertia force.
@@ -566,8 +635,8 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         for (p, res) in &named_resultant {
             fr += dot(res, &partial_of_point[p][r]);
         }
-        for b in &bodies {
-            fr += dot(&b.torque, &b.partial_w[r]);
+        for sp in &spins {
+            fr += dot(&sp.torque, &sp.partial_w[r]);
         }
         forcing.push(d.names.trig.simplify(&fr));
     }
@@ -577,7 +646,10 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
             let mut m = zero();
             for b in &bodies {
                 m += dot(&b.partial_v[r], &mul_v(&b.mt, &b.partial_v[s]));
-                m += dot(&b.partial_w[r], &mul_v(&b.inertia, &b.partial_w[s]));
+
+            }
+            for sp in &spins {
+                m += dot(&sp.partial_w[r], &mul_v(&sp.inertia, &sp.partial_w[s]));
             }
             for (_, pv, mass) in &particles {
                 m += mass * &dot(&pv[r], &pv[s]);

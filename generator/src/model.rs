@@ -174,6 +174,9 @@ pub trait ForceContext {
     fn velocity(&mut self, point: PointId, frame: FrameId) -> V3;
     /// Components in `to` of a vector given by its components in `from`.
     fn express(&mut self, v: &V3, from: FrameId, to: FrameId) -> V3;
+    /// Like [`ForceContext::express`], naming the components `name_x`, `name_y`,
+    /// `name_z` so that every force using them computes them once.
+    fn vector_in(&mut self, name: &str, v: &V3, from: FrameId, to: FrameId) -> V3;
     /// A named intermediate quantity of the emitted code: returns its symbol.
     fn define(&mut self, name: &str, value: Atom) -> Atom;
 }

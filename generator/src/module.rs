@@ -2,11 +2,11 @@
 //! `mass_matrix`, `forcing` (and `attitude`, `forcing_at_attitude` for a model
 //! with an attitude frame) and `kinematics`.
 
-use crate::emit::{EmitError, HEADER, Sources, body, format_file, formula, lit, numeric, outputs};
+use crate::emit::{EmitError, HEADER, Sources, body, body_with, format_file, formula, lit, numeric, outputs};
 use crate::expr::name_of;
 use crate::kane::Equations;
 use crate::model::Model;
-use crate::optimize::{OpCount, Settings, compile};
+use crate::optimize::{compile, compile_staged, OpCount, Settings};
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
 use std::collections::HashMap;
@@ -80,11 +80,31 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
     let mut ops = Vec::new();
     let mut compile_body = |name: &str, outs: &[Atom]| -> Result<TokenStream, EmitError> {
         let t = Instant::now();
-        let c = compile(&eq.names, outs, settings)
-            .map_err(|e| EmitError(format!("{name}: {}", e.0)))?;
+        let err = |e: crate::optimize::OptimizeError| EmitError(format!("{name}: {}", e.0));
+        if !settings.staged {
+            let c = compile(&eq.names, outs, settings).map_err(err)?;
+            optimize_time += t.elapsed();
+            let (stmts, n) = body(&c, &src)?;
+            ops.push((name.to_string(), n));
+            return Ok(stmts);
+        }
+        let chunks = compile_staged(&eq.names, outs, settings).map_err(err)?;
         optimize_time += t.elapsed();
-        let (stmts, n) = body(&c, &src)?;
-        ops.push((name.to_string(), n));
+        let mut stmts = TokenStream::new();
+        let mut total = OpCount::default();
+        let mut bound: Vec<String> = Vec::new();
+        for ch in &chunks {
+            let (s, n) = body_with(&ch.compiled, &src, &bound)?;
+            stmts.extend(s);
+            total = total.plus(&n);
+            for (k, b) in ch.binds.iter().enumerate() {
+                let id = ident(&name_of(*b));
+                let o = ident(&format!("o{k}"));
+                stmts.extend(quote!(let #id = #o;));
+                bound.push(name_of(*b));
+            }
+        }
+        ops.push((name.to_string(), total));
         Ok(stmts)
     };
 

@@ -42,6 +42,7 @@ pub struct Names {
     pub list: Vec<Quantity>,
     index: HashMap<Symbol, usize>,
     used: HashMap<String, usize>,
+    by_def: HashMap<String, Symbol>,
     /// Time derivatives of base symbols (absent: constant parameter).
     base_rates: HashMap<Symbol, Atom>,
     /// Base symbols whose rate is unknown (reported if ever needed).
@@ -63,6 +64,7 @@ impl Names {
             list: Vec::new(),
             index: HashMap::new(),
             used: HashMap::new(),
+            by_def: HashMap::new(),
             base_rates: HashMap::new(),
             no_rate: HashMap::new(),
             dt_memo: HashMap::new(),
@@ -104,6 +106,12 @@ impl Names {
         if is_trivial(&value) {
             return value;
         }
+        // Hash-consing: a quantity already named is not computed twice (e.g. the
+        // angular velocity shared by the three bodies of one arm).
+        let key = value.to_canonical_string();
+        if let Some(s) = self.by_def.get(&key) {
+            return Atom::var(*s);
+        }
         let n = self.used.entry(name.to_string()).or_insert(0);
         *n += 1;
         let unique = if *n == 1 {
@@ -112,6 +120,7 @@ impl Names {
             format!("{name}_{}", *n - 1)
         };
         let s = sym(&unique);
+        self.by_def.insert(key, s);
         self.index.insert(s, self.list.len());
         self.list.push(Quantity {
             sym: s,

@@ -67,3 +67,40 @@ pub fn text(model: &Model, eq: &Equations, function: &str) -> String {
 pub fn insta_file(name: &str, body: &str) -> String {
     format!("---\nsource: generator/tests/equations.rs\nexpression: {name}\n---\n{body}")
 }
+
+/// A rough operation count of an expression as written (binary operations and
+/// calls), for profiling which stage of a function costs what.
+pub fn cost(e: &Atom) -> usize {
+    match e.as_view() {
+        AtomView::Num(_) | AtomView::Var(_) => 0,
+        AtomView::Add(a) => a.iter().map(|t| cost(&t.to_owned())).sum::<usize>() + a.get_nargs() - 1,
+        AtomView::Mul(m) => m.iter().map(|t| cost(&t.to_owned())).sum::<usize>() + m.get_nargs() - 1,
+        AtomView::Pow(p) => {
+            let (b, x) = p.get_base_exp();
+            cost(&b.to_owned()) + 1 + cost(&x.to_owned())
+        }
+        AtomView::Fun(f) => f.iter().map(|t| cost(&t.to_owned())).sum::<usize>() + 1,
+    }
+}
+
+/// Per-stage cost of one function's named quantities, as written (before CSE).
+pub fn profile(eq: &Equations, function: &str) -> Vec<(String, usize, usize)> {
+    let outs: Vec<Atom> = match function {
+        "mass_matrix" => eq.mass_matrix.iter().flatten().cloned().collect(),
+        _ => eq.forcing.clone(),
+    };
+    let mut rows: Vec<(String, usize, usize)> = Vec::new();
+    for i in eq.names.closure(&outs) {
+        let q = &eq.names.list[i];
+        let c = cost(&q.def);
+        match rows.iter_mut().find(|r| r.0 == q.stage) {
+            Some(r) => {
+                r.1 += 1;
+                r.2 += c;
+            }
+            None => rows.push((q.stage.clone(), 1, c)),
+        }
+    }
+    rows.push(("outputs".into(), outs.len(), outs.iter().map(cost).sum()));
+    rows
+}

@@ -20,6 +20,17 @@ fn main() -> ExitCode {
         match a.as_str() {
             "--check" => check = true,
             "scaling" => scaling = true,
+            "profile" => {
+                let model = maarco_generator::models::maarco::model();
+                let eq = maarco_generator::kane::derive(&model).expect("derives");
+                for f in ["mass_matrix", "forcing"] {
+                    println!("{f}: stage, names, ops as written (before CSE)");
+                    for (stage, n, c) in maarco_generator::snapshot::profile(&eq, f) {
+                        println!("  {stage:<50} {n:>4} {c:>6}");
+                    }
+                }
+                return ExitCode::SUCCESS;
+            }
             "--root" => match it.next() {
                 Some(r) => root = PathBuf::from(r),
                 None => {
@@ -39,7 +50,7 @@ fn main() -> ExitCode {
         return run_scaling();
     }
     let start = Instant::now();
-    let out = match build(Settings::default()) {
+    let out = match build(settings_from_env()) {
         Ok(o) => o,
         Err(e) => {
             eprintln!("error: {e}");
@@ -86,6 +97,22 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// Optimizer settings, overridable for experiments (`MAARCO_HORNER`,
+/// `MAARCO_CPE`, `MAARCO_STAGED=1`); the checked-in files use the defaults.
+fn settings_from_env() -> Settings {
+    let mut s = Settings::default();
+    if let Some(h) = std::env::var("MAARCO_HORNER").ok().and_then(|v| v.parse().ok()) {
+        s.horner_iterations = h;
+    }
+    if let Some(c) = std::env::var("MAARCO_CPE").ok().and_then(|v| v.parse().ok()) {
+        s.cpe_iterations = Some(c);
+    }
+    if let Ok(v) = std::env::var("MAARCO_STAGED") {
+        s.staged = v == "1";
+    }
+    s
 }
 
 fn run_scaling() -> ExitCode {

@@ -283,14 +283,15 @@ pub fn model() -> Model {
         rigid.push((format!("L{}", k + 1), cm, mass[k].clone(), volume(k)));
     }
     rigid.push(("R".into(), r_star, m_rov.clone(), v_rov.clone()));
-    for (name, cm, mk, vk) in &rigid {
-        let lift = (&rho * vk - mk) * &g;
-        let f = [
-            &rho * vk * &a_f[0],
-            &rho * vk * &a_f[1],
-            &rho * vk * &a_f[2] + &lift,
-        ];
-        m.constant_force(&format!("{name}_weight_buoyancy_flow"), *cm, o, f);
+    for (name, cm, mk, vk) in rigid {
+        let (rho, g, a_f, name2, k_o) = (rho.clone(), g.clone(), a_f.clone(), name.clone(), k_o.clone());
+        m.force(&format!("{name}_weight_buoyancy_flow"), cm, r, move |c: &mut dyn ForceContext| {
+            let displaced = c.define(&format!("rhoV_{name2}"), &rho * &vk);
+            let lift = c.define(&format!("lift_{name2}"), (&displaced - &mk) * &g);
+            let a = c.vector_in("aF_R", &a_f, FrameId(0), r);
+            let k = c.express(&k_o, FrameId(0), r);
+            std::array::from_fn(|i| &displaced * &a[i] + &lift * &k[i])
+        });
     }
     // Cross-flow drag of links (axis j: normal components i, k) and drives
     // (axis j, k normal to axis i) (27, 28), against the relative velocity (section 9.5, 9.6).
@@ -358,7 +359,9 @@ fn relative_velocity(
     v_f: &V3,
 ) -> V3 {
     let v = c.velocity(cm, frame);
-    let flow = c.express(v_f, FrameId(0), frame);
+    let r = FrameId(1);
+    let flow_r = c.vector_in("vF_R", v_f, FrameId(0), r);
+    let flow = c.express(&flow_r, r, frame);
     let axes = ["x", "y", "z"];
     std::array::from_fn(|i| c.define(&format!("dv_{body}_{}", axes[i]), &v[i] - &flow[i]))
 }
