@@ -2,10 +2,12 @@
 //! Planar 2-link pendulum of uniform rods on relative hinges (test and benchmark model).
 //!
 //! Operation counts (each binary `+ - * /` one operation, each call one):
-//! - `mass_matrix`: 45 ops (15 add/sub, 30 mul, 0 div, 0 sqrt, 0 trig)
-//! - `forcing`: 75 ops (26 add/sub, 49 mul, 0 div, 0 sqrt, 0 trig)
+//! - `mass_matrix`: 39 ops (14 add/sub, 21 mul, 0 div, 0 sqrt, 4 trig)
+//! - `mass_matrix coefficients`: 11 ops (1 add/sub, 10 mul, 0 div, 0 sqrt, 0 trig)
+//! - `forcing`: 76 ops (26 add/sub, 46 mul, 0 div, 0 sqrt, 4 trig)
+//! - `forcing coefficients`: 13 ops (0 add/sub, 13 mul, 0 div, 0 sqrt, 0 trig)
 //! - `kinematics`: 0 ops (0 add/sub, 0 mul, 0 div, 0 sqrt, 0 trig)
-//! - `mass_matrix` and `forcing` together: 120
+//! - `mass_matrix` and `forcing` together: 115
 
 #![allow(non_snake_case, clippy::all, clippy::pedantic, unused_parens)]
 #[allow(unused_imports)]
@@ -89,138 +91,217 @@ impl Default for Inputs {
         Inputs {}
     }
 }
-/// The mass matrix `M` of `M u' = f` (symmetric, positive definite).
-pub fn mass_matrix(q: &[f64; NQ], inputs: &Inputs, p: &Params) -> [[f64; NU]; NU] {
-    let _ = (q, inputs, p);
-    let (s_q1, c_q1) = sin_cos(q[0usize]);
-    let (s_q2, c_q2) = sin_cos(q[1usize]);
+fn mass_coefficients(p: &Params) -> [f64; 7usize] {
+    let _ = p;
     let l1 = p.l1;
     let l2 = p.l2;
     let m1 = p.m1;
     let m2 = p.m2;
     let o0 = l1 * 0.5;
-    let t1 = s_q1 * o0;
-    let o1 = t1 * t1;
-    let o0 = c_q1 * o0;
-    let t3 = o0 * o0;
-    let o1 = o1 + t3;
-    let t3 = m1 * o1;
-    let o1 = t1 + t1;
-    let t1 = c_q2 * l2;
-    let t4 = s_q1 * t1;
-    let t5 = l2 * s_q2;
-    let o2 = c_q1 * t5;
-    let t4 = t4 + o2;
-    let o2 = 0.5 * t4;
-    let t4 = o1 + o2;
-    let o1 = t4 * t4;
-    let t5 = s_q1 * 0.5 * t5;
-    let t1 = c_q1 * 0.5 * t1;
-    let o0 = o0 + o0;
-    let t1 = t1 - t5;
-    let t5 = o0 + t1;
-    let o0 = t5 * t5;
-    let o0 = o1 + o0;
-    let o1 = m2 * o0;
-    let o0 = l1 * l1;
-    let o0 = m1 * 0.08333333333333333 * o0;
-    let t7 = l2 * l2;
-    let t7 = m2 * 0.08333333333333333 * t7;
-    let o0 = t3 + o1 + o0 + t7;
-    let o1 = o2 * t4;
-    let t3 = t1 * t5;
-    let t4 = o1 + t3;
-    let t5 = m2 * t4;
-    let o1 = t7 + t5;
-    let t3 = t1 * t1;
-    let t4 = o2 * o2;
-    let t5 = t3 + t4;
-    let t1 = m2 * t5;
-    let o2 = t7 + t1;
-    [[o0, o1], [o1, o2]]
+    let o1 = l2 * 0.5;
+    let o2 = l2 * 0.5;
+    let o5 = l1 * l1;
+    let o5 = m1 * 0.08333333333333333 * o5;
+    let o6 = l2 * l2;
+    let o6 = m2 * 0.08333333333333333 * o6;
+    let o5 = o5 + o6;
+    let o3 = m1;
+    let o4 = m2;
+    let o2 = -o2;
+    [o0, o1, o2, o3, o4, o5, o6]
 }
-/// The forcing vector `f` of `M u' = f`.
-pub fn forcing(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, p: &Params) -> [f64; NU] {
-    let _ = (q, u, inputs, p);
+fn mass_matrix_k(q: &[f64; NQ], inputs: &Inputs, k: &[f64; 7usize]) -> [[f64; NU]; NU] {
+    let _ = (q, inputs, k);
     let (s_q1, c_q1) = sin_cos(q[0usize]);
     let (s_q2, c_q2) = sin_cos(q[1usize]);
+    let k_m_0 = k[0usize];
+    let k_m_1 = k[1usize];
+    let k_m_2 = k[2usize];
+    let k_m_3 = k[3usize];
+    let k_m_4 = k[4usize];
+    let k_m_5 = k[5usize];
+    let k_m_6 = k[6usize];
+    let t0 = k_m_0 * s_q1;
+    let o0 = t0 * t0;
+    let o1 = c_q1 * k_m_0;
+    let t3 = o1 * o1;
+    let o0 = o0 + t3;
+    let t3 = k_m_3 * o0;
+    let o0 = t0 + t0;
+    let t0 = c_q2 * k_m_1;
+    let o2 = s_q1 * t0;
+    let t5 = c_q1 * k_m_1 * s_q2;
+    let o2 = o2 + t5;
+    let t5 = o0 + o2;
+    let o0 = t5 * t5;
+    let o1 = o1 + o1;
+    let t0 = c_q1 * t0;
+    let t6 = k_m_2 * s_q1 * s_q2;
+    let t0 = t0 + t6;
+    let t6 = o1 + t0;
+    let o1 = t6 * t6;
+    let o0 = o0 + o1;
+    let o1 = k_m_4 * o0;
+    let o0 = k_m_5 + t3 + o1;
+    let o1 = o2 * t5;
+    let t3 = t0 * t6;
+    let t5 = o1 + t3;
+    let t6 = k_m_4 * t5;
+    let o1 = k_m_6 + t6;
+    let t3 = t0 * t0;
+    let t5 = o2 * o2;
+    let t6 = t3 + t5;
+    let t0 = k_m_4 * t6;
+    let o2 = k_m_6 + t0;
+    [[o0, o1], [o1, o2]]
+}
+/// The mass matrix `M` of `M u' = f` (symmetric, positive definite).
+pub fn mass_matrix(q: &[f64; NQ], inputs: &Inputs, p: &Params) -> [[f64; NU]; NU] {
+    mass_matrix_k(q, inputs, &mass_coefficients(p))
+}
+/// [`mass_matrix`] with the parameter-only work done once, in [`Coefficients::new`].
+pub fn mass_matrix_with(
+    q: &[f64; NQ],
+    inputs: &Inputs,
+    k: &Coefficients,
+) -> [[f64; NU]; NU] {
+    mass_matrix_k(q, inputs, &k.mass)
+}
+/// The parameter-only quantities of [`mass_matrix`] and [`forcing`], computed
+/// once per parameter set: the `_with` functions then do only the work that
+/// depends on the state and the inputs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Coefficients {
+    mass: [f64; 7usize],
+    forcing: [f64; 10usize],
+}
+impl Coefficients {
+    /// The coefficients of the parameters `p`.
+    pub fn new(p: &Params) -> Coefficients {
+        Coefficients {
+            mass: mass_coefficients(p),
+            forcing: forcing_coefficients(p),
+        }
+    }
+}
+fn forcing_coefficients(p: &Params) -> [f64; 10usize] {
+    let _ = p;
     let g = p.g;
     let l1 = p.l1;
     let l2 = p.l2;
     let m1 = p.m1;
     let m2 = p.m2;
+    let o0 = l1 * 0.5;
+    let o1 = l1 * 0.5;
+    let o2 = l2 * 0.5;
+    let o3 = l2 * 0.5;
+    let o4 = l2;
+    let o6 = m1;
+    let o7 = g * o6;
+    let o8 = m2;
+    let o9 = g * o8;
+    let o5 = l2;
+    let o1 = -o1;
+    let o3 = -o3;
+    let o4 = -o4;
+    let o6 = -o6;
+    let o7 = -o7;
+    let o8 = -o8;
+    let o9 = -o9;
+    [o0, o1, o2, o3, o4, o5, o6, o7, o8, o9]
+}
+fn forcing_k(
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    inputs: &Inputs,
+    k: &[f64; 10usize],
+) -> [f64; NU] {
+    let _ = (q, u, inputs, k);
+    let (s_q1, c_q1) = sin_cos(q[0usize]);
+    let (s_q2, c_q2) = sin_cos(q[1usize]);
+    let k_f_0 = k[0usize];
+    let k_f_1 = k[1usize];
+    let k_f_2 = k[2usize];
+    let k_f_3 = k[3usize];
+    let k_f_4 = k[4usize];
+    let k_f_5 = k[5usize];
+    let k_f_6 = k[6usize];
+    let k_f_7 = k[7usize];
+    let k_f_8 = k[8usize];
+    let k_f_9 = k[9usize];
     let u1 = u[0usize];
     let u2 = u[1usize];
-    let t0 = l1 * 0.5;
-    let t1 = s_q1 * t0;
-    let t2 = t1 + t1;
-    let t3 = l2 * s_q1;
-    let t3 = c_q2 * t3;
-    let t4 = l2 * s_q2;
-    let t5 = c_q1 * t4;
-    let t6 = t3 + t5;
-    let t6 = 0.5 * t6;
-    let t2 = t2 + t6;
-    let t7 = u1 * u2;
-    let t8 = s_q1 * t4;
-    let t9 = t7 * t8;
-    let o1 = c_q2 * l2;
-    let t11 = c_q1 * o1;
-    let t12 = t7 * t11;
-    let t13 = u1 * u1;
-    let t14 = c_q1 * t13;
-    let t15 = t0 * t14;
-    let o0 = t15 + t15;
-    let t17 = s_q1 * t13;
-    let t18 = t4 * t17;
-    let t19 = u2 * u2;
-    let t20 = t8 * t19;
-    let t18 = t18 + t20;
-    let t20 = 0.5 * t18;
-    let t18 = o1 * t14;
-    let t21 = c_q1 * t19;
-    let o1 = o1 * t21;
-    let o1 = t18 + o1;
-    let t18 = 0.5 * o1;
-    let o1 = t12 + o0 + t18 - t9 - t20;
-    let t9 = m2;
-    let t12 = o1 * t9;
-    let o0 = g * t9;
-    let t18 = t12 + o0;
-    let t20 = t2 * t18;
-    let o1 = l1 * 0.5 * t17;
-    let t12 = m1;
-    let o0 = o1 * t12;
-    let t2 = c_q1 * t0;
-    let t17 = o0 * t2;
-    let t0 = t15 * t12;
-    let o0 = g * t12;
-    let t15 = t0 + o0;
-    let t12 = t1 * t15;
-    let t0 = o1 + o1;
-    let o0 = t3 * t7;
-    let t1 = t5 * t7;
-    let t15 = o0 + t1;
-    let o1 = t15;
-    let t5 = t3 * t13;
-    let t7 = t4 * t14;
-    let t1 = t3 * t19;
-    let o0 = t4 * t21;
-    let t15 = t5 + t7 + t1 + o0;
-    let t13 = 0.5 * t15;
-    let t14 = t0 + o1 + t13;
-    let t3 = t9 * t14;
-    let t19 = 0.5 * t8;
-    let t4 = 0.5 * t11;
-    let t21 = t2 + t2;
-    let t1 = t4 - t19;
-    let t5 = t21 + t1;
-    let t7 = t3 * t5;
-    let o0 = t17 + t7 - t20 - t12;
-    let t15 = t3 * t1;
-    let t0 = t6 * t18;
-    let o1 = t15 - t0;
+    let o0 = c_q2 * s_q1;
+    let t1 = k_f_2 * o0;
+    let t2 = c_q1 * s_q2;
+    let t3 = k_f_2 * t2;
+    let t4 = k_f_0 * s_q1;
+    let t5 = t4 + t4;
+    let t1 = t1 + t3;
+    let t3 = t5 + t1;
+    let t5 = u1 * u2;
+    let t6 = k_f_4 * t5;
+    let o1 = s_q1 * s_q2 * t6;
+    let t5 = c_q1 * c_q2 * k_f_5 * t5;
+    let t8 = u1 * u1;
+    let t9 = c_q1 * t8;
+    let t10 = k_f_0 * t9;
+    let t11 = t10 + t10;
+    let t12 = c_q2 * k_f_2;
+    let t13 = t9 * t12;
+    let t14 = k_f_3 * s_q2;
+    let t15 = s_q1 * t8;
+    let t16 = t14 * t15;
+    let t17 = u2 * u2;
+    let t18 = c_q1 * t17;
+    let t19 = t12 * t18;
+    let t20 = s_q1 * t14;
+    let t21 = t17 * t20;
+    let t5 = o1 + t5 + t11 + t13 + t16 + t19 + t21;
+    let o1 = k_f_8 * t5;
+    let t11 = k_f_9 + o1;
+    let t13 = t3 * t11;
+    let t16 = k_f_1 * t15;
+    let t19 = k_f_6 * t16;
+    let t21 = c_q1 * k_f_0;
+    let t5 = t19 * t21;
+    let o1 = k_f_6 * t10;
+    let t3 = k_f_7 + o1;
+    let t15 = t4 * t3;
+    let t19 = o0 * t6;
+    let t10 = t2 * t6;
+    let o1 = t16 + t16;
+    let t3 = k_f_3 * s_q1;
+    let t4 = c_q2 * t3;
+    let o0 = t8 * t4;
+    let t2 = t9 * t14;
+    let t6 = t17 * t4;
+    let t16 = t14 * t18;
+    let t3 = t19 + t10 + o1 + o0 + t2 + t6 + t16;
+    let t8 = k_f_8 * t3;
+    let t9 = c_q1 * t12;
+    let t4 = t21 + t21;
+    let t17 = t20 + t9;
+    let t14 = t4 + t17;
+    let t18 = t8 * t14;
+    let o0 = t13 + t5 + t15 + t18;
+    let t2 = t8 * t17;
+    let t6 = t1 * t11;
+    let o1 = t2 + t6;
     [o0, o1]
+}
+/// The forcing vector `f` of `M u' = f`.
+pub fn forcing(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, p: &Params) -> [f64; NU] {
+    forcing_k(q, u, inputs, &forcing_coefficients(p))
+}
+/// [`forcing`] with the parameter-only work done once, in [`Coefficients::new`].
+pub fn forcing_with(
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    inputs: &Inputs,
+    k: &Coefficients,
+) -> [f64; NU] {
+    forcing_k(q, u, inputs, &k.forcing)
 }
 /// The kinematic differential equations `q' = W(q) u`.
 pub fn kinematics(q: &[f64; NQ], u: &[f64; NU]) -> [f64; NQ] {

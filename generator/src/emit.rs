@@ -34,11 +34,15 @@ pub fn lit(v: f64) -> TokenStream {
 }
 
 /// Where each base symbol of a function comes from.
+#[derive(Clone)]
 pub struct Sources {
     /// Symbol name to the Rust expression that reads it.
     pub map: HashMap<String, TokenStream>,
     /// Sine/cosine symbol name to (angle source, is_sin).
     pub trig: HashMap<String, (String, bool)>,
+    /// Names of the model parameters (and constants such as `tiny`): what a
+    /// coefficient function may compute ahead of time.
+    pub params: Vec<String>,
 }
 
 fn slot_tokens(s: &Slot, c: &Compiled) -> TokenStream {
@@ -73,16 +77,21 @@ pub fn body(c: &Compiled, src: &Sources) -> Result<(TokenStream, OpCount), EmitE
 }
 
 /// The statements of a compiled chunk; `bound` symbols are locals already.
-pub fn body_with(c: &Compiled, src: &Sources, bound: &[String]) -> Result<(TokenStream, OpCount), EmitError> {
+pub fn body_with(
+    c: &Compiled,
+    src: &Sources,
+    bound: &[String],
+) -> Result<(TokenStream, OpCount), EmitError> {
     let mut stmts = TokenStream::new();
+    let mut n = OpCount::default();
     let mut trig_done: Vec<String> = Vec::new();
     for p in &c.params {
-        let n = name_of(*p);
-        if bound.contains(&n) {
+        let n_ = name_of(*p);
+        if bound.contains(&n_) {
             continue;
         }
-        let id = ident(&n);
-        if let Some((angle, _)) = src.trig.get(&n) {
+        let id = ident(&n_);
+        if let Some((angle, _)) = src.trig.get(&n_) {
             if trig_done.contains(angle) {
                 continue;
             }
@@ -96,18 +105,21 @@ pub fn body_with(c: &Compiled, src: &Sources, bound: &[String]) -> Result<(Token
             let both = c.params.iter().any(|q| name_of(*q) == format!("s_{angle}"))
                 && c.params.iter().any(|q| name_of(*q) == format!("c_{angle}"));
             if both {
+                n.trig += 2;
                 stmts.extend(quote!(let (#s, #co) = sin_cos(#a);));
-            } else if n.starts_with("s_") {
+            } else if n_.starts_with("s_") {
+                n.trig += 1;
                 stmts.extend(quote!(let #s = sin_cos(#a).0;));
             } else {
+                n.trig += 1;
                 stmts.extend(quote!(let #co = sin_cos(#a).1;));
             }
             continue;
         }
         let e = src
             .map
-            .get(&n)
-            .ok_or_else(|| EmitError(format!("no source for symbol `{n}`")))?;
+            .get(&n_)
+            .ok_or_else(|| EmitError(format!("no source for symbol `{n_}`")))?;
         stmts.extend(quote!(let #id = #e;));
     }
     // Sign propagation: a binding may hold the negation of its true value
@@ -115,7 +127,7 @@ pub fn body_with(c: &Compiled, src: &Sources, bound: &[String]) -> Result<(Token
     // turns `+` into `-` where the value is summed and flips the sign of
     // products. Only an output left negated at the end costs a negation.
     let mut neg: HashMap<Slot, bool> = HashMap::new();
-    let mut n = OpCount::default();
+    let mut total = n;
     let operand = |s: &Slot, neg: &HashMap<Slot, bool>| -> (TokenStream, bool) {
         match s {
             Slot::Const(i) => (lit(c.constants[*i].abs()), c.constants[*i] < 0.0),
@@ -124,6 +136,7 @@ pub fn body_with(c: &Compiled, src: &Sources, bound: &[String]) -> Result<(Token
         }
     };
     for ins in &c.instructions {
+        let mut n = OpCount::default();
         let (o, st, negated) = match ins {
             Instruction::Add(o, a, _) => {
                 let ops: Vec<(TokenStream, bool)> = a.iter().map(|s| operand(s, &neg)).collect();
@@ -132,7 +145,11 @@ pub fn body_with(c: &Compiled, src: &Sources, bound: &[String]) -> Result<(Token
                 let mut e = TokenStream::new();
                 let mut first = true;
                 // Positive terms first, so no term needs a unary minus.
-                for (t, f) in ops.iter().filter(|(_, f)| !*f || all_neg).chain(ops.iter().filter(|(_, f)| *f && !all_neg)) {
+                for (t, f) in ops
+                    .iter()
+                    .filter(|(_, f)| !*f || all_neg)
+                    .chain(ops.iter().filter(|(_, f)| *f && !all_neg))
+                {
                     if first {
                         e.extend(t.clone());
                         first = false;
@@ -157,7 +174,11 @@ pub fn body_with(c: &Compiled, src: &Sources, bound: &[String]) -> Result<(Token
                     f.push(t);
                 }
                 n.mul += f.len().saturating_sub(1);
-                let prod = if f.is_empty() { quote!(1.0) } else { product(&f) };
+                let prod = if f.is_empty() {
+                    quote!(1.0)
+                } else {
+                    product(&f)
+                };
                 (o, prod, parity)
             }
             Instruction::Pow(o, b, e, _) => {
@@ -223,18 +244,19 @@ pub fn body_with(c: &Compiled, src: &Sources, bound: &[String]) -> Result<(Token
             other => return Err(EmitError(format!("unsupported instruction `{other}`"))),
         };
         let id = lhs(o)?;
-        stmts.extend(quote!(let #id = #st;));
         neg.insert(*o, negated);
+        total = total.plus(&n);
+        stmts.extend(quote!(let #id = #st;));
     }
-    for i in 0..c.outputs {
-        let o = Slot::Out(i);
+    for k in 0..c.outputs {
+        let o = Slot::Out(k);
         if neg.get(&o).copied().unwrap_or(false) {
             let id = lhs(&o)?;
-            n.mul += 1;
+            total.mul += 1;
             stmts.extend(quote!(let #id = -#id;));
         }
     }
-    Ok((stmts, n))
+    Ok((stmts, total))
 }
 
 /// The exponent of a real power as `k` in `k/2` (odd `k`): the only real powers

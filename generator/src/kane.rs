@@ -532,7 +532,9 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         match spins.iter_mut().find(|s| s.w == w_b) {
             Some(s) => {
                 s.bodies.push(b.name.clone());
-                s.inertia = std::array::from_fn(|i| std::array::from_fn(|j| &s.inertia[i][j] + &inertia[i][j]));
+                s.inertia = std::array::from_fn(|i| {
+                    std::array::from_fn(|j| &s.inertia[i][j] + &inertia[i][j])
+                });
             }
             None => spins.push(Spin {
                 bodies: vec![b.name.clone()],
@@ -646,7 +648,6 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
             let mut m = zero();
             for b in &bodies {
                 m += dot(&b.partial_v[r], &mul_v(&b.mt, &b.partial_v[s]));
-
             }
             for sp in &spins {
                 m += dot(&sp.partial_w[r], &mul_v(&sp.inertia, &sp.partial_w[s]));

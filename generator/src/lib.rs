@@ -13,6 +13,7 @@
 
 pub mod emit;
 pub mod expr;
+pub mod hoist;
 pub mod kane;
 pub mod model;
 pub mod models;

@@ -2,11 +2,14 @@
 //! `mass_matrix`, `forcing` (and `attitude`, `forcing_at_attitude` for a model
 //! with an attitude frame) and `kinematics`.
 
-use crate::emit::{EmitError, HEADER, Sources, body, body_with, format_file, formula, lit, numeric, outputs};
+use crate::emit::{
+    EmitError, HEADER, Sources, body, body_with, format_file, formula, lit, numeric, outputs,
+};
 use crate::expr::name_of;
+use crate::hoist::hoist;
 use crate::kane::Equations;
 use crate::model::Model;
-use crate::optimize::{compile, compile_staged, OpCount, Settings};
+use crate::optimize::{OpCount, Settings, compile, compile_aliased, compile_staged};
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
 use std::collections::HashMap;
@@ -62,13 +65,15 @@ fn sources(model: &Model, eq: &Equations) -> Sources {
         }
     }
     map.insert(crate::TINY.to_string(), quote!(f64::MIN_POSITIVE));
+    let mut params: Vec<String> = model.params.iter().map(|p| p.name.clone()).collect();
+    params.push(crate::TINY.to_string());
     let mut trig = HashMap::new();
     for t in &eq.trig {
         let a = name_of(t.angle);
         trig.insert(name_of(t.sin), (a.clone(), true));
         trig.insert(name_of(t.cos), (a, false));
     }
-    Sources { map, trig }
+    Sources { map, trig, params }
 }
 
 /// Emit the module of `model`.
@@ -78,15 +83,40 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
     let nu = model.speeds.len();
     let mut optimize_time = Duration::ZERO;
     let mut ops = Vec::new();
-    let mut compile_body = |name: &str, outs: &[Atom]| -> Result<TokenStream, EmitError> {
+    // A function body; with `split`, its parameter-only part goes to a
+    // coefficient function (returned as its statements and size).
+    type Body = (TokenStream, Option<(TokenStream, usize)>);
+    let mut compile_body = |name: &str, outs: &[Atom], split: bool| -> Result<Body, EmitError> {
         let t = Instant::now();
         let err = |e: crate::optimize::OptimizeError| EmitError(format!("{name}: {}", e.0));
         if !settings.staged {
             let c = compile(&eq.names, outs, settings).map_err(err)?;
             optimize_time += t.elapsed();
+            if split {
+                // Hoist the parameter-only work into a coefficient function.
+                let is_param = |x: Symbol| src.params.contains(&name_of(x));
+                let prefix = format!("k_{}_", name.chars().next().unwrap_or('k'));
+                let h = hoist(&eq.names, outs, &is_param, &prefix);
+                let t = Instant::now();
+                let fast = compile_aliased(&h.aliases, &h.outputs, settings).map_err(err)?;
+                let defs: Vec<Atom> = h.coefficients.iter().map(|(_, d)| d.clone()).collect();
+                let coeff =
+                    compile_aliased(&h.coefficient_aliases, &defs, settings).map_err(err)?;
+                optimize_time += t.elapsed();
+                let mut fsrc = src.clone();
+                for (j, (k, _)) in h.coefficients.iter().enumerate() {
+                    fsrc.map.insert(name_of(*k), quote!(k[#j]));
+                }
+                let (stmts, n) = body(&fast, &fsrc)?;
+                let (cstmts, cn) = body(&coeff, &src)?;
+                let couts = outputs(defs.len());
+                ops.push((name.to_string(), n));
+                ops.push((format!("{name} coefficients"), cn));
+                return Ok((stmts, Some((quote!(#cstmts [#(#couts),*]), defs.len()))));
+            }
             let (stmts, n) = body(&c, &src)?;
             ops.push((name.to_string(), n));
-            return Ok(stmts);
+            return Ok((stmts, None));
         }
         let chunks = compile_staged(&eq.names, outs, settings).map_err(err)?;
         optimize_time += t.elapsed();
@@ -105,7 +135,22 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
             }
         }
         ops.push((name.to_string(), total));
-        Ok(stmts)
+        Ok((stmts, None))
+    };
+    // The coefficient function of a split body, and its size.
+    let coeff_fn = |fname: &str, body: &Option<(TokenStream, usize)>| -> (TokenStream, usize) {
+        let (stmts, n) = match body {
+            Some((s, n)) => (s.clone(), *n),
+            None => (TokenStream::new(), 0),
+        };
+        let id = ident(fname);
+        let f = quote! {
+            fn #id(p: &Params) -> [f64; #n] {
+                let _ = p;
+                #stmts
+            }
+        };
+        (f, n)
     };
 
     // M: the upper triangle, mirrored.
@@ -119,7 +164,8 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
             upper.push(eq.mass_matrix[r][s].clone());
         }
     }
-    let m_body = compile_body("mass_matrix", &upper)?;
+    let (m_body, m_split) = compile_body("mass_matrix", &upper, true)?;
+    let (m_coeff_fn, m_n) = coeff_fn("mass_coefficients", &m_split);
     let outs = outputs(upper.len());
     let rows: Vec<TokenStream> = (0..nu)
         .map(|r| {
@@ -129,21 +175,47 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
         .collect();
     let t_emit = Instant::now();
     let mass_fn = quote! {
-        /// The mass matrix `M` of `M u' = f` (symmetric, positive definite).
-        pub fn mass_matrix(q: &[f64; NQ], inputs: &Inputs, p: &Params) -> [[f64; NU]; NU] {
-            let _ = (q, inputs, p);
+        #m_coeff_fn
+        fn mass_matrix_k(q: &[f64; NQ], inputs: &Inputs, k: &[f64; #m_n]) -> [[f64; NU]; NU] {
+            let _ = (q, inputs, k);
             #m_body
             [#(#rows),*]
         }
+        /// The mass matrix `M` of `M u' = f` (symmetric, positive definite).
+        pub fn mass_matrix(q: &[f64; NQ], inputs: &Inputs, p: &Params) -> [[f64; NU]; NU] {
+            mass_matrix_k(q, inputs, &mass_coefficients(p))
+        }
+        /// [`mass_matrix`] with the parameter-only work done once, in [`Coefficients::new`].
+        pub fn mass_matrix_with(q: &[f64; NQ], inputs: &Inputs, k: &Coefficients) -> [[f64; NU]; NU] {
+            mass_matrix_k(q, inputs, &k.mass)
+        }
     };
 
-    let f_body = compile_body("forcing", &eq.forcing)?;
+    let (f_body, f_split) = compile_body("forcing", &eq.forcing, true)?;
+    let (f_coeff_fn, f_n) = coeff_fn("forcing_coefficients", &f_split);
     let f_outs = outputs(nu);
-    let kin_body = compile_body("kinematics", &eq.kinematics)?;
+    let (kin_body, _) = compile_body("kinematics", &eq.kinematics, false)?;
     let k_outs = outputs(nq);
+    let coefficients = quote! {
+        /// The parameter-only quantities of [`mass_matrix`] and [`forcing`], computed
+        /// once per parameter set: the `_with` functions then do only the work that
+        /// depends on the state and the inputs.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct Coefficients {
+            mass: [f64; #m_n],
+            forcing: [f64; #f_n],
+        }
+        impl Coefficients {
+            /// The coefficients of the parameters `p`.
+            pub fn new(p: &Params) -> Coefficients {
+                Coefficients { mass: mass_coefficients(p), forcing: forcing_coefficients(p) }
+            }
+        }
+        #f_coeff_fn
+    };
     let forcing_fns = if let Some(att) = &eq.attitude {
         let entries: Vec<Atom> = att.dcm.iter().flatten().cloned().collect();
-        let a_body = compile_body("attitude", &entries)?;
+        let (a_body, _) = compile_body("attitude", &entries, false)?;
         let a = outputs(9);
         let [a0, a1, a2, a3, a4, a5, a6, a7, a8] = [
             &a[0], &a[1], &a[2], &a[3], &a[4], &a[5], &a[6], &a[7], &a[8],
@@ -156,30 +228,50 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
             " The forcing vector `f` with the attitude `{fr}[C]{pa}` given instead of read from `q`: `forcing(q, ..) == forcing_at_attitude(&attitude(q), ..)`. Use it to integrate the attitude as a quaternion."
         );
         quote! {
+            #coefficients
             #[doc = #att_doc]
             pub fn attitude(q: &[f64; NQ]) -> [[f64; 3]; 3] {
                 let _ = q;
                 #a_body
                 [[#a0, #a1, #a2], [#a3, #a4, #a5], [#a6, #a7, #a8]]
             }
-            #[doc = #fa_doc]
-            pub fn forcing_at_attitude(r_c_o: &[[f64; 3]; 3], u: &[f64; NU], inputs: &Inputs, p: &Params) -> [f64; NU] {
-                let _ = (r_c_o, u, inputs, p);
+            fn forcing_k(r_c_o: &[[f64; 3]; 3], u: &[f64; NU], inputs: &Inputs, k: &[f64; #f_n]) -> [f64; NU] {
+                let _ = (r_c_o, u, inputs, k);
                 #f_body
                 [#(#f_outs),*]
+            }
+            #[doc = #fa_doc]
+            pub fn forcing_at_attitude(r_c_o: &[[f64; 3]; 3], u: &[f64; NU], inputs: &Inputs, p: &Params) -> [f64; NU] {
+                forcing_k(r_c_o, u, inputs, &forcing_coefficients(p))
+            }
+            /// [`forcing_at_attitude`] with the parameter-only work done once, in [`Coefficients::new`].
+            pub fn forcing_at_attitude_with(r_c_o: &[[f64; 3]; 3], u: &[f64; NU], inputs: &Inputs, k: &Coefficients) -> [f64; NU] {
+                forcing_k(r_c_o, u, inputs, &k.forcing)
             }
             /// The forcing vector `f` of `M u' = f`.
             pub fn forcing(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, p: &Params) -> [f64; NU] {
                 forcing_at_attitude(&attitude(q), u, inputs, p)
             }
+            /// [`forcing`] with the parameter-only work done once, in [`Coefficients::new`].
+            pub fn forcing_with(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, k: &Coefficients) -> [f64; NU] {
+                forcing_k(&attitude(q), u, inputs, &k.forcing)
+            }
         }
     } else {
         quote! {
-            /// The forcing vector `f` of `M u' = f`.
-            pub fn forcing(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, p: &Params) -> [f64; NU] {
-                let _ = (q, u, inputs, p);
+            #coefficients
+            fn forcing_k(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, k: &[f64; #f_n]) -> [f64; NU] {
+                let _ = (q, u, inputs, k);
                 #f_body
                 [#(#f_outs),*]
+            }
+            /// The forcing vector `f` of `M u' = f`.
+            pub fn forcing(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, p: &Params) -> [f64; NU] {
+                forcing_k(q, u, inputs, &forcing_coefficients(p))
+            }
+            /// [`forcing`] with the parameter-only work done once, in [`Coefficients::new`].
+            pub fn forcing_with(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, k: &Coefficients) -> [f64; NU] {
+                forcing_k(q, u, inputs, &k.forcing)
             }
         }
     };

@@ -7,7 +7,7 @@
 
 use crate::expr::{name_of, symbols_of};
 use crate::names::Names;
-use symbolica::evaluate::{Instruction, Slot};
+use symbolica::evaluate::Instruction;
 use symbolica::prelude::*;
 
 /// Operation counts of an emitted function, counted as the issue counts them:
@@ -148,8 +148,59 @@ pub fn compile(
     })
 }
 
+/// Compile `outputs` with the given named quantities as aliases; every other
+/// symbol is a parameter of the instruction list.
+pub fn compile_aliased(
+    aliases: &[(Symbol, Atom)],
+    outputs: &[Atom],
+    settings: Settings,
+) -> Result<Compiled, OptimizeError> {
+    let named: Vec<Symbol> = aliases.iter().map(|(s, _)| *s).collect();
+    let mut params: Vec<Symbol> = Vec::new();
+    for e in outputs.iter().chain(aliases.iter().map(|(_, d)| d)) {
+        for s in symbols_of(e) {
+            if !named.contains(&s) && s != Symbol::PI && !params.contains(&s) {
+                params.push(s);
+            }
+        }
+    }
+    params.sort_by_key(|s| name_of(*s));
+    let param_atoms: Vec<Atom> = params.iter().map(|s| Atom::var(*s)).collect();
+    let ev = Atom::evaluator_multiple(outputs, &param_atoms)
+        .add_aliases(
+            aliases
+                .iter()
+                .map(|(s, d)| (Atom::var(*s), d.clone()))
+                .collect::<Vec<_>>(),
+        )
+        .map_err(|e| OptimizeError(format!("{e:?}")))?
+        .optimization_settings(
+            OptimizationSettings::default()
+                .horner_iterations(settings.horner_iterations)
+                .cpe_iterations(settings.cpe_iterations)
+                .cores(1),
+        )
+        .build()
+        .map_err(|e| OptimizeError(format!("{e:?}")))?;
+    let ev = ev.map_coeff(&|c| c.re.to_f64());
+    let ex = ev.export_instructions();
+    if !ex.sub_evaluators.is_empty() {
+        return Err(OptimizeError("unexpected sub-evaluators".into()));
+    }
+    Ok(Compiled {
+        params,
+        instructions: ex.instructions,
+        constants: ex.constants,
+        outputs: ex.output_count,
+    })
+}
+
 /// Compile `outputs` (no names in them) over the given parameter symbols.
-fn compile_plain(outputs: &[Atom], params: Vec<Symbol>, settings: Settings) -> Result<Compiled, OptimizeError> {
+fn compile_plain(
+    outputs: &[Atom],
+    params: Vec<Symbol>,
+    settings: Settings,
+) -> Result<Compiled, OptimizeError> {
     let param_atoms: Vec<Atom> = params.iter().map(|s| Atom::var(*s)).collect();
     let ev = Atom::evaluator_multiple(outputs, &param_atoms)
         .optimization_settings(
@@ -184,7 +235,11 @@ pub struct Chunk {
 /// base symbols and the names of earlier levels. This keeps the structure of
 /// Kane's method in the emitted code instead of letting the optimizer see one
 /// flat tree.
-pub fn compile_staged(names: &Names, outputs: &[Atom], settings: Settings) -> Result<Vec<Chunk>, OptimizeError> {
+pub fn compile_staged(
+    names: &Names,
+    outputs: &[Atom],
+    settings: Settings,
+) -> Result<Vec<Chunk>, OptimizeError> {
     let closure = names.closure(outputs);
     let mut level: std::collections::HashMap<Symbol, usize> = std::collections::HashMap::new();
     for &i in &closure {
@@ -216,7 +271,10 @@ pub fn compile_staged(names: &Names, outputs: &[Atom], settings: Settings) -> Re
             .map(|&i| names.list[i].sym)
             .filter(|s| level[s] == l)
             .collect();
-        let defs: Vec<Atom> = binds.iter().map(|s| names.get(*s).expect("name").def.clone()).collect();
+        let defs: Vec<Atom> = binds
+            .iter()
+            .map(|s| names.get(*s).expect("name").def.clone())
+            .collect();
         let compiled = compile_plain(&defs, params_of(&defs), settings)?;
         chunks.push(Chunk { binds, compiled });
     }
@@ -226,48 +284,4 @@ pub fn compile_staged(names: &Names, outputs: &[Atom], settings: Settings) -> Re
         compiled,
     });
     Ok(chunks)
-}
-
-/// Count the operations of `c` as emitted (see [`crate::emit`]).
-pub fn count(c: &Compiled) -> OpCount {
-    let mut n = OpCount::default();
-    let is_const = |s: &Slot, v: f64| matches!(s, Slot::Const(i) if c.constants[*i] == v);
-    for ins in &c.instructions {
-        match ins {
-            Instruction::Add(_, a, _) => n.add += a.len().saturating_sub(1),
-            Instruction::Mul(_, a, _) => {
-                let neg = a.iter().any(|s| is_const(s, -1.0));
-                let others = a.iter().filter(|s| !is_const(s, -1.0)).count();
-                n.mul += others.saturating_sub(1) + usize::from(neg);
-            }
-            Instruction::Pow(_, _, e, _) => {
-                if *e < 0 {
-                    n.div += 1;
-                    n.mul += (e.unsigned_abs() as usize).saturating_sub(1);
-                } else {
-                    n.mul += (*e as usize).saturating_sub(1);
-                }
-            }
-            Instruction::Powf(_, _, e, _) => {
-                n.sqrt += 1;
-                if let Ok(k) = crate::emit::half_integer_power(e, c) {
-                    let whole = (k - 1) / 2;
-                    if whole < 0 {
-                        n.div += 1;
-                    }
-                    n.mul += (whole.unsigned_abs() as usize).saturating_sub(usize::from(whole < 0));
-                }
-            }
-            Instruction::Fun(_, f, _) => {
-                let name = f.0.get_stripped_name();
-                if name.contains("sqrt") {
-                    n.sqrt += 1;
-                } else {
-                    n.trig += 1;
-                }
-            }
-            _ => {}
-        }
-    }
-    n
 }

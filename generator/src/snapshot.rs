@@ -73,8 +73,12 @@ pub fn insta_file(name: &str, body: &str) -> String {
 pub fn cost(e: &Atom) -> usize {
     match e.as_view() {
         AtomView::Num(_) | AtomView::Var(_) => 0,
-        AtomView::Add(a) => a.iter().map(|t| cost(&t.to_owned())).sum::<usize>() + a.get_nargs() - 1,
-        AtomView::Mul(m) => m.iter().map(|t| cost(&t.to_owned())).sum::<usize>() + m.get_nargs() - 1,
+        AtomView::Add(a) => {
+            a.iter().map(|t| cost(&t.to_owned())).sum::<usize>() + a.get_nargs() - 1
+        }
+        AtomView::Mul(m) => {
+            m.iter().map(|t| cost(&t.to_owned())).sum::<usize>() + m.get_nargs() - 1
+        }
         AtomView::Pow(p) => {
             let (b, x) = p.get_base_exp();
             cost(&b.to_owned()) + 1 + cost(&x.to_owned())
@@ -84,15 +88,18 @@ pub fn cost(e: &Atom) -> usize {
 }
 
 /// Per-stage cost of one function's named quantities, as written (before CSE).
-pub fn profile(eq: &Equations, function: &str) -> Vec<(String, usize, usize)> {
+pub fn profile(model: &Model, eq: &Equations, function: &str) -> Vec<(String, usize, usize)> {
     let outs: Vec<Atom> = match function {
         "mass_matrix" => eq.mass_matrix.iter().flatten().cloned().collect(),
         _ => eq.forcing.clone(),
     };
     let mut rows: Vec<(String, usize, usize)> = Vec::new();
-    for i in eq.names.closure(&outs) {
-        let q = &eq.names.list[i];
-        let c = cost(&q.def);
+    let is_param =
+        |s: Symbol| model.params.iter().any(|p| p.name == name_of(s)) || name_of(s) == crate::TINY;
+    let h = crate::hoist::hoist(&eq.names, &outs, &is_param, "k_");
+    for (sym, def) in &h.aliases {
+        let q = eq.names.get(*sym).expect("a name");
+        let c = cost(def);
         match rows.iter_mut().find(|r| r.0 == q.stage) {
             Some(r) => {
                 r.1 += 1;
@@ -101,6 +108,10 @@ pub fn profile(eq: &Equations, function: &str) -> Vec<(String, usize, usize)> {
             None => rows.push((q.stage.clone(), 1, c)),
         }
     }
-    rows.push(("outputs".into(), outs.len(), outs.iter().map(cost).sum()));
+    rows.push((
+        "outputs".into(),
+        h.outputs.len(),
+        h.outputs.iter().map(cost).sum(),
+    ));
     rows
 }

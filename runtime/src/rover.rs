@@ -16,6 +16,18 @@ const _: () = assert!(g::Params::COUNT == NPARAM);
 pub struct Rover {
     /// The generated parameter struct.
     pub params: g::Params,
+    /// The parameter-only parts of `M` and `f`, computed once per parameter set.
+    pub coefficients: g::Coefficients,
+}
+
+impl Rover {
+    /// The model with the parameters `params`.
+    pub fn new(params: g::Params) -> Rover {
+        Rover {
+            params,
+            coefficients: g::Coefficients::new(&params),
+        }
+    }
 }
 
 /// Runtime inputs to the generated struct (same fields).
@@ -54,9 +66,7 @@ impl RoverModel for Rover {
         for (k, name) in g::Params::NAMES.iter().enumerate() {
             v[k] = p[index_of(name)];
         }
-        Rover {
-            params: g::Params::from_partial(&v),
-        }
+        Rover::new(g::Params::from_partial(&v))
     }
 
     fn param_values(&self) -> [f64; NPARAM] {
@@ -70,24 +80,29 @@ impl RoverModel for Rover {
 
     fn mass_matrix(&self, inputs: &InputValues) -> Mat6 {
         // q is unused by MAARCO's M (docs/generated-api.md).
-        let m = g::mass_matrix(&[0.0; 6], &to_generated(inputs), &self.params);
+        let m = g::mass_matrix_with(&[0.0; 6], &to_generated(inputs), &self.coefficients);
         Mat6::from_fn(|i, j| m[i][j])
     }
 
     fn forcing_at_attitude(&self, c: &Mat3, u: &Vec6, inputs: &InputValues) -> Vec6 {
         let rows: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| c[(i, j)]));
         let u: [f64; 6] = (*u).into();
-        Vec6::from(g::forcing_at_attitude(
+        Vec6::from(g::forcing_at_attitude_with(
             &rows,
             &u,
             &to_generated(inputs),
-            &self.params,
+            &self.coefficients,
         ))
     }
 
     fn forcing(&self, q: &Vec6, u: &Vec6, inputs: &InputValues) -> Vec6 {
         let (q, u): ([f64; 6], [f64; 6]) = ((*q).into(), (*u).into());
-        Vec6::from(g::forcing(&q, &u, &to_generated(inputs), &self.params))
+        Vec6::from(g::forcing_with(
+            &q,
+            &u,
+            &to_generated(inputs),
+            &self.coefficients,
+        ))
     }
 
     fn kinematics(&self, q: &Vec6, u: &Vec6) -> Vec6 {

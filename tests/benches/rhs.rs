@@ -127,10 +127,15 @@ fn bench(c: &mut Criterion) {
     let ri = ref_inputs(&inp);
     check_same_equations(&rover, &inp, &rp);
     let r_c_o = g::attitude(&Q);
+    // Parameter-only work done once per parameter set, as the runtime does.
+    let k = g::Coefficients::new(&p);
 
     let mut grp = c.benchmark_group("mass_matrix");
     grp.bench_function("generated", |b| {
         b.iter(|| g::mass_matrix(black_box(&Q), black_box(&gi), black_box(&p)))
+    });
+    grp.bench_function("generated_with_coefficients", |b| {
+        b.iter(|| g::mass_matrix_with(black_box(&Q), black_box(&gi), black_box(&k)))
     });
     grp.bench_function("reference", |b| {
         b.iter(|| reference::mass_matrix(black_box(&rp), black_box(&Q), black_box(&ri)))
@@ -140,6 +145,19 @@ fn bench(c: &mut Criterion) {
     let mut grp = c.benchmark_group("forcing");
     grp.bench_function("generated", |b| {
         b.iter(|| g::forcing(black_box(&Q), black_box(&U), black_box(&gi), black_box(&p)))
+    });
+    grp.bench_function("generated_with_coefficients", |b| {
+        b.iter(|| g::forcing_with(black_box(&Q), black_box(&U), black_box(&gi), black_box(&k)))
+    });
+    grp.bench_function("generated_at_attitude_with_coefficients", |b| {
+        b.iter(|| {
+            g::forcing_at_attitude_with(
+                black_box(&r_c_o),
+                black_box(&U),
+                black_box(&gi),
+                black_box(&k),
+            )
+        })
     });
     grp.bench_function("generated_at_attitude", |b| {
         b.iter(|| {
@@ -173,6 +191,16 @@ fn bench(c: &mut Criterion) {
             (
                 g::mass_matrix(q, i, p),
                 g::forcing(q, u, i, p),
+                g::kinematics(q, u),
+            )
+        })
+    });
+    grp.bench_function("generated_with_coefficients", |b| {
+        b.iter(|| {
+            let (q, u, i, k) = (black_box(&Q), black_box(&U), black_box(&gi), black_box(&k));
+            (
+                g::mass_matrix_with(q, i, k),
+                g::forcing_with(q, u, i, k),
                 g::kinematics(q, u),
             )
         })

@@ -24,8 +24,10 @@ fn main() -> ExitCode {
                 let model = maarco_generator::models::maarco::model();
                 let eq = maarco_generator::kane::derive(&model).expect("derives");
                 for f in ["mass_matrix", "forcing"] {
-                    println!("{f}: stage, names, ops as written (before CSE)");
-                    for (stage, n, c) in maarco_generator::snapshot::profile(&eq, f) {
+                    println!(
+                        "{f}: stage, names, per-call ops as written (after hoisting, before CSE)"
+                    );
+                    for (stage, n, c) in maarco_generator::snapshot::profile(&model, &eq, f) {
                         println!("  {stage:<50} {n:>4} {c:>6}");
                     }
                 }
@@ -103,10 +105,16 @@ fn main() -> ExitCode {
 /// `MAARCO_CPE`, `MAARCO_STAGED=1`); the checked-in files use the defaults.
 fn settings_from_env() -> Settings {
     let mut s = Settings::default();
-    if let Some(h) = std::env::var("MAARCO_HORNER").ok().and_then(|v| v.parse().ok()) {
+    if let Some(h) = std::env::var("MAARCO_HORNER")
+        .ok()
+        .and_then(|v| v.parse().ok())
+    {
         s.horner_iterations = h;
     }
-    if let Some(c) = std::env::var("MAARCO_CPE").ok().and_then(|v| v.parse().ok()) {
+    if let Some(c) = std::env::var("MAARCO_CPE")
+        .ok()
+        .and_then(|v| v.parse().ok())
+    {
         s.cpe_iterations = Some(c);
     }
     if let Ok(v) = std::env::var("MAARCO_STAGED") {

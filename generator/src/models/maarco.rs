@@ -284,14 +284,25 @@ pub fn model() -> Model {
     }
     rigid.push(("R".into(), r_star, m_rov.clone(), v_rov.clone()));
     for (name, cm, mk, vk) in rigid {
-        let (rho, g, a_f, name2, k_o) = (rho.clone(), g.clone(), a_f.clone(), name.clone(), k_o.clone());
-        m.force(&format!("{name}_weight_buoyancy_flow"), cm, r, move |c: &mut dyn ForceContext| {
-            let displaced = c.define(&format!("rhoV_{name2}"), &rho * &vk);
-            let lift = c.define(&format!("lift_{name2}"), (&displaced - &mk) * &g);
-            let a = c.vector_in("aF_R", &a_f, FrameId(0), r);
-            let k = c.express(&k_o, FrameId(0), r);
-            std::array::from_fn(|i| &displaced * &a[i] + &lift * &k[i])
-        });
+        let (rho, g, a_f, name2, k_o) = (
+            rho.clone(),
+            g.clone(),
+            a_f.clone(),
+            name.clone(),
+            k_o.clone(),
+        );
+        m.force(
+            &format!("{name}_weight_buoyancy_flow"),
+            cm,
+            r,
+            move |c: &mut dyn ForceContext| {
+                let displaced = c.define(&format!("rhoV_{name2}"), &rho * &vk);
+                let lift = c.define(&format!("lift_{name2}"), (&displaced - &mk) * &g);
+                let a = c.vector_in("aF_R", &a_f, FrameId(0), r);
+                let k = c.express(&k_o, FrameId(0), r);
+                std::array::from_fn(|i| &displaced * &a[i] + &lift * &k[i])
+            },
+        );
     }
     // Cross-flow drag of links (axis j: normal components i, k) and drives
     // (axis j, k normal to axis i) (27, 28), against the relative velocity (section 9.5, 9.6).

@@ -1,0 +1,142 @@
+//! Parameter hoisting: everything that depends on the parameters only is
+//! computed once per parameter set (the generated `Coefficients`), not once
+//! per call.
+//!
+//! Each definition is written as a sum of (parameter-only coefficient) x
+//! (monomial in state, inputs and other names); the coefficients become
+//! symbols `k_<n>`, defined once and hash-consed. A name whose definition
+//! depends on parameters only moves entirely into the coefficients.
+
+use crate::expr::{sym, symbols_of};
+use crate::names::Names;
+use std::collections::HashMap;
+use symbolica::prelude::*;
+
+/// A function's body after hoisting.
+pub struct Hoisted {
+    /// Named quantities of the per-call part, in order, with rewritten definitions.
+    pub aliases: Vec<(Symbol, Atom)>,
+    /// The outputs, rewritten.
+    pub outputs: Vec<Atom>,
+    /// Coefficient symbols and their parameter-only definitions, in order.
+    pub coefficients: Vec<(Symbol, Atom)>,
+    /// Named quantities the coefficient definitions use (parameter-only).
+    pub coefficient_aliases: Vec<(Symbol, Atom)>,
+}
+
+struct Hoister<'a> {
+    pure: &'a dyn Fn(Symbol) -> bool,
+    prefix: String,
+    coefficients: Vec<(Symbol, Atom)>,
+    by_def: HashMap<String, Symbol>,
+}
+
+impl Hoister<'_> {
+    fn is_pure(&self, e: AtomView<'_>) -> bool {
+        symbols_of(&e.to_owned())
+            .into_iter()
+            .all(|s| (self.pure)(s))
+    }
+
+    fn coefficient(&mut self, c: Atom) -> Atom {
+        if let AtomView::Num(_) = c.as_view() {
+            return c;
+        }
+        let key = c.to_canonical_string();
+        if let Some(s) = self.by_def.get(&key) {
+            return Atom::var(*s);
+        }
+        let s = sym(&format!("{}{}", self.prefix, self.coefficients.len()));
+        self.by_def.insert(key, s);
+        self.coefficients.push((s, c));
+        Atom::var(s)
+    }
+
+    /// `e` as a sum of coefficient x monomial.
+    fn split(&mut self, e: &Atom) -> Atom {
+        let terms: Vec<Atom> = match e.as_view() {
+            AtomView::Add(a) => a.iter().map(|t| t.to_owned()).collect(),
+            _ => vec![e.clone()],
+        };
+        let mut groups: Vec<(String, Atom, Atom)> = Vec::new(); // (key, monomial, coefficient)
+        for t in terms {
+            let (c, m) = match t.as_view() {
+                AtomView::Mul(m) => {
+                    let mut c = Atom::num(1);
+                    let mut rest = Atom::num(1);
+                    for f in m.iter() {
+                        if self.is_pure(f) {
+                            c *= f.to_owned();
+                        } else {
+                            rest *= f.to_owned();
+                        }
+                    }
+                    (c, rest)
+                }
+                v if self.is_pure(v) => (t.clone(), Atom::num(1)),
+                _ => (Atom::num(1), t.clone()),
+            };
+            let key = m.to_canonical_string();
+            match groups.iter_mut().find(|g| g.0 == key) {
+                Some(g) => g.2 = &g.2 + &c,
+                None => groups.push((key, m, c)),
+            }
+        }
+        let mut out = Atom::num(0);
+        for (_, m, c) in groups {
+            let k = self.coefficient(c);
+            out += k * m;
+        }
+        out
+    }
+}
+
+/// Hoist the parameter-only work out of the function `outputs` of `names`.
+/// `is_param` tells the model parameters (and parameter-like constants).
+pub fn hoist(
+    names: &Names,
+    outputs: &[Atom],
+    is_param: &dyn Fn(Symbol) -> bool,
+    prefix: &str,
+) -> Hoisted {
+    let closure = names.closure(outputs);
+    let mut pure_names: Vec<Symbol> = Vec::new();
+    for &i in &closure {
+        let q = &names.list[i];
+        if symbols_of(&q.def)
+            .into_iter()
+            .all(|s| s == Symbol::PI || is_param(s) || pure_names.contains(&s))
+        {
+            pure_names.push(q.sym);
+        }
+    }
+    let pure = |s: Symbol| s == Symbol::PI || is_param(s) || pure_names.contains(&s);
+    let mut h = Hoister {
+        pure: &pure,
+        prefix: prefix.to_string(),
+        coefficients: Vec::new(),
+        by_def: HashMap::new(),
+    };
+    let mut aliases = Vec::new();
+    for &i in &closure {
+        let q = &names.list[i];
+        if pure_names.contains(&q.sym) {
+            continue;
+        }
+        aliases.push((q.sym, h.split(&q.def)));
+    }
+    let outputs: Vec<Atom> = outputs.iter().map(|o| h.split(o)).collect();
+    let coefficients = h.coefficients;
+    let defs: Vec<Atom> = coefficients.iter().map(|(_, d)| d.clone()).collect();
+    let coefficient_aliases = names
+        .closure(&defs)
+        .into_iter()
+        .map(|i| (names.list[i].sym, names.list[i].def.clone()))
+        .collect();
+    Hoisted {
+        aliases,
+        outputs,
+        coefficients,
+        coefficient_aliases,
+    }
+}
