@@ -125,6 +125,7 @@ struct Deriver<'m> {
     /// `w_F/root` in F-components (explicit).
     omega: Vec<V3>,
     dcm_cache: HashMap<(FrameId, FrameId), M3>,
+    chain_cache: HashMap<(FrameId, FrameId), M3>,
     /// Per point: velocity in W (names).
     velocity: HashMap<PointId, V3>,
     /// Per point: position from its root point, W-components (names).
@@ -143,6 +144,49 @@ impl<'m> Deriver<'m> {
         v
     }
 
+    /// `F[C]A` for an ancestor `A` of `F`: `F[C]P P[C]A`, every composed entry
+    /// named, so a chain of n rotations costs n small products rather than
+    /// one product whose expanded form doubles with every rotation.
+    fn chain(&mut self, f: FrameId, a: FrameId) -> M3 {
+        if f == a {
+            return m_identity();
+        }
+        if let Some(m) = self.chain_cache.get(&(f, a)) {
+            return m.clone();
+        }
+        let p = self.model.frames[f.0]
+            .parent
+            .expect("a is an ancestor of f");
+        let up = self.chain(p, a);
+        let m = mul_m(&self.to_parent[f.0].clone(), &up);
+        let name = format!(
+            "C_{}_{}",
+            self.model.frames[f.0].name, self.model.frames[a.0].name
+        );
+        let prev = std::mem::replace(&mut self.names.stage, "frames".into());
+        let mut out: M3 = std::array::from_fn(|_| v_zero());
+        for i in 0..3 {
+            for j in 0..3 {
+                // Short entries stay explicit: trigonometric simplification can
+                // still see through them (e.g. c^2 + s^2 in a mass matrix).
+                let e = self.names.trig.simplify(&m[i][j]);
+                let terms = match e.as_view() {
+                    AtomView::Add(a) => a.get_nargs(),
+                    _ => 1,
+                };
+                out[i][j] = if terms <= 2 {
+                    e
+                } else {
+                    self.names
+                        .define(&format!("{name}_{}{}", i + 1, j + 1), &e, Simplify::Full)
+                };
+            }
+        }
+        self.names.stage = prev;
+        self.chain_cache.insert((f, a), out.clone());
+        out
+    }
+
     /// `to[C]from`, through the lowest common ancestor, simplified.
     fn dcm(&mut self, to: FrameId, from: FrameId) -> M3 {
         if to == from {
@@ -157,16 +201,8 @@ impl<'m> Deriver<'m> {
             .iter()
             .find(|f| up_from.contains(f))
             .expect("one root");
-        // to[C]lca = to[C]p1 p1[C]p2 ... ; from[C]lca likewise.
-        let down = |chain: &[FrameId], me: &Self| -> M3 {
-            let mut m = m_identity();
-            for f in chain.iter().take_while(|f| **f != lca) {
-                m = mul_m(&m, &me.to_parent[f.0]);
-            }
-            m
-        };
-        let to_lca = down(&up_to, self);
-        let from_lca = down(&up_from, self);
+        let to_lca = self.chain(to, lca);
+        let from_lca = self.chain(from, lca);
         let m = mul_m(&to_lca, &transpose(&from_lca));
         let m = map_m(&m, |e| self.names.trig.simplify(e));
         self.dcm_cache.insert((to, from), m.clone());
@@ -485,6 +521,7 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         to_parent,
         omega,
         dcm_cache: HashMap::new(),
+        chain_cache: HashMap::new(),
         velocity: HashMap::new(),
         position: HashMap::new(),
         w: model.working_frame,
