@@ -2,13 +2,13 @@
 //! MAARCO amphibious rover, underwater dynamics (Kane's method, MODEL.md).
 //!
 //! Operation counts (each binary `+ - * /` one operation, each call one):
-//! - `mass_matrix`: 333 ops (159 add/sub, 170 mul, 0 div, 0 sqrt, 4 trig)
-//! - `mass_matrix coefficients`: 175 ops (53 add/sub, 122 mul, 0 div, 0 sqrt, 0 trig)
-//! - `forcing`: 935 ops (432 add/sub, 486 mul, 6 div, 7 sqrt, 4 trig)
-//! - `forcing coefficients`: 209 ops (45 add/sub, 164 mul, 0 div, 0 sqrt, 0 trig)
+//! - `mass_matrix`, per call (`mass_matrix_with`; `mass_matrix` from `Params` adds the line below): 333 ops (159 add/sub, 170 mul, 0 div, 0 sqrt, 4 trig)
+//! - `mass_matrix`, once per parameter set (in `Coefficients::new`): 175 ops (53 add/sub, 122 mul, 0 div, 0 sqrt, 0 trig)
+//! - `forcing`, per call (`forcing_with`; `forcing` from `Params` adds the line below): 935 ops (432 add/sub, 486 mul, 6 div, 7 sqrt, 4 trig)
+//! - `forcing`, once per parameter set (in `Coefficients::new`): 209 ops (45 add/sub, 164 mul, 0 div, 0 sqrt, 0 trig)
 //! - `kinematics`: 48 ops (13 add/sub, 28 mul, 1 div, 0 sqrt, 6 trig)
 //! - `attitude`: 25 ops (4 add/sub, 15 mul, 0 div, 0 sqrt, 6 trig)
-//! - `mass_matrix` and `forcing` together: 1268
+//! - `mass_matrix` and `forcing` together, per call: 1268
 
 #![allow(non_snake_case, clippy::all, clippy::pedantic, unused_parens)]
 #[allow(unused_imports)]

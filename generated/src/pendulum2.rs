@@ -2,12 +2,12 @@
 //! Planar 2-link pendulum of uniform rods on relative hinges (test and benchmark model).
 //!
 //! Operation counts (each binary `+ - * /` one operation, each call one):
-//! - `mass_matrix`: 39 ops (14 add/sub, 21 mul, 0 div, 0 sqrt, 4 trig)
-//! - `mass_matrix coefficients`: 11 ops (1 add/sub, 10 mul, 0 div, 0 sqrt, 0 trig)
-//! - `forcing`: 76 ops (26 add/sub, 46 mul, 0 div, 0 sqrt, 4 trig)
-//! - `forcing coefficients`: 13 ops (0 add/sub, 13 mul, 0 div, 0 sqrt, 0 trig)
+//! - `mass_matrix`, per call (`mass_matrix_with`; `mass_matrix` from `Params` adds the line below): 39 ops (14 add/sub, 21 mul, 0 div, 0 sqrt, 4 trig)
+//! - `mass_matrix`, once per parameter set (in `Coefficients::new`): 11 ops (1 add/sub, 10 mul, 0 div, 0 sqrt, 0 trig)
+//! - `forcing`, per call (`forcing_with`; `forcing` from `Params` adds the line below): 76 ops (26 add/sub, 46 mul, 0 div, 0 sqrt, 4 trig)
+//! - `forcing`, once per parameter set (in `Coefficients::new`): 13 ops (0 add/sub, 13 mul, 0 div, 0 sqrt, 0 trig)
 //! - `kinematics`: 0 ops (0 add/sub, 0 mul, 0 div, 0 sqrt, 0 trig)
-//! - `mass_matrix` and `forcing` together: 115
+//! - `mass_matrix` and `forcing` together, per call: 115
 
 #![allow(non_snake_case, clippy::all, clippy::pedantic, unused_parens)]
 #[allow(unused_imports)]

@@ -295,10 +295,18 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
         model.doc
     );
     for (n, c) in &ops {
-        header.push_str(&format!("//! - `{n}`: {c}\n"));
+        match n.strip_suffix(" coefficients") {
+            Some(f) => header.push_str(&format!(
+                "//! - `{f}`, once per parameter set (in `Coefficients::new`): {c}\n"
+            )),
+            None if n == "mass_matrix" || n == "forcing" => header.push_str(&format!(
+                "//! - `{n}`, per call (`{n}_with`; `{n}` from `Params` adds the line below): {c}\n"
+            )),
+            None => header.push_str(&format!("//! - `{n}`: {c}\n")),
+        }
     }
     header.push_str(&format!(
-        "//! - `mass_matrix` and `forcing` together: {}\n",
+        "//! - `mass_matrix` and `forcing` together, per call: {}\n",
         total_mf.total()
     ));
     let coords = model.coordinates.join(", ");

@@ -200,7 +200,9 @@ const LIB_RS: &str = r#"//! {HEADER}.
 //! without it, the portable implementations of [`math`].
 //!
 //! Each model module has `Params`, `Inputs`, `mass_matrix`, `forcing` and
-//! `kinematics`: solve `M u' = f`, integrate `q' = W(q) u`.
+//! `kinematics`: solve `M u' = f`, integrate `q' = W(q) u`. `Coefficients`
+//! holds the parameter-only work, done once per parameter set; the `_with`
+//! functions take it and do only the per-call part.
 #![no_std]
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]

@@ -309,8 +309,14 @@ mod tests {
     #[test]
     fn quaternion_and_euler_agree_for_toy() {
         let m = ToyRover::from_partial(&[None; NPARAM]);
+        // Explicit tolerances: the 1e-8 bound below is for these, not for the defaults.
         let cfg = SimConfig {
             duration: 10.0,
+            options: Options {
+                rtol: 1e-9,
+                atol: 1e-12,
+                ..Options::default()
+            },
             ..SimConfig::default()
         };
         let a = simulate(&m, &yaw_inputs(), &cfg, &mut |_| {});

@@ -381,7 +381,12 @@ mod tests {
             }
         }
         let mut st = Stats::default();
-        let o = Options::default();
+        // Explicit tolerances: the bound below is for these, not for whatever the default is.
+        let o = Options {
+            rtol: 1e-9,
+            atol: 1e-12,
+            ..Options::default()
+        };
         let y = integrate(
             &mut Decay,
             0.0,

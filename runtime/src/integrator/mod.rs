@@ -16,8 +16,13 @@ pub trait OdeSystem<const N: usize> {
     }
 }
 
-/// Integrator settings. Defaults: `rtol = 1e-9`, `atol = 1e-12`, `max_steps = 1_000_000`,
+/// Integrator settings. Defaults: `rtol = 1e-8`, `atol = 1e-10`, `max_steps = 1_000_000`,
 /// no step-size limit, automatic initial step.
+///
+/// The default tolerances are the loosest that keep all six paper cases' positions within
+/// 1e-7 of a run at rtol 1e-12 / atol 1e-14 (worst measured: 4e-8, yaw_thrust), a factor 10
+/// inside the 1e-6 requirement; `runtime/examples/tolerance_ladder.rs` measures it
+/// (BENCHMARKS.md, "Default tolerances").
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Options {
     /// Relative tolerance (per component, Hairer's error norm).
@@ -35,8 +40,8 @@ pub struct Options {
 impl Default for Options {
     fn default() -> Self {
         Options {
-            rtol: 1e-9,
-            atol: 1e-12,
+            rtol: 1e-8,
+            atol: 1e-10,
             max_steps: 1_000_000,
             h_max: f64::INFINITY,
             h_init: None,
