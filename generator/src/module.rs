@@ -127,6 +127,13 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
             let (s, n) = body_with(&ch.compiled, &src, &bound)?;
             stmts.extend(s);
             total = total.plus(&n);
+            // Base symbols are bound once, by the first chunk that reads them.
+            for p in &ch.compiled.params {
+                let pn = name_of(*p);
+                if !bound.contains(&pn) {
+                    bound.push(pn);
+                }
+            }
             for (k, b) in ch.binds.iter().enumerate() {
                 let id = ident(&name_of(*b));
                 let o = ident(&format!("o{k}"));

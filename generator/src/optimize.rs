@@ -103,49 +103,12 @@ pub fn compile(
     outputs: &[Atom],
     settings: Settings,
 ) -> Result<Compiled, OptimizeError> {
-    let closure = names.closure(outputs);
-    let mut params: Vec<Symbol> = Vec::new();
-    let mut note = |e: &Atom| {
-        for s in symbols_of(e) {
-            if names.get(s).is_none() && s != Symbol::PI && !params.contains(&s) {
-                params.push(s);
-            }
-        }
-    };
-    for o in outputs {
-        note(o);
-    }
-    for &i in &closure {
-        note(&names.list[i].def);
-    }
-    params.sort_by_key(|s| name_of(*s));
-    let aliases: Vec<(Atom, Atom)> = closure
-        .iter()
-        .map(|&i| (Atom::var(names.list[i].sym), names.list[i].def.clone()))
+    let aliases: Vec<(Symbol, Atom)> = names
+        .closure(outputs)
+        .into_iter()
+        .map(|i| (names.list[i].sym, names.list[i].def.clone()))
         .collect();
-    let param_atoms: Vec<Atom> = params.iter().map(|s| Atom::var(*s)).collect();
-    let ev = Atom::evaluator_multiple(outputs, &param_atoms)
-        .add_aliases(aliases)
-        .map_err(|e| OptimizeError(format!("{e:?}")))?
-        .optimization_settings(
-            OptimizationSettings::default()
-                .horner_iterations(settings.horner_iterations)
-                .cpe_iterations(settings.cpe_iterations)
-                .cores(1),
-        )
-        .build()
-        .map_err(|e| OptimizeError(format!("{e:?}")))?;
-    let ev = ev.map_coeff(&|c| c.re.to_f64());
-    let ex = ev.export_instructions();
-    if !ex.sub_evaluators.is_empty() {
-        return Err(OptimizeError("unexpected sub-evaluators".into()));
-    }
-    Ok(Compiled {
-        params,
-        instructions: ex.instructions,
-        constants: ex.constants,
-        outputs: ex.output_count,
-    })
+    compile_aliased(&aliases, outputs, settings)
 }
 
 /// Compile `outputs` with the given named quantities as aliases; every other
@@ -195,32 +158,6 @@ pub fn compile_aliased(
     })
 }
 
-/// Compile `outputs` (no names in them) over the given parameter symbols.
-fn compile_plain(
-    outputs: &[Atom],
-    params: Vec<Symbol>,
-    settings: Settings,
-) -> Result<Compiled, OptimizeError> {
-    let param_atoms: Vec<Atom> = params.iter().map(|s| Atom::var(*s)).collect();
-    let ev = Atom::evaluator_multiple(outputs, &param_atoms)
-        .optimization_settings(
-            OptimizationSettings::default()
-                .horner_iterations(settings.horner_iterations)
-                .cpe_iterations(settings.cpe_iterations)
-                .cores(1),
-        )
-        .build()
-        .map_err(|e| OptimizeError(format!("{e:?}")))?;
-    let ev = ev.map_coeff(&|c| c.re.to_f64());
-    let ex = ev.export_instructions();
-    Ok(Compiled {
-        params,
-        instructions: ex.instructions,
-        constants: ex.constants,
-        outputs: ex.output_count,
-    })
-}
-
 /// One chunk of a staged function: the names it binds (empty for the final
 /// chunk, whose outputs are the function's) and its instructions.
 pub struct Chunk {
@@ -252,18 +189,6 @@ pub fn compile_staged(
         level.insert(q.sym, l);
     }
     let max = level.values().copied().max().unwrap_or(0);
-    let params_of = |exprs: &[Atom]| -> Vec<Symbol> {
-        let mut v: Vec<Symbol> = Vec::new();
-        for e in exprs {
-            for s in symbols_of(e) {
-                if s != Symbol::PI && !v.contains(&s) {
-                    v.push(s);
-                }
-            }
-        }
-        v.sort_by_key(|s| name_of(*s));
-        v
-    };
     let mut chunks = Vec::new();
     for l in 1..=max {
         let binds: Vec<Symbol> = closure
@@ -275,10 +200,10 @@ pub fn compile_staged(
             .iter()
             .map(|s| names.get(*s).expect("name").def.clone())
             .collect();
-        let compiled = compile_plain(&defs, params_of(&defs), settings)?;
+        let compiled = compile_aliased(&[], &defs, settings)?;
         chunks.push(Chunk { binds, compiled });
     }
-    let compiled = compile_plain(outputs, params_of(outputs), settings)?;
+    let compiled = compile_aliased(&[], outputs, settings)?;
     chunks.push(Chunk {
         binds: Vec::new(),
         compiled,
