@@ -369,12 +369,15 @@ fn relative_velocity(
     frame: FrameId,
     v_f: &V3,
 ) -> V3 {
-    let v = c.velocity(cm, frame);
+    // Subtract in the chassis frame, then rotate once into the body frame.
     let r = FrameId(1);
+    let v = c.velocity(cm, r);
     let flow_r = c.vector_in("vF_R", v_f, FrameId(0), r);
-    let flow = c.express(&flow_r, r, frame);
+    let dv_r: V3 = std::array::from_fn(|i| &v[i] - &flow_r[i]);
+    let dv_r = c.vector_in(&format!("dv_R_{body}"), &dv_r, r, r);
+    let dv = c.express(&dv_r, r, frame);
     let axes = ["x", "y", "z"];
-    std::array::from_fn(|i| c.define(&format!("dv_{body}_{}", axes[i]), &v[i] - &flow[i]))
+    std::array::from_fn(|i| c.define(&format!("dv_{body}_{}", axes[i]), dv[i].clone()))
 }
 
 /// Cross-flow drag of a cylinder: `-1/2 rho CD sin^2(sigma) S |dv_perp| dv_perp`,
