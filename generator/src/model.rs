@@ -151,6 +151,10 @@ pub struct Body {
     pub frame: FrameId,
     /// Centre of mass.
     pub cm: PointId,
+    /// Mass (what gravity acts on).
+    pub mass: Atom,
+    /// Displaced volume (what buoyancy and the flow acceleration act on).
+    pub volume: Atom,
     /// Translational (added-)mass dyadic in the body frame, `Mt` of MODEL.md section 6.
     pub translational_mass: M3,
     /// Central inertia dyadic in the body frame.
@@ -371,21 +375,8 @@ impl Model {
     }
 
     /// Add a rigid body.
-    pub fn body(
-        &mut self,
-        name: &str,
-        frame: FrameId,
-        cm: PointId,
-        translational_mass: M3,
-        inertia: M3,
-    ) {
-        self.bodies.push(Body {
-            name: name.to_string(),
-            frame,
-            cm,
-            translational_mass,
-            inertia,
-        });
+    pub fn add_body(&mut self, body: Body) {
+        self.bodies.push(body);
     }
 
     /// Add a particle.

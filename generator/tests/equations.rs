@@ -7,7 +7,7 @@
 
 use maarco_generator::expr::{frac, int, sym, var};
 use maarco_generator::kane::{cos_of, derive, sin_of};
-use maarco_generator::model::{Model, angle, rx};
+use maarco_generator::model::{Body, Model, angle, rx};
 use maarco_generator::names::{Names, Simplify};
 use maarco_generator::optimize::Settings;
 use maarco_generator::regenerate::{build, one_model, shipped_models};
@@ -69,13 +69,15 @@ fn one_body_model(extra: Atom) -> Model {
     let f = m.frame("B", m.root(), vec![rx(angle("q1"))]);
     let o = m.fixed_point("o");
     let cm = m.point("cm", o, f, [int(0), frac(1, 2), int(0)]);
-    m.body(
-        "B",
-        f,
+    m.add_body(Body {
+        name: "B".into(),
+        frame: f,
         cm,
-        diag([mass.clone(), mass.clone(), mass]),
-        diag([int(1), int(1), int(1)]),
-    );
+        mass: mass.clone(),
+        volume: int(0),
+        translational_mass: diag([mass.clone(), mass.clone(), mass]),
+        inertia: diag([int(1), int(1), int(1)]),
+    });
     m.constant_force("push", cm, f, [int(0), int(0), extra]);
     m
 }
@@ -96,13 +98,15 @@ fn missing_input_derivative_is_reported() {
     let f = m.frame("B", m.root(), vec![rx(angle("theta"))]);
     let o = m.moving_point("o", m.root(), [u[0].clone(), int(0), int(0)]);
     let cm = m.point("cm", o, f, [int(0), int(1), int(0)]);
-    m.body(
-        "B",
-        f,
+    m.add_body(Body {
+        name: "B".into(),
+        frame: f,
         cm,
-        diag([int(1), int(1), int(1)]),
-        diag([int(1), int(1), int(1)]),
-    );
+        mass: int(1),
+        volume: int(0),
+        translational_mass: diag([int(1), int(1), int(1)]),
+        inertia: diag([int(1), int(1), int(1)]),
+    });
     let err = derive(&m).err().expect("needs theta's rate");
     assert!(err.0.contains("theta"), "{}", err.0);
     let _ = (sin_of("x"), cos_of("x"));

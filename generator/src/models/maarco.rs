@@ -6,7 +6,7 @@ use crate::TINY;
 use crate::expr::{frac, int, var, zero};
 use crate::kane::{cos_of, dcm_of, sin_of};
 use crate::model::{
-    ForceContext, FrameId, Model, PointId, angle, half, pi, quarter_turns, rx, ry, rz,
+    Body, ForceContext, FrameId, Model, PointId, angle, half, pi, quarter_turns, rx, ry, rz,
 };
 use crate::vector::{V3, diag, mul_tv, scale};
 use symbolica::prelude::*;
@@ -244,45 +244,51 @@ pub fn model() -> Model {
     for &(k, f, cm) in &links {
         let mk = added(k);
         let i_t = &mk * &l[k].pow(int(2)) * frac(1, 12);
-        m.body(
-            &format!("L{}", k + 1),
-            f,
+        m.add_body(Body {
+            name: format!("L{}", k + 1),
+            frame: f,
             cm,
-            diag([mk.clone(), mass[k].clone(), mk.clone()]),
-            diag([i_t.clone(), zero(), i_t]),
-        );
+            mass: mass[k].clone(),
+            volume: volume(k),
+            translational_mass: diag([mk.clone(), mass[k].clone(), mk.clone()]), // (45)
+            inertia: diag([i_t.clone(), zero(), i_t]),
+        });
     }
     for &(k, f, cm) in &drives {
         let mk = added(k);
         let i_t = &mk * &l[k].pow(int(2)) * frac(1, 12);
-        m.body(
-            &format!("L{}", k + 1),
-            f,
+        m.add_body(Body {
+            name: format!("L{}", k + 1),
+            frame: f,
             cm,
-            diag([mass[k].clone(), mk.clone(), mk]),
-            diag([zero(), i_t.clone(), i_t]),
-        );
+            mass: mass[k].clone(),
+            volume: volume(k),
+            translational_mass: diag([mass[k].clone(), mk.clone(), mk]), // (46)
+            inertia: diag([zero(), i_t.clone(), i_t]),
+        });
     }
     let added_rov = |c: &Atom| &m_rov + &rho * &v_rov * c; // (48)
     let i_yz = (&m_rov + &rho * &v_rov * &c_i) * (a.pow(int(2)) + b.pow(int(2))) * frac(1, 5); // (50)
-    m.body(
-        "R",
-        r,
-        r_star,
-        diag([added_rov(&cm_x), added_rov(&cm_y), added_rov(&cm_z)]),
-        diag([&m_rov * frac(2, 5) * a.pow(int(2)), i_yz.clone(), i_yz]),
-    );
+    m.add_body(Body {
+        name: "R".into(),
+        frame: r,
+        cm: r_star,
+        mass: m_rov.clone(),
+        volume: v_rov.clone(),
+        translational_mass: diag([added_rov(&cm_x), added_rov(&cm_y), added_rov(&cm_z)]),
+        inertia: diag([&m_rov * frac(2, 5) * a.pow(int(2)), i_yz.clone(), i_yz]),
+    });
     m.particle("px", p_x, m_px.clone()); // (30-33)
     m.particle("py", p_y, m_py.clone());
 
     // ---- Forces (section 7). ----
     let k_o: V3 = [zero(), zero(), int(1)];
     // Gravity, buoyancy (24, 25, 35, 36) and flow acceleration (29, 42) of each rigid body.
-    let mut rigid: Vec<(String, PointId, Atom, Atom)> = Vec::new();
-    for &(k, _, cm) in links.iter().chain(drives.iter()) {
-        rigid.push((format!("L{}", k + 1), cm, mass[k].clone(), volume(k)));
-    }
-    rigid.push(("R".into(), r_star, m_rov.clone(), v_rov.clone()));
+    let rigid: Vec<(String, PointId, Atom, Atom)> = m
+        .bodies
+        .iter()
+        .map(|b| (b.name.clone(), b.cm, b.mass.clone(), b.volume.clone()))
+        .collect();
     for (name, cm, mk, vk) in rigid {
         let (rho, g, a_f, name2, k_o) = (
             rho.clone(),

@@ -3,7 +3,7 @@
 //! benchmark family for generator scaling.
 
 use crate::expr::{frac, int, var, zero};
-use crate::model::{Model, angle, half, rz};
+use crate::model::{Body, Model, angle, half, rz};
 use crate::vector::diag;
 use symbolica::prelude::*;
 
@@ -44,13 +44,15 @@ pub fn model(n: usize) -> Model {
             [zero(), -half(&lengths[k]), zero()],
         );
         let i_z = &masses[k] * lengths[k].pow(int(2)) * frac(1, 12);
-        m.body(
-            &format!("rod{}", k + 1),
+        m.add_body(Body {
+            name: format!("rod{}", k + 1),
             frame,
             cm,
-            diag([masses[k].clone(), masses[k].clone(), masses[k].clone()]),
-            diag([zero(), zero(), i_z]),
-        );
+            mass: masses[k].clone(),
+            volume: zero(),
+            translational_mass: diag([masses[k].clone(), masses[k].clone(), masses[k].clone()]),
+            inertia: diag([zero(), zero(), i_z]),
+        });
         m.constant_force(
             &format!("rod{}_weight", k + 1),
             cm,
