@@ -136,4 +136,26 @@ fn output_is_deterministic() {
     }
     let model = maarco_generator::models::pendulum::model(3);
     assert!(one_model(&model, Settings::default()).is_ok());
+    never_overwrites_a_file_it_did_not_write(&a);
+}
+
+fn never_overwrites_a_file_it_did_not_write(out: &maarco_generator::regenerate::Output) {
+    let root = std::env::temp_dir().join(format!("maarco-regen-{}", std::process::id()));
+    let user_file = root.join("generated/src/maarco.rs");
+    std::fs::create_dir_all(user_file.parent().unwrap()).unwrap();
+    std::fs::write(&user_file, "// my own notes\n").unwrap();
+    let err = maarco_generator::regenerate::write(&root, out).expect_err("must refuse");
+    assert!(
+        err.contains("generated/src/maarco.rs") && err.contains("not overwriting"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(&user_file).unwrap(),
+        "// my own notes\n"
+    );
+    // With no such file in the way, it writes everything and is then up to date.
+    std::fs::remove_file(&user_file).unwrap();
+    maarco_generator::regenerate::write(&root, out).expect("writes");
+    assert!(maarco_generator::regenerate::stale(&root, out).is_empty());
+    std::fs::remove_dir_all(&root).unwrap();
 }
