@@ -4,12 +4,15 @@
 //!
 //! The pipeline, one module each:
 //! [`model`] (description) → [`kane`] (derivation, through [`names`] and
-//! [`simplify`]) → [`optimize`] (Symbolica's evaluator) → [`emit`], [`module`]
+//! [`simplify`]) → [`hoist`] (parameter-only work out of the per-call part) →
+//! [`optimize`] (Symbolica's evaluator) → [`emit`], [`module`]
 //! (Rust) → [`regenerate`] (files, `--check`). [`snapshot`] prints the
 //! equations for review.
 //!
 //! All Symbolica work must run in one thread of one process (licence
 //! restriction without a key).
+
+#![warn(missing_docs)]
 
 pub mod emit;
 pub mod expr;
