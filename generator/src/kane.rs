@@ -370,6 +370,9 @@ impl ForceContext for Ctx<'_, '_> {
         let e = self.0.express_via_w(v, from, to);
         self.0.define_v(name, &e, Simplify::Full)
     }
+    fn simplify(&mut self, e: &Atom) -> Atom {
+        self.0.names.trig.simplify(e)
+    }
     fn define(&mut self, name: &str, value: Atom) -> Atom {
         self.0.names.define(name, &value, Simplify::AsWritten)
     }

@@ -181,6 +181,9 @@ pub trait ForceContext {
     /// Like [`ForceContext::express`], naming the components `name_x`, `name_y`,
     /// `name_z` so that every force using them computes them once.
     fn vector_in(&mut self, name: &str, v: &V3, from: FrameId, to: FrameId) -> V3;
+    /// `e` expanded and reduced by `s^2 + c^2 = 1` (force laws are kept as
+    /// written otherwise).
+    fn simplify(&mut self, e: &Atom) -> Atom;
     /// A named intermediate quantity of the emitted code: returns its symbol.
     fn define(&mut self, name: &str, value: Atom) -> Atom;
 }

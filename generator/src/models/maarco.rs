@@ -344,7 +344,7 @@ pub fn model() -> Model {
     {
         let (rho, ca0, cdn, a, b, v_f) = (rho.clone(), ca0, cdn, a.clone(), b.clone(), v_f.clone());
         m.force("R_drag", r_star, r, move |c: &mut dyn ForceContext| {
-            let dv = relative_velocity(c, "R", r_star, r, &v_f);
+            let (dv, _) = relative_velocity(c, "R", r_star, r, &v_f);
             let speed2 = c.define("dv2_R", &dv[0] * &dv[0] + &dv[1] * &dv[1] + &dv[2] * &dv[2]);
             let k = c.define("drag_R", frac(-1, 2) * &rho * speed2.pow(frac(1, 2)));
             let s_r = pi() * a.pow(int(2));
@@ -367,14 +367,15 @@ pub fn model() -> Model {
     m
 }
 
-/// `dv = v_cm - vF`, components in `frame`, named `dv_<body>`.
+/// `dv = v_cm - vF`: components in the chassis frame (named `dv_R_<body>`),
+/// and in `frame` as expressions of those.
 fn relative_velocity(
     c: &mut dyn ForceContext,
     body: &str,
     cm: PointId,
     frame: FrameId,
     v_f: &V3,
-) -> V3 {
+) -> (V3, V3) {
     // Subtract in the chassis frame, then rotate once into the body frame.
     let r = FrameId(1);
     let v = c.velocity(cm, r);
@@ -382,8 +383,7 @@ fn relative_velocity(
     let dv_r: V3 = std::array::from_fn(|i| &v[i] - &flow_r[i]);
     let dv_r = c.vector_in(&format!("dv_R_{body}"), &dv_r, r, r);
     let dv = c.express(&dv_r, r, frame);
-    let axes = ["x", "y", "z"];
-    std::array::from_fn(|i| c.define(&format!("dv_{body}_{}", axes[i]), dv[i].clone()))
+    (dv_r, dv)
 }
 
 /// Cross-flow drag of a cylinder: `-1/2 rho CD sin^2(sigma) S |dv_perp| dv_perp`,
@@ -407,15 +407,33 @@ fn cylinder_drag(
         cm,
         frame,
         move |c: &mut dyn ForceContext| {
-            let dv = relative_velocity(c, &body_name, cm, frame, &v_f);
-            let perp2 = c.define(
-                &format!("perp2_{body_name}"),
-                &dv[normal[0]] * &dv[normal[0]] + &dv[normal[1]] * &dv[normal[1]],
-            );
-            let speed2 = c.define(
-                &format!("dv2_{body_name}"),
-                &perp2 + &dv[axial] * &dv[axial],
-            );
+            let (dv_r, dv) = relative_velocity(c, &body_name, cm, frame, &v_f);
+            let sq = |v: &V3, i: usize| &v[i] * &v[i];
+            // A drive's normal plane is the chassis's j-k plane whatever the arm
+            // angle (its axis stays along i_R): then |dv_perp| needs no rotation.
+            let perp2_body = c.simplify(&(sq(&dv, normal[0]) + sq(&dv, normal[1])));
+            let plane_fixed =
+                perp2_body == c.simplify(&(sq(&dv_r, normal[0]) + sq(&dv_r, normal[1])));
+            let axes = ["x", "y", "z"];
+            let dv: V3 = if plane_fixed {
+                dv
+            } else {
+                std::array::from_fn(|i| {
+                    c.define(&format!("dv_{body_name}_{}", axes[i]), dv[i].clone())
+                })
+            };
+            let (perp2, speed2) = if plane_fixed {
+                let perp2 = c.define(&format!("perp2_{body_name}"), perp2_body);
+                let speed2 = c.define(&format!("dv2_{body_name}"), &perp2 + sq(&dv_r, axial));
+                (perp2, speed2)
+            } else {
+                let perp2 = c.define(
+                    &format!("perp2_{body_name}"),
+                    sq(&dv, normal[0]) + sq(&dv, normal[1]),
+                );
+                let speed2 = c.define(&format!("dv2_{body_name}"), &perp2 + sq(&dv, axial));
+                (perp2, speed2)
+            };
             // sin^2(sigma) |dv_perp| = perp2^(3/2) / |dv|^2; `tiny` keeps 0/0 out at rest.
             let k = c.define(
                 &format!("drag_{body_name}"),
