@@ -536,7 +536,9 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
     struct BodyTerms {
         cm: PointId,
         partial_v: Vec<V3>,
+        partial_w: Vec<V3>,
         mt: M3,
+        inertia: M3,
         accel: V3,
     }
     // Bodies that turn together (same angular velocity, e.g. the three bodies
@@ -563,10 +565,13 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         d.names.stage = "accelerations (u' = 0)".into();
         let a = d.rate_in_root(&v);
         let accel = d.define_v(&format!("a_{}", b.name), &a, Simplify::Full);
+        let partial_w = d.partials(&w_b, &format!("wr_{}", b.name));
         bodies.push(BodyTerms {
             cm: b.cm,
             partial_v,
+            partial_w,
             mt,
+            inertia: inertia.clone(),
             accel,
         });
         match spins.iter_mut().find(|s| s.w == w_b) {
@@ -682,15 +687,25 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         }
         forcing.push(d.names.trig.simplify(&fr));
     }
+    // M: bodies that are rigid in a frame turning with the working frame
+    // contribute T^T S T, with S their 6x6 spatial inertia in that frame
+    // (parameters only: it moves to the coefficients) and T the rotation;
+    // the rest (and particles) by partial velocities.
+    let composite = composite_groups(&mut d, model);
     let mut mass_matrix = vec![vec![zero(); n]; n];
+    let in_group = |name: &str| composite.iter().any(|g| g.bodies.iter().any(|b| b == name));
     for r in 0..n {
         for s in r..n {
             let mut m = zero();
-            for b in &bodies {
+            for (b, mb) in bodies.iter().zip(&model.bodies) {
+                if in_group(&mb.name) {
+                    continue;
+                }
                 m += dot(&b.partial_v[r], &mul_v(&b.mt, &b.partial_v[s]));
+                m += dot(&b.partial_w[r], &mul_v(&b.inertia, &b.partial_w[s]));
             }
-            for sp in &spins {
-                m += dot(&sp.partial_w[r], &mul_v(&sp.inertia, &sp.partial_w[s]));
+            for g in &composite {
+                m += g.m[r][s].clone();
             }
             for (_, pv, mass) in &particles {
                 m += mass * &dot(&pv[r], &pv[s]);
@@ -822,4 +837,188 @@ pub fn dcm_of(rotations: &[crate::model::Rotation]) -> M3 {
         let (c, s) = angle_cs(&r.angle);
         mul_m(&m, &elementary(r.axis, &c, &s))
     })
+}
+
+/// A group of bodies rigid in one frame `F` whose mass-matrix contribution is
+/// `G^T T^T S T G`: `S` the group's spatial inertia about the working-frame
+/// origin in `F` axes, `T = diag(C, C)` with `C = F[C]W`, `G` the partials of
+/// the root point's velocity and of the working frame's angular velocity.
+struct Composite {
+    bodies: Vec<String>,
+    m: Vec<Vec<Atom>>,
+}
+
+/// Find the composite groups: bodies with the same `F[C]W` whose centre, seen
+/// from the root point in `F` axes, depends on parameters only, and whose
+/// partial velocities are exactly `v0_r + w_r x r` (checked symbolically).
+#[allow(clippy::needless_range_loop)] // (i, j, k) are matrix indices
+fn composite_groups(d: &mut Deriver<'_>, model: &Model) -> Vec<Composite> {
+    let w = d.w;
+    let n = model.speeds.len();
+    let speeds: Vec<Symbol> = model.speeds.iter().map(|s| sym(s)).collect();
+    let params: Vec<String> = model.params.iter().map(|p| p.name.clone()).collect();
+    let pure = |e: &Atom| {
+        symbols_of(e)
+            .iter()
+            .all(|s| *s == Symbol::PI || params.contains(&name_of(*s)))
+    };
+    let w_w = d.omega[w.0].clone();
+    // (C, root, list of (body name, r in F, D, I in F))
+    type Member = (String, V3, M3, M3);
+    let mut groups: Vec<(M3, PointId, Vec<Member>)> = Vec::new();
+    for b in &model.bodies {
+        let root = d.root_point(b.cm);
+        let c = d.dcm(b.frame, w);
+        let r_w = d.position(b.cm);
+        let r_w_flat = map_v(&r_w, |e| d.names.trig.simplify(&d.names.flatten(e)));
+        let r_f = map_v(&mul_v(&c, &r_w_flat), |e| d.names.trig.simplify(e));
+        if !r_f.iter().all(&pure) {
+            continue;
+        }
+        // The partials must be those of a point rigid in F: v0_r + w_r x r.
+        let v = d.velocity(b.cm);
+        let v_root = d.velocity(root);
+        let w_b = d.express(&d.omega[b.frame.0].clone(), b.frame, w);
+        let mut rigid = true;
+        for &u in &speeds {
+            let dv = map_v(&v, |e| d.names.d(e, u));
+            let v0 = map_v(&v_root, |e| d.names.d(e, u));
+            let wr = map_v(&w_w, |e| d.names.d(e, u));
+            let wb = map_v(&w_b, |e| d.names.d(e, u));
+            let expect = add(&v0, &cross(&wr, &r_w));
+            for i in 0..3 {
+                let diff = d.names.flatten(&(&dv[i] - &expect[i]));
+                let dw = d.names.flatten(&(&wb[i] - &wr[i]));
+                if !d.names.trig.simplify(&diff).is_zero() || !d.names.trig.simplify(&dw).is_zero()
+                {
+                    rigid = false;
+                }
+            }
+        }
+        if !rigid {
+            continue;
+        }
+        let member = (
+            b.name.clone(),
+            r_f,
+            b.translational_mass.clone(),
+            b.inertia.clone(),
+        );
+        match groups.iter_mut().find(|g| g.0 == c && g.1 == root) {
+            Some(g) => g.2.push(member),
+            None => groups.push((c, root, vec![member])),
+        }
+    }
+    let mut out = Vec::new();
+    for (c, root, members) in groups {
+        let label: Vec<String> = members.iter().map(|m| m.0.clone()).collect();
+        let label = label.join("_");
+        // S = sum [[D, -D r~], [r~ D, I - r~ D r~]], in F axes, named (parameters only).
+        let mut sp: Vec<Vec<Atom>> = vec![vec![zero(); 6]; 6];
+        for (_, r, dm, im) in &members {
+            let rx = skew(r);
+            let dr = mul_m(dm, &rx);
+            let rd = mul_m(&rx, dm);
+            let rdr = mul_m(&rx, &dr);
+            for i in 0..3 {
+                for j in 0..3 {
+                    sp[i][j] = &sp[i][j] + &dm[i][j];
+                    sp[i][3 + j] = &sp[i][3 + j] - &dr[i][j];
+                    sp[3 + i][j] = &sp[3 + i][j] + &rd[i][j];
+                    sp[3 + i][3 + j] = &sp[3 + i][3 + j] + &im[i][j] - &rdr[i][j];
+                }
+            }
+        }
+        d.names.stage = "spatial inertias of rigid groups (parameters only)".into();
+        let mut sn: Vec<Vec<Atom>> = vec![vec![zero(); 6]; 6];
+        for i in 0..6 {
+            for j in i..6 {
+                let e = d.names.define(
+                    &format!("S_{label}_{}{}", i + 1, j + 1),
+                    &sp[i][j],
+                    Simplify::Full,
+                );
+                sn[i][j] = e.clone();
+                sn[j][i] = e;
+            }
+        }
+        // P = T^T S T, T = diag(C, C).
+        let t = |i: usize, j: usize| -> Atom {
+            if (i < 3) == (j < 3) {
+                c[i % 3][j % 3].clone()
+            } else {
+                zero()
+            }
+        };
+        let mut st = vec![vec![zero(); 6]; 6];
+        for i in 0..6 {
+            for j in 0..6 {
+                let mut e = zero();
+                for k in 0..6 {
+                    e += &sn[i][k] * &t(k, j);
+                }
+                st[i][j] = e;
+            }
+        }
+        let mut pm = vec![vec![zero(); 6]; 6];
+        for i in 0..6 {
+            for j in i..6 {
+                let mut e = zero();
+                for k in 0..6 {
+                    e += t(k, i) * &st[k][j];
+                }
+                let e = d.names.trig.simplify(&e);
+                pm[i][j] = e.clone();
+                pm[j][i] = e;
+            }
+        }
+        // G: partials of the root point's velocity and of w_W (W components).
+        let v_root = d.velocity(root);
+        let g: Vec<[Atom; 6]> = speeds
+            .iter()
+            .map(|&u| {
+                let v0 = map_v(&v_root, |e| d.names.d(e, u));
+                let wr = map_v(&w_w, |e| d.names.d(e, u));
+                [
+                    v0[0].clone(),
+                    v0[1].clone(),
+                    v0[2].clone(),
+                    wr[0].clone(),
+                    wr[1].clone(),
+                    wr[2].clone(),
+                ]
+            })
+            .collect();
+        let mut m = vec![vec![zero(); n]; n];
+        for r in 0..n {
+            for s in 0..n {
+                let mut e = zero();
+                for i in 0..6 {
+                    if g[r][i].is_zero() {
+                        continue;
+                    }
+                    for j in 0..6 {
+                        if !g[s][j].is_zero() {
+                            e += &g[r][i] * &pm[i][j] * &g[s][j];
+                        }
+                    }
+                }
+                m[r][s] = e;
+            }
+        }
+        out.push(Composite {
+            bodies: members.into_iter().map(|m| m.0).collect(),
+            m,
+        });
+    }
+    out
+}
+
+/// The cross-product matrix `[r x]`.
+fn skew(r: &V3) -> M3 {
+    [
+        [zero(), -r[2].clone(), r[1].clone()],
+        [r[2].clone(), zero(), -r[0].clone()],
+        [-r[1].clone(), r[0].clone(), zero()],
+    ]
 }
