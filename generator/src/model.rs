@@ -5,7 +5,7 @@
 //! models in [`crate::models`] are written with this API so that a reviewer can
 //! hold them side by side with the paper.
 
-use crate::expr::{frac, int, sym, var};
+use crate::expr::{frac, int, var};
 use crate::vector::{M3, V3};
 use symbolica::prelude::*;
 
@@ -412,11 +412,6 @@ impl Model {
         self.force(name, point, frame, move |_| components.clone());
     }
 
-    /// The frame called `name`.
-    pub fn frame_named(&self, name: &str) -> Option<FrameId> {
-        self.frames.iter().position(|f| f.name == name).map(FrameId)
-    }
-
     /// Every symbol name the model declares as a base quantity, for validation.
     pub fn declared_symbols(&self) -> Vec<String> {
         let mut v: Vec<String> = self.params.iter().map(|p| p.name.clone()).collect();
@@ -429,8 +424,7 @@ impl Model {
     }
 }
 
-/// `pi` as a symbol-free exact expression is not needed: the constant `pi` of
-/// Symbolica is used in parameter formulas.
+/// Symbolica's exact constant `pi`, for parameter formulas.
 pub fn pi() -> Atom {
     Atom::var(symbolica::atom::Symbol::PI)
 }
@@ -438,9 +432,4 @@ pub fn pi() -> Atom {
 /// `x/2`, a frequent factor in the paper's geometry.
 pub fn half(x: &Atom) -> Atom {
     x * &frac(1, 2)
-}
-
-/// The symbol for `name`.
-pub fn s(name: &str) -> Symbol {
-    sym(name)
 }
