@@ -7,8 +7,8 @@ use crate::model::{Angle, AngularVelocity, ForceContext, FrameId, Model, PointDe
 use crate::names::{Names, Simplify};
 use crate::simplify::TrigPairs;
 use crate::vector::{
-    M3, V3, add, cross, dot, m_identity, map_m, map_v, mul_m, mul_v, scale, sub, transpose, unit,
-    v_zero,
+    M3, V3, add, cross, dot, m_identity, map_m, map_v, mul_m, mul_tv, mul_v, scale, sub, transpose,
+    unit, v_zero,
 };
 use std::collections::HashMap;
 use symbolica::prelude::*;
@@ -551,6 +551,10 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         inertia: M3,
         torque: V3,
     }
+    // Rigid groups: their mass matrix and inertia forces come from their
+    // spatial inertia (see `composite_groups`), not body by body.
+    let composite = composite_groups(&mut d, model);
+    let grouped: Vec<String> = composite.iter().flat_map(|g| g.bodies.clone()).collect();
     let mut bodies = Vec::new();
     let mut spins: Vec<Spin> = Vec::new();
     for b in &model.bodies {
@@ -574,6 +578,9 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
             inertia: inertia.clone(),
             accel,
         });
+        if grouped.contains(&b.name) {
+            continue;
+        }
         match spins.iter_mut().find(|s| s.w == w_b) {
             Some(s) => {
                 s.bodies.push(b.name.clone());
@@ -647,7 +654,10 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         add_at(p.point, scale(&-p.mass.clone(), &accel), &mut resultant);
         particles.push((p.point, partial_v, p.mass.clone()));
     }
-    for b in &bodies {
+    for (b, mb) in bodies.iter().zip(&model.bodies) {
+        if grouped.contains(&mb.name) {
+            continue;
+        }
         let inertia_force = scale(&int(-1), &mul_v(&b.mt, &b.accel));
         add_at(b.cm, inertia_force, &mut resultant);
     }
@@ -685,13 +695,15 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
         for sp in &spins {
             fr += dot(&sp.torque, &sp.partial_w[r]);
         }
+        for g in &composite {
+            fr += dot(&g.force, &g.v0[r]) + dot(&g.moment, &g.w0[r]);
+        }
         forcing.push(d.names.trig.simplify(&fr));
     }
     // M: bodies that are rigid in a frame turning with the working frame
     // contribute T^T S T, with S their 6x6 spatial inertia in that frame
     // (parameters only: it moves to the coefficients) and T the rotation;
     // the rest (and particles) by partial velocities.
-    let composite = composite_groups(&mut d, model);
     let mut mass_matrix = vec![vec![zero(); n]; n];
     let in_group = |name: &str| composite.iter().any(|g| g.bodies.iter().any(|b| b == name));
     for r in 0..n {
@@ -846,6 +858,12 @@ pub fn dcm_of(rotations: &[crate::model::Rotation]) -> M3 {
 struct Composite {
     bodies: Vec<String>,
     m: Vec<Vec<Atom>>,
+    /// Inertia force and its moment about the root point (u' = 0), W components.
+    force: V3,
+    moment: V3,
+    /// Partials of the root point's velocity and of the working frame's angular velocity.
+    v0: Vec<V3>,
+    w0: Vec<V3>,
 }
 
 /// Find the composite groups: bodies with the same `F[C]W` whose centre, seen
@@ -865,7 +883,7 @@ fn composite_groups(d: &mut Deriver<'_>, model: &Model) -> Vec<Composite> {
     let w_w = d.omega[w.0].clone();
     // (C, root, list of (body name, r in F, D, I in F))
     type Member = (String, V3, M3, M3);
-    let mut groups: Vec<(M3, PointId, Vec<Member>)> = Vec::new();
+    let mut groups: Vec<(M3, PointId, FrameId, Vec<Member>)> = Vec::new();
     for b in &model.bodies {
         let root = d.root_point(b.cm);
         let c = d.dcm(b.frame, w);
@@ -905,12 +923,12 @@ fn composite_groups(d: &mut Deriver<'_>, model: &Model) -> Vec<Composite> {
             b.inertia.clone(),
         );
         match groups.iter_mut().find(|g| g.0 == c && g.1 == root) {
-            Some(g) => g.2.push(member),
-            None => groups.push((c, root, vec![member])),
+            Some(g) => g.3.push(member),
+            None => groups.push((c, root, b.frame, vec![member])),
         }
     }
     let mut out = Vec::new();
-    for (c, root, members) in groups {
+    for (c, root, frame, members) in groups {
         let label: Vec<String> = members.iter().map(|m| m.0.clone()).collect();
         let label = label.join("_");
         // S = sum [[D, -D r~], [r~ D, I - r~ D r~]], in F axes, named (parameters only).
@@ -1006,9 +1024,67 @@ fn composite_groups(d: &mut Deriver<'_>, model: &Model) -> Vec<Composite> {
                 m[r][s] = e;
             }
         }
+        // Inertia wrench of the group (u' = 0), in F axes, about the root point:
+        // a_k = a_O + (alpha~ + w~ w~) r_k for every member (r_k constant in F).
+        d.names.stage = format!("inertia wrench of rigid group {label}");
+        let w_f = d.omega[frame.0].clone();
+        let w_f = d.define_v(&format!("w_{label}_F"), &w_f, Simplify::Full);
+        let alpha = map_v(&w_f, |e| d.names.dt(e));
+        let alpha = d.define_v(&format!("alpha_{label}_F"), &alpha, Simplify::Full);
+        let a_root = d.rate_in_root(&v_root);
+        let a_root = d.define_v(
+            &format!("a_{}", d.point_name(root)),
+            &a_root,
+            Simplify::Full,
+        );
+        let a_o = mul_v(&c, &a_root);
+        let a_o = d.define_v(&format!("a0_{label}_F"), &a_o, Simplify::Full);
+        let ws = skew(&w_f);
+        let om = mul_m(&ws, &ws);
+        let asw = skew(&alpha);
+        let mut omega_m: M3 = std::array::from_fn(|_| v_zero());
+        for i in 0..3 {
+            for j in 0..3 {
+                omega_m[i][j] = d.names.define(
+                    &format!("Om_{label}_{}{}", i + 1, j + 1),
+                    &(&asw[i][j] + &om[i][j]),
+                    Simplify::Full,
+                );
+            }
+        }
+        let mut p = v_zero();
+        let mut l = v_zero();
+        let mut i_tot: M3 = std::array::from_fn(|_| v_zero());
+        for (_, r, dm, im) in &members {
+            let acc = add(&a_o, &mul_v(&omega_m, r));
+            let f = mul_v(dm, &acc);
+            l = add(&l, &cross(r, &f));
+            p = add(&p, &f);
+            i_tot = std::array::from_fn(|i| std::array::from_fn(|j| &i_tot[i][j] + &im[i][j]));
+        }
+        let iw = mul_v(&i_tot, &w_f);
+        let tau = add(&mul_v(&i_tot, &alpha), &cross(&w_f, &iw));
+        let p = d.define_v(&format!("P_{label}_F"), &p, Simplify::Full);
+        let lt = d.define_v(&format!("L_{label}_F"), &add(&l, &tau), Simplify::Full);
+        let force = scale(&int(-1), &mul_tv(&c, &p));
+        let force = d.define_v(&format!("Fstar_{label}"), &force, Simplify::Full);
+        let moment = scale(&int(-1), &mul_tv(&c, &lt));
+        let moment = d.define_v(&format!("Mstar_{label}"), &moment, Simplify::Full);
+        let v0: Vec<V3> = speeds
+            .iter()
+            .map(|&u| map_v(&v_root, |e| d.names.d(e, u)))
+            .collect();
+        let w0: Vec<V3> = speeds
+            .iter()
+            .map(|&u| map_v(&w_w, |e| d.names.d(e, u)))
+            .collect();
         out.push(Composite {
             bodies: members.into_iter().map(|m| m.0).collect(),
             m,
+            force,
+            moment,
+            v0,
+            w0,
         });
     }
     out
