@@ -888,6 +888,13 @@ fn composite_groups(d: &mut Deriver<'_>, model: &Model) -> Vec<Composite> {
         let root = d.root_point(b.cm);
         let c = d.dcm(b.frame, w);
         let r_w = d.position(b.cm);
+        // Cheap rejection before anything is flattened: a position that moves
+        // with the coordinates is not rigid in the working frame.
+        if moves_with_state(d, model, &r_w)
+            || moves_with_state(d, model, &c.iter().flatten().cloned().collect::<Vec<_>>())
+        {
+            continue;
+        }
         let r_w_flat = map_v(&r_w, |e| d.names.trig.simplify(&d.names.flatten(e)));
         let r_f = map_v(&mul_v(&c, &r_w_flat), |e| d.names.trig.simplify(e));
         if !r_f.iter().all(&pure) {
@@ -1088,6 +1095,23 @@ fn composite_groups(d: &mut Deriver<'_>, model: &Model) -> Vec<Composite> {
         });
     }
     out
+}
+
+/// True when `exprs` depend, through the names, on a coordinate or a speed
+/// (or a sine or cosine of a coordinate).
+fn moves_with_state(d: &Deriver<'_>, model: &Model, exprs: &[Atom]) -> bool {
+    let state: Vec<String> = model
+        .coordinates
+        .iter()
+        .flat_map(|q| [q.clone(), format!("s_{q}"), format!("c_{q}")])
+        .chain(model.speeds.iter().cloned())
+        .collect();
+    let hit = |e: &Atom| symbols_of(e).iter().any(|s| state.contains(&name_of(*s)));
+    exprs.iter().any(hit)
+        || d.names
+            .closure(exprs)
+            .into_iter()
+            .any(|i| hit(&d.names.list[i].def))
 }
 
 /// The cross-product matrix `[r x]`.
