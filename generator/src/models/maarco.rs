@@ -22,42 +22,8 @@ pub fn model() -> Model {
     // ---- Parameters (MODEL.md section 5; paper section 4). ----
     let rho = m.param("rho", frac(9982, 10), "water density [kg/m^3]");
     let g = m.param("g", frac(981, 100), "gravitational acceleration [m/s^2]");
-    let mut d = Vec::new();
-    for k in 1..=6 {
-        let v = if k == 2 || k == 5 {
-            frac(635, 10000)
-        } else {
-            frac(127, 10000)
-        };
-        let what = if k == 2 || k == 5 {
-            "helical drive"
-        } else {
-            "arm link"
-        };
-        d.push(m.param(
-            &format!("d{k}"),
-            v,
-            &format!("diameter of body L{k} ({what}) [m]"),
-        ));
-    }
-    let mut l = Vec::new();
-    for k in 1..=6 {
-        let v = if k == 2 || k == 5 {
-            frac(3175, 10000)
-        } else {
-            frac(254, 1000)
-        };
-        let what = if k == 2 || k == 5 {
-            "helical drive"
-        } else {
-            "arm link"
-        };
-        l.push(m.param(
-            &format!("l{k}"),
-            v,
-            &format!("length of body L{k} ({what}) [m]"),
-        ));
-    }
+    let d = per_body(&mut m, "d", "diameter", frac(635, 10000), frac(127, 10000));
+    let l = per_body(&mut m, "l", "length", frac(3175, 10000), frac(254, 1000));
     let b = m.param(
         "b",
         (half(&d[0]) + &l[1] + half(&d[2])) * frac(1, 2),
@@ -365,6 +331,25 @@ pub fn model() -> Model {
     m.constant_force("px_weight", p_x, o, scale(&(-&m_px * &g), &k_o));
     m.constant_force("py_weight", p_y, o, scale(&(-&m_py * &g), &k_o));
     m
+}
+
+/// One parameter per body L1..L6 (`prefix1`..`prefix6`): `drive` for the
+/// helical drives L2, L5 and `link` for the arm links.
+fn per_body(m: &mut Model, prefix: &str, what: &str, drive: Atom, link: Atom) -> Vec<Atom> {
+    (1..=6)
+        .map(|k| {
+            let (v, kind) = if k == 2 || k == 5 {
+                (drive.clone(), "helical drive")
+            } else {
+                (link.clone(), "arm link")
+            };
+            m.param(
+                &format!("{prefix}{k}"),
+                v,
+                &format!("{what} of body L{k} ({kind}) [m]"),
+            )
+        })
+        .collect()
 }
 
 /// `dv = v_cm - vF`: components in the chassis frame (named `dv_R_<body>`),
