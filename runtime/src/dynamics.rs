@@ -4,7 +4,7 @@
 use crate::attitude::quaternion;
 use crate::integrator::OdeSystem;
 use crate::model::{InputValues, Mat6, RoverModel, Vec6};
-use nalgebra::{Cholesky, Const, LU, SVector};
+use nalgebra::{Const, LU, SVector};
 
 /// The time-varying inputs of a simulation.
 pub trait InputSchedule {
@@ -25,8 +25,68 @@ impl InputSchedule for InputValues {
 }
 
 enum Factor {
-    Cholesky(Cholesky<f64, Const<6>>),
+    Cholesky(Cholesky6),
     Lu(LU<f64, Const<6>, Const<6>>),
+}
+
+/// The Cholesky factor `L` of a 6x6 `M = L L^T`, with the reciprocals of its
+/// diagonal, and a substitution written out for the fixed size: nalgebra's
+/// generic triangular solves took about a third of a right-hand side.
+struct Cholesky6 {
+    l: [[f64; 6]; 6],
+    inv_diag: [f64; 6],
+}
+
+impl Cholesky6 {
+    /// Factor `m`; `None` when it is not (numerically) positive definite.
+    #[allow(clippy::needless_range_loop)] // (i, j, k) are matrix indices
+    fn factor(m: &Mat6) -> Option<Cholesky6> {
+        let mut l = [[0.0; 6]; 6];
+        let mut inv_diag = [0.0; 6];
+        for j in 0..6 {
+            let mut d = m[(j, j)];
+            for k in 0..j {
+                d -= l[j][k] * l[j][k];
+            }
+            // Not positive (or NaN): not positive definite.
+            if !d.is_finite() || d <= 0.0 {
+                return None;
+            }
+            let ljj = d.sqrt();
+            l[j][j] = ljj;
+            inv_diag[j] = 1.0 / ljj;
+            for i in j + 1..6 {
+                let mut s = m[(i, j)];
+                for k in 0..j {
+                    s -= l[i][k] * l[j][k];
+                }
+                l[i][j] = s * inv_diag[j];
+            }
+        }
+        Some(Cholesky6 { l, inv_diag })
+    }
+
+    #[allow(clippy::needless_range_loop)] // (i, j) are matrix indices
+    fn solve(&self, f: &Vec6) -> Vec6 {
+        let (l, d) = (&self.l, &self.inv_diag);
+        let mut y = [0.0; 6];
+        for i in 0..6 {
+            let mut s = f[i];
+            for j in 0..i {
+                s -= l[i][j] * y[j];
+            }
+            y[i] = s * d[i];
+        }
+        let mut x = [0.0; 6];
+        for i in (0..6).rev() {
+            let mut s = y[i];
+            for j in i + 1..6 {
+                s -= l[j][i] * x[j];
+            }
+            x[i] = s * d[i];
+        }
+        Vec6::from(x)
+    }
 }
 
 /// Solves `M u' = f`, refactorizing `M` only when the inputs it depends on
@@ -74,7 +134,7 @@ impl MassSolver {
         self.m = model.mass_matrix(inputs);
         // Cholesky for the symmetric positive definite M; LU if round-off or a bad
         // parameter set breaks definiteness.
-        self.factor = Some(match self.m.cholesky() {
+        self.factor = Some(match Cholesky6::factor(&self.m) {
             Some(c) => Factor::Cholesky(c),
             None => Factor::Lu(self.m.lu()),
         });
@@ -161,4 +221,36 @@ impl<M: RoverModel, S: InputSchedule> OdeSystem<12> for EulerSystem<'_, M, S> {
 /// `T = u^T M u / 2` (includes the added-mass terms of M).
 pub fn kinetic_energy(m: &Mat6, u: &Vec6) -> f64 {
     0.5 * u.dot(&(m * u))
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn cholesky6_solves_like_lu() {
+        use super::{Cholesky6, Mat6, Vec6};
+        // A fixed SPD matrix: A^T A + I from a non-symmetric A.
+        let a = Mat6::from_fn(|i, j| {
+            ((i * 7 + j * 3) % 5) as f64 - 1.5 + if i == j { 2.0 } else { 0.0 }
+        });
+        let m = a.transpose() * a + Mat6::identity();
+        let f = Vec6::from_fn(|i, _| i as f64 - 2.5);
+        let x = Cholesky6::factor(&m).expect("SPD").solve(&f);
+        let y = m.lu().solve(&f).expect("regular");
+        assert!((x - y).norm() <= 1e-12 * y.norm(), "{x} vs {y}");
+        assert!((m * x - f).norm() <= 1e-12 * f.norm());
+        // The factor is nalgebra's, and an indefinite matrix is refused (LU then).
+        let l = m.cholesky().expect("SPD").l();
+        let c = Cholesky6::factor(&m).expect("SPD");
+        for i in 0..6 {
+            for j in 0..6 {
+                assert!(
+                    (c.l[i][j] - l[(i, j)]).abs() <= 1e-13 * l[(i, i)].abs(),
+                    "L[{i}][{j}]"
+                );
+            }
+        }
+        let mut indefinite = m;
+        indefinite[(3, 3)] = -1.0;
+        assert!(Cholesky6::factor(&indefinite).is_none());
+    }
 }
