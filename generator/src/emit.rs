@@ -2,8 +2,6 @@
 //! code with `quote`, checked by `syn` and formatted by `prettyplease`.
 
 use crate::expr::name_of;
-use crate::kane::Equations;
-use crate::model::Model;
 use crate::optimize::{Compiled, OpCount};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::quote;
@@ -370,12 +368,4 @@ pub fn format_file(tokens: TokenStream) -> Result<String, EmitError> {
         EmitError(format!("emitted code does not parse: {e} near `{snippet}`"))
     })?;
     Ok(prettyplease::unparse(&file))
-}
-
-/// Everything the module needs besides the function bodies.
-pub struct ModuleParts<'a> {
-    /// The model.
-    pub model: &'a Model,
-    /// Its equations.
-    pub eq: &'a Equations,
 }

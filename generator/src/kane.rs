@@ -393,11 +393,12 @@ pub fn derive(model: &Model) -> Result<Equations, DeriveError> {
             }
         }
     }
+    let declared = model.declared_symbols();
     for k in &model.kinematics {
         for s in symbols_of(k) {
             let n = name_of(s);
             if let Some(a) = n.strip_prefix("s_").or_else(|| n.strip_prefix("c_"))
-                && model.declared_symbols().iter().any(|d| d == a)
+                && declared.iter().any(|d| d == a)
                 && !angles.iter().any(|x| x == a)
             {
                 angles.push(a.to_string());
@@ -816,25 +817,21 @@ fn check_symbols(model: &Model, eq: &Equations) -> Result<(), DeriveError> {
         outputs.extend(row.iter().cloned());
     }
     outputs.extend(eq.kinematics.iter().cloned());
-    for i in eq.names.closure(&outputs) {
-        let q = &eq.names.list[i];
-        for s in symbols_of(&q.def) {
+    // The names' definitions (with the name they define), then the outputs.
+    let closure = eq.names.closure(&outputs);
+    let places = closure
+        .iter()
+        .map(|&i| (&eq.names.list[i].def, Some(eq.names.list[i].sym)))
+        .chain(outputs.iter().map(|o| (o, None)));
+    for (e, name) in places {
+        for s in symbols_of(e) {
             let n = name_of(s);
             if eq.names.get(s).is_none() && !known.contains(&n) && s != Symbol::PI {
+                let at = name
+                    .map(|q| format!(" (in `{}`)", name_of(q)))
+                    .unwrap_or_default();
                 return Err(DeriveError(format!(
-                    "model `{}`: `{n}` (in `{}`) is not a declared parameter, input, coordinate or speed",
-                    model.name,
-                    name_of(q.sym)
-                )));
-            }
-        }
-    }
-    for o in &outputs {
-        for s in symbols_of(o) {
-            let n = name_of(s);
-            if eq.names.get(s).is_none() && !known.contains(&n) && s != Symbol::PI {
-                return Err(DeriveError(format!(
-                    "model `{}`: `{n}` is not a declared parameter, input, coordinate or speed",
+                    "model `{}`: `{n}`{at} is not a declared parameter, input, coordinate or speed",
                     model.name
                 )));
             }
@@ -999,19 +996,25 @@ fn composite_groups(d: &mut Deriver<'_>, model: &Model) -> Vec<Composite> {
         }
         // G: partials of the root point's velocity and of w_W (W components).
         let v_root = d.velocity(root);
-        let g: Vec<[Atom; 6]> = speeds
+        let v0: Vec<V3> = speeds
             .iter()
-            .map(|&u| {
-                let v0 = map_v(&v_root, |e| d.names.d(e, u));
-                let wr = map_v(&w_w, |e| d.names.d(e, u));
-                [
-                    v0[0].clone(),
-                    v0[1].clone(),
-                    v0[2].clone(),
-                    wr[0].clone(),
-                    wr[1].clone(),
-                    wr[2].clone(),
-                ]
+            .map(|&u| map_v(&v_root, |e| d.names.d(e, u)))
+            .collect();
+        let w0: Vec<V3> = speeds
+            .iter()
+            .map(|&u| map_v(&w_w, |e| d.names.d(e, u)))
+            .collect();
+        let g: Vec<[Atom; 6]> = v0
+            .iter()
+            .zip(&w0)
+            .map(|(v, w)| {
+                std::array::from_fn(|i| {
+                    if i < 3 {
+                        v[i].clone()
+                    } else {
+                        w[i - 3].clone()
+                    }
+                })
             })
             .collect();
         let mut m = vec![vec![zero(); n]; n];
@@ -1077,14 +1080,6 @@ fn composite_groups(d: &mut Deriver<'_>, model: &Model) -> Vec<Composite> {
         let force = d.define_v(&format!("Fstar_{label}"), &force, Simplify::Full);
         let moment = scale(&int(-1), &mul_tv(&c, &lt));
         let moment = d.define_v(&format!("Mstar_{label}"), &moment, Simplify::Full);
-        let v0: Vec<V3> = speeds
-            .iter()
-            .map(|&u| map_v(&v_root, |e| d.names.d(e, u)))
-            .collect();
-        let w0: Vec<V3> = speeds
-            .iter()
-            .map(|&u| map_v(&w_w, |e| d.names.d(e, u)))
-            .collect();
         out.push(Composite {
             bodies: members.into_iter().map(|m| m.0).collect(),
             m,

@@ -173,7 +173,7 @@ pub fn write(root: &Path, out: &Output) -> Result<Vec<PathBuf>, String> {
         let full = root.join(p);
         if let Ok(old) = std::fs::read_to_string(&full) {
             let generated = old.starts_with(&format!("//! {HEADER}"))
-                || old.contains(&"source: generator/tests/equations.rs".to_string());
+                || old.contains(snapshot::SNAPSHOT_SOURCE);
             if !generated {
                 return Err(format!(
                     "{}: exists and is not a generated file (no `{HEADER}` header); not overwriting it",

@@ -63,9 +63,13 @@ pub fn text(model: &Model, eq: &Equations, function: &str) -> String {
     t
 }
 
+/// The `source:` line of every snapshot file: how `regenerate` recognizes
+/// the snapshots it wrote.
+pub const SNAPSHOT_SOURCE: &str = "source: generator/tests/equations.rs";
+
 /// The snapshot file (insta format) around `body`.
 pub fn insta_file(name: &str, body: &str) -> String {
-    format!("---\nsource: generator/tests/equations.rs\nexpression: {name}\n---\n{body}")
+    format!("---\n{SNAPSHOT_SOURCE}\nexpression: {name}\n---\n{body}")
 }
 
 /// A rough operation count of an expression as written (binary operations and
