@@ -2,13 +2,15 @@
 //! MAARCO amphibious rover, underwater dynamics (Kane's method, MODEL.md).
 //!
 //! Operation counts (each binary `+ - * /` one operation, each call one):
-//! - `mass_matrix`, per call (`mass_matrix_with`; `mass_matrix` from `Params` adds the line below): 75 ops (29 add/sub, 42 mul, 0 div, 0 sqrt, 4 trig)
+//! - `mass_matrix`, per call (`mass_matrix_with`; `mass_matrix` from `Params` adds the coefficients): 75 ops (29 add/sub, 42 mul, 0 div, 0 sqrt, 4 trig)
 //! - `mass_matrix`, once per parameter set (in `Coefficients::new`): 657 ops (266 add/sub, 391 mul, 0 div, 0 sqrt, 0 trig)
-//! - `forcing`, per call (`forcing_with`; `forcing` from `Params` adds the line below): 765 ops (354 add/sub, 394 mul, 6 div, 7 sqrt, 4 trig)
+//! - `Configuration::new` (`M` and the configuration part of `f`, sharing their sines and cosines), once per configuration: 113 ops (37 add/sub, 72 mul, 0 div, 0 sqrt, 4 trig)
+//! - `forcing`, per call with a `Configuration` (`forcing_in`): 745 ops (346 add/sub, 386 mul, 6 div, 7 sqrt, 0 trig)
+//! - `forcing`, its configuration part alone (what `forcing_with` adds to every call; `Configuration::new` shares it with `M`): 42 ops (8 add/sub, 30 mul, 0 div, 0 sqrt, 4 trig)
 //! - `forcing`, once per parameter set (in `Coefficients::new`): 801 ops (309 add/sub, 492 mul, 0 div, 0 sqrt, 0 trig)
 //! - `kinematics`: 48 ops (13 add/sub, 28 mul, 1 div, 0 sqrt, 6 trig)
 //! - `attitude`: 25 ops (4 add/sub, 15 mul, 0 div, 0 sqrt, 6 trig)
-//! - `mass_matrix` and `forcing` together, per call: 840
+//! - `mass_matrix_with` and `forcing_with` together, per call: 862; with a `Configuration` reused (it holds `M`), `forcing_in` alone: 745
 
 #![allow(non_snake_case, clippy::all, clippy::pedantic, unused_parens)]
 #[allow(unused_imports)]
@@ -1246,18 +1248,18 @@ fn forcing_coefficients(p: &Params) -> [f64; 97usize] {
     let rho = p.rho;
     let o0 = l1 * 0.5;
     let o1 = l1 * 0.5;
-    let o2 = b;
-    let o4 = l3 * 0.5;
-    let o5 = l3 * 0.5;
+    let o2 = l3 * 0.5;
+    let o3 = l3 * 0.5;
+    let o4 = l6 * 0.5;
+    let o5 = l4 * 0.5;
+    let o6 = b;
     let o14 = d1 + l2;
     let o14 = 0.5 * o14;
-    let o14 = o14 - o2;
-    let o6 = d3 + l2;
-    let o6 = 0.5 * o6;
-    let o6 = o14 + o6;
-    let o7 = o6;
-    let o8 = l6 * 0.5;
-    let o9 = l4 * 0.5;
+    let o14 = o14 - o6;
+    let o8 = d3 + l2;
+    let o8 = 0.5 * o8;
+    let o8 = o14 + o8;
+    let o9 = o8;
     let o10 = l6 * 0.5;
     let o11 = l4 * 0.5;
     let o16 = d6 + l5;
@@ -1275,11 +1277,11 @@ fn forcing_coefficients(p: &Params) -> [f64; 97usize] {
     let o38 = b * m1;
     let o24 = o38;
     let t20 = d1 * 0.5;
-    let t20 = t20 - o2;
+    let t20 = t20 - o6;
     let o35 = m2 * t20;
     let o67 = d1 + d3;
     let o37 = 0.5 * o67;
-    let o37 = o37 - o2;
+    let o37 = o37 - o6;
     let o37 = m3 * o37;
     let t24 = d3 * d3;
     let o53 = 0.25 * t24;
@@ -1541,7 +1543,7 @@ fn forcing_coefficients(p: &Params) -> [f64; 97usize] {
     let o88 = o35 + t41 + o37;
     let o43 = l2 * o88;
     let o39 = d1 * 0.25;
-    let o68 = o39 - o2;
+    let o68 = o39 - o6;
     let t24 = d1 * o68;
     let o38 = t62 + t24;
     let o67 = m2 * o38;
@@ -1610,10 +1612,10 @@ fn forcing_coefficients(p: &Params) -> [f64; 97usize] {
     let o50 = o84;
     let o68 = d4 + d6;
     let o49 = 0.5 * o68;
-    let t37 = o49 - o2;
+    let t37 = o49 - o6;
     let o43 = m4 * t37;
     let o66 = d6 * 0.5;
-    let o96 = o66 - o2;
+    let o96 = o66 - o6;
     let o76 = m5 * o96;
     let o52 = d4 * d4;
     let o93 = l4 * o52;
@@ -1856,11 +1858,11 @@ fn forcing_coefficients(p: &Params) -> [f64; 97usize] {
     let t73 = m4 * t81;
     let o84 = o76 + o60 + t73;
     let t80 = l5 * o84;
-    let o61 = o94 - o2;
+    let o61 = o94 - o6;
     let o67 = d4 * o61;
     let t109 = d4 * 0.5;
     let o74 = d6 * 0.25;
-    let o62 = o74 - o2;
+    let o62 = o74 - o6;
     let o80 = t109 + o62;
     let t104 = d6 * o80;
     let o59 = t62 + o67 + t104;
@@ -1984,12 +1986,12 @@ fn forcing_coefficients(p: &Params) -> [f64; 97usize] {
     let o93 = g * o95;
     let o96 = m_py;
     let o94 = g * o96;
-    let o3 = b;
+    let o7 = b;
     let o1 = -o1;
     let o2 = -o2;
     let o4 = -o4;
-    let o7 = -o7;
-    let o8 = -o8;
+    let o6 = -o6;
+    let o9 = -o9;
     let o11 = -o11;
     let o13 = -o13;
     let o15 = -o15;
@@ -2108,57 +2110,744 @@ fn forcing_coefficients(p: &Params) -> [f64; 97usize] {
         o96,
     ]
 }
-/// The attitude `R[C]O` (rows: `R`'s unit vectors in `O`; `{v}_R = C {v}_O`) from the coordinates.
-pub fn attitude(q: &[f64; NQ]) -> [[f64; 3]; 3] {
-    let _ = q;
-    let (s_phi, c_phi) = sin_cos(q[3usize]);
-    let (s_psi, c_psi) = sin_cos(q[5usize]);
-    let (s_theta, c_theta) = sin_cos(q[4usize]);
-    let o0 = c_psi * c_theta;
-    let o1 = c_theta * s_psi;
-    let o2 = s_theta;
-    let o3 = c_phi * s_psi;
-    let o6 = c_psi * s_theta;
-    let o4 = s_phi * o6;
-    let o3 = o4 - o3;
-    let o4 = c_phi * c_psi;
-    let o7 = s_psi * s_theta;
-    let o5 = s_phi * o7;
-    let o4 = o4 + o5;
-    let o5 = c_theta * s_phi;
-    let o6 = c_phi * o6;
-    let o8 = s_phi * s_psi;
-    let o6 = o6 + o8;
-    let o8 = c_phi * o7;
-    let o7 = c_psi * s_phi;
-    let o7 = o8 - o7;
-    let o8 = c_phi * c_theta;
-    let o2 = -o2;
-    [[o0, o1, o2], [o3, o4, o5], [o6, o7, o8]]
+/// The quantities that change only with the configuration inputs `x_p`, `y_p`, `theta_A`, `theta_C` (all that `M` depends on) and the parameters: `M` itself and the configuration-only part of `f`. Build one when those inputs change (a simulator refactors `M` then anyway) and call the `_in` functions with it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Configuration {
+    key: [f64; 4usize],
+    mass: [f64; 21usize],
+    forcing: [f64; 133usize],
 }
-fn forcing_k(
-    r_c_o: &[[f64; 3]; 3],
-    u: &[f64; NU],
+impl Configuration {
+    /// The inputs a configuration is built for, in [`Configuration::key`] order.
+    pub const INPUTS: [&'static str; 4usize] = ["x_p", "y_p", "theta_A", "theta_C"];
+    /// The values of the [`Configuration::INPUTS`] in `inputs`.
+    pub fn key(inputs: &Inputs) -> [f64; 4usize] {
+        [inputs.x_p, inputs.y_p, inputs.theta_A, inputs.theta_C]
+    }
+    /// The configuration of `inputs` (only its [`Configuration::INPUTS`] are read).
+    pub fn new(inputs: &Inputs, k: &Coefficients) -> Configuration {
+        let mut c = Configuration {
+            key: [0.0; 4usize],
+            mass: [0.0; 21usize],
+            forcing: [0.0; 133usize],
+        };
+        c.update(inputs, k);
+        c
+    }
+    /// Rebuild this configuration for `inputs` in place (no copy of the struct).
+    pub fn update(&mut self, inputs: &Inputs, k: &Coefficients) {
+        self.key = Configuration::key(inputs);
+        configuration_k(inputs, &k.mass, &k.forcing, self);
+    }
+    /// True when this configuration was built for the configuration inputs of
+    /// `inputs` (bitwise equal values).
+    pub fn is_for(&self, inputs: &Inputs) -> bool {
+        let key = Configuration::key(inputs);
+        let mut same = true;
+        for i in 0..4usize {
+            same &= key[i].to_bits() == self.key[i].to_bits();
+        }
+        same
+    }
+    /// The mass matrix `M` of this configuration (equal to [`mass_matrix_with`]).
+    pub fn mass_matrix(&self) -> [[f64; NU]; NU] {
+        let m = &self.mass;
+        [
+            [m[0usize], m[1usize], m[2usize], m[3usize], m[4usize], m[5usize]],
+            [m[1usize], m[6usize], m[7usize], m[8usize], m[9usize], m[10usize]],
+            [m[2usize], m[7usize], m[11usize], m[12usize], m[13usize], m[14usize]],
+            [m[3usize], m[8usize], m[12usize], m[15usize], m[16usize], m[17usize]],
+            [m[4usize], m[9usize], m[13usize], m[16usize], m[18usize], m[19usize]],
+            [m[5usize], m[10usize], m[14usize], m[17usize], m[19usize], m[20usize]],
+        ]
+    }
+}
+fn configuration_k(
     inputs: &Inputs,
-    k: &[f64; 97usize],
-) -> [f64; NU] {
-    let _ = (r_c_o, u, inputs, k);
-    let B2 = inputs.B2;
-    let B5 = inputs.B5;
-    let C_R_O_11 = r_c_o[0usize][0usize];
-    let C_R_O_12 = r_c_o[0usize][1usize];
-    let C_R_O_13 = r_c_o[0usize][2usize];
-    let C_R_O_21 = r_c_o[1usize][0usize];
-    let C_R_O_22 = r_c_o[1usize][1usize];
-    let C_R_O_23 = r_c_o[1usize][2usize];
-    let C_R_O_31 = r_c_o[2usize][0usize];
-    let C_R_O_32 = r_c_o[2usize][1usize];
-    let C_R_O_33 = r_c_o[2usize][2usize];
-    let T2 = inputs.T2;
-    let T5 = inputs.T5;
-    let aF_0 = inputs.aF[0usize];
-    let aF_1 = inputs.aF[1usize];
-    let aF_2 = inputs.aF[2usize];
+    km: &[f64; 33usize],
+    kf: &[f64; 97usize],
+    out: &mut Configuration,
+) {
+    let _ = (inputs, km, kf);
+    let [o0, o1, o2, o3, o4, o5, o6, o7, o8, o9, o10, o11, o12, o13, o14, o15, o16, o17,
+    o18, o19, o20, o21, o22, o23, o24, o25, o26, o27, o28, o29, o30, o31, o32, o33, o34,
+    o35, o36, o37, o38, o39, o40, o41, o42, o43, o44, o45, o46, o47, o48, o49, o50, o51,
+    o52, o53, o54, o55, o56, o57, o58, o59, o60, o61, o62, o63, o64, o65, o66, o67, o68,
+    o69, o70, o71, o72, o73, o74, o75, o76, o77, o78, o79, o80, o81, o82, o83, o84, o85,
+    o86, o87, o88, o89, o90, o91, o92, o93, o94, o95, o96, o97, o98, o99, o100, o101,
+    o102, o103, o104, o105, o106, o107, o108, o109, o110, o111, o112, o113, o114, o115,
+    o116, o117, o118, o119, o120, o121, o122, o123, o124, o125, o126, o127, o128, o129,
+    o130, o131, o132, o133, o134, o135, o136, o137, o138, o139, o140, o141, o142, o143,
+    o144, o145, o146, o147, o148, o149, o150, o151, o152, o153] = {
+        let (s_theta_A, c_theta_A) = sin_cos(inputs.theta_A);
+        let (s_theta_C, c_theta_C) = sin_cos(inputs.theta_C);
+        let k_f_0 = kf[0usize];
+        let k_f_1 = kf[1usize];
+        let k_f_10 = kf[10usize];
+        let k_f_11 = kf[11usize];
+        let k_f_12 = kf[12usize];
+        let k_f_13 = kf[13usize];
+        let k_f_14 = kf[14usize];
+        let k_f_15 = kf[15usize];
+        let k_f_16 = kf[16usize];
+        let k_f_17 = kf[17usize];
+        let k_f_18 = kf[18usize];
+        let k_f_19 = kf[19usize];
+        let k_f_2 = kf[2usize];
+        let k_f_20 = kf[20usize];
+        let k_f_21 = kf[21usize];
+        let k_f_22 = kf[22usize];
+        let k_f_23 = kf[23usize];
+        let k_f_24 = kf[24usize];
+        let k_f_25 = kf[25usize];
+        let k_f_26 = kf[26usize];
+        let k_f_27 = kf[27usize];
+        let k_f_28 = kf[28usize];
+        let k_f_29 = kf[29usize];
+        let k_f_3 = kf[3usize];
+        let k_f_30 = kf[30usize];
+        let k_f_31 = kf[31usize];
+        let k_f_32 = kf[32usize];
+        let k_f_33 = kf[33usize];
+        let k_f_34 = kf[34usize];
+        let k_f_35 = kf[35usize];
+        let k_f_36 = kf[36usize];
+        let k_f_37 = kf[37usize];
+        let k_f_38 = kf[38usize];
+        let k_f_39 = kf[39usize];
+        let k_f_4 = kf[4usize];
+        let k_f_40 = kf[40usize];
+        let k_f_41 = kf[41usize];
+        let k_f_42 = kf[42usize];
+        let k_f_43 = kf[43usize];
+        let k_f_44 = kf[44usize];
+        let k_f_45 = kf[45usize];
+        let k_f_46 = kf[46usize];
+        let k_f_47 = kf[47usize];
+        let k_f_48 = kf[48usize];
+        let k_f_49 = kf[49usize];
+        let k_f_5 = kf[5usize];
+        let k_f_50 = kf[50usize];
+        let k_f_51 = kf[51usize];
+        let k_f_52 = kf[52usize];
+        let k_f_53 = kf[53usize];
+        let k_f_54 = kf[54usize];
+        let k_f_55 = kf[55usize];
+        let k_f_56 = kf[56usize];
+        let k_f_57 = kf[57usize];
+        let k_f_58 = kf[58usize];
+        let k_f_59 = kf[59usize];
+        let k_f_6 = kf[6usize];
+        let k_f_60 = kf[60usize];
+        let k_f_61 = kf[61usize];
+        let k_f_62 = kf[62usize];
+        let k_f_63 = kf[63usize];
+        let k_f_64 = kf[64usize];
+        let k_f_65 = kf[65usize];
+        let k_f_66 = kf[66usize];
+        let k_f_67 = kf[67usize];
+        let k_f_68 = kf[68usize];
+        let k_f_69 = kf[69usize];
+        let k_f_7 = kf[7usize];
+        let k_f_70 = kf[70usize];
+        let k_f_71 = kf[71usize];
+        let k_f_72 = kf[72usize];
+        let k_f_73 = kf[73usize];
+        let k_f_74 = kf[74usize];
+        let k_f_75 = kf[75usize];
+        let k_f_76 = kf[76usize];
+        let k_f_77 = kf[77usize];
+        let k_f_78 = kf[78usize];
+        let k_f_79 = kf[79usize];
+        let k_f_8 = kf[8usize];
+        let k_f_80 = kf[80usize];
+        let k_f_81 = kf[81usize];
+        let k_f_82 = kf[82usize];
+        let k_f_83 = kf[83usize];
+        let k_f_84 = kf[84usize];
+        let k_f_85 = kf[85usize];
+        let k_f_86 = kf[86usize];
+        let k_f_87 = kf[87usize];
+        let k_f_88 = kf[88usize];
+        let k_f_89 = kf[89usize];
+        let k_f_9 = kf[9usize];
+        let k_f_90 = kf[90usize];
+        let k_f_91 = kf[91usize];
+        let k_f_92 = kf[92usize];
+        let k_f_93 = kf[93usize];
+        let k_f_94 = kf[94usize];
+        let k_f_95 = kf[95usize];
+        let k_f_96 = kf[96usize];
+        let k_m_0 = km[0usize];
+        let k_m_1 = km[1usize];
+        let k_m_10 = km[10usize];
+        let k_m_11 = km[11usize];
+        let k_m_12 = km[12usize];
+        let k_m_13 = km[13usize];
+        let k_m_14 = km[14usize];
+        let k_m_15 = km[15usize];
+        let k_m_16 = km[16usize];
+        let k_m_17 = km[17usize];
+        let k_m_18 = km[18usize];
+        let k_m_19 = km[19usize];
+        let k_m_2 = km[2usize];
+        let k_m_20 = km[20usize];
+        let k_m_21 = km[21usize];
+        let k_m_22 = km[22usize];
+        let k_m_23 = km[23usize];
+        let k_m_24 = km[24usize];
+        let k_m_25 = km[25usize];
+        let k_m_26 = km[26usize];
+        let k_m_27 = km[27usize];
+        let k_m_28 = km[28usize];
+        let k_m_29 = km[29usize];
+        let k_m_3 = km[3usize];
+        let k_m_30 = km[30usize];
+        let k_m_31 = km[31usize];
+        let k_m_32 = km[32usize];
+        let k_m_4 = km[4usize];
+        let k_m_5 = km[5usize];
+        let k_m_6 = km[6usize];
+        let k_m_7 = km[7usize];
+        let k_m_8 = km[8usize];
+        let k_m_9 = km[9usize];
+        let x_p = inputs.x_p;
+        let y_p = inputs.y_p;
+        let o4 = c_theta_A * k_m_1;
+        let o5 = c_theta_C * k_m_2;
+        let o4 = o4 + o5;
+        let o5 = k_m_3 * y_p;
+        let o20 = k_m_1 * s_theta_A;
+        let o6 = k_m_4 * s_theta_C;
+        let o5 = o5 + o20 + o6;
+        let o20 = c_theta_A * c_theta_A;
+        let o6 = k_m_6 * o20;
+        let o21 = c_theta_C * c_theta_C;
+        let o22 = k_m_7 * o21;
+        let o6 = k_m_5 + o6 + o22;
+        let o22 = c_theta_A * s_theta_A;
+        let o7 = k_m_6 * o22;
+        let o19 = c_theta_C * s_theta_C;
+        let o8 = k_m_8 * o19;
+        let o7 = o7 + o8;
+        let o8 = c_theta_A * k_m_9;
+        let o9 = c_theta_C * k_m_10;
+        let o8 = o8 + o9;
+        let o9 = k_m_11 * o22;
+        let o11 = k_m_12 * o19;
+        let o9 = o9 + o11;
+        let o11 = k_m_13 * x_p;
+        let o14 = k_m_15 * o20;
+        let o10 = k_m_12 * o21;
+        let o14 = o14 + o10;
+        let o10 = k_m_14 + o11 + o14;
+        let o11 = k_m_17 * o20;
+        let o12 = k_m_8 * o21;
+        let o11 = k_m_16 + o11 + o12;
+        let o12 = k_m_18 * y_p;
+        let o23 = k_m_9 * s_theta_A;
+        let o13 = k_m_19 * s_theta_C;
+        let o12 = o12 + o23 + o13;
+        let o23 = k_m_20 * x_p;
+        let o13 = k_m_21 + o14 + o23;
+        let o14 = k_m_15 * o22;
+        let o23 = k_m_22 * o19;
+        let o14 = o14 + o23;
+        let o23 = y_p * y_p;
+        let o23 = k_m_18 * o23;
+        let o15 = k_m_23 + o23;
+        let o16 = k_m_24 * s_theta_A;
+        let o17 = k_m_25 * s_theta_C;
+        let o16 = o16 + o17;
+        let o17 = c_theta_A * k_m_26;
+        let o24 = c_theta_C * k_m_25;
+        let o17 = o17 + o24;
+        let o24 = x_p * x_p;
+        let o24 = k_m_13 * o24;
+        let o18 = k_m_28 * o20;
+        let o26 = k_m_29 * o21;
+        let o18 = k_m_27 + o24 + o18 + o26;
+        let o26 = k_m_28 * o22;
+        let o22 = k_m_30 * o19;
+        let o19 = o26 + o22;
+        let o22 = k_m_32 * o20;
+        let o26 = k_m_30 * o21;
+        let o20 = k_m_31 + o23 + o24 + o22 + o26;
+        let o21 = c_theta_A * k_f_0;
+        let o22 = k_f_0 * s_theta_A;
+        let o23 = c_theta_A * k_f_1;
+        let o24 = o22;
+        let o26 = o23;
+        let o29 = c_theta_A * k_f_2;
+        let o30 = k_f_2 * s_theta_A;
+        let o31 = c_theta_A * k_f_3;
+        let o51 = o23 + o23;
+        let o31 = o31 + o51;
+        let o55 = o22 + o22;
+        let o35 = o30 + o55;
+        let o32 = o35;
+        let o33 = o31;
+        let o37 = c_theta_C * k_f_4;
+        let o38 = c_theta_C * k_f_5;
+        let o39 = k_f_10 * s_theta_C;
+        let o40 = k_f_11 * s_theta_C;
+        let o57 = o37 + o37;
+        let o41 = o38 + o57;
+        let o45 = k_f_5 * s_theta_C;
+        let o50 = k_f_4 * s_theta_C;
+        let o61 = o50 + o50;
+        let o45 = o45 + o61;
+        let o42 = o45;
+        let o43 = o41;
+        let o48 = o50;
+        let o49 = o37;
+        let o52 = o55;
+        let o53 = o51;
+        let o58 = o61;
+        let o59 = o57;
+        let o63 = s_theta_A;
+        let o65 = c_theta_A;
+        let o93 = s_theta_C;
+        let o94 = c_theta_C;
+        let o149 = x_p;
+        let o150 = y_p;
+        let o0 = k_m_0;
+        let o1 = 0.0;
+        let o2 = 0.0;
+        let o3 = 0.0;
+        let o25 = k_f_6;
+        let o27 = k_f_7;
+        let o28 = o22;
+        let o34 = k_f_8;
+        let o36 = k_f_9;
+        let o44 = k_f_12;
+        let o46 = k_f_13;
+        let o47 = o37;
+        let o54 = k_f_14;
+        let o56 = k_f_15;
+        let o60 = k_f_16;
+        let o62 = k_f_17;
+        let o64 = c_theta_A;
+        let o66 = s_theta_A;
+        let o67 = k_f_18;
+        let o68 = k_f_19;
+        let o69 = k_f_20;
+        let o70 = k_f_21;
+        let o71 = k_f_22;
+        let o72 = k_f_23;
+        let o73 = k_f_24;
+        let o74 = k_f_25;
+        let o75 = k_f_26;
+        let o76 = k_f_27;
+        let o77 = k_f_28;
+        let o78 = k_f_29;
+        let o79 = k_f_30;
+        let o80 = k_f_31;
+        let o81 = k_f_32;
+        let o82 = k_f_33;
+        let o83 = k_f_34;
+        let o84 = k_f_35;
+        let o85 = k_f_36;
+        let o86 = k_f_37;
+        let o87 = k_f_38;
+        let o88 = k_f_39;
+        let o89 = k_f_40;
+        let o90 = k_f_41;
+        let o91 = s_theta_C;
+        let o92 = c_theta_C;
+        let o95 = k_f_42;
+        let o96 = k_f_43;
+        let o97 = k_f_44;
+        let o98 = k_f_45;
+        let o99 = k_f_46;
+        let o100 = k_f_47;
+        let o101 = k_f_48;
+        let o102 = k_f_49;
+        let o103 = k_f_50;
+        let o104 = k_f_51;
+        let o105 = k_f_52;
+        let o106 = k_f_53;
+        let o107 = k_f_54;
+        let o108 = k_f_55;
+        let o109 = k_f_56;
+        let o110 = k_f_57;
+        let o111 = k_f_58;
+        let o112 = k_f_59;
+        let o113 = k_f_60;
+        let o114 = k_f_61;
+        let o115 = k_f_62;
+        let o116 = k_f_63;
+        let o117 = k_f_64;
+        let o118 = k_f_65;
+        let o119 = k_f_66;
+        let o120 = k_f_67;
+        let o121 = k_f_68;
+        let o122 = k_f_69;
+        let o123 = k_f_70;
+        let o124 = k_f_71;
+        let o125 = k_f_72;
+        let o126 = k_f_73;
+        let o127 = k_f_74;
+        let o128 = k_f_75;
+        let o129 = k_f_76;
+        let o130 = k_f_77;
+        let o131 = k_f_78;
+        let o132 = k_f_79;
+        let o133 = k_f_80;
+        let o134 = k_f_81;
+        let o135 = k_f_82;
+        let o136 = k_f_83;
+        let o137 = k_f_84;
+        let o138 = k_f_85;
+        let o139 = k_f_86;
+        let o140 = k_f_87;
+        let o141 = k_f_88;
+        let o142 = k_f_89;
+        let o143 = k_f_90;
+        let o144 = k_f_91;
+        let o145 = k_f_92;
+        let o146 = k_f_93;
+        let o147 = k_f_94;
+        let o148 = x_p;
+        let o151 = y_p;
+        let o152 = k_f_95;
+        let o153 = k_f_96;
+        let o24 = -o24;
+        let o26 = -o26;
+        let o32 = -o32;
+        let o33 = -o33;
+        let o42 = -o42;
+        let o43 = -o43;
+        let o48 = -o48;
+        let o49 = -o49;
+        let o52 = -o52;
+        let o53 = -o53;
+        let o58 = -o58;
+        let o59 = -o59;
+        let o63 = -o63;
+        let o65 = -o65;
+        let o93 = -o93;
+        let o94 = -o94;
+        let o149 = -o149;
+        let o150 = -o150;
+        [
+            o0,
+            o1,
+            o2,
+            o3,
+            o4,
+            o5,
+            o6,
+            o7,
+            o8,
+            o9,
+            o10,
+            o11,
+            o12,
+            o13,
+            o14,
+            o15,
+            o16,
+            o17,
+            o18,
+            o19,
+            o20,
+            o21,
+            o22,
+            o23,
+            o24,
+            o25,
+            o26,
+            o27,
+            o28,
+            o29,
+            o30,
+            o31,
+            o32,
+            o33,
+            o34,
+            o35,
+            o36,
+            o37,
+            o38,
+            o39,
+            o40,
+            o41,
+            o42,
+            o43,
+            o44,
+            o45,
+            o46,
+            o47,
+            o48,
+            o49,
+            o50,
+            o51,
+            o52,
+            o53,
+            o54,
+            o55,
+            o56,
+            o57,
+            o58,
+            o59,
+            o60,
+            o61,
+            o62,
+            o63,
+            o64,
+            o65,
+            o66,
+            o67,
+            o68,
+            o69,
+            o70,
+            o71,
+            o72,
+            o73,
+            o74,
+            o75,
+            o76,
+            o77,
+            o78,
+            o79,
+            o80,
+            o81,
+            o82,
+            o83,
+            o84,
+            o85,
+            o86,
+            o87,
+            o88,
+            o89,
+            o90,
+            o91,
+            o92,
+            o93,
+            o94,
+            o95,
+            o96,
+            o97,
+            o98,
+            o99,
+            o100,
+            o101,
+            o102,
+            o103,
+            o104,
+            o105,
+            o106,
+            o107,
+            o108,
+            o109,
+            o110,
+            o111,
+            o112,
+            o113,
+            o114,
+            o115,
+            o116,
+            o117,
+            o118,
+            o119,
+            o120,
+            o121,
+            o122,
+            o123,
+            o124,
+            o125,
+            o126,
+            o127,
+            o128,
+            o129,
+            o130,
+            o131,
+            o132,
+            o133,
+            o134,
+            o135,
+            o136,
+            o137,
+            o138,
+            o139,
+            o140,
+            o141,
+            o142,
+            o143,
+            o144,
+            o145,
+            o146,
+            o147,
+            o148,
+            o149,
+            o150,
+            o151,
+            o152,
+            o153,
+        ]
+    };
+    out.mass = [
+        o0,
+        o1,
+        o2,
+        o3,
+        o4,
+        o5,
+        o6,
+        o7,
+        o8,
+        o9,
+        o10,
+        o11,
+        o12,
+        o13,
+        o14,
+        o15,
+        o16,
+        o17,
+        o18,
+        o19,
+        o20,
+    ];
+    out.forcing = [
+        o21,
+        o22,
+        o23,
+        o24,
+        o25,
+        o26,
+        o27,
+        o28,
+        o29,
+        o30,
+        o31,
+        o32,
+        o33,
+        o34,
+        o35,
+        o36,
+        o37,
+        o38,
+        o39,
+        o40,
+        o41,
+        o42,
+        o43,
+        o44,
+        o45,
+        o46,
+        o47,
+        o48,
+        o49,
+        o50,
+        o51,
+        o52,
+        o53,
+        o54,
+        o55,
+        o56,
+        o57,
+        o58,
+        o59,
+        o60,
+        o61,
+        o62,
+        o63,
+        o64,
+        o65,
+        o66,
+        o67,
+        o68,
+        o69,
+        o70,
+        o71,
+        o72,
+        o73,
+        o74,
+        o75,
+        o76,
+        o77,
+        o78,
+        o79,
+        o80,
+        o81,
+        o82,
+        o83,
+        o84,
+        o85,
+        o86,
+        o87,
+        o88,
+        o89,
+        o90,
+        o91,
+        o92,
+        o93,
+        o94,
+        o95,
+        o96,
+        o97,
+        o98,
+        o99,
+        o100,
+        o101,
+        o102,
+        o103,
+        o104,
+        o105,
+        o106,
+        o107,
+        o108,
+        o109,
+        o110,
+        o111,
+        o112,
+        o113,
+        o114,
+        o115,
+        o116,
+        o117,
+        o118,
+        o119,
+        o120,
+        o121,
+        o122,
+        o123,
+        o124,
+        o125,
+        o126,
+        o127,
+        o128,
+        o129,
+        o130,
+        o131,
+        o132,
+        o133,
+        o134,
+        o135,
+        o136,
+        o137,
+        o138,
+        o139,
+        o140,
+        o141,
+        o142,
+        o143,
+        o144,
+        o145,
+        o146,
+        o147,
+        o148,
+        o149,
+        o150,
+        o151,
+        o152,
+        o153,
+    ];
+}
+fn forcing_configuration_k(inputs: &Inputs, k: &[f64; 97usize]) -> [f64; 133usize] {
+    let _ = (inputs, k);
     let (s_theta_A, c_theta_A) = sin_cos(inputs.theta_A);
     let (s_theta_C, c_theta_C) = sin_cos(inputs.theta_C);
     let k_f_0 = k[0usize];
@@ -2258,6 +2947,481 @@ fn forcing_k(
     let k_f_94 = k[94usize];
     let k_f_95 = k[95usize];
     let k_f_96 = k[96usize];
+    let x_p = inputs.x_p;
+    let y_p = inputs.y_p;
+    let o0 = c_theta_A * k_f_0;
+    let o1 = k_f_0 * s_theta_A;
+    let o2 = c_theta_A * k_f_1;
+    let o3 = o1;
+    let o5 = o2;
+    let o8 = c_theta_A * k_f_2;
+    let o9 = k_f_2 * s_theta_A;
+    let o10 = c_theta_A * k_f_3;
+    let o30 = o2 + o2;
+    let o10 = o10 + o30;
+    let o34 = o1 + o1;
+    let o14 = o9 + o34;
+    let o11 = o14;
+    let o12 = o10;
+    let o16 = c_theta_C * k_f_4;
+    let o17 = c_theta_C * k_f_5;
+    let o18 = k_f_10 * s_theta_C;
+    let o19 = k_f_11 * s_theta_C;
+    let o36 = o16 + o16;
+    let o20 = o17 + o36;
+    let o24 = k_f_5 * s_theta_C;
+    let o29 = k_f_4 * s_theta_C;
+    let o40 = o29 + o29;
+    let o24 = o24 + o40;
+    let o21 = o24;
+    let o22 = o20;
+    let o27 = o29;
+    let o28 = o16;
+    let o31 = o34;
+    let o32 = o30;
+    let o37 = o40;
+    let o38 = o36;
+    let o42 = s_theta_A;
+    let o44 = c_theta_A;
+    let o72 = s_theta_C;
+    let o73 = c_theta_C;
+    let o128 = x_p;
+    let o129 = y_p;
+    let o4 = k_f_6;
+    let o6 = k_f_7;
+    let o7 = o1;
+    let o13 = k_f_8;
+    let o15 = k_f_9;
+    let o23 = k_f_12;
+    let o25 = k_f_13;
+    let o26 = o16;
+    let o33 = k_f_14;
+    let o35 = k_f_15;
+    let o39 = k_f_16;
+    let o41 = k_f_17;
+    let o43 = c_theta_A;
+    let o45 = s_theta_A;
+    let o46 = k_f_18;
+    let o47 = k_f_19;
+    let o48 = k_f_20;
+    let o49 = k_f_21;
+    let o50 = k_f_22;
+    let o51 = k_f_23;
+    let o52 = k_f_24;
+    let o53 = k_f_25;
+    let o54 = k_f_26;
+    let o55 = k_f_27;
+    let o56 = k_f_28;
+    let o57 = k_f_29;
+    let o58 = k_f_30;
+    let o59 = k_f_31;
+    let o60 = k_f_32;
+    let o61 = k_f_33;
+    let o62 = k_f_34;
+    let o63 = k_f_35;
+    let o64 = k_f_36;
+    let o65 = k_f_37;
+    let o66 = k_f_38;
+    let o67 = k_f_39;
+    let o68 = k_f_40;
+    let o69 = k_f_41;
+    let o70 = s_theta_C;
+    let o71 = c_theta_C;
+    let o74 = k_f_42;
+    let o75 = k_f_43;
+    let o76 = k_f_44;
+    let o77 = k_f_45;
+    let o78 = k_f_46;
+    let o79 = k_f_47;
+    let o80 = k_f_48;
+    let o81 = k_f_49;
+    let o82 = k_f_50;
+    let o83 = k_f_51;
+    let o84 = k_f_52;
+    let o85 = k_f_53;
+    let o86 = k_f_54;
+    let o87 = k_f_55;
+    let o88 = k_f_56;
+    let o89 = k_f_57;
+    let o90 = k_f_58;
+    let o91 = k_f_59;
+    let o92 = k_f_60;
+    let o93 = k_f_61;
+    let o94 = k_f_62;
+    let o95 = k_f_63;
+    let o96 = k_f_64;
+    let o97 = k_f_65;
+    let o98 = k_f_66;
+    let o99 = k_f_67;
+    let o100 = k_f_68;
+    let o101 = k_f_69;
+    let o102 = k_f_70;
+    let o103 = k_f_71;
+    let o104 = k_f_72;
+    let o105 = k_f_73;
+    let o106 = k_f_74;
+    let o107 = k_f_75;
+    let o108 = k_f_76;
+    let o109 = k_f_77;
+    let o110 = k_f_78;
+    let o111 = k_f_79;
+    let o112 = k_f_80;
+    let o113 = k_f_81;
+    let o114 = k_f_82;
+    let o115 = k_f_83;
+    let o116 = k_f_84;
+    let o117 = k_f_85;
+    let o118 = k_f_86;
+    let o119 = k_f_87;
+    let o120 = k_f_88;
+    let o121 = k_f_89;
+    let o122 = k_f_90;
+    let o123 = k_f_91;
+    let o124 = k_f_92;
+    let o125 = k_f_93;
+    let o126 = k_f_94;
+    let o127 = x_p;
+    let o130 = y_p;
+    let o131 = k_f_95;
+    let o132 = k_f_96;
+    let o3 = -o3;
+    let o5 = -o5;
+    let o11 = -o11;
+    let o12 = -o12;
+    let o21 = -o21;
+    let o22 = -o22;
+    let o27 = -o27;
+    let o28 = -o28;
+    let o31 = -o31;
+    let o32 = -o32;
+    let o37 = -o37;
+    let o38 = -o38;
+    let o42 = -o42;
+    let o44 = -o44;
+    let o72 = -o72;
+    let o73 = -o73;
+    let o128 = -o128;
+    let o129 = -o129;
+    [
+        o0,
+        o1,
+        o2,
+        o3,
+        o4,
+        o5,
+        o6,
+        o7,
+        o8,
+        o9,
+        o10,
+        o11,
+        o12,
+        o13,
+        o14,
+        o15,
+        o16,
+        o17,
+        o18,
+        o19,
+        o20,
+        o21,
+        o22,
+        o23,
+        o24,
+        o25,
+        o26,
+        o27,
+        o28,
+        o29,
+        o30,
+        o31,
+        o32,
+        o33,
+        o34,
+        o35,
+        o36,
+        o37,
+        o38,
+        o39,
+        o40,
+        o41,
+        o42,
+        o43,
+        o44,
+        o45,
+        o46,
+        o47,
+        o48,
+        o49,
+        o50,
+        o51,
+        o52,
+        o53,
+        o54,
+        o55,
+        o56,
+        o57,
+        o58,
+        o59,
+        o60,
+        o61,
+        o62,
+        o63,
+        o64,
+        o65,
+        o66,
+        o67,
+        o68,
+        o69,
+        o70,
+        o71,
+        o72,
+        o73,
+        o74,
+        o75,
+        o76,
+        o77,
+        o78,
+        o79,
+        o80,
+        o81,
+        o82,
+        o83,
+        o84,
+        o85,
+        o86,
+        o87,
+        o88,
+        o89,
+        o90,
+        o91,
+        o92,
+        o93,
+        o94,
+        o95,
+        o96,
+        o97,
+        o98,
+        o99,
+        o100,
+        o101,
+        o102,
+        o103,
+        o104,
+        o105,
+        o106,
+        o107,
+        o108,
+        o109,
+        o110,
+        o111,
+        o112,
+        o113,
+        o114,
+        o115,
+        o116,
+        o117,
+        o118,
+        o119,
+        o120,
+        o121,
+        o122,
+        o123,
+        o124,
+        o125,
+        o126,
+        o127,
+        o128,
+        o129,
+        o130,
+        o131,
+        o132,
+    ]
+}
+/// The attitude `R[C]O` (rows: `R`'s unit vectors in `O`; `{v}_R = C {v}_O`) from the coordinates.
+pub fn attitude(q: &[f64; NQ]) -> [[f64; 3]; 3] {
+    let _ = q;
+    let (s_phi, c_phi) = sin_cos(q[3usize]);
+    let (s_psi, c_psi) = sin_cos(q[5usize]);
+    let (s_theta, c_theta) = sin_cos(q[4usize]);
+    let o0 = c_psi * c_theta;
+    let o1 = c_theta * s_psi;
+    let o2 = s_theta;
+    let o3 = c_phi * s_psi;
+    let o6 = c_psi * s_theta;
+    let o4 = s_phi * o6;
+    let o3 = o4 - o3;
+    let o4 = c_phi * c_psi;
+    let o7 = s_psi * s_theta;
+    let o5 = s_phi * o7;
+    let o4 = o4 + o5;
+    let o5 = c_theta * s_phi;
+    let o6 = c_phi * o6;
+    let o8 = s_phi * s_psi;
+    let o6 = o6 + o8;
+    let o8 = c_phi * o7;
+    let o7 = c_psi * s_phi;
+    let o7 = o8 - o7;
+    let o8 = c_phi * c_theta;
+    let o2 = -o2;
+    [[o0, o1, o2], [o3, o4, o5], [o6, o7, o8]]
+}
+fn forcing_c(
+    r_c_o: &[[f64; 3]; 3],
+    u: &[f64; NU],
+    inputs: &Inputs,
+    c: &[f64; 133usize],
+) -> [f64; NU] {
+    let _ = (r_c_o, u, inputs, c);
+    let B2 = inputs.B2;
+    let B5 = inputs.B5;
+    let C_R_O_11 = r_c_o[0usize][0usize];
+    let C_R_O_12 = r_c_o[0usize][1usize];
+    let C_R_O_13 = r_c_o[0usize][2usize];
+    let C_R_O_21 = r_c_o[1usize][0usize];
+    let C_R_O_22 = r_c_o[1usize][1usize];
+    let C_R_O_23 = r_c_o[1usize][2usize];
+    let C_R_O_31 = r_c_o[2usize][0usize];
+    let C_R_O_32 = r_c_o[2usize][1usize];
+    let C_R_O_33 = r_c_o[2usize][2usize];
+    let T2 = inputs.T2;
+    let T5 = inputs.T5;
+    let aF_0 = inputs.aF[0usize];
+    let aF_1 = inputs.aF[1usize];
+    let aF_2 = inputs.aF[2usize];
+    let c_f_0 = c[0usize];
+    let c_f_1 = c[1usize];
+    let c_f_10 = c[10usize];
+    let c_f_100 = c[100usize];
+    let c_f_101 = c[101usize];
+    let c_f_102 = c[102usize];
+    let c_f_103 = c[103usize];
+    let c_f_104 = c[104usize];
+    let c_f_105 = c[105usize];
+    let c_f_106 = c[106usize];
+    let c_f_107 = c[107usize];
+    let c_f_108 = c[108usize];
+    let c_f_109 = c[109usize];
+    let c_f_11 = c[11usize];
+    let c_f_110 = c[110usize];
+    let c_f_111 = c[111usize];
+    let c_f_112 = c[112usize];
+    let c_f_113 = c[113usize];
+    let c_f_114 = c[114usize];
+    let c_f_115 = c[115usize];
+    let c_f_116 = c[116usize];
+    let c_f_117 = c[117usize];
+    let c_f_118 = c[118usize];
+    let c_f_119 = c[119usize];
+    let c_f_12 = c[12usize];
+    let c_f_120 = c[120usize];
+    let c_f_121 = c[121usize];
+    let c_f_122 = c[122usize];
+    let c_f_123 = c[123usize];
+    let c_f_124 = c[124usize];
+    let c_f_125 = c[125usize];
+    let c_f_126 = c[126usize];
+    let c_f_127 = c[127usize];
+    let c_f_128 = c[128usize];
+    let c_f_129 = c[129usize];
+    let c_f_13 = c[13usize];
+    let c_f_130 = c[130usize];
+    let c_f_131 = c[131usize];
+    let c_f_132 = c[132usize];
+    let c_f_14 = c[14usize];
+    let c_f_15 = c[15usize];
+    let c_f_16 = c[16usize];
+    let c_f_17 = c[17usize];
+    let c_f_18 = c[18usize];
+    let c_f_19 = c[19usize];
+    let c_f_2 = c[2usize];
+    let c_f_20 = c[20usize];
+    let c_f_21 = c[21usize];
+    let c_f_22 = c[22usize];
+    let c_f_23 = c[23usize];
+    let c_f_24 = c[24usize];
+    let c_f_25 = c[25usize];
+    let c_f_26 = c[26usize];
+    let c_f_27 = c[27usize];
+    let c_f_28 = c[28usize];
+    let c_f_29 = c[29usize];
+    let c_f_3 = c[3usize];
+    let c_f_30 = c[30usize];
+    let c_f_31 = c[31usize];
+    let c_f_32 = c[32usize];
+    let c_f_33 = c[33usize];
+    let c_f_34 = c[34usize];
+    let c_f_35 = c[35usize];
+    let c_f_36 = c[36usize];
+    let c_f_37 = c[37usize];
+    let c_f_38 = c[38usize];
+    let c_f_39 = c[39usize];
+    let c_f_4 = c[4usize];
+    let c_f_40 = c[40usize];
+    let c_f_41 = c[41usize];
+    let c_f_42 = c[42usize];
+    let c_f_43 = c[43usize];
+    let c_f_44 = c[44usize];
+    let c_f_45 = c[45usize];
+    let c_f_46 = c[46usize];
+    let c_f_47 = c[47usize];
+    let c_f_48 = c[48usize];
+    let c_f_49 = c[49usize];
+    let c_f_5 = c[5usize];
+    let c_f_50 = c[50usize];
+    let c_f_51 = c[51usize];
+    let c_f_52 = c[52usize];
+    let c_f_53 = c[53usize];
+    let c_f_54 = c[54usize];
+    let c_f_55 = c[55usize];
+    let c_f_56 = c[56usize];
+    let c_f_57 = c[57usize];
+    let c_f_58 = c[58usize];
+    let c_f_59 = c[59usize];
+    let c_f_6 = c[6usize];
+    let c_f_60 = c[60usize];
+    let c_f_61 = c[61usize];
+    let c_f_62 = c[62usize];
+    let c_f_63 = c[63usize];
+    let c_f_64 = c[64usize];
+    let c_f_65 = c[65usize];
+    let c_f_66 = c[66usize];
+    let c_f_67 = c[67usize];
+    let c_f_68 = c[68usize];
+    let c_f_69 = c[69usize];
+    let c_f_7 = c[7usize];
+    let c_f_70 = c[70usize];
+    let c_f_71 = c[71usize];
+    let c_f_72 = c[72usize];
+    let c_f_73 = c[73usize];
+    let c_f_74 = c[74usize];
+    let c_f_75 = c[75usize];
+    let c_f_76 = c[76usize];
+    let c_f_77 = c[77usize];
+    let c_f_78 = c[78usize];
+    let c_f_79 = c[79usize];
+    let c_f_8 = c[8usize];
+    let c_f_80 = c[80usize];
+    let c_f_81 = c[81usize];
+    let c_f_82 = c[82usize];
+    let c_f_83 = c[83usize];
+    let c_f_84 = c[84usize];
+    let c_f_85 = c[85usize];
+    let c_f_86 = c[86usize];
+    let c_f_87 = c[87usize];
+    let c_f_88 = c[88usize];
+    let c_f_89 = c[89usize];
+    let c_f_9 = c[9usize];
+    let c_f_90 = c[90usize];
+    let c_f_91 = c[91usize];
+    let c_f_92 = c[92usize];
+    let c_f_93 = c[93usize];
+    let c_f_94 = c[94usize];
+    let c_f_95 = c[95usize];
+    let c_f_96 = c[96usize];
+    let c_f_97 = c[97usize];
+    let c_f_98 = c[98usize];
+    let c_f_99 = c[99usize];
     let theta_A_d = inputs.theta_A_d;
     let theta_A_dd = inputs.theta_A_dd;
     let theta_C_d = inputs.theta_C_d;
@@ -2272,65 +3436,62 @@ fn forcing_k(
     let vF_0 = inputs.vF[0usize];
     let vF_1 = inputs.vF[1usize];
     let vF_2 = inputs.vF[2usize];
-    let x_p = inputs.x_p;
     let x_p_d = inputs.x_p_d;
     let x_p_dd = inputs.x_p_dd;
-    let y_p = inputs.y_p;
     let y_p_d = inputs.y_p_d;
     let y_p_dd = inputs.y_p_dd;
     let t0 = u6;
     let t1 = u2 * t0;
-    let t2 = u3 * u5;
-    let t1 = t2 - t1;
-    let t2 = k_f_44 * t1;
-    let t3 = s_theta_C * u5;
-    let t4 = c_theta_C * u6;
+    let o2 = u3 * u5;
+    let t1 = o2 - t1;
+    let o2 = c_f_76 * t1;
+    let t3 = c_f_70 * u5;
+    let t4 = c_f_71 * u6;
     let t3 = t3 + t4;
     let t4 = t3 * t3;
-    let t5 = c_theta_C * u5;
-    let t6 = s_theta_C * t0;
-    let t5 = t5 - t6;
+    let t5 = c_f_71 * u5;
+    let t6 = c_f_72 * u6;
+    let t5 = t5 + t6;
     let t6 = t5 * t5;
     let t4 = t4 + t6;
     let t4 = t4;
-    let t7 = k_f_42 * t4;
+    let t7 = c_f_74 * t4;
     let t8 = u4;
     let t9 = theta_C_d - t8;
     let t10 = t3 * t9;
-    let t11 = s_theta_C * theta_C_d;
-    let t12 = u5 * t11;
-    let t13 = c_theta_C * theta_C_d;
-    let t14 = u6 * t13;
+    let t11 = theta_C_d * u5;
+    let t12 = c_f_72 * t11;
+    let t13 = theta_C_d * u6;
+    let t14 = c_f_73 * t13;
     let t12 = t12 + t14;
     let t14 = t12;
-    let t12 = t14;
-    let t12 = t10 + t12;
-    let t15 = k_f_43 * t12;
-    let t2 = t2 + t15 - t7;
-    let t7 = C_R_O_13 * k_f_78;
+    let t14 = t10 - t14;
+    let t15 = c_f_75 * t14;
+    let o2 = o2 + t15 - t7;
+    let t7 = C_R_O_13 * c_f_110;
     let t15 = C_R_O_11 * aF_0;
     let t16 = C_R_O_12 * aF_1;
     let t17 = C_R_O_13 * aF_2;
     let t15 = t15 + t16 + t17;
-    let t16 = k_f_79 * t15;
+    let t16 = c_f_111 * t15;
     let t17 = t7 + t16;
     let t7 = B2 * C_R_O_13;
     let t16 = T2 + t17 + t7;
-    let t7 = C_R_O_13 * k_f_80;
-    let t17 = k_f_81 * t15;
+    let t7 = C_R_O_13 * c_f_112;
+    let t17 = c_f_113 * t15;
     let t7 = t7 + t17;
     let t17 = B5 * C_R_O_13;
     let t7 = T5 + t7 + t17;
-    let t17 = C_R_O_13 * k_f_82;
-    let o5 = k_f_83 * t15;
-    let t17 = t17 + o5;
-    let o5 = C_R_O_11 * vF_0;
+    let t17 = C_R_O_13 * c_f_114;
+    let t18 = c_f_115 * t15;
+    let t17 = t17 + t18;
+    let t18 = C_R_O_11 * vF_0;
     let t19 = C_R_O_12 * vF_1;
     let t20 = C_R_O_13 * vF_2;
-    let o5 = o5 + t19 + t20;
-    let t19 = o5;
+    let t18 = t18 + t19 + t20;
+    let t19 = t18;
     let t20 = u1 - t19;
-    let o5 = t20 * t20;
+    let t18 = t20 * t20;
     let t21 = C_R_O_21 * vF_0;
     let t22 = C_R_O_22 * vF_1;
     let t23 = C_R_O_23 * vF_2;
@@ -2338,578 +3499,550 @@ fn forcing_k(
     let t22 = t21;
     let t23 = u2 - t22;
     let t21 = t23 * t23;
-    let o2 = C_R_O_31 * vF_0;
-    let t25 = C_R_O_32 * vF_1;
+    let t24 = C_R_O_31 * vF_0;
+    let o5 = C_R_O_32 * vF_1;
     let t26 = C_R_O_33 * vF_2;
-    let o2 = o2 + t25 + t26;
-    let t25 = o2;
-    let t26 = u3 - t25;
-    let o2 = t26 * t26;
-    let o5 = o5 + t21 + o2;
-    let t21 = sqrt(o5);
-    let o2 = k_f_90 * t21;
-    let o5 = k_f_91 * t20 * o2;
-    let t21 = t17 + o5;
-    let t20 = C_R_O_13 * k_f_93;
-    let t17 = u5;
-    let o5 = x_p * t17;
-    let o5 = u3 - o5;
-    let t27 = u5 * o5;
-    let t28 = u6 * x_p;
-    let t28 = u2 + t28;
-    let t29 = t0 * t28;
-    let t27 = x_p_dd + t27 - t29;
-    let t29 = k_f_95 * t27;
-    let t27 = t20 + t29;
-    let t20 = C_R_O_13 * k_f_94;
-    let t29 = u4 * y_p;
-    let t29 = u3 + t29;
-    let t30 = u5 * t29;
-    let o4 = u2 + y_p_d;
-    let t32 = t0 * o4;
-    let t33 = y_p_d * t0;
-    let t30 = t30 - t32 - t33;
-    let t32 = k_f_96 * t30;
-    let t33 = t20 + t32;
-    let t30 = C_R_O_13 * k_f_70;
-    let t20 = k_f_71 * t15;
-    let t32 = t30 + t20;
-    let t20 = c_theta_A * k_f_1;
-    let t30 = u5 * t20;
-    let t34 = k_f_0 * s_theta_A;
-    let t35 = t0 * t34;
-    let t30 = u1 + t30 - t35;
-    let t35 = t30 - t19;
-    let t30 = t35 * t35;
-    let t36 = u4 * t34;
-    let t37 = k_f_3 * u5;
-    let t38 = s_theta_A * theta_A_d;
-    let t39 = k_f_0 * t38;
-    let t36 = u3 + t36 + t37 + t39;
-    let t37 = t36 - t25;
-    let t36 = s_theta_A * t37;
-    let t40 = t8 * t20;
-    let t41 = k_f_2 * u6;
-    let t42 = c_theta_A * theta_A_d;
-    let t43 = k_f_0 * t42;
-    let t40 = u2 + t41 + t43 - t40;
-    let t41 = t40 - t22;
-    let t40 = c_theta_A * t41;
-    let t36 = t36 + t40;
-    let t40 = t36;
-    let t36 = t40 * t40;
-    let t30 = t30 + t36;
-    let t36 = sqrt(t30) * t30;
-    let o3 = s_theta_A;
-    let t41 = t41 * o3;
-    let t37 = c_theta_A * t37;
-    let t37 = t37 - t41;
-    let t41 = t37 * t37;
-    let t37 = t30 + t41;
-    let t30 = tiny + t37;
-    let t41 = 1.0 / (t30);
-    let t37 = k_f_84 * t36 * t41;
-    let t30 = t35 * t37;
-    let t36 = t32 + t30;
-    let t41 = C_R_O_13 * k_f_72;
-    let t35 = k_f_73 * t15;
-    let t30 = t41 + t35;
-    let t32 = c_theta_A * k_f_5;
-    let t35 = t20 + t20;
-    let t41 = t32 + t35;
-    let t32 = u5 * t41;
-    let t45 = k_f_4 * s_theta_A;
-    let t46 = t34 + t34;
-    let t45 = t45 + t46;
-    let t47 = t0 * t45;
-    let t32 = u1 + t32 - t47;
-    let t47 = t32 - t19;
-    let t32 = t47 * t47;
-    let t48 = u4 * t45;
-    let t49 = k_f_7 * u5;
-    let t50 = k_f_4 * t38;
-    let t39 = t39 + t39;
-    let t50 = t50 + t39;
-    let t48 = u3 + t48 + t49 + t50;
-    let t49 = t48 - t25;
-    let t50 = s_theta_A * t49;
-    let t48 = t8 * t41;
-    let t51 = k_f_6 * u6;
-    let t52 = k_f_4 * t42;
-    let t43 = t43 + t43;
-    let t52 = t52 + t43;
-    let t48 = u2 + t51 + t52 - t48;
-    let t51 = t48 - t22;
-    let t52 = c_theta_A * t51;
-    let t48 = t50 + t52;
-    let t50 = t48;
-    let t52 = t50 * t50;
-    let t48 = t32 + t52;
-    let t32 = sqrt(t48) * t48;
-    let t52 = o3 * t51;
-    let t51 = c_theta_A * t49;
-    let t49 = t51 - t52;
-    let t51 = t49 * t49;
-    let t52 = t48 + t51;
-    let t49 = tiny + t52;
-    let t48 = 1.0 / (t49);
-    let t51 = k_f_85 * t32 * t48;
-    let t52 = t47 * t51;
-    let t49 = t30 + t52;
-    let t32 = C_R_O_13 * k_f_74;
-    let t48 = k_f_75 * t15;
-    let t47 = t32 + t48;
-    let t30 = c_theta_C * k_f_9;
-    let t52 = c_theta_C * k_f_8;
-    let t32 = t52 + t52;
-    let t48 = t30 + t32;
-    let t30 = u5 * t48;
-    let t53 = k_f_9 * s_theta_C;
-    let t54 = k_f_8 * s_theta_C;
-    let t55 = t54 + t54;
+    let t24 = t24 + o5 + t26;
+    let o5 = t24;
+    let t26 = u3 - o5;
+    let t24 = t26 * t26;
+    let t18 = t18 + t21 + t24;
+    let t21 = sqrt(t18);
+    let t24 = c_f_122 * t21;
+    let t18 = c_f_123 * t20 * t24;
+    let t21 = t17 + t18;
+    let t20 = C_R_O_13 * c_f_125;
+    let t17 = c_f_128 * u5;
+    let t18 = u3 + t17;
+    let t17 = u5 * t18;
+    let t27 = c_f_127 * u6;
+    let t27 = u2 + t27;
+    let t28 = t0 * t27;
+    let t17 = x_p_dd + t17 - t28;
+    let t28 = c_f_131 * t17;
+    let t17 = t20 + t28;
+    let t20 = C_R_O_13 * c_f_126;
+    let t28 = c_f_130 * u4;
+    let t28 = u3 + t28;
+    let o1 = u5 * t28;
+    let t30 = u2 + y_p_d;
+    let t31 = t0 * t30;
+    let t0 = y_p_d * t0;
+    let t0 = o1 - t31 - t0;
+    let o1 = c_f_132 * t0;
+    let t31 = t20 + o1;
+    let t0 = C_R_O_13 * c_f_102;
+    let t20 = c_f_103 * t15;
+    let o1 = t0 + t20;
+    let t0 = c_f_2 * u5;
+    let t20 = c_f_3 * u6;
+    let t0 = u1 + t0 + t20;
+    let t20 = t0 - t19;
+    let t0 = t20 * t20;
+    let t32 = c_f_5 * u4;
+    let t33 = c_f_4 * u6;
+    let t34 = c_f_0 * theta_A_d;
+    let t32 = u2 + t32 + t33 + t34;
+    let t33 = t32 - t22;
+    let t32 = c_f_44 * t33;
+    let t35 = c_f_7 * u4;
+    let t36 = c_f_6 * u5;
+    let t37 = c_f_1 * theta_A_d;
+    let t35 = u3 + t35 + t36 + t37;
+    let t36 = t35 - o5;
+    let t35 = c_f_42 * t36;
+    let t32 = t32 + t35;
+    let t35 = t32 * t32;
+    let t0 = t0 + t35;
+    let t35 = sqrt(t0) * t0;
+    let t33 = c_f_42 * t33;
+    let t36 = c_f_43 * t36;
+    let t33 = t33 + t36;
+    let t36 = t33 * t33;
+    let t33 = t0 + t36;
+    let t0 = tiny + t33;
+    let t36 = 1.0 / (t0);
+    let t33 = c_f_116 * t35 * t36;
+    let t0 = t20 * t33;
+    let t35 = o1 + t0;
+    let t36 = C_R_O_13 * c_f_104;
+    let t20 = c_f_105 * t15;
+    let t0 = t36 + t20;
+    let o1 = c_f_10 * u5;
+    let t20 = c_f_11 * u6;
+    let t36 = u1 + o1 + t20;
+    let t20 = t36 - t19;
+    let o1 = t20 * t20;
+    let t36 = c_f_12 * u4;
+    let t38 = c_f_13 * u6;
+    let o4 = c_f_8 * theta_A_d;
+    let t34 = t34 + t34;
+    let o4 = o4 + t34;
+    let t36 = u2 + t36 + t38 + o4;
+    let t38 = t36 - t22;
+    let o4 = c_f_44 * t38;
+    let t36 = c_f_14 * u4;
+    let t40 = c_f_15 * u5;
+    let t41 = c_f_9 * theta_A_d;
+    let t37 = t37 + t37;
+    let t41 = t41 + t37;
+    let t36 = u3 + t36 + t40 + t41;
+    let t40 = t36 - o5;
+    let t41 = c_f_42 * t40;
+    let t36 = o4 + t41;
+    let o4 = t36 * t36;
+    let t41 = o1 + o4;
+    let o1 = sqrt(t41) * t41;
+    let o4 = c_f_42 * t38;
+    let t38 = c_f_43 * t40;
+    let t40 = o4 + t38;
+    let t38 = t40 * t40;
+    let o4 = t41 + t38;
+    let t40 = tiny + o4;
+    let t38 = 1.0 / (t40);
+    let t41 = c_f_117 * o1 * t38;
+    let o4 = t20 * t41;
+    let t40 = t0 + o4;
+    let o1 = C_R_O_13 * c_f_106;
+    let t38 = c_f_107 * t15;
+    let t20 = o1 + t38;
+    let t0 = c_f_20 * u5;
+    let o4 = c_f_21 * u6;
+    let o1 = u1 + t0 + o4;
+    let t38 = o1 - t19;
+    let t0 = t38 * t38;
+    let o4 = c_f_22 * u4;
+    let o1 = c_f_23 * u6;
+    let t42 = c_f_17 * theta_C_d;
+    let t43 = c_f_16 * theta_C_d;
+    let t44 = t43 + t43;
+    let t42 = t42 + t44;
+    let o1 = u2 + o4 + o1 + t42;
+    let o4 = o1 - t22;
+    let t42 = c_f_71 * o4;
+    let o1 = c_f_24 * u4;
+    let t45 = c_f_25 * u5;
+    let t46 = c_f_19 * theta_C_d;
+    let t47 = c_f_18 * theta_C_d;
+    let t48 = t47 + t47;
+    let t46 = t46 + t48;
+    let o1 = u3 + o1 + t45 + t46;
+    let t45 = o1 - o5;
+    let t46 = c_f_72 * t45;
+    let o1 = t42 + t46;
+    let t42 = o1 * o1;
+    let t46 = t0 + t42;
+    let t0 = sqrt(t46) * t46;
+    let t42 = c_f_70 * o4;
+    let o4 = c_f_71 * t45;
+    let t45 = t42 + o4;
+    let o4 = t45 * t45;
+    let t42 = t46 + o4;
+    let t45 = tiny + t42;
+    let o4 = 1.0 / (t45);
+    let t46 = c_f_118 * t0 * o4;
+    let t42 = t38 * t46;
+    let t45 = t20 + t42;
+    let t0 = C_R_O_13 * c_f_108;
+    let o4 = c_f_109 * t15;
+    let t38 = t0 + o4;
+    let t20 = c_f_26 * u5;
+    let t42 = c_f_27 * u6;
+    let t15 = u1 + t20 + t42;
+    let t0 = t15 - t19;
+    let o4 = t0 * t0;
+    let t20 = c_f_28 * u4;
+    let t42 = c_f_6 * u6;
+    let t15 = u2 + t43 + t20 + t42;
+    let t20 = t15 - t22;
+    let t42 = c_f_71 * t20;
+    let t43 = c_f_29 * u4;
+    let t15 = c_f_4 * u5;
+    let t15 = u3 + t47 + t43 + t15;
+    let t43 = t15 - o5;
+    let t47 = c_f_72 * t43;
+    let t15 = t42 + t47;
+    let t42 = t15 * t15;
+    let t47 = o4 + t42;
+    let o4 = sqrt(t47) * t47;
+    let t42 = c_f_70 * t20;
+    let t20 = c_f_71 * t43;
+    let t43 = t42 + t20;
+    let t20 = t43 * t43;
+    let t42 = t47 + t20;
+    let t43 = tiny + t42;
+    let t20 = 1.0 / (t43);
+    let t47 = c_f_119 * o4 * t20;
+    let t42 = t0 * t47;
+    let t43 = t38 + t42;
+    let t20 = c_f_48 * t1;
+    let o4 = c_f_42 * u5;
+    let t0 = c_f_43 * u6;
+    let t38 = o4 + t0;
+    let t42 = t38 * t38;
+    let t0 = c_f_44 * u5;
+    let o4 = c_f_42 * u6;
+    let t0 = t0 + o4;
+    let o4 = t0 * t0;
+    let t42 = t42 + o4;
+    let t42 = t42;
+    let o0 = c_f_46 * t42;
+    let t50 = theta_A_d + u4;
+    let t51 = t38 * t50;
+    let t52 = theta_A_d * u5;
+    let t53 = c_f_45 * t52;
+    let t54 = theta_A_d * u6;
+    let t55 = c_f_44 * t54;
     let t53 = t53 + t55;
-    let t56 = t0 * t53;
-    let t30 = u1 + t30 - t56;
-    let t56 = t30 - t19;
-    let t30 = t56 * t56;
-    let t57 = u4 * t53;
-    let t58 = k_f_13 * u5;
-    let t59 = k_f_11 * t11;
-    let t60 = k_f_10 * t11;
-    let o1 = t60 + t60;
-    let t59 = t59 + o1;
-    let t57 = u3 + t57 + t58 + t59;
-    let t58 = t57 - t25;
-    let t59 = s_theta_C;
-    let t57 = t58 * t59;
-    let t62 = t8 * t48;
-    let t63 = k_f_12 * u6;
-    let t64 = k_f_9 * t13;
-    let t65 = k_f_8 * t13;
-    let t66 = t65 + t65;
+    let t55 = t53;
+    let t55 = t51 - t55;
+    let t56 = c_f_47 * t55;
+    let t20 = t20 + t56 - o0;
+    let o0 = c_f_97 * t1;
+    let t56 = t20 + o0;
+    let t20 = t56;
+    let o0 = o2 + t16 + t7 + t21 + t17 + t31 + t35 + t40 + t45 + t43 - t20;
+    let t56 = u1 * u6;
+    let o2 = u3 * t8;
+    let t17 = t56 - o2;
+    let t20 = c_f_42 * t17;
+    let t21 = u5;
+    let o2 = u1 * t21;
+    let t56 = u2 * u4;
+    let o2 = t56 - o2;
+    let t56 = c_f_43 * o2;
+    let t20 = t20 + t56;
+    let t56 = c_f_51 * t20;
+    let t57 = t51 + t53;
+    let t58 = c_f_49 * t57;
+    let t59 = t50 * t50;
+    let o4 = o4 + t59;
+    let t59 = o4;
+    let o4 = c_f_50 * t59;
+    let o4 = t56 + t58 - o4;
+    let t56 = c_f_45 * o4;
+    let t58 = c_f_44 * t17;
+    let t60 = c_f_42 * o2;
+    let t58 = t58 + t60;
+    let t60 = c_f_54 * t58;
+    let t50 = t0 * t50;
+    let t52 = c_f_44 * t52;
+    let t54 = c_f_42 * t54;
+    let t52 = t52 + t54;
+    let t54 = t52;
+    let t54 = t50 - t54;
+    let o3 = c_f_52 * t54;
+    let t0 = t38 * t0;
+    let t38 = theta_A_dd + t0;
+    let t62 = c_f_53 * t38;
+    let t60 = t60 + o3 + t62;
+    let o3 = c_f_43 * t60;
+    let t62 = t56 + o3;
+    let t56 = c_f_70 * t17;
+    let o3 = c_f_71 * o2;
+    let t56 = t56 + o3;
+    let o3 = c_f_79 * t56;
+    let t63 = t10 + t12;
+    let t64 = c_f_77 * t63;
+    let t65 = t9 * t9;
+    let t6 = t6 + t65;
+    let t65 = t6;
+    let t6 = c_f_78 * t65;
+    let t6 = o3 + t64 - t6;
+    let o3 = c_f_72 * t6;
+    let t64 = c_f_71 * t17;
+    let t66 = c_f_72 * o2;
     let t64 = t64 + t66;
-    let t62 = u2 + t63 + t64 - t62;
-    let t63 = t62 - t22;
-    let t64 = c_theta_C * t63;
-    let t62 = t64 - t57;
-    let t57 = t62 * t62;
-    let t64 = t30 + t57;
-    let t30 = sqrt(t64) * t64;
-    let t57 = s_theta_C * t63;
-    let t63 = c_theta_C * t58;
-    let t58 = t57 + t63;
-    let t57 = t58 * t58;
-    let t63 = t64 + t57;
-    let t58 = tiny + t63;
-    let t57 = 1.0 / (t58);
-    let t64 = k_f_86 * t30 * t57;
-    let t63 = t56 * t64;
-    let t58 = t47 + t63;
-    let t30 = C_R_O_13 * k_f_76;
-    let t57 = k_f_77 * t15;
-    let t56 = t30 + t57;
-    let t47 = u5 * t52;
-    let t63 = t0 * t54;
-    let t15 = u1 + t47 - t63;
-    let t30 = t15 - t19;
-    let t57 = t30 * t30;
-    let t47 = u4 * t54;
-    let t63 = k_f_2 * u5;
-    let t15 = u3 + t60 + t47 + t63;
-    let t47 = t15 - t25;
-    let t60 = t59 * t47;
-    let t63 = t8 * t52;
-    let t15 = k_f_3 * u6;
-    let t15 = u2 + t65 + t15 - t63;
-    let t63 = t15 - t22;
-    let t65 = c_theta_C * t63;
-    let t15 = t65 - t60;
-    let t60 = t15 * t15;
-    let t65 = t57 + t60;
-    let t57 = sqrt(t65) * t65;
-    let t60 = s_theta_C * t63;
-    let t63 = c_theta_C * t47;
-    let t47 = t60 + t63;
-    let t60 = t47 * t47;
-    let t63 = t65 + t60;
-    let t47 = tiny + t63;
-    let t60 = 1.0 / (t47);
-    let t65 = k_f_87 * t57 * t60;
-    let t63 = t30 * t65;
-    let t47 = t56 + t63;
-    let t57 = k_f_20 * t1;
-    let t60 = s_theta_A * t17;
-    let t30 = c_theta_A * u6;
-    let t56 = t30 - t60;
-    let t63 = t56 * t56;
-    let t30 = c_theta_A * u5;
-    let t60 = s_theta_A * u6;
-    let t30 = t30 + t60;
-    let t60 = t30;
-    let t30 = t60 * t60;
-    let t63 = t63 + t30;
-    let t63 = t63;
-    let o0 = k_f_18 * t63;
-    let t68 = theta_A_d + u4;
-    let t69 = t56 * t68;
-    let t70 = u5 * t38;
-    let t71 = t0 * t42;
-    let t70 = t70 - t71;
-    let t71 = t70;
-    let t71 = t69 - t71;
-    let t72 = k_f_19 * t71;
-    let t57 = t57 + t72 - o0;
-    let o0 = k_f_65 * t1;
-    let t72 = t57 + o0;
-    let t57 = t72;
-    let o0 = t2 + t16 + t7 + t21 + t27 + t33 + t36 + t49 + t58 + t47 - t57;
-    let t72 = u1 * u6;
-    let t2 = u3 * t8;
-    let t21 = t72 - t2;
-    let t27 = o3 * t21;
-    let t57 = u1 * t17;
-    let t2 = u2 * u4;
-    let t72 = t2 - t57;
-    let t2 = c_theta_A * t72;
-    let t57 = t2 - t27;
-    let t2 = k_f_23 * t57;
-    let t27 = t69 + t70;
-    let t73 = k_f_21 * t27;
-    let t74 = t68 * t68;
-    let t30 = t30 + t74;
-    let t74 = t30;
-    let t30 = k_f_22 * t74;
-    let t2 = t2 + t73 - t30;
-    let t30 = s_theta_A * t2;
-    let t73 = s_theta_A * t72;
-    let t75 = c_theta_A * t21;
-    let t73 = t73 + t75;
-    let t75 = t73;
-    let t73 = k_f_26 * t75;
-    let t68 = t60 * t68;
-    let t42 = u5 * t42;
-    let t38 = u6 * t38;
-    let t38 = t42 + t38;
-    let t42 = t38;
-    let t38 = t42;
-    let t38 = t38 - t68;
-    let t76 = k_f_24 * t38;
-    let t56 = t56 * t60;
-    let t60 = theta_A_dd - t56;
-    let t77 = k_f_25 * t60;
-    let t73 = t76 + t77 - t73;
-    let t76 = c_theta_A * t73;
-    let t77 = t30 + t76;
-    let t30 = s_theta_C * t21;
-    let t76 = c_theta_C * t72;
-    let t30 = t30 + t76;
-    let t76 = k_f_47 * t30;
-    let t78 = t10 - t14;
-    let t79 = k_f_45 * t78;
-    let t80 = t9 * t9;
-    let t6 = t6 + t80;
-    let t80 = t6;
-    let t6 = k_f_46 * t80;
-    let t6 = t76 + t79 - t6;
-    let t76 = s_theta_C * t6;
-    let t79 = t59 * t72;
-    let t81 = c_theta_C * t21;
-    let t79 = t81 - t79;
-    let t81 = k_f_50 * t79;
+    let t66 = c_f_82 * t64;
     let t9 = t5 * t9;
-    let t13 = u5 * t13;
-    let t11 = t0 * t11;
-    let t11 = t13 - t11;
+    let t11 = c_f_71 * t11;
+    let t13 = c_f_72 * t13;
+    let t11 = t11 + t13;
     let t13 = t11;
     let t13 = t9 - t13;
-    let t82 = k_f_48 * t13;
+    let t67 = c_f_80 * t13;
     let t3 = t3 * t5;
     let t5 = theta_C_dd + t3;
-    let t83 = k_f_49 * t5;
-    let t81 = t81 + t82 + t83;
-    let t82 = c_theta_C * t81;
-    let t83 = t76 + t82;
-    let t76 = t83;
-    let t82 = C_R_O_23 * k_f_78;
-    let t83 = C_R_O_21 * aF_0;
-    let t84 = C_R_O_22 * aF_1;
-    let t85 = C_R_O_23 * aF_2;
-    let t83 = t83 + t84 + t85;
-    let t84 = k_f_79 * t83;
-    let t85 = t82 + t84;
-    let t82 = t8 * t35;
-    let t84 = k_f_14 * u6;
-    let t43 = u2 + t43 + t84 - t82;
-    let t82 = t43 - t22;
-    let t84 = t82 * t82;
-    let t43 = u4 * t46;
-    let t86 = k_f_15 * u5;
-    let t39 = u3 + t39 + t43 + t86;
-    let t43 = t39 - t25;
-    let t86 = t43 * t43;
-    let t39 = t84 + t86;
-    let t84 = sqrt(t39) * t39;
-    let t86 = u5 * t35;
-    let t87 = t0 * t46;
-    let t86 = u1 + t86 - t87;
-    let t87 = t86 - t19;
-    let t86 = t87 * t87;
-    let t87 = t39 + t86;
-    let t39 = tiny + t87;
-    let t86 = 1.0 / (t39);
-    let t87 = k_f_88 * t84 * t86;
-    let t39 = t82 * t87;
-    let t84 = B2 * C_R_O_23;
-    let t86 = t85 + t39 + t84;
-    let t82 = C_R_O_23 * k_f_80;
-    let t39 = k_f_81 * t83;
-    let t84 = t82 + t39;
-    let t85 = t8 * t32;
-    let t39 = k_f_16 * u6;
-    let t82 = u2 + t66 + t39 - t85;
-    let t39 = t82 - t22;
-    let t66 = t39 * t39;
-    let t85 = u4 * t55;
-    let t22 = k_f_17 * u5;
-    let t82 = u3 + o1 + t85 + t22;
-    let t22 = t82 - t25;
-    let o1 = t22 * t22;
-    let t85 = t66 + o1;
-    let t25 = sqrt(t85) * t85;
-    let t82 = u5 * t32;
-    let o1 = t0 * t55;
-    let t66 = u1 + t82 - o1;
-    let o1 = t66 - t19;
-    let t82 = o1 * o1;
-    let t19 = t85 + t82;
-    let t66 = tiny + t19;
-    let o1 = 1.0 / (t66);
-    let t82 = k_f_89 * t25 * o1;
-    let t85 = t39 * t82;
+    let t68 = c_f_81 * t5;
+    let t66 = t66 + t67 + t68;
+    let t67 = c_f_73 * t66;
+    let t68 = o3 + t67;
+    let o3 = C_R_O_23 * c_f_110;
+    let t67 = C_R_O_21 * aF_0;
+    let t69 = C_R_O_22 * aF_1;
+    let t70 = C_R_O_23 * aF_2;
+    let t67 = t67 + t69 + t70;
+    let t69 = c_f_111 * t67;
+    let t70 = o3 + t69;
+    let o3 = c_f_32 * u4;
+    let t69 = c_f_33 * u6;
+    let t34 = u2 + t34 + o3 + t69;
+    let o3 = t34 - t22;
+    let t69 = o3 * o3;
+    let t34 = c_f_34 * u4;
+    let t71 = c_f_35 * u5;
+    let t34 = u3 + t37 + t34 + t71;
+    let t37 = t34 - o5;
+    let t71 = t37 * t37;
+    let t34 = t69 + t71;
+    let t69 = sqrt(t34) * t34;
+    let t71 = c_f_30 * u5;
+    let t72 = c_f_31 * u6;
+    let t71 = u1 + t71 + t72;
+    let t72 = t71 - t19;
+    let t71 = t72 * t72;
+    let t72 = t34 + t71;
+    let t34 = tiny + t72;
+    let t71 = 1.0 / (t34);
+    let t72 = c_f_120 * t69 * t71;
+    let t34 = o3 * t72;
+    let t69 = B2 * C_R_O_23;
+    let t71 = t70 + t34 + t69;
+    let o3 = C_R_O_23 * c_f_112;
+    let t34 = c_f_113 * t67;
+    let t69 = o3 + t34;
+    let t70 = c_f_38 * u4;
+    let t34 = c_f_39 * u6;
+    let o3 = u2 + t44 + t70 + t34;
+    let t34 = o3 - t22;
+    let t44 = t34 * t34;
+    let t70 = c_f_40 * u4;
+    let t22 = c_f_41 * u5;
+    let o3 = u3 + t48 + t70 + t22;
+    let t22 = o3 - o5;
+    let t48 = t22 * t22;
+    let t70 = t44 + t48;
+    let o5 = sqrt(t70) * t70;
+    let o3 = c_f_36 * u5;
+    let t44 = c_f_37 * u6;
+    let t48 = u1 + o3 + t44;
+    let t44 = t48 - t19;
+    let o3 = t44 * t44;
+    let t19 = t70 + o3;
+    let t48 = tiny + t19;
+    let t44 = 1.0 / (t48);
+    let o3 = c_f_121 * o5 * t44;
+    let t70 = t34 * o3;
     let t19 = B5 * C_R_O_23;
-    let t66 = t84 + t85 + t19;
-    let t25 = C_R_O_23 * k_f_82;
-    let o1 = k_f_83 * t83;
-    let t39 = t25 + o1;
-    let t19 = k_f_92 * o2;
-    let t84 = t23 * t19;
-    let t85 = t39 + t84;
-    let t25 = C_R_O_23 * k_f_93;
-    let o1 = t8 * o5;
-    let o2 = u1 + x_p_d;
-    let t23 = u6 * o2;
-    let t39 = u6 * x_p_d;
-    let t84 = t23 + t39 - o1;
-    let o5 = k_f_95 * t84;
-    let t23 = t25 + o5;
-    let t39 = C_R_O_23 * k_f_94;
-    let o1 = t8 * t29;
-    let t84 = y_p * t0;
-    let o5 = u1 - t84;
-    let t25 = u6 * o5;
-    let t8 = y_p_dd + t25 - o1;
-    let t29 = k_f_96 * t8;
-    let t0 = t39 + t29;
-    let t84 = k_f_66 * t21;
-    let t25 = t84;
-    let o1 = C_R_O_23 * k_f_70;
-    let t8 = k_f_71 * t83;
-    let t29 = o1 + t8;
-    let t39 = c_theta_A;
-    let t21 = t40 * t37;
-    let t84 = t39 * t21;
-    let t8 = t29 + t84;
-    let o1 = C_R_O_23 * k_f_72;
-    let t37 = k_f_73 * t83;
-    let t40 = o1 + t37;
-    let t29 = t50 * t51;
-    let t84 = t39 * t29;
-    let t37 = t40 + t84;
-    let o1 = C_R_O_23 * k_f_74;
-    let t50 = k_f_75 * t83;
-    let t51 = o1 + t50;
-    let t40 = t62 * t64;
-    let t84 = c_theta_C * t40;
-    let t50 = t51 + t84;
-    let o1 = C_R_O_23 * k_f_76;
-    let t62 = k_f_77 * t83;
-    let t64 = o1 + t62;
-    let t51 = t15 * t65;
-    let t84 = c_theta_C * t51;
-    let t83 = t64 + t84;
-    let o1 = t77 + t86 + t66 + t85 + t23 + t0 + t8 + t37 + t50 + t83 - t76 - t25;
-    let t62 = s_theta_A * t73;
-    let t15 = t2 * t39;
-    let t65 = t62 - t15;
-    let t64 = C_R_O_33 * k_f_76;
-    let t84 = C_R_O_31 * aF_0;
-    let t0 = C_R_O_32 * aF_1;
-    let t25 = C_R_O_33 * aF_2;
-    let t76 = t84 + t0 + t25;
-    let t77 = k_f_77 * t76;
-    let t85 = t64 + t77;
-    let t73 = t59 * t51;
-    let t2 = t85 - t73;
-    let t15 = s_theta_C * t81;
-    let t62 = c_theta_C;
-    let t0 = t6 * t62;
-    let t25 = t15 - t0;
-    let t84 = C_R_O_33 * k_f_78;
-    let t64 = k_f_79 * t76;
-    let t77 = t84 + t64;
-    let t51 = t43 * t87;
-    let t73 = B2 * C_R_O_33;
-    let t85 = t77 + t51 + t73;
-    let t81 = C_R_O_33 * k_f_80;
-    let t6 = k_f_81 * t76;
-    let t0 = t81 + t6;
-    let t15 = t22 * t82;
-    let t64 = B5 * C_R_O_33;
-    let t84 = t0 + t15 + t64;
-    let t43 = C_R_O_33 * k_f_82;
-    let t87 = k_f_83 * t76;
-    let t51 = t43 + t87;
-    let t73 = t26 * t19;
-    let t77 = t51 + t73;
-    let t6 = C_R_O_33 * k_f_93;
-    let t81 = u4 * t28;
-    let t22 = t17 * o2;
-    let t82 = x_p_d * t17;
-    let t0 = t81 - t22 - t82;
-    let t15 = k_f_95 * t0;
-    let t64 = t6 + t15;
-    let t43 = C_R_O_33 * k_f_94;
-    let t87 = u4 * o4;
-    let t19 = t17 * o5;
-    let t26 = u4 * y_p_d;
-    let t51 = t87 + t26 - t19;
-    let t73 = k_f_96 * t51;
-    let t28 = t43 + t73;
-    let o2 = k_f_67 * t72;
-    let t22 = o2;
-    let t81 = C_R_O_33 * k_f_70;
-    let t82 = k_f_71 * t76;
-    let t0 = t81 + t82;
-    let t6 = o3 * t21;
-    let t15 = t0 + t6;
-    let o4 = C_R_O_33 * k_f_72;
-    let t17 = k_f_73 * t76;
-    let o5 = o4 + t17;
-    let t19 = o3 * t29;
-    let t26 = o5 + t19;
-    let t87 = C_R_O_33 * k_f_74;
-    let t51 = k_f_75 * t76;
-    let t43 = t87 + t51;
-    let t73 = t59 * t40;
-    let t72 = t43 - t73;
-    let o2 = t65 + t2 + t25 + t85 + t84 + t77 + t64 + t28 + t15 + t26 + t72 - t22;
-    let t81 = y_p * t28;
-    let t82 = t34 * t15;
-    let t21 = t46 * t85;
-    let t0 = t45 * t26;
-    let t6 = t54 * t2;
-    let t17 = t55 * t84;
-    let o4 = t53 * t72;
-    let t29 = k_f_53 * theta_C_dd;
-    let o3 = k_f_53 * t3;
-    let o5 = k_f_49 * t79;
-    let t19 = k_f_51 * t13;
-    let t76 = k_f_52 * t5;
-    let t51 = t29 + o3 + o5 + t19 + t76;
-    let t87 = t20 * t8;
-    let t40 = t35 * t86;
-    let t59 = t41 * t37;
-    let t43 = t52 * t83;
-    let t73 = t32 * t66;
-    let t22 = t48 * t50;
-    let t25 = k_f_29 * theta_A_dd;
-    let t65 = k_f_29 * t56;
-    let t77 = k_f_25 * t75;
-    let t28 = k_f_27 * t38;
-    let t3 = k_f_28 * t60;
-    let o5 = t25 + t28 + t3 - t65 - t77;
-    let t19 = t87 + t40 + t59 + t43 + t73 + t22 + o5;
-    let t29 = t19;
-    let o3 = t81 + t82 + t21 + t0 + t6 + t17 + o4 + t51 - t29;
-    let t76 = t20 * t36;
-    let t56 = t16 * t35;
-    let t3 = t41 * t49;
-    let t25 = t52 * t47;
-    let t28 = t7 * t32;
-    let t65 = t48 * t58;
-    let t77 = k_f_33 * t68;
-    let o5 = k_f_34 * t42;
-    let t22 = k_f_32 * t75;
-    let t40 = k_f_30 * t38;
-    let t43 = k_f_31 * t60;
-    let t59 = t40 + t43 - t77 - o5 - t22;
-    let t73 = s_theta_A * t59;
-    let t87 = k_f_40 * t69;
-    let t19 = k_f_41 * t70;
-    let t0 = k_f_39 * t1;
-    let t6 = k_f_21 * t57;
-    let t17 = k_f_36 * t63;
-    let t21 = k_f_38 * t71;
-    let t29 = k_f_35 * t27;
-    let o4 = k_f_37 * t74;
-    let t51 = t87 + t19 + t0 + t6 + t21 + t29 - t17 - o4;
-    let t81 = c_theta_A * t51;
-    let t82 = t73 + t81;
-    let t20 = k_f_2 * t2;
-    let t35 = k_f_15 * t85;
-    let t41 = k_f_57 * t9;
-    let t52 = k_f_58 * t11;
-    let t32 = k_f_56 * t79;
-    let t48 = k_f_54 * t13;
-    let t68 = k_f_55 * t5;
-    let t42 = t41 + t52 + t32 + t48 + t68;
-    let t75 = s_theta_C * t42;
-    let t38 = k_f_43 * t1;
-    let t60 = k_f_63 * t10;
-    let o5 = k_f_64 * t14;
-    let t22 = k_f_45 * t30;
-    let t40 = k_f_60 * t4;
-    let t43 = k_f_62 * t12;
-    let t77 = k_f_59 * t78;
-    let t69 = k_f_61 * t80;
-    let t70 = t38 + t60 + t22 + t43 + t77 - o5 - t40 - t69;
-    let t57 = c_theta_C * t70;
-    let t63 = t75 + t57;
-    let t71 = t63;
-    let t27 = k_f_17 * t84;
-    let t74 = k_f_3 * t15;
-    let t0 = k_f_7 * t26;
-    let t6 = k_f_13 * t72;
-    let t17 = x_p * t64;
-    let t19 = k_f_68 * u4 * u6;
-    let t21 = t17 + t19;
-    let t29 = t21;
-    let o4 = t76 + t56 + t3 + t25 + t28 + t65 + t82 + t20 + t35 + t27 + t74 + t0 + t6
-        - t71 - t29;
-    let t87 = x_p * t23;
-    let t73 = s_theta_A * t51;
-    let t81 = t39 * t59;
-    let t2 = t73 - t81;
-    let t85 = k_f_14 * t86;
-    let t9 = s_theta_C * t70;
-    let t11 = t62 * t42;
-    let t79 = t9 - t11;
-    let t13 = k_f_16 * t66;
-    let t5 = k_f_2 * t8;
-    let t32 = k_f_6 * t37;
-    let t41 = k_f_12 * t50;
-    let t48 = k_f_3 * t83;
-    let t52 = y_p * t33;
-    let t68 = t34 * t36;
-    let t1 = t16 * t46;
-    let t10 = t45 * t49;
-    let t14 = t54 * t47;
-    let t30 = t7 * t55;
-    let t4 = t53 * t58;
-    let t12 = k_f_69 * u4 * u5;
-    let t78 = t52 + t68 + t1 + t10 + t14 + t30 + t4 + t12;
-    let t80 = t78;
-    let o5 = t87 + t2 + t85 + t79 + t13 + t5 + t32 + t41 + t48 - t80;
+    let t48 = t69 + t70 + t19;
+    let o5 = C_R_O_23 * c_f_114;
+    let t44 = c_f_115 * t67;
+    let t34 = o5 + t44;
+    let t19 = c_f_124 * t24;
+    let t69 = t23 * t19;
+    let t70 = t34 + t69;
+    let o5 = C_R_O_23 * c_f_125;
+    let t44 = t8 * t18;
+    let t24 = u1 + x_p_d;
+    let t23 = u6 * t24;
+    let t34 = u6 * x_p_d;
+    let t69 = t23 + t34 - t44;
+    let t18 = c_f_131 * t69;
+    let t23 = o5 + t18;
+    let t34 = C_R_O_23 * c_f_126;
+    let t44 = t8 * t28;
+    let t69 = c_f_129 * u6;
+    let t18 = u1 + t69;
+    let o5 = u6 * t18;
+    let t8 = y_p_dd + o5 - t44;
+    let t28 = c_f_132 * t8;
+    let t69 = t34 + t28;
+    let o5 = c_f_98 * t17;
+    let t44 = o5;
+    let t8 = C_R_O_23 * c_f_102;
+    let t28 = c_f_103 * t67;
+    let t34 = t8 + t28;
+    let t17 = t32 * t33;
+    let o5 = c_f_44 * t17;
+    let t8 = t34 + o5;
+    let t28 = C_R_O_23 * c_f_104;
+    let t32 = c_f_105 * t67;
+    let t33 = t28 + t32;
+    let o5 = t36 * t41;
+    let t34 = c_f_44 * o5;
+    let t28 = t33 + t34;
+    let t32 = C_R_O_23 * c_f_106;
+    let t36 = c_f_107 * t67;
+    let t41 = t32 + t36;
+    let t33 = o1 * t46;
+    let t34 = c_f_71 * t33;
+    let t32 = t41 + t34;
+    let t36 = C_R_O_23 * c_f_108;
+    let o1 = c_f_109 * t67;
+    let t46 = t36 + o1;
+    let t34 = t15 * t47;
+    let t41 = c_f_71 * t34;
+    let t67 = t46 + t41;
+    let o1 = t62 + t68 + t71 + t48 + t70 + t23 + t69 + t8 + t28 + t32 + t67 - t44;
+    let t36 = c_f_44 * o4;
+    let t15 = c_f_45 * t60;
+    let t47 = t36 + t15;
+    let t41 = C_R_O_33 * c_f_108;
+    let t46 = C_R_O_31 * aF_0;
+    let t44 = C_R_O_32 * aF_1;
+    let t62 = C_R_O_33 * aF_2;
+    let t68 = t46 + t44 + t62;
+    let t69 = c_f_109 * t68;
+    let t70 = t41 + t69;
+    let o4 = c_f_72 * t34;
+    let t60 = t70 + o4;
+    let t15 = c_f_73 * t6;
+    let t36 = c_f_70 * t66;
+    let t44 = t15 + t36;
+    let t46 = C_R_O_33 * c_f_110;
+    let t62 = c_f_111 * t68;
+    let t41 = t46 + t62;
+    let t69 = t37 * t72;
+    let t34 = B2 * C_R_O_33;
+    let o4 = t41 + t69 + t34;
+    let t70 = C_R_O_33 * c_f_112;
+    let t6 = c_f_113 * t68;
+    let t66 = t70 + t6;
+    let t15 = t22 * o3;
+    let t36 = B5 * C_R_O_33;
+    let t46 = t66 + t15 + t36;
+    let t62 = C_R_O_33 * c_f_114;
+    let t37 = c_f_115 * t68;
+    let t72 = t62 + t37;
+    let t34 = t26 * t19;
+    let t41 = t72 + t34;
+    let t69 = C_R_O_33 * c_f_125;
+    let t6 = u4 * t27;
+    let t70 = t21 * t24;
+    let t22 = x_p_d * t21;
+    let o3 = t6 - t70 - t22;
+    let t15 = c_f_131 * o3;
+    let t36 = t69 + t15;
+    let t66 = C_R_O_33 * c_f_126;
+    let t37 = u4 * t30;
+    let t62 = t21 * t18;
+    let t19 = u4 * y_p_d;
+    let t26 = t37 + t19 - t62;
+    let t34 = c_f_132 * t26;
+    let t72 = t66 + t34;
+    let t27 = c_f_99 * o2;
+    let t24 = t27;
+    let t6 = C_R_O_33 * c_f_102;
+    let t22 = c_f_103 * t68;
+    let t70 = t6 + t22;
+    let o3 = c_f_42 * t17;
+    let t15 = t70 + o3;
+    let t69 = C_R_O_33 * c_f_104;
+    let t30 = c_f_105 * t68;
+    let t18 = t69 + t30;
+    let t21 = c_f_42 * o5;
+    let t19 = t18 + t21;
+    let t37 = C_R_O_33 * c_f_106;
+    let t62 = c_f_107 * t68;
+    let t26 = t37 + t62;
+    let t34 = c_f_72 * t33;
+    let t66 = t26 + t34;
+    let o2 = t47 + t60 + t44 + o4 + t46 + t41 + t36 + t72 + t15 + t19 + t66 - t24;
+    let t27 = c_f_57 * theta_A_dd;
+    let t6 = c_f_57 * t0;
+    let t22 = c_f_53 * t58;
+    let t17 = c_f_55 * t54;
+    let o3 = c_f_56 * t38;
+    let t70 = t27 + t6 + t22 + t17 + o3;
+    let t30 = t70;
+    let t69 = c_f_85 * theta_C_dd;
+    let o5 = c_f_85 * t3;
+    let t18 = c_f_81 * t64;
+    let t21 = c_f_83 * t13;
+    let t68 = c_f_84 * t5;
+    let t37 = t69 + o5 + t18 + t21 + t68;
+    let t62 = c_f_29 * t60;
+    let t33 = c_f_32 * t71;
+    let t26 = c_f_34 * o4;
+    let t34 = c_f_38 * t48;
+    let t24 = c_f_40 * t46;
+    let t41 = c_f_130 * t72;
+    let t44 = c_f_5 * t8;
+    let t47 = c_f_7 * t15;
+    let t0 = c_f_12 * t28;
+    let t6 = c_f_14 * t19;
+    let t17 = c_f_22 * t32;
+    let t22 = c_f_24 * t66;
+    let t27 = c_f_28 * t67;
+    let o3 = t37 + t62 + t33 + t26 + t34 + t24 + t41 + t44 + t47 + t0 + t6 + t17 + t22
+        + t27 - t30;
+    let t70 = c_f_61 * t50;
+    let t3 = c_f_62 * t52;
+    let t18 = c_f_60 * t58;
+    let t21 = c_f_58 * t54;
+    let o5 = c_f_59 * t38;
+    let t68 = t70 + t3 + t18 + t21 + o5;
+    let t69 = c_f_45 * t68;
+    let t72 = c_f_68 * t51;
+    let t0 = c_f_69 * t53;
+    let t6 = c_f_67 * t1;
+    let t17 = c_f_49 * t20;
+    let t22 = c_f_64 * t42;
+    let t24 = c_f_66 * t55;
+    let t26 = c_f_63 * t57;
+    let t27 = c_f_65 * t59;
+    let t30 = t72 + t0 + t6 + t17 + t24 + t26 - t22 - t27;
+    let t33 = c_f_43 * t30;
+    let t34 = t69 + t33;
+    let t37 = c_f_4 * t60;
+    let t41 = c_f_30 * t16;
+    let t44 = c_f_35 * o4;
+    let t47 = c_f_89 * t9;
+    let t62 = c_f_90 * t11;
+    let t50 = c_f_88 * t64;
+    let t52 = c_f_86 * t13;
+    let t58 = c_f_87 * t5;
+    let t54 = t47 + t62 + t50 + t52 + t58;
+    let t38 = c_f_72 * t54;
+    let t3 = c_f_75 * t1;
+    let t18 = c_f_95 * t10;
+    let t21 = c_f_96 * t12;
+    let o5 = c_f_77 * t56;
+    let t70 = c_f_92 * t4;
+    let t51 = c_f_94 * t14;
+    let t53 = c_f_91 * t63;
+    let t20 = c_f_93 * t65;
+    let t42 = t3 + t18 + t21 + o5 + t51 + t53 - t70 - t20;
+    let t55 = c_f_73 * t42;
+    let t57 = t38 + t55;
+    let t59 = c_f_36 * t7;
+    let t0 = c_f_41 * t46;
+    let t6 = c_f_128 * t36;
+    let t17 = c_f_100 * u4 * u6;
+    let t22 = t17;
+    let t24 = c_f_2 * t35;
+    let t26 = c_f_6 * t15;
+    let t27 = c_f_10 * t40;
+    let t72 = c_f_15 * t19;
+    let t33 = c_f_20 * t45;
+    let t69 = c_f_25 * t66;
+    let t60 = c_f_26 * t43;
+    let o4 = t34 + t37 + t41 + t44 + t57 + t59 + t0 + t6 + t24 + t26 + t27 + t72 + t33
+        + t69 + t60 - t22;
+    let t9 = c_f_44 * t68;
+    let t11 = c_f_45 * t30;
+    let t64 = t9 + t11;
+    let t13 = c_f_31 * t16;
+    let t5 = c_f_33 * t71;
+    let t47 = c_f_37 * t7;
+    let t50 = c_f_73 * t54;
+    let t52 = c_f_70 * t42;
+    let t58 = t50 + t52;
+    let t62 = c_f_39 * t48;
+    let t1 = c_f_127 * t23;
+    let t10 = c_f_129 * t31;
+    let t12 = c_f_101 * u4 * u5;
+    let t56 = t12;
+    let t4 = c_f_3 * t35;
+    let t14 = c_f_4 * t8;
+    let t63 = c_f_11 * t40;
+    let t65 = c_f_13 * t28;
+    let t3 = c_f_21 * t45;
+    let t18 = c_f_23 * t32;
+    let t20 = c_f_27 * t43;
+    let t21 = c_f_6 * t67;
+    let o5 = t64 + t13 + t5 + t47 + t58 + t62 + t1 + t10 + t4 + t14 + t63 + t65 + t3
+        + t18 + t20 + t21 - t56;
     [o0, o1, o2, o3, o4, o5]
 }
 /// The forcing vector `f` with the attitude `R[C]O` given instead of read from `q`: `forcing(q, ..) == forcing_at_attitude(&attitude(q), ..)`. Use it to integrate the attitude as a quaternion.
@@ -2919,7 +4052,12 @@ pub fn forcing_at_attitude(
     inputs: &Inputs,
     p: &Params,
 ) -> [f64; NU] {
-    forcing_k(r_c_o, u, inputs, &forcing_coefficients(p))
+    forcing_c(
+        r_c_o,
+        u,
+        inputs,
+        &forcing_configuration_k(inputs, &forcing_coefficients(p)),
+    )
 }
 /// [`forcing_at_attitude`] with the parameter-only work done once, in [`Coefficients::new`].
 pub fn forcing_at_attitude_with(
@@ -2928,7 +4066,29 @@ pub fn forcing_at_attitude_with(
     inputs: &Inputs,
     k: &Coefficients,
 ) -> [f64; NU] {
-    forcing_k(r_c_o, u, inputs, &k.forcing)
+    forcing_c(r_c_o, u, inputs, &forcing_configuration_k(inputs, &k.forcing))
+}
+/// [`forcing_at_attitude`] with the configuration-only work done once, in
+/// [`Configuration::new`]; `c` must be built for the configuration inputs of
+/// `inputs` ([`Configuration::is_for`], checked in debug builds).
+pub fn forcing_at_attitude_in(
+    r_c_o: &[[f64; 3]; 3],
+    u: &[f64; NU],
+    inputs: &Inputs,
+    c: &Configuration,
+) -> [f64; NU] {
+    debug_assert!(c.is_for(inputs), "configuration built for other inputs");
+    forcing_c(r_c_o, u, inputs, &c.forcing)
+}
+/// [`forcing`] with the configuration-only work done once, in
+/// [`Configuration::new`] (see [`forcing_at_attitude_in`]).
+pub fn forcing_in(
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    inputs: &Inputs,
+    c: &Configuration,
+) -> [f64; NU] {
+    forcing_at_attitude_in(&attitude(q), u, inputs, c)
 }
 /// The forcing vector `f` of `M u' = f`.
 pub fn forcing(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, p: &Params) -> [f64; NU] {
@@ -2941,7 +4101,7 @@ pub fn forcing_with(
     inputs: &Inputs,
     k: &Coefficients,
 ) -> [f64; NU] {
-    forcing_k(&attitude(q), u, inputs, &k.forcing)
+    forcing_at_attitude_with(&attitude(q), u, inputs, k)
 }
 /// The kinematic differential equations `q' = W(q) u`.
 pub fn kinematics(q: &[f64; NQ], u: &[f64; NU]) -> [f64; NQ] {

@@ -2,9 +2,9 @@
 //! Planar 2-link pendulum of uniform rods on relative hinges (test and benchmark model).
 //!
 //! Operation counts (each binary `+ - * /` one operation, each call one):
-//! - `mass_matrix`, per call (`mass_matrix_with`; `mass_matrix` from `Params` adds the line below): 39 ops (14 add/sub, 21 mul, 0 div, 0 sqrt, 4 trig)
+//! - `mass_matrix`, per call (`mass_matrix_with`; `mass_matrix` from `Params` adds the coefficients): 39 ops (14 add/sub, 21 mul, 0 div, 0 sqrt, 4 trig)
 //! - `mass_matrix`, once per parameter set (in `Coefficients::new`): 11 ops (1 add/sub, 10 mul, 0 div, 0 sqrt, 0 trig)
-//! - `forcing`, per call (`forcing_with`; `forcing` from `Params` adds the line below): 76 ops (26 add/sub, 46 mul, 0 div, 0 sqrt, 4 trig)
+//! - `forcing`, per call (`forcing_with`; `forcing` from `Params` adds the coefficients): 76 ops (26 add/sub, 46 mul, 0 div, 0 sqrt, 4 trig)
 //! - `forcing`, once per parameter set (in `Coefficients::new`): 13 ops (0 add/sub, 13 mul, 0 div, 0 sqrt, 0 trig)
 //! - `kinematics`: 0 ops (0 add/sub, 0 mul, 0 div, 0 sqrt, 0 trig)
 //! - `mass_matrix` and `forcing` together, per call: 115
@@ -231,62 +231,62 @@ fn forcing_k(
     let k_f_9 = k[9usize];
     let u1 = u[0usize];
     let u2 = u[1usize];
-    let t0 = c_q2 * s_q1;
-    let t1 = k_f_1 * t0;
-    let t2 = c_q1 * s_q2;
+    let t0 = k_f_0 * s_q1;
+    let t1 = t0 + t0;
+    let t2 = c_q2 * s_q1;
     let t3 = k_f_1 * t2;
-    let t4 = k_f_0 * s_q1;
-    let t5 = t4 + t4;
-    let t1 = t1 + t3;
-    let t3 = t5 + t1;
-    let t5 = u1 * u2;
-    let t6 = k_f_4 * t5;
+    let t4 = c_q1 * s_q2;
+    let t5 = k_f_1 * t4;
+    let t3 = t3 + t5;
+    let t5 = t1 + t3;
+    let t1 = u1 * u2;
+    let t6 = k_f_4 * t1;
     let t7 = s_q1 * s_q2 * t6;
-    let t5 = c_q1 * c_q2 * k_f_5 * t5;
+    let t1 = c_q1 * c_q2 * k_f_5 * t1;
     let t8 = u1 * u1;
-    let o1 = c_q1 * t8;
-    let t10 = k_f_0 * o1;
+    let t9 = c_q1 * t8;
+    let t10 = k_f_0 * t9;
     let t11 = t10 + t10;
     let t12 = c_q2 * k_f_1;
-    let t13 = o1 * t12;
+    let t13 = t9 * t12;
     let t14 = k_f_3 * s_q2;
     let t15 = s_q1 * t8;
     let t16 = t14 * t15;
-    let t17 = u2 * u2;
-    let t18 = c_q1 * t17;
+    let o1 = u2 * u2;
+    let t18 = c_q1 * o1;
     let o0 = t12 * t18;
     let t20 = s_q1 * t14;
-    let t21 = t17 * t20;
-    let t5 = t7 + t5 + t11 + t13 + t16 + o0 + t21;
-    let t7 = k_f_8 * t5;
+    let t21 = o1 * t20;
+    let t1 = t7 + t1 + t11 + t13 + t16 + o0 + t21;
+    let t7 = k_f_8 * t1;
     let t11 = k_f_9 + t7;
-    let t13 = t3 * t11;
-    let t16 = t0 * t6;
-    let o0 = t2 * t6;
+    let t13 = t5 * t11;
+    let t16 = t2 * t6;
+    let o0 = t4 * t6;
     let t21 = k_f_2 * t15;
-    let t5 = t21 + t21;
+    let t1 = t21 + t21;
     let t7 = k_f_3 * s_q1;
-    let t3 = c_q2 * t7;
-    let t0 = t8 * t3;
-    let t2 = o1 * t14;
-    let t6 = t17 * t3;
+    let t5 = c_q2 * t7;
+    let t2 = t8 * t5;
+    let t4 = t9 * t14;
+    let t6 = o1 * t5;
     let t15 = t14 * t18;
-    let t7 = t16 + o0 + t5 + t0 + t2 + t6 + t15;
+    let t7 = t16 + o0 + t1 + t2 + t4 + t6 + t15;
     let t8 = k_f_8 * t7;
+    let t9 = c_q1 * k_f_0;
+    let t5 = t9 + t9;
     let o1 = c_q1 * t12;
-    let t3 = c_q1 * k_f_0;
-    let t17 = t3 + t3;
     let t14 = t20 + o1;
-    let t18 = t17 + t14;
-    let t0 = t8 * t18;
+    let t18 = t5 + t14;
+    let t1 = t8 * t18;
     let t2 = k_f_6 * t21;
-    let t5 = t3 * t2;
+    let t4 = t9 * t2;
     let t6 = k_f_6 * t10;
     let t15 = k_f_7 + t6;
-    let t16 = t4 * t15;
-    let o0 = t13 + t0 + t5 + t16;
+    let t16 = t0 * t15;
+    let o0 = t13 + t1 + t4 + t16;
     let t7 = t8 * t14;
-    let t12 = t1 * t11;
+    let t12 = t3 * t11;
     let o1 = t7 + t12;
     [o0, o1]
 }

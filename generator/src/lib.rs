@@ -14,6 +14,7 @@
 
 #![warn(missing_docs)]
 
+pub mod configuration;
 pub mod emit;
 pub mod expr;
 pub mod hoist;

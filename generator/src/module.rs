@@ -2,6 +2,7 @@
 //! `mass_matrix`, `forcing` (and `attitude`, `forcing_at_attitude` for a model
 //! with an attitude frame) and `kinematics`.
 
+use crate::configuration::{Configuration, configuration};
 use crate::emit::{
     EmitError, HEADER, Sources, body, body_with, format_file, formula, lit, numeric, outputs,
 };
@@ -83,21 +84,95 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
     let nu = model.speeds.len();
     let mut optimize_time = Duration::ZERO;
     let mut ops = Vec::new();
+    let is_param = |x: Symbol| src.params.contains(&name_of(x));
     // A function body; with `split`, its parameter-only part goes to a
-    // coefficient function (returned as its statements and size).
-    type Body = (TokenStream, Option<(TokenStream, usize)>);
-    let mut compile_body = |name: &str, outs: &[Atom], split: bool| -> Result<Body, EmitError> {
+    // coefficient function (returned as its statements and size), and with a
+    // configuration its configuration-only part to a configuration function.
+    struct Body {
+        call: TokenStream,
+        coefficients: Option<(TokenStream, usize)>,
+        configuration: Option<(TokenStream, usize)>,
+        /// `M` and the configuration part together (sharing sines and cosines), for
+        /// `Configuration::new`: statements and size (the `M` upper triangle first).
+        joint: Option<(TokenStream, usize)>,
+    }
+    let mut compile_body = |name: &str,
+                            outs: &[Atom],
+                            split: bool,
+                            config: Option<(&Configuration, &[Atom])>|
+     -> Result<Body, EmitError> {
         let t = Instant::now();
         let err = |e: crate::optimize::OptimizeError| EmitError(format!("{name}: {}", e.0));
         if !settings.staged {
-            let c = compile(&eq.names, outs, settings).map_err(err)?;
-            optimize_time += t.elapsed();
+            let initial = format!("{}", name.chars().next().unwrap_or('k'));
+            if let (true, Some((cfg, mass))) = (split, config) {
+                // Per call <- per configuration <- per parameter set.
+                let is_config = |x: Symbol| is_param(x) || cfg.symbols.contains(&x);
+                let h1 = hoist(&eq.names, outs, &is_config, &format!("c_{initial}_"));
+                let cdefs: Vec<Atom> = h1.coefficients.iter().map(|(_, d)| d.clone()).collect();
+                let h2 = hoist(&eq.names, &cdefs, &is_param, &format!("k_{initial}_"));
+                let kdefs: Vec<Atom> = h2.coefficients.iter().map(|(_, d)| d.clone()).collect();
+                let call = compile_aliased(&h1.aliases, &h1.outputs, settings).map_err(err)?;
+                let conf = compile_aliased(&h2.aliases, &h2.outputs, settings).map_err(err)?;
+                let coeff =
+                    compile_aliased(&h2.coefficient_aliases, &kdefs, settings).map_err(err)?;
+                // M (already hoisted the same way for `mass_matrix_with`) joins the
+                // configuration part; a name both use keeps one of its two (equal)
+                // rewritten definitions, and the names stay in creation order.
+                let hm = hoist(&eq.names, mass, &is_param, "k_m_");
+                let mut joint_aliases = hm.aliases.clone();
+                for a in &h2.aliases {
+                    if !joint_aliases.iter().any(|(s, _)| *s == a.0) {
+                        joint_aliases.push(a.clone());
+                    }
+                }
+                let position: HashMap<Symbol, usize> = eq
+                    .names
+                    .list
+                    .iter()
+                    .enumerate()
+                    .map(|(i, q)| (q.sym, i))
+                    .collect();
+                joint_aliases.sort_by_key(|(s, _)| position[s]);
+                let joint_outs: Vec<Atom> = hm.outputs.iter().chain(&h2.outputs).cloned().collect();
+                let joint = compile_aliased(&joint_aliases, &joint_outs, settings).map_err(err)?;
+                optimize_time += t.elapsed();
+                let mut joint_src = src.clone();
+                for (j, (k, _)) in hm.coefficients.iter().enumerate() {
+                    joint_src.map.insert(name_of(*k), quote!(km[#j]));
+                }
+                for (j, (k, _)) in h2.coefficients.iter().enumerate() {
+                    joint_src.map.insert(name_of(*k), quote!(kf[#j]));
+                }
+                let (jstmts, jn) = body(&joint, &joint_src)?;
+                let jouts = outputs(joint_outs.len());
+                ops.push(("configuration".to_string(), jn));
+                let mut call_src = src.clone();
+                for (j, (c, _)) in h1.coefficients.iter().enumerate() {
+                    call_src.map.insert(name_of(*c), quote!(c[#j]));
+                }
+                let mut conf_src = src.clone();
+                for (j, (k, _)) in h2.coefficients.iter().enumerate() {
+                    conf_src.map.insert(name_of(*k), quote!(k[#j]));
+                }
+                let (stmts, n) = body(&call, &call_src)?;
+                let (fstmts, fnn) = body(&conf, &conf_src)?;
+                let (cstmts, cn) = body(&coeff, &src)?;
+                let fouts = outputs(cdefs.len());
+                let couts = outputs(kdefs.len());
+                ops.push((name.to_string(), n));
+                ops.push((format!("{name} configuration"), fnn));
+                ops.push((format!("{name} coefficients"), cn));
+                return Ok(Body {
+                    call: stmts,
+                    coefficients: Some((quote!(#cstmts [#(#couts),*]), kdefs.len())),
+                    configuration: Some((quote!(#fstmts [#(#fouts),*]), cdefs.len())),
+                    joint: Some((quote!(#jstmts [#(#jouts),*]), joint_outs.len())),
+                });
+            }
             if split {
                 // Hoist the parameter-only work into a coefficient function.
-                let is_param = |x: Symbol| src.params.contains(&name_of(x));
-                let prefix = format!("k_{}_", name.chars().next().unwrap_or('k'));
-                let h = hoist(&eq.names, outs, &is_param, &prefix);
-                let t = Instant::now();
+                let h = hoist(&eq.names, outs, &is_param, &format!("k_{initial}_"));
                 let fast = compile_aliased(&h.aliases, &h.outputs, settings).map_err(err)?;
                 let defs: Vec<Atom> = h.coefficients.iter().map(|(_, d)| d.clone()).collect();
                 let coeff =
@@ -112,11 +187,23 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
                 let couts = outputs(defs.len());
                 ops.push((name.to_string(), n));
                 ops.push((format!("{name} coefficients"), cn));
-                return Ok((stmts, Some((quote!(#cstmts [#(#couts),*]), defs.len()))));
+                return Ok(Body {
+                    call: stmts,
+                    coefficients: Some((quote!(#cstmts [#(#couts),*]), defs.len())),
+                    configuration: None,
+                    joint: None,
+                });
             }
+            let c = compile(&eq.names, outs, settings).map_err(err)?;
+            optimize_time += t.elapsed();
             let (stmts, n) = body(&c, &src)?;
             ops.push((name.to_string(), n));
-            return Ok((stmts, None));
+            return Ok(Body {
+                call: stmts,
+                coefficients: None,
+                configuration: None,
+                joint: None,
+            });
         }
         let chunks = compile_staged(&eq.names, outs, settings).map_err(err)?;
         optimize_time += t.elapsed();
@@ -142,7 +229,12 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
             }
         }
         ops.push((name.to_string(), total));
-        Ok((stmts, None))
+        Ok(Body {
+            call: stmts,
+            coefficients: None,
+            configuration: None,
+            joint: None,
+        })
     };
     // The coefficient function of a split body, and its size.
     let coeff_fn = |fname: &str, body: &Option<(TokenStream, usize)>| -> (TokenStream, usize) {
@@ -171,8 +263,10 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
             upper.push(eq.mass_matrix[r][s].clone());
         }
     }
-    let (m_body, m_split) = compile_body("mass_matrix", &upper, true)?;
-    let (m_coeff_fn, m_n) = coeff_fn("mass_coefficients", &m_split);
+    let config = configuration(model, eq, &upper, &is_param);
+    let m = compile_body("mass_matrix", &upper, true, None)?;
+    let m_body = m.call;
+    let (m_coeff_fn, m_n) = coeff_fn("mass_coefficients", &m.coefficients);
     let outs = outputs(upper.len());
     let rows: Vec<TokenStream> = (0..nu)
         .map(|r| {
@@ -198,10 +292,16 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
         }
     };
 
-    let (f_body, f_split) = compile_body("forcing", &eq.forcing, true)?;
-    let (f_coeff_fn, f_n) = coeff_fn("forcing_coefficients", &f_split);
+    let f = compile_body(
+        "forcing",
+        &eq.forcing,
+        true,
+        config.as_ref().map(|c| (c, upper.as_slice())),
+    )?;
+    let f_body = f.call;
+    let (f_coeff_fn, f_n) = coeff_fn("forcing_coefficients", &f.coefficients);
     let f_outs = outputs(nu);
-    let (kin_body, _) = compile_body("kinematics", &eq.kinematics, false)?;
+    let kin_body = compile_body("kinematics", &eq.kinematics, false, None)?.call;
     let k_outs = outputs(nq);
     let coefficients = quote! {
         /// The parameter-only quantities of [`mass_matrix`] and [`forcing`], computed
@@ -220,9 +320,124 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
         }
         #f_coeff_fn
     };
+    // The first argument of the per-call forcing: the attitude, or the coordinates.
+    let (first, first_ty) = match &eq.attitude {
+        Some(_) => (quote!(r_c_o), quote!(&[[f64; 3]; 3])),
+        None => (quote!(q), quote!(&[f64; NQ])),
+    };
+    // Per call, from the coefficients (`k`) or from the configuration (`c`).
+    let (forcing_core, from_k, cfg_items) = match (&config, &f.configuration, &f.joint) {
+        (Some(cfg), Some((cstmts, cn)), Some((jstmts, jn))) => {
+            let nk = cfg.inputs.len();
+            let nm = upper.len();
+            let key_names: Vec<&str> = cfg.inputs.iter().map(String::as_str).collect();
+            let key_ids: Vec<Ident> = key_names.iter().map(|s| ident(s)).collect();
+            let listed = cfg
+                .inputs
+                .iter()
+                .map(|s| format!("`{s}`"))
+                .collect::<Vec<_>>()
+                .join(", ");
+            let cfg_doc = format!(
+                " The quantities that change only with the configuration inputs {listed} (all that `M` depends on) and the parameters: `M` itself and the configuration-only part of `f`. Build one when those inputs change (a simulator refactors `M` then anyway) and call the `_in` functions with it."
+            );
+            let jo = outputs(*jn);
+            let (jm, jf) = jo.split_at(nm);
+            let mrows: Vec<TokenStream> = (0..nu)
+                .map(|r| {
+                    let row: Vec<usize> = (0..nu).map(|s| slot[r][s]).collect();
+                    quote!([#(m[#row]),*])
+                })
+                .collect();
+            let items = quote! {
+                #[doc = #cfg_doc]
+                #[derive(Clone, Copy, Debug, PartialEq)]
+                pub struct Configuration {
+                    key: [f64; #nk],
+                    mass: [f64; #nm],
+                    forcing: [f64; #cn],
+                }
+                impl Configuration {
+                    /// The inputs a configuration is built for, in [`Configuration::key`] order.
+                    pub const INPUTS: [&'static str; #nk] = [#(#key_names),*];
+                    /// The values of the [`Configuration::INPUTS`] in `inputs`.
+                    pub fn key(inputs: &Inputs) -> [f64; #nk] {
+                        [#(inputs.#key_ids),*]
+                    }
+                    /// The configuration of `inputs` (only its [`Configuration::INPUTS`] are read).
+                    pub fn new(inputs: &Inputs, k: &Coefficients) -> Configuration {
+                        let mut c = Configuration { key: [0.0; #nk], mass: [0.0; #nm], forcing: [0.0; #cn] };
+                        c.update(inputs, k);
+                        c
+                    }
+                    /// Rebuild this configuration for `inputs` in place (no copy of the struct).
+                    pub fn update(&mut self, inputs: &Inputs, k: &Coefficients) {
+                        self.key = Configuration::key(inputs);
+                        configuration_k(inputs, &k.mass, &k.forcing, self);
+                    }
+                    /// True when this configuration was built for the configuration inputs of
+                    /// `inputs` (bitwise equal values).
+                    pub fn is_for(&self, inputs: &Inputs) -> bool {
+                        let key = Configuration::key(inputs);
+                        let mut same = true;
+                        for i in 0..#nk {
+                            same &= key[i].to_bits() == self.key[i].to_bits();
+                        }
+                        same
+                    }
+                    /// The mass matrix `M` of this configuration (equal to [`mass_matrix_with`]).
+                    pub fn mass_matrix(&self) -> [[f64; NU]; NU] {
+                        let m = &self.mass;
+                        [#(#mrows),*]
+                    }
+                }
+                fn configuration_k(inputs: &Inputs, km: &[f64; #m_n], kf: &[f64; #f_n], out: &mut Configuration) {
+                    let _ = (inputs, km, kf);
+                    let [#(#jo),*] = { #jstmts };
+                    out.mass = [#(#jm),*];
+                    out.forcing = [#(#jf),*];
+                }
+                fn forcing_configuration_k(inputs: &Inputs, k: &[f64; #f_n]) -> [f64; #cn] {
+                    let _ = (inputs, k);
+                    #cstmts
+                }
+            };
+            let core = quote! {
+                fn forcing_c(#first: #first_ty, u: &[f64; NU], inputs: &Inputs, c: &[f64; #cn]) -> [f64; NU] {
+                    let _ = (#first, u, inputs, c);
+                    #f_body
+                    [#(#f_outs),*]
+                }
+            };
+            let from_k = |k: TokenStream| quote!(forcing_c(#first, u, inputs, &forcing_configuration_k(inputs, #k)));
+            (
+                core,
+                from_k(quote!(&k.forcing)),
+                Some((items, from_k(quote!(&forcing_coefficients(p))))),
+            )
+        }
+        _ => {
+            let core = quote! {
+                fn forcing_k(#first: #first_ty, u: &[f64; NU], inputs: &Inputs, k: &[f64; #f_n]) -> [f64; NU] {
+                    let _ = (#first, u, inputs, k);
+                    #f_body
+                    [#(#f_outs),*]
+                }
+            };
+            (core, quote!(forcing_k(#first, u, inputs, &k.forcing)), None)
+        }
+    };
+    let (cfg_items, from_p) = match cfg_items {
+        Some((items, from_p)) => (items, from_p),
+        None => (
+            TokenStream::new(),
+            quote!(forcing_k(#first, u, inputs, &forcing_coefficients(p))),
+        ),
+    };
+    let has_cfg = config.is_some();
     let forcing_fns = if let Some(att) = &eq.attitude {
         let entries: Vec<Atom> = att.dcm.iter().flatten().cloned().collect();
-        let (a_body, _) = compile_body("attitude", &entries, false)?;
+        let a_body = compile_body("attitude", &entries, false, None)?.call;
         let a = outputs(9);
         let [a0, a1, a2, a3, a4, a5, a6, a7, a8] = [
             &a[0], &a[1], &a[2], &a[3], &a[4], &a[5], &a[6], &a[7], &a[8],
@@ -234,52 +449,79 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
         let fa_doc = format!(
             " The forcing vector `f` with the attitude `{fr}[C]{pa}` given instead of read from `q`: `forcing(q, ..) == forcing_at_attitude(&attitude(q), ..)`. Use it to integrate the attitude as a quaternion."
         );
+        let in_fns = if has_cfg {
+            quote! {
+                /// [`forcing_at_attitude`] with the configuration-only work done once, in
+                /// [`Configuration::new`]; `c` must be built for the configuration inputs of
+                /// `inputs` ([`Configuration::is_for`], checked in debug builds).
+                pub fn forcing_at_attitude_in(r_c_o: &[[f64; 3]; 3], u: &[f64; NU], inputs: &Inputs, c: &Configuration) -> [f64; NU] {
+                    debug_assert!(c.is_for(inputs), "configuration built for other inputs");
+                    forcing_c(r_c_o, u, inputs, &c.forcing)
+                }
+                /// [`forcing`] with the configuration-only work done once, in
+                /// [`Configuration::new`] (see [`forcing_at_attitude_in`]).
+                pub fn forcing_in(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, c: &Configuration) -> [f64; NU] {
+                    forcing_at_attitude_in(&attitude(q), u, inputs, c)
+                }
+            }
+        } else {
+            TokenStream::new()
+        };
         quote! {
             #coefficients
+            #cfg_items
             #[doc = #att_doc]
             pub fn attitude(q: &[f64; NQ]) -> [[f64; 3]; 3] {
                 let _ = q;
                 #a_body
                 [[#a0, #a1, #a2], [#a3, #a4, #a5], [#a6, #a7, #a8]]
             }
-            fn forcing_k(r_c_o: &[[f64; 3]; 3], u: &[f64; NU], inputs: &Inputs, k: &[f64; #f_n]) -> [f64; NU] {
-                let _ = (r_c_o, u, inputs, k);
-                #f_body
-                [#(#f_outs),*]
-            }
+            #forcing_core
             #[doc = #fa_doc]
             pub fn forcing_at_attitude(r_c_o: &[[f64; 3]; 3], u: &[f64; NU], inputs: &Inputs, p: &Params) -> [f64; NU] {
-                forcing_k(r_c_o, u, inputs, &forcing_coefficients(p))
+                #from_p
             }
             /// [`forcing_at_attitude`] with the parameter-only work done once, in [`Coefficients::new`].
             pub fn forcing_at_attitude_with(r_c_o: &[[f64; 3]; 3], u: &[f64; NU], inputs: &Inputs, k: &Coefficients) -> [f64; NU] {
-                forcing_k(r_c_o, u, inputs, &k.forcing)
+                #from_k
             }
+            #in_fns
             /// The forcing vector `f` of `M u' = f`.
             pub fn forcing(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, p: &Params) -> [f64; NU] {
                 forcing_at_attitude(&attitude(q), u, inputs, p)
             }
             /// [`forcing`] with the parameter-only work done once, in [`Coefficients::new`].
             pub fn forcing_with(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, k: &Coefficients) -> [f64; NU] {
-                forcing_k(&attitude(q), u, inputs, &k.forcing)
+                forcing_at_attitude_with(&attitude(q), u, inputs, k)
             }
         }
     } else {
+        let in_fns = if has_cfg {
+            quote! {
+                /// [`forcing`] with the configuration-only work done once, in
+                /// [`Configuration::new`]; `c` must be built for the configuration inputs of
+                /// `inputs` ([`Configuration::is_for`], checked in debug builds).
+                pub fn forcing_in(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, c: &Configuration) -> [f64; NU] {
+                    debug_assert!(c.is_for(inputs), "configuration built for other inputs");
+                    forcing_c(q, u, inputs, &c.forcing)
+                }
+            }
+        } else {
+            TokenStream::new()
+        };
         quote! {
             #coefficients
-            fn forcing_k(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, k: &[f64; #f_n]) -> [f64; NU] {
-                let _ = (q, u, inputs, k);
-                #f_body
-                [#(#f_outs),*]
-            }
+            #cfg_items
+            #forcing_core
             /// The forcing vector `f` of `M u' = f`.
             pub fn forcing(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, p: &Params) -> [f64; NU] {
-                forcing_k(q, u, inputs, &forcing_coefficients(p))
+                #from_p
             }
             /// [`forcing`] with the parameter-only work done once, in [`Coefficients::new`].
             pub fn forcing_with(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, k: &Coefficients) -> [f64; NU] {
-                forcing_k(q, u, inputs, &k.forcing)
+                #from_k
             }
+            #in_fns
         }
     };
     let kin_fn = quote! {
@@ -301,21 +543,44 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
         "//! {}\n//!\n//! Operation counts (each binary `+ - * /` one operation, each call one):\n",
         model.doc
     );
+    let configured = |n: &str| ops.iter().any(|(m, _)| *m == format!("{n} configuration"));
     for (n, c) in &ops {
-        match n.strip_suffix(" coefficients") {
-            Some(f) => header.push_str(&format!(
+        if let Some(f) = n.strip_suffix(" coefficients") {
+            header.push_str(&format!(
                 "//! - `{f}`, once per parameter set (in `Coefficients::new`): {c}\n"
-            )),
-            None if n == "mass_matrix" || n == "forcing" => header.push_str(&format!(
-                "//! - `{n}`, per call (`{n}_with`; `{n}` from `Params` adds the line below): {c}\n"
-            )),
-            None => header.push_str(&format!("//! - `{n}`: {c}\n")),
+            ));
+        } else if n == "configuration" {
+            header.push_str(&format!(
+                "//! - `Configuration::new` (`M` and the configuration part of `f`, sharing their sines and cosines), once per configuration: {c}\n"
+            ));
+        } else if let Some(f) = n.strip_suffix(" configuration") {
+            header.push_str(&format!(
+                "//! - `{f}`, its configuration part alone (what `{f}_with` adds to every call; `Configuration::new` shares it with `M`): {c}\n"
+            ));
+        } else if configured(n) {
+            header.push_str(&format!(
+                "//! - `{n}`, per call with a `Configuration` (`{n}_in`): {c}\n"
+            ));
+        } else if n == "mass_matrix" || n == "forcing" {
+            header.push_str(&format!(
+                "//! - `{n}`, per call (`{n}_with`; `{n}` from `Params` adds the coefficients): {c}\n"
+            ));
+        } else {
+            header.push_str(&format!("//! - `{n}`: {c}\n"));
         }
     }
-    header.push_str(&format!(
-        "//! - `mass_matrix` and `forcing` together, per call: {}\n",
-        total_mf.total()
-    ));
+    let count = |n: &str| ops.iter().find(|(m, _)| m == n).map(|(_, c)| c.total());
+    match count("forcing configuration") {
+        Some(cfg) => header.push_str(&format!(
+            "//! - `mass_matrix_with` and `forcing_with` together, per call: {}; with a `Configuration` reused (it holds `M`), `forcing_in` alone: {}\n",
+            total_mf.total() + cfg,
+            count("forcing").unwrap_or(0)
+        )),
+        None => header.push_str(&format!(
+            "//! - `mass_matrix` and `forcing` together, per call: {}\n",
+            total_mf.total()
+        )),
+    }
     let coords = model.coordinates.join(", ");
     let speeds = model.speeds.join(", ");
     let q_doc = format!(" Number of generalized coordinates: `q = ({coords})`.");

@@ -5,7 +5,7 @@
 //! matrix, divided by the max-abs entry of that vector or matrix, must be
 //! at most 1e-9.
 
-use maarco_generated::maarco::{self as generated, Inputs, Params};
+use maarco_generated::maarco::{self as generated, Coefficients, Configuration, Inputs, Params};
 use maarco_tests::integrate::rk4_step;
 use maarco_tests::linalg::{asymmetry, cholesky, flat, rel_err, solve_spd};
 use maarco_tests::reference::energy::{kinetic_energy, momentum};
@@ -174,6 +174,7 @@ impl Worst {
 #[test]
 fn mass_matrix_forcing_and_kinematics_match_the_reference() {
     let (mut wm, mut wf, mut wq) = (Worst::default(), Worst::default(), Worst::default());
+    let mut wl = Worst::default();
     let pts = points();
     assert!(pts.len() >= 200);
     for (n, pt) in pts.iter().enumerate() {
@@ -191,10 +192,101 @@ fn mass_matrix_forcing_and_kinematics_match_the_reference() {
         wm.see(rel_err(&flat(&m), &flat(&r.m)), || ctx(&m, &r.m));
         wf.see(rel_err(&f, &r.f), || ctx(&f, &r.f));
         wq.see(rel_err(&qd, &r.qdot), || ctx(&qd, &r.qdot));
+        // The same from the precomputed levels, as a simulator calls them: coefficients
+        // once per parameter set, a configuration once per arm/sliding-mass position.
+        let k = Coefficients::new(&gp);
+        let cfg = Configuration::new(&gi, &k);
+        let c = generated::attitude(&pt.q);
+        let variants = [
+            (
+                "mass_matrix_with",
+                flat(&generated::mass_matrix_with(&pt.q, &gi, &k)),
+            ),
+            ("Configuration::mass_matrix", flat(&cfg.mass_matrix())),
+            (
+                "forcing_with",
+                generated::forcing_with(&pt.q, &pt.u, &gi, &k).to_vec(),
+            ),
+            (
+                "forcing_in",
+                generated::forcing_in(&pt.q, &pt.u, &gi, &cfg).to_vec(),
+            ),
+            (
+                "forcing_at_attitude_with",
+                generated::forcing_at_attitude_with(&c, &pt.u, &gi, &k).to_vec(),
+            ),
+            (
+                "forcing_at_attitude_in",
+                generated::forcing_at_attitude_in(&c, &pt.u, &gi, &cfg).to_vec(),
+            ),
+        ];
+        for (name, v) in &variants {
+            let reference = if name.contains("mass") {
+                flat(&r.m)
+            } else {
+                r.f.to_vec()
+            };
+            wl.see(rel_err(v, &reference), || {
+                format!("{name}: {}", ctx(v, &reference))
+            });
+        }
     }
     wm.assert("mass_matrix", TOL);
     wf.assert("forcing", TOL);
     wq.assert("kinematics", TOL);
+    wl.assert("_with / _in / Configuration variants", TOL);
+}
+
+#[test]
+fn a_configuration_is_for_its_configuration_inputs_only() {
+    let mut rng = Rng::new(11);
+    let p = perturbed_params(&mut rng, 0.3);
+    let k = Coefficients::new(&gen_params(&p));
+    let gi = gen_inputs(&random_inputs(&mut rng));
+    let cfg = Configuration::new(&gi, &k);
+    // What M depends on, by name (MODEL.md: arm angles, sliding-mass positions).
+    let mut names = Configuration::INPUTS.to_vec();
+    names.sort_unstable();
+    assert_eq!(names, ["theta_A", "theta_C", "x_p", "y_p"]);
+    assert!(cfg.is_for(&gi));
+    // Fast inputs do not matter: same configuration, bit for bit.
+    let fast = Inputs {
+        T2: gi.T2 + 1.0,
+        B5: gi.B5 - 1.0,
+        theta_A_d: gi.theta_A_d + 0.1,
+        x_p_dd: gi.x_p_dd + 0.1,
+        vF: [0.3, 0.2, 0.1],
+        ..gi
+    };
+    assert!(cfg.is_for(&fast));
+    assert_eq!(Configuration::new(&fast, &k), cfg);
+    // Each configuration input does.
+    let moved = [
+        Inputs {
+            x_p: gi.x_p + 1e-9,
+            ..gi
+        },
+        Inputs {
+            y_p: gi.y_p + 1e-9,
+            ..gi
+        },
+        Inputs {
+            theta_A: gi.theta_A + 1e-9,
+            ..gi
+        },
+        Inputs {
+            theta_C: gi.theta_C + 1e-9,
+            ..gi
+        },
+    ];
+    for (i, m) in moved.iter().enumerate() {
+        assert!(!cfg.is_for(m), "moving input {i} must invalidate");
+        assert_ne!(
+            Configuration::new(m, &k).mass_matrix(),
+            cfg.mass_matrix(),
+            "input {i}"
+        );
+    }
 }
 
 #[test]

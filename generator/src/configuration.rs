@@ -1,0 +1,83 @@
+//! The configuration level, between the parameters and the state.
+//!
+//! The inputs the mass matrix depends on (for MAARCO the arm angles and the
+//! sliding-mass positions) change rarely: a simulator keeps them fixed over
+//! many calls and refactors `M` only when they move. Everything of `f` that
+//! depends on them and the parameters only (their sines and cosines, the
+//! products with geometry) is then also computed once per configuration, in
+//! the generated `Configuration`, and the per-call part keeps the work that
+//! involves the state and the fast inputs.
+
+use crate::expr::symbols_of;
+use crate::kane::Equations;
+use crate::model::Model;
+use std::collections::HashSet;
+use symbolica::prelude::*;
+
+/// The configuration inputs of a model.
+pub struct Configuration {
+    /// Symbols that are constant for one configuration: the inputs' values and
+    /// the sines and cosines of those that are angles.
+    pub symbols: HashSet<Symbol>,
+    /// The inputs, by field name, in the model's input order.
+    pub inputs: Vec<String>,
+}
+
+/// The configuration of `model`: the inputs `M` depends on, when `M` depends
+/// on nothing else that changes (no coordinate, speed or input derivative).
+/// `None` when `M` depends on the state (as for a pendulum) or on no input.
+pub fn configuration(
+    model: &Model,
+    eq: &Equations,
+    mass: &[Atom],
+    is_param: &dyn Fn(Symbol) -> bool,
+) -> Option<Configuration> {
+    let named: HashSet<Symbol> = eq.names.list.iter().map(|q| q.sym).collect();
+    let mut base: HashSet<Symbol> = HashSet::new();
+    for e in mass {
+        base.extend(symbols_of(e));
+    }
+    for i in eq.names.closure(mass) {
+        base.extend(symbols_of(&eq.names.list[i].def));
+    }
+    base.retain(|s| !named.contains(s) && *s != Symbol::PI && !is_param(*s));
+    let mut symbols = HashSet::new();
+    let mut values: HashSet<String> = HashSet::new();
+    for s in base {
+        let angle = eq
+            .trig
+            .iter()
+            .find(|t| t.sin == s || t.cos == s)
+            .map(|t| t.angle);
+        let value = angle.unwrap_or(s);
+        let name = crate::expr::name_of(value);
+        // Only the value of an input (the first of its chain) qualifies.
+        if !model
+            .inputs
+            .iter()
+            .any(|i| !i.vector && i.chain.first() == Some(&name))
+        {
+            return None;
+        }
+        values.insert(name);
+        symbols.insert(s);
+        symbols.insert(value);
+    }
+    if values.is_empty() {
+        return None;
+    }
+    // The sines and cosines of a configuration angle are configuration symbols too.
+    for t in &eq.trig {
+        if symbols.contains(&t.angle) {
+            symbols.insert(t.sin);
+            symbols.insert(t.cos);
+        }
+    }
+    let inputs = model
+        .inputs
+        .iter()
+        .filter(|i| values.contains(&i.name))
+        .map(|i| i.name.clone())
+        .collect();
+    Some(Configuration { symbols, inputs })
+}
