@@ -2,9 +2,10 @@
 //! kinematics, for the quaternion and the Euler-angle state layouts.
 
 use crate::attitude::quaternion;
-use crate::integrator::OdeSystem;
+use crate::integrator::{OdeSystem, Projected};
 use crate::model::{InputValues, Mat6, RoverModel, Vec6};
-use nalgebra::{Const, LU, SVector};
+use crate::spd6;
+use nalgebra::SVector;
 
 /// The time-varying inputs of a simulation.
 pub trait InputSchedule {
@@ -24,132 +25,97 @@ impl InputSchedule for InputValues {
     }
 }
 
-enum Factor {
-    Cholesky(Cholesky6),
-    Lu(LU<f64, Const<6>, Const<6>>),
-}
-
-/// The Cholesky factor `L` of a 6x6 `M = L L^T`, with the reciprocals of its
-/// diagonal, and a substitution written out for the fixed size: nalgebra's
-/// generic triangular solves took about a third of a right-hand side.
-struct Cholesky6 {
-    l: [[f64; 6]; 6],
-    inv_diag: [f64; 6],
-}
-
-impl Cholesky6 {
-    /// Factor `m`; `None` when it is not (numerically) positive definite.
-    #[allow(clippy::needless_range_loop)] // (i, j, k) are matrix indices
-    fn factor(m: &Mat6) -> Option<Cholesky6> {
-        let mut l = [[0.0; 6]; 6];
-        let mut inv_diag = [0.0; 6];
-        for j in 0..6 {
-            let mut d = m[(j, j)];
-            for k in 0..j {
-                d -= l[j][k] * l[j][k];
-            }
-            // Not positive (or NaN): not positive definite.
-            if !d.is_finite() || d <= 0.0 {
-                return None;
-            }
-            let ljj = d.sqrt();
-            l[j][j] = ljj;
-            inv_diag[j] = 1.0 / ljj;
-            for i in j + 1..6 {
-                let mut s = m[(i, j)];
-                for k in 0..j {
-                    s -= l[i][k] * l[j][k];
-                }
-                l[i][j] = s * inv_diag[j];
-            }
-        }
-        Some(Cholesky6 { l, inv_diag })
-    }
-
-    #[allow(clippy::needless_range_loop)] // (i, j) are matrix indices
-    fn solve(&self, f: &Vec6) -> Vec6 {
-        let (l, d) = (&self.l, &self.inv_diag);
-        let mut y = [0.0; 6];
-        for i in 0..6 {
-            let mut s = f[i];
-            for j in 0..i {
-                s -= l[i][j] * y[j];
-            }
-            y[i] = s * d[i];
-        }
-        let mut x = [0.0; 6];
-        for i in (0..6).rev() {
-            let mut s = y[i];
-            for j in i + 1..6 {
-                s -= l[j][i] * x[j];
-            }
-            x[i] = s * d[i];
-        }
-        Vec6::from(x)
-    }
-}
-
-/// Solves `M u' = f`, refactorizing `M` only when the inputs it depends on
-/// (theta_A, theta_C, x_p, y_p) change; the parameters are fixed per model value,
-/// so one solver belongs to one model. Stack-only (fixed-size nalgebra types).
-pub struct MassSolver {
+/// The model's configuration (see [`RoverModel::Configuration`]) and `M^-1`, rebuilt
+/// only when the inputs `M` depends on (theta_A, theta_C, x_p, y_p) change; a solve of
+/// `M u' = f` is then one 6x6 matrix-vector product. The parameters are fixed per model
+/// value, so one solver belongs to one model. Stack-only.
+pub struct MassSolver<C> {
     key: Option<[u64; 4]>,
-    factor: Option<Factor>,
+    config: Option<C>,
     m: Mat6,
-    /// Number of factorizations done (for tests and statistics).
+    inverse: spd6::M6,
+    /// Number of factorizations (inversions of `M`) done (for tests and statistics).
     pub factorizations: usize,
 }
 
-impl Default for MassSolver {
+impl<C> Default for MassSolver<C> {
     fn default() -> Self {
         MassSolver {
             key: None,
-            factor: None,
+            config: None,
             m: Mat6::zeros(),
+            inverse: [[f64::NAN; 6]; 6],
             factorizations: 0,
         }
     }
 }
 
-impl MassSolver {
+impl<C> MassSolver<C> {
     /// The mass matrix for `inputs` (from the cache when unchanged).
-    pub fn mass_matrix<M: RoverModel>(&mut self, model: &M, inputs: &InputValues) -> &Mat6 {
+    pub fn mass_matrix<M: RoverModel<Configuration = C>>(
+        &mut self,
+        model: &M,
+        inputs: &InputValues,
+    ) -> &Mat6 {
         self.update(model, inputs);
         &self.m
     }
 
-    /// Drop the cached factorization so the next [`solve`](Self::solve) or
-    /// [`mass_matrix`](Self::mass_matrix) rebuilds and refactors `M`. The simulator never
-    /// calls it; it lets benchmarks measure the right-hand side without the cache.
+    /// Drop the cache so the next call rebuilds the configuration and inverts `M`. The
+    /// simulator never calls it; it lets benchmarks measure the right-hand side without
+    /// the cache.
     pub fn invalidate(&mut self) {
         self.key = None;
     }
 
-    fn update<M: RoverModel>(&mut self, model: &M, inputs: &InputValues) {
+    /// Make the cache hold the configuration of `inputs`, and return it.
+    pub fn update<M: RoverModel<Configuration = C>>(
+        &mut self,
+        model: &M,
+        inputs: &InputValues,
+    ) -> &C {
         // Bitwise key: exact reuse only, no tolerance games.
         let key = inputs.mass_key().map(f64::to_bits);
-        if self.key == Some(key) {
-            return;
+        if self.key != Some(key) || self.config.is_none() {
+            let config = match &mut self.config {
+                Some(c) => {
+                    model.reconfigure(inputs, c);
+                    c
+                }
+                None => self.config.insert(model.configure(inputs)),
+            };
+            self.m = model.configured_mass_matrix(config);
+            let rows: spd6::M6 = std::array::from_fn(|i| std::array::from_fn(|j| self.m[(i, j)]));
+            // The block inverse for the symmetric positive definite M; LU if round-off or
+            // a bad parameter set breaks definiteness; NaN if singular (the integrator
+            // reports that).
+            self.inverse = match spd6::inverse_spd(&rows) {
+                Some(inv) => inv,
+                None => match self.m.lu().try_inverse() {
+                    Some(inv) => std::array::from_fn(|i| std::array::from_fn(|j| inv[(i, j)])),
+                    None => [[f64::NAN; 6]; 6],
+                },
+            };
+            self.key = Some(key);
+            self.factorizations += 1;
         }
-        self.m = model.mass_matrix(inputs);
-        // Cholesky for the symmetric positive definite M; LU if round-off or a bad
-        // parameter set breaks definiteness.
-        self.factor = Some(match Cholesky6::factor(&self.m) {
-            Some(c) => Factor::Cholesky(c),
-            None => Factor::Lu(self.m.lu()),
-        });
-        self.key = Some(key);
-        self.factorizations += 1;
+        self.config.as_ref().expect("set above")
+    }
+
+    /// `M^-1 f` for the configuration of the last [`update`](Self::update).
+    pub fn apply_inverse(&self, f: &Vec6) -> Vec6 {
+        Vec6::from(spd6::mul(&self.inverse, &(*f).into()))
     }
 
     /// `u' = M^-1 f`; NaN if `M` is singular (the integrator reports that as non-finite).
-    pub fn solve<M: RoverModel>(&mut self, model: &M, inputs: &InputValues, f: &Vec6) -> Vec6 {
+    pub fn solve<M: RoverModel<Configuration = C>>(
+        &mut self,
+        model: &M,
+        inputs: &InputValues,
+        f: &Vec6,
+    ) -> Vec6 {
         self.update(model, inputs);
-        match self.factor.as_ref() {
-            Some(Factor::Cholesky(c)) => c.solve(f),
-            Some(Factor::Lu(lu)) => lu.solve(f).unwrap_or_else(|| Vec6::repeat(f64::NAN)),
-            None => Vec6::repeat(f64::NAN),
-        }
+        self.apply_inverse(f)
     }
 }
 
@@ -159,8 +125,8 @@ pub struct QuaternionSystem<'a, M: RoverModel, S: InputSchedule> {
     pub model: &'a M,
     /// The inputs.
     pub inputs: &'a S,
-    /// The cached factorization.
-    pub solver: MassSolver,
+    /// The cached configuration and inverse mass matrix.
+    pub solver: MassSolver<M::Configuration>,
 }
 
 impl<M: RoverModel, S: InputSchedule> OdeSystem<13> for QuaternionSystem<'_, M, S> {
@@ -171,8 +137,9 @@ impl<M: RoverModel, S: InputSchedule> OdeSystem<13> for QuaternionSystem<'_, M, 
         let u: Vec6 = y.fixed_rows::<6>(7).into_owned();
         let pos = c.transpose() * u.fixed_rows::<3>(0);
         let qd = quaternion::derivative(&q, &[u[3], u[4], u[5]]);
-        let f = self.model.forcing_at_attitude(&c, &u, &inp);
-        let ud = self.solver.solve(self.model, &inp, &f);
+        let cfg = self.solver.update(self.model, &inp);
+        let f = self.model.forcing_at_attitude_in(&c, &u, &inp, cfg);
+        let ud = self.solver.apply_inverse(&f);
         let mut d = SVector::<f64, 13>::zeros();
         d.fixed_rows_mut::<3>(0).copy_from(&pos);
         for i in 0..4 {
@@ -183,13 +150,21 @@ impl<M: RoverModel, S: InputSchedule> OdeSystem<13> for QuaternionSystem<'_, M, 
     }
 
     /// Renormalize the quaternion after every accepted step.
-    fn project(&mut self, y: &mut SVector<f64, 13>) -> bool {
-        let n = quaternion::normalize(&[y[3], y[4], y[5], y[6]]);
-        let changed = (0..4).any(|i| y[3 + i] != n[i]);
-        for i in 0..4 {
-            y[3 + i] = n[i];
+    ///
+    /// The derivative follows without a new evaluation: the attitude matrix is built from
+    /// `q / |q|` (so nothing else depends on the norm) and `q' = q (x) (0, w) / 2` is
+    /// linear in `q`, so dividing `q` by its norm divides `q'` by it too.
+    fn project(&mut self, y: &mut SVector<f64, 13>, dy: &mut SVector<f64, 13>) -> Projected {
+        let q = [y[3], y[4], y[5], y[6]];
+        let norm = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt();
+        if norm == 1.0 {
+            return Projected::Unchanged;
         }
-        changed
+        for i in 3..7 {
+            y[i] /= norm;
+            dy[i] /= norm;
+        }
+        Projected::DerivativeUpdated
     }
 }
 
@@ -199,8 +174,8 @@ pub struct EulerSystem<'a, M: RoverModel, S: InputSchedule> {
     pub model: &'a M,
     /// The inputs.
     pub inputs: &'a S,
-    /// The cached factorization.
-    pub solver: MassSolver,
+    /// The cached configuration and inverse mass matrix.
+    pub solver: MassSolver<M::Configuration>,
 }
 
 impl<M: RoverModel, S: InputSchedule> OdeSystem<12> for EulerSystem<'_, M, S> {
@@ -209,8 +184,9 @@ impl<M: RoverModel, S: InputSchedule> OdeSystem<12> for EulerSystem<'_, M, S> {
         let q: Vec6 = y.fixed_rows::<6>(0).into_owned();
         let u: Vec6 = y.fixed_rows::<6>(6).into_owned();
         let qd = self.model.kinematics(&q, &u);
-        let f = self.model.forcing(&q, &u, &inp);
-        let ud = self.solver.solve(self.model, &inp, &f);
+        let cfg = self.solver.update(self.model, &inp);
+        let f = self.model.forcing_in(&q, &u, &inp, cfg);
+        let ud = self.solver.apply_inverse(&f);
         let mut d = SVector::<f64, 12>::zeros();
         d.fixed_rows_mut::<6>(0).copy_from(&qd);
         d.fixed_rows_mut::<6>(6).copy_from(&ud);
@@ -226,31 +202,47 @@ pub fn kinetic_energy(m: &Mat6, u: &Vec6) -> f64 {
 #[cfg(test)]
 mod tests {
     #[test]
-    fn cholesky6_solves_like_lu() {
-        use super::{Cholesky6, Mat6, Vec6};
-        // A fixed SPD matrix: A^T A + I from a non-symmetric A.
-        let a = Mat6::from_fn(|i, j| {
-            ((i * 7 + j * 3) % 5) as f64 - 1.5 + if i == j { 2.0 } else { 0.0 }
-        });
-        let m = a.transpose() * a + Mat6::identity();
-        let f = Vec6::from_fn(|i, _| i as f64 - 2.5);
-        let x = Cholesky6::factor(&m).expect("SPD").solve(&f);
-        let y = m.lu().solve(&f).expect("regular");
-        assert!((x - y).norm() <= 1e-12 * y.norm(), "{x} vs {y}");
-        assert!((m * x - f).norm() <= 1e-12 * f.norm());
-        // The factor is nalgebra's, and an indefinite matrix is refused (LU then).
-        let l = m.cholesky().expect("SPD").l();
-        let c = Cholesky6::factor(&m).expect("SPD");
-        for i in 0..6 {
-            for j in 0..6 {
-                assert!(
-                    (c.l[i][j] - l[(i, j)]).abs() <= 1e-13 * l[(i, i)].abs(),
-                    "L[{i}][{j}]"
-                );
-            }
+    fn projected_derivative_is_the_derivative_at_the_projected_state() {
+        use super::{OdeSystem, Projected, QuaternionSystem};
+        use crate::model::{InputValues, NPARAM, RoverModel};
+        use crate::rover::Rover;
+        use nalgebra::SVector;
+        let rover = Rover::from_partial(&[None; NPARAM]);
+        let inputs = InputValues {
+            T2: 10.0,
+            T5: 4.0,
+            vF: [0.2, -0.1, 0.05],
+            ..InputValues::default()
+        };
+        let mut sys = QuaternionSystem {
+            model: &rover,
+            inputs: &inputs,
+            solver: Default::default(),
+        };
+        // An off-unit quaternion (norm 1.3) and a moving state.
+        let mut y = SVector::<f64, 13>::from_column_slice(&[
+            0.1, -0.2, 0.3, 0.65, 0.52, -0.39, 0.91, 0.4, 0.05, -0.03, 0.02, -0.04, 0.08,
+        ]);
+        let mut dy = sys.rhs(0.7, &y);
+        assert_eq!(sys.project(&mut y, &mut dy), Projected::DerivativeUpdated);
+        let norm = (3..7).map(|i| y[i] * y[i]).sum::<f64>().sqrt();
+        assert!((norm - 1.0).abs() < 1e-15, "norm {norm}");
+        let fresh = sys.rhs(0.7, &y);
+        for i in 0..13 {
+            assert!(
+                (dy[i] - fresh[i]).abs() <= 1e-14 * (1.0 + fresh[i].abs()),
+                "component {i}: {} vs {}",
+                dy[i],
+                fresh[i]
+            );
         }
-        let mut indefinite = m;
-        indefinite[(3, 3)] = -1.0;
-        assert!(Cholesky6::factor(&indefinite).is_none());
+        // A unit quaternion is left alone.
+        let mut y1 = y;
+        y1[3] = 1.0;
+        for i in 4..7 {
+            y1[i] = 0.0;
+        }
+        let mut dy1 = sys.rhs(0.7, &y1);
+        assert_eq!(sys.project(&mut y1, &mut dy1), Projected::Unchanged);
     }
 }

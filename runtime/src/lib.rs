@@ -23,5 +23,6 @@ pub mod plot;
 pub mod rover;
 pub mod scenario;
 pub mod sim;
+pub mod spd6;
 pub mod summary;
 pub mod toy;

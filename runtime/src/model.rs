@@ -116,6 +116,38 @@ pub trait RoverModel: Sized {
     fn mass_matrix(&self, inputs: &InputValues) -> Mat6;
     /// Forcing with the attitude given as R[C]O (`{v}_R = C {v}_O`).
     fn forcing_at_attitude(&self, c: &Mat3, u: &Vec6, inputs: &InputValues) -> Vec6;
+    /// What the model computes once per configuration, i.e. per value of
+    /// [`InputValues::mass_key`]: at least `M`, and whatever of `f` depends on
+    /// nothing else.
+    type Configuration;
+    /// The configuration of `inputs` (only the [`InputValues::mass_key`] inputs matter).
+    fn configure(&self, inputs: &InputValues) -> Self::Configuration;
+    /// Rebuild `c` as the configuration of `inputs` in place (a configuration can be large).
+    fn reconfigure(&self, inputs: &InputValues, c: &mut Self::Configuration) {
+        *c = self.configure(inputs);
+    }
+    /// The mass matrix of a configuration (equal to [`RoverModel::mass_matrix`]).
+    fn configured_mass_matrix(&self, c: &Self::Configuration) -> Mat6;
+    /// [`RoverModel::forcing_at_attitude`] with `cfg = configure(inputs)` done beforehand.
+    fn forcing_at_attitude_in(
+        &self,
+        c: &Mat3,
+        u: &Vec6,
+        inputs: &InputValues,
+        _cfg: &Self::Configuration,
+    ) -> Vec6 {
+        self.forcing_at_attitude(c, u, inputs)
+    }
+    /// [`RoverModel::forcing`] with `cfg = configure(inputs)` done beforehand.
+    fn forcing_in(
+        &self,
+        q: &Vec6,
+        u: &Vec6,
+        inputs: &InputValues,
+        _cfg: &Self::Configuration,
+    ) -> Vec6 {
+        self.forcing(q, u, inputs)
+    }
     /// Forcing with the attitude given by the Euler angles in `q`.
     fn forcing(&self, q: &Vec6, u: &Vec6, inputs: &InputValues) -> Vec6 {
         self.forcing_at_attitude(

@@ -84,6 +84,44 @@ impl RoverModel for Rover {
         Mat6::from_fn(|i, j| m[i][j])
     }
 
+    /// The generated configuration: `M` and the configuration-only part of `f`.
+    type Configuration = g::Configuration;
+
+    fn configure(&self, inputs: &InputValues) -> g::Configuration {
+        g::Configuration::new(&to_generated(inputs), &self.coefficients)
+    }
+
+    fn reconfigure(&self, inputs: &InputValues, c: &mut g::Configuration) {
+        c.update(&to_generated(inputs), &self.coefficients);
+    }
+
+    fn configured_mass_matrix(&self, c: &g::Configuration) -> Mat6 {
+        let m = c.mass_matrix();
+        Mat6::from_fn(|i, j| m[i][j])
+    }
+
+    fn forcing_at_attitude_in(
+        &self,
+        c: &Mat3,
+        u: &Vec6,
+        inputs: &InputValues,
+        cfg: &g::Configuration,
+    ) -> Vec6 {
+        let rows: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| c[(i, j)]));
+        let u: [f64; 6] = (*u).into();
+        Vec6::from(g::forcing_at_attitude_in(
+            &rows,
+            &u,
+            &to_generated(inputs),
+            cfg,
+        ))
+    }
+
+    fn forcing_in(&self, q: &Vec6, u: &Vec6, inputs: &InputValues, cfg: &g::Configuration) -> Vec6 {
+        let (q, u): ([f64; 6], [f64; 6]) = ((*q).into(), (*u).into());
+        Vec6::from(g::forcing_in(&q, &u, &to_generated(inputs), cfg))
+    }
+
     fn forcing_at_attitude(&self, c: &Mat3, u: &Vec6, inputs: &InputValues) -> Vec6 {
         let rows: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| c[(i, j)]));
         let u: [f64; 6] = (*u).into();

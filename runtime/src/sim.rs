@@ -4,7 +4,7 @@
 use crate::attitude::euler::{dcm_from_euler, euler_from_dcm};
 use crate::attitude::{AttitudeMode, quaternion};
 use crate::dynamics::{EulerSystem, InputSchedule, MassSolver, QuaternionSystem, kinetic_energy};
-use crate::integrator::{IntegrationError, Options, Stats, dopri5};
+use crate::integrator::{self, IntegrationError, Options, Stats};
 use crate::model::{InputValues, RoverModel, Vec6};
 use nalgebra::SVector;
 use std::fmt;
@@ -190,7 +190,7 @@ pub fn simulate<M: RoverModel, S: InputSchedule>(
             };
             let mut ta = 0.0;
             for &tb in &bps {
-                let r = dopri5::integrate(
+                let r = integrator::integrate(
                     &mut sys,
                     ta,
                     y,
@@ -236,7 +236,7 @@ pub fn simulate<M: RoverModel, S: InputSchedule>(
             };
             let mut ta = 0.0;
             for &tb in &bps {
-                let r = dopri5::integrate(
+                let r = integrator::integrate(
                     &mut sys,
                     ta,
                     y,

@@ -93,6 +93,14 @@ fn skew(r: &Vector3<f64>) -> Mat3 {
 }
 
 impl RoverModel for ToyRover {
+    /// The toy keeps just `M` per configuration.
+    type Configuration = Mat6;
+    fn configure(&self, inputs: &InputValues) -> Mat6 {
+        self.mass_matrix(inputs)
+    }
+    fn configured_mass_matrix(&self, c: &Mat6) -> Mat6 {
+        *c
+    }
     const STAND_IN: bool = true;
     fn from_partial(p: &PartialParams) -> Self {
         ToyRover { p: toy_defaults(p) }

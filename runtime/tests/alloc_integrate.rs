@@ -1,11 +1,11 @@
-//! The integrator's step loop does not touch the heap, dense output included; a whole
-//! simulation allocates only for its setup and output rows, not per step.
+//! The integrators' step loops (DOPRI5 and DOP853) do not touch the heap, dense output
+//! included; a whole simulation allocates only for its setup and output rows, not per step.
 
 mod common;
 
 use common::{allocations, assert_counter_works};
 use maarco_runtime::dynamics::{MassSolver, QuaternionSystem};
-use maarco_runtime::integrator::{Options, Stats, dopri5};
+use maarco_runtime::integrator::{Method, Options, Stats, integrate};
 use maarco_runtime::model::RoverModel;
 use maarco_runtime::paper::paper_cases;
 use maarco_runtime::rover::Rover;
@@ -23,66 +23,91 @@ fn stepping_does_not_allocate() {
     let mut inputs = case.inputs.clone();
     inputs.y_p = Profile::Smooth(vec![(0.0, 0.0), (8.0, 0.0762)]);
 
-    // Setup (allowed to allocate): output times and a buffer for the sampled x.
-    let times = output_times(20.0, 0.05);
-    let mut xs = vec![f64::NAN; times.len()];
-    let mut sys = QuaternionSystem {
-        model: &rover,
-        inputs: &inputs,
-        solver: MassSolver::default(),
+    // Lower bounds on the accepted steps at the default tolerances (measured: DOPRI5 249,
+    // DOP853 56) and on the RHS ratio of the tight to the loose `simulate` run below
+    // (measured: 1 856 / 254 and 813 / 341).
+    let bounds = |m: Method| match m {
+        Method::Dopri5 => (100, 3),
+        Method::Dop853 => (40, 2),
     };
-    let mut y0 = SVector::<f64, 13>::zeros();
-    y0[3] = 1.0;
-    let opts = Options::default();
-    let mut stats = Stats::default();
-    let mut steps = 0usize;
-    let mut next = 0usize;
-
-    let (r, n) = allocations(|| {
-        dopri5::integrate(
-            &mut sys,
-            0.0,
-            y0,
-            20.0,
-            &opts,
-            &times,
-            |_, y| {
-                xs[next] = y[0];
-                next += 1;
-            },
-            |_| steps += 1,
-            &mut stats,
-        )
-    });
-    let y = r.expect("integrates");
-    assert!(y[0] > 1.0, "the rover moved forward (x = {})", y[0]);
-    assert!(steps > 100 && stats.accepted == steps, "{stats:?}");
-    assert_eq!(next, times.len());
-    assert!(xs.iter().all(|x| x.is_finite()));
-    assert_eq!(n, 0, "{steps} integration steps allocated {n} times");
-
-    // simulate(): the same number of allocations for very different step counts.
-    let run = |rtol: f64, atol: f64| {
-        let mut cfg = case.config.clone();
-        cfg.options = Options {
-            rtol,
-            atol,
+    for method in Method::ALL {
+        // Setup (allowed to allocate): output times and a buffer for the sampled x.
+        let times = output_times(20.0, 0.05);
+        let mut xs = vec![f64::NAN; times.len()];
+        let mut sys = QuaternionSystem {
+            model: &rover,
+            inputs: &inputs,
+            solver: MassSolver::default(),
+        };
+        let mut y0 = SVector::<f64, 13>::zeros();
+        y0[3] = 1.0;
+        let opts = Options {
+            method,
             ..Options::default()
         };
-        allocations(|| simulate(&rover, &case.inputs, &cfg, &mut |_| {}))
-    };
-    let (loose, n_loose) = run(1e-6, 1e-9);
-    let (tight, n_tight) = run(1e-12, 1e-14);
-    assert!(loose.failure.is_none() && tight.failure.is_none());
-    assert!(
-        tight.stats.evaluations > 3 * loose.stats.evaluations,
-        "{:?} vs {:?}",
-        tight.stats,
-        loose.stats
-    );
-    assert_eq!(
-        n_loose, n_tight,
-        "simulate() allocations depend on the number of steps ({} vs {} RHS calls)",
-        loose.stats.evaluations, tight.stats.evaluations
-    );
+        let mut stats = Stats::default();
+        let mut steps = 0usize;
+        let mut next = 0usize;
+
+        let (r, n) = allocations(|| {
+            integrate(
+                &mut sys,
+                0.0,
+                y0,
+                20.0,
+                &opts,
+                &times,
+                |_, y| {
+                    xs[next] = y[0];
+                    next += 1;
+                },
+                |_| steps += 1,
+                &mut stats,
+            )
+        });
+        let y = r.expect("integrates");
+        assert!(
+            y[0] > 1.0,
+            "{method}: the rover moved forward (x = {})",
+            y[0]
+        );
+        assert!(
+            steps > bounds(method).0 && stats.accepted == steps,
+            "{method}: {stats:?}"
+        );
+        assert_eq!(next, times.len());
+        assert!(xs.iter().all(|x| x.is_finite()));
+        assert_eq!(
+            n, 0,
+            "{method}: {steps} integration steps allocated {n} times"
+        );
+    }
+
+    // simulate(): the same number of allocations for very different step counts.
+    for method in Method::ALL {
+        let run = |rtol: f64, atol: f64| {
+            let mut cfg = case.config.clone();
+            cfg.options = Options {
+                method,
+                rtol,
+                atol,
+                ..Options::default()
+            };
+            allocations(|| simulate(&rover, &case.inputs, &cfg, &mut |_| {}))
+        };
+        let (loose, n_loose) = run(1e-6, 1e-9);
+        let (tight, n_tight) = run(1e-12, 1e-14);
+        assert!(loose.failure.is_none() && tight.failure.is_none());
+        assert!(
+            tight.stats.evaluations > bounds(method).1 * loose.stats.evaluations,
+            "{method}: {:?} vs {:?}",
+            tight.stats,
+            loose.stats
+        );
+        assert_eq!(
+            n_loose, n_tight,
+            "{method}: simulate() allocations depend on the number of steps ({} vs {} RHS calls)",
+            loose.stats.evaluations, tight.stats.evaluations
+        );
+    }
 }

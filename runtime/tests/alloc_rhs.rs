@@ -111,6 +111,7 @@ fn rhs_does_not_allocate() {
         "each moving-input call refactors"
     );
     let mut y = yq * 1.5;
-    let (_, n) = allocations(|| qc.project(&mut y));
+    let mut dy = qc.rhs(0.0, &y);
+    let (_, n) = allocations(|| qc.project(&mut y, &mut dy));
     assert_eq!(n, 0, "quaternion projection allocated {n} times");
 }

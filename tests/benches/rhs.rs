@@ -129,6 +129,8 @@ fn bench(c: &mut Criterion) {
     let r_c_o = g::attitude(&Q);
     // Parameter-only work done once per parameter set, as the runtime does.
     let k = g::Coefficients::new(&p);
+    // Configuration-only work done once per arm/sliding-mass position, as the runtime does.
+    let cfg = g::Configuration::new(&gi, &k);
 
     let mut grp = c.benchmark_group("mass_matrix");
     grp.bench_function("generated", |b| {
@@ -136,6 +138,9 @@ fn bench(c: &mut Criterion) {
     });
     grp.bench_function("generated_with_coefficients", |b| {
         b.iter(|| g::mass_matrix_with(black_box(&Q), black_box(&gi), black_box(&k)))
+    });
+    grp.bench_function("configuration_new", |b| {
+        b.iter(|| g::Configuration::new(black_box(&gi), black_box(&k)))
     });
     grp.bench_function("reference", |b| {
         b.iter(|| reference::mass_matrix(black_box(&rp), black_box(&Q), black_box(&ri)))
@@ -156,6 +161,26 @@ fn bench(c: &mut Criterion) {
                 black_box(&U),
                 black_box(&gi),
                 black_box(&k),
+            )
+        })
+    });
+    grp.bench_function("generated_in_configuration", |b| {
+        b.iter(|| {
+            g::forcing_in(
+                black_box(&Q),
+                black_box(&U),
+                black_box(&gi),
+                black_box(&cfg),
+            )
+        })
+    });
+    grp.bench_function("generated_at_attitude_in_configuration", |b| {
+        b.iter(|| {
+            g::forcing_at_attitude_in(
+                black_box(&r_c_o),
+                black_box(&U),
+                black_box(&gi),
+                black_box(&cfg),
             )
         })
     });

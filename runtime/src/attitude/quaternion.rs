@@ -10,6 +10,7 @@ use crate::model::Mat3;
 pub type Quat = [f64; 4];
 
 /// Hamilton product `a (x) b`.
+#[inline]
 pub fn mul(a: &Quat, b: &Quat) -> Quat {
     [
         a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
@@ -27,28 +28,38 @@ pub fn normalize(q: &Quat) -> Quat {
 }
 
 /// `q' = q (x) (0, w) / 2`, `w` = body angular velocity in R-components.
+#[inline]
 pub fn derivative(q: &Quat, w: &[f64; 3]) -> Quat {
-    let d = mul(q, &[0.0, w[0], w[1], w[2]]);
-    [0.5 * d[0], 0.5 * d[1], 0.5 * d[2], 0.5 * d[3]]
+    // The product with a pure quaternion, written out (12 multiplications, not 16).
+    let [a, b, c, d] = *q;
+    let [x, y, z] = *w;
+    [
+        -0.5 * (b * x + c * y + d * z),
+        0.5 * (a * x + c * z - d * y),
+        0.5 * (a * y - b * z + d * x),
+        0.5 * (a * z + b * y - c * x),
+    ]
 }
 
 /// `C = R[C]O` of the (not necessarily unit) quaternion: normalizing here makes the
 /// dynamics independent of the small norm drift between renormalizations.
+#[inline]
 pub fn to_dcm(q: &Quat) -> Mat3 {
-    let [w, x, y, z] = normalize(q);
-    // Rot(q) (R -> O), then transpose.
-    let rot = Mat3::new(
-        1.0 - 2.0 * (y * y + z * z),
-        2.0 * (x * y - w * z),
-        2.0 * (x * z + w * y),
-        2.0 * (x * y + w * z),
-        1.0 - 2.0 * (x * x + z * z),
-        2.0 * (y * z - w * x),
-        2.0 * (x * z - w * y),
-        2.0 * (y * z + w * x),
-        1.0 - 2.0 * (x * x + y * y),
-    );
-    rot.transpose()
+    let [w, x, y, z] = *q;
+    // Rot(q / |q|) with s = 2 / |q|^2: one division instead of a square root and four.
+    let s = 2.0 / (w * w + x * x + y * y + z * z);
+    // Rot(q) (R -> O) written transposed: C = Rot^T.
+    Mat3::new(
+        1.0 - s * (y * y + z * z),
+        s * (x * y + w * z),
+        s * (x * z - w * y),
+        s * (x * y - w * z),
+        1.0 - s * (x * x + z * z),
+        s * (y * z + w * x),
+        s * (x * z + w * y),
+        s * (y * z - w * x),
+        1.0 - s * (x * x + y * y),
+    )
 }
 
 /// The unit quaternion of `C = R[C]O` (Shepperd's method, stable for every attitude),
@@ -123,6 +134,18 @@ mod tests {
             let m = dcm_from_euler(a, b, c);
             let q = from_dcm(&m);
             assert!((to_dcm(&q) - m).norm() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn dcm_does_not_depend_on_the_norm() {
+        // The quaternion state drifts off unit norm between projections; C must not.
+        let q = from_dcm(&dcm_from_euler(0.4, -1.1, 2.5));
+        let c = to_dcm(&q);
+        assert!((c * c.transpose() - Mat3::identity()).norm() < 1e-15);
+        for scale in [0.5, 0.999_999, 1.000_001, 3.0] {
+            let qs: Quat = std::array::from_fn(|i| q[i] * scale);
+            assert!((to_dcm(&qs) - c).norm() < 1e-15, "scale {scale}");
         }
     }
 

@@ -7,7 +7,7 @@
 //! extension for sampling at fixed output times, a projection hook (quaternion
 //! renormalization) and failures that carry the time and state.
 
-use super::{FailureKind, IntegrationError, OdeSystem, Options, Stats};
+use super::{FailureKind, IntegrationError, OdeSystem, Options, Projected, Stats};
 use nalgebra::SVector;
 
 // Butcher tableau.
@@ -257,7 +257,7 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
             t = t1;
             y = y1;
             k1 = k7; // FSAL
-            if sys.project(&mut y) {
+            if sys.project(&mut y, &mut k1) == Projected::Changed {
                 k1 = sys.rhs(t, &y);
                 stats.evaluations += 1;
                 if !finite(&k1) {

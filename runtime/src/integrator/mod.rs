@@ -1,30 +1,113 @@
-//! Time integration: the ODE interface and an adaptive Dormand-Prince 5(4) integrator.
+//! Time integration: the ODE interface and two adaptive Dormand-Prince integrators,
+//! DOPRI5 (order 5(4), [`dopri5`]) and DOP853 (order 8(5,3), [`dop853`]), chosen by
+//! [`Options::method`] through [`integrate`].
 
+pub mod dop853;
 pub mod dopri5;
 
 use nalgebra::SVector;
 use std::fmt;
+use std::str::FromStr;
 
 /// A first-order system `y' = f(t, y)` with a fixed-size state.
 pub trait OdeSystem<const N: usize> {
     /// The right-hand side. `&mut self` so a system can cache work (e.g. a factorization).
     fn rhs(&mut self, t: f64, y: &SVector<f64, N>) -> SVector<f64, N>;
     /// Called on the state after each accepted step; may project it back onto a manifold
-    /// (e.g. renormalize a quaternion). Returns true if `y` was changed.
-    fn project(&mut self, _y: &mut SVector<f64, N>) -> bool {
-        false
+    /// (e.g. renormalize a quaternion). `dy` holds `rhs(t, y)` of the unprojected `y`; a
+    /// system that can map it onto the projected state exactly (up to rounding) does so and
+    /// says [`Projected::DerivativeUpdated`], which saves the integrator one evaluation per
+    /// step.
+    fn project(&mut self, _y: &mut SVector<f64, N>, _dy: &mut SVector<f64, N>) -> Projected {
+        Projected::Unchanged
     }
 }
 
-/// Integrator settings. Defaults: `rtol = 1e-8`, `atol = 1e-10`, `max_steps = 1_000_000`,
-/// no step-size limit, automatic initial step.
+/// What [`OdeSystem::project`] did.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Projected {
+    /// `y` is unchanged.
+    Unchanged,
+    /// `y` changed and `dy` was updated to the derivative at the new `y`.
+    DerivativeUpdated,
+    /// `y` changed; the integrator must evaluate the derivative again.
+    Changed,
+}
+
+/// The Runge-Kutta method [`integrate`] uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Method {
+    /// Dormand-Prince 5(4), Hairer's DOPRI5: 6 new evaluations per step, 4th-order dense
+    /// output for free ([`dopri5`]).
+    #[default]
+    Dopri5,
+    /// Dormand-Prince 8(5,3), Hairer's DOP853: 12 new evaluations per accepted step (11 per
+    /// rejected one), 7th-order dense output for 3 more on steps containing an output time
+    /// ([`dop853`]). Fewer evaluations than DOPRI5 at tight tolerances.
+    Dop853,
+}
+
+impl Method {
+    /// Every method, in the order of [`Method::name`]'s documentation.
+    pub const ALL: [Method; 2] = [Method::Dopri5, Method::Dop853];
+
+    /// The method's name in scenario files and on command lines: `"dopri5"` or `"dop853"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Dopri5 => "dopri5",
+            Method::Dop853 => "dop853",
+        }
+    }
+}
+
+impl fmt::Display for Method {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// An unknown method name (see [`Method::name`]).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct UnknownMethod(pub String);
+
+impl fmt::Display for UnknownMethod {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "unknown integrator \"{}\", expected ", self.0)?;
+        for (i, m) in Method::ALL.iter().enumerate() {
+            if i > 0 {
+                write!(f, " or ")?;
+            }
+            write!(f, "\"{m}\"")?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for UnknownMethod {}
+
+impl FromStr for Method {
+    type Err = UnknownMethod;
+
+    /// Parses [`Method::name`] exactly (case-sensitive).
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Method::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| UnknownMethod(s.to_string()))
+    }
+}
+
+/// Integrator settings. Defaults: DOPRI5, `rtol = 1e-8`, `atol = 1e-10`,
+/// `max_steps = 1_000_000`, no step-size limit, automatic initial step.
 ///
-/// The default tolerances are the loosest that keep all six paper cases' positions within
-/// 1e-7 of a run at rtol 1e-12 / atol 1e-14 (worst measured: 4e-8, yaw_thrust), a factor 10
+/// The default tolerances are the loosest that keep all six paper cases' positions (with
+/// DOPRI5) within 1e-7 of a run at rtol 1e-12 / atol 1e-14 (worst measured: 4e-8, yaw_thrust), a factor 10
 /// inside the 1e-6 requirement; `runtime/examples/tolerance_ladder.rs` measures it
 /// (BENCHMARKS.md, "Default tolerances").
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Options {
+    /// The Runge-Kutta method.
+    pub method: Method,
     /// Relative tolerance (per component, Hairer's error norm).
     pub rtol: f64,
     /// Absolute tolerance.
@@ -40,6 +123,7 @@ pub struct Options {
 impl Default for Options {
     fn default() -> Self {
         Options {
+            method: Method::Dopri5,
             rtol: 1e-8,
             atol: 1e-10,
             max_steps: 1_000_000,
@@ -100,4 +184,95 @@ pub struct Stats {
     pub rejected: usize,
     /// Right-hand-side evaluations.
     pub evaluations: usize,
+}
+
+/// Integrate `sys` from `(t0, y0)` to `t_end` with the method `opts.method`: the contract
+/// of [`dopri5::integrate`] and [`dop853::integrate`] (which are the same).
+#[allow(clippy::too_many_arguments)]
+pub fn integrate<const N: usize, S: OdeSystem<N>>(
+    sys: &mut S,
+    t0: f64,
+    y0: SVector<f64, N>,
+    t_end: f64,
+    opts: &Options,
+    out_times: &[f64],
+    on_output: impl FnMut(f64, &SVector<f64, N>),
+    on_step: impl FnMut(f64),
+    stats: &mut Stats,
+) -> Result<SVector<f64, N>, IntegrationError> {
+    match opts.method {
+        Method::Dopri5 => dopri5::integrate(
+            sys, t0, y0, t_end, opts, out_times, on_output, on_step, stats,
+        ),
+        Method::Dop853 => dop853::integrate(
+            sys, t0, y0, t_end, opts, out_times, on_output, on_step, stats,
+        ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector2;
+
+    struct Osc;
+    impl OdeSystem<2> for Osc {
+        fn rhs(&mut self, _t: f64, y: &Vector2<f64>) -> Vector2<f64> {
+            Vector2::new(y[1], -y[0])
+        }
+    }
+
+    #[test]
+    fn method_names_round_trip() {
+        for m in Method::ALL {
+            assert_eq!(m.name().parse::<Method>(), Ok(m));
+            assert_eq!(m.to_string(), m.name());
+        }
+        assert_eq!(Options::default().method, Method::Dopri5);
+        let e = "DOP853".parse::<Method>().unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            r#"unknown integrator "DOP853", expected "dopri5" or "dop853""#
+        );
+    }
+
+    #[test]
+    fn integrate_dispatches_on_method() {
+        let outs = [0.0, 0.5, 1.0, 2.5, 3.0];
+        let go = |method: Method, direct: bool| {
+            let o = Options {
+                method,
+                rtol: 1e-9,
+                atol: 1e-12,
+                ..Options::default()
+            };
+            let mut st = Stats::default();
+            let mut samples = Vec::new();
+            let mut steps = 0;
+            let y0 = Vector2::new(1.0, 0.0);
+            let on_out = |t: f64, y: &Vector2<f64>| samples.push((t, *y));
+            let on_step = |_| steps += 1;
+            let y = match (direct, method) {
+                (false, _) => {
+                    integrate(&mut Osc, 0.0, y0, 3.0, &o, &outs, on_out, on_step, &mut st)
+                }
+                (true, Method::Dopri5) => {
+                    dopri5::integrate(&mut Osc, 0.0, y0, 3.0, &o, &outs, on_out, on_step, &mut st)
+                }
+                (true, Method::Dop853) => {
+                    dop853::integrate(&mut Osc, 0.0, y0, 3.0, &o, &outs, on_out, on_step, &mut st)
+                }
+            }
+            .unwrap();
+            (y, samples, steps, st)
+        };
+        for m in Method::ALL {
+            let a = go(m, false);
+            assert_eq!(a, go(m, true), "{m}");
+            assert_eq!(a.1.len(), outs.len());
+            assert_eq!(a.2, a.3.accepted);
+        }
+        // The two methods really differ (steps and evaluations).
+        assert_ne!(go(Method::Dopri5, false).3, go(Method::Dop853, false).3);
+    }
 }

@@ -3,7 +3,7 @@
 
 use super::profiles::{InputProfiles, Profile};
 use crate::attitude::AttitudeMode;
-use crate::integrator::Options;
+use crate::integrator::{Method, Options};
 use crate::model::{NPARAM, PartialParams, param_index, param_must_be_positive};
 use crate::sim::SimConfig;
 use serde::Deserialize;
@@ -52,6 +52,7 @@ struct RawScenario {
     rtol: Option<Spanned<f64>>,
     atol: Option<Spanned<f64>>,
     max_steps: Option<Spanned<i64>>,
+    integrator: Option<Spanned<String>>,
     attitude: Option<AttitudeMode>,
     initial: Option<RawInitial>,
     params: Option<BTreeMap<String, Spanned<toml::Value>>>,
@@ -416,6 +417,12 @@ pub fn parse_scenario(file: &str, src: &str) -> Result<Scenario, ScenarioError> 
         }
         options.max_steps = n as usize;
     }
+    if let Some(s) = &raw.integrator {
+        options.method = s
+            .get_ref()
+            .parse::<Method>()
+            .map_err(|e| cx.err(s.span(), "integrator", e.to_string()))?;
+    }
     let (q0, u0) = match &raw.initial {
         None => ([0.0; 6], [0.0; 6]),
         Some(i) => (cx.six(&i.q, "initial.q")?, cx.six(&i.u, "initial.u")?),
@@ -500,6 +507,7 @@ duration = 5
 output_interval = 0.1
 rtol = 1e-8
 atol = 1e-11
+integrator = "dop853"
 attitude = "euler"
 [initial]
 q = [0, 0, -1, 0, 0, 0.5]
@@ -521,6 +529,11 @@ vF = [0, { sine = { amplitude = 0.1, frequency = 1 } }, 0]
         assert_eq!(s.name, "my_case");
         assert_eq!(s.config.duration, 5.0);
         assert_eq!(s.config.attitude, AttitudeMode::Euler);
+        assert_eq!(s.config.options.method, Method::Dop853);
+        assert_eq!(
+            (s.config.options.rtol, s.config.options.atol),
+            (1e-8, 1e-11)
+        );
         assert_eq!(s.config.q0[2], -1.0);
         assert_eq!(s.params[param_index("m_px").unwrap()], Some(0.6));
         assert_eq!(s.inputs.T5, Profile::Step(vec![(0.0, 10.0), (2.5, 5.0)]));
@@ -595,6 +608,21 @@ vF = [0, { sine = { amplitude = 0.1, frequency = 1 } }, 0]
             e.key == "params.d2" && e.message.contains("positive"),
             "{e}"
         );
+        let e = err("duration = 1\nrtol = 1e-9\nintegrator = \"rk4\"\n");
+        assert!(
+            e.file == "bad.toml"
+                && e.line == 3
+                && e.column == 14
+                && e.key == "integrator"
+                && e.message.contains("unknown integrator \"rk4\"")
+                && e.message.contains("\"dopri5\" or \"dop853\""),
+            "{e}"
+        );
+        let e = err("duration = 1\n\nintegrator = 853\n");
+        assert!(
+            e.line == 3 && e.key == "integrator" && e.to_string().starts_with("bad.toml:3:"),
+            "{e}"
+        );
         let e = err("duration = 1\n[initial]\nq = [0, 0]\n");
         assert!(
             e.key == "initial.q" && e.message.contains("expected 6"),
@@ -616,6 +644,14 @@ vF = [0, { sine = { amplitude = 0.1, frequency = 1 } }, 0]
         );
         let e = err("duration = 1\n[inputs]\nT2 = { step = [[1, 0], [0, 1]] }\n");
         assert!(e.message.contains("increasing"), "{e}");
+    }
+
+    #[test]
+    fn integrator_key() {
+        let m = |src: &str| parse_scenario("x.toml", src).unwrap().config.options.method;
+        assert_eq!(m("duration = 1\n"), Options::default().method);
+        assert_eq!(m("duration = 1\nintegrator = \"dopri5\"\n"), Method::Dopri5);
+        assert_eq!(m("duration = 1\nintegrator = \"dop853\"\n"), Method::Dop853);
     }
 
     #[test]

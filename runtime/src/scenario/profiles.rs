@@ -38,7 +38,17 @@ fn interval(pts: &[(f64, f64)], t: f64) -> Option<usize> {
 
 impl Profile {
     /// `(value, first derivative, second derivative)` at `t`.
+    #[inline]
     pub fn eval(&self, t: f64) -> (f64, f64, f64) {
+        // Most inputs of a run are constant: inlined, they cost a load, not a call (the
+        // right-hand side reads all fourteen profiles on every evaluation).
+        match self {
+            Profile::Constant(v) => (*v, 0.0, 0.0),
+            _ => self.eval_varying(t),
+        }
+    }
+
+    fn eval_varying(&self, t: f64) -> (f64, f64, f64) {
         match self {
             Profile::Constant(v) => (*v, 0.0, 0.0),
             Profile::Step(p) => (p[interval(p, t).unwrap_or(0)].1, 0.0, 0.0),

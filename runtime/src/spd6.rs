@@ -1,0 +1,185 @@
+//! The inverse of a 6x6 symmetric positive definite matrix, by its 3x3 blocks.
+//!
+//! Why not a Cholesky factor: its six square roots and divisions form one long
+//! dependency chain (about 90 ns for the 6x6 here), and the two triangular
+//! substitutions per solve are another chain. The block inverse
+//!
+//! ```text
+//! M = [A B; B^T D],  S = D - B^T A^-1 B,  P = A^-1 B,  Q = P S^-1
+//! M^-1 = [A^-1 + Q P^T, -Q; -Q^T, S^-1]
+//! ```
+//!
+//! needs two 3x3 inverses (one division each) and independent products, and a
+//! solve becomes one matrix-vector product. For the rover's `M` (body-frame speeds,
+//! `A` the translational block) both `A` and `S` are well conditioned.
+
+/// A 6x6 matrix as rows.
+pub type M6 = [[f64; 6]; 6];
+type M3 = [[f64; 3]; 3];
+
+/// The inverse of a symmetric 3x3 `a` by its adjugate, or `None` unless `a` is positive
+/// definite (all leading minors positive, the test that decides Cholesky's success).
+fn inverse3_spd(a: &M3) -> Option<M3> {
+    let c00 = a[1][1] * a[2][2] - a[1][2] * a[2][1];
+    let c01 = a[1][2] * a[2][0] - a[1][0] * a[2][2];
+    let c02 = a[1][0] * a[2][1] - a[1][1] * a[2][0];
+    let det = a[0][0] * c00 + a[0][1] * c01 + a[0][2] * c02;
+    let minor2 = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+    // `!(x > 0)` also refuses NaN.
+    if !(a[0][0] > 0.0 && minor2 > 0.0 && det > 0.0 && det.is_finite()) {
+        return None;
+    }
+    let r = 1.0 / det;
+    let c11 = a[0][0] * a[2][2] - a[0][2] * a[2][0];
+    let c12 = a[0][2] * a[1][0] - a[0][0] * a[1][2];
+    let c22 = minor2;
+    // Symmetric: the adjugate's (i, j) cofactor equals its (j, i).
+    Some([
+        [c00 * r, c01 * r, c02 * r],
+        [c01 * r, c11 * r, c12 * r],
+        [c02 * r, c12 * r, c22 * r],
+    ])
+}
+
+/// `M^-1` of a symmetric 6x6 `m`, or `None` unless `m` is positive definite (the same
+/// decision as a Cholesky factorization, up to rounding at the boundary). The result is
+/// exactly symmetric.
+pub fn inverse_spd(m: &M6) -> Option<M6> {
+    let a: M3 = core::array::from_fn(|i| core::array::from_fn(|j| m[i][j]));
+    let b: M3 = core::array::from_fn(|i| core::array::from_fn(|j| m[i][3 + j]));
+    let ai = inverse3_spd(&a)?;
+    // P = A^-1 B
+    let p: M3 = core::array::from_fn(|i| {
+        core::array::from_fn(|j| ai[i][0] * b[0][j] + ai[i][1] * b[1][j] + ai[i][2] * b[2][j])
+    });
+    // S = D - B^T P (symmetric in exact arithmetic; symmetrized so S^-1 is exactly so).
+    let mut s: M3 = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in i..3 {
+            let btp = b[0][i] * p[0][j] + b[1][i] * p[1][j] + b[2][i] * p[2][j];
+            let v = 0.5 * (m[3 + i][3 + j] + m[3 + j][3 + i]) - btp;
+            s[i][j] = v;
+            s[j][i] = v;
+        }
+    }
+    // M is positive definite exactly when A and its Schur complement S are.
+    let si = inverse3_spd(&s)?;
+    // Q = P S^-1
+    let q: M3 = core::array::from_fn(|i| {
+        core::array::from_fn(|j| p[i][0] * si[0][j] + p[i][1] * si[1][j] + p[i][2] * si[2][j])
+    });
+    let mut out = [[0.0; 6]; 6];
+    for i in 0..3 {
+        for j in i..3 {
+            // A^-1 + P S^-1 P^T, computed once per pair so the result is exactly symmetric.
+            let v = ai[i][j] + q[i][0] * p[j][0] + q[i][1] * p[j][1] + q[i][2] * p[j][2];
+            out[i][j] = v;
+            out[j][i] = v;
+        }
+        for j in 0..3 {
+            out[i][3 + j] = -q[i][j];
+            out[3 + j][i] = -q[i][j];
+            out[3 + i][3 + j] = si[i][j];
+        }
+    }
+    Some(out)
+}
+
+/// `x = m_inv f`.
+#[inline]
+pub fn mul(m_inv: &M6, f: &[f64; 6]) -> [f64; 6] {
+    core::array::from_fn(|i| {
+        let r = &m_inv[i];
+        // Two partial sums: shorter dependency chains than one running sum.
+        (r[0] * f[0] + r[1] * f[1] + r[2] * f[2]) + (r[3] * f[3] + r[4] * f[4] + r[5] * f[5])
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Matrix6;
+
+    fn rows(m: &Matrix6<f64>) -> M6 {
+        core::array::from_fn(|i| core::array::from_fn(|j| m[(i, j)]))
+    }
+
+    /// SPD test matrices: A^T A + c I from fixed non-symmetric A, down to condition ~1e6.
+    fn spd_matrices() -> Vec<Matrix6<f64>> {
+        let mut out = Vec::new();
+        for (seed, shift) in [(1usize, 2.0), (3, 0.5), (5, 1e-3), (7, 1e-5)] {
+            let a = Matrix6::from_fn(|i, j| {
+                (((i * 7 + j * 3 + seed * 11) % 13) as f64 - 6.0) / 3.0
+                    + if i == j { 1.0 } else { 0.0 }
+            });
+            out.push(a.transpose() * a + Matrix6::identity() * shift);
+        }
+        out
+    }
+
+    #[test]
+    fn inverse_matches_lu_and_solves() {
+        for m in spd_matrices() {
+            let cond = {
+                let e = m.symmetric_eigenvalues();
+                e.max() / e.min()
+            };
+            let inv = inverse_spd(&rows(&m)).expect("SPD");
+            let lu = m.try_inverse().expect("regular");
+            let scale = lu.norm();
+            for i in 0..6 {
+                for j in 0..6 {
+                    assert!(
+                        (inv[i][j] - lu[(i, j)]).abs() <= 1e-15 * cond * scale,
+                        "cond {cond:e}: ({i},{j}) {} vs {}",
+                        inv[i][j],
+                        lu[(i, j)]
+                    );
+                    assert_eq!(inv[i][j], inv[j][i], "symmetric");
+                }
+            }
+            let f = [1.0, -2.0, 0.5, 3.0, -0.25, 1.5];
+            let x = mul(&inv, &f);
+            let fx = m * nalgebra::Vector6::from(x);
+            for i in 0..6 {
+                assert!((fx[i] - f[i]).abs() <= 1e-14 * cond * 4.0, "residual {i}");
+            }
+        }
+    }
+
+    #[test]
+    fn not_positive_definite_is_refused() {
+        let m = spd_matrices().remove(0);
+        // Indefinite in the translational block, in the Schur complement, singular, NaN.
+        for (i, v) in [(0, -1.0), (4, -1.0), (5, -50.0)] {
+            let mut bad = m;
+            bad[(i, i)] = v;
+            assert!(
+                bad.cholesky().is_none(),
+                "test matrix {i} must be indefinite"
+            );
+            assert!(inverse_spd(&rows(&bad)).is_none(), "diagonal {i} = {v}");
+        }
+        assert!(inverse_spd(&[[0.0; 6]; 6]).is_none());
+        let mut nan = rows(&m);
+        nan[3][3] = f64::NAN;
+        assert!(inverse_spd(&nan).is_none());
+    }
+
+    #[test]
+    fn positive_definite_is_accepted_like_cholesky() {
+        // Every matrix on a path from SPD to indefinite: accepted exactly while Cholesky works.
+        let m = spd_matrices().remove(1);
+        for k in 0..200 {
+            let mut x = m;
+            x[(4, 4)] = m[(4, 4)] * (1.0 - k as f64 / 100.0);
+            let chol = x.cholesky().is_some();
+            let ours = inverse_spd(&rows(&x)).is_some();
+            // Near the boundary either may round the other way; away from it they agree.
+            let e = x.symmetric_eigenvalues();
+            if e.min().abs() > 1e-9 * e.max() {
+                assert_eq!(chol, ours, "k = {k}, eigenvalues {e}");
+            }
+        }
+    }
+}
