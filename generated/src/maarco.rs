@@ -2687,164 +2687,160 @@ fn configuration_k(
             o153,
         ]
     };
-    out.mass = [
-        o0,
-        o1,
-        o2,
-        o3,
-        o4,
-        o5,
-        o6,
-        o7,
-        o8,
-        o9,
-        o10,
-        o11,
-        o12,
-        o13,
-        o14,
-        o15,
-        o16,
-        o17,
-        o18,
-        o19,
-        o20,
-    ];
-    out.forcing = [
-        o21,
-        o22,
-        o23,
-        o24,
-        o25,
-        o26,
-        o27,
-        o28,
-        o29,
-        o30,
-        o31,
-        o32,
-        o33,
-        o34,
-        o35,
-        o36,
-        o37,
-        o38,
-        o39,
-        o40,
-        o41,
-        o42,
-        o43,
-        o44,
-        o45,
-        o46,
-        o47,
-        o48,
-        o49,
-        o50,
-        o51,
-        o52,
-        o53,
-        o54,
-        o55,
-        o56,
-        o57,
-        o58,
-        o59,
-        o60,
-        o61,
-        o62,
-        o63,
-        o64,
-        o65,
-        o66,
-        o67,
-        o68,
-        o69,
-        o70,
-        o71,
-        o72,
-        o73,
-        o74,
-        o75,
-        o76,
-        o77,
-        o78,
-        o79,
-        o80,
-        o81,
-        o82,
-        o83,
-        o84,
-        o85,
-        o86,
-        o87,
-        o88,
-        o89,
-        o90,
-        o91,
-        o92,
-        o93,
-        o94,
-        o95,
-        o96,
-        o97,
-        o98,
-        o99,
-        o100,
-        o101,
-        o102,
-        o103,
-        o104,
-        o105,
-        o106,
-        o107,
-        o108,
-        o109,
-        o110,
-        o111,
-        o112,
-        o113,
-        o114,
-        o115,
-        o116,
-        o117,
-        o118,
-        o119,
-        o120,
-        o121,
-        o122,
-        o123,
-        o124,
-        o125,
-        o126,
-        o127,
-        o128,
-        o129,
-        o130,
-        o131,
-        o132,
-        o133,
-        o134,
-        o135,
-        o136,
-        o137,
-        o138,
-        o139,
-        o140,
-        o141,
-        o142,
-        o143,
-        o144,
-        o145,
-        o146,
-        o147,
-        o148,
-        o149,
-        o150,
-        o151,
-        o152,
-        o153,
-    ];
+    out.mass[0usize] = o0;
+    out.mass[1usize] = o1;
+    out.mass[2usize] = o2;
+    out.mass[3usize] = o3;
+    out.mass[4usize] = o4;
+    out.mass[5usize] = o5;
+    out.mass[6usize] = o6;
+    out.mass[7usize] = o7;
+    out.mass[8usize] = o8;
+    out.mass[9usize] = o9;
+    out.mass[10usize] = o10;
+    out.mass[11usize] = o11;
+    out.mass[12usize] = o12;
+    out.mass[13usize] = o13;
+    out.mass[14usize] = o14;
+    out.mass[15usize] = o15;
+    out.mass[16usize] = o16;
+    out.mass[17usize] = o17;
+    out.mass[18usize] = o18;
+    out.mass[19usize] = o19;
+    out.mass[20usize] = o20;
+    out.forcing[0usize] = o21;
+    out.forcing[1usize] = o22;
+    out.forcing[2usize] = o23;
+    out.forcing[3usize] = o24;
+    out.forcing[4usize] = o25;
+    out.forcing[5usize] = o26;
+    out.forcing[6usize] = o27;
+    out.forcing[7usize] = o28;
+    out.forcing[8usize] = o29;
+    out.forcing[9usize] = o30;
+    out.forcing[10usize] = o31;
+    out.forcing[11usize] = o32;
+    out.forcing[12usize] = o33;
+    out.forcing[13usize] = o34;
+    out.forcing[14usize] = o35;
+    out.forcing[15usize] = o36;
+    out.forcing[16usize] = o37;
+    out.forcing[17usize] = o38;
+    out.forcing[18usize] = o39;
+    out.forcing[19usize] = o40;
+    out.forcing[20usize] = o41;
+    out.forcing[21usize] = o42;
+    out.forcing[22usize] = o43;
+    out.forcing[23usize] = o44;
+    out.forcing[24usize] = o45;
+    out.forcing[25usize] = o46;
+    out.forcing[26usize] = o47;
+    out.forcing[27usize] = o48;
+    out.forcing[28usize] = o49;
+    out.forcing[29usize] = o50;
+    out.forcing[30usize] = o51;
+    out.forcing[31usize] = o52;
+    out.forcing[32usize] = o53;
+    out.forcing[33usize] = o54;
+    out.forcing[34usize] = o55;
+    out.forcing[35usize] = o56;
+    out.forcing[36usize] = o57;
+    out.forcing[37usize] = o58;
+    out.forcing[38usize] = o59;
+    out.forcing[39usize] = o60;
+    out.forcing[40usize] = o61;
+    out.forcing[41usize] = o62;
+    out.forcing[42usize] = o63;
+    out.forcing[43usize] = o64;
+    out.forcing[44usize] = o65;
+    out.forcing[45usize] = o66;
+    out.forcing[46usize] = o67;
+    out.forcing[47usize] = o68;
+    out.forcing[48usize] = o69;
+    out.forcing[49usize] = o70;
+    out.forcing[50usize] = o71;
+    out.forcing[51usize] = o72;
+    out.forcing[52usize] = o73;
+    out.forcing[53usize] = o74;
+    out.forcing[54usize] = o75;
+    out.forcing[55usize] = o76;
+    out.forcing[56usize] = o77;
+    out.forcing[57usize] = o78;
+    out.forcing[58usize] = o79;
+    out.forcing[59usize] = o80;
+    out.forcing[60usize] = o81;
+    out.forcing[61usize] = o82;
+    out.forcing[62usize] = o83;
+    out.forcing[63usize] = o84;
+    out.forcing[64usize] = o85;
+    out.forcing[65usize] = o86;
+    out.forcing[66usize] = o87;
+    out.forcing[67usize] = o88;
+    out.forcing[68usize] = o89;
+    out.forcing[69usize] = o90;
+    out.forcing[70usize] = o91;
+    out.forcing[71usize] = o92;
+    out.forcing[72usize] = o93;
+    out.forcing[73usize] = o94;
+    out.forcing[74usize] = o95;
+    out.forcing[75usize] = o96;
+    out.forcing[76usize] = o97;
+    out.forcing[77usize] = o98;
+    out.forcing[78usize] = o99;
+    out.forcing[79usize] = o100;
+    out.forcing[80usize] = o101;
+    out.forcing[81usize] = o102;
+    out.forcing[82usize] = o103;
+    out.forcing[83usize] = o104;
+    out.forcing[84usize] = o105;
+    out.forcing[85usize] = o106;
+    out.forcing[86usize] = o107;
+    out.forcing[87usize] = o108;
+    out.forcing[88usize] = o109;
+    out.forcing[89usize] = o110;
+    out.forcing[90usize] = o111;
+    out.forcing[91usize] = o112;
+    out.forcing[92usize] = o113;
+    out.forcing[93usize] = o114;
+    out.forcing[94usize] = o115;
+    out.forcing[95usize] = o116;
+    out.forcing[96usize] = o117;
+    out.forcing[97usize] = o118;
+    out.forcing[98usize] = o119;
+    out.forcing[99usize] = o120;
+    out.forcing[100usize] = o121;
+    out.forcing[101usize] = o122;
+    out.forcing[102usize] = o123;
+    out.forcing[103usize] = o124;
+    out.forcing[104usize] = o125;
+    out.forcing[105usize] = o126;
+    out.forcing[106usize] = o127;
+    out.forcing[107usize] = o128;
+    out.forcing[108usize] = o129;
+    out.forcing[109usize] = o130;
+    out.forcing[110usize] = o131;
+    out.forcing[111usize] = o132;
+    out.forcing[112usize] = o133;
+    out.forcing[113usize] = o134;
+    out.forcing[114usize] = o135;
+    out.forcing[115usize] = o136;
+    out.forcing[116usize] = o137;
+    out.forcing[117usize] = o138;
+    out.forcing[118usize] = o139;
+    out.forcing[119usize] = o140;
+    out.forcing[120usize] = o141;
+    out.forcing[121usize] = o142;
+    out.forcing[122usize] = o143;
+    out.forcing[123usize] = o144;
+    out.forcing[124usize] = o145;
+    out.forcing[125usize] = o146;
+    out.forcing[126usize] = o147;
+    out.forcing[127usize] = o148;
+    out.forcing[128usize] = o149;
+    out.forcing[129usize] = o150;
+    out.forcing[130usize] = o151;
+    out.forcing[131usize] = o152;
+    out.forcing[132usize] = o153;
 }
 fn forcing_configuration_k(inputs: &Inputs, k: &[f64; 97usize]) -> [f64; 133usize] {
     let _ = (inputs, k);

@@ -343,6 +343,8 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
             );
             let jo = outputs(*jn);
             let (jm, jf) = jo.split_at(nm);
+            let mi: Vec<usize> = (0..jm.len()).collect();
+            let fi: Vec<usize> = (0..jf.len()).collect();
             let mrows: Vec<TokenStream> = (0..nu)
                 .map(|r| {
                     let row: Vec<usize> = (0..nu).map(|s| slot[r][s]).collect();
@@ -394,8 +396,9 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
                 fn configuration_k(inputs: &Inputs, km: &[f64; #m_n], kf: &[f64; #f_n], out: &mut Configuration) {
                     let _ = (inputs, km, kf);
                     let [#(#jo),*] = { #jstmts };
-                    out.mass = [#(#jm),*];
-                    out.forcing = [#(#jf),*];
+                    // Element by element: assigning whole arrays went through a copy.
+                    #(out.mass[#mi] = #jm;)*
+                    #(out.forcing[#fi] = #jf;)*
                 }
                 fn forcing_configuration_k(inputs: &Inputs, k: &[f64; #f_n]) -> [f64; #cn] {
                     let _ = (inputs, k);

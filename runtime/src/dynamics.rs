@@ -25,6 +25,13 @@ impl InputSchedule for InputValues {
     }
 }
 
+/// How `M u' = f` is solved: the block factorization of an SPD `M`, or (when round-off or
+/// a bad parameter set breaks definiteness) the LU inverse, NaN if singular.
+enum Factor {
+    Spd(spd6::Spd6),
+    Inverse(spd6::M6),
+}
+
 /// The model's configuration (see [`RoverModel::Configuration`]) and `M^-1`, rebuilt
 /// only when the inputs `M` depends on (theta_A, theta_C, x_p, y_p) change; a solve of
 /// `M u' = f` is then one 6x6 matrix-vector product. The parameters are fixed per model
@@ -32,9 +39,9 @@ impl InputSchedule for InputValues {
 pub struct MassSolver<C> {
     key: Option<[u64; 4]>,
     config: Option<C>,
-    m: Mat6,
-    inverse: spd6::M6,
-    /// Number of factorizations (inversions of `M`) done (for tests and statistics).
+    m: spd6::M6,
+    factor: Factor,
+    /// Number of factorizations of `M` done (for tests and statistics).
     pub factorizations: usize,
 }
 
@@ -43,8 +50,8 @@ impl<C> Default for MassSolver<C> {
         MassSolver {
             key: None,
             config: None,
-            m: Mat6::zeros(),
-            inverse: [[f64::NAN; 6]; 6],
+            m: [[f64::NAN; 6]; 6],
+            factor: Factor::Inverse([[f64::NAN; 6]; 6]),
             factorizations: 0,
         }
     }
@@ -56,9 +63,9 @@ impl<C> MassSolver<C> {
         &mut self,
         model: &M,
         inputs: &InputValues,
-    ) -> &Mat6 {
+    ) -> Mat6 {
         self.update(model, inputs);
-        &self.m
+        Mat6::from_fn(|i, j| self.m[i][j])
     }
 
     /// Drop the cache so the next call rebuilds the configuration and inverts `M`. The
@@ -69,6 +76,7 @@ impl<C> MassSolver<C> {
     }
 
     /// Make the cache hold the configuration of `inputs`, and return it.
+    #[inline]
     pub fn update<M: RoverModel<Configuration = C>>(
         &mut self,
         model: &M,
@@ -76,35 +84,49 @@ impl<C> MassSolver<C> {
     ) -> &C {
         // Bitwise key: exact reuse only, no tolerance games.
         let key = inputs.mass_key().map(f64::to_bits);
-        if self.key != Some(key) || self.config.is_none() {
-            let config = match &mut self.config {
-                Some(c) => {
-                    model.reconfigure(inputs, c);
-                    c
-                }
-                None => self.config.insert(model.configure(inputs)),
-            };
-            self.m = model.configured_mass_matrix(config);
-            let rows: spd6::M6 = std::array::from_fn(|i| std::array::from_fn(|j| self.m[(i, j)]));
-            // The block inverse for the symmetric positive definite M; LU if round-off or
-            // a bad parameter set breaks definiteness; NaN if singular (the integrator
-            // reports that).
-            self.inverse = match spd6::inverse_spd(&rows) {
-                Some(inv) => inv,
-                None => match self.m.lu().try_inverse() {
+        if self.key != Some(key) {
+            self.rebuild(model, inputs);
+            self.key = Some(key);
+        }
+        self.config.as_ref().expect("set with the key")
+    }
+
+    #[inline(never)] // the rare path: keep the cached one small enough to inline
+    fn rebuild<M: RoverModel<Configuration = C>>(&mut self, model: &M, inputs: &InputValues) {
+        let config = match &mut self.config {
+            Some(c) => {
+                model.reconfigure(inputs, c);
+                c
+            }
+            None => self.config.insert(model.configure(inputs)),
+        };
+        self.m = model.configured_mass_matrix(config);
+        // The block inverse for the symmetric positive definite M; LU if round-off or a
+        // bad parameter set breaks definiteness; NaN if singular (the integrator reports
+        // that).
+        self.factor = match spd6::Spd6::new(&self.m) {
+            Some(f) => Factor::Spd(f),
+            None => {
+                let m = Mat6::from_fn(|i, j| self.m[i][j]);
+                Factor::Inverse(match m.lu().try_inverse() {
                     Some(inv) => std::array::from_fn(|i| std::array::from_fn(|j| inv[(i, j)])),
                     None => [[f64::NAN; 6]; 6],
-                },
-            };
-            self.key = Some(key);
-            self.factorizations += 1;
-        }
-        self.config.as_ref().expect("set above")
+                })
+            }
+        };
+        self.factorizations += 1;
     }
 
     /// `M^-1 f` for the configuration of the last [`update`](Self::update).
+    #[inline]
     pub fn apply_inverse(&self, f: &Vec6) -> Vec6 {
-        Vec6::from(spd6::mul(&self.inverse, &(*f).into()))
+        let f: [f64; 6] = (*f).into();
+        Vec6::from(match &self.factor {
+            Factor::Spd(c) => c.solve(&f),
+            Factor::Inverse(inv) => {
+                std::array::from_fn(|i| (0..6).map(|j| inv[i][j] * f[j]).sum::<f64>())
+            }
+        })
     }
 
     /// `u' = M^-1 f`; NaN if `M` is singular (the integrator reports that as non-finite).

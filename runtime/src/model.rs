@@ -126,8 +126,8 @@ pub trait RoverModel: Sized {
     fn reconfigure(&self, inputs: &InputValues, c: &mut Self::Configuration) {
         *c = self.configure(inputs);
     }
-    /// The mass matrix of a configuration (equal to [`RoverModel::mass_matrix`]).
-    fn configured_mass_matrix(&self, c: &Self::Configuration) -> Mat6;
+    /// The mass matrix of a configuration as rows (equal to [`RoverModel::mass_matrix`]).
+    fn configured_mass_matrix(&self, c: &Self::Configuration) -> [[f64; 6]; 6];
     /// [`RoverModel::forcing_at_attitude`] with `cfg = configure(inputs)` done beforehand.
     fn forcing_at_attitude_in(
         &self,

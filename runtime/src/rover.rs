@@ -95,9 +95,8 @@ impl RoverModel for Rover {
         c.update(&to_generated(inputs), &self.coefficients);
     }
 
-    fn configured_mass_matrix(&self, c: &g::Configuration) -> Mat6 {
-        let m = c.mass_matrix();
-        Mat6::from_fn(|i, j| m[i][j])
+    fn configured_mass_matrix(&self, c: &g::Configuration) -> [[f64; 6]; 6] {
+        c.mass_matrix()
     }
 
     fn forcing_at_attitude_in(
@@ -220,6 +219,47 @@ mod tests {
     }
 
     /// Quaternion and Euler integration agree where Euler angles are regular (5.1-5.4).
+    /// The solver's cache key and the generated configuration's inputs are the same set, so
+    /// a cached configuration is never used for other configuration inputs.
+    #[test]
+    fn mass_key_is_the_configuration_key() {
+        let base = InputValues {
+            x_p: 0.01,
+            y_p: -0.02,
+            theta_A: 1.2,
+            theta_C: 1.9,
+            ..InputValues::default()
+        };
+        let moved = [
+            InputValues { x_p: 0.03, ..base },
+            InputValues { y_p: 0.03, ..base },
+            InputValues {
+                theta_A: 1.3,
+                ..base
+            },
+            InputValues {
+                theta_C: 1.3,
+                ..base
+            },
+            InputValues { T2: 3.0, ..base },
+            InputValues { x_p_d: 0.1, ..base },
+            InputValues {
+                theta_C_dd: 0.1,
+                ..base
+            },
+            InputValues {
+                vF: [0.1, 0.0, 0.0],
+                ..base
+            },
+        ];
+        for m in moved {
+            let key_moved = m.mass_key() != base.mass_key();
+            let cfg_moved = g::Configuration::key(&to_generated(&m))
+                != g::Configuration::key(&to_generated(&base));
+            assert_eq!(key_moved, cfg_moved, "{m:?}");
+        }
+    }
+
     #[test]
     fn quaternion_and_euler_modes_agree() {
         for s in paper_cases(None, None)

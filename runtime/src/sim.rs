@@ -152,7 +152,7 @@ pub fn simulate<M: RoverModel, S: InputSchedule>(
             prev_quat = qt;
             let inp = inputs.at(t);
             let uv = Vec6::from(u);
-            let ke = kinetic_energy(mass.mass_matrix(model, &inp), &uv);
+            let ke = kinetic_energy(&mass.mass_matrix(model, &inp), &uv);
             samples.push(Sample {
                 t,
                 q: [pos[0], pos[1], pos[2], e[0], e[1], e[2]],
@@ -309,10 +309,12 @@ mod tests {
     #[test]
     fn quaternion_and_euler_agree_for_toy() {
         let m = ToyRover::from_partial(&[None; NPARAM]);
-        // Explicit tolerances: the 1e-8 bound below is for these, not for the defaults.
+        // Explicit method and tolerances: the 1e-8 bound below is for these, not for the
+        // defaults.
         let cfg = SimConfig {
             duration: 10.0,
             options: Options {
+                method: crate::integrator::Method::Dopri5,
                 rtol: 1e-9,
                 atol: 1e-12,
                 ..Options::default()

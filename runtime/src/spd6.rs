@@ -1,17 +1,18 @@
-//! The inverse of a 6x6 symmetric positive definite matrix, by its 3x3 blocks.
+//! `M x = f` for a 6x6 symmetric positive definite `M`, by its 3x3 blocks.
 //!
 //! Why not a Cholesky factor: its six square roots and divisions form one long
-//! dependency chain (about 90 ns for the 6x6 here), and the two triangular
-//! substitutions per solve are another chain. The block inverse
+//! dependency chain (about 90 ns for the 6x6 here), and so do its two triangular
+//! substitutions. With
 //!
 //! ```text
-//! M = [A B; B^T D],  S = D - B^T A^-1 B,  P = A^-1 B,  Q = P S^-1
-//! M^-1 = [A^-1 + Q P^T, -Q; -Q^T, S^-1]
+//! M = [A B; B^T D],  P = A^-1 B,  S = D - B^T P  (the Schur complement)
+//! x2 = S^-1 (f2 - P^T f1),  x1 = A^-1 f1 - P x2
 //! ```
 //!
-//! needs two 3x3 inverses (one division each) and independent products, and a
-//! solve becomes one matrix-vector product. For the rover's `M` (body-frame speeds,
-//! `A` the translational block) both `A` and `S` are well conditioned.
+//! the factorization is two 3x3 inverses (one division each) and independent
+//! products, and a solve is four 3x3 matrix-vector products. For the rover's `M`
+//! (body-frame speeds, `A` the translational block) both `A` and `S` are well
+//! conditioned.
 
 /// A 6x6 matrix as rows.
 pub type M6 = [[f64; 6]; 6];
@@ -41,58 +42,67 @@ fn inverse3_spd(a: &M3) -> Option<M3> {
     ])
 }
 
-/// `M^-1` of a symmetric 6x6 `m`, or `None` unless `m` is positive definite (the same
-/// decision as a Cholesky factorization, up to rounding at the boundary). The result is
-/// exactly symmetric.
-pub fn inverse_spd(m: &M6) -> Option<M6> {
-    let a: M3 = core::array::from_fn(|i| core::array::from_fn(|j| m[i][j]));
-    let b: M3 = core::array::from_fn(|i| core::array::from_fn(|j| m[i][3 + j]));
-    let ai = inverse3_spd(&a)?;
-    // P = A^-1 B
-    let p: M3 = core::array::from_fn(|i| {
-        core::array::from_fn(|j| ai[i][0] * b[0][j] + ai[i][1] * b[1][j] + ai[i][2] * b[2][j])
-    });
-    // S = D - B^T P (symmetric in exact arithmetic; symmetrized so S^-1 is exactly so).
-    let mut s: M3 = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for j in i..3 {
-            let btp = b[0][i] * p[0][j] + b[1][i] * p[1][j] + b[2][i] * p[2][j];
-            let v = 0.5 * (m[3 + i][3 + j] + m[3 + j][3 + i]) - btp;
-            s[i][j] = v;
-            s[j][i] = v;
-        }
-    }
-    // M is positive definite exactly when A and its Schur complement S are.
-    let si = inverse3_spd(&s)?;
-    // Q = P S^-1
-    let q: M3 = core::array::from_fn(|i| {
-        core::array::from_fn(|j| p[i][0] * si[0][j] + p[i][1] * si[1][j] + p[i][2] * si[2][j])
-    });
-    let mut out = [[0.0; 6]; 6];
-    for i in 0..3 {
-        for j in i..3 {
-            // A^-1 + P S^-1 P^T, computed once per pair so the result is exactly symmetric.
-            let v = ai[i][j] + q[i][0] * p[j][0] + q[i][1] * p[j][1] + q[i][2] * p[j][2];
-            out[i][j] = v;
-            out[j][i] = v;
-        }
-        for j in 0..3 {
-            out[i][3 + j] = -q[i][j];
-            out[3 + j][i] = -q[i][j];
-            out[3 + i][3 + j] = si[i][j];
-        }
-    }
-    Some(out)
+#[inline]
+fn mul3(a: &M3, x: &[f64; 3]) -> [f64; 3] {
+    core::array::from_fn(|i| a[i][0] * x[0] + a[i][1] * x[1] + a[i][2] * x[2])
 }
 
-/// `x = m_inv f`.
-#[inline]
-pub fn mul(m_inv: &M6, f: &[f64; 6]) -> [f64; 6] {
-    core::array::from_fn(|i| {
-        let r = &m_inv[i];
-        // Two partial sums: shorter dependency chains than one running sum.
-        (r[0] * f[0] + r[1] * f[1] + r[2] * f[2]) + (r[3] * f[3] + r[4] * f[4] + r[5] * f[5])
-    })
+/// The block factorization of a symmetric positive definite 6x6 matrix.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Spd6 {
+    a_inv: M3,
+    p: M3,
+    s_inv: M3,
+}
+
+impl Spd6 {
+    /// The factorization of a symmetric `m`, or `None` unless `m` is positive definite:
+    /// the same decision as a Cholesky factorization, up to rounding at the boundary.
+    pub fn new(m: &M6) -> Option<Spd6> {
+        let a: M3 = core::array::from_fn(|i| core::array::from_fn(|j| m[i][j]));
+        let b: M3 = core::array::from_fn(|i| core::array::from_fn(|j| m[i][3 + j]));
+        let a_inv = inverse3_spd(&a)?;
+        // P = A^-1 B
+        let p: M3 = core::array::from_fn(|i| {
+            core::array::from_fn(|j| {
+                a_inv[i][0] * b[0][j] + a_inv[i][1] * b[1][j] + a_inv[i][2] * b[2][j]
+            })
+        });
+        // S = D - B^T P, symmetric in exact arithmetic: each pair computed once.
+        let mut s: M3 = [[0.0; 3]; 3];
+        for i in 0..3 {
+            for j in i..3 {
+                let btp = b[0][i] * p[0][j] + b[1][i] * p[1][j] + b[2][i] * p[2][j];
+                let v = 0.5 * (m[3 + i][3 + j] + m[3 + j][3 + i]) - btp;
+                s[i][j] = v;
+                s[j][i] = v;
+            }
+        }
+        // M is positive definite exactly when A and its Schur complement S are.
+        let s_inv = inverse3_spd(&s)?;
+        Some(Spd6 { a_inv, p, s_inv })
+    }
+
+    /// `x` with `M x = f`.
+    #[inline]
+    pub fn solve(&self, f: &[f64; 6]) -> [f64; 6] {
+        let f1 = [f[0], f[1], f[2]];
+        let p = &self.p;
+        // P^T f1, and A^-1 f1 alongside (independent).
+        let g: [f64; 3] =
+            core::array::from_fn(|j| p[0][j] * f1[0] + p[1][j] * f1[1] + p[2][j] * f1[2]);
+        let w = mul3(&self.a_inv, &f1);
+        let x2 = mul3(&self.s_inv, &[f[3] - g[0], f[4] - g[1], f[5] - g[2]]);
+        let px2 = mul3(p, &x2);
+        [
+            w[0] - px2[0],
+            w[1] - px2[1],
+            w[2] - px2[2],
+            x2[0],
+            x2[1],
+            x2[2],
+        ]
+    }
 }
 
 #[cfg(test)]
@@ -118,31 +128,34 @@ mod tests {
     }
 
     #[test]
-    fn inverse_matches_lu_and_solves() {
+    fn solves_like_lu() {
         for m in spd_matrices() {
             let cond = {
                 let e = m.symmetric_eigenvalues();
                 e.max() / e.min()
             };
-            let inv = inverse_spd(&rows(&m)).expect("SPD");
-            let lu = m.try_inverse().expect("regular");
-            let scale = lu.norm();
-            for i in 0..6 {
-                for j in 0..6 {
+            let fac = Spd6::new(&rows(&m)).expect("SPD");
+            let lu = m.lu();
+            for f in [
+                [1.0, -2.0, 0.5, 3.0, -0.25, 1.5],
+                [0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
+                [1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            ] {
+                let x = fac.solve(&f);
+                let y = lu.solve(&nalgebra::Vector6::from(f)).expect("regular");
+                let scale = y.norm();
+                for i in 0..6 {
                     assert!(
-                        (inv[i][j] - lu[(i, j)]).abs() <= 1e-15 * cond * scale,
-                        "cond {cond:e}: ({i},{j}) {} vs {}",
-                        inv[i][j],
-                        lu[(i, j)]
+                        (x[i] - y[i]).abs() <= 1e-15 * cond * scale,
+                        "cond {cond:e}: x[{i}] {} vs LU {}",
+                        x[i],
+                        y[i]
                     );
-                    assert_eq!(inv[i][j], inv[j][i], "symmetric");
                 }
-            }
-            let f = [1.0, -2.0, 0.5, 3.0, -0.25, 1.5];
-            let x = mul(&inv, &f);
-            let fx = m * nalgebra::Vector6::from(x);
-            for i in 0..6 {
-                assert!((fx[i] - f[i]).abs() <= 1e-14 * cond * 4.0, "residual {i}");
+                let fx = m * nalgebra::Vector6::from(x);
+                for i in 0..6 {
+                    assert!((fx[i] - f[i]).abs() <= 1e-14 * cond * 4.0, "residual {i}");
+                }
             }
         }
     }
@@ -158,12 +171,12 @@ mod tests {
                 bad.cholesky().is_none(),
                 "test matrix {i} must be indefinite"
             );
-            assert!(inverse_spd(&rows(&bad)).is_none(), "diagonal {i} = {v}");
+            assert!(Spd6::new(&rows(&bad)).is_none(), "diagonal {i} = {v}");
         }
-        assert!(inverse_spd(&[[0.0; 6]; 6]).is_none());
+        assert!(Spd6::new(&[[0.0; 6]; 6]).is_none());
         let mut nan = rows(&m);
         nan[3][3] = f64::NAN;
-        assert!(inverse_spd(&nan).is_none());
+        assert!(Spd6::new(&nan).is_none());
     }
 
     #[test]
@@ -174,7 +187,7 @@ mod tests {
             let mut x = m;
             x[(4, 4)] = m[(4, 4)] * (1.0 - k as f64 / 100.0);
             let chol = x.cholesky().is_some();
-            let ours = inverse_spd(&rows(&x)).is_some();
+            let ours = Spd6::new(&rows(&x)).is_some();
             // Near the boundary either may round the other way; away from it they agree.
             let e = x.symmetric_eigenvalues();
             if e.min().abs() > 1e-9 * e.max() {

@@ -98,8 +98,8 @@ impl RoverModel for ToyRover {
     fn configure(&self, inputs: &InputValues) -> Mat6 {
         self.mass_matrix(inputs)
     }
-    fn configured_mass_matrix(&self, c: &Mat6) -> Mat6 {
-        *c
+    fn configured_mass_matrix(&self, c: &Mat6) -> [[f64; 6]; 6] {
+        std::array::from_fn(|i| std::array::from_fn(|j| c[(i, j)]))
     }
     const STAND_IN: bool = true;
     fn from_partial(p: &PartialParams) -> Self {

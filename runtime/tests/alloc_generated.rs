@@ -36,7 +36,26 @@ fn generated_functions_do_not_allocate() {
         let c = g::attitude(q);
         let fa = g::forcing_at_attitude(&c, u, inp, p);
         let qd = g::kinematics(q, u);
-        m[2][3] + f[1] + fa[4] + qd[5] + c[0][1]
+        // The precomputed levels, as a simulator uses them.
+        let k = g::Coefficients::new(p);
+        let mut cfg = g::Configuration::new(inp, &k);
+        cfg.update(inp, &k);
+        let mk = g::mass_matrix_with(q, inp, &k);
+        let fk = g::forcing_with(q, u, inp, &k);
+        let fak = g::forcing_at_attitude_with(&c, u, inp, &k);
+        let fi = g::forcing_in(q, u, inp, &cfg);
+        let fai = g::forcing_at_attitude_in(&c, u, inp, &cfg);
+        m[2][3]
+            + f[1]
+            + fa[4]
+            + qd[5]
+            + c[0][1]
+            + mk[1][1]
+            + fk[0]
+            + fak[2]
+            + fi[3]
+            + fai[5]
+            + cfg.mass_matrix()[4][4]
     });
     assert!(sum.is_finite());
     assert_eq!(n, 0, "the generated functions allocated {n} times");

@@ -5,7 +5,7 @@
 //! Run: `cargo bench -p maarco-tests --bench paper` (figures in BENCHMARKS.md).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use maarco_runtime::integrator::Options;
+use maarco_runtime::integrator::{Method, Options};
 use maarco_runtime::model::RoverModel;
 use maarco_runtime::paper::paper_cases;
 use maarco_runtime::rover::Rover;
@@ -14,8 +14,9 @@ use maarco_runtime::sim::{SimConfig, SimOutcome, simulate};
 use std::hint::black_box;
 use std::time::Duration;
 
-/// Model, inputs and config of a case, with the runtime's default tolerances (the paper
-/// scenario files use the same values; set here so a change there cannot move the figures).
+/// Model, inputs and config of a case, with the runtime's default method and tolerances
+/// (the paper scenario files use the same; set here so a change there cannot move the
+/// figures).
 fn prepared(s: &Scenario, rtol_atol: Option<(f64, f64)>) -> (Rover, SimConfig) {
     let mut cfg = s.config.clone();
     let (rtol, atol) = rtol_atol.unwrap_or((Options::default().rtol, Options::default().atol));
@@ -37,12 +38,17 @@ fn bench(c: &mut Criterion) {
         .iter()
         .find(|s| s.name == "forward_thrust")
         .expect("forward_thrust is a paper case");
-    let loose = prepared(ft, Some((1e-6, 1e-9)));
+    // PyDy's figure is scipy's RK45, i.e. Dormand-Prince 5(4): compare with DOPRI5.
+    let mut loose = prepared(ft, Some((1e-6, 1e-9)));
+    loose.1.options.method = Method::Dopri5;
     let default = prepared(ft, None);
     let all: Vec<(Rover, SimConfig)> = cases.iter().map(|s| prepared(s, None)).collect();
 
     // The work done, printed once for BENCHMARKS.md (PyDy's RK45 needs 458 RHS calls).
-    for (label, (m, cfg)) in [("rtol 1e-6/atol 1e-9", &loose), ("defaults", &default)] {
+    for (label, (m, cfg)) in [
+        ("DOPRI5 at rtol 1e-6/atol 1e-9", &loose),
+        ("defaults", &default),
+    ] {
         let o = run(ft, m, cfg);
         assert!(o.failure.is_none());
         eprintln!(
@@ -54,12 +60,13 @@ fn bench(c: &mut Criterion) {
     // size is limited by stability (stiffness), not accuracy.
     for (s, (m, cfg)) in cases.iter().zip(&all) {
         let o = run(s, m, cfg);
-        let (lm, lcfg) = prepared(s, Some((1e-6, 1e-9)));
+        let (lm, mut lcfg) = prepared(s, Some((1e-6, 1e-9)));
+        lcfg.options.method = Method::Dopri5;
         let l = run(s, &lm, &lcfg);
         assert!(o.failure.is_none() && l.failure.is_none(), "{}", s.name);
         eprintln!(
             "{}: defaults {} RHS evaluations ({} accepted / {} rejected); \
-             rtol 1e-6/atol 1e-9 {} ({} / {}); {} samples",
+             DOPRI5 at rtol 1e-6/atol 1e-9 {} ({} / {}); {} samples",
             s.name,
             o.stats.evaluations,
             o.stats.accepted,
@@ -81,6 +88,34 @@ fn bench(c: &mut Criterion) {
     grp.bench_function("all_six_20s_defaults", |b| {
         b.iter(|| {
             for (s, (m, cfg)) in cases.iter().zip(&all) {
+                black_box(run(s, m, cfg));
+            }
+        })
+    });
+    // The other method at its own loosest robust tolerances (BENCHMARKS.md, "Default
+    // tolerances"), for the comparison of the two integrators.
+    let dopri5: Vec<(Rover, SimConfig)> = cases
+        .iter()
+        .map(|s| {
+            let (m, mut cfg) = prepared(s, None);
+            cfg.options = Options {
+                method: Method::Dopri5,
+                rtol: 1e-8,
+                atol: 1e-10,
+                ..Options::default()
+            };
+            (m, cfg)
+        })
+        .collect();
+    let n: usize = cases
+        .iter()
+        .zip(&dopri5)
+        .map(|(s, (m, cfg))| run(s, m, cfg).stats.evaluations)
+        .sum();
+    eprintln!("all six, DOPRI5 at rtol 1e-8 / atol 1e-10: {n} RHS evaluations");
+    grp.bench_function("all_six_20s_dopri5_1e-8", |b| {
+        b.iter(|| {
+            for (s, (m, cfg)) in cases.iter().zip(&dopri5) {
                 black_box(run(s, m, cfg));
             }
         })

@@ -994,7 +994,12 @@ mod tests {
             0.0,
             SVector::<f64, 1>::new(0.0),
             2.0,
-            &Options::default(),
+            // Explicit: the step-count check below is for these, not for the defaults.
+            &Options {
+                rtol: 1e-8,
+                atol: 1e-10,
+                ..Options::default()
+            },
             &outs,
             |t, y| worst = worst.max((y[0] - t.powi(7)).abs() / t.powi(7).max(1.0)),
             |_| {},

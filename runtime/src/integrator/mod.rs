@@ -38,12 +38,12 @@ pub enum Projected {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Method {
     /// Dormand-Prince 5(4), Hairer's DOPRI5: 6 new evaluations per step, 4th-order dense
-    /// output for free ([`dopri5`]).
-    #[default]
+    /// output for free ([`dopri5`]). The safer choice at loose tolerances.
     Dopri5,
     /// Dormand-Prince 8(5,3), Hairer's DOP853: 12 new evaluations per accepted step (11 per
     /// rejected one), 7th-order dense output for 3 more on steps containing an output time
-    /// ([`dop853`]). Fewer evaluations than DOPRI5 at tight tolerances.
+    /// ([`dop853`]). Fewer evaluations than DOPRI5 at tight tolerances; the default.
+    #[default]
     Dop853,
 }
 
@@ -97,13 +97,16 @@ impl FromStr for Method {
     }
 }
 
-/// Integrator settings. Defaults: DOPRI5, `rtol = 1e-8`, `atol = 1e-10`,
+/// Integrator settings. Defaults: DOP853, `rtol = 3e-9`, `atol = 3e-12`,
 /// `max_steps = 1_000_000`, no step-size limit, automatic initial step.
 ///
-/// The default tolerances are the loosest that keep all six paper cases' positions (with
-/// DOPRI5) within 1e-7 of a run at rtol 1e-12 / atol 1e-14 (worst measured: 4e-8, yaw_thrust), a factor 10
-/// inside the 1e-6 requirement; `runtime/examples/tolerance_ladder.rs` measures it
-/// (BENCHMARKS.md, "Default tolerances").
+/// The defaults keep all six paper cases' positions within 1e-7 of a run at rtol 1e-12 /
+/// atol 1e-14 (worst measured: 2.0e-8, yaw_thrust), a factor 10 inside the 1e-6
+/// requirement, and every tighter setting measured does too (DOP853's error is not
+/// monotone in the tolerance: the looser rtol 1e-8 / atol 1e-10 happens to give 9e-8,
+/// while 1e-8 / 1e-11 gives 2.5e-7). They need 0.66x the right-hand sides of DOPRI5 at
+/// its own such setting (rtol 1e-8 / atol 1e-10). `runtime/examples/tolerance_ladder.rs`
+/// measures both (BENCHMARKS.md, "Default tolerances").
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Options {
     /// The Runge-Kutta method.
@@ -123,9 +126,9 @@ pub struct Options {
 impl Default for Options {
     fn default() -> Self {
         Options {
-            method: Method::Dopri5,
-            rtol: 1e-8,
-            atol: 1e-10,
+            method: Method::Dop853,
+            rtol: 3e-9,
+            atol: 3e-12,
             max_steps: 1_000_000,
             h_max: f64::INFINITY,
             h_init: None,
@@ -228,7 +231,7 @@ mod tests {
             assert_eq!(m.name().parse::<Method>(), Ok(m));
             assert_eq!(m.to_string(), m.name());
         }
-        assert_eq!(Options::default().method, Method::Dopri5);
+        assert_eq!(Options::default().method, Method::Dop853);
         let e = "DOP853".parse::<Method>().unwrap_err();
         assert_eq!(
             e.to_string(),
