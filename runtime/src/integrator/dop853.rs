@@ -34,6 +34,7 @@
 // them checkable against the source digit by digit (the compiler rounds them correctly).
 #![allow(clippy::excessive_precision)]
 
+use super::common::{fail, finite, initial_step};
 use super::{FailureKind, IntegrationError, OdeSystem, Options, Projected, Stats};
 use nalgebra::SVector;
 
@@ -214,18 +215,6 @@ const EXPO1: f64 = 1.0 / 8.0 - BETA * 0.2;
 /// After this many consecutive non-finite trial steps (each shrinking h tenfold) give up.
 const MAX_NONFINITE_RETRIES: usize = 12;
 
-fn finite<const N: usize>(v: &SVector<f64, N>) -> bool {
-    v.iter().all(|x| x.is_finite())
-}
-
-fn fail<const N: usize>(kind: FailureKind, t: f64, y: &SVector<f64, N>) -> IntegrationError {
-    IntegrationError {
-        kind,
-        t,
-        state: y.iter().copied().collect(),
-    }
-}
-
 /// `y + h * sum(a_j k_j)`, component by component in the order of Hairer's code.
 #[inline(always)]
 fn stage<const N: usize, const M: usize>(
@@ -256,48 +245,6 @@ fn comb<const N: usize, const M: usize>(terms: [(f64, &SVector<f64, N>); M]) -> 
         out[i] = s;
     }
     out
-}
-
-/// Hairer's automatic initial step size (HINIT, order 8).
-fn initial_step<const N: usize, S: OdeSystem<N>>(
-    sys: &mut S,
-    t: f64,
-    y: &SVector<f64, N>,
-    f0: &SVector<f64, N>,
-    o: &Options,
-    stats: &mut Stats,
-) -> f64 {
-    let mut dnf = 0.0;
-    let mut dny = 0.0;
-    for i in 0..N {
-        let sk = o.atol + o.rtol * y[i].abs();
-        dnf += (f0[i] / sk).powi(2);
-        dny += (y[i] / sk).powi(2);
-    }
-    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
-        1e-6
-    } else {
-        (dny / dnf).sqrt() * 0.01
-    };
-    h = h.min(o.h_max);
-    let y1 = y + f0 * h;
-    let f1 = sys.rhs(t + h, &y1);
-    stats.evaluations += 1;
-    let mut der2 = 0.0;
-    for i in 0..N {
-        let sk = o.atol + o.rtol * y[i].abs();
-        der2 += ((f1[i] - f0[i]) / sk).powi(2);
-    }
-    let der2 = der2.sqrt() / h;
-    let der12 = der2.abs().max(dnf.sqrt());
-    let h1 = if !der12.is_finite() {
-        h * 1e-3
-    } else if der12 <= 1e-15 {
-        1e-6f64.max(h * 1e-3)
-    } else {
-        (0.01 / der12).powf(1.0 / 8.0)
-    };
-    (100.0 * h).min(h1).min(o.h_max)
 }
 
 /// Integrate `sys` from `(t0, y0)` to `t_end` (`t_end >= t0`) with DOP853.
@@ -342,7 +289,7 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
     }
     let mut h = match opts.h_init {
         Some(h) if h > 0.0 => h.min(opts.h_max),
-        _ => initial_step(sys, t, &y, &k1, opts, stats),
+        _ => initial_step(sys, t, &y, &k1, opts, stats, 8),
     };
     let mut facold: f64 = 1e-4;
     let mut reject = false;
@@ -679,37 +626,11 @@ mod tests {
     use crate::integrator::dopri5;
     use nalgebra::{Vector2, Vector4};
 
-    /// Harmonic oscillator y'' = -y: y = (cos t, -sin t).
-    struct Osc;
-    impl OdeSystem<2> for Osc {
-        fn rhs(&mut self, _t: f64, y: &Vector2<f64>) -> Vector2<f64> {
-            Vector2::new(y[1], -y[0])
-        }
-    }
-
-    type Run = (Vector2<f64>, Vec<(f64, Vector2<f64>)>, Stats);
+    use crate::integrator::Method;
+    use crate::integrator::common::testing::Run;
 
     fn run(rtol: f64, t_end: f64, outs: &[f64]) -> Run {
-        let o = Options {
-            rtol,
-            atol: rtol * 1e-3,
-            ..Options::default()
-        };
-        let mut samples = Vec::new();
-        let mut st = Stats::default();
-        let y = integrate(
-            &mut Osc,
-            0.0,
-            Vector2::new(1.0, 0.0),
-            t_end,
-            &o,
-            outs,
-            |t, y| samples.push((t, *y)),
-            |_| {},
-            &mut st,
-        )
-        .unwrap();
-        (y, samples, st)
+        crate::integrator::common::testing::run(Method::Dop853, rtol, t_end, outs)
     }
 
     fn osc_error(t: f64, y: &Vector2<f64>) -> f64 {
@@ -1171,107 +1092,6 @@ mod tests {
     }
 
     #[test]
-    fn exact_decay() {
-        struct Decay;
-        impl OdeSystem<1> for Decay {
-            fn rhs(&mut self, _t: f64, y: &SVector<f64, 1>) -> SVector<f64, 1> {
-                -y
-            }
-        }
-        let mut st = Stats::default();
-        let o = Options {
-            rtol: 1e-9,
-            atol: 1e-12,
-            ..Options::default()
-        };
-        let y = integrate(
-            &mut Decay,
-            0.0,
-            SVector::<f64, 1>::new(1.0),
-            5.0,
-            &o,
-            &[],
-            |_, _| {},
-            |_| {},
-            &mut st,
-        )
-        .unwrap();
-        assert!(
-            (y[0] - (-5f64).exp()).abs() < 1e-11,
-            "{}",
-            y[0] - (-5f64).exp()
-        );
-    }
-
-    #[test]
-    fn max_steps_reported() {
-        let o = Options {
-            max_steps: 10,
-            ..Options::default()
-        };
-        let mut st = Stats::default();
-        let e = integrate(
-            &mut Osc,
-            0.0,
-            Vector2::new(1.0, 0.0),
-            100.0,
-            &o,
-            &[],
-            |_, _| {},
-            |_| {},
-            &mut st,
-        )
-        .unwrap_err();
-        assert_eq!(e.kind, FailureKind::MaxSteps(10));
-        assert!(e.t > 0.0 && e.state.len() == 2);
-        assert_eq!(st.accepted + st.rejected, 10);
-        assert!(e.to_string().contains("more than 10 steps"));
-    }
-
-    #[test]
-    fn non_finite_reported() {
-        struct Nan;
-        impl OdeSystem<1> for Nan {
-            fn rhs(&mut self, t: f64, y: &SVector<f64, 1>) -> SVector<f64, 1> {
-                if t > 0.5 {
-                    SVector::<f64, 1>::new(f64::NAN)
-                } else {
-                    *y
-                }
-            }
-        }
-        let mut st = Stats::default();
-        let e = integrate(
-            &mut Nan,
-            0.0,
-            SVector::<f64, 1>::new(1.0),
-            1.0,
-            &Options::default(),
-            &[],
-            |_, _| {},
-            |_| {},
-            &mut st,
-        )
-        .unwrap_err();
-        assert_eq!(e.kind, FailureKind::NonFinite, "{e}");
-        assert!(e.t <= 0.5 && e.t > 0.4, "t = {}", e.t);
-        assert!((e.state[0] - e.t.exp()).abs() < 1e-8);
-        let e = integrate(
-            &mut Nan,
-            0.0,
-            SVector::<f64, 1>::new(f64::INFINITY),
-            1.0,
-            &Options::default(),
-            &[],
-            |_, _| {},
-            |_| {},
-            &mut st,
-        )
-        .unwrap_err();
-        assert_eq!((e.kind, e.t), (FailureKind::NonFinite, 0.0));
-    }
-
-    #[test]
     fn non_finite_dense_stage_retried() {
         // NaN only at the dense-output stage times c14 = 0.1 and c15 = 0.2 of a step
         // [0, h]: the step is retried smaller, and the outputs stay finite.
@@ -1318,37 +1138,5 @@ mod tests {
             assert!((v - (-t).exp()).abs() < 1e-8, "t = {t}: {v}");
         }
         assert!((y[0] - (-1f64).exp()).abs() < 1e-8);
-    }
-
-    #[test]
-    fn step_size_underflow_reported() {
-        // y' = y^2, y(0) = 1 blows up at t = 1.
-        struct Blow;
-        impl OdeSystem<1> for Blow {
-            fn rhs(&mut self, _t: f64, y: &SVector<f64, 1>) -> SVector<f64, 1> {
-                y.component_mul(y)
-            }
-        }
-        let mut st = Stats::default();
-        let e = integrate(
-            &mut Blow,
-            0.0,
-            SVector::<f64, 1>::new(1.0),
-            2.0,
-            &Options::default(),
-            &[],
-            |_, _| {},
-            |_| {},
-            &mut st,
-        )
-        .unwrap_err();
-        assert!(
-            matches!(
-                e.kind,
-                FailureKind::StepSizeUnderflow(_) | FailureKind::NonFinite
-            ),
-            "{e}"
-        );
-        assert!((e.t - 1.0).abs() < 1e-3, "{e}");
     }
 }

@@ -7,6 +7,7 @@
 //! extension for sampling at fixed output times, a projection hook (quaternion
 //! renormalization) and failures that carry the time and state.
 
+use super::common::{fail, finite, initial_step};
 use super::{FailureKind, IntegrationError, OdeSystem, Options, Projected, Stats};
 use nalgebra::SVector;
 
@@ -58,18 +59,6 @@ const BETA: f64 = 0.04; // Lund stabilization
 /// After this many consecutive non-finite trial steps (each shrinking h tenfold) give up.
 const MAX_NONFINITE_RETRIES: usize = 12;
 
-fn finite<const N: usize>(v: &SVector<f64, N>) -> bool {
-    v.iter().all(|x| x.is_finite())
-}
-
-fn fail<const N: usize>(kind: FailureKind, t: f64, y: &SVector<f64, N>) -> IntegrationError {
-    IntegrationError {
-        kind,
-        t,
-        state: y.iter().copied().collect(),
-    }
-}
-
 /// Hairer's RMS error norm `sqrt(1/N sum (e_i / (atol + rtol max(|y0_i|, |y1_i|)))^2)`.
 fn error_norm<const N: usize>(
     e: &SVector<f64, N>,
@@ -83,49 +72,6 @@ fn error_norm<const N: usize>(
         s += (e[i] / sk).powi(2);
     }
     (s / N as f64).sqrt()
-}
-
-/// Hairer's automatic initial step size (HINIT, order 5).
-fn initial_step<const N: usize, S: OdeSystem<N>>(
-    sys: &mut S,
-    t: f64,
-    y: &SVector<f64, N>,
-    f0: &SVector<f64, N>,
-    dir: f64,
-    o: &Options,
-    stats: &mut Stats,
-) -> f64 {
-    let mut dnf = 0.0;
-    let mut dny = 0.0;
-    for i in 0..N {
-        let sk = o.atol + o.rtol * y[i].abs();
-        dnf += (f0[i] / sk).powi(2);
-        dny += (y[i] / sk).powi(2);
-    }
-    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
-        1e-6
-    } else {
-        (dny / dnf).sqrt() * 0.01
-    };
-    h = h.min(o.h_max);
-    let y1 = y + f0 * (dir * h);
-    let f1 = sys.rhs(t + dir * h, &y1);
-    stats.evaluations += 1;
-    let mut der2 = 0.0;
-    for i in 0..N {
-        let sk = o.atol + o.rtol * y[i].abs();
-        der2 += ((f1[i] - f0[i]) / sk).powi(2);
-    }
-    let der2 = der2.sqrt() / h;
-    let der12 = der2.abs().max(dnf.sqrt());
-    let h1 = if !der12.is_finite() {
-        h * 1e-3
-    } else if der12 <= 1e-15 {
-        1e-6f64.max(h * 1e-3)
-    } else {
-        (0.01 / der12).powf(1.0 / 5.0)
-    };
-    (100.0 * h).min(h1).min(o.h_max)
 }
 
 /// Integrate `sys` from `(t0, y0)` to `t_end` (`t_end >= t0`).
@@ -166,7 +112,7 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
     }
     let mut h = match opts.h_init {
         Some(h) if h > 0.0 => h.min(opts.h_max),
-        _ => initial_step(sys, t, &y, &k1, 1.0, opts, stats),
+        _ => initial_step(sys, t, &y, &k1, opts, stats, 5),
     };
     let mut facold: f64 = 1e-4;
     let mut reject = false;
@@ -285,40 +231,12 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
 
 #[cfg(test)]
 mod tests {
-    use super::*;
-    use nalgebra::Vector2;
 
-    /// Harmonic oscillator y'' = -y: y = (cos t, -sin t).
-    struct Osc;
-    impl OdeSystem<2> for Osc {
-        fn rhs(&mut self, _t: f64, y: &Vector2<f64>) -> Vector2<f64> {
-            Vector2::new(y[1], -y[0])
-        }
-    }
-
-    type Run = (Vector2<f64>, Vec<(f64, Vector2<f64>)>, Stats);
+    use crate::integrator::Method;
+    use crate::integrator::common::testing::Run;
 
     fn run(rtol: f64, t_end: f64, outs: &[f64]) -> Run {
-        let o = Options {
-            rtol,
-            atol: rtol * 1e-3,
-            ..Options::default()
-        };
-        let mut samples = Vec::new();
-        let mut st = Stats::default();
-        let y = integrate(
-            &mut Osc,
-            0.0,
-            Vector2::new(1.0, 0.0),
-            t_end,
-            &o,
-            outs,
-            |t, y| samples.push((t, *y)),
-            |_| {},
-            &mut st,
-        )
-        .unwrap();
-        (y, samples, st)
+        crate::integrator::common::testing::run(Method::Dopri5, rtol, t_end, outs)
     }
 
     #[test]
@@ -370,138 +288,5 @@ mod tests {
                 assert!(e < bound, "tol {tol} t={t} err {e}");
             }
         }
-    }
-
-    #[test]
-    fn exact_decay() {
-        struct Decay;
-        impl OdeSystem<1> for Decay {
-            fn rhs(&mut self, _t: f64, y: &SVector<f64, 1>) -> SVector<f64, 1> {
-                -y
-            }
-        }
-        let mut st = Stats::default();
-        // Explicit tolerances: the bound below is for these, not for whatever the default is.
-        let o = Options {
-            rtol: 1e-9,
-            atol: 1e-12,
-            ..Options::default()
-        };
-        let y = integrate(
-            &mut Decay,
-            0.0,
-            SVector::<f64, 1>::new(1.0),
-            5.0,
-            &o,
-            &[],
-            |_, _| {},
-            |_| {},
-            &mut st,
-        )
-        .unwrap();
-        assert!(
-            (y[0] - (-5f64).exp()).abs() < 1e-11,
-            "{}",
-            y[0] - (-5f64).exp()
-        );
-    }
-
-    #[test]
-    fn max_steps_reported() {
-        let o = Options {
-            max_steps: 10,
-            ..Options::default()
-        };
-        let mut st = Stats::default();
-        let e = integrate(
-            &mut Osc,
-            0.0,
-            Vector2::new(1.0, 0.0),
-            100.0,
-            &o,
-            &[],
-            |_, _| {},
-            |_| {},
-            &mut st,
-        )
-        .unwrap_err();
-        assert_eq!(e.kind, FailureKind::MaxSteps(10));
-        assert!(e.t > 0.0 && e.state.len() == 2);
-        assert!(e.to_string().contains("more than 10 steps"));
-    }
-
-    #[test]
-    fn non_finite_reported() {
-        struct Nan;
-        impl OdeSystem<1> for Nan {
-            fn rhs(&mut self, t: f64, y: &SVector<f64, 1>) -> SVector<f64, 1> {
-                if t > 0.5 {
-                    SVector::<f64, 1>::new(f64::NAN)
-                } else {
-                    *y
-                }
-            }
-        }
-        let mut st = Stats::default();
-        let e = integrate(
-            &mut Nan,
-            0.0,
-            SVector::<f64, 1>::new(1.0),
-            1.0,
-            &Options::default(),
-            &[],
-            |_, _| {},
-            |_| {},
-            &mut st,
-        )
-        .unwrap_err();
-        assert_eq!(e.kind, FailureKind::NonFinite, "{e}");
-        assert!(e.t <= 0.5 && e.t > 0.4, "t = {}", e.t);
-        assert!((e.state[0] - e.t.exp()).abs() < 1e-8);
-        let e = integrate(
-            &mut Nan,
-            0.0,
-            SVector::<f64, 1>::new(f64::INFINITY),
-            1.0,
-            &Options::default(),
-            &[],
-            |_, _| {},
-            |_| {},
-            &mut st,
-        )
-        .unwrap_err();
-        assert_eq!((e.kind, e.t), (FailureKind::NonFinite, 0.0));
-    }
-
-    #[test]
-    fn step_size_underflow_reported() {
-        // y' = y^2, y(0) = 1 blows up at t = 1.
-        struct Blow;
-        impl OdeSystem<1> for Blow {
-            fn rhs(&mut self, _t: f64, y: &SVector<f64, 1>) -> SVector<f64, 1> {
-                y.component_mul(y)
-            }
-        }
-        let mut st = Stats::default();
-        let e = integrate(
-            &mut Blow,
-            0.0,
-            SVector::<f64, 1>::new(1.0),
-            2.0,
-            &Options::default(),
-            &[],
-            |_, _| {},
-            |_| {},
-            &mut st,
-        )
-        .unwrap_err();
-        assert!(
-            matches!(
-                e.kind,
-                FailureKind::StepSizeUnderflow(_) | FailureKind::NonFinite
-            ),
-            "{e}"
-        );
-        assert!((e.t - 1.0).abs() < 1e-3, "{e}");
     }
 }

@@ -2,6 +2,7 @@
 //! DOPRI5 (order 5(4), [`dopri5`]) and DOP853 (order 8(5,3), [`dop853`]), chosen by
 //! [`Options::method`] through [`integrate`].
 
+mod common;
 pub mod dop853;
 pub mod dopri5;
 
@@ -218,12 +219,7 @@ mod tests {
     use super::*;
     use nalgebra::Vector2;
 
-    struct Osc;
-    impl OdeSystem<2> for Osc {
-        fn rhs(&mut self, _t: f64, y: &Vector2<f64>) -> Vector2<f64> {
-            Vector2::new(y[1], -y[0])
-        }
-    }
+    use common::testing::Osc;
 
     #[test]
     fn method_names_round_trip() {
@@ -277,5 +273,161 @@ mod tests {
         }
         // The two methods really differ (steps and evaluations).
         assert_ne!(go(Method::Dopri5, false).3, go(Method::Dop853, false).3);
+    }
+
+    #[test]
+    fn exact_decay() {
+        // Both methods share the contract.
+        for method in Method::ALL {
+            struct Decay;
+            impl OdeSystem<1> for Decay {
+                fn rhs(&mut self, _t: f64, y: &SVector<f64, 1>) -> SVector<f64, 1> {
+                    -y
+                }
+            }
+            let mut st = Stats::default();
+            let o = Options {
+                rtol: 1e-9,
+                atol: 1e-12,
+                method,
+                ..Options::default()
+            };
+            let y = super::integrate(
+                &mut Decay,
+                0.0,
+                SVector::<f64, 1>::new(1.0),
+                5.0,
+                &o,
+                &[],
+                |_, _| {},
+                |_| {},
+                &mut st,
+            )
+            .unwrap();
+            assert!(
+                (y[0] - (-5f64).exp()).abs() < 1e-11,
+                "{}",
+                y[0] - (-5f64).exp()
+            );
+        }
+    }
+
+    #[test]
+    fn max_steps_reported() {
+        // Both methods share the contract.
+        for method in Method::ALL {
+            let o = Options {
+                max_steps: 10,
+                method,
+                ..Options::default()
+            };
+            let mut st = Stats::default();
+            let e = super::integrate(
+                &mut Osc,
+                0.0,
+                Vector2::new(1.0, 0.0),
+                100.0,
+                &o,
+                &[],
+                |_, _| {},
+                |_| {},
+                &mut st,
+            )
+            .unwrap_err();
+            assert_eq!(e.kind, FailureKind::MaxSteps(10));
+            assert!(e.t > 0.0 && e.state.len() == 2);
+            assert_eq!(st.accepted + st.rejected, 10);
+            assert!(e.to_string().contains("more than 10 steps"));
+        }
+    }
+
+    #[test]
+    fn non_finite_reported() {
+        // Both methods share the contract.
+        for method in Method::ALL {
+            struct Nan;
+            impl OdeSystem<1> for Nan {
+                fn rhs(&mut self, t: f64, y: &SVector<f64, 1>) -> SVector<f64, 1> {
+                    if t > 0.5 {
+                        SVector::<f64, 1>::new(f64::NAN)
+                    } else {
+                        *y
+                    }
+                }
+            }
+            let mut st = Stats::default();
+            let e = super::integrate(
+                &mut Nan,
+                0.0,
+                SVector::<f64, 1>::new(1.0),
+                1.0,
+                &Options {
+                    method,
+                    ..Options::default()
+                },
+                &[],
+                |_, _| {},
+                |_| {},
+                &mut st,
+            )
+            .unwrap_err();
+            assert_eq!(e.kind, FailureKind::NonFinite, "{e}");
+            assert!(e.t <= 0.5 && e.t > 0.4, "t = {}", e.t);
+            assert!((e.state[0] - e.t.exp()).abs() < 1e-8);
+            let e = super::integrate(
+                &mut Nan,
+                0.0,
+                SVector::<f64, 1>::new(f64::INFINITY),
+                1.0,
+                &Options {
+                    method,
+                    ..Options::default()
+                },
+                &[],
+                |_, _| {},
+                |_| {},
+                &mut st,
+            )
+            .unwrap_err();
+            assert_eq!((e.kind, e.t), (FailureKind::NonFinite, 0.0));
+        }
+    }
+
+    #[test]
+    fn step_size_underflow_reported() {
+        // Both methods share the contract.
+        for method in Method::ALL {
+            // y' = y^2, y(0) = 1 blows up at t = 1.
+            struct Blow;
+            impl OdeSystem<1> for Blow {
+                fn rhs(&mut self, _t: f64, y: &SVector<f64, 1>) -> SVector<f64, 1> {
+                    y.component_mul(y)
+                }
+            }
+            let mut st = Stats::default();
+            let e = super::integrate(
+                &mut Blow,
+                0.0,
+                SVector::<f64, 1>::new(1.0),
+                2.0,
+                &Options {
+                    method,
+                    ..Options::default()
+                },
+                &[],
+                |_, _| {},
+                |_| {},
+                &mut st,
+            )
+            .unwrap_err();
+            assert!(
+                matches!(
+                    e.kind,
+                    FailureKind::StepSizeUnderflow(_) | FailureKind::NonFinite
+                ),
+                "{e}"
+            );
+            assert!((e.t - 1.0).abs() < 1e-3, "{e}");
+        }
     }
 }
