@@ -25,8 +25,9 @@ impl InputSchedule for InputValues {
     }
 }
 
-/// How `M u' = f` is solved: the block factorization of an SPD `M`, or (when round-off or
-/// a bad parameter set breaks definiteness) the LU inverse, NaN if singular.
+/// How `M u' = f` is solved: the block factorization of an SPD `M` on first use, `M^-1`
+/// once the configuration is reused (or from LU when round-off or a bad parameter set
+/// breaks definiteness; NaN if singular).
 enum Factor {
     Spd(spd6::Spd6),
     Inverse(spd6::M6),
@@ -87,6 +88,10 @@ impl<C> MassSolver<C> {
         if self.key != Some(key) {
             self.rebuild(model, inputs);
             self.key = Some(key);
+        } else if let Factor::Spd(c) = &self.factor {
+            // Reused: worth forming M^-1, whose product is faster than the block solve.
+            // Inputs that move every call never get here and never pay for it.
+            self.factor = Factor::Inverse(c.inverse());
         }
         self.config.as_ref().expect("set with the key")
     }
@@ -123,9 +128,7 @@ impl<C> MassSolver<C> {
         let f: [f64; 6] = (*f).into();
         Vec6::from(match &self.factor {
             Factor::Spd(c) => c.solve(&f),
-            Factor::Inverse(inv) => {
-                std::array::from_fn(|i| (0..6).map(|j| inv[i][j] * f[j]).sum::<f64>())
-            }
+            Factor::Inverse(inv) => spd6::mul(inv, &f),
         })
     }
 

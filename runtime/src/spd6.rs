@@ -83,6 +83,30 @@ impl Spd6 {
         Some(Spd6 { a_inv, p, s_inv })
     }
 
+    /// `M^-1` itself, exactly symmetric: `[A^-1 + Q P^T, -Q; -Q^T, S^-1]` with `Q = P S^-1`.
+    /// About 80 operations more than the factorization, repaid after a few solves: a
+    /// product with it has no dependency chain, unlike [`Spd6::solve`].
+    pub fn inverse(&self) -> M6 {
+        let (ai, p, si) = (&self.a_inv, &self.p, &self.s_inv);
+        let q: M3 = core::array::from_fn(|i| {
+            core::array::from_fn(|j| p[i][0] * si[0][j] + p[i][1] * si[1][j] + p[i][2] * si[2][j])
+        });
+        let mut out = [[0.0; 6]; 6];
+        for i in 0..3 {
+            for j in i..3 {
+                let v = ai[i][j] + q[i][0] * p[j][0] + q[i][1] * p[j][1] + q[i][2] * p[j][2];
+                out[i][j] = v;
+                out[j][i] = v;
+            }
+            for j in 0..3 {
+                out[i][3 + j] = -q[i][j];
+                out[3 + j][i] = -q[i][j];
+                out[3 + i][3 + j] = si[i][j];
+            }
+        }
+        out
+    }
+
     /// `x` with `M x = f`.
     #[inline]
     pub fn solve(&self, f: &[f64; 6]) -> [f64; 6] {
@@ -103,6 +127,16 @@ impl Spd6 {
             x2[2],
         ]
     }
+}
+
+/// `m_inv f`: six independent dot products.
+#[inline]
+pub fn mul(m_inv: &M6, f: &[f64; 6]) -> [f64; 6] {
+    core::array::from_fn(|i| {
+        let r = &m_inv[i];
+        // Two partial sums: shorter dependency chains than one running sum.
+        (r[0] * f[0] + r[1] * f[1] + r[2] * f[2]) + (r[3] * f[3] + r[4] * f[4] + r[5] * f[5])
+    })
 }
 
 #[cfg(test)]
@@ -155,6 +189,21 @@ mod tests {
                 let fx = m * nalgebra::Vector6::from(x);
                 for i in 0..6 {
                     assert!((fx[i] - f[i]).abs() <= 1e-14 * cond * 4.0, "residual {i}");
+                }
+                let xi = mul(&fac.inverse(), &f);
+                for i in 0..6 {
+                    assert!(
+                        (xi[i] - y[i]).abs() <= 1e-15 * cond * scale,
+                        "cond {cond:e}: inverse x[{i}] {} vs LU {}",
+                        xi[i],
+                        y[i]
+                    );
+                }
+            }
+            let inv = fac.inverse();
+            for (i, row) in inv.iter().enumerate() {
+                for (j, v) in row.iter().enumerate() {
+                    assert_eq!(*v, inv[j][i], "symmetric");
                 }
             }
         }
