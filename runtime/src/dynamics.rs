@@ -40,7 +40,6 @@ enum Factor {
 pub struct MassSolver<C> {
     key: Option<[u64; 4]>,
     config: Option<C>,
-    m: spd6::M6,
     factor: Factor,
     /// Number of factorizations of `M` done (for tests and statistics).
     pub factorizations: usize,
@@ -51,7 +50,6 @@ impl<C> Default for MassSolver<C> {
         MassSolver {
             key: None,
             config: None,
-            m: [[f64::NAN; 6]; 6],
             factor: Factor::Inverse([[f64::NAN; 6]; 6]),
             factorizations: 0,
         }
@@ -65,8 +63,8 @@ impl<C> MassSolver<C> {
         model: &M,
         inputs: &InputValues,
     ) -> Mat6 {
-        self.update(model, inputs);
-        Mat6::from_fn(|i, j| self.m[i][j])
+        let m = model.configured_mass_matrix(self.update(model, inputs));
+        Mat6::from_fn(|i, j| m[i][j])
     }
 
     /// Drop the cache so the next call rebuilds the configuration and inverts `M`. The
@@ -105,14 +103,15 @@ impl<C> MassSolver<C> {
             }
             None => self.config.insert(model.configure(inputs)),
         };
-        self.m = model.configured_mass_matrix(config);
+        // Not stored: the configuration holds M (a copy here was a measurable memcpy).
+        let m = model.configured_mass_matrix(config);
         // The block inverse for the symmetric positive definite M; LU if round-off or a
         // bad parameter set breaks definiteness; NaN if singular (the integrator reports
         // that).
-        self.factor = match spd6::Spd6::new(&self.m) {
+        self.factor = match spd6::Spd6::new(&m) {
             Some(f) => Factor::Spd(f),
             None => {
-                let m = Mat6::from_fn(|i, j| self.m[i][j]);
+                let m = Mat6::from_fn(|i, j| m[i][j]);
                 Factor::Inverse(match m.lu().try_inverse() {
                     Some(inv) => std::array::from_fn(|i| std::array::from_fn(|j| inv[(i, j)])),
                     None => [[f64::NAN; 6]; 6],

@@ -18,9 +18,10 @@
 pub type M6 = [[f64; 6]; 6];
 type M3 = [[f64; 3]; 3];
 
-/// The inverse of a symmetric 3x3 `a` by its adjugate, or `None` unless `a` is positive
-/// definite (all leading minors positive, the test that decides Cholesky's success).
-fn inverse3_spd(a: &M3) -> Option<M3> {
+/// The adjugate and the determinant of a symmetric 3x3 `a`, or `None` unless `a` is
+/// positive definite (all leading minors positive, the test that decides Cholesky's
+/// success).
+fn adjugate3_spd(a: &M3) -> Option<(M3, f64)> {
     let c00 = a[1][1] * a[2][2] - a[1][2] * a[2][1];
     let c01 = a[1][2] * a[2][0] - a[1][0] * a[2][2];
     let c02 = a[1][0] * a[2][1] - a[1][1] * a[2][0];
@@ -30,16 +31,14 @@ fn inverse3_spd(a: &M3) -> Option<M3> {
     if !(a[0][0] > 0.0 && minor2 > 0.0 && det > 0.0 && det.is_finite()) {
         return None;
     }
-    let r = 1.0 / det;
     let c11 = a[0][0] * a[2][2] - a[0][2] * a[2][0];
     let c12 = a[0][2] * a[1][0] - a[0][0] * a[1][2];
-    let c22 = minor2;
     // Symmetric: the adjugate's (i, j) cofactor equals its (j, i).
-    Some([
-        [c00 * r, c01 * r, c02 * r],
-        [c01 * r, c11 * r, c12 * r],
-        [c02 * r, c12 * r, c22 * r],
-    ])
+    Some(([[c00, c01, c02], [c01, c11, c12], [c02, c12, minor2]], det))
+}
+
+fn scaled(a: &M3, k: f64) -> M3 {
+    core::array::from_fn(|i| core::array::from_fn(|j| a[i][j] * k))
 }
 
 #[inline]
@@ -56,31 +55,54 @@ pub struct Spd6 {
 }
 
 impl Spd6 {
-    /// The factorization of a symmetric `m`, or `None` unless `m` is positive definite:
-    /// the same decision as a Cholesky factorization, up to rounding at the boundary.
+    /// The factorization of a symmetric `m`, or `None` unless `m` is positive definite
+    /// (the same decision as a Cholesky factorization, up to rounding at the boundary; a
+    /// condition so bad that the scaled determinants underflow is refused too, for the
+    /// caller's general fallback).
     pub fn new(m: &M6) -> Option<Spd6> {
-        let a: M3 = core::array::from_fn(|i| core::array::from_fn(|j| m[i][j]));
-        let b: M3 = core::array::from_fn(|i| core::array::from_fn(|j| m[i][3 + j]));
-        let a_inv = inverse3_spd(&a)?;
-        // P = A^-1 B
-        let p: M3 = core::array::from_fn(|i| {
+        // Work on m / sigma (sigma its largest diagonal entry): the determinants below grow
+        // with the 15th power of the scale, so unscaled they would leave the float range
+        // for entries beyond about 1e+-20. P is scale-free, A^-1 and S^-1 scale by 1/sigma.
+        let sigma = (0..6).map(|i| m[i][i]).fold(0.0, f64::max);
+        if !(sigma > 0.0 && sigma.is_finite()) {
+            return None;
+        }
+        let k = 1.0 / sigma;
+        let a: M3 = core::array::from_fn(|i| core::array::from_fn(|j| m[i][j] * k));
+        let b: M3 = core::array::from_fn(|i| core::array::from_fn(|j| m[i][3 + j] * k));
+        // Division-free up to one reciprocal at the end (divisions were the dependency
+        // chain): Q = adj(A) B = det(A) P and S' = det(A) D - B^T Q = det(A) S.
+        let (adj_a, det_a) = adjugate3_spd(&a)?;
+        let q: M3 = core::array::from_fn(|i| {
             core::array::from_fn(|j| {
-                a_inv[i][0] * b[0][j] + a_inv[i][1] * b[1][j] + a_inv[i][2] * b[2][j]
+                adj_a[i][0] * b[0][j] + adj_a[i][1] * b[1][j] + adj_a[i][2] * b[2][j]
             })
         });
-        // S = D - B^T P, symmetric in exact arithmetic: each pair computed once.
+        // Symmetric in exact arithmetic: each pair computed once.
         let mut s: M3 = [[0.0; 3]; 3];
         for i in 0..3 {
             for j in i..3 {
-                let btp = b[0][i] * p[0][j] + b[1][i] * p[1][j] + b[2][i] * p[2][j];
-                let v = 0.5 * (m[3 + i][3 + j] + m[3 + j][3 + i]) - btp;
+                let btq = b[0][i] * q[0][j] + b[1][i] * q[1][j] + b[2][i] * q[2][j];
+                let v = det_a * (0.5 * k * (m[3 + i][3 + j] + m[3 + j][3 + i])) - btq;
                 s[i][j] = v;
                 s[j][i] = v;
             }
         }
-        // M is positive definite exactly when A and its Schur complement S are.
-        let s_inv = inverse3_spd(&s)?;
-        Some(Spd6 { a_inv, p, s_inv })
+        // M is positive definite exactly when A and its Schur complement S are, and S'
+        // has the signs of S's minors (det(A) > 0).
+        let (adj_s, det_s) = adjugate3_spd(&s)?;
+        let det_both = det_a * det_s;
+        if !det_both.is_normal() {
+            return None;
+        }
+        let r = 1.0 / det_both;
+        let inv_det_a = det_s * r;
+        Some(Spd6 {
+            a_inv: scaled(&adj_a, inv_det_a * k),
+            p: scaled(&q, inv_det_a),
+            // S^-1 = det(A) S'^-1 = adj(S') det(A) / det(S'), then the 1/sigma.
+            s_inv: scaled(&adj_s, det_a * det_a * r * k),
+        })
     }
 
     /// `M^-1` itself, exactly symmetric: `[A^-1 + Q P^T, -Q; -Q^T, S^-1]` with `Q = P S^-1`.
@@ -205,6 +227,24 @@ mod tests {
                 for (j, v) in row.iter().enumerate() {
                     assert_eq!(*v, inv[j][i], "symmetric");
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn extreme_magnitudes_are_handled() {
+        // Unscaled, det(A) det(S') would overflow or underflow here.
+        let m = spd_matrices().remove(0);
+        for scale in [1e150, 1e20, 1e-20, 1e-150] {
+            let x = Spd6::new(&rows(&(m * scale)))
+                .expect("moderate scale")
+                .solve(&[1.0; 6]);
+            let y = (m * scale)
+                .lu()
+                .solve(&nalgebra::Vector6::repeat(1.0))
+                .expect("regular");
+            for i in 0..6 {
+                assert!((x[i] - y[i]).abs() <= 1e-12 * y.norm(), "scale {scale:e}");
             }
         }
     }
