@@ -23,71 +23,71 @@ pub const NU: usize = 6usize;
 /// one needs no regeneration).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params {
-    /// water density [kg/m^3] (default 998.2).
+    /// water density \[kg/m^3\] (default 998.2).
     pub rho: f64,
-    /// gravitational acceleration [m/s^2] (default 9.81).
+    /// gravitational acceleration \[m/s^2\] (default 9.81).
     pub g: f64,
-    /// diameter of body L1 (arm link) [m] (default 0.0127).
+    /// diameter of body L1 (arm link) \[m\] (default 0.0127).
     pub d1: f64,
-    /// diameter of body L2 (helical drive) [m] (default 0.0635).
+    /// diameter of body L2 (helical drive) \[m\] (default 0.0635).
     pub d2: f64,
-    /// diameter of body L3 (arm link) [m] (default 0.0127).
+    /// diameter of body L3 (arm link) \[m\] (default 0.0127).
     pub d3: f64,
-    /// diameter of body L4 (arm link) [m] (default 0.0127).
+    /// diameter of body L4 (arm link) \[m\] (default 0.0127).
     pub d4: f64,
-    /// diameter of body L5 (helical drive) [m] (default 0.0635).
+    /// diameter of body L5 (helical drive) \[m\] (default 0.0635).
     pub d5: f64,
-    /// diameter of body L6 (arm link) [m] (default 0.0127).
+    /// diameter of body L6 (arm link) \[m\] (default 0.0127).
     pub d6: f64,
-    /// length of body L1 (arm link) [m] (default 0.254).
+    /// length of body L1 (arm link) \[m\] (default 0.254).
     pub l1: f64,
-    /// length of body L2 (helical drive) [m] (default 0.3175).
+    /// length of body L2 (helical drive) \[m\] (default 0.3175).
     pub l2: f64,
-    /// length of body L3 (arm link) [m] (default 0.254).
+    /// length of body L3 (arm link) \[m\] (default 0.254).
     pub l3: f64,
-    /// length of body L4 (arm link) [m] (default 0.254).
+    /// length of body L4 (arm link) \[m\] (default 0.254).
     pub l4: f64,
-    /// length of body L5 (helical drive) [m] (default 0.3175).
+    /// length of body L5 (helical drive) \[m\] (default 0.3175).
     pub l5: f64,
-    /// length of body L6 (arm link) [m] (default 0.254).
+    /// length of body L6 (arm link) \[m\] (default 0.254).
     pub l6: f64,
-    /// chassis semi-major axis along i_R, (d1/2 + l2 + d3/2)/2 [m] (default `1/2*(1/2*d1+1/2*d3+l2)`).
+    /// chassis semi-major axis along i_R, (d1/2 + l2 + d3/2)/2 \[m\] (default `1/2*(1/2*d1+1/2*d3+l2)`).
     pub b: f64,
-    /// chassis semi-minor axis along j_R, k_R, b/2 [m] (default `1/2*b`).
+    /// chassis semi-minor axis along j_R, k_R, b/2 \[m\] (default `1/2*b`).
     pub a: f64,
-    /// mass of body L1, rho pi (d1/2)^2 l1 [kg] (default `1/4*𝜋*rho*d1^2*l1`).
+    /// mass of body L1, rho pi (d1/2)^2 l1 \[kg\] (default `1/4*𝜋*rho*d1^2*l1`).
     pub m1: f64,
-    /// mass of body L2, rho pi (d2/2)^2 l2 [kg] (default `1/4*𝜋*rho*d2^2*l2`).
+    /// mass of body L2, rho pi (d2/2)^2 l2 \[kg\] (default `1/4*𝜋*rho*d2^2*l2`).
     pub m2: f64,
-    /// mass of body L3, rho pi (d3/2)^2 l3 [kg] (default `1/4*𝜋*rho*d3^2*l3`).
+    /// mass of body L3, rho pi (d3/2)^2 l3 \[kg\] (default `1/4*𝜋*rho*d3^2*l3`).
     pub m3: f64,
-    /// mass of body L4, rho pi (d4/2)^2 l4 [kg] (default `1/4*𝜋*rho*d4^2*l4`).
+    /// mass of body L4, rho pi (d4/2)^2 l4 \[kg\] (default `1/4*𝜋*rho*d4^2*l4`).
     pub m4: f64,
-    /// mass of body L5, rho pi (d5/2)^2 l5 [kg] (default `1/4*𝜋*rho*d5^2*l5`).
+    /// mass of body L5, rho pi (d5/2)^2 l5 \[kg\] (default `1/4*𝜋*rho*d5^2*l5`).
     pub m5: f64,
-    /// mass of body L6, rho pi (d6/2)^2 l6 [kg] (default `1/4*𝜋*rho*d6^2*l6`).
+    /// mass of body L6, rho pi (d6/2)^2 l6 \[kg\] (default `1/4*𝜋*rho*d6^2*l6`).
     pub m6: f64,
-    /// chassis mass, rho (4/3) pi a^2 b [kg] (default `4/3*𝜋*rho*b*a^2`).
+    /// chassis mass, rho (4/3) pi a^2 b \[kg\] (default `4/3*𝜋*rho*b*a^2`).
     pub m_rov: f64,
-    /// x-direction sliding mass [kg] (default 0.5).
+    /// x-direction sliding mass \[kg\] (default 0.5).
     pub m_px: f64,
-    /// y-direction sliding mass [kg] (default 0.5).
+    /// y-direction sliding mass \[kg\] (default 0.5).
     pub m_py: f64,
-    /// cylinder cross-flow drag coefficient [-] (default 1.1).
+    /// cylinder cross-flow drag coefficient \[-\] (default 1.1).
     pub CD_basic: f64,
-    /// ellipsoid axial drag coefficient [-] (default 0.25).
+    /// ellipsoid axial drag coefficient \[-\] (default 0.25).
     pub CA0: f64,
-    /// ellipsoid cross-flow drag coefficient [-] (default 1.2).
+    /// ellipsoid cross-flow drag coefficient \[-\] (default 1.2).
     pub Cdn: f64,
-    /// chassis added-mass coefficient along i_R [-] (default 0.225).
+    /// chassis added-mass coefficient along i_R \[-\] (default 0.225).
     pub cm_x: f64,
-    /// chassis added-mass coefficient along j_R [-] (default 0.7).
+    /// chassis added-mass coefficient along j_R \[-\] (default 0.7).
     pub cm_y: f64,
-    /// chassis added-mass coefficient along k_R [-] (default 0.7).
+    /// chassis added-mass coefficient along k_R \[-\] (default 0.7).
     pub cm_z: f64,
-    /// chassis added-inertia coefficient [-] (default 0.225).
+    /// chassis added-inertia coefficient \[-\] (default 0.225).
     pub cI: f64,
-    /// cylinder added-mass factor (43) [-] (default 0.25).
+    /// cylinder added-mass factor (43) \[-\] (default 0.25).
     pub k_add: f64,
 }
 impl Params {
@@ -391,41 +391,41 @@ impl Default for Params {
 /// The prescribed inputs ("specified" quantities) at one instant.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Inputs {
-    /// net thrust of drive 2 along +i_R [N].
+    /// net thrust of drive 2 along +i_R \[N\].
     pub T2: f64,
-    /// net thrust of drive 5 along +i_R [N].
+    /// net thrust of drive 5 along +i_R \[N\].
     pub T5: f64,
-    /// net ballast buoyancy of drive 2 along +k_O [N].
+    /// net ballast buoyancy of drive 2 along +k_O \[N\].
     pub B2: f64,
-    /// net ballast buoyancy of drive 5 along +k_O [N].
+    /// net ballast buoyancy of drive 5 along +k_O \[N\].
     pub B5: f64,
-    /// x-direction sliding-mass position along i_R [m].
+    /// x-direction sliding-mass position along i_R \[m\].
     pub x_p: f64,
     /// First time derivative of `x_p`.
     pub x_p_d: f64,
     /// Second time derivative of `x_p`.
     pub x_p_dd: f64,
-    /// y-direction sliding-mass position along j_R [m].
+    /// y-direction sliding-mass position along j_R \[m\].
     pub y_p: f64,
     /// First time derivative of `y_p`.
     pub y_p_d: f64,
     /// Second time derivative of `y_p`.
     pub y_p_dd: f64,
-    /// A-B arm angle [rad].
+    /// A-B arm angle \[rad\].
     pub theta_A: f64,
     /// First time derivative of `theta_A`.
     pub theta_A_d: f64,
     /// Second time derivative of `theta_A`.
     pub theta_A_dd: f64,
-    /// C-D arm angle [rad].
+    /// C-D arm angle \[rad\].
     pub theta_C: f64,
     /// First time derivative of `theta_C`.
     pub theta_C_d: f64,
     /// Second time derivative of `theta_C`.
     pub theta_C_dd: f64,
-    /// flow velocity, O-components [m/s].
+    /// flow velocity, O-components \[m/s\].
     pub vF: [f64; 3],
-    /// flow acceleration, O-components [m/s^2].
+    /// flow acceleration, O-components \[m/s^2\].
     pub aF: [f64; 3],
 }
 impl Default for Inputs {

@@ -20,15 +20,15 @@ pub const NU: usize = 2usize;
 /// one needs no regeneration).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params {
-    /// gravitational acceleration [m/s^2] (default 9.81).
+    /// gravitational acceleration \[m/s^2\] (default 9.81).
     pub g: f64,
-    /// length of rod 1 [m] (default 1).
+    /// length of rod 1 \[m\] (default 1).
     pub l1: f64,
-    /// length of rod 2 [m] (default 1).
+    /// length of rod 2 \[m\] (default 1).
     pub l2: f64,
-    /// mass of rod 1 [kg] (default 1).
+    /// mass of rod 1 \[kg\] (default 1).
     pub m1: f64,
-    /// mass of rod 2 [kg] (default 1).
+    /// mass of rod 2 \[kg\] (default 1).
     pub m2: f64,
 }
 impl Params {

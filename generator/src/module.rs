@@ -612,6 +612,32 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
     })
 }
 
+/// A model's description text for a doc comment: unit brackets such as `[m]` escaped, so
+/// rustdoc does not take them for links (links in backticks, `` [`x`] ``, stay links).
+fn doc_text(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    let mut in_link = 0usize;
+    let chars: Vec<char> = s.chars().collect();
+    for (k, &c) in chars.iter().enumerate() {
+        match c {
+            '[' if chars.get(k + 1) == Some(&'`') => {
+                in_link += 1;
+                out.push(c);
+            }
+            ']' if in_link > 0 => {
+                in_link -= 1;
+                out.push(c);
+            }
+            '[' | ']' => {
+                out.push('\\');
+                out.push(c);
+            }
+            _ => out.push(c),
+        }
+    }
+    out
+}
+
 fn params_tokens(model: &Model) -> Result<TokenStream, EmitError> {
     let n = model.params.len();
     let names: Vec<&str> = model.params.iter().map(|p| p.name.as_str()).collect();
@@ -626,7 +652,7 @@ fn params_tokens(model: &Model) -> Result<TokenStream, EmitError> {
         } else {
             format!("default {}", numeric(&p.default).unwrap_or(f64::NAN))
         };
-        let doc = format!(" {} ({shown}).", p.doc);
+        let doc = format!(" {} ({shown}).", doc_text(&p.doc));
         fields.extend(quote!(#[doc = #doc] pub #id: f64,));
         for s in crate::expr::symbols_of(&p.default) {
             let nm = name_of(s);
@@ -685,7 +711,7 @@ fn inputs_tokens(model: &Model) -> Result<TokenStream, EmitError> {
     for i in &model.inputs {
         if i.vector {
             let id = ident(&i.name);
-            let doc = format!(" {}.", i.doc);
+            let doc = format!(" {}.", doc_text(&i.doc));
             fields.extend(quote!(#[doc = #doc] pub #id: [f64; 3],));
             defaults.extend(quote!(#id: [0.0; 3],));
             continue;
@@ -693,7 +719,7 @@ fn inputs_tokens(model: &Model) -> Result<TokenStream, EmitError> {
         for (k, c) in i.chain.iter().enumerate() {
             let id = ident(c);
             let doc = match k {
-                0 => format!(" {}.", i.doc),
+                0 => format!(" {}.", doc_text(&i.doc)),
                 1 => format!(" First time derivative of `{}`.", i.name),
                 _ => format!(" Second time derivative of `{}`.", i.name),
             };

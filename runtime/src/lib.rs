@@ -2,8 +2,9 @@
 //! equations (`maarco-generated`), and the `maarco` command-line tool.
 //!
 //! Layout: [`model`] (the trait a rover model implements), [`integrator`] (Dormand-Prince
-//! 5(4)), [`attitude`] (Euler angles, quaternions), [`dynamics`] (`M u' = f` and the
-//! kinematics as an ODE), [`sim`] (one simulation), [`scenario`] (TOML scenario files and
+//! 8(5,3) and 5(4)), [`attitude`] (Euler angles, quaternions), [`dynamics`] (`M u' = f` and
+//! the kinematics as an ODE), [`spd6`] (the 6x6 block solve), [`sim`] (one simulation),
+//! [`scenario`] (TOML scenario files and
 //! input profiles), [`paper`] (the six paper cases), [`csv`], [`plot`], [`summary`],
 //! [`outdir`] (safe output directories), [`eval`] (the JSON `eval` command), [`cli`].
 //! [`rover`] adapts the generated MAARCO equations to [`model`]; [`toy`] is a small

@@ -114,7 +114,7 @@ pub trait RoverModel: Sized {
     fn param_values(&self) -> [f64; NPARAM];
     /// Mass matrix (independent of orientation).
     fn mass_matrix(&self, inputs: &InputValues) -> Mat6;
-    /// Forcing with the attitude given as R[C]O (`{v}_R = C {v}_O`).
+    /// Forcing with the attitude given as R\[C\]O (`{v}_R = C {v}_O`).
     fn forcing_at_attitude(&self, c: &Mat3, u: &Vec6, inputs: &InputValues) -> Vec6;
     /// What the model computes once per configuration, i.e. per value of
     /// [`InputValues::mass_key`]: at least `M`, and whatever of `f` depends on

@@ -12,9 +12,9 @@ use std::fmt;
 /// What to simulate (besides model and inputs).
 #[derive(Clone, Debug, PartialEq)]
 pub struct SimConfig {
-    /// End time [s] (start is 0).
+    /// End time \[s\] (start is 0).
     pub duration: f64,
-    /// Output sampling interval [s].
+    /// Output sampling interval \[s\].
     pub output_interval: f64,
     /// Integrator settings.
     pub options: Options,
@@ -43,9 +43,9 @@ impl Default for SimConfig {
 /// One output row.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sample {
-    /// Time [s].
+    /// Time \[s\].
     pub t: f64,
-    /// `x, y, z` [m], `phi, theta, psi` [rad] (angles continuous in time, unwrapped).
+    /// `x, y, z` \[m\], `phi, theta, psi` \[rad\] (angles continuous in time, unwrapped).
     pub q: [f64; 6],
     /// Attitude quaternion `[qw, qx, qy, qz]` (rotation R -> O, sign continuous).
     pub quat: [f64; 4],
@@ -53,7 +53,7 @@ pub struct Sample {
     pub u: [f64; 6],
     /// The inputs at `t`.
     pub inputs: InputValues,
-    /// `u^T M u / 2` [J].
+    /// `u^T M u / 2` \[J\].
     pub kinetic_energy: f64,
 }
 

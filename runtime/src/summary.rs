@@ -7,7 +7,7 @@ use crate::sim::Sample;
 /// Summary of one run.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Summary {
-    /// Final time [s].
+    /// Final time \[s\].
     pub t_end: f64,
     /// Forward speed `u1` at the end [m/s].
     pub forward_speed: f64,
@@ -15,15 +15,15 @@ pub struct Summary {
     pub rise_speed: f64,
     /// Mean yaw rate `psi'` over the last quarter of the run [rad/s].
     pub yaw_rate: f64,
-    /// Horizontal speed / |yaw rate| at the end [m] (infinite when not turning).
+    /// Horizontal speed / |yaw rate| at the end \[m\] (infinite when not turning).
     pub turning_radius: f64,
-    /// Roll at the end [rad].
+    /// Roll at the end \[rad\].
     pub final_roll: f64,
-    /// Roll of largest magnitude [rad].
+    /// Roll of largest magnitude \[rad\].
     pub extreme_roll: f64,
-    /// Pitch at the end [rad].
+    /// Pitch at the end \[rad\].
     pub final_pitch: f64,
-    /// Pitch of largest magnitude [rad].
+    /// Pitch of largest magnitude \[rad\].
     pub extreme_pitch: f64,
 }
 

@@ -121,6 +121,20 @@ fn test() -> Result<(), String> {
         "-D",
         "warnings",
     ]))?;
+    // Broken doc links (a unit written `[m]`) fail too; the generator is left out so that
+    // this step never builds Symbolica's docs.
+    run(cargo()
+        .args([
+            "doc",
+            "--no-deps",
+            "-p",
+            "maarco-generated",
+            "-p",
+            "maarco-runtime",
+            "-p",
+            "maarco-tests",
+        ])
+        .env("RUSTDOCFLAGS", "-D warnings"))?;
     run(cargo().args(["test", "--workspace", "--exclude", "maarco-generator"]))?;
     run(cargo().args([
         "test",

@@ -3,6 +3,9 @@
 //! Exit codes: 0 success; 1 an integration failed (outputs written, marked incomplete);
 //! 2 bad usage or bad input (nothing simulated or written).
 
+// The doc comments here are also the `--help` text, where units read `[s]`: not links.
+#![allow(rustdoc::broken_intra_doc_links)]
+
 mod progress;
 mod run;
 

@@ -21,9 +21,9 @@ pub enum Profile {
     Sine {
         /// Amplitude.
         amplitude: f64,
-        /// Frequency [Hz].
+        /// Frequency \[Hz\].
         frequency: f64,
-        /// Phase [rad].
+        /// Phase \[rad\].
         phase: f64,
         /// Offset.
         offset: f64,
