@@ -530,7 +530,9 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
             reject = true;
             continue;
         }
+        // A finite trial: an underflow from here on is an underflow, not a NaN.
         nonfinite = 0;
+        last_reject_nonfinite = false;
 
         if let Some(k13) = fsal {
             // Accepted.
@@ -614,7 +616,6 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
         } else {
             h /= (1.0 / FAC1).min(fac11 / SAFE);
             reject = true;
-            last_reject_nonfinite = false;
             stats.rejected += 1;
         }
     }

@@ -170,7 +170,9 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
             reject = true;
             continue;
         }
+        // A finite trial: an underflow from here on is an underflow, not a NaN.
         nonfinite = 0;
+        last_reject_nonfinite = false;
 
         let fac11 = err.powf(expo1);
         if err <= 1.0 {
@@ -223,7 +225,6 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
         } else {
             h /= (1.0 / FAC_MIN).min(fac11 / SAFE);
             reject = true;
-            last_reject_nonfinite = false;
             stats.rejected += 1;
         }
     }

@@ -430,4 +430,45 @@ mod tests {
             assert!((e.t - 1.0).abs() < 1e-3, "{e}");
         }
     }
+    #[test]
+    fn an_early_nan_does_not_turn_a_later_underflow_into_a_nan_report() {
+        // y' = 1/(1-t)^2 has a pole at t = 1: the step must shrink to nothing there,
+        // while every value stays finite. One NaN early on (a single bad evaluation,
+        // retried with a smaller step) must not colour the report of that underflow.
+        struct Pole {
+            nan_left: bool,
+        }
+        impl OdeSystem<1> for Pole {
+            fn rhs(&mut self, t: f64, _y: &SVector<f64, 1>) -> SVector<f64, 1> {
+                if self.nan_left && t > 0.2 {
+                    self.nan_left = false;
+                    return SVector::<f64, 1>::new(f64::NAN);
+                }
+                SVector::<f64, 1>::new(1.0 / ((1.0 - t) * (1.0 - t)))
+            }
+        }
+        for method in Method::ALL {
+            let mut st = Stats::default();
+            let e = super::integrate(
+                &mut Pole { nan_left: true },
+                0.0,
+                SVector::<f64, 1>::new(1.0),
+                2.0,
+                &Options {
+                    method,
+                    ..Options::default()
+                },
+                &[],
+                |_, _| {},
+                |_| {},
+                &mut st,
+            )
+            .unwrap_err();
+            assert!(
+                matches!(e.kind, FailureKind::StepSizeUnderflow(_)),
+                "{method}: {e}"
+            );
+            assert!((e.t - 1.0).abs() < 1e-3, "{method}: {e}");
+        }
+    }
 }
