@@ -10,6 +10,7 @@
 //! - `forcing`, once per parameter set (in `Coefficients::new`): 801 ops (309 add/sub, 492 mul, 0 div, 0 sqrt, 0 trig)
 //! - `kinematics`: 48 ops (13 add/sub, 28 mul, 1 div, 0 sqrt, 6 trig)
 //! - `attitude`: 25 ops (4 add/sub, 15 mul, 0 div, 0 sqrt, 6 trig)
+//! - `attitude_and_kinematics`: 51 ops (13 add/sub, 31 mul, 1 div, 0 sqrt, 6 trig)
 //! - `mass_matrix_with` and `forcing_with` together, per call: 862; with a `Configuration` reused (it holds `M`), `forcing_in` alone: 745
 
 #![allow(non_snake_case, clippy::all, clippy::pedantic, unused_parens)]
@@ -4063,6 +4064,79 @@ pub fn forcing_at_attitude_with(
     k: &Coefficients,
 ) -> [f64; NU] {
     forcing_c(r_c_o, u, inputs, &forcing_configuration_k(inputs, &k.forcing))
+}
+/// [`attitude`] and [`kinematics`] together, sharing their sines and cosines.
+pub fn attitude_and_kinematics(
+    q: &[f64; NQ],
+    u: &[f64; NU],
+) -> ([[f64; 3]; 3], [f64; NQ]) {
+    let _ = (q, u);
+    let (s_phi, c_phi) = sin_cos(q[3usize]);
+    let (s_psi, c_psi) = sin_cos(q[5usize]);
+    let (s_theta, c_theta) = sin_cos(q[4usize]);
+    let u1 = u[0usize];
+    let u2 = u[1usize];
+    let u3 = u[2usize];
+    let u4 = u[3usize];
+    let u5 = u[4usize];
+    let u6 = u[5usize];
+    let o0 = c_psi * c_theta;
+    let o1 = c_theta * s_psi;
+    let o2 = s_theta;
+    let o3 = c_phi * s_psi;
+    let o6 = c_psi * s_theta;
+    let o4 = s_phi * o6;
+    let o3 = o4 - o3;
+    let o4 = c_phi * c_psi;
+    let o13 = s_psi * s_theta;
+    let o5 = s_phi * o13;
+    let o4 = o4 + o5;
+    let o5 = c_theta * s_phi;
+    let o6 = c_phi * o6;
+    let o7 = s_phi * s_psi;
+    let o6 = o6 + o7;
+    let o7 = c_phi * o13;
+    let o13 = s_phi;
+    let o8 = c_psi * o13;
+    let o7 = o7 - o8;
+    let o8 = c_phi * c_theta;
+    let o10 = c_theta * u1;
+    let o9 = c_psi * o10;
+    let o11 = u2 * o3;
+    let t13 = u3 * o6;
+    let o9 = o9 + o11 + t13;
+    let o11 = s_psi * o10;
+    let t13 = u2 * o4;
+    let o10 = u3 * o7;
+    let o10 = o11 + t13 + o10;
+    let o11 = u1 * o2;
+    let t13 = u2 * o5;
+    let o12 = u3 * o8;
+    let o11 = t13 + o12 - o11;
+    let t13 = 1.0 / (c_theta);
+    let o12 = s_phi * u5;
+    let o14 = c_phi * u6;
+    let o12 = o12 + o14;
+    let o14 = t13 * o12;
+    let t13 = s_theta * o14;
+    let o12 = u4 + t13;
+    let t13 = c_phi * u5;
+    let o13 = u6 * o13;
+    let o13 = t13 - o13;
+    let o2 = -o2;
+    ([[o0, o1, o2], [o3, o4, o5], [o6, o7, o8]], [o9, o10, o11, o12, o13, o14])
+}
+/// [`forcing_in`] and [`kinematics`] together: the Euler-angle state
+/// derivative's two generated parts, with the attitude's sines and cosines
+/// computed once.
+pub fn forcing_and_kinematics_in(
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    inputs: &Inputs,
+    c: &Configuration,
+) -> ([f64; NU], [f64; NQ]) {
+    let (r_c_o, qd) = attitude_and_kinematics(q, u);
+    (forcing_at_attitude_in(&r_c_o, u, inputs, c), qd)
 }
 /// [`forcing_at_attitude`] with the configuration-only work done once, in
 /// [`Configuration::new`]; `c` must be built for the configuration inputs of

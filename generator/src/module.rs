@@ -452,8 +452,34 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
         let fa_doc = format!(
             " The forcing vector `f` with the attitude `{fr}[C]{pa}` given instead of read from `q`: `forcing(q, ..) == forcing_at_attitude(&attitude(q), ..)`. Use it to integrate the attitude as a quaternion."
         );
+        // The Euler-angle state derivative needs both the attitude and q' = W(q) u: one
+        // body computes them with their sines and cosines shared.
+        let mut both = entries.clone();
+        both.extend(eq.kinematics.iter().cloned());
+        let ak_body = compile_body("attitude_and_kinematics", &both, false, None)?.call;
+        let ak = outputs(9 + nq);
+        let (ak_a, ak_k) = ak.split_at(9);
+        let ak_rows: Vec<TokenStream> = (0..3)
+            .map(|r| {
+                let row = &ak_a[3 * r..3 * r + 3];
+                quote!([#(#row),*])
+            })
+            .collect();
         let in_fns = if has_cfg {
             quote! {
+                /// [`attitude`] and [`kinematics`] together, sharing their sines and cosines.
+                pub fn attitude_and_kinematics(q: &[f64; NQ], u: &[f64; NU]) -> ([[f64; 3]; 3], [f64; NQ]) {
+                    let _ = (q, u);
+                    #ak_body
+                    ([#(#ak_rows),*], [#(#ak_k),*])
+                }
+                /// [`forcing_in`] and [`kinematics`] together: the Euler-angle state
+                /// derivative's two generated parts, with the attitude's sines and cosines
+                /// computed once.
+                pub fn forcing_and_kinematics_in(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, c: &Configuration) -> ([f64; NU], [f64; NQ]) {
+                    let (r_c_o, qd) = attitude_and_kinematics(q, u);
+                    (forcing_at_attitude_in(&r_c_o, u, inputs, c), qd)
+                }
                 /// [`forcing_at_attitude`] with the configuration-only work done once, in
                 /// [`Configuration::new`]; `c` must be built for the configuration inputs of
                 /// `inputs` ([`Configuration::is_for`], checked in debug builds).

@@ -207,9 +207,8 @@ impl<M: RoverModel, S: InputSchedule> OdeSystem<12> for EulerSystem<'_, M, S> {
         let inp = self.inputs.at(t);
         let q: Vec6 = y.fixed_rows::<6>(0).into_owned();
         let u: Vec6 = y.fixed_rows::<6>(6).into_owned();
-        let qd = self.model.kinematics(&q, &u);
         let cfg = self.solver.update(self.model, &inp);
-        let f = self.model.forcing_in(&q, &u, &inp, cfg);
+        let (f, qd) = self.model.forcing_and_kinematics_in(&q, &u, &inp, cfg);
         let ud = self.solver.apply_inverse(&f);
         let mut d = SVector::<f64, 12>::zeros();
         d.fixed_rows_mut::<6>(0).copy_from(&qd);

@@ -148,6 +148,17 @@ pub trait RoverModel: Sized {
     ) -> Vec6 {
         self.forcing(q, u, inputs)
     }
+    /// [`RoverModel::forcing_in`] and [`RoverModel::kinematics`] together (a model may
+    /// share their trigonometry).
+    fn forcing_and_kinematics_in(
+        &self,
+        q: &Vec6,
+        u: &Vec6,
+        inputs: &InputValues,
+        cfg: &Self::Configuration,
+    ) -> (Vec6, Vec6) {
+        (self.forcing_in(q, u, inputs, cfg), self.kinematics(q, u))
+    }
     /// Forcing with the attitude given by the Euler angles in `q`.
     fn forcing(&self, q: &Vec6, u: &Vec6, inputs: &InputValues) -> Vec6 {
         self.forcing_at_attitude(

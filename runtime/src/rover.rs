@@ -121,6 +121,18 @@ impl RoverModel for Rover {
         Vec6::from(g::forcing_in(&q, &u, &to_generated(inputs), cfg))
     }
 
+    fn forcing_and_kinematics_in(
+        &self,
+        q: &Vec6,
+        u: &Vec6,
+        inputs: &InputValues,
+        cfg: &g::Configuration,
+    ) -> (Vec6, Vec6) {
+        let (q, u): ([f64; 6], [f64; 6]) = ((*q).into(), (*u).into());
+        let (f, qd) = g::forcing_and_kinematics_in(&q, &u, &to_generated(inputs), cfg);
+        (Vec6::from(f), Vec6::from(qd))
+    }
+
     fn forcing_at_attitude(&self, c: &Mat3, u: &Vec6, inputs: &InputValues) -> Vec6 {
         let rows: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| c[(i, j)]));
         let u: [f64; 6] = (*u).into();

@@ -45,6 +45,7 @@ fn generated_functions_do_not_allocate() {
         let fak = g::forcing_at_attitude_with(&c, u, inp, &k);
         let fi = g::forcing_in(q, u, inp, &cfg);
         let fai = g::forcing_at_attitude_in(&c, u, inp, &cfg);
+        let (fki, qdk) = g::forcing_and_kinematics_in(q, u, inp, &cfg);
         m[2][3]
             + f[1]
             + fa[4]
@@ -56,6 +57,8 @@ fn generated_functions_do_not_allocate() {
             + fi[3]
             + fai[5]
             + cfg.mass_matrix()[4][4]
+            + fki[2]
+            + qdk[3]
     });
     assert!(sum.is_finite());
     assert_eq!(n, 0, "the generated functions allocated {n} times");
