@@ -4,6 +4,7 @@
 //! Layout: [`model`] (the trait a rover model implements), [`integrator`] (Dormand-Prince
 //! 8(5,3) and 5(4)), [`attitude`] (Euler angles, quaternions), [`dynamics`] (`M u' = f` and
 //! the kinematics as an ODE), [`spd6`] (the 6x6 block solve), [`sim`] (one simulation),
+//! [`batch`] (independent simulations on several threads),
 //! [`scenario`] (TOML scenario files and
 //! input profiles), [`paper`] (the six paper cases), [`csv`], [`plot`], [`summary`],
 //! [`outdir`] (safe output directories), [`eval`] (the JSON `eval` command), [`cli`].
@@ -12,6 +13,7 @@
 #![warn(missing_docs)]
 
 pub mod attitude;
+pub mod batch;
 pub mod cli;
 pub mod csv;
 pub mod dynamics;

@@ -104,7 +104,8 @@ impl InputValues {
 /// A rover model `M(inputs, p) u' = f(attitude, u, inputs, p)`, `q' = W(q) u`.
 ///
 /// Parameters are fixed when the model is built, so a model value stands for one parameter set.
-pub trait RoverModel: Sized {
+/// `Sync`: a model is read-only data, so independent simulations may share it across threads.
+pub trait RoverModel: Sized + Sync {
     /// True for a stand-in that is not the MAARCO model (the CLI warns).
     const STAND_IN: bool = false;
     /// Build the model; `None` entries take their MODEL.md default, derived ones computed

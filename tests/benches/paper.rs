@@ -5,6 +5,7 @@
 //! Run: `cargo bench -p maarco-tests --bench paper` (figures in BENCHMARKS.md).
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use maarco_runtime::batch::{Job, default_threads, simulate_all};
 use maarco_runtime::integrator::{Method, Options};
 use maarco_runtime::model::RoverModel;
 use maarco_runtime::paper::paper_cases;
@@ -91,6 +92,21 @@ fn bench(c: &mut Criterion) {
                 black_box(run(s, m, cfg));
             }
         })
+    });
+    // The same six as `maarco paper` runs them: side by side on the machine's cores.
+    let jobs: Vec<Job<'_, Rover, _>> = cases
+        .iter()
+        .zip(&all)
+        .map(|(s, (m, cfg))| Job {
+            model: m,
+            inputs: &s.inputs,
+            config: cfg,
+        })
+        .collect();
+    let threads = default_threads();
+    eprintln!("all six in parallel: {threads} threads");
+    grp.bench_function("all_six_20s_defaults_parallel", |b| {
+        b.iter(|| black_box(simulate_all(&jobs, threads)))
     });
     // The other method at its own loosest robust tolerances (BENCHMARKS.md, "Default
     // tolerances"), for the comparison of the two integrators.

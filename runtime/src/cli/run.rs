@@ -2,6 +2,7 @@
 
 use super::progress::Progress;
 use super::{Cli, Command};
+use crate::batch::{Job, default_threads, simulate_all};
 use crate::csv::write_csv;
 use crate::eval::{check_params, run_eval};
 use crate::model::RoverModel;
@@ -9,7 +10,7 @@ use crate::outdir::OutDir;
 use crate::paper::paper_cases;
 use crate::plot::{IndexEntry, figure_svg, index_html};
 use crate::scenario::{Scenario, parse_scenario};
-use crate::sim::simulate;
+use crate::sim::{SimOutcome, simulate};
 use crate::summary::summarize;
 use std::io::{Read, Write};
 use std::path::Path;
@@ -135,12 +136,31 @@ pub fn run_scenarios<M: RoverModel>(
     targets.push("index.html".into());
     let mut dir = OutDir::prepare(out, force, &targets).map_err(|e| e.to_string())?;
 
-    let mut entries = Vec::new();
-    let mut failed = false;
-    for (s, m) in scenarios.iter().zip(&models) {
+    // One scenario: with a progress bar. Several: side by side on the machine's cores
+    // (they share nothing; each result is what a run on its own gives), then written in
+    // order.
+    let outcomes: Vec<SimOutcome> = if scenarios.len() == 1 {
+        let (s, m) = (&scenarios[0], &models[0]);
         let bar = Progress::new(&s.name, s.config.duration, quiet);
         let outcome = simulate(m, &s.inputs, &s.config, &mut |t| bar.at(t));
         bar.finish();
+        vec![outcome]
+    } else {
+        let jobs: Vec<Job<'_, M, _>> = scenarios
+            .iter()
+            .zip(&models)
+            .map(|(s, m)| Job {
+                model: m,
+                inputs: &s.inputs,
+                config: &s.config,
+            })
+            .collect();
+        simulate_all(&jobs, default_threads())
+    };
+
+    let mut entries = Vec::new();
+    let mut failed = false;
+    for (s, outcome) in scenarios.iter().zip(outcomes) {
         let reason = outcome.failure.as_ref().map(|f| f.to_string());
         let mut csv = Vec::new();
         write_csv(&mut csv, &outcome.samples, reason.as_deref()).map_err(|e| e.to_string())?;
