@@ -7,7 +7,7 @@ use crate::emit::{
     EmitError, HEADER, Sources, body, body_with, format_file, formula, lit, numeric, outputs,
 };
 use crate::expr::name_of;
-use crate::hoist::hoist;
+use crate::hoist::{Hoisted, hoist};
 use crate::kane::Equations;
 use crate::model::Model;
 use crate::optimize::{OpCount, Settings, compile, compile_aliased, compile_staged};
@@ -95,17 +95,29 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
         /// `M` and the configuration part together (sharing sines and cosines), for
         /// `Configuration::new`: statements and size (the `M` upper triangle first).
         joint: Option<(TokenStream, usize)>,
+        /// The parameter-level hoist of a split body without configuration (M's is reused
+        /// by the configuration of f, so that `km[j]` is the same coefficient).
+        hoisted: Option<Hoisted>,
     }
+    // `src` with each coefficient symbol read from `array[j]`.
+    let slots = |coefficients: &[(Symbol, Atom)], array: &str| -> Sources {
+        let a = ident(array);
+        let mut s = src.clone();
+        for (j, (k, _)) in coefficients.iter().enumerate() {
+            s.map.insert(name_of(*k), quote!(#a[#j]));
+        }
+        s
+    };
     let mut compile_body = |name: &str,
                             outs: &[Atom],
                             split: bool,
-                            config: Option<(&Configuration, &[Atom])>|
+                            config: Option<(&Configuration, &Hoisted)>|
      -> Result<Body, EmitError> {
         let t = Instant::now();
         let err = |e: crate::optimize::OptimizeError| EmitError(format!("{name}: {}", e.0));
         if !settings.staged {
             let initial = format!("{}", name.chars().next().unwrap_or('k'));
-            if let (true, Some((cfg, mass))) = (split, config) {
+            if let (true, Some((cfg, hm))) = (split, config) {
                 // Per call <- per configuration <- per parameter set.
                 let is_config = |x: Symbol| is_param(x) || cfg.symbols.contains(&x);
                 let h1 = hoist(&eq.names, outs, &is_config, &format!("c_{initial}_"));
@@ -116,10 +128,9 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
                 let conf = compile_aliased(&h2.aliases, &h2.outputs, settings).map_err(err)?;
                 let coeff =
                     compile_aliased(&h2.coefficient_aliases, &kdefs, settings).map_err(err)?;
-                // M (already hoisted the same way for `mass_matrix_with`) joins the
-                // configuration part; a name both use keeps one of its two (equal)
-                // rewritten definitions, and the names stay in creation order.
-                let hm = hoist(&eq.names, mass, &is_param, "k_m_");
+                // M (as hoisted for `mass_matrix_with`) joins the configuration part; a
+                // name both use keeps one of its two (equal) rewritten definitions, and
+                // the names stay in creation order.
                 let mut joint_aliases = hm.aliases.clone();
                 for a in &h2.aliases {
                     if !joint_aliases.iter().any(|(s, _)| *s == a.0) {
@@ -137,26 +148,13 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
                 let joint_outs: Vec<Atom> = hm.outputs.iter().chain(&h2.outputs).cloned().collect();
                 let joint = compile_aliased(&joint_aliases, &joint_outs, settings).map_err(err)?;
                 optimize_time += t.elapsed();
-                let mut joint_src = src.clone();
-                for (j, (k, _)) in hm.coefficients.iter().enumerate() {
-                    joint_src.map.insert(name_of(*k), quote!(km[#j]));
-                }
-                for (j, (k, _)) in h2.coefficients.iter().enumerate() {
-                    joint_src.map.insert(name_of(*k), quote!(kf[#j]));
-                }
+                let mut joint_src = slots(&hm.coefficients, "km");
+                joint_src.map.extend(slots(&h2.coefficients, "kf").map);
                 let (jstmts, jn) = body(&joint, &joint_src)?;
                 let jouts = outputs(joint_outs.len());
                 ops.push(("configuration".to_string(), jn));
-                let mut call_src = src.clone();
-                for (j, (c, _)) in h1.coefficients.iter().enumerate() {
-                    call_src.map.insert(name_of(*c), quote!(c[#j]));
-                }
-                let mut conf_src = src.clone();
-                for (j, (k, _)) in h2.coefficients.iter().enumerate() {
-                    conf_src.map.insert(name_of(*k), quote!(k[#j]));
-                }
-                let (stmts, n) = body(&call, &call_src)?;
-                let (fstmts, fnn) = body(&conf, &conf_src)?;
+                let (stmts, n) = body(&call, &slots(&h1.coefficients, "c"))?;
+                let (fstmts, fnn) = body(&conf, &slots(&h2.coefficients, "k"))?;
                 let (cstmts, cn) = body(&coeff, &src)?;
                 let fouts = outputs(cdefs.len());
                 let couts = outputs(kdefs.len());
@@ -168,6 +166,7 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
                     coefficients: Some((quote!(#cstmts [#(#couts),*]), kdefs.len())),
                     configuration: Some((quote!(#fstmts [#(#fouts),*]), cdefs.len())),
                     joint: Some((quote!(#jstmts [#(#jouts),*]), joint_outs.len())),
+                    hoisted: None,
                 });
             }
             if split {
@@ -178,11 +177,7 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
                 let coeff =
                     compile_aliased(&h.coefficient_aliases, &defs, settings).map_err(err)?;
                 optimize_time += t.elapsed();
-                let mut fsrc = src.clone();
-                for (j, (k, _)) in h.coefficients.iter().enumerate() {
-                    fsrc.map.insert(name_of(*k), quote!(k[#j]));
-                }
-                let (stmts, n) = body(&fast, &fsrc)?;
+                let (stmts, n) = body(&fast, &slots(&h.coefficients, "k"))?;
                 let (cstmts, cn) = body(&coeff, &src)?;
                 let couts = outputs(defs.len());
                 ops.push((name.to_string(), n));
@@ -192,6 +187,7 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
                     coefficients: Some((quote!(#cstmts [#(#couts),*]), defs.len())),
                     configuration: None,
                     joint: None,
+                    hoisted: Some(h),
                 });
             }
             let c = compile(&eq.names, outs, settings).map_err(err)?;
@@ -203,6 +199,7 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
                 coefficients: None,
                 configuration: None,
                 joint: None,
+                hoisted: None,
             });
         }
         let chunks = compile_staged(&eq.names, outs, settings).map_err(err)?;
@@ -234,6 +231,7 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
             coefficients: None,
             configuration: None,
             joint: None,
+            hoisted: None,
         })
     };
     // The coefficient function of a split body, and its size.
@@ -265,6 +263,8 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
     }
     let config = configuration(model, eq, &upper, &is_param);
     let m = compile_body("mass_matrix", &upper, true, None)?;
+    // The configuration level needs M's hoist (absent in the experimental staged mode).
+    let config = config.zip(m.hoisted);
     let m_body = m.call;
     let (m_coeff_fn, m_n) = coeff_fn("mass_coefficients", &m.coefficients);
     let outs = outputs(upper.len());
@@ -296,7 +296,7 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
         "forcing",
         &eq.forcing,
         true,
-        config.as_ref().map(|c| (c, upper.as_slice())),
+        config.as_ref().map(|(c, hm)| (c, hm)),
     )?;
     let f_body = f.call;
     let (f_coeff_fn, f_n) = coeff_fn("forcing_coefficients", &f.coefficients);
@@ -327,7 +327,7 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
     };
     // Per call, from the coefficients (`k`) or from the configuration (`c`).
     let (forcing_core, from_k, cfg_items) = match (&config, &f.configuration, &f.joint) {
-        (Some(cfg), Some((cstmts, cn)), Some((jstmts, jn))) => {
+        (Some((cfg, _)), Some((cstmts, cn)), Some((jstmts, jn))) => {
             let nk = cfg.inputs.len();
             let nm = upper.len();
             let key_names: Vec<&str> = cfg.inputs.iter().map(String::as_str).collect();
@@ -437,7 +437,8 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
             quote!(forcing_k(#first, u, inputs, &forcing_coefficients(p))),
         ),
     };
-    let has_cfg = config.is_some();
+    // What was generated, not what could have been (staged mode has no configuration).
+    let has_cfg = f.configuration.is_some();
     let forcing_fns = if let Some(att) = &eq.attitude {
         let entries: Vec<Atom> = att.dcm.iter().flatten().cloned().collect();
         let a_body = compile_body("attitude", &entries, false, None)?.call;
