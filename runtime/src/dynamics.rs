@@ -121,7 +121,8 @@ impl<C> MassSolver<C> {
         self.factorizations += 1;
     }
 
-    /// `M^-1 f` for the configuration of the last [`update`](Self::update).
+    /// `u' = M^-1 f` for the configuration of the last [`update`](Self::update); NaN if `M`
+    /// is singular (the integrator reports that as non-finite).
     #[inline]
     pub fn apply_inverse(&self, f: &Vec6) -> Vec6 {
         let f: [f64; 6] = (*f).into();
@@ -129,17 +130,6 @@ impl<C> MassSolver<C> {
             Factor::Spd(c) => c.solve(&f),
             Factor::Inverse(inv) => spd6::mul(inv, &f),
         })
-    }
-
-    /// `u' = M^-1 f`; NaN if `M` is singular (the integrator reports that as non-finite).
-    pub fn solve<M: RoverModel<Configuration = C>>(
-        &mut self,
-        model: &M,
-        inputs: &InputValues,
-        f: &Vec6,
-    ) -> Vec6 {
-        self.update(model, inputs);
-        self.apply_inverse(f)
     }
 }
 
@@ -179,8 +169,7 @@ impl<M: RoverModel, S: InputSchedule> OdeSystem<13> for QuaternionSystem<'_, M, 
     /// `q / |q|` (so nothing else depends on the norm) and `q' = q (x) (0, w) / 2` is
     /// linear in `q`, so dividing `q` by its norm divides `q'` by it too.
     fn project(&mut self, y: &mut SVector<f64, 13>, dy: &mut SVector<f64, 13>) -> Projected {
-        let q = [y[3], y[4], y[5], y[6]];
-        let norm = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt();
+        let norm = quaternion::norm(&[y[3], y[4], y[5], y[6]]);
         if norm == 1.0 {
             return Projected::Unchanged;
         }

@@ -54,6 +54,11 @@ pub fn to_generated(i: &InputValues) -> g::Inputs {
     }
 }
 
+/// An attitude matrix as the generated functions take it (rows).
+fn rows(c: &Mat3) -> [[f64; 3]; 3] {
+    std::array::from_fn(|i| std::array::from_fn(|j| c[(i, j)]))
+}
+
 fn index_of(name: &str) -> usize {
     // Names are checked equal as sets by `tests::names_match`.
     param_index(name)
@@ -106,10 +111,9 @@ impl RoverModel for Rover {
         inputs: &InputValues,
         cfg: &g::Configuration,
     ) -> Vec6 {
-        let rows: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| c[(i, j)]));
         let u: [f64; 6] = (*u).into();
         Vec6::from(g::forcing_at_attitude_in(
-            &rows,
+            &rows(c),
             &u,
             &to_generated(inputs),
             cfg,
@@ -134,10 +138,9 @@ impl RoverModel for Rover {
     }
 
     fn forcing_at_attitude(&self, c: &Mat3, u: &Vec6, inputs: &InputValues) -> Vec6 {
-        let rows: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| c[(i, j)]));
         let u: [f64; 6] = (*u).into();
         Vec6::from(g::forcing_at_attitude_with(
-            &rows,
+            &rows(c),
             &u,
             &to_generated(inputs),
             &self.coefficients,
@@ -230,7 +233,6 @@ mod tests {
             .fold(0.0, f64::max)
     }
 
-    /// Quaternion and Euler integration agree where Euler angles are regular (5.1-5.4).
     /// The solver's cache key and the generated configuration's inputs are the same set, so
     /// a cached configuration is never used for other configuration inputs.
     #[test]
@@ -272,6 +274,7 @@ mod tests {
         }
     }
 
+    /// Quaternion and Euler integration agree where Euler angles are regular (5.1-5.4).
     #[test]
     fn quaternion_and_euler_modes_agree() {
         for s in paper_cases(None, None)

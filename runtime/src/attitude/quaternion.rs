@@ -20,10 +20,16 @@ pub fn mul(a: &Quat, b: &Quat) -> Quat {
     ]
 }
 
+/// `|q|`.
+#[inline]
+pub fn norm(q: &Quat) -> f64 {
+    (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt()
+}
+
 /// `q / |q|`; the scalar part is made non-negative (q and -q are the same attitude) only
 /// by [`from_dcm`], never here, so a quaternion trajectory stays continuous.
 pub fn normalize(q: &Quat) -> Quat {
-    let n = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt();
+    let n = norm(q);
     [q[0] / n, q[1] / n, q[2] / n, q[3] / n]
 }
 
