@@ -16,12 +16,40 @@ pub trait InputSchedule {
     fn breakpoints(&self, _t0: f64, _t1: f64) -> Vec<f64> {
         Vec::new()
     }
+    /// The inputs if they never change (a simulation then uses them as the schedule).
+    fn constant(&self) -> Option<InputValues> {
+        None
+    }
+    /// The inputs if the schedule is a constant value itself: the right-hand side reads
+    /// them in place instead of copying them out at every evaluation.
+    fn fixed(&self) -> Option<&InputValues> {
+        None
+    }
 }
 
 /// Inputs that never change.
 impl InputSchedule for InputValues {
     fn at(&self, _t: f64) -> InputValues {
         *self
+    }
+    fn constant(&self) -> Option<InputValues> {
+        Some(*self)
+    }
+    fn fixed(&self) -> Option<&InputValues> {
+        Some(self)
+    }
+}
+
+/// The inputs at `t`: borrowed from a fixed schedule, or computed into `slot`.
+#[inline(always)]
+fn inputs_at<'a, S: InputSchedule>(
+    schedule: &'a S,
+    t: f64,
+    slot: &'a mut Option<InputValues>,
+) -> &'a InputValues {
+    match schedule.fixed() {
+        Some(v) => v,
+        None => slot.insert(schedule.at(t)),
     }
 }
 
@@ -81,9 +109,13 @@ impl<C> MassSolver<C> {
         model: &M,
         inputs: &InputValues,
     ) -> &C {
-        // Bitwise key: exact reuse only, no tolerance games.
-        let key = inputs.mass_key().map(f64::to_bits);
-        if self.key != Some(key) {
+        // Bitwise key: exact reuse only, no tolerance games. Compared element by element:
+        // a vector compare of the freshly built key stalls on store forwarding.
+        let key = crate::model::mass_key(inputs).map(f64::to_bits);
+        let same = self
+            .key
+            .is_some_and(|k| k[0] == key[0] && k[1] == key[1] && k[2] == key[2] && k[3] == key[3]);
+        if !same {
             self.rebuild(model, inputs);
             self.key = Some(key);
         } else if let Factor::Spd(c) = &self.factor {
@@ -145,14 +177,15 @@ pub struct QuaternionSystem<'a, M: RoverModel, S: InputSchedule> {
 
 impl<M: RoverModel, S: InputSchedule> OdeSystem<13> for QuaternionSystem<'_, M, S> {
     fn rhs(&mut self, t: f64, y: &SVector<f64, 13>) -> SVector<f64, 13> {
-        let inp = self.inputs.at(t);
+        let mut slot = None;
+        let inp = inputs_at(self.inputs, t, &mut slot);
         let q = [y[3], y[4], y[5], y[6]];
         let c = quaternion::to_dcm(&q);
         let u: Vec6 = y.fixed_rows::<6>(7).into_owned();
         let pos = c.transpose() * u.fixed_rows::<3>(0);
         let qd = quaternion::derivative(&q, &[u[3], u[4], u[5]]);
-        let cfg = self.solver.update(self.model, &inp);
-        let f = self.model.forcing_at_attitude_in(&c, &u, &inp, cfg);
+        let cfg = self.solver.update(self.model, inp);
+        let f = self.model.forcing_at_attitude_in(&c, &u, inp, cfg);
         let ud = self.solver.apply_inverse(&f);
         let mut d = SVector::<f64, 13>::zeros();
         d.fixed_rows_mut::<3>(0).copy_from(&pos);
@@ -193,11 +226,12 @@ pub struct EulerSystem<'a, M: RoverModel, S: InputSchedule> {
 
 impl<M: RoverModel, S: InputSchedule> OdeSystem<12> for EulerSystem<'_, M, S> {
     fn rhs(&mut self, t: f64, y: &SVector<f64, 12>) -> SVector<f64, 12> {
-        let inp = self.inputs.at(t);
+        let mut slot = None;
+        let inp = inputs_at(self.inputs, t, &mut slot);
         let q: Vec6 = y.fixed_rows::<6>(0).into_owned();
         let u: Vec6 = y.fixed_rows::<6>(6).into_owned();
-        let cfg = self.solver.update(self.model, &inp);
-        let (f, qd) = self.model.forcing_and_kinematics_in(&q, &u, &inp, cfg);
+        let cfg = self.solver.update(self.model, inp);
+        let (f, qd) = self.model.forcing_and_kinematics_in(&q, &u, inp, cfg);
         let ud = self.solver.apply_inverse(&f);
         let mut d = SVector::<f64, 12>::zeros();
         d.fixed_rows_mut::<6>(0).copy_from(&qd);
@@ -256,5 +290,59 @@ mod tests {
         }
         let mut dy1 = sys.rhs(0.7, &y1);
         assert_eq!(sys.project(&mut y1, &mut dy1), Projected::Unchanged);
+    }
+
+    /// Inputs read in place (a fixed schedule) and inputs computed at each time (profiles)
+    /// give the same derivatives, in both state layouts.
+    #[test]
+    fn fixed_and_computed_inputs_agree() {
+        use super::{EulerSystem, InputSchedule, OdeSystem, QuaternionSystem};
+        use crate::model::{NPARAM, RoverModel};
+        use crate::rover::Rover;
+        use crate::scenario::profiles::{InputProfiles, Profile};
+        use nalgebra::SVector;
+        let rover = Rover::from_partial(&[None; NPARAM]);
+        let profiles = InputProfiles {
+            T2: Profile::Constant(10.0),
+            T5: Profile::Constant(4.0),
+            x_p: Profile::Constant(-0.03),
+            theta_C: Profile::Constant(1.3),
+            vF: [
+                Profile::Constant(0.2),
+                Profile::Constant(-0.1),
+                Profile::Constant(0.0),
+            ],
+            ..InputProfiles::default()
+        };
+        let values = profiles.constant().expect("all constant");
+        assert!(profiles.fixed().is_none() && values.fixed() == Some(&values));
+        let y13 = SVector::<f64, 13>::from_column_slice(&[
+            0.1, -0.2, 0.3, 0.6, 0.5, -0.4, 0.48, 0.4, 0.05, -0.03, 0.02, -0.04, 0.08,
+        ]);
+        let mut a = QuaternionSystem {
+            model: &rover,
+            inputs: &values,
+            solver: Default::default(),
+        };
+        let mut b = QuaternionSystem {
+            model: &rover,
+            inputs: &profiles,
+            solver: Default::default(),
+        };
+        assert_eq!(a.rhs(0.7, &y13), b.rhs(0.7, &y13));
+        let y12 = SVector::<f64, 12>::from_column_slice(&[
+            0.1, -0.2, 0.3, 0.2, -0.1, 0.4, 0.4, 0.05, -0.03, 0.02, -0.04, 0.08,
+        ]);
+        let mut a = EulerSystem {
+            model: &rover,
+            inputs: &values,
+            solver: Default::default(),
+        };
+        let mut b = EulerSystem {
+            model: &rover,
+            inputs: &profiles,
+            solver: Default::default(),
+        };
+        assert_eq!(a.rhs(0.7, &y12), b.rhs(0.7, &y12));
     }
 }

@@ -42,63 +42,15 @@ pub fn param_must_be_positive(name: &str) -> bool {
         || (name.len() == 2 && (name.starts_with('d') || name.starts_with('l')))
 }
 
-/// MODEL.md section 4 inputs at one instant; `vF`, `aF` are O-components.
-/// Same fields as `maarco_generated::maarco::Inputs`.
-#[allow(non_snake_case, missing_docs)]
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct InputValues {
-    pub T2: f64,
-    pub T5: f64,
-    pub B2: f64,
-    pub B5: f64,
-    pub x_p: f64,
-    pub x_p_d: f64,
-    pub x_p_dd: f64,
-    pub y_p: f64,
-    pub y_p_d: f64,
-    pub y_p_dd: f64,
-    pub theta_A: f64,
-    pub theta_A_d: f64,
-    pub theta_A_dd: f64,
-    pub theta_C: f64,
-    pub theta_C_d: f64,
-    pub theta_C_dd: f64,
-    pub vF: [f64; 3],
-    pub aF: [f64; 3],
-}
+/// MODEL.md section 4 inputs at one instant; `vF`, `aF` are O-components. The generated
+/// struct itself (its `Default`: all zero except the arm angles at pi/2), so the
+/// generated functions read it with no conversion.
+pub type InputValues = maarco_generated::maarco::Inputs;
 
-impl Default for InputValues {
-    /// All zero except the arm angles, which are pi/2 (drives out to the sides).
-    fn default() -> Self {
-        let h = std::f64::consts::FRAC_PI_2;
-        InputValues {
-            T2: 0.0,
-            T5: 0.0,
-            B2: 0.0,
-            B5: 0.0,
-            x_p: 0.0,
-            x_p_d: 0.0,
-            x_p_dd: 0.0,
-            y_p: 0.0,
-            y_p_d: 0.0,
-            y_p_dd: 0.0,
-            theta_A: h,
-            theta_A_d: 0.0,
-            theta_A_dd: 0.0,
-            theta_C: h,
-            theta_C_d: 0.0,
-            theta_C_dd: 0.0,
-            vF: [0.0; 3],
-            aF: [0.0; 3],
-        }
-    }
-}
-
-impl InputValues {
-    /// The inputs the mass matrix depends on; the factorization is reused while these are unchanged.
-    pub fn mass_key(&self) -> [f64; 4] {
-        [self.theta_A, self.theta_C, self.x_p, self.y_p]
-    }
+/// The inputs the mass matrix depends on; the factorization is reused while these are
+/// unchanged.
+pub fn mass_key(inputs: &InputValues) -> [f64; 4] {
+    [inputs.theta_A, inputs.theta_C, inputs.x_p, inputs.y_p]
 }
 
 /// A rover model `M(inputs, p) u' = f(attitude, u, inputs, p)`, `q' = W(q) u`.
@@ -118,10 +70,10 @@ pub trait RoverModel: Sized + Sync {
     /// Forcing with the attitude given as R\[C\]O (`{v}_R = C {v}_O`).
     fn forcing_at_attitude(&self, c: &Mat3, u: &Vec6, inputs: &InputValues) -> Vec6;
     /// What the model computes once per configuration, i.e. per value of
-    /// [`InputValues::mass_key`]: at least `M`, and whatever of `f` depends on
+    /// [`mass_key`]: at least `M`, and whatever of `f` depends on
     /// nothing else.
     type Configuration;
-    /// The configuration of `inputs` (only the [`InputValues::mass_key`] inputs matter).
+    /// The configuration of `inputs` (only the [`mass_key`] inputs matter).
     fn configure(&self, inputs: &InputValues) -> Self::Configuration;
     /// Rebuild `c` as the configuration of `inputs` in place (a configuration can be large).
     fn reconfigure(&self, inputs: &InputValues, c: &mut Self::Configuration) {

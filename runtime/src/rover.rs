@@ -30,30 +30,6 @@ impl Rover {
     }
 }
 
-/// Runtime inputs to the generated struct (same fields).
-pub fn to_generated(i: &InputValues) -> g::Inputs {
-    g::Inputs {
-        T2: i.T2,
-        T5: i.T5,
-        B2: i.B2,
-        B5: i.B5,
-        x_p: i.x_p,
-        x_p_d: i.x_p_d,
-        x_p_dd: i.x_p_dd,
-        y_p: i.y_p,
-        y_p_d: i.y_p_d,
-        y_p_dd: i.y_p_dd,
-        theta_A: i.theta_A,
-        theta_A_d: i.theta_A_d,
-        theta_A_dd: i.theta_A_dd,
-        theta_C: i.theta_C,
-        theta_C_d: i.theta_C_d,
-        theta_C_dd: i.theta_C_dd,
-        vF: i.vF,
-        aF: i.aF,
-    }
-}
-
 /// An attitude matrix as the generated functions take it (rows).
 fn rows(c: &Mat3) -> [[f64; 3]; 3] {
     std::array::from_fn(|i| std::array::from_fn(|j| c[(i, j)]))
@@ -85,7 +61,7 @@ impl RoverModel for Rover {
 
     fn mass_matrix(&self, inputs: &InputValues) -> Mat6 {
         // q is unused by MAARCO's M (docs/generated-api.md).
-        let m = g::mass_matrix_with(&[0.0; 6], &to_generated(inputs), &self.coefficients);
+        let m = g::mass_matrix_with(&[0.0; 6], inputs, &self.coefficients);
         Mat6::from_fn(|i, j| m[i][j])
     }
 
@@ -93,11 +69,11 @@ impl RoverModel for Rover {
     type Configuration = g::Configuration;
 
     fn configure(&self, inputs: &InputValues) -> g::Configuration {
-        g::Configuration::new(&to_generated(inputs), &self.coefficients)
+        g::Configuration::new(inputs, &self.coefficients)
     }
 
     fn reconfigure(&self, inputs: &InputValues, c: &mut g::Configuration) {
-        c.update(&to_generated(inputs), &self.coefficients);
+        c.update(inputs, &self.coefficients);
     }
 
     fn configured_mass_matrix(&self, c: &g::Configuration) -> [[f64; 6]; 6] {
@@ -112,17 +88,12 @@ impl RoverModel for Rover {
         cfg: &g::Configuration,
     ) -> Vec6 {
         let u: [f64; 6] = (*u).into();
-        Vec6::from(g::forcing_at_attitude_in(
-            &rows(c),
-            &u,
-            &to_generated(inputs),
-            cfg,
-        ))
+        Vec6::from(g::forcing_at_attitude_in(&rows(c), &u, inputs, cfg))
     }
 
     fn forcing_in(&self, q: &Vec6, u: &Vec6, inputs: &InputValues, cfg: &g::Configuration) -> Vec6 {
         let (q, u): ([f64; 6], [f64; 6]) = ((*q).into(), (*u).into());
-        Vec6::from(g::forcing_in(&q, &u, &to_generated(inputs), cfg))
+        Vec6::from(g::forcing_in(&q, &u, inputs, cfg))
     }
 
     fn forcing_and_kinematics_in(
@@ -133,7 +104,7 @@ impl RoverModel for Rover {
         cfg: &g::Configuration,
     ) -> (Vec6, Vec6) {
         let (q, u): ([f64; 6], [f64; 6]) = ((*q).into(), (*u).into());
-        let (f, qd) = g::forcing_and_kinematics_in(&q, &u, &to_generated(inputs), cfg);
+        let (f, qd) = g::forcing_and_kinematics_in(&q, &u, inputs, cfg);
         (Vec6::from(f), Vec6::from(qd))
     }
 
@@ -142,19 +113,14 @@ impl RoverModel for Rover {
         Vec6::from(g::forcing_at_attitude_with(
             &rows(c),
             &u,
-            &to_generated(inputs),
+            inputs,
             &self.coefficients,
         ))
     }
 
     fn forcing(&self, q: &Vec6, u: &Vec6, inputs: &InputValues) -> Vec6 {
         let (q, u): ([f64; 6], [f64; 6]) = ((*q).into(), (*u).into());
-        Vec6::from(g::forcing_with(
-            &q,
-            &u,
-            &to_generated(inputs),
-            &self.coefficients,
-        ))
+        Vec6::from(g::forcing_with(&q, &u, inputs, &self.coefficients))
     }
 
     fn kinematics(&self, q: &Vec6, u: &Vec6) -> Vec6 {
@@ -169,7 +135,7 @@ mod tests {
     use crate::attitude::AttitudeMode;
     use crate::attitude::euler::{dcm_from_euler, kinematics};
     use crate::integrator::Options;
-    use crate::model::PARAM_NAMES;
+    use crate::model::{PARAM_NAMES, mass_key};
     use crate::paper::paper_cases;
     use crate::sim::simulate;
 
@@ -186,7 +152,6 @@ mod tests {
     fn defaults_and_conventions_agree() {
         let r = Rover::from_partial(&[None; NPARAM]);
         assert_eq!(r.params, g::Params::default());
-        assert_eq!(to_generated(&InputValues::default()), g::Inputs::default());
         let q = Vec6::new(0.1, -0.2, 0.3, 0.4, -0.5, 0.6);
         let u = Vec6::new(0.3, -0.1, 0.2, 0.05, -0.07, 0.11);
         let c = g::attitude(&q.into());
@@ -267,9 +232,8 @@ mod tests {
             },
         ];
         for m in moved {
-            let key_moved = m.mass_key() != base.mass_key();
-            let cfg_moved = g::Configuration::key(&to_generated(&m))
-                != g::Configuration::key(&to_generated(&base));
+            let key_moved = mass_key(&m) != mass_key(&base);
+            let cfg_moved = g::Configuration::key(&m) != g::Configuration::key(&base);
             assert_eq!(key_moved, cfg_moved, "{m:?}");
         }
     }

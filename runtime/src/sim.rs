@@ -5,7 +5,7 @@ use crate::attitude::euler::{dcm_from_euler, euler_from_dcm};
 use crate::attitude::{AttitudeMode, quaternion};
 use crate::dynamics::{EulerSystem, InputSchedule, MassSolver, QuaternionSystem, kinetic_energy};
 use crate::integrator::{self, IntegrationError, Options, Stats};
-use crate::model::{InputValues, RoverModel, Vec6};
+use crate::model::{InputValues, Mat6, RoverModel, Vec6, mass_key};
 use nalgebra::SVector;
 use std::fmt;
 
@@ -113,6 +113,19 @@ pub fn simulate<M: RoverModel, S: InputSchedule>(
     cfg: &SimConfig,
     progress: &mut dyn FnMut(f64),
 ) -> SimOutcome {
+    // Constant inputs (all six paper cases): read once instead of at every evaluation.
+    match inputs.constant() {
+        Some(values) => run(model, &values, cfg, progress),
+        None => run(model, inputs, cfg, progress),
+    }
+}
+
+fn run<M: RoverModel, S: InputSchedule>(
+    model: &M,
+    inputs: &S,
+    cfg: &SimConfig,
+    progress: &mut dyn FnMut(f64),
+) -> SimOutcome {
     let times = output_times(cfg.duration, cfg.output_interval);
     let mut bps: Vec<f64> = inputs.breakpoints(0.0, cfg.duration);
     bps.retain(|&b| b > 0.0 && b < cfg.duration);
@@ -123,7 +136,8 @@ pub fn simulate<M: RoverModel, S: InputSchedule>(
     let mut samples = Vec::with_capacity(times.len());
     let mut stats = Stats::default();
     let mut solver = MassSolver::default();
-    let mut mass = MassSolver::default(); // separate cache for output-time energies
+    // M for the output-time energies, kept while its configuration inputs are unchanged.
+    let mut mass: Option<([u64; 4], Mat6)> = None;
     let mut prev_euler = [cfg.q0[3], cfg.q0[4], cfg.q0[5]];
     let c0 = dcm_from_euler(cfg.q0[3], cfg.q0[4], cfg.q0[5]);
     let mut prev_quat = quaternion::from_dcm(&c0);
@@ -151,8 +165,12 @@ pub fn simulate<M: RoverModel, S: InputSchedule>(
             prev_euler = e;
             prev_quat = qt;
             let inp = inputs.at(t);
-            let uv = Vec6::from(u);
-            let ke = kinetic_energy(&mass.mass_matrix(model, &inp), &uv);
+            let key = mass_key(&inp).map(f64::to_bits);
+            let m = match &mass {
+                Some((k, m)) if *k == key => m,
+                _ => &mass.insert((key, model.mass_matrix(&inp))).1,
+            };
+            let ke = kinetic_energy(m, &Vec6::from(u));
             samples.push(Sample {
                 t,
                 q: [pos[0], pos[1], pos[2], e[0], e[1], e[2]],

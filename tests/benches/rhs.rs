@@ -10,7 +10,7 @@ use maarco_runtime::attitude::{euler::dcm_from_euler, quaternion};
 use maarco_runtime::dynamics::{EulerSystem, MassSolver, QuaternionSystem};
 use maarco_runtime::integrator::OdeSystem;
 use maarco_runtime::model::{InputValues, NPARAM, RoverModel};
-use maarco_runtime::rover::{Rover, to_generated};
+use maarco_runtime::rover::Rover;
 use maarco_tests::linalg::{rel_err, solve_spd};
 use maarco_tests::reference::{self, RefInputs, RefParams};
 use nalgebra::SVector;
@@ -122,7 +122,7 @@ fn bench(c: &mut Criterion) {
     let rover = Rover::from_partial(&[None; NPARAM]);
     let p = rover.params;
     let inp = inputs();
-    let gi = to_generated(&inp);
+    let gi = inp; // the runtime's inputs are the generated struct
     let rp = RefParams::default();
     let ri = ref_inputs(&inp);
     check_same_equations(&rover, &inp, &rp);

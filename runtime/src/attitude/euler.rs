@@ -44,6 +44,14 @@ pub fn kinematics(q: &Vec6, u: &Vec6) -> Vec6 {
 
 /// Wrap an angle difference into `(-pi, pi]`.
 pub fn wrap_pi(a: f64) -> f64 {
+    // The common cases (consecutive samples, the other Euler triple): no (software) fmod.
+    if -PI < a && a <= PI {
+        return a;
+    }
+    let r = if a > 0.0 { a - TAU } else { a + TAU };
+    if -PI < r && r <= PI {
+        return r;
+    }
     let r = (a + PI).rem_euclid(TAU) - PI;
     if r == -PI { PI } else { r }
 }
@@ -65,7 +73,8 @@ fn unwrap_to(a: f64, prev: f64) -> f64 {
 /// plot is continuous and the nose can swing past vertical without angle jumps.
 pub fn euler_from_dcm(c: &Mat3, prev: Option<[f64; 3]>) -> [f64; 3] {
     // C row 0 = [cth cps, cth sps, -sth]; C[1][2] = sph cth; C[2][2] = cph cth.
-    let cth = c[(0, 0)].hypot(c[(0, 1)]);
+    // Entries of a rotation are at most 1 in size: no overflow, so no need for `hypot`.
+    let cth = (c[(0, 0)] * c[(0, 0)] + c[(0, 1)] * c[(0, 1)]).sqrt();
     let theta = (-c[(0, 2)]).atan2(cth);
     let (phi, psi) = if cth > LOCK {
         (c[(1, 2)].atan2(c[(2, 2)]), c[(0, 1)].atan2(c[(0, 0)]))
@@ -120,6 +129,21 @@ mod tests {
                 "{e:?}"
             );
         }
+    }
+
+    #[test]
+    fn wrap_pi_is_the_remainder_in_the_half_open_range() {
+        // Every branch: inside, one turn out either way, many turns out, the edges.
+        for k in -2000..=2000 {
+            let a = k as f64 * 0.0137 * PI;
+            let r = wrap_pi(a);
+            assert!(-PI < r && r <= PI, "{a} -> {r}");
+            let turns = (a - r) / TAU;
+            assert!((turns - turns.round()).abs() < 1e-9, "{a} -> {r}");
+        }
+        assert_eq!(wrap_pi(PI), PI);
+        assert_eq!(wrap_pi(-PI), PI);
+        assert_eq!(wrap_pi(1e-300), 1e-300);
     }
 
     #[test]

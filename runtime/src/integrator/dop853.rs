@@ -215,34 +215,23 @@ const EXPO1: f64 = 1.0 / 8.0 - BETA * 0.2;
 /// After this many consecutive non-finite trial steps (each shrinking h tenfold) give up.
 const MAX_NONFINITE_RETRIES: usize = 12;
 
-/// `y + h * sum(a_j k_j)`, component by component in the order of Hairer's code.
+/// `y + h * sum(a_j k_j)`, with the sum in the order of Hairer's code.
 #[inline(always)]
 fn stage<const N: usize, const M: usize>(
     y: &SVector<f64, N>,
     h: f64,
     terms: [(f64, &SVector<f64, N>); M],
 ) -> SVector<f64, N> {
-    let mut out = *y;
-    for i in 0..N {
-        let mut s = 0.0;
-        for (a, k) in &terms {
-            s += a * k[i];
-        }
-        out[i] += h * s;
-    }
-    out
+    y + comb(terms) * h
 }
 
-/// `sum(a_j k_j)`.
+/// `sum(a_j k_j)` in the order of the terms, over whole vectors (the same per-component
+/// sums as a loop over components, but SIMD-friendly).
 #[inline(always)]
 fn comb<const N: usize, const M: usize>(terms: [(f64, &SVector<f64, N>); M]) -> SVector<f64, N> {
-    let mut out = SVector::<f64, N>::zeros();
-    for i in 0..N {
-        let mut s = 0.0;
-        for (a, k) in &terms {
-            s += a * k[i];
-        }
-        out[i] = s;
+    let mut out = terms[0].1 * terms[0].0;
+    for (a, k) in &terms[1..] {
+        out += *k * *a;
     }
     out
 }
@@ -422,21 +411,24 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
         let y1 = y + bk * h;
 
         // Error estimate: 5th- and 3rd-order differences in Hairer's norm, combined.
+        // Whole-vector differences (SIMD-friendly), then the sums in component order.
+        let e3 = bk - k1 * BHH1 - k9 * BHH2 - k12 * BHH3;
+        let e5 = comb([
+            (ER1, &k1),
+            (ER6, &k6),
+            (ER7, &k7),
+            (ER8, &k8),
+            (ER9, &k9),
+            (ER10, &k10),
+            (ER11, &k11),
+            (ER12, &k12),
+        ]);
         let mut err5 = 0.0;
         let mut err3 = 0.0;
         for i in 0..N {
             let sk = opts.atol + opts.rtol * y[i].abs().max(y1[i].abs());
-            let e3 = bk[i] - BHH1 * k1[i] - BHH2 * k9[i] - BHH3 * k12[i];
-            let e5 = ER1 * k1[i]
-                + ER6 * k6[i]
-                + ER7 * k7[i]
-                + ER8 * k8[i]
-                + ER9 * k9[i]
-                + ER10 * k10[i]
-                + ER11 * k11[i]
-                + ER12 * k12[i];
-            err3 += (e3 / sk).powi(2);
-            err5 += (e5 / sk).powi(2);
+            err3 += (e3[i] / sk).powi(2);
+            err5 += (e5[i] / sk).powi(2);
         }
         let mut deno = err5 + 0.01 * err3;
         if deno <= 0.0 {
@@ -536,7 +528,9 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
 
         if let Some(k13) = fsal {
             // Accepted.
-            let fac = (fac11 / facold.powf(BETA) / SAFE).clamp(1.0 / FAC2, 1.0 / FAC1);
+            // x^0 = 1 exactly: skip the call while BETA is 0 (Hairer's DOP853 default).
+            let lund = if BETA == 0.0 { 1.0 } else { facold.powf(BETA) };
+            let fac = (fac11 / lund / SAFE).clamp(1.0 / FAC2, 1.0 / FAC1);
             let mut h_new = h / fac;
             facold = err.max(1e-4);
             stats.accepted += 1;
@@ -549,16 +543,14 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
                 let ks = [
                     &k1, &k6, &k7, &k8, &k9, &k10, &k11, &k12, &k13, &k14, &k15, &k16,
                 ];
+                // Stage by stage over whole vectors (the same sums in the same order as a
+                // dot product per component, but across components: SIMD-friendly).
                 let poly = |d: [f64; 12]| {
-                    let mut r = SVector::<f64, N>::zeros();
-                    for i in 0..N {
-                        let mut s = 0.0;
-                        for (dj, k) in d.iter().zip(ks) {
-                            s += dj * k[i];
-                        }
-                        r[i] = h * s;
+                    let mut r = ks[0] * d[0];
+                    for (dj, k) in d.iter().zip(ks).skip(1) {
+                        r += k * *dj;
                     }
-                    r
+                    r * h
                 };
                 let r4 = poly([
                     D41, D46, D47, D48, D49, D410, D411, D412, D413, D414, D415, D416,

@@ -191,6 +191,12 @@ impl InputSchedule for InputProfiles {
         }
     }
 
+    fn constant(&self) -> Option<InputValues> {
+        self.all()
+            .all(|p| matches!(p, Profile::Constant(_)))
+            .then(|| self.at(0.0))
+    }
+
     fn breakpoints(&self, t0: f64, t1: f64) -> Vec<f64> {
         let mut b: Vec<f64> = self
             .all()
@@ -263,5 +269,27 @@ mod tests {
         assert_eq!(ip.breakpoints(0.0, 10.0), vec![2.0, 5.0]);
         assert_eq!(ip.at(6.0).T5, 5.0);
         assert_eq!(ip.at(6.0).theta_A, FRAC_PI_2);
+        // Not constant: a simulation must evaluate it at every time.
+        assert_eq!(ip.constant(), None);
+    }
+
+    #[test]
+    fn all_constant_profiles_are_one_constant_value() {
+        let ip = InputProfiles {
+            T2: Profile::Constant(10.0),
+            y_p: Profile::Constant(0.0762),
+            ..InputProfiles::default()
+        };
+        assert_eq!(ip.constant(), Some(ip.at(3.7)));
+        assert_eq!(ip.constant().unwrap().T2, 10.0);
+        // A sine (even one that is smooth) makes it time-varying.
+        let mut s = ip.clone();
+        s.aF[2] = Profile::Sine {
+            amplitude: 0.1,
+            frequency: 1.0,
+            phase: 0.0,
+            offset: 0.0,
+        };
+        assert_eq!(s.constant(), None);
     }
 }
