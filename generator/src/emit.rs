@@ -71,23 +71,11 @@ fn lhs(s: &Slot) -> Result<Ident, EmitError> {
 
 /// The statements of a compiled body, binding its base symbols first.
 pub fn body(c: &Compiled, src: &Sources) -> Result<(TokenStream, OpCount), EmitError> {
-    body_with(c, src, &[])
-}
-
-/// The statements of a compiled chunk; `bound` symbols are locals already.
-pub fn body_with(
-    c: &Compiled,
-    src: &Sources,
-    bound: &[String],
-) -> Result<(TokenStream, OpCount), EmitError> {
     let mut stmts = TokenStream::new();
     let mut n = OpCount::default();
     let mut trig_done: Vec<String> = Vec::new();
     for p in &c.params {
         let n_ = name_of(*p);
-        if bound.contains(&n_) {
-            continue;
-        }
         let id = ident(&n_);
         if let Some((angle, _)) = src.trig.get(&n_) {
             if trig_done.contains(angle) {

@@ -3,14 +3,12 @@
 //! with an attitude frame) and `kinematics`.
 
 use crate::configuration::{Configuration, configuration};
-use crate::emit::{
-    EmitError, HEADER, Sources, body, body_with, format_file, formula, lit, numeric, outputs,
-};
+use crate::emit::{EmitError, HEADER, Sources, body, format_file, formula, lit, numeric, outputs};
 use crate::expr::name_of;
 use crate::hoist::{Hoisted, hoist};
 use crate::kane::Equations;
 use crate::model::Model;
-use crate::optimize::{OpCount, Settings, compile, compile_aliased, compile_staged};
+use crate::optimize::{OpCount, Settings, compile, compile_aliased};
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
 use std::collections::HashMap;
@@ -115,117 +113,82 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
      -> Result<Body, EmitError> {
         let t = Instant::now();
         let err = |e: crate::optimize::OptimizeError| EmitError(format!("{name}: {}", e.0));
-        if !settings.staged {
-            let initial = format!("{}", name.chars().next().unwrap_or('k'));
-            if let (true, Some((cfg, hm))) = (split, config) {
-                // Per call <- per configuration <- per parameter set.
-                let is_config = |x: Symbol| is_param(x) || cfg.symbols.contains(&x);
-                let h1 = hoist(&eq.names, outs, &is_config, &format!("c_{initial}_"));
-                let cdefs: Vec<Atom> = h1.coefficients.iter().map(|(_, d)| d.clone()).collect();
-                let h2 = hoist(&eq.names, &cdefs, &is_param, &format!("k_{initial}_"));
-                let kdefs: Vec<Atom> = h2.coefficients.iter().map(|(_, d)| d.clone()).collect();
-                let call = compile_aliased(&h1.aliases, &h1.outputs, settings).map_err(err)?;
-                let conf = compile_aliased(&h2.aliases, &h2.outputs, settings).map_err(err)?;
-                let coeff =
-                    compile_aliased(&h2.coefficient_aliases, &kdefs, settings).map_err(err)?;
-                // M (as hoisted for `mass_matrix_with`) joins the configuration part; a
-                // name both use keeps one of its two (equal) rewritten definitions, and
-                // the names stay in creation order.
-                let mut joint_aliases = hm.aliases.clone();
-                for a in &h2.aliases {
-                    if !joint_aliases.iter().any(|(s, _)| *s == a.0) {
-                        joint_aliases.push(a.clone());
-                    }
+        let initial = format!("{}", name.chars().next().unwrap_or('k'));
+        if let (true, Some((cfg, hm))) = (split, config) {
+            // Per call <- per configuration <- per parameter set.
+            let is_config = |x: Symbol| is_param(x) || cfg.symbols.contains(&x);
+            let h1 = hoist(&eq.names, outs, &is_config, &format!("c_{initial}_"));
+            let cdefs: Vec<Atom> = h1.coefficients.iter().map(|(_, d)| d.clone()).collect();
+            let h2 = hoist(&eq.names, &cdefs, &is_param, &format!("k_{initial}_"));
+            let kdefs: Vec<Atom> = h2.coefficients.iter().map(|(_, d)| d.clone()).collect();
+            let call = compile_aliased(&h1.aliases, &h1.outputs, settings).map_err(err)?;
+            let conf = compile_aliased(&h2.aliases, &h2.outputs, settings).map_err(err)?;
+            let coeff = compile_aliased(&h2.coefficient_aliases, &kdefs, settings).map_err(err)?;
+            // M (as hoisted for `mass_matrix_with`) joins the configuration part; a
+            // name both use keeps one of its two (equal) rewritten definitions, and
+            // the names stay in creation order.
+            let mut joint_aliases = hm.aliases.clone();
+            for a in &h2.aliases {
+                if !joint_aliases.iter().any(|(s, _)| *s == a.0) {
+                    joint_aliases.push(a.clone());
                 }
-                let position: HashMap<Symbol, usize> = eq
-                    .names
-                    .list
-                    .iter()
-                    .enumerate()
-                    .map(|(i, q)| (q.sym, i))
-                    .collect();
-                joint_aliases.sort_by_key(|(s, _)| position[s]);
-                let joint_outs: Vec<Atom> = hm.outputs.iter().chain(&h2.outputs).cloned().collect();
-                let joint = compile_aliased(&joint_aliases, &joint_outs, settings).map_err(err)?;
-                optimize_time += t.elapsed();
-                let mut joint_src = slots(&hm.coefficients, "km");
-                joint_src.map.extend(slots(&h2.coefficients, "kf").map);
-                let (jstmts, jn) = body(&joint, &joint_src)?;
-                let jouts = outputs(joint_outs.len());
-                ops.push(("configuration".to_string(), jn));
-                let (stmts, n) = body(&call, &slots(&h1.coefficients, "c"))?;
-                let (fstmts, fnn) = body(&conf, &slots(&h2.coefficients, "k"))?;
-                let (cstmts, cn) = body(&coeff, &src)?;
-                let fouts = outputs(cdefs.len());
-                let couts = outputs(kdefs.len());
-                ops.push((name.to_string(), n));
-                ops.push((format!("{name} configuration"), fnn));
-                ops.push((format!("{name} coefficients"), cn));
-                return Ok(Body {
-                    call: stmts,
-                    coefficients: Some((quote!(#cstmts [#(#couts),*]), kdefs.len())),
-                    configuration: Some((quote!(#fstmts [#(#fouts),*]), cdefs.len())),
-                    joint: Some((quote!(#jstmts [#(#jouts),*]), joint_outs.len())),
-                    hoisted: None,
-                });
             }
-            if split {
-                // Hoist the parameter-only work into a coefficient function.
-                let h = hoist(&eq.names, outs, &is_param, &format!("k_{initial}_"));
-                let fast = compile_aliased(&h.aliases, &h.outputs, settings).map_err(err)?;
-                let defs: Vec<Atom> = h.coefficients.iter().map(|(_, d)| d.clone()).collect();
-                let coeff =
-                    compile_aliased(&h.coefficient_aliases, &defs, settings).map_err(err)?;
-                optimize_time += t.elapsed();
-                let (stmts, n) = body(&fast, &slots(&h.coefficients, "k"))?;
-                let (cstmts, cn) = body(&coeff, &src)?;
-                let couts = outputs(defs.len());
-                ops.push((name.to_string(), n));
-                ops.push((format!("{name} coefficients"), cn));
-                return Ok(Body {
-                    call: stmts,
-                    coefficients: Some((quote!(#cstmts [#(#couts),*]), defs.len())),
-                    configuration: None,
-                    joint: None,
-                    hoisted: Some(h),
-                });
-            }
-            let c = compile(&eq.names, outs, settings).map_err(err)?;
+            let position: HashMap<Symbol, usize> = eq
+                .names
+                .list
+                .iter()
+                .enumerate()
+                .map(|(i, q)| (q.sym, i))
+                .collect();
+            joint_aliases.sort_by_key(|(s, _)| position[s]);
+            let joint_outs: Vec<Atom> = hm.outputs.iter().chain(&h2.outputs).cloned().collect();
+            let joint = compile_aliased(&joint_aliases, &joint_outs, settings).map_err(err)?;
             optimize_time += t.elapsed();
-            let (stmts, n) = body(&c, &src)?;
+            let mut joint_src = slots(&hm.coefficients, "km");
+            joint_src.map.extend(slots(&h2.coefficients, "kf").map);
+            let (jstmts, jn) = body(&joint, &joint_src)?;
+            let jouts = outputs(joint_outs.len());
+            ops.push(("configuration".to_string(), jn));
+            let (stmts, n) = body(&call, &slots(&h1.coefficients, "c"))?;
+            let (fstmts, fnn) = body(&conf, &slots(&h2.coefficients, "k"))?;
+            let (cstmts, cn) = body(&coeff, &src)?;
+            let fouts = outputs(cdefs.len());
+            let couts = outputs(kdefs.len());
             ops.push((name.to_string(), n));
+            ops.push((format!("{name} configuration"), fnn));
+            ops.push((format!("{name} coefficients"), cn));
             return Ok(Body {
                 call: stmts,
-                coefficients: None,
-                configuration: None,
-                joint: None,
+                coefficients: Some((quote!(#cstmts [#(#couts),*]), kdefs.len())),
+                configuration: Some((quote!(#fstmts [#(#fouts),*]), cdefs.len())),
+                joint: Some((quote!(#jstmts [#(#jouts),*]), joint_outs.len())),
                 hoisted: None,
             });
         }
-        let chunks = compile_staged(&eq.names, outs, settings).map_err(err)?;
-        optimize_time += t.elapsed();
-        let mut stmts = TokenStream::new();
-        let mut total = OpCount::default();
-        let mut bound: Vec<String> = Vec::new();
-        for ch in &chunks {
-            let (s, n) = body_with(&ch.compiled, &src, &bound)?;
-            stmts.extend(s);
-            total = total.plus(&n);
-            // Base symbols are bound once, by the first chunk that reads them.
-            for p in &ch.compiled.params {
-                let pn = name_of(*p);
-                if !bound.contains(&pn) {
-                    bound.push(pn);
-                }
-            }
-            for (k, b) in ch.binds.iter().enumerate() {
-                let id = ident(&name_of(*b));
-                let o = ident(&format!("o{k}"));
-                stmts.extend(quote!(let #id = #o;));
-                bound.push(name_of(*b));
-            }
+        if split {
+            // Hoist the parameter-only work into a coefficient function.
+            let h = hoist(&eq.names, outs, &is_param, &format!("k_{initial}_"));
+            let fast = compile_aliased(&h.aliases, &h.outputs, settings).map_err(err)?;
+            let defs: Vec<Atom> = h.coefficients.iter().map(|(_, d)| d.clone()).collect();
+            let coeff = compile_aliased(&h.coefficient_aliases, &defs, settings).map_err(err)?;
+            optimize_time += t.elapsed();
+            let (stmts, n) = body(&fast, &slots(&h.coefficients, "k"))?;
+            let (cstmts, cn) = body(&coeff, &src)?;
+            let couts = outputs(defs.len());
+            ops.push((name.to_string(), n));
+            ops.push((format!("{name} coefficients"), cn));
+            return Ok(Body {
+                call: stmts,
+                coefficients: Some((quote!(#cstmts [#(#couts),*]), defs.len())),
+                configuration: None,
+                joint: None,
+                hoisted: Some(h),
+            });
         }
-        ops.push((name.to_string(), total));
+        let c = compile(&eq.names, outs, settings).map_err(err)?;
+        optimize_time += t.elapsed();
+        let (stmts, n) = body(&c, &src)?;
+        ops.push((name.to_string(), n));
         Ok(Body {
             call: stmts,
             coefficients: None,
@@ -263,7 +226,6 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
     }
     let config = configuration(model, eq, &upper, &is_param);
     let m = compile_body("mass_matrix", &upper, true, None)?;
-    // The configuration level needs M's hoist (absent in the experimental staged mode).
     let config = config.zip(m.hoisted);
     let m_body = m.call;
     let (m_coeff_fn, m_n) = coeff_fn("mass_coefficients", &m.coefficients);
@@ -437,7 +399,7 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
             quote!(forcing_k(#first, u, inputs, &forcing_coefficients(p))),
         ),
     };
-    // What was generated, not what could have been (staged mode has no configuration).
+    // What was generated, not what could have been.
     let has_cfg = f.configuration.is_some();
     let forcing_fns = if let Some(att) = &eq.attitude {
         let entries: Vec<Atom> = att.dcm.iter().flatten().cloned().collect();

@@ -78,9 +78,6 @@ pub struct Settings {
     pub horner_iterations: usize,
     /// Common-pair elimination iterations (`None`: Symbolica's default).
     pub cpe_iterations: Option<usize>,
-    /// One evaluator per stage (level of the name graph) instead of one per
-    /// function with the names as aliases.
-    pub staged: bool,
 }
 
 impl Default for Settings {
@@ -88,7 +85,6 @@ impl Default for Settings {
         Settings {
             horner_iterations: 10,
             cpe_iterations: None,
-            staged: false,
         }
     }
 }
@@ -156,57 +152,4 @@ pub fn compile_aliased(
         constants: ex.constants,
         outputs: ex.output_count,
     })
-}
-
-/// One chunk of a staged function: the names it binds (empty for the final
-/// chunk, whose outputs are the function's) and its instructions.
-pub struct Chunk {
-    /// Names bound to the chunk's outputs, in output order.
-    pub binds: Vec<Symbol>,
-    /// The compiled chunk.
-    pub compiled: Compiled,
-}
-
-/// Compile `outputs` stage by stage: one evaluator per level of the name graph
-/// (a name's level is one more than its deepest dependency), each reading the
-/// base symbols and the names of earlier levels. This keeps the structure of
-/// Kane's method in the emitted code instead of letting the optimizer see one
-/// flat tree.
-pub fn compile_staged(
-    names: &Names,
-    outputs: &[Atom],
-    settings: Settings,
-) -> Result<Vec<Chunk>, OptimizeError> {
-    let closure = names.closure(outputs);
-    let mut level: std::collections::HashMap<Symbol, usize> = std::collections::HashMap::new();
-    for &i in &closure {
-        let q = &names.list[i];
-        let l = symbols_of(&q.def)
-            .iter()
-            .filter_map(|s| level.get(s))
-            .max()
-            .map_or(1, |m| m + 1);
-        level.insert(q.sym, l);
-    }
-    let max = level.values().copied().max().unwrap_or(0);
-    let mut chunks = Vec::new();
-    for l in 1..=max {
-        let binds: Vec<Symbol> = closure
-            .iter()
-            .map(|&i| names.list[i].sym)
-            .filter(|s| level[s] == l)
-            .collect();
-        let defs: Vec<Atom> = binds
-            .iter()
-            .map(|s| names.get(*s).expect("name").def.clone())
-            .collect();
-        let compiled = compile_aliased(&[], &defs, settings)?;
-        chunks.push(Chunk { binds, compiled });
-    }
-    let compiled = compile_aliased(&[], outputs, settings)?;
-    chunks.push(Chunk {
-        binds: Vec::new(),
-        compiled,
-    });
-    Ok(chunks)
 }

@@ -102,7 +102,7 @@ fn main() -> ExitCode {
 }
 
 /// Optimizer settings, overridable for experiments (`MAARCO_HORNER`,
-/// `MAARCO_CPE`, `MAARCO_STAGED=1`); the checked-in files use the defaults.
+/// `MAARCO_CPE`); the checked-in files use the defaults.
 fn settings_from_env() -> Settings {
     let mut s = Settings::default();
     if let Some(h) = std::env::var("MAARCO_HORNER")
@@ -116,9 +116,6 @@ fn settings_from_env() -> Settings {
         .and_then(|v| v.parse().ok())
     {
         s.cpe_iterations = Some(c);
-    }
-    if let Ok(v) = std::env::var("MAARCO_STAGED") {
-        s.staged = v == "1";
     }
     s
 }
