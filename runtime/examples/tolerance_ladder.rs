@@ -8,16 +8,21 @@
 //! at the reference tolerances is from it (`reference_check`), so the reference's own error
 //! can be judged. `--h-max S` bounds the step of the ladder runs (not of the reference;
 //! default: no bound). With `--steps CASE` it prints that case's accepted step sizes over
-//! time (with `--method`) instead.
+//! time (with `--method`) instead. With `--perturbed RTOL/ATOL ...` it checks the given
+//! tolerances on the six cases and five nearby variants of each (thrusts, ballast, slide
+//! positions and a weak current moved a little, which breaks the cases' symmetries):
+//! a setting that is accurate only on the exact paper cases shows it there.
 //!
 //! Run: `cargo run --release -p maarco-runtime --example tolerance_ladder --
-//! [--method dopri5|dop853] [--reference dopri5|dop853] [--h-max S] [--steps yaw_thrust]`
+//! [--method dopri5|dop853] [--reference dopri5|dop853] [--h-max S] [--steps yaw_thrust]
+//! [--perturbed 3e-9/3e-12 1e-9/3e-10]`
 
 use maarco_runtime::integrator::{Method, Options};
 use maarco_runtime::model::RoverModel;
 use maarco_runtime::paper::paper_cases;
 use maarco_runtime::rover::Rover;
 use maarco_runtime::scenario::Scenario;
+use maarco_runtime::scenario::profiles::Profile;
 use maarco_runtime::sim::{Sample, SimOutcome, simulate};
 
 /// The reference tolerances.
@@ -78,6 +83,81 @@ fn max_pos_diff(a: &[Sample], b: &[Sample]) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// The paper case `s` moved a little: thrusts and ballast scaled by `1 + d`, `1 - d`,
+/// `1 + d / 2`, slide positions shifted by `dx`, `-dx`, a current `(vf, -vf / 2, 0)`.
+fn perturbed(s: &Scenario, (d, dx, vf): (f64, f64, f64)) -> Scenario {
+    let mut s = s.clone();
+    let nudge = |p: &mut Profile, scale: f64, add: f64| {
+        if let Profile::Constant(v) = p {
+            *v = *v * scale + add;
+        }
+    };
+    let i = &mut s.inputs;
+    nudge(&mut i.T2, 1.0 + d, 0.0);
+    nudge(&mut i.T5, 1.0 - d, 0.0);
+    nudge(&mut i.B2, 1.0 + d / 2.0, 0.0);
+    nudge(&mut i.x_p, 1.0, dx);
+    nudge(&mut i.y_p, 1.0, -dx);
+    nudge(&mut i.vF[0], 1.0, vf);
+    nudge(&mut i.vF[1], 1.0, -vf / 2.0);
+    s
+}
+
+/// `--perturbed`: the worst position error of each `RTOL/ATOL` over the paper cases and
+/// their variants, against the reference tolerances.
+fn run_perturbed(cases: &[Scenario], method: Method, settings: &[String]) {
+    let tols: Vec<(f64, f64)> = settings
+        .iter()
+        .map(|a| {
+            let parsed = a
+                .split_once('/')
+                .and_then(|(r, t)| Some((r.parse().ok()?, t.parse().ok()?)));
+            parsed.unwrap_or_else(|| {
+                eprintln!("--perturbed takes RTOL/ATOL pairs, got `{a}`");
+                std::process::exit(2);
+            })
+        })
+        .collect();
+    // The paper case itself first, then five variants.
+    let variants = [
+        (0.0, 0.0, 0.0),
+        (0.01, 0.0, 0.0),
+        (-0.013, 0.001, 0.0),
+        (0.027, -0.002, 0.0),
+        (0.0, 0.0, 0.01),
+        (0.005, 0.0005, -0.02),
+    ];
+    let (ref_rtol, ref_atol) = REFERENCE;
+    println!(
+        "# method {method}; reference {method} at rtol {ref_rtol:e} atol {ref_atol:e}; \
+         max position error [m] per case and variant"
+    );
+    println!("case variant {}", settings.join(" "));
+    let mut worst = vec![(0.0f64, String::new()); tols.len()];
+    let mut rhs = vec![0usize; tols.len()];
+    for s in cases {
+        for (k, &v) in variants.iter().enumerate() {
+            let p = perturbed(s, v);
+            let reference = run(&p, (method, f64::INFINITY), ref_rtol, ref_atol, &mut |_| {});
+            let mut line = format!("{} {k}", s.name);
+            for (j, &(rtol, atol)) in tols.iter().enumerate() {
+                let o = run(&p, (method, f64::INFINITY), rtol, atol, &mut |_| {});
+                let e = max_pos_diff(&o.samples, &reference.samples);
+                rhs[j] += o.stats.evaluations;
+                if e > worst[j].0 {
+                    worst[j] = (e, format!("{} variant {k}", s.name));
+                }
+                line.push_str(&format!(" {e:.1e}"));
+            }
+            println!("{line}");
+        }
+    }
+    println!("# setting worst_max_position_error_m (where) rhs_evaluations_all");
+    for ((a, (e, at)), n) in settings.iter().zip(&worst).zip(&rhs) {
+        println!("{a} {e:.2e} ({at}) {n}");
+    }
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let method = method_arg(&args, "--method", Method::Dopri5);
@@ -93,6 +173,19 @@ fn main() {
         },
     };
     let cases = paper_cases(None, None);
+    if let Some(i) = args.iter().position(|a| a == "--perturbed") {
+        let settings: Vec<String> = args[i + 1..]
+            .iter()
+            .take_while(|a| !a.starts_with("--"))
+            .cloned()
+            .collect();
+        if settings.is_empty() {
+            eprintln!("--perturbed needs at least one RTOL/ATOL pair");
+            std::process::exit(2);
+        }
+        run_perturbed(&cases, method, &settings);
+        return;
+    }
     if let Some(i) = args.iter().position(|a| a == "--steps") {
         let name = args.get(i + 1).map_or("yaw_thrust", String::as_str);
         let s = cases
