@@ -44,17 +44,20 @@ where
     }
     let next = AtomicUsize::new(0);
     let results: Vec<Mutex<Option<SimOutcome>>> = jobs.iter().map(|_| Mutex::new(None)).collect();
-    std::thread::scope(|scope| {
-        for _ in 0..threads {
-            scope.spawn(|| {
-                loop {
-                    let k = next.fetch_add(1, Ordering::Relaxed);
-                    let Some(job) = jobs.get(k) else { break };
-                    let outcome = run(job);
-                    *results[k].lock().expect("no thread panics holding it") = Some(outcome);
-                }
-            });
+    let work = || {
+        loop {
+            let k = next.fetch_add(1, Ordering::Relaxed);
+            let Some(job) = jobs.get(k) else { break };
+            let outcome = run(job);
+            *results[k].lock().expect("no thread panics holding it") = Some(outcome);
         }
+    };
+    std::thread::scope(|scope| {
+        // The calling thread is one of the workers: one thread fewer to start and wait for.
+        for _ in 1..threads {
+            scope.spawn(work);
+        }
+        work();
     });
     results
         .into_iter()
