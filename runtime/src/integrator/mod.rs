@@ -106,8 +106,10 @@ impl FromStr for Method {
 /// requirement, and every tighter setting measured does too (DOP853's error is not
 /// monotone in the tolerance: the looser rtol 1e-8 / atol 1e-10 happens to give 9e-8,
 /// while 1e-8 / 1e-11 gives 2.5e-7). They need 0.66x the right-hand sides of DOPRI5 at
-/// its own such setting (rtol 1e-8 / atol 1e-10). `runtime/examples/tolerance_ladder.rs`
-/// measures both (BENCHMARKS.md, "Default tolerances").
+/// its own such setting (rtol 1e-8 / atol 1e-10). On nearby variants of the cases (thrusts,
+/// ballast, slide positions and a weak current moved a little) the worst is 5.9e-8, while
+/// an atol of 1e-10 or more reaches 3e-7 to 6e-7 there. `runtime/examples/tolerance_ladder.rs`
+/// measures all of it (BENCHMARKS.md, "Default tolerances").
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Options {
     /// The Runge-Kutta method.
