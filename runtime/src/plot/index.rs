@@ -23,10 +23,18 @@ fn esc(s: &str) -> String {
 }
 
 fn num(x: f64) -> String {
-    if x.is_finite() {
-        format!("{x:.4}")
+    if !x.is_finite() {
+        return "&ndash;".into();
+    }
+    let s = format!("{x:.4}");
+    // A tiny negative value (rounding noise around zero) reads as zero, not "-0.0000".
+    if s.trim_start_matches('-')
+        .bytes()
+        .all(|b| b == b'0' || b == b'.')
+    {
+        "0.0000".into()
     } else {
-        "&ndash;".into()
+        s
     }
 }
 
@@ -85,4 +93,20 @@ img{{max-width:100%;border:1px solid #ccc}} .bad{{color:#b00}}</style></head><bo
     }
     h.push_str("</body></html>\n");
     h
+}
+
+#[cfg(test)]
+mod tests {
+    use super::num;
+
+    #[test]
+    fn numbers_have_four_decimals_and_no_negative_zero() {
+        assert_eq!(num(1.23456), "1.2346");
+        assert_eq!(num(-2.004), "-2.0040");
+        assert_eq!(num(-1e-17), "0.0000");
+        assert_eq!(num(-0.0), "0.0000");
+        assert_eq!(num(-0.00004), "0.0000");
+        assert_eq!(num(-0.00005), "-0.0001");
+        assert_eq!(num(f64::NAN), "&ndash;");
+    }
 }
