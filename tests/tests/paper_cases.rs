@@ -106,6 +106,33 @@ fn forward_thrust_settles_at_terminal_speed() {
     }
 }
 
+/// 5.3: the turn settles at the hand-derived steady state (`steady::yaw_steady_state`:
+/// MODEL.md's laws for planar motion, solved by Newton's method). Run for 40 s: the yaw
+/// rate approaches it with a time constant of about 1.7 s, so at 20 s it is still 1.5e-5
+/// short. The spin of 21.7 rad/s is MODEL.md's: only the links' cross-flow drag, at lever
+/// arms of 0.13 m, damps the yaw.
+#[test]
+fn yaw_thrust_settles_at_the_hand_derived_turn() {
+    let s = case("yaw_thrust", Some(40.0), None);
+    let out = run(&s);
+    let [u1, u2, u6] = steady::yaw_steady_state(&RefParams::default(), 10.0, 5.0);
+    let end = out.samples.last().unwrap();
+    let (e1, e2, e6) = (rel(end.u[0], u1), rel(end.u[1], u2), rel(end.u[5], u6));
+    println!("5.3: u1 rel err {e1:e}, u2 rel err {e2:e}, u6 rel err {e6:e}");
+    assert!(e6 <= 1e-6, "u6 = {} vs {u6}", end.u[5]);
+    assert!(e2 <= 1e-5, "u2 = {} vs {u2}", end.u[1]);
+    // u1 is tiny (0.6 mm/s): compare it at the scale of the sideways speed.
+    assert!(
+        (end.u[0] - u1).abs() <= 1e-6 * u2.abs(),
+        "u1 = {} vs {u1}",
+        end.u[0]
+    );
+    // Level and planar all along.
+    for smp in &out.samples {
+        assert!(smp.q[2].abs() < 1e-9 && smp.q[3].abs() < 1e-9 && smp.q[4].abs() < 1e-9);
+    }
+}
+
 /// 5.2: the rise speed settles at the hand-derived `sqrt(20 N / K_rise)`. That value assumes
 /// the level attitude (drag coefficients differ on the side), so the test checks the
 /// rover stays level and compares both `u3` (body) and `z'` (inertial); they coincide
