@@ -1,8 +1,148 @@
-//! What the two integrators share: the non-finite test, failure reports and
-//! Hairer's automatic initial step (HINIT).
+//! What the two integrators share: the start (outputs at `t0`, the first derivative,
+//! Hairer's automatic initial step HINIT), the guards before each trial step, the
+//! retries after non-finite trials, the projection after an accepted step and the next
+//! step size; the non-finite test and failure reports. Each integrator keeps its own
+//! stages, error norm, step-size factor and dense output.
 
-use super::{FailureKind, IntegrationError, OdeSystem, Options, Stats};
+use super::{FailureKind, IntegrationError, OdeSystem, Options, Projected, Stats};
 use nalgebra::SVector;
+
+/// After this many consecutive non-finite trial steps (each shrinking h tenfold) give up.
+const MAX_NONFINITE_RETRIES: usize = 12;
+
+/// How an integration begins.
+pub(super) enum Start<const N: usize> {
+    /// Nothing to integrate (`t_end <= t0`): the state at `t_end`.
+    Done(SVector<f64, N>),
+    /// The derivative at `t0`, the first step size and the first output not yet given.
+    Go {
+        k1: SVector<f64, N>,
+        h: f64,
+        next_out: usize,
+    },
+}
+
+/// Give the outputs at `t0` (the initial state), then evaluate the first derivative and
+/// choose the first step (`opts.h_init`, else HINIT for a method of `order`). Fails on a
+/// non-finite initial state or derivative.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn start<const N: usize, S: OdeSystem<N>>(
+    sys: &mut S,
+    t0: f64,
+    y0: &SVector<f64, N>,
+    t_end: f64,
+    opts: &Options,
+    out_times: &[f64],
+    on_output: &mut impl FnMut(f64, &SVector<f64, N>),
+    stats: &mut Stats,
+    order: i32,
+) -> Result<Start<N>, IntegrationError> {
+    let mut next_out = 0;
+    while next_out < out_times.len() && out_times[next_out] <= t0 {
+        on_output(out_times[next_out], y0);
+        next_out += 1;
+    }
+    if t_end <= t0 {
+        return Ok(Start::Done(*y0));
+    }
+    if !finite(y0) {
+        return Err(fail(FailureKind::NonFinite, t0, y0));
+    }
+    let k1 = sys.rhs(t0, y0);
+    stats.evaluations += 1;
+    if !finite(&k1) {
+        return Err(fail(FailureKind::NonFinite, t0, y0));
+    }
+    let h = match opts.h_init {
+        Some(h) if h > 0.0 => h.min(opts.h_max),
+        _ => initial_step(sys, t0, y0, &k1, opts, stats, order),
+    };
+    Ok(Start::Go { k1, h, next_out })
+}
+
+/// Consecutive non-finite trial steps, and whether the last rejection was one.
+#[derive(Default)]
+pub(super) struct Retries {
+    count: usize,
+    last_nonfinite: bool,
+}
+
+impl Retries {
+    /// A trial step came out non-finite (possibly just too large for the model): count it
+    /// as rejected and shrink `h` tenfold, or give up after too many in a row.
+    pub fn nonfinite<const N: usize>(
+        &mut self,
+        h: &mut f64,
+        stats: &mut Stats,
+        t: f64,
+        y: &SVector<f64, N>,
+    ) -> Result<(), IntegrationError> {
+        self.count += 1;
+        self.last_nonfinite = true;
+        stats.rejected += 1;
+        if self.count > MAX_NONFINITE_RETRIES {
+            return Err(fail(FailureKind::NonFinite, t, y));
+        }
+        *h *= 0.1;
+        Ok(())
+    }
+
+    /// A finite trial: an underflow from here on is an underflow, not a NaN.
+    pub fn finite(&mut self) {
+        self.count = 0;
+        self.last_nonfinite = false;
+    }
+}
+
+/// The guards before each trial step at `(t, y)` with step `h`: the step budget, and a
+/// step too small to move `t` (reported as non-finite when NaNs caused the shrinking).
+pub(super) fn check_trial<const N: usize>(
+    attempts: usize,
+    opts: &Options,
+    h: f64,
+    t: f64,
+    y: &SVector<f64, N>,
+    retries: &Retries,
+) -> Result<(), IntegrationError> {
+    if attempts >= opts.max_steps {
+        return Err(fail(FailureKind::MaxSteps(opts.max_steps), t, y));
+    }
+    if !(h.is_finite()) || 0.1 * h <= t.abs() * f64::EPSILON || h < f64::MIN_POSITIVE {
+        let kind = if retries.last_nonfinite {
+            FailureKind::NonFinite
+        } else {
+            FailureKind::StepSizeUnderflow(h)
+        };
+        return Err(fail(kind, t, y));
+    }
+    Ok(())
+}
+
+/// After an accepted step to `(t, y)` with FSAL derivative `k1`: let the system project
+/// the state, evaluating the derivative again when it could not map it.
+pub(super) fn project<const N: usize, S: OdeSystem<N>>(
+    sys: &mut S,
+    t: f64,
+    y: &mut SVector<f64, N>,
+    k1: &mut SVector<f64, N>,
+    stats: &mut Stats,
+) -> Result<(), IntegrationError> {
+    if sys.project(y, k1) == Projected::Changed {
+        *k1 = sys.rhs(t, y);
+        stats.evaluations += 1;
+        if !finite(k1) {
+            return Err(fail(FailureKind::NonFinite, t, y));
+        }
+    }
+    Ok(())
+}
+
+/// The step after an accepted step `h` whose controller proposes `h_new`: at most
+/// `h_max`, and no growth right after a rejection.
+pub(super) fn next_step(h_new: f64, h: f64, reject: bool, opts: &Options) -> f64 {
+    let h_new = h_new.min(opts.h_max);
+    if reject { h_new.min(h) } else { h_new }
+}
 
 /// True if every component is finite.
 pub(super) fn finite<const N: usize>(v: &SVector<f64, N>) -> bool {

@@ -34,8 +34,8 @@
 // them checkable against the source digit by digit (the compiler rounds them correctly).
 #![allow(clippy::excessive_precision)]
 
-use super::common::{fail, finite, initial_step};
-use super::{FailureKind, IntegrationError, OdeSystem, Options, Projected, Stats};
+use super::common::{Retries, Start, check_trial, finite, next_step, project, start};
+use super::{IntegrationError, OdeSystem, Options, Stats};
 use nalgebra::SVector;
 
 // Nodes.
@@ -212,8 +212,6 @@ const FAC1: f64 = 0.333; // h may shrink to 0.333 h ...
 const FAC2: f64 = 6.0; // ... and grow at most sixfold per step
 const BETA: f64 = 0.0; // no Lund stabilization
 const EXPO1: f64 = 1.0 / 8.0 - BETA * 0.2;
-/// After this many consecutive non-finite trial steps (each shrinking h tenfold) give up.
-const MAX_NONFINITE_RETRIES: usize = 12;
 
 /// `y + h * sum(a_j k_j)`, with the sum in the order of Hairer's code.
 #[inline(always)]
@@ -242,7 +240,7 @@ fn comb<const N: usize, const M: usize>(terms: [(f64, &SVector<f64, N>); M]) -> 
 /// (sorted, within `[t0, t_end]`) are sampled with the dense output and passed to
 /// `on_output(t, y)` (the output state is not projected: a system may do that itself);
 /// `t0` itself gives `y0`. `on_step(t)` is called after each accepted step (progress).
-/// After each accepted step `sys.project` is called; on [`Projected::Changed`] the
+/// After each accepted step `sys.project` is called; on [`Projected::Changed`](super::Projected::Changed) the
 /// derivative at the new state is evaluated again. `stats` counts every right-hand-side
 /// evaluation (initial derivative, HINIT, stages, dense-output stages, re-evaluations after
 /// projection). Returns the state at `t_end`.
@@ -258,47 +256,29 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
     mut on_step: impl FnMut(f64),
     stats: &mut Stats,
 ) -> Result<SVector<f64, N>, IntegrationError> {
+    let (mut k1, mut h, mut next_out) = match start(
+        sys,
+        t0,
+        &y0,
+        t_end,
+        opts,
+        out_times,
+        &mut on_output,
+        stats,
+        8,
+    )? {
+        Start::Done(y) => return Ok(y),
+        Start::Go { k1, h, next_out } => (k1, h, next_out),
+    };
     let mut t = t0;
     let mut y = y0;
-    let mut next_out = 0;
-    while next_out < out_times.len() && out_times[next_out] <= t0 {
-        on_output(out_times[next_out], &y);
-        next_out += 1;
-    }
-    if t_end <= t0 {
-        return Ok(y);
-    }
-    if !finite(&y) {
-        return Err(fail(FailureKind::NonFinite, t, &y));
-    }
-    let mut k1 = sys.rhs(t, &y);
-    stats.evaluations += 1;
-    if !finite(&k1) {
-        return Err(fail(FailureKind::NonFinite, t, &y));
-    }
-    let mut h = match opts.h_init {
-        Some(h) if h > 0.0 => h.min(opts.h_max),
-        _ => initial_step(sys, t, &y, &k1, opts, stats, 8),
-    };
     let mut facold: f64 = 1e-4;
     let mut reject = false;
-    let mut nonfinite = 0usize;
-    let mut last_reject_nonfinite = false;
+    let mut retries = Retries::default();
     let mut attempts = 0usize;
 
     loop {
-        if attempts >= opts.max_steps {
-            return Err(fail(FailureKind::MaxSteps(opts.max_steps), t, &y));
-        }
-        if !(h.is_finite()) || 0.1 * h <= t.abs() * f64::EPSILON || h < f64::MIN_POSITIVE {
-            // Shrinking because of NaN/inf rather than error: report the real cause.
-            let kind = if last_reject_nonfinite {
-                FailureKind::NonFinite
-            } else {
-                FailureKind::StepSizeUnderflow(h)
-            };
-            return Err(fail(kind, t, &y));
-        }
+        check_trial(attempts, opts, h, t, &y, &retries)?;
         let last = t + 1.01 * h >= t_end;
         if last {
             h = t_end - t;
@@ -511,27 +491,18 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
         }
 
         if nonfinite_step {
-            // Possibly just a step too large for the model: shrink and retry, then give up.
-            nonfinite += 1;
-            last_reject_nonfinite = true;
-            stats.rejected += 1;
-            if nonfinite > MAX_NONFINITE_RETRIES {
-                return Err(fail(FailureKind::NonFinite, t, &y));
-            }
-            h *= 0.1;
+            retries.nonfinite(&mut h, stats, t, &y)?;
             reject = true;
             continue;
         }
-        // A finite trial: an underflow from here on is an underflow, not a NaN.
-        nonfinite = 0;
-        last_reject_nonfinite = false;
+        retries.finite();
 
         if let Some(k13) = fsal {
             // Accepted.
             // x^0 = 1 exactly: skip the call while BETA is 0 (Hairer's DOP853 default).
             let lund = if BETA == 0.0 { 1.0 } else { facold.powf(BETA) };
             let fac = (fac11 / lund / SAFE).clamp(1.0 / FAC2, 1.0 / FAC1);
-            let mut h_new = h / fac;
+            let h_new = h / fac;
             facold = err.max(1e-4);
             stats.accepted += 1;
 
@@ -588,23 +559,13 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
             t = t1;
             y = y1;
             k1 = k13; // FSAL
-            if sys.project(&mut y, &mut k1) == Projected::Changed {
-                k1 = sys.rhs(t, &y);
-                stats.evaluations += 1;
-                if !finite(&k1) {
-                    return Err(fail(FailureKind::NonFinite, t, &y));
-                }
-            }
+            project(sys, t, &mut y, &mut k1, stats)?;
             on_step(t);
             if last {
                 return Ok(y);
             }
-            h_new = h_new.min(opts.h_max);
-            if reject {
-                h_new = h_new.min(h);
-            }
+            h = next_step(h_new, h, reject, opts);
             reject = false;
-            h = h_new;
         } else {
             h /= (1.0 / FAC1).min(fac11 / SAFE);
             reject = true;
@@ -619,8 +580,8 @@ mod tests {
     use crate::integrator::dopri5;
     use nalgebra::{Vector2, Vector4};
 
-    use crate::integrator::Method;
     use crate::integrator::common::testing::Run;
+    use crate::integrator::{Method, Projected};
 
     fn run(rtol: f64, t_end: f64, outs: &[f64]) -> Run {
         crate::integrator::common::testing::run(Method::Dop853, rtol, t_end, outs)

@@ -7,8 +7,8 @@
 //! extension for sampling at fixed output times, a projection hook (quaternion
 //! renormalization) and failures that carry the time and state.
 
-use super::common::{fail, finite, initial_step};
-use super::{FailureKind, IntegrationError, OdeSystem, Options, Projected, Stats};
+use super::common::{Retries, Start, check_trial, finite, next_step, project, start};
+use super::{IntegrationError, OdeSystem, Options, Stats};
 use nalgebra::SVector;
 
 // Butcher tableau.
@@ -56,8 +56,6 @@ const SAFE: f64 = 0.9;
 const FAC_MIN: f64 = 0.2; // h may shrink to 1/5 ...
 const FAC_MAX: f64 = 10.0; // ... and grow at most tenfold per step
 const BETA: f64 = 0.04; // Lund stabilization
-/// After this many consecutive non-finite trial steps (each shrinking h tenfold) give up.
-const MAX_NONFINITE_RETRIES: usize = 12;
 
 /// Hairer's RMS error norm `sqrt(1/N sum (e_i / (atol + rtol max(|y0_i|, |y1_i|)))^2)`.
 fn error_norm<const N: usize>(
@@ -92,48 +90,30 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
     mut on_step: impl FnMut(f64),
     stats: &mut Stats,
 ) -> Result<SVector<f64, N>, IntegrationError> {
+    let (mut k1, mut h, mut next_out) = match start(
+        sys,
+        t0,
+        &y0,
+        t_end,
+        opts,
+        out_times,
+        &mut on_output,
+        stats,
+        5,
+    )? {
+        Start::Done(y) => return Ok(y),
+        Start::Go { k1, h, next_out } => (k1, h, next_out),
+    };
     let mut t = t0;
     let mut y = y0;
-    let mut next_out = 0;
-    while next_out < out_times.len() && out_times[next_out] <= t0 {
-        on_output(out_times[next_out], &y);
-        next_out += 1;
-    }
-    if t_end <= t0 {
-        return Ok(y);
-    }
-    if !finite(&y) {
-        return Err(fail(FailureKind::NonFinite, t, &y));
-    }
-    let mut k1 = sys.rhs(t, &y);
-    stats.evaluations += 1;
-    if !finite(&k1) {
-        return Err(fail(FailureKind::NonFinite, t, &y));
-    }
-    let mut h = match opts.h_init {
-        Some(h) if h > 0.0 => h.min(opts.h_max),
-        _ => initial_step(sys, t, &y, &k1, opts, stats, 5),
-    };
     let mut facold: f64 = 1e-4;
     let mut reject = false;
-    let mut nonfinite = 0usize;
-    let mut last_reject_nonfinite = false;
+    let mut retries = Retries::default();
     let mut attempts = 0usize;
     let expo1 = 0.2 - BETA * 0.75;
 
     loop {
-        if attempts >= opts.max_steps {
-            return Err(fail(FailureKind::MaxSteps(opts.max_steps), t, &y));
-        }
-        if !(h.is_finite()) || 0.1 * h <= t.abs() * f64::EPSILON || h < f64::MIN_POSITIVE {
-            // Shrinking because of NaN/inf rather than error: report the real cause.
-            let kind = if last_reject_nonfinite {
-                FailureKind::NonFinite
-            } else {
-                FailureKind::StepSizeUnderflow(h)
-            };
-            return Err(fail(kind, t, &y));
-        }
+        check_trial(attempts, opts, h, t, &y, &retries)?;
         let last = t + 1.01 * h >= t_end;
         if last {
             h = t_end - t;
@@ -159,26 +139,17 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
         let err = error_norm(&e, &y, &y1, opts);
 
         if !err.is_finite() || !finite(&y1) || !finite(&k7) {
-            // Possibly just a step too large for the model: shrink and retry, then give up.
-            nonfinite += 1;
-            last_reject_nonfinite = true;
-            stats.rejected += 1;
-            if nonfinite > MAX_NONFINITE_RETRIES {
-                return Err(fail(FailureKind::NonFinite, t, &y));
-            }
-            h *= 0.1;
+            retries.nonfinite(&mut h, stats, t, &y)?;
             reject = true;
             continue;
         }
-        // A finite trial: an underflow from here on is an underflow, not a NaN.
-        nonfinite = 0;
-        last_reject_nonfinite = false;
+        retries.finite();
 
         let fac11 = err.powf(expo1);
         if err <= 1.0 {
             // Accepted: PI (Lund) controller.
             let fac = (fac11 / facold.powf(BETA) / SAFE).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
-            let mut h_new = h / fac;
+            let h_new = h / fac;
             facold = err.max(1e-4);
             stats.accepted += 1;
 
@@ -205,23 +176,13 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
             t = t1;
             y = y1;
             k1 = k7; // FSAL
-            if sys.project(&mut y, &mut k1) == Projected::Changed {
-                k1 = sys.rhs(t, &y);
-                stats.evaluations += 1;
-                if !finite(&k1) {
-                    return Err(fail(FailureKind::NonFinite, t, &y));
-                }
-            }
+            project(sys, t, &mut y, &mut k1, stats)?;
             on_step(t);
             if last {
                 return Ok(y);
             }
-            h_new = h_new.min(opts.h_max);
-            if reject {
-                h_new = h_new.min(h);
-            }
+            h = next_step(h_new, h, reject, opts);
             reject = false;
-            h = h_new;
         } else {
             h /= (1.0 / FAC_MIN).min(fac11 / SAFE);
             reject = true;
