@@ -223,6 +223,19 @@ mod tests {
 
     use common::testing::Osc;
 
+    /// [`integrate`] from `t = 0` with no output times and no progress callback: the
+    /// result and the counters.
+    fn quiet<const N: usize, S: OdeSystem<N>>(
+        sys: &mut S,
+        y0: SVector<f64, N>,
+        t_end: f64,
+        opts: &Options,
+    ) -> (Result<SVector<f64, N>, IntegrationError>, Stats) {
+        let mut st = Stats::default();
+        let r = integrate(sys, 0.0, y0, t_end, opts, &[], |_, _| {}, |_| {}, &mut st);
+        (r, st)
+    }
+
     #[test]
     fn method_names_round_trip() {
         for m in Method::ALL {
@@ -287,25 +300,14 @@ mod tests {
                     -y
                 }
             }
-            let mut st = Stats::default();
             let o = Options {
                 rtol: 1e-9,
                 atol: 1e-12,
                 method,
                 ..Options::default()
             };
-            let y = super::integrate(
-                &mut Decay,
-                0.0,
-                SVector::<f64, 1>::new(1.0),
-                5.0,
-                &o,
-                &[],
-                |_, _| {},
-                |_| {},
-                &mut st,
-            )
-            .unwrap();
+            let (y, _) = quiet(&mut Decay, SVector::<f64, 1>::new(1.0), 5.0, &o);
+            let y = y.unwrap();
             assert!(
                 (y[0] - (-5f64).exp()).abs() < 1e-11,
                 "{}",
@@ -323,19 +325,8 @@ mod tests {
                 method,
                 ..Options::default()
             };
-            let mut st = Stats::default();
-            let e = super::integrate(
-                &mut Osc,
-                0.0,
-                Vector2::new(1.0, 0.0),
-                100.0,
-                &o,
-                &[],
-                |_, _| {},
-                |_| {},
-                &mut st,
-            )
-            .unwrap_err();
+            let (e, st) = quiet(&mut Osc, Vector2::new(1.0, 0.0), 100.0, &o);
+            let e = e.unwrap_err();
             assert_eq!(e.kind, FailureKind::MaxSteps(10));
             assert!(e.t > 0.0 && e.state.len() == 2);
             assert_eq!(st.accepted + st.rejected, 10);
@@ -357,40 +348,29 @@ mod tests {
                     }
                 }
             }
-            let mut st = Stats::default();
-            let e = super::integrate(
+            let (e, _) = quiet(
                 &mut Nan,
-                0.0,
                 SVector::<f64, 1>::new(1.0),
                 1.0,
                 &Options {
                     method,
                     ..Options::default()
                 },
-                &[],
-                |_, _| {},
-                |_| {},
-                &mut st,
-            )
-            .unwrap_err();
+            );
+            let e = e.unwrap_err();
             assert_eq!(e.kind, FailureKind::NonFinite, "{e}");
             assert!(e.t <= 0.5 && e.t > 0.4, "t = {}", e.t);
             assert!((e.state[0] - e.t.exp()).abs() < 1e-8);
-            let e = super::integrate(
+            let (e, _) = quiet(
                 &mut Nan,
-                0.0,
                 SVector::<f64, 1>::new(f64::INFINITY),
                 1.0,
                 &Options {
                     method,
                     ..Options::default()
                 },
-                &[],
-                |_, _| {},
-                |_| {},
-                &mut st,
-            )
-            .unwrap_err();
+            );
+            let e = e.unwrap_err();
             assert_eq!((e.kind, e.t), (FailureKind::NonFinite, 0.0));
         }
     }
@@ -406,22 +386,16 @@ mod tests {
                     y.component_mul(y)
                 }
             }
-            let mut st = Stats::default();
-            let e = super::integrate(
+            let (e, _) = quiet(
                 &mut Blow,
-                0.0,
                 SVector::<f64, 1>::new(1.0),
                 2.0,
                 &Options {
                     method,
                     ..Options::default()
                 },
-                &[],
-                |_, _| {},
-                |_| {},
-                &mut st,
-            )
-            .unwrap_err();
+            );
+            let e = e.unwrap_err();
             assert!(
                 matches!(
                     e.kind,
@@ -450,22 +424,16 @@ mod tests {
             }
         }
         for method in Method::ALL {
-            let mut st = Stats::default();
-            let e = super::integrate(
+            let (e, _) = quiet(
                 &mut Pole { nan_left: true },
-                0.0,
                 SVector::<f64, 1>::new(1.0),
                 2.0,
                 &Options {
                     method,
                     ..Options::default()
                 },
-                &[],
-                |_, _| {},
-                |_| {},
-                &mut st,
-            )
-            .unwrap_err();
+            );
+            let e = e.unwrap_err();
             assert!(
                 matches!(e.kind, FailureKind::StepSizeUnderflow(_)),
                 "{method}: {e}"
