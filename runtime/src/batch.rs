@@ -9,6 +9,8 @@
 
 use crate::dynamics::InputSchedule;
 use crate::model::RoverModel;
+use crate::scenario::Scenario;
+use crate::scenario::profiles::InputProfiles;
 use crate::sim::{SimConfig, SimOutcome, simulate};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -21,6 +23,22 @@ pub struct Job<'a, M, S> {
     pub inputs: &'a S,
     /// Duration, output interval, tolerances, attitude mode, initial state.
     pub config: &'a SimConfig,
+}
+
+/// One job per scenario, each with the model at the same index.
+pub fn scenario_jobs<'a, M>(
+    scenarios: &'a [Scenario],
+    models: &'a [M],
+) -> Vec<Job<'a, M, InputProfiles>> {
+    scenarios
+        .iter()
+        .zip(models)
+        .map(|(s, m)| Job {
+            model: m,
+            inputs: &s.inputs,
+            config: &s.config,
+        })
+        .collect()
 }
 
 /// The number of threads [`simulate_all`] uses by default: the machine's available
@@ -82,15 +100,7 @@ mod tests {
             .iter()
             .map(|s| Rover::from_partial(&s.params))
             .collect();
-        let jobs: Vec<Job<'_, Rover, _>> = cases
-            .iter()
-            .zip(&models)
-            .map(|(s, m)| Job {
-                model: m,
-                inputs: &s.inputs,
-                config: &s.config,
-            })
-            .collect();
+        let jobs = scenario_jobs(&cases, &models);
         let one = simulate_all(&jobs, 1);
         for threads in [2, 3, 8] {
             let many = simulate_all(&jobs, threads);

@@ -122,7 +122,6 @@ fn bench(c: &mut Criterion) {
     let rover = Rover::from_partial(&[None; NPARAM]);
     let p = rover.params;
     let inp = inputs();
-    let gi = inp; // the runtime's inputs are the generated struct
     let rp = RefParams::default();
     let ri = ref_inputs(&inp);
     check_same_equations(&rover, &inp, &rp);
@@ -130,17 +129,17 @@ fn bench(c: &mut Criterion) {
     // Parameter-only work done once per parameter set, as the runtime does.
     let k = g::Coefficients::new(&p);
     // Configuration-only work done once per arm/sliding-mass position, as the runtime does.
-    let cfg = g::Configuration::new(&gi, &k);
+    let cfg = g::Configuration::new(&inp, &k);
 
     let mut grp = c.benchmark_group("mass_matrix");
     grp.bench_function("generated", |b| {
-        b.iter(|| g::mass_matrix(black_box(&Q), black_box(&gi), black_box(&p)))
+        b.iter(|| g::mass_matrix(black_box(&Q), black_box(&inp), black_box(&p)))
     });
     grp.bench_function("generated_with_coefficients", |b| {
-        b.iter(|| g::mass_matrix_with(black_box(&Q), black_box(&gi), black_box(&k)))
+        b.iter(|| g::mass_matrix_with(black_box(&Q), black_box(&inp), black_box(&k)))
     });
     grp.bench_function("configuration_new", |b| {
-        b.iter(|| g::Configuration::new(black_box(&gi), black_box(&k)))
+        b.iter(|| g::Configuration::new(black_box(&inp), black_box(&k)))
     });
     grp.bench_function("reference", |b| {
         b.iter(|| reference::mass_matrix(black_box(&rp), black_box(&Q), black_box(&ri)))
@@ -149,17 +148,17 @@ fn bench(c: &mut Criterion) {
 
     let mut grp = c.benchmark_group("forcing");
     grp.bench_function("generated", |b| {
-        b.iter(|| g::forcing(black_box(&Q), black_box(&U), black_box(&gi), black_box(&p)))
+        b.iter(|| g::forcing(black_box(&Q), black_box(&U), black_box(&inp), black_box(&p)))
     });
     grp.bench_function("generated_with_coefficients", |b| {
-        b.iter(|| g::forcing_with(black_box(&Q), black_box(&U), black_box(&gi), black_box(&k)))
+        b.iter(|| g::forcing_with(black_box(&Q), black_box(&U), black_box(&inp), black_box(&k)))
     });
     grp.bench_function("generated_at_attitude_with_coefficients", |b| {
         b.iter(|| {
             g::forcing_at_attitude_with(
                 black_box(&r_c_o),
                 black_box(&U),
-                black_box(&gi),
+                black_box(&inp),
                 black_box(&k),
             )
         })
@@ -169,7 +168,7 @@ fn bench(c: &mut Criterion) {
             g::forcing_in(
                 black_box(&Q),
                 black_box(&U),
-                black_box(&gi),
+                black_box(&inp),
                 black_box(&cfg),
             )
         })
@@ -179,7 +178,7 @@ fn bench(c: &mut Criterion) {
             g::forcing_at_attitude_in(
                 black_box(&r_c_o),
                 black_box(&U),
-                black_box(&gi),
+                black_box(&inp),
                 black_box(&cfg),
             )
         })
@@ -189,7 +188,7 @@ fn bench(c: &mut Criterion) {
             g::forcing_at_attitude(
                 black_box(&r_c_o),
                 black_box(&U),
-                black_box(&gi),
+                black_box(&inp),
                 black_box(&p),
             )
         })
@@ -212,7 +211,7 @@ fn bench(c: &mut Criterion) {
     let mut grp = c.benchmark_group("m_f_qdot");
     grp.bench_function("generated", |b| {
         b.iter(|| {
-            let (q, u, i, p) = (black_box(&Q), black_box(&U), black_box(&gi), black_box(&p));
+            let (q, u, i, p) = (black_box(&Q), black_box(&U), black_box(&inp), black_box(&p));
             (
                 g::mass_matrix(q, i, p),
                 g::forcing(q, u, i, p),
@@ -222,7 +221,7 @@ fn bench(c: &mut Criterion) {
     });
     grp.bench_function("generated_with_coefficients", |b| {
         b.iter(|| {
-            let (q, u, i, k) = (black_box(&Q), black_box(&U), black_box(&gi), black_box(&k));
+            let (q, u, i, k) = (black_box(&Q), black_box(&U), black_box(&inp), black_box(&k));
             (
                 g::mass_matrix_with(q, i, k),
                 g::forcing_with(q, u, i, k),

@@ -2,7 +2,7 @@
 
 use super::progress::Progress;
 use super::{Cli, Command};
-use crate::batch::{Job, default_threads, simulate_all};
+use crate::batch::{default_threads, scenario_jobs, simulate_all};
 use crate::csv::write_csv;
 use crate::eval::{check_params, run_eval};
 use crate::model::RoverModel;
@@ -146,16 +146,7 @@ pub fn run_scenarios<M: RoverModel>(
         bar.finish();
         vec![outcome]
     } else {
-        let jobs: Vec<Job<'_, M, _>> = scenarios
-            .iter()
-            .zip(&models)
-            .map(|(s, m)| Job {
-                model: m,
-                inputs: &s.inputs,
-                config: &s.config,
-            })
-            .collect();
-        simulate_all(&jobs, default_threads())
+        simulate_all(&scenario_jobs(scenarios, &models), default_threads())
     };
 
     let mut entries = Vec::new();
