@@ -14,7 +14,7 @@
 //! a setting that is accurate only on the exact paper cases shows it there.
 //!
 //! Run: `cargo run --release -p maarco-runtime --example tolerance_ladder --
-//! [--method dopri5|dop853] [--reference dopri5|dop853] [--h-max S] [--steps yaw_thrust]
+//! [--method dopri5|dop853|adams] [--reference dopri5|dop853|adams] [--h-max S] [--steps yaw_thrust]
 //! [--perturbed 3e-9/3e-12 1e-9/3e-10]`
 
 use maarco_runtime::integrator::{Method, Options};
@@ -40,7 +40,7 @@ fn method_arg(args: &[String], flag: &str, default: Method) -> Method {
                 std::process::exit(2);
             }
             None => {
-                eprintln!("{flag} needs a value: dopri5 or dop853");
+                eprintln!("{flag} needs a value: dopri5, dop853 or adams");
                 std::process::exit(2);
             }
         },
@@ -242,7 +242,7 @@ fn main() {
         );
         let other = match ref_method {
             Method::Dopri5 => Method::Dop853,
-            Method::Dop853 => Method::Dopri5,
+            Method::Dop853 | Method::Adams => Method::Dopri5,
         };
         let check = run(s, (other, f64::INFINITY), ref_rtol, ref_atol, &mut |_| {});
         println!(

@@ -176,6 +176,7 @@ pub struct QuaternionSystem<'a, M: RoverModel, S: InputSchedule> {
 }
 
 impl<M: RoverModel, S: InputSchedule> OdeSystem<13> for QuaternionSystem<'_, M, S> {
+    #[inline(always)]
     fn rhs(&mut self, t: f64, y: &SVector<f64, 13>) -> SVector<f64, 13> {
         let mut slot = None;
         let inp = inputs_at(self.inputs, t, &mut slot);

@@ -1,8 +1,8 @@
 //! `maarco-runtime`: the simulator for the MAARCO rover around the generated Kane's-method
 //! equations (`maarco-generated`), and the `maarco` command-line tool.
 //!
-//! Layout: [`model`] (the trait a rover model implements), [`integrator`] (Dormand-Prince
-//! 8(5,3) and 5(4)), [`attitude`] (Euler angles, quaternions), [`dynamics`] (`M u' = f` and
+//! Layout: [`model`] (the trait a rover model implements), [`integrator`] (variable-order
+//! Adams, Dormand-Prince 8(5,3) and 5(4)), [`attitude`] (Euler angles, quaternions), [`dynamics`] (`M u' = f` and
 //! the kinematics as an ODE), [`spd6`] (the 6x6 block solve), [`sim`] (one simulation),
 //! [`batch`] (independent simulations on several threads),
 //! [`scenario`] (TOML scenario files and

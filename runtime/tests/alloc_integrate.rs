@@ -1,4 +1,4 @@
-//! The integrators' step loops (DOPRI5 and DOP853) do not touch the heap, dense output
+//! The integrators' step loops (DOPRI5, DOP853 and Adams) do not touch the heap, dense output
 //! included; a whole simulation allocates only for its setup and output rows, not per step.
 
 mod common;
@@ -24,11 +24,12 @@ fn stepping_does_not_allocate() {
     inputs.y_p = Profile::Smooth(vec![(0.0, 0.0), (8.0, 0.0762)]);
 
     // Lower bounds on the accepted steps at the default tolerances (measured: DOPRI5 249,
-    // DOP853 56) and on the RHS ratio of the tight to the loose `simulate` run below
-    // (measured: 1 856 / 254 and 813 / 341).
+    // DOP853 56, Adams 341) and on the RHS ratio of the tight to the loose `simulate` run
+    // below (measured: 1 856 / 254, 813 / 341 and 434 / 165).
     let bounds = |m: Method| match m {
         Method::Dopri5 => (100, 3),
         Method::Dop853 => (40, 2),
+        Method::Adams => (150, 2),
     };
     for method in Method::ALL {
         // Setup (allowed to allocate): output times and a buffer for the sampled x.

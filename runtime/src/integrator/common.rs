@@ -1,4 +1,4 @@
-//! What the two integrators share: the start (outputs at `t0`, the first derivative,
+//! What the integrators share: the start (outputs at `t0`, the first derivative,
 //! Hairer's automatic initial step HINIT), the guards before each trial step, the
 //! retries after non-finite trials, the projection after an accepted step and the next
 //! step size; the non-finite test and failure reports. Each integrator keeps its own
@@ -23,8 +23,9 @@ pub(super) enum Start<const N: usize> {
 }
 
 /// Give the outputs at `t0` (the initial state), then evaluate the first derivative and
-/// choose the first step (`opts.h_init`, else HINIT for a method of `order`). Fails on a
-/// non-finite initial state or derivative.
+/// choose the first step: `opts.h_init`, else HINIT for a method of order `order`, or
+/// with `order` `None` (a method that picks its own first step) the whole interval, at
+/// most `h_max`. Fails on a non-finite initial state or derivative.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn start<const N: usize, S: OdeSystem<N>>(
     sys: &mut S,
@@ -35,7 +36,7 @@ pub(super) fn start<const N: usize, S: OdeSystem<N>>(
     out_times: &[f64],
     on_output: &mut impl FnMut(f64, &SVector<f64, N>),
     stats: &mut Stats,
-    order: i32,
+    order: Option<i32>,
 ) -> Result<Start<N>, IntegrationError> {
     let mut next_out = 0;
     while next_out < out_times.len() && out_times[next_out] <= t0 {
@@ -53,9 +54,10 @@ pub(super) fn start<const N: usize, S: OdeSystem<N>>(
     if !finite(&k1) {
         return Err(fail(FailureKind::NonFinite, t0, y0));
     }
-    let h = match opts.h_init {
-        Some(h) if h > 0.0 => h.min(opts.h_max),
-        _ => initial_step(sys, t0, y0, &k1, opts, stats, order),
+    let h = match (opts.h_init, order) {
+        (Some(h), _) if h > 0.0 => h.min(opts.h_max),
+        (_, Some(order)) => initial_step(sys, t0, y0, &k1, opts, stats, order),
+        (_, None) => (t_end - t0).min(opts.h_max),
     };
     Ok(Start::Go { k1, h, next_out })
 }
@@ -210,7 +212,7 @@ pub(super) fn initial_step<const N: usize, S: OdeSystem<N>>(
 #[cfg(test)]
 pub(super) mod testing {
     use crate::integrator::{Method, OdeSystem, Options, Stats, integrate};
-    use nalgebra::Vector2;
+    use nalgebra::{Vector2, Vector4};
 
     /// Harmonic oscillator y'' = -y: y = (cos t, -sin t).
     pub struct Osc;
@@ -218,6 +220,30 @@ pub(super) mod testing {
         fn rhs(&mut self, _t: f64, y: &Vector2<f64>) -> Vector2<f64> {
             Vector2::new(y[1], -y[0])
         }
+    }
+
+    /// Kepler problem, eccentricity 0.5, period 2 pi, starting at periapsis:
+    /// `(x, y, vx, vy)`, `r'' = -r / |r|^3`.
+    pub struct Kepler;
+    impl OdeSystem<4> for Kepler {
+        fn rhs(&mut self, _t: f64, y: &Vector4<f64>) -> Vector4<f64> {
+            let r3 = (y[0] * y[0] + y[1] * y[1]).powf(1.5);
+            Vector4::new(y[2], y[3], -y[0] / r3, -y[1] / r3)
+        }
+    }
+    pub const ECC: f64 = 0.5;
+    pub fn kepler0() -> Vector4<f64> {
+        Vector4::new(1.0 - ECC, 0.0, 0.0, ((1.0 + ECC) / (1.0 - ECC)).sqrt())
+    }
+    /// Exact solution from Kepler's equation `E - e sin E = t` (Newton, converged).
+    pub fn kepler_exact(t: f64) -> Vector4<f64> {
+        let mut e = t;
+        for _ in 0..50 {
+            e -= (e - ECC * e.sin() - t) / (1.0 - ECC * e.cos());
+        }
+        let b = (1.0 - ECC * ECC).sqrt();
+        let d = 1.0 - ECC * e.cos();
+        Vector4::new(e.cos() - ECC, b * e.sin(), -e.sin() / d, b * e.cos() / d)
     }
 
     /// Final state, output samples and counters of one run.

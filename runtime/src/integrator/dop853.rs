@@ -244,6 +244,7 @@ fn comb<const N: usize, const M: usize>(terms: [(f64, &SVector<f64, N>); M]) -> 
 /// derivative at the new state is evaluated again. `stats` counts every right-hand-side
 /// evaluation (initial derivative, HINIT, stages, dense-output stages, re-evaluations after
 /// projection). Returns the state at `t_end`.
+#[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub fn integrate<const N: usize, S: OdeSystem<N>>(
     sys: &mut S,
@@ -265,7 +266,7 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
         out_times,
         &mut on_output,
         stats,
-        8,
+        Some(8),
     )? {
         Start::Done(y) => return Ok(y),
         Start::Go { k1, h, next_out } => (k1, h, next_out),
@@ -580,8 +581,8 @@ mod tests {
     use crate::integrator::dopri5;
     use nalgebra::{Vector2, Vector4};
 
-    use crate::integrator::common::testing::Run;
-    use crate::integrator::{Method, Projected};
+    use crate::integrator::Method;
+    use crate::integrator::common::testing::{Kepler, Run, kepler_exact, kepler0};
 
     fn run(rtol: f64, t_end: f64, outs: &[f64]) -> Run {
         crate::integrator::common::testing::run(Method::Dop853, rtol, t_end, outs)
@@ -598,30 +599,6 @@ mod tests {
         let sxy: f64 = xs.iter().zip(ys).map(|(x, y)| (x - mx) * (y - my)).sum();
         let sxx: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
         sxy / sxx
-    }
-
-    /// Kepler problem, eccentricity 0.5, period 2 pi, starting at periapsis:
-    /// `(x, y, vx, vy)`, `r'' = -r / |r|^3`.
-    struct Kepler;
-    impl OdeSystem<4> for Kepler {
-        fn rhs(&mut self, _t: f64, y: &Vector4<f64>) -> Vector4<f64> {
-            let r3 = (y[0] * y[0] + y[1] * y[1]).powf(1.5);
-            Vector4::new(y[2], y[3], -y[0] / r3, -y[1] / r3)
-        }
-    }
-    const ECC: f64 = 0.5;
-    fn kepler0() -> Vector4<f64> {
-        Vector4::new(1.0 - ECC, 0.0, 0.0, ((1.0 + ECC) / (1.0 - ECC)).sqrt())
-    }
-    /// Exact solution from Kepler's equation `E - e sin E = t` (Newton, converged).
-    fn kepler_exact(t: f64) -> Vector4<f64> {
-        let mut e = t;
-        for _ in 0..50 {
-            e -= (e - ECC * e.sin() - t) / (1.0 - ECC * e.cos());
-        }
-        let b = (1.0 - ECC * ECC).sqrt();
-        let d = 1.0 - ECC * e.cos();
-        Vector4::new(e.cos() - ECC, b * e.sin(), -e.sin() / d, b * e.cos() / d)
     }
 
     #[test]
@@ -980,69 +957,6 @@ mod tests {
         assert!((ya - kepler0()).amax() < 1e-9 && (yb - kepler0()).amax() < 1e-9);
         // The point of DOP853: far fewer evaluations at tight tolerances.
         assert!(3 * sb.evaluations < sa.evaluations, "{sa:?} vs {sb:?}");
-    }
-
-    #[test]
-    fn projection_changed_vs_derivative_updated() {
-        // The oscillator projected back onto the unit circle after every step. Its
-        // right-hand side is linear and homogeneous, so rhs(y / n) = rhs(y) / n exactly
-        // and both kinds of projection give bit-identical results; `Changed` costs one
-        // more evaluation per accepted step.
-        struct Circle(Projected);
-        impl OdeSystem<2> for Circle {
-            fn rhs(&mut self, _t: f64, y: &Vector2<f64>) -> Vector2<f64> {
-                Vector2::new(y[1], -y[0])
-            }
-            fn project(&mut self, y: &mut Vector2<f64>, dy: &mut Vector2<f64>) -> Projected {
-                let n = y.norm();
-                *y /= n;
-                if self.0 == Projected::DerivativeUpdated {
-                    *dy /= n;
-                }
-                self.0
-            }
-        }
-        let o = Options {
-            rtol: 1e-6,
-            atol: 1e-9,
-            ..Options::default()
-        };
-        let outs: Vec<f64> = (0..=100).map(|k| k as f64 * 0.1).collect();
-        let go = |p: Projected| {
-            let mut st = Stats::default();
-            let mut samples = Vec::new();
-            let y = integrate(
-                &mut Circle(p),
-                0.0,
-                Vector2::new(1.0, 0.0),
-                10.0,
-                &o,
-                &outs,
-                |_, y| samples.push(*y),
-                |_| {},
-                &mut st,
-            )
-            .unwrap();
-            (y, samples, st)
-        };
-        let (y_c, s_c, st_c) = go(Projected::Changed);
-        let (y_u, s_u, st_u) = go(Projected::DerivativeUpdated);
-        let (_, _, st_n) = run(1e-6, 10.0, &outs);
-        assert_eq!((y_c, &s_c), (y_u, &s_u));
-        assert_eq!(
-            (st_c.accepted, st_c.rejected),
-            (st_u.accepted, st_u.rejected)
-        );
-        assert_eq!(st_c.evaluations, st_u.evaluations + st_u.accepted);
-        assert!(st_u.accepted > 5);
-        // Projected onto the circle at every step: the final radius is 1 to rounding.
-        assert!((y_u.norm() - 1.0).abs() < 1e-15, "{}", y_u.norm());
-        // The projection only moves the state by rounding-sized amounts here, so the step
-        // sequence is (nearly) that of the unprojected oscillator.
-        assert!(
-            st_n.accepted.abs_diff(st_u.accepted) <= 1,
-            "{st_n:?} {st_u:?}"
-        );
     }
 
     #[test]

@@ -78,6 +78,7 @@ fn error_norm<const N: usize>(
 /// to `on_output(t, y)` (the output state is not projected: a system may do that itself);
 /// `t0` itself gives `y0`. `on_step(t)` is called after each accepted step (progress).
 /// Returns the state at `t_end`.
+#[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub fn integrate<const N: usize, S: OdeSystem<N>>(
     sys: &mut S,
@@ -99,7 +100,7 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
         out_times,
         &mut on_output,
         stats,
-        5,
+        Some(5),
     )? {
         Start::Done(y) => return Ok(y),
         Start::Go { k1, h, next_out } => (k1, h, next_out),

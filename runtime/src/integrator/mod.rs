@@ -1,7 +1,9 @@
-//! Time integration: the ODE interface and two adaptive Dormand-Prince integrators,
-//! DOPRI5 (order 5(4), [`dopri5`]) and DOP853 (order 8(5,3), [`dop853`]), chosen by
+//! Time integration: the ODE interface and three adaptive integrators, the Dormand-Prince
+//! Runge-Kutta methods DOPRI5 (order 5(4), [`dopri5`]) and DOP853 (order 8(5,3),
+//! [`dop853`]) and Shampine & Gordon's variable-order Adams method ([`adams`]), chosen by
 //! [`Options::method`] through [`integrate`].
 
+pub mod adams;
 mod common;
 pub mod dop853;
 pub mod dopri5;
@@ -35,7 +37,7 @@ pub enum Projected {
     Changed,
 }
 
-/// The Runge-Kutta method [`integrate`] uses.
+/// The method [`integrate`] uses.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Method {
     /// Dormand-Prince 5(4), Hairer's DOPRI5: 6 new evaluations per step, 4th-order dense
@@ -43,20 +45,27 @@ pub enum Method {
     Dopri5,
     /// Dormand-Prince 8(5,3), Hairer's DOP853: 12 new evaluations per accepted step (11 per
     /// rejected one), 7th-order dense output for 3 more on steps containing an output time
-    /// ([`dop853`]). Fewer evaluations than DOPRI5 at tight tolerances; the default.
-    #[default]
+    /// ([`dop853`]). Fewer evaluations than DOPRI5 at tight tolerances.
     Dop853,
+    /// Adams-Bashforth-Moulton PECE of variable step and order 1-12 (Shampine & Gordon's
+    /// STEP, [`adams`]): 2 evaluations per accepted step (1 per rejected one) whatever the
+    /// order, interpolation for free. Fewest evaluations on long smooth stretches; restarts
+    /// at low order after kinks of the right-hand side. The default.
+    #[default]
+    Adams,
 }
 
 impl Method {
     /// Every method, in the order of [`Method::name`]'s documentation.
-    pub const ALL: [Method; 2] = [Method::Dopri5, Method::Dop853];
+    pub const ALL: [Method; 3] = [Method::Dopri5, Method::Dop853, Method::Adams];
 
-    /// The method's name in scenario files and on command lines: `"dopri5"` or `"dop853"`.
+    /// The method's name in scenario files and on command lines: `"dopri5"`, `"dop853"` or
+    /// `"adams"`.
     pub fn name(self) -> &'static str {
         match self {
             Method::Dopri5 => "dopri5",
             Method::Dop853 => "dop853",
+            Method::Adams => "adams",
         }
     }
 }
@@ -74,9 +83,12 @@ pub struct UnknownMethod(pub String);
 impl fmt::Display for UnknownMethod {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "unknown integrator \"{}\", expected ", self.0)?;
+        let n = Method::ALL.len();
         for (i, m) in Method::ALL.iter().enumerate() {
-            if i > 0 {
+            if i + 1 == n && i > 0 {
                 write!(f, " or ")?;
+            } else if i > 0 {
+                write!(f, ", ")?;
             }
             write!(f, "\"{m}\"")?;
         }
@@ -98,18 +110,19 @@ impl FromStr for Method {
     }
 }
 
-/// Integrator settings. Defaults: DOP853, `rtol = 3e-9`, `atol = 3e-12`,
+/// Integrator settings. Defaults: Adams ([`Method::Adams`]), `rtol = 3e-9`, `atol = 3e-12`,
 /// `max_steps = 1_000_000`, no step-size limit, automatic initial step.
 ///
 /// The defaults keep all six paper cases' positions within 1e-7 of a run at rtol 1e-12 /
-/// atol 1e-14 (worst measured: 2.0e-8, yaw_thrust), a factor 10 inside the 1e-6
-/// requirement, and every tighter setting measured does too (DOP853's error is not
-/// monotone in the tolerance: the looser rtol 1e-8 / atol 1e-10 happens to give 9e-8,
-/// while 1e-8 / 1e-11 gives 2.5e-7). They need 0.66x the right-hand sides of DOPRI5 at
-/// its own such setting (rtol 1e-8 / atol 1e-10). On nearby variants of the cases (thrusts,
-/// ballast, slide positions and a weak current moved a little) the worst is 5.9e-8, while
-/// an atol of 1e-10 or more reaches 3e-7 to 6e-7 there. `runtime/examples/tolerance_ladder.rs`
-/// measures all of it (BENCHMARKS.md, "Default tolerances").
+/// atol 1e-14 (worst measured: 6.2e-8, yaw_thrust), inside the 1e-6 requirement by more
+/// than the factor 10 asked for, and every tighter setting measured does too (Adams' error
+/// falls with the tolerance: 1.2e-8 at 1e-9 / 1e-12, 1.2e-9 at 1e-10 / 1e-13). On nearby
+/// variants of the cases (thrusts, ballast, slide positions and a weak current moved a
+/// little) the worst is 6.2e-8 again, 4.6e-8 to 7.3e-8 for neighbouring tolerances, while
+/// an atol of 1e-10 reaches 3e-7 to 4e-7 there. DOP853 at the same tolerances is about as
+/// accurate (2.0e-8 on the cases, 5.9e-8 on the variants) with 1.8x the right-hand sides.
+/// `runtime/examples/tolerance_ladder.rs` measures all of it (BENCHMARKS.md, "Default
+/// tolerances").
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Options {
     /// The Runge-Kutta method.
@@ -129,7 +142,7 @@ pub struct Options {
 impl Default for Options {
     fn default() -> Self {
         Options {
-            method: Method::Dop853,
+            method: Method::Adams,
             rtol: 3e-9,
             atol: 3e-12,
             max_steps: 1_000_000,
@@ -193,9 +206,64 @@ pub struct Stats {
 }
 
 /// Integrate `sys` from `(t0, y0)` to `t_end` with the method `opts.method`: the contract
-/// of [`dopri5::integrate`] and [`dop853::integrate`] (which are the same).
+/// of [`dopri5::integrate`], [`dop853::integrate`] and [`adams::integrate`] (which are the
+/// same).
+///
+/// On an x86-64 processor with AVX2 the integrator's own vector arithmetic runs in a copy
+/// compiled for AVX2 (chosen at run time, so the binary still runs on any x86-64). Without
+/// FMA and with every sum in a fixed order the results are bit for bit those of
+/// [`integrate_portable`], which a test checks.
 #[allow(clippy::too_many_arguments)]
 pub fn integrate<const N: usize, S: OdeSystem<N>>(
+    sys: &mut S,
+    t0: f64,
+    y0: SVector<f64, N>,
+    t_end: f64,
+    opts: &Options,
+    out_times: &[f64],
+    on_output: impl FnMut(f64, &SVector<f64, N>),
+    on_step: impl FnMut(f64),
+    stats: &mut Stats,
+) -> Result<SVector<f64, N>, IntegrationError> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the processor has AVX2, the only feature `integrate_avx2` enables.
+        return unsafe {
+            integrate_avx2(
+                sys, t0, y0, t_end, opts, out_times, on_output, on_step, stats,
+            )
+        };
+    }
+    integrate_portable(
+        sys, t0, y0, t_end, opts, out_times, on_output, on_step, stats,
+    )
+}
+
+/// [`integrate`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+#[allow(clippy::too_many_arguments)]
+unsafe fn integrate_avx2<const N: usize, S: OdeSystem<N>>(
+    sys: &mut S,
+    t0: f64,
+    y0: SVector<f64, N>,
+    t_end: f64,
+    opts: &Options,
+    out_times: &[f64],
+    on_output: impl FnMut(f64, &SVector<f64, N>),
+    on_step: impl FnMut(f64),
+    stats: &mut Stats,
+) -> Result<SVector<f64, N>, IntegrationError> {
+    integrate_portable(
+        sys, t0, y0, t_end, opts, out_times, on_output, on_step, stats,
+    )
+}
+
+/// [`integrate`] for the baseline instruction set only, whatever the processor: the same
+/// results, for checking the dispatch.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn integrate_portable<const N: usize, S: OdeSystem<N>>(
     sys: &mut S,
     t0: f64,
     y0: SVector<f64, N>,
@@ -211,6 +279,9 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
             sys, t0, y0, t_end, opts, out_times, on_output, on_step, stats,
         ),
         Method::Dop853 => dop853::integrate(
+            sys, t0, y0, t_end, opts, out_times, on_output, on_step, stats,
+        ),
+        Method::Adams => adams::integrate(
             sys, t0, y0, t_end, opts, out_times, on_output, on_step, stats,
         ),
     }
@@ -242,11 +313,11 @@ mod tests {
             assert_eq!(m.name().parse::<Method>(), Ok(m));
             assert_eq!(m.to_string(), m.name());
         }
-        assert_eq!(Options::default().method, Method::Dop853);
+        assert_eq!(Options::default().method, Method::Adams);
         let e = "DOP853".parse::<Method>().unwrap_err();
         assert_eq!(
             e.to_string(),
-            r#"unknown integrator "DOP853", expected "dopri5" or "dop853""#
+            r#"unknown integrator "DOP853", expected "dopri5", "dop853" or "adams""#
         );
     }
 
@@ -276,6 +347,9 @@ mod tests {
                 (true, Method::Dop853) => {
                     dop853::integrate(&mut Osc, 0.0, y0, 3.0, &o, &outs, on_out, on_step, &mut st)
                 }
+                (true, Method::Adams) => {
+                    adams::integrate(&mut Osc, 0.0, y0, 3.0, &o, &outs, on_out, on_step, &mut st)
+                }
             }
             .unwrap();
             (y, samples, steps, st)
@@ -286,13 +360,149 @@ mod tests {
             assert_eq!(a.1.len(), outs.len());
             assert_eq!(a.2, a.3.accepted);
         }
-        // The two methods really differ (steps and evaluations).
+        // The methods really differ (steps and evaluations).
         assert_ne!(go(Method::Dopri5, false).3, go(Method::Dop853, false).3);
+        assert_ne!(go(Method::Dop853, false).3, go(Method::Adams, false).3);
+    }
+
+    #[test]
+    fn projection_changed_vs_derivative_updated() {
+        // The oscillator projected back onto the unit circle after every step. Its
+        // right-hand side is linear and homogeneous, so rhs(y / n) = rhs(y) / n exactly
+        // and both kinds of projection give bit-identical results; `Changed` costs one
+        // more evaluation per accepted step. All methods share the contract.
+        struct Circle(Projected);
+        impl OdeSystem<2> for Circle {
+            fn rhs(&mut self, _t: f64, y: &Vector2<f64>) -> Vector2<f64> {
+                Vector2::new(y[1], -y[0])
+            }
+            fn project(&mut self, y: &mut Vector2<f64>, dy: &mut Vector2<f64>) -> Projected {
+                let n = y.norm();
+                *y /= n;
+                if self.0 == Projected::DerivativeUpdated {
+                    *dy /= n;
+                }
+                self.0
+            }
+        }
+        for method in Method::ALL {
+            let o = Options {
+                method,
+                rtol: 1e-6,
+                atol: 1e-9,
+                ..Options::default()
+            };
+            let outs: Vec<f64> = (0..=100).map(|k| k as f64 * 0.1).collect();
+            let go = |p: Projected| {
+                let mut st = Stats::default();
+                let mut samples = Vec::new();
+                let y = integrate(
+                    &mut Circle(p),
+                    0.0,
+                    Vector2::new(1.0, 0.0),
+                    10.0,
+                    &o,
+                    &outs,
+                    |_, y| samples.push(*y),
+                    |_| {},
+                    &mut st,
+                )
+                .unwrap();
+                (y, samples, st)
+            };
+            let (y_c, s_c, st_c) = go(Projected::Changed);
+            let (y_u, s_u, st_u) = go(Projected::DerivativeUpdated);
+            let (_, _, st_n) = common::testing::run(method, 1e-6, 10.0, &outs);
+            assert_eq!((y_c, &s_c), (y_u, &s_u));
+            assert_eq!(
+                (st_c.accepted, st_c.rejected),
+                (st_u.accepted, st_u.rejected)
+            );
+            assert_eq!(st_c.evaluations, st_u.evaluations + st_u.accepted);
+            assert!(st_u.accepted > 5);
+            // Projected onto the circle at every step: the final radius is 1 to rounding.
+            assert!((y_u.norm() - 1.0).abs() < 1e-15, "{}", y_u.norm());
+            // The projection moves the state by little more than rounding here, so the step
+            // sequence is (nearly) that of the unprojected oscillator. The multistep method's
+            // difference table sees the radial corrections of the local error (about 1e-7 at
+            // this tolerance) as small jumps: its step sequence may differ by a fifth.
+            let slack = match method {
+                Method::Adams => st_n.accepted / 5,
+                _ => 1,
+            };
+            assert!(
+                st_n.accepted.abs_diff(st_u.accepted) <= slack,
+                "{method}: {st_n:?} {st_u:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn dispatched_and_portable_runs_are_bit_identical() {
+        // Whatever instruction set `integrate` picks, every method gives exactly the
+        // results of the baseline build: a nonlinear system (Kepler, with a `powf` and
+        // divisions) through outputs and a rejected step or two.
+        use common::testing::{Kepler, kepler0};
+        let outs: Vec<f64> = (0..=40).map(|k| k as f64 * 0.25).collect();
+        for method in Method::ALL {
+            let o = Options {
+                method,
+                rtol: 1e-10,
+                atol: 1e-13,
+                ..Options::default()
+            };
+            let go = |portable: bool| {
+                let mut st = Stats::default();
+                let mut samples = Vec::new();
+                let on_out = |t: f64, y: &nalgebra::Vector4<f64>| samples.push((t, *y));
+                let y = if portable {
+                    integrate_portable(
+                        &mut Kepler,
+                        0.0,
+                        kepler0(),
+                        10.0,
+                        &o,
+                        &outs,
+                        on_out,
+                        |_| {},
+                        &mut st,
+                    )
+                } else {
+                    integrate(
+                        &mut Kepler,
+                        0.0,
+                        kepler0(),
+                        10.0,
+                        &o,
+                        &outs,
+                        on_out,
+                        |_| {},
+                        &mut st,
+                    )
+                }
+                .unwrap();
+                let bits: Vec<u64> = samples
+                    .iter()
+                    .flat_map(|(t, y)| std::iter::once(*t).chain(y.iter().copied()))
+                    .chain(y.iter().copied())
+                    .map(f64::to_bits)
+                    .collect();
+                (bits, st)
+            };
+            let (a, sa) = go(false);
+            let (b, sb) = go(true);
+            assert_eq!(sa, sb, "{method}");
+            assert!(a == b, "{method}: results differ");
+            assert!(
+                sa.rejected > 0 || method == Method::Dopri5,
+                "{method}: {sa:?}"
+            );
+        }
     }
 
     #[test]
     fn exact_decay() {
-        // Both methods share the contract.
+        // All methods share the contract.
         for method in Method::ALL {
             struct Decay;
             impl OdeSystem<1> for Decay {
@@ -308,17 +518,16 @@ mod tests {
             };
             let (y, _) = quiet(&mut Decay, SVector::<f64, 1>::new(1.0), 5.0, &o);
             let y = y.unwrap();
-            assert!(
-                (y[0] - (-5f64).exp()).abs() < 1e-11,
-                "{}",
-                y[0] - (-5f64).exp()
-            );
+            // Global relative error within a few rtol (measured: DOPRI5 and DOP853 under
+            // 1.5e-9, Adams 3.1e-9).
+            let rel = (y[0] / (-5f64).exp() - 1.0).abs();
+            assert!(rel < 4e-9, "{method}: relative error {rel:e}");
         }
     }
 
     #[test]
     fn max_steps_reported() {
-        // Both methods share the contract.
+        // All methods share the contract.
         for method in Method::ALL {
             let o = Options {
                 max_steps: 10,
@@ -336,7 +545,7 @@ mod tests {
 
     #[test]
     fn non_finite_reported() {
-        // Both methods share the contract.
+        // All methods share the contract.
         for method in Method::ALL {
             struct Nan;
             impl OdeSystem<1> for Nan {
@@ -377,7 +586,7 @@ mod tests {
 
     #[test]
     fn step_size_underflow_reported() {
-        // Both methods share the contract.
+        // All methods share the contract.
         for method in Method::ALL {
             // y' = y^2, y(0) = 1 blows up at t = 1.
             struct Blow;

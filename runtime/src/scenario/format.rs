@@ -615,7 +615,7 @@ vF = [0, { sine = { amplitude = 0.1, frequency = 1 } }, 0]
                 && e.column == 14
                 && e.key == "integrator"
                 && e.message.contains("unknown integrator \"rk4\"")
-                && e.message.contains("\"dopri5\" or \"dop853\""),
+                && e.message.contains("\"dopri5\", \"dop853\" or \"adams\""),
             "{e}"
         );
         let e = err("duration = 1\n\nintegrator = 853\n");
@@ -652,6 +652,7 @@ vF = [0, { sine = { amplitude = 0.1, frequency = 1 } }, 0]
         assert_eq!(m("duration = 1\n"), Options::default().method);
         assert_eq!(m("duration = 1\nintegrator = \"dopri5\"\n"), Method::Dopri5);
         assert_eq!(m("duration = 1\nintegrator = \"dop853\"\n"), Method::Dop853);
+        assert_eq!(m("duration = 1\nintegrator = \"adams\"\n"), Method::Adams);
     }
 
     #[test]
