@@ -1,6 +1,7 @@
 //! Whole simulations through the library entry point (`maarco_runtime::sim::simulate`, the
 //! one `maarco paper` uses, without writing files): forward thrust at PyDy's RK45 tolerances
-//! and at the runtime defaults, and all six paper cases at the runtime defaults.
+//! and at the runtime defaults, all six paper cases at the runtime defaults (one thread and
+//! side by side), and all six with the other integrators for comparison.
 //!
 //! Run: `cargo bench -p maarco-tests --bench paper` (figures in BENCHMARKS.md).
 
@@ -108,34 +109,43 @@ fn bench(c: &mut Criterion) {
     grp.bench_function("all_six_20s_defaults_parallel", |b| {
         b.iter(|| black_box(simulate_all(&jobs, threads)))
     });
-    // The other method at its own loosest robust tolerances (BENCHMARKS.md, "Default
-    // tolerances"), for the comparison of the two integrators.
-    let dopri5: Vec<(Rover, SimConfig)> = cases
-        .iter()
-        .map(|s| {
-            let (m, mut cfg) = prepared(s, None);
-            cfg.options = Options {
-                method: Method::Dopri5,
-                rtol: 1e-8,
-                atol: 1e-10,
-                ..Options::default()
-            };
-            (m, cfg)
-        })
-        .collect();
-    let n: usize = cases
-        .iter()
-        .zip(&dopri5)
-        .map(|(s, (m, cfg))| run(s, m, cfg).stats.evaluations)
-        .sum();
-    eprintln!("all six, DOPRI5 at rtol 1e-8 / atol 1e-10: {n} RHS evaluations");
-    grp.bench_function("all_six_20s_dopri5_1e-8", |b| {
-        b.iter(|| {
-            for (s, (m, cfg)) in cases.iter().zip(&dopri5) {
-                black_box(run(s, m, cfg));
-            }
-        })
-    });
+    // The other methods, for the comparison of the integrators (BENCHMARKS.md, "Default
+    // tolerances"): DOPRI5 at its own loosest robust tolerances, DOP853 (the default
+    // before Adams) at the default tolerances, and Adams at the tighter 1e-9 / 1e-12,
+    // where it is as accurate as DOP853 at the defaults.
+    let variants: [(&str, Method, f64, f64); 3] = [
+        ("all_six_20s_dopri5_1e-8", Method::Dopri5, 1e-8, 1e-10),
+        ("all_six_20s_dop853_3e-9", Method::Dop853, 3e-9, 3e-12),
+        ("all_six_20s_adams_1e-9", Method::Adams, 1e-9, 1e-12),
+    ];
+    for (label, method, rtol, atol) in variants {
+        let runs: Vec<(Rover, SimConfig)> = cases
+            .iter()
+            .map(|s| {
+                let (m, mut cfg) = prepared(s, None);
+                cfg.options = Options {
+                    method,
+                    rtol,
+                    atol,
+                    ..Options::default()
+                };
+                (m, cfg)
+            })
+            .collect();
+        let n: usize = cases
+            .iter()
+            .zip(&runs)
+            .map(|(s, (m, cfg))| run(s, m, cfg).stats.evaluations)
+            .sum();
+        eprintln!("all six, {method} at rtol {rtol:e} / atol {atol:e}: {n} RHS evaluations");
+        grp.bench_function(label, |b| {
+            b.iter(|| {
+                for (s, (m, cfg)) in cases.iter().zip(&runs) {
+                    black_box(run(s, m, cfg));
+                }
+            })
+        });
+    }
     grp.finish();
 }
 

@@ -59,6 +59,9 @@ struct Table<const N: usize> {
     /// rounding corrections of the compensated sums.
     phi: [[f64; N]; 17],
     psi: [f64; 14],
+    /// `1 / psi`, kept with `psi` (it changes only with the step size) for the
+    /// interpolant.
+    rpsi: [f64; 14],
     alpha: [f64; 14],
     beta: [f64; 14],
     sig: [f64; 15],
@@ -97,6 +100,7 @@ impl<const N: usize> Table<N> {
         let mut t = Table {
             phi: [[0.0; N]; 17],
             psi: [0.0; 14],
+            rpsi: [0.0; 14],
             alpha: [0.0; 14],
             beta: [0.0; 14],
             sig: [0.0; 15],
@@ -152,12 +156,14 @@ impl<const N: usize> Table<N> {
         for i in nsp1..=k {
             let temp2 = self.psi[i - 1];
             self.psi[i - 1] = temp1;
+            self.rpsi[i - 1] = 1.0 / temp1;
             self.beta[i] = self.beta[i - 1] * self.psi[i - 1] / temp2;
             temp1 = temp2 + h;
             self.alpha[i] = h / temp1;
             self.sig[i + 1] = i as f64 * self.alpha[i] * self.sig[i];
         }
         self.psi[k] = temp1;
+        self.rpsi[k] = 1.0 / temp1;
 
         // The g coefficients, through the work vectors v and w.
         if ns <= 1 {
@@ -203,6 +209,7 @@ impl<const N: usize> Table<N> {
         }
         for i in 2..=k {
             self.psi[i - 1] = self.psi[i] - h;
+            self.rpsi[i - 1] = 1.0 / self.psi[i - 1];
         }
     }
 
@@ -435,7 +442,7 @@ impl<const N: usize> Table<N> {
         g[1] = 1.0;
         let mut term = 0.0;
         for j in 2..=ki {
-            let r = 1.0 / self.psi[j - 1];
+            let r = self.rpsi[j - 1];
             let gamma = (hi + term) * r;
             let eta = hi * r;
             for i in 1..=ki + 1 - j {
@@ -523,6 +530,12 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
     };
     let mut x = t0;
     let mut y = y0;
+    // Like Shampine & Gordon's driver DE, which starts with the distance to the first
+    // output: the bound that matters when the derivative at t0 is zero.
+    let h0 = match (opts.h_init, out_times.get(next_out)) {
+        (None, Some(&to)) => h0.min(to - t0),
+        _ => h0,
+    };
     let (mut table, mut h) = Table::new(&yp, &y, &inverse_weights(&y, opts), h0);
     let mut retries = Retries::default();
     let mut attempts = 0usize;
@@ -676,6 +689,39 @@ mod tests {
             for (t, y) in samples {
                 let e = osc_error(t, &y);
                 assert!(e < bound, "tol {tol:e} t = {t}: error {e:e}");
+            }
+        }
+    }
+
+    #[test]
+    fn starts_from_rest() {
+        // y' = t (y = t^2 / 2): the derivative at the start is zero, so the starting step
+        // comes from the first output or the interval, and the first trial must be
+        // rejected or be accurate.
+        struct Ramp;
+        impl OdeSystem<1> for Ramp {
+            fn rhs(&mut self, t: f64, _y: &SVector<f64, 1>) -> SVector<f64, 1> {
+                SVector::<f64, 1>::new(t)
+            }
+        }
+        for outs in [vec![], vec![0.5, 1.0, 2.0]] {
+            let mut samples = Vec::new();
+            let mut st = Stats::default();
+            let y = integrate(
+                &mut Ramp,
+                0.0,
+                SVector::<f64, 1>::zeros(),
+                2.0,
+                &Options::default(),
+                &outs,
+                |t, y| samples.push((t, y[0])),
+                |_| {},
+                &mut st,
+            )
+            .unwrap();
+            assert!((y[0] - 2.0).abs() < 1e-12, "{} {st:?}", y[0]);
+            for (t, v) in samples {
+                assert!((v - t * t / 2.0).abs() < 1e-12, "t = {t}: {v}");
             }
         }
     }
