@@ -1,14 +1,15 @@
 //! Variable-step, variable-order Adams-Bashforth-Moulton PECE with local extrapolation,
 //! orders 1 to 12: the algorithm of Shampine & Gordon's code STEP and its interpolant
 //! INTRP (L. F. Shampine, M. K. Gordon, *Computer Solution of Ordinary Differential
-//! Equations: the Initial Value Problem*, Freeman 1975, chapters 5-7), written here for a
-//! const-generic `SVector` state with no heap allocation.
+//! Equations: the Initial Value Problem*, Freeman 1975; netlib `ode.f`), written here for
+//! a const-generic `SVector` state with no heap allocation.
 //!
 //! Why a multistep method: a step costs two evaluations whatever the order, against
 //! DOP853's twelve, so on long smooth stretches (the spinning yaw case) it needs far
-//! fewer evaluations at the same accuracy. It pays for that with a restart at order one
-//! (and a few short steps) after a kink of the right-hand side, which its order and step
-//! control detect by themselves.
+//! fewer evaluations at the same accuracy. It pays for that at a kink of the right-hand
+//! side (a drag law's `|w| w` at a reversal): rejected steps and a lower order (order one
+//! after three failures in a row) until the difference table is smooth again, which its
+//! order and step control find by themselves.
 //!
 //! Departures from STEP: the error test uses Hairer's scaled RMS norm with
 //! `sk = atol + rtol |y|` (at the start of the step) against 1, like the Runge-Kutta
@@ -31,8 +32,8 @@ use nalgebra::SVector;
 /// Highest order.
 const MAX_ORDER: usize = 12;
 
-/// `gstr[k]`: |modified divided difference coefficient| of the order-k error estimate at
-/// constant step (Shampine & Gordon's GSTR), index 0 unused.
+/// `GSTR[k]`: the error constant of the order-k formula at constant step, as Shampine &
+/// Gordon's code rounds it (GSTR), for the order-selection estimates; index 0 unused.
 const GSTR: [f64; 14] = [
     0.0, 0.500, 0.0833, 0.0417, 0.0264, 0.0188, 0.0143, 0.0114, 0.00936, 0.00789, 0.00679, 0.00592,
     0.00524, 0.00468,
@@ -218,8 +219,9 @@ impl<const N: usize> Table<N> {
     /// step) and `h` is the next step; on rejection `h` (and the order) are reduced.
     ///
     /// The loops run over whole difference vectors, fused where the book has several
-    /// passes (phi to phi*, the predicted differences and the predictor in one), so the
-    /// table is read and written once per step and its arithmetic vectorizes.
+    /// passes (phi to phi*, the predicted differences and the predictor in one pass over
+    /// the table, then one more to update it after an accepted step), so the arithmetic
+    /// vectorizes.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn attempt<S: OdeSystem<N>>(

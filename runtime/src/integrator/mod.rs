@@ -125,7 +125,7 @@ impl FromStr for Method {
 /// tolerances").
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Options {
-    /// The Runge-Kutta method.
+    /// The integration method.
     pub method: Method,
     /// Relative tolerance (per component, Hairer's error norm).
     pub rtol: f64,
@@ -135,7 +135,10 @@ pub struct Options {
     pub max_steps: usize,
     /// Largest step allowed.
     pub h_max: f64,
-    /// Initial step; `None` = Hairer's automatic choice.
+    /// Initial step; `None` = automatic: Hairer's HINIT for the Runge-Kutta methods, the
+    /// distance to the first output (or the whole interval) for Adams. Adams takes either
+    /// as an upper bound (Shampine & Gordon's starting rule may shrink it) and then doubles
+    /// its steps while it raises the order.
     pub h_init: Option<f64>,
 }
 
