@@ -340,6 +340,8 @@ impl<const N: usize> Table<N> {
         // Accepted: correct, evaluate, update the differences.
         let temp1 = *h * self.g[kp1];
         let mut y1 = p;
+        // The rounding correction of the compensated sum, stored only once the step stands.
+        let mut carry = [0.0; N];
         if self.nornd {
             for l in 0..N {
                 y1[l] = p[l] + temp1 * e[l];
@@ -348,7 +350,7 @@ impl<const N: usize> Table<N> {
             for l in 0..N {
                 let rho = temp1 * e[l] - phi[16][l];
                 y1[l] = p[l] + rho;
-                phi[15][l] = (y1[l] - p[l]) - rho;
+                carry[l] = (y1[l] - p[l]) - rho;
             }
         }
         let mut fy = sys.rhs(x1, &y1);
@@ -356,6 +358,9 @@ impl<const N: usize> Table<N> {
         if !finite(&y1) || !finite(&fy) {
             self.restore(*h);
             return Ok(Attempt::NonFinite);
+        }
+        if !self.nornd {
+            self.phi[15] = carry;
         }
         if sys.project(&mut y1, &mut fy) == Projected::Changed {
             fy = sys.rhs(x1, &y1);
@@ -726,6 +731,40 @@ mod tests {
                 assert!((v - t * t / 2.0).abs() < 1e-12, "t = {t}: {v}");
             }
         }
+    }
+
+    #[test]
+    fn compensated_sums_near_rounding() {
+        // At rtol 2e-14 the tolerance is within 100x of rounding, so the table switches
+        // to compensated sums (STEP's phi(15), phi(16)); the oscillator must still come
+        // out at rounding-level accuracy (measured: 6.6e-14 after 10 time units).
+        let o = Options {
+            method: Method::Adams,
+            rtol: 2e-14,
+            atol: 1e-17,
+            ..Options::default()
+        };
+        let y0 = Vector2::new(1.0, 0.0);
+        let (t, _) = Table::new(
+            &Vector2::new(0.0, -1.0),
+            &y0,
+            &inverse_weights(&y0, &o),
+            1.0,
+        );
+        assert!(!t.nornd);
+        let mut st = Stats::default();
+        let y = integrate(&mut Osc, 0.0, y0, 10.0, &o, &[], |_, _| {}, |_| {}, &mut st).unwrap();
+        let e = osc_error(10.0, &y);
+        assert!(e < 1e-12, "error {e:e} {st:?}");
+        // At the default tolerances the plain sums are used.
+        let d = Options::default();
+        let (t, _) = Table::new(
+            &Vector2::new(0.0, -1.0),
+            &y0,
+            &inverse_weights(&y0, &d),
+            1.0,
+        );
+        assert!(t.nornd);
     }
 
     #[test]
