@@ -119,10 +119,11 @@ impl FromStr for Method {
 /// falls with the tolerance: 1.2e-8 at 1e-9 / 1e-12, 1.2e-9 at 1e-10 / 1e-13). On nearby
 /// variants of the cases (thrusts, ballast, slide positions and a weak current moved a
 /// little) the worst is 6.2e-8 again, 4.6e-8 to 7.3e-8 for neighbouring tolerances, while
-/// an atol of 1e-10 reaches 3e-7 to 4e-7 there. DOP853 at the same tolerances is about as
-/// accurate (2.0e-8 on the cases, 5.9e-8 on the variants) with 1.8x the right-hand sides.
-/// `runtime/examples/tolerance_ladder.rs` measures all of it (BENCHMARKS.md, "Default
-/// tolerances").
+/// an atol of 1e-10 reaches 3e-7 to 4e-7 there. DOP853 at the same tolerances is more
+/// accurate on the cases (2.0e-8) and about as accurate on the variants (5.9e-8), with 1.8x
+/// the right-hand sides; Adams matches its accuracy on the cases at 1e-9 / 1e-12 (1.2e-8)
+/// with 0.59x. `runtime/examples/tolerance_ladder.rs` measures all of it (BENCHMARKS.md,
+/// "Default tolerances").
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Options {
     /// The integration method.
