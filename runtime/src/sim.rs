@@ -7,6 +7,7 @@ use crate::dynamics::{EulerSystem, InputSchedule, MassSolver, QuaternionSystem, 
 use crate::integrator::{self, IntegrationError, Options, Stats};
 use crate::model::{InputValues, Mat6, RoverModel, Vec6, mass_key};
 use nalgebra::SVector;
+use std::cell::Cell;
 use std::fmt;
 
 /// What to simulate (besides model and inputs).
@@ -120,6 +121,34 @@ pub fn simulate<M: RoverModel, S: InputSchedule>(
     }
 }
 
+/// The inputs as one integration segment `[t_a, end]` sees them: at `end` itself (and
+/// beyond) the value just before `end`. Steps and table knots are right-continuous (a new
+/// value from its time on) and every knot ends a segment, so without this the last
+/// evaluation of a segment, at its end, would see the next segment's value: a jump the
+/// step's own solution then uses (a corrector or a final stage).
+struct Segment<'a, S> {
+    schedule: &'a S,
+    end: Cell<f64>,
+}
+
+impl<S: InputSchedule> InputSchedule for Segment<'_, S> {
+    #[inline]
+    fn at(&self, t: f64) -> InputValues {
+        let end = self.end.get();
+        self.schedule.at(if t < end { t } else { end.next_down() })
+    }
+    fn breakpoints(&self, t0: f64, t1: f64) -> Vec<f64> {
+        self.schedule.breakpoints(t0, t1)
+    }
+    fn constant(&self) -> Option<InputValues> {
+        self.schedule.constant()
+    }
+    #[inline]
+    fn fixed(&self) -> Option<&InputValues> {
+        self.schedule.fixed()
+    }
+}
+
 fn run<M: RoverModel, S: InputSchedule>(
     model: &M,
     inputs: &S,
@@ -201,13 +230,18 @@ fn run<M: RoverModel, S: InputSchedule>(
             for i in 0..6 {
                 y[7 + i] = cfg.u0[i];
             }
+            let segment = Segment {
+                schedule: inputs,
+                end: Cell::new(cfg.duration),
+            };
             let mut sys = QuaternionSystem {
                 model,
-                inputs,
+                inputs: &segment,
                 solver: std::mem::take(&mut solver),
             };
             let mut ta = 0.0;
             for &tb in &bps {
+                segment.end.set(tb);
                 let r = integrator::integrate(
                     &mut sys,
                     ta,
@@ -247,13 +281,18 @@ fn run<M: RoverModel, S: InputSchedule>(
                 y[i] = cfg.q0[i];
                 y[6 + i] = cfg.u0[i];
             }
+            let segment = Segment {
+                schedule: inputs,
+                end: Cell::new(cfg.duration),
+            };
             let mut sys = EulerSystem {
                 model,
-                inputs,
+                inputs: &segment,
                 solver: std::mem::take(&mut solver),
             };
             let mut ta = 0.0;
             for &tb in &bps {
+                segment.end.set(tb);
                 let r = integrator::integrate(
                     &mut sys,
                     ta,
@@ -368,6 +407,45 @@ mod tests {
         // The rover turns: yaw grows past pi without wrapping.
         let psi_end = a.samples.last().unwrap().q[5];
         assert!(psi_end.abs() > 4.0, "psi_end = {psi_end}");
+    }
+
+    #[test]
+    fn a_segment_ends_on_the_left_limit_of_its_inputs() {
+        // A thrust step at t = 1 (right-continuous, as the step profiles are).
+        struct Step;
+        impl InputSchedule for Step {
+            fn at(&self, t: f64) -> InputValues {
+                InputValues {
+                    T2: if t < 1.0 { 2.0 } else { 8.0 },
+                    ..InputValues::default()
+                }
+            }
+        }
+        let seg = Segment {
+            schedule: &Step,
+            end: Cell::new(1.0),
+        };
+        assert_eq!(seg.at(0.5).T2, 2.0);
+        assert_eq!(
+            seg.at(1.0).T2,
+            2.0,
+            "the segment ending at the step sees the old value"
+        );
+        assert_eq!(seg.at(1.5).T2, 2.0);
+        seg.end.set(3.0);
+        assert_eq!(
+            seg.at(1.0).T2,
+            8.0,
+            "the next segment starts with the new value"
+        );
+        assert_eq!(seg.at(3.0).T2, 8.0);
+        // A fixed schedule stays fixed through the wrapper (the constant fast path).
+        let v = yaw_inputs();
+        let seg = Segment {
+            schedule: &v,
+            end: Cell::new(1.0),
+        };
+        assert!(seg.fixed().is_some() && seg.constant().is_some());
     }
 
     #[test]
