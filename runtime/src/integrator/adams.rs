@@ -538,8 +538,11 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
     let mut x = t0;
     let mut y = y0;
     // Like Shampine & Gordon's driver DE, which starts with the distance to the first
-    // output: the bound that matters when the derivative at t0 is zero.
-    let h0 = match (opts.h_init, out_times.get(next_out)) {
+    // output: the bound that matters when the derivative at t0 is zero. An output within
+    // rounding of t0 (0.1 * 78 is one ulp above 7.8, a knot) cannot bound a step.
+    let floor = 1e3 * f64::EPSILON * t0.abs().max(1.0);
+    let first_out = out_times[next_out..].iter().find(|&&to| to - t0 > floor);
+    let h0 = match (opts.h_init, first_out) {
         (None, Some(&to)) => h0.min(to - t0),
         _ => h0,
     };
@@ -765,6 +768,34 @@ mod tests {
             1.0,
         );
         assert!(t.nornd);
+    }
+
+    #[test]
+    fn an_output_within_rounding_of_the_start_does_not_bound_the_first_step() {
+        // A segment starting at a knot at 7.8 whose first output is 0.1 * 78, one ulp
+        // later: the starting step must not be that ulp (an underflow before).
+        let t0 = 7.8;
+        let outs = [0.1 * 78.0, 0.1 * 79.0, 0.1 * 80.0];
+        assert!(outs[0] > t0 && outs[0] - t0 < 1e-15);
+        let mut samples = Vec::new();
+        let mut st = Stats::default();
+        let y = integrate(
+            &mut Osc,
+            t0,
+            Vector2::new(t0.cos(), -t0.sin()),
+            8.0,
+            &Options::default(),
+            &outs,
+            |t, y| samples.push((t, *y)),
+            |_| {},
+            &mut st,
+        )
+        .unwrap();
+        assert_eq!(samples.len(), 3);
+        for (t, y) in samples {
+            assert!(osc_error(t, &y) < 1e-9, "t = {t}");
+        }
+        assert!(osc_error(8.0, &y) < 1e-9);
     }
 
     #[test]
