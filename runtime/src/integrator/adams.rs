@@ -593,25 +593,26 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::integrator::common::testing::{Kepler, Osc, Run, kepler_exact, kepler0};
-    use crate::integrator::{Method, dopri5};
+    use crate::integrator::Method;
+    use crate::integrator::common::testing::{
+        Kepler, Osc, Run, kepler_exact, kepler0, osc_max_error as osc_error, sampled, slope,
+        tolerance,
+    };
     use nalgebra::Vector2;
 
     fn run(rtol: f64, t_end: f64, outs: &[f64]) -> Run {
         crate::integrator::common::testing::run(Method::Adams, rtol, t_end, outs)
     }
 
-    fn osc_error(t: f64, y: &Vector2<f64>) -> f64 {
-        (y[0] - t.cos()).abs().max((y[1] + t.sin()).abs())
-    }
-
-    /// Least-squares slope of `ys` over `xs`.
-    fn slope(xs: &[f64], ys: &[f64]) -> f64 {
-        let n = xs.len() as f64;
-        let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
-        let sxy: f64 = xs.iter().zip(ys).map(|(x, y)| (x - mx) * (y - my)).sum();
-        let sxx: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
-        sxy / sxx
+    /// The largest component difference between two runs' samples.
+    fn worst_difference<const N: usize>(
+        a: &[(f64, SVector<f64, N>)],
+        b: &[(f64, SVector<f64, N>)],
+    ) -> f64 {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x.1 - y.1).amax())
+            .fold(0.0, f64::max)
     }
 
     #[test]
@@ -646,26 +647,8 @@ mod tests {
         let t_end = 6.0 * std::f64::consts::PI;
         let outs: Vec<f64> = (0..=188).map(|k| k as f64 * 0.1).chain([t_end]).collect();
         let go = |method: Method, rtol: f64| {
-            let o = Options {
-                method,
-                rtol,
-                atol: rtol * 1e-3,
-                ..Options::default()
-            };
-            let mut samples = Vec::new();
-            let mut st = Stats::default();
-            let y = crate::integrator::integrate(
-                &mut Kepler,
-                0.0,
-                kepler0(),
-                t_end,
-                &o,
-                &outs,
-                |t, y| samples.push((t, *y)),
-                |_| {},
-                &mut st,
-            )
-            .unwrap();
+            let o = tolerance(method, rtol);
+            let (y, samples, st) = sampled(&mut Kepler, 0.0, kepler0(), t_end, &o, &outs);
             assert_eq!(samples.len(), outs.len());
             let worst = samples
                 .iter()
@@ -687,23 +670,6 @@ mod tests {
     }
 
     #[test]
-    fn interpolant_is_accurate_between_steps() {
-        let outs: Vec<f64> = (0..=200).map(|k| k as f64 * 0.05).collect();
-        for (tol, bound) in [(1e-6, 1e-5), (1e-10, 1e-9)] {
-            let (_, samples, st) = run(tol, 10.0, &outs);
-            assert_eq!(samples.len(), outs.len());
-            if tol == 1e-6 {
-                // Fewer steps than outputs: the samples really come from interpolation.
-                assert!(st.accepted < outs.len() / 2, "{st:?}");
-            }
-            for (t, y) in samples {
-                let e = osc_error(t, &y);
-                assert!(e < bound, "tol {tol:e} t = {t}: error {e:e}");
-            }
-        }
-    }
-
-    #[test]
     fn starts_from_rest() {
         // y' = t (y = t^2 / 2): the derivative at the start is zero, so the starting step
         // comes from the first output or the interval, and the first trial must be
@@ -715,23 +681,11 @@ mod tests {
             }
         }
         for outs in [vec![], vec![0.5, 1.0, 2.0]] {
-            let mut samples = Vec::new();
-            let mut st = Stats::default();
-            let y = integrate(
-                &mut Ramp,
-                0.0,
-                SVector::<f64, 1>::zeros(),
-                2.0,
-                &Options::default(),
-                &outs,
-                |t, y| samples.push((t, y[0])),
-                |_| {},
-                &mut st,
-            )
-            .unwrap();
+            let zero = SVector::<f64, 1>::zeros();
+            let (y, samples, st) = sampled(&mut Ramp, 0.0, zero, 2.0, &Options::default(), &outs);
             assert!((y[0] - 2.0).abs() < 1e-12, "{} {st:?}", y[0]);
             for (t, v) in samples {
-                assert!((v - t * t / 2.0).abs() < 1e-12, "t = {t}: {v}");
+                assert!((v[0] - t * t / 2.0).abs() < 1e-12, "t = {t}: {}", v[0]);
             }
         }
     }
@@ -755,8 +709,7 @@ mod tests {
             1.0,
         );
         assert!(!t.nornd);
-        let mut st = Stats::default();
-        let y = integrate(&mut Osc, 0.0, y0, 10.0, &o, &[], |_, _| {}, |_| {}, &mut st).unwrap();
+        let (y, _, st) = sampled(&mut Osc, 0.0, y0, 10.0, &o, &[]);
         let e = osc_error(10.0, &y);
         assert!(e < 1e-12, "error {e:e} {st:?}");
         // At the default tolerances the plain sums are used.
@@ -774,23 +727,11 @@ mod tests {
     fn an_output_within_rounding_of_the_start_does_not_bound_the_first_step() {
         // A segment starting at a knot at 7.8 whose first output is 0.1 * 78, one ulp
         // later: the starting step must not be that ulp (an underflow before).
-        let t0 = 7.8;
+        let t0: f64 = 7.8;
         let outs = [0.1 * 78.0, 0.1 * 79.0, 0.1 * 80.0];
         assert!(outs[0] > t0 && outs[0] - t0 < 1e-15);
-        let mut samples = Vec::new();
-        let mut st = Stats::default();
-        let y = integrate(
-            &mut Osc,
-            t0,
-            Vector2::new(t0.cos(), -t0.sin()),
-            8.0,
-            &Options::default(),
-            &outs,
-            |t, y| samples.push((t, *y)),
-            |_| {},
-            &mut st,
-        )
-        .unwrap();
+        let y_start = Vector2::new(t0.cos(), -t0.sin());
+        let (y, samples, _) = sampled(&mut Osc, t0, y_start, 8.0, &Options::default(), &outs);
         assert_eq!(samples.len(), 3);
         for (t, y) in samples {
             assert!(osc_error(t, &y) < 1e-9, "t = {t}");
@@ -821,35 +762,13 @@ mod tests {
         }
         let outs: Vec<f64> = (0..=100).map(|k| k as f64 * 0.2).collect();
         let go = |method: Method, rtol: f64| {
-            let o = Options {
-                method,
-                rtol,
-                atol: rtol * 1e-3,
-                ..Options::default()
-            };
-            let mut samples = Vec::new();
-            let mut st = Stats::default();
-            crate::integrator::integrate(
-                &mut Drag,
-                0.0,
-                Vector2::new(1.0, 0.0),
-                20.0,
-                &o,
-                &outs,
-                |_, y| samples.push(*y),
-                |_| {},
-                &mut st,
-            )
-            .unwrap();
+            let o = tolerance(method, rtol);
+            let (_, samples, st) = sampled(&mut Drag, 0.0, Vector2::new(1.0, 0.0), 20.0, &o, &outs);
             (samples, st)
         };
         let (reference, _) = go(Method::Dopri5, 1e-13);
         let (adams, st) = go(Method::Adams, 5e-12);
-        let worst = adams
-            .iter()
-            .zip(&reference)
-            .map(|(a, b)| (a - b).amax())
-            .fold(0.0, f64::max);
+        let worst = worst_difference(&adams, &reference);
         // Measured: 2.1e-12, 1 436 evaluations (77 rejected steps) against DOPRI5's 7 472.
         assert!(worst < 1e-10, "worst difference {worst:e} ({st:?})");
         // The kinks cost rejected steps, but the order recovers between them: still well
@@ -880,36 +799,12 @@ mod tests {
             h_init: Some(2.0),
             ..Options::default()
         };
-        let mut st = Stats::default();
-        let y = integrate(
-            &mut Fragile,
-            0.0,
-            Vector2::new(1.0, 0.0),
-            5.0,
-            &o,
-            &[],
-            |_, _| {},
-            |_| {},
-            &mut st,
-        )
-        .unwrap();
+        let (y, _, st) = sampled(&mut Fragile, 0.0, Vector2::new(1.0, 0.0), 5.0, &o, &[]);
         // Measured: one rejection, error 1.6e-13.
         assert!(st.rejected >= 1, "{st:?}");
         assert!(osc_error(5.0, &y) < 1e-11, "{y:?}");
         // Against the plain oscillator: the same answer.
-        let mut st0 = Stats::default();
-        let y0 = integrate(
-            &mut Osc,
-            0.0,
-            Vector2::new(1.0, 0.0),
-            5.0,
-            &o,
-            &[],
-            |_, _| {},
-            |_| {},
-            &mut st0,
-        )
-        .unwrap();
+        let (y0, _, _) = sampled(&mut Osc, 0.0, Vector2::new(1.0, 0.0), 5.0, &o, &[]);
         assert!((y - y0).amax() < 1e-9);
     }
 
@@ -924,47 +819,15 @@ mod tests {
             }
         }
         let outs: Vec<f64> = (0..=300).map(|k| k as f64 * 0.1).collect();
-        let go = |o: &Options| {
-            let mut v = Vec::new();
-            let mut st = Stats::default();
-            dopri5::integrate(
-                &mut Forced,
-                0.0,
-                Vector2::new(0.5, 0.0),
-                30.0,
-                o,
-                &outs,
-                |_, y| v.push(*y),
-                |_| {},
-                &mut st,
-            )
-            .unwrap();
-            v
-        };
-        let reference = go(&Options {
+        let go = |o: &Options| sampled(&mut Forced, 0.0, Vector2::new(0.5, 0.0), 30.0, o, &outs);
+        let (_, reference, _) = go(&Options {
+            method: Method::Dopri5,
             rtol: 1e-13,
             atol: 1e-15,
             ..Options::default()
         });
-        let mut adams = Vec::new();
-        let mut st = Stats::default();
-        integrate(
-            &mut Forced,
-            0.0,
-            Vector2::new(0.5, 0.0),
-            30.0,
-            &Options::default(),
-            &outs,
-            |_, y| adams.push(*y),
-            |_| {},
-            &mut st,
-        )
-        .unwrap();
-        let worst = adams
-            .iter()
-            .zip(&reference)
-            .map(|(a, b)| (a - b).amax())
-            .fold(0.0, f64::max);
+        let (_, adams, st) = go(&Options::default());
+        let worst = worst_difference(&adams, &reference);
         // Measured: 1.05e-8 over 30 s (422 steps).
         assert!(worst < 3e-8, "worst {worst:e} {st:?}");
     }

@@ -208,11 +208,11 @@ pub(super) fn initial_step<const N: usize, S: OdeSystem<N>>(
     (100.0 * h).min(h1).min(o.h_max)
 }
 
-/// Test fixtures both integrators' tests use.
+/// Test fixtures and helpers the integrators' tests share.
 #[cfg(test)]
 pub(super) mod testing {
     use crate::integrator::{Method, OdeSystem, Options, Stats, integrate};
-    use nalgebra::{Vector2, Vector4};
+    use nalgebra::{SVector, Vector2, Vector4};
 
     /// Harmonic oscillator y'' = -y: y = (cos t, -sin t).
     pub struct Osc;
@@ -249,22 +249,25 @@ pub(super) mod testing {
     /// Final state, output samples and counters of one run.
     pub type Run = (Vector2<f64>, Vec<(f64, Vector2<f64>)>, Stats);
 
-    /// `Osc` from (1, 0) to `t_end` with `method` at `rtol` (`atol = rtol * 1e-3`).
-    pub fn run(method: Method, rtol: f64, t_end: f64, outs: &[f64]) -> Run {
-        let o = Options {
-            method,
-            rtol,
-            atol: rtol * 1e-3,
-            ..Options::default()
-        };
+    /// `integrate` of `sys` from `(t0, y0)` to `t_end` with `opts`, sampled at `outs`:
+    /// final state, samples and counters; panics if the integration fails.
+    #[allow(clippy::type_complexity)]
+    pub fn sampled<const N: usize, S: OdeSystem<N>>(
+        sys: &mut S,
+        t0: f64,
+        y0: SVector<f64, N>,
+        t_end: f64,
+        opts: &Options,
+        outs: &[f64],
+    ) -> (SVector<f64, N>, Vec<(f64, SVector<f64, N>)>, Stats) {
         let mut samples = Vec::new();
         let mut st = Stats::default();
         let y = integrate(
-            &mut Osc,
-            0.0,
-            Vector2::new(1.0, 0.0),
+            sys,
+            t0,
+            y0,
             t_end,
-            &o,
+            opts,
             outs,
             |t, y| samples.push((t, *y)),
             |_| {},
@@ -272,5 +275,35 @@ pub(super) mod testing {
         )
         .unwrap();
         (y, samples, st)
+    }
+
+    /// `method` at `rtol` with `atol = rtol * 1e-3`, the rest default.
+    pub fn tolerance(method: Method, rtol: f64) -> Options {
+        Options {
+            method,
+            rtol,
+            atol: rtol * 1e-3,
+            ..Options::default()
+        }
+    }
+
+    /// `Osc` from (1, 0) to `t_end` with `method` at `rtol` (`atol = rtol * 1e-3`).
+    pub fn run(method: Method, rtol: f64, t_end: f64, outs: &[f64]) -> Run {
+        let o = tolerance(method, rtol);
+        sampled(&mut Osc, 0.0, Vector2::new(1.0, 0.0), t_end, &o, outs)
+    }
+
+    /// The larger component error of an `Osc` state at `t` against (cos t, -sin t).
+    pub fn osc_max_error(t: f64, y: &Vector2<f64>) -> f64 {
+        (y[0] - t.cos()).abs().max((y[1] + t.sin()).abs())
+    }
+
+    /// Least-squares slope of `ys` over `xs`.
+    pub fn slope(xs: &[f64], ys: &[f64]) -> f64 {
+        let n = xs.len() as f64;
+        let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
+        let sxy: f64 = xs.iter().zip(ys).map(|(x, y)| (x - mx) * (y - my)).sum();
+        let sxx: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
+        sxy / sxx
     }
 }

@@ -582,7 +582,9 @@ mod tests {
     use nalgebra::{Vector2, Vector4};
 
     use crate::integrator::Method;
-    use crate::integrator::common::testing::{Kepler, Run, kepler_exact, kepler0};
+    use crate::integrator::common::testing::{
+        Kepler, Run, kepler_exact, kepler0, osc_max_error, slope,
+    };
 
     fn run(rtol: f64, t_end: f64, outs: &[f64]) -> Run {
         crate::integrator::common::testing::run(Method::Dop853, rtol, t_end, outs)
@@ -590,15 +592,6 @@ mod tests {
 
     fn osc_error(t: f64, y: &Vector2<f64>) -> f64 {
         ((y[0] - t.cos()).powi(2) + (y[1] + t.sin()).powi(2)).sqrt()
-    }
-
-    /// Least-squares slope of `ys` over `xs`.
-    fn slope(xs: &[f64], ys: &[f64]) -> f64 {
-        let n = xs.len() as f64;
-        let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
-        let sxy: f64 = xs.iter().zip(ys).map(|(x, y)| (x - mx) * (y - my)).sum();
-        let sxx: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
-        sxy / sxx
     }
 
     #[test]
@@ -822,7 +815,7 @@ mod tests {
             assert!(st.accepted < outs.len() / 4, "{st:?}");
             // As accurate as the steps themselves (global error about 2 tol).
             for (t, y) in samples {
-                let e = (y[0] - t.cos()).abs().max((y[1] + t.sin()).abs());
+                let e = osc_max_error(t, &y);
                 assert!(e < 3.0 * tol, "tol {tol} t={t} err {e}");
             }
         }

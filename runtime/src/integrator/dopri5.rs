@@ -196,7 +196,7 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
 mod tests {
 
     use crate::integrator::Method;
-    use crate::integrator::common::testing::Run;
+    use crate::integrator::common::testing::{Run, slope};
 
     fn run(rtol: f64, t_end: f64, outs: &[f64]) -> Run {
         crate::integrator::common::testing::run(Method::Dopri5, rtol, t_end, outs)
@@ -213,43 +213,19 @@ mod tests {
             let err = ((y[0] - 10f64.cos()).powi(2) + (y[1] + 10f64.sin()).powi(2)).sqrt();
             pts.push(((st.accepted as f64).ln(), err.ln(), tol.ln()));
         }
-        let fit = |xs: &[f64], ys: &[f64]| {
-            let n = xs.len() as f64;
-            let (mx, my) = (xs.iter().sum::<f64>() / n, ys.iter().sum::<f64>() / n);
-            let sxy: f64 = xs.iter().zip(ys).map(|(x, y)| (x - mx) * (y - my)).sum();
-            let sxx: f64 = xs.iter().map(|x| (x - mx).powi(2)).sum();
-            sxy / sxx
-        };
         let ln_n: Vec<f64> = pts.iter().map(|p| p.0).collect();
         let ln_e: Vec<f64> = pts.iter().map(|p| p.1).collect();
         let ln_tol: Vec<f64> = pts.iter().map(|p| p.2).collect();
-        let slope_steps = fit(&ln_n, &ln_e);
+        let slope_steps = slope(&ln_n, &ln_e);
         assert!(
             (-5.8..=-4.2).contains(&slope_steps),
             "error vs steps slope {slope_steps}"
         );
         // And error is proportional to the tolerance (tolerance proportionality).
-        let slope_tol = fit(&ln_tol, &ln_e);
+        let slope_tol = slope(&ln_tol, &ln_e);
         assert!(
             (0.8..=1.2).contains(&slope_tol),
             "error vs tol slope {slope_tol}"
         );
-    }
-
-    #[test]
-    fn dense_output_is_accurate() {
-        let outs: Vec<f64> = (0..=200).map(|k| k as f64 * 0.05).collect();
-        for (tol, bound) in [(1e-6, 1e-5), (1e-10, 1e-9)] {
-            let (_, samples, st) = run(tol, 10.0, &outs);
-            assert_eq!(samples.len(), outs.len());
-            if tol == 1e-6 {
-                // Fewer steps than outputs: the samples really come from interpolation.
-                assert!(st.accepted < outs.len() / 2, "{st:?}");
-            }
-            for (t, y) in samples {
-                let e = (y[0] - t.cos()).abs().max((y[1] + t.sin()).abs());
-                assert!(e < bound, "tol {tol} t={t} err {e}");
-            }
-        }
     }
 }

@@ -398,21 +398,14 @@ mod tests {
             };
             let outs: Vec<f64> = (0..=100).map(|k| k as f64 * 0.1).collect();
             let go = |p: Projected| {
-                let mut st = Stats::default();
-                let mut samples = Vec::new();
-                let y = integrate(
+                common::testing::sampled(
                     &mut Circle(p),
                     0.0,
                     Vector2::new(1.0, 0.0),
                     10.0,
                     &o,
                     &outs,
-                    |_, y| samples.push(*y),
-                    |_| {},
-                    &mut st,
                 )
-                .unwrap();
-                (y, samples, st)
             };
             let (y_c, s_c, st_c) = go(Projected::Changed);
             let (y_u, s_u, st_u) = go(Projected::DerivativeUpdated);
@@ -501,6 +494,27 @@ mod tests {
                 sa.rejected > 0 || method == Method::Dopri5,
                 "{method}: {sa:?}"
             );
+        }
+    }
+
+    #[test]
+    fn dense_output_is_accurate() {
+        // DOPRI5's continuous extension and Adams' interpolant (DOP853 has a stricter
+        // test of its own).
+        let outs: Vec<f64> = (0..=200).map(|k| k as f64 * 0.05).collect();
+        for method in [Method::Dopri5, Method::Adams] {
+            for (tol, bound) in [(1e-6, 1e-5), (1e-10, 1e-9)] {
+                let (_, samples, st) = common::testing::run(method, tol, 10.0, &outs);
+                assert_eq!(samples.len(), outs.len());
+                if tol == 1e-6 {
+                    // Fewer steps than outputs: the samples really come from interpolation.
+                    assert!(st.accepted < outs.len() / 2, "{method}: {st:?}");
+                }
+                for (t, y) in samples {
+                    let e = common::testing::osc_max_error(t, &y);
+                    assert!(e < bound, "{method}: tol {tol} t={t} err {e}");
+                }
+            }
         }
     }
 
