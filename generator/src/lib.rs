@@ -16,6 +16,7 @@
 
 pub mod configuration;
 pub mod emit;
+pub mod error;
 pub mod expr;
 pub mod hoist;
 pub mod kane;

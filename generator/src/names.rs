@@ -32,10 +32,6 @@ pub struct Quantity {
     pub stage: String,
 }
 
-/// An error of the derivation: a time derivative that the model does not provide.
-#[derive(Debug, Clone)]
-pub struct MissingDerivative(pub String);
-
 /// The table of names, with the time derivatives of base symbols.
 pub struct Names {
     /// Quantities in creation order (a topological order).
@@ -53,8 +49,9 @@ pub struct Names {
     pub trig: TrigPairs,
     /// The stage new names are filed under.
     pub stage: String,
-    /// First missing derivative met, if any.
-    pub missing: Option<MissingDerivative>,
+    /// The first time derivative the model does not provide but the equations
+    /// needed, as a message naming the input (reported by `kane::derive`).
+    pub missing: Option<String>,
 }
 
 impl Names {
@@ -150,7 +147,7 @@ impl Names {
         }
         if let Some(why) = self.no_rate.get(&s) {
             if self.missing.is_none() {
-                self.missing = Some(MissingDerivative(why.clone()));
+                self.missing = Some(why.clone());
             }
             return zero();
         }

@@ -5,6 +5,7 @@
 //! staged structure as a tree of shared subexpressions rather than one flat
 //! polynomial per output, which is what keeps the operation count low.
 
+use crate::error::{Error, Result};
 use crate::expr::{name_of, symbols_of};
 use crate::names::Names;
 use symbolica::evaluate::Instruction;
@@ -89,31 +90,29 @@ impl Default for Settings {
     }
 }
 
-/// An optimizer failure.
-#[derive(Debug, Clone)]
-pub struct OptimizeError(pub String);
-
 /// Compile `outputs` (in names) into one instruction list.
 pub fn compile(
+    function: &str,
     names: &Names,
     outputs: &[Atom],
     settings: Settings,
-) -> Result<Compiled, OptimizeError> {
+) -> Result<Compiled> {
     let aliases: Vec<(Symbol, Atom)> = names
         .closure(outputs)
         .into_iter()
         .map(|i| (names.list[i].sym, names.list[i].def.clone()))
         .collect();
-    compile_aliased(&aliases, outputs, settings)
+    compile_aliased(function, &aliases, outputs, settings)
 }
 
 /// Compile `outputs` with the given named quantities as aliases; every other
 /// symbol is a parameter of the instruction list.
 pub fn compile_aliased(
+    function: &str,
     aliases: &[(Symbol, Atom)],
     outputs: &[Atom],
     settings: Settings,
-) -> Result<Compiled, OptimizeError> {
+) -> Result<Compiled> {
     let named: Vec<Symbol> = aliases.iter().map(|(s, _)| *s).collect();
     let mut params: Vec<Symbol> = Vec::new();
     for e in outputs.iter().chain(aliases.iter().map(|(_, d)| d)) {
@@ -132,7 +131,7 @@ pub fn compile_aliased(
                 .map(|(s, d)| (Atom::var(*s), d.clone()))
                 .collect::<Vec<_>>(),
         )
-        .map_err(|e| OptimizeError(format!("{e:?}")))?
+        .map_err(|e| refused(function, format!("{e:?}")))?
         .optimization_settings(
             OptimizationSettings::default()
                 .horner_iterations(settings.horner_iterations)
@@ -140,11 +139,11 @@ pub fn compile_aliased(
                 .cores(1),
         )
         .build()
-        .map_err(|e| OptimizeError(format!("{e:?}")))?;
+        .map_err(|e| refused(function, format!("{e:?}")))?;
     let ev = ev.map_coeff(&|c| c.re.to_f64());
     let ex = ev.export_instructions();
     if !ex.sub_evaluators.is_empty() {
-        return Err(OptimizeError("unexpected sub-evaluators".into()));
+        return Err(refused(function, "unexpected sub-evaluators".into()));
     }
     Ok(Compiled {
         params,
@@ -152,4 +151,11 @@ pub fn compile_aliased(
         constants: ex.constants,
         outputs: ex.output_count,
     })
+}
+
+fn refused(function: &str, message: String) -> Error {
+    Error::Optimize {
+        function: function.to_string(),
+        message,
+    }
 }

@@ -87,7 +87,8 @@ fn undeclared_symbols_are_reported_by_name() {
     let err = derive(&one_body_model(var("typo_force")))
         .err()
         .expect("must fail");
-    assert!(err.0.contains("typo_force"), "{}", err.0);
+    let err = err.to_string();
+    assert!(err.contains("typo_force"), "{err}");
 }
 
 fn missing_input_derivative_is_reported() {
@@ -108,7 +109,8 @@ fn missing_input_derivative_is_reported() {
         inertia: diag([int(1), int(1), int(1)]),
     });
     let err = derive(&m).err().expect("needs theta's rate");
-    assert!(err.0.contains("theta"), "{}", err.0);
+    let err = err.to_string();
+    assert!(err.contains("theta"), "{err}");
     let _ = (sin_of("x"), cos_of("x"));
 }
 
@@ -144,7 +146,9 @@ fn never_overwrites_a_file_it_did_not_write(out: &maarco_generator::regenerate::
     let user_file = root.join("generated/src/maarco.rs");
     std::fs::create_dir_all(user_file.parent().unwrap()).unwrap();
     std::fs::write(&user_file, "// my own notes\n").unwrap();
-    let err = maarco_generator::regenerate::write(&root, out).expect_err("must refuse");
+    let err = maarco_generator::regenerate::write(&root, out)
+        .expect_err("must refuse")
+        .to_string();
     assert!(
         err.contains("generated/src/maarco.rs") && err.contains("not overwriting"),
         "{err}"

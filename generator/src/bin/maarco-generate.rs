@@ -10,7 +10,6 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 fn main() -> ExitCode {
-    // SAFETY-free: setting an env var before any thread exists.
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut check = false;
     let mut root = PathBuf::from(".");
@@ -129,7 +128,8 @@ fn run_scaling() -> ExitCode {
         let model = maarco_generator::models::pendulum::model(n);
         let t = Instant::now();
         match one_model(&model, Settings::default()) {
-            Ok((_, _, timing, ops)) => {
+            Ok(out) => {
+                let (timing, ops) = (out.timing, out.ops);
                 let get = |name: &str| {
                     ops.iter()
                         .find(|(f, _)| f == name)

@@ -1,0 +1,197 @@
+//! Kane's method: velocities through the frame chain, partial velocities,
+//! accelerations by the chain rule, generalized active and inertia forces, and
+//! `M u' = f` (MODEL.md section 8), all as named, staged quantities.
+//!
+//! [`derive`] runs the stages in order, one module each: [`frames`] (DCMs,
+//! angular velocities, rates of the base symbols), `deriver` (positions,
+//! velocities, partial velocities, the view force laws get), `composite`
+//! (rigid groups), `bodies` (per-body terms and shared inertia torques),
+//! `assemble` (resultants, `f`, `M`).
+
+mod assemble;
+mod bodies;
+mod composite;
+mod deriver;
+pub mod frames;
+
+pub use frames::{cos_of, dcm_of, sin_of};
+
+use crate::error::{Error, Result};
+use crate::expr::{name_of, symbols_of};
+use crate::model::{Model, PointDef};
+use crate::names::Names;
+use crate::vector::M3;
+use symbolica::prelude::*;
+
+/// A sine/cosine pair computed from an angle symbol in the emitted code.
+#[derive(Clone, Debug)]
+pub struct Trig {
+    /// The angle (a coordinate or an input).
+    pub angle: Symbol,
+    /// Its sine symbol.
+    pub sin: Symbol,
+    /// Its cosine symbol.
+    pub cos: Symbol,
+}
+
+/// An attitude: a DCM that `forcing_at_attitude` takes as nine numbers.
+#[derive(Clone, Debug)]
+pub struct Attitude {
+    /// `frame[C]parent` entry symbols.
+    pub symbols: [[Symbol; 3]; 3],
+    /// The same DCM from the rotations, in trigonometric symbols of the coordinates.
+    pub dcm: M3,
+    /// Frame names (frame, parent).
+    pub frames: (String, String),
+}
+
+/// The derived equations.
+pub struct Equations {
+    /// Named intermediate quantities.
+    pub names: Names,
+    /// `M`, in names.
+    pub mass_matrix: Vec<Vec<Atom>>,
+    /// `f`, in names.
+    pub forcing: Vec<Atom>,
+    /// `q'`.
+    pub kinematics: Vec<Atom>,
+    /// Sines and cosines needed.
+    pub trig: Vec<Trig>,
+    /// The attitude, when the model has one.
+    pub attitude: Option<Attitude>,
+}
+
+fn model_error(model: &Model, message: String) -> Error {
+    Error::Model {
+        model: model.name.clone(),
+        message,
+    }
+}
+
+/// Derive `M`, `f` and `q'` of `model`.
+pub fn derive(model: &Model) -> Result<Equations> {
+    validate(model)?;
+    let (trig, pairs) = frames::trig_table(model);
+    let mut names = Names::new(pairs);
+    frames::declare_rates(model, &mut names);
+    let kinematics = frames::frame_kinematics(model, &mut names, &trig);
+    let attitude = kinematics.attitude.clone();
+    let mut d = deriver::Deriver::new(model, names, kinematics);
+    let composite = composite::composite_groups(&mut d, model);
+    let grouped: Vec<String> = composite.iter().flat_map(|g| g.bodies.clone()).collect();
+    let bodies = bodies::body_terms(&mut d, model);
+    let spins = bodies::spins(&mut d, model, &bodies, &grouped);
+    let (res, particles) = assemble::resultants(&mut d, model, &bodies, &grouped);
+    let forcing =
+        assemble::generalized_forcing(&mut d, model.speeds.len(), &res, &spins, &composite);
+    let mass_matrix = assemble::mass_matrix(&mut d, model, &bodies, &particles, &composite);
+    if let Some(why) = d.names.missing.take() {
+        return Err(model_error(model, why));
+    }
+    let eq = Equations {
+        names: d.names,
+        mass_matrix,
+        forcing,
+        kinematics: model.kinematics.clone(),
+        trig,
+        attitude,
+    };
+    check_symbols(model, &eq)?;
+    Ok(eq)
+}
+
+fn validate(model: &Model) -> Result<()> {
+    let err = |m: String| Err(model_error(model, m));
+    let mut seen = std::collections::HashSet::new();
+    for n in model.declared_symbols() {
+        if !seen.insert(n.clone()) {
+            return err(format!("the name `{n}` is declared twice"));
+        }
+    }
+    if model.kinematics.len() != model.coordinates.len() {
+        return err(format!(
+            "{} kinematic equations for {} coordinates",
+            model.kinematics.len(),
+            model.coordinates.len()
+        ));
+    }
+    for f in &model.frames {
+        if f.attitude && f.parent != Some(model.root()) {
+            return err(format!(
+                "attitude frame `{}` must be a child of the root frame",
+                f.name
+            ));
+        }
+    }
+    let w = model.working_frame;
+    for b in &model.bodies {
+        let mut cur = Some(b.frame);
+        let mut ok = false;
+        while let Some(c) = cur {
+            if c == w {
+                ok = true;
+                break;
+            }
+            cur = model.frames[c.0].parent;
+        }
+        if !ok {
+            return err(format!(
+                "body `{}`: its frame must be the working frame `{}` or descend from it",
+                b.name, model.frames[w.0].name
+            ));
+        }
+    }
+    for (i, p) in model.points.iter().enumerate() {
+        if let PointDef::Offset { parent, .. } = p.def
+            && parent.0 >= i
+        {
+            return err(format!("point `{}` is measured from a later point", p.name));
+        }
+    }
+    Ok(())
+}
+
+/// Every symbol of the outputs must be declared, trigonometric, an attitude
+/// entry, a name, `pi` or `tiny`: a typo in a model is an error here, not a
+/// mysterious extra argument later.
+fn check_symbols(model: &Model, eq: &Equations) -> Result<()> {
+    let mut known: Vec<String> = model.declared_symbols();
+    for t in &eq.trig {
+        known.push(name_of(t.sin));
+        known.push(name_of(t.cos));
+    }
+    if let Some(a) = &eq.attitude {
+        for row in &a.symbols {
+            for s in row {
+                known.push(name_of(*s));
+            }
+        }
+    }
+    known.push(crate::TINY.to_string());
+    let mut outputs: Vec<Atom> = eq.forcing.clone();
+    for row in &eq.mass_matrix {
+        outputs.extend(row.iter().cloned());
+    }
+    outputs.extend(eq.kinematics.iter().cloned());
+    // The names' definitions (with the name they define), then the outputs.
+    let closure = eq.names.closure(&outputs);
+    let places = closure
+        .iter()
+        .map(|&i| (&eq.names.list[i].def, Some(eq.names.list[i].sym)))
+        .chain(outputs.iter().map(|o| (o, None)));
+    for (e, name) in places {
+        for s in symbols_of(e) {
+            let n = name_of(s);
+            if eq.names.get(s).is_none() && !known.contains(&n) && s != Symbol::PI {
+                let at = name
+                    .map(|q| format!(" (in `{}`)", name_of(q)))
+                    .unwrap_or_default();
+                return Err(model_error(
+                    model,
+                    format!("`{n}`{at} is not a declared parameter, input, coordinate or speed"),
+                ));
+            }
+        }
+    }
+    Ok(())
+}

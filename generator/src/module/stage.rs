@@ -1,0 +1,219 @@
+//! Compiling a function at its levels: per call, per configuration (the inputs
+//! `M` depends on) and per parameter set, each level's work hoisted out of the
+//! one below, every level compiled by Symbolica's optimizer and emitted as
+//! statements.
+
+use crate::configuration::Configuration;
+use crate::emit::{Sources, body, outputs};
+use crate::error::Result;
+use crate::expr::name_of;
+use crate::hoist::{Hoisted, hoist};
+use crate::kane::Equations;
+use crate::optimize::{OpCount, Settings, compile, compile_aliased};
+use proc_macro2::{Ident, Span, TokenStream};
+use quote::quote;
+use std::collections::HashMap;
+use std::time::{Duration, Instant};
+use symbolica::prelude::*;
+
+/// Statements that compute an array, ending in the array expression, and its length.
+#[derive(Clone)]
+pub struct Part {
+    /// The statements (a block's contents).
+    pub stmts: TokenStream,
+    /// Number of values.
+    pub len: usize,
+}
+
+/// A function with its parameter-only work hoisted out.
+pub struct WithCoefficients {
+    /// The per-call statements (reading coefficients from `k[j]`).
+    pub call: TokenStream,
+    /// The coefficient computation from `p`.
+    pub coefficients: Part,
+    /// The hoisting, reused when a configuration level joins this function's work.
+    pub hoisted: Hoisted,
+}
+
+/// A function split over all three levels.
+pub struct WithConfiguration {
+    /// The per-call statements (reading the configuration part from `c[j]`).
+    pub call: TokenStream,
+    /// Its configuration part alone, from `inputs` and `k[j]`.
+    pub configuration: Part,
+    /// Its coefficients from `p`.
+    pub coefficients: Part,
+    /// `M` (upper triangle first) and the configuration part compiled together,
+    /// sharing their sines and cosines, reading `km[j]` and `kf[j]`.
+    pub joint: Part,
+}
+
+/// The compiler of a model's functions; it keeps the operation counts and the
+/// optimizer time.
+pub struct Stager<'a> {
+    eq: &'a Equations,
+    src: &'a Sources,
+    settings: Settings,
+    /// Operation count per compiled function and level, in compilation order.
+    pub ops: Vec<(String, OpCount)>,
+    /// Time spent in Symbolica's optimizer and in the hoisting.
+    pub optimize: Duration,
+}
+
+fn ident(s: &str) -> Ident {
+    Ident::new(s, Span::call_site())
+}
+
+impl<'a> Stager<'a> {
+    /// A compiler for the functions of `eq`.
+    pub fn new(eq: &'a Equations, src: &'a Sources, settings: Settings) -> Stager<'a> {
+        Stager {
+            eq,
+            src,
+            settings,
+            ops: Vec::new(),
+            optimize: Duration::ZERO,
+        }
+    }
+
+    fn is_param(&self, x: Symbol) -> bool {
+        self.src.params.contains(&name_of(x))
+    }
+
+    /// The sources with each coefficient symbol read from `array[j]`.
+    fn slots(&self, coefficients: &[(Symbol, Atom)], array: &str) -> Sources {
+        let a = ident(array);
+        let mut s = self.src.clone();
+        for (j, (k, _)) in coefficients.iter().enumerate() {
+            s.map.insert(name_of(*k), quote!(#a[#j]));
+        }
+        s
+    }
+
+    fn emitted(
+        &mut self,
+        label: String,
+        c: &crate::optimize::Compiled,
+        src: &Sources,
+    ) -> Result<TokenStream> {
+        let (stmts, n) = body(c, src).map_err(|e| e.in_function(&label))?;
+        self.ops.push((label, n));
+        Ok(stmts)
+    }
+
+    /// `outs` as one straight-line body, everything computed per call.
+    pub fn direct(&mut self, name: &str, outs: &[Atom]) -> Result<TokenStream> {
+        let t = Instant::now();
+        let c = compile(name, &self.eq.names, outs, self.settings)?;
+        self.optimize += t.elapsed();
+        let src = self.src.clone();
+        self.emitted(name.to_string(), &c, &src)
+    }
+
+    /// `outs` with the parameter-only work hoisted into a coefficient part.
+    pub fn with_coefficients(&mut self, name: &str, outs: &[Atom]) -> Result<WithCoefficients> {
+        let t = Instant::now();
+        let is_param = |x: Symbol| self.is_param(x);
+        let h = hoist(&self.eq.names, outs, &is_param, &prefix("k", name));
+        let fast = compile_aliased(name, &h.aliases, &h.outputs, self.settings)?;
+        let defs: Vec<Atom> = h.coefficients.iter().map(|(_, d)| d.clone()).collect();
+        let coeff = compile_aliased(name, &h.coefficient_aliases, &defs, self.settings)?;
+        self.optimize += t.elapsed();
+        let call = self.emitted(name.to_string(), &fast, &self.slots(&h.coefficients, "k"))?;
+        let src = self.src.clone();
+        let cstmts = self.emitted(format!("{name} coefficients"), &coeff, &src)?;
+        let couts = outputs(defs.len());
+        Ok(WithCoefficients {
+            call,
+            coefficients: Part {
+                stmts: quote!(#cstmts [#(#couts),*]),
+                len: defs.len(),
+            },
+            hoisted: h,
+        })
+    }
+
+    /// `outs` over three levels: per call <- per configuration <- per parameter
+    /// set; `mass` is `M` as hoisted by [`Stager::with_coefficients`], which the
+    /// configuration computes together with this function's configuration part.
+    pub fn with_configuration(
+        &mut self,
+        name: &str,
+        outs: &[Atom],
+        cfg: &Configuration,
+        mass: &Hoisted,
+    ) -> Result<WithConfiguration> {
+        let t = Instant::now();
+        let names = &self.eq.names;
+        let is_config = |x: Symbol| self.is_param(x) || cfg.symbols.contains(&x);
+        let is_param = |x: Symbol| self.is_param(x);
+        let h1 = hoist(names, outs, &is_config, &prefix("c", name));
+        let cdefs: Vec<Atom> = h1.coefficients.iter().map(|(_, d)| d.clone()).collect();
+        let h2 = hoist(names, &cdefs, &is_param, &prefix("k", name));
+        let kdefs: Vec<Atom> = h2.coefficients.iter().map(|(_, d)| d.clone()).collect();
+        let call = compile_aliased(name, &h1.aliases, &h1.outputs, self.settings)?;
+        let conf = compile_aliased(name, &h2.aliases, &h2.outputs, self.settings)?;
+        let coeff = compile_aliased(name, &h2.coefficient_aliases, &kdefs, self.settings)?;
+        let joint_aliases = joint_aliases(self.eq, mass, &h2);
+        let joint_outs: Vec<Atom> = mass.outputs.iter().chain(&h2.outputs).cloned().collect();
+        let joint = compile_aliased(name, &joint_aliases, &joint_outs, self.settings)?;
+        self.optimize += t.elapsed();
+        let mut joint_src = self.slots(&mass.coefficients, "km");
+        joint_src.map.extend(self.slots(&h2.coefficients, "kf").map);
+        let jstmts = self.emitted("configuration".to_string(), &joint, &joint_src)?;
+        let stmts = self.emitted(name.to_string(), &call, &self.slots(&h1.coefficients, "c"))?;
+        let fstmts = self.emitted(
+            format!("{name} configuration"),
+            &conf,
+            &self.slots(&h2.coefficients, "k"),
+        )?;
+        let src = self.src.clone();
+        let cstmts = self.emitted(format!("{name} coefficients"), &coeff, &src)?;
+        let (jouts, fouts, couts) = (
+            outputs(joint_outs.len()),
+            outputs(cdefs.len()),
+            outputs(kdefs.len()),
+        );
+        Ok(WithConfiguration {
+            call: stmts,
+            configuration: Part {
+                stmts: quote!(#fstmts [#(#fouts),*]),
+                len: cdefs.len(),
+            },
+            coefficients: Part {
+                stmts: quote!(#cstmts [#(#couts),*]),
+                len: kdefs.len(),
+            },
+            joint: Part {
+                stmts: quote!(#jstmts [#(#jouts),*]),
+                len: joint_outs.len(),
+            },
+        })
+    }
+}
+
+/// The prefix of a function's coefficient symbols at one level, e.g. `k_f_`.
+fn prefix(level: &str, function: &str) -> String {
+    format!("{level}_{}_", function.chars().next().unwrap_or('k'))
+}
+
+/// The aliases of `M`'s hoisting and of a configuration part together: a name
+/// both use keeps one of its two (equal) rewritten definitions, and the names
+/// stay in creation order.
+fn joint_aliases(eq: &Equations, mass: &Hoisted, part: &Hoisted) -> Vec<(Symbol, Atom)> {
+    let mut joint = mass.aliases.clone();
+    for a in &part.aliases {
+        if !joint.iter().any(|(s, _)| *s == a.0) {
+            joint.push(a.clone());
+        }
+    }
+    let position: HashMap<Symbol, usize> = eq
+        .names
+        .list
+        .iter()
+        .enumerate()
+        .map(|(i, q)| (q.sym, i))
+        .collect();
+    joint.sort_by_key(|(s, _)| position[s]);
+    joint
+}
