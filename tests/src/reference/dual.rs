@@ -1,5 +1,19 @@
 //! Forward-mode automatic differentiation: a dual number generic over its
-//! scalar, so that `Dual<Dual<f64>>` carries first and second time derivatives.
+//! scalar, so that nested duals carry several derivatives at once.
+//!
+//! Two kinds of derivative are taken, by two kinds of nesting:
+//!
+//! - **time** (velocities and accelerations, [`motion`](mod@super::motion)): a second-order
+//!   time jet [`Jet<S>`] `= Dual<Dual<S>>`, both levels seeded with the same time direction;
+//! - **one input direction** (Jacobians): the whole
+//!   reference evaluated with the scalar `S = Dual<f64>`, one state or input seeded with
+//!   `eps = 1`.
+//!
+//! The jet's coefficients are the scalar `S`, so with `S = Dual<f64>` a time jet is
+//! `Dual<Dual<Dual<f64>>>`: the algebra is the (commutative) product of the three
+//! truncated ones, so every velocity, acceleration and force carries its exact
+//! directional derivative along the seeded input. With `S = f64` everything reduces to
+//! the plain evaluation, operation for operation.
 
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
@@ -14,10 +28,18 @@ pub trait Scalar:
 {
     /// A constant (all derivative parts zero).
     fn cst(x: f64) -> Self;
+    /// The plain value (every derivative part dropped), for the branches a piecewise
+    /// law needs (the drag's zero-velocity guard).
+    fn value(self) -> f64;
     /// Sine.
     fn sin(self) -> Self;
     /// Cosine.
     fn cos(self) -> Self;
+    /// Square root. A [`Dual`] at the value 0 gets the derivative part 0, not the
+    /// infinite slope: the reference takes roots only of squared norms `|x|^2`, and
+    /// only inside products such as `|x| x` that vanish to second order at `x = 0`,
+    /// whose derivative there is 0 whatever finite number stands for `sqrt'(0)`.
+    fn sqrt(self) -> Self;
     /// Tangent, as `sin / cos` so duals need no extra rule.
     fn tan(self) -> Self {
         self.sin() / self.cos()
@@ -28,11 +50,17 @@ impl Scalar for f64 {
     fn cst(x: f64) -> Self {
         x
     }
+    fn value(self) -> f64 {
+        self
+    }
     fn sin(self) -> Self {
         f64::sin(self)
     }
     fn cos(self) -> Self {
         f64::cos(self)
+    }
+    fn sqrt(self) -> Self {
+        f64::sqrt(self)
     }
 }
 
@@ -45,9 +73,12 @@ pub struct Dual<T> {
     pub eps: T,
 }
 
-/// Second-order jet in time: nesting two duals seeded with the same direction
-/// gives `re.re = f`, `re.eps = eps.re = f'`, `eps.eps = f''`.
-pub type Dual2 = Dual<Dual<f64>>;
+/// Second-order time jet with coefficients in `S`: nesting two duals seeded with the
+/// same direction gives `re.re = f`, `re.eps = eps.re = f'`, `eps.eps = f''`.
+pub type Jet<S> = Dual<Dual<S>>;
+
+/// The plain time jet of the f64 reference.
+pub type Dual2 = Jet<f64>;
 
 impl<T: Scalar> Dual<T> {
     /// A dual number from its two parts.
@@ -56,21 +87,21 @@ impl<T: Scalar> Dual<T> {
     }
 }
 
-impl Dual2 {
+impl<S: Scalar> Jet<S> {
     /// The time jet of a quantity with value `x`, rate `xd` and acceleration `xdd`.
-    pub fn jet(x: f64, xd: f64, xdd: f64) -> Self {
+    pub fn jet(x: S, xd: S, xdd: S) -> Self {
         Dual::new(Dual::new(x, xd), Dual::new(xd, xdd))
     }
     /// Value `f(t0)`.
-    pub fn val(self) -> f64 {
+    pub fn val(self) -> S {
         self.re.re
     }
     /// First time derivative `f'(t0)`.
-    pub fn d1(self) -> f64 {
+    pub fn d1(self) -> S {
         self.re.eps
     }
     /// Second time derivative `f''(t0)`.
-    pub fn d2(self) -> f64 {
+    pub fn d2(self) -> S {
         self.eps.eps
     }
 }
@@ -99,10 +130,17 @@ impl<T: Scalar> Mul for Dual<T> {
 impl<T: Scalar> Div for Dual<T> {
     type Output = Self;
     fn div(self, o: Self) -> Self {
-        Dual::new(
-            self.re / o.re,
-            (self.eps * o.re - self.re * o.eps) / (o.re * o.re),
-        )
+        let den = o.re * o.re;
+        // The quotient rule over `o.re^2` underflows for tiny divisors (a relative
+        // speed of 1e-160 squared, then squared again); below the normal range the
+        // same derivative is taken as `(eps - q o.eps) / o.re`. Above it the original
+        // form stays, so the time jets of the f64 reference keep their rounding.
+        let eps = if den.value().abs() < f64::MIN_POSITIVE {
+            (self.eps - self.re / o.re * o.eps) / o.re
+        } else {
+            (self.eps * o.re - self.re * o.eps) / den
+        };
+        Dual::new(self.re / o.re, eps)
     }
 }
 
@@ -117,10 +155,23 @@ impl<T: Scalar> Scalar for Dual<T> {
     fn cst(x: f64) -> Self {
         Dual::new(T::cst(x), T::cst(0.0))
     }
+    fn value(self) -> f64 {
+        self.re.value()
+    }
     fn sin(self) -> Self {
         Dual::new(self.re.sin(), self.re.cos() * self.eps)
     }
     fn cos(self) -> Self {
         Dual::new(self.re.cos(), -(self.re.sin() * self.eps))
+    }
+    fn sqrt(self) -> Self {
+        let r = self.re.sqrt();
+        // See `Scalar::sqrt`: the zero value gets the derivative 0.
+        let eps = if r.value() == 0.0 {
+            T::cst(0.0)
+        } else {
+            self.eps / (T::cst(2.0) * r)
+        };
+        Dual::new(r, eps)
     }
 }

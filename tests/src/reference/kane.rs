@@ -1,38 +1,44 @@
-//! MODEL.md section 8: partial velocities and Kane's `F_r`, `F*_r` (51).
+//! MODEL.md section 8: partial velocities and Kane's `F_r`, `F*_r` (51); the drag
+//! torques of section 11 enter `F_r` through the partial angular velocities.
 
-use super::forces::applied;
+use super::dual::Scalar;
+use super::forces::{DragLaw, applied};
 use super::frames::{V3, add, cross, diag_mul, dot, mv};
 use super::geometry::NB;
-use super::inputs::RefInputs;
+use super::inputs::Inputs;
 use super::mass::{MassProps, mass_props};
 use super::motion::{Motion, motion};
 use super::params::RefParams;
 
 /// Partial velocities for each generalized speed `r`.
 #[derive(Clone, Copy, Debug)]
-pub struct Partials {
+pub struct Partials<S> {
     /// `v_cm_k,r`, O-components, `[r][k]`.
-    pub v: [[V3<f64>; NB]; 6],
+    pub v: [[V3<S>; NB]; 6],
     /// `w_k,r`, body components, `[r][k]`.
-    pub w: [[V3<f64>; NB]; 6],
+    pub w: [[V3<S>; NB]; 6],
     /// `v_l,r` of the particles, O-components, `[r][l]`.
-    pub vp: [[V3<f64>; 2]; 6],
+    pub vp: [[V3<S>; 2]; 6],
+}
+
+/// `e_r`, the unit vector of generalized speed `r`.
+pub fn unit<S: Scalar>(r: usize) -> [S; 6] {
+    core::array::from_fn(|i| S::cst(if i == r { 1.0 } else { 0.0 }))
 }
 
 /// Velocities are linear in `u` plus a part from the prescribed rates; with
 /// the rates frozen at zero, the velocities at `u = e_r` are exactly the
 /// partial velocities.
-pub fn partials(p: &RefParams, q: &[f64; 6], inp: &RefInputs) -> Partials {
+pub fn partials<S: Scalar>(p: &RefParams, q: &[S; 6], inp: &Inputs<S>) -> Partials<S> {
     let frozen = inp.frozen();
+    let z = [S::cst(0.0); 3];
     let mut out = Partials {
-        v: [[[0.0; 3]; NB]; 6],
-        w: [[[0.0; 3]; NB]; 6],
-        vp: [[[0.0; 3]; 2]; 6],
+        v: [[z; NB]; 6],
+        w: [[z; NB]; 6],
+        vp: [[z; 2]; 6],
     };
     for r in 0..6 {
-        let mut e = [0.0; 6];
-        e[r] = 1.0;
-        let mo = motion(p, q, &e, &[0.0; 6], &frozen);
+        let mo = motion(p, q, &unit(r), &[S::cst(0.0); 6], &frozen);
         for k in 0..NB {
             out.v[r][k] = mo.bodies[k].v;
             out.w[r][k] = mo.bodies[k].w;
@@ -44,64 +50,87 @@ pub fn partials(p: &RefParams, q: &[f64; 6], inp: &RefInputs) -> Partials {
     out
 }
 
-/// `F_r = sum F_k . v_k,r + sum f_l . v_l,r` for the motion `mo`.
-pub fn active_forces(
+/// `sum xs`, starting from `-0.0` as `f64`'s `Sum` does, so the f64 reference keeps
+/// its rounding (and signed zeros).
+fn sum<S: Scalar>(xs: impl Iterator<Item = S>) -> S {
+    xs.fold(S::cst(-0.0), |a, b| a + b)
+}
+
+/// `F_r = sum F_k . v_k,r + sum T_k . w_k,r + sum f_l . v_l,r` for the motion `mo`
+/// (the torques `T_k` only under the strip law).
+pub fn active_forces<S: Scalar>(
+    law: DragLaw,
     p: &RefParams,
     mp: &MassProps,
-    inp: &RefInputs,
-    mo: &Motion,
-    pv: &Partials,
-) -> [f64; 6] {
-    let f = applied(p, mp, inp, mo);
+    inp: &Inputs<S>,
+    mo: &Motion<S>,
+    pv: &Partials<S>,
+) -> [S; 6] {
+    let f = applied(law, p, mp, inp, mo);
     core::array::from_fn(|r| {
-        let bodies: f64 = (0..NB).map(|k| dot(&f.bodies[k], &pv.v[r][k])).sum();
-        let parts: f64 = (0..2).map(|l| dot(&f.particles[l], &pv.vp[r][l])).sum();
+        let mut bodies = sum((0..NB).map(|k| dot(&f.bodies[k], &pv.v[r][k])));
+        if let Some(t) = &f.torques {
+            bodies = bodies + sum((0..NB).map(|k| dot(&t[k], &pv.w[r][k])));
+        }
+        let parts = sum((0..2).map(|l| dot(&f.particles[l], &pv.vp[r][l])));
         bodies + parts
     })
 }
 
 /// `F*_r` of (51): translational terms use `Mt_k` and `a_k` in the body frame
 /// (the paper's model: body-fixed dyadic times inertial acceleration).
-pub fn inertia_forces(mp: &MassProps, mo: &Motion, pv: &Partials) -> [f64; 6] {
-    let body_terms: [(V3<f64>, V3<f64>); NB] = core::array::from_fn(|k| {
+pub fn inertia_forces<S: Scalar>(mp: &MassProps, mo: &Motion<S>, pv: &Partials<S>) -> [S; 6] {
+    let c3 = |v: &V3<f64>| v.map(S::cst);
+    let body_terms: [(V3<S>, V3<S>); NB] = core::array::from_fn(|k| {
         let b = &mo.bodies[k];
-        let lin = diag_mul(&mp.mt[k], &mv(&b.c_o, &b.a));
-        let iw = diag_mul(&mp.inertia[k], &b.w);
-        let rot = add(&diag_mul(&mp.inertia[k], &b.alpha), &cross(&b.w, &iw));
+        let lin = diag_mul(&c3(&mp.mt[k]), &mv(&b.c_o, &b.a));
+        let iw = diag_mul(&c3(&mp.inertia[k]), &b.w);
+        let rot = add(&diag_mul(&c3(&mp.inertia[k]), &b.alpha), &cross(&b.w, &iw));
         (lin, rot)
     });
     core::array::from_fn(|r| {
-        let mut s = 0.0;
+        let mut s = S::cst(0.0);
         for (k, (lin, rot)) in body_terms.iter().enumerate() {
             let c = &mo.bodies[k].c_o;
-            s += dot(lin, &mv(c, &pv.v[r][k])) + dot(rot, &pv.w[r][k]);
+            s = s + (dot(lin, &mv(c, &pv.v[r][k])) + dot(rot, &pv.w[r][k]));
         }
         for l in 0..2 {
-            s += mp.particle_mass[l] * dot(&mo.particles[l].a, &pv.vp[r][l]);
+            s = s + S::cst(mp.particle_mass[l]) * dot(&mo.particles[l].a, &pv.vp[r][l]);
         }
         -s
     })
 }
 
-/// `F_r` at the state `(q, u)`.
-pub fn generalized_active_forces(
+/// `F_r` at the state `(q, u)` with the point drag law.
+pub fn generalized_active_forces<S: Scalar>(
     p: &RefParams,
-    q: &[f64; 6],
-    u: &[f64; 6],
-    inp: &RefInputs,
-) -> [f64; 6] {
-    let mo = motion(p, q, u, &[0.0; 6], inp);
-    active_forces(p, &mass_props(p), inp, &mo, &partials(p, q, inp))
+    q: &[S; 6],
+    u: &[S; 6],
+    inp: &Inputs<S>,
+) -> [S; 6] {
+    generalized_active_forces_with(DragLaw::Point, p, q, u, inp)
+}
+
+/// `F_r` at the state `(q, u)` with the drag law `law`.
+pub fn generalized_active_forces_with<S: Scalar>(
+    law: DragLaw,
+    p: &RefParams,
+    q: &[S; 6],
+    u: &[S; 6],
+    inp: &Inputs<S>,
+) -> [S; 6] {
+    let mo = motion(p, q, u, &[S::cst(0.0); 6], inp);
+    active_forces(law, p, &mass_props(p), inp, &mo, &partials(p, q, inp))
 }
 
 /// `F*_r` at the state `(q, u)` with generalized accelerations `udot`.
-pub fn generalized_inertia_forces(
+pub fn generalized_inertia_forces<S: Scalar>(
     p: &RefParams,
-    q: &[f64; 6],
-    u: &[f64; 6],
-    udot: &[f64; 6],
-    inp: &RefInputs,
-) -> [f64; 6] {
+    q: &[S; 6],
+    u: &[S; 6],
+    udot: &[S; 6],
+    inp: &Inputs<S>,
+) -> [S; 6] {
     let mo = motion(p, q, u, udot, inp);
     inertia_forces(&mass_props(p), &mo, &partials(p, q, inp))
 }

@@ -1,18 +1,25 @@
 //! Numeric reference implementation of MODEL.md, independent of the
-//! Symbolica generator: f64 frame algebra, forward-mode dual numbers for the
-//! time derivatives, and Kane's equations assembled numerically.
+//! Symbolica generator: frame algebra generic over its scalar (f64, or a dual
+//! number for Jacobians), forward-mode dual numbers for the time derivatives,
+//! and Kane's equations assembled numerically.
 //!
 //! Modules, one job each:
-//! - [`dual`]: dual numbers (nested for second derivatives);
+//! - [`dual`]: dual numbers (nested: time jets, and one seeded input direction);
 //! - [`frames`]: vectors, matrices, the DCMs of section 1;
 //! - [`params`], [`inputs`]: section 5 parameters and section 4 inputs;
 //! - [`geometry`]: body DCMs and centre-of-mass positions (section 3);
 //! - [`kinematics`]: `q' = W(q) u` (section 2);
 //! - [`motion`](mod@motion): velocities, accelerations, angular rates by differentiation;
 //! - [`mass`]: mass, added mass and inertia (section 6);
-//! - [`forces`]: applied forces including drag (section 7);
+//! - [`forces`]: applied forces including the point drag (section 7), and the
+//!   choice of drag law ([`DragLaw`]);
+//! - [`quadrature`], [`strip`]: the strip-integrated drag of section 11
+//!   (`maarco_strip`) and its two quadrature rules;
 //! - [`kane`]: partial velocities, `F_r`, `F*_r` (section 8);
 //! - [`energy`]: kinetic and potential energy for conservation checks.
+//!
+//! Every function that evaluates the equations is generic over the scalar
+//! ([`dual::Scalar`]); called with `f64` arguments it is the plain reference.
 
 pub mod dual;
 pub mod energy;
@@ -25,11 +32,15 @@ pub mod kinematics;
 pub mod mass;
 pub mod motion;
 pub mod params;
+pub mod quadrature;
+pub mod strip;
 
-pub use inputs::RefInputs;
+pub use forces::DragLaw;
+pub use inputs::{Inputs, RefInputs};
 pub use params::RefParams;
 
-use kane::{active_forces, inertia_forces, partials};
+use dual::Scalar;
+use kane::{active_forces, inertia_forces, partials, unit};
 use mass::mass_props;
 use motion::motion;
 
@@ -44,11 +55,24 @@ pub struct RefOutput {
     pub qdot: [f64; 6],
 }
 
-/// Evaluate the equations of motion at `(q, u)` with inputs `inp`.
+/// Evaluate the equations of motion at `(q, u)` with inputs `inp` and the point drag
+/// law (model `maarco`).
 pub fn evaluate(p: &RefParams, q: &[f64; 6], u: &[f64; 6], inp: &RefInputs) -> RefOutput {
+    evaluate_with(DragLaw::Point, p, q, u, inp)
+}
+
+/// Evaluate the equations of motion with the drag law `law` (`M` and `q'` do not
+/// depend on it).
+pub fn evaluate_with(
+    law: DragLaw,
+    p: &RefParams,
+    q: &[f64; 6],
+    u: &[f64; 6],
+    inp: &RefInputs,
+) -> RefOutput {
     RefOutput {
         m: mass_matrix(p, q, inp),
-        f: forcing(p, q, u, inp),
+        f: forcing_with(law, p, q, u, inp),
         qdot: kinematics::qdot(q, u),
     }
 }
@@ -56,28 +80,41 @@ pub fn evaluate(p: &RefParams, q: &[f64; 6], u: &[f64; 6], inp: &RefInputs) -> R
 /// `M` alone. `F*` is affine in `u'`; at `u = 0` with frozen input rates every
 /// velocity-dependent term vanishes, so `F*(u' = e_s) = -M e_s` exactly (no
 /// subtraction of a large `F*|_{u'=0}`).
-pub fn mass_matrix(p: &RefParams, q: &[f64; 6], inp: &RefInputs) -> [[f64; 6]; 6] {
+pub fn mass_matrix<S: Scalar>(p: &RefParams, q: &[S; 6], inp: &Inputs<S>) -> [[S; 6]; 6] {
     let frozen = inp.frozen();
     let mp = mass_props(p);
     let pv = partials(p, q, &frozen);
-    let mut m = [[0.0; 6]; 6];
+    let mut m = [[S::cst(0.0); 6]; 6];
     for s in 0..6 {
-        let mut e = [0.0; 6];
-        e[s] = 1.0;
-        let fs = inertia_forces(&mp, &motion(p, q, &[0.0; 6], &e, &frozen), &pv);
-        for r in 0..6 {
-            m[r][s] = -fs[r];
+        let fs = inertia_forces(
+            &mp,
+            &motion(p, q, &[S::cst(0.0); 6], &unit(s), &frozen),
+            &pv,
+        );
+        for (row, x) in m.iter_mut().zip(fs) {
+            row[s] = -x;
         }
     }
     m
 }
 
-/// `f` alone.
-pub fn forcing(p: &RefParams, q: &[f64; 6], u: &[f64; 6], inp: &RefInputs) -> [f64; 6] {
+/// `f` alone, point drag law.
+pub fn forcing<S: Scalar>(p: &RefParams, q: &[S; 6], u: &[S; 6], inp: &Inputs<S>) -> [S; 6] {
+    forcing_with(DragLaw::Point, p, q, u, inp)
+}
+
+/// `f` alone with the drag law `law`.
+pub fn forcing_with<S: Scalar>(
+    law: DragLaw,
+    p: &RefParams,
+    q: &[S; 6],
+    u: &[S; 6],
+    inp: &Inputs<S>,
+) -> [S; 6] {
     let mp = mass_props(p);
     let pv = partials(p, q, inp);
-    let mo = motion(p, q, u, &[0.0; 6], inp);
-    let fa = active_forces(p, &mp, inp, &mo, &pv);
+    let mo = motion(p, q, u, &[S::cst(0.0); 6], inp);
+    let fa = active_forces(law, p, &mp, inp, &mo, &pv);
     let fs = inertia_forces(&mp, &mo, &pv);
     core::array::from_fn(|r| fa[r] + fs[r])
 }
