@@ -5,7 +5,7 @@
 //!
 //! - **time** (velocities and accelerations, [`motion`](mod@super::motion)): a second-order
 //!   time jet [`Jet<S>`] `= Dual<Dual<S>>`, both levels seeded with the same time direction;
-//! - **one input direction** (Jacobians): the whole
+//! - **one input direction** (Jacobians, [`jacobian`](super::jacobian)): the whole
 //!   reference evaluated with the scalar `S = Dual<f64>`, one state or input seeded with
 //!   `eps = 1`.
 //!

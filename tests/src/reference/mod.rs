@@ -16,6 +16,8 @@
 //! - [`quadrature`], [`strip`]: the strip-integrated drag of section 11
 //!   (`maarco_strip`) and its two quadrature rules;
 //! - [`kane`]: partial velocities, `F_r`, `F*_r` (section 8);
+//! - [`jacobian`]: exact derivatives of `M`, `f`, `q'` by the dual numbers, and the
+//!   state-space `A`, `B` of section 12;
 //! - [`energy`]: kinetic and potential energy for conservation checks.
 //!
 //! Every function that evaluates the equations is generic over the scalar
@@ -27,6 +29,7 @@ pub mod forces;
 pub mod frames;
 pub mod geometry;
 pub mod inputs;
+pub mod jacobian;
 pub mod kane;
 pub mod kinematics;
 pub mod mass;
@@ -37,6 +40,7 @@ pub mod strip;
 
 pub use forces::DragLaw;
 pub use inputs::{Inputs, RefInputs};
+pub use jacobian::{RefJacobians, StateSpace, jacobians, state_space};
 pub use params::RefParams;
 
 use dual::Scalar;
