@@ -1,8 +1,10 @@
 //! Independent numeric verification of the MAARCO equations of motion.
 //!
-//! - [`reference`](mod@reference): a plain-f64 implementation of `/work/shared/MODEL.md`
-//!   (dual-number differentiation, Kane's equations assembled numerically),
-//!   sharing no code with the Symbolica generator;
+//! - [`reference`](mod@reference): a numeric implementation of the project's model
+//!   statement, `docs/model.md` in the repository (`../docs/model.md` from this crate's
+//!   root; "MODEL.md section N" in these docs means its section N): frame algebra
+//!   generic over f64 and dual numbers, Kane's equations assembled numerically, both drag
+//!   laws and exact Jacobians, sharing no code with the Symbolica generator;
 //! - [`steady`]: closed-form terminal speeds of the paper's cases 5.1 and 5.2;
 //! - [`sampling`], [`linalg`], [`integrate`]: deterministic test points, small
 //!   dense algebra and RK4 for the test suites in `tests/`.
