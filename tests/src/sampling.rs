@@ -1,7 +1,9 @@
 //! Deterministic random test points: a tiny SplitMix64 generator (no
-//! dependency, identical streams on every machine) and samplers for states,
-//! inputs and perturbed parameters.
+//! dependency, identical streams on every machine), samplers for states,
+//! inputs and perturbed parameters, the paper's case inputs, and the same
+//! point in a yawed world.
 
+use crate::reference::frames::{mtv, rz};
 use crate::reference::{RefInputs, RefParams};
 use core::f64::consts::PI;
 
@@ -91,4 +93,73 @@ pub fn random_state(rng: &mut Rng) -> ([f64; 6], [f64; 6]) {
         rng.sym(2.0),
     ];
     (q, u)
+}
+
+/// The inputs of the paper's six cases (MODEL.md section 10: 5.1, 5.2, 5.3, 5.4.1,
+/// 5.4.2, 5.5) at `t = 0`, with the neutral ballast `W = (m_px + m_py) g / 2`.
+pub fn paper_inputs(p: &RefParams) -> [RefInputs; 6] {
+    let w = (p.m_px + p.m_py) * p.g / 2.0;
+    let base = RefInputs {
+        B2: w,
+        B5: w,
+        ..RefInputs::default()
+    };
+    [
+        RefInputs {
+            T2: 10.0,
+            T5: 10.0,
+            ..base
+        },
+        RefInputs {
+            B2: w + 10.0,
+            B5: w + 10.0,
+            ..base
+        },
+        RefInputs {
+            T2: 10.0,
+            T5: 5.0,
+            ..base
+        },
+        RefInputs {
+            B2: w + 10.0,
+            ..base
+        },
+        RefInputs {
+            y_p: 0.0762,
+            ..base
+        },
+        RefInputs {
+            T2: 10.0,
+            T5: 10.0,
+            x_p: -0.0762,
+            ..base
+        },
+    ]
+}
+
+/// The same rover in a world turned by `beta` about `k_O` and shifted by `shift`: every
+/// O-vector (position, `vF`, `aF`) rotated by `Rz(beta)^T` and `psi` increased by `beta`,
+/// so every body sees the same motion relative to the water.
+pub fn yawed_world(
+    q: &[f64; 6],
+    inp: &RefInputs,
+    beta: f64,
+    shift: [f64; 3],
+) -> ([f64; 6], RefInputs) {
+    let rot = |v: &[f64; 3]| mtv(&rz(beta), v);
+    let pos = rot(&[q[0], q[1], q[2]]);
+    let q2 = [
+        pos[0] + shift[0],
+        pos[1] + shift[1],
+        pos[2] + shift[2],
+        q[3],
+        q[4],
+        q[5] + beta,
+    ];
+    let inp2 = RefInputs {
+        vF: rot(&inp.vF),
+        aF: rot(&inp.aF),
+        ..*inp
+    };
+    (q2, inp2)
 }

@@ -20,7 +20,7 @@ use maarco_tests::reference::{
     DragLaw, RefInputs, RefJacobians, RefParams, attitude, forcing_with, jacobians, mass_matrix,
     state_space,
 };
-use maarco_tests::sampling::{Rng, perturbed_params, random_inputs, random_state};
+use maarco_tests::sampling::{Rng, paper_inputs, perturbed_params, random_inputs, random_state};
 
 const LAWS: [DragLaw; 2] = [DragLaw::Point, DragLaw::Strip];
 
@@ -254,15 +254,6 @@ fn dual_values_are_the_f64_reference_bit_for_bit() {
     }
 }
 
-fn no_drag(p: &RefParams) -> RefParams {
-    RefParams {
-        CD_basic: 0.0,
-        CA0: 0.0,
-        Cdn: 0.0,
-        ..*p
-    }
-}
-
 fn all_finite(j: &RefJacobians) -> bool {
     let flat6 = |m: &[[f64; 6]; 6]| m.iter().flatten().all(|x| x.is_finite());
     flat6(&j.df_dq)
@@ -271,47 +262,6 @@ fn all_finite(j: &RefJacobians) -> bool {
         && j.dm_dz.iter().all(flat6)
         && flat6(&j.dqdot_dq)
         && flat6(&j.dqdot_du)
-}
-
-/// The inputs of the paper's six cases (MODEL.md section 10) at `t = 0`.
-fn paper_inputs(p: &RefParams) -> [RefInputs; 6] {
-    let w = (p.m_px + p.m_py) * p.g / 2.0;
-    let base = RefInputs {
-        B2: w,
-        B5: w,
-        ..RefInputs::default()
-    };
-    [
-        RefInputs {
-            T2: 10.0,
-            T5: 10.0,
-            ..base
-        },
-        RefInputs {
-            B2: w + 10.0,
-            B5: w + 10.0,
-            ..base
-        },
-        RefInputs {
-            T2: 10.0,
-            T5: 5.0,
-            ..base
-        },
-        RefInputs {
-            B2: w + 10.0,
-            ..base
-        },
-        RefInputs {
-            y_p: 0.0762,
-            ..base
-        },
-        RefInputs {
-            T2: 10.0,
-            T5: 10.0,
-            x_p: -0.0762,
-            ..base
-        },
-    ]
 }
 
 /// Proves that at rest (the paper's six initial states: `q = u = 0`, still water) every
@@ -330,7 +280,7 @@ fn at_rest_jacobians_are_finite_and_drag_free() {
             assert!(all_finite(&j), "case {n} {law:?}: non-finite {j:?}");
             assert_eq!(
                 j,
-                jacobians(law, &no_drag(&p), &[0.0; 6], &[0.0; 6], inp),
+                jacobians(law, &p.without_drag(), &[0.0; 6], &[0.0; 6], inp),
                 "case {n}"
             );
             for h in [1e-5, 1e-7] {
@@ -379,7 +329,7 @@ fn derivatives_stay_finite_near_zero_relative_velocity() {
             for law in LAWS {
                 let j = jacobians(law, &p, &q, &u, &inp);
                 assert!(all_finite(&j), "point {n}, speed {s:e} {law:?}: {j:?}");
-                let j0 = jacobians(law, &no_drag(&p), &q, &u, &inp);
+                let j0 = jacobians(law, &p.without_drag(), &q, &u, &inp);
                 let gap = [
                     rel_gap(&j.df_dq, &j0.df_dq),
                     rel_gap(&j.df_du, &j0.df_du),

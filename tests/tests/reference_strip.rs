@@ -11,16 +11,7 @@ use maarco_tests::reference::geometry::{Config, cm_in_r};
 use maarco_tests::reference::quadrature::gauss_legendre;
 use maarco_tests::reference::strip::{long_axis, strip_drag};
 use maarco_tests::reference::{RefInputs, RefParams, forcing, forcing_with};
-use maarco_tests::sampling::{Rng, perturbed_params, random_inputs, random_state};
-
-fn no_drag(p: &RefParams) -> RefParams {
-    RefParams {
-        CD_basic: 0.0,
-        CA0: 0.0,
-        Cdn: 0.0,
-        ..*p
-    }
-}
+use maarco_tests::sampling::{Rng, perturbed_params, random_inputs, random_state, yawed_world};
 
 fn norm(v: &V3<f64>) -> f64 {
     dot(v, v).sqrt()
@@ -227,7 +218,7 @@ fn zero_relative_velocity_gives_zero_force_and_no_nan() {
         assert_eq!(fs, forcing(&p, &q, &[0.0; 6], &inp), "point {n}");
         assert_eq!(
             fs,
-            forcing_with(DragLaw::Strip, &no_drag(&p), &q, &[0.0; 6], &inp)
+            forcing_with(DragLaw::Strip, &p.without_drag(), &q, &[0.0; 6], &inp)
         );
     }
     let p = RefParams::default();
@@ -354,7 +345,7 @@ fn drag_never_does_positive_work_in_still_water() {
         inp.vF = [0.0; 3];
         for law in [DragLaw::Point, DragLaw::Strip] {
             let f = forcing_with(law, &p, &q, &u, &inp);
-            let f0 = forcing_with(law, &no_drag(&p), &q, &u, &inp);
+            let f0 = forcing_with(law, &p.without_drag(), &q, &u, &inp);
             let power: f64 = (0..6).map(|r| (f[r] - f0[r]) * u[r]).sum();
             let size: f64 = (0..6).map(|r| (f[r] * u[r]).abs()).sum();
             assert!(
@@ -366,7 +357,9 @@ fn drag_never_does_positive_work_in_still_water() {
 }
 
 /// Proves the strip law is invariant under a yaw and translation of the world (as the
-/// point law is, `reference_forces.rs`): it uses only body-frame relative velocities.
+/// point law is, `reference_forces.rs`): it uses only body-frame relative velocities, so
+/// an O-frame angular velocity or arm mixed in anywhere would show here (the other
+/// strip tests run at `q = 0`, where O and R coincide, or compare with themselves).
 #[test]
 fn strip_forcing_is_invariant_under_yaw_of_the_world() {
     let mut rng = Rng::new(0x5796);
@@ -374,18 +367,7 @@ fn strip_forcing_is_invariant_under_yaw_of_the_world() {
         let p = perturbed_params(&mut rng, 0.3);
         let (q, u) = random_state(&mut rng);
         let inp = random_inputs(&mut rng);
-        let beta = rng.sym(3.0);
-        let rz_t = |v: &V3<f64>| {
-            let (c, s) = (beta.cos(), beta.sin());
-            [c * v[0] - s * v[1], s * v[0] + c * v[1], v[2]]
-        };
-        let pos = rz_t(&[q[0], q[1], q[2]]);
-        let q2 = [pos[0] + 1.0, pos[1], pos[2] - 2.0, q[3], q[4], q[5] + beta];
-        let inp2 = RefInputs {
-            vF: rz_t(&inp.vF),
-            aF: rz_t(&inp.aF),
-            ..inp
-        };
+        let (q2, inp2) = yawed_world(&q, &inp, rng.sym(3.0), rng.sym3(3.0));
         let (f, f2) = (
             forcing_with(DragLaw::Strip, &p, &q, &u, &inp),
             forcing_with(DragLaw::Strip, &p, &q2, &u, &inp2),

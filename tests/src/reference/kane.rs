@@ -101,6 +101,24 @@ pub fn inertia_forces<S: Scalar>(mp: &MassProps, mo: &Motion<S>, pv: &Partials<S
     })
 }
 
+/// `F_r` and `F*_r|_{u'=0}` at the state `(q, u)` with the drag law `law` (their sum
+/// is the forcing `f`).
+pub fn generalized_forces<S: Scalar>(
+    law: DragLaw,
+    p: &RefParams,
+    q: &[S; 6],
+    u: &[S; 6],
+    inp: &Inputs<S>,
+) -> ([S; 6], [S; 6]) {
+    let mp = mass_props(p);
+    let pv = partials(p, q, inp);
+    let mo = motion(p, q, u, &[S::cst(0.0); 6], inp);
+    (
+        active_forces(law, p, &mp, inp, &mo, &pv),
+        inertia_forces(&mp, &mo, &pv),
+    )
+}
+
 /// `F_r` at the state `(q, u)` with the point drag law.
 pub fn generalized_active_forces<S: Scalar>(
     p: &RefParams,
@@ -108,19 +126,7 @@ pub fn generalized_active_forces<S: Scalar>(
     u: &[S; 6],
     inp: &Inputs<S>,
 ) -> [S; 6] {
-    generalized_active_forces_with(DragLaw::Point, p, q, u, inp)
-}
-
-/// `F_r` at the state `(q, u)` with the drag law `law`.
-pub fn generalized_active_forces_with<S: Scalar>(
-    law: DragLaw,
-    p: &RefParams,
-    q: &[S; 6],
-    u: &[S; 6],
-    inp: &Inputs<S>,
-) -> [S; 6] {
-    let mo = motion(p, q, u, &[S::cst(0.0); 6], inp);
-    active_forces(law, p, &mass_props(p), inp, &mo, &partials(p, q, inp))
+    generalized_forces(DragLaw::Point, p, q, u, inp).0
 }
 
 /// `F*_r` at the state `(q, u)` with generalized accelerations `udot`.

@@ -44,7 +44,7 @@ pub use jacobian::{RefJacobians, StateSpace, jacobians, state_space};
 pub use params::RefParams;
 
 use dual::Scalar;
-use kane::{active_forces, inertia_forces, partials, unit};
+use kane::{inertia_forces, partials, unit};
 use mass::mass_props;
 use motion::motion;
 
@@ -115,11 +115,7 @@ pub fn forcing_with<S: Scalar>(
     u: &[S; 6],
     inp: &Inputs<S>,
 ) -> [S; 6] {
-    let mp = mass_props(p);
-    let pv = partials(p, q, inp);
-    let mo = motion(p, q, u, &[S::cst(0.0); 6], inp);
-    let fa = active_forces(law, p, &mp, inp, &mo, &pv);
-    let fs = inertia_forces(&mp, &mo, &pv);
+    let (fa, fs) = kane::generalized_forces(law, p, q, u, inp);
     core::array::from_fn(|r| fa[r] + fs[r])
 }
 

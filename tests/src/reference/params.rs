@@ -241,6 +241,17 @@ impl RefParams {
         }
     }
 
+    /// The same parameters with every drag coefficient (`CD_basic`, `CA0`, `Cdn`) zero:
+    /// the drag-free model the drag-limit checks compare with.
+    pub fn without_drag(&self) -> Self {
+        Self {
+            CD_basic: 0.0,
+            CA0: 0.0,
+            Cdn: 0.0,
+            ..*self
+        }
+    }
+
     /// Volume of cylinder `k` (1..=6): `pi r_k^2 l_k` (geometry, not `m_k/rho`).
     pub fn cyl_volume(&self, k: usize) -> f64 {
         let r = self.d(k) / 2.0;
