@@ -5,10 +5,13 @@
 //! default `std` feature, square roots and sines use the standard library;
 //! without it, the portable implementations of [`math`].
 //!
-//! Each model module has `Params`, `Inputs`, `mass_matrix`, `forcing` and
-//! `kinematics`: solve `M u' = f`, integrate `q' = W(q) u`. `Coefficients`
-//! holds the parameter-only work, done once per parameter set; the `_with`
-//! functions take it and do only the per-call part.
+//! Each model module has `INFO` (its metadata: [`model::ModelInfo`]), `Params`,
+//! `Inputs`, `mass_matrix`, `forcing`, `kinematics` and `layout`: solve
+//! `M u' = f`, integrate `q' = W(q) u`. `Coefficients` holds the parameter-only
+//! work, done once per parameter set; the `_with` functions take it and do only
+//! the per-call part; a model whose `M` depends on inputs only adds a
+//! `Configuration` and the `_in` functions. A vehicle model's `Model`
+//! implements [`model::Vehicle`]; [`with_vehicle`] picks one by name.
 #![no_std]
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
@@ -17,7 +20,25 @@
 extern crate std;
 
 pub mod math;
+pub mod model;
 #[rustfmt::skip]
 pub mod maarco;
 #[rustfmt::skip]
+pub mod maarco_strip;
+#[rustfmt::skip]
 pub mod pendulum2;
+
+/// Every model of this crate.
+pub const MODELS: [&model::ModelInfo; 3] = [&maarco::INFO, &maarco_strip::INFO, &pendulum2::INFO];
+
+/// The vehicle models (those implementing [`model::Vehicle`]), by name.
+pub const VEHICLES: [&str; 2] = ["maarco", "maarco_strip"];
+
+/// Run `visitor` with the vehicle model called `name`; `None` when there is no such model.
+pub fn with_vehicle<V: model::VehicleVisitor>(name: &str, visitor: V) -> Option<V::Output> {
+    match name {
+        "maarco" => Some(visitor.visit::<maarco::Model>()),
+        "maarco_strip" => Some(visitor.visit::<maarco_strip::Model>()),
+        _ => None,
+    }
+}

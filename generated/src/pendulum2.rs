@@ -7,6 +7,7 @@
 //! - `forcing`, per call (`forcing_with`; `forcing` from `Params` adds the coefficients): 76 ops (26 add/sub, 46 mul, 0 div, 0 sqrt, 4 trig)
 //! - `forcing`, once per parameter set (in `Coefficients::new`): 13 ops (0 add/sub, 13 mul, 0 div, 0 sqrt, 0 trig)
 //! - `kinematics`: 0 ops (0 add/sub, 0 mul, 0 div, 0 sqrt, 0 trig)
+//! - `layout`: 30 ops (8 add/sub, 18 mul, 0 div, 0 sqrt, 4 trig)
 //! - `mass_matrix` and `forcing` together, per call: 115
 
 #![allow(non_snake_case, clippy::all, clippy::pedantic, unused_parens)]
@@ -16,6 +17,94 @@ use crate::math::{sin_cos, sqrt};
 pub const NQ: usize = 2usize;
 /// Number of generalized speeds: `u = (u1, u2)`.
 pub const NU: usize = 2usize;
+/// The model's metadata: names, units, defaults and domains of its
+/// parameters and inputs, its state, its bodies.
+pub const INFO: crate::model::ModelInfo = crate::model::ModelInfo {
+    name: "pendulum2",
+    title: "Planar 2-link pendulum of uniform rods on relative hinges (test and benchmark model).",
+    params: &[
+        crate::model::ParamInfo {
+            name: "g",
+            unit: "m/s^2",
+            description: "gravitational acceleration",
+            default: crate::model::DefaultValue::Number(9.81),
+            derived: false,
+            domain: crate::model::Domain::Positive,
+        },
+        crate::model::ParamInfo {
+            name: "l1",
+            unit: "m",
+            description: "length of rod 1",
+            default: crate::model::DefaultValue::Number(1.0),
+            derived: false,
+            domain: crate::model::Domain::Positive,
+        },
+        crate::model::ParamInfo {
+            name: "l2",
+            unit: "m",
+            description: "length of rod 2",
+            default: crate::model::DefaultValue::Number(1.0),
+            derived: false,
+            domain: crate::model::Domain::Positive,
+        },
+        crate::model::ParamInfo {
+            name: "m1",
+            unit: "kg",
+            description: "mass of rod 1",
+            default: crate::model::DefaultValue::Number(1.0),
+            derived: false,
+            domain: crate::model::Domain::Positive,
+        },
+        crate::model::ParamInfo {
+            name: "m2",
+            unit: "kg",
+            description: "mass of rod 2",
+            default: crate::model::DefaultValue::Number(1.0),
+            derived: false,
+            domain: crate::model::Domain::Positive,
+        },
+    ],
+    inputs: &[],
+    input_scalars: &[],
+    configuration_inputs: &[],
+    coordinates: &[
+        crate::model::StateInfo {
+            name: "q1",
+            unit: "rad",
+        },
+        crate::model::StateInfo {
+            name: "q2",
+            unit: "rad",
+        },
+    ],
+    speeds: &[
+        crate::model::StateInfo {
+            name: "u1",
+            unit: "rad/s",
+        },
+        crate::model::StateInfo {
+            name: "u2",
+            unit: "rad/s",
+        },
+    ],
+    bodies: &[
+        crate::model::BodyInfo {
+            name: "rod1",
+            kind: "rod",
+            shape: crate::model::ShapeKind::Cylinder {
+                axis: 1usize,
+            },
+        },
+        crate::model::BodyInfo {
+            name: "rod2",
+            kind: "rod",
+            shape: crate::model::ShapeKind::Cylinder {
+                axis: 1usize,
+            },
+        },
+    ],
+    particles: &[],
+};
 /// The model's parameters (all symbolic in the derivation, so changing
 /// one needs no regeneration).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -89,6 +178,23 @@ pub struct Inputs {}
 impl Default for Inputs {
     fn default() -> Self {
         Inputs {}
+    }
+}
+impl Inputs {
+    /// Number of scalar inputs (`INFO.input_scalars`).
+    pub const SCALARS: usize = 0usize;
+    /// The scalar input `k` of `INFO.input_scalars` (0 when out of range).
+    pub fn get(&self, k: usize) -> f64 {
+        match k {
+            _ => 0.0,
+        }
+    }
+    /// Set the scalar input `k` of `INFO.input_scalars` (ignored when out of range).
+    pub fn set(&mut self, k: usize, value: f64) {
+        let _ = value;
+        match k {
+            _ => {}
+        }
     }
 }
 fn mass_coefficients(p: &Params) -> [f64; 7usize] {
@@ -311,4 +417,82 @@ pub fn kinematics(q: &[f64; NQ], u: &[f64; NU]) -> [f64; NQ] {
     let o0 = u1;
     let o1 = u2;
     [o0, o1]
+}
+/// Where every body and particle is, for drawing: each body's centre of mass
+/// from its root point and `B[C]W` (working-frame components), with its size
+/// ([`INFO`]`.bodies`), and each particle's position; for a vehicle the root
+/// point is the chassis centre and `W` the chassis frame.
+pub fn layout(
+    q: &[f64; NQ],
+    inputs: &Inputs,
+    p: &Params,
+) -> ([crate::model::BodyPose; 2usize], [[f64; 3]; 0usize]) {
+    let _ = (q, inputs, p);
+    let (s_q1, c_q1) = sin_cos(q[0usize]);
+    let (s_q2, c_q2) = sin_cos(q[1usize]);
+    let l1 = p.l1;
+    let l2 = p.l2;
+    let o19 = s_q1 * 0.5;
+    let o0 = l1 * o19;
+    let o21 = c_q1 * 0.5;
+    let o1 = l1 * o21;
+    let o6 = s_q1;
+    let o18 = o0 + o0;
+    let t6 = c_q2 * s_q1;
+    let o15 = l2 * t6;
+    let o16 = l2 * s_q2;
+    let t9 = c_q1 * o16;
+    let o15 = o15 + t9;
+    let t9 = 0.5 * o15;
+    let o15 = o18 + t9;
+    let o18 = o19 * o16;
+    let t9 = c_q2 * l2 * o21;
+    let o19 = o1 + o1;
+    let o16 = o18 - t9 - o19;
+    let o21 = s_q2 * o6;
+    let o19 = c_q1 * c_q2;
+    let o18 = o19 - o21;
+    let t9 = c_q1 * s_q2;
+    let o19 = t6 + t9;
+    let o21 = o19;
+    let o2 = 0.0;
+    let o3 = c_q1;
+    let o4 = s_q1;
+    let o5 = 0.0;
+    let o7 = c_q1;
+    let o8 = 0.0;
+    let o9 = 0.0;
+    let o10 = 0.0;
+    let o11 = 1.0;
+    let o12 = 0.0;
+    let o13 = l1;
+    let o14 = 0.0;
+    let o17 = 0.0;
+    let o20 = 0.0;
+    let o22 = o18;
+    let o23 = 0.0;
+    let o24 = 0.0;
+    let o25 = 0.0;
+    let o26 = 1.0;
+    let o27 = 0.0;
+    let o28 = l2;
+    let o29 = 0.0;
+    let o1 = -o1;
+    let o6 = -o6;
+    let o21 = -o21;
+    (
+        [
+            crate::model::BodyPose {
+                position: [o0, o1, o2],
+                rotation: [[o3, o4, o5], [o6, o7, o8], [o9, o10, o11]],
+                size: [o12, o13, o14],
+            },
+            crate::model::BodyPose {
+                position: [o15, o16, o17],
+                rotation: [[o18, o19, o20], [o21, o22, o23], [o24, o25, o26]],
+                size: [o27, o28, o29],
+            },
+        ],
+        [],
+    )
 }

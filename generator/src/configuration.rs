@@ -55,7 +55,7 @@ pub fn configuration(
         if !model
             .inputs
             .iter()
-            .any(|i| !i.vector && i.chain.first() == Some(&name))
+            .any(|i| !i.is_vector() && i.chain.first() == Some(&name))
         {
             return None;
         }

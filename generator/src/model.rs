@@ -16,32 +16,69 @@ pub struct FrameId(pub usize);
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct PointId(pub usize);
 
+/// Where a parameter's value is physically meaningful; the generated metadata
+/// carries it, and every tool checks values against it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Domain {
+    /// Strictly positive (lengths, densities, masses).
+    Positive,
+    /// Zero or positive (drag and added-mass coefficients).
+    NonNegative,
+    /// Any finite value.
+    Any,
+}
+
 /// A parameter: a symbol in the emitted code, a field of the generated `Params`.
 #[derive(Clone, Debug)]
 pub struct Param {
-    /// Name, as the paper and MODEL.md spell it.
+    /// Name, as the paper and docs/model.md spell it.
     pub name: String,
     /// Default value: a number or a formula of earlier parameters.
     pub default: Atom,
     /// True when `default` is a formula of other parameters.
     pub derived: bool,
-    /// One-line description with unit.
+    /// Unit (SI), `-` for a pure number.
+    pub unit: String,
+    /// Where its value may lie.
+    pub domain: Domain,
+    /// One-line description, without the unit.
     pub doc: String,
 }
 
-/// A prescribed input (a "specified" quantity): a scalar, or one component of a vector input.
+/// How an input enters the equations.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum InputKind {
+    /// An applied quantity (a force, a thrust): its value only.
+    Applied,
+    /// A prescribed motion, with this many time derivatives.
+    Prescribed(usize),
+    /// A 3-vector of applied quantities in the root frame (components `_x`, `_y`, `_z`).
+    Vector,
+}
+
+/// An input (a "specified" quantity): a scalar with its time derivatives, or a 3-vector.
 #[derive(Clone, Debug)]
 pub struct Input {
     /// Field name in the generated `Inputs` (for vector inputs, the vector's name).
     pub name: String,
-    /// Symbols of the value and its time derivatives, in order (value, first, second...).
+    /// Symbols of the value and its time derivatives, in order (value, first,
+    /// second...); for a vector input, its three components.
     pub chain: Vec<String>,
-    /// Components when the input is a 3-vector (the chain then has one entry per component).
-    pub vector: bool,
+    /// How it enters the equations.
+    pub kind: InputKind,
     /// Default value of the value (its derivatives default to zero).
     pub default: Atom,
-    /// One-line description with unit.
+    /// Unit (SI) of the value.
+    pub unit: String,
+    /// One-line description, without the unit.
     pub doc: String,
+}
+
+impl Input {
+    /// True for a 3-vector input.
+    pub fn is_vector(&self) -> bool {
+        self.kind == InputKind::Vector
+    }
 }
 
 /// An angle of an elementary rotation.
@@ -96,7 +133,7 @@ pub enum AngularVelocity {
 /// A reference frame: `F[C]parent = R1 R2 ... Rn` (product of elementary DCMs).
 #[derive(Clone, Debug)]
 pub struct Frame {
-    /// Name.
+    /// Its name, used in the names of the quantities derived for it.
     pub name: String,
     /// Parent frame; `None` for the root (inertial) frame.
     pub parent: Option<FrameId>,
@@ -136,16 +173,32 @@ pub enum PointDef {
 /// A point.
 #[derive(Clone, Debug)]
 pub struct Point {
-    /// Name.
+    /// Its name, used in the names of its position and velocity.
     pub name: String,
     /// Its definition.
     pub def: PointDef,
 }
 
+/// The shape a body is drawn as (and, for the drag laws, what it is).
+#[derive(Clone, Debug)]
+pub enum Shape {
+    /// An ellipsoid with these semi-axes along the body frame's x, y, z.
+    Ellipsoid([Atom; 3]),
+    /// A circular cylinder along body axis `axis` (0, 1, 2).
+    Cylinder {
+        /// Its axis in the body frame.
+        axis: usize,
+        /// Radius.
+        radius: Atom,
+        /// Length.
+        length: Atom,
+    },
+}
+
 /// A rigid body with its centre of mass, mass properties and added mass.
 #[derive(Clone, Debug)]
 pub struct Body {
-    /// Name.
+    /// Its name, used in the names of its derived quantities.
     pub name: String,
     /// Body-fixed frame.
     pub frame: FrameId,
@@ -159,12 +212,16 @@ pub struct Body {
     pub translational_mass: M3,
     /// Central inertia dyadic in the body frame.
     pub inertia: M3,
+    /// What it is, for readers and figures (e.g. `chassis`, `link`, `drive`).
+    pub kind: String,
+    /// Its shape.
+    pub shape: Shape,
 }
 
 /// A particle.
 #[derive(Clone, Debug)]
 pub struct Particle {
-    /// Name.
+    /// Its name, used in the names of its velocity and acceleration.
     pub name: String,
     /// Its point.
     pub point: PointId,
@@ -186,6 +243,8 @@ pub trait ForceContext {
     fn simplify(&mut self, e: &Atom) -> Atom;
     /// A named intermediate quantity of the emitted code: returns its symbol.
     fn define(&mut self, name: &str, value: Atom) -> Atom;
+    /// Angular velocity of `frame` in the root frame, components in `components`.
+    fn angular_velocity(&mut self, frame: FrameId, components: FrameId) -> V3;
 }
 
 /// A force law: the force's components in `frame`, given the motion.
@@ -193,10 +252,23 @@ pub type ForceLaw = Box<dyn Fn(&mut dyn ForceContext) -> V3>;
 
 /// A force applied at a point.
 pub struct Force {
-    /// Name.
+    /// Its name (`F_<name>` in the equations).
     pub name: String,
     /// Point of application.
     pub point: PointId,
+    /// Frame of the components the law returns.
+    pub frame: FrameId,
+    /// The law.
+    pub law: ForceLaw,
+}
+
+/// A torque applied to a rigid body: it does work through the partial angular
+/// velocities of the body's frame.
+pub struct Torque {
+    /// Its name (`T_<name>` in the equations).
+    pub name: String,
+    /// The frame of the body it acts on.
+    pub body: FrameId,
     /// Frame of the components the law returns.
     pub frame: FrameId,
     /// The law.
@@ -229,6 +301,12 @@ pub struct Model {
     pub particles: Vec<Particle>,
     /// Forces.
     pub forces: Vec<Force>,
+    /// Torques.
+    pub torques: Vec<Torque>,
+    /// Units of the coordinates, in order.
+    pub coordinate_units: Vec<String>,
+    /// Units of the speeds, in order.
+    pub speed_units: Vec<String>,
     /// Frame in which velocities and accelerations are written (where the speeds live).
     pub working_frame: FrameId,
 }
@@ -255,6 +333,9 @@ impl Model {
             bodies: Vec::new(),
             particles: Vec::new(),
             forces: Vec::new(),
+            torques: Vec::new(),
+            coordinate_units: Vec::new(),
+            speed_units: Vec::new(),
             working_frame: FrameId(0),
         }
     }
@@ -264,55 +345,110 @@ impl Model {
         FrameId(0)
     }
 
-    /// Declare a parameter with a numeric or formula default; returns its symbol.
-    pub fn param(&mut self, name: &str, default: Atom, doc: &str) -> Atom {
+    /// Declare a parameter with a numeric or formula default, its unit and
+    /// domain; returns its symbol.
+    pub fn param(
+        &mut self,
+        name: &str,
+        default: Atom,
+        unit: &str,
+        domain: Domain,
+        doc: &str,
+    ) -> Atom {
         let derived = !matches!(default.as_view(), AtomView::Num(_));
         self.params.push(Param {
             name: name.to_string(),
             default,
             derived,
+            unit: unit.to_string(),
+            domain,
             doc: doc.to_string(),
         });
         var(name)
     }
 
-    /// Declare a scalar input with `order` time derivatives (names `name_d`, `name_dd`).
-    pub fn input(&mut self, name: &str, order: usize, default: Atom, doc: &str) -> Atom {
-        let mut chain = vec![name.to_string()];
-        for k in 1..=order {
-            chain.push(format!("{name}_{}", "d".repeat(k)));
-        }
-        self.inputs.push(Input {
-            name: name.to_string(),
-            chain,
-            vector: false,
+    /// Declare an applied scalar input (no derivatives); returns its symbol.
+    pub fn applied_input(&mut self, name: &str, default: Atom, unit: &str, doc: &str) -> Atom {
+        self.push_input(
+            name,
+            vec![name.to_string()],
+            InputKind::Applied,
             default,
-            doc: doc.to_string(),
-        });
+            unit,
+            doc,
+        );
         var(name)
     }
 
-    /// Declare a 3-vector input (no derivatives): components `name_0..2`.
-    pub fn vector_input(&mut self, name: &str, doc: &str) -> V3 {
+    /// Declare a prescribed motion with `order` time derivatives (names
+    /// `name_d`, `name_dd`); returns its symbol.
+    pub fn prescribed_input(
+        &mut self,
+        name: &str,
+        order: usize,
+        default: Atom,
+        unit: &str,
+        doc: &str,
+    ) -> Atom {
+        let chain = (0..=order)
+            .map(|k| match k {
+                0 => name.to_string(),
+                _ => format!("{name}_{}", "d".repeat(k)),
+            })
+            .collect();
+        self.push_input(
+            name,
+            chain,
+            InputKind::Prescribed(order),
+            default,
+            unit,
+            doc,
+        );
+        var(name)
+    }
+
+    /// Declare a 3-vector input in the root frame (no derivatives): components
+    /// `name_0..2` in the equations, `name_x`, `_y`, `_z` for users.
+    pub fn vector_input(&mut self, name: &str, unit: &str, doc: &str) -> V3 {
         let chain: Vec<String> = (0..3).map(|i| format!("{name}_{i}")).collect();
         let v = [var(&chain[0]), var(&chain[1]), var(&chain[2])];
-        self.inputs.push(Input {
-            name: name.to_string(),
-            chain,
-            vector: true,
-            default: int(0),
-            doc: doc.to_string(),
-        });
+        self.push_input(name, chain, InputKind::Vector, int(0), unit, doc);
         v
     }
 
-    /// Declare the generalized coordinates and speeds and the kinematic equations.
-    pub fn coordinates_and_speeds(&mut self, q: &[&str], u: &[&str]) -> (Vec<Atom>, Vec<Atom>) {
-        self.coordinates = q.iter().map(|s| s.to_string()).collect();
-        self.speeds = u.iter().map(|s| s.to_string()).collect();
+    fn push_input(
+        &mut self,
+        name: &str,
+        chain: Vec<String>,
+        kind: InputKind,
+        default: Atom,
+        unit: &str,
+        doc: &str,
+    ) {
+        self.inputs.push(Input {
+            name: name.to_string(),
+            chain,
+            kind,
+            default,
+            unit: unit.to_string(),
+            doc: doc.to_string(),
+        });
+    }
+
+    /// Declare the generalized coordinates and speeds, `(name, unit)` each;
+    /// returns their symbols. The kinematic equations are set apart.
+    pub fn coordinates_and_speeds(
+        &mut self,
+        q: &[(&str, &str)],
+        u: &[(&str, &str)],
+    ) -> (Vec<Atom>, Vec<Atom>) {
+        self.coordinates = q.iter().map(|s| s.0.to_string()).collect();
+        self.coordinate_units = q.iter().map(|s| s.1.to_string()).collect();
+        self.speeds = u.iter().map(|s| s.0.to_string()).collect();
+        self.speed_units = u.iter().map(|s| s.1.to_string()).collect();
         (
-            q.iter().map(|s| var(s)).collect(),
-            u.iter().map(|s| var(s)).collect(),
+            q.iter().map(|s| var(s.0)).collect(),
+            u.iter().map(|s| var(s.0)).collect(),
         )
     }
 
@@ -402,6 +538,22 @@ impl Model {
         self.forces.push(Force {
             name: name.to_string(),
             point,
+            frame,
+            law: Box::new(law),
+        });
+    }
+
+    /// Add a torque on the body of frame `body`, components in `frame` given by `law`.
+    pub fn torque(
+        &mut self,
+        name: &str,
+        body: FrameId,
+        frame: FrameId,
+        law: impl Fn(&mut dyn ForceContext) -> V3 + 'static,
+    ) {
+        self.torques.push(Torque {
+            name: name.to_string(),
+            body,
             frame,
             law: Box::new(law),
         });

@@ -48,13 +48,15 @@ pub struct Output {
 const LIB_RS: &str = include_str!("../templates/lib.rs");
 /// `generated/src/math.rs` after its generated-file line.
 const MATH_RS: &str = include_str!("../templates/math.rs");
+/// `generated/src/model.rs` (the metadata types and the `Vehicle` trait) after
+/// its generated-file line.
+const MODEL_RS: &str = include_str!("../templates/model.rs");
 
 /// The models written to `generated/`.
 pub fn shipped_models() -> Vec<Model> {
-    vec![
-        crate::models::maarco::model(),
-        crate::models::pendulum::model(2),
-    ]
+    let mut models = crate::models::maarco::variants();
+    models.push(crate::models::pendulum::model(2));
+    models
 }
 
 /// What one model produces.
@@ -67,6 +69,8 @@ pub struct ModelOutput {
     pub timing: Timing,
     /// Operation counts per function and level.
     pub ops: Vec<(String, OpCount)>,
+    /// True when the module implements `model::Vehicle`.
+    pub vehicle: bool,
 }
 
 /// Derive, optimize and emit one model.
@@ -93,6 +97,7 @@ pub fn one_model(model: &Model, settings: Settings) -> Result<ModelOutput> {
         snapshots,
         timing,
         ops: m.ops,
+        vehicle: m.vehicle,
     })
 }
 
@@ -103,6 +108,7 @@ pub fn build(settings: Settings) -> Result<Output> {
     let mut timings = Vec::new();
     let mut ops = Vec::new();
     let mut mods = String::new();
+    let mut vehicles = Vec::new();
     for model in &models {
         let out = one_model(model, settings)?;
         files.push(OutFile {
@@ -116,6 +122,9 @@ pub fn build(settings: Settings) -> Result<Output> {
                 contents: snapshot::insta_file(&name, &body),
             });
         }
+        if out.vehicle {
+            vehicles.push(model.name.clone());
+        }
         timings.push(out.timing);
         for (f, c) in out.ops {
             ops.push((model.name.clone(), f, c));
@@ -125,7 +134,14 @@ pub fn build(settings: Settings) -> Result<Output> {
     }
     files.push(OutFile {
         path: PathBuf::from("generated/src/lib.rs"),
-        contents: rustfmt(&format!("//! {HEADER}.\n{LIB_RS}{mods}"))?,
+        contents: rustfmt(&format!(
+            "//! {HEADER}.\n{LIB_RS}{mods}{}",
+            registry(&models, &vehicles)
+        ))?,
+    });
+    files.push(OutFile {
+        path: PathBuf::from("generated/src/model.rs"),
+        contents: rustfmt(&format!("//! {HEADER}.\n{MODEL_RS}"))?,
     });
     files.push(OutFile {
         path: PathBuf::from("generated/src/math.rs"),
@@ -136,6 +152,29 @@ pub fn build(settings: Settings) -> Result<Output> {
         timings,
         ops,
     })
+}
+
+/// The crate root's list of every model and the dispatch to a vehicle model by name.
+fn registry(models: &[Model], vehicles: &[String]) -> String {
+    let infos: Vec<String> = models
+        .iter()
+        .map(|m| format!("&{}::INFO", m.name))
+        .collect();
+    let arms: String = vehicles
+        .iter()
+        .map(|v| format!("        \"{v}\" => Some(visitor.visit::<{v}::Model>()),\n"))
+        .collect();
+    let names: Vec<String> = vehicles.iter().map(|v| format!("\"{v}\"")).collect();
+    format!(
+        "\n/// Every model of this crate.\npub const MODELS: [&model::ModelInfo; {}] = [{}];\n\n\
+/// The vehicle models (those implementing [`model::Vehicle`]), by name.\npub const VEHICLES: [&str; {}] = [{}];\n\n\
+/// Run `visitor` with the vehicle model called `name`; `None` when there is no such model.\n\
+pub fn with_vehicle<V: model::VehicleVisitor>(name: &str, visitor: V) -> Option<V::Output> {{\n    match name {{\n{arms}        _ => None,\n    }}\n}}\n",
+        infos.len(),
+        infos.join(", "),
+        names.len(),
+        names.join(", ")
+    )
 }
 
 /// Format Rust source with the toolchain's `rustfmt`, so the generated files are

@@ -4,10 +4,13 @@
 //! default `std` feature, square roots and sines use the standard library;
 //! without it, the portable implementations of [`math`].
 //!
-//! Each model module has `Params`, `Inputs`, `mass_matrix`, `forcing` and
-//! `kinematics`: solve `M u' = f`, integrate `q' = W(q) u`. `Coefficients`
-//! holds the parameter-only work, done once per parameter set; the `_with`
-//! functions take it and do only the per-call part.
+//! Each model module has `INFO` (its metadata: [`model::ModelInfo`]), `Params`,
+//! `Inputs`, `mass_matrix`, `forcing`, `kinematics` and `layout`: solve
+//! `M u' = f`, integrate `q' = W(q) u`. `Coefficients` holds the parameter-only
+//! work, done once per parameter set; the `_with` functions take it and do only
+//! the per-call part; a model whose `M` depends on inputs only adds a
+//! `Configuration` and the `_in` functions. A vehicle model's `Model`
+//! implements [`model::Vehicle`]; [`with_vehicle`] picks one by name.
 #![no_std]
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]
@@ -16,3 +19,4 @@
 extern crate std;
 
 pub mod math;
+pub mod model;

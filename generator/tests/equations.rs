@@ -7,12 +7,11 @@
 
 use maarco_generator::expr::{frac, int, sym, var};
 use maarco_generator::kane::{cos_of, derive, sin_of};
-use maarco_generator::model::{Body, Model, angle, rx};
+use maarco_generator::model::{Body, Domain, Model, Shape, angle, rx};
 use maarco_generator::names::{Names, Simplify};
 use maarco_generator::optimize::Settings;
 use maarco_generator::regenerate::{build, one_model, shipped_models};
 use maarco_generator::simplify::TrigPairs;
-use maarco_generator::snapshot;
 use maarco_generator::vector::diag;
 use symbolica::prelude::*;
 
@@ -63,8 +62,8 @@ fn time_derivatives_go_through_names() {
 
 fn one_body_model(extra: Atom) -> Model {
     let mut m = Model::new("probe", "A probe model.", "N");
-    let mass = m.param("mass", int(1), "mass [kg]");
-    let (_, u) = m.coordinates_and_speeds(&["q1"], &["u1"]);
+    let mass = m.param("mass", int(1), "kg", Domain::Positive, "mass");
+    let (_, u) = m.coordinates_and_speeds(&[("q1", "rad")], &[("u1", "rad/s")]);
     m.kinematics = vec![u[0].clone()];
     let f = m.frame("B", m.root(), vec![rx(angle("q1"))]);
     let o = m.fixed_point("o");
@@ -77,6 +76,8 @@ fn one_body_model(extra: Atom) -> Model {
         volume: int(0),
         translational_mass: diag([mass.clone(), mass.clone(), mass]),
         inertia: diag([int(1), int(1), int(1)]),
+        kind: "probe".into(),
+        shape: Shape::Ellipsoid([int(1), int(1), int(1)]),
     });
     m.constant_force("push", cm, f, [int(0), int(0), extra]);
     m
@@ -93,8 +94,8 @@ fn undeclared_symbols_are_reported_by_name() {
 
 fn missing_input_derivative_is_reported() {
     let mut m = Model::new("probe2", "A probe model.", "N");
-    let _ = m.input("theta", 0, int(0), "angle without derivatives");
-    let (_, u) = m.coordinates_and_speeds(&["q1"], &["u1"]);
+    let _ = m.prescribed_input("theta", 0, int(0), "rad", "angle without derivatives");
+    let (_, u) = m.coordinates_and_speeds(&[("q1", "rad")], &[("u1", "rad/s")]);
     m.kinematics = vec![u[0].clone()];
     let f = m.frame("B", m.root(), vec![rx(angle("theta"))]);
     let o = m.moving_point("o", m.root(), [u[0].clone(), int(0), int(0)]);
@@ -107,6 +108,8 @@ fn missing_input_derivative_is_reported() {
         volume: int(0),
         translational_mass: diag([int(1), int(1), int(1)]),
         inertia: diag([int(1), int(1), int(1)]),
+        kind: "probe".into(),
+        shape: Shape::Ellipsoid([int(1), int(1), int(1)]),
     });
     let err = derive(&m).err().expect("needs theta's rate");
     let err = err.to_string();
@@ -115,11 +118,13 @@ fn missing_input_derivative_is_reported() {
 }
 
 fn equations_snapshots() {
+    // Derived and emitted model by model, as `regenerate::build` does: the
+    // emission creates symbols too, and Symbolica orders terms by creation.
     for model in shipped_models() {
-        let eq = derive(&model).expect("shipped models derive");
-        for f in ["mass_matrix", "forcing", "kinematics"] {
+        let out = one_model(&model, Settings::default()).expect("shipped models derive");
+        for (f, text) in out.snapshots {
             let name = format!("{}_{f}", model.name);
-            insta::assert_snapshot!(name, snapshot::text(&model, &eq, f));
+            insta::assert_snapshot!(name, text);
         }
     }
 }

@@ -19,19 +19,7 @@ fn main() -> ExitCode {
         match a.as_str() {
             "--check" => check = true,
             "scaling" => scaling = true,
-            "profile" => {
-                let model = maarco_generator::models::maarco::model();
-                let eq = maarco_generator::kane::derive(&model).expect("derives");
-                for f in ["mass_matrix", "forcing"] {
-                    println!(
-                        "{f}: stage, names, per-call ops as written (after hoisting, before CSE)"
-                    );
-                    for (stage, n, c) in maarco_generator::snapshot::profile(&model, &eq, f) {
-                        println!("  {stage:<50} {n:>4} {c:>6}");
-                    }
-                }
-                return ExitCode::SUCCESS;
-            }
+            "profile" => return profile(),
             "--root" => match it.next() {
                 Some(r) => root = PathBuf::from(r),
                 None => {
@@ -98,6 +86,29 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// Per-stage costs of the MAARCO variants' functions, as written (before CSE).
+fn profile() -> ExitCode {
+    for model in maarco_generator::models::maarco::variants() {
+        let eq = match maarco_generator::kane::derive(&model) {
+            Ok(eq) => eq,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::FAILURE;
+            }
+        };
+        for f in ["mass_matrix", "forcing"] {
+            println!(
+                "{} {f}: stage, names, per-call ops as written (after hoisting, before CSE)",
+                model.name
+            );
+            for (stage, n, c) in maarco_generator::snapshot::profile(&model, &eq, f) {
+                println!("  {stage:<50} {n:>4} {c:>6}");
+            }
+        }
+    }
+    ExitCode::SUCCESS
 }
 
 /// Optimizer settings, overridable for experiments (`MAARCO_HORNER`,

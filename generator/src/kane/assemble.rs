@@ -27,6 +27,9 @@ pub(super) struct ParticleTerms {
 pub(super) struct Resultants {
     /// `(point, resultant)` in order of first appearance.
     pub forces: Vec<(PointId, V3)>,
+    /// Applied torques (named, W components) with the partial angular
+    /// velocities of the body each acts on.
+    pub torques: Vec<(V3, Vec<V3>)>,
     /// Partial velocities of every point in `forces`.
     pub partials: HashMap<PointId, Vec<V3>>,
 }
@@ -54,6 +57,23 @@ pub(super) fn resultants(
         let in_w = d.express(&comps, f.frame, w);
         let named = d.define_v(&format!("F_{}", f.name), &in_w, Simplify::Full);
         add_at(f.point, named, &mut resultant);
+    }
+    let mut torques = Vec::new();
+    for t in &model.torques {
+        d.names.stage = format!("torque {}", t.name);
+        let comps = (t.law)(&mut Ctx(d));
+        let in_w = d.express(&comps, t.frame, w);
+        let named = d.define_v(&format!("T_{}", t.name), &in_w, Simplify::Full);
+        let partial_w = match bodies.iter().find(|b| b.frame == t.body) {
+            Some(b) => b.partial_w.clone(),
+            None => {
+                let w_f = d.omega[t.body.0].clone();
+                let w_w = d.express(&w_f, t.body, w);
+                let label = format!("wr_{}", d.model.frames[t.body.0].name);
+                d.partials(&w_w, &label)
+            }
+        };
+        torques.push((named, partial_w));
     }
     let mut particles = Vec::new();
     for p in &model.particles {
@@ -96,10 +116,18 @@ pub(super) fn resultants(
             partials.insert(*p, pv);
         }
     }
-    (Resultants { forces, partials }, particles)
+    (
+        Resultants {
+            forces,
+            torques,
+            partials,
+        },
+        particles,
+    )
 }
 
-/// `f_r = sum_points R . v_r + sum_spins T* . w_r + sum_groups (F* . v0_r + M* . w0_r)`.
+/// `f_r = sum_points R . v_r + sum_torques T . w_r + sum_spins T* . w_r
+/// + sum_groups (F* . v0_r + M* . w0_r)`.
 pub(super) fn generalized_forcing(
     d: &mut Deriver<'_>,
     n: usize,
@@ -112,6 +140,9 @@ pub(super) fn generalized_forcing(
             let mut fr = zero();
             for (p, f) in &res.forces {
                 fr += dot(f, &res.partials[p][r]);
+            }
+            for (t, partial_w) in &res.torques {
+                fr += dot(t, &partial_w[r]);
             }
             for sp in spins {
                 fr += dot(&sp.torque, &sp.partial_w[r]);

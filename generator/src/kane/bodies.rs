@@ -4,12 +4,14 @@
 
 use super::deriver::{AXES, Deriver};
 use crate::expr::int;
-use crate::model::{Model, PointId};
+use crate::model::{FrameId, Model, PointId};
 use crate::names::Simplify;
 use crate::vector::{M3, V3, cross, mul_v, scale, sub, v_zero};
 
 /// What Kane's method needs of one rigid body, in the working frame.
 pub(super) struct BodyTerms {
+    /// Its frame.
+    pub frame: FrameId,
     /// Its centre of mass.
     pub cm: PointId,
     /// Partial velocities of the centre of mass, one per speed.
@@ -59,6 +61,7 @@ pub(super) fn body_terms(d: &mut Deriver<'_>, model: &Model) -> Vec<BodyTerms> {
         let accel = d.define_v(&format!("a_{}", b.name), &a, Simplify::Full);
         let partial_w = d.partials(&w_b, &format!("wr_{}", b.name));
         bodies.push(BodyTerms {
+            frame: b.frame,
             cm: b.cm,
             partial_v,
             partial_w,

@@ -292,4 +292,8 @@ impl ForceContext for Ctx<'_, '_> {
     fn define(&mut self, name: &str, value: Atom) -> Atom {
         self.0.names.define(name, &value, Simplify::AsWritten)
     }
+    fn angular_velocity(&mut self, frame: FrameId, components: FrameId) -> V3 {
+        let w = self.0.omega[frame.0].clone();
+        self.0.express(&w, frame, components)
+    }
 }

@@ -123,7 +123,7 @@ pub fn declare_rates(model: &Model, names: &mut Names) {
         names.set_rate(sym(u), zero());
     }
     for i in &model.inputs {
-        if i.vector {
+        if i.is_vector() {
             for c in &i.chain {
                 names.set_no_rate(
                     sym(c),

@@ -20,7 +20,7 @@ use crate::error::{Error, Result};
 use crate::expr::{name_of, symbols_of};
 use crate::model::{Model, PointDef};
 use crate::names::Names;
-use crate::vector::M3;
+use crate::vector::{M3, V3};
 use symbolica::prelude::*;
 
 /// A sine/cosine pair computed from an angle symbol in the emitted code.
@@ -59,6 +59,19 @@ pub struct Equations {
     pub trig: Vec<Trig>,
     /// The attitude, when the model has one.
     pub attitude: Option<Attitude>,
+    /// Where the bodies and particles are, for drawing.
+    pub layout: Layout,
+}
+
+/// Where every body and particle is relative to the working frame and its
+/// point's root (for a vehicle: the chassis centre), in names.
+pub struct Layout {
+    /// Per body: centre of mass, working-frame components.
+    pub positions: Vec<V3>,
+    /// Per body: `B[C]W`.
+    pub rotations: Vec<M3>,
+    /// Per particle: position, working-frame components.
+    pub particles: Vec<V3>,
 }
 
 fn model_error(model: &Model, message: String) -> Error {
@@ -88,6 +101,18 @@ pub fn derive(model: &Model) -> Result<Equations> {
     if let Some(why) = d.names.missing.take() {
         return Err(model_error(model, why));
     }
+    // After the equations: the layout's names never enter M or f.
+    d.names.stage = "layout (for drawing)".into();
+    let w = d.w;
+    let layout = Layout {
+        positions: model.bodies.iter().map(|b| d.position(b.cm)).collect(),
+        rotations: model.bodies.iter().map(|b| d.dcm(b.frame, w)).collect(),
+        particles: model
+            .particles
+            .iter()
+            .map(|p| d.position(p.point))
+            .collect(),
+    };
     let eq = Equations {
         names: d.names,
         mass_matrix,
@@ -95,6 +120,7 @@ pub fn derive(model: &Model) -> Result<Equations> {
         kinematics: model.kinematics.clone(),
         trig,
         attitude,
+        layout,
     };
     check_symbols(model, &eq)?;
     Ok(eq)

@@ -3,7 +3,7 @@
 //! benchmark family for generator scaling.
 
 use crate::expr::{frac, int, var, zero};
-use crate::model::{Body, Model, angle, half, rz};
+use crate::model::{Body, Domain, Model, Shape, angle, half, rz};
 use crate::vector::diag;
 use symbolica::prelude::*;
 
@@ -17,19 +17,37 @@ pub fn model(n: usize) -> Model {
         ),
         "N",
     );
-    let g = m.param("g", frac(981, 100), "gravitational acceleration [m/s^2]");
+    let g = m.param(
+        "g",
+        frac(981, 100),
+        "m/s^2",
+        Domain::Positive,
+        "gravitational acceleration",
+    );
     let mut lengths = Vec::new();
     let mut masses = Vec::new();
     for k in 1..=n {
-        lengths.push(m.param(&format!("l{k}"), int(1), &format!("length of rod {k} [m]")));
+        lengths.push(m.param(
+            &format!("l{k}"),
+            int(1),
+            "m",
+            Domain::Positive,
+            &format!("length of rod {k}"),
+        ));
     }
     for k in 1..=n {
-        masses.push(m.param(&format!("m{k}"), int(1), &format!("mass of rod {k} [kg]")));
+        masses.push(m.param(
+            &format!("m{k}"),
+            int(1),
+            "kg",
+            Domain::Positive,
+            &format!("mass of rod {k}"),
+        ));
     }
     let q: Vec<String> = (1..=n).map(|k| format!("q{k}")).collect();
     let u: Vec<String> = (1..=n).map(|k| format!("u{k}")).collect();
-    let qr: Vec<&str> = q.iter().map(|s| s.as_str()).collect();
-    let ur: Vec<&str> = u.iter().map(|s| s.as_str()).collect();
+    let qr: Vec<(&str, &str)> = q.iter().map(|s| (s.as_str(), "rad")).collect();
+    let ur: Vec<(&str, &str)> = u.iter().map(|s| (s.as_str(), "rad/s")).collect();
     m.coordinates_and_speeds(&qr, &ur);
     m.kinematics = u.iter().map(|s| var(s)).collect();
     let root = m.root();
@@ -52,6 +70,12 @@ pub fn model(n: usize) -> Model {
             volume: zero(),
             translational_mass: diag([masses[k].clone(), masses[k].clone(), masses[k].clone()]),
             inertia: diag([zero(), zero(), i_z]),
+            kind: "rod".into(),
+            shape: Shape::Cylinder {
+                axis: 1,
+                radius: zero(),
+                length: lengths[k].clone(),
+            },
         });
         m.constant_force(
             &format!("rod{}_weight", k + 1),

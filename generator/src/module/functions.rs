@@ -399,3 +399,110 @@ pub fn kinematics_item(body: &TokenStream, nq: usize) -> TokenStream {
         }
     }
 }
+
+/// `layout`: every body's pose and size and every particle's position, from
+/// `body` (the statements of `nb * 15 + np * 3` outputs: per body its position,
+/// rotation rows and size; then the particles).
+pub fn layout_item(body: &TokenStream, nb: usize, np: usize) -> TokenStream {
+    let o = outputs(nb * 15 + np * 3);
+    let poses: Vec<TokenStream> = (0..nb)
+        .map(|b| {
+            let e = &o[15 * b..15 * b + 15];
+            let (p, r, s) = (&e[0..3], &e[3..12], &e[12..15]);
+            let (r0, r1, r2) = (&r[0..3], &r[3..6], &r[6..9]);
+            quote!(crate::model::BodyPose {
+                position: [#(#p),*],
+                rotation: [[#(#r0),*], [#(#r1),*], [#(#r2),*]],
+                size: [#(#s),*],
+            })
+        })
+        .collect();
+    let points: Vec<TokenStream> = (0..np)
+        .map(|k| {
+            let e = &o[15 * nb + 3 * k..15 * nb + 3 * k + 3];
+            quote!([#(#e),*])
+        })
+        .collect();
+    quote! {
+        /// Where every body and particle is, for drawing: each body's centre of mass
+        /// from its root point and `B[C]W` (working-frame components), with its size
+        /// ([`INFO`]`.bodies`), and each particle's position; for a vehicle the root
+        /// point is the chassis centre and `W` the chassis frame.
+        pub fn layout(q: &[f64; NQ], inputs: &Inputs, p: &Params) -> ([crate::model::BodyPose; #nb], [[f64; 3]; #np]) {
+            let _ = (q, inputs, p);
+            #body
+            ([#(#poses),*], [#(#points),*])
+        }
+    }
+}
+
+/// `Model`, the zero-sized handle that implements `crate::model::Vehicle` with
+/// this module's functions.
+pub fn vehicle_items(n_params: usize) -> TokenStream {
+    quote! {
+        /// This model as a [`crate::model::Vehicle`]: for code generic over models.
+        #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+        pub struct Model;
+        impl crate::model::Vehicle for Model {
+            const INFO: crate::model::ModelInfo = INFO;
+            type Params = Params;
+            type Inputs = Inputs;
+            type Coefficients = Coefficients;
+            type Configuration = Configuration;
+            fn params(values: &[Option<f64>]) -> Params {
+                let mut v = [None; #n_params];
+                for (slot, x) in v.iter_mut().zip(values) {
+                    *slot = *x;
+                }
+                Params::from_partial(&v)
+            }
+            fn param_values(p: &Params, out: &mut [f64]) {
+                for (slot, x) in out.iter_mut().zip(p.to_array()) {
+                    *slot = x;
+                }
+            }
+            fn input(inputs: &Inputs, k: usize) -> f64 {
+                inputs.get(k)
+            }
+            fn set_input(inputs: &mut Inputs, k: usize, value: f64) {
+                inputs.set(k, value)
+            }
+            fn coefficients(p: &Params) -> Coefficients {
+                Coefficients::new(p)
+            }
+            fn configuration(inputs: &Inputs, k: &Coefficients) -> Configuration {
+                Configuration::new(inputs, k)
+            }
+            fn update_configuration(c: &mut Configuration, inputs: &Inputs, k: &Coefficients) {
+                c.update(inputs, k)
+            }
+            fn is_for(c: &Configuration, inputs: &Inputs) -> bool {
+                c.is_for(inputs)
+            }
+            fn mass_matrix(c: &Configuration) -> [[f64; 6]; 6] {
+                c.mass_matrix()
+            }
+            fn forcing_at_attitude(r_c_o: &[[f64; 3]; 3], u: &[f64; 6], inputs: &Inputs, c: &Configuration) -> [f64; 6] {
+                forcing_at_attitude_in(r_c_o, u, inputs, c)
+            }
+            fn forcing_and_kinematics(q: &[f64; 6], u: &[f64; 6], inputs: &Inputs, c: &Configuration) -> ([f64; 6], [f64; 6]) {
+                forcing_and_kinematics_in(q, u, inputs, c)
+            }
+            fn kinematics(q: &[f64; 6], u: &[f64; 6]) -> [f64; 6] {
+                kinematics(q, u)
+            }
+            fn attitude(q: &[f64; 6]) -> [[f64; 3]; 3] {
+                attitude(q)
+            }
+            fn layout(inputs: &Inputs, p: &Params, bodies: &mut [crate::model::BodyPose], particles: &mut [[f64; 3]]) {
+                let (b, pt) = layout(&[0.0; 6], inputs, p);
+                for (slot, x) in bodies.iter_mut().zip(b) {
+                    *slot = x;
+                }
+                for (slot, x) in particles.iter_mut().zip(pt) {
+                    *slot = x;
+                }
+            }
+        }
+    }
+}

@@ -39,6 +39,8 @@ pub struct Module {
     pub optimize: Duration,
     /// Time spent emitting and formatting.
     pub emit: Duration,
+    /// True when the module implements `model::Vehicle` (its `Model`).
+    pub vehicle: bool,
 }
 
 /// Emit the module of `model`.
@@ -101,6 +103,23 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
         None => functions::forcing_items_plain(&core, config.is_some()),
     };
     let kin_fn = functions::kinematics_item(&kin_body, nq);
+    let layout_fn = {
+        let outs = layout_outputs(model, eq);
+        let body = st.direct("layout", &outs)?;
+        functions::layout_item(&body, model.bodies.len(), model.particles.len())
+    };
+    let config_inputs: Vec<String> = config
+        .as_ref()
+        .map(|c| c.inputs.clone())
+        .unwrap_or_default();
+    let info = types::info_tokens(model, &config_inputs)?;
+    // A vehicle: an attitude frame, six coordinates and speeds, M on the configuration only.
+    let is_vehicle = eq.attitude.is_some() && config.is_some() && nq == 6 && nu == 6;
+    let vehicle = if is_vehicle {
+        functions::vehicle_items(model.params.len())
+    } else {
+        TokenStream::new()
+    };
     let params = types::params_tokens(model)?;
     let inputs = types::inputs_tokens(model)?;
     let coords = model.coordinates.join(", ");
@@ -115,6 +134,7 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
         pub const NQ: usize = #nq;
         #[doc = #u_doc]
         pub const NU: usize = #nu;
+        #info
         #params
         #inputs
         #mass_fn
@@ -122,6 +142,8 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
         #cfg_items
         #forcing_rest
         #kin_fn
+        #layout_fn
+        #vehicle
     };
     let text = format_file(file)?;
     let header = header::header(&model.doc, &st.ops);
@@ -130,5 +152,26 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
         ops: st.ops,
         optimize: st.optimize,
         emit: t_emit.elapsed(),
+        vehicle: is_vehicle,
     })
+}
+
+/// The outputs of `layout`: per body its position, rotation (rows) and size,
+/// then every particle's position.
+fn layout_outputs(model: &Model, eq: &Equations) -> Vec<Atom> {
+    let mut outs = Vec::new();
+    for (k, b) in model.bodies.iter().enumerate() {
+        outs.extend(eq.layout.positions[k].iter().cloned());
+        outs.extend(eq.layout.rotations[k].iter().flatten().cloned());
+        match &b.shape {
+            crate::model::Shape::Ellipsoid(axes) => outs.extend(axes.iter().cloned()),
+            crate::model::Shape::Cylinder { radius, length, .. } => {
+                outs.extend([radius.clone(), length.clone(), Atom::num(0)])
+            }
+        }
+    }
+    for p in &eq.layout.particles {
+        outs.extend(p.iter().cloned());
+    }
+    outs
 }

@@ -22,7 +22,7 @@ pub fn sources(model: &Model, eq: &Equations) -> Sources {
     }
     for i in &model.inputs {
         let id = ident(&i.name);
-        if i.vector {
+        if i.is_vector() {
             for (k, c) in i.chain.iter().enumerate() {
                 map.insert(c.clone(), quote!(inputs.#id[#k]));
             }

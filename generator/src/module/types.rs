@@ -12,6 +12,11 @@ fn ident(s: &str) -> Ident {
     Ident::new(s, Span::call_site())
 }
 
+/// `description [unit]`, as the generated docs show a quantity.
+fn with_unit(doc: &str, unit: &str) -> String {
+    format!("{doc} [{unit}]")
+}
+
 /// A model's description text for a doc comment: unit brackets such as `[m]` escaped, so
 /// rustdoc does not take them for links (links in backticks, `` [`x`] ``, stay links).
 pub fn doc_text(s: &str) -> String {
@@ -53,7 +58,7 @@ pub fn params_tokens(model: &Model) -> Result<TokenStream> {
         } else {
             format!("default {}", numeric(&p.default).unwrap_or(f64::NAN))
         };
-        let doc = format!(" {} ({shown}).", doc_text(&p.doc));
+        let doc = format!(" {} ({shown}).", doc_text(&with_unit(&p.doc, &p.unit)));
         fields.extend(quote!(#[doc = #doc] pub #id: f64,));
         for s in crate::expr::symbols_of(&p.default) {
             let nm = name_of(s);
@@ -111,9 +116,9 @@ pub fn inputs_tokens(model: &Model) -> Result<TokenStream> {
     let mut fields = TokenStream::new();
     let mut defaults = TokenStream::new();
     for i in &model.inputs {
-        if i.vector {
+        if i.is_vector() {
             let id = ident(&i.name);
-            let doc = format!(" {}.", doc_text(&i.doc));
+            let doc = format!(" {}.", doc_text(&with_unit(&i.doc, &i.unit)));
             fields.extend(quote!(#[doc = #doc] pub #id: [f64; 3],));
             defaults.extend(quote!(#id: [0.0; 3],));
             continue;
@@ -121,7 +126,7 @@ pub fn inputs_tokens(model: &Model) -> Result<TokenStream> {
         for (k, c) in i.chain.iter().enumerate() {
             let id = ident(c);
             let doc = match k {
-                0 => format!(" {}.", doc_text(&i.doc)),
+                0 => format!(" {}.", doc_text(&with_unit(&i.doc, &i.unit))),
                 1 => format!(" First time derivative of `{}`.", i.name),
                 _ => format!(" Second time derivative of `{}`.", i.name),
             };
@@ -136,6 +141,9 @@ pub fn inputs_tokens(model: &Model) -> Result<TokenStream> {
             defaults.extend(quote!(#id: #d,));
         }
     }
+    let places = scalar_places(model);
+    let n = places.len();
+    let idx: Vec<usize> = (0..n).collect();
     Ok(quote! {
         /// The prescribed inputs ("specified" quantities) at one instant.
         #[derive(Clone, Copy, Debug, PartialEq)]
@@ -143,5 +151,172 @@ pub fn inputs_tokens(model: &Model) -> Result<TokenStream> {
         impl Default for Inputs {
             fn default() -> Self { Inputs { #defaults } }
         }
+        impl Inputs {
+            /// Number of scalar inputs (`INFO.input_scalars`).
+            pub const SCALARS: usize = #n;
+            /// The scalar input `k` of `INFO.input_scalars` (0 when out of range).
+            pub fn get(&self, k: usize) -> f64 {
+                match k {
+                    #(#idx => self.#places,)*
+                    _ => 0.0,
+                }
+            }
+            /// Set the scalar input `k` of `INFO.input_scalars` (ignored when out of range).
+            pub fn set(&mut self, k: usize, value: f64) {
+                let _ = value;
+                match k {
+                    #(#idx => self.#places = value,)*
+                    _ => {}
+                }
+            }
+        }
+    })
+}
+
+/// The field of `Inputs` holding each scalar input, in `INFO.input_scalars` order.
+fn scalar_places(model: &Model) -> Vec<TokenStream> {
+    let mut out = Vec::new();
+    for i in &model.inputs {
+        if i.is_vector() {
+            let id = ident(&i.name);
+            for k in 0..3usize {
+                out.push(quote!(#id[#k]));
+            }
+        } else {
+            for c in &i.chain {
+                let id = ident(c);
+                out.push(quote!(#id));
+            }
+        }
+    }
+    out
+}
+
+/// A unit divided by seconds to the `k`th power: the unit of a `k`th derivative.
+fn rate_unit(unit: &str, k: usize) -> String {
+    match k {
+        0 => unit.to_string(),
+        1 => format!("{unit}/s"),
+        _ => format!("{unit}/s^{k}"),
+    }
+}
+
+/// `INFO`: the model's metadata (`crate::model::ModelInfo`).
+pub fn info_tokens(model: &Model, configuration_inputs: &[String]) -> Result<TokenStream> {
+    let params: Vec<TokenStream> = model
+        .params
+        .iter()
+        .map(|p| {
+            let (name, unit, doc, derived) = (&p.name, &p.unit, &p.doc, p.derived);
+            let default = if p.derived {
+                let f = p.default.to_string().replace('𝜋', "pi");
+                quote!(crate::model::DefaultValue::Formula(#f))
+            } else {
+                let v = lit(numeric(&p.default).ok_or_else(|| {
+                    Error::emit(format!("parameter `{}`: default is not a number", p.name))
+                })?);
+                quote!(crate::model::DefaultValue::Number(#v))
+            };
+            let domain = match p.domain {
+                crate::model::Domain::Positive => quote!(Positive),
+                crate::model::Domain::NonNegative => quote!(NonNegative),
+                crate::model::Domain::Any => quote!(Any),
+            };
+            Ok(quote! {
+                crate::model::ParamInfo {
+                    name: #name,
+                    unit: #unit,
+                    description: #doc,
+                    default: #default,
+                    derived: #derived,
+                    domain: crate::model::Domain::#domain,
+                }
+            })
+        })
+        .collect::<Result<_>>()?;
+    let mut inputs = Vec::new();
+    let mut scalars = Vec::new();
+    for (n, i) in model.inputs.iter().enumerate() {
+        let default = numeric(&i.default)
+            .ok_or_else(|| Error::emit(format!("input `{}`: default is not a number", i.name)))?;
+        let first = scalars.len();
+        let kind = match i.kind {
+            crate::model::InputKind::Applied => quote!(crate::model::InputKind::Applied),
+            crate::model::InputKind::Prescribed(d) => {
+                quote!(crate::model::InputKind::Prescribed { derivatives: #d })
+            }
+            crate::model::InputKind::Vector => quote!(crate::model::InputKind::Vector),
+        };
+        if i.is_vector() {
+            for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+                let name = format!("{}_{axis}", i.name);
+                let unit = &i.unit;
+                scalars.push(quote! {
+                    crate::model::ScalarInfo { name: #name, unit: #unit, input: #n, index: #k, default: 0.0 }
+                });
+            }
+        } else {
+            for (k, c) in i.chain.iter().enumerate() {
+                let unit = rate_unit(&i.unit, k);
+                let d = lit(if k == 0 { default } else { 0.0 });
+                scalars.push(quote! {
+                    crate::model::ScalarInfo { name: #c, unit: #unit, input: #n, index: #k, default: #d }
+                });
+            }
+        }
+        let count = scalars.len() - first;
+        let (name, unit, doc, d) = (&i.name, &i.unit, &i.doc, lit(default));
+        inputs.push(quote! {
+            crate::model::InputInfo {
+                name: #name,
+                unit: #unit,
+                description: #doc,
+                kind: #kind,
+                default: #d,
+                first_scalar: #first,
+                scalar_count: #count,
+            }
+        });
+    }
+    let states = |names: &[String], units: &[String]| -> Vec<TokenStream> {
+        names
+            .iter()
+            .zip(units)
+            .map(|(n, u)| quote!(crate::model::StateInfo { name: #n, unit: #u }))
+            .collect()
+    };
+    let coordinates = states(&model.coordinates, &model.coordinate_units);
+    let speeds = states(&model.speeds, &model.speed_units);
+    let bodies: Vec<TokenStream> = model
+        .bodies
+        .iter()
+        .map(|b| {
+            let (name, kind) = (&b.name, &b.kind);
+            let shape = match &b.shape {
+                crate::model::Shape::Ellipsoid(_) => quote!(crate::model::ShapeKind::Ellipsoid),
+                crate::model::Shape::Cylinder { axis, .. } => {
+                    quote!(crate::model::ShapeKind::Cylinder { axis: #axis })
+                }
+            };
+            quote!(crate::model::BodyInfo { name: #name, kind: #kind, shape: #shape })
+        })
+        .collect();
+    let particles: Vec<&str> = model.particles.iter().map(|p| p.name.as_str()).collect();
+    let (name, title) = (&model.name, &model.doc);
+    Ok(quote! {
+        /// The model's metadata: names, units, defaults and domains of its
+        /// parameters and inputs, its state, its bodies.
+        pub const INFO: crate::model::ModelInfo = crate::model::ModelInfo {
+            name: #name,
+            title: #title,
+            params: &[#(#params),*],
+            inputs: &[#(#inputs),*],
+            input_scalars: &[#(#scalars),*],
+            configuration_inputs: &[#(#configuration_inputs),*],
+            coordinates: &[#(#coordinates),*],
+            speeds: &[#(#speeds),*],
+            bodies: &[#(#bodies),*],
+            particles: &[#(#particles),*],
+        };
     })
 }
