@@ -292,29 +292,29 @@ pub fn run_eval<M: RoverModel>(text: &str) -> Result<String, EvalError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::toy::ToyRover;
+    use crate::rover::Rover;
 
     fn err(text: &str) -> String {
-        run_eval::<ToyRover>(text).unwrap_err().to_string()
+        run_eval::<Rover>(text).unwrap_err().to_string()
     }
 
     #[test]
     fn single_and_list() {
         let one = r#"{"q": [0,0,0,0.1,0.2,0.3], "u": [1,0,0,0,0,0.5], "params": {"rho": 1000}, "inputs": {"T2": 10, "vF": [0.1, 0, 0]}}"#;
-        let v: Value = serde_json::from_str(&run_eval::<ToyRover>(one).unwrap()).unwrap();
+        let v: Value = serde_json::from_str(&run_eval::<Rover>(one).unwrap()).unwrap();
         assert_eq!(v["M"].as_array().unwrap().len(), 6);
         assert_eq!(v["f"].as_array().unwrap().len(), 6);
         assert_eq!(v["qdot"].as_array().unwrap().len(), 6);
         let list = format!("[{one}, {one}]");
-        let v: Value = serde_json::from_str(&run_eval::<ToyRover>(&list).unwrap()).unwrap();
+        let v: Value = serde_json::from_str(&run_eval::<Rover>(&list).unwrap()).unwrap();
         assert_eq!(v.as_array().unwrap().len(), 2);
         // Full precision: the printed number parses back to the computed one.
         let c = parse_cases(one).unwrap().0.remove(0);
-        let m = ToyRover::from_partial(&c.params);
+        let m = Rover::from_partial(&c.params);
         let q = Vec6::from(c.q);
         let u = Vec6::from(c.u);
         let f0 = m.forcing(&q, &u, &c.inputs)[0];
-        let v: Value = serde_json::from_str(&run_eval::<ToyRover>(one).unwrap()).unwrap();
+        let v: Value = serde_json::from_str(&run_eval::<Rover>(one).unwrap()).unwrap();
         assert_eq!(v["f"][0].as_f64().unwrap(), f0);
         assert_eq!(c.inputs.theta_A, std::f64::consts::FRAC_PI_2);
     }

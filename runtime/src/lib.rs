@@ -8,8 +8,7 @@
 //! [`scenario`] (TOML scenario files and
 //! input profiles), [`paper`] (the six paper cases), [`csv`], [`plot`], [`summary`],
 //! [`outdir`] (safe output directories), [`eval`] (the JSON `eval` command), [`cli`].
-//! [`rover`] adapts the generated MAARCO equations to [`model`]; [`toy`] is a small
-//! stand-in model the unit tests of the generic parts use.
+//! [`rover`] adapts the generated MAARCO equations to [`model`].
 #![warn(missing_docs)]
 
 pub mod attitude;
@@ -28,4 +27,3 @@ pub mod scenario;
 pub mod sim;
 pub mod spd6;
 pub mod summary;
-pub mod toy;

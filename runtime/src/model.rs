@@ -1,8 +1,8 @@
-//! The small interface the simulator needs from a rover model.
+//! The small interface the simulator needs from a rover model ([`RoverModel`]), and the
+//! MODEL.md parameter and input lists it is indexed by.
 //!
-//! Everything in this crate except `rover.rs` is written against [`RoverModel`], so the
-//! integrator, attitude handling, scenarios, CLI and plots are tested with the stand-in
-//! [`crate::toy::ToyRover`] before the generated MAARCO equations exist.
+//! The simulator is written against [`RoverModel`]; [`crate::rover::Rover`] implements
+//! it with the generated MAARCO equations.
 
 use nalgebra::{SMatrix, SVector};
 
@@ -53,13 +53,17 @@ pub fn mass_key(inputs: &InputValues) -> [f64; 4] {
     [inputs.theta_A, inputs.theta_C, inputs.x_p, inputs.y_p]
 }
 
-/// A rover model `M(inputs, p) u' = f(attitude, u, inputs, p)`, `q' = W(q) u`.
+/// A rover model `M(inputs, p) u' = f(attitude, u, inputs, p)`, `q' = W(q) u`: what the
+/// simulator ([`crate::dynamics`], [`crate::sim`]) and the command line (parameter
+/// validation, `maarco eval`) call, and nothing more.
 ///
 /// Parameters are fixed when the model is built, so a model value stands for one parameter set.
 /// `Sync`: a model is read-only data, so independent simulations may share it across threads.
 pub trait RoverModel: Sized + Sync {
-    /// True for a stand-in that is not the MAARCO model (the CLI warns).
-    const STAND_IN: bool = false;
+    /// What the model computes once per configuration, i.e. per value of
+    /// [`mass_key`]: at least `M`, and whatever of `f` depends on
+    /// nothing else.
+    type Configuration;
     /// Build the model; `None` entries take their MODEL.md default, derived ones computed
     /// from the given ones.
     fn from_partial(p: &PartialParams) -> Self;
@@ -67,61 +71,32 @@ pub trait RoverModel: Sized + Sync {
     fn param_values(&self) -> [f64; NPARAM];
     /// Mass matrix (independent of orientation).
     fn mass_matrix(&self, inputs: &InputValues) -> Mat6;
-    /// Forcing with the attitude given as R\[C\]O (`{v}_R = C {v}_O`).
-    fn forcing_at_attitude(&self, c: &Mat3, u: &Vec6, inputs: &InputValues) -> Vec6;
-    /// What the model computes once per configuration, i.e. per value of
-    /// [`mass_key`]: at least `M`, and whatever of `f` depends on
-    /// nothing else.
-    type Configuration;
+    /// Forcing with the attitude given by the Euler angles in `q`.
+    fn forcing(&self, q: &Vec6, u: &Vec6, inputs: &InputValues) -> Vec6;
+    /// Kinematic differential equations `q' = W(q) u` (MODEL.md section 2).
+    fn kinematics(&self, q: &Vec6, u: &Vec6) -> Vec6;
     /// The configuration of `inputs` (only the [`mass_key`] inputs matter).
     fn configure(&self, inputs: &InputValues) -> Self::Configuration;
     /// Rebuild `c` as the configuration of `inputs` in place (a configuration can be large).
-    fn reconfigure(&self, inputs: &InputValues, c: &mut Self::Configuration) {
-        *c = self.configure(inputs);
-    }
+    fn reconfigure(&self, inputs: &InputValues, c: &mut Self::Configuration);
     /// The mass matrix of a configuration as rows (equal to [`RoverModel::mass_matrix`]).
     fn configured_mass_matrix(&self, c: &Self::Configuration) -> [[f64; 6]; 6];
-    /// [`RoverModel::forcing_at_attitude`] with `cfg = configure(inputs)` done beforehand.
+    /// Forcing with the attitude given as R\[C\]O (`{v}_R = C {v}_O`) and
+    /// `cfg = configure(inputs)` done beforehand.
     fn forcing_at_attitude_in(
         &self,
         c: &Mat3,
         u: &Vec6,
         inputs: &InputValues,
-        _cfg: &Self::Configuration,
-    ) -> Vec6 {
-        self.forcing_at_attitude(c, u, inputs)
-    }
-    /// [`RoverModel::forcing`] with `cfg = configure(inputs)` done beforehand.
-    fn forcing_in(
-        &self,
-        q: &Vec6,
-        u: &Vec6,
-        inputs: &InputValues,
-        _cfg: &Self::Configuration,
-    ) -> Vec6 {
-        self.forcing(q, u, inputs)
-    }
-    /// [`RoverModel::forcing_in`] and [`RoverModel::kinematics`] together (a model may
-    /// share their trigonometry).
+        cfg: &Self::Configuration,
+    ) -> Vec6;
+    /// [`RoverModel::forcing`] and [`RoverModel::kinematics`] together with
+    /// `cfg = configure(inputs)` done beforehand (a model may share their trigonometry).
     fn forcing_and_kinematics_in(
         &self,
         q: &Vec6,
         u: &Vec6,
         inputs: &InputValues,
         cfg: &Self::Configuration,
-    ) -> (Vec6, Vec6) {
-        (self.forcing_in(q, u, inputs, cfg), self.kinematics(q, u))
-    }
-    /// Forcing with the attitude given by the Euler angles in `q`.
-    fn forcing(&self, q: &Vec6, u: &Vec6, inputs: &InputValues) -> Vec6 {
-        self.forcing_at_attitude(
-            &crate::attitude::euler::dcm_from_euler(q[3], q[4], q[5]),
-            u,
-            inputs,
-        )
-    }
-    /// Kinematic differential equations `q' = W(q) u` (MODEL.md section 2).
-    fn kinematics(&self, q: &Vec6, u: &Vec6) -> Vec6 {
-        crate::attitude::euler::kinematics(q, u)
-    }
+    ) -> (Vec6, Vec6);
 }

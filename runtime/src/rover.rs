@@ -1,9 +1,6 @@
-//! The adapter to the generated MAARCO equations: the ONLY place that uses
-//! `maarco_generated::maarco` (API: docs/generated-api.md).
-//!
-//! Wiring (done by the lead once `generated/` holds the real crate): in `lib.rs` replace
-//! `// mod rover;` by `pub mod rover;`, and in `main.rs` set
-//! `type Model = maarco_runtime::rover::Rover;`.
+//! The adapter from the generated MAARCO equations (`maarco_generated::maarco`, API:
+//! docs/generated-api.md) to [`RoverModel`]: besides the input struct, the only place
+//! the simulator uses the generated module.
 
 use crate::model::{InputValues, Mat3, Mat6, NPARAM, PartialParams, RoverModel, Vec6, param_index};
 use maarco_generated::maarco as g;
@@ -91,11 +88,6 @@ impl RoverModel for Rover {
         Vec6::from(g::forcing_at_attitude_in(&rows(c), &u, inputs, cfg))
     }
 
-    fn forcing_in(&self, q: &Vec6, u: &Vec6, inputs: &InputValues, cfg: &g::Configuration) -> Vec6 {
-        let (q, u): ([f64; 6], [f64; 6]) = ((*q).into(), (*u).into());
-        Vec6::from(g::forcing_in(&q, &u, inputs, cfg))
-    }
-
     fn forcing_and_kinematics_in(
         &self,
         q: &Vec6,
@@ -106,16 +98,6 @@ impl RoverModel for Rover {
         let (q, u): ([f64; 6], [f64; 6]) = ((*q).into(), (*u).into());
         let (f, qd) = g::forcing_and_kinematics_in(&q, &u, inputs, cfg);
         (Vec6::from(f), Vec6::from(qd))
-    }
-
-    fn forcing_at_attitude(&self, c: &Mat3, u: &Vec6, inputs: &InputValues) -> Vec6 {
-        let u: [f64; 6] = (*u).into();
-        Vec6::from(g::forcing_at_attitude_with(
-            &rows(c),
-            &u,
-            inputs,
-            &self.coefficients,
-        ))
     }
 
     fn forcing(&self, q: &Vec6, u: &Vec6, inputs: &InputValues) -> Vec6 {
@@ -172,12 +154,25 @@ mod tests {
             ..InputValues::default()
         };
         let f1 = r.forcing(&q, &u, &inp);
-        let f2 = r.forcing_at_attitude(&ours, &u, &inp);
+        let f2 = r.forcing_at_attitude_in(&ours, &u, &inp, &r.configure(&inp));
         assert!((f1 - f2).norm() < 1e-12 * (1.0 + f1.norm()));
         assert!((r.kinematics(&q, &u) - kinematics(&q, &u)).norm() < 1e-14);
         let m = r.mass_matrix(&inp);
         assert!((m - m.transpose()).norm() < 1e-12 * m.norm());
         assert!(m.cholesky().is_some(), "M must be positive definite");
+    }
+
+    /// The MODEL.md section 5 defaults, derived ones included (values worked out by hand
+    /// from the section's formulas).
+    #[test]
+    fn defaults_match_model_md() {
+        let v = Rover::from_partial(&[None; NPARAM]).param_values();
+        let p = |n| v[param_index(n).unwrap()];
+        assert!((p("b") - 0.1651).abs() < 1e-12);
+        assert!((p("a") - 0.08255).abs() < 1e-12);
+        assert!((p("m1") - 0.03215).abs() < 1e-4);
+        assert!((p("m2") - 1.0037).abs() < 1e-4);
+        assert!((p("m_rov") - 4.704).abs() < 1e-3);
     }
 
     /// MODEL.md derived parameters follow the given ones.

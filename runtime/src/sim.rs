@@ -339,7 +339,7 @@ fn run<M: RoverModel, S: InputSchedule>(
 mod tests {
     use super::*;
     use crate::model::NPARAM;
-    use crate::toy::ToyRover;
+    use crate::rover::Rover;
 
     #[test]
     fn output_times_are_exact_multiples() {
@@ -364,8 +364,8 @@ mod tests {
     }
 
     #[test]
-    fn quaternion_and_euler_agree_for_toy() {
-        let m = ToyRover::from_partial(&[None; NPARAM]);
+    fn quaternion_and_euler_agree() {
+        let m = Rover::from_partial(&[None; NPARAM]);
         // Explicit method and tolerances: the 1e-8 bound below is for these, not for the
         // defaults.
         let cfg = SimConfig {
@@ -450,7 +450,7 @@ mod tests {
 
     #[test]
     fn failure_keeps_samples_so_far() {
-        let m = ToyRover::from_partial(&[None; NPARAM]);
+        let m = Rover::from_partial(&[None; NPARAM]);
         let mut cfg = SimConfig {
             duration: 10.0,
             ..SimConfig::default()

@@ -94,12 +94,6 @@ pub fn run<M: RoverModel>(
             return code;
         }
     };
-    if M::STAND_IN && !matches!(cli.command, Command::Eval { .. }) && !cli.quiet {
-        let _ = writeln!(
-            stderr,
-            "warning: maarco was built without the generated MAARCO model; results come from the stand-in toy model"
-        );
-    }
     match run::dispatch::<M>(cli, stdin, stdout, stderr) {
         Ok(code) => code,
         Err(msg) => {
