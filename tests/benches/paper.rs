@@ -1,4 +1,4 @@
-//! Whole simulations through the library entry point (`maarco_runtime::sim::simulate`, the
+//! Whole simulations through the library entry point (`maarco_sim::sim::simulate`, the
 //! one `maarco paper` uses, without writing files): forward thrust at PyDy's RK45 tolerances
 //! and at the runtime defaults, all six paper cases at the runtime defaults (one thread and
 //! side by side), and all six with the other integrators for comparison.
@@ -6,13 +6,13 @@
 //! Run: `cargo bench -p maarco-tests --bench paper` (figures in BENCHMARKS.md).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use maarco_runtime::batch::{Job, default_threads, simulate_all};
-use maarco_runtime::integrator::{Method, Options};
-use maarco_runtime::model::RoverModel;
-use maarco_runtime::paper::paper_cases;
-use maarco_runtime::rover::Rover;
-use maarco_runtime::scenario::Scenario;
-use maarco_runtime::sim::{SimConfig, SimOutcome, simulate};
+use maarco_cli::paper::paper_cases;
+use maarco_ode::{Method, Options};
+use maarco_sim::Scenario;
+use maarco_sim::batch::{Job, default_threads, simulate_all};
+use maarco_sim::model::RoverModel;
+use maarco_sim::rover::Rover;
+use maarco_sim::sim::{SimConfig, SimOutcome, simulate};
 use std::hint::black_box;
 use std::time::Duration;
 

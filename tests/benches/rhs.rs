@@ -6,11 +6,11 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use maarco_generated::maarco as g;
-use maarco_runtime::attitude::{euler::dcm_from_euler, quaternion};
-use maarco_runtime::dynamics::{EulerSystem, MassSolver, QuaternionSystem};
-use maarco_runtime::integrator::OdeSystem;
-use maarco_runtime::model::{InputValues, NPARAM, RoverModel};
-use maarco_runtime::rover::Rover;
+use maarco_ode::OdeSystem;
+use maarco_sim::attitude::{euler::dcm_from_euler, quaternion};
+use maarco_sim::dynamics::{EulerSystem, MassSolver, QuaternionSystem};
+use maarco_sim::model::{InputValues, NPARAM, RoverModel};
+use maarco_sim::rover::Rover;
 use maarco_tests::linalg::{rel_err, solve_spd};
 use maarco_tests::reference::{self, RefInputs, RefParams};
 use nalgebra::SVector;

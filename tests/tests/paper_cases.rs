@@ -1,5 +1,5 @@
 //! The paper's simulation cases (MODEL.md section 10) through the runtime library
-//! (`maarco_runtime::sim::simulate` on `maarco_runtime::paper::paper_cases`), at the
+//! (`maarco_sim::sim::simulate` on `maarco_cli::paper::paper_cases`), at the
 //! scenarios' own settings (20 s, the runtime's default integrator tolerances
 //! `Options::default()`, quaternion attitude) unless a test says otherwise.
 //!
@@ -7,17 +7,17 @@
 //! are derived by hand from MODEL.md section 7 and share nothing with the simulation.
 //!
 //! Quaternion vs Euler agreement in cases 5.1-5.4 (positions, angles and speeds to 1e-8)
-//! is already tested by `quaternion_and_euler_modes_agree` in runtime/src/rover.rs, so it
+//! is already tested by `quaternion_and_euler_modes_agree` in runtime/cli/tests/paper_convergence.rs, so it
 //! is not repeated here.
 
 use core::f64::consts::{FRAC_PI_2, PI, TAU};
 
-use maarco_runtime::integrator::Options;
-use maarco_runtime::model::{PARAM_NAMES, RoverModel};
-use maarco_runtime::paper::paper_cases;
-use maarco_runtime::rover::Rover;
-use maarco_runtime::scenario::Scenario;
-use maarco_runtime::sim::{Sample, SimOutcome, simulate};
+use maarco_cli::paper::paper_cases;
+use maarco_ode::Options;
+use maarco_sim::Scenario;
+use maarco_sim::model::{PARAM_NAMES, RoverModel};
+use maarco_sim::rover::Rover;
+use maarco_sim::sim::{Sample, SimOutcome, simulate};
 use maarco_tests::reference::RefParams;
 use maarco_tests::reference::kinematics::qdot;
 use maarco_tests::steady;
@@ -362,10 +362,7 @@ fn roll_sliding_mass_oscillates_about_minus_half_pi() {
 #[test]
 fn pitch_sliding_mass_goes_nose_up_through_the_singularity() {
     let s = case("pitch_sliding_mass", None, None);
-    assert_eq!(
-        s.config.attitude,
-        maarco_runtime::attitude::AttitudeMode::Quaternion
-    );
+    assert_eq!(s.config.attitude, maarco_sim::AttitudeMode::Quaternion);
     let out = run(&s);
     let min = out.samples.iter().map(|x| x.q[4]).fold(f64::MAX, f64::min);
     let end = out.samples.last().unwrap();

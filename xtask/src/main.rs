@@ -130,7 +130,11 @@ fn test() -> Result<(), String> {
             "-p",
             "maarco-generated",
             "-p",
-            "maarco-runtime",
+            "maarco-ode",
+            "-p",
+            "maarco-sim",
+            "-p",
+            "maarco-cli",
             "-p",
             "maarco-tests",
         ])

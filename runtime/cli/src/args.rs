@@ -1,0 +1,88 @@
+//! The command-line arguments (clap): `paper`, `simulate`, `eval`.
+
+// The doc comments here are also the `--help` text, where units read `[s]`: not links.
+#![allow(rustdoc::broken_intra_doc_links)]
+
+use clap::{Parser, Subcommand};
+use maarco_sim::AttitudeMode;
+use serde::Deserialize;
+use std::path::PathBuf;
+
+/// MAARCO rover simulator (Kane's-method equations of MODEL.md).
+#[derive(Parser, Debug)]
+#[command(name = "maarco", version, about)]
+pub struct Cli {
+    /// No progress bar or progress messages on stderr.
+    #[arg(long, short, global = true)]
+    pub quiet: bool,
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Subcommands.
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Run the six paper cases (MODEL.md section 10): CSV, SVG figures and index.html.
+    Paper {
+        /// Output directory.
+        #[arg(long, default_value = "paper-out")]
+        out: PathBuf,
+        /// Simulated time per case [s].
+        #[arg(long, default_value_t = 20.0)]
+        duration: f64,
+        /// Output interval [s].
+        #[arg(long, default_value_t = 0.05)]
+        dt: f64,
+        /// Attitude integration.
+        #[arg(long, value_enum, default_value_t = Attitude::Quaternion)]
+        attitude: Attitude,
+        /// Write into an existing directory that maarco did not create (user files are
+        /// still never overwritten).
+        #[arg(long)]
+        force: bool,
+    },
+    /// Run a scenario file (format: runtime/cli/SCENARIOS.md).
+    Simulate {
+        /// The scenario TOML file.
+        file: PathBuf,
+        /// Output directory.
+        #[arg(long, default_value = "sim-out")]
+        out: PathBuf,
+        /// Override the scenario's duration [s].
+        #[arg(long)]
+        duration: Option<f64>,
+        /// Override the scenario's output interval [s].
+        #[arg(long)]
+        dt: Option<f64>,
+        /// Write into an existing directory that maarco did not create.
+        #[arg(long)]
+        force: bool,
+    },
+    /// Evaluate M, f and q' for JSON cases (stdin when no file); see the `eval` module docs.
+    Eval {
+        /// JSON file; stdin when left out.
+        file: Option<PathBuf>,
+    },
+}
+
+/// How the attitude is integrated, as `--attitude` and the scenario key `attitude` spell it
+/// ([`AttitudeMode`] of the simulator, which knows no formats).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Attitude {
+    /// Unit quaternion, renormalized after each accepted step (no singularity). Default.
+    #[default]
+    Quaternion,
+    /// The Euler angles of MODEL.md section 2 literally, `q' = W(q) u` (singular at |theta| = pi/2).
+    Euler,
+}
+
+impl From<Attitude> for AttitudeMode {
+    fn from(a: Attitude) -> AttitudeMode {
+        match a {
+            Attitude::Quaternion => AttitudeMode::Quaternion,
+            Attitude::Euler => AttitudeMode::Euler,
+        }
+    }
+}

@@ -1,0 +1,69 @@
+//! The crate's one error type: everything that stops a command before it has simulated or
+//! written anything (exit code 2). An integration failure is not one of them: its run's
+//! output is written, marked incomplete (exit code 1).
+
+use crate::outdir::MARKER;
+use std::path::PathBuf;
+
+/// Bad input, an unusable output directory, or an I/O failure; the message names the
+/// file, the key and the line (or the case) where there is one.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A scenario file error.
+    #[error("{file}:{line}:{column}: key `{key}`: {message}")]
+    Scenario {
+        /// The file (as given).
+        file: String,
+        /// 1-based line (0 when unknown).
+        line: usize,
+        /// 1-based column (0 when unknown).
+        column: usize,
+        /// Dotted key path, e.g. `inputs.T2`.
+        key: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// `maarco eval` input that is not JSON, or not a case or a list of cases.
+    #[error("invalid JSON: {0}")]
+    Json(String),
+    /// A problem in one `maarco eval` case (or in a scenario's parameter set).
+    #[error("case {case}: key `{key}`: {message}")]
+    Case {
+        /// Index of the case (0 for a single object).
+        case: usize,
+        /// Key path, e.g. `params.rho` or `inputs.vF[2]`.
+        key: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// The output directory exists, has no marker and `--force` was not given.
+    #[error(
+        "output directory {0} exists and was not created by maarco (no {MARKER} marker); use --force to write into it"
+    )]
+    NotOurs(PathBuf),
+    /// A file maarco would write exists and was not written by maarco.
+    #[error("refusing to overwrite {0}: it was not written by maarco")]
+    UserFile(PathBuf),
+    /// The output path exists but is not a directory.
+    #[error("output path {0} exists and is not a directory")]
+    NotADirectory(PathBuf),
+    /// Reading or writing a file failed.
+    #[error("{path}: {source}")]
+    Io {
+        /// The path involved.
+        path: PathBuf,
+        /// What the operating system said.
+        source: std::io::Error,
+    },
+    /// Anything else, said in words (bad command-line values, unreadable input, a failed
+    /// write to a stream).
+    #[error("{0}")]
+    Message(String),
+}
+
+impl Error {
+    /// A [`Error::Message`].
+    pub fn message(text: impl Into<String>) -> Error {
+        Error::Message(text.into())
+    }
+}

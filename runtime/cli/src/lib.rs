@@ -1,0 +1,27 @@
+//! `maarco-cli`: the `maarco` command-line tool around the simulator (`maarco-sim`), and the
+//! only crate of the runtime that reads or writes files and knows their formats.
+//!
+//! - [`args`]: the command line (clap): `paper`, `simulate`, `eval`.
+//! - [`run()`](run()): parse the arguments and carry out a command; the exit code.
+//! - [`scenario`]: scenario TOML files (`runtime/cli/SCENARIOS.md`) into [`maarco_sim::Scenario`] values.
+//! - [`paper`]: the six paper cases, embedded scenario files.
+//! - [`eval`]: `maarco eval`, `M`, `f` and `q'` for JSON cases.
+//! - [`csv`]: one CSV file per run.
+//! - [`plot`]: an SVG figure per run and the HTML index page.
+//! - [`outdir`]: output directories that never clobber user files.
+//! - [`error`]: [`Error`], the crate's error type.
+#![warn(missing_docs)]
+
+pub mod args;
+pub mod csv;
+pub mod error;
+pub mod eval;
+pub mod outdir;
+pub mod paper;
+pub mod plot;
+mod progress;
+mod run;
+pub mod scenario;
+
+pub use error::Error;
+pub use run::run;

@@ -1,0 +1,688 @@
+//! Parsing and validation of scenario TOML files into [`Scenario`] values. The format is
+//! documented in `runtime/cli/SCENARIOS.md`; every error names the file, the key and the
+//! line.
+
+use crate::Error;
+use crate::args::Attitude;
+use maarco_ode::{Method, Options};
+use maarco_sim::model::{NPARAM, PartialParams, param_index, param_must_be_positive};
+use maarco_sim::profiles::{InputProfiles, Profile};
+use maarco_sim::{Scenario, SimConfig};
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::ops::Range;
+use toml::Spanned;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScenario {
+    name: Option<Spanned<String>>,
+    description: Option<String>,
+    duration: Spanned<f64>,
+    output_interval: Option<Spanned<f64>>,
+    rtol: Option<Spanned<f64>>,
+    atol: Option<Spanned<f64>>,
+    max_steps: Option<Spanned<i64>>,
+    integrator: Option<Spanned<String>>,
+    attitude: Option<Attitude>,
+    initial: Option<RawInitial>,
+    params: Option<BTreeMap<String, Spanned<toml::Value>>>,
+    inputs: Option<RawInputs>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawInitial {
+    q: Option<Spanned<Vec<f64>>>,
+    u: Option<Spanned<Vec<f64>>>,
+}
+
+#[allow(non_snake_case)]
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawInputs {
+    T2: Option<Spanned<toml::Value>>,
+    T5: Option<Spanned<toml::Value>>,
+    B2: Option<Spanned<toml::Value>>,
+    B5: Option<Spanned<toml::Value>>,
+    x_p: Option<Spanned<toml::Value>>,
+    y_p: Option<Spanned<toml::Value>>,
+    theta_A: Option<Spanned<toml::Value>>,
+    theta_C: Option<Spanned<toml::Value>>,
+    vF: Option<Spanned<Vec<toml::Value>>>,
+    aF: Option<Spanned<Vec<toml::Value>>>,
+}
+
+/// 1-based line and column of a byte offset.
+fn line_col(src: &str, offset: usize) -> (usize, usize) {
+    let offset = offset.min(src.len());
+    let before = &src[..offset];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rfind('\n').map_or(offset, |i| offset - i - 1) + 1;
+    (line, col)
+}
+
+struct Ctx<'a> {
+    file: &'a str,
+    src: &'a str,
+}
+
+impl Ctx<'_> {
+    fn err(&self, span: Range<usize>, key: &str, message: impl Into<String>) -> Error {
+        let (line, column) = line_col(self.src, span.start);
+        Error::Scenario {
+            file: self.file.to_string(),
+            line,
+            column,
+            key: key.to_string(),
+            message: message.into(),
+        }
+    }
+
+    fn finite(&self, v: &Spanned<f64>, key: &str) -> Result<f64, Error> {
+        let x = *v.get_ref();
+        if x.is_finite() {
+            Ok(x)
+        } else {
+            Err(self.err(v.span(), key, format!("non-finite number {x}")))
+        }
+    }
+
+    fn number(&self, v: &toml::Value, span: Range<usize>, key: &str) -> Result<f64, Error> {
+        let x = match v {
+            toml::Value::Float(x) => *x,
+            toml::Value::Integer(i) => *i as f64,
+            other => {
+                return Err(self.err(
+                    span,
+                    key,
+                    format!("expected a number, found {}", other.type_str()),
+                ));
+            }
+        };
+        if x.is_finite() {
+            Ok(x)
+        } else {
+            Err(self.err(span, key, format!("non-finite number {x}")))
+        }
+    }
+
+    /// `[[t, v], ...]` with finite numbers and strictly increasing times.
+    fn points(
+        &self,
+        v: &toml::Value,
+        span: Range<usize>,
+        key: &str,
+    ) -> Result<Vec<(f64, f64)>, Error> {
+        let toml::Value::Array(rows) = v else {
+            return Err(self.err(
+                span,
+                key,
+                format!(
+                    "expected an array of [time, value] pairs, found {}",
+                    v.type_str()
+                ),
+            ));
+        };
+        if rows.is_empty() {
+            return Err(self.err(span, key, "needs at least one [time, value] pair"));
+        }
+        let mut out: Vec<(f64, f64)> = Vec::with_capacity(rows.len());
+        for (i, r) in rows.iter().enumerate() {
+            let k = format!("{key}[{i}]");
+            let pair = match r {
+                toml::Value::Array(p) if p.len() == 2 => (
+                    self.number(&p[0], span.clone(), &k)?,
+                    self.number(&p[1], span.clone(), &k)?,
+                ),
+                _ => return Err(self.err(span, &k, "expected a [time, value] pair")),
+            };
+            if let Some(last) = out.last()
+                && pair.0 <= last.0
+            {
+                return Err(self.err(span, &k, "times must be strictly increasing"));
+            }
+            out.push(pair);
+        }
+        Ok(out)
+    }
+
+    fn profile(
+        &self,
+        v: &toml::Value,
+        span: Range<usize>,
+        key: &str,
+        smooth_only: bool,
+    ) -> Result<Profile, Error> {
+        let p = match v {
+            toml::Value::Float(_) | toml::Value::Integer(_) => {
+                Profile::Constant(self.number(v, span.clone(), key)?)
+            }
+            toml::Value::Table(t) if t.len() == 1 => {
+                let (kind, body) = t.iter().next().expect("one entry");
+                let k = format!("{key}.{kind}");
+                match kind.as_str() {
+                    "constant" => Profile::Constant(self.number(body, span.clone(), &k)?),
+                    "step" => Profile::Step(self.points(body, span.clone(), &k)?),
+                    "table" => Profile::Table(self.points(body, span.clone(), &k)?),
+                    "smooth" => Profile::Smooth(self.points(body, span.clone(), &k)?),
+                    "sine" => {
+                        let toml::Value::Table(s) = body else {
+                            return Err(self.err(
+                                span,
+                                &k,
+                                "expected a table {amplitude, frequency, phase, offset}",
+                            ));
+                        };
+                        let mut f = [0.0; 4];
+                        for (name, val) in s {
+                            let i = ["amplitude", "frequency", "phase", "offset"]
+                                .iter()
+                                .position(|n| n == name)
+                                .ok_or_else(|| {
+                                    self.err(
+                                        span.clone(),
+                                        &format!("{k}.{name}"),
+                                        "unknown key, expected one of amplitude, frequency, phase, offset",
+                                    )
+                                })?;
+                            f[i] = self.number(val, span.clone(), &format!("{k}.{name}"))?;
+                        }
+                        for req in ["amplitude", "frequency"] {
+                            if !s.contains_key(req) {
+                                return Err(self.err(span, &format!("{k}.{req}"), "missing"));
+                            }
+                        }
+                        Profile::Sine {
+                            amplitude: f[0],
+                            frequency: f[1],
+                            phase: f[2],
+                            offset: f[3],
+                        }
+                    }
+                    _ => {
+                        return Err(self.err(
+                            span,
+                            &k,
+                            "unknown profile kind, expected one of constant, step, table, smooth, sine",
+                        ));
+                    }
+                }
+            }
+            _ => {
+                return Err(self.err(
+                    span,
+                    key,
+                    format!("expected a number or a one-key profile table (constant, step, table, smooth, sine), found {}", v.type_str()),
+                ));
+            }
+        };
+        if smooth_only && !p.is_smooth() {
+            return Err(self.err(
+                span,
+                key,
+                "prescribed motion needs analytic first and second derivatives: use a number, constant, smooth or sine",
+            ));
+        }
+        Ok(p)
+    }
+
+    fn input(
+        &self,
+        v: &Option<Spanned<toml::Value>>,
+        key: &str,
+        smooth: bool,
+        dflt: Profile,
+    ) -> Result<Profile, Error> {
+        match v {
+            None => Ok(dflt),
+            Some(s) => self.profile(s.get_ref(), s.span(), &format!("inputs.{key}"), smooth),
+        }
+    }
+
+    fn vec3(
+        &self,
+        v: &Option<Spanned<Vec<toml::Value>>>,
+        key: &str,
+    ) -> Result<[Profile; 3], Error> {
+        let z = || Profile::Constant(0.0);
+        let Some(s) = v else {
+            return Ok([z(), z(), z()]);
+        };
+        let k = format!("inputs.{key}");
+        if s.get_ref().len() != 3 {
+            return Err(self.err(
+                s.span(),
+                &k,
+                format!("expected 3 O-components, found {}", s.get_ref().len()),
+            ));
+        }
+        let p = |i: usize| self.profile(&s.get_ref()[i], s.span(), &format!("{k}[{i}]"), false);
+        Ok([p(0)?, p(1)?, p(2)?])
+    }
+
+    fn six(&self, v: &Option<Spanned<Vec<f64>>>, key: &str) -> Result<[f64; 6], Error> {
+        let Some(s) = v else {
+            return Ok([0.0; 6]);
+        };
+        let a = s.get_ref();
+        if a.len() != 6 {
+            return Err(self.err(
+                s.span(),
+                key,
+                format!("expected 6 numbers, found {}", a.len()),
+            ));
+        }
+        let mut out = [0.0; 6];
+        for (i, x) in a.iter().enumerate() {
+            if !x.is_finite() {
+                return Err(self.err(
+                    s.span(),
+                    &format!("{key}[{i}]"),
+                    format!("non-finite number {x}"),
+                ));
+            }
+            out[i] = *x;
+        }
+        Ok(out)
+    }
+}
+
+/// Parse and validate a scenario. `file` is used in messages and, without a `name` key,
+/// its stem gives the scenario name.
+pub fn parse_scenario(file: &str, src: &str) -> Result<Scenario, Error> {
+    let cx = Ctx { file, src };
+    let de = toml::Deserializer::parse(src).map_err(|e| toml_error(&cx, &e, String::new()))?;
+    let raw: RawScenario = serde_path_to_error::deserialize(de).map_err(|e| {
+        // Spanned<T> shows up as an internal path segment; drop it.
+        let path = e
+            .path()
+            .to_string()
+            .replace(".$__serde_spanned_private_value", "");
+        toml_error(
+            &cx,
+            e.inner(),
+            if path == "." { String::new() } else { path },
+        )
+    })?;
+
+    let name = match &raw.name {
+        Some(n) => {
+            let s = n.get_ref();
+            if s.is_empty()
+                || !s
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+            {
+                return Err(cx.err(
+                    n.span(),
+                    "name",
+                    "must be non-empty and use only letters, digits, '_' and '-'",
+                ));
+            }
+            s.clone()
+        }
+        None => {
+            let stem = std::path::Path::new(file)
+                .file_stem()
+                .and_then(|s| s.to_str())
+                .unwrap_or("scenario");
+            stem.chars()
+                .map(|c| {
+                    if c.is_ascii_alphanumeric() || c == '-' {
+                        c
+                    } else {
+                        '_'
+                    }
+                })
+                .collect()
+        }
+    };
+
+    let duration = cx.finite(&raw.duration, "duration")?;
+    if duration <= 0.0 {
+        return Err(cx.err(
+            raw.duration.span(),
+            "duration",
+            format!("must be positive, found {duration}"),
+        ));
+    }
+    let dflt = SimConfig::default();
+    let output_interval = match &raw.output_interval {
+        None => dflt.output_interval.min(duration),
+        Some(s) => {
+            let x = cx.finite(s, "output_interval")?;
+            if x <= 0.0 || x > duration {
+                return Err(cx.err(
+                    s.span(),
+                    "output_interval",
+                    format!("must be in (0, duration = {duration}], found {x}"),
+                ));
+            }
+            x
+        }
+    };
+    let mut options = Options::default();
+    if let Some(s) = &raw.rtol {
+        let x = cx.finite(s, "rtol")?;
+        if !(1e-14..=0.1).contains(&x) {
+            return Err(cx.err(s.span(), "rtol", format!("out of range [1e-14, 0.1]: {x}")));
+        }
+        options.rtol = x;
+    }
+    if let Some(s) = &raw.atol {
+        let x = cx.finite(s, "atol")?;
+        if !(x > 0.0 && x <= 1.0) {
+            return Err(cx.err(s.span(), "atol", format!("out of range (0, 1]: {x}")));
+        }
+        options.atol = x;
+    }
+    if let Some(s) = &raw.max_steps {
+        let n = *s.get_ref();
+        if n < 1 {
+            return Err(cx.err(
+                s.span(),
+                "max_steps",
+                format!("must be at least 1, found {n}"),
+            ));
+        }
+        options.max_steps = n as usize;
+    }
+    if let Some(s) = &raw.integrator {
+        options.method = Method::from_name(s.get_ref())
+            .ok_or_else(|| cx.err(s.span(), "integrator", unknown_method(s.get_ref())))?;
+    }
+    let (q0, u0) = match &raw.initial {
+        None => ([0.0; 6], [0.0; 6]),
+        Some(i) => (cx.six(&i.q, "initial.q")?, cx.six(&i.u, "initial.u")?),
+    };
+
+    let mut params: PartialParams = [None; NPARAM];
+    for (name, v) in raw.params.iter().flatten() {
+        let key = format!("params.{name}");
+        let Some(i) = param_index(name) else {
+            return Err(cx.err(v.span(), &key, "unknown parameter (MODEL.md section 5 names: rho, g, d1..d6, l1..l6, a, b, m1..m6, m_rov, m_px, m_py, CD_basic, CA0, Cdn, cm_x, cm_y, cm_z, cI, k_add)"));
+        };
+        let x = cx.number(v.get_ref(), v.span(), &key)?;
+        if param_must_be_positive(name) && x <= 0.0 {
+            return Err(cx.err(v.span(), &key, format!("must be positive, found {x}")));
+        }
+        params[i] = Some(x);
+    }
+
+    let d = InputProfiles::default();
+    let inputs = match &raw.inputs {
+        None => d,
+        Some(r) => InputProfiles {
+            T2: cx.input(&r.T2, "T2", false, d.T2)?,
+            T5: cx.input(&r.T5, "T5", false, d.T5)?,
+            B2: cx.input(&r.B2, "B2", false, d.B2)?,
+            B5: cx.input(&r.B5, "B5", false, d.B5)?,
+            x_p: cx.input(&r.x_p, "x_p", true, d.x_p)?,
+            y_p: cx.input(&r.y_p, "y_p", true, d.y_p)?,
+            theta_A: cx.input(&r.theta_A, "theta_A", true, d.theta_A)?,
+            theta_C: cx.input(&r.theta_C, "theta_C", true, d.theta_C)?,
+            vF: cx.vec3(&r.vF, "vF")?,
+            aF: cx.vec3(&r.aF, "aF")?,
+        },
+    };
+
+    Ok(Scenario {
+        name,
+        description: raw.description.unwrap_or_default(),
+        config: SimConfig {
+            duration,
+            output_interval,
+            options,
+            attitude: raw.attitude.unwrap_or_default().into(),
+            q0,
+            u0,
+        },
+        params,
+        inputs,
+    })
+}
+
+/// `unknown integrator "NAME", expected "dopri5", "dop853" or "adams"`.
+fn unknown_method(name: &str) -> String {
+    let names: Vec<String> = Method::ALL.iter().map(|m| format!("\"{m}\"")).collect();
+    let (last, rest) = names.split_last().expect("there are methods");
+    if rest.is_empty() {
+        format!("unknown integrator \"{name}\", expected {last}")
+    } else {
+        format!(
+            "unknown integrator \"{name}\", expected {} or {last}",
+            rest.join(", ")
+        )
+    }
+}
+
+fn toml_error(cx: &Ctx<'_>, e: &toml::de::Error, path: String) -> Error {
+    let (line, column) = e.span().map_or((0, 0), |s| line_col(cx.src, s.start));
+    Error::Scenario {
+        file: cx.file.to_string(),
+        line,
+        column,
+        key: if path.is_empty() {
+            "(top level)".into()
+        } else {
+            path
+        },
+        message: e.message().to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use maarco_sim::AttitudeMode;
+    use std::fmt;
+
+    /// The parts of a scenario error, and its message.
+    struct E {
+        file: String,
+        line: usize,
+        column: usize,
+        key: String,
+        message: String,
+        text: String,
+    }
+
+    impl fmt::Display for E {
+        fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            f.write_str(&self.text)
+        }
+    }
+
+    fn err(src: &str) -> E {
+        let e = parse_scenario("bad.toml", src).unwrap_err();
+        let text = e.to_string();
+        match e {
+            Error::Scenario {
+                file,
+                line,
+                column,
+                key,
+                message,
+            } => E {
+                file,
+                line,
+                column,
+                key,
+                message,
+                text,
+            },
+            other => panic!("not a scenario error: {other}"),
+        }
+    }
+
+    #[test]
+    fn full_example_parses() {
+        let s = parse_scenario(
+            "dir/my_case.toml",
+            r#"
+description = "test"
+duration = 5
+output_interval = 0.1
+rtol = 1e-8
+atol = 1e-11
+integrator = "dop853"
+attitude = "euler"
+[initial]
+q = [0, 0, -1, 0, 0, 0.5]
+u = [0.1, 0, 0, 0, 0, 0]
+[params]
+m_px = 0.6
+rho = 1000
+[inputs]
+T2 = 10
+T5 = { step = [[0, 10], [2.5, 5]] }
+B2 = { table = [[0, 0], [1, 4.905]] }
+B5 = { sine = { amplitude = 1, frequency = 0.5, offset = 4.905 } }
+x_p = { smooth = [[0, 0], [2, -0.0762]] }
+y_p = { constant = 0.01 }
+vF = [0, { sine = { amplitude = 0.1, frequency = 1 } }, 0]
+"#,
+        )
+        .unwrap();
+        assert_eq!(s.name, "my_case");
+        assert_eq!(s.config.duration, 5.0);
+        assert_eq!(s.config.attitude, AttitudeMode::Euler);
+        assert_eq!(s.config.options.method, Method::Dop853);
+        assert_eq!(
+            (s.config.options.rtol, s.config.options.atol),
+            (1e-8, 1e-11)
+        );
+        assert_eq!(s.config.q0[2], -1.0);
+        assert_eq!(s.params[param_index("m_px").unwrap()], Some(0.6));
+        assert_eq!(s.inputs.T5, Profile::Step(vec![(0.0, 10.0), (2.5, 5.0)]));
+        assert!(matches!(s.inputs.vF[1], Profile::Sine { .. }));
+    }
+
+    #[test]
+    fn unknown_key_names_key_and_line() {
+        let e = err("duration = 1\n\n[inputs]\nT3 = 4\n");
+        assert_eq!((e.file.as_str(), e.line), ("bad.toml", 4), "{e}");
+        assert!(e.to_string().contains("T3"), "{e}");
+        let e = err("duration = 1\nspeed = 2\n");
+        assert_eq!(e.line, 2, "{e}");
+        assert!(e.to_string().contains("speed"), "{e}");
+        let e = err("duration = 1\n[params]\nmass = 2\n");
+        assert_eq!(e.line, 3);
+        assert!(
+            e.to_string().contains("params.mass") && e.to_string().contains("unknown parameter"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn wrong_type_names_key_and_line() {
+        let e = err("duration = \"long\"\n");
+        assert_eq!(e.line, 1, "{e}");
+        assert!(e.to_string().contains("duration"), "{e}");
+        let e = err("duration = 1\n[inputs]\nT2 = \"ten\"\n");
+        assert_eq!(e.line, 3, "{e}");
+        assert!(
+            e.key == "inputs.T2" && e.message.contains("found string"),
+            "{e}"
+        );
+        let e = err("duration = 1\n[params]\nrho = \"water\"\n");
+        assert_eq!(e.line, 3, "{e}");
+        assert!(e.to_string().contains("rho"), "{e}");
+    }
+
+    #[test]
+    fn non_finite_rejected() {
+        let e = err("duration = 1\n[params]\ng = nan\n");
+        assert!(
+            e.line == 3 && e.key == "params.g" && e.message.contains("non-finite"),
+            "{e}"
+        );
+        let e = err("duration = inf\n");
+        assert!(e.line == 1 && e.message.contains("non-finite"), "{e}");
+        let e = err("duration = 1\n[inputs]\nT2 = { step = [[0, 1], [1, -inf]] }\n");
+        assert!(
+            e.line == 3 && e.key == "inputs.T2.step[1]" && e.message.contains("non-finite"),
+            "{e}"
+        );
+        let e = err("duration = 1\n[initial]\nu = [0, 0, nan, 0, 0, 0]\n");
+        assert!(e.line == 3 && e.key == "initial.u[2]", "{e}");
+    }
+
+    #[test]
+    fn ranges_checked() {
+        let e = err("duration = -2\n");
+        assert!(e.key == "duration" && e.message.contains("positive"), "{e}");
+        let e = err("duration = 1\nrtol = 2\n");
+        assert!(
+            e.line == 2 && e.key == "rtol" && e.message.contains("out of range"),
+            "{e}"
+        );
+        let e = err("duration = 1\natol = 0\n");
+        assert!(e.line == 2 && e.key == "atol", "{e}");
+        let e = err("duration = 1\noutput_interval = 3\n");
+        assert!(e.key == "output_interval", "{e}");
+        let e = err("duration = 1\n[params]\nd2 = -0.1\n");
+        assert!(
+            e.key == "params.d2" && e.message.contains("positive"),
+            "{e}"
+        );
+        let e = err("duration = 1\nrtol = 1e-9\nintegrator = \"rk4\"\n");
+        assert!(
+            e.file == "bad.toml"
+                && e.line == 3
+                && e.column == 14
+                && e.key == "integrator"
+                && e.message.contains("unknown integrator \"rk4\"")
+                && e.message.contains("\"dopri5\", \"dop853\" or \"adams\""),
+            "{e}"
+        );
+        let e = err("duration = 1\n\nintegrator = 853\n");
+        assert!(
+            e.line == 3 && e.key == "integrator" && e.to_string().starts_with("bad.toml:3:"),
+            "{e}"
+        );
+        let e = err("duration = 1\n[initial]\nq = [0, 0]\n");
+        assert!(
+            e.key == "initial.q" && e.message.contains("expected 6"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn prescribed_motion_must_be_smooth() {
+        let e = err("duration = 1\n[inputs]\ny_p = { step = [[0, 0], [1, 0.07]] }\n");
+        assert!(
+            e.line == 3 && e.key == "inputs.y_p" && e.message.contains("derivatives"),
+            "{e}"
+        );
+        let e = err("duration = 1\n[inputs]\nx_p = { wobble = 1 }\n");
+        assert!(
+            e.key == "inputs.x_p.wobble" && e.message.contains("unknown profile kind"),
+            "{e}"
+        );
+        let e = err("duration = 1\n[inputs]\nT2 = { step = [[1, 0], [0, 1]] }\n");
+        assert!(e.message.contains("increasing"), "{e}");
+    }
+
+    #[test]
+    fn integrator_key() {
+        let m = |src: &str| parse_scenario("x.toml", src).unwrap().config.options.method;
+        assert_eq!(m("duration = 1\n"), Options::default().method);
+        assert_eq!(m("duration = 1\nintegrator = \"dopri5\"\n"), Method::Dopri5);
+        assert_eq!(m("duration = 1\nintegrator = \"dop853\"\n"), Method::Dop853);
+        assert_eq!(m("duration = 1\nintegrator = \"adams\"\n"), Method::Adams);
+        // Names are exact (case-sensitive), and the message lists every one.
+        let e = err("duration = 1\nintegrator = \"DOP853\"\n");
+        assert_eq!(
+            e.message,
+            r#"unknown integrator "DOP853", expected "dopri5", "dop853" or "adams""#
+        );
+    }
+
+    #[test]
+    fn missing_duration() {
+        let e = err("rtol = 1e-9\n");
+        assert!(e.message.contains("duration"), "{e}");
+    }
+}

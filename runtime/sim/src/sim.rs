@@ -1,0 +1,468 @@
+//! Run one simulation: choose the state layout for the attitude mode, integrate piecewise
+//! between input breakpoints, and sample at fixed output times.
+
+use crate::attitude::euler::{dcm_from_euler, euler_from_dcm};
+use crate::attitude::{AttitudeMode, quaternion};
+use crate::dynamics::{EulerSystem, InputSchedule, MassSolver, QuaternionSystem, kinetic_energy};
+use crate::model::{InputValues, Mat6, RoverModel, Vec6, mass_key};
+use maarco_ode::{self as ode, IntegrationError, Options, Stats};
+use nalgebra::SVector;
+use std::cell::Cell;
+use std::fmt;
+
+/// What to simulate (besides model and inputs).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimConfig {
+    /// End time \[s\] (start is 0).
+    pub duration: f64,
+    /// Output sampling interval \[s\].
+    pub output_interval: f64,
+    /// Integrator settings.
+    pub options: Options,
+    /// Attitude representation.
+    pub attitude: AttitudeMode,
+    /// Initial generalized coordinates `(x, y, z, phi, theta, psi)`.
+    pub q0: [f64; 6],
+    /// Initial generalized speeds `u1..u6`.
+    pub u0: [f64; 6],
+}
+
+impl Default for SimConfig {
+    /// The paper's setting: 20 s, output every 0.05 s, default tolerances, quaternion, at rest.
+    fn default() -> Self {
+        SimConfig {
+            duration: 20.0,
+            output_interval: 0.05,
+            options: Options::default(),
+            attitude: AttitudeMode::Quaternion,
+            q0: [0.0; 6],
+            u0: [0.0; 6],
+        }
+    }
+}
+
+/// One output row.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    /// Time \[s\].
+    pub t: f64,
+    /// `x, y, z` \[m\], `phi, theta, psi` \[rad\] (angles continuous in time, unwrapped).
+    pub q: [f64; 6],
+    /// Attitude quaternion `[qw, qx, qy, qz]` (rotation R -> O, sign continuous).
+    pub quat: [f64; 4],
+    /// Generalized speeds.
+    pub u: [f64; 6],
+    /// The inputs at `t`.
+    pub inputs: InputValues,
+    /// `u^T M u / 2` \[J\].
+    pub kinetic_energy: f64,
+}
+
+/// An integration failure with the state written out by name: the crate's error type (a
+/// run can go wrong in no other way).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimFailure {
+    /// The integrator's error (raw state vector).
+    pub error: IntegrationError,
+    /// The attitude mode, which fixes the state layout.
+    pub attitude: AttitudeMode,
+}
+
+impl std::error::Error for SimFailure {}
+
+impl fmt::Display for SimFailure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let layout = match self.attitude {
+            AttitudeMode::Quaternion => "x, y, z, qw, qx, qy, qz, u1..u6",
+            AttitudeMode::Euler => "x, y, z, phi, theta, psi, u1..u6",
+        };
+        write!(
+            f,
+            "integration failed: {} (state layout: {layout})",
+            self.error
+        )
+    }
+}
+
+/// The result of a simulation: samples up to the end or up to a failure.
+#[derive(Clone, Debug)]
+pub struct SimOutcome {
+    /// Output rows (up to the failure, if any).
+    pub samples: Vec<Sample>,
+    /// Set when the integration stopped early.
+    pub failure: Option<SimFailure>,
+    /// Integrator counters summed over segments.
+    pub stats: Stats,
+    /// Mass-matrix factorizations done.
+    pub factorizations: usize,
+}
+
+/// Output times `k * dt`, `k = 0, 1, ...` up to `duration` (plus `duration` itself when it
+/// is not a multiple of `dt`). Computed as `k * dt`, not accumulated, so they are exact.
+pub fn output_times(duration: f64, dt: f64) -> Vec<f64> {
+    let n = (duration / dt * (1.0 + 1e-12)).floor() as usize;
+    let mut v: Vec<f64> = (0..=n).map(|k| k as f64 * dt).collect();
+    if let Some(&last) = v.last()
+        && duration - last > 1e-9 * dt
+    {
+        v.push(duration);
+    }
+    v
+}
+
+/// Simulate `model` under `inputs`; `progress(t)` is called after each accepted step.
+pub fn simulate<M: RoverModel, S: InputSchedule>(
+    model: &M,
+    inputs: &S,
+    cfg: &SimConfig,
+    progress: &mut dyn FnMut(f64),
+) -> SimOutcome {
+    // Constant inputs (all six paper cases): read once instead of at every evaluation.
+    match inputs.constant() {
+        Some(values) => run(model, &values, cfg, progress),
+        None => run(model, inputs, cfg, progress),
+    }
+}
+
+/// The inputs as one integration segment `[t_a, end]` sees them: at `end` itself (and
+/// beyond) the value just before `end`. Steps and table knots are right-continuous (a new
+/// value from its time on) and every knot ends a segment, so without this the last
+/// evaluation of a segment, at its end, would see the next segment's value: a jump the
+/// step's own solution then uses (a corrector or a final stage).
+struct Segment<'a, S> {
+    schedule: &'a S,
+    end: Cell<f64>,
+}
+
+impl<S: InputSchedule> InputSchedule for Segment<'_, S> {
+    #[inline]
+    fn at(&self, t: f64) -> InputValues {
+        let end = self.end.get();
+        self.schedule.at(if t < end { t } else { end.next_down() })
+    }
+    fn breakpoints(&self, t0: f64, t1: f64) -> Vec<f64> {
+        self.schedule.breakpoints(t0, t1)
+    }
+    fn constant(&self) -> Option<InputValues> {
+        self.schedule.constant()
+    }
+    #[inline]
+    fn fixed(&self) -> Option<&InputValues> {
+        self.schedule.fixed()
+    }
+}
+
+fn run<M: RoverModel, S: InputSchedule>(
+    model: &M,
+    inputs: &S,
+    cfg: &SimConfig,
+    progress: &mut dyn FnMut(f64),
+) -> SimOutcome {
+    let times = output_times(cfg.duration, cfg.output_interval);
+    let mut bps: Vec<f64> = inputs.breakpoints(0.0, cfg.duration);
+    bps.retain(|&b| b > 0.0 && b < cfg.duration);
+    bps.sort_by(f64::total_cmp);
+    bps.dedup();
+    bps.push(cfg.duration);
+
+    let mut samples = Vec::with_capacity(times.len());
+    let mut stats = Stats::default();
+    let mut solver = MassSolver::default();
+    // M for the output-time energies, kept while its configuration inputs are unchanged.
+    let mut mass: Option<([u64; 4], Mat6)> = None;
+    let mut prev_euler = [cfg.q0[3], cfg.q0[4], cfg.q0[5]];
+    let c0 = dcm_from_euler(cfg.q0[3], cfg.q0[4], cfg.q0[5]);
+    let mut prev_quat = quaternion::from_dcm(&c0);
+    let mut failure = None;
+
+    let mut emit =
+        |t: f64, pos: [f64; 3], euler: Option<[f64; 3]>, quat: Option<[f64; 4]>, u: [f64; 6]| {
+            let (e, qt) = match (euler, quat) {
+                (_, Some(qt)) => {
+                    let qt = quaternion::align_sign(&quaternion::normalize(&qt), &prev_quat);
+                    (
+                        euler_from_dcm(&quaternion::to_dcm(&qt), Some(prev_euler)),
+                        qt,
+                    )
+                }
+                (Some(e), None) => {
+                    let qt = quaternion::align_sign(
+                        &quaternion::from_dcm(&dcm_from_euler(e[0], e[1], e[2])),
+                        &prev_quat,
+                    );
+                    (e, qt)
+                }
+                (None, None) => unreachable!("one attitude form is always given"),
+            };
+            prev_euler = e;
+            prev_quat = qt;
+            let inp = inputs.at(t);
+            let key = mass_key(&inp).map(f64::to_bits);
+            let m = match &mass {
+                Some((k, m)) if *k == key => m,
+                _ => &mass.insert((key, model.mass_matrix(&inp))).1,
+            };
+            let ke = kinetic_energy(m, &Vec6::from(u));
+            samples.push(Sample {
+                t,
+                q: [pos[0], pos[1], pos[2], e[0], e[1], e[2]],
+                quat: qt,
+                u,
+                inputs: inp,
+                kinetic_energy: ke,
+            });
+        };
+
+    // Output times of each segment: (t_a, t_b], plus t = 0 in the first.
+    let seg_times = |ta: f64, tb: f64| -> &[f64] {
+        let lo = times.partition_point(|&t| t < ta || (t == ta && ta > 0.0));
+        let hi = times.partition_point(|&t| t <= tb);
+        &times[lo..hi.max(lo)]
+    };
+
+    match cfg.attitude {
+        AttitudeMode::Quaternion => {
+            let q = quaternion::from_dcm(&c0);
+            let mut y = SVector::<f64, 13>::zeros();
+            for i in 0..3 {
+                y[i] = cfg.q0[i];
+            }
+            for i in 0..4 {
+                y[3 + i] = q[i];
+            }
+            for i in 0..6 {
+                y[7 + i] = cfg.u0[i];
+            }
+            let segment = Segment {
+                schedule: inputs,
+                end: Cell::new(cfg.duration),
+            };
+            let mut sys = QuaternionSystem {
+                model,
+                inputs: &segment,
+                solver: std::mem::take(&mut solver),
+            };
+            let mut ta = 0.0;
+            for &tb in &bps {
+                segment.end.set(tb);
+                let r = ode::integrate(
+                    &mut sys,
+                    ta,
+                    y,
+                    tb,
+                    &cfg.options,
+                    seg_times(ta, tb),
+                    |t, y| {
+                        emit(
+                            t,
+                            [y[0], y[1], y[2]],
+                            None,
+                            Some([y[3], y[4], y[5], y[6]]),
+                            std::array::from_fn(|i| y[7 + i]),
+                        )
+                    },
+                    &mut *progress,
+                    &mut stats,
+                );
+                match r {
+                    Ok(y1) => y = y1,
+                    Err(e) => {
+                        failure = Some(SimFailure {
+                            error: e,
+                            attitude: cfg.attitude,
+                        });
+                        break;
+                    }
+                }
+                ta = tb;
+            }
+            solver = sys.solver;
+        }
+        AttitudeMode::Euler => {
+            let mut y = SVector::<f64, 12>::zeros();
+            for i in 0..6 {
+                y[i] = cfg.q0[i];
+                y[6 + i] = cfg.u0[i];
+            }
+            let segment = Segment {
+                schedule: inputs,
+                end: Cell::new(cfg.duration),
+            };
+            let mut sys = EulerSystem {
+                model,
+                inputs: &segment,
+                solver: std::mem::take(&mut solver),
+            };
+            let mut ta = 0.0;
+            for &tb in &bps {
+                segment.end.set(tb);
+                let r = ode::integrate(
+                    &mut sys,
+                    ta,
+                    y,
+                    tb,
+                    &cfg.options,
+                    seg_times(ta, tb),
+                    |t, y| {
+                        emit(
+                            t,
+                            [y[0], y[1], y[2]],
+                            Some([y[3], y[4], y[5]]),
+                            None,
+                            std::array::from_fn(|i| y[6 + i]),
+                        )
+                    },
+                    &mut *progress,
+                    &mut stats,
+                );
+                match r {
+                    Ok(y1) => y = y1,
+                    Err(e) => {
+                        failure = Some(SimFailure {
+                            error: e,
+                            attitude: cfg.attitude,
+                        });
+                        break;
+                    }
+                }
+                ta = tb;
+            }
+            solver = sys.solver;
+        }
+    }
+    SimOutcome {
+        samples,
+        failure,
+        stats,
+        factorizations: solver.factorizations,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::NPARAM;
+    use crate::rover::Rover;
+
+    #[test]
+    fn output_times_are_exact_multiples() {
+        let t = output_times(20.0, 0.05);
+        assert_eq!(t.len(), 401);
+        assert_eq!(t[400], 20.0);
+        assert_eq!(t[3], 3.0 * 0.05);
+        assert_eq!(
+            output_times(1.0, 0.3),
+            vec![0.0, 0.3, 0.6, 0.8999999999999999, 1.0]
+        );
+    }
+
+    fn yaw_inputs() -> InputValues {
+        InputValues {
+            T2: 10.0,
+            T5: 5.0,
+            B2: 4.905,
+            B5: 4.905,
+            ..InputValues::default()
+        }
+    }
+
+    #[test]
+    fn quaternion_and_euler_agree() {
+        let m = Rover::from_partial(&[None; NPARAM]);
+        // Explicit method and tolerances: the 1e-8 bound below is for these, not for the
+        // defaults.
+        let cfg = SimConfig {
+            duration: 10.0,
+            options: Options {
+                method: maarco_ode::Method::Dopri5,
+                rtol: 1e-9,
+                atol: 1e-12,
+                ..Options::default()
+            },
+            ..SimConfig::default()
+        };
+        let a = simulate(&m, &yaw_inputs(), &cfg, &mut |_| {});
+        let b = simulate(
+            &m,
+            &yaw_inputs(),
+            &SimConfig {
+                attitude: AttitudeMode::Euler,
+                ..cfg
+            },
+            &mut |_| {},
+        );
+        assert!(a.failure.is_none() && b.failure.is_none());
+        assert_eq!(a.samples.len(), 201);
+        let mut max = 0.0f64;
+        for (x, y) in a.samples.iter().zip(&b.samples) {
+            for i in 0..6 {
+                max = max
+                    .max((x.q[i] - y.q[i]).abs())
+                    .max((x.u[i] - y.u[i]).abs());
+            }
+            for i in 0..4 {
+                max = max.max((x.quat[i] - y.quat[i]).abs());
+            }
+        }
+        assert!(max < 1e-8, "max difference {max}");
+        // Constant arm angles and slide positions: M factorized once.
+        assert_eq!(a.factorizations, 1);
+        // The rover turns: yaw grows past pi without wrapping.
+        let psi_end = a.samples.last().unwrap().q[5];
+        assert!(psi_end.abs() > 4.0, "psi_end = {psi_end}");
+    }
+
+    #[test]
+    fn a_segment_ends_on_the_left_limit_of_its_inputs() {
+        // A thrust step at t = 1 (right-continuous, as the step profiles are).
+        struct Step;
+        impl InputSchedule for Step {
+            fn at(&self, t: f64) -> InputValues {
+                InputValues {
+                    T2: if t < 1.0 { 2.0 } else { 8.0 },
+                    ..InputValues::default()
+                }
+            }
+        }
+        let seg = Segment {
+            schedule: &Step,
+            end: Cell::new(1.0),
+        };
+        assert_eq!(seg.at(0.5).T2, 2.0);
+        assert_eq!(
+            seg.at(1.0).T2,
+            2.0,
+            "the segment ending at the step sees the old value"
+        );
+        assert_eq!(seg.at(1.5).T2, 2.0);
+        seg.end.set(3.0);
+        assert_eq!(
+            seg.at(1.0).T2,
+            8.0,
+            "the next segment starts with the new value"
+        );
+        assert_eq!(seg.at(3.0).T2, 8.0);
+        // A fixed schedule stays fixed through the wrapper (the constant fast path).
+        let v = yaw_inputs();
+        let seg = Segment {
+            schedule: &v,
+            end: Cell::new(1.0),
+        };
+        assert!(seg.fixed().is_some() && seg.constant().is_some());
+    }
+
+    #[test]
+    fn failure_keeps_samples_so_far() {
+        let m = Rover::from_partial(&[None; NPARAM]);
+        let mut cfg = SimConfig {
+            duration: 10.0,
+            ..SimConfig::default()
+        };
+        cfg.options.max_steps = 30;
+        let out = simulate(&m, &yaw_inputs(), &cfg, &mut |_| {});
+        let f = out.failure.expect("fails");
+        assert!(!out.samples.is_empty() && out.samples.len() < 201);
+        assert!(f.to_string().contains("more than 30 steps"), "{f}");
+        assert!(f.error.t >= out.samples.last().unwrap().t);
+    }
+}
