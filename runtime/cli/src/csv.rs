@@ -1,61 +1,128 @@
-//! CSV output: one row per output time, full f64 precision (shortest round-trip form).
+//! CSV output: one row per output time, full f64 precision (shortest round-trip form), as
+//! a small streaming writer: the header first, then rows as they come, then an optional
+//! trailer saying why the run stopped early.
 
 use maarco_sim::Sample;
+use std::fmt::Write as _;
 use std::io::{self, Write};
 
 /// The header. The first 13 columns are fixed (`t,x,y,z,phi,theta,psi,u1..u6`); the rest
 /// are the quaternion, every input (with the prescribed derivatives) and `u^T M u / 2`.
+/// [`row`] gives the values in this order.
 pub const HEADER: &str = "t,x,y,z,phi,theta,psi,u1,u2,u3,u4,u5,u6,qw,qx,qy,qz,\
 T2,T5,B2,B5,x_p,x_p_d,x_p_dd,y_p,y_p_d,y_p_dd,theta_A,theta_A_d,theta_A_dd,\
 theta_C,theta_C_d,theta_C_dd,vF_x,vF_y,vF_z,aF_x,aF_y,aF_z,kinetic_energy";
 
+/// Number of columns of [`HEADER`].
+pub const COLUMNS: usize = 40;
+
 /// Prefix of the trailer line written when the run stopped early.
 pub const INCOMPLETE: &str = "# incomplete: ";
 
-/// Write the samples; `incomplete = Some(reason)` appends `# incomplete: <reason>`.
-pub fn write_csv<W: Write>(
-    mut w: W,
-    samples: &[Sample],
-    incomplete: Option<&str>,
-) -> io::Result<()> {
-    writeln!(w, "{HEADER}")?;
+/// The values of one sample in [`HEADER`] order.
+pub fn row(s: &Sample) -> [f64; COLUMNS] {
+    let i = &s.inputs;
+    let (q, u, w) = (&s.q, &s.u, &s.quat);
+    [
+        s.t,
+        q[0],
+        q[1],
+        q[2],
+        q[3],
+        q[4],
+        q[5],
+        u[0],
+        u[1],
+        u[2],
+        u[3],
+        u[4],
+        u[5],
+        w[0],
+        w[1],
+        w[2],
+        w[3],
+        i.T2,
+        i.T5,
+        i.B2,
+        i.B5,
+        i.x_p,
+        i.x_p_d,
+        i.x_p_dd,
+        i.y_p,
+        i.y_p_d,
+        i.y_p_dd,
+        i.theta_A,
+        i.theta_A_d,
+        i.theta_A_dd,
+        i.theta_C,
+        i.theta_C_d,
+        i.theta_C_dd,
+        i.vF[0],
+        i.vF[1],
+        i.vF[2],
+        i.aF[0],
+        i.aF[1],
+        i.aF[2],
+        s.kinetic_energy,
+    ]
+}
+
+/// A CSV file being written: the header when made, each row when given (one `write_all`
+/// of the whole line, so an unbuffered file never holds half a row), the trailer at the
+/// end. Numbers are written in Rust's `{:?}` form, the shortest text that parses back to
+/// the same f64.
+pub struct CsvWriter<W: Write> {
+    out: W,
+    line: String,
+}
+
+impl<W: Write> CsvWriter<W> {
+    /// Start a file on `out` with the header line `header` (column names, comma-separated).
+    pub fn new(mut out: W, header: &str) -> io::Result<Self> {
+        out.write_all(header.as_bytes())?;
+        out.write_all(b"\n")?;
+        Ok(CsvWriter {
+            out,
+            line: String::new(),
+        })
+    }
+
+    /// Write one row.
+    pub fn write_row(&mut self, values: &[f64]) -> io::Result<()> {
+        self.line.clear();
+        for (k, v) in values.iter().enumerate() {
+            if k > 0 {
+                self.line.push(',');
+            }
+            write!(self.line, "{v:?}").expect("formatting into a String cannot fail");
+        }
+        self.line.push('\n');
+        self.out.write_all(self.line.as_bytes())
+    }
+
+    /// Flush what was written so far to `out`.
+    pub fn flush(&mut self) -> io::Result<()> {
+        self.out.flush()
+    }
+
+    /// End the file: with `incomplete = Some(reason)` a last line `# incomplete: <reason>`
+    /// (line breaks in `reason` become spaces); then flush, and give `out` back.
+    pub fn finish(mut self, incomplete: Option<&str>) -> io::Result<W> {
+        if let Some(r) = incomplete {
+            writeln!(self.out, "{INCOMPLETE}{}", r.replace('\n', " "))?;
+        }
+        self.out.flush()?;
+        Ok(self.out)
+    }
+}
+
+/// Write a whole run: [`HEADER`], a row per sample, and the trailer when `incomplete`.
+pub fn write_csv<W: Write>(out: W, samples: &[Sample], incomplete: Option<&str>) -> io::Result<W> {
+    let mut w = CsvWriter::new(out, HEADER)?;
     for s in samples {
-        let i = &s.inputs;
-        // `{:?}` of f64 is the shortest representation that parses back to the same value.
-        let vals = [s.t]
-            .iter()
-            .chain(&s.q)
-            .chain(&s.u)
-            .chain(&s.quat)
-            .chain(&[
-                i.T2,
-                i.T5,
-                i.B2,
-                i.B5,
-                i.x_p,
-                i.x_p_d,
-                i.x_p_dd,
-                i.y_p,
-                i.y_p_d,
-                i.y_p_dd,
-                i.theta_A,
-                i.theta_A_d,
-                i.theta_A_dd,
-                i.theta_C,
-                i.theta_C_d,
-                i.theta_C_dd,
-            ])
-            .chain(&i.vF)
-            .chain(&i.aF)
-            .chain(std::iter::once(&s.kinetic_energy))
-            .map(|v| format!("{v:?}"))
-            .collect::<Vec<_>>();
-        writeln!(w, "{}", vals.join(","))?;
+        w.write_row(&row(s))?;
     }
-    if let Some(r) = incomplete {
-        writeln!(w, "{INCOMPLETE}{}", r.replace('\n', " "))?;
-    }
-    Ok(())
+    w.finish(incomplete)
 }
 
 #[cfg(test)]
@@ -73,22 +140,53 @@ mod tests {
             inputs: InputValues::default(),
             kinetic_energy: 0.0,
         };
-        let mut out = Vec::new();
-        write_csv(&mut out, &[s], Some("at t = 1")).unwrap();
+        let out = write_csv(Vec::new(), &[s], Some("at t = 1\nstate = [1]")).unwrap();
         let text = String::from_utf8(out).unwrap();
         let mut lines = text.lines();
         let h = lines.next().unwrap();
         assert!(h.starts_with("t,x,y,z,phi,theta,psi,u1,u2,u3,u4,u5,u6,qw,qx,qy,qz,"));
+        assert_eq!(h.split(',').count(), COLUMNS);
         let row: Vec<f64> = lines
             .next()
             .unwrap()
             .split(',')
             .map(|v| v.parse().unwrap())
             .collect();
-        assert_eq!(row.len(), h.split(',').count());
+        assert_eq!(row.len(), COLUMNS);
         assert_eq!(row[1], 1.0 / 3.0);
         assert_eq!(row[2], 2e-300);
+        assert!(row[3] == 0.0 && row[3].is_sign_negative());
         assert_eq!(row[7], 0.1 + 0.2);
-        assert_eq!(lines.next().unwrap(), "# incomplete: at t = 1");
+        assert_eq!(row[27], std::f64::consts::FRAC_PI_2, "theta_A");
+        assert_eq!(lines.next().unwrap(), "# incomplete: at t = 1 state = [1]");
+        assert_eq!(lines.next(), None);
+    }
+
+    #[test]
+    fn columns_follow_the_header() {
+        // Every column gets its own distinct value, so a swapped pair shows.
+        let mut s = Sample {
+            t: 1.0,
+            q: [2.0, 3.0, 4.0, 5.0, 6.0, 7.0],
+            u: [8.0, 9.0, 10.0, 11.0, 12.0, 13.0],
+            quat: [14.0, 15.0, 16.0, 17.0],
+            inputs: InputValues::default(),
+            kinetic_energy: 40.0,
+        };
+        let i = &mut s.inputs;
+        (i.T2, i.T5, i.B2, i.B5) = (18.0, 19.0, 20.0, 21.0);
+        (i.x_p, i.x_p_d, i.x_p_dd) = (22.0, 23.0, 24.0);
+        (i.y_p, i.y_p_d, i.y_p_dd) = (25.0, 26.0, 27.0);
+        (i.theta_A, i.theta_A_d, i.theta_A_dd) = (28.0, 29.0, 30.0);
+        (i.theta_C, i.theta_C_d, i.theta_C_dd) = (31.0, 32.0, 33.0);
+        (i.vF, i.aF) = ([34.0, 35.0, 36.0], [37.0, 38.0, 39.0]);
+        let expected: Vec<f64> = (1..=40).map(f64::from).collect();
+        assert_eq!(row(&s).to_vec(), expected);
+        // The header names them in the same order as the struct fields they come from.
+        let names: Vec<&str> = HEADER.split(',').collect();
+        assert_eq!(
+            [names[0], names[17], names[27], names[33], names[39]],
+            ["t", "T2", "theta_A", "vF_x", "kinetic_energy"]
+        );
     }
 }

@@ -194,8 +194,7 @@ fn run_scenarios<M: RoverModel>(
     let mut failed = false;
     for (s, outcome) in scenarios.iter().zip(outcomes) {
         let reason = outcome.failure.as_ref().map(|f| f.to_string());
-        let mut csv = Vec::new();
-        write_csv(&mut csv, &outcome.samples, reason.as_deref())
+        let csv = write_csv(Vec::new(), &outcome.samples, reason.as_deref())
             .map_err(|e| Error::message(e.to_string()))?;
         let path = dir.write(&format!("{}.csv", s.name), &csv)?;
         match figure_svg(&s.name, &s.description, &outcome.samples) {
