@@ -3,12 +3,17 @@
 //! - `cargo xtask regenerate [--check]`: run the generator (Symbolica) to
 //!   rewrite `generated/` and the equation snapshots, or, with `--check`, write
 //!   nothing and fail naming every stale file.
-//! - `cargo xtask test`: every check CI runs (README's test command): formatting,
-//!   clippy, all tests (the generator's serially: Symbolica allows one thread),
-//!   and `regenerate --check`. Installs `m4` (needed to build GMP) when missing.
+//! - `cargo xtask check-deps`: the crate graph (`cargo metadata`) against the invariants
+//!   of ARCHITECTURE.md; fails naming every forbidden dependency chain ([`deps`]).
+//! - `cargo xtask test`: every check CI runs (README's test command): the crate graph,
+//!   formatting, clippy, all tests (the generator's serially: Symbolica allows one
+//!   thread), and `regenerate --check`. Installs `m4` (needed to build GMP) when missing.
 //!
 //! The xtask itself never links Symbolica: it runs the generator as a separate
 //! process, so `cargo build` of the workspace never compiles it.
+
+mod deps;
+mod json;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
@@ -110,7 +115,46 @@ fn regenerate(check: bool) -> Result<(), String> {
     run(&mut c)
 }
 
+fn check_deps() -> Result<(), String> {
+    let mut c = cargo();
+    c.args(["metadata", "--format-version", "1"]);
+    eprintln!("$ {}", describe(&c));
+    let out = c
+        .output()
+        .map_err(|e| format!("cannot start `{}`: {e}", describe(&c)))?;
+    if !out.status.success() {
+        return Err(format!(
+            "`{}` failed ({}): {}",
+            describe(&c),
+            out.status,
+            String::from_utf8_lossy(&out.stderr)
+        ));
+    }
+    let text =
+        String::from_utf8(out.stdout).map_err(|_| "cargo metadata: not UTF-8".to_string())?;
+    let meta = json::parse(&text)?;
+    match deps::check(&meta) {
+        Ok(c) => {
+            eprintln!(
+                "check-deps: {} workspace crates, {} packages: the crate graph matches ARCHITECTURE.md",
+                c.crates, c.packages
+            );
+            Ok(())
+        }
+        Err(errors) => {
+            for e in &errors {
+                eprintln!("forbidden: {e}");
+            }
+            Err(format!(
+                "{} forbidden dependency edge(s); see ARCHITECTURE.md, Invariants",
+                errors.len()
+            ))
+        }
+    }
+}
+
 fn test() -> Result<(), String> {
+    check_deps()?;
     ensure_m4()?;
     run(cargo().args(["fmt", "--all", "--check"]))?;
     run(cargo().args([
@@ -169,8 +213,12 @@ fn main() -> ExitCode {
     {
         ["regenerate"] => regenerate(false),
         ["regenerate", "--check"] => regenerate(true),
+        ["check-deps"] => check_deps(),
         ["test"] => test(),
-        _ => Err("usage: cargo xtask regenerate [--check] | cargo xtask test".into()),
+        _ => Err(
+            "usage: cargo xtask regenerate [--check] | cargo xtask check-deps | cargo xtask test"
+                .into(),
+        ),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
