@@ -1,8 +1,7 @@
 //! `M x = f` for a 6x6 symmetric positive definite `M`, by its 3x3 blocks.
 //!
 //! Why not a Cholesky factor: its six square roots and divisions form one long
-//! dependency chain (about 90 ns for the 6x6 here), and so do its two triangular
-//! substitutions. With
+//! dependency chain, and so do its two triangular substitutions. With
 //!
 //! ```text
 //! M = [A B; B^T D],  P = A^-1 B,  S = D - B^T P  (the Schur complement)
