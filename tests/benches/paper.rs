@@ -7,10 +7,10 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use maarco_cli::paper::paper_cases;
+use maarco_generated::maarco::{Inputs, Model as Maarco};
 use maarco_ode::{Method, Options};
 use maarco_sim::Scenario;
 use maarco_sim::batch::{Job, default_threads, simulate_all};
-use maarco_sim::model::RoverModel;
 use maarco_sim::rover::Rover;
 use maarco_sim::sim::{SimConfig, SimOutcome, simulate};
 use std::hint::black_box;
@@ -19,7 +19,7 @@ use std::time::Duration;
 /// Model, inputs and config of a case, with the runtime's default method and tolerances
 /// (the paper scenario files use the same; set here so a change there cannot move the
 /// figures).
-fn prepared(s: &Scenario, rtol_atol: Option<(f64, f64)>) -> (Rover, SimConfig) {
+fn prepared(s: &Scenario, rtol_atol: Option<(f64, f64)>) -> (Rover<Maarco>, SimConfig) {
     let mut cfg = s.config.clone();
     let (rtol, atol) = rtol_atol.unwrap_or((Options::default().rtol, Options::default().atol));
     cfg.options = Options {
@@ -27,10 +27,13 @@ fn prepared(s: &Scenario, rtol_atol: Option<(f64, f64)>) -> (Rover, SimConfig) {
         atol,
         ..Options::default()
     };
-    (Rover::from_partial(&s.params), cfg)
+    (
+        Rover::<Maarco>::new(&s.params).expect("valid parameters"),
+        cfg,
+    )
 }
 
-fn run(s: &Scenario, m: &Rover, cfg: &SimConfig) -> SimOutcome {
+fn run(s: &Scenario, m: &Rover<Maarco>, cfg: &SimConfig) -> SimOutcome<Inputs> {
     simulate(black_box(m), &s.inputs, black_box(cfg), &mut |_| {})
 }
 
@@ -44,7 +47,7 @@ fn bench(c: &mut Criterion) {
     let mut loose = prepared(ft, Some((1e-6, 1e-9)));
     loose.1.options.method = Method::Dopri5;
     let default = prepared(ft, None);
-    let all: Vec<(Rover, SimConfig)> = cases.iter().map(|s| prepared(s, None)).collect();
+    let all: Vec<(Rover<Maarco>, SimConfig)> = cases.iter().map(|s| prepared(s, None)).collect();
 
     // The work done, printed once for BENCHMARKS.md (PyDy's RK45 needs 458 RHS calls).
     for (label, (m, cfg)) in [
@@ -95,7 +98,7 @@ fn bench(c: &mut Criterion) {
         })
     });
     // The same six as `maarco paper` runs them: side by side on the machine's cores.
-    let jobs: Vec<Job<'_, Rover, _>> = cases
+    let jobs: Vec<Job<'_, Rover<Maarco>, _>> = cases
         .iter()
         .zip(&all)
         .map(|(s, (m, cfg))| Job {
@@ -119,7 +122,7 @@ fn bench(c: &mut Criterion) {
         ("all_six_20s_adams_1e-9", Method::Adams, 1e-9, 1e-12),
     ];
     for (label, method, rtol, atol) in variants {
-        let runs: Vec<(Rover, SimConfig)> = cases
+        let runs: Vec<(Rover<Maarco>, SimConfig)> = cases
             .iter()
             .map(|s| {
                 let (m, mut cfg) = prepared(s, None);

@@ -8,8 +8,8 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use maarco_generated::maarco as g;
 use maarco_ode::OdeSystem;
 use maarco_sim::attitude::{euler::dcm_from_euler, quaternion};
+use maarco_sim::dynamics::Constant;
 use maarco_sim::dynamics::{EulerSystem, MassSolver, QuaternionSystem};
-use maarco_sim::model::{InputValues, NPARAM, RoverModel};
 use maarco_sim::rover::Rover;
 use maarco_tests::linalg::{rel_err, solve_spd};
 use maarco_tests::reference::{self, RefInputs, RefParams};
@@ -23,8 +23,8 @@ const U: [f64; 6] = [0.4, 0.05, -0.03, 0.02, -0.04, 0.08];
 
 /// Thrust, ballast, moving arms and sliding masses, and a nonzero, accelerating flow, so no
 /// term of `f` is multiplied by zero.
-fn inputs() -> InputValues {
-    InputValues {
+fn inputs() -> g::Inputs {
+    g::Inputs {
         T2: 10.0,
         T5: 8.0,
         B2: 5.2,
@@ -47,7 +47,7 @@ fn inputs() -> InputValues {
 }
 
 /// The same inputs for the reference (field by field).
-fn ref_inputs(i: &InputValues) -> RefInputs {
+fn ref_inputs(i: &g::Inputs) -> RefInputs {
     RefInputs {
         T2: i.T2,
         T5: i.T5,
@@ -101,11 +101,12 @@ fn reference_rhs(p: &RefParams, y: &[f64; 12], inp: &RefInputs) -> [f64; 12] {
 
 /// Setup check, not a performance assertion: both implementations are benchmarked at the
 /// same point with the same parameters, so the ratio compares like with like.
-fn check_same_equations(rover: &Rover, inp: &InputValues, rp: &RefParams) {
+fn check_same_equations(rover: &Rover<g::Model>, inp: &g::Inputs, rp: &RefParams) {
     let (ye, _) = states();
+    let inputs = Constant(*inp);
     let mut sys = EulerSystem {
         model: rover,
-        inputs: inp,
+        inputs: &inputs,
         solver: MassSolver::default(),
     };
     let ours = sys.rhs(0.0, &ye);
@@ -119,7 +120,7 @@ fn check_same_equations(rover: &Rover, inp: &InputValues, rp: &RefParams) {
 }
 
 fn bench(c: &mut Criterion) {
-    let rover = Rover::from_partial(&[None; NPARAM]);
+    let rover = Rover::<g::Model>::with_defaults();
     let p = rover.params;
     let inp = inputs();
     let rp = RefParams::default();
@@ -236,10 +237,11 @@ fn bench(c: &mut Criterion) {
 
     // The state derivative as the simulator computes it (y' of the ODE, incl. M u' = f).
     let (ye, yq) = states();
+    let fixed = Constant(inp);
     let mut grp = c.benchmark_group("state_derivative");
     let mut qsys = QuaternionSystem {
         model: &rover,
-        inputs: &inp,
+        inputs: &fixed,
         solver: MassSolver::default(),
     };
     grp.bench_function("quaternion_cached", |b| {
@@ -253,7 +255,7 @@ fn bench(c: &mut Criterion) {
     });
     let mut esys = EulerSystem {
         model: &rover,
-        inputs: &inp,
+        inputs: &fixed,
         solver: MassSolver::default(),
     };
     grp.bench_function("euler_cached", |b| {

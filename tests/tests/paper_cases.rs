@@ -11,11 +11,12 @@
 //! is not repeated here.
 
 use core::f64::consts::{FRAC_PI_2, PI, TAU};
+use maarco_generated::maarco::{Inputs, Model as Maarco};
+use maarco_sim::model::RoverModel;
 
 use maarco_cli::paper::paper_cases;
 use maarco_ode::Options;
 use maarco_sim::Scenario;
-use maarco_sim::model::{PARAM_NAMES, RoverModel};
 use maarco_sim::rover::Rover;
 use maarco_sim::sim::{Sample, SimOutcome, simulate};
 use maarco_tests::reference::RefParams;
@@ -31,11 +32,11 @@ fn case(name: &str, duration: Option<f64>, dt: Option<f64>) -> Scenario {
 }
 
 /// Simulate a scenario and insist that the integration reached the end.
-fn run(s: &Scenario) -> SimOutcome {
+fn run(s: &Scenario) -> SimOutcome<Inputs> {
     // The tolerance claims below are for the runtime's defaults, which the scenarios
     // spell out; make sure they still do.
     assert_eq!(s.config.options, Options::default(), "{}", s.name);
-    let model = Rover::from_partial(&s.params);
+    let model = Rover::<Maarco>::new(&s.params).expect("valid parameters");
     let out = simulate(&model, &s.inputs, &s.config, &mut |_| {});
     if let Some(f) = &out.failure {
         panic!("{}: {f}", s.name);
@@ -50,12 +51,12 @@ fn run(s: &Scenario) -> SimOutcome {
 }
 
 /// `q'` of a sample from the MODEL.md section 2 kinematics (the reference's, not the runtime's).
-fn rates(s: &Sample) -> [f64; 6] {
+fn rates(s: &Sample<Inputs>) -> [f64; 6] {
     qdot(&s.q, &s.u)
 }
 
 /// Samples with `t >= t0`.
-fn from(out: &SimOutcome, t0: f64) -> &[Sample] {
+fn from(out: &SimOutcome<Inputs>, t0: f64) -> &[Sample<Inputs>] {
     let i = out.samples.partition_point(|s| s.t < t0 - 1e-9);
     &out.samples[i..]
 }
@@ -70,11 +71,18 @@ fn rel(a: f64, b: f64) -> f64 {
 fn paper_cases_use_the_reference_default_parameters() {
     let reference = RefParams::default();
     for s in paper_cases(None, None) {
-        let sim = Rover::from_partial(&s.params).param_values();
-        for (k, name) in PARAM_NAMES.iter().enumerate() {
+        let sim = Rover::<Maarco>::new(&s.params)
+            .expect("valid parameters")
+            .param_values();
+        for (k, name) in maarco_generated::maarco::INFO
+            .params
+            .iter()
+            .map(|p| p.name)
+            .enumerate()
+        {
             let r = RefParams::NAMES
                 .iter()
-                .position(|n| n == name)
+                .position(|n| *n == name)
                 .map(|i| reference.to_array()[i])
                 .unwrap_or_else(|| panic!("{name} missing from RefParams"));
             assert!(
@@ -199,7 +207,7 @@ fn yaw_thrust_turns_at_constant_rate_on_a_closed_circle() {
     // Centre of curvature of each sample: for planar uniform circular motion
     // p - c = -(k x v) / r, so c = p + (-y', x') / r; all must coincide, and the
     // distance of every sample from their common centre must be the radius |v| / |r|.
-    let centre = |x: &Sample| {
+    let centre = |x: &Sample<Inputs>| {
         let d = rates(x);
         [x.q[0] - d[1] / d[5], x.q[1] + d[0] / d[5]]
     };
@@ -208,7 +216,7 @@ fn yaw_thrust_turns_at_constant_rate_on_a_closed_circle() {
         .iter()
         .map(centre)
         .fold([0.0, 0.0], |a, b| [a[0] + b[0] / n, a[1] + b[1] / n]);
-    let radius = |x: &Sample| {
+    let radius = |x: &Sample<Inputs>| {
         let d = rates(x);
         d[0].hypot(d[1]) / d[5].abs()
     };
@@ -318,7 +326,7 @@ fn roll_sliding_mass_oscillates_about_minus_half_pi() {
     let n = (late.len() - 1) / 2 * 2;
     assert!(n >= 2, "fewer than one full period after 10 s: {late:?}");
     let (ta, tb) = (late[0], late[n]);
-    let window: Vec<&Sample> = out
+    let window: Vec<&Sample<Inputs>> = out
         .samples
         .iter()
         .filter(|x| x.t >= ta && x.t <= tb)

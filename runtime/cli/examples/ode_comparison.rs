@@ -24,10 +24,11 @@ mod common;
 use differential_equations::ode::ODE;
 use differential_equations::prelude::{ExplicitRungeKutta, IVP};
 use maarco_cli::paper::paper_cases;
+use maarco_generated::maarco::{Inputs, Model as Maarco};
 use maarco_ode::{Method, OdeSystem, Options, Stats, integrate, integrate_portable};
 use maarco_sim::dynamics::{InputSchedule, MassSolver, QuaternionSystem};
 use maarco_sim::sim::output_times;
-use maarco_sim::{InputValues, Rover, RoverModel};
+use maarco_sim::{Constant, Rover};
 use nalgebra::SVector;
 use std::cell::RefCell;
 use std::time::Instant;
@@ -37,7 +38,7 @@ const TARGETS: [f64; 3] = [1e-6, 1e-7, 1e-9];
 
 /// Our system behind the library's `ODE` trait (which takes `&self`: the mass solver's
 /// cache needs the `RefCell`).
-struct Lib<'a>(RefCell<QuaternionSystem<'a, Rover, InputValues>>);
+struct Lib<'a>(RefCell<QuaternionSystem<'a, Rover<Maarco>, Constant<Inputs>>>);
 
 impl ODE<f64, [f64; 13]> for Lib<'_> {
     fn diff(&self, t: f64, y: &[f64; 13], dydt: &mut [f64; 13]) {
@@ -68,8 +69,8 @@ impl Which {
 /// One paper case: the model, its inputs, the output times.
 struct Case {
     name: String,
-    rover: Rover,
-    inputs: InputValues,
+    rover: Rover<Maarco>,
+    inputs: Constant<Inputs>,
     times: Vec<f64>,
 }
 
@@ -199,11 +200,11 @@ fn main() {
     let cases: Vec<Case> = paper_cases(None, None)
         .into_iter()
         .map(|s| Case {
-            rover: Rover::from_partial(&s.params),
-            inputs: s
-                .inputs
-                .constant()
-                .expect("the paper cases' inputs are constant"),
+            rover: Rover::<Maarco>::new(&s.params).expect("valid parameters"),
+            inputs: Constant(
+                <_ as InputSchedule<Rover<Maarco>>>::constant(&s.inputs)
+                    .expect("the paper cases' inputs are constant"),
+            ),
             times: output_times(s.config.duration, s.config.output_interval),
             name: s.name,
         })

@@ -7,8 +7,8 @@
 //! (default: the runtime's default method and tolerances).
 
 use maarco_cli::paper::paper_cases;
+use maarco_generated::maarco::Model as Maarco;
 use maarco_ode::{Method, Options};
-use maarco_sim::model::RoverModel;
 use maarco_sim::rover::Rover;
 use maarco_sim::sim::simulate;
 use std::hint::black_box;
@@ -44,7 +44,10 @@ fn main() {
                 atol,
                 ..d
             };
-            (Rover::from_partial(&s.params), cfg)
+            (
+                Rover::<Maarco>::new(&s.params).expect("valid parameters"),
+                cfg,
+            )
         })
         .collect();
     let mut evaluations = 0;

@@ -18,12 +18,12 @@
 //! [--perturbed 3e-9/3e-12 1e-9/3e-10]`
 
 use maarco_cli::paper::paper_cases;
+use maarco_generated::maarco::{INFO, Inputs, Model as Maarco};
 use maarco_ode::{Method, Options};
-use maarco_sim::Profile;
 use maarco_sim::Scenario;
-use maarco_sim::model::RoverModel;
 use maarco_sim::rover::Rover;
 use maarco_sim::sim::{Sample, SimOutcome, simulate};
+use maarco_sim::{InputProfile, Profile};
 
 /// The reference tolerances.
 const REFERENCE: (f64, f64) = (1e-12, 1e-14);
@@ -57,8 +57,8 @@ fn run(
     rtol: f64,
     atol: f64,
     progress: &mut dyn FnMut(f64),
-) -> SimOutcome {
-    let m = Rover::from_partial(&s.params);
+) -> SimOutcome<Inputs> {
+    let m = Rover::<Maarco>::new(&s.params).expect("valid parameters");
     let mut cfg = s.config.clone();
     cfg.options = Options {
         method,
@@ -77,7 +77,7 @@ fn run(
 }
 
 /// Largest position difference over all samples.
-fn max_pos_diff(a: &[Sample], b: &[Sample]) -> f64 {
+fn max_pos_diff(a: &[Sample<Inputs>], b: &[Sample<Inputs>]) -> f64 {
     assert_eq!(a.len(), b.len());
     a.iter()
         .zip(b)
@@ -94,14 +94,21 @@ fn perturbed(s: &Scenario, (d, dx, vf): (f64, f64, f64)) -> Scenario {
             *v = *v * scale + add;
         }
     };
-    let i = &mut s.inputs;
-    nudge(&mut i.T2, 1.0 + d, 0.0);
-    nudge(&mut i.T5, 1.0 - d, 0.0);
-    nudge(&mut i.B2, 1.0 + d / 2.0, 0.0);
-    nudge(&mut i.x_p, 1.0, dx);
-    nudge(&mut i.y_p, 1.0, -dx);
-    nudge(&mut i.vF[0], 1.0, vf);
-    nudge(&mut i.vF[1], 1.0, -vf / 2.0);
+    for (name, component, scale, add) in [
+        ("T2", 0, 1.0 + d, 0.0),
+        ("T5", 0, 1.0 - d, 0.0),
+        ("B2", 0, 1.0 + d / 2.0, 0.0),
+        ("x_p", 0, 1.0, dx),
+        ("y_p", 0, 1.0, -dx),
+        ("vF", 0, 1.0, vf),
+        ("vF", 1, 1.0, -vf / 2.0),
+    ] {
+        match s.inputs.get_mut(&INFO, name) {
+            Some(InputProfile::Scalar(p)) => nudge(p, scale, add),
+            Some(InputProfile::Vector(v)) => nudge(&mut v[component], scale, add),
+            None => panic!("the model has no input {name}"),
+        }
+    }
     s
 }
 

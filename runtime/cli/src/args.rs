@@ -1,4 +1,4 @@
-//! The command-line arguments (clap): `paper`, `simulate`, `eval`.
+//! The command-line arguments (clap): `paper`, `simulate`, `eval`, `models`.
 
 // The doc comments here are also the `--help` text, where units read `[s]`: not links.
 #![allow(rustdoc::broken_intra_doc_links)]
@@ -8,7 +8,7 @@ use maarco_sim::AttitudeMode;
 use serde::Deserialize;
 use std::path::PathBuf;
 
-/// MAARCO rover simulator (Kane's-method equations of MODEL.md).
+/// MAARCO rover simulator (Kane's-method equations of docs/model.md).
 #[derive(Parser, Debug)]
 #[command(name = "maarco", version, about)]
 pub struct Cli {
@@ -23,8 +23,11 @@ pub struct Cli {
 /// Subcommands.
 #[derive(Subcommand, Debug)]
 pub enum Command {
-    /// Run the six paper cases (MODEL.md section 10): CSV, SVG figures and index.html.
+    /// Run the six paper cases (docs/model.md section 10): CSV, SVG figures and index.html.
     Paper {
+        /// The model to run them with (`maarco models` lists them).
+        #[arg(long, default_value = crate::models::DEFAULT_MODEL)]
+        model: String,
         /// Output directory.
         #[arg(long, default_value = "paper-out")]
         out: PathBuf,
@@ -64,6 +67,8 @@ pub enum Command {
         /// JSON file; stdin when left out.
         file: Option<PathBuf>,
     },
+    /// List every model with its parameters and inputs: units, defaults, domains.
+    Models,
 }
 
 /// How the attitude is integrated, as `--attitude` and the scenario key `attitude` spell it
@@ -74,7 +79,7 @@ pub enum Attitude {
     /// Unit quaternion, renormalized after each accepted step (no singularity). Default.
     #[default]
     Quaternion,
-    /// The Euler angles of MODEL.md section 2 literally, `q' = W(q) u` (singular at |theta| = pi/2).
+    /// The Euler angles of docs/model.md section 2 literally, `q' = W(q) u` (singular at |theta| = pi/2).
     Euler,
 }
 

@@ -1,33 +1,36 @@
 //! `maarco eval`: evaluate `M`, `f` and `q'` for cases given as JSON.
 //!
 //! Input: one case object or a list of them. A case is
-//! `{"params": {...}, "q": [6], "u": [6], "inputs": {...}}`; `q` and `u` are required,
-//! `params` and `inputs` optional. Parameter keys are exactly the MODEL.md section 5 names,
-//! any may be left out (default, or derived from the given ones). Input keys: `T2, T5, B2,
-//! B5, x_p, x_p_d, x_p_dd, y_p, y_p_d, y_p_dd, theta_A, theta_A_d, theta_A_dd, theta_C,
-//! theta_C_d, theta_C_dd` (numbers) and `vF, aF` (3 numbers each, O-components); a left-out
-//! input is 0 except `theta_A = theta_C = pi/2`.
-//! Output per case: `{"M": [[6] x 6], "f": [6], "qdot": [6]}` (a list for a list input).
-//! Every case is validated before any is evaluated: one bad case means no output at all.
+//! `{"model": "maarco", "params": {...}, "q": [6], "u": [6], "inputs": {...}}`; `q` and `u`
+//! are required, the rest optional (`model` defaults to `maarco`; `maarco models` lists
+//! every model with its parameters and inputs). Parameter keys are the model's parameter
+//! names, any may be left out (default, or derived from the given ones). Input keys are
+//! the model's scalar inputs (for MAARCO `T2`, `x_p`, `x_p_d`, ...: a number each) and its
+//! vector inputs by name (`vF`, `aF`: 3 numbers, O-components); a left-out input takes its
+//! default. Output per case: `{"M": [[6] x 6], "f": [6], "qdot": [6]}` (a list for a
+//! list input). Every case is validated before any is evaluated: one bad case means no
+//! output at all.
 
 use crate::Error;
-use maarco_sim::model::{
-    InputValues, NPARAM, PARAM_NAMES, PartialParams, RoverModel, Vec6, param_index,
-    param_must_be_positive,
-};
+use crate::models::{DEFAULT_MODEL, vehicle};
+use maarco_generated::model::{InputKind, ModelInfo, Vehicle, VehicleVisitor};
+use maarco_sim::model::{RoverModel, Vec6};
+use maarco_sim::rover::Rover;
 use serde_json::{Map, Value, json};
 
 /// A validated case.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EvalCase {
-    /// Parameters as given.
-    pub params: PartialParams,
+    /// The model.
+    pub model: &'static ModelInfo,
+    /// Parameters as given, in `model.params` order.
+    pub params: Vec<Option<f64>>,
     /// Generalized coordinates.
     pub q: [f64; 6],
     /// Generalized speeds.
     pub u: [f64; 6],
-    /// Inputs (the left-out ones at their defaults).
-    pub inputs: InputValues,
+    /// Every scalar input in `model.input_scalars` order (the left-out ones at their defaults).
+    pub inputs: Vec<f64>,
 }
 
 fn bad(case: usize, key: &str, message: impl Into<String>) -> Error {
@@ -97,62 +100,76 @@ fn object<'a>(case: usize, key: &str, v: &'a Value) -> Result<&'a Map<String, Va
         .ok_or_else(|| bad(case, key, format!("expected an object, found {}", kind(v))))
 }
 
-/// Check a full parameter set for physical sense (after defaults and derivations).
-pub fn check_params(
-    case: usize,
-    values: &[f64; NPARAM],
-    given: &PartialParams,
-) -> Result<(), Error> {
-    for (i, name) in PARAM_NAMES.iter().enumerate() {
-        let x = values[i];
-        let how = if given[i].is_some() {
-            ""
-        } else {
-            " (derived from the given parameters)"
-        };
-        if !x.is_finite() {
-            return Err(bad(
-                case,
-                &format!("params.{name}"),
-                format!("non-finite value {x}{how}"),
-            ));
-        }
-        if param_must_be_positive(name) && x <= 0.0 {
-            return Err(bad(
-                case,
-                &format!("params.{name}"),
-                format!("must be positive, found {x}{how}"),
-            ));
+/// The names a user may write for the inputs of `info`: every scalar of a scalar input,
+/// every vector input by name.
+fn input_keys(info: &ModelInfo) -> Vec<&'static str> {
+    let mut keys = Vec::new();
+    for i in info.inputs {
+        match i.kind {
+            InputKind::Vector => keys.push(i.name),
+            _ => keys.extend(
+                info.input_scalars[i.first_scalar..i.first_scalar + i.scalar_count]
+                    .iter()
+                    .map(|s| s.name),
+            ),
         }
     }
-    Ok(())
+    keys
 }
 
 fn parse_case(case: usize, v: &Value) -> Result<EvalCase, Error> {
     let obj = object(case, "(case)", v)?;
     for k in obj.keys() {
-        if !matches!(k.as_str(), "params" | "q" | "u" | "inputs") {
+        if !matches!(k.as_str(), "model" | "params" | "q" | "u" | "inputs") {
             return Err(bad(
                 case,
                 k,
-                "unknown key, expected one of params, q, u, inputs",
+                "unknown key, expected one of model, params, q, u, inputs",
             ));
         }
     }
-    let mut params: PartialParams = [None; NPARAM];
+    let model = match obj.get("model") {
+        None => vehicle(DEFAULT_MODEL).expect("the default model exists"),
+        Some(Value::String(name)) => vehicle(name).ok_or_else(|| {
+            bad(
+                case,
+                "model",
+                format!(
+                    "unknown model \"{name}\" (models: {})",
+                    crate::models::names().join(", ")
+                ),
+            )
+        })?,
+        Some(other) => {
+            return Err(bad(
+                case,
+                "model",
+                format!("expected a model name, found {}", kind(other)),
+            ));
+        }
+    };
+    let mut params: Vec<Option<f64>> = vec![None; model.params.len()];
     if let Some(p) = obj.get("params") {
         for (name, x) in object(case, "params", p)? {
             let key = format!("params.{name}");
-            let Some(i) = param_index(name) else {
+            let Some(i) = model.param_index(name) else {
                 return Err(bad(
                     case,
                     &key,
-                    "unknown parameter (expected a MODEL.md section 5 name)",
+                    format!(
+                        "unknown parameter of model {} (`maarco models` lists them)",
+                        model.name
+                    ),
                 ));
             };
             let x = number(case, &key, x)?;
-            if param_must_be_positive(name) && x <= 0.0 {
-                return Err(bad(case, &key, format!("must be positive, found {x}")));
+            let domain = model.params[i].domain;
+            if !domain.contains(x) {
+                return Err(bad(
+                    case,
+                    &key,
+                    format!("must be {}, found {x}", domain.describe()),
+                ));
             }
             params[i] = Some(x);
         }
@@ -167,48 +184,39 @@ fn parse_case(case: usize, v: &Value) -> Result<EvalCase, Error> {
         "u",
         obj.get("u").ok_or_else(|| bad(case, "u", "missing"))?,
     )?;
-    let mut inputs = InputValues::default();
+    let mut inputs: Vec<f64> = model.input_scalars.iter().map(|s| s.default).collect();
     if let Some(iv) = obj.get("inputs") {
         for (name, x) in object(case, "inputs", iv)? {
             let key = format!("inputs.{name}");
-            let i = &mut inputs;
-            let slot: &mut f64 = match name.as_str() {
-                "vF" => {
-                    i.vF = array::<3>(case, &key, x)?;
-                    continue;
+            if let Some(i) = model
+                .inputs
+                .iter()
+                .find(|i| i.name == name && i.kind == InputKind::Vector)
+            {
+                let v = array::<3>(case, &key, x)?;
+                inputs[i.first_scalar..i.first_scalar + 3].copy_from_slice(&v);
+                continue;
+            }
+            match model.scalar_index(name) {
+                Some(k) if input_keys(model).contains(&name.as_str()) => {
+                    inputs[k] = number(case, &key, x)?;
                 }
-                "aF" => {
-                    i.aF = array::<3>(case, &key, x)?;
-                    continue;
-                }
-                "T2" => &mut i.T2,
-                "T5" => &mut i.T5,
-                "B2" => &mut i.B2,
-                "B5" => &mut i.B5,
-                "x_p" => &mut i.x_p,
-                "x_p_d" => &mut i.x_p_d,
-                "x_p_dd" => &mut i.x_p_dd,
-                "y_p" => &mut i.y_p,
-                "y_p_d" => &mut i.y_p_d,
-                "y_p_dd" => &mut i.y_p_dd,
-                "theta_A" => &mut i.theta_A,
-                "theta_A_d" => &mut i.theta_A_d,
-                "theta_A_dd" => &mut i.theta_A_dd,
-                "theta_C" => &mut i.theta_C,
-                "theta_C_d" => &mut i.theta_C_d,
-                "theta_C_dd" => &mut i.theta_C_dd,
                 _ => {
                     return Err(bad(
                         case,
                         &key,
-                        "unknown input (expected a MODEL.md section 4 input)",
+                        format!(
+                            "unknown input of model {} (its inputs: {})",
+                            model.name,
+                            input_keys(model).join(", ")
+                        ),
                     ));
                 }
-            };
-            *slot = number(case, &key, x)?;
+            }
         }
     }
     Ok(EvalCase {
+        model,
         params,
         q,
         u,
@@ -236,34 +244,66 @@ pub fn parse_cases(text: &str) -> Result<(Vec<EvalCase>, bool), Error> {
     }
 }
 
-/// Evaluate one case with the model `M`.
-pub fn eval_case<M: RoverModel>(model: &M, c: &EvalCase) -> Value {
-    let q = Vec6::from(c.q);
-    let u = Vec6::from(c.u);
-    let m = model.mass_matrix(&c.inputs);
-    let f = model.forcing(&q, &u, &c.inputs);
-    let qd = model.kinematics(&q, &u);
-    let rows: Vec<Vec<f64>> = (0..6)
-        .map(|i| (0..6).map(|j| m[(i, j)]).collect())
-        .collect();
-    json!({"M": rows, "f": f.as_slice(), "qdot": qd.as_slice()})
+/// One case with its model `V`: validated parameters (`evaluate = false`) or the output.
+struct Case<'c> {
+    index: usize,
+    case: &'c EvalCase,
+    evaluate: bool,
+}
+
+impl VehicleVisitor for Case<'_> {
+    type Output = Result<Value, Error>;
+
+    fn visit<V: Vehicle>(self) -> Self::Output {
+        let c = self.case;
+        let model = Rover::<V>::new(&c.params).map_err(|e| {
+            let text = e.to_string();
+            let (key, message) = text.split_once(": ").unwrap_or(("params", &text));
+            bad(self.index, key, message)
+        })?;
+        if !self.evaluate {
+            return Ok(Value::Null);
+        }
+        let mut inputs = V::Inputs::default();
+        for (k, x) in c.inputs.iter().enumerate() {
+            V::set_input(&mut inputs, k, *x);
+        }
+        let q = Vec6::from(c.q);
+        let u = Vec6::from(c.u);
+        let m = model.mass_matrix(&inputs);
+        let f = model.forcing(&q, &u, &inputs);
+        let qd = model.kinematics(&q, &u);
+        let rows: Vec<Vec<f64>> = (0..6)
+            .map(|i| (0..6).map(|j| m[(i, j)]).collect())
+            .collect();
+        Ok(json!({"M": rows, "f": f.as_slice(), "qdot": qd.as_slice()}))
+    }
+}
+
+fn visit(index: usize, case: &EvalCase, evaluate: bool) -> Result<Value, Error> {
+    maarco_generated::with_vehicle(
+        case.model.name,
+        Case {
+            index,
+            case,
+            evaluate,
+        },
+    )
+    .expect("parse_case accepts vehicle models only")
 }
 
 /// The whole command: parse, validate every case (including derived parameters), then
 /// evaluate; the JSON text to print, or the first error.
-pub fn run_eval<M: RoverModel>(text: &str) -> Result<String, Error> {
+pub fn run_eval(text: &str) -> Result<String, Error> {
     let (cases, list) = parse_cases(text)?;
-    let mut models = Vec::with_capacity(cases.len());
     for (i, c) in cases.iter().enumerate() {
-        let m = M::from_partial(&c.params);
-        check_params(i, &m.param_values(), &c.params)?;
-        models.push(m);
+        visit(i, c, false)?;
     }
     let out: Vec<Value> = cases
         .iter()
-        .zip(&models)
-        .map(|(c, m)| eval_case(m, c))
-        .collect();
+        .enumerate()
+        .map(|(i, c)| visit(i, c, true))
+        .collect::<Result<_, _>>()?;
     let v = if list {
         Value::Array(out)
     } else {
@@ -275,31 +315,52 @@ pub fn run_eval<M: RoverModel>(text: &str) -> Result<String, Error> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use maarco_sim::Rover;
+    use maarco_generated::maarco::{Inputs, Model};
 
     fn err(text: &str) -> String {
-        run_eval::<Rover>(text).unwrap_err().to_string()
+        run_eval(text).unwrap_err().to_string()
     }
 
     #[test]
     fn single_and_list() {
         let one = r#"{"q": [0,0,0,0.1,0.2,0.3], "u": [1,0,0,0,0,0.5], "params": {"rho": 1000}, "inputs": {"T2": 10, "vF": [0.1, 0, 0]}}"#;
-        let v: Value = serde_json::from_str(&run_eval::<Rover>(one).unwrap()).unwrap();
+        let v: Value = serde_json::from_str(&run_eval(one).unwrap()).unwrap();
         assert_eq!(v["M"].as_array().unwrap().len(), 6);
         assert_eq!(v["f"].as_array().unwrap().len(), 6);
         assert_eq!(v["qdot"].as_array().unwrap().len(), 6);
         let list = format!("[{one}, {one}]");
-        let v: Value = serde_json::from_str(&run_eval::<Rover>(&list).unwrap()).unwrap();
+        let v: Value = serde_json::from_str(&run_eval(&list).unwrap()).unwrap();
         assert_eq!(v.as_array().unwrap().len(), 2);
         // Full precision: the printed number parses back to the computed one.
         let c = parse_cases(one).unwrap().0.remove(0);
-        let m = Rover::from_partial(&c.params);
-        let q = Vec6::from(c.q);
-        let u = Vec6::from(c.u);
-        let f0 = m.forcing(&q, &u, &c.inputs)[0];
-        let v: Value = serde_json::from_str(&run_eval::<Rover>(one).unwrap()).unwrap();
-        assert_eq!(v["f"][0].as_f64().unwrap(), f0);
-        assert_eq!(c.inputs.theta_A, std::f64::consts::FRAC_PI_2);
+        let m = Rover::<Model>::new(&c.params).unwrap();
+        let inputs = Inputs {
+            T2: 10.0,
+            vF: [0.1, 0.0, 0.0],
+            ..Inputs::default()
+        };
+        let f0 = m.forcing(&Vec6::from(c.q), &Vec6::from(c.u), &inputs)[0];
+        assert_eq!(v[0]["f"][0].as_f64().unwrap(), f0);
+        let theta_a = c.model.scalar_index("theta_A").unwrap();
+        assert_eq!(c.inputs[theta_a], std::f64::consts::FRAC_PI_2);
+    }
+
+    #[test]
+    fn the_model_is_chosen_per_case() {
+        // A spinning rover in still water: the strip law's drag torque differs from the
+        // point law's (which has none), so the two models give different f.
+        let case = |model: &str| {
+            format!(r#"{{"model": "{model}", "q": [0,0,0,0,0,0], "u": [0,0,0,0,0,2]}}"#)
+        };
+        let list = format!("[{}, {}]", case("maarco"), case("maarco_strip"));
+        let v: Value = serde_json::from_str(&run_eval(&list).unwrap()).unwrap();
+        assert_eq!(v[0]["M"], v[1]["M"], "the variants share M");
+        assert_ne!(v[0]["f"], v[1]["f"], "but not f");
+        let e = err(&case("maarco_wide"));
+        assert!(
+            e.contains("case 0") && e.contains("`model`") && e.contains("maarco_strip"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -331,8 +392,15 @@ mod tests {
         );
         let e = err(r#"{"q": [0,0,0,0,0,0], "u": [0,0,0,0,0,0], "params": {"rho": -1}}"#);
         assert!(e.contains("`params.rho`") && e.contains("positive"), "{e}");
-        let e = err(r#"{"q": [0,0,0,0,0,0], "u": [0,0,0,0,0,0], "params": {"m_py": 0}}"#);
-        assert!(e.contains("`params.m_py`"), "{e}");
+        let e = err(r#"{"q": [0,0,0,0,0,0], "u": [0,0,0,0,0,0], "params": {"m_py": -0.5}}"#);
+        assert!(
+            e.contains("`params.m_py`") && e.contains("non-negative"),
+            "{e}"
+        );
+        // A sliding mass may be left out of the rover: zero is in its domain.
+        assert!(
+            run_eval(r#"{"q": [0,0,0,0,0,0], "u": [0,0,0,0,0,0], "params": {"m_py": 0}}"#).is_ok()
+        );
         let e = err(r#"{"q": [0,0,0,0,0,0], "u": [0,0,0,0,0,0], "params": {"a": 0}}"#);
         assert!(e.contains("`params.a`"), "{e}");
         let e = err(r#"{"q": [0,0,0,0,0,0], "u": [0,0,0,0,0,0], "params": {"l7": 1}}"#);

@@ -1,7 +1,8 @@
 //! `maarco-cli`: the `maarco` command-line tool around the simulator (`maarco-sim`), and the
 //! only crate of the runtime that reads or writes files and knows their formats.
 //!
-//! - [`args`]: the command line (clap): `paper`, `simulate`, `eval`.
+//! - [`args`]: the command line (clap): `paper`, `simulate`, `eval`, `models`.
+//! - [`models`]: the vehicle models by name, and `maarco models`.
 //! - [`run()`](run()): parse the arguments and carry out a command; the exit code.
 //! - [`scenario`]: scenario TOML files (`runtime/cli/SCENARIOS.md`) into [`maarco_sim::Scenario`] values.
 //! - [`paper`]: the six paper cases, embedded scenario files.
@@ -16,6 +17,7 @@ pub mod args;
 pub mod csv;
 pub mod error;
 pub mod eval;
+pub mod models;
 pub mod outdir;
 pub mod paper;
 pub mod plot;

@@ -3,7 +3,7 @@
 //! The cases ARE the scenario files in `runtime/cli/scenarios/`, embedded at build time, so
 //! `maarco paper` and `maarco simulate runtime/cli/scenarios/<case>.toml` cannot drift apart.
 
-use crate::scenario::parse_scenario;
+use crate::scenario::parse_scenario_for;
 use maarco_sim::Scenario;
 
 /// `(name, file name, TOML source)` of each case, in paper order.
@@ -42,17 +42,28 @@ pub const CASES: [(&str, &str, &str); 6] = [
 
 /// The six cases, with the duration and output interval overridden when given.
 pub fn paper_cases(duration: Option<f64>, dt: Option<f64>) -> Vec<Scenario> {
+    paper_cases_for(None, duration, dt).expect("embedded paper scenarios are valid")
+}
+
+/// The six cases run with the model `model` (the files' own, `maarco`, when `None`),
+/// with the duration and output interval overridden when given. An error when `model`
+/// is not a vehicle model or lacks a parameter or input the cases set.
+pub fn paper_cases_for(
+    model: Option<&str>,
+    duration: Option<f64>,
+    dt: Option<f64>,
+) -> Result<Vec<Scenario>, crate::Error> {
     CASES
         .iter()
         .map(|(_, file, src)| {
-            let mut s = parse_scenario(file, src).expect("embedded paper scenarios are valid");
+            let mut s = parse_scenario_for(file, src, model)?;
             if let Some(d) = duration {
                 s.config.duration = d;
             }
             if let Some(dt) = dt {
                 s.config.output_interval = dt;
             }
-            s
+            Ok(s)
         })
         .collect()
 }
@@ -88,5 +99,9 @@ mod tests {
             (c[0].config.duration, c[0].config.output_interval),
             (2.0, 0.1)
         );
+        assert!(c.iter().all(|s| s.model == "maarco"));
+        let strip = paper_cases_for(Some("maarco_strip"), None, None).unwrap();
+        assert!(strip.iter().all(|s| s.model == "maarco_strip"));
+        assert!(paper_cases_for(Some("nothing"), None, None).is_err());
     }
 }

@@ -6,21 +6,22 @@
 use crate::Error;
 use crate::args::{Cli, Command};
 use crate::csv::write_csv;
-use crate::eval::{check_params, run_eval};
+use crate::eval::run_eval;
 use crate::outdir::OutDir;
-use crate::paper::paper_cases;
+use crate::paper::paper_cases_for;
 use crate::plot::{IndexEntry, figure_svg, index_html};
 use crate::progress::Progress;
 use crate::scenario::parse_scenario;
 use clap::Parser;
+use maarco_generated::model::{Vehicle, VehicleVisitor};
 use maarco_sim::batch::{default_threads, scenario_jobs, simulate_all};
-use maarco_sim::{RoverModel, Scenario, SimOutcome, simulate, summarize};
+use maarco_sim::{Rover, Scenario, SimOutcome, simulate, summarize};
 use std::ffi::OsString;
 use std::io::{Read, Write};
 use std::path::Path;
 
-/// Run the CLI with model `M`. Returns the exit code; never panics on bad input.
-pub fn run<M: RoverModel>(
+/// Run the CLI. Returns the exit code; never panics on bad input.
+pub fn run(
     args: impl IntoIterator<Item = impl Into<OsString> + Clone>,
     stdin: &mut dyn Read,
     stdout: &mut dyn Write,
@@ -39,7 +40,7 @@ pub fn run<M: RoverModel>(
             return code;
         }
     };
-    match dispatch::<M>(cli, stdin, stdout, stderr) {
+    match dispatch(cli, stdin, stdout, stderr) {
         Ok(code) => code,
         Err(msg) => {
             let _ = writeln!(stderr, "error: {msg}");
@@ -49,7 +50,7 @@ pub fn run<M: RoverModel>(
 }
 
 /// `Ok(exit code)` after running, `Err` for bad input (exit code 2).
-fn dispatch<M: RoverModel>(
+fn dispatch(
     cli: Cli,
     stdin: &mut dyn Read,
     stdout: &mut dyn Write,
@@ -57,6 +58,7 @@ fn dispatch<M: RoverModel>(
 ) -> Result<i32, Error> {
     match cli.command {
         Command::Paper {
+            model,
             out,
             duration,
             dt,
@@ -64,18 +66,12 @@ fn dispatch<M: RoverModel>(
             force,
         } => {
             check_times(duration, dt)?;
-            let mut cases = paper_cases(Some(duration), Some(dt));
+            let mut cases = paper_cases_for(Some(&model), Some(duration), Some(dt))?;
             for c in &mut cases {
                 c.config.attitude = attitude.into();
             }
-            run_scenarios::<M>(
-                &cases,
-                &out,
-                force,
-                cli.quiet,
-                "MAARCO paper cases (MODEL.md section 10)",
-                stderr,
-            )
+            let title = format!("MAARCO paper cases (docs/model.md section 10), model {model}");
+            run_scenarios(&cases, &out, force, cli.quiet, &title, stderr)
         }
         Command::Simulate {
             file,
@@ -97,12 +93,13 @@ fn dispatch<M: RoverModel>(
                 s.config.output_interval = dt;
             }
             check_times(s.config.duration, s.config.output_interval)?;
-            run_scenarios::<M>(
+            let title = format!("MAARCO scenario {} (model {})", s.name, s.model);
+            run_scenarios(
                 std::slice::from_ref(&s),
                 &out,
                 force,
                 cli.quiet,
-                &format!("MAARCO scenario {}", s.name),
+                &title,
                 stderr,
             )
         }
@@ -121,13 +118,18 @@ fn dispatch<M: RoverModel>(
                         .map_err(|e| Error::message(format!("reading stdin: {e}")))?;
                 }
             }
-            let json = run_eval::<M>(&text).map_err(|e| {
+            let json = run_eval(&text).map_err(|e| {
                 Error::message(match &file {
                     Some(f) => format!("{}: {e}", f.display()),
                     None => format!("<stdin>: {e}"),
                 })
             })?;
             writeln!(stdout, "{json}")
+                .map_err(|e| Error::message(format!("writing output: {e}")))?;
+            Ok(0)
+        }
+        Command::Models => {
+            write!(stdout, "{}", crate::models::describe_all())
                 .map_err(|e| Error::message(format!("writing output: {e}")))?;
             Ok(0)
         }
@@ -148,8 +150,9 @@ fn check_times(duration: f64, dt: f64) -> Result<(), Error> {
     Ok(())
 }
 
-/// Simulate each scenario, write `<name>.csv`, `<name>.svg` and `index.html` into `out`.
-fn run_scenarios<M: RoverModel>(
+/// Simulate each scenario (all of one model), write `<name>.csv`, `<name>.svg` and
+/// `index.html` into `out`.
+fn run_scenarios(
     scenarios: &[Scenario],
     out: &Path,
     force: bool,
@@ -157,17 +160,60 @@ fn run_scenarios<M: RoverModel>(
     title: &str,
     stderr: &mut dyn Write,
 ) -> Result<i32, Error> {
+    let model = scenarios
+        .first()
+        .map_or(crate::models::DEFAULT_MODEL, |s| s.model);
+    if let Some(s) = scenarios.iter().find(|s| s.model != model) {
+        return Err(Error::message(format!(
+            "scenario {} is for model {}, the others for {model}: run them separately",
+            s.name, s.model
+        )));
+    }
+    maarco_generated::with_vehicle(
+        model,
+        RunScenarios {
+            scenarios,
+            out,
+            force,
+            quiet,
+            title,
+            stderr,
+        },
+    )
+    .ok_or_else(|| Error::message(format!("unknown model {model}")))?
+}
+
+/// [`run_scenarios`] with its model chosen.
+struct RunScenarios<'a> {
+    scenarios: &'a [Scenario],
+    out: &'a Path,
+    force: bool,
+    quiet: bool,
+    title: &'a str,
+    stderr: &'a mut dyn Write,
+}
+
+impl VehicleVisitor for RunScenarios<'_> {
+    type Output = Result<i32, Error>;
+    fn visit<V: Vehicle>(self) -> Self::Output {
+        run_model::<V>(self)
+    }
+}
+
+fn run_model<V: Vehicle>(job: RunScenarios<'_>) -> Result<i32, Error> {
+    let RunScenarios {
+        scenarios,
+        out,
+        force,
+        quiet,
+        title,
+        stderr,
+    } = job;
     // Validate everything (including derived parameters) before touching the disk.
     let mut models = Vec::with_capacity(scenarios.len());
     for s in scenarios {
-        let m = M::from_partial(&s.params);
-        check_params(0, &m.param_values(), &s.params).map_err(|e| {
-            Error::message(format!(
-                "scenario {}: {}",
-                s.name,
-                e.to_string().trim_start_matches("case 0: ")
-            ))
-        })?;
+        let m = Rover::<V>::new(&s.params)
+            .map_err(|e| Error::message(format!("scenario {}: {e}", s.name)))?;
         models.push(m);
     }
     let mut targets: Vec<String> = scenarios
@@ -180,7 +226,7 @@ fn run_scenarios<M: RoverModel>(
     // One scenario: with a progress bar. Several: side by side on the machine's cores
     // (they share nothing; each result is what a run on its own gives), then written in
     // order.
-    let outcomes: Vec<SimOutcome> = if scenarios.len() == 1 {
+    let outcomes: Vec<SimOutcome<V::Inputs>> = if scenarios.len() == 1 {
         let (s, m) = (&scenarios[0], &models[0]);
         let bar = Progress::new(&s.name, s.config.duration, quiet);
         let outcome = simulate(m, &s.inputs, &s.config, &mut |t| bar.at(t));
@@ -194,7 +240,7 @@ fn run_scenarios<M: RoverModel>(
     let mut failed = false;
     for (s, outcome) in scenarios.iter().zip(outcomes) {
         let reason = outcome.failure.as_ref().map(|f| f.to_string());
-        let csv = write_csv(Vec::new(), &outcome.samples, reason.as_deref())
+        let csv = write_csv::<Rover<V>, _>(Vec::new(), &outcome.samples, reason.as_deref())
             .map_err(|e| Error::message(e.to_string()))?;
         let path = dir.write(&format!("{}.csv", s.name), &csv)?;
         match figure_svg(&s.name, &s.description, &outcome.samples) {

@@ -4,9 +4,10 @@
 
 use crate::Error;
 use crate::args::Attitude;
+use crate::models::{DEFAULT_MODEL, names, vehicle};
+use maarco_generated::model::{InputKind, ModelInfo};
 use maarco_ode::{Method, Options};
-use maarco_sim::model::{NPARAM, PartialParams, param_index, param_must_be_positive};
-use maarco_sim::profiles::{InputProfiles, Profile};
+use maarco_sim::profiles::{InputProfile, InputProfiles, Profile};
 use maarco_sim::{Scenario, SimConfig};
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -16,6 +17,7 @@ use toml::Spanned;
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawScenario {
+    model: Option<Spanned<String>>,
     name: Option<Spanned<String>>,
     description: Option<String>,
     duration: Spanned<f64>,
@@ -27,7 +29,7 @@ struct RawScenario {
     attitude: Option<Attitude>,
     initial: Option<RawInitial>,
     params: Option<BTreeMap<String, Spanned<toml::Value>>>,
-    inputs: Option<RawInputs>,
+    inputs: Option<BTreeMap<String, Spanned<toml::Value>>>,
 }
 
 #[derive(Deserialize)]
@@ -35,22 +37,6 @@ struct RawScenario {
 struct RawInitial {
     q: Option<Spanned<Vec<f64>>>,
     u: Option<Spanned<Vec<f64>>>,
-}
-
-#[allow(non_snake_case)]
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawInputs {
-    T2: Option<Spanned<toml::Value>>,
-    T5: Option<Spanned<toml::Value>>,
-    B2: Option<Spanned<toml::Value>>,
-    B5: Option<Spanned<toml::Value>>,
-    x_p: Option<Spanned<toml::Value>>,
-    y_p: Option<Spanned<toml::Value>>,
-    theta_A: Option<Spanned<toml::Value>>,
-    theta_C: Option<Spanned<toml::Value>>,
-    vF: Option<Spanned<Vec<toml::Value>>>,
-    aF: Option<Spanned<Vec<toml::Value>>>,
 }
 
 /// 1-based line and column of a byte offset.
@@ -227,38 +213,55 @@ impl Ctx<'_> {
         Ok(p)
     }
 
+    /// The profile of input `info.inputs[k]` from its TOML value.
     fn input(
         &self,
-        v: &Option<Spanned<toml::Value>>,
-        key: &str,
-        smooth: bool,
-        dflt: Profile,
-    ) -> Result<Profile, Error> {
-        match v {
-            None => Ok(dflt),
-            Some(s) => self.profile(s.get_ref(), s.span(), &format!("inputs.{key}"), smooth),
+        info: &ModelInfo,
+        k: usize,
+        v: &Spanned<toml::Value>,
+    ) -> Result<InputProfile, Error> {
+        let input = &info.inputs[k];
+        let key = format!("inputs.{}", input.name);
+        match input.kind {
+            InputKind::Vector => {
+                let toml::Value::Array(items) = v.get_ref() else {
+                    return Err(self.err(
+                        v.span(),
+                        &key,
+                        format!(
+                            "expected 3 O-components (numbers or profiles), found {}",
+                            v.get_ref().type_str()
+                        ),
+                    ));
+                };
+                if items.len() != 3 {
+                    return Err(self.err(
+                        v.span(),
+                        &key,
+                        format!("expected 3 O-components, found {}", items.len()),
+                    ));
+                }
+                let p = |i: usize| self.profile(&items[i], v.span(), &format!("{key}[{i}]"), false);
+                Ok(InputProfile::Vector([p(0)?, p(1)?, p(2)?]))
+            }
+            InputKind::Prescribed { derivatives } => {
+                if derivatives > 2 {
+                    return Err(self.err(
+                        v.span(),
+                        &key,
+                        format!("the model needs {derivatives} derivatives of this input; profiles give two"),
+                    ));
+                }
+                let p = self.profile(v.get_ref(), v.span(), &key, derivatives > 0)?;
+                Ok(InputProfile::Scalar(p))
+            }
+            InputKind::Applied => Ok(InputProfile::Scalar(self.profile(
+                v.get_ref(),
+                v.span(),
+                &key,
+                false,
+            )?)),
         }
-    }
-
-    fn vec3(
-        &self,
-        v: &Option<Spanned<Vec<toml::Value>>>,
-        key: &str,
-    ) -> Result<[Profile; 3], Error> {
-        let z = || Profile::Constant(0.0);
-        let Some(s) = v else {
-            return Ok([z(), z(), z()]);
-        };
-        let k = format!("inputs.{key}");
-        if s.get_ref().len() != 3 {
-            return Err(self.err(
-                s.span(),
-                &k,
-                format!("expected 3 O-components, found {}", s.get_ref().len()),
-            ));
-        }
-        let p = |i: usize| self.profile(&s.get_ref()[i], s.span(), &format!("{k}[{i}]"), false);
-        Ok([p(0)?, p(1)?, p(2)?])
     }
 
     fn six(&self, v: &Option<Spanned<Vec<f64>>>, key: &str) -> Result<[f64; 6], Error> {
@@ -291,6 +294,12 @@ impl Ctx<'_> {
 /// Parse and validate a scenario. `file` is used in messages and, without a `name` key,
 /// its stem gives the scenario name.
 pub fn parse_scenario(file: &str, src: &str) -> Result<Scenario, Error> {
+    parse_scenario_for(file, src, None)
+}
+
+/// [`parse_scenario`] for the model `model` instead of the one the file names (for
+/// `maarco paper --model`); names are checked against that model.
+pub fn parse_scenario_for(file: &str, src: &str, model: Option<&str>) -> Result<Scenario, Error> {
     let cx = Ctx { file, src };
     let de = toml::Deserializer::parse(src).map_err(|e| toml_error(&cx, &e, String::new()))?;
     let raw: RawScenario = serde_path_to_error::deserialize(de).map_err(|e| {
@@ -397,35 +406,77 @@ pub fn parse_scenario(file: &str, src: &str) -> Result<Scenario, Error> {
         Some(i) => (cx.six(&i.q, "initial.q")?, cx.six(&i.u, "initial.u")?),
     };
 
-    let mut params: PartialParams = [None; NPARAM];
+    let info = match (model, &raw.model) {
+        (Some(name), _) => vehicle(name).ok_or_else(|| {
+            Error::message(format!(
+                "unknown model \"{name}\" (models: {})",
+                names().join(", ")
+            ))
+        })?,
+        (None, None) => vehicle(DEFAULT_MODEL).expect("the default model exists"),
+        (None, Some(m)) => vehicle(m.get_ref()).ok_or_else(|| {
+            cx.err(
+                m.span(),
+                "model",
+                format!(
+                    "unknown model \"{}\" (models: {}; `maarco models` describes them)",
+                    m.get_ref(),
+                    names().join(", ")
+                ),
+            )
+        })?,
+    };
+
+    let mut params: Vec<Option<f64>> = vec![None; info.params.len()];
     for (name, v) in raw.params.iter().flatten() {
         let key = format!("params.{name}");
-        let Some(i) = param_index(name) else {
-            return Err(cx.err(v.span(), &key, "unknown parameter (MODEL.md section 5 names: rho, g, d1..d6, l1..l6, a, b, m1..m6, m_rov, m_px, m_py, CD_basic, CA0, Cdn, cm_x, cm_y, cm_z, cI, k_add)"));
+        let Some(i) = info.param_index(name) else {
+            let known: Vec<&str> = info.params.iter().map(|p| p.name).collect();
+            return Err(cx.err(
+                v.span(),
+                &key,
+                format!(
+                    "unknown parameter of model {} (its parameters: {})",
+                    info.name,
+                    known.join(", ")
+                ),
+            ));
         };
         let x = cx.number(v.get_ref(), v.span(), &key)?;
-        if param_must_be_positive(name) && x <= 0.0 {
-            return Err(cx.err(v.span(), &key, format!("must be positive, found {x}")));
+        let domain = info.params[i].domain;
+        if !domain.contains(x) {
+            return Err(cx.err(
+                v.span(),
+                &key,
+                format!("must be {}, found {x}", domain.describe()),
+            ));
         }
         params[i] = Some(x);
     }
 
-    let d = InputProfiles::default();
-    let inputs = match &raw.inputs {
-        None => d,
-        Some(r) => InputProfiles {
-            T2: cx.input(&r.T2, "T2", false, d.T2)?,
-            T5: cx.input(&r.T5, "T5", false, d.T5)?,
-            B2: cx.input(&r.B2, "B2", false, d.B2)?,
-            B5: cx.input(&r.B5, "B5", false, d.B5)?,
-            x_p: cx.input(&r.x_p, "x_p", true, d.x_p)?,
-            y_p: cx.input(&r.y_p, "y_p", true, d.y_p)?,
-            theta_A: cx.input(&r.theta_A, "theta_A", true, d.theta_A)?,
-            theta_C: cx.input(&r.theta_C, "theta_C", true, d.theta_C)?,
-            vF: cx.vec3(&r.vF, "vF")?,
-            aF: cx.vec3(&r.aF, "aF")?,
-        },
-    };
+    let mut inputs = InputProfiles::defaults(info);
+    for (name, v) in raw.inputs.iter().flatten() {
+        let key = format!("inputs.{name}");
+        let Some(k) = info.input_index(name) else {
+            let known: Vec<&str> = info.inputs.iter().map(|i| i.name).collect();
+            let derivative = info.input_scalars.iter().find(|s| {
+                s.name == name && s.index > 0 && info.inputs[s.input].kind != InputKind::Vector
+            });
+            let message = match derivative {
+                Some(s) => format!(
+                    "a derivative of input {}: give {}'s profile, its derivatives come from it",
+                    info.inputs[s.input].name, info.inputs[s.input].name
+                ),
+                None => format!(
+                    "unknown input of model {} (its inputs: {})",
+                    info.name,
+                    known.join(", ")
+                ),
+            };
+            return Err(cx.err(v.span(), &key, message));
+        };
+        inputs.set(k, cx.input(info, k, v)?);
+    }
 
     Ok(Scenario {
         name,
@@ -438,6 +489,7 @@ pub fn parse_scenario(file: &str, src: &str) -> Result<Scenario, Error> {
             q0,
             u0,
         },
+        model: info.name,
         params,
         inputs,
     })
@@ -554,9 +606,17 @@ vF = [0, { sine = { amplitude = 0.1, frequency = 1 } }, 0]
             (1e-8, 1e-11)
         );
         assert_eq!(s.config.q0[2], -1.0);
-        assert_eq!(s.params[param_index("m_px").unwrap()], Some(0.6));
-        assert_eq!(s.inputs.T5, Profile::Step(vec![(0.0, 10.0), (2.5, 5.0)]));
-        assert!(matches!(s.inputs.vF[1], Profile::Sine { .. }));
+        let info = vehicle("maarco").unwrap();
+        assert_eq!(s.model, "maarco");
+        assert_eq!(s.params[info.param_index("m_px").unwrap()], Some(0.6));
+        assert_eq!(
+            s.inputs.inputs()[info.input_index("T5").unwrap()],
+            InputProfile::Scalar(Profile::Step(vec![(0.0, 10.0), (2.5, 5.0)]))
+        );
+        assert!(matches!(
+            &s.inputs.inputs()[info.input_index("vF").unwrap()],
+            InputProfile::Vector([_, Profile::Sine { .. }, _])
+        ));
     }
 
     #[test]
@@ -678,6 +738,27 @@ vF = [0, { sine = { amplitude = 0.1, frequency = 1 } }, 0]
             e.message,
             r#"unknown integrator "DOP853", expected "dopri5", "dop853" or "adams""#
         );
+    }
+
+    #[test]
+    fn the_model_is_named_and_checked() {
+        let s = parse_scenario("x.toml", "model = \"maarco_strip\"\nduration = 1\n").unwrap();
+        assert_eq!(s.model, "maarco_strip");
+        let e = err("model = \"maarco_wide\"\nduration = 1\n");
+        assert!(
+            e.line == 1 && e.key == "model" && e.message.contains("maarco_strip"),
+            "{e}"
+        );
+        let e = err("duration = 1\n[inputs]\nx_p_d = 0.1\n");
+        assert!(
+            e.line == 3
+                && e.key == "inputs.x_p_d"
+                && e.message.contains("derivatives come from it"),
+            "{e}"
+        );
+        // An override wins over the file (maarco paper --model).
+        let s = parse_scenario_for("x.toml", "duration = 1\n", Some("maarco_strip")).unwrap();
+        assert_eq!(s.model, "maarco_strip");
     }
 
     #[test]

@@ -60,17 +60,20 @@ fn paper_writes_everything_and_matches_scenario_files() {
     let d = tmp("paper");
     let o = maarco(&["paper", "--out", "p", "--duration", "2", "--quiet"], &d);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(
-        o.stderr.is_empty() || stderr(&o).starts_with("warning: maarco was built without"),
-        "{}",
-        stderr(&o)
-    );
+    assert!(o.stderr.is_empty(), "{}", stderr(&o));
     let index = fs::read_to_string(d.join("p/index.html")).unwrap();
     for c in CASES {
         assert!(index.contains(&format!("{c}.svg")), "index lacks {c}");
         let csv = fs::read_to_string(d.join(format!("p/{c}.csv"))).unwrap();
-        assert!(csv.starts_with("t,x,y,z,phi,theta,psi,u1,u2,u3,u4,u5,u6,"));
-        assert_eq!(csv.lines().count(), 1 + 41, "{c}: rows at 0, 0.05, ..., 2");
+        let mut lines = csv.lines();
+        assert!(lines.next().unwrap().starts_with("# model maarco: "), "{c}");
+        assert!(
+            lines
+                .next()
+                .unwrap()
+                .starts_with("t,x,y,z,phi,theta,psi,u1,u2,u3,u4,u5,u6,")
+        );
+        assert_eq!(csv.lines().count(), 2 + 41, "{c}: rows at 0, 0.05, ..., 2");
         assert!(
             fs::read_to_string(d.join(format!("p/{c}.svg")))
                 .unwrap()

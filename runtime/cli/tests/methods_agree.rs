@@ -4,8 +4,8 @@
 //! a full 3-D motion. The paper cases are planar or symmetric; this one is neither.
 
 use maarco_cli::scenario::parse_scenario;
+use maarco_generated::maarco::Model as Maarco;
 use maarco_ode::{Method, Options};
-use maarco_sim::model::RoverModel;
 use maarco_sim::rover::Rover;
 use maarco_sim::sim::simulate;
 
@@ -30,7 +30,7 @@ vF = [{ sine = { amplitude = 0.05, frequency = 0.5 } }, 0.02, 0]
 fn default_method_agrees_with_dopri5_on_a_scenario_with_every_profile() {
     let s = parse_scenario("mixed.toml", SCENARIO).expect("valid scenario");
     assert_eq!(s.config.options, Options::default());
-    let rover = Rover::from_partial(&s.params);
+    let rover = Rover::<Maarco>::new(&s.params).expect("valid parameters");
     let run = |options: Options| {
         let mut cfg = s.config.clone();
         cfg.options = options;

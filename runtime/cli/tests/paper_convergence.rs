@@ -2,10 +2,11 @@
 //! modes agree, and the default tolerances converge the positions.
 
 use maarco_cli::paper::paper_cases;
+use maarco_generated::maarco::Model as Maarco;
 use maarco_ode::Options;
-use maarco_sim::{AttitudeMode, Rover, RoverModel, Sample, simulate};
+use maarco_sim::{AttitudeMode, Rover, Sample, simulate};
 
-fn max_pos_diff(a: &[Sample], b: &[Sample]) -> f64 {
+fn max_pos_diff<I>(a: &[Sample<I>], b: &[Sample<I>]) -> f64 {
     assert_eq!(a.len(), b.len());
     a.iter()
         .zip(b)
@@ -20,7 +21,7 @@ fn quaternion_and_euler_modes_agree() {
         .into_iter()
         .filter(|s| s.name != "pitch_sliding_mass")
     {
-        let m = Rover::from_partial(&s.params);
+        let m = Rover::<Maarco>::new(&s.params).expect("valid parameters");
         let mut cfg = s.config.clone();
         cfg.options = Options {
             rtol: 1e-11,
@@ -52,7 +53,7 @@ fn quaternion_and_euler_modes_agree() {
 #[test]
 fn paper_cases_converge_at_default_tolerances() {
     for s in paper_cases(None, None) {
-        let m = Rover::from_partial(&s.params);
+        let m = Rover::<Maarco>::new(&s.params).expect("valid parameters");
         let a = simulate(&m, &s.inputs, &s.config, &mut |_| {});
         let mut tight = s.config.clone();
         tight.options = Options {

@@ -7,8 +7,8 @@
 //! output time 0.1 * 78, made Adams fail before its first step ignored such an output).
 
 use maarco_cli::scenario::parse_scenario;
+use maarco_generated::maarco::Model as Maarco;
 use maarco_ode::{Method, Options};
-use maarco_sim::model::RoverModel;
 use maarco_sim::rover::Rover;
 use maarco_sim::sim::simulate;
 
@@ -86,7 +86,7 @@ fn random_scenarios_meet_the_accuracy_requirement_with_both_high_order_methods()
     for case in 0..16 {
         let src = scenario(case, &mut r);
         let s = parse_scenario("random.toml", &src).expect("valid scenario");
-        let rover = Rover::from_partial(&s.params);
+        let rover = Rover::<Maarco>::new(&s.params).expect("valid parameters");
         let run = |options: Options| {
             let mut cfg = s.config.clone();
             cfg.options = options;

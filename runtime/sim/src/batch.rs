@@ -11,7 +11,7 @@ use crate::dynamics::InputSchedule;
 use crate::model::RoverModel;
 use crate::profiles::InputProfiles;
 use crate::scenario::Scenario;
-use crate::sim::{SimConfig, SimOutcome, simulate};
+use crate::sim::{Observer, RunReport, SimConfig, SimOutcome, simulate, simulate_with};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -48,26 +48,56 @@ pub fn default_threads() -> usize {
 }
 
 /// Run `jobs` on up to `threads` threads (at least one; never more than there are jobs)
-/// and return their outcomes in job order. With one thread, or one job, everything runs
-/// on the calling thread.
-pub fn simulate_all<M, S>(jobs: &[Job<'_, M, S>], threads: usize) -> Vec<SimOutcome>
+/// and return their outcomes, rows in memory, in job order. With one thread, or one job,
+/// everything runs on the calling thread.
+pub fn simulate_all<M, S>(jobs: &[Job<'_, M, S>], threads: usize) -> Vec<SimOutcome<M::Inputs>>
 where
     M: RoverModel,
-    S: InputSchedule + Sync,
+    S: InputSchedule<M> + Sync,
 {
-    let threads = threads.clamp(1, jobs.len().max(1));
-    let run = |j: &Job<'_, M, S>| simulate(j.model, j.inputs, j.config, &mut |_| {});
+    in_parallel(jobs.len(), threads, |k| {
+        let j = &jobs[k];
+        simulate(j.model, j.inputs, j.config, &mut |_| {})
+    })
+}
+
+/// Run `jobs` like [`simulate_all`], each streaming its rows to its own observer
+/// (`observers[k]` for `jobs[k]`), and return their reports in job order.
+pub fn simulate_all_with<M, S, O>(
+    jobs: &[Job<'_, M, S>],
+    threads: usize,
+    observers: &mut [O],
+) -> Vec<RunReport>
+where
+    M: RoverModel,
+    S: InputSchedule<M> + Sync,
+    O: Observer<M::Inputs> + Send,
+{
+    assert_eq!(jobs.len(), observers.len(), "one observer per job");
+    let slots: Vec<Mutex<&mut O>> = observers.iter_mut().map(Mutex::new).collect();
+    in_parallel(jobs.len(), threads, |k| {
+        let j = &jobs[k];
+        let mut o = slots[k].lock().expect("no thread panics holding it");
+        simulate_with(j.model, j.inputs, j.config, &mut **o)
+    })
+}
+
+/// `run(k)` for `k` in `0..n` on up to `threads` threads, results in order.
+fn in_parallel<R: Send>(n: usize, threads: usize, run: impl Fn(usize) -> R + Sync) -> Vec<R> {
+    let threads = threads.clamp(1, n.max(1));
     if threads == 1 {
-        return jobs.iter().map(run).collect();
+        return (0..n).map(run).collect();
     }
     let next = AtomicUsize::new(0);
-    let results: Vec<Mutex<Option<SimOutcome>>> = jobs.iter().map(|_| Mutex::new(None)).collect();
+    let results: Vec<Mutex<Option<R>>> = (0..n).map(|_| Mutex::new(None)).collect();
     let work = || {
         loop {
             let k = next.fetch_add(1, Ordering::Relaxed);
-            let Some(job) = jobs.get(k) else { break };
-            let outcome = run(job);
-            *results[k].lock().expect("no thread panics holding it") = Some(outcome);
+            if k >= n {
+                break;
+            }
+            let r = run(k);
+            *results[k].lock().expect("no thread panics holding it") = Some(r);
         }
     };
     std::thread::scope(|scope| {
@@ -90,9 +120,12 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::{InputValues, NPARAM, RoverModel};
-    use crate::profiles::Profile;
+    use crate::dynamics::Constant;
+    use crate::profiles::{InputProfile, Profile};
     use crate::rover::Rover;
+    use maarco_generated::maarco::{INFO, Inputs, Model};
+
+    type Maarco = Rover<Model>;
 
     /// Six short runs that differ in their inputs (so in their step counts and results).
     fn scenarios() -> Vec<Scenario> {
@@ -107,22 +140,32 @@ mod tests {
         thrusts
             .iter()
             .enumerate()
-            .map(|(k, &(t2, t5))| Scenario {
-                name: format!("run{k}"),
-                description: String::new(),
-                config: SimConfig {
-                    duration: 2.0,
-                    ..SimConfig::default()
-                },
-                params: [None; NPARAM],
-                inputs: InputProfiles {
-                    T2: Profile::Constant(t2),
-                    T5: Profile::Constant(t5),
-                    B2: Profile::Constant(4.905 + k as f64 * 0.3),
-                    B5: Profile::Constant(4.905),
-                    y_p: Profile::Constant(0.01 * k as f64),
-                    ..InputProfiles::default()
-                },
+            .map(|(k, &(t2, t5))| {
+                let mut inputs = InputProfiles::defaults(&INFO);
+                for (name, v) in [
+                    ("T2", t2),
+                    ("T5", t5),
+                    ("B2", 4.905 + k as f64 * 0.3),
+                    ("B5", 4.905),
+                    ("y_p", 0.01 * k as f64),
+                ] {
+                    assert!(inputs.set_named(
+                        &INFO,
+                        name,
+                        InputProfile::Scalar(Profile::Constant(v))
+                    ));
+                }
+                Scenario {
+                    name: format!("run{k}"),
+                    description: String::new(),
+                    config: SimConfig {
+                        duration: 2.0,
+                        ..SimConfig::default()
+                    },
+                    model: INFO.name,
+                    params: vec![None; INFO.params.len()],
+                    inputs,
+                }
             })
             .collect()
     }
@@ -130,9 +173,9 @@ mod tests {
     #[test]
     fn parallel_runs_equal_sequential_runs_in_order() {
         let cases = scenarios();
-        let models: Vec<Rover> = cases
+        let models: Vec<Maarco> = cases
             .iter()
-            .map(|s| Rover::from_partial(&s.params))
+            .map(|s| Maarco::new(&s.params).expect("valid parameters"))
             .collect();
         let jobs = scenario_jobs(&cases, &models);
         let one = simulate_all(&jobs, 1);
@@ -150,6 +193,14 @@ mod tests {
                 assert_eq!(a.samples, b.samples, "{}: {threads} threads", cases[k].name);
             }
         }
-        assert!(simulate_all::<Rover, InputValues>(&[], 4).is_empty());
+        assert!(simulate_all::<Maarco, Constant<Inputs>>(&[], 4).is_empty());
+        // Streamed to observers: the same rows, each job to its own observer.
+        let mut observers: Vec<Vec<crate::sim::Sample<Inputs>>> = vec![Vec::new(); jobs.len()];
+        let reports = simulate_all_with(&jobs, 2, &mut observers);
+        for (k, (r, rows)) in reports.iter().zip(&observers).enumerate() {
+            assert_eq!(rows, &one[k].samples, "{}", cases[k].name);
+            assert_eq!(r.rows, rows.len());
+            assert_eq!(r.stats, one[k].stats);
+        }
     }
 }

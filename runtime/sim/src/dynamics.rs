@@ -2,51 +2,54 @@
 //! kinematics, for the quaternion and the Euler-angle state layouts.
 
 use crate::attitude::quaternion;
-use crate::model::{InputValues, Mat6, RoverModel, Vec6};
+use crate::model::{Mat6, RoverModel, Vec6};
 use crate::spd6;
 use maarco_ode::{OdeSystem, Projected};
 use nalgebra::SVector;
 
-/// The time-varying inputs of a simulation.
-pub trait InputSchedule {
+/// The time-varying inputs of a simulation of model `M`.
+pub trait InputSchedule<M: RoverModel> {
     /// All inputs at time `t` (prescribed motions with their analytic derivatives).
-    fn at(&self, t: f64) -> InputValues;
+    fn at(&self, t: f64) -> M::Inputs;
     /// Times in `(t0, t1)` where an input is not smooth (steps, table knots); the
     /// integrator is restarted there instead of stepping across a discontinuity.
     fn breakpoints(&self, _t0: f64, _t1: f64) -> Vec<f64> {
         Vec::new()
     }
     /// The inputs if they never change (a simulation then uses them as the schedule).
-    fn constant(&self) -> Option<InputValues> {
+    fn constant(&self) -> Option<M::Inputs> {
         None
     }
     /// The inputs if the schedule is a constant value itself: the right-hand side reads
     /// them in place instead of copying them out at every evaluation.
-    fn fixed(&self) -> Option<&InputValues> {
+    fn fixed(&self) -> Option<&M::Inputs> {
         None
     }
 }
 
-/// Inputs that never change.
-impl InputSchedule for InputValues {
-    fn at(&self, _t: f64) -> InputValues {
-        *self
+/// Inputs that never change: a model's input struct is its own constant schedule.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Constant<I>(pub I);
+
+impl<M: RoverModel> InputSchedule<M> for Constant<M::Inputs> {
+    fn at(&self, _t: f64) -> M::Inputs {
+        self.0
     }
-    fn constant(&self) -> Option<InputValues> {
-        Some(*self)
+    fn constant(&self) -> Option<M::Inputs> {
+        Some(self.0)
     }
-    fn fixed(&self) -> Option<&InputValues> {
-        Some(self)
+    fn fixed(&self) -> Option<&M::Inputs> {
+        Some(&self.0)
     }
 }
 
 /// The inputs at `t`: borrowed from a fixed schedule, or computed into `slot`.
 #[inline(always)]
-fn inputs_at<'a, S: InputSchedule>(
+fn inputs_at<'a, M: RoverModel, S: InputSchedule<M>>(
     schedule: &'a S,
     t: f64,
-    slot: &'a mut Option<InputValues>,
-) -> &'a InputValues {
+    slot: &'a mut Option<M::Inputs>,
+) -> &'a M::Inputs {
     match schedule.fixed() {
         Some(v) => v,
         None => slot.insert(schedule.at(t)),
@@ -62,11 +65,12 @@ enum Factor {
 }
 
 /// The model's configuration (see [`RoverModel::Configuration`]) and `M^-1`, rebuilt
-/// only when the inputs `M` depends on (theta_A, theta_C, x_p, y_p) change; a solve of
-/// `M u' = f` is then one 6x6 matrix-vector product. The parameters are fixed per model
-/// value, so one solver belongs to one model. Stack-only.
+/// only when the inputs `M` depends on (for MAARCO the arm angles and the sliding-mass
+/// positions) change; a solve of `M u' = f` is then one 6x6 matrix-vector product. The
+/// parameters are fixed per model value, so one solver belongs to one model. Stack-only.
 pub struct MassSolver<C> {
-    key: Option<[u64; 4]>,
+    /// False after [`MassSolver::invalidate`].
+    valid: bool,
     config: Option<C>,
     factor: Factor,
     /// Number of factorizations of `M` done (for tests and statistics).
@@ -76,7 +80,7 @@ pub struct MassSolver<C> {
 impl<C> Default for MassSolver<C> {
     fn default() -> Self {
         MassSolver {
-            key: None,
+            valid: false,
             config: None,
             factor: Factor::Inverse([[f64::NAN; 6]; 6]),
             factorizations: 0,
@@ -89,7 +93,7 @@ impl<C> MassSolver<C> {
     pub fn mass_matrix<M: RoverModel<Configuration = C>>(
         &mut self,
         model: &M,
-        inputs: &InputValues,
+        inputs: &M::Inputs,
     ) -> Mat6 {
         let m = model.configured_mass_matrix(self.update(model, inputs));
         Mat6::from_fn(|i, j| m[i][j])
@@ -99,7 +103,7 @@ impl<C> MassSolver<C> {
     /// simulator never calls it; it lets benchmarks measure the right-hand side without
     /// the cache.
     pub fn invalidate(&mut self) {
-        self.key = None;
+        self.valid = false;
     }
 
     /// Make the cache hold the configuration of `inputs`, and return it.
@@ -107,27 +111,23 @@ impl<C> MassSolver<C> {
     pub fn update<M: RoverModel<Configuration = C>>(
         &mut self,
         model: &M,
-        inputs: &InputValues,
+        inputs: &M::Inputs,
     ) -> &C {
-        // Bitwise key: exact reuse only, no tolerance games. Compared element by element:
-        // a vector compare of the freshly built key stalls on store forwarding.
-        let key = crate::model::mass_key(inputs).map(f64::to_bits);
-        let same = self
-            .key
-            .is_some_and(|k| k[0] == key[0] && k[1] == key[1] && k[2] == key[2] && k[3] == key[3]);
+        // The configuration's own bitwise key: exact reuse only, no tolerance games.
+        let same = self.valid && self.config.as_ref().is_some_and(|c| M::is_for(c, inputs));
         if !same {
             self.rebuild(model, inputs);
-            self.key = Some(key);
+            self.valid = true;
         } else if let Factor::Spd(c) = &self.factor {
             // Reused: worth forming M^-1, whose product is faster than the block solve.
             // Inputs that move every call never get here and never pay for it.
             self.factor = Factor::Inverse(c.inverse());
         }
-        self.config.as_ref().expect("set with the key")
+        self.config.as_ref().expect("set by rebuild")
     }
 
     #[inline(never)] // the rare path: keep the cached one small enough to inline
-    fn rebuild<M: RoverModel<Configuration = C>>(&mut self, model: &M, inputs: &InputValues) {
+    fn rebuild<M: RoverModel<Configuration = C>>(&mut self, model: &M, inputs: &M::Inputs) {
         let config = match &mut self.config {
             Some(c) => {
                 model.reconfigure(inputs, c);
@@ -166,7 +166,7 @@ impl<C> MassSolver<C> {
 }
 
 /// Quaternion state `[x, y, z, qw, qx, qy, qz, u1..u6]` (13).
-pub struct QuaternionSystem<'a, M: RoverModel, S: InputSchedule> {
+pub struct QuaternionSystem<'a, M: RoverModel, S: InputSchedule<M>> {
     /// The rover model (its parameter set).
     pub model: &'a M,
     /// The inputs over time.
@@ -175,11 +175,11 @@ pub struct QuaternionSystem<'a, M: RoverModel, S: InputSchedule> {
     pub solver: MassSolver<M::Configuration>,
 }
 
-impl<M: RoverModel, S: InputSchedule> OdeSystem<13> for QuaternionSystem<'_, M, S> {
+impl<M: RoverModel, S: InputSchedule<M>> OdeSystem<13> for QuaternionSystem<'_, M, S> {
     #[inline(always)]
     fn rhs(&mut self, t: f64, y: &SVector<f64, 13>) -> SVector<f64, 13> {
         let mut slot = None;
-        let inp = inputs_at(self.inputs, t, &mut slot);
+        let inp = inputs_at::<M, S>(self.inputs, t, &mut slot);
         let q = [y[3], y[4], y[5], y[6]];
         let c = quaternion::to_dcm(&q);
         let u: Vec6 = y.fixed_rows::<6>(7).into_owned();
@@ -216,7 +216,7 @@ impl<M: RoverModel, S: InputSchedule> OdeSystem<13> for QuaternionSystem<'_, M, 
 }
 
 /// Euler state `[x, y, z, phi, theta, psi, u1..u6]` (12): MODEL.md section 2 literally.
-pub struct EulerSystem<'a, M: RoverModel, S: InputSchedule> {
+pub struct EulerSystem<'a, M: RoverModel, S: InputSchedule<M>> {
     /// The rover model (its parameter set).
     pub model: &'a M,
     /// The inputs over time.
@@ -225,10 +225,10 @@ pub struct EulerSystem<'a, M: RoverModel, S: InputSchedule> {
     pub solver: MassSolver<M::Configuration>,
 }
 
-impl<M: RoverModel, S: InputSchedule> OdeSystem<12> for EulerSystem<'_, M, S> {
+impl<M: RoverModel, S: InputSchedule<M>> OdeSystem<12> for EulerSystem<'_, M, S> {
     fn rhs(&mut self, t: f64, y: &SVector<f64, 12>) -> SVector<f64, 12> {
         let mut slot = None;
-        let inp = inputs_at(self.inputs, t, &mut slot);
+        let inp = inputs_at::<M, S>(self.inputs, t, &mut slot);
         let q: Vec6 = y.fixed_rows::<6>(0).into_owned();
         let u: Vec6 = y.fixed_rows::<6>(6).into_owned();
         let cfg = self.solver.update(self.model, inp);
@@ -250,17 +250,17 @@ pub fn kinetic_energy(m: &Mat6, u: &Vec6) -> f64 {
 mod tests {
     #[test]
     fn projected_derivative_is_the_derivative_at_the_projected_state() {
-        use super::{OdeSystem, Projected, QuaternionSystem};
-        use crate::model::{InputValues, NPARAM, RoverModel};
+        use super::{Constant, OdeSystem, Projected, QuaternionSystem};
         use crate::rover::Rover;
+        use maarco_generated::maarco::{Inputs, Model};
         use nalgebra::SVector;
-        let rover = Rover::from_partial(&[None; NPARAM]);
-        let inputs = InputValues {
+        let rover = Rover::<Model>::with_defaults();
+        let inputs = Constant(Inputs {
             T2: 10.0,
             T5: 4.0,
             vF: [0.2, -0.1, 0.05],
-            ..InputValues::default()
-        };
+            ..Inputs::default()
+        });
         let mut sys = QuaternionSystem {
             model: &rover,
             inputs: &inputs,
@@ -297,26 +297,27 @@ mod tests {
     /// give the same derivatives, in both state layouts.
     #[test]
     fn fixed_and_computed_inputs_agree() {
-        use super::{EulerSystem, InputSchedule, OdeSystem, QuaternionSystem};
-        use crate::model::{NPARAM, RoverModel};
-        use crate::profiles::{InputProfiles, Profile};
+        use super::{Constant, EulerSystem, InputSchedule, OdeSystem, QuaternionSystem};
+        use crate::profiles::{InputProfile, InputProfiles, Profile};
         use crate::rover::Rover;
+        use maarco_generated::maarco::{INFO, Model};
         use nalgebra::SVector;
-        let rover = Rover::from_partial(&[None; NPARAM]);
-        let profiles = InputProfiles {
-            T2: Profile::Constant(10.0),
-            T5: Profile::Constant(4.0),
-            x_p: Profile::Constant(-0.03),
-            theta_C: Profile::Constant(1.3),
-            vF: [
-                Profile::Constant(0.2),
-                Profile::Constant(-0.1),
-                Profile::Constant(0.0),
-            ],
-            ..InputProfiles::default()
-        };
-        let values = profiles.constant().expect("all constant");
-        assert!(profiles.fixed().is_none() && values.fixed() == Some(&values));
+        type Maarco = Rover<Model>;
+        let rover = Maarco::with_defaults();
+        let mut profiles = InputProfiles::defaults(&INFO);
+        let c = Profile::Constant;
+        for (name, v) in [("T2", 10.0), ("T5", 4.0), ("x_p", -0.03), ("theta_C", 1.3)] {
+            assert!(profiles.set_named(&INFO, name, InputProfile::Scalar(c(v))));
+        }
+        assert!(profiles.set_named(&INFO, "vF", InputProfile::Vector([c(0.2), c(-0.1), c(0.0)])));
+        let values = Constant(
+            <InputProfiles as InputSchedule<Maarco>>::constant(&profiles).expect("all constant"),
+        );
+        assert!(<InputProfiles as InputSchedule<Maarco>>::fixed(&profiles).is_none());
+        assert_eq!(
+            <Constant<_> as InputSchedule<Maarco>>::fixed(&values),
+            Some(&values.0)
+        );
         let y13 = SVector::<f64, 13>::from_column_slice(&[
             0.1, -0.2, 0.3, 0.6, 0.5, -0.4, 0.48, 0.4, 0.05, -0.03, 0.02, -0.04, 0.08,
         ]);

@@ -1,8 +1,9 @@
 //! Input profiles: a value as a function of time, with analytic first and second derivatives.
 
 use crate::dynamics::InputSchedule;
-use crate::model::InputValues;
-use std::f64::consts::{FRAC_PI_2, TAU};
+use crate::model::RoverModel;
+use maarco_generated::model::{InputKind, ModelInfo};
+use std::f64::consts::TAU;
 
 /// One scalar input as a function of time.
 #[derive(Clone, Debug, PartialEq)]
@@ -108,104 +109,141 @@ impl Profile {
     }
 }
 
-/// A profile for every MODEL.md section 4 input (names as there; the prescribed motions'
-/// derivatives come from their profiles).
-#[allow(non_snake_case)]
+/// The profile of one input of a model.
 #[derive(Clone, Debug, PartialEq)]
-pub struct InputProfiles {
-    /// Net thrust of drive 2 \[N\], along `+i_R`.
-    pub T2: Profile,
-    /// Net thrust of drive 5 \[N\], along `+i_R`.
-    pub T5: Profile,
-    /// Net ballast buoyancy of drive 2 \[N\], along `+k_O`.
-    pub B2: Profile,
-    /// Net ballast buoyancy of drive 5 \[N\], along `+k_O`.
-    pub B5: Profile,
-    /// Prescribed sliding-mass position `x_p` \[m\] (must be smooth).
-    pub x_p: Profile,
-    /// Prescribed sliding-mass position `y_p` \[m\] (must be smooth).
-    pub y_p: Profile,
-    /// Prescribed arm angle `theta_A` \[rad\] (must be smooth).
-    pub theta_A: Profile,
-    /// Prescribed arm angle `theta_C` \[rad\] (must be smooth).
-    pub theta_C: Profile,
-    /// Flow velocity, O-components \[m/s\].
-    pub vF: [Profile; 3],
-    /// Flow acceleration, O-components \[m/s^2\].
-    pub aF: [Profile; 3],
+pub enum InputProfile {
+    /// A scalar input: its value over time (a prescribed motion's derivatives are the
+    /// profile's analytic ones).
+    Scalar(Profile),
+    /// A 3-vector input: one profile per component.
+    Vector([Profile; 3]),
 }
 
-impl Default for InputProfiles {
-    /// Zero everything, arms at pi/2.
-    fn default() -> Self {
-        let z = || Profile::Constant(0.0);
-        InputProfiles {
-            T2: z(),
-            T5: z(),
-            B2: z(),
-            B5: z(),
-            x_p: z(),
-            y_p: z(),
-            theta_A: Profile::Constant(FRAC_PI_2),
-            theta_C: Profile::Constant(FRAC_PI_2),
-            vF: [z(), z(), z()],
-            aF: [z(), z(), z()],
+impl InputProfile {
+    fn profiles(&self) -> &[Profile] {
+        match self {
+            InputProfile::Scalar(p) => std::slice::from_ref(p),
+            InputProfile::Vector(v) => v,
         }
     }
+}
+
+/// A profile for every input of a model, in its `INFO.inputs` order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct InputProfiles {
+    model: &'static str,
+    inputs: Vec<InputProfile>,
 }
 
 impl InputProfiles {
-    fn all(&self) -> impl Iterator<Item = &Profile> {
-        [
-            &self.T2,
-            &self.T5,
-            &self.B2,
-            &self.B5,
-            &self.x_p,
-            &self.y_p,
-            &self.theta_A,
-            &self.theta_C,
-        ]
-        .into_iter()
-        .chain(self.vF.iter())
-        .chain(self.aF.iter())
-    }
-}
-
-impl InputSchedule for InputProfiles {
-    #[allow(non_snake_case)]
-    fn at(&self, t: f64) -> InputValues {
-        let v = |p: &Profile| p.eval(t).0;
-        let (x_p, x_p_d, x_p_dd) = self.x_p.eval(t);
-        let (y_p, y_p_d, y_p_dd) = self.y_p.eval(t);
-        let (theta_A, theta_A_d, theta_A_dd) = self.theta_A.eval(t);
-        let (theta_C, theta_C_d, theta_C_dd) = self.theta_C.eval(t);
-        InputValues {
-            T2: v(&self.T2),
-            T5: v(&self.T5),
-            B2: v(&self.B2),
-            B5: v(&self.B5),
-            x_p,
-            x_p_d,
-            x_p_dd,
-            y_p,
-            y_p_d,
-            y_p_dd,
-            theta_A,
-            theta_A_d,
-            theta_A_dd,
-            theta_C,
-            theta_C_d,
-            theta_C_dd,
-            vF: [v(&self.vF[0]), v(&self.vF[1]), v(&self.vF[2])],
-            aF: [v(&self.aF[0]), v(&self.aF[1]), v(&self.aF[2])],
+    /// Every input of the model `info` constant at its default.
+    pub fn defaults(info: &ModelInfo) -> InputProfiles {
+        let inputs = info
+            .inputs
+            .iter()
+            .map(|i| match i.kind {
+                InputKind::Vector => InputProfile::Vector([
+                    Profile::Constant(i.default),
+                    Profile::Constant(i.default),
+                    Profile::Constant(i.default),
+                ]),
+                _ => InputProfile::Scalar(Profile::Constant(i.default)),
+            })
+            .collect();
+        InputProfiles {
+            model: info.name,
+            inputs,
         }
     }
 
-    fn constant(&self) -> Option<InputValues> {
+    /// The model these profiles are for.
+    pub fn model(&self) -> &'static str {
+        self.model
+    }
+
+    /// The profiles, in `INFO.inputs` order.
+    pub fn inputs(&self) -> &[InputProfile] {
+        &self.inputs
+    }
+
+    /// Replace the profile of input `k` (`INFO.inputs[k]`); it must be of the input's
+    /// kind (a vector for a vector input).
+    pub fn set(&mut self, k: usize, p: InputProfile) {
+        self.inputs[k] = p;
+    }
+
+    /// The same with the profile of the input named `name`; `false` when the model has
+    /// no such input.
+    pub fn set_named(&mut self, info: &ModelInfo, name: &str, p: InputProfile) -> bool {
+        match info.input_index(name) {
+            Some(k) => {
+                self.set(k, p);
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// The profile of the input named `name`, to change in place.
+    pub fn get_mut(&mut self, info: &ModelInfo, name: &str) -> Option<&mut InputProfile> {
+        info.input_index(name).map(|k| &mut self.inputs[k])
+    }
+
+    /// These profiles with input `name` set to `p`, for code that names inputs
+    /// literally (tests, examples).
+    ///
+    /// # Panics
+    /// When the model `info` has no input `name`.
+    pub fn with(mut self, info: &ModelInfo, name: &str, p: InputProfile) -> InputProfiles {
+        assert!(
+            self.set_named(info, name, p),
+            "model {} has no input {name}",
+            info.name
+        );
+        self
+    }
+
+    /// [`InputProfiles::with`] for a scalar input.
+    pub fn with_scalar(self, info: &ModelInfo, name: &str, p: Profile) -> InputProfiles {
+        self.with(info, name, InputProfile::Scalar(p))
+    }
+
+    fn all(&self) -> impl Iterator<Item = &Profile> {
+        self.inputs.iter().flat_map(InputProfile::profiles)
+    }
+}
+
+impl<M: RoverModel> InputSchedule<M> for InputProfiles {
+    fn at(&self, t: f64) -> M::Inputs {
+        debug_assert_eq!(self.model, M::INFO.name, "profiles of another model");
+        let mut v = M::Inputs::default();
+        for (p, info) in self.inputs.iter().zip(M::INFO.inputs) {
+            let k = info.first_scalar;
+            match p {
+                InputProfile::Scalar(p) => {
+                    let (x, d, dd) = p.eval(t);
+                    M::set_input(&mut v, k, x);
+                    if info.scalar_count > 1 {
+                        M::set_input(&mut v, k + 1, d);
+                    }
+                    if info.scalar_count > 2 {
+                        M::set_input(&mut v, k + 2, dd);
+                    }
+                }
+                InputProfile::Vector(ps) => {
+                    for (c, p) in ps.iter().enumerate() {
+                        M::set_input(&mut v, k + c, p.eval(t).0);
+                    }
+                }
+            }
+        }
+        v
+    }
+
+    fn constant(&self) -> Option<M::Inputs> {
         self.all()
             .all(|p| matches!(p, Profile::Constant(_)))
-            .then(|| self.at(0.0))
+            .then(|| <Self as InputSchedule<M>>::at(self, 0.0))
     }
 
     fn breakpoints(&self, t0: f64, t1: f64) -> Vec<f64> {
@@ -223,6 +261,10 @@ impl InputSchedule for InputProfiles {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::rover::Rover;
+    use maarco_generated::maarco as g;
+
+    type Maarco = Rover<g::Model>;
 
     fn check_derivatives(p: &Profile, ts: &[f64]) {
         let h = 1e-5;
@@ -272,35 +314,70 @@ mod tests {
         assert_eq!(t.eval(1.0), (2.0, 2.0, 0.0));
         assert_eq!(t.eval(3.0).0, 4.0);
         assert!(!s.is_smooth() && !t.is_smooth());
-        let mut ip = InputProfiles {
-            T5: s,
-            ..InputProfiles::default()
-        };
-        ip.vF[1] = t;
-        assert_eq!(ip.breakpoints(0.0, 10.0), vec![2.0, 5.0]);
-        assert_eq!(ip.at(6.0).T5, 5.0);
-        assert_eq!(ip.at(6.0).theta_A, FRAC_PI_2);
+        let info = &g::INFO;
+        let mut ip = InputProfiles::defaults(info);
+        assert!(ip.set_named(info, "T5", InputProfile::Scalar(s)));
+        let z = || Profile::Constant(0.0);
+        assert!(ip.set_named(info, "vF", InputProfile::Vector([z(), t, z()])));
+        assert!(!ip.set_named(info, "T7", InputProfile::Scalar(z())));
+        let at = |t: f64| <InputProfiles as InputSchedule<Maarco>>::at(&ip, t);
+        assert_eq!(
+            <InputProfiles as InputSchedule<Maarco>>::breakpoints(&ip, 0.0, 10.0),
+            vec![2.0, 5.0]
+        );
+        assert_eq!(at(6.0).T5, 5.0);
+        assert_eq!(at(1.0).vF, [0.0, 2.0, 0.0]);
+        assert_eq!(at(6.0).theta_A, std::f64::consts::FRAC_PI_2);
         // Not constant: a simulation must evaluate it at every time.
-        assert_eq!(ip.constant(), None);
+        assert_eq!(
+            <InputProfiles as InputSchedule<Maarco>>::constant(&ip),
+            None
+        );
+    }
+
+    #[test]
+    fn prescribed_motions_get_their_derivatives() {
+        let info = &g::INFO;
+        let mut ip = InputProfiles::defaults(info);
+        let sine = Profile::Sine {
+            amplitude: 0.2,
+            frequency: 0.5,
+            phase: 0.3,
+            offset: 1.0,
+        };
+        assert!(ip.set_named(info, "theta_C", InputProfile::Scalar(sine.clone())));
+        let v = <InputProfiles as InputSchedule<Maarco>>::at(&ip, 0.7);
+        assert_eq!((v.theta_C, v.theta_C_d, v.theta_C_dd), sine.eval(0.7));
     }
 
     #[test]
     fn all_constant_profiles_are_one_constant_value() {
-        let ip = InputProfiles {
-            T2: Profile::Constant(10.0),
-            y_p: Profile::Constant(0.0762),
-            ..InputProfiles::default()
-        };
-        assert_eq!(ip.constant(), Some(ip.at(3.7)));
-        assert_eq!(ip.constant().unwrap().T2, 10.0);
+        let info = &g::INFO;
+        let mut ip = InputProfiles::defaults(info);
+        ip.set_named(info, "T2", InputProfile::Scalar(Profile::Constant(10.0)));
+        ip.set_named(info, "y_p", InputProfile::Scalar(Profile::Constant(0.0762)));
+        let constant = |ip: &InputProfiles| <InputProfiles as InputSchedule<Maarco>>::constant(ip);
+        let at = <InputProfiles as InputSchedule<Maarco>>::at(&ip, 3.7);
+        assert_eq!(constant(&ip), Some(at));
+        assert_eq!(constant(&ip).unwrap().T2, 10.0);
+        assert_eq!(
+            constant(&ip).unwrap(),
+            g::Inputs {
+                T2: 10.0,
+                y_p: 0.0762,
+                ..g::Inputs::default()
+            }
+        );
         // A sine (even one that is smooth) makes it time-varying.
         let mut s = ip.clone();
-        s.aF[2] = Profile::Sine {
+        let z = || Profile::Constant(0.0);
+        let sine = Profile::Sine {
             amplitude: 0.1,
             frequency: 1.0,
             phase: 0.0,
             offset: 0.0,
         };
-        assert_eq!(s.constant(), None);
+        s.set_named(info, "aF", InputProfile::Vector([z(), z(), sine]));
+        assert_eq!(constant(&s), None);
     }
 }

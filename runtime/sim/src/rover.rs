@@ -1,29 +1,118 @@
-//! The adapter from the generated MAARCO equations (`maarco_generated::maarco`, API:
-//! docs/generated-api.md) to [`RoverModel`]: besides the input struct, the only place
-//! the simulator uses the generated module.
+//! [`Rover`]: a generated vehicle model (`maarco_generated::model::Vehicle`) with one
+//! parameter set, as the [`RoverModel`] the simulator calls. The one adapter between
+//! the simulator and the generated code; it serves every generated vehicle model.
 
-use crate::model::{InputValues, Mat3, Mat6, NPARAM, PartialParams, RoverModel, Vec6, param_index};
-use maarco_generated::maarco as g;
+use crate::model::{Mat3, Mat6, RoverModel, Vec6};
+use maarco_generated::model::{BodyPose, DefaultValue, Domain, ModelInfo, Vehicle};
+use std::fmt;
 
-// The generated parameter list must be MODEL.md section 5 (checked by name in the tests).
-const _: () = assert!(g::Params::COUNT == NPARAM);
-
-/// The MAARCO model of MODEL.md with one parameter set.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Rover {
-    /// The generated parameter struct.
-    pub params: g::Params,
-    /// The parameter-only parts of `M` and `f`, computed once per parameter set.
-    pub coefficients: g::Coefficients,
+/// A parameter value outside its model's domain for it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParamError {
+    /// The parameter.
+    pub name: &'static str,
+    /// Its value.
+    pub value: f64,
+    /// Where it must lie.
+    pub domain: Domain,
+    /// The formula it was derived by, when the user did not give it.
+    pub derived: Option<&'static str>,
 }
 
-impl Rover {
+impl fmt::Display for ParamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let what = match self.domain {
+            Domain::Any => "a finite number".to_string(),
+            d => format!("{} and finite", d.describe()),
+        };
+        match self.derived {
+            None => write!(
+                f,
+                "params.{}: must be {what}, found {}",
+                self.name, self.value
+            ),
+            Some(formula) => write!(
+                f,
+                "params.{}, derived as {formula} from the parameters given (or their defaults), \
+                 is {}, but must be {what}: check the parameters it is derived from, or give {} itself",
+                self.name, self.value, self.name
+            ),
+        }
+    }
+}
+
+impl std::error::Error for ParamError {}
+
+/// The generated vehicle model `V` with one parameter set.
+pub struct Rover<V: Vehicle> {
+    /// The generated parameter struct.
+    pub params: V::Params,
+    /// The parameter-only parts of `M` and `f`, computed once per parameter set.
+    pub coefficients: V::Coefficients,
+}
+
+impl<V: Vehicle> Clone for Rover<V> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<V: Vehicle> Copy for Rover<V> {}
+
+impl<V: Vehicle> fmt::Debug for Rover<V> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Rover")
+            .field("model", &V::INFO.name)
+            .field("params", &self.params)
+            .finish()
+    }
+}
+
+impl<V: Vehicle> Rover<V> {
+    /// The model with the defaults of every parameter.
+    pub fn with_defaults() -> Rover<V> {
+        Rover::from_params(V::params(&[]))
+    }
+
     /// The model with the parameters `params`.
-    pub fn new(params: g::Params) -> Rover {
+    pub fn from_params(params: V::Params) -> Rover<V> {
         Rover {
             params,
-            coefficients: g::Coefficients::new(&params),
+            coefficients: V::coefficients(&params),
         }
+    }
+
+    /// The model with `values[i]` for `INFO.params[i]`, every `None` its default
+    /// (derived ones from the others), every value checked against its domain.
+    pub fn new(values: &[Option<f64>]) -> Result<Rover<V>, ParamError> {
+        let info: &ModelInfo = &V::INFO;
+        for (p, v) in info.params.iter().zip(values) {
+            if let Some(x) = *v
+                && !p.domain.contains(x)
+            {
+                return Err(ParamError {
+                    name: p.name,
+                    value: x,
+                    domain: p.domain,
+                    derived: None,
+                });
+            }
+        }
+        let rover = Rover::from_params(V::params(values));
+        for (k, (p, x)) in info.params.iter().zip(rover.param_values()).enumerate() {
+            if !p.domain.contains(x) {
+                let formula = match p.default {
+                    DefaultValue::Formula(f) if values.get(k).copied().flatten().is_none() => f,
+                    _ => "its default",
+                };
+                return Err(ParamError {
+                    name: p.name,
+                    value: x,
+                    domain: p.domain,
+                    derived: Some(formula),
+                });
+            }
+        }
+        Ok(rover)
     }
 }
 
@@ -32,82 +121,95 @@ fn rows(c: &Mat3) -> [[f64; 3]; 3] {
     std::array::from_fn(|i| std::array::from_fn(|j| c[(i, j)]))
 }
 
-fn index_of(name: &str) -> usize {
-    // Names are checked equal as sets by `tests::names_match`.
-    param_index(name)
-        .unwrap_or_else(|| panic!("generated parameter {name} is not a MODEL.md section 5 name"))
-}
+impl<V: Vehicle> RoverModel for Rover<V> {
+    const INFO: ModelInfo = V::INFO;
+    type Inputs = V::Inputs;
+    /// The generated configuration: `M` and the configuration-only part of `f`.
+    type Configuration = V::Configuration;
 
-impl RoverModel for Rover {
-    fn from_partial(p: &PartialParams) -> Self {
-        let mut v = [None; g::Params::COUNT];
-        for (k, name) in g::Params::NAMES.iter().enumerate() {
-            v[k] = p[index_of(name)];
-        }
-        Rover::new(g::Params::from_partial(&v))
+    fn param_values(&self) -> Vec<f64> {
+        let mut v = vec![0.0; V::INFO.params.len()];
+        V::param_values(&self.params, &mut v);
+        v
     }
 
-    fn param_values(&self) -> [f64; NPARAM] {
-        let a = self.params.to_array();
-        let mut out = [0.0; NPARAM];
-        for (k, name) in g::Params::NAMES.iter().enumerate() {
-            out[index_of(name)] = a[k];
-        }
-        out
+    #[inline]
+    fn input(inputs: &V::Inputs, k: usize) -> f64 {
+        V::input(inputs, k)
     }
 
-    fn mass_matrix(&self, inputs: &InputValues) -> Mat6 {
-        // q is unused by MAARCO's M (docs/generated-api.md).
-        let m = g::mass_matrix_with(&[0.0; 6], inputs, &self.coefficients);
+    #[inline]
+    fn set_input(inputs: &mut V::Inputs, k: usize, value: f64) {
+        V::set_input(inputs, k, value)
+    }
+
+    fn mass_matrix(&self, inputs: &V::Inputs) -> Mat6 {
+        let m = V::mass_matrix(&self.configure(inputs));
         Mat6::from_fn(|i, j| m[i][j])
     }
 
-    /// The generated configuration: `M` and the configuration-only part of `f`.
-    type Configuration = g::Configuration;
-
-    fn configure(&self, inputs: &InputValues) -> g::Configuration {
-        g::Configuration::new(inputs, &self.coefficients)
-    }
-
-    fn reconfigure(&self, inputs: &InputValues, c: &mut g::Configuration) {
-        c.update(inputs, &self.coefficients);
-    }
-
-    fn configured_mass_matrix(&self, c: &g::Configuration) -> [[f64; 6]; 6] {
-        c.mass_matrix()
-    }
-
-    fn forcing_at_attitude_in(
-        &self,
-        c: &Mat3,
-        u: &Vec6,
-        inputs: &InputValues,
-        cfg: &g::Configuration,
-    ) -> Vec6 {
-        let u: [f64; 6] = (*u).into();
-        Vec6::from(g::forcing_at_attitude_in(&rows(c), &u, inputs, cfg))
-    }
-
-    fn forcing_and_kinematics_in(
-        &self,
-        q: &Vec6,
-        u: &Vec6,
-        inputs: &InputValues,
-        cfg: &g::Configuration,
-    ) -> (Vec6, Vec6) {
-        let (q, u): ([f64; 6], [f64; 6]) = ((*q).into(), (*u).into());
-        let (f, qd) = g::forcing_and_kinematics_in(&q, &u, inputs, cfg);
-        (Vec6::from(f), Vec6::from(qd))
-    }
-
-    fn forcing(&self, q: &Vec6, u: &Vec6, inputs: &InputValues) -> Vec6 {
-        let (q, u): ([f64; 6], [f64; 6]) = ((*q).into(), (*u).into());
-        Vec6::from(g::forcing_with(&q, &u, inputs, &self.coefficients))
+    fn forcing(&self, q: &Vec6, u: &Vec6, inputs: &V::Inputs) -> Vec6 {
+        self.forcing_and_kinematics_in(q, u, inputs, &self.configure(inputs))
+            .0
     }
 
     fn kinematics(&self, q: &Vec6, u: &Vec6) -> Vec6 {
         let (q, u): ([f64; 6], [f64; 6]) = ((*q).into(), (*u).into());
-        Vec6::from(g::kinematics(&q, &u))
+        Vec6::from(V::kinematics(&q, &u))
+    }
+
+    fn configure(&self, inputs: &V::Inputs) -> V::Configuration {
+        V::configuration(inputs, &self.coefficients)
+    }
+
+    fn reconfigure(&self, inputs: &V::Inputs, c: &mut V::Configuration) {
+        V::update_configuration(c, inputs, &self.coefficients);
+    }
+
+    #[inline]
+    fn is_for(c: &V::Configuration, inputs: &V::Inputs) -> bool {
+        V::is_for(c, inputs)
+    }
+
+    fn configured_mass_matrix(&self, c: &V::Configuration) -> [[f64; 6]; 6] {
+        V::mass_matrix(c)
+    }
+
+    #[inline]
+    fn forcing_at_attitude_in(
+        &self,
+        c: &Mat3,
+        u: &Vec6,
+        inputs: &V::Inputs,
+        cfg: &V::Configuration,
+    ) -> Vec6 {
+        let u: [f64; 6] = (*u).into();
+        Vec6::from(V::forcing_at_attitude(&rows(c), &u, inputs, cfg))
+    }
+
+    #[inline]
+    fn forcing_and_kinematics_in(
+        &self,
+        q: &Vec6,
+        u: &Vec6,
+        inputs: &V::Inputs,
+        cfg: &V::Configuration,
+    ) -> (Vec6, Vec6) {
+        let (q, u): ([f64; 6], [f64; 6]) = ((*q).into(), (*u).into());
+        let (f, qd) = V::forcing_and_kinematics(&q, &u, inputs, cfg);
+        (Vec6::from(f), Vec6::from(qd))
+    }
+
+    fn layout(&self, inputs: &V::Inputs) -> (Vec<BodyPose>, Vec<[f64; 3]>) {
+        let empty = BodyPose {
+            position: [0.0; 3],
+            rotation: [[0.0; 3]; 3],
+            size: [0.0; 3],
+        };
+        let mut bodies = vec![empty; V::INFO.bodies.len()];
+        let mut particles = vec![[0.0; 3]; V::INFO.particles.len()];
+        V::layout(inputs, &self.params, &mut bodies, &mut particles);
+        (bodies, particles)
     }
 }
 
@@ -115,20 +217,17 @@ impl RoverModel for Rover {
 mod tests {
     use super::*;
     use crate::attitude::euler::{dcm_from_euler, kinematics};
-    use crate::model::{PARAM_NAMES, mass_key};
+    use maarco_generated::maarco::{self as g, Inputs};
 
-    #[test]
-    fn names_match() {
-        let mut a: Vec<&str> = g::Params::NAMES.to_vec();
-        let mut b: Vec<&str> = PARAM_NAMES.to_vec();
-        a.sort_unstable();
-        b.sort_unstable();
-        assert_eq!(a, b);
+    type Maarco = Rover<g::Model>;
+
+    fn index(name: &str) -> usize {
+        g::INFO.param_index(name).expect("a parameter of the model")
     }
 
     #[test]
     fn defaults_and_conventions_agree() {
-        let r = Rover::from_partial(&[None; NPARAM]);
+        let r = Maarco::with_defaults();
         assert_eq!(r.params, g::Params::default());
         let q = Vec6::new(0.1, -0.2, 0.3, 0.4, -0.5, 0.6);
         let u = Vec6::new(0.3, -0.1, 0.2, 0.05, -0.07, 0.11);
@@ -142,28 +241,30 @@ mod tests {
                 );
             }
         }
-        let inp = InputValues {
+        let inp = Inputs {
             T2: 10.0,
             T5: 5.0,
             B2: 6.0,
             y_p: 0.05,
-            ..InputValues::default()
+            ..Inputs::default()
         };
         let f1 = r.forcing(&q, &u, &inp);
         let f2 = r.forcing_at_attitude_in(&ours, &u, &inp, &r.configure(&inp));
         assert!((f1 - f2).norm() < 1e-12 * (1.0 + f1.norm()));
+        let f3 = Vec6::from(g::forcing(&q.into(), &u.into(), &inp, &r.params));
+        assert!((f1 - f3).norm() < 1e-12 * (1.0 + f1.norm()));
         assert!((r.kinematics(&q, &u) - kinematics(&q, &u)).norm() < 1e-14);
         let m = r.mass_matrix(&inp);
         assert!((m - m.transpose()).norm() < 1e-12 * m.norm());
         assert!(m.cholesky().is_some(), "M must be positive definite");
     }
 
-    /// The MODEL.md section 5 defaults, derived ones included (values worked out by hand
-    /// from the section's formulas).
+    /// The docs/model.md section 5 defaults, derived ones included (values worked out
+    /// by hand from the section's formulas).
     #[test]
-    fn defaults_match_model_md() {
-        let v = Rover::from_partial(&[None; NPARAM]).param_values();
-        let p = |n| v[param_index(n).unwrap()];
+    fn defaults_match_the_model_statement() {
+        let v = Maarco::with_defaults().param_values();
+        let p = |n| v[index(n)];
         assert!((p("b") - 0.1651).abs() < 1e-12);
         assert!((p("a") - 0.08255).abs() < 1e-12);
         assert!((p("m1") - 0.03215).abs() < 1e-4);
@@ -171,53 +272,96 @@ mod tests {
         assert!((p("m_rov") - 4.704).abs() < 1e-3);
     }
 
-    /// MODEL.md derived parameters follow the given ones.
+    /// Derived parameters follow the given ones.
     #[test]
     fn derived_parameters_follow() {
-        let mut p = [None; NPARAM];
-        p[param_index("b").unwrap()] = Some(0.2);
-        let r = Rover::from_partial(&p);
-        let v = r.param_values();
-        assert!((v[param_index("a").unwrap()] - 0.1).abs() < 1e-15);
+        let mut p = vec![None; g::INFO.params.len()];
+        p[index("b")] = Some(0.2);
+        let v = Maarco::new(&p).expect("valid").param_values();
+        assert!((v[index("a")] - 0.1).abs() < 1e-15);
     }
 
-    /// The solver's cache key and the generated configuration's inputs are the same set, so
-    /// a cached configuration is never used for other configuration inputs.
+    /// Values outside their domain are refused by name: a given one as given, a derived
+    /// one naming its formula.
     #[test]
-    fn mass_key_is_the_configuration_key() {
-        let base = InputValues {
+    fn domains_are_checked() {
+        let mut p = vec![None; g::INFO.params.len()];
+        p[index("cm_x")] = Some(-0.1);
+        let e = Maarco::new(&p).unwrap_err();
+        assert_eq!(
+            (e.name, e.domain, e.derived),
+            ("cm_x", Domain::NonNegative, None)
+        );
+        assert!(
+            e.to_string().contains("params.cm_x: must be non-negative"),
+            "{e}"
+        );
+        let mut p = vec![None; g::INFO.params.len()];
+        p[index("rho")] = Some(1e300);
+        p[index("l1")] = Some(1e300);
+        let e = Maarco::new(&p).unwrap_err();
+        assert_eq!(e.name, "m1", "{e}");
+        assert!(
+            e.derived.is_some() && e.to_string().contains("derived as"),
+            "{e}"
+        );
+        let mut p = vec![None; g::INFO.params.len()];
+        p[index("g")] = Some(0.0);
+        assert!(
+            Maarco::new(&p).is_ok(),
+            "g = 0 is a meaningful test setting"
+        );
+    }
+
+    /// The solver's cache key is the generated configuration's: only the configuration
+    /// inputs invalidate it.
+    #[test]
+    fn only_configuration_inputs_invalidate_a_configuration() {
+        let r = Maarco::with_defaults();
+        let base = Inputs {
             x_p: 0.01,
             y_p: -0.02,
             theta_A: 1.2,
             theta_C: 1.9,
-            ..InputValues::default()
+            ..Inputs::default()
         };
+        let cfg = r.configure(&base);
         let moved = [
-            InputValues { x_p: 0.03, ..base },
-            InputValues { y_p: 0.03, ..base },
-            InputValues {
-                theta_A: 1.3,
-                ..base
-            },
-            InputValues {
-                theta_C: 1.3,
-                ..base
-            },
-            InputValues { T2: 3.0, ..base },
-            InputValues { x_p_d: 0.1, ..base },
-            InputValues {
-                theta_C_dd: 0.1,
-                ..base
-            },
-            InputValues {
-                vF: [0.1, 0.0, 0.0],
-                ..base
-            },
+            (Inputs { x_p: 0.03, ..base }, true),
+            (Inputs { y_p: 0.03, ..base }, true),
+            (
+                Inputs {
+                    theta_A: 1.3,
+                    ..base
+                },
+                true,
+            ),
+            (
+                Inputs {
+                    theta_C: 1.3,
+                    ..base
+                },
+                true,
+            ),
+            (Inputs { T2: 3.0, ..base }, false),
+            (Inputs { x_p_d: 0.1, ..base }, false),
+            (
+                Inputs {
+                    theta_C_dd: 0.1,
+                    ..base
+                },
+                false,
+            ),
+            (
+                Inputs {
+                    vF: [0.1, 0.0, 0.0],
+                    ..base
+                },
+                false,
+            ),
         ];
-        for m in moved {
-            let key_moved = mass_key(&m) != mass_key(&base);
-            let cfg_moved = g::Configuration::key(&m) != g::Configuration::key(&base);
-            assert_eq!(key_moved, cfg_moved, "{m:?}");
+        for (m, invalidates) in moved {
+            assert_eq!(!Maarco::is_for(&cfg, &m), invalidates, "{m:?}");
         }
     }
 }

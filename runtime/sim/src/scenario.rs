@@ -1,7 +1,6 @@
 //! A scenario: one complete simulation setup (name, parameters, inputs, run settings), as
 //! a scenario file describes it; parsing such files is the command line's job.
 
-use crate::model::PartialParams;
 use crate::profiles::InputProfiles;
 use crate::sim::SimConfig;
 
@@ -14,8 +13,10 @@ pub struct Scenario {
     pub description: String,
     /// Duration, sampling, tolerances, attitude mode, initial state.
     pub config: SimConfig,
-    /// Parameter overrides (`None` = default or derived).
-    pub params: PartialParams,
+    /// The model it runs (a generated vehicle model's name, e.g. `maarco`).
+    pub model: &'static str,
+    /// Parameter values in the model's `INFO.params` order (`None` = default or derived).
+    pub params: Vec<Option<f64>>,
     /// Input profiles.
     pub inputs: InputProfiles,
 }

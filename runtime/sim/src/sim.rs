@@ -3,11 +3,13 @@
 
 use crate::attitude::euler::{dcm_from_euler, euler_from_dcm};
 use crate::attitude::{AttitudeMode, quaternion};
-use crate::dynamics::{EulerSystem, InputSchedule, MassSolver, QuaternionSystem, kinetic_energy};
-use crate::model::{InputValues, Mat6, RoverModel, Vec6, mass_key};
+use crate::dynamics::{
+    Constant, EulerSystem, InputSchedule, MassSolver, QuaternionSystem, kinetic_energy,
+};
+use crate::model::{Mat6, RoverModel, Vec6};
 use maarco_ode::{self as ode, IntegrationError, Options, Stats};
 use nalgebra::SVector;
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
 use std::fmt;
 
 /// What to simulate (besides model and inputs).
@@ -41,9 +43,9 @@ impl Default for SimConfig {
     }
 }
 
-/// One output row.
+/// One output row; `I` is the model's input struct.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Sample {
+pub struct Sample<I> {
     /// Time \[s\].
     pub t: f64,
     /// `x, y, z` \[m\], `phi, theta, psi` \[rad\] (angles continuous in time, unwrapped).
@@ -53,7 +55,7 @@ pub struct Sample {
     /// Generalized speeds.
     pub u: [f64; 6],
     /// The inputs at `t`.
-    pub inputs: InputValues,
+    pub inputs: I,
     /// `u^T M u / 2` \[J\].
     pub kinetic_energy: f64,
 }
@@ -84,11 +86,41 @@ impl fmt::Display for SimFailure {
     }
 }
 
-/// The result of a simulation: samples up to the end or up to a failure.
+/// What a running simulation reports: every output row as it is produced, and the
+/// simulated time after every accepted step. A simulation holds no rows itself.
+pub trait Observer<I> {
+    /// One output row, in time order.
+    fn sample(&mut self, s: &Sample<I>);
+    /// The simulated time reached after an accepted step.
+    fn progress(&mut self, _t: f64) {}
+}
+
+/// Every row kept in memory.
+impl<I: Copy> Observer<I> for Vec<Sample<I>> {
+    fn sample(&mut self, s: &Sample<I>) {
+        self.push(*s);
+    }
+}
+
+/// How a simulation ended, without its rows (they went to the [`Observer`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunReport {
+    /// Set when the integration stopped early.
+    pub failure: Option<SimFailure>,
+    /// Integrator counters summed over segments.
+    pub stats: Stats,
+    /// Mass-matrix factorizations done.
+    pub factorizations: usize,
+    /// Rows reported.
+    pub rows: usize,
+}
+
+/// The result of a simulation with its rows in memory: samples up to the end or up to
+/// a failure.
 #[derive(Clone, Debug)]
-pub struct SimOutcome {
+pub struct SimOutcome<I> {
     /// Output rows (up to the failure, if any).
-    pub samples: Vec<Sample>,
+    pub samples: Vec<Sample<I>>,
     /// Set when the integration stopped early.
     pub failure: Option<SimFailure>,
     /// Integrator counters summed over segments.
@@ -110,17 +142,50 @@ pub fn output_times(duration: f64, dt: f64) -> Vec<f64> {
     v
 }
 
-/// Simulate `model` under `inputs`; `progress(t)` is called after each accepted step.
-pub fn simulate<M: RoverModel, S: InputSchedule>(
+/// Simulate `model` under `inputs`, keeping every row in memory; `progress(t)` is called
+/// after each accepted step. For long runs, stream the rows with [`simulate_with`].
+pub fn simulate<M: RoverModel, S: InputSchedule<M>>(
     model: &M,
     inputs: &S,
     cfg: &SimConfig,
     progress: &mut dyn FnMut(f64),
-) -> SimOutcome {
+) -> SimOutcome<M::Inputs> {
+    struct Keep<'p, I> {
+        rows: Vec<Sample<I>>,
+        progress: &'p mut dyn FnMut(f64),
+    }
+    impl<I: Copy> Observer<I> for Keep<'_, I> {
+        fn sample(&mut self, s: &Sample<I>) {
+            self.rows.push(*s);
+        }
+        fn progress(&mut self, t: f64) {
+            (self.progress)(t);
+        }
+    }
+    let mut keep = Keep {
+        rows: Vec::new(),
+        progress,
+    };
+    let report = simulate_with(model, inputs, cfg, &mut keep);
+    SimOutcome {
+        samples: keep.rows,
+        failure: report.failure,
+        stats: report.stats,
+        factorizations: report.factorizations,
+    }
+}
+
+/// Simulate `model` under `inputs`, handing every row to `observer` as it is produced.
+pub fn simulate_with<M: RoverModel, S: InputSchedule<M>>(
+    model: &M,
+    inputs: &S,
+    cfg: &SimConfig,
+    observer: &mut dyn Observer<M::Inputs>,
+) -> RunReport {
     // Constant inputs (all six paper cases): read once instead of at every evaluation.
     match inputs.constant() {
-        Some(values) => run(model, &values, cfg, progress),
-        None => run(model, inputs, cfg, progress),
+        Some(values) => run(model, &Constant(values), cfg, observer),
+        None => run(model, inputs, cfg, observer),
     }
 }
 
@@ -134,30 +199,30 @@ struct Segment<'a, S> {
     end: Cell<f64>,
 }
 
-impl<S: InputSchedule> InputSchedule for Segment<'_, S> {
+impl<M: RoverModel, S: InputSchedule<M>> InputSchedule<M> for Segment<'_, S> {
     #[inline]
-    fn at(&self, t: f64) -> InputValues {
+    fn at(&self, t: f64) -> M::Inputs {
         let end = self.end.get();
         self.schedule.at(if t < end { t } else { end.next_down() })
     }
     fn breakpoints(&self, t0: f64, t1: f64) -> Vec<f64> {
         self.schedule.breakpoints(t0, t1)
     }
-    fn constant(&self) -> Option<InputValues> {
+    fn constant(&self) -> Option<M::Inputs> {
         self.schedule.constant()
     }
     #[inline]
-    fn fixed(&self) -> Option<&InputValues> {
+    fn fixed(&self) -> Option<&M::Inputs> {
         self.schedule.fixed()
     }
 }
 
-fn run<M: RoverModel, S: InputSchedule>(
+fn run<M: RoverModel, S: InputSchedule<M>>(
     model: &M,
     inputs: &S,
     cfg: &SimConfig,
-    progress: &mut dyn FnMut(f64),
-) -> SimOutcome {
+    observer: &mut dyn Observer<M::Inputs>,
+) -> RunReport {
     let times = output_times(cfg.duration, cfg.output_interval);
     let mut bps: Vec<f64> = inputs.breakpoints(0.0, cfg.duration);
     bps.retain(|&b| b > 0.0 && b < cfg.duration);
@@ -165,11 +230,12 @@ fn run<M: RoverModel, S: InputSchedule>(
     bps.dedup();
     bps.push(cfg.duration);
 
-    let mut samples = Vec::with_capacity(times.len());
+    let observer = RefCell::new(observer);
+    let mut rows = 0;
     let mut stats = Stats::default();
     let mut solver = MassSolver::default();
     // M for the output-time energies, kept while its configuration inputs are unchanged.
-    let mut mass: Option<([u64; 4], Mat6)> = None;
+    let mut mass: Option<(M::Configuration, Mat6)> = None;
     let mut prev_euler = [cfg.q0[3], cfg.q0[4], cfg.q0[5]];
     let c0 = dcm_from_euler(cfg.q0[3], cfg.q0[4], cfg.q0[5]);
     let mut prev_quat = quaternion::from_dcm(&c0);
@@ -197,13 +263,17 @@ fn run<M: RoverModel, S: InputSchedule>(
             prev_euler = e;
             prev_quat = qt;
             let inp = inputs.at(t);
-            let key = mass_key(&inp).map(f64::to_bits);
             let m = match &mass {
-                Some((k, m)) if *k == key => m,
-                _ => &mass.insert((key, model.mass_matrix(&inp))).1,
+                Some((c, m)) if M::is_for(c, &inp) => m,
+                _ => {
+                    let c = model.configure(&inp);
+                    let m = model.configured_mass_matrix(&c);
+                    &mass.insert((c, Mat6::from_fn(|i, j| m[i][j]))).1
+                }
             };
             let ke = kinetic_energy(m, &Vec6::from(u));
-            samples.push(Sample {
+            rows += 1;
+            observer.borrow_mut().sample(&Sample {
                 t,
                 q: [pos[0], pos[1], pos[2], e[0], e[1], e[2]],
                 quat: qt,
@@ -212,6 +282,7 @@ fn run<M: RoverModel, S: InputSchedule>(
                 kinetic_energy: ke,
             });
         };
+    let progress = |t: f64| observer.borrow_mut().progress(t);
 
     // Output times of each segment: (t_a, t_b], plus t = 0 in the first.
     let seg_times = |ta: f64, tb: f64| -> &[f64] {
@@ -261,7 +332,7 @@ fn run<M: RoverModel, S: InputSchedule>(
                             std::array::from_fn(|i| y[7 + i]),
                         )
                     },
-                    &mut *progress,
+                    &progress,
                     &mut stats,
                 );
                 match r {
@@ -312,7 +383,7 @@ fn run<M: RoverModel, S: InputSchedule>(
                             std::array::from_fn(|i| y[6 + i]),
                         )
                     },
-                    &mut *progress,
+                    &progress,
                     &mut stats,
                 );
                 match r {
@@ -330,19 +401,21 @@ fn run<M: RoverModel, S: InputSchedule>(
             solver = sys.solver;
         }
     }
-    SimOutcome {
-        samples,
+    RunReport {
         failure,
         stats,
         factorizations: solver.factorizations,
+        rows,
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::NPARAM;
     use crate::rover::Rover;
+    use maarco_generated::maarco::{self as g, Inputs};
+
+    type Maarco = Rover<g::Model>;
 
     #[test]
     fn output_times_are_exact_multiples() {
@@ -356,19 +429,19 @@ mod tests {
         );
     }
 
-    fn yaw_inputs() -> InputValues {
-        InputValues {
+    fn yaw_inputs() -> Constant<Inputs> {
+        Constant(Inputs {
             T2: 10.0,
             T5: 5.0,
             B2: 4.905,
             B5: 4.905,
-            ..InputValues::default()
-        }
+            ..Inputs::default()
+        })
     }
 
     #[test]
     fn quaternion_and_euler_agree() {
-        let m = Rover::from_partial(&[None; NPARAM]);
+        let m = Maarco::with_defaults();
         // Explicit method and tolerances: the 1e-8 bound below is for these, not for the
         // defaults.
         let cfg = SimConfig {
@@ -416,11 +489,11 @@ mod tests {
     fn a_segment_ends_on_the_left_limit_of_its_inputs() {
         // A thrust step at t = 1 (right-continuous, as the step profiles are).
         struct Step;
-        impl InputSchedule for Step {
-            fn at(&self, t: f64) -> InputValues {
-                InputValues {
+        impl InputSchedule<Maarco> for Step {
+            fn at(&self, t: f64) -> Inputs {
+                Inputs {
                     T2: if t < 1.0 { 2.0 } else { 8.0 },
-                    ..InputValues::default()
+                    ..Inputs::default()
                 }
             }
         }
@@ -428,32 +501,35 @@ mod tests {
             schedule: &Step,
             end: Cell::new(1.0),
         };
-        assert_eq!(seg.at(0.5).T2, 2.0);
+        let at = |t: f64| <Segment<'_, Step> as InputSchedule<Maarco>>::at(&seg, t);
+        assert_eq!(at(0.5).T2, 2.0);
         assert_eq!(
-            seg.at(1.0).T2,
+            at(1.0).T2,
             2.0,
             "the segment ending at the step sees the old value"
         );
-        assert_eq!(seg.at(1.5).T2, 2.0);
+        assert_eq!(at(1.5).T2, 2.0);
         seg.end.set(3.0);
         assert_eq!(
-            seg.at(1.0).T2,
+            at(1.0).T2,
             8.0,
             "the next segment starts with the new value"
         );
-        assert_eq!(seg.at(3.0).T2, 8.0);
+        assert_eq!(at(3.0).T2, 8.0);
         // A fixed schedule stays fixed through the wrapper (the constant fast path).
         let v = yaw_inputs();
         let seg = Segment {
             schedule: &v,
             end: Cell::new(1.0),
         };
-        assert!(seg.fixed().is_some() && seg.constant().is_some());
+        let fixed = <Segment<'_, Constant<Inputs>> as InputSchedule<Maarco>>::fixed(&seg);
+        let constant = <Segment<'_, Constant<Inputs>> as InputSchedule<Maarco>>::constant(&seg);
+        assert!(fixed.is_some() && constant.is_some());
     }
 
     #[test]
     fn failure_keeps_samples_so_far() {
-        let m = Rover::from_partial(&[None; NPARAM]);
+        let m = Maarco::with_defaults();
         let mut cfg = SimConfig {
             duration: 10.0,
             ..SimConfig::default()

@@ -27,7 +27,7 @@ pub struct Summary {
     pub extreme_pitch: f64,
 }
 
-fn extreme(samples: &[Sample], i: usize) -> f64 {
+fn extreme<I>(samples: &[Sample<I>], i: usize) -> f64 {
     samples
         .iter()
         .map(|s| s.q[i])
@@ -35,7 +35,7 @@ fn extreme(samples: &[Sample], i: usize) -> f64 {
 }
 
 /// Summarize; `None` for an empty run.
-pub fn summarize(samples: &[Sample]) -> Option<Summary> {
+pub fn summarize<I>(samples: &[Sample<I>]) -> Option<Summary> {
     let last = samples.last()?;
     let c = quaternion::to_dcm(&last.quat);
     let v = c.transpose() * nalgebra::Vector3::new(last.u[0], last.u[1], last.u[2]);

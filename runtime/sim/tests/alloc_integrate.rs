@@ -4,9 +4,9 @@
 mod common;
 
 use common::{allocations, assert_counter_works};
+use maarco_generated::maarco::{INFO, Model};
 use maarco_ode::{Method, Options, Stats, integrate};
 use maarco_sim::dynamics::{MassSolver, QuaternionSystem};
-use maarco_sim::model::{NPARAM, RoverModel};
 use maarco_sim::profiles::{InputProfiles, Profile};
 use maarco_sim::rover::Rover;
 use maarco_sim::sim::{SimConfig, output_times, simulate};
@@ -15,20 +15,21 @@ use nalgebra::SVector;
 #[test]
 fn stepping_does_not_allocate() {
     assert_counter_works();
-    let rover = Rover::from_partial(&[None; NPARAM]);
+    let rover = Rover::<Model>::with_defaults();
     // The paper's forward-thrust case (5.1: 10 N on both drives, ballast cancelling the
     // sliding masses' weight, 20 s from rest) ...
-    let forward = InputProfiles {
-        T2: Profile::Constant(10.0),
-        T5: Profile::Constant(10.0),
-        B2: Profile::Constant(4.905),
-        B5: Profile::Constant(4.905),
-        ..InputProfiles::default()
-    };
+    let forward = [("T2", 10.0), ("T5", 10.0), ("B2", 4.905), ("B5", 4.905)]
+        .into_iter()
+        .fold(InputProfiles::defaults(&INFO), |p, (name, v)| {
+            p.with_scalar(&INFO, name, Profile::Constant(v))
+        });
     let config = SimConfig::default();
     // ... plus a moving sliding mass, so steps also refactor M.
-    let mut inputs = forward.clone();
-    inputs.y_p = Profile::Smooth(vec![(0.0, 0.0), (8.0, 0.0762)]);
+    let inputs = forward.clone().with_scalar(
+        &INFO,
+        "y_p",
+        Profile::Smooth(vec![(0.0, 0.0), (8.0, 0.0762)]),
+    );
 
     // Lower bounds on the accepted steps at the default tolerances (measured: DOPRI5 249,
     // DOP853 56, Adams 341) and on the RHS ratio of the tight to the loose `simulate` run

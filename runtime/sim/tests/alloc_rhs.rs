@@ -4,11 +4,12 @@
 mod common;
 
 use common::{allocations, assert_counter_works};
+use maarco_generated::maarco::{INFO, Inputs, Model};
 use maarco_ode::OdeSystem;
 use maarco_sim::attitude::{euler::dcm_from_euler, quaternion};
+use maarco_sim::dynamics::Constant;
 use maarco_sim::dynamics::{EulerSystem, MassSolver, QuaternionSystem};
-use maarco_sim::model::{InputValues, NPARAM, RoverModel};
-use maarco_sim::profiles::{InputProfiles, Profile};
+use maarco_sim::profiles::{InputProfile, InputProfiles, Profile};
 use maarco_sim::rover::Rover;
 use nalgebra::SVector;
 
@@ -29,32 +30,42 @@ fn states() -> (SVector<f64, 12>, SVector<f64, 13>) {
 #[test]
 fn rhs_does_not_allocate() {
     assert_counter_works();
-    let rover = Rover::from_partial(&[None; NPARAM]);
-    let constant = InputValues {
+    let rover = Rover::<Model>::with_defaults();
+    let constant = Constant(Inputs {
         T2: 10.0,
         T5: 8.0,
         B2: 5.2,
         y_p: 0.03,
         vF: [0.2, -0.1, 0.05],
-        ..InputValues::default()
-    };
+        ..Inputs::default()
+    });
     // Moving sliding mass and arm: M changes on every call, so each one refactors.
-    let moving = InputProfiles {
-        T2: Profile::Constant(10.0),
-        y_p: Profile::Smooth(vec![(0.0, 0.0), (5.0, 0.0762)]),
-        theta_A: Profile::Sine {
-            amplitude: 0.2,
-            frequency: 0.5,
-            phase: 0.0,
-            offset: 1.5,
-        },
-        vF: [
-            Profile::Constant(0.2),
-            Profile::Constant(-0.1),
-            Profile::Constant(0.05),
-        ],
-        ..InputProfiles::default()
-    };
+    let moving = InputProfiles::defaults(&INFO)
+        .with_scalar(&INFO, "T2", Profile::Constant(10.0))
+        .with_scalar(
+            &INFO,
+            "y_p",
+            Profile::Smooth(vec![(0.0, 0.0), (5.0, 0.0762)]),
+        )
+        .with_scalar(
+            &INFO,
+            "theta_A",
+            Profile::Sine {
+                amplitude: 0.2,
+                frequency: 0.5,
+                phase: 0.0,
+                offset: 1.5,
+            },
+        )
+        .with(
+            &INFO,
+            "vF",
+            InputProfile::Vector([
+                Profile::Constant(0.2),
+                Profile::Constant(-0.1),
+                Profile::Constant(0.05),
+            ]),
+        );
     let (ye, yq) = states();
 
     let mut qc = QuaternionSystem {

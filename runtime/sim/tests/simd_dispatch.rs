@@ -2,9 +2,9 @@
 //! right-hand side) when the processor has it; its results must be bit for bit those of
 //! the baseline build, `integrate_portable`, for the rover's systems and every method.
 
+use maarco_generated::maarco::{INFO, Model};
 use maarco_ode::{Method, OdeSystem, Options, Stats, integrate, integrate_portable};
 use maarco_sim::dynamics::{EulerSystem, MassSolver, QuaternionSystem};
-use maarco_sim::model::{NPARAM, RoverModel};
 use maarco_sim::profiles::{InputProfiles, Profile};
 use maarco_sim::rover::Rover;
 use nalgebra::SVector;
@@ -34,15 +34,20 @@ fn run<const N: usize, S: OdeSystem<N>>(
 fn dispatched_runs_match_the_portable_build_bit_for_bit() {
     // The inputs of the paper's cases 5.3 (yaw from unequal thrust) and 5.4.2 (roll from
     // an off-centre sliding mass), the ballast cancelling the sliding masses' weight.
-    let case = |t2: f64, t5: f64, y_p: f64| InputProfiles {
-        T2: Profile::Constant(t2),
-        T5: Profile::Constant(t5),
-        B2: Profile::Constant(4.905),
-        B5: Profile::Constant(4.905),
-        y_p: Profile::Constant(y_p),
-        ..InputProfiles::default()
+    let case = |t2: f64, t5: f64, y_p: f64| {
+        [
+            ("T2", t2),
+            ("T5", t5),
+            ("B2", 4.905),
+            ("B5", 4.905),
+            ("y_p", y_p),
+        ]
+        .into_iter()
+        .fold(InputProfiles::defaults(&INFO), |p, (name, v)| {
+            p.with_scalar(&INFO, name, Profile::Constant(v))
+        })
     };
-    let rover = Rover::from_partial(&[None; NPARAM]);
+    let rover = Rover::<Model>::with_defaults();
     for (name, inputs) in [
         ("yaw_thrust", case(10.0, 5.0, 0.0)),
         ("roll_sliding_mass", case(0.0, 0.0, 0.0762)),

@@ -74,10 +74,10 @@ where
     Ok(())
 }
 
-fn time_panel<DB: DrawingBackend>(
+fn time_panel<DB: DrawingBackend, I>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
     title: &str,
-    samples: &[Sample],
+    samples: &[Sample<I>],
     series: &[(usize, &str, RGBColor, u32)],
     y_desc: &str,
 ) -> DrawResult<()>
@@ -123,14 +123,23 @@ where
 }
 
 /// The SVG figure of a run named `case` (the paper case names pick the emphasized coordinate).
-pub fn figure_svg(case: &str, description: &str, samples: &[Sample]) -> Result<String, String> {
+pub fn figure_svg<I>(
+    case: &str,
+    description: &str,
+    samples: &[Sample<I>],
+) -> Result<String, String> {
     let mut svg = String::new();
     draw(&mut svg, case, description, samples)
         .map_err(|e| format!("drawing the figure of {case}: {e}"))?;
     Ok(svg)
 }
 
-fn draw(svg: &mut String, case: &str, description: &str, samples: &[Sample]) -> DrawResult<()> {
+fn draw<I>(
+    svg: &mut String,
+    case: &str,
+    description: &str,
+    samples: &[Sample<I>],
+) -> DrawResult<()> {
     let root = SVGBackend::with_string(svg, (W, H)).into_drawing_area();
     root.fill(&WHITE)?;
     let (fig, key_label, key) = key_coordinate(case);
@@ -190,11 +199,11 @@ fn draw(svg: &mut String, case: &str, description: &str, samples: &[Sample]) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use maarco_sim::InputValues;
+    use maarco_generated::maarco::Inputs;
 
     #[test]
     fn svg_has_titles_and_labels() {
-        let samples: Vec<Sample> = (0..50)
+        let samples: Vec<Sample<Inputs>> = (0..50)
             .map(|k| {
                 let t = k as f64 * 0.1;
                 Sample {
@@ -202,7 +211,7 @@ mod tests {
                     q: [t, t.sin(), 0.0, 0.0, -0.1 * t, 0.3 * t],
                     quat: [1.0, 0.0, 0.0, 0.0],
                     u: [0.0; 6],
-                    inputs: InputValues::default(),
+                    inputs: Inputs::default(),
                     kinetic_energy: 0.0,
                 }
             })
