@@ -1,149 +1,22 @@
-//! Cross-check of the generated crate (`maarco_generated::maarco`, API in
-//! docs/generated-api.md) against the independent numeric reference.
+//! Cross-check of the generated vehicle models (`maarco_generated::maarco` and
+//! `maarco_generated::maarco_strip`, the point and strip drag laws of docs/model.md) against
+//! the independent numeric reference, at every API level.
 //!
-//! Tolerance: max |generated - reference| over the entries of a vector or
-//! matrix, divided by the max-abs entry of that vector or matrix, must be
-//! at most 1e-9.
+//! Tolerance: max |generated - reference| over the entries of a vector or matrix, divided
+//! by the max-abs entry of that vector or matrix, must be at most 1e-9.
+//!
+//! The same tests run for both models (`cross_check!` below); values cross between the
+//! generated structs and the reference's by name (the generated metadata on one side, the
+//! reference's own name lists on the other), so a renamed or reordered field shows.
 
-use maarco_generated::maarco::{self as generated, Coefficients, Configuration, Inputs, Params};
 use maarco_tests::integrate::rk4_step;
 use maarco_tests::linalg::{asymmetry, cholesky, flat, rel_err, solve_spd};
 use maarco_tests::reference::energy::{kinetic_energy, momentum};
-use maarco_tests::reference::{self, RefInputs, RefParams};
+use maarco_tests::reference::inputs::INPUT_NAMES;
+use maarco_tests::reference::{self, DragLaw, RefInputs, RefParams};
 use maarco_tests::sampling::{Rng, perturbed_params, random_inputs, random_state};
 
 const TOL: f64 = 1e-9;
-
-/// Field-by-field conversion (by name, so a reordering cannot go unnoticed).
-fn gen_params(p: &RefParams) -> Params {
-    Params {
-        rho: p.rho,
-        g: p.g,
-        d1: p.d1,
-        d2: p.d2,
-        d3: p.d3,
-        d4: p.d4,
-        d5: p.d5,
-        d6: p.d6,
-        l1: p.l1,
-        l2: p.l2,
-        l3: p.l3,
-        l4: p.l4,
-        l5: p.l5,
-        l6: p.l6,
-        b: p.b,
-        a: p.a,
-        m1: p.m1,
-        m2: p.m2,
-        m3: p.m3,
-        m4: p.m4,
-        m5: p.m5,
-        m6: p.m6,
-        m_rov: p.m_rov,
-        m_px: p.m_px,
-        m_py: p.m_py,
-        CD_basic: p.CD_basic,
-        CA0: p.CA0,
-        Cdn: p.Cdn,
-        cm_x: p.cm_x,
-        cm_y: p.cm_y,
-        cm_z: p.cm_z,
-        cI: p.cI,
-        k_add: p.k_add,
-    }
-}
-
-fn gen_inputs(i: &RefInputs) -> Inputs {
-    Inputs {
-        T2: i.T2,
-        T5: i.T5,
-        B2: i.B2,
-        B5: i.B5,
-        x_p: i.x_p,
-        x_p_d: i.x_p_d,
-        x_p_dd: i.x_p_dd,
-        y_p: i.y_p,
-        y_p_d: i.y_p_d,
-        y_p_dd: i.y_p_dd,
-        theta_A: i.theta_A,
-        theta_A_d: i.theta_A_d,
-        theta_A_dd: i.theta_A_dd,
-        theta_C: i.theta_C,
-        theta_C_d: i.theta_C_d,
-        theta_C_dd: i.theta_C_dd,
-        vF: i.vF,
-        aF: i.aF,
-    }
-}
-
-/// One sampled point.
-struct Point {
-    p: RefParams,
-    q: [f64; 6],
-    u: [f64; 6],
-    inp: RefInputs,
-}
-
-/// >= 200 seeded random points plus the paper's cases at rest and moving.
-fn points() -> Vec<Point> {
-    let mut rng = Rng::new(0x4D41_4152_434F);
-    let mut pts = Vec::new();
-    for _ in 0..240 {
-        let p = perturbed_params(&mut rng, 0.3);
-        let (q, u) = random_state(&mut rng);
-        let inp = random_inputs(&mut rng);
-        pts.push(Point { p, q, u, inp });
-    }
-    let p = RefParams::default();
-    let w = (p.m_px + p.m_py) * p.g / 2.0;
-    let base = RefInputs {
-        B2: w,
-        B5: w,
-        ..RefInputs::default()
-    };
-    let cases = [
-        RefInputs {
-            T2: 10.0,
-            T5: 10.0,
-            ..base
-        },
-        RefInputs {
-            B2: w + 10.0,
-            B5: w + 10.0,
-            ..base
-        },
-        RefInputs {
-            T2: 10.0,
-            T5: 5.0,
-            ..base
-        },
-        RefInputs {
-            B2: w + 10.0,
-            ..base
-        },
-        RefInputs {
-            y_p: 0.0762,
-            ..base
-        },
-        RefInputs {
-            T2: 10.0,
-            T5: 10.0,
-            x_p: -0.0762,
-            ..base
-        },
-    ];
-    for inp in cases {
-        pts.push(Point {
-            p,
-            q: [0.0; 6],
-            u: [0.0; 6],
-            inp,
-        });
-        let (q, u) = random_state(&mut rng);
-        pts.push(Point { p, q, u, inp });
-    }
-    pts
-}
 
 /// The worst case seen so far, kept for the failure message.
 #[derive(Default)]
@@ -171,316 +44,392 @@ impl Worst {
     }
 }
 
-#[test]
-fn mass_matrix_forcing_and_kinematics_match_the_reference() {
-    let (mut wm, mut wf, mut wq) = (Worst::default(), Worst::default(), Worst::default());
-    let mut wl = Worst::default();
-    let pts = points();
-    assert!(pts.len() >= 200);
-    for (n, pt) in pts.iter().enumerate() {
-        let (gp, gi) = (gen_params(&pt.p), gen_inputs(&pt.inp));
-        let r = reference::evaluate(&pt.p, &pt.q, &pt.u, &pt.inp);
-        let m = generated::mass_matrix(&pt.q, &gi, &gp);
-        let f = generated::forcing(&pt.q, &pt.u, &gi, &gp);
-        let qd = generated::kinematics(&pt.q, &pt.u);
-        let ctx = |g: &dyn core::fmt::Debug, rv: &dyn core::fmt::Debug| {
-            format!(
-                "point {n}: q {:?} u {:?} inputs {:?} params {:?}\n  generated {g:?}\n  reference {rv:?}",
-                pt.q, pt.u, pt.inp, pt.p
-            )
-        };
-        wm.see(rel_err(&flat(&m), &flat(&r.m)), || ctx(&m, &r.m));
-        wf.see(rel_err(&f, &r.f), || ctx(&f, &r.f));
-        wq.see(rel_err(&qd, &r.qdot), || ctx(&qd, &r.qdot));
-        // The same from the precomputed levels, as a simulator calls them: coefficients
-        // once per parameter set, a configuration once per arm/sliding-mass position.
-        let k = Coefficients::new(&gp);
-        let cfg = Configuration::new(&gi, &k);
-        let c = generated::attitude(&pt.q);
-        let variants = [
-            (
-                "mass_matrix_with",
-                flat(&generated::mass_matrix_with(&pt.q, &gi, &k)),
-            ),
-            ("Configuration::mass_matrix", flat(&cfg.mass_matrix())),
-            (
-                "forcing_with",
-                generated::forcing_with(&pt.q, &pt.u, &gi, &k).to_vec(),
-            ),
-            (
-                "forcing_in",
-                generated::forcing_in(&pt.q, &pt.u, &gi, &cfg).to_vec(),
-            ),
-            (
-                "forcing_at_attitude_with",
-                generated::forcing_at_attitude_with(&c, &pt.u, &gi, &k).to_vec(),
-            ),
-            (
-                "forcing_at_attitude_in",
-                generated::forcing_at_attitude_in(&c, &pt.u, &gi, &cfg).to_vec(),
-            ),
-        ];
-        for (name, v) in &variants {
-            let reference = if name.contains("mass") {
-                flat(&r.m)
-            } else {
-                r.f.to_vec()
-            };
-            wl.see(rel_err(v, &reference), || {
-                format!("{name}: {}", ctx(v, &reference))
-            });
-        }
-    }
-    wm.assert("mass_matrix", TOL);
-    wf.assert("forcing", TOL);
-    wq.assert("kinematics", TOL);
-    wl.assert("_with / _in / Configuration variants", TOL);
+/// One sampled point.
+struct Point {
+    p: RefParams,
+    q: [f64; 6],
+    u: [f64; 6],
+    inp: RefInputs,
 }
 
-#[test]
-fn a_configuration_is_for_its_configuration_inputs_only() {
-    let mut rng = Rng::new(11);
-    let p = perturbed_params(&mut rng, 0.3);
-    let k = Coefficients::new(&gen_params(&p));
-    let gi = gen_inputs(&random_inputs(&mut rng));
-    let cfg = Configuration::new(&gi, &k);
-    // What M depends on, by name (MODEL.md: arm angles, sliding-mass positions).
-    let mut names = Configuration::INPUTS.to_vec();
-    names.sort_unstable();
-    assert_eq!(names, ["theta_A", "theta_C", "x_p", "y_p"]);
-    assert!(cfg.is_for(&gi));
-    // Fast inputs do not matter: same configuration, bit for bit.
-    let fast = Inputs {
-        T2: gi.T2 + 1.0,
-        B5: gi.B5 - 1.0,
-        theta_A_d: gi.theta_A_d + 0.1,
-        x_p_dd: gi.x_p_dd + 0.1,
-        vF: [0.3, 0.2, 0.1],
-        ..gi
-    };
-    assert!(cfg.is_for(&fast));
-    assert_eq!(Configuration::new(&fast, &k), cfg);
-    // Each configuration input does.
-    let moved = [
-        Inputs {
-            x_p: gi.x_p + 1e-9,
-            ..gi
-        },
-        Inputs {
-            y_p: gi.y_p + 1e-9,
-            ..gi
-        },
-        Inputs {
-            theta_A: gi.theta_A + 1e-9,
-            ..gi
-        },
-        Inputs {
-            theta_C: gi.theta_C + 1e-9,
-            ..gi
-        },
-    ];
-    for (i, m) in moved.iter().enumerate() {
-        assert!(!cfg.is_for(m), "moving input {i} must invalidate");
-        assert_ne!(
-            Configuration::new(m, &k).mass_matrix(),
-            cfg.mass_matrix(),
-            "input {i}"
-        );
-    }
-}
-
-#[test]
-fn outputs_are_finite_and_mass_matrix_is_spd_everywhere() {
-    for (n, pt) in points().iter().enumerate() {
-        let (gp, gi) = (gen_params(&pt.p), gen_inputs(&pt.inp));
-        let m = generated::mass_matrix(&pt.q, &gi, &gp);
-        let f = generated::forcing(&pt.q, &pt.u, &gi, &gp);
-        let qd = generated::kinematics(&pt.q, &pt.u);
-        assert!(
-            flat(&m).iter().chain(&f).chain(&qd).all(|x| x.is_finite()),
-            "point {n}: non-finite"
-        );
-        assert!(asymmetry(&m) <= 1e-12, "point {n}: M not symmetric: {m:?}");
-        assert!(
-            cholesky(&m).is_some(),
-            "point {n}: M not positive definite: {m:?}"
-        );
-    }
-}
-
-#[test]
-fn forcing_at_attitude_equals_forcing() {
-    // The API promises equality; allow only round-off from reassociation.
-    let mut worst = Worst::default();
-    for (n, pt) in points().iter().enumerate() {
-        let (gp, gi) = (gen_params(&pt.p), gen_inputs(&pt.inp));
-        let c = generated::attitude(&pt.q);
-        let rc = reference::attitude(&pt.q);
-        let ca: Vec<f64> = c.iter().flatten().copied().collect();
-        let ra: Vec<f64> = rc.iter().flatten().copied().collect();
-        assert!(
-            rel_err(&ca, &ra) <= 1e-14,
-            "point {n}: attitude {c:?} vs R[C]O {rc:?}"
-        );
-        let f = generated::forcing(&pt.q, &pt.u, &gi, &gp);
-        let fa = generated::forcing_at_attitude(&c, &pt.u, &gi, &gp);
-        worst.see(rel_err(&f, &fa), || {
-            format!("point {n}: forcing {f:?} vs at attitude {fa:?}")
-        });
-    }
-    worst.assert("forcing_at_attitude vs forcing", 1e-13);
-}
-
-#[test]
-fn drag_is_zero_at_rest_in_still_water() {
-    let mut rng = Rng::new(7);
-    let (mut w_ref, mut w_gen) = (Worst::default(), Worst::default());
-    for n in 0..100 {
+/// >= 200 seeded random points plus the paper's cases at rest and moving.
+fn points() -> Vec<Point> {
+    let mut rng = Rng::new(0x4D41_4152_434F);
+    let mut pts = Vec::new();
+    for _ in 0..240 {
         let p = perturbed_params(&mut rng, 0.3);
-        let (q, _) = random_state(&mut rng);
-        let mut inp = random_inputs(&mut rng).frozen();
-        inp.vF = [0.0; 3];
-        let p0 = RefParams {
-            CD_basic: 0.0,
-            CA0: 0.0,
-            Cdn: 0.0,
-            ..p
-        };
-        let gi = gen_inputs(&inp);
-        let f = generated::forcing(&q, &[0.0; 6], &gi, &gen_params(&p));
-        let f0 = generated::forcing(&q, &[0.0; 6], &gi, &gen_params(&p0));
-        assert!(
-            f.iter().all(|x| x.is_finite()),
-            "point {n}: non-finite forcing {f:?} at u = 0"
-        );
-        let r0 = reference::forcing(&p0, &q, &[0.0; 6], &inp);
-        w_ref.see(rel_err(&f, &r0), || {
-            format!("point {n}: {f:?} vs drag-free reference {r0:?}")
-        });
-        w_gen.see(rel_err(&f, &f0), || {
-            format!("point {n}: {f:?} vs drag-free generated {f0:?}")
-        });
+        let (q, u) = random_state(&mut rng);
+        let inp = random_inputs(&mut rng);
+        pts.push(Point { p, q, u, inp });
     }
-    w_ref.assert("u = 0 forcing vs drag-free reference", TOL);
-    w_gen.assert("u = 0 forcing vs drag-free generated", 1e-13);
+    let p = RefParams::default();
+    for inp in maarco_tests::sampling::paper_inputs(&p) {
+        pts.push(Point {
+            p,
+            q: [0.0; 6],
+            u: [0.0; 6],
+            inp,
+        });
+        let (q, u) = random_state(&mut rng);
+        pts.push(Point { p, q, u, inp });
+    }
+    pts
 }
 
-#[test]
-fn params_default_and_metadata_match_the_reference() {
-    assert_eq!(Params::COUNT, RefParams::COUNT);
-    assert_eq!(Params::NAMES, RefParams::NAMES);
-    assert_eq!(Params::DERIVED, RefParams::DERIVED);
-    let (g, r) = (
-        Params::default().to_array(),
-        RefParams::default().to_array(),
-    );
-    for i in 0..RefParams::COUNT {
-        assert!(
-            (g[i] - r[i]).abs() <= 1e-14 * r[i].abs(),
-            "default {} = {} but reference {}",
-            RefParams::NAMES[i],
-            g[i],
-            r[i]
-        );
-    }
-    let v: [f64; 33] = core::array::from_fn(|i| i as f64 + 0.5);
-    assert_eq!(Params::from_array(&v).to_array(), v);
-    assert_eq!(
-        gen_params(&RefParams::from_array(&v)),
-        Params::from_array(&v),
-        "array order"
-    );
-}
+macro_rules! cross_check {
+    ($module:ident, $law:expr) => {
+        mod $module {
+            use super::*;
+            use maarco_generated::$module::{
+                self as generated, Coefficients, Configuration, INFO, Inputs, Params,
+            };
 
-#[test]
-fn from_partial_derives_the_dependent_parameters() {
-    let mut rng = Rng::new(8);
-    for _ in 0..50 {
-        let full = perturbed_params(&mut rng, 0.3).to_array();
-        // Give each base parameter with probability 1/2, each derived one with 1/4.
-        let v: [Option<f64>; 33] = core::array::from_fn(|i| {
-            let keep = if RefParams::DERIVED[i] { 0.25 } else { 0.5 };
-            (rng.unit() < keep).then_some(full[i])
-        });
-        let g = Params::from_partial(&v).to_array();
-        let r = RefParams::from_partial(&v).to_array();
-        for i in 0..33 {
-            assert!(
-                (g[i] - r[i]).abs() <= 1e-14 * r[i].abs(),
-                "from_partial {:?}: {} = {} but reference {}",
-                v,
-                RefParams::NAMES[i],
-                g[i],
-                r[i]
-            );
+            const LAW: DragLaw = $law;
+
+            /// The reference's parameters as the generated struct, by name.
+            fn gen_params(p: &RefParams) -> Params {
+                let v = p.to_array();
+                let a: [f64; Params::COUNT] = core::array::from_fn(|i| {
+                    let name = INFO.params[i].name;
+                    let j = RefParams::NAMES
+                        .iter()
+                        .position(|n| *n == name)
+                        .unwrap_or_else(|| panic!("{name} is not a reference parameter"));
+                    v[j]
+                });
+                Params::from_array(&a)
+            }
+
+            /// The reference's inputs as the generated struct, by scalar name.
+            fn gen_inputs(i: &RefInputs) -> Inputs {
+                let v = i.to_array();
+                let mut g = Inputs::default();
+                for (k, s) in INFO.input_scalars.iter().enumerate() {
+                    let j = INPUT_NAMES
+                        .iter()
+                        .position(|n| *n == s.name)
+                        .unwrap_or_else(|| panic!("{} is not a reference input", s.name));
+                    g.set(k, v[j]);
+                }
+                g
+            }
+
+            #[test]
+            fn mass_matrix_forcing_and_kinematics_match_the_reference() {
+                let (mut wm, mut wf, mut wq) = (Worst::default(), Worst::default(), Worst::default());
+                let mut wl = Worst::default();
+                let pts = points();
+                assert!(pts.len() >= 200);
+                for (n, pt) in pts.iter().enumerate() {
+                    let (gp, gi) = (gen_params(&pt.p), gen_inputs(&pt.inp));
+                    let r = reference::evaluate_with(LAW, &pt.p, &pt.q, &pt.u, &pt.inp);
+                    let m = generated::mass_matrix(&pt.q, &gi, &gp);
+                    let f = generated::forcing(&pt.q, &pt.u, &gi, &gp);
+                    let qd = generated::kinematics(&pt.q, &pt.u);
+                    let ctx = |g: &dyn core::fmt::Debug, rv: &dyn core::fmt::Debug| {
+                        format!(
+                            "point {n}: q {:?} u {:?} inputs {:?} params {:?}\n  generated {g:?}\n  reference {rv:?}",
+                            pt.q, pt.u, pt.inp, pt.p
+                        )
+                    };
+                    wm.see(rel_err(&flat(&m), &flat(&r.m)), || ctx(&m, &r.m));
+                    wf.see(rel_err(&f, &r.f), || ctx(&f, &r.f));
+                    wq.see(rel_err(&qd, &r.qdot), || ctx(&qd, &r.qdot));
+                    // The same from the precomputed levels, as a simulator calls them: coefficients
+                    // once per parameter set, a configuration once per arm/sliding-mass position.
+                    let k = Coefficients::new(&gp);
+                    let cfg = Configuration::new(&gi, &k);
+                    let c = generated::attitude(&pt.q);
+                    let variants = [
+                        (
+                            "mass_matrix_with",
+                            flat(&generated::mass_matrix_with(&pt.q, &gi, &k)),
+                        ),
+                        ("Configuration::mass_matrix", flat(&cfg.mass_matrix())),
+                        (
+                            "forcing_with",
+                            generated::forcing_with(&pt.q, &pt.u, &gi, &k).to_vec(),
+                        ),
+                        (
+                            "forcing_in",
+                            generated::forcing_in(&pt.q, &pt.u, &gi, &cfg).to_vec(),
+                        ),
+                        (
+                            "forcing_at_attitude_with",
+                            generated::forcing_at_attitude_with(&c, &pt.u, &gi, &k).to_vec(),
+                        ),
+                        (
+                            "forcing_at_attitude_in",
+                            generated::forcing_at_attitude_in(&c, &pt.u, &gi, &cfg).to_vec(),
+                        ),
+                    ];
+                    for (name, v) in &variants {
+                        let reference = if name.contains("mass") {
+                            flat(&r.m)
+                        } else {
+                            r.f.to_vec()
+                        };
+                        wl.see(rel_err(v, &reference), || {
+                            format!("{name}: {}", ctx(v, &reference))
+                        });
+                    }
+                }
+                wm.assert("mass_matrix", TOL);
+                wf.assert("forcing", TOL);
+                wq.assert("kinematics", TOL);
+                wl.assert("_with / _in / Configuration variants", TOL);
+            }
+
+            #[test]
+            fn a_configuration_is_for_its_configuration_inputs_only() {
+                let mut rng = Rng::new(11);
+                let p = perturbed_params(&mut rng, 0.3);
+                let k = Coefficients::new(&gen_params(&p));
+                let gi = gen_inputs(&random_inputs(&mut rng));
+                let cfg = Configuration::new(&gi, &k);
+                // What M depends on, by name (MODEL.md: arm angles, sliding-mass positions).
+                let mut names = Configuration::INPUTS.to_vec();
+                names.sort_unstable();
+                assert_eq!(names, ["theta_A", "theta_C", "x_p", "y_p"]);
+                assert!(cfg.is_for(&gi));
+                // Fast inputs do not matter: same configuration, bit for bit.
+                let fast = Inputs {
+                    T2: gi.T2 + 1.0,
+                    B5: gi.B5 - 1.0,
+                    theta_A_d: gi.theta_A_d + 0.1,
+                    x_p_dd: gi.x_p_dd + 0.1,
+                    vF: [0.3, 0.2, 0.1],
+                    ..gi
+                };
+                assert!(cfg.is_for(&fast));
+                assert_eq!(Configuration::new(&fast, &k), cfg);
+                // Each configuration input does.
+                let moved = [
+                    Inputs {
+                        x_p: gi.x_p + 1e-9,
+                        ..gi
+                    },
+                    Inputs {
+                        y_p: gi.y_p + 1e-9,
+                        ..gi
+                    },
+                    Inputs {
+                        theta_A: gi.theta_A + 1e-9,
+                        ..gi
+                    },
+                    Inputs {
+                        theta_C: gi.theta_C + 1e-9,
+                        ..gi
+                    },
+                ];
+                for (i, m) in moved.iter().enumerate() {
+                    assert!(!cfg.is_for(m), "moving input {i} must invalidate");
+                    assert_ne!(
+                        Configuration::new(m, &k).mass_matrix(),
+                        cfg.mass_matrix(),
+                        "input {i}"
+                    );
+                }
+            }
+
+            #[test]
+            fn outputs_are_finite_and_mass_matrix_is_spd_everywhere() {
+                for (n, pt) in points().iter().enumerate() {
+                    let (gp, gi) = (gen_params(&pt.p), gen_inputs(&pt.inp));
+                    let m = generated::mass_matrix(&pt.q, &gi, &gp);
+                    let f = generated::forcing(&pt.q, &pt.u, &gi, &gp);
+                    let qd = generated::kinematics(&pt.q, &pt.u);
+                    assert!(
+                        flat(&m).iter().chain(&f).chain(&qd).all(|x| x.is_finite()),
+                        "point {n}: non-finite"
+                    );
+                    assert!(asymmetry(&m) <= 1e-12, "point {n}: M not symmetric: {m:?}");
+                    assert!(
+                        cholesky(&m).is_some(),
+                        "point {n}: M not positive definite: {m:?}"
+                    );
+                }
+            }
+
+            #[test]
+            fn forcing_at_attitude_equals_forcing() {
+                // The API promises equality; allow only round-off from reassociation.
+                let mut worst = Worst::default();
+                for (n, pt) in points().iter().enumerate() {
+                    let (gp, gi) = (gen_params(&pt.p), gen_inputs(&pt.inp));
+                    let c = generated::attitude(&pt.q);
+                    let rc = reference::attitude(&pt.q);
+                    let ca: Vec<f64> = c.iter().flatten().copied().collect();
+                    let ra: Vec<f64> = rc.iter().flatten().copied().collect();
+                    assert!(
+                        rel_err(&ca, &ra) <= 1e-14,
+                        "point {n}: attitude {c:?} vs R[C]O {rc:?}"
+                    );
+                    let f = generated::forcing(&pt.q, &pt.u, &gi, &gp);
+                    let fa = generated::forcing_at_attitude(&c, &pt.u, &gi, &gp);
+                    worst.see(rel_err(&f, &fa), || {
+                        format!("point {n}: forcing {f:?} vs at attitude {fa:?}")
+                    });
+                }
+                worst.assert("forcing_at_attitude vs forcing", 1e-13);
+            }
+
+            #[test]
+            fn drag_is_zero_at_rest_in_still_water() {
+                let mut rng = Rng::new(7);
+                let (mut w_ref, mut w_gen) = (Worst::default(), Worst::default());
+                for n in 0..100 {
+                    let p = perturbed_params(&mut rng, 0.3);
+                    let (q, _) = random_state(&mut rng);
+                    let mut inp = random_inputs(&mut rng).frozen();
+                    inp.vF = [0.0; 3];
+                    let p0 = RefParams {
+                        CD_basic: 0.0,
+                        CA0: 0.0,
+                        Cdn: 0.0,
+                        ..p
+                    };
+                    let gi = gen_inputs(&inp);
+                    let f = generated::forcing(&q, &[0.0; 6], &gi, &gen_params(&p));
+                    let f0 = generated::forcing(&q, &[0.0; 6], &gi, &gen_params(&p0));
+                    assert!(
+                        f.iter().all(|x| x.is_finite()),
+                        "point {n}: non-finite forcing {f:?} at u = 0"
+                    );
+                    let r0 = reference::forcing_with(LAW, &p0, &q, &[0.0; 6], &inp);
+                    w_ref.see(rel_err(&f, &r0), || {
+                        format!("point {n}: {f:?} vs drag-free reference {r0:?}")
+                    });
+                    w_gen.see(rel_err(&f, &f0), || {
+                        format!("point {n}: {f:?} vs drag-free generated {f0:?}")
+                    });
+                }
+                w_ref.assert("u = 0 forcing vs drag-free reference", TOL);
+                w_gen.assert("u = 0 forcing vs drag-free generated", 1e-13);
+            }
+
+            #[test]
+            fn params_default_and_metadata_match_the_reference() {
+                assert_eq!(Params::COUNT, RefParams::COUNT);
+                assert_eq!(Params::NAMES, RefParams::NAMES);
+                assert_eq!(Params::DERIVED, RefParams::DERIVED);
+                let (g, r) = (
+                    Params::default().to_array(),
+                    RefParams::default().to_array(),
+                );
+                for i in 0..RefParams::COUNT {
+                    assert!(
+                        (g[i] - r[i]).abs() <= 1e-14 * r[i].abs(),
+                        "default {} = {} but reference {}",
+                        RefParams::NAMES[i],
+                        g[i],
+                        r[i]
+                    );
+                }
+                let v: [f64; 33] = core::array::from_fn(|i| i as f64 + 0.5);
+                assert_eq!(Params::from_array(&v).to_array(), v);
+                assert_eq!(
+                    gen_params(&RefParams::from_array(&v)),
+                    Params::from_array(&v),
+                    "array order"
+                );
+            }
+
+            #[test]
+            fn from_partial_derives_the_dependent_parameters() {
+                let mut rng = Rng::new(8);
+                for _ in 0..50 {
+                    let full = perturbed_params(&mut rng, 0.3).to_array();
+                    // Give each base parameter with probability 1/2, each derived one with 1/4.
+                    let v: [Option<f64>; 33] = core::array::from_fn(|i| {
+                        let keep = if RefParams::DERIVED[i] { 0.25 } else { 0.5 };
+                        (rng.unit() < keep).then_some(full[i])
+                    });
+                    let g = Params::from_partial(&v).to_array();
+                    let r = RefParams::from_partial(&v).to_array();
+                    for i in 0..33 {
+                        assert!(
+                            (g[i] - r[i]).abs() <= 1e-14 * r[i].abs(),
+                            "from_partial {:?}: {} = {} but reference {}",
+                            v,
+                            RefParams::NAMES[i],
+                            g[i],
+                            r[i]
+                        );
+                    }
+                }
+            }
+
+            #[test]
+            fn kinetic_energy_and_momentum_are_conserved_without_forces() {
+                // Every drag and added-mass coefficient zero, g = 0, constant inputs, no
+                // thrust or ballast: the generated M u' = f, q' = W u must conserve the
+                // reference's kinetic energy (and, for the workless gyroscopic terms
+                // energy cannot see, momentum). RK4, h = 2 ms, 10 s.
+                let mut rng = Rng::new(9);
+                for _ in 0..2 {
+                    let base = perturbed_params(&mut rng, 0.3);
+                    let p = RefParams {
+                        CD_basic: 0.0,
+                        CA0: 0.0,
+                        Cdn: 0.0,
+                        cm_x: 0.0,
+                        cm_y: 0.0,
+                        cm_z: 0.0,
+                        cI: 0.0,
+                        k_add: 0.0,
+                        g: 0.0,
+                        ..base
+                    };
+                    let mut inp = random_inputs(&mut rng).frozen();
+                    (inp.T2, inp.T5, inp.B2, inp.B5, inp.vF, inp.aF) = (0.0, 0.0, 0.0, 0.0, [0.0; 3], [0.0; 3]);
+                    let (gp, gi) = (gen_params(&p), gen_inputs(&inp));
+                    let (mut q0, u) = random_state(&mut rng);
+                    q0[4] = 0.0;
+                    let u0 = [u[0], u[1], u[2], 0.1 * u[3], 0.1 * u[4], 0.1 * u[5]];
+                    let mut rhs = |x: &[f64; 12]| -> [f64; 12] {
+                        let q: [f64; 6] = core::array::from_fn(|i| x[i]);
+                        let u: [f64; 6] = core::array::from_fn(|i| x[6 + i]);
+                        let m = generated::mass_matrix(&q, &gi, &gp);
+                        let ud = solve_spd(&m, &generated::forcing(&q, &u, &gi, &gp)).expect("M SPD");
+                        let qd = generated::kinematics(&q, &u);
+                        core::array::from_fn(|i| if i < 6 { qd[i] } else { ud[i - 6] })
+                    };
+                    let mut x: [f64; 12] = core::array::from_fn(|i| if i < 6 { q0[i] } else { u0[i - 6] });
+                    let t0 = kinetic_energy(&p, &q0, &u0, &inp);
+                    let mut drift = 0.0f64;
+                    for _ in 0..5000 {
+                        x = rk4_step(&x, 2e-3, &mut rhs);
+                        let q: [f64; 6] = core::array::from_fn(|i| x[i]);
+                        let u: [f64; 6] = core::array::from_fn(|i| x[6 + i]);
+                        drift = drift.max(((kinetic_energy(&p, &q, &u, &inp) - t0) / t0).abs());
+                        assert!(
+                            x[4].abs() < 1.5,
+                            "pitch {} too close to the Euler singularity",
+                            x[4]
+                        );
+                    }
+                    eprintln!("kinetic energy relative drift {drift:e}");
+                    assert!(
+                        drift <= 1e-8,
+                        "kinetic energy relative drift {drift:e} over 10 s"
+                    );
+                    let q1: [f64; 6] = core::array::from_fn(|i| x[i]);
+                    let u1: [f64; 6] = core::array::from_fn(|i| x[6 + i]);
+                    let ((l0, h0), (l1, h1)) = (momentum(&p, &q0, &u0, &inp), momentum(&p, &q1, &u1, &inp));
+                    let dl = (0..3).map(|i| (l1[i] - l0[i]).abs()).fold(0.0, f64::max);
+                    let dh = (0..3).map(|i| (h1[i] - h0[i]).abs()).fold(0.0, f64::max);
+                    let sl: f64 = l0.iter().map(|x| x.abs()).sum();
+                    let sh: f64 = h0.iter().map(|x| x.abs()).sum();
+                    assert!(
+                        dl <= 1e-8 * sl && dh <= 1e-8 * sh,
+                        "momentum drift {dl:e}/{sl}, {dh:e}/{sh}"
+                    );
+                }
+            }
         }
-    }
+    };
 }
 
-#[test]
-fn kinetic_energy_and_momentum_are_conserved_without_forces() {
-    // Every drag and added-mass coefficient zero, g = 0, constant inputs, no
-    // thrust or ballast: the generated M u' = f, q' = W u must conserve the
-    // reference's kinetic energy (and, for the workless gyroscopic terms
-    // energy cannot see, momentum). RK4, h = 2 ms, 10 s.
-    let mut rng = Rng::new(9);
-    for _ in 0..2 {
-        let base = perturbed_params(&mut rng, 0.3);
-        let p = RefParams {
-            CD_basic: 0.0,
-            CA0: 0.0,
-            Cdn: 0.0,
-            cm_x: 0.0,
-            cm_y: 0.0,
-            cm_z: 0.0,
-            cI: 0.0,
-            k_add: 0.0,
-            g: 0.0,
-            ..base
-        };
-        let mut inp = random_inputs(&mut rng).frozen();
-        (inp.T2, inp.T5, inp.B2, inp.B5, inp.vF, inp.aF) = (0.0, 0.0, 0.0, 0.0, [0.0; 3], [0.0; 3]);
-        let (gp, gi) = (gen_params(&p), gen_inputs(&inp));
-        let (mut q0, u) = random_state(&mut rng);
-        q0[4] = 0.0;
-        let u0 = [u[0], u[1], u[2], 0.1 * u[3], 0.1 * u[4], 0.1 * u[5]];
-        let mut rhs = |x: &[f64; 12]| -> [f64; 12] {
-            let q: [f64; 6] = core::array::from_fn(|i| x[i]);
-            let u: [f64; 6] = core::array::from_fn(|i| x[6 + i]);
-            let m = generated::mass_matrix(&q, &gi, &gp);
-            let ud = solve_spd(&m, &generated::forcing(&q, &u, &gi, &gp)).expect("M SPD");
-            let qd = generated::kinematics(&q, &u);
-            core::array::from_fn(|i| if i < 6 { qd[i] } else { ud[i - 6] })
-        };
-        let mut x: [f64; 12] = core::array::from_fn(|i| if i < 6 { q0[i] } else { u0[i - 6] });
-        let t0 = kinetic_energy(&p, &q0, &u0, &inp);
-        let mut drift = 0.0f64;
-        for _ in 0..5000 {
-            x = rk4_step(&x, 2e-3, &mut rhs);
-            let q: [f64; 6] = core::array::from_fn(|i| x[i]);
-            let u: [f64; 6] = core::array::from_fn(|i| x[6 + i]);
-            drift = drift.max(((kinetic_energy(&p, &q, &u, &inp) - t0) / t0).abs());
-            assert!(
-                x[4].abs() < 1.5,
-                "pitch {} too close to the Euler singularity",
-                x[4]
-            );
-        }
-        eprintln!("kinetic energy relative drift {drift:e}");
-        assert!(
-            drift <= 1e-8,
-            "kinetic energy relative drift {drift:e} over 10 s"
-        );
-        let q1: [f64; 6] = core::array::from_fn(|i| x[i]);
-        let u1: [f64; 6] = core::array::from_fn(|i| x[6 + i]);
-        let ((l0, h0), (l1, h1)) = (momentum(&p, &q0, &u0, &inp), momentum(&p, &q1, &u1, &inp));
-        let dl = (0..3).map(|i| (l1[i] - l0[i]).abs()).fold(0.0, f64::max);
-        let dh = (0..3).map(|i| (h1[i] - h0[i]).abs()).fold(0.0, f64::max);
-        let sl: f64 = l0.iter().map(|x| x.abs()).sum();
-        let sh: f64 = h0.iter().map(|x| x.abs()).sum();
-        assert!(
-            dl <= 1e-8 * sl && dh <= 1e-8 * sh,
-            "momentum drift {dl:e}/{sl}, {dh:e}/{sh}"
-        );
-    }
-}
+cross_check!(maarco, DragLaw::Point);
+cross_check!(maarco_strip, DragLaw::Strip);
