@@ -73,6 +73,20 @@ impl OutDir {
         &self.path
     }
 
+    /// Create `name` for writing as a stream (recorded in the marker first, like
+    /// [`OutDir::write`]).
+    pub fn create(&mut self, name: &str) -> Result<(PathBuf, fs::File), Error> {
+        let p = self.path.join(name);
+        if p.exists() && !self.ours.contains(name) {
+            return Err(Error::UserFile(p));
+        }
+        if self.ours.insert(name.to_string()) {
+            self.save_marker()?;
+        }
+        let f = fs::File::create(&p).map_err(io(&p))?;
+        Ok((p, f))
+    }
+
     /// Write `name` (recorded in the marker first, so a crash never leaves an unlisted file).
     pub fn write(&mut self, name: &str, contents: &[u8]) -> Result<PathBuf, Error> {
         let p = self.path.join(name);

@@ -5,7 +5,7 @@
 
 use crate::Error;
 use crate::args::{Cli, Command};
-use crate::csv::write_csv;
+use crate::csv::{CsvWriter, header, model_comment, row};
 use crate::eval::run_eval;
 use crate::outdir::OutDir;
 use crate::paper::paper_cases_for;
@@ -14,11 +14,89 @@ use crate::progress::Progress;
 use crate::scenario::parse_scenario;
 use clap::Parser;
 use maarco_generated::model::{Vehicle, VehicleVisitor};
-use maarco_sim::batch::{default_threads, scenario_jobs, simulate_all};
-use maarco_sim::{Rover, Scenario, SimOutcome, simulate, summarize};
+use maarco_sim::batch::{default_threads, scenario_jobs, simulate_all_with};
+use maarco_sim::{
+    Observer, Rover, RoverModel, RunReport, Sample, Scenario, Track, simulate_with, summarize_track,
+};
 use std::ffi::OsString;
-use std::io::{Read, Write};
-use std::path::Path;
+use std::io::{BufWriter, Read, Write};
+use std::path::{Path, PathBuf};
+
+/// Rows kept per run for its figure and summary (the CSV keeps every row).
+const TRACK_ROWS: usize = 4000;
+
+/// Where a run's rows go: its CSV file, row by row, and a bounded track. A write error
+/// is kept and reported when the run is done (an observer cannot stop the run).
+struct RunSink<M: RoverModel> {
+    path: PathBuf,
+    csv: Option<CsvWriter<BufWriter<std::fs::File>>>,
+    track: Track<M::Inputs>,
+    values: Vec<f64>,
+    error: Option<std::io::Error>,
+}
+
+impl<M: RoverModel> RunSink<M> {
+    fn new(path: PathBuf, file: std::fs::File, track_rows: usize) -> Result<Self, Error> {
+        let csv = CsvWriter::new(
+            BufWriter::new(file),
+            &model_comment(&M::INFO),
+            &header(&M::INFO),
+        )
+        .map_err(|source| Error::Io {
+            path: path.clone(),
+            source,
+        })?;
+        Ok(RunSink {
+            path,
+            csv: Some(csv),
+            track: Track::new(track_rows),
+            values: Vec::new(),
+            error: None,
+        })
+    }
+
+    /// End the CSV file (marked incomplete with `reason`); its path and the track.
+    fn finish(mut self, reason: Option<&str>) -> Result<(PathBuf, Track<M::Inputs>), Error> {
+        let done = match (self.error.take(), self.csv.take()) {
+            (Some(e), _) => Err(e),
+            (None, Some(csv)) => csv.finish(reason).map(|_| ()),
+            (None, None) => Ok(()),
+        };
+        done.map_err(|source| Error::Io {
+            path: self.path.clone(),
+            source,
+        })?;
+        Ok((self.path, self.track))
+    }
+}
+
+impl<M: RoverModel> Observer<M::Inputs> for RunSink<M> {
+    fn sample(&mut self, s: &Sample<M::Inputs>) {
+        self.track.push(s);
+        if let Some(csv) = &mut self.csv {
+            row::<M>(s, &mut self.values);
+            if let Err(e) = csv.write_row(&self.values) {
+                self.error = Some(e);
+                self.csv = None;
+            }
+        }
+    }
+}
+
+/// A sink that also moves a progress bar.
+struct WithProgress<'a, M: RoverModel> {
+    sink: &'a mut RunSink<M>,
+    bar: &'a Progress,
+}
+
+impl<M: RoverModel> Observer<M::Inputs> for WithProgress<'_, M> {
+    fn sample(&mut self, s: &Sample<M::Inputs>) {
+        self.sink.sample(s);
+    }
+    fn progress(&mut self, t: f64) {
+        self.bar.at(t);
+    }
+}
 
 /// Run the CLI. Returns the exit code; never panics on bad input.
 pub fn run(
@@ -223,27 +301,40 @@ fn run_model<V: Vehicle>(job: RunScenarios<'_>) -> Result<i32, Error> {
     targets.push("index.html".into());
     let mut dir = OutDir::prepare(out, force, &targets)?;
 
+    // Each run streams its rows to its own CSV file as they are produced; figures and the
+    // summary come from a bounded track of the run, so memory does not grow with it.
+    let mut sinks = Vec::with_capacity(scenarios.len());
+    for s in scenarios {
+        let (path, file) = dir.create(&format!("{}.csv", s.name))?;
+        sinks.push(RunSink::<Rover<V>>::new(path, file, TRACK_ROWS)?);
+    }
     // One scenario: with a progress bar. Several: side by side on the machine's cores
-    // (they share nothing; each result is what a run on its own gives), then written in
-    // order.
-    let outcomes: Vec<SimOutcome<V::Inputs>> = if scenarios.len() == 1 {
+    // (they share nothing; each result is what a run on its own gives).
+    let reports: Vec<RunReport> = if scenarios.len() == 1 {
         let (s, m) = (&scenarios[0], &models[0]);
         let bar = Progress::new(&s.name, s.config.duration, quiet);
-        let outcome = simulate(m, &s.inputs, &s.config, &mut |t| bar.at(t));
+        let mut observer = WithProgress {
+            sink: &mut sinks[0],
+            bar: &bar,
+        };
+        let report = simulate_with(m, &s.inputs, &s.config, &mut observer);
         bar.finish();
-        vec![outcome]
+        vec![report]
     } else {
-        simulate_all(&scenario_jobs(scenarios, &models), default_threads())
+        simulate_all_with(
+            &scenario_jobs(scenarios, &models),
+            default_threads(),
+            &mut sinks,
+        )
     };
 
     let mut entries = Vec::new();
     let mut failed = false;
-    for (s, outcome) in scenarios.iter().zip(outcomes) {
-        let reason = outcome.failure.as_ref().map(|f| f.to_string());
-        let csv = write_csv::<Rover<V>, _>(Vec::new(), &outcome.samples, reason.as_deref())
-            .map_err(|e| Error::message(e.to_string()))?;
-        let path = dir.write(&format!("{}.csv", s.name), &csv)?;
-        match figure_svg(&s.name, &s.description, &outcome.samples) {
+    for ((s, report), sink) in scenarios.iter().zip(reports).zip(sinks) {
+        let reason = report.failure.as_ref().map(|f| f.to_string());
+        let (path, track) = sink.finish(reason.as_deref())?;
+        let samples = track.samples();
+        match figure_svg(&s.name, &s.description, &samples) {
             Ok(svg) => {
                 dir.write(&format!("{}.svg", s.name), svg.as_bytes())?;
             }
@@ -257,7 +348,7 @@ fn run_model<V: Vehicle>(job: RunScenarios<'_>) -> Result<i32, Error> {
                 stderr,
                 "error: {}: {r}; wrote {} rows to {} (marked incomplete)",
                 s.name,
-                outcome.samples.len(),
+                report.rows,
                 path.display()
             );
         } else if !quiet {
@@ -265,16 +356,16 @@ fn run_model<V: Vehicle>(job: RunScenarios<'_>) -> Result<i32, Error> {
                 stderr,
                 "{}: {} rows -> {} ({} steps, {} rejected)",
                 s.name,
-                outcome.samples.len(),
+                report.rows,
                 path.display(),
-                outcome.stats.accepted,
-                outcome.stats.rejected
+                report.stats.accepted,
+                report.stats.rejected
             );
         }
         entries.push(IndexEntry {
             name: s.name.clone(),
             description: s.description.clone(),
-            summary: summarize(&outcome.samples),
+            summary: summarize_track(&track),
             failure: reason,
         });
     }

@@ -15,6 +15,7 @@
 //!   produced) and [`simulate()`](simulate()) (rows kept in memory).
 //! - [`batch`]: independent runs side by side on several threads.
 //! - [`summary`]: the summary numbers of a run.
+//! - [`track`]: [`Track`], a bounded, evenly decimated record of a run for figures and views.
 #![warn(missing_docs)]
 
 pub mod attitude;
@@ -27,6 +28,7 @@ pub mod scenario;
 pub mod sim;
 pub mod spd6;
 pub mod summary;
+pub mod track;
 
 pub use attitude::AttitudeMode;
 pub use batch::{Job, simulate_all, simulate_all_with};
@@ -38,4 +40,5 @@ pub use scenario::Scenario;
 pub use sim::{
     Observer, RunReport, Sample, SimConfig, SimFailure, SimOutcome, simulate, simulate_with,
 };
-pub use summary::{Summary, summarize};
+pub use summary::{Summary, summarize, summarize_track};
+pub use track::Track;

@@ -3,6 +3,7 @@
 
 use crate::attitude::quaternion;
 use crate::sim::Sample;
+use crate::track::Track;
 
 /// Summary of one run.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -63,4 +64,13 @@ pub fn summarize<I>(samples: &[Sample<I>]) -> Option<Summary> {
         final_pitch: last.q[4],
         extreme_pitch: extreme(samples, 4),
     })
+}
+
+/// Summarize a [`Track`]: the kept rows, with the roll and pitch extremes over every row;
+/// `None` for an empty run. Equal to [`summarize`] of all rows when the run fitted in the
+/// track; for a longer one the mean yaw rate is taken between kept rows.
+pub fn summarize_track<I: Copy>(track: &Track<I>) -> Option<Summary> {
+    let mut s = summarize(&track.samples())?;
+    [s.extreme_roll, s.extreme_pitch] = track.extreme_roll_pitch();
+    Some(s)
 }
