@@ -93,8 +93,9 @@ impl<M: RoverModel> Observer<M::Inputs> for WithProgress<'_, M> {
     fn sample(&mut self, s: &Sample<M::Inputs>) {
         self.sink.sample(s);
     }
-    fn progress(&mut self, t: f64) {
+    fn progress(&mut self, t: f64) -> std::ops::ControlFlow<()> {
         self.bar.at(t);
+        std::ops::ControlFlow::Continue(())
     }
 }
 

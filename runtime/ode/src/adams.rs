@@ -26,7 +26,9 @@
 #![allow(clippy::needless_range_loop)]
 
 use super::common::{Retries, Start, check_trial, fail, finite, start};
-use super::{FailureKind, IntegrationError, OdeSystem, Options, Projected, Stats};
+use super::{
+    FailureKind, IntegrationError, OdeSystem, Options, OutputTimes, Projected, Stats, StepControl,
+};
 use nalgebra::SVector;
 
 /// Highest order.
@@ -510,30 +512,30 @@ fn total<const N: usize>(v: &[f64; N]) -> f64 {
 /// polynomial, `on_step(t)` after each accepted step, the state at `t_end` returned.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-pub fn integrate<const N: usize, S: OdeSystem<N>>(
+pub fn integrate<const N: usize, S: OdeSystem<N>, C: StepControl>(
     sys: &mut S,
     t0: f64,
     y0: SVector<f64, N>,
     t_end: f64,
     opts: &Options,
-    out_times: &[f64],
+    mut out_times: impl OutputTimes,
     mut on_output: impl FnMut(f64, &SVector<f64, N>),
-    mut on_step: impl FnMut(f64),
+    mut on_step: impl FnMut(f64) -> C,
     stats: &mut Stats,
 ) -> Result<SVector<f64, N>, IntegrationError> {
-    let (mut yp, h0, mut next_out) = match start(
+    let (mut yp, h0) = match start(
         sys,
         t0,
         &y0,
         t_end,
         opts,
-        out_times,
+        &mut out_times,
         &mut on_output,
         stats,
         None,
     )? {
         Start::Done(y) => return Ok(y),
-        Start::Go { k1, h, next_out } => (k1, h, next_out),
+        Start::Go { k1, h } => (k1, h),
     };
     let mut x = t0;
     let mut y = y0;
@@ -541,9 +543,11 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
     // output: the bound that matters when the derivative at t0 is zero. An output within
     // rounding of t0 (0.1 * 78 is one ulp above 7.8, a knot) cannot bound a step.
     let floor = 1e3 * f64::EPSILON * t0.abs().max(1.0);
-    let first_out = out_times[next_out..].iter().find(|&&to| to - t0 > floor);
+    let first_out = (0..)
+        .map_while(|k| out_times.peek(k))
+        .find(|&to| to - t0 > floor);
     let h0 = match (opts.h_init, first_out) {
-        (None, Some(&to)) => h0.min(to - t0),
+        (None, Some(to)) => h0.min(to - t0),
         _ => h0,
     };
     let (mut table, mut h) = Table::new(&yp, &y, &inverse_weights(&y, opts), h0);
@@ -563,18 +567,22 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
             Attempt::Accepted => {
                 retries.finite();
                 stats.accepted += 1;
-                while next_out < out_times.len() && out_times[next_out] <= x {
-                    let to = out_times[next_out];
+                while let Some(to) = out_times.peek(0)
+                    && to <= x
+                {
                     if to == x {
                         on_output(to, &y);
                     } else {
                         on_output(to, &table.interpolate(x, &y, to));
                     }
-                    next_out += 1;
+                    out_times.advance();
                 }
-                on_step(x);
                 if last {
+                    on_step(x);
                     return Ok(y);
+                }
+                if on_step(x).stop() {
+                    return Err(fail(FailureKind::Stopped, x, &y));
                 }
             }
             Attempt::Rejected => {

@@ -4,7 +4,7 @@
 //! step size; the non-finite test and failure reports. Each integrator keeps its own
 //! stages, error norm, step-size factor and dense output.
 
-use super::{FailureKind, IntegrationError, OdeSystem, Options, Projected, Stats};
+use super::{FailureKind, IntegrationError, OdeSystem, Options, OutputTimes, Projected, Stats};
 use nalgebra::SVector;
 
 /// After this many consecutive non-finite trial steps (each shrinking h tenfold) give up.
@@ -14,12 +14,8 @@ const MAX_NONFINITE_RETRIES: usize = 12;
 pub(super) enum Start<const N: usize> {
     /// Nothing to integrate (`t_end <= t0`): the state at `t_end`.
     Done(SVector<f64, N>),
-    /// The derivative at `t0`, the first step size and the first output not yet given.
-    Go {
-        k1: SVector<f64, N>,
-        h: f64,
-        next_out: usize,
-    },
+    /// The derivative at `t0` and the first step size.
+    Go { k1: SVector<f64, N>, h: f64 },
 }
 
 /// Give the outputs at `t0` (the initial state), then evaluate the first derivative and
@@ -33,15 +29,16 @@ pub(super) fn start<const N: usize, S: OdeSystem<N>>(
     y0: &SVector<f64, N>,
     t_end: f64,
     opts: &Options,
-    out_times: &[f64],
+    out_times: &mut impl OutputTimes,
     on_output: &mut impl FnMut(f64, &SVector<f64, N>),
     stats: &mut Stats,
     order: Option<i32>,
 ) -> Result<Start<N>, IntegrationError> {
-    let mut next_out = 0;
-    while next_out < out_times.len() && out_times[next_out] <= t0 {
-        on_output(out_times[next_out], y0);
-        next_out += 1;
+    while let Some(to) = out_times.peek(0)
+        && to <= t0
+    {
+        on_output(to, y0);
+        out_times.advance();
     }
     if t_end <= t0 {
         return Ok(Start::Done(*y0));
@@ -59,7 +56,7 @@ pub(super) fn start<const N: usize, S: OdeSystem<N>>(
         (_, Some(order)) => initial_step(sys, t0, y0, &k1, opts, stats, order),
         (_, None) => (t_end - t0).min(opts.h_max),
     };
-    Ok(Start::Go { k1, h, next_out })
+    Ok(Start::Go { k1, h })
 }
 
 /// Consecutive non-finite trial steps, and whether the last rejection was one.

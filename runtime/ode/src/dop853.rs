@@ -34,8 +34,8 @@
 // them checkable against the source digit by digit (the compiler rounds them correctly).
 #![allow(clippy::excessive_precision)]
 
-use super::common::{Retries, Start, check_trial, finite, next_step, project, start};
-use super::{IntegrationError, OdeSystem, Options, Stats};
+use super::common::{Retries, Start, check_trial, fail, finite, next_step, project, start};
+use super::{FailureKind, IntegrationError, OdeSystem, Options, OutputTimes, Stats, StepControl};
 use nalgebra::SVector;
 
 // Nodes.
@@ -239,37 +239,37 @@ fn comb<const N: usize, const M: usize>(terms: [(f64, &SVector<f64, N>); M]) -> 
 /// Exactly the contract of [`dopri5::integrate`](super::dopri5::integrate): `out_times`
 /// (sorted, within `[t0, t_end]`) are sampled with the dense output and passed to
 /// `on_output(t, y)` (the output state is not projected: a system may do that itself);
-/// `t0` itself gives `y0`. `on_step(t)` is called after each accepted step (progress).
-/// After each accepted step `sys.project` is called; on [`Projected::Changed`](super::Projected::Changed) the
+/// `t0` itself gives `y0`. `on_step(t)` is called after each accepted step (progress, and
+/// a `ControlFlow::Break` stops there with [`FailureKind::Stopped`]). After each accepted step `sys.project` is called; on [`Projected::Changed`](super::Projected::Changed) the
 /// derivative at the new state is evaluated again. `stats` counts every right-hand-side
 /// evaluation (initial derivative, HINIT, stages, dense-output stages, re-evaluations after
 /// projection). Returns the state at `t_end`.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-pub fn integrate<const N: usize, S: OdeSystem<N>>(
+pub fn integrate<const N: usize, S: OdeSystem<N>, C: StepControl>(
     sys: &mut S,
     t0: f64,
     y0: SVector<f64, N>,
     t_end: f64,
     opts: &Options,
-    out_times: &[f64],
+    mut out_times: impl OutputTimes,
     mut on_output: impl FnMut(f64, &SVector<f64, N>),
-    mut on_step: impl FnMut(f64),
+    mut on_step: impl FnMut(f64) -> C,
     stats: &mut Stats,
 ) -> Result<SVector<f64, N>, IntegrationError> {
-    let (mut k1, mut h, mut next_out) = match start(
+    let (mut k1, mut h) = match start(
         sys,
         t0,
         &y0,
         t_end,
         opts,
-        out_times,
+        &mut out_times,
         &mut on_output,
         stats,
         Some(8),
     )? {
         Start::Done(y) => return Ok(y),
-        Start::Go { k1, h, next_out } => (k1, h, next_out),
+        Start::Go { k1, h } => (k1, h),
     };
     let mut t = t0;
     let mut y = y0;
@@ -429,7 +429,7 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
             stats.evaluations += 1;
             if !finite(&k13) {
                 nonfinite_step = true;
-            } else if next_out < out_times.len() && out_times[next_out] < t1 {
+            } else if out_times.peek(0).is_some_and(|to| to < t1) {
                 let k14 = sys.rhs(
                     t + C14 * h,
                     &stage(
@@ -536,8 +536,9 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
                 let r7 = poly([
                     D71, D76, D77, D78, D79, D710, D711, D712, D713, D714, D715, D716,
                 ]);
-                while next_out < out_times.len() && out_times[next_out] <= t1 {
-                    let to = out_times[next_out];
+                while let Some(to) = out_times.peek(0)
+                    && to <= t1
+                {
                     if to == t1 {
                         on_output(to, &y1);
                     } else {
@@ -547,13 +548,15 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
                         let yo = y + (ydiff + (bspl + (r3 + conpar * s1) * s) * s1) * s;
                         on_output(to, &yo);
                     }
-                    next_out += 1;
+                    out_times.advance();
                 }
             } else {
                 // Only outputs exactly at the step's end (if any).
-                while next_out < out_times.len() && out_times[next_out] <= t1 {
-                    on_output(out_times[next_out], &y1);
-                    next_out += 1;
+                while let Some(to) = out_times.peek(0)
+                    && to <= t1
+                {
+                    on_output(to, &y1);
+                    out_times.advance();
                 }
             }
 
@@ -561,9 +564,12 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
             y = y1;
             k1 = k13; // FSAL
             project(sys, t, &mut y, &mut k1, stats)?;
-            on_step(t);
             if last {
+                on_step(t);
                 return Ok(y);
+            }
+            if on_step(t).stop() {
+                return Err(fail(FailureKind::Stopped, t, &y));
             }
             h = next_step(h_new, h, reject, opts);
             reject = false;
@@ -708,7 +714,7 @@ mod tests {
                 kepler0(),
                 t_end,
                 &o,
-                &[],
+                &[] as &[f64],
                 |_, _| {},
                 |_| {},
                 &mut st,
@@ -769,7 +775,7 @@ mod tests {
             kepler0(),
             h,
             &o,
-            &outs,
+            &outs[..],
             |t, y| dense = dense.max((y - kepler_exact(t)).norm()),
             |_| {},
             &mut st,
@@ -843,7 +849,7 @@ mod tests {
                 atol: 1e-10,
                 ..Options::default()
             },
-            &outs,
+            &outs[..],
             |t, y| worst = worst.max((y[0] - t.powi(7)).abs() / t.powi(7).max(1.0)),
             |_| {},
             &mut st,
@@ -874,7 +880,7 @@ mod tests {
             kepler0(),
             t_end,
             &o,
-            &outs,
+            &outs[..],
             |_, _| n_out += 1,
             |t| steps.push(t),
             &mut st,
@@ -913,7 +919,7 @@ mod tests {
             kepler0(),
             t_end,
             &o,
-            &outs,
+            &outs[..],
             |_, y| a.push(*y),
             |_| {},
             &mut sa,
@@ -925,7 +931,7 @@ mod tests {
             kepler0(),
             t_end,
             &o,
-            &outs,
+            &outs[..],
             |_, y| b.push(*y),
             |_| {},
             &mut sb,
@@ -982,7 +988,7 @@ mod tests {
             SVector::<f64, 1>::new(1.0),
             1.0,
             &o,
-            &[0.25, 0.75],
+            &[0.25, 0.75][..],
             |t, y| outs.push((t, y[0])),
             |_| {},
             &mut st,

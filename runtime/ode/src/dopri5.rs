@@ -7,8 +7,8 @@
 //! extension for sampling at fixed output times, a projection hook (quaternion
 //! renormalization) and failures that carry the time and state.
 
-use super::common::{Retries, Start, check_trial, finite, next_step, project, start};
-use super::{IntegrationError, OdeSystem, Options, Stats};
+use super::common::{Retries, Start, check_trial, fail, finite, next_step, project, start};
+use super::{FailureKind, IntegrationError, OdeSystem, Options, OutputTimes, Stats, StepControl};
 use nalgebra::SVector;
 
 // Butcher tableau.
@@ -74,36 +74,38 @@ fn error_norm<const N: usize>(
 
 /// Integrate `sys` from `(t0, y0)` to `t_end` (`t_end >= t0`).
 ///
-/// `out_times` (sorted, within `[t0, t_end]`) are sampled with the dense output and passed
-/// to `on_output(t, y)` (the output state is not projected: a system may do that itself);
-/// `t0` itself gives `y0`. `on_step(t)` is called after each accepted step (progress).
+/// `out_times` (increasing, within `[t0, t_end]`; a slice or any [`OutputTimes`], taken
+/// as they are reached) are sampled with the dense output and passed to `on_output(t, y)`
+/// (the output state is not projected: a system may do that itself); `t0` itself gives
+/// `y0`. `on_step(t)` is called after each accepted step (progress); when it returns
+/// `ControlFlow::Break` the integration stops there with [`FailureKind::Stopped`].
 /// Returns the state at `t_end`.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-pub fn integrate<const N: usize, S: OdeSystem<N>>(
+pub fn integrate<const N: usize, S: OdeSystem<N>, C: StepControl>(
     sys: &mut S,
     t0: f64,
     y0: SVector<f64, N>,
     t_end: f64,
     opts: &Options,
-    out_times: &[f64],
+    mut out_times: impl OutputTimes,
     mut on_output: impl FnMut(f64, &SVector<f64, N>),
-    mut on_step: impl FnMut(f64),
+    mut on_step: impl FnMut(f64) -> C,
     stats: &mut Stats,
 ) -> Result<SVector<f64, N>, IntegrationError> {
-    let (mut k1, mut h, mut next_out) = match start(
+    let (mut k1, mut h) = match start(
         sys,
         t0,
         &y0,
         t_end,
         opts,
-        out_times,
+        &mut out_times,
         &mut on_output,
         stats,
         Some(5),
     )? {
         Start::Done(y) => return Ok(y),
-        Start::Go { k1, h, next_out } => (k1, h, next_out),
+        Start::Go { k1, h } => (k1, h),
     };
     let mut t = t0;
     let mut y = y0;
@@ -154,14 +156,15 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
             facold = err.max(1e-4);
             stats.accepted += 1;
 
-            if next_out < out_times.len() && out_times[next_out] <= t1 {
+            if out_times.peek(0).is_some_and(|to| to <= t1) {
                 // Dense output coefficients (only when an output time falls in this step).
                 let ydiff = y1 - y;
                 let bspl = k1 * h - ydiff;
                 let r4 = ydiff - k7 * h - bspl;
                 let r5 = (k1 * D1 + k3 * D3 + k4 * D4 + k5 * D5 + k6 * D6 + k7 * D7) * h;
-                while next_out < out_times.len() && out_times[next_out] <= t1 {
-                    let to = out_times[next_out];
+                while let Some(to) = out_times.peek(0)
+                    && to <= t1
+                {
                     if to == t1 {
                         on_output(to, &y1);
                     } else {
@@ -170,7 +173,7 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
                         let yo = y + (ydiff + (bspl + (r4 + r5 * s1) * s) * s1) * s;
                         on_output(to, &yo);
                     }
-                    next_out += 1;
+                    out_times.advance();
                 }
             }
 
@@ -178,9 +181,12 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
             y = y1;
             k1 = k7; // FSAL
             project(sys, t, &mut y, &mut k1, stats)?;
-            on_step(t);
             if last {
+                on_step(t);
                 return Ok(y);
+            }
+            if on_step(t).stop() {
+                return Err(fail(FailureKind::Stopped, t, &y));
             }
             h = next_step(h_new, h, reject, opts);
             reject = false;

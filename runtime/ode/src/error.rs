@@ -11,6 +11,9 @@ pub enum FailureKind {
     StepSizeUnderflow(f64),
     /// The state or its derivative became NaN or infinite (and shrinking the step did not help).
     NonFinite,
+    /// The caller's step callback asked to stop (an interruption, not a failure of the
+    /// method): the time and state are those of the last accepted step.
+    Stopped,
 }
 
 /// An integration failure: what went wrong, at which time, and the last good state.
@@ -30,13 +33,14 @@ impl fmt::Display for IntegrationError {
             FailureKind::MaxSteps(n) => write!(f, "more than {n} steps")?,
             FailureKind::StepSizeUnderflow(h) => write!(f, "step size underflow (h = {h:e})")?,
             FailureKind::NonFinite => write!(f, "non-finite state or derivative")?,
+            FailureKind::Stopped => write!(f, "stopped on request")?,
         }
-        write!(f, " at t = {}; state = [", self.t)?;
+        write!(f, " at t = {:?}; state = [", self.t)?;
         for (i, v) in self.state.iter().enumerate() {
             if i > 0 {
                 write!(f, ", ")?;
             }
-            write!(f, "{v}")?;
+            write!(f, "{v:?}")?;
         }
         write!(f, "]")
     }

@@ -1,7 +1,9 @@
 //! The entry point: [`integrate`] with the method of [`Options::method`], in a copy compiled
 //! for AVX2 where the processor has it; the counters of a run.
 
-use crate::{IntegrationError, Method, OdeSystem, Options, adams, dop853, dopri5};
+use crate::{
+    IntegrationError, Method, OdeSystem, Options, OutputTimes, StepControl, adams, dop853, dopri5,
+};
 use nalgebra::SVector;
 
 /// Counters of one integration.
@@ -17,22 +19,24 @@ pub struct Stats {
 
 /// Integrate `sys` from `(t0, y0)` to `t_end` with the method `opts.method`: the contract
 /// of [`dopri5::integrate`], [`dop853::integrate`] and [`adams::integrate`] (which are the
-/// same).
+/// same). `out_times` is any [`OutputTimes`] (a slice, or a generator); `on_step(t)` runs
+/// after each accepted step and may return [`std::ops::ControlFlow::Break`] to stop there
+/// ([`crate::FailureKind::Stopped`]).
 ///
 /// On an x86-64 processor with AVX2 the integrator's own vector arithmetic runs in a copy
 /// compiled for AVX2 (chosen at run time, so the binary still runs on any x86-64). Without
 /// FMA and with every sum in a fixed order the results are bit for bit those of
 /// [`integrate_portable`], which a test checks.
 #[allow(clippy::too_many_arguments)]
-pub fn integrate<const N: usize, S: OdeSystem<N>>(
+pub fn integrate<const N: usize, S: OdeSystem<N>, C: StepControl>(
     sys: &mut S,
     t0: f64,
     y0: SVector<f64, N>,
     t_end: f64,
     opts: &Options,
-    out_times: &[f64],
+    out_times: impl OutputTimes,
     on_output: impl FnMut(f64, &SVector<f64, N>),
-    on_step: impl FnMut(f64),
+    on_step: impl FnMut(f64) -> C,
     stats: &mut Stats,
 ) -> Result<SVector<f64, N>, IntegrationError> {
     #[cfg(target_arch = "x86_64")]
@@ -53,15 +57,15 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 #[allow(clippy::too_many_arguments)]
-unsafe fn integrate_avx2<const N: usize, S: OdeSystem<N>>(
+unsafe fn integrate_avx2<const N: usize, S: OdeSystem<N>, C: StepControl>(
     sys: &mut S,
     t0: f64,
     y0: SVector<f64, N>,
     t_end: f64,
     opts: &Options,
-    out_times: &[f64],
+    out_times: impl OutputTimes,
     on_output: impl FnMut(f64, &SVector<f64, N>),
-    on_step: impl FnMut(f64),
+    on_step: impl FnMut(f64) -> C,
     stats: &mut Stats,
 ) -> Result<SVector<f64, N>, IntegrationError> {
     integrate_portable(
@@ -73,15 +77,15 @@ unsafe fn integrate_avx2<const N: usize, S: OdeSystem<N>>(
 /// results, for checking the dispatch.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-pub fn integrate_portable<const N: usize, S: OdeSystem<N>>(
+pub fn integrate_portable<const N: usize, S: OdeSystem<N>, C: StepControl>(
     sys: &mut S,
     t0: f64,
     y0: SVector<f64, N>,
     t_end: f64,
     opts: &Options,
-    out_times: &[f64],
+    out_times: impl OutputTimes,
     on_output: impl FnMut(f64, &SVector<f64, N>),
-    on_step: impl FnMut(f64),
+    on_step: impl FnMut(f64) -> C,
     stats: &mut Stats,
 ) -> Result<SVector<f64, N>, IntegrationError> {
     match opts.method {
@@ -115,7 +119,17 @@ mod tests {
         opts: &Options,
     ) -> (Result<SVector<f64, N>, IntegrationError>, Stats) {
         let mut st = Stats::default();
-        let r = integrate(sys, 0.0, y0, t_end, opts, &[], |_, _| {}, |_| {}, &mut st);
+        let r = integrate(
+            sys,
+            0.0,
+            y0,
+            t_end,
+            opts,
+            &[] as &[f64],
+            |_, _| {},
+            |_| {},
+            &mut st,
+        );
         (r, st)
     }
 
@@ -146,18 +160,50 @@ mod tests {
             let on_out = |t: f64, y: &Vector2<f64>| samples.push((t, *y));
             let on_step = |_| steps += 1;
             let y = match (direct, method) {
-                (false, _) => {
-                    integrate(&mut Osc, 0.0, y0, 3.0, &o, &outs, on_out, on_step, &mut st)
-                }
-                (true, Method::Dopri5) => {
-                    dopri5::integrate(&mut Osc, 0.0, y0, 3.0, &o, &outs, on_out, on_step, &mut st)
-                }
-                (true, Method::Dop853) => {
-                    dop853::integrate(&mut Osc, 0.0, y0, 3.0, &o, &outs, on_out, on_step, &mut st)
-                }
-                (true, Method::Adams) => {
-                    adams::integrate(&mut Osc, 0.0, y0, 3.0, &o, &outs, on_out, on_step, &mut st)
-                }
+                (false, _) => integrate(
+                    &mut Osc,
+                    0.0,
+                    y0,
+                    3.0,
+                    &o,
+                    &outs[..],
+                    on_out,
+                    on_step,
+                    &mut st,
+                ),
+                (true, Method::Dopri5) => dopri5::integrate(
+                    &mut Osc,
+                    0.0,
+                    y0,
+                    3.0,
+                    &o,
+                    &outs[..],
+                    on_out,
+                    on_step,
+                    &mut st,
+                ),
+                (true, Method::Dop853) => dop853::integrate(
+                    &mut Osc,
+                    0.0,
+                    y0,
+                    3.0,
+                    &o,
+                    &outs[..],
+                    on_out,
+                    on_step,
+                    &mut st,
+                ),
+                (true, Method::Adams) => adams::integrate(
+                    &mut Osc,
+                    0.0,
+                    y0,
+                    3.0,
+                    &o,
+                    &outs[..],
+                    on_out,
+                    on_step,
+                    &mut st,
+                ),
             }
             .unwrap();
             (y, samples, steps, st)
@@ -263,7 +309,7 @@ mod tests {
                         kepler0(),
                         10.0,
                         &o,
-                        &outs,
+                        &outs[..],
                         on_out,
                         |_| {},
                         &mut st,
@@ -275,7 +321,7 @@ mod tests {
                         kepler0(),
                         10.0,
                         &o,
-                        &outs,
+                        &outs[..],
                         on_out,
                         |_| {},
                         &mut st,
@@ -362,6 +408,78 @@ mod tests {
             assert!(e.t > 0.0 && e.state.len() == 2);
             assert_eq!(st.accepted + st.rejected, 10);
             assert!(e.to_string().contains("more than 10 steps"));
+        }
+    }
+
+    #[test]
+    fn a_step_callback_stops_the_integration_between_steps() {
+        // All methods share the contract: `Break` after the third accepted step ends the
+        // integration there, with that step's time and state; the outputs up to it were
+        // given, none after it; a run that is not stopped is unaffected by the callback.
+        let outs: Vec<f64> = (0..=100).map(|k| k as f64 * 0.1).collect();
+        for method in Method::ALL {
+            let o = Options {
+                method,
+                rtol: 1e-8,
+                atol: 1e-11,
+                ..Options::default()
+            };
+            let mut st = Stats::default();
+            let mut samples = Vec::new();
+            let mut steps = 0;
+            let e = integrate(
+                &mut Osc,
+                0.0,
+                Vector2::new(1.0, 0.0),
+                10.0,
+                &o,
+                &outs[..],
+                |t, _| samples.push(t),
+                |_| {
+                    steps += 1;
+                    if steps == 3 {
+                        std::ops::ControlFlow::Break(())
+                    } else {
+                        std::ops::ControlFlow::Continue(())
+                    }
+                },
+                &mut st,
+            )
+            .unwrap_err();
+            assert_eq!(e.kind, FailureKind::Stopped, "{method}");
+            assert_eq!((steps, st.accepted), (3, 3), "{method}");
+            assert!(e.t > 0.0 && e.t < 10.0, "{method}: {e}");
+            assert!((e.state[0] - e.t.cos()).abs() < 1e-6, "{method}: {e}");
+            assert!(samples.iter().all(|&t| t <= e.t), "{method}");
+            assert_eq!(samples.len(), outs.iter().filter(|&&t| t <= e.t).count());
+            assert!(e.to_string().contains("stopped on request"), "{e}");
+            let (mut st_a, mut st_b) = (Stats::default(), Stats::default());
+            let y0 = Vector2::new(1.0, 0.0);
+            let a = integrate(
+                &mut Osc,
+                0.0,
+                y0,
+                10.0,
+                &o,
+                &outs[..],
+                |_, _| {},
+                |_| {},
+                &mut st_a,
+            );
+            let mut n = 0;
+            let b = integrate(
+                &mut Osc,
+                0.0,
+                y0,
+                10.0,
+                &o,
+                &outs[..],
+                |_, _| n += 1,
+                |_| std::ops::ControlFlow::Continue(()),
+                &mut st_b,
+            );
+            assert_eq!((a, st_a), (b, st_b), "{method}");
+            assert_eq!(n, outs.len());
         }
     }
 

@@ -5,6 +5,8 @@
 //!
 //! - [`system`]: the [`OdeSystem`] an integrator integrates.
 //! - [`options`]: [`Method`] and [`Options`] (tolerances, step limits).
+//! - [`output`]: [`OutputTimes`] (the times to sample, possibly generated lazily) and
+//!   [`StepControl`] (a step callback may stop the integration).
 //! - [`integrate()`](integrate()): the entry point, dispatching on the method (AVX2 copy
 //!   where available); [`Stats`].
 //! - [`adams`]: Shampine & Gordon's variable-order Adams method (the default).
@@ -20,9 +22,11 @@ pub mod dopri5;
 pub mod error;
 mod integrate;
 pub mod options;
+pub mod output;
 pub mod system;
 
 pub use error::{FailureKind, IntegrationError};
 pub use integrate::{Stats, integrate, integrate_portable};
 pub use options::{Method, Options};
+pub use output::{OutputTimes, StepControl};
 pub use system::{OdeSystem, Projected};

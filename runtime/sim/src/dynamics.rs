@@ -2,6 +2,7 @@
 //! kinematics, for the quaternion and the Euler-angle state layouts.
 
 use crate::attitude::quaternion;
+use crate::mass::{self, Defect};
 use crate::model::{Mat6, RoverModel, Vec6};
 use crate::spd6;
 use maarco_ode::{OdeSystem, Projected};
@@ -57,8 +58,8 @@ fn inputs_at<'a, M: RoverModel, S: InputSchedule<M>>(
 }
 
 /// How `M u' = f` is solved: the block factorization of an SPD `M` on first use, `M^-1`
-/// once the configuration is reused (or from LU when round-off or a bad parameter set
-/// breaks definiteness; NaN if singular).
+/// once the configuration is reused; NaN when `M` is not symmetric positive definite (the
+/// integrator then stops with a non-finite state, and [`MassSolver::indefinite`] says why).
 enum Factor {
     Spd(spd6::Spd6),
     Inverse(spd6::M6),
@@ -73,6 +74,8 @@ pub struct MassSolver<C> {
     valid: bool,
     config: Option<C>,
     factor: Factor,
+    /// What was wrong with `M` at the last rebuild, if anything.
+    defect: Option<Defect>,
     /// Number of factorizations of `M` done (for tests and statistics).
     pub factorizations: usize,
 }
@@ -83,6 +86,7 @@ impl<C> Default for MassSolver<C> {
             valid: false,
             config: None,
             factor: Factor::Inverse([[f64::NAN; 6]; 6]),
+            defect: None,
             factorizations: 0,
         }
     }
@@ -137,24 +141,30 @@ impl<C> MassSolver<C> {
         };
         // Not stored: the configuration holds M (a copy here was a measurable memcpy).
         let m = model.configured_mass_matrix(config);
-        // The block inverse for the symmetric positive definite M; LU if round-off or a
-        // bad parameter set breaks definiteness; NaN if singular (the integrator reports
-        // that).
+        // The block factorization decides positive definiteness as Cholesky would; there
+        // is no fallback for an M that fails it (a solve would be meaningless): NaN, which
+        // the integrator reports, and the defect for the message.
         self.factor = match spd6::Spd6::new(&m) {
-            Some(f) => Factor::Spd(f),
-            None => {
-                let m = Mat6::from_fn(|i, j| m[i][j]);
-                Factor::Inverse(match m.lu().try_inverse() {
-                    Some(inv) => std::array::from_fn(|i| std::array::from_fn(|j| inv[(i, j)])),
-                    None => [[f64::NAN; 6]; 6],
-                })
+            Some(f) if mass::is_symmetric(&m) => {
+                self.defect = None;
+                Factor::Spd(f)
+            }
+            _ => {
+                self.defect = mass::defect(&m);
+                Factor::Inverse([[f64::NAN; 6]; 6])
             }
         };
         self.factorizations += 1;
     }
 
+    /// What was wrong with `M` when it was last built (`None`: it is symmetric positive
+    /// definite); a solve then gives NaN.
+    pub fn indefinite(&self) -> Option<Defect> {
+        self.defect
+    }
+
     /// `u' = M^-1 f` for the configuration of the last [`update`](Self::update); NaN if `M`
-    /// is singular (the integrator reports that as non-finite).
+    /// is not symmetric positive definite (the integrator reports that as non-finite).
     #[inline]
     pub fn apply_inverse(&self, f: &Vec6) -> Vec6 {
         let f: [f64; 6] = (*f).into();

@@ -9,6 +9,9 @@
 //! - [`dynamics`]: `M u' = f` with a cached factorization, plus the kinematics, as an
 //!   [`maarco_ode::OdeSystem`] for each state layout; [`InputSchedule`].
 //! - [`spd6`]: the 6x6 symmetric positive definite solve by 3x3 blocks.
+//! - [`mass`]: the rule that `M` is symmetric positive definite, and the error naming
+//!   the configuration inputs and parameters where it is not.
+//! - [`grid`]: [`OutputGrid`], the output times of a run, generated as needed.
 //! - [`profiles`]: [`Profile`] (one input over time) and [`InputProfiles`] (all of them).
 //! - [`scenario`]: [`Scenario`], one complete simulation setup.
 //! - [`sim`]: [`simulate_with`] (one run, rows streamed to an [`Observer`] as they are
@@ -21,6 +24,8 @@
 pub mod attitude;
 pub mod batch;
 pub mod dynamics;
+pub mod grid;
+pub mod mass;
 pub mod model;
 pub mod profiles;
 pub mod rover;
@@ -33,6 +38,8 @@ pub mod track;
 pub use attitude::AttitudeMode;
 pub use batch::{Job, simulate_all, simulate_all_with};
 pub use dynamics::{Constant, InputSchedule};
+pub use grid::OutputGrid;
+pub use mass::MassMatrixError;
 pub use model::RoverModel;
 pub use profiles::{InputProfile, InputProfiles, Profile};
 pub use rover::{ParamError, Rover};

@@ -31,6 +31,8 @@ pub trait RoverModel: Sized + Sync {
     type Configuration;
     /// The full parameter set (in `INFO.params` order) after defaults and derivations.
     fn param_values(&self) -> Vec<f64>;
+    /// The full parameter set of the model with every parameter at its default.
+    fn default_param_values(&self) -> Vec<f64>;
     /// The scalar input `k` of `INFO.input_scalars`.
     fn input(inputs: &Self::Inputs, k: usize) -> f64;
     /// Set the scalar input `k` of `INFO.input_scalars`.

@@ -17,6 +17,20 @@ pub struct ParamError {
     pub domain: Domain,
     /// The formula it was derived by, when the user did not give it.
     pub derived: Option<&'static str>,
+    /// For a derived value: the parameters it comes from, through its formula and theirs,
+    /// that have no formula themselves or were given: `(name, value, given)`.
+    pub sources: Vec<(&'static str, f64, bool)>,
+}
+
+impl ParamError {
+    /// The parameters the user gave among [`ParamError::sources`] (for a value given
+    /// directly: the parameter itself).
+    pub fn given(&self) -> Vec<&'static str> {
+        match self.derived {
+            None => vec![self.name],
+            Some(_) => self.sources.iter().filter(|s| s.2).map(|s| s.0).collect(),
+        }
+    }
 }
 
 impl fmt::Display for ParamError {
@@ -25,20 +39,84 @@ impl fmt::Display for ParamError {
             Domain::Any => "a finite number".to_string(),
             d => format!("{} and finite", d.describe()),
         };
-        match self.derived {
-            None => write!(
+        let Some(formula) = self.derived else {
+            return write!(
                 f,
-                "params.{}: must be {what}, found {}",
+                "params.{}: must be {what}, found {:?}",
                 self.name, self.value
-            ),
-            Some(formula) => write!(
+            );
+        };
+        let list = |given: bool| -> Vec<String> {
+            self.sources
+                .iter()
+                .filter(|s| s.2 == given)
+                .map(|s| format!("{} = {:?}", s.0, s.1))
+                .collect()
+        };
+        let (given, defaults) = (list(true), list(false));
+        write!(
+            f,
+            "params.{}, derived as {formula}, is {:?}, but must be {what}: ",
+            self.name, self.value
+        )?;
+        match (given.is_empty(), defaults.is_empty()) {
+            (false, true) => write!(f, "it comes from {} (given)", given.join(", "))?,
+            (false, false) => write!(
                 f,
-                "params.{}, derived as {formula} from the parameters given (or their defaults), \
-                 is {}, but must be {what}: check the parameters it is derived from, or give {} itself",
-                self.name, self.value, self.name
-            ),
+                "it comes from {} (given) and {} (defaults)",
+                given.join(", "),
+                defaults.join(", ")
+            )?,
+            (true, _) => write!(f, "it comes from {} (defaults)", defaults.join(", "))?,
+        }
+        write!(f, "; change those, or give {} itself", self.name)
+    }
+}
+
+/// The parameters named in `formula` (identifiers that are parameters of `info`).
+fn formula_names(info: &ModelInfo, formula: &str) -> Vec<usize> {
+    formula
+        .split(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+        .filter_map(|w| info.param_index(w))
+        .collect()
+}
+
+/// The sources of parameter `k`: through the formulas of the derived parameters not
+/// given, down to given ones and to plain defaults, each once, in parameter order.
+fn sources(
+    info: &ModelInfo,
+    given: &[Option<f64>],
+    values: &[f64],
+    k: usize,
+) -> Vec<(&'static str, f64, bool)> {
+    let mut seen = vec![false; info.params.len()];
+    let mut stack = vec![k];
+    let mut out = Vec::new();
+    while let Some(i) = stack.pop() {
+        let is_given = given.get(i).copied().flatten().is_some();
+        match info.params[i].default {
+            DefaultValue::Formula(fm) if !is_given => {
+                for j in formula_names(info, fm) {
+                    if !seen[j] {
+                        seen[j] = true;
+                        stack.push(j);
+                    }
+                }
+            }
+            _ if i != k => out.push(i),
+            _ => {}
         }
     }
+    out.sort_unstable();
+    out.iter()
+        .map(|&i| {
+            (
+                info.params[i].name,
+                values[i],
+                given.get(i).copied().flatten().is_some(),
+            )
+        })
+        .collect()
 }
 
 impl std::error::Error for ParamError {}
@@ -94,11 +172,13 @@ impl<V: Vehicle> Rover<V> {
                     value: x,
                     domain: p.domain,
                     derived: None,
+                    sources: Vec::new(),
                 });
             }
         }
         let rover = Rover::from_params(V::params(values));
-        for (k, (p, x)) in info.params.iter().zip(rover.param_values()).enumerate() {
+        let resolved = rover.param_values();
+        for (k, (p, &x)) in info.params.iter().zip(&resolved).enumerate() {
             if !p.domain.contains(x) {
                 let formula = match p.default {
                     DefaultValue::Formula(f) if values.get(k).copied().flatten().is_none() => f,
@@ -109,6 +189,7 @@ impl<V: Vehicle> Rover<V> {
                     value: x,
                     domain: p.domain,
                     derived: Some(formula),
+                    sources: sources(info, values, &resolved, k),
                 });
             }
         }
@@ -131,6 +212,10 @@ impl<V: Vehicle> RoverModel for Rover<V> {
         let mut v = vec![0.0; V::INFO.params.len()];
         V::param_values(&self.params, &mut v);
         v
+    }
+
+    fn default_param_values(&self) -> Vec<f64> {
+        Rover::<V>::with_defaults().param_values()
     }
 
     #[inline]
@@ -303,6 +388,29 @@ mod tests {
         assert_eq!(e.name, "m1", "{e}");
         assert!(
             e.derived.is_some() && e.to_string().contains("derived as"),
+            "{e}"
+        );
+        // The message names what the user wrote: the given parameters it comes from.
+        assert_eq!(e.given(), ["rho", "l1"]);
+        assert!(
+            e.to_string().contains(
+                "it comes from rho = 1e300, l1 = 1e300 (given) and d1 = 0.0127 (defaults)"
+            ),
+            "{e}"
+        );
+        // Through two formulas: m_rov from b (from l2) and a (from b).
+        let mut p = vec![None; g::INFO.params.len()];
+        p[index("l2")] = Some(1e200);
+        p[index("rho")] = Some(1e200);
+        let e = Maarco::new(&p).unwrap_err();
+        assert_eq!((e.name, e.given()), ("m2", vec!["rho", "l2"]), "{e}");
+        let mut p = vec![None; g::INFO.params.len()];
+        p[index("a")] = Some(1e-200);
+        let e = Maarco::new(&p).unwrap_err();
+        assert_eq!((e.name, e.given()), ("m_rov", vec!["a"]), "{e}");
+        assert!(
+            e.to_string()
+                .contains("a = 1e-200 (given) and rho = 998.2, d1 = 0.0127"),
             "{e}"
         );
         let mut p = vec![None; g::INFO.params.len()];

@@ -6,11 +6,14 @@ use crate::attitude::{AttitudeMode, quaternion};
 use crate::dynamics::{
     Constant, EulerSystem, InputSchedule, MassSolver, QuaternionSystem, kinetic_energy,
 };
+use crate::grid::OutputGrid;
+use crate::mass::{self, MassMatrixError, short};
 use crate::model::{Mat6, RoverModel, Vec6};
-use maarco_ode::{self as ode, IntegrationError, Options, Stats};
+use maarco_ode::{self as ode, FailureKind, IntegrationError, Options, Stats};
 use nalgebra::SVector;
 use std::cell::{Cell, RefCell};
 use std::fmt;
+use std::ops::ControlFlow;
 
 /// What to simulate (besides model and inputs).
 #[derive(Clone, Debug, PartialEq)]
@@ -68,21 +71,75 @@ pub struct SimFailure {
     pub error: IntegrationError,
     /// The attitude mode, which fixes the state layout.
     pub attitude: AttitudeMode,
+    /// The names of the state's components, in the layout of `attitude`.
+    pub state_names: Vec<&'static str>,
+    /// Set when the state turned non-finite because `M` was not symmetric positive
+    /// definite: for which configuration inputs, with which parameters.
+    pub mass: Option<MassMatrixError>,
+}
+
+impl SimFailure {
+    /// The failure `error` of a run of model `M` in the layout of `attitude`.
+    fn new<M: RoverModel>(error: IntegrationError, attitude: AttitudeMode) -> SimFailure {
+        let info = &M::INFO;
+        let mut state_names: Vec<&'static str> = match attitude {
+            AttitudeMode::Quaternion => info.coordinates[..3]
+                .iter()
+                .map(|c| c.name)
+                .chain(["qw", "qx", "qy", "qz"])
+                .collect(),
+            AttitudeMode::Euler => info.coordinates.iter().map(|c| c.name).collect(),
+        };
+        state_names.extend(info.speeds.iter().map(|c| c.name));
+        SimFailure {
+            error,
+            attitude,
+            state_names,
+            mass: None,
+        }
+    }
 }
 
 impl std::error::Error for SimFailure {}
 
 impl fmt::Display for SimFailure {
+    /// One line: what failed, at which time, what to change, and the last good state with
+    /// five significant digits by name (the rows before it are in full precision).
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let layout = match self.attitude {
-            AttitudeMode::Quaternion => "x, y, z, qw, qx, qy, qz, u1..u6",
-            AttitudeMode::Euler => "x, y, z, phi, theta, psi, u1..u6",
-        };
-        write!(
-            f,
-            "integration failed: {} (state layout: {layout})",
-            self.error
-        )
+        let e = &self.error;
+        write!(f, "integration failed at t = {}: ", short(e.t))?;
+        match (&self.mass, &e.kind) {
+            (Some(m), _) => write!(f, "{m}")?,
+            (None, FailureKind::MaxSteps(n)) => write!(
+                f,
+                "more than {n} steps in one integration segment (raise max_steps, now {n}, \
+                 or loosen rtol and atol)"
+            )?,
+            (None, FailureKind::StepSizeUnderflow(h)) => write!(
+                f,
+                "the step size fell to {h:.1e}, below what the time's resolution allows (a \
+                 solution that blows up, a singularity{}, or rtol and atol too tight)",
+                match self.attitude {
+                    AttitudeMode::Euler => " such as |theta| = pi/2: use attitude = quaternion",
+                    AttitudeMode::Quaternion => "",
+                }
+            )?,
+            (None, FailureKind::NonFinite) => write!(
+                f,
+                "the state or its derivative became non-finite (look for extreme parameters \
+                 or inputs)"
+            )?,
+            (None, FailureKind::Stopped) => write!(f, "stopped on request")?,
+        }
+        write!(f, "; last state: ")?;
+        for (k, v) in e.state.iter().enumerate() {
+            let sep = if k > 0 { ", " } else { "" };
+            match self.state_names.get(k) {
+                Some(name) => write!(f, "{sep}{name} = {}", short(*v))?,
+                None => write!(f, "{sep}{}", short(*v))?,
+            }
+        }
+        Ok(())
     }
 }
 
@@ -91,8 +148,11 @@ impl fmt::Display for SimFailure {
 pub trait Observer<I> {
     /// One output row, in time order.
     fn sample(&mut self, s: &Sample<I>);
-    /// The simulated time reached after an accepted step.
-    fn progress(&mut self, _t: f64) {}
+    /// The simulated time reached after an accepted step. `Break` stops the run there
+    /// (an interruption: [`RunReport::stopped_at`]); the rows up to it were given.
+    fn progress(&mut self, _t: f64) -> ControlFlow<()> {
+        ControlFlow::Continue(())
+    }
 }
 
 /// Every row kept in memory.
@@ -105,8 +165,10 @@ impl<I: Copy> Observer<I> for Vec<Sample<I>> {
 /// How a simulation ended, without its rows (they went to the [`Observer`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunReport {
-    /// Set when the integration stopped early.
+    /// Set when the integration failed.
     pub failure: Option<SimFailure>,
+    /// The time of the last step when the observer stopped the run (not a failure).
+    pub stopped_at: Option<f64>,
     /// Integrator counters summed over segments.
     pub stats: Stats,
     /// Mass-matrix factorizations done.
@@ -130,16 +192,10 @@ pub struct SimOutcome<I> {
 }
 
 /// Output times `k * dt`, `k = 0, 1, ...` up to `duration` (plus `duration` itself when it
-/// is not a multiple of `dt`). Computed as `k * dt`, not accumulated, so they are exact.
+/// is not a multiple of `dt`), in memory: [`OutputGrid::times`]. A run generates them
+/// as it goes instead.
 pub fn output_times(duration: f64, dt: f64) -> Vec<f64> {
-    let n = (duration / dt * (1.0 + 1e-12)).floor() as usize;
-    let mut v: Vec<f64> = (0..=n).map(|k| k as f64 * dt).collect();
-    if let Some(&last) = v.last()
-        && duration - last > 1e-9 * dt
-    {
-        v.push(duration);
-    }
-    v
+    OutputGrid::new(duration, dt).times()
 }
 
 /// Simulate `model` under `inputs`, keeping every row in memory; `progress(t)` is called
@@ -158,8 +214,9 @@ pub fn simulate<M: RoverModel, S: InputSchedule<M>>(
         fn sample(&mut self, s: &Sample<I>) {
             self.rows.push(*s);
         }
-        fn progress(&mut self, t: f64) {
+        fn progress(&mut self, t: f64) -> ControlFlow<()> {
             (self.progress)(t);
+            ControlFlow::Continue(())
         }
     }
     let mut keep = Keep {
@@ -217,13 +274,18 @@ impl<M: RoverModel, S: InputSchedule<M>> InputSchedule<M> for Segment<'_, S> {
     }
 }
 
+/// The inputs of `segment` at `t`.
+fn segment_at<M: RoverModel, S: InputSchedule<M>>(segment: &Segment<'_, S>, t: f64) -> M::Inputs {
+    <Segment<'_, S> as InputSchedule<M>>::at(segment, t)
+}
+
 fn run<M: RoverModel, S: InputSchedule<M>>(
     model: &M,
     inputs: &S,
     cfg: &SimConfig,
     observer: &mut dyn Observer<M::Inputs>,
 ) -> RunReport {
-    let times = output_times(cfg.duration, cfg.output_interval);
+    let grid = OutputGrid::new(cfg.duration, cfg.output_interval);
     let mut bps: Vec<f64> = inputs.breakpoints(0.0, cfg.duration);
     bps.retain(|&b| b > 0.0 && b < cfg.duration);
     bps.sort_by(f64::total_cmp);
@@ -240,6 +302,7 @@ fn run<M: RoverModel, S: InputSchedule<M>>(
     let c0 = dcm_from_euler(cfg.q0[3], cfg.q0[4], cfg.q0[5]);
     let mut prev_quat = quaternion::from_dcm(&c0);
     let mut failure = None;
+    let mut stopped_at = None;
 
     let mut emit =
         |t: f64, pos: [f64; 3], euler: Option<[f64; 3]>, quat: Option<[f64; 4]>, u: [f64; 6]| {
@@ -285,10 +348,23 @@ fn run<M: RoverModel, S: InputSchedule<M>>(
     let progress = |t: f64| observer.borrow_mut().progress(t);
 
     // Output times of each segment: (t_a, t_b], plus t = 0 in the first.
-    let seg_times = |ta: f64, tb: f64| -> &[f64] {
-        let lo = times.partition_point(|&t| t < ta || (t == ta && ta > 0.0));
-        let hi = times.partition_point(|&t| t <= tb);
-        &times[lo..hi.max(lo)]
+    let seg_times = |ta: f64, tb: f64| grid.segment(ta, tb);
+    // How an integration error ends the run: a stop on request, or a failure (a
+    // non-finite state because M was not positive definite named as such).
+    let mut end = |e: IntegrationError,
+                   solver: &MassSolver<M::Configuration>,
+                   at: &dyn Fn(f64) -> M::Inputs| {
+        if e.kind == FailureKind::Stopped {
+            stopped_at = Some(e.t);
+            return;
+        }
+        let mass = match (&e.kind, solver.indefinite()) {
+            (FailureKind::NonFinite, Some(d)) => Some(mass::explain(model, &at(e.t), d)),
+            _ => None,
+        };
+        let mut f = SimFailure::new::<M>(e, cfg.attitude);
+        f.mass = mass;
+        failure = Some(f);
     };
 
     match cfg.attitude {
@@ -338,10 +414,7 @@ fn run<M: RoverModel, S: InputSchedule<M>>(
                 match r {
                     Ok(y1) => y = y1,
                     Err(e) => {
-                        failure = Some(SimFailure {
-                            error: e,
-                            attitude: cfg.attitude,
-                        });
+                        end(e, &sys.solver, &|t| segment_at::<M, S>(&segment, t));
                         break;
                     }
                 }
@@ -389,10 +462,7 @@ fn run<M: RoverModel, S: InputSchedule<M>>(
                 match r {
                     Ok(y1) => y = y1,
                     Err(e) => {
-                        failure = Some(SimFailure {
-                            error: e,
-                            attitude: cfg.attitude,
-                        });
+                        end(e, &sys.solver, &|t| segment_at::<M, S>(&segment, t));
                         break;
                     }
                 }
@@ -403,6 +473,7 @@ fn run<M: RoverModel, S: InputSchedule<M>>(
     }
     RunReport {
         failure,
+        stopped_at,
         stats,
         factorizations: solver.factorizations,
         rows,
@@ -538,7 +609,17 @@ mod tests {
         let out = simulate(&m, &yaw_inputs(), &cfg, &mut |_| {});
         let f = out.failure.expect("fails");
         assert!(!out.samples.is_empty() && out.samples.len() < 201);
-        assert!(f.to_string().contains("more than 30 steps"), "{f}");
+        let text = f.to_string();
+        assert!(
+            text.contains("more than 30 steps") && text.contains("raise max_steps"),
+            "{f}"
+        );
+        // A compact state by name, a few digits each.
+        assert!(
+            text.contains("; last state: x = ") && text.contains(", u6 = "),
+            "{f}"
+        );
+        assert!(text.len() < 400, "{f}");
         assert!(f.error.t >= out.samples.last().unwrap().t);
     }
 }

@@ -65,7 +65,7 @@ fn stepping_does_not_allocate() {
                 y0,
                 20.0,
                 &opts,
-                &times,
+                &times[..],
                 |_, y| {
                     xs[next] = y[0];
                     next += 1;

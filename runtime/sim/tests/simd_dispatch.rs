@@ -21,9 +21,9 @@ fn run<const N: usize, S: OdeSystem<N>>(
     let mut st = Stats::default();
     let on_out = |_: f64, y: &SVector<f64, N>| bits.extend(y.iter().map(|v| v.to_bits()));
     let y = if portable {
-        integrate_portable(sys, 0.0, y0, 4.0, o, &outs, on_out, |_| {}, &mut st)
+        integrate_portable(sys, 0.0, y0, 4.0, o, &outs[..], on_out, |_| {}, &mut st)
     } else {
-        integrate(sys, 0.0, y0, 4.0, o, &outs, on_out, |_| {}, &mut st)
+        integrate(sys, 0.0, y0, 4.0, o, &outs[..], on_out, |_| {}, &mut st)
     }
     .expect("integrates");
     bits.extend(y.iter().map(|v| v.to_bits()));
