@@ -32,11 +32,11 @@ pub enum Command {
         #[arg(long, default_value = "paper-out")]
         out: PathBuf,
         /// Simulated time per case [s].
-        #[arg(long, default_value_t = 20.0)]
+        #[arg(long, default_value_t = 20.0, allow_negative_numbers = true)]
         duration: f64,
-        /// Output interval [s].
-        #[arg(long, default_value_t = 0.05)]
-        dt: f64,
+        /// Output interval [s]; default the cases' 0.05, at most the duration.
+        #[arg(long, allow_negative_numbers = true)]
+        dt: Option<f64>,
         /// Attitude integration.
         #[arg(long, value_enum, default_value_t = Attitude::Quaternion)]
         attitude: Attitude,
@@ -53,10 +53,10 @@ pub enum Command {
         #[arg(long, default_value = "sim-out")]
         out: PathBuf,
         /// Override the scenario's duration [s].
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         duration: Option<f64>,
         /// Override the scenario's output interval [s].
-        #[arg(long)]
+        #[arg(long, allow_negative_numbers = true)]
         dt: Option<f64>,
         /// Write into an existing directory that maarco did not create.
         #[arg(long)]

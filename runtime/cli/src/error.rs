@@ -1,6 +1,6 @@
 //! The crate's one error type: everything that stops a command before it has simulated or
-//! written anything (exit code 2). An integration failure is not one of them: its run's
-//! output is written, marked incomplete (exit code 1).
+//! written anything (exit code 2; [`Error::Interrupted`] 130). An integration failure is
+//! not one of them: its run's output is written, marked incomplete (exit code 1).
 
 use crate::outdir::MARKER;
 use std::path::PathBuf;
@@ -44,6 +44,14 @@ pub enum Error {
     /// A file maarco would write exists and was not written by maarco.
     #[error("refusing to overwrite {0}: it was not written by maarco")]
     UserFile(PathBuf),
+    /// A symbolic link where maarco would write (maarco never follows one).
+    #[error(
+        "refusing to write through {0}: it is a symbolic link (maarco never follows links where it writes; remove it or choose another --out)"
+    )]
+    Symlink(PathBuf),
+    /// The command was interrupted (SIGINT, SIGTERM) before it had written anything.
+    #[error("interrupted {0}; nothing written")]
+    Interrupted(String),
     /// The output path exists but is not a directory.
     #[error("output path {0} exists and is not a directory")]
     NotADirectory(PathBuf),
@@ -62,6 +70,14 @@ pub enum Error {
 }
 
 impl Error {
+    /// The exit code for this error: 130 for an interruption, 2 otherwise.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            Error::Interrupted(_) => 130,
+            _ => 2,
+        }
+    }
+
     /// A [`Error::Message`].
     pub fn message(text: impl Into<String>) -> Error {
         Error::Message(text.into())

@@ -7,16 +7,24 @@
 //! names, any may be left out (default, or derived from the given ones). Input keys are
 //! the model's scalar inputs (for MAARCO `T2`, `x_p`, `x_p_d`, ...: a number each) and its
 //! vector inputs by name (`vF`, `aF`: 3 numbers, O-components); a left-out input takes its
-//! default. Output per case: `{"M": [[6] x 6], "f": [6], "qdot": [6]}` (a list for a
-//! list input). Every case is validated before any is evaluated: one bad case means no
-//! output at all.
+//! default. A key given twice is an error (JSON parsers differ on which one wins). Output
+//! per case: `{"M": [[6] x 6], "f": [6], "qdot": [6]}` (a list for a list input).
+//!
+//! Every case is validated and evaluated before any is printed: one bad case (bad input,
+//! `M` not symmetric positive definite, a non-finite result) means no output at all. The
+//! cases are read as a stream and kept in a compact form (their numbers, not their text
+//! or a tree of it), so memory stays proportional to the input; the output is streamed.
 
 use crate::Error;
 use crate::models::{DEFAULT_MODEL, vehicle};
 use maarco_generated::model::{InputKind, ModelInfo, Vehicle, VehicleVisitor};
 use maarco_sim::model::{RoverModel, Vec6};
 use maarco_sim::rover::Rover;
-use serde_json::{Map, Value, json};
+use serde::de::{self, DeserializeSeed, MapAccess, SeqAccess, Visitor};
+use serde_json::{Value, json};
+use std::cell::{Cell, RefCell};
+use std::fmt;
+use std::io::{BufRead, BufReader, Read, Write};
 
 /// A validated case.
 #[derive(Clone, Debug, PartialEq)]
@@ -31,6 +39,17 @@ pub struct EvalCase {
     pub u: [f64; 6],
     /// Every scalar input in `model.input_scalars` order (the left-out ones at their defaults).
     pub inputs: Vec<f64>,
+}
+
+/// A case as read, its keys checked for duplicates: the objects `params` and `inputs` as
+/// lists of entries in file order, everything else as JSON values.
+#[derive(Default)]
+struct RawCase {
+    model: Option<Value>,
+    params: Option<Vec<(String, Value)>>,
+    q: Option<Value>,
+    u: Option<Value>,
+    inputs: Option<Vec<(String, Value)>>,
 }
 
 fn bad(case: usize, key: &str, message: impl Into<String>) -> Error {
@@ -95,11 +114,6 @@ fn array<const N: usize>(case: usize, key: &str, v: &Value) -> Result<[f64; N], 
     Ok(out)
 }
 
-fn object<'a>(case: usize, key: &str, v: &'a Value) -> Result<&'a Map<String, Value>, Error> {
-    v.as_object()
-        .ok_or_else(|| bad(case, key, format!("expected an object, found {}", kind(v))))
-}
-
 /// The names a user may write for the inputs of `info`: every scalar of a scalar input,
 /// every vector input by name.
 fn input_keys(info: &ModelInfo) -> Vec<&'static str> {
@@ -117,18 +131,8 @@ fn input_keys(info: &ModelInfo) -> Vec<&'static str> {
     keys
 }
 
-fn parse_case(case: usize, v: &Value) -> Result<EvalCase, Error> {
-    let obj = object(case, "(case)", v)?;
-    for k in obj.keys() {
-        if !matches!(k.as_str(), "model" | "params" | "q" | "u" | "inputs") {
-            return Err(bad(
-                case,
-                k,
-                "unknown key, expected one of model, params, q, u, inputs",
-            ));
-        }
-    }
-    let model = match obj.get("model") {
+fn parse_case(case: usize, raw: &RawCase) -> Result<EvalCase, Error> {
+    let model = match &raw.model {
         None => vehicle(DEFAULT_MODEL).expect("the default model exists"),
         Some(Value::String(name)) => vehicle(name).ok_or_else(|| {
             bad(
@@ -149,69 +153,65 @@ fn parse_case(case: usize, v: &Value) -> Result<EvalCase, Error> {
         }
     };
     let mut params: Vec<Option<f64>> = vec![None; model.params.len()];
-    if let Some(p) = obj.get("params") {
-        for (name, x) in object(case, "params", p)? {
-            let key = format!("params.{name}");
-            let Some(i) = model.param_index(name) else {
-                return Err(bad(
-                    case,
-                    &key,
-                    format!(
-                        "unknown parameter of model {} (`maarco models` lists them)",
-                        model.name
-                    ),
-                ));
-            };
-            let x = number(case, &key, x)?;
-            let domain = model.params[i].domain;
-            if !domain.contains(x) {
-                return Err(bad(
-                    case,
-                    &key,
-                    format!("must be {}, found {x}", domain.describe()),
-                ));
-            }
-            params[i] = Some(x);
+    for (name, x) in raw.params.iter().flatten() {
+        let key = format!("params.{name}");
+        let Some(i) = model.param_index(name) else {
+            return Err(bad(
+                case,
+                &key,
+                format!(
+                    "unknown parameter of model {} (`maarco models` lists them)",
+                    model.name
+                ),
+            ));
+        };
+        let x = number(case, &key, x)?;
+        let domain = model.params[i].domain;
+        if !domain.contains(x) {
+            return Err(bad(
+                case,
+                &key,
+                format!("must be {}, found {x:?}", domain.describe()),
+            ));
         }
+        params[i] = Some(x);
     }
     let q = array::<6>(
         case,
         "q",
-        obj.get("q").ok_or_else(|| bad(case, "q", "missing"))?,
+        raw.q.as_ref().ok_or_else(|| bad(case, "q", "missing"))?,
     )?;
     let u = array::<6>(
         case,
         "u",
-        obj.get("u").ok_or_else(|| bad(case, "u", "missing"))?,
+        raw.u.as_ref().ok_or_else(|| bad(case, "u", "missing"))?,
     )?;
     let mut inputs: Vec<f64> = model.input_scalars.iter().map(|s| s.default).collect();
-    if let Some(iv) = obj.get("inputs") {
-        for (name, x) in object(case, "inputs", iv)? {
-            let key = format!("inputs.{name}");
-            if let Some(i) = model
-                .inputs
-                .iter()
-                .find(|i| i.name == name && i.kind == InputKind::Vector)
-            {
-                let v = array::<3>(case, &key, x)?;
-                inputs[i.first_scalar..i.first_scalar + 3].copy_from_slice(&v);
-                continue;
+    for (name, x) in raw.inputs.iter().flatten() {
+        let key = format!("inputs.{name}");
+        if let Some(i) = model
+            .inputs
+            .iter()
+            .find(|i| i.name == name && i.kind == InputKind::Vector)
+        {
+            let v = array::<3>(case, &key, x)?;
+            inputs[i.first_scalar..i.first_scalar + 3].copy_from_slice(&v);
+            continue;
+        }
+        match model.scalar_index(name) {
+            Some(k) if input_keys(model).contains(&name.as_str()) => {
+                inputs[k] = number(case, &key, x)?;
             }
-            match model.scalar_index(name) {
-                Some(k) if input_keys(model).contains(&name.as_str()) => {
-                    inputs[k] = number(case, &key, x)?;
-                }
-                _ => {
-                    return Err(bad(
-                        case,
-                        &key,
-                        format!(
-                            "unknown input of model {} (its inputs: {})",
-                            model.name,
-                            input_keys(model).join(", ")
-                        ),
-                    ));
-                }
+            _ => {
+                return Err(bad(
+                    case,
+                    &key,
+                    format!(
+                        "unknown input of model {} (its inputs: {})",
+                        model.name,
+                        input_keys(model).join(", ")
+                    ),
+                ));
             }
         }
     }
@@ -224,31 +224,146 @@ fn parse_case(case: usize, v: &Value) -> Result<EvalCase, Error> {
     })
 }
 
-/// Parse and validate. Returns the cases and whether the input was a list.
-pub fn parse_cases(text: &str) -> Result<(Vec<EvalCase>, bool), Error> {
-    let v: Value = serde_json::from_str(text).map_err(|e| Error::Json(e.to_string()))?;
-    match &v {
-        Value::Array(items) => Ok((
-            items
-                .iter()
-                .enumerate()
-                .map(|(i, c)| parse_case(i, c))
-                .collect::<Result<_, _>>()?,
-            true,
-        )),
-        Value::Object(_) => Ok((vec![parse_case(0, &v)?], false)),
-        other => Err(Error::Json(format!(
-            "expected a case object or a list of cases, found {}",
-            kind(other)
-        ))),
+/// An object's entries, refusing a key given twice (naming it, `prefix` first).
+struct Entries<'p> {
+    prefix: &'p str,
+}
+
+impl<'de> DeserializeSeed<'de> for Entries<'_> {
+    type Value = Vec<(String, Value)>;
+    fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<Self::Value, D::Error> {
+        d.deserialize_map(self)
     }
 }
 
-/// One case with its model `V`: validated parameters (`evaluate = false`) or the output.
+impl<'de> Visitor<'de> for Entries<'_> {
+    type Value = Vec<(String, Value)>;
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "an object")
+    }
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+        let mut out: Vec<(String, Value)> = Vec::new();
+        while let Some(k) = map.next_key::<String>()? {
+            if out.iter().any(|(seen, _)| *seen == k) {
+                return Err(de::Error::custom(format!(
+                    "duplicate key `{}{k}` (given twice: keep one)",
+                    self.prefix
+                )));
+            }
+            let v = map.next_value::<Value>()?;
+            out.push((k, v));
+        }
+        Ok(out)
+    }
+}
+
+/// One case object.
+struct CaseSeed;
+
+impl<'de> DeserializeSeed<'de> for CaseSeed {
+    type Value = RawCase;
+    fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<RawCase, D::Error> {
+        d.deserialize_map(self)
+    }
+}
+
+impl<'de> Visitor<'de> for CaseSeed {
+    type Value = RawCase;
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "an object (a case)")
+    }
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<RawCase, A::Error> {
+        let mut c = RawCase::default();
+        let dup =
+            |k: &str| de::Error::custom(format!("duplicate key `{k}` (given twice: keep one)"));
+        while let Some(k) = map.next_key::<String>()? {
+            match k.as_str() {
+                "model" if c.model.is_none() => c.model = Some(map.next_value()?),
+                "q" if c.q.is_none() => c.q = Some(map.next_value()?),
+                "u" if c.u.is_none() => c.u = Some(map.next_value()?),
+                "params" if c.params.is_none() => {
+                    c.params = Some(map.next_value_seed(Entries { prefix: "params." })?)
+                }
+                "inputs" if c.inputs.is_none() => {
+                    c.inputs = Some(map.next_value_seed(Entries { prefix: "inputs." })?)
+                }
+                "model" | "q" | "u" | "params" | "inputs" => return Err(dup(&k)),
+                _ => {
+                    return Err(de::Error::custom(format!(
+                        "unknown key `{k}`, expected one of model, params, q, u, inputs"
+                    )));
+                }
+            }
+        }
+        Ok(c)
+    }
+}
+
+/// A case as kept between validation and output: its numbers only.
+struct Stored {
+    model: &'static ModelInfo,
+    q: [f64; 6],
+    u: [f64; 6],
+    /// Its given parameters and inputs in [`Store::given`].
+    given: std::ops::Range<usize>,
+}
+
+/// A given value: parameter `i`, or scalar input `i` (with [`INPUT`] set).
+type Given = (u16, f64);
+const INPUT: u16 = 0x8000;
+
+/// The validated cases, compactly: per case its `q`, `u` and the values it gave.
+#[derive(Default)]
+struct Store {
+    cases: Vec<Stored>,
+    given: Vec<Given>,
+}
+
+impl Store {
+    fn push(&mut self, c: &EvalCase) {
+        let start = self.given.len();
+        for (i, p) in c.params.iter().enumerate() {
+            if let Some(x) = p {
+                self.given.push((i as u16, *x));
+            }
+        }
+        for (k, (x, s)) in c.inputs.iter().zip(c.model.input_scalars).enumerate() {
+            if x.to_bits() != s.default.to_bits() {
+                self.given.push((INPUT | k as u16, *x));
+            }
+        }
+        self.cases.push(Stored {
+            model: c.model,
+            q: c.q,
+            u: c.u,
+            given: start..self.given.len(),
+        });
+    }
+
+    fn case(&self, k: usize) -> EvalCase {
+        let s = &self.cases[k];
+        let mut params = vec![None; s.model.params.len()];
+        let mut inputs: Vec<f64> = s.model.input_scalars.iter().map(|x| x.default).collect();
+        for &(slot, x) in &self.given[s.given.clone()] {
+            match slot & INPUT {
+                0 => params[slot as usize] = Some(x),
+                _ => inputs[(slot & !INPUT) as usize] = x,
+            }
+        }
+        EvalCase {
+            model: s.model,
+            params,
+            q: s.q,
+            u: s.u,
+            inputs,
+        }
+    }
+}
+
+/// What a case's evaluation checks and gives: `M`, `f`, `q'`.
 struct Case<'c> {
     index: usize,
     case: &'c EvalCase,
-    evaluate: bool,
 }
 
 impl VehicleVisitor for Case<'_> {
@@ -257,22 +372,53 @@ impl VehicleVisitor for Case<'_> {
     fn visit<V: Vehicle>(self) -> Self::Output {
         let c = self.case;
         let model = Rover::<V>::new(&c.params).map_err(|e| {
+            let key = e
+                .given()
+                .first()
+                .map_or("params".to_string(), |g| format!("params.{g}"));
             let text = e.to_string();
-            let (key, message) = text.split_once(": ").unwrap_or(("params", &text));
-            bad(self.index, key, message)
+            let message = text
+                .strip_prefix(&format!("params.{}: ", e.name))
+                .unwrap_or(&text);
+            bad(self.index, &key, message)
         })?;
-        if !self.evaluate {
-            return Ok(Value::Null);
-        }
         let mut inputs = V::Inputs::default();
         for (k, x) in c.inputs.iter().enumerate() {
             V::set_input(&mut inputs, k, *x);
+        }
+        if let Err(e) = maarco_sim::mass::check(&model, &inputs) {
+            let key = e
+                .unusual
+                .iter()
+                .find(|(n, ..)| {
+                    c.model
+                        .param_index(n)
+                        .is_some_and(|i| c.params[i].is_some())
+                })
+                .map_or("M".to_string(), |(n, ..)| format!("params.{n}"));
+            return Err(bad(self.index, &key, e.to_string()));
         }
         let q = Vec6::from(c.q);
         let u = Vec6::from(c.u);
         let m = model.mass_matrix(&inputs);
         let f = model.forcing(&q, &u, &inputs);
         let qd = model.kinematics(&q, &u);
+        let outputs = (0..6)
+            .flat_map(|i| (0..6).map(move |j| (format!("M[{i}][{j}]"), m[(i, j)])))
+            .chain((0..6).map(|i| (format!("f[{i}]"), f[i])))
+            .chain((0..6).map(|i| (format!("qdot[{i}]"), qd[i])));
+        for (name, x) in outputs {
+            if !x.is_finite() {
+                return Err(bad(
+                    self.index,
+                    &name,
+                    format!(
+                        "the result is {x:?}, not a finite number: look for extreme values among \
+                         this case's q, u, inputs and params"
+                    ),
+                ));
+            }
+        }
         let rows: Vec<Vec<f64>> = (0..6)
             .map(|i| (0..6).map(|j| m[(i, j)]).collect())
             .collect();
@@ -280,36 +426,195 @@ impl VehicleVisitor for Case<'_> {
     }
 }
 
-fn visit(index: usize, case: &EvalCase, evaluate: bool) -> Result<Value, Error> {
-    maarco_generated::with_vehicle(
-        case.model.name,
-        Case {
-            index,
-            case,
-            evaluate,
-        },
-    )
-    .expect("parse_case accepts vehicle models only")
+fn evaluate(index: usize, case: &EvalCase) -> Result<Value, Error> {
+    maarco_generated::with_vehicle(case.model.name, Case { index, case })
+        .expect("parse_case accepts vehicle models only")
 }
 
-/// The whole command: parse, validate every case (including derived parameters), then
-/// evaluate; the JSON text to print, or the first error.
-pub fn run_eval(text: &str) -> Result<String, Error> {
-    let (cases, list) = parse_cases(text)?;
-    for (i, c) in cases.iter().enumerate() {
-        visit(i, c, false)?;
+/// Reading the cases: each validated and evaluated as it arrives, then stored.
+struct Reader<'a> {
+    store: &'a RefCell<Store>,
+    /// The case being read (for the position of a syntax error).
+    current: &'a Cell<Option<usize>>,
+    /// A case's own error, which stopped the reading.
+    failed: &'a RefCell<Option<Error>>,
+    interrupted: &'a dyn Fn() -> bool,
+}
+
+impl Reader<'_> {
+    fn take<E: de::Error>(&self, index: usize, raw: RawCase) -> Result<(), E> {
+        if (self.interrupted)() {
+            *self.failed.borrow_mut() = Some(Error::Interrupted("while reading the cases".into()));
+            return Err(E::custom("interrupted"));
+        }
+        let checked = parse_case(index, &raw).and_then(|c| evaluate(index, &c).map(|_| c));
+        match checked {
+            Ok(c) => {
+                self.store.borrow_mut().push(&c);
+                Ok(())
+            }
+            Err(e) => {
+                *self.failed.borrow_mut() = Some(e);
+                Err(E::custom("case rejected"))
+            }
+        }
     }
-    let out: Vec<Value> = cases
-        .iter()
-        .enumerate()
-        .map(|(i, c)| visit(i, c, true))
-        .collect::<Result<_, _>>()?;
-    let v = if list {
-        Value::Array(out)
-    } else {
-        out.into_iter().next().expect("one case")
+}
+
+impl<'de> Visitor<'de> for &Reader<'_> {
+    type Value = ();
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "a case object or a list of cases")
+    }
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
+        for index in 0.. {
+            self.current.set(Some(index));
+            match seq.next_element_seed(CaseSeed)? {
+                Some(raw) => self.take(index, raw)?,
+                None => break,
+            }
+        }
+        self.current.set(None);
+        Ok(())
+    }
+}
+
+/// Skip leading white space of `r`; the number of lines skipped.
+fn skip_space(r: &mut impl BufRead) -> std::io::Result<(usize, Option<u8>)> {
+    let mut lines = 0;
+    loop {
+        let buf = r.fill_buf()?;
+        if buf.is_empty() {
+            return Ok((lines, None));
+        }
+        match buf.iter().position(|b| !b.is_ascii_whitespace()) {
+            Some(i) => {
+                lines += buf[..i].iter().filter(|&&b| b == b'\n').count();
+                let first = buf[i];
+                r.consume(i);
+                return Ok((lines, Some(first)));
+            }
+            None => {
+                lines += buf.iter().filter(|&&b| b == b'\n').count();
+                let n = buf.len();
+                r.consume(n);
+            }
+        }
+    }
+}
+
+/// Read and check every case of `input` (the first error, with its case and key, ends
+/// it): the cases, and whether the input was a list. `interrupted` is polled per case.
+fn read_cases(input: impl Read, interrupted: &dyn Fn() -> bool) -> Result<(Store, bool), Error> {
+    let mut r = BufReader::new(input);
+    let (skipped, first) =
+        skip_space(&mut r).map_err(|e| Error::message(format!("reading: {e}")))?;
+    let list = match first {
+        Some(b'[') => true,
+        Some(b'{') => false,
+        Some(_) | None => {
+            return Err(Error::Json(
+                "expected a case object or a list of cases".into(),
+            ));
+        }
     };
-    Ok(serde_json::to_string(&v).expect("JSON values serialize"))
+    let store = RefCell::new(Store::default());
+    let current = Cell::new(None);
+    let failed = RefCell::new(None);
+    let reader = Reader {
+        store: &store,
+        current: &current,
+        failed: &failed,
+        interrupted,
+    };
+    let mut de = serde_json::Deserializer::from_reader(r);
+    let read = if list {
+        de::Deserializer::deserialize_seq(&mut de, &reader)
+    } else {
+        current.set(Some(0));
+        CaseSeed
+            .deserialize(&mut de)
+            .and_then(|raw| reader.take(0, raw))
+    }
+    .and_then(|()| de.end());
+    if let Err(e) = read {
+        if let Some(mine) = failed.borrow_mut().take() {
+            return Err(mine);
+        }
+        let text = json_error(&e, skipped);
+        return Err(Error::Json(match current.get() {
+            Some(i) => format!("case {i}: {text}"),
+            None => text,
+        }));
+    }
+    Ok((store.into_inner(), list))
+}
+
+/// The whole command on a stream: read and check every case (the first error, with its
+/// case and key, ends it and nothing is written), then write the JSON output to `out`.
+/// `interrupted` is polled between cases.
+pub fn run_eval_stream(
+    input: impl Read,
+    out: &mut dyn Write,
+    interrupted: &dyn Fn() -> bool,
+) -> Result<(), Error> {
+    let (store, list) = read_cases(input, interrupted)?;
+    let io = |e: std::io::Error| Error::message(format!("writing output: {e}"));
+    if list {
+        out.write_all(b"[").map_err(io)?;
+    }
+    for k in 0..store.cases.len() {
+        if interrupted() {
+            return Err(Error::Interrupted("while writing the results".into()));
+        }
+        if k > 0 {
+            out.write_all(b",").map_err(io)?;
+        }
+        let v = evaluate(k, &store.case(k))?;
+        serde_json::to_writer(&mut *out, &v).map_err(|e| io(e.into()))?;
+    }
+    if list {
+        out.write_all(b"]").map_err(io)?;
+    }
+    out.write_all(b"\n").map_err(io)
+}
+
+/// A serde_json error in the input's terms: its position counted from the input's start,
+/// no Rust type names.
+fn json_error(e: &serde_json::Error, skipped_lines: usize) -> String {
+    let text = e.to_string();
+    let (line, column) = (e.line(), e.column());
+    let suffix = format!(" at line {line} column {column}");
+    let message = text.strip_suffix(&suffix).unwrap_or(&text);
+    let message = match message.strip_prefix("invalid type: ") {
+        Some(rest) => match rest.split_once(", expected ") {
+            Some((found, expected)) => format!("expected {expected}, found {found}"),
+            None => message.to_string(),
+        },
+        None => message.to_string(),
+    };
+    if line == 0 {
+        return message;
+    }
+    format!("{message} at line {} column {column}", line + skipped_lines)
+}
+
+/// Parse and validate a whole text. Returns the cases and whether the input was a list.
+pub fn parse_cases(text: &str) -> Result<(Vec<EvalCase>, bool), Error> {
+    let (store, list) = read_cases(text.as_bytes(), &|| false)?;
+    Ok((
+        (0..store.cases.len()).map(|k| store.case(k)).collect(),
+        list,
+    ))
+}
+
+/// The whole command on a text: the JSON text to print (without the final line break),
+/// or the first error.
+pub fn run_eval(text: &str) -> Result<String, Error> {
+    let mut out = Vec::new();
+    run_eval_stream(text.as_bytes(), &mut out, &|| false)?;
+    out.pop();
+    Ok(String::from_utf8(out).expect("JSON output is UTF-8"))
 }
 
 #[cfg(test)]

@@ -3,13 +3,15 @@
 //!
 //! - [`args`]: the command line (clap): `paper`, `simulate`, `eval`, `models`.
 //! - [`models`]: the vehicle models by name, and `maarco models`.
-//! - [`run()`](run()): parse the arguments and carry out a command; the exit code.
+//! - [`run()`](run()), [`run_with`]: parse the arguments and carry out a command; the exit code.
+//! - [`interrupt`]: SIGINT and SIGTERM as a flag a run polls (a clean stop, exit code 130).
 //! - [`scenario`]: scenario TOML files (`runtime/cli/SCENARIOS.md`) into [`maarco_sim::Scenario`] values.
 //! - [`paper`]: the six paper cases, embedded scenario files.
 //! - [`eval`]: `maarco eval`, `M`, `f` and `q'` for JSON cases.
 //! - [`csv`]: one CSV file per run.
 //! - [`plot`]: an SVG figure per run and the HTML index page.
-//! - [`outdir`]: output directories that never clobber user files.
+//! - [`outdir`]: output directories that never clobber user files or follow links, locked
+//!   per run, every file written to a temporary file and renamed into place.
 //! - [`error`]: [`Error`], the crate's error type.
 #![warn(missing_docs)]
 
@@ -17,6 +19,7 @@ pub mod args;
 pub mod csv;
 pub mod error;
 pub mod eval;
+pub mod interrupt;
 pub mod models;
 pub mod outdir;
 pub mod paper;
@@ -26,4 +29,4 @@ mod run;
 pub mod scenario;
 
 pub use error::Error;
-pub use run::run;
+pub use run::{run, run_with};

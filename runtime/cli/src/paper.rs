@@ -3,7 +3,7 @@
 //! The cases ARE the scenario files in `runtime/cli/scenarios/`, embedded at build time, so
 //! `maarco paper` and `maarco simulate runtime/cli/scenarios/<case>.toml` cannot drift apart.
 
-use crate::scenario::parse_scenario_for;
+use crate::scenario::{Overrides, parse_scenario_with};
 use maarco_sim::Scenario;
 
 /// `(name, file name, TOML source)` of each case, in paper order.
@@ -46,8 +46,10 @@ pub fn paper_cases(duration: Option<f64>, dt: Option<f64>) -> Vec<Scenario> {
 }
 
 /// The six cases run with the model `model` (the files' own, `maarco`, when `None`),
-/// with the duration and output interval overridden when given. An error when `model`
-/// is not a vehicle model or lacks a parameter or input the cases set.
+/// with the duration and output interval overridden when given (checked as the
+/// scenario reader checks `--duration` and `--dt`). An error when `model` is not a
+/// vehicle model, lacks a parameter or input the cases set, or an override is out of
+/// range.
 pub fn paper_cases_for(
     model: Option<&str>,
     duration: Option<f64>,
@@ -56,14 +58,12 @@ pub fn paper_cases_for(
     CASES
         .iter()
         .map(|(_, file, src)| {
-            let mut s = parse_scenario_for(file, src, model)?;
-            if let Some(d) = duration {
-                s.config.duration = d;
-            }
-            if let Some(dt) = dt {
-                s.config.output_interval = dt;
-            }
-            Ok(s)
+            let overrides = Overrides {
+                duration,
+                output_interval: dt,
+                interval_is_default: true,
+            };
+            parse_scenario_with(file, src, model, &overrides)
         })
         .collect()
 }

@@ -1,17 +1,20 @@
 //! Carrying out the subcommands.
 //!
-//! Exit codes: 0 success; 1 an integration failed (outputs written, marked incomplete);
-//! 2 bad usage or bad input (nothing simulated or written).
+//! Exit codes: 0 success; 1 a run failed (an integration, or writing its output; what was
+//! written is marked incomplete); 2 bad usage or bad input (nothing simulated or
+//! written); 130 interrupted by SIGINT or SIGTERM (the rows so far written, marked
+//! incomplete).
 
 use crate::Error;
 use crate::args::{Cli, Command};
 use crate::csv::{CsvWriter, header, model_comment, row};
-use crate::eval::run_eval;
-use crate::outdir::OutDir;
+use crate::eval::run_eval_stream;
+use crate::interrupt::{EXIT_INTERRUPTED, Interrupt};
+use crate::outdir::{OutDir, Pending};
 use crate::paper::paper_cases_for;
 use crate::plot::{IndexEntry, figure_svg, index_html};
 use crate::progress::Progress;
-use crate::scenario::parse_scenario;
+use crate::scenario::{Overrides, parse_scenario_with};
 use clap::Parser;
 use maarco_generated::model::{Vehicle, VehicleVisitor};
 use maarco_sim::batch::{default_threads, scenario_jobs, simulate_all_with};
@@ -20,23 +23,40 @@ use maarco_sim::{
 };
 use std::ffi::OsString;
 use std::io::{BufWriter, Read, Write};
+use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
 
 /// Rows kept per run for its figure and summary (the CSV keeps every row).
 const TRACK_ROWS: usize = 4000;
 
-/// Where a run's rows go: its CSV file, row by row, and a bounded track. A write error
-/// is kept and reported when the run is done (an observer cannot stop the run).
-struct RunSink<M: RoverModel> {
+/// The longest wall time between two flushes of a run's CSV: what a crash can lose.
+const FLUSH_EVERY: Duration = Duration::from_secs(1);
+
+/// The largest scenario file read (a bigger one is not a scenario).
+const MAX_SCENARIO_BYTES: u64 = 16 << 20;
+
+/// Where a run's rows go: its CSV file (a temporary file in the output directory, put in
+/// place when the run ends), row by row and flushed at least every [`FLUSH_EVERY`], and
+/// a bounded track. A write error, or the interrupt flag, stops the run at its next step.
+struct RunSink<'a, M: RoverModel> {
     path: PathBuf,
-    csv: Option<CsvWriter<BufWriter<std::fs::File>>>,
+    csv: Option<CsvWriter<BufWriter<Pending>>>,
     track: Track<M::Inputs>,
     values: Vec<f64>,
     error: Option<std::io::Error>,
+    stop: &'a AtomicBool,
+    flushed: Instant,
 }
 
-impl<M: RoverModel> RunSink<M> {
-    fn new(path: PathBuf, file: std::fs::File, track_rows: usize) -> Result<Self, Error> {
+impl<'a, M: RoverModel> RunSink<'a, M> {
+    fn new(
+        path: PathBuf,
+        file: Pending,
+        track_rows: usize,
+        stop: &'a AtomicBool,
+    ) -> Result<Self, Error> {
         let csv = CsvWriter::new(
             BufWriter::new(file),
             &model_comment(&M::INFO),
@@ -52,59 +72,94 @@ impl<M: RoverModel> RunSink<M> {
             track: Track::new(track_rows),
             values: Vec::new(),
             error: None,
+            stop,
+            flushed: Instant::now(),
         })
     }
 
-    /// End the CSV file (marked incomplete with `reason`); its path and the track.
-    fn finish(mut self, reason: Option<&str>) -> Result<(PathBuf, Track<M::Inputs>), Error> {
-        let done = match (self.error.take(), self.csv.take()) {
-            (Some(e), _) => Err(e),
-            (None, Some(csv)) => csv.finish(reason).map(|_| ()),
-            (None, None) => Ok(()),
-        };
-        done.map_err(|source| Error::Io {
+    /// End the CSV file (marked incomplete with `reason`): the file to put in place, or
+    /// the write error that stopped the run.
+    fn finish(&mut self, reason: Option<&str>) -> Result<Pending, Error> {
+        let io = |source| Error::Io {
             path: self.path.clone(),
             source,
-        })?;
-        Ok((self.path, self.track))
+        };
+        if let Some(e) = self.error.take() {
+            return Err(io(e));
+        }
+        let csv = self.csv.take().expect("finished once");
+        let w = csv.finish(reason).map_err(io)?;
+        w.into_inner().map_err(|e| io(e.into_error()))
     }
 }
 
-impl<M: RoverModel> Observer<M::Inputs> for RunSink<M> {
+impl<M: RoverModel> Observer<M::Inputs> for RunSink<'_, M> {
     fn sample(&mut self, s: &Sample<M::Inputs>) {
         self.track.push(s);
-        if let Some(csv) = &mut self.csv {
+        if let Some(csv) = &mut self.csv
+            && self.error.is_none()
+        {
             row::<M>(s, &mut self.values);
             if let Err(e) = csv.write_row(&self.values) {
                 self.error = Some(e);
-                self.csv = None;
             }
         }
+    }
+
+    fn progress(&mut self, _t: f64) -> ControlFlow<()> {
+        if self.error.is_some() || self.stop.load(Ordering::Relaxed) {
+            return ControlFlow::Break(());
+        }
+        if self.flushed.elapsed() >= FLUSH_EVERY {
+            if let Some(Err(e)) = self.csv.as_mut().map(CsvWriter::flush) {
+                self.error = Some(e);
+                return ControlFlow::Break(());
+            }
+            self.flushed = Instant::now();
+        }
+        ControlFlow::Continue(())
     }
 }
 
 /// A sink that also moves a progress bar.
-struct WithProgress<'a, M: RoverModel> {
-    sink: &'a mut RunSink<M>,
+struct WithProgress<'a, 'b, M: RoverModel> {
+    sink: &'a mut RunSink<'b, M>,
     bar: &'a Progress,
 }
 
-impl<M: RoverModel> Observer<M::Inputs> for WithProgress<'_, M> {
+impl<M: RoverModel> Observer<M::Inputs> for WithProgress<'_, '_, M> {
     fn sample(&mut self, s: &Sample<M::Inputs>) {
         self.sink.sample(s);
     }
-    fn progress(&mut self, t: f64) -> std::ops::ControlFlow<()> {
+    fn progress(&mut self, t: f64) -> ControlFlow<()> {
         self.bar.at(t);
-        std::ops::ControlFlow::Continue(())
+        self.sink.progress(t)
     }
 }
 
-/// Run the CLI. Returns the exit code; never panics on bad input.
+/// Run the CLI. Returns the exit code; never panics on bad input. Signals are left alone
+/// (see [`run_with`]).
 pub fn run(
     args: impl IntoIterator<Item = impl Into<OsString> + Clone>,
     stdin: &mut dyn Read,
     stdout: &mut dyn Write,
     stderr: &mut dyn Write,
+) -> i32 {
+    run_with(args, stdin, stdout, stderr, &Interrupt::manual())
+}
+
+/// [`run`] with `interrupt` saying when to stop: the binary passes
+/// [`Interrupt::signals`] (SIGINT, SIGTERM), a test may set a manual flag.
+///
+/// Exit codes: 0 success; 1 a run failed (integration, or writing its output: what was
+/// written is marked incomplete); 2 bad usage or bad input (nothing simulated or
+/// written); 130 interrupted (the rows so far are written, marked incomplete).
+pub fn run_with(
+    args: impl IntoIterator<Item = impl Into<OsString> + Clone>,
+    stdin: &mut dyn Read,
+    stdout: &mut dyn Write,
+    stderr: &mut dyn Write,
+    interrupt: &Interrupt,
 ) -> i32 {
     let cli = match Cli::try_parse_from(args) {
         Ok(c) => c,
@@ -119,22 +174,59 @@ pub fn run(
             return code;
         }
     };
-    match dispatch(cli, stdin, stdout, stderr) {
+    match dispatch(cli, stdin, stdout, stderr, interrupt) {
         Ok(code) => code,
-        Err(msg) => {
-            let _ = writeln!(stderr, "error: {msg}");
-            2
+        Err(e) => {
+            let _ = writeln!(stderr, "error: {e}");
+            e.exit_code()
         }
     }
 }
 
-/// `Ok(exit code)` after running, `Err` for bad input (exit code 2).
+/// The text of a scenario file, refused when it is not one (unreadable, not UTF-8, far
+/// too large).
+fn read_scenario(file: &Path) -> Result<String, Error> {
+    let io = |source| Error::Io {
+        path: file.to_path_buf(),
+        source,
+    };
+    let f = std::fs::File::open(file).map_err(io)?;
+    if f.metadata().map_err(io)?.is_dir() {
+        return Err(Error::message(format!(
+            "{}: is a directory, not a scenario file",
+            file.display()
+        )));
+    }
+    let mut bytes = Vec::new();
+    f.take(MAX_SCENARIO_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(io)?;
+    if bytes.len() as u64 > MAX_SCENARIO_BYTES {
+        return Err(Error::message(format!(
+            "{}: larger than {} MiB, not a scenario file",
+            file.display(),
+            MAX_SCENARIO_BYTES >> 20
+        )));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        Error::message(format!(
+            "{}: not UTF-8 text (invalid byte at offset {}), not a scenario file",
+            file.display(),
+            e.utf8_error().valid_up_to()
+        ))
+    })
+}
+
+/// `Ok(exit code)` after running, `Err` for bad input (exit code 2) or an interruption
+/// before anything was written (130).
 fn dispatch(
     cli: Cli,
     stdin: &mut dyn Read,
     stdout: &mut dyn Write,
     stderr: &mut dyn Write,
+    interrupt: &Interrupt,
 ) -> Result<i32, Error> {
+    let quiet = cli.quiet;
     match cli.command {
         Command::Paper {
             model,
@@ -144,13 +236,19 @@ fn dispatch(
             attitude,
             force,
         } => {
-            check_times(duration, dt)?;
-            let mut cases = paper_cases_for(Some(&model), Some(duration), Some(dt))?;
+            let mut cases = paper_cases_for(Some(&model), Some(duration), dt)?;
             for c in &mut cases {
                 c.config.attitude = attitude.into();
             }
             let title = format!("MAARCO paper cases (docs/model.md section 10), model {model}");
-            run_scenarios(&cases, &out, force, cli.quiet, &title, stderr)
+            let job = Job {
+                out: &out,
+                force,
+                quiet,
+                title: &title,
+                interrupt,
+            };
+            run_scenarios(&cases, job, stderr)
         }
         Command::Simulate {
             file,
@@ -160,51 +258,45 @@ fn dispatch(
             dt,
         } => {
             let shown = file.display().to_string();
-            let src = std::fs::read_to_string(&file).map_err(|source| Error::Io {
-                path: file.clone(),
-                source,
-            })?;
-            let mut s = parse_scenario(&shown, &src)?;
-            if let Some(d) = duration {
-                s.config.duration = d;
-            }
-            if let Some(dt) = dt {
-                s.config.output_interval = dt;
-            }
-            check_times(s.config.duration, s.config.output_interval)?;
+            let src = read_scenario(&file)?;
+            let overrides = Overrides {
+                duration,
+                output_interval: dt,
+                interval_is_default: false,
+            };
+            let s = parse_scenario_with(&shown, &src, None, &overrides)?;
             let title = format!("MAARCO scenario {} (model {})", s.name, s.model);
-            run_scenarios(
-                std::slice::from_ref(&s),
-                &out,
+            let job = Job {
+                out: &out,
                 force,
-                cli.quiet,
-                &title,
-                stderr,
-            )
+                quiet,
+                title: &title,
+                interrupt,
+            };
+            run_scenarios(std::slice::from_ref(&s), job, stderr)
         }
         Command::Eval { file } => {
-            let mut text = String::new();
-            match &file {
-                Some(f) => {
-                    text = std::fs::read_to_string(f).map_err(|source| Error::Io {
-                        path: f.clone(),
-                        source,
-                    })?
-                }
-                None => {
-                    stdin
-                        .read_to_string(&mut text)
-                        .map_err(|e| Error::message(format!("reading stdin: {e}")))?;
-                }
-            }
-            let json = run_eval(&text).map_err(|e| {
-                Error::message(match &file {
-                    Some(f) => format!("{}: {e}", f.display()),
-                    None => format!("<stdin>: {e}"),
+            let name = match &file {
+                Some(f) => f.display().to_string(),
+                None => "<stdin>".to_string(),
+            };
+            let input: Box<dyn Read + '_> = match &file {
+                Some(f) => Box::new(std::fs::File::open(f).map_err(|source| Error::Io {
+                    path: f.clone(),
+                    source,
+                })?),
+                None => Box::new(stdin),
+            };
+            let mut out = BufWriter::new(stdout);
+            run_eval_stream(input, &mut out, &|| interrupt.is_set())
+                .and_then(|()| {
+                    out.flush()
+                        .map_err(|e| Error::message(format!("writing output: {e}")))
                 })
-            })?;
-            writeln!(stdout, "{json}")
-                .map_err(|e| Error::message(format!("writing output: {e}")))?;
+                .map_err(|e| match e {
+                    Error::Interrupted(_) => e,
+                    e => Error::message(format!("{name}: {e}")),
+                })?;
             Ok(0)
         }
         Command::Models => {
@@ -215,28 +307,20 @@ fn dispatch(
     }
 }
 
-fn check_times(duration: f64, dt: f64) -> Result<(), Error> {
-    if !(duration.is_finite() && duration > 0.0) {
-        return Err(Error::message(format!(
-            "--duration must be a positive number of seconds, found {duration}"
-        )));
-    }
-    if !(dt.is_finite() && dt > 0.0 && dt <= duration) {
-        return Err(Error::message(format!(
-            "--dt must be in (0, duration = {duration}], found {dt}"
-        )));
-    }
-    Ok(())
+/// Where and how a set of scenarios is run.
+struct Job<'a> {
+    out: &'a Path,
+    force: bool,
+    quiet: bool,
+    title: &'a str,
+    interrupt: &'a Interrupt,
 }
 
 /// Simulate each scenario (all of one model), write `<name>.csv`, `<name>.svg` and
-/// `index.html` into `out`.
+/// `index.html` into `job.out`.
 fn run_scenarios(
     scenarios: &[Scenario],
-    out: &Path,
-    force: bool,
-    quiet: bool,
-    title: &str,
+    job: Job<'_>,
     stderr: &mut dyn Write,
 ) -> Result<i32, Error> {
     let model = scenarios
@@ -252,10 +336,7 @@ fn run_scenarios(
         model,
         RunScenarios {
             scenarios,
-            out,
-            force,
-            quiet,
-            title,
+            job,
             stderr,
         },
     )
@@ -265,10 +346,7 @@ fn run_scenarios(
 /// [`run_scenarios`] with its model chosen.
 struct RunScenarios<'a> {
     scenarios: &'a [Scenario],
-    out: &'a Path,
-    force: bool,
-    quiet: bool,
-    title: &'a str,
+    job: Job<'a>,
     stderr: &'a mut dyn Write,
 }
 
@@ -279,15 +357,20 @@ impl VehicleVisitor for RunScenarios<'_> {
     }
 }
 
+/// How one run ended, for its files and the exit code.
+enum Ending {
+    Complete,
+    Failed(String),
+    Interrupted(f64),
+}
+
 fn run_model<V: Vehicle>(job: RunScenarios<'_>) -> Result<i32, Error> {
     let RunScenarios {
         scenarios,
-        out,
-        force,
-        quiet,
-        title,
+        job,
         stderr,
     } = job;
+    let interrupt = job.interrupt;
     // Validate everything (including derived parameters) before touching the disk.
     let mut models = Vec::with_capacity(scenarios.len());
     for s in scenarios {
@@ -300,20 +383,41 @@ fn run_model<V: Vehicle>(job: RunScenarios<'_>) -> Result<i32, Error> {
         .flat_map(|s| [format!("{}.csv", s.name), format!("{}.svg", s.name)])
         .collect();
     targets.push("index.html".into());
-    let mut dir = OutDir::prepare(out, force, &targets)?;
+    // From here on a signal stops the work cleanly instead of killing the process.
+    interrupt.arm();
+    let mut dir = OutDir::open(
+        job.out,
+        job.force,
+        &targets,
+        &|| interrupt.is_set(),
+        &mut |d| {
+            let _ = writeln!(
+                stderr,
+                "waiting for another maarco run writing into {} to finish (Ctrl-C to give up)",
+                d.display()
+            );
+        },
+    )?;
 
     // Each run streams its rows to its own CSV file as they are produced; figures and the
     // summary come from a bounded track of the run, so memory does not grow with it.
+    let stop: &AtomicBool = interrupt.flag();
     let mut sinks = Vec::with_capacity(scenarios.len());
     for s in scenarios {
-        let (path, file) = dir.create(&format!("{}.csv", s.name))?;
-        sinks.push(RunSink::<Rover<V>>::new(path, file, TRACK_ROWS)?);
+        let name = format!("{}.csv", s.name);
+        let file = dir.stream(&name)?;
+        sinks.push(RunSink::<Rover<V>>::new(
+            dir.path().join(&name),
+            file,
+            TRACK_ROWS,
+            stop,
+        )?);
     }
     // One scenario: with a progress bar. Several: side by side on the machine's cores
     // (they share nothing; each result is what a run on its own gives).
     let reports: Vec<RunReport> = if scenarios.len() == 1 {
         let (s, m) = (&scenarios[0], &models[0]);
-        let bar = Progress::new(&s.name, s.config.duration, quiet);
+        let bar = Progress::new(&s.name, s.config.duration, job.quiet);
         let mut observer = WithProgress {
             sink: &mut sinks[0],
             bar: &bar,
@@ -329,51 +433,109 @@ fn run_model<V: Vehicle>(job: RunScenarios<'_>) -> Result<i32, Error> {
         )
     };
 
+    // Every file goes in place whatever else fails: a failed write is reported, and the
+    // others are still written.
     let mut entries = Vec::new();
-    let mut failed = false;
-    for ((s, report), sink) in scenarios.iter().zip(reports).zip(sinks) {
-        let reason = report.failure.as_ref().map(|f| f.to_string());
-        let (path, track) = sink.finish(reason.as_deref())?;
-        let samples = track.samples();
-        match figure_svg(&s.name, &s.description, &samples) {
+    let mut code = 0;
+    fn report_error(stderr: &mut dyn Write, e: Error, code: &mut i32) {
+        let _ = writeln!(stderr, "error: {e}");
+        *code = (*code).max(1);
+    }
+    for ((s, report), mut sink) in scenarios.iter().zip(reports).zip(sinks) {
+        let ending = match (&report.failure, report.stopped_at) {
+            (Some(f), _) => Ending::Failed(f.to_string()),
+            (None, Some(t)) if sink.error.is_none() => Ending::Interrupted(t),
+            (None, Some(_)) => Ending::Failed("writing the CSV failed".into()),
+            (None, None) => Ending::Complete,
+        };
+        let reason = match &ending {
+            Ending::Complete => None,
+            Ending::Failed(r) => Some(r.clone()),
+            Ending::Interrupted(t) => Some(format!("interrupted at t = {t:?}")),
+        };
+        let csv = sink.finish(reason.as_deref()).and_then(|p| dir.commit(p));
+        let samples = sink.track.samples();
+        let (path, csv_ok) = match csv {
+            Ok(p) => (p, true),
+            Err(e) => {
+                report_error(stderr, e, &mut code);
+                (sink.path.clone(), false)
+            }
+        };
+        // The figure of an incomplete run says so in its title.
+        let description = match &reason {
+            None => s.description.clone(),
+            Some(_) => {
+                let t = samples.last().map_or(0.0, |x| x.t);
+                let what = match &ending {
+                    Ending::Interrupted(_) => "interrupted",
+                    _ => "failed",
+                };
+                format!("{} (incomplete: {what} after t = {t:?})", s.description)
+                    .trim_start()
+                    .to_string()
+            }
+        };
+        match figure_svg(&s.name, &description, &samples) {
             Ok(svg) => {
-                dir.write(&format!("{}.svg", s.name), svg.as_bytes())?;
+                if let Err(e) = dir.write(&format!("{}.svg", s.name), svg.as_bytes()) {
+                    report_error(stderr, e, &mut code);
+                }
             }
             Err(e) => {
                 let _ = writeln!(stderr, "warning: {e}");
             }
         }
-        if let Some(r) = &reason {
-            failed = true;
-            let _ = writeln!(
-                stderr,
-                "error: {}: {r}; wrote {} rows to {} (marked incomplete)",
-                s.name,
-                report.rows,
-                path.display()
-            );
-        } else if !quiet {
-            let _ = writeln!(
-                stderr,
-                "{}: {} rows -> {} ({} steps, {} rejected)",
-                s.name,
-                report.rows,
-                path.display(),
-                report.stats.accepted,
-                report.stats.rejected
-            );
+        match &ending {
+            Ending::Failed(r) => {
+                code = code.max(1);
+                let _ = writeln!(
+                    stderr,
+                    "error: {}: {r}; wrote {} rows to {} (marked incomplete)",
+                    s.name,
+                    report.rows,
+                    path.display()
+                );
+            }
+            Ending::Interrupted(t) => {
+                code = EXIT_INTERRUPTED;
+                if csv_ok {
+                    let _ = writeln!(
+                        stderr,
+                        "interrupted: {} stopped at t = {t:?}; wrote {} rows to {} (marked incomplete)",
+                        s.name,
+                        report.rows,
+                        path.display()
+                    );
+                }
+            }
+            Ending::Complete if !job.quiet && csv_ok => {
+                let _ = writeln!(
+                    stderr,
+                    "{}: {} rows -> {} ({} steps, {} rejected)",
+                    s.name,
+                    report.rows,
+                    path.display(),
+                    report.stats.accepted,
+                    report.stats.rejected
+                );
+            }
+            Ending::Complete => {}
         }
         entries.push(IndexEntry {
             name: s.name.clone(),
             description: s.description.clone(),
-            summary: summarize_track(&track),
+            summary: summarize_track(&sink.track),
             failure: reason,
         });
     }
-    let html = index_html(title, &entries);
-    let p = dir.write("index.html", html.as_bytes())?;
-    if !quiet {
-        let _ = writeln!(stderr, "index: {}", p.display());
+    let html = index_html(job.title, &entries);
+    match dir.write("index.html", html.as_bytes()) {
+        Ok(p) if !job.quiet => {
+            let _ = writeln!(stderr, "index: {}", p.display());
+        }
+        Ok(_) => {}
+        Err(e) => report_error(stderr, e, &mut code),
     }
-    Ok(if failed { 1 } else { 0 })
+    Ok(code)
 }

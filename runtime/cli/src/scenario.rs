@@ -5,14 +5,37 @@
 use crate::Error;
 use crate::args::Attitude;
 use crate::models::{DEFAULT_MODEL, names, vehicle};
-use maarco_generated::model::{InputKind, ModelInfo};
+use crate::outdir::MAX_FILE_NAME;
+use maarco_generated::model::{InputKind, ModelInfo, Vehicle, VehicleVisitor};
 use maarco_ode::{Method, Options};
 use maarco_sim::profiles::{InputProfile, InputProfiles, Profile};
-use maarco_sim::{Scenario, SimConfig};
+use maarco_sim::{InputSchedule, OutputGrid, Rover, Scenario, SimConfig};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::ops::Range;
 use toml::Spanned;
+
+/// The most output rows one run may write (about 70 GB of CSV): a request for more is
+/// refused before anything runs.
+pub const MAX_ROWS: u64 = 100_000_000;
+
+/// The longest scenario name, in characters (it names the output files).
+pub const MAX_NAME: usize = 100;
+
+// Output files are `<name>.csv` and `<name>.svg`: the name must leave room for them.
+const _: () = assert!(MAX_NAME + 4 <= MAX_FILE_NAME);
+
+/// Values from the command line that replace the file's: `--duration` and `--dt`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Overrides {
+    /// `--duration` \[s\].
+    pub duration: Option<f64>,
+    /// `--dt` \[s\] (the output interval).
+    pub output_interval: Option<f64>,
+    /// Treat the file's `output_interval` as a default, shortened to a shorter
+    /// `--duration` (for the embedded paper files, which the user did not write).
+    pub interval_is_default: bool,
+}
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -70,7 +93,7 @@ impl Ctx<'_> {
         if x.is_finite() {
             Ok(x)
         } else {
-            Err(self.err(v.span(), key, format!("non-finite number {x}")))
+            Err(self.err(v.span(), key, format!("non-finite number {x:?}")))
         }
     }
 
@@ -89,7 +112,7 @@ impl Ctx<'_> {
         if x.is_finite() {
             Ok(x)
         } else {
-            Err(self.err(span, key, format!("non-finite number {x}")))
+            Err(self.err(span, key, format!("non-finite number {x:?}")))
         }
     }
 
@@ -282,7 +305,7 @@ impl Ctx<'_> {
                 return Err(self.err(
                     s.span(),
                     &format!("{key}[{i}]"),
-                    format!("non-finite number {x}"),
+                    format!("non-finite number {x:?}"),
                 ));
             }
             out[i] = *x;
@@ -294,12 +317,24 @@ impl Ctx<'_> {
 /// Parse and validate a scenario. `file` is used in messages and, without a `name` key,
 /// its stem gives the scenario name.
 pub fn parse_scenario(file: &str, src: &str) -> Result<Scenario, Error> {
-    parse_scenario_for(file, src, None)
+    parse_scenario_with(file, src, None, &Overrides::default())
 }
 
 /// [`parse_scenario`] for the model `model` instead of the one the file names (for
 /// `maarco paper --model`); names are checked against that model.
 pub fn parse_scenario_for(file: &str, src: &str, model: Option<&str>) -> Result<Scenario, Error> {
+    parse_scenario_with(file, src, model, &Overrides::default())
+}
+
+/// [`parse_scenario_for`] with the command line's `--duration` and `--dt` in place of
+/// the file's values: checked as the file's are, and a message names where each value
+/// came from (the flag, the file's key and line, or the default).
+pub fn parse_scenario_with(
+    file: &str,
+    src: &str,
+    model: Option<&str>,
+    overrides: &Overrides,
+) -> Result<Scenario, Error> {
     let cx = Ctx { file, src };
     let de = toml::Deserializer::parse(src).map_err(|e| toml_error(&cx, &e, String::new()))?;
     let raw: RawScenario = serde_path_to_error::deserialize(de).map_err(|e| {
@@ -329,6 +364,16 @@ pub fn parse_scenario_for(file: &str, src: &str, model: Option<&str>) -> Result<
                     "must be non-empty and use only letters, digits, '_' and '-'",
                 ));
             }
+            if s.chars().count() > MAX_NAME {
+                return Err(cx.err(
+                    n.span(),
+                    "name",
+                    format!(
+                        "{} characters long, more than {MAX_NAME} (it names the output files)",
+                        s.chars().count()
+                    ),
+                ));
+            }
             s.clone()
         }
         None => {
@@ -336,7 +381,8 @@ pub fn parse_scenario_for(file: &str, src: &str, model: Option<&str>) -> Result<
                 .file_stem()
                 .and_then(|s| s.to_str())
                 .unwrap_or("scenario");
-            stem.chars()
+            let name: String = stem
+                .chars()
                 .map(|c| {
                     if c.is_ascii_alphanumeric() || c == '-' {
                         c
@@ -344,45 +390,122 @@ pub fn parse_scenario_for(file: &str, src: &str, model: Option<&str>) -> Result<
                         '_'
                     }
                 })
-                .collect()
+                .collect();
+            if name.chars().count() > MAX_NAME {
+                return Err(cx.err(
+                    0..0,
+                    "name",
+                    format!(
+                        "the file name gives the scenario name, {} characters long, more than \
+                         {MAX_NAME} (it names the output files): set `name = \"...\"` in the file",
+                        name.chars().count()
+                    ),
+                ));
+            }
+            name
         }
     };
 
-    let duration = cx.finite(&raw.duration, "duration")?;
-    if duration <= 0.0 {
+    let file_duration = cx.finite(&raw.duration, "duration")?;
+    if file_duration <= 0.0 {
         return Err(cx.err(
             raw.duration.span(),
             "duration",
-            format!("must be positive, found {duration}"),
+            format!("must be positive, found {file_duration:?}"),
         ));
     }
+    let duration = match overrides.duration {
+        None => file_duration,
+        Some(d) if d.is_finite() && d > 0.0 => d,
+        Some(d) => {
+            return Err(Error::message(format!(
+                "--duration must be a positive number of seconds, found {d:?}"
+            )));
+        }
+    };
     let dflt = SimConfig::default();
-    let output_interval = match &raw.output_interval {
-        None => dflt.output_interval.min(duration),
-        Some(s) => {
+    let output_interval = match (overrides.output_interval, &raw.output_interval) {
+        (Some(x), _) => {
+            if !(x.is_finite() && x > 0.0 && x <= duration) {
+                let from = match overrides.duration {
+                    Some(_) => "--duration".to_string(),
+                    None => format!("duration in {file}"),
+                };
+                return Err(Error::message(format!(
+                    "--dt must be in (0, {duration:?}] ({from}), found {x:?}"
+                )));
+            }
+            x
+        }
+        (None, Some(s)) if overrides.interval_is_default => {
+            cx.finite(s, "output_interval")?.min(duration)
+        }
+        (None, Some(s)) => {
             let x = cx.finite(s, "output_interval")?;
+            if x > 0.0 && x > duration && x <= file_duration {
+                return Err(cx.err(
+                    s.span(),
+                    "output_interval",
+                    format!(
+                        "{x:?} is longer than --duration {duration:?}: give --dt too, at most {duration:?}"
+                    ),
+                ));
+            }
             if x <= 0.0 || x > duration {
                 return Err(cx.err(
                     s.span(),
                     "output_interval",
-                    format!("must be in (0, duration = {duration}], found {x}"),
+                    format!("must be in (0, duration = {duration:?}], found {x:?}"),
                 ));
             }
             x
         }
+        // The default, clamped to the duration in force (the file's or --duration).
+        (None, None) => dflt.output_interval.min(duration),
     };
+    let rows = OutputGrid::new(duration, output_interval).len();
+    if rows.is_none_or(|n| n > MAX_ROWS) {
+        let d_from = if overrides.duration.is_some() {
+            "--duration"
+        } else {
+            "duration"
+        };
+        let i_from = match (overrides.output_interval, &raw.output_interval) {
+            (Some(_), _) => "--dt",
+            (None, Some(_)) => "output_interval",
+            (None, None) => "the default output_interval",
+        };
+        let message = format!(
+            "{d_from} = {duration:?} s at {i_from} = {output_interval:?} s means {:.3e} output rows, \
+             more than the {MAX_ROWS} a run may write: raise the output interval or shorten the duration",
+            duration / output_interval
+        );
+        return Err(match (overrides.output_interval, &raw.output_interval) {
+            (None, Some(s)) if overrides.duration.is_none() => {
+                cx.err(s.span(), "output_interval", message)
+            }
+            (None, None) if overrides.duration.is_none() => {
+                cx.err(raw.duration.span(), "duration", message)
+            }
+            _ => Error::message(message),
+        });
+    }
     let mut options = Options::default();
     if let Some(s) = &raw.rtol {
         let x = cx.finite(s, "rtol")?;
         if !(1e-14..=0.1).contains(&x) {
-            return Err(cx.err(s.span(), "rtol", format!("out of range [1e-14, 0.1]: {x}")));
+            return Err(cx.err(
+                s.span(),
+                "rtol",
+                format!("out of range [1e-14, 0.1]: {x:?}"),
+            ));
         }
         options.rtol = x;
     }
     if let Some(s) = &raw.atol {
         let x = cx.finite(s, "atol")?;
         if !(x > 0.0 && x <= 1.0) {
-            return Err(cx.err(s.span(), "atol", format!("out of range (0, 1]: {x}")));
+            return Err(cx.err(s.span(), "atol", format!("out of range (0, 1]: {x:?}")));
         }
         options.atol = x;
     }
@@ -448,7 +571,7 @@ pub fn parse_scenario_for(file: &str, src: &str, model: Option<&str>) -> Result<
             return Err(cx.err(
                 v.span(),
                 &key,
-                format!("must be {}, found {x}", domain.describe()),
+                format!("must be {}, found {x:?}", domain.describe()),
             ));
         }
         params[i] = Some(x);
@@ -478,6 +601,21 @@ pub fn parse_scenario_for(file: &str, src: &str, model: Option<&str>) -> Result<
         inputs.set(k, cx.input(info, k, v)?);
     }
 
+    // The rules the runtime applies, checked here so a message can point into the file:
+    // derived parameters in their domains, M positive definite where the inputs start
+    // and at every breakpoint.
+    maarco_generated::with_vehicle(
+        info.name,
+        Physical {
+            cx: &cx,
+            raw: &raw,
+            params: &params,
+            inputs: &inputs,
+            duration,
+        },
+    )
+    .expect("a vehicle model")?;
+
     Ok(Scenario {
         name,
         description: raw.description.unwrap_or_default(),
@@ -493,6 +631,66 @@ pub fn parse_scenario_for(file: &str, src: &str, model: Option<&str>) -> Result<
         params,
         inputs,
     })
+}
+
+/// The checks of a parsed scenario that need its model's equations.
+struct Physical<'a> {
+    cx: &'a Ctx<'a>,
+    raw: &'a RawScenario,
+    params: &'a [Option<f64>],
+    inputs: &'a InputProfiles,
+    duration: f64,
+}
+
+impl Physical<'_> {
+    /// The span of the parameter `name` in the file, if the user gave it.
+    fn param_span(&self, name: &str) -> Option<Range<usize>> {
+        self.raw.params.as_ref()?.get(name).map(|v| v.span())
+    }
+}
+
+impl VehicleVisitor for Physical<'_> {
+    type Output = Result<(), Error>;
+
+    fn visit<V: Vehicle>(self) -> Self::Output {
+        let cx = self.cx;
+        let rover = Rover::<V>::new(self.params).map_err(|e| {
+            // Point at what the user wrote: the parameter, or the first given one a
+            // derived parameter comes from.
+            let given = e.given();
+            let message = e.to_string();
+            let message = message
+                .strip_prefix(&format!("params.{}: ", e.name))
+                .unwrap_or(&message)
+                .to_string();
+            match given.iter().find_map(|g| Some((*g, self.param_span(g)?))) {
+                Some((g, span)) => cx.err(span, &format!("params.{g}"), message),
+                None => cx.err(0..0, "params", message),
+            }
+        })?;
+        let mut times: Vec<f64> = <InputProfiles as InputSchedule<Rover<V>>>::breakpoints(
+            self.inputs,
+            0.0,
+            self.duration,
+        );
+        times.retain(|t| *t > 0.0 && *t < self.duration);
+        times.insert(0, 0.0);
+        for t in times {
+            let at = <InputProfiles as InputSchedule<Rover<V>>>::at(self.inputs, t);
+            if let Err(e) = maarco_sim::mass::check(&rover, &at) {
+                let span = e
+                    .unusual
+                    .iter()
+                    .find_map(|(name, ..)| Some((*name, self.param_span(name)?)));
+                let message = format!("at t = {t:?}: {e}");
+                return Err(match span {
+                    Some((name, span)) => cx.err(span, &format!("params.{name}"), message),
+                    None => cx.err(0..0, "params", message),
+                });
+            }
+        }
+        Ok(())
+    }
 }
 
 /// `unknown integrator "NAME", expected "dopri5", "dop853" or "adams"`.
@@ -511,17 +709,84 @@ fn unknown_method(name: &str) -> String {
 
 fn toml_error(cx: &Ctx<'_>, e: &toml::de::Error, path: String) -> Error {
     let (line, column) = e.span().map_or((0, 0), |s| line_col(cx.src, s.start));
+    let mut key = if path.is_empty() {
+        "(top level)".to_string()
+    } else {
+        path
+    };
+    let mut message = plain(e.message());
+    if let (true, Some(span)) = (e.message().contains("duplicate key"), e.span()) {
+        let (k, table) = duplicate(cx.src, span);
+        message = if table {
+            format!("the table [{k}] is given twice: merge them into one")
+        } else {
+            format!("`{k}` is given twice: keep one")
+        };
+        key = k;
+    }
     Error::Scenario {
         file: cx.file.to_string(),
         line,
         column,
-        key: if path.is_empty() {
-            "(top level)".into()
-        } else {
-            path
-        },
-        message: e.message().to_string(),
+        key,
+        message,
     }
+}
+
+/// The dotted key a duplicate-key error's span points at, and whether it is a table
+/// header: the key as written, prefixed by the table it is in.
+fn duplicate(src: &str, span: Range<usize>) -> (String, bool) {
+    let start = span.start.min(src.len());
+    let end = span.end.clamp(start, src.len());
+    let word = src
+        .get(start..end)
+        .unwrap_or("")
+        .trim()
+        .trim_matches(['"', '\'', '[', ']'])
+        .to_string();
+    let line_start = src[..start].rfind('\n').map_or(0, |i| i + 1);
+    if src[line_start..].trim_start().starts_with('[') {
+        return (word, true);
+    }
+    let table = src[..line_start]
+        .lines()
+        .rev()
+        .map(str::trim)
+        .find(|l| l.starts_with('['))
+        .map(|l| l.trim_matches(['[', ']']).trim().to_string());
+    match table {
+        Some(t) if !t.is_empty() => (format!("{t}.{word}"), false),
+        _ => (word, false),
+    }
+}
+
+/// A serde message in the file's terms: no Rust type names (`struct RawInitial`, `f64`,
+/// `a map`), "expected ..., found ..." in that order.
+fn plain(message: &str) -> String {
+    let mut m = message.to_string();
+    for (from, to) in [
+        ("a sequence", "an array"),
+        ("a map", "a table"),
+        ("wanted string or table", "expected a string"),
+    ] {
+        m = m.replace(from, to);
+    }
+    if let Some(i) = m.find("expected struct ") {
+        let end = m[i + 16..].find([' ', ',']).map_or(m.len(), |j| i + 16 + j);
+        m.replace_range(i..end, "expected a table");
+    }
+    for (from, to) in [
+        ("expected f64", "expected a number"),
+        ("expected i64", "expected an integer"),
+    ] {
+        m = m.replace(from, to);
+    }
+    if let Some(rest) = m.strip_prefix("invalid type: ")
+        && let Some((found, expected)) = rest.split_once(", ")
+    {
+        return format!("{expected}, found {found}");
+    }
+    m
 }
 
 #[cfg(test)]
