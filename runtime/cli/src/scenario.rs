@@ -424,6 +424,18 @@ pub fn parse_scenario_with(
         }
     };
     let dflt = SimConfig::default();
+    // The file's own interval must make sense for the file's own duration, even when a
+    // flag overrides it.
+    if let Some(s) = &raw.output_interval {
+        let x = cx.finite(s, "output_interval")?;
+        if x <= 0.0 || x > file_duration {
+            return Err(cx.err(
+                s.span(),
+                "output_interval",
+                format!("must be in (0, duration = {file_duration:?}], found {x:?}"),
+            ));
+        }
+    }
     let output_interval = match (overrides.output_interval, &raw.output_interval) {
         (Some(x), _) => {
             if !(x.is_finite() && x > 0.0 && x <= duration) {
@@ -472,6 +484,7 @@ pub fn parse_scenario_with(
         };
         let i_from = match (overrides.output_interval, &raw.output_interval) {
             (Some(_), _) => "--dt",
+            (None, Some(_)) if overrides.interval_is_default => "the default output interval",
             (None, Some(_)) => "output_interval",
             (None, None) => "the default output_interval",
         };

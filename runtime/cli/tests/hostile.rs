@@ -1,0 +1,1115 @@
+//! Hostile input and misuse (issue 12): scenario files, `eval` input, command-line flags,
+//! output folders, interruption and concurrency. Every case asserts the exit code, that
+//! the message names the key or the file at fault, and that nothing outside `--out`
+//! changed (the whole sandbox is snapshotted before and after: every path, its kind, its
+//! bytes, a link's target).
+//!
+//! Most cases run in-process through `maarco_cli::run` (fast); interruption and
+//! concurrency run the binary, as a user would.
+
+use maarco_cli::interrupt::Interrupt;
+use std::collections::BTreeMap;
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::sync::atomic::Ordering;
+use std::time::Duration;
+
+/// What a path is, for the snapshot.
+#[derive(Debug, PartialEq)]
+enum Node {
+    Dir,
+    File(Vec<u8>),
+    Link(PathBuf),
+}
+
+/// Every path under `root` but those under `skip`.
+fn snapshot(root: &Path, skip: Option<&Path>) -> BTreeMap<PathBuf, Node> {
+    let mut out = BTreeMap::new();
+    let mut stack = vec![root.to_path_buf()];
+    while let Some(p) = stack.pop() {
+        if skip.is_some_and(|s| p.starts_with(s)) {
+            continue;
+        }
+        let m = fs::symlink_metadata(&p).unwrap();
+        let node = if m.file_type().is_symlink() {
+            Node::Link(fs::read_link(&p).unwrap())
+        } else if m.is_dir() {
+            for e in fs::read_dir(&p).unwrap() {
+                stack.push(e.unwrap().path());
+            }
+            Node::Dir
+        } else {
+            Node::File(fs::read(&p).unwrap())
+        };
+        out.insert(p.strip_prefix(root).unwrap().to_path_buf(), node);
+    }
+    out
+}
+
+/// One hostile case: files to lay out in a fresh sandbox, the arguments (`@` stands for
+/// the sandbox), standard input, the exit code and what the message must name.
+struct Case {
+    what: &'static str,
+    files: Vec<(&'static str, Vec<u8>)>,
+    setup: fn(&Path),
+    args: Vec<String>,
+    stdin: Vec<u8>,
+    code: i32,
+    names: Vec<&'static str>,
+    /// The output folder (relative to the sandbox), whose contents may change.
+    out: Option<&'static str>,
+}
+
+fn no_setup(_: &Path) {}
+
+fn case(what: &'static str, args: &str, code: i32, names: &[&'static str]) -> Case {
+    Case {
+        what,
+        files: Vec::new(),
+        setup: no_setup,
+        args: args.split_whitespace().map(str::to_string).collect(),
+        stdin: Vec::new(),
+        code,
+        names: names.to_vec(),
+        out: None,
+    }
+}
+
+impl Case {
+    fn file(mut self, name: &'static str, text: impl Into<Vec<u8>>) -> Case {
+        self.files.push((name, text.into()));
+        self
+    }
+    fn stdin(mut self, text: &str) -> Case {
+        self.stdin = text.as_bytes().to_vec();
+        self
+    }
+    fn setup(mut self, f: fn(&Path)) -> Case {
+        self.setup = f;
+        self
+    }
+    fn out(mut self, dir: &'static str) -> Case {
+        self.out = Some(dir);
+        self
+    }
+}
+
+/// A scenario case: `s.toml` holding `text`, simulated into `@/out`.
+fn scenario(what: &'static str, text: &str, code: i32, names: &[&'static str]) -> Case {
+    case(what, "simulate @/s.toml --out @/out -q", code, names)
+        .file("s.toml", text.to_string())
+        .out("out")
+}
+
+/// An eval case reading `input` from standard input.
+fn eval(what: &'static str, input: &str, code: i32, names: &[&'static str]) -> Case {
+    case(what, "eval", code, names).stdin(input)
+}
+
+const OK_CASE: &str = r#"{"q": [0,0,0,0,0,0], "u": [0,0,0,0,0,0]}"#;
+
+fn cases() -> Vec<Case> {
+    let long_name = format!("name = \"{}\"\nduration = 0.1\n", "x".repeat(300));
+    let mut v = vec![
+        // --- scenario files ---------------------------------------------------------
+        scenario(
+            "duplicate top-level key",
+            "duration = 1\nduration = 2\n",
+            2,
+            &["s.toml:2", "`duration`", "twice"],
+        ),
+        scenario(
+            "duplicate parameter",
+            "duration = 1\n[params]\nrho = 1000\nrho = 2\n",
+            2,
+            &["s.toml:4", "params.rho", "twice"],
+        ),
+        scenario(
+            "duplicate table",
+            "duration = 1\n[inputs]\n[inputs]\n",
+            2,
+            &["s.toml:3", "[inputs]", "twice"],
+        ),
+        scenario(
+            "unknown top-level key",
+            "duration = 1\nspeed = 2\n",
+            2,
+            &["s.toml:2", "speed"],
+        ),
+        scenario(
+            "initial not a table",
+            "duration = 1\ninitial = 5\n",
+            2,
+            &["s.toml:2", "`initial`", "expected a table"],
+        ),
+        scenario(
+            "params not a table",
+            "duration = 1\nparams = 5\n",
+            2,
+            &["`params`", "expected a table"],
+        ),
+        scenario(
+            "max_steps fractional",
+            "duration = 1\nmax_steps = 1.5\n",
+            2,
+            &["`max_steps`", "expected an integer"],
+        ),
+        scenario(
+            "max_steps zero",
+            "duration = 1\nmax_steps = 0\n",
+            2,
+            &["`max_steps`", "at least 1"],
+        ),
+        scenario(
+            "duration zero",
+            "duration = 0\n",
+            2,
+            &["s.toml:1", "`duration`", "positive"],
+        ),
+        scenario(
+            "duration negative",
+            "duration = -1\n",
+            2,
+            &["`duration`", "positive"],
+        ),
+        scenario(
+            "duration nan",
+            "duration = nan\n",
+            2,
+            &["`duration`", "non-finite"],
+        ),
+        scenario(
+            "duration inf",
+            "duration = inf\n",
+            2,
+            &["`duration`", "non-finite"],
+        ),
+        scenario(
+            "duration missing",
+            "rtol = 1e-9\n",
+            2,
+            &["s.toml", "duration"],
+        ),
+        scenario(
+            "duration 1e300 (capacity overflow before)",
+            "duration = 1e300\n",
+            2,
+            &["`duration`", "rows", "100000000"],
+        ),
+        scenario(
+            "duration 1e9 (allocation abort before)",
+            "duration = 1e9\n",
+            2,
+            &["`duration`", "rows"],
+        ),
+        scenario(
+            "output_interval 1e-300",
+            "duration = 1\noutput_interval = 1e-300\n",
+            2,
+            &["`output_interval`", "rows"],
+        ),
+        scenario(
+            "output_interval 1e-7",
+            "duration = 20\noutput_interval = 1e-7\n",
+            2,
+            &["`output_interval`", "rows"],
+        ),
+        scenario(
+            "output_interval beyond duration",
+            "duration = 1\noutput_interval = 3\n",
+            2,
+            &["`output_interval`"],
+        ),
+        scenario(
+            "output_interval negative",
+            "duration = 1\noutput_interval = -0.1\n",
+            2,
+            &["`output_interval`"],
+        ),
+        scenario(
+            "rtol out of range",
+            "duration = 1\nrtol = 2\n",
+            2,
+            &["`rtol`", "out of range"],
+        ),
+        scenario("atol zero", "duration = 1\natol = 0\n", 2, &["`atol`"]),
+        scenario(
+            "unknown integrator",
+            "duration = 1\nintegrator = \"rk4\"\n",
+            2,
+            &["`integrator`", "rk4"],
+        ),
+        scenario(
+            "unknown attitude",
+            "duration = 1\nattitude = \"matrix\"\n",
+            2,
+            &["`attitude`", "matrix"],
+        ),
+        scenario(
+            "attitude not a string",
+            "duration = 1\nattitude = 3\n",
+            2,
+            &["`attitude`"],
+        ),
+        scenario(
+            "300-character name",
+            &long_name,
+            2,
+            &["`name`", "300 characters"],
+        ),
+        scenario(
+            "name with a path",
+            "name = \"../escape\"\nduration = 1\n",
+            2,
+            &["`name`", "letters, digits"],
+        ),
+        scenario("empty name", "name = \"\"\nduration = 1\n", 2, &["`name`"]),
+        scenario(
+            "unknown model",
+            "model = \"maarco_wide\"\nduration = 1\n",
+            2,
+            &["`model`", "maarco_strip"],
+        ),
+        scenario(
+            "unknown parameter",
+            "duration = 1\n[params]\nmass = 2\n",
+            2,
+            &["params.mass", "unknown parameter"],
+        ),
+        scenario(
+            "negative added mass cm_x",
+            "duration = 1\n[params]\ncm_x = -0.1\n",
+            2,
+            &["params.cm_x", "non-negative"],
+        ),
+        scenario(
+            "negative added inertia cI",
+            "duration = 1\n[params]\ncI = -0.2\n",
+            2,
+            &["params.cI", "non-negative"],
+        ),
+        scenario(
+            "negative k_add",
+            "duration = 1\n[params]\nk_add = -1\n",
+            2,
+            &["params.k_add", "non-negative"],
+        ),
+        scenario(
+            "negative drag CD_basic",
+            "duration = 1\n[params]\nCD_basic = -1.1\n",
+            2,
+            &["params.CD_basic", "non-negative"],
+        ),
+        scenario(
+            "negative drag Cdn",
+            "duration = 1\n[params]\nCdn = -1\n",
+            2,
+            &["params.Cdn", "non-negative"],
+        ),
+        scenario(
+            "negative gravity",
+            "duration = 1\n[params]\ng = -9.81\n",
+            2,
+            &["params.g", "non-negative"],
+        ),
+        scenario(
+            "zero density",
+            "duration = 1\n[params]\nrho = 0\n",
+            2,
+            &["params.rho", "positive"],
+        ),
+        scenario(
+            "parameter as text",
+            "duration = 1\n[params]\nrho = \"water\"\n",
+            2,
+            &["params.rho", "expected a number"],
+        ),
+        scenario(
+            "derived mass overflows",
+            "duration = 1\n[params]\nrho = 1e300\nl1 = 1e300\n",
+            2,
+            &["s.toml:3", "params.rho", "m1", "rho = 1e300"],
+        ),
+        scenario(
+            "derived m_rov from tiny a",
+            "duration = 1\n[params]\na = 1e-200\n",
+            2,
+            &["params.a", "m_rov", "a = 1e-200"],
+        ),
+        scenario(
+            "indefinite M",
+            "duration = 1\n[params]\nm_px = 1e20\nm_rov = 1e-20\n[inputs]\nx_p = 0.02\n",
+            2,
+            &["params.m_rov", "not positive definite", "x_p = 0.02"],
+        ),
+        scenario(
+            "unknown input",
+            "duration = 1\n[inputs]\nT3 = 4\n",
+            2,
+            &["s.toml:3", "inputs.T3"],
+        ),
+        scenario(
+            "derivative as input",
+            "duration = 1\n[inputs]\nx_p_d = 0.1\n",
+            2,
+            &["inputs.x_p_d", "derivatives come from"],
+        ),
+        scenario(
+            "step for a prescribed motion",
+            "duration = 1\n[inputs]\ny_p = { step = [[0, 0], [1, 0.07]] }\n",
+            2,
+            &["inputs.y_p", "derivatives"],
+        ),
+        scenario(
+            "vector of two",
+            "duration = 1\n[inputs]\nvF = [1, 2]\n",
+            2,
+            &["inputs.vF", "expected 3"],
+        ),
+        scenario(
+            "times not increasing",
+            "duration = 1\n[inputs]\nT2 = { step = [[1, 0], [0, 1]] }\n",
+            2,
+            &["inputs.T2.step[1]", "increasing"],
+        ),
+        scenario(
+            "sine without frequency",
+            "duration = 1\n[inputs]\nT2 = { sine = { amplitude = 1 } }\n",
+            2,
+            &["inputs.T2.sine.frequency", "missing"],
+        ),
+        scenario(
+            "non-finite knot",
+            "duration = 1\n[inputs]\nT2 = { table = [[0, 1], [1, -inf]] }\n",
+            2,
+            &["inputs.T2.table[1]", "non-finite"],
+        ),
+        scenario(
+            "initial state of five",
+            "duration = 1\n[initial]\nq = [0, 0, 0, 0, 0]\n",
+            2,
+            &["initial.q", "expected 6"],
+        ),
+        scenario(
+            "initial nan",
+            "duration = 1\n[initial]\nu = [0, 0, nan, 0, 0, 0]\n",
+            2,
+            &["initial.u[2]"],
+        ),
+        scenario("garbage", "\u{1}\u{2}[[[ = = =\n", 2, &["s.toml:1"]),
+        scenario("empty file", "", 2, &["s.toml", "duration"]),
+        case(
+            "not UTF-8",
+            "simulate @/s.toml --out @/out",
+            2,
+            &["s.toml", "UTF-8"],
+        )
+        .file("s.toml", vec![0xff, 0xfe, 0x00, 0x41]),
+        case(
+            "a directory as the file",
+            "simulate @/d --out @/out",
+            2,
+            &["d", "directory"],
+        )
+        .setup(|d| fs::create_dir(d.join("d")).unwrap()),
+        case(
+            "a missing file",
+            "simulate @/missing.toml --out @/out",
+            2,
+            &["missing.toml"],
+        ),
+        case(
+            "a huge file",
+            "simulate @/big.toml --out @/out",
+            2,
+            &["big.toml", "MiB"],
+        )
+        .setup(|d| {
+            fs::File::create(d.join("big.toml"))
+                .unwrap()
+                .set_len(17 << 20)
+                .unwrap()
+        }),
+        scenario(
+            "integration failure (max_steps)",
+            "duration = 2\nmax_steps = 3\n[inputs]\nT2 = 10\n",
+            1,
+            &["max_steps", "integration failed"],
+        ),
+        // --- command-line flags -----------------------------------------------------
+        scenario(
+            "--dt -1 is a negative number",
+            "duration = 1\n",
+            2,
+            &["--dt", "-1"],
+        )
+        .args_append("--dt -1"),
+        scenario("--dt 0", "duration = 1\n", 2, &["--dt"]).args_append("--dt 0"),
+        scenario("--dt nan", "duration = 1\n", 2, &["--dt", "NaN"]).args_append("--dt nan"),
+        scenario("--dt inf", "duration = 1\n", 2, &["--dt"]).args_append("--dt inf"),
+        scenario(
+            "--dt beyond the duration from the file",
+            "duration = 1\n",
+            2,
+            &["--dt", "duration in"],
+        )
+        .args_append("--dt 5"),
+        scenario("--duration -1", "duration = 1\n", 2, &["--duration", "-1"])
+            .args_append("--duration -1"),
+        scenario("--duration 0", "duration = 1\n", 2, &["--duration"]).args_append("--duration 0"),
+        scenario(
+            "--duration 1e300",
+            "duration = 1\n",
+            2,
+            &["--duration", "rows"],
+        )
+        .args_append("--duration 1e300"),
+        scenario("--dt 1e-300", "duration = 1\n", 2, &["--dt", "rows"]).args_append("--dt 1e-300"),
+        scenario(
+            "file interval longer than --duration",
+            "duration = 1\noutput_interval = 0.5\n",
+            2,
+            &["`output_interval`", "--duration", "--dt"],
+        )
+        .args_append("--duration 0.1"),
+        scenario(
+            "default interval re-clamped to --duration",
+            "duration = 1\n",
+            0,
+            &[],
+        )
+        .args_append("--duration 0.01"),
+        case(
+            "paper --duration 1e9",
+            "paper --duration 1e9 --out @/out -q",
+            2,
+            &["--duration", "rows"],
+        ),
+        case(
+            "paper --dt 1e-7",
+            "paper --dt 1e-7 --out @/out -q",
+            2,
+            &["--dt", "rows"],
+        ),
+        case(
+            "paper --dt -1",
+            "paper --dt -1 --out @/out -q",
+            2,
+            &["--dt", "-1"],
+        ),
+        case(
+            "paper --duration nan",
+            "paper --duration nan --out @/out -q",
+            2,
+            &["--duration"],
+        ),
+        case(
+            "paper --model unknown",
+            "paper --model nothing --out @/out -q",
+            2,
+            &["nothing"],
+        ),
+        case(
+            "paper --attitude unknown",
+            "paper --attitude matrix --out @/out",
+            2,
+            &["--attitude", "matrix"],
+        ),
+        case(
+            "simulate without a file",
+            "simulate --out @/out",
+            2,
+            &["FILE"],
+        ),
+        case(
+            "unknown flag",
+            "simulate @/s.toml --speed 3",
+            2,
+            &["--speed"],
+        ),
+        case("unknown command", "fly", 2, &["fly"]),
+        case(
+            "eval of a missing file",
+            "eval @/missing.json",
+            2,
+            &["missing.json"],
+        ),
+        // --- eval input -------------------------------------------------------------
+        eval(
+            "duplicate case key",
+            r#"{"q": [0,0,0,0,0,0], "q": [1,0,0,0,0,0], "u": [0,0,0,0,0,0]}"#,
+            2,
+            &["case 0", "duplicate key `q`"],
+        ),
+        eval(
+            "duplicate parameter key",
+            r#"[{"q": [0,0,0,0,0,0], "u": [0,0,0,0,0,0]}, {"q": [0,0,0,0,0,0], "u": [0,0,0,0,0,0], "params": {"rho": -1, "rho": 1000}}]"#,
+            2,
+            &["case 1", "params.rho"],
+        ),
+        eval(
+            "duplicate input key",
+            r#"{"q": [0,0,0,0,0,0], "u": [0,0,0,0,0,0], "inputs": {"T2": 1, "T2": 2}}"#,
+            2,
+            &["duplicate key `inputs.T2`"],
+        ),
+        eval(
+            "non-finite output",
+            r#"{"q": [0,0,0,0,0,0], "u": [1e200,0,0,0,0,0]}"#,
+            2,
+            &["case 0", "f[0]", "not a finite number"],
+        ),
+        eval(
+            "non-finite number",
+            r#"{"q": [0,0,0,0,0,0], "u": [0,0,0,0,0,0], "inputs": {"T2": 1e999}}"#,
+            2,
+            &["inputs.T2", "non-finite"],
+        ),
+        eval(
+            "indefinite M",
+            r#"{"q": [0,0,0,0,0,0], "u": [0,0,0,0,0,0], "params": {"m_px": 1e20, "m_rov": 1e-20}, "inputs": {"x_p": 0.02}}"#,
+            2,
+            &["case 0", "not positive definite", "x_p = 0.02"],
+        ),
+        eval(
+            "negative added mass",
+            r#"{"q": [0,0,0,0,0,0], "u": [0,0,0,0,0,0], "params": {"k_add": -0.25}}"#,
+            2,
+            &["params.k_add", "non-negative"],
+        ),
+        eval(
+            "derived from a given parameter",
+            r#"{"q": [0,0,0,0,0,0], "u": [0,0,0,0,0,0], "params": {"a": 1e-200}}"#,
+            2,
+            &["params.a", "m_rov"],
+        ),
+        eval("not JSON", "[1, 2", 2, &["<stdin>", "JSON"]),
+        eval(
+            "trailing garbage",
+            &format!("{OK_CASE} x"),
+            2,
+            &["<stdin>", "trailing"],
+        ),
+        eval("empty input", "", 2, &["<stdin>", "expected a case object"]),
+        eval("a number", "42", 2, &["<stdin>", "expected a case object"]),
+        eval(
+            "a list of numbers",
+            "[1]",
+            2,
+            &["case 0", "expected an object"],
+        ),
+        eval(
+            "unknown key",
+            r#"{"q": [0,0,0,0,0,0], "u": [0,0,0,0,0,0], "speed": 1}"#,
+            2,
+            &["case 0", "`speed`"],
+        ),
+        eval(
+            "q of five",
+            r#"{"q": [0,0,0,0,0], "u": [0,0,0,0,0,0]}"#,
+            2,
+            &["`q`", "expected 6"],
+        ),
+        eval(
+            "text in u",
+            r#"{"q": [0,0,0,0,0,0], "u": [0,0,0,0,0,"x"]}"#,
+            2,
+            &["`u[5]`"],
+        ),
+        eval(
+            "params not an object",
+            r#"{"q": [0,0,0,0,0,0], "u": [0,0,0,0,0,0], "params": 5}"#,
+            2,
+            &["case 0", "expected an object"],
+        ),
+        eval(
+            "deep nesting",
+            &format!("{}{}", "[".repeat(10_000), "]".repeat(10_000)),
+            2,
+            &["<stdin>"],
+        ),
+        eval(
+            "unknown model",
+            r#"{"model": "maarco_wide", "q": [0,0,0,0,0,0], "u": [0,0,0,0,0,0]}"#,
+            2,
+            &["`model`", "maarco_strip"],
+        ),
+        // --- output folders ---------------------------------------------------------
+        case(
+            "--out is a file",
+            "simulate @/s.toml --out @/file",
+            2,
+            &["file", "not a directory"],
+        )
+        .file("s.toml", "duration = 0.1\n")
+        .file("file", "mine"),
+        case(
+            "--out is a link",
+            "simulate @/s.toml --out @/link",
+            2,
+            &["link", "symbolic link"],
+        )
+        .file("s.toml", "duration = 0.1\n")
+        .setup(|d| {
+            fs::create_dir(d.join("real")).unwrap();
+            std::os::unix::fs::symlink(d.join("real"), d.join("link")).unwrap();
+        }),
+        case(
+            "--out is a dangling link",
+            "simulate @/s.toml --out @/link",
+            2,
+            &["link", "symbolic link"],
+        )
+        .file("s.toml", "duration = 0.1\n")
+        .setup(|d| std::os::unix::fs::symlink(d.join("nowhere"), d.join("link")).unwrap()),
+        case(
+            "a CSV replaced by a link to a user file",
+            "simulate @/s.toml --out @/out",
+            2,
+            &["s.csv", "symbolic link"],
+        )
+        .file("s.toml", "duration = 0.1\n")
+        .file("thesis.csv", "my thesis data")
+        .setup(|d| {
+            ours(d, &["s.csv"]);
+            std::os::unix::fs::symlink("../thesis.csv", d.join("out/s.csv")).unwrap();
+        }),
+        case(
+            "a dangling link where the CSV goes",
+            "simulate @/s.toml --out @/out",
+            2,
+            &["s.csv", "symbolic link"],
+        )
+        .file("s.toml", "duration = 0.1\n")
+        .setup(|d| {
+            ours(d, &[]);
+            std::os::unix::fs::symlink("../created.csv", d.join("out/s.csv")).unwrap();
+        }),
+        case(
+            "the marker is a link",
+            "simulate @/s.toml --out @/out",
+            2,
+            &[".maarco-output", "symbolic link"],
+        )
+        .file("s.toml", "duration = 0.1\n")
+        .file(
+            "elsewhere",
+            "# written by maarco; files it owns here:\ns.csv\n",
+        )
+        .setup(|d| {
+            fs::create_dir(d.join("out")).unwrap();
+            std::os::unix::fs::symlink("../elsewhere", d.join("out/.maarco-output")).unwrap();
+        }),
+        case(
+            "a folder maarco did not create",
+            "simulate @/s.toml --out @/out",
+            2,
+            &["out", "--force"],
+        )
+        .file("s.toml", "duration = 0.1\n")
+        .setup(|d| {
+            fs::create_dir(d.join("out")).unwrap();
+            fs::write(d.join("out/notes.txt"), "mine").unwrap();
+        }),
+        case(
+            "a user file under --force",
+            "simulate @/s.toml --out @/out --force",
+            2,
+            &["s.csv", "not written by maarco"],
+        )
+        .file("s.toml", "duration = 0.1\n")
+        .setup(|d| {
+            fs::create_dir(d.join("out")).unwrap();
+            fs::write(d.join("out/s.csv"), "mine").unwrap();
+        }),
+        case(
+            "a directory where the CSV goes",
+            "simulate @/s.toml --out @/out",
+            2,
+            &["s.csv", "directory"],
+        )
+        .file("s.toml", "duration = 0.1\n")
+        .setup(|d| {
+            ours(d, &["s.csv"]);
+            fs::create_dir(d.join("out/s.csv")).unwrap();
+        }),
+        case(
+            "--out below a file",
+            "simulate @/s.toml --out @/file/sub",
+            2,
+            &["file"],
+        )
+        .file("s.toml", "duration = 0.1\n")
+        .file("file", "mine"),
+        case(
+            "a marker naming files outside",
+            "simulate @/s.toml --out @/out -q",
+            0,
+            &[],
+        )
+        .file("s.toml", "duration = 0.1\n")
+        .file("victim.csv", "keep me")
+        .setup(|d| {
+            fs::create_dir(d.join("out")).unwrap();
+            fs::write(
+                d.join("out/.maarco-output"),
+                "# written by maarco; files it owns here:\n../victim.csv\n/etc/passwd\n",
+            )
+            .unwrap();
+        })
+        .out("out"),
+        case(
+            "an empty folder is used as new",
+            "simulate @/s.toml --out @/out -q",
+            0,
+            &[],
+        )
+        .file("s.toml", "duration = 0.1\n")
+        .setup(|d| fs::create_dir(d.join("out")).unwrap())
+        .out("out"),
+    ];
+    // Cases that may write into their output folder say so; the rest must leave the
+    // whole sandbox as it was.
+    for c in &mut v {
+        if c.code != 0 && c.code != 1 && c.out == Some("out") {
+            c.out = None;
+        }
+    }
+    v
+}
+
+impl Case {
+    fn args_append(mut self, extra: &str) -> Case {
+        self.args
+            .extend(extra.split_whitespace().map(str::to_string));
+        self
+    }
+}
+
+/// An output folder of maarco's with `files` listed in its marker (and present).
+fn ours(d: &Path, files: &[&str]) {
+    let out = d.join("out");
+    fs::create_dir(&out).unwrap();
+    let mut marker = String::from("# written by maarco; files it owns here:\n");
+    for f in files {
+        marker.push_str(f);
+        marker.push('\n');
+    }
+    fs::write(out.join(".maarco-output"), marker).unwrap();
+}
+
+fn run_case(c: &Case) -> (i32, String) {
+    let sandbox = tempfile::tempdir().unwrap();
+    let d = sandbox.path();
+    for (name, text) in &c.files {
+        fs::write(d.join(name), text).unwrap();
+    }
+    (c.setup)(d);
+    let out = c.out.map(|o| d.join(o));
+    let before = snapshot(d, out.as_deref());
+    let args: Vec<String> = std::iter::once("maarco".to_string())
+        .chain(
+            c.args
+                .iter()
+                .map(|a| a.replace('@', &d.display().to_string())),
+        )
+        .collect();
+    let (mut stdout, mut stderr) = (Vec::new(), Vec::new());
+    let code = maarco_cli::run(args, &mut c.stdin.as_slice(), &mut stdout, &mut stderr);
+    let message = String::from_utf8_lossy(&stderr).into_owned();
+    let after = snapshot(d, out.as_deref());
+    assert!(
+        before == after,
+        "{}: the sandbox changed outside --out ({message})",
+        c.what
+    );
+    (code, message)
+}
+
+#[test]
+fn hostile_inputs_are_refused_by_name_and_change_nothing_outside_out() {
+    let cases = cases();
+    let mut failures = Vec::new();
+    for c in &cases {
+        let (code, message) = run_case(c);
+        let missing: Vec<&&str> = c.names.iter().filter(|n| !message.contains(**n)).collect();
+        if code != c.code || !missing.is_empty() {
+            failures.push(format!(
+                "{}: exit {code} (expected {}), missing {missing:?} in: {message}",
+                c.what, c.code
+            ));
+        }
+        if std::env::var_os("HOSTILE_SHOW").is_some() {
+            eprintln!("{} [{code}]: {}", c.what, message.trim_end());
+        }
+        assert!(!message.contains("panicked"), "{}: {message}", c.what);
+        assert!(
+            !message.contains("Raw"),
+            "{}: internal type name in {message}",
+            c.what
+        );
+    }
+    assert!(
+        failures.is_empty(),
+        "{} of {} cases:\n{}",
+        failures.len(),
+        cases.len(),
+        failures.join("\n")
+    );
+    assert!(cases.len() >= 80, "{} cases", cases.len());
+}
+
+#[test]
+fn writes_never_follow_a_link_out_of_the_folder() {
+    // The reported attack: a CSV of a maarco folder replaced by a link to ../thesis.csv
+    // (the case above checks the refusal; here the file itself).
+    let sandbox = tempfile::tempdir().unwrap();
+    let d = sandbox.path();
+    fs::write(d.join("s.toml"), "duration = 0.1\n").unwrap();
+    let args = |out: &str| {
+        vec![
+            "maarco".to_string(),
+            "simulate".into(),
+            d.join("s.toml").display().to_string(),
+            "--out".into(),
+            d.join(out).display().to_string(),
+            "-q".into(),
+        ]
+    };
+    let (mut o, mut e) = (Vec::new(), Vec::new());
+    assert_eq!(
+        maarco_cli::run(args("out"), &mut &b""[..], &mut o, &mut e),
+        0
+    );
+    fs::write(d.join("thesis.csv"), "precious").unwrap();
+    fs::remove_file(d.join("out/s.csv")).unwrap();
+    std::os::unix::fs::symlink("../thesis.csv", d.join("out/s.csv")).unwrap();
+    assert_eq!(
+        maarco_cli::run(args("out"), &mut &b""[..], &mut o, &mut e),
+        2
+    );
+    assert_eq!(
+        fs::read_to_string(d.join("thesis.csv")).unwrap(),
+        "precious"
+    );
+}
+
+#[test]
+fn an_interrupt_flag_set_in_process_ends_the_run_cleanly() {
+    // The flag as the signal handler sets it, before the run starts: the run stops after
+    // its first step; the CSV holds the row at t = 0 and the trailer, exit 130.
+    let sandbox = tempfile::tempdir().unwrap();
+    let d = sandbox.path();
+    fs::write(d.join("s.toml"), "duration = 5\n[inputs]\nT2 = 10\n").unwrap();
+    let stop = Interrupt::manual();
+    stop.flag().store(true, Ordering::SeqCst);
+    let args = [
+        "maarco",
+        "simulate",
+        &d.join("s.toml").display().to_string(),
+        "--out",
+        &d.join("out").display().to_string(),
+        "-q",
+    ];
+    let (mut o, mut e) = (Vec::new(), Vec::new());
+    let code = maarco_cli::run_with(args, &mut &b""[..], &mut o, &mut e, &stop);
+    let message = String::from_utf8_lossy(&e);
+    assert_eq!(code, 130, "{message}");
+    assert!(
+        message.contains("interrupted") && message.contains("s.csv"),
+        "{message}"
+    );
+    let csv = fs::read_to_string(d.join("out/s.csv")).unwrap();
+    let last = csv.lines().last().unwrap();
+    assert!(
+        last.starts_with("# incomplete: interrupted at t = "),
+        "{last}"
+    );
+    assert!(
+        csv.lines().nth(2).unwrap().starts_with("0.0,"),
+        "the row at t = 0"
+    );
+    let index = fs::read_to_string(d.join("out/index.html")).unwrap();
+    assert!(index.contains("interrupted"), "the index marks the run");
+    assert!(
+        fs::read_to_string(d.join("out/s.svg"))
+            .unwrap()
+            .contains("incomplete")
+    );
+}
+
+#[test]
+fn interrupted_while_waiting_for_the_folder_writes_nothing() {
+    let sandbox = tempfile::tempdir().unwrap();
+    let d = sandbox.path();
+    fs::write(d.join("s.toml"), "duration = 0.1\n").unwrap();
+    let out = d.join("out");
+    let held = maarco_cli::outdir::OutDir::open(&out, false, &[], &|| false, &mut |_| {}).unwrap();
+    let before = snapshot(d, None);
+    let stop = Interrupt::manual();
+    stop.flag().store(true, Ordering::SeqCst);
+    let args = [
+        "maarco",
+        "simulate",
+        &d.join("s.toml").display().to_string(),
+        "--out",
+        &out.display().to_string(),
+    ];
+    let (mut o, mut e) = (Vec::new(), Vec::new());
+    let code = maarco_cli::run_with(args, &mut &b""[..], &mut o, &mut e, &stop);
+    let message = String::from_utf8_lossy(&e);
+    assert_eq!(code, 130, "{message}");
+    assert!(
+        message.contains("waiting for another maarco run") && message.contains("out"),
+        "{message}"
+    );
+    assert_eq!(before, snapshot(d, None), "nothing written");
+    drop(held);
+}
+
+/// A `maarco simulate` child of a long scenario, with its output folder.
+fn long_child(d: &Path, name: &str) -> std::process::Child {
+    fs::write(
+        d.join(format!("{name}.toml")),
+        "duration = 100000\noutput_interval = 0.01\n[inputs]\nT2 = 10\nT5 = 9\n",
+    )
+    .unwrap();
+    Command::new(env!("CARGO_BIN_EXE_maarco"))
+        .args(["simulate", &format!("{name}.toml"), "--out", "out", "-q"])
+        .current_dir(d)
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
+/// Wait until the child's CSV has rows on disk (it flushes every second), then signal it.
+fn interrupt_child(signal: &str) {
+    let sandbox = tempfile::tempdir().unwrap();
+    let d = sandbox.path();
+    let before = snapshot(d, None);
+    let child = long_child(d, "long");
+    // The rows so far are in the temporary file until the run ends.
+    let mut waited = 0;
+    loop {
+        std::thread::sleep(Duration::from_millis(100));
+        waited += 1;
+        let rows = fs::read_dir(d.join("out")).map_or(false, |r| {
+            r.flatten().any(|e| {
+                e.file_name().to_string_lossy().ends_with(".tmp")
+                    && e.metadata().is_ok_and(|m| m.len() > 10_000)
+            })
+        });
+        if rows || waited > 600 {
+            break;
+        }
+    }
+    let status = Command::new("kill")
+        .args([&format!("-{signal}"), &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let output = child.wait_with_output().unwrap();
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(130), "{signal}: {message}");
+    assert!(
+        message.contains("interrupted") && message.contains("long.csv"),
+        "{message}"
+    );
+    let csv = fs::read_to_string(d.join("out/long.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert!(
+        lines.len() > 100,
+        "{signal}: the rows so far are kept ({} lines)",
+        lines.len()
+    );
+    let last = lines.last().unwrap();
+    assert!(
+        last.starts_with("# incomplete: interrupted at t = "),
+        "{last}"
+    );
+    // Every row is whole: as many fields as the header.
+    let fields = lines[1].split(',').count();
+    assert!(
+        lines[2..lines.len() - 1]
+            .iter()
+            .all(|l| l.split(',').count() == fields)
+    );
+    assert!(
+        fs::read_to_string(d.join("out/index.html"))
+            .unwrap()
+            .contains("interrupted")
+    );
+    let names: Vec<String> = fs::read_dir(d.join("out"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert!(names.iter().all(|n| !n.ends_with(".tmp")), "{names:?}");
+    // Outside the output folder only the scenario file is new.
+    let mut after = snapshot(d, Some(&d.join("out")));
+    after.remove(Path::new("long.toml"));
+    assert_eq!(before, after);
+}
+
+#[test]
+fn sigint_mid_run_keeps_the_rows_and_exits_130() {
+    interrupt_child("INT");
+}
+
+#[test]
+fn sigterm_mid_run_keeps_the_rows_and_exits_130() {
+    interrupt_child("TERM");
+}
+
+#[test]
+fn two_processes_into_one_new_folder_both_land() {
+    let sandbox = tempfile::tempdir().unwrap();
+    let d = sandbox.path();
+    for (name, thrust) in [("a", 10), ("b", 4)] {
+        fs::write(
+            d.join(format!("{name}.toml")),
+            format!("duration = 2\noutput_interval = 0.01\n[inputs]\nT2 = {thrust}\n"),
+        )
+        .unwrap();
+    }
+    let spawn = |name: &str| {
+        Command::new(env!("CARGO_BIN_EXE_maarco"))
+            .args(["simulate", &format!("{name}.toml"), "--out", "new", "-q"])
+            .current_dir(d)
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap()
+    };
+    let before = snapshot(d, None);
+    let (a, b) = (spawn("a"), spawn("b"));
+    for (name, child) in [("a", a), ("b", b)] {
+        let o = child.wait_with_output().unwrap();
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{name}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+    let marker = fs::read_to_string(d.join("new/.maarco-output")).unwrap();
+    for f in ["a.csv", "a.svg", "b.csv", "b.svg", "index.html"] {
+        assert!(
+            marker.lines().any(|l| l == f),
+            "{f} missing from the marker: {marker}"
+        );
+        assert!(d.join("new").join(f).is_file(), "{f}");
+    }
+    // A third run into the folder is accepted (it is maarco's, not broken).
+    let o = spawn("a").wait_with_output().unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert_eq!(before, snapshot(d, Some(&d.join("new"))));
+}
