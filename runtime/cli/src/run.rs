@@ -227,7 +227,7 @@ fn dispatch(
     interrupt: &Interrupt,
 ) -> Result<i32, Error> {
     let quiet = cli.quiet;
-    match cli.command {
+    let (scenarios, out, force, title) = match cli.command {
         Command::Paper {
             model,
             out,
@@ -241,14 +241,7 @@ fn dispatch(
                 c.config.attitude = attitude.into();
             }
             let title = format!("MAARCO paper cases (docs/model.md section 10), model {model}");
-            let job = Job {
-                out: &out,
-                force,
-                quiet,
-                title: &title,
-                interrupt,
-            };
-            run_scenarios(&cases, job, stderr)
+            (cases, out, force, title)
         }
         Command::Simulate {
             file,
@@ -266,14 +259,7 @@ fn dispatch(
             };
             let s = parse_scenario_with(&shown, &src, None, &overrides)?;
             let title = format!("MAARCO scenario {} (model {})", s.name, s.model);
-            let job = Job {
-                out: &out,
-                force,
-                quiet,
-                title: &title,
-                interrupt,
-            };
-            run_scenarios(std::slice::from_ref(&s), job, stderr)
+            (vec![s], out, force, title)
         }
         Command::Eval { file } => {
             let name = match &file {
@@ -297,14 +283,22 @@ fn dispatch(
                     Error::Interrupted(_) => e,
                     e => Error::message(format!("{name}: {e}")),
                 })?;
-            Ok(0)
+            return Ok(0);
         }
         Command::Models => {
             write!(stdout, "{}", crate::models::describe_all())
                 .map_err(|e| Error::message(format!("writing output: {e}")))?;
-            Ok(0)
+            return Ok(0);
         }
-    }
+    };
+    let job = Job {
+        out: &out,
+        force,
+        quiet,
+        title: &title,
+        interrupt,
+    };
+    run_scenarios(&scenarios, job, stderr)
 }
 
 /// Where and how a set of scenarios is run.

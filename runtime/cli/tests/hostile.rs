@@ -996,7 +996,7 @@ fn interrupt_child(signal: &str) {
     loop {
         std::thread::sleep(Duration::from_millis(100));
         waited += 1;
-        let rows = fs::read_dir(d.join("out")).map_or(false, |r| {
+        let rows = fs::read_dir(d.join("out")).is_ok_and(|r| {
             r.flatten().any(|e| {
                 e.file_name().to_string_lossy().ends_with(".tmp")
                     && e.metadata().is_ok_and(|m| m.len() > 10_000)

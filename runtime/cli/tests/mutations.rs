@@ -230,8 +230,11 @@ fn mutated_scenario_files_never_panic_or_hang() {
             Ok(())
         })
         .unwrap();
-    // The mutations reach both sides: some files still run, most are refused.
-    let codes = codes.into_inner();
+    tally(codes.into_inner());
+}
+
+/// The mutations reach both sides: some inputs still run, most are refused.
+fn tally(codes: [usize; 3]) {
     let n = codes.iter().sum::<usize>();
     eprintln!("{n} mutations, exit codes 0/1/2: {codes:?}");
     assert!(
@@ -310,11 +313,5 @@ fn mutated_eval_input_never_panics_or_hangs() {
             Ok(())
         })
         .unwrap();
-    let codes = codes.into_inner();
-    let n = codes.iter().sum::<usize>();
-    eprintln!("{n} mutations, exit codes 0/1/2: {codes:?}");
-    assert!(
-        codes[0] > n / 60 && codes[2] > n / 6,
-        "exit codes 0/1/2: {codes:?}"
-    );
+    tally(codes.into_inner());
 }
