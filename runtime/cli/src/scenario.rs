@@ -767,6 +767,12 @@ fn duplicate(src: &str, span: Range<usize>) -> (String, bool) {
         .map(str::trim)
         .find(|l| l.starts_with('['))
         .map(|l| l.trim_matches(['[', ']']).trim().to_string());
+    // Inside an inline table (`T2 = { step = ..., step = ... }`): the line's own key too.
+    let before = &src[line_start..start];
+    let word = match before.split_once('=') {
+        Some((key, rest)) if rest.contains('{') => format!("{}.{word}", key.trim()),
+        _ => word,
+    };
     match table {
         Some(t) if !t.is_empty() => (format!("{t}.{word}"), false),
         _ => (word, false),
@@ -1037,6 +1043,19 @@ vF = [0, { sine = { amplitude = 0.1, frequency = 1 } }, 0]
         // An override wins over the file (maarco paper --model).
         let s = parse_scenario_for("x.toml", "duration = 1\n", Some("maarco_strip")).unwrap();
         assert_eq!(s.model, "maarco_strip");
+    }
+
+    #[test]
+    fn duplicate_keys_are_named() {
+        let e = err("duration = 1\n[params]\nrho = 1000\nrho = 2\n");
+        assert!(e.line == 4 && e.key == "params.rho", "{e}");
+        let e = err("duration = 1\n[inputs]\nT2 = { step = [[0, 1]], step = [[0, 2]] }\n");
+        assert!(
+            e.key == "inputs.T2.step" && e.message.contains("twice"),
+            "{e}"
+        );
+        let e = err("[inputs]\nT2 = 1\n[inputs]\nduration = 1\n");
+        assert!(e.key == "inputs" && e.message.contains("[inputs]"), "{e}");
     }
 
     #[test]
