@@ -5,10 +5,18 @@
 //!   nothing and fail naming every stale file.
 //! - `cargo xtask test`: every check CI runs (README's test command): formatting,
 //!   clippy, all tests (the generator's serially: Symbolica allows one thread),
-//!   and `regenerate --check`. Installs `m4` (needed to build GMP) when missing.
+//!   the browser self-check, and `regenerate --check`. Installs `m4` (needed to
+//!   build GMP) and `chromium` (the browser test) when missing.
+//! - `cargo xtask browser-test [--out DIR] PAGE_DIR`: `PAGE_DIR/index.html` with its
+//!   3-D run views in headless Chromium; screenshots to `DIR` (default
+//!   `target/browser-test/shots`). `cargo xtask browser-test --self-check`: the viewer
+//!   fixtures must pass and three broken copies must fail (`xtask/src/browser.rs`).
 //!
 //! The xtask itself never links Symbolica: it runs the generator as a separate
 //! process, so `cargo build` of the workspace never compiles it.
+
+mod browser;
+mod json;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
@@ -56,13 +64,10 @@ fn have(program: &str) -> bool {
         .unwrap_or(false)
 }
 
-/// GMP's build needs m4; install it with apt-get where we can, else say so.
-fn ensure_m4() -> Result<(), String> {
-    if have("m4") {
-        return Ok(());
-    }
+/// Install Debian package `pkg` with apt-get (through sudo when not root), if apt-get exists.
+fn apt_install(pkg: &str, why: &str) -> Result<(), String> {
     if have("apt-get") {
-        eprintln!("m4 is missing (GMP's build needs it): installing it with apt-get");
+        eprintln!("{pkg} is missing ({why}): installing it with apt-get");
         let sudo = if have("id")
             && String::from_utf8_lossy(
                 &Command::new("id")
@@ -80,14 +85,52 @@ fn ensure_m4() -> Result<(), String> {
         };
         run(Command::new("sh").args([
             "-c",
-            &format!("{sudo}apt-get update -qq && {sudo}apt-get install -y -qq m4"),
+            &format!("{sudo}apt-get update -qq && {sudo}apt-get install -y -qq {pkg}"),
         ]))?;
-        if have("m4") {
-            return Ok(());
-        }
+    }
+    Ok(())
+}
+
+/// GMP's build needs m4; install it with apt-get where we can, else say so.
+fn ensure_m4() -> Result<(), String> {
+    if !have("m4") {
+        apt_install("m4", "GMP's build needs it")?;
+    }
+    if have("m4") {
+        return Ok(());
     }
     Err("m4 is missing: install it (Debian/Ubuntu: `apt-get install m4`); building GMP for Symbolica needs it".into())
 }
+
+/// The browser test needs Chromium; install Debian's package where we can, else say so.
+fn ensure_chromium() -> Result<browser::Chromium, String> {
+    if browser::Chromium::find().is_none() {
+        apt_install("chromium", "the browser test needs it")?;
+    }
+    browser::Chromium::find().ok_or_else(|| {
+        "chromium is missing: install it (Debian: `apt-get install chromium`); the browser test needs it".into()
+    })
+}
+
+fn browser_test(args: &[&str]) -> Result<(), String> {
+    let chromium = ensure_chromium()?;
+    match args {
+        ["--self-check"] => browser::self_check(&chromium, &root()),
+        ["--out", out, dir] => {
+            browser::browser_test(&chromium, Path::new(dir), Path::new(out), true)
+        }
+        [dir] => browser::browser_test(
+            &chromium,
+            Path::new(dir),
+            &root().join("target/browser-test/shots"),
+            true,
+        ),
+        _ => Err(USAGE.into()),
+    }
+}
+
+const USAGE: &str = "usage: cargo xtask regenerate [--check] | cargo xtask test | \
+cargo xtask browser-test [--out DIR] PAGE_DIR | cargo xtask browser-test --self-check";
 
 fn regenerate(check: bool) -> Result<(), String> {
     ensure_m4()?;
@@ -143,6 +186,7 @@ fn test() -> Result<(), String> {
         "--no-default-features",
         "--lib",
     ]))?;
+    browser_test(&["--self-check"])?;
     // One Symbolica thread per machine without a licence: run its tests serially.
     run(cargo().args([
         "test",
@@ -166,7 +210,8 @@ fn main() -> ExitCode {
         ["regenerate"] => regenerate(false),
         ["regenerate", "--check"] => regenerate(true),
         ["test"] => test(),
-        _ => Err("usage: cargo xtask regenerate [--check] | cargo xtask test".into()),
+        ["browser-test", rest @ ..] => browser_test(rest),
+        _ => Err(USAGE.into()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
