@@ -328,7 +328,7 @@
           this.setPlaying(false);
           this.seek(r.t[0] + f * (r.t[r.n - 1] - r.t[0]));
         };
-        this.plot.onpointerdown = (e) => { seekAt(e); this.plot.setPointerCapture(e.pointerId); };
+        this.plot.onpointerdown = (e) => { seekAt(e); capture(this.plot, e); };
         this.plot.onpointermove = (e) => { if (e.buttons) seekAt(e); };
       }
     }
@@ -390,7 +390,7 @@
     bindMouse() {
       const c = this.canvas;
       let last = null;
-      c.onpointerdown = (e) => { last = [e.clientX, e.clientY]; c.setPointerCapture(e.pointerId); };
+      c.onpointerdown = (e) => { last = [e.clientX, e.clientY]; capture(c, e); };
       c.onpointerup = () => { last = null; };
       c.onpointermove = (e) => {
         if (!last) return;
@@ -670,6 +670,9 @@
   const PLOT_LEFT = 110, PLOT_RIGHT = 48; // series panel margins [CSS px]
   const fmt = (x) => (Math.abs(x) >= 100 ? x.toFixed(0) : Math.abs(x) >= 1 ? x.toFixed(2) : x.toPrecision(2));
 
+  // Keep a drag going outside the element; a synthetic event (self-test) has no pointer to capture.
+  function capture(elem, e) { try { elem.setPointerCapture(e.pointerId); } catch (_) { /* no such pointer */ } }
+
   function quatTo(d) { // attitude whose x axis is d (unit)
     const c = d[0];
     if (c < -0.999999) return [0, 0, 0, 1];
@@ -764,6 +767,16 @@
       }
       const shift = Math.hypot(...sub(b.pose.p, a.pose.p)) +
         2 * Math.acos(Math.min(1, Math.abs(a.pose.q.reduce((s, x, j) => s + x * b.pose.q[j], 0)))) * v.reach;
+      // Orbit and zoom through the mouse handlers: the camera and the picture must change.
+      const cam0 = Object.assign({}, v.cam), pic0 = measure(v).full, c = v.canvas, box = c.getBoundingClientRect();
+      const at = (type, dx, buttons) => c.dispatchEvent(new PointerEvent(type,
+        { clientX: box.left + 100 + dx, clientY: box.top + 100, buttons, pointerId: 1, bubbles: true }));
+      at('pointerdown', 0, 1); at('pointermove', 60, 1); at('pointerup', 60, 0);
+      const orbited = v.cam.az !== cam0.az, pic1 = measure(v).full;
+      c.dispatchEvent(new WheelEvent('wheel', { deltaY: 300, bubbles: true, cancelable: true }));
+      const zoomed = v.cam.dist > cam0.dist, pic2 = measure(v).full;
+      c.dispatchEvent(new MouseEvent('dblclick', { bubbles: true }));
+      const reset = v.cam.az === cam0.az && v.cam.dist === cam0.dist;
       setSlider(v, t0);
       v.setPlaying(true);
       for (let k = 0; k < 10 && v.playing; k++) await frame();
@@ -776,12 +789,17 @@
         rover_visible_start: a.area ? a.visible / a.area : 0, rover_visible_end: b.area ? b.visible / b.area : 0,
         frame_diff: countDiff(a.full, b.full) / px, data_motion_m: move, slider_motion_m: shift,
         seek_ok: seekOk, played,
+        orbit_diff: orbited ? countDiff(pic0, pic1) / px : 0, zoom_diff: zoomed ? countDiff(pic1, pic2) / px : 0,
+        reset_ok: reset,
       });
     }
     report({ data_blocks: blocks, views: out });
   }
   function report(v) {
-    const imgs = [...document.images].filter((im) => im.complete && im.naturalWidth === 0).map((im) => 'failed to load ' + im.src);
+    // Loads that failed before this script was listening, and anything not inline.
+    const imgs = [...document.images].filter((im) => im.complete && im.naturalWidth === 0).map((im) => 'failed to load ' + im.src)
+      .concat([...document.querySelectorAll('link[rel~=stylesheet]')].filter((l) => !l.sheet).map((l) => 'failed to load ' + l.href))
+      .concat([...document.querySelectorAll('script[src]')].map((e) => 'external script ' + e.src + ' (the page must be self-contained)'));
     const res = performance.getEntriesByType('resource').map((e) => e.name);
     const verdict = Object.assign({ version: 1, data_blocks: 0, views: [] }, v, {
       problems: problems.concat(imgs.filter((m) => !problems.includes(m))), resources: res,

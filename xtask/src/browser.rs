@@ -229,6 +229,14 @@ pub fn judge(v: &Json) -> Vec<String> {
         if n("frames") >= 2.0 && !yes("played") {
             fail("Play did not advance the time".into());
         }
+        for (k, what) in [("orbit_diff", "dragging"), ("zoom_diff", "the wheel")] {
+            if short(n(k), 0.001) {
+                fail(format!("{what} did not change the picture"));
+            }
+        }
+        if !yes("reset_ok") {
+            fail("double-click did not reset the camera".into());
+        }
         if n("data_motion_m") > 1e-3 && short(n("frame_diff"), 0.001) {
             fail(format!(
                 "the run moves (by {:.3} m) but the first and last frames differ in only {:.4}% of pixels",
@@ -428,7 +436,7 @@ pub fn fixture_page(
         .map_err(|e| format!("cannot write {}: {e}", dir.display()))
 }
 
-/// The fixture page must pass, and three broken copies of it must fail, each for its reason:
+/// The fixture page must pass, and four broken copies of it must fail, each for its reason:
 /// the test is shown to catch what it is for.
 pub fn self_check(chromium: &Chromium, root: &Path) -> Result<(), String> {
     let base = root.join("target/browser-test");
@@ -454,6 +462,13 @@ pub fn self_check(chromium: &Chromium, root: &Path) -> Result<(), String> {
             "",
             "<img src=\"missing.png\" alt=\"\">\n",
             "failed to load",
+        ),
+        (
+            // Data the viewer cannot read: the view says so, and that is an error.
+            "bad-data",
+            "",
+            "<script type=\"application/json\" class=\"rv-data\">{\"version\": 2, \"name\": \"future\"}</script>\n",
+            "run \"future\": version must be 1",
         ),
     ];
     for (name, head, body, reason) in broken {
@@ -486,7 +501,8 @@ mod tests {
     fn view(extra: &str) -> String {
         let mut v = r#"{"name":"a","frames":3,"pixels":100000,"drawn_before_test":1,
             "rover_px_start":5000,"rover_px_end":5000,"rover_visible_start":1,"rover_visible_end":1,
-            "frame_diff":0.1,"data_motion_m":1,"seek_ok":true,"played":true}"#
+            "frame_diff":0.1,"data_motion_m":1,"seek_ok":true,"played":true,
+            "orbit_diff":0.1,"zoom_diff":0.1,"reset_ok":true}"#
             .to_string();
         for kv in extra.split(';').filter(|s| !s.is_empty()) {
             let (k, val) = kv.split_once('=').unwrap();
@@ -523,6 +539,9 @@ mod tests {
             ("played=false", "Play"),
             ("frame_diff=0", "differ in only"),
             ("drawn_before_test=0", "never drew"),
+            ("orbit_diff=0", "dragging"),
+            ("zoom_diff=0", "the wheel"),
+            ("reset_ok=false", "double-click"),
         ] {
             let got = verdict(&[view(bad)], "");
             assert!(got.len() == 1 && got[0].contains(says), "{bad}: {got:?}");

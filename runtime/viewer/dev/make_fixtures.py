@@ -217,6 +217,10 @@ def main():
         run = run_from_rows("synthetic_arms_flow", "synthetic: arms swing, cross current (not a simulation)",
                             synthetic_rows(), 1)
         (a.fixtures / "synthetic_arms_flow.json").write_text(dump(run) + "\n")
+        # The least a run can be: one frame, no points, no plots.
+        run = run_from_rows("single_frame", "one frame, no points, no plots", read_rows(a.csv_dir / "forward_thrust.csv")[:1], 1)
+        run.update(points=[], point_pos=[[]], series=[])
+        (a.fixtures / "single_frame.json").write_text(dump(run) + "\n")
     if a.page:
         a.page.mkdir(parents=True, exist_ok=True)
         html = (a.csv_dir / "index.html").read_text()
