@@ -518,13 +518,15 @@
       if (mode !== 'mask') {
         draw(this.grid.buf, gl.LINES, 0, this.grid.count, null, null, 1, COLOR.grid);
         for (let a = 0; a < 3; a++) draw(this.axesBuf, gl.LINES, 2 * a, 2, null, null, 1, COLOR.axes[a]);
-        // Drop line to the grid, then the path over it (LEQUAL: the later of two coincident
-        // lines wins): travelled part dark, the rest faint, the last piece ends at the rover.
+        // Drop line to the grid (no depth write, so a path along it wins), then the path:
+        // travelled part dark, the rest faint, the last piece ends at the rover.
         const p0 = this.vec(r.pos, i, 0, r.chassis, nb);
         gl.bindBuffer(gl.ARRAY_BUFFER, this.dynBuf);
         gl.bufferData(gl.ARRAY_BUFFER, new Float32Array([...p0, 0, 0, 1, ...cen, 0, 0, 1,
           ...cen, 0, 0, 1, cen[0], cen[1], this.grid.z, 0, 0, 1]), gl.DYNAMIC_DRAW);
+        gl.depthMask(false);
         draw(this.dynBuf, gl.LINES, 2, 2, null, null, 1, COLOR.shadow);
+        gl.depthMask(true);
         draw(this.pathBuf, gl.LINE_STRIP, 0, i + 1, null, null, 1, COLOR.path);
         if (i + 1 < r.n) draw(this.pathBuf, gl.LINE_STRIP, i + 1, r.n - i - 1, null, null, 1, COLOR.future);
         draw(this.dynBuf, gl.LINES, 0, 2, null, null, 1, COLOR.path);
