@@ -1,5 +1,6 @@
-//! A small JSON reader (RFC 8259), enough for `cargo metadata`: the xtask keeps no
-//! dependencies. Numbers are kept as their text; nothing here needs their value.
+//! A small JSON reader (RFC 8259) for `cargo metadata` and the browser test's verdict:
+//! the xtask keeps no dependencies. Numbers are kept as their text; [`Value::as_f64`]
+//! reads one when its value is needed.
 
 use std::collections::BTreeMap;
 
@@ -28,6 +29,22 @@ impl Value {
     pub fn as_str(&self) -> Option<&str> {
         match self {
             Value::String(s) => Some(s),
+            _ => None,
+        }
+    }
+
+    /// The number's value, if this is a number.
+    pub fn as_f64(&self) -> Option<f64> {
+        match self {
+            Value::Number(t) => t.parse().ok(),
+            _ => None,
+        }
+    }
+
+    /// The boolean, if this is one.
+    pub fn as_bool(&self) -> Option<bool> {
+        match self {
+            Value::Bool(b) => Some(*b),
             _ => None,
         }
     }
@@ -284,6 +301,10 @@ mod tests {
             Some("x\"\\/\n\u{e9}\u{1F600}")
         );
         assert_eq!(v.get("e"), Some(&Value::Object(BTreeMap::new())));
+        let a = v.get("a").unwrap().as_array().unwrap();
+        assert_eq!(a[1].as_f64(), Some(-2500.0));
+        assert_eq!((a[2].as_bool(), a[0].as_bool()), (Some(true), None));
+        assert_eq!(a[4].as_f64(), None);
         assert_eq!(v.get("nope"), None);
     }
 
