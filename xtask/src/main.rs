@@ -7,12 +7,12 @@
 //!   of ARCHITECTURE.md; fails naming every forbidden dependency chain ([`deps`]).
 //! - `cargo xtask test`: every check CI runs (README's test command): the crate graph,
 //!   formatting, clippy, all tests (the generator's serially: Symbolica allows one
-//!   thread), the browser self-check, and `regenerate --check`. Installs `m4` (needed
-//!   to build GMP) and `chromium` (the browser test) when missing.
-//! - `cargo xtask browser-test [--out DIR] PAGE_DIR`: `PAGE_DIR/index.html` with its
-//!   3-D run views in headless Chromium; screenshots to `DIR` (default
-//!   `target/browser-test/shots`). `cargo xtask browser-test --self-check`: the viewer
-//!   fixtures must pass and broken copies must fail (`xtask/src/browser.rs`).
+//!   thread), the browser test, and `regenerate --check`. Installs `m4` (needed to build
+//!   GMP) and `chromium` (the browser test) when missing.
+//! - `cargo xtask browser-test`: what `test` runs ([`browser::ci`]): a `maarco paper` and a
+//!   `maarco simulate` report in headless Chromium, and a faulty copy that must fail.
+//!   `cargo xtask browser-test [--out DIR] PAGE_DIR`: the page `PAGE_DIR/index.html`;
+//!   pictures to `DIR` (default `target/browser-test/shots/page`).
 //!
 //! The xtask itself never links Symbolica: it runs the generator as a separate
 //! process, so `cargo build` of the workspace never compiles it.
@@ -118,14 +118,14 @@ fn ensure_chromium() -> Result<browser::Chromium, String> {
 fn browser_test(args: &[&str]) -> Result<(), String> {
     let chromium = ensure_chromium()?;
     match args {
-        ["--self-check"] => browser::self_check(&chromium, &root()),
+        [] => browser::ci(&chromium, &root()),
         ["--out", out, dir] => {
             browser::browser_test(&chromium, Path::new(dir), Path::new(out), true)
         }
         [dir] => browser::browser_test(
             &chromium,
             Path::new(dir),
-            &root().join("target/browser-test/shots"),
+            &root().join("target/browser-test/shots/page"),
             true,
         ),
         _ => Err(USAGE.into()),
@@ -133,7 +133,7 @@ fn browser_test(args: &[&str]) -> Result<(), String> {
 }
 
 const USAGE: &str = "usage: cargo xtask regenerate [--check] | cargo xtask check-deps | cargo xtask test | \
-cargo xtask browser-test [--out DIR] PAGE_DIR | cargo xtask browser-test --self-check";
+cargo xtask browser-test [[--out DIR] PAGE_DIR]";
 
 fn regenerate(check: bool) -> Result<(), String> {
     ensure_m4()?;
@@ -232,7 +232,7 @@ fn test() -> Result<(), String> {
         "--no-default-features",
         "--lib",
     ]))?;
-    browser_test(&["--self-check"])?;
+    browser_test(&[])?;
     // One Symbolica thread per machine without a licence: run its tests serially.
     run(cargo().args([
         "test",

@@ -9,7 +9,10 @@ use crate::csv::{CsvWriter, header, model_comment, row};
 use crate::eval::run_eval;
 use crate::outdir::OutDir;
 use crate::paper::paper_cases_for;
-use crate::plot::{IndexEntry, figure_svg, index_html};
+use crate::plot::{
+    FigureLink, FigureOnPage, IndexEntry, figure_files, figure_id, index_html, run_figures,
+    view_json,
+};
 use crate::progress::Progress;
 use crate::scenario::parse_scenario;
 use clap::Parser;
@@ -296,7 +299,7 @@ fn run_model<V: Vehicle>(job: RunScenarios<'_>) -> Result<i32, Error> {
     }
     let mut targets: Vec<String> = scenarios
         .iter()
-        .flat_map(|s| [format!("{}.csv", s.name), format!("{}.svg", s.name)])
+        .flat_map(|s| std::iter::once(format!("{}.csv", s.name)).chain(figure_files(&s.name)))
         .collect();
     targets.push("index.html".into());
     let mut dir = OutDir::prepare(out, force, &targets)?;
@@ -330,18 +333,10 @@ fn run_model<V: Vehicle>(job: RunScenarios<'_>) -> Result<i32, Error> {
 
     let mut entries = Vec::new();
     let mut failed = false;
-    for ((s, report), sink) in scenarios.iter().zip(reports).zip(sinks) {
+    for (((s, report), sink), model) in scenarios.iter().zip(reports).zip(sinks).zip(&models) {
         let reason = report.failure.as_ref().map(|f| f.to_string());
         let (path, track) = sink.finish(reason.as_deref())?;
-        let samples = track.samples();
-        match figure_svg(&s.name, &s.description, &samples) {
-            Ok(svg) => {
-                dir.write(&format!("{}.svg", s.name), svg.as_bytes())?;
-            }
-            Err(e) => {
-                let _ = writeln!(stderr, "warning: {e}");
-            }
-        }
+        let (figures, view) = report_parts(model, s, &track.samples(), &mut dir, stderr)?;
         if let Some(r) = &reason {
             failed = true;
             let _ = writeln!(
@@ -367,6 +362,9 @@ fn run_model<V: Vehicle>(job: RunScenarios<'_>) -> Result<i32, Error> {
             description: s.description.clone(),
             summary: summarize_track(&track),
             failure: reason,
+            view,
+            figures,
+            sections: Vec::new(),
         });
     }
     let html = index_html(title, &entries);
@@ -375,4 +373,39 @@ fn run_model<V: Vehicle>(job: RunScenarios<'_>) -> Result<i32, Error> {
         let _ = writeln!(stderr, "index: {}", p.display());
     }
     Ok(if failed { 1 } else { 0 })
+}
+
+/// A run's figures (written into `dir`; a figure that cannot be drawn is a warning) and
+/// its 3-D view data, which knows where the figures' time axes are.
+fn report_parts<M: RoverModel>(
+    model: &M,
+    s: &Scenario,
+    samples: &[Sample<M::Inputs>],
+    dir: &mut OutDir,
+    stderr: &mut dyn Write,
+) -> Result<(Vec<FigureLink>, Option<String>), Error> {
+    let figures = run_figures::<M>(&s.name, &s.description, samples, &[]).unwrap_or_else(|e| {
+        let _ = writeln!(stderr, "warning: {e}");
+        Vec::new()
+    });
+    let mut links = Vec::new();
+    for (k, f) in figures.iter().enumerate() {
+        dir.write(&f.file, f.figure.svg.as_bytes())?;
+        links.push(FigureLink {
+            file: f.file.clone(),
+            id: figure_id(&s.name, k),
+            alt: f.alt.clone(),
+            note: f.note.clone(),
+        });
+    }
+    let on_page: Vec<FigureOnPage<'_>> = figures
+        .iter()
+        .zip(&links)
+        .map(|(f, l)| FigureOnPage {
+            id: &l.id,
+            figure: &f.figure,
+        })
+        .collect();
+    let view = view_json(model, &s.name, &s.description, samples, &on_page);
+    Ok((links, view))
 }

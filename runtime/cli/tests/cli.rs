@@ -62,8 +62,24 @@ fn paper_writes_everything_and_matches_scenario_files() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(o.stderr.is_empty(), "{}", stderr(&o));
     let index = fs::read_to_string(d.join("p/index.html")).unwrap();
+    // One 3-D view per case, the viewer inlined, nothing loaded from elsewhere.
+    assert_eq!(
+        index
+            .matches("<script type=\"application/json\" class=\"rv-data\">")
+            .count(),
+        6
+    );
+    assert!(index.contains("DATA FORMAT, version 2") && !index.contains("src=\"http"));
     for c in CASES {
-        assert!(index.contains(&format!("{c}.svg")), "index lacks {c}");
+        for f in [format!("{c}.svg"), format!("{c}.dynamics.svg")] {
+            assert!(index.contains(&format!("src=\"{f}\"")), "index lacks {f}");
+            let svg = fs::read_to_string(d.join("p").join(&f)).unwrap();
+            assert!(svg.starts_with("<svg") && svg.contains("time t [s]"), "{f}");
+        }
+        assert!(
+            index.contains(&format!("\"id\":\"fig-{c}-1\"")),
+            "{c}: view without its figures"
+        );
         let csv = fs::read_to_string(d.join(format!("p/{c}.csv"))).unwrap();
         let mut lines = csv.lines();
         assert!(lines.next().unwrap().starts_with("# model maarco: "), "{c}");
@@ -74,11 +90,6 @@ fn paper_writes_everything_and_matches_scenario_files() {
                 .starts_with("t,x,y,z,phi,theta,psi,u1,u2,u3,u4,u5,u6,")
         );
         assert_eq!(csv.lines().count(), 2 + 41, "{c}: rows at 0, 0.05, ..., 2");
-        assert!(
-            fs::read_to_string(d.join(format!("p/{c}.svg")))
-                .unwrap()
-                .contains("<svg")
-        );
         // The shipped scenario file reproduces `maarco paper` byte for byte.
         let o = maarco(
             &[

@@ -1,39 +1,48 @@
 /* MAARCO run viewer: a small hand-written WebGL 1 renderer, no library, no network.
  *
- * DATA FORMAT, version 1. One JSON script element per run, placed where its view should
- * appear: script type="application/json" class="rv-data". This file is inlined into the
- * page, so it must never contain the closing script tag (nor the data: write "<\/").
- * World frame O, metres, seconds, z = k_O up.
+ * DATA FORMAT, version 2 (written by runtime/cli/src/plot/view.rs). One JSON script element
+ * per run, placed where its view should appear: script type="application/json"
+ * class="rv-data". This file is inlined into the page, so it must never contain the closing
+ * script tag (the data escapes every "<" as \u003c). World frame O, metres, seconds, z = k_O up.
  * {
- *   "version": 1,
- *   "name": "roll_buoyancy",              run name; ?case=NAME selects it
+ *   "version": 2,
+ *   "name": "roll_buoyancy",              run name
  *   "title": "5.4.1 roll from buoyancy",  optional caption
  *   "t": [n],                             n >= 1 times, non-decreasing
+ *   "pos": [n][3], "quat": [n][4],        the chassis frame R per frame: its origin in O and
+ *                                         (w, x, y, z) rotating R components to O components
  *   "bodies": [{ "name": "R",
  *                "shape": "ellipsoid" | "cylinder",
  *                "size": ellipsoid: [sx, sy, sz] semi-axes along body x, y, z;
  *                        cylinder:  [radius, length],
  *                "axis": 0 | 1 | 2,      cylinder long axis, body components (ellipsoid: unused)
- *                "role": "chassis" | "link" | "drive" }],
- *   "points": [{ "name": "px", "radius": 0.018 }],       marker radius
- *   "pose": { "pos":  [n][nbodies][3],   body centre in O,
- *             "quat": [n][nbodies][4] }, (w, x, y, z): rotates body components to O components
- *   "point_pos": [n][npoints][3],
+ *                "role": "chassis" | "link" | "drive" | other }],
+ *   "points": ["px", "py"],               particles (drawn as markers through the hull)
+ *   "layout": { "pos":    [m][nbodies][3], body centre, R components
+ *               "quat":   [m][nbodies][4], rotating body components to R components
+ *               "points": [m][npoints][3] }, particle, R components;
+ *                                         m = 1 (the same in every frame) or m = n
  *   "flow": [n][3] or null,               flow velocity vF in O [m/s]; null when zero throughout
- *   "series": [{ "name", "unit", "values": [n] }]   optional time plots under the view
+ *   "max_turn": 1.08,                     optional: largest turn between two frames [rad]
+ *   "figures": [{ "id": "fig-...",        optional: an img of the page showing a figure of
+ *                 "width": 1200, "height": 900,   the run, its size in its own pixels, and
+ *                 "axes": [[x0, x1, y0, y1, t0, t1]] }]  each time axis: t0 at x0, t1 at x1,
+ *                                         plot area from y0 (top) to y1; the view draws its
+ *                                         time there and a click there seeks
  * }
- * Positions are interpolated linearly, attitudes by slerp along the shorter arc, so two
- * consecutive attitudes must differ by less than half a turn (keep it well below when
- * decimating a fast spin). The body with role "chassis" (else the first) is followed.
+ * World pose of a body: p = pos + Rot(quat) layout.pos, attitude quat (x) layout.quat. The
+ * frame and the layout are interpolated separately (positions linearly, attitudes by slerp
+ * along the shorter arc), so the bodies stay on the chassis between frames however fast it
+ * turns; two consecutive attitudes must differ by less than half a turn.
  *
- * URL queries: ?case=NAME shows that view alone, full window (for screenshots);
- * &t=0|end|SECONDS sets its time; ?selftest measures every view and writes a JSON verdict
- * into a JSON script element with id "rv-selftest" (read by `cargo xtask browser-test`).
+ * URL query ?selftest: measure every view through its own controls, take a picture of each
+ * at its first and last time, and write a JSON verdict into a JSON script element with id
+ * "rv-selftest" (read and judged by `cargo xtask browser-test`, xtask/src/browser.rs).
  */
 (function () {
   'use strict';
 
-  const VERSION = 1;
+  const VERSION = 2;
   const QUERY = new URLSearchParams(location.search);
   const problems = []; // errors and failed loads, for the self-test verdict
   addEventListener('error', (e) => {
@@ -77,6 +86,15 @@
       [2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x)],
       [2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)]];
   }
+  const qmul = (a, b) => [a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+    a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+    a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
+    a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]];
+  function rotate(q, v) {
+    const c = quatCols(q);
+    return [0, 1, 2].map((k) => c[0][k] * v[0] + c[1][k] * v[1] + c[2][k] * v[2]);
+  }
+  const lerp3 = (a, b, s) => [0, 1, 2].map((k) => a[k] + s * (b[k] - a[k]));
   function slerp(a, b, s) {
     let d = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
     const sg = d < 0 ? -1 : 1; // q and -q are one attitude: take the shorter arc
@@ -129,37 +147,49 @@
       }
       if (b.shape === 'cylinder' && ![0, 1, 2].includes(b.axis)) fail('bodies[' + i + '].axis must be 0, 1 or 2');
     });
-    const grab = (arr, key, inner, width) => {
-      if (!Array.isArray(arr) || arr.length !== n) fail('"' + key + '" must have ' + n + ' frames (one per t)');
-      const out = new Float64Array(n * inner * width);
+    if (!Array.isArray(points) || !points.every((p) => typeof p === 'string')) fail('"points" must list names');
+    // frames x count x width numbers; count null: each frame is one vector.
+    const grab = (arr, key, frames, count, width) => {
+      if (!Array.isArray(arr) || arr.length !== frames) fail('"' + key + '" must have ' + frames + ' frames');
+      const per = count == null ? 1 : count, out = new Float64Array(frames * per * width);
       arr.forEach((fr, i) => {
-        if (!Array.isArray(fr) || fr.length !== inner) fail(key + '[' + i + '] must have ' + inner + ' entries');
-        fr.forEach((v, j) => {
+        if (count != null && (!Array.isArray(fr) || fr.length !== count)) fail(key + '[' + i + '] must have ' + count + ' entries');
+        (count == null ? [fr] : fr).forEach((v, j) => {
           if (!Array.isArray(v) || v.length !== width || !v.every(Number.isFinite)) {
-            fail(key + '[' + i + '][' + j + '] must be ' + width + ' finite numbers');
+            fail(key + '[' + i + ']' + (count == null ? '' : '[' + j + ']') + ' must be ' + width + ' finite numbers');
           }
-          out.set(v, (i * inner + j) * width);
+          out.set(v, (i * per + j) * width);
         });
       });
       return out;
     };
-    const pose = raw.pose || fail('"pose" is missing');
+    const lay = raw.layout || fail('"layout" is missing');
+    const m = Array.isArray(lay.pos) ? lay.pos.length : 0;
+    if (m !== 1 && m !== n) fail('"layout" must have 1 or ' + n + ' frames, found ' + m);
+    const figures = raw.figures || [];
+    figures.forEach((f, i) => {
+      if (typeof f.id !== 'string' || !(f.width > 0) || !(f.height > 0) || !Array.isArray(f.axes) ||
+        !f.axes.every((a) => Array.isArray(a) && a.length === 6 && a.every(Number.isFinite))) {
+        fail('figures[' + i + '] must have an id, a size and axes of 6 numbers');
+      }
+    });
     const run = {
-      name: raw.name, title: raw.title || '', t: Float64Array.from(t), n, bodies, points,
-      pos: grab(pose.pos, 'pose.pos', bodies.length, 3),
-      quat: grab(pose.quat, 'pose.quat', bodies.length, 4),
-      pts: points.length ? grab(raw.point_pos, 'point_pos', points.length, 3) : new Float64Array(0),
-      flow: raw.flow == null ? null : grab(Array.isArray(raw.flow) ? raw.flow.map((f) => [f]) : 0, 'flow', 1, 3),
-      series: (raw.series || []).filter((s) => {
-        if (!Array.isArray(s.values) || s.values.length !== n) fail('series "' + s.name + '" must have ' + n + ' values');
-        return true;
-      }),
+      name: raw.name, title: raw.title || '', t: Float64Array.from(t), n, bodies, points, m,
+      pos: grab(raw.pos, 'pos', n, null, 3),
+      quat: grab(raw.quat, 'quat', n, null, 4),
+      lpos: grab(lay.pos, 'layout.pos', m, bodies.length, 3),
+      lquat: grab(lay.quat, 'layout.quat', m, bodies.length, 4),
+      lpts: grab(lay.points || [], 'layout.points', points.length ? m : 0, points.length, 3),
+      flow: raw.flow == null ? null : grab(raw.flow, 'flow', n, null, 3),
+      maxTurn: Number.isFinite(raw.max_turn) ? raw.max_turn : 0,
+      figures,
     };
-    for (let i = 0; i < run.quat.length; i += 4) {
-      const l = Math.hypot(run.quat[i], run.quat[i + 1], run.quat[i + 2], run.quat[i + 3]);
-      if (l < 0.5 || l > 1.5) fail('pose.quat frame ' + Math.floor(i / 4 / bodies.length) + ' is not a unit quaternion');
+    for (const [key, q] of [['quat', run.quat], ['layout.quat', run.lquat]]) {
+      for (let i = 0; i < q.length; i += 4) {
+        const l = Math.hypot(q[i], q[i + 1], q[i + 2], q[i + 3]);
+        if (l < 0.5 || l > 1.5) fail(key + ' has a quaternion that is not a unit one (entry ' + i / 4 + ')');
+      }
     }
-    run.chassis = Math.max(0, bodies.findIndex((b) => b.role === 'chassis'));
     return run;
   }
 
@@ -320,16 +350,45 @@
       const reset = el('button', 'rv-reset', bar, 'Reset view');
       reset.type = 'button';
       reset.onclick = () => { this.resetCamera(); this.dirty(); };
-      if (r.series.length) {
-        this.plot = el('canvas', 'rv-series', this.root);
-        const seekAt = (e) => {
-          const b = this.plot.getBoundingClientRect(), x0 = PLOT_LEFT, x1 = b.width - PLOT_RIGHT;
-          const f = Math.min(1, Math.max(0, (e.clientX - b.left - x0) / (x1 - x0)));
+      this.bindFigures();
+    }
+
+    // The run's time axes in its figures (img elements of the page): a cursor line at the
+    // view's time on each, and a click on one seeks there.
+    bindFigures() {
+      this.cursors = [];
+      for (const f of this.run.figures) {
+        const img = document.getElementById(f.id);
+        if (!img) throw new Error('run "' + this.run.name + '": no figure element #' + f.id);
+        const wrap = document.createElement('span');
+        wrap.className = 'rv-figwrap';
+        img.parentNode.insertBefore(wrap, img);
+        wrap.appendChild(img);
+        const pct = (v, of) => (100 * v / of) + '%';
+        for (const [x0, x1, y0, y1, t0, t1] of f.axes) {
+          const c = el('div', 'rv-cursor', wrap);
+          c.style.top = pct(y0, f.height); c.style.height = pct(y1 - y0, f.height);
+          this.cursors.push({ c, f, x0, x1, y0, y1, t0, t1 });
+        }
+        img.classList.add('rv-seekable');
+        img.addEventListener('click', (e) => {
+          const b = img.getBoundingClientRect();
+          const x = (e.clientX - b.left) / b.width * f.width, y = (e.clientY - b.top) / b.height * f.height;
+          const a = f.axes.find(([x0, x1, y0, y1]) => y >= y0 && y <= y1 && x >= x0 - 8 && x <= x1 + 8);
+          if (!a) return;
+          const [x0, x1, , , t0, t1] = a;
           this.setPlaying(false);
-          this.seek(r.t[0] + f * (r.t[r.n - 1] - r.t[0]));
-        };
-        this.plot.onpointerdown = (e) => { seekAt(e); capture(this.plot, e); };
-        this.plot.onpointermove = (e) => { if (e.buttons) seekAt(e); };
+          this.seek(t0 + Math.min(1, Math.max(0, (x - x0) / (x1 - x0))) * (t1 - t0));
+        });
+      }
+      this.moveCursors();
+    }
+
+    moveCursors() {
+      for (const k of this.cursors) {
+        const u = k.t1 > k.t0 ? Math.min(1, Math.max(0, (this.time - k.t0) / (k.t1 - k.t0))) : 0;
+        k.px = k.x0 + u * (k.x1 - k.x0); // figure pixels, for the self-test
+        k.c.style.left = (100 * k.px / k.f.width) + '%';
       }
     }
 
@@ -339,16 +398,19 @@
       const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
       let reach = 0; // largest distance of a body's surface from the chassis centre
       for (let i = 0; i < r.n; i++) for (let b = 0; b < nb; b++) {
-        const o = (i * nb + b) * 3, c = (i * nb + r.chassis) * 3;
+        const p = this.pose(b, i, 0).p, c = this.frameVec(r.pos, i, 0);
         const ext = Math.max(...r.bodies[b].size) * (r.bodies[b].shape === 'cylinder' ? 0.5 : 1);
-        for (let k = 0; k < 3; k++) { lo[k] = Math.min(lo[k], r.pos[o + k] - ext); hi[k] = Math.max(hi[k], r.pos[o + k] + ext); }
-        reach = Math.max(reach, Math.hypot(r.pos[o] - r.pos[c], r.pos[o + 1] - r.pos[c + 1], r.pos[o + 2] - r.pos[c + 2]) + ext);
+        for (let k = 0; k < 3; k++) { lo[k] = Math.min(lo[k], p[k] - ext); hi[k] = Math.max(hi[k], p[k] + ext); }
+        reach = Math.max(reach, Math.hypot(...sub(p, c)) + ext);
       }
       this.reach = reach;
+      // Markers a fifth of the hull's smallest semi-axis (a tenth of the reach without a hull).
+      const hull = r.bodies.find((b) => b.role === 'chassis' && b.shape === 'ellipsoid');
+      this.pointRadius = hull ? 0.2 * Math.min(...hull.size) : 0.1 * reach;
       this.lo = lo; this.hi = hi;
       const path = new Float32Array(r.n * 6);
       for (let i = 0; i < r.n; i++) {
-        for (let k = 0; k < 3; k++) path[i * 6 + k] = r.pos[(i * nb + r.chassis) * 3 + k];
+        for (let k = 0; k < 3; k++) path[i * 6 + k] = r.pos[i * 3 + k];
       }
       this.pathBuf = buffer(path);
       this.dynBuf = gl.createBuffer(); // the current path segment and the drop line
@@ -413,11 +475,6 @@
       this.h = Math.max(1, Math.round(b.height * dpr));
       this.dpr = dpr;
       this.canvas.width = this.w; this.canvas.height = this.h;
-      if (this.plot) {
-        const pb = this.plot.getBoundingClientRect();
-        this.plot.width = Math.max(1, Math.round(pb.width * dpr));
-        this.plot.height = Math.max(1, Math.round(pb.height * dpr));
-      }
       this.draw();
     }
 
@@ -429,7 +486,11 @@
       if (this.playing) schedule();
     }
 
-    seek(t) { this.time = Math.min(this.run.t[this.run.n - 1], Math.max(this.run.t[0], t)); this.dirty(); }
+    seek(t) {
+      this.time = Math.min(this.run.t[this.run.n - 1], Math.max(this.run.t[0], t));
+      this.moveCursors();
+      this.dirty();
+    }
     advance(dt) {
       const end = this.run.t[this.run.n - 1];
       this.seek(this.time + dt * this.speed);
@@ -445,14 +506,35 @@
       while (hi - lo > 1) { const m = (lo + hi) >> 1; if (t[m] <= time) lo = m; else hi = m; }
       return [lo, t[hi] > t[lo] ? (time - t[lo]) / (t[hi] - t[lo]) : 0];
     }
-    vec(arr, i, s, j, count) { // interpolated 3-vector j of `count` per frame
-      const a = (i * count + j) * 3, n = this.run.n, b = i + 1 < n ? ((i + 1) * count + j) * 3 : a;
-      return [0, 1, 2].map((k) => arr[a + k] + s * (arr[b + k] - arr[a + k]));
+    // Frame i + s of per-frame vectors (width 3 or 4); attitudes slerped.
+    frameVec(arr, i, s) {
+      const n = this.run.n, j = i + 1 < n ? i + 1 : i;
+      return lerp3(arr.subarray(i * 3, i * 3 + 3), arr.subarray(j * 3, j * 3 + 3), s);
     }
-    pose(b, i, s) {
-      const nb = this.run.bodies.length, q = this.run.quat;
-      const a = (i * nb + b) * 4, c = i + 1 < this.run.n ? ((i + 1) * nb + b) * 4 : a;
-      return { p: this.vec(this.run.pos, i, s, b, nb), q: slerp(q.slice(a, a + 4), q.slice(c, c + 4), s) };
+    frameQuat(arr, i, s) {
+      const n = this.run.n, j = i + 1 < n ? i + 1 : i;
+      return slerp(Array.from(arr.subarray(i * 4, i * 4 + 4)), Array.from(arr.subarray(j * 4, j * 4 + 4)), s);
+    }
+    // Entry k of `count` per layout frame (one layout frame: the same throughout).
+    layoutVec(arr, k, count, i, s) {
+      const r = this.run, a = r.m === 1 ? 0 : i, b = r.m === 1 || i + 1 >= r.n ? a : i + 1;
+      return lerp3(arr.subarray((a * count + k) * 3, (a * count + k) * 3 + 3), arr.subarray((b * count + k) * 3, (b * count + k) * 3 + 3), s);
+    }
+    chassisPose(i, s) { return { p: this.frameVec(this.run.pos, i, s), q: this.frameQuat(this.run.quat, i, s) }; }
+    // World pose of body b: the chassis frame's pose composed with the body's layout.
+    pose(b, i, s, c) {
+      const r = this.run, nb = r.bodies.length, f = c || this.chassisPose(i, s);
+      const a = r.m === 1 ? 0 : i, e = r.m === 1 || i + 1 >= r.n ? a : i + 1;
+      const lq = slerp(Array.from(r.lquat.subarray((a * nb + b) * 4, (a * nb + b) * 4 + 4)),
+        Array.from(r.lquat.subarray((e * nb + b) * 4, (e * nb + b) * 4 + 4)), s);
+      const lp = this.layoutVec(r.lpos, b, nb, i, s);
+      const d = rotate(f.q, lp);
+      return { p: [f.p[0] + d[0], f.p[1] + d[1], f.p[2] + d[2]], q: qmul(f.q, lq) };
+    }
+    point(k, i, s, c) {
+      const f = c || this.chassisPose(i, s), lp = this.layoutVec(this.run.lpts, k, this.run.points.length, i, s);
+      const d = rotate(f.q, lp);
+      return [f.p[0] + d[0], f.p[1] + d[1], f.p[2] + d[2]];
     }
 
     camera(target) {
@@ -470,9 +552,9 @@
     render(mode) {
       const { gl, prog: P } = glInit(), r = this.run, nb = r.bodies.length;
       const [i, s] = this.frameAt(this.time);
-      const poses = r.bodies.map((_, b) => this.pose(b, i, s));
-      const cen = poses[r.chassis].p, cam = this.camera(cen);
-      this.lastCam = cam; this.lastPoses = poses;
+      const frame = this.chassisPose(i, s), poses = r.bodies.map((_, b) => this.pose(b, i, s, frame));
+      const cen = frame.p, cam = this.camera(cen);
+      this.lastCam = cam; this.lastFrame = frame;
       if (G.canvas.width < this.w || G.canvas.height < this.h) {
         G.canvas.width = Math.max(G.canvas.width, this.w); G.canvas.height = Math.max(G.canvas.height, this.h);
       }
@@ -520,7 +602,7 @@
         for (let a = 0; a < 3; a++) draw(this.axesBuf, gl.LINES, 2 * a, 2, null, null, 1, COLOR.axes[a]);
         // Drop line to the grid (no depth write, so a path along it wins), then the path:
         // travelled part dark, the rest faint, the last piece ends at the rover.
-        const p0 = this.vec(r.pos, i, 0, r.chassis, nb);
+        const p0 = this.frameVec(r.pos, i, 0);
         gl.bindBuffer(gl.ARRAY_BUFFER, this.dynBuf);
         gl.bufferData(gl.ARRAY_BUFFER, new Float32Array([...p0, 0, 0, 1, ...cen, 0, 0, 1,
           ...cen, 0, 0, 1, cen[0], cen[1], this.grid.z, 0, 0, 1]), gl.DYNAMIC_DRAW);
@@ -534,7 +616,7 @@
         shape(G.cylinder, [cen[0], cen[1], this.grid.z + 0.001], [Math.SQRT1_2, 0, -Math.SQRT1_2, 0], 0,
           [0.002, 0.3 * this.reach, 0.3 * this.reach], 1, COLOR.shadow);
         if (r.flow) {
-          const v = this.vec(r.flow, i, s, 0, 1), sp = Math.hypot(...v);
+          const v = this.frameVec(r.flow, i, s), sp = Math.hypot(...v);
           if (sp > 1e-9) {
             // Centred above the rover, inside the default view; length grows with the speed.
             const len = this.reach * (0.35 + 0.45 * sp / this.flowMax), d = norm(v);
@@ -562,9 +644,9 @@
         if (mode === 'full') {
           // The sliding masses ride inside the hull: drawn through it.
           gl.disable(gl.DEPTH_TEST);
-          r.points.forEach((pt, k) => {
-            const rr = pt.radius || 0.01;
-            shape(G.sphere, this.vec(r.pts, i, s, k, r.points.length), [1, 0, 0, 0], 0, [rr, rr, rr], 0, COLOR.point);
+          const rr = this.pointRadius;
+          r.points.forEach((_, k) => {
+            shape(G.sphere, this.point(k, i, s, frame), [1, 0, 0, 0], 0, [rr, rr, rr], 0, COLOR.point);
           });
         }
       }
@@ -585,7 +667,6 @@
       const ctx = this.canvas.getContext('2d');
       ctx.drawImage(G.canvas, 0, G.canvas.height - this.h, this.w, this.h, 0, 0, this.w, this.h);
       this.overlay(ctx);
-      if (this.plot) this.drawSeries();
       const r = this.run;
       this.slider.value = this.time;
       this.readout.textContent = 't = ' + this.time.toFixed(2) + ' s / ' + r.t[r.n - 1].toFixed(2) + ' s';
@@ -625,43 +706,11 @@
       ctx.font = (11 * d) + 'px sans-serif';
       ctx.fillStyle = '#345';
       ctx.fillText('grid ' + this.grid.step + ' m \u00b7 drag: orbit \u00b7 wheel: zoom \u00b7 double-click: reset', 10 * d, 30 * d);
-      ctx.restore();
-    }
-
-    drawSeries() {
-      const c = this.plot, ctx = c.getContext('2d'), r = this.run, d = this.dpr;
-      const rows = r.series.length, rh = (c.height - 18 * d) / rows, x0 = PLOT_LEFT * d, x1 = c.width - PLOT_RIGHT * d;
-      const t0 = r.t[0], t1 = r.t[r.n - 1] > t0 ? r.t[r.n - 1] : t0 + 1, X = (t) => x0 + (x1 - x0) * (t - t0) / (t1 - t0);
-      const [i, s] = this.frameAt(this.time);
-      ctx.clearRect(0, 0, c.width, c.height);
-      ctx.font = (11 * d) + 'px sans-serif';
-      ctx.textBaseline = 'middle';
-      for (let k = 0; k <= 5; k++) { // time ticks under every row, labels below
-        const t = t0 + (t1 - t0) * k / 5, x = X(t);
-        ctx.fillStyle = '#dde3e8'; ctx.fillRect(x, 0, d, c.height - 16 * d);
-        ctx.fillStyle = '#345';
-        ctx.fillText(fmt(t) + (k === 5 ? ' s' : ''), x - (k ? 10 * d : 0), c.height - 8 * d);
+      if (r.maxTurn > Math.PI / 2) { // the slerp cannot show what happened between such frames
+        ctx.fillStyle = '#a40';
+        ctx.fillText('fast turns undersampled: up to ' + r.maxTurn.toFixed(1) + ' rad between frames', 10 * d, 46 * d);
       }
-      r.series.forEach((se, k) => {
-        const v = se.values, y0 = k * rh + 3 * d, y1 = (k + 1) * rh - 3 * d;
-        let lo = Math.min(...v), hi = Math.max(...v);
-        if (hi - lo < 1e-12) { lo -= 1; hi += 1; }
-        const Y = (x) => y1 - (y1 - y0) * (x - lo) / (hi - lo);
-        ctx.strokeStyle = '#aab4bd'; ctx.lineWidth = d; ctx.strokeRect(x0, y0, x1 - x0, y1 - y0);
-        ctx.strokeStyle = '#246'; ctx.lineWidth = 1.2 * d;
-        ctx.beginPath();
-        for (let j = 0; j < r.n; j++) { if (j) ctx.lineTo(X(r.t[j]), Y(v[j])); else ctx.moveTo(X(r.t[j]), Y(v[j])); }
-        ctx.stroke();
-        const now = v[i] + s * ((i + 1 < r.n ? v[i + 1] : v[i]) - v[i]);
-        ctx.fillStyle = '#123';
-        ctx.fillText(se.name + (se.unit ? ' [' + se.unit + ']' : ''), 6 * d, (y0 + y1) / 2 - 7 * d);
-        ctx.fillText(now.toFixed(3), 6 * d, (y0 + y1) / 2 + 7 * d);
-        ctx.fillStyle = '#678'; // the row's range, right of the plot
-        ctx.fillText(fmt(hi), x1 + 4 * d, y0 + 5 * d);
-        ctx.fillText(fmt(lo), x1 + 4 * d, y1 - 5 * d);
-      });
-      ctx.strokeStyle = '#c22'; ctx.lineWidth = 1.5 * d; // the cursor: current time
-      ctx.beginPath(); ctx.moveTo(X(this.time), 0); ctx.lineTo(X(this.time), c.height - 16 * d); ctx.stroke();
+      ctx.restore();
     }
 
     onScreen() {
@@ -669,8 +718,6 @@
       return b.bottom > 0 && b.top < innerHeight;
     }
   }
-  const PLOT_LEFT = 110, PLOT_RIGHT = 48; // series panel margins [CSS px]
-  const fmt = (x) => (Math.abs(x) >= 100 ? x.toFixed(0) : Math.abs(x) >= 1 ? x.toFixed(2) : x.toPrecision(2));
 
   // Keep a drag going outside the element; a synthetic event (self-test) has no pointer to capture.
   function capture(elem, e) { try { elem.setPointerCapture(e.pointerId); } catch (_) { /* no such pointer */ } }
@@ -713,19 +760,6 @@
     for (const s of scripts) {
       try { views.push(new View(s, views.length)); } catch (e) { fail(s, e); }
     }
-    const solo = QUERY.get('case');
-    if (solo != null) {
-      const v = views.find((x) => x.run.name === solo);
-      if (!v) { problems.push('no run named "' + solo + '"'); console.error('viewer: no run named "' + solo + '"'); } else {
-        document.body.classList.add('rv-solo-page');
-        v.root.classList.add('rv-solo');
-        const t = QUERY.get('t'), r = v.run;
-        if (t === 'end') v.seek(r.t[r.n - 1]);
-        else if (t != null && Number.isFinite(+t)) v.seek(+t);
-        else if (t != null) { problems.push('t=' + t + ' is not a time'); console.error('viewer: t=' + t + ' is not a time'); }
-        v.resize();
-      }
-    }
     if (QUERY.has('selftest')) selftest(scripts.length).catch((e) => { problems.push('self-test: ' + e.message); report({}); });
   }
 
@@ -745,30 +779,42 @@
     v.render('full'); const full = v.pixels();
     let area = 0;
     for (let i = 0; i < mask.length; i += 4) if (mask[i]) area++;
-    return { mask, full, area, visible: countDiff(full, bare, mask), pose: v.lastPoses[v.run.chassis] };
+    return { mask, full, area, visible: countDiff(full, bare, mask), pose: v.lastFrame };
   }
   function setSlider(v, t) {
     v.slider.value = t;
     v.slider.dispatchEvent(new Event('input'));
   }
+  const turnOf = (a, b) => 2 * Math.acos(Math.min(1, Math.abs(a.reduce((s, x, j) => s + x * b[j], 0))));
+  // How far a pose moved: its centre, plus its turn times the rover's reach.
+  const motion = (a, b, reach) => Math.hypot(...sub(b.p, a.p)) + turnOf(a.q, b.q) * reach;
+  function snapshot(v) { v.draw(); return v.canvas.toDataURL('image/png'); }
   async function selftest(blocks) {
     await frame(); await frame();
     const out = [];
     for (const v of views) {
       const r = v.run, t0 = r.t[0], t1 = r.t[r.n - 1], px = v.w * v.h;
       const drawn = v.frames;
-      setSlider(v, t0); const a = measure(v);
-      setSlider(v, t1); const b = measure(v);
+      setSlider(v, t0); const a = measure(v), shotStart = snapshot(v);
+      setSlider(v, t1); const b = measure(v), shotEnd = snapshot(v);
       const seekOk = Math.abs(v.time - t1) < 1e-9;
-      const nb = r.bodies.length, last = (r.n - 1) * nb;
-      let move = 0; // largest change of any body from the first frame to the last, in data
-      for (let k = 0; k < nb * 3; k++) move = Math.max(move, Math.abs(r.pos[last * 3 + k] - r.pos[k]));
-      for (let k = 0; k < nb; k++) {
-        const d = Math.abs(r.quat.slice(k * 4, k * 4 + 4).reduce((s, x, j) => s + x * r.quat[last * 4 + k * 4 + j], 0));
-        move = Math.max(move, 2 * Math.acos(Math.min(1, d)) * v.reach);
+      // Every figure cursor at the end of its axis now (figure pixels).
+      const cursorErr = v.cursors.reduce((e, k) => Math.max(e, Math.abs(k.px - k.x1)), 0);
+      let move = 0; // largest motion of any body from the first frame to the last, in data
+      for (let k = 0; k < r.bodies.length; k++) move = Math.max(move, motion(v.pose(k, 0, 0), v.pose(k, r.n - 1, 0), v.reach));
+      const chassisMove = motion(v.chassisPose(0, 0), v.chassisPose(r.n - 1, 0), v.reach);
+      const shift = motion(a.pose, b.pose, v.reach); // what the slider did to the view
+      // A click in the middle of a figure's first time axis seeks to the middle of it.
+      let figureSeek = null;
+      const k0 = v.cursors[0];
+      if (k0) {
+        const img = document.getElementById(k0.f.id), bx = img.getBoundingClientRect();
+        img.dispatchEvent(new MouseEvent('click', {
+          bubbles: true, clientX: bx.left + (k0.x0 + k0.x1) / 2 / k0.f.width * bx.width,
+          clientY: bx.top + (k0.y0 + k0.y1) / 2 / k0.f.height * bx.height,
+        }));
+        figureSeek = Math.abs(v.time - (k0.t0 + k0.t1) / 2) <= 0.01 * (k0.t1 - k0.t0) + 1e-9;
       }
-      const shift = Math.hypot(...sub(b.pose.p, a.pose.p)) +
-        2 * Math.acos(Math.min(1, Math.abs(a.pose.q.reduce((s, x, j) => s + x * b.pose.q[j], 0)))) * v.reach;
       // Orbit and zoom through the mouse handlers: the camera and the picture must change.
       const cam0 = Object.assign({}, v.cam), pic0 = measure(v).full, c = v.canvas, box = c.getBoundingClientRect();
       const at = (type, dx, buttons) => c.dispatchEvent(new PointerEvent(type,
@@ -789,10 +835,12 @@
         name: r.name, frames: r.n, width: v.w, height: v.h, drawn_before_test: drawn,
         rover_px_start: a.area, rover_px_end: b.area, pixels: px,
         rover_visible_start: a.area ? a.visible / a.area : 0, rover_visible_end: b.area ? b.visible / b.area : 0,
-        frame_diff: countDiff(a.full, b.full) / px, data_motion_m: move, slider_motion_m: shift,
-        seek_ok: seekOk, played,
+        frame_diff: countDiff(a.full, b.full) / px, data_motion_m: move, chassis_motion_m: chassisMove,
+        slider_motion_m: shift, seek_ok: seekOk, played,
+        axes: r.figures.reduce((n, f) => n + f.axes.length, 0), cursors: v.cursors.length,
+        cursor_error_px: cursorErr, figure_seek_ok: figureSeek,
         orbit_diff: orbited ? countDiff(pic0, pic1) / px : 0, zoom_diff: zoomed ? countDiff(pic1, pic2) / px : 0,
-        reset_ok: reset,
+        reset_ok: reset, shot_start: shotStart, shot_end: shotEnd,
       });
     }
     report({ data_blocks: blocks, views: out });
@@ -803,7 +851,7 @@
       .concat([...document.querySelectorAll('link[rel~=stylesheet]')].filter((l) => !l.sheet).map((l) => 'failed to load ' + l.href))
       .concat([...document.querySelectorAll('script[src]')].map((e) => 'external script ' + e.src + ' (the page must be self-contained)'));
     const res = performance.getEntriesByType('resource').map((e) => e.name);
-    const verdict = Object.assign({ version: 1, data_blocks: 0, views: [] }, v, {
+    const verdict = Object.assign({ version: 2, data_blocks: 0, views: [] }, v, {
       problems: problems.concat(imgs.filter((m) => !problems.includes(m))), resources: res,
     });
     const s = document.createElement('script');
