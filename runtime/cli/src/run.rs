@@ -13,13 +13,13 @@ use crate::plot::{
     FigureLink, FigureOnPage, IndexEntry, figure_files, figure_id, index_html, run_figures,
     view_json,
 };
-use crate::progress::Progress;
+use crate::progress::{Progress, RunBar};
 use crate::scenario::parse_scenario;
 use clap::Parser;
 use maarco_generated::model::{Vehicle, VehicleVisitor};
 use maarco_sim::batch::{default_threads, scenario_jobs, simulate_all_with};
 use maarco_sim::{
-    Observer, Rover, RoverModel, RunReport, Sample, Scenario, Track, simulate_with, summarize_track,
+    Observer, Rover, RoverModel, RunReport, Sample, Scenario, Track, summarize_track,
 };
 use std::ffi::OsString;
 use std::io::{BufWriter, Read, Write};
@@ -86,15 +86,17 @@ impl<M: RoverModel> Observer<M::Inputs> for RunSink<M> {
     }
 }
 
-/// A sink that also moves a progress bar.
+/// A sink that also moves its run's progress bar.
 struct WithProgress<'a, M: RoverModel> {
     sink: &'a mut RunSink<M>,
-    bar: &'a Progress,
+    bar: RunBar,
 }
 
 impl<M: RoverModel> Observer<M::Inputs> for WithProgress<'_, M> {
     fn sample(&mut self, s: &Sample<M::Inputs>) {
         self.sink.sample(s);
+        // The last row is at the run's end; the last step's report may come before it.
+        self.bar.at(s.t);
     }
     fn progress(&mut self, t: f64) {
         self.bar.at(t);
@@ -311,25 +313,28 @@ fn run_model<V: Vehicle>(job: RunScenarios<'_>) -> Result<i32, Error> {
         let (path, file) = dir.create(&format!("{}.csv", s.name))?;
         sinks.push(RunSink::<Rover<V>>::new(path, file, TRACK_ROWS)?);
     }
-    // One scenario: with a progress bar. Several: side by side on the machine's cores
-    // (they share nothing; each result is what a run on its own gives).
-    let reports: Vec<RunReport> = if scenarios.len() == 1 {
-        let (s, m) = (&scenarios[0], &models[0]);
-        let bar = Progress::new(&s.name, s.config.duration, quiet);
-        let mut observer = WithProgress {
-            sink: &mut sinks[0],
-            bar: &bar,
-        };
-        let report = simulate_with(m, &s.inputs, &s.config, &mut observer);
-        bar.finish();
-        vec![report]
-    } else {
-        simulate_all_with(
-            &scenario_jobs(scenarios, &models),
-            default_threads(),
-            &mut sinks,
-        )
-    };
+    // Side by side on the machine's cores (they share nothing; each result is what a run
+    // on its own gives; one scenario runs on this thread), a progress bar each.
+    let runs: Vec<(&str, f64)> = scenarios
+        .iter()
+        .map(|s| (s.name.as_str(), s.config.duration))
+        .collect();
+    let progress = Progress::new(&runs, quiet);
+    let mut observers: Vec<WithProgress<'_, Rover<V>>> = sinks
+        .iter_mut()
+        .enumerate()
+        .map(|(k, sink)| WithProgress {
+            sink,
+            bar: progress.bar(k),
+        })
+        .collect();
+    let reports: Vec<RunReport> = simulate_all_with(
+        &scenario_jobs(scenarios, &models),
+        default_threads(),
+        &mut observers,
+    );
+    drop(observers);
+    progress.finish();
 
     let mut entries = Vec::new();
     let mut failed = false;
