@@ -359,7 +359,11 @@
       this.cursors = [];
       for (const f of this.run.figures) {
         const img = document.getElementById(f.id);
-        if (!img) throw new Error('run "' + this.run.name + '": no figure element #' + f.id);
+        if (!img) { // the view works without it; the page is still wrong
+          const m = 'run "' + this.run.name + '": no figure element #' + f.id;
+          problems.push(m); console.error(m);
+          continue;
+        }
         const wrap = document.createElement('span');
         wrap.className = 'rv-figwrap';
         img.parentNode.insertBefore(wrap, img);
