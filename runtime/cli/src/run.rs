@@ -12,14 +12,17 @@ use crate::eval::run_eval_stream;
 use crate::interrupt::{EXIT_INTERRUPTED, Interrupt};
 use crate::outdir::{OutDir, Pending};
 use crate::paper::paper_cases_for;
-use crate::plot::{IndexEntry, figure_svg, index_html};
-use crate::progress::Progress;
+use crate::plot::{
+    FigureLink, FigureOnPage, IndexEntry, figure_files, figure_id, index_html, run_figures,
+    view_json,
+};
+use crate::progress::{Progress, RunBar};
 use crate::scenario::{Overrides, parse_scenario_with};
 use clap::Parser;
 use maarco_generated::model::{Vehicle, VehicleVisitor};
 use maarco_sim::batch::{default_threads, scenario_jobs, simulate_all_with};
 use maarco_sim::{
-    Observer, Rover, RoverModel, RunReport, Sample, Scenario, Track, simulate_with, summarize_track,
+    Observer, Rover, RoverModel, RunReport, Sample, Scenario, Track, summarize_track,
 };
 use std::ffi::OsString;
 use std::io::{BufWriter, Read, Write};
@@ -121,15 +124,17 @@ impl<M: RoverModel> Observer<M::Inputs> for RunSink<'_, M> {
     }
 }
 
-/// A sink that also moves a progress bar.
+/// A sink that also moves its run's progress bar.
 struct WithProgress<'a, 'b, M: RoverModel> {
     sink: &'a mut RunSink<'b, M>,
-    bar: &'a Progress,
+    bar: RunBar,
 }
 
 impl<M: RoverModel> Observer<M::Inputs> for WithProgress<'_, '_, M> {
     fn sample(&mut self, s: &Sample<M::Inputs>) {
         self.sink.sample(s);
+        // The last row is at the run's end; the last step's report may come before it.
+        self.bar.at(s.t);
     }
     fn progress(&mut self, t: f64) -> ControlFlow<()> {
         self.bar.at(t);
@@ -374,7 +379,7 @@ fn run_model<V: Vehicle>(job: RunScenarios<'_>) -> Result<i32, Error> {
     }
     let mut targets: Vec<String> = scenarios
         .iter()
-        .flat_map(|s| [format!("{}.csv", s.name), format!("{}.svg", s.name)])
+        .flat_map(|s| std::iter::once(format!("{}.csv", s.name)).chain(figure_files(&s.name)))
         .collect();
     targets.push("index.html".into());
     // From here on a signal stops the work cleanly instead of killing the process.
@@ -407,35 +412,34 @@ fn run_model<V: Vehicle>(job: RunScenarios<'_>) -> Result<i32, Error> {
             stop,
         )?);
     }
-    // One scenario: with a progress bar. Several: side by side on the machine's cores
-    // (they share nothing; each result is what a run on its own gives).
-    let reports: Vec<RunReport> = if scenarios.len() == 1 {
-        let (s, m) = (&scenarios[0], &models[0]);
-        let bar = Progress::new(&s.name, s.config.duration, job.quiet);
-        let mut observer = WithProgress {
-            sink: &mut sinks[0],
-            bar: &bar,
-        };
-        let report = simulate_with(m, &s.inputs, &s.config, &mut observer);
-        bar.finish();
-        vec![report]
-    } else {
-        simulate_all_with(
-            &scenario_jobs(scenarios, &models),
-            default_threads(),
-            &mut sinks,
-        )
-    };
+    // Side by side on the machine's cores (they share nothing; each result is what a run
+    // on its own gives; one scenario runs on this thread), a progress bar each.
+    let runs: Vec<(&str, f64)> = scenarios
+        .iter()
+        .map(|s| (s.name.as_str(), s.config.duration))
+        .collect();
+    let progress = Progress::new(&runs, job.quiet);
+    let mut observers: Vec<WithProgress<'_, '_, Rover<V>>> = sinks
+        .iter_mut()
+        .enumerate()
+        .map(|(k, sink)| WithProgress {
+            sink,
+            bar: progress.bar(k),
+        })
+        .collect();
+    let reports: Vec<RunReport> = simulate_all_with(
+        &scenario_jobs(scenarios, &models),
+        default_threads(),
+        &mut observers,
+    );
+    drop(observers);
+    progress.finish();
 
     // Every file goes in place whatever else fails: a failed write is reported, and the
     // others are still written.
     let mut entries = Vec::new();
     let mut code = 0;
-    fn report_error(stderr: &mut dyn Write, e: Error, code: &mut i32) {
-        let _ = writeln!(stderr, "error: {e}");
-        *code = (*code).max(1);
-    }
-    for ((s, report), mut sink) in scenarios.iter().zip(reports).zip(sinks) {
+    for (((s, report), mut sink), model) in scenarios.iter().zip(reports).zip(sinks).zip(&models) {
         let ending = match (&report.failure, report.stopped_at) {
             (Some(f), _) => Ending::Failed(f.to_string()),
             (None, Some(t)) if sink.error.is_none() => Ending::Interrupted(t),
@@ -456,30 +460,31 @@ fn run_model<V: Vehicle>(job: RunScenarios<'_>) -> Result<i32, Error> {
                 (sink.path.clone(), false)
             }
         };
-        // The figure of an incomplete run says so in its title.
-        let description = match &reason {
-            None => s.description.clone(),
+        // The figures of an incomplete run say so in their titles.
+        let described = match &reason {
+            None => None,
             Some(_) => {
                 let t = samples.last().map_or(0.0, |x| x.t);
                 let what = match &ending {
                     Ending::Interrupted(_) => "interrupted",
                     _ => "failed",
                 };
-                format!("{} (incomplete: {what} after t = {t:?})", s.description)
-                    .trim_start()
-                    .to_string()
+                let mut marked = s.clone();
+                marked.description =
+                    format!("{} (incomplete: {what} after t = {t:?})", s.description)
+                        .trim_start()
+                        .to_string();
+                Some(marked)
             }
         };
-        match figure_svg(&s.name, &description, &samples) {
-            Ok(svg) => {
-                if let Err(e) = dir.write(&format!("{}.svg", s.name), svg.as_bytes()) {
-                    report_error(stderr, e, &mut code);
-                }
-            }
-            Err(e) => {
-                let _ = writeln!(stderr, "warning: {e}");
-            }
-        }
+        let (figures, view) = report_parts(
+            model,
+            described.as_ref().unwrap_or(s),
+            &samples,
+            &mut dir,
+            stderr,
+            &mut code,
+        );
         match &ending {
             Ending::Failed(r) => {
                 code = code.max(1);
@@ -521,6 +526,9 @@ fn run_model<V: Vehicle>(job: RunScenarios<'_>) -> Result<i32, Error> {
             description: s.description.clone(),
             summary: summarize_track(&sink.track),
             failure: reason,
+            view,
+            figures,
+            sections: Vec::new(),
         });
     }
     let html = index_html(job.title, &entries);
@@ -532,4 +540,49 @@ fn run_model<V: Vehicle>(job: RunScenarios<'_>) -> Result<i32, Error> {
         Err(e) => report_error(stderr, e, &mut code),
     }
     Ok(code)
+}
+
+/// Report a failed write; the exit code becomes at least 1.
+fn report_error(stderr: &mut dyn Write, e: Error, code: &mut i32) {
+    let _ = writeln!(stderr, "error: {e}");
+    *code = (*code).max(1);
+}
+
+/// A run's figures (written into `dir`; a figure that cannot be drawn is a warning, one
+/// that cannot be written an error that sets `code` to 1) and its 3-D view data, which
+/// knows where the figures' time axes are.
+fn report_parts<M: RoverModel>(
+    model: &M,
+    s: &Scenario,
+    samples: &[Sample<M::Inputs>],
+    dir: &mut OutDir,
+    stderr: &mut dyn Write,
+    code: &mut i32,
+) -> (Vec<FigureLink>, Option<String>) {
+    let figures = run_figures::<M>(&s.name, &s.description, samples, &[]).unwrap_or_else(|e| {
+        let _ = writeln!(stderr, "warning: {e}");
+        Vec::new()
+    });
+    let mut links = Vec::new();
+    for (k, f) in figures.iter().enumerate() {
+        if let Err(e) = dir.write(&f.file, f.figure.svg.as_bytes()) {
+            report_error(stderr, e, code);
+        }
+        links.push(FigureLink {
+            file: f.file.clone(),
+            id: figure_id(&s.name, k),
+            alt: f.alt.clone(),
+            note: f.note.clone(),
+        });
+    }
+    let on_page: Vec<FigureOnPage<'_>> = figures
+        .iter()
+        .zip(&links)
+        .map(|(f, l)| FigureOnPage {
+            id: &l.id,
+            figure: &f.figure,
+        })
+        .collect();
+    let view = view_json(model, &s.name, &s.description, samples, &on_page);
+    (links, view)
 }

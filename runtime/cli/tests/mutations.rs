@@ -2,7 +2,7 @@
 //! (hostile numbers, deleted, doubled, swapped and foreign lines, stray characters,
 //! truncation), never make `maarco` panic or hang, and end with exit code 0 or 2 (or 1
 //! for a valid scenario whose integration fails, with the documented message and the CSV
-//! marked incomplete): 6 000 scenario and 4 000 eval mutations.
+//! marked incomplete): 5 000 scenario and 5 000 eval mutations.
 //!
 //! Runs are in-process (`maarco_cli::run`) and short: every scenario runs with
 //! `--duration 0.05 --dt 0.01` and `max_steps = 20000` put first in the file, so a mutated
@@ -196,7 +196,7 @@ fn mutated_scenario_files_never_panic_or_hang() {
     let dir = sandbox.path().to_path_buf();
     let file = dir.join("case.toml");
     let out = dir.join("out");
-    let mut runner = TestRunner::new(config(cases(6_000)));
+    let mut runner = TestRunner::new(config(cases(5_000)));
     let strategy = (0..SCENARIOS.len(), prop::collection::vec(mutation(), 1..4));
     let codes = std::cell::RefCell::new([0usize; 3]);
     runner
@@ -289,7 +289,7 @@ const MEMBERS: [&str; 8] = [
 
 #[test]
 fn mutated_eval_input_never_panics_or_hangs() {
-    let mut runner = TestRunner::new(config(cases(4_000)));
+    let mut runner = TestRunner::new(config(cases(5_000)));
     let strategy = prop::collection::vec(mutation(), 1..4);
     let codes = std::cell::RefCell::new([0usize; 3]);
     runner
