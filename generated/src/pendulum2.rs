@@ -2,13 +2,14 @@
 //! Planar 2-link pendulum of uniform rods on relative hinges (test and benchmark model).
 //!
 //! Operation counts (each binary `+ - * /` one operation, each call one):
-//! - `mass_matrix`, per call (`mass_matrix_with`; `mass_matrix` from `Params` adds the coefficients): 39 ops (14 add/sub, 21 mul, 0 div, 0 sqrt, 4 trig)
-//! - `mass_matrix`, once per parameter set (in `Coefficients::new`): 11 ops (1 add/sub, 10 mul, 0 div, 0 sqrt, 0 trig)
-//! - `forcing`, per call (`forcing_with`; `forcing` from `Params` adds the coefficients): 76 ops (26 add/sub, 46 mul, 0 div, 0 sqrt, 4 trig)
-//! - `forcing`, once per parameter set (in `Coefficients::new`): 13 ops (0 add/sub, 13 mul, 0 div, 0 sqrt, 0 trig)
+//! - `mass_matrix`, per call (`mass_matrix_with`; `mass_matrix` from `Params` adds the coefficients): 5 ops (2 add/sub, 2 mul, 0 div, 0 sqrt, 1 trig)
+//! - `mass_matrix`, once per parameter set (in `Coefficients::new`): 11 ops (2 add/sub, 9 mul, 0 div, 0 sqrt, 0 trig)
+//! - `forcing`, per call (`forcing_with`; `forcing` from `Params` adds the coefficients): 41 ops (15 add/sub, 22 mul, 0 div, 0 sqrt, 4 trig)
+//! - `forcing`, once per parameter set (in `Coefficients::new`): 12 ops (0 add/sub, 12 mul, 0 div, 0 sqrt, 0 trig)
+//! - `mass_matrix_and_forcing`, `M` and `f` from `Params` as one program (nothing staged): 64 ops (19 add/sub, 40 mul, 0 div, 0 sqrt, 5 trig)
 //! - `kinematics`: 0 ops (0 add/sub, 0 mul, 0 div, 0 sqrt, 0 trig)
-//! - `layout`: 30 ops (8 add/sub, 18 mul, 0 div, 0 sqrt, 4 trig)
-//! - `mass_matrix` and `forcing` together, per call: 115
+//! - `layout`: 21 ops (3 add/sub, 14 mul, 0 div, 0 sqrt, 4 trig)
+//! - `mass_matrix` and `forcing` together, per call: 46
 
 #![allow(non_snake_case, clippy::all, clippy::pedantic, unused_parens)]
 #[allow(unused_imports)]
@@ -197,68 +198,36 @@ impl Inputs {
         }
     }
 }
-fn mass_coefficients(p: &Params) -> [f64; 7usize] {
+fn mass_coefficients(p: &Params) -> [f64; 4usize] {
     let _ = p;
     let l1 = p.l1;
     let l2 = p.l2;
     let m1 = p.m1;
     let m2 = p.m2;
-    let o0 = l1 * 0.5;
-    let o1 = l2 * 0.5;
-    let o2 = l2 * 0.5;
-    let o5 = l1 * l1;
-    let o5 = m1 * 0.08333333333333333 * o5;
-    let o6 = l2 * l2;
-    let o6 = m2 * 0.08333333333333333 * o6;
-    let o5 = o5 + o6;
-    let o3 = m1;
-    let o4 = m2;
-    let o2 = -o2;
-    [o0, o1, o2, o3, o4, o5, o6]
+    let o0 = l2 * m2;
+    let o0 = l1 * o0;
+    let o1 = l1 * l1;
+    let o3 = m1 * 0.3333333333333333;
+    let o3 = m2 + o3;
+    let o1 = o1 * o3;
+    let o3 = l2 * l2;
+    let o3 = m2 * 0.3333333333333333 * o3;
+    let o1 = o1 + o3;
+    let o2 = 0.5 * o0;
+    [o0, o1, o2, o3]
 }
-fn mass_matrix_k(q: &[f64; NQ], inputs: &Inputs, k: &[f64; 7usize]) -> [[f64; NU]; NU] {
+fn mass_matrix_k(q: &[f64; NQ], inputs: &Inputs, k: &[f64; 4usize]) -> [[f64; NU]; NU] {
     let _ = (q, inputs, k);
-    let (s_q1, c_q1) = sin_cos(q[0usize]);
-    let (s_q2, c_q2) = sin_cos(q[1usize]);
+    let c_q2 = sin_cos(q[1usize]).1;
     let k_m_0 = k[0usize];
     let k_m_1 = k[1usize];
     let k_m_2 = k[2usize];
     let k_m_3 = k[3usize];
-    let k_m_4 = k[4usize];
-    let k_m_5 = k[5usize];
-    let k_m_6 = k[6usize];
-    let o0 = k_m_0 * s_q1;
-    let t1 = o0 * o0;
-    let o1 = c_q1 * k_m_0;
-    let t3 = o1 * o1;
-    let t1 = t1 + t3;
-    let t3 = k_m_3 * t1;
-    let t1 = c_q2 * k_m_1;
-    let o2 = s_q1 * t1;
-    let t5 = c_q1 * k_m_1 * s_q2;
-    let o0 = o0 + o0;
-    let o2 = o2 + t5;
-    let t5 = o0 + o2;
-    let o0 = t5 * t5;
-    let t1 = c_q1 * t1;
-    let t6 = k_m_2 * s_q1 * s_q2;
-    let o1 = o1 + o1;
-    let t1 = t1 + t6;
-    let t6 = o1 + t1;
-    let o1 = t6 * t6;
-    let o0 = o0 + o1;
-    let o1 = k_m_4 * o0;
-    let o0 = k_m_5 + t3 + o1;
-    let o1 = o2 * t5;
-    let t3 = t1 * t6;
-    let t5 = o1 + t3;
-    let t6 = k_m_4 * t5;
-    let o1 = k_m_6 + t6;
-    let t3 = t1 * t1;
-    let t5 = o2 * o2;
-    let t6 = t3 + t5;
-    let t1 = k_m_4 * t6;
-    let o2 = k_m_6 + t1;
+    let o0 = c_q2 * k_m_0;
+    let o0 = k_m_1 + o0;
+    let o1 = c_q2 * k_m_2;
+    let o1 = k_m_3 + o1;
+    let o2 = k_m_3;
     [[o0, o1], [o1, o2]]
 }
 /// The mass matrix `M` of `M u' = f` (symmetric, positive definite).
@@ -278,8 +247,8 @@ pub fn mass_matrix_with(
 /// depends on the state and the inputs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Coefficients {
-    mass: [f64; 7usize],
-    forcing: [f64; 10usize],
+    mass: [f64; 4usize],
+    forcing: [f64; 8usize],
 }
 impl Coefficients {
     /// The coefficients of the parameters `p`.
@@ -290,7 +259,7 @@ impl Coefficients {
         }
     }
 }
-fn forcing_coefficients(p: &Params) -> [f64; 10usize] {
+fn forcing_coefficients(p: &Params) -> [f64; 8usize] {
     let _ = p;
     let g = p.g;
     let l1 = p.l1;
@@ -298,33 +267,31 @@ fn forcing_coefficients(p: &Params) -> [f64; 10usize] {
     let m1 = p.m1;
     let m2 = p.m2;
     let o0 = l1 * 0.5;
-    let o1 = l2 * 0.5;
-    let o2 = l1 * 0.5;
+    let o1 = l1 * 0.5;
+    let o2 = l2 * 0.5;
     let o3 = l2 * 0.5;
-    let o4 = l2;
-    let o6 = m1;
+    let o4 = m1;
+    let o5 = g * o4;
+    let o6 = m2;
     let o7 = g * o6;
-    let o8 = m2;
-    let o9 = g * o8;
-    let o5 = l2;
-    let o2 = -o2;
+    let o1 = -o1;
     let o3 = -o3;
     let o4 = -o4;
+    let o5 = -o5;
     let o6 = -o6;
     let o7 = -o7;
-    let o8 = -o8;
-    let o9 = -o9;
-    [o0, o1, o2, o3, o4, o5, o6, o7, o8, o9]
+    [o0, o1, o2, o3, o4, o5, o6, o7]
 }
 fn forcing_k(
     q: &[f64; NQ],
     u: &[f64; NU],
     inputs: &Inputs,
-    k: &[f64; 10usize],
+    k: &[f64; 8usize],
 ) -> [f64; NU] {
     let _ = (q, u, inputs, k);
     let (s_q1, c_q1) = sin_cos(q[0usize]);
-    let (s_q2, c_q2) = sin_cos(q[1usize]);
+    let th_q1_q2 = q[0usize] + q[1usize];
+    let (s_th_q1_q2, c_th_q1_q2) = sin_cos(th_q1_q2);
     let k_f_0 = k[0usize];
     let k_f_1 = k[1usize];
     let k_f_2 = k[2usize];
@@ -333,67 +300,45 @@ fn forcing_k(
     let k_f_5 = k[5usize];
     let k_f_6 = k[6usize];
     let k_f_7 = k[7usize];
-    let k_f_8 = k[8usize];
-    let k_f_9 = k[9usize];
     let u1 = u[0usize];
     let u2 = u[1usize];
-    let t0 = k_f_0 * s_q1;
-    let t1 = t0 + t0;
-    let t2 = c_q2 * s_q1;
-    let t3 = k_f_1 * t2;
-    let t4 = c_q1 * s_q2;
-    let t5 = k_f_1 * t4;
-    let t3 = t3 + t5;
-    let t5 = t1 + t3;
-    let t1 = u1 * u2;
-    let t6 = k_f_4 * t1;
-    let t7 = s_q1 * s_q2 * t6;
-    let t1 = c_q1 * c_q2 * k_f_5 * t1;
-    let t8 = u1 * u1;
-    let t9 = c_q1 * t8;
-    let t10 = k_f_0 * t9;
-    let t11 = t10 + t10;
-    let t12 = c_q2 * k_f_1;
-    let t13 = t9 * t12;
-    let t14 = k_f_3 * s_q2;
-    let t15 = s_q1 * t8;
-    let t16 = t14 * t15;
-    let o1 = u2 * u2;
-    let t18 = c_q1 * o1;
-    let o0 = t12 * t18;
-    let t20 = s_q1 * t14;
-    let t21 = o1 * t20;
-    let t1 = t7 + t1 + t11 + t13 + t16 + o0 + t21;
-    let t7 = k_f_8 * t1;
-    let t11 = k_f_9 + t7;
-    let t13 = t5 * t11;
-    let t16 = t2 * t6;
-    let o0 = t4 * t6;
-    let t21 = k_f_2 * t15;
-    let t1 = t21 + t21;
-    let t7 = k_f_3 * s_q1;
-    let t5 = c_q2 * t7;
-    let t2 = t8 * t5;
-    let t4 = t9 * t14;
-    let t6 = o1 * t5;
-    let t15 = t14 * t18;
-    let t7 = t16 + o0 + t1 + t2 + t4 + t6 + t15;
-    let t8 = k_f_8 * t7;
-    let t9 = c_q1 * k_f_0;
-    let t5 = t9 + t9;
-    let o1 = c_q1 * t12;
-    let t14 = t20 + o1;
-    let t18 = t5 + t14;
-    let t1 = t8 * t18;
-    let t2 = k_f_6 * t21;
-    let t4 = t9 * t2;
-    let t6 = k_f_6 * t10;
-    let t15 = k_f_7 + t6;
-    let t16 = t0 * t15;
-    let o0 = t13 + t1 + t4 + t16;
-    let t7 = t8 * t14;
-    let t12 = t3 * t11;
-    let o1 = t7 + t12;
+    let t0 = u1 + u2;
+    let t1 = c_th_q1_q2 * k_f_3;
+    let t1 = t1;
+    let t2 = t0 * t1;
+    let t2 = t0 * t2;
+    let o0 = c_q1 * k_f_1;
+    let t4 = u1;
+    let t5 = o0 * t4;
+    let t5 = u1 * t5;
+    let t6 = t5 + t5;
+    let t2 = t2 + t6;
+    let t6 = k_f_6 * t2;
+    let t2 = k_f_7 - t6;
+    let t6 = k_f_0 * s_q1;
+    let t7 = t2 * t6;
+    let t5 = k_f_4 * t5;
+    let t5 = k_f_5 - t5;
+    let t5 = t2 + t5;
+    let t5 = t6 * t5;
+    let o1 = k_f_2 * s_th_q1_q2;
+    let t2 = t2 * o1;
+    let o1 = t0 * o1;
+    let t0 = t0 * o1;
+    let o1 = u1 * t6;
+    let t6 = t4 * o1;
+    let t4 = t6 + t6;
+    let o1 = t0 + t4;
+    let t0 = k_f_6 * o1;
+    let t4 = t1 * t0;
+    let o1 = t2 + t4;
+    let t1 = o0 * t0;
+    let t2 = k_f_4 * t6;
+    let t4 = t0 + t2;
+    let t6 = o0 * t4;
+    let t0 = t1 + t6;
+    let t2 = t0;
+    let o0 = t7 + t5 + o1 + t2;
     [o0, o1]
 }
 /// The forcing vector `f` of `M u' = f`.
@@ -408,6 +353,90 @@ pub fn forcing_with(
     k: &Coefficients,
 ) -> [f64; NU] {
     forcing_k(q, u, inputs, &k.forcing)
+}
+/// `M` and `f` of `M u' = f` from `Params` in one program, nothing staged:
+/// the cheapest way to both when the parameters (or the configuration)
+/// change every call; equal to [`mass_matrix`] and [`forcing`].
+pub fn mass_matrix_and_forcing(
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    inputs: &Inputs,
+    p: &Params,
+) -> ([[f64; NU]; NU], [f64; NU]) {
+    let _ = (q, u, inputs, p);
+    let (s_q1, c_q1) = sin_cos(q[0usize]);
+    let c_q2 = sin_cos(q[1usize]).1;
+    let th_q1_q2 = q[0usize] + q[1usize];
+    let (s_th_q1_q2, c_th_q1_q2) = sin_cos(th_q1_q2);
+    let g = p.g;
+    let l1 = p.l1;
+    let l2 = p.l2;
+    let m1 = p.m1;
+    let m2 = p.m2;
+    let u1 = u[0usize];
+    let u2 = u[1usize];
+    let t0 = l1 * m2;
+    let t1 = l2 * t0;
+    let t1 = c_q2 * t1;
+    let o2 = l1 * l1;
+    let o0 = m1 * o2;
+    let o1 = l2 * l2;
+    let o1 = m2 * o1;
+    let o0 = o0 + o1;
+    let o0 = 0.3333333333333333 * o0;
+    let o2 = m2 * o2;
+    let o2 = o0 + o2;
+    let o0 = t1 + o2;
+    let t1 = l2 * 0.5;
+    let o2 = t0 * t1;
+    let t0 = c_q2 * o2;
+    let o2 = 0.3333333333333333 * o1;
+    let o1 = t0 + o2;
+    let t0 = u1 + u2;
+    let t5 = l2 * 0.5;
+    let t5 = c_th_q1_q2 * t5;
+    let t5 = t5;
+    let t6 = t0 * t5;
+    let t6 = t0 * t6;
+    let t7 = l1 * 0.5;
+    let t7 = c_q1 * t7;
+    let t8 = u1;
+    let t9 = t7 * t8;
+    let t9 = u1 * t9;
+    let t10 = t9 + t9;
+    let t6 = t6 + t10;
+    let t10 = m2;
+    let t6 = t6 * t10;
+    let t11 = g * t10;
+    let t6 = t6 + t11;
+    let t11 = l1 * 0.5;
+    let t11 = s_q1 * t11;
+    let t12 = t6 * t11;
+    let o3 = m1;
+    let t9 = t9 * o3;
+    let o4 = g * o3;
+    let t9 = t9 + o4;
+    let o4 = t6 + t9;
+    let t9 = t11 * o4;
+    let o4 = s_th_q1_q2 * t1;
+    let t1 = t6 * o4;
+    let t6 = t0 * o4;
+    let o4 = t0 * t6;
+    let t0 = u1 * t11;
+    let t6 = t8 * t0;
+    let t11 = t6 + t6;
+    let t0 = o4 + t11;
+    let t8 = t10 * t0;
+    let t11 = t5 * t8;
+    let o4 = t11 - t1;
+    let t0 = t7 * t8;
+    let t10 = o3 * t6;
+    let t5 = t8 + t10;
+    let t1 = t7 * t5;
+    let t11 = t0 + t1;
+    let t6 = t11;
+    let o3 = o4 + t6 - t12 - t9;
+    ([[o0, o1], [o1, o2]], [o3, o4])
 }
 /// The kinematic differential equations `q' = W(q) u`.
 pub fn kinematics(q: &[f64; NQ], u: &[f64; NU]) -> [f64; NQ] {
@@ -429,32 +458,20 @@ pub fn layout(
 ) -> ([crate::model::BodyPose; 2usize], [[f64; 3]; 0usize]) {
     let _ = (q, inputs, p);
     let (s_q1, c_q1) = sin_cos(q[0usize]);
-    let (s_q2, c_q2) = sin_cos(q[1usize]);
+    let th_q1_q2 = q[0usize] + q[1usize];
+    let (s_th_q1_q2, c_th_q1_q2) = sin_cos(th_q1_q2);
     let l1 = p.l1;
     let l2 = p.l2;
-    let o19 = s_q1 * 0.5;
-    let o0 = l1 * o19;
-    let o21 = c_q1 * 0.5;
-    let o1 = l1 * o21;
+    let o0 = l1 * s_q1 * 0.5;
+    let o1 = c_q1 * l1 * 0.5;
     let o6 = s_q1;
-    let o18 = o0 + o0;
-    let t6 = c_q2 * s_q1;
-    let o15 = l2 * t6;
-    let o16 = l2 * s_q2;
-    let t9 = c_q1 * o16;
-    let o15 = o15 + t9;
-    let t9 = 0.5 * o15;
-    let o15 = o18 + t9;
-    let o18 = o19 * o16;
-    let t9 = c_q2 * l2 * o21;
-    let o19 = o1 + o1;
-    let o16 = o18 - t9 - o19;
-    let o21 = s_q2 * o6;
-    let o19 = c_q1 * c_q2;
-    let o18 = o19 - o21;
-    let t9 = c_q1 * s_q2;
-    let o19 = t6 + t9;
-    let o21 = o19;
+    let o15 = l2 * s_th_q1_q2 * 0.5;
+    let o16 = 2.0 * o0;
+    let o15 = o15 + o16;
+    let o16 = 2.0 * o1;
+    let o21 = c_th_q1_q2 * l2 * 0.5;
+    let o16 = o16 + o21;
+    let o21 = s_th_q1_q2;
     let o2 = 0.0;
     let o3 = c_q1;
     let o4 = s_q1;
@@ -468,8 +485,10 @@ pub fn layout(
     let o13 = l1;
     let o14 = 0.0;
     let o17 = 0.0;
+    let o18 = c_th_q1_q2;
+    let o19 = s_th_q1_q2;
     let o20 = 0.0;
-    let o22 = o18;
+    let o22 = c_th_q1_q2;
     let o23 = 0.0;
     let o24 = 0.0;
     let o25 = 0.0;
@@ -479,6 +498,7 @@ pub fn layout(
     let o29 = 0.0;
     let o1 = -o1;
     let o6 = -o6;
+    let o16 = -o16;
     let o21 = -o21;
     (
         [

@@ -43,32 +43,36 @@ pub fn configuration(
     base.retain(|s| !named.contains(s) && *s != Symbol::PI && !is_param(*s));
     let mut symbols = HashSet::new();
     let mut values: HashSet<String> = HashSet::new();
+    let is_input_value = |name: &str| {
+        // Only the value of an input (the first of its chain) qualifies.
+        model
+            .inputs
+            .iter()
+            .any(|i| !i.is_vector() && i.chain.first().map(String::as_str) == Some(name))
+    };
     for s in base {
         let angle = eq
             .trig
             .iter()
             .find(|t| t.sin == s || t.cos == s)
             .map(|t| t.angle);
-        let value = angle.unwrap_or(s);
-        let name = crate::expr::name_of(value);
-        // Only the value of an input (the first of its chain) qualifies.
-        if !model
-            .inputs
-            .iter()
-            .any(|i| !i.is_vector() && i.chain.first() == Some(&name))
-        {
-            return None;
+        for value in angle.map_or_else(|| vec![s], |a| base_angles(eq, a)) {
+            let name = crate::expr::name_of(value);
+            if !is_input_value(&name) {
+                return None;
+            }
+            values.insert(name);
+            symbols.insert(value);
         }
-        values.insert(name);
         symbols.insert(s);
-        symbols.insert(value);
     }
     if values.is_empty() {
         return None;
     }
-    // The sines and cosines of a configuration angle are configuration symbols too.
+    // The sines and cosines of a configuration angle (or of a sum of them)
+    // are configuration symbols too.
     for t in &eq.trig {
-        if symbols.contains(&t.angle) {
+        if base_angles(eq, t.angle).iter().all(|a| symbols.contains(a)) {
             symbols.insert(t.sin);
             symbols.insert(t.cos);
         }
@@ -80,4 +84,21 @@ pub fn configuration(
         .map(|i| i.name.clone())
         .collect();
     Some(Configuration { symbols, inputs })
+}
+
+/// The coordinates or inputs a (possibly derived) angle sums.
+fn base_angles(eq: &Equations, angle: Symbol) -> Vec<Symbol> {
+    match eq
+        .trig
+        .iter()
+        .find(|t| t.angle == angle)
+        .and_then(|t| t.sum)
+    {
+        Some((prev, step)) => {
+            let mut v = base_angles(eq, prev);
+            v.extend(base_angles(eq, step));
+            v
+        }
+        None => vec![angle],
+    }
 }

@@ -38,6 +38,36 @@ pub struct Sources {
     /// Names of the model parameters (and constants such as `tiny`): what a
     /// coefficient function may compute ahead of time.
     pub params: Vec<String>,
+    /// Derived angle name to `(previous, step)`: it is bound as
+    /// `previous + step`, one addition, once `previous` is.
+    pub sums: HashMap<String, (String, String)>,
+}
+
+/// The tokens of the angle `angle`, binding it first (and the derived angles
+/// it is summed from) when it is a derived angle; counts the additions.
+fn angle_tokens(
+    angle: &str,
+    src: &Sources,
+    bound: &mut Vec<String>,
+    stmts: &mut TokenStream,
+    n: &mut OpCount,
+) -> Result<TokenStream> {
+    let Some((prev, step)) = src.sums.get(angle) else {
+        return src
+            .map
+            .get(angle)
+            .cloned()
+            .ok_or_else(|| Error::emit(format!("no source for angle `{angle}`")));
+    };
+    let id = ident(angle);
+    if !bound.iter().any(|b| b == angle) {
+        let p = angle_tokens(prev, src, bound, stmts, n)?;
+        let s = angle_tokens(step, src, bound, stmts, n)?;
+        n.add += 1;
+        stmts.extend(quote!(let #id = #p + #s;));
+        bound.push(angle.to_string());
+    }
+    Ok(quote!(#id))
 }
 
 fn slot_tokens(s: &Slot, c: &Compiled) -> TokenStream {
@@ -71,6 +101,7 @@ pub fn body(c: &Compiled, src: &Sources) -> Result<(TokenStream, OpCount)> {
     let mut stmts = TokenStream::new();
     let mut n = OpCount::default();
     let mut trig_done: Vec<String> = Vec::new();
+    let mut bound: Vec<String> = Vec::new();
     for p in &c.params {
         let n_ = name_of(*p);
         let id = ident(&n_);
@@ -79,10 +110,7 @@ pub fn body(c: &Compiled, src: &Sources) -> Result<(TokenStream, OpCount)> {
                 continue;
             }
             trig_done.push(angle.clone());
-            let a = src
-                .map
-                .get(angle)
-                .ok_or_else(|| Error::emit(format!("no source for angle `{angle}`")))?;
+            let a = angle_tokens(angle, src, &mut bound, &mut stmts, &mut n)?;
             let s = ident(&format!("s_{angle}"));
             let co = ident(&format!("c_{angle}"));
             let both = c.params.iter().any(|q| name_of(*q) == format!("s_{angle}"))

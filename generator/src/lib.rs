@@ -20,6 +20,7 @@ pub mod error;
 pub mod expr;
 pub mod hoist;
 pub mod kane;
+pub mod measure;
 pub mod model;
 pub mod models;
 pub mod module;

@@ -220,6 +220,12 @@ fn bench(c: &mut Criterion) {
             )
         })
     });
+    grp.bench_function("generated_one_program", |b| {
+        b.iter(|| {
+            let (q, u, i, p) = (black_box(&Q), black_box(&U), black_box(&inp), black_box(&p));
+            (g::mass_matrix_and_forcing(q, u, i, p), g::kinematics(q, u))
+        })
+    });
     grp.bench_function("generated_with_coefficients", |b| {
         b.iter(|| {
             let (q, u, i, k) = (black_box(&Q), black_box(&U), black_box(&inp), black_box(&k));

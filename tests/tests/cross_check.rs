@@ -140,7 +140,10 @@ macro_rules! cross_check {
                     let k = Coefficients::new(&gp);
                     let cfg = Configuration::new(&gi, &k);
                     let c = generated::attitude(&pt.q);
+                    let (m1, f1) = generated::mass_matrix_and_forcing(&pt.q, &pt.u, &gi, &gp);
                     let variants = [
+                        ("mass_matrix_and_forcing (M)", flat(&m1)),
+                        ("mass_matrix_and_forcing (f)", f1.to_vec()),
                         (
                             "mass_matrix_with",
                             flat(&generated::mass_matrix_with(&pt.q, &gi, &k)),
@@ -164,7 +167,7 @@ macro_rules! cross_check {
                         ),
                     ];
                     for (name, v) in &variants {
-                        let reference = if name.contains("mass") {
+                        let reference = if name.contains("mass") && !name.ends_with("(f)") {
                             flat(&r.m)
                         } else {
                             r.f.to_vec()
@@ -177,7 +180,7 @@ macro_rules! cross_check {
                 wm.assert("mass_matrix", TOL);
                 wf.assert("forcing", TOL);
                 wq.assert("kinematics", TOL);
-                wl.assert("_with / _in / Configuration variants", TOL);
+                wl.assert("one-program / _with / _in / Configuration variants", TOL);
             }
 
             #[test]

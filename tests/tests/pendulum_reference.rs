@@ -261,6 +261,31 @@ fn forcing_matches_lagrangian() {
     println!("pendulum2 f: worst rel err {worst:e}");
 }
 
+/// `mass_matrix_and_forcing` (one program from `Params`, nothing staged) against
+/// the Lagrangian at 200 random states and parameter sets: it is other code than
+/// `mass_matrix` and `forcing`, so it gets its own check.
+#[test]
+fn one_program_matches_lagrangian() {
+    let mut rng = Rng::new(0x5eed_0005);
+    for _ in 0..200 {
+        let p = random_params(&mut rng);
+        let (q, u) = random_state(&mut rng);
+        let (m, f) = pendulum::mass_matrix_and_forcing(&q, &u, &Inputs::default(), &p);
+        let rm = ref_mass(&p, &q);
+        let err_m = (0..2)
+            .flat_map(|i| (0..2).map(move |j| (i, j)))
+            .map(|(i, j)| (m[i][j] - rm[i][j]).abs())
+            .fold(0.0, f64::max)
+            / max_abs(&rm);
+        let (rf, scale) = ref_forcing(&p, &q, &u);
+        let err_f = (f[0] - rf[0]).abs().max((f[1] - rf[1]).abs()) / scale;
+        assert!(
+            err_m <= TOL && err_f <= TOL,
+            "rel err M {err_m:e}, f {err_f:e} at q = {q:?}, u = {u:?}, {p:?}"
+        );
+    }
+}
+
 /// The velocity-dependent and the gravity parts of `f` separately: at `u = 0` only
 /// `-dV/dq` remains, and with `g = 0` only `-(C u) u`. A compensating pair of errors in
 /// the two parts could not pass both.

@@ -1,7 +1,9 @@
 //! `maarco-generate`: the generator's command line, run by `cargo xtask regenerate`.
 //!
 //! `maarco-generate [--check] [--root DIR]` writes (or checks) `generated/` and
-//! the equation snapshots; `maarco-generate scaling` times the N-link family.
+//! the equation snapshots; `maarco-generate scaling` times the N-link family;
+//! `maarco-generate opcount` counts `M` and `f` from parameters, per level and
+//! as one program, for the comparison with SymPy (`scripts/sympy_pendulum_ops.py`).
 
 use maarco_generator::optimize::{OpCount, Settings};
 use maarco_generator::regenerate::{build, one_model, stale, write};
@@ -20,6 +22,7 @@ fn main() -> ExitCode {
             "--check" => check = true,
             "scaling" => scaling = true,
             "profile" => return profile(),
+            "opcount" => return run_opcount(),
             "--root" => match it.next() {
                 Some(r) => root = PathBuf::from(r),
                 None => {
@@ -29,7 +32,7 @@ fn main() -> ExitCode {
             },
             other => {
                 eprintln!(
-                    "error: unknown argument `{other}` (expected --check, --root DIR or scaling)"
+                    "error: unknown argument `{other}` (expected --check, --root DIR, scaling, profile or opcount)"
                 );
                 return ExitCode::from(2);
             }
@@ -165,6 +168,80 @@ fn run_scaling() -> ExitCode {
                 return ExitCode::FAILURE;
             }
         }
+    }
+    ExitCode::SUCCESS
+}
+
+/// `M` and `f` from parameters: the staged path as `mass_matrix` + `forcing`
+/// from `Params` run it (every level, and the attitude), the emitted one-program
+/// `mass_matrix_and_forcing`, and, for comparison, a CSE of the flattened
+/// equations (small models only: it grows fast). `MAARCO_MODELS=a,b` picks models.
+fn run_opcount() -> ExitCode {
+    use maarco_generator::measure;
+    let only: Vec<String> = std::env::var("MAARCO_MODELS")
+        .map(|v| v.split(',').map(str::to_string).collect())
+        .unwrap_or_default();
+    let mut models: Vec<maarco_generator::model::Model> = [2usize, 4, 8, 12, 16]
+        .iter()
+        .map(|&n| maarco_generator::models::pendulum::model(n))
+        .collect();
+    models.extend(maarco_generator::models::maarco::variants());
+    println!(
+        "| model | staged from Params | one program (emitted) | names as derived, one program | flat CSE | levels | derive+generate [s] |"
+    );
+    println!("|---|---:|---:|---:|---:|---|---:|");
+    for model in &models {
+        if !only.is_empty() && !only.contains(&model.name) {
+            continue;
+        }
+        let t = Instant::now();
+        let result = maarco_generator::kane::derive(model).and_then(|eq| {
+            let m = maarco_generator::module::generate(model, &eq, Settings::default())?;
+            let t_gen = t.elapsed().as_secs_f64();
+            let joint = measure::joint(&eq, Settings::default())?.total();
+            let flat = if model.speeds.len() <= 4 {
+                measure::flat(&eq, Settings::default())?.total().to_string()
+            } else {
+                "-".into()
+            };
+            Ok((m, t_gen, joint, flat))
+        });
+        let (m, t_gen, joint, flat) = match result {
+            Ok(r) => r,
+            Err(e) => {
+                eprintln!("error: {}: {e}", model.name);
+                return ExitCode::FAILURE;
+            }
+        };
+        let get = |n: &str| {
+            m.ops
+                .iter()
+                .find(|(f, _)| f == n)
+                .map(|(_, c)| c.total())
+                .unwrap_or(0)
+        };
+        let staged = [
+            "mass_matrix",
+            "mass_matrix coefficients",
+            "forcing",
+            "forcing configuration",
+            "forcing coefficients",
+            "attitude",
+        ]
+        .iter()
+        .map(|n| get(n))
+        .sum::<usize>();
+        let levels: Vec<String> = m
+            .ops
+            .iter()
+            .map(|(f, c)| format!("{f} {}", c.total()))
+            .collect();
+        println!(
+            "| {} | {staged} | {} | {joint} | {flat} | {} | {t_gen:.3} |",
+            model.name,
+            get("mass_matrix_and_forcing"),
+            levels.join("; ")
+        );
     }
     ExitCode::SUCCESS
 }

@@ -1,15 +1,17 @@
 //! Kane's equations assembled: resultant forces per point (applied forces and
-//! inertia forces with `u' = 0`), `f_r = sum R . v_r + sum T* . w_r`, and `M`
-//! from the partial velocities (MODEL.md section 8).
+//! inertia forces with `u' = 0`), `f_r = sum R . v_r + sum T* . w_r` by the
+//! backward pass, and `M` by dot products of partial velocities or by columns
+//! (MODEL.md section 8).
 
 use super::bodies::{BodyTerms, Spin};
 use super::composite::Composite;
 use super::deriver::{Ctx, Deriver};
+use super::generalized::generalized_forces;
+use super::local::{LocalPartials, partial_omegas, quadratic};
 use crate::expr::{int, zero};
-use crate::model::{Model, PointId};
+use crate::model::{FrameId, Model, PointId};
 use crate::names::Simplify;
 use crate::vector::{V3, add, dot, mul_v, scale};
-use std::collections::HashMap;
 use symbolica::prelude::*;
 
 /// A particle's partial velocities and mass.
@@ -27,11 +29,8 @@ pub(super) struct ParticleTerms {
 pub(super) struct Resultants {
     /// `(point, resultant)` in order of first appearance.
     pub forces: Vec<(PointId, V3)>,
-    /// Applied torques (named, W components) with the partial angular
-    /// velocities of the body each acts on.
-    pub torques: Vec<(V3, Vec<V3>)>,
-    /// Partial velocities of every point in `forces`.
-    pub partials: HashMap<PointId, Vec<V3>>,
+    /// Applied torques (named, W components) with the frame of the body each acts on.
+    pub torques: Vec<(FrameId, V3)>,
 }
 
 /// The force stage: applied forces, particle and body inertia forces, summed
@@ -64,24 +63,13 @@ pub(super) fn resultants(
         let comps = (t.law)(&mut Ctx(d));
         let in_w = d.express(&comps, t.frame, w);
         let named = d.define_v(&format!("T_{}", t.name), &in_w, Simplify::Full);
-        let partial_w = match bodies.iter().find(|b| b.frame == t.body) {
-            Some(b) => b.partial_w.clone(),
-            None => {
-                let w_f = d.omega[t.body.0].clone();
-                let w_w = d.express(&w_f, t.body, w);
-                let label = format!("wr_{}", d.model.frames[t.body.0].name);
-                d.partials(&w_w, &label)
-            }
-        };
-        torques.push((named, partial_w));
+        torques.push((t.body, named));
     }
     let mut particles = Vec::new();
     for p in &model.particles {
         let v = d.velocity(p.point);
         let partial_v = d.partials(&v, &format!("vr_{}", p.name));
-        d.names.stage = "accelerations (u' = 0)".into();
-        let a = d.rate_in_root(&v);
-        let accel = d.define_v(&format!("a_{}", p.name), &a, Simplify::Full);
+        let accel = d.acceleration(p.point);
         add_at(p.point, scale(&-p.mass.clone(), &accel), &mut resultant);
         particles.push(ParticleTerms {
             point: p.point,
@@ -102,64 +90,90 @@ pub(super) fn resultants(
         let name = format!("R_{}", d.point_name(*p));
         forces.push((*p, d.define_v(&name, f, Simplify::Full)));
     }
-    let mut partials: HashMap<PointId, Vec<V3>> = HashMap::new();
-    for b in bodies {
-        partials.insert(b.cm, b.partial_v.clone());
-    }
-    for pt in &particles {
-        partials.insert(pt.point, pt.partial_v.clone());
-    }
-    for (p, _) in &forces {
-        if !partials.contains_key(p) {
-            let v = d.velocity(*p);
-            let pv = d.partials(&v, &format!("vr_{}", d.point_name(*p)));
-            partials.insert(*p, pv);
-        }
-    }
-    (
-        Resultants {
-            forces,
-            torques,
-            partials,
-        },
-        particles,
-    )
+    (Resultants { forces, torques }, particles)
 }
 
-/// `f_r = sum_points R . v_r + sum_torques T . w_r + sum_spins T* . w_r
-/// + sum_groups (F* . v0_r + M* . w0_r)`.
+/// `f_r`: the resultants at their points, the applied torques, the spins'
+/// inertia torques and the rigid groups' inertia wrenches (at their root
+/// points, the moment on the working frame), by one backward pass
+/// ([`generalized_forces`]).
 pub(super) fn generalized_forcing(
     d: &mut Deriver<'_>,
-    n: usize,
     res: &Resultants,
     spins: &[Spin],
     composite: &[Composite],
 ) -> Vec<Atom> {
-    (0..n)
-        .map(|r| {
-            let mut fr = zero();
-            for (p, f) in &res.forces {
-                fr += dot(f, &res.partials[p][r]);
-            }
-            for (t, partial_w) in &res.torques {
-                fr += dot(t, &partial_w[r]);
-            }
-            for sp in spins {
-                fr += dot(&sp.torque, &sp.partial_w[r]);
-            }
-            for g in composite {
-                fr += dot(&g.force, &g.v0[r]) + dot(&g.moment, &g.w0[r]);
-            }
-            d.names.trig.simplify(&fr)
-        })
-        .collect()
+    let w = d.w;
+    let mut forces = res.forces.clone();
+    let mut torques = res.torques.clone();
+    for sp in spins {
+        torques.push((sp.frame, sp.torque.clone()));
+    }
+    for g in composite {
+        forces.push((g.root, g.force.clone()));
+        torques.push((w, g.moment.clone()));
+    }
+    generalized_forces(d, "fstar", &forces, &torques)
 }
 
 /// `M_rs`: bodies rigid in a frame turning with the working frame contribute
 /// their group's block (see [`Composite`]); the others and the particles by
-/// their partial velocities.
+/// their partial velocities, in each body's own frame (see `local`).
 #[allow(clippy::needless_range_loop)] // (r, s) and (i, j) are matrix positions
 pub(super) fn mass_matrix(
+    d: &mut Deriver<'_>,
+    model: &Model,
+    particles: &[ParticleTerms],
+    composite: &[Composite],
+) -> Vec<Vec<Atom>> {
+    let n = model.speeds.len();
+    let in_group = |name: &str| composite.iter().any(|g| g.bodies.iter().any(|b| b == name));
+    let mut mass_matrix = vec![vec![zero(); n]; n];
+    let mut local = LocalPartials::default();
+    let mut own = Vec::new();
+    for mb in &model.bodies {
+        if in_group(&mb.name) {
+            own.push(Default::default());
+            continue;
+        }
+        let pv = local.in_frame(d, mb.cm, mb.frame);
+        let pw = partial_omegas(d, mb.frame);
+        d.names.stage = "mass and inertia dyadics in the body frames".into();
+        let mt = d.dyadic_body(&format!("Mt_{}", mb.name), &mb.translational_mass);
+        let inertia = d.dyadic_body(&format!("I_{}", mb.name), &mb.inertia);
+        own.push((pv, pw, mt, inertia));
+    }
+    // A particle's mass is isotropic: any frame will do, so its own.
+    let own_particles: Vec<Vec<V3>> = particles.iter().map(|p| local.of(d, p.point).1).collect();
+    for r in 0..n {
+        for s in r..n {
+            let mut m = zero();
+            for (k, mb) in model.bodies.iter().enumerate() {
+                if in_group(&mb.name) {
+                    continue;
+                }
+                let (pv, pw, mt, inertia) = &own[k];
+                m += quadratic(&pv[r], mt, &pv[s]);
+                m += quadratic(&pw[r], inertia, &pw[s]);
+            }
+            for g in composite {
+                m += g.m[r][s].clone();
+            }
+            for (p, pv) in particles.iter().zip(&own_particles) {
+                m += &p.mass * &dot(&pv[r], &pv[s]);
+            }
+            let m = d.names.trig.simplify(&m);
+            mass_matrix[r][s] = m.clone();
+            mass_matrix[s][r] = m;
+        }
+    }
+    mass_matrix
+}
+
+/// `M` by columns: column `s` is the generalized force of the inertia forces a
+/// unit `u_s'` causes (`Mt v_k,s` at each centre, `I w_k,s` on each frame),
+/// by the backward pass; O(N) per column where the dot products cost O(N^2).
+pub(super) fn mass_matrix_by_columns(
     d: &mut Deriver<'_>,
     model: &Model,
     bodies: &[BodyTerms],
@@ -168,22 +182,32 @@ pub(super) fn mass_matrix(
 ) -> Vec<Vec<Atom>> {
     let n = model.speeds.len();
     let in_group = |name: &str| composite.iter().any(|g| g.bodies.iter().any(|b| b == name));
+    let nonzero = |v: &V3| v.iter().any(|e| !e.is_zero());
     let mut mass_matrix = vec![vec![zero(); n]; n];
-    for r in 0..n {
-        for s in r..n {
-            let mut m = zero();
-            for (b, mb) in bodies.iter().zip(&model.bodies) {
-                if in_group(&mb.name) {
-                    continue;
-                }
-                m += dot(&b.partial_v[r], &mul_v(&b.mt, &b.partial_v[s]));
-                m += dot(&b.partial_w[r], &mul_v(&b.inertia, &b.partial_w[s]));
+    for s in 0..n {
+        let mut forces: Vec<(PointId, V3)> = Vec::new();
+        let mut torques: Vec<(FrameId, V3)> = Vec::new();
+        for (b, mb) in bodies.iter().zip(&model.bodies) {
+            if in_group(&mb.name) {
+                continue;
             }
+            if nonzero(&b.partial_v[s]) {
+                forces.push((b.cm, mul_v(&b.mt, &b.partial_v[s])));
+            }
+            if nonzero(&b.partial_w[s]) {
+                torques.push((mb.frame, mul_v(&b.inertia, &b.partial_w[s])));
+            }
+        }
+        for p in particles {
+            if nonzero(&p.partial_v[s]) {
+                forces.push((p.point, scale(&p.mass, &p.partial_v[s])));
+            }
+        }
+        let col = generalized_forces(d, &format!("m{}", s + 1), &forces, &torques);
+        for r in 0..=s {
+            let mut m = col[r].clone();
             for g in composite {
                 m += g.m[r][s].clone();
-            }
-            for p in particles {
-                m += &p.mass * &dot(&p.partial_v[r], &p.partial_v[s]);
             }
             let m = d.names.trig.simplify(&m);
             mass_matrix[r][s] = m.clone();

@@ -10,8 +10,6 @@ use crate::vector::{M3, V3, cross, mul_v, scale, sub, v_zero};
 
 /// What Kane's method needs of one rigid body, in the working frame.
 pub(super) struct BodyTerms {
-    /// Its frame.
-    pub frame: FrameId,
     /// Its centre of mass.
     pub cm: PointId,
     /// Partial velocities of the centre of mass, one per speed.
@@ -33,10 +31,10 @@ pub(super) struct BodyTerms {
 pub(super) struct Spin {
     /// Names of the bodies.
     pub bodies: Vec<String>,
+    /// The frame of the first of them (all turn with it).
+    pub frame: FrameId,
     /// Their common angular velocity.
     pub w: V3,
-    /// Its partials, one per speed.
-    pub partial_w: Vec<V3>,
     /// Summed central inertia.
     pub inertia: M3,
     /// `-(I alpha + w x I w)`.
@@ -45,23 +43,17 @@ pub(super) struct Spin {
 
 /// The body stage: every body's terms, in model order.
 pub(super) fn body_terms(d: &mut Deriver<'_>, model: &Model) -> Vec<BodyTerms> {
-    let w = d.w;
     let mut bodies = Vec::new();
     for b in &model.bodies {
         let v = d.velocity(b.cm);
         let partial_v = d.partials(&v, &format!("vr_{}", b.name));
-        let w_b = d.express(&d.omega[b.frame.0].clone(), b.frame, w);
-        d.names.stage = "angular velocities".into();
-        let w_b = d.define_v(&format!("w_{}", b.name), &w_b, Simplify::Full);
+        let w_b = d.omega_in_w(b.frame);
         d.names.stage = "mass and inertia dyadics in the working frame".into();
         let mt = d.dyadic_in_w(&format!("Mt_{}", b.name), &b.translational_mass, b.frame);
         let inertia = d.dyadic_in_w(&format!("I_{}", b.name), &b.inertia, b.frame);
-        d.names.stage = "accelerations (u' = 0)".into();
-        let a = d.rate_in_root(&v);
-        let accel = d.define_v(&format!("a_{}", b.name), &a, Simplify::Full);
+        let accel = d.acceleration(b.cm);
         let partial_w = d.partials(&w_b, &format!("wr_{}", b.name));
         bodies.push(BodyTerms {
-            frame: b.frame,
             cm: b.cm,
             partial_v,
             partial_w,
@@ -75,7 +67,7 @@ pub(super) fn body_terms(d: &mut Deriver<'_>, model: &Model) -> Vec<BodyTerms> {
 }
 
 /// The spin stage: bodies outside rigid groups, gathered by angular velocity,
-/// with their partial angular velocities and inertia torque.
+/// with their inertia torque.
 pub(super) fn spins(
     d: &mut Deriver<'_>,
     model: &Model,
@@ -96,8 +88,8 @@ pub(super) fn spins(
             }
             None => spins.push(Spin {
                 bodies: vec![mb.name.clone()],
+                frame: mb.frame,
                 w: b.w.clone(),
-                partial_w: Vec::new(),
                 inertia: b.inertia.clone(),
                 torque: v_zero(),
             }),
@@ -105,7 +97,6 @@ pub(super) fn spins(
     }
     for sp in &mut spins {
         let label = sp.bodies.join("_");
-        sp.partial_w = d.partials(&sp.w, &format!("wr_{label}"));
         if sp.bodies.len() > 1 {
             d.names.stage = "mass and inertia dyadics in the working frame".into();
             let mut sum: M3 = std::array::from_fn(|_| v_zero());

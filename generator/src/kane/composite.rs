@@ -17,16 +17,14 @@ use symbolica::prelude::*;
 pub(super) struct Composite {
     /// Names of the member bodies.
     pub bodies: Vec<String>,
+    /// The root point the inertia force acts at.
+    pub root: PointId,
     /// The group's contribution to `M`.
     pub m: Vec<Vec<Atom>>,
     /// Inertia force (u' = 0), W components.
     pub force: V3,
     /// Its moment about the root point, W components.
     pub moment: V3,
-    /// Partials of the root point's velocity, one per speed.
-    pub v0: Vec<V3>,
-    /// Partials of the working frame's angular velocity, one per speed.
-    pub w0: Vec<V3>,
 }
 
 /// A body of a rigid group, seen from the group's frame.
@@ -70,11 +68,10 @@ pub(super) fn composite_groups(d: &mut Deriver<'_>, model: &Model) -> Vec<Compos
             let (force, moment) = inertia_wrench(d, &g, &label);
             Composite {
                 bodies: g.members.into_iter().map(|m| m.name).collect(),
+                root: g.root,
                 m,
                 force,
                 moment,
-                v0,
-                w0,
             }
         })
         .collect()
@@ -278,13 +275,7 @@ fn inertia_wrench(d: &mut Deriver<'_>, g: &RigidGroup, label: &str) -> (V3, V3) 
     let w_f = d.define_v(&format!("w_{label}_F"), &w_f, Simplify::Full);
     let alpha = map_v(&w_f, |e| d.names.dt(e));
     let alpha = d.define_v(&format!("alpha_{label}_F"), &alpha, Simplify::Full);
-    let v_root = d.velocity(g.root);
-    let a_root = d.rate_in_root(&v_root);
-    let a_root = d.define_v(
-        &format!("a_{}", d.point_name(g.root)),
-        &a_root,
-        Simplify::Full,
-    );
+    let a_root = d.acceleration(g.root);
     let a_o = mul_v(&g.c, &a_root);
     let a_o = d.define_v(&format!("a0_{label}_F"), &a_o, Simplify::Full);
     let ws = skew(&w_f);

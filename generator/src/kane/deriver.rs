@@ -2,12 +2,13 @@
 //! chain, every composed entry named), positions and velocities of points,
 //! partial velocities, and the [`ForceContext`] force laws see.
 
-use super::frames::FrameKinematics;
-use crate::expr::{name_of, sym};
-use crate::model::{ForceContext, FrameId, Model, PointDef, PointId};
+use super::Trig;
+use super::frames::{FrameKinematics, elementary, trig_names};
+use crate::expr::{int, name_of, sym, var, zero};
+use crate::model::{Angle, ForceContext, FrameId, Model, PointDef, PointId};
 use crate::names::{Names, Simplify};
 use crate::vector::{
-    M3, V3, add, cross, m_identity, map_m, map_v, mul_m, mul_v, transpose, v_zero,
+    M3, V3, add, cross, m_identity, map_m, map_v, mul_m, mul_v, scale, transpose, v_zero,
 };
 use std::collections::HashMap;
 use symbolica::prelude::*;
@@ -26,8 +27,14 @@ pub(super) struct Deriver<'m> {
     pub(super) omega: Vec<V3>,
     dcm_cache: HashMap<(FrameId, FrameId), M3>,
     chain_cache: HashMap<(FrameId, FrameId), M3>,
+    /// `F[C]A` as one elementary rotation `(axis, angles summed)`, when it is one.
+    chain_angle: HashMap<(FrameId, FrameId), (usize, Vec<String>)>,
+    /// The derived angles (sums along a chain) met so far, with their symbols.
+    pub(super) derived_trig: Vec<Trig>,
     /// Per point: velocity in W (names).
     velocity: HashMap<PointId, V3>,
+    /// Per point: acceleration (u' = 0) in W (names).
+    acceleration: HashMap<PointId, V3>,
     /// Per point: position from its root point, W-components (names).
     position: HashMap<PointId, V3>,
     pub(super) w: FrameId,
@@ -43,7 +50,10 @@ impl<'m> Deriver<'m> {
             omega: frames.omega,
             dcm_cache: HashMap::new(),
             chain_cache: HashMap::new(),
+            chain_angle: HashMap::new(),
+            derived_trig: Vec::new(),
             velocity: HashMap::new(),
+            acceleration: HashMap::new(),
             position: HashMap::new(),
             w: model.working_frame,
         }
@@ -73,6 +83,10 @@ impl<'m> Deriver<'m> {
             .parent
             .expect("a is an ancestor of f");
         let up = self.chain(p, a);
+        if let Some(m) = self.angle_sum_chain(f, p, a) {
+            self.chain_cache.insert((f, a), m.clone());
+            return m;
+        }
         let m = mul_m(&self.to_parent[f.0].clone(), &up);
         let name = format!(
             "C_{}_{}",
@@ -100,6 +114,57 @@ impl<'m> Deriver<'m> {
         self.names.stage = prev;
         self.chain_cache.insert((f, a), out.clone());
         out
+    }
+
+    /// `F[C]A = R_k(a) P[C]A` when `P[C]A = R_k(b)` is a rotation about the
+    /// same axis: `R_k(b + a)`, in the sine and cosine of the sum as new
+    /// symbols. The product would expand into sums of sine-cosine products that
+    /// the simplifier cannot fold back (3 to 8 operations per link of a chain);
+    /// the emitted code computes the sum by one addition and takes `sin_cos`.
+    fn angle_sum_chain(&mut self, f: FrameId, p: FrameId, a: FrameId) -> Option<M3> {
+        let single = |fr: FrameId| -> Option<(usize, String)> {
+            let fd = &self.model.frames[fr.0];
+            match (fd.attitude, fd.rotations.as_slice()) {
+                (false, [r]) => match &r.angle {
+                    Angle::Var(n) => Some((r.axis, n.clone())),
+                    Angle::QuarterTurns(_) => None,
+                },
+                _ => None,
+            }
+        };
+        let (axis, angle_f) = single(f)?;
+        let (prev, angles) = if p == a {
+            (None, vec![angle_f.clone()])
+        } else {
+            let (ax, mut list) = self.chain_angle.get(&(p, a))?.clone();
+            if ax != axis {
+                return None;
+            }
+            let prev = derived_angle_name(&list);
+            list.push(angle_f.clone());
+            (Some(prev), list)
+        };
+        self.chain_angle.insert((f, a), (axis, angles.clone()));
+        let prev = prev?; // the frame's own rotation: nothing derived
+        let name = derived_angle_name(&angles);
+        let (sn, cn) = trig_names(&name);
+        let (ss, cs) = (sym(&sn), sym(&cn));
+        if !self.derived_trig.iter().any(|t| t.sin == ss) {
+            self.names.trig.add(ss, cs);
+            let mut rate = zero();
+            for x in &angles {
+                rate += self.names.dt(&var(x));
+            }
+            self.names.set_rate(ss, Atom::var(cs) * rate.clone());
+            self.names.set_rate(cs, -(Atom::var(ss) * rate));
+            self.derived_trig.push(Trig {
+                angle: sym(&name),
+                sin: ss,
+                cos: cs,
+                sum: Some((sym(&prev), sym(&angle_f))),
+            });
+        }
+        Some(elementary(axis, &Atom::var(cs), &Atom::var(ss)))
     }
 
     /// `to[C]from`, through the lowest common ancestor, simplified.
@@ -163,14 +228,10 @@ impl<'m> Deriver<'m> {
         }
         let r = match &self.model.points[p.0].def {
             PointDef::Fixed | PointDef::Speeds { .. } => v_zero(),
-            PointDef::Offset {
-                parent,
-                frame,
-                offset,
-            } => {
-                let (parent, frame, offset) = (*parent, *frame, offset.clone());
+            PointDef::Offset { parent, .. } => {
+                let parent = *parent;
                 let base = self.position(parent);
-                let off = self.express(&offset, frame, self.w);
+                let off = self.offset(p).d;
                 let name = format!("r_{}", self.point_name(p));
                 self.names.stage = "positions".into();
                 self.define_v(&name, &add(&base, &off), Simplify::Full)
@@ -187,33 +248,106 @@ impl<'m> Deriver<'m> {
         p
     }
 
-    /// Velocity of `p` in the root frame, W-components (named).
+    /// `w_F/root` of `frame` in W components (named).
+    pub(super) fn omega_in_w(&mut self, frame: FrameId) -> V3 {
+        let w = self.w;
+        let om = self.omega[frame.0].clone();
+        let e = self.express(&om, frame, w);
+        let name = format!("w_{}", self.model.frames[frame.0].name);
+        let prev = std::mem::replace(&mut self.names.stage, "angular velocities".into());
+        let out = self.define_v(&name, &e, Simplify::Full);
+        self.names.stage = prev;
+        out
+    }
+
+    /// The offset of the point `p = parent + d` (`d` written in `frame`):
+    /// `d` in W components (named), and its first and second rates relative
+    /// to `frame` (non-zero when the offset follows an input), in W components.
+    pub(super) fn offset(&mut self, p: PointId) -> Offset {
+        let PointDef::Offset {
+            parent,
+            frame,
+            offset,
+        } = self.model.points[p.0].def.clone()
+        else {
+            unreachable!("an offset point")
+        };
+        let w = self.w;
+        let prev = std::mem::replace(&mut self.names.stage, "offsets".into());
+        let d = self.express(&offset, frame, w);
+        let d = self.define_v(&format!("d_{}", self.point_name(p)), &d, Simplify::Full);
+        self.names.stage = prev;
+        let rel1 = map_v(&offset, |e| self.names.dt(e));
+        let rel2 = map_v(&rel1, |e| self.names.dt(e));
+        let rel1 = self.express(&rel1, frame, w);
+        let rel2 = self.express(&rel2, frame, w);
+        Offset {
+            parent,
+            frame,
+            d,
+            rel1,
+            rel2,
+        }
+    }
+
+    /// Velocity of `p` in the root frame, W-components (named), by transport
+    /// along the offsets: `v_P = v_O + w_F x d + (d/dt)_F d`. Differentiating
+    /// the position instead expands the rates of every DCM entry into long sums.
     pub(super) fn velocity(&mut self, p: PointId) -> V3 {
         if let Some(v) = self.velocity.get(&p) {
             return v.clone();
         }
-        let root = self.root_point(p);
-        let v_root = match &self.model.points[root.0].def {
+        let v = match &self.model.points[p.0].def {
+            PointDef::Fixed => v_zero(),
             PointDef::Speeds { frame, velocity } => {
                 let (frame, velocity) = (*frame, velocity.clone());
                 self.express(&velocity, frame, self.w)
             }
-            _ => v_zero(),
-        };
-        let v = if root == p {
-            v_root
-        } else {
-            let r = self.position(p);
-            self.names.stage = "position rates".into();
-            let r_dt = map_v(&r, |e| self.names.dt(e));
-            let w_w = self.omega[self.w.0].clone();
-            let v = add(&add(&v_root, &cross(&w_w, &r)), &r_dt);
-            self.names.stage = "velocities".into();
-            let name = format!("v_{}", self.point_name(p));
-            self.define_v(&name, &v, Simplify::Full)
+            PointDef::Offset { .. } => {
+                let o = self.offset(p);
+                let v_par = self.velocity(o.parent);
+                let w_f = self.omega_in_w(o.frame);
+                let v = add(&add(&v_par, &cross(&w_f, &o.d)), &o.rel1);
+                self.names.stage = "velocities".into();
+                let name = format!("v_{}", self.point_name(p));
+                self.define_v(&name, &v, Simplify::Full)
+            }
         };
         self.velocity.insert(p, v.clone());
         v
+    }
+
+    /// Acceleration of `p` with `u' = 0` (named), by transport:
+    /// `a_P = a_O + alpha_F x d + w_F x (w_F x d) + 2 w_F x d' + d''`.
+    pub(super) fn acceleration(&mut self, p: PointId) -> V3 {
+        if let Some(a) = self.acceleration.get(&p) {
+            return a.clone();
+        }
+        let a = match &self.model.points[p.0].def {
+            PointDef::Offset { .. } => {
+                let o = self.offset(p);
+                let a_par = self.acceleration(o.parent);
+                let w_f = self.omega_in_w(o.frame);
+                self.names.stage = "accelerations (u' = 0)".into();
+                let alpha = self.rate_in_root(&w_f);
+                let frame = self.model.frames[o.frame.0].name.clone();
+                let alpha = self.define_v(&format!("alpha_{frame}"), &alpha, Simplify::Full);
+                let wd = cross(&w_f, &o.d);
+                let wd = self.define_v(&format!("wxd_{}", self.point_name(p)), &wd, Simplify::Full);
+                let mut a = add(&a_par, &cross(&alpha, &o.d));
+                a = add(&a, &cross(&w_f, &wd));
+                a = add(&a, &scale(&int(2), &cross(&w_f, &o.rel1)));
+                add(&a, &o.rel2)
+            }
+            _ => {
+                let v = self.velocity(p);
+                self.rate_in_root(&v)
+            }
+        };
+        self.names.stage = "accelerations (u' = 0)".into();
+        let a = self.define_v(&format!("a_{}", self.point_name(p)), &a, Simplify::Full);
+        self.acceleration.insert(p, a.clone());
+        a
     }
 
     /// Partial velocities `dv/du_r` (named), one vector per speed.
@@ -236,10 +370,9 @@ impl<'m> Deriver<'m> {
         add(&x_dt, &cross(&w_w, x))
     }
 
-    /// `Mt` or `I` of a body, written in W (named, symmetric).
-    pub(super) fn dyadic_in_w(&mut self, name: &str, d: &M3, frame: FrameId) -> M3 {
-        // Name the body-frame entries first, so the rotation works on symbols
-        // (a parameter formula is computed once, not once per rotated entry).
+    /// A symmetric dyadic in its body's frame, every entry named
+    /// (`<name>_body_xy`; parameter-only, so they move to the coefficients).
+    pub(super) fn dyadic_body(&mut self, name: &str, d: &M3) -> M3 {
         let mut body: M3 = std::array::from_fn(|_| v_zero());
         for i in 0..3 {
             for j in i..3 {
@@ -252,6 +385,26 @@ impl<'m> Deriver<'m> {
                 body[j][i] = e;
             }
         }
+        body
+    }
+
+    /// `Mt` or `I` of a body, written in W (named, symmetric).
+    pub(super) fn dyadic_in_w(&mut self, name: &str, d: &M3, frame: FrameId) -> M3 {
+        // An isotropic dyadic (a rigid body's plain mass, m 1) is the same in
+        // every frame: rotating it would cost products of DCM entries that no
+        // simplifier sees summing to one.
+        let off_zero = (0..3).all(|i| (0..3).all(|j| i == j || d[i][j].is_zero()));
+        if off_zero && d[0][0] == d[1][1] && d[1][1] == d[2][2] {
+            let e = self
+                .names
+                .define(&format!("{name}_iso"), &d[0][0], Simplify::Full);
+            return std::array::from_fn(|i| {
+                std::array::from_fn(|j| if i == j { e.clone() } else { zero() })
+            });
+        }
+        // Name the body-frame entries first, so the rotation works on symbols
+        // (a parameter formula is computed once, not once per rotated entry).
+        let body = self.dyadic_body(name, d);
         let c = self.dcm(self.w, frame);
         let m = mul_m(&mul_m(&c, &body), &transpose(&c));
         let mut out: M3 = std::array::from_fn(|_| v_zero());
@@ -267,6 +420,29 @@ impl<'m> Deriver<'m> {
             }
         }
         out
+    }
+}
+
+/// A point's offset from its parent (see [`Deriver::offset`]).
+pub(super) struct Offset {
+    /// The point it is measured from.
+    pub parent: PointId,
+    /// The frame the offset is fixed in (up to its own rates).
+    pub frame: FrameId,
+    /// The offset, W components (named).
+    pub d: V3,
+    /// Its rate relative to `frame`, W components.
+    pub rel1: V3,
+    /// Its second rate relative to `frame`, W components.
+    pub rel2: V3,
+}
+
+/// The name of the angle of a chain of rotations about one axis by `angles`:
+/// the angle itself for one, `th_a_b_...` for a sum.
+fn derived_angle_name(angles: &[String]) -> String {
+    match angles {
+        [one] => one.clone(),
+        _ => format!("th_{}", angles.join("_")),
     }
 }
 

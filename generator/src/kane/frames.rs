@@ -12,7 +12,7 @@ use crate::vector::{
 };
 use symbolica::prelude::*;
 
-fn trig_names(angle: &str) -> (String, String) {
+pub(super) fn trig_names(angle: &str) -> (String, String) {
     (format!("s_{angle}"), format!("c_{angle}"))
 }
 
@@ -27,7 +27,7 @@ pub fn cos_of(name: &str) -> Atom {
 }
 
 /// Elementary DCM `R_axis(angle)` per MODEL.md section 1, with `c`, `s` given.
-fn elementary(axis: usize, c: &Atom, s: &Atom) -> M3 {
+pub(super) fn elementary(axis: usize, c: &Atom, s: &Atom) -> M3 {
     let (o, z) = (int(1), zero());
     let ns = -s.clone();
     match axis {
@@ -107,6 +107,7 @@ pub fn trig_table(model: &Model) -> (Vec<Trig>, TrigPairs) {
             angle: sym(a),
             sin: sym(&s),
             cos: sym(&c),
+            sum: None,
         });
     }
     (trig, pairs)

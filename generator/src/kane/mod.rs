@@ -1,18 +1,22 @@
-//! Kane's method: velocities through the frame chain, partial velocities,
-//! accelerations by the chain rule, generalized active and inertia forces, and
-//! `M u' = f` (MODEL.md section 8), all as named, staged quantities.
+//! Kane's method: velocities and accelerations transported along the point
+//! offsets, partial velocities, generalized active and inertia forces by a
+//! backward pass over the point and frame trees, and `M u' = f` (MODEL.md
+//! section 8), all as named, staged quantities.
 //!
 //! [`derive`] runs the stages in order, one module each: [`frames`] (DCMs,
 //! angular velocities, rates of the base symbols), `deriver` (positions,
-//! velocities, partial velocities, the view force laws get), `composite`
-//! (rigid groups), `bodies` (per-body terms and shared inertia torques),
-//! `assemble` (resultants, `f`, `M`).
+//! velocities and accelerations by transport along the offsets, partial
+//! velocities, the view force laws get), `composite` (rigid groups), `bodies`
+//! (per-body terms and shared inertia torques), `assemble` (resultants, `f`,
+//! `M`), `generalized` (the backward pass that turns forces into `f`).
 
 mod assemble;
 mod bodies;
 mod composite;
 mod deriver;
 pub mod frames;
+mod generalized;
+mod local;
 
 pub use frames::{cos_of, dcm_of, sin_of};
 
@@ -32,6 +36,10 @@ pub struct Trig {
     pub sin: Symbol,
     /// Its cosine symbol.
     pub cos: Symbol,
+    /// For a derived angle (the angle of a chain of rotations about one axis),
+    /// `(previous, step)`: it is `previous + step`, emitted as one addition
+    /// after `previous`; `None` for a coordinate or an input.
+    pub sum: Option<(Symbol, Symbol)>,
 }
 
 /// An attitude: a DCM that `forcing_at_attitude` takes as nine numbers.
@@ -95,9 +103,8 @@ pub fn derive(model: &Model) -> Result<Equations> {
     let bodies = bodies::body_terms(&mut d, model);
     let spins = bodies::spins(&mut d, model, &bodies, &grouped);
     let (res, particles) = assemble::resultants(&mut d, model, &bodies, &grouped);
-    let forcing =
-        assemble::generalized_forcing(&mut d, model.speeds.len(), &res, &spins, &composite);
-    let mass_matrix = assemble::mass_matrix(&mut d, model, &bodies, &particles, &composite);
+    let forcing = assemble::generalized_forcing(&mut d, &res, &spins, &composite);
+    let mass_matrix = mass_matrix(&mut d, model, &bodies, &particles, &composite);
     if let Some(why) = d.names.missing.take() {
         return Err(model_error(model, why));
     }
@@ -113,6 +120,8 @@ pub fn derive(model: &Model) -> Result<Equations> {
             .map(|p| d.position(p.point))
             .collect(),
     };
+    let mut trig = trig;
+    trig.append(&mut d.derived_trig);
     let eq = Equations {
         names: d.names,
         mass_matrix,
@@ -124,6 +133,50 @@ pub fn derive(model: &Model) -> Result<Equations> {
     };
     check_symbols(model, &eq)?;
     Ok(eq)
+}
+
+/// `M` three ways, the smallest kept (by its operation count as written, over
+/// every name it needs; the choice is deterministic): dot products of partial
+/// velocities in the bodies' own frames, the same with each entry written flat
+/// where that stays small (a short chain's entries reduce to their closed
+/// form), and by columns through the backward pass (O(N^2) where the dot
+/// products are O(N^3): it wins on long chains).
+fn mass_matrix(
+    d: &mut deriver::Deriver<'_>,
+    model: &Model,
+    bodies: &[bodies::BodyTerms],
+    particles: &[assemble::ParticleTerms],
+    composite: &[composite::Composite],
+) -> Vec<Vec<Atom>> {
+    /// Terms an entry may have at every step of its flattening.
+    const FLAT_TERMS: usize = 20;
+    let dots = assemble::mass_matrix(d, model, particles, composite);
+    let flat: Vec<Vec<Atom>> = dots
+        .iter()
+        .map(|row| {
+            row.iter()
+                .map(|e| local::flat_if_small(&d.names, e, FLAT_TERMS).unwrap_or_else(|| e.clone()))
+                .collect()
+        })
+        .collect();
+    let columns = assemble::mass_matrix_by_columns(d, model, bodies, particles, composite);
+    let cost = |m: &[Vec<Atom>]| {
+        let entries: Vec<Atom> = m
+            .iter()
+            .enumerate()
+            .flat_map(|(r, row)| row[r..].to_vec())
+            .collect();
+        let names: usize = d
+            .names
+            .closure(&entries)
+            .iter()
+            .map(|&i| crate::snapshot::cost(&d.names.list[i].def))
+            .sum();
+        names + entries.iter().map(crate::snapshot::cost).sum::<usize>()
+    };
+    let costs = [cost(&dots), cost(&flat), cost(&columns)];
+    let best = (0..3).min_by_key(|&i| costs[i]).expect("three");
+    [dots, flat, columns].into_iter().nth(best).expect("three")
 }
 
 fn validate(model: &Model) -> Result<()> {

@@ -36,6 +36,8 @@ pub fn header(title: &str, ops: &[(String, OpCount)]) -> String {
 fn line(n: &str, c: &OpCount, configured: bool) -> String {
     if let Some(f) = n.strip_suffix(" coefficients") {
         format!("//! - `{f}`, once per parameter set (in `Coefficients::new`): {c}\n")
+    } else if n == "mass_matrix_and_forcing" {
+        format!("//! - `{n}`, `M` and `f` from `Params` as one program (nothing staged): {c}\n")
     } else if n == "configuration" {
         format!(
             "//! - `Configuration::new` (`M` and the configuration part of `f`, sharing their sines and cosines), once per configuration: {c}\n"

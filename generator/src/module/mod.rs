@@ -12,8 +12,10 @@ mod header;
 mod sources;
 mod stage;
 mod types;
+mod unstaged;
 
 pub use types::doc_text;
+pub use unstaged::{from_params_aliases, mass_and_forcing};
 
 use crate::configuration::configuration;
 use crate::emit::{HEADER, format_file};
@@ -82,6 +84,17 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
             (f.coefficients, TokenStream::new(), core)
         }
     };
+    let joint_fn = {
+        let t = Instant::now();
+        let outs = mass_and_forcing(eq);
+        let count = |c: &crate::optimize::Compiled| Ok(crate::emit::body(c, &src)?.1.total());
+        let c = unstaged::compile_from_params(eq, &outs, &is_param, settings, &count)?;
+        st.optimize += t.elapsed();
+        let (body, n) =
+            crate::emit::body(&c, &src).map_err(|e| e.in_function("mass_matrix_and_forcing"))?;
+        st.ops.push(("mass_matrix_and_forcing".into(), n));
+        unstaged::item(&body, &layout)
+    };
     let kin_body = st.direct("kinematics", &eq.kinematics)?;
     let coefficients = functions::coefficients_items(m.coefficients.len, &f_coefficients);
     let forcing_rest = match &eq.attitude {
@@ -141,6 +154,7 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
         #coefficients
         #cfg_items
         #forcing_rest
+        #joint_fn
         #kin_fn
         #layout_fn
         #vehicle

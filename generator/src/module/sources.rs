@@ -50,10 +50,19 @@ pub fn sources(model: &Model, eq: &Equations) -> Sources {
     let mut params: Vec<String> = model.params.iter().map(|p| p.name.clone()).collect();
     params.push(crate::TINY.to_string());
     let mut trig = HashMap::new();
+    let mut sums = HashMap::new();
     for t in &eq.trig {
         let a = name_of(t.angle);
         trig.insert(name_of(t.sin), (a.clone(), true));
-        trig.insert(name_of(t.cos), (a, false));
+        trig.insert(name_of(t.cos), (a.clone(), false));
+        if let Some((prev, step)) = t.sum {
+            sums.insert(a, (name_of(prev), name_of(step)));
+        }
     }
-    Sources { map, trig, params }
+    Sources {
+        map,
+        trig,
+        params,
+        sums,
+    }
 }

@@ -1,0 +1,105 @@
+//! `mass_matrix_and_forcing`: `M` and `f` from `Params` as one program, nothing
+//! staged. The staged functions split the work by how often its inputs change,
+//! which pays when `Coefficients` (and a `Configuration`) are reused; called
+//! once per parameter set, the split costs more than it saves (each level
+//! recomputes its sines and cosines, and the hoisting names one coefficient
+//! per monomial), so one CSE'd program of both outputs is the cheaper code.
+
+use super::functions::MassLayout;
+use crate::emit::outputs;
+use crate::error::Result;
+use crate::hoist::hoist;
+use crate::kane::Equations;
+use crate::optimize::{Compiled, Settings, compile_aliased};
+use proc_macro2::TokenStream;
+use quote::quote;
+use symbolica::prelude::*;
+
+/// The upper triangle of `M`, row by row, then `f`: the outputs of the
+/// one-program function.
+pub fn mass_and_forcing(eq: &Equations) -> Vec<Atom> {
+    let mut outs = Vec::new();
+    for (r, row) in eq.mass_matrix.iter().enumerate() {
+        outs.extend(row[r..].iter().cloned());
+    }
+    outs.extend(eq.forcing.iter().cloned());
+    outs
+}
+
+/// The attitude entries (if any) defined from the coordinates: a program from
+/// `q`, not from a DCM the caller passes.
+fn attitude_aliases(eq: &Equations) -> Vec<(Symbol, Atom)> {
+    let mut aliases = Vec::new();
+    if let Some(a) = &eq.attitude {
+        for i in 0..3 {
+            for j in 0..3 {
+                aliases.push((a.symbols[i][j], a.dcm[i][j].clone()));
+            }
+        }
+    }
+    aliases
+}
+
+/// The named quantities `outs` needs, in order, after the attitude entries.
+pub fn from_params_aliases(eq: &Equations, outs: &[Atom]) -> Vec<(Symbol, Atom)> {
+    let mut aliases = attitude_aliases(eq);
+    for i in eq.names.closure(outs) {
+        aliases.push((eq.names.list[i].sym, eq.names.list[i].def.clone()));
+    }
+    aliases
+}
+
+/// `outs` from parameters as one program, two ways, the cheaper kept (by the
+/// optimizer's own operation count, so the choice is deterministic): the names
+/// as derived, or rewritten as (parameter-only coefficient) x (monomial) as the
+/// staged functions are, the coefficients computed in the same program. The
+/// split gathers each monomial's parameter factors into one product (MAARCO:
+/// about a third fewer operations); on a small model the names as derived
+/// share more.
+pub fn compile_from_params(
+    eq: &Equations,
+    outs: &[Atom],
+    is_param: &dyn Fn(Symbol) -> bool,
+    settings: Settings,
+    count: &dyn Fn(&Compiled) -> Result<usize>,
+) -> Result<Compiled> {
+    let name = "mass_matrix_and_forcing";
+    let plain = compile_aliased(name, &from_params_aliases(eq, outs), outs, settings)?;
+    let h = hoist(&eq.names, outs, is_param, "kp_");
+    let mut aliases = attitude_aliases(eq);
+    aliases.extend(h.coefficient_aliases.iter().cloned());
+    aliases.extend(h.coefficients.iter().cloned());
+    aliases.extend(h.aliases.iter().cloned());
+    let split = compile_aliased(name, &aliases, &h.outputs, settings)?;
+    Ok(if count(&split)? < count(&plain)? {
+        split
+    } else {
+        plain
+    })
+}
+
+/// The item `mass_matrix_and_forcing` from the statements of its one program
+/// (outputs: the upper triangle of `M`, then `f`).
+pub fn item(body: &TokenStream, layout: &MassLayout) -> TokenStream {
+    let nm = layout.len;
+    let o = outputs(nm + layout.nu);
+    let rows: Vec<TokenStream> = layout
+        .slot
+        .iter()
+        .map(|row| {
+            let r: Vec<&TokenStream> = row.iter().map(|&k| &o[k]).collect();
+            quote!([#(#r),*])
+        })
+        .collect();
+    let f = &o[nm..];
+    quote! {
+        /// `M` and `f` of `M u' = f` from `Params` in one program, nothing staged:
+        /// the cheapest way to both when the parameters (or the configuration)
+        /// change every call; equal to [`mass_matrix`] and [`forcing`].
+        pub fn mass_matrix_and_forcing(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, p: &Params) -> ([[f64; NU]; NU], [f64; NU]) {
+            let _ = (q, u, inputs, p);
+            #body
+            ([#(#rows),*], [#(#f),*])
+        }
+    }
+}
