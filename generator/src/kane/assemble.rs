@@ -173,6 +173,7 @@ pub(super) fn mass_matrix(
 /// `M` by columns: column `s` is the generalized force of the inertia forces a
 /// unit `u_s'` causes (`Mt v_k,s` at each centre, `I w_k,s` on each frame),
 /// by the backward pass; O(N) per column where the dot products cost O(N^2).
+#[allow(clippy::needless_range_loop)] // (r, s) are matrix positions
 pub(super) fn mass_matrix_by_columns(
     d: &mut Deriver<'_>,
     model: &Model,
