@@ -87,8 +87,7 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
     let joint_fn = {
         let t = Instant::now();
         let outs = mass_and_forcing(eq);
-        let count = |c: &crate::optimize::Compiled| Ok(crate::emit::body(c, &src)?.1.total());
-        let c = unstaged::compile_from_params(eq, &outs, &is_param, settings, &count)?;
+        let c = unstaged::compile_from_params(eq, &outs, &is_param, settings)?;
         st.optimize += t.elapsed();
         let (body, n) =
             crate::emit::body(&c, &src).map_err(|e| e.in_function("mass_matrix_and_forcing"))?;

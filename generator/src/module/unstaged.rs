@@ -49,33 +49,24 @@ pub fn from_params_aliases(eq: &Equations, outs: &[Atom]) -> Vec<(Symbol, Atom)>
     aliases
 }
 
-/// `outs` from parameters as one program, two ways, the cheaper kept (by the
-/// optimizer's own operation count, so the choice is deterministic): the names
-/// as derived, or rewritten as (parameter-only coefficient) x (monomial) as the
-/// staged functions are, the coefficients computed in the same program. The
-/// split gathers each monomial's parameter factors into one product (MAARCO:
-/// about a third fewer operations); on a small model the names as derived
-/// share more.
+/// `outs` from parameters as one program: the names rewritten as
+/// (parameter-only coefficient) x (monomial) as for the staged functions, the
+/// coefficients computed in the same program. The split gathers each
+/// monomial's parameter factors into one product: for MAARCO about 40 % fewer
+/// operations than the names as derived, for the pendulums as few or fewer
+/// (`maarco-generate opcount` shows both).
 pub fn compile_from_params(
     eq: &Equations,
     outs: &[Atom],
     is_param: &dyn Fn(Symbol) -> bool,
     settings: Settings,
-    count: &dyn Fn(&Compiled) -> Result<usize>,
 ) -> Result<Compiled> {
-    let name = "mass_matrix_and_forcing";
-    let plain = compile_aliased(name, &from_params_aliases(eq, outs), outs, settings)?;
     let h = hoist(&eq.names, outs, is_param, "kp_");
     let mut aliases = attitude_aliases(eq);
     aliases.extend(h.coefficient_aliases.iter().cloned());
     aliases.extend(h.coefficients.iter().cloned());
     aliases.extend(h.aliases.iter().cloned());
-    let split = compile_aliased(name, &aliases, &h.outputs, settings)?;
-    Ok(if count(&split)? < count(&plain)? {
-        split
-    } else {
-        plain
-    })
+    compile_aliased("mass_matrix_and_forcing", &aliases, &h.outputs, settings)
 }
 
 /// The item `mass_matrix_and_forcing` from the statements of its one program
