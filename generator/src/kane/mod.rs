@@ -8,7 +8,9 @@
 //! velocities and accelerations by transport along the offsets, partial
 //! velocities, the view force laws get), `composite` (rigid groups), `bodies`
 //! (per-body terms and shared inertia torques), `assemble` (resultants, `f`,
-//! `M`), `generalized` (the backward pass that turns forces into `f`).
+//! `M`), `generalized` (the backward pass that turns forces into `f` and,
+//! for long chains, `M` by columns), `local` (partial velocities in the
+//! bodies' own frames, for `M` by dot products).
 
 mod assemble;
 mod bodies;
