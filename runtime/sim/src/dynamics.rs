@@ -143,9 +143,13 @@ impl<C> MassSolver<C> {
         let m = model.configured_mass_matrix(config);
         // The block factorization decides positive definiteness as Cholesky would; there
         // is no fallback for an M that fails it (a solve would be meaningless): NaN, which
-        // the integrator reports, and the defect for the message.
+        // the integrator reports, and the defect for the message. It reads one triangle:
+        // symmetry is structural in generated code (each entry is emitted once and
+        // mirrored), so it is checked on a solver's first factorization only, keeping the
+        // rebuild-every-call path as fast as before.
+        let symmetric = self.factorizations > 0 || mass::is_symmetric(&m);
         self.factor = match spd6::Spd6::new(&m) {
-            Some(f) if mass::is_symmetric(&m) => {
+            Some(f) if symmetric => {
                 self.defect = None;
                 Factor::Spd(f)
             }

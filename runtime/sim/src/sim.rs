@@ -599,6 +599,46 @@ mod tests {
     }
 
     #[test]
+    fn an_indefinite_mass_matrix_ends_the_run_with_its_reason() {
+        // In the parameter domains, but M is not positive definite at this sliding-mass
+        // position (the scenario reader refuses it up front; the simulator must too): no
+        // other solve is tried, the run stops at once naming the configuration and the
+        // parameters.
+        let info = &g::INFO;
+        let mut p = vec![None; info.params.len()];
+        p[info.param_index("m_px").unwrap()] = Some(1e20);
+        p[info.param_index("m_rov").unwrap()] = Some(1e-20);
+        let m = Maarco::new(&p).expect("in the domains");
+        let inputs = Constant(Inputs {
+            x_p: 0.02,
+            T2: 10.0,
+            ..Inputs::default()
+        });
+        assert!(crate::mass::check(&m, &inputs.0).is_err());
+        for attitude in [AttitudeMode::Quaternion, AttitudeMode::Euler] {
+            let cfg = SimConfig {
+                duration: 1.0,
+                attitude,
+                ..SimConfig::default()
+            };
+            let out = simulate(&m, &inputs, &cfg, &mut |_| {});
+            let f = out.failure.expect("fails");
+            let mass = f
+                .mass
+                .as_ref()
+                .unwrap_or_else(|| panic!("not named as a mass-matrix failure: {f}"));
+            assert_eq!(mass.defect, crate::mass::Defect::NotPositiveDefinite);
+            let text = f.to_string();
+            assert!(
+                text.contains("not positive definite") && text.contains("x_p = 0.02"),
+                "{text}"
+            );
+            assert!(text.contains("m_rov = 1.0000e-20"), "{text}");
+            assert_eq!(f.error.t, 0.0, "{text}");
+        }
+    }
+
+    #[test]
     fn failure_keeps_samples_so_far() {
         let m = Maarco::with_defaults();
         let mut cfg = SimConfig {
