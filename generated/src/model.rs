@@ -240,6 +240,11 @@ pub trait Vehicle {
     );
     /// True when `c` was built for the configuration inputs of `inputs`.
     fn is_for(c: &Self::Configuration, inputs: &Self::Inputs) -> bool;
+    /// STAND-IN (branch `linear`, local testing only; replaced by the generated
+    /// Jacobians when they land on main).
+    type Jacobians: VehicleJacobians + Copy + core::fmt::Debug + Send + Sync;
+    /// STAND-IN: the Jacobians at `(q, u, inputs)` from the parameters.
+    fn jacobians(q: &[f64; 6], u: &[f64; 6], inputs: &Self::Inputs, p: &Self::Params) -> Self::Jacobians;
     /// `M` of the configuration.
     fn mass_matrix(c: &Self::Configuration) -> [[f64; 6]; 6];
     /// `f` with the attitude `R[C]O` given.
@@ -278,4 +283,157 @@ pub trait VehicleVisitor {
     type Output;
     /// Do it with the model `V`.
     fn visit<V: Vehicle>(self) -> Self::Output;
+}
+
+/// STAND-IN (branch `linear`, local testing only): first derivatives of a vehicle's
+/// equations at one point: row = output component, column = variable.
+pub trait VehicleJacobians {
+    /// `df/dq`.
+    fn df_dq(&self) -> &[[f64; 6]; 6];
+    /// `df/du`.
+    fn df_du(&self) -> &[[f64; 6]; 6];
+    /// `df_r/dw_c` row-major, 6 rows of `INFO.input_scalars.len()` columns.
+    fn df_dw(&self) -> &[f64];
+    /// `df_r/dC_ij`, column `i*3+j`.
+    fn df_dattitude(&self) -> &[[f64; 9]; 6];
+    /// `dM/dz_n`.
+    fn dm_dz(&self) -> &[[[f64; 6]; 6]];
+    /// `dq'/dq`.
+    fn dqdot_dq(&self) -> &[[f64; 6]; 6];
+    /// `dq'/du`.
+    fn dqdot_du(&self) -> &[[f64; 6]; 6];
+}
+
+/// STAND-IN: central finite differences (local testing only).
+#[derive(Clone, Copy, Debug)]
+pub struct FdJacobians {
+    /// df/dq
+    pub df_dq: [[f64; 6]; 6],
+    /// df/du
+    pub df_du: [[f64; 6]; 6],
+    /// df/dw
+    pub df_dw: [f64; 6 * 32],
+    /// number of inputs
+    pub nw: usize,
+    /// df/dC
+    pub df_dattitude: [[f64; 9]; 6],
+    /// dM/dz
+    pub dm_dz: [[[f64; 6]; 6]; 4],
+    /// nz
+    pub nz: usize,
+    /// dq'/dq
+    pub dqdot_dq: [[f64; 6]; 6],
+    /// dq'/du
+    pub dqdot_du: [[f64; 6]; 6],
+}
+
+impl VehicleJacobians for FdJacobians {
+    fn df_dq(&self) -> &[[f64; 6]; 6] {
+        &self.df_dq
+    }
+    fn df_du(&self) -> &[[f64; 6]; 6] {
+        &self.df_du
+    }
+    fn df_dw(&self) -> &[f64] {
+        &self.df_dw[..6 * self.nw]
+    }
+    fn df_dattitude(&self) -> &[[f64; 9]; 6] {
+        &self.df_dattitude
+    }
+    fn dm_dz(&self) -> &[[[f64; 6]; 6]] {
+        &self.dm_dz[..self.nz]
+    }
+    fn dqdot_dq(&self) -> &[[f64; 6]; 6] {
+        &self.dqdot_dq
+    }
+    fn dqdot_du(&self) -> &[[f64; 6]; 6] {
+        &self.dqdot_du
+    }
+}
+
+/// STAND-IN: the finite-difference Jacobians of `V` (local testing only).
+pub fn fd_jacobians<V: Vehicle>(
+    q: &[f64; 6],
+    u: &[f64; 6],
+    inputs: &V::Inputs,
+    p: &V::Params,
+) -> FdJacobians {
+    let k = V::coefficients(p);
+    let eval = |q: &[f64; 6], u: &[f64; 6], w: &V::Inputs| {
+        let c = V::configuration(w, &k);
+        V::forcing_and_kinematics(q, u, w, &c)
+    };
+    let step = |x: f64| 1e-6 * (1.0 + if x < 0.0 { -x } else { x });
+    let mut j = FdJacobians {
+        df_dq: [[0.0; 6]; 6],
+        df_du: [[0.0; 6]; 6],
+        df_dw: [0.0; 6 * 32],
+        nw: V::INFO.input_scalars.len(),
+        df_dattitude: [[0.0; 9]; 6],
+        dm_dz: [[[0.0; 6]; 6]; 4],
+        nz: V::INFO.configuration_inputs.len(),
+        dqdot_dq: [[0.0; 6]; 6],
+        dqdot_du: [[0.0; 6]; 6],
+    };
+    for c in 0..6 {
+        let h = step(q[c]);
+        let (mut a, mut b) = (*q, *q);
+        a[c] += h;
+        b[c] -= h;
+        let ((fa, qa), (fb, qb)) = (eval(&a, u, inputs), eval(&b, u, inputs));
+        for r in 0..6 {
+            j.df_dq[r][c] = (fa[r] - fb[r]) / (2.0 * h);
+            j.dqdot_dq[r][c] = (qa[r] - qb[r]) / (2.0 * h);
+        }
+        let h = step(u[c]);
+        let (mut a, mut b) = (*u, *u);
+        a[c] += h;
+        b[c] -= h;
+        let ((fa, qa), (fb, qb)) = (eval(q, &a, inputs), eval(q, &b, inputs));
+        for r in 0..6 {
+            j.df_du[r][c] = (fa[r] - fb[r]) / (2.0 * h);
+            j.dqdot_du[r][c] = (qa[r] - qb[r]) / (2.0 * h);
+        }
+    }
+    let nw = j.nw;
+    for c in 0..nw {
+        let x = V::input(inputs, c);
+        let h = step(x);
+        let (mut a, mut b) = (*inputs, *inputs);
+        V::set_input(&mut a, c, x + h);
+        V::set_input(&mut b, c, x - h);
+        let (fa, fb) = (eval(q, u, &a).0, eval(q, u, &b).0);
+        for r in 0..6 {
+            j.df_dw[r * nw + c] = (fa[r] - fb[r]) / (2.0 * h);
+        }
+    }
+    let cfg = V::configuration(inputs, &k);
+    let att = V::attitude(q);
+    for c in 0..9 {
+        let h = 1e-6;
+        let (mut a, mut b) = (att, att);
+        a[c / 3][c % 3] += h;
+        b[c / 3][c % 3] -= h;
+        let fa = V::forcing_at_attitude(&a, u, inputs, &cfg);
+        let fb = V::forcing_at_attitude(&b, u, inputs, &cfg);
+        for r in 0..6 {
+            j.df_dattitude[r][c] = (fa[r] - fb[r]) / (2.0 * h);
+        }
+    }
+    for (n, name) in V::INFO.configuration_inputs.iter().enumerate() {
+        let Some(c) = V::INFO.scalar_index(name) else { continue };
+        let x = V::input(inputs, c);
+        let h = step(x);
+        let (mut a, mut b) = (*inputs, *inputs);
+        V::set_input(&mut a, c, x + h);
+        V::set_input(&mut b, c, x - h);
+        let ma = V::mass_matrix(&V::configuration(&a, &k));
+        let mb = V::mass_matrix(&V::configuration(&b, &k));
+        for r in 0..6 {
+            for s in 0..6 {
+                j.dm_dz[n][r][s] = (ma[r][s] - mb[r][s]) / (2.0 * h);
+            }
+        }
+    }
+    j
 }
