@@ -11,6 +11,8 @@
 //! - [`spd6`]: the 6x6 symmetric positive definite solve by 3x3 blocks.
 //! - [`mass`]: the rule that `M` is symmetric positive definite, and the error naming
 //!   the configuration inputs and parameters where it is not.
+//! - [`linear`]: the linearization `x' = A x + B w` at a point (Euler-angle or local
+//!   attitude coordinates), its modes, and trim points (`u' = 0`).
 //! - [`grid`]: [`OutputGrid`], the output times of a run, generated as needed.
 //! - [`profiles`]: [`Profile`] (one input over time) and [`InputProfiles`] (all of them).
 //! - [`scenario`]: [`Scenario`], one complete simulation setup.
@@ -25,6 +27,7 @@ pub mod attitude;
 pub mod batch;
 pub mod dynamics;
 pub mod grid;
+pub mod linear;
 pub mod mass;
 pub mod model;
 pub mod profiles;

@@ -5,6 +5,7 @@
 //! new model file variant needs nothing here. Names, units and domains come from the
 //! model's metadata, [`RoverModel::INFO`].
 
+use crate::linear::Jacobians;
 use maarco_generated::model::{BodyPose, ModelInfo};
 use nalgebra::{SMatrix, SVector};
 
@@ -69,6 +70,9 @@ pub trait RoverModel: Sized + Sync {
         inputs: &Self::Inputs,
         cfg: &Self::Configuration,
     ) -> (Vec6, Vec6);
+    /// The first derivatives of `f`, `M` and `q'` at `(q, u, inputs)` (attitude from the
+    /// Euler angles in `q`): the generated Jacobians, for [`crate::linear`].
+    fn jacobians(&self, q: &Vec6, u: &Vec6, inputs: &Self::Inputs) -> Jacobians;
     /// Every body's pose and size relative to the chassis and every particle's
     /// position, in `INFO.bodies` / `INFO.particles` order (for drawing).
     fn layout(&self, inputs: &Self::Inputs) -> (Vec<BodyPose>, Vec<[f64; 3]>);

@@ -2,6 +2,7 @@
 //! parameter set, as the [`RoverModel`] the simulator calls. The one adapter between
 //! the simulator and the generated code; it serves every generated vehicle model.
 
+use crate::linear::Jacobians;
 use crate::model::{Mat3, Mat6, RoverModel, Vec6};
 use maarco_generated::model::{BodyPose, DefaultValue, Domain, ModelInfo, Vehicle};
 use std::fmt;
@@ -283,6 +284,14 @@ impl<V: Vehicle> RoverModel for Rover<V> {
         let (q, u): ([f64; 6], [f64; 6]) = ((*q).into(), (*u).into());
         let (f, qd) = V::forcing_and_kinematics(&q, &u, inputs, cfg);
         (Vec6::from(f), Vec6::from(qd))
+    }
+
+    fn jacobians(&self, q: &Vec6, u: &Vec6, inputs: &V::Inputs) -> Jacobians {
+        let (q, u): ([f64; 6], [f64; 6]) = ((*q).into(), (*u).into());
+        Jacobians::from_generated(
+            &V::jacobians(&q, &u, inputs, &self.params),
+            V::INFO.input_scalars.len(),
+        )
     }
 
     fn layout(&self, inputs: &V::Inputs) -> (Vec<BodyPose>, Vec<[f64; 3]>) {

@@ -1,0 +1,297 @@
+//! Trim points: the speeds `u*` with `u' = 0`, i.e. `f(q, u*, inputs) = 0`, at a fixed
+//! `q` and fixed inputs (docs/model.md section 12: the coordinates may still move, as in a
+//! steady forward run or rise).
+//!
+//! Newton's method on the generated `df/du` with a backtracking line search on `|f|^2`
+//! (Armijo, halving), started from the given `u`. At `u = 0` (and near it) `df/du` is
+//! singular: the derivative of quadratic drag vanishes at zero relative speed. Where the
+//! Newton step cannot be solved or its line search finds no decrease, the iteration takes
+//! a step of pseudo-transient continuation instead, `(M / dt - df/du) du = f`: an implicit
+//! Euler step of `M u' = f`, which follows the dynamics toward a stable trim point. Its
+//! `dt` starts at [`TrimOptions::dt0`] and follows the residual (switched evolution
+//! relaxation: `dt <- dt |f_old| / |f_new|`, at most tenfold per step), so the steps turn
+//! into Newton steps as the residual falls.
+//!
+//! Converged when `|f| <= rtol * S`, `S` the force scale at the point: the larger of the
+//! static imbalance `|f(q, 0)|` and `|(df/du) u|` (for quadratic drag twice the drag
+//! forces), so `rtol` is relative to the forces that balance; then up to three more plain
+//! Newton steps are taken while each halves `|f|`, down to rounding.
+
+use super::{LinearError, factor_mass};
+use crate::mass::MassMatrixError;
+use crate::model::{Mat6, RoverModel, Vec6};
+use std::fmt;
+
+/// Settings of [`trim`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrimOptions {
+    /// The most iterations (Jacobian evaluations).
+    pub max_iterations: usize,
+    /// Converged when `|f| <= rtol * S` (module docs).
+    pub rtol: f64,
+    /// The first pseudo-time step \[s\].
+    pub dt0: f64,
+}
+
+impl Default for TrimOptions {
+    /// 200 iterations, `rtol = 1e-12`, `dt0 = 1 s`.
+    fn default() -> Self {
+        TrimOptions {
+            max_iterations: 200,
+            rtol: 1e-12,
+            dt0: 1.0,
+        }
+    }
+}
+
+/// A trim point.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Trim {
+    /// The speeds `u*`.
+    pub u: Vec6,
+    /// `f(q, u*, inputs)`.
+    pub residual: Vec6,
+    /// The force scale `S` the residual was judged against (module docs).
+    pub scale: f64,
+    /// Iterations taken.
+    pub iterations: usize,
+    /// Of which Newton steps.
+    pub newton_steps: usize,
+    /// Of which pseudo-transient continuation steps.
+    pub continuation_steps: usize,
+}
+
+/// Why no trim point was found.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TrimError {
+    /// `M` is not symmetric positive definite at the inputs.
+    Mass(MassMatrixError),
+    /// `f` or its derivative is not finite at the start.
+    NonFinite(String),
+    /// The iteration ended without converging.
+    NotFound {
+        /// Why it ended.
+        reason: String,
+        /// Iterations taken.
+        iterations: usize,
+        /// The last speeds.
+        u: Vec6,
+        /// `|f|` there.
+        residual: f64,
+        /// The force scale.
+        scale: f64,
+    },
+}
+
+impl fmt::Display for TrimError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            TrimError::Mass(m) => write!(f, "{m}"),
+            TrimError::NonFinite(what) => write!(f, "{what} is not a finite number"),
+            TrimError::NotFound {
+                reason,
+                iterations,
+                u,
+                residual,
+                scale,
+            } => {
+                write!(
+                    f,
+                    "no trim point found after {iterations} iterations: {reason}; residual |f| = \
+                     {residual:.3e} (force scale {scale:.3e}), last u = ["
+                )?;
+                for (k, x) in u.iter().enumerate() {
+                    let sep = if k > 0 { ", " } else { "" };
+                    write!(f, "{sep}{}", crate::mass::short(*x))?;
+                }
+                write!(f, "]")
+            }
+        }
+    }
+}
+
+impl std::error::Error for TrimError {}
+
+impl From<LinearError> for TrimError {
+    fn from(e: LinearError) -> TrimError {
+        match e {
+            LinearError::Mass(m) => TrimError::Mass(m),
+            other => TrimError::NonFinite(other.to_string()),
+        }
+    }
+}
+
+/// The trim point of `model` at the coordinates `q` and the inputs `inputs`, from the
+/// speeds `u0` (module docs).
+pub fn trim<M: RoverModel>(
+    model: &M,
+    q: &Vec6,
+    u0: &Vec6,
+    inputs: &M::Inputs,
+    opts: &TrimOptions,
+) -> Result<Trim, TrimError> {
+    let (m, _) = factor_mass(model, inputs)?;
+    let cfg = model.configure(inputs);
+    let force = |u: &Vec6| model.forcing_and_kinematics_in(q, u, inputs, &cfg).0;
+    let finite = |v: &Vec6| v.iter().all(|x| x.is_finite());
+    let static_force = force(&Vec6::zeros()).norm();
+    if !static_force.is_finite() {
+        return Err(TrimError::NonFinite("f(q, 0)".into()));
+    }
+    let mut u = *u0;
+    let mut f = force(&u);
+    if !finite(&f) {
+        return Err(TrimError::NonFinite("f at the starting speeds".into()));
+    }
+    let mut dt = opts.dt0;
+    let (mut newton, mut continuation) = (0, 0);
+    let mut scale = static_force;
+    let not_found = |reason: String, it: usize, u: &Vec6, r: f64, s: f64| TrimError::NotFound {
+        reason,
+        iterations: it,
+        u: *u,
+        residual: r,
+        scale: s,
+    };
+    for it in 0..=opts.max_iterations {
+        let j = model.jacobians(q, &u, inputs).df_du;
+        if !j.iter().all(|x| x.is_finite()) {
+            return Err(not_found(
+                "df/du is not finite".into(),
+                it,
+                &u,
+                f.norm(),
+                scale,
+            ));
+        }
+        scale = static_force.max((j * u).norm());
+        let r = f.norm();
+        if r <= opts.rtol * scale || r == 0.0 {
+            // Converged: a few more plain Newton steps while they still halve |f|, down
+            // to rounding.
+            let mut polished = 0;
+            while polished < 3 && f.norm() > 0.0 {
+                let j = model.jacobians(q, &u, inputs).df_du;
+                let Some(du) = j.lu().solve(&(-f)) else { break };
+                let un = u + du;
+                let fnew = force(&un);
+                if !(fnew.norm() < 0.5 * f.norm()) {
+                    break;
+                }
+                (u, f) = (un, fnew);
+                polished += 1;
+                newton += 1;
+            }
+            return Ok(Trim {
+                u,
+                residual: f,
+                scale,
+                iterations: it + polished,
+                newton_steps: newton,
+                continuation_steps: continuation,
+            });
+        }
+        if it == opts.max_iterations {
+            return Err(not_found(
+                format!(
+                    "the iteration limit was reached without |f| falling below {:.0e} of the \
+                     force scale",
+                    opts.rtol
+                ),
+                it,
+                &u,
+                r,
+                scale,
+            ));
+        }
+        if let Some((un, fnew)) = newton_step(&force, &j, &u, &f) {
+            u = un;
+            f = fnew;
+            newton += 1;
+            continue;
+        }
+        match continuation_step(&force, &m, &j, &u, &f, &mut dt) {
+            Some((un, fnew)) => {
+                u = un;
+                f = fnew;
+                continuation += 1;
+            }
+            None => {
+                return Err(not_found(
+                    "neither a Newton step nor a pseudo-time step reduces the residual \
+                     (no equilibrium of the speeds near here)"
+                        .into(),
+                    it,
+                    &u,
+                    r,
+                    scale,
+                ));
+            }
+        }
+        if u.norm() > 1e8 * (1.0 + u0.norm()) {
+            return Err(not_found(
+                "the speeds grow without bound (nothing balances the forces)".into(),
+                it,
+                &u,
+                f.norm(),
+                scale,
+            ));
+        }
+    }
+    unreachable!("the loop returns at its last iteration")
+}
+
+/// A Newton step with backtracking on `|f|^2`: the new speeds and forcing, or `None`
+/// when the step cannot be solved or no step length decreases `|f|^2` enough.
+fn newton_step(
+    force: &dyn Fn(&Vec6) -> Vec6,
+    j: &Mat6,
+    u: &Vec6,
+    f: &Vec6,
+) -> Option<(Vec6, Vec6)> {
+    let du = j.lu().solve(&(-f))?;
+    if !du.iter().all(|x| x.is_finite()) {
+        return None;
+    }
+    let r2 = f.norm_squared();
+    let mut alpha = 1.0;
+    for _ in 0..40 {
+        let un = u + du * alpha;
+        let fnew = force(&un);
+        let n2 = fnew.norm_squared();
+        if n2.is_finite() && n2 <= (1.0 - 1e-4 * alpha) * r2 {
+            return Some((un, fnew));
+        }
+        alpha *= 0.5;
+    }
+    None
+}
+
+/// A pseudo-transient continuation step `(M / dt - J) du = f`, `dt` adapted: shrunk when
+/// the step fails or raises `|f|` more than tenfold, then grown by `|f_old| / |f_new|`.
+fn continuation_step(
+    force: &dyn Fn(&Vec6) -> Vec6,
+    m: &Mat6,
+    j: &Mat6,
+    u: &Vec6,
+    f: &Vec6,
+    dt: &mut f64,
+) -> Option<(Vec6, Vec6)> {
+    let r = f.norm();
+    for _ in 0..40 {
+        let k = m / *dt - j;
+        if let Some(du) = k.lu().solve(f)
+            && du.iter().all(|x| x.is_finite())
+        {
+            let un = u + du;
+            let fnew = force(&un);
+            let rn = fnew.norm();
+            if rn.is_finite() && rn <= 10.0 * r {
+                *dt *= (r / rn.max(f64::MIN_POSITIVE)).min(10.0);
+                return Some((un, fnew));
+            }
+        }
+        *dt *= 0.25;
+    }
+    None
+}
