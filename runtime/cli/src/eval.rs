@@ -10,6 +10,13 @@
 //! default. A key given twice is an error (JSON parsers differ on which one wins). Output
 //! per case: `{"M": [[6] x 6], "f": [6], "qdot": [6]}` (a list for a list input).
 //!
+//! With `--jacobians` ([`EvalOptions::jacobians`]) each output object also has the first
+//! derivatives, row = output component, column = variable: `df_dq`, `df_du`,
+//! `dqdot_dq`, `dqdot_du` (6x6 each), `df_dinputs` (an object from each scalar input of
+//! the model, `INFO.input_scalars`, vector components as `vF_x`.., to the 6-vector
+//! `df/dw`) and `dM_dinputs` (an object from each configuration input,
+//! `INFO.configuration_inputs`, to the 6x6 `dM/dz`). Every name is the model's own.
+//!
 //! Every case is validated and evaluated before any is printed: one bad case (bad input,
 //! `M` not symmetric positive definite, a non-finite result) means no output at all. The
 //! cases are read as a stream and kept in a compact form (their numbers, not their text
@@ -360,10 +367,92 @@ impl Store {
     }
 }
 
-/// What a case's evaluation checks and gives: `M`, `f`, `q'`.
+/// What `maarco eval` computes besides `M`, `f` and `q'`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct EvalOptions {
+    /// Also the first derivatives (`--jacobians`; the module docs).
+    pub jacobians: bool,
+}
+
+/// What a case's evaluation checks and gives: `M`, `f`, `q'` (and the Jacobians).
 struct Case<'c> {
     index: usize,
     case: &'c EvalCase,
+    opts: EvalOptions,
+}
+
+/// A 6x6 matrix as nested lists (rows).
+fn rows6(m: &maarco_sim::model::Mat6) -> Vec<Vec<f64>> {
+    (0..6)
+        .map(|i| (0..6).map(|j| m[(i, j)]).collect())
+        .collect()
+}
+
+/// The Jacobian keys of a case's output, each value checked finite (an error names the
+/// case and the entry, `df_dinputs.T2[3]`).
+fn jacobian_fields<M: RoverModel>(
+    index: usize,
+    model: &M,
+    q: &Vec6,
+    u: &Vec6,
+    inputs: &M::Inputs,
+) -> Result<Vec<(&'static str, Value)>, Error> {
+    let info = &M::INFO;
+    let j = RoverModel::jacobians(model, q, u, inputs);
+    let check = |name: String, x: f64| -> Result<f64, Error> {
+        if x.is_finite() {
+            Ok(x)
+        } else {
+            Err(bad(
+                index,
+                &name,
+                format!(
+                    "the derivative is {x:?}, not a finite number: look for extreme values \
+                     among this case's q, u, inputs and params"
+                ),
+            ))
+        }
+    };
+    let mut fields = Vec::new();
+    for (name, m) in [
+        ("df_dq", &j.df_dq),
+        ("df_du", &j.df_du),
+        ("dqdot_dq", &j.dqdot_dq),
+        ("dqdot_du", &j.dqdot_du),
+    ] {
+        for r in 0..6 {
+            for c in 0..6 {
+                check(format!("{name}[{r}][{c}]"), m[(r, c)])?;
+            }
+        }
+        fields.push((name, json!(rows6(m))));
+    }
+    let mut dw = serde_json::Map::new();
+    for (c, s) in info.input_scalars.iter().enumerate() {
+        let col: Vec<f64> = (0..6)
+            .map(|r| check(format!("df_dinputs.{}[{r}]", s.name), j.df_dw[(r, c)]))
+            .collect::<Result<_, _>>()?;
+        dw.insert(s.name.to_string(), json!(col));
+    }
+    fields.push(("df_dinputs", Value::Object(dw)));
+    let mut dm = serde_json::Map::new();
+    for (n, name) in info.configuration_inputs.iter().enumerate() {
+        let m = j.dm_dz.get(n).ok_or_else(|| {
+            bad(
+                index,
+                &format!("dM_dinputs.{name}"),
+                "missing from the model's Jacobians",
+            )
+        })?;
+        for r in 0..6 {
+            for c in 0..6 {
+                check(format!("dM_dinputs.{name}[{r}][{c}]"), m[(r, c)])?;
+            }
+        }
+        dm.insert(name.to_string(), json!(rows6(m)));
+    }
+    fields.push(("dM_dinputs", Value::Object(dm)));
+    Ok(fields)
 }
 
 impl VehicleVisitor for Case<'_> {
@@ -419,15 +508,19 @@ impl VehicleVisitor for Case<'_> {
                 ));
             }
         }
-        let rows: Vec<Vec<f64>> = (0..6)
-            .map(|i| (0..6).map(|j| m[(i, j)]).collect())
-            .collect();
-        Ok(json!({"M": rows, "f": f.as_slice(), "qdot": qd.as_slice()}))
+        let mut out = json!({"M": rows6(&m), "f": f.as_slice(), "qdot": qd.as_slice()});
+        if self.opts.jacobians {
+            let obj = out.as_object_mut().expect("an object");
+            for (k, v) in jacobian_fields(self.index, &model, &q, &u, &inputs)? {
+                obj.insert(k.to_string(), v);
+            }
+        }
+        Ok(out)
     }
 }
 
-fn evaluate(index: usize, case: &EvalCase) -> Result<Value, Error> {
-    maarco_generated::with_vehicle(case.model.name, Case { index, case })
+fn evaluate(index: usize, case: &EvalCase, opts: EvalOptions) -> Result<Value, Error> {
+    maarco_generated::with_vehicle(case.model.name, Case { index, case, opts })
         .expect("parse_case accepts vehicle models only")
 }
 
@@ -439,6 +532,7 @@ struct Reader<'a> {
     /// A case's own error, which stopped the reading.
     failed: &'a RefCell<Option<Error>>,
     interrupted: &'a dyn Fn() -> bool,
+    opts: EvalOptions,
 }
 
 impl Reader<'_> {
@@ -447,7 +541,8 @@ impl Reader<'_> {
             *self.failed.borrow_mut() = Some(Error::Interrupted("while reading the cases".into()));
             return Err(E::custom("interrupted"));
         }
-        let checked = parse_case(index, &raw).and_then(|c| evaluate(index, &c).map(|_| c));
+        let checked =
+            parse_case(index, &raw).and_then(|c| evaluate(index, &c, self.opts).map(|_| c));
         match checked {
             Ok(c) => {
                 self.store.borrow_mut().push(&c);
@@ -505,7 +600,11 @@ fn skip_space(r: &mut impl BufRead) -> std::io::Result<(usize, Option<u8>)> {
 
 /// Read and check every case of `input` (the first error, with its case and key, ends
 /// it): the cases, and whether the input was a list. `interrupted` is polled per case.
-fn read_cases(input: impl Read, interrupted: &dyn Fn() -> bool) -> Result<(Store, bool), Error> {
+fn read_cases(
+    input: impl Read,
+    interrupted: &dyn Fn() -> bool,
+    opts: EvalOptions,
+) -> Result<(Store, bool), Error> {
     let mut r = BufReader::new(input);
     let (skipped, first) =
         skip_space(&mut r).map_err(|e| Error::message(format!("reading: {e}")))?;
@@ -526,6 +625,7 @@ fn read_cases(input: impl Read, interrupted: &dyn Fn() -> bool) -> Result<(Store
         current: &current,
         failed: &failed,
         interrupted,
+        opts,
     };
     let mut de = serde_json::Deserializer::from_reader(r);
     let read = if list {
@@ -558,7 +658,17 @@ pub fn run_eval_stream(
     out: &mut dyn Write,
     interrupted: &dyn Fn() -> bool,
 ) -> Result<(), Error> {
-    let (store, list) = read_cases(input, interrupted)?;
+    run_eval_stream_with(input, out, interrupted, EvalOptions::default())
+}
+
+/// [`run_eval_stream`] computing what `opts` asks for besides `M`, `f` and `q'`.
+pub fn run_eval_stream_with(
+    input: impl Read,
+    out: &mut dyn Write,
+    interrupted: &dyn Fn() -> bool,
+    opts: EvalOptions,
+) -> Result<(), Error> {
+    let (store, list) = read_cases(input, interrupted, opts)?;
     let io = |e: std::io::Error| Error::message(format!("writing output: {e}"));
     if list {
         out.write_all(b"[").map_err(io)?;
@@ -570,7 +680,7 @@ pub fn run_eval_stream(
         if k > 0 {
             out.write_all(b",").map_err(io)?;
         }
-        let v = evaluate(k, &store.case(k))?;
+        let v = evaluate(k, &store.case(k), opts)?;
         serde_json::to_writer(&mut *out, &v).map_err(|e| io(e.into()))?;
     }
     if list {
@@ -601,7 +711,7 @@ fn json_error(e: &serde_json::Error, skipped_lines: usize) -> String {
 
 /// Parse and validate a whole text. Returns the cases and whether the input was a list.
 pub fn parse_cases(text: &str) -> Result<(Vec<EvalCase>, bool), Error> {
-    let (store, list) = read_cases(text.as_bytes(), &|| false)?;
+    let (store, list) = read_cases(text.as_bytes(), &|| false, EvalOptions::default())?;
     Ok((
         (0..store.cases.len()).map(|k| store.case(k)).collect(),
         list,
@@ -611,8 +721,13 @@ pub fn parse_cases(text: &str) -> Result<(Vec<EvalCase>, bool), Error> {
 /// The whole command on a text: the JSON text to print (without the final line break),
 /// or the first error.
 pub fn run_eval(text: &str) -> Result<String, Error> {
+    run_eval_with(text, EvalOptions::default())
+}
+
+/// [`run_eval`] computing what `opts` asks for besides `M`, `f` and `q'`.
+pub fn run_eval_with(text: &str, opts: EvalOptions) -> Result<String, Error> {
     let mut out = Vec::new();
-    run_eval_stream(text.as_bytes(), &mut out, &|| false)?;
+    run_eval_stream_with(text.as_bytes(), &mut out, &|| false, opts)?;
     out.pop();
     Ok(String::from_utf8(out).expect("JSON output is UTF-8"))
 }
@@ -725,6 +840,135 @@ mod tests {
         assert!(
             e.contains("case 0") && e.contains("expected an object"),
             "{e}"
+        );
+    }
+
+    /// `--jacobians`: every key named from the model's metadata, and the derivatives equal
+    /// to central differences of eval's own `f`, `q'` and `M` (both models).
+    #[test]
+    fn jacobians_are_named_from_the_model_and_match_differences() {
+        let opts = EvalOptions { jacobians: true };
+        for model in ["maarco", "maarco_strip"] {
+            let info = vehicle(model).unwrap();
+            let case = |q: [f64; 6], u: [f64; 6], x_p: f64, t2: f64| {
+                format!(
+                    r#"{{"model": "{model}", "q": {q:?}, "u": {u:?}, "inputs": {{"T2": {t2:?}, "x_p": {x_p:?}, "vF": [0.1, 0, -0.05]}}}}"#
+                )
+            };
+            let (q, u) = (
+                [0.1, -0.2, 0.3, 0.4, -0.5, 0.6],
+                [0.3, -0.1, 0.2, 0.05, -0.07, 0.11],
+            );
+            let v: Value =
+                serde_json::from_str(&run_eval_with(&case(q, u, 0.02, 10.0), opts).unwrap())
+                    .unwrap();
+            let plain: Value =
+                serde_json::from_str(&run_eval(&case(q, u, 0.02, 10.0)).unwrap()).unwrap();
+            assert!(plain.get("df_du").is_none(), "only with --jacobians");
+            assert_eq!(v["f"], plain["f"]);
+            let names: Vec<&str> = v["df_dinputs"]
+                .as_object()
+                .unwrap()
+                .keys()
+                .map(|k| k.as_str())
+                .collect();
+            let mut want: Vec<&str> = info.input_scalars.iter().map(|s| s.name).collect();
+            want.sort_unstable();
+            assert_eq!(names, want, "{model}");
+            let mut want: Vec<&str> = info.configuration_inputs.to_vec();
+            want.sort_unstable();
+            let names: Vec<&str> = v["dM_dinputs"]
+                .as_object()
+                .unwrap()
+                .keys()
+                .map(|k| k.as_str())
+                .collect();
+            assert_eq!(names, want, "{model}");
+            let at = |text: String| -> Value {
+                serde_json::from_str(&run_eval(&text).unwrap()).unwrap()
+            };
+            let num = |x: &Value| x.as_f64().unwrap();
+            let h = 1e-6;
+            for c in 0..6 {
+                let (mut up, mut um) = (u, u);
+                up[c] += h;
+                um[c] -= h;
+                let (a, b) = (at(case(q, up, 0.02, 10.0)), at(case(q, um, 0.02, 10.0)));
+                for r in 0..6 {
+                    let d = (num(&a["f"][r]) - num(&b["f"][r])) / (2.0 * h);
+                    let j = num(&v["df_du"][r][c]);
+                    assert!(
+                        (d - j).abs() < 1e-6 * (1.0 + j.abs()),
+                        "{model} df_du[{r}][{c}]: {j} vs {d}"
+                    );
+                }
+                let (mut qp, mut qm) = (q, q);
+                qp[c] += h;
+                qm[c] -= h;
+                let (a, b) = (at(case(qp, u, 0.02, 10.0)), at(case(qm, u, 0.02, 10.0)));
+                for r in 0..6 {
+                    for (key, jac) in [("f", "df_dq"), ("qdot", "dqdot_dq")] {
+                        let d = (num(&a[key][r]) - num(&b[key][r])) / (2.0 * h);
+                        let j = num(&v[jac][r][c]);
+                        assert!(
+                            (d - j).abs() < 1e-6 * (1.0 + j.abs()),
+                            "{model} {jac}[{r}][{c}]: {j} vs {d}"
+                        );
+                    }
+                }
+            }
+            let (a, b) = (
+                at(case(q, u, 0.02 + h, 10.0)),
+                at(case(q, u, 0.02 - h, 10.0)),
+            );
+            for r in 0..6 {
+                let d = (num(&a["f"][r]) - num(&b["f"][r])) / (2.0 * h);
+                let j = num(&v["df_dinputs"]["x_p"][r]);
+                assert!(
+                    (d - j).abs() < 1e-6 * (1.0 + j.abs()),
+                    "{model} df/dx_p[{r}]"
+                );
+                for s in 0..6 {
+                    let d = (num(&a["M"][r][s]) - num(&b["M"][r][s])) / (2.0 * h);
+                    let j = num(&v["dM_dinputs"]["x_p"][r][s]);
+                    assert!(
+                        (d - j).abs() < 1e-6 * (1.0 + j.abs()),
+                        "{model} dM/dx_p[{r}][{s}]"
+                    );
+                }
+            }
+            let (a, b) = (
+                at(case(q, u, 0.02, 10.0 + h)),
+                at(case(q, u, 0.02, 10.0 - h)),
+            );
+            for r in 0..6 {
+                let d = (num(&a["f"][r]) - num(&b["f"][r])) / (2.0 * h);
+                let j = num(&v["df_dinputs"]["T2"][r]);
+                assert!(
+                    (d - j).abs() < 1e-6 * (1.0 + j.abs()),
+                    "{model} df/dT2[{r}]"
+                );
+            }
+        }
+    }
+
+    /// At rest, where the drag's derivative is its limit 0, every entry is finite, and a
+    /// list of cases gives a list of objects with the Jacobians.
+    #[test]
+    fn jacobians_at_rest_are_finite() {
+        let opts = EvalOptions { jacobians: true };
+        let one = r#"{"q": [0,0,0,0,0,0], "u": [0,0,0,0,0,0]}"#;
+        let v: Value =
+            serde_json::from_str(&run_eval_with(&format!("[{one}, {one}]"), opts).unwrap())
+                .unwrap();
+        assert_eq!(v.as_array().unwrap().len(), 2);
+        assert_eq!(v[0]["df_du"].as_array().unwrap().len(), 6);
+        assert!(
+            v[1]["dM_dinputs"]["theta_A"][5]
+                .as_array()
+                .unwrap()
+                .iter()
+                .all(|x| x.as_f64().unwrap().is_finite())
         );
     }
 }
