@@ -143,6 +143,7 @@ pub fn trim<M: RoverModel>(
     if !finite(&f) {
         return Err(TrimError::NonFinite("f at the starting speeds".into()));
     }
+    let start = f.norm();
     let mut dt = opts.dt0;
     let (mut newton, mut continuation) = (0, 0);
     let mut scale = static_force;
@@ -175,7 +176,8 @@ pub fn trim<M: RoverModel>(
                 let Some(du) = j.lu().solve(&(-f)) else { break };
                 let un = u + du;
                 let fnew = force(&un);
-                if !(fnew.norm() < 0.5 * f.norm()) {
+                let halves = fnew.norm() < 0.5 * f.norm(); // false for NaN too
+                if !halves {
                     break;
                 }
                 (u, f) = (un, fnew);
@@ -192,17 +194,19 @@ pub fn trim<M: RoverModel>(
             });
         }
         if it == opts.max_iterations {
-            return Err(not_found(
+            let why = if r >= 0.5 * start {
                 format!(
-                    "the iteration limit was reached without |f| falling below {:.0e} of the \
-                     force scale",
+                    "the residual did not fall (|f| = {start:.3e} at the start): nothing \
+                     balances the forces at these inputs"
+                )
+            } else {
+                format!(
+                    "the iteration limit was reached with |f| still above {:.0e} of the force \
+                     scale",
                     opts.rtol
-                ),
-                it,
-                &u,
-                r,
-                scale,
-            ));
+                )
+            };
+            return Err(not_found(why, it, &u, r, scale));
         }
         if let Some((un, fnew)) = newton_step(&force, &j, &u, &f) {
             u = un;
