@@ -1,4 +1,5 @@
-//! The command-line arguments (clap): `paper`, `simulate`, `eval`, `models`.
+//! The command-line arguments (clap): `paper`, `simulate`, `eval`, `linearize`, `trim`,
+//! `models`.
 
 // The doc comments here are also the `--help` text, where units read `[s]`: not links.
 #![allow(rustdoc::broken_intra_doc_links)]
@@ -66,6 +67,34 @@ pub enum Command {
     Eval {
         /// JSON file; stdin when left out.
         file: Option<PathBuf>,
+        /// Also the first derivatives: df_dq, df_du, dqdot_dq, dqdot_du, df_dinputs,
+        /// dM_dinputs.
+        #[arg(long)]
+        jacobians: bool,
+    },
+    /// The linearization x' = A x + B w of a scenario at time T of its run (A 12x12,
+    /// B 12 x inputs) and its modes: a table on stdout, everything as JSON with --out.
+    Linearize {
+        /// The scenario TOML file.
+        file: PathBuf,
+        /// The time of the scenario's run to linearize at [s] (simulated with the
+        /// scenario's settings; 0, the default, is the initial state).
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        at: f64,
+        /// Write the JSON here (replaced atomically; `-` for stdout, the table then goes
+        /// to stderr).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// The trim point u* (u' = 0) at the scenario's initial q with its inputs held at
+    /// their t = 0 values, from its initial u, and the modes there.
+    Trim {
+        /// The scenario TOML file.
+        file: PathBuf,
+        /// Write the JSON here (replaced atomically; `-` for stdout, the table then goes
+        /// to stderr).
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// List every model with its parameters and inputs: units, defaults, domains.
     Models,

@@ -1,13 +1,15 @@
 //! `maarco-cli`: the `maarco` command-line tool around the simulator (`maarco-sim`), and the
 //! only crate of the runtime that reads or writes files and knows their formats.
 //!
-//! - [`args`]: the command line (clap): `paper`, `simulate`, `eval`, `models`.
+//! - [`args`]: the command line (clap): `paper`, `simulate`, `eval`, `linearize`, `trim`,
+//!   `models`.
 //! - [`models`]: the vehicle models by name, and `maarco models`.
 //! - [`run()`](run()), [`run_with`]: parse the arguments and carry out a command; the exit code.
 //! - [`interrupt`]: SIGINT and SIGTERM as a flag a run polls (a clean stop, exit code 130).
 //! - [`scenario`]: scenario TOML files (`runtime/cli/SCENARIOS.md`) into [`maarco_sim::Scenario`] values.
 //! - [`paper`]: the six paper cases, embedded scenario files.
-//! - [`eval`]: `maarco eval`, `M`, `f` and `q'` for JSON cases.
+//! - [`eval`]: `maarco eval`, `M`, `f` and `q'` (and their Jacobians) for JSON cases.
+//! - [`linear`]: `maarco linearize` and `maarco trim`, and the modes on the index page.
 //! - [`csv`]: one CSV file per run.
 //! - [`plot`]: an SVG figure per run and the HTML index page.
 //! - [`outdir`]: output directories that never clobber user files or follow links, locked
@@ -20,6 +22,7 @@ pub mod csv;
 pub mod error;
 pub mod eval;
 pub mod interrupt;
+pub mod linear;
 pub mod models;
 pub mod outdir;
 pub mod paper;

@@ -249,6 +249,55 @@ impl OutDir {
     }
 }
 
+/// Write one file `path` whole, as a command's `--out FILE` asks: to a temporary file
+/// beside it (`.NAME.XXXXXX.tmp`), renamed into place, so a reader sees the old file or
+/// the new one. An existing regular file is replaced; a symbolic link (dangling too) or a
+/// directory at `path`, or a link as its folder, is refused: nothing is written through a
+/// link.
+pub fn write_file(path: &Path, contents: &[u8]) -> Result<PathBuf, Error> {
+    let name = path
+        .file_name()
+        .and_then(|n| n.to_str())
+        .ok_or_else(|| Error::message(format!("{}: not a file name", path.display())))?;
+    check_file_name(name).map_err(|e| Error::message(format!("{}: {e}", path.display())))?;
+    let parent = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    match refuse_link(&parent)? {
+        Some(m) if m.is_dir() => {}
+        Some(_) => return Err(Error::NotADirectory(parent)),
+        None => {
+            return Err(Error::Io {
+                path: parent,
+                source: std::io::Error::from(std::io::ErrorKind::NotFound),
+            });
+        }
+    }
+    if let Some(m) = refuse_link(path)?
+        && m.is_dir()
+    {
+        return Err(Error::message(format!(
+            "{}: is a directory, not a file to write",
+            path.display()
+        )));
+    }
+    let mut pending = temp_builder(&format!(".{name}."))
+        .tempfile_in(&parent)
+        .map_err(io(&parent))?;
+    pending
+        .write_all(contents)
+        .and_then(|()| pending.flush())
+        .map_err(io(path))?;
+    // Checked again just before the rename (which replaces a link itself, never its target).
+    refuse_link(path)?;
+    pending.persist(path).map_err(|e| Error::Io {
+        path: path.to_path_buf(),
+        source: e.error,
+    })?;
+    Ok(path.to_path_buf())
+}
+
 /// Temporary files named `<prefix>XXXXXX.tmp`, created with the permissions any new file
 /// gets (`0o666` less the umask), not the private `0o600` of a temporary file: they
 /// become the outputs.

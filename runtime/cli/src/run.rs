@@ -8,8 +8,9 @@
 use crate::Error;
 use crate::args::{Cli, Command};
 use crate::csv::{CsvWriter, header, model_comment, row};
-use crate::eval::run_eval_stream;
+use crate::eval::{EvalOptions, run_eval_stream_with};
 use crate::interrupt::{EXIT_INTERRUPTED, Interrupt};
+use crate::linear::{Outputs, Task, modes_section, run_task};
 use crate::outdir::{OutDir, Pending};
 use crate::paper::paper_cases_for;
 use crate::plot::{
@@ -190,7 +191,7 @@ pub fn run_with(
 
 /// The text of a scenario file, refused when it is not one (unreadable, not UTF-8, far
 /// too large).
-fn read_scenario(file: &Path) -> Result<String, Error> {
+pub(crate) fn read_scenario(file: &Path) -> Result<String, Error> {
     let io = |source| Error::Io {
         path: file.to_path_buf(),
         source,
@@ -266,7 +267,7 @@ fn dispatch(
             let title = format!("MAARCO scenario {} (model {})", s.name, s.model);
             (vec![s], out, force, title)
         }
-        Command::Eval { file } => {
+        Command::Eval { file, jacobians } => {
             let name = match &file {
                 Some(f) => f.display().to_string(),
                 None => "<stdin>".to_string(),
@@ -279,7 +280,8 @@ fn dispatch(
                 None => Box::new(stdin),
             };
             let mut out = BufWriter::new(stdout);
-            run_eval_stream(input, &mut out, &|| interrupt.is_set())
+            let opts = EvalOptions { jacobians };
+            run_eval_stream_with(input, &mut out, &|| interrupt.is_set(), opts)
                 .and_then(|()| {
                     out.flush()
                         .map_err(|e| Error::message(format!("writing output: {e}")))
@@ -289,6 +291,24 @@ fn dispatch(
                     e => Error::message(format!("{name}: {e}")),
                 })?;
             return Ok(0);
+        }
+        Command::Linearize { file, at, out } => {
+            let outputs = Outputs {
+                out: out.as_deref(),
+                stdout,
+                stderr,
+                interrupt,
+            };
+            return run_task(&file, Task::Linearize { at }, outputs);
+        }
+        Command::Trim { file, out } => {
+            let outputs = Outputs {
+                out: out.as_deref(),
+                stdout,
+                stderr,
+                interrupt,
+            };
+            return run_task(&file, Task::Trim, outputs);
         }
         Command::Models => {
             write!(stdout, "{}", crate::models::describe_all())
@@ -528,7 +548,9 @@ fn run_model<V: Vehicle>(job: RunScenarios<'_>) -> Result<i32, Error> {
             failure: reason,
             view,
             figures,
-            sections: Vec::new(),
+            sections: modes_section(model, &s.name, &samples)
+                .into_iter()
+                .collect(),
         });
     }
     let html = index_html(job.title, &entries);

@@ -70,6 +70,8 @@ fn paper_writes_everything_and_matches_scenario_files() {
         6
     );
     assert!(index.contains("DATA FORMAT, version 2") && !index.contains("src=\"http"));
+    // Every case's modes at its final state (issue 13).
+    assert_eq!(index.matches("<h3>Modes at the final state").count(), 6);
     for c in CASES {
         for f in [format!("{c}.svg"), format!("{c}.dynamics.svg")] {
             assert!(index.contains(&format!("src=\"{f}\"")), "index lacks {f}");

@@ -1,0 +1,347 @@
+//! `maarco linearize` and `maarco trim`, and the modes section of a run on the index page.
+//!
+//! - [`report`]: a linearization at one point as JSON, a table and HTML.
+//! - [`ringing`]: the period of an angle's oscillation in a run beside the linearized one.
+//!
+//! The numbers come from `maarco_sim::linear` (no I/O there); this module reads the
+//! scenario, finds the point (its initial state, the state at `--at T` of its run, or the
+//! trim point), and writes the results.
+
+pub mod report;
+pub mod ringing;
+
+use crate::Error;
+use crate::interrupt::Interrupt;
+use crate::paper::key_coordinate;
+use crate::plot::Section;
+use crate::plot::index::esc;
+use crate::scenario::{Overrides, parse_scenario_with};
+use maarco_generated::model::{Vehicle, VehicleVisitor};
+use maarco_sim::dynamics::InputSchedule;
+use maarco_sim::linear::{TrimOptions, trim};
+use maarco_sim::mass::short;
+use maarco_sim::model::Vec6;
+use maarco_sim::sim::{Observer, simulate_with};
+use maarco_sim::{Rover, RoverModel, Sample, Scenario};
+use report::{Linearized, linearize};
+use serde_json::{Value, json};
+use std::io::Write;
+use std::ops::ControlFlow;
+use std::path::Path;
+
+/// What to do with a scenario.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Task {
+    /// Linearize at time `at` of its run.
+    Linearize {
+        /// The time \[s\].
+        at: f64,
+    },
+    /// Find the trim point at its initial `q` and `t = 0` inputs.
+    Trim,
+}
+
+/// Where the results go.
+pub struct Outputs<'a> {
+    /// `--out`: a JSON file (`-`: stdout).
+    pub out: Option<&'a Path>,
+    /// Standard output.
+    pub stdout: &'a mut dyn Write,
+    /// Standard error.
+    pub stderr: &'a mut dyn Write,
+    /// The stop flag (SIGINT, SIGTERM) a run to `--at` polls.
+    pub interrupt: &'a Interrupt,
+}
+
+/// `maarco linearize FILE --at T` or `maarco trim FILE`: the exit code (1 when the run to
+/// `T` failed or no trim point was found), or the error for bad input.
+pub fn run_task(file: &Path, task: Task, outputs: Outputs<'_>) -> Result<i32, Error> {
+    let shown = file.display().to_string();
+    let src = crate::run::read_scenario(file)?;
+    let s = parse_scenario_with(&shown, &src, None, &Overrides::default())?;
+    if let Task::Linearize { at } = task
+        && !(at.is_finite() && at >= 0.0 && at <= s.config.duration)
+    {
+        return Err(Error::message(format!(
+            "--at: must be a time of the run, between 0 and the scenario's duration {} s, \
+             found {at:?}",
+            s.config.duration
+        )));
+    }
+    maarco_generated::with_vehicle(
+        s.model,
+        TaskVisitor {
+            scenario: &s,
+            task,
+            outputs,
+        },
+    )
+    .ok_or_else(|| Error::message(format!("unknown model {}", s.model)))?
+}
+
+struct TaskVisitor<'s, 'o> {
+    scenario: &'s Scenario,
+    task: Task,
+    outputs: Outputs<'o>,
+}
+
+impl VehicleVisitor for TaskVisitor<'_, '_> {
+    type Output = Result<i32, Error>;
+    fn visit<V: Vehicle>(self) -> Self::Output {
+        let TaskVisitor {
+            scenario: s,
+            task,
+            outputs,
+        } = self;
+        let model = Rover::<V>::new(&s.params)
+            .map_err(|e| Error::message(format!("scenario {}: {e}", s.name)))?;
+        let q0 = Vec6::from(s.config.q0);
+        let u0 = Vec6::from(s.config.u0);
+        let inputs0: V::Inputs = InputSchedule::<Rover<V>>::at(&s.inputs, 0.0);
+        let failed = |stderr: &mut dyn Write, what: String| -> Result<i32, Error> {
+            let _ = writeln!(stderr, "error: {}: {what}", s.name);
+            Ok(1)
+        };
+        match task {
+            Task::Linearize { at } => {
+                let (q, u, inputs) = if at == 0.0 {
+                    (q0, u0, inputs0)
+                } else {
+                    outputs.interrupt.arm();
+                    match state_at(&model, s, at, outputs.interrupt) {
+                        Ok(smp) => (Vec6::from(smp.q), Vec6::from(smp.u), smp.inputs),
+                        Err(RunEnd::Interrupted(t)) => {
+                            return Err(Error::Interrupted(format!(
+                                "at t = {} while simulating to --at {at}",
+                                short(t)
+                            )));
+                        }
+                        Err(RunEnd::Failed(f)) => {
+                            return failed(
+                                outputs.stderr,
+                                format!("the run to t = {at} failed: {f}"),
+                            );
+                        }
+                    }
+                };
+                let lin = match linearize(&model, at, &q, &u, &inputs) {
+                    Ok(l) => l,
+                    Err(e) => return failed(outputs.stderr, format!("at t = {at}: {e}")),
+                };
+                let title = format!(
+                    "{} (model {}): linearized at t = {} s",
+                    s.name,
+                    V::INFO.name,
+                    short(at)
+                );
+                let mut doc = lin.to_json();
+                let obj = doc.as_object_mut().expect("an object");
+                obj.insert("scenario".into(), json!(s.name));
+                emit(&title, &lin, doc, outputs)
+            }
+            Task::Trim => {
+                let t = match trim(&model, &q0, &u0, &inputs0, &TrimOptions::default()) {
+                    Ok(t) => t,
+                    Err(e) => return failed(outputs.stderr, e.to_string()),
+                };
+                let lin = match linearize(&model, 0.0, &q0, &t.u, &inputs0) {
+                    Ok(l) => l,
+                    Err(e) => {
+                        return failed(outputs.stderr, format!("at the trim point: {e}"));
+                    }
+                };
+                let mut doc = lin.to_json();
+                let obj = doc.as_object_mut().expect("an object");
+                obj.insert("scenario".into(), json!(s.name));
+                obj.insert(
+                    "trim".into(),
+                    json!({
+                        "u": t.u.as_slice(),
+                        "u0": u0.as_slice(),
+                        "residual": t.residual.as_slice(),
+                        "residual_norm": t.residual.norm(),
+                        "scale": t.scale,
+                        "iterations": t.iterations,
+                        "newton_steps": t.newton_steps,
+                        "continuation_steps": t.continuation_steps,
+                    }),
+                );
+                let names: Vec<&str> = V::INFO.speeds.iter().map(|x| x.name).collect();
+                let units: Vec<&str> = V::INFO.speeds.iter().map(|x| x.unit).collect();
+                let mut title = format!(
+                    "{} (model {}): trim point at the initial q with the t = 0 inputs, from u0 \
+                     ({} iterations: {} Newton, {} pseudo-time)\n  u*:",
+                    s.name,
+                    V::INFO.name,
+                    t.iterations,
+                    t.newton_steps,
+                    t.continuation_steps
+                );
+                for ((n, unit), x) in names.iter().zip(&units).zip(t.u.iter()) {
+                    title.push_str(&format!(" {n} = {x:?} {unit};"));
+                }
+                title.pop();
+                title.push_str(&format!(
+                    "\n  residual |f(u*)| = {:.3e} (force scale {:.3e})",
+                    t.residual.norm(),
+                    t.scale
+                ));
+                emit(&title, &lin, doc, outputs)
+            }
+        }
+    }
+}
+
+/// Write the table and the JSON where they go.
+fn emit(title: &str, lin: &Linearized, doc: Value, o: Outputs<'_>) -> Result<i32, Error> {
+    let table = lin.table(title);
+    let text = serde_json::to_string_pretty(&doc).expect("JSON of numbers and names") + "\n";
+    let io = |e: std::io::Error| Error::message(format!("writing output: {e}"));
+    match o.out {
+        Some(p) if p == Path::new("-") => {
+            o.stdout.write_all(text.as_bytes()).map_err(io)?;
+            o.stderr.write_all(table.as_bytes()).map_err(io)?;
+        }
+        Some(p) => {
+            crate::outdir::write_file(p, text.as_bytes())?;
+            o.stdout.write_all(table.as_bytes()).map_err(io)?;
+            writeln!(o.stdout, "  A, B and the modes: {}", p.display()).map_err(io)?;
+        }
+        None => o.stdout.write_all(table.as_bytes()).map_err(io)?,
+    }
+    Ok(0)
+}
+
+/// How a run to `--at` ended without reaching it.
+enum RunEnd {
+    Interrupted(f64),
+    Failed(String),
+}
+
+/// The state at time `at` of the run of `s`, with its settings (the last row of a run of
+/// duration `at` sampled at `0` and `at`).
+fn state_at<M: RoverModel>(
+    model: &M,
+    s: &Scenario,
+    at: f64,
+    interrupt: &Interrupt,
+) -> Result<Sample<M::Inputs>, RunEnd> {
+    struct Last<'a, I> {
+        last: Option<Sample<I>>,
+        interrupt: &'a Interrupt,
+    }
+    impl<I: Copy> Observer<I> for Last<'_, I> {
+        fn sample(&mut self, s: &Sample<I>) {
+            self.last = Some(*s);
+        }
+        fn progress(&mut self, _t: f64) -> ControlFlow<()> {
+            if self.interrupt.is_set() {
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
+            }
+        }
+    }
+    let mut cfg = s.config.clone();
+    cfg.duration = at;
+    cfg.output_interval = at;
+    let mut obs = Last {
+        last: None,
+        interrupt,
+    };
+    let report = simulate_with(model, &s.inputs, &cfg, &mut obs);
+    if let Some(f) = report.failure {
+        return Err(RunEnd::Failed(f.to_string()));
+    }
+    if let Some(t) = report.stopped_at {
+        return Err(RunEnd::Interrupted(t));
+    }
+    match obs.last {
+        Some(smp) if smp.t == at => Ok(smp),
+        _ => Err(RunEnd::Failed(format!("the run did not reach t = {at}"))),
+    }
+}
+
+/// The index page's section on the modes of a run at its last row: a table of the modes,
+/// and for a run whose key angle (the paper's figure's coordinate) rings, the measured
+/// period beside the linearized one.
+pub fn modes_section<M: RoverModel>(
+    model: &M,
+    case: &str,
+    samples: &[Sample<M::Inputs>],
+) -> Option<Section> {
+    let last = samples.last()?;
+    let q = Vec6::from(last.q);
+    let u = Vec6::from(last.u);
+    let heading = format!(
+        "Modes at the final state (t = {} s; linearized in local attitude coordinates)",
+        short(last.t)
+    );
+    let lin = match linearize(model, last.t, &q, &u, &last.inputs) {
+        Ok(l) => l,
+        Err(e) => {
+            return Some(Section {
+                heading,
+                html: format!(
+                    "<p class=\"bad\">No linearization: {}</p>",
+                    esc(&e.to_string())
+                ),
+            });
+        }
+    };
+    let mut html = format!(
+        "<p class=\"note\">Eigenvalues of A at the last row (|u'| = {} there{}). rot_1..rot_3 are \
+         small rotations about the chassis axes of {}; a mode's shape compares positions in m, \
+         angles at {} m per rad, speeds as the displacement they make in 1/|lambda|. \
+         <code>maarco linearize --at</code> gives A and B.</p>\n",
+        short(lin.local.udot.norm()),
+        if lin.local.udot.norm() < 1e-6 {
+            ": a trim point"
+        } else {
+            ": not a trim point"
+        },
+        lin.speed_names[3..6].join(", "),
+        short(lin.length),
+    );
+    html.push_str(&lin.modes_html());
+    let (_, label, k) = key_coordinate(case);
+    if (3..6).contains(&k)
+        && let Some(r) = ringing_html(&lin, samples, k, label)
+    {
+        html.push_str(&r);
+    }
+    Some(Section { heading, html })
+}
+
+/// The ringing comparison of coordinate `k` (named `label`), or `None` when it does not
+/// ring in the second half of the run.
+fn ringing_html<I>(
+    lin: &Linearized,
+    samples: &[Sample<I>],
+    k: usize,
+    label: &str,
+) -> Option<String> {
+    let m = ringing::measure(samples, k)?;
+    let mode = ringing::mode_of_angle(lin, k)?;
+    let lin_period = mode.period?;
+    let diff = (lin_period - m.period) / m.period;
+    let n = m.extremes.len();
+    Some(format!(
+        "<p><b>Ringing of {label}:</b> period {} s from the linearization (mode \
+         {}, damping ratio {:.4}) against {} s measured in the run: {:+.2} %. Measured as the \
+         mean spacing of successive maxima and of successive minima of {label} over \
+         [{}, {}] s ({n} extremes, swing {} to {} rad). The linearization is at the last row, \
+         which is not the centre of the swing: its drag derivatives are those of the speeds \
+         there and its stiffness that of the angle there, while the run's period is an \
+         average over swings of that size.</p>\n",
+        short(lin_period),
+        esc(&Linearized::eigenvalue_text(mode)),
+        mode.damping_ratio.unwrap_or(0.0),
+        short(m.period),
+        100.0 * diff,
+        short(m.window.0),
+        short(m.window.1),
+        short(m.amplitude.0),
+        short(m.amplitude.1),
+    ))
+}
