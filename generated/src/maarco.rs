@@ -6643,10 +6643,6 @@ impl crate::model::Vehicle for Model {
     type Inputs = Inputs;
     type Coefficients = Coefficients;
     type Configuration = Configuration;
-    type Jacobians = crate::model::FdJacobians;
-    fn jacobians(q: &[f64; 6], u: &[f64; 6], inputs: &Inputs, p: &Params) -> crate::model::FdJacobians {
-        crate::model::fd_jacobians::<Self>(q, u, inputs, p)
-    }
     fn params(values: &[Option<f64>]) -> Params {
         let mut v = [None; 33usize];
         for (slot, x) in v.iter_mut().zip(values) {
