@@ -13,9 +13,19 @@
 //! - `attitude`: 25 ops (4 add/sub, 15 mul, 0 div, 0 sqrt, 6 trig)
 //! - `attitude_and_kinematics`: 51 ops (13 add/sub, 31 mul, 1 div, 0 sqrt, 6 trig)
 //! - `layout`: 66 ops (12 add/sub, 50 mul, 0 div, 0 sqrt, 4 trig)
+//! - `jacobians`, per call with a `Configuration` (`jacobians_in`): 5775 ops (2531 add/sub, 3203 mul, 21 div, 14 sqrt, 6 trig)
+//! - `jacobians`, its configuration part alone (what `jacobians_with` adds to every call; `Configuration::new` shares it with `M`): 284 ops (33 add/sub, 247 mul, 0 div, 0 sqrt, 4 trig)
+//! - `jacobians`, once per parameter set (in `Coefficients::new`): 1171 ops (434 add/sub, 737 mul, 0 div, 0 sqrt, 0 trig)
 //! - `mass_matrix_with` and `forcing_with` together, per call: 805; with a `Configuration` reused (it holds `M`), `forcing_in` alone: 704
 
-#![allow(non_snake_case, clippy::all, clippy::pedantic, unused_parens)]
+#![allow(
+    non_snake_case,
+    clippy::all,
+    clippy::pedantic,
+    unused_parens,
+    unused_mut,
+    unused_assignments
+)]
 #[allow(unused_imports)]
 use crate::math::{sin_cos, sqrt};
 /// Number of generalized coordinates: `q = (x, y, z, phi, theta, psi)`.
@@ -6634,6 +6644,9226 @@ pub fn layout(
         [[o105, o106, o107], [o108, o109, o110]],
     )
 }
+/// Number of scalar inputs `w` (the columns of `df_dw`, in [`INFO`]`.input_scalars` order).
+pub const NW: usize = 22usize;
+/// Number of configuration inputs `z` (the inputs `M` depends on).
+pub const NZ: usize = 4usize;
+/// First derivatives of the equations of motion at one point (docs/model.md
+/// section 12). Every matrix is row = output component, column = variable.
+/// Exact (no step size); finite wherever the equations are: at zero relative
+/// velocity the drag terms contribute their limit, zero.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Jacobians {
+    /// `df_r/dq_c`, the attitude entering through the Euler angles.
+    pub df_dq: [[f64; NQ]; NU],
+    /// `df_r/du_c`.
+    pub df_du: [[f64; NU]; NU],
+    /// `df_r/dw_c`, one column per scalar input.
+    pub df_dw: [[f64; NW]; NU],
+    /// `df_r/dC_ij` for the attitude `C` that [`forcing_at_attitude`] takes,
+    /// column `3 i + j`.
+    pub df_dattitude: [[f64; 9]; NU],
+    /// `dM/dz_n` as `dm_dz[n][r][s]` for the configuration inputs `z` = `x_p`, `y_p`, `theta_A`, `theta_C` (every other input leaves `M` unchanged).
+    pub dm_dz: [[[f64; NU]; NU]; NZ],
+    /// `dq'_r/dq_c`.
+    pub dqdot_dq: [[f64; NQ]; NQ],
+    /// `dq'_r/du_c`.
+    pub dqdot_du: [[f64; NU]; NQ],
+}
+impl Jacobians {
+    /// Unpack the flat outputs (in field order, rows first, `dm_dz` by upper triangles).
+    fn from_outputs(o: &[f64; 414usize]) -> Jacobians {
+        let mut j = Jacobians {
+            df_dq: [[0.0; NQ]; NU],
+            df_du: [[0.0; NU]; NU],
+            df_dw: [[0.0; NW]; NU],
+            df_dattitude: [[0.0; 9]; NU],
+            dm_dz: [[[0.0; NU]; NU]; NZ],
+            dqdot_dq: [[0.0; NQ]; NQ],
+            dqdot_du: [[0.0; NU]; NQ],
+        };
+        let mut k = 0;
+        for row in j.df_dq.iter_mut() {
+            for x in row.iter_mut() {
+                *x = o[k];
+                k += 1;
+            }
+        }
+        for row in j.df_du.iter_mut() {
+            for x in row.iter_mut() {
+                *x = o[k];
+                k += 1;
+            }
+        }
+        for row in j.df_dw.iter_mut() {
+            for x in row.iter_mut() {
+                *x = o[k];
+                k += 1;
+            }
+        }
+        for row in j.df_dattitude.iter_mut() {
+            for x in row.iter_mut() {
+                *x = o[k];
+                k += 1;
+            }
+        }
+        for m in j.dm_dz.iter_mut() {
+            for r in 0..NU {
+                for s in r..NU {
+                    m[r][s] = o[k];
+                    m[s][r] = o[k];
+                    k += 1;
+                }
+            }
+        }
+        for row in j.dqdot_dq.iter_mut() {
+            for x in row.iter_mut() {
+                *x = o[k];
+                k += 1;
+            }
+        }
+        for row in j.dqdot_du.iter_mut() {
+            for x in row.iter_mut() {
+                *x = o[k];
+                k += 1;
+            }
+        }
+        debug_assert!(k == 414usize);
+        j
+    }
+}
+impl crate::model::VehicleJacobians for Jacobians {
+    fn df_dq(&self) -> &[[f64; 6]; 6] {
+        &self.df_dq
+    }
+    fn df_du(&self) -> &[[f64; 6]; 6] {
+        &self.df_du
+    }
+    fn df_dw(&self) -> &[f64] {
+        self.df_dw.as_flattened()
+    }
+    fn df_dattitude(&self) -> &[[f64; 9]; 6] {
+        &self.df_dattitude
+    }
+    fn dm_dz(&self) -> &[[[f64; 6]; 6]] {
+        &self.dm_dz
+    }
+    fn dqdot_dq(&self) -> &[[f64; 6]; 6] {
+        &self.dqdot_dq
+    }
+    fn dqdot_du(&self) -> &[[f64; 6]; 6] {
+        &self.dqdot_du
+    }
+}
+/// The parameter-only work of the Jacobians: build once per parameter set.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JacobianCoefficients {
+    k: [f64; 202usize],
+}
+impl JacobianCoefficients {
+    /// The coefficients of the parameters `p`.
+    pub fn new(p: &Params) -> JacobianCoefficients {
+        let _ = p;
+        JacobianCoefficients {
+            k: {
+                let CA0 = p.CA0;
+                let CD_basic = p.CD_basic;
+                let Cdn = p.Cdn;
+                let a = p.a;
+                let b = p.b;
+                let cI = p.cI;
+                let cm_x = p.cm_x;
+                let cm_y = p.cm_y;
+                let cm_z = p.cm_z;
+                let d1 = p.d1;
+                let d2 = p.d2;
+                let d3 = p.d3;
+                let d4 = p.d4;
+                let d5 = p.d5;
+                let d6 = p.d6;
+                let g = p.g;
+                let k_add = p.k_add;
+                let l1 = p.l1;
+                let l2 = p.l2;
+                let l3 = p.l3;
+                let l4 = p.l4;
+                let l5 = p.l5;
+                let l6 = p.l6;
+                let m1 = p.m1;
+                let m2 = p.m2;
+                let m3 = p.m3;
+                let m4 = p.m4;
+                let m5 = p.m5;
+                let m6 = p.m6;
+                let m_px = p.m_px;
+                let m_py = p.m_py;
+                let m_rov = p.m_rov;
+                let rho = p.rho;
+                let o0 = l1 * 0.5;
+                let o1 = l1 * 0.5;
+                let o2 = l3 * 0.5;
+                let o3 = l3 * 0.5;
+                let o4 = l6 * 0.5;
+                let o5 = l4 * 0.5;
+                let o6 = m_py;
+                let o9 = m_px;
+                let o11 = b;
+                let o28 = d3 + l2;
+                let o28 = 0.5 * o28;
+                let o29 = o28;
+                let o26 = d1 + l2;
+                let o26 = 0.5 * o26;
+                let o27 = o26;
+                let o140 = b - o27;
+                let o12 = o140 - o29;
+                let o13 = o12;
+                let o32 = d4 + l5;
+                let o32 = 0.5 * o32;
+                let o33 = o32;
+                let o30 = d6 + l5;
+                let o30 = 0.5 * o30;
+                let o137 = b - o30;
+                let o141 = o137;
+                let o14 = o33 - o141;
+                let o15 = o14;
+                let o135 = o26 - o11;
+                let o16 = o28 + o135;
+                let o16 = o16;
+                let o17 = o137 - o32;
+                let o18 = l6 * 0.5;
+                let o19 = l4 * 0.5;
+                let o115 = m1 * 0.5;
+                let o192 = m2 + m3;
+                let o194 = o192;
+                let o115 = o115 + o194;
+                let o115 = l1 * o115;
+                let t31 = l3 * m3;
+                let o20 = 0.5 * t31;
+                let t33 = d2 * d2;
+                let t34 = l2 * t33;
+                let t35 = d3 * d3;
+                let t36 = l3 * t35;
+                let t37 = t34 + t36;
+                let o24 = 0.25 * t37;
+                let o50 = d1 * d1;
+                let t40 = l1 * o50;
+                let o120 = 0.125 * t40;
+                let o24 = o24 + o120;
+                let o24 = l1 * o24;
+                let t42 = l3 * l3;
+                let o144 = t35 * t42;
+                let o143 = 0.125 * o144;
+                let o24 = o143 - o24;
+                let t45 = rho * 3.141592653589793;
+                let t46 = k_add * t45;
+                let t47 = o24 * t46;
+                let o115 = o20 - o115;
+                let o20 = t47 + o115;
+                let t47 = l4 * m4;
+                let t48 = 0.5 * t47;
+                let o22 = m6 * 0.5;
+                let o181 = m4 + m5;
+                let o67 = o181;
+                let o22 = o22 + o67;
+                let o22 = l6 * o22;
+                let o150 = d4 * d4;
+                let t53 = l4 * o150;
+                let o73 = d5 * d5;
+                let o172 = l5 * o73;
+                let o152 = t53 + o172;
+                let o142 = 0.25 * o152;
+                let o68 = d6 * d6;
+                let o157 = l6 * o68;
+                let t60 = 0.125 * o157;
+                let o142 = o142 + t60;
+                let o142 = l6 * o142;
+                let t61 = l4 * l4;
+                let o146 = o150 * t61;
+                let o169 = 0.125 * o146;
+                let o142 = o169 - o142;
+                let o21 = t46 * o142;
+                let t48 = t48 - o22;
+                let o22 = o21 + t48;
+                let o21 = o22;
+                let o34 = m2 * 0.5;
+                let o34 = m3 + o34;
+                let o34 = l2 * o34;
+                let t66 = d1 * m2;
+                let o196 = d1 + d3;
+                let o78 = m3 * o196;
+                let t69 = t66 + o78;
+                let o176 = 0.5 * t69;
+                let o34 = o34 + o176;
+                let o176 = l1 * o34;
+                let t71 = 0.5 * t31;
+                let o25 = l2 * t71;
+                let o196 = t31 * o196;
+                let o166 = 0.25 * o196;
+                let o23 = b * o115;
+                let o158 = d1 * t33;
+                let t76 = t34 + o158;
+                let o37 = 0.125 * t76;
+                let t78 = 0.25 * t36;
+                let o37 = o37 + t78;
+                let o37 = l2 * o37;
+                let o197 = d1 * t35;
+                let o193 = d3 * t35;
+                let o191 = o197 + o193;
+                let o187 = l3 * o191;
+                let o123 = 0.125 * o187;
+                let o37 = o37 + o123;
+                let t84 = l1 * o37;
+                let o24 = b * o24;
+                let o147 = 0.125 * o144;
+                let o47 = l2 * o147;
+                let t87 = t42 * o191;
+                let o178 = 0.0625 * t87;
+                let o47 = o47 + o178;
+                let o178 = t84 + o24 - o47;
+                let o24 = t46 * o178;
+                let t84 = o23 - o166;
+                let o178 = o176 - o25;
+                let o166 = t84 + o178;
+                let o23 = o24 + o166;
+                let o176 = l5 * t47;
+                let o25 = 0.5 * o176;
+                let t84 = d4 + d6;
+                let o178 = t47 * t84;
+                let o24 = 0.25 * o178;
+                let o121 = m5 * 0.5;
+                let o121 = m4 + o121;
+                let o121 = l5 * o121;
+                let t90 = d6 * m5;
+                let t84 = m4 * t84;
+                let t91 = t90 + t84;
+                let o65 = 0.5 * t91;
+                let o121 = o121 + o65;
+                let o65 = l6 * o121;
+                let o59 = b * t48;
+                let o154 = d6 * o150;
+                let o185 = d4 * o150;
+                let o195 = o154 + o185;
+                let o117 = l4 * o195;
+                let o119 = 0.125 * o117;
+                let o173 = d6 * o73;
+                let o159 = o172 + o173;
+                let o55 = 0.125 * o159;
+                let t102 = 0.25 * t53;
+                let o55 = o55 + t102;
+                let o55 = l5 * o55;
+                let o55 = o119 + o55;
+                let o31 = l6 * o55;
+                let o142 = b * o142;
+                let o148 = 0.125 * o146;
+                let t105 = l5 * o148;
+                let t106 = t61 * o195;
+                let o113 = 0.0625 * t106;
+                let t105 = t105 + o113;
+                let o113 = o31 + o142 - t105;
+                let o142 = t46 * o113;
+                let o31 = o65 + o59;
+                let o113 = o25 + o24;
+                let o65 = o31 - o113;
+                let o59 = o142 + o65;
+                let o24 = o59;
+                let o25 = o23;
+                let o31 = o30;
+                let o113 = m1 + o192;
+                let o142 = o11 * o113;
+                let t108 = l2 * t76;
+                let o122 = 0.125 * t108;
+                let o118 = b * 0.25;
+                let t111 = t34 * o118;
+                let o122 = o122 - t111;
+                let t111 = t46 * o122;
+                let o122 = o34 - o142;
+                let o34 = t111 + o122;
+                let t111 = k_add * 0.25;
+                let t111 = t45 * t111;
+                let o35 = l1 * t34 * t111;
+                let o35 = o115 - o35;
+                let o124 = k_add * 0.25;
+                let o124 = t45 * o124;
+                let o36 = t34 * o124;
+                let o36 = o113 + o36;
+                let o116 = t36 + t40;
+                let t116 = t34 + o116;
+                let t117 = o118 * t116;
+                let o37 = o37 - t117;
+                let o37 = t46 * o37;
+                let o37 = o122 + o37;
+                let o39 = o124 * t116;
+                let o39 = o113 + o39;
+                let o151 = 0.5 * t66;
+                let o170 = m2 * 0.25;
+                let o189 = m3;
+                let o170 = o170 + o189;
+                let o170 = l2 * o170;
+                let t122 = o78;
+                let o151 = o151 + t122;
+                let t122 = o170 + o151;
+                let o170 = l2 * t122;
+                let t122 = m3 * 2.0;
+                let t122 = m2 + t122;
+                let t122 = l2 * t122;
+                let t122 = t69 + t122;
+                let o142 = t122 - o142;
+                let o142 = b * o142;
+                let o45 = d1 * 0.25;
+                let o40 = d3 * 0.5;
+                let o45 = o45 + o40;
+                let o40 = d1 * o45;
+                let o45 = 0.25 * t35;
+                let o45 = o40 + o45;
+                let o40 = m3 * o45;
+                let o45 = m2 * o50;
+                let o165 = 0.25 * o45;
+                let t126 = 0.125 * o158;
+                let t127 = 0.0625 * t34;
+                let t128 = 0.25 * t36;
+                let t126 = t126 + t128;
+                let t127 = t127 + t126;
+                let t127 = l2 * t127;
+                let t129 = 0.25 * o187;
+                let t130 = t33 * o50;
+                let o161 = 0.0625 * t130;
+                let o161 = t129 + o161;
+                let t127 = t127 + o161;
+                let t127 = l2 * t127;
+                let t132 = 0.0625 * o197;
+                let o106 = 0.125 * o193;
+                let t132 = t132 + o106;
+                let o106 = d1 * t132;
+                let t132 = t35 * t35;
+                let t134 = 0.0625 * t132;
+                let o106 = o106 + t134;
+                let t134 = l3 * o106;
+                let o106 = 0.25 * t76;
+                let o42 = 0.5 * t36;
+                let o106 = o106 + o42;
+                let o42 = l2 * o106;
+                let o106 = l3 * 0.25;
+                let o191 = o191 * o106;
+                let t117 = o42 + o191 - t117;
+                let o42 = b * t117;
+                let t117 = o42 - t134;
+                let t134 = t117 - t127;
+                let o42 = t46 * t134;
+                let t127 = o40 + o165;
+                let t134 = o142 - t127;
+                let o40 = o42 + t134 - o170;
+                let o165 = m2 * 0.5;
+                let o142 = o189 + o165;
+                let t127 = l2 * o142;
+                let o170 = b * o113;
+                let o42 = 0.5 * t69;
+                let o165 = 0.125 * t76;
+                let o142 = t128 + o165;
+                let o165 = l2 * o142;
+                let o142 = 0.125 * o187;
+                let o187 = b * 0.25;
+                let t116 = t116 * o187;
+                let o142 = o165 + o142;
+                let o165 = t116 - o142;
+                let o165 = t46 * o165;
+                let t127 = t127 + o42;
+                let o42 = o170 + o165 - t127;
+                let o165 = l2 * l2;
+                let o51 = m2 * o165;
+                let o200 = 0.08333333333333333 * o51;
+                let o165 = l2 * o165;
+                let t33 = t33 * o165;
+                let o165 = k_add * 0.020833333333333332;
+                let o165 = t45 * o165;
+                let o43 = t33 * o165;
+                let o43 = o200 + o43;
+                let o162 = 0.08333333333333333 * o51;
+                let o182 = k_add * 0.020833333333333332;
+                let o182 = t45 * o182;
+                let o44 = t33 * o182;
+                let o44 = o162 + o44;
+                let t66 = 0.5 * t66;
+                let t142 = m2 * 0.25;
+                let t142 = m3 + t142;
+                let t142 = l2 * t142;
+                let t66 = o78 + t66;
+                let o78 = t142 + t66;
+                let t142 = l2 * o78;
+                let o78 = m2;
+                let o201 = m3 * 2.0;
+                let o201 = o78 + o201;
+                let o201 = l2 * o201;
+                let t69 = t69;
+                let t69 = o170 - o201 - t69;
+                let o170 = b * t69;
+                let o201 = d1 * 0.25;
+                let t69 = d3 * 0.5;
+                let t69 = o201 + t69;
+                let o201 = d1 * t69;
+                let t69 = 0.25 * t35;
+                let t69 = o201 + t69;
+                let o201 = m3 * t69;
+                let o45 = 0.25 * o45;
+                let o158 = 0.125 * o158;
+                let o49 = 0.0625 * t34;
+                let o49 = o158 + o49;
+                let o49 = l2 * o49;
+                let t130 = 0.0625 * t130;
+                let o49 = o49 + t130;
+                let o49 = l2 * o49;
+                let t145 = 0.25 * t108;
+                let o48 = t34 * o187;
+                let t145 = o48 - t145;
+                let t145 = b * t145;
+                let o49 = o49 + t145;
+                let o49 = t46 * o49;
+                let o170 = o170 + o45;
+                let o45 = t142 + o201 + o49 + o170;
+                let t142 = l2 * 0.25;
+                let o49 = t36 * t142;
+                let o123 = o123 + o49;
+                let o49 = l1 * o123;
+                let o120 = o120 + t128;
+                let o120 = l1 * o120;
+                let o120 = o143 - o120;
+                let o46 = b * o120;
+                let o47 = o49 + o46 - o47;
+                let o49 = t46 * o47;
+                let o46 = o166 + o49;
+                let o47 = l1 * t127;
+                let o166 = l2 * t31;
+                let o49 = 0.5 * o166;
+                let t127 = 0.25 * o196;
+                let t148 = m1 * 0.5;
+                let t148 = o192 + t148;
+                let t148 = l1 * t148;
+                let t71 = t148 - t71;
+                let t148 = b * t71;
+                let t108 = l1 * 0.125 * t108;
+                let o48 = l1 * o48;
+                let t108 = o48 - t108;
+                let o48 = t46 * t108;
+                let t108 = t127 + t148;
+                let t127 = o49 - o47;
+                let t148 = t108 + t127;
+                let o47 = o48 + t148;
+                let o49 = m1 * 0.25;
+                let t108 = o194 + o49;
+                let t127 = l1 * t108;
+                let o48 = t31 - t127;
+                let o49 = l1 * o48;
+                let t108 = m3 * t42;
+                let t127 = 0.25 * t108;
+                let o48 = 0.0625 * t40;
+                let o48 = t128 + o48;
+                let o48 = l1 * o48;
+                let o167 = 0.25 * o144;
+                let o48 = o167 - o48;
+                let o48 = l1 * o48;
+                let o175 = l3 * t42;
+                let t35 = t35 * o175;
+                let o175 = 0.0625 * t35;
+                let o48 = o48 - o175;
+                let o175 = t46 * o48;
+                let o48 = o49 + o175 - t127;
+                let t127 = 0.125 * t40;
+                let o49 = t78 + t127;
+                let o175 = l1 * o49;
+                let o49 = o175 - o147;
+                let o175 = t46 * o49;
+                let o49 = t71 + o175;
+                let t71 = l1 * l1;
+                let o175 = m1 * t71;
+                let o175 = t108 + o175;
+                let o153 = 0.08333333333333333 * o175;
+                let t71 = l1 * t71;
+                let o50 = o50 * t71;
+                let t71 = t35 + o50;
+                let o50 = 0.020833333333333332 * t71;
+                let t152 = 0.020833333333333332 * t33;
+                let o50 = t152 - o50;
+                let t152 = t46 * o50;
+                let o50 = o162 + t152 - o153;
+                let o162 = o51 + o175;
+                let t152 = 0.08333333333333333 * o162;
+                let o51 = t33 + t71;
+                let o162 = o182 * o51;
+                let o51 = t152 + o162;
+                let o162 = m6 + o181;
+                let t152 = o11 * o162;
+                let o180 = l5 * o159;
+                let o52 = 0.125 * o180;
+                let o163 = o172 * o118;
+                let o52 = o52 - o163;
+                let o52 = t46 * o52;
+                let o121 = o121 - t152;
+                let o52 = o52 + o121;
+                let o53 = l6 * o172 * t111;
+                let o53 = t48 - o53;
+                let o54 = o172 * o124;
+                let o54 = o162 + o54;
+                let t158 = t53 + o157;
+                let o145 = o172 + t158;
+                let t160 = o118 * o145;
+                let o55 = o55 - t160;
+                let o55 = t46 * o55;
+                let o55 = o121 + o55;
+                let o57 = o124 * o145;
+                let o57 = o162 + o57;
+                let o183 = 0.5 * t90;
+                let o155 = m4;
+                let t164 = m5 * 0.25;
+                let t164 = o155 + t164;
+                let t164 = l5 * t164;
+                let t165 = t84;
+                let o183 = o183 + t165;
+                let t165 = t164 + o183;
+                let t164 = l5 * t165;
+                let t165 = m4 * 2.0;
+                let t165 = m5 + t165;
+                let t165 = l5 * t165;
+                let t165 = t91 + t165;
+                let t152 = t165 - t152;
+                let t152 = b * t152;
+                let t166 = d4 * 0.5;
+                let o127 = d6 * 0.25;
+                let t166 = t166 + o127;
+                let o127 = d6 * t166;
+                let t166 = 0.25 * o150;
+                let t166 = o127 + t166;
+                let o127 = m4 * t166;
+                let o63 = m5 * o68;
+                let o60 = 0.25 * o63;
+                let o184 = 0.0625 * o154;
+                let t171 = 0.125 * o185;
+                let o184 = o184 + t171;
+                let t171 = d6 * o184;
+                let o184 = o150 * o150;
+                let o71 = 0.0625 * o184;
+                let t171 = t171 + o71;
+                let o71 = l4 * t171;
+                let t171 = 0.25 * o117;
+                let o66 = 0.25 * t53;
+                let o156 = 0.125 * o173;
+                let t175 = 0.0625 * o172;
+                let t175 = o66 + o156 + t175;
+                let t175 = l5 * t175;
+                let t176 = o73 * o68;
+                let o199 = 0.0625 * t176;
+                let t175 = t171 + t175 + o199;
+                let t175 = l5 * t175;
+                let o112 = l4 * 0.25;
+                let o195 = o195 * o112;
+                let o179 = 0.25 * o159;
+                let o58 = 0.5 * t53;
+                let o58 = o179 + o58;
+                let o58 = l5 * o58;
+                let t160 = o195 + o58 - t160;
+                let o58 = b * t160;
+                let t160 = o58 - o71 - t175;
+                let o71 = t46 * t160;
+                let t175 = t152 - o60;
+                let o58 = o71 + t175 - t164 - o127;
+                let t160 = m5 * 0.5;
+                let t152 = o155 + t160;
+                let o60 = l5 * t152;
+                let t164 = b * o162;
+                let o127 = 0.5 * t91;
+                let o71 = 0.125 * o117;
+                let t160 = 0.125 * o159;
+                let t152 = o66 + t160;
+                let o117 = l5 * t152;
+                let t152 = o187 * o145;
+                let o145 = o71 + o117;
+                let o117 = t152 - o145;
+                let o71 = t46 * o117;
+                let o117 = o60 + o127;
+                let o127 = t164 - o117;
+                let o60 = o71 + o127;
+                let o71 = l5 * l5;
+                let o69 = m5 * o71;
+                let o61 = 0.08333333333333333 * o69;
+                let o71 = l5 * o71;
+                let o62 = k_add * o73;
+                let o62 = o71 * o62;
+                let o62 = t45 * o62;
+                let o70 = 0.020833333333333332 * o62;
+                let o61 = o61 + o70;
+                let o70 = 0.08333333333333333 * o69;
+                let o62 = 0.020833333333333332 * o62;
+                let o62 = o70 + o62;
+                let t90 = 0.5 * t90;
+                let o160 = m5 * 0.25;
+                let o160 = m4 + o160;
+                let o160 = l5 * o160;
+                let t84 = t84 + t90;
+                let t90 = o160 + t84;
+                let o160 = l5 * t90;
+                let t90 = m4 * 2.0;
+                let o80 = m5;
+                let t90 = t90 + o80;
+                let t90 = l5 * t90;
+                let t91 = t91;
+                let t90 = t90 + t91;
+                let t91 = t164 - t90;
+                let t164 = b * t91;
+                let t91 = d4 * 0.5;
+                let o186 = d6 * 0.25;
+                let t91 = t91 + o186;
+                let o186 = d6 * t91;
+                let t91 = 0.25 * o150;
+                let t91 = o186 + t91;
+                let o186 = m4 * t91;
+                let o63 = 0.25 * o63;
+                let o173 = 0.125 * o173;
+                let o81 = 0.0625 * o172;
+                let o81 = o173 + o81;
+                let o81 = l5 * o81;
+                let t176 = 0.0625 * t176;
+                let o81 = o81 + t176;
+                let o81 = l5 * o81;
+                let t189 = 0.25 * o180;
+                let o187 = o172 * o187;
+                let t189 = o187 - t189;
+                let t189 = b * t189;
+                let o81 = o81 + t189;
+                let o81 = t46 * o81;
+                let t164 = t164 + o63;
+                let o63 = o160 + o186 + o81 + t164;
+                let o160 = l5 * 0.25;
+                let o81 = t53 * o160;
+                let o119 = o119 + o81;
+                let o81 = l6 * o119;
+                let t60 = t60 + o66;
+                let t60 = l6 * t60;
+                let t60 = o169 - t60;
+                let o64 = b * t60;
+                let t105 = o81 + o64 - t105;
+                let o81 = t46 * t105;
+                let o64 = o65 + o81;
+                let t105 = 0.5 * o176;
+                let o65 = 0.25 * o178;
+                let o81 = l6 * o117;
+                let o117 = 0.5 * t47;
+                let o149 = m6 * 0.5;
+                let o149 = o181 + o149;
+                let o149 = l6 * o149;
+                let o117 = o149 - o117;
+                let o149 = b * o117;
+                let o188 = l5 * l6;
+                let t160 = t160 * o188;
+                let o164 = l6 * o187;
+                let t160 = o164 - t160;
+                let o164 = t46 * t160;
+                let t160 = o149 - o81;
+                let o81 = t105 + o65;
+                let o149 = t160 + o81;
+                let o65 = o164 + o149;
+                let t105 = m6 * 0.25;
+                let t160 = o67 + t105;
+                let o81 = l6 * t160;
+                let o164 = t47 - o81;
+                let o67 = l6 * o164;
+                let t105 = m4 * t61;
+                let t160 = 0.25 * t105;
+                let o81 = 0.0625 * o157;
+                let o164 = o66 + o81;
+                let o66 = l6 * o164;
+                let o81 = 0.25 * o146;
+                let o164 = o81 - o66;
+                let o66 = l6 * o164;
+                let o81 = l4 * t61;
+                let o164 = o150 * o81;
+                let o150 = 0.0625 * o164;
+                let o81 = o66 - o150;
+                let o150 = t46 * o81;
+                let o66 = o67 + o150 - t160;
+                let o81 = t46 * t60;
+                let o67 = t48 + o81;
+                let o150 = l6 * l6;
+                let t160 = m6 * o150;
+                let t60 = t105 + t160;
+                let t48 = 0.08333333333333333 * t60;
+                let o81 = l6 * o150;
+                let t160 = o68 * o81;
+                let o150 = o164 + t160;
+                let o68 = 0.020833333333333332 * o150;
+                let o81 = o73 * o71;
+                let t160 = 0.020833333333333332 * o81;
+                let o73 = t160 - o68;
+                let o71 = t46 * o73;
+                let o68 = o70 + o71 - t48;
+                let t160 = o69 + t60;
+                let o73 = 0.08333333333333333 * t160;
+                let o71 = o150 + o81;
+                let o70 = o182 * o71;
+                let o69 = o73 + o70;
+                let t160 = m1;
+                let o81 = 0.25 * t45;
+                let o71 = t40 * o81;
+                let o73 = o71 - t160;
+                let o70 = g * o73;
+                let o73 = t36 * o81;
+                let o72 = o73 - o189;
+                let o72 = g * o72;
+                let o75 = t53 * o81;
+                let o74 = o75 - o155;
+                let o74 = g * o74;
+                let o128 = m6;
+                let o77 = o157 * o81;
+                let o76 = o77 - o128;
+                let o76 = g * o76;
+                let o79 = t34 * o81;
+                let o78 = o79 - o78;
+                let o78 = g * o78;
+                let o81 = o172 * o81;
+                let o80 = o81 - o80;
+                let o80 = g * o80;
+                let o132 = CD_basic * rho;
+                let o103 = d1 * l1;
+                let o87 = 0.25 * o132;
+                let o82 = o103 * o87;
+                let o105 = d3 * l3;
+                let o83 = o87 * o105;
+                let o110 = d4 * l4;
+                let o84 = o87 * o110;
+                let o108 = d6 * l6;
+                let o85 = o87 * o108;
+                let o129 = d2 * l2;
+                let o86 = o87 * o129;
+                let o130 = d5 * l5;
+                let o87 = o87 * o130;
+                let o88 = rho * 0.5;
+                let o89 = g * o9;
+                let o90 = g * o6;
+                let o168 = a * a;
+                let o91 = 3.141592653589793 * o168;
+                let o91 = CA0 * o91;
+                let o125 = 0.75 * o132;
+                let o92 = o103 * o125;
+                let o104 = o132 * o103;
+                let o93 = 0.5 * o104;
+                let o94 = o105 * o125;
+                let o107 = d3 * o132;
+                let o95 = o3 * o107;
+                let o96 = o108 * o125;
+                let o109 = o132 * o108;
+                let o97 = 0.5 * o109;
+                let o98 = o110 * o125;
+                let o111 = d4 * o132;
+                let o99 = o5 * o111;
+                let o100 = o113;
+                let o101 = t111 * o116;
+                let o100 = o100 + o101;
+                let o101 = o124 * t158;
+                let o101 = o162 + o101;
+                let t234 = m_rov;
+                let o114 = b * o168;
+                let o114 = t45 * o114;
+                let o138 = 1.3333333333333333 * o114;
+                let o102 = cm_x * o138;
+                let o102 = t234 + o102;
+                let o131 = 0.375 * o132;
+                let o103 = o103 * o131;
+                let o104 = 0.25 * o104;
+                let o105 = o105 * o131;
+                let o106 = o106 * o107;
+                let o107 = o108 * o131;
+                let o108 = 0.25 * o109;
+                let o109 = o110 * o131;
+                let o110 = o112 * o111;
+                let o112 = o124 * o116;
+                let o111 = o113 + o112;
+                let o124 = o162;
+                let o113 = t111 * t158;
+                let o112 = o124 + o113;
+                let o162 = 1.3333333333333333 * o114;
+                let t111 = cm_x * o162;
+                let o113 = m_rov + t111;
+                let o124 = t46 * o120;
+                let o114 = o115 + o124;
+                let t111 = 0.125 * o157;
+                let o120 = t102 + t111;
+                let o115 = l6 * o120;
+                let o124 = o115 - o148;
+                let o120 = t46 * o124;
+                let o115 = o117 + o120;
+                let o124 = o118 * o116;
+                let o120 = o123 - o124;
+                let o117 = t46 * o120;
+                let o116 = o122 + o117;
+                let o123 = o118 * t158;
+                let o124 = o119 - o123;
+                let o120 = t46 * o124;
+                let o117 = o121 + o120;
+                let o122 = cm_y * o162;
+                let o118 = m_rov + o122;
+                let t158 = b * 3.141592653589793;
+                let o123 = Cdn * a;
+                let o119 = t158 * o123;
+                let o124 = 0.5 * o132;
+                let o120 = o129 * o124;
+                let o121 = o130 * o124;
+                let o122 = o129 * o125;
+                let o123 = o130 * o125;
+                let t158 = cm_y * o138;
+                let o124 = t234 + t158;
+                let o125 = 2.0 * o192;
+                let t158 = m1 + o125;
+                let o125 = l1 * t158;
+                let t158 = t31;
+                let o126 = o0 * t34 * t46;
+                let o125 = o125 + o126 - t158;
+                let o126 = 0.125 * o180;
+                let o180 = o187 - o126;
+                let o187 = t46 * o180;
+                let o126 = o127 + o187;
+                let o180 = 2.0 * o181;
+                let o187 = o128 + o180;
+                let o127 = l6 * o187;
+                let o180 = o4 * o172;
+                let o128 = t46 * o180;
+                let o187 = t47 - o127;
+                let o127 = o187 - o128;
+                let o128 = o129 * o131;
+                let o129 = d2 * t142 * o132;
+                let o130 = o130 * o131;
+                let o131 = d5 * o160 * o132;
+                let o132 = 2.0 * o140;
+                let o133 = 2.0 * o141;
+                let o134 = 2.0 * o135;
+                let o136 = 2.0 * o137;
+                let o138 = cm_z * o138;
+                let o138 = t234 + o138;
+                let o139 = cm_z * o162;
+                let o139 = m_rov + o139;
+                let o142 = l1 * o142;
+                let t37 = 0.25 * t37;
+                let t127 = t127 + t37;
+                let t127 = l1 * t127;
+                let o147 = t127 - o147;
+                let t127 = b * o147;
+                let o147 = l2 * o143;
+                let o143 = 0.0625 * t87;
+                let t87 = t127 + o147 + o143 - o142;
+                let o143 = t46 * t87;
+                let o142 = t148 + o143;
+                let o147 = m1 * 0.25;
+                let t127 = o192 + o147;
+                let t87 = l1 * t127;
+                let o143 = t87 - t158;
+                let t148 = l1 * o143;
+                let o147 = 0.25 * t108;
+                let t127 = 0.0625 * t40;
+                let t87 = t37 + t127;
+                let o143 = l1 * t87;
+                let t127 = 0.25 * o144;
+                let t87 = o143 - t127;
+                let o144 = l1 * t87;
+                let o143 = 0.0625 * t35;
+                let t87 = o144 + o143;
+                let o144 = t46 * t87;
+                let o143 = t148 + o147 + o144;
+                let t87 = o165 * t71;
+                let o144 = o153 + t87;
+                let o147 = l6 * o145;
+                let t148 = 0.25 * o152;
+                let t87 = t111 + t148;
+                let o153 = l6 * t87;
+                let o145 = o153 - o148;
+                let o152 = b * o145;
+                let t111 = l5 * o169;
+                let t87 = 0.0625 * t106;
+                let o148 = o152 + t111 + t87 - o147;
+                let o153 = t46 * o148;
+                let o145 = o149 + o153;
+                let o169 = t47;
+                let t106 = m6 * 0.25;
+                let o152 = o181 + t106;
+                let o147 = l6 * o152;
+                let t87 = o147 - o169;
+                let t111 = l6 * t87;
+                let o148 = 0.25 * t105;
+                let o153 = 0.0625 * o157;
+                let o149 = t148 + o153;
+                let t47 = l6 * o149;
+                let t106 = 0.25 * o146;
+                let o152 = t47 - t106;
+                let o147 = l6 * o152;
+                let t87 = 0.0625 * o164;
+                let o153 = o147 + t87;
+                let o149 = t46 * o153;
+                let o146 = t111 + o148 + o149;
+                let t47 = 0.08333333333333333 * t60;
+                let o152 = o182 * o150;
+                let o147 = t47 + o152;
+                let t87 = 0.08333333333333333 * o175;
+                let o153 = o182 * t71;
+                let o148 = t87 + o153;
+                let t111 = o165 * o150;
+                let o149 = t48 + t111;
+                let t60 = b * b;
+                let t47 = m_rov * t60;
+                let o152 = 0.2 * t47;
+                let o175 = m_rov * o168;
+                let o182 = 0.2 * o175;
+                let o153 = cI * o168 * t60;
+                let o150 = o168 * o168;
+                let o165 = cI * o150;
+                let t48 = o153 + o165;
+                let t111 = b * t48;
+                let t60 = t45 * t111;
+                let o168 = 0.26666666666666666 * t60;
+                let o150 = o182 - o152 - o168;
+                let o165 = m2 * 0.3333333333333333;
+                let o153 = o189 + o165;
+                let t48 = l2 * o153;
+                let t45 = o151 + t48;
+                let t111 = l2 * t45;
+                let o152 = 0.08333333333333333 * t34;
+                let o182 = t126 + o152;
+                let o168 = l2 * o182;
+                let o189 = o161 + o168;
+                let o165 = l2 * o189;
+                let o153 = t117 - o165;
+                let t48 = t46 * o153;
+                let o151 = t134 + t48 - t111;
+                let t45 = m1 * 0.3333333333333333;
+                let o152 = o194 + t45;
+                let t126 = l1 * o152;
+                let o182 = t31 - t126;
+                let o161 = l1 * o182;
+                let o168 = m2 * 0.3333333333333333;
+                let o189 = m3 + o168;
+                let t117 = l2 * o189;
+                let o165 = t66 + t117;
+                let o153 = l2 * o165;
+                let t48 = 0.3333333333333333 * t42;
+                let t111 = t69 - t48;
+                let t134 = m3 * t111;
+                let o194 = 0.08333333333333333 * t40;
+                let t45 = t128 + o194;
+                let o152 = l1 * t45;
+                let t126 = o167 - o152;
+                let o182 = l1 * t126;
+                let o168 = 0.08333333333333333 * t34;
+                let o189 = o158 + o168;
+                let t66 = l2 * o189;
+                let t117 = t130 + t66;
+                let o165 = l2 * t117;
+                let t48 = 0.08333333333333333 * t35;
+                let t111 = t145 + o165;
+                let o194 = o182 + t111 - t48;
+                let t128 = t46 * o194;
+                let t45 = o170 + o153;
+                let o152 = o161 + t134 + t128 + t45;
+                let o167 = l1 * t122;
+                let t126 = o166;
+                let o158 = 0.5 * o196;
+                let o168 = 2.0 * o192;
+                let t66 = t160 + o168;
+                let t117 = l1 * t66;
+                let o165 = t31 - t117;
+                let t145 = b * o165;
+                let t48 = l1 * t76 * t142;
+                let o182 = b * o1 * t34;
+                let o194 = t48 - o182;
+                let o170 = t46 * o194;
+                let o153 = o167 + t145 + o170 - t126 - o158;
+                let t128 = m5 * 0.3333333333333333;
+                let o161 = m4 + t128;
+                let t134 = l5 * o161;
+                let t122 = t84 + t134;
+                let o166 = l5 * t122;
+                let o196 = 0.0625 * o154;
+                let t160 = 0.125 * o185;
+                let o168 = o196 + t160;
+                let t66 = d6 * o168;
+                let t31 = 0.0625 * o184;
+                let t117 = t66 + t31;
+                let o165 = l4 * t117;
+                let t142 = 0.08333333333333333 * o172;
+                let t34 = o173 + t142;
+                let t48 = t102 + t34;
+                let o182 = l5 * t48;
+                let o194 = o195 + t176 + o182;
+                let o158 = l5 * o194;
+                let o170 = 0.25 * o159;
+                let t126 = 0.5 * t53;
+                let t145 = o170 + t126;
+                let o167 = l5 * t145;
+                let t128 = t152 - t171 - o167;
+                let o161 = b * t128;
+                let t84 = o165 + o158 + o161;
+                let t134 = t46 * t84;
+                let t122 = t164 + o166;
+                let o154 = o186 + t134 + t122;
+                let o185 = m5 * 0.3333333333333333;
+                let o196 = o155 + o185;
+                let t160 = l5 * o196;
+                let o168 = o183 + t160;
+                let o184 = l5 * o168;
+                let t31 = m6 * 0.3333333333333333;
+                let t66 = o181 + t31;
+                let t117 = l6 * t66;
+                let o173 = t117 - o169;
+                let t142 = l6 * o173;
+                let t48 = 0.3333333333333333 * t61;
+                let o195 = t48 - t166;
+                let o182 = m4 * o195;
+                let o194 = 0.08333333333333333 * o172;
+                let t53 = o156 + o194;
+                let t126 = l5 * t53;
+                let t145 = o199 + t126;
+                let o167 = l5 * t145;
+                let t152 = 0.08333333333333333 * o157;
+                let t171 = t102 + t152;
+                let t128 = l6 * t171;
+                let o158 = t128 - t106;
+                let o165 = l6 * o158;
+                let o161 = o159 * o160;
+                let t84 = o161 - o163;
+                let o166 = b * t84;
+                let t164 = 0.08333333333333333 * o164;
+                let t134 = o165 + t164;
+                let o186 = o166 + t134 - o167;
+                let o185 = t46 * o186;
+                let o155 = t175 + t142 + o182 + o185 - o184;
+                let o196 = 0.5 * o178;
+                let t160 = l6 * t90;
+                let o183 = 2.0 * o181;
+                let o168 = m6 + o183;
+                let t31 = l6 * o168;
+                let t66 = t31 - o169;
+                let t117 = b * t66;
+                let o173 = o188 * o170;
+                let t61 = o18 * o172;
+                let t166 = b * t61;
+                let o195 = t166 - o173;
+                let o194 = t46 * o195;
+                let o156 = o176 + o196 + t117 + o194 - t160;
+                let t53 = 0.020833333333333332 * t71;
+                let t126 = 0.020833333333333332 * t33;
+                let o199 = t53 - t126;
+                let t145 = t46 * o199;
+                let o157 = t87 + t145 - o200;
+                let t102 = 0.2 * t47;
+                let t171 = 0.2 * o175;
+                let t128 = 0.26666666666666666 * t60;
+                let o158 = t102 + t128 - t171;
+                let o159 = m_py * 2.0;
+                let o160 = rho * 0.25;
+                let o161 = o91;
+                let o163 = m_px * 2.0;
+                let t84 = t46 * t61;
+                let o164 = t66 + t84;
+                let o165 = o119;
+                let o166 = m_px * 2.0;
+                let o167 = m_py * 2.0;
+                let o186 = o176;
+                let o185 = 0.5 * o178;
+                let o182 = l6 * t165;
+                let o184 = b * o187;
+                let t175 = o179 * o188;
+                let t90 = b * o180;
+                let o181 = t175 - t90;
+                let o183 = t46 * o181;
+                let o168 = o182 + o184 + o183 - o186 - o185;
+                let t31 = o162 - t234;
+                let o169 = g * t31;
+                let o170 = o89 + o90;
+                let o172 = o89;
+                let o173 = o90;
+                let t166 = m1 * 0.3333333333333333;
+                let o195 = o192 + t166;
+                let o194 = l1 * o195;
+                let o196 = o194 - t158;
+                let t117 = l1 * o196;
+                let t160 = 0.3333333333333333 * t108;
+                let t71 = 0.08333333333333333 * t40;
+                let t33 = t37 + t71;
+                let t53 = l1 * t33;
+                let t126 = t53 - t127;
+                let o199 = l1 * t126;
+                let t87 = 0.08333333333333333 * t35;
+                let o200 = o199 + t87;
+                let t145 = t46 * o200;
+                let t47 = t117 + t160 + t145;
+                let o175 = t47;
+                let t60 = 0.3333333333333333 * t105;
+                let t102 = t148 + t152;
+                let t128 = l6 * t102;
+                let t171 = t128 - t106;
+                let t61 = l6 * t171;
+                let t66 = t164 + t61;
+                let t84 = t46 * t66;
+                let o176 = t142 + t60 + t84;
+                let o178 = o49;
+                let t165 = 2.0 * o36;
+                let o187 = 2.0 * o39;
+                let o179 = t165 - o187;
+                let o188 = o39;
+                let o180 = o36 - o188;
+                let t90 = 2.0 * o36;
+                let t175 = 2.0 * o39;
+                let o181 = t175 - t90;
+                let o185 = o34 + o42;
+                let o182 = o185;
+                let o183 = 2.0 * o185;
+                let o184 = o20;
+                let o186 = 2.0 * o185;
+                let t234 = t78 + o189;
+                let t31 = l2 * t234;
+                let o192 = o191 + t130 + t31;
+                let t166 = l2 * o192;
+                let o195 = 0.0625 * o197;
+                let o194 = 0.125 * o193;
+                let t158 = o195 + o194;
+                let o196 = d1 * t158;
+                let t108 = 0.0625 * t132;
+                let t40 = o196 + t108;
+                let t37 = l3 * t40;
+                let t33 = 0.25 * t76;
+                let t53 = 0.5 * t36;
+                let t126 = t33 + t53;
+                let t35 = l2 * t126;
+                let o199 = t116 - t129 - t35;
+                let o200 = b * o199;
+                let t145 = t166 + t37 + o200;
+                let t160 = t46 * t145;
+                let t47 = o201 + t45 + t160;
+                let t105 = 2.0 * t47;
+                let t148 = 0.3333333333333333 * t42;
+                let t152 = t69 + t148;
+                let t102 = m3 * t152;
+                let t106 = t78 + t71;
+                let t128 = l1 * t106;
+                let t171 = t128 - t127;
+                let t61 = l1 * t171;
+                let t164 = t111 + t87 + t61;
+                let t66 = t46 * t164;
+                let t60 = t45 + t117 + t102 + t66;
+                let t84 = 2.0 * t60;
+                let o187 = t105 - t84;
+                let t165 = t60;
+                let o188 = t47 - t165;
+                let t90 = 2.0 * t47;
+                let t175 = 2.0 * t60;
+                let o189 = t175 - t90;
+                let t234 = 2.0 * o54;
+                let t31 = 2.0 * o57;
+                let o191 = t234 - t31;
+                let t130 = o54;
+                let o192 = o57 - t130;
+                let o197 = o52 + o60;
+                let o193 = o197;
+                let o194 = 2.0 * o197;
+                let o195 = 2.0 * o197;
+                let t158 = 2.0 * o54;
+                let t132 = 2.0 * o57;
+                let o196 = t132 - t158;
+                let t108 = 2.0 * o154;
+                let t40 = t91 + t48;
+                let t76 = m4 * t40;
+                let t36 = l5 * t34;
+                let t33 = t176 + t36;
+                let t53 = l5 * t33;
+                let t126 = t189 + t134 + t53;
+                let t35 = t46 * t126;
+                let t116 = t122 + t142 + t76 + t35;
+                let t129 = 2.0 * t116;
+                let o199 = t108 - t129;
+                let t37 = o154;
+                let o200 = t116 - t37;
+                let t166 = 2.0 * o154;
+                let t145 = 2.0 * t116;
+                let o201 = t145 - t166;
+                let o7 = m_px;
+                let o8 = m_py;
+                let o10 = b;
+                let o38 = o20;
+                let o41 = o23;
+                let o56 = o22;
+                let o171 = o90;
+                let o174 = o89;
+                let o177 = o49;
+                let o190 = o115;
+                let o198 = o59;
+                let o1 = -o1;
+                let o2 = -o2;
+                let o4 = -o4;
+                let o6 = -o6;
+                let o9 = -o9;
+                let o11 = -o11;
+                let o13 = -o13;
+                let o15 = -o15;
+                let o16 = -o16;
+                let o19 = -o19;
+                let o21 = -o21;
+                let o24 = -o24;
+                let o25 = -o25;
+                let o27 = -o27;
+                let o29 = -o29;
+                let o30 = -o30;
+                let o32 = -o32;
+                let o43 = -o43;
+                let o61 = -o61;
+                let o82 = -o82;
+                let o83 = -o83;
+                let o84 = -o84;
+                let o85 = -o85;
+                let o86 = -o86;
+                let o87 = -o87;
+                let o88 = -o88;
+                let o89 = -o89;
+                let o90 = -o90;
+                let o92 = -o92;
+                let o94 = -o94;
+                let o96 = -o96;
+                let o98 = -o98;
+                let o100 = -o100;
+                let o102 = -o102;
+                let o103 = -o103;
+                let o105 = -o105;
+                let o107 = -o107;
+                let o109 = -o109;
+                let o112 = -o112;
+                let o122 = -o122;
+                let o123 = -o123;
+                let o124 = -o124;
+                let o128 = -o128;
+                let o130 = -o130;
+                let o133 = -o133;
+                let o138 = -o138;
+                let o141 = -o141;
+                let o144 = -o144;
+                let o149 = -o149;
+                let o160 = -o160;
+                let o161 = -o161;
+                let o163 = -o163;
+                let o165 = -o165;
+                let o167 = -o167;
+                let o170 = -o170;
+                let o171 = -o171;
+                let o174 = -o174;
+                let o175 = -o175;
+                let o178 = -o178;
+                let o182 = -o182;
+                let o184 = -o184;
+                let o186 = -o186;
+                let o193 = -o193;
+                let o195 = -o195;
+                [
+                    o0,
+                    o1,
+                    o2,
+                    o3,
+                    o4,
+                    o5,
+                    o6,
+                    o7,
+                    o8,
+                    o9,
+                    o10,
+                    o11,
+                    o12,
+                    o13,
+                    o14,
+                    o15,
+                    o16,
+                    o17,
+                    o18,
+                    o19,
+                    o20,
+                    o21,
+                    o22,
+                    o23,
+                    o24,
+                    o25,
+                    o26,
+                    o27,
+                    o28,
+                    o29,
+                    o30,
+                    o31,
+                    o32,
+                    o33,
+                    o34,
+                    o35,
+                    o36,
+                    o37,
+                    o38,
+                    o39,
+                    o40,
+                    o41,
+                    o42,
+                    o43,
+                    o44,
+                    o45,
+                    o46,
+                    o47,
+                    o48,
+                    o49,
+                    o50,
+                    o51,
+                    o52,
+                    o53,
+                    o54,
+                    o55,
+                    o56,
+                    o57,
+                    o58,
+                    o59,
+                    o60,
+                    o61,
+                    o62,
+                    o63,
+                    o64,
+                    o65,
+                    o66,
+                    o67,
+                    o68,
+                    o69,
+                    o70,
+                    o71,
+                    o72,
+                    o73,
+                    o74,
+                    o75,
+                    o76,
+                    o77,
+                    o78,
+                    o79,
+                    o80,
+                    o81,
+                    o82,
+                    o83,
+                    o84,
+                    o85,
+                    o86,
+                    o87,
+                    o88,
+                    o89,
+                    o90,
+                    o91,
+                    o92,
+                    o93,
+                    o94,
+                    o95,
+                    o96,
+                    o97,
+                    o98,
+                    o99,
+                    o100,
+                    o101,
+                    o102,
+                    o103,
+                    o104,
+                    o105,
+                    o106,
+                    o107,
+                    o108,
+                    o109,
+                    o110,
+                    o111,
+                    o112,
+                    o113,
+                    o114,
+                    o115,
+                    o116,
+                    o117,
+                    o118,
+                    o119,
+                    o120,
+                    o121,
+                    o122,
+                    o123,
+                    o124,
+                    o125,
+                    o126,
+                    o127,
+                    o128,
+                    o129,
+                    o130,
+                    o131,
+                    o132,
+                    o133,
+                    o134,
+                    o135,
+                    o136,
+                    o137,
+                    o138,
+                    o139,
+                    o140,
+                    o141,
+                    o142,
+                    o143,
+                    o144,
+                    o145,
+                    o146,
+                    o147,
+                    o148,
+                    o149,
+                    o150,
+                    o151,
+                    o152,
+                    o153,
+                    o154,
+                    o155,
+                    o156,
+                    o157,
+                    o158,
+                    o159,
+                    o160,
+                    o161,
+                    o162,
+                    o163,
+                    o164,
+                    o165,
+                    o166,
+                    o167,
+                    o168,
+                    o169,
+                    o170,
+                    o171,
+                    o172,
+                    o173,
+                    o174,
+                    o175,
+                    o176,
+                    o177,
+                    o178,
+                    o179,
+                    o180,
+                    o181,
+                    o182,
+                    o183,
+                    o184,
+                    o185,
+                    o186,
+                    o187,
+                    o188,
+                    o189,
+                    o190,
+                    o191,
+                    o192,
+                    o193,
+                    o194,
+                    o195,
+                    o196,
+                    o197,
+                    o198,
+                    o199,
+                    o200,
+                    o201,
+                ]
+            },
+        }
+    }
+}
+/// The configuration-only work of [`jacobians_in`] for the inputs `x_p`, `y_p`, `theta_A`, `theta_C`: build one when they change. Separate from [`Configuration`], so a simulator that never linearizes pays nothing for it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JacobianConfiguration {
+    key: [f64; NZ],
+    c: [f64; 338usize],
+}
+impl JacobianConfiguration {
+    /// The values of the configuration inputs in `inputs`.
+    fn key(inputs: &Inputs) -> [f64; NZ] {
+        [inputs.x_p, inputs.y_p, inputs.theta_A, inputs.theta_C]
+    }
+    /// The configuration of `inputs` (only its configuration inputs are read).
+    pub fn new(inputs: &Inputs, k: &JacobianCoefficients) -> JacobianConfiguration {
+        let k = &k.k;
+        let _ = (inputs, k);
+        let c = {
+            let (s_theta_A, c_theta_A) = sin_cos(inputs.theta_A);
+            let (s_theta_C, c_theta_C) = sin_cos(inputs.theta_C);
+            let k_j_0 = k[0usize];
+            let k_j_1 = k[1usize];
+            let k_j_10 = k[10usize];
+            let k_j_100 = k[100usize];
+            let k_j_101 = k[101usize];
+            let k_j_102 = k[102usize];
+            let k_j_103 = k[103usize];
+            let k_j_104 = k[104usize];
+            let k_j_105 = k[105usize];
+            let k_j_106 = k[106usize];
+            let k_j_107 = k[107usize];
+            let k_j_108 = k[108usize];
+            let k_j_109 = k[109usize];
+            let k_j_11 = k[11usize];
+            let k_j_110 = k[110usize];
+            let k_j_111 = k[111usize];
+            let k_j_112 = k[112usize];
+            let k_j_113 = k[113usize];
+            let k_j_114 = k[114usize];
+            let k_j_115 = k[115usize];
+            let k_j_116 = k[116usize];
+            let k_j_117 = k[117usize];
+            let k_j_118 = k[118usize];
+            let k_j_119 = k[119usize];
+            let k_j_12 = k[12usize];
+            let k_j_120 = k[120usize];
+            let k_j_121 = k[121usize];
+            let k_j_122 = k[122usize];
+            let k_j_123 = k[123usize];
+            let k_j_124 = k[124usize];
+            let k_j_125 = k[125usize];
+            let k_j_126 = k[126usize];
+            let k_j_127 = k[127usize];
+            let k_j_128 = k[128usize];
+            let k_j_129 = k[129usize];
+            let k_j_13 = k[13usize];
+            let k_j_130 = k[130usize];
+            let k_j_131 = k[131usize];
+            let k_j_132 = k[132usize];
+            let k_j_133 = k[133usize];
+            let k_j_134 = k[134usize];
+            let k_j_135 = k[135usize];
+            let k_j_136 = k[136usize];
+            let k_j_137 = k[137usize];
+            let k_j_138 = k[138usize];
+            let k_j_139 = k[139usize];
+            let k_j_14 = k[14usize];
+            let k_j_140 = k[140usize];
+            let k_j_141 = k[141usize];
+            let k_j_142 = k[142usize];
+            let k_j_143 = k[143usize];
+            let k_j_144 = k[144usize];
+            let k_j_145 = k[145usize];
+            let k_j_146 = k[146usize];
+            let k_j_147 = k[147usize];
+            let k_j_148 = k[148usize];
+            let k_j_149 = k[149usize];
+            let k_j_15 = k[15usize];
+            let k_j_150 = k[150usize];
+            let k_j_151 = k[151usize];
+            let k_j_152 = k[152usize];
+            let k_j_153 = k[153usize];
+            let k_j_154 = k[154usize];
+            let k_j_155 = k[155usize];
+            let k_j_156 = k[156usize];
+            let k_j_157 = k[157usize];
+            let k_j_158 = k[158usize];
+            let k_j_159 = k[159usize];
+            let k_j_16 = k[16usize];
+            let k_j_160 = k[160usize];
+            let k_j_161 = k[161usize];
+            let k_j_162 = k[162usize];
+            let k_j_163 = k[163usize];
+            let k_j_164 = k[164usize];
+            let k_j_165 = k[165usize];
+            let k_j_166 = k[166usize];
+            let k_j_167 = k[167usize];
+            let k_j_168 = k[168usize];
+            let k_j_169 = k[169usize];
+            let k_j_17 = k[17usize];
+            let k_j_170 = k[170usize];
+            let k_j_171 = k[171usize];
+            let k_j_172 = k[172usize];
+            let k_j_173 = k[173usize];
+            let k_j_174 = k[174usize];
+            let k_j_175 = k[175usize];
+            let k_j_176 = k[176usize];
+            let k_j_177 = k[177usize];
+            let k_j_178 = k[178usize];
+            let k_j_179 = k[179usize];
+            let k_j_18 = k[18usize];
+            let k_j_180 = k[180usize];
+            let k_j_181 = k[181usize];
+            let k_j_182 = k[182usize];
+            let k_j_183 = k[183usize];
+            let k_j_184 = k[184usize];
+            let k_j_185 = k[185usize];
+            let k_j_186 = k[186usize];
+            let k_j_187 = k[187usize];
+            let k_j_188 = k[188usize];
+            let k_j_189 = k[189usize];
+            let k_j_19 = k[19usize];
+            let k_j_190 = k[190usize];
+            let k_j_191 = k[191usize];
+            let k_j_192 = k[192usize];
+            let k_j_193 = k[193usize];
+            let k_j_194 = k[194usize];
+            let k_j_195 = k[195usize];
+            let k_j_196 = k[196usize];
+            let k_j_197 = k[197usize];
+            let k_j_198 = k[198usize];
+            let k_j_199 = k[199usize];
+            let k_j_2 = k[2usize];
+            let k_j_20 = k[20usize];
+            let k_j_200 = k[200usize];
+            let k_j_201 = k[201usize];
+            let k_j_21 = k[21usize];
+            let k_j_22 = k[22usize];
+            let k_j_23 = k[23usize];
+            let k_j_24 = k[24usize];
+            let k_j_25 = k[25usize];
+            let k_j_26 = k[26usize];
+            let k_j_27 = k[27usize];
+            let k_j_28 = k[28usize];
+            let k_j_29 = k[29usize];
+            let k_j_3 = k[3usize];
+            let k_j_30 = k[30usize];
+            let k_j_31 = k[31usize];
+            let k_j_32 = k[32usize];
+            let k_j_33 = k[33usize];
+            let k_j_34 = k[34usize];
+            let k_j_35 = k[35usize];
+            let k_j_36 = k[36usize];
+            let k_j_37 = k[37usize];
+            let k_j_38 = k[38usize];
+            let k_j_39 = k[39usize];
+            let k_j_4 = k[4usize];
+            let k_j_40 = k[40usize];
+            let k_j_41 = k[41usize];
+            let k_j_42 = k[42usize];
+            let k_j_43 = k[43usize];
+            let k_j_44 = k[44usize];
+            let k_j_45 = k[45usize];
+            let k_j_46 = k[46usize];
+            let k_j_47 = k[47usize];
+            let k_j_48 = k[48usize];
+            let k_j_49 = k[49usize];
+            let k_j_5 = k[5usize];
+            let k_j_50 = k[50usize];
+            let k_j_51 = k[51usize];
+            let k_j_52 = k[52usize];
+            let k_j_53 = k[53usize];
+            let k_j_54 = k[54usize];
+            let k_j_55 = k[55usize];
+            let k_j_56 = k[56usize];
+            let k_j_57 = k[57usize];
+            let k_j_58 = k[58usize];
+            let k_j_59 = k[59usize];
+            let k_j_6 = k[6usize];
+            let k_j_60 = k[60usize];
+            let k_j_61 = k[61usize];
+            let k_j_62 = k[62usize];
+            let k_j_63 = k[63usize];
+            let k_j_64 = k[64usize];
+            let k_j_65 = k[65usize];
+            let k_j_66 = k[66usize];
+            let k_j_67 = k[67usize];
+            let k_j_68 = k[68usize];
+            let k_j_69 = k[69usize];
+            let k_j_7 = k[7usize];
+            let k_j_70 = k[70usize];
+            let k_j_71 = k[71usize];
+            let k_j_72 = k[72usize];
+            let k_j_73 = k[73usize];
+            let k_j_74 = k[74usize];
+            let k_j_75 = k[75usize];
+            let k_j_76 = k[76usize];
+            let k_j_77 = k[77usize];
+            let k_j_78 = k[78usize];
+            let k_j_79 = k[79usize];
+            let k_j_8 = k[8usize];
+            let k_j_80 = k[80usize];
+            let k_j_81 = k[81usize];
+            let k_j_82 = k[82usize];
+            let k_j_83 = k[83usize];
+            let k_j_84 = k[84usize];
+            let k_j_85 = k[85usize];
+            let k_j_86 = k[86usize];
+            let k_j_87 = k[87usize];
+            let k_j_88 = k[88usize];
+            let k_j_89 = k[89usize];
+            let k_j_9 = k[9usize];
+            let k_j_90 = k[90usize];
+            let k_j_91 = k[91usize];
+            let k_j_92 = k[92usize];
+            let k_j_93 = k[93usize];
+            let k_j_94 = k[94usize];
+            let k_j_95 = k[95usize];
+            let k_j_96 = k[96usize];
+            let k_j_97 = k[97usize];
+            let k_j_98 = k[98usize];
+            let k_j_99 = k[99usize];
+            let x_p = inputs.x_p;
+            let y_p = inputs.y_p;
+            let o2 = c_theta_A * k_j_1;
+            let o5 = k_j_0 * s_theta_A;
+            let o3 = o5;
+            let o4 = o2;
+            let o8 = c_theta_A * k_j_3;
+            let o13 = k_j_2 * s_theta_A;
+            let o9 = o13;
+            let o11 = o8;
+            let o14 = c_theta_C * k_j_4;
+            let o17 = k_j_4 * s_theta_C;
+            let o15 = o17;
+            let o16 = o14;
+            let o20 = c_theta_C * k_j_5;
+            let o25 = k_j_5 * s_theta_C;
+            let o21 = o25;
+            let o23 = o20;
+            let o26 = s_theta_A;
+            let o28 = c_theta_A;
+            let o50 = s_theta_C;
+            let o51 = c_theta_C;
+            let o92 = x_p;
+            let o93 = y_p;
+            let o111 = c_theta_A * 2.0;
+            let o112 = s_theta_A * 2.0;
+            let o117 = c_theta_C * 2.0;
+            let o118 = s_theta_C * 2.0;
+            let o126 = c_theta_A * 2.0;
+            let o127 = s_theta_C * 2.0;
+            let o218 = o5 * o26;
+            let o130 = c_theta_A * o2;
+            let o218 = o130 - o218;
+            let o130 = 2.0 * o218;
+            let o219 = s_theta_A * o2;
+            let o131 = c_theta_A * o5;
+            let o219 = o219 + o131;
+            let o131 = 2.0 * o219;
+            let o219 = 2.0 * o5;
+            let o283 = o13 + o219;
+            let o132 = s_theta_A * o283;
+            let o187 = 2.0 * o2;
+            let o133 = o11 + o187;
+            let o220 = c_theta_A * o133;
+            let o132 = o132 - o220;
+            let o220 = o132;
+            let o132 = 2.0 * o220;
+            let o133 = o26 * o133;
+            let o283 = c_theta_A * o283;
+            let o283 = o133 + o283;
+            let o133 = 2.0 * o283;
+            let o283 = s_theta_C * o17;
+            let o221 = c_theta_C * o14;
+            let o283 = o283 + o221;
+            let o221 = o283;
+            let o134 = 2.0 * o221;
+            let o223 = o14 * o50;
+            let o135 = c_theta_C * o17;
+            let o223 = o135 - o223;
+            let o135 = 2.0 * o223;
+            let o223 = 2.0 * o17;
+            let o138 = o25 + o223;
+            let o222 = o50 * o138;
+            let o195 = 2.0 * o14;
+            let o137 = o23 + o195;
+            let o136 = c_theta_C * o137;
+            let o222 = o222 + o136;
+            let o136 = 2.0 * o222;
+            let o137 = s_theta_C * o137;
+            let o138 = c_theta_C * o138;
+            let o138 = o138 - o137;
+            let o137 = 2.0 * o138;
+            let o138 = s_theta_A * 2.0;
+            let o140 = c_theta_C * 2.0;
+            let o142 = 2.0 * o2;
+            let o224 = k_j_11 * s_theta_A;
+            let o143 = 2.0 * o224;
+            let o230 = c_theta_A * k_j_10;
+            let o144 = 2.0 * o230;
+            let o148 = o8 + o142;
+            let o145 = 2.0 * o148;
+            let o226 = k_j_13 * s_theta_A;
+            let o146 = 2.0 * o226;
+            let o147 = c_theta_A * k_j_12;
+            let o147 = 2.0 * o147;
+            let o149 = 2.0 * o14;
+            let o227 = k_j_10 * s_theta_C;
+            let o150 = 2.0 * o227;
+            let o151 = c_theta_C * k_j_11;
+            let o151 = 2.0 * o151;
+            let o155 = o20 + o149;
+            let o152 = 2.0 * o155;
+            let o228 = k_j_15 * s_theta_C;
+            let o153 = 2.0 * o228;
+            let o154 = c_theta_C * k_j_14;
+            let o154 = 2.0 * o154;
+            let o156 = 2.0 * o5;
+            let o157 = k_j_10 * s_theta_A;
+            let o157 = 2.0 * o157;
+            let o161 = o9 + o156;
+            let o158 = 2.0 * o161;
+            let o231 = c_theta_A * k_j_16;
+            let o159 = 2.0 * o231;
+            let o160 = k_j_16 * s_theta_A;
+            let o160 = 2.0 * o160;
+            let o162 = 2.0 * o17;
+            let o232 = c_theta_C * k_j_10;
+            let o163 = 2.0 * o232;
+            let o167 = o21 + o162;
+            let o164 = 2.0 * o167;
+            let o233 = c_theta_C * k_j_17;
+            let o165 = 2.0 * o233;
+            let o166 = k_j_17 * s_theta_C;
+            let o166 = 2.0 * o166;
+            let o172 = c_theta_A * c_theta_A;
+            let o174 = c_theta_C * c_theta_C;
+            let o177 = c_theta_A * s_theta_A;
+            let o178 = c_theta_C * o50;
+            let o182 = o28 * o218;
+            let o183 = 4.0 * o5;
+            let o184 = 4.0 * o2;
+            let o188 = o28 * o220;
+            let o189 = c_theta_C * o221;
+            let o190 = c_theta_C * o222;
+            let o191 = 4.0 * o17;
+            let o192 = 4.0 * o14;
+            let o196 = o28 * o224;
+            let o198 = 4.0 * o2;
+            let o199 = o28 * o226;
+            let o200 = c_theta_C * o227;
+            let o201 = c_theta_C * o228;
+            let o203 = 4.0 * o14;
+            let o204 = o28 * o230;
+            let o206 = 4.0 * o5;
+            let o208 = o28 * o231;
+            let o209 = c_theta_C * o232;
+            let o210 = c_theta_C * o233;
+            let o212 = 4.0 * o17;
+            let o216 = o172;
+            let o216 = 1.0 - o216;
+            let o217 = o174;
+            let o217 = 1.0 - o217;
+            let o218 = o26 * o218;
+            let o220 = o26 * o220;
+            let o221 = o50 * o221;
+            let o222 = o50 * o222;
+            let o224 = o26 * o224;
+            let o226 = o26 * o226;
+            let o227 = o50 * o227;
+            let o228 = o50 * o228;
+            let o230 = o26 * o230;
+            let o231 = o26 * o231;
+            let o232 = o50 * o232;
+            let o233 = o50 * o233;
+            let o236 = k_j_144 * s_theta_A;
+            let o237 = c_theta_A * k_j_144;
+            let o240 = k_j_147 * s_theta_C;
+            let o241 = c_theta_C * k_j_147;
+            let o242 = c_theta_A * k_j_148;
+            let o243 = k_j_149 * s_theta_C;
+            let o251 = c_theta_A * k_j_44;
+            let o252 = k_j_157 * s_theta_A;
+            let o253 = c_theta_C * k_j_61;
+            let o254 = k_j_68 * s_theta_C;
+            let o255 = k_j_44 * s_theta_A;
+            let o256 = c_theta_A * k_j_50;
+            let o257 = k_j_62 * s_theta_C;
+            let o258 = c_theta_C * k_j_68;
+            let o261 = c_theta_A * k_j_0;
+            let o262 = o261;
+            let o263 = c_theta_A * k_j_2;
+            let o264 = o263;
+            let o266 = k_j_18 * s_theta_C;
+            let o265 = o266;
+            let o268 = k_j_19 * s_theta_C;
+            let o267 = o268;
+            let o269 = 2.0 * o283;
+            let o284 = s_theta_C * o14;
+            let o270 = o17 * o51;
+            let o284 = o284 - o270;
+            let o270 = 2.0 * o284;
+            let o284 = o50 * o167;
+            let o271 = c_theta_C * o155;
+            let o284 = o284 + o271;
+            let o271 = 2.0 * o284;
+            let o278 = s_theta_C * o155;
+            let o272 = c_theta_C * o167;
+            let o278 = o278 - o272;
+            let o272 = 2.0 * o278;
+            let o278 = c_theta_C * o283;
+            let o279 = c_theta_C * o284;
+            let o283 = o50 * o283;
+            let o284 = o50 * o284;
+            let o290 = k_j_171 * y_p;
+            let o291 = k_j_172 * x_p;
+            let o292 = k_j_173 * y_p;
+            let o293 = k_j_174 * x_p;
+            let o294 = c_theta_A * k_j_20;
+            let o295 = c_theta_C * k_j_21;
+            let o296 = k_j_20 * s_theta_A;
+            let o297 = k_j_22 * s_theta_C;
+            let o300 = k_j_23 * s_theta_A;
+            let o301 = k_j_24 * s_theta_C;
+            let o302 = c_theta_A * k_j_25;
+            let o303 = c_theta_C * k_j_24;
+            let o305 = k_j_7 * x_p;
+            let o304 = k_j_9 * x_p;
+            let o304 = o304;
+            let o304 = o305 - o304;
+            let o305 = o305 + o305;
+            let o307 = k_j_8 * y_p;
+            let o306 = o307 + o307;
+            let o308 = k_j_6 * y_p;
+            let o308 = o308;
+            let o307 = o307 - o308;
+            let o308 = k_j_177 * s_theta_A;
+            let o309 = c_theta_A * k_j_178;
+            let o310 = k_j_179 * o177;
+            let o311 = k_j_181 * o172;
+            let o311 = k_j_180 + o311;
+            let o313 = k_j_183 * o172;
+            let o313 = k_j_182 + o313;
+            let o314 = k_j_183 * o177;
+            let o315 = k_j_181 * o177;
+            let o316 = c_theta_A * k_j_184;
+            let o317 = k_j_186 * o172;
+            let o317 = k_j_185 + o317;
+            let o319 = k_j_25 * s_theta_A;
+            let o320 = k_j_187 * o177;
+            let o321 = k_j_189 * o172;
+            let o321 = k_j_188 + o321;
+            let o322 = k_j_189 * o177;
+            let o323 = k_j_190 * s_theta_C;
+            let o324 = c_theta_C * k_j_190;
+            let o337 = c_theta_C * s_theta_C;
+            let o325 = k_j_191 * o337;
+            let o326 = k_j_191 * o174;
+            let o326 = k_j_192 + o326;
+            let o328 = k_j_194 * o174;
+            let o328 = k_j_193 + o328;
+            let o329 = k_j_195 * o337;
+            let o330 = k_j_196 * o337;
+            let o331 = c_theta_C * k_j_22;
+            let o332 = k_j_195 * o174;
+            let o332 = k_j_197 + o332;
+            let o334 = k_j_198 * s_theta_C;
+            let o335 = k_j_199 * o337;
+            let o336 = k_j_199 * o174;
+            let o336 = k_j_200 + o336;
+            let o337 = k_j_201 * o337;
+            let o0 = k_j_11;
+            let o1 = k_j_10;
+            let o6 = k_j_26;
+            let o7 = k_j_27;
+            let o10 = k_j_28;
+            let o12 = k_j_29;
+            let o18 = k_j_30;
+            let o19 = k_j_31;
+            let o22 = k_j_32;
+            let o24 = k_j_33;
+            let o27 = c_theta_A;
+            let o29 = s_theta_A;
+            let o30 = k_j_34;
+            let o31 = k_j_35;
+            let o32 = k_j_36;
+            let o33 = k_j_37;
+            let o34 = k_j_38;
+            let o35 = k_j_39;
+            let o36 = k_j_40;
+            let o37 = k_j_41;
+            let o38 = k_j_42;
+            let o39 = k_j_43;
+            let o40 = k_j_44;
+            let o41 = k_j_45;
+            let o42 = k_j_46;
+            let o43 = k_j_47;
+            let o44 = k_j_48;
+            let o45 = k_j_49;
+            let o46 = k_j_50;
+            let o47 = k_j_51;
+            let o48 = s_theta_C;
+            let o49 = c_theta_C;
+            let o52 = k_j_52;
+            let o53 = k_j_53;
+            let o54 = k_j_54;
+            let o55 = k_j_55;
+            let o56 = k_j_56;
+            let o57 = k_j_57;
+            let o58 = k_j_58;
+            let o59 = k_j_59;
+            let o60 = k_j_60;
+            let o61 = k_j_61;
+            let o62 = k_j_62;
+            let o63 = k_j_63;
+            let o64 = k_j_64;
+            let o65 = k_j_65;
+            let o66 = k_j_66;
+            let o67 = k_j_67;
+            let o68 = k_j_68;
+            let o69 = k_j_69;
+            let o70 = k_j_70;
+            let o71 = k_j_71;
+            let o72 = k_j_72;
+            let o73 = k_j_73;
+            let o74 = k_j_74;
+            let o75 = k_j_75;
+            let o76 = k_j_76;
+            let o77 = k_j_77;
+            let o78 = k_j_78;
+            let o79 = k_j_79;
+            let o80 = k_j_80;
+            let o81 = k_j_81;
+            let o82 = k_j_82;
+            let o83 = k_j_83;
+            let o84 = k_j_84;
+            let o85 = k_j_85;
+            let o86 = k_j_86;
+            let o87 = k_j_87;
+            let o88 = k_j_88;
+            let o89 = k_j_89;
+            let o90 = k_j_90;
+            let o91 = x_p;
+            let o94 = y_p;
+            let o95 = k_j_9;
+            let o96 = k_j_6;
+            let o97 = k_j_91;
+            let o98 = k_j_92;
+            let o99 = k_j_93;
+            let o100 = k_j_94;
+            let o101 = k_j_95;
+            let o102 = k_j_96;
+            let o103 = k_j_97;
+            let o104 = k_j_98;
+            let o105 = k_j_99;
+            let o106 = k_j_100;
+            let o107 = k_j_101;
+            let o108 = k_j_102;
+            let o109 = k_j_7;
+            let o110 = k_j_8;
+            let o113 = k_j_103;
+            let o114 = k_j_104;
+            let o115 = k_j_105;
+            let o116 = k_j_106;
+            let o119 = k_j_107;
+            let o120 = k_j_108;
+            let o121 = k_j_109;
+            let o122 = k_j_110;
+            let o123 = k_j_111;
+            let o124 = k_j_112;
+            let o125 = k_j_113;
+            let o128 = k_j_114;
+            let o129 = k_j_115;
+            let o139 = k_j_116;
+            let o141 = k_j_117;
+            let o168 = k_j_118;
+            let o169 = k_j_119;
+            let o170 = k_j_120;
+            let o171 = k_j_121;
+            let o173 = k_j_122;
+            let o175 = k_j_123;
+            let o176 = k_j_124;
+            let o179 = k_j_125;
+            let o180 = k_j_126;
+            let o181 = k_j_127;
+            let o185 = k_j_128;
+            let o186 = k_j_129;
+            let o193 = k_j_130;
+            let o194 = k_j_131;
+            let o197 = k_j_132;
+            let o202 = k_j_133;
+            let o205 = k_j_134;
+            let o207 = k_j_135;
+            let o211 = k_j_136;
+            let o213 = k_j_137;
+            let o214 = k_j_138;
+            let o215 = k_j_139;
+            let o225 = k_j_140;
+            let o229 = k_j_141;
+            let o234 = k_j_142;
+            let o235 = k_j_143;
+            let o238 = k_j_145;
+            let o239 = k_j_146;
+            let o244 = k_j_150;
+            let o245 = k_j_151;
+            let o246 = k_j_152;
+            let o247 = k_j_153;
+            let o248 = k_j_154;
+            let o249 = k_j_155;
+            let o250 = k_j_156;
+            let o259 = k_j_158;
+            let o260 = k_j_159;
+            let o273 = k_j_160;
+            let o274 = k_j_161;
+            let o275 = k_j_162;
+            let o276 = k_j_163;
+            let o277 = k_j_164;
+            let o280 = k_j_165;
+            let o281 = k_j_166;
+            let o282 = k_j_167;
+            let o285 = k_j_148;
+            let o286 = k_j_147;
+            let o287 = k_j_168;
+            let o288 = k_j_169;
+            let o289 = k_j_170;
+            let o298 = k_j_175;
+            let o299 = k_j_176;
+            let o312 = o296;
+            let o318 = o302;
+            let o327 = o297;
+            let o333 = o303;
+            let o3 = -o3;
+            let o4 = -o4;
+            let o9 = -o9;
+            let o11 = -o11;
+            let o15 = -o15;
+            let o16 = -o16;
+            let o21 = -o21;
+            let o23 = -o23;
+            let o26 = -o26;
+            let o28 = -o28;
+            let o50 = -o50;
+            let o51 = -o51;
+            let o92 = -o92;
+            let o93 = -o93;
+            let o111 = -o111;
+            let o112 = -o112;
+            let o127 = -o127;
+            let o132 = -o132;
+            let o134 = -o134;
+            let o136 = -o136;
+            let o140 = -o140;
+            let o156 = -o156;
+            let o158 = -o158;
+            let o161 = -o161;
+            let o162 = -o162;
+            let o164 = -o164;
+            let o167 = -o167;
+            let o178 = -o178;
+            let o182 = -o182;
+            let o184 = -o184;
+            let o187 = -o187;
+            let o189 = -o189;
+            let o190 = -o190;
+            let o192 = -o192;
+            let o195 = -o195;
+            let o196 = -o196;
+            let o199 = -o199;
+            let o204 = -o204;
+            let o206 = -o206;
+            let o208 = -o208;
+            let o212 = -o212;
+            let o218 = -o218;
+            let o224 = -o224;
+            let o226 = -o226;
+            let o227 = -o227;
+            let o228 = -o228;
+            let o230 = -o230;
+            let o231 = -o231;
+            let o232 = -o232;
+            let o233 = -o233;
+            let o262 = -o262;
+            let o264 = -o264;
+            let o265 = -o265;
+            let o267 = -o267;
+            let o283 = -o283;
+            let o284 = -o284;
+            [
+                o0,
+                o1,
+                o2,
+                o3,
+                o4,
+                o5,
+                o6,
+                o7,
+                o8,
+                o9,
+                o10,
+                o11,
+                o12,
+                o13,
+                o14,
+                o15,
+                o16,
+                o17,
+                o18,
+                o19,
+                o20,
+                o21,
+                o22,
+                o23,
+                o24,
+                o25,
+                o26,
+                o27,
+                o28,
+                o29,
+                o30,
+                o31,
+                o32,
+                o33,
+                o34,
+                o35,
+                o36,
+                o37,
+                o38,
+                o39,
+                o40,
+                o41,
+                o42,
+                o43,
+                o44,
+                o45,
+                o46,
+                o47,
+                o48,
+                o49,
+                o50,
+                o51,
+                o52,
+                o53,
+                o54,
+                o55,
+                o56,
+                o57,
+                o58,
+                o59,
+                o60,
+                o61,
+                o62,
+                o63,
+                o64,
+                o65,
+                o66,
+                o67,
+                o68,
+                o69,
+                o70,
+                o71,
+                o72,
+                o73,
+                o74,
+                o75,
+                o76,
+                o77,
+                o78,
+                o79,
+                o80,
+                o81,
+                o82,
+                o83,
+                o84,
+                o85,
+                o86,
+                o87,
+                o88,
+                o89,
+                o90,
+                o91,
+                o92,
+                o93,
+                o94,
+                o95,
+                o96,
+                o97,
+                o98,
+                o99,
+                o100,
+                o101,
+                o102,
+                o103,
+                o104,
+                o105,
+                o106,
+                o107,
+                o108,
+                o109,
+                o110,
+                o111,
+                o112,
+                o113,
+                o114,
+                o115,
+                o116,
+                o117,
+                o118,
+                o119,
+                o120,
+                o121,
+                o122,
+                o123,
+                o124,
+                o125,
+                o126,
+                o127,
+                o128,
+                o129,
+                o130,
+                o131,
+                o132,
+                o133,
+                o134,
+                o135,
+                o136,
+                o137,
+                o138,
+                o139,
+                o140,
+                o141,
+                o142,
+                o143,
+                o144,
+                o145,
+                o146,
+                o147,
+                o148,
+                o149,
+                o150,
+                o151,
+                o152,
+                o153,
+                o154,
+                o155,
+                o156,
+                o157,
+                o158,
+                o159,
+                o160,
+                o161,
+                o162,
+                o163,
+                o164,
+                o165,
+                o166,
+                o167,
+                o168,
+                o169,
+                o170,
+                o171,
+                o172,
+                o173,
+                o174,
+                o175,
+                o176,
+                o177,
+                o178,
+                o179,
+                o180,
+                o181,
+                o182,
+                o183,
+                o184,
+                o185,
+                o186,
+                o187,
+                o188,
+                o189,
+                o190,
+                o191,
+                o192,
+                o193,
+                o194,
+                o195,
+                o196,
+                o197,
+                o198,
+                o199,
+                o200,
+                o201,
+                o202,
+                o203,
+                o204,
+                o205,
+                o206,
+                o207,
+                o208,
+                o209,
+                o210,
+                o211,
+                o212,
+                o213,
+                o214,
+                o215,
+                o216,
+                o217,
+                o218,
+                o219,
+                o220,
+                o221,
+                o222,
+                o223,
+                o224,
+                o225,
+                o226,
+                o227,
+                o228,
+                o229,
+                o230,
+                o231,
+                o232,
+                o233,
+                o234,
+                o235,
+                o236,
+                o237,
+                o238,
+                o239,
+                o240,
+                o241,
+                o242,
+                o243,
+                o244,
+                o245,
+                o246,
+                o247,
+                o248,
+                o249,
+                o250,
+                o251,
+                o252,
+                o253,
+                o254,
+                o255,
+                o256,
+                o257,
+                o258,
+                o259,
+                o260,
+                o261,
+                o262,
+                o263,
+                o264,
+                o265,
+                o266,
+                o267,
+                o268,
+                o269,
+                o270,
+                o271,
+                o272,
+                o273,
+                o274,
+                o275,
+                o276,
+                o277,
+                o278,
+                o279,
+                o280,
+                o281,
+                o282,
+                o283,
+                o284,
+                o285,
+                o286,
+                o287,
+                o288,
+                o289,
+                o290,
+                o291,
+                o292,
+                o293,
+                o294,
+                o295,
+                o296,
+                o297,
+                o298,
+                o299,
+                o300,
+                o301,
+                o302,
+                o303,
+                o304,
+                o305,
+                o306,
+                o307,
+                o308,
+                o309,
+                o310,
+                o311,
+                o312,
+                o313,
+                o314,
+                o315,
+                o316,
+                o317,
+                o318,
+                o319,
+                o320,
+                o321,
+                o322,
+                o323,
+                o324,
+                o325,
+                o326,
+                o327,
+                o328,
+                o329,
+                o330,
+                o331,
+                o332,
+                o333,
+                o334,
+                o335,
+                o336,
+                o337,
+            ]
+        };
+        JacobianConfiguration {
+            key: JacobianConfiguration::key(inputs),
+            c,
+        }
+    }
+    /// True when this configuration was built for the configuration inputs of
+    /// `inputs` (bitwise equal values).
+    pub fn is_for(&self, inputs: &Inputs) -> bool {
+        let key = JacobianConfiguration::key(inputs);
+        let mut same = true;
+        for i in 0..NZ {
+            same &= key[i].to_bits() == self.key[i].to_bits();
+        }
+        same
+    }
+}
+fn jacobians_c(
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    r_c_o: &[[f64; 3]; 3],
+    inputs: &Inputs,
+    c: &[f64; 338usize],
+) -> [f64; 414usize] {
+    let _ = (q, u, r_c_o, inputs, c);
+    let B2 = inputs.B2;
+    let B5 = inputs.B5;
+    let C_R_O_11 = r_c_o[0usize][0usize];
+    let C_R_O_12 = r_c_o[0usize][1usize];
+    let C_R_O_13 = r_c_o[0usize][2usize];
+    let C_R_O_21 = r_c_o[1usize][0usize];
+    let C_R_O_22 = r_c_o[1usize][1usize];
+    let C_R_O_23 = r_c_o[1usize][2usize];
+    let C_R_O_31 = r_c_o[2usize][0usize];
+    let C_R_O_32 = r_c_o[2usize][1usize];
+    let C_R_O_33 = r_c_o[2usize][2usize];
+    let T2 = inputs.T2;
+    let T5 = inputs.T5;
+    let aF_0 = inputs.aF[0usize];
+    let aF_1 = inputs.aF[1usize];
+    let aF_2 = inputs.aF[2usize];
+    let c_j_0 = c[0usize];
+    let c_j_1 = c[1usize];
+    let c_j_10 = c[10usize];
+    let c_j_100 = c[100usize];
+    let c_j_101 = c[101usize];
+    let c_j_102 = c[102usize];
+    let c_j_103 = c[103usize];
+    let c_j_104 = c[104usize];
+    let c_j_105 = c[105usize];
+    let c_j_106 = c[106usize];
+    let c_j_107 = c[107usize];
+    let c_j_108 = c[108usize];
+    let c_j_109 = c[109usize];
+    let c_j_11 = c[11usize];
+    let c_j_110 = c[110usize];
+    let c_j_111 = c[111usize];
+    let c_j_112 = c[112usize];
+    let c_j_113 = c[113usize];
+    let c_j_114 = c[114usize];
+    let c_j_115 = c[115usize];
+    let c_j_116 = c[116usize];
+    let c_j_117 = c[117usize];
+    let c_j_118 = c[118usize];
+    let c_j_119 = c[119usize];
+    let c_j_12 = c[12usize];
+    let c_j_120 = c[120usize];
+    let c_j_121 = c[121usize];
+    let c_j_122 = c[122usize];
+    let c_j_123 = c[123usize];
+    let c_j_124 = c[124usize];
+    let c_j_125 = c[125usize];
+    let c_j_126 = c[126usize];
+    let c_j_127 = c[127usize];
+    let c_j_128 = c[128usize];
+    let c_j_129 = c[129usize];
+    let c_j_13 = c[13usize];
+    let c_j_130 = c[130usize];
+    let c_j_131 = c[131usize];
+    let c_j_132 = c[132usize];
+    let c_j_133 = c[133usize];
+    let c_j_134 = c[134usize];
+    let c_j_135 = c[135usize];
+    let c_j_136 = c[136usize];
+    let c_j_137 = c[137usize];
+    let c_j_138 = c[138usize];
+    let c_j_139 = c[139usize];
+    let c_j_14 = c[14usize];
+    let c_j_140 = c[140usize];
+    let c_j_141 = c[141usize];
+    let c_j_142 = c[142usize];
+    let c_j_143 = c[143usize];
+    let c_j_144 = c[144usize];
+    let c_j_145 = c[145usize];
+    let c_j_146 = c[146usize];
+    let c_j_147 = c[147usize];
+    let c_j_148 = c[148usize];
+    let c_j_149 = c[149usize];
+    let c_j_15 = c[15usize];
+    let c_j_150 = c[150usize];
+    let c_j_151 = c[151usize];
+    let c_j_152 = c[152usize];
+    let c_j_153 = c[153usize];
+    let c_j_154 = c[154usize];
+    let c_j_155 = c[155usize];
+    let c_j_156 = c[156usize];
+    let c_j_157 = c[157usize];
+    let c_j_158 = c[158usize];
+    let c_j_159 = c[159usize];
+    let c_j_16 = c[16usize];
+    let c_j_160 = c[160usize];
+    let c_j_161 = c[161usize];
+    let c_j_162 = c[162usize];
+    let c_j_163 = c[163usize];
+    let c_j_164 = c[164usize];
+    let c_j_165 = c[165usize];
+    let c_j_166 = c[166usize];
+    let c_j_167 = c[167usize];
+    let c_j_168 = c[168usize];
+    let c_j_169 = c[169usize];
+    let c_j_17 = c[17usize];
+    let c_j_170 = c[170usize];
+    let c_j_171 = c[171usize];
+    let c_j_172 = c[172usize];
+    let c_j_173 = c[173usize];
+    let c_j_174 = c[174usize];
+    let c_j_175 = c[175usize];
+    let c_j_176 = c[176usize];
+    let c_j_177 = c[177usize];
+    let c_j_178 = c[178usize];
+    let c_j_179 = c[179usize];
+    let c_j_18 = c[18usize];
+    let c_j_180 = c[180usize];
+    let c_j_181 = c[181usize];
+    let c_j_182 = c[182usize];
+    let c_j_183 = c[183usize];
+    let c_j_184 = c[184usize];
+    let c_j_185 = c[185usize];
+    let c_j_186 = c[186usize];
+    let c_j_187 = c[187usize];
+    let c_j_188 = c[188usize];
+    let c_j_189 = c[189usize];
+    let c_j_19 = c[19usize];
+    let c_j_190 = c[190usize];
+    let c_j_191 = c[191usize];
+    let c_j_192 = c[192usize];
+    let c_j_193 = c[193usize];
+    let c_j_194 = c[194usize];
+    let c_j_195 = c[195usize];
+    let c_j_196 = c[196usize];
+    let c_j_197 = c[197usize];
+    let c_j_198 = c[198usize];
+    let c_j_199 = c[199usize];
+    let c_j_2 = c[2usize];
+    let c_j_20 = c[20usize];
+    let c_j_200 = c[200usize];
+    let c_j_201 = c[201usize];
+    let c_j_202 = c[202usize];
+    let c_j_203 = c[203usize];
+    let c_j_204 = c[204usize];
+    let c_j_205 = c[205usize];
+    let c_j_206 = c[206usize];
+    let c_j_207 = c[207usize];
+    let c_j_208 = c[208usize];
+    let c_j_209 = c[209usize];
+    let c_j_21 = c[21usize];
+    let c_j_210 = c[210usize];
+    let c_j_211 = c[211usize];
+    let c_j_212 = c[212usize];
+    let c_j_213 = c[213usize];
+    let c_j_214 = c[214usize];
+    let c_j_215 = c[215usize];
+    let c_j_216 = c[216usize];
+    let c_j_217 = c[217usize];
+    let c_j_218 = c[218usize];
+    let c_j_219 = c[219usize];
+    let c_j_22 = c[22usize];
+    let c_j_220 = c[220usize];
+    let c_j_221 = c[221usize];
+    let c_j_222 = c[222usize];
+    let c_j_223 = c[223usize];
+    let c_j_224 = c[224usize];
+    let c_j_225 = c[225usize];
+    let c_j_226 = c[226usize];
+    let c_j_227 = c[227usize];
+    let c_j_228 = c[228usize];
+    let c_j_229 = c[229usize];
+    let c_j_23 = c[23usize];
+    let c_j_230 = c[230usize];
+    let c_j_231 = c[231usize];
+    let c_j_232 = c[232usize];
+    let c_j_233 = c[233usize];
+    let c_j_234 = c[234usize];
+    let c_j_235 = c[235usize];
+    let c_j_236 = c[236usize];
+    let c_j_237 = c[237usize];
+    let c_j_238 = c[238usize];
+    let c_j_239 = c[239usize];
+    let c_j_24 = c[24usize];
+    let c_j_240 = c[240usize];
+    let c_j_241 = c[241usize];
+    let c_j_242 = c[242usize];
+    let c_j_243 = c[243usize];
+    let c_j_244 = c[244usize];
+    let c_j_245 = c[245usize];
+    let c_j_246 = c[246usize];
+    let c_j_247 = c[247usize];
+    let c_j_248 = c[248usize];
+    let c_j_249 = c[249usize];
+    let c_j_25 = c[25usize];
+    let c_j_250 = c[250usize];
+    let c_j_251 = c[251usize];
+    let c_j_252 = c[252usize];
+    let c_j_253 = c[253usize];
+    let c_j_254 = c[254usize];
+    let c_j_255 = c[255usize];
+    let c_j_256 = c[256usize];
+    let c_j_257 = c[257usize];
+    let c_j_258 = c[258usize];
+    let c_j_259 = c[259usize];
+    let c_j_26 = c[26usize];
+    let c_j_260 = c[260usize];
+    let c_j_261 = c[261usize];
+    let c_j_262 = c[262usize];
+    let c_j_263 = c[263usize];
+    let c_j_264 = c[264usize];
+    let c_j_265 = c[265usize];
+    let c_j_266 = c[266usize];
+    let c_j_267 = c[267usize];
+    let c_j_268 = c[268usize];
+    let c_j_269 = c[269usize];
+    let c_j_27 = c[27usize];
+    let c_j_270 = c[270usize];
+    let c_j_271 = c[271usize];
+    let c_j_272 = c[272usize];
+    let c_j_273 = c[273usize];
+    let c_j_274 = c[274usize];
+    let c_j_275 = c[275usize];
+    let c_j_276 = c[276usize];
+    let c_j_277 = c[277usize];
+    let c_j_278 = c[278usize];
+    let c_j_279 = c[279usize];
+    let c_j_28 = c[28usize];
+    let c_j_280 = c[280usize];
+    let c_j_281 = c[281usize];
+    let c_j_282 = c[282usize];
+    let c_j_283 = c[283usize];
+    let c_j_284 = c[284usize];
+    let c_j_285 = c[285usize];
+    let c_j_286 = c[286usize];
+    let c_j_287 = c[287usize];
+    let c_j_288 = c[288usize];
+    let c_j_289 = c[289usize];
+    let c_j_29 = c[29usize];
+    let c_j_290 = c[290usize];
+    let c_j_291 = c[291usize];
+    let c_j_292 = c[292usize];
+    let c_j_293 = c[293usize];
+    let c_j_294 = c[294usize];
+    let c_j_295 = c[295usize];
+    let c_j_296 = c[296usize];
+    let c_j_297 = c[297usize];
+    let c_j_298 = c[298usize];
+    let c_j_299 = c[299usize];
+    let c_j_3 = c[3usize];
+    let c_j_30 = c[30usize];
+    let c_j_300 = c[300usize];
+    let c_j_301 = c[301usize];
+    let c_j_302 = c[302usize];
+    let c_j_303 = c[303usize];
+    let c_j_304 = c[304usize];
+    let c_j_305 = c[305usize];
+    let c_j_306 = c[306usize];
+    let c_j_307 = c[307usize];
+    let c_j_308 = c[308usize];
+    let c_j_309 = c[309usize];
+    let c_j_31 = c[31usize];
+    let c_j_310 = c[310usize];
+    let c_j_311 = c[311usize];
+    let c_j_312 = c[312usize];
+    let c_j_313 = c[313usize];
+    let c_j_314 = c[314usize];
+    let c_j_315 = c[315usize];
+    let c_j_316 = c[316usize];
+    let c_j_317 = c[317usize];
+    let c_j_318 = c[318usize];
+    let c_j_319 = c[319usize];
+    let c_j_32 = c[32usize];
+    let c_j_320 = c[320usize];
+    let c_j_321 = c[321usize];
+    let c_j_322 = c[322usize];
+    let c_j_323 = c[323usize];
+    let c_j_324 = c[324usize];
+    let c_j_325 = c[325usize];
+    let c_j_326 = c[326usize];
+    let c_j_327 = c[327usize];
+    let c_j_328 = c[328usize];
+    let c_j_329 = c[329usize];
+    let c_j_33 = c[33usize];
+    let c_j_330 = c[330usize];
+    let c_j_331 = c[331usize];
+    let c_j_332 = c[332usize];
+    let c_j_333 = c[333usize];
+    let c_j_334 = c[334usize];
+    let c_j_335 = c[335usize];
+    let c_j_336 = c[336usize];
+    let c_j_337 = c[337usize];
+    let c_j_34 = c[34usize];
+    let c_j_35 = c[35usize];
+    let c_j_36 = c[36usize];
+    let c_j_37 = c[37usize];
+    let c_j_38 = c[38usize];
+    let c_j_39 = c[39usize];
+    let c_j_4 = c[4usize];
+    let c_j_40 = c[40usize];
+    let c_j_41 = c[41usize];
+    let c_j_42 = c[42usize];
+    let c_j_43 = c[43usize];
+    let c_j_44 = c[44usize];
+    let c_j_45 = c[45usize];
+    let c_j_46 = c[46usize];
+    let c_j_47 = c[47usize];
+    let c_j_48 = c[48usize];
+    let c_j_49 = c[49usize];
+    let c_j_5 = c[5usize];
+    let c_j_50 = c[50usize];
+    let c_j_51 = c[51usize];
+    let c_j_52 = c[52usize];
+    let c_j_53 = c[53usize];
+    let c_j_54 = c[54usize];
+    let c_j_55 = c[55usize];
+    let c_j_56 = c[56usize];
+    let c_j_57 = c[57usize];
+    let c_j_58 = c[58usize];
+    let c_j_59 = c[59usize];
+    let c_j_6 = c[6usize];
+    let c_j_60 = c[60usize];
+    let c_j_61 = c[61usize];
+    let c_j_62 = c[62usize];
+    let c_j_63 = c[63usize];
+    let c_j_64 = c[64usize];
+    let c_j_65 = c[65usize];
+    let c_j_66 = c[66usize];
+    let c_j_67 = c[67usize];
+    let c_j_68 = c[68usize];
+    let c_j_69 = c[69usize];
+    let c_j_7 = c[7usize];
+    let c_j_70 = c[70usize];
+    let c_j_71 = c[71usize];
+    let c_j_72 = c[72usize];
+    let c_j_73 = c[73usize];
+    let c_j_74 = c[74usize];
+    let c_j_75 = c[75usize];
+    let c_j_76 = c[76usize];
+    let c_j_77 = c[77usize];
+    let c_j_78 = c[78usize];
+    let c_j_79 = c[79usize];
+    let c_j_8 = c[8usize];
+    let c_j_80 = c[80usize];
+    let c_j_81 = c[81usize];
+    let c_j_82 = c[82usize];
+    let c_j_83 = c[83usize];
+    let c_j_84 = c[84usize];
+    let c_j_85 = c[85usize];
+    let c_j_86 = c[86usize];
+    let c_j_87 = c[87usize];
+    let c_j_88 = c[88usize];
+    let c_j_89 = c[89usize];
+    let c_j_9 = c[9usize];
+    let c_j_90 = c[90usize];
+    let c_j_91 = c[91usize];
+    let c_j_92 = c[92usize];
+    let c_j_93 = c[93usize];
+    let c_j_94 = c[94usize];
+    let c_j_95 = c[95usize];
+    let c_j_96 = c[96usize];
+    let c_j_97 = c[97usize];
+    let c_j_98 = c[98usize];
+    let c_j_99 = c[99usize];
+    let (s_phi, c_phi) = sin_cos(q[3usize]);
+    let (s_psi, c_psi) = sin_cos(q[5usize]);
+    let (s_theta, c_theta) = sin_cos(q[4usize]);
+    let theta_A_d = inputs.theta_A_d;
+    let theta_A_dd = inputs.theta_A_dd;
+    let theta_C_d = inputs.theta_C_d;
+    let theta_C_dd = inputs.theta_C_dd;
+    let tiny = f64::MIN_POSITIVE;
+    let tiny_d = 1e-150;
+    let u1 = u[0usize];
+    let u2 = u[1usize];
+    let u3 = u[2usize];
+    let u4 = u[3usize];
+    let u5 = u[4usize];
+    let u6 = u[5usize];
+    let vF_0 = inputs.vF[0usize];
+    let vF_1 = inputs.vF[1usize];
+    let vF_2 = inputs.vF[2usize];
+    let x_p_d = inputs.x_p_d;
+    let y_p_d = inputs.y_p_d;
+    let mut o239: f64;
+    let mut o154: f64;
+    let mut o104: f64;
+    let mut t3: f64;
+    let mut t4: f64;
+    let mut o61: f64;
+    let mut o92: f64;
+    let mut t7: f64;
+    let mut o127: f64;
+    let mut o111: f64;
+    let mut o165: f64;
+    let mut t11: f64;
+    let mut o209: f64;
+    let mut o110: f64;
+    let mut o171: f64;
+    let mut t15: f64;
+    let mut t16: f64;
+    let mut t17: f64;
+    let mut o108: f64;
+    let mut t19: f64;
+    let mut t20: f64;
+    let mut o357: f64;
+    let mut o159: f64;
+    let mut t23: f64;
+    let mut t24: f64;
+    let mut t25: f64;
+    let mut t26: f64;
+    let mut o105: f64;
+    let mut t28: f64;
+    let mut t29: f64;
+    let mut o98: f64;
+    let mut t31: f64;
+    let mut t32: f64;
+    let mut t33: f64;
+    let mut t34: f64;
+    let mut t35: f64;
+    let mut t36: f64;
+    let mut o29: f64;
+    let mut t38: f64;
+    let mut o185: f64;
+    let mut t40: f64;
+    let mut t41: f64;
+    let mut o91: f64;
+    let mut t43: f64;
+    let mut t44: f64;
+    let mut o177: f64;
+    let mut t46: f64;
+    let mut t47: f64;
+    let mut t48: f64;
+    let mut t49: f64;
+    let mut t50: f64;
+    let mut o129: f64;
+    let mut t52: f64;
+    let mut t53: f64;
+    let mut o196: f64;
+    let mut o162: f64;
+    let mut o101: f64;
+    let mut t57: f64;
+    let mut t58: f64;
+    let mut o130: f64;
+    let mut t60: f64;
+    let mut t61: f64;
+    let mut t62: f64;
+    let mut o345: f64;
+    let mut o248: f64;
+    let mut t65: f64;
+    let mut o227: f64;
+    let mut t67: f64;
+    let mut t68: f64;
+    let mut t69: f64;
+    let mut t70: f64;
+    let mut o375: f64;
+    let mut t72: f64;
+    let mut t73: f64;
+    let mut o178: f64;
+    let mut t75: f64;
+    let mut o151: f64;
+    let mut t77: f64;
+    let mut o174: f64;
+    let mut t79: f64;
+    let mut o195: f64;
+    let mut o364: f64;
+    let mut t82: f64;
+    let mut t83: f64;
+    let mut o190: f64;
+    let mut o155: f64;
+    let mut o392: f64;
+    let mut o378: f64;
+    let mut o257: f64;
+    let mut o254: f64;
+    let mut o157: f64;
+    let mut o228: f64;
+    let mut o79: f64;
+    let mut t93: f64;
+    let mut t94: f64;
+    let mut o376: f64;
+    let mut o64: f64;
+    let mut t97: f64;
+    let mut t98: f64;
+    let mut o59: f64;
+    let mut o224: f64;
+    let mut o210: f64;
+    let mut o401: f64;
+    let mut o390: f64;
+    let mut t104: f64;
+    let mut t105: f64;
+    let mut o351: f64;
+    let mut o246: f64;
+    let mut t108: f64;
+    let mut o253: f64;
+    let mut o89: f64;
+    let mut t111: f64;
+    let mut o41: f64;
+    let mut t113: f64;
+    let mut t114: f64;
+    let mut o207: f64;
+    let mut o35: f64;
+    let mut o186: f64;
+    let mut t118: f64;
+    let mut o380: f64;
+    let mut o384: f64;
+    let mut o236: f64;
+    let mut o68: f64;
+    let mut t123: f64;
+    let mut o80: f64;
+    let mut o233: f64;
+    let mut t126: f64;
+    let mut o198: f64;
+    let mut t128: f64;
+    let mut o99: f64;
+    let mut o60: f64;
+    let mut o226: f64;
+    let mut o208: f64;
+    let mut o53: f64;
+    let mut t134: f64;
+    let mut t135: f64;
+    let mut o386: f64;
+    let mut o407: f64;
+    let mut o379: f64;
+    let mut t139: f64;
+    let mut o391: f64;
+    let mut t141: f64;
+    let mut o243: f64;
+    let mut o230: f64;
+    let mut o189: f64;
+    let mut o55: f64;
+    let mut o45: f64;
+    let mut o212: f64;
+    let mut o231: f64;
+    let mut o132: f64;
+    let mut o82: f64;
+    let mut o3: f64;
+    let mut o69: f64;
+    let mut o385: f64;
+    let mut o222: f64;
+    let mut o241: f64;
+    let mut o202: f64;
+    let mut t157: f64;
+    let mut o163: f64;
+    let mut o40: f64;
+    let mut o211: f64;
+    let mut o67: f64;
+    let mut t162: f64;
+    let mut t163: f64;
+    let mut o58: f64;
+    let mut o206: f64;
+    let mut o27: f64;
+    let mut o16: f64;
+    let mut o107: f64;
+    let mut o235: f64;
+    let mut o193: f64;
+    let mut t171: f64;
+    let mut o44: f64;
+    let mut t173: f64;
+    let mut o232: f64;
+    let mut t175: f64;
+    let mut o352: f64;
+    let mut o247: f64;
+    let mut t178: f64;
+    let mut o176: f64;
+    let mut o120: f64;
+    let mut t181: f64;
+    let mut o114: f64;
+    let mut o37: f64;
+    let mut t184: f64;
+    let mut o204: f64;
+    let mut t186: f64;
+    let mut t187: f64;
+    let mut t188: f64;
+    let mut o17: f64;
+    let mut o184: f64;
+    let mut t191: f64;
+    let mut o50: f64;
+    let mut o237: f64;
+    let mut o242: f64;
+    let mut t195: f64;
+    let mut t196: f64;
+    let mut o245: f64;
+    let mut o252: f64;
+    let mut o181: f64;
+    let mut t200: f64;
+    let mut o28: f64;
+    let mut o255: f64;
+    let mut o63: f64;
+    let mut o413: f64;
+    let mut o205: f64;
+    let mut o22: f64;
+    let mut o229: f64;
+    let mut t208: f64;
+    let mut o52: f64;
+    let mut o15: f64;
+    let mut o223: f64;
+    let mut o70: f64;
+    let mut o23: f64;
+    let mut o234: f64;
+    let mut t215: f64;
+    let mut o76: f64;
+    let mut o112: f64;
+    let mut t218: f64;
+    let mut t219: f64;
+    let mut t220: f64;
+    let mut o238: f64;
+    let mut o21: f64;
+    let mut t223: f64;
+    let mut o4: f64;
+    let mut t225: f64;
+    let mut t226: f64;
+    let mut o5: f64;
+    let mut o192: f64;
+    let mut t229: f64;
+    let mut t230: f64;
+    let mut o158: f64;
+    let mut o113: f64;
+    let mut t233: f64;
+    let mut o148: f64;
+    let mut t235: f64;
+    let mut o62: f64;
+    let mut t237: f64;
+    let mut o115: f64;
+    let mut o66: f64;
+    let mut t240: f64;
+    let mut t241: f64;
+    let mut t242: f64;
+    let mut t243: f64;
+    let mut t244: f64;
+    let mut t245: f64;
+    let mut o156: f64;
+    let mut o152: f64;
+    let mut t248: f64;
+    let mut t249: f64;
+    let mut t250: f64;
+    let mut o369: f64;
+    let mut o34: f64;
+    let mut t253: f64;
+    let mut o218: f64;
+    let mut o216: f64;
+    let mut o240: f64;
+    let mut t257: f64;
+    let mut o358: f64;
+    let mut t259: f64;
+    let mut o133: f64;
+    let mut t261: f64;
+    let mut o36: f64;
+    let mut t263: f64;
+    let mut o225: f64;
+    let mut o86: f64;
+    let mut o215: f64;
+    let mut o400: f64;
+    let mut o217: f64;
+    let mut t269: f64;
+    let mut t270: f64;
+    let mut o51: f64;
+    let mut o251: f64;
+    let mut o43: f64;
+    let mut t274: f64;
+    let mut t275: f64;
+    let mut t276: f64;
+    let mut o33: f64;
+    let mut t278: f64;
+    let mut t279: f64;
+    let mut o219: f64;
+    let mut t281: f64;
+    let mut t282: f64;
+    let mut t283: f64;
+    let mut o173: f64;
+    let mut o38: f64;
+    let mut t286: f64;
+    let mut t287: f64;
+    let mut o249: f64;
+    let mut o244: f64;
+    let mut o221: f64;
+    let mut o42: f64;
+    let mut t292: f64;
+    let mut t293: f64;
+    let mut t294: f64;
+    let mut o250: f64;
+    let mut o39: f64;
+    let mut o135: f64;
+    let mut t298: f64;
+    let mut o9: f64;
+    let mut o220: f64;
+    let mut o140: f64;
+    let mut t302: f64;
+    let mut t303: f64;
+    let mut t304: f64;
+    let mut t305: f64;
+    let mut o57: f64;
+    let mut t307: f64;
+    let mut o146: f64;
+    let mut o256: f64;
+    let mut o49: f64;
+    let mut t311: f64;
+    let mut t312: f64;
+    let mut t313: f64;
+    let mut t314: f64;
+    let mut o199: f64;
+    let mut o213: f64;
+    let mut o187: f64;
+    let mut t318: f64;
+    let mut t319: f64;
+    let mut t320: f64;
+    let mut t321: f64;
+    let mut t322: f64;
+    let mut t323: f64;
+    let mut o179: f64;
+    let mut o214: f64;
+    let mut t326: f64;
+    let mut o136: f64;
+    let mut o145: f64;
+    let mut o48: f64;
+    let mut t330: f64;
+    let mut t331: f64;
+    let mut t332: f64;
+    let mut o10: f64;
+    let mut o11: f64;
+    let mut o134: f64;
+    let mut t336: f64;
+    let mut t337: f64;
+    let mut t338: f64;
+    let mut t339: f64;
+    let mut o90: f64;
+    let mut t341: f64;
+    let mut o200: f64;
+    let mut t343: f64;
+    let mut o46: f64;
+    let mut o85: f64;
+    let mut o93: f64;
+    let mut t347: f64;
+    let mut t348: f64;
+    let mut t349: f64;
+    let mut o170: f64;
+    let mut o346: f64;
+    let mut t352: f64;
+    let mut t353: f64;
+    let mut o412: f64;
+    let mut o83: f64;
+    let mut t356: f64;
+    let mut o137: f64;
+    let mut t358: f64;
+    let mut t359: f64;
+    let mut o54: f64;
+    let mut o126: f64;
+    let mut o180: f64;
+    let mut t363: f64;
+    let mut o347: f64;
+    let mut t365: f64;
+    let mut o203: f64;
+    let mut o65: f64;
+    let mut t368: f64;
+    let mut o56: f64;
+    let mut o201: f64;
+    let mut o71: f64;
+    let mut t372: f64;
+    let mut t373: f64;
+    let mut o363: f64;
+    let mut o164: f64;
+    let mut o149: f64;
+    let mut t377: f64;
+    let mut o47: f64;
+    let mut o353: f64;
+    let mut t380: f64;
+    let mut t381: f64;
+    let mut t382: f64;
+    let mut o141: f64;
+    let mut t384: f64;
+    let mut o88: f64;
+    let mut t386: f64;
+    let mut o121: f64;
+    let mut o123: f64;
+    let mut o124: f64;
+    let mut o0: f64;
+    let mut o1: f64;
+    let mut o2: f64;
+    let mut o6: f64;
+    let mut o7: f64;
+    let mut o8: f64;
+    let mut o12: f64;
+    let mut o13: f64;
+    let mut o14: f64;
+    let mut o18: f64;
+    let mut o19: f64;
+    let mut o20: f64;
+    let mut o24: f64;
+    let mut o25: f64;
+    let mut o26: f64;
+    let mut o30: f64;
+    let mut o31: f64;
+    let mut o32: f64;
+    let mut o72: f64;
+    let mut o73: f64;
+    let mut o74: f64;
+    let mut o75: f64;
+    let mut o77: f64;
+    let mut o78: f64;
+    let mut o81: f64;
+    let mut o84: f64;
+    let mut o87: f64;
+    let mut o94: f64;
+    let mut o95: f64;
+    let mut o96: f64;
+    let mut o97: f64;
+    let mut o100: f64;
+    let mut o102: f64;
+    let mut o103: f64;
+    let mut o106: f64;
+    let mut o109: f64;
+    let mut o116: f64;
+    let mut o117: f64;
+    let mut o118: f64;
+    let mut o119: f64;
+    let mut o122: f64;
+    let mut o125: f64;
+    let mut o128: f64;
+    let mut o131: f64;
+    let mut o138: f64;
+    let mut o139: f64;
+    let mut o142: f64;
+    let mut o143: f64;
+    let mut o144: f64;
+    let mut o147: f64;
+    let mut o150: f64;
+    let mut o153: f64;
+    let mut o160: f64;
+    let mut o161: f64;
+    let mut o166: f64;
+    let mut o167: f64;
+    let mut o168: f64;
+    let mut o169: f64;
+    let mut o172: f64;
+    let mut o175: f64;
+    let mut o182: f64;
+    let mut o183: f64;
+    let mut o188: f64;
+    let mut o191: f64;
+    let mut o194: f64;
+    let mut o197: f64;
+    let mut o258: f64;
+    let mut o259: f64;
+    let mut o260: f64;
+    let mut o261: f64;
+    let mut o262: f64;
+    let mut o263: f64;
+    let mut o264: f64;
+    let mut o265: f64;
+    let mut o266: f64;
+    let mut o267: f64;
+    let mut o268: f64;
+    let mut o269: f64;
+    let mut o270: f64;
+    let mut o271: f64;
+    let mut o272: f64;
+    let mut o273: f64;
+    let mut o274: f64;
+    let mut o275: f64;
+    let mut o276: f64;
+    let mut o277: f64;
+    let mut o278: f64;
+    let mut o279: f64;
+    let mut o280: f64;
+    let mut o281: f64;
+    let mut o282: f64;
+    let mut o283: f64;
+    let mut o284: f64;
+    let mut o285: f64;
+    let mut o286: f64;
+    let mut o287: f64;
+    let mut o288: f64;
+    let mut o289: f64;
+    let mut o290: f64;
+    let mut o291: f64;
+    let mut o292: f64;
+    let mut o293: f64;
+    let mut o294: f64;
+    let mut o295: f64;
+    let mut o296: f64;
+    let mut o297: f64;
+    let mut o298: f64;
+    let mut o299: f64;
+    let mut o300: f64;
+    let mut o301: f64;
+    let mut o302: f64;
+    let mut o303: f64;
+    let mut o304: f64;
+    let mut o305: f64;
+    let mut o306: f64;
+    let mut o307: f64;
+    let mut o308: f64;
+    let mut o309: f64;
+    let mut o310: f64;
+    let mut o311: f64;
+    let mut o312: f64;
+    let mut o313: f64;
+    let mut o314: f64;
+    let mut o315: f64;
+    let mut o316: f64;
+    let mut o317: f64;
+    let mut o318: f64;
+    let mut o319: f64;
+    let mut o320: f64;
+    let mut o321: f64;
+    let mut o322: f64;
+    let mut o323: f64;
+    let mut o324: f64;
+    let mut o325: f64;
+    let mut o326: f64;
+    let mut o327: f64;
+    let mut o328: f64;
+    let mut o329: f64;
+    let mut o330: f64;
+    let mut o331: f64;
+    let mut o332: f64;
+    let mut o333: f64;
+    let mut o334: f64;
+    let mut o335: f64;
+    let mut o336: f64;
+    let mut o337: f64;
+    let mut o338: f64;
+    let mut o339: f64;
+    let mut o340: f64;
+    let mut o341: f64;
+    let mut o342: f64;
+    let mut o343: f64;
+    let mut o344: f64;
+    let mut o348: f64;
+    let mut o349: f64;
+    let mut o350: f64;
+    let mut o354: f64;
+    let mut o355: f64;
+    let mut o356: f64;
+    let mut o359: f64;
+    let mut o360: f64;
+    let mut o361: f64;
+    let mut o362: f64;
+    let mut o365: f64;
+    let mut o366: f64;
+    let mut o367: f64;
+    let mut o368: f64;
+    let mut o370: f64;
+    let mut o371: f64;
+    let mut o372: f64;
+    let mut o373: f64;
+    let mut o374: f64;
+    let mut o377: f64;
+    let mut o381: f64;
+    let mut o382: f64;
+    let mut o383: f64;
+    let mut o387: f64;
+    let mut o388: f64;
+    let mut o389: f64;
+    let mut o393: f64;
+    let mut o394: f64;
+    let mut o395: f64;
+    let mut o396: f64;
+    let mut o397: f64;
+    let mut o398: f64;
+    let mut o399: f64;
+    let mut o402: f64;
+    let mut o403: f64;
+    let mut o404: f64;
+    let mut o405: f64;
+    let mut o406: f64;
+    let mut o408: f64;
+    let mut o409: f64;
+    let mut o410: f64;
+    let mut o411: f64;
+    o239 = C_R_O_11 * vF_0;
+    o154 = C_R_O_12 * vF_1;
+    o104 = C_R_O_13 * vF_2;
+    o239 = o239 + o154 + o104;
+    o154 = o239;
+    o104 = u1 - o154;
+    o239 = C_R_O_21 * vF_0;
+    t3 = C_R_O_22 * vF_1;
+    t4 = C_R_O_23 * vF_2;
+    o239 = o239 + t3 + t4;
+    t3 = o239;
+    t4 = u2 - t3;
+    o239 = vF_2 * 2.0;
+    o61 = t4 * o239;
+    o92 = o104 * o104;
+    t7 = t4 * t4;
+    o127 = C_R_O_31 * vF_0;
+    o111 = C_R_O_32 * vF_1;
+    o165 = C_R_O_33 * vF_2;
+    o127 = o127 + o111 + o165;
+    o111 = o127;
+    o165 = u3 - o111;
+    o127 = o165 * o165;
+    o92 = o92 + t7 + o127;
+    t7 = tiny_d + o92;
+    o127 = sqrt(t7) / (t7);
+    t7 = c_j_273 * o127;
+    o61 = o61 * t7;
+    t11 = c_j_97 * o104;
+    o209 = o61 * t11;
+    o110 = c_j_2 * u5;
+    o171 = c_j_3 * u6;
+    o110 = o110 + o171;
+    o171 = u1 + o110;
+    t15 = o171 - o154;
+    t16 = t15 * t15;
+    t17 = c_j_0 * u6;
+    t17 = u2 + t17;
+    o108 = theta_A_d + u4;
+    t19 = c_j_4 * o108;
+    t17 = t17 + t19;
+    t20 = t17 - t3;
+    o357 = c_j_28 * t20;
+    o159 = c_j_1 * u5;
+    o159 = u3 + o159;
+    t23 = c_j_5 * o108;
+    o159 = o159 + t23;
+    t24 = o159 - o111;
+    t25 = c_j_26 * t24;
+    o357 = o357 + t25;
+    t25 = o357 * o357;
+    t16 = t16 + t25;
+    t25 = sqrt(t16);
+    t26 = c_j_27 * vF_2;
+    o105 = 2.0 * o357;
+    t28 = t26 * o105;
+    t29 = c_j_26 * t20;
+    o98 = c_j_27 * t24;
+    t29 = t29 + o98;
+    o98 = t29 * t29;
+    o98 = t16 + o98;
+    t31 = tiny_d + o98;
+    t31 = 1.0 / (t31);
+    t25 = t25 * t31;
+    t31 = c_j_113 * t25;
+    t32 = t28 * t31;
+    t16 = sqrt(t16) * t16;
+    t33 = c_j_29 * vF_2;
+    t34 = 2.0 * t29;
+    t35 = t33 * t34;
+    t28 = t28 + t35;
+    t35 = tiny_d * 2.0;
+    t36 = o98 * t35;
+    o29 = tiny_d * tiny_d;
+    t38 = o98 * o98;
+    t36 = t36 + o29 + t38;
+    t38 = 1.0 / (t36);
+    t36 = t16 * t38;
+    t38 = c_j_114 * t36;
+    t28 = t28 * t38;
+    t28 = t32 + t28;
+    t32 = t15 * t28;
+    o185 = c_j_8 * u5;
+    t40 = c_j_9 * u6;
+    o110 = o110 + o171;
+    o171 = o185 + t40 + o110;
+    o185 = o171 - o154;
+    t40 = o185 * o185;
+    o171 = c_j_10 * u6;
+    t41 = c_j_11 * o108;
+    o91 = c_j_6 * u6;
+    t17 = t19 + t17 + o91;
+    t19 = o171 + t41 + t17;
+    o91 = t19 - t3;
+    o171 = c_j_28 * o91;
+    t41 = c_j_12 * u5;
+    t19 = c_j_13 * o108;
+    t43 = c_j_7 * u5;
+    o159 = t23 + o159 + t43;
+    t23 = t41 + t19 + o159;
+    t43 = t23 - o111;
+    t19 = c_j_26 * t43;
+    t41 = o171 + t19;
+    t23 = t41 * t41;
+    o171 = t40 + t23;
+    t19 = sqrt(o171);
+    t23 = 2.0 * t41;
+    t40 = t26 * t23;
+    t44 = c_j_26 * o91;
+    o177 = c_j_27 * t43;
+    t44 = t44 + o177;
+    o177 = t44 * t44;
+    o177 = o171 + o177;
+    t46 = tiny_d + o177;
+    t46 = 1.0 / (t46);
+    t19 = t19 * t46;
+    t46 = c_j_115 * t19;
+    t47 = t40 * t46;
+    o171 = sqrt(o171) * o171;
+    t48 = 2.0 * t44;
+    t49 = t33 * t48;
+    t40 = t40 + t49;
+    t49 = t35 * o177;
+    t50 = o177 * o177;
+    t49 = o29 + t49 + t50;
+    t50 = 1.0 / (t49);
+    t49 = o171 * t50;
+    t50 = c_j_116 * t49;
+    t40 = t40 * t50;
+    t40 = t47 + t40;
+    t47 = o185 * t40;
+    t32 = t32 + t47;
+    o129 = c_j_14 * u5;
+    t52 = c_j_15 * u6;
+    o129 = o129 + t52;
+    t52 = u1 + o129;
+    t53 = t52 - o154;
+    o196 = t53 * t53;
+    o162 = c_j_1 * u6;
+    o162 = u2 + o162;
+    o101 = theta_C_d;
+    o101 = u4 - o101;
+    t57 = c_j_16 * o101;
+    o162 = o162 + t57;
+    t58 = o162 - t3;
+    o130 = c_j_49 * t58;
+    t60 = c_j_0 * u5;
+    t60 = u3 + t60;
+    t61 = c_j_17 * o101;
+    t60 = t60 + t61;
+    t62 = t60 - o111;
+    o345 = c_j_50 * t62;
+    o130 = o130 + o345;
+    o345 = o130 * o130;
+    o196 = o196 + o345;
+    o345 = sqrt(o196);
+    o248 = c_j_51 * vF_2;
+    t65 = 2.0 * o130;
+    o227 = o248 * t65;
+    t67 = c_j_48 * t58;
+    t68 = c_j_49 * t62;
+    t67 = t67 + t68;
+    t68 = t67 * t67;
+    t68 = o196 + t68;
+    t69 = tiny_d + t68;
+    t69 = 1.0 / (t69);
+    o345 = o345 * t69;
+    t69 = c_j_119 * o345;
+    t70 = o227 * t69;
+    o196 = sqrt(o196) * o196;
+    o375 = c_j_50 * vF_2;
+    t72 = 2.0 * t67;
+    t73 = o375 * t72;
+    o227 = o227 + t73;
+    t73 = t35 * t68;
+    o178 = t68 * t68;
+    t73 = o29 + t73 + o178;
+    o178 = 1.0 / (t73);
+    t73 = o196 * o178;
+    o178 = c_j_120 * t73;
+    o227 = o227 * o178;
+    o227 = t70 + o227;
+    t70 = t53 * o227;
+    t75 = c_j_20 * u5;
+    o151 = c_j_21 * u6;
+    o129 = o129 + t52;
+    t52 = t75 + o151 + o129;
+    t75 = t52 - o154;
+    o151 = t75 * t75;
+    t52 = c_j_22 * u6;
+    t77 = c_j_23 * o101;
+    o174 = c_j_18 * u6;
+    o162 = t57 + o162 + o174;
+    t57 = t52 + t77 + o162;
+    o174 = t57 - t3;
+    t52 = c_j_49 * o174;
+    t77 = c_j_24 * u5;
+    t57 = c_j_25 * o101;
+    t79 = c_j_19 * u5;
+    t60 = t61 + t60 + t79;
+    t61 = t77 + t57 + t60;
+    t79 = t61 - o111;
+    t57 = c_j_50 * t79;
+    t77 = t52 + t57;
+    t61 = t77 * t77;
+    t52 = o151 + t61;
+    t57 = sqrt(t52);
+    t61 = 2.0 * t77;
+    o151 = o248 * t61;
+    o195 = c_j_48 * o174;
+    o364 = c_j_49 * t79;
+    o195 = o195 + o364;
+    o364 = o195 * o195;
+    o364 = t52 + o364;
+    t82 = tiny_d + o364;
+    t82 = 1.0 / (t82);
+    t57 = t57 * t82;
+    t82 = c_j_121 * t57;
+    t83 = o151 * t82;
+    t52 = sqrt(t52) * t52;
+    o190 = 2.0 * o195;
+    o375 = o375 * o190;
+    o375 = o151 + o375;
+    o151 = t35 * o364;
+    o155 = o364 * o364;
+    o151 = o29 + o151 + o155;
+    o155 = 1.0 / (o151);
+    o151 = t52 * o155;
+    o155 = c_j_122 * o151;
+    o375 = o375 * o155;
+    o375 = t83 + o375;
+    t83 = t75 * o375;
+    t70 = t70 + t83;
+    o209 = t32 + t70 - o209;
+    o392 = c_phi * c_theta;
+    o378 = o209 * o392;
+    o257 = c_j_29 * vF_0;
+    o254 = o105 * o257;
+    o157 = t31 * o254;
+    o228 = c_j_28 * vF_0;
+    o79 = t34 * o228;
+    o254 = o254 + o79;
+    o79 = t38 * o254;
+    o254 = o157 + o79;
+    o157 = t15 * o254;
+    o79 = t23 * o257;
+    t93 = t46 * o79;
+    o228 = t48 * o228;
+    o228 = o79 + o228;
+    o79 = t50 * o228;
+    o228 = t93 + o79;
+    o79 = o185 * o228;
+    t93 = o157 + o79;
+    o157 = c_j_48 * vF_0;
+    t94 = t65 * o157;
+    o376 = t69 * t94;
+    o64 = c_j_51 * vF_0;
+    t97 = t72 * o64;
+    t94 = t94 + t97;
+    t97 = o178 * t94;
+    t94 = o376 + t97;
+    o376 = t53 * t94;
+    t97 = t61 * o157;
+    t98 = t82 * t97;
+    o59 = o190 * o64;
+    t97 = t97 + o59;
+    o59 = o155 * t97;
+    t97 = t98 + o59;
+    t98 = t75 * t97;
+    o59 = o376 + t98;
+    o376 = vF_0 * 2.0;
+    o224 = o165 * o376;
+    o224 = t7 * o224;
+    o210 = t11 * o224;
+    o210 = t93 + o59 - o210;
+    o401 = c_phi * s_psi;
+    o390 = s_theta;
+    t104 = c_psi * s_phi;
+    t105 = o390 * t104;
+    t105 = o401 - t105;
+    o351 = o210 * t105;
+    o246 = t4 * o376;
+    o246 = t7 * o246;
+    t108 = t11 * o246;
+    o253 = c_j_27 * vF_0;
+    o89 = o105 * o253;
+    t111 = t31 * o89;
+    o41 = t34 * o257;
+    o89 = o89 + o41;
+    o41 = t38 * o89;
+    o89 = t111 + o41;
+    t111 = t15 * o89;
+    o41 = t23 * o253;
+    t113 = t46 * o41;
+    t114 = t48 * o257;
+    o41 = o41 + t114;
+    t114 = t50 * o41;
+    o41 = t113 + t114;
+    t113 = o185 * o41;
+    t114 = t111 + t113;
+    t111 = t65 * o64;
+    o207 = t69 * t111;
+    o35 = c_j_50 * vF_0;
+    o186 = t72 * o35;
+    t111 = t111 + o186;
+    o186 = o178 * t111;
+    t111 = o207 + o186;
+    o207 = t53 * t111;
+    o186 = t61 * o64;
+    t118 = t82 * o186;
+    o35 = o190 * o35;
+    o35 = o186 + o35;
+    o186 = o155 * o35;
+    o35 = t118 + o186;
+    o186 = t75 * o35;
+    t118 = o207 + o186;
+    o207 = t114 + t118 - t108;
+    t108 = c_psi * s_theta;
+    o380 = c_phi * t108;
+    o384 = s_phi * s_psi;
+    o380 = o380 + o384;
+    o384 = o207 * o380;
+    o236 = vF_1 * 2.0;
+    o68 = t4 * o236;
+    o68 = t7 * o68;
+    t123 = t11 * o68;
+    o80 = c_j_27 * vF_1;
+    o233 = o105 * o80;
+    t126 = t31 * o233;
+    o198 = c_j_29 * vF_1;
+    t128 = t34 * o198;
+    o233 = o233 + t128;
+    t128 = t38 * o233;
+    o233 = t126 + t128;
+    t126 = t15 * o233;
+    t128 = t23 * o80;
+    o99 = t46 * t128;
+    o60 = t48 * o198;
+    t128 = t128 + o60;
+    o60 = t50 * t128;
+    t128 = o99 + o60;
+    o99 = o185 * t128;
+    o60 = t126 + o99;
+    t126 = c_j_51 * vF_1;
+    o226 = t65 * t126;
+    o208 = t69 * o226;
+    o53 = c_j_50 * vF_1;
+    t134 = t72 * o53;
+    o226 = o226 + t134;
+    t134 = o178 * o226;
+    o226 = o208 + t134;
+    o208 = t53 * o226;
+    t134 = t61 * t126;
+    t135 = t82 * t134;
+    o53 = o190 * o53;
+    o53 = t134 + o53;
+    t134 = o155 * o53;
+    o53 = t135 + t134;
+    t134 = t75 * o53;
+    t135 = o208 + t134;
+    o208 = o60 + t135 - t123;
+    t123 = s_psi * s_theta;
+    o386 = c_phi * t123;
+    o407 = s_phi;
+    o379 = c_psi * o407;
+    o386 = o386 - o379;
+    o379 = o208 * o386;
+    t139 = o239 * o165;
+    t139 = t7 * t139;
+    o391 = t11 * t139;
+    t141 = o105 * t33;
+    o243 = t31 * t141;
+    o230 = c_j_28 * vF_2;
+    o189 = t34 * o230;
+    t141 = t141 + o189;
+    o189 = t38 * t141;
+    t141 = o243 + o189;
+    o243 = t15 * t141;
+    o189 = t33 * t23;
+    o55 = t46 * o189;
+    o230 = t48 * o230;
+    o230 = o189 + o230;
+    o189 = t50 * o230;
+    o230 = o55 + o189;
+    o189 = o185 * o230;
+    o55 = o243 + o189;
+    o243 = c_j_48 * vF_2;
+    o45 = t65 * o243;
+    o212 = t69 * o45;
+    o231 = o248 * t72;
+    o45 = o45 + o231;
+    o231 = o178 * o45;
+    o45 = o212 + o231;
+    o212 = t53 * o45;
+    o231 = t61 * o243;
+    o132 = t82 * o231;
+    o82 = o248 * o190;
+    o231 = o231 + o82;
+    o82 = o155 * o231;
+    o231 = o132 + o82;
+    o132 = t75 * o231;
+    o82 = o212 + o132;
+    o212 = o55 + o82 - o391;
+    o391 = c_theta * s_phi;
+    o3 = o212 * o391;
+    o69 = o165 * o236;
+    o69 = t7 * o69;
+    o385 = t11 * o69;
+    o222 = o105 * o198;
+    o241 = t31 * o222;
+    o202 = c_j_28 * vF_1;
+    t157 = t34 * o202;
+    o222 = o222 + t157;
+    t157 = t38 * o222;
+    o222 = o241 + t157;
+    o241 = t15 * o222;
+    t157 = t23 * o198;
+    o163 = t46 * t157;
+    o202 = t48 * o202;
+    o202 = t157 + o202;
+    t157 = t50 * o202;
+    o202 = o163 + t157;
+    t157 = o185 * o202;
+    o163 = o241 + t157;
+    o241 = c_j_48 * vF_1;
+    o40 = t65 * o241;
+    o211 = t69 * o40;
+    o67 = t72 * t126;
+    o40 = o40 + o67;
+    o67 = o178 * o40;
+    o40 = o211 + o67;
+    o211 = t53 * o40;
+    o67 = t61 * o241;
+    t162 = t82 * o67;
+    t163 = o190 * t126;
+    o67 = o67 + t163;
+    t163 = o155 * o67;
+    o67 = t162 + t163;
+    t162 = t75 * o67;
+    t163 = o211 + t162;
+    o211 = o163 + t163 - o385;
+    o385 = c_phi * c_psi;
+    o58 = s_phi * t123;
+    o385 = o385 + o58;
+    o58 = o211 * o385;
+    o3 = o3 + o58;
+    o58 = o3;
+    o3 = o378 + o351 + o384 + o379 - o58;
+    o378 = c_psi * c_theta;
+    o351 = o210 * o378;
+    o384 = c_theta * s_psi;
+    o379 = o211 * o384;
+    o58 = o390 * o212;
+    o351 = o351 + o379 - o58;
+    o379 = c_phi * o351;
+    o58 = o207 * o378;
+    o351 = o208 * o384;
+    o206 = o209 * o390;
+    o351 = o58 + o351 - o206;
+    o58 = s_phi * o351;
+    o206 = sqrt(o92);
+    o351 = c_j_88 * o206;
+    o92 = c_j_274 * o351;
+    o206 = vF_2 * o92;
+    o27 = o104 * o239;
+    o27 = t7 * o27;
+    o16 = t11 * o27;
+    o206 = o206 - o16;
+    o16 = aF_2 * c_j_275;
+    o16 = c_j_288 + o16;
+    o206 = o206 + o16;
+    o98 = tiny + o98;
+    o98 = 1.0 / (o98);
+    t16 = c_j_82 * t16 * o98;
+    o98 = t16;
+    o107 = vF_2 * o98;
+    o235 = o239 * t15;
+    o193 = t31 * o235;
+    o235 = t38 * o235;
+    o235 = o193 + o235;
+    o193 = t15 * o235;
+    o107 = o107 + o193;
+    o193 = aF_2 * c_j_71;
+    o193 = c_j_70 + o193;
+    o107 = o193 - o107;
+    t171 = aF_2 * c_j_79;
+    t171 = c_j_78 + t171;
+    t171 = B2 + t171;
+    o177 = tiny + o177;
+    o177 = 1.0 / (o177);
+    o171 = c_j_83 * o171 * o177;
+    o177 = o171;
+    o44 = vF_2 * o177;
+    t173 = o239 * o185;
+    o232 = t46 * t173;
+    t173 = t50 * t173;
+    t173 = o232 + t173;
+    o232 = o185 * t173;
+    o44 = o44 + o232;
+    o232 = aF_2 * c_j_73;
+    o232 = c_j_72 + o232;
+    o44 = o232 - o44;
+    t175 = t171 + o44;
+    o107 = o107 + t175;
+    t68 = tiny + t68;
+    t68 = 1.0 / (t68);
+    o196 = c_j_85 * o196 * t68;
+    t68 = o196;
+    o352 = vF_2 * t68;
+    o247 = o239 * t53;
+    t178 = t69 * o247;
+    o247 = o178 * o247;
+    o247 = t178 + o247;
+    t178 = t53 * o247;
+    o352 = o352 + t178;
+    t178 = aF_2 * c_j_77;
+    t178 = c_j_76 + t178;
+    o352 = t178 - o352;
+    o364 = tiny + o364;
+    o364 = 1.0 / (o364);
+    t52 = c_j_84 * t52 * o364;
+    o364 = t52;
+    o176 = vF_2 * o364;
+    o120 = o239 * t75;
+    t181 = t82 * o120;
+    o120 = o155 * o120;
+    o120 = t181 + o120;
+    t181 = t75 * o120;
+    o176 = o176 + t181;
+    t181 = aF_2 * c_j_75;
+    t181 = c_j_74 + t181;
+    o176 = t181 - o176;
+    o114 = aF_2 * c_j_81;
+    o114 = c_j_80 + o114;
+    o114 = B5 + o114;
+    o37 = o176 + o114;
+    o352 = o352 + o37;
+    o206 = c_j_289 + o206 + o107 + o352;
+    t184 = c_theta * o206;
+    o204 = vF_0 * o92;
+    t186 = o104 * o376;
+    t186 = t7 * t186;
+    t187 = t11 * t186;
+    o204 = o204 - t187;
+    t187 = aF_0 * c_j_275;
+    o204 = o204 + t187;
+    t188 = vF_0 * o98;
+    o17 = t15 * o376;
+    o184 = t31 * o17;
+    o17 = t38 * o17;
+    o17 = o184 + o17;
+    o184 = t15 * o17;
+    t188 = t188 + o184;
+    o184 = aF_0 * c_j_71;
+    t188 = o184 - t188;
+    t191 = aF_0 * c_j_79;
+    o50 = vF_0 * o177;
+    o237 = o185 * o376;
+    o242 = t46 * o237;
+    o237 = t50 * o237;
+    o237 = o242 + o237;
+    o242 = o185 * o237;
+    o50 = o50 + o242;
+    o242 = aF_0 * c_j_73;
+    o50 = o242 - o50;
+    t195 = t191 + o50;
+    t188 = t188 + t195;
+    t196 = vF_0 * t68;
+    o245 = t53 * o376;
+    o252 = t69 * o245;
+    o245 = o178 * o245;
+    o245 = o252 + o245;
+    o252 = t53 * o245;
+    t196 = t196 + o252;
+    o252 = aF_0 * c_j_77;
+    t196 = o252 - t196;
+    o181 = vF_0 * o364;
+    t200 = t75 * o376;
+    o28 = t82 * t200;
+    t200 = o155 * t200;
+    t200 = o28 + t200;
+    o28 = t75 * t200;
+    o181 = o181 + o28;
+    o28 = aF_0 * c_j_75;
+    o181 = o28 - o181;
+    o255 = aF_0 * c_j_81;
+    o63 = o181 + o255;
+    t196 = t196 + o63;
+    o204 = o204 + t188 + t196;
+    o413 = c_psi * o204;
+    o205 = vF_1 * o92;
+    o22 = o104 * o236;
+    o22 = t7 * o22;
+    o229 = t11 * o22;
+    o205 = o205 - o229;
+    o229 = aF_1 * c_j_275;
+    o205 = o205 + o229;
+    t208 = vF_1 * o98;
+    o52 = t15 * o236;
+    o15 = t31 * o52;
+    o52 = t38 * o52;
+    o52 = o15 + o52;
+    o15 = t15 * o52;
+    t208 = t208 + o15;
+    o15 = aF_1 * c_j_71;
+    t208 = o15 - t208;
+    o223 = aF_1 * c_j_79;
+    o70 = vF_1 * o177;
+    o23 = o185 * o236;
+    o234 = t46 * o23;
+    o23 = t50 * o23;
+    o23 = o234 + o23;
+    o234 = o185 * o23;
+    o70 = o70 + o234;
+    o234 = aF_1 * c_j_73;
+    o70 = o234 - o70;
+    t215 = o223 + o70;
+    t208 = t208 + t215;
+    o76 = vF_1 * t68;
+    o112 = t53 * o236;
+    t218 = t69 * o112;
+    o112 = o178 * o112;
+    o112 = t218 + o112;
+    t218 = t53 * o112;
+    o76 = o76 + t218;
+    t218 = aF_1 * c_j_77;
+    o76 = t218 - o76;
+    t219 = vF_1 * o364;
+    t220 = t75 * o236;
+    o238 = t82 * t220;
+    t220 = o155 * t220;
+    t220 = o238 + t220;
+    o238 = t75 * t220;
+    t219 = t219 + o238;
+    o238 = aF_1 * c_j_75;
+    t219 = o238 - t219;
+    o21 = aF_1 * c_j_81;
+    t223 = t219 + o21;
+    o76 = o76 + t223;
+    o205 = o205 + t208 + o76;
+    o4 = s_psi * o205;
+    o413 = o413 + o4;
+    o4 = s_theta * o413;
+    o413 = t184 + o4;
+    t184 = o413;
+    o4 = o379 + o58 - t184;
+    o413 = o378 * o205;
+    o379 = o401 * o390;
+    o58 = t104 - o379;
+    t184 = o210 * o58;
+    o401 = o380 * o211;
+    t104 = s_psi;
+    o379 = c_phi * t104;
+    t225 = s_phi * s_theta;
+    t226 = c_psi * t225;
+    o379 = t226 - o379;
+    t226 = o208 * o379;
+    o5 = o384 * o204;
+    o192 = o207 * o385;
+    o5 = o5 + o192;
+    o192 = o5;
+    o5 = o413 + t184 + o401 + t226 - o192;
+    o401 = c_j_280 * o351;
+    t184 = vF_2 * o401;
+    o413 = c_j_169 * t4;
+    t226 = o61 * o413;
+    o192 = t184 - t226;
+    t226 = o16 + o192;
+    o192 = c_j_28 * o357;
+    t229 = t28 * o192;
+    t230 = c_j_28 * t16;
+    o158 = t26 * t230;
+    t229 = t229 + o158;
+    o158 = o193 + t229;
+    t229 = t17 - t3;
+    t17 = t229 * t229;
+    o159 = o159 - o111;
+    o113 = o159 * o159;
+    t17 = t17 + o113;
+    o113 = sqrt(t17) * t17;
+    o110 = o110 - o154;
+    t233 = o110 * o110;
+    t233 = t17 + t233;
+    o148 = tiny + t233;
+    o148 = 1.0 / (o148);
+    o148 = c_j_86 * o113 * o148;
+    t235 = o148;
+    o62 = vF_2 * t235;
+    t17 = sqrt(t17);
+    t237 = o239 * t229;
+    o115 = tiny_d + t233;
+    o115 = 1.0 / (o115);
+    t17 = t17 * o115;
+    o115 = c_j_185 * t17;
+    o66 = t237 * o115;
+    t240 = t35 * t233;
+    t233 = t233 * t233;
+    t233 = o29 + t240 + t233;
+    t240 = 1.0 / (t233);
+    t233 = o113 * t240;
+    o113 = c_j_186 * t233;
+    t240 = t237 * o113;
+    t237 = o66 + t240;
+    o66 = t229 * t237;
+    t240 = o62 + o66;
+    o66 = t171 - t240;
+    t240 = c_j_28 * t41;
+    t241 = t40 * t240;
+    t242 = c_j_28 * o171;
+    t243 = t26 * t242;
+    t241 = t241 + t243;
+    t243 = o232 + t241;
+    t241 = o66 + t243;
+    o66 = o158 + t241;
+    o158 = c_j_49 * o130;
+    t244 = o227 * o158;
+    t245 = c_j_49 * o196;
+    o156 = o248 * t245;
+    t244 = t244 + o156;
+    o156 = t178 + t244;
+    t244 = c_j_49 * t77;
+    o152 = o375 * t244;
+    t248 = c_j_49 * t52;
+    t249 = o248 * t248;
+    o152 = o152 + t249;
+    t249 = t181 + o152;
+    o152 = o162 - t3;
+    t3 = o152 * o152;
+    o162 = t60 - o111;
+    o111 = o162 * o162;
+    t60 = t3 + o111;
+    t3 = sqrt(t60) * t60;
+    o111 = o129 - o154;
+    o154 = o111 * o111;
+    o129 = t60 + o154;
+    o154 = tiny + o129;
+    o154 = 1.0 / (o154);
+    o154 = c_j_87 * t3 * o154;
+    t250 = o154;
+    o369 = vF_2 * t250;
+    t60 = sqrt(t60);
+    o34 = o239 * o152;
+    t253 = tiny_d + o129;
+    t253 = 1.0 / (t253);
+    t60 = t60 * t253;
+    t253 = c_j_193 * t60;
+    o218 = o34 * t253;
+    t35 = t35 * o129;
+    o129 = o129 * o129;
+    t35 = o29 + t35 + o129;
+    o29 = 1.0 / (t35);
+    o129 = t3 * o29;
+    t35 = c_j_194 * o129;
+    t3 = o34 * t35;
+    o29 = o218 + t3;
+    o34 = o152 * o29;
+    t3 = o369 + o34;
+    o218 = o114 - t3;
+    o34 = t249 + o218;
+    t3 = o156 + o34;
+    o218 = c_j_289 + t226 + o66 + t3;
+    o156 = o392 * o218;
+    t226 = vF_0 * o401;
+    o216 = o246 * o413;
+    o216 = t226 - o216;
+    o216 = t187 + o216;
+    o240 = o89 * o192;
+    t257 = o253 * t230;
+    o240 = o240 + t257;
+    t257 = o184 + o240;
+    o240 = vF_0 * t235;
+    o358 = o376 * t229;
+    t259 = o115 * o358;
+    o358 = o113 * o358;
+    o358 = t259 + o358;
+    t259 = t229 * o358;
+    t259 = o240 + t259;
+    t259 = t191 - t259;
+    o133 = o41 * t240;
+    t261 = o253 * t242;
+    o133 = o133 + t261;
+    t261 = o242 + o133;
+    o133 = t259 + t261;
+    t259 = t257 + o133;
+    t257 = t111 * o158;
+    o36 = o64 * t245;
+    t257 = t257 + o36;
+    o36 = o252 + t257;
+    t257 = o35 * t244;
+    t263 = o64 * t248;
+    t257 = t257 + t263;
+    t263 = o28 + t257;
+    t257 = vF_0 * t250;
+    o225 = o376 * o152;
+    o86 = t253 * o225;
+    o225 = t35 * o225;
+    o225 = o86 + o225;
+    o86 = o152 * o225;
+    o86 = t257 + o86;
+    o86 = o255 - o86;
+    o86 = t263 + o86;
+    o36 = o36 + o86;
+    o216 = o216 + t259 + o36;
+    o215 = o380 * o216;
+    o400 = vF_1 * o401;
+    o217 = o68 * o413;
+    o217 = o400 - o217;
+    o217 = o229 + o217;
+    t269 = o233 * o192;
+    t270 = o80 * t230;
+    t269 = t269 + t270;
+    t270 = o15 + t269;
+    t269 = vF_1 * t235;
+    o51 = o236 * t229;
+    o251 = o115 * o51;
+    o51 = o113 * o51;
+    o51 = o251 + o51;
+    o251 = t229 * o51;
+    o251 = t269 + o251;
+    o251 = o223 - o251;
+    o43 = t128 * t240;
+    t274 = o80 * t242;
+    o43 = o43 + t274;
+    t274 = o234 + o43;
+    o43 = o251 + t274;
+    o251 = t270 + o43;
+    t270 = o226 * o158;
+    t275 = t126 * t245;
+    t270 = t270 + t275;
+    t275 = t218 + t270;
+    t270 = o53 * t244;
+    t276 = t126 * t248;
+    t270 = t270 + t276;
+    t276 = o238 + t270;
+    t270 = vF_1 * t250;
+    o33 = o236 * o152;
+    t278 = t253 * o33;
+    o33 = t35 * o33;
+    o33 = t278 + o33;
+    t278 = o152 * o33;
+    t278 = t270 + t278;
+    t278 = o21 - t278;
+    t278 = t276 + t278;
+    t275 = t275 + t278;
+    o217 = o217 + o251 + t275;
+    t279 = o386 * o217;
+    o219 = o224 * o413;
+    t281 = o254 * o192;
+    t282 = o257 * t230;
+    t281 = t281 + t282;
+    t282 = o376 * o159;
+    t283 = o115 * t282;
+    t282 = o113 * t282;
+    t282 = t283 + t282;
+    t283 = t229 * t282;
+    o173 = o228 * t240;
+    o38 = o257 * t242;
+    o173 = o173 + o38;
+    o38 = o173 - t283;
+    t283 = t281 + o38;
+    t281 = t94 * o158;
+    t286 = o157 * t245;
+    t281 = t281 + t286;
+    t286 = t97 * t244;
+    t287 = o157 * t248;
+    t286 = t286 + t287;
+    t287 = o376 * o162;
+    o249 = t253 * t287;
+    t287 = t35 * t287;
+    t287 = o249 + t287;
+    o249 = o152 * t287;
+    o249 = t286 - o249;
+    t281 = t281 + o249;
+    o219 = t283 + t281 - o219;
+    o244 = t105 * o219;
+    o221 = t139 * o413;
+    o42 = t141 * o192;
+    t292 = t33 * t230;
+    o42 = o42 + t292;
+    t292 = o239 * o159;
+    t293 = o115 * t292;
+    t292 = o113 * t292;
+    t292 = t293 + t292;
+    t293 = t229 * t292;
+    t294 = o230 * t240;
+    o250 = t33 * t242;
+    t294 = t294 + o250;
+    o250 = t294 - t293;
+    t293 = o42 + o250;
+    o42 = o45 * o158;
+    o39 = o243 * t245;
+    o42 = o42 + o39;
+    o39 = o231 * t244;
+    o135 = o243 * t248;
+    o39 = o39 + o135;
+    o135 = o239 * o162;
+    t298 = t253 * o135;
+    o135 = t35 * o135;
+    o135 = t298 + o135;
+    t298 = o152 * o135;
+    t298 = o39 - t298;
+    o42 = o42 + t298;
+    o221 = t293 + o42 - o221;
+    o9 = o391 * o221;
+    o220 = o69 * o413;
+    o140 = o222 * o192;
+    t302 = o198 * t230;
+    o140 = o140 + t302;
+    t302 = o236 * o159;
+    t303 = o115 * t302;
+    t302 = o113 * t302;
+    t302 = t303 + t302;
+    t303 = t229 * t302;
+    t304 = o202 * t240;
+    t305 = o198 * t242;
+    t304 = t304 + t305;
+    t305 = t304 - t303;
+    t303 = o140 + t305;
+    o140 = o40 * o158;
+    o57 = o241 * t245;
+    o140 = o140 + o57;
+    o57 = o67 * t244;
+    t307 = o241 * t248;
+    o57 = o57 + t307;
+    t307 = o236 * o162;
+    o146 = t253 * t307;
+    t307 = t35 * t307;
+    t307 = o146 + t307;
+    o146 = o152 * t307;
+    o146 = o57 - o146;
+    o140 = o140 + o146;
+    o220 = t303 + o140 - o220;
+    o256 = o385 * o220;
+    o9 = o9 + o256;
+    o256 = o9;
+    o9 = o156 + o215 + t279 + o244 - o256;
+    o156 = o378 * o219;
+    o215 = o384 * o220;
+    t279 = o390 * o221;
+    o244 = o156 + o215 - t279;
+    o256 = c_phi * o244;
+    o156 = o378 * o216;
+    o215 = o384 * o217;
+    t279 = o390 * o218;
+    o244 = o156 + o215 - t279;
+    o156 = s_phi * o244;
+    o215 = o27 * o413;
+    t279 = o235 * o192;
+    o244 = o239 * o110;
+    o244 = o113 * o244;
+    o49 = t229 * o244;
+    t311 = t173 * t240;
+    o49 = o49 + t311;
+    t279 = t279 + o49;
+    t312 = o247 * o158;
+    t313 = o120 * t244;
+    o239 = o239 * o111;
+    o239 = t35 * o239;
+    t314 = o152 * o239;
+    t314 = t313 + t314;
+    t312 = t312 + t314;
+    o215 = o215 + t279 + t312;
+    o199 = c_theta * o215;
+    o213 = t186 * o413;
+    o187 = o17 * o192;
+    t318 = o376 * o110;
+    t318 = o113 * t318;
+    t319 = t229 * t318;
+    t320 = o237 * t240;
+    t319 = t319 + t320;
+    o187 = o187 + t319;
+    t321 = o245 * o158;
+    t322 = t200 * t244;
+    o376 = o376 * o111;
+    o376 = t35 * o376;
+    t323 = o152 * o376;
+    t323 = t322 + t323;
+    t321 = t321 + t323;
+    o213 = o213 + o187 + t321;
+    o179 = c_psi * o213;
+    o214 = o22 * o413;
+    t326 = o52 * o192;
+    o136 = o236 * o110;
+    o136 = o113 * o136;
+    o145 = t229 * o136;
+    o48 = o23 * t240;
+    o145 = o145 + o48;
+    t326 = t326 + o145;
+    t330 = o112 * o158;
+    t331 = t220 * t244;
+    o236 = o236 * o111;
+    o236 = t35 * o236;
+    t332 = o152 * o236;
+    t332 = t331 + t332;
+    t330 = t330 + t332;
+    o214 = o214 + t326 + t330;
+    o10 = s_psi * o214;
+    o179 = o179 + o10;
+    o10 = s_theta * o179;
+    o179 = o199 + o10;
+    o199 = o179;
+    o10 = o256 + o156 + o199;
+    o179 = o378 * o214;
+    o156 = o379 * o217;
+    o256 = o58 * o219;
+    o199 = o380 * o220;
+    o11 = o384 * o213;
+    o134 = o385 * o216;
+    o11 = o134 - o11;
+    o134 = o11;
+    o11 = o156 + o256 + o199 - o179 - o134;
+    o156 = c_j_169 * o165;
+    o256 = o61 * o156;
+    o199 = c_j_26 * o357;
+    o179 = t28 * o199;
+    o134 = c_j_26 * t16;
+    o61 = t26 * o134;
+    t28 = o179 + o61;
+    o61 = o159 * t237;
+    o179 = c_j_26 * t41;
+    t237 = t40 * o179;
+    t40 = c_j_26 * o171;
+    t26 = t26 * t40;
+    t26 = t237 + t26;
+    t237 = t26 - o61;
+    o61 = t28 + t237;
+    t28 = c_j_50 * o130;
+    o227 = o227 * t28;
+    t336 = c_j_50 * o196;
+    t337 = o248 * t336;
+    o227 = o227 + t337;
+    t337 = c_j_50 * t77;
+    o375 = o375 * t337;
+    t338 = c_j_50 * t52;
+    o248 = o248 * t338;
+    o248 = o375 + o248;
+    o375 = o162 * o29;
+    o29 = o248 - o375;
+    o375 = o227 + o29;
+    o227 = o61 + o375 - o256;
+    o256 = o392 * o227;
+    o246 = o246 * o156;
+    o89 = o89 * o199;
+    t339 = o253 * o134;
+    o89 = o89 + t339;
+    t339 = o159 * o358;
+    o358 = o41 * o179;
+    o41 = o253 * t40;
+    o253 = o358 + o41;
+    o41 = o253 - t339;
+    o358 = o89 + o41;
+    t339 = t111 * t28;
+    o89 = o64 * t336;
+    t111 = t339 + o89;
+    o89 = o35 * t337;
+    t339 = o64 * t338;
+    o35 = o89 + t339;
+    o64 = o162 * o225;
+    o89 = o35 - o64;
+    t339 = t111 + o89;
+    o225 = o358 + t339 - o246;
+    o64 = o380 * o225;
+    t111 = o68 * o156;
+    o246 = o233 * o199;
+    o68 = o80 * o134;
+    o233 = o246 + o68;
+    o246 = o159 * o51;
+    o68 = t128 * o179;
+    o51 = o80 * t40;
+    t128 = o68 + o51;
+    o80 = t128 - o246;
+    o68 = o233 + o80;
+    o51 = o226 * t28;
+    o246 = t126 * t336;
+    o233 = o51 + o246;
+    o226 = o53 * t337;
+    o246 = t126 * t338;
+    o51 = o226 + o246;
+    o53 = o162 * o33;
+    t126 = o51 - o53;
+    o246 = o233 + t126;
+    o226 = o68 + o246 - t111;
+    o33 = o386 * o226;
+    o53 = o224 * o156;
+    o233 = t226 - o53;
+    t111 = t187 + o233;
+    o224 = o254 * o199;
+    o53 = o257 * o134;
+    t226 = o224 + o53;
+    o233 = o184 + t226;
+    t187 = o159 * t282;
+    o254 = o240 + t187;
+    o224 = t191 - o254;
+    o53 = o228 * o179;
+    o184 = o257 * t40;
+    t226 = o53 + o184;
+    t282 = o242 + t226;
+    t187 = o224 + t282;
+    o240 = o233 + t187;
+    o254 = t94 * t28;
+    t191 = o157 * t336;
+    o228 = o254 + t191;
+    o257 = o252 + o228;
+    o53 = t97 * t337;
+    o184 = o157 * t338;
+    o242 = o53 + o184;
+    t226 = o28 + o242;
+    o224 = o162 * t287;
+    o233 = t257 + o224;
+    t94 = o255 - o233;
+    o254 = t226 + t94;
+    t191 = o257 + o254;
+    o228 = t111 + o240 + t191;
+    o252 = t105 * o228;
+    t97 = t139 * o156;
+    o157 = t184 - t97;
+    o53 = o16 + o157;
+    o184 = t141 * o199;
+    o242 = t33 * o134;
+    o28 = o184 + o242;
+    t287 = o193 + o28;
+    o224 = o159 * t292;
+    t257 = o62 + o224;
+    o233 = t171 - t257;
+    o255 = o230 * o179;
+    t94 = t33 * t40;
+    o257 = o255 + t94;
+    t111 = o232 + o257;
+    t139 = o233 + t111;
+    t97 = t287 + t139;
+    t184 = o45 * t28;
+    o157 = o243 * t336;
+    o16 = t184 + o157;
+    t141 = t178 + o16;
+    o184 = o231 * t337;
+    o242 = o243 * t338;
+    o193 = o184 + o242;
+    o28 = t181 + o193;
+    t292 = o162 * o135;
+    o224 = o369 + t292;
+    o62 = o114 - o224;
+    t171 = o28 + o62;
+    t257 = t141 + t171;
+    o230 = c_j_289 + o53 + t97 + t257;
+    t33 = o391 * o230;
+    t94 = o69 * o156;
+    o255 = o400 - t94;
+    o257 = o229 + o255;
+    o232 = o222 * o199;
+    o233 = o198 * o134;
+    t287 = o232 + o233;
+    o45 = o15 + t287;
+    o157 = o159 * t302;
+    t184 = t269 + o157;
+    o16 = o223 - t184;
+    t178 = o202 * o179;
+    o231 = o198 * t40;
+    o243 = t178 + o231;
+    o184 = o234 + o243;
+    o242 = o16 + o184;
+    o193 = o45 + o242;
+    t181 = o40 * t28;
+    o135 = o241 * t336;
+    o369 = t181 + o135;
+    t292 = t218 + o369;
+    o224 = o67 * t337;
+    o114 = o241 * t338;
+    o62 = o224 + o114;
+    t141 = o238 + o62;
+    o53 = o162 * t307;
+    o69 = t270 + o53;
+    t94 = o21 - o69;
+    o400 = t141 + t94;
+    o255 = t292 + o400;
+    o229 = o257 + o193 + o255;
+    o222 = o385 * o229;
+    o233 = t33 + o222;
+    o232 = o233;
+    o15 = o256 + o64 + o33 + o252 - o232;
+    t287 = o378 * o228;
+    t302 = o384 * o229;
+    o157 = o390 * o230;
+    t269 = t287 + t302 - o157;
+    t184 = c_phi * t269;
+    o223 = o378 * o225;
+    o202 = o384 * o226;
+    o198 = o390 * o227;
+    o231 = o223 + o202 - o198;
+    t178 = s_phi * o231;
+    o243 = o27 * o156;
+    o234 = o235 * o199;
+    o16 = o159 * o244;
+    o45 = t173 * o179;
+    o40 = o16 + o45;
+    t181 = o234 + o40;
+    o135 = o247 * t28;
+    t218 = o120 * t337;
+    o369 = o162 * o239;
+    o67 = t218 + o369;
+    o241 = o135 + o67;
+    o224 = o243 + t181 + o241;
+    o114 = c_theta * o224;
+    o238 = t186 * o156;
+    o62 = o17 * o199;
+    t307 = o159 * t318;
+    o53 = o237 * o179;
+    t270 = t307 + o53;
+    o69 = o62 + t270;
+    o21 = o245 * t28;
+    t94 = t200 * t337;
+    t292 = o162 * o376;
+    o257 = t94 + t292;
+    t33 = o21 + o257;
+    o222 = o238 + o69 + t33;
+    o233 = c_psi * o222;
+    o64 = o22 * o156;
+    o232 = o52 * o199;
+    o252 = o159 * o136;
+    o33 = o23 * o179;
+    o256 = o252 + o33;
+    o157 = o232 + o256;
+    t287 = o112 * t28;
+    t302 = t220 * t337;
+    t269 = o162 * o236;
+    o198 = t302 + t269;
+    o202 = t287 + o198;
+    o223 = o64 + o157 + o202;
+    o231 = s_psi * o223;
+    o27 = o233 + o231;
+    o235 = s_theta * o27;
+    o244 = o114 + o235;
+    t173 = o244;
+    o16 = t184 + t178 + t173;
+    o234 = o378 * o223;
+    o247 = o379 * o226;
+    o120 = o58 * o228;
+    o239 = o380 * o229;
+    o369 = o384 * o222;
+    o135 = o385 * o225;
+    o243 = o135 - o369;
+    t186 = o243;
+    o17 = o247 + o120 + o239 - o234 - t186;
+    t318 = c_j_5 * o61;
+    o237 = c_j_5 * t237;
+    t307 = c_j_13 * t26;
+    o62 = c_j_11 * t243;
+    o245 = t307 + o62;
+    t200 = c_j_4 * t241;
+    o376 = o237 + o245 + t200;
+    t292 = c_j_4 * o66;
+    o21 = t318 + o376 + t292;
+    o238 = c_j_25 * o248;
+    o22 = c_j_17 * o29;
+    o52 = c_j_17 * o375;
+    o136 = c_j_16 * t3;
+    o23 = o52 + o136;
+    o252 = c_j_16 * o34;
+    o232 = o22 + o23 + o252;
+    o112 = c_j_23 * t249;
+    t220 = o238 + o232 + o112;
+    o236 = o21 + t220;
+    t269 = o392 * o236;
+    t287 = c_j_5 * o358;
+    o64 = c_j_4 * t259;
+    o233 = c_j_5 * o41;
+    o231 = c_j_4 * o133;
+    o27 = c_j_13 * o253;
+    o235 = c_j_11 * t261;
+    o114 = o27 + o235;
+    o244 = o233 + o231 + o114;
+    t173 = t287 + o64 + o244;
+    t178 = c_j_25 * o35;
+    t184 = c_j_23 * t263;
+    o369 = c_j_17 * o89;
+    o135 = c_j_17 * t339;
+    o243 = c_j_16 * o36;
+    o239 = o135 + o243;
+    o247 = c_j_16 * o86;
+    o120 = o369 + o239 + o247;
+    t186 = t178 + t184 + o120;
+    o234 = t173 + t186;
+    o62 = o380 * o234;
+    t307 = c_j_5 * o68;
+    o237 = c_j_5 * o80;
+    o245 = c_j_13 * t128;
+    t200 = c_j_11 * t274;
+    o376 = o245 + t200;
+    t292 = c_j_4 * o43;
+    t318 = o237 + o376 + t292;
+    o52 = c_j_4 * o251;
+    o136 = t307 + t318 + o52;
+    o252 = c_j_25 * o51;
+    o22 = c_j_17 * t126;
+    o23 = c_j_17 * o246;
+    o232 = c_j_16 * t275;
+    o112 = o23 + o232;
+    o238 = c_j_16 * t278;
+    t220 = o22 + o112 + o238;
+    o21 = c_j_23 * t276;
+    o27 = o252 + t220 + o21;
+    o235 = o136 + o27;
+    o233 = o386 * o235;
+    o231 = c_j_5 * o240;
+    o114 = c_j_5 * t187;
+    o64 = c_j_13 * t282;
+    t287 = c_j_11 * o173;
+    o244 = o64 + t287;
+    o243 = c_j_4 * o38;
+    o135 = o114 + o244 + o243;
+    o239 = c_j_4 * t283;
+    o247 = o231 + o135 + o239;
+    o369 = c_j_25 * t226;
+    t178 = c_j_17 * o254;
+    o120 = c_j_17 * t191;
+    t184 = c_j_16 * t281;
+    t173 = o120 + t184;
+    t186 = c_j_16 * o249;
+    o245 = t178 + t173 + t186;
+    t200 = c_j_23 * t286;
+    o376 = o369 + o245 + t200;
+    o237 = o247 + o376;
+    t292 = t105 * o237;
+    o52 = c_j_5 * t97;
+    t307 = c_j_5 * t139;
+    t318 = c_j_13 * t111;
+    o232 = c_j_11 * t294;
+    o23 = t318 + o232;
+    o22 = c_j_4 * o250;
+    o112 = t307 + o23 + o22;
+    o238 = c_j_4 * t293;
+    o252 = o52 + o112 + o238;
+    t220 = c_j_25 * o28;
+    o21 = c_j_17 * t171;
+    o27 = c_j_17 * t257;
+    o136 = c_j_16 * o42;
+    o64 = o27 + o136;
+    t287 = c_j_16 * t298;
+    o243 = o21 + o64 + t287;
+    o114 = c_j_23 * o39;
+    o244 = t220 + o243 + o114;
+    o239 = c_j_290 + o252 + o244;
+    o231 = o391 * o239;
+    o135 = c_j_5 * o193;
+    o120 = c_j_5 * o242;
+    t184 = c_j_13 * o184;
+    t173 = c_j_11 * t304;
+    t178 = t184 + t173;
+    t186 = c_j_4 * t305;
+    o245 = o120 + t178 + t186;
+    t200 = c_j_4 * t303;
+    o369 = o135 + o245 + t200;
+    o376 = c_j_25 * t141;
+    o247 = c_j_17 * o400;
+    o232 = c_j_17 * o255;
+    t318 = c_j_16 * o140;
+    o22 = o232 + t318;
+    o23 = c_j_16 * o146;
+    t307 = o247 + o22 + o23;
+    o52 = c_j_23 * o57;
+    o112 = o376 + t307 + o52;
+    o238 = o369 + o112;
+    o27 = o385 * o238;
+    o136 = o231 + o27;
+    o64 = o136;
+    o21 = t269 + o62 + o233 + t292 - o64;
+    t287 = o378 * o237;
+    o243 = o384 * o238;
+    o114 = o390 * o239;
+    t220 = t287 + o243 - o114;
+    o252 = c_phi * t220;
+    o244 = o378 * o234;
+    t173 = o384 * o235;
+    t184 = o390 * o236;
+    t178 = o244 + t173 - t184;
+    o120 = s_phi * t178;
+    t186 = c_j_5 * t181;
+    o245 = c_j_4 * t279;
+    t200 = c_j_5 * o40;
+    o135 = c_j_4 * o49;
+    o232 = c_j_13 * o45;
+    t318 = c_j_11 * t311;
+    o247 = o232 + t318;
+    o22 = t200 + o135 + o247;
+    o23 = t186 + o245 + o22;
+    o376 = c_j_25 * t218;
+    o52 = c_j_23 * t313;
+    t307 = c_j_17 * o67;
+    o112 = c_j_16 * t314;
+    o369 = c_j_17 * o241;
+    o231 = c_j_16 * t312;
+    o27 = o369 + o231;
+    o136 = t307 + o112 + o27;
+    o64 = o376 + o52 + o136;
+    o233 = o23 + o64;
+    o62 = c_theta * o233;
+    t269 = c_j_4 * o187;
+    t292 = c_j_4 * t319;
+    o243 = c_j_11 * t320;
+    o114 = c_j_13 * o53;
+    t287 = o243 + o114;
+    t220 = c_j_5 * t270;
+    t173 = t292 + t287 + t220;
+    t184 = c_j_5 * o69;
+    o244 = t269 + t173 + t184;
+    t178 = c_j_23 * t322;
+    o232 = c_j_16 * t323;
+    t318 = c_j_16 * t321;
+    o247 = c_j_17 * t33;
+    t200 = t318 + o247;
+    o135 = c_j_17 * o257;
+    t186 = o232 + t200 + o135;
+    o245 = c_j_25 * t94;
+    o22 = t178 + t186 + o245;
+    o231 = o244 + o22;
+    o369 = c_psi * o231;
+    o27 = c_j_4 * t326;
+    o112 = c_j_4 * o145;
+    t307 = c_j_11 * o48;
+    o376 = c_j_13 * o33;
+    o52 = t307 + o376;
+    o136 = c_j_5 * o256;
+    o64 = o112 + o52 + o136;
+    o23 = c_j_5 * o157;
+    o243 = o27 + o64 + o23;
+    o114 = c_j_23 * t331;
+    t220 = c_j_16 * t332;
+    t287 = c_j_16 * t330;
+    t292 = c_j_17 * o202;
+    t173 = t287 + t292;
+    t184 = c_j_17 * o198;
+    t269 = t220 + t173 + t184;
+    o247 = c_j_25 * t302;
+    t318 = o114 + t269 + o247;
+    o232 = o243 + t318;
+    t200 = s_psi * o232;
+    o135 = o369 + t200;
+    t178 = s_theta * o135;
+    t186 = o62 + t178;
+    o245 = t186;
+    o22 = o252 + o120 + o245;
+    o244 = o378 * o232;
+    o376 = o379 * o235;
+    t307 = o58 * o237;
+    o52 = o380 * o238;
+    o112 = o384 * o231;
+    o136 = o385 * o234;
+    o64 = o136 - o112;
+    o27 = o64;
+    o23 = o376 + t307 + o52 - o244 - o27;
+    t287 = c_j_1 * o61;
+    t292 = c_j_0 * o375;
+    t173 = c_j_7 * t237;
+    t184 = c_j_12 * t26;
+    t220 = c_j_8 * t47;
+    o247 = t184 + t220;
+    o114 = c_j_2 * t47;
+    t269 = t173 + o247 + o114;
+    o243 = c_j_2 * t32;
+    t318 = t269 + o243;
+    t200 = c_j_24 * o248;
+    o369 = c_j_19 * o29;
+    o135 = c_j_14 * t70;
+    t178 = c_j_14 * t83;
+    o62 = o369 + o135 + t178;
+    t186 = c_j_20 * t83;
+    o120 = t200 + o62 + t186;
+    o245 = t287 + t292 + t318 + o120;
+    o252 = o392 * o245;
+    o112 = c_j_1 * o358;
+    o136 = c_j_0 * t339;
+    o64 = c_j_2 * t114;
+    o376 = c_j_7 * o41;
+    o27 = c_j_2 * t113;
+    o52 = c_j_12 * o253;
+    o244 = c_j_8 * t113;
+    t307 = o52 + o244;
+    o61 = o376 + o27 + t307;
+    o375 = o64 + o61;
+    t237 = c_j_24 * o35;
+    t26 = c_j_19 * o89;
+    t184 = c_j_14 * t118;
+    t220 = c_j_14 * o186;
+    t173 = t26 + t184 + t220;
+    o247 = c_j_20 * o186;
+    o114 = t237 + t173 + o247;
+    o243 = o112 + o136 + o375 + o114;
+    t269 = o380 * o243;
+    o248 = c_j_1 * o68;
+    o29 = c_j_0 * o246;
+    t178 = c_j_7 * o80;
+    o369 = c_j_12 * t128;
+    o135 = c_j_8 * o99;
+    t186 = o369 + o135;
+    t200 = c_j_2 * o99;
+    o62 = t178 + t186 + t200;
+    o120 = c_j_2 * o60;
+    t287 = o62 + o120;
+    t292 = c_j_24 * o51;
+    t318 = c_j_19 * t126;
+    o358 = c_j_14 * t135;
+    t339 = c_j_14 * t134;
+    o41 = t318 + o358 + t339;
+    o253 = c_j_20 * t134;
+    o52 = t292 + o41 + o253;
+    o244 = o248 + o29 + t287 + o52;
+    o376 = o386 * o244;
+    o27 = c_j_1 * o240;
+    t307 = c_j_0 * t191;
+    o61 = c_j_2 * t93;
+    o64 = c_j_2 * o79;
+    o35 = c_j_7 * t187;
+    o89 = c_j_8 * o79;
+    t26 = c_j_12 * t282;
+    t184 = o89 + t26;
+    t220 = o64 + o35 + t184;
+    t173 = o61 + t220;
+    o247 = c_j_20 * t98;
+    t237 = c_j_24 * t226;
+    o375 = c_j_14 * t98;
+    o114 = c_j_19 * o254;
+    o112 = c_j_14 * o59;
+    o136 = o375 + o114 + o112;
+    o68 = o247 + t237 + o136;
+    o246 = o27 + t307 + t173 + o68;
+    o80 = t105 * o246;
+    t128 = c_j_1 * t97;
+    o369 = c_j_0 * t257;
+    o135 = c_j_2 * o55;
+    t178 = c_j_2 * o189;
+    t186 = c_j_7 * t139;
+    t200 = c_j_8 * o189;
+    o120 = c_j_12 * t111;
+    o62 = t200 + o120;
+    o51 = t178 + t186 + o62;
+    t126 = o135 + o51;
+    o358 = c_j_20 * o132;
+    t318 = c_j_24 * o28;
+    t339 = c_j_14 * o132;
+    o253 = c_j_19 * t171;
+    o41 = c_j_14 * o82;
+    t292 = t339 + o253 + o41;
+    o29 = o358 + t318 + t292;
+    o248 = c_j_291 + t128 + o369 + t126 + o29;
+    o52 = o391 * o248;
+    t287 = c_j_1 * o193;
+    o240 = c_j_0 * o255;
+    t191 = c_j_2 * o163;
+    t187 = c_j_2 * t157;
+    t282 = c_j_7 * o242;
+    t26 = c_j_8 * t157;
+    o89 = c_j_12 * o184;
+    o64 = t26 + o89;
+    o35 = t187 + t282 + o64;
+    t184 = t191 + o35;
+    o61 = c_j_20 * t162;
+    t220 = c_j_24 * t141;
+    t226 = c_j_14 * t162;
+    o254 = c_j_19 * o400;
+    o375 = c_j_14 * t163;
+    o114 = t226 + o254 + o375;
+    o112 = o61 + t220 + o114;
+    o247 = t287 + o240 + t184 + o112;
+    t237 = o385 * o247;
+    o136 = o52 + t237;
+    o68 = o136;
+    o27 = o252 + t269 + o376 + o80 - o68;
+    t173 = o378 * o246;
+    t307 = o384 * o247;
+    t97 = o390 * o248;
+    t257 = t173 + t307 - t97;
+    t139 = c_phi * t257;
+    t111 = o378 * o243;
+    o120 = o384 * o244;
+    t200 = o390 * o245;
+    t178 = t111 + o120 - t200;
+    t186 = s_phi * t178;
+    o62 = c_j_1 * t181;
+    o51 = c_j_0 * o241;
+    o135 = c_j_2 * o107;
+    o28 = c_j_7 * o40;
+    t171 = c_j_2 * t175;
+    o253 = c_j_12 * o45;
+    o41 = c_j_8 * o44;
+    t339 = o41 - o253;
+    o358 = t171 + t339 - o28;
+    t292 = o135 + o358;
+    t318 = c_j_24 * t218;
+    o29 = c_j_20 * o176;
+    t126 = c_j_19 * o67;
+    t128 = c_j_14 * o37;
+    o369 = c_j_14 * o352;
+    o193 = t128 + o369 - t126;
+    o255 = o29 + o193 - t318;
+    o242 = t292 + o255 - o62 - o51;
+    o184 = c_theta * o242;
+    t26 = c_j_2 * t188;
+    o89 = c_j_2 * t195;
+    o64 = c_j_8 * o50;
+    t187 = c_j_12 * o53;
+    t282 = o64 - t187;
+    o35 = c_j_7 * t270;
+    t191 = o89 + t282 - o35;
+    t141 = t26 + t191;
+    o400 = c_j_20 * o181;
+    o375 = c_j_14 * o63;
+    o254 = c_j_14 * t196;
+    t226 = c_j_19 * o257;
+    o61 = o375 + o254 - t226;
+    o114 = c_j_24 * t94;
+    t220 = o400 + o61 - o114;
+    t184 = c_j_1 * o69;
+    o112 = c_j_0 * t33;
+    o240 = t141 + t220 - t184 - o112;
+    t287 = c_psi * o240;
+    o52 = c_j_2 * t208;
+    t237 = c_j_2 * t215;
+    o136 = c_j_8 * o70;
+    o376 = c_j_12 * o33;
+    o68 = o136 - o376;
+    o80 = c_j_7 * o256;
+    o252 = t237 + o68 - o80;
+    t269 = o52 + o252;
+    t97 = c_j_20 * t219;
+    t173 = c_j_14 * t223;
+    t307 = c_j_14 * o76;
+    t257 = c_j_19 * o198;
+    t111 = t173 + t307 - t257;
+    o120 = c_j_24 * t302;
+    t200 = t97 + t111 - o120;
+    t178 = c_j_1 * o157;
+    t181 = c_j_0 * o202;
+    o241 = t269 + t200 - t178 - t181;
+    o40 = s_psi * o241;
+    o45 = t287 + o40;
+    o253 = s_theta * o45;
+    o41 = o184 + o253;
+    t171 = o41;
+    o28 = t139 + t186 - t171;
+    t339 = o378 * o241;
+    o358 = o379 * o244;
+    o135 = o58 * o246;
+    t218 = o380 * o247;
+    o67 = o384 * o240;
+    t126 = o385 * o243;
+    t128 = o67 + t126;
+    o369 = t128;
+    o29 = t339 + o358 + o135 + t218 - o369;
+    o193 = c_j_10 * t243;
+    t318 = c_j_9 * t47;
+    o255 = o193 + t318;
+    o62 = c_j_6 * t241;
+    o51 = c_j_3 * t47;
+    t292 = o255 + o62 + o51;
+    o53 = c_j_3 * t32;
+    o64 = t292 + o53;
+    t187 = c_j_15 * t70;
+    t270 = c_j_18 * o34;
+    o89 = c_j_15 * t83;
+    o35 = t187 + t270 + o89;
+    t282 = c_j_22 * t249;
+    t26 = c_j_21 * t83;
+    t191 = o35 + t282 + t26;
+    o257 = c_j_0 * o66;
+    o375 = c_j_1 * t3;
+    o254 = c_j_293 + o64 + t191 + o257 + o375;
+    t226 = o392 * o254;
+    t94 = c_j_15 * t118;
+    o61 = c_j_18 * o86;
+    o114 = c_j_15 * o186;
+    o400 = t94 + o61 + o114;
+    o69 = c_j_22 * t263;
+    t33 = c_j_21 * o186;
+    t141 = o400 + o69 + t33;
+    t184 = c_j_0 * t259;
+    o112 = c_j_1 * o36;
+    t220 = c_j_3 * t114;
+    o33 = c_j_6 * o133;
+    o376 = c_j_3 * t113;
+    o136 = c_j_10 * t261;
+    o256 = c_j_9 * t113;
+    o68 = o136 + o256;
+    o80 = o33 + o376 + o68;
+    t237 = t220 + o80;
+    o252 = t141 + t184 + o112 + t237;
+    o52 = o380 * o252;
+    o198 = c_j_10 * t274;
+    t173 = c_j_9 * o99;
+    t257 = o198 + t173;
+    t307 = c_j_6 * o43;
+    t302 = c_j_3 * o99;
+    t97 = t257 + t307 + t302;
+    t111 = c_j_3 * o60;
+    o120 = t97 + t111;
+    o157 = c_j_15 * t135;
+    o202 = c_j_18 * t278;
+    t178 = c_j_15 * t134;
+    t181 = o157 + o202 + t178;
+    t200 = c_j_22 * t276;
+    t269 = c_j_21 * t134;
+    o40 = t181 + t200 + t269;
+    t287 = c_j_0 * o251;
+    o45 = c_j_1 * t275;
+    o253 = o120 + o40 + t287 + o45;
+    o184 = o386 * o253;
+    o41 = c_j_3 * t93;
+    t139 = c_j_3 * o79;
+    t171 = c_j_9 * o79;
+    t186 = c_j_10 * o173;
+    t126 = t171 + t186;
+    o67 = c_j_6 * o38;
+    t128 = t139 + t126 + o67;
+    t218 = o41 + t128;
+    o369 = c_j_21 * t98;
+    o358 = c_j_15 * t98;
+    o135 = c_j_15 * o59;
+    t339 = c_j_18 * o249;
+    t243 = o358 + o135 + t339;
+    o193 = c_j_22 * t286;
+    t318 = o369 + t243 + o193;
+    t241 = c_j_0 * t283;
+    t47 = c_j_1 * t281;
+    o255 = t218 + t318 + t241 + t47;
+    o62 = t105 * o255;
+    o51 = c_j_9 * o189;
+    t32 = c_j_10 * t294;
+    o53 = o51 + t32;
+    t292 = c_j_3 * o189;
+    t70 = c_j_6 * o250;
+    o34 = o53 + t292 + t70;
+    o89 = c_j_3 * o55;
+    t187 = o34 + o89;
+    t270 = c_j_15 * o82;
+    t249 = c_j_15 * o132;
+    t83 = c_j_18 * t298;
+    t26 = t270 + t249 + t83;
+    o35 = c_j_21 * o132;
+    t282 = c_j_22 * o39;
+    o66 = t26 + o35 + t282;
+    t3 = c_j_0 * t293;
+    o375 = c_j_1 * o42;
+    o257 = t187 + o66 + t3 + o375;
+    o64 = o391 * o257;
+    t191 = c_j_9 * t157;
+    t118 = c_j_10 * t304;
+    o86 = t191 + t118;
+    o61 = c_j_3 * t157;
+    t94 = c_j_6 * t305;
+    o114 = o86 + o61 + t94;
+    t263 = c_j_3 * o163;
+    o186 = o114 + t263;
+    t33 = c_j_15 * t163;
+    o69 = c_j_15 * t162;
+    o400 = c_j_18 * o146;
+    t259 = t33 + o69 + o400;
+    o36 = c_j_21 * t162;
+    t114 = c_j_22 * o57;
+    o133 = t259 + o36 + t114;
+    t261 = c_j_0 * t303;
+    t113 = c_j_1 * o140;
+    o256 = o186 + o133 + t261 + t113;
+    o136 = o385 * o256;
+    o376 = o64 + o136;
+    o68 = o376;
+    o33 = t226 + o52 + o184 + o62 - o68;
+    o80 = o378 * o255;
+    t220 = o384 * o256;
+    t141 = o390 * o257;
+    t184 = o80 + t220 - t141;
+    o112 = c_phi * t184;
+    t237 = o378 * o252;
+    t274 = o384 * o253;
+    o198 = o390 * o254;
+    t173 = t237 + t274 - o198;
+    o43 = s_phi * t173;
+    o99 = c_j_0 * t279;
+    t257 = c_j_1 * t312;
+    t302 = c_j_3 * o107;
+    t307 = c_j_6 * o49;
+    o60 = c_j_3 * t175;
+    t97 = c_j_10 * t311;
+    t111 = c_j_9 * o44;
+    t135 = t111 - t97;
+    t278 = o60 + t135 - t307;
+    o157 = t302 + t278;
+    o202 = c_j_22 * t313;
+    t178 = c_j_21 * o176;
+    t276 = c_j_18 * t314;
+    t134 = c_j_15 * o37;
+    t181 = c_j_15 * o352;
+    t200 = t134 + t181 - t276;
+    t269 = t178 + t200 - o202;
+    o251 = c_j_292 + o157 + t269 - o99 - t257;
+    t275 = c_theta * o251;
+    o45 = c_j_0 * o187;
+    o40 = c_j_1 * t321;
+    o120 = c_j_3 * t188;
+    t287 = c_j_6 * t319;
+    t93 = c_j_3 * t195;
+    o79 = c_j_10 * t320;
+    o173 = c_j_9 * o50;
+    t171 = o173 - o79;
+    t186 = t93 + t171 - t287;
+    o38 = o120 + t186;
+    t126 = c_j_22 * t322;
+    t139 = c_j_21 * o181;
+    o67 = c_j_18 * t323;
+    o41 = c_j_15 * o63;
+    t128 = c_j_15 * t196;
+    t98 = o41 + t128 - o67;
+    o59 = t139 + t98 - t126;
+    o249 = o38 + o59 - o45 - o40;
+    o358 = c_psi * o249;
+    o135 = c_j_0 * t326;
+    t339 = c_j_1 * t330;
+    t286 = c_j_3 * t208;
+    o193 = c_j_6 * o145;
+    t243 = c_j_3 * t215;
+    o369 = c_j_10 * o48;
+    t283 = c_j_9 * o70;
+    t281 = t283 - o369;
+    t47 = t243 + t281 - o193;
+    t218 = t286 + t47;
+    t241 = c_j_22 * t331;
+    t318 = c_j_21 * t219;
+    t105 = c_j_18 * t332;
+    t294 = c_j_15 * t223;
+    t32 = c_j_15 * o76;
+    o51 = t294 + t32 - t105;
+    o189 = t318 + o51 - t241;
+    o250 = t218 + o189 - o135 - t339;
+    t70 = s_psi * o250;
+    o53 = o358 + t70;
+    t292 = s_theta * o53;
+    o55 = t275 + t292;
+    o89 = o55;
+    o34 = o112 + o43 - o89;
+    o82 = o378 * o250;
+    t298 = o379 * o253;
+    t83 = o58 * o255;
+    t249 = o380 * o256;
+    t270 = o384 * o249;
+    o132 = o385 * o252;
+    o39 = t270 + o132;
+    t26 = o39;
+    o35 = o82 + t298 + t83 + t249 - t26;
+    t282 = c_j_88 * o127;
+    t293 = o104 * t282;
+    o42 = t11 * t293;
+    t3 = c_j_97 * o351;
+    o375 = o42 + t3;
+    t187 = c_j_98 * t15 * t25;
+    o66 = c_j_99 * t15 * t36;
+    t304 = t187 + o66;
+    t118 = t15 * t304;
+    t191 = t16 + t118;
+    t157 = c_j_100 * o185 * t19;
+    t305 = c_j_101 * o185 * t49;
+    o61 = t157 + t305;
+    t94 = o185 * o61;
+    o86 = o171 + t94;
+    o163 = t191 + o86;
+    o114 = c_j_102 * t53 * o345;
+    t263 = c_j_103 * t53 * t73;
+    t163 = o114 + t263;
+    o146 = t53 * t163;
+    t33 = o196 + o146;
+    o69 = c_j_104 * t75 * t57;
+    o400 = c_j_105 * t75 * o151;
+    t162 = o69 + o400;
+    o57 = t75 * t162;
+    t114 = t52 + o57;
+    t259 = t33 + t114;
+    o36 = o375 + o163 + t259;
+    t303 = c_j_107 * u6;
+    o140 = t4 * t282;
+    t113 = t11 * o140;
+    o186 = c_j_109 * u6;
+    o133 = c_j_110 * u6;
+    t261 = c_j_111 * o357;
+    o64 = t31 * t261;
+    o136 = c_j_112 * t29;
+    o376 = t261 + o136;
+    o68 = t38 * o376;
+    o184 = o64 + o68;
+    o52 = t15 * o184;
+    t226 = c_j_111 * t41;
+    o62 = t46 * t226;
+    o80 = c_j_112 * t44;
+    t141 = t226 + o80;
+    t220 = t50 * t141;
+    t184 = o62 + t220;
+    o198 = o185 * t184;
+    t237 = o52 + o198;
+    t274 = c_j_117 * o130;
+    t173 = t69 * t274;
+    t279 = c_j_118 * t67;
+    t312 = t274 + t279;
+    o107 = o178 * t312;
+    o49 = t173 + o107;
+    t175 = t53 * o49;
+    t311 = c_j_117 * t77;
+    o44 = t82 * t311;
+    t97 = c_j_118 * o195;
+    t111 = t311 + t97;
+    o60 = o155 * t111;
+    t135 = o44 + o60;
+    t307 = t75 * t135;
+    t278 = t175 + t307;
+    t302 = c_j_106 * u6;
+    t313 = c_j_108 * u6;
+    o176 = t302 + t313;
+    t314 = o176;
+    o37 = t303 + t113 + o186 + o133 + t237 + t278 - t314;
+    o352 = c_j_124 * u5;
+    t134 = o165 * t282;
+    t181 = t11 * t134;
+    t276 = c_j_95 * u5;
+    o202 = c_j_96 * u5;
+    t178 = c_j_112 * o357;
+    t200 = t31 * t178;
+    o157 = c_j_126 * t29;
+    o99 = t178 + o157;
+    t257 = t38 * o99;
+    t269 = t200 + t257;
+    o187 = t15 * t269;
+    t321 = c_j_112 * t41;
+    t188 = t46 * t321;
+    t319 = c_j_126 * t44;
+    t195 = t321 + t319;
+    t320 = t50 * t195;
+    o50 = t188 + t320;
+    o79 = o185 * o50;
+    o173 = o187 + o79;
+    t93 = c_j_127 * o130;
+    t171 = t69 * t93;
+    t287 = c_j_117 * t67;
+    o120 = t93 + t287;
+    t186 = o178 * o120;
+    t322 = t171 + t186;
+    o181 = t53 * t322;
+    t323 = c_j_127 * t77;
+    o63 = t82 * t323;
+    t196 = c_j_117 * o195;
+    o41 = t323 + t196;
+    t128 = o155 * o41;
+    o67 = o63 + t128;
+    t98 = t75 * o67;
+    t126 = o181 + t98;
+    t139 = c_j_123 * u5;
+    o59 = c_j_125 * u5;
+    o45 = t139 + o59;
+    o40 = o45;
+    o38 = o352 + t181 + t276 + o202 + o173 + t126 - o40;
+    t326 = c_j_26 * u5;
+    t330 = c_j_27 * u6;
+    t208 = t326 + t330;
+    o145 = c_j_128 * t208;
+    t215 = o145;
+    o48 = c_j_48 * u5;
+    o70 = c_j_49 * u6;
+    o369 = o48 + o70;
+    t283 = c_j_129 * o369;
+    o193 = c_j_94 * u5;
+    t243 = c_j_96 * o193;
+    t281 = c_j_130 * o357;
+    t47 = t31 * t281;
+    t286 = c_j_131 * t29;
+    t331 = t281 + t286;
+    t219 = t38 * t331;
+    t332 = t47 + t219;
+    t223 = t15 * t332;
+    o76 = c_j_132 * t41;
+    t32 = t46 * o76;
+    t105 = c_j_133 * t44;
+    t294 = o76 + t105;
+    t241 = t50 * t294;
+    o51 = t32 + t241;
+    t318 = o185 * o51;
+    o189 = t223 + t318;
+    t218 = c_j_134 * o130;
+    o135 = t69 * t218;
+    t339 = c_j_135 * t67;
+    t70 = t218 + t339;
+    o358 = o178 * t70;
+    o53 = o135 + o358;
+    t275 = t53 * o53;
+    t292 = c_j_136 * t77;
+    o55 = t82 * t292;
+    o89 = c_j_137 * o195;
+    o112 = t292 + o89;
+    o43 = o155 * o112;
+    o58 = o55 + o43;
+    o132 = t75 * o58;
+    t270 = t275 + o132;
+    o39 = t283 + t243 + o189 + t270 - t215;
+    t26 = c_j_124 * u3;
+    t83 = c_j_127 * o369;
+    o82 = c_j_49 * u5;
+    t249 = c_j_50 * u6;
+    t298 = o82 + t249;
+    o127 = c_j_140 * t298;
+    t3 = t83 + o127;
+    o42 = c_j_141 * t3;
+    t25 = u4;
+    t36 = theta_C_d - t25;
+    t187 = c_j_48 * t36;
+    o66 = c_j_50 * theta_C_d;
+    t118 = o66;
+    t19 = t187 - t118;
+    t49 = c_j_67 * t19;
+    t157 = t26 + o42 + t49;
+    t305 = c_j_92 * u5;
+    t94 = u3 + t305;
+    t191 = t305 + t94;
+    o345 = c_j_95 * t191;
+    t73 = c_j_94 * u4;
+    o114 = u3 + t73;
+    t263 = c_j_96 * o114;
+    o146 = c_j_142 * t15;
+    t57 = c_j_143 * o357;
+    o151 = o146 + t57;
+    o69 = t31 * o151;
+    o400 = c_j_144 * t29;
+    o57 = o151 + o400;
+    t33 = t38 * o57;
+    o375 = o69 + t33;
+    t261 = t15 * o375;
+    o136 = c_j_2 * t16;
+    o376 = t261 + o136;
+    o64 = c_j_145 * o185;
+    o68 = c_j_146 * t41;
+    o80 = o64 + o68;
+    t226 = t46 * o80;
+    t141 = c_j_147 * t44;
+    t220 = o80 + t141;
+    o62 = t50 * t220;
+    o52 = t226 + o62;
+    t274 = o185 * o52;
+    t279 = c_j_148 * o171;
+    t312 = t274 + t279;
+    o107 = o376 + t312;
+    t173 = c_j_149 * t53;
+    t97 = c_j_150 * o130;
+    t311 = t173 + t97;
+    t111 = t69 * t311;
+    o60 = c_j_151 * t67;
+    o44 = t311 + o60;
+    t175 = o178 * o44;
+    t302 = t111 + t175;
+    t313 = t53 * t302;
+    o176 = c_j_14 * o196;
+    t113 = t313 + o176;
+    o186 = c_j_152 * t75;
+    t303 = c_j_153 * t77;
+    t314 = o186 + t303;
+    t282 = t82 * t314;
+    o157 = c_j_154 * o195;
+    t178 = t314 + o157;
+    o99 = o155 * t178;
+    t200 = t282 + o99;
+    t257 = t75 * t200;
+    t319 = c_j_155 * t52;
+    t321 = t257 + t319;
+    t195 = t113 + t321;
+    t188 = c_j_123 * u3;
+    t320 = c_j_138 * t208;
+    o187 = c_j_28 * u5;
+    t93 = c_j_26 * u6;
+    t287 = o187 + t93;
+    o120 = c_j_126 * t287;
+    t171 = t320 + o120;
+    t186 = c_j_139 * t171;
+    t196 = c_j_26 * o108;
+    t323 = c_j_29 * theta_A_d;
+    o41 = t323;
+    t128 = t196 - o41;
+    o63 = c_j_128 * t128;
+    o181 = t188 + t186 + o63;
+    o59 = c_j_125 * u3;
+    t139 = o181 + o59;
+    o45 = t139;
+    o40 = t157 + o345 + t263 + o107 + t195 - o45;
+    o352 = c_j_107 * u2;
+    t181 = c_j_140 * o369;
+    t276 = c_j_118 * t298;
+    t326 = t181 + t276;
+    t330 = c_j_141 * t326;
+    o145 = c_j_49 * t36;
+    o70 = c_j_51 * theta_C_d;
+    o48 = o70;
+    o193 = o145 - o48;
+    t281 = c_j_67 * o193;
+    t286 = o352 + t330 + t281;
+    t331 = c_j_92 * u6;
+    t47 = c_j_91 * u6;
+    t219 = u2 + t47;
+    t105 = t219;
+    o76 = t331 - t105;
+    t294 = c_j_95 * o76;
+    t32 = u2;
+    t241 = y_p_d * 2.0;
+    t223 = t32 + t241;
+    t218 = c_j_96 * t223;
+    t339 = c_j_156 * t15;
+    t70 = c_j_144 * o357;
+    o358 = t339 + t70;
+    o135 = t31 * o358;
+    o89 = c_j_157 * t29;
+    t292 = o358 + o89;
+    o112 = t38 * t292;
+    o55 = o135 + o112;
+    o43 = t15 * o55;
+    t275 = c_j_3 * t16;
+    t215 = o43 + t275;
+    t283 = c_j_158 * o185;
+    o82 = c_j_159 * t41;
+    t249 = t283 + o82;
+    t83 = t46 * t249;
+    t26 = c_j_160 * t44;
+    t49 = t249 + t26;
+    o42 = t50 * t49;
+    t191 = t83 + o42;
+    t57 = o185 * t191;
+    o146 = c_j_161 * o171;
+    o151 = t57 + o146;
+    o400 = t215 + o151;
+    o57 = c_j_162 * t53;
+    t33 = c_j_163 * o130;
+    o69 = o57 + t33;
+    t261 = t69 * o69;
+    o136 = c_j_150 * t67;
+    o64 = o69 + o136;
+    o68 = o178 * o64;
+    o80 = t261 + o68;
+    t141 = t53 * o80;
+    t220 = c_j_15 * o196;
+    t226 = t141 + t220;
+    o62 = c_j_164 * t75;
+    t274 = c_j_165 * t77;
+    t279 = o62 + t274;
+    o376 = t82 * t279;
+    t97 = c_j_166 * o195;
+    t173 = t279 + t97;
+    o60 = o155 * t173;
+    t311 = o376 + o60;
+    o44 = t75 * t311;
+    t111 = c_j_167 * t52;
+    t175 = o44 + t111;
+    o176 = t226 + t175;
+    t313 = c_j_106 * u2;
+    o186 = c_j_111 * t208;
+    t303 = c_j_138 * t287;
+    o157 = o186 + t303;
+    t314 = c_j_139 * o157;
+    t178 = c_j_27 * o108;
+    o99 = c_j_28 * theta_A_d;
+    t282 = o99;
+    t257 = t178 - t282;
+    t319 = c_j_128 * t257;
+    t113 = t313 + t314 + t319;
+    t93 = c_j_108 * u2;
+    o187 = t113 + t93;
+    t320 = o187;
+    o41 = t286 + t294 + o400 + o176 - t218 - t320;
+    t186 = o192 * t304;
+    t188 = c_j_170 * t233;
+    o63 = o110 * t188;
+    o59 = t229 * o63;
+    o181 = t240 * o61;
+    t139 = o59 + o181;
+    o345 = t186 + t139;
+    o45 = o158 * t163;
+    t157 = t244 * t162;
+    t181 = c_j_171 * o129;
+    o48 = o111 * t181;
+    o352 = o152 * o48;
+    t281 = t157 + o352;
+    t330 = o45 + t281;
+    t105 = c_j_32 * t287;
+    t331 = c_j_29 * t105;
+    o76 = c_j_29 * u5;
+    t223 = c_j_28 * u6;
+    t70 = o76 + t223;
+    t339 = c_j_35 * t70;
+    t29 = c_j_27 * t339;
+    o89 = t331 + t29;
+    o358 = c_j_51 * u5;
+    t292 = c_j_48 * u6;
+    o112 = o358 + t292;
+    o135 = c_j_54 * o112;
+    o43 = c_j_50 * o135;
+    t275 = c_j_57 * o369;
+    o82 = c_j_51 * t275;
+    t283 = o43 + o82;
+    t44 = c_j_168 * u6;
+    t26 = t44;
+    t249 = o413 * t293;
+    t49 = c_j_95 * u6;
+    t83 = c_j_96 * u6;
+    o42 = o345 + t330 + o89 + t283 + t249 + t49 + t83 - t26;
+    t57 = c_j_27 * u4;
+    o146 = c_j_32 * t57;
+    t215 = c_j_29 * o146;
+    t33 = c_j_26 * u4;
+    o57 = c_j_35 * t33;
+    o69 = c_j_27 * o57;
+    o136 = t215 + o69;
+    o64 = c_j_49 * u4;
+    o68 = c_j_54 * o64;
+    t261 = c_j_50 * o68;
+    t141 = c_j_50 * u4;
+    t220 = c_j_57 * t141;
+    o62 = c_j_51 * t220;
+    t274 = t261 + o62;
+    t97 = o413 * o140;
+    t279 = c_j_169 * o351;
+    t173 = t97 + t279;
+    o376 = o192 * o184;
+    o60 = c_j_172 * t16;
+    t111 = o376 + o60;
+    o44 = c_j_173 * t17;
+    t226 = t229 * o44;
+    o186 = t229 * t188;
+    t313 = t226 + o186;
+    t314 = t229 * t313;
+    t319 = o148 + t314;
+    t93 = t240 * t184;
+    t113 = c_j_172 * o171;
+    o187 = t93 + t113;
+    t286 = t319 + o187;
+    t294 = t111 + t286;
+    t320 = o158 * o49;
+    t233 = c_j_174 * o196;
+    o59 = t320 + t233;
+    t186 = t244 * t135;
+    o129 = c_j_174 * t52;
+    o352 = t186 + o129;
+    o45 = c_j_175 * t60;
+    o76 = o152 * o45;
+    t223 = o152 * t181;
+    t29 = o76 + t223;
+    t331 = o152 * t29;
+    o358 = o154 + t331;
+    t292 = o352 + o358;
+    o82 = o59 + t292;
+    o43 = o136 + t274 + t173 + t294 + o82;
+    t44 = c_j_29 * u4;
+    t26 = c_j_32 * t44;
+    t83 = c_j_29 * t26;
+    o89 = c_j_35 * t57;
+    t249 = c_j_27 * o89;
+    t283 = t83 + t249;
+    o69 = c_j_54 * t141;
+    t215 = c_j_50 * o69;
+    o62 = c_j_51 * u4;
+    t261 = c_j_57 * o62;
+    o351 = c_j_51 * t261;
+    t97 = t215 + o351;
+    o376 = c_j_176 * u4;
+    o60 = o376;
+    t17 = o413 * t134;
+    o186 = c_j_109 * u4;
+    t226 = c_j_110 * u4;
+    t314 = o192 * t269;
+    t93 = c_j_177 * t16;
+    t113 = t314 + t93;
+    t319 = o159 * o44;
+    t111 = o159 * t188;
+    t233 = t319 + t111;
+    t320 = t229 * t233;
+    o129 = t240 * o50;
+    t186 = c_j_177 * o171;
+    t60 = o129 + t186;
+    o76 = t320 + t60;
+    t223 = t113 + o76;
+    t331 = o158 * t322;
+    o358 = c_j_178 * o196;
+    o59 = t331 + o358;
+    t173 = t244 * o67;
+    t274 = c_j_178 * t52;
+    o136 = t173 + t274;
+    t83 = o162 * o45;
+    t249 = o162 * t181;
+    o351 = t83 + t249;
+    t215 = o152 * o351;
+    o376 = o136 + t215;
+    t314 = o59 + o376;
+    o44 = t283 + t97 + t17 + o186 + t226 + t223 + t314 - o60;
+    t188 = c_j_179 * o108;
+    t111 = c_j_30 * t208;
+    t319 = c_j_27 * u2;
+    o129 = c_j_29 * u3;
+    t320 = t319 + o129;
+    t113 = c_j_32 * t320;
+    t331 = t188 + t111 + t113;
+    t173 = c_j_29 * t331;
+    o45 = c_j_33 * t287;
+    t181 = c_j_26 * u2;
+    t83 = c_j_27 * u3;
+    t249 = t181 + t83;
+    t215 = c_j_35 * t249;
+    o59 = o45 + t215;
+    t17 = c_j_27 * o59;
+    t97 = t173 + t17;
+    o60 = c_j_181 * t36;
+    t226 = c_j_180 * o369;
+    t283 = c_j_49 * u2;
+    o129 = c_j_50 * u3;
+    t319 = t283 + o129;
+    t111 = c_j_54 * t319;
+    t113 = o60 + t226 + t111;
+    t83 = c_j_50 * t113;
+    t181 = c_j_60 * t298;
+    o45 = c_j_50 * u2;
+    t215 = c_j_51 * u3;
+    t17 = o45 + t215;
+    t173 = c_j_57 * t17;
+    o129 = t181 + t173;
+    t283 = c_j_51 * o129;
+    t111 = t83 + t283;
+    o60 = c_j_176 * u3;
+    t226 = o60;
+    o45 = t94;
+    t215 = c_j_95 * o45;
+    t173 = c_j_93 * u4;
+    t181 = o114;
+    t83 = t173 - t181;
+    t283 = c_j_96 * t83;
+    o60 = o192 * t332;
+    t94 = c_j_182 * t16;
+    o45 = o60 + t94;
+    o114 = c_j_184 * t229;
+    t173 = c_j_183 * o159;
+    t181 = o114 + t173;
+    t83 = o115 * t181;
+    t94 = o113 * t181;
+    o60 = t83 + t94;
+    t173 = t229 * o60;
+    o114 = c_j_187 * o148;
+    t181 = t173 + o114;
+    t83 = t240 * o51;
+    t94 = c_j_188 * o171;
+    t173 = t83 + t94;
+    o114 = t181 + t173;
+    t83 = o45 + o114;
+    t94 = o158 * o53;
+    t181 = c_j_189 * o196;
+    o45 = t94 + t181;
+    t94 = t244 * o58;
+    t181 = c_j_190 * t52;
+    t94 = t94 + t181;
+    t181 = c_j_192 * o152;
+    o90 = c_j_191 * o162;
+    t181 = t181 + o90;
+    o90 = t253 * t181;
+    t181 = t35 * t181;
+    t181 = o90 + t181;
+    o90 = o152 * t181;
+    t341 = c_j_195 * o154;
+    o90 = o90 + t341;
+    t341 = t94 + o90;
+    o90 = o45 + t341;
+    o45 = t97 + t111 + t283 + t83 + o90 - t226 - t215;
+    t97 = t196 + t323;
+    t111 = c_j_30 * t97;
+    t226 = c_j_31 * o120;
+    t283 = c_j_28 * u1;
+    o200 = c_j_32 * t283;
+    t111 = t111 + t226 + o200;
+    t226 = c_j_29 * t111;
+    o200 = c_j_28 * o108;
+    t282 = o200 - t282;
+    o200 = c_j_33 * t282;
+    t343 = c_j_28 * t208;
+    o46 = c_j_26 * t287;
+    t343 = t343 + o46;
+    o46 = c_j_34 * t343;
+    o85 = c_j_29 * u1;
+    o93 = c_j_35 * o85;
+    o200 = o200 + o46 + o93;
+    o46 = c_j_27 * o200;
+    o93 = t226 + o46;
+    t226 = t187 + o66;
+    o46 = c_j_52 * t226;
+    t187 = c_j_53 * o127;
+    t347 = c_j_51 * u1;
+    t348 = c_j_54 * t347;
+    t187 = o46 + t187 + t348;
+    o46 = c_j_50 * t187;
+    t348 = c_j_49 * theta_C_d;
+    t349 = t348;
+    t349 = o145 - t349;
+    o170 = c_j_55 * t349;
+    o346 = c_j_49 * o369;
+    t352 = c_j_48 * t298;
+    o346 = o346 + t352;
+    t352 = c_j_56 * o346;
+    t353 = c_j_48 * u1;
+    o412 = c_j_57 * t353;
+    o170 = o170 + t352 + o412;
+    t352 = c_j_51 * o170;
+    o412 = o46 + t352;
+    o46 = c_j_91 * u4;
+    t352 = c_j_95 * o46;
+    o46 = o192 * o375;
+    o83 = c_j_196 * t16;
+    o46 = o46 + o83;
+    o83 = c_j_197 * o159;
+    t356 = o115 * o83;
+    o137 = c_j_198 * o110;
+    o83 = o83 + o137;
+    o137 = o113 * o83;
+    o83 = t356 + o137;
+    t356 = t229 * o83;
+    o137 = t240 * o52;
+    t358 = c_j_199 * o171;
+    o137 = o137 + t358;
+    t358 = t356 + o137;
+    t356 = o46 + t358;
+    o46 = o158 * t302;
+    t359 = c_j_200 * o196;
+    o46 = o46 + t359;
+    t359 = t244 * t200;
+    o54 = c_j_201 * t52;
+    t359 = t359 + o54;
+    o54 = c_j_202 * o162;
+    o126 = t253 * o54;
+    o180 = c_j_203 * o111;
+    o54 = o54 + o180;
+    o180 = t35 * o54;
+    o54 = o126 + o180;
+    o126 = o152 * o54;
+    o180 = t359 + o126;
+    o126 = o46 + o180;
+    o46 = o93 + o412 + t352 + t356 + o126;
+    o93 = t178 + o99;
+    o412 = c_j_30 * o93;
+    t178 = c_j_31 * t303;
+    t363 = c_j_26 * u1;
+    o347 = c_j_32 * t363;
+    t178 = o412 + t178 + o347;
+    o412 = c_j_29 * t178;
+    o347 = c_j_35 * t283;
+    t365 = c_j_26 * theta_A_d;
+    o203 = t365;
+    t196 = t196 - o203;
+    o203 = c_j_33 * t196;
+    o65 = c_j_26 * t208;
+    t368 = c_j_27 * t287;
+    o65 = o65 + t368;
+    t368 = c_j_34 * o65;
+    o347 = o347 + o203 + t368;
+    o203 = c_j_27 * o347;
+    t368 = o412 + o203;
+    o412 = c_j_54 * t353;
+    o203 = o145 + o70;
+    o145 = c_j_52 * o203;
+    o56 = c_j_53 * t276;
+    o145 = o412 + o145 + o56;
+    o412 = c_j_50 * o145;
+    o56 = c_j_50 * t36;
+    t118 = o56 - t118;
+    o56 = c_j_55 * t118;
+    o201 = c_j_50 * o369;
+    o71 = c_j_49 * t298;
+    o201 = o201 + o71;
+    o71 = c_j_56 * o201;
+    t372 = c_j_49 * u1;
+    t373 = c_j_57 * t372;
+    o56 = o56 + o71 + t373;
+    o71 = c_j_51 * o56;
+    t373 = o412 + o71;
+    o412 = c_j_168 * u1;
+    o71 = o412;
+    o412 = x_p_d * 2.0;
+    o363 = u1 + o412;
+    o363 = c_j_95 * o363;
+    o164 = c_j_93 * u6;
+    o149 = u1 + o164;
+    t377 = o164 + o149;
+    t377 = c_j_96 * t377;
+    o47 = o192 * o55;
+    o353 = c_j_204 * t16;
+    o47 = o47 + o353;
+    o353 = c_j_205 * t229;
+    t380 = o115 * o353;
+    t381 = c_j_206 * o110;
+    o353 = o353 + t381;
+    t381 = o113 * o353;
+    o353 = t380 + t381;
+    t380 = t229 * o353;
+    t381 = c_j_207 * o148;
+    t380 = t380 + t381;
+    t381 = t240 * t191;
+    t382 = c_j_208 * o171;
+    t381 = t381 + t382;
+    t382 = t380 + t381;
+    t380 = o47 + t382;
+    o47 = o158 * o80;
+    o141 = c_j_209 * o196;
+    o47 = o47 + o141;
+    o141 = t244 * t311;
+    t384 = c_j_210 * t52;
+    o141 = o141 + t384;
+    t384 = c_j_211 * o152;
+    o88 = t253 * t384;
+    t386 = c_j_212 * o111;
+    t384 = t384 + t386;
+    t386 = t35 * t384;
+    t384 = o88 + t386;
+    o88 = o152 * t384;
+    t386 = c_j_213 * o154;
+    o88 = o88 + t386;
+    t386 = o141 + o88;
+    o88 = o47 + t386;
+    o47 = t368 + t373 + o363 + t377 + t380 + o88 - o71;
+    t368 = c_j_28 * t105;
+    o71 = c_j_29 * t339;
+    t373 = t368 + o71;
+    t377 = c_j_51 * o135;
+    t105 = c_j_48 * t275;
+    t339 = t377 + t105;
+    t368 = c_j_214 * u5;
+    o71 = t368;
+    o135 = o156 * t293;
+    t275 = c_j_109 * u5;
+    t105 = c_j_110 * u5;
+    t377 = o199 * t304;
+    t368 = o159 * o63;
+    t293 = o179 * o61;
+    t304 = t368 + t293;
+    o63 = t377 + t304;
+    o61 = t28 * t163;
+    t368 = t337 * t162;
+    t377 = o162 * o48;
+    t163 = t368 + t377;
+    t162 = o61 + t163;
+    o48 = t373 + t339 + o135 + t275 + t105 + o63 + t162 - o71;
+    t377 = c_j_28 * o146;
+    o61 = c_j_29 * o57;
+    o135 = t377 + o61;
+    t339 = c_j_51 * o68;
+    o71 = c_j_48 * t220;
+    t373 = t339 + o71;
+    o146 = c_j_215 * u4;
+    o57 = o146;
+    o61 = o156 * o140;
+    t377 = c_j_95 * u4;
+    o68 = c_j_96 * u4;
+    t220 = o199 * o184;
+    t339 = t93 + t220;
+    o71 = o159 * t313;
+    o146 = o179 * t184;
+    o140 = t186 + o146;
+    o184 = o71 + o140;
+    t93 = t339 + o184;
+    t220 = t28 * o49;
+    t313 = o358 + t220;
+    t184 = t337 * t135;
+    t186 = t274 + t184;
+    o146 = o162 * t29;
+    o71 = t186 + o146;
+    t339 = t313 + o71;
+    o49 = o135 + t373 + o61 + t377 + o68 + t93 + t339 - o57;
+    t220 = c_j_28 * t26;
+    o358 = c_j_29 * o89;
+    t135 = t220 + o358;
+    t184 = c_j_51 * o69;
+    t274 = c_j_48 * t261;
+    t29 = t184 + t274;
+    o146 = o156 * t134;
+    t313 = t279 + o146;
+    o61 = o199 * t269;
+    o135 = c_j_216 * t16;
+    o57 = o61 + o135;
+    t373 = o159 * t233;
+    t26 = o148 + t373;
+    o89 = o179 * o50;
+    t220 = c_j_216 * o171;
+    o358 = o89 + t220;
+    o69 = t26 + o358;
+    t261 = o57 + o69;
+    t184 = t28 * t322;
+    t274 = c_j_217 * o196;
+    t134 = t184 + t274;
+    t279 = t337 * o67;
+    o146 = c_j_217 * t52;
+    t269 = t279 + o146;
+    o61 = o162 * o351;
+    o135 = o154 + o61;
+    t233 = t269 + o135;
+    t373 = t134 + t233;
+    o50 = t135 + t29 + t313 + t261 + t373;
+    o89 = c_j_28 * t331;
+    t220 = c_j_29 * o59;
+    t26 = o89 + t220;
+    o57 = c_j_51 * t113;
+    t322 = c_j_48 * o129;
+    t184 = o57 + t322;
+    t274 = c_j_215 * u2;
+    o67 = t274;
+    t279 = c_j_95 * t219;
+    o146 = y_p_d * 2.0;
+    o351 = u2 + o146;
+    o61 = c_j_96 * o351;
+    o135 = o199 * t332;
+    t134 = c_j_218 * t16;
+    t29 = o135 + t134;
+    t135 = o159 * o60;
+    t313 = c_j_219 * o148;
+    t331 = t135 + t313;
+    o59 = o179 * o51;
+    o89 = c_j_220 * o171;
+    t220 = o59 + o89;
+    t113 = t331 + t220;
+    o129 = t29 + t113;
+    o57 = t28 * o53;
+    t322 = c_j_221 * o196;
+    t274 = o57 + t322;
+    t219 = t337 * o58;
+    o351 = c_j_222 * t52;
+    t332 = t219 + o351;
+    t134 = o162 * t181;
+    o135 = c_j_223 * o154;
+    o60 = t134 + o135;
+    t135 = t332 + o60;
+    t313 = t274 + t135;
+    o51 = t26 + t184 + t279 + o61 + o129 + t313 - o67;
+    o59 = c_j_28 * t111;
+    o89 = c_j_29 * o200;
+    t331 = o59 + o89;
+    t29 = c_j_51 * t187;
+    o53 = c_j_48 * o170;
+    o57 = t29 + o53;
+    t322 = c_j_214 * u1;
+    o58 = t322;
+    o351 = u1;
+    t219 = x_p_d * 2.0;
+    t181 = o351 + t219;
+    t134 = c_j_95 * t181;
+    o135 = o149;
+    o60 = c_j_96 * o135;
+    t274 = o199 * o375;
+    t26 = c_j_224 * t16;
+    o67 = t274 + t26;
+    t184 = o159 * o83;
+    t111 = c_j_225 * o148;
+    o200 = t184 + t111;
+    o59 = o179 * o52;
+    o89 = c_j_226 * o171;
+    t187 = o59 + o89;
+    o170 = o200 + t187;
+    t29 = o67 + o170;
+    o53 = t28 * t302;
+    t322 = c_j_227 * o196;
+    t181 = o53 + t322;
+    o149 = t337 * t200;
+    o135 = c_j_228 * t52;
+    o375 = o149 + o135;
+    t26 = o162 * o54;
+    t274 = c_j_229 * o154;
+    o83 = t26 + t274;
+    t111 = o375 + o83;
+    t184 = t181 + t111;
+    o52 = t331 + o57 + t29 + t184 - o58 - t134 - o60;
+    o59 = t337 * t311;
+    o89 = c_j_233 * t52;
+    o200 = o59 + o89;
+    o67 = o162 * t384;
+    t302 = o200 + o67;
+    o53 = t28 * o80;
+    t322 = c_j_232 * o196;
+    t200 = o53 + t322;
+    o135 = t302 + t200;
+    o149 = c_j_28 * t178;
+    o54 = c_j_29 * o347;
+    t26 = o149 + o54;
+    t274 = c_j_51 * o145;
+    o83 = c_j_48 * o56;
+    t181 = t274 + o83;
+    o58 = o199 * o55;
+    o57 = c_j_230 * t16;
+    t331 = o58 + o57;
+    t311 = o159 * o353;
+    o59 = o179 * t191;
+    o89 = c_j_231 * o171;
+    t384 = o59 + o89;
+    o67 = t311 + t384;
+    o80 = t331 + o67;
+    o53 = t243 + t352 + o135 + t26 + t181 + o80;
+    t322 = c_j_34 * t70;
+    t200 = t322;
+    t178 = c_j_56 * o369;
+    o347 = c_j_4 * o345;
+    o54 = c_j_13 * t293;
+    o149 = c_j_11 * o181;
+    o145 = o54 + o149;
+    o56 = c_j_5 * t304;
+    t274 = c_j_4 * t139;
+    o83 = o145 + o56 + t274;
+    o55 = c_j_5 * o63;
+    o58 = o347 + o83 + o55;
+    o57 = c_j_23 * t157;
+    o353 = c_j_16 * t281;
+    t191 = c_j_16 * t330;
+    o59 = c_j_17 * t162;
+    o89 = t191 + o59;
+    t311 = c_j_17 * t163;
+    t331 = o353 + o89 + t311;
+    t26 = c_j_25 * t368;
+    t181 = o57 + t331 + t26;
+    t322 = c_j_94 * t105;
+    o54 = t178 + o58 + t181 + t322 - t200;
+    o149 = c_j_34 * t33;
+    t274 = o149;
+    o145 = c_j_56 * t141;
+    o56 = c_j_11 * o187;
+    o55 = c_j_13 * o140;
+    o83 = o56 + o55;
+    o347 = c_j_4 * t286;
+    o59 = c_j_5 * o184;
+    t191 = o83 + o347 + o59;
+    o89 = c_j_4 * t294;
+    t311 = c_j_5 * t93;
+    o353 = t191 + o89 + t311;
+    t26 = c_j_16 * o82;
+    o57 = c_j_17 * t339;
+    t331 = t26 + o57;
+    t105 = c_j_16 * t292;
+    o58 = c_j_17 * o71;
+    t178 = t331 + t105 + o58;
+    t181 = c_j_23 * o352;
+    t200 = c_j_25 * t186;
+    t322 = t178 + t181 + t200;
+    o149 = c_j_94 * o68;
+    o55 = o145 + o353 + t322 + o149 - t274;
+    o56 = c_j_34 * t57;
+    o59 = o56;
+    o83 = c_j_56 * o62;
+    o347 = c_j_11 * t60;
+    o89 = c_j_13 * o358;
+    t191 = o347 + o89;
+    t311 = c_j_4 * o76;
+    t26 = c_j_5 * o69;
+    o57 = t191 + t311 + t26;
+    t105 = c_j_4 * t223;
+    o58 = c_j_5 * t261;
+    t331 = o57 + t105 + o58;
+    t178 = c_j_16 * t314;
+    t181 = c_j_17 * t373;
+    t200 = t178 + t181;
+    o68 = c_j_16 * o376;
+    t274 = c_j_17 * t233;
+    t322 = t200 + o68 + t274;
+    o145 = c_j_23 * o136;
+    o149 = c_j_25 * t269;
+    o353 = t322 + o145 + o149;
+    o56 = o83 + t331 + o353 - o59;
+    o89 = c_j_234 * t287;
+    o347 = c_j_34 * t249;
+    t26 = o89 + o347;
+    t191 = t26;
+    t311 = c_j_59 * t298;
+    t105 = c_j_56 * t17;
+    o58 = t311 + t105;
+    o57 = c_j_11 * t173;
+    t178 = c_j_13 * t220;
+    t181 = o57 + t178;
+    o68 = c_j_4 * o114;
+    t200 = c_j_5 * t113;
+    t274 = t181 + o68 + t200;
+    t322 = c_j_4 * t83;
+    o145 = c_j_5 * o129;
+    o149 = t274 + t322 + o145;
+    o59 = c_j_16 * o90;
+    t331 = c_j_17 * t313;
+    o83 = o59 + t331;
+    o353 = c_j_16 * t341;
+    o89 = c_j_17 * t135;
+    o347 = o83 + o353 + o89;
+    t26 = c_j_23 * t94;
+    t105 = c_j_25 * t332;
+    t311 = o347 + t26 + t105;
+    t178 = c_j_94 * o61;
+    o57 = o58 + o149 + t311 + t178 - t191;
+    o68 = c_j_237 * t208;
+    t181 = c_j_236 * t287;
+    t200 = c_j_234 * t282;
+    t274 = c_j_235 * t343;
+    t322 = c_j_34 * o85;
+    o145 = o68 + t181 + t200 + t274 + t322;
+    o59 = o145;
+    t331 = c_j_241 * o369;
+    o89 = c_j_240 * t298;
+    o83 = c_j_238 * t349;
+    o353 = c_j_239 * o346;
+    t26 = c_j_56 * t353;
+    t105 = t331 + o89 + o83 + o353 + t26;
+    o347 = c_j_11 * o137;
+    o61 = c_j_13 * t187;
+    o58 = o347 + o61;
+    t178 = c_j_4 * t358;
+    t191 = c_j_5 * o170;
+    t311 = o58 + t178 + t191;
+    o68 = c_j_4 * t356;
+    t181 = c_j_5 * t29;
+    t200 = t311 + o68 + t181;
+    t274 = c_j_16 * o126;
+    t322 = c_j_17 * t184;
+    o145 = t274 + t322;
+    t26 = c_j_16 * o180;
+    o89 = c_j_17 * t111;
+    t331 = o145 + t26 + o89;
+    o83 = c_j_23 * t359;
+    o353 = c_j_25 * o375;
+    o61 = t331 + o83 + o353;
+    o347 = c_j_94 * o60;
+    o58 = t105 + t200 + o61 - o59 - o347;
+    t178 = c_j_236 * t208;
+    t191 = c_j_242 * t287;
+    o68 = c_j_34 * t283;
+    t181 = c_j_234 * t196;
+    t311 = c_j_235 * o65;
+    t274 = t178 + t191 + o68 + t181 + t311;
+    t322 = t274;
+    t26 = c_j_243 * o369;
+    o89 = c_j_241 * t298;
+    o145 = c_j_238 * t118;
+    t331 = c_j_239 * o201;
+    o83 = c_j_56 * t372;
+    o353 = t26 + o89 + o145 + t331 + o83;
+    o60 = c_j_11 * t381;
+    o61 = c_j_13 * t384;
+    o59 = o60 + o61;
+    t105 = c_j_4 * t382;
+    t200 = c_j_5 * o67;
+    o347 = o59 + t105 + t200;
+    o68 = c_j_4 * t380;
+    t178 = c_j_5 * o80;
+    t181 = o347 + o68 + t178;
+    t191 = c_j_25 * o200;
+    t311 = c_j_17 * t302;
+    t274 = c_j_17 * o135;
+    t26 = c_j_16 * o88;
+    o89 = t274 + t26;
+    o145 = c_j_16 * t386;
+    t331 = t311 + o89 + o145;
+    o83 = c_j_23 * o141;
+    o61 = t191 + t331 + o83;
+    o60 = c_j_94 * t243;
+    o59 = o353 + t181 + o61 + o60 - t322;
+    t105 = c_j_38 * t70;
+    t200 = c_j_29 * t105;
+    o68 = c_j_30 * t287;
+    t178 = c_j_27 * o68;
+    o347 = t200 + t178;
+    t26 = c_j_60 * o369;
+    t274 = c_j_50 * t26;
+    o89 = c_j_52 * o112;
+    t311 = c_j_51 * o89;
+    o145 = t274 + t311;
+    t191 = c_j_8 * o86;
+    t331 = c_j_12 * t293;
+    o83 = t191 + t331;
+    o61 = c_j_2 * o86;
+    o60 = c_j_7 * t304;
+    t181 = o83 + o61 + o60;
+    t322 = c_j_2 * o163;
+    o353 = t181 + t322;
+    t178 = c_j_14 * t259;
+    t200 = c_j_14 * t114;
+    o112 = c_j_19 * t163;
+    t274 = t178 + t200 + o112;
+    t311 = c_j_20 * t114;
+    t293 = c_j_24 * t368;
+    t191 = t274 + t311 + t293;
+    t331 = c_j_92 * t275;
+    t304 = c_j_1 * o63;
+    o61 = c_j_0 * t162;
+    o60 = o347 + o145 + o353 + t191 + t331 + t304 + o61;
+    o83 = c_j_38 * t33;
+    t181 = c_j_29 * o83;
+    t322 = c_j_128 * u6;
+    t163 = c_j_30 * t57;
+    t178 = t322 + t163;
+    t200 = c_j_27 * t178;
+    o112 = t181 + t200;
+    t368 = c_j_60 * t141;
+    t274 = c_j_50 * t368;
+    t293 = c_j_129 * u6;
+    t311 = c_j_52 * o64;
+    t275 = t293 + t311;
+    o63 = c_j_51 * t275;
+    t162 = t274 + o63;
+    o61 = c_j_8 * o198;
+    t191 = c_j_12 * o140;
+    t304 = o61 + t191;
+    o145 = c_j_2 * o198;
+    t331 = c_j_7 * o184;
+    o347 = t304 + o145 + t331;
+    o353 = c_j_2 * t237;
+    t33 = o347 + o353;
+    t163 = c_j_14 * t278;
+    t322 = c_j_14 * t307;
+    t181 = c_j_19 * o71;
+    t200 = t163 + t322 + t181;
+    o64 = c_j_20 * t307;
+    t293 = c_j_24 * t186;
+    t311 = t200 + o64 + t293;
+    o63 = c_j_92 * t377;
+    t274 = c_j_1 * t93;
+    o140 = c_j_0 * t339;
+    o61 = o112 + t162 + t33 + t311 + o63 + t274 + o140;
+    t191 = c_j_38 * t57;
+    o184 = c_j_29 * t191;
+    t304 = c_j_45 * u5;
+    o145 = c_j_30 * t44;
+    t331 = t304 + o145;
+    o347 = c_j_27 * t331;
+    o353 = o184 + o347;
+    o71 = c_j_60 * o62;
+    t163 = c_j_50 * o71;
+    t181 = c_j_67 * u5;
+    t322 = c_j_52 * t141;
+    t186 = t181 + t322;
+    o64 = c_j_51 * t186;
+    t200 = t163 + o64;
+    t293 = c_j_8 * o79;
+    t377 = c_j_12 * o358;
+    t93 = t293 + t377;
+    t339 = c_j_2 * o79;
+    t33 = c_j_7 * o69;
+    t162 = t93 + t339 + t33;
+    o63 = c_j_2 * o173;
+    o112 = t162 + o63;
+    t274 = c_j_14 * t126;
+    o140 = c_j_14 * t98;
+    t311 = c_j_19 * t233;
+    t57 = t274 + o140 + t311;
+    t44 = c_j_20 * t98;
+    t304 = c_j_24 * t269;
+    o145 = t57 + t44 + t304;
+    o184 = c_j_1 * t261;
+    o347 = c_j_0 * t373;
+    o62 = o353 + t200 + o112 + o145 + o184 + o347;
+    t141 = c_j_244 * u6;
+    t181 = t141;
+    t322 = c_j_245 * t287;
+    o64 = c_j_38 * t249;
+    t163 = t322 + o64;
+    o358 = c_j_29 * t163;
+    t293 = c_j_247 * o108;
+    t377 = c_j_246 * t208;
+    o69 = c_j_30 * t320;
+    t33 = t293 + t377 + o69;
+    t93 = c_j_27 * t33;
+    t339 = o358 + t93;
+    t162 = c_j_248 * t298;
+    o63 = c_j_60 * t17;
+    t233 = t162 + o63;
+    t274 = c_j_50 * t233;
+    o140 = c_j_250 * t36;
+    t311 = c_j_249 * o369;
+    t269 = c_j_52 * t319;
+    t44 = o140 + t311 + t269;
+    t57 = c_j_51 * t44;
+    t304 = t274 + t57;
+    t261 = c_j_8 * t318;
+    t373 = c_j_12 * t220;
+    o184 = t261 + t373;
+    t200 = c_j_2 * t318;
+    o112 = c_j_7 * t113;
+    o145 = o184 + t200 + o112;
+    o347 = c_j_2 * o189;
+    o353 = o145 + o347;
+    t141 = c_j_14 * t270;
+    t249 = c_j_14 * o132;
+    o64 = c_j_19 * t135;
+    t322 = t141 + t249 + o64;
+    t320 = c_j_20 * o132;
+    o69 = c_j_24 * t332;
+    t377 = t322 + t320 + o69;
+    t93 = c_j_92 * t279;
+    o358 = c_j_1 * o129;
+    t17 = c_j_0 * t313;
+    t162 = o353 + o358;
+    o63 = t339 + t304 + t377 + t93 + t17 + t162 - t181;
+    t319 = c_j_251 * o108;
+    t269 = c_j_36 * t282;
+    o140 = c_j_37 * t343;
+    t311 = c_j_38 * o85;
+    t57 = c_j_40 * o99;
+    t274 = t319 + t269 + o140 + t311 + t57;
+    t220 = c_j_29 * t274;
+    t261 = c_j_45 * u3;
+    t373 = c_j_252 * o108;
+    t113 = c_j_41 * t97;
+    o184 = c_j_43 * o120;
+    t200 = c_j_30 * t283;
+    o112 = c_j_42 * t171;
+    o145 = c_j_47 * t323;
+    o347 = c_j_44 * t128;
+    t135 = t261 + t373 + t113 + o184 + t200 + o112 + o145 + o347;
+    o64 = c_j_27 * t135;
+    t141 = t220 + o64;
+    t249 = c_j_253 * t36;
+    t332 = c_j_62 * t348;
+    o69 = c_j_58 * t349;
+    t320 = c_j_59 * o346;
+    t322 = c_j_60 * t353;
+    t279 = t249 + t332 + o69 + t320 + t322;
+    t313 = c_j_50 * t279;
+    o358 = c_j_67 * u3;
+    o353 = c_j_254 * t36;
+    t17 = c_j_63 * t226;
+    t93 = c_j_65 * o127;
+    t181 = c_j_52 * t347;
+    t304 = c_j_64 * t3;
+    t339 = c_j_69 * o66;
+    t377 = c_j_66 * t19;
+    t282 = o358 + o353 + t17 + t93 + t181 + t304 + t339 + t377;
+    t343 = c_j_51 * t282;
+    o85 = t313 + t343;
+    t57 = c_j_8 * t312;
+    t269 = c_j_12 * t187;
+    o140 = t57 + t269;
+    t311 = c_j_2 * t312;
+    t319 = c_j_7 * o170;
+    t97 = o140 + t311 + t319;
+    o120 = c_j_2 * o107;
+    t171 = t97 + o120;
+    t323 = c_j_14 * t195;
+    t128 = c_j_14 * t321;
+    t113 = c_j_19 * t111;
+    o184 = t323 + t128 + t113;
+    t200 = c_j_20 * t321;
+    o112 = c_j_24 * o375;
+    t261 = o184 + t200 + o112;
+    o145 = c_j_92 * t134;
+    o347 = c_j_1 * t29;
+    t373 = c_j_0 * t184;
+    o64 = t141 + o85 + t171 + t261 + o347 + t373 - o145;
+    t220 = c_j_0 * o135;
+    t348 = c_j_92 * t352;
+    t349 = c_j_244 * u4;
+    o346 = t349;
+    o69 = c_j_255 * o108;
+    t249 = c_j_38 * t283;
+    t320 = c_j_40 * t365;
+    t322 = c_j_36 * t196;
+    t332 = c_j_37 * o65;
+    t226 = o69 + t249 + t320 + t322 + t332;
+    o127 = c_j_29 * t226;
+    t347 = c_j_128 * u2;
+    t3 = c_j_256 * o108;
+    t19 = c_j_41 * o93;
+    t17 = c_j_43 * t303;
+    t93 = c_j_30 * t363;
+    t181 = c_j_42 * o157;
+    o358 = c_j_47 * o99;
+    t304 = c_j_44 * t257;
+    t339 = t347 + t3 + t19 + t17 + t93 + t181 + o358 + t304;
+    t377 = c_j_27 * t339;
+    o353 = o127 + t377;
+    t313 = c_j_257 * t36;
+    t343 = c_j_58 * t118;
+    t187 = c_j_59 * o201;
+    t57 = c_j_60 * t372;
+    t269 = c_j_62 * o66;
+    o170 = t313 + t343 + t187 + t57 + t269;
+    o140 = c_j_50 * o170;
+    t311 = c_j_129 * u2;
+    t319 = c_j_258 * t36;
+    t97 = c_j_52 * t353;
+    o120 = c_j_63 * o203;
+    t111 = c_j_65 * t276;
+    t113 = c_j_64 * t326;
+    t128 = c_j_69 * o70;
+    t323 = c_j_66 * o193;
+    o375 = t311 + t319 + t97 + o120 + t111 + t113 + t128 + t323;
+    o184 = c_j_51 * o375;
+    t200 = o140 + o184;
+    o112 = c_j_8 * o151;
+    t134 = c_j_12 * t384;
+    t29 = o112 + t134;
+    t184 = c_j_2 * o151;
+    t141 = c_j_7 * o67;
+    t171 = t29 + t184 + t141;
+    t261 = c_j_2 * o400;
+    o145 = t171 + t261;
+    o85 = c_j_24 * o200;
+    o347 = c_j_19 * t302;
+    t373 = c_j_14 * o176;
+    o135 = c_j_14 * t175;
+    t349 = o347 + t373 + o135;
+    t283 = c_j_20 * t175;
+    t365 = o85 + t349 + t283;
+    t196 = c_j_1 * o80;
+    o65 = t220 + t348 + o353 + t200 + o145 + t365 + t196 - o346;
+    o69 = c_j_0 * o345;
+    t249 = c_j_1 * t330;
+    t320 = c_j_28 * t105;
+    t322 = c_j_29 * o68;
+    t332 = t320 + t322;
+    o93 = c_j_51 * t26;
+    t303 = c_j_48 * o89;
+    t363 = o93 + t303;
+    o157 = c_j_3 * o163;
+    o99 = c_j_3 * o86;
+    t257 = c_j_9 * o86;
+    t3 = c_j_10 * o181;
+    t17 = t257 + t3;
+    t19 = c_j_6 * t139;
+    t93 = o99 + t17 + t19;
+    t181 = o157 + t93;
+    o358 = c_j_22 * t157;
+    t304 = c_j_21 * t114;
+    t347 = c_j_18 * t281;
+    o127 = c_j_15 * t114;
+    t377 = c_j_15 * t259;
+    t118 = t347 + o127 + t377;
+    o201 = o358 + t304 + t118;
+    t372 = c_j_91 * t49;
+    o66 = o69 + t249 + t332 + t363 + t181 + o201 + t372;
+    t57 = c_j_0 * t294;
+    t187 = c_j_1 * o82;
+    t269 = c_j_93 * o133;
+    t313 = c_j_28 * o83;
+    t343 = c_j_29 * t178;
+    t353 = t313 + t343;
+    o203 = c_j_51 * t368;
+    t276 = c_j_48 * t275;
+    t326 = o203 + t276;
+    o70 = c_j_3 * t237;
+    o193 = c_j_6 * t286;
+    t97 = c_j_3 * o198;
+    t111 = c_j_10 * o187;
+    t113 = c_j_9 * o198;
+    t128 = t111 + t113;
+    o120 = o193 + t97 + t128;
+    t311 = o70 + o120;
+    t319 = c_j_22 * o352;
+    t323 = c_j_21 * t307;
+    o184 = c_j_18 * t292;
+    o140 = c_j_15 * t307;
+    t384 = c_j_15 * t278;
+    t134 = o184 + o140 + t384;
+    o112 = t319 + t323 + t134;
+    o67 = t57 + t187 + t269 + t353 + t326 + t311 + o112;
+    t29 = c_j_91 * o186;
+    t141 = c_j_0 * t223;
+    t184 = c_j_1 * t314;
+    t171 = c_j_93 * o202;
+    t261 = c_j_28 * t191;
+    o200 = c_j_29 * t331;
+    t302 = t261 + o200;
+    o135 = c_j_51 * o71;
+    o347 = c_j_48 * t186;
+    t373 = o135 + o347;
+    t283 = c_j_3 * o173;
+    o85 = c_j_6 * o76;
+    t349 = c_j_3 * o79;
+    o80 = c_j_10 * t60;
+    t196 = c_j_9 * o79;
+    t200 = o80 + t196;
+    t220 = o85 + t349 + t200;
+    o145 = t283 + t220;
+    t348 = c_j_22 * o136;
+    o346 = c_j_21 * t98;
+    t365 = c_j_18 * o376;
+    o353 = c_j_15 * t98;
+    o345 = c_j_15 * t126;
+    t330 = t365 + o353 + o345;
+    t105 = t348 + o346 + t330;
+    o68 = t29 + t141 + t184 + t171 + t302 + t373 + o145 + t105;
+    t320 = c_j_91 * t215;
+    t322 = c_j_0 * t83;
+    t26 = c_j_1 * o90;
+    o89 = c_j_93 * t243;
+    t303 = c_j_259 * u5;
+    o93 = t303;
+    o163 = c_j_28 * t163;
+    o86 = c_j_29 * t33;
+    o181 = o163 + o86;
+    t3 = c_j_51 * t233;
+    t257 = c_j_48 * t44;
+    t139 = t3 + t257;
+    t17 = c_j_3 * o189;
+    t19 = c_j_6 * o114;
+    o99 = c_j_3 * t318;
+    o157 = c_j_10 * t173;
+    t93 = c_j_9 * t318;
+    t157 = o157 + t93;
+    t281 = t19 + o99 + t157;
+    t114 = t17 + t281;
+    t259 = c_j_22 * t94;
+    o127 = c_j_21 * o132;
+    t347 = c_j_18 * t341;
+    t377 = c_j_15 * o132;
+    t118 = c_j_15 * t270;
+    o358 = t347 + t377 + t118;
+    t304 = t259 + o127 + o358;
+    t49 = t322 + t114;
+    o69 = t26 + o89 + o181 + t139 + t304 + t49 - t320 - o93;
+    t181 = c_j_91 * t352;
+    t249 = c_j_0 * t356;
+    t332 = c_j_1 * o126;
+    t363 = c_j_93 * t263;
+    o201 = c_j_259 * u4;
+    t372 = o201;
+    t294 = c_j_28 * t274;
+    o82 = c_j_29 * t135;
+    o133 = t294 + o82;
+    o83 = c_j_51 * t279;
+    t178 = c_j_48 * t282;
+    t313 = o83 + t178;
+    t343 = c_j_6 * t358;
+    t368 = c_j_10 * o137;
+    t275 = c_j_9 * t312;
+    t276 = t368 + t275;
+    o203 = c_j_3 * t312;
+    t237 = t343 + t276 + o203;
+    t286 = c_j_3 * o107;
+    o187 = t237 + t286;
+    o198 = c_j_22 * t359;
+    t111 = c_j_18 * o180;
+    t113 = c_j_15 * t195;
+    t97 = c_j_15 * t321;
+    t128 = t111 + t113 + t97;
+    o193 = c_j_21 * t321;
+    o120 = o198 + t128 + o193;
+    o70 = t181 + t249 + t332 + t363 + o133 + t313 + o187 + o120 - t372;
+    o352 = c_j_91 * o363;
+    t292 = c_j_0 * t380;
+    t307 = c_j_1 * o88;
+    t278 = c_j_28 * t226;
+    o184 = c_j_29 * t339;
+    o140 = t278 + o184;
+    t384 = c_j_51 * o170;
+    t134 = c_j_48 * o375;
+    t319 = t384 + t134;
+    t323 = c_j_6 * t382;
+    t57 = c_j_10 * t381;
+    t187 = c_j_9 * o151;
+    o112 = t57 + t187;
+    t269 = c_j_3 * o151;
+    t311 = t323 + o112 + t269;
+    t326 = c_j_3 * o400;
+    t353 = t311 + t326;
+    o186 = c_j_22 * o141;
+    t223 = c_j_18 * t386;
+    t314 = c_j_15 * o176;
+    o202 = c_j_15 * t175;
+    t191 = t223 + t314 + o202;
+    t331 = c_j_21 * t175;
+    t261 = o186 + t191 + t331;
+    o200 = c_j_93 * t218;
+    o71 = o352 + t292 + t307 + o140 + t319 + t353 + t261 - o200;
+    t186 = u5 * u5;
+    o135 = u6 * u6;
+    o347 = t186 + o135;
+    o173 = o347;
+    o76 = c_j_95 * o173;
+    t60 = u4 * u5;
+    o79 = c_j_96 * t60;
+    o80 = c_j_260 * u6;
+    t196 = t208 * t287;
+    t200 = t287 * t70;
+    o85 = t196 + t200;
+    t349 = 2.0 * o85;
+    t220 = c_j_139 * t349;
+    t283 = o108 * t287;
+    o136 = theta_A_d * u5;
+    o376 = c_j_27 * o136;
+    t98 = theta_A_d * u6;
+    t126 = c_j_29 * t98;
+    o345 = o376 + t126;
+    t365 = o345;
+    o353 = t283 - t365;
+    t330 = c_j_128 * o353;
+    t348 = t330 - t220;
+    o346 = t348;
+    t29 = c_j_5 * u5;
+    t105 = c_j_262 * u6;
+    t141 = t29 + t105;
+    t171 = t15 * t141;
+    t184 = c_j_29 * t20;
+    t302 = c_j_28 * t24;
+    o145 = c_j_3 * o108;
+    t373 = c_j_28 * o145;
+    t215 = c_j_261 * o108;
+    o90 = c_j_26 * t215;
+    t243 = t184 + t302 + t373 + o90;
+    t303 = o357 * t243;
+    t163 = t171 + t303;
+    t33 = 2.0 * t163;
+    o163 = t31 * t33;
+    o86 = c_j_26 * o145;
+    t233 = c_j_27 * t215;
+    t44 = o357 + o86 + t233;
+    t3 = t34 * t44;
+    t257 = t33 + t3;
+    o114 = t38 * t257;
+    t173 = o163 + o114;
+    t318 = t15 * t173;
+    o157 = t16 * t141;
+    t93 = t318 + o157;
+    t19 = c_j_13 * u5;
+    o99 = c_j_264 * u6;
+    t157 = t141 + t141;
+    t17 = t19 + o99 + t157;
+    t281 = o185 * t17;
+    t94 = c_j_29 * o91;
+    t341 = c_j_28 * t43;
+    o132 = c_j_9 * o108;
+    t270 = o145 + o145;
+    t118 = o132 + t270;
+    t347 = c_j_28 * t118;
+    t377 = c_j_263 * o108;
+    o127 = t215 + t215;
+    o358 = t377 + o127;
+    t259 = c_j_26 * o358;
+    t114 = t94 + t341 + t347 + t259;
+    t322 = t41 * t114;
+    t26 = t281 + t322;
+    o89 = 2.0 * t26;
+    t139 = t46 * o89;
+    o181 = c_j_26 * t118;
+    t304 = c_j_27 * o358;
+    t320 = t41 + o181 + t304;
+    o93 = t48 * t320;
+    t352 = o89 + o93;
+    t356 = t50 * t352;
+    o126 = t139 + t356;
+    t263 = o185 * o126;
+    o201 = o171 * t17;
+    t274 = t263 + o201;
+    t135 = t93 + t274;
+    o82 = t135 - o346;
+    t294 = t70;
+    t279 = t208 - t294;
+    t282 = c_j_128 * t279;
+    t178 = t282;
+    o83 = o189 - t178;
+    t358 = c_j_268 * u5;
+    o137 = c_j_23 * u6;
+    t275 = c_j_266 * u5;
+    t368 = c_j_16 * u6;
+    t312 = t275 + t368;
+    t276 = t312 + t312;
+    t343 = t358 + o137 + t276;
+    o203 = t75 * t343;
+    o107 = c_j_50 * o174;
+    t237 = c_j_51 * t79;
+    t286 = c_j_267 * o101;
+    t359 = c_j_265 * o101;
+    o180 = t359 + t359;
+    t195 = t286 + o180;
+    t97 = c_j_49 * t195;
+    t111 = c_j_20 * o101;
+    t113 = c_j_14 * o101;
+    t321 = t113 + t113;
+    o198 = t111 + t321;
+    t128 = c_j_50 * o198;
+    o193 = o107 + t237 + t97 + t128;
+    o120 = t77 * o193;
+    t181 = o203 + o120;
+    t249 = 2.0 * t181;
+    o133 = t82 * t249;
+    t313 = c_j_48 * t195;
+    o187 = c_j_49 * o198;
+    t332 = t77 + t313 + o187;
+    t363 = o190 * t332;
+    t372 = t249 + t363;
+    o363 = o155 * t372;
+    t380 = o133 + o363;
+    o88 = t75 * t380;
+    t226 = t52 * t343;
+    t339 = o88 + t226;
+    o184 = t53 * t312;
+    t278 = c_j_50 * t58;
+    o170 = c_j_51 * t62;
+    o375 = c_j_49 * t359;
+    t134 = c_j_50 * t113;
+    t384 = t278 + o170 + o375 + t134;
+    t382 = o130 * t384;
+    t381 = o184 + t382;
+    t57 = 2.0 * t381;
+    t187 = t69 * t57;
+    o151 = c_j_48 * t359;
+    o112 = c_j_49 * t113;
+    t269 = o130 + o151 + o112;
+    t323 = t72 * t269;
+    o400 = t57 + t323;
+    t311 = o178 * o400;
+    t326 = t187 + t311;
+    o141 = t53 * t326;
+    t386 = o196 * t312;
+    o176 = o141 + t386;
+    o202 = t339 + o176;
+    t223 = o369 * t298;
+    t314 = c_j_50 * u5;
+    t175 = c_j_51 * u6;
+    o186 = t314 + t175;
+    t191 = t298 * o186;
+    t331 = t223 + t191;
+    t218 = 2.0 * t331;
+    o352 = c_j_141 * t218;
+    t261 = t298 * t36;
+    t292 = theta_C_d * u5;
+    o140 = c_j_51 * t292;
+    t307 = theta_C_d * u6;
+    t319 = c_j_48 * t307;
+    o200 = o140 + t319;
+    t353 = o200;
+    t186 = t261 - t353;
+    o347 = c_j_67 * t186;
+    o173 = o347 - o352;
+    o85 = o202 + o173;
+    o376 = o186;
+    t126 = o369 - o376;
+    t365 = c_j_67 * t126;
+    t220 = c_j_269 * o130;
+    t330 = t69 * t220;
+    t348 = c_j_270 * t67;
+    t29 = t220 + t348;
+    t105 = o178 * t29;
+    t20 = t330 + t105;
+    t24 = t53 * t20;
+    t184 = c_j_271 * t77;
+    t302 = t82 * t184;
+    o90 = c_j_272 * o195;
+    t373 = t184 + o90;
+    t171 = o155 * t373;
+    t303 = t302 + t171;
+    t163 = t75 * t303;
+    t233 = t24 + t163;
+    o86 = t365 + t233;
+    t44 = C_R_O_11 * o92;
+    t3 = C_R_O_11 * o104;
+    t33 = C_R_O_21 * t4;
+    t257 = C_R_O_31 * o165;
+    o163 = t3 + t33 + t257;
+    o114 = 2.0 * o163;
+    o157 = t7 * o114;
+    t318 = t11 * o157;
+    t141 = t44 - t318;
+    t19 = C_R_O_11 * o98;
+    o99 = 2.0 * t15;
+    o91 = C_R_O_11 * o99;
+    t43 = C_R_O_21 * c_j_27;
+    o145 = C_R_O_31 * c_j_29;
+    o132 = t43 + o145;
+    t215 = o105 * o132;
+    t377 = t215 - o91;
+    t94 = t31 * t377;
+    t259 = C_R_O_21 * c_j_29;
+    t341 = C_R_O_31 * c_j_28;
+    t347 = t259 + t341;
+    t281 = t34 * t347;
+    t322 = t377 + t281;
+    t26 = t38 * t322;
+    t118 = t94 + t26;
+    o358 = t15 * t118;
+    o181 = o358 - t19;
+    t304 = C_R_O_11 * o177;
+    t320 = 2.0 * o185;
+    o89 = C_R_O_11 * t320;
+    o93 = t23 * o132;
+    t352 = o93 - o89;
+    t139 = t46 * t352;
+    t356 = t48 * t347;
+    t17 = t352 + t356;
+    t263 = t50 * t17;
+    o201 = t139 + t263;
+    t93 = o185 * o201;
+    o346 = t93 - t304;
+    t294 = o181 + o346;
+    t282 = C_R_O_11 * t68;
+    o189 = 2.0 * t53;
+    t178 = C_R_O_11 * o189;
+    t275 = C_R_O_21 * c_j_51;
+    t368 = C_R_O_31 * c_j_48;
+    o137 = t275 + t368;
+    t358 = t65 * o137;
+    o174 = t358 - t178;
+    t79 = t69 * o174;
+    t286 = C_R_O_21 * c_j_50;
+    o101 = C_R_O_31 * c_j_51;
+    t111 = t286 + o101;
+    t97 = t72 * t111;
+    t128 = o174 + t97;
+    o107 = o178 * t128;
+    t237 = t79 + o107;
+    o120 = t53 * t237;
+    o203 = o120 - t282;
+    t181 = C_R_O_11 * o364;
+    t195 = 2.0 * t75;
+    o198 = C_R_O_11 * t195;
+    t313 = t61 * o137;
+    o187 = t313 - o198;
+    t332 = t82 * o187;
+    t249 = o190 * t111;
+    t363 = o187 + t249;
+    t372 = o155 * t363;
+    o133 = t332 + t372;
+    o363 = t75 * o133;
+    t343 = o363 - t181;
+    t226 = o203 + t343;
+    o88 = t141 + t294 + t226;
+    t58 = C_R_O_12 * o92;
+    t62 = C_R_O_12 * o104;
+    o375 = C_R_O_22 * t4;
+    t134 = C_R_O_32 * o165;
+    t278 = t62 + o375 + t134;
+    o170 = 2.0 * t278;
+    o184 = t7 * o170;
+    t382 = t11 * o184;
+    t381 = t58 - t382;
+    t359 = C_R_O_12 * o98;
+    t113 = C_R_O_12 * o99;
+    o151 = C_R_O_22 * c_j_27;
+    o112 = C_R_O_32 * c_j_29;
+    t269 = o151 + o112;
+    t57 = o105 * t269;
+    t323 = t57 - t113;
+    o400 = t31 * t323;
+    t187 = C_R_O_22 * c_j_29;
+    t311 = C_R_O_32 * c_j_28;
+    t312 = t187 + t311;
+    o141 = t34 * t312;
+    t386 = t323 + o141;
+    o176 = t38 * t386;
+    t175 = o400 + o176;
+    t314 = t15 * t175;
+    t331 = t314 - t359;
+    o140 = C_R_O_12 * o177;
+    t319 = C_R_O_12 * t320;
+    t353 = t23 * t269;
+    o352 = t353 - t319;
+    o347 = t46 * o352;
+    o173 = t48 * t312;
+    o376 = o352 + o173;
+    t67 = t50 * o376;
+    t220 = o347 + t67;
+    t348 = o185 * t220;
+    t29 = t348 - o140;
+    t105 = t331 + t29;
+    t330 = C_R_O_12 * t68;
+    o195 = C_R_O_12 * o189;
+    t184 = C_R_O_22 * c_j_51;
+    o90 = C_R_O_32 * c_j_48;
+    t373 = t184 + o90;
+    t171 = t65 * t373;
+    t302 = t171 - o195;
+    t24 = t69 * t302;
+    t365 = C_R_O_22 * c_j_50;
+    t3 = C_R_O_32 * c_j_51;
+    t33 = t365 + t3;
+    t257 = t72 * t33;
+    o163 = t302 + t257;
+    o114 = o178 * o163;
+    t44 = t24 + o114;
+    t318 = t53 * t44;
+    t43 = t318 - t330;
+    o145 = C_R_O_12 * o364;
+    o91 = C_R_O_12 * t195;
+    t215 = t61 * t373;
+    t259 = t215 - o91;
+    t341 = t82 * t259;
+    t281 = o190 * t33;
+    t377 = t259 + t281;
+    t322 = o155 * t377;
+    t26 = t341 + t322;
+    t94 = t75 * t26;
+    t19 = t94 - o145;
+    o358 = t43 + t19;
+    o89 = t381 + t105 + o358;
+    o93 = C_R_O_13 * o92;
+    t347 = C_R_O_13 * o104;
+    t352 = C_R_O_23 * t4;
+    t356 = C_R_O_33 * o165;
+    t17 = t347 + t352 + t356;
+    t139 = 2.0 * t17;
+    t263 = t7 * t139;
+    t93 = t11 * t263;
+    t304 = o93 - t93;
+    o181 = C_R_O_13 * o98;
+    t275 = C_R_O_13 * o99;
+    t368 = C_R_O_23 * c_j_27;
+    t178 = C_R_O_33 * c_j_29;
+    t358 = t368 + t178;
+    o101 = o105 * t358;
+    t286 = o101 - t275;
+    o174 = t31 * t286;
+    t97 = C_R_O_23 * c_j_29;
+    t128 = C_R_O_33 * c_j_28;
+    t79 = t97 + t128;
+    o107 = t34 * t79;
+    o120 = t286 + o107;
+    t282 = t38 * o120;
+    o198 = o174 + t282;
+    t313 = t15 * o198;
+    t111 = t313 - o181;
+    t249 = C_R_O_13 * o177;
+    o187 = C_R_O_13 * t320;
+    t363 = t23 * t358;
+    t332 = t363 - o187;
+    t372 = t46 * t332;
+    t181 = t48 * t79;
+    o363 = t332 + t181;
+    o203 = t50 * o363;
+    t141 = t372 + o203;
+    t62 = o185 * t141;
+    o375 = t62 - t249;
+    t134 = t111 + o375;
+    t278 = C_R_O_13 * t68;
+    o170 = C_R_O_13 * o189;
+    t58 = C_R_O_23 * c_j_51;
+    t382 = C_R_O_33 * c_j_48;
+    o151 = t58 + t382;
+    o112 = t65 * o151;
+    t57 = o112 - o170;
+    t113 = t69 * t57;
+    t187 = C_R_O_23 * c_j_50;
+    t311 = C_R_O_33 * c_j_51;
+    t323 = t187 + t311;
+    o141 = t72 * t323;
+    t386 = t57 + o141;
+    o176 = o178 * t386;
+    o400 = t113 + o176;
+    t314 = t53 * o400;
+    t359 = t314 - t278;
+    t319 = C_R_O_13 * o364;
+    t353 = C_R_O_13 * t195;
+    t312 = t61 * o151;
+    o352 = t312 - t353;
+    o173 = t82 * o352;
+    o376 = o190 * t323;
+    t67 = o352 + o376;
+    o347 = o155 * t67;
+    o140 = o173 + o347;
+    t348 = t75 * o140;
+    t331 = t348 - t319;
+    t184 = t359 + t331;
+    o90 = t304 + t134 + t184;
+    o195 = C_R_O_11 * c_j_275;
+    t171 = C_R_O_11 * c_j_71;
+    t3 = C_R_O_11 * c_j_79;
+    t365 = C_R_O_11 * c_j_73;
+    t257 = t3 + t365;
+    t302 = t171 + t257;
+    o163 = C_R_O_11 * c_j_77;
+    t24 = C_R_O_11 * c_j_75;
+    o114 = C_R_O_11 * c_j_81;
+    t318 = t24 + o114;
+    t330 = o163 + t318;
+    o91 = o195 + t302 + t330;
+    t215 = C_R_O_12 * c_j_275;
+    t33 = C_R_O_12 * c_j_71;
+    t259 = C_R_O_12 * c_j_79;
+    t281 = C_R_O_12 * c_j_73;
+    t377 = t259 + t281;
+    t322 = t33 + t377;
+    t341 = C_R_O_12 * c_j_77;
+    t94 = C_R_O_12 * c_j_75;
+    o145 = C_R_O_12 * c_j_81;
+    t43 = t94 + o145;
+    t381 = t341 + t43;
+    o92 = t215 + t322 + t381;
+    o104 = C_R_O_13 * c_j_275;
+    t4 = C_R_O_13 * c_j_71;
+    o165 = C_R_O_13 * c_j_79;
+    t347 = C_R_O_13 * c_j_73;
+    t352 = o165 + t347;
+    t356 = t4 + t352;
+    t17 = C_R_O_13 * c_j_77;
+    t7 = C_R_O_13 * c_j_75;
+    t139 = C_R_O_13 * c_j_81;
+    t11 = t7 + t139;
+    t93 = t17 + t11;
+    o93 = o104 + t356 + t93;
+    o98 = c_j_95 * t60;
+    o99 = c_j_276 * u6;
+    t178 = u4 * u4;
+    t368 = o135 + t178;
+    o105 = t368;
+    o101 = c_j_96 * o105;
+    t275 = u1 * u6;
+    t31 = u3;
+    t97 = u4 * t31;
+    t128 = t275 - t97;
+    t34 = c_j_26 * t128;
+    o107 = u5 * o351;
+    t286 = u2 * u4;
+    t38 = t286 - o107;
+    o120 = c_j_27 * t38;
+    o174 = t34 + o120;
+    t282 = c_j_32 * o174;
+    o181 = o108 * t208;
+    t313 = c_j_29 * o136;
+    o177 = c_j_28 * t98;
+    t320 = t313 + o177;
+    t23 = o181 + t320;
+    o187 = c_j_30 * t23;
+    t363 = o108 * o108;
+    t46 = t287 * t287;
+    t48 = t363 + t46;
+    t79 = t48;
+    t181 = c_j_31 * t79;
+    t332 = t282 + o187 - t181;
+    t50 = c_j_27 * t332;
+    o363 = c_j_28 * t128;
+    o203 = c_j_26 * t38;
+    t372 = o363 + o203;
+    t62 = c_j_35 * t372;
+    t249 = c_j_28 * o136;
+    t111 = c_j_26 * t98;
+    t68 = t249 + t111;
+    o189 = t68;
+    t58 = t283 - o189;
+    t382 = c_j_33 * t58;
+    t65 = theta_A_dd + t196;
+    o112 = c_j_34 * t65;
+    o170 = t62 + t382 + o112;
+    t69 = c_j_26 * o170;
+    t187 = c_j_32 * t372;
+    t311 = t283 + o345;
+    t72 = c_j_30 * t311;
+    t57 = 2.0 * t200;
+    o141 = c_j_31 * t57;
+    o178 = t187 + t72 - o141;
+    t386 = c_j_29 * o178;
+    t113 = o108 * t70;
+    o176 = t320;
+    t278 = t113 - o176;
+    t314 = c_j_33 * t278;
+    o364 = t208 * t70;
+    t195 = t46 + o364;
+    t61 = c_j_34 * t195;
+    t312 = c_j_29 * t128;
+    t353 = c_j_28 * t38;
+    t82 = t312 + t353;
+    o190 = c_j_35 * t82;
+    t323 = t314 + t61 + o190;
+    o376 = c_j_27 * t323;
+    o352 = t50 + t69 + t386 + o376;
+    t67 = c_j_29 * o357 * t16;
+    o155 = o192 * t173;
+    o173 = t230 * t243;
+    o347 = t67 + o155 + o173;
+    t319 = t229 * t270;
+    t348 = o159 * o127;
+    t359 = t319 + t348;
+    t304 = 2.0 * t359;
+    t3 = o115 * t304;
+    t171 = 2.0 * o110 * t157;
+    o114 = t304 + t171;
+    o163 = o113 * o114;
+    o195 = t3 + o163;
+    t259 = t229 * o195;
+    t33 = o148 * t270;
+    o145 = t259 + t33;
+    t341 = c_j_29 * t41 * o171;
+    t215 = t240 * o126;
+    o165 = t242 * t114;
+    t4 = t341 + t215 + o165;
+    t139 = o145 + t4;
+    t17 = o347 + t139;
+    o104 = o352 + t17;
+    t60 = t208 + t70;
+    t178 = c_j_30 * t60;
+    o135 = t188 + t178;
+    t368 = c_j_29 * o135;
+    o105 = t83 + t368;
+    t97 = c_j_48 * t128;
+    t275 = c_j_49 * t38;
+    o351 = t97 + t275;
+    o107 = c_j_54 * o351;
+    t286 = o369 * t36;
+    t34 = c_j_50 * t292;
+    o120 = c_j_51 * t307;
+    o177 = t34 + o120;
+    t313 = t286 + o177;
+    t287 = c_j_52 * t313;
+    t363 = t36 * t36;
+    t48 = t298 * t298;
+    t181 = t363 + t48;
+    t282 = t181;
+    o187 = c_j_53 * t282;
+    o203 = o107 + t287 - o187;
+    o363 = c_j_51 * o203;
+    o136 = c_j_49 * t128;
+    t98 = c_j_50 * t38;
+    t111 = o136 + t98;
+    t249 = c_j_57 * t111;
+    o189 = c_j_49 * t292;
+    t196 = c_j_50 * t307;
+    t62 = o189 + t196;
+    o112 = t62;
+    t382 = t261 - o112;
+    t200 = c_j_55 * t382;
+    t72 = theta_C_dd + t223;
+    t187 = c_j_56 * t72;
+    o141 = t249 + t200 + t187;
+    o108 = c_j_48 * o141;
+    t312 = c_j_54 * t111;
+    t353 = t261 + o200;
+    t61 = c_j_52 * t353;
+    o190 = 2.0 * t191;
+    t314 = c_j_53 * o190;
+    t50 = t312 + t61 - t314;
+    t69 = c_j_50 * t50;
+    o376 = t36 * o186;
+    t386 = o177;
+    o357 = o376 - t386;
+    t67 = c_j_55 * o357;
+    o155 = o369 * o186;
+    o173 = t48 + o155;
+    t319 = c_j_56 * o173;
+    t348 = c_j_50 * t128;
+    t359 = c_j_51 * t38;
+    t157 = t348 + t359;
+    t171 = c_j_57 * t157;
+    t304 = t67 + t319 + t171;
+    o114 = c_j_51 * t304;
+    t3 = o363 + o108 + t69 + o114;
+    o163 = o196 * t28;
+    t270 = o158 * t326;
+    t33 = t245 * t384;
+    t259 = o163 + t270 + t33;
+    t41 = t244 * t380;
+    o165 = t52 * t337;
+    t215 = t248 * o193;
+    t341 = t41 + o165 + t215;
+    o145 = o152 * o180;
+    o347 = o162 * t321;
+    o352 = o145 + o347;
+    t178 = 2.0 * o352;
+    t188 = t253 * t178;
+    t83 = 2.0 * o111 * t276;
+    t368 = t178 + t83;
+    t97 = t35 * t368;
+    t275 = t188 + t97;
+    t34 = o152 * t275;
+    o120 = o154 * o180;
+    t298 = t34 + o120;
+    t363 = t341 + t298;
+    t181 = t259 + t363;
+    o107 = t3 + t181;
+    t287 = c_j_277 * t36;
+    o187 = o369 + o186;
+    t98 = c_j_52 * o187;
+    o136 = t287 + t98;
+    t292 = c_j_50 * o136;
+    t307 = o158 * t20;
+    o189 = c_j_278 * o196;
+    t196 = t307 + o189;
+    o112 = t244 * t303;
+    t223 = c_j_279 * t52;
+    t187 = o112 + t223;
+    t200 = c_j_203 * o152;
+    t249 = c_j_212 * o162;
+    t191 = t200 + t249;
+    t61 = t253 * t191;
+    t312 = t35 * t191;
+    t314 = t61 + t312;
+    t348 = o152 * t314;
+    t359 = c_j_149 * o154;
+    t67 = t348 + t359;
+    t171 = t187 + t67;
+    t319 = t196 + t171;
+    o108 = t292 + t319;
+    t69 = C_R_O_21 * o401;
+    o114 = o413 * o157;
+    o363 = t69 - o114;
+    t33 = o192 * t118;
+    t270 = t230 * o132;
+    t41 = t33 + t270;
+    t215 = C_R_O_21 * t235;
+    o145 = C_R_O_21 * t229;
+    o347 = C_R_O_31 * o159;
+    o352 = o145 + o347;
+    t276 = 2.0 * o352;
+    t83 = o115 * t276;
+    t178 = 2.0 * o110;
+    t368 = C_R_O_11 * t178;
+    t97 = t276 + t368;
+    t188 = o113 * t97;
+    o180 = t83 + t188;
+    t34 = t229 * o180;
+    o120 = t215 + t34;
+    t298 = t240 * o201;
+    t259 = t242 * o132;
+    t3 = t298 + t259;
+    t98 = t3 - o120;
+    t287 = t41 + t98;
+    o189 = o158 * t237;
+    t307 = t245 * o137;
+    o112 = o189 + t307;
+    t223 = t244 * o133;
+    t200 = t248 * o137;
+    t249 = t223 + t200;
+    t191 = C_R_O_21 * t250;
+    t61 = C_R_O_21 * o152;
+    t312 = C_R_O_31 * o162;
+    t348 = t61 + t312;
+    t359 = 2.0 * t348;
+    t67 = t253 * t359;
+    t196 = 2.0 * o111;
+    t292 = C_R_O_11 * t196;
+    t69 = t359 + t292;
+    o114 = t35 * t69;
+    t33 = t67 + o114;
+    t270 = o152 * t33;
+    o145 = t191 + t270;
+    o347 = t249 - o145;
+    o352 = o112 + o347;
+    o110 = o363 + t287 + o352;
+    t276 = C_R_O_22 * o401;
+    t368 = o413 * o184;
+    t97 = t276 - t368;
+    t83 = o192 * t175;
+    t188 = t230 * t269;
+    t34 = t83 + t188;
+    t215 = C_R_O_22 * t235;
+    t259 = C_R_O_22 * t229;
+    t298 = C_R_O_32 * o159;
+    o120 = t259 + t298;
+    t41 = 2.0 * o120;
+    o189 = o115 * t41;
+    t307 = C_R_O_12 * t178;
+    t200 = t41 + t307;
+    t223 = o113 * t200;
+    t61 = o189 + t223;
+    t312 = t229 * t61;
+    t348 = t215 + t312;
+    o111 = t240 * t220;
+    t292 = t242 * t269;
+    t359 = o111 + t292;
+    t69 = t359 - t348;
+    t67 = t34 + t69;
+    o114 = o158 * t44;
+    t191 = t245 * t373;
+    t270 = o114 + t191;
+    o145 = t244 * t26;
+    o112 = t248 * t373;
+    o363 = o145 + o112;
+    t276 = C_R_O_22 * t250;
+    t368 = C_R_O_22 * o152;
+    t83 = C_R_O_32 * o162;
+    t188 = t368 + t83;
+    t259 = 2.0 * t188;
+    t298 = t253 * t259;
+    o120 = C_R_O_12 * t196;
+    t41 = t259 + o120;
+    t307 = t35 * t41;
+    t200 = t298 + t307;
+    o189 = o152 * t200;
+    t223 = t276 + o189;
+    t215 = o363 - t223;
+    t312 = t270 + t215;
+    o111 = t97 + t67 + t312;
+    t292 = C_R_O_23 * o401;
+    t348 = o413 * t263;
+    t34 = t292 - t348;
+    o114 = o192 * o198;
+    t191 = t230 * t358;
+    o112 = o114 + t191;
+    o145 = C_R_O_23 * t235;
+    t83 = C_R_O_23 * t229;
+    t368 = C_R_O_33 * o159;
+    t188 = t83 + t368;
+    o120 = 2.0 * t188;
+    t259 = o115 * o120;
+    t41 = C_R_O_13 * t178;
+    t298 = o120 + t41;
+    t307 = o113 * t298;
+    o189 = t259 + t307;
+    t276 = t229 * o189;
+    t223 = o145 + t276;
+    t270 = t240 * t141;
+    t97 = t242 * t358;
+    o413 = t270 + t97;
+    t292 = o413 - t223;
+    t348 = o112 + t292;
+    t230 = o158 * o400;
+    o114 = t245 * o151;
+    t191 = t230 + o114;
+    t83 = t244 * o140;
+    t368 = t248 * o151;
+    t188 = t83 + t368;
+    o115 = C_R_O_23 * t250;
+    t178 = C_R_O_23 * o152;
+    t41 = C_R_O_33 * o162;
+    o120 = t178 + t41;
+    o113 = 2.0 * o120;
+    t298 = t253 * o113;
+    t259 = C_R_O_13 * t196;
+    t307 = o113 + t259;
+    t276 = t35 * t307;
+    o145 = t298 + t276;
+    t242 = o152 * o145;
+    t97 = o115 + t242;
+    t270 = t188 - t97;
+    t223 = t191 + t270;
+    o112 = t34 + t348 + t223;
+    t245 = C_R_O_21 * c_j_275;
+    o114 = C_R_O_21 * c_j_71;
+    t230 = C_R_O_21 * c_j_79;
+    t248 = C_R_O_21 * c_j_73;
+    t83 = t230 + t248;
+    t368 = o114 + t83;
+    t41 = C_R_O_21 * c_j_77;
+    t178 = C_R_O_21 * c_j_75;
+    o120 = C_R_O_21 * c_j_81;
+    t253 = t178 + o120;
+    t196 = t41 + t253;
+    o113 = t245 + t368 + t196;
+    t259 = C_R_O_22 * c_j_79;
+    t35 = C_R_O_22 * c_j_73;
+    t307 = t259 + t35;
+    t276 = C_R_O_22 * c_j_71;
+    t298 = t307 + t276;
+    o115 = C_R_O_22 * c_j_77;
+    t242 = C_R_O_22 * c_j_75;
+    t97 = C_R_O_22 * c_j_81;
+    t191 = t242 + t97;
+    t34 = o115 + t191;
+    t230 = C_R_O_22 * c_j_275;
+    o114 = t298 + t34 + t230;
+    o120 = C_R_O_23 * c_j_275;
+    t41 = C_R_O_23 * c_j_71;
+    t245 = C_R_O_23 * c_j_79;
+    t259 = C_R_O_23 * c_j_73;
+    t276 = t245 + t259;
+    t97 = t41 + t276;
+    o115 = C_R_O_23 * c_j_77;
+    t230 = C_R_O_23 * c_j_75;
+    t245 = C_R_O_23 * c_j_81;
+    t41 = t230 + t245;
+    t245 = o115 + t41;
+    o115 = o120 + t97 + t245;
+    o120 = u4 * u6;
+    o120 = c_j_95 * o120;
+    o121 = c_j_281 * u5;
+    o123 = u5 * u6;
+    o123 = c_j_96 * o123;
+    o124 = c_j_282 * u4;
+    t332 = c_j_29 * t332;
+    o170 = c_j_27 * o170;
+    o178 = c_j_28 * o178;
+    t323 = c_j_29 * t323;
+    o178 = t332 + o170 + o178 + t323;
+    t323 = t16 * o192;
+    t332 = o199 * t173;
+    o170 = o134 * t243;
+    o192 = t323 + t332 + o170;
+    t173 = o159 * o195;
+    t243 = o148 * o127;
+    t332 = t173 + t243;
+    o170 = o171 * t240;
+    o195 = o179 * o126;
+    o127 = t40 * t114;
+    t173 = o170 + o195 + o127;
+    t243 = t332 + t173;
+    t240 = o192 + t243;
+    o126 = o178 + t240;
+    t114 = c_j_28 * o135;
+    o127 = o129 + t114;
+    o195 = c_j_48 * o203;
+    t332 = c_j_49 * o141;
+    o192 = c_j_51 * t50;
+    o178 = c_j_48 * t304;
+    o135 = o195 + t332 + o192 + o178;
+    o129 = c_j_51 * o130 * o196;
+    t114 = t28 * t326;
+    o203 = t336 * t384;
+    o141 = o129 + t114 + o203;
+    t50 = t337 * t380;
+    t304 = c_j_51 * t77 * t52;
+    o178 = t338 * o193;
+    o195 = t50 + t304 + o178;
+    o192 = o162 * t275;
+    t332 = o154 * t321;
+    o130 = o192 + t332;
+    t326 = o195 + o130;
+    t384 = o141 + t326;
+    o129 = o135 + t384;
+    t114 = c_j_51 * o136;
+    o203 = t28 * t20;
+    t380 = c_j_283 * o196;
+    t77 = o203 + t380;
+    o193 = t337 * t303;
+    t50 = c_j_284 * t52;
+    o178 = o193 + t50;
+    t304 = o162 * t314;
+    t275 = c_j_162 * o154;
+    t321 = t304 + t275;
+    o192 = o178 + t321;
+    t332 = t77 + o192;
+    o130 = t114 + t332;
+    o141 = C_R_O_31 * o401;
+    o135 = o156 * o157;
+    o136 = o141 - o135;
+    t20 = o199 * t118;
+    o203 = o134 * o132;
+    t380 = t20 + o203;
+    t303 = C_R_O_31 * t235;
+    t50 = o159 * o180;
+    o193 = t303 + t50;
+    t314 = o179 * o201;
+    t275 = t40 * o132;
+    t304 = t314 + t275;
+    t321 = t304 - o193;
+    t77 = t380 + t321;
+    t114 = t28 * t237;
+    o157 = t336 * o137;
+    o135 = t114 + o157;
+    o141 = t337 * o133;
+    t118 = t338 * o137;
+    t20 = o141 + t118;
+    o203 = C_R_O_31 * t250;
+    o180 = o162 * t33;
+    t50 = o203 + o180;
+    t303 = t20 - t50;
+    o201 = o135 + t303;
+    o132 = o136 + t77 + o201;
+    t275 = C_R_O_32 * o401;
+    t314 = o156 * o184;
+    o193 = t275 - t314;
+    t380 = o199 * t175;
+    t237 = o134 * t269;
+    o157 = t380 + t237;
+    t114 = C_R_O_32 * t235;
+    o133 = o159 * t61;
+    o137 = t114 + o133;
+    t118 = o179 * t220;
+    o141 = t40 * t269;
+    t33 = t118 + o141;
+    o180 = t33 - o137;
+    o203 = o157 + o180;
+    t50 = t28 * t44;
+    o135 = t336 * t373;
+    o136 = t50 + o135;
+    o184 = t337 * t26;
+    t275 = t338 * t373;
+    t314 = o184 + t275;
+    t175 = C_R_O_32 * t250;
+    t237 = o162 * t200;
+    t380 = t175 + t237;
+    t61 = t314 - t380;
+    t114 = o136 + t61;
+    o133 = o193 + o203 + t114;
+    t220 = C_R_O_33 * o401;
+    t269 = o156 * t263;
+    t118 = t220 - t269;
+    o141 = o199 * o198;
+    o137 = o134 * t358;
+    o157 = o141 + o137;
+    t44 = C_R_O_33 * t235;
+    t50 = o159 * o189;
+    o135 = t44 + t50;
+    t26 = o179 * t141;
+    t373 = t40 * t358;
+    o184 = t26 + t373;
+    t275 = o184 - o135;
+    t200 = o157 + t275;
+    t175 = t28 * o400;
+    t237 = t336 * o151;
+    t380 = t175 + t237;
+    o136 = t337 * o140;
+    o193 = t338 * o151;
+    o401 = o136 + o193;
+    o156 = C_R_O_33 * t250;
+    t263 = o162 * o145;
+    t220 = o156 + t263;
+    t269 = o401 - t220;
+    o198 = t380 + t269;
+    o134 = t118 + t200 + o198;
+    o137 = C_R_O_31 * c_j_275;
+    o141 = C_R_O_31 * c_j_71;
+    t235 = C_R_O_31 * c_j_79;
+    o189 = C_R_O_31 * c_j_73;
+    t44 = t235 + o189;
+    t50 = o141 + t44;
+    t141 = C_R_O_31 * c_j_77;
+    t40 = C_R_O_31 * c_j_75;
+    t358 = C_R_O_31 * c_j_81;
+    t26 = t40 + t358;
+    t373 = t141 + t26;
+    o135 = o137 + t50 + t373;
+    o157 = C_R_O_32 * c_j_275;
+    t28 = C_R_O_32 * c_j_71;
+    o400 = C_R_O_32 * c_j_79;
+    t336 = C_R_O_32 * c_j_73;
+    t175 = o400 + t336;
+    t237 = t28 + t175;
+    o140 = C_R_O_32 * c_j_77;
+    t337 = C_R_O_32 * c_j_75;
+    o151 = C_R_O_32 * c_j_81;
+    t338 = t337 + o151;
+    o193 = o140 + t338;
+    o136 = o157 + t237 + o193;
+    t250 = C_R_O_33 * c_j_275;
+    o145 = C_R_O_33 * c_j_71;
+    o156 = C_R_O_33 * c_j_79;
+    t263 = C_R_O_33 * c_j_73;
+    t220 = o156 + t263;
+    t380 = o145 + t220;
+    t118 = C_R_O_33 * c_j_77;
+    t235 = C_R_O_33 * c_j_75;
+    o141 = C_R_O_33 * c_j_81;
+    t358 = t235 + o141;
+    t141 = t118 + t358;
+    o137 = t250 + t380 + t141;
+    o400 = C_R_O_23 * c_j_4;
+    t28 = C_R_O_33 * c_j_5;
+    o151 = o400 + t28;
+    o140 = o151 + o151;
+    o157 = C_R_O_23 * c_j_16;
+    o156 = C_R_O_33 * c_j_17;
+    o145 = o157 + o156;
+    o141 = o145 + o145;
+    t118 = C_R_O_33 * c_j_90;
+    t250 = u4 * o146;
+    t28 = u5 * o164;
+    o400 = t38 + t250 - t28;
+    o151 = c_j_96 * o400;
+    o157 = t118 + o151;
+    o156 = c_j_94 * o123;
+    o145 = o157 + o156;
+    o146 = c_j_94 * o124;
+    o164 = c_j_285 * o364;
+    t28 = c_j_234 * t278;
+    t250 = c_j_235 * t195;
+    o400 = c_j_34 * t82;
+    o151 = c_j_285 * t46;
+    t118 = o164 + t28 + t250 + o400 + o151;
+    o157 = t118;
+    o156 = C_R_O_23 * c_j_78;
+    o364 = C_R_O_21 * aF_0;
+    t28 = C_R_O_22 * aF_1;
+    o151 = C_R_O_23 * aF_2;
+    t250 = o364 + t28 + o151;
+    o400 = c_j_79 * t250;
+    o164 = o156 + o400;
+    t118 = t229 * o148;
+    t28 = B2 * C_R_O_23;
+    o151 = o164 + t118 + t28;
+    o364 = C_R_O_23 * c_j_72;
+    o156 = c_j_73 * t250;
+    o400 = o364 + o156;
+    t229 = o170 + o400;
+    t28 = o151 + t229;
+    t118 = C_R_O_23 * c_j_70;
+    o164 = c_j_71 * t250;
+    o364 = t118 + o164;
+    o156 = t323 + o364;
+    o400 = t28 + o156;
+    o170 = c_j_3 * o400;
+    o151 = C_R_O_33 * c_j_78;
+    t118 = C_R_O_31 * aF_0;
+    o164 = C_R_O_32 * aF_1;
+    o364 = C_R_O_33 * aF_2;
+    t323 = t118 + o164 + o364;
+    o156 = c_j_79 * t323;
+    o400 = o151 + o156;
+    o364 = o159 * o148;
+    t118 = B2 * C_R_O_33;
+    o164 = o400 + o364 + t118;
+    o151 = C_R_O_33 * c_j_72;
+    o156 = c_j_73 * t323;
+    o159 = o151 + o156;
+    o148 = o171 * o179;
+    o364 = o159 + o148;
+    t118 = o164 + o364;
+    o400 = C_R_O_33 * c_j_70;
+    o151 = c_j_71 * t323;
+    o156 = o400 + o151;
+    o179 = t16 * o199;
+    o159 = o156 + o179;
+    o148 = t118 + o159;
+    o164 = c_j_261 * o148;
+    o151 = c_j_5 * t240;
+    o400 = c_j_3 * t28;
+    o199 = c_j_261 * t118;
+    o156 = c_j_5 * t243;
+    o179 = c_j_13 * t173;
+    o159 = c_j_11 * t4;
+    o148 = c_j_9 * t229;
+    t28 = c_j_263 * o364;
+    t118 = o179 + o159 + o148 + t28;
+    t229 = c_j_4 * t139;
+    o364 = o400 + o199 + o156 + t118 + t229;
+    o159 = c_j_4 * t17;
+    t28 = o170 + o164 + o151 + o364 + o159;
+    o148 = t28 - o157;
+    o179 = c_j_286 * o155;
+    t118 = c_j_238 * o357;
+    t229 = c_j_239 * o173;
+    o156 = c_j_56 * t157;
+    o400 = c_j_286 * t48;
+    o199 = o179 + t118 + t229 + o156 + o400;
+    o159 = C_R_O_23 * c_j_74;
+    o151 = c_j_75 * t250;
+    o364 = o159 + o151;
+    o170 = t52 * t244;
+    o164 = o364 + o170;
+    t28 = c_j_267 * o164;
+    o157 = C_R_O_33 * c_j_74;
+    o155 = c_j_75 * t323;
+    t118 = o157 + o155;
+    t229 = o165 + t118;
+    o156 = c_j_20 * t229;
+    o400 = c_j_25 * o195;
+    o179 = C_R_O_23 * c_j_80;
+    o159 = c_j_81 * t250;
+    o151 = o179 + o159;
+    t244 = o152 * o154;
+    o364 = B5 * C_R_O_23;
+    o170 = o151 + t244 + o364;
+    o155 = o164 + o170;
+    o157 = c_j_265 * o155;
+    o165 = C_R_O_33 * c_j_80;
+    t118 = c_j_81 * t323;
+    o159 = o165 + t118;
+    o179 = o162 * o154;
+    o152 = B5 * C_R_O_33;
+    o151 = o159 + o179 + o152;
+    o364 = t229 + o151;
+    t244 = c_j_14 * o364;
+    o170 = c_j_17 * t326;
+    o164 = C_R_O_23 * c_j_76;
+    o165 = c_j_77 * t250;
+    t118 = o164 + o165;
+    o154 = o196 * o158;
+    o162 = t118 + o154;
+    o159 = o155 + o162;
+    o152 = c_j_265 * o159;
+    o179 = C_R_O_33 * c_j_76;
+    o151 = c_j_77 * t323;
+    t229 = o179 + o151;
+    t250 = o163 + t229;
+    o165 = o364 + t250;
+    o164 = c_j_14 * o165;
+    o158 = c_j_17 * t384;
+    o154 = c_j_16 * t181;
+    t118 = o152 + o164 + o158 + o154;
+    o162 = c_j_16 * t363;
+    o155 = o157 + t244 + o170 + t118 + o162;
+    o159 = c_j_23 * t341;
+    t323 = t28 + o156 + o400 + o155 + o159;
+    o151 = o199 + t323;
+    o179 = c_j_25 * o178;
+    o163 = c_j_17 * o192;
+    t229 = c_j_17 * t332;
+    o364 = c_j_16 * t319;
+    t250 = t229 + o364;
+    o165 = c_j_16 * t171;
+    o154 = o163 + t250 + o165;
+    o158 = c_j_23 * t187;
+    o152 = o179 + o154 + o158;
+    o164 = c_j_5 * t77;
+    o162 = c_j_5 * t321;
+    o157 = c_j_13 * t304;
+    t118 = c_j_11 * t3;
+    t244 = o157 + t118;
+    o170 = c_j_4 * t98;
+    o159 = o162 + t244 + o170;
+    t28 = c_j_4 * t287;
+    o155 = o164 + o159 + t28;
+    o156 = c_j_25 * t20;
+    o400 = c_j_17 * t303;
+    o199 = c_j_17 * o201;
+    t323 = c_j_16 * o352;
+    o364 = o199 + t323;
+    t229 = c_j_16 * o347;
+    o165 = o400 + o364 + t229;
+    o163 = c_j_23 * t249;
+    t250 = o156 + o165 + o163;
+    o154 = o155 + t250;
+    o158 = c_j_5 * o203;
+    o179 = c_j_5 * o180;
+    o157 = c_j_13 * t33;
+    t118 = c_j_11 * t359;
+    o162 = o157 + t118;
+    t244 = c_j_4 * t69;
+    o170 = o179 + o162 + t244;
+    o159 = c_j_4 * t67;
+    t28 = o158 + o170 + o159;
+    o164 = c_j_25 * t314;
+    o199 = c_j_17 * t61;
+    t323 = c_j_17 * t114;
+    o364 = c_j_16 * t312;
+    t229 = t323 + o364;
+    o400 = c_j_16 * t215;
+    o165 = o199 + t229 + o400;
+    o163 = c_j_23 * o363;
+    o156 = o164 + o165 + o163;
+    o155 = t28 + o156;
+    t250 = c_j_5 * t200;
+    o157 = c_j_5 * t275;
+    t118 = c_j_13 * o184;
+    o162 = c_j_11 * o413;
+    t244 = t118 + o162;
+    o179 = c_j_4 * t292;
+    o159 = o157 + t244 + o179;
+    o158 = c_j_4 * t348;
+    o170 = t250 + o159 + o158;
+    o364 = c_j_25 * o401;
+    t323 = c_j_17 * t269;
+    t229 = c_j_17 * o198;
+    o400 = c_j_16 * t223;
+    o199 = t229 + o400;
+    o165 = c_j_16 * t270;
+    o163 = t323 + o199 + o165;
+    o164 = c_j_23 * t188;
+    t28 = o364 + o163 + o164;
+    o156 = o170 + t28;
+    o162 = c_j_5 * t50;
+    t118 = c_j_5 * t44;
+    o157 = c_j_13 * o189;
+    t244 = c_j_11 * t248;
+    o179 = o157 + t244;
+    o159 = c_j_4 * t83;
+    o158 = t118 + o179 + o159;
+    t250 = c_j_4 * t368;
+    t229 = o162 + o158 + t250;
+    o400 = c_j_25 * t40;
+    o165 = c_j_17 * t26;
+    o199 = c_j_17 * t373;
+    t323 = c_j_16 * t196;
+    o364 = o199 + t323;
+    o163 = c_j_16 * t253;
+    o164 = o165 + o364 + o163;
+    t28 = c_j_23 * t178;
+    o170 = o400 + o164 + t28;
+    o157 = t229 + o170;
+    t244 = c_j_4 * t298;
+    o159 = c_j_5 * t237;
+    t118 = c_j_4 * t307;
+    o179 = c_j_5 * t175;
+    o162 = c_j_11 * t35;
+    o158 = c_j_13 * t336;
+    t250 = o162 + o158;
+    o199 = t118 + o179 + t250;
+    t323 = t244 + o159 + o199;
+    o165 = c_j_23 * t242;
+    o364 = c_j_25 * t337;
+    o163 = c_j_16 * t191;
+    t28 = c_j_17 * t338;
+    o400 = c_j_16 * t34;
+    o164 = c_j_17 * o193;
+    t229 = o400 + o164;
+    o170 = o163 + t28 + t229;
+    o162 = o165 + o364 + o170;
+    o158 = t323 + o162;
+    t118 = c_j_4 * t97;
+    t250 = c_j_5 * t380;
+    o179 = c_j_4 * t276;
+    o159 = c_j_5 * t220;
+    t244 = c_j_11 * t259;
+    o199 = c_j_13 * t263;
+    o400 = t244 + o199;
+    o164 = o179 + o159 + o400;
+    t28 = t118 + t250 + o164;
+    o163 = c_j_23 * t230;
+    t229 = c_j_25 * t235;
+    o165 = c_j_16 * t41;
+    o364 = c_j_17 * t358;
+    o170 = c_j_16 * t245;
+    o162 = c_j_17 * t141;
+    t323 = o170 + o162;
+    t244 = o165 + o364 + t323;
+    o199 = o163 + t229 + t244;
+    o159 = t28 + o199;
+    o400 = C_R_O_33 * c_j_1;
+    o179 = C_R_O_13 * c_j_2;
+    t118 = C_R_O_33 * c_j_7;
+    t250 = o179 + t118;
+    o164 = o179 + t250;
+    o162 = o400 + o164;
+    o170 = C_R_O_33 * c_j_0;
+    o165 = C_R_O_13 * c_j_14;
+    o364 = C_R_O_33 * c_j_19;
+    t323 = o165 + o165 + o364;
+    o163 = o170 + t323;
+    t229 = C_R_O_33 * c_j_89;
+    t244 = u4 * t47;
+    t28 = u5 * t219;
+    o199 = t38 + t244 - t28;
+    t118 = c_j_95 * o199;
+    t250 = t229 + t118;
+    o179 = t250;
+    o400 = c_j_92 * o120;
+    o164 = o400 - o179;
+    o165 = c_j_92 * o121;
+    o364 = c_j_1 * t240;
+    t323 = c_j_39 * t283;
+    o170 = c_j_40 * t68;
+    t47 = c_j_38 * t372;
+    t219 = c_j_36 * t58;
+    t28 = c_j_37 * t65;
+    t38 = t323 + o170 + t47 + t219 + t28;
+    t244 = c_j_27 * t38;
+    o199 = c_j_46 * o181;
+    t118 = c_j_47 * t320;
+    t229 = u6 * t32;
+    t250 = u3 * u5;
+    o400 = t250 - t229;
+    o179 = c_j_45 * o400;
+    t240 = c_j_30 * o174;
+    t68 = t208 * t208;
+    t58 = t46 + t68;
+    t65 = t58;
+    t28 = c_j_42 * t65;
+    t47 = o181 - o176;
+    t219 = c_j_44 * t47;
+    t323 = c_j_41 * t23;
+    o170 = c_j_43 * t79;
+    t32 = o199 + t118 + o179 + t240 + t219 + t323 - t28 - o170;
+    t229 = c_j_26 * t32;
+    t250 = c_j_39 * t113;
+    o174 = c_j_40 * t320;
+    t46 = c_j_36 * t278;
+    t68 = c_j_37 * t195;
+    t58 = c_j_38 * t82;
+    t65 = t250 + o174 + t46 + t68 + t58;
+    o176 = c_j_29 * t65;
+    o181 = c_j_46 * t283;
+    t47 = c_j_30 * t372;
+    t23 = c_j_41 * t311;
+    t79 = c_j_43 * t57;
+    t28 = c_j_42 * t349;
+    t118 = c_j_47 * o345;
+    t219 = c_j_44 * o353;
+    t240 = o181 + t47 + t23 + t118 + t219 - t79 - t28;
+    o199 = c_j_27 * t240;
+    t323 = t244 + t229 + o176 + o199;
+    o179 = C_R_O_13 * c_j_78;
+    o170 = C_R_O_11 * aF_0;
+    t113 = C_R_O_12 * aF_1;
+    t320 = C_R_O_13 * aF_2;
+    t278 = o170 + t113 + t320;
+    t195 = c_j_79 * t278;
+    t82 = o179 + t195;
+    t46 = B2 * C_R_O_13;
+    t58 = T2 + t82 + t46;
+    t68 = C_R_O_13 * c_j_72;
+    o174 = c_j_73 * t278;
+    t250 = t68 + o174;
+    t283 = o185 * o171;
+    t372 = t250 + t283;
+    t311 = t58 + t372;
+    t57 = C_R_O_13 * c_j_70;
+    t349 = c_j_71 * t278;
+    o345 = t57 + t349;
+    o353 = t15 * t16;
+    t23 = o345 + o353;
+    t28 = t311 + t23;
+    t47 = c_j_5 * t28;
+    t79 = c_j_5 * t311;
+    t118 = c_j_7 * t243;
+    o181 = c_j_12 * t173;
+    t219 = c_j_8 * t274;
+    o176 = c_j_13 * t372;
+    t229 = o181 + t219 + o176;
+    t244 = c_j_2 * t274;
+    o199 = t79 + t118 + t229 + t244;
+    t113 = c_j_2 * t135;
+    t320 = t47 + o199 + t113;
+    o170 = o364 + t323 + t320;
+    t195 = c_j_46 * t208;
+    o179 = c_j_41 * t60;
+    t46 = c_j_44 * t279;
+    t82 = c_j_47 * t70;
+    t68 = t293 + t195 + o179 + t46 + t82;
+    o174 = c_j_27 * t68;
+    o171 = t162 + o174;
+    o185 = c_j_0 * t384;
+    t250 = c_j_61 * t261;
+    t283 = c_j_62 * t62;
+    t58 = c_j_60 * t111;
+    t57 = c_j_58 * t382;
+    t349 = c_j_59 * t72;
+    t15 = t250 + t283 + t58 + t57 + t349;
+    t16 = c_j_51 * t15;
+    o345 = c_j_67 * o400;
+    o353 = c_j_68 * t286;
+    t23 = c_j_69 * o177;
+    t243 = c_j_52 * o351;
+    t173 = o369 * o369;
+    o176 = t48 + t173;
+    o181 = o176;
+    t219 = c_j_64 * o181;
+    t79 = t286 - t386;
+    t118 = c_j_66 * t79;
+    t229 = c_j_63 * t313;
+    t244 = c_j_65 * t282;
+    t47 = o345 + o353 + t23 + t243 + t118 + t229 - t219 - t244;
+    t113 = c_j_48 * t47;
+    o199 = c_j_61 * o376;
+    o364 = c_j_62 * o177;
+    t320 = c_j_58 * o357;
+    t323 = c_j_59 * o173;
+    t208 = c_j_60 * t157;
+    t60 = o199 + o364 + t320 + t323 + t208;
+    t279 = c_j_50 * t60;
+    t70 = c_j_68 * t261;
+    t46 = c_j_52 * t111;
+    t82 = c_j_63 * t353;
+    t195 = c_j_65 * o190;
+    t293 = c_j_64 * t218;
+    o179 = c_j_69 * o200;
+    o174 = c_j_66 * t186;
+    t162 = t70 + t46 + t82 + o179 + o174 - t195 - t293;
+    t384 = c_j_51 * t162;
+    t62 = t16 + t113 + t279 + t384;
+    t382 = c_j_20 * t339;
+    t72 = c_j_24 * o195;
+    t57 = c_j_14 * t339;
+    t58 = C_R_O_13 * c_j_80;
+    t250 = c_j_81 * t278;
+    t283 = t58 + t250;
+    t349 = B5 * C_R_O_13;
+    o351 = T5 + t283 + t349;
+    t48 = C_R_O_13 * c_j_74;
+    t173 = c_j_75 * t278;
+    o176 = t48 + t173;
+    o181 = t75 * t52;
+    t286 = o176 + o181;
+    t386 = o351 + t286;
+    t79 = c_j_266 * t386;
+    t313 = c_j_19 * t326;
+    t282 = c_j_14 * o202;
+    t23 = C_R_O_13 * c_j_76;
+    o345 = c_j_77 * t278;
+    t118 = t23 + o345;
+    t219 = t53 * o196;
+    t229 = t118 + t219;
+    t243 = t386 + t229;
+    t244 = c_j_266 * t243;
+    o353 = t282 + t244;
+    o376 = t57 + t79 + t313 + o353;
+    o177 = c_j_268 * t286;
+    o357 = t382 + t72 + o376 + o177;
+    o173 = o185 + t62 + o357;
+    t157 = c_j_0 * t332;
+    o364 = c_j_287 * t36;
+    t208 = c_j_68 * o369;
+    o199 = c_j_66 * t126;
+    t320 = c_j_63 * o187;
+    t323 = c_j_69 * o186;
+    t261 = o364 + t208 + o199 + t320 + t323;
+    t111 = c_j_51 * t261;
+    t353 = c_j_20 * t163;
+    o190 = c_j_24 * o178;
+    t218 = c_j_14 * t163;
+    o200 = c_j_19 * o192;
+    t186 = c_j_14 * t233;
+    t46 = t218 + o200 + t186;
+    t70 = t353 + o190 + t46;
+    o174 = t157 + t111 + t70;
+    t82 = c_j_1 * t77;
+    t195 = c_j_0 * o201;
+    t293 = c_j_2 * t294;
+    o179 = c_j_2 * o346;
+    t16 = c_j_7 * t321;
+    t113 = c_j_8 * o346;
+    t279 = c_j_12 * t304;
+    t384 = t113 + t279;
+    o195 = o179 + t16 + t384;
+    t58 = t293 + o195;
+    t250 = c_j_20 * t343;
+    t283 = c_j_24 * t20;
+    t349 = c_j_14 * t343;
+    t48 = c_j_19 * t303;
+    t173 = c_j_14 * t226;
+    t52 = t349 + t48 + t173;
+    t75 = t250 + t283 + t52;
+    o176 = t82 + t195 + t58 + t75;
+    o181 = c_j_1 * o203;
+    o351 = c_j_0 * t114;
+    t326 = c_j_2 * t105;
+    t278 = c_j_2 * t29;
+    t23 = c_j_7 * o180;
+    o345 = c_j_8 * t29;
+    t53 = c_j_12 * t33;
+    o196 = o345 + t53;
+    t118 = t278 + t23 + o196;
+    t219 = t326 + t118;
+    t229 = c_j_20 * t19;
+    t244 = c_j_24 * t314;
+    t282 = c_j_14 * t19;
+    t57 = c_j_19 * t61;
+    t79 = c_j_14 * o358;
+    t313 = t282 + t57 + t79;
+    o353 = t229 + t244 + t313;
+    o177 = o181 + o351 + t219 + o353;
+    t72 = c_j_1 * t200;
+    o376 = c_j_0 * o198;
+    t382 = c_j_2 * t134;
+    o357 = c_j_7 * t275;
+    o185 = c_j_2 * o375;
+    t62 = c_j_12 * o184;
+    t332 = c_j_8 * o375;
+    t36 = t62 + t332;
+    o369 = o357 + o185 + t36;
+    t126 = t382 + o369;
+    o187 = c_j_24 * o401;
+    o186 = c_j_20 * t331;
+    o364 = c_j_19 * t269;
+    t208 = c_j_14 * t331;
+    o199 = c_j_14 * t184;
+    t320 = o364 + t208 + o199;
+    t323 = o187 + o186 + t320;
+    o178 = t72 + o376 + t126 + t323;
+    o192 = c_j_1 * t50;
+    t186 = c_j_0 * t373;
+    t218 = c_j_2 * t302;
+    o200 = c_j_7 * t44;
+    t46 = c_j_2 * t257;
+    o190 = c_j_12 * o189;
+    t353 = c_j_8 * t365;
+    t70 = o190 + t353;
+    t111 = o200 + t46 + t70;
+    t157 = t218 + t111;
+    t77 = c_j_24 * t40;
+    o201 = c_j_20 * t24;
+    t321 = c_j_19 * t26;
+    t304 = c_j_14 * t318;
+    t113 = c_j_14 * t330;
+    t279 = t321 + t304 + t113;
+    t16 = t77 + o201 + t279;
+    o179 = o192 + t186 + t157 + t16;
+    t384 = c_j_1 * t237;
+    o195 = c_j_0 * o193;
+    t293 = c_j_2 * t322;
+    t20 = c_j_7 * t175;
+    t303 = c_j_2 * t377;
+    t48 = c_j_12 * t336;
+    t173 = c_j_8 * t281;
+    t349 = t48 + t173;
+    t52 = t20 + t303 + t349;
+    t250 = t293 + t52;
+    t283 = c_j_24 * t337;
+    t58 = c_j_20 * t94;
+    t75 = c_j_19 * t338;
+    t82 = c_j_14 * t43;
+    t195 = c_j_14 * t381;
+    o203 = t75 + t82 + t195;
+    t114 = t283 + t58 + o203;
+    o180 = t384 + o195 + t250 + t114;
+    t33 = c_j_19 * t358;
+    t53 = c_j_14 * t11;
+    o345 = c_j_14 * t93;
+    t23 = t33 + t53 + o345;
+    o196 = c_j_24 * t235;
+    t278 = c_j_20 * t7;
+    t118 = t23 + o196 + t278;
+    t326 = c_j_1 * t380;
+    t314 = c_j_0 * t141;
+    t61 = c_j_2 * t356;
+    t57 = c_j_7 * t220;
+    t79 = c_j_2 * t352;
+    t282 = c_j_12 * t263;
+    t229 = c_j_8 * t347;
+    t244 = t282 + t229;
+    t313 = t57 + t79 + t244;
+    o351 = t61 + t313;
+    o181 = t118 + t326 + t314 + o351;
+    t219 = C_R_O_23 * c_j_0;
+    o353 = C_R_O_13 * c_j_3;
+    t200 = C_R_O_23 * c_j_6;
+    o198 = o353 + t200;
+    t275 = o353 + o198;
+    o184 = t219 + t275;
+    t62 = C_R_O_23 * c_j_1;
+    t332 = C_R_O_13 * c_j_15;
+    o357 = C_R_O_23 * c_j_18;
+    t36 = t332 + t332 + o357;
+    o185 = t62 + t36;
+    o369 = C_R_O_23 * c_j_89;
+    t382 = t25 * t305;
+    o401 = u6 * o412;
+    t269 = t128 + o401 - t382;
+    o364 = c_j_95 * t269;
+    t208 = o369 + o364;
+    o199 = c_j_91 * o98;
+    o186 = t208 + o199;
+    o187 = c_j_91 * o99;
+    t320 = C_R_O_13 * c_j_90;
+    t72 = u5 * t73;
+    o376 = u6 * t241;
+    t126 = o400 + t72 - o376;
+    t323 = c_j_96 * t126;
+    t50 = t320 + t323;
+    t373 = t50;
+    t44 = c_j_93 * o79;
+    o189 = t44 - t373;
+    o190 = c_j_93 * o80;
+    t353 = c_j_29 * t38;
+    t46 = c_j_27 * t32;
+    t70 = c_j_28 * t65;
+    o200 = c_j_29 * t240;
+    t111 = t353 + t46 + t70 + o200;
+    t218 = c_j_10 * t4;
+    t40 = c_j_9 * t274;
+    t26 = c_j_264 * t372;
+    t113 = t218 + t40 + t26;
+    t304 = c_j_262 * t311;
+    t321 = c_j_6 * t139;
+    t77 = c_j_3 * t274;
+    t279 = t113 + t304 + t321 + t77;
+    o201 = c_j_262 * t28;
+    t16 = c_j_3 * t135;
+    t157 = t279 + o201 + t16;
+    t186 = c_j_0 * t17;
+    o192 = t111 + t157 + t186;
+    t237 = c_j_29 * t68;
+    o193 = t49 + t237;
+    t175 = c_j_48 * t15;
+    t336 = c_j_49 * t47;
+    t48 = c_j_51 * t60;
+    t173 = c_j_48 * t162;
+    t20 = t175 + t336 + t48 + t173;
+    t303 = c_j_21 * t339;
+    t349 = c_j_15 * t339;
+    t52 = c_j_16 * t386;
+    t293 = c_j_15 * o202;
+    t337 = c_j_16 * t243;
+    t338 = t293 + t337;
+    t75 = c_j_18 * t363;
+    t82 = t349 + t52 + t338 + t75;
+    t195 = c_j_22 * t341;
+    t58 = c_j_23 * t286;
+    t283 = t303 + t82 + t195 + t58;
+    o203 = c_j_1 * t181;
+    o195 = t20 + t283 + o203;
+    t114 = c_j_48 * t261;
+    t250 = c_j_21 * t163;
+    t384 = c_j_15 * t163;
+    t358 = c_j_15 * t233;
+    t33 = c_j_18 * t171;
+    t53 = t384 + t358 + t33;
+    o345 = c_j_22 * t187;
+    t235 = t250 + t53 + o345;
+    t23 = c_j_1 * t319;
+    o196 = t114 + t235 + t23;
+    t278 = c_j_3 * t294;
+    t380 = c_j_3 * o346;
+    t141 = c_j_9 * o346;
+    t220 = c_j_10 * t3;
+    t263 = t141 + t220;
+    t229 = c_j_6 * t98;
+    t282 = t380 + t263 + t229;
+    t57 = t278 + t282;
+    t79 = c_j_15 * t226;
+    t244 = c_j_15 * t343;
+    t61 = c_j_18 * o347;
+    t313 = t79 + t244 + t61;
+    o351 = c_j_21 * t343;
+    t118 = c_j_22 * t249;
+    t314 = t313 + o351 + t118;
+    t326 = c_j_0 * t287;
+    t200 = c_j_1 * o352;
+    o198 = t57 + t314 + t326 + t200;
+    o353 = c_j_9 * t29;
+    t219 = c_j_10 * t359;
+    t275 = o353 + t219;
+    o357 = c_j_3 * t29;
+    t332 = c_j_6 * t69;
+    t36 = t275 + o357 + t332;
+    t62 = c_j_3 * t105;
+    t25 = t36 + t62;
+    t305 = c_j_15 * o358;
+    o412 = c_j_15 * t19;
+    o401 = c_j_18 * t215;
+    t128 = t305 + o412 + o401;
+    t382 = c_j_21 * t19;
+    t269 = c_j_22 * o363;
+    o364 = t128 + t382 + t269;
+    o369 = c_j_0 * t67;
+    t208 = c_j_1 * t312;
+    o199 = t25 + o364 + o369 + t208;
+    t73 = c_j_9 * o375;
+    t241 = c_j_10 * o413;
+    t72 = t73 + t241;
+    o376 = c_j_3 * o375;
+    o400 = c_j_6 * t292;
+    t126 = t72 + o376 + o400;
+    t320 = c_j_3 * t134;
+    t323 = t126 + t320;
+    t50 = c_j_15 * t184;
+    t44 = c_j_15 * t331;
+    t373 = c_j_18 * t270;
+    t38 = t50 + t44 + t373;
+    t32 = c_j_21 * t331;
+    t65 = c_j_22 * t188;
+    t240 = t38 + t32 + t65;
+    t46 = c_j_0 * t348;
+    t70 = c_j_1 * t223;
+    o200 = t323 + t240 + t46 + t70;
+    t353 = c_j_9 * t365;
+    t4 = c_j_10 * t248;
+    t372 = t353 + t4;
+    t26 = c_j_3 * t257;
+    t40 = c_j_6 * t83;
+    t218 = t372 + t26 + t40;
+    t311 = c_j_3 * t302;
+    t139 = t218 + t311;
+    t274 = c_j_15 * t330;
+    t77 = c_j_15 * t318;
+    t113 = c_j_18 * t253;
+    t304 = t274 + t77 + t113;
+    t321 = c_j_21 * t24;
+    t28 = c_j_22 * t178;
+    t135 = t304 + t321 + t28;
+    t16 = c_j_0 * t368;
+    t279 = c_j_1 * t196;
+    o201 = t139 + t135 + t16 + t279;
+    t17 = c_j_0 * t298;
+    t111 = c_j_1 * t34;
+    t157 = c_j_6 * t307;
+    t186 = c_j_10 * t35;
+    t68 = c_j_9 * t281;
+    t49 = t186 + t68;
+    t237 = c_j_3 * t377;
+    t15 = t157 + t49 + t237;
+    t47 = c_j_3 * t322;
+    t60 = t15 + t47;
+    t162 = c_j_22 * t242;
+    t48 = c_j_18 * t191;
+    t173 = c_j_15 * t381;
+    t175 = c_j_15 * t43;
+    t336 = t48 + t173 + t175;
+    t339 = c_j_21 * t94;
+    t386 = t162 + t336 + t339;
+    o202 = t17 + t111 + t60 + t386;
+    t243 = c_j_0 * t97;
+    t293 = c_j_1 * t245;
+    t337 = c_j_6 * t276;
+    t363 = c_j_10 * t259;
+    t52 = c_j_9 * t347;
+    t75 = t363 + t52;
+    t338 = c_j_3 * t352;
+    t349 = t337 + t75 + t338;
+    t341 = c_j_3 * t356;
+    t286 = t349 + t341;
+    t58 = c_j_22 * t230;
+    t82 = c_j_18 * t41;
+    t195 = c_j_15 * t93;
+    t303 = c_j_15 * t11;
+    t181 = t82 + t195 + t303;
+    t20 = c_j_21 * t7;
+    t283 = t58 + t181 + t20;
+    o203 = t243 + t293 + t286 + t283;
+    t261 = u2 * t108;
+    t163 = s_psi * u3;
+    t233 = t261 + t163;
+    t171 = c_phi * t233;
+    t33 = s_psi * u2;
+    t358 = c_psi * u3;
+    t384 = o390 * t358;
+    t187 = t33 - t384;
+    t53 = s_phi * t187;
+    o345 = t171 + t53;
+    t250 = u1 * o390;
+    t319 = c_psi * t250;
+    t23 = s_phi * u2;
+    t114 = o378 * t23;
+    t235 = c_phi * u3;
+    t294 = o378 * t235;
+    o346 = t114 + t294 - t319;
+    t3 = o390 * t33;
+    t141 = t358 - t3;
+    t220 = s_phi * t141;
+    t98 = u1 * o384;
+    t229 = c_psi * u2;
+    t263 = u3 * t123;
+    t380 = t229 + t263;
+    t278 = c_phi * t380;
+    t282 = t98 + t278;
+    t226 = t282;
+    o347 = t220 - t226;
+    t61 = u2 * t123;
+    t79 = t358;
+    t244 = t61 - t79;
+    t343 = c_phi * t244;
+    t249 = o407 * t380;
+    o351 = t343 - t249;
+    t118 = s_psi * t250;
+    t313 = o384 * t23;
+    t287 = o384 * t235;
+    o352 = t313 + t287 - t118;
+    t57 = u1 * o378;
+    t200 = u2 * t104;
+    t314 = u3 * t108;
+    t326 = t314 - t200;
+    t359 = c_phi * t326;
+    t219 = s_phi * t233;
+    o353 = t57 + t359 + t219;
+    t29 = u2 * o392;
+    t69 = o391 * t31;
+    o357 = t29 - t69;
+    t275 = c_theta * u1;
+    t332 = u2 * t225;
+    t105 = c_phi * s_theta;
+    t36 = u3 * t105;
+    t62 = t275 + t332 + t36;
+    o358 = t62;
+    t215 = 1.0 / (c_theta);
+    o401 = t105 * t215;
+    t305 = u5 * o401;
+    o412 = s_phi * t215;
+    t19 = u6 * o390 * o412;
+    o363 = t305 - t19;
+    t128 = c_theta * c_theta;
+    t269 = 1.0 / (t128);
+    t382 = s_phi * u5;
+    t67 = t269 * t382;
+    t312 = c_phi * u6;
+    t25 = t269 * t312;
+    o364 = t67 + t25;
+    t208 = t382 + t312;
+    o369 = t208;
+    o413 = c_phi * t215;
+    t73 = u5 * o413;
+    t241 = u6 * o407 * t215;
+    o375 = t73 - t241;
+    t292 = u5 * t225 * t269;
+    t72 = u6 * t105 * t269;
+    o376 = t292 + t72;
+    o400 = t225 * t215;
+    o0 = 0.0;
+    o1 = 0.0;
+    o2 = 0.0;
+    o6 = 0.0;
+    o7 = 0.0;
+    o8 = 0.0;
+    o12 = 0.0;
+    o13 = 0.0;
+    o14 = 0.0;
+    o18 = 0.0;
+    o19 = 0.0;
+    o20 = 0.0;
+    o24 = 0.0;
+    o25 = 0.0;
+    o26 = 0.0;
+    o30 = 0.0;
+    o31 = 0.0;
+    o32 = 0.0;
+    o72 = 1.0;
+    o73 = 1.0;
+    o74 = C_R_O_13;
+    o75 = C_R_O_13;
+    o77 = 0.0;
+    o78 = c_j_95;
+    o81 = 0.0;
+    o84 = 0.0;
+    o87 = 0.0;
+    o94 = 0.0;
+    o95 = 0.0;
+    o96 = C_R_O_23;
+    o97 = C_R_O_23;
+    o100 = 0.0;
+    o102 = 0.0;
+    o103 = c_j_96;
+    o106 = c_j_294;
+    o109 = c_j_295;
+    o116 = 0.0;
+    o117 = 0.0;
+    o118 = C_R_O_33;
+    o119 = C_R_O_33;
+    o122 = 0.0;
+    o125 = 0.0;
+    o128 = c_j_296;
+    o131 = c_j_297;
+    o138 = 0.0;
+    o139 = 0.0;
+    o142 = 0.0;
+    o143 = 0.0;
+    o144 = 0.0;
+    o147 = 0.0;
+    o150 = c_j_298;
+    o153 = c_j_299;
+    o160 = c_j_142;
+    o161 = c_j_149;
+    o166 = 0.0;
+    o167 = 0.0;
+    o168 = 0.0;
+    o169 = 0.0;
+    o172 = c_j_300;
+    o175 = c_j_301;
+    o182 = c_j_156;
+    o183 = c_j_162;
+    o188 = 0.0;
+    o191 = 0.0;
+    o194 = c_j_302;
+    o197 = c_j_303;
+    o258 = 0.0;
+    o259 = 0.0;
+    o260 = 0.0;
+    o261 = 0.0;
+    o262 = 0.0;
+    o263 = 0.0;
+    o264 = 0.0;
+    o265 = 0.0;
+    o266 = 0.0;
+    o267 = 0.0;
+    o268 = c_j_109;
+    o269 = 0.0;
+    o270 = 0.0;
+    o271 = c_j_95;
+    o272 = 0.0;
+    o273 = 0.0;
+    o274 = 0.0;
+    o275 = 0.0;
+    o276 = c_j_304;
+    o277 = 0.0;
+    o278 = c_j_305;
+    o279 = 0.0;
+    o280 = 0.0;
+    o281 = 0.0;
+    o282 = 0.0;
+    o283 = 0.0;
+    o284 = c_j_96;
+    o285 = 0.0;
+    o286 = 0.0;
+    o287 = 0.0;
+    o288 = 0.0;
+    o289 = 0.0;
+    o290 = 0.0;
+    o291 = c_j_110;
+    o292 = 0.0;
+    o293 = 0.0;
+    o294 = c_j_306;
+    o295 = 0.0;
+    o296 = 0.0;
+    o297 = 0.0;
+    o298 = 0.0;
+    o299 = c_j_307;
+    o300 = 0.0;
+    o301 = 0.0;
+    o302 = 0.0;
+    o303 = 0.0;
+    o304 = c_j_308;
+    o305 = c_j_309;
+    o306 = c_j_310;
+    o307 = c_j_311;
+    o308 = c_j_312;
+    o309 = c_j_313;
+    o310 = c_j_314;
+    o311 = c_j_315;
+    o312 = c_j_316;
+    o313 = c_j_314;
+    o314 = c_j_317;
+    o315 = 0.0;
+    o316 = c_j_318;
+    o317 = c_j_319;
+    o318 = c_j_320;
+    o319 = c_j_321;
+    o320 = c_j_322;
+    o321 = 0.0;
+    o322 = 0.0;
+    o323 = 0.0;
+    o324 = 0.0;
+    o325 = c_j_323;
+    o326 = c_j_324;
+    o327 = c_j_325;
+    o328 = c_j_326;
+    o329 = c_j_327;
+    o330 = c_j_328;
+    o331 = c_j_329;
+    o332 = c_j_330;
+    o333 = c_j_331;
+    o334 = c_j_329;
+    o335 = c_j_332;
+    o336 = 0.0;
+    o337 = c_j_333;
+    o338 = c_j_334;
+    o339 = c_j_335;
+    o340 = c_j_336;
+    o341 = c_j_337;
+    o342 = 0.0;
+    o343 = 0.0;
+    o344 = 0.0;
+    o348 = 0.0;
+    o349 = 0.0;
+    o350 = 0.0;
+    o354 = 0.0;
+    o355 = 0.0;
+    o356 = 0.0;
+    o359 = 0.0;
+    o360 = 0.0;
+    o361 = 0.0;
+    o362 = 0.0;
+    o365 = 0.0;
+    o366 = 0.0;
+    o367 = 0.0;
+    o368 = 0.0;
+    o370 = 0.0;
+    o371 = 0.0;
+    o372 = 0.0;
+    o373 = 0.0;
+    o374 = 0.0;
+    o377 = 0.0;
+    o381 = 0.0;
+    o382 = 0.0;
+    o383 = 0.0;
+    o387 = 0.0;
+    o388 = 0.0;
+    o389 = 0.0;
+    o393 = 0.0;
+    o394 = 0.0;
+    o395 = 0.0;
+    o396 = 0.0;
+    o397 = 0.0;
+    o398 = 0.0;
+    o399 = 1.0;
+    o402 = 0.0;
+    o403 = 0.0;
+    o404 = 0.0;
+    o405 = 0.0;
+    o406 = c_phi;
+    o408 = 0.0;
+    o409 = 0.0;
+    o410 = 0.0;
+    o411 = 0.0;
+    o76 = -o76;
+    o101 = -o101;
+    o213 = -o213;
+    o214 = -o214;
+    o215 = -o215;
+    o222 = -o222;
+    o223 = -o223;
+    o224 = -o224;
+    o231 = -o231;
+    o232 = -o232;
+    o233 = -o233;
+    o358 = -o358;
+    o369 = -o369;
+    o390 = -o390;
+    o407 = -o407;
+    [
+        o0,
+        o1,
+        o2,
+        o3,
+        o4,
+        o5,
+        o6,
+        o7,
+        o8,
+        o9,
+        o10,
+        o11,
+        o12,
+        o13,
+        o14,
+        o15,
+        o16,
+        o17,
+        o18,
+        o19,
+        o20,
+        o21,
+        o22,
+        o23,
+        o24,
+        o25,
+        o26,
+        o27,
+        o28,
+        o29,
+        o30,
+        o31,
+        o32,
+        o33,
+        o34,
+        o35,
+        o36,
+        o37,
+        o38,
+        o39,
+        o40,
+        o41,
+        o42,
+        o43,
+        o44,
+        o45,
+        o46,
+        o47,
+        o48,
+        o49,
+        o50,
+        o51,
+        o52,
+        o53,
+        o54,
+        o55,
+        o56,
+        o57,
+        o58,
+        o59,
+        o60,
+        o61,
+        o62,
+        o63,
+        o64,
+        o65,
+        o66,
+        o67,
+        o68,
+        o69,
+        o70,
+        o71,
+        o72,
+        o73,
+        o74,
+        o75,
+        o76,
+        o77,
+        o78,
+        o79,
+        o80,
+        o81,
+        o82,
+        o83,
+        o84,
+        o85,
+        o86,
+        o87,
+        o88,
+        o89,
+        o90,
+        o91,
+        o92,
+        o93,
+        o94,
+        o95,
+        o96,
+        o97,
+        o98,
+        o99,
+        o100,
+        o101,
+        o102,
+        o103,
+        o104,
+        o105,
+        o106,
+        o107,
+        o108,
+        o109,
+        o110,
+        o111,
+        o112,
+        o113,
+        o114,
+        o115,
+        o116,
+        o117,
+        o118,
+        o119,
+        o120,
+        o121,
+        o122,
+        o123,
+        o124,
+        o125,
+        o126,
+        o127,
+        o128,
+        o129,
+        o130,
+        o131,
+        o132,
+        o133,
+        o134,
+        o135,
+        o136,
+        o137,
+        o138,
+        o139,
+        o140,
+        o141,
+        o142,
+        o143,
+        o144,
+        o145,
+        o146,
+        o147,
+        o148,
+        o149,
+        o150,
+        o151,
+        o152,
+        o153,
+        o154,
+        o155,
+        o156,
+        o157,
+        o158,
+        o159,
+        o160,
+        o161,
+        o162,
+        o163,
+        o164,
+        o165,
+        o166,
+        o167,
+        o168,
+        o169,
+        o170,
+        o171,
+        o172,
+        o173,
+        o174,
+        o175,
+        o176,
+        o177,
+        o178,
+        o179,
+        o180,
+        o181,
+        o182,
+        o183,
+        o184,
+        o185,
+        o186,
+        o187,
+        o188,
+        o189,
+        o190,
+        o191,
+        o192,
+        o193,
+        o194,
+        o195,
+        o196,
+        o197,
+        o198,
+        o199,
+        o200,
+        o201,
+        o202,
+        o203,
+        o204,
+        o205,
+        o206,
+        o207,
+        o208,
+        o209,
+        o210,
+        o211,
+        o212,
+        o213,
+        o214,
+        o215,
+        o216,
+        o217,
+        o218,
+        o219,
+        o220,
+        o221,
+        o222,
+        o223,
+        o224,
+        o225,
+        o226,
+        o227,
+        o228,
+        o229,
+        o230,
+        o231,
+        o232,
+        o233,
+        o234,
+        o235,
+        o236,
+        o237,
+        o238,
+        o239,
+        o240,
+        o241,
+        o242,
+        o243,
+        o244,
+        o245,
+        o246,
+        o247,
+        o248,
+        o249,
+        o250,
+        o251,
+        o252,
+        o253,
+        o254,
+        o255,
+        o256,
+        o257,
+        o258,
+        o259,
+        o260,
+        o261,
+        o262,
+        o263,
+        o264,
+        o265,
+        o266,
+        o267,
+        o268,
+        o269,
+        o270,
+        o271,
+        o272,
+        o273,
+        o274,
+        o275,
+        o276,
+        o277,
+        o278,
+        o279,
+        o280,
+        o281,
+        o282,
+        o283,
+        o284,
+        o285,
+        o286,
+        o287,
+        o288,
+        o289,
+        o290,
+        o291,
+        o292,
+        o293,
+        o294,
+        o295,
+        o296,
+        o297,
+        o298,
+        o299,
+        o300,
+        o301,
+        o302,
+        o303,
+        o304,
+        o305,
+        o306,
+        o307,
+        o308,
+        o309,
+        o310,
+        o311,
+        o312,
+        o313,
+        o314,
+        o315,
+        o316,
+        o317,
+        o318,
+        o319,
+        o320,
+        o321,
+        o322,
+        o323,
+        o324,
+        o325,
+        o326,
+        o327,
+        o328,
+        o329,
+        o330,
+        o331,
+        o332,
+        o333,
+        o334,
+        o335,
+        o336,
+        o337,
+        o338,
+        o339,
+        o340,
+        o341,
+        o342,
+        o343,
+        o344,
+        o345,
+        o346,
+        o347,
+        o348,
+        o349,
+        o350,
+        o351,
+        o352,
+        o353,
+        o354,
+        o355,
+        o356,
+        o357,
+        o358,
+        o359,
+        o360,
+        o361,
+        o362,
+        o363,
+        o364,
+        o365,
+        o366,
+        o367,
+        o368,
+        o369,
+        o370,
+        o371,
+        o372,
+        o373,
+        o374,
+        o375,
+        o376,
+        o377,
+        o378,
+        o379,
+        o380,
+        o381,
+        o382,
+        o383,
+        o384,
+        o385,
+        o386,
+        o387,
+        o388,
+        o389,
+        o390,
+        o391,
+        o392,
+        o393,
+        o394,
+        o395,
+        o396,
+        o397,
+        o398,
+        o399,
+        o400,
+        o401,
+        o402,
+        o403,
+        o404,
+        o405,
+        o406,
+        o407,
+        o408,
+        o409,
+        o410,
+        o411,
+        o412,
+        o413,
+    ]
+}
+/// The [`Jacobians`] at `(q, u, inputs)` with the configuration-only work done
+/// once, in [`JacobianConfiguration::new`]; `c` must be built for the
+/// configuration inputs of `inputs` ([`JacobianConfiguration::is_for`], checked
+/// in debug builds).
+pub fn jacobians_in(
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    inputs: &Inputs,
+    c: &JacobianConfiguration,
+) -> Jacobians {
+    debug_assert!(c.is_for(inputs), "configuration built for other inputs");
+    Jacobians::from_outputs(&jacobians_c(q, u, &attitude(q), inputs, &c.c))
+}
+/// [`jacobians`] with the parameter-only work done once, in [`JacobianCoefficients::new`].
+pub fn jacobians_with(
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    inputs: &Inputs,
+    k: &JacobianCoefficients,
+) -> Jacobians {
+    jacobians_in(q, u, inputs, &JacobianConfiguration::new(inputs, k))
+}
+/// The first derivatives of `M`, `f` and `q'` at `(q, u, inputs)` ([`Jacobians`]).
+pub fn jacobians(
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    inputs: &Inputs,
+    p: &Params,
+) -> Jacobians {
+    jacobians_with(q, u, inputs, &JacobianCoefficients::new(p))
+}
 /// This model as a [`crate::model::Vehicle`]: for code generic over models.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Model;
@@ -6643,6 +15873,7 @@ impl crate::model::Vehicle for Model {
     type Inputs = Inputs;
     type Coefficients = Coefficients;
     type Configuration = Configuration;
+    type Jacobians = Jacobians;
     fn params(values: &[Option<f64>]) -> Params {
         let mut v = [None; 33usize];
         for (slot, x) in v.iter_mut().zip(values) {
@@ -6711,5 +15942,8 @@ impl crate::model::Vehicle for Model {
         for (slot, x) in particles.iter_mut().zip(pt) {
             *slot = x;
         }
+    }
+    fn jacobians(q: &[f64; 6], u: &[f64; 6], inputs: &Inputs, p: &Params) -> Jacobians {
+        jacobians(q, u, inputs, p)
     }
 }

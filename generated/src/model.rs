@@ -217,6 +217,8 @@ pub trait Vehicle {
     type Coefficients: Copy + core::fmt::Debug + Send + Sync;
     /// The generated `Configuration`.
     type Configuration: Copy + core::fmt::Debug + Send + Sync;
+    /// The generated `Jacobians`.
+    type Jacobians: VehicleJacobians + Copy + core::fmt::Debug + Send + Sync;
 
     /// Parameters from `values[i]` for [`ModelInfo::params`]`[i]`, every
     /// `None` (and every missing entry) replaced by its default; derived
@@ -269,6 +271,35 @@ pub trait Vehicle {
         bodies: &mut [BodyPose],
         particles: &mut [[f64; 3]],
     );
+    /// The first derivatives of `M`, `f` and `q'` at `(q, u, inputs)`, from the
+    /// parameters (the module's `jacobians`; its `_with` and `_in` levels hoist the
+    /// parameter-only and configuration-only work).
+    fn jacobians(
+        q: &[f64; 6],
+        u: &[f64; 6],
+        inputs: &Self::Inputs,
+        p: &Self::Params,
+    ) -> Self::Jacobians;
+}
+
+/// The first derivatives of a vehicle's equations at one point (docs/model.md
+/// section 12): row = output component, column = variable.
+pub trait VehicleJacobians {
+    /// `df_r/dq_c`, the attitude through the Euler angles of `q`.
+    fn df_dq(&self) -> &[[f64; 6]; 6];
+    /// `df_r/du_c`.
+    fn df_du(&self) -> &[[f64; 6]; 6];
+    /// `df_r/dw_c` row by row: 6 rows of [`ModelInfo::input_scalars`]`.len()` columns.
+    fn df_dw(&self) -> &[f64];
+    /// `df_r/dC_ij` for the attitude `C = R[C]O` that `forcing_at_attitude` takes,
+    /// column `3 i + j`.
+    fn df_dattitude(&self) -> &[[f64; 9]; 6];
+    /// `dM/dz_n` for `z_n` = [`ModelInfo::configuration_inputs`]`[n]`.
+    fn dm_dz(&self) -> &[[[f64; 6]; 6]];
+    /// `dq'_r/dq_c`.
+    fn dqdot_dq(&self) -> &[[f64; 6]; 6];
+    /// `dq'_r/du_c`.
+    fn dqdot_du(&self) -> &[[f64; 6]; 6];
 }
 
 /// Something to do with a vehicle model chosen by name at run time (see the

@@ -11,7 +11,14 @@
 //! - `layout`: 21 ops (3 add/sub, 14 mul, 0 div, 0 sqrt, 4 trig)
 //! - `mass_matrix` and `forcing` together, per call: 46
 
-#![allow(non_snake_case, clippy::all, clippy::pedantic, unused_parens)]
+#![allow(
+    non_snake_case,
+    clippy::all,
+    clippy::pedantic,
+    unused_parens,
+    unused_mut,
+    unused_assignments
+)]
 #[allow(unused_imports)]
 use crate::math::{sin_cos, sqrt};
 /// Number of generalized coordinates: `q = (q1, q2)`.
@@ -392,50 +399,50 @@ pub fn mass_matrix_and_forcing(
     let t0 = c_q2 * o2;
     let o2 = 0.3333333333333333 * o1;
     let o1 = t0 + o2;
-    let t0 = u1 + u2;
-    let t5 = l2 * 0.5;
-    let t5 = c_th_q1_q2 * t5;
-    let t5 = t5;
-    let t6 = t0 * t5;
-    let t6 = t0 * t6;
-    let t7 = l1 * 0.5;
-    let t7 = c_q1 * t7;
-    let t8 = u1;
-    let t9 = t7 * t8;
-    let t9 = u1 * t9;
-    let t10 = t9 + t9;
-    let t6 = t6 + t10;
-    let t10 = m2;
-    let t6 = t6 * t10;
-    let t11 = g * t10;
-    let t6 = t6 + t11;
-    let t11 = l1 * 0.5;
-    let t11 = s_q1 * t11;
-    let t12 = t6 * t11;
+    let t0 = m2;
+    let t5 = g * t0;
+    let t6 = u1 + u2;
+    let t7 = l2 * 0.5;
+    let t7 = c_th_q1_q2 * t7;
+    let t7 = t7;
+    let t8 = t6 * t7;
+    let t8 = t6 * t8;
+    let t9 = l1 * 0.5;
+    let t9 = c_q1 * t9;
+    let t10 = u1;
+    let t11 = t9 * t10;
+    let t11 = u1 * t11;
+    let t12 = t11 + t11;
+    let t8 = t8 + t12;
+    let t12 = t0 * t8;
+    let t8 = t5 + t12;
+    let t5 = l1 * 0.5;
+    let t12 = s_q1 * t5;
+    let t5 = t8 * t12;
     let o3 = m1;
-    let t9 = t9 * o3;
     let o4 = g * o3;
-    let t9 = t9 + o4;
-    let o4 = t6 + t9;
-    let t9 = t11 * o4;
+    let t11 = t11 * o3;
+    let t11 = o4 + t11;
+    let o4 = t8 + t11;
+    let t11 = t12 * o4;
     let o4 = s_th_q1_q2 * t1;
-    let t1 = t6 * o4;
-    let t6 = t0 * o4;
-    let o4 = t0 * t6;
-    let t0 = u1 * t11;
-    let t6 = t8 * t0;
-    let t11 = t6 + t6;
-    let t0 = o4 + t11;
-    let t8 = t10 * t0;
-    let t11 = t5 * t8;
-    let o4 = t11 - t1;
-    let t0 = t7 * t8;
-    let t10 = o3 * t6;
-    let t5 = t8 + t10;
-    let t1 = t7 * t5;
-    let t11 = t0 + t1;
-    let t6 = t11;
-    let o3 = o4 + t6 - t12 - t9;
+    let t1 = t8 * o4;
+    let t8 = t6 * o4;
+    let o4 = t6 * t8;
+    let t6 = u1 * t12;
+    let t8 = t10 * t6;
+    let t12 = t8 + t8;
+    let t6 = o4 + t12;
+    let t10 = t0 * t6;
+    let t12 = t7 * t10;
+    let o4 = t12 - t1;
+    let t0 = t9 * t10;
+    let t6 = o3 * t8;
+    let t7 = t10 + t6;
+    let t1 = t9 * t7;
+    let t12 = t0 + t1;
+    let t8 = t12;
+    let o3 = o4 + t8 - t5 - t11;
     ([[o0, o1], [o1, o2]], [o3, o4])
 }
 /// The kinematic differential equations `q' = W(q) u`.

@@ -139,6 +139,7 @@ pub fn body(c: &Compiled, src: &Sources) -> Result<(TokenStream, OpCount)> {
     // products. Only an output left negated at the end costs a negation.
     let mut neg: HashMap<Slot, bool> = HashMap::new();
     let mut total = n;
+    let mut assignments: Vec<(Ident, TokenStream)> = Vec::new();
     let operand = |s: &Slot, neg: &HashMap<Slot, bool>| -> (TokenStream, bool) {
         match s {
             Slot::Const(i) => (lit(c.constants[*i].abs()), c.constants[*i] < 0.0),
@@ -257,18 +258,43 @@ pub fn body(c: &Compiled, src: &Sources) -> Result<(TokenStream, OpCount)> {
         let id = lhs(o)?;
         neg.insert(*o, negated);
         total = total.plus(&n);
-        stmts.extend(quote!(let #id = #st;));
+        assignments.push((id, st));
     }
     for k in 0..c.outputs {
         let o = Slot::Out(k);
         if neg.get(&o).copied().unwrap_or(false) {
             let id = lhs(&o)?;
             total.mul += 1;
-            stmts.extend(quote!(let #id = -#id;));
+            assignments.push((id.clone(), quote!(-#id)));
+        }
+    }
+    if assignments.len() <= MAX_LETS {
+        for (id, st) in assignments {
+            stmts.extend(quote!(let #id = #st;));
+        }
+    } else {
+        // Each `let` opens a scope, and rustc's debug info nests them: tens of
+        // thousands crash it (SIGSEGV). Declared once, assigned after.
+        let mut seen = std::collections::HashSet::new();
+        let mut declared: Vec<Ident> = Vec::new();
+        for (id, _) in &assignments {
+            if seen.insert(id.to_string()) {
+                declared.push(id.clone());
+            }
+        }
+        for id in &declared {
+            stmts.extend(quote!(let mut #id: f64;));
+        }
+        for (id, st) in assignments {
+            stmts.extend(quote!(#id = #st;));
         }
     }
     Ok((stmts, total))
 }
+
+/// The most `let` statements a body is written with; a longer one declares its
+/// temporaries once and assigns them.
+const MAX_LETS: usize = 4000;
 
 /// The exponent of a real power as `k` in `k/2` (odd `k`): the only real powers
 /// the models produce are square roots of squared speeds.

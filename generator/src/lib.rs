@@ -19,6 +19,7 @@ pub mod emit;
 pub mod error;
 pub mod expr;
 pub mod hoist;
+pub mod jacobian;
 pub mod kane;
 pub mod measure;
 pub mod model;

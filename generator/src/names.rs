@@ -45,6 +45,12 @@ pub struct Names {
     no_rate: HashMap<Symbol, String>,
     dt_memo: HashMap<Symbol, Atom>,
     d_memo: HashMap<(Symbol, Symbol), Atom>,
+    /// Base symbols that stand for functions of others (a sine of its angle, an
+    /// angle sum of its terms): `s -> [(dep, ds/d dep)]`.
+    partials: HashMap<Symbol, Vec<(Symbol, Atom)>>,
+    /// When set, derivatives stay finite where a square root vanishes (see
+    /// [`Names::guard_roots`]).
+    guard: Option<(Symbol, Symbol)>,
     /// Trigonometric pairs for simplification.
     pub trig: TrigPairs,
     /// The stage new names are filed under.
@@ -66,6 +72,8 @@ impl Names {
             no_rate: HashMap::new(),
             dt_memo: HashMap::new(),
             d_memo: HashMap::new(),
+            partials: HashMap::new(),
+            guard: None,
             trig,
             stage: String::new(),
             missing: None,
@@ -81,6 +89,22 @@ impl Names {
     /// derivative of an input); `why` explains it in the error.
     pub fn set_no_rate(&mut self, s: Symbol, why: &str) {
         self.no_rate.insert(s, why.to_string());
+    }
+
+    /// Declare that the base symbol `s` is a function of others: `ds = sum of
+    /// coefficient * d(dep)` over `rules` (for [`Names::d`]).
+    pub fn set_partials(&mut self, s: Symbol, rules: Vec<(Symbol, Atom)>) {
+        self.partials.insert(s, rules);
+    }
+
+    /// From now on, the partial derivatives [`Names::d`] takes stay finite where
+    /// a square root in a definition vanishes: in each derivative, `tiny` becomes
+    /// `guard` and every negative fractional power `b^e` becomes `(b + guard)^e`.
+    /// A drag law `|v| v` (C^1, with zero derivative at `v = 0`) then gives its
+    /// limit, an exact 0, at zero relative velocity instead of `0 * inf`; `guard`
+    /// must be large enough that its reciprocal square stays finite.
+    pub fn guard_roots(&mut self, tiny: Symbol, guard: Symbol) {
+        self.guard = Some((tiny, guard));
     }
 
     /// The quantity named by `s`, if `s` is a name.
@@ -176,7 +200,12 @@ impl Names {
             if is_zero(&ds) {
                 continue;
             }
-            total += e.derivative(s) * ds;
+            let de = e.derivative(s);
+            let de = match self.guard {
+                Some((tiny, g)) => guarded(&de, tiny, g),
+                None => de,
+            };
+            total += de * ds;
         }
         self.trig.simplify(&total)
     }
@@ -186,12 +215,37 @@ impl Names {
             return r.clone();
         }
         let Some(q) = self.get(s).cloned() else {
-            return zero();
+            return self.d_of_base(s, x);
         };
         let ds = self.d(&q.def, x);
         let named = self.define(
             &format!("{}_d_{}", name_of(s), name_of(x)),
             &ds,
+            Simplify::Full,
+        );
+        self.d_memo.insert((s, x), named.clone());
+        named
+    }
+
+    /// `ds/dx` of a base symbol with [`Names::set_partials`] rules (zero without).
+    fn d_of_base(&mut self, s: Symbol, x: Symbol) -> Atom {
+        let Some(rules) = self.partials.get(&s).cloned() else {
+            return zero();
+        };
+        let mut total = zero();
+        for (dep, coefficient) in rules {
+            let dd = if dep == x {
+                Atom::num(1)
+            } else {
+                self.d_of(dep, x)
+            };
+            if !is_zero(&dd) {
+                total += coefficient * dd;
+            }
+        }
+        let named = self.define(
+            &format!("{}_d_{}", name_of(s), name_of(x)),
+            &total,
             Simplify::Full,
         );
         self.d_memo.insert((s, x), named.clone());
@@ -239,5 +293,49 @@ impl Names {
             }
         }
         (0..self.list.len()).filter(|&i| seen[i]).collect()
+    }
+}
+
+/// `e` with `tiny` replaced by `guard` and each negative fractional power
+/// `b^e` by `(b + guard)^e` (see [`Names::guard_roots`]).
+fn guarded(e: &Atom, tiny: Symbol, guard: Symbol) -> Atom {
+    let e = e.replace(Atom::var(tiny)).with(Atom::var(guard));
+    shift_roots(&e, guard)
+}
+
+fn shift_roots(e: &Atom, g: Symbol) -> Atom {
+    match e.as_view() {
+        AtomView::Add(a) => {
+            let mut out = zero();
+            for t in a.iter() {
+                out += shift_roots(&t.to_owned(), g);
+            }
+            out
+        }
+        AtomView::Mul(m) => {
+            let mut out = Atom::num(1);
+            for f in m.iter() {
+                out *= shift_roots(&f.to_owned(), g);
+            }
+            out
+        }
+        AtomView::Pow(p) => {
+            let (b, x) = p.get_base_exp();
+            let b = shift_roots(&b.to_owned(), g);
+            let x = x.to_owned();
+            let negative_fraction = match x.as_view() {
+                AtomView::Num(n) => matches!(
+                    n.get_coeff_view(),
+                    symbolica::coefficient::CoefficientView::Natural(a, d, 0, _) if a < 0 && d != 1
+                ),
+                _ => false,
+            };
+            if negative_fraction && !b.get_all_symbols(false).contains(&g) {
+                (b + Atom::var(g)).pow(x)
+            } else {
+                b.pow(x)
+            }
+        }
+        _ => e.clone(),
     }
 }

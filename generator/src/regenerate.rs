@@ -2,7 +2,7 @@
 
 use crate::emit::HEADER;
 use crate::error::{Error, Result};
-use crate::kane::derive;
+use crate::jacobian::derive_with_jacobians;
 use crate::model::Model;
 use crate::module::generate;
 use crate::optimize::{OpCount, Settings};
@@ -76,15 +76,18 @@ pub struct ModelOutput {
 /// Derive, optimize and emit one model.
 pub fn one_model(model: &Model, settings: Settings) -> Result<ModelOutput> {
     let t = Instant::now();
-    let eq = derive(model)?;
+    let eq = derive_with_jacobians(model)?;
     let total = t.elapsed();
     let simplify = eq.names.trig.time.get();
     let m = generate(model, &eq, settings)
         .map_err(|e| e.in_function(&format!("model `{}`", model.name)))?;
-    let snapshots = ["mass_matrix", "forcing", "kinematics"]
+    let mut snapshots: Vec<(String, String)> = ["mass_matrix", "forcing", "kinematics"]
         .iter()
         .map(|f| (f.to_string(), snapshot::text(model, &eq, f)))
         .collect();
+    if let Some(text) = snapshot::jacobian_text(model, &eq) {
+        snapshots.push(("jacobians".to_string(), text));
+    }
     let timing = Timing {
         model: model.name.clone(),
         derive: total.saturating_sub(simplify),

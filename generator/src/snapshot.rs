@@ -119,3 +119,65 @@ pub fn profile(model: &Model, eq: &Equations, function: &str) -> Vec<(String, us
     ));
     rows
 }
+
+/// The review text of a vehicle's Jacobians: the named derivatives (the names of
+/// `f`, `M` and `q'` they use are in those snapshots), then every non-zero entry.
+pub fn jacobian_text(model: &Model, eq: &Equations) -> Option<String> {
+    let j = eq.jacobians.as_ref()?;
+    let mut t = format!(
+        "Jacobians `jacobians` of model `{}`: the named derivatives in order of computation, then every non-zero entry (row = output component, column = variable); entries not listed are 0. `tiny_d` (1e-150) keeps derivatives of vanishing square roots finite.\n\n# jacobians\n",
+        model.name
+    );
+    let outs = j.outputs();
+    for i in eq.names.closure(&outs) {
+        let q = &eq.names.list[i];
+        if q.stage == "jacobians" {
+            t.push_str(&format!("{} = {}\n", name_of(q.sym), q.def));
+        }
+    }
+    let w: Vec<String> = crate::jacobian::input_scalars(model)
+        .into_iter()
+        .map(name_of)
+        .collect();
+    let c: Vec<String> = (1..=3)
+        .flat_map(|i| (1..=3).map(move |k| format!("C{i}{k}")))
+        .collect();
+    let nu = model.speeds.len();
+    let upper: Vec<String> = (1..=nu)
+        .flat_map(|r| (r..=nu).map(move |s| format!("M{r}{s}")))
+        .collect();
+    let section =
+        |t: &mut String, title: &str, m: &[Vec<Atom>], label: &dyn Fn(usize, usize) -> String| {
+            t.push_str(&format!("\n# {title}\n"));
+            for (r, row) in m.iter().enumerate() {
+                for (k, e) in row.iter().enumerate() {
+                    if !e.is_zero() {
+                        t.push_str(&format!("{} = {e}\n", label(r, k)));
+                    }
+                }
+            }
+        };
+    let (q, u) = (&model.coordinates, &model.speeds);
+    section(&mut t, "df/dq", &j.df_dq, &|r, k| {
+        format!("df{}/d{}", r + 1, q[k])
+    });
+    section(&mut t, "df/du", &j.df_du, &|r, k| {
+        format!("df{}/d{}", r + 1, u[k])
+    });
+    section(&mut t, "df/dw", &j.df_dw, &|r, k| {
+        format!("df{}/d{}", r + 1, w[k])
+    });
+    section(&mut t, "df/dC", &j.df_dattitude, &|r, k| {
+        format!("df{}/d{}", r + 1, c[k])
+    });
+    section(&mut t, "dM/dz", &j.dm_dz, &|n, k| {
+        format!("d{}/d{}", upper[k], j.configuration[n])
+    });
+    section(&mut t, "dq'/dq", &j.dqdot_dq, &|r, k| {
+        format!("d{}'/d{}", q[r], q[k])
+    });
+    section(&mut t, "dq'/du", &j.dqdot_du, &|r, k| {
+        format!("d{}'/d{}", q[r], u[k])
+    });
+    Some(t)
+}

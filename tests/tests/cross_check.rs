@@ -430,6 +430,209 @@ macro_rules! cross_check {
                     );
                 }
             }
+
+            /// The generated Jacobians in the reference's layout (tolerance: [`rel_err`],
+            /// 1e-9 per array, the scale at least 1e-6 of the point's largest `f`
+            /// derivative, see [`jacobian_scale`]): `df_dw` columns and
+            /// `dm_dz` slices reordered by name (generated metadata against the
+            /// reference's own name list).
+            fn as_reference(j: &generated::Jacobians) -> reference::RefJacobians {
+                use maarco_tests::reference::inputs::CONFIGURATION;
+                let mut r = reference::RefJacobians {
+                    df_dq: j.df_dq,
+                    df_du: j.df_du,
+                    df_dw: [[f64::NAN; INPUT_NAMES.len()]; 6],
+                    dm_dz: [[[f64::NAN; 6]; 6]; 4],
+                    dqdot_dq: j.dqdot_dq,
+                    dqdot_du: j.dqdot_du,
+                };
+                for (k, s) in INFO.input_scalars.iter().enumerate() {
+                    let c = INPUT_NAMES
+                        .iter()
+                        .position(|n| *n == s.name)
+                        .unwrap_or_else(|| panic!("{} is not a reference input", s.name));
+                    for row in 0..6 {
+                        r.df_dw[row][c] = j.df_dw[row][k];
+                    }
+                }
+                for (n, z) in INFO.configuration_inputs.iter().enumerate() {
+                    let slot = CONFIGURATION
+                        .iter()
+                        .position(|&c| INPUT_NAMES[c] == *z)
+                        .unwrap_or_else(|| panic!("{z} is not a reference configuration input"));
+                    r.dm_dz[slot] = j.dm_dz[n];
+                }
+                r
+            }
+
+            /// The largest entry of the `f` derivatives at a point: the scale below which
+            /// an array that vanishes analytically there (`df_dq` when weight and
+            /// buoyancy balance) holds only the rounding of the terms that cancel.
+            fn jacobian_scale(j: &reference::RefJacobians) -> f64 {
+                arrays(j)[..3]
+                    .iter()
+                    .flat_map(|(_, v)| v.iter())
+                    .fold(0.0f64, |m, x| m.max(x.abs()))
+            }
+
+            /// [`rel_err`] with the scale at least `floor`.
+            fn rel_err_floor(a: &[f64], b: &[f64], floor: f64) -> f64 {
+                let scale = a.iter().chain(b).fold(floor, |m, x| m.max(x.abs()));
+                let diff = a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+                diff / scale
+            }
+
+            /// The arrays of a Jacobian, flattened, with their names.
+            fn arrays(j: &reference::RefJacobians) -> [(&'static str, Vec<f64>); 6] {
+                [
+                    ("df_dq", flat(&j.df_dq)),
+                    ("df_du", flat(&j.df_du)),
+                    ("df_dw", j.df_dw.iter().flatten().copied().collect()),
+                    ("dm_dz", j.dm_dz.iter().flatten().flatten().copied().collect()),
+                    ("dqdot_dq", flat(&j.dqdot_dq)),
+                    ("dqdot_du", flat(&j.dqdot_du)),
+                ]
+            }
+
+            #[test]
+            fn jacobians_match_the_reference_at_every_level() {
+                use generated::{JacobianCoefficients, JacobianConfiguration};
+                let mut worst: Vec<Worst> = (0..6).map(|_| Worst::default()).collect();
+                let mut levels = Worst::default();
+                let pts = points();
+                assert!(pts.len() >= 252, "{} points", pts.len());
+                for (n, pt) in pts.iter().enumerate() {
+                    let (gp, gi) = (gen_params(&pt.p), gen_inputs(&pt.inp));
+                    let r = reference::jacobians(LAW, &pt.p, &pt.q, &pt.u, &pt.inp);
+                    let j = generated::jacobians(&pt.q, &pt.u, &gi, &gp);
+                    let g = as_reference(&j);
+                    let floor = 1e-6 * jacobian_scale(&r);
+                    for (k, ((name, a), (_, b))) in arrays(&g).into_iter().zip(arrays(&r)).enumerate() {
+                        worst[k].see(rel_err_floor(&a, &b, floor), || {
+                            format!(
+                                "{name} at point {n}: q {:?} u {:?} inputs {:?}\n  generated {a:?}\n  reference {b:?}",
+                                pt.q, pt.u, pt.inp
+                            )
+                        });
+                    }
+                    // The staged levels compute the same numbers (up to reassociation).
+                    let k = JacobianCoefficients::new(&gp);
+                    let c = JacobianConfiguration::new(&gi, &k);
+                    assert!(c.is_for(&gi));
+                    for (level, other) in [
+                        ("jacobians_with", generated::jacobians_with(&pt.q, &pt.u, &gi, &k)),
+                        ("jacobians_in", generated::jacobians_in(&pt.q, &pt.u, &gi, &c)),
+                    ] {
+                        let o = as_reference(&other);
+                        for ((name, a), (_, b)) in arrays(&o).into_iter().zip(arrays(&g)) {
+                            levels.see(rel_err(&a, &b), || format!("{level} {name} at point {n}"));
+                        }
+                    }
+                }
+                for (w, name) in worst.iter().zip(["df_dq", "df_du", "df_dw", "dm_dz", "dqdot_dq", "dqdot_du"]) {
+                    w.assert(name, TOL);
+                }
+                levels.assert("jacobians_with / jacobians_in vs jacobians", 1e-13);
+            }
+
+            /// `df/dC` has no reference counterpart (the reference takes Euler angles):
+            /// central differences of the generated `forcing_at_attitude` in each entry
+            /// of `C` (`h = 1e-6`, truncation ~1e-12 and rounding ~1e-10 of the scale), and
+            /// the chain rule back to the Euler angles, which the reference checks.
+            #[test]
+            fn attitude_derivatives_match_central_differences() {
+                let mut fd = Worst::default();
+                let mut chain = Worst::default();
+                for (n, pt) in points().iter().enumerate().step_by(4) {
+                    let (gp, gi) = (gen_params(&pt.p), gen_inputs(&pt.inp));
+                    let j = generated::jacobians(&pt.q, &pt.u, &gi, &gp);
+                    let c = generated::attitude(&pt.q);
+                    let h = 1e-6;
+                    let mut d = vec![0.0; 54];
+                    for e in 0..9 {
+                        let (mut cp, mut cm) = (c, c);
+                        cp[e / 3][e % 3] += h;
+                        cm[e / 3][e % 3] -= h;
+                        let fp = generated::forcing_at_attitude(&cp, &pt.u, &gi, &gp);
+                        let fm = generated::forcing_at_attitude(&cm, &pt.u, &gi, &gp);
+                        for r in 0..6 {
+                            d[r * 9 + e] = (fp[r] - fm[r]) / (2.0 * h);
+                        }
+                    }
+                    let g: Vec<f64> = j.df_dattitude.iter().flatten().copied().collect();
+                    let floor = 1e-6 * jacobian_scale(&as_reference(&j));
+                    fd.see(rel_err_floor(&g, &d, floor), || format!("point {n}: {g:?} vs {d:?}"));
+                    // df/dq (angles) = sum_ij df/dC_ij dC_ij/dq, dC/dq by central differences
+                    // of the reference attitude.
+                    let mut via = vec![0.0; 18];
+                    for a in 0..3 {
+                        let (mut qp, mut qm) = (pt.q, pt.q);
+                        qp[3 + a] += h;
+                        qm[3 + a] -= h;
+                        let (cp, cm) = (reference::attitude(&qp), reference::attitude(&qm));
+                        for r in 0..6 {
+                            via[r * 3 + a] = (0..9)
+                                .map(|e| j.df_dattitude[r][e] * (cp[e / 3][e % 3] - cm[e / 3][e % 3]) / (2.0 * h))
+                                .sum();
+                        }
+                    }
+                    let direct: Vec<f64> = j.df_dq.iter().flat_map(|row| row[3..].to_vec()).collect();
+                    chain.see(rel_err_floor(&direct, &via, floor), || format!("point {n}"));
+                }
+                fd.assert("df_dattitude vs central differences", 1e-6);
+                chain.assert("df_dq (angles) vs df_dattitude dC/dq", 1e-6);
+            }
+
+            /// At rest in the paper's cases (still water, u = 0): every entry finite, and
+            /// equal to the Jacobian with every drag coefficient zero (the drag `|v| v`
+            /// has zero derivative at zero relative velocity); the position columns of
+            /// `df_dq` are zero (nothing depends on where the rover is).
+            #[test]
+            fn at_rest_jacobians_are_finite_and_drag_free() {
+                let p = RefParams::default();
+                let p0 = p.without_drag();
+                for (n, inp) in maarco_tests::sampling::paper_inputs(&p).iter().enumerate() {
+                    let gi = gen_inputs(inp);
+                    for q in [[0.0; 6], [0.3, -0.2, 1.0, 0.4, -0.7, 2.0]] {
+                        let j = generated::jacobians(&q, &[0.0; 6], &gi, &gen_params(&p));
+                        let j0 = generated::jacobians(&q, &[0.0; 6], &gi, &gen_params(&p0));
+                        for ((name, a), (_, b)) in arrays(&as_reference(&j)).into_iter().zip(arrays(&as_reference(&j0))) {
+                            assert!(a.iter().all(|x| x.is_finite()), "case {n} {name}: non-finite {a:?}");
+                            assert_eq!(a, b, "case {n} {name}: differs from the drag-free Jacobian");
+                        }
+                        assert!(j.df_dattitude.iter().flatten().all(|x| x.is_finite()));
+                        for row in &j.df_dq {
+                            assert_eq!(&row[..3], &[0.0; 3], "case {n}: f depends on the position");
+                        }
+                    }
+                }
+            }
+
+            /// Near zero relative velocity (still water, a motion of size `s` down to the
+            /// subnormal range) every entry stays finite and tends to the drag-free one:
+            /// the drag `c |dv| dv` has a derivative of at most `2 c |dv|`.
+            #[test]
+            fn jacobians_stay_finite_near_zero_relative_velocity() {
+                let mut rng = Rng::new(0x5EED);
+                let p = RefParams::default();
+                let (gp, gp0) = (gen_params(&p), gen_params(&p.without_drag()));
+                for s in [1e-3, 1e-8, 1e-20, 1e-80, 1e-160, 1e-200, 1e-300, 5e-324] {
+                    let mut inp = random_inputs(&mut rng).frozen();
+                    inp.vF = [0.0; 3];
+                    let gi = gen_inputs(&inp);
+                    let (q, u) = random_state(&mut rng);
+                    let unit = u.iter().map(|x| x * x).sum::<f64>().sqrt();
+                    let u = u.map(|x| x / unit * s);
+                    let j = as_reference(&generated::jacobians(&q, &u, &gi, &gp));
+                    let j0 = as_reference(&generated::jacobians(&q, &u, &gi, &gp0));
+                    for ((name, a), (_, b)) in arrays(&j).into_iter().zip(arrays(&j0)) {
+                        assert!(a.iter().all(|x| x.is_finite()), "s = {s:e} {name}: non-finite {a:?}");
+                        let scale = 1.0 + b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                        let gap = a.iter().zip(&b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+                        assert!(gap <= 500.0 * s.max(1e-14) * scale, "s = {s:e} {name}: {gap:e} from drag-free");
+                    }
+                }
+            }
         }
     };
 }

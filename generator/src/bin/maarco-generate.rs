@@ -195,7 +195,7 @@ fn run_opcount() -> ExitCode {
             continue;
         }
         let t = Instant::now();
-        let result = maarco_generator::kane::derive(model).and_then(|eq| {
+        let result = maarco_generator::jacobian::derive_with_jacobians(model).and_then(|eq| {
             let m = maarco_generator::module::generate(model, &eq, Settings::default())?;
             let t_gen = t.elapsed().as_secs_f64();
             let joint = measure::joint(&eq, Settings::default())?.total();

@@ -71,6 +71,8 @@ pub struct Equations {
     pub attitude: Option<Attitude>,
     /// Where the bodies and particles are, for drawing.
     pub layout: Layout,
+    /// The first derivatives, for a vehicle model ([`crate::jacobian::attach`]).
+    pub jacobians: Option<crate::jacobian::Jacobians>,
 }
 
 /// Where every body and particle is relative to the working frame and its
@@ -132,6 +134,7 @@ pub fn derive(model: &Model) -> Result<Equations> {
         trig,
         attitude,
         layout,
+        jacobians: None,
     };
     check_symbols(model, &eq)?;
     Ok(eq)

@@ -449,6 +449,7 @@ pub fn vehicle_items(n_params: usize) -> TokenStream {
             type Inputs = Inputs;
             type Coefficients = Coefficients;
             type Configuration = Configuration;
+            type Jacobians = Jacobians;
             fn params(values: &[Option<f64>]) -> Params {
                 let mut v = [None; #n_params];
                 for (slot, x) in v.iter_mut().zip(values) {
@@ -502,6 +503,9 @@ pub fn vehicle_items(n_params: usize) -> TokenStream {
                 for (slot, x) in particles.iter_mut().zip(pt) {
                     *slot = x;
                 }
+            }
+            fn jacobians(q: &[f64; 6], u: &[f64; 6], inputs: &Inputs, p: &Params) -> Jacobians {
+                jacobians(q, u, inputs, p)
             }
         }
     }

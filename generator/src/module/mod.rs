@@ -9,6 +9,7 @@
 
 mod functions;
 mod header;
+mod jacobian_items;
 mod sources;
 mod stage;
 mod types;
@@ -127,10 +128,27 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
     let info = types::info_tokens(model, &config_inputs)?;
     // A vehicle: an attitude frame, six coordinates and speeds, M on the configuration only.
     let is_vehicle = eq.attitude.is_some() && config.is_some() && nq == 6 && nu == 6;
-    let vehicle = if is_vehicle {
-        functions::vehicle_items(model.params.len())
-    } else {
-        TokenStream::new()
+    let (vehicle, jacobian_fns) = match (is_vehicle, &eq.jacobians, &config) {
+        (true, Some(j), Some(cfg)) => {
+            let levels = st.levels("jacobians", &j.outputs(), cfg)?;
+            let sizes = jacobian_items::Sizes {
+                nq,
+                nu,
+                nw: crate::jacobian::input_scalars(model).len(),
+                configuration: j.configuration.clone(),
+            };
+            (
+                functions::vehicle_items(model.params.len()),
+                jacobian_items::jacobian_items(&levels, &sizes),
+            )
+        }
+        (true, _, _) => {
+            return Err(crate::error::Error::emit(format!(
+                "model `{}`: a vehicle needs its Jacobians (derive it with `jacobian::derive_with_jacobians`)",
+                model.name
+            )));
+        }
+        _ => (TokenStream::new(), TokenStream::new()),
     };
     let params = types::params_tokens(model)?;
     let inputs = types::inputs_tokens(model)?;
@@ -139,7 +157,7 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
     let q_doc = format!(" Number of generalized coordinates: `q = ({coords})`.");
     let u_doc = format!(" Number of generalized speeds: `u = ({speeds})`.");
     let file = quote! {
-        #![allow(non_snake_case, clippy::all, clippy::pedantic, unused_parens)]
+        #![allow(non_snake_case, clippy::all, clippy::pedantic, unused_parens, unused_mut, unused_assignments)]
         #[allow(unused_imports)]
         use crate::math::{sin_cos, sqrt};
         #[doc = #q_doc]
@@ -156,6 +174,7 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
         #joint_fn
         #kin_fn
         #layout_fn
+        #jacobian_fns
         #vehicle
     };
     let text = format_file(file)?;

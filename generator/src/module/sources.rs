@@ -47,8 +47,10 @@ pub fn sources(model: &Model, eq: &Equations) -> Sources {
         }
     }
     map.insert(crate::TINY.to_string(), quote!(f64::MIN_POSITIVE));
+    map.insert(crate::jacobian::GUARD.to_string(), quote!(1e-150));
     let mut params: Vec<String> = model.params.iter().map(|p| p.name.clone()).collect();
     params.push(crate::TINY.to_string());
+    params.push(crate::jacobian::GUARD.to_string());
     let mut trig = HashMap::new();
     let mut sums = HashMap::new();
     for t in &eq.trig {

@@ -192,6 +192,56 @@ impl<'a> Stager<'a> {
     }
 }
 
+/// A function over three levels with nothing shared with `M`.
+pub struct Levels {
+    /// The per-call statements (reading the configuration part from `c[j]`).
+    pub call: TokenStream,
+    /// The configuration part, from `inputs` and `k[j]`.
+    pub configuration: Part,
+    /// Its coefficients from `p`.
+    pub coefficients: Part,
+}
+
+impl Stager<'_> {
+    /// `outs` over three levels, per call <- per configuration <- per parameter
+    /// set, like [`Stager::with_configuration`] but on its own (the configuration
+    /// part gets its own struct, so a simulator's `Configuration` pays nothing).
+    pub fn levels(&mut self, name: &str, outs: &[Atom], cfg: &Configuration) -> Result<Levels> {
+        let t = Instant::now();
+        let names = &self.eq.names;
+        let is_config = |x: Symbol| self.is_param(x) || cfg.symbols.contains(&x);
+        let is_param = |x: Symbol| self.is_param(x);
+        let h1 = hoist(names, outs, &is_config, &prefix("c", name));
+        let cdefs: Vec<Atom> = h1.coefficients.iter().map(|(_, d)| d.clone()).collect();
+        let h2 = hoist(names, &cdefs, &is_param, &prefix("k", name));
+        let kdefs: Vec<Atom> = h2.coefficients.iter().map(|(_, d)| d.clone()).collect();
+        let call = compile_aliased(name, &h1.aliases, &h1.outputs, self.settings)?;
+        let conf = compile_aliased(name, &h2.aliases, &h2.outputs, self.settings)?;
+        let coeff = compile_aliased(name, &h2.coefficient_aliases, &kdefs, self.settings)?;
+        self.optimize += t.elapsed();
+        let stmts = self.emitted(name.to_string(), &call, &self.slots(&h1.coefficients, "c"))?;
+        let fstmts = self.emitted(
+            format!("{name} configuration"),
+            &conf,
+            &self.slots(&h2.coefficients, "k"),
+        )?;
+        let src = self.src.clone();
+        let cstmts = self.emitted(format!("{name} coefficients"), &coeff, &src)?;
+        let (fouts, couts) = (outputs(cdefs.len()), outputs(kdefs.len()));
+        Ok(Levels {
+            call: stmts,
+            configuration: Part {
+                stmts: quote!(#fstmts [#(#fouts),*]),
+                len: cdefs.len(),
+            },
+            coefficients: Part {
+                stmts: quote!(#cstmts [#(#couts),*]),
+                len: kdefs.len(),
+            },
+        })
+    }
+}
+
 /// The prefix of a function's coefficient symbols at one level, e.g. `k_f_`.
 fn prefix(level: &str, function: &str) -> String {
     format!("{level}_{}_", function.chars().next().unwrap_or('k'))

@@ -1,0 +1,159 @@
+//! The generated Jacobians (`df/dq`, `df/du`, `df/dw`, `df/dC`, `dM/dz`, `dq'/dq`,
+//! `dq'/du`) against what a user would do without them: central finite differences of
+//! our own generated `f` and `q'` over the 34 variables (12 states, 22 inputs), two
+//! evaluations each, and the independent reference's dual numbers (one pass per variable).
+//!
+//! Run: `cargo bench -p maarco-tests --bench jacobians` (figures in BENCHMARKS.md).
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use maarco_generated::maarco as g;
+use maarco_tests::reference::inputs::INPUT_NAMES;
+use maarco_tests::reference::{self, DragLaw, RefParams};
+use std::hint::black_box;
+use std::time::Duration;
+
+/// A moving state and inputs with no term multiplied by zero (as in the `rhs` bench).
+const Q: [f64; 6] = [0.3, -0.2, 0.5, 0.1, -0.15, 0.4];
+const U: [f64; 6] = [0.4, 0.05, -0.03, 0.02, -0.04, 0.08];
+
+fn inputs() -> g::Inputs {
+    g::Inputs {
+        T2: 10.0,
+        T5: 8.0,
+        B2: 5.2,
+        B5: 4.6,
+        x_p: 0.02,
+        x_p_d: 0.01,
+        x_p_dd: -0.005,
+        y_p: 0.03,
+        y_p_d: -0.02,
+        y_p_dd: 0.004,
+        theta_A: 1.4,
+        theta_A_d: 0.05,
+        theta_A_dd: 0.01,
+        theta_C: 1.7,
+        theta_C_d: -0.04,
+        theta_C_dd: 0.02,
+        vF: [0.2, -0.1, 0.05],
+        aF: [0.01, 0.02, -0.01],
+    }
+}
+
+/// `df/d(q, u, w)` and `dq'/d(q, u)` by central differences of the generated functions,
+/// the staged way a user would: states with one `Configuration`, inputs through
+/// `forcing_with` (a configuration input moves `M`'s configuration).
+fn finite_differences(
+    q: &[f64; 6],
+    u: &[f64; 6],
+    inp: &g::Inputs,
+    k: &g::Coefficients,
+) -> [[f64; 34]; 12] {
+    let cfg = g::Configuration::new(inp, k);
+    let mut d = [[0.0; 34]; 12];
+    for c in 0..12 {
+        let (mut qp, mut qm, mut up, mut um) = (*q, *q, *u, *u);
+        let h = 1e-6;
+        if c < 6 {
+            qp[c] += h;
+            qm[c] -= h;
+        } else {
+            up[c - 6] += h;
+            um[c - 6] -= h;
+        }
+        let (fp, kp) = g::forcing_and_kinematics_in(&qp, &up, inp, &cfg);
+        let (fm, km) = g::forcing_and_kinematics_in(&qm, &um, inp, &cfg);
+        for r in 0..6 {
+            d[r][c] = (fp[r] - fm[r]) / (2.0 * h);
+            d[6 + r][c] = (kp[r] - km[r]) / (2.0 * h);
+        }
+    }
+    for w in 0..g::NW {
+        let h = 1e-6;
+        let (mut ip, mut im) = (*inp, *inp);
+        ip.set(w, inp.get(w) + h);
+        im.set(w, inp.get(w) - h);
+        let fp = g::forcing_with(q, u, &ip, k);
+        let fm = g::forcing_with(q, u, &im, k);
+        for r in 0..6 {
+            d[r][12 + w] = (fp[r] - fm[r]) / (2.0 * h);
+        }
+    }
+    d
+}
+
+fn bench(c: &mut Criterion) {
+    let p = g::Params::default();
+    let inp = inputs();
+    let k = g::Coefficients::new(&p);
+    let jk = g::JacobianCoefficients::new(&p);
+    let jc = g::JacobianConfiguration::new(&inp, &jk);
+    let rp = RefParams::default();
+    let mut w = [0.0; INPUT_NAMES.len()];
+    for (k, s) in g::INFO.input_scalars.iter().enumerate() {
+        let j = INPUT_NAMES
+            .iter()
+            .position(|n| *n == s.name)
+            .expect("a reference input");
+        w[j] = inp.get(k);
+    }
+    let ri = reference::RefInputs::from_array(&w);
+    // The benchmarked functions agree (a wrong Jacobian timed fast is no result).
+    let j = g::jacobians_in(&Q, &U, &inp, &jc);
+    let fd = finite_differences(&Q, &U, &inp, &k);
+    let scale = j.df_du.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+    for (row, fd_row) in j.df_du.iter().zip(&fd) {
+        for (x, y) in row.iter().zip(&fd_row[6..12]) {
+            assert!((x - y).abs() <= 1e-5 * scale);
+        }
+    }
+
+    let mut grp = c.benchmark_group("jacobians");
+    grp.bench_function("generated_in_configuration", |b| {
+        b.iter(|| {
+            g::jacobians_in(
+                black_box(&Q),
+                black_box(&U),
+                black_box(&inp),
+                black_box(&jc),
+            )
+        })
+    });
+    grp.bench_function("generated_with_coefficients", |b| {
+        b.iter(|| {
+            g::jacobians_with(
+                black_box(&Q),
+                black_box(&U),
+                black_box(&inp),
+                black_box(&jk),
+            )
+        })
+    });
+    grp.bench_function("generated", |b| {
+        b.iter(|| g::jacobians(black_box(&Q), black_box(&U), black_box(&inp), black_box(&p)))
+    });
+    grp.bench_function("finite_differences_2x34", |b| {
+        b.iter(|| finite_differences(black_box(&Q), black_box(&U), black_box(&inp), black_box(&k)))
+    });
+    grp.bench_function("reference_dual_numbers", |b| {
+        b.iter(|| {
+            reference::jacobians(
+                DragLaw::Point,
+                black_box(&rp),
+                black_box(&Q),
+                black_box(&U),
+                black_box(&ri),
+            )
+        })
+    });
+    grp.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default()
+        .warm_up_time(Duration::from_secs(1))
+        .measurement_time(Duration::from_secs(3))
+        .sample_size(30);
+    targets = bench
+}
+criterion_main!(benches);
