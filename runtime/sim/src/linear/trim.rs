@@ -4,13 +4,15 @@
 //!
 //! Newton's method on the generated `df/du` with a backtracking line search on `|f|^2`
 //! (Armijo, halving), started from the given `u`. At `u = 0` (and near it) `df/du` is
-//! singular: the derivative of quadratic drag vanishes at zero relative speed. Where the
-//! Newton step cannot be solved or its line search finds no decrease, the iteration takes
-//! a step of pseudo-transient continuation instead, `(M / dt - df/du) du = f`: an implicit
-//! Euler step of `M u' = f`, which follows the dynamics toward a stable trim point. Its
-//! `dt` starts at [`TrimOptions::dt0`] and follows the residual (switched evolution
-//! relaxation: `dt <- dt |f_old| / |f_new|`, at most tenfold per step), so the steps turn
-//! into Newton steps as the residual falls.
+//! singular: the derivative of quadratic drag vanishes at zero relative speed. And far
+//! from the trim point a line search can settle in a local minimum of `|f|^2` that is not
+//! a root (the turn of case 5.3 has one at a tenth of its yaw rate). Where the Newton step
+//! cannot be solved, its line search finds no decrease, or it gains less than a tenth of
+//! `|f|`, the iteration goes on by pseudo-transient continuation to the end,
+//! `(M / dt - df/du) du = f`: implicit Euler steps of `M u' = f`, which follow the
+//! dynamics toward a stable trim point. Their `dt` starts at [`TrimOptions::dt0`] and
+//! follows the residual (switched evolution relaxation: `dt <- dt |f_old| / |f_new|`, at
+//! most tenfold per step), so the steps turn into Newton steps as the residual falls.
 //!
 //! Converged when `|f| <= rtol * S`, `S` the force scale at the point: the larger of the
 //! static imbalance `|f(q, 0)|` and `|(df/du) u|` (for quadratic drag twice the drag
@@ -145,6 +147,8 @@ pub fn trim<M: RoverModel>(
     }
     let start = f.norm();
     let mut dt = opts.dt0;
+    // Newton's method until it cannot go on, then pseudo-transient continuation.
+    let mut continuing = false;
     let (mut newton, mut continuation) = (0, 0);
     let mut scale = static_force;
     let not_found = |reason: String, it: usize, u: &Vec6, r: f64, s: f64| TrimError::NotFound {
@@ -208,11 +212,20 @@ pub fn trim<M: RoverModel>(
             };
             return Err(not_found(why, it, &u, r, scale));
         }
-        if let Some((un, fnew)) = newton_step(&force, &j, &u, &f) {
-            u = un;
-            f = fnew;
-            newton += 1;
-            continue;
+        if !continuing {
+            match newton_step(&force, &j, &u, &f) {
+                Some((un, fnew)) => {
+                    // A step that gains less than a tenth is a Newton iteration stalling
+                    // at a local minimum of |f|^2, not at a trim point: continue from here
+                    // by pseudo-time steps, to the end.
+                    continuing = fnew.norm() > 0.9 * r;
+                    u = un;
+                    f = fnew;
+                    newton += 1;
+                    continue;
+                }
+                None => continuing = true,
+            }
         }
         match continuation_step(&force, &m, &j, &u, &f, &mut dt) {
             Some((un, fnew)) => {
