@@ -8,6 +8,19 @@
 //! mean spacing of successive maxima and of successive minima over the second half of the
 //! run. The index page's own measurement (`maarco_cli::linear::ringing`, parabolas
 //! through the angle's samples) must agree with it to 0.1 %.
+//!
+//! How close, and why (measured on the shipped scenarios, 20 s, rows every 0.05 s):
+//! - 5.5 pitch: linearized 3.18109 s (damping ratio 0.342), measured 3.18101 s, +0.003 %.
+//!   Over [11.1, 19.1] s the swing decays from 3e-4 to 4e-6 rad: linear. What is left is
+//!   the timing of the peaks from rows 0.05 s apart.
+//! - 5.4.2 roll: linearized 4.3797 s (damping ratio 0.041), measured 4.3827 s, -0.07 %.
+//!   The swing is not small, 0.12 to 0.09 rad over [11.6, 18.2] s (the quadratic drag
+//!   damps it slowly), so the run's period averages a restoring moment and a drag that are
+//!   not linear over the swing; and the last row, where the index linearizes, is mid-swing
+//!   (0.057 rad from the centre, turning at 0.057 rad/s), so the mode there has the drag
+//!   derivative of that speed. At the equilibrium itself (rolled to -pi/2, at rest) the
+//!   drag's derivative is zero and the mode undamped, period 4.3717 s: 0.25 % short of the
+//!   run's, the size of the amplitude effects. Both within 2 %.
 
 use maarco_cli::linear::report::linearize;
 use maarco_cli::linear::{modes_section, ringing};
@@ -69,7 +82,8 @@ fn period(ext: &[(f64, bool, f64)]) -> f64 {
     span / n as f64
 }
 
-fn check(name: &str) {
+/// The comparison for case `name`; the measured period.
+fn check(name: &str) -> f64 {
     let samples = run(name);
     let (_, label, k) = key_coordinate(name);
     let ext = extremes(&samples, k);
@@ -117,11 +131,36 @@ fn check(name: &str) {
         "{}",
         section.html
     );
+    measured
 }
 
 #[test]
 fn roll_from_the_sliding_mass_rings_at_the_linearized_period() {
-    check("roll_sliding_mass");
+    let measured = check("roll_sliding_mass");
+    // The equilibrium the roll swings about: rolled to -pi/2 (the sliding mass straight
+    // below the centre), at rest, where the mode is undamped.
+    let s = paper_cases(None, None)
+        .into_iter()
+        .find(|s| s.name == "roll_sliding_mass")
+        .unwrap();
+    let inputs: Inputs = maarco_sim::InputSchedule::<Rover<Model>>::at(&s.inputs, 0.0);
+    let model = Rover::<Model>::with_defaults();
+    let q = Vec6::new(0.0, 0.0, 0.0, -std::f64::consts::FRAC_PI_2, 0.0, 0.0);
+    let lin = linearize(&model, 0.0, &q, &Vec6::zeros(), &inputs).unwrap();
+    assert!(
+        lin.local.udot.norm() < 1e-12,
+        "not an equilibrium: {}",
+        lin.local.udot
+    );
+    let mode = ringing::mode_of_angle(&lin, 3).unwrap();
+    let (t0, zeta) = (mode.period.unwrap(), mode.damping_ratio.unwrap());
+    let diff = (t0 - measured) / measured;
+    println!(
+        "roll at the equilibrium: period {t0:.5} s, damping {zeta:e}: {:+.3} %",
+        100.0 * diff
+    );
+    assert!(zeta.abs() < 1e-9, "at rest the drag does not damp: {zeta}");
+    assert!(diff.abs() <= 0.02 && diff < 0.0, "{t0} vs {measured}");
 }
 
 #[test]

@@ -313,6 +313,9 @@ pub fn modes_section<M: RoverModel>(
     Some(Section { heading, html })
 }
 
+/// Below this swing \[rad\] a ringing is called small (linear to a part in 1e6 or so).
+const SMALL_SWING: f64 = 1e-3;
+
 /// The ringing comparison of coordinate `k` (named `label`), or `None` when it does not
 /// ring in the second half of the run.
 fn ringing_html<I>(
@@ -326,22 +329,47 @@ fn ringing_html<I>(
     let lin_period = mode.period?;
     let diff = (lin_period - m.period) / m.period;
     let n = m.extremes.len();
-    Some(format!(
-        "<p><b>Ringing of {label}:</b> period {} s from the linearization (mode \
-         {}, damping ratio {:.4}) against {} s measured in the run: {:+.2} %. Measured as the \
-         mean spacing of successive maxima and of successive minima of {label} over \
-         [{}, {}] s ({n} extremes, swing {} to {} rad). The linearization is at the last row, \
-         which is not the centre of the swing: its drag derivatives are those of the speeds \
-         there and its stiffness that of the angle there, while the run's period is an \
-         average over swings of that size.</p>\n",
+    let mut h = format!(
+        "<p><b>Ringing of {label}:</b> period {} s from the linearization at the last row \
+         (mode {}, damping ratio {}) against {} s measured in the run: {:+.3} %. Measured as \
+         the mean spacing of successive maxima and of successive minima of {label} over \
+         [{}, {}] s ({n} extremes; the mean spacing of the peaks of a damped linear \
+         oscillation is its damped period 2 pi / Im lambda, whatever its centre). ",
         short(lin_period),
         esc(&Linearized::eigenvalue_text(mode)),
-        mode.damping_ratio.unwrap_or(0.0),
+        Linearized::damping_text(mode).unwrap_or_default(),
         short(m.period),
         100.0 * diff,
         short(m.window.0),
         short(m.window.1),
-        short(m.amplitude.0),
-        short(m.amplitude.1),
-    ))
+    );
+    let (a0, a1) = m.amplitude;
+    if a0.max(a1) < SMALL_SWING {
+        h.push_str(&format!(
+            "The swing is small there ({} to {} rad), the motion linear: the two differ by \
+             the sampling's resolution of the peaks.</p>\n",
+            short(a0),
+            short(a1)
+        ));
+    } else {
+        // The centre of the last swing, from its two extremes.
+        let centre = 0.5 * (m.extremes[n - 1].1 + m.extremes[n - 2].1);
+        let offset = lin.q[k] - centre;
+        // The angle's rate there: q' = W(q) u is linear in u.
+        let w = &lin.local.jacobians.dqdot_du;
+        let rate: f64 = (0..6).map(|j| w[(k, j)] * lin.u[j]).sum();
+        h.push_str(&format!(
+            "The swing is not small ({} to {} rad): the restoring moment and the quadratic \
+             drag are not linear over it, and the run's period is an average over swings of \
+             that size. The linearization is at the last row, {} rad from the centre of the \
+             last swing and turning at {} rad/s: its stiffness is the one at that angle and its \
+             damping that of the drag at that speed (at rest the drag's derivative is zero and \
+             the mode undamped).</p>\n",
+            short(a0),
+            short(a1),
+            short(offset),
+            short(rate),
+        ));
+    }
+    Some(h)
 }

@@ -1,6 +1,6 @@
 //! The linearization of a vehicle model at one point (docs/model.md section 12):
 //! `x' ~ A x + B w` for the state `x = (q, u)` and the scalar inputs `w`
-//! (`INFO.input_scalars` order), its modes ([`modes`]), and trim points ([`trim`]).
+//! (`INFO.input_scalars` order), its modes ([`mod@modes`]), and trim points ([`mod@trim`]).
 //!
 //! ```text
 //! A = [[dq'/dq,      dq'/du     ],      B = [[0                           ],
