@@ -398,8 +398,12 @@ pub fn formula(e: &Atom, names: &dyn Fn(&str) -> TokenStream) -> Result<TokenStr
 
 /// Format a token stream as a Rust file, validated by `syn`.
 pub fn format_file(tokens: TokenStream) -> Result<String> {
-    let text = tokens.to_string();
-    let file: syn::File = syn::parse_str(&text).map_err(|e| {
+    format_text(&tokens.to_string())
+}
+
+/// [`format_file`] from the tokens' text.
+pub fn format_text(text: &str) -> Result<String> {
+    let file: syn::File = syn::parse_str(text).map_err(|e| {
         let at = e.span().start();
         let line = text.lines().nth(at.line.saturating_sub(1)).unwrap_or("");
         let from = at.column.saturating_sub(80);

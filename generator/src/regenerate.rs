@@ -4,7 +4,7 @@ use crate::emit::HEADER;
 use crate::error::{Error, Result};
 use crate::jacobian::derive_with_jacobians;
 use crate::model::Model;
-use crate::module::generate;
+use crate::module::{Formatting, generate};
 use crate::optimize::{OpCount, Settings};
 use crate::snapshot;
 use std::path::{Path, PathBuf};
@@ -61,8 +61,8 @@ pub fn shipped_models() -> Vec<Model> {
 
 /// What one model produces.
 pub struct ModelOutput {
-    /// The generated module's text.
-    pub module: String,
+    /// The generated module's text, being formatted.
+    pub module: Formatting,
     /// The review snapshots: `(function, text)`.
     pub snapshots: Vec<(String, String)>,
     /// Stage timings.
@@ -112,12 +112,14 @@ pub fn build(settings: Settings) -> Result<Output> {
     let mut ops = Vec::new();
     let mut mods = String::new();
     let mut vehicles = Vec::new();
+    let mut pending = Vec::new();
     for model in &models {
         let out = one_model(model, settings)?;
-        files.push(OutFile {
-            path: PathBuf::from(format!("generated/src/{}.rs", model.name)),
-            contents: out.module,
-        });
+        pending.push((
+            files.len(),
+            PathBuf::from(format!("generated/src/{}.rs", model.name)),
+            out.module,
+        ));
         for (f, body) in out.snapshots {
             let name = format!("{}_{f}", model.name);
             files.push(OutFile {
@@ -134,6 +136,11 @@ pub fn build(settings: Settings) -> Result<Output> {
         }
         // Formatted by prettyplease; rustfmt leaves it alone (and is slow on it).
         mods.push_str(&format!("#[rustfmt::skip]\npub mod {};\n", model.name));
+    }
+    // Each module where it was produced, before its snapshots.
+    for (k, (at, path, text)) in pending.into_iter().enumerate() {
+        let contents = text.wait()?;
+        files.insert(at + k, OutFile { path, contents });
     }
     files.push(OutFile {
         path: PathBuf::from("generated/src/lib.rs"),

@@ -19,7 +19,7 @@ pub use types::doc_text;
 pub use unstaged::{from_params_aliases, mass_and_forcing};
 
 use crate::configuration::configuration;
-use crate::emit::{HEADER, format_file};
+use crate::emit::{HEADER, format_text};
 use crate::error::Result;
 use crate::expr::name_of;
 use crate::kane::Equations;
@@ -34,8 +34,8 @@ use symbolica::prelude::*;
 
 /// A generated module and what it cost.
 pub struct Module {
-    /// File contents.
-    pub text: String,
+    /// File contents, being formatted on another thread ([`Formatting::wait`]).
+    pub text: Formatting,
     /// Operation count per function and level.
     pub ops: Vec<(String, OpCount)>,
     /// Time spent in Symbolica's optimizer.
@@ -177,15 +177,37 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
         #jacobian_fns
         #vehicle
     };
-    let text = format_file(file)?;
     let header = header::header(&model.doc, &st.ops);
+    let text = Formatting::start(format!("//! {HEADER}.\n{header}\n"), file);
     Ok(Module {
-        text: format!("//! {HEADER}.\n{header}\n{text}"),
+        text,
         ops: st.ops,
         optimize: st.optimize,
         emit: t_emit.elapsed(),
         vehicle: is_vehicle,
     })
+}
+
+/// A module's text being formatted (syn and prettyplease) on its own thread,
+/// while Symbolica, which allows one thread, goes on with the next model.
+pub struct Formatting(std::thread::JoinHandle<Result<String>>);
+
+impl Formatting {
+    fn start(head: String, file: TokenStream) -> Formatting {
+        // Tokens are not `Send`; their text is.
+        let tokens = file.to_string();
+        Formatting(std::thread::spawn(move || {
+            let text = format_text(&tokens)?;
+            Ok(format!("{head}{text}"))
+        }))
+    }
+
+    /// The formatted file.
+    pub fn wait(self) -> Result<String> {
+        self.0
+            .join()
+            .unwrap_or_else(|_| Err(crate::error::Error::emit("the formatting thread panicked")))
+    }
 }
 
 /// The outputs of `layout`: per body its position, rotation (rows) and size,

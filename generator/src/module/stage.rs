@@ -215,9 +215,15 @@ impl Stager<'_> {
         let cdefs: Vec<Atom> = h1.coefficients.iter().map(|(_, d)| d.clone()).collect();
         let h2 = hoist(names, &cdefs, &is_param, &prefix("k", name));
         let kdefs: Vec<Atom> = h2.coefficients.iter().map(|(_, d)| d.clone()).collect();
-        let call = compile_aliased(name, &h1.aliases, &h1.outputs, self.settings)?;
-        let conf = compile_aliased(name, &h2.aliases, &h2.outputs, self.settings)?;
-        let coeff = compile_aliased(name, &h2.coefficient_aliases, &kdefs, self.settings)?;
+        // One Horner pass: the same operation count as ten on the Jacobians, in
+        // a fraction of the optimizer's time.
+        let settings = Settings {
+            horner_iterations: 1,
+            ..self.settings
+        };
+        let call = compile_aliased(name, &h1.aliases, &h1.outputs, settings)?;
+        let conf = compile_aliased(name, &h2.aliases, &h2.outputs, settings)?;
+        let coeff = compile_aliased(name, &h2.coefficient_aliases, &kdefs, settings)?;
         self.optimize += t.elapsed();
         let stmts = self.emitted(name.to_string(), &call, &self.slots(&h1.coefficients, "c"))?;
         let fstmts = self.emitted(
