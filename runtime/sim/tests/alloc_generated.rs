@@ -4,7 +4,18 @@ mod common;
 
 use common::{allocations, assert_counter_works};
 use maarco_generated::maarco as g;
+use maarco_generated::maarco_strip as gs;
 use std::hint::black_box;
+
+/// The same inputs for the strip model, by scalar name.
+fn strip_inputs(i: &g::Inputs) -> gs::Inputs {
+    let mut s = gs::Inputs::default();
+    for (k, x) in gs::INFO.input_scalars.iter().enumerate() {
+        let j = g::INFO.scalar_index(x.name).expect("the models share their inputs");
+        s.set(k, i.get(j));
+    }
+    s
+}
 
 #[test]
 fn generated_functions_do_not_allocate() {
@@ -46,7 +57,18 @@ fn generated_functions_do_not_allocate() {
         let fi = g::forcing_in(q, u, inp, &cfg);
         let fai = g::forcing_at_attitude_in(&c, u, inp, &cfg);
         let (fki, qdk) = g::forcing_and_kinematics_in(q, u, inp, &cfg);
-        m[2][3]
+        // The Jacobians at their three levels.
+        let jk = g::JacobianCoefficients::new(p);
+        let jc = g::JacobianConfiguration::new(inp, &jk);
+        let j = g::jacobians(q, u, inp, p);
+        let jw = g::jacobians_with(q, u, inp, &jk);
+        let ji = g::jacobians_in(q, u, inp, &jc);
+        let js = gs::jacobians(q, u, &strip_inputs(inp), &gs::Params::default());
+        j.df_du[1][2]
+            + jw.df_dw[0][4]
+            + ji.dm_dz[1][0][0]
+            + js.df_dq[4][4]
+            + m[2][3]
             + f[1]
             + fa[4]
             + qd[5]
