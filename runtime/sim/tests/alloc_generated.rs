@@ -11,7 +11,9 @@ use std::hint::black_box;
 fn strip_inputs(i: &g::Inputs) -> gs::Inputs {
     let mut s = gs::Inputs::default();
     for (k, x) in gs::INFO.input_scalars.iter().enumerate() {
-        let j = g::INFO.scalar_index(x.name).expect("the models share their inputs");
+        let j = g::INFO
+            .scalar_index(x.name)
+            .expect("the models share their inputs");
         s.set(k, i.get(j));
     }
     s

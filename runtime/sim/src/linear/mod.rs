@@ -236,7 +236,8 @@ impl fmt::Display for LinearError {
             ),
             LinearError::Eigen => write!(
                 f,
-                "the eigenvalues of A could not be computed (the Schur iteration did not converge)"
+                "the modes of A could not be computed (the Schur iteration did not converge, or \
+                 an eigenvalue or a mode shape is not finite)"
             ),
         }
     }

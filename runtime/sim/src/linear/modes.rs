@@ -109,6 +109,19 @@ pub fn modes(a: &Mat12, length: f64) -> Result<Vec<Mode>, LinearError> {
             out.push(mode(lambda, !on_axis, neutral, tol, shape));
         }
     }
+    let finite = |m: &Mode| {
+        let opt = |x: Option<f64>| x.is_none_or(f64::is_finite);
+        m.eigenvalue.re.is_finite()
+            && m.eigenvalue.im.is_finite()
+            && m.natural_frequency.is_finite()
+            && opt(m.damping_ratio)
+            && opt(m.period)
+            && opt(m.time_constant)
+            && m.participation.iter().all(|p| p.is_finite())
+    };
+    if !out.iter().all(finite) {
+        return Err(LinearError::Eigen);
+    }
     out.sort_by(|x, y| {
         (!x.neutral)
             .cmp(&!y.neutral)
