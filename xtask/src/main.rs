@@ -7,8 +7,12 @@
 //!   of ARCHITECTURE.md; fails naming every forbidden dependency chain ([`deps`]).
 //! - `cargo xtask test`: every check CI runs (README's test command): the crate graph,
 //!   formatting, clippy, all tests (the generator's serially: Symbolica allows one
-//!   thread), the browser test, and `regenerate --check`. Installs `m4` (needed to build
-//!   GMP) and `chromium` (the browser test) when missing.
+//!   thread), the browser test, `regenerate --check` and the model-change check; at the
+//!   end a table of the time each step took. Installs `m4` (needed to build GMP) and
+//!   `chromium` (the browser test) when missing.
+//! - `cargo xtask model-change-check`: a parameter and an input added to the model file
+//!   of a scratch copy of the workspace, and nothing else edited, reach `maarco models`,
+//!   `maarco eval` and `maarco simulate` ([`model_change`]).
 //! - `cargo xtask browser-test`: what `test` runs ([`browser::ci`]): a `maarco paper` and a
 //!   `maarco simulate` report in headless Chromium, and a faulty copy that must fail.
 //!   `cargo xtask browser-test [--out DIR] PAGE_DIR`: the page `PAGE_DIR/index.html`;
@@ -20,9 +24,11 @@
 mod browser;
 mod deps;
 mod json;
+mod model_change;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
+use std::time::{Duration, Instant};
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -133,7 +139,7 @@ fn browser_test(args: &[&str]) -> Result<(), String> {
 }
 
 const USAGE: &str = "usage: cargo xtask regenerate [--check] | cargo xtask check-deps | cargo xtask test | \
-cargo xtask browser-test [[--out DIR] PAGE_DIR]";
+cargo xtask model-change-check | cargo xtask browser-test [[--out DIR] PAGE_DIR]";
 
 fn regenerate(check: bool) -> Result<(), String> {
     ensure_m4()?;
@@ -194,55 +200,116 @@ fn check_deps() -> Result<(), String> {
     }
 }
 
+/// The steps of a run of `cargo xtask test` and the time each took, for the table at its end.
+#[derive(Default)]
+struct Steps {
+    done: Vec<(&'static str, Duration, bool)>,
+}
+
+impl Steps {
+    /// Run step `name`, recording its wall time and whether it passed.
+    fn run(
+        &mut self,
+        name: &'static str,
+        f: impl FnOnce() -> Result<(), String>,
+    ) -> Result<(), String> {
+        let t = Instant::now();
+        let r = f();
+        self.done.push((name, t.elapsed(), r.is_ok()));
+        r
+    }
+
+    /// The table: one line per step that ran, then the total.
+    fn table(&self) -> String {
+        let mut s = String::from("cargo xtask test: wall time per step\n");
+        let mut total = Duration::ZERO;
+        for (name, d, ok) in &self.done {
+            total += *d;
+            s.push_str(&format!(
+                "  {name:<44} {:>8.1} s{}\n",
+                d.as_secs_f64(),
+                if *ok { "" } else { "  FAILED" }
+            ));
+        }
+        s.push_str(&format!(
+            "  {:<44} {:>8.1} s\n",
+            "total",
+            total.as_secs_f64()
+        ));
+        s
+    }
+}
+
 fn test() -> Result<(), String> {
-    check_deps()?;
-    ensure_m4()?;
-    run(cargo().args(["fmt", "--all", "--check"]))?;
-    run(cargo().args([
-        "clippy",
-        "--workspace",
-        "--all-targets",
-        "--",
-        "-D",
-        "warnings",
-    ]))?;
+    let mut steps = Steps::default();
+    let result = test_steps(&mut steps);
+    eprint!("{}", steps.table());
+    result
+}
+
+fn test_steps(s: &mut Steps) -> Result<(), String> {
+    s.run("check-deps (crate graph)", check_deps)?;
+    s.run("m4 (GMP's build needs it)", ensure_m4)?;
+    s.run("cargo fmt --check", || {
+        run(cargo().args(["fmt", "--all", "--check"]))
+    })?;
+    s.run("cargo clippy (workspace, all targets)", || {
+        run(cargo().args([
+            "clippy",
+            "--workspace",
+            "--all-targets",
+            "--",
+            "-D",
+            "warnings",
+        ]))
+    })?;
     // Broken doc links (a unit written `[m]`) fail too; the generator is left out so that
     // this step never builds Symbolica's docs.
-    run(cargo()
-        .args([
-            "doc",
-            "--no-deps",
+    s.run("cargo doc (broken links fail)", || {
+        run(cargo()
+            .args([
+                "doc",
+                "--no-deps",
+                "-p",
+                "maarco-generated",
+                "-p",
+                "maarco-ode",
+                "-p",
+                "maarco-sim",
+                "-p",
+                "maarco-cli",
+                "-p",
+                "maarco-tests",
+            ])
+            .env("RUSTDOCFLAGS", "-D warnings"))
+    })?;
+    s.run("cargo test (all but the generator)", || {
+        run(cargo().args(["test", "--workspace", "--exclude", "maarco-generator"]))
+    })?;
+    s.run("cargo test maarco-generated, bare metal", || {
+        run(cargo().args([
+            "test",
             "-p",
             "maarco-generated",
+            "--no-default-features",
+            "--lib",
+        ]))
+    })?;
+    s.run("browser test", || browser_test(&[]))?;
+    // One Symbolica thread per machine without a licence: run its tests serially, and
+    // every other generator run after them, one at a time.
+    s.run("cargo test maarco-generator (serial)", || {
+        run(cargo().args([
+            "test",
+            "--release",
             "-p",
-            "maarco-ode",
-            "-p",
-            "maarco-sim",
-            "-p",
-            "maarco-cli",
-            "-p",
-            "maarco-tests",
-        ])
-        .env("RUSTDOCFLAGS", "-D warnings"))?;
-    run(cargo().args(["test", "--workspace", "--exclude", "maarco-generator"]))?;
-    run(cargo().args([
-        "test",
-        "-p",
-        "maarco-generated",
-        "--no-default-features",
-        "--lib",
-    ]))?;
-    browser_test(&[])?;
-    // One Symbolica thread per machine without a licence: run its tests serially.
-    run(cargo().args([
-        "test",
-        "--release",
-        "-p",
-        "maarco-generator",
-        "--",
-        "--test-threads=1",
-    ]))?;
-    regenerate(true)
+            "maarco-generator",
+            "--",
+            "--test-threads=1",
+        ]))
+    })?;
+    s.run("regenerate --check", || regenerate(true))?;
+    s.run("model-change check", || model_change::check(&root()))
 }
 
 fn main() -> ExitCode {
@@ -257,6 +324,7 @@ fn main() -> ExitCode {
         ["regenerate", "--check"] => regenerate(true),
         ["check-deps"] => check_deps(),
         ["test"] => test(),
+        ["model-change-check"] => ensure_m4().and_then(|()| model_change::check(&root())),
         ["browser-test", rest @ ..] => browser_test(rest),
         _ => Err(USAGE.into()),
     };

@@ -1,0 +1,1060 @@
+//! `cargo xtask model-change-check`: the promise that a model change is one edit of the
+//! model file (issue 11), checked end to end.
+//!
+//! In a scratch copy of the workspace ([`SCRATCH`]: the sources, without `.git` and
+//! `target/`) the check edits only `generator/src/models/maarco.rs`: it inserts
+//! [`SNIPPET`] at the end of the function `model`, adding a parameter (`CD_axial`, an axial
+//! drag coefficient of the helical drives, used in a drag force on each drive) and an input
+//! (`F_ext`, an extra force on the chassis, a 3-vector in `O`). Then it regenerates with
+//! the scratch copy's generator, builds the scratch copy's `maarco`, and checks against the
+//! unchanged workspace's `maarco`:
+//!
+//! - `maarco models` lists both new names with their unit, default and domain;
+//! - `maarco eval` with the new names set gives the change the physics says, and nothing
+//!   else: `F_ext` adds itself (rotated into `R`) to `f[0..3]`; `CD_axial` adds
+//!   `-1/2 rho CD_axial pi d l |dv_a| dv_a` per drive to `f[0]` when the drives move along
+//!   their axis, nothing when they move across it; at `CD_axial = 0`, `F_ext = 0` the
+//!   changed model is the unchanged one; a negative `CD_axial` is refused by its domain;
+//! - `maarco simulate` with a scenario setting both runs, writes the new input's columns,
+//!   and moves the rover as expected (more slowly with axial drag, further with a forward
+//!   `F_ext`, exactly as before with both neutral);
+//! - no file of the scratch copy but the model file, `generated/src/` and the equation
+//!   snapshots differs from the workspace.
+//!
+//! Nothing else is edited, so the check fails if anything else would have needed an edit.
+//! The builds share the workspace's target directory, so Symbolica and every other
+//! dependency are reused: the generator is rebuilt in release (the model file is compiled
+//! into it), the runtime crates and `maarco` in the dev profile. The binaries the scratch
+//! builds leave in `target/release` and `target/debug` are put back as they were.
+//!
+//! The check runs the generator: never together with another generator process (Symbolica
+//! allows one thread per machine without a licence; run it under the same lock as the
+//! other generator runs, e.g. `flock /tmp/symbolica.lock cargo xtask model-change-check`).
+
+use crate::json::{self, Value};
+use std::fmt::Write as _;
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+/// Where the check works, relative to the target directory.
+const SCRATCH: &str = "model-change";
+/// The model file, relative to the workspace root: the only file the check edits.
+const MODEL_FILE: &str = "generator/src/models/maarco.rs";
+/// The function of [`MODEL_FILE`] the snippet goes into, by its first line's start.
+const MODEL_FN: &str = "pub fn model(";
+/// The end of that function: it returns the model `m`.
+const MODEL_FN_END: &str = "\n    m\n}\n";
+/// What may differ between the scratch copy and the workspace after regenerating.
+const MAY_DIFFER: &[&str] = &[MODEL_FILE, "generated/src/", "generator/tests/snapshots/"];
+/// The vehicle models of the model file, as `maarco models` names them.
+const MODELS: [&str; 2] = ["maarco", "maarco_strip"];
+
+/// The model change: a parameter, an input, and the forces that use them, written with
+/// the model API only (bodies found by their `kind`, parameters and inputs by name), so
+/// it does not depend on the model file's local variable names.
+pub const SNIPPET: &str = r#"
+    // ---- Inserted by `cargo xtask model-change-check` (xtask/src/model_change.rs). ----
+    {
+        use crate::expr::{frac, var, zero};
+        use crate::model::{Domain, ForceContext, FrameId, Shape, pi};
+        use symbolica::prelude::*;
+        let cd_axial = m.param(
+            "CD_axial",
+            frac(1, 100),
+            "-",
+            Domain::NonNegative,
+            "axial drag coefficient of the helical drives, on their wetted area pi d l",
+        );
+        let f_ext = m.vector_input(
+            "F_ext",
+            "N",
+            "extra force on the chassis at its centre of mass, O-components",
+        );
+        let rho = var("rho");
+        let flow = m
+            .inputs
+            .iter()
+            .find(|i| i.name == "vF")
+            .expect("the model has the flow velocity vF")
+            .chain
+            .clone();
+        let flow = [var(&flow[0]), var(&flow[1]), var(&flow[2])];
+        let drives: Vec<(String, FrameId, crate::model::PointId, Shape)> = m
+            .bodies
+            .iter()
+            .filter(|b| b.kind == "drive")
+            .map(|b| (b.name.clone(), b.frame, b.cm, b.shape.clone()))
+            .collect();
+        assert!(!drives.is_empty(), "the model has drives");
+        for (name, frame, cm, shape) in drives {
+            let Shape::Cylinder { axis, radius, length } = shape else {
+                panic!("drive {name} is not a cylinder");
+            };
+            let area = pi() * frac(2, 1) * &radius * &length;
+            let (rho, cd, flow) = (rho.clone(), cd_axial.clone(), flow.clone());
+            m.force(
+                &format!("{name}_axial_drag"),
+                cm,
+                frame,
+                move |c: &mut dyn ForceContext| {
+                    let v = c.velocity(cm, frame);
+                    let vf = c.express(&flow, FrameId(0), frame);
+                    let dva = &v[axis] - &vf[axis];
+                    let mut f = [zero(), zero(), zero()];
+                    f[axis] = frac(-1, 2) * &rho * &cd * &area * (&dva * &dva).pow(frac(1, 2)) * &dva;
+                    f
+                },
+            );
+        }
+        let chassis = m
+            .bodies
+            .iter()
+            .find(|b| b.kind == "chassis")
+            .expect("the model has a chassis")
+            .cm;
+        let root = m.root();
+        m.constant_force("F_ext", chassis, root, f_ext);
+    }
+"#;
+
+/// Insert [`SNIPPET`] at the end of the model function of `source` (the text of
+/// [`MODEL_FILE`]); the error says which anchor is gone.
+pub fn edit_model(source: &str) -> Result<String, String> {
+    let starts: Vec<usize> = source
+        .match_indices(MODEL_FN)
+        .map(|(i, _)| i)
+        .filter(|&i| i == 0 || source.as_bytes()[i - 1] == b'\n')
+        .collect();
+    let start = match starts.as_slice() {
+        [i] => *i,
+        found => {
+            return Err(format!(
+                "{MODEL_FILE}: expected one line starting with `{MODEL_FN}` (the model function \
+                 the check adds a parameter and an input to), found {}; update MODEL_FN and \
+                 SNIPPET in xtask/src/model_change.rs",
+                found.len()
+            ));
+        }
+    };
+    let end = source[start..].find(MODEL_FN_END).ok_or_else(|| {
+        format!(
+            "{MODEL_FILE}: the function at `{MODEL_FN}` no longer ends with the line `    m` \
+             (returning the model) followed by `}}`; update MODEL_FN_END in \
+             xtask/src/model_change.rs"
+        )
+    })? + start;
+    let mut out = String::with_capacity(source.len() + SNIPPET.len());
+    out.push_str(&source[..end + 1]);
+    out.push_str(SNIPPET.trim_start_matches('\n'));
+    out.push_str(&source[end + 1..]);
+    Ok(out)
+}
+
+/// The stages and their times, printed at the end (also when a stage fails).
+struct Clock {
+    start: Instant,
+    stages: Vec<(&'static str, Duration)>,
+}
+
+impl Clock {
+    fn stage<T>(
+        &mut self,
+        name: &'static str,
+        f: impl FnOnce() -> Result<T, String>,
+    ) -> Result<T, String> {
+        eprintln!("model-change-check: {name}");
+        let t = Instant::now();
+        let r = f();
+        self.stages.push((name, t.elapsed()));
+        r.map_err(|e| format!("model-change-check, {name}: {e}"))
+    }
+
+    fn report(&self) {
+        eprintln!("model-change-check: times");
+        for (name, d) in &self.stages {
+            eprintln!("  {:<44} {:>7.1} s", name, d.as_secs_f64());
+        }
+        eprintln!(
+            "  {:<44} {:>7.1} s",
+            "total",
+            self.start.elapsed().as_secs_f64()
+        );
+    }
+}
+
+/// The target directory the xtask's cargo builds into.
+fn target_dir(root: &Path) -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .map(|p| if p.is_absolute() { p } else { root.join(p) })
+        .unwrap_or_else(|| root.join("target"))
+}
+
+/// Run the whole check in `root`'s workspace.
+pub fn check(root: &Path) -> Result<(), String> {
+    let mut clock = Clock {
+        start: Instant::now(),
+        stages: Vec::new(),
+    };
+    let r = check_timed(root, &mut clock);
+    clock.report();
+    if r.is_ok() {
+        eprintln!("model-change-check: passed (one edit of {MODEL_FILE}, nothing else)");
+    }
+    r
+}
+
+fn check_timed(root: &Path, clock: &mut Clock) -> Result<(), String> {
+    let target = target_dir(root);
+    let base = target.join(SCRATCH);
+    let ws = base.join("ws");
+    let bin = base.join("bin");
+    let runs = base.join("runs");
+    clock.stage("copy the workspace", || {
+        for d in [&ws, &runs, &bin] {
+            if d.exists() {
+                fs::remove_dir_all(d).map_err(|e| format!("cannot remove {}: {e}", d.display()))?;
+            }
+        }
+        copy_tree(root, &ws, &target)?;
+        fs::create_dir_all(&bin).map_err(|e| format!("{}: {e}", bin.display()))?;
+        fs::create_dir_all(&runs).map_err(|e| format!("{}: {e}", runs.display()))
+    })?;
+    clock.stage("edit the model file", || {
+        let path = ws.join(MODEL_FILE);
+        let text = fs::read_to_string(&path)
+            .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        fs::write(&path, edit_model(&text)?).map_err(|e| format!("{}: {e}", path.display()))
+    })?;
+    // The scratch builds leave their binaries where the workspace's are: put those back.
+    let restore = Uplifted::save(
+        &target,
+        &[
+            "release/maarco-generate",
+            "release/maarco-generate.d",
+            "debug/maarco",
+            "debug/maarco.d",
+        ],
+        &base.join("saved"),
+    )?;
+    clock.stage("build the scratch generator (release)", || {
+        build(
+            &ws,
+            &target,
+            &[
+                "--release",
+                "-p",
+                "maarco-generator",
+                "--bin",
+                "maarco-generate",
+            ],
+        )?;
+        copy_bin(
+            &target.join("release/maarco-generate"),
+            &bin.join("maarco-generate"),
+        )
+    })?;
+    clock.stage("regenerate the scratch copy", || {
+        let mut c = Command::new(bin.join("maarco-generate"));
+        c.arg("--root").arg(&ws).env("SYMBOLICA_HIDE_BANNER", "1");
+        crate::run(&mut c)?;
+        let changed = differing(root, &ws, &target)?;
+        let unexpected: Vec<&String> = changed
+            .iter()
+            .filter(|p| !MAY_DIFFER.iter().any(|m| p.starts_with(m)))
+            .collect();
+        if !unexpected.is_empty() {
+            return Err(format!(
+                "files other than the model file and the generated ones differ: {unexpected:?}"
+            ));
+        }
+        for m in MODELS {
+            let p = format!("generated/src/{m}.rs");
+            if !changed.contains(&p) {
+                return Err(format!("the generator did not change {p}"));
+            }
+        }
+        Ok(())
+    })?;
+    clock.stage("build the scratch maarco (dev)", || {
+        build_scratch(&ws, &target, &["-p", "maarco-cli", "--bin", "maarco"])?;
+        copy_bin(&target.join("debug/maarco"), &bin.join("maarco-changed"))
+    })?;
+    drop(restore);
+    clock.stage("build the workspace's maarco (dev)", || {
+        build(root, &target, &["-p", "maarco-cli", "--bin", "maarco"])?;
+        copy_bin(&target.join("debug/maarco"), &bin.join("maarco-base"))?;
+        let (a, b) = (bin.join("maarco-base"), bin.join("maarco-changed"));
+        if fs::read(&a).ok() == fs::read(&b).ok() {
+            return Err(format!(
+                "{} and {} are the same binary: the scratch build replaced the workspace's",
+                a.display(),
+                b.display()
+            ));
+        }
+        Ok(())
+    })?;
+    let tools = Tools {
+        base: bin.join("maarco-base"),
+        changed: bin.join("maarco-changed"),
+        runs,
+    };
+    clock.stage("maarco models", || tools.models())?;
+    clock.stage("maarco eval", || {
+        for m in MODELS {
+            tools.eval(m)?;
+        }
+        Ok(())
+    })?;
+    clock.stage("maarco simulate", || tools.simulate())?;
+    Ok(())
+}
+
+/// Copy the workspace at `from` to `to`: every file but `.git` and any `target`
+/// directory (and `skip`, the target directory, wherever it is), keeping modification
+/// times so that cargo sees unchanged crates as unchanged.
+fn copy_tree(from: &Path, to: &Path, skip: &Path) -> Result<(), String> {
+    let skip = skip.canonicalize().ok();
+    let mut stack = vec![(from.to_path_buf(), to.to_path_buf())];
+    while let Some((src, dst)) = stack.pop() {
+        fs::create_dir_all(&dst).map_err(|e| format!("cannot create {}: {e}", dst.display()))?;
+        let entries =
+            fs::read_dir(&src).map_err(|e| format!("cannot list {}: {e}", src.display()))?;
+        for entry in entries {
+            let entry = entry.map_err(|e| format!("cannot list {}: {e}", src.display()))?;
+            let (path, name) = (entry.path(), entry.file_name());
+            let kind = entry
+                .file_type()
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+            if name == ".git"
+                || name == "target"
+                || skip.as_deref() == path.canonicalize().ok().as_deref()
+            {
+                continue;
+            }
+            let out = dst.join(&name);
+            if kind.is_dir() {
+                stack.push((path, out));
+            } else if kind.is_file() {
+                fs::copy(&path, &out)
+                    .map_err(|e| format!("cannot copy {}: {e}", path.display()))?;
+                let mtime = entry
+                    .metadata()
+                    .and_then(|m| m.modified())
+                    .map_err(|e| format!("{}: {e}", path.display()))?;
+                fs::File::options()
+                    .write(true)
+                    .open(&out)
+                    .and_then(|f| f.set_modified(mtime))
+                    .map_err(|e| format!("{}: {e}", out.display()))?;
+            }
+            // Symbolic links are left out: the workspace has none, and a copy must not
+            // reach outside the scratch folder.
+        }
+    }
+    Ok(())
+}
+
+/// The files (paths relative to the roots, `/`-separated) that differ between the
+/// workspace `a` and its copy `b`, or exist in one only.
+fn differing(a: &Path, b: &Path, target: &Path) -> Result<Vec<String>, String> {
+    let (fa, fb) = (files(a, target)?, files(b, target)?);
+    let mut out: Vec<String> = Vec::new();
+    for p in fa.iter().chain(fb.iter()) {
+        if out.contains(p) {
+            continue;
+        }
+        let (x, y) = (fs::read(a.join(p)).ok(), fs::read(b.join(p)).ok());
+        if x != y {
+            out.push(p.clone());
+        }
+    }
+    out.sort();
+    Ok(out)
+}
+
+/// Every file under `root` as [`copy_tree`] copies them, relative, `/`-separated.
+fn files(root: &Path, target: &Path) -> Result<Vec<String>, String> {
+    let skip = target.canonicalize().ok();
+    let mut out = Vec::new();
+    let mut stack = vec![PathBuf::new()];
+    while let Some(rel) = stack.pop() {
+        let dir = root.join(&rel);
+        for entry in
+            fs::read_dir(&dir).map_err(|e| format!("cannot list {}: {e}", dir.display()))?
+        {
+            let entry = entry.map_err(|e| format!("{}: {e}", dir.display()))?;
+            let name = entry.file_name();
+            let path = entry.path();
+            if name == ".git"
+                || name == "target"
+                || skip.as_deref() == path.canonicalize().ok().as_deref()
+            {
+                continue;
+            }
+            let kind = entry
+                .file_type()
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+            if kind.is_dir() {
+                stack.push(rel.join(&name));
+            } else if kind.is_file() {
+                let r = rel.join(&name);
+                out.push(
+                    r.components()
+                        .map(|c| c.as_os_str().to_string_lossy().into_owned())
+                        .collect::<Vec<_>>()
+                        .join("/"),
+                );
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// The workspace crates the scratch copy builds, as `(profile, package)`.
+const SCRATCH_UNITS: &[(&str, &str)] = &[
+    ("release", "maarco-generator"),
+    ("dev", "maarco-generated"),
+    ("dev", "maarco-ode"),
+    ("dev", "maarco-sim"),
+    ("dev", "maarco-cli"),
+];
+
+/// `cargo build ARGS` of the scratch copy at `ws`, into the workspace's target directory.
+///
+/// Cargo names a workspace crate's build by its path relative to the workspace root, so the
+/// scratch copy's crates would share (and overwrite) the workspace's builds, which cargo
+/// would then take as up to date for the workspace. A profile setting that changes nothing
+/// of the code (one codegen unit less) gives each scratch crate builds of its own, while
+/// every dependency (Symbolica first) is shared.
+fn build_scratch(ws: &Path, target: &Path, args: &[&str]) -> Result<(), String> {
+    let mut c = crate::cargo();
+    c.current_dir(ws)
+        .env("CARGO_TARGET_DIR", target)
+        .arg("build")
+        .arg("--quiet")
+        .args(args);
+    let release = args.contains(&"--release");
+    for (profile, package) in SCRATCH_UNITS {
+        if (*profile == "release") == release {
+            // The defaults are 16 (release) and 256 (dev, incremental).
+            let units = if release { 15 } else { 255 };
+            c.arg("--config").arg(format!(
+                "profile.{profile}.package.{package}.codegen-units={units}"
+            ));
+        }
+    }
+    crate::run(&mut c)
+}
+
+/// `cargo build ARGS` of the workspace at `root` into `target`.
+fn build(root: &Path, target: &Path, args: &[&str]) -> Result<(), String> {
+    let mut c = crate::cargo();
+    c.current_dir(root)
+        .env("CARGO_TARGET_DIR", target)
+        .arg("build")
+        .arg("--quiet")
+        .args(args);
+    crate::run(&mut c)
+}
+
+fn copy_bin(from: &Path, to: &Path) -> Result<(), String> {
+    fs::copy(from, to)
+        .map(|_| ())
+        .map_err(|e| format!("cannot copy {} to {}: {e}", from.display(), to.display()))
+}
+
+/// Binaries (and their dep-info files) of the workspace that a scratch build replaces, kept
+/// aside by hard link and put back when dropped (a file that did not exist is removed, so
+/// no binary of the changed model is left where the workspace's would be).
+struct Uplifted {
+    /// `(where it belongs, where it is kept, whether it existed)`.
+    files: Vec<(PathBuf, PathBuf, bool)>,
+}
+
+impl Uplifted {
+    fn save(target: &Path, names: &[&str], keep: &Path) -> Result<Uplifted, String> {
+        if keep.exists() {
+            fs::remove_dir_all(keep)
+                .map_err(|e| format!("cannot remove {}: {e}", keep.display()))?;
+        }
+        fs::create_dir_all(keep).map_err(|e| format!("cannot create {}: {e}", keep.display()))?;
+        let mut files = Vec::new();
+        for (k, name) in names.iter().enumerate() {
+            let (file, kept) = (target.join(name), keep.join(k.to_string()));
+            let existed = file.exists();
+            if existed {
+                fs::hard_link(&file, &kept)
+                    .or_else(|_| fs::copy(&file, &kept).map(|_| ()))
+                    .map_err(|e| format!("cannot keep {}: {e}", file.display()))?;
+            }
+            files.push((file, kept, existed));
+        }
+        Ok(Uplifted { files })
+    }
+}
+
+impl Drop for Uplifted {
+    fn drop(&mut self) {
+        for (file, kept, existed) in &self.files {
+            let _ = fs::remove_file(file);
+            if *existed && fs::rename(kept, file).is_err() {
+                eprintln!(
+                    "model-change-check: could not put back {} (rebuild it with cargo build)",
+                    file.display()
+                );
+            }
+        }
+    }
+}
+
+/// The two `maarco` binaries and where their runs go.
+struct Tools {
+    /// The unchanged workspace's.
+    base: PathBuf,
+    /// The changed model's.
+    changed: PathBuf,
+    runs: PathBuf,
+}
+
+/// What one `maarco` run gave.
+struct Outcome {
+    code: Option<i32>,
+    stdout: String,
+    stderr: String,
+}
+
+impl Tools {
+    fn maarco(&self, exe: &Path, args: &[&str]) -> Result<Outcome, String> {
+        let out = Command::new(exe)
+            .args(args)
+            .current_dir(&self.runs)
+            .output()
+            .map_err(|e| format!("cannot run {}: {e}", exe.display()))?;
+        Ok(Outcome {
+            code: out.status.code(),
+            stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+            stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+        })
+    }
+
+    fn ok(&self, exe: &Path, args: &[&str]) -> Result<String, String> {
+        let o = self.maarco(exe, args)?;
+        if o.code != Some(0) {
+            return Err(format!(
+                "`{} {}` failed ({:?}): {}",
+                exe.display(),
+                args.join(" "),
+                o.code,
+                o.stderr
+            ));
+        }
+        Ok(o.stdout)
+    }
+
+    /// `maarco models`: both new names, with unit, domain and default, for every model.
+    fn models(&self) -> Result<(), String> {
+        let text = self.ok(&self.changed, &["models"])?;
+        let old = self.ok(&self.base, &["models"])?;
+        if old.contains("CD_axial") || old.contains("F_ext") {
+            return Err("the unchanged model already lists CD_axial or F_ext".into());
+        }
+        for model in MODELS {
+            let section = model_section(&text, model)?;
+            let param = row(section, "CD_axial")?;
+            if param.get(1..4) != Some(&["-", "non-negative", "0.01"][..]) {
+                return Err(format!(
+                    "model {model}: CD_axial is listed as {param:?}, expected unit `-`, domain \
+                     non-negative, default 0.01"
+                ));
+            }
+            let input = row(section, "F_ext")?;
+            let line = input.join(" ");
+            if input.get(1) != Some(&"N")
+                || !line.contains("3-vector in O (F_ext_x, F_ext_y, F_ext_z) 0 extra force")
+            {
+                return Err(format!(
+                    "model {model}: F_ext is listed as `{line}`, expected unit N, a 3-vector \
+                     with components F_ext_x, F_ext_y, F_ext_z, default 0"
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// `maarco eval` of `model`, changed against unchanged.
+    fn eval(&self, model: &str) -> Result<(), String> {
+        // Attitude zero, so O- and R-components agree; a flow along i_O.
+        let (v, flow) = (0.4, 0.1);
+        let geometry = r#""rho": 1000, "d2": 0.06, "l2": 0.3, "d5": 0.05, "l5": 0.25"#;
+        let case = |params: &str, u: [f64; 6], q: [f64; 6], inputs: &str| {
+            let sep = if params.is_empty() { "" } else { ", " };
+            format!(
+                r#"{{"model": "{model}", "params": {{{geometry}{sep}{params}}}, "q": {q:?}, "u": {u:?},
+                "inputs": {{"T2": 3, "T5": 2, "B2": 4.905, "B5": 4.905, "theta_A": 1.3, "vF": [{flow}, 0, 0]{inputs}}}}}"#
+            )
+        };
+        let (ahead, across) = ([v, 0.0, 0.0, 0.0, 0.0, 0.0], [0.0, v, 0.0, 0.0, 0.0, 0.0]);
+        let level = [0.2, -0.1, 0.3, 0.0, 0.0, 0.0];
+        let yawed = [0.2, -0.1, 0.3, 0.0, 0.0, 0.7];
+        let f_ext = [2.5, -1.5, 3.0];
+        let ext = format!(r#", "F_ext": {f_ext:?}"#);
+        let cases = [
+            case("", ahead, level, ""),                    // 0: unchanged model
+            case(r#""CD_axial": 0"#, ahead, level, ""),    // 1: neutral
+            case("", ahead, level, ""),                    // 2: the default CD_axial
+            case(r#""CD_axial": 0.01"#, ahead, level, ""), // 3: the default, given
+            case(r#""CD_axial": 0.8"#, ahead, level, ""),  // 4: axial drag
+            case(r#""CD_axial": 0"#, across, level, ""),   // 5: across, neutral
+            case(r#""CD_axial": 0.8"#, across, level, ""), // 6: across, drag
+            case(r#""CD_axial": 0"#, ahead, level, &ext),  // 7: F_ext, level
+            case(r#""CD_axial": 0"#, ahead, yawed, ""),    // 8: yawed, neutral
+            case(r#""CD_axial": 0"#, ahead, yawed, &ext),  // 9: F_ext, yawed
+        ];
+        let base = self.eval_cases(&self.base, model, "base", &cases[..1])?;
+        let new = self.eval_cases(&self.changed, model, "changed", &cases[1..])?;
+        let (base, new) = (&base[0], |k: usize| &new[k - 1]);
+        let at = |what: &str, k: usize| format!("model {model}, eval case {k} ({what})");
+
+        same(
+            &at("CD_axial = 0 against the unchanged model", 1),
+            new(1),
+            base,
+            1e-12,
+        )?;
+        if new(2) != new(3) {
+            return Err(format!(
+                "{}: the default CD_axial is not 0.01 ({:?} against {:?})",
+                at("CD_axial left out", 2),
+                new(2).f,
+                new(3).f
+            ));
+        }
+        // The drives' axes lie along i_R: dv_a = v - vF_x for both.
+        let per_unit = -0.5 * 1000.0 * std::f64::consts::PI * (0.06 * 0.3 + 0.05 * 0.25);
+        let dva = v - flow;
+        for (k, cd) in [(3, 0.01), (4, 0.8)] {
+            let want = per_unit * cd * dva.abs() * dva;
+            let mut expected = new(1).clone();
+            expected.f[0] += want;
+            same_f(
+                &at("axial drag of the drives", k),
+                &new(k).f[..4],
+                &expected.f[..4],
+                1e-12,
+            )?;
+            same_mq(&at("axial drag of the drives", k), new(k), new(1))?;
+        }
+        // Across the drives the axial relative velocity is the flow's alone.
+        let mut expected = new(5).clone();
+        expected.f[0] += per_unit * 0.8 * flow.abs() * -flow;
+        same_f(
+            &at("drives moving across their axis", 6),
+            &new(6).f[..4],
+            &expected.f[..4],
+            1e-12,
+        )?;
+        // F_ext at the centre of mass: R-components of the O-vector, no moment.
+        for (k, neutral, psi) in [(7, 1, 0.0_f64), (9, 8, 0.7)] {
+            let (s, c) = psi.sin_cos();
+            let f_r = [
+                c * f_ext[0] + s * f_ext[1],
+                -s * f_ext[0] + c * f_ext[1],
+                f_ext[2],
+            ];
+            let mut expected = new(neutral).clone();
+            for (f, df) in expected.f.iter_mut().zip(f_r) {
+                *f += df;
+            }
+            same(&at("F_ext on the chassis", k), new(k), &expected, 1e-12)?;
+        }
+        // The domain comes from the model file too.
+        let bad = case(r#""CD_axial": -0.5"#, ahead, level, "");
+        let file = self.runs.join(format!("{model}-negative.json"));
+        fs::write(&file, bad).map_err(|e| format!("{}: {e}", file.display()))?;
+        let o = self.maarco(&self.changed, &["eval", &file.display().to_string()])?;
+        if o.code != Some(2)
+            || !o.stderr.contains("params.CD_axial")
+            || !o.stderr.contains("non-negative")
+        {
+            return Err(format!(
+                "model {model}: eval of a negative CD_axial should fail naming params.CD_axial \
+                 and its domain; exit {:?}: {}",
+                o.code, o.stderr
+            ));
+        }
+        // The unchanged model must refuse the new input: else the checks above prove nothing.
+        let file = self.runs.join(format!("{model}-base-f-ext.json"));
+        fs::write(&file, cases[7].replace(r#", "CD_axial": 0"#, ""))
+            .map_err(|e| format!("{}: {e}", file.display()))?;
+        let o = self.maarco(&self.base, &["eval", &file.display().to_string()])?;
+        if o.code != Some(2) || !o.stderr.contains("inputs.F_ext") {
+            return Err(format!(
+                "model {model}: the unchanged model accepted F_ext (exit {:?}): {}",
+                o.code, o.stderr
+            ));
+        }
+        Ok(())
+    }
+
+    fn eval_cases(
+        &self,
+        exe: &Path,
+        model: &str,
+        tag: &str,
+        cases: &[String],
+    ) -> Result<Vec<Evaluated>, String> {
+        let file = self.runs.join(format!("{model}-{tag}.json"));
+        fs::write(&file, format!("[{}]", cases.join(",\n")))
+            .map_err(|e| format!("{}: {e}", file.display()))?;
+        let out = self.ok(exe, &["eval", &file.display().to_string()])?;
+        let v = json::parse(&out).map_err(|e| format!("eval output of {}: {e}", file.display()))?;
+        let list = v
+            .as_array()
+            .ok_or_else(|| format!("eval output of {}: not a list", file.display()))?;
+        if list.len() != cases.len() {
+            return Err(format!(
+                "eval of {}: {} results for {} cases",
+                file.display(),
+                list.len(),
+                cases.len()
+            ));
+        }
+        list.iter()
+            .map(|c| {
+                Evaluated::from_json(c)
+                    .map_err(|e| format!("eval output of {}: {e}", file.display()))
+            })
+            .collect()
+    }
+
+    /// `maarco simulate`: the scenario of the unchanged model, then with the new names.
+    fn simulate(&self) -> Result<(), String> {
+        let scenario = |model: &str, params: &str, inputs: &str| {
+            format!(
+                "model = \"{model}\"\nname = \"run\"\nduration = 3.0\noutput_interval = 0.5\n\
+                 rtol = 1e-11\natol = 1e-13\n\
+                 [params]\nm_px = 0.5\n{params}\n\
+                 [inputs]\nT2 = 10\nT5 = 10\nB2 = 4.905\nB5 = 4.905\n{inputs}\n"
+            )
+        };
+        let neutral_in = "F_ext = [0, 0, 0]";
+        let push = "F_ext = [5, 0, { step = [[0, 0], [1, 2]] }]";
+        for model in MODELS {
+            let base = self.run(
+                &self.base,
+                &format!("{model}-base"),
+                &scenario(model, "", ""),
+            )?;
+            let neutral = self.run(
+                &self.changed,
+                &format!("{model}-neutral"),
+                &scenario(model, "CD_axial = 0", neutral_in),
+            )?;
+            let drag = self.run(
+                &self.changed,
+                &format!("{model}-drag"),
+                &scenario(model, "CD_axial = 0.8", ""),
+            )?;
+            let pushed = self.run(
+                &self.changed,
+                &format!("{model}-push"),
+                &scenario(model, "CD_axial = 0", push),
+            )?;
+            let at = |what: &str| format!("model {model}, simulate ({what})");
+            // The new input's columns come last before the kinetic energy.
+            let mut expected = base.header.clone();
+            let ke = expected.pop().unwrap_or_default();
+            expected.extend(["F_ext_x", "F_ext_y", "F_ext_z"].map(String::from));
+            expected.push(ke);
+            for run in [&neutral, &drag, &pushed] {
+                if run.header != expected {
+                    return Err(format!(
+                        "{}: CSV header {:?}, expected {:?}",
+                        at("columns"),
+                        run.header,
+                        expected
+                    ));
+                }
+            }
+            let col = |run: &Csv, name: &str| -> Vec<f64> {
+                let k = run
+                    .header
+                    .iter()
+                    .position(|h| h == name)
+                    .expect("checked above");
+                run.rows.iter().map(|r| r[k]).collect()
+            };
+            for name in &base.header {
+                let (a, b) = (col(&base, name), col(&neutral, name));
+                if a.len() != b.len()
+                    || a.iter()
+                        .zip(&b)
+                        .any(|(x, y)| (x - y).abs() > 1e-9 * (1.0 + x.abs()))
+                {
+                    return Err(format!(
+                        "{}: column {name} differs: {a:?} against {b:?}",
+                        at("CD_axial = 0, F_ext = 0 against the unchanged model")
+                    ));
+                }
+            }
+            let (x0, x_drag, x_push) = (col(&base, "x"), col(&drag, "x"), col(&pushed, "x"));
+            let last = |v: &[f64]| v.last().copied().unwrap_or(f64::NAN);
+            let slower = last(&x_drag) < last(&x0) - 1e-3;
+            if !slower {
+                return Err(format!(
+                    "{}: x at the end {} with drag, {} without",
+                    at("CD_axial = 0.8"),
+                    last(&x_drag),
+                    last(&x0)
+                ));
+            }
+            let further = last(&x_push) > last(&x0) + 1e-2;
+            if !further {
+                return Err(format!(
+                    "{}: x at the end {} pushed, {} not",
+                    at("F_ext"),
+                    last(&x_push),
+                    last(&x0)
+                ));
+            }
+            let (t, fx, fz) = (
+                col(&pushed, "t"),
+                col(&pushed, "F_ext_x"),
+                col(&pushed, "F_ext_z"),
+            );
+            for k in 0..t.len() {
+                let z = if t[k] >= 1.0 { 2.0 } else { 0.0 };
+                if fx[k] != 5.0 || fz[k] != z {
+                    return Err(format!(
+                        "{}: at t = {} F_ext_x = {}, F_ext_z = {}; expected 5, {z}",
+                        at("F_ext columns"),
+                        t[k],
+                        fx[k],
+                        fz[k]
+                    ));
+                }
+            }
+            // The domain of the new parameter, in a scenario.
+            let file = self.runs.join(format!("{model}-negative.toml"));
+            fs::write(&file, scenario(model, "CD_axial = -1", ""))
+                .map_err(|e| format!("{}: {e}", file.display()))?;
+            let o = self.maarco(
+                &self.changed,
+                &[
+                    "simulate",
+                    &file.display().to_string(),
+                    "--out",
+                    "negative",
+                    "--quiet",
+                ],
+            )?;
+            if o.code != Some(2)
+                || !o.stderr.contains("params.CD_axial")
+                || !o.stderr.contains("non-negative")
+            {
+                return Err(format!(
+                    "{}: exit {:?}: {}",
+                    at("a negative CD_axial must be refused naming params.CD_axial"),
+                    o.code,
+                    o.stderr
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Write `scenario` as `name.toml`, simulate it with `exe` into `name/`, read the CSV.
+    fn run(&self, exe: &Path, name: &str, scenario: &str) -> Result<Csv, String> {
+        let file = self.runs.join(format!("{name}.toml"));
+        fs::write(&file, scenario).map_err(|e| format!("{}: {e}", file.display()))?;
+        self.ok(
+            exe,
+            &[
+                "simulate",
+                &file.display().to_string(),
+                "--out",
+                name,
+                "--quiet",
+            ],
+        )?;
+        let csv = self.runs.join(name).join("run.csv");
+        Csv::read(&csv)
+    }
+}
+
+/// The part of `maarco models`' text about `model`.
+fn model_section<'t>(text: &'t str, model: &str) -> Result<&'t str, String> {
+    let head = format!("model {model}:");
+    let start = text
+        .find(&head)
+        .ok_or_else(|| format!("`maarco models` does not list model {model}"))?;
+    let rest = &text[start + head.len()..];
+    Ok(&text[start..start + head.len() + rest.find("\nmodel ").unwrap_or(rest.len())])
+}
+
+/// The whitespace-separated words of the row of `section` that starts with `name`.
+fn row<'t>(section: &'t str, name: &str) -> Result<Vec<&'t str>, String> {
+    section
+        .lines()
+        .map(|l| l.split_whitespace().collect::<Vec<_>>())
+        .find(|w| w.first() == Some(&name))
+        .ok_or_else(|| format!("`maarco models` has no row for {name}"))
+}
+
+/// One case of `maarco eval`'s output.
+#[derive(Clone, Debug, PartialEq)]
+struct Evaluated {
+    m: Vec<f64>,
+    f: Vec<f64>,
+    qdot: Vec<f64>,
+}
+
+impl Evaluated {
+    fn from_json(v: &Value) -> Result<Evaluated, String> {
+        let numbers = |key: &str, v: Option<&Value>| -> Result<Vec<f64>, String> {
+            let mut out = Vec::new();
+            let mut stack = vec![v.ok_or_else(|| format!("no `{key}`"))?];
+            while let Some(v) = stack.pop() {
+                match v {
+                    Value::Array(a) => stack.extend(a.iter().rev()),
+                    other => out.push(
+                        other
+                            .as_f64()
+                            .ok_or_else(|| format!("`{key}`: not a number"))?,
+                    ),
+                }
+            }
+            Ok(out)
+        };
+        Ok(Evaluated {
+            m: numbers("M", v.get("M"))?,
+            f: numbers("f", v.get("f"))?,
+            qdot: numbers("qdot", v.get("qdot"))?,
+        })
+    }
+}
+
+/// `got` and `want` agree to `rel` relative to the largest of `want`'s magnitudes.
+fn same_f(what: &str, got: &[f64], want: &[f64], rel: f64) -> Result<(), String> {
+    let scale = want.iter().fold(1e-300_f64, |m, x| m.max(x.abs()));
+    let worst = got
+        .iter()
+        .zip(want)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    if got.len() != want.len() || worst > rel * scale {
+        let mut s = String::new();
+        let _ = write!(
+            s,
+            "{what}: got {got:?}, expected {want:?} (worst difference {worst:e})"
+        );
+        return Err(s);
+    }
+    Ok(())
+}
+
+/// `M` and `q'` unchanged.
+fn same_mq(what: &str, got: &Evaluated, want: &Evaluated) -> Result<(), String> {
+    same_f(&format!("{what}, M"), &got.m, &want.m, 1e-14)?;
+    same_f(&format!("{what}, qdot"), &got.qdot, &want.qdot, 1e-14)
+}
+
+/// `M`, `f` and `q'` agree.
+fn same(what: &str, got: &Evaluated, want: &Evaluated, rel: f64) -> Result<(), String> {
+    same_f(&format!("{what}, f"), &got.f, &want.f, rel)?;
+    same_mq(what, got, want)
+}
+
+/// A CSV file of `maarco simulate`: its header and numbers.
+struct Csv {
+    header: Vec<String>,
+    rows: Vec<Vec<f64>>,
+}
+
+impl Csv {
+    fn read(path: &Path) -> Result<Csv, String> {
+        let text =
+            fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        let mut lines = text.lines().filter(|l| !l.starts_with('#'));
+        let header: Vec<String> = lines
+            .next()
+            .ok_or_else(|| format!("{}: empty", path.display()))?
+            .split(',')
+            .map(String::from)
+            .collect();
+        let mut rows = Vec::new();
+        for (k, l) in lines.enumerate() {
+            let row: Result<Vec<f64>, _> = l.split(',').map(str::parse).collect();
+            let row = row.map_err(|e| format!("{}: row {}: {e}", path.display(), k + 1))?;
+            if row.len() != header.len() {
+                return Err(format!(
+                    "{}: row {} has {} values for {} columns",
+                    path.display(),
+                    k + 1,
+                    row.len(),
+                    header.len()
+                ));
+            }
+            rows.push(row);
+        }
+        Ok(Csv { header, rows })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn model_file() -> String {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
+        fs::read_to_string(root.join(MODEL_FILE)).unwrap()
+    }
+
+    #[test]
+    fn the_snippet_goes_at_the_end_of_the_model_function() {
+        let src = model_file();
+        let out = edit_model(&src).unwrap();
+        assert_eq!(
+            out.len(),
+            src.len() + SNIPPET.trim_start_matches('\n').len()
+        );
+        let at = out
+            .find("// ---- Inserted by `cargo xtask model-change-check`")
+            .unwrap();
+        let tail = &out[at..];
+        let end = tail.find(MODEL_FN_END).unwrap();
+        assert!(!tail[..end].contains("\nfn ") && !tail[..end].contains("\npub fn "));
+        // Everything else is unchanged.
+        assert_eq!(out.replacen(SNIPPET.trim_start_matches('\n'), "", 1), src);
+    }
+
+    #[test]
+    fn a_missing_anchor_is_named() {
+        let src = model_file();
+        let e = edit_model(&src.replace(MODEL_FN, "pub fn build(")).unwrap_err();
+        assert!(e.contains(MODEL_FILE) && e.contains("found 0"), "{e}");
+        let e = edit_model(&src.replace(MODEL_FN_END, "\n    return m;\n}\n")).unwrap_err();
+        assert!(e.contains("MODEL_FN_END"), "{e}");
+        let twice = format!("{src}\n{MODEL_FN}x: u8) {{}}\n");
+        assert!(edit_model(&twice).unwrap_err().contains("found 2"));
+    }
+
+    #[test]
+    fn numbers_are_compared_relative_to_the_largest() {
+        assert!(same_f("x", &[1.0, 1e-13], &[1.0, 0.0], 1e-12).is_ok());
+        assert!(same_f("x", &[1.0, 1e-11], &[1.0, 0.0], 1e-12).is_err());
+        assert!(same_f("x", &[1.0], &[1.0, 0.0], 1e-12).is_err());
+    }
+
+    #[test]
+    fn a_models_row_is_found_in_its_models_section() {
+        let text = "model a: A\n    k  -  positive  1  x\nmodel b: B\n    k  m  any  2  y\n";
+        assert_eq!(row(model_section(text, "b").unwrap(), "k").unwrap()[1], "m");
+        assert_eq!(row(model_section(text, "a").unwrap(), "k").unwrap()[1], "-");
+        assert!(model_section(text, "c").is_err());
+        assert!(row(model_section(text, "a").unwrap(), "z").is_err());
+    }
+}
