@@ -55,6 +55,74 @@ fn scenario(case: &str) -> String {
         .to_string()
 }
 
+/// `maarco paper --model maarco_strip`: the six cases with the strip drag law, the model
+/// named in every CSV's comment line and on the page; the turning case moves otherwise than
+/// with the point model (its drag torque), and an unknown model is refused naming the known.
+#[test]
+fn paper_runs_the_six_cases_with_the_strip_model() {
+    let d = tmp("paper-strip");
+    let run = |args: &[&str]| {
+        let o = maarco(args, &d);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+    };
+    run(&[
+        "paper",
+        "--model",
+        "maarco_strip",
+        "--out",
+        "strip",
+        "--duration",
+        "1",
+        "--quiet",
+    ]);
+    run(&["paper", "--out", "point", "--duration", "1", "--quiet"]);
+    let index = fs::read_to_string(d.join("strip/index.html")).unwrap();
+    assert!(
+        index.contains("model maarco_strip"),
+        "the page does not name the model"
+    );
+    let psi_at_end = |csv: &str| -> f64 {
+        let last = csv.lines().last().unwrap();
+        last.split(',').nth(6).unwrap().parse().unwrap()
+    };
+    for c in CASES {
+        let strip = fs::read_to_string(d.join(format!("strip/{c}.csv"))).unwrap();
+        let point = fs::read_to_string(d.join(format!("point/{c}.csv"))).unwrap();
+        assert!(strip.starts_with("# model maarco_strip: "), "{c}");
+        assert_eq!(
+            strip.lines().nth(1),
+            point.lines().nth(1),
+            "{c}: the same columns"
+        );
+        assert_eq!(
+            strip.lines().count(),
+            2 + 21,
+            "{c}: rows at 0, 0.05, ..., 1"
+        );
+        if c == "yaw_thrust" {
+            let (s, p) = (psi_at_end(&strip), psi_at_end(&point));
+            assert!(
+                p.abs() > 1e-3 && (s - p).abs() > 1e-6 * p.abs(),
+                "psi(1 s): strip {s}, point {p}"
+            );
+        }
+    }
+    let o = maarco(
+        &[
+            "paper",
+            "--model",
+            "maarco_wide",
+            "--out",
+            "wide",
+            "--quiet",
+        ],
+        &d,
+    );
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("maarco_strip"), "{}", stderr(&o));
+    assert!(!d.join("wide").exists());
+}
+
 #[test]
 fn paper_writes_everything_and_matches_scenario_files() {
     let d = tmp("paper");

@@ -83,7 +83,7 @@ impl RefParams {
     pub const COUNT: usize = 33;
 
     /// Names in declaration order (the order of [`RefParams::to_array`]), the
-    /// order docs/generated-api.md gives for the generated `Params`.
+    /// order of the generated `Params` (its `INFO.params`).
     pub const NAMES: [&'static str; Self::COUNT] = [
         "rho", "g", "d1", "d2", "d3", "d4", "d5", "d6", "l1", "l2", "l3", "l4", "l5", "l6", "b",
         "a", "m1", "m2", "m3", "m4", "m5", "m6", "m_rov", "m_px", "m_py", "CD_basic", "CA0", "Cdn",
