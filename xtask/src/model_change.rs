@@ -22,10 +22,14 @@
 //!   snapshots differs from the workspace.
 //!
 //! Nothing else is edited, so the check fails if anything else would have needed an edit.
-//! The builds share the workspace's target directory, so Symbolica and every other
-//! dependency are reused: the generator is rebuilt in release (the model file is compiled
-//! into it), the runtime crates and `maarco` in the dev profile. The binaries the scratch
-//! builds leave in `target/release` and `target/debug` are put back as they were.
+//!
+//! The scratch copy builds into a target directory of its own ([`seed_target`]): cargo
+//! names a workspace crate's build by its path relative to the workspace root, so in a
+//! shared target directory the scratch copy's builds would replace the workspace's, and
+//! cargo would take them as up to date for the workspace. Every dependency's build is
+//! hard-linked from the workspace's target directory instead, so Symbolica and the rest
+//! are not rebuilt: only the generator (release: the model file is compiled into it) and
+//! the runtime crates with `maarco` (dev profile) are, each run.
 //!
 //! The check runs the generator: never together with another generator process (Symbolica
 //! allows one thread per machine without a licence; run it under the same lock as the
@@ -228,21 +232,14 @@ fn check_timed(root: &Path, clock: &mut Clock) -> Result<(), String> {
             .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
         fs::write(&path, edit_model(&text)?).map_err(|e| format!("{}: {e}", path.display()))
     })?;
-    // The scratch builds leave their binaries where the workspace's are: put those back.
-    let restore = Uplifted::save(
-        &target,
-        &[
-            "release/maarco-generate",
-            "release/maarco-generate.d",
-            "debug/maarco",
-            "debug/maarco.d",
-        ],
-        &base.join("saved"),
-    )?;
+    let scratch_target = base.join("target");
+    clock.stage("link the dependencies' builds", || {
+        seed_target(&target, &scratch_target).map(|_| ())
+    })?;
     clock.stage("build the scratch generator (release)", || {
         build(
             &ws,
-            &target,
+            &scratch_target,
             &[
                 "--release",
                 "-p",
@@ -252,7 +249,7 @@ fn check_timed(root: &Path, clock: &mut Clock) -> Result<(), String> {
             ],
         )?;
         copy_bin(
-            &target.join("release/maarco-generate"),
+            &scratch_target.join("release/maarco-generate"),
             &bin.join("maarco-generate"),
         )
     })?;
@@ -279,17 +276,23 @@ fn check_timed(root: &Path, clock: &mut Clock) -> Result<(), String> {
         Ok(())
     })?;
     clock.stage("build the scratch maarco (dev)", || {
-        build_scratch(&ws, &target, &["-p", "maarco-cli", "--bin", "maarco"])?;
-        copy_bin(&target.join("debug/maarco"), &bin.join("maarco-changed"))
+        build(
+            &ws,
+            &scratch_target,
+            &["-p", "maarco-cli", "--bin", "maarco"],
+        )?;
+        copy_bin(
+            &scratch_target.join("debug/maarco"),
+            &bin.join("maarco-changed"),
+        )
     })?;
-    drop(restore);
     clock.stage("build the workspace's maarco (dev)", || {
         build(root, &target, &["-p", "maarco-cli", "--bin", "maarco"])?;
         copy_bin(&target.join("debug/maarco"), &bin.join("maarco-base"))?;
         let (a, b) = (bin.join("maarco-base"), bin.join("maarco-changed"));
         if fs::read(&a).ok() == fs::read(&b).ok() {
             return Err(format!(
-                "{} and {} are the same binary: the scratch build replaced the workspace's",
+                "{} and {} are the same binary: the scratch copy's build is the workspace's",
                 a.display(),
                 b.display()
             ));
@@ -413,46 +416,67 @@ fn files(root: &Path, target: &Path) -> Result<Vec<String>, String> {
     Ok(out)
 }
 
-/// The workspace crates the scratch copy builds, as `(profile, package)`.
-const SCRATCH_UNITS: &[(&str, &str)] = &[
-    ("release", "maarco-generator"),
-    ("dev", "maarco-generated"),
-    ("dev", "maarco-ode"),
-    ("dev", "maarco-sim"),
-    ("dev", "maarco-cli"),
-];
-
-/// `cargo build ARGS` of the scratch copy at `ws`, into the workspace's target directory.
-///
-/// Cargo names a workspace crate's build by its path relative to the workspace root, so the
-/// scratch copy's crates would share (and overwrite) the workspace's builds, which cargo
-/// would then take as up to date for the workspace. A profile setting that changes nothing
-/// of the code (one codegen unit less) gives each scratch crate builds of its own, while
-/// every dependency (Symbolica first) is shared.
-fn build_scratch(ws: &Path, target: &Path, args: &[&str]) -> Result<(), String> {
-    let mut c = crate::cargo();
-    c.current_dir(ws)
-        .env("CARGO_TARGET_DIR", target)
-        .arg("build")
-        .arg("--quiet")
-        .args(args);
-    let release = args.contains(&"--release");
-    for (profile, package) in SCRATCH_UNITS {
-        if (*profile == "release") == release {
-            // The defaults are 16 (release) and 256 (dev, incremental).
-            let units = if release { 15 } else { 255 };
-            c.arg("--config").arg(format!(
-                "profile.{profile}.package.{package}.codegen-units={units}"
-            ));
+/// Hard-link into the target directory `to` every dependency's build in `from` (the
+/// workspace's target directory): `deps`, `build` and `.fingerprint` of both profiles, but
+/// the workspace's own crates. Entries linked by an earlier run stay; returns how many
+/// were linked now. Cargo builds a unit's files anew rather than rewriting them, and a
+/// dependency's build is up to date in both, so neither directory changes the other's.
+pub fn seed_target(from: &Path, to: &Path) -> Result<usize, String> {
+    let mut linked = 0;
+    for profile in ["release", "debug"] {
+        for sub in ["deps", "build", ".fingerprint"] {
+            let (src, dst) = (from.join(profile).join(sub), to.join(profile).join(sub));
+            let Ok(entries) = fs::read_dir(&src) else {
+                continue;
+            };
+            fs::create_dir_all(&dst)
+                .map_err(|e| format!("cannot create {}: {e}", dst.display()))?;
+            for entry in entries {
+                let entry = entry.map_err(|e| format!("cannot list {}: {e}", src.display()))?;
+                let name = entry.file_name();
+                if is_workspace_unit(&name.to_string_lossy()) || dst.join(&name).exists() {
+                    continue;
+                }
+                link_tree(&entry.path(), &dst.join(&name))?;
+                linked += 1;
+            }
         }
     }
-    crate::run(&mut c)
+    Ok(linked)
 }
 
-/// `cargo build ARGS` of the workspace at `root` into `target`.
-fn build(root: &Path, target: &Path, args: &[&str]) -> Result<(), String> {
+/// True for the name of a build file or folder of one of the workspace's crates
+/// (`maarco-cli-HASH`, `libmaarco_generated-HASH.rlib`, `xtask-HASH`, ...).
+pub fn is_workspace_unit(name: &str) -> bool {
+    let n = name.replace('-', "_");
+    let n = n.strip_prefix("lib").unwrap_or(&n);
+    n.starts_with("maarco_") || n.starts_with("maarco.") || n == "maarco" || n.starts_with("xtask")
+}
+
+/// Hard-link the file `from` to `to`, or every file of the folder `from` below `to`.
+fn link_tree(from: &Path, to: &Path) -> Result<(), String> {
+    let kind = fs::symlink_metadata(from).map_err(|e| format!("{}: {e}", from.display()))?;
+    if kind.is_dir() {
+        fs::create_dir_all(to).map_err(|e| format!("cannot create {}: {e}", to.display()))?;
+        for entry in
+            fs::read_dir(from).map_err(|e| format!("cannot list {}: {e}", from.display()))?
+        {
+            let entry = entry.map_err(|e| format!("{}: {e}", from.display()))?;
+            link_tree(&entry.path(), &to.join(entry.file_name()))?;
+        }
+        Ok(())
+    } else if kind.is_file() {
+        fs::hard_link(from, to)
+            .map_err(|e| format!("cannot link {} to {}: {e}", from.display(), to.display()))
+    } else {
+        Ok(())
+    }
+}
+
+/// `cargo build ARGS` of the workspace at `dir` into the target directory `target`.
+fn build(dir: &Path, target: &Path, args: &[&str]) -> Result<(), String> {
     let mut c = crate::cargo();
-    c.current_dir(root)
+    c.current_dir(dir)
         .env("CARGO_TARGET_DIR", target)
         .arg("build")
         .arg("--quiet")
@@ -464,50 +488,6 @@ fn copy_bin(from: &Path, to: &Path) -> Result<(), String> {
     fs::copy(from, to)
         .map(|_| ())
         .map_err(|e| format!("cannot copy {} to {}: {e}", from.display(), to.display()))
-}
-
-/// Binaries (and their dep-info files) of the workspace that a scratch build replaces, kept
-/// aside by hard link and put back when dropped (a file that did not exist is removed, so
-/// no binary of the changed model is left where the workspace's would be).
-struct Uplifted {
-    /// `(where it belongs, where it is kept, whether it existed)`.
-    files: Vec<(PathBuf, PathBuf, bool)>,
-}
-
-impl Uplifted {
-    fn save(target: &Path, names: &[&str], keep: &Path) -> Result<Uplifted, String> {
-        if keep.exists() {
-            fs::remove_dir_all(keep)
-                .map_err(|e| format!("cannot remove {}: {e}", keep.display()))?;
-        }
-        fs::create_dir_all(keep).map_err(|e| format!("cannot create {}: {e}", keep.display()))?;
-        let mut files = Vec::new();
-        for (k, name) in names.iter().enumerate() {
-            let (file, kept) = (target.join(name), keep.join(k.to_string()));
-            let existed = file.exists();
-            if existed {
-                fs::hard_link(&file, &kept)
-                    .or_else(|_| fs::copy(&file, &kept).map(|_| ()))
-                    .map_err(|e| format!("cannot keep {}: {e}", file.display()))?;
-            }
-            files.push((file, kept, existed));
-        }
-        Ok(Uplifted { files })
-    }
-}
-
-impl Drop for Uplifted {
-    fn drop(&mut self) {
-        for (file, kept, existed) in &self.files {
-            let _ = fs::remove_file(file);
-            if *existed && fs::rename(kept, file).is_err() {
-                eprintln!(
-                    "model-change-check: could not put back {} (rebuild it with cargo build)",
-                    file.display()
-                );
-            }
-        }
-    }
 }
 
 /// The two `maarco` binaries and where their runs go.
@@ -1040,6 +1020,28 @@ mod tests {
         assert!(e.contains("MODEL_FN_END"), "{e}");
         let twice = format!("{src}\n{MODEL_FN}x: u8) {{}}\n");
         assert!(edit_model(&twice).unwrap_err().contains("found 2"));
+    }
+
+    #[test]
+    fn the_workspace_crates_builds_are_told_from_the_dependencies() {
+        for ours in [
+            "maarco-cli-0d2a74488ef867e9",
+            "libmaarco_generated-4e829d23927402f2.rlib",
+            "maarco_generate-afcf2d862c338fc0.d",
+            "maarco-bfb73d13028750e6",
+            "maarco",
+            "xtask-1234",
+        ] {
+            assert!(is_workspace_unit(ours), "{ours}");
+        }
+        for theirs in [
+            "libm-0123.rlib",
+            "symbolica-4b44e164009ceb44",
+            "libmarco-1.rlib",
+            "rug-9",
+        ] {
+            assert!(!is_workspace_unit(theirs), "{theirs}");
+        }
     }
 
     #[test]
