@@ -1,8 +1,9 @@
 //!
 //! Kane's equations of motion, emitted by the MAARCO generator as flat,
-//! allocation-free, panic-free `f64` code. No dependencies; `no_std`. With the
-//! default `std` feature, square roots and sines use the standard library;
-//! without it, the portable implementations of [`math`].
+//! allocation-free, panic-free `f64` code. `no_std`, no dependencies by default.
+//! With the default `std` feature, square roots and sines use the standard
+//! library; on bare metal (`default-features = false, features = ["libm"]`) the
+//! `libm` crate's, its one optional dependency ([`math`]).
 //!
 //! Each model module has `INFO` (its metadata: [`model::ModelInfo`]), `Params`,
 //! `Inputs`, `mass_matrix`, `forcing`, `kinematics` and `layout`: solve

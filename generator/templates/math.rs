@@ -1,10 +1,16 @@
 //!
 //! The two transcendental functions the equations need. With the `std`
-//! feature they are the standard library's; without it (a bare `no_std`
-//! target), portable versions: Newton's square root and a reduced Taylor
-//! series for sine and cosine, both within a few ulp of the standard ones
-//! (tested against them).
-#![allow(clippy::excessive_precision)]
+//! feature (the default) they are the standard library's; on bare metal
+//! (`default-features = false, features = ["libm"]`) the `libm` crate's, the
+//! one (optional) dependency: correctly rounded square roots and sines and
+//! cosines within 1 ulp of the standard library's over the whole range, large
+//! arguments included (tested against them; BENCHMARKS.md, "Bare-metal math").
+
+#[cfg(not(any(feature = "std", feature = "libm", test)))]
+compile_error!(
+    "maarco-generated needs its `std` feature (the default) or, on bare metal, its `libm` \
+     feature: `default-features = false, features = [\"libm\"]`"
+);
 
 /// Square root.
 #[cfg(feature = "std")]
@@ -20,123 +26,97 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     x.sin_cos()
 }
 
-/// Square root (portable: Newton's iteration from an exponent-halving guess).
+/// Square root (the `libm` crate's).
 #[cfg(not(feature = "std"))]
+#[inline(always)]
 pub fn sqrt(x: f64) -> f64 {
-    portable_sqrt(x)
+    libm::sqrt(x)
 }
 
-/// `(sin x, cos x)` (portable: Cody-Waite reduction, Taylor series on |r| <= pi/4).
+/// `(sin x, cos x)` (the `libm` crate's `sincos`).
 #[cfg(not(feature = "std"))]
+#[inline(always)]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    portable_sin_cos(x)
+    libm::sincos(x)
 }
 
-/// The portable square root.
-pub fn portable_sqrt(x: f64) -> f64 {
-    if x.is_nan() || x < 0.0 {
-        return f64::NAN;
-    }
-    if x == 0.0 || x == f64::INFINITY {
-        return x;
-    }
-    // Scale subnormals up so the bit guess is good; undo it at the end.
-    let (x, scale) = if x < f64::MIN_POSITIVE {
-        (x * 18014398509481984.0, 1.0 / 134217728.0)
-    } else {
-        (x, 1.0)
-    };
-    let mut y = f64::from_bits((x.to_bits() >> 1) + 0x1FF8_0000_0000_0000);
-    y = 0.5 * (y + x / y);
-    y = 0.5 * (y + x / y);
-    y = 0.5 * (y + x / y);
-    y = 0.5 * (y + x / y);
-    y = 0.5 * (y + x / y);
-    y = 0.5 * (y + x / y);
-    y * scale
-}
-
-/// The portable sine and cosine.
-pub fn portable_sin_cos(x: f64) -> (f64, f64) {
-    if !x.is_finite() {
-        return (f64::NAN, f64::NAN);
-    }
-    // x = k pi/2 + r, pi/2 split in three parts (fdlibm's pio2_1, pio2_2, pio2_3).
-    const P1: f64 = 1.57079632673412561417e+00;
-    const P2: f64 = 6.07710050630396597660e-11;
-    const P3: f64 = 2.02226624871116645580e-21;
-    let kf = x * core::f64::consts::FRAC_2_PI;
-    let kf = if kf >= 0.0 {
-        (kf + 0.5) as i64 as f64
-    } else {
-        (kf - 0.5) as i64 as f64
-    };
-    let r = ((x - kf * P1) - kf * P2) - kf * P3;
-    let r2 = r * r;
-    // Taylor series to r^17 and r^18 in Horner form: truncation below 1e-19 on |r| <= pi/4.
-    const SIN: [f64; 9] = [
-        1.0,
-        -1.0 / 6.0,
-        1.0 / 120.0,
-        -1.0 / 5040.0,
-        1.0 / 362880.0,
-        -1.0 / 39916800.0,
-        1.0 / 6227020800.0,
-        -1.0 / 1307674368000.0,
-        1.0 / 355687428096000.0,
-    ];
-    const COS: [f64; 10] = [
-        1.0,
-        -0.5,
-        1.0 / 24.0,
-        -1.0 / 720.0,
-        1.0 / 40320.0,
-        -1.0 / 3628800.0,
-        1.0 / 479001600.0,
-        -1.0 / 87178291200.0,
-        1.0 / 20922789888000.0,
-        -1.0 / 6402373705728000.0,
-    ];
-    let s = r * SIN.iter().rev().fold(0.0, |p, c| p * r2 + c);
-    let c = COS.iter().rev().fold(0.0, |p, c| p * r2 + c);
-    match (kf as i64).rem_euclid(4) {
-        0 => (s, c),
-        1 => (c, -s),
-        2 => (-s, -c),
-        _ => (-c, s),
-    }
-}
-
-#[cfg(test)]
+/// The bare-metal functions against the standard library's (these tests run in
+/// `cargo test -p maarco-generated --no-default-features --lib`).
+#[cfg(all(test, not(feature = "std")))]
 mod tests {
     use super::*;
 
-    #[test]
-    fn portable_sqrt_matches_std_within_one_ulp() {
-        let mut x = 1.0e-310_f64;
-        while x < 1.0e300 {
-            let (a, b) = (portable_sqrt(x), x.sqrt());
-            assert!((a - b).abs() <= b * 2.3e-16, "sqrt({x}) = {a}, std {b}");
-            x *= 1.37;
+    /// The distance in ulps between two doubles (0 when equal or both NaN).
+    fn ulps(a: f64, b: f64) -> u64 {
+        if a == b || (a.is_nan() && b.is_nan()) {
+            return 0;
         }
-        assert_eq!(portable_sqrt(0.0), 0.0);
-        assert!(portable_sqrt(-1.0).is_nan());
+        if a.is_nan() || b.is_nan() {
+            return u64::MAX;
+        }
+        // Doubles as integers in the order of their values (-0 and +0 together).
+        let ord = |x: f64| {
+            let i = x.to_bits() as i64;
+            if i < 0 { i64::MIN.wrapping_sub(i) } else { i }
+        };
+        (ord(a) as i128 - ord(b) as i128).unsigned_abs() as u64
     }
 
     #[test]
-    fn portable_sin_cos_matches_std() {
+    fn ulps_counts_representable_steps() {
+        assert_eq!(ulps(1.0, f64::from_bits(1.0f64.to_bits() + 3)), 3);
+        assert_eq!(ulps(-0.0, 0.0), 0);
+        assert_eq!(ulps(f64::from_bits(1), -f64::from_bits(1)), 2);
+        assert_eq!(ulps(1.0, f64::NAN), u64::MAX);
+    }
+
+    #[test]
+    fn sqrt_is_the_correctly_rounded_one() {
+        // Every binade from the smallest subnormal to the largest double.
+        let mut x = f64::from_bits(1);
+        while x.is_finite() {
+            for y in [x, x * 1.37, x * 1.9999] {
+                assert_eq!(sqrt(y).to_bits(), y.sqrt().to_bits(), "sqrt({y:e})");
+            }
+            x *= 2.0;
+        }
+        assert_eq!(sqrt(0.0).to_bits(), 0.0f64.to_bits());
+        assert_eq!(sqrt(-0.0).to_bits(), (-0.0f64).to_bits());
+        assert_eq!(sqrt(f64::INFINITY), f64::INFINITY);
+        assert!(sqrt(-1.0).is_nan() && sqrt(f64::NAN).is_nan());
+    }
+
+    #[test]
+    fn sin_cos_within_one_ulp_of_std_over_the_whole_range() {
+        let check = |x: f64| {
+            let (s, c) = sin_cos(x);
+            assert!(ulps(s, x.sin()) <= 1, "sin({x:e}) = {s:e}, std {:e}", x.sin());
+            assert!(ulps(c, x.cos()) <= 1, "cos({x:e}) = {c:e}, std {:e}", x.cos());
+        };
+        // Angles as the equations see them, densely.
         let mut x = -1000.0_f64;
         while x < 1000.0 {
-            let (s, c) = portable_sin_cos(x);
-            assert!(
-                (s - x.sin()).abs() < 4e-16 * (1.0 + x.abs() * 1e-3),
-                "sin({x})"
-            );
-            assert!(
-                (c - x.cos()).abs() < 4e-16 * (1.0 + x.abs() * 1e-3),
-                "cos({x})"
-            );
-            x += 0.0137;
+            check(x);
+            x += 0.00737;
+        }
+        // Large arguments, where the argument reduction decides: every binade up to 1e308.
+        let mut x = 1000.0_f64;
+        while x.is_finite() {
+            for y in [x, -x, x * 1.618, -x * 1.618] {
+                check(y);
+            }
+            x *= 1.25;
+        }
+        // Tiny ones, subnormals included.
+        let mut x = 1e-3_f64;
+        while x > 0.0 {
+            check(x);
+            check(-x);
+            x /= 3.0;
+        }
+        for bad in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN] {
+            let (s, c) = sin_cos(bad);
+            assert!(s.is_nan() && c.is_nan(), "sin_cos({bad})");
         }
     }
 }

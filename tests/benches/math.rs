@@ -1,11 +1,12 @@
-//! Speed of the bare-metal square root, sine and cosine against the standard library's:
-//! 1024 calls per iteration on arguments like the generated code's (angles within a few
-//! turns, square roots of squared speeds and lengths).
+//! Speed of the bare-metal square root, sine and cosine (the `libm` crate's, what
+//! `maarco-generated` uses without `std`) against the standard library's: 1024 calls per
+//! iteration on arguments like the generated code's (angles within a few turns, square
+//! roots of squared speeds and lengths). The hand-written versions they replaced were
+//! measured by this bench at commit b6ed15c.
 //!
 //! Run: `cargo bench -p maarco-tests --bench math` (figures in BENCHMARKS.md, "Bare-metal math").
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use maarco_generated::math::{portable_sin_cos, portable_sqrt};
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -44,17 +45,6 @@ fn bench(c: &mut Criterion) {
                 .sum::<f64>()
         })
     });
-    grp.bench_function("portable", |b| {
-        b.iter(|| {
-            black_box(&angles)
-                .iter()
-                .map(|&x| {
-                    let (s, c) = portable_sin_cos(x);
-                    s + c
-                })
-                .sum::<f64>()
-        })
-    });
     grp.finish();
     let mut grp = c.benchmark_group("sqrt_1024");
     grp.bench_function("std", |b| {
@@ -65,14 +55,6 @@ fn bench(c: &mut Criterion) {
             black_box(&squares)
                 .iter()
                 .map(|&x| libm::sqrt(x))
-                .sum::<f64>()
-        })
-    });
-    grp.bench_function("portable", |b| {
-        b.iter(|| {
-            black_box(&squares)
-                .iter()
-                .map(|&x| portable_sqrt(x))
                 .sum::<f64>()
         })
     });

@@ -1,11 +1,13 @@
 //! Per-evaluation cost of the MAARCO equations: the generated functions, the runtime's full
 //! state derivative (cached and rebuilt factorization of `M`), and the same quantities from
-//! the independent reference implementation, so generated/reference shows in one run.
+//! the independent reference implementation, so generated/reference shows in one run; and
+//! the strip-drag model (`maarco_strip`) beside the point-drag one (group `strip`).
 //!
 //! Run: `cargo bench -p maarco-tests --bench rhs` (figures in BENCHMARKS.md).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use maarco_generated::maarco as g;
+use maarco_generated::maarco_strip as strip;
 use maarco_ode::OdeSystem;
 use maarco_sim::attitude::{euler::dcm_from_euler, quaternion};
 use maarco_sim::dynamics::Constant;
@@ -276,6 +278,81 @@ fn bench(c: &mut Criterion) {
     let yr: [f64; 12] = ye.into();
     grp.bench_function("reference_euler", |b| {
         b.iter(|| reference_rhs(black_box(&rp), black_box(&yr), black_box(&ri)))
+    });
+    grp.finish();
+
+    // The strip model at the same point: same parameters (it has the point model's), same
+    // inputs (scalar by scalar), what the simulator calls per step and per configuration.
+    let sp = strip::Params::from_array(&p.to_array());
+    let mut si = strip::Inputs::default();
+    for k in 0..g::Inputs::SCALARS {
+        assert_eq!(
+            strip::INFO.input_scalars[k].name,
+            g::INFO.input_scalars[k].name
+        );
+        si.set(k, inp.get(k));
+    }
+    let sk = strip::Coefficients::new(&sp);
+    let scfg = strip::Configuration::new(&si, &sk);
+    let srover = Rover::<strip::Model>::with_defaults();
+    let sfixed = Constant(si);
+    let mut grp = c.benchmark_group("strip");
+    grp.bench_function("forcing_at_attitude_in/point", |b| {
+        b.iter(|| {
+            g::forcing_at_attitude_in(
+                black_box(&r_c_o),
+                black_box(&U),
+                black_box(&inp),
+                black_box(&cfg),
+            )
+        })
+    });
+    grp.bench_function("forcing_at_attitude_in/strip", |b| {
+        b.iter(|| {
+            strip::forcing_at_attitude_in(
+                black_box(&r_c_o),
+                black_box(&U),
+                black_box(&si),
+                black_box(&scfg),
+            )
+        })
+    });
+    grp.bench_function("configuration_new/point", |b| {
+        b.iter(|| g::Configuration::new(black_box(&inp), black_box(&k)))
+    });
+    grp.bench_function("configuration_new/strip", |b| {
+        b.iter(|| strip::Configuration::new(black_box(&si), black_box(&sk)))
+    });
+    grp.bench_function("mass_matrix_and_forcing/point", |b| {
+        b.iter(|| {
+            g::mass_matrix_and_forcing(black_box(&Q), black_box(&U), black_box(&inp), black_box(&p))
+        })
+    });
+    grp.bench_function("mass_matrix_and_forcing/strip", |b| {
+        b.iter(|| {
+            strip::mass_matrix_and_forcing(
+                black_box(&Q),
+                black_box(&U),
+                black_box(&si),
+                black_box(&sp),
+            )
+        })
+    });
+    let mut qpoint = QuaternionSystem {
+        model: &rover,
+        inputs: &fixed,
+        solver: MassSolver::default(),
+    };
+    grp.bench_function("state_derivative_quaternion_cached/point", |b| {
+        b.iter(|| qpoint.rhs(black_box(0.0), black_box(&yq)))
+    });
+    let mut qstrip = QuaternionSystem {
+        model: &srover,
+        inputs: &sfixed,
+        solver: MassSolver::default(),
+    };
+    grp.bench_function("state_derivative_quaternion_cached/strip", |b| {
+        b.iter(|| qstrip.rhs(black_box(0.0), black_box(&yq)))
     });
     grp.finish();
 }

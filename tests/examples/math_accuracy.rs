@@ -1,11 +1,11 @@
-//! Accuracy of the bare-metal square root, sine and cosine against the standard library's,
-//! in ulps (units in the last place), over the full range: small and moderate arguments,
-//! large ones (where the argument reduction decides), subnormals for the square root.
+//! Accuracy of the bare-metal square root, sine and cosine (the `libm` crate's, what
+//! `maarco-generated` uses without `std`) against the standard library's, in ulps (units in
+//! the last place), over the full range: small and moderate arguments, large ones (where the
+//! argument reduction decides), subnormals for the square root. The hand-written versions
+//! they replaced were measured by this example at commit b6ed15c.
 //!
 //! Run: `cargo run --release -p maarco-tests --example math_accuracy` (figures in
 //! BENCHMARKS.md, "Bare-metal math").
-
-use maarco_generated::math::{portable_sin_cos, portable_sqrt};
 
 /// The distance in ulps between two doubles (0 when equal, infinite when one is NaN).
 fn ulps(a: f64, b: f64) -> f64 {
@@ -80,18 +80,8 @@ fn main() {
     for (what, xs) in &ranges {
         line(
             &format!("sin {what}"),
-            "portable",
-            stats(xs, |x| portable_sin_cos(x).0, f64::sin),
-        );
-        line(
-            &format!("sin {what}"),
             "libm",
             stats(xs, |x| libm::sincos(x).0, f64::sin),
-        );
-        line(
-            &format!("cos {what}"),
-            "portable",
-            stats(xs, |x| portable_sin_cos(x).1, f64::cos),
         );
         line(
             &format!("cos {what}"),
@@ -104,7 +94,6 @@ fn main() {
         .collect();
     let near_one = uniform(&mut rng, 0.0, 4.0, n);
     for (what, xs) in [("sqrt [1e-320, 1e308]", &sq), ("sqrt [0, 4]", &near_one)] {
-        line(what, "portable", stats(xs, portable_sqrt, f64::sqrt));
         line(what, "libm", stats(xs, libm::sqrt, f64::sqrt));
     }
 }

@@ -286,14 +286,18 @@ fn test_steps(s: &mut Steps) -> Result<(), String> {
     s.run("cargo test (all but the generator)", || {
         run(cargo().args(["test", "--workspace", "--exclude", "maarco-generator"]))
     })?;
-    s.run("cargo test maarco-generated, bare metal", || {
-        run(cargo().args([
-            "test",
+    // Bare metal: no `std`, the `libm` feature; the library as a user builds it, then its
+    // tests of the math against the standard library's.
+    s.run("maarco-generated, bare metal (libm)", || {
+        let bare = [
             "-p",
             "maarco-generated",
             "--no-default-features",
-            "--lib",
-        ]))
+            "--features",
+            "libm",
+        ];
+        run(cargo().arg("build").args(bare))?;
+        run(cargo().arg("test").args(bare).arg("--lib"))
     })?;
     s.run("browser test", || browser_test(&[]))?;
     // One Symbolica thread per machine without a licence: run its tests serially, and
