@@ -90,7 +90,7 @@ pub enum Angle {
     Var(String),
 }
 
-/// An elementary rotation `Rx`, `Ry` or `Rz` (MODEL.md section 1 conventions).
+/// An elementary rotation `Rx`, `Ry` or `Rz` (docs/model.md section 1 conventions).
 #[derive(Clone, Debug)]
 pub struct Rotation {
     /// Axis 0, 1, 2 for x, y, z.
@@ -208,7 +208,7 @@ pub struct Body {
     pub mass: Atom,
     /// Displaced volume (what buoyancy and the flow acceleration act on).
     pub volume: Atom,
-    /// Translational (added-)mass dyadic in the body frame, `Mt` of MODEL.md section 6.
+    /// Translational (added-)mass dyadic in the body frame, `Mt` of docs/model.md section 6.
     pub translational_mass: M3,
     /// Central inertia dyadic in the body frame.
     pub inertia: M3,

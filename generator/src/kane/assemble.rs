@@ -1,7 +1,7 @@
 //! Kane's equations assembled: resultant forces per point (applied forces and
 //! inertia forces with `u' = 0`), `f_r = sum R . v_r + sum T* . w_r` by the
 //! backward pass, and `M` by dot products of partial velocities or by columns
-//! (MODEL.md section 8).
+//! (docs/model.md section 8).
 
 use super::bodies::{BodyTerms, Spin};
 use super::composite::Composite;

@@ -1,6 +1,6 @@
 //! The frame chain: elementary rotations, the sines and cosines the equations
 //! use, the rates of the base symbols, each frame's DCM to its parent and its
-//! angular velocity (MODEL.md sections 1 and 2).
+//! angular velocity (docs/model.md sections 1 and 2).
 
 use super::{Attitude, Trig};
 use crate::expr::{int, name_of, sym, symbols_of, var, zero};
@@ -26,7 +26,7 @@ pub fn cos_of(name: &str) -> Atom {
     var(&trig_names(name).1)
 }
 
-/// Elementary DCM `R_axis(angle)` per MODEL.md section 1, with `c`, `s` given.
+/// Elementary DCM `R_axis(angle)` per docs/model.md section 1, with `c`, `s` given.
 pub(super) fn elementary(axis: usize, c: &Atom, s: &Atom) -> M3 {
     let (o, z) = (int(1), zero());
     let ns = -s.clone();

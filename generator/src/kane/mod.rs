@@ -1,6 +1,6 @@
 //! Kane's method: velocities and accelerations transported along the point
 //! offsets, partial velocities, generalized active and inertia forces by a
-//! backward pass over the point and frame trees, and `M u' = f` (MODEL.md
+//! backward pass over the point and frame trees, and `M u' = f` (docs/model.md
 //! section 8), all as named, staged quantities.
 //!
 //! [`derive`] runs the stages in order, one module each: [`frames`] (DCMs,

@@ -1,4 +1,4 @@
-//! The six simulation cases of the paper (MODEL.md section 10).
+//! The six simulation cases of the paper (docs/model.md section 10).
 //!
 //! The cases ARE the scenario files in `runtime/cli/scenarios/`, embedded at build time, so
 //! `maarco paper` and `maarco simulate runtime/cli/scenarios/<case>.toml` cannot drift apart.

@@ -3,7 +3,7 @@
 //! the period measured in the simulated trajectory within 2 %.
 //!
 //! The measurement here is the test's own: the extremes of the angle are where its rate
-//! `(W(q) u)_k` (the simulator's hand-written MODEL.md section 2 kinematics, not the
+//! `(W(q) u)_k` (the simulator's hand-written docs/model.md section 2 kinematics, not the
 //! generated code) changes sign, by linear interpolation between rows; the period is the
 //! mean spacing of successive maxima and of successive minima over the second half of the
 //! run. The index page's own measurement (`maarco_cli::linear::ringing`, parabolas

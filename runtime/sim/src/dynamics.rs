@@ -229,7 +229,7 @@ impl<M: RoverModel, S: InputSchedule<M>> OdeSystem<13> for QuaternionSystem<'_, 
     }
 }
 
-/// Euler state `[x, y, z, phi, theta, psi, u1..u6]` (12): MODEL.md section 2 literally.
+/// Euler state `[x, y, z, phi, theta, psi, u1..u6]` (12): docs/model.md section 2 literally.
 pub struct EulerSystem<'a, M: RoverModel, S: InputSchedule<M>> {
     /// The rover model (its parameter set).
     pub model: &'a M,

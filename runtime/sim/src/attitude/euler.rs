@@ -1,20 +1,20 @@
 //! Euler angles `C = Rx(phi) Ry(theta) Rz(psi)`: the DCM, the kinematics `q' = W(q) u`
-//! of MODEL.md section 2, and a continuous extraction of the angles from a DCM.
+//! of docs/model.md section 2, and a continuous extraction of the angles from a DCM.
 
 use crate::model::{Mat3, Vec6};
 use std::f64::consts::{PI, TAU};
 
-/// `Rx(a)` of MODEL.md section 1.
+/// `Rx(a)` of docs/model.md section 1.
 pub fn rx(a: f64) -> Mat3 {
     let (s, c) = a.sin_cos();
     Mat3::new(1.0, 0.0, 0.0, 0.0, c, s, 0.0, -s, c)
 }
-/// `Ry(a)` of MODEL.md section 1.
+/// `Ry(a)` of docs/model.md section 1.
 pub fn ry(a: f64) -> Mat3 {
     let (s, c) = a.sin_cos();
     Mat3::new(c, 0.0, -s, 0.0, 1.0, 0.0, s, 0.0, c)
 }
-/// `Rz(a)` of MODEL.md section 1.
+/// `Rz(a)` of docs/model.md section 1.
 pub fn rz(a: f64) -> Mat3 {
     let (s, c) = a.sin_cos();
     Mat3::new(c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0)
@@ -25,7 +25,7 @@ pub fn dcm_from_euler(phi: f64, theta: f64, psi: f64) -> Mat3 {
     rx(phi) * ry(theta) * rz(psi)
 }
 
-/// `q' = W(q) u` exactly as MODEL.md section 2 writes it.
+/// `q' = W(q) u` exactly as docs/model.md section 2 writes it.
 pub fn kinematics(q: &Vec6, u: &Vec6) -> Vec6 {
     let (sph, cph) = q[3].sin_cos();
     let (sth, cth) = q[4].sin_cos();
@@ -168,7 +168,7 @@ mod tests {
 
     #[test]
     fn kinematics_match_body_rates() {
-        // MODEL.md: w = (phi' - psi' sth, theta' cph + psi' sph cth, -theta' sph + psi' cph cth).
+        // docs/model.md: w = (phi' - psi' sth, theta' cph + psi' sph cth, -theta' sph + psi' cph cth).
         let q = Vec6::new(0.0, 0.0, 0.0, 0.4, -0.3, 1.1);
         let u = Vec6::new(1.0, 2.0, 3.0, 0.2, -0.5, 0.7);
         let d = kinematics(&q, &u);

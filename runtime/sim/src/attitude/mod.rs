@@ -1,7 +1,7 @@
-//! Chassis attitude: Euler angles (MODEL.md sections 1-2) and unit quaternions.
+//! Chassis attitude: Euler angles (docs/model.md sections 1-2) and unit quaternions.
 //!
 //! Convention everywhere: `C = R[C]O = Rx(phi) Ry(theta) Rz(psi)`, `{v}_R = C {v}_O`,
-//! with MODEL.md's elementary matrices (`Rz(a) = [[c, s, 0], [-s, c, 0], [0, 0, 1]]`, ...).
+//! with docs/model.md's elementary matrices (`Rz(a) = [[c, s, 0], [-s, c, 0], [0, 0, 1]]`, ...).
 
 pub mod euler;
 pub mod quaternion;
@@ -12,6 +12,6 @@ pub enum AttitudeMode {
     /// Unit quaternion, renormalized after each accepted step (no singularity). Default.
     #[default]
     Quaternion,
-    /// The Euler angles of MODEL.md section 2 literally, `q' = W(q) u` (singular at |theta| = pi/2).
+    /// The Euler angles of docs/model.md section 2 literally, `q' = W(q) u` (singular at |theta| = pi/2).
     Euler,
 }
