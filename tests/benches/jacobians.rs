@@ -12,32 +12,8 @@ use maarco_tests::reference::{self, DragLaw, RefParams};
 use std::hint::black_box;
 use std::time::Duration;
 
-/// A moving state and inputs with no term multiplied by zero (as in the `rhs` bench).
-const Q: [f64; 6] = [0.3, -0.2, 0.5, 0.1, -0.15, 0.4];
-const U: [f64; 6] = [0.4, 0.05, -0.03, 0.02, -0.04, 0.08];
-
-fn inputs() -> g::Inputs {
-    g::Inputs {
-        T2: 10.0,
-        T5: 8.0,
-        B2: 5.2,
-        B5: 4.6,
-        x_p: 0.02,
-        x_p_d: 0.01,
-        x_p_dd: -0.005,
-        y_p: 0.03,
-        y_p_d: -0.02,
-        y_p_dd: 0.004,
-        theta_A: 1.4,
-        theta_A_d: 0.05,
-        theta_A_dd: 0.01,
-        theta_C: 1.7,
-        theta_C_d: -0.04,
-        theta_C_dd: 0.02,
-        vF: [0.2, -0.1, 0.05],
-        aF: [0.01, 0.02, -0.01],
-    }
-}
+mod common;
+use common::{Q, U, inputs};
 
 /// `df/d(q, u, w)` and `dq'/d(q, u)` by central differences of the generated functions,
 /// the staged way a user would: states with one `Configuration`, inputs through

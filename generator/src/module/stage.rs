@@ -9,7 +9,7 @@ use crate::error::Result;
 use crate::expr::name_of;
 use crate::hoist::{Hoisted, hoist};
 use crate::kane::Equations;
-use crate::optimize::{OpCount, Settings, compile, compile_aliased};
+use crate::optimize::{Compiled, OpCount, Settings, compile, compile_aliased};
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
 use std::collections::HashMap;
@@ -144,16 +144,13 @@ impl<'a> Stager<'a> {
         mass: &Hoisted,
     ) -> Result<WithConfiguration> {
         let t = Instant::now();
-        let names = &self.eq.names;
-        let is_config = |x: Symbol| self.is_param(x) || cfg.symbols.contains(&x);
-        let is_param = |x: Symbol| self.is_param(x);
-        let h1 = hoist(names, outs, &is_config, &prefix("c", name));
-        let cdefs: Vec<Atom> = h1.coefficients.iter().map(|(_, d)| d.clone()).collect();
-        let h2 = hoist(names, &cdefs, &is_param, &prefix("k", name));
-        let kdefs: Vec<Atom> = h2.coefficients.iter().map(|(_, d)| d.clone()).collect();
-        let call = compile_aliased(name, &h1.aliases, &h1.outputs, self.settings)?;
-        let conf = compile_aliased(name, &h2.aliases, &h2.outputs, self.settings)?;
-        let coeff = compile_aliased(name, &h2.coefficient_aliases, &kdefs, self.settings)?;
+        let Split {
+            h1,
+            h2,
+            cdefs,
+            kdefs,
+        } = self.split(name, outs, cfg);
+        let (call, conf, coeff) = compile_levels(name, &h1, &h2, &kdefs, self.settings)?;
         let joint_aliases = joint_aliases(self.eq, mass, &h2);
         let joint_outs: Vec<Atom> = mass.outputs.iter().chain(&h2.outputs).cloned().collect();
         let joint = compile_aliased(name, &joint_aliases, &joint_outs, self.settings)?;
@@ -208,22 +205,19 @@ impl Stager<'_> {
     /// part gets its own struct, so a simulator's `Configuration` pays nothing).
     pub fn levels(&mut self, name: &str, outs: &[Atom], cfg: &Configuration) -> Result<Levels> {
         let t = Instant::now();
-        let names = &self.eq.names;
-        let is_config = |x: Symbol| self.is_param(x) || cfg.symbols.contains(&x);
-        let is_param = |x: Symbol| self.is_param(x);
-        let h1 = hoist(names, outs, &is_config, &prefix("c", name));
-        let cdefs: Vec<Atom> = h1.coefficients.iter().map(|(_, d)| d.clone()).collect();
-        let h2 = hoist(names, &cdefs, &is_param, &prefix("k", name));
-        let kdefs: Vec<Atom> = h2.coefficients.iter().map(|(_, d)| d.clone()).collect();
+        let Split {
+            h1,
+            h2,
+            cdefs,
+            kdefs,
+        } = self.split(name, outs, cfg);
         // One Horner pass: the same operation count as ten on the Jacobians, in
         // a fraction of the optimizer's time.
         let settings = Settings {
             horner_iterations: 1,
             ..self.settings
         };
-        let call = compile_aliased(name, &h1.aliases, &h1.outputs, settings)?;
-        let conf = compile_aliased(name, &h2.aliases, &h2.outputs, settings)?;
-        let coeff = compile_aliased(name, &h2.coefficient_aliases, &kdefs, settings)?;
+        let (call, conf, coeff) = compile_levels(name, &h1, &h2, &kdefs, settings)?;
         self.optimize += t.elapsed();
         let stmts = self.emitted(name.to_string(), &call, &self.slots(&h1.coefficients, "c"))?;
         let fstmts = self.emitted(
@@ -246,6 +240,49 @@ impl Stager<'_> {
             },
         })
     }
+}
+
+/// A function's outputs hoisted twice: the configuration part out of the
+/// per-call part (`h1`, its definitions `cdefs`), then the parameter part out
+/// of the configuration part (`h2`, its definitions `kdefs`).
+struct Split {
+    h1: Hoisted,
+    h2: Hoisted,
+    cdefs: Vec<Atom>,
+    kdefs: Vec<Atom>,
+}
+
+impl Stager<'_> {
+    fn split(&self, name: &str, outs: &[Atom], cfg: &Configuration) -> Split {
+        let names = &self.eq.names;
+        let is_config = |x: Symbol| self.is_param(x) || cfg.symbols.contains(&x);
+        let is_param = |x: Symbol| self.is_param(x);
+        let h1 = hoist(names, outs, &is_config, &prefix("c", name));
+        let cdefs: Vec<Atom> = h1.coefficients.iter().map(|(_, d)| d.clone()).collect();
+        let h2 = hoist(names, &cdefs, &is_param, &prefix("k", name));
+        let kdefs: Vec<Atom> = h2.coefficients.iter().map(|(_, d)| d.clone()).collect();
+        Split {
+            h1,
+            h2,
+            cdefs,
+            kdefs,
+        }
+    }
+}
+
+/// The per-call, configuration and coefficient programs of a [`Split`].
+fn compile_levels(
+    name: &str,
+    h1: &Hoisted,
+    h2: &Hoisted,
+    kdefs: &[Atom],
+    settings: Settings,
+) -> Result<(Compiled, Compiled, Compiled)> {
+    Ok((
+        compile_aliased(name, &h1.aliases, &h1.outputs, settings)?,
+        compile_aliased(name, &h2.aliases, &h2.outputs, settings)?,
+        compile_aliased(name, &h2.coefficient_aliases, kdefs, settings)?,
+    ))
 }
 
 /// The prefix of a function's coefficient symbols at one level, e.g. `k_f_`.
