@@ -12,7 +12,7 @@
 //! milliseconds; only a loop that never ends reaches it), which is not a speed test.
 
 use proptest::prelude::*;
-use proptest::test_runner::{Config, TestRunner};
+use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use std::path::Path;
 use std::sync::mpsc;
 use std::time::Duration;
@@ -190,13 +190,26 @@ fn config(cases: u32) -> Config {
     }
 }
 
+/// 5 000 mutated scenario files, in two halves from different seeds: the test harness
+/// runs them on two threads.
 #[test]
 fn mutated_scenario_files_never_panic_or_hang() {
+    scenario_mutations(1, cases(5_000) / 2);
+}
+
+/// The second half of [`mutated_scenario_files_never_panic_or_hang`].
+#[test]
+fn mutated_scenario_files_never_panic_or_hang_second_half() {
+    scenario_mutations(2, cases(5_000) - cases(5_000) / 2);
+}
+
+fn scenario_mutations(seed: u8, n: u32) {
     let sandbox = tempfile::tempdir().unwrap();
     let dir = sandbox.path().to_path_buf();
     let file = dir.join("case.toml");
     let out = dir.join("out");
-    let mut runner = TestRunner::new(config(cases(5_000)));
+    let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &[seed; 32]);
+    let mut runner = TestRunner::new_with_rng(config(n), rng);
     let strategy = (0..SCENARIOS.len(), prop::collection::vec(mutation(), 1..4));
     let codes = std::cell::RefCell::new([0usize; 3]);
     runner
