@@ -65,6 +65,29 @@ fn cargo() -> Command {
     c
 }
 
+/// `cargo` with clippy as the workspace crates' compiler and warnings denied: a build
+/// that lints as it compiles (what `cargo clippy` does, in check mode only, sets the
+/// same two variables). Dependencies compile as in any build and are shared with it.
+fn linted() -> Result<Command, String> {
+    let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
+    let out = Command::new(&rustc)
+        .args(["--print", "sysroot"])
+        .output()
+        .map_err(|e| format!("cannot run `{rustc} --print sysroot`: {e}"))?;
+    let sysroot = String::from_utf8_lossy(&out.stdout).trim().to_string();
+    let driver = Path::new(&sysroot).join("bin/clippy-driver");
+    if !driver.exists() {
+        return Err(format!(
+            "{} is missing: install clippy (`rustup component add clippy`)",
+            driver.display()
+        ));
+    }
+    let mut c = cargo();
+    c.env("RUSTC_WORKSPACE_WRAPPER", driver)
+        .env("CLIPPY_ARGS", "-D__CLIPPY_HACKERY__warnings__CLIPPY_HACKERY__");
+    Ok(c)
+}
+
 fn have(program: &str) -> bool {
     Command::new("sh")
         .args(["-c", &format!("command -v {program}")])
@@ -142,8 +165,13 @@ const USAGE: &str = "usage: cargo xtask regenerate [--check] | cargo xtask check
 cargo xtask model-change-check | cargo xtask browser-test [[--out DIR] PAGE_DIR]";
 
 fn regenerate(check: bool) -> Result<(), String> {
+    regenerate_with(check, cargo())
+}
+
+/// [`regenerate`] through the cargo command `c` (in `test`: the linted one, so the
+/// generator built for its tests is reused).
+fn regenerate_with(check: bool, mut c: Command) -> Result<(), String> {
     ensure_m4()?;
-    let mut c = cargo();
     c.args([
         "run",
         "--quiet",
@@ -253,10 +281,14 @@ fn test_steps(s: &mut Steps) -> Result<(), String> {
     s.run("cargo fmt --check", || {
         run(cargo().args(["fmt", "--all", "--check"]))
     })?;
-    s.run("cargo clippy (workspace, all targets)", || {
+    // The generator is linted while it is built for its tests (below): `cargo clippy`
+    // would check Symbolica once more, minutes on a fresh machine.
+    s.run("cargo clippy (workspace but the generator, all targets)", || {
         run(cargo().args([
             "clippy",
             "--workspace",
+            "--exclude",
+            "maarco-generator",
             "--all-targets",
             "--",
             "-D",
@@ -302,17 +334,18 @@ fn test_steps(s: &mut Steps) -> Result<(), String> {
     s.run("browser test", || browser_test(&[]))?;
     // One Symbolica thread per machine without a licence: run its tests serially, and
     // every other generator run after them, one at a time.
-    s.run("cargo test maarco-generator (serial)", || {
-        run(cargo().args([
+    s.run("cargo test maarco-generator (clippy, serial)", || {
+        run(linted()?.args([
             "test",
             "--release",
             "-p",
             "maarco-generator",
+            "--all-targets",
             "--",
             "--test-threads=1",
         ]))
     })?;
-    s.run("regenerate --check", || regenerate(true))?;
+    s.run("regenerate --check", || regenerate_with(true, linted()?))?;
     s.run("model-change check", || model_change::check(&root()))
 }
 
