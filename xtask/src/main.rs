@@ -83,8 +83,10 @@ fn linted() -> Result<Command, String> {
         ));
     }
     let mut c = cargo();
-    c.env("RUSTC_WORKSPACE_WRAPPER", driver)
-        .env("CLIPPY_ARGS", "-D__CLIPPY_HACKERY__warnings__CLIPPY_HACKERY__");
+    c.env("RUSTC_WORKSPACE_WRAPPER", driver).env(
+        "CLIPPY_ARGS",
+        "-D__CLIPPY_HACKERY__warnings__CLIPPY_HACKERY__",
+    );
     Ok(c)
 }
 
@@ -165,7 +167,20 @@ const USAGE: &str = "usage: cargo xtask regenerate [--check] | cargo xtask check
 cargo xtask model-change-check | cargo xtask browser-test [[--out DIR] PAGE_DIR]";
 
 fn regenerate(check: bool) -> Result<(), String> {
-    regenerate_with(check, cargo())
+    regenerate_with(check, generator_cargo(cargo()))
+}
+
+/// The generator's own target directory (`generator/` below the workspace's): only the
+/// generator and Symbolica build there, so `cargo xtask test` can build them beside the
+/// rest of the workspace (cargo locks a target directory per build).
+fn generator_target() -> PathBuf {
+    model_change::target_dir(&root()).join("generator")
+}
+
+/// `c` building into [`generator_target`].
+fn generator_cargo(mut c: Command) -> Command {
+    c.env("CARGO_TARGET_DIR", generator_target());
+    c
 }
 
 /// [`regenerate`] through the cargo command `c` (in `test`: the linted one, so the
@@ -275,26 +290,106 @@ fn test() -> Result<(), String> {
     result
 }
 
+/// The generator's tests, built with clippy as the compiler ([`linted`]).
+const GENERATOR_TEST: [&str; 5] = [
+    "test",
+    "--release",
+    "-p",
+    "maarco-generator",
+    "--all-targets",
+];
+
+/// A build running beside the steps, its output in a log file.
+struct Background {
+    child: Option<std::process::Child>,
+    log: PathBuf,
+    what: String,
+}
+
+impl Background {
+    fn start(mut c: Command, log: PathBuf) -> Result<Background, String> {
+        let what = describe(&c);
+        if let Some(dir) = log.parent() {
+            std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        }
+        let file = std::fs::File::create(&log).map_err(|e| format!("{}: {e}", log.display()))?;
+        let err = file
+            .try_clone()
+            .map_err(|e| format!("{}: {e}", log.display()))?;
+        eprintln!("$ {what} (in the background, output in {})", log.display());
+        let child = c
+            .stdout(file)
+            .stderr(err)
+            .spawn()
+            .map_err(|e| format!("cannot start `{what}`: {e}"))?;
+        Ok(Background {
+            child: Some(child),
+            log,
+            what,
+        })
+    }
+
+    /// Wait for it; on failure, its log goes to stderr.
+    fn wait(&mut self) -> Result<(), String> {
+        let Some(mut child) = self.child.take() else {
+            return Ok(());
+        };
+        let status = child.wait().map_err(|e| format!("`{}`: {e}", self.what))?;
+        if status.success() {
+            return Ok(());
+        }
+        eprint!("{}", std::fs::read_to_string(&self.log).unwrap_or_default());
+        Err(format!(
+            "`{}` failed ({status}); its output: {}",
+            self.what,
+            self.log.display()
+        ))
+    }
+}
+
+impl Drop for Background {
+    fn drop(&mut self) {
+        // A step failed first: the build is not needed any more.
+        if let Some(mut child) = self.child.take() {
+            let _ = child.kill();
+            let _ = child.wait();
+        }
+    }
+}
+
 fn test_steps(s: &mut Steps) -> Result<(), String> {
     s.run("check-deps (crate graph)", check_deps)?;
     s.run("m4 (GMP's build needs it)", ensure_m4)?;
+    // Symbolica is the longest build and nothing else needs it: the generator's test
+    // build starts now, in its own target directory, beside the steps below.
+    let mut background = Background::start(
+        {
+            let mut c = generator_cargo(linted()?);
+            c.args(GENERATOR_TEST).arg("--no-run");
+            c
+        },
+        generator_target().join("xtask-test-build.log"),
+    )?;
     s.run("cargo fmt --check", || {
         run(cargo().args(["fmt", "--all", "--check"]))
     })?;
     // The generator is linted while it is built for its tests (below): `cargo clippy`
     // would check Symbolica once more, minutes on a fresh machine.
-    s.run("cargo clippy (workspace but the generator, all targets)", || {
-        run(cargo().args([
-            "clippy",
-            "--workspace",
-            "--exclude",
-            "maarco-generator",
-            "--all-targets",
-            "--",
-            "-D",
-            "warnings",
-        ]))
-    })?;
+    s.run(
+        "cargo clippy (workspace but the generator, all targets)",
+        || {
+            run(cargo().args([
+                "clippy",
+                "--workspace",
+                "--exclude",
+                "maarco-generator",
+                "--all-targets",
+                "--",
+                "-D",
+                "warnings",
+            ]))
+        },
+    )?;
     // Broken doc links (a unit written `[m]`) fail too; the generator is left out so that
     // this step never builds Symbolica's docs.
     s.run("cargo doc (broken links fail)", || {
@@ -335,17 +430,14 @@ fn test_steps(s: &mut Steps) -> Result<(), String> {
     // One Symbolica thread per machine without a licence: run its tests serially, and
     // every other generator run after them, one at a time.
     s.run("cargo test maarco-generator (clippy, serial)", || {
-        run(linted()?.args([
-            "test",
-            "--release",
-            "-p",
-            "maarco-generator",
-            "--all-targets",
-            "--",
-            "--test-threads=1",
-        ]))
+        background.wait()?;
+        run(generator_cargo(linted()?)
+            .args(GENERATOR_TEST)
+            .args(["--", "--test-threads=1"]))
     })?;
-    s.run("regenerate --check", || regenerate_with(true, linted()?))?;
+    s.run("regenerate --check", || {
+        regenerate_with(true, generator_cargo(linted()?))
+    })?;
     s.run("model-change check", || model_change::check(&root()))
 }
 

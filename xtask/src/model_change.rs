@@ -189,7 +189,7 @@ impl Clock {
 }
 
 /// The target directory the xtask's cargo builds into.
-fn target_dir(root: &Path) -> PathBuf {
+pub fn target_dir(root: &Path) -> PathBuf {
     std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
         .map(|p| if p.is_absolute() { p } else { root.join(p) })
@@ -234,7 +234,10 @@ fn check_timed(root: &Path, clock: &mut Clock) -> Result<(), String> {
     })?;
     let scratch_target = base.join("target");
     clock.stage("link the dependencies' builds", || {
-        seed_target(&target, &scratch_target).map(|_| ())
+        // The runtime's from the workspace's target directory, Symbolica's from the
+        // generator's own (`crate::generator_target`).
+        seed_target(&target, &scratch_target)?;
+        seed_target(&crate::generator_target(), &scratch_target).map(|_| ())
     })?;
     clock.stage("build the scratch generator (release)", || {
         build(
