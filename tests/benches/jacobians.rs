@@ -6,11 +6,13 @@
 //! Run: `cargo bench -p maarco-tests --bench jacobians` (figures in BENCHMARKS.md).
 
 use criterion::{Criterion, criterion_group, criterion_main};
+
+#[path = "common/settings.rs"]
+mod settings;
 use maarco_generated::maarco as g;
 use maarco_tests::reference::inputs::INPUT_NAMES;
 use maarco_tests::reference::{self, DragLaw, RefParams};
 use std::hint::black_box;
-use std::time::Duration;
 
 mod common;
 use common::{Q, U, inputs};
@@ -126,10 +128,7 @@ fn bench(c: &mut Criterion) {
 
 criterion_group! {
     name = benches;
-    config = Criterion::default()
-        .warm_up_time(Duration::from_secs(1))
-        .measurement_time(Duration::from_secs(3))
-        .sample_size(30);
+    config = settings::criterion();
     targets = bench
 }
 criterion_main!(benches);

@@ -7,8 +7,10 @@
 //! Run: `cargo bench -p maarco-tests --bench math` (figures in BENCHMARKS.md, "Bare-metal math").
 
 use criterion::{Criterion, criterion_group, criterion_main};
+
+#[path = "common/settings.rs"]
+mod settings;
 use std::hint::black_box;
-use std::time::Duration;
 
 const N: usize = 1024;
 
@@ -63,10 +65,7 @@ fn bench(c: &mut Criterion) {
 
 criterion_group! {
     name = benches;
-    config = Criterion::default()
-        .warm_up_time(Duration::from_secs(1))
-        .measurement_time(Duration::from_secs(3))
-        .sample_size(30);
+    config = settings::criterion();
     targets = bench
 }
 criterion_main!(benches);

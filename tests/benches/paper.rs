@@ -6,6 +6,9 @@
 //! Run: `cargo bench -p maarco-tests --bench paper` (figures in BENCHMARKS.md).
 
 use criterion::{Criterion, criterion_group, criterion_main};
+
+#[path = "common/settings.rs"]
+mod settings;
 use maarco_cli::paper::paper_cases;
 use maarco_generated::maarco::{Inputs, Model as Maarco};
 use maarco_ode::{Method, Options};
@@ -14,7 +17,6 @@ use maarco_sim::batch::{Job, default_threads, simulate_all};
 use maarco_sim::rover::Rover;
 use maarco_sim::sim::{SimConfig, SimOutcome, simulate};
 use std::hint::black_box;
-use std::time::Duration;
 
 /// Model, inputs and config of a case, with the runtime's default method and tolerances
 /// (the paper scenario files use the same; set here so a change there cannot move the
@@ -154,10 +156,7 @@ fn bench(c: &mut Criterion) {
 
 criterion_group! {
     name = benches;
-    config = Criterion::default()
-        .warm_up_time(Duration::from_secs(1))
-        .measurement_time(Duration::from_secs(3))
-        .sample_size(30);
+    config = settings::criterion();
     targets = bench
 }
 criterion_main!(benches);

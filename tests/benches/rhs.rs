@@ -6,6 +6,9 @@
 //! Run: `cargo bench -p maarco-tests --bench rhs` (figures in BENCHMARKS.md).
 
 use criterion::{Criterion, criterion_group, criterion_main};
+
+#[path = "common/settings.rs"]
+mod settings;
 use maarco_generated::maarco as g;
 use maarco_generated::maarco_strip as strip;
 use maarco_ode::OdeSystem;
@@ -17,7 +20,6 @@ use maarco_tests::linalg::{rel_err, solve_spd};
 use maarco_tests::reference::{self, RefInputs, RefParams};
 use nalgebra::SVector;
 use std::hint::black_box;
-use std::time::Duration;
 
 mod common;
 use common::{Q, U, inputs};
@@ -333,11 +335,7 @@ fn bench(c: &mut Criterion) {
 
 criterion_group! {
     name = benches;
-    // Modest times so the whole suite finishes in a few minutes on a shared 2-core machine.
-    config = Criterion::default()
-        .warm_up_time(Duration::from_secs(1))
-        .measurement_time(Duration::from_secs(3))
-        .sample_size(30);
+    config = settings::criterion();
     targets = bench
 }
 criterion_main!(benches);

@@ -158,14 +158,7 @@ impl<'a> Stager<'a> {
         let mut joint_src = self.slots(&mass.coefficients, "km");
         joint_src.map.extend(self.slots(&h2.coefficients, "kf").map);
         let jstmts = self.emitted("configuration".to_string(), &joint, &joint_src)?;
-        let stmts = self.emitted(name.to_string(), &call, &self.slots(&h1.coefficients, "c"))?;
-        let fstmts = self.emitted(
-            format!("{name} configuration"),
-            &conf,
-            &self.slots(&h2.coefficients, "k"),
-        )?;
-        let src = self.src.clone();
-        let cstmts = self.emitted(format!("{name} coefficients"), &coeff, &src)?;
+        let [stmts, fstmts, cstmts] = self.emit_levels(name, [&call, &conf, &coeff], &h1, &h2)?;
         let (jouts, fouts, couts) = (
             outputs(joint_outs.len()),
             outputs(cdefs.len()),
@@ -219,14 +212,7 @@ impl Stager<'_> {
         };
         let (call, conf, coeff) = compile_levels(name, &h1, &h2, &kdefs, settings)?;
         self.optimize += t.elapsed();
-        let stmts = self.emitted(name.to_string(), &call, &self.slots(&h1.coefficients, "c"))?;
-        let fstmts = self.emitted(
-            format!("{name} configuration"),
-            &conf,
-            &self.slots(&h2.coefficients, "k"),
-        )?;
-        let src = self.src.clone();
-        let cstmts = self.emitted(format!("{name} coefficients"), &coeff, &src)?;
+        let [stmts, fstmts, cstmts] = self.emit_levels(name, [&call, &conf, &coeff], &h1, &h2)?;
         let (fouts, couts) = (outputs(cdefs.len()), outputs(kdefs.len()));
         Ok(Levels {
             call: stmts,
@@ -253,6 +239,26 @@ struct Split {
 }
 
 impl Stager<'_> {
+    /// The statements of the per-call, configuration and coefficient programs, in
+    /// that order (the order of their operation counts in the header).
+    fn emit_levels(
+        &mut self,
+        name: &str,
+        [call, conf, coeff]: [&Compiled; 3],
+        h1: &Hoisted,
+        h2: &Hoisted,
+    ) -> Result<[TokenStream; 3]> {
+        let stmts = self.emitted(name.to_string(), call, &self.slots(&h1.coefficients, "c"))?;
+        let fstmts = self.emitted(
+            format!("{name} configuration"),
+            conf,
+            &self.slots(&h2.coefficients, "k"),
+        )?;
+        let src = self.src.clone();
+        let cstmts = self.emitted(format!("{name} coefficients"), coeff, &src)?;
+        Ok([stmts, fstmts, cstmts])
+    }
+
     fn split(&self, name: &str, outs: &[Atom], cfg: &Configuration) -> Split {
         let names = &self.eq.names;
         let is_config = |x: Symbol| self.is_param(x) || cfg.symbols.contains(&x);
