@@ -86,6 +86,16 @@ pub fn configuration(
     Some(Configuration { symbols, inputs })
 }
 
+/// [`configuration`] of `model`'s `M` (its upper triangle), the parameters and `tiny`
+/// counting as parameters.
+pub fn of_model(model: &Model, eq: &Equations) -> Option<Configuration> {
+    let is_param = |x: Symbol| {
+        let n = crate::expr::name_of(x);
+        n == crate::TINY || model.params.iter().any(|p| p.name == n)
+    };
+    configuration(model, eq, &eq.mass_upper(), &is_param)
+}
+
 /// The coordinates or inputs a (possibly derived) angle sums.
 fn base_angles(eq: &Equations, angle: Symbol) -> Vec<Symbol> {
     match eq

@@ -12,7 +12,7 @@
 //! the direct dependence (none for MAARCO), so the passes over the attitude
 //! entries serve both `df/dC` and `df/dq`.
 
-use crate::configuration::configuration;
+use crate::configuration::of_model;
 use crate::error::Result;
 use crate::expr::{name_of, sym};
 use crate::kane::{Equations, derive};
@@ -25,6 +25,9 @@ use symbolica::prelude::*;
 ///
 /// [`Names::guard_roots`]: crate::names::Names::guard_roots
 pub const GUARD: &str = "tiny_d";
+
+/// The stage the derivatives' names are filed under (`Quantity::stage`).
+pub const STAGE: &str = "jacobians";
 
 /// The derivatives, in names. Every matrix is row = output component, column =
 /// variable.
@@ -72,22 +75,22 @@ impl Jacobians {
 /// [`jacobians`] into `Equations::jacobians`.
 pub fn derive_with_jacobians(model: &Model) -> Result<Equations> {
     let mut eq = derive(model)?;
-    let nu = model.speeds.len();
-    let upper: Vec<Atom> = (0..nu)
-        .flat_map(|r| (r..nu).map(move |s| (r, s)))
-        .map(|(r, s)| eq.mass_matrix[r][s].clone())
-        .collect();
-    let is_param = |x: Symbol| {
-        let n = name_of(x);
-        n == crate::TINY || model.params.iter().any(|p| p.name == n)
-    };
-    let config = configuration(model, &eq, &upper, &is_param);
-    let vehicle = eq.attitude.is_some() && model.coordinates.len() == 6 && nu == 6;
-    if let (Some(cfg), true) = (config, vehicle) {
+    if let Some(cfg) = of_model(model, &eq)
+        && is_vehicle(model, &eq, true)
+    {
         let j = jacobians(model, &mut eq, &cfg.inputs);
         eq.jacobians = Some(j);
     }
     Ok(eq)
+}
+
+/// A vehicle: an attitude frame, six coordinates and speeds, and (`has_configuration`)
+/// `M` on configuration inputs only. Such a model gets Jacobians and `model::Vehicle`.
+pub fn is_vehicle(model: &Model, eq: &Equations, has_configuration: bool) -> bool {
+    eq.attitude.is_some()
+        && has_configuration
+        && model.coordinates.len() == 6
+        && model.speeds.len() == 6
 }
 
 /// The scalar input symbols in `ModelInfo::input_scalars` order.
@@ -102,8 +105,9 @@ pub fn input_scalars(model: &Model) -> Vec<Symbol> {
 /// The derivatives of `eq`, with `configuration` the inputs `M` depends on; the
 /// new names go into `eq.names` under the stage "jacobians".
 pub fn jacobians(model: &Model, eq: &mut Equations, configuration: &[String]) -> Jacobians {
+    let upper = eq.mass_upper();
     let names = &mut eq.names;
-    let prev = std::mem::replace(&mut names.stage, "jacobians".into());
+    let prev = std::mem::replace(&mut names.stage, STAGE.into());
     for t in &eq.trig {
         names.set_partials(t.sin, vec![(t.angle, Atom::var(t.cos))]);
         names.set_partials(t.cos, vec![(t.angle, -Atom::var(t.sin))]);
@@ -138,11 +142,6 @@ pub fn jacobians(model: &Model, eq: &mut Equations, configuration: &[String]) ->
     let kinematics = eq.kinematics.clone();
     let dqdot_dq = by(&q, &kinematics);
     let dqdot_du = by(&u, &kinematics);
-    let nu = u.len();
-    let upper: Vec<Atom> = (0..nu)
-        .flat_map(|r| (r..nu).map(move |s| (r, s)))
-        .map(|(r, s)| eq.mass_matrix[r][s].clone())
-        .collect();
     let dm: Vec<Vec<Atom>> = by(&z, &upper);
     // Transposed: one upper triangle per configuration input.
     let dm_dz = (0..z.len())

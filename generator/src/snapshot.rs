@@ -131,7 +131,7 @@ pub fn jacobian_text(model: &Model, eq: &Equations) -> Option<String> {
     let outs = j.outputs();
     for i in eq.names.closure(&outs) {
         let q = &eq.names.list[i];
-        if q.stage == "jacobians" {
+        if q.stage == crate::jacobian::STAGE {
             t.push_str(&format!("{} = {}\n", name_of(q.sym), q.def));
         }
     }

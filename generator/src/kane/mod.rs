@@ -71,8 +71,21 @@ pub struct Equations {
     pub attitude: Option<Attitude>,
     /// Where the bodies and particles are, for drawing.
     pub layout: Layout,
-    /// The first derivatives, for a vehicle model ([`crate::jacobian::attach`]).
+    /// The first derivatives, for a vehicle model
+    /// ([`crate::jacobian::derive_with_jacobians`]).
     pub jacobians: Option<crate::jacobian::Jacobians>,
+}
+
+impl Equations {
+    /// The upper triangle of `M`, row by row: what the generated code computes (and
+    /// mirrors).
+    pub fn mass_upper(&self) -> Vec<Atom> {
+        let nu = self.mass_matrix.len();
+        (0..nu)
+            .flat_map(|r| (r..nu).map(move |s| (r, s)))
+            .map(|(r, s)| self.mass_matrix[r][s].clone())
+            .collect()
+    }
 }
 
 /// Where every body and particle is relative to the working frame and its

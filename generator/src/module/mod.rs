@@ -18,7 +18,6 @@ mod unstaged;
 pub use types::doc_text;
 pub use unstaged::{from_params_aliases, mass_and_forcing};
 
-use crate::configuration::configuration;
 use crate::emit::{HEADER, format_text};
 use crate::error::Result;
 use crate::expr::name_of;
@@ -55,11 +54,8 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
 
     // M: the upper triangle, mirrored.
     let layout = MassLayout::new(nu);
-    let upper: Vec<Atom> = (0..nu)
-        .flat_map(|r| (r..nu).map(move |s| (r, s)))
-        .map(|(r, s)| eq.mass_matrix[r][s].clone())
-        .collect();
-    let config = configuration(model, eq, &upper, &is_param);
+    let upper = eq.mass_upper();
+    let config = crate::configuration::of_model(model, eq);
     let m = st.with_coefficients("mass_matrix", &upper)?;
     let t_emit = Instant::now();
     let mass_fn = functions::mass_items(&m, &layout);
@@ -126,8 +122,7 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
         .map(|c| c.inputs.clone())
         .unwrap_or_default();
     let info = types::info_tokens(model, &config_inputs)?;
-    // A vehicle: an attitude frame, six coordinates and speeds, M on the configuration only.
-    let is_vehicle = eq.attitude.is_some() && config.is_some() && nq == 6 && nu == 6;
+    let is_vehicle = crate::jacobian::is_vehicle(model, eq, config.is_some());
     let (vehicle, jacobian_fns) = match (is_vehicle, &eq.jacobians, &config) {
         (true, Some(j), Some(cfg)) => {
             let levels = st.levels("jacobians", &j.outputs(), cfg)?;
