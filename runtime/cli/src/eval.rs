@@ -651,18 +651,10 @@ fn read_cases(
 }
 
 /// The whole command on a stream: read and check every case (the first error, with its
-/// case and key, ends it and nothing is written), then write the JSON output to `out`.
-/// `interrupted` is polled between cases.
+/// case and key, ends it and nothing is written), then write the JSON output to `out`,
+/// with what `opts` asks for besides `M`, `f` and `q'`. `interrupted` is polled between
+/// cases.
 pub fn run_eval_stream(
-    input: impl Read,
-    out: &mut dyn Write,
-    interrupted: &dyn Fn() -> bool,
-) -> Result<(), Error> {
-    run_eval_stream_with(input, out, interrupted, EvalOptions::default())
-}
-
-/// [`run_eval_stream`] computing what `opts` asks for besides `M`, `f` and `q'`.
-pub fn run_eval_stream_with(
     input: impl Read,
     out: &mut dyn Write,
     interrupted: &dyn Fn() -> bool,
@@ -727,7 +719,7 @@ pub fn run_eval(text: &str) -> Result<String, Error> {
 /// [`run_eval`] computing what `opts` asks for besides `M`, `f` and `q'`.
 pub fn run_eval_with(text: &str, opts: EvalOptions) -> Result<String, Error> {
     let mut out = Vec::new();
-    run_eval_stream_with(text.as_bytes(), &mut out, &|| false, opts)?;
+    run_eval_stream(text.as_bytes(), &mut out, &|| false, opts)?;
     out.pop();
     Ok(String::from_utf8(out).expect("JSON output is UTF-8"))
 }

@@ -8,7 +8,7 @@
 use crate::Error;
 use crate::args::{Cli, Command};
 use crate::csv::{CsvWriter, header, model_comment, row};
-use crate::eval::{EvalOptions, run_eval_stream_with};
+use crate::eval::{EvalOptions, run_eval_stream};
 use crate::interrupt::{EXIT_INTERRUPTED, Interrupt};
 use crate::linear::{Outputs, Task, modes_section, run_task};
 use crate::outdir::{OutDir, Pending};
@@ -281,7 +281,7 @@ fn dispatch(
             };
             let mut out = BufWriter::new(stdout);
             let opts = EvalOptions { jacobians };
-            run_eval_stream_with(input, &mut out, &|| interrupt.is_set(), opts)
+            run_eval_stream(input, &mut out, &|| interrupt.is_set(), opts)
                 .and_then(|()| {
                     out.flush()
                         .map_err(|e| Error::message(format!("writing output: {e}")))

@@ -37,16 +37,18 @@ impl Defect {
 /// What is wrong with `m`, if anything: the test the simulator's factorization makes
 /// ([`Spd6::new`]), plus finiteness and symmetry.
 pub fn defect(m: &M6) -> Option<Defect> {
+    factor(m).err()
+}
+
+/// The factorization of `m` after the checks of [`defect`], or the defect.
+pub fn factor(m: &M6) -> Result<Spd6, Defect> {
     if m.iter().flatten().any(|x| !x.is_finite()) {
-        return Some(Defect::NonFinite);
+        return Err(Defect::NonFinite);
     }
     if !is_symmetric(m) {
-        return Some(Defect::NotSymmetric);
+        return Err(Defect::NotSymmetric);
     }
-    match Spd6::new(m) {
-        Some(_) => None,
-        None => Some(Defect::NotPositiveDefinite),
-    }
+    Spd6::new(m).ok_or(Defect::NotPositiveDefinite)
 }
 
 /// True when `m` equals its transpose up to rounding (the factorization reads one

@@ -288,10 +288,7 @@ impl<V: Vehicle> RoverModel for Rover<V> {
 
     fn jacobians(&self, q: &Vec6, u: &Vec6, inputs: &V::Inputs) -> Jacobians {
         let (q, u): ([f64; 6], [f64; 6]) = ((*q).into(), (*u).into());
-        Jacobians::from_generated(
-            &V::jacobians(&q, &u, inputs, &self.params),
-            V::INFO.input_scalars.len(),
-        )
+        Jacobians::from_generated(&V::jacobians(&q, &u, inputs, &self.params))
     }
 
     fn layout(&self, inputs: &V::Inputs) -> (Vec<BodyPose>, Vec<[f64; 3]>) {

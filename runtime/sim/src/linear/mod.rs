@@ -70,14 +70,16 @@ pub struct Jacobians {
 }
 
 impl Jacobians {
-    /// The generated Jacobians `j` of a model with `n_w` scalar inputs as matrices.
-    pub fn from_generated<J: VehicleJacobians>(j: &J, n_w: usize) -> Jacobians {
+    /// The generated Jacobians `j` as matrices.
+    pub fn from_generated<J: VehicleJacobians>(j: &J) -> Jacobians {
         let m6 = |a: &[[f64; 6]; 6]| Mat6::from_fn(|r, c| a[r][c]);
         let dw = j.df_dw();
+        // Six rows of one column per scalar input.
+        let n_w = dw.len() / 6;
         Jacobians {
             df_dq: m6(j.df_dq()),
             df_du: m6(j.df_du()),
-            df_dw: DMatrix::from_fn(6, n_w, |r, c| dw.get(r * n_w + c).copied().unwrap_or(0.0)),
+            df_dw: DMatrix::from_row_slice(6, n_w, dw),
             df_dattitude: SMatrix::from_fn(|r, c| j.df_dattitude()[r][c]),
             dm_dz: j.dm_dz().iter().map(m6).collect(),
             dqdot_dq: m6(j.dqdot_dq()),
@@ -251,16 +253,8 @@ pub fn factor_mass<M: RoverModel>(
     inputs: &M::Inputs,
 ) -> Result<(Mat6, Spd6), LinearError> {
     let rows = model.configured_mass_matrix(&model.configure(inputs));
-    if let Some(d) = mass::defect(&rows) {
-        return Err(LinearError::Mass(mass::explain(model, inputs, d)));
-    }
-    let spd = Spd6::new(&rows).ok_or_else(|| {
-        LinearError::Mass(mass::explain(
-            model,
-            inputs,
-            mass::Defect::NotPositiveDefinite,
-        ))
-    })?;
+    let spd =
+        mass::factor(&rows).map_err(|d| LinearError::Mass(mass::explain(model, inputs, d)))?;
     Ok((Mat6::from_fn(|r, c| rows[r][c]), spd))
 }
 
