@@ -25,10 +25,10 @@ mod browser;
 mod deps;
 mod json;
 mod model_change;
+mod steps;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
-use std::time::{Duration, Instant};
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -243,48 +243,8 @@ fn check_deps() -> Result<(), String> {
     }
 }
 
-/// The steps of a run of `cargo xtask test` and the time each took, for the table at its end.
-#[derive(Default)]
-struct Steps {
-    done: Vec<(&'static str, Duration, bool)>,
-}
-
-impl Steps {
-    /// Run step `name`, recording its wall time and whether it passed.
-    fn run(
-        &mut self,
-        name: &'static str,
-        f: impl FnOnce() -> Result<(), String>,
-    ) -> Result<(), String> {
-        let t = Instant::now();
-        let r = f();
-        self.done.push((name, t.elapsed(), r.is_ok()));
-        r
-    }
-
-    /// The table: one line per step that ran, then the total.
-    fn table(&self) -> String {
-        let mut s = String::from("cargo xtask test: wall time per step\n");
-        let mut total = Duration::ZERO;
-        for (name, d, ok) in &self.done {
-            total += *d;
-            s.push_str(&format!(
-                "  {name:<44} {:>8.1} s{}\n",
-                d.as_secs_f64(),
-                if *ok { "" } else { "  FAILED" }
-            ));
-        }
-        s.push_str(&format!(
-            "  {:<44} {:>8.1} s\n",
-            "total",
-            total.as_secs_f64()
-        ));
-        s
-    }
-}
-
 fn test() -> Result<(), String> {
-    let mut steps = Steps::default();
+    let mut steps = steps::Steps::new("cargo xtask test");
     let result = test_steps(&mut steps);
     eprint!("{}", steps.table());
     result
@@ -357,7 +317,7 @@ impl Drop for Background {
     }
 }
 
-fn test_steps(s: &mut Steps) -> Result<(), String> {
+fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
     s.run("check-deps (crate graph)", check_deps)?;
     s.run("m4 (GMP's build needs it)", ensure_m4)?;
     // Symbolica is the longest build and nothing else needs it: the generator's test

@@ -36,11 +36,11 @@
 //! other generator runs, e.g. `flock /tmp/symbolica.lock cargo xtask model-change-check`).
 
 use crate::json::{self, Value};
+use crate::steps::Steps;
 use std::fmt::Write as _;
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use std::time::{Duration, Instant};
 
 /// Where the check works, relative to the target directory.
 const SCRATCH: &str = "model-change";
@@ -156,11 +156,8 @@ pub fn edit_model(source: &str) -> Result<String, String> {
     Ok(out)
 }
 
-/// The stages and their times, printed at the end (also when a stage fails).
-struct Clock {
-    start: Instant,
-    stages: Vec<(&'static str, Duration)>,
-}
+/// The check's stages, timed ([`Steps`]): each announced, its error prefixed with its name.
+struct Clock(Steps);
 
 impl Clock {
     fn stage<T>(
@@ -169,22 +166,9 @@ impl Clock {
         f: impl FnOnce() -> Result<T, String>,
     ) -> Result<T, String> {
         eprintln!("model-change-check: {name}");
-        let t = Instant::now();
-        let r = f();
-        self.stages.push((name, t.elapsed()));
-        r.map_err(|e| format!("model-change-check, {name}: {e}"))
-    }
-
-    fn report(&self) {
-        eprintln!("model-change-check: times");
-        for (name, d) in &self.stages {
-            eprintln!("  {:<44} {:>7.1} s", name, d.as_secs_f64());
-        }
-        eprintln!(
-            "  {:<44} {:>7.1} s",
-            "total",
-            self.start.elapsed().as_secs_f64()
-        );
+        self.0
+            .run(name, f)
+            .map_err(|e| format!("model-change-check, {name}: {e}"))
     }
 }
 
@@ -198,12 +182,9 @@ pub fn target_dir(root: &Path) -> PathBuf {
 
 /// Run the whole check in `root`'s workspace.
 pub fn check(root: &Path) -> Result<(), String> {
-    let mut clock = Clock {
-        start: Instant::now(),
-        stages: Vec::new(),
-    };
+    let mut clock = Clock(Steps::new("model-change-check"));
     let r = check_timed(root, &mut clock);
-    clock.report();
+    eprint!("{}", clock.0.table());
     if r.is_ok() {
         eprintln!("model-change-check: passed (one edit of {MODEL_FILE}, nothing else)");
     }
