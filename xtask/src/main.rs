@@ -6,9 +6,9 @@
 //! - `cargo xtask check-deps`: the crate graph (`cargo metadata`) against the invariants
 //!   of ARCHITECTURE.md; fails naming every forbidden dependency chain ([`deps`]).
 //! - `cargo xtask test`: every check CI runs (README's test command): the crate graph,
-//!   formatting, clippy, all tests (the generator's serially: Symbolica allows one
-//!   thread), the browser test, `regenerate --check` and the model-change check; at the
-//!   end a table of the time each step took. Installs `m4` (needed to build GMP) and
+//!   formatting, docs, all tests, each crate linted by clippy as it builds (the
+//!   generator's serially: Symbolica allows one thread), the browser test, `regenerate
+//!   --check` and the model-change check; at the end a table of the time each step took. Installs `m4` (needed to build GMP) and
 //!   `chromium` (the browser test) when missing.
 //! - `cargo xtask model-change-check`: a parameter and an input added to the model file
 //!   of a scratch copy of the workspace, and nothing else edited, reach `maarco models`,
@@ -29,6 +29,7 @@ mod steps;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
+use std::sync::OnceLock;
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -58,17 +59,29 @@ fn describe(cmd: &Command) -> String {
     s
 }
 
+/// Clippy's driver, once [`lint_every_build`] chose it: every [`cargo`] from then on
+/// compiles the workspace crates with it.
+static CLIPPY_DRIVER: OnceLock<PathBuf> = OnceLock::new();
+
 fn cargo() -> Command {
     let mut c = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
     c.current_dir(root());
     c.env("SYMBOLICA_HIDE_BANNER", "1");
+    if let Some(driver) = CLIPPY_DRIVER.get() {
+        c.env("RUSTC_WORKSPACE_WRAPPER", driver).env(
+            "CLIPPY_ARGS",
+            "-D__CLIPPY_HACKERY__warnings__CLIPPY_HACKERY__",
+        );
+    }
     c
 }
 
-/// `cargo` with clippy as the workspace crates' compiler and warnings denied: a build
-/// that lints as it compiles (what `cargo clippy` does, in check mode only, sets the
-/// same two variables). Dependencies compile as in any build and are shared with it.
-fn linted() -> Result<Command, String> {
+/// From now on every [`cargo`] builds with clippy as the workspace crates' compiler and
+/// warnings denied: a build that lints as it compiles (`cargo clippy` sets the same two
+/// variables, in check mode only). So `cargo xtask test` lints and tests in one build
+/// instead of checking every crate once more; dependencies compile as in any build. The
+/// wrapper is part of the workspace crates' fingerprints, hence all builds or none.
+fn lint_every_build() -> Result<(), String> {
     let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
     let out = Command::new(&rustc)
         .args(["--print", "sysroot"])
@@ -82,12 +95,8 @@ fn linted() -> Result<Command, String> {
             driver.display()
         ));
     }
-    let mut c = cargo();
-    c.env("RUSTC_WORKSPACE_WRAPPER", driver).env(
-        "CLIPPY_ARGS",
-        "-D__CLIPPY_HACKERY__warnings__CLIPPY_HACKERY__",
-    );
-    Ok(c)
+    let _ = CLIPPY_DRIVER.set(driver);
+    Ok(())
 }
 
 fn have(program: &str) -> bool {
@@ -98,29 +107,35 @@ fn have(program: &str) -> bool {
         .unwrap_or(false)
 }
 
-/// Install Debian package `pkg` with apt-get (through sudo when not root), if apt-get exists.
+/// The shell command that installs Debian package `pkg` with apt-get (through sudo when
+/// not root), if apt-get exists.
+fn apt_command(pkg: &str) -> Option<Command> {
+    if !have("apt-get") {
+        return None;
+    }
+    let root = String::from_utf8_lossy(
+        &Command::new("id")
+            .arg("-u")
+            .output()
+            .map(|o| o.stdout)
+            .unwrap_or_default(),
+    )
+    .trim()
+        == "0";
+    let sudo = if root || !have("sudo") { "" } else { "sudo " };
+    let mut c = Command::new("sh");
+    c.args([
+        "-c",
+        &format!("{sudo}apt-get update -qq && {sudo}apt-get install -y -qq {pkg}"),
+    ]);
+    Some(c)
+}
+
+/// Install Debian package `pkg` with apt-get, if apt-get exists.
 fn apt_install(pkg: &str, why: &str) -> Result<(), String> {
-    if have("apt-get") {
+    if let Some(mut c) = apt_command(pkg) {
         eprintln!("{pkg} is missing ({why}): installing it with apt-get");
-        let sudo = if have("id")
-            && String::from_utf8_lossy(
-                &Command::new("id")
-                    .arg("-u")
-                    .output()
-                    .map(|o| o.stdout)
-                    .unwrap_or_default(),
-            )
-            .trim()
-                != "0"
-        {
-            "sudo "
-        } else {
-            ""
-        };
-        run(Command::new("sh").args([
-            "-c",
-            &format!("{sudo}apt-get update -qq && {sudo}apt-get install -y -qq {pkg}"),
-        ]))?;
+        run(&mut c)?;
     }
     Ok(())
 }
@@ -166,10 +181,6 @@ fn browser_test(args: &[&str]) -> Result<(), String> {
 const USAGE: &str = "usage: cargo xtask regenerate [--check] | cargo xtask check-deps | cargo xtask test | \
 cargo xtask model-change-check | cargo xtask browser-test [[--out DIR] PAGE_DIR]";
 
-fn regenerate(check: bool) -> Result<(), String> {
-    regenerate_with(check, generator_cargo(cargo()))
-}
-
 /// The generator's own target directory (`generator/` below the workspace's): only the
 /// generator and Symbolica build there, so `cargo xtask test` can build them beside the
 /// rest of the workspace (cargo locks a target directory per build).
@@ -183,14 +194,16 @@ fn generator_cargo(mut c: Command) -> Command {
     c
 }
 
-/// [`regenerate`] through the cargo command `c` (in `test`: the linted one, so the
-/// generator built for its tests is reused).
-fn regenerate_with(check: bool, mut c: Command) -> Result<(), String> {
+/// Run the generator, built in [`generator_target`] (in `test`: linted, so the build for
+/// its tests is reused).
+fn regenerate(check: bool) -> Result<(), String> {
     ensure_m4()?;
+    let mut c = generator_cargo(cargo());
     c.args([
         "run",
         "--quiet",
-        "--release",
+        "--profile",
+        generator_profile(),
         "-p",
         "maarco-generator",
         "--bin",
@@ -250,24 +263,50 @@ fn test() -> Result<(), String> {
     result
 }
 
-/// The generator's tests, built with clippy as the compiler ([`linted`]).
-const GENERATOR_TEST: [&str; 5] = [
+/// The generator's tests, built with clippy as the compiler ([`lint_every_build`]).
+const GENERATOR_TEST: [&str; 6] = [
     "test",
-    "--release",
+    "--profile",
+    GENERATOR_TESTS_PROFILE,
     "-p",
     "maarco-generator",
-    "--all-targets",
+    "--tests",
 ];
+
+/// The profile `cargo xtask test` builds the generator in (Cargo.toml: Symbolica
+/// unoptimized, minutes less to compile, seconds more to run).
+pub const GENERATOR_TESTS_PROFILE: &str = "generator-tests";
+
+/// The profile the generator is built in: [`GENERATOR_TESTS_PROFILE`] in `cargo xtask
+/// test`, else `release` (regeneration in under 2 s).
+pub fn generator_profile() -> &'static str {
+    if CLIPPY_DRIVER.get().is_some() {
+        GENERATOR_TESTS_PROFILE
+    } else {
+        "release"
+    }
+}
 
 /// A build running beside the steps, its output in a log file.
 struct Background {
     child: Option<std::process::Child>,
     log: PathBuf,
     what: String,
+    /// Whether a failure elsewhere may stop it (a build) or it must finish (an install).
+    stoppable: bool,
 }
 
 impl Background {
-    fn start(mut c: Command, log: PathBuf) -> Result<Background, String> {
+    fn start(c: Command, log: PathBuf) -> Result<Background, String> {
+        Background::spawn(c, log, true)
+    }
+
+    /// An install, which is never stopped halfway (dpkg would be left to repair).
+    fn install(c: Command, log: PathBuf) -> Result<Background, String> {
+        Background::spawn(c, log, false)
+    }
+
+    fn spawn(mut c: Command, log: PathBuf, stoppable: bool) -> Result<Background, String> {
         let what = describe(&c);
         if let Some(dir) = log.parent() {
             std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
@@ -286,6 +325,7 @@ impl Background {
             child: Some(child),
             log,
             what,
+            stoppable,
         })
     }
 
@@ -309,9 +349,11 @@ impl Background {
 
 impl Drop for Background {
     fn drop(&mut self) {
-        // A step failed first: the build is not needed any more.
+        // A step failed first: a build is not needed any more; an install finishes.
         if let Some(mut child) = self.child.take() {
-            let _ = child.kill();
+            if self.stoppable {
+                let _ = child.kill();
+            }
             let _ = child.wait();
         }
     }
@@ -320,11 +362,20 @@ impl Drop for Background {
 fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
     s.run("check-deps (crate graph)", check_deps)?;
     s.run("m4 (GMP's build needs it)", ensure_m4)?;
+    // A fresh machine downloads Chromium (the browser test's) while the builds run.
+    let mut chromium = match (browser::Chromium::find(), apt_command("chromium")) {
+        (None, Some(c)) => Some(Background::install(
+            c,
+            model_change::target_dir(&root()).join("xtask-install-chromium.log"),
+        )?),
+        _ => None,
+    };
+    lint_every_build()?;
     // Symbolica is the longest build and nothing else needs it: the generator's test
     // build starts now, in its own target directory, beside the steps below.
     let mut background = Background::start(
         {
-            let mut c = generator_cargo(linted()?);
+            let mut c = generator_cargo(cargo());
             c.args(GENERATOR_TEST).arg("--no-run");
             c
         },
@@ -333,23 +384,6 @@ fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
     s.run("cargo fmt --check", || {
         run(cargo().args(["fmt", "--all", "--check"]))
     })?;
-    // The generator is linted while it is built for its tests (below): `cargo clippy`
-    // would check Symbolica once more, minutes on a fresh machine.
-    s.run(
-        "cargo clippy (workspace but the generator, all targets)",
-        || {
-            run(cargo().args([
-                "clippy",
-                "--workspace",
-                "--exclude",
-                "maarco-generator",
-                "--all-targets",
-                "--",
-                "-D",
-                "warnings",
-            ]))
-        },
-    )?;
     // Broken doc links (a unit written `[m]`) fail too; the generator is left out so that
     // this step never builds Symbolica's docs.
     s.run("cargo doc (broken links fail)", || {
@@ -370,6 +404,22 @@ fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
             ])
             .env("RUSTDOCFLAGS", "-D warnings"))
     })?;
+    // Every target (benches and examples too) built once, linted as it compiles: what
+    // `cargo clippy --all-targets` would check in a build of its own. The run below
+    // reuses it and adds the doc tests.
+    s.run(
+        "cargo build, clippy-linted (all but the generator, all targets)",
+        || {
+            run(cargo().args([
+                "test",
+                "--workspace",
+                "--exclude",
+                "maarco-generator",
+                "--all-targets",
+                "--no-run",
+            ]))
+        },
+    )?;
     s.run("cargo test (all but the generator)", || {
         run(cargo().args(["test", "--workspace", "--exclude", "maarco-generator"]))
     })?;
@@ -386,18 +436,21 @@ fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
         run(cargo().arg("build").args(bare))?;
         run(cargo().arg("test").args(bare).arg("--lib"))
     })?;
-    s.run("browser test", || browser_test(&[]))?;
+    s.run("browser test", || {
+        if let Some(install) = chromium.as_mut() {
+            install.wait()?;
+        }
+        browser_test(&[])
+    })?;
     // One Symbolica thread per machine without a licence: run its tests serially, and
     // every other generator run after them, one at a time.
     s.run("cargo test maarco-generator (clippy, serial)", || {
         background.wait()?;
-        run(generator_cargo(linted()?)
+        run(generator_cargo(cargo())
             .args(GENERATOR_TEST)
             .args(["--", "--test-threads=1"]))
     })?;
-    s.run("regenerate --check", || {
-        regenerate_with(true, generator_cargo(linted()?))
-    })?;
+    s.run("regenerate --check", || regenerate(true))?;
     s.run("model-change check", || model_change::check(&root()))
 }
 

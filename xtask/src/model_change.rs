@@ -28,7 +28,7 @@
 //! shared target directory the scratch copy's builds would replace the workspace's, and
 //! cargo would take them as up to date for the workspace. Every dependency's build is
 //! hard-linked from the workspace's target directory instead, so Symbolica and the rest
-//! are not rebuilt: only the generator (release: the model file is compiled into it) and
+//! are not rebuilt: only the generator (the model file is compiled into it) and
 //! the runtime crates with `maarco` (dev profile) are, each run.
 //!
 //! The check runs the generator: never together with another generator process (Symbolica
@@ -220,12 +220,14 @@ fn check_timed(root: &Path, clock: &mut Clock) -> Result<(), String> {
         seed_target(&target, &scratch_target)?;
         seed_target(&crate::generator_target(), &scratch_target).map(|_| ())
     })?;
-    clock.stage("build the scratch generator (release)", || {
+    let profile = crate::generator_profile();
+    clock.stage("build the scratch generator", || {
         build(
             &ws,
             &scratch_target,
             &[
-                "--release",
+                "--profile",
+                profile,
                 "-p",
                 "maarco-generator",
                 "--bin",
@@ -233,7 +235,7 @@ fn check_timed(root: &Path, clock: &mut Clock) -> Result<(), String> {
             ],
         )?;
         copy_bin(
-            &scratch_target.join("release/maarco-generate"),
+            &scratch_target.join(profile).join("maarco-generate"),
             &bin.join("maarco-generate"),
         )
     })?;
@@ -407,7 +409,7 @@ fn files(root: &Path, target: &Path) -> Result<Vec<String>, String> {
 /// dependency's build is up to date in both, so neither directory changes the other's.
 pub fn seed_target(from: &Path, to: &Path) -> Result<usize, String> {
     let mut linked = 0;
-    for profile in ["release", "debug"] {
+    for profile in ["release", "debug", crate::GENERATOR_TESTS_PROFILE] {
         for sub in ["deps", "build", ".fingerprint"] {
             let (src, dst) = (from.join(profile).join(sub), to.join(profile).join(sub));
             let Ok(entries) = fs::read_dir(&src) else {
