@@ -1295,7 +1295,6 @@ fn mass_coefficients(p: &Params) -> [f64; 33usize] {
     let o11 = o11 - t56;
     let t56 = 0.5 * t17;
     let t17 = 0.5 * t26;
-    let o13 = o13;
     let t59 = l1 * l2;
     let t60 = o31 * t59;
     let t61 = t33 + t60;
@@ -4035,7 +4034,6 @@ fn forcing_c(
     let t5 = t5 + t6;
     let t6 = t5 * t5;
     let t4 = t4 + t6;
-    let t4 = t4;
     let t7 = c_f_58 * t4;
     let t8 = u4;
     let t9 = theta_C_d - t8;
@@ -4954,7 +4952,6 @@ pub fn mass_matrix_and_forcing(
     let o7 = o7 + t67;
     let t67 = 0.5 * t22;
     let t22 = 0.5 * t26;
-    let t24 = t24;
     let t68 = l1 * l2;
     let t69 = t38 * t68;
     let t70 = t34 + t69;
@@ -4971,7 +4968,6 @@ pub fn mass_matrix_and_forcing(
     let t24 = c_theta_A * t67;
     let t70 = 0.5 * t35;
     let t41 = 0.5 * t41;
-    let o8 = o8;
     let t73 = l5 * l6;
     let t74 = t54 * t73;
     let t75 = t44 + t74;
@@ -5464,7 +5460,6 @@ pub fn mass_matrix_and_forcing(
     let t123 = 0.25 * t171;
     let t171 = m4 * t43;
     let t174 = t113 + t171;
-    let t174 = t174;
     let t175 = t144 + t12;
     let t175 = 0.25 * t175;
     let t167 = 0.125 * t167;
@@ -6828,7 +6823,6 @@ impl JacobianCoefficients {
                 let o15 = o14;
                 let o135 = o26 - o11;
                 let o16 = o28 + o135;
-                let o16 = o16;
                 let o17 = o137 - o32;
                 let o18 = l6 * 0.5;
                 let o19 = l4 * 0.5;
@@ -7093,7 +7087,6 @@ impl JacobianCoefficients {
                 let o201 = m3 * 2.0;
                 let o201 = o78 + o201;
                 let o201 = l2 * o201;
-                let t69 = t69;
                 let t69 = o170 - o201 - t69;
                 let o170 = b * t69;
                 let o201 = d1 * 0.25;
@@ -7303,7 +7296,6 @@ impl JacobianCoefficients {
                 let o80 = m5;
                 let t90 = t90 + o80;
                 let t90 = l5 * t90;
-                let t91 = t91;
                 let t90 = t90 + t91;
                 let t91 = t164 - t90;
                 let t164 = b * t91;
@@ -8588,13 +8580,11 @@ impl JacobianConfiguration {
             let o303 = c_theta_C * k_j_24;
             let o305 = k_j_7 * x_p;
             let o304 = k_j_9 * x_p;
-            let o304 = o304;
             let o304 = o305 - o304;
             let o305 = o305 + o305;
             let o307 = k_j_8 * y_p;
             let o306 = o307 + o307;
             let o308 = k_j_6 * y_p;
-            let o308 = o308;
             let o307 = o307 - o308;
             let o308 = k_j_177 * s_theta_A;
             let o309 = c_theta_A * k_j_178;

@@ -1295,7 +1295,6 @@ fn mass_coefficients(p: &Params) -> [f64; 33usize] {
     let o11 = o11 - t56;
     let t56 = 0.5 * t17;
     let t17 = 0.5 * t26;
-    let o13 = o13;
     let t59 = l1 * l2;
     let t60 = o31 * t59;
     let t61 = t33 + t60;
@@ -5052,7 +5051,6 @@ fn forcing_c(
     let t5 = t5 + t6;
     let t6 = t5 * t5;
     let t4 = t4 + t6;
-    let t4 = t4;
     let t7 = c_f_58 * t4;
     let t8 = u4;
     let t9 = theta_C_d - t8;
@@ -5123,7 +5121,6 @@ fn forcing_c(
     let t28 = t28 + t29;
     let t29 = u1 + t28;
     let t30 = t29 - t16;
-    let t30 = t30;
     let t27 = t27 - t30;
     let t31 = t27 * t27;
     let t32 = c_f_128 * t9;
@@ -5549,7 +5546,6 @@ fn forcing_c(
     let t113 = t75 * t75;
     let t114 = t70 * t70;
     let t113 = t113 + t114;
-    let t113 = t113;
     let o0 = c_f_30 * t113;
     let t116 = t76 * t75;
     let t117 = theta_A_d * u5;
@@ -6724,7 +6720,6 @@ pub fn mass_matrix_and_forcing(
     let o7 = o7 + t69;
     let t69 = 0.5 * t22;
     let t22 = 0.5 * t26;
-    let t39 = t39;
     let t70 = l1 * l2;
     let t71 = t38 * t70;
     let t72 = t34 + t71;
@@ -6741,7 +6736,6 @@ pub fn mass_matrix_and_forcing(
     let t39 = c_theta_A * t69;
     let t72 = 0.5 * t35;
     let o8 = 0.5 * o8;
-    let t53 = t53;
     let t75 = l5 * l6;
     let t76 = t56 * t75;
     let t77 = t45 + t76;
@@ -7233,7 +7227,6 @@ pub fn mass_matrix_and_forcing(
     let t126 = 0.25 * t168;
     let t168 = m4 * t44;
     let t172 = t115 + t168;
-    let t172 = t172;
     let t173 = t146 + t12;
     let t173 = 0.25 * t173;
     let t165 = 0.125 * t165;
@@ -7389,7 +7382,6 @@ pub fn mass_matrix_and_forcing(
     let t194 = t195 - t194;
     let t195 = u1 + t194;
     let t196 = t195 - t131;
-    let t196 = t196;
     let t191 = t191 - t196;
     let t197 = l6 * rho;
     let t198 = CD_basic * 0.021415561547396295;
@@ -7657,7 +7649,6 @@ pub fn mass_matrix_and_forcing(
     let t262 = c_theta_A * u5;
     let t263 = s_theta_A * u6;
     let t262 = t262 + t263;
-    let t262 = t262;
     let t264 = l3 * 0.466234757101576;
     let t265 = t262 * t264;
     let t266 = l3 * 0.5;
@@ -7912,7 +7903,6 @@ pub fn mass_matrix_and_forcing(
     let t287 = o24 * o24;
     let o25 = t262 * t262;
     let t287 = t287 + o25;
-    let t287 = t287;
     let t97 = 0.125 * t97;
     let t93 = 0.25 * t93;
     let t329 = 0.25 * t103;
@@ -9361,7 +9351,6 @@ impl JacobianCoefficients {
                 let o39 = o38;
                 let o58 = o68 - o35;
                 let o40 = o70 + o58;
-                let o40 = o40;
                 let o41 = o59 - o74;
                 let o43 = l2 * 0.466234757101576;
                 let o44 = o42;
@@ -9377,7 +9366,6 @@ impl JacobianCoefficients {
                 let o55 = l5 * 0.33060469323313224;
                 let o56 = l5 * 0.11930959304159845;
                 let o57 = l5 * 0.11930959304159845;
-                let o58 = o58;
                 let o60 = l6 * 0.5;
                 let o61 = l4 * 0.5;
                 let t66 = m1 * 0.5;
@@ -9642,7 +9630,6 @@ impl JacobianCoefficients {
                 let o87 = m3 * 2.0;
                 let o87 = o120 + o87;
                 let o87 = l2 * o87;
-                let o266 = o266;
                 let o266 = o257 - o87 - o266;
                 let o257 = b * o266;
                 let o87 = 0.25 * o91;
@@ -9845,7 +9832,6 @@ impl JacobianCoefficients {
                 let o122 = m5;
                 let o286 = o286 + o122;
                 let o286 = l5 * o286;
-                let o288 = o288;
                 let o286 = o286 + o288;
                 let o288 = o271 - o286;
                 let o271 = b * o288;
@@ -11594,7 +11580,6 @@ impl JacobianConfiguration {
             let o835 = s_theta_A * o218;
             let o834 = c_theta_A * o739;
             let o395 = o835 + o834;
-            let o395 = o395;
             let o396 = o28 * o628;
             let o397 = o28 * o629;
             let o398 = o28 * o630;
@@ -12500,13 +12485,11 @@ impl JacobianConfiguration {
             let o1016 = c_theta_C * k_j_66;
             let o1018 = k_j_7 * x_p;
             let o1017 = k_j_9 * x_p;
-            let o1017 = o1017;
             let o1017 = o1018 - o1017;
             let o1018 = o1018 + o1018;
             let o1020 = k_j_8 * y_p;
             let o1019 = o1020 + o1020;
             let o1021 = k_j_6 * y_p;
-            let o1021 = o1021;
             let o1020 = o1020 - o1021;
             let o1021 = k_j_282 * s_theta_A;
             let o1022 = c_theta_A * k_j_283;

@@ -311,7 +311,6 @@ fn forcing_k(
     let u2 = u[1usize];
     let t0 = u1 + u2;
     let t1 = c_th_q1_q2 * k_f_3;
-    let t1 = t1;
     let t2 = t0 * t1;
     let t2 = t0 * t2;
     let o0 = c_q1 * k_f_1;
@@ -404,7 +403,6 @@ pub fn mass_matrix_and_forcing(
     let t6 = u1 + u2;
     let t7 = l2 * 0.5;
     let t7 = c_th_q1_q2 * t7;
-    let t7 = t7;
     let t8 = t6 * t7;
     let t8 = t6 * t8;
     let t9 = l1 * 0.5;

@@ -258,7 +258,10 @@ pub fn body(c: &Compiled, src: &Sources) -> Result<(TokenStream, OpCount)> {
         let id = lhs(o)?;
         neg.insert(*o, negated);
         total = total.plus(&n);
-        assignments.push((id, st));
+        // A copy of a slot to itself (the optimizer's register reuse) is no statement.
+        if st.to_string() != id.to_string() {
+            assignments.push((id, st));
+        }
     }
     for k in 0..c.outputs {
         let o = Slot::Out(k);
