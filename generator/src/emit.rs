@@ -259,7 +259,7 @@ pub fn body(c: &Compiled, src: &Sources) -> Result<(TokenStream, OpCount)> {
         neg.insert(*o, negated);
         total = total.plus(&n);
         // A copy of a slot to itself (the optimizer's register reuse) is no statement.
-        if st.to_string() != id.to_string() {
+        if id != st.to_string() {
             assignments.push((id, st));
         }
     }
