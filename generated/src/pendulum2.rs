@@ -4,12 +4,12 @@
 //! Operation counts (each binary `+ - * /` one operation, each call one):
 //! - `mass_matrix`, per call (`mass_matrix_with`; `mass_matrix` from `Params` adds the coefficients): 5 ops (2 add/sub, 2 mul, 0 div, 0 sqrt, 1 trig)
 //! - `mass_matrix`, once per parameter set (in `Coefficients::new`): 11 ops (2 add/sub, 9 mul, 0 div, 0 sqrt, 0 trig)
-//! - `forcing`, per call (`forcing_with`; `forcing` from `Params` adds the coefficients): 41 ops (15 add/sub, 22 mul, 0 div, 0 sqrt, 4 trig)
-//! - `forcing`, once per parameter set (in `Coefficients::new`): 12 ops (0 add/sub, 12 mul, 0 div, 0 sqrt, 0 trig)
-//! - `mass_matrix_and_forcing`, `M` and `f` from `Params` as one program (nothing staged): 64 ops (19 add/sub, 40 mul, 0 div, 0 sqrt, 5 trig)
+//! - `forcing`, per call (`forcing_with`; `forcing` from `Params` adds the coefficients): 16 ops (5 add/sub, 8 mul, 0 div, 0 sqrt, 3 trig)
+//! - `forcing`, once per parameter set (in `Coefficients::new`): 16 ops (2 add/sub, 14 mul, 0 div, 0 sqrt, 0 trig)
+//! - `mass_matrix_and_forcing`, `M` and `f` from `Params` as one program (nothing staged): 45 ops (11 add/sub, 30 mul, 0 div, 0 sqrt, 4 trig)
 //! - `kinematics`: 0 ops (0 add/sub, 0 mul, 0 div, 0 sqrt, 0 trig)
 //! - `layout`: 21 ops (3 add/sub, 14 mul, 0 div, 0 sqrt, 4 trig)
-//! - `mass_matrix` and `forcing` together, per call: 46
+//! - `mass_matrix` and `forcing` together, per call: 21
 
 #![allow(
     non_snake_case,
@@ -255,7 +255,7 @@ pub fn mass_matrix_with(
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Coefficients {
     mass: [f64; 4usize],
-    forcing: [f64; 8usize],
+    forcing: [f64; 4usize],
 }
 impl Coefficients {
     /// The coefficients of the parameters `p`.
@@ -266,86 +266,57 @@ impl Coefficients {
         }
     }
 }
-fn forcing_coefficients(p: &Params) -> [f64; 8usize] {
+fn forcing_coefficients(p: &Params) -> [f64; 4usize] {
     let _ = p;
     let g = p.g;
     let l1 = p.l1;
     let l2 = p.l2;
     let m1 = p.m1;
     let m2 = p.m2;
-    let o0 = l1 * 0.5;
-    let o1 = l1 * 0.5;
-    let o2 = l2 * 0.5;
-    let o3 = l2 * 0.5;
-    let o4 = m1;
-    let o5 = g * o4;
-    let o6 = m2;
-    let o7 = g * o6;
+    let o1 = m2 * 0.5;
+    let o2 = g * o1;
+    let o0 = l2 * o2;
+    let t3 = l1 * l2;
+    let o1 = o1 * t3;
+    let o3 = g * m1;
+    let t5 = g * m2;
+    let o3 = o3 + t5;
+    let t5 = o3;
+    let o3 = 0.5 * t5;
+    let t5 = o2 + o3;
+    let o2 = l1 * t5;
+    let o3 = m2 * 0.5 * t3;
+    let o0 = -o0;
     let o1 = -o1;
-    let o3 = -o3;
-    let o4 = -o4;
-    let o5 = -o5;
-    let o6 = -o6;
-    let o7 = -o7;
-    [o0, o1, o2, o3, o4, o5, o6, o7]
+    let o2 = -o2;
+    [o0, o1, o2, o3]
 }
 fn forcing_k(
     q: &[f64; NQ],
     u: &[f64; NU],
     inputs: &Inputs,
-    k: &[f64; 8usize],
+    k: &[f64; 4usize],
 ) -> [f64; NU] {
     let _ = (q, u, inputs, k);
-    let (s_q1, c_q1) = sin_cos(q[0usize]);
-    let th_q1_q2 = q[0usize] + q[1usize];
-    let (s_th_q1_q2, c_th_q1_q2) = sin_cos(th_q1_q2);
     let k_f_0 = k[0usize];
     let k_f_1 = k[1usize];
     let k_f_2 = k[2usize];
     let k_f_3 = k[3usize];
-    let k_f_4 = k[4usize];
-    let k_f_5 = k[5usize];
-    let k_f_6 = k[6usize];
-    let k_f_7 = k[7usize];
+    let s_q1 = sin_cos(q[0usize]).0;
+    let s_q2 = sin_cos(q[1usize]).0;
+    let th_q1_q2 = q[0usize] + q[1usize];
+    let s_th_q1_q2 = sin_cos(th_q1_q2).0;
     let u1 = u[0usize];
     let u2 = u[1usize];
-    let t0 = u1 + u2;
-    let t1 = c_th_q1_q2 * k_f_3;
-    let t1 = t1;
-    let t2 = t0 * t1;
-    let t2 = t0 * t2;
-    let o0 = c_q1 * k_f_1;
-    let t4 = u1;
-    let t5 = o0 * t4;
-    let t5 = u1 * t5;
-    let t6 = t5 + t5;
-    let t2 = t2 + t6;
-    let t6 = k_f_6 * t2;
-    let t2 = k_f_7 - t6;
-    let t6 = k_f_0 * s_q1;
-    let t7 = t2 * t6;
-    let t5 = k_f_4 * t5;
-    let t5 = k_f_5 - t5;
-    let t5 = t2 + t5;
-    let t5 = t6 * t5;
-    let o1 = k_f_2 * s_th_q1_q2;
-    let t2 = t2 * o1;
-    let o1 = t0 * o1;
-    let t0 = t0 * o1;
-    let o1 = u1 * t6;
-    let t6 = t4 * o1;
-    let t4 = t6 + t6;
-    let o1 = t0 + t4;
-    let t0 = k_f_6 * o1;
-    let t4 = t1 * t0;
-    let o1 = t2 + t4;
-    let t1 = o0 * t0;
-    let t2 = k_f_4 * t6;
-    let t4 = t0 + t2;
-    let t6 = o0 * t4;
-    let t0 = t1 + t6;
-    let t2 = t0;
-    let o0 = t7 + t5 + o1 + t2;
+    let o1 = k_f_0 * s_th_q1_q2;
+    let o0 = u1 * u1;
+    let o0 = k_f_1 * s_q2 * o0;
+    let o1 = o1 + o0;
+    let o0 = k_f_2 * s_q1;
+    let t2 = u1 + u2;
+    let t2 = t2 * t2;
+    let t2 = k_f_3 * s_q2 * t2;
+    let o0 = o1 + o0 + t2;
     [o0, o1]
 }
 /// The forcing vector `f` of `M u' = f`.
@@ -371,78 +342,54 @@ pub fn mass_matrix_and_forcing(
     p: &Params,
 ) -> ([[f64; NU]; NU], [f64; NU]) {
     let _ = (q, u, inputs, p);
-    let (s_q1, c_q1) = sin_cos(q[0usize]);
-    let c_q2 = sin_cos(q[1usize]).1;
-    let th_q1_q2 = q[0usize] + q[1usize];
-    let (s_th_q1_q2, c_th_q1_q2) = sin_cos(th_q1_q2);
+    let (s_q2, c_q2) = sin_cos(q[1usize]);
     let g = p.g;
     let l1 = p.l1;
     let l2 = p.l2;
     let m1 = p.m1;
     let m2 = p.m2;
+    let s_q1 = sin_cos(q[0usize]).0;
+    let th_q1_q2 = q[0usize] + q[1usize];
+    let s_th_q1_q2 = sin_cos(th_q1_q2).0;
     let u1 = u[0usize];
     let u2 = u[1usize];
-    let t0 = l1 * m2;
-    let t1 = l2 * t0;
+    let t0 = l2 * m2;
+    let t1 = l1 * t0;
     let t1 = c_q2 * t1;
-    let o2 = l1 * l1;
-    let o0 = m1 * o2;
-    let o1 = l2 * l2;
-    let o1 = m2 * o1;
-    let o0 = o0 + o1;
-    let o0 = 0.3333333333333333 * o0;
+    let t2 = l1 * l1;
+    let o0 = m1 * t2;
+    let o2 = l2 * l2;
     let o2 = m2 * o2;
-    let o2 = o0 + o2;
-    let o0 = t1 + o2;
-    let t1 = l2 * 0.5;
-    let o2 = t0 * t1;
-    let t0 = c_q2 * o2;
-    let o2 = 0.3333333333333333 * o1;
-    let o1 = t0 + o2;
-    let t0 = m2;
-    let t5 = g * t0;
-    let t6 = u1 + u2;
-    let t7 = l2 * 0.5;
-    let t7 = c_th_q1_q2 * t7;
-    let t7 = t7;
-    let t8 = t6 * t7;
-    let t8 = t6 * t8;
-    let t9 = l1 * 0.5;
-    let t9 = c_q1 * t9;
-    let t10 = u1;
-    let t11 = t9 * t10;
-    let t11 = u1 * t11;
-    let t12 = t11 + t11;
-    let t8 = t8 + t12;
-    let t12 = t0 * t8;
-    let t8 = t5 + t12;
-    let t5 = l1 * 0.5;
-    let t12 = s_q1 * t5;
-    let t5 = t8 * t12;
-    let o3 = m1;
-    let o4 = g * o3;
-    let t11 = t11 * o3;
-    let t11 = o4 + t11;
-    let o4 = t8 + t11;
-    let t11 = t12 * o4;
-    let o4 = s_th_q1_q2 * t1;
-    let t1 = t8 * o4;
-    let t8 = t6 * o4;
-    let o4 = t6 * t8;
-    let t6 = u1 * t12;
-    let t8 = t10 * t6;
-    let t12 = t8 + t8;
-    let t6 = o4 + t12;
-    let t10 = t0 * t6;
-    let t12 = t7 * t10;
-    let o4 = t12 - t1;
-    let t0 = t9 * t10;
-    let t6 = o3 * t8;
-    let t7 = t10 + t6;
-    let t1 = t9 * t7;
-    let t12 = t0 + t1;
-    let t8 = t12;
-    let o3 = o4 + t8 - t5 - t11;
+    let o0 = o0 + o2;
+    let o0 = 0.3333333333333333 * o0;
+    let t2 = m2 * t2;
+    let t2 = o0 + t2;
+    let o0 = t1 + t2;
+    let t1 = l1 * 0.5;
+    let t2 = t0 * t1;
+    let o1 = c_q2 * t2;
+    let o2 = 0.3333333333333333 * o2;
+    let o1 = o1 + o2;
+    let o3 = g * m2;
+    let o4 = l1 * 0.5;
+    let t8 = o3 * o4;
+    let t9 = g * m1;
+    let o3 = o3 + t9;
+    let t9 = o3;
+    let o3 = t1 * t9;
+    let t1 = t8 + o3;
+    let t9 = s_q1 * t1;
+    let o3 = u1 + u2;
+    let t8 = o3 * o3;
+    let t1 = s_q2 * t2 * t8;
+    let o3 = g * 0.5 * t0;
+    let t2 = s_th_q1_q2 * o3;
+    let t8 = u1 * u1;
+    let o3 = t0 * o4;
+    let t0 = s_q2 * t8 * o3;
+    let o4 = t2 + t0;
+    let o3 = t1 - t9 - o4;
+    let o4 = -o4;
     ([[o0, o1], [o1, o2]], [o3, o4])
 }
 /// The kinematic differential equations `q' = W(q) u`.

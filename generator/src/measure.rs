@@ -15,6 +15,12 @@ use symbolica::prelude::*;
 /// The operations of one compiled body, as the emitter counts them (each
 /// symbol read from a variable of its own name).
 pub fn count(c: &Compiled, eq: &Equations) -> Result<OpCount> {
+    count_with_trig(c, &eq.trig)
+}
+
+/// [`count`] with the sines and cosines given as `trig` (during the
+/// derivation, before the [`Equations`] exist).
+pub fn count_with_trig(c: &Compiled, trig: &[crate::kane::Trig]) -> Result<OpCount> {
     let mut map = HashMap::new();
     for p in &c.params {
         let n = name_of(*p);
@@ -27,7 +33,7 @@ pub fn count(c: &Compiled, eq: &Equations) -> Result<OpCount> {
         params: Vec::new(),
         sums: HashMap::new(),
     };
-    for t in &eq.trig {
+    for t in trig {
         let a = name_of(t.angle);
         let id = format_ident!("{}", a);
         src.map.insert(a.clone(), quote::quote!(#id));

@@ -6,12 +6,12 @@
 use super::bodies::{BodyTerms, Spin};
 use super::composite::Composite;
 use super::deriver::{Ctx, Deriver};
-use super::generalized::generalized_forces;
-use super::local::{LocalPartials, partial_omegas, quadratic};
+use super::generalized::{Tagged, generalized_forces, generalized_forces_local};
+use super::local::{LocalAccelerations, LocalPartials, home_frame, partial_omegas, quadratic};
 use crate::expr::{int, zero};
 use crate::model::{FrameId, Model, PointId};
 use crate::names::Simplify;
-use crate::vector::{V3, add, dot, mul_v, scale};
+use crate::vector::{M3, V3, add, cross, dot, map_v, mul_v, scale, sub};
 use symbolica::prelude::*;
 
 /// A particle's partial velocities and mass.
@@ -31,6 +31,12 @@ pub(super) struct Resultants {
     pub forces: Vec<(PointId, V3)>,
     /// Applied torques (named, W components) with the frame of the body each acts on.
     pub torques: Vec<(FrameId, V3)>,
+    /// The applied forces as their laws gave them, in the components of the
+    /// force's frame (for the pass in own frames).
+    pub applied: Vec<Tagged<PointId>>,
+    /// The applied torques as their laws gave them, on the body's frame, in
+    /// the components of the torque's frame.
+    pub applied_torques: Vec<Tagged<FrameId>>,
 }
 
 /// The force stage: applied forces, particle and body inertia forces, summed
@@ -50,17 +56,21 @@ pub(super) fn resultants(
             res.push((p, f));
         }
     };
+    let mut applied = Vec::new();
     for f in &model.forces {
         d.names.stage = format!("force {}", f.name);
         let comps = (f.law)(&mut Ctx(d));
+        applied.push((f.point, f.frame, comps.clone()));
         let in_w = d.express(&comps, f.frame, w);
         let named = d.define_v(&format!("F_{}", f.name), &in_w, Simplify::Full);
         add_at(f.point, named, &mut resultant);
     }
     let mut torques = Vec::new();
+    let mut applied_torques = Vec::new();
     for t in &model.torques {
         d.names.stage = format!("torque {}", t.name);
         let comps = (t.law)(&mut Ctx(d));
+        applied_torques.push((t.body, t.frame, comps.clone()));
         let in_w = d.express(&comps, t.frame, w);
         let named = d.define_v(&format!("T_{}", t.name), &in_w, Simplify::Full);
         torques.push((t.body, named));
@@ -90,7 +100,13 @@ pub(super) fn resultants(
         let name = format!("R_{}", d.point_name(*p));
         forces.push((*p, d.define_v(&name, f, Simplify::Full)));
     }
-    (Resultants { forces, torques }, particles)
+    let res = Resultants {
+        forces,
+        torques,
+        applied,
+        applied_torques,
+    };
+    (res, particles)
 }
 
 /// `f_r`: the resultants at their points, the applied torques, the spins'
@@ -114,6 +130,72 @@ pub(super) fn generalized_forcing(
         torques.push((w, g.moment.clone()));
     }
     generalized_forces(d, "fstar", &forces, &torques)
+}
+
+/// `f_r` by the pass in own frames ([`generalized_forces_local`]): the applied
+/// forces and torques as their laws wrote them, the inertia forces of particles
+/// and bodies from the accelerations in the points' home frames
+/// ([`LocalAccelerations`]), the inertia torques in each body's axes (where
+/// its inertia is the model's constant dyadic), and the rigid groups' wrenches
+/// (W components, as the groups give them).
+pub(super) fn generalized_forcing_local(
+    d: &mut Deriver<'_>,
+    model: &Model,
+    res: &Resultants,
+    composite: &[Composite],
+    grouped: &[String],
+) -> Vec<Atom> {
+    let w = d.w;
+    let mut acc = LocalAccelerations::default();
+    let mut forces = res.applied.clone();
+    let mut torques = res.applied_torques.clone();
+    for p in &model.particles {
+        let a = acc.of(d, p.point);
+        forces.push((p.point, home_frame(d, p.point), scale(&-p.mass.clone(), &a)));
+    }
+    // Bodies in one frame share one inertia torque (summed dyadic).
+    let mut spins: Vec<(FrameId, M3)> = Vec::new();
+    for mb in &model.bodies {
+        if grouped.contains(&mb.name) {
+            continue;
+        }
+        let a = acc.of(d, mb.cm);
+        let a = d.express(&a, home_frame(d, mb.cm), mb.frame);
+        d.names.stage = "mass and inertia dyadics in the body frames".into();
+        let mt = d.dyadic_body(&format!("Mt_{}", mb.name), &mb.translational_mass);
+        forces.push((mb.cm, mb.frame, scale(&int(-1), &mul_v(&mt, &a))));
+        let inertia = d.dyadic_body(&format!("I_{}", mb.name), &mb.inertia);
+        match spins.iter_mut().find(|(f, _)| *f == mb.frame) {
+            Some((_, sum)) => {
+                *sum = std::array::from_fn(|i| std::array::from_fn(|j| &sum[i][j] + &inertia[i][j]))
+            }
+            None => spins.push((mb.frame, inertia)),
+        }
+    }
+    for (frame, inertia) in spins {
+        let torque = inertia_torque_local(d, frame, &inertia);
+        torques.push((frame, frame, torque));
+    }
+    for g in composite {
+        forces.push((g.root, w, g.force.clone()));
+        torques.push((w, w, g.moment.clone()));
+    }
+    generalized_forces_local(d, "fstarl", &forces, &torques)
+}
+
+/// `-(I alpha + w x I w)` of a frame in its own axes (`u' = 0`), named.
+fn inertia_torque_local(d: &mut Deriver<'_>, frame: FrameId, inertia: &M3) -> V3 {
+    let w_f = d.omega_own(frame);
+    let alpha = map_v(&w_f, |e| d.names.dt(e));
+    let iw = mul_v(inertia, &w_f);
+    let torque = sub(&scale(&int(-1), &mul_v(inertia, &alpha)), &cross(&w_f, &iw));
+    d.names.stage = "inertia torques (own frames)".into();
+    let name = format!("Tstarl_{}", model_frame_name(d, frame));
+    d.define_v(&name, &torque, Simplify::Full)
+}
+
+fn model_frame_name(d: &Deriver<'_>, frame: FrameId) -> String {
+    d.model.frames[frame.0].name.clone()
 }
 
 /// `M_rs`: bodies rigid in a frame turning with the working frame contribute

@@ -217,6 +217,51 @@ impl<'m> Deriver<'m> {
         out
     }
 
+    /// [`Deriver::define_v`] for the passes in own frames: each component is
+    /// first written with the names it uses substituted (one level) when that
+    /// is cheaper than the names and the component together (a rotation back
+    /// by a joint angle cancels the `s c` terms its child's acceleration
+    /// brought, which the names would hide); a component that is a single
+    /// product stays written out, so the simplifier sees its factors where it
+    /// meets other terms and the optimizer shares the product.
+    pub(super) fn define_v_sums(&mut self, name: &str, v: &V3) -> V3 {
+        let mut out = v_zero();
+        for i in 0..3 {
+            let e = self.unfold_if_cheaper(&self.names.trig.simplify(&v[i]));
+            out[i] = match e.as_view() {
+                AtomView::Add(_) => {
+                    self.names
+                        .define(&format!("{name}_{}", AXES[i]), &e, Simplify::Full)
+                }
+                _ => e,
+            };
+        }
+        out
+    }
+
+    /// `e` with its names replaced by their definitions and reduced, when that
+    /// costs fewer operations than `e` and those definitions together.
+    fn unfold_if_cheaper(&self, e: &Atom) -> Atom {
+        let cost = crate::snapshot::cost;
+        let mut flat = e.clone();
+        let mut inlined = 0;
+        for s in crate::expr::symbols_of(e) {
+            if let Some(q) = self.names.get(s) {
+                inlined += cost(&q.def);
+                flat = flat.replace(Atom::var(s)).with(q.def.clone());
+            }
+        }
+        if inlined == 0 {
+            return e.clone();
+        }
+        let flat = self.names.trig.simplify(&flat);
+        if cost(&flat) < cost(e) + inlined {
+            flat
+        } else {
+            e.clone()
+        }
+    }
+
     pub(super) fn point_name(&self, p: PointId) -> String {
         self.model.points[p.0].name.clone()
     }
@@ -256,6 +301,31 @@ impl<'m> Deriver<'m> {
         let name = format!("w_{}", self.model.frames[frame.0].name);
         let prev = std::mem::replace(&mut self.names.stage, "angular velocities".into());
         let out = self.define_v(&name, &e, Simplify::Full);
+        self.names.stage = prev;
+        out
+    }
+
+    /// `w_F/root` of `frame` in its own components, each sum named
+    /// (`wl_<frame>`): the cross products of the passes in own frames then keep
+    /// `(u1 + u2) l` factored instead of expanding it into `u1 l + u2 l`.
+    pub(super) fn omega_own(&mut self, frame: FrameId) -> V3 {
+        let om = self.omega[frame.0].clone();
+        let name = format!("wl_{}", self.model.frames[frame.0].name);
+        let prev = std::mem::replace(
+            &mut self.names.stage,
+            "angular velocities (own frames)".into(),
+        );
+        let mut out = v_zero();
+        for i in 0..3 {
+            let e = self.names.trig.simplify(&om[i]);
+            out[i] = match e.as_view() {
+                AtomView::Add(_) => {
+                    self.names
+                        .define(&format!("{name}_{}", AXES[i]), &e, Simplify::Full)
+                }
+                _ => e,
+            };
+        }
         self.names.stage = prev;
         out
     }

@@ -11,10 +11,10 @@
 //! do with the absolute angles of the working frame.
 
 use super::deriver::Deriver;
-use crate::expr::{name_of, sym, zero};
+use crate::expr::{int, name_of, sym, zero};
 use crate::model::{FrameId, PointDef, PointId};
 use crate::names::{Names, Simplify};
-use crate::vector::{V3, add, cross, map_v, mul_v, v_zero};
+use crate::vector::{V3, add, cross, map_v, mul_v, scale, v_zero};
 use std::collections::HashMap;
 use symbolica::prelude::*;
 
@@ -133,5 +133,69 @@ pub(super) fn flat_if_small(names: &Names, e: &Atom, max_terms: usize) -> Option
         if terms > max_terms {
             return None;
         }
+    }
+}
+
+/// The frame a point's motion is naturally written in: its offset's frame, the
+/// frame of its velocity for a point moved by speeds, the root for a fixed one.
+pub(super) fn home_frame(d: &Deriver<'_>, p: PointId) -> FrameId {
+    match &d.model.points[p.0].def {
+        PointDef::Offset { frame, .. } | PointDef::Speeds { frame, .. } => *frame,
+        PointDef::Fixed => d.model.root(),
+    }
+}
+
+/// Accelerations (`u' = 0`) of points in their [`home_frame`]s, by transport
+/// along the offsets with the relative DCMs: `a_P = C_FG a_O + alpha_F x d +
+/// w_F x (w_F x d) + 2 w_F x d' + d''` with `d` and `w_F` in `F` (as the model
+/// writes them) and `a_O` in `G`. The products of sines and cosines are then of
+/// single joint angles, as in recursive Newton-Euler, not of absolute angles.
+#[derive(Default)]
+pub(super) struct LocalAccelerations {
+    cache: HashMap<PointId, V3>,
+}
+
+impl LocalAccelerations {
+    /// The acceleration of `p` in its home frame (named).
+    pub(super) fn of(&mut self, d: &mut Deriver<'_>, p: PointId) -> V3 {
+        if let Some(a) = self.cache.get(&p) {
+            return a.clone();
+        }
+        let a = match d.model.points[p.0].def.clone() {
+            PointDef::Fixed => v_zero(),
+            PointDef::Speeds { frame, velocity } => {
+                // (d/dt)_N v = (d/dt)_G v + w_G x v, in G components.
+                let w_g = d.omega_own(frame);
+                let rate = map_v(&velocity, |e| d.names.dt(e));
+                add(&rate, &cross(&w_g, &velocity))
+            }
+            PointDef::Offset {
+                parent,
+                frame,
+                offset,
+            } => {
+                let a_o = self.of(d, parent);
+                let g = home_frame(d, parent);
+                let a_o = d.express(&a_o, g, frame);
+                let w_f = d.omega_own(frame);
+                d.names.stage = "accelerations in own frames (u' = 0)".into();
+                // In F's own components (d/dt)_N w_F = (d/dt)_F w_F.
+                let alpha = map_v(&w_f, |e| d.names.dt(e));
+                let fname = d.model.frames[frame.0].name.clone();
+                let alpha = d.define_v(&format!("alphal_{fname}"), &alpha, Simplify::Full);
+                let name = d.point_name(p);
+                let wd = d.define_v_sums(&format!("wxdl_{name}"), &cross(&w_f, &offset));
+                let rel1 = map_v(&offset, |e| d.names.dt(e));
+                let rel2 = map_v(&rel1, |e| d.names.dt(e));
+                let mut a = add(&a_o, &cross(&alpha, &offset));
+                a = add(&a, &cross(&w_f, &wd));
+                a = add(&a, &scale(&int(2), &cross(&w_f, &rel1)));
+                add(&a, &rel2)
+            }
+        };
+        d.names.stage = "accelerations in own frames (u' = 0)".into();
+        let a = d.define_v_sums(&format!("al_{}", d.point_name(p)), &a);
+        self.cache.insert(p, a.clone());
+        a
     }
 }

@@ -120,8 +120,17 @@ pub fn derive(model: &Model) -> Result<Equations> {
     let bodies = bodies::body_terms(&mut d, model);
     let spins = bodies::spins(&mut d, model, &bodies, &grouped);
     let (res, particles) = assemble::resultants(&mut d, model, &bodies, &grouped);
-    let forcing = assemble::generalized_forcing(&mut d, &res, &spins, &composite);
     let mass_matrix = mass_matrix(&mut d, model, &bodies, &particles, &composite);
+    let forcing = forcing(
+        &mut d,
+        model,
+        &trig,
+        &mass_matrix,
+        &res,
+        &spins,
+        &composite,
+        &grouped,
+    )?;
     if let Some(why) = d.names.missing.take() {
         return Err(model_error(model, why));
     }
@@ -184,17 +193,61 @@ fn mass_matrix(
             .enumerate()
             .flat_map(|(r, row)| row[r..].to_vec())
             .collect();
-        let names: usize = d
-            .names
-            .closure(&entries)
-            .iter()
-            .map(|&i| crate::snapshot::cost(&d.names.list[i].def))
-            .sum();
-        names + entries.iter().map(crate::snapshot::cost).sum::<usize>()
+        cost_as_written(&d.names, &entries)
     };
     let costs = [cost(&dots), cost(&flat), cost(&columns)];
     let best = (0..3).min_by_key(|&i| costs[i]).expect("three");
     [dots, flat, columns].into_iter().nth(best).expect("three")
+}
+
+/// `f` two ways, the one whose program with `M` (upper triangle) compiles to
+/// fewer operations kept (the count the emitted `mass_matrix_and_forcing`
+/// has; deterministic): the backward pass in working-frame components, and the
+/// same in each point's and frame's own axes (relative DCMs, single joint
+/// angles; see `generalized::generalized_forces_local`). A short chain hanging
+/// off a fixed point is cheaper in its own axes; a vehicle whose forces are
+/// written in its working frame, and a long chain, in the working frame.
+#[allow(clippy::too_many_arguments)] // the stages' outputs it chooses between
+fn forcing(
+    d: &mut deriver::Deriver<'_>,
+    model: &Model,
+    trig: &[Trig],
+    mass_matrix: &[Vec<Atom>],
+    res: &assemble::Resultants,
+    spins: &[bodies::Spin],
+    composite: &[composite::Composite],
+    grouped: &[String],
+) -> Result<Vec<Atom>> {
+    let in_w = assemble::generalized_forcing(d, res, spins, composite);
+    let own = assemble::generalized_forcing_local(d, model, res, composite, grouped);
+    let mut trig = trig.to_vec();
+    trig.extend(d.derived_trig.iter().cloned());
+    let upper: Vec<Atom> = (0..mass_matrix.len())
+        .flat_map(|r| mass_matrix[r][r..].to_vec())
+        .collect();
+    let cost = |f: &[Atom]| -> Result<usize> {
+        let outputs: Vec<Atom> = upper.iter().chain(f).cloned().collect();
+        let settings = crate::optimize::Settings::default();
+        let c = crate::optimize::compile("forcing choice", &d.names, &outputs, settings)?;
+        Ok(crate::measure::count_with_trig(&c, &trig)?.total())
+    };
+    Ok(if cost(&own)? < cost(&in_w)? {
+        own
+    } else {
+        in_w
+    })
+}
+
+/// The operations of `entries` as written, over every name they need (before
+/// common-subexpression elimination): what the choices between derivations
+/// compare.
+fn cost_as_written(names: &Names, entries: &[Atom]) -> usize {
+    let named: usize = names
+        .closure(entries)
+        .iter()
+        .map(|&i| crate::snapshot::cost(&names.list[i].def))
+        .sum();
+    named + entries.iter().map(crate::snapshot::cost).sum::<usize>()
 }
 
 fn validate(model: &Model) -> Result<()> {
