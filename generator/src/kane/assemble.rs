@@ -137,13 +137,15 @@ pub(super) fn generalized_forcing(
 /// and bodies from the accelerations in the points' home frames
 /// ([`LocalAccelerations`]), the inertia torques in each body's axes (where
 /// its inertia is the model's constant dyadic), and the rigid groups' wrenches
-/// (W components, as the groups give them).
+/// (W components, as the groups give them). `inline_carried`: see
+/// [`generalized_forces_local`].
 pub(super) fn generalized_forcing_local(
     d: &mut Deriver<'_>,
     model: &Model,
     res: &Resultants,
     composite: &[Composite],
     grouped: &[String],
+    inline_carried: bool,
 ) -> Vec<Atom> {
     let w = d.w;
     let mut acc = LocalAccelerations::default();
@@ -180,7 +182,7 @@ pub(super) fn generalized_forcing_local(
         forces.push((g.root, w, g.force.clone()));
         torques.push((w, w, g.moment.clone()));
     }
-    generalized_forces_local(d, "fstarl", &forces, &torques)
+    generalized_forces_local(d, "fstarl", &forces, &torques, inline_carried)
 }
 
 /// `-(I alpha + w x I w)` of a frame in its own axes (`u' = 0`), named.

@@ -130,12 +130,16 @@ fn add_to_group(groups: &mut Groups, frame: FrameId, v: &V3) {
 /// components the model writes them in: for a chain, products of single joint
 /// angles (which fold, `cos q2`) rather than of absolute angles
 /// (`c12 c1 + s12 s1`, which do not). Accumulated quantities are named
-/// `<label>_Fl_<point>[_<frame>]`, `<label>_Ml_<frame>`.
+/// `<label>_Fl_<point>[_<frame>]`, `<label>_Ml_<frame>`; with `inline_carried`
+/// the sums carried unrotated (gravity) stay written out instead, so that the
+/// moments they make at consecutive points of one frame combine into one
+/// product (a short chain: fewer operations; a long one: more).
 pub(super) fn generalized_forces_local(
     d: &mut Deriver<'_>,
     label: &str,
     forces: &[Tagged<PointId>],
     torques: &[Tagged<FrameId>],
+    inline_carried: bool,
 ) -> Vec<Atom> {
     let model = d.model;
     let speeds: Vec<Symbol> = model.speeds.iter().map(|s| sym(s)).collect();
@@ -163,6 +167,9 @@ pub(super) fn generalized_forces_local(
                 let mut name = format!("{label}_Fl_{}", d.point_name(p));
                 if fr != home {
                     name = format!("{name}_{}", model.frames[fr.0].name);
+                }
+                if fr != home && inline_carried {
+                    return (fr, map_v(&r, |e| d.names.trig.simplify(e)));
                 }
                 (fr, d.define_v_sums(&name, &r))
             })

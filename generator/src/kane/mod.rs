@@ -9,8 +9,9 @@
 //! velocities, the view force laws get), `composite` (rigid groups), `bodies`
 //! (per-body terms and shared inertia torques), `assemble` (resultants, `f`,
 //! `M`), `generalized` (the backward pass that turns forces into `f` and,
-//! for long chains, `M` by columns), `local` (partial velocities in the
-//! bodies' own frames, for `M` by dot products).
+//! for long chains, `M` by columns; in working-frame or in own-frame
+//! components), `local` (partial velocities in the bodies' own frames, for `M`
+//! by dot products, and accelerations in the points' own frames, for `f`).
 
 mod assemble;
 mod bodies;
@@ -200,11 +201,12 @@ fn mass_matrix(
     [dots, flat, columns].into_iter().nth(best).expect("three")
 }
 
-/// `f` two ways, the one whose program with `M` (upper triangle) compiles to
+/// `f` three ways, the one whose program with `M` (upper triangle) compiles to
 /// fewer operations kept (the count the emitted `mass_matrix_and_forcing`
 /// has; deterministic): the backward pass in working-frame components, and the
 /// same in each point's and frame's own axes (relative DCMs, single joint
-/// angles; see `generalized::generalized_forces_local`). A short chain hanging
+/// angles; see `generalized::generalized_forces_local`), with the forces
+/// carried unrotated named or written out. A short chain hanging
 /// off a fixed point is cheaper in its own axes; a vehicle whose forces are
 /// written in its working frame, and a long chain, in the working frame.
 #[allow(clippy::too_many_arguments)] // the stages' outputs it chooses between
@@ -219,7 +221,8 @@ fn forcing(
     grouped: &[String],
 ) -> Result<Vec<Atom>> {
     let in_w = assemble::generalized_forcing(d, res, spins, composite);
-    let own = assemble::generalized_forcing_local(d, model, res, composite, grouped);
+    let own = assemble::generalized_forcing_local(d, model, res, composite, grouped, false);
+    let own_inline = assemble::generalized_forcing_local(d, model, res, composite, grouped, true);
     let mut trig = trig.to_vec();
     trig.extend(d.derived_trig.iter().cloned());
     let upper: Vec<Atom> = (0..mass_matrix.len())
@@ -231,11 +234,15 @@ fn forcing(
         let c = crate::optimize::compile("forcing choice", &d.names, &outputs, settings)?;
         Ok(crate::measure::count_with_trig(&c, &trig)?.total())
     };
-    Ok(if cost(&own)? < cost(&in_w)? {
-        own
-    } else {
-        in_w
-    })
+    // The first of the cheapest, so a tie keeps the working frame.
+    let mut best = (cost(&in_w)?, in_w);
+    for f in [own, own_inline] {
+        let c = cost(&f)?;
+        if c < best.0 {
+            best = (c, f);
+        }
+    }
+    Ok(best.1)
 }
 
 /// The operations of `entries` as written, over every name they need (before
