@@ -305,15 +305,15 @@ fn forcing_k(
     let s_th_q1_q2 = sin_cos(th_q1_q2).0;
     let u1 = u[0usize];
     let u2 = u[1usize];
-    let t0 = k_f_2 * s_q1;
-    let t1 = u1 + u2;
-    let t1 = t1 * t1;
-    let t1 = k_f_3 * s_q2 * t1;
     let o1 = k_f_0 * s_th_q1_q2;
     let o0 = u1 * u1;
     let o0 = k_f_1 * s_q2 * o0;
     let o1 = o1 + o0;
-    let o0 = t0 + t1 + o1;
+    let o0 = k_f_2 * s_q1;
+    let t2 = u1 + u2;
+    let t2 = t2 * t2;
+    let t2 = k_f_3 * s_q2 * t2;
+    let o0 = o1 + o0 + t2;
     [o0, o1]
 }
 /// The forcing vector `f` of `M u' = f`.

@@ -208,7 +208,9 @@ fn mass_matrix(
 /// angles; see `generalized::generalized_forces_local`), with the forces
 /// carried unrotated named or written out. A short chain hanging
 /// off a fixed point is cheaper in its own axes; a vehicle whose forces are
-/// written in its working frame, and a long chain, in the working frame.
+/// written in its working frame, and a long chain, in the working frame. Only
+/// a small `f` gets the other two tried (see `TRY_OWN_AXES`): a large one
+/// would cost regeneration hundreds of milliseconds for candidates that lose.
 #[allow(clippy::too_many_arguments)] // the stages' outputs it chooses between
 fn forcing(
     d: &mut deriver::Deriver<'_>,
@@ -220,7 +222,18 @@ fn forcing(
     composite: &[composite::Composite],
     grouped: &[String],
 ) -> Result<Vec<Atom>> {
+    /// The largest `f` (working-frame pass, operations as written over its
+    /// names) for which the other two are tried. Deriving them and compiling
+    /// three programs costs ~20 ms at 135 ops (pendulum4) but ~250 ms at
+    /// 6600 (maarco_strip), and past ~300 ops (pendulum8 and up, maarco,
+    /// maarco_strip) the own-axes candidates always compiled larger: their
+    /// single-angle DCMs pay off on a short chain off a fixed point, whose
+    /// `f` is small.
+    const TRY_OWN_AXES: usize = 250;
     let in_w = assemble::generalized_forcing(d, res, spins, composite);
+    if cost_as_written(&d.names, &in_w) > TRY_OWN_AXES {
+        return Ok(in_w);
+    }
     let own = assemble::generalized_forcing_local(d, model, res, composite, grouped, false);
     let own_inline = assemble::generalized_forcing_local(d, model, res, composite, grouped, true);
     let mut trig = trig.to_vec();
