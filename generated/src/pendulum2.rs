@@ -6,7 +6,7 @@
 //! - `mass_matrix`, once per parameter set (in `Coefficients::new`): 11 ops (2 add/sub, 9 mul, 0 div, 0 sqrt, 0 trig)
 //! - `forcing`, per call (`forcing_with`; `forcing` from `Params` adds the coefficients): 16 ops (5 add/sub, 8 mul, 0 div, 0 sqrt, 3 trig)
 //! - `forcing`, once per parameter set (in `Coefficients::new`): 13 ops (1 add/sub, 12 mul, 0 div, 0 sqrt, 0 trig)
-//! - `mass_matrix_and_forcing`, `M` and `f` from `Params` as one program (nothing staged): 43 ops (10 add/sub, 29 mul, 0 div, 0 sqrt, 4 trig)
+//! - `mass_matrix_and_forcing`, `M` and `f` from `Params` as one program (nothing staged): 41 ops (10 add/sub, 27 mul, 0 div, 0 sqrt, 4 trig)
 //! - `kinematics`: 0 ops (0 add/sub, 0 mul, 0 div, 0 sqrt, 0 trig)
 //! - `layout`: 21 ops (3 add/sub, 14 mul, 0 div, 0 sqrt, 4 trig)
 //! - `mass_matrix` and `forcing` together, per call: 21
@@ -274,15 +274,14 @@ fn forcing_coefficients(p: &Params) -> [f64; 4usize] {
     let m1 = p.m1;
     let m2 = p.m2;
     let t0 = l2 * m2;
-    let o3 = g * 0.5;
-    let o0 = t0 * o3;
-    let t0 = l1 * t0;
     let o1 = 0.5 * t0;
-    let o3 = m1 * o3;
-    let o2 = g * m2;
+    let o0 = g * o1;
+    let o1 = l1 * o1;
+    let o3 = m1 * 0.5;
+    let o2 = m2;
     let o3 = o3 + o2;
-    let o2 = l1 * o3;
-    let o3 = 0.5 * t0;
+    let o2 = g * l1 * o3;
+    let o3 = l1 * 0.5 * t0;
     let o0 = -o0;
     let o1 = -o1;
     let o2 = -o2;
@@ -351,36 +350,36 @@ pub fn mass_matrix_and_forcing(
     let u1 = u[0usize];
     let u2 = u[1usize];
     let t0 = l2 * m2;
-    let o2 = l1 * t0;
-    let o3 = c_q2 * o2;
-    let t3 = l1 * l1;
-    let o0 = m1 * t3;
-    let o1 = l2 * l2;
-    let o1 = m2 * o1;
-    let o0 = o0 + o1;
+    let t1 = l1 * t0;
+    let o3 = c_q2 * t1;
+    let o1 = l1 * l1;
+    let o0 = m1 * o1;
+    let o2 = l2 * l2;
+    let o2 = m2 * o2;
+    let o0 = o0 + o2;
     let o0 = 0.3333333333333333 * o0;
-    let t3 = m2 * t3;
-    let t3 = o0 + t3;
-    let o0 = o3 + t3;
-    let o3 = 0.5 * o2;
-    let t3 = c_q2 * o3;
-    let o2 = 0.3333333333333333 * o1;
-    let o1 = t3 + o2;
-    let t3 = g * 0.5 * t0;
-    let t3 = s_th_q1_q2 * t3;
+    let o1 = m2 * o1;
+    let o1 = o0 + o1;
+    let o0 = o3 + o1;
+    let o3 = 0.5 * t1;
+    let o1 = c_q2 * o3;
+    let o2 = 0.3333333333333333 * o2;
+    let o1 = o1 + o2;
+    let t0 = g * 0.5 * t0;
+    let t0 = s_th_q1_q2 * t0;
     let o4 = u1 * u1;
-    let t7 = l1 * 0.5;
-    let t0 = t0 * t7;
-    let t0 = s_q2 * o4 * t0;
-    let o4 = t3 + t0;
-    let t0 = g * m1 * t7;
-    let t3 = g * l1 * m2;
-    let t7 = t0 + t3;
-    let t0 = s_q1 * t7;
-    let t3 = u1 + u2;
-    let t7 = t3 * t3;
-    let t3 = s_q2 * o3 * t7;
-    let o3 = t3 - o4 - t0;
+    let t1 = 0.5 * t1;
+    let t1 = s_q2 * o4 * t1;
+    let o4 = t0 + t1;
+    let t0 = m1 * 0.5;
+    let t1 = m2;
+    let t0 = t0 + t1;
+    let t1 = g * l1 * t0;
+    let t0 = s_q1 * t1;
+    let t1 = u1 + u2;
+    let t1 = t1 * t1;
+    let t1 = s_q2 * o3 * t1;
+    let o3 = t1 - o4 - t0;
     let o4 = -o4;
     ([[o0, o1], [o1, o2]], [o3, o4])
 }

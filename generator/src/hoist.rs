@@ -26,6 +26,7 @@ pub struct Hoisted {
 
 struct Hoister<'a> {
     pure: &'a dyn Fn(Symbol) -> bool,
+    is_param: &'a dyn Fn(Symbol) -> bool,
     prefix: String,
     coefficients: Vec<(Symbol, Atom)>,
     by_def: HashMap<String, Symbol>,
@@ -42,6 +43,7 @@ impl Hoister<'_> {
         if let AtomView::Num(_) = c.as_view() {
             return c;
         }
+        let c = content_out(c, self.is_param);
         let key = c.to_canonical_string();
         if let Some(s) = self.by_def.get(&key) {
             return Atom::var(*s);
@@ -91,6 +93,56 @@ impl Hoister<'_> {
     }
 }
 
+/// Terms of a coefficient up to which [`content_out`] tries to factor it.
+const FACTOR_TERMS: usize = 8;
+
+/// A short sum `c` of model parameters with the symbols common to all its
+/// terms taken out, when that writes it with fewer operations: the gravity
+/// coefficient of a chain's link, `g l1 m1/2 + g l1 m2`, becomes
+/// `g l1 (m1/2 + m2)` (4 operations, not 6), which the optimizer's Horner
+/// scheme does not find (pendulum2 43 -> 41). Left alone, because the
+/// remaining sum would no longer match the same sum in other coefficients and
+/// the program grew (MAARCO +18, its strip model's Jacobians +23): numbers
+/// and whole sums as the common factor, a symbol also left in the remaining
+/// sum (`l^2` out of `l^2 m + l^3 rho`), sums with named quantities
+/// (configuration-level names, trigonometric products). Longer sums are not
+/// tried (factoring costs, and they rarely factor).
+fn content_out(c: Atom, is_param: &dyn Fn(Symbol) -> bool) -> Atom {
+    let AtomView::Add(a) = c.as_view() else {
+        return c;
+    };
+    if a.get_nargs() > FACTOR_TERMS {
+        return c;
+    }
+    if !symbols_of(&c).into_iter().all(is_param) {
+        return c;
+    }
+    let f = c.factor();
+    let AtomView::Mul(m) = f.as_view() else {
+        return c;
+    };
+    let mut content = Atom::num(1);
+    for x in m.iter() {
+        if !matches!(x, AtomView::Num(_) | AtomView::Add(_)) {
+            content *= x.to_owned();
+        }
+    }
+    if let AtomView::Num(_) = content.as_view() {
+        return c;
+    }
+    let rest = (&c / &content).expand();
+    let in_rest = symbols_of(&rest);
+    if symbols_of(&content).iter().any(|s| in_rest.contains(s)) {
+        return c;
+    }
+    let out = content * rest;
+    if crate::snapshot::cost(&out) < crate::snapshot::cost(&c) {
+        out
+    } else {
+        c
+    }
+}
+
 /// Hoist the parameter-only work out of the function `outputs` of `names`.
 /// `is_param` tells the model parameters (and parameter-like constants).
 pub fn hoist(
@@ -113,6 +165,7 @@ pub fn hoist(
     let pure = |s: Symbol| s == Symbol::PI || is_param(s) || pure_names.contains(&s);
     let mut h = Hoister {
         pure: &pure,
+        is_param,
         prefix: prefix.to_string(),
         coefficients: Vec::new(),
         by_def: HashMap::new(),
