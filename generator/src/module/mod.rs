@@ -86,8 +86,31 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
         let outs = mass_and_forcing(eq);
         let c = unstaged::compile_from_params(eq, &outs, &is_param, settings)?;
         st.optimize += t.elapsed();
-        let (body, n) =
-            crate::emit::body(&c, &src).map_err(|e| e.in_function("mass_matrix_and_forcing"))?;
+        let emit = |c: &crate::optimize::Compiled| {
+            crate::emit::body(c, &src).map_err(|e| e.in_function("mass_matrix_and_forcing"))
+        };
+        let (mut body, mut n) = emit(&c)?;
+        // A small program is also compiled from the names as derived, and
+        // kept when that is shorter (pendulum4: 226, not 232 with the
+        // coefficient split). Past a few hundred operations the split always
+        // won (MAARCO: 1728 against 2854), and the second compile would cost
+        // regeneration tens of milliseconds.
+        const TRY_AS_DERIVED: usize = 500;
+        if n.total() <= TRY_AS_DERIVED {
+            let t = Instant::now();
+            let aliases = unstaged::from_params_aliases(eq, &outs);
+            let c = crate::optimize::compile_aliased(
+                "mass_matrix_and_forcing",
+                &aliases,
+                &outs,
+                settings,
+            )?;
+            st.optimize += t.elapsed();
+            let (b, k) = emit(&c)?;
+            if k.total() < n.total() {
+                (body, n) = (b, k);
+            }
+        }
         st.ops.push(("mass_matrix_and_forcing".into(), n));
         unstaged::item(&body, &layout)
     };

@@ -54,7 +54,8 @@ pub fn from_params_aliases(eq: &Equations, outs: &[Atom]) -> Vec<(Symbol, Atom)>
 /// coefficients computed in the same program. The split gathers each
 /// monomial's parameter factors into one product: for MAARCO about 40 % fewer
 /// operations than the names as derived, for the pendulums as few or fewer
-/// (`maarco-generate opcount` shows both).
+/// but at N = 4 (`maarco-generate opcount` shows both; the emitter keeps the
+/// names as derived where they are shorter, for small programs).
 pub fn compile_from_params(
     eq: &Equations,
     outs: &[Atom],
