@@ -5,10 +5,10 @@
 //! - `mass_matrix`, per call (`mass_matrix_with`; `mass_matrix` from `Params` adds the coefficients): 5 ops (2 add/sub, 2 mul, 0 div, 0 sqrt, 1 trig)
 //! - `mass_matrix`, once per parameter set (in `Coefficients::new`): 11 ops (2 add/sub, 9 mul, 0 div, 0 sqrt, 0 trig)
 //! - `forcing`, per call (`forcing_with`; `forcing` from `Params` adds the coefficients): 16 ops (5 add/sub, 8 mul, 0 div, 0 sqrt, 3 trig)
-//! - `forcing`, once per parameter set (in `Coefficients::new`): 13 ops (1 add/sub, 12 mul, 0 div, 0 sqrt, 0 trig)
-//! - `mass_matrix_and_forcing`, `M` and `f` from `Params` as one program (nothing staged): 41 ops (10 add/sub, 27 mul, 0 div, 0 sqrt, 4 trig)
+//! - `forcing`, once per parameter set (in `Coefficients::new`): 10 ops (1 add/sub, 9 mul, 0 div, 0 sqrt, 0 trig)
+//! - `mass_matrix_and_forcing`, `M` and `f` from `Params` as one program (nothing staged): 40 ops (10 add/sub, 26 mul, 0 div, 0 sqrt, 4 trig)
 //! - `kinematics`: 0 ops (0 add/sub, 0 mul, 0 div, 0 sqrt, 0 trig)
-//! - `layout`: 21 ops (3 add/sub, 14 mul, 0 div, 0 sqrt, 4 trig)
+//! - `layout`: 19 ops (3 add/sub, 12 mul, 0 div, 0 sqrt, 4 trig)
 //! - `mass_matrix` and `forcing` together, per call: 21
 
 #![allow(
@@ -274,17 +274,14 @@ fn forcing_coefficients(p: &Params) -> [f64; 4usize] {
     let m1 = p.m1;
     let m2 = p.m2;
     let t0 = l2 * m2;
-    let o1 = 0.5 * t0;
+    let o1 = (-0.5) * t0;
     let o0 = g * o1;
     let o1 = l1 * o1;
-    let o3 = m1 * 0.5;
+    let o3 = m1 * (-0.5);
     let o2 = m2;
-    let o3 = o3 + o2;
+    let o3 = o3 - o2;
     let o2 = g * l1 * o3;
     let o3 = l1 * 0.5 * t0;
-    let o0 = -o0;
-    let o1 = -o1;
-    let o2 = -o2;
     [o0, o1, o2, o3]
 }
 fn forcing_k(
@@ -365,12 +362,12 @@ pub fn mass_matrix_and_forcing(
     let o1 = c_q2 * o3;
     let o2 = 0.3333333333333333 * o2;
     let o1 = o1 + o2;
-    let t0 = g * 0.5 * t0;
+    let t0 = g * (-0.5) * t0;
     let t0 = s_th_q1_q2 * t0;
     let o4 = u1 * u1;
     let t1 = 0.5 * t1;
     let t1 = s_q2 * o4 * t1;
-    let o4 = t0 + t1;
+    let o4 = t0 - t1;
     let t0 = m1 * 0.5;
     let t1 = m2;
     let t0 = t0 + t1;
@@ -379,8 +376,7 @@ pub fn mass_matrix_and_forcing(
     let t1 = u1 + u2;
     let t1 = t1 * t1;
     let t1 = s_q2 * o3 * t1;
-    let o3 = t1 - o4 - t0;
-    let o4 = -o4;
+    let o3 = o4 + t1 - t0;
     ([[o0, o1], [o1, o2]], [o3, o4])
 }
 /// The kinematic differential equations `q' = W(q) u`.
@@ -408,14 +404,14 @@ pub fn layout(
     let l1 = p.l1;
     let l2 = p.l2;
     let o0 = l1 * s_q1 * 0.5;
-    let o1 = c_q1 * l1 * 0.5;
+    let o1 = c_q1 * l1 * (-0.5);
     let o6 = s_q1;
     let o15 = l2 * s_th_q1_q2 * 0.5;
     let o16 = 2.0 * o0;
     let o15 = o15 + o16;
     let o16 = 2.0 * o1;
     let o21 = c_th_q1_q2 * l2 * 0.5;
-    let o16 = o16 + o21;
+    let o16 = o16 - o21;
     let o21 = s_th_q1_q2;
     let o2 = 0.0;
     let o3 = c_q1;
@@ -441,9 +437,7 @@ pub fn layout(
     let o27 = 0.0;
     let o28 = l2;
     let o29 = 0.0;
-    let o1 = -o1;
     let o6 = -o6;
-    let o16 = -o16;
     let o21 = -o21;
     (
         [

@@ -6,7 +6,7 @@ use crate::expr::name_of;
 use crate::optimize::{Compiled, OpCount};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::quote;
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use symbolica::coefficient::CoefficientView;
 use symbolica::evaluate::{Instruction, Slot};
 use symbolica::prelude::*;
@@ -133,12 +133,115 @@ pub fn body(c: &Compiled, src: &Sources) -> Result<(TokenStream, OpCount)> {
             .ok_or_else(|| Error::emit(format!("no source for symbol `{n_}`")))?;
         stmts.extend(quote!(let #id = #e;));
     }
+    let plain = instructions(c, &HashSet::new())?;
+    // An output left negated costs a negation; a product with a constant
+    // factor can hold either sign for free, so flipping one such product
+    // under each negated output (directly, or one term of a sum of negated
+    // terms) removes it. Kept only if the whole program is shorter.
+    let flips = flips(c, &plain);
+    let pass = if flips.is_empty() {
+        plain
+    } else {
+        let flipped = instructions(c, &flips)?;
+        if flipped.ops.total() < plain.ops.total() {
+            flipped
+        } else {
+            plain
+        }
+    };
+    let total = n.plus(&pass.ops);
+    let assignments = pass.assignments;
+    if assignments.len() <= MAX_LETS {
+        for (id, st) in assignments {
+            stmts.extend(quote!(let #id = #st;));
+        }
+    } else {
+        // Each `let` opens a scope, and rustc's debug info nests them: tens of
+        // thousands crash it (SIGSEGV). Declared once, assigned after.
+        let mut seen = std::collections::HashSet::new();
+        let mut declared: Vec<Ident> = Vec::new();
+        for (id, _) in &assignments {
+            if seen.insert(id.to_string()) {
+                declared.push(id.clone());
+            }
+        }
+        for id in &declared {
+            stmts.extend(quote!(let mut #id: f64;));
+        }
+        for (id, st) in assignments {
+            stmts.extend(quote!(#id = #st;));
+        }
+    }
+    Ok((stmts, total))
+}
+
+/// One emission of an instruction list.
+struct Pass {
+    /// The statements, in order.
+    assignments: Vec<(Ident, TokenStream)>,
+    /// Their operations (without the parameters' sines and cosines).
+    ops: OpCount,
+    /// Per instruction, the instruction whose value each operand read (as
+    /// [`reads`] lists them; `None`: a parameter or constant).
+    sources: Vec<Vec<Option<usize>>>,
+    /// The instructions whose values the outputs left negated hold.
+    negated: Vec<usize>,
+}
+
+/// The slots an instruction reads.
+fn reads(ins: &Instruction) -> Vec<Slot> {
+    match ins {
+        Instruction::Add(_, a, _) | Instruction::Mul(_, a, _) => a.clone(),
+        Instruction::Pow(_, b, _, _) => vec![*b],
+        Instruction::Powf(_, b, e, _) => vec![*b, *e],
+        Instruction::Fun(_, f, _) => f.2.clone(),
+        Instruction::Assign(_, v) => vec![*v],
+        _ => Vec::new(),
+    }
+}
+
+/// Products to emit with their constant carrying the sign, one under each
+/// negated output of `pass`: the output's own product, a product among the
+/// factors of its product (the sign passes through), or one among the terms
+/// of its sum (whose terms are then no longer all negated).
+fn flips(c: &Compiled, pass: &Pass) -> HashSet<usize> {
+    /// How many products and sums down a flip is looked for.
+    const DEPTH: usize = 4;
+    fn find(c: &Compiled, pass: &Pass, i: usize, depth: usize) -> Option<usize> {
+        let under = |i: usize| {
+            pass.sources[i]
+                .iter()
+                .flatten()
+                .find_map(|&j| find(c, pass, j, depth - 1))
+        };
+        match &c.instructions[i] {
+            Instruction::Mul(_, a, _)
+                if a.iter()
+                    .any(|s| matches!(s, Slot::Const(k) if c.constants[*k].abs() != 1.0)) =>
+            {
+                Some(i)
+            }
+            Instruction::Mul(..) | Instruction::Add(..) if depth > 0 => under(i),
+            _ => None,
+        }
+    }
+    pass.negated
+        .iter()
+        .filter_map(|&i| find(c, pass, i, DEPTH))
+        .collect()
+}
+
+/// The statements of `c`'s instructions, with sign propagation; the products
+/// in `flip` hold their true sign.
+fn instructions(c: &Compiled, flip: &HashSet<usize>) -> Result<Pass> {
     // Sign propagation: a binding may hold the negation of its true value
     // (`neg[slot]`), so a negation is never an instruction of its own: it
     // turns `+` into `-` where the value is summed and flips the sign of
     // products. Only an output left negated at the end costs a negation.
     let mut neg: HashMap<Slot, bool> = HashMap::new();
-    let mut total = n;
+    let mut total = OpCount::default();
+    let mut producer: HashMap<Slot, usize> = HashMap::new();
+    let mut sources: Vec<Vec<Option<usize>>> = Vec::new();
     let mut assignments: Vec<(Ident, TokenStream)> = Vec::new();
     let operand = |s: &Slot, neg: &HashMap<Slot, bool>| -> (TokenStream, bool) {
         match s {
@@ -147,8 +250,14 @@ pub fn body(c: &Compiled, src: &Sources) -> Result<(TokenStream, OpCount)> {
             _ => (slot_tokens(s, c), neg.get(s).copied().unwrap_or(false)),
         }
     };
-    for ins in &c.instructions {
+    for (index, ins) in c.instructions.iter().enumerate() {
         let mut n = OpCount::default();
+        sources.push(
+            reads(ins)
+                .iter()
+                .map(|s| producer.get(s).copied())
+                .collect(),
+        );
         let (o, st, negated) = match ins {
             Instruction::Add(o, a, _) => {
                 let ops: Vec<(TokenStream, bool)> = a.iter().map(|s| operand(s, &neg)).collect();
@@ -186,6 +295,20 @@ pub fn body(c: &Compiled, src: &Sources) -> Result<(TokenStream, OpCount)> {
                     f.push(t);
                 }
                 n.mul += f.len().saturating_sub(1);
+                let constant = a
+                    .iter()
+                    .find(|s| matches!(s, Slot::Const(i) if c.constants[*i].abs() != 1.0));
+                if let (true, true, Some(Slot::Const(i))) =
+                    (parity, flip.contains(&index), constant)
+                {
+                    // The constant carries the sign: the binding holds the true value.
+                    let k = lit(c.constants[*i].abs());
+                    let at = f.iter().position(|t| t.to_string() == k.to_string());
+                    if let Some(at) = at {
+                        f[at] = quote!((-#k));
+                        parity = false;
+                    }
+                }
                 let prod = if f.is_empty() {
                     quote!(1.0)
                 } else {
@@ -257,39 +380,26 @@ pub fn body(c: &Compiled, src: &Sources) -> Result<(TokenStream, OpCount)> {
         };
         let id = lhs(o)?;
         neg.insert(*o, negated);
+        producer.insert(*o, index);
         total = total.plus(&n);
         assignments.push((id, st));
     }
+    let mut negated = Vec::new();
     for k in 0..c.outputs {
         let o = Slot::Out(k);
         if neg.get(&o).copied().unwrap_or(false) {
             let id = lhs(&o)?;
             total.mul += 1;
             assignments.push((id.clone(), quote!(-#id)));
+            negated.extend(producer.get(&o).copied());
         }
     }
-    if assignments.len() <= MAX_LETS {
-        for (id, st) in assignments {
-            stmts.extend(quote!(let #id = #st;));
-        }
-    } else {
-        // Each `let` opens a scope, and rustc's debug info nests them: tens of
-        // thousands crash it (SIGSEGV). Declared once, assigned after.
-        let mut seen = std::collections::HashSet::new();
-        let mut declared: Vec<Ident> = Vec::new();
-        for (id, _) in &assignments {
-            if seen.insert(id.to_string()) {
-                declared.push(id.clone());
-            }
-        }
-        for id in &declared {
-            stmts.extend(quote!(let mut #id: f64;));
-        }
-        for (id, st) in assignments {
-            stmts.extend(quote!(#id = #st;));
-        }
-    }
-    Ok((stmts, total))
+    Ok(Pass {
+        assignments,
+        ops: total,
+        sources,
+        negated,
+    })
 }
 
 /// The most `let` statements a body is written with; a longer one declares its
