@@ -9,8 +9,9 @@
 //! velocities, the view force laws get), `composite` (rigid groups), `bodies`
 //! (per-body terms and shared inertia torques), `assemble` (resultants, `f`,
 //! `M`), `generalized` (the backward pass that turns forces into `f` and,
-//! for long chains, `M` by columns), `local` (partial velocities in the
-//! bodies' own frames, for `M` by dot products).
+//! for long chains, `M` by columns; in working-frame or in own-frame
+//! components), `local` (partial velocities in the bodies' own frames, for `M`
+//! by dot products, and accelerations in the points' own frames, for `f`).
 
 mod assemble;
 mod bodies;
@@ -120,8 +121,17 @@ pub fn derive(model: &Model) -> Result<Equations> {
     let bodies = bodies::body_terms(&mut d, model);
     let spins = bodies::spins(&mut d, model, &bodies, &grouped);
     let (res, particles) = assemble::resultants(&mut d, model, &bodies, &grouped);
-    let forcing = assemble::generalized_forcing(&mut d, &res, &spins, &composite);
     let mass_matrix = mass_matrix(&mut d, model, &bodies, &particles, &composite);
+    let forcing = forcing(
+        &mut d,
+        model,
+        &trig,
+        &mass_matrix,
+        &res,
+        &spins,
+        &composite,
+        &grouped,
+    )?;
     if let Some(why) = d.names.missing.take() {
         return Err(model_error(model, why));
     }
@@ -184,17 +194,80 @@ fn mass_matrix(
             .enumerate()
             .flat_map(|(r, row)| row[r..].to_vec())
             .collect();
-        let names: usize = d
-            .names
-            .closure(&entries)
-            .iter()
-            .map(|&i| crate::snapshot::cost(&d.names.list[i].def))
-            .sum();
-        names + entries.iter().map(crate::snapshot::cost).sum::<usize>()
+        cost_as_written(&d.names, &entries)
     };
     let costs = [cost(&dots), cost(&flat), cost(&columns)];
     let best = (0..3).min_by_key(|&i| costs[i]).expect("three");
     [dots, flat, columns].into_iter().nth(best).expect("three")
+}
+
+/// `f` three ways, the one whose program with `M` (upper triangle) compiles to
+/// fewer operations kept (the count the emitted `mass_matrix_and_forcing`
+/// has; deterministic): the backward pass in working-frame components, and the
+/// same in each point's and frame's own axes (relative DCMs, single joint
+/// angles; see `generalized::generalized_forces_local`), with the forces
+/// carried unrotated named or written out. A short chain hanging
+/// off a fixed point is cheaper in its own axes; a vehicle whose forces are
+/// written in its working frame, and a long chain, in the working frame. Only
+/// a small `f` gets the other two tried (see `TRY_OWN_AXES`): a large one
+/// would cost regeneration hundreds of milliseconds for candidates that lose.
+#[allow(clippy::too_many_arguments)] // the stages' outputs it chooses between
+fn forcing(
+    d: &mut deriver::Deriver<'_>,
+    model: &Model,
+    trig: &[Trig],
+    mass_matrix: &[Vec<Atom>],
+    res: &assemble::Resultants,
+    spins: &[bodies::Spin],
+    composite: &[composite::Composite],
+    grouped: &[String],
+) -> Result<Vec<Atom>> {
+    /// The largest `f` (working-frame pass, operations as written over its
+    /// names) for which the other two are tried. Deriving them and compiling
+    /// three programs costs ~20 ms at 135 ops (pendulum4) but ~250 ms at
+    /// 6600 (maarco_strip), and past ~300 ops (pendulum8 and up, maarco,
+    /// maarco_strip) the own-axes candidates always compiled larger: their
+    /// single-angle DCMs pay off on a short chain off a fixed point, whose
+    /// `f` is small.
+    const TRY_OWN_AXES: usize = 250;
+    let in_w = assemble::generalized_forcing(d, res, spins, composite);
+    if cost_as_written(&d.names, &in_w) > TRY_OWN_AXES {
+        return Ok(in_w);
+    }
+    let own = assemble::generalized_forcing_local(d, model, res, composite, grouped, false);
+    let own_inline = assemble::generalized_forcing_local(d, model, res, composite, grouped, true);
+    let mut trig = trig.to_vec();
+    trig.extend(d.derived_trig.iter().cloned());
+    let upper: Vec<Atom> = (0..mass_matrix.len())
+        .flat_map(|r| mass_matrix[r][r..].to_vec())
+        .collect();
+    let cost = |f: &[Atom]| -> Result<usize> {
+        let outputs: Vec<Atom> = upper.iter().chain(f).cloned().collect();
+        let settings = crate::optimize::Settings::default();
+        let c = crate::optimize::compile("forcing choice", &d.names, &outputs, settings)?;
+        Ok(crate::measure::count_with_trig(&c, &trig)?.total())
+    };
+    // The first of the cheapest, so a tie keeps the working frame.
+    let mut best = (cost(&in_w)?, in_w);
+    for f in [own, own_inline] {
+        let c = cost(&f)?;
+        if c < best.0 {
+            best = (c, f);
+        }
+    }
+    Ok(best.1)
+}
+
+/// The operations of `entries` as written, over every name they need (before
+/// common-subexpression elimination): what the choices between derivations
+/// compare.
+fn cost_as_written(names: &Names, entries: &[Atom]) -> usize {
+    let named: usize = names
+        .closure(entries)
+        .iter()
+        .map(|&i| crate::snapshot::cost(&names.list[i].def))
+        .sum();
+    named + entries.iter().map(crate::snapshot::cost).sum::<usize>()
 }
 
 fn validate(model: &Model) -> Result<()> {
