@@ -6,7 +6,7 @@
 //! - `mass_matrix`, once per parameter set (in `Coefficients::new`): 11 ops (2 add/sub, 9 mul, 0 div, 0 sqrt, 0 trig)
 //! - `forcing`, per call (`forcing_with`; `forcing` from `Params` adds the coefficients): 16 ops (5 add/sub, 8 mul, 0 div, 0 sqrt, 3 trig)
 //! - `forcing`, once per parameter set (in `Coefficients::new`): 10 ops (1 add/sub, 9 mul, 0 div, 0 sqrt, 0 trig)
-//! - `mass_matrix_and_forcing`, `M` and `f` from `Params` as one program (nothing staged): 40 ops (10 add/sub, 26 mul, 0 div, 0 sqrt, 4 trig)
+//! - `mass_matrix_and_forcing`, `M` and `f` from `Params` as one program (nothing staged): 39 ops (10 add/sub, 25 mul, 0 div, 0 sqrt, 4 trig)
 //! - `kinematics`: 0 ops (0 add/sub, 0 mul, 0 div, 0 sqrt, 0 trig)
 //! - `layout`: 19 ops (3 add/sub, 12 mul, 0 div, 0 sqrt, 4 trig)
 //! - `mass_matrix` and `forcing` together, per call: 21
@@ -365,7 +365,7 @@ pub fn mass_matrix_and_forcing(
     let t0 = g * (-0.5) * t0;
     let t0 = s_th_q1_q2 * t0;
     let o4 = u1 * u1;
-    let t1 = 0.5 * t1;
+    let t1 = o3;
     let t1 = s_q2 * o4 * t1;
     let o4 = t0 - t1;
     let t0 = m1 * 0.5;

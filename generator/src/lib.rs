@@ -30,6 +30,7 @@ pub mod optimize;
 pub mod regenerate;
 pub mod simplify;
 pub mod snapshot;
+pub mod value_numbering;
 pub mod vector;
 
 /// The symbol of the smallest positive `f64`, added to a squared speed where it

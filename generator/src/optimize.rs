@@ -145,10 +145,13 @@ pub fn compile_aliased(
     if !ex.sub_evaluators.is_empty() {
         return Err(refused(function, "unexpected sub-evaluators".into()));
     }
+    // Symbolica's list can still compute a value twice.
+    let mut constants = ex.constants;
+    let instructions = crate::value_numbering::deduplicate(ex.instructions, &mut constants);
     Ok(Compiled {
         params,
-        instructions: ex.instructions,
-        constants: ex.constants,
+        instructions,
+        constants,
         outputs: ex.output_count,
     })
 }
