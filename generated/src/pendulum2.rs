@@ -211,15 +211,15 @@ fn mass_coefficients(p: &Params) -> [f64; 4usize] {
     let l2 = p.l2;
     let m1 = p.m1;
     let m2 = p.m2;
-    let o0 = l2 * m2;
-    let o0 = l1 * o0;
-    let o1 = l1 * l1;
-    let o3 = m1 * 0.3333333333333333;
-    let o3 = m2 + o3;
-    let o1 = o1 * o3;
-    let o3 = l2 * l2;
-    let o3 = m2 * 0.3333333333333333 * o3;
-    let o1 = o1 + o3;
+    let t0 = l2 * m2;
+    let o0 = l1 * t0;
+    let t0 = l1 * l1;
+    let t1 = m1 * 0.3333333333333333;
+    let t1 = m2 + t1;
+    let t0 = t0 * t1;
+    let t1 = l2 * l2;
+    let o3 = m2 * 0.3333333333333333 * t1;
+    let o1 = t0 + o3;
     let o2 = 0.5 * o0;
     [o0, o1, o2, o3]
 }
@@ -230,10 +230,10 @@ fn mass_matrix_k(q: &[f64; NQ], inputs: &Inputs, k: &[f64; 4usize]) -> [[f64; NU
     let k_m_1 = k[1usize];
     let k_m_2 = k[2usize];
     let k_m_3 = k[3usize];
-    let o0 = c_q2 * k_m_0;
-    let o0 = k_m_1 + o0;
-    let o1 = c_q2 * k_m_2;
-    let o1 = k_m_3 + o1;
+    let t0 = c_q2 * k_m_0;
+    let o0 = k_m_1 + t0;
+    let t0 = c_q2 * k_m_2;
+    let o1 = k_m_3 + t0;
     let o2 = k_m_3;
     [[o0, o1], [o1, o2]]
 }
@@ -274,13 +274,13 @@ fn forcing_coefficients(p: &Params) -> [f64; 4usize] {
     let m1 = p.m1;
     let m2 = p.m2;
     let t0 = l2 * m2;
-    let o1 = (-0.5) * t0;
-    let o0 = g * o1;
-    let o1 = l1 * o1;
-    let o3 = m1 * (-0.5);
-    let o2 = m2;
-    let o3 = o3 - o2;
-    let o2 = g * l1 * o3;
+    let t1 = (-0.5) * t0;
+    let o0 = g * t1;
+    let o1 = l1 * t1;
+    let t1 = m1 * (-0.5);
+    let t2 = m2;
+    let t1 = t1 - t2;
+    let o2 = g * l1 * t1;
     let o3 = l1 * 0.5 * t0;
     [o0, o1, o2, o3]
 }
@@ -301,15 +301,15 @@ fn forcing_k(
     let s_th_q1_q2 = sin_cos(th_q1_q2).0;
     let u1 = u[0usize];
     let u2 = u[1usize];
-    let o1 = k_f_0 * s_th_q1_q2;
-    let o0 = u1 * u1;
-    let o0 = k_f_1 * s_q2 * o0;
-    let o1 = o1 + o0;
-    let o0 = k_f_2 * s_q1;
-    let t2 = u1 + u2;
-    let t2 = t2 * t2;
-    let t2 = k_f_3 * s_q2 * t2;
-    let o0 = o1 + o0 + t2;
+    let t0 = k_f_0 * s_th_q1_q2;
+    let t1 = u1 * u1;
+    let t1 = k_f_1 * s_q2 * t1;
+    let o1 = t0 + t1;
+    let t0 = k_f_2 * s_q1;
+    let t1 = u1 + u2;
+    let t1 = t1 * t1;
+    let t1 = k_f_3 * s_q2 * t1;
+    let o0 = o1 + t0 + t1;
     [o0, o1]
 }
 /// The forcing vector `f` of `M u' = f`.
@@ -348,34 +348,34 @@ pub fn mass_matrix_and_forcing(
     let u2 = u[1usize];
     let t0 = l2 * m2;
     let t1 = l1 * t0;
-    let o3 = c_q2 * t1;
-    let o1 = l1 * l1;
-    let o0 = m1 * o1;
-    let o2 = l2 * l2;
-    let o2 = m2 * o2;
-    let o0 = o0 + o2;
-    let o0 = 0.3333333333333333 * o0;
-    let o1 = m2 * o1;
-    let o1 = o0 + o1;
-    let o0 = o3 + o1;
-    let o3 = 0.5 * t1;
-    let o1 = c_q2 * o3;
-    let o2 = 0.3333333333333333 * o2;
-    let o1 = o1 + o2;
+    let t2 = c_q2 * t1;
+    let t3 = l1 * l1;
+    let t4 = m1 * t3;
+    let t5 = l2 * l2;
+    let t5 = m2 * t5;
+    let t4 = t4 + t5;
+    let t4 = 0.3333333333333333 * t4;
+    let t3 = m2 * t3;
+    let t3 = t4 + t3;
+    let o0 = t2 + t3;
+    let t1 = 0.5 * t1;
+    let t2 = c_q2 * t1;
+    let o2 = 0.3333333333333333 * t5;
+    let o1 = t2 + o2;
     let t0 = g * (-0.5) * t0;
     let t0 = s_th_q1_q2 * t0;
-    let o4 = u1 * u1;
-    let t1 = o3;
-    let t1 = s_q2 * o4 * t1;
-    let o4 = t0 - t1;
+    let t2 = u1 * u1;
+    let t3 = t1;
+    let t2 = s_q2 * t2 * t3;
+    let o4 = t0 - t2;
     let t0 = m1 * 0.5;
-    let t1 = m2;
-    let t0 = t0 + t1;
-    let t1 = g * l1 * t0;
-    let t0 = s_q1 * t1;
-    let t1 = u1 + u2;
-    let t1 = t1 * t1;
-    let t1 = s_q2 * o3 * t1;
+    let t2 = m2;
+    let t0 = t0 + t2;
+    let t0 = g * l1 * t0;
+    let t0 = s_q1 * t0;
+    let t2 = u1 + u2;
+    let t2 = t2 * t2;
+    let t1 = s_q2 * t1 * t2;
     let o3 = o4 + t1 - t0;
     ([[o0, o1], [o1, o2]], [o3, o4])
 }
@@ -406,12 +406,12 @@ pub fn layout(
     let o0 = l1 * s_q1 * 0.5;
     let o1 = c_q1 * l1 * (-0.5);
     let o6 = s_q1;
-    let o15 = l2 * s_th_q1_q2 * 0.5;
-    let o16 = 2.0 * o0;
-    let o15 = o15 + o16;
-    let o16 = 2.0 * o1;
-    let o21 = c_th_q1_q2 * l2 * 0.5;
-    let o16 = o16 - o21;
+    let t0 = l2 * s_th_q1_q2 * 0.5;
+    let t1 = 2.0 * o0;
+    let o15 = t0 + t1;
+    let t0 = 2.0 * o1;
+    let t1 = c_th_q1_q2 * l2 * 0.5;
+    let o16 = t0 - t1;
     let o21 = s_th_q1_q2;
     let o2 = 0.0;
     let o3 = c_q1;

@@ -217,6 +217,7 @@ pub fn deduplicate(instructions: Vec<Instruction>, constants: &mut Vec<f64>) -> 
     if !straight {
         return instructions;
     }
+    let instructions = rename(instructions);
     let minus_one = constants.iter().position(|c| *c == -1.0);
     let minus_one = Slot::Const(minus_one.unwrap_or(constants.len()));
     let mut numbering = Numbering::new(constants);
@@ -252,7 +253,138 @@ pub fn deduplicate(instructions: Vec<Instruction>, constants: &mut Vec<f64>) -> 
     if negation_used && minus_one == Slot::Const(constants.len()) {
         constants.push(-1.0);
     }
-    out
+    reallocate(out)
+}
+
+/// `instructions` with every write to a slot of its own (static single
+/// assignment), except the last write of each output: Symbolica reuses slots,
+/// which loses values it later computes again. The emitter binds each write
+/// with its own `let`, so the extra names cost nothing.
+fn rename(instructions: Vec<Instruction>) -> Vec<Instruction> {
+    let mut last_write: HashMap<Slot, usize> = HashMap::new();
+    let mut next_temp = 0;
+    for (i, ins) in instructions.iter().enumerate() {
+        for s in reads(ins).into_iter().chain(written(ins)) {
+            if let Slot::Temp(t) = s {
+                next_temp = next_temp.max(t + 1);
+            }
+        }
+        if let Some(o @ Slot::Out(_)) = written(ins) {
+            last_write.insert(o, i);
+        }
+    }
+    let mut current: HashMap<Slot, Slot> = HashMap::new();
+    instructions
+        .into_iter()
+        .enumerate()
+        .map(|(i, mut ins)| {
+            map_reads(&mut ins, |s| *s = current.get(s).copied().unwrap_or(*s));
+            if let Some(o) = written_mut(&mut ins) {
+                let new = if last_write.get(o) == Some(&i) {
+                    *o
+                } else {
+                    next_temp += 1;
+                    Slot::Temp(next_temp - 1)
+                };
+                current.insert(*o, new);
+                *o = new;
+            }
+            ins
+        })
+        .collect()
+}
+
+/// `instructions` (temporaries written once, after [`rename`]) with their
+/// temporaries reused again once dead: a long body is emitted with its names
+/// declared once each, and tens of thousands of them crash rustc.
+fn reallocate(instructions: Vec<Instruction>) -> Vec<Instruction> {
+    let mut last_read: HashMap<Slot, usize> = HashMap::new();
+    for (i, ins) in instructions.iter().enumerate() {
+        for s in reads(ins) {
+            last_read.insert(s, i);
+        }
+    }
+    let mut register: HashMap<Slot, Slot> = HashMap::new();
+    let mut free: BTreeSet<usize> = BTreeSet::new();
+    let mut next = 0;
+    instructions
+        .into_iter()
+        .enumerate()
+        .map(|(i, mut ins)| {
+            let operands = reads(&ins);
+            map_reads(&mut ins, |s| *s = register.get(s).copied().unwrap_or(*s));
+            // Operands read here for the last time free their registers, which
+            // the destination may take (`t1 = 0.5 * t1`: the right side is read first).
+            for s in operands {
+                if last_read.get(&s) == Some(&i)
+                    && let Some(Slot::Temp(r)) = register.get(&s)
+                {
+                    free.insert(*r);
+                }
+            }
+            if let Some(o) = written_mut(&mut ins)
+                && let Slot::Temp(_) = *o
+            {
+                let r = free.pop_first().unwrap_or_else(|| {
+                    next += 1;
+                    next - 1
+                });
+                register.insert(*o, Slot::Temp(r));
+                if !last_read.contains_key(o) {
+                    // Never read: free again at once.
+                    free.insert(r);
+                }
+                *o = Slot::Temp(r);
+            }
+            ins
+        })
+        .collect()
+}
+
+/// Apply `f` to every slot an instruction reads.
+fn map_reads(ins: &mut Instruction, mut f: impl FnMut(&mut Slot)) {
+    match ins {
+        Instruction::Add(_, a, _) | Instruction::Mul(_, a, _) => a.iter_mut().for_each(f),
+        Instruction::Pow(_, b, _, _) | Instruction::Assign(_, b) => f(b),
+        Instruction::Powf(_, b, e, _) => {
+            f(b);
+            f(e);
+        }
+        Instruction::Fun(_, call, _) => call.2.iter_mut().for_each(f),
+        _ => {}
+    }
+}
+
+/// The slots an instruction reads.
+fn reads(ins: &Instruction) -> Vec<Slot> {
+    match ins {
+        Instruction::Add(_, a, _) | Instruction::Mul(_, a, _) => a.clone(),
+        Instruction::Pow(_, b, _, _) | Instruction::Assign(_, b) => vec![*b],
+        Instruction::Powf(_, b, e, _) => vec![*b, *e],
+        Instruction::Fun(_, f, _) => f.2.clone(),
+        _ => Vec::new(),
+    }
+}
+
+/// The slot an instruction writes, copies included.
+fn written(ins: &Instruction) -> Option<Slot> {
+    match ins {
+        Instruction::Assign(o, _) => Some(*o),
+        other => destination(other),
+    }
+}
+
+/// The slot an instruction writes, to rename it.
+fn written_mut(ins: &mut Instruction) -> Option<&mut Slot> {
+    match ins {
+        Instruction::Add(o, ..)
+        | Instruction::Mul(o, ..)
+        | Instruction::Pow(o, ..)
+        | Instruction::Powf(o, ..)
+        | Instruction::Fun(o, ..)
+        | Instruction::Assign(o, _) => Some(o),
+        _ => None,
+    }
 }
 
 /// The slot a computing instruction writes (`None`: a copy or control flow).
@@ -264,46 +396,5 @@ fn destination(ins: &Instruction) -> Option<Slot> {
         | Instruction::Powf(o, ..)
         | Instruction::Fun(o, ..) => Some(*o),
         _ => None,
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn mul(o: Slot, a: &[Slot]) -> Instruction {
-        Instruction::Mul(o, a.to_vec(), a.len())
-    }
-
-    #[test]
-    fn a_negated_recomputation_becomes_a_negated_copy() {
-        let (p0, p1, t0) = (Slot::Param(0), Slot::Param(1), Slot::Temp(0));
-        let mut constants = vec![0.5, -0.5];
-        let list = vec![
-            mul(t0, &[p0, p1]),
-            mul(Slot::Out(0), &[Slot::Const(0), t0]),
-            mul(Slot::Out(1), &[t0, Slot::Const(1)]),
-            mul(Slot::Out(2), &[p1, p0]),
-        ];
-        let out = deduplicate(list, &mut constants);
-        assert_eq!(constants, vec![0.5, -0.5, -1.0]);
-        let text: Vec<String> = out.iter().map(|i| i.to_string()).collect();
-        assert_eq!(text, ["t0 = p0*p1", "o0 = c0*t0", "o1 = o0*c2", "o2 = t0"]);
-    }
-
-    #[test]
-    fn an_overwritten_value_is_computed_again() {
-        let (p0, p1, t0) = (Slot::Param(0), Slot::Param(1), Slot::Temp(0));
-        let mut constants = vec![];
-        let list = vec![
-            mul(t0, &[p0, p1]),
-            Instruction::Add(t0, vec![t0, p0], 2),
-            mul(Slot::Out(0), &[p0, p1]),
-            // The sum `t0` holds, of `o0`'s value (what `t0` held before).
-            Instruction::Add(Slot::Out(1), vec![p0, Slot::Out(0)], 2),
-        ];
-        let out = deduplicate(list, &mut constants);
-        let text: Vec<String> = out.iter().map(|i| i.to_string()).collect();
-        assert_eq!(text, ["t0 = p0*p1", "t0 = t0+p0", "o0 = p0*p1", "o1 = t0"]);
     }
 }

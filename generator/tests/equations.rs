@@ -12,7 +12,9 @@ use maarco_generator::names::{Names, Simplify};
 use maarco_generator::optimize::Settings;
 use maarco_generator::regenerate::{build, one_model, shipped_models};
 use maarco_generator::simplify::TrigPairs;
+use maarco_generator::value_numbering::deduplicate;
 use maarco_generator::vector::diag;
+use symbolica::evaluate::{Instruction, Slot};
 use symbolica::prelude::*;
 
 #[test]
@@ -25,6 +27,54 @@ fn generator() {
     time_derivatives_go_through_names();
     undeclared_symbols_are_reported_by_name();
     missing_input_derivative_is_reported();
+    a_negated_recomputation_becomes_a_negated_copy();
+    an_overwritten_value_is_kept_in_a_slot_of_its_own();
+}
+
+fn mul(o: Slot, a: &[Slot]) -> Instruction {
+    Instruction::Mul(o, a.to_vec(), a.len())
+}
+
+/// The instructions as Symbolica prints them.
+fn listing(list: &[Instruction]) -> Vec<String> {
+    list.iter().map(|i| i.to_string()).collect()
+}
+
+fn a_negated_recomputation_becomes_a_negated_copy() {
+    let (p0, p1, t0) = (Slot::Param(0), Slot::Param(1), Slot::Temp(0));
+    let mut constants = vec![0.5, -0.5];
+    let list = vec![
+        mul(t0, &[p0, p1]),
+        mul(Slot::Out(0), &[Slot::Const(0), t0]),
+        // -0.5 t0 = -o0: a copy with the sign flipped (`c2` is the -1 appended).
+        mul(Slot::Out(1), &[t0, Slot::Const(1)]),
+        // The product commutes.
+        mul(Slot::Out(2), &[p1, p0]),
+    ];
+    let out = deduplicate(list, &mut constants);
+    assert_eq!(constants, vec![0.5, -0.5, -1.0]);
+    assert_eq!(
+        listing(&out),
+        ["t0 = p0*p1", "o0 = c0*t0", "o1 = o0*c2", "o2 = t0"]
+    );
+}
+
+fn an_overwritten_value_is_kept_in_a_slot_of_its_own() {
+    let (p0, p1, t0) = (Slot::Param(0), Slot::Param(1), Slot::Temp(0));
+    let mut constants = vec![];
+    let list = vec![
+        mul(t0, &[p0, p1]),
+        // Symbolica's register reuse overwrites `p0 p1`, then computes it again.
+        Instruction::Add(t0, vec![t0, p0], 2),
+        mul(Slot::Out(0), &[p0, p1]),
+        // `p0 + o0` is what the second `t0` holds.
+        Instruction::Add(Slot::Out(1), vec![p0, Slot::Out(0)], 2),
+    ];
+    let out = deduplicate(list, &mut constants);
+    assert_eq!(
+        listing(&out),
+        ["t0 = p0*p1", "t1 = t0+p0", "o0 = t0", "o1 = t1"]
+    );
 }
 
 fn trig_reduction_is_canonical() {
