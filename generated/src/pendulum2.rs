@@ -5,7 +5,7 @@
 //! - `mass_matrix`, per call (`mass_matrix_with`; `mass_matrix` from `Params` adds the coefficients): 5 ops (2 add/sub, 2 mul, 0 div, 0 sqrt, 1 trig)
 //! - `mass_matrix`, once per parameter set (in `Coefficients::new`): 11 ops (2 add/sub, 9 mul, 0 div, 0 sqrt, 0 trig)
 //! - `forcing`, per call (`forcing_with`; `forcing` from `Params` adds the coefficients): 16 ops (5 add/sub, 8 mul, 0 div, 0 sqrt, 3 trig)
-//! - `forcing`, once per parameter set (in `Coefficients::new`): 10 ops (1 add/sub, 9 mul, 0 div, 0 sqrt, 0 trig)
+//! - `forcing`, once per parameter set (in `Coefficients::new`): 9 ops (1 add/sub, 8 mul, 0 div, 0 sqrt, 0 trig)
 //! - `mass_matrix_and_forcing`, `M` and `f` from `Params` as one program (nothing staged): 39 ops (10 add/sub, 25 mul, 0 div, 0 sqrt, 4 trig)
 //! - `kinematics`: 0 ops (0 add/sub, 0 mul, 0 div, 0 sqrt, 0 trig)
 //! - `layout`: 19 ops (3 add/sub, 12 mul, 0 div, 0 sqrt, 4 trig)
@@ -274,14 +274,15 @@ fn forcing_coefficients(p: &Params) -> [f64; 4usize] {
     let m1 = p.m1;
     let m2 = p.m2;
     let t0 = l2 * m2;
-    let t1 = (-0.5) * t0;
-    let o0 = g * t1;
-    let o1 = l1 * t1;
-    let t1 = m1 * (-0.5);
-    let t2 = m2;
-    let t1 = t1 - t2;
-    let o2 = g * l1 * t1;
-    let o3 = l1 * 0.5 * t0;
+    let t0 = (-0.5) * t0;
+    let o0 = g * t0;
+    let o1 = l1 * t0;
+    let t0 = m1 * (-0.5);
+    let t1 = m2;
+    let t0 = t0 - t1;
+    let o2 = g * l1 * t0;
+    let o3 = o1;
+    let o3 = -o3;
     [o0, o1, o2, o3]
 }
 fn forcing_k(

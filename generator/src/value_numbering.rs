@@ -177,6 +177,60 @@ impl<'a> Numbering<'a> {
         Some(((self.value(key), sign), known))
     }
 
+    /// `ins`, a product or sum of three or more operands, with two or more of
+    /// them replaced by a slot that holds them combined already (the largest
+    /// such part, the first in order among equals); `None` when there is none.
+    /// Symbolica's common pairs miss these inside longer products and sums
+    /// (`c_q4 * l4 * 0.5 * t14` with `l4 * 0.5` at hand). A part of a sum is
+    /// used only with its sign as held: a negated term is not free in a sum.
+    fn reuse_part(&mut self, ins: &Instruction, minus_one: Slot) -> Option<Instruction> {
+        let (o, a, is_mul) = match ins {
+            Instruction::Mul(o, a, _) => (*o, a, true),
+            Instruction::Add(o, a, _) => (*o, a, false),
+            _ => return None,
+        };
+        let n = a.len();
+        if !(3..=MAX_PART_OPERANDS).contains(&n) {
+            return None;
+        }
+        for size in (2..n).rev() {
+            for part in subsets(n, size) {
+                let slots: Vec<Slot> = part.iter().map(|&i| a[i]).collect();
+                let (key, sign) = if is_mul {
+                    match self.product(&slots) {
+                        (Ok(key), sign) => (key, sign),
+                        // Magnitude-one factors only combine signs.
+                        (Err(_), _) => continue,
+                    }
+                } else {
+                    self.sum(&slots)
+                };
+                let Some(&v) = self.values.get(&key) else {
+                    continue;
+                };
+                let Some(h) = self.holder(v, o).filter(|h| *h != o) else {
+                    continue;
+                };
+                let negate = self.held[&h].1 != sign;
+                if negate && !is_mul {
+                    continue;
+                }
+                let mut rest = vec![h];
+                rest.extend((0..n).filter(|i| !part.contains(i)).map(|i| a[i]));
+                if negate {
+                    rest.push(minus_one);
+                }
+                let len = rest.len();
+                return Some(if is_mul {
+                    Instruction::Mul(o, rest, len)
+                } else {
+                    Instruction::Add(o, rest, len)
+                });
+            }
+        }
+        None
+    }
+
     /// A slot that holds `v` (either sign) now, preferring `o` itself.
     fn holder(&self, v: Value, o: Slot) -> Option<Slot> {
         let slots = self.holders.get(&v)?;
@@ -218,8 +272,14 @@ pub fn deduplicate(instructions: Vec<Instruction>, constants: &mut Vec<f64>) -> 
         return instructions;
     }
     let instructions = rename(instructions);
+    // A -1 for the negated copies, appended while numbering (the numbering
+    // reads what it writes) and dropped again when no copy needed it.
+    let appended = !constants.contains(&-1.0);
+    if appended {
+        constants.push(-1.0);
+    }
     let minus_one = constants.iter().position(|c| *c == -1.0);
-    let minus_one = Slot::Const(minus_one.unwrap_or(constants.len()));
+    let minus_one = Slot::Const(minus_one.unwrap_or_default());
     let mut numbering = Numbering::new(constants);
     let mut negation_used = false;
     let out: Vec<Instruction> = instructions
@@ -239,19 +299,29 @@ pub fn deduplicate(instructions: Vec<Instruction>, constants: &mut Vec<f64>) -> 
                 .then(|| numbering.holder(v.0, o))
                 .flatten()
                 .map(|s| (s, numbering.held[&s].1 != v.1));
-            numbering.write(o, v);
-            match copy {
+            let out = match copy {
                 Some((s, false)) => Instruction::Assign(o, s),
                 Some((s, true)) => {
                     negation_used = true;
                     Instruction::Mul(o, vec![s, minus_one], 2)
                 }
-                None => ins,
-            }
+                None => {
+                    let mut ins = ins;
+                    while let Some(shorter) = numbering.reuse_part(&ins, minus_one) {
+                        negation_used |= reads(&shorter).contains(&minus_one);
+                        ins = shorter;
+                    }
+                    ins
+                }
+            };
+            // Written last: the parts above are looked up among the values
+            // held before this instruction.
+            numbering.write(o, v);
+            out
         })
         .collect();
-    if negation_used && minus_one == Slot::Const(constants.len()) {
-        constants.push(-1.0);
+    if appended && !negation_used {
+        constants.pop();
     }
     reallocate(out)
 }
@@ -292,6 +362,34 @@ fn rename(instructions: Vec<Instruction>) -> Vec<Instruction> {
             ins
         })
         .collect()
+}
+
+/// The most operands of a product or sum searched for parts already computed
+/// (all subsets: 2^n keys).
+const MAX_PART_OPERANDS: usize = 8;
+
+/// The subsets of `0..n` with `size` elements, in lexicographic order.
+fn subsets(n: usize, size: usize) -> Vec<Vec<usize>> {
+    fn extend(
+        from: usize,
+        n: usize,
+        size: usize,
+        part: &mut Vec<usize>,
+        all: &mut Vec<Vec<usize>>,
+    ) {
+        if part.len() == size {
+            all.push(part.clone());
+            return;
+        }
+        for i in from..n {
+            part.push(i);
+            extend(i + 1, n, size, part, all);
+            part.pop();
+        }
+    }
+    let mut all = Vec::new();
+    extend(0, n, size, &mut Vec::new(), &mut all);
+    all
 }
 
 /// `instructions` (temporaries written once, after [`rename`]) with their

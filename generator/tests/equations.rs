@@ -29,6 +29,23 @@ fn generator() {
     missing_input_derivative_is_reported();
     a_negated_recomputation_becomes_a_negated_copy();
     an_overwritten_value_is_kept_in_a_slot_of_its_own();
+    a_product_reads_a_part_already_computed();
+}
+
+fn a_product_reads_a_part_already_computed() {
+    let (p0, p1, p2) = (Slot::Param(0), Slot::Param(1), Slot::Param(2));
+    let mut constants = vec![0.5, -0.5];
+    let list = vec![
+        mul(Slot::Temp(0), &[p0, Slot::Const(0)]),
+        // p1 * (-0.5 p0) * p2 = -(t0) * p1 * p2: the sign goes to a -1 (`c2`).
+        mul(Slot::Out(0), &[p1, p0, Slot::Const(1), p2]),
+        mul(Slot::Out(1), &[Slot::Out(0), Slot::Temp(0)]),
+    ];
+    let out = deduplicate(list, &mut constants);
+    assert_eq!(
+        listing(&out),
+        ["t0 = p0*c0", "o0 = t0*p1*p2*c2", "o1 = o0*t0"]
+    );
 }
 
 fn mul(o: Slot, a: &[Slot]) -> Instruction {
