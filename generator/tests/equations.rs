@@ -30,6 +30,20 @@ fn generator() {
     a_negated_recomputation_becomes_a_negated_copy();
     an_overwritten_value_is_kept_in_a_slot_of_its_own();
     a_product_reads_a_part_already_computed();
+    a_common_factor_leaves_a_sum();
+}
+
+fn a_common_factor_leaves_a_sum() {
+    let (p0, p1, p2) = (Slot::Param(0), Slot::Param(1), Slot::Param(2));
+    let mut constants = vec![];
+    let list = vec![
+        mul(Slot::Temp(0), &[p0, p1]),
+        mul(Slot::Temp(1), &[p2, p0]),
+        Instruction::Add(Slot::Out(0), vec![Slot::Temp(0), Slot::Temp(1)], 2),
+    ];
+    let out = deduplicate(list, &mut constants);
+    // p0 p1 + p2 p0 = p0 (p1 + p2): two operations, not three.
+    assert_eq!(listing(&out), ["t0 = p1+p2", "t0 = p0*t0", "o0 = t0"]);
 }
 
 fn a_product_reads_a_part_already_computed() {
