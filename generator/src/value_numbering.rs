@@ -14,7 +14,7 @@
 //! write gives the slot a new value, and a value can be read back only from a
 //! slot that still holds it.
 
-use std::collections::{BTreeSet, HashMap};
+use std::collections::{BTreeSet, HashMap, HashSet};
 use symbolica::evaluate::{Instruction, Slot};
 
 /// The number of a value up to sign: equal numbers are equal or opposite values.
@@ -323,7 +323,35 @@ pub fn deduplicate(instructions: Vec<Instruction>, constants: &mut Vec<f64>) -> 
     if appended && !negation_used {
         constants.pop();
     }
-    reallocate(factor(out))
+    drop_dead(reallocate(factor(out)))
+}
+
+/// `instructions` without the writes nothing reads (copies the numbering and the
+/// factoring leave behind; the emitted `let` would be an unused variable), found
+/// backwards from the outputs, which are live at the end. Slots are reused, so
+/// a write kills its slot's liveness above it.
+fn drop_dead(instructions: Vec<Instruction>) -> Vec<Instruction> {
+    let mut live: HashSet<Slot> = instructions
+        .iter()
+        .filter_map(written)
+        .filter(|s| matches!(s, Slot::Out(_)))
+        .collect();
+    let mut keep = vec![true; instructions.len()];
+    for (i, ins) in instructions.iter().enumerate().rev() {
+        let Some(o) = written(ins) else {
+            continue;
+        };
+        if live.remove(&o) {
+            live.extend(reads(ins));
+        } else {
+            keep[i] = false;
+        }
+    }
+    instructions
+        .into_iter()
+        .zip(keep)
+        .filter_map(|(ins, k)| k.then_some(ins))
+        .collect()
 }
 
 /// `instructions` (temporaries written once) with common factors taken out
