@@ -278,7 +278,7 @@ const GENERATOR_TEST: [&str; 6] = [
 pub const GENERATOR_TESTS_PROFILE: &str = "generator-tests";
 
 /// The profile the generator is built in: [`GENERATOR_TESTS_PROFILE`] in `cargo xtask
-/// test`, else `release` (regeneration in under 2 s).
+/// test`, else `release` (regeneration in seconds).
 pub fn generator_profile() -> &'static str {
     if CLIPPY_DRIVER.get().is_some() {
         GENERATOR_TESTS_PROFILE
