@@ -4,6 +4,7 @@
 use crate::error::{Error, Result};
 use crate::expr::name_of;
 use crate::optimize::{Compiled, OpCount};
+use crate::value_numbering::reads;
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::quote;
 use std::collections::{HashMap, HashSet};
@@ -186,18 +187,6 @@ struct Pass {
     sources: Vec<Vec<Option<usize>>>,
     /// The instructions whose values the outputs left negated hold.
     negated: Vec<usize>,
-}
-
-/// The slots an instruction reads.
-fn reads(ins: &Instruction) -> Vec<Slot> {
-    match ins {
-        Instruction::Add(_, a, _) | Instruction::Mul(_, a, _) => a.clone(),
-        Instruction::Pow(_, b, _, _) => vec![*b],
-        Instruction::Powf(_, b, e, _) => vec![*b, *e],
-        Instruction::Fun(_, f, _) => f.2.clone(),
-        Instruction::Assign(_, v) => vec![*v],
-        _ => Vec::new(),
-    }
 }
 
 /// Products to emit with their constant carrying the sign, one under each

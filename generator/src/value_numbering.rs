@@ -575,7 +575,7 @@ fn map_reads(ins: &mut Instruction, mut f: impl FnMut(&mut Slot)) {
 }
 
 /// The slots an instruction reads.
-fn reads(ins: &Instruction) -> Vec<Slot> {
+pub(crate) fn reads(ins: &Instruction) -> Vec<Slot> {
     match ins {
         Instruction::Add(_, a, _) | Instruction::Mul(_, a, _) => a.clone(),
         Instruction::Pow(_, b, _, _) | Instruction::Assign(_, b) => vec![*b],

@@ -144,36 +144,28 @@ impl<'a> Stager<'a> {
         mass: &Hoisted,
     ) -> Result<WithConfiguration> {
         let t = Instant::now();
-        let Split {
-            h1,
-            h2,
-            cdefs,
-            kdefs,
-        } = self.split(name, outs, cfg);
-        let (call, conf, coeff) = compile_levels(name, &h1, &h2, &kdefs, self.settings)?;
-        let joint_aliases = joint_aliases(self.eq, mass, &h2);
-        let joint_outs: Vec<Atom> = mass.outputs.iter().chain(&h2.outputs).cloned().collect();
+        let split = self.split(name, outs, cfg);
+        let compiled = compile_levels(name, &split, self.settings)?;
+        let joint_aliases = joint_aliases(self.eq, mass, &split.h2);
+        let joint_outs: Vec<Atom> = mass
+            .outputs
+            .iter()
+            .chain(&split.h2.outputs)
+            .cloned()
+            .collect();
         let joint = compile_aliased(name, &joint_aliases, &joint_outs, self.settings)?;
         self.optimize += t.elapsed();
         let mut joint_src = self.slots(&mass.coefficients, "km");
-        joint_src.map.extend(self.slots(&h2.coefficients, "kf").map);
+        joint_src
+            .map
+            .extend(self.slots(&split.h2.coefficients, "kf").map);
         let jstmts = self.emitted("configuration".to_string(), &joint, &joint_src)?;
-        let [stmts, fstmts, cstmts] = self.emit_levels(name, [&call, &conf, &coeff], &h1, &h2)?;
-        let (jouts, fouts, couts) = (
-            outputs(joint_outs.len()),
-            outputs(cdefs.len()),
-            outputs(kdefs.len()),
-        );
+        let levels = self.emit_levels(name, &compiled, &split)?;
+        let jouts = outputs(joint_outs.len());
         Ok(WithConfiguration {
-            call: stmts,
-            configuration: Part {
-                stmts: quote!(#fstmts [#(#fouts),*]),
-                len: cdefs.len(),
-            },
-            coefficients: Part {
-                stmts: quote!(#cstmts [#(#couts),*]),
-                len: kdefs.len(),
-            },
+            call: levels.call,
+            configuration: levels.configuration,
+            coefficients: levels.coefficients,
             joint: Part {
                 stmts: quote!(#jstmts [#(#jouts),*]),
                 len: joint_outs.len(),
@@ -198,33 +190,16 @@ impl Stager<'_> {
     /// part gets its own struct, so a simulator's `Configuration` pays nothing).
     pub fn levels(&mut self, name: &str, outs: &[Atom], cfg: &Configuration) -> Result<Levels> {
         let t = Instant::now();
-        let Split {
-            h1,
-            h2,
-            cdefs,
-            kdefs,
-        } = self.split(name, outs, cfg);
+        let split = self.split(name, outs, cfg);
         // One Horner pass: the same operation count as ten on the Jacobians, in
         // a fraction of the optimizer's time.
         let settings = Settings {
             horner_iterations: 1,
             ..self.settings
         };
-        let (call, conf, coeff) = compile_levels(name, &h1, &h2, &kdefs, settings)?;
+        let compiled = compile_levels(name, &split, settings)?;
         self.optimize += t.elapsed();
-        let [stmts, fstmts, cstmts] = self.emit_levels(name, [&call, &conf, &coeff], &h1, &h2)?;
-        let (fouts, couts) = (outputs(cdefs.len()), outputs(kdefs.len()));
-        Ok(Levels {
-            call: stmts,
-            configuration: Part {
-                stmts: quote!(#fstmts [#(#fouts),*]),
-                len: cdefs.len(),
-            },
-            coefficients: Part {
-                stmts: quote!(#cstmts [#(#couts),*]),
-                len: kdefs.len(),
-            },
-        })
+        self.emit_levels(name, &compiled, &split)
     }
 }
 
@@ -241,22 +216,38 @@ struct Split {
 impl Stager<'_> {
     /// The statements of the per-call, configuration and coefficient programs, in
     /// that order (the order of their operation counts in the header).
+    /// The three levels' statements, the configuration and coefficient parts
+    /// ending in their output arrays.
     fn emit_levels(
         &mut self,
         name: &str,
-        [call, conf, coeff]: [&Compiled; 3],
-        h1: &Hoisted,
-        h2: &Hoisted,
-    ) -> Result<[TokenStream; 3]> {
-        let stmts = self.emitted(name.to_string(), call, &self.slots(&h1.coefficients, "c"))?;
+        (call, conf, coeff): &(Compiled, Compiled, Compiled),
+        split: &Split,
+    ) -> Result<Levels> {
+        let stmts = self.emitted(
+            name.to_string(),
+            call,
+            &self.slots(&split.h1.coefficients, "c"),
+        )?;
         let fstmts = self.emitted(
             format!("{name} configuration"),
             conf,
-            &self.slots(&h2.coefficients, "k"),
+            &self.slots(&split.h2.coefficients, "k"),
         )?;
         let src = self.src.clone();
         let cstmts = self.emitted(format!("{name} coefficients"), coeff, &src)?;
-        Ok([stmts, fstmts, cstmts])
+        let (fouts, couts) = (outputs(split.cdefs.len()), outputs(split.kdefs.len()));
+        Ok(Levels {
+            call: stmts,
+            configuration: Part {
+                stmts: quote!(#fstmts [#(#fouts),*]),
+                len: split.cdefs.len(),
+            },
+            coefficients: Part {
+                stmts: quote!(#cstmts [#(#couts),*]),
+                len: split.kdefs.len(),
+            },
+        })
     }
 
     fn split(&self, name: &str, outs: &[Atom], cfg: &Configuration) -> Split {
@@ -279,11 +270,10 @@ impl Stager<'_> {
 /// The per-call, configuration and coefficient programs of a [`Split`].
 fn compile_levels(
     name: &str,
-    h1: &Hoisted,
-    h2: &Hoisted,
-    kdefs: &[Atom],
+    split: &Split,
     settings: Settings,
 ) -> Result<(Compiled, Compiled, Compiled)> {
+    let Split { h1, h2, kdefs, .. } = split;
     Ok((
         compile_aliased(name, &h1.aliases, &h1.outputs, settings)?,
         compile_aliased(name, &h2.aliases, &h2.outputs, settings)?,
