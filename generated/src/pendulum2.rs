@@ -3,10 +3,10 @@
 //!
 //! Operation counts (each binary `+ - * /` one operation, each call one):
 //! - `mass_matrix`, per call (`mass_matrix_with`; `mass_matrix` from `Params` adds the coefficients): 5 ops (2 add/sub, 2 mul, 0 div, 0 sqrt, 1 trig)
-//! - `mass_matrix`, once per parameter set (in `Coefficients::new`): 11 ops (2 add/sub, 9 mul, 0 div, 0 sqrt, 0 trig)
+//! - `mass_matrix`, once per parameter set (in `Coefficients::new`): 10 ops (2 add/sub, 8 mul, 0 div, 0 sqrt, 0 trig)
 //! - `forcing`, per call (`forcing_with`; `forcing` from `Params` adds the coefficients): 16 ops (5 add/sub, 8 mul, 0 div, 0 sqrt, 3 trig)
 //! - `forcing`, once per parameter set (in `Coefficients::new`): 9 ops (1 add/sub, 8 mul, 0 div, 0 sqrt, 0 trig)
-//! - `mass_matrix_and_forcing`, `M` and `f` from `Params` as one program (nothing staged): 39 ops (10 add/sub, 25 mul, 0 div, 0 sqrt, 4 trig)
+//! - `mass_matrix_and_forcing`, `M` and `f` from `Params` as one program (nothing staged): 37 ops (10 add/sub, 23 mul, 0 div, 0 sqrt, 4 trig)
 //! - `kinematics`: 0 ops (0 add/sub, 0 mul, 0 div, 0 sqrt, 0 trig)
 //! - `layout`: 19 ops (3 add/sub, 12 mul, 0 div, 0 sqrt, 4 trig)
 //! - `mass_matrix` and `forcing` together, per call: 21
@@ -212,14 +212,13 @@ fn mass_coefficients(p: &Params) -> [f64; 4usize] {
     let m1 = p.m1;
     let m2 = p.m2;
     let t0 = l2 * m2;
-    let o0 = l1 * t0;
-    let t0 = l1 * l1;
-    let t1 = m1 * 0.3333333333333333;
-    let t1 = m2 + t1;
-    let t0 = t0 * t1;
-    let t1 = l2 * l2;
-    let o3 = m2 * 0.3333333333333333 * t1;
-    let o1 = t0 + o3;
+    let o0 = t0 * l1;
+    let t1 = l1 * l1;
+    let t2 = m1 * 0.3333333333333333;
+    let t2 = m2 + t2;
+    let t1 = t1 * t2;
+    let o3 = t0 * 0.3333333333333333 * l2;
+    let o1 = t1 + o3;
     let o2 = 0.5 * o0;
     [o0, o1, o2, o3]
 }
@@ -275,8 +274,8 @@ fn forcing_coefficients(p: &Params) -> [f64; 4usize] {
     let m2 = p.m2;
     let t0 = l2 * m2;
     let t0 = (-0.5) * t0;
-    let o0 = g * t0;
-    let o1 = l1 * t0;
+    let o0 = t0 * g;
+    let o1 = t0 * l1;
     let t0 = m1 * (-0.5);
     let t1 = m2;
     let t0 = t0 - t1;
@@ -304,12 +303,12 @@ fn forcing_k(
     let u2 = u[1usize];
     let t0 = k_f_0 * s_th_q1_q2;
     let t1 = u1 * u1;
-    let t1 = k_f_1 * s_q2 * t1;
+    let t1 = t1 * k_f_1 * s_q2;
     let o1 = t0 + t1;
     let t0 = k_f_2 * s_q1;
     let t1 = u1 + u2;
     let t1 = t1 * t1;
-    let t1 = k_f_3 * s_q2 * t1;
+    let t1 = t1 * k_f_3 * s_q2;
     let o0 = o1 + t0 + t1;
     [o0, o1]
 }
@@ -352,31 +351,30 @@ pub fn mass_matrix_and_forcing(
     let t2 = c_q2 * t1;
     let t3 = l1 * l1;
     let t4 = m1 * t3;
-    let t5 = l2 * l2;
-    let t5 = m2 * t5;
+    let t5 = t0 * l2;
     let t4 = t4 + t5;
     let t4 = 0.3333333333333333 * t4;
     let t3 = m2 * t3;
     let t3 = t4 + t3;
-    let o0 = t2 + t3;
+    let o0 = t3 + t2;
     let t1 = 0.5 * t1;
-    let t2 = c_q2 * t1;
+    let t2 = t2 * 0.5;
     let o2 = 0.3333333333333333 * t5;
     let o1 = t2 + o2;
     let t0 = g * (-0.5) * t0;
-    let t0 = s_th_q1_q2 * t0;
+    let t0 = t0 * s_th_q1_q2;
     let t2 = u1 * u1;
-    let t3 = t1;
-    let t2 = s_q2 * t2 * t3;
+    let t1 = s_q2 * t1;
+    let t2 = t1 * t2;
     let o4 = t0 - t2;
     let t0 = m1 * 0.5;
     let t2 = m2;
     let t0 = t0 + t2;
     let t0 = g * l1 * t0;
-    let t0 = s_q1 * t0;
+    let t0 = t0 * s_q1;
     let t2 = u1 + u2;
     let t2 = t2 * t2;
-    let t1 = s_q2 * t1 * t2;
+    let t1 = t1 * t2;
     let o3 = o4 + t1 - t0;
     ([[o0, o1], [o1, o2]], [o3, o4])
 }

@@ -14,10 +14,13 @@
 
 #![warn(missing_docs)]
 
+pub mod common_factors;
 pub mod configuration;
+pub mod constant_folding;
 pub mod emit;
 pub mod error;
 pub mod expr;
+pub mod flatten;
 pub mod hoist;
 pub mod jacobian;
 pub mod kane;
@@ -28,6 +31,7 @@ pub mod module;
 pub mod names;
 pub mod optimize;
 pub mod regenerate;
+pub mod shared_pairs;
 pub mod simplify;
 pub mod snapshot;
 pub mod value_numbering;

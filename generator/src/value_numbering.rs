@@ -271,7 +271,8 @@ pub fn deduplicate(instructions: Vec<Instruction>, constants: &mut Vec<f64>) -> 
     if !straight {
         return instructions;
     }
-    let instructions = rename(instructions);
+    let instructions = crate::constant_folding::fold_constants(rename(instructions), constants);
+    let instructions = crate::flatten::flatten(instructions);
     // A -1 for the negated copies, appended while numbering (the numbering
     // reads what it writes) and dropped again when no copy needed it.
     let appended = !constants.contains(&-1.0);
@@ -323,7 +324,12 @@ pub fn deduplicate(instructions: Vec<Instruction>, constants: &mut Vec<f64>) -> 
     if appended && !negation_used {
         constants.pop();
     }
-    drop_dead(reallocate(factor(out)))
+    // The factoring can leave constants to combine (`x/12 + x/4`).
+    let out = crate::constant_folding::fold_constants(
+        crate::common_factors::factor(out, constants),
+        constants,
+    );
+    drop_dead(reallocate(crate::shared_pairs::share_pairs(out, constants)))
 }
 
 /// `instructions` without the writes nothing reads (copies the numbering and the
@@ -352,99 +358,6 @@ fn drop_dead(instructions: Vec<Instruction>) -> Vec<Instruction> {
         .zip(keep)
         .filter_map(|(ins, k)| k.then_some(ins))
         .collect()
-}
-
-/// `instructions` (temporaries written once) with common factors taken out
-/// of sums: two terms `x * a` and `x * b` of a sum, each product read only
-/// there, become one term `x * (a + b)`, one multiplication fewer (repeated,
-/// so `x * (a + b)` may meet `x * c`). Symbolica's Horner schemes miss these
-/// where the terms come from different names.
-fn factor(instructions: Vec<Instruction>) -> Vec<Instruction> {
-    let mut uses: HashMap<Slot, usize> = HashMap::new();
-    let mut next_temp = 0;
-    for ins in &instructions {
-        for s in reads(ins) {
-            *uses.entry(s).or_default() += 1;
-        }
-        for s in reads(ins).into_iter().chain(written(ins)) {
-            if let Slot::Temp(t) = s {
-                next_temp = next_temp.max(t + 1);
-            }
-        }
-    }
-    // The emitted list; a product taken into a factored term becomes `None`.
-    let mut out: Vec<Option<Instruction>> = Vec::new();
-    // Where in `out` each temporary is written.
-    let mut def: HashMap<Slot, usize> = HashMap::new();
-    fn push(out: &mut Vec<Option<Instruction>>, def: &mut HashMap<Slot, usize>, ins: Instruction) {
-        if let Some(o @ Slot::Temp(_)) = written(&ins) {
-            def.insert(o, out.len());
-        }
-        out.push(Some(ins));
-    }
-    for ins in instructions {
-        let Instruction::Add(o, mut terms, _) = ins else {
-            push(&mut out, &mut def, ins);
-            continue;
-        };
-        while let Some((tj, tk, x, a, b)) = common_factor(&out, &def, &uses, &terms) {
-            out[def[&tj]] = None;
-            out[def[&tk]] = None;
-            let (sum, product) = (Slot::Temp(next_temp), Slot::Temp(next_temp + 1));
-            next_temp += 2;
-            uses.insert(sum, 1);
-            uses.insert(product, 1);
-            push(&mut out, &mut def, Instruction::Add(sum, vec![a, b], 2));
-            push(
-                &mut out,
-                &mut def,
-                Instruction::Mul(product, vec![x, sum], 2),
-            );
-            terms.retain(|t| *t != tj && *t != tk);
-            terms.insert(0, product);
-        }
-        let ins = match terms.as_slice() {
-            [one] => Instruction::Assign(o, *one),
-            _ => {
-                let len = terms.len();
-                Instruction::Add(o, terms, len)
-            }
-        };
-        push(&mut out, &mut def, ins);
-    }
-    out.into_iter().flatten().collect()
-}
-
-/// Among `terms` of a sum: two that are products of two slots sharing one,
-/// each read only by this sum, as (the two terms, the shared slot, the other
-/// two slots).
-fn common_factor(
-    out: &[Option<Instruction>],
-    def: &HashMap<Slot, usize>,
-    uses: &HashMap<Slot, usize>,
-    terms: &[Slot],
-) -> Option<(Slot, Slot, Slot, Slot, Slot)> {
-    let products: Vec<(Slot, Slot, Slot)> = terms
-        .iter()
-        .filter(|t| matches!(t, Slot::Temp(_)) && uses.get(t) == Some(&1))
-        .filter(|t| terms.iter().filter(|u| u == t).count() == 1)
-        .filter_map(|t| match out[*def.get(t)?].as_ref()? {
-            Instruction::Mul(_, f, _) if f.len() == 2 && f[0] != f[1] => Some((*t, f[0], f[1])),
-            _ => None,
-        })
-        .collect();
-    for (n, &(tj, a0, a1)) in products.iter().enumerate() {
-        for &(tk, b0, b1) in &products[n + 1..] {
-            for (x, a) in [(a0, a1), (a1, a0)] {
-                for (y, b) in [(b0, b1), (b1, b0)] {
-                    if x == y {
-                        return Some((tj, tk, x, a, b));
-                    }
-                }
-            }
-        }
-    }
-    None
 }
 
 /// `instructions` with every write to a slot of its own (static single
@@ -561,7 +474,7 @@ fn reallocate(instructions: Vec<Instruction>) -> Vec<Instruction> {
 }
 
 /// Apply `f` to every slot an instruction reads.
-fn map_reads(ins: &mut Instruction, mut f: impl FnMut(&mut Slot)) {
+pub(crate) fn map_reads(ins: &mut Instruction, mut f: impl FnMut(&mut Slot)) {
     match ins {
         Instruction::Add(_, a, _) | Instruction::Mul(_, a, _) => a.iter_mut().for_each(f),
         Instruction::Pow(_, b, _, _) | Instruction::Assign(_, b) => f(b),
@@ -586,7 +499,7 @@ pub(crate) fn reads(ins: &Instruction) -> Vec<Slot> {
 }
 
 /// The slot an instruction writes, copies included.
-fn written(ins: &Instruction) -> Option<Slot> {
+pub(crate) fn written(ins: &Instruction) -> Option<Slot> {
     match ins {
         Instruction::Assign(o, _) => Some(*o),
         other => destination(other),

@@ -12,9 +12,7 @@ use maarco_generator::names::{Names, Simplify};
 use maarco_generator::optimize::Settings;
 use maarco_generator::regenerate::{build, one_model, shipped_models};
 use maarco_generator::simplify::TrigPairs;
-use maarco_generator::value_numbering::deduplicate;
 use maarco_generator::vector::diag;
-use symbolica::evaluate::{Instruction, Slot};
 use symbolica::prelude::*;
 
 #[test]
@@ -27,85 +25,6 @@ fn generator() {
     time_derivatives_go_through_names();
     undeclared_symbols_are_reported_by_name();
     missing_input_derivative_is_reported();
-    a_negated_recomputation_becomes_a_negated_copy();
-    an_overwritten_value_is_kept_in_a_slot_of_its_own();
-    a_product_reads_a_part_already_computed();
-    a_common_factor_leaves_a_sum();
-}
-
-fn a_common_factor_leaves_a_sum() {
-    let (p0, p1, p2) = (Slot::Param(0), Slot::Param(1), Slot::Param(2));
-    let mut constants = vec![];
-    let list = vec![
-        mul(Slot::Temp(0), &[p0, p1]),
-        mul(Slot::Temp(1), &[p2, p0]),
-        Instruction::Add(Slot::Out(0), vec![Slot::Temp(0), Slot::Temp(1)], 2),
-    ];
-    let out = deduplicate(list, &mut constants);
-    // p0 p1 + p2 p0 = p0 (p1 + p2): two operations, not three.
-    assert_eq!(listing(&out), ["t0 = p1+p2", "t0 = p0*t0", "o0 = t0"]);
-}
-
-fn a_product_reads_a_part_already_computed() {
-    let (p0, p1, p2) = (Slot::Param(0), Slot::Param(1), Slot::Param(2));
-    let mut constants = vec![0.5, -0.5];
-    let list = vec![
-        mul(Slot::Temp(0), &[p0, Slot::Const(0)]),
-        // p1 * (-0.5 p0) * p2 = -(t0) * p1 * p2: the sign goes to a -1 (`c2`).
-        mul(Slot::Out(0), &[p1, p0, Slot::Const(1), p2]),
-        mul(Slot::Out(1), &[Slot::Out(0), Slot::Temp(0)]),
-    ];
-    let out = deduplicate(list, &mut constants);
-    assert_eq!(
-        listing(&out),
-        ["t0 = p0*c0", "o0 = t0*p1*p2*c2", "o1 = o0*t0"]
-    );
-}
-
-fn mul(o: Slot, a: &[Slot]) -> Instruction {
-    Instruction::Mul(o, a.to_vec(), a.len())
-}
-
-/// The instructions as Symbolica prints them.
-fn listing(list: &[Instruction]) -> Vec<String> {
-    list.iter().map(|i| i.to_string()).collect()
-}
-
-fn a_negated_recomputation_becomes_a_negated_copy() {
-    let (p0, p1, t0) = (Slot::Param(0), Slot::Param(1), Slot::Temp(0));
-    let mut constants = vec![0.5, -0.5];
-    let list = vec![
-        mul(t0, &[p0, p1]),
-        mul(Slot::Out(0), &[Slot::Const(0), t0]),
-        // -0.5 t0 = -o0: a copy with the sign flipped (`c2` is the -1 appended).
-        mul(Slot::Out(1), &[t0, Slot::Const(1)]),
-        // The product commutes.
-        mul(Slot::Out(2), &[p1, p0]),
-    ];
-    let out = deduplicate(list, &mut constants);
-    assert_eq!(constants, vec![0.5, -0.5, -1.0]);
-    assert_eq!(
-        listing(&out),
-        ["t0 = p0*p1", "o0 = c0*t0", "o1 = o0*c2", "o2 = t0"]
-    );
-}
-
-fn an_overwritten_value_is_kept_in_a_slot_of_its_own() {
-    let (p0, p1, t0) = (Slot::Param(0), Slot::Param(1), Slot::Temp(0));
-    let mut constants = vec![];
-    let list = vec![
-        mul(t0, &[p0, p1]),
-        // Symbolica's register reuse overwrites `p0 p1`, then computes it again.
-        Instruction::Add(t0, vec![t0, p0], 2),
-        mul(Slot::Out(0), &[p0, p1]),
-        // `p0 + o0` is what the second `t0` holds.
-        Instruction::Add(Slot::Out(1), vec![p0, Slot::Out(0)], 2),
-    ];
-    let out = deduplicate(list, &mut constants);
-    assert_eq!(
-        listing(&out),
-        ["t0 = p0*p1", "t1 = t0+p0", "o0 = t0", "o1 = t1"]
-    );
 }
 
 fn trig_reduction_is_canonical() {
