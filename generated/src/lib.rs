@@ -28,9 +28,16 @@ pub mod maarco;
 pub mod maarco_strip;
 #[rustfmt::skip]
 pub mod pendulum2;
+#[rustfmt::skip]
+pub mod pendulum4;
 
 /// Every model of this crate.
-pub const MODELS: [&model::ModelInfo; 3] = [&maarco::INFO, &maarco_strip::INFO, &pendulum2::INFO];
+pub const MODELS: [&model::ModelInfo; 4] = [
+    &maarco::INFO,
+    &maarco_strip::INFO,
+    &pendulum2::INFO,
+    &pendulum4::INFO,
+];
 
 /// The vehicle models (those implementing [`model::Vehicle`]), by name.
 pub const VEHICLES: [&str; 2] = ["maarco", "maarco_strip"];

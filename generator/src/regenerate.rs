@@ -56,6 +56,7 @@ const MODEL_RS: &str = include_str!("../templates/model.rs");
 pub fn shipped_models() -> Vec<Model> {
     let mut models = crate::models::maarco::variants();
     models.push(crate::models::pendulum::model(2));
+    models.push(crate::models::pendulum::model(4));
     models
 }
 
