@@ -135,7 +135,13 @@ mod tests {
             text.contains("x_p_d, x_p_dd") && text.contains("vF_x, vF_y, vF_z"),
             "{text}"
         );
-        assert!(vehicle("pendulum2").is_none(), "not a vehicle");
+        for name in ["pendulum2", "pendulum4"] {
+            assert!(vehicle(name).is_none(), "{name}: not a vehicle");
+            assert!(
+                maarco_generated::MODELS.iter().any(|m| m.name == name),
+                "{name}"
+            );
+        }
         assert_eq!(vehicle(DEFAULT_MODEL).map(|m| m.name), Some("maarco"));
     }
 }
