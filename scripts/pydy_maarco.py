@@ -553,8 +553,8 @@ def main():
                     help="the maarco binary ('' to use cargo run)")  # fmt: skip
     ap.add_argument("--ops", action="store_true", help="count the operations of PyDy's C")
     ap.add_argument("--time", action="store_true", help="time PyDy's C (gcc -O2, -O3)")
-    ap.add_argument("--iters", type=int, default=200000)
-    ap.add_argument("--reps", type=int, default=7)
+    ap.add_argument("--iters", type=int, default=100000, help="evaluations per repetition")
+    ap.add_argument("--reps", type=int, default=31, help="repetitions (median, min, max printed)")
     ap.add_argument("--keep", help="write the C into this directory and keep it")
     a = ap.parse_args()
     if not (a.check or a.ops or a.time):
