@@ -20,41 +20,46 @@ Two places where the derivation leaves plain `KanesMethod`:
 - Inputs. Prescribed inputs are dynamic symbols; their derivatives are renamed
   `x_p_d`, `x_p_dd`, ... after the derivation, as the generator names them.
 
+`M` is symmetric in value, but the added-mass entries below its diagonal are other
+expressions than those above; the C gets the upper triangle mirrored, as
+KanesMethod builds its own mass matrix (`--check` evaluates the derived one too).
+
 The drag of a link or drive is docs/model.md's formula as written,
 `-1/2 rho CD sin^2(sigma) S |dv_perp| dv_perp` with `sin^2 = |dv_perp|^2 / |dv|^2`:
 at zero relative velocity it is 0/0 (the generator adds the smallest f64 to |dv|^2).
 Every state used here moves.
 
-Modes:
+Modes (none given: all three):
 
     python3 scripts/pydy_maarco.py --check [--maarco PATH]  # M, f, q' against `maarco eval`
     python3 scripts/pydy_maarco.py --ops                    # PyDy's C: operation counts
     python3 scripts/pydy_maarco.py --time [--reps N]        # PyDy's C: ns per M + f + q'
 
-`--check` evaluates PyDy's matrices (lambdified, and through the generated C) at a
-moving state (every speed, input and input rate nonzero, default parameters) and
-prints the worst relative difference to `maarco eval` (PATH: the `maarco` binary,
-default `target/release/maarco`, built by `cargo build --release -p maarco-cli`).
-`--ops` and `--time` write PyDy's C (`pydy.codegen.c_code.CMatrixGenerator`, the
-source `generate_ode_function(..., generator='cython')` compiles for a system
-given M, f and q' separately: arguments q, u, specifieds, constants; outputs M,
-f, q'; `sympy.cse` over all three) into a temporary directory; `--time`
-compiles it with a C timing harness (gcc, -O2 and -O3) and prints the median ns
-per evaluation. `--keep DIR` keeps the C.
+`--check` evaluates PyDy's matrices (lambdified, and through the generated C) at the
+benchmarks' moving state (every speed, input and input rate nonzero, default
+parameters), then lambdified at a second state with every parameter off its default,
+and prints the worst relative difference to `maarco eval`; exit code 1 above 1e-9.
+PATH: the `maarco` binary, default `target/release/maarco` (`cargo build --release -p
+maarco-cli --bin maarco`); `--maarco ''` runs it through `cargo run`.
+`--ops` and `--time` use PyDy's C (`pydy.codegen.c_code.CMatrixGenerator`: the source
+`generate_ode_function(..., generator='cython')` compiles for a system given M, f and
+q' separately; arguments q, u, specifieds, constants; outputs M, f, q'; one
+`sympy.cse` over all three), written into a temporary directory (`--keep DIR`: there,
+kept). `--ops` counts its operations (and those of M, f, q' each alone), `--time`
+compiles it with a C harness (gcc -O2 and -O3, two translation units) and prints the
+median, min and max ns per evaluation over the repetitions.
 
 Needs: Python 3, SymPy 1.14, and from PyPI `pip install numpy scipy pydy`
-(PyDy's code generation imports them; Cython is not needed); gcc for `--time`.
-Run by hand, never by the tests: the derivation takes about a minute.
+(PyDy's code generation imports them; Cython is not needed); gcc for `--check` and
+`--time`. Run by hand, never by the tests or CI: about 10 s, `--time` 15 s more.
 """
 
 import argparse
 import json
 import math
-import os
 import pathlib
 import re
 import shutil
-import statistics
 import subprocess
 import sys
 import tempfile
@@ -344,8 +349,16 @@ def ours(maarco, params, q, u, inputs):
     given["vF"] = [inputs[f"vF_{c}"] for c in "xyz"]
     given["aF"] = [inputs[f"aF_{c}"] for c in "xyz"]
     case = {"model": "maarco", "params": params, "q": q, "u": u, "inputs": given}
-    cmd = [maarco, "eval"] if maarco else ["cargo", "run", "-q", "--release", "-p", "maarco-cli", "--bin", "maarco", "--", "eval"]
-    out = subprocess.run(cmd, input=json.dumps(case), capture_output=True, text=True, cwd=ROOT, check=True).stdout
+    if maarco:
+        if not pathlib.Path(maarco).is_file():
+            sys.exit(f"{maarco}: no such file; cargo build --release -p maarco-cli --bin maarco, or --maarco ''")
+        cmd = [maarco, "eval"]
+    else:
+        cmd = ["cargo", "run", "-q", "--release", "-p", "maarco-cli", "--bin", "maarco", "--", "eval"]
+    run = subprocess.run(cmd, input=json.dumps(case), capture_output=True, text=True, cwd=ROOT)
+    if run.returncode != 0:
+        sys.exit(f"maarco eval failed (exit {run.returncode}): {run.stderr.strip()}")
+    out = run.stdout
     res = json.loads(out)
     if isinstance(res, list):
         res = res[0]
@@ -356,7 +369,9 @@ def other_case():
     """A second state: every parameter moved off its default (the derived ones too, so
     they are independent), arms away from pi/2, another flow."""
     params = default_params()
-    params = {n: v * (1 + 0.37 * math.sin(3.1 * i + 1)) for i, (n, v) in enumerate(sorted(params.items()))}
+    params = {
+        n: v * (1 + 0.37 * math.sin(3.1 * i + 1)) for i, (n, v) in enumerate(sorted(params.items()))
+    }
     q = [-1.2, 0.7, -2.0, -0.6, 0.45, 2.2]
     u = [-0.3, 0.6, 0.25, -0.5, 0.35, -0.2]
     inputs = {n: 0.3 * math.cos(1.7 * i + 0.4) for i, n in enumerate(INPUT_NAMES)}
@@ -368,7 +383,8 @@ def worst(name, mine, theirs):
     """Worst difference relative to the largest entry, and worst per entry."""
     scale = max(abs(x) for x in theirs)
     norm = max(abs(a - b) for a, b in zip(mine, theirs)) / scale
-    per = max((abs(a - b) / abs(b) for a, b in zip(mine, theirs) if abs(b) > 1e-12 * scale), default=0.0)
+    rel = [abs(a - b) / abs(b) for a, b in zip(mine, theirs) if abs(b) > 1e-12 * scale]
+    per = max(rel, default=0.0)
     print(f"  {name:5} worst |diff| / max|entry| {norm:.2e}, worst per-entry relative {per:.2e}")
     return max(norm, per)
 
@@ -535,14 +551,17 @@ def build_harness(outdir, opt):
     params = default_params()
     qv, uv, rv, pv = state_vectors(params)
     fmt = lambda xs: ", ".join(repr(float(x)) for x in xs)
-    src = HARNESS.replace("@Q@", fmt(qv)).replace("@U@", fmt(uv)).replace("@R@", fmt(rv)).replace("@P@", fmt(pv))
+    src = HARNESS
+    for key, values in (("Q", qv), ("U", uv), ("R", rv), ("P", pv)):
+        src = src.replace(f"@{key}@", fmt(values))
     src = src.replace("@NR@", str(len(rv))).replace("@NP@", str(len(pv)))
     (outdir / "harness.c").write_text(src)
     exe = outdir / f"harness{opt}"
     # Two translation units: the compiler sees nothing of the harness inside evaluate.
     subprocess.run(["gcc", opt, "-c", "maarco_pydy.c", "-o", f"pydy{opt}.o"], cwd=outdir, check=True)
     subprocess.run(["gcc", opt, "-c", "harness.c", "-o", f"harness{opt}.o"], cwd=outdir, check=True)
-    subprocess.run(["gcc", f"pydy{opt}.o", f"harness{opt}.o", "-lm", "-o", str(exe)], cwd=outdir, check=True)
+    link = ["gcc", f"pydy{opt}.o", f"harness{opt}.o", "-lm", "-o", str(exe)]
+    subprocess.run(link, cwd=outdir, check=True)
     return exe
 
 
@@ -559,12 +578,18 @@ def main():
     a = ap.parse_args()
     if not (a.check or a.ops or a.time):
         a.check = a.ops = a.time = True
+    agree = True
+    if a.check and a.maarco and not pathlib.Path(a.maarco).is_file():
+        sys.exit(f"{a.maarco}: no such file; cargo build --release -p maarco-cli --bin maarco, or --maarco ''")
 
     t0 = time.perf_counter()
     Mmat, fvec, qdot, q_s, u_s, r_s, p_s, M_derived = derive()
     print(f"KanesMethod derivation: {time.perf_counter() - t0:.1f} s", flush=True)
     args = (q_s, u_s, r_s, p_s)
-    outdir = pathlib.Path(a.keep) if a.keep else pathlib.Path(tempfile.mkdtemp(prefix="pydy_maarco_"))
+    if a.keep:
+        outdir = pathlib.Path(a.keep).resolve()
+    else:
+        outdir = pathlib.Path(tempfile.mkdtemp(prefix="pydy_maarco_"))
     outdir.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     src = pydy_c(Mmat, fvec, qdot, args, outdir)
@@ -582,8 +607,8 @@ def main():
         print(" SymPy (lambdify) against ours:")
         w = [worst("M", vals[:36], M_o), worst("f", vals[36:42], f_o), worst("q'", vals[42:48], qd_o)]
         exe = build_harness(outdir, "-O2")
-        line = subprocess.run([str(exe), "1", "1"], capture_output=True, text=True, check=True).stdout.split("\n")[0]
-        vals = [float(x) for x in line.split()[1:]]
+        run = subprocess.run([str(exe), "1", "1"], capture_output=True, text=True, check=True)
+        vals = [float(x) for x in run.stdout.split("\n")[0].split()[1:]]
         print(" PyDy's C (gcc -O2) against ours:")
         w += [worst("M", vals[:36], M_o), worst("f", vals[36:42], f_o), worst("q'", vals[42:48], qd_o)]
         print(f"  f = {vals[36:42]}")
@@ -594,9 +619,11 @@ def main():
         print(" a second state, every parameter off its default (SymPy against ours):")
         p2, q2, u2, i2 = other_case()
         M_o, f_o, qd_o = ours(a.maarco or None, p2, q2, u2, i2)
-        vals = [float(x) for x in lam(q2 + u2 + [i2[n] for n in INPUT_NAMES] + [p2[n] for n in PARAM_NAMES])]
+        r2, p2v = [i2[n] for n in INPUT_NAMES], [p2[n] for n in PARAM_NAMES]
+        vals = [float(x) for x in lam(q2 + u2 + r2 + p2v)]
         w += [worst("M", vals[:36], M_o), worst("f", vals[36:42], f_o), worst("q'", vals[42:48], qd_o)]
-        print(f" worst relative difference: {max(w):.2e} ({'agree' if max(w) < 1e-9 else 'DISAGREE'} at 1e-9)")
+        agree = max(w) < 1e-9
+        print(f" worst relative difference: {max(w):.2e} ({'agree' if agree else 'DISAGREE'} at 1e-9)")
 
     if a.ops:
         report_ops("PyDy's C, M + f + q' (one cse)", src)
@@ -611,10 +638,12 @@ def main():
     if a.time:
         for opt in ("-O2", "-O3"):
             exe = build_harness(outdir, opt)
-            out = subprocess.run([str(exe), str(a.iters), str(a.reps)], capture_output=True, text=True, check=True).stdout
+            cmd = [str(exe), str(a.iters), str(a.reps)]
+            out = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout
             print(f"gcc {opt}: {out.splitlines()[1]}", flush=True)
     if not a.keep:
         shutil.rmtree(outdir)
+    return 0 if not a.check or agree else 1
 
 
 if __name__ == "__main__":
