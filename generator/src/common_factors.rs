@@ -4,7 +4,7 @@
 //! (`m l^2/12 + m l^2/4`, which becomes `m l^2 (1/12 + 1/4)`, one product
 //! once the constants are combined).
 
-use crate::value_numbering::{reads, written};
+use crate::slots::{reads, written};
 use std::collections::HashMap;
 use symbolica::evaluate::{Instruction, Slot};
 

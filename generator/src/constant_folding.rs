@@ -2,7 +2,7 @@
 //! multiply two constants at run time (pendulum N = 4: `1/12 + 1/4`, where the
 //! Horner scheme of `m1 l1^2/12 + m1 l1^2/4` leaves the coefficients apart).
 
-use crate::value_numbering::{map_reads, written};
+use crate::slots::{map_reads, written};
 use std::collections::HashMap;
 use symbolica::evaluate::{Instruction, Slot};
 

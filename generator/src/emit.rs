@@ -4,7 +4,7 @@
 use crate::error::{Error, Result};
 use crate::expr::name_of;
 use crate::optimize::{Compiled, OpCount};
-use crate::value_numbering::reads;
+use crate::slots::reads;
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::quote;
 use std::collections::{HashMap, HashSet};

@@ -4,7 +4,7 @@
 //! the later passes regroup the operands: reuse parts already computed, share
 //! pairs, take common factors out.
 
-use crate::value_numbering::reads;
+use crate::slots::reads;
 use std::collections::HashMap;
 use symbolica::evaluate::{Instruction, Slot};
 

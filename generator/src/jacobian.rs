@@ -3,10 +3,10 @@
 //! entries, `dM/dz` for the configuration inputs, `dq'/dq` and `dq'/du`.
 //!
 //! Forward mode through the names: the derivative of a named quantity is itself
-//! named (memoized) by [`Names::d`], so a velocity's derivative is computed once
+//! named (memoized) by [`Names::d`](crate::names::Names::d), so a velocity's derivative is computed once
 //! and every force that uses the velocity reuses it, as the forces reuse the
 //! velocity. Sines and cosines and derived angle sums are base symbols that are
-//! functions of their angles ([`Names::set_partials`]).
+//! functions of their angles ([`Names::set_partials`](crate::names::Names::set_partials)).
 //!
 //! `df/dq` takes the attitude through `C(q)`: `sum_ij df/dC_ij dC_ij/dq` plus
 //! the direct dependence (none for MAARCO), so the passes over the attitude
@@ -70,7 +70,7 @@ impl Jacobians {
     }
 }
 
-/// Derive `model` with its Jacobians: [`derive`], then, for a vehicle model
+/// Derive `model` with its Jacobians: [`derive`](fn@crate::kane::derive), then, for a vehicle model
 /// (an attitude, six coordinates and speeds, `M` on configuration inputs only),
 /// [`jacobians`] into `Equations::jacobians`.
 pub fn derive_with_jacobians(model: &Model) -> Result<Equations> {

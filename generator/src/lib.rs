@@ -5,7 +5,8 @@
 //! The pipeline, one module each:
 //! [`model`] (description) → [`kane`] (derivation, through [`names`] and
 //! [`simplify`]) → [`hoist`] (parameter-only work out of the per-call part) →
-//! [`optimize`] (Symbolica's evaluator) → [`emit`], [`module`]
+//! [`optimize`] (Symbolica's evaluator, then [`passes`] over its instruction
+//! list) → [`emit`], [`module`]
 //! (Rust) → [`regenerate`] (files, `--check`). [`snapshot`] prints the
 //! equations for review.
 //!
@@ -14,13 +15,13 @@
 
 #![warn(missing_docs)]
 
-pub mod common_factors;
+mod common_factors;
 pub mod configuration;
-pub mod constant_folding;
+mod constant_folding;
 pub mod emit;
 pub mod error;
 pub mod expr;
-pub mod flatten;
+mod flatten;
 pub mod hoist;
 pub mod jacobian;
 pub mod kane;
@@ -30,11 +31,13 @@ pub mod models;
 pub mod module;
 pub mod names;
 pub mod optimize;
+pub mod passes;
 pub mod regenerate;
-pub mod shared_pairs;
+mod shared_pairs;
 pub mod simplify;
+mod slots;
 pub mod snapshot;
-pub mod value_numbering;
+mod value_numbering;
 pub mod vector;
 
 /// The symbol of the smallest positive `f64`, added to a squared speed where it

@@ -145,9 +145,9 @@ pub fn compile_aliased(
     if !ex.sub_evaluators.is_empty() {
         return Err(refused(function, "unexpected sub-evaluators".into()));
     }
-    // Symbolica's list can still compute a value twice.
+    // Symbolica's list can still compute a value twice, among other things.
     let mut constants = ex.constants;
-    let instructions = crate::value_numbering::deduplicate(ex.instructions, &mut constants);
+    let instructions = crate::passes::improve(ex.instructions, &mut constants);
     Ok(Compiled {
         params,
         instructions,

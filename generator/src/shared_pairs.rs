@@ -4,7 +4,7 @@
 //! subexpressions are whole subtrees, so a pair inside two flattened products
 //! is computed twice.
 
-use crate::value_numbering::{reads, written};
+use crate::slots::{reads, written};
 use std::collections::{BTreeMap, HashMap};
 use symbolica::evaluate::{Instruction, Slot};
 

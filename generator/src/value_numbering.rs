@@ -14,6 +14,7 @@
 //! write gives the slot a new value, and a value can be read back only from a
 //! slot that still holds it.
 
+use crate::slots::{destination, map_reads, reads, written, written_mut};
 use std::collections::{BTreeSet, HashMap, HashSet};
 use symbolica::evaluate::{Instruction, Slot};
 
@@ -252,27 +253,14 @@ impl<'a> Numbering<'a> {
     }
 }
 
-/// `instructions` with every recomputation of a value (or its negation) still
-/// held in a slot replaced by a copy of that slot: `Assign(o, s)`, or
+/// `instructions` (temporaries written once, straight-line: see
+/// [`crate::passes`]) with every recomputation of a value (or its negation)
+/// still held in a slot replaced by a copy of that slot: `Assign(o, s)`, or
 /// `Mul(o, [s, -1])` for the negation (both no operation for the emitter,
-/// which propagates signs; a copy of a slot to itself is no statement).
-/// `-1` is appended to `constants` when missing. A list with control flow is
-/// returned unchanged: the numbering assumes straight-line code.
+/// which propagates signs; a copy of a slot to itself is no statement), and
+/// parts of long products and sums already at hand reused. `-1` is appended
+/// to `constants` when missing.
 pub fn deduplicate(instructions: Vec<Instruction>, constants: &mut Vec<f64>) -> Vec<Instruction> {
-    let straight = instructions.iter().all(|i| {
-        !matches!(
-            i,
-            Instruction::IfElse(..)
-                | Instruction::Goto(..)
-                | Instruction::Label(..)
-                | Instruction::Join(..)
-        )
-    });
-    if !straight {
-        return instructions;
-    }
-    let instructions = crate::constant_folding::fold_constants(rename(instructions), constants);
-    let instructions = crate::flatten::flatten(instructions);
     // A -1 for the negated copies, appended while numbering (the numbering
     // reads what it writes) and dropped again when no copy needed it.
     let appended = !constants.contains(&-1.0);
@@ -324,19 +312,14 @@ pub fn deduplicate(instructions: Vec<Instruction>, constants: &mut Vec<f64>) -> 
     if appended && !negation_used {
         constants.pop();
     }
-    // The factoring can leave constants to combine (`x/12 + x/4`).
-    let out = crate::constant_folding::fold_constants(
-        crate::common_factors::factor(out, constants),
-        constants,
-    );
-    drop_dead(reallocate(crate::shared_pairs::share_pairs(out, constants)))
+    out
 }
 
 /// `instructions` without the writes nothing reads (copies the numbering and the
 /// factoring leave behind; the emitted `let` would be an unused variable), found
 /// backwards from the outputs, which are live at the end. Slots are reused, so
 /// a write kills its slot's liveness above it.
-fn drop_dead(instructions: Vec<Instruction>) -> Vec<Instruction> {
+pub(crate) fn drop_dead(instructions: Vec<Instruction>) -> Vec<Instruction> {
     let mut live: HashSet<Slot> = instructions
         .iter()
         .filter_map(written)
@@ -364,7 +347,7 @@ fn drop_dead(instructions: Vec<Instruction>) -> Vec<Instruction> {
 /// assignment), except the last write of each output: Symbolica reuses slots,
 /// which loses values it later computes again. The emitter binds each write
 /// with its own `let`, so the extra names cost nothing.
-fn rename(instructions: Vec<Instruction>) -> Vec<Instruction> {
+pub(crate) fn rename(instructions: Vec<Instruction>) -> Vec<Instruction> {
     let mut last_write: HashMap<Slot, usize> = HashMap::new();
     let mut next_temp = 0;
     for (i, ins) in instructions.iter().enumerate() {
@@ -429,7 +412,7 @@ fn subsets(n: usize, size: usize) -> Vec<Vec<usize>> {
 /// `instructions` (temporaries written once, after [`rename`]) with their
 /// temporaries reused again once dead: a long body is emitted with its names
 /// declared once each, and tens of thousands of them crash rustc.
-fn reallocate(instructions: Vec<Instruction>) -> Vec<Instruction> {
+pub(crate) fn reallocate(instructions: Vec<Instruction>) -> Vec<Instruction> {
     let mut last_read: HashMap<Slot, usize> = HashMap::new();
     for (i, ins) in instructions.iter().enumerate() {
         for s in reads(ins) {
@@ -471,62 +454,4 @@ fn reallocate(instructions: Vec<Instruction>) -> Vec<Instruction> {
             ins
         })
         .collect()
-}
-
-/// Apply `f` to every slot an instruction reads.
-pub(crate) fn map_reads(ins: &mut Instruction, mut f: impl FnMut(&mut Slot)) {
-    match ins {
-        Instruction::Add(_, a, _) | Instruction::Mul(_, a, _) => a.iter_mut().for_each(f),
-        Instruction::Pow(_, b, _, _) | Instruction::Assign(_, b) => f(b),
-        Instruction::Powf(_, b, e, _) => {
-            f(b);
-            f(e);
-        }
-        Instruction::Fun(_, call, _) => call.2.iter_mut().for_each(f),
-        _ => {}
-    }
-}
-
-/// The slots an instruction reads.
-pub(crate) fn reads(ins: &Instruction) -> Vec<Slot> {
-    match ins {
-        Instruction::Add(_, a, _) | Instruction::Mul(_, a, _) => a.clone(),
-        Instruction::Pow(_, b, _, _) | Instruction::Assign(_, b) => vec![*b],
-        Instruction::Powf(_, b, e, _) => vec![*b, *e],
-        Instruction::Fun(_, f, _) => f.2.clone(),
-        _ => Vec::new(),
-    }
-}
-
-/// The slot an instruction writes, copies included.
-pub(crate) fn written(ins: &Instruction) -> Option<Slot> {
-    match ins {
-        Instruction::Assign(o, _) => Some(*o),
-        other => destination(other),
-    }
-}
-
-/// The slot an instruction writes, to rename it.
-fn written_mut(ins: &mut Instruction) -> Option<&mut Slot> {
-    match ins {
-        Instruction::Add(o, ..)
-        | Instruction::Mul(o, ..)
-        | Instruction::Pow(o, ..)
-        | Instruction::Powf(o, ..)
-        | Instruction::Fun(o, ..)
-        | Instruction::Assign(o, _) => Some(o),
-        _ => None,
-    }
-}
-
-/// The slot a computing instruction writes (`None`: a copy or control flow).
-fn destination(ins: &Instruction) -> Option<Slot> {
-    match ins {
-        Instruction::Add(o, ..)
-        | Instruction::Mul(o, ..)
-        | Instruction::Pow(o, ..)
-        | Instruction::Powf(o, ..)
-        | Instruction::Fun(o, ..) => Some(*o),
-        _ => None,
-    }
 }

@@ -3,7 +3,7 @@
 //! whose best form is known by hand, and all of them together on random lists,
 //! evaluated before and after. These touch no Symbolica state.
 
-use maarco_generator::value_numbering::deduplicate;
+use maarco_generator::passes::improve;
 use symbolica::evaluate::{Instruction, Slot};
 
 #[test]
@@ -15,7 +15,7 @@ fn a_common_factor_leaves_a_sum() {
         mul(Slot::Temp(1), &[p2, p0]),
         Instruction::Add(Slot::Out(0), vec![Slot::Temp(0), Slot::Temp(1)], 2),
     ];
-    let out = deduplicate(list, &mut constants);
+    let out = improve(list, &mut constants);
     // p0 p1 + p2 p0 = p0 (p1 + p2): two operations, not three.
     assert_eq!(listing(&out), ["t0 = p1+p2", "t0 = p0*t0", "o0 = t0"]);
 }
@@ -30,7 +30,7 @@ fn a_product_reads_a_part_already_computed() {
         mul(Slot::Out(0), &[p1, p0, Slot::Const(1), p2]),
         mul(Slot::Out(1), &[Slot::Out(0), Slot::Temp(0)]),
     ];
-    let out = deduplicate(list, &mut constants);
+    let out = improve(list, &mut constants);
     assert_eq!(
         listing(&out),
         ["t0 = p0*c0", "o0 = t0*p1*p2*c2", "o1 = t0*o0"]
@@ -58,7 +58,7 @@ fn a_negated_recomputation_becomes_a_negated_copy() {
         // The product commutes.
         mul(Slot::Out(2), &[p1, p0]),
     ];
-    let out = deduplicate(list, &mut constants);
+    let out = improve(list, &mut constants);
     assert_eq!(constants, vec![0.5, -0.5, -1.0]);
     assert_eq!(
         listing(&out),
@@ -78,7 +78,7 @@ fn an_overwritten_value_is_kept_in_a_slot_of_its_own() {
         // `p0 + o0` is what the second `t0` holds.
         Instruction::Add(Slot::Out(1), vec![p0, Slot::Out(0)], 2),
     ];
-    let out = deduplicate(list, &mut constants);
+    let out = improve(list, &mut constants);
     assert_eq!(
         listing(&out),
         ["t0 = p0*p1", "t1 = t0+p0", "o0 = t0", "o1 = t1"]
@@ -93,7 +93,7 @@ fn constants_are_combined_at_generation_time() {
         Instruction::Add(Slot::Temp(0), vec![Slot::Const(0), Slot::Const(1)], 2),
         mul(Slot::Out(0), &[Slot::Temp(0), p0]),
     ];
-    let out = deduplicate(list, &mut constants);
+    let out = improve(list, &mut constants);
     // 1/12 + 1/4 = 1/3, appended as c2: one operation, not two.
     assert_eq!(constants[2], 1.0 / 12.0 + 0.25);
     assert_eq!(listing(&out), ["o0 = c2*p0"]);
@@ -110,7 +110,7 @@ fn like_terms_combine_although_one_is_read_elsewhere() {
         Instruction::Add(Slot::Out(0), vec![Slot::Temp(0), Slot::Temp(1)], 2),
         mul(Slot::Out(1), &[Slot::Temp(0), p1]),
     ];
-    let out = deduplicate(list, &mut constants);
+    let out = improve(list, &mut constants);
     assert_eq!(constants[2], 1.0 / 12.0 + 0.25);
     // Three operations, not four.
     assert_eq!(
@@ -132,7 +132,7 @@ fn a_pair_two_products_share_is_computed_once() {
         mul(Slot::Out(0), &[p0, p1, p2]),
         mul(Slot::Out(1), &[p1, p2, p3]),
     ];
-    let out = deduplicate(list, &mut constants);
+    let out = improve(list, &mut constants);
     // Three operations, not four.
     assert_eq!(listing(&out), ["t0 = p1*p2", "o0 = t0*p0", "o1 = t0*p3"]);
 }
@@ -151,7 +151,7 @@ fn a_factor_common_to_longer_products_leaves_a_sum() {
         mul(Slot::Temp(1), &[p3, p0]),
         Instruction::Add(Slot::Out(0), vec![Slot::Temp(0), Slot::Temp(1)], 2),
     ];
-    let out = deduplicate(list, &mut constants);
+    let out = improve(list, &mut constants);
     // p0 p1 p2 + p3 p0 = p0 (p1 p2 + p3): three operations, not four.
     assert_eq!(
         listing(&out),
@@ -247,7 +247,7 @@ fn the_passes_keep_the_values_of_random_lists() {
         let constants = vec![0.5, -1.0, 2.0, 0.25, -0.5, 1.0 / 12.0];
         let list = random_list(&mut rng, &constants);
         let mut after_constants = constants.clone();
-        let after = deduplicate(list.clone(), &mut after_constants);
+        let after = improve(list.clone(), &mut after_constants);
         for _ in 0..3 {
             let params: Vec<f64> = (0..5)
                 .map(|_| (0.5 + rng.unit()) * if rng.below(2) == 0 { 1.0 } else { -1.0 })

@@ -3,7 +3,7 @@
 //! backward pass over the point and frame trees, and `M u' = f` (docs/model.md
 //! section 8), all as named, staged quantities.
 //!
-//! [`derive`] runs the stages in order, one module each: [`frames`] (DCMs,
+//! [`derive`](fn@derive) runs the stages in order, one module each: [`frames`] (DCMs,
 //! angular velocities, rates of the base symbols), `deriver` (positions,
 //! velocities and accelerations by transport along the offsets, partial
 //! velocities, the view force laws get), `composite` (rigid groups), `bodies`
