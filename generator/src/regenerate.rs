@@ -52,12 +52,19 @@ const MATH_RS: &str = include_str!("../templates/math.rs");
 /// its generated-file line.
 const MODEL_RS: &str = include_str!("../templates/model.rs");
 
-/// The models written to `generated/`.
-pub fn shipped_models() -> Vec<Model> {
-    let mut models = crate::models::maarco::variants();
-    models.push(crate::models::pendulum::model(2));
-    models.push(crate::models::pendulum::model(4));
-    models
+/// The models written to `generated/`, in order, each as the function that
+/// builds it. Building a model creates its symbols, and Symbolica orders terms
+/// by when their symbols were created; so each is built only when its turn
+/// comes, and a model added at the end leaves the files of those before it
+/// unchanged.
+pub fn shipped_models() -> Vec<fn() -> Model> {
+    use crate::models::maarco::{DragLaw, Options, model};
+    vec![
+        || model(Options { drag: DragLaw::Point }),
+        || model(Options { drag: DragLaw::Strip }),
+        || crate::models::pendulum::model(2),
+        || crate::models::pendulum::model(4),
+    ]
 }
 
 /// What one model produces.
@@ -107,15 +114,16 @@ pub fn one_model(model: &Model, settings: Settings) -> Result<ModelOutput> {
 
 /// Regenerate everything in memory.
 pub fn build(settings: Settings) -> Result<Output> {
-    let models = shipped_models();
+    let mut models = Vec::new();
     let mut files = Vec::new();
     let mut timings = Vec::new();
     let mut ops = Vec::new();
     let mut mods = String::new();
     let mut vehicles = Vec::new();
     let mut pending = Vec::new();
-    for model in &models {
-        let out = one_model(model, settings)?;
+    for build_model in shipped_models() {
+        let model = build_model();
+        let out = one_model(&model, settings)?;
         pending.push((
             files.len(),
             PathBuf::from(format!("generated/src/{}.rs", model.name)),
@@ -137,6 +145,7 @@ pub fn build(settings: Settings) -> Result<Output> {
         }
         // Formatted by prettyplease; rustfmt leaves it alone (and is slow on it).
         mods.push_str(&format!("#[rustfmt::skip]\npub mod {};\n", model.name));
+        models.push(model);
     }
     // Each module where it was produced, before its snapshots.
     for (k, (at, path, text)) in pending.into_iter().enumerate() {

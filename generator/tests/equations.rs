@@ -120,7 +120,8 @@ fn missing_input_derivative_is_reported() {
 fn equations_snapshots() {
     // Derived and emitted model by model, as `regenerate::build` does: the
     // emission creates symbols too, and Symbolica orders terms by creation.
-    for model in shipped_models() {
+    for build_model in shipped_models() {
+        let model = build_model();
         let out = one_model(&model, Settings::default()).expect("shipped models derive");
         for (f, text) in out.snapshots {
             let name = format!("{}_{f}", model.name);
