@@ -29,7 +29,7 @@ struct Hoister<'a> {
     is_param: &'a dyn Fn(Symbol) -> bool,
     prefix: String,
     coefficients: Vec<(Symbol, Atom)>,
-    by_def: HashMap<String, Symbol>,
+    by_def: HashMap<Atom, Symbol>,
 }
 
 impl Hoister<'_> {
@@ -44,12 +44,11 @@ impl Hoister<'_> {
             return c;
         }
         let c = content_out(c, self.is_param);
-        let key = c.to_canonical_string();
-        if let Some(s) = self.by_def.get(&key) {
+        if let Some(s) = self.by_def.get(&c) {
             return Atom::var(*s);
         }
         let s = sym(&format!("{}{}", self.prefix, self.coefficients.len()));
-        self.by_def.insert(key, s);
+        self.by_def.insert(c.clone(), s);
         self.coefficients.push((s, c));
         Atom::var(s)
     }
@@ -60,7 +59,9 @@ impl Hoister<'_> {
             AtomView::Add(a) => a.iter().map(|t| t.to_owned()).collect(),
             _ => vec![e.clone()],
         };
-        let mut groups: Vec<(String, Atom, Atom)> = Vec::new(); // (key, monomial, coefficient)
+        // (monomial, coefficient), in order of appearance; where each monomial is.
+        let mut groups: Vec<(Atom, Atom)> = Vec::new();
+        let mut at: HashMap<Atom, usize> = HashMap::new();
         for t in terms {
             let (c, m) = match t.as_view() {
                 AtomView::Mul(m) => {
@@ -78,14 +79,16 @@ impl Hoister<'_> {
                 v if self.is_pure(v) => (t.clone(), Atom::num(1)),
                 _ => (Atom::num(1), t.clone()),
             };
-            let key = m.to_canonical_string();
-            match groups.iter_mut().find(|g| g.0 == key) {
-                Some(g) => g.2 = &g.2 + &c,
-                None => groups.push((key, m, c)),
+            match at.get(&m) {
+                Some(&i) => groups[i].1 = &groups[i].1 + &c,
+                None => {
+                    at.insert(m.clone(), groups.len());
+                    groups.push((m, c));
+                }
             }
         }
         let mut out = Atom::num(0);
-        for (_, m, c) in groups {
+        for (m, c) in groups {
             let k = self.coefficient(c);
             out += k * m;
         }

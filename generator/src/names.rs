@@ -38,7 +38,7 @@ pub struct Names {
     pub list: Vec<Quantity>,
     index: HashMap<Symbol, usize>,
     used: HashMap<String, usize>,
-    by_def: HashMap<String, Symbol>,
+    by_def: HashMap<Atom, Symbol>,
     /// Time derivatives of base symbols (absent: constant parameter).
     base_rates: HashMap<Symbol, Atom>,
     /// Base symbols whose rate is unknown (reported if ever needed).
@@ -129,8 +129,7 @@ impl Names {
         }
         // Hash-consing: a quantity already named is not computed twice (e.g. the
         // angular velocity shared by the three bodies of one arm).
-        let key = value.to_canonical_string();
-        if let Some(s) = self.by_def.get(&key) {
+        if let Some(s) = self.by_def.get(&value) {
             return Atom::var(*s);
         }
         let n = self.used.entry(name.to_string()).or_insert(0);
@@ -141,7 +140,7 @@ impl Names {
             format!("{name}_{}", *n - 1)
         };
         let s = sym(&unique);
-        self.by_def.insert(key, s);
+        self.by_def.insert(value.clone(), s);
         self.index.insert(s, self.list.len());
         self.list.push(Quantity {
             sym: s,
@@ -221,7 +220,7 @@ impl Names {
         let named = self.define(
             &format!("{}_d_{}", name_of(s), name_of(x)),
             &ds,
-            Simplify::Full,
+            Simplify::AsWritten,
         );
         self.d_memo.insert((s, x), named.clone());
         named

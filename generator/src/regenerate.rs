@@ -60,8 +60,16 @@ const MODEL_RS: &str = include_str!("../templates/model.rs");
 pub fn shipped_models() -> Vec<fn() -> Model> {
     use crate::models::maarco::{DragLaw, Options, model};
     vec![
-        || model(Options { drag: DragLaw::Point }),
-        || model(Options { drag: DragLaw::Strip }),
+        || {
+            model(Options {
+                drag: DragLaw::Point,
+            })
+        },
+        || {
+            model(Options {
+                drag: DragLaw::Strip,
+            })
+        },
         || crate::models::pendulum::model(2),
         || crate::models::pendulum::model(4),
     ]
