@@ -65,16 +65,10 @@ impl Hoister<'_> {
         for t in terms {
             let (c, m) = match t.as_view() {
                 AtomView::Mul(m) => {
-                    let mut c = Atom::num(1);
-                    let mut rest = Atom::num(1);
-                    for f in m.iter() {
-                        if self.is_pure(f) {
-                            c *= f.to_owned();
-                        } else {
-                            rest *= f.to_owned();
-                        }
-                    }
-                    (c, rest)
+                    // Built in one normalization each (repeated `*=` sorts again per factor).
+                    let (pure, rest): (Vec<AtomView>, Vec<AtomView>) =
+                        m.iter().partition(|f| self.is_pure(*f));
+                    (product(pure), product(rest))
                 }
                 v if self.is_pure(v) => (t.clone(), Atom::num(1)),
                 _ => (Atom::num(1), t.clone()),
@@ -87,12 +81,20 @@ impl Hoister<'_> {
                 }
             }
         }
-        let mut out = Atom::num(0);
-        for (m, c) in groups {
-            let k = self.coefficient(c);
-            out += k * m;
-        }
-        out
+        let terms: Vec<Atom> = groups
+            .into_iter()
+            .map(|(m, c)| self.coefficient(c) * m)
+            .collect();
+        Atom::add_many(&terms)
+    }
+}
+
+/// The product of `factors` (one when there are none).
+fn product(factors: Vec<AtomView>) -> Atom {
+    if factors.is_empty() {
+        Atom::num(1)
+    } else {
+        Atom::mul_many(factors)
     }
 }
 

@@ -189,7 +189,7 @@ impl Names {
     /// The partial derivative of `e` with respect to the base symbol `x`,
     /// through the names by the chain rule.
     pub fn d(&mut self, e: &Atom, x: Symbol) -> Atom {
-        let mut total = zero();
+        let mut terms = Vec::new();
         for s in symbols_of(e) {
             let ds = if s == x {
                 Atom::num(1)
@@ -204,9 +204,9 @@ impl Names {
                 Some((tiny, g)) => guarded(&de, tiny, g),
                 None => de,
             };
-            total += de * ds;
+            terms.push(de * ds);
         }
-        self.trig.simplify(&total)
+        self.trig.simplify(&sum(&terms))
     }
 
     fn d_of(&mut self, s: Symbol, x: Symbol) -> Atom {
@@ -336,5 +336,14 @@ fn shift_roots(e: &Atom, g: Symbol) -> Atom {
             }
         }
         _ => e.clone(),
+    }
+}
+
+/// The sum of `terms` in one normalization (repeated `+=` merges again per term).
+fn sum(terms: &[Atom]) -> Atom {
+    if terms.is_empty() {
+        zero()
+    } else {
+        Atom::add_many(terms)
     }
 }
