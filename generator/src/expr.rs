@@ -64,3 +64,24 @@ pub fn symbols_of(e: &Atom) -> Vec<Symbol> {
 pub fn name_of(s: Symbol) -> String {
     s.get_stripped_name().to_string()
 }
+
+/// The sum of `terms`, normalized once (repeated `+=` merges the whole sum
+/// again for each term); zero when there are none.
+pub fn sum<'a, T: Into<AtomOrView<'a>>>(terms: impl IntoIterator<Item = T>) -> Atom {
+    let terms: Vec<AtomOrView<'a>> = terms.into_iter().map(Into::into).collect();
+    if terms.is_empty() {
+        zero()
+    } else {
+        Atom::add_many(terms)
+    }
+}
+
+/// The product of `factors`, normalized once; one when there are none.
+pub fn product<'a, T: Into<AtomOrView<'a>>>(factors: impl IntoIterator<Item = T>) -> Atom {
+    let factors: Vec<AtomOrView<'a>> = factors.into_iter().map(Into::into).collect();
+    if factors.is_empty() {
+        Atom::num(1)
+    } else {
+        Atom::mul_many(factors)
+    }
+}

@@ -68,7 +68,7 @@ impl Hoister<'_> {
                     // Built in one normalization each (repeated `*=` sorts again per factor).
                     let (pure, rest): (Vec<AtomView>, Vec<AtomView>) =
                         m.iter().partition(|f| self.is_pure(*f));
-                    (product(pure), product(rest))
+                    (crate::expr::product(pure), crate::expr::product(rest))
                 }
                 v if self.is_pure(v) => (t.clone(), Atom::num(1)),
                 _ => (Atom::num(1), t.clone()),
@@ -85,16 +85,7 @@ impl Hoister<'_> {
             .into_iter()
             .map(|(m, c)| self.coefficient(c) * m)
             .collect();
-        Atom::add_many(&terms)
-    }
-}
-
-/// The product of `factors` (one when there are none).
-fn product(factors: Vec<AtomView>) -> Atom {
-    if factors.is_empty() {
-        Atom::num(1)
-    } else {
-        Atom::mul_many(factors)
+        crate::expr::sum(&terms)
     }
 }
 

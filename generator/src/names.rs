@@ -7,7 +7,7 @@
 //! and are themselves named (memoized), so the emitted code computes, say, a
 //! position's rate once and every velocity uses it.
 
-use crate::expr::{is_trivial, is_zero, name_of, sym, symbols_of, zero};
+use crate::expr::{is_trivial, is_zero, name_of, product, sum, sym, symbols_of, zero};
 use crate::simplify::TrigPairs;
 use std::collections::HashMap;
 use symbolica::prelude::*;
@@ -153,15 +153,15 @@ impl Names {
     /// The time derivative of `e`, with generalized-speed rates `u'` taken as zero
     /// (the `u'` terms of Kane's equations are the partial velocities, handled apart).
     pub fn dt(&mut self, e: &Atom) -> Atom {
-        let mut total = zero();
+        let mut terms = Vec::new();
         for s in symbols_of(e) {
             let rate = self.rate_of(s);
             if is_zero(&rate) {
                 continue;
             }
-            total += e.derivative(s) * rate;
+            terms.push(e.derivative(s) * rate);
         }
-        total
+        sum(&terms)
     }
 
     fn rate_of(&mut self, s: Symbol) -> Atom {
@@ -231,7 +231,7 @@ impl Names {
         let Some(rules) = self.partials.get(&s).cloned() else {
             return zero();
         };
-        let mut total = zero();
+        let mut terms = Vec::new();
         for (dep, coefficient) in rules {
             let dd = if dep == x {
                 Atom::num(1)
@@ -239,9 +239,10 @@ impl Names {
                 self.d_of(dep, x)
             };
             if !is_zero(&dd) {
-                total += coefficient * dd;
+                terms.push(coefficient * dd);
             }
         }
+        let total = sum(&terms);
         let named = self.define(
             &format!("{}_d_{}", name_of(s), name_of(x)),
             &total,
@@ -304,20 +305,8 @@ fn guarded(e: &Atom, tiny: Symbol, guard: Symbol) -> Atom {
 
 fn shift_roots(e: &Atom, g: Symbol) -> Atom {
     match e.as_view() {
-        AtomView::Add(a) => {
-            let mut out = zero();
-            for t in a.iter() {
-                out += shift_roots(&t.to_owned(), g);
-            }
-            out
-        }
-        AtomView::Mul(m) => {
-            let mut out = Atom::num(1);
-            for f in m.iter() {
-                out *= shift_roots(&f.to_owned(), g);
-            }
-            out
-        }
+        AtomView::Add(a) => sum(a.iter().map(|t| shift_roots(&t.to_owned(), g))),
+        AtomView::Mul(m) => product(m.iter().map(|f| shift_roots(&f.to_owned(), g))),
         AtomView::Pow(p) => {
             let (b, x) = p.get_base_exp();
             let b = shift_roots(&b.to_owned(), g);
@@ -336,14 +325,5 @@ fn shift_roots(e: &Atom, g: Symbol) -> Atom {
             }
         }
         _ => e.clone(),
-    }
-}
-
-/// The sum of `terms` in one normalization (repeated `+=` merges again per term).
-fn sum(terms: &[Atom]) -> Atom {
-    if terms.is_empty() {
-        zero()
-    } else {
-        Atom::add_many(terms)
     }
 }

@@ -41,13 +41,7 @@ impl TrigPairs {
             return expanded;
         }
         let reduced = match expanded.as_view() {
-            AtomView::Add(a) => {
-                let mut sum = Atom::num(0);
-                for t in a.iter() {
-                    sum += self.reduce_term(t);
-                }
-                sum
-            }
+            AtomView::Add(a) => crate::expr::sum(a.iter().map(|t| self.reduce_term(t))),
             t => self.reduce_term(t),
         };
         if reduced == expanded {
