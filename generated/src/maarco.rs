@@ -662,6 +662,7 @@ pub const INFO: crate::model::ModelInfo = crate::model::ModelInfo {
         },
     ],
     particles: &["px", "py"],
+    flow_velocity: Some(8usize),
 };
 /// The model's parameters (all symbolic in the derivation, so changing
 /// one needs no regeneration).

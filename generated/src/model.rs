@@ -170,6 +170,9 @@ pub struct ModelInfo {
     pub bodies: &'static [BodyInfo],
     /// Particles, by name.
     pub particles: &'static [&'static str],
+    /// The vector input that is the surrounding fluid's velocity in the
+    /// inertial frame (the current), by index in `inputs`; `None` without one.
+    pub flow_velocity: Option<usize>,
 }
 
 impl ModelInfo {

@@ -112,6 +112,7 @@ pub const INFO: crate::model::ModelInfo = crate::model::ModelInfo {
         },
     ],
     particles: &[],
+    flow_velocity: None,
 };
 /// The model's parameters (all symbolic in the derivation, so changing
 /// one needs no regeneration).

@@ -299,6 +299,9 @@ pub struct Model {
     pub bodies: Vec<Body>,
     /// Particles.
     pub particles: Vec<Particle>,
+    /// The vector input that is the surrounding fluid's velocity in the root
+    /// frame, if any ([`Model::flow_velocity_input`]): the current a viewer draws.
+    pub flow_velocity: Option<String>,
     /// Forces.
     pub forces: Vec<Force>,
     /// Torques.
@@ -332,6 +335,7 @@ impl Model {
             points: Vec::new(),
             bodies: Vec::new(),
             particles: Vec::new(),
+            flow_velocity: None,
             forces: Vec::new(),
             torques: Vec::new(),
             coordinate_units: Vec::new(),
@@ -414,6 +418,13 @@ impl Model {
         let v = [var(&chain[0]), var(&chain[1]), var(&chain[2])];
         self.push_input(name, chain, InputKind::Vector, int(0), unit, doc);
         v
+    }
+
+    /// Declare the fluid's velocity: a [`Model::vector_input`] that is also
+    /// recorded as the model's [`Model::flow_velocity`].
+    pub fn flow_velocity_input(&mut self, name: &str, unit: &str, doc: &str) -> V3 {
+        self.flow_velocity = Some(name.to_string());
+        self.vector_input(name, unit, doc)
     }
 
     fn push_input(

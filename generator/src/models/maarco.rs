@@ -251,7 +251,7 @@ pub fn model(options: Options) -> Model {
     );
     let _ = m.prescribed_input("theta_A", 2, pi() * frac(1, 2), "rad", "A-B arm angle");
     let _ = m.prescribed_input("theta_C", 2, pi() * frac(1, 2), "rad", "C-D arm angle");
-    let v_f = m.vector_input("vF", "m/s", "flow velocity, O-components");
+    let v_f = m.flow_velocity_input("vF", "m/s", "flow velocity, O-components");
     let a_f = m.vector_input("aF", "m/s^2", "flow acceleration, O-components");
 
     // ---- Coordinates, speeds, kinematics (docs/model.md "Coordinates"). ----

@@ -302,6 +302,22 @@ pub fn info_tokens(model: &Model, configuration_inputs: &[String]) -> Result<Tok
         })
         .collect();
     let particles: Vec<&str> = model.particles.iter().map(|p| p.name.as_str()).collect();
+    let flow_velocity = match &model.flow_velocity {
+        None => quote!(None),
+        Some(flow) => {
+            let i = model
+                .inputs
+                .iter()
+                .position(|i| &i.name == flow && i.is_vector())
+                .ok_or_else(|| {
+                    Error::emit(format!(
+                        "model `{}`: the flow velocity `{flow}` is not a vector input",
+                        model.name
+                    ))
+                })?;
+            quote!(Some(#i))
+        }
+    };
     let (name, title) = (&model.name, &model.doc);
     Ok(quote! {
         /// The model's metadata: names, units, defaults and domains of its
@@ -317,6 +333,7 @@ pub fn info_tokens(model: &Model, configuration_inputs: &[String]) -> Result<Tok
             speeds: &[#(#speeds),*],
             bodies: &[#(#bodies),*],
             particles: &[#(#particles),*],
+            flow_velocity: #flow_velocity,
         };
     })
 }

@@ -17,7 +17,7 @@
 //! and the view says so.
 
 use super::figure::Figure;
-use maarco_generated::model::{InputKind, ShapeKind};
+use maarco_generated::model::ShapeKind;
 use maarco_sim::attitude::quaternion::{self, Quat};
 use maarco_sim::model::Mat3;
 use maarco_sim::{RoverModel, Sample};
@@ -29,8 +29,6 @@ pub const VERSION: u32 = 2;
 pub const VIEW_FRAMES: usize = 1000;
 /// Largest turn of any body between two frames the thinning allows \[rad\].
 pub const MAX_TURN: f64 = 0.75;
-/// The input the viewer draws as the current: the flow velocity, a vector in O.
-const FLOW_INPUT: &str = "vF";
 
 /// A figure of the run as the page shows it: the id of its `img` element and its axes.
 #[derive(Clone, Copy, Debug)]
@@ -228,9 +226,8 @@ pub fn view_json<M: RoverModel>(
     }
 
     let flow = info
-        .inputs
-        .iter()
-        .find(|i| i.name == FLOW_INPUT && i.kind == InputKind::Vector)
+        .flow_velocity
+        .map(|i| &info.inputs[i])
         .map(|i| {
             keep.iter()
                 .map(|&k| {
