@@ -4,7 +4,7 @@
 //! (`m l^2/12 + m l^2/4`, which becomes `m l^2 (1/12 + 1/4)`, one product
 //! once the constants are combined).
 
-use crate::slots::{reads, written};
+use crate::slots::{first_free_temp, is_sign, read_counts, written};
 use std::collections::HashMap;
 use symbolica::evaluate::{Instruction, Slot};
 
@@ -27,18 +27,8 @@ struct Factoring {
 /// constants (which then combine: `x/12`, read elsewhere, and `x/4` become
 /// `x/3`).
 pub fn factor(instructions: Vec<Instruction>, constants: &[f64]) -> Vec<Instruction> {
-    let mut uses: HashMap<Slot, usize> = HashMap::new();
-    let mut next_temp = 0;
-    for ins in &instructions {
-        for s in reads(ins) {
-            *uses.entry(s).or_default() += 1;
-        }
-        for s in reads(ins).into_iter().chain(written(ins)) {
-            if let Slot::Temp(t) = s {
-                next_temp = next_temp.max(t + 1);
-            }
-        }
-    }
+    let mut uses = read_counts(&instructions);
+    let mut next_temp = first_free_temp(&instructions);
     let mut fresh = || {
         next_temp += 1;
         Slot::Temp(next_temp - 1)
@@ -118,7 +108,7 @@ fn common_factor(
     terms: &[Slot],
     constants: &[f64],
 ) -> Option<Factoring> {
-    let sign = |s: &Slot| matches!(s, Slot::Const(i) if constants[*i].abs() == 1.0);
+    let sign = |s: &Slot| is_sign(s, constants);
     let products: Vec<(Slot, &Vec<Slot>, bool)> = terms
         .iter()
         .filter(|t| matches!(t, Slot::Temp(_)))

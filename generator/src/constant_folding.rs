@@ -2,7 +2,7 @@
 //! multiply two constants at run time (pendulum N = 4: `1/12 + 1/4`, where the
 //! Horner scheme of `m1 l1^2/12 + m1 l1^2/4` leaves the coefficients apart).
 
-use crate::slots::{map_reads, written};
+use crate::slots::{map_reads, operation, written};
 use std::collections::HashMap;
 use symbolica::evaluate::{Instruction, Slot};
 
@@ -62,14 +62,7 @@ fn fold(o: Slot, a: &[Slot], constants: &mut Vec<f64>, product: bool) -> Option<
     }
     Some(match operands.as_slice() {
         [one] => Instruction::Assign(o, *one),
-        _ => {
-            let len = operands.len();
-            if product {
-                Instruction::Mul(o, operands, len)
-            } else {
-                Instruction::Add(o, operands, len)
-            }
-        }
+        _ => operation(o, operands, product),
     })
 }
 

@@ -4,7 +4,7 @@
 use crate::error::{Error, Result};
 use crate::expr::name_of;
 use crate::optimize::{Compiled, OpCount};
-use crate::slots::reads;
+use crate::slots::{is_scale, is_sign, reads};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::quote;
 use std::collections::{HashMap, HashSet};
@@ -204,12 +204,7 @@ fn flips(c: &Compiled, pass: &Pass) -> HashSet<usize> {
                 .find_map(|&j| find(c, pass, j, depth - 1))
         };
         match &c.instructions[i] {
-            Instruction::Mul(_, a, _)
-                if a.iter()
-                    .any(|s| matches!(s, Slot::Const(k) if c.constants[*k].abs() != 1.0)) =>
-            {
-                Some(i)
-            }
+            Instruction::Mul(_, a, _) if a.iter().any(|s| is_scale(s, &c.constants)) => Some(i),
             Instruction::Mul(..) | Instruction::Add(..) if depth > 0 => under(i),
             _ => None,
         }
@@ -275,7 +270,7 @@ fn instructions(c: &Compiled, flip: &HashSet<usize>) -> Result<Pass> {
                 let mut parity = false;
                 let mut f: Vec<TokenStream> = Vec::new();
                 for s in a {
-                    if matches!(s, Slot::Const(i) if c.constants[*i].abs() == 1.0) {
+                    if is_sign(s, &c.constants) {
                         parity ^= matches!(s, Slot::Const(i) if c.constants[*i] < 0.0);
                         continue;
                     }
@@ -284,9 +279,7 @@ fn instructions(c: &Compiled, flip: &HashSet<usize>) -> Result<Pass> {
                     f.push(t);
                 }
                 n.mul += f.len().saturating_sub(1);
-                let constant = a
-                    .iter()
-                    .find(|s| matches!(s, Slot::Const(i) if c.constants[*i].abs() != 1.0));
+                let constant = a.iter().find(|s| is_scale(s, &c.constants));
                 if let (true, true, Some(Slot::Const(i))) =
                     (parity, flip.contains(&index), constant)
                 {

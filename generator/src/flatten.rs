@@ -4,7 +4,7 @@
 //! the later passes regroup the operands: reuse parts already computed, share
 //! pairs, take common factors out.
 
-use crate::slots::reads;
+use crate::slots::{operation, read_counts};
 use std::collections::HashMap;
 use symbolica::evaluate::{Instruction, Slot};
 
@@ -18,12 +18,7 @@ const MAX_OPERANDS: usize = 8;
 /// a constant and one value is written into every product that reads it. An
 /// inner instruction no longer read is left for the dead-code pass.
 pub fn flatten(instructions: Vec<Instruction>) -> Vec<Instruction> {
-    let mut uses: HashMap<Slot, usize> = HashMap::new();
-    for ins in &instructions {
-        for s in reads(ins) {
-            *uses.entry(s).or_default() += 1;
-        }
-    }
+    let uses = read_counts(&instructions);
     // The operands of each single-use temporary product / sum, as flattened.
     let mut products: HashMap<Slot, Vec<Slot>> = HashMap::new();
     let mut sums: HashMap<Slot, Vec<Slot>> = HashMap::new();
@@ -57,12 +52,7 @@ pub fn flatten(instructions: Vec<Instruction>) -> Vec<Instruction> {
                     sums.insert(o, flat.clone());
                 }
             }
-            let n = flat.len();
-            if product {
-                Instruction::Mul(o, flat, n)
-            } else {
-                Instruction::Add(o, flat, n)
-            }
+            operation(o, flat, product)
         })
         .collect()
 }

@@ -117,12 +117,10 @@ fn content_out(c: Atom, is_param: &dyn Fn(Symbol) -> bool) -> Atom {
     let AtomView::Mul(m) = f.as_view() else {
         return c;
     };
-    let mut content = Atom::num(1);
-    for x in m.iter() {
-        if !matches!(x, AtomView::Num(_) | AtomView::Add(_)) {
-            content *= x.to_owned();
-        }
-    }
+    let content = crate::expr::product(
+        m.iter()
+            .filter(|x| !matches!(x, AtomView::Num(_) | AtomView::Add(_))),
+    );
     if let AtomView::Num(_) = content.as_view() {
         return c;
     }

@@ -4,7 +4,7 @@
 //! subexpressions are whole subtrees, so a pair inside two flattened products
 //! is computed twice.
 
-use crate::slots::{reads, written};
+use crate::slots::{first_free_temp, is_sign, operation};
 use std::collections::{BTreeMap, HashMap};
 use symbolica::evaluate::{Instruction, Slot};
 
@@ -30,21 +30,15 @@ struct Candidate {
 /// most shared pair first. A sum or product of exactly that pair becomes a
 /// copy of it. Each pair taken saves (the operations sharing it - 1).
 pub fn share_pairs(instructions: Vec<Instruction>, constants: &[f64]) -> Vec<Instruction> {
-    let mut next_temp = 0;
+    let mut next_temp = first_free_temp(&instructions);
     let mut root: HashMap<Slot, Slot> = HashMap::new();
     for ins in &instructions {
-        for s in reads(ins).into_iter().chain(written(ins)) {
-            if let Slot::Temp(t) = s {
-                next_temp = next_temp.max(t + 1);
-            }
-        }
         if let Instruction::Assign(o, s) = ins {
             let r = root.get(s).copied().unwrap_or(*s);
             root.insert(*o, r);
         }
     }
     let resolve = |s: &Slot| root.get(s).copied().unwrap_or(*s);
-    let sign = |s: &Slot| matches!(s, Slot::Const(i) if constants[*i].abs() == 1.0);
     let mut candidates: Vec<Candidate> = instructions
         .iter()
         .enumerate()
@@ -56,7 +50,7 @@ pub fn share_pairs(instructions: Vec<Instruction>, constants: &[f64]) -> Vec<Ins
             };
             let mut operands: Vec<Slot> = a
                 .iter()
-                .filter(|s| op == Op::Add || !sign(s))
+                .filter(|s| op == Op::Add || !is_sign(s, constants))
                 .map(resolve)
                 .collect();
             operands.sort_unstable();
@@ -70,10 +64,10 @@ pub fn share_pairs(instructions: Vec<Instruction>, constants: &[f64]) -> Vec<Ins
         let pair = Slot::Temp(next_temp);
         next_temp += 1;
         let first = candidates[sharing[0]].at;
-        before.entry(first).or_default().push(match op {
-            Op::Add => Instruction::Add(pair, vec![a, b], 2),
-            Op::Mul => Instruction::Mul(pair, vec![a, b], 2),
-        });
+        before
+            .entry(first)
+            .or_default()
+            .push(operation(pair, vec![a, b], op == Op::Mul));
         for &k in &sharing {
             let c = &mut candidates[k];
             take(&mut c.operands, a);
@@ -146,9 +140,8 @@ fn rewrite(ins: &mut Instruction, root: &HashMap<Slot, Slot>, a: Slot, b: Slot, 
         }
     }
     rest.insert(0, pair);
-    *ins = match (rest.len(), product) {
-        (1, _) => Instruction::Assign(o, pair),
-        (n, true) => Instruction::Mul(o, rest, n),
-        (n, false) => Instruction::Add(o, rest, n),
+    *ins = match rest.len() {
+        1 => Instruction::Assign(o, pair),
+        _ => operation(o, rest, product),
     };
 }

@@ -1,5 +1,6 @@
 //! What an instruction of the optimizer's list reads and writes.
 
+use std::collections::HashMap;
 use symbolica::evaluate::{Instruction, Slot};
 
 /// Apply `f` to every slot an instruction reads.
@@ -57,5 +58,48 @@ pub(crate) fn destination(ins: &Instruction) -> Option<Slot> {
         | Instruction::Powf(o, ..)
         | Instruction::Fun(o, ..) => Some(*o),
         _ => None,
+    }
+}
+
+/// How many times each slot is read in `instructions`.
+pub(crate) fn read_counts(instructions: &[Instruction]) -> HashMap<Slot, usize> {
+    let mut uses = HashMap::new();
+    for s in instructions.iter().flat_map(reads) {
+        *uses.entry(s).or_default() += 1;
+    }
+    uses
+}
+
+/// The first temporary index no instruction of `instructions` reads or writes.
+pub(crate) fn first_free_temp(instructions: &[Instruction]) -> usize {
+    instructions
+        .iter()
+        .flat_map(|ins| reads(ins).into_iter().chain(written(ins)))
+        .filter_map(|s| match s {
+            Slot::Temp(t) => Some(t + 1),
+            _ => None,
+        })
+        .max()
+        .unwrap_or(0)
+}
+
+/// True for a constant of magnitude one: in a product, only a sign (which
+/// the emitter propagates for free).
+pub(crate) fn is_sign(s: &Slot, constants: &[f64]) -> bool {
+    matches!(s, Slot::Const(i) if constants[*i].abs() == 1.0)
+}
+
+/// True for a constant other than a sign: a factor that costs a multiplication.
+pub(crate) fn is_scale(s: &Slot, constants: &[f64]) -> bool {
+    matches!(s, Slot::Const(i) if constants[*i].abs() != 1.0)
+}
+
+/// The product (`product` true) or sum of `operands`, written to `o`.
+pub(crate) fn operation(o: Slot, operands: Vec<Slot>, product: bool) -> Instruction {
+    let n = operands.len();
+    if product {
+        Instruction::Mul(o, operands, n)
+    } else {
+        Instruction::Add(o, operands, n)
     }
 }

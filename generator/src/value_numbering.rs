@@ -14,7 +14,7 @@
 //! write gives the slot a new value, and a value can be read back only from a
 //! slot that still holds it.
 
-use crate::slots::{destination, map_reads, reads, written, written_mut};
+use crate::slots::{destination, first_free_temp, map_reads, reads, written, written_mut};
 use std::collections::{BTreeSet, HashMap, HashSet};
 use symbolica::evaluate::{Instruction, Slot};
 
@@ -349,13 +349,8 @@ pub(crate) fn drop_dead(instructions: Vec<Instruction>) -> Vec<Instruction> {
 /// with its own `let`, so the extra names cost nothing.
 pub(crate) fn rename(instructions: Vec<Instruction>) -> Vec<Instruction> {
     let mut last_write: HashMap<Slot, usize> = HashMap::new();
-    let mut next_temp = 0;
+    let mut next_temp = first_free_temp(&instructions);
     for (i, ins) in instructions.iter().enumerate() {
-        for s in reads(ins).into_iter().chain(written(ins)) {
-            if let Slot::Temp(t) = s {
-                next_temp = next_temp.max(t + 1);
-            }
-        }
         if let Some(o @ Slot::Out(_)) = written(ins) {
             last_write.insert(o, i);
         }
