@@ -57,22 +57,16 @@ const MODEL_RS: &str = include_str!("../templates/model.rs");
 /// by when their symbols were created; so each is built only when its turn
 /// comes, and a model added at the end leaves the files of those before it
 /// unchanged.
-pub fn shipped_models() -> Vec<fn() -> Model> {
-    use crate::models::maarco::{DragLaw, Options, model};
-    vec![
-        || {
-            model(Options {
-                drag: DragLaw::Point,
-            })
-        },
-        || {
-            model(Options {
-                drag: DragLaw::Strip,
-            })
-        },
-        || crate::models::pendulum::model(2),
-        || crate::models::pendulum::model(4),
-    ]
+pub fn shipped_models() -> Vec<Box<dyn Fn() -> Model>> {
+    use crate::models::{maarco, pendulum};
+    let mut models: Vec<Box<dyn Fn() -> Model>> = Vec::new();
+    for drag in maarco::DRAG_LAWS {
+        models.push(Box::new(move || maarco::model(maarco::Options { drag })));
+    }
+    for n in [2, 4] {
+        models.push(Box::new(move || pendulum::model(n)));
+    }
+    models
 }
 
 /// What one model produces.

@@ -33,9 +33,13 @@ pub struct Options {
     pub drag: DragLaw,
 }
 
+/// The drag law of every variant the model file defines, in the order
+/// `regenerate` emits them.
+pub const DRAG_LAWS: [DragLaw; 2] = [DragLaw::Point, DragLaw::Strip];
+
 /// Every variant the model file defines, as `regenerate` emits them.
 pub fn variants() -> Vec<Model> {
-    [DragLaw::Point, DragLaw::Strip]
+    DRAG_LAWS
         .into_iter()
         .map(|drag| model(Options { drag }))
         .collect()
