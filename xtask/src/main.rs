@@ -194,6 +194,36 @@ fn generator_cargo(mut c: Command) -> Command {
     c
 }
 
+/// Symbolica without a licence key allows one thread per user on the whole machine and
+/// aborts a second process: every step that runs Symbolica holds this machine-wide lock
+/// (`flock(2)` on a file in the temporary directory, the lock `flock(1)` takes, so a
+/// hand-run `flock /tmp/maarco-symbolica.lock cargo test -p maarco-generator` waits too).
+/// Building is not running: builds never take it.
+pub fn symbolica_lock() -> Result<std::fs::File, String> {
+    let path = std::env::temp_dir().join("maarco-symbolica.lock");
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&path)
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    match file.try_lock() {
+        Ok(()) => {}
+        Err(std::fs::TryLockError::WouldBlock) => {
+            eprintln!(
+                "waiting for another Symbolica process to finish (lock {})",
+                path.display()
+            );
+            file.lock()
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+        }
+        Err(std::fs::TryLockError::Error(e)) => {
+            return Err(format!("{}: {e}", path.display()));
+        }
+    }
+    Ok(file)
+}
+
 /// Run the generator, built in [`generator_target`] (in `test`: linted, so the build for
 /// its tests is reused).
 fn regenerate(check: bool) -> Result<(), String> {
@@ -215,6 +245,9 @@ fn regenerate(check: bool) -> Result<(), String> {
     if check {
         c.arg("--check");
     }
+    // Cargo builds first, then runs: the lock is held for the build too, a build that is
+    // almost always up to date.
+    let _lock = symbolica_lock()?;
     run(&mut c)
 }
 
@@ -446,6 +479,7 @@ fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
     // every other generator run after them, one at a time.
     s.run("cargo test maarco-generator (clippy, serial)", || {
         background.wait()?;
+        let _lock = symbolica_lock()?;
         run(generator_cargo(cargo())
             .args(GENERATOR_TEST)
             .args(["--", "--test-threads=1"]))

@@ -242,7 +242,9 @@ fn check_timed(root: &Path, clock: &mut Clock) -> Result<(), String> {
     clock.stage("regenerate the scratch copy", || {
         let mut c = Command::new(bin.join("maarco-generate"));
         c.arg("--root").arg(&ws).env("SYMBOLICA_HIDE_BANNER", "1");
+        let lock = crate::symbolica_lock()?;
         crate::run(&mut c)?;
+        drop(lock);
         let changed = differing(root, &ws, &target)?;
         let unexpected: Vec<&String> = changed
             .iter()
