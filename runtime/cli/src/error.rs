@@ -1,6 +1,8 @@
 //! The crate's one error type: everything that stops a command before it has simulated or
-//! written anything (exit code 2; [`Error::Interrupted`] 130). An integration failure is
-//! not one of them: its run's output is written, marked incomplete (exit code 1).
+//! written anything (exit code 2; [`Error::Interrupted`] 130), and an output that could
+//! not be written after the work was done ([`Error::Write`], [`Error::Stdout`]: exit code
+//! 1, in every command). An integration failure is not one of them: its run's output is
+//! written, marked incomplete (exit code 1).
 
 use crate::outdir::MARKER;
 use std::path::PathBuf;
@@ -52,10 +54,34 @@ pub enum Error {
     /// The command was interrupted (SIGINT, SIGTERM) before it had written anything.
     #[error("interrupted {0}; nothing written")]
     Interrupted(String),
+    /// Something maarco must not replace where it would write: a FIFO, a device, the
+    /// scenario being read, a folder's marker (`why` says which).
+    #[error("refusing to write {path}: {why}")]
+    Refused {
+        /// The path.
+        path: PathBuf,
+        /// What it is, and why it stays.
+        why: String,
+    },
     /// The output path exists but is not a directory.
     #[error("output path {0} exists and is not a directory")]
     NotADirectory(PathBuf),
-    /// Reading or writing a file failed.
+    /// Writing an output file failed after the work was done (a full disk, a file too
+    /// large): exit code 1. `kept` says what is on disk instead.
+    #[error("writing {path} failed: {source}; {kept}")]
+    Write {
+        /// The file that could not be written.
+        path: PathBuf,
+        /// What the operating system said.
+        source: std::io::Error,
+        /// What is on disk now (the previous files, nothing replaced).
+        kept: String,
+    },
+    /// Writing to standard output failed (closed, or a reader that went away): exit
+    /// code 1.
+    #[error("{}", stdout_message(.0))]
+    Stdout(std::io::Error),
+    /// Reading a file (or preparing an output folder) failed.
     #[error("{path}: {source}")]
     Io {
         /// The path involved.
@@ -70,10 +96,12 @@ pub enum Error {
 }
 
 impl Error {
-    /// The exit code for this error: 130 for an interruption, 2 otherwise.
+    /// The exit code for this error: 130 for an interruption, 1 for an output that could
+    /// not be written after the work was done, 2 otherwise (nothing was done).
     pub fn exit_code(&self) -> i32 {
         match self {
             Error::Interrupted(_) => 130,
+            Error::Write { .. } | Error::Stdout(_) => 1,
             _ => 2,
         }
     }
@@ -81,5 +109,17 @@ impl Error {
     /// A [`Error::Message`].
     pub fn message(text: impl Into<String>) -> Error {
         Error::Message(text.into())
+    }
+}
+
+/// What a failed write to standard output says: a reader that went away (`| head`) in
+/// words, anything else as the operating system put it.
+fn stdout_message(e: &std::io::Error) -> String {
+    match e.kind() {
+        std::io::ErrorKind::BrokenPipe => {
+            "standard output was closed by its reader (broken pipe): the output is incomplete"
+                .to_string()
+        }
+        _ => format!("writing to standard output failed: {e}: the output is incomplete"),
     }
 }

@@ -661,7 +661,7 @@ pub fn run_eval_stream(
     opts: EvalOptions,
 ) -> Result<(), Error> {
     let (store, list) = read_cases(input, interrupted, opts)?;
-    let io = |e: std::io::Error| Error::message(format!("writing output: {e}"));
+    let io = Error::Stdout;
     if list {
         out.write_all(b"[").map_err(io)?;
     }

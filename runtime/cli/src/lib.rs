@@ -30,6 +30,7 @@ pub mod plot;
 mod progress;
 mod run;
 pub mod scenario;
+pub mod text;
 
 pub use error::Error;
 pub use run::{run, run_with};

@@ -66,10 +66,7 @@ impl<'a, M: RoverModel> RunSink<'a, M> {
             &model_comment(&M::INFO),
             &header(&M::INFO),
         )
-        .map_err(|source| Error::Io {
-            path: path.clone(),
-            source,
-        })?;
+        .map_err(|source| crate::outdir::write_error(&path, source))?;
         Ok(RunSink {
             path,
             csv: Some(csv),
@@ -84,10 +81,7 @@ impl<'a, M: RoverModel> RunSink<'a, M> {
     /// End the CSV file (marked incomplete with `reason`): the file to put in place, or
     /// the write error that stopped the run.
     fn finish(&mut self, reason: Option<&str>) -> Result<Pending, Error> {
-        let io = |source| Error::Io {
-            path: self.path.clone(),
-            source,
-        };
+        let io = |source| crate::outdir::write_error(&self.path, source);
         if let Some(e) = self.error.take() {
             return Err(io(e));
         }
@@ -282,12 +276,9 @@ fn dispatch(
             let mut out = BufWriter::new(stdout);
             let opts = EvalOptions { jacobians };
             run_eval_stream(input, &mut out, &|| interrupt.is_set(), opts)
-                .and_then(|()| {
-                    out.flush()
-                        .map_err(|e| Error::message(format!("writing output: {e}")))
-                })
+                .and_then(|()| out.flush().map_err(Error::Stdout))
                 .map_err(|e| match e {
-                    Error::Interrupted(_) => e,
+                    Error::Interrupted(_) | Error::Stdout(_) => e,
                     e => Error::message(format!("{name}: {e}")),
                 })?;
             return Ok(0);
@@ -312,7 +303,8 @@ fn dispatch(
         }
         Command::Models => {
             write!(stdout, "{}", crate::models::describe_all())
-                .map_err(|e| Error::message(format!("writing output: {e}")))?;
+                .and_then(|()| stdout.flush())
+                .map_err(Error::Stdout)?;
             return Ok(0);
         }
     };
@@ -383,6 +375,68 @@ enum Ending {
     Interrupted(f64),
 }
 
+impl Ending {
+    /// `wrote_csv` false: the run was stopped because its CSV could not be written.
+    fn of(report: &RunReport, wrote_csv: bool) -> Ending {
+        match (&report.failure, report.stopped_at) {
+            (Some(f), _) => Ending::Failed(f.to_string()),
+            (None, Some(t)) if !wrote_csv => Ending::Failed(format!(
+                "stopped at t = {t:?}: its CSV file could not be written"
+            )),
+            (None, Some(t)) => Ending::Interrupted(t),
+            (None, None) => Ending::Complete,
+        }
+    }
+
+    /// Why the run's files are marked incomplete, if they are.
+    fn reason(&self) -> Option<String> {
+        match self {
+            Ending::Complete => None,
+            Ending::Failed(r) => Some(r.clone()),
+            Ending::Interrupted(t) => Some(format!("interrupted at t = {t:?}")),
+        }
+    }
+}
+
+/// What a run's files hold, said once they are in place (or that they are not).
+struct Outcome {
+    name: String,
+    ending: Ending,
+    csv: PathBuf,
+    report: RunReport,
+}
+
+impl Outcome {
+    /// The line for stderr (none for a complete run with `quiet`) and the exit code it
+    /// asks for. `written` false: the files were not put in place.
+    fn say(&self, quiet: bool, written: bool) -> (Option<String>, i32) {
+        let (rows, path) = (self.report.rows, self.csv.display());
+        let kept = if written {
+            format!("wrote {rows} rows to {path} (marked incomplete)")
+        } else {
+            "its files were not written".to_string()
+        };
+        match &self.ending {
+            Ending::Failed(r) => (Some(format!("error: {}: {r}; {kept}", self.name)), 1),
+            Ending::Interrupted(t) => (
+                Some(format!(
+                    "interrupted: {} stopped at t = {t:?}; {kept}",
+                    self.name
+                )),
+                EXIT_INTERRUPTED,
+            ),
+            Ending::Complete if quiet || !written => (None, 0),
+            Ending::Complete => (
+                Some(format!(
+                    "{}: {rows} rows -> {path} ({} steps, {} rejected)",
+                    self.name, self.report.stats.accepted, self.report.stats.rejected
+                )),
+                0,
+            ),
+        }
+    }
+}
+
 fn run_model<V: Vehicle>(job: RunScenarios<'_>) -> Result<i32, Error> {
     let RunScenarios {
         scenarios,
@@ -417,6 +471,9 @@ fn run_model<V: Vehicle>(job: RunScenarios<'_>) -> Result<i32, Error> {
             );
         },
     )?;
+    for s in dir.stale() {
+        let _ = writeln!(stderr, "note: {s}");
+    }
 
     // Each run streams its rows to its own CSV file as they are produced; figures and the
     // summary come from a bounded track of the run, so memory does not grow with it.
@@ -455,141 +512,156 @@ fn run_model<V: Vehicle>(job: RunScenarios<'_>) -> Result<i32, Error> {
     drop(observers);
     progress.finish();
 
-    // Every file goes in place whatever else fails: a failed write is reported, and the
-    // others are still written.
-    let mut entries = Vec::new();
+    // Every file of every run is prepared first and then put in place together: a file
+    // that cannot be written (a full disk) leaves the folder as it was, and says so.
+    let mut outcomes = Vec::with_capacity(scenarios.len());
+    let staged = stage_all(
+        scenarios,
+        reports,
+        sinks,
+        &models,
+        &dir,
+        job.title,
+        stderr,
+        &mut outcomes,
+    )
+    .and_then(|files| dir.commit_all(files));
     let mut code = 0;
-    for (((s, report), mut sink), model) in scenarios.iter().zip(reports).zip(sinks).zip(&models) {
-        let ending = match (&report.failure, report.stopped_at) {
-            (Some(f), _) => Ending::Failed(f.to_string()),
-            (None, Some(t)) if sink.error.is_none() => Ending::Interrupted(t),
-            (None, Some(_)) => Ending::Failed("writing the CSV failed".into()),
-            (None, None) => Ending::Complete,
-        };
-        let reason = match &ending {
-            Ending::Complete => None,
-            Ending::Failed(r) => Some(r.clone()),
-            Ending::Interrupted(t) => Some(format!("interrupted at t = {t:?}")),
-        };
-        let csv = sink.finish(reason.as_deref()).and_then(|p| dir.commit(p));
-        let samples = sink.track.samples();
-        let (path, csv_ok) = match csv {
-            Ok(p) => (p, true),
-            Err(e) => {
-                report_error(stderr, e, &mut code);
-                (sink.path.clone(), false)
-            }
-        };
-        // The figures of an incomplete run say so in their titles.
-        let described = match &reason {
-            None => None,
-            Some(_) => {
-                let t = samples.last().map_or(0.0, |x| x.t);
-                let what = match &ending {
-                    Ending::Interrupted(_) => "interrupted",
-                    _ => "failed",
-                };
-                let mut marked = s.clone();
-                marked.description =
-                    format!("{} (incomplete: {what} after t = {t:?})", s.description)
-                        .trim_start()
-                        .to_string();
-                Some(marked)
-            }
-        };
-        let (figures, view) = report_parts(
-            model,
-            described.as_ref().unwrap_or(s),
-            &samples,
-            &mut dir,
-            stderr,
-            &mut code,
-        );
-        match &ending {
-            Ending::Failed(r) => {
-                code = code.max(1);
-                let _ = writeln!(
-                    stderr,
-                    "error: {}: {r}; wrote {} rows to {} (marked incomplete)",
-                    s.name,
-                    report.rows,
-                    path.display()
-                );
-            }
-            Ending::Interrupted(t) => {
-                code = EXIT_INTERRUPTED;
-                if csv_ok {
-                    let _ = writeln!(
-                        stderr,
-                        "interrupted: {} stopped at t = {t:?}; wrote {} rows to {} (marked incomplete)",
-                        s.name,
-                        report.rows,
-                        path.display()
-                    );
-                }
-            }
-            Ending::Complete if !job.quiet && csv_ok => {
-                let _ = writeln!(
-                    stderr,
-                    "{}: {} rows -> {} ({} steps, {} rejected)",
-                    s.name,
-                    report.rows,
-                    path.display(),
-                    report.stats.accepted,
-                    report.stats.rejected
-                );
-            }
-            Ending::Complete => {}
+    for o in &outcomes {
+        let (line, c) = o.say(job.quiet, staged.is_ok());
+        if let Some(line) = line {
+            let _ = writeln!(stderr, "{line}");
         }
-        entries.push(IndexEntry {
+        code = code.max(c);
+    }
+    match staged {
+        Ok(paths) => {
+            if !job.quiet
+                && let Some(index) = paths.last()
+            {
+                let _ = writeln!(stderr, "index: {}", index.display());
+            }
+            Ok(code)
+        }
+        Err(e) => {
+            // The work was done and its files are not in place: exit code 1 (or 130).
+            let _ = writeln!(stderr, "error: {e}");
+            Ok(code.max(1))
+        }
+    }
+}
+
+/// Prepare every file of the runs (their CSV files, figures and the index, in the
+/// order [`OutDir::commit_all`] puts them in place: the index last), noting in `outcomes`
+/// how each run ended. The first file that cannot be written is the error.
+#[allow(clippy::too_many_arguments)]
+fn stage_all<V: Vehicle>(
+    scenarios: &[Scenario],
+    reports: Vec<RunReport>,
+    sinks: Vec<RunSink<'_, Rover<V>>>,
+    models: &[Rover<V>],
+    dir: &OutDir,
+    title: &str,
+    stderr: &mut dyn Write,
+    outcomes: &mut Vec<Outcome>,
+) -> Result<Vec<Pending>, Error> {
+    let mut files = Vec::new();
+    let mut entries = Vec::new();
+    let mut first_error = None;
+    for (((s, report), mut sink), model) in scenarios.iter().zip(reports).zip(sinks).zip(models) {
+        let ending = Ending::of(&report, sink.error.is_none());
+        let reason = ending.reason();
+        outcomes.push(Outcome {
             name: s.name.clone(),
-            description: s.description.clone(),
-            summary: summarize_track(&sink.track),
-            failure: reason,
-            view,
-            figures,
-            sections: modes_section(model, &s.name, &samples)
-                .into_iter()
-                .collect(),
+            ending,
+            csv: sink.path.clone(),
+            report,
         });
-    }
-    let html = index_html(job.title, &entries);
-    match dir.write("index.html", html.as_bytes()) {
-        Ok(p) if !job.quiet => {
-            let _ = writeln!(stderr, "index: {}", p.display());
+        if first_error.is_some() {
+            continue;
         }
-        Ok(_) => {}
-        Err(e) => report_error(stderr, e, &mut code),
+        match stage_run(s, model, &mut sink, reason, dir, stderr) {
+            Ok((run_files, entry)) => {
+                files.extend(run_files);
+                entries.push(entry);
+            }
+            Err(e) => first_error = Some(e),
+        }
     }
-    Ok(code)
+    if let Some(e) = first_error {
+        return Err(e);
+    }
+    let html = index_html(title, &entries);
+    files.push(dir.stage("index.html", html.as_bytes())?);
+    Ok(files)
 }
 
-/// Report a failed write; the exit code becomes at least 1.
-fn report_error(stderr: &mut dyn Write, e: Error, code: &mut i32) {
-    let _ = writeln!(stderr, "error: {e}");
-    *code = (*code).max(1);
+/// One run's files (its CSV, ended and marked incomplete with `reason`, and its figures)
+/// and its entry on the index page.
+fn stage_run<M: RoverModel>(
+    s: &Scenario,
+    model: &M,
+    sink: &mut RunSink<'_, M>,
+    reason: Option<String>,
+    dir: &OutDir,
+    stderr: &mut dyn Write,
+) -> Result<(Vec<Pending>, IndexEntry), Error> {
+    let mut files = vec![sink.finish(reason.as_deref())?];
+    let samples = sink.track.samples();
+    // The figures of an incomplete run say so in their titles.
+    let marked = reason.as_ref().map(|r| {
+        let t = samples.last().map_or(0.0, |x| x.t);
+        let what = if r.starts_with("interrupted") {
+            "interrupted"
+        } else {
+            "failed"
+        };
+        let mut marked = s.clone();
+        marked.description = format!("{} (incomplete: {what} after t = {t:?})", s.description)
+            .trim_start()
+            .to_string();
+        marked
+    });
+    let (figures, view) = report_parts(
+        model,
+        marked.as_ref().unwrap_or(s),
+        &samples,
+        dir,
+        stderr,
+        &mut files,
+    )?;
+    let entry = IndexEntry {
+        name: s.name.clone(),
+        description: s.description.clone(),
+        summary: summarize_track(&sink.track),
+        failure: reason,
+        view,
+        figures,
+        sections: modes_section(model, &s.name, &samples)
+            .into_iter()
+            .collect(),
+    };
+    Ok((files, entry))
 }
 
-/// A run's figures (written into `dir`; a figure that cannot be drawn is a warning, one
-/// that cannot be written an error that sets `code` to 1) and its 3-D view data, which
-/// knows where the figures' time axes are.
+/// A run's figures (staged into `files`; a figure that cannot be drawn is a warning, one
+/// that cannot be written the error) and its 3-D view data, which knows where the
+/// figures' time axes are.
 fn report_parts<M: RoverModel>(
     model: &M,
     s: &Scenario,
     samples: &[Sample<M::Inputs>],
-    dir: &mut OutDir,
+    dir: &OutDir,
     stderr: &mut dyn Write,
-    code: &mut i32,
-) -> (Vec<FigureLink>, Option<String>) {
+    files: &mut Vec<Pending>,
+) -> Result<(Vec<FigureLink>, Option<String>), Error> {
     let figures = run_figures::<M>(&s.name, &s.description, samples, &[]).unwrap_or_else(|e| {
         let _ = writeln!(stderr, "warning: {e}");
         Vec::new()
     });
     let mut links = Vec::new();
     for (k, f) in figures.iter().enumerate() {
-        if let Err(e) = dir.write(&f.file, f.figure.svg.as_bytes()) {
-            report_error(stderr, e, code);
-        }
+        files.push(dir.stage(&f.file, f.figure.svg.as_bytes())?);
         links.push(FigureLink {
             file: f.file.clone(),
             id: figure_id(&s.name, k),
@@ -606,5 +678,5 @@ fn report_parts<M: RoverModel>(
         })
         .collect();
     let view = view_json(model, &s.name, &s.description, samples, &on_page);
-    (links, view)
+    Ok((links, view))
 }

@@ -12,6 +12,7 @@ pub mod ringing;
 
 use crate::Error;
 use crate::interrupt::Interrupt;
+use crate::outdir::{OutFile, WRITTEN_BY, signature};
 use crate::paper::key_coordinate;
 use crate::plot::Section;
 use crate::plot::index::esc;
@@ -57,6 +58,12 @@ pub struct Outputs<'a> {
 /// `T` failed or no trim point was found), or the error for bad input.
 pub fn run_task(file: &Path, task: Task, outputs: Outputs<'_>) -> Result<i32, Error> {
     let shown = file.display().to_string();
+    // Where the JSON goes is checked before any work: a path maarco may not replace is
+    // refused with nothing computed.
+    let target = match outputs.out {
+        Some(p) if p != Path::new("-") => Some(OutFile::check(p, &[file])?),
+        _ => None,
+    };
     let src = crate::run::read_scenario(file)?;
     let s = parse_scenario_with(&shown, &src, None, &Overrides::default())?;
     if let Task::Linearize { at } = task
@@ -74,6 +81,7 @@ pub fn run_task(file: &Path, task: Task, outputs: Outputs<'_>) -> Result<i32, Er
             scenario: &s,
             task,
             outputs,
+            target: target.as_ref(),
         },
     )
     .ok_or_else(|| Error::message(format!("unknown model {}", s.model)))?
@@ -83,6 +91,7 @@ struct TaskVisitor<'s, 'o> {
     scenario: &'s Scenario,
     task: Task,
     outputs: Outputs<'o>,
+    target: Option<&'s OutFile>,
 }
 
 impl VehicleVisitor for TaskVisitor<'_, '_> {
@@ -92,6 +101,7 @@ impl VehicleVisitor for TaskVisitor<'_, '_> {
             scenario: s,
             task,
             outputs,
+            target,
         } = self;
         let model = Rover::<V>::new(&s.params)
             .map_err(|e| Error::message(format!("scenario {}: {e}", s.name)))?;
@@ -137,7 +147,8 @@ impl VehicleVisitor for TaskVisitor<'_, '_> {
                 let mut doc = lin.to_json();
                 let obj = doc.as_object_mut().expect("an object");
                 obj.insert("scenario".into(), json!(s.name));
-                emit(&title, &lin, doc, outputs)
+                obj.insert(WRITTEN_BY.into(), json!(signature("linearize")));
+                emit(&title, &lin, doc, outputs, target)
             }
             Task::Trim => {
                 let t = match trim(&model, &q0, &u0, &inputs0, &TrimOptions::default()) {
@@ -153,6 +164,7 @@ impl VehicleVisitor for TaskVisitor<'_, '_> {
                 let mut doc = lin.to_json();
                 let obj = doc.as_object_mut().expect("an object");
                 obj.insert("scenario".into(), json!(s.name));
+                obj.insert(WRITTEN_BY.into(), json!(signature("trim")));
                 obj.insert(
                     "trim".into(),
                     json!({
@@ -186,28 +198,45 @@ impl VehicleVisitor for TaskVisitor<'_, '_> {
                     t.residual.norm(),
                     t.scale
                 ));
-                emit(&title, &lin, doc, outputs)
+                emit(&title, &lin, doc, outputs, target)
             }
         }
     }
 }
 
-/// Write the table and the JSON where they go.
-fn emit(title: &str, lin: &Linearized, doc: Value, o: Outputs<'_>) -> Result<i32, Error> {
+/// Write the table and the JSON where they go (`target`: the checked `--out FILE`).
+fn emit(
+    title: &str,
+    lin: &Linearized,
+    doc: Value,
+    o: Outputs<'_>,
+    target: Option<&OutFile>,
+) -> Result<i32, Error> {
     let table = lin.table(title);
     let text = serde_json::to_string_pretty(&doc).expect("JSON of numbers and names") + "\n";
-    let io = |e: std::io::Error| Error::message(format!("writing output: {e}"));
-    match o.out {
-        Some(p) if p == Path::new("-") => {
-            o.stdout.write_all(text.as_bytes()).map_err(io)?;
-            o.stderr.write_all(table.as_bytes()).map_err(io)?;
+    match target {
+        Some(t) => {
+            for stale in t.write(text.as_bytes())? {
+                let _ = writeln!(o.stderr, "note: {stale}");
+            }
+            o.stdout
+                .write_all(table.as_bytes())
+                .and_then(|()| writeln!(o.stdout, "  A, B and the modes: {}", t.path().display()))
+                .and_then(|()| o.stdout.flush())
+                .map_err(Error::Stdout)?;
         }
-        Some(p) => {
-            crate::outdir::write_file(p, text.as_bytes())?;
-            o.stdout.write_all(table.as_bytes()).map_err(io)?;
-            writeln!(o.stdout, "  A, B and the modes: {}", p.display()).map_err(io)?;
+        None if o.out.is_some() => {
+            o.stdout
+                .write_all(text.as_bytes())
+                .and_then(|()| o.stdout.flush())
+                .map_err(Error::Stdout)?;
+            let _ = o.stderr.write_all(table.as_bytes());
         }
-        None => o.stdout.write_all(table.as_bytes()).map_err(io)?,
+        None => o
+            .stdout
+            .write_all(table.as_bytes())
+            .and_then(|()| o.stdout.flush())
+            .map_err(Error::Stdout)?,
     }
     Ok(0)
 }
