@@ -208,8 +208,9 @@ pub struct BodyPose {
 /// coordinates `q = (x, y, z, phi, theta, psi)` and six speeds (`u1..u3` the
 /// chassis velocity, `u4..u6` its angular velocity, `R` components), `M`
 /// depending on the configuration inputs only. Every function is the
-/// generated one of the model's module.
-pub trait Vehicle {
+/// generated one of the model's module. `'static`: a model is a type without
+/// borrowed data, so code generic over models may erase it behind a trait object.
+pub trait Vehicle: 'static {
     /// The model's metadata.
     const INFO: ModelInfo;
     /// The generated `Params`.

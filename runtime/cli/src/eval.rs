@@ -24,9 +24,8 @@
 
 use crate::Error;
 use crate::models::{DEFAULT_MODEL, vehicle};
-use maarco_generated::model::{InputKind, ModelInfo, Vehicle, VehicleVisitor};
-use maarco_sim::model::{RoverModel, Vec6};
-use maarco_sim::rover::Rover;
+use maarco_generated::model::{InputKind, ModelInfo};
+use maarco_sim::vehicles::{self, Output};
 use serde::de::{self, DeserializeSeed, MapAccess, SeqAccess, Visitor};
 use serde_json::{Value, json};
 use std::cell::{Cell, RefCell};
@@ -374,93 +373,16 @@ pub struct EvalOptions {
     pub jacobians: bool,
 }
 
-/// What a case's evaluation checks and gives: `M`, `f`, `q'` (and the Jacobians).
-struct Case<'c> {
-    index: usize,
-    case: &'c EvalCase,
-    opts: EvalOptions,
-}
-
 /// A 6x6 matrix as nested lists (rows).
-fn rows6(m: &maarco_sim::model::Mat6) -> Vec<Vec<f64>> {
-    (0..6)
-        .map(|i| (0..6).map(|j| m[(i, j)]).collect())
-        .collect()
+fn rows6(m: &[[f64; 6]; 6]) -> Vec<Vec<f64>> {
+    m.iter().map(|r| r.to_vec()).collect()
 }
 
-/// The Jacobian keys of a case's output, each value checked finite (an error names the
-/// case and the entry, `df_dinputs.T2[3]`).
-fn jacobian_fields<M: RoverModel>(
-    index: usize,
-    model: &M,
-    q: &Vec6,
-    u: &Vec6,
-    inputs: &M::Inputs,
-) -> Result<Vec<(&'static str, Value)>, Error> {
-    let info = &M::INFO;
-    let j = RoverModel::jacobians(model, q, u, inputs);
-    let check = |name: String, x: f64| -> Result<f64, Error> {
-        if x.is_finite() {
-            Ok(x)
-        } else {
-            Err(bad(
-                index,
-                &name,
-                format!(
-                    "the derivative is {x:?}, not a finite number: look for extreme values \
-                     among this case's q, u, inputs and params"
-                ),
-            ))
-        }
-    };
-    let mut fields = Vec::new();
-    for (name, m) in [
-        ("df_dq", &j.df_dq),
-        ("df_du", &j.df_du),
-        ("dqdot_dq", &j.dqdot_dq),
-        ("dqdot_du", &j.dqdot_du),
-    ] {
-        for r in 0..6 {
-            for c in 0..6 {
-                check(format!("{name}[{r}][{c}]"), m[(r, c)])?;
-            }
-        }
-        fields.push((name, json!(rows6(m))));
-    }
-    let mut dw = serde_json::Map::new();
-    for (c, s) in info.input_scalars.iter().enumerate() {
-        let col: Vec<f64> = (0..6)
-            .map(|r| check(format!("df_dinputs.{}[{r}]", s.name), j.df_dw[(r, c)]))
-            .collect::<Result<_, _>>()?;
-        dw.insert(s.name.to_string(), json!(col));
-    }
-    fields.push(("df_dinputs", Value::Object(dw)));
-    let mut dm = serde_json::Map::new();
-    for (n, name) in info.configuration_inputs.iter().enumerate() {
-        let m = j.dm_dz.get(n).ok_or_else(|| {
-            bad(
-                index,
-                &format!("dM_dinputs.{name}"),
-                "missing from the model's Jacobians",
-            )
-        })?;
-        for r in 0..6 {
-            for c in 0..6 {
-                check(format!("dM_dinputs.{name}[{r}][{c}]"), m[(r, c)])?;
-            }
-        }
-        dm.insert(name.to_string(), json!(rows6(m)));
-    }
-    fields.push(("dM_dinputs", Value::Object(dm)));
-    Ok(fields)
-}
-
-impl VehicleVisitor for Case<'_> {
-    type Output = Result<Value, Error>;
-
-    fn visit<V: Vehicle>(self) -> Self::Output {
-        let c = self.case;
-        let model = Rover::<V>::new(&c.params).map_err(|e| {
+/// The core's error for case `index` in `maarco eval`'s terms: the key a user wrote
+/// (`params.rho`, `M`, `f[2]`, `df_dinputs.T2[3]`) and a message without it.
+fn case_error(index: usize, case: &EvalCase, e: vehicles::Error) -> Error {
+    match e {
+        vehicles::Error::Param(e) => {
             let key = e
                 .given()
                 .first()
@@ -469,59 +391,89 @@ impl VehicleVisitor for Case<'_> {
             let message = text
                 .strip_prefix(&format!("params.{}: ", e.name))
                 .unwrap_or(&text);
-            bad(self.index, &key, message)
-        })?;
-        let mut inputs = V::Inputs::default();
-        for (k, x) in c.inputs.iter().enumerate() {
-            V::set_input(&mut inputs, k, *x);
+            bad(index, &key, message)
         }
-        if let Err(e) = maarco_sim::mass::check(&model, &inputs) {
+        vehicles::Error::MassMatrix(e) => {
             let key = e
                 .unusual
                 .iter()
                 .find(|(n, ..)| {
-                    c.model
+                    case.model
                         .param_index(n)
-                        .is_some_and(|i| c.params[i].is_some())
+                        .is_some_and(|i| case.params[i].is_some())
                 })
                 .map_or("M".to_string(), |(n, ..)| format!("params.{n}"));
-            return Err(bad(self.index, &key, e.to_string()));
+            bad(index, &key, e.to_string())
         }
-        let q = Vec6::from(c.q);
-        let u = Vec6::from(c.u);
-        let m = model.mass_matrix(&inputs);
-        let f = model.forcing(&q, &u, &inputs);
-        let qd = model.kinematics(&q, &u);
-        let outputs = (0..6)
-            .flat_map(|i| (0..6).map(move |j| (format!("M[{i}][{j}]"), m[(i, j)])))
-            .chain((0..6).map(|i| (format!("f[{i}]"), f[i])))
-            .chain((0..6).map(|i| (format!("qdot[{i}]"), qd[i])));
-        for (name, x) in outputs {
-            if !x.is_finite() {
-                return Err(bad(
-                    self.index,
-                    &name,
-                    format!(
-                        "the result is {x:?}, not a finite number: look for extreme values among \
-                         this case's q, u, inputs and params"
-                    ),
-                ));
-            }
+        vehicles::Error::NonFiniteResult { output, value } => {
+            let what = match output {
+                Output::M(..) | Output::F(_) | Output::Qdot(_) | Output::Ydot(_) => "result",
+                _ => "derivative",
+            };
+            bad(
+                index,
+                &output.to_string(),
+                format!(
+                    "the {what} is {value:?}, not a finite number: look for extreme values \
+                     among this case's q, u, inputs and params"
+                ),
+            )
         }
-        let mut out = json!({"M": rows6(&m), "f": f.as_slice(), "qdot": qd.as_slice()});
-        if self.opts.jacobians {
-            let obj = out.as_object_mut().expect("an object");
-            for (k, v) in jacobian_fields(self.index, &model, &q, &u, &inputs)? {
-                obj.insert(k.to_string(), v);
-            }
+        vehicles::Error::NonFiniteState { entry, .. } => {
+            bad(index, &entry.to_string(), e.to_string())
         }
-        Ok(out)
+        vehicles::Error::NonFiniteInput { name, .. } => {
+            bad(index, &format!("inputs.{name}"), e.to_string())
+        }
+        other => bad(index, "model", other.to_string()),
     }
 }
 
+/// The Jacobian keys of a case's output: row = output component, column = variable,
+/// every name the model's own.
+fn jacobian_fields(info: &ModelInfo, j: &vehicles::Jacobians) -> Vec<(&'static str, Value)> {
+    let mut fields = Vec::new();
+    for (name, m) in [
+        ("df_dq", &j.df_dq),
+        ("df_du", &j.df_du),
+        ("dqdot_dq", &j.dqdot_dq),
+        ("dqdot_du", &j.dqdot_du),
+    ] {
+        fields.push((name, json!(rows6(m))));
+    }
+    let mut dw = serde_json::Map::new();
+    for (c, s) in info.input_scalars.iter().enumerate() {
+        let col: Vec<f64> = (0..6).map(|r| j.df_dinput(r, c)).collect();
+        dw.insert(s.name.to_string(), json!(col));
+    }
+    fields.push(("df_dinputs", Value::Object(dw)));
+    let mut dm = serde_json::Map::new();
+    for (name, m) in info.configuration_inputs.iter().zip(&j.dm_dinputs) {
+        dm.insert(name.to_string(), json!(rows6(m)));
+    }
+    fields.push(("dM_dinputs", Value::Object(dm)));
+    fields
+}
+
+/// Evaluate case `index` through the core (`maarco_sim::vehicles`, what the C library
+/// and the other bindings call): `M`, `f`, `q'` and, with `opts.jacobians`, the first
+/// derivatives, every argument and result checked there.
 fn evaluate(index: usize, case: &EvalCase, opts: EvalOptions) -> Result<Value, Error> {
-    maarco_generated::with_vehicle(case.model.name, Case { index, case, opts })
-        .expect("parse_case accepts vehicle models only")
+    let model = vehicles::find(case.model.name).expect("parse_case accepts vehicle models only");
+    let fail = |e| case_error(index, case, e);
+    let mut ws = model
+        .workspace(vehicles::Given::Values(&case.params))
+        .map_err(fail)?;
+    let e = ws.eval(&case.q, &case.u, &case.inputs).map_err(fail)?;
+    let mut out = json!({"M": rows6(&e.m), "f": e.f.as_slice(), "qdot": e.qdot.as_slice()});
+    if opts.jacobians {
+        let j = ws.jacobians(&case.q, &case.u, &case.inputs).map_err(fail)?;
+        let obj = out.as_object_mut().expect("an object");
+        for (k, v) in jacobian_fields(model.info(), j) {
+            obj.insert(k.to_string(), v);
+        }
+    }
+    Ok(out)
 }
 
 /// Reading the cases: each validated and evaluated as it arrives, then stored.
@@ -728,6 +680,8 @@ pub fn run_eval_with(text: &str, opts: EvalOptions) -> Result<String, Error> {
 mod tests {
     use super::*;
     use maarco_generated::maarco::{Inputs, Model};
+    use maarco_sim::model::{RoverModel, Vec6};
+    use maarco_sim::rover::Rover;
 
     fn err(text: &str) -> String {
         run_eval(text).unwrap_err().to_string()

@@ -60,6 +60,7 @@ fn inputs_at<'a, M: RoverModel, S: InputSchedule<M>>(
 /// How `M u' = f` is solved: the block factorization of an SPD `M` on first use, `M^-1`
 /// once the configuration is reused; NaN when `M` is not symmetric positive definite (the
 /// integrator then stops with a non-finite state, and [`MassSolver::indefinite`] says why).
+#[derive(Clone)]
 enum Factor {
     Spd(spd6::Spd6),
     Inverse(spd6::M6),
@@ -69,6 +70,7 @@ enum Factor {
 /// only when the inputs `M` depends on (for MAARCO the arm angles and the sliding-mass
 /// positions) change; a solve of `M u' = f` is then one 6x6 matrix-vector product. The
 /// parameters are fixed per model value, so one solver belongs to one model. Stack-only.
+#[derive(Clone)]
 pub struct MassSolver<C> {
     /// False after [`MassSolver::invalidate`].
     valid: bool,
@@ -194,21 +196,7 @@ impl<M: RoverModel, S: InputSchedule<M>> OdeSystem<13> for QuaternionSystem<'_, 
     fn rhs(&mut self, t: f64, y: &SVector<f64, 13>) -> SVector<f64, 13> {
         let mut slot = None;
         let inp = inputs_at::<M, S>(self.inputs, t, &mut slot);
-        let q = [y[3], y[4], y[5], y[6]];
-        let c = quaternion::to_dcm(&q);
-        let u: Vec6 = y.fixed_rows::<6>(7).into_owned();
-        let pos = c.transpose() * u.fixed_rows::<3>(0);
-        let qd = quaternion::derivative(&q, &[u[3], u[4], u[5]]);
-        let cfg = self.solver.update(self.model, inp);
-        let f = self.model.forcing_at_attitude_in(&c, &u, inp, cfg);
-        let ud = self.solver.apply_inverse(&f);
-        let mut d = SVector::<f64, 13>::zeros();
-        d.fixed_rows_mut::<3>(0).copy_from(&pos);
-        for i in 0..4 {
-            d[3 + i] = qd[i];
-        }
-        d.fixed_rows_mut::<6>(7).copy_from(&ud);
-        d
+        quaternion_derivative(self.model, inp, &mut self.solver, y)
     }
 
     /// Renormalize the quaternion after every accepted step.
@@ -243,16 +231,56 @@ impl<M: RoverModel, S: InputSchedule<M>> OdeSystem<12> for EulerSystem<'_, M, S>
     fn rhs(&mut self, t: f64, y: &SVector<f64, 12>) -> SVector<f64, 12> {
         let mut slot = None;
         let inp = inputs_at::<M, S>(self.inputs, t, &mut slot);
-        let q: Vec6 = y.fixed_rows::<6>(0).into_owned();
-        let u: Vec6 = y.fixed_rows::<6>(6).into_owned();
-        let cfg = self.solver.update(self.model, inp);
-        let (f, qd) = self.model.forcing_and_kinematics_in(&q, &u, inp, cfg);
-        let ud = self.solver.apply_inverse(&f);
-        let mut d = SVector::<f64, 12>::zeros();
-        d.fixed_rows_mut::<6>(0).copy_from(&qd);
-        d.fixed_rows_mut::<6>(6).copy_from(&ud);
-        d
+        euler_derivative(self.model, inp, &mut self.solver, y)
     }
+}
+
+/// The quaternion-layout state derivative `y'` of `y = [x, y, z, qw, qx, qy, qz,
+/// u1..u6]` at the inputs `inp`: the simulator's right-hand side, for any caller that
+/// holds its own solver (the value-in/value-out core, [`crate::vehicles`]). The
+/// attitude is built from `q / |q|`; NaN when `M` is not symmetric positive definite.
+#[inline(always)]
+pub fn quaternion_derivative<M: RoverModel>(
+    model: &M,
+    inp: &M::Inputs,
+    solver: &mut MassSolver<M::Configuration>,
+    y: &SVector<f64, 13>,
+) -> SVector<f64, 13> {
+    let q = [y[3], y[4], y[5], y[6]];
+    let c = quaternion::to_dcm(&q);
+    let u: Vec6 = y.fixed_rows::<6>(7).into_owned();
+    let pos = c.transpose() * u.fixed_rows::<3>(0);
+    let qd = quaternion::derivative(&q, &[u[3], u[4], u[5]]);
+    let cfg = solver.update(model, inp);
+    let f = model.forcing_at_attitude_in(&c, &u, inp, cfg);
+    let ud = solver.apply_inverse(&f);
+    let mut d = SVector::<f64, 13>::zeros();
+    d.fixed_rows_mut::<3>(0).copy_from(&pos);
+    for i in 0..4 {
+        d[3 + i] = qd[i];
+    }
+    d.fixed_rows_mut::<6>(7).copy_from(&ud);
+    d
+}
+
+/// The Euler-layout state derivative `y'` of `y = [x, y, z, phi, theta, psi, u1..u6]`
+/// (docs/model.md section 2 literally) at the inputs `inp`, as [`quaternion_derivative`].
+#[inline(always)]
+pub fn euler_derivative<M: RoverModel>(
+    model: &M,
+    inp: &M::Inputs,
+    solver: &mut MassSolver<M::Configuration>,
+    y: &SVector<f64, 12>,
+) -> SVector<f64, 12> {
+    let q: Vec6 = y.fixed_rows::<6>(0).into_owned();
+    let u: Vec6 = y.fixed_rows::<6>(6).into_owned();
+    let cfg = solver.update(model, inp);
+    let (f, qd) = model.forcing_and_kinematics_in(&q, &u, inp, cfg);
+    let ud = solver.apply_inverse(&f);
+    let mut d = SVector::<f64, 12>::zeros();
+    d.fixed_rows_mut::<6>(0).copy_from(&qd);
+    d.fixed_rows_mut::<6>(6).copy_from(&ud);
+    d
 }
 
 /// `T = u^T M u / 2` (includes the added-mass terms of M).

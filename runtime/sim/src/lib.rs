@@ -21,6 +21,10 @@
 //! - [`batch`]: independent runs side by side on several threads.
 //! - [`summary`]: the summary numbers of a run.
 //! - [`track`]: [`Track`], a bounded, evenly decimated record of a run for figures and views.
+//! - [`vehicles`]: the value-in/value-out core every front door uses (the CLI's `eval`,
+//!   the C library, the FMU, Python): the vehicle models by name, parameters resolved and
+//!   checked, and a [`vehicles::Workspace`] that evaluates `M`, `f`, `q'`, their
+//!   Jacobians and the state derivative, errors as values.
 #![warn(missing_docs)]
 
 pub mod attitude;
@@ -37,6 +41,7 @@ pub mod sim;
 pub mod spd6;
 pub mod summary;
 pub mod track;
+pub mod vehicles;
 
 pub use attitude::AttitudeMode;
 pub use batch::{Job, simulate_all, simulate_all_with};

@@ -4,123 +4,11 @@
 
 use crate::linear::Jacobians;
 use crate::model::{Mat3, Mat6, RoverModel, Vec6};
-use maarco_generated::model::{BodyPose, DefaultValue, Domain, ModelInfo, Vehicle};
+use crate::vehicles::params::{Given, resolve};
+use maarco_generated::model::{BodyPose, ModelInfo, Vehicle};
 use std::fmt;
 
-/// A parameter value outside its model's domain for it.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ParamError {
-    /// The parameter.
-    pub name: &'static str,
-    /// Its value.
-    pub value: f64,
-    /// Where it must lie.
-    pub domain: Domain,
-    /// The formula it was derived by, when the user did not give it.
-    pub derived: Option<&'static str>,
-    /// For a derived value: the parameters it comes from, through its formula and theirs,
-    /// that have no formula themselves or were given: `(name, value, given)`.
-    pub sources: Vec<(&'static str, f64, bool)>,
-}
-
-impl ParamError {
-    /// The parameters the user gave among [`ParamError::sources`] (for a value given
-    /// directly: the parameter itself).
-    pub fn given(&self) -> Vec<&'static str> {
-        match self.derived {
-            None => vec![self.name],
-            Some(_) => self.sources.iter().filter(|s| s.2).map(|s| s.0).collect(),
-        }
-    }
-}
-
-impl fmt::Display for ParamError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let what = match self.domain {
-            Domain::Any => "a finite number".to_string(),
-            d => format!("{} and finite", d.describe()),
-        };
-        let Some(formula) = self.derived else {
-            return write!(
-                f,
-                "params.{}: must be {what}, found {:?}",
-                self.name, self.value
-            );
-        };
-        let list = |given: bool| -> Vec<String> {
-            self.sources
-                .iter()
-                .filter(|s| s.2 == given)
-                .map(|s| format!("{} = {:?}", s.0, s.1))
-                .collect()
-        };
-        let (given, defaults) = (list(true), list(false));
-        write!(
-            f,
-            "params.{}, derived as {formula}, is {:?}, but must be {what}: ",
-            self.name, self.value
-        )?;
-        match (given.is_empty(), defaults.is_empty()) {
-            (false, true) => write!(f, "it comes from {} (given)", given.join(", "))?,
-            (false, false) => write!(
-                f,
-                "it comes from {} (given) and {} (defaults)",
-                given.join(", "),
-                defaults.join(", ")
-            )?,
-            (true, _) => write!(f, "it comes from {} (defaults)", defaults.join(", "))?,
-        }
-        write!(f, "; change those, or give {} itself", self.name)
-    }
-}
-
-/// The parameters named in `formula` (identifiers that are parameters of `info`).
-fn formula_names(info: &ModelInfo, formula: &str) -> Vec<usize> {
-    formula
-        .split(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
-        .filter_map(|w| info.param_index(w))
-        .collect()
-}
-
-/// The sources of parameter `k`: through the formulas of the derived parameters not
-/// given, down to given ones and to plain defaults, each once, in parameter order.
-fn sources(
-    info: &ModelInfo,
-    given: &[Option<f64>],
-    values: &[f64],
-    k: usize,
-) -> Vec<(&'static str, f64, bool)> {
-    let mut seen = vec![false; info.params.len()];
-    let mut stack = vec![k];
-    let mut out = Vec::new();
-    while let Some(i) = stack.pop() {
-        let is_given = given.get(i).copied().flatten().is_some();
-        match info.params[i].default {
-            DefaultValue::Formula(fm) if !is_given => {
-                for j in formula_names(info, fm) {
-                    if !seen[j] {
-                        seen[j] = true;
-                        stack.push(j);
-                    }
-                }
-            }
-            _ if i != k => out.push(i),
-            _ => {}
-        }
-    }
-    out.sort_unstable();
-    out.iter()
-        .map(|&i| {
-            (
-                info.params[i].name,
-                values[i],
-                given.get(i).copied().flatten().is_some(),
-            )
-        })
-        .collect()
-}
-
-impl std::error::Error for ParamError {}
+pub use crate::vehicles::params::ParamError;
 
 /// The generated vehicle model `V` with one parameter set.
 pub struct Rover<V: Vehicle> {
@@ -160,41 +48,12 @@ impl<V: Vehicle> Rover<V> {
         }
     }
 
-    /// The model with `values[i]` for `INFO.params[i]`, every `None` its default
-    /// (derived ones from the others), every value checked against its domain.
+    /// The model with `values[i]` for `INFO.params[i]`, every `None` (and every missing
+    /// entry) its default (derived ones from the others), every value checked against its
+    /// domain ([`crate::vehicles::params::resolve`]).
     pub fn new(values: &[Option<f64>]) -> Result<Rover<V>, ParamError> {
-        let info: &ModelInfo = &V::INFO;
-        for (p, v) in info.params.iter().zip(values) {
-            if let Some(x) = *v
-                && !p.domain.contains(x)
-            {
-                return Err(ParamError {
-                    name: p.name,
-                    value: x,
-                    domain: p.domain,
-                    derived: None,
-                    sources: Vec::new(),
-                });
-            }
-        }
-        let rover = Rover::from_params(V::params(values));
-        let resolved = rover.param_values();
-        for (k, (p, &x)) in info.params.iter().zip(&resolved).enumerate() {
-            if !p.domain.contains(x) {
-                let formula = match p.default {
-                    DefaultValue::Formula(f) if values.get(k).copied().flatten().is_none() => f,
-                    _ => "its default",
-                };
-                return Err(ParamError {
-                    name: p.name,
-                    value: x,
-                    domain: p.domain,
-                    derived: Some(formula),
-                    sources: sources(info, values, &resolved, k),
-                });
-            }
-        }
-        Ok(rover)
+        let mut resolved = vec![0.0; V::INFO.params.len()];
+        resolve::<V>(Given::Values(values), &mut resolved).map(Rover::from_params)
     }
 }
 
@@ -309,6 +168,7 @@ mod tests {
     use super::*;
     use crate::attitude::euler::{dcm_from_euler, kinematics};
     use maarco_generated::maarco::{self as g, Inputs};
+    use maarco_generated::model::Domain;
 
     type Maarco = Rover<g::Model>;
 
