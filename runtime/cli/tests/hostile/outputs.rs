@@ -97,7 +97,12 @@ const TARGETS: [Target; 10] = [
 ];
 
 /// A folder command, what the FIFO stands for, the setup, what the message names.
-type InFolder = (&'static str, &'static str, fn(&Path), &'static [&'static str]);
+type InFolder = (
+    &'static str,
+    &'static str,
+    fn(&Path),
+    &'static [&'static str],
+);
 
 /// A FIFO inside an output folder of maarco's, where the run's CSV goes (listed in the
 /// marker, so only its kind decides), for `simulate` (run `s`) and `paper`.
