@@ -2,8 +2,10 @@
 //!
 //! - `maarco trim` on the paper's forward-thrust (5.1) and rise (5.2) scenario files gives
 //!   the hand-derived terminal speeds of `maarco_tests::steady` (closed form from MODEL.md
-//!   section 7, no simulation) to 1e-9 relative, and the steady turn of 5.3 (MODEL.md's
-//!   planar laws solved by Newton's method on their own) likewise;
+//!   section 7, no simulation) to rounding: within two rounding steps of the terminal
+//!   speed (relative error at most `2 f64::EPSILON`, 4.4e-16; measured 1.2e-16 and
+//!   1.6e-16), and the steady turn of 5.3 (MODEL.md's planar laws solved by Newton's
+//!   method on their own) to 1e-14 (measured 1.1e-15);
 //! - `maarco_sim::linear::state_space` in Euler coordinates equals the reference's
 //!   `state_space` (dual numbers on the plain-f64 MODEL.md implementation) at random
 //!   points and perturbed parameters, for both drag laws.
@@ -57,6 +59,10 @@ fn trim(case: &str) -> ([f64; 6], serde_json::Value) {
     (std::array::from_fn(|i| u[i].as_f64().unwrap()), v)
 }
 
+/// Two rounding steps of a speed, relative: what "to rounding" means for a terminal
+/// speed computed two ways (each `sqrt` rounds once).
+const ROUNDING: f64 = 2.0 * f64::EPSILON;
+
 fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
@@ -73,9 +79,10 @@ fn trim_of_forward_thrust_is_the_hand_derived_terminal_speed() {
         "5.1: trim u1 = {:?}, hand-derived {speed:?}, rel err {e:e}",
         u[0]
     );
-    assert!(e <= 1e-9, "u1 = {} vs {speed} (rel {e:e})", u[0]);
+    assert!(e <= ROUNDING, "u1 = {} vs {speed} (rel {e:e})", u[0]);
     for (i, x) in u.iter().enumerate().skip(1) {
-        assert!(x.abs() <= 1e-9 * speed, "u{} = {x}", i + 1);
+        // The other speeds are zero to rounding of the forces (8.6e-16 rad/s measured).
+        assert!(x.abs() <= 1e-14 * speed, "u{} = {x}", i + 1);
     }
     let residual = v["trim"]["residual_norm"].as_f64().unwrap();
     let scale = v["trim"]["scale"].as_f64().unwrap();
@@ -107,9 +114,9 @@ fn trim_of_rise_is_the_hand_derived_terminal_speed() {
         "5.2: trim u3 = {:?}, hand-derived {speed:?}, rel err {e:e}",
         u[2]
     );
-    assert!(e <= 1e-9, "u3 = {} vs {speed} (rel {e:e})", u[2]);
+    assert!(e <= ROUNDING, "u3 = {} vs {speed} (rel {e:e})", u[2]);
     for i in [0, 1, 3, 4, 5] {
-        assert!(u[i].abs() <= 1e-9 * speed, "u{} = {}", i + 1, u[i]);
+        assert!(u[i].abs() <= 1e-14 * speed, "u{} = {}", i + 1, u[i]);
     }
 }
 
@@ -124,14 +131,17 @@ fn trim_of_yaw_thrust_is_the_hand_derived_turn() {
         "5.3: trim u2 rel err {e2:e}, u6 rel err {e6:e}, u1 {} vs {u1}",
         u[0]
     );
-    assert!(e2 <= 1e-9 && e6 <= 1e-9, "u = {u:?} vs ({u1}, {u2}, {u6})");
     assert!(
-        (u[0] - u1).abs() <= 1e-9 * u2.abs(),
+        e2 <= 1e-14 && e6 <= 1e-14,
+        "u = {u:?} vs ({u1}, {u2}, {u6})"
+    );
+    assert!(
+        (u[0] - u1).abs() <= 1e-14 * u2.abs(),
         "u1 = {} vs {u1}",
         u[0]
     );
     for i in [2, 3, 4] {
-        assert!(u[i].abs() <= 1e-9 * u6.abs(), "u{} = {}", i + 1, u[i]);
+        assert!(u[i].abs() <= 1e-14 * u6.abs(), "u{} = {}", i + 1, u[i]);
     }
 }
 
@@ -165,9 +175,14 @@ fn generated_params<V: Vehicle>(p: &RefParams) -> Vec<Option<f64>> {
         .collect()
 }
 
-fn compare<V: Vehicle>(law: DragLaw, points: usize) {
+/// `A` and `B` at `points` random points; the points where the reference has no
+/// linearization (its `M` singular, say) are skipped, and `skipped` says how many of
+/// them the seeded sequence holds: the count compared is asserted, so a reference that
+/// skips more (or everything) fails instead of passing on fewer comparisons.
+fn compare<V: Vehicle>(law: DragLaw, points: usize, skipped: usize) {
     let mut rng = Rng::new(0x13_0013);
     let mut worst: (f64, f64) = (0.0, 0.0);
+    let mut compared = 0;
     for _ in 0..points {
         let p = perturbed_params(&mut rng, 0.2);
         let (q, u) = random_state(&mut rng);
@@ -175,6 +190,7 @@ fn compare<V: Vehicle>(law: DragLaw, points: usize) {
         let Some(r) = reference(law, &p, &q, &u, &inp) else {
             continue;
         };
+        compared += 1;
         let model = Rover::<V>::new(&generated_params::<V>(&p)).expect("valid parameters");
         let ss = state_space(
             &model,
@@ -204,19 +220,25 @@ fn compare<V: Vehicle>(law: DragLaw, points: usize) {
         );
     }
     println!(
-        "{}: worst A rel err {:e}, B rel err {:e}",
+        "{}: {compared} of {points} points compared, worst A rel err {:e}, B rel err {:e}",
         V::INFO.name,
         worst.0,
         worst.1
+    );
+    assert_eq!(
+        compared,
+        points - skipped,
+        "{}: points compared",
+        V::INFO.name
     );
 }
 
 #[test]
 fn euler_state_space_matches_the_reference_point_drag() {
-    compare::<maarco_generated::maarco::Model>(DragLaw::Point, 40);
+    compare::<maarco_generated::maarco::Model>(DragLaw::Point, 40, 0);
 }
 
 #[test]
 fn euler_state_space_matches_the_reference_strip_drag() {
-    compare::<maarco_generated::maarco_strip::Model>(DragLaw::Strip, 12);
+    compare::<maarco_generated::maarco_strip::Model>(DragLaw::Strip, 12, 0);
 }

@@ -111,6 +111,43 @@ fn trim_writes_the_trim_point() {
     fs::remove_dir_all(&d).unwrap();
 }
 
+/// The simplest equilibria (issue 28, item 4), as a user writes them: neutral ballast at
+/// rest and from a moving start, for both drag laws. Each is a trim point at rest whose
+/// force scale is the size of the forces that cancel, not their rounding-level sum.
+#[test]
+fn trim_finds_the_neutral_equilibria() {
+    let d = tmp("neutral");
+    for (file, text_) in [
+        (
+            "rest.toml",
+            "duration = 1\n[inputs]\nB2 = 4.905\nB5 = 4.905\n",
+        ),
+        (
+            "moving.toml",
+            "duration = 1\n[initial]\nu = [0.5, 0, 0.1, 0, 0, 0.3]\n[inputs]\nB2 = 4.905\nB5 = 4.905\n",
+        ),
+        (
+            "strip.toml",
+            "model = \"maarco_strip\"\nduration = 1\n[inputs]\nB2 = 4.905\nB5 = 4.905\n",
+        ),
+    ] {
+        fs::write(d.join(file), text_).unwrap();
+        let o = maarco(&["trim", file, "--out", "t.json"], &d);
+        assert!(o.status.success(), "{file}: {}", text(&o.stderr));
+        let v = json(&d.join("t.json"));
+        let u: Vec<f64> = (0..6)
+            .map(|i| v["trim"]["u"][i].as_f64().unwrap())
+            .collect();
+        assert!(u.iter().all(|x| x.abs() < 1e-5), "{file}: at rest: {u:?}");
+        let scale = v["trim"]["scale"].as_f64().unwrap();
+        assert!(
+            scale > 1.0,
+            "{file}: the scale is newtons, not rounding: {scale}"
+        );
+    }
+    fs::remove_dir_all(&d).unwrap();
+}
+
 #[test]
 fn bad_times_and_outputs_are_refused() {
     let d = tmp("bad");

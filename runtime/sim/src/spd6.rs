@@ -267,6 +267,31 @@ mod tests {
         assert!(Spd6::new(&nan).is_none());
     }
 
+    /// Matrices with a positive determinant but a negative leading minor, in the
+    /// translational block and in the Schur complement: only the minor checks refuse
+    /// them (deleting any one of them accepts one of these). Made as `L D L^T`, `L` unit
+    /// lower triangular with every entry below the diagonal set, so the leading minors are
+    /// the products of `D`'s first entries while no entry is zero.
+    #[test]
+    fn a_positive_determinant_with_a_negative_leading_minor_is_refused() {
+        let l = Matrix6::from_fn(|i, j| match i.cmp(&j) {
+            std::cmp::Ordering::Equal => 1.0,
+            std::cmp::Ordering::Greater => 0.3 + 0.1 * (i + 2 * j) as f64,
+            std::cmp::Ordering::Less => 0.0,
+        });
+        for d in [
+            [-1.0, -2.0, 3.0, 1.0, 2.0, 1.5], // A: first minor negative, det(A) > 0
+            [1.0, -2.0, -3.0, 1.0, 2.0, 1.5], // A: second minor negative, det(A) > 0
+            [1.0, 2.0, 3.0, -1.0, -2.0, 1.5], // S: first minor negative, det(S) > 0
+            [1.0, 2.0, 3.0, 1.0, -2.0, -1.5], // S: second minor negative, det(S) > 0
+        ] {
+            let m = l * Matrix6::from_diagonal(&nalgebra::Vector6::from(d)) * l.transpose();
+            assert!(m.determinant() > 0.0, "{d:?}: the determinant is positive");
+            assert!(m.cholesky().is_none(), "{d:?}: not positive definite");
+            assert!(Spd6::new(&rows(&m)).is_none(), "{d:?} accepted");
+        }
+    }
+
     #[test]
     fn positive_definite_is_accepted_like_cholesky() {
         // Every matrix on a path from SPD to indefinite: accepted exactly while Cholesky works.

@@ -339,3 +339,83 @@ fn trim_without_drag_is_an_error() {
     assert!(text.starts_with("no trim point found after"), "{text}");
     assert!(matches!(e, TrimError::NotFound { .. }), "{e:?}");
 }
+
+/// The trim points that need no search (issue 28, item 4): the rover already in
+/// equilibrium, where `f(q, 0)` is rounding noise (1e-15 N) and a scale taken from it
+/// would ask for 1e-27 N. Each must be found at once or by decaying speeds, with the
+/// scale the size of the forces that cancel.
+fn neutral_inputs() -> Inputs {
+    Inputs {
+        B2: 4.905,
+        B5: 4.905,
+        ..Inputs::default()
+    }
+}
+
+fn params(set: &[(&str, f64)]) -> Vec<Option<f64>> {
+    let info = &g::INFO;
+    let mut p = vec![None; info.params.len()];
+    for (name, v) in set {
+        p[info.param_index(name).unwrap()] = Some(*v);
+    }
+    p
+}
+
+fn assert_rest(t: &Trim, what: &str) {
+    assert!(t.u.norm() < 1e-5, "{what}: {t:?}");
+    assert!(
+        t.residual.norm() <= 1e-12 * t.scale && t.scale > 1.0,
+        "{what}: the scale is the size of the balancing forces: {t:?}"
+    );
+}
+
+#[test]
+fn trim_at_neutral_buoyancy_is_found_at_rest_and_from_a_moving_start() {
+    let opts = TrimOptions::default();
+    let q = Vec6::zeros();
+    let point = Maarco::with_defaults();
+    let strip = Rover::<maarco_generated::maarco_strip::Model>::with_defaults();
+    // At rest: already a trim point.
+    let t = trim(&point, &q, &Vec6::zeros(), &neutral_inputs(), &opts).unwrap();
+    assert_eq!(t.iterations, 0, "{t:?}");
+    assert_rest(&t, "point drag at rest");
+    let strip_inputs = maarco_generated::maarco_strip::Inputs {
+        B2: 4.905,
+        B5: 4.905,
+        ..Default::default()
+    };
+    let t = trim(&strip, &q, &Vec6::zeros(), &strip_inputs, &opts).unwrap();
+    assert_rest(&t, "strip drag at rest");
+    // Moving: the drag takes the speeds to zero.
+    let moving = Vec6::new(0.5, -0.2, 0.1, 0.3, -0.1, 0.2);
+    let t = trim(&point, &q, &moving, &neutral_inputs(), &opts).unwrap();
+    assert_rest(&t, "point drag, moving start");
+    let t = trim(&strip, &q, &moving, &strip_inputs, &opts).unwrap();
+    assert_rest(&t, "strip drag, moving start");
+    // Neutral through the parameters (no sliding masses, no ballast): the weight sets
+    // the scale even though every input is zero.
+    let light = Maarco::new(&params(&[("m_px", 0.0), ("m_py", 0.0)])).unwrap();
+    let t = trim(&light, &q, &Vec6::zeros(), &Inputs::default(), &opts).unwrap();
+    assert_rest(&t, "no sliding masses");
+}
+
+/// Spinning about the vertical without drag, neutrally buoyant: the spin is steady, a
+/// trim point where the gyroscopic terms cancel.
+#[test]
+fn trim_of_a_spin_without_drag_is_the_spin() {
+    let m = Maarco::new(&params(&[("CA0", 0.0), ("Cdn", 0.0), ("CD_basic", 0.0)])).unwrap();
+    let spin = Vec6::new(0.0, 0.0, 0.0, 0.0, 0.0, 1.5);
+    let t = trim(
+        &m,
+        &Vec6::zeros(),
+        &spin,
+        &neutral_inputs(),
+        &TrimOptions::default(),
+    )
+    .unwrap();
+    assert!((t.u - spin).norm() < 1e-9, "{t:?}");
+    assert!(
+        t.residual.norm() <= 1e-12 * t.scale && t.scale > 1.0,
+        "{t:?}"
+    );
+}

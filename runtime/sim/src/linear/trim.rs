@@ -14,10 +14,14 @@
 //! follows the residual (switched evolution relaxation: `dt <- dt |f_old| / |f_new|`, at
 //! most tenfold per step), so the steps turn into Newton steps as the residual falls.
 //!
-//! Converged when `|f| <= rtol * S`, `S` the force scale at the point: the larger of the
-//! static imbalance `|f(q, 0)|` and `|(df/du) u|` (for quadratic drag twice the drag
-//! forces), so `rtol` is relative to the forces that balance; then up to three more plain
-//! Newton steps are taken while each halves `|f|`, down to rounding.
+//! Converged when `|f| <= rtol * S`, `S` the force scale at the point:
+//! the largest of the static imbalance `|f(q, 0)|`, the drag-like forces `|(df/du) u|`
+//! (for quadratic drag twice the drag forces), the input-driven forces `|(df/dw) w|`, the
+//! inertial ones `|M u| |u|` and the weight of the model's masses, so `rtol` is relative
+//! to the size of the forces that balance, never to their rounding-level sum: at neutral
+//! buoyancy at rest `f(q, 0)` is rounding noise (1e-15 N) while the weight and the
+//! buoyancy that cancel are 10 N. Then up to three more plain Newton steps are taken
+//! while each halves `|f|`, down to rounding.
 
 use super::{LinearError, factor_mass};
 use crate::mass::MassMatrixError;
@@ -146,6 +150,11 @@ pub fn trim<M: RoverModel>(
         return Err(TrimError::NonFinite("f at the starting speeds".into()));
     }
     let start = f.norm();
+    let floor = static_force.max(weight(model));
+    let w = nalgebra::DVector::from_iterator(
+        M::INFO.input_scalars.len(),
+        (0..M::INFO.input_scalars.len()).map(|k| M::input(inputs, k)),
+    );
     let mut dt = opts.dt0;
     // Newton's method until it cannot go on, then pseudo-transient continuation.
     let mut continuing = false;
@@ -159,7 +168,8 @@ pub fn trim<M: RoverModel>(
         scale: s,
     };
     for it in 0..=opts.max_iterations {
-        let j = model.jacobians(q, &u, inputs).df_du;
+        let jac = model.jacobians(q, &u, inputs);
+        let j = jac.df_du;
         if !j.iter().all(|x| x.is_finite()) {
             return Err(not_found(
                 "df/du is not finite".into(),
@@ -169,7 +179,7 @@ pub fn trim<M: RoverModel>(
                 scale,
             ));
         }
-        scale = static_force.max((j * u).norm());
+        scale = force_scale(&m, &j, &jac.df_dw, &u, &w, floor);
         let r = f.norm();
         if r <= opts.rtol * scale || r == 0.0 {
             // Converged: a few more plain Newton steps while they still halve |f|, down
@@ -256,6 +266,38 @@ pub fn trim<M: RoverModel>(
         }
     }
     unreachable!("the loop returns at its last iteration")
+}
+
+/// The force scale `S` at `u` (module docs): the largest of `floor` (the static
+/// imbalance and the [`weight`]), `|(df/du) u|`, `|(df/dw) w|` and `|M u| |u|` (a bound
+/// on the Coriolis and gyroscopic terms, which cancel in a spin about a principal axis).
+fn force_scale(
+    m: &Mat6,
+    j_u: &Mat6,
+    j_w: &nalgebra::DMatrix<f64>,
+    u: &Vec6,
+    w: &nalgebra::DVector<f64>,
+    floor: f64,
+) -> f64 {
+    let driven = (j_w * w).norm();
+    let inertial = (m * u).norm() * u.norm();
+    floor.max((j_u * u).norm()).max(driven).max(inertial)
+}
+
+/// The weight of the model's masses: every parameter in kg summed, times the largest
+/// parameter in m/s^2 (units from the model's metadata): the size of what gravity and
+/// buoyancy contribute, which a neutrally buoyant rover's `f` sums to rounding noise.
+fn weight<M: RoverModel>(model: &M) -> f64 {
+    let (mut mass, mut g) = (0.0, 0.0f64);
+    for (p, v) in M::INFO.params.iter().zip(model.param_values()) {
+        match p.unit {
+            "kg" => mass += v.abs(),
+            "m/s^2" => g = g.max(v.abs()),
+            _ => {}
+        }
+    }
+    let w = mass * g;
+    if w.is_finite() { w } else { 0.0 }
 }
 
 /// A Newton step with backtracking on `|f|^2`: the new speeds and forcing, or `None`
