@@ -24,6 +24,7 @@
 
 use crate::Error;
 use crate::models::{DEFAULT_MODEL, vehicle};
+use crate::text::{clip, clip_quoted};
 use maarco_generated::model::{InputKind, ModelInfo};
 use maarco_sim::vehicles::{self, Output};
 use serde::de::{self, DeserializeSeed, MapAccess, SeqAccess, Visitor};
@@ -51,18 +52,103 @@ pub struct EvalCase {
 /// lists of entries in file order, everything else as JSON values.
 #[derive(Default)]
 struct RawCase {
-    model: Option<Value>,
+    model: Option<ModelField>,
     params: Option<Vec<(String, Value)>>,
     q: Option<Value>,
     u: Option<Value>,
     inputs: Option<Vec<(String, Value)>>,
 }
 
+/// A case's error; the key and any quoted user text in the message are cut, never
+/// echoed whole.
 fn bad(case: usize, key: &str, message: impl Into<String>) -> Error {
     Error::Case {
         case,
-        key: key.to_string(),
-        message: message.into(),
+        key: clip(key).into_owned(),
+        message: clip_quoted(&message.into()),
+    }
+}
+
+/// The `model` of a case as read: a name (cut like a [`Key`] when longer than any model's
+/// name, so a 50 MB name is not kept whole), or the kind of what was found instead.
+enum ModelField {
+    Name(String),
+    Other(&'static str),
+}
+
+impl<'de> de::Deserialize<'de> for ModelField {
+    fn deserialize<D: de::Deserializer<'de>>(d: D) -> Result<ModelField, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = ModelField;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                write!(f, "a model name")
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<ModelField, E> {
+                let Key(name) = Key::from_str(v);
+                Ok(ModelField::Name(name))
+            }
+            fn visit_bool<E: de::Error>(self, _: bool) -> Result<ModelField, E> {
+                Ok(ModelField::Other("a boolean"))
+            }
+            fn visit_i64<E: de::Error>(self, _: i64) -> Result<ModelField, E> {
+                Ok(ModelField::Other("a number"))
+            }
+            fn visit_u64<E: de::Error>(self, _: u64) -> Result<ModelField, E> {
+                Ok(ModelField::Other("a number"))
+            }
+            fn visit_f64<E: de::Error>(self, _: f64) -> Result<ModelField, E> {
+                Ok(ModelField::Other("a number"))
+            }
+            fn visit_unit<E: de::Error>(self) -> Result<ModelField, E> {
+                Ok(ModelField::Other("null"))
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<ModelField, A::Error> {
+                while seq.next_element::<de::IgnoredAny>()?.is_some() {}
+                Ok(ModelField::Other("an array"))
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<ModelField, A::Error> {
+                while map
+                    .next_entry::<de::IgnoredAny, de::IgnoredAny>()?
+                    .is_some()
+                {}
+                Ok(ModelField::Other("an object"))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+/// An object key as read: whole when short, cut when longer than any name of a model
+/// ([`MAX_KEY`]), so a 200 MB key costs the parser's buffer and no copies.
+struct Key(String);
+
+/// Longer keys are nobody's name: kept cut, for the message.
+const MAX_KEY: usize = 256;
+
+impl<'de> de::Deserialize<'de> for Key {
+    fn deserialize<D: de::Deserializer<'de>>(d: D) -> Result<Key, D::Error> {
+        struct V;
+        impl Visitor<'_> for V {
+            type Value = Key;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                write!(f, "a key")
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<Key, E> {
+                Ok(Key::from_str(v))
+            }
+        }
+        d.deserialize_str(V)
+    }
+}
+
+impl Key {
+    fn from_str(v: &str) -> Key {
+        Key(if v.len() > MAX_KEY {
+            clip(v).into_owned()
+        } else {
+            v.to_string()
+        })
     }
 }
 
@@ -140,7 +226,7 @@ fn input_keys(info: &ModelInfo) -> Vec<&'static str> {
 fn parse_case(case: usize, raw: &RawCase) -> Result<EvalCase, Error> {
     let model = match &raw.model {
         None => vehicle(DEFAULT_MODEL).expect("the default model exists"),
-        Some(Value::String(name)) => vehicle(name).ok_or_else(|| {
+        Some(ModelField::Name(name)) => vehicle(name).ok_or_else(|| {
             bad(
                 case,
                 "model",
@@ -150,11 +236,11 @@ fn parse_case(case: usize, raw: &RawCase) -> Result<EvalCase, Error> {
                 ),
             )
         })?,
-        Some(other) => {
+        Some(ModelField::Other(found)) => {
             return Err(bad(
                 case,
                 "model",
-                format!("expected a model name, found {}", kind(other)),
+                format!("expected a model name, found {found}"),
             ));
         }
     };
@@ -238,7 +324,9 @@ struct Entries<'p> {
 impl<'de> DeserializeSeed<'de> for Entries<'_> {
     type Value = Vec<(String, Value)>;
     fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<Self::Value, D::Error> {
-        d.deserialize_map(self)
+        // `any`, not `map`: a string where the object goes then reaches `visit_str`,
+        // which cuts it, instead of being repeated whole in the parser's own message.
+        d.deserialize_any(self)
     }
 }
 
@@ -247,9 +335,12 @@ impl<'de> Visitor<'de> for Entries<'_> {
     fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "an object")
     }
+    fn visit_str<E: de::Error>(self, v: &str) -> Result<Self::Value, E> {
+        Err(E::invalid_type(de::Unexpected::Str(&clip(v)), &self))
+    }
     fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
         let mut out: Vec<(String, Value)> = Vec::new();
-        while let Some(k) = map.next_key::<String>()? {
+        while let Some(Key(k)) = map.next_key::<Key>()? {
             if out.iter().any(|(seen, _)| *seen == k) {
                 return Err(de::Error::custom(format!(
                     "duplicate key `{}{k}` (given twice: keep one)",
@@ -269,7 +360,8 @@ struct CaseSeed;
 impl<'de> DeserializeSeed<'de> for CaseSeed {
     type Value = RawCase;
     fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<RawCase, D::Error> {
-        d.deserialize_map(self)
+        // `any`, for `visit_str` (see `Entries`).
+        d.deserialize_any(self)
     }
 }
 
@@ -278,11 +370,14 @@ impl<'de> Visitor<'de> for CaseSeed {
     fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "an object (a case)")
     }
+    fn visit_str<E: de::Error>(self, v: &str) -> Result<RawCase, E> {
+        Err(E::invalid_type(de::Unexpected::Str(&clip(v)), &self))
+    }
     fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<RawCase, A::Error> {
         let mut c = RawCase::default();
         let dup =
             |k: &str| de::Error::custom(format!("duplicate key `{k}` (given twice: keep one)"));
-        while let Some(k) = map.next_key::<String>()? {
+        while let Some(Key(k)) = map.next_key::<Key>()? {
             match k.as_str() {
                 "model" if c.model.is_none() => c.model = Some(map.next_value()?),
                 "q" if c.q.is_none() => c.q = Some(map.next_value()?),
@@ -558,6 +653,13 @@ fn read_cases(
     opts: EvalOptions,
 ) -> Result<(Store, bool), Error> {
     let mut r = BufReader::new(input);
+    // A byte-order mark is no part of the JSON (scenario files are read the same way).
+    if r.fill_buf()
+        .map_err(|e| Error::message(format!("reading: {e}")))?
+        .starts_with(&[0xef, 0xbb, 0xbf])
+    {
+        r.consume(3);
+    }
     let (skipped, first) =
         skip_space(&mut r).map_err(|e| Error::message(format!("reading: {e}")))?;
     let list = match first {
@@ -593,7 +695,7 @@ fn read_cases(
         if let Some(mine) = failed.borrow_mut().take() {
             return Err(mine);
         }
-        let text = json_error(&e, skipped);
+        let text = clip_quoted(&json_error(&e, skipped));
         return Err(Error::Json(match current.get() {
             Some(i) => format!("case {i}: {text}"),
             None => text,

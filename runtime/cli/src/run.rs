@@ -208,6 +208,10 @@ pub(crate) fn read_scenario(file: &Path) -> Result<String, Error> {
             MAX_SCENARIO_BYTES >> 20
         )));
     }
+    // A byte-order mark is no part of the text (JSON input is read the same way).
+    if bytes.starts_with(&[0xef, 0xbb, 0xbf]) {
+        bytes.drain(..3);
+    }
     String::from_utf8(bytes).map_err(|e| {
         Error::message(format!(
             "{}: not UTF-8 text (invalid byte at offset {}), not a scenario file",

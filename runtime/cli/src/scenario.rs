@@ -6,6 +6,7 @@ use crate::Error;
 use crate::args::Attitude;
 use crate::models::{DEFAULT_MODEL, names, vehicle};
 use crate::outdir::MAX_FILE_NAME;
+use crate::text::{clip, clip_quoted};
 use maarco_generated::model::{InputKind, ModelInfo, Vehicle, VehicleVisitor};
 use maarco_ode::{Method, Options};
 use maarco_sim::profiles::{InputProfile, InputProfiles, Profile};
@@ -19,8 +20,54 @@ use toml::Spanned;
 /// refused before anything runs.
 pub const MAX_ROWS: u64 = 100_000_000;
 
+/// The most values (numbers, strings, arrays, tables) a scenario file may hold: 200 000
+/// `[time, value]` knots. The TOML parser keeps about 200 bytes per value, so this bounds
+/// a scenario's memory (about 120 MB) where the 16 MiB file limit alone would allow a
+/// gigabyte.
+pub const MAX_VALUES: usize = 600_000;
+
+/// The values of a TOML text, counted on the lexer's tokens (no tree is built): every
+/// number, string, date, `[` and `{`.
+fn count_values(src: &str) -> usize {
+    use toml_parser::lexer::TokenKind as K;
+    toml_parser::Source::new(src)
+        .lex()
+        .filter(|t| {
+            matches!(
+                t.kind(),
+                K::Atom
+                    | K::BasicString
+                    | K::LiteralString
+                    | K::MlBasicString
+                    | K::MlLiteralString
+                    | K::LeftSquareBracket
+                    | K::LeftCurlyBracket
+            )
+        })
+        .count()
+}
+
 /// The longest scenario name, in characters (it names the output files).
 pub const MAX_NAME: usize = 100;
+
+/// The shortest time span \[s\] a run resolves around time `t`: a thousand rounding
+/// steps of `max(|t|, 1 s)` (2.2e-13 s up to 1 s). A shorter duration, output interval or
+/// `--at`, or two knots closer than this (a subnormal time, knots one rounding step apart)
+/// is refused before anything runs: the integrator could not step across it.
+pub fn resolution(t: f64) -> f64 {
+    1e3 * f64::EPSILON * t.abs().max(1.0)
+}
+
+/// Why `span` \[s\] (of `what`) is too short at time `t`, if it is.
+pub fn unresolved(what: &str, span: f64, t: f64) -> Option<String> {
+    let r = resolution(t);
+    (span < r).then(|| {
+        format!(
+            "{what} is {span:?} s, shorter than {r:.1e} s, the shortest time span a run \
+             resolves there (a thousand rounding steps of max(|t|, 1 s))"
+        )
+    })
+}
 
 // Output files are `<name>.csv` and `<name>.svg`: the name must leave room for them.
 const _: () = assert!(MAX_NAME + 4 <= MAX_FILE_NAME);
@@ -47,7 +94,7 @@ struct RawScenario {
     output_interval: Option<Spanned<f64>>,
     rtol: Option<Spanned<f64>>,
     atol: Option<Spanned<f64>>,
-    max_steps: Option<Spanned<i64>>,
+    max_steps: Option<Spanned<toml::Value>>,
     integrator: Option<Spanned<String>>,
     attitude: Option<Attitude>,
     initial: Option<RawInitial>,
@@ -79,12 +126,13 @@ struct Ctx<'a> {
 impl Ctx<'_> {
     fn err(&self, span: Range<usize>, key: &str, message: impl Into<String>) -> Error {
         let (line, column) = line_col(self.src, span.start);
+        // A key or value the user wrote is echoed cut, never whole (a 16 MB key).
         Error::Scenario {
             file: self.file.to_string(),
             line,
             column,
-            key: key.to_string(),
-            message: message.into(),
+            key: clip(key).into_owned(),
+            message: clip_quoted(&message.into()),
         }
     }
 
@@ -114,6 +162,35 @@ impl Ctx<'_> {
         } else {
             Err(self.err(span, key, format!("non-finite number {x:?}")))
         }
+    }
+
+    /// `max_steps`: a whole number of steps, at least 1, written as an integer or as a
+    /// float with no fraction (`1e6`, as the documentation writes the default).
+    fn step_count(&self, v: &Spanned<toml::Value>) -> Result<usize, Error> {
+        let err = |m: String| self.err(v.span(), "max_steps", m);
+        let n = match v.get_ref() {
+            toml::Value::Integer(i) => *i as f64,
+            toml::Value::Float(x) if x.is_finite() && x.fract() == 0.0 => *x,
+            toml::Value::Float(x) => {
+                return Err(err(format!(
+                    "expected an integer (a whole number of steps), found {x:?}"
+                )));
+            }
+            other => {
+                return Err(err(format!(
+                    "expected an integer, found {}",
+                    other.type_str()
+                )));
+            }
+        };
+        if n < 1.0 {
+            return Err(err(format!("must be at least 1, found {n}")));
+        }
+        // Beyond 2^53 steps is beyond any run; usize holds what f64 holds whole.
+        if n > 9.007_199_254_740_992e15 {
+            return Err(err(format!("at most 2^53 steps, found {n:e}")));
+        }
+        Ok(n as usize)
     }
 
     /// `[[t, v], ...]` with finite numbers and strictly increasing times.
@@ -336,6 +413,15 @@ pub fn parse_scenario_with(
     overrides: &Overrides,
 ) -> Result<Scenario, Error> {
     let cx = Ctx { file, src };
+    let values = count_values(src);
+    if values > MAX_VALUES {
+        return Err(Error::message(format!(
+            "{file}: {values} values (numbers, strings, arrays, tables), more than the \
+             {MAX_VALUES} a scenario may hold ({} [time, value] knots): split the run, or \
+             thin the profile",
+            MAX_VALUES / 3
+        )));
+    }
     let de = toml::Deserializer::parse(src).map_err(|e| toml_error(&cx, &e, String::new()))?;
     let raw: RawScenario = serde_path_to_error::deserialize(de).map_err(|e| {
         // Spanned<T> shows up as an internal path segment; drop it.
@@ -414,9 +500,17 @@ pub fn parse_scenario_with(
             format!("must be positive, found {file_duration:?}"),
         ));
     }
+    if let Some(why) = unresolved("the duration", file_duration, file_duration) {
+        return Err(cx.err(raw.duration.span(), "duration", why));
+    }
     let duration = match overrides.duration {
         None => file_duration,
-        Some(d) if d.is_finite() && d > 0.0 => d,
+        Some(d) if d.is_finite() && d > 0.0 => {
+            if let Some(why) = unresolved("the duration", d, d) {
+                return Err(Error::message(format!("--duration: {why}")));
+            }
+            d
+        }
         Some(d) => {
             return Err(Error::message(format!(
                 "--duration must be a positive number of seconds, found {d:?}"
@@ -503,6 +597,15 @@ pub fn parse_scenario_with(
             _ => Error::message(message),
         });
     }
+    // Only a short run can have an interval it does not resolve (the row limit keeps a
+    // long one's interval well above it).
+    if let Some(why) = unresolved("the output interval", output_interval, duration) {
+        return Err(match (overrides.output_interval, &raw.output_interval) {
+            (Some(_), _) => Error::message(format!("--dt: {why}")),
+            (None, Some(s)) => cx.err(s.span(), "output_interval", why),
+            (None, None) => Error::message(format!("the default output interval: {why}")),
+        });
+    }
     let mut options = Options::default();
     if let Some(s) = &raw.rtol {
         let x = cx.finite(s, "rtol")?;
@@ -523,15 +626,7 @@ pub fn parse_scenario_with(
         options.atol = x;
     }
     if let Some(s) = &raw.max_steps {
-        let n = *s.get_ref();
-        if n < 1 {
-            return Err(cx.err(
-                s.span(),
-                "max_steps",
-                format!("must be at least 1, found {n}"),
-            ));
-        }
-        options.max_steps = n as usize;
+        options.max_steps = cx.step_count(s)?;
     }
     if let Some(s) = &raw.integrator {
         options.method = Method::from_name(s.get_ref())
@@ -544,10 +639,10 @@ pub fn parse_scenario_with(
 
     let info = match (model, &raw.model) {
         (Some(name), _) => vehicle(name).ok_or_else(|| {
-            Error::message(format!(
+            Error::message(clip_quoted(&format!(
                 "unknown model \"{name}\" (models: {})",
                 names().join(", ")
-            ))
+            )))
         })?,
         (None, None) => vehicle(DEFAULT_MODEL).expect("the default model exists"),
         (None, Some(m)) => vehicle(m.get_ref()).ok_or_else(|| {
@@ -614,6 +709,8 @@ pub fn parse_scenario_with(
         inputs.set(k, cx.input(info, k, v)?);
     }
 
+    check_knots(&cx, &raw, info, &inputs, duration)?;
+
     // The rules the runtime applies, checked here so a message can point into the file:
     // derived parameters in their domains, M positive definite where the inputs start
     // and at every breakpoint.
@@ -644,6 +741,86 @@ pub fn parse_scenario_with(
         params,
         inputs,
     })
+}
+
+/// Every knot time of `inputs` inside the run `[0, duration]`, with the key it came from
+/// (`inputs.T2.step[1]`, `inputs.vF[0].table[2]`) and the input's name; the start and the
+/// end of the run too.
+pub(crate) fn knot_times(
+    info: &ModelInfo,
+    inputs: &InputProfiles,
+    duration: f64,
+) -> Vec<(f64, String, Option<&'static str>)> {
+    let mut times = vec![
+        (0.0, "the start of the run (t = 0)".to_string(), None),
+        (duration, "the end of the run (duration)".to_string(), None),
+    ];
+    for (input, profile) in info.inputs.iter().zip(inputs.inputs()) {
+        let profiles: &[Profile] = match profile {
+            InputProfile::Scalar(p) => std::slice::from_ref(p),
+            InputProfile::Vector(v) => v,
+        };
+        for (c, p) in profiles.iter().enumerate() {
+            let (kind, points) = match p {
+                Profile::Step(x) => ("step", x),
+                Profile::Table(x) => ("table", x),
+                Profile::Smooth(x) => ("smooth", x),
+                _ => continue,
+            };
+            let component = if profiles.len() > 1 {
+                format!("[{c}]")
+            } else {
+                String::new()
+            };
+            for (i, (t, _)) in points.iter().enumerate() {
+                if (0.0..=duration).contains(t) {
+                    let key = format!("inputs.{}{component}.{kind}[{i}]", input.name);
+                    times.push((*t, key, Some(input.name)));
+                }
+            }
+        }
+    }
+    times.sort_by(|a, b| a.0.total_cmp(&b.0));
+    times
+}
+
+/// Refuse knots closer to each other (or to the run's start or end) than the run
+/// resolves ([`resolution`]): each would make a segment the integrator cannot step.
+fn check_knots(
+    cx: &Ctx<'_>,
+    raw: &RawScenario,
+    info: &ModelInfo,
+    inputs: &InputProfiles,
+    duration: f64,
+) -> Result<(), Error> {
+    let times = knot_times(info, inputs, duration);
+    for w in times.windows(2) {
+        let ((t0, k0, _), (t1, k1, name)) = (&w[0], &w[1]);
+        let gap = t1 - t0;
+        if gap <= 0.0 || gap >= resolution(*t1) {
+            continue;
+        }
+        // Point at the knot's input (the later one; the earlier if the later is the end).
+        let (key, input) = match (name, &w[0].2) {
+            (Some(n), _) => (k1.as_str(), *n),
+            (None, Some(n)) => (k0.as_str(), *n),
+            (None, None) => continue,
+        };
+        let span = raw
+            .inputs
+            .as_ref()
+            .and_then(|m| m.get(input))
+            .map_or(0..0, |v| v.span());
+        let later = if name.is_some() { "the knot" } else { k1 };
+        let message = format!(
+            "{later} at t = {t1:?} s is {gap:.1e} s after {k0} at t = {t0:?} s: closer than \
+             {:.1e} s, the shortest time span a run resolves there (a thousand rounding \
+             steps of max(|t|, 1 s)); merge the two or move one",
+            resolution(*t1)
+        );
+        return Err(cx.err(span, key, message));
+    }
+    Ok(())
 }
 
 /// The checks of a parsed scenario that need its model's equations.
@@ -741,8 +918,8 @@ fn toml_error(cx: &Ctx<'_>, e: &toml::de::Error, path: String) -> Error {
         file: cx.file.to_string(),
         line,
         column,
-        key,
-        message,
+        key: clip(&key).into_owned(),
+        message: clip_quoted(&message),
     }
 }
 

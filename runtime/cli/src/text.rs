@@ -41,16 +41,56 @@ pub fn printable(s: &str) -> Cow<'_, str> {
     Cow::Owned(out)
 }
 
-/// `s` for a message: [`printable`], and cut after [`ECHO_CHARS`] characters with its
-/// length said (`abc... (52428800 bytes)`). Costs memory in the size of the result only.
+/// Text up to this many characters is echoed whole; longer text is cut at
+/// [`ECHO_CHARS`]. The margin keeps text that was cut once as it is (cutting is
+/// idempotent: the length said is always the original's).
+const ECHO_WHOLE: usize = ECHO_CHARS + 32;
+
+/// `s` for a message: [`printable`], and when longer than a line cut after
+/// [`ECHO_CHARS`] characters with its length said (`abc... (52428800 bytes)`). Costs
+/// memory in the size of the result only.
 pub fn clip(s: &str) -> Cow<'_, str> {
-    let long = s.char_indices().nth(ECHO_CHARS).map(|(i, _)| i);
-    let head = &s[..long.unwrap_or(s.len())];
-    match (long, printable(head)) {
-        (None, Cow::Borrowed(_)) => Cow::Borrowed(s),
-        (None, Cow::Owned(p)) => Cow::Owned(p),
-        (Some(_), p) => Cow::Owned(format!("{p}... ({} bytes)", s.len())),
+    if s.char_indices().nth(ECHO_WHOLE).is_none() {
+        return printable(s);
     }
+    let cut = s.char_indices().nth(ECHO_CHARS).map_or(s.len(), |(i, _)| i);
+    Cow::Owned(format!("{}... ({} bytes)", printable(&s[..cut]), s.len()))
+}
+
+/// The longest message of another library (serde, toml) repeated whole.
+const MAX_MESSAGE: usize = 1000;
+
+/// A message of another library that may repeat the user's text (`unknown field
+/// \`...\``, `invalid type: string "..."`): every part between backticks or double
+/// quotes [`clip`]ped, the rest made [`printable`], the whole at most a thousand
+/// characters.
+pub fn clip_quoted(message: &str) -> String {
+    let mut out = String::new();
+    let mut rest = message;
+    while let Some(open) = rest.find(['`', '"']) {
+        let quote = rest[open..].chars().next().expect("found");
+        out.push_str(&printable(&rest[..open]));
+        out.push(quote);
+        let inside = &rest[open + 1..];
+        match inside.find(quote) {
+            Some(close) => {
+                out.push_str(&clip(&inside[..close]));
+                out.push(quote);
+                rest = &inside[close + 1..];
+            }
+            None => {
+                out.push_str(&clip(inside));
+                rest = "";
+            }
+        }
+    }
+    out.push_str(&printable(rest));
+    if let Some((cut, _)) = out.char_indices().nth(MAX_MESSAGE) {
+        let n = out.len();
+        out.truncate(cut);
+        out.push_str(&format!("... (a message of {n} bytes)"));
+    }
+    out
 }
 
 #[cfg(test)]
@@ -67,12 +107,37 @@ mod tests {
     }
 
     #[test]
+    fn quoted_parts_of_a_message_are_cut() {
+        let key = "k".repeat(1 << 20);
+        let m = clip_quoted(&format!(
+            "unknown field `{key}`, expected one of `model`, `name`"
+        ));
+        assert!(m.len() < 200, "{}", m.len());
+        assert!(
+            m.ends_with("... (1048576 bytes)`, expected one of `model`, `name`"),
+            "{m}"
+        );
+        // A part cut before stays as it was: its length is the original's.
+        let m = clip_quoted(&format!("unknown key `{}`", clip(&key)));
+        assert!(m.ends_with("(1048576 bytes)`"), "{m}");
+        let m = clip_quoted(&format!("invalid type: string \"{key}"));
+        assert!(
+            m.len() < 200 && m.starts_with("invalid type: string \"kkk"),
+            "{m}"
+        );
+        assert_eq!(clip_quoted("plain `a` and \"b\""), "plain `a` and \"b\"");
+        assert!(clip_quoted(&"x ".repeat(5000)).ends_with("(a message of 10000 bytes)"));
+    }
+
+    #[test]
     fn long_text_is_cut_with_its_length() {
         let long = "k".repeat(50 << 20);
         let c = clip(&long);
         assert!(c.len() < 100, "{}", c.len());
         assert!(c.starts_with(&"k".repeat(ECHO_CHARS)) && c.ends_with("... (52428800 bytes)"));
         assert_eq!(clip("short"), "short");
+        let cut = clip(&long);
+        assert_eq!(clip(&cut), cut, "cutting twice is cutting once");
         // Cut on a character boundary, escapes applied to what is kept.
         let text = format!("{}\u{1b}{}", "é".repeat(10), "é".repeat(100));
         let c = clip(&text);

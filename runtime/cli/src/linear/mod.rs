@@ -16,7 +16,7 @@ use crate::outdir::{OutFile, WRITTEN_BY, signature};
 use crate::paper::key_coordinate;
 use crate::plot::Section;
 use crate::plot::index::esc;
-use crate::scenario::{Overrides, parse_scenario_with};
+use crate::scenario::{Overrides, knot_times, parse_scenario_with, unresolved};
 use maarco_generated::model::{Vehicle, VehicleVisitor};
 use maarco_sim::dynamics::InputSchedule;
 use maarco_sim::linear::{TrimOptions, trim};
@@ -66,15 +66,12 @@ pub fn run_task(file: &Path, task: Task, outputs: Outputs<'_>) -> Result<i32, Er
     };
     let src = crate::run::read_scenario(file)?;
     let s = parse_scenario_with(&shown, &src, None, &Overrides::default())?;
-    if let Task::Linearize { at } = task
-        && !(at.is_finite() && at >= 0.0 && at <= s.config.duration)
-    {
-        return Err(Error::message(format!(
-            "--at: must be a time of the run, between 0 and the scenario's duration {} s, \
-             found {at:?}",
-            s.config.duration
-        )));
-    }
+    let task = match task {
+        Task::Linearize { at } => Task::Linearize {
+            at: check_at(at, &s)?,
+        },
+        t => t,
+    };
     maarco_generated::with_vehicle(
         s.model,
         TaskVisitor {
@@ -85,6 +82,33 @@ pub fn run_task(file: &Path, task: Task, outputs: Outputs<'_>) -> Result<i32, Er
         },
     )
     .ok_or_else(|| Error::message(format!("unknown model {}", s.model)))?
+}
+
+/// `--at T` as a time of the run of `s`: in `[0, duration]`, `-0` read as 0, and either 0
+/// (the initial state) or a time the run resolves, not closer to a knot of the inputs (or
+/// to the start) than [`crate::scenario::resolution`].
+fn check_at(at: f64, s: &Scenario) -> Result<f64, Error> {
+    let duration = s.config.duration;
+    if !(at.is_finite() && at >= 0.0 && at <= duration) {
+        return Err(Error::message(format!(
+            "--at: must be a time of the run, between 0 and the scenario's duration {duration:?} \
+             s, found {at:?}"
+        )));
+    }
+    if at == 0.0 {
+        return Ok(0.0);
+    }
+    let info = crate::models::vehicle(s.model).expect("a parsed scenario's model");
+    let (last, key, _) = knot_times(info, &s.inputs, at)
+        .into_iter()
+        .rfind(|k| k.0 < at)
+        .expect("the start of the run is before --at");
+    if let Some(why) = unresolved("its distance from the last knot before it", at - last, at) {
+        return Err(Error::message(format!(
+            "--at {at:?}: {why}: give 0 for the initial state, or a time further from {key}"
+        )));
+    }
+    Ok(at)
 }
 
 struct TaskVisitor<'s, 'o> {
@@ -122,21 +146,22 @@ impl VehicleVisitor for TaskVisitor<'_, '_> {
                         Ok(smp) => (Vec6::from(smp.q), Vec6::from(smp.u), smp.inputs),
                         Err(RunEnd::Interrupted(t)) => {
                             return Err(Error::Interrupted(format!(
-                                "at t = {} while simulating to --at {at}",
-                                short(t)
+                                "at t = {} while simulating to --at {}",
+                                short(t),
+                                short(at)
                             )));
                         }
                         Err(RunEnd::Failed(f)) => {
                             return failed(
                                 outputs.stderr,
-                                format!("the run to t = {at} failed: {f}"),
+                                format!("the run to t = {} failed: {f}", short(at)),
                             );
                         }
                     }
                 };
                 let lin = match linearize(&model, at, &q, &u, &inputs) {
                     Ok(l) => l,
-                    Err(e) => return failed(outputs.stderr, format!("at t = {at}: {e}")),
+                    Err(e) => return failed(outputs.stderr, format!("at t = {}: {e}", short(at))),
                 };
                 let title = format!(
                     "{} (model {}): linearized at t = {} s",
@@ -287,7 +312,10 @@ fn state_at<M: RoverModel>(
     }
     match obs.last {
         Some(smp) if smp.t == at => Ok(smp),
-        _ => Err(RunEnd::Failed(format!("the run did not reach t = {at}"))),
+        _ => Err(RunEnd::Failed(format!(
+            "the run did not reach t = {}",
+            short(at)
+        ))),
     }
 }
 

@@ -6,6 +6,7 @@
 //! (minimum and maximum of each column, in order), so a figure's size is bounded by its
 //! width, not by the run's length.
 
+use crate::text::printable;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -195,7 +196,9 @@ fn draw(
     let root = SVGBackend::with_string(svg, size).into_drawing_area();
     root.fill(&WHITE)?;
     let (top, body) = root.split_vertically(TITLE_H);
-    top.titled(title, ("sans-serif", 24))?;
+    // Every text goes through `printable`: a control character (a user's description)
+    // would make the SVG malformed XML, which no browser shows.
+    top.titled(&printable(title), ("sans-serif", 24))?;
     for (area, panel) in body.split_evenly(grid).iter().zip(panels) {
         if let Some(axis) = draw_panel(area, panel)? {
             time_axes.push(axis);
@@ -229,7 +232,7 @@ where
         }
     };
     let mut ch = ChartBuilder::on(area)
-        .caption(&p.title, ("sans-serif", 18))
+        .caption(printable(&p.title), ("sans-serif", 18))
         .margin(10)
         // Room for the last time label, which is centred on the axis end.
         .margin_right(22)
@@ -237,8 +240,8 @@ where
         .y_label_area_size(70)
         .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
     ch.configure_mesh()
-        .x_desc(p.x_label.as_str())
-        .y_desc(p.y_label.as_str())
+        .x_desc(printable(&p.x_label))
+        .y_desc(printable(&p.y_label))
         .label_style(("sans-serif", 13))
         // The fine grid is most of a figure's bytes and little of its use.
         .max_light_lines(1)
@@ -252,7 +255,7 @@ where
         };
         let (color, width) = (s.color, s.width);
         ch.draw_series(LineSeries::new(pts, color.stroke_width(width)))?
-            .label(s.name.as_str())
+            .label(printable(&s.name))
             .legend(move |(x, y)| {
                 PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(width))
             });

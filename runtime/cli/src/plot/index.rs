@@ -54,9 +54,11 @@ pub struct Section {
     pub html: String,
 }
 
-/// `s` escaped for HTML text and attribute values.
+/// `s` escaped for HTML text and attribute values, its control characters made visible
+/// ([`crate::text::printable`]).
 pub fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
+    crate::text::printable(s)
+        .replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
         .replace('"', "&quot;")

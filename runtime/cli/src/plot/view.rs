@@ -240,10 +240,12 @@ pub fn view_json<M: RoverModel>(
         })
         .filter(|f| f.iter().flatten().any(|v| *v != 0.0));
 
+    // The viewer shows the title as text: control characters made visible there too.
+    let title = crate::text::printable(title);
     let view = View {
         version: VERSION,
         name,
-        title,
+        title: &title,
         t: keep.iter().map(|&k| round([rows[k].t], 1e6)[0]).collect(),
         pos: keep
             .iter()

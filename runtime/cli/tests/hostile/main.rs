@@ -16,8 +16,14 @@
 //!   mounted).
 //! - [`streams`]: standard output closed or its reader gone; one exit code for a failed
 //!   write in every command.
+//! - [`echo`]: control characters in figures and pages, long user text in messages,
+//!   `--at -0`.
+//!
+//! Memory (a 10^5 s run, a 50 MB key, a million knots) is measured in its own test
+//! binary, `tests/peak_memory.rs`, whose process stays small.
 
 mod disk;
+mod echo;
 mod killed;
 mod outputs;
 mod processes;

@@ -662,6 +662,132 @@ pub fn cases() -> Vec<Case> {
         .file("s.toml", "duration = 0.1\n")
         .setup(|d| fs::create_dir(d.join("out")).unwrap())
         .out("out"),
+        // --- times a run cannot resolve (issue 28, item 7): refused up front, the
+        // number readable (never 320 digits) ------------------------------------------
+        scenario(
+            "a subnormal duration",
+            "duration = 1e-320\n",
+            2,
+            &[
+                "s.toml:1",
+                "`duration`",
+                "1e-320 s",
+                "shorter than 2.2e-13 s",
+            ],
+        ),
+        scenario(
+            "--duration subnormal",
+            "duration = 1\n",
+            2,
+            &["--duration", "1e-320 s"],
+        )
+        .args_append("--duration 1e-320"),
+        scenario("--dt subnormal", "duration = 1\n", 2, &["--dt", "rows"])
+            .args_append("--dt 1e-320"),
+        scenario(
+            "a knot at 5e-324",
+            "duration = 1\n[inputs]\nT2 = { step = [[0, 0], [5e-324, 1]] }\n",
+            2,
+            &["s.toml:3", "inputs.T2.step[1]", "t = 5e-324 s", "2.2e-13 s"],
+        ),
+        scenario(
+            "a lone knot at 5e-324 (next to the start)",
+            "duration = 1\n[inputs]\nT2 = { table = [[5e-324, 1]] }\n",
+            2,
+            &["inputs.T2.table[0]", "the start of the run"],
+        ),
+        scenario(
+            "knots one rounding step apart",
+            "duration = 1\n[inputs]\nT2 = { step = [[0, 0], [0.5, 1], [0.5000000000000001, 2]] }\n",
+            2,
+            &[
+                "inputs.T2.step[2]",
+                "0.5000000000000001",
+                "1.1e-16 s after inputs.T2.step[1]",
+            ],
+        ),
+        scenario(
+            "two inputs' knots one rounding step apart",
+            "duration = 1\n[inputs]\nT2 = { step = [[0.5, 1]] }\nvF = [0, { table = [[0.5000000000000001, 0], [0.7, 1]] }, 0]\n",
+            2,
+            &[
+                "s.toml:4",
+                "inputs.vF[1].table[0]",
+                "after inputs.T2.step[0]",
+            ],
+        ),
+        scenario(
+            "a knot one rounding step before the end",
+            "duration = 1\n[inputs]\nT2 = { step = [[0.9999999999999999, 1]] }\n",
+            2,
+            &["inputs.T2.step[0]", "the end of the run"],
+        ),
+        case(
+            "--at subnormal",
+            "linearize @/s.toml --at 1e-320",
+            2,
+            &["--at 1e-320", "shorter than 2.2e-13 s", "give 0"],
+        )
+        .file("s.toml", "duration = 1\n"),
+        case(
+            "--at one rounding step after a knot",
+            "linearize @/s.toml --at 0.5000000000000001",
+            2,
+            &["--at 0.5000000000000001", "inputs.T2.step[0]"],
+        )
+        .file(
+            "s.toml",
+            "duration = 1\n[inputs]\nT2 = { step = [[0.5, 1]] }\n",
+        ),
+        // --- the smaller inconsistencies (issue 28, item 8) ---------------------------
+        eval(
+            "JSON with a byte-order mark (as TOML with one)",
+            &format!("\u{feff}{OK_CASE}"),
+            0,
+            &[],
+        ),
+        scenario(
+            "TOML with a byte-order mark",
+            "\u{feff}duration = 0.1\n",
+            0,
+            &[],
+        ),
+        scenario(
+            "max_steps = 1e6, as the documents write the default",
+            "duration = 0.1\nmax_steps = 1e6\n",
+            0,
+            &[],
+        ),
+        scenario(
+            "max_steps = 1e300",
+            "duration = 0.1\nmax_steps = 1e300\n",
+            2,
+            &["`max_steps`", "2^53"],
+        ),
+        scenario(
+            "max_steps as text",
+            "duration = 0.1\nmax_steps = \"many\"\n",
+            2,
+            &["`max_steps`", "expected an integer, found string"],
+        ),
+        // --- a scenario that holds too much (issue 28, item 6) ------------------------
+        scenario(
+            "a million knots (memory)",
+            &format!(
+                "duration = 1\n[inputs]\nT2 = {{ table = [{}] }}\n",
+                (0..1_000_000)
+                    .map(|i| format!("[{i},1]"))
+                    .collect::<Vec<_>>()
+                    .join(",")
+            ),
+            2,
+            &[
+                "s.toml",
+                "values (numbers",
+                "more than the 600000",
+                "200000 [time, value] knots",
+            ],
+        ),
     ];
     // Cases that may write into their output folder say so; the rest must leave the
     // whole sandbox as it was.
