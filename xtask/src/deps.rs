@@ -82,6 +82,20 @@ pub const RULES: &[Rule] = &[
         never: &[],
     },
     Rule {
+        krate: "maarco-c",
+        ours: &["maarco-sim", "maarco-generated", "maarco-ode"],
+        ours_dev: &["maarco-tests", "maarco-cli"],
+        direct: Some(&[]),
+        never: FORMATS,
+    },
+    Rule {
+        krate: "maarco-examples",
+        ours: &["maarco-generated"],
+        ours_dev: &["maarco-cli"],
+        direct: Some(&[]),
+        never: FORMATS,
+    },
+    Rule {
         krate: "maarco-tests",
         ours: &[],
         ours_dev: &["maarco-generated", "maarco-ode", "maarco-sim", "maarco-cli"],

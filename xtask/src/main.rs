@@ -1,7 +1,8 @@
 //! `cargo xtask`: the project's automation, in the rust-analyzer style.
 //!
 //! - `cargo xtask regenerate [--check]`: run the generator (Symbolica) to
-//!   rewrite `generated/` and the equation snapshots, or, with `--check`, write
+//!   rewrite `generated/` and the equation snapshots, then the C library's header
+//!   (`bindings/c/include/maarco.h`, by its own program), or, with `--check`, write
 //!   nothing and fail naming every stale file.
 //! - `cargo xtask check-deps`: the crate graph (`cargo metadata`) against the invariants
 //!   of ARCHITECTURE.md; fails naming every forbidden dependency chain ([`deps`]).
@@ -247,7 +248,30 @@ fn regenerate(check: bool) -> Result<(), String> {
     }
     // Cargo builds first, then runs: the lock is held for the build too, a build that is
     // almost always up to date.
-    let _lock = symbolica_lock()?;
+    let lock = symbolica_lock()?;
+    run(&mut c)?;
+    drop(lock);
+    c_header(check)
+}
+
+/// Write (or with `check`, compare) the C library's header, `bindings/c/include/maarco.h`,
+/// with the library's own program (`maarco-c-header`): it follows the generated models,
+/// so it runs after the generator.
+fn c_header(check: bool) -> Result<(), String> {
+    let mut c = cargo();
+    c.args([
+        "run",
+        "--quiet",
+        "-p",
+        "maarco-c",
+        "--bin",
+        "maarco-c-header",
+        "--",
+    ]);
+    if check {
+        c.arg("--check");
+    }
+    c.arg(root().join("bindings/c/include/maarco.h"));
     run(&mut c)
 }
 
@@ -432,6 +456,8 @@ fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
                 "maarco-sim",
                 "-p",
                 "maarco-cli",
+                "-p",
+                "maarco-c",
                 "-p",
                 "maarco-tests",
             ])
