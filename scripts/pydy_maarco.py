@@ -34,6 +34,15 @@ Modes (none given: all three):
     python3 scripts/pydy_maarco.py --check [--maarco PATH]  # M, f, q' against `maarco eval`
     python3 scripts/pydy_maarco.py --ops                    # PyDy's C: operation counts
     python3 scripts/pydy_maarco.py --time [--reps N]        # PyDy's C: ns per M + f + q'
+    python3 scripts/pydy_maarco.py --time --ours [--rounds N]  # and ours beside it
+
+`--time --ours` also builds the C library and the two timing programs
+(`cargo build --release -p maarco-c --example timing`: `bindings/c/examples/timing.rs`,
+the Rust call of the core; `bindings/c/examples/timing.c`, compiled here with gcc -O2
+against `target/release/libmaarco_c.a`) and runs the three interleaved, round by round
+(PyDy's C -O2, our C, our Rust) at the same state, the same loop, after checking that our
+C library's M, f, q' there equal PyDy's C's; it prints each way of calling's median of
+the round medians, and the ratio of `maarco_workspace_eval` to the Rust call per round.
 
 `--check` evaluates PyDy's matrices (lambdified, and through the generated C) at the
 benchmarks' moving state (every speed, input and input rate nonzero, default
@@ -565,6 +574,83 @@ def build_harness(outdir, opt):
     return exe
 
 
+def instructions_per_call(runs):
+    """Instructions per call of each way of calling, counted by callgrind: the difference
+    between runs of 20 000 and 10 000 calls, over 10 000 (setup cancels). Independent of
+    the machine's load, unlike the times."""
+    modes = {
+        "PyDy's C (gcc -O2), from parameters": [None],
+        "ours, C library": ["workspace", "workspace_moving_M", "eval"],
+        "ours, Rust": ["workspace", "workspace_moving_M", "eval", "generated"],
+    }
+    print("instructions per call (callgrind, 20 000 calls minus 10 000, over 10 000):")
+    for who, cmd, stdin in runs:
+        for mode in modes[who]:
+            counts = []
+            for n in (10000, 20000):
+                extra = [mode] if mode else []
+                run = subprocess.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null"]
+                                     + cmd + [str(n), "1"] + extra, input=stdin, capture_output=True,
+                                     text=True, check=True)  # fmt: skip
+                counts.append(int(re.search(r"refs:\s+([\d,]+)", run.stderr).group(1).replace(",", "")))
+            print(f"  {who:38} {mode or 'eval':20} {(counts[1] - counts[0]) / 10000:8.0f}", flush=True)
+
+
+def time_ours(outdir, a, state):
+    """`--time --ours`: PyDy's C, our C library and our Rust call, interleaved."""
+    subprocess.run(["cargo", "build", "--release", "-q", "-p", "maarco-c", "--example", "timing"],
+                   cwd=ROOT, check=True)  # fmt: skip
+    lib = ROOT / "target" / "release" / "libmaarco_c.a"
+    ours_c = outdir / "timing_c"
+    subprocess.run(["gcc", "-O2", "-std=c99", "-I", str(ROOT / "bindings/c/include"),
+                    str(ROOT / "bindings/c/examples/timing.c"), str(lib), "-lm", "-lpthread", "-ldl",
+                    "-o", str(ours_c)], check=True)  # fmt: skip
+    ours_rust = ROOT / "target" / "release" / "examples" / "timing"
+    pydy_exe = build_harness(outdir, "-O2")
+    text = " ".join(repr(float(x)) for x in state) + "\n"
+    # The same numbers at the same state first.
+    theirs = subprocess.run([str(pydy_exe), "1", "1"], capture_output=True, text=True, check=True)
+    mine = subprocess.run([str(ours_c), "1", "1"], input=text, capture_output=True, text=True, check=True)
+    tv = [float(x) for x in theirs.stdout.split("\n")[0].split()[1:]]
+    mv = [float(x) for x in mine.stdout.split("\n")[0].split()[1:]]
+    agree = max(worst("M", mv[:36], tv[:36]), worst("f", mv[36:42], tv[36:42]), worst("q'", mv[42:48], tv[42:48]))
+    print(f" our C library against PyDy's C at the timing state: {agree:.1e}")
+    runs = [
+        ("PyDy's C (gcc -O2), from parameters", [str(pydy_exe)], None),
+        ("ours, C library", [str(ours_c)], text),
+        ("ours, Rust", [str(ours_rust)], text),
+    ]
+    if a.instructions:
+        instructions_per_call(runs)
+    medians = {}
+    for r in range(a.rounds):
+        for who, cmd, stdin in runs:
+            out = subprocess.run(cmd + [str(a.iters), str(a.reps)], input=stdin, capture_output=True,
+                                 text=True, check=True).stdout  # fmt: skip
+            for line in out.splitlines():
+                m = re.match(r"(?:ns per evaluation \(M, f, q'\)|(\w+)): median ([\d.]+)", line)
+                if m:
+                    medians.setdefault((who, m.group(1) or "eval"), []).append(float(m.group(2)))
+        print(f"round {r + 1} of {a.rounds} done", flush=True)
+    print(f"ns per call, median of {a.rounds} round medians (range), {a.reps} x {a.iters} calls a round:")
+    for (who, mode), xs in medians.items():
+        xs_s = sorted(xs)
+        print(f"  {who:38} {mode:20} {xs_s[len(xs) // 2]:8.1f}  ({xs_s[0]:.1f}-{xs_s[-1]:.1f})")
+    c_ws = medians[("ours, C library", "workspace")]
+    r_ws = medians[("ours, Rust", "workspace")]
+    ratios = sorted(c / r for c, r in zip(c_ws, r_ws))
+    print(f"maarco_workspace_eval / Workspace::eval per round: median {ratios[len(ratios) // 2]:.2f} "
+          f"({ratios[0]:.2f}-{ratios[-1]:.2f})")  # fmt: skip
+    c_ev = medians[("ours, C library", "eval")]
+    p_ev = medians[("PyDy's C (gcc -O2), from parameters", "eval")]
+    ratios = sorted(c / p for c, p in zip(c_ws, p_ev))
+    print(f"maarco_workspace_eval / PyDy's C per round: median {ratios[len(ratios) // 2]:.2f} "
+          f"({ratios[0]:.2f}-{ratios[-1]:.2f})")  # fmt: skip
+    ratios = sorted(c / p for c, p in zip(c_ev, p_ev))
+    print(f"maarco_eval (from parameters) / PyDy's C per round: median {ratios[len(ratios) // 2]:.2f} "
+          f"({ratios[0]:.2f}-{ratios[-1]:.2f})")  # fmt: skip
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--check", action="store_true", help="compare M, f, q' with `maarco eval`")
@@ -575,6 +661,11 @@ def main():
     ap.add_argument("--iters", type=int, default=100000, help="evaluations per repetition")
     ap.add_argument("--reps", type=int, default=31, help="repetitions (median, min, max printed)")
     ap.add_argument("--keep", help="write the C into this directory and keep it")
+    ap.add_argument("--ours", action="store_true",
+                    help="with --time: our C library and Rust call beside PyDy's C, interleaved")  # fmt: skip
+    ap.add_argument("--rounds", type=int, default=5, help="rounds of --time --ours")
+    ap.add_argument("--instructions", action="store_true",
+                    help="with --time --ours: instructions per call under valgrind (callgrind) too")  # fmt: skip
     a = ap.parse_args()
     if not (a.check or a.ops or a.time):
         a.check = a.ops = a.time = True
@@ -635,7 +726,9 @@ def main():
             CMatrixGenerator(list(args), mats, cse=True).write("part", path=str(part))
             report_ops(f"PyDy's C, {label} alone", (part / "part.c").read_text())
 
-    if a.time:
+    if a.time and a.ours:
+        time_ours(outdir, a, qv + uv + rv + pv)
+    elif a.time:
         for opt in ("-O2", "-O3"):
             exe = build_harness(outdir, opt)
             cmd = [str(exe), str(a.iters), str(a.reps)]

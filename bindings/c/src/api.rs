@@ -78,11 +78,12 @@ unsafe fn write_eval(
     f: *mut [f64; 6],
     qd: *mut [f64; 6],
 ) {
-    // SAFETY: the caller's contract.
+    // SAFETY: the caller's contract; [f64; 36] and [[f64; 6]; 6] have one layout, and
+    // the arrays are written whole (fixed-size moves, no call), unaligned-safe.
     unsafe {
-        write(m.cast(), e.m.as_flattened());
-        write(f.cast(), &e.f);
-        write(qd.cast(), &e.qdot);
+        m.cast::<[[f64; 6]; 6]>().write_unaligned(e.m);
+        f.write_unaligned(e.f);
+        qd.write_unaligned(e.qdot);
     }
 }
 
@@ -127,6 +128,66 @@ unsafe fn given<'a>(
     Ok(Given::NanIsDefault(unsafe {
         here.slice(params, n, "params")
     }?))
+}
+
+/// The arguments of a point, checked: the model (its registry index), the parameters,
+/// `q`, `u` and the inputs.
+struct Point<'a> {
+    index: usize,
+    model: &'static dyn vehicles::VehicleModel,
+    given: Given<'a>,
+    q: [f64; 6],
+    u: [f64; 6],
+    inputs: &'a [f64],
+}
+
+/// The [`Point`] of a stateless call's first five arguments.
+///
+/// # Safety
+/// Each pointer is NULL or valid for its documented length.
+unsafe fn point<'a>(
+    here: Here,
+    m: *const maarco_model,
+    params: *const f64,
+    q: *const [f64; 6],
+    u: *const [f64; 6],
+    inputs: *const f64,
+) -> Result<Point<'a>, Code> {
+    let (index, model) = here.model(m, "m")?;
+    // SAFETY (all four): the caller's contract.
+    Ok(Point {
+        index,
+        model,
+        given: unsafe { given(here, model, params) }?,
+        q: unsafe { here.array(q, "q") }?,
+        u: unsafe { here.array(u, "u") }?,
+        inputs: unsafe { here.slice(inputs, model.inputs().len(), "inputs") }?,
+    })
+}
+
+/// A workspace call's workspace, `q`, `u` and inputs.
+type WorkspacePoint<'a> = (&'a mut maarco_workspace, [f64; 6], [f64; 6], &'a [f64]);
+
+/// A workspace call's workspace, `q`, `u` and inputs, checked.
+///
+/// # Safety
+/// `w` is NULL or a live workspace used by this thread alone; the others are NULL or valid
+/// for their documented lengths.
+unsafe fn at_workspace<'a>(
+    here: Here,
+    w: *mut maarco_workspace,
+    q: *const [f64; 6],
+    u: *const [f64; 6],
+    inputs: *const f64,
+) -> Result<WorkspacePoint<'a>, Code> {
+    // SAFETY (all four): the caller's contract.
+    let w = unsafe { w.as_mut() }
+        .ok_or_else(|| Code::at_argument(ErrorKind::NullPointer, here.0, "w"))?;
+    let n = w.ws.info().input_scalars.len();
+    let q = unsafe { here.array(q, "q") }?;
+    let u = unsafe { here.array(u, "u") }?;
+    let inputs = unsafe { here.slice(inputs, n, "inputs") }?;
+    Ok((w, q, u, inputs))
 }
 
 c_api! {
@@ -339,16 +400,12 @@ c_api! {
         f: *mut [f64; 6],
         qdot: *mut [f64; 6],
     ) -> c_int |here| {
-        let (i, model) = here.model(m, "m")?;
-        // SAFETY (all four): the caller's contract, the documented lengths.
-        let given = unsafe { given(here, model, params) }?;
-        let q = unsafe { here.array(q, "q") }?;
-        let u = unsafe { here.array(u, "u") }?;
-        let w = unsafe { here.slice(inputs, model.inputs().len(), "inputs") }?;
+        // SAFETY: the caller's contract, the documented lengths.
+        let p = unsafe { point(here, m, params, q, u, inputs) }?;
         here.out(M, 1, "M")?;
         here.out(f, 1, "f")?;
         here.out(qdot, 1, "qdot")?;
-        let e = model.eval(given, &q, &u, w).map_err(|e| Code::of(i, &e))?;
+        let e = p.model.eval(p.given, &p.q, &p.u, p.inputs).map_err(|e| Code::of(p.index, &e))?;
         // SAFETY: checked non-NULL above; the documented lengths.
         unsafe { write_eval(&e, M, f, qdot) };
         Ok(0)
@@ -372,19 +429,16 @@ c_api! {
         dqdot_dq: *mut [f64; 36],
         dqdot_du: *mut [f64; 36],
     ) -> c_int |here| {
-        let (i, model) = here.model(m, "m")?;
-        // SAFETY (all four): the caller's contract, the documented lengths.
-        let given = unsafe { given(here, model, params) }?;
-        let q = unsafe { here.array(q, "q") }?;
-        let u = unsafe { here.array(u, "u") }?;
-        let w = unsafe { here.slice(inputs, model.inputs().len(), "inputs") }?;
+        // SAFETY: the caller's contract, the documented lengths.
+        let p = unsafe { point(here, m, params, q, u, inputs) }?;
         here.out(df_dq, 1, "df_dq")?;
         here.out(df_du, 1, "df_du")?;
-        here.out(df_dinputs, model.inputs().len(), "df_dinputs")?;
+        here.out(df_dinputs, p.inputs.len(), "df_dinputs")?;
         here.out(dqdot_dq, 1, "dqdot_dq")?;
         here.out(dqdot_du, 1, "dqdot_du")?;
-        let mut ws = model.workspace(given).map_err(|e| Code::of(i, &e))?;
-        let j = ws.jacobians(&q, &u, w).map_err(|e| Code::of(i, &e))?;
+        let fail = |e| Code::of(p.index, &e);
+        let mut ws = p.model.workspace(p.given).map_err(fail)?;
+        let j = ws.jacobians(&p.q, &p.u, p.inputs).map_err(fail)?;
         // SAFETY: checked non-NULL above; the documented lengths.
         unsafe { write_jacobians(j, df_dq, df_du, df_dinputs, std::ptr::null_mut(), dqdot_dq, dqdot_du) };
         Ok(0)
@@ -460,18 +514,14 @@ c_api! {
         f: *mut [f64; 6],
         qdot: *mut [f64; 6],
     ) -> c_int |here| {
-        // SAFETY: the caller's contract: NULL or a live workspace, used by one thread.
-        let w = unsafe { w.as_mut() }
-            .ok_or_else(|| Code::at_argument(ErrorKind::NullPointer, here.0, "w"))?;
-        let n = w.ws.info().input_scalars.len();
-        // SAFETY (all three): the caller's contract, the documented lengths.
-        let q = unsafe { here.array(q, "q") }?;
-        let u = unsafe { here.array(u, "u") }?;
-        let inputs = unsafe { here.slice(inputs, n, "inputs") }?;
+        // SAFETY: the caller's contract, the documented lengths.
+        let (w, q, u, inputs) = unsafe { at_workspace(here, w, q, u, inputs) }?;
         here.out(M, 1, "M")?;
         here.out(f, 1, "f")?;
         here.out(qdot, 1, "qdot")?;
-        let e = w.ws.eval(&q, &u, inputs).map_err(|e| Code::of(w.model, &e))?;
+        let mut e = vehicles::Evaluation::ZERO;
+        w.ws.eval_into(&q, &u, inputs, &mut e)
+            .map_err(|e| Code::of(w.model, &e))?;
         // SAFETY: checked non-NULL above; the documented lengths.
         unsafe { write_eval(&e, M, f, qdot) };
         Ok(0)
@@ -493,17 +543,11 @@ c_api! {
         dqdot_dq: *mut [f64; 36],
         dqdot_du: *mut [f64; 36],
     ) -> c_int |here| {
-        // SAFETY: the caller's contract: NULL or a live workspace, used by one thread.
-        let w = unsafe { w.as_mut() }
-            .ok_or_else(|| Code::at_argument(ErrorKind::NullPointer, here.0, "w"))?;
-        let n = w.ws.info().input_scalars.len();
-        // SAFETY (all three): the caller's contract, the documented lengths.
-        let q = unsafe { here.array(q, "q") }?;
-        let u = unsafe { here.array(u, "u") }?;
-        let inputs = unsafe { here.slice(inputs, n, "inputs") }?;
+        // SAFETY: the caller's contract, the documented lengths.
+        let (w, q, u, inputs) = unsafe { at_workspace(here, w, q, u, inputs) }?;
         here.out(df_dq, 1, "df_dq")?;
         here.out(df_du, 1, "df_du")?;
-        here.out(df_dinputs, n, "df_dinputs")?;
+        here.out(df_dinputs, inputs.len(), "df_dinputs")?;
         here.out(dqdot_dq, 1, "dqdot_dq")?;
         here.out(dqdot_du, 1, "dqdot_du")?;
         let model = w.model;

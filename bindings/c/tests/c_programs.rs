@@ -18,11 +18,12 @@ use maarco_tests::sampling::{Rng, perturbed_params, random_inputs, random_state}
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// The directory the library was built into (`target/debug`): this test is in its `deps`.
+/// The directory this build wrote the library into: `target/<profile>/deps`, beside this
+/// test. (`cargo build` copies it up to `target/<profile>`; `cargo test` does not, so a
+/// copy there may be an older build's.)
 fn lib_dir() -> PathBuf {
     let exe = std::env::current_exe().expect("the test's path");
     exe.parent()
-        .and_then(Path::parent)
         .expect("target/<profile>/deps/<test>")
         .to_path_buf()
 }
@@ -345,4 +346,41 @@ fn pkg_config_links_the_example() {
         Path::new(released.trim()).ends_with("target/release"),
         "{released}"
     );
+}
+
+/// `examples/timing.c` (BENCHMARKS.md's C side) builds and runs, NAN parameters being
+/// their defaults there too.
+#[test]
+fn the_timing_program_runs() {
+    let dir = scratch("timing");
+    let exe = dir.join("timing");
+    compile("examples/timing.c", &exe, &static_link());
+    let model = maarco_sim::vehicles::find("maarco").unwrap();
+    let mut state: Vec<String> = [
+        0.3, -0.2, 0.5, 0.1, -0.15, 0.4, 0.4, 0.05, -0.03, 0.02, -0.04, 0.08,
+    ]
+    .iter()
+    .map(|x| x.to_string())
+    .collect();
+    state.extend(model.inputs().iter().map(|s| s.default.to_string()));
+    state.extend(model.params().iter().map(|_| "nan".to_string()));
+    let mut child = Command::new(&exe)
+        .args(["100", "3"])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    use std::io::Write as _;
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(state.join(" ").as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    for mode in ["workspace:", "workspace_moving_M:", "eval:"] {
+        assert!(text.lines().any(|l| l.starts_with(mode)), "{text}");
+    }
 }

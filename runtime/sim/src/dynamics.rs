@@ -132,6 +132,13 @@ impl<C> MassSolver<C> {
         self.config.as_ref().expect("set by rebuild")
     }
 
+    /// The configuration of the last [`update`](Self::update), without another check of
+    /// the inputs (`None` before the first one, or after [`invalidate`](Self::invalidate)).
+    #[inline]
+    pub fn configuration(&self) -> Option<&C> {
+        self.config.as_ref().filter(|_| self.valid)
+    }
+
     #[inline(never)] // the rare path: keep the cached one small enough to inline
     fn rebuild<M: RoverModel<Configuration = C>>(&mut self, model: &M, inputs: &M::Inputs) {
         let config = match &mut self.config {

@@ -152,7 +152,7 @@ impl<V: Vehicle> VehicleModel for Entry<V> {
         u: &[f64; 6],
         inputs: &[f64],
     ) -> Result<Evaluation, Error> {
-        Core::<V>::new(given)?.eval(q, u, inputs)
+        workspace::eval_once::<V>(given, q, u, inputs)
     }
 }
 

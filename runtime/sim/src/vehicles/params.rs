@@ -174,26 +174,20 @@ fn sources(
 /// Parameters of a model fit in this many entries on the stack; larger models use the heap.
 const ON_STACK: usize = 64;
 
-/// Run `f` with `given` as one `Option` per parameter of `info` (a missing entry: `None`),
-/// on the stack for every model of up to [`ON_STACK`] parameters.
-fn with_options<R>(info: &ModelInfo, given: Given<'_>, f: impl FnOnce(&[Option<f64>]) -> R) -> R {
-    let n = info.params.len();
-    if let (Given::Values(v), true) = (given, given.len() == Some(n)) {
-        return f(v);
-    }
-    let fill = |slots: &mut [Option<f64>]| {
-        for (i, s) in slots.iter_mut().enumerate() {
-            *s = given.get(i);
+/// `given` as one `Option` per entry of `slots` (a missing entry: `None`).
+fn fill(given: Given<'_>, slots: &mut [Option<f64>]) {
+    match given {
+        Given::Defaults => slots.fill(None),
+        Given::Values(v) => {
+            for (i, s) in slots.iter_mut().enumerate() {
+                *s = v.get(i).copied().flatten();
+            }
         }
-    };
-    if n <= ON_STACK {
-        let mut slots = [None; ON_STACK];
-        fill(&mut slots[..n]);
-        f(&slots[..n])
-    } else {
-        let mut slots = vec![None; n];
-        fill(&mut slots);
-        f(&slots)
+        Given::NanIsDefault(v) => {
+            for (i, s) in slots.iter_mut().enumerate() {
+                *s = v.get(i).copied().filter(|x| !x.is_nan());
+            }
+        }
     }
 }
 
@@ -203,8 +197,17 @@ fn with_options<R>(info: &ModelInfo, given: Given<'_>, f: impl FnOnce(&[Option<f
 /// it fails (or the model has more than 64 parameters).
 pub fn resolve<V: Vehicle>(given: Given<'_>, values: &mut [f64]) -> Result<V::Params, ParamError> {
     let info: &ModelInfo = &V::INFO;
-    for (k, p) in info.params.iter().enumerate() {
-        if let Some(x) = given.get(k)
+    let n = info.params.len();
+    let (mut stack, mut heap) = ([None; ON_STACK], Vec::new());
+    let options: &mut [Option<f64>] = if n <= ON_STACK {
+        &mut stack[..n]
+    } else {
+        heap.resize(n, None);
+        &mut heap
+    };
+    fill(given, options);
+    for (k, (p, x)) in info.params.iter().zip(options.iter()).enumerate() {
+        if let Some(x) = *x
             && !p.domain.contains(x)
         {
             return Err(ParamError {
@@ -217,39 +220,33 @@ pub fn resolve<V: Vehicle>(given: Given<'_>, values: &mut [f64]) -> Result<V::Pa
             });
         }
     }
-    with_options(info, given, |options| {
-        let params = V::params(options);
-        V::param_values(&params, values);
-        let check = |resolved: &[f64]| {
-            for (k, (p, &x)) in info.params.iter().zip(resolved).enumerate() {
-                if !p.domain.contains(x) {
-                    let formula = match p.default {
-                        DefaultValue::Formula(f) if options[k].is_none() => f,
-                        _ => "its default",
-                    };
-                    return Err(ParamError {
-                        name: p.name,
-                        index: k,
-                        value: x,
-                        domain: p.domain,
-                        derived: Some(formula),
-                        sources: sources(info, options, resolved, k),
-                    });
-                }
-            }
-            Ok(params)
-        };
-        let n = info.params.len();
-        if values.len() >= n {
-            check(values)
-        } else if n <= ON_STACK {
-            let mut all = [0.0; ON_STACK];
-            V::param_values(&params, &mut all[..n]);
-            check(&all[..n])
-        } else {
-            let mut all = vec![0.0; n];
-            V::param_values(&params, &mut all);
-            check(&all)
+    let params = V::params(options);
+    let (mut stack, mut heap) = ([0.0; ON_STACK], Vec::new());
+    let resolved: &mut [f64] = if values.len() >= n {
+        &mut values[..n]
+    } else if n <= ON_STACK {
+        &mut stack[..n]
+    } else {
+        heap.resize(n, 0.0);
+        &mut heap
+    };
+    V::param_values(&params, resolved);
+    // The given values were checked above: only the others can be outside now.
+    for (k, (p, &x)) in info.params.iter().zip(resolved.iter()).enumerate() {
+        if options[k].is_none() && !p.domain.contains(x) {
+            let formula = match p.default {
+                DefaultValue::Formula(f) => f,
+                DefaultValue::Number(_) => "its default",
+            };
+            return Err(ParamError {
+                name: p.name,
+                index: k,
+                value: x,
+                domain: p.domain,
+                derived: Some(formula),
+                sources: sources(info, options, resolved, k),
+            });
         }
-    })
+    }
+    Ok(params)
 }

@@ -15,6 +15,24 @@ use crate::rover::Rover;
 use maarco_generated::model::{ModelInfo, Vehicle, VehicleJacobians};
 use nalgebra::SVector;
 
+/// True when every entry of `values` is finite: `x * 0` is 0 for a finite `x` and NaN
+/// otherwise, summed in four independent lanes (no branch per entry; the search for
+/// which one is left to the rare failure).
+#[inline]
+pub(crate) fn all_finite(values: &[f64]) -> bool {
+    let mut lanes = [0.0f64; 4];
+    let mut chunks = values.chunks_exact(4);
+    for c in &mut chunks {
+        for (l, &x) in lanes.iter_mut().zip(c) {
+            *l += x * 0.0;
+        }
+    }
+    for (l, &x) in lanes.iter_mut().zip(chunks.remainder()) {
+        *l += x * 0.0;
+    }
+    (lanes[0] + lanes[1] + lanes[2] + lanes[3]) == 0.0
+}
+
 /// `M`, `f` and `q'` at one point: `M u' = f`, `q' = W(q) u` (rows of `M` are rows).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Evaluation {
@@ -27,9 +45,19 @@ pub struct Evaluation {
 }
 
 impl Evaluation {
+    /// Every entry zero (a place to evaluate into).
+    pub const ZERO: Evaluation = Evaluation {
+        m: [[0.0; 6]; 6],
+        f: [0.0; 6],
+        qdot: [0.0; 6],
+    };
+
     /// The first entry that is not a finite number, in the order `M` (row by row), `f`,
     /// `q'`.
     pub fn first_non_finite(&self) -> Option<(Output, f64)> {
+        if all_finite(self.m.as_flattened()) && all_finite(&self.f) && all_finite(&self.qdot) {
+            return None;
+        }
         for (r, row) in self.m.iter().enumerate() {
             for (c, &x) in row.iter().enumerate() {
                 if !x.is_finite() {
@@ -194,7 +222,13 @@ trait Engine: Send + Sync {
     fn info(&self) -> &'static ModelInfo;
     fn set_params(&mut self, given: Given<'_>) -> Result<(), Error>;
     fn param_values(&self, out: &mut [f64]);
-    fn eval(&mut self, q: &[f64; 6], u: &[f64; 6], inputs: &[f64]) -> Result<Evaluation, Error>;
+    fn eval_into(
+        &mut self,
+        q: &[f64; 6],
+        u: &[f64; 6],
+        inputs: &[f64],
+        out: &mut Evaluation,
+    ) -> Result<(), Error>;
     fn jacobians(
         &mut self,
         q: &[f64; 6],
@@ -218,7 +252,13 @@ pub(super) struct Core<V: Vehicle> {
     rover: Rover<V>,
     solver: MassSolver<V::Configuration>,
     inputs: V::Inputs,
+    /// The scalar inputs `inputs` holds (for a model of up to [`KEPT`] of them), so a call
+    /// sets only those that changed: in a simulator's loop, a few.
+    kept: [f64; KEPT],
 }
+
+/// How many scalar inputs a [`Core`] keeps a copy of.
+const KEPT: usize = 64;
 
 impl<V: Vehicle> Clone for Core<V> {
     fn clone(&self) -> Self {
@@ -226,12 +266,87 @@ impl<V: Vehicle> Clone for Core<V> {
             rover: self.rover,
             solver: self.solver.clone(),
             inputs: self.inputs,
+            kept: self.kept,
         }
     }
 }
 
+/// `Err` unless `inputs` has one finite value per scalar input of `info`.
+fn check_inputs(info: &ModelInfo, inputs: &[f64]) -> Result<(), Error> {
+    let n = info.input_scalars.len();
+    if inputs.len() != n {
+        return Err(Error::InputCount {
+            expected: n,
+            found: inputs.len(),
+        });
+    }
+    if !all_finite(inputs) {
+        let k = inputs.iter().position(|x| !x.is_finite()).unwrap_or(0);
+        return Err(Error::NonFiniteInput {
+            index: k,
+            name: info.input_scalars[k].name,
+            value: inputs[k],
+        });
+    }
+    Ok(())
+}
+
+/// `M`, `f`, `q'` of `V` at `(q, u, inputs)` with the configuration `cfg` built for
+/// `inputs`, into `out`; `Err` naming the first non-finite result. `f` as the simulator's
+/// Euler layout computes it, `q'` by the generated `kinematics`: the numbers `maarco
+/// eval` has always printed.
+#[inline]
+fn evaluate<V: Vehicle>(
+    q: &[f64; 6],
+    u: &[f64; 6],
+    inputs: &V::Inputs,
+    cfg: &V::Configuration,
+    out: &mut Evaluation,
+) -> Result<(), Error> {
+    out.m = V::mass_matrix(cfg);
+    out.f = V::forcing_and_kinematics(q, u, inputs, cfg).0;
+    out.qdot = V::kinematics(q, u);
+    match out.first_non_finite() {
+        None => Ok(()),
+        Some((output, value)) => Err(Error::NonFiniteResult { output, value }),
+    }
+}
+
+/// `M`, `f`, `q'` of `V` from the parameters `given`, with every check of a workspace
+/// and nothing kept: the parameter work, the configuration and the test of `M` done once,
+/// in local values (no engine to build and move).
+pub(super) fn eval_once<V: Vehicle>(
+    given: Given<'_>,
+    q: &[f64; 6],
+    u: &[f64; 6],
+    inputs: &[f64],
+) -> Result<Evaluation, Error> {
+    let params = Core::<V>::resolve(given, &mut [])?;
+    check_state(&V::INFO, q, u)?;
+    check_inputs(&V::INFO, inputs)?;
+    let mut w = V::Inputs::default();
+    for (k, &x) in inputs.iter().enumerate() {
+        V::set_input(&mut w, k, x);
+    }
+    let k = V::coefficients(&params);
+    let cfg = V::configuration(&w, &k);
+    if let Err(d) = mass::factor(&V::mass_matrix(&cfg)) {
+        let rover = Rover::<V> {
+            params,
+            coefficients: k,
+        };
+        return Err(Error::MassMatrix(Box::new(mass::explain(&rover, &w, d))));
+    }
+    let mut e = Evaluation::ZERO;
+    evaluate::<V>(q, u, &w, &cfg, &mut e)?;
+    Ok(e)
+}
+
 /// `Err` naming the first entry of `values` that is not finite.
 fn check_state(info: &ModelInfo, q: &[f64; 6], u: &[f64; 6]) -> Result<(), Error> {
+    if all_finite(q) && all_finite(u) {
+        return Ok(());
+    }
     for (i, &x) in q.iter().enumerate() {
         if !x.is_finite() {
             return Err(Error::NonFiniteState {
@@ -257,10 +372,20 @@ impl<V: Vehicle> Core<V> {
     /// The engine with the parameters `given` (length checked, then [`resolve`]).
     pub(super) fn new(given: Given<'_>) -> Result<Core<V>, Error> {
         let params = Core::<V>::resolve(given, &mut [])?;
+        let inputs = V::Inputs::default();
+        let mut kept = [0.0; KEPT];
+        for (k, slot) in kept
+            .iter_mut()
+            .enumerate()
+            .take(V::INFO.input_scalars.len())
+        {
+            *slot = V::input(&inputs, k);
+        }
         Ok(Core {
             rover: Rover::from_params(params),
             solver: MassSolver::default(),
-            inputs: V::Inputs::default(),
+            inputs,
+            kept,
         })
     }
 
@@ -277,23 +402,19 @@ impl<V: Vehicle> Core<V> {
     /// Check and take the scalar inputs, then bring the configuration up to date; `Err`
     /// when an input is not finite or `M` is not symmetric positive definite.
     fn load(&mut self, inputs: &[f64]) -> Result<(), Error> {
-        let info = &V::INFO;
-        let n = info.input_scalars.len();
-        if inputs.len() != n {
-            return Err(Error::InputCount {
-                expected: n,
-                found: inputs.len(),
-            });
-        }
-        for (k, &x) in inputs.iter().enumerate() {
-            if !x.is_finite() {
-                return Err(Error::NonFiniteInput {
-                    index: k,
-                    name: info.input_scalars[k].name,
-                    value: x,
-                });
+        check_inputs(&V::INFO, inputs)?;
+        let n = inputs.len();
+        if n <= KEPT {
+            for (k, (&x, kept)) in inputs.iter().zip(&mut self.kept).enumerate() {
+                if x.to_bits() != kept.to_bits() {
+                    *kept = x;
+                    V::set_input(&mut self.inputs, k, x);
+                }
             }
-            V::set_input(&mut self.inputs, k, x);
+        } else {
+            for (k, &x) in inputs.iter().enumerate() {
+                V::set_input(&mut self.inputs, k, x);
+            }
         }
         self.solver.update(&self.rover, &self.inputs);
         match self.solver.indefinite() {
@@ -306,27 +427,19 @@ impl<V: Vehicle> Core<V> {
         }
     }
 
-    /// `M`, `f`, `q'` at `(q, u, inputs)`, the arguments and the results checked.
-    pub(super) fn eval(
+    /// `M`, `f`, `q'` at `(q, u, inputs)` into `out` (written in place: no copy of the
+    /// result), the arguments and the results checked.
+    pub(super) fn eval_into(
         &mut self,
         q: &[f64; 6],
         u: &[f64; 6],
         inputs: &[f64],
-    ) -> Result<Evaluation, Error> {
+        out: &mut Evaluation,
+    ) -> Result<(), Error> {
         check_state(&V::INFO, q, u)?;
         self.load(inputs)?;
-        let cfg = self.solver.update(&self.rover, &self.inputs);
-        // `f` as the simulator's Euler layout computes it, `q'` by the generated
-        // `kinematics`: the numbers `maarco eval` has always printed.
-        let e = Evaluation {
-            m: V::mass_matrix(cfg),
-            f: V::forcing_and_kinematics(q, u, &self.inputs, cfg).0,
-            qdot: V::kinematics(q, u),
-        };
-        match e.first_non_finite() {
-            None => Ok(e),
-            Some((output, value)) => Err(Error::NonFiniteResult { output, value }),
-        }
+        let cfg = self.solver.configuration().expect("load built it");
+        evaluate::<V>(q, u, &self.inputs, cfg, out)
     }
 }
 
@@ -349,8 +462,14 @@ impl<V: Vehicle> Engine for Core<V> {
         V::param_values(&self.rover.params, out);
     }
 
-    fn eval(&mut self, q: &[f64; 6], u: &[f64; 6], inputs: &[f64]) -> Result<Evaluation, Error> {
-        Core::eval(self, q, u, inputs)
+    fn eval_into(
+        &mut self,
+        q: &[f64; 6],
+        u: &[f64; 6],
+        inputs: &[f64],
+        out: &mut Evaluation,
+    ) -> Result<(), Error> {
+        Core::eval_into(self, q, u, inputs, out)
     }
 
     fn jacobians(
@@ -513,7 +632,20 @@ impl Workspace {
         u: &[f64; 6],
         inputs: &[f64],
     ) -> Result<Evaluation, Error> {
-        self.engine.eval(q, u, inputs)
+        let mut e = Evaluation::ZERO;
+        self.engine.eval_into(q, u, inputs, &mut e).map(|()| e)
+    }
+
+    /// [`Workspace::eval`] into `out` (for a caller that keeps its result in place; on an
+    /// error `out` is unspecified).
+    pub fn eval_into(
+        &mut self,
+        q: &[f64; 6],
+        u: &[f64; 6],
+        inputs: &[f64],
+        out: &mut Evaluation,
+    ) -> Result<(), Error> {
+        self.engine.eval_into(q, u, inputs, out)
     }
 
     /// The first derivatives of `M`, `f` and `q'` at `(q, u, inputs)`, with the checks
@@ -595,7 +727,8 @@ impl Workspace {
             } else {
                 &inputs[i * n..(i + 1) * n]
             };
-            out[i] = self.eval(&q[i], &u[i], w).map_err(|e| (i, e))?;
+            self.eval_into(&q[i], &u[i], w, &mut out[i])
+                .map_err(|e| (i, e))?;
         }
         Ok(())
     }
