@@ -1,33 +1,40 @@
-//! CSV output: one row per output time, full f64 precision (shortest round-trip form), as
-//! a small streaming writer: the header first, then rows as they come, then an optional
-//! trailer saying why the run stopped early.
+//! A run's CSV file and the metadata beside it.
+//!
+//! `NAME.csv`: the header on the first line, then one row per output time at full f64
+//! precision (shortest round-trip form), nothing else, so any CSV reader takes it as it
+//! is (`numpy.genfromtxt(f, delimiter=",", names=True)`, `pandas.read_csv(f)`). Written as
+//! a small streaming writer: the header first, then rows as they come.
+//!
+//! `NAME.json` ([`metadata`]): what the CSV holds and how it was made: the model, each
+//! column's unit, the row count, the run's settings, and whether it is complete (the
+//! reason if not: an integration failure, an interruption).
 
+use crate::outdir::{WRITTEN_BY, signature};
 use maarco_generated::model::ModelInfo;
-use maarco_sim::{RoverModel, Sample};
+use maarco_sim::{RoverModel, Sample, Scenario};
+use serde_json::{Value, json};
 use std::fmt::Write as _;
 use std::io::{self, Write};
 
-/// The header of a run of the model `info`: `t`, the coordinates, the speeds, the
-/// attitude quaternion `qw,qx,qy,qz`, every scalar input (with the prescribed
+/// The columns of a run of the model `info`, with their units: `t`, the coordinates, the
+/// speeds, the attitude quaternion `qw,qx,qy,qz`, every scalar input (with the prescribed
 /// derivatives and vector components, `INFO.input_scalars`) and `kinetic_energy`
 /// (`u^T M u / 2`). [`row`] gives the values in this order.
+pub fn columns(info: &ModelInfo) -> Vec<(&'static str, &'static str)> {
+    let mut c: Vec<(&str, &str)> = vec![("t", "s")];
+    c.extend(info.coordinates.iter().map(|x| (x.name, x.unit)));
+    c.extend(info.speeds.iter().map(|x| (x.name, x.unit)));
+    c.extend(["qw", "qx", "qy", "qz"].map(|q| (q, "1")));
+    c.extend(info.input_scalars.iter().map(|s| (s.name, s.unit)));
+    c.push(("kinetic_energy", "J"));
+    c
+}
+
+/// The header line of a run of the model `info`: [`columns`]' names, comma-separated.
 pub fn header(info: &ModelInfo) -> String {
-    let mut names: Vec<&str> = vec!["t"];
-    names.extend(info.coordinates.iter().map(|c| c.name));
-    names.extend(info.speeds.iter().map(|c| c.name));
-    names.extend(["qw", "qx", "qy", "qz"]);
-    names.extend(info.input_scalars.iter().map(|s| s.name));
-    names.push("kinetic_energy");
+    let names: Vec<&str> = columns(info).iter().map(|c| c.0).collect();
     names.join(",")
 }
-
-/// The comment line that starts every CSV file: the model that produced it.
-pub fn model_comment(info: &ModelInfo) -> String {
-    format!("model {}: {}", info.name, info.title)
-}
-
-/// Prefix of the trailer line written when the run stopped early.
-pub const INCOMPLETE: &str = "# incomplete: ";
 
 /// The values of one sample of model `M` in [`header`] order, into `out` (cleared first).
 pub fn row<M: RoverModel>(s: &Sample<M::Inputs>, out: &mut Vec<f64>) {
@@ -41,19 +48,17 @@ pub fn row<M: RoverModel>(s: &Sample<M::Inputs>, out: &mut Vec<f64>) {
 }
 
 /// A CSV file being written: the header when made, each row when given (one `write_all`
-/// of the whole line, so an unbuffered file never holds half a row), the trailer at the
-/// end. Numbers are written in Rust's `{:?}` form, the shortest text that parses back to
-/// the same f64.
+/// of the whole line, so an unbuffered file never holds half a row). Numbers are written
+/// in Rust's `{:?}` form, the shortest text that parses back to the same f64.
 pub struct CsvWriter<W: Write> {
     out: W,
     line: String,
 }
 
 impl<W: Write> CsvWriter<W> {
-    /// Start a file on `out` with the comment line `# <comment>` and the header line
-    /// `header` (column names, comma-separated).
-    pub fn new(mut out: W, comment: &str, header: &str) -> io::Result<Self> {
-        writeln!(out, "# {}", comment.replace('\n', " "))?;
+    /// Start a file on `out` with the header line `header` (column names,
+    /// comma-separated).
+    pub fn new(mut out: W, header: &str) -> io::Result<Self> {
         out.write_all(header.as_bytes())?;
         out.write_all(b"\n")?;
         Ok(CsvWriter {
@@ -80,31 +85,72 @@ impl<W: Write> CsvWriter<W> {
         self.out.flush()
     }
 
-    /// End the file: with `incomplete = Some(reason)` a last line `# incomplete: <reason>`
-    /// (line breaks in `reason` become spaces); then flush, and give `out` back.
-    pub fn finish(mut self, incomplete: Option<&str>) -> io::Result<W> {
-        if let Some(r) = incomplete {
-            writeln!(self.out, "{INCOMPLETE}{}", r.replace('\n', " "))?;
-        }
+    /// End the file: flush, and give `out` back.
+    pub fn finish(mut self) -> io::Result<W> {
         self.out.flush()?;
         Ok(self.out)
     }
 }
 
-/// Write a whole run of model `M`: the model comment, the [`header`], a row per
-/// sample, and the trailer when `incomplete`.
-pub fn write_csv<M: RoverModel, W: Write>(
-    out: W,
-    samples: &[Sample<M::Inputs>],
-    incomplete: Option<&str>,
-) -> io::Result<W> {
-    let mut w = CsvWriter::new(out, &model_comment(&M::INFO), &header(&M::INFO))?;
+/// Write a whole run of model `M`: the [`header`] and a row per sample.
+pub fn write_csv<M: RoverModel, W: Write>(out: W, samples: &[Sample<M::Inputs>]) -> io::Result<W> {
+    let mut w = CsvWriter::new(out, &header(&M::INFO))?;
     let mut values = Vec::new();
     for s in samples {
         row::<M>(s, &mut values);
         w.write_row(&values)?;
     }
-    w.finish(incomplete)
+    w.finish()
+}
+
+/// How a run's CSV came to be, for [`metadata`].
+pub struct RunRecord<'a> {
+    /// The command that wrote it (`simulate`, `paper`).
+    pub command: &'a str,
+    /// The scenario.
+    pub scenario: &'a Scenario,
+    /// The rows written.
+    pub rows: u64,
+    /// Why the run stopped early (an integration failure, an interruption), if it did.
+    pub incomplete: Option<&'a str>,
+}
+
+/// `NAME.json`, the metadata of the run's CSV of model `info`: `written_by`, `csv` (the
+/// file), `scenario`, `description`, `model` (`name`, `title`), `columns` (`name`,
+/// `unit` of each, in the CSV's order), `rows`, `complete`, `incomplete` (the reason, or
+/// null) and `settings` (`duration`, `output_interval`, `integrator`, `rtol`, `atol`,
+/// `max_steps`, `attitude`).
+pub fn metadata(info: &ModelInfo, r: &RunRecord<'_>) -> String {
+    let s = r.scenario;
+    let c = &s.config;
+    let columns: Vec<Value> = columns(info)
+        .iter()
+        .map(|(name, unit)| json!({"name": name, "unit": unit}))
+        .collect();
+    let doc = json!({
+        WRITTEN_BY: signature(r.command),
+        "csv": format!("{}.csv", s.name),
+        "scenario": s.name,
+        "description": s.description,
+        "model": {"name": info.name, "title": info.title},
+        "columns": columns,
+        "rows": r.rows,
+        "complete": r.incomplete.is_none(),
+        "incomplete": r.incomplete,
+        "settings": {
+            "duration": c.duration,
+            "output_interval": c.output_interval,
+            "integrator": c.options.method.name(),
+            "rtol": c.options.rtol,
+            "atol": c.options.atol,
+            "max_steps": c.options.max_steps,
+            "attitude": match c.attitude {
+                maarco_sim::AttitudeMode::Quaternion => "quaternion",
+                maarco_sim::AttitudeMode::Euler => "euler",
+            },
+        },
+    });
+    serde_json::to_string_pretty(&doc).expect("JSON of numbers and names") + "\n"
 }
 
 #[cfg(test)]
@@ -129,10 +175,10 @@ mod tests {
     #[test]
     fn round_trips_and_header() {
         let s = sample(Inputs::default());
-        let out = write_csv::<Maarco, _>(Vec::new(), &[s], Some("at t = 1\nstate = [1]")).unwrap();
+        let out = write_csv::<Maarco, _>(Vec::new(), &[s]).unwrap();
         let text = String::from_utf8(out).unwrap();
         let mut lines = text.lines();
-        assert!(lines.next().unwrap().starts_with("# model maarco: "));
+        // The header is the first line: nothing a CSV reader would have to skip.
         let h = lines.next().unwrap();
         assert!(h.starts_with("t,x,y,z,phi,theta,psi,u1,u2,u3,u4,u5,u6,qw,qx,qy,qz,"));
         let columns = h.split(',').count();
@@ -149,8 +195,44 @@ mod tests {
         assert!(row[3] == 0.0 && row[3].is_sign_negative());
         assert_eq!(row[7], 0.1 + 0.2);
         assert_eq!(row[27], std::f64::consts::FRAC_PI_2, "theta_A");
-        assert_eq!(lines.next().unwrap(), "# incomplete: at t = 1 state = [1]");
         assert_eq!(lines.next(), None);
+    }
+
+    #[test]
+    fn the_metadata_says_what_the_csv_holds() {
+        let scenario = crate::scenario::parse_scenario("x/run.toml", "duration = 2\n").unwrap();
+        let record = RunRecord {
+            command: "simulate",
+            scenario: &scenario,
+            rows: 41,
+            incomplete: Some("interrupted at t = 1.5"),
+        };
+        let v: Value = serde_json::from_str(&metadata(&INFO, &record)).unwrap();
+        assert!(v["written_by"].as_str().unwrap().starts_with("maarco "));
+        assert_eq!(
+            (v["csv"].as_str(), v["rows"].as_u64()),
+            (Some("run.csv"), Some(41))
+        );
+        assert_eq!(v["model"]["name"], "maarco");
+        assert_eq!(
+            (&v["complete"], &v["incomplete"]),
+            (&json!(false), &json!("interrupted at t = 1.5"))
+        );
+        let names: Vec<&str> = v["columns"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| c["name"].as_str().unwrap())
+            .collect();
+        assert_eq!(
+            names.join(","),
+            header(&INFO),
+            "the columns are the header's"
+        );
+        assert_eq!(v["columns"][1]["unit"], "m");
+        assert_eq!(v["columns"][0]["unit"], "s");
+        assert_eq!(v["settings"]["integrator"], "adams");
+        assert_eq!(v["settings"]["duration"], 2.0);
     }
 
     #[test]

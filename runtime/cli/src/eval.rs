@@ -6,8 +6,9 @@
 //! every model with its parameters and inputs). Parameter keys are the model's parameter
 //! names, any may be left out (default, or derived from the given ones). Input keys are
 //! the model's scalar inputs (for MAARCO `T2`, `x_p`, `x_p_d`, ...: a number each) and its
-//! vector inputs by name (`vF`, `aF`: 3 numbers, O-components); a left-out input takes its
-//! default. A key given twice is an error (JSON parsers differ on which one wins). Output
+//! vector inputs whole (`vF`, `aF`: 3 numbers, O-components) or by component (`vF_x`,
+//! `vF_y`, `vF_z`: the names the output and `maarco models` use; a vector given both ways
+//! is an error naming the two keys); a left-out input takes its default. A key given twice is an error (JSON parsers differ on which one wins). Output
 //! per case: `{"M": [[6] x 6], "f": [6], "qdot": [6]}` (a list for a list input).
 //!
 //! With `--jacobians` ([`EvalOptions::jacobians`]) each output object also has the first
@@ -207,20 +208,81 @@ fn array<const N: usize>(case: usize, key: &str, v: &Value) -> Result<[f64; N], 
 }
 
 /// The names a user may write for the inputs of `info`: every scalar of a scalar input,
-/// every vector input by name.
+/// every vector input by name and by component (`vF` or `vF_x`, `vF_y`, `vF_z`, the names
+/// the output and `maarco models` use).
 fn input_keys(info: &ModelInfo) -> Vec<&'static str> {
     let mut keys = Vec::new();
     for i in info.inputs {
-        match i.kind {
-            InputKind::Vector => keys.push(i.name),
-            _ => keys.extend(
-                info.input_scalars[i.first_scalar..i.first_scalar + i.scalar_count]
-                    .iter()
-                    .map(|s| s.name),
-            ),
+        if i.kind == InputKind::Vector {
+            keys.push(i.name);
         }
+        keys.extend(
+            info.input_scalars[i.first_scalar..i.first_scalar + i.scalar_count]
+                .iter()
+                .map(|s| s.name),
+        );
     }
     keys
+}
+
+/// The inputs of a case: each key set, a vector input given whole (`"vF": [x, y, z]`) or
+/// by component (`"vF_x": x`), never both (an error naming the two keys).
+fn case_inputs(
+    case: usize,
+    model: &'static ModelInfo,
+    given: &[(String, Value)],
+) -> Result<Vec<f64>, Error> {
+    let mut inputs: Vec<f64> = model.input_scalars.iter().map(|s| s.default).collect();
+    // Per vector input, the key that gave it whole and a key that gave a component.
+    let mut forms: Vec<(Option<&str>, Option<&str>)> = vec![(None, None); model.inputs.len()];
+    for (name, x) in given {
+        let key = format!("inputs.{name}");
+        if let Some(n) = model
+            .inputs
+            .iter()
+            .position(|i| i.name == name && i.kind == InputKind::Vector)
+        {
+            let i = &model.inputs[n];
+            let v = array::<3>(case, &key, x)?;
+            inputs[i.first_scalar..i.first_scalar + 3].copy_from_slice(&v);
+            forms[n].0 = Some(name);
+            continue;
+        }
+        match model.scalar_index(name) {
+            Some(k) if input_keys(model).contains(&name.as_str()) => {
+                inputs[k] = number(case, &key, x)?;
+                let n = model.input_scalars[k].input;
+                if model.inputs[n].kind == InputKind::Vector {
+                    forms[n].1 = Some(name);
+                }
+            }
+            _ => {
+                return Err(bad(
+                    case,
+                    &key,
+                    format!(
+                        "unknown input of model {} (its inputs: {})",
+                        model.name,
+                        input_keys(model).join(", ")
+                    ),
+                ));
+            }
+        }
+    }
+    for (n, form) in forms.iter().enumerate() {
+        if let (Some(whole), Some(part)) = form {
+            let i = model.inputs[n].name;
+            return Err(bad(
+                case,
+                &format!("inputs.{part}"),
+                format!(
+                    "inputs.{whole} and inputs.{part} both give {i}: give it whole \
+                     (\"{i}\": [x, y, z]) or by component, not both"
+                ),
+            ));
+        }
+    }
+    Ok(inputs)
 }
 
 fn parse_case(case: usize, raw: &RawCase) -> Result<EvalCase, Error> {
@@ -278,35 +340,7 @@ fn parse_case(case: usize, raw: &RawCase) -> Result<EvalCase, Error> {
         "u",
         raw.u.as_ref().ok_or_else(|| bad(case, "u", "missing"))?,
     )?;
-    let mut inputs: Vec<f64> = model.input_scalars.iter().map(|s| s.default).collect();
-    for (name, x) in raw.inputs.iter().flatten() {
-        let key = format!("inputs.{name}");
-        if let Some(i) = model
-            .inputs
-            .iter()
-            .find(|i| i.name == name && i.kind == InputKind::Vector)
-        {
-            let v = array::<3>(case, &key, x)?;
-            inputs[i.first_scalar..i.first_scalar + 3].copy_from_slice(&v);
-            continue;
-        }
-        match model.scalar_index(name) {
-            Some(k) if input_keys(model).contains(&name.as_str()) => {
-                inputs[k] = number(case, &key, x)?;
-            }
-            _ => {
-                return Err(bad(
-                    case,
-                    &key,
-                    format!(
-                        "unknown input of model {} (its inputs: {})",
-                        model.name,
-                        input_keys(model).join(", ")
-                    ),
-                ));
-            }
-        }
-    }
+    let inputs = case_inputs(case, model, raw.inputs.as_deref().unwrap_or_default())?;
     Ok(EvalCase {
         model,
         params,
@@ -811,6 +845,24 @@ mod tests {
         assert_eq!(v[0]["f"][0].as_f64().unwrap(), f0);
         let theta_a = c.model.scalar_index("theta_A").unwrap();
         assert_eq!(c.inputs[theta_a], std::f64::consts::FRAC_PI_2);
+    }
+
+    /// A vector input by component, as the output (`df_dinputs`) and `maarco models` name
+    /// it, is the same input as the vector whole.
+    #[test]
+    fn a_vector_input_may_be_given_by_component() {
+        let base = r#""q": [0,0,0,0.1,0.2,0.3], "u": [1,0,0,0,0,0.5]"#;
+        let whole = run_eval(&format!(
+            r#"{{{base}, "inputs": {{"vF": [0.1, 0, -0.2]}}}}"#
+        ))
+        .unwrap();
+        let parts = run_eval(&format!(
+            r#"{{{base}, "inputs": {{"vF_x": 0.1, "vF_z": -0.2}}}}"#
+        ))
+        .unwrap();
+        assert_eq!(whole, parts);
+        let none = run_eval(&format!("{{{base}}}")).unwrap();
+        assert_ne!(whole, none, "the flow matters");
     }
 
     #[test]

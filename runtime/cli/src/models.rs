@@ -1,7 +1,11 @@
 //! The vehicle models the tool can run, by name, and `maarco models`: every model's
 //! parameters and inputs with units, defaults and domains, from the generated metadata.
 
-use maarco_generated::model::{DefaultValue, InputKind, ModelInfo};
+use maarco_generated::model::{DefaultValue, InputKind, ModelInfo, Vehicle, VehicleVisitor};
+use maarco_sim::linear::{TrimOptions, trim};
+use maarco_sim::mass::short;
+use maarco_sim::model::Vec6;
+use maarco_sim::{Rover, RoverModel};
 use std::fmt::Write as _;
 
 /// The model a scenario, a paper run or an eval case uses when it names none.
@@ -107,7 +111,75 @@ pub fn describe(info: &ModelInfo) -> String {
         .collect();
     let _ = writeln!(s, "  coordinates: {}", coords.join(", "));
     let _ = writeln!(s, "  speeds: {}", speeds.join(", "));
+    if let Some(rest) = maarco_generated::with_vehicle(info.name, AtRest) {
+        let _ = writeln!(s, "  {rest}");
+    }
     s
+}
+
+/// What a first scenario meets: the net vertical force on the rover at rest with every
+/// parameter and input at its default (computed from the model, `f` at `q = 0, u = 0`,
+/// whose third component is along `k_O`, up), where that takes it (its trim point from
+/// rest), and the inputs that balance it (those whose `df/dw` has a vertical part).
+struct AtRest;
+
+impl VehicleVisitor for AtRest {
+    type Output = String;
+    fn visit<V: Vehicle>(self) -> String {
+        let model = Rover::<V>::with_defaults();
+        let info = &V::INFO;
+        let inputs = V::Inputs::default();
+        let (q, u) = (Vec6::zeros(), Vec6::zeros());
+        let up = model.forcing(&q, &u, &inputs)[2];
+        let weight: f64 = info
+            .params
+            .iter()
+            .zip(model.param_values())
+            .filter(|(p, _)| p.unit == "kg")
+            .map(|(_, v)| v)
+            .sum();
+        if up.abs() <= 1e-9 * weight.max(1.0) {
+            return "at rest with every input at its default: neutrally buoyant (no net \
+                    vertical force)"
+                .into();
+        }
+        let way = if up < 0.0 { "sinks" } else { "rises" };
+        let mut text = format!(
+            "at rest with every input at its default: a net vertical force of {} N (along \
+             k_O, up): the rover {way}",
+            short(up)
+        );
+        if let Ok(t) = trim(&model, &q, &u, &inputs, &TrimOptions::default()) {
+            text.push_str(&format!(
+                ", to a steady {} m/s (`maarco trim`)",
+                short(t.u[2].abs())
+            ));
+        }
+        // The applied inputs that push along k_O at rest, and by how much per unit.
+        let dw = model.jacobians(&q, &u, &inputs).df_dw;
+        let vertical: Vec<(&str, f64)> = info
+            .input_scalars
+            .iter()
+            .enumerate()
+            .filter(|(_, sc)| info.inputs[sc.input].kind == InputKind::Applied)
+            .map(|(k, sc)| (sc.name, dw[(2, k)]))
+            .filter(|(_, d)| d.abs() > 1e-9)
+            .collect();
+        if let Some(&(_, d0)) = vertical.first() {
+            let names: Vec<&str> = vertical.iter().map(|v| v.0).collect();
+            if vertical
+                .iter()
+                .all(|v| (v.1 - d0).abs() <= 1e-12 * d0.abs())
+            {
+                text.push_str(&format!(
+                    "; {} = {} N balances it",
+                    names.join(" + "),
+                    short(-up / d0)
+                ));
+            }
+        }
+        text
+    }
 }
 
 #[cfg(test)]

@@ -420,6 +420,11 @@ impl OutDir {
         fs::read_to_string(&p).ok()
     }
 
+    /// The files the marker lists (those of this run included).
+    pub fn listed(&self) -> impl Iterator<Item = &str> {
+        self.ours.iter().map(String::as_str)
+    }
+
     /// True when `name` is listed in the marker and is a regular file in the folder.
     pub fn has(&self, name: &str) -> bool {
         self.ours.contains(name)

@@ -7,15 +7,15 @@
 
 use crate::Error;
 use crate::args::{Cli, Command};
-use crate::csv::{CsvWriter, header, model_comment, row};
+use crate::csv::{CsvWriter, RunRecord, header, metadata, row};
 use crate::eval::{EvalOptions, run_eval_stream};
 use crate::interrupt::{EXIT_INTERRUPTED, Interrupt};
 use crate::linear::{Outputs, Task, modes_section, run_task};
 use crate::outdir::{OutDir, Pending};
 use crate::paper::paper_cases_for;
+use crate::plot::index::{RunHtml, merge, page, run_by_files, runs_of_page};
 use crate::plot::{
-    FigureLink, FigureOnPage, IndexEntry, figure_files, figure_id, index_html, run_figures,
-    view_json,
+    FigureLink, FigureOnPage, IndexEntry, figure_files, figure_id, run_figures, view_json,
 };
 use crate::progress::{Progress, RunBar};
 use crate::scenario::{Overrides, parse_scenario_with};
@@ -61,12 +61,8 @@ impl<'a, M: RoverModel> RunSink<'a, M> {
         track_rows: usize,
         stop: &'a AtomicBool,
     ) -> Result<Self, Error> {
-        let csv = CsvWriter::new(
-            BufWriter::new(file),
-            &model_comment(&M::INFO),
-            &header(&M::INFO),
-        )
-        .map_err(|source| crate::outdir::write_error(&path, source))?;
+        let csv = CsvWriter::new(BufWriter::new(file), &header(&M::INFO))
+            .map_err(|source| crate::outdir::write_error(&path, source))?;
         Ok(RunSink {
             path,
             csv: Some(csv),
@@ -78,15 +74,15 @@ impl<'a, M: RoverModel> RunSink<'a, M> {
         })
     }
 
-    /// End the CSV file (marked incomplete with `reason`): the file to put in place, or
-    /// the write error that stopped the run.
-    fn finish(&mut self, reason: Option<&str>) -> Result<Pending, Error> {
+    /// End the CSV file: the file to put in place, or the write error that stopped the
+    /// run.
+    fn finish(&mut self) -> Result<Pending, Error> {
         let io = |source| crate::outdir::write_error(&self.path, source);
         if let Some(e) = self.error.take() {
             return Err(io(e));
         }
         let csv = self.csv.take().expect("finished once");
-        let w = csv.finish(reason).map_err(io)?;
+        let w = csv.finish().map_err(io)?;
         w.into_inner().map_err(|e| io(e.into_error()))
     }
 }
@@ -231,6 +227,10 @@ fn dispatch(
     interrupt: &Interrupt,
 ) -> Result<i32, Error> {
     let quiet = cli.quiet;
+    let command = match &cli.command {
+        Command::Paper { .. } => "paper",
+        _ => "simulate",
+    };
     let (scenarios, out, force, title) = match cli.command {
         Command::Paper {
             model,
@@ -313,6 +313,7 @@ fn dispatch(
         }
     };
     let job = Job {
+        command,
         out: &out,
         force,
         quiet,
@@ -324,6 +325,8 @@ fn dispatch(
 
 /// Where and how a set of scenarios is run.
 struct Job<'a> {
+    /// `simulate` or `paper`, for the files' `written_by`.
+    command: &'static str,
     out: &'a Path,
     force: bool,
     quiet: bool,
@@ -457,7 +460,11 @@ fn run_model<V: Vehicle>(job: RunScenarios<'_>) -> Result<i32, Error> {
     }
     let mut targets: Vec<String> = scenarios
         .iter()
-        .flat_map(|s| std::iter::once(format!("{}.csv", s.name)).chain(figure_files(&s.name)))
+        .flat_map(|s| {
+            [format!("{}.csv", s.name), format!("{}.json", s.name)]
+                .into_iter()
+                .chain(figure_files(&s.name))
+        })
         .collect();
     targets.push("index.html".into());
     // From here on a signal stops the work cleanly instead of killing the process.
@@ -519,17 +526,15 @@ fn run_model<V: Vehicle>(job: RunScenarios<'_>) -> Result<i32, Error> {
     // Every file of every run is prepared first and then put in place together: a file
     // that cannot be written (a full disk) leaves the folder as it was, and says so.
     let mut outcomes = Vec::with_capacity(scenarios.len());
-    let staged = stage_all(
-        scenarios,
-        reports,
-        sinks,
-        &models,
-        &dir,
-        job.title,
+    let mut staging = Staging {
+        dir: &dir,
+        command: job.command,
+        title: job.title,
         stderr,
-        &mut outcomes,
-    )
-    .and_then(|files| dir.commit_all(files));
+    };
+    let staged = staging
+        .all(scenarios, reports, sinks, &models, &mut outcomes)
+        .and_then(|files| dir.commit_all(files));
     let mut code = 0;
     for o in &outcomes {
         let (line, c) = o.say(job.quiet, staged.is_ok());
@@ -555,97 +560,159 @@ fn run_model<V: Vehicle>(job: RunScenarios<'_>) -> Result<i32, Error> {
     }
 }
 
-/// Prepare every file of the runs (their CSV files, figures and the index, in the
-/// order [`OutDir::commit_all`] puts them in place: the index last), noting in `outcomes`
-/// how each run ended. The first file that cannot be written is the error.
-#[allow(clippy::too_many_arguments)]
-fn stage_all<V: Vehicle>(
-    scenarios: &[Scenario],
-    reports: Vec<RunReport>,
-    sinks: Vec<RunSink<'_, Rover<V>>>,
-    models: &[Rover<V>],
-    dir: &OutDir,
-    title: &str,
-    stderr: &mut dyn Write,
-    outcomes: &mut Vec<Outcome>,
-) -> Result<Vec<Pending>, Error> {
-    let mut files = Vec::new();
-    let mut entries = Vec::new();
-    let mut first_error = None;
-    for (((s, report), mut sink), model) in scenarios.iter().zip(reports).zip(sinks).zip(models) {
-        let ending = Ending::of(&report, sink.error.is_none());
-        let reason = ending.reason();
-        outcomes.push(Outcome {
-            name: s.name.clone(),
-            ending,
-            csv: sink.path.clone(),
-            report,
-        });
-        if first_error.is_some() {
-            continue;
-        }
-        match stage_run(s, model, &mut sink, reason, dir, stderr) {
-            Ok((run_files, entry)) => {
-                files.extend(run_files);
-                entries.push(entry);
-            }
-            Err(e) => first_error = Some(e),
-        }
-    }
-    if let Some(e) = first_error {
-        return Err(e);
-    }
-    let html = index_html(title, &entries);
-    files.push(dir.stage("index.html", html.as_bytes())?);
-    Ok(files)
+/// Where a command's files are prepared, and what it says meanwhile.
+struct Staging<'a> {
+    dir: &'a OutDir,
+    command: &'static str,
+    title: &'a str,
+    stderr: &'a mut dyn Write,
 }
 
-/// One run's files (its CSV, ended and marked incomplete with `reason`, and its figures)
-/// and its entry on the index page.
-fn stage_run<M: RoverModel>(
-    s: &Scenario,
-    model: &M,
-    sink: &mut RunSink<'_, M>,
-    reason: Option<String>,
-    dir: &OutDir,
-    stderr: &mut dyn Write,
-) -> Result<(Vec<Pending>, IndexEntry), Error> {
-    let mut files = vec![sink.finish(reason.as_deref())?];
-    let samples = sink.track.samples();
-    // The figures of an incomplete run say so in their titles.
-    let marked = reason.as_ref().map(|r| {
-        let t = samples.last().map_or(0.0, |x| x.t);
-        let what = if r.starts_with("interrupted") {
-            "interrupted"
-        } else {
-            "failed"
+/// The largest page of an earlier command read back for its runs.
+const MAX_PAGE: u64 = 256 << 20;
+
+impl Staging<'_> {
+    /// Prepare every file of the runs (their CSV files, metadata, figures and the folder's
+    /// index, in the order [`OutDir::commit_all`] puts them in place: the index last),
+    /// noting in `outcomes` how each run ended. The first file that cannot be written is
+    /// the error.
+    fn all<V: Vehicle>(
+        &mut self,
+        scenarios: &[Scenario],
+        reports: Vec<RunReport>,
+        sinks: Vec<RunSink<'_, Rover<V>>>,
+        models: &[Rover<V>],
+        outcomes: &mut Vec<Outcome>,
+    ) -> Result<Vec<Pending>, Error> {
+        let mut files = Vec::new();
+        let mut runs = Vec::new();
+        let mut first_error = None;
+        for (((s, report), mut sink), model) in scenarios.iter().zip(reports).zip(sinks).zip(models)
+        {
+            let ending = Ending::of(&report, sink.error.is_none());
+            let reason = ending.reason();
+            let rows = report.rows as u64;
+            outcomes.push(Outcome {
+                name: s.name.clone(),
+                ending,
+                csv: sink.path.clone(),
+                report,
+            });
+            if first_error.is_some() {
+                continue;
+            }
+            match self.run(s, model, &mut sink, reason, rows) {
+                Ok((run_files, entry)) => {
+                    files.extend(run_files);
+                    runs.push(entry.html());
+                }
+                Err(e) => first_error = Some(e),
+            }
+        }
+        if let Some(e) = first_error {
+            return Err(e);
+        }
+        files.push(self.index(runs)?);
+        Ok(files)
+    }
+
+    /// One run's files (its CSV, its metadata, marked incomplete with `reason`, and its
+    /// figures) and its entry on the index page.
+    fn run<M: RoverModel>(
+        &mut self,
+        s: &Scenario,
+        model: &M,
+        sink: &mut RunSink<'_, M>,
+        reason: Option<String>,
+        rows: u64,
+    ) -> Result<(Vec<Pending>, IndexEntry), Error> {
+        let record = RunRecord {
+            command: self.command,
+            scenario: s,
+            rows,
+            incomplete: reason.as_deref(),
         };
-        let mut marked = s.clone();
-        marked.description = format!("{} (incomplete: {what} after t = {t:?})", s.description)
-            .trim_start()
-            .to_string();
-        marked
-    });
-    let (figures, view) = report_parts(
-        model,
-        marked.as_ref().unwrap_or(s),
-        &samples,
-        dir,
-        stderr,
-        &mut files,
-    )?;
-    let entry = IndexEntry {
-        name: s.name.clone(),
-        description: s.description.clone(),
-        summary: summarize_track(&sink.track),
-        failure: reason,
-        view,
-        figures,
-        sections: modes_section(model, &s.name, &samples)
-            .into_iter()
-            .collect(),
-    };
-    Ok((files, entry))
+        let mut files = vec![
+            sink.finish()?,
+            self.dir.stage(
+                &format!("{}.json", s.name),
+                metadata(&M::INFO, &record).as_bytes(),
+            )?,
+        ];
+        let samples = sink.track.samples();
+        // The figures of an incomplete run say so in their titles.
+        let marked = reason.as_ref().map(|r| {
+            let t = samples.last().map_or(0.0, |x| x.t);
+            let what = if r.starts_with("interrupted") {
+                "interrupted"
+            } else {
+                "failed"
+            };
+            let mut marked = s.clone();
+            marked.description = format!("{} (incomplete: {what} after t = {t:?})", s.description)
+                .trim_start()
+                .to_string();
+            marked
+        });
+        let (figures, view) = report_parts(
+            model,
+            marked.as_ref().unwrap_or(s),
+            &samples,
+            self.dir,
+            self.stderr,
+            &mut files,
+        )?;
+        let entry = IndexEntry {
+            name: s.name.clone(),
+            description: s.description.clone(),
+            summary: summarize_track(&sink.track),
+            failure: reason,
+            view,
+            figures,
+            sections: modes_section(model, &s.name, &samples)
+                .into_iter()
+                .collect(),
+        };
+        Ok((files, entry))
+    }
+
+    /// The folder's page: this command's runs merged into those the page already listed
+    /// (kept while their CSV is there), and every other run whose CSV the marker lists.
+    fn index(&mut self, current: Vec<RunHtml>) -> Result<Pending, Error> {
+        let dir = self.dir;
+        let earlier = dir
+            .read_ours("index.html", MAX_PAGE)
+            .map(|p| runs_of_page(&p))
+            .unwrap_or_default();
+        let ours = current.len();
+        let mut runs = merge(earlier, current, &|n| dir.has(&format!("{n}.csv")));
+        let mut by_files: Vec<RunHtml> = dir
+            .listed()
+            .filter_map(|f| f.strip_suffix(".csv"))
+            .filter(|n| dir.has(&format!("{n}.csv")) && !runs.iter().any(|r| r.name == *n))
+            .map(|n| {
+                let files: Vec<String> = std::iter::once(format!("{n}.csv"))
+                    .chain(std::iter::once(format!("{n}.json")))
+                    .chain(figure_files(n))
+                    .filter(|f| dir.has(f))
+                    .collect();
+                run_by_files(n, &files)
+            })
+            .collect();
+        runs.append(&mut by_files);
+        let html = if runs.len() > ours {
+            let title = format!("MAARCO runs in {}", dir.path().display());
+            let note = format!(
+                "{} runs in this folder; the latest command: {}",
+                runs.len(),
+                self.title
+            );
+            page(&title, Some(&note), &runs)
+        } else {
+            page(self.title, None, &runs)
+        };
+        dir.stage("index.html", html.as_bytes())
+    }
 }
 
 /// A run's figures (staged into `files`; a figure that cannot be drawn is a warning, one

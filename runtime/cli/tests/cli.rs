@@ -88,15 +88,17 @@ fn paper_runs_the_six_cases_with_the_strip_model() {
     for c in CASES {
         let strip = fs::read_to_string(d.join(format!("strip/{c}.csv"))).unwrap();
         let point = fs::read_to_string(d.join(format!("point/{c}.csv"))).unwrap();
-        assert!(strip.starts_with("# model maarco_strip: "), "{c}");
+        let meta: serde_json::Value =
+            serde_json::from_slice(&fs::read(d.join(format!("strip/{c}.json"))).unwrap()).unwrap();
+        assert_eq!(meta["model"]["name"], "maarco_strip", "{c}");
         assert_eq!(
-            strip.lines().nth(1),
-            point.lines().nth(1),
+            strip.lines().next(),
+            point.lines().next(),
             "{c}: the same columns"
         );
         assert_eq!(
             strip.lines().count(),
-            2 + 21,
+            1 + 21,
             "{c}: rows at 0, 0.05, ..., 1"
         );
         if c == "yaw_thrust" {
@@ -152,14 +154,25 @@ fn paper_writes_everything_and_matches_scenario_files() {
         );
         let csv = fs::read_to_string(d.join(format!("p/{c}.csv"))).unwrap();
         let mut lines = csv.lines();
-        assert!(lines.next().unwrap().starts_with("# model maarco: "), "{c}");
         assert!(
             lines
                 .next()
                 .unwrap()
-                .starts_with("t,x,y,z,phi,theta,psi,u1,u2,u3,u4,u5,u6,")
+                .starts_with("t,x,y,z,phi,theta,psi,u1,u2,u3,u4,u5,u6,"),
+            "{c}: the header is the first line"
         );
-        assert_eq!(csv.lines().count(), 2 + 41, "{c}: rows at 0, 0.05, ..., 2");
+        assert_eq!(csv.lines().count(), 1 + 41, "{c}: rows at 0, 0.05, ..., 2");
+        let meta: serde_json::Value =
+            serde_json::from_slice(&fs::read(d.join(format!("p/{c}.json"))).unwrap()).unwrap();
+        assert_eq!(
+            (&meta["model"]["name"], &meta["rows"], &meta["complete"]),
+            (
+                &serde_json::json!("maarco"),
+                &serde_json::json!(41),
+                &serde_json::json!(true)
+            ),
+            "{c}"
+        );
         // The shipped scenario file reproduces `maarco paper` byte for byte.
         let o = maarco(
             &[
@@ -323,11 +336,22 @@ fn integration_failure_writes_incomplete_output() {
     );
     let csv = fs::read_to_string(d.join("o/short.csv")).unwrap();
     assert!(
-        csv.lines()
-            .last()
+        csv.lines().all(|l| !l.starts_with('#')),
+        "only the header and rows"
+    );
+    let meta: serde_json::Value =
+        serde_json::from_slice(&fs::read(d.join("o/short.json")).unwrap()).unwrap();
+    assert_eq!(meta["complete"], false);
+    assert!(
+        meta["incomplete"]
+            .as_str()
             .unwrap()
-            .starts_with("# incomplete: integration failed"),
-        "{csv}"
+            .starts_with("integration failed"),
+        "{meta}"
+    );
+    assert_eq!(
+        meta["rows"].as_u64().unwrap() as usize,
+        csv.lines().count() - 1
     );
     assert!(
         fs::read_to_string(d.join("o/index.html"))
@@ -380,4 +404,126 @@ fn bad_usage_exits_non_zero_without_panic() {
         assert!(!stderr(&o).contains("panicked"));
     }
     assert!(!d.join("paper-out").exists());
+}
+
+/// The folder's page lists every run in the folder (issue 28, item 9): a second
+/// `simulate` and a `paper` into the same folder add theirs, a run run again keeps its
+/// place, a run whose CSV is gone leaves the page, and a run from a page that kept no
+/// summaries (an older version's) is listed by its files.
+#[test]
+fn the_index_lists_every_run_in_the_folder() {
+    let d = tmp("every-run");
+    for (name, thrust) in [("first", 10), ("second", 4)] {
+        fs::write(
+            d.join(format!("{name}.toml")),
+            format!("duration = 0.5\n[inputs]\nT2 = {thrust}\n"),
+        )
+        .unwrap();
+    }
+    let run = |args: &[&str]| {
+        let o = maarco(args, &d);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+    };
+    let page = || fs::read_to_string(d.join("o/index.html")).unwrap();
+    let order = |page: &str, names: &[&str]| -> Vec<usize> {
+        names
+            .iter()
+            .map(|n| {
+                page.find(&format!("<section id=\"{n}\">"))
+                    .unwrap_or_else(|| panic!("the page lacks {n}"))
+            })
+            .collect()
+    };
+    run(&["simulate", "first.toml", "--out", "o", "-q"]);
+    run(&["simulate", "second.toml", "--out", "o", "-q"]);
+    let p = page();
+    assert!(p.contains("2 runs in this folder"), "{p}");
+    assert!(
+        p.contains("rv-data\">{\"version\":2,\"name\":\"first\""),
+        "the first run's view stays"
+    );
+    run(&["paper", "--duration", "0.2", "--out", "o", "-q"]);
+    run(&["simulate", "first.toml", "--out", "o", "-q"]);
+    let p = page();
+    let at = order(
+        &p,
+        &["first", "second", "forward_thrust", "pitch_sliding_mass"],
+    );
+    assert!(
+        at.windows(2).all(|w| w[0] < w[1]),
+        "in the order they came: {at:?}"
+    );
+    assert!(
+        p.contains("8 runs in this folder"),
+        "the six paper cases too"
+    );
+    assert_eq!(p.matches("<section id=\"first\">").count(), 1, "first once");
+    // A run whose CSV is gone leaves the page at the next command.
+    fs::remove_file(d.join("o/second.csv")).unwrap();
+    run(&["simulate", "first.toml", "--out", "o", "-q"]);
+    assert!(!page().contains("<section id=\"second\">"));
+    // A page without the markers (an older maarco's): its runs are listed by their files.
+    fs::write(d.join("o/index.html"), "<html>old</html>").unwrap();
+    run(&["simulate", "first.toml", "--out", "o", "-q"]);
+    let p = page();
+    assert!(
+        p.contains("<a href=\"yaw_thrust.csv\">yaw_thrust.csv</a>") && p.contains("an earlier run"),
+        "{p}"
+    );
+    assert_eq!(
+        p.matches("<section id=").count(),
+        7,
+        "first and the six paper cases"
+    );
+    fs::remove_dir_all(&d).unwrap();
+}
+
+/// `maarco models` says where a first scenario goes (issue 28, item 9): the net vertical
+/// force at rest with the defaults, the speed it sinks at, and the ballast that balances
+/// it, each computed from the model; followed, the advice holds: that ballast makes the
+/// rover neutral, and the sinking speed is what a run reaches.
+#[test]
+fn models_says_the_defaults_sink_and_what_balances_them() {
+    let o = maarco(&["models"], Path::new("."));
+    let text = String::from_utf8_lossy(&o.stdout).into_owned();
+    let line = text
+        .lines()
+        .find(|l| l.contains("at rest with every input at its default"))
+        .expect("the defaults' line");
+    assert!(line.contains("the rover sinks"), "{line}");
+    let number_after = |what: &str| -> f64 {
+        let rest =
+            &line[line.find(what).unwrap_or_else(|| panic!("{what}: {line}")) + what.len()..];
+        rest.split_whitespace().next().unwrap().parse().unwrap()
+    };
+    let speed = number_after("to a steady ");
+    let ballast = number_after("B2 + B5 = ");
+    // The advice, followed: neutral with it, sinking at that speed without.
+    let case = format!(
+        r#"{{"q": [0,0,0,0,0,0], "u": [0,0,0,0,0,0], "inputs": {{"B2": {}, "B5": {}}}}}"#,
+        ballast / 2.0,
+        ballast / 2.0
+    );
+    let o = maarco_stdin(&["eval"], &case);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["f"][2].as_f64().unwrap().abs() < 1e-3, "{}", v["f"]);
+    let d = tmp("defaults");
+    fs::write(d.join("s.toml"), "duration = 60\noutput_interval = 1\n").unwrap();
+    let o = maarco(&["simulate", "s.toml", "--out", "o", "-q"], &d);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = fs::read_to_string(d.join("o/s.csv")).unwrap();
+    let u3: f64 = csv
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .nth(9)
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(
+        (u3 + speed).abs() < 1e-3 * speed,
+        "the run sinks at {u3}, models says {speed}"
+    );
+    fs::remove_dir_all(&d).unwrap();
 }

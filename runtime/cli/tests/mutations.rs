@@ -267,9 +267,9 @@ fn check(code: i32, err: &str, input: &str, out: &Path) {
                 "exit 1 without a failure: {err}\nfor:\n{input}"
             );
             let marked = std::fs::read_dir(out).unwrap().flatten().any(|e| {
-                e.path().extension().is_some_and(|x| x == "csv")
+                e.path().extension().is_some_and(|x| x == "json")
                     && std::fs::read_to_string(e.path())
-                        .is_ok_and(|t| t.contains("# incomplete: integration failed"))
+                        .is_ok_and(|t| t.contains("\"incomplete\": \"integration failed"))
             });
             assert!(marked, "no CSV marked incomplete for:\n{input}");
         }

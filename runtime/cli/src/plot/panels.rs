@@ -122,10 +122,19 @@ fn motion_panels<M: RoverModel>(case: &str, samples: &[Sample<M::Inputs>]) -> Ve
             .map(|(k, i)| time_series(samples, q[i].name, k, i == key, |s| s.q[i]))
             .collect()
     };
-    let angle_title = if key >= 3 {
-        format!("(d) {key_label} vs time (with the other Euler angles)")
-    } else {
-        "(d) Euler angles vs time".into()
+    // The heading angle grows without bound in a turn (-750 rad in 5.3) while roll and
+    // pitch stay within a fraction of a radian: it gets a panel, and an axis, of its own
+    // (unwrapped, as in the CSV).
+    let angles = |range: std::ops::Range<usize>| -> String {
+        let names: Vec<&str> = range.map(|i| q[i].name).collect();
+        names.join(", ")
+    };
+    let emphasis = |range: std::ops::Range<usize>| -> String {
+        if range.contains(&key) && range.len() > 1 {
+            format!(" ({key_label} drawn thicker)")
+        } else {
+            String::new()
+        }
     };
     vec![
         path("(a) rover path, top view (x-y)", 1, label(1)),
@@ -139,7 +148,20 @@ fn motion_panels<M: RoverModel>(case: &str, samples: &[Sample<M::Inputs>]) -> Ve
             format!("position [{}]", q[0].unit),
             coords(0..3),
         ),
-        time_panel(angle_title, format!("angle [{}]", q[3].unit), coords(3..6)),
+        time_panel(
+            format!("(d) {} vs time{}", angles(3..5), emphasis(3..5)),
+            format!("angle [{}]", q[3].unit),
+            coords(3..5),
+        ),
+        time_panel(
+            format!(
+                "(e) {} vs time (own axis, unwrapped){}",
+                angles(5..6),
+                emphasis(5..6)
+            ),
+            format!("angle [{}]", q[5].unit),
+            coords(5..6),
+        ),
     ]
 }
 
@@ -165,7 +187,7 @@ fn short(x: f64) -> String {
 /// Speeds, kinetic energy, inputs; and `name = value unit` of each input constant throughout.
 fn dynamics_panels<M: RoverModel>(samples: &[Sample<M::Inputs>]) -> (Vec<Panel>, Vec<String>) {
     let info = &M::INFO;
-    let mut letter = b'e'..=b'z';
+    let mut letter = b'f'..=b'z';
     let mut next = || letter.next().map_or('?', char::from);
     let mut panels = Vec::new();
     for (unit, speeds) in by_unit(info.speeds.iter().enumerate().map(|(i, s)| (s.unit, i))) {
@@ -263,12 +285,13 @@ mod tests {
             "y [m]",
             "time t [s]",
             "angle [rad]",
-            "yaw psi vs time",
+            "(d) phi, theta vs time",
+            "(e) psi vs time (own axis, unwrapped)",
         ] {
             assert!(f[0].figure.svg.contains(s), "motion figure lacks {s}");
         }
         for s in [
-            "speeds u1, u2, u3 vs time",
+            "(f) speeds u1, u2, u3 vs time",
             "speed [m/s]",
             "speeds u4, u5, u6 vs time",
             "speed [rad/s]",
@@ -278,8 +301,8 @@ mod tests {
         ] {
             assert!(f[1].figure.svg.contains(s), "dynamics figure lacks {s}");
         }
-        // Every time panel reports its axis: (c), (d); speeds x2, energy, x_p.
-        assert_eq!(f[0].figure.time_axes.len(), 2);
+        // Every time panel reports its axis: (c), (d), (e); speeds x2, energy, x_p.
+        assert_eq!(f[0].figure.time_axes.len(), 3);
         assert_eq!(f[1].figure.time_axes.len(), 4);
         // The constant inputs get no line; the note gives their values.
         assert!(!f[1].figure.svg.contains("theta_A") && !f[1].figure.svg.contains("T2"));

@@ -31,13 +31,16 @@ fn an_interrupt_flag_set_in_process_ends_the_run_cleanly() {
         "{message}"
     );
     let csv = fs::read_to_string(d.join("out/s.csv")).unwrap();
-    let last = csv.lines().last().unwrap();
+    let meta: serde_json::Value =
+        serde_json::from_slice(&fs::read(d.join("out/s.json")).unwrap()).unwrap();
     assert!(
-        last.starts_with("# incomplete: interrupted at t = "),
-        "{last}"
+        meta["incomplete"]
+            .as_str()
+            .is_some_and(|r| r.starts_with("interrupted at t = ")),
+        "{meta}"
     );
     assert!(
-        csv.lines().nth(2).unwrap().starts_with("0.0,"),
+        csv.lines().nth(1).unwrap().starts_with("0.0,"),
         "the row at t = 0"
     );
     let index = fs::read_to_string(d.join("out/index.html")).unwrap();
@@ -135,18 +138,18 @@ fn interrupt_child(signal: &str) {
         "{signal}: the rows so far are kept ({} lines)",
         lines.len()
     );
-    let last = lines.last().unwrap();
+    let meta: serde_json::Value =
+        serde_json::from_slice(&fs::read(d.join("out/long.json")).unwrap()).unwrap();
     assert!(
-        last.starts_with("# incomplete: interrupted at t = "),
-        "{last}"
+        meta["incomplete"]
+            .as_str()
+            .is_some_and(|r| r.starts_with("interrupted at t = ")),
+        "{meta}"
     );
-    // Every row is whole: as many fields as the header.
-    let fields = lines[1].split(',').count();
-    assert!(
-        lines[2..lines.len() - 1]
-            .iter()
-            .all(|l| l.split(',').count() == fields)
-    );
+    assert_eq!(meta["rows"].as_u64().unwrap() as usize, lines.len() - 1);
+    // Every row is whole: as many fields as the header, the first line.
+    let fields = lines[0].split(',').count();
+    assert!(lines[1..].iter().all(|l| l.split(',').count() == fields));
     assert!(
         fs::read_to_string(d.join("out/index.html"))
             .unwrap()

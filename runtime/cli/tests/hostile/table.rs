@@ -739,6 +739,25 @@ pub fn cases() -> Vec<Case> {
             "s.toml",
             "duration = 1\n[inputs]\nT2 = { step = [[0.5, 1]] }\n",
         ),
+        // --- eval takes a vector input whole or by component (issue 28, item 9) --------
+        eval(
+            "vF by component, as the output names it",
+            r#"{"q": [0,0,0,0,0,0], "u": [0,0,0,0,0,0], "inputs": {"vF_x": 0.1, "aF_z": 0.5}}"#,
+            0,
+            &[],
+        ),
+        eval(
+            "vF whole and by component",
+            r#"{"q": [0,0,0,0,0,0], "u": [0,0,0,0,0,0], "inputs": {"vF": [0, 0, 0], "vF_y": 0.1}}"#,
+            2,
+            &["case 0", "inputs.vF and inputs.vF_y", "not both"],
+        ),
+        eval(
+            "a component of a scalar input",
+            r#"{"q": [0,0,0,0,0,0], "u": [0,0,0,0,0,0], "inputs": {"T2_x": 1}}"#,
+            2,
+            &["inputs.T2_x", "unknown input", "vF_x"],
+        ),
         // --- the smaller inconsistencies (issue 28, item 8) ---------------------------
         eval(
             "JSON with a byte-order mark (as TOML with one)",
