@@ -6,13 +6,16 @@
 //! library; on bare metal (`default-features = false, features = ["libm"]`) the
 //! `libm` crate's, its one optional dependency ([`math`]).
 //!
-//! Each model module has `INFO` (its metadata: [`model::ModelInfo`]), `Params`,
-//! `Inputs`, `mass_matrix`, `forcing`, `kinematics` and `layout`: solve
-//! `M u' = f`, integrate `q' = W(q) u`. `Coefficients` holds the parameter-only
-//! work, done once per parameter set; the `_with` functions take it and do only
-//! the per-call part; a model whose `M` depends on inputs only adds a
-//! `Configuration` and the `_in` functions. A vehicle model's `Model`
-//! implements [`model::Vehicle`]; [`with_vehicle`] picks one by name.
+//! Each model module has `INFO` (its metadata: [`model::ModelInfo`]), `Params`
+//! (`Params::builder()` sets parameters by name and derives the others),
+//! `Inputs`, and `mass_matrix`, `forcing`, `kinematics` and `layout` from the
+//! parameters: solve `M u' = f`, integrate `q' = W(q) u`. `Coefficients` holds
+//! the parameter-only work, done once per parameter set, and its methods
+//! (`k.mass_matrix(q, inputs)`, `k.forcing(q, u, inputs)`) do only the per-call
+//! part; a model whose `M` depends on inputs only adds a `Configuration`, the
+//! configuration-only work, with the same methods (`c.forcing(q, u, inputs)`).
+//! A vehicle model's `Model` implements [`model::Vehicle`]; [`with_vehicle`]
+//! picks one by name.
 #![no_std]
 #![forbid(unsafe_code)]
 #![warn(missing_docs)]

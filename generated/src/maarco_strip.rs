@@ -2,21 +2,21 @@
 //! MAARCO amphibious rover, underwater dynamics (Kane's method, docs/model.md), drag integrated along each body (26).
 //!
 //! Operation counts (each binary `+ - * /` one operation, each call one):
-//! - `mass_matrix`, per call (`mass_matrix_with`; `mass_matrix` from `Params` adds the coefficients): 75 ops (29 add/sub, 42 mul, 0 div, 0 sqrt, 4 trig)
+//! - `mass_matrix`, per call (`Coefficients::mass_matrix`; `mass_matrix` from `Params` adds the coefficients): 75 ops (29 add/sub, 42 mul, 0 div, 0 sqrt, 4 trig)
 //! - `mass_matrix`, once per parameter set (in `Coefficients::new`): 588 ops (252 add/sub, 336 mul, 0 div, 0 sqrt, 0 trig)
 //! - `Configuration::new` (`M` and the configuration part of `f`, sharing their sines and cosines), once per configuration: 169 ops (29 add/sub, 136 mul, 0 div, 0 sqrt, 4 trig)
-//! - `forcing`, per call with a `Configuration` (`forcing_in`): 1641 ops (726 add/sub, 836 mul, 36 div, 43 sqrt, 0 trig)
-//! - `forcing`, its configuration part alone (what `forcing_with` adds to every call; `Configuration::new` shares it with `M`): 98 ops (0 add/sub, 94 mul, 0 div, 0 sqrt, 4 trig)
+//! - `forcing`, per call with a `Configuration` (`Configuration::forcing`): 1641 ops (726 add/sub, 836 mul, 36 div, 43 sqrt, 0 trig)
+//! - `forcing`, its configuration part alone (what `Coefficients::forcing` adds to every call; `Configuration::new` shares it with `M`): 98 ops (0 add/sub, 94 mul, 0 div, 0 sqrt, 4 trig)
 //! - `forcing`, once per parameter set (in `Coefficients::new`): 639 ops (241 add/sub, 398 mul, 0 div, 0 sqrt, 0 trig)
 //! - `mass_matrix_and_forcing`, `M` and `f` from `Params` as one program (nothing staged): 2396 ops (1046 add/sub, 1261 mul, 36 div, 43 sqrt, 10 trig)
 //! - `kinematics`: 47 ops (13 add/sub, 27 mul, 1 div, 0 sqrt, 6 trig)
 //! - `attitude`: 25 ops (4 add/sub, 15 mul, 0 div, 0 sqrt, 6 trig)
 //! - `attitude_and_kinematics`: 51 ops (13 add/sub, 31 mul, 1 div, 0 sqrt, 6 trig)
 //! - `layout`: 60 ops (12 add/sub, 44 mul, 0 div, 0 sqrt, 4 trig)
-//! - `jacobians`, per call with a `Configuration` (`jacobians_in`): 23559 ops (11943 add/sub, 11407 mul, 117 div, 86 sqrt, 6 trig)
-//! - `jacobians`, its configuration part alone (what `jacobians_with` adds to every call; `Configuration::new` shares it with `M`): 1287 ops (284 add/sub, 999 mul, 0 div, 0 sqrt, 4 trig)
-//! - `jacobians`, once per parameter set (in `Coefficients::new`): 936 ops (320 add/sub, 616 mul, 0 div, 0 sqrt, 0 trig)
-//! - `mass_matrix_with` and `forcing_with` together, per call: 1814; with a `Configuration` reused (it holds `M`), `forcing_in` alone: 1641
+//! - `jacobians`, per call with a `JacobianConfiguration` (`JacobianConfiguration::jacobians`): 23559 ops (11943 add/sub, 11407 mul, 117 div, 86 sqrt, 6 trig)
+//! - `jacobians`, its configuration part alone (what `JacobianCoefficients::jacobians` adds to every call; `JacobianConfiguration::new` computes it once): 1287 ops (284 add/sub, 999 mul, 0 div, 0 sqrt, 4 trig)
+//! - `jacobians`, once per parameter set (in `JacobianCoefficients::new`): 936 ops (320 add/sub, 616 mul, 0 div, 0 sqrt, 0 trig)
+//! - `Coefficients::mass_matrix` and `Coefficients::forcing` together, per call: 1814; with a `Configuration` reused (it holds `M`), `Configuration::forcing` alone: 1641
 
 #![allow(
     non_snake_case,
@@ -57,7 +57,7 @@ pub const INFO: crate::model::ModelInfo = crate::model::ModelInfo {
         crate::model::ParamInfo {
             name: "d1",
             unit: "m",
-            description: "diameter of body L1 (arm link)",
+            description: "diameter of body L1 (left arm link)",
             default: crate::model::DefaultValue::Number(0.0127),
             derived: false,
             domain: crate::model::Domain::Positive,
@@ -65,7 +65,7 @@ pub const INFO: crate::model::ModelInfo = crate::model::ModelInfo {
         crate::model::ParamInfo {
             name: "d2",
             unit: "m",
-            description: "diameter of body L2 (helical drive)",
+            description: "diameter of body L2 (left arm helical drive)",
             default: crate::model::DefaultValue::Number(0.0635),
             derived: false,
             domain: crate::model::Domain::Positive,
@@ -73,7 +73,7 @@ pub const INFO: crate::model::ModelInfo = crate::model::ModelInfo {
         crate::model::ParamInfo {
             name: "d3",
             unit: "m",
-            description: "diameter of body L3 (arm link)",
+            description: "diameter of body L3 (left arm link)",
             default: crate::model::DefaultValue::Number(0.0127),
             derived: false,
             domain: crate::model::Domain::Positive,
@@ -81,7 +81,7 @@ pub const INFO: crate::model::ModelInfo = crate::model::ModelInfo {
         crate::model::ParamInfo {
             name: "d4",
             unit: "m",
-            description: "diameter of body L4 (arm link)",
+            description: "diameter of body L4 (right arm link)",
             default: crate::model::DefaultValue::Number(0.0127),
             derived: false,
             domain: crate::model::Domain::Positive,
@@ -89,7 +89,7 @@ pub const INFO: crate::model::ModelInfo = crate::model::ModelInfo {
         crate::model::ParamInfo {
             name: "d5",
             unit: "m",
-            description: "diameter of body L5 (helical drive)",
+            description: "diameter of body L5 (right arm helical drive)",
             default: crate::model::DefaultValue::Number(0.0635),
             derived: false,
             domain: crate::model::Domain::Positive,
@@ -97,7 +97,7 @@ pub const INFO: crate::model::ModelInfo = crate::model::ModelInfo {
         crate::model::ParamInfo {
             name: "d6",
             unit: "m",
-            description: "diameter of body L6 (arm link)",
+            description: "diameter of body L6 (right arm link)",
             default: crate::model::DefaultValue::Number(0.0127),
             derived: false,
             domain: crate::model::Domain::Positive,
@@ -105,7 +105,7 @@ pub const INFO: crate::model::ModelInfo = crate::model::ModelInfo {
         crate::model::ParamInfo {
             name: "l1",
             unit: "m",
-            description: "length of body L1 (arm link)",
+            description: "length of body L1 (left arm link)",
             default: crate::model::DefaultValue::Number(0.254),
             derived: false,
             domain: crate::model::Domain::Positive,
@@ -113,7 +113,7 @@ pub const INFO: crate::model::ModelInfo = crate::model::ModelInfo {
         crate::model::ParamInfo {
             name: "l2",
             unit: "m",
-            description: "length of body L2 (helical drive)",
+            description: "length of body L2 (left arm helical drive)",
             default: crate::model::DefaultValue::Number(0.3175),
             derived: false,
             domain: crate::model::Domain::Positive,
@@ -121,7 +121,7 @@ pub const INFO: crate::model::ModelInfo = crate::model::ModelInfo {
         crate::model::ParamInfo {
             name: "l3",
             unit: "m",
-            description: "length of body L3 (arm link)",
+            description: "length of body L3 (left arm link)",
             default: crate::model::DefaultValue::Number(0.254),
             derived: false,
             domain: crate::model::Domain::Positive,
@@ -129,7 +129,7 @@ pub const INFO: crate::model::ModelInfo = crate::model::ModelInfo {
         crate::model::ParamInfo {
             name: "l4",
             unit: "m",
-            description: "length of body L4 (arm link)",
+            description: "length of body L4 (right arm link)",
             default: crate::model::DefaultValue::Number(0.254),
             derived: false,
             domain: crate::model::Domain::Positive,
@@ -137,7 +137,7 @@ pub const INFO: crate::model::ModelInfo = crate::model::ModelInfo {
         crate::model::ParamInfo {
             name: "l5",
             unit: "m",
-            description: "length of body L5 (helical drive)",
+            description: "length of body L5 (right arm helical drive)",
             default: crate::model::DefaultValue::Number(0.3175),
             derived: false,
             domain: crate::model::Domain::Positive,
@@ -145,7 +145,7 @@ pub const INFO: crate::model::ModelInfo = crate::model::ModelInfo {
         crate::model::ParamInfo {
             name: "l6",
             unit: "m",
-            description: "length of body L6 (arm link)",
+            description: "length of body L6 (right arm link)",
             default: crate::model::DefaultValue::Number(0.254),
             derived: false,
             domain: crate::model::Domain::Positive,
@@ -307,7 +307,7 @@ pub const INFO: crate::model::ModelInfo = crate::model::ModelInfo {
         crate::model::InputInfo {
             name: "T2",
             unit: "N",
-            description: "net thrust of drive 2 along +i_R",
+            description: "net thrust of drive 2 (left arm) along +i_R",
             kind: crate::model::InputKind::Applied,
             default: 0.0,
             first_scalar: 0usize,
@@ -316,7 +316,7 @@ pub const INFO: crate::model::ModelInfo = crate::model::ModelInfo {
         crate::model::InputInfo {
             name: "T5",
             unit: "N",
-            description: "net thrust of drive 5 along +i_R",
+            description: "net thrust of drive 5 (right arm) along +i_R",
             kind: crate::model::InputKind::Applied,
             default: 0.0,
             first_scalar: 1usize,
@@ -325,7 +325,7 @@ pub const INFO: crate::model::ModelInfo = crate::model::ModelInfo {
         crate::model::InputInfo {
             name: "B2",
             unit: "N",
-            description: "net ballast buoyancy of drive 2 along +k_O",
+            description: "net ballast buoyancy of drive 2 (left arm) along +k_O",
             kind: crate::model::InputKind::Applied,
             default: 0.0,
             first_scalar: 2usize,
@@ -334,7 +334,7 @@ pub const INFO: crate::model::ModelInfo = crate::model::ModelInfo {
         crate::model::InputInfo {
             name: "B5",
             unit: "N",
-            description: "net ballast buoyancy of drive 5 along +k_O",
+            description: "net ballast buoyancy of drive 5 (right arm) along +k_O",
             kind: crate::model::InputKind::Applied,
             default: 0.0,
             first_scalar: 3usize,
@@ -365,7 +365,7 @@ pub const INFO: crate::model::ModelInfo = crate::model::ModelInfo {
         crate::model::InputInfo {
             name: "theta_A",
             unit: "rad",
-            description: "A-B arm angle",
+            description: "left arm angle (the A-B arm, drive 2)",
             kind: crate::model::InputKind::Prescribed {
                 derivatives: 2usize,
             },
@@ -376,7 +376,7 @@ pub const INFO: crate::model::ModelInfo = crate::model::ModelInfo {
         crate::model::InputInfo {
             name: "theta_C",
             unit: "rad",
-            description: "C-D arm angle",
+            description: "right arm angle (the C-D arm, drive 5)",
             kind: crate::model::InputKind::Prescribed {
                 derivatives: 2usize,
             },
@@ -666,39 +666,41 @@ pub const INFO: crate::model::ModelInfo = crate::model::ModelInfo {
 };
 /// The model's parameters (all symbolic in the derivation, so changing
 /// one needs no regeneration).
+///
+/// Some defaults are formulas of other parameters ([`Params::DERIVED`]). [`Params::builder`] sets parameters by name and derives the others from them; a plain field write (`p.rho = value`) changes that field alone and leaves the parameters derived from it at their old values.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params {
-    /// water density \[kg/m^3\] (default 998.2).
+    /// water density \[kg/m^3\] (default 998.2). Derived from it unless given: `m1`, `m2`, `m3`, `m4`, `m5`, `m6`, `m_rov`; writing this field leaves them as they are (set it with [`Params::builder`] to have them follow).
     pub rho: f64,
     /// gravitational acceleration \[m/s^2\] (default 9.81).
     pub g: f64,
-    /// diameter of body L1 (arm link) \[m\] (default 0.0127).
+    /// diameter of body L1 (left arm link) \[m\] (default 0.0127). Derived from it unless given: `b`, `a`, `m1`, `m_rov`; writing this field leaves them as they are (set it with [`Params::builder`] to have them follow).
     pub d1: f64,
-    /// diameter of body L2 (helical drive) \[m\] (default 0.0635).
+    /// diameter of body L2 (left arm helical drive) \[m\] (default 0.0635). Derived from it unless given: `m2`; writing this field leaves them as they are (set it with [`Params::builder`] to have them follow).
     pub d2: f64,
-    /// diameter of body L3 (arm link) \[m\] (default 0.0127).
+    /// diameter of body L3 (left arm link) \[m\] (default 0.0127). Derived from it unless given: `b`, `a`, `m3`, `m_rov`; writing this field leaves them as they are (set it with [`Params::builder`] to have them follow).
     pub d3: f64,
-    /// diameter of body L4 (arm link) \[m\] (default 0.0127).
+    /// diameter of body L4 (right arm link) \[m\] (default 0.0127). Derived from it unless given: `m4`; writing this field leaves them as they are (set it with [`Params::builder`] to have them follow).
     pub d4: f64,
-    /// diameter of body L5 (helical drive) \[m\] (default 0.0635).
+    /// diameter of body L5 (right arm helical drive) \[m\] (default 0.0635). Derived from it unless given: `m5`; writing this field leaves them as they are (set it with [`Params::builder`] to have them follow).
     pub d5: f64,
-    /// diameter of body L6 (arm link) \[m\] (default 0.0127).
+    /// diameter of body L6 (right arm link) \[m\] (default 0.0127). Derived from it unless given: `m6`; writing this field leaves them as they are (set it with [`Params::builder`] to have them follow).
     pub d6: f64,
-    /// length of body L1 (arm link) \[m\] (default 0.254).
+    /// length of body L1 (left arm link) \[m\] (default 0.254). Derived from it unless given: `m1`; writing this field leaves them as they are (set it with [`Params::builder`] to have them follow).
     pub l1: f64,
-    /// length of body L2 (helical drive) \[m\] (default 0.3175).
+    /// length of body L2 (left arm helical drive) \[m\] (default 0.3175). Derived from it unless given: `b`, `a`, `m2`, `m_rov`; writing this field leaves them as they are (set it with [`Params::builder`] to have them follow).
     pub l2: f64,
-    /// length of body L3 (arm link) \[m\] (default 0.254).
+    /// length of body L3 (left arm link) \[m\] (default 0.254). Derived from it unless given: `m3`; writing this field leaves them as they are (set it with [`Params::builder`] to have them follow).
     pub l3: f64,
-    /// length of body L4 (arm link) \[m\] (default 0.254).
+    /// length of body L4 (right arm link) \[m\] (default 0.254). Derived from it unless given: `m4`; writing this field leaves them as they are (set it with [`Params::builder`] to have them follow).
     pub l4: f64,
-    /// length of body L5 (helical drive) \[m\] (default 0.3175).
+    /// length of body L5 (right arm helical drive) \[m\] (default 0.3175). Derived from it unless given: `m5`; writing this field leaves them as they are (set it with [`Params::builder`] to have them follow).
     pub l5: f64,
-    /// length of body L6 (arm link) \[m\] (default 0.254).
+    /// length of body L6 (right arm link) \[m\] (default 0.254). Derived from it unless given: `m6`; writing this field leaves them as they are (set it with [`Params::builder`] to have them follow).
     pub l6: f64,
-    /// chassis semi-major axis along i_R, (d1/2 + l2 + d3/2)/2 \[m\] (default `1/2*(1/2*d1+1/2*d3+l2)`).
+    /// chassis semi-major axis along i_R, (d1/2 + l2 + d3/2)/2 \[m\] (default `1/2*(1/2*d1+1/2*d3+l2)`). Derived from it unless given: `a`, `m_rov`; writing this field leaves them as they are (set it with [`Params::builder`] to have them follow).
     pub b: f64,
-    /// chassis semi-minor axis along j_R, k_R, b/2 \[m\] (default `1/2*b`).
+    /// chassis semi-minor axis along j_R, k_R, b/2 \[m\] (default `1/2*b`). Derived from it unless given: `m_rov`; writing this field leaves them as they are (set it with [`Params::builder`] to have them follow).
     pub a: f64,
     /// mass of body L1, rho pi (d1/2)^2 l1 \[kg\] (default `1/4*𝜋*rho*d1^2*l1`).
     pub m1: f64,
@@ -780,6 +782,10 @@ impl Params {
         false, false, false, true, true, true, true, true, true, true, true, true, false,
         false, false, false, false, false, false, false, false, false,
     ];
+    /// Parameters set by name, every other one its default, the derived ones computed from those given: `Params::builder().rho(value).build()`.
+    pub fn builder() -> ParamsBuilder {
+        ParamsBuilder::new()
+    }
     /// The parameters as an array, in [`Params::NAMES`] order.
     pub fn to_array(&self) -> [f64; 33usize] {
         [
@@ -818,7 +824,8 @@ impl Params {
             self.k_add,
         ]
     }
-    /// Parameters from an array in [`Params::NAMES`] order.
+    /// Parameters from an array in [`Params::NAMES`] order, used as they are
+    /// (nothing derived).
     pub fn from_array(v: &[f64; 33usize]) -> Params {
         Params {
             rho: v[0usize],
@@ -856,8 +863,9 @@ impl Params {
             k_add: v[32usize],
         }
     }
-    /// Parameters from the given values, every `None` replaced by its
-    /// default; a derived default uses the parameters as resolved so far.
+    /// Parameters from the given values in [`Params::NAMES`] order, every `None`
+    /// replaced by its default; a derived default uses the parameters as
+    /// resolved so far ([`Params::builder`] is the same by name).
     pub fn from_partial(v: &[Option<f64>; 33usize]) -> Params {
         let rho = match v[0usize] {
             Some(x) => x,
@@ -1033,16 +1041,206 @@ impl Default for Params {
         Params::from_partial(&[None; 33usize])
     }
 }
+/// Parameters given by name ([`Params::builder`]): [`ParamsBuilder::build`]
+/// fills in the others, the derived ones from their formulas of the
+/// parameters as given.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParamsBuilder {
+    given: [Option<f64>; 33usize],
+}
+impl Default for ParamsBuilder {
+    fn default() -> Self {
+        ParamsBuilder::new()
+    }
+}
+impl ParamsBuilder {
+    /// Nothing given yet: every parameter at its default.
+    pub fn new() -> ParamsBuilder {
+        ParamsBuilder {
+            given: [None; 33usize],
+        }
+    }
+    /// Set `rho` to `value`; the parameters derived from it follow unless set too.
+    pub fn rho(mut self, value: f64) -> ParamsBuilder {
+        self.given[0usize] = Some(value);
+        self
+    }
+    /// Set `g` to `value`.
+    pub fn g(mut self, value: f64) -> ParamsBuilder {
+        self.given[1usize] = Some(value);
+        self
+    }
+    /// Set `d1` to `value`; the parameters derived from it follow unless set too.
+    pub fn d1(mut self, value: f64) -> ParamsBuilder {
+        self.given[2usize] = Some(value);
+        self
+    }
+    /// Set `d2` to `value`; the parameters derived from it follow unless set too.
+    pub fn d2(mut self, value: f64) -> ParamsBuilder {
+        self.given[3usize] = Some(value);
+        self
+    }
+    /// Set `d3` to `value`; the parameters derived from it follow unless set too.
+    pub fn d3(mut self, value: f64) -> ParamsBuilder {
+        self.given[4usize] = Some(value);
+        self
+    }
+    /// Set `d4` to `value`; the parameters derived from it follow unless set too.
+    pub fn d4(mut self, value: f64) -> ParamsBuilder {
+        self.given[5usize] = Some(value);
+        self
+    }
+    /// Set `d5` to `value`; the parameters derived from it follow unless set too.
+    pub fn d5(mut self, value: f64) -> ParamsBuilder {
+        self.given[6usize] = Some(value);
+        self
+    }
+    /// Set `d6` to `value`; the parameters derived from it follow unless set too.
+    pub fn d6(mut self, value: f64) -> ParamsBuilder {
+        self.given[7usize] = Some(value);
+        self
+    }
+    /// Set `l1` to `value`; the parameters derived from it follow unless set too.
+    pub fn l1(mut self, value: f64) -> ParamsBuilder {
+        self.given[8usize] = Some(value);
+        self
+    }
+    /// Set `l2` to `value`; the parameters derived from it follow unless set too.
+    pub fn l2(mut self, value: f64) -> ParamsBuilder {
+        self.given[9usize] = Some(value);
+        self
+    }
+    /// Set `l3` to `value`; the parameters derived from it follow unless set too.
+    pub fn l3(mut self, value: f64) -> ParamsBuilder {
+        self.given[10usize] = Some(value);
+        self
+    }
+    /// Set `l4` to `value`; the parameters derived from it follow unless set too.
+    pub fn l4(mut self, value: f64) -> ParamsBuilder {
+        self.given[11usize] = Some(value);
+        self
+    }
+    /// Set `l5` to `value`; the parameters derived from it follow unless set too.
+    pub fn l5(mut self, value: f64) -> ParamsBuilder {
+        self.given[12usize] = Some(value);
+        self
+    }
+    /// Set `l6` to `value`; the parameters derived from it follow unless set too.
+    pub fn l6(mut self, value: f64) -> ParamsBuilder {
+        self.given[13usize] = Some(value);
+        self
+    }
+    /// Set `b` to `value` instead of deriving it from `1/2*(1/2*d1+1/2*d3+l2)`.
+    pub fn b(mut self, value: f64) -> ParamsBuilder {
+        self.given[14usize] = Some(value);
+        self
+    }
+    /// Set `a` to `value` instead of deriving it from `1/2*b`.
+    pub fn a(mut self, value: f64) -> ParamsBuilder {
+        self.given[15usize] = Some(value);
+        self
+    }
+    /// Set `m1` to `value` instead of deriving it from `1/4*𝜋*rho*d1^2*l1`.
+    pub fn m1(mut self, value: f64) -> ParamsBuilder {
+        self.given[16usize] = Some(value);
+        self
+    }
+    /// Set `m2` to `value` instead of deriving it from `1/4*𝜋*rho*d2^2*l2`.
+    pub fn m2(mut self, value: f64) -> ParamsBuilder {
+        self.given[17usize] = Some(value);
+        self
+    }
+    /// Set `m3` to `value` instead of deriving it from `1/4*𝜋*rho*d3^2*l3`.
+    pub fn m3(mut self, value: f64) -> ParamsBuilder {
+        self.given[18usize] = Some(value);
+        self
+    }
+    /// Set `m4` to `value` instead of deriving it from `1/4*𝜋*rho*d4^2*l4`.
+    pub fn m4(mut self, value: f64) -> ParamsBuilder {
+        self.given[19usize] = Some(value);
+        self
+    }
+    /// Set `m5` to `value` instead of deriving it from `1/4*𝜋*rho*d5^2*l5`.
+    pub fn m5(mut self, value: f64) -> ParamsBuilder {
+        self.given[20usize] = Some(value);
+        self
+    }
+    /// Set `m6` to `value` instead of deriving it from `1/4*𝜋*rho*d6^2*l6`.
+    pub fn m6(mut self, value: f64) -> ParamsBuilder {
+        self.given[21usize] = Some(value);
+        self
+    }
+    /// Set `m_rov` to `value` instead of deriving it from `4/3*𝜋*rho*b*a^2`.
+    pub fn m_rov(mut self, value: f64) -> ParamsBuilder {
+        self.given[22usize] = Some(value);
+        self
+    }
+    /// Set `m_px` to `value`.
+    pub fn m_px(mut self, value: f64) -> ParamsBuilder {
+        self.given[23usize] = Some(value);
+        self
+    }
+    /// Set `m_py` to `value`.
+    pub fn m_py(mut self, value: f64) -> ParamsBuilder {
+        self.given[24usize] = Some(value);
+        self
+    }
+    /// Set `CD_basic` to `value`.
+    pub fn CD_basic(mut self, value: f64) -> ParamsBuilder {
+        self.given[25usize] = Some(value);
+        self
+    }
+    /// Set `CA0` to `value`.
+    pub fn CA0(mut self, value: f64) -> ParamsBuilder {
+        self.given[26usize] = Some(value);
+        self
+    }
+    /// Set `Cdn` to `value`.
+    pub fn Cdn(mut self, value: f64) -> ParamsBuilder {
+        self.given[27usize] = Some(value);
+        self
+    }
+    /// Set `cm_x` to `value`.
+    pub fn cm_x(mut self, value: f64) -> ParamsBuilder {
+        self.given[28usize] = Some(value);
+        self
+    }
+    /// Set `cm_y` to `value`.
+    pub fn cm_y(mut self, value: f64) -> ParamsBuilder {
+        self.given[29usize] = Some(value);
+        self
+    }
+    /// Set `cm_z` to `value`.
+    pub fn cm_z(mut self, value: f64) -> ParamsBuilder {
+        self.given[30usize] = Some(value);
+        self
+    }
+    /// Set `cI` to `value`.
+    pub fn cI(mut self, value: f64) -> ParamsBuilder {
+        self.given[31usize] = Some(value);
+        self
+    }
+    /// Set `k_add` to `value`.
+    pub fn k_add(mut self, value: f64) -> ParamsBuilder {
+        self.given[32usize] = Some(value);
+        self
+    }
+    /// The parameters: those given, the others from their defaults (the derived
+    /// ones from the parameters as given).
+    pub fn build(&self) -> Params {
+        Params::from_partial(&self.given)
+    }
+}
 /// The prescribed inputs ("specified" quantities) at one instant.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Inputs {
-    /// net thrust of drive 2 along +i_R \[N\].
+    /// net thrust of drive 2 (left arm) along +i_R \[N\].
     pub T2: f64,
-    /// net thrust of drive 5 along +i_R \[N\].
+    /// net thrust of drive 5 (right arm) along +i_R \[N\].
     pub T5: f64,
-    /// net ballast buoyancy of drive 2 along +k_O \[N\].
+    /// net ballast buoyancy of drive 2 (left arm) along +k_O \[N\].
     pub B2: f64,
-    /// net ballast buoyancy of drive 5 along +k_O \[N\].
+    /// net ballast buoyancy of drive 5 (right arm) along +k_O \[N\].
     pub B5: f64,
     /// x-direction sliding-mass position along i_R \[m\].
     pub x_p: f64,
@@ -1056,13 +1254,13 @@ pub struct Inputs {
     pub y_p_d: f64,
     /// Second time derivative of `y_p`.
     pub y_p_dd: f64,
-    /// A-B arm angle \[rad\].
+    /// left arm angle (the A-B arm, drive 2) \[rad\].
     pub theta_A: f64,
     /// First time derivative of `theta_A`.
     pub theta_A_d: f64,
     /// Second time derivative of `theta_A`.
     pub theta_A_dd: f64,
-    /// C-D arm angle \[rad\].
+    /// right arm angle (the C-D arm, drive 5) \[rad\].
     pub theta_C: f64,
     /// First time derivative of `theta_C`.
     pub theta_C_d: f64,
@@ -1850,21 +2048,14 @@ fn mass_matrix_k(q: &[f64; NQ], inputs: &Inputs, k: &[f64; 33usize]) -> [[f64; N
         [o5, o10, o14, o17, o19, o20],
     ]
 }
-/// The mass matrix `M` of `M u' = f` (symmetric, positive definite).
+/// The mass matrix `M` of `M u' = f` (symmetric, positive definite), from the
+/// parameters ([`Coefficients::mass_matrix`] reuses their part).
 pub fn mass_matrix(q: &[f64; NQ], inputs: &Inputs, p: &Params) -> [[f64; NU]; NU] {
     mass_matrix_k(q, inputs, &mass_coefficients(p))
 }
-/// [`mass_matrix`] with the parameter-only work done once, in [`Coefficients::new`].
-pub fn mass_matrix_with(
-    q: &[f64; NQ],
-    inputs: &Inputs,
-    k: &Coefficients,
-) -> [[f64; NU]; NU] {
-    mass_matrix_k(q, inputs, &k.mass)
-}
 /// The parameter-only quantities of [`mass_matrix`] and [`forcing`], computed
-/// once per parameter set: the `_with` functions then do only the work that
-/// depends on the state and the inputs.
+/// once per parameter set: its methods then do only the work that depends on
+/// the state and the inputs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Coefficients {
     mass: [f64; 33usize],
@@ -1877,6 +2068,28 @@ impl Coefficients {
             mass: mass_coefficients(p),
             forcing: forcing_coefficients(p),
         }
+    }
+    /// [`mass_matrix`] with the parameter-only work already done.
+    pub fn mass_matrix(&self, q: &[f64; NQ], inputs: &Inputs) -> [[f64; NU]; NU] {
+        mass_matrix_k(q, inputs, &self.mass)
+    }
+    /// [`forcing_at_attitude`] with the parameter-only work already done.
+    pub fn forcing_at_attitude(
+        &self,
+        r_c_o: &[[f64; 3]; 3],
+        u: &[f64; NU],
+        inputs: &Inputs,
+    ) -> [f64; NU] {
+        forcing_c(r_c_o, u, inputs, &forcing_configuration_k(inputs, &self.forcing))
+    }
+    /// [`forcing`] with the parameter-only work already done.
+    pub fn forcing(&self, q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs) -> [f64; NU] {
+        self.forcing_at_attitude(&attitude(q), u, inputs)
+    }
+    /// The [`Configuration`] of `inputs` (only its [`Configuration::INPUTS`] are
+    /// read): `Configuration::new(inputs, self)`.
+    pub fn configuration(&self, inputs: &Inputs) -> Configuration {
+        Configuration::new(inputs, self)
     }
 }
 fn forcing_coefficients(p: &Params) -> [f64; 150usize] {
@@ -2764,7 +2977,7 @@ fn forcing_coefficients(p: &Params) -> [f64; 150usize] {
         o149,
     ]
 }
-/// The quantities that change only with the configuration inputs `x_p`, `y_p`, `theta_A`, `theta_C` (all that `M` depends on) and the parameters: `M` itself and the configuration-only part of `f`. Build one when those inputs change (a simulator refactors `M` then anyway) and call the `_in` functions with it.
+/// The quantities that change only with the configuration inputs `x_p`, `y_p`, `theta_A`, `theta_C` (all that `M` depends on) and the parameters: `M` itself and the configuration-only part of `f`. Build one when those inputs change (a simulator refactors `M` then anyway) and call its methods.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Configuration {
     key: [f64; 4usize],
@@ -2803,7 +3016,7 @@ impl Configuration {
         }
         same
     }
-    /// The mass matrix `M` of this configuration (equal to [`mass_matrix_with`]).
+    /// The mass matrix `M` of this configuration (equal to [`mass_matrix`]).
     pub fn mass_matrix(&self) -> [[f64; NU]; NU] {
         let m = &self.mass;
         [
@@ -2814,6 +3027,35 @@ impl Configuration {
             [m[4usize], m[9usize], m[13usize], m[16usize], m[18usize], m[19usize]],
             [m[5usize], m[10usize], m[14usize], m[17usize], m[19usize], m[20usize]],
         ]
+    }
+    /// [`forcing_at_attitude`] with the configuration-only work already done;
+    /// `self` must be built for the configuration inputs of `inputs`
+    /// ([`Configuration::is_for`], checked in debug builds).
+    pub fn forcing_at_attitude(
+        &self,
+        r_c_o: &[[f64; 3]; 3],
+        u: &[f64; NU],
+        inputs: &Inputs,
+    ) -> [f64; NU] {
+        debug_assert!(self.is_for(inputs), "configuration built for other inputs");
+        forcing_c(r_c_o, u, inputs, &self.forcing)
+    }
+    /// [`forcing`] with the configuration-only work already done (see
+    /// [`Configuration::forcing_at_attitude`]).
+    pub fn forcing(&self, q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs) -> [f64; NU] {
+        self.forcing_at_attitude(&attitude(q), u, inputs)
+    }
+    /// [`Configuration::forcing`] and [`kinematics`] together: the Euler-angle
+    /// state derivative's two generated parts, with the attitude's sines and
+    /// cosines computed once.
+    pub fn forcing_and_kinematics(
+        &self,
+        q: &[f64; NQ],
+        u: &[f64; NU],
+        inputs: &Inputs,
+    ) -> ([f64; NU], [f64; NQ]) {
+        let (r_c_o, qd) = attitude_and_kinematics(q, u);
+        (self.forcing_at_attitude(&r_c_o, u, inputs), qd)
     }
 }
 fn configuration_k(
@@ -6202,14 +6444,10 @@ pub fn forcing_at_attitude(
         &forcing_configuration_k(inputs, &forcing_coefficients(p)),
     )
 }
-/// [`forcing_at_attitude`] with the parameter-only work done once, in [`Coefficients::new`].
-pub fn forcing_at_attitude_with(
-    r_c_o: &[[f64; 3]; 3],
-    u: &[f64; NU],
-    inputs: &Inputs,
-    k: &Coefficients,
-) -> [f64; NU] {
-    forcing_c(r_c_o, u, inputs, &forcing_configuration_k(inputs, &k.forcing))
+/// The forcing vector `f` of `M u' = f`, from the parameters
+/// ([`Coefficients::forcing`] and [`Configuration::forcing`] reuse their parts).
+pub fn forcing(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, p: &Params) -> [f64; NU] {
+    forcing_at_attitude(&attitude(q), u, inputs, p)
 }
 /// [`attitude`] and [`kinematics`] together, sharing their sines and cosines.
 pub fn attitude_and_kinematics(
@@ -6270,53 +6508,6 @@ pub fn attitude_and_kinematics(
     let o13 = t0 - t1;
     let o2 = -o2;
     ([[o0, o1, o2], [o3, o4, o5], [o6, o7, o8]], [o9, o10, o11, o12, o13, o14])
-}
-/// [`forcing_in`] and [`kinematics`] together: the Euler-angle state
-/// derivative's two generated parts, with the attitude's sines and cosines
-/// computed once.
-pub fn forcing_and_kinematics_in(
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    inputs: &Inputs,
-    c: &Configuration,
-) -> ([f64; NU], [f64; NQ]) {
-    let (r_c_o, qd) = attitude_and_kinematics(q, u);
-    (forcing_at_attitude_in(&r_c_o, u, inputs, c), qd)
-}
-/// [`forcing_at_attitude`] with the configuration-only work done once, in
-/// [`Configuration::new`]; `c` must be built for the configuration inputs of
-/// `inputs` ([`Configuration::is_for`], checked in debug builds).
-pub fn forcing_at_attitude_in(
-    r_c_o: &[[f64; 3]; 3],
-    u: &[f64; NU],
-    inputs: &Inputs,
-    c: &Configuration,
-) -> [f64; NU] {
-    debug_assert!(c.is_for(inputs), "configuration built for other inputs");
-    forcing_c(r_c_o, u, inputs, &c.forcing)
-}
-/// [`forcing`] with the configuration-only work done once, in
-/// [`Configuration::new`] (see [`forcing_at_attitude_in`]).
-pub fn forcing_in(
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    inputs: &Inputs,
-    c: &Configuration,
-) -> [f64; NU] {
-    forcing_at_attitude_in(&attitude(q), u, inputs, c)
-}
-/// The forcing vector `f` of `M u' = f`.
-pub fn forcing(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, p: &Params) -> [f64; NU] {
-    forcing_at_attitude(&attitude(q), u, inputs, p)
-}
-/// [`forcing`] with the parameter-only work done once, in [`Coefficients::new`].
-pub fn forcing_with(
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    inputs: &Inputs,
-    k: &Coefficients,
-) -> [f64; NU] {
-    forcing_at_attitude_with(&attitude(q), u, inputs, k)
 }
 /// `M` and `f` of `M u' = f` from `Params` in one program, nothing staged:
 /// the cheapest way to both when the parameters (or the configuration)
@@ -10288,8 +10479,16 @@ impl JacobianCoefficients {
             },
         }
     }
+    /// The [`JacobianConfiguration`] of `inputs`: `JacobianConfiguration::new(inputs, self)`.
+    pub fn configuration(&self, inputs: &Inputs) -> JacobianConfiguration {
+        JacobianConfiguration::new(inputs, self)
+    }
+    /// [`jacobians`] with the parameter-only work already done.
+    pub fn jacobians(&self, q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs) -> Jacobians {
+        self.configuration(inputs).jacobians(q, u, inputs)
+    }
 }
-/// The configuration-only work of [`jacobians_in`] for the inputs `x_p`, `y_p`, `theta_A`, `theta_C`: build one when they change. Separate from [`Configuration`], so a simulator that never linearizes pays nothing for it.
+/// The configuration-only work of the [`Jacobians`] for the inputs `x_p`, `y_p`, `theta_A`, `theta_C`: build one when they change. Separate from [`Configuration`], so a simulator that never linearizes pays nothing for it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct JacobianConfiguration {
     key: [f64; NZ],
@@ -13323,6 +13522,13 @@ impl JacobianConfiguration {
             same &= key[i].to_bits() == self.key[i].to_bits();
         }
         same
+    }
+    /// The [`Jacobians`] at `(q, u, inputs)` with the configuration-only work
+    /// already done; `self` must be built for the configuration inputs of
+    /// `inputs` ([`JacobianConfiguration::is_for`], checked in debug builds).
+    pub fn jacobians(&self, q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs) -> Jacobians {
+        debug_assert!(self.is_for(inputs), "configuration built for other inputs");
+        Jacobians::from_outputs(&jacobians_c(q, u, &attitude(q), inputs, &self.c))
     }
 }
 fn jacobians_c(
@@ -35067,36 +35273,16 @@ fn jacobians_c(
         o413,
     ]
 }
-/// The [`Jacobians`] at `(q, u, inputs)` with the configuration-only work done
-/// once, in [`JacobianConfiguration::new`]; `c` must be built for the
-/// configuration inputs of `inputs` ([`JacobianConfiguration::is_for`], checked
-/// in debug builds).
-pub fn jacobians_in(
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    inputs: &Inputs,
-    c: &JacobianConfiguration,
-) -> Jacobians {
-    debug_assert!(c.is_for(inputs), "configuration built for other inputs");
-    Jacobians::from_outputs(&jacobians_c(q, u, &attitude(q), inputs, &c.c))
-}
-/// [`jacobians`] with the parameter-only work done once, in [`JacobianCoefficients::new`].
-pub fn jacobians_with(
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    inputs: &Inputs,
-    k: &JacobianCoefficients,
-) -> Jacobians {
-    jacobians_in(q, u, inputs, &JacobianConfiguration::new(inputs, k))
-}
-/// The first derivatives of `M`, `f` and `q'` at `(q, u, inputs)` ([`Jacobians`]).
+/// The first derivatives of `M`, `f` and `q'` at `(q, u, inputs)` ([`Jacobians`]),
+/// from the parameters ([`JacobianCoefficients::jacobians`] and
+/// [`JacobianConfiguration::jacobians`] reuse their parts).
 pub fn jacobians(
     q: &[f64; NQ],
     u: &[f64; NU],
     inputs: &Inputs,
     p: &Params,
 ) -> Jacobians {
-    jacobians_with(q, u, inputs, &JacobianCoefficients::new(p))
+    JacobianCoefficients::new(p).jacobians(q, u, inputs)
 }
 /// This model as a [`crate::model::Vehicle`]: for code generic over models.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -35147,7 +35333,7 @@ impl crate::model::Vehicle for Model {
         inputs: &Inputs,
         c: &Configuration,
     ) -> [f64; 6] {
-        forcing_at_attitude_in(r_c_o, u, inputs, c)
+        c.forcing_at_attitude(r_c_o, u, inputs)
     }
     fn forcing_and_kinematics(
         q: &[f64; 6],
@@ -35155,7 +35341,7 @@ impl crate::model::Vehicle for Model {
         inputs: &Inputs,
         c: &Configuration,
     ) -> ([f64; 6], [f64; 6]) {
-        forcing_and_kinematics_in(q, u, inputs, c)
+        c.forcing_and_kinematics(q, u, inputs)
     }
     fn kinematics(q: &[f64; 6], u: &[f64; 6]) -> [f64; 6] {
         kinematics(q, u)

@@ -275,8 +275,8 @@ pub trait Vehicle {
         particles: &mut [[f64; 3]],
     );
     /// The first derivatives of `M`, `f` and `q'` at `(q, u, inputs)`, from the
-    /// parameters (the module's `jacobians`; its `_with` and `_in` levels hoist the
-    /// parameter-only and configuration-only work).
+    /// parameters (the module's `jacobians`; its `JacobianCoefficients` and
+    /// `JacobianConfiguration` hold the parameter-only and configuration-only work).
     fn jacobians(
         q: &[f64; 6],
         u: &[f64; 6],

@@ -2,9 +2,9 @@
 //! Planar 4-link pendulum of uniform rods on relative hinges (test and benchmark model).
 //!
 //! Operation counts (each binary `+ - * /` one operation, each call one):
-//! - `mass_matrix`, per call (`mass_matrix_with`; `mass_matrix` from `Params` adds the coefficients): 101 ops (41 add/sub, 54 mul, 0 div, 0 sqrt, 6 trig)
+//! - `mass_matrix`, per call (`Coefficients::mass_matrix`; `mass_matrix` from `Params` adds the coefficients): 101 ops (41 add/sub, 54 mul, 0 div, 0 sqrt, 6 trig)
 //! - `mass_matrix`, once per parameter set (in `Coefficients::new`): 30 ops (6 add/sub, 24 mul, 0 div, 0 sqrt, 0 trig)
-//! - `forcing`, per call (`forcing_with`; `forcing` from `Params` adds the coefficients): 82 ops (31 add/sub, 41 mul, 0 div, 0 sqrt, 10 trig)
+//! - `forcing`, per call (`Coefficients::forcing`; `forcing` from `Params` adds the coefficients): 82 ops (31 add/sub, 41 mul, 0 div, 0 sqrt, 10 trig)
 //! - `forcing`, once per parameter set (in `Coefficients::new`): 30 ops (6 add/sub, 24 mul, 0 div, 0 sqrt, 0 trig)
 //! - `mass_matrix_and_forcing`, `M` and `f` from `Params` as one program (nothing staged): 214 ops (83 add/sub, 121 mul, 0 div, 0 sqrt, 10 trig)
 //! - `kinematics`: 0 ops (0 add/sub, 0 mul, 0 div, 0 sqrt, 0 trig)
@@ -178,6 +178,8 @@ pub const INFO: crate::model::ModelInfo = crate::model::ModelInfo {
 };
 /// The model's parameters (all symbolic in the derivation, so changing
 /// one needs no regeneration).
+///
+/// Every default is a number: no parameter is derived from others.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Params {
     /// gravitational acceleration \[m/s^2\] (default 9.81).
@@ -218,11 +220,16 @@ impl Params {
     pub const DERIVED: [bool; 9usize] = [
         false, false, false, false, false, false, false, false, false,
     ];
+    /// Parameters set by name, every other one its default, the derived ones computed from those given: `Params::builder().g(value).build()`.
+    pub fn builder() -> ParamsBuilder {
+        ParamsBuilder::new()
+    }
     /// The parameters as an array, in [`Params::NAMES`] order.
     pub fn to_array(&self) -> [f64; 9usize] {
         [self.g, self.l1, self.l2, self.l3, self.l4, self.m1, self.m2, self.m3, self.m4]
     }
-    /// Parameters from an array in [`Params::NAMES`] order.
+    /// Parameters from an array in [`Params::NAMES`] order, used as they are
+    /// (nothing derived).
     pub fn from_array(v: &[f64; 9usize]) -> Params {
         Params {
             g: v[0usize],
@@ -236,8 +243,9 @@ impl Params {
             m4: v[8usize],
         }
     }
-    /// Parameters from the given values, every `None` replaced by its
-    /// default; a derived default uses the parameters as resolved so far.
+    /// Parameters from the given values in [`Params::NAMES`] order, every `None`
+    /// replaced by its default; a derived default uses the parameters as
+    /// resolved so far ([`Params::builder`] is the same by name).
     pub fn from_partial(v: &[Option<f64>; 9usize]) -> Params {
         let g = match v[0usize] {
             Some(x) => x,
@@ -291,6 +299,76 @@ impl Params {
 impl Default for Params {
     fn default() -> Self {
         Params::from_partial(&[None; 9usize])
+    }
+}
+/// Parameters given by name ([`Params::builder`]): [`ParamsBuilder::build`]
+/// fills in the others, the derived ones from their formulas of the
+/// parameters as given.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParamsBuilder {
+    given: [Option<f64>; 9usize],
+}
+impl Default for ParamsBuilder {
+    fn default() -> Self {
+        ParamsBuilder::new()
+    }
+}
+impl ParamsBuilder {
+    /// Nothing given yet: every parameter at its default.
+    pub fn new() -> ParamsBuilder {
+        ParamsBuilder {
+            given: [None; 9usize],
+        }
+    }
+    /// Set `g` to `value`.
+    pub fn g(mut self, value: f64) -> ParamsBuilder {
+        self.given[0usize] = Some(value);
+        self
+    }
+    /// Set `l1` to `value`.
+    pub fn l1(mut self, value: f64) -> ParamsBuilder {
+        self.given[1usize] = Some(value);
+        self
+    }
+    /// Set `l2` to `value`.
+    pub fn l2(mut self, value: f64) -> ParamsBuilder {
+        self.given[2usize] = Some(value);
+        self
+    }
+    /// Set `l3` to `value`.
+    pub fn l3(mut self, value: f64) -> ParamsBuilder {
+        self.given[3usize] = Some(value);
+        self
+    }
+    /// Set `l4` to `value`.
+    pub fn l4(mut self, value: f64) -> ParamsBuilder {
+        self.given[4usize] = Some(value);
+        self
+    }
+    /// Set `m1` to `value`.
+    pub fn m1(mut self, value: f64) -> ParamsBuilder {
+        self.given[5usize] = Some(value);
+        self
+    }
+    /// Set `m2` to `value`.
+    pub fn m2(mut self, value: f64) -> ParamsBuilder {
+        self.given[6usize] = Some(value);
+        self
+    }
+    /// Set `m3` to `value`.
+    pub fn m3(mut self, value: f64) -> ParamsBuilder {
+        self.given[7usize] = Some(value);
+        self
+    }
+    /// Set `m4` to `value`.
+    pub fn m4(mut self, value: f64) -> ParamsBuilder {
+        self.given[8usize] = Some(value);
+        self
+    }
+    /// The parameters: those given, the others from their defaults (the derived
+    /// ones from the parameters as given).
+    pub fn build(&self) -> Params {
+        Params::from_partial(&self.given)
     }
 }
 /// The prescribed inputs ("specified" quantities) at one instant.
@@ -507,21 +585,14 @@ fn mass_matrix_k(q: &[f64; NQ], inputs: &Inputs, k: &[f64; 22usize]) -> [[f64; N
     let o9 = k_m_21;
     [[o0, o1, o2, o3], [o1, o4, o5, o6], [o2, o5, o7, o8], [o3, o6, o8, o9]]
 }
-/// The mass matrix `M` of `M u' = f` (symmetric, positive definite).
+/// The mass matrix `M` of `M u' = f` (symmetric, positive definite), from the
+/// parameters ([`Coefficients::mass_matrix`] reuses their part).
 pub fn mass_matrix(q: &[f64; NQ], inputs: &Inputs, p: &Params) -> [[f64; NU]; NU] {
     mass_matrix_k(q, inputs, &mass_coefficients(p))
 }
-/// [`mass_matrix`] with the parameter-only work done once, in [`Coefficients::new`].
-pub fn mass_matrix_with(
-    q: &[f64; NQ],
-    inputs: &Inputs,
-    k: &Coefficients,
-) -> [[f64; NU]; NU] {
-    mass_matrix_k(q, inputs, &k.mass)
-}
 /// The parameter-only quantities of [`mass_matrix`] and [`forcing`], computed
-/// once per parameter set: the `_with` functions then do only the work that
-/// depends on the state and the inputs.
+/// once per parameter set: its methods then do only the work that depends on
+/// the state and the inputs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Coefficients {
     mass: [f64; 22usize],
@@ -534,6 +605,14 @@ impl Coefficients {
             mass: mass_coefficients(p),
             forcing: forcing_coefficients(p),
         }
+    }
+    /// [`mass_matrix`] with the parameter-only work already done.
+    pub fn mass_matrix(&self, q: &[f64; NQ], inputs: &Inputs) -> [[f64; NU]; NU] {
+        mass_matrix_k(q, inputs, &self.mass)
+    }
+    /// [`forcing`] with the parameter-only work already done.
+    pub fn forcing(&self, q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs) -> [f64; NU] {
+        forcing_k(q, u, inputs, &self.forcing)
     }
 }
 fn forcing_coefficients(p: &Params) -> [f64; 14usize] {
@@ -681,18 +760,10 @@ fn forcing_k(
     let o0 = o1 + t0 + t1;
     [o0, o1, o2, o3]
 }
-/// The forcing vector `f` of `M u' = f`.
+/// The forcing vector `f` of `M u' = f`, from the parameters
+/// ([`Coefficients::forcing`] reuses their part).
 pub fn forcing(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, p: &Params) -> [f64; NU] {
     forcing_k(q, u, inputs, &forcing_coefficients(p))
-}
-/// [`forcing`] with the parameter-only work done once, in [`Coefficients::new`].
-pub fn forcing_with(
-    q: &[f64; NQ],
-    u: &[f64; NU],
-    inputs: &Inputs,
-    k: &Coefficients,
-) -> [f64; NU] {
-    forcing_k(q, u, inputs, &k.forcing)
 }
 /// `M` and `f` of `M u' = f` from `Params` in one program, nothing staged:
 /// the cheapest way to both when the parameters (or the configuration)

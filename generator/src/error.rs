@@ -38,6 +38,14 @@ pub enum Error {
         #[source]
         source: std::io::Error,
     },
+    /// A hand-written file's generated region cannot be found.
+    #[error("{}: {message}", path.display())]
+    Region {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong with its markers.
+        message: String,
+    },
     /// A file the generator would write exists and was not written by it.
     #[error("{}: exists and is not a generated file (no `{}` header); not overwriting it", .0.display(), crate::emit::HEADER)]
     NotGenerated(PathBuf),

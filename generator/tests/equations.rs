@@ -148,10 +148,29 @@ fn output_is_deterministic() {
 }
 
 fn never_overwrites_a_file_it_did_not_write(out: &maarco_generator::regenerate::Output) {
+    use maarco_generator::regenerate::{REGION_BEGIN, REGION_END};
     let root = std::env::temp_dir().join(format!("maarco-regen-{}", std::process::id()));
     let user_file = root.join("generated/src/maarco.rs");
     std::fs::create_dir_all(user_file.parent().unwrap()).unwrap();
     std::fs::write(&user_file, "// my own notes\n").unwrap();
+    // A hand-written page with a generated region: without its markers it is an error
+    // naming the file, and nothing is written.
+    let page = root.join("docs/generated-api.md");
+    std::fs::create_dir_all(page.parent().unwrap()).unwrap();
+    std::fs::write(&page, "# my page\n").unwrap();
+    let err = maarco_generator::regenerate::write(&root, out)
+        .expect_err("no markers")
+        .to_string();
+    assert!(
+        err.contains("docs/generated-api.md") && err.contains(REGION_BEGIN),
+        "{err}"
+    );
+    assert_eq!(std::fs::read_to_string(&page).unwrap(), "# my page\n");
+    std::fs::write(
+        &page,
+        format!("# my page\n{REGION_BEGIN}\nstale\n{REGION_END}\nmy closing words\n"),
+    )
+    .unwrap();
     let err = maarco_generator::regenerate::write(&root, out)
         .expect_err("must refuse")
         .to_string();
@@ -166,6 +185,15 @@ fn never_overwrites_a_file_it_did_not_write(out: &maarco_generator::regenerate::
     // With no such file in the way, it writes everything and is then up to date.
     std::fs::remove_file(&user_file).unwrap();
     maarco_generator::regenerate::write(&root, out).expect("writes");
-    assert!(maarco_generator::regenerate::stale(&root, out).is_empty());
+    assert!(
+        maarco_generator::regenerate::stale(&root, out)
+            .expect("readable")
+            .is_empty()
+    );
+    // Only the region changed: the page's own text is as it was.
+    let text = std::fs::read_to_string(&page).unwrap();
+    assert!(text.starts_with(&format!("# my page\n{REGION_BEGIN}\n")), "{text}");
+    assert!(text.ends_with(&format!("{REGION_END}\nmy closing words\n")), "{text}");
+    assert!(!text.contains("stale") && text.contains("`Inputs` field"), "{text}");
     std::fs::remove_dir_all(&root).unwrap();
 }

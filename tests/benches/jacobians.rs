@@ -19,7 +19,7 @@ use common::{Q, U, inputs};
 
 /// `df/d(q, u, w)` and `dq'/d(q, u)` by central differences of the generated functions,
 /// the staged way a user would: states with one `Configuration`, inputs through
-/// `forcing_with` (a configuration input moves `M`'s configuration).
+/// `Coefficients::forcing` (a configuration input moves `M`'s configuration).
 fn finite_differences(
     q: &[f64; 6],
     u: &[f64; 6],
@@ -38,8 +38,8 @@ fn finite_differences(
             up[c - 6] += h;
             um[c - 6] -= h;
         }
-        let (fp, kp) = g::forcing_and_kinematics_in(&qp, &up, inp, &cfg);
-        let (fm, km) = g::forcing_and_kinematics_in(&qm, &um, inp, &cfg);
+        let (fp, kp) = cfg.forcing_and_kinematics(&qp, &up, inp);
+        let (fm, km) = cfg.forcing_and_kinematics(&qm, &um, inp);
         for r in 0..6 {
             d[r][c] = (fp[r] - fm[r]) / (2.0 * h);
             d[6 + r][c] = (kp[r] - km[r]) / (2.0 * h);
@@ -50,8 +50,8 @@ fn finite_differences(
         let (mut ip, mut im) = (*inp, *inp);
         ip.set(w, inp.get(w) + h);
         im.set(w, inp.get(w) - h);
-        let fp = g::forcing_with(q, u, &ip, k);
-        let fm = g::forcing_with(q, u, &im, k);
+        let fp = k.forcing(q, u, &ip);
+        let fm = k.forcing(q, u, &im);
         for r in 0..6 {
             d[r][12 + w] = (fp[r] - fm[r]) / (2.0 * h);
         }
@@ -76,7 +76,7 @@ fn bench(c: &mut Criterion) {
     }
     let ri = reference::RefInputs::from_array(&w);
     // The benchmarked functions agree (a wrong Jacobian timed fast is no result).
-    let j = g::jacobians_in(&Q, &U, &inp, &jc);
+    let j = jc.jacobians(&Q, &U, &inp);
     let fd = finite_differences(&Q, &U, &inp, &k);
     let scale = j.df_du.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
     for (row, fd_row) in j.df_du.iter().zip(&fd) {
@@ -87,24 +87,10 @@ fn bench(c: &mut Criterion) {
 
     let mut grp = c.benchmark_group("jacobians");
     grp.bench_function("generated_in_configuration", |b| {
-        b.iter(|| {
-            g::jacobians_in(
-                black_box(&Q),
-                black_box(&U),
-                black_box(&inp),
-                black_box(&jc),
-            )
-        })
+        b.iter(|| black_box(&jc).jacobians(black_box(&Q), black_box(&U), black_box(&inp)))
     });
     grp.bench_function("generated_with_coefficients", |b| {
-        b.iter(|| {
-            g::jacobians_with(
-                black_box(&Q),
-                black_box(&U),
-                black_box(&inp),
-                black_box(&jk),
-            )
-        })
+        b.iter(|| black_box(&jk).jacobians(black_box(&Q), black_box(&U), black_box(&inp)))
     });
     grp.bench_function("generated", |b| {
         b.iter(|| g::jacobians(black_box(&Q), black_box(&U), black_box(&inp), black_box(&p)))

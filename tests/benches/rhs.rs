@@ -115,7 +115,7 @@ fn bench(c: &mut Criterion) {
         b.iter(|| g::mass_matrix(black_box(&Q), black_box(&inp), black_box(&p)))
     });
     grp.bench_function("generated_with_coefficients", |b| {
-        b.iter(|| g::mass_matrix_with(black_box(&Q), black_box(&inp), black_box(&k)))
+        b.iter(|| black_box(&k).mass_matrix(black_box(&Q), black_box(&inp)))
     });
     grp.bench_function("configuration_new", |b| {
         b.iter(|| g::Configuration::new(black_box(&inp), black_box(&k)))
@@ -130,36 +130,19 @@ fn bench(c: &mut Criterion) {
         b.iter(|| g::forcing(black_box(&Q), black_box(&U), black_box(&inp), black_box(&p)))
     });
     grp.bench_function("generated_with_coefficients", |b| {
-        b.iter(|| g::forcing_with(black_box(&Q), black_box(&U), black_box(&inp), black_box(&k)))
+        b.iter(|| black_box(&k).forcing(black_box(&Q), black_box(&U), black_box(&inp)))
     });
     grp.bench_function("generated_at_attitude_with_coefficients", |b| {
         b.iter(|| {
-            g::forcing_at_attitude_with(
-                black_box(&r_c_o),
-                black_box(&U),
-                black_box(&inp),
-                black_box(&k),
-            )
+            black_box(&k).forcing_at_attitude(black_box(&r_c_o), black_box(&U), black_box(&inp))
         })
     });
     grp.bench_function("generated_in_configuration", |b| {
-        b.iter(|| {
-            g::forcing_in(
-                black_box(&Q),
-                black_box(&U),
-                black_box(&inp),
-                black_box(&cfg),
-            )
-        })
+        b.iter(|| black_box(&cfg).forcing(black_box(&Q), black_box(&U), black_box(&inp)))
     });
     grp.bench_function("generated_at_attitude_in_configuration", |b| {
         b.iter(|| {
-            g::forcing_at_attitude_in(
-                black_box(&r_c_o),
-                black_box(&U),
-                black_box(&inp),
-                black_box(&cfg),
-            )
+            black_box(&cfg).forcing_at_attitude(black_box(&r_c_o), black_box(&U), black_box(&inp))
         })
     });
     grp.bench_function("generated_at_attitude", |b| {
@@ -207,11 +190,7 @@ fn bench(c: &mut Criterion) {
     grp.bench_function("generated_with_coefficients", |b| {
         b.iter(|| {
             let (q, u, i, k) = (black_box(&Q), black_box(&U), black_box(&inp), black_box(&k));
-            (
-                g::mass_matrix_with(q, i, k),
-                g::forcing_with(q, u, i, k),
-                g::kinematics(q, u),
-            )
+            (k.mass_matrix(q, i), k.forcing(q, u, i), g::kinematics(q, u))
         })
     });
     grp.bench_function("reference", |b| {
@@ -275,22 +254,12 @@ fn bench(c: &mut Criterion) {
     let mut grp = c.benchmark_group("strip");
     grp.bench_function("forcing_at_attitude_in/point", |b| {
         b.iter(|| {
-            g::forcing_at_attitude_in(
-                black_box(&r_c_o),
-                black_box(&U),
-                black_box(&inp),
-                black_box(&cfg),
-            )
+            black_box(&cfg).forcing_at_attitude(black_box(&r_c_o), black_box(&U), black_box(&inp))
         })
     });
     grp.bench_function("forcing_at_attitude_in/strip", |b| {
         b.iter(|| {
-            strip::forcing_at_attitude_in(
-                black_box(&r_c_o),
-                black_box(&U),
-                black_box(&si),
-                black_box(&scfg),
-            )
+            black_box(&scfg).forcing_at_attitude(black_box(&r_c_o), black_box(&U), black_box(&si))
         })
     });
     grp.bench_function("configuration_new/point", |b| {

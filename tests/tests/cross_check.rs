@@ -144,26 +144,21 @@ macro_rules! cross_check {
                     let variants = [
                         ("mass_matrix_and_forcing (M)", flat(&m1)),
                         ("mass_matrix_and_forcing (f)", f1.to_vec()),
-                        (
-                            "mass_matrix_with",
-                            flat(&generated::mass_matrix_with(&pt.q, &gi, &k)),
-                        ),
+                        ("Coefficients::mass_matrix", flat(&k.mass_matrix(&pt.q, &gi))),
                         ("Configuration::mass_matrix", flat(&cfg.mass_matrix())),
+                        ("Coefficients::forcing", k.forcing(&pt.q, &pt.u, &gi).to_vec()),
+                        ("Configuration::forcing", cfg.forcing(&pt.q, &pt.u, &gi).to_vec()),
                         (
-                            "forcing_with",
-                            generated::forcing_with(&pt.q, &pt.u, &gi, &k).to_vec(),
+                            "Configuration::forcing_and_kinematics (f)",
+                            cfg.forcing_and_kinematics(&pt.q, &pt.u, &gi).0.to_vec(),
                         ),
                         (
-                            "forcing_in",
-                            generated::forcing_in(&pt.q, &pt.u, &gi, &cfg).to_vec(),
+                            "Coefficients::forcing_at_attitude",
+                            k.forcing_at_attitude(&c, &pt.u, &gi).to_vec(),
                         ),
                         (
-                            "forcing_at_attitude_with",
-                            generated::forcing_at_attitude_with(&c, &pt.u, &gi, &k).to_vec(),
-                        ),
-                        (
-                            "forcing_at_attitude_in",
-                            generated::forcing_at_attitude_in(&c, &pt.u, &gi, &cfg).to_vec(),
+                            "Configuration::forcing_at_attitude",
+                            cfg.forcing_at_attitude(&c, &pt.u, &gi).to_vec(),
                         ),
                     ];
                     for (name, v) in &variants {
@@ -180,7 +175,7 @@ macro_rules! cross_check {
                 wm.assert("mass_matrix", TOL);
                 wf.assert("forcing", TOL);
                 wq.assert("kinematics", TOL);
-                wl.assert("one-program / _with / _in / Configuration variants", TOL);
+                wl.assert("one-program / Coefficients / Configuration variants", TOL);
             }
 
             #[test]
@@ -336,6 +331,50 @@ macro_rules! cross_check {
                     Params::from_array(&v),
                     "array order"
                 );
+            }
+
+            /// docs/generated-api.md, "Derived parameters": the builder derives what it is
+            /// not given, as the reference does; a plain field write derives nothing, and at
+            /// rest, ballast trimmed, the heave force shows it (the page's 0 and +1.80 N).
+            #[test]
+            fn the_builder_derives_what_a_field_write_does_not() {
+                let rho = RefParams::NAMES.iter().position(|n| *n == "rho").expect("rho");
+                let mut given = [None; 33];
+                given[rho] = Some(1025.0);
+                let sea_ref = RefParams::from_partial(&given);
+                let sea = Params::builder().rho(1025.0).build();
+                let (a, b) = (sea.to_array(), gen_params(&sea_ref).to_array());
+                for i in 0..33 {
+                    assert!((a[i] - b[i]).abs() <= 1e-14 * b[i].abs(), "{}", INFO.params[i].name);
+                }
+                // A derived parameter given is kept; the others still follow.
+                let kept = Params::builder().rho(1025.0).m1(0.1).build();
+                assert_eq!((kept.m1, kept.m2), (0.1, sea.m2));
+                let mut plain = Params::default();
+                plain.rho = 1025.0;
+                assert_eq!(plain.m_rov, Params::default().m_rov);
+                assert_ne!(plain.m_rov, sea.m_rov);
+                let plain_ref = RefParams::from_array(&{
+                    let v = plain.to_array();
+                    core::array::from_fn(|j| {
+                        v[INFO.param_index(RefParams::NAMES[j]).expect("same names")]
+                    })
+                });
+                // The ballast trimmed against the sliding masses' weight (docs/model.md).
+                let mut w = RefInputs::default().to_array();
+                for name in ["B2", "B5"] {
+                    w[INPUT_NAMES.iter().position(|n| *n == name).expect("an input")] = 4.905;
+                }
+                let inp = RefInputs::from_array(&w);
+                let heave = |p: &Params, r: &RefParams| {
+                    let g = generated::forcing(&[0.0; 6], &[0.0; 6], &gen_inputs(&inp), p)[2];
+                    let rf = reference::forcing_with(LAW, r, &[0.0; 6], &[0.0; 6], &inp)[2];
+                    assert!((g - rf).abs() <= 1e-12, "{g} against the reference's {rf}");
+                    g
+                };
+                let (f_sea, f_plain) = (heave(&sea, &sea_ref), heave(&plain, &plain_ref));
+                assert!(f_sea.abs() < 1e-12, "{f_sea}");
+                assert!((f_plain - 1.80).abs() < 0.005, "{f_plain}");
             }
 
             #[test]
@@ -520,8 +559,8 @@ macro_rules! cross_check {
                     let c = JacobianConfiguration::new(&gi, &k);
                     assert!(c.is_for(&gi));
                     for (level, other) in [
-                        ("jacobians_with", generated::jacobians_with(&pt.q, &pt.u, &gi, &k)),
-                        ("jacobians_in", generated::jacobians_in(&pt.q, &pt.u, &gi, &c)),
+                        ("JacobianCoefficients::jacobians", k.jacobians(&pt.q, &pt.u, &gi)),
+                        ("JacobianConfiguration::jacobians", c.jacobians(&pt.q, &pt.u, &gi)),
                     ] {
                         let o = as_reference(&other);
                         for ((name, a), (_, b)) in arrays(&o).into_iter().zip(arrays(&g)) {
@@ -532,7 +571,7 @@ macro_rules! cross_check {
                 for (w, name) in worst.iter().zip(["df_dq", "df_du", "df_dw", "dm_dz", "dqdot_dq", "dqdot_du"]) {
                     w.assert(name, TOL);
                 }
-                levels.assert("jacobians_with / jacobians_in vs jacobians", 1e-13);
+                levels.assert("JacobianCoefficients / JacobianConfiguration vs jacobians", 1e-13);
             }
 
             /// `df/dC` has no reference counterpart (the reference takes Euler angles):

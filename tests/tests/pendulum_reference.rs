@@ -392,7 +392,7 @@ macro_rules! pendulum_checks {
             }
 
             /// `M` of the generated code equals the Lagrangian `M(q)`, every entry, at 200
-            /// random states and parameter sets; the `_with` variant (precomputed
+            /// random states and parameter sets; `Coefficients::mass_matrix` (precomputed
             /// coefficients) gives the same bits.
             #[test]
             fn mass_matrix_matches_lagrangian() {
@@ -410,13 +410,13 @@ macro_rules! pendulum_checks {
                         "M rel err {err:e} at q = {q:?}, {p:?}: {m:?} vs {r:?}"
                     );
                     let k = Coefficients::new(&p);
-                    assert_eq!(generated::mass_matrix_with(&q, &Inputs::default(), &k), m);
+                    assert_eq!(k.mass_matrix(&q, &Inputs::default()), m);
                 }
                 println!("{} M: worst rel err {worst:e}", stringify!($module));
             }
 
             /// `f` of the generated code equals `-(C u) - dV/dq`, every entry, at 200
-            /// random states and parameter sets; the `_with` variant gives the same bits.
+            /// random states and parameter sets; `Coefficients::forcing` gives the same bits.
             #[test]
             fn forcing_matches_lagrangian() {
                 let mut rng = Rng::new(0x5eed_0002 + N as u64);
@@ -433,7 +433,7 @@ macro_rules! pendulum_checks {
                         "f rel err {err:e} at q = {q:?}, u = {u:?}, {p:?}: {f:?} vs {r:?}"
                     );
                     let k = Coefficients::new(&p);
-                    assert_eq!(generated::forcing_with(&q, &u, &Inputs::default(), &k), f);
+                    assert_eq!(k.forcing(&q, &u, &Inputs::default()), f);
                 }
                 println!("{} f: worst rel err {worst:e}", stringify!($module));
             }

@@ -13,6 +13,8 @@
 //! - `cargo xtask model-change-check`: a parameter and an input added to the model file
 //!   of a scratch copy of the workspace, and nothing else edited, reach `maarco models`,
 //!   `maarco eval` and `maarco simulate` ([`model_change`]).
+//! - `cargo xtask vendored-check`: `generated/` copied out of the workspace builds there with
+//!   `std` and with `libm` ([`vendored`]; part of `test`).
 //! - `cargo xtask browser-test`: what `test` runs ([`browser::ci`]): a `maarco paper` and a
 //!   `maarco simulate` report in headless Chromium, and a faulty copy that must fail.
 //!   `cargo xtask browser-test [--out DIR] PAGE_DIR`: the page `PAGE_DIR/index.html`;
@@ -26,6 +28,7 @@ mod deps;
 mod json;
 mod model_change;
 mod steps;
+mod vendored;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
@@ -179,7 +182,7 @@ fn browser_test(args: &[&str]) -> Result<(), String> {
 }
 
 const USAGE: &str = "usage: cargo xtask regenerate [--check] | cargo xtask check-deps | cargo xtask test | \
-cargo xtask model-change-check | cargo xtask browser-test [[--out DIR] PAGE_DIR]";
+cargo xtask model-change-check | cargo xtask vendored-check | cargo xtask browser-test [[--out DIR] PAGE_DIR]";
 
 /// The generator's own target directory (`generator/` below the workspace's): only the
 /// generator and Symbolica build there, so `cargo xtask test` can build them beside the
@@ -249,6 +252,11 @@ fn regenerate(check: bool) -> Result<(), String> {
     // almost always up to date.
     let _lock = symbolica_lock()?;
     run(&mut c)
+}
+
+fn vendored_check() -> Result<(), String> {
+    let cargo = PathBuf::from(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
+    vendored::check(&root(), &cargo)
 }
 
 fn check_deps() -> Result<(), String> {
@@ -456,19 +464,9 @@ fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
     s.run("cargo test (all but the generator)", || {
         run(cargo().args(["test", "--workspace", "--exclude", "maarco-generator"]))
     })?;
-    // Bare metal: no `std`, the `libm` feature; the library as a user builds it, then its
-    // tests of the math against the standard library's.
-    s.run("maarco-generated, bare metal (libm)", || {
-        let bare = [
-            "-p",
-            "maarco-generated",
-            "--no-default-features",
-            "--features",
-            "libm",
-        ];
-        run(cargo().arg("build").args(bare))?;
-        run(cargo().arg("test").args(bare).arg("--lib"))
-    })?;
+    // The generated crate as a user vendors it: copied out of the workspace, built with
+    // `std` and on bare metal (`libm`), and the bare-metal math tested against `std`'s.
+    s.run("maarco-generated vendored (std, libm)", vendored_check)?;
     s.run("browser test", || {
         if let Some(install) = chromium.as_mut() {
             install.wait()?;
@@ -499,6 +497,7 @@ fn main() -> ExitCode {
         ["regenerate"] => regenerate(false),
         ["regenerate", "--check"] => regenerate(true),
         ["check-deps"] => check_deps(),
+        ["vendored-check"] => vendored_check(),
         ["test"] => test(),
         ["model-change-check"] => ensure_m4().and_then(|()| model_change::check(&root())),
         ["browser-test", rest @ ..] => browser_test(rest),

@@ -64,7 +64,13 @@ fn main() -> ExitCode {
     }
     eprintln!("total {:.3} s", start.elapsed().as_secs_f64());
     if check {
-        let s = stale(&root, &out);
+        let s = match stale(&root, &out) {
+            Ok(s) => s,
+            Err(e) => {
+                eprintln!("error: {e}");
+                return ExitCode::FAILURE;
+            }
+        };
         if s.is_empty() {
             eprintln!("generated files are up to date");
             return ExitCode::SUCCESS;

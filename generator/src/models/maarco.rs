@@ -225,19 +225,29 @@ pub fn model(options: Options) -> Model {
     );
 
     // ---- Inputs (docs/model.md "Inputs"). ----
-    let t2 = m.applied_input("T2", zero(), "N", "net thrust of drive 2 along +i_R");
-    let t5 = m.applied_input("T5", zero(), "N", "net thrust of drive 5 along +i_R");
+    let t2 = m.applied_input(
+        "T2",
+        zero(),
+        "N",
+        "net thrust of drive 2 (left arm) along +i_R",
+    );
+    let t5 = m.applied_input(
+        "T5",
+        zero(),
+        "N",
+        "net thrust of drive 5 (right arm) along +i_R",
+    );
     let b2 = m.applied_input(
         "B2",
         zero(),
         "N",
-        "net ballast buoyancy of drive 2 along +k_O",
+        "net ballast buoyancy of drive 2 (left arm) along +k_O",
     );
     let b5 = m.applied_input(
         "B5",
         zero(),
         "N",
-        "net ballast buoyancy of drive 5 along +k_O",
+        "net ballast buoyancy of drive 5 (right arm) along +k_O",
     );
     let x_p = m.prescribed_input(
         "x_p",
@@ -253,8 +263,20 @@ pub fn model(options: Options) -> Model {
         "m",
         "y-direction sliding-mass position along j_R",
     );
-    let _ = m.prescribed_input("theta_A", 2, pi() * frac(1, 2), "rad", "A-B arm angle");
-    let _ = m.prescribed_input("theta_C", 2, pi() * frac(1, 2), "rad", "C-D arm angle");
+    let _ = m.prescribed_input(
+        "theta_A",
+        2,
+        pi() * frac(1, 2),
+        "rad",
+        "left arm angle (the A-B arm, drive 2)",
+    );
+    let _ = m.prescribed_input(
+        "theta_C",
+        2,
+        pi() * frac(1, 2),
+        "rad",
+        "right arm angle (the C-D arm, drive 5)",
+    );
     let v_f = m.flow_velocity_input("vF", "m/s", "flow velocity, O-components");
     let a_f = m.vector_input("aF", "m/s^2", "flow acceleration, O-components");
 
@@ -501,14 +523,15 @@ fn per_body(m: &mut Model, prefix: &str, what: &str, drive: Atom, link: Atom) ->
             let (v, kind) = if k == 2 || k == 5 {
                 (drive.clone(), "helical drive")
             } else {
-                (link.clone(), "arm link")
+                (link.clone(), "link")
             };
+            let side = if k <= 3 { "left" } else { "right" };
             m.param(
                 &format!("{prefix}{k}"),
                 v,
                 "m",
                 Domain::Positive,
-                &format!("{what} of body L{k} ({kind})"),
+                &format!("{what} of body L{k} ({side} arm {kind})"),
             )
         })
         .collect()

@@ -61,40 +61,94 @@ pub fn coefficient_fn(name: &str, part: &Part) -> TokenStream {
     }
 }
 
-/// `mass_matrix` from `Params` and `mass_matrix_with` from `Coefficients`.
-pub fn mass_items(m: &WithCoefficients, layout: &MassLayout) -> TokenStream {
+/// `mass_matrix` from `Params`, and its method of `Coefficients`.
+pub fn mass_items(m: &WithCoefficients, layout: &MassLayout) -> Items {
     let coeff_fn = coefficient_fn("mass_coefficients", &m.coefficients);
     let m_n = m.coefficients.len;
     let body = &m.call;
     let outs = outputs(layout.len);
     let rows = layout.rows(|k| outs[k].clone());
-    quote! {
-        #coeff_fn
-        fn mass_matrix_k(q: &[f64; NQ], inputs: &Inputs, k: &[f64; #m_n]) -> [[f64; NU]; NU] {
-            let _ = (q, inputs, k);
-            #body
-            [#(#rows),*]
-        }
-        /// The mass matrix `M` of `M u' = f` (symmetric, positive definite).
-        pub fn mass_matrix(q: &[f64; NQ], inputs: &Inputs, p: &Params) -> [[f64; NU]; NU] {
-            mass_matrix_k(q, inputs, &mass_coefficients(p))
-        }
-        /// [`mass_matrix`] with the parameter-only work done once, in [`Coefficients::new`].
-        pub fn mass_matrix_with(q: &[f64; NQ], inputs: &Inputs, k: &Coefficients) -> [[f64; NU]; NU] {
-            mass_matrix_k(q, inputs, &k.mass)
-        }
+    Items {
+        free: quote! {
+            #coeff_fn
+            fn mass_matrix_k(q: &[f64; NQ], inputs: &Inputs, k: &[f64; #m_n]) -> [[f64; NU]; NU] {
+                let _ = (q, inputs, k);
+                #body
+                [#(#rows),*]
+            }
+            /// The mass matrix `M` of `M u' = f` (symmetric, positive definite), from the
+            /// parameters ([`Coefficients::mass_matrix`] reuses their part).
+            pub fn mass_matrix(q: &[f64; NQ], inputs: &Inputs, p: &Params) -> [[f64; NU]; NU] {
+                mass_matrix_k(q, inputs, &mass_coefficients(p))
+            }
+        },
+        coefficients: quote! {
+            /// [`mass_matrix`] with the parameter-only work already done.
+            pub fn mass_matrix(&self, q: &[f64; NQ], inputs: &Inputs) -> [[f64; NU]; NU] {
+                mass_matrix_k(q, inputs, &self.mass)
+            }
+        },
+        configuration: TokenStream::new(),
     }
 }
 
-/// `Coefficients` (both functions' parameter-only work) and `forcing`'s
+/// Generated items by where they go: free items of the module, methods of
+/// `Coefficients`, methods of `Configuration`.
+#[derive(Default)]
+pub struct Items {
+    /// Free functions and private helpers.
+    pub free: TokenStream,
+    /// Methods in `impl Coefficients`.
+    pub coefficients: TokenStream,
+    /// Methods in `impl Configuration`.
+    pub configuration: TokenStream,
+}
+
+impl Items {
+    /// The methods alone (the free items left out).
+    pub fn clone_methods(&self) -> Items {
+        Items {
+            free: TokenStream::new(),
+            coefficients: self.coefficients.clone(),
+            configuration: self.configuration.clone(),
+        }
+    }
+
+    /// Both sets of items, `self`'s first.
+    pub fn and(mut self, other: Items) -> Items {
+        self.free.extend(other.free);
+        self.coefficients.extend(other.coefficients);
+        self.configuration.extend(other.configuration);
+        self
+    }
+}
+
+/// `Coefficients` (both functions' parameter-only work) with its methods
+/// (`methods`, and `configuration` for a model with one), and `forcing`'s
 /// coefficient function.
-pub fn coefficients_items(m_n: usize, forcing: &Part) -> TokenStream {
+pub fn coefficients_items(
+    m_n: usize,
+    forcing: &Part,
+    methods: &TokenStream,
+    configured: bool,
+) -> TokenStream {
     let f_coeff_fn = coefficient_fn("forcing_coefficients", forcing);
     let f_n = forcing.len;
+    let configuration = if configured {
+        quote! {
+            /// The [`Configuration`] of `inputs` (only its [`Configuration::INPUTS`] are
+            /// read): `Configuration::new(inputs, self)`.
+            pub fn configuration(&self, inputs: &Inputs) -> Configuration {
+                Configuration::new(inputs, self)
+            }
+        }
+    } else {
+        TokenStream::new()
+    };
     quote! {
         /// The parameter-only quantities of [`mass_matrix`] and [`forcing`], computed
-        /// once per parameter set: the `_with` functions then do only the work that
-        /// depends on the state and the inputs.
+        /// once per parameter set: its methods then do only the work that depends on
+        /// the state and the inputs.
         #[derive(Clone, Copy, Debug, PartialEq)]
         pub struct Coefficients {
             mass: [f64; #m_n],
@@ -105,6 +159,8 @@ pub fn coefficients_items(m_n: usize, forcing: &Part) -> TokenStream {
             pub fn new(p: &Params) -> Coefficients {
                 Coefficients { mass: mass_coefficients(p), forcing: forcing_coefficients(p) }
             }
+            #methods
+            #configuration
         }
         #f_coeff_fn
     }
@@ -115,8 +171,8 @@ pub fn configuration_items(
     cfg: &Configuration,
     f: &WithConfiguration,
     layout: &MassLayout,
-    m_n: usize,
-    f_n: usize,
+    (m_n, f_n): (usize, usize),
+    methods: &TokenStream,
 ) -> TokenStream {
     let nk = cfg.inputs.len();
     let nm = layout.len;
@@ -130,7 +186,7 @@ pub fn configuration_items(
         .collect::<Vec<_>>()
         .join(", ");
     let cfg_doc = format!(
-        " The quantities that change only with the configuration inputs {listed} (all that `M` depends on) and the parameters: `M` itself and the configuration-only part of `f`. Build one when those inputs change (a simulator refactors `M` then anyway) and call the `_in` functions with it."
+        " The quantities that change only with the configuration inputs {listed} (all that `M` depends on) and the parameters: `M` itself and the configuration-only part of `f`. Build one when those inputs change (a simulator refactors `M` then anyway) and call its methods."
     );
     let jo = outputs(f.joint.len);
     let (jm, jf) = jo.split_at(nm);
@@ -175,11 +231,12 @@ pub fn configuration_items(
                 }
                 same
             }
-            /// The mass matrix `M` of this configuration (equal to [`mass_matrix_with`]).
+            /// The mass matrix `M` of this configuration (equal to [`mass_matrix`]).
             pub fn mass_matrix(&self) -> [[f64; NU]; NU] {
                 let m = &self.mass;
                 [#(#mrows),*]
             }
+            #methods
         }
         fn configuration_k(inputs: &Inputs, km: &[f64; #m_n], kf: &[f64; #f_n], out: &mut Configuration) {
             let _ = (inputs, km, kf);
@@ -195,12 +252,12 @@ pub fn configuration_items(
     }
 }
 
-/// How the per-call forcing is reached: its core function, the call from
-/// `Coefficients` (`k`) and the call from `Params` (`p`).
+/// How the per-call forcing is reached: its core function, the call from a
+/// method of `Coefficients` (`self`) and the call from `Params` (`p`).
 pub struct ForcingCore {
     /// The private core function.
     pub core: TokenStream,
-    /// Its call with `k: &Coefficients` in scope.
+    /// Its call in a method of `Coefficients`.
     pub from_k: TokenStream,
     /// Its call with `p: &Params` in scope.
     pub from_p: TokenStream,
@@ -232,7 +289,7 @@ pub fn forcing_core_configured(f: &WithConfiguration, attitude: bool, nu: usize)
         |k: TokenStream| quote!(forcing_c(#first, u, inputs, &forcing_configuration_k(inputs, #k)));
     ForcingCore {
         core,
-        from_k: from(quote!(&k.forcing)),
+        from_k: from(quote!(&self.forcing)),
         from_p: from(quote!(&forcing_coefficients(p))),
     }
 }
@@ -255,7 +312,7 @@ pub fn forcing_core_plain(
     };
     ForcingCore {
         core,
-        from_k: quote!(forcing_k(#first, u, inputs, &k.forcing)),
+        from_k: quote!(forcing_k(#first, u, inputs, &self.forcing)),
         from_p: quote!(forcing_k(#first, u, inputs, &forcing_coefficients(p))),
     }
 }
@@ -270,13 +327,14 @@ pub struct AttitudeBodies {
     pub frames: (String, String),
 }
 
-/// `forcing` and its variants for a model with an attitude frame.
+/// `forcing` and its variants for a model with an attitude frame: from
+/// `Params`, as methods of `Coefficients` and (`configured`) of `Configuration`.
 pub fn forcing_items_at_attitude(
     core: &ForcingCore,
     att: &AttitudeBodies,
     configured: bool,
     nq: usize,
-) -> TokenStream {
+) -> Items {
     let a = outputs(9);
     let [a0, a1, a2, a3, a4, a5, a6, a7, a8] = [
         &a[0], &a[1], &a[2], &a[3], &a[4], &a[5], &a[6], &a[7], &a[8],
@@ -297,93 +355,104 @@ pub fn forcing_items_at_attitude(
         })
         .collect();
     let (a_body, ak_body) = (&att.attitude, &att.attitude_and_kinematics);
-    let in_fns = if configured {
-        quote! {
+    let (forcing_core, from_p, from_k) = (&core.core, &core.from_p, &core.from_k);
+    let mut items = Items {
+        free: quote! {
+            #[doc = #att_doc]
+            pub fn attitude(q: &[f64; NQ]) -> [[f64; 3]; 3] {
+                let _ = q;
+                #a_body
+                [[#a0, #a1, #a2], [#a3, #a4, #a5], [#a6, #a7, #a8]]
+            }
+            #forcing_core
+            #[doc = #fa_doc]
+            pub fn forcing_at_attitude(r_c_o: &[[f64; 3]; 3], u: &[f64; NU], inputs: &Inputs, p: &Params) -> [f64; NU] {
+                #from_p
+            }
+            /// The forcing vector `f` of `M u' = f`, from the parameters
+            /// ([`Coefficients::forcing`] and [`Configuration::forcing`] reuse their parts).
+            pub fn forcing(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, p: &Params) -> [f64; NU] {
+                forcing_at_attitude(&attitude(q), u, inputs, p)
+            }
+        },
+        coefficients: quote! {
+            /// [`forcing_at_attitude`] with the parameter-only work already done.
+            pub fn forcing_at_attitude(&self, r_c_o: &[[f64; 3]; 3], u: &[f64; NU], inputs: &Inputs) -> [f64; NU] {
+                #from_k
+            }
+            /// [`forcing`] with the parameter-only work already done.
+            pub fn forcing(&self, q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs) -> [f64; NU] {
+                self.forcing_at_attitude(&attitude(q), u, inputs)
+            }
+        },
+        configuration: TokenStream::new(),
+    };
+    if configured {
+        items.free.extend(quote! {
             /// [`attitude`] and [`kinematics`] together, sharing their sines and cosines.
             pub fn attitude_and_kinematics(q: &[f64; NQ], u: &[f64; NU]) -> ([[f64; 3]; 3], [f64; NQ]) {
                 let _ = (q, u);
                 #ak_body
                 ([#(#ak_rows),*], [#(#ak_k),*])
             }
-            /// [`forcing_in`] and [`kinematics`] together: the Euler-angle state
-            /// derivative's two generated parts, with the attitude's sines and cosines
-            /// computed once.
-            pub fn forcing_and_kinematics_in(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, c: &Configuration) -> ([f64; NU], [f64; NQ]) {
+        });
+        items.configuration = quote! {
+            /// [`forcing_at_attitude`] with the configuration-only work already done;
+            /// `self` must be built for the configuration inputs of `inputs`
+            /// ([`Configuration::is_for`], checked in debug builds).
+            pub fn forcing_at_attitude(&self, r_c_o: &[[f64; 3]; 3], u: &[f64; NU], inputs: &Inputs) -> [f64; NU] {
+                debug_assert!(self.is_for(inputs), "configuration built for other inputs");
+                forcing_c(r_c_o, u, inputs, &self.forcing)
+            }
+            /// [`forcing`] with the configuration-only work already done (see
+            /// [`Configuration::forcing_at_attitude`]).
+            pub fn forcing(&self, q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs) -> [f64; NU] {
+                self.forcing_at_attitude(&attitude(q), u, inputs)
+            }
+            /// [`Configuration::forcing`] and [`kinematics`] together: the Euler-angle
+            /// state derivative's two generated parts, with the attitude's sines and
+            /// cosines computed once.
+            pub fn forcing_and_kinematics(&self, q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs) -> ([f64; NU], [f64; NQ]) {
                 let (r_c_o, qd) = attitude_and_kinematics(q, u);
-                (forcing_at_attitude_in(&r_c_o, u, inputs, c), qd)
+                (self.forcing_at_attitude(&r_c_o, u, inputs), qd)
             }
-            /// [`forcing_at_attitude`] with the configuration-only work done once, in
-            /// [`Configuration::new`]; `c` must be built for the configuration inputs of
-            /// `inputs` ([`Configuration::is_for`], checked in debug builds).
-            pub fn forcing_at_attitude_in(r_c_o: &[[f64; 3]; 3], u: &[f64; NU], inputs: &Inputs, c: &Configuration) -> [f64; NU] {
-                debug_assert!(c.is_for(inputs), "configuration built for other inputs");
-                forcing_c(r_c_o, u, inputs, &c.forcing)
-            }
-            /// [`forcing`] with the configuration-only work done once, in
-            /// [`Configuration::new`] (see [`forcing_at_attitude_in`]).
-            pub fn forcing_in(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, c: &Configuration) -> [f64; NU] {
-                forcing_at_attitude_in(&attitude(q), u, inputs, c)
-            }
-        }
-    } else {
-        TokenStream::new()
-    };
-    let (forcing_core, from_p, from_k) = (&core.core, &core.from_p, &core.from_k);
-    quote! {
-        #[doc = #att_doc]
-        pub fn attitude(q: &[f64; NQ]) -> [[f64; 3]; 3] {
-            let _ = q;
-            #a_body
-            [[#a0, #a1, #a2], [#a3, #a4, #a5], [#a6, #a7, #a8]]
-        }
-        #forcing_core
-        #[doc = #fa_doc]
-        pub fn forcing_at_attitude(r_c_o: &[[f64; 3]; 3], u: &[f64; NU], inputs: &Inputs, p: &Params) -> [f64; NU] {
-            #from_p
-        }
-        /// [`forcing_at_attitude`] with the parameter-only work done once, in [`Coefficients::new`].
-        pub fn forcing_at_attitude_with(r_c_o: &[[f64; 3]; 3], u: &[f64; NU], inputs: &Inputs, k: &Coefficients) -> [f64; NU] {
-            #from_k
-        }
-        #in_fns
-        /// The forcing vector `f` of `M u' = f`.
-        pub fn forcing(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, p: &Params) -> [f64; NU] {
-            forcing_at_attitude(&attitude(q), u, inputs, p)
-        }
-        /// [`forcing`] with the parameter-only work done once, in [`Coefficients::new`].
-        pub fn forcing_with(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, k: &Coefficients) -> [f64; NU] {
-            forcing_at_attitude_with(&attitude(q), u, inputs, k)
-        }
+        };
     }
+    items
 }
 
 /// `forcing` and its variants for a model without an attitude frame.
-pub fn forcing_items_plain(core: &ForcingCore, configured: bool) -> TokenStream {
-    let in_fns = if configured {
+pub fn forcing_items_plain(core: &ForcingCore, configured: bool) -> Items {
+    let configuration = if configured {
         quote! {
-            /// [`forcing`] with the configuration-only work done once, in
-            /// [`Configuration::new`]; `c` must be built for the configuration inputs of
-            /// `inputs` ([`Configuration::is_for`], checked in debug builds).
-            pub fn forcing_in(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, c: &Configuration) -> [f64; NU] {
-                debug_assert!(c.is_for(inputs), "configuration built for other inputs");
-                forcing_c(q, u, inputs, &c.forcing)
+            /// [`forcing`] with the configuration-only work already done; `self` must be
+            /// built for the configuration inputs of `inputs` ([`Configuration::is_for`],
+            /// checked in debug builds).
+            pub fn forcing(&self, q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs) -> [f64; NU] {
+                debug_assert!(self.is_for(inputs), "configuration built for other inputs");
+                forcing_c(q, u, inputs, &self.forcing)
             }
         }
     } else {
         TokenStream::new()
     };
     let (forcing_core, from_p, from_k) = (&core.core, &core.from_p, &core.from_k);
-    quote! {
-        #forcing_core
-        /// The forcing vector `f` of `M u' = f`.
-        pub fn forcing(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, p: &Params) -> [f64; NU] {
-            #from_p
-        }
-        /// [`forcing`] with the parameter-only work done once, in [`Coefficients::new`].
-        pub fn forcing_with(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, k: &Coefficients) -> [f64; NU] {
-            #from_k
-        }
-        #in_fns
+    Items {
+        free: quote! {
+            #forcing_core
+            /// The forcing vector `f` of `M u' = f`, from the parameters
+            /// ([`Coefficients::forcing`] reuses their part).
+            pub fn forcing(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, p: &Params) -> [f64; NU] {
+                #from_p
+            }
+        },
+        coefficients: quote! {
+            /// [`forcing`] with the parameter-only work already done.
+            pub fn forcing(&self, q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs) -> [f64; NU] {
+                #from_k
+            }
+        },
+        configuration,
     }
 }
 
@@ -484,10 +553,10 @@ pub fn vehicle_items(n_params: usize) -> TokenStream {
                 c.mass_matrix()
             }
             fn forcing_at_attitude(r_c_o: &[[f64; 3]; 3], u: &[f64; 6], inputs: &Inputs, c: &Configuration) -> [f64; 6] {
-                forcing_at_attitude_in(r_c_o, u, inputs, c)
+                c.forcing_at_attitude(r_c_o, u, inputs)
             }
             fn forcing_and_kinematics(q: &[f64; 6], u: &[f64; 6], inputs: &Inputs, c: &Configuration) -> ([f64; 6], [f64; 6]) {
-                forcing_and_kinematics_in(q, u, inputs, c)
+                c.forcing_and_kinematics(q, u, inputs)
             }
             fn kinematics(q: &[f64; 6], u: &[f64; 6]) -> [f64; 6] {
                 kinematics(q, u)

@@ -20,7 +20,7 @@ pub fn header(title: &str, ops: &[(String, OpCount)]) -> String {
     let count = |n: &str| ops.iter().find(|(m, _)| m == n).map(|(_, c)| c.total());
     match count("forcing configuration") {
         Some(cfg) => header.push_str(&format!(
-            "//! - `mass_matrix_with` and `forcing_with` together, per call: {}; with a `Configuration` reused (it holds `M`), `forcing_in` alone: {}\n",
+            "//! - `Coefficients::mass_matrix` and `Coefficients::forcing` together, per call: {}; with a `Configuration` reused (it holds `M`), `Configuration::forcing` alone: {}\n",
             total_mf.total() + cfg,
             count("forcing").unwrap_or(0)
         )),
@@ -32,10 +32,21 @@ pub fn header(title: &str, ops: &[(String, OpCount)]) -> String {
     header
 }
 
+/// The types holding a function's parameter-only and configuration-only
+/// work: the Jacobians have their own.
+fn level_types(function: &str) -> (&'static str, &'static str) {
+    if function == "jacobians" {
+        ("JacobianCoefficients", "JacobianConfiguration")
+    } else {
+        ("Coefficients", "Configuration")
+    }
+}
+
 /// The header line of one compiled function or level.
 fn line(n: &str, c: &OpCount, configured: bool) -> String {
     if let Some(f) = n.strip_suffix(" coefficients") {
-        format!("//! - `{f}`, once per parameter set (in `Coefficients::new`): {c}\n")
+        let (k, _) = level_types(f);
+        format!("//! - `{f}`, once per parameter set (in `{k}::new`): {c}\n")
     } else if n == "mass_matrix_and_forcing" {
         format!("//! - `{n}`, `M` and `f` from `Params` as one program (nothing staged): {c}\n")
     } else if n == "configuration" {
@@ -43,14 +54,21 @@ fn line(n: &str, c: &OpCount, configured: bool) -> String {
             "//! - `Configuration::new` (`M` and the configuration part of `f`, sharing their sines and cosines), once per configuration: {c}\n"
         )
     } else if let Some(f) = n.strip_suffix(" configuration") {
+        let (k, cfg) = level_types(f);
+        let once = if k == "Coefficients" {
+            format!("`{cfg}::new` shares it with `M`")
+        } else {
+            format!("`{cfg}::new` computes it once")
+        };
         format!(
-            "//! - `{f}`, its configuration part alone (what `{f}_with` adds to every call; `Configuration::new` shares it with `M`): {c}\n"
+            "//! - `{f}`, its configuration part alone (what `{k}::{f}` adds to every call; {once}): {c}\n"
         )
     } else if configured {
-        format!("//! - `{n}`, per call with a `Configuration` (`{n}_in`): {c}\n")
+        let (_, cfg) = level_types(n);
+        format!("//! - `{n}`, per call with a `{cfg}` (`{cfg}::{n}`): {c}\n")
     } else if n == "mass_matrix" || n == "forcing" {
         format!(
-            "//! - `{n}`, per call (`{n}_with`; `{n}` from `Params` adds the coefficients): {c}\n"
+            "//! - `{n}`, per call (`Coefficients::{n}`; `{n}` from `Params` adds the coefficients): {c}\n"
         )
     } else {
         format!("//! - `{n}`: {c}\n")

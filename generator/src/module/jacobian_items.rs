@@ -46,7 +46,7 @@ pub fn jacobian_items(levels: &Levels, sizes: &Sizes) -> TokenStream {
         " `dM/dz_n` as `dm_dz[n][r][s]` for the configuration inputs `z` = {listed} (every other input leaves `M` unchanged)."
     );
     let cfg_doc = format!(
-        " The configuration-only work of [`jacobians_in`] for the inputs {listed}: build one when they change. Separate from [`Configuration`], so a simulator that never linearizes pays nothing for it."
+        " The configuration-only work of the [`Jacobians`] for the inputs {listed}: build one when they change. Separate from [`Configuration`], so a simulator that never linearizes pays nothing for it."
     );
     quote! {
         /// Number of scalar inputs `w` (the columns of `df_dw`, in [`INFO`]`.input_scalars` order).
@@ -127,6 +127,14 @@ pub fn jacobian_items(levels: &Levels, sizes: &Sizes) -> TokenStream {
                 let _ = p;
                 JacobianCoefficients { k: { #kstmts } }
             }
+            /// The [`JacobianConfiguration`] of `inputs`: `JacobianConfiguration::new(inputs, self)`.
+            pub fn configuration(&self, inputs: &Inputs) -> JacobianConfiguration {
+                JacobianConfiguration::new(inputs, self)
+            }
+            /// [`jacobians`] with the parameter-only work already done.
+            pub fn jacobians(&self, q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs) -> Jacobians {
+                self.configuration(inputs).jacobians(q, u, inputs)
+            }
         }
         #[doc = #cfg_doc]
         #[derive(Clone, Copy, Debug, PartialEq)]
@@ -156,27 +164,24 @@ pub fn jacobian_items(levels: &Levels, sizes: &Sizes) -> TokenStream {
                 }
                 same
             }
+            /// The [`Jacobians`] at `(q, u, inputs)` with the configuration-only work
+            /// already done; `self` must be built for the configuration inputs of
+            /// `inputs` ([`JacobianConfiguration::is_for`], checked in debug builds).
+            pub fn jacobians(&self, q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs) -> Jacobians {
+                debug_assert!(self.is_for(inputs), "configuration built for other inputs");
+                Jacobians::from_outputs(&jacobians_c(q, u, &attitude(q), inputs, &self.c))
+            }
         }
         fn jacobians_c(q: &[f64; NQ], u: &[f64; NU], r_c_o: &[[f64; 3]; 3], inputs: &Inputs, c: &[f64; #cn]) -> [f64; #n_out] {
             let _ = (q, u, r_c_o, inputs, c);
             #call
             [#(#outs),*]
         }
-        /// The [`Jacobians`] at `(q, u, inputs)` with the configuration-only work done
-        /// once, in [`JacobianConfiguration::new`]; `c` must be built for the
-        /// configuration inputs of `inputs` ([`JacobianConfiguration::is_for`], checked
-        /// in debug builds).
-        pub fn jacobians_in(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, c: &JacobianConfiguration) -> Jacobians {
-            debug_assert!(c.is_for(inputs), "configuration built for other inputs");
-            Jacobians::from_outputs(&jacobians_c(q, u, &attitude(q), inputs, &c.c))
-        }
-        /// [`jacobians`] with the parameter-only work done once, in [`JacobianCoefficients::new`].
-        pub fn jacobians_with(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, k: &JacobianCoefficients) -> Jacobians {
-            jacobians_in(q, u, inputs, &JacobianConfiguration::new(inputs, k))
-        }
-        /// The first derivatives of `M`, `f` and `q'` at `(q, u, inputs)` ([`Jacobians`]).
+        /// The first derivatives of `M`, `f` and `q'` at `(q, u, inputs)` ([`Jacobians`]),
+        /// from the parameters ([`JacobianCoefficients::jacobians`] and
+        /// [`JacobianConfiguration::jacobians`] reuse their parts).
         pub fn jacobians(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, p: &Params) -> Jacobians {
-            jacobians_with(q, u, inputs, &JacobianCoefficients::new(p))
+            JacobianCoefficients::new(p).jacobians(q, u, inputs)
         }
     }
 }

@@ -24,7 +24,7 @@ use crate::expr::name_of;
 use crate::kane::Equations;
 use crate::model::Model;
 use crate::optimize::{OpCount, Settings};
-use functions::{AttitudeBodies, MassLayout};
+use functions::{AttitudeBodies, Items, MassLayout};
 use proc_macro2::TokenStream;
 use quote::quote;
 use stage::Stager;
@@ -58,27 +58,20 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
     let config = crate::configuration::of_model(model, eq);
     let m = st.with_coefficients("mass_matrix", &upper)?;
     let t_emit = Instant::now();
-    let mass_fn = functions::mass_items(&m, &layout);
+    let mass = functions::mass_items(&m, &layout);
     let attitude = eq.attitude.is_some();
 
     // f at its levels; the configuration level exists when M depends on inputs only.
-    let (f_coefficients, cfg_items, core) = match &config {
+    let (f_coefficients, f_configured, core) = match &config {
         Some(cfg) => {
             let f = st.with_configuration("forcing", &eq.forcing, cfg, &m.hoisted)?;
-            let items = functions::configuration_items(
-                cfg,
-                &f,
-                &layout,
-                m.coefficients.len,
-                f.coefficients.len,
-            );
             let core = functions::forcing_core_configured(&f, attitude, nu);
-            (f.coefficients, items, core)
+            (f.coefficients.clone(), Some(f), core)
         }
         None => {
             let f = st.with_coefficients("forcing", &eq.forcing)?;
             let core = functions::forcing_core_plain(&f.call, f.coefficients.len, attitude, nu);
-            (f.coefficients, TokenStream::new(), core)
+            (f.coefficients, None, core)
         }
     };
     let joint_fn = {
@@ -115,8 +108,7 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
         unstaged::item(&body, &layout)
     };
     let kin_body = st.direct("kinematics", &eq.kinematics)?;
-    let coefficients = functions::coefficients_items(m.coefficients.len, &f_coefficients);
-    let forcing_rest = match &eq.attitude {
+    let forcing = match &eq.attitude {
         Some(att) => {
             let entries: Vec<Atom> = att.dcm.iter().flatten().cloned().collect();
             let a_body = st.direct("attitude", &entries)?;
@@ -134,6 +126,26 @@ pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Mod
         }
         None => functions::forcing_items_plain(&core, config.is_some()),
     };
+    let methods = Items::default()
+        .and(mass.clone_methods())
+        .and(forcing.clone_methods());
+    let coefficients = functions::coefficients_items(
+        m.coefficients.len,
+        &f_coefficients,
+        &methods.coefficients,
+        config.is_some(),
+    );
+    let cfg_items = match (&config, &f_configured) {
+        (Some(cfg), Some(f)) => functions::configuration_items(
+            cfg,
+            f,
+            &layout,
+            (m.coefficients.len, f.coefficients.len),
+            &methods.configuration,
+        ),
+        _ => TokenStream::new(),
+    };
+    let (mass_fn, forcing_rest) = (mass.free, forcing.free);
     let kin_fn = functions::kinematics_item(&kin_body, nq);
     let layout_fn = {
         let outs = layout_outputs(model, eq);

@@ -43,23 +43,105 @@ pub fn doc_text(s: &str) -> String {
     out
 }
 
-/// `Params`: one field per parameter, its names, derived flags and defaults.
+/// For each parameter, the derived parameters whose default formula uses it,
+/// directly or through other derived ones, in declaration order.
+fn dependents(model: &Model) -> Vec<Vec<usize>> {
+    let n = model.params.len();
+    let uses: Vec<Vec<usize>> = model
+        .params
+        .iter()
+        .map(|p| {
+            let names: Vec<String> = crate::expr::symbols_of(&p.default)
+                .into_iter()
+                .map(name_of)
+                .collect();
+            (0..n)
+                .filter(|&j| names.contains(&model.params[j].name))
+                .collect()
+        })
+        .collect();
+    (0..n)
+        .map(|k| {
+            let mut reach = vec![false; n];
+            reach[k] = true;
+            // Formulas use earlier parameters only: one pass in order suffices.
+            for j in 0..n {
+                if uses[j].iter().any(|&i| reach[i]) {
+                    reach[j] = true;
+                }
+            }
+            (0..n).filter(|&j| j != k && reach[j]).collect()
+        })
+        .collect()
+}
+
+/// The doc line of a `Params` field: what it is, its default, and what a
+/// plain write of it does to the parameters derived from it.
+fn param_doc(model: &Model, k: usize, dependents: &[usize]) -> String {
+    let p = &model.params[k];
+    let shown = if p.derived {
+        format!("default `{}`", p.default)
+    } else {
+        format!("default {}", numeric(&p.default).unwrap_or(f64::NAN))
+    };
+    let mut doc = format!(" {} ({shown}).", doc_text(&with_unit(&p.doc, &p.unit)));
+    if !dependents.is_empty() {
+        let names: Vec<String> = dependents
+            .iter()
+            .map(|&j| format!("`{}`", model.params[j].name))
+            .collect();
+        doc.push_str(&format!(
+            " Derived from it unless given: {}; writing this field leaves them as they are (set it with [`Params::builder`] to have them follow).",
+            names.join(", ")
+        ));
+    }
+    doc
+}
+
+/// Names a parameter may not have: the methods of the generated `ParamsBuilder`.
+const BUILDER_METHODS: [&str; 2] = ["new", "build"];
+
+/// `Params`: one field per parameter, its names, derived flags and defaults,
+/// and `ParamsBuilder`, the by-name way to set some and derive the rest.
 pub fn params_tokens(model: &Model) -> Result<TokenStream> {
     let n = model.params.len();
     let names: Vec<&str> = model.params.iter().map(|p| p.name.as_str()).collect();
     let ids: Vec<Ident> = names.iter().map(|s| ident(s)).collect();
     let derived: Vec<bool> = model.params.iter().map(|p| p.derived).collect();
+    let dependents = dependents(model);
     let mut fields = TokenStream::new();
     let mut resolve = TokenStream::new();
+    let mut setters = TokenStream::new();
     for (k, p) in model.params.iter().enumerate() {
         let id = &ids[k];
-        let shown = if p.derived {
-            format!("default `{}`", p.default)
-        } else {
-            format!("default {}", numeric(&p.default).unwrap_or(f64::NAN))
-        };
-        let doc = format!(" {} ({shown}).", doc_text(&with_unit(&p.doc, &p.unit)));
+        if BUILDER_METHODS.contains(&p.name.as_str()) {
+            return Err(Error::emit(format!(
+                "parameter `{}`: the name is taken by a method of the generated `ParamsBuilder`",
+                p.name
+            )));
+        }
+        let doc = param_doc(model, k, &dependents[k]);
         fields.extend(quote!(#[doc = #doc] pub #id: f64,));
+        let set_doc = if p.derived {
+            format!(
+                " Set `{}` to `value` instead of deriving it from `{}`.",
+                p.name, p.default
+            )
+        } else if dependents[k].is_empty() {
+            format!(" Set `{}` to `value`.", p.name)
+        } else {
+            format!(
+                " Set `{}` to `value`; the parameters derived from it follow unless set too.",
+                p.name
+            )
+        };
+        setters.extend(quote! {
+            #[doc = #set_doc]
+            pub fn #id(mut self, value: f64) -> ParamsBuilder {
+                self.given[#k] = Some(value);
+                self
+            }
+        });
         for s in crate::expr::symbols_of(&p.default) {
             let nm = name_of(s);
             if s != Symbol::PI && !names[..k].contains(&nm.as_str()) {
@@ -82,9 +164,22 @@ pub fn params_tokens(model: &Model) -> Result<TokenStream> {
         resolve.extend(quote!(let #id = match v[#k] { Some(x) => x, None => #default };));
     }
     let idx: Vec<usize> = (0..n).collect();
+    let first = names.first().copied().unwrap_or("NAME");
+    let struct_doc = if derived.iter().any(|&d| d) {
+        format!(
+            " Some defaults are formulas of other parameters ([`Params::DERIVED`]). [`Params::builder`] sets parameters by name and derives the others from them; a plain field write (`p.{first} = value`) changes that field alone and leaves the parameters derived from it at their old values."
+        )
+    } else {
+        " Every default is a number: no parameter is derived from others.".to_string()
+    };
+    let builder_doc = format!(
+        " Parameters set by name, every other one its default, the derived ones computed from those given: `Params::builder().{first}(value).build()`."
+    );
     Ok(quote! {
         /// The model's parameters (all symbolic in the derivation, so changing
         /// one needs no regeneration).
+        ///
+        #[doc = #struct_doc]
         #[derive(Clone, Copy, Debug, PartialEq)]
         pub struct Params { #fields }
         impl Params {
@@ -94,12 +189,18 @@ pub fn params_tokens(model: &Model) -> Result<TokenStream> {
             pub const NAMES: [&'static str; #n] = [#(#names),*];
             /// True for a parameter whose default is a formula of earlier ones.
             pub const DERIVED: [bool; #n] = [#(#derived),*];
+            #[doc = #builder_doc]
+            pub fn builder() -> ParamsBuilder {
+                ParamsBuilder::new()
+            }
             /// The parameters as an array, in [`Params::NAMES`] order.
             pub fn to_array(&self) -> [f64; #n] { [#(self.#ids),*] }
-            /// Parameters from an array in [`Params::NAMES`] order.
+            /// Parameters from an array in [`Params::NAMES`] order, used as they are
+            /// (nothing derived).
             pub fn from_array(v: &[f64; #n]) -> Params { Params { #(#ids: v[#idx]),* } }
-            /// Parameters from the given values, every `None` replaced by its
-            /// default; a derived default uses the parameters as resolved so far.
+            /// Parameters from the given values in [`Params::NAMES`] order, every `None`
+            /// replaced by its default; a derived default uses the parameters as
+            /// resolved so far ([`Params::builder`] is the same by name).
             pub fn from_partial(v: &[Option<f64>; #n]) -> Params {
                 #resolve
                 Params { #(#ids),* }
@@ -107,6 +208,28 @@ pub fn params_tokens(model: &Model) -> Result<TokenStream> {
         }
         impl Default for Params {
             fn default() -> Self { Params::from_partial(&[None; #n]) }
+        }
+        /// Parameters given by name ([`Params::builder`]): [`ParamsBuilder::build`]
+        /// fills in the others, the derived ones from their formulas of the
+        /// parameters as given.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct ParamsBuilder {
+            given: [Option<f64>; #n],
+        }
+        impl Default for ParamsBuilder {
+            fn default() -> Self { ParamsBuilder::new() }
+        }
+        impl ParamsBuilder {
+            /// Nothing given yet: every parameter at its default.
+            pub fn new() -> ParamsBuilder {
+                ParamsBuilder { given: [None; #n] }
+            }
+            #setters
+            /// The parameters: those given, the others from their defaults (the derived
+            /// ones from the parameters as given).
+            pub fn build(&self) -> Params {
+                Params::from_partial(&self.given)
+            }
         }
     })
 }

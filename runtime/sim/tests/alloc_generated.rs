@@ -49,22 +49,24 @@ fn generated_functions_do_not_allocate() {
         let c = g::attitude(q);
         let fa = g::forcing_at_attitude(&c, u, inp, p);
         let qd = g::kinematics(q, u);
+        let sea = g::Params::builder().rho(black_box(1025.0)).build();
         // The precomputed levels, as a simulator uses them.
         let k = g::Coefficients::new(p);
         let mut cfg = g::Configuration::new(inp, &k);
         cfg.update(inp, &k);
-        let mk = g::mass_matrix_with(q, inp, &k);
-        let fk = g::forcing_with(q, u, inp, &k);
-        let fak = g::forcing_at_attitude_with(&c, u, inp, &k);
-        let fi = g::forcing_in(q, u, inp, &cfg);
-        let fai = g::forcing_at_attitude_in(&c, u, inp, &cfg);
-        let (fki, qdk) = g::forcing_and_kinematics_in(q, u, inp, &cfg);
+        let mk = k.mass_matrix(q, inp);
+        let fk = k.forcing(q, u, inp);
+        let fak = k.forcing_at_attitude(&c, u, inp);
+        let fi = cfg.forcing(q, u, inp);
+        let fai = cfg.forcing_at_attitude(&c, u, inp);
+        let (fki, qdk) = cfg.forcing_and_kinematics(q, u, inp);
+        let fkc = k.configuration(inp).forcing(q, u, inp);
         // The Jacobians at their three levels.
         let jk = g::JacobianCoefficients::new(p);
-        let jc = g::JacobianConfiguration::new(inp, &jk);
+        let jc = jk.configuration(inp);
         let j = g::jacobians(q, u, inp, p);
-        let jw = g::jacobians_with(q, u, inp, &jk);
-        let ji = g::jacobians_in(q, u, inp, &jc);
+        let jw = jk.jacobians(q, u, inp);
+        let ji = jc.jacobians(q, u, inp);
         let js = gs::jacobians(q, u, &strip_inputs(inp), &gs::Params::default());
         j.df_du[1][2]
             + jw.df_dw[0][4]
@@ -83,6 +85,8 @@ fn generated_functions_do_not_allocate() {
             + cfg.mass_matrix()[4][4]
             + fki[2]
             + qdk[3]
+            + fkc[1]
+            + sea.m_rov
     });
     assert!(sum.is_finite());
     assert_eq!(n, 0, "the generated functions allocated {n} times");
