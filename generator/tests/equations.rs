@@ -192,8 +192,17 @@ fn never_overwrites_a_file_it_did_not_write(out: &maarco_generator::regenerate::
     );
     // Only the region changed: the page's own text is as it was.
     let text = std::fs::read_to_string(&page).unwrap();
-    assert!(text.starts_with(&format!("# my page\n{REGION_BEGIN}\n")), "{text}");
-    assert!(text.ends_with(&format!("{REGION_END}\nmy closing words\n")), "{text}");
-    assert!(!text.contains("stale") && text.contains("`Inputs` field"), "{text}");
+    assert!(
+        text.starts_with(&format!("# my page\n{REGION_BEGIN}\n")),
+        "{text}"
+    );
+    assert!(
+        text.ends_with(&format!("{REGION_END}\nmy closing words\n")),
+        "{text}"
+    );
+    assert!(
+        !text.contains("stale") && text.contains("`Inputs` field"),
+        "{text}"
+    );
     std::fs::remove_dir_all(&root).unwrap();
 }
