@@ -18,8 +18,9 @@
 //! - `maarco simulate` with a scenario setting both runs, writes the new input's columns,
 //!   and moves the rover as expected (more slowly with axial drag, further with a forward
 //!   `F_ext`, exactly as before with both neutral);
-//! - no file of the scratch copy but the model file, `generated/src/` and the equation
-//!   snapshots differs from the workspace.
+//! - no file of the scratch copy but the model file, `generated/src/`, the equation
+//!   snapshots and the generated region of `docs/generated-api.md` differs from the
+//!   workspace.
 //!
 //! Nothing else is edited, so the check fails if anything else would have needed an edit.
 //!
@@ -51,7 +52,14 @@ const MODEL_FN: &str = "pub fn model(";
 /// The end of that function: it returns the model `m`.
 const MODEL_FN_END: &str = "\n    m\n}\n";
 /// What may differ between the scratch copy and the workspace after regenerating.
-const MAY_DIFFER: &[&str] = &[MODEL_FILE, "generated/src/", "generator/tests/snapshots/"];
+/// (`docs/generated-api.md` lists the inputs and derived parameters in a region `regenerate`
+/// writes.)
+const MAY_DIFFER: &[&str] = &[
+    MODEL_FILE,
+    "generated/src/",
+    "generator/tests/snapshots/",
+    "docs/generated-api.md",
+];
 /// The vehicle models of the model file, as `maarco models` names them.
 const MODELS: [&str; 2] = ["maarco", "maarco_strip"];
 
