@@ -18,11 +18,12 @@ use maarco_tests::sampling::{Rng, perturbed_params, random_inputs, random_state}
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// The directory the library was built into (`target/debug`): this test is in its `deps`.
+/// The directory the library was built into: `target/<profile>/deps`, beside this test.
+/// `cargo test` leaves it there and copies it up to `target/<profile>` only when a
+/// `cargo build` built it, which a clean checkout's test run never did.
 fn lib_dir() -> PathBuf {
     let exe = std::env::current_exe().expect("the test's path");
     exe.parent()
-        .and_then(Path::parent)
         .expect("target/<profile>/deps/<test>")
         .to_path_buf()
 }
