@@ -83,18 +83,18 @@ typedef struct maarco_workspace maarco_workspace;
 #define MAARCO_MAARCO_PARAM_COUNT 33
 #define MAARCO_MAARCO_PARAM_rho 0 /* [kg/m^3] water density; default 998.2, positive */
 #define MAARCO_MAARCO_PARAM_g 1 /* [m/s^2] gravitational acceleration; default 9.81, non-negative */
-#define MAARCO_MAARCO_PARAM_d1 2 /* [m] diameter of body L1 (arm link); default 0.0127, positive */
-#define MAARCO_MAARCO_PARAM_d2 3 /* [m] diameter of body L2 (helical drive); default 0.0635, positive */
-#define MAARCO_MAARCO_PARAM_d3 4 /* [m] diameter of body L3 (arm link); default 0.0127, positive */
-#define MAARCO_MAARCO_PARAM_d4 5 /* [m] diameter of body L4 (arm link); default 0.0127, positive */
-#define MAARCO_MAARCO_PARAM_d5 6 /* [m] diameter of body L5 (helical drive); default 0.0635, positive */
-#define MAARCO_MAARCO_PARAM_d6 7 /* [m] diameter of body L6 (arm link); default 0.0127, positive */
-#define MAARCO_MAARCO_PARAM_l1 8 /* [m] length of body L1 (arm link); default 0.254, positive */
-#define MAARCO_MAARCO_PARAM_l2 9 /* [m] length of body L2 (helical drive); default 0.3175, positive */
-#define MAARCO_MAARCO_PARAM_l3 10 /* [m] length of body L3 (arm link); default 0.254, positive */
-#define MAARCO_MAARCO_PARAM_l4 11 /* [m] length of body L4 (arm link); default 0.254, positive */
-#define MAARCO_MAARCO_PARAM_l5 12 /* [m] length of body L5 (helical drive); default 0.3175, positive */
-#define MAARCO_MAARCO_PARAM_l6 13 /* [m] length of body L6 (arm link); default 0.254, positive */
+#define MAARCO_MAARCO_PARAM_d1 2 /* [m] diameter of body L1 (left arm link); default 0.0127, positive */
+#define MAARCO_MAARCO_PARAM_d2 3 /* [m] diameter of body L2 (left arm helical drive); default 0.0635, positive */
+#define MAARCO_MAARCO_PARAM_d3 4 /* [m] diameter of body L3 (left arm link); default 0.0127, positive */
+#define MAARCO_MAARCO_PARAM_d4 5 /* [m] diameter of body L4 (right arm link); default 0.0127, positive */
+#define MAARCO_MAARCO_PARAM_d5 6 /* [m] diameter of body L5 (right arm helical drive); default 0.0635, positive */
+#define MAARCO_MAARCO_PARAM_d6 7 /* [m] diameter of body L6 (right arm link); default 0.0127, positive */
+#define MAARCO_MAARCO_PARAM_l1 8 /* [m] length of body L1 (left arm link); default 0.254, positive */
+#define MAARCO_MAARCO_PARAM_l2 9 /* [m] length of body L2 (left arm helical drive); default 0.3175, positive */
+#define MAARCO_MAARCO_PARAM_l3 10 /* [m] length of body L3 (left arm link); default 0.254, positive */
+#define MAARCO_MAARCO_PARAM_l4 11 /* [m] length of body L4 (right arm link); default 0.254, positive */
+#define MAARCO_MAARCO_PARAM_l5 12 /* [m] length of body L5 (right arm helical drive); default 0.3175, positive */
+#define MAARCO_MAARCO_PARAM_l6 13 /* [m] length of body L6 (right arm link); default 0.254, positive */
 #define MAARCO_MAARCO_PARAM_b 14 /* [m] chassis semi-major axis along i_R, (d1/2 + l2 + d3/2)/2; default = 1/2*(1/2*d1+1/2*d3+l2), positive */
 #define MAARCO_MAARCO_PARAM_a 15 /* [m] chassis semi-minor axis along j_R, k_R, b/2; default = 1/2*b, positive */
 #define MAARCO_MAARCO_PARAM_m1 16 /* [kg] mass of body L1, rho pi (d1/2)^2 l1; default = 1/4*pi*rho*d1^2*l1, positive */
@@ -115,20 +115,20 @@ typedef struct maarco_workspace maarco_workspace;
 #define MAARCO_MAARCO_PARAM_cI 31 /* [-] chassis added-inertia coefficient; default 0.225, non-negative */
 #define MAARCO_MAARCO_PARAM_k_add 32 /* [-] cylinder added-mass factor (43); default 0.25, non-negative */
 #define MAARCO_MAARCO_INPUT_COUNT 22
-#define MAARCO_MAARCO_INPUT_T2 0 /* [N] net thrust of drive 2 along +i_R; default 0 */
-#define MAARCO_MAARCO_INPUT_T5 1 /* [N] net thrust of drive 5 along +i_R; default 0 */
-#define MAARCO_MAARCO_INPUT_B2 2 /* [N] net ballast buoyancy of drive 2 along +k_O; default 0 */
-#define MAARCO_MAARCO_INPUT_B5 3 /* [N] net ballast buoyancy of drive 5 along +k_O; default 0 */
+#define MAARCO_MAARCO_INPUT_T2 0 /* [N] net thrust of drive 2 (left arm) along +i_R; default 0 */
+#define MAARCO_MAARCO_INPUT_T5 1 /* [N] net thrust of drive 5 (right arm) along +i_R; default 0 */
+#define MAARCO_MAARCO_INPUT_B2 2 /* [N] net ballast buoyancy of drive 2 (left arm) along +k_O; default 0 */
+#define MAARCO_MAARCO_INPUT_B5 3 /* [N] net ballast buoyancy of drive 5 (right arm) along +k_O; default 0 */
 #define MAARCO_MAARCO_INPUT_x_p 4 /* [m] x-direction sliding-mass position along i_R; default 0 */
 #define MAARCO_MAARCO_INPUT_x_p_d 5 /* [m/s] rate of x_p; default 0 */
 #define MAARCO_MAARCO_INPUT_x_p_dd 6 /* [m/s^2] second derivative of x_p; default 0 */
 #define MAARCO_MAARCO_INPUT_y_p 7 /* [m] y-direction sliding-mass position along j_R; default 0 */
 #define MAARCO_MAARCO_INPUT_y_p_d 8 /* [m/s] rate of y_p; default 0 */
 #define MAARCO_MAARCO_INPUT_y_p_dd 9 /* [m/s^2] second derivative of y_p; default 0 */
-#define MAARCO_MAARCO_INPUT_theta_A 10 /* [rad] A-B arm angle; default 1.5707963267948966 */
+#define MAARCO_MAARCO_INPUT_theta_A 10 /* [rad] left arm angle (the A-B arm, drive 2); default 1.5707963267948966 */
 #define MAARCO_MAARCO_INPUT_theta_A_d 11 /* [rad/s] rate of theta_A; default 0 */
 #define MAARCO_MAARCO_INPUT_theta_A_dd 12 /* [rad/s^2] second derivative of theta_A; default 0 */
-#define MAARCO_MAARCO_INPUT_theta_C 13 /* [rad] C-D arm angle; default 1.5707963267948966 */
+#define MAARCO_MAARCO_INPUT_theta_C 13 /* [rad] right arm angle (the C-D arm, drive 5); default 1.5707963267948966 */
 #define MAARCO_MAARCO_INPUT_theta_C_d 14 /* [rad/s] rate of theta_C; default 0 */
 #define MAARCO_MAARCO_INPUT_theta_C_dd 15 /* [rad/s^2] second derivative of theta_C; default 0 */
 #define MAARCO_MAARCO_INPUT_vF_x 16 /* [m/s] flow velocity, O-components, x component; default 0 */
@@ -144,18 +144,18 @@ typedef struct maarco_workspace maarco_workspace;
 #define MAARCO_MAARCO_STRIP_PARAM_COUNT 33
 #define MAARCO_MAARCO_STRIP_PARAM_rho 0 /* [kg/m^3] water density; default 998.2, positive */
 #define MAARCO_MAARCO_STRIP_PARAM_g 1 /* [m/s^2] gravitational acceleration; default 9.81, non-negative */
-#define MAARCO_MAARCO_STRIP_PARAM_d1 2 /* [m] diameter of body L1 (arm link); default 0.0127, positive */
-#define MAARCO_MAARCO_STRIP_PARAM_d2 3 /* [m] diameter of body L2 (helical drive); default 0.0635, positive */
-#define MAARCO_MAARCO_STRIP_PARAM_d3 4 /* [m] diameter of body L3 (arm link); default 0.0127, positive */
-#define MAARCO_MAARCO_STRIP_PARAM_d4 5 /* [m] diameter of body L4 (arm link); default 0.0127, positive */
-#define MAARCO_MAARCO_STRIP_PARAM_d5 6 /* [m] diameter of body L5 (helical drive); default 0.0635, positive */
-#define MAARCO_MAARCO_STRIP_PARAM_d6 7 /* [m] diameter of body L6 (arm link); default 0.0127, positive */
-#define MAARCO_MAARCO_STRIP_PARAM_l1 8 /* [m] length of body L1 (arm link); default 0.254, positive */
-#define MAARCO_MAARCO_STRIP_PARAM_l2 9 /* [m] length of body L2 (helical drive); default 0.3175, positive */
-#define MAARCO_MAARCO_STRIP_PARAM_l3 10 /* [m] length of body L3 (arm link); default 0.254, positive */
-#define MAARCO_MAARCO_STRIP_PARAM_l4 11 /* [m] length of body L4 (arm link); default 0.254, positive */
-#define MAARCO_MAARCO_STRIP_PARAM_l5 12 /* [m] length of body L5 (helical drive); default 0.3175, positive */
-#define MAARCO_MAARCO_STRIP_PARAM_l6 13 /* [m] length of body L6 (arm link); default 0.254, positive */
+#define MAARCO_MAARCO_STRIP_PARAM_d1 2 /* [m] diameter of body L1 (left arm link); default 0.0127, positive */
+#define MAARCO_MAARCO_STRIP_PARAM_d2 3 /* [m] diameter of body L2 (left arm helical drive); default 0.0635, positive */
+#define MAARCO_MAARCO_STRIP_PARAM_d3 4 /* [m] diameter of body L3 (left arm link); default 0.0127, positive */
+#define MAARCO_MAARCO_STRIP_PARAM_d4 5 /* [m] diameter of body L4 (right arm link); default 0.0127, positive */
+#define MAARCO_MAARCO_STRIP_PARAM_d5 6 /* [m] diameter of body L5 (right arm helical drive); default 0.0635, positive */
+#define MAARCO_MAARCO_STRIP_PARAM_d6 7 /* [m] diameter of body L6 (right arm link); default 0.0127, positive */
+#define MAARCO_MAARCO_STRIP_PARAM_l1 8 /* [m] length of body L1 (left arm link); default 0.254, positive */
+#define MAARCO_MAARCO_STRIP_PARAM_l2 9 /* [m] length of body L2 (left arm helical drive); default 0.3175, positive */
+#define MAARCO_MAARCO_STRIP_PARAM_l3 10 /* [m] length of body L3 (left arm link); default 0.254, positive */
+#define MAARCO_MAARCO_STRIP_PARAM_l4 11 /* [m] length of body L4 (right arm link); default 0.254, positive */
+#define MAARCO_MAARCO_STRIP_PARAM_l5 12 /* [m] length of body L5 (right arm helical drive); default 0.3175, positive */
+#define MAARCO_MAARCO_STRIP_PARAM_l6 13 /* [m] length of body L6 (right arm link); default 0.254, positive */
 #define MAARCO_MAARCO_STRIP_PARAM_b 14 /* [m] chassis semi-major axis along i_R, (d1/2 + l2 + d3/2)/2; default = 1/2*(1/2*d1+1/2*d3+l2), positive */
 #define MAARCO_MAARCO_STRIP_PARAM_a 15 /* [m] chassis semi-minor axis along j_R, k_R, b/2; default = 1/2*b, positive */
 #define MAARCO_MAARCO_STRIP_PARAM_m1 16 /* [kg] mass of body L1, rho pi (d1/2)^2 l1; default = 1/4*pi*rho*d1^2*l1, positive */
@@ -176,20 +176,20 @@ typedef struct maarco_workspace maarco_workspace;
 #define MAARCO_MAARCO_STRIP_PARAM_cI 31 /* [-] chassis added-inertia coefficient; default 0.225, non-negative */
 #define MAARCO_MAARCO_STRIP_PARAM_k_add 32 /* [-] cylinder added-mass factor (43); default 0.25, non-negative */
 #define MAARCO_MAARCO_STRIP_INPUT_COUNT 22
-#define MAARCO_MAARCO_STRIP_INPUT_T2 0 /* [N] net thrust of drive 2 along +i_R; default 0 */
-#define MAARCO_MAARCO_STRIP_INPUT_T5 1 /* [N] net thrust of drive 5 along +i_R; default 0 */
-#define MAARCO_MAARCO_STRIP_INPUT_B2 2 /* [N] net ballast buoyancy of drive 2 along +k_O; default 0 */
-#define MAARCO_MAARCO_STRIP_INPUT_B5 3 /* [N] net ballast buoyancy of drive 5 along +k_O; default 0 */
+#define MAARCO_MAARCO_STRIP_INPUT_T2 0 /* [N] net thrust of drive 2 (left arm) along +i_R; default 0 */
+#define MAARCO_MAARCO_STRIP_INPUT_T5 1 /* [N] net thrust of drive 5 (right arm) along +i_R; default 0 */
+#define MAARCO_MAARCO_STRIP_INPUT_B2 2 /* [N] net ballast buoyancy of drive 2 (left arm) along +k_O; default 0 */
+#define MAARCO_MAARCO_STRIP_INPUT_B5 3 /* [N] net ballast buoyancy of drive 5 (right arm) along +k_O; default 0 */
 #define MAARCO_MAARCO_STRIP_INPUT_x_p 4 /* [m] x-direction sliding-mass position along i_R; default 0 */
 #define MAARCO_MAARCO_STRIP_INPUT_x_p_d 5 /* [m/s] rate of x_p; default 0 */
 #define MAARCO_MAARCO_STRIP_INPUT_x_p_dd 6 /* [m/s^2] second derivative of x_p; default 0 */
 #define MAARCO_MAARCO_STRIP_INPUT_y_p 7 /* [m] y-direction sliding-mass position along j_R; default 0 */
 #define MAARCO_MAARCO_STRIP_INPUT_y_p_d 8 /* [m/s] rate of y_p; default 0 */
 #define MAARCO_MAARCO_STRIP_INPUT_y_p_dd 9 /* [m/s^2] second derivative of y_p; default 0 */
-#define MAARCO_MAARCO_STRIP_INPUT_theta_A 10 /* [rad] A-B arm angle; default 1.5707963267948966 */
+#define MAARCO_MAARCO_STRIP_INPUT_theta_A 10 /* [rad] left arm angle (the A-B arm, drive 2); default 1.5707963267948966 */
 #define MAARCO_MAARCO_STRIP_INPUT_theta_A_d 11 /* [rad/s] rate of theta_A; default 0 */
 #define MAARCO_MAARCO_STRIP_INPUT_theta_A_dd 12 /* [rad/s^2] second derivative of theta_A; default 0 */
-#define MAARCO_MAARCO_STRIP_INPUT_theta_C 13 /* [rad] C-D arm angle; default 1.5707963267948966 */
+#define MAARCO_MAARCO_STRIP_INPUT_theta_C 13 /* [rad] right arm angle (the C-D arm, drive 5); default 1.5707963267948966 */
 #define MAARCO_MAARCO_STRIP_INPUT_theta_C_d 14 /* [rad/s] rate of theta_C; default 0 */
 #define MAARCO_MAARCO_STRIP_INPUT_theta_C_dd 15 /* [rad/s^2] second derivative of theta_C; default 0 */
 #define MAARCO_MAARCO_STRIP_INPUT_vF_x 16 /* [m/s] flow velocity, O-components, x component; default 0 */
