@@ -203,13 +203,14 @@ fn mutated_scenario_files_never_panic_or_hang_second_half() {
     scenario_mutations(2, cases(5_000) - cases(5_000) / 2);
 }
 
-fn scenario_mutations(seed: u8, n: u32) {
+fn scenario_mutations(half: u64, n: u32) {
     let sandbox = tempfile::tempdir().unwrap();
     let dir = sandbox.path().to_path_buf();
     let file = dir.join("case.toml");
     let out = dir.join("out");
-    let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &[seed; 32]);
-    let mut runner = TestRunner::new_with_rng(config(n), rng);
+    // Fixed seeds (the same 5 000 files every run), recorded like the eval test's.
+    let seed = seed("scenario mutations", Some(half));
+    let mut runner = seeded(seed, n);
     let strategy = (0..SCENARIOS.len(), prop::collection::vec(mutation(), 1..4));
     let codes = std::cell::RefCell::new([0usize; 3]);
     runner
@@ -242,7 +243,9 @@ fn scenario_mutations(seed: u8, n: u32) {
             codes.borrow_mut()[code.min(2) as usize] += 1;
             Ok(())
         })
-        .unwrap();
+        .unwrap_or_else(|e| {
+            panic!("scenario mutations with seed {seed} (MAARCO_MUTATION_SEED={seed}): {e}")
+        });
     tally(codes.into_inner());
 }
 
@@ -300,9 +303,37 @@ const MEMBERS: [&str; 8] = [
     r#""params": {"m_px": 1e20, "m_rov": 1e-20}, "inputs": {"x_p": 0.02},"#,
 ];
 
+/// The seed of a mutation run: `MAARCO_MUTATION_SEED` (a number, to rerun one that
+/// failed), else `fixed` for a run that is the same every time, else a fresh one; said on
+/// stderr, which the harness shows with a failure.
+fn seed(what: &str, fixed: Option<u64>) -> u64 {
+    let seed = std::env::var("MAARCO_MUTATION_SEED")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .or(fixed)
+        .unwrap_or_else(|| {
+            let t = std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map_or(0, |d| d.as_nanos() as u64);
+            t ^ (u64::from(std::process::id()) << 32)
+        });
+    eprintln!("{what}: seed {seed} (rerun with MAARCO_MUTATION_SEED={seed})");
+    seed
+}
+
+/// A runner of `cases` from `seed`.
+fn seeded(seed: u64, cases: u32) -> TestRunner {
+    let mut bytes = [0u8; 32];
+    bytes[..8].copy_from_slice(&seed.to_le_bytes());
+    let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &bytes);
+    TestRunner::new_with_rng(config(cases), rng)
+}
+
 #[test]
 fn mutated_eval_input_never_panics_or_hangs() {
-    let mut runner = TestRunner::new(config(cases(5_000)));
+    // A fresh seed each run (more of the input space over time), recorded.
+    let seed = seed("eval mutations", None);
+    let mut runner = seeded(seed, cases(5_000));
     let strategy = prop::collection::vec(mutation(), 1..4);
     let codes = std::cell::RefCell::new([0usize; 3]);
     runner
@@ -325,6 +356,8 @@ fn mutated_eval_input_never_panics_or_hangs() {
             codes.borrow_mut()[code as usize] += 1;
             Ok(())
         })
-        .unwrap();
+        .unwrap_or_else(|e| {
+            panic!("eval mutations with seed {seed} (MAARCO_MUTATION_SEED={seed}): {e}")
+        });
     tally(codes.into_inner());
 }
