@@ -381,52 +381,27 @@ fn rows6(m: &[[f64; 6]; 6]) -> Vec<Vec<f64>> {
 /// The core's error for case `index` in `maarco eval`'s terms: the key a user wrote
 /// (`params.rho`, `M`, `f[2]`, `df_dinputs.T2[3]`) and a message without it.
 fn case_error(index: usize, case: &EvalCase, e: vehicles::Error) -> Error {
-    match e {
-        vehicles::Error::Param(e) => {
-            let key = e
-                .given()
-                .first()
-                .map_or("params".to_string(), |g| format!("params.{g}"));
-            let text = e.to_string();
-            let message = text
-                .strip_prefix(&format!("params.{}: ", e.name))
-                .unwrap_or(&text);
-            bad(index, &key, message)
-        }
-        vehicles::Error::MassMatrix(e) => {
-            let key = e
-                .unusual
-                .iter()
-                .find(|(n, ..)| {
-                    case.model
-                        .param_index(n)
-                        .is_some_and(|i| case.params[i].is_some())
-                })
-                .map_or("M".to_string(), |(n, ..)| format!("params.{n}"));
-            bad(index, &key, e.to_string())
+    let key = e.key(case.model, &case.params);
+    let message = match &e {
+        vehicles::Error::Param(p) => {
+            let text = p.to_string();
+            text.strip_prefix(&format!("params.{}: ", p.name))
+                .unwrap_or(&text)
+                .to_string()
         }
         vehicles::Error::NonFiniteResult { output, value } => {
             let what = match output {
                 Output::M(..) | Output::F(_) | Output::Qdot(_) | Output::Ydot(_) => "result",
                 _ => "derivative",
             };
-            bad(
-                index,
-                &output.to_string(),
-                format!(
-                    "the {what} is {value:?}, not a finite number: look for extreme values \
-                     among this case's q, u, inputs and params"
-                ),
+            format!(
+                "the {what} is {value:?}, not a finite number: look for extreme values \
+                 among this case's q, u, inputs and params"
             )
         }
-        vehicles::Error::NonFiniteState { entry, .. } => {
-            bad(index, &entry.to_string(), e.to_string())
-        }
-        vehicles::Error::NonFiniteInput { name, .. } => {
-            bad(index, &format!("inputs.{name}"), e.to_string())
-        }
-        other => bad(index, "model", other.to_string()),
-    }
+        _ => e.to_string(),
+    };
+    bad(index, &key, message)
 }
 
 /// The Jacobian keys of a case's output: row = output component, column = variable,

@@ -4,6 +4,7 @@
 
 use super::params::ParamError;
 use crate::mass::MassMatrixError;
+use maarco_generated::model::ModelInfo;
 use std::fmt;
 
 /// The kinds of error, with numbers that never change (the C API's `MAARCO_ERR_*`).
@@ -255,6 +256,39 @@ impl Error {
             Error::MassMatrix(_) => ErrorKind::MassMatrix,
             Error::NonFiniteResult { .. } => ErrorKind::NonFiniteResult,
             Error::Length { .. } => ErrorKind::Length,
+        }
+    }
+}
+
+impl Error {
+    /// The key a user wrote that the error is about, in the bindings' and `maarco eval`'s
+    /// terms: `params.rho` (for a derived parameter, the first given parameter it comes
+    /// from; for an indefinite `M`, the first given parameter far from its default),
+    /// `q[3]`, `inputs.T2`, `M`, `f[2]`, `df_dinputs.T2[3]`; `params`, `M` or `model`
+    /// where nothing more precise is known. `given` is what the caller gave, one entry per
+    /// parameter (`INFO.params` order; empty or short: the missing ones not given).
+    pub fn key(&self, info: &ModelInfo, given: &[Option<f64>]) -> String {
+        let was_given = |name: &str| {
+            info.param_index(name)
+                .and_then(|i| given.get(i).copied().flatten())
+                .is_some()
+        };
+        match self {
+            Error::Param(e) => e
+                .given()
+                .first()
+                .map_or("params".to_string(), |g| format!("params.{g}")),
+            Error::MassMatrix(e) => e
+                .unusual
+                .iter()
+                .find(|(n, ..)| was_given(n))
+                .map_or("M".to_string(), |(n, ..)| format!("params.{n}")),
+            Error::NonFiniteResult { output, .. } => output.to_string(),
+            Error::NonFiniteState { entry, .. } => entry.to_string(),
+            Error::NonFiniteInput { name, .. } => format!("inputs.{name}"),
+            Error::ParamCount { .. } => "params".to_string(),
+            Error::InputCount { .. } => "inputs".to_string(),
+            Error::Length { what, .. } => what.to_string(),
         }
     }
 }

@@ -21,12 +21,17 @@
 //!   [`find`], [`at`] in registry order (`maarco_generated::VEHICLES`).
 //! - [`params`]: [`Given`] values resolved into a full parameter set, [`ParamError`].
 //! - [`workspace`]: [`Workspace`], [`Evaluation`], [`Jacobians`], [`StateLayout`].
+//! - [`batch`]: [`Workspace::eval_batch`], `N` points in one call into caller-owned
+//!   arrays, every argument (parameters too) shared or per point: [`Batch`],
+//!   [`BatchOut`].
 //! - [`error`]: [`Error`] with its stable [`ErrorKind`] number.
 
+pub mod batch;
 pub mod error;
 pub mod params;
 pub mod workspace;
 
+pub use batch::{Batch, BatchOut, Column, JacobianOut, Rows};
 pub use error::{Error, ErrorKind, Output, StateEntry};
 pub use params::{Given, ParamError};
 pub use workspace::{Evaluation, Jacobians, StateLayout, Workspace};

@@ -382,6 +382,151 @@ fn a_batch_is_its_points() {
     );
 }
 
+/// The outputs of a batch of `points` points of `info`'s model, zeroed.
+struct Outs {
+    m: Vec<[[f64; 6]; 6]>,
+    f: Vec<[f64; 6]>,
+    qdot: Vec<[f64; 6]>,
+    six: [Vec<[[f64; 6]; 6]>; 4],
+    dw: Vec<Vec<[f64; 6]>>,
+    dm: Vec<Vec<[[f64; 6]; 6]>>,
+}
+
+impl Outs {
+    fn new(info: &ModelInfo, points: usize) -> Outs {
+        let z6 = vec![[[0.0; 6]; 6]; points];
+        Outs {
+            m: z6.clone(),
+            f: vec![[0.0; 6]; points],
+            qdot: vec![[0.0; 6]; points],
+            six: [z6.clone(), z6.clone(), z6.clone(), z6.clone()],
+            dw: vec![vec![[0.0; 6]; points]; info.input_scalars.len()],
+            dm: vec![z6; info.configuration_inputs.len()],
+        }
+    }
+
+    fn run(&mut self, ws: &mut Workspace, b: &Batch<'_>, jac: bool) -> Result<(), (usize, Error)> {
+        let [a, bq, c, d] = &mut self.six;
+        let mut dw: Vec<&mut [[f64; 6]]> = self.dw.iter_mut().map(|v| &mut v[..]).collect();
+        let mut dm: Vec<&mut [[[f64; 6]; 6]]> = self.dm.iter_mut().map(|v| &mut v[..]).collect();
+        let mut out = BatchOut {
+            m: &mut self.m,
+            f: &mut self.f,
+            qdot: &mut self.qdot,
+            jacobians: jac.then_some(JacobianOut {
+                df_dq: a,
+                df_du: bq,
+                dqdot_dq: c,
+                dqdot_du: d,
+                df_dinputs: &mut dw,
+                dm_dinputs: &mut dm,
+            }),
+        };
+        ws.eval_batch(b, &mut out)
+    }
+}
+
+#[test]
+fn an_evaluated_batch_is_its_points_bit_for_bit() {
+    for model in all() {
+        let info = model.info();
+        let points = 6;
+        let q: Vec<[f64; 6]> = (0..points)
+            .map(|i| Q.map(|x| x + 0.01 * i as f64))
+            .collect();
+        let u: Vec<[f64; 6]> = (0..points).map(|i| U.map(|x| x * i as f64)).collect();
+        let base = moving_inputs(info);
+        let y_p = info.scalar_index("y_p").unwrap();
+        // y_p varies (a configuration input: M is rebuilt), the rest is shared.
+        let y_ps: Vec<f64> = (0..points).map(|i| 0.005 * (i / 2) as f64).collect();
+        let inputs: Vec<Column<'_>> = base
+            .iter()
+            .enumerate()
+            .map(|(k, &x)| {
+                if k == y_p {
+                    Column::PerPoint(&y_ps)
+                } else {
+                    Column::Shared(x)
+                }
+            })
+            .collect();
+        // rho varies per point (pairs repeat: the parameter work is skipped there), the
+        // derived ones follow their formulas.
+        let rhos: Vec<f64> = (0..points).map(|i| 990.0 + 10.0 * (i / 2) as f64).collect();
+        let mut params: Vec<Option<Column<'_>>> = vec![None; info.params.len()];
+        params[index(info, "rho")] = Some(Column::PerPoint(&rhos));
+        params[index(info, "m_px")] = Some(Column::Shared(0.7));
+        let batch = Batch {
+            points,
+            q: Rows::PerPoint(&q),
+            u: Rows::PerPoint(&u),
+            inputs: &inputs,
+            params: &params,
+        };
+        let mut outs = Outs::new(info, points);
+        let mut ws = model.workspace(Given::Defaults).unwrap();
+        outs.run(&mut ws, &batch, true).unwrap();
+        for i in 0..points {
+            let mut given = vec![None; info.params.len()];
+            given[index(info, "rho")] = Some(rhos[i]);
+            given[index(info, "m_px")] = Some(0.7);
+            let mut one = model.workspace(Given::Values(&given)).unwrap();
+            let mut w = base.clone();
+            w[y_p] = y_ps[i];
+            let e = one.eval(&q[i], &u[i], &w).unwrap();
+            assert_eq!((outs.m[i], outs.f[i], outs.qdot[i]), (e.m, e.f, e.qdot));
+            let j = one.jacobians(&q[i], &u[i], &w).unwrap();
+            assert_eq!(
+                [outs.six[0][i], outs.six[1][i], outs.six[2][i], outs.six[3][i]],
+                [j.df_dq, j.df_du, j.dqdot_dq, j.dqdot_du]
+            );
+            for (k, col) in outs.dw.iter().enumerate() {
+                let want: [f64; 6] = std::array::from_fn(|r| j.df_dinput(r, k));
+                assert_eq!(col[i], want, "{}: df_dinputs {k} at {i}", info.name);
+            }
+            for (n, col) in outs.dm.iter().enumerate() {
+                assert_eq!(col[i], j.dm_dinputs[n]);
+            }
+        }
+        // Shared q and u, no parameters: the workspace's own (the last point's).
+        let shared = Batch {
+            q: Rows::Shared(&Q),
+            u: Rows::Shared(&U),
+            params: &[],
+            ..batch
+        };
+        outs.run(&mut ws, &shared, false).unwrap();
+        let mut w = base.clone();
+        w[y_p] = y_ps[4];
+        assert_eq!(outs.f[4], ws.eval(&Q, &U, &w).unwrap().f);
+        // The point of an error, by index; a parameter out of its domain at its point.
+        let mut bad = q.clone();
+        bad[3][1] = f64::INFINITY;
+        let e = outs
+            .run(&mut ws, &Batch { q: Rows::PerPoint(&bad), ..batch }, false)
+            .unwrap_err();
+        assert_eq!((e.0, e.1.kind()), (3, ErrorKind::NonFiniteState));
+        let mut rho_bad = rhos.clone();
+        rho_bad[5] = -1.0;
+        let mut params_bad = params.clone();
+        params_bad[index(info, "rho")] = Some(Column::PerPoint(&rho_bad));
+        let e = outs
+            .run(&mut ws, &Batch { params: &params_bad, ..batch }, false)
+            .unwrap_err();
+        assert_eq!((e.0, e.1.kind()), (5, ErrorKind::ParamDomain));
+        assert!(e.1.to_string().contains("params.rho"), "{}", e.1);
+        // Lengths that do not fit the batch.
+        let e = outs
+            .run(&mut ws, &Batch { u: Rows::PerPoint(&u[1..]), ..batch }, false)
+            .unwrap_err();
+        assert_eq!(e.1.kind(), ErrorKind::Length);
+        let e = outs
+            .run(&mut ws, &Batch { inputs: &inputs[1..], ..batch }, false)
+            .unwrap_err();
+        assert_eq!(e.1.kind(), ErrorKind::Length);
+    }
+}
+
 #[test]
 fn kinetic_energy_is_half_u_m_u() {
     let model = find("maarco").unwrap();
