@@ -10,6 +10,8 @@
 //!   generator's serially: Symbolica allows one thread), the browser test, `regenerate
 //!   --check` and the model-change check; at the end a table of the time each step took. Installs `m4` (needed to build GMP) and
 //!   `chromium` (the browser test) when missing.
+//!   The Python package (`bindings/python`) is built into the one virtualenv of the xtask
+//!   ([`python`]) and its pytest suite and example run.
 //! - `cargo xtask model-change-check`: a parameter and an input added to the model file
 //!   of a scratch copy of the workspace, and nothing else edited, reach `maarco models`,
 //!   `maarco eval` and `maarco simulate` ([`model_change`]).
@@ -25,6 +27,7 @@ mod browser;
 mod deps;
 mod json;
 mod model_change;
+mod python;
 mod steps;
 
 use std::path::{Path, PathBuf};
@@ -62,6 +65,20 @@ fn describe(cmd: &Command) -> String {
 /// Clippy's driver, once [`lint_every_build`] chose it: every [`cargo`] from then on
 /// compiles the workspace crates with it.
 static CLIPPY_DRIVER: OnceLock<PathBuf> = OnceLock::new();
+
+/// The Python package's crate: a PyO3 extension module that maturin builds (pip install),
+/// not `cargo test` (its library links against the interpreter only inside Python).
+const PYTHON_CRATE: &str = "maarco-python";
+
+/// The environment [`cargo`] adds for the clippy wrapper, for builds that other tools
+/// start (maturin, through pip).
+fn lint_env() -> Vec<(String, String)> {
+    let c = cargo();
+    c.get_envs()
+        .filter(|(k, _)| *k == "RUSTC_WORKSPACE_WRAPPER" || *k == "CLIPPY_ARGS")
+        .filter_map(|(k, v)| Some((k.to_str()?.to_string(), v?.to_str()?.to_string())))
+        .collect()
+}
 
 fn cargo() -> Command {
     let mut c = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
@@ -434,6 +451,8 @@ fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
                 "maarco-cli",
                 "-p",
                 "maarco-tests",
+                "-p",
+                PYTHON_CRATE,
             ])
             .env("RUSTDOCFLAGS", "-D warnings"))
     })?;
@@ -448,13 +467,41 @@ fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
                 "--workspace",
                 "--exclude",
                 "maarco-generator",
+                "--exclude",
+                PYTHON_CRATE,
                 "--all-targets",
                 "--no-run",
             ]))
         },
     )?;
     s.run("cargo test (all but the generator)", || {
-        run(cargo().args(["test", "--workspace", "--exclude", "maarco-generator"]))
+        run(cargo().args([
+            "test",
+            "--workspace",
+            "--exclude",
+            "maarco-generator",
+            "--exclude",
+            PYTHON_CRATE,
+        ]))
+    })?;
+    // The Python package as a user installs it (pip, maturin), linted as it builds, its
+    // tests against the `maarco` binary the step above built, its example.
+    let venv = s.run("python: virtualenv (xtask/python-requirements.txt)", || {
+        python::venv(&root())
+    })?;
+    s.run(
+        "python: pip install ./bindings/python (dev profile)",
+        || python::install_package(&root(), &venv, &lint_env()),
+    )?;
+    s.run("python: pytest bindings/python/tests", || {
+        run(venv
+            .python()
+            .current_dir(root())
+            .args(["-m", "pytest", "-q", "bindings/python/tests"])
+            .env(
+                "MAARCO_BIN",
+                model_change::target_dir(&root()).join("debug/maarco"),
+            ))
     })?;
     // Bare metal: no `std`, the `libm` feature; the library as a user builds it, then its
     // tests of the math against the standard library's.

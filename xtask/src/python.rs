@@ -5,7 +5,7 @@
 //! unchanged (a stamp in the virtualenv records both); a change reinstalls.
 
 use crate::model_change::target_dir;
-use crate::{describe, run};
+use crate::run;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -23,14 +23,17 @@ pub struct Venv {
 }
 
 impl Venv {
-    /// Its folder.
-    pub fn dir(&self) -> &Path {
-        &self.dir
-    }
-
     /// A program of its `bin/` (`python`, `pip`, `pytest`), to run.
     pub fn command(&self, program: &str) -> Command {
-        let mut c = Command::new(self.dir.join("bin").join(program));
+        let bin = self.dir.join("bin");
+        let mut c = Command::new(bin.join(program));
+        // Its programs first on the PATH: the build backend runs `maturin` by name.
+        let path = std::env::var_os("PATH").unwrap_or_default();
+        let mut paths = vec![bin];
+        paths.extend(std::env::split_paths(&path));
+        if let Ok(joined) = std::env::join_paths(paths) {
+            c.env("PATH", joined);
+        }
         c.env("VIRTUAL_ENV", &self.dir);
         c
     }
@@ -51,7 +54,11 @@ fn version(program: &str) -> Result<String, String> {
     let out = Command::new(program)
         .arg("--version")
         .output()
-        .map_err(|e| format!("cannot run `{program} --version`: {e} (install Python 3.9 or later, or set PYTHON)"))?;
+        .map_err(|e| {
+            format!(
+                "cannot run `{program} --version`: {e} (install Python 3.9 or later, or set PYTHON)"
+            )
+        })?;
     Ok(format!(
         "{}{}",
         String::from_utf8_lossy(&out.stdout).trim(),
@@ -128,6 +135,5 @@ pub fn install_package(root: &Path, venv: &Venv, env: &[(String, String)]) -> Re
     for (k, v) in env {
         c.env(k, v);
     }
-    eprintln!("$ {}", describe(&c));
     run(&mut c)
 }

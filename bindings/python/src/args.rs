@@ -107,7 +107,8 @@ pub fn states(ob: &Bound<'_, PyAny>, key: &str) -> PyResult<States> {
                 .collect(),
         )),
         _ => Err(bad(format!(
-            "expected {expected}, found an array of shape {shape:?}"
+            "expected {expected}, found an array of shape {}",
+            shape_text(&shape)
         ))),
     }
 }
@@ -124,7 +125,10 @@ fn values(ob: &Bound<'_, PyAny>, key: &str) -> PyResult<Values> {
             ob.py(),
             key,
             None,
-            &format!("{key}: expected {expected}, found an array of shape {shape:?}"),
+            &format!(
+                "{key}: expected {expected}, found an array of shape {}",
+                shape_text(shape)
+            ),
         )),
     }
 }
@@ -144,7 +148,10 @@ fn entries<'py>(
             py,
             what,
             None,
-            &format!("{what}: expected a dict from name to value, found {}", type_name(ob)),
+            &format!(
+                "{what}: expected a dict from name to value, found {}",
+                type_name(ob)
+            ),
         )
     })?;
     let mut out = Vec::with_capacity(dict.len());
@@ -160,6 +167,21 @@ fn entries<'py>(
         out.push((name, v));
     }
     Ok(out)
+}
+
+/// A shape as Python writes it: `(5,)`, `(3, 7)`.
+fn shape_text(shape: &[usize]) -> String {
+    match shape {
+        [n] => format!("({n},)"),
+        _ => format!(
+            "({})",
+            shape
+                .iter()
+                .map(|n| n.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
 }
 
 /// The Python type name of `ob`.
@@ -249,7 +271,8 @@ pub fn inputs(info: &ModelInfo, ob: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<V
                                 &key,
                                 None,
                                 &format!(
-                                    "{key}: expected {expected}, found an array of shape {shape:?}"
+                                    "{key}: expected {expected}, found an array of shape {}",
+                                    shape_text(&shape)
                                 ),
                             ));
                         }

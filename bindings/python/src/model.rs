@@ -34,7 +34,10 @@ pub struct Model {
 }
 
 /// A zeroed float64 array of `shape` and a writable view of its data.
-fn zeros<'py>(py: Python<'py>, shape: &[usize]) -> PyResult<(Bound<'py, PyAny>, PyReadwriteArray1<'py, f64>)> {
+fn zeros<'py>(
+    py: Python<'py>,
+    shape: &[usize],
+) -> PyResult<(Bound<'py, PyAny>, PyReadwriteArray1<'py, f64>)> {
     let len: usize = shape.iter().product();
     let flat = PyArray1::<f64>::zeros(py, [len], false);
     let view = flat.readwrite();
@@ -220,7 +223,12 @@ impl Model {
         let batched = args::points(py, info, &q, &u, &params, &inputs)?;
         let n = batched.unwrap_or(1);
         let lead = |rest: &[usize]| -> Vec<usize> {
-            batched.map(|n| vec![n]).unwrap_or_default().into_iter().chain(rest.iter().copied()).collect()
+            batched
+                .map(|n| vec![n])
+                .unwrap_or_default()
+                .into_iter()
+                .chain(rest.iter().copied())
+                .collect()
         };
         let out = PyDict::new(py);
         let (m, mut m_data) = zeros(py, &lead(&[6, 6]))?;
@@ -266,8 +274,10 @@ impl Model {
             .workspace(Given::Defaults)
             .map_err(|e| core_error(py, info, &[], None, &e))?;
         let columns: Vec<Column<'_>> = inputs.iter().map(Values::column).collect();
-        let param_columns: Vec<Option<Column<'_>>> =
-            params.iter().map(|p| p.as_ref().map(Values::column)).collect();
+        let param_columns: Vec<Option<Column<'_>>> = params
+            .iter()
+            .map(|p| p.as_ref().map(Values::column))
+            .collect();
         let batch = Batch {
             points: n,
             q: q.rows(),

@@ -104,7 +104,9 @@ fn a_batch_allocates_nothing_per_point_or_at_all() {
     for model in vehicles::all() {
         let info = model.info();
         let points = 8;
-        let q: Vec<[f64; 6]> = (0..points).map(|i| Q.map(|x| x + 0.01 * i as f64)).collect();
+        let q: Vec<[f64; 6]> = (0..points)
+            .map(|i| Q.map(|x| x + 0.01 * i as f64))
+            .collect();
         let rhos: Vec<f64> = (0..points).map(|i| 990.0 + i as f64).collect();
         let x_ps: Vec<f64> = (0..points).map(|i| 0.001 * i as f64).collect();
         let x_p = info.scalar_index("x_p").unwrap();

@@ -168,11 +168,7 @@ impl Batch<'_> {
             ] {
                 length(what, n, len)?;
             }
-            length(
-                "df_dinputs",
-                info.input_scalars.len(),
-                j.df_dinputs.len(),
-            )?;
+            length("df_dinputs", info.input_scalars.len(), j.df_dinputs.len())?;
             for a in j.df_dinputs.iter() {
                 length("a df_dinputs array", n, a.len())?;
             }

@@ -477,7 +477,12 @@ fn an_evaluated_batch_is_its_points_bit_for_bit() {
             assert_eq!((outs.m[i], outs.f[i], outs.qdot[i]), (e.m, e.f, e.qdot));
             let j = one.jacobians(&q[i], &u[i], &w).unwrap();
             assert_eq!(
-                [outs.six[0][i], outs.six[1][i], outs.six[2][i], outs.six[3][i]],
+                [
+                    outs.six[0][i],
+                    outs.six[1][i],
+                    outs.six[2][i],
+                    outs.six[3][i]
+                ],
                 [j.df_dq, j.df_du, j.dqdot_dq, j.dqdot_du]
             );
             for (k, col) in outs.dw.iter().enumerate() {
@@ -503,7 +508,14 @@ fn an_evaluated_batch_is_its_points_bit_for_bit() {
         let mut bad = q.clone();
         bad[3][1] = f64::INFINITY;
         let e = outs
-            .run(&mut ws, &Batch { q: Rows::PerPoint(&bad), ..batch }, false)
+            .run(
+                &mut ws,
+                &Batch {
+                    q: Rows::PerPoint(&bad),
+                    ..batch
+                },
+                false,
+            )
             .unwrap_err();
         assert_eq!((e.0, e.1.kind()), (3, ErrorKind::NonFiniteState));
         let mut rho_bad = rhos.clone();
@@ -511,17 +523,38 @@ fn an_evaluated_batch_is_its_points_bit_for_bit() {
         let mut params_bad = params.clone();
         params_bad[index(info, "rho")] = Some(Column::PerPoint(&rho_bad));
         let e = outs
-            .run(&mut ws, &Batch { params: &params_bad, ..batch }, false)
+            .run(
+                &mut ws,
+                &Batch {
+                    params: &params_bad,
+                    ..batch
+                },
+                false,
+            )
             .unwrap_err();
         assert_eq!((e.0, e.1.kind()), (5, ErrorKind::ParamDomain));
         assert!(e.1.to_string().contains("params.rho"), "{}", e.1);
         // Lengths that do not fit the batch.
         let e = outs
-            .run(&mut ws, &Batch { u: Rows::PerPoint(&u[1..]), ..batch }, false)
+            .run(
+                &mut ws,
+                &Batch {
+                    u: Rows::PerPoint(&u[1..]),
+                    ..batch
+                },
+                false,
+            )
             .unwrap_err();
         assert_eq!(e.1.kind(), ErrorKind::Length);
         let e = outs
-            .run(&mut ws, &Batch { inputs: &inputs[1..], ..batch }, false)
+            .run(
+                &mut ws,
+                &Batch {
+                    inputs: &inputs[1..],
+                    ..batch
+                },
+                false,
+            )
             .unwrap_err();
         assert_eq!(e.1.kind(), ErrorKind::Length);
     }
