@@ -82,6 +82,13 @@ pub const RULES: &[Rule] = &[
         never: &[],
     },
     Rule {
+        krate: "maarco-python",
+        ours: &["maarco-cli", "maarco-sim", "maarco-ode", "maarco-generated"],
+        ours_dev: &[],
+        direct: None,
+        never: &[],
+    },
+    Rule {
         krate: "maarco-tests",
         ours: &[],
         ours_dev: &["maarco-generated", "maarco-ode", "maarco-sim", "maarco-cli"],

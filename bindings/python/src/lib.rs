@@ -28,8 +28,8 @@ fn models() -> Vec<&'static str> {
 
 /// The MAARCO rover's Kane's-method equations of motion, simulator and linearization,
 /// with NumPy arrays in and out (`help(maarco.Model)`, `help(maarco.simulate)`).
-#[pymodule]
-fn maarco(m: &Bound<'_, PyModule>) -> PyResult<()> {
+#[pymodule(name = "maarco")]
+fn maarco_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_function(wrap_pyfunction!(models, m)?)?;
