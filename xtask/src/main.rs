@@ -512,14 +512,11 @@ fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
     })?;
     // The Python package as a user installs it (pip, maturin), linted as it builds, its
     // tests against the `maarco` binary the step above built, its example.
-    let venv = s.run("python: virtualenv (xtask/python-requirements.txt)", || {
-        python::venv(&root())
+    let venv = s.run("python: virtualenv", || python::venv(&root()))?;
+    s.run("python: pip install ./bindings/python", || {
+        python::install_package(&root(), &venv, &lint_env())
     })?;
-    s.run(
-        "python: pip install ./bindings/python (dev profile)",
-        || python::install_package(&root(), &venv, &lint_env()),
-    )?;
-    s.run("python: pytest bindings/python/tests", || {
+    s.run("python: pytest (with the example)", || {
         run(venv
             .python()
             .current_dir(root())

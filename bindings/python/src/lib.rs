@@ -7,6 +7,9 @@
 //!
 //! - [`model`]: `maarco.models()`, `maarco.Model` and `Model.eval`.
 //! - [`args`]: Python arguments (arrays, dicts by name) into the core's values.
+//! - [`simulate`]: `maarco.simulate`, with a Python controller in the loop.
+//! - [`linear`]: `maarco.linearize` and `maarco.trim`.
+//! - [`scenario`]: a scenario argument (a path or TOML text), read by the CLI's reader.
 //! - [`errors`]: the exceptions, and the core's errors as them.
 //!
 //! No panic crosses into Python: PyO3 turns one into a `pyo3_runtime.PanicException`,
@@ -14,7 +17,10 @@
 
 pub mod args;
 pub mod errors;
+pub mod linear;
 pub mod model;
+pub mod scenario;
+pub mod simulate;
 
 use pyo3::prelude::*;
 
@@ -34,6 +40,16 @@ fn maarco_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_function(wrap_pyfunction!(models, m)?)?;
     m.add_class::<model::Model>()?;
+    m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(linear::linearize, m)?)?;
+    m.add_function(wrap_pyfunction!(linear::trim, m)?)?;
+    let shape = PyModule::from_code(
+        py,
+        pyo3::ffi::c_str!(include_str!("shape.py")),
+        c"maarco/_shape.py",
+        c"maarco._shape",
+    )?;
+    m.add("_shape", shape)?;
     m.add("InputError", py.get_type::<errors::InputError>())?;
     m.add("SimulationError", py.get_type::<errors::SimulationError>())?;
     Ok(())

@@ -5,6 +5,7 @@
 //!   `models`.
 //! - [`models`]: the vehicle models by name, and `maarco models`.
 //! - [`run()`](run()), [`run_with`]: parse the arguments and carry out a command; the exit code.
+//!   [`read_scenario`]: a scenario file's text, refused when it is not one.
 //! - [`interrupt`]: SIGINT and SIGTERM as a flag a run polls (a clean stop, exit code 130).
 //! - [`scenario`]: scenario TOML files (`runtime/cli/SCENARIOS.md`) into [`maarco_sim::Scenario`] values.
 //! - [`paper`]: the six paper cases, embedded scenario files.
@@ -33,4 +34,4 @@ pub mod scenario;
 pub mod text;
 
 pub use error::Error;
-pub use run::{run, run_with};
+pub use run::{read_scenario, run, run_with};

@@ -185,7 +185,7 @@ pub fn run_with(
 
 /// The text of a scenario file, refused when it is not one (unreadable, not UTF-8, far
 /// too large).
-pub(crate) fn read_scenario(file: &Path) -> Result<String, Error> {
+pub fn read_scenario(file: &Path) -> Result<String, Error> {
     let io = |source| Error::Io {
         path: file.to_path_buf(),
         source,

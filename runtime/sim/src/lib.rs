@@ -19,6 +19,8 @@
 //! - [`sim`]: [`simulate_with`] (one run, rows streamed to an [`Observer`] as they are
 //!   produced) and [`simulate()`](simulate()) (rows kept in memory).
 //! - [`batch`]: independent runs side by side on several threads.
+//! - [`control`]: a digital [`control::Controller`] in the loop of a run
+//!   ([`simulate_controlled`]): inputs held between its samples.
 //! - [`summary`]: the summary numbers of a run.
 //! - [`track`]: [`Track`], a bounded, evenly decimated record of a run for figures and views.
 //! - [`vehicles`]: the value-in/value-out core every front door uses (the CLI's `eval`,
@@ -29,6 +31,7 @@
 
 pub mod attitude;
 pub mod batch;
+pub mod control;
 pub mod dynamics;
 pub mod grid;
 pub mod linear;
@@ -53,7 +56,8 @@ pub use profiles::{InputProfile, InputProfiles, Profile};
 pub use rover::{ParamError, Rover};
 pub use scenario::Scenario;
 pub use sim::{
-    Observer, RunReport, Sample, SimConfig, SimFailure, SimOutcome, simulate, simulate_with,
+    ControlError, Observer, RunReport, Sample, SimConfig, SimFailure, SimOutcome, simulate,
+    simulate_controlled, simulate_with,
 };
 pub use summary::{Summary, summarize, summarize_track};
 pub use track::Track;

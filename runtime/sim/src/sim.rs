@@ -3,13 +3,14 @@
 
 use crate::attitude::euler::{dcm_from_euler, euler_from_dcm};
 use crate::attitude::{AttitudeMode, quaternion};
+use crate::control::{ControlState, Controller, Held, Hold, SampleTimes};
 use crate::dynamics::{
     Constant, EulerSystem, InputSchedule, MassSolver, QuaternionSystem, kinetic_energy,
 };
 use crate::grid::OutputGrid;
 use crate::mass::{self, MassMatrixError, short};
 use crate::model::{Mat6, RoverModel, Vec6};
-use maarco_ode::{self as ode, FailureKind, IntegrationError, Options, Stats};
+use maarco_ode::{self as ode, FailureKind, IntegrationError, Options, OutputTimes, Stats};
 use nalgebra::SVector;
 use std::cell::{Cell, RefCell};
 use std::fmt;
@@ -169,6 +170,9 @@ pub struct RunReport {
     pub failure: Option<SimFailure>,
     /// The time of the last step when the observer stopped the run (not a failure).
     pub stopped_at: Option<f64>,
+    /// The sample time at which the controller stopped the run
+    /// ([`simulate_controlled`]; not a failure).
+    pub controller_stop: Option<f64>,
     /// Integrator counters summed over segments.
     pub stats: Stats,
     /// Mass-matrix factorizations done.
@@ -241,9 +245,95 @@ pub fn simulate_with<M: RoverModel, S: InputSchedule<M>>(
 ) -> RunReport {
     // Constant inputs (all six paper cases): read once instead of at every evaluation.
     match inputs.constant() {
-        Some(values) => run(model, &Constant(values), cfg, observer),
-        None => run(model, inputs, cfg, observer),
+        Some(values) => run(model, &Constant(values), cfg, observer, None),
+        None => run(model, inputs, cfg, observer, None),
     }
+}
+
+/// Why a controlled run could not start.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ControlError {
+    /// The controller's interval is not positive and finite, or gives more than
+    /// [`MAX_SAMPLES`] samples in the run.
+    Interval {
+        /// The interval \[s\].
+        interval: f64,
+        /// The run's duration \[s\].
+        duration: f64,
+    },
+}
+
+/// The most samples a controlled run takes.
+pub const MAX_SAMPLES: f64 = 1e8;
+
+impl fmt::Display for ControlError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ControlError::Interval { interval, duration } => write!(
+                f,
+                "the control interval must be a positive number of seconds giving at most \
+                 {} samples in the run's {duration} s, found {interval:?}",
+                MAX_SAMPLES as u64
+            ),
+        }
+    }
+}
+
+impl std::error::Error for ControlError {}
+
+/// [`simulate_with`] with `controller` in the loop: at `t_k = k * controller.interval()`
+/// (every `t_k` before the end) it sees the state and sets inputs in place of the
+/// schedule's, held until the next sample (a zero-order hold); the integration restarts
+/// at every sample and at the schedule's own breakpoints between them, so it sees the
+/// held inputs change only at the samples. The row at a sample time shows the inputs the
+/// controller set there. A `Break` from the controller ends the run
+/// ([`RunReport::controller_stop`]); the rows before were given.
+pub fn simulate_controlled<M: RoverModel, S: InputSchedule<M>>(
+    model: &M,
+    inputs: &S,
+    cfg: &SimConfig,
+    controller: &mut dyn Controller,
+    observer: &mut dyn Observer<M::Inputs>,
+) -> Result<RunReport, ControlError> {
+    let interval = controller.interval();
+    if !(interval.is_finite() && interval > 0.0) || cfg.duration / interval > MAX_SAMPLES {
+        return Err(ControlError::Interval {
+            interval,
+            duration: cfg.duration,
+        });
+    }
+    let hold = Hold::new(&M::INFO);
+    Ok(match inputs.constant() {
+        Some(values) => controlled(model, &Constant(values), cfg, controller, &hold, observer),
+        None => controlled(model, inputs, cfg, controller, &hold, observer),
+    })
+}
+
+/// [`simulate_controlled`] on the schedule `inputs` under the held values `hold`.
+fn controlled<M: RoverModel, S: InputSchedule<M>>(
+    model: &M,
+    inputs: &S,
+    cfg: &SimConfig,
+    controller: &mut dyn Controller,
+    hold: &Hold,
+    observer: &mut dyn Observer<M::Inputs>,
+) -> RunReport {
+    let own = |t: f64, out: &mut [f64]| {
+        let v = inputs.at(t);
+        for (k, slot) in out.iter_mut().enumerate() {
+            *slot = M::input(&v, k);
+        }
+    };
+    let held = Held {
+        schedule: inputs,
+        hold,
+    };
+    let control = Loop {
+        controller,
+        hold,
+        own: &own,
+    };
+    run(model, &held, cfg, observer, Some(control))
 }
 
 /// The inputs as one integration segment `[t_a, end]` sees them: at `end` itself (and
@@ -279,11 +369,77 @@ fn segment_at<M: RoverModel, S: InputSchedule<M>>(segment: &Segment<'_, S>, t: f
     <Segment<'_, S> as InputSchedule<M>>::at(segment, t)
 }
 
+/// The attitude of a state as the output rows give it: the quaternion normalized with its
+/// sign continuous, the Euler angles continuous with the previous row's.
+struct Attitudes {
+    prev_euler: [f64; 3],
+    prev_quat: [f64; 4],
+}
+
+impl Attitudes {
+    /// `(euler, quaternion)` of a state given as a quaternion or as Euler angles.
+    fn observe(&mut self, euler: Option<[f64; 3]>, quat: Option<[f64; 4]>) -> ([f64; 3], [f64; 4]) {
+        let (e, qt) = match (euler, quat) {
+            (_, Some(qt)) => {
+                let qt = quaternion::align_sign(&quaternion::normalize(&qt), &self.prev_quat);
+                (
+                    euler_from_dcm(&quaternion::to_dcm(&qt), Some(self.prev_euler)),
+                    qt,
+                )
+            }
+            (Some(e), None) => {
+                let qt = quaternion::align_sign(
+                    &quaternion::from_dcm(&dcm_from_euler(e[0], e[1], e[2])),
+                    &self.prev_quat,
+                );
+                (e, qt)
+            }
+            (None, None) => unreachable!("one attitude form is always given"),
+        };
+        self.prev_euler = e;
+        self.prev_quat = qt;
+        (e, qt)
+    }
+}
+
+/// What writes an output row: time, position, Euler angles, quaternion, speeds.
+type RowFn<'a> = dyn FnMut(f64, [f64; 3], [f64; 3], [f64; 4], [f64; 6]) + 'a;
+
+/// A state vector's parts: position, attitude (one form), speeds.
+type Parts = ([f64; 3], Option<[f64; 3]>, Option<[f64; 4]>, [f64; 6]);
+
+/// Output times of a segment that leave out its end (which, at a sample time, is
+/// reported after the controller has been called there).
+struct Before<T> {
+    times: T,
+    end: f64,
+}
+
+impl<T: OutputTimes> OutputTimes for Before<T> {
+    #[inline]
+    fn peek(&self, k: usize) -> Option<f64> {
+        self.times.peek(k).filter(|&t| t < self.end)
+    }
+    #[inline]
+    fn advance(&mut self) {
+        self.times.advance()
+    }
+}
+
+/// A run's controller, the values it holds, and the schedule's own inputs at a time
+/// (scalar by scalar).
+struct Loop<'a> {
+    controller: &'a mut dyn Controller,
+    hold: &'a Hold,
+    own: &'a dyn Fn(f64, &mut [f64]),
+}
+
 fn run<M: RoverModel, S: InputSchedule<M>>(
     model: &M,
     inputs: &S,
     cfg: &SimConfig,
     observer: &mut dyn Observer<M::Inputs>,
+    mut control: Option<Loop<'_>>,
 ) -> RunReport {
     let grid = OutputGrid::new(cfg.duration, cfg.output_interval);
     let mut bps: Vec<f64> = inputs.breakpoints(0.0, cfg.duration);
@@ -291,6 +447,10 @@ fn run<M: RoverModel, S: InputSchedule<M>>(
     bps.sort_by(f64::total_cmp);
     bps.dedup();
     bps.push(cfg.duration);
+    let mut samples = control
+        .as_ref()
+        .map(|c| SampleTimes::new(c.controller.interval(), cfg.duration));
+    let has_controller = control.is_some();
 
     let observer = RefCell::new(observer);
     let mut rows = 0;
@@ -298,54 +458,71 @@ fn run<M: RoverModel, S: InputSchedule<M>>(
     let mut solver = MassSolver::default();
     // M for the output-time energies, kept while its configuration inputs are unchanged.
     let mut mass: Option<(M::Configuration, Mat6)> = None;
-    let mut prev_euler = [cfg.q0[3], cfg.q0[4], cfg.q0[5]];
     let c0 = dcm_from_euler(cfg.q0[3], cfg.q0[4], cfg.q0[5]);
-    let mut prev_quat = quaternion::from_dcm(&c0);
+    let attitudes = RefCell::new(Attitudes {
+        prev_euler: [cfg.q0[3], cfg.q0[4], cfg.q0[5]],
+        prev_quat: quaternion::from_dcm(&c0),
+    });
     let mut failure = None;
     let mut stopped_at = None;
+    let mut controller_stop = None;
 
-    let mut emit =
-        |t: f64, pos: [f64; 3], euler: Option<[f64; 3]>, quat: Option<[f64; 4]>, u: [f64; 6]| {
-            let (e, qt) = match (euler, quat) {
-                (_, Some(qt)) => {
-                    let qt = quaternion::align_sign(&quaternion::normalize(&qt), &prev_quat);
-                    (
-                        euler_from_dcm(&quaternion::to_dcm(&qt), Some(prev_euler)),
-                        qt,
-                    )
-                }
-                (Some(e), None) => {
-                    let qt = quaternion::align_sign(
-                        &quaternion::from_dcm(&dcm_from_euler(e[0], e[1], e[2])),
-                        &prev_quat,
-                    );
-                    (e, qt)
-                }
-                (None, None) => unreachable!("one attitude form is always given"),
-            };
-            prev_euler = e;
-            prev_quat = qt;
-            let inp = inputs.at(t);
-            let m = match &mass {
-                Some((c, m)) if M::is_for(c, &inp) => m,
-                _ => {
-                    let c = model.configure(&inp);
-                    let m = model.configured_mass_matrix(&c);
-                    &mass.insert((c, Mat6::from_fn(|i, j| m[i][j]))).1
-                }
-            };
-            let ke = kinetic_energy(m, &Vec6::from(u));
-            rows += 1;
-            observer.borrow_mut().sample(&Sample {
-                t,
-                q: [pos[0], pos[1], pos[2], e[0], e[1], e[2]],
-                quat: qt,
-                u,
-                inputs: inp,
-                kinetic_energy: ke,
-            });
+    // One output row from the observed attitude.
+    let mut row = |t: f64, pos: [f64; 3], e: [f64; 3], qt: [f64; 4], u: [f64; 6]| {
+        let inp = inputs.at(t);
+        let m = match &mass {
+            Some((c, m)) if M::is_for(c, &inp) => m,
+            _ => {
+                let c = model.configure(&inp);
+                let m = model.configured_mass_matrix(&c);
+                &mass.insert((c, Mat6::from_fn(|i, j| m[i][j]))).1
+            }
         };
+        let ke = kinetic_energy(m, &Vec6::from(u));
+        rows += 1;
+        observer.borrow_mut().sample(&Sample {
+            t,
+            q: [pos[0], pos[1], pos[2], e[0], e[1], e[2]],
+            quat: qt,
+            u,
+            inputs: inp,
+            kinetic_energy: ke,
+        });
+    };
     let progress = |t: f64| observer.borrow_mut().progress(t);
+
+    // At a segment's start `ta`: a sample time calls the controller (with the state
+    // there), then gives the row at `ta` the integration left out; `Break` ends the run.
+    let mut input_values = vec![0.0; M::INFO.input_scalars.len()];
+    let mut start = |ta: f64,
+                     (pos, euler, quat, u): Parts,
+                     is_sample: bool,
+                     pending_row: bool,
+                     row: &mut RowFn<'_>|
+     -> ControlFlow<()> {
+        if !is_sample && !pending_row {
+            return ControlFlow::Continue(());
+        }
+        let (e, qt) = attitudes.borrow_mut().observe(euler, quat);
+        if let (true, Some(c)) = (is_sample, control.as_mut()) {
+            (c.own)(ta, &mut input_values);
+            let state = ControlState {
+                t: ta,
+                q: [pos[0], pos[1], pos[2], e[0], e[1], e[2]],
+                u,
+                quaternion: qt,
+                inputs: &input_values,
+            };
+            if c.hold.sample(c.controller, &state).is_break() {
+                controller_stop = Some(ta);
+                return ControlFlow::Break(());
+            }
+        }
+        if pending_row {
+            row(ta, pos, e, qt, u);
+        }
+        ControlFlow::Continue(())
+    };
 
     // Output times of each segment: (t_a, t_b], plus t = 0 in the first.
     let seg_times = |ta: f64, tb: f64| grid.segment(ta, tb);
@@ -366,6 +543,67 @@ fn run<M: RoverModel, S: InputSchedule<M>>(
         f.mass = mass;
         failure = Some(f);
     };
+    // The segments: from breakpoint to breakpoint, and with a controller from sample to
+    // sample too; `(end, whether the end is a sample time)`.
+    let mut segments = {
+        let mut next_bp = 0;
+        let mut ta = 0.0;
+        std::iter::from_fn(move || {
+            while next_bp < bps.len() && bps[next_bp] <= ta {
+                next_bp += 1;
+            }
+            let bp = *bps.get(next_bp)?;
+            let tb = match samples.as_mut().and_then(|s| s.after(ta)) {
+                Some(s) if s <= bp => (s, true),
+                _ => (bp, false),
+            };
+            ta = tb.0;
+            Some(tb)
+        })
+    };
+
+    macro_rules! segments_of {
+        ($sys:ident, $segment:ident, $y:ident, $parts:expr) => {{
+            let mut ta = 0.0;
+            let mut is_sample = has_controller;
+            let mut pending_row = false;
+            for (tb, sample_end) in &mut segments {
+                if start(ta, $parts(&$y), is_sample, pending_row, &mut row).is_break() {
+                    break;
+                }
+                $segment.end.set(tb);
+                let mut times = Before {
+                    times: seg_times(ta, tb),
+                    end: if sample_end { tb } else { f64::INFINITY },
+                };
+                let r = ode::integrate(
+                    &mut $sys,
+                    ta,
+                    $y,
+                    tb,
+                    &cfg.options,
+                    &mut times,
+                    |t, y| {
+                        let (pos, euler, quat, u) = $parts(y);
+                        let (e, qt) = attitudes.borrow_mut().observe(euler, quat);
+                        row(t, pos, e, qt, u)
+                    },
+                    &progress,
+                    &mut stats,
+                );
+                match r {
+                    Ok(y1) => $y = y1,
+                    Err(e) => {
+                        end(e, &$sys.solver, &|t| segment_at::<M, S>(&$segment, t));
+                        break;
+                    }
+                }
+                pending_row = sample_end && times.times.peek(0) == Some(tb);
+                is_sample = sample_end;
+                ta = tb;
+            }
+        }};
+    }
 
     match cfg.attitude {
         AttitudeMode::Quaternion => {
@@ -389,37 +627,15 @@ fn run<M: RoverModel, S: InputSchedule<M>>(
                 inputs: &segment,
                 solver: std::mem::take(&mut solver),
             };
-            let mut ta = 0.0;
-            for &tb in &bps {
-                segment.end.set(tb);
-                let r = ode::integrate(
-                    &mut sys,
-                    ta,
-                    y,
-                    tb,
-                    &cfg.options,
-                    seg_times(ta, tb),
-                    |t, y| {
-                        emit(
-                            t,
-                            [y[0], y[1], y[2]],
-                            None,
-                            Some([y[3], y[4], y[5], y[6]]),
-                            std::array::from_fn(|i| y[7 + i]),
-                        )
-                    },
-                    &progress,
-                    &mut stats,
-                );
-                match r {
-                    Ok(y1) => y = y1,
-                    Err(e) => {
-                        end(e, &sys.solver, &|t| segment_at::<M, S>(&segment, t));
-                        break;
-                    }
-                }
-                ta = tb;
-            }
+            let parts = |y: &SVector<f64, 13>| -> Parts {
+                (
+                    [y[0], y[1], y[2]],
+                    None,
+                    Some([y[3], y[4], y[5], y[6]]),
+                    std::array::from_fn(|i| y[7 + i]),
+                )
+            };
+            segments_of!(sys, segment, y, parts);
             solver = sys.solver;
         }
         AttitudeMode::Euler => {
@@ -437,43 +653,22 @@ fn run<M: RoverModel, S: InputSchedule<M>>(
                 inputs: &segment,
                 solver: std::mem::take(&mut solver),
             };
-            let mut ta = 0.0;
-            for &tb in &bps {
-                segment.end.set(tb);
-                let r = ode::integrate(
-                    &mut sys,
-                    ta,
-                    y,
-                    tb,
-                    &cfg.options,
-                    seg_times(ta, tb),
-                    |t, y| {
-                        emit(
-                            t,
-                            [y[0], y[1], y[2]],
-                            Some([y[3], y[4], y[5]]),
-                            None,
-                            std::array::from_fn(|i| y[6 + i]),
-                        )
-                    },
-                    &progress,
-                    &mut stats,
-                );
-                match r {
-                    Ok(y1) => y = y1,
-                    Err(e) => {
-                        end(e, &sys.solver, &|t| segment_at::<M, S>(&segment, t));
-                        break;
-                    }
-                }
-                ta = tb;
-            }
+            let parts = |y: &SVector<f64, 12>| -> Parts {
+                (
+                    [y[0], y[1], y[2]],
+                    Some([y[3], y[4], y[5]]),
+                    None,
+                    std::array::from_fn(|i| y[6 + i]),
+                )
+            };
+            segments_of!(sys, segment, y, parts);
             solver = sys.solver;
         }
     }
     RunReport {
         failure,
         stopped_at,
+        controller_stop,
         stats,
         factorizations: solver.factorizations,
         rows,
@@ -485,6 +680,7 @@ mod tests {
     use super::*;
     use crate::rover::Rover;
     use maarco_generated::maarco::{self as g, Inputs};
+    use std::ops::ControlFlow;
 
     type Maarco = Rover<g::Model>;
 
@@ -661,5 +857,150 @@ mod tests {
         );
         assert!(text.len() < 400, "{f}");
         assert!(f.error.t >= out.samples.last().unwrap().t);
+    }
+
+    /// A controller that records its calls and holds `T2 = 1 + t` (and stops at `stop`).
+    struct Ramp {
+        interval: f64,
+        calls: Vec<(f64, [f64; 6], Vec<f64>)>,
+        stop: f64,
+    }
+
+    impl Controller for Ramp {
+        fn interval(&self) -> f64 {
+            self.interval
+        }
+        fn sample(&mut self, s: &ControlState<'_>, held: &mut [Option<f64>]) -> ControlFlow<()> {
+            self.calls.push((s.t, s.q, s.inputs.to_vec()));
+            if s.t >= self.stop {
+                return ControlFlow::Break(());
+            }
+            held[g::INFO.scalar_index("T2").unwrap()] = Some(1.0 + s.t);
+            held[g::INFO.scalar_index("x_p").unwrap()] = Some(0.001 * s.t);
+            ControlFlow::Continue(())
+        }
+    }
+
+    fn stepped() -> crate::InputProfiles {
+        use crate::{InputProfile, Profile};
+        crate::InputProfiles::defaults(&g::INFO)
+            .with_scalar(&g::INFO, "T5", Profile::Step(vec![(0.0, 2.0), (1.05, 6.0)]))
+            .with_scalar(&g::INFO, "B2", Profile::Constant(4.905))
+            .with_scalar(&g::INFO, "B5", Profile::Constant(4.905))
+            .with(
+                &g::INFO,
+                "vF",
+                InputProfile::Vector([
+                    Profile::Constant(0.0),
+                    Profile::Table(vec![(0.5, 0.0), (1.5, 0.1)]),
+                    Profile::Constant(0.0),
+                ]),
+            )
+    }
+
+    #[test]
+    fn a_controller_holds_its_inputs_between_samples() {
+        let m = Maarco::with_defaults();
+        let inputs = stepped();
+        for attitude in [AttitudeMode::Quaternion, AttitudeMode::Euler] {
+            let cfg = SimConfig {
+                duration: 2.0,
+                output_interval: 0.1,
+                attitude,
+                ..SimConfig::default()
+            };
+            let mut c = Ramp {
+                interval: 0.3,
+                calls: Vec::new(),
+                stop: f64::INFINITY,
+            };
+            let mut rows: Vec<Sample<Inputs>> = Vec::new();
+            let report = simulate_controlled(&m, &inputs, &cfg, &mut c, &mut rows).unwrap();
+            assert!(report.failure.is_none() && report.controller_stop.is_none());
+            // Exact sample times k * 0.3 before the end; every output row once, in order.
+            let times: Vec<f64> = c.calls.iter().map(|c| c.0).collect();
+            assert_eq!(times, (0..7).map(|k| k as f64 * 0.3).collect::<Vec<_>>());
+            assert_eq!(rows.len(), 21);
+            for (k, r) in rows.iter().enumerate() {
+                assert_eq!(r.t, output_times(2.0, 0.1)[k]);
+                // The held value of the last sample at or before the row.
+                let last = times.iter().rev().find(|&&s| s <= r.t).unwrap();
+                assert_eq!(r.inputs.T2, 1.0 + last, "t = {}", r.t);
+                assert_eq!(r.inputs.x_p, 0.001 * last);
+                assert_eq!((r.inputs.x_p_d, r.inputs.x_p_dd), (0.0, 0.0));
+                // The scenario's own inputs go on: its step, its table.
+                assert_eq!(r.inputs.T5, if r.t < 1.05 { 2.0 } else { 6.0 });
+            }
+            // The controller sees the scenario's own inputs and the row's state.
+            let t2 = g::INFO.scalar_index("T2").unwrap();
+            assert!(c.calls.iter().all(|c| c.2[t2] == 0.0));
+            let row_at = |t: f64| rows.iter().find(|r| r.t == t).unwrap();
+            assert_eq!(c.calls[5].0, 1.5);
+            assert_eq!(c.calls[5].1, row_at(1.5).q, "the state at t = 1.5");
+            // Integration segments: at every sample and at the knots of T5 and vF.
+            assert!(report.stats.accepted > 0);
+        }
+    }
+
+    #[test]
+    fn a_controller_that_changes_nothing_is_the_plain_run() {
+        let m = Maarco::with_defaults();
+        let inputs = stepped();
+        let cfg = SimConfig {
+            duration: 3.0,
+            output_interval: 0.1,
+            ..SimConfig::default()
+        };
+        struct Nothing;
+        impl Controller for Nothing {
+            fn interval(&self) -> f64 {
+                0.25
+            }
+            fn sample(&mut self, _: &ControlState<'_>, _: &mut [Option<f64>]) -> ControlFlow<()> {
+                ControlFlow::Continue(())
+            }
+        }
+        let plain = simulate(&m, &inputs, &cfg, &mut |_| {});
+        let mut rows: Vec<Sample<Inputs>> = Vec::new();
+        simulate_controlled(&m, &inputs, &cfg, &mut Nothing, &mut rows).unwrap();
+        assert_eq!(rows.len(), plain.samples.len());
+        let mut worst = 0.0f64;
+        for (a, b) in rows.iter().zip(&plain.samples) {
+            assert_eq!((a.t, a.inputs), (b.t, b.inputs));
+            for i in 0..6 {
+                worst = worst
+                    .max((a.q[i] - b.q[i]).abs())
+                    .max((a.u[i] - b.u[i]).abs());
+            }
+        }
+        // Only the restarts differ: the integration's tolerance.
+        assert!(worst < 1e-7, "{worst}");
+    }
+
+    #[test]
+    fn a_controller_stops_the_run_and_bad_intervals_are_refused() {
+        let m = Maarco::with_defaults();
+        let inputs = stepped();
+        let cfg = SimConfig {
+            duration: 2.0,
+            output_interval: 0.1,
+            ..SimConfig::default()
+        };
+        let mut c = Ramp {
+            interval: 0.25,
+            calls: Vec::new(),
+            stop: 0.75,
+        };
+        let mut rows: Vec<Sample<Inputs>> = Vec::new();
+        let report = simulate_controlled(&m, &inputs, &cfg, &mut c, &mut rows).unwrap();
+        assert_eq!(report.controller_stop, Some(0.75));
+        assert!(report.failure.is_none());
+        assert_eq!(rows.last().unwrap().t, 0.7000000000000001);
+        assert!(rows.iter().all(|r| r.t < 0.75));
+        for bad in [0.0, -1.0, f64::NAN, f64::INFINITY, 1e-9] {
+            c.interval = bad;
+            let e = simulate_controlled(&m, &inputs, &cfg, &mut c, &mut rows).unwrap_err();
+            assert!(e.to_string().contains("control interval"), "{e}");
+        }
     }
 }

@@ -67,77 +67,123 @@ pub fn run_task(file: &Path, task: Task, outputs: Outputs<'_>) -> Result<i32, Er
     let src = crate::run::read_scenario(file)?;
     let s = parse_scenario_with(&shown, &src, None, &Overrides::default())?;
     if let Task::Linearize { at } = task
+        && at > 0.0
+        && at <= s.config.duration
+    {
+        outputs.interrupt.arm();
+    }
+    let interrupt = outputs.interrupt;
+    match analyse(&s, task, &|| interrupt.is_set()) {
+        Ok(a) => emit(&a.title, &a.linearized, a.json, outputs, target.as_ref()),
+        Err(TaskError::Input(e)) => Err(e),
+        Err(TaskError::Failed(what)) => {
+            let _ = writeln!(outputs.stderr, "error: {}: {what}", s.name);
+            Ok(1)
+        }
+        Err(TaskError::Interrupted { t, at }) => Err(Error::Interrupted(format!(
+            "at t = {} while simulating to --at {at}",
+            short(t)
+        ))),
+    }
+}
+
+/// A linearization or trim point of a scenario, as `maarco linearize` and `maarco trim`
+/// report it.
+#[derive(Clone, Debug)]
+pub struct Analysis {
+    /// The table's title (the point, and for a trim the iterations and `u*`).
+    pub title: String,
+    /// The linearization at the point.
+    pub linearized: Linearized,
+    /// Everything as the JSON of `--out` (runtime/cli/SCENARIOS.md, "Linearization and
+    /// trim"), with `scenario` and, for a trim, `trim`.
+    pub json: Value,
+}
+
+/// Why a scenario could not be linearized or trimmed.
+#[derive(Debug)]
+pub enum TaskError {
+    /// Bad input: the scenario's parameters, `--at` (exit code 2).
+    Input(Error),
+    /// The run to `at` failed, the point could not be linearized, or no trim point was
+    /// found: what happened (exit code 1).
+    Failed(String),
+    /// `stop` ended the run to `at` at time `t`.
+    Interrupted {
+        /// When it stopped \[s\].
+        t: f64,
+        /// Where it was going \[s\].
+        at: f64,
+    },
+}
+
+/// The linearization `task` asks for of the scenario `s`, as `maarco linearize` and
+/// `maarco trim` compute it (for `Task::Linearize { at }` with `at > 0`, after a run to
+/// `at` that `stop` may end): the entry point for the other front doors (Python).
+pub fn analyse(s: &Scenario, task: Task, stop: &dyn Fn() -> bool) -> Result<Analysis, TaskError> {
+    if let Task::Linearize { at } = task
         && !(at.is_finite() && at >= 0.0 && at <= s.config.duration)
     {
-        return Err(Error::message(format!(
+        return Err(TaskError::Input(Error::message(format!(
             "--at: must be a time of the run, between 0 and the scenario's duration {} s, \
              found {at:?}",
             s.config.duration
-        )));
+        ))));
     }
     maarco_generated::with_vehicle(
         s.model,
         TaskVisitor {
-            scenario: &s,
+            scenario: s,
             task,
-            outputs,
-            target: target.as_ref(),
+            stop,
         },
     )
-    .ok_or_else(|| Error::message(format!("unknown model {}", s.model)))?
+    .unwrap_or_else(|| {
+        Err(TaskError::Input(Error::message(format!(
+            "unknown model {}",
+            s.model
+        ))))
+    })
 }
 
-struct TaskVisitor<'s, 'o> {
+struct TaskVisitor<'s> {
     scenario: &'s Scenario,
     task: Task,
-    outputs: Outputs<'o>,
-    target: Option<&'s OutFile>,
+    stop: &'s dyn Fn() -> bool,
 }
 
-impl VehicleVisitor for TaskVisitor<'_, '_> {
-    type Output = Result<i32, Error>;
+impl VehicleVisitor for TaskVisitor<'_> {
+    type Output = Result<Analysis, TaskError>;
     fn visit<V: Vehicle>(self) -> Self::Output {
         let TaskVisitor {
             scenario: s,
             task,
-            outputs,
-            target,
+            stop,
         } = self;
         let model = Rover::<V>::new(&s.params)
-            .map_err(|e| Error::message(format!("scenario {}: {e}", s.name)))?;
+            .map_err(|e| TaskError::Input(Error::message(format!("scenario {}: {e}", s.name))))?;
         let q0 = Vec6::from(s.config.q0);
         let u0 = Vec6::from(s.config.u0);
         let inputs0: V::Inputs = InputSchedule::<Rover<V>>::at(&s.inputs, 0.0);
-        let failed = |stderr: &mut dyn Write, what: String| -> Result<i32, Error> {
-            let _ = writeln!(stderr, "error: {}: {what}", s.name);
-            Ok(1)
-        };
         match task {
             Task::Linearize { at } => {
                 let (q, u, inputs) = if at == 0.0 {
                     (q0, u0, inputs0)
                 } else {
-                    outputs.interrupt.arm();
-                    match state_at(&model, s, at, outputs.interrupt) {
+                    match state_at(&model, s, at, stop) {
                         Ok(smp) => (Vec6::from(smp.q), Vec6::from(smp.u), smp.inputs),
                         Err(RunEnd::Interrupted(t)) => {
-                            return Err(Error::Interrupted(format!(
-                                "at t = {} while simulating to --at {at}",
-                                short(t)
-                            )));
+                            return Err(TaskError::Interrupted { t, at });
                         }
                         Err(RunEnd::Failed(f)) => {
-                            return failed(
-                                outputs.stderr,
-                                format!("the run to t = {at} failed: {f}"),
-                            );
+                            return Err(TaskError::Failed(format!(
+                                "the run to t = {at} failed: {f}"
+                            )));
                         }
                     }
                 };
-                let lin = match linearize(&model, at, &q, &u, &inputs) {
-                    Ok(l) => l,
-                    Err(e) => return failed(outputs.stderr, format!("at t = {at}: {e}")),
-                };
+                let lin = linearize(&model, at, &q, &u, &inputs)
+                    .map_err(|e| TaskError::Failed(format!("at t = {at}: {e}")))?;
                 let title = format!(
                     "{} (model {}): linearized at t = {} s",
                     s.name,
@@ -148,19 +194,17 @@ impl VehicleVisitor for TaskVisitor<'_, '_> {
                 let obj = doc.as_object_mut().expect("an object");
                 obj.insert("scenario".into(), json!(s.name));
                 obj.insert(WRITTEN_BY.into(), json!(signature("linearize")));
-                emit(&title, &lin, doc, outputs, target)
+                Ok(Analysis {
+                    title,
+                    linearized: lin,
+                    json: doc,
+                })
             }
             Task::Trim => {
-                let t = match trim(&model, &q0, &u0, &inputs0, &TrimOptions::default()) {
-                    Ok(t) => t,
-                    Err(e) => return failed(outputs.stderr, e.to_string()),
-                };
-                let lin = match linearize(&model, 0.0, &q0, &t.u, &inputs0) {
-                    Ok(l) => l,
-                    Err(e) => {
-                        return failed(outputs.stderr, format!("at the trim point: {e}"));
-                    }
-                };
+                let t = trim(&model, &q0, &u0, &inputs0, &TrimOptions::default())
+                    .map_err(|e| TaskError::Failed(e.to_string()))?;
+                let lin = linearize(&model, 0.0, &q0, &t.u, &inputs0)
+                    .map_err(|e| TaskError::Failed(format!("at the trim point: {e}")))?;
                 let mut doc = lin.to_json();
                 let obj = doc.as_object_mut().expect("an object");
                 obj.insert("scenario".into(), json!(s.name));
@@ -198,7 +242,11 @@ impl VehicleVisitor for TaskVisitor<'_, '_> {
                     t.residual.norm(),
                     t.scale
                 ));
-                emit(&title, &lin, doc, outputs, target)
+                Ok(Analysis {
+                    title,
+                    linearized: lin,
+                    json: doc,
+                })
             }
         }
     }
@@ -253,18 +301,18 @@ fn state_at<M: RoverModel>(
     model: &M,
     s: &Scenario,
     at: f64,
-    interrupt: &Interrupt,
+    stop: &dyn Fn() -> bool,
 ) -> Result<Sample<M::Inputs>, RunEnd> {
     struct Last<'a, I> {
         last: Option<Sample<I>>,
-        interrupt: &'a Interrupt,
+        stop: &'a dyn Fn() -> bool,
     }
     impl<I: Copy> Observer<I> for Last<'_, I> {
         fn sample(&mut self, s: &Sample<I>) {
             self.last = Some(*s);
         }
         fn progress(&mut self, _t: f64) -> ControlFlow<()> {
-            if self.interrupt.is_set() {
+            if (self.stop)() {
                 ControlFlow::Break(())
             } else {
                 ControlFlow::Continue(())
@@ -274,10 +322,7 @@ fn state_at<M: RoverModel>(
     let mut cfg = s.config.clone();
     cfg.duration = at;
     cfg.output_interval = at;
-    let mut obs = Last {
-        last: None,
-        interrupt,
-    };
+    let mut obs = Last { last: None, stop };
     let report = simulate_with(model, &s.inputs, &cfg, &mut obs);
     if let Some(f) = report.failure {
         return Err(RunEnd::Failed(f.to_string()));
