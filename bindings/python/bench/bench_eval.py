@@ -57,11 +57,12 @@ def import_time(reps):
     return min(out), np_t
 
 
-def rust_loop(n, reps):
+def rust_loop(n, reps, varying):
     exe = ROOT / "target" / "release" / "examples" / "eval_batch"
     if not exe.exists():
         return None
-    r = subprocess.run([str(exe), str(n), str(reps)], capture_output=True, text=True, check=True)
+    extra = ["varying"] if varying else []
+    r = subprocess.run([str(exe), str(n), str(reps), *extra], capture_output=True, text=True, check=True)
     return float(re.search(r"([0-9.]+) ns per state", r.stdout).group(1))
 
 
@@ -90,8 +91,10 @@ def lambdified():
         if n in ("B2", "B5"):
             r[k] = 0.0
 
-    def call(q, u):
-        return f(list(q.T), list(u.T), r, p)
+    def call(q, u, inputs=None):
+        if inputs is None:
+            return f(list(q.T), list(u.T), r, p)
+        return f(list(q.T), list(u.T), [inputs[n] for n in pm.INPUT_NAMES], p)
 
     return call
 
@@ -110,18 +113,28 @@ def main():
     m = maarco.Model("maarco")
     lam = lambdified()
     print(f"{'N':>9} {'Model.eval':>12} {'Rust loop':>10} {'ratio':>6} {'lambdify':>10} {'speed-up':>9}   (ns per state)")
-    for n in a.sizes:
-        q, u = states(n)
-        ours = best(lambda: m.eval(q, u, inputs={"T2": 10.0}), a.reps) / n * 1e9
-        rust = rust_loop(n, a.reps)
-        sym = None
-        if lam is not None and n <= a.lambdify_max:
-            sym = best(lambda: lam(q, u), max(1, min(a.reps, 3))) / n * 1e9
-        ratio = f"{ours / rust:6.2f}" if rust else "     -"
-        print(
-            f"{n:>9} {ours:>12.1f} {rust if rust else float('nan'):>10.1f} {ratio} "
-            f"{sym if sym else float('nan'):>10.1f} {(sym / ours) if sym else float('nan'):>8.1f}x"
-        )
+    for varying in [False, True]:
+        print("inputs per state (M at every state):" if varying else "inputs shared (M once):")
+        for n in a.sizes:
+            q, u = states(n)
+            inputs = {"T2": 10.0}
+            if varying:
+                rng = np.random.default_rng(7)
+                inputs = {
+                    d["name"]: (10.0 if d["name"] == "T2" else d["default"]) + rng.uniform(-0.05, 0.05, n)
+                    for d in m.input_details
+                }
+            ours = best(lambda: m.eval(q, u, inputs=inputs), a.reps) / n * 1e9
+            rust = rust_loop(n, a.reps, varying)
+            sym = None
+            if lam is not None and n <= a.lambdify_max:
+                arg = inputs if varying else None
+                sym = best(lambda: lam(q, u, arg), max(1, min(a.reps, 3))) / n * 1e9
+            ratio = f"{ours / rust:6.2f}" if rust else "     -"
+            print(
+                f"{n:>9} {ours:>12.1f} {rust if rust else float('nan'):>10.1f} {ratio} "
+                f"{sym if sym else float('nan'):>10.1f} {(sym / ours) if sym else float('nan'):>8.1f}x"
+            )
     if lam is not None:
         # The two agree (lambdify's f against ours at a few of the states).
         q, u = states(5, seed=3)
