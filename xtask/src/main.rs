@@ -497,10 +497,7 @@ fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
                 PYTHON_CRATE,
                 "--all-targets",
                 "--no-run",
-            ]))?;
-            // `cargo test` leaves the C library in target/debug/deps; its tests link the
-            // one `cargo build` puts in target/debug, as a user's build does.
-            run(cargo().args(["build", "-p", "maarco-c", "--lib"]))
+            ]))
         },
     )?;
     s.run("cargo test (all but the generator)", || {
