@@ -27,7 +27,10 @@ fn states(n: usize, half_width: f64, seed: u64) -> Vec<[f64; 6]> {
 
 fn main() {
     let mut args = std::env::args().skip(1);
-    let n: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(1_000_000);
+    let n: usize = args
+        .next()
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(1_000_000);
     let reps: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(5);
     let varying = args.next().is_some_and(|a| a == "varying");
     let model = vehicles::find("maarco").expect("a shipped model");
@@ -68,7 +71,9 @@ fn main() {
         let mut m = vec![[[0.0; 6]; 6]; n];
         let mut f = vec![[0.0; 6]; n];
         let mut qdot = vec![[0.0; 6]; n];
-        let mut ws = model.workspace(Given::Defaults).expect("the defaults are valid");
+        let mut ws = model
+            .workspace(Given::Defaults)
+            .expect("the defaults are valid");
         let start = Instant::now();
         let mut out = BatchOut {
             m: &mut m,
