@@ -96,6 +96,13 @@ pub const RULES: &[Rule] = &[
         never: FORMATS,
     },
     Rule {
+        krate: "maarco-python",
+        ours: &["maarco-cli", "maarco-sim", "maarco-ode", "maarco-generated"],
+        ours_dev: &[],
+        direct: None,
+        never: &[],
+    },
+    Rule {
         krate: "maarco-tests",
         ours: &[],
         ours_dev: &["maarco-generated", "maarco-ode", "maarco-sim", "maarco-cli"],
