@@ -24,8 +24,6 @@ pub mod simulate;
 
 use pyo3::prelude::*;
 
-/// models()
-///
 /// The names of the vehicle models, in registry order (`maarco models` lists them).
 #[pyfunction]
 fn models() -> Vec<&'static str> {

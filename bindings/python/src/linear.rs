@@ -49,8 +49,6 @@ fn task<'py>(
         .map_err(Into::into)
 }
 
-/// linearize(scenario, at=0.0, model=None)
-///
 /// The state-space model `x' = A x + B w` (docs/model.md section 12) at time `at` of the
 /// scenario's run (simulated with its own settings; `at = 0`: its initial state), as
 /// `maarco linearize --at` computes it. `scenario` as for `simulate`.
@@ -76,8 +74,6 @@ pub fn linearize<'py>(
     task(py, scenario, model, Task::Linearize { at })
 }
 
-/// trim(scenario, model=None)
-///
 /// The trim point of the scenario, as `maarco trim` computes it: the speeds `u*` with
 /// `u' = 0` at its initial `q` with every input held at its `t = 0` value (Newton's
 /// method on the generated `df/du`, pseudo-time steps where that is singular), from its

@@ -27,7 +27,8 @@ pub fn find(py: Python<'_>, name: &str) -> PyResult<&'static dyn VehicleModel> {
 }
 
 /// A vehicle model: its parameters, inputs and states (every name, unit, default and
-/// domain from the generated metadata), and `eval`.
+/// domain from the generated metadata), and `eval`. `Model(name="maarco")`: the model
+/// called `name` (`maarco.models()` lists them).
 #[pyclass(module = "maarco", frozen)]
 pub struct Model {
     model: &'static dyn VehicleModel,
@@ -74,8 +75,6 @@ impl Model {
 
 #[pymethods]
 impl Model {
-    /// Model(name="maarco")
-    ///
     /// The vehicle model called `name` (`maarco.models()` lists them). Raises
     /// `maarco.InputError` (a ValueError) for an unknown name.
     #[new]
@@ -182,8 +181,6 @@ impl Model {
         format!("maarco.Model({:?})", self.model.name())
     }
 
-    /// eval(q, u, inputs=None, params=None, jacobians=False)
-    ///
     /// `M`, `f` and `q'` (`M u' = f`, `q' = W(q) u`) at one point or at N points: what
     /// `maarco eval` computes, bit for bit.
     ///

@@ -302,8 +302,6 @@ impl<'py> VehicleVisitor for Run<'_, 'py> {
     }
 }
 
-/// simulate(scenario, model=None, controller=None, control_interval=None)
-///
 /// Run a scenario as `maarco simulate` does and return its rows as a dict of float64
 /// arrays named as the CSV header (`t`, `x`, ..., `psi`, `u1`, ..., `u6`, `qw`, ...,
 /// `qz`, every scalar input, `kinetic_energy`): the same numbers as the CSV.
