@@ -3,8 +3,9 @@
 //! plain `pandas.read_csv(f)` take it as it is (SCENARIOS.md gives the two lines); the
 //! metadata (model, units, completeness) is the `NAME.json` beside it.
 //!
-//! The plain-Rust check always runs. The NumPy and pandas ones run where `python3` (or
-//! `$MAARCO_PYTHON`) can import them, and say on stderr when they are skipped.
+//! The plain-Rust check always runs. The NumPy and pandas ones run where a Python imports
+//! them (`$MAARCO_PYTHON`, the xtask's virtualenv in the target directory, `python3`), and
+//! say on stderr when they are skipped.
 
 use std::fs;
 use std::path::Path;
@@ -66,17 +67,37 @@ fn the_csv_is_a_header_and_rows() {
     assert_eq!(names, header, "the metadata names the CSV's columns");
 }
 
-/// `python3 -c SCRIPT CSV`, or `None` (said) when it cannot import `module`.
-fn python(module: &str, script: &str, csv: &Path) -> Option<String> {
-    let exe = std::env::var("MAARCO_PYTHON").unwrap_or_else(|_| "python3".into());
-    let has = Command::new(&exe)
-        .args(["-c", &format!("import {module}")])
-        .output()
-        .is_ok_and(|o| o.status.success());
-    if !has {
-        eprintln!("skipped: {exe} cannot import {module}");
-        return None;
+/// The Pythons to try: `$MAARCO_PYTHON`, the virtualenv `cargo xtask test` keeps in the
+/// target directory (NumPy is in it), `python3`.
+fn pythons() -> Vec<std::path::PathBuf> {
+    let mut v: Vec<std::path::PathBuf> = std::env::var_os("MAARCO_PYTHON")
+        .map(Into::into)
+        .into_iter()
+        .collect();
+    // target/<profile>/deps/<this test>: the target directory is three up.
+    if let Some(target) = std::env::current_exe()
+        .ok()
+        .and_then(|e| e.ancestors().nth(3).map(Path::to_path_buf))
+    {
+        v.push(target.join("python-venv/bin/python"));
     }
+    v.push("python3".into());
+    v
+}
+
+/// `python -c SCRIPT CSV` with the first of [`pythons`] that imports `module`, or `None`
+/// (said) when none does.
+fn python(module: &str, script: &str, csv: &Path) -> Option<String> {
+    let imports = |exe: &std::path::PathBuf| {
+        Command::new(exe)
+            .args(["-c", &format!("import {module}")])
+            .output()
+            .is_ok_and(|o| o.status.success())
+    };
+    let Some(exe) = pythons().into_iter().find(imports) else {
+        eprintln!("skipped: no Python here imports {module} (set MAARCO_PYTHON to one that does)");
+        return None;
+    };
     let o = Command::new(&exe)
         .args(["-c", script])
         .arg(csv)

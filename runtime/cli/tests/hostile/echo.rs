@@ -23,18 +23,8 @@ fn control_characters_never_reach_a_figure_or_the_page() {
         "duration = 0.2\ndescription = \"a\\u000b b\\u001b[31m c\\u0000 d\\u007f\\uffff\"\n",
     )
     .unwrap();
-    let args = [
-        "maarco",
-        "simulate",
-        &d.join("s.toml").display().to_string(),
-        "--out",
-        &d.join("out").display().to_string(),
-        "-q",
-    ]
-    .map(String::from);
-    let (mut o, mut e) = (Vec::new(), Vec::new());
-    let code = maarco_cli::run(args, &mut &b""[..], &mut o, &mut e);
-    assert_eq!(code, 0, "{}", String::from_utf8_lossy(&e));
+    let (code, _, e) = maarco_in(d, &["simulate", "@/s.toml", "--out", "@/out", "-q"]);
+    assert_eq!(code, 0, "{e}");
     for f in ["s.svg", "s.dynamics.svg"] {
         let text = fs::read_to_string(d.join("out").join(f)).unwrap();
         assert_eq!(xml_chars(&text), Ok(()), "{f}");
@@ -105,17 +95,7 @@ fn long_user_text_is_echoed_cut() {
         ),
     ] {
         fs::write(d.join("s.toml"), text).unwrap();
-        let args = [
-            "maarco",
-            "simulate",
-            &d.join("s.toml").display().to_string(),
-            "--out",
-            &d.join("out").display().to_string(),
-        ]
-        .map(String::from);
-        let (mut o, mut e) = (Vec::new(), Vec::new());
-        let code = maarco_cli::run(args, &mut &b""[..], &mut o, &mut e);
-        let e = String::from_utf8_lossy(&e);
+        let (code, _, e) = maarco_in(d, &["simulate", "@/s.toml", "--out", "@/out"]);
         assert_eq!(code, 2, "{what}");
         assert!(
             e.len() < 1500 && e.contains("... (83886"),
@@ -131,19 +111,8 @@ fn at_minus_zero_is_the_initial_state() {
     let sandbox = tempfile::tempdir().unwrap();
     let d = sandbox.path();
     fs::write(d.join("s.toml"), "duration = 1\n").unwrap();
-    let args = [
-        "maarco",
-        "linearize",
-        &d.join("s.toml").display().to_string(),
-        "--at",
-        "-0",
-        "--out",
-        "-",
-    ]
-    .map(String::from);
-    let (mut o, mut e) = (Vec::new(), Vec::new());
-    assert_eq!(maarco_cli::run(args, &mut &b""[..], &mut o, &mut e), 0);
-    let table = String::from_utf8_lossy(&e);
+    let (code, o, table) = maarco_in(d, &["linearize", "@/s.toml", "--at", "-0", "--out", "-"]);
+    assert_eq!(code, 0, "{table}");
     assert!(table.contains("linearized at t = 0 s"), "{table}");
     let v: serde_json::Value = serde_json::from_slice(&o).unwrap();
     assert_eq!(v["t"].to_string(), "0.0");

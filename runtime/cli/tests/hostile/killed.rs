@@ -48,10 +48,8 @@ fn a_killed_run_leaves_a_folder_the_next_run_uses_and_cleans() {
     assert!(rows.lines().count() > 100, "the rows so far are on disk");
     // The next run into the folder: accepted, the stale file removed and named.
     fs::write(d.join("short.toml"), "duration = 0.2\n").unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_maarco"))
-        .args(["simulate", "short.toml", "--out", "out", "-q"])
-        .current_dir(d)
-        .output()
+    let o = spawn_in(d, &["simulate", "short.toml", "--out", "out", "-q"])
+        .wait_with_output()
         .unwrap();
     let said = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(0), "{said}");
@@ -65,10 +63,8 @@ fn a_killed_run_leaves_a_folder_the_next_run_uses_and_cleans() {
     // next write there removes it and says so.
     let stale = d.join(".t.json.AbC123.tmp");
     fs::write(&stale, "{").unwrap();
-    let o = Command::new(env!("CARGO_BIN_EXE_maarco"))
-        .args(["trim", "short.toml", "--out", "t.json"])
-        .current_dir(d)
-        .output()
+    let o = spawn_in(d, &["trim", "short.toml", "--out", "t.json"])
+        .wait_with_output()
         .unwrap();
     let said = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(0), "{said}");

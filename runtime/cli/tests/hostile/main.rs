@@ -136,6 +136,38 @@ fn eval(what: &'static str, input: &str, code: i32, names: &[&'static str]) -> C
 
 const OK_CASE: &str = r#"{"q": [0,0,0,0,0,0], "u": [0,0,0,0,0,0]}"#;
 
+/// `maarco ARGS` in-process, `@` in an argument standing for `d`: the exit code, stdout
+/// and stderr.
+fn maarco_in(d: &Path, args: &[&str]) -> (i32, Vec<u8>, String) {
+    let args: Vec<String> = std::iter::once("maarco".to_string())
+        .chain(
+            args.iter()
+                .map(|a| a.replace('@', &d.display().to_string())),
+        )
+        .collect();
+    let (mut o, mut e) = (Vec::new(), Vec::new());
+    let code = maarco_cli::run(args, &mut &b""[..], &mut o, &mut e);
+    (code, o, String::from_utf8_lossy(&e).into_owned())
+}
+
+/// `maarco ARGS` as a child process in `d`, started (stdin empty, stdout and stderr
+/// piped).
+fn spawn_in(d: &Path, args: &[&str]) -> std::process::Child {
+    Command::new(env!("CARGO_BIN_EXE_maarco"))
+        .args(args)
+        .current_dir(d)
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
+/// A run's metadata, the `NAME.json` beside its CSV.
+fn metadata(path: &Path) -> serde_json::Value {
+    serde_json::from_slice(&fs::read(path).unwrap()).unwrap()
+}
+
 /// An output folder of maarco's with `files` listed in its marker (and present).
 fn ours(d: &Path, files: &[&str]) {
     let out = d.join("out");

@@ -31,8 +31,7 @@ fn an_interrupt_flag_set_in_process_ends_the_run_cleanly() {
         "{message}"
     );
     let csv = fs::read_to_string(d.join("out/s.csv")).unwrap();
-    let meta: serde_json::Value =
-        serde_json::from_slice(&fs::read(d.join("out/s.json")).unwrap()).unwrap();
+    let meta = metadata(&d.join("out/s.json"));
     assert!(
         meta["incomplete"]
             .as_str()
@@ -88,14 +87,10 @@ pub(super) fn long_child(d: &Path, name: &str) -> std::process::Child {
         "duration = 100000\noutput_interval = 0.01\n[inputs]\nT2 = 10\nT5 = 9\n",
     )
     .unwrap();
-    Command::new(env!("CARGO_BIN_EXE_maarco"))
-        .args(["simulate", &format!("{name}.toml"), "--out", "out", "-q"])
-        .current_dir(d)
-        .stdin(Stdio::null())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap()
+    spawn_in(
+        d,
+        &["simulate", &format!("{name}.toml"), "--out", "out", "-q"],
+    )
 }
 
 /// Wait until the child's CSV has rows on disk (it flushes every second), then signal it.
@@ -138,8 +133,7 @@ fn interrupt_child(signal: &str) {
         "{signal}: the rows so far are kept ({} lines)",
         lines.len()
     );
-    let meta: serde_json::Value =
-        serde_json::from_slice(&fs::read(d.join("out/long.json")).unwrap()).unwrap();
+    let meta = metadata(&d.join("out/long.json"));
     assert!(
         meta["incomplete"]
             .as_str()
@@ -192,14 +186,10 @@ fn two_processes_into_one_new_folder_both_land() {
         .unwrap();
     }
     let spawn = |name: &str| {
-        Command::new(env!("CARGO_BIN_EXE_maarco"))
-            .args(["simulate", &format!("{name}.toml"), "--out", "new", "-q"])
-            .current_dir(d)
-            .stdin(Stdio::null())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap()
+        spawn_in(
+            d,
+            &["simulate", &format!("{name}.toml"), "--out", "new", "-q"],
+        )
     };
     let before = snapshot(d, None);
     let a = spawn("a");
