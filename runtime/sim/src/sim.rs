@@ -80,7 +80,10 @@ pub struct SimFailure {
 
 impl SimFailure {
     /// The failure `error` of a run of model `M` in the layout of `attitude`.
-    fn new<M: RoverModel>(error: IntegrationError, attitude: AttitudeMode) -> SimFailure {
+    pub(crate) fn new<M: RoverModel>(
+        error: IntegrationError,
+        attitude: AttitudeMode,
+    ) -> SimFailure {
         let info = &M::INFO;
         let mut state_names: Vec<&'static str> = match attitude {
             AttitudeMode::Quaternion => info.coordinates[..3]

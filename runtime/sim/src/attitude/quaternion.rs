@@ -68,6 +68,63 @@ pub fn to_dcm(q: &Quat) -> Mat3 {
     )
 }
 
+/// The derivatives `dC/dq_k` (`k` = w, x, y, z) of [`to_dcm`] at the (not necessarily unit)
+/// quaternion `q`, the normalization included: `C = I + s P(q)` with `s = 2 / |q|^2` and
+/// `P` quadratic, so `dC/dq_k = s dP/dq_k - s^2 q_k P`. Exact (no differencing): the
+/// state Jacobian of the quaternion layout is built from it.
+pub fn dcm_derivative(q: &Quat) -> [Mat3; 4] {
+    let [w, x, y, z] = *q;
+    let s = 2.0 / (w * w + x * x + y * y + z * z);
+    // P(q), so that C = I + s P (the terms of `to_dcm`).
+    let p = Mat3::new(
+        -(y * y + z * z),
+        x * y + w * z,
+        x * z - w * y,
+        x * y - w * z,
+        -(x * x + z * z),
+        y * z + w * x,
+        x * z + w * y,
+        y * z - w * x,
+        -(x * x + y * y),
+    );
+    // dP/dq_k, entry by entry.
+    let dp = [
+        Mat3::new(0.0, z, -y, -z, 0.0, x, y, -x, 0.0),
+        Mat3::new(0.0, y, z, y, -2.0 * x, w, z, -w, -2.0 * x),
+        Mat3::new(-2.0 * y, x, -w, x, 0.0, z, w, z, -2.0 * y),
+        Mat3::new(-2.0 * z, w, x, -w, -2.0 * z, y, x, y, 0.0),
+    ];
+    std::array::from_fn(|k| dp[k] * s - p * (s * s * q[k]))
+}
+
+/// The quaternion of `C = Rx(phi) Ry(theta) Rz(psi)` ([`crate::attitude::euler::dcm_from_euler`]) as
+/// [`from_dcm`] gives it (non-negative scalar part), and its derivatives with respect to
+/// `phi`, `theta`, `psi`: `Rot = C^T` is the product of the three elementary rotations,
+/// so the quaternion is `qz(psi) (x) qy(theta) (x) qx(phi)` up to its sign.
+pub fn from_euler_with_derivatives(phi: f64, theta: f64, psi: f64) -> (Quat, [Quat; 3]) {
+    let half = |a: f64| {
+        let (s, c) = (0.5 * a).sin_cos();
+        (s, c)
+    };
+    let ((sf, cf), (st, ct), (sp, cp)) = (half(phi), half(theta), half(psi));
+    let qx = |s: f64, c: f64| [c, s, 0.0, 0.0];
+    let qy = |s: f64, c: f64| [c, 0.0, s, 0.0];
+    let qz = |s: f64, c: f64| [c, 0.0, 0.0, s];
+    // d/da of (cos a/2, sin a/2) is (-sin a/2, cos a/2) / 2.
+    let product = |z: Quat, y: Quat, x: Quat| mul(&mul(&z, &y), &x);
+    let q = product(qz(sp, cp), qy(st, ct), qx(sf, cf));
+    let dq = [
+        product(qz(sp, cp), qy(st, ct), qx(0.5 * cf, -0.5 * sf)),
+        product(qz(sp, cp), qy(0.5 * ct, -0.5 * st), qx(sf, cf)),
+        product(qz(0.5 * cp, -0.5 * sp), qy(st, ct), qx(sf, cf)),
+    ];
+    let reference = from_dcm(&crate::attitude::euler::dcm_from_euler(phi, theta, psi));
+    let dot: f64 = (0..4).map(|i| q[i] * reference[i]).sum();
+    let sign = if dot < 0.0 { -1.0 } else { 1.0 };
+    let scale = |v: Quat| v.map(|c| sign * c);
+    (reference, dq.map(scale))
+}
+
 /// The unit quaternion of `C = R[C]O` (Shepperd's method, stable for every attitude),
 /// with a non-negative scalar part.
 pub fn from_dcm(c: &Mat3) -> Quat {
@@ -165,6 +222,52 @@ mod tests {
         assert!((to_dcm(&q) - rx(a)).norm() < 1e-15);
         let q = [(a / 2.0).cos(), 0.0, (a / 2.0).sin(), 0.0];
         assert!((to_dcm(&q) - ry(a)).norm() < 1e-15);
+    }
+
+    #[test]
+    fn dcm_derivative_matches_central_differences() {
+        // Off unit norm on purpose: the normalization is part of the derivative.
+        let q = [0.7, -0.4, 0.55, 0.3];
+        let d = dcm_derivative(&q);
+        let h = 1e-6;
+        for (k, dk) in d.iter().enumerate() {
+            let mut qp = q;
+            let mut qm = q;
+            qp[k] += h;
+            qm[k] -= h;
+            let fd = (to_dcm(&qp) - to_dcm(&qm)) / (2.0 * h);
+            assert!((fd - dk).norm() < 1e-9, "k = {k}: {}", (fd - dk).norm());
+        }
+    }
+
+    #[test]
+    fn euler_quaternion_and_its_derivatives() {
+        use crate::attitude::euler::dcm_from_euler;
+        for &(a, b, c) in &[
+            (0.3, -0.2, 1.0),
+            (2.9, 1.2, -2.5),
+            (0.0, std::f64::consts::FRAC_PI_2, 0.4),
+        ] {
+            let (q, dq) = from_euler_with_derivatives(a, b, c);
+            assert_eq!(q, from_dcm(&dcm_from_euler(a, b, c)));
+            let h = 1e-6;
+            for (k, dk) in dq.iter().enumerate() {
+                let mut p = [a, b, c];
+                let mut m = [a, b, c];
+                p[k] += h;
+                m[k] -= h;
+                let qp = from_euler_with_derivatives(p[0], p[1], p[2]).0;
+                let qm = from_euler_with_derivatives(m[0], m[1], m[2]).0;
+                for i in 0..4 {
+                    let fd = (qp[i] - qm[i]) / (2.0 * h);
+                    assert!(
+                        (fd - dk[i]).abs() < 1e-9,
+                        "angle {k}, entry {i}: {fd} vs {}",
+                        dk[i]
+                    );
+                }
+            }
+        }
     }
 
     #[test]

@@ -21,14 +21,22 @@
 //!   [`find`], [`at`] in registry order (`maarco_generated::VEHICLES`).
 //! - [`params`]: [`Given`] values resolved into a full parameter set, [`ParamError`].
 //! - [`workspace`]: [`Workspace`], [`Evaluation`], [`Jacobians`], [`StateLayout`].
+//! - [`state_jacobian`]: [`StateJacobian`], the derivatives of the simulator's state
+//!   derivative in either layout ([`Workspace::state_jacobian`]).
+//! - [`integrate`]: [`Workspace::integrate`], the simulator's integration of a state with
+//!   the inputs held (an FMU's `doStep`), [`IntegrateError`].
 //! - [`error`]: [`Error`] with its stable [`ErrorKind`] number.
 
 pub mod error;
+pub mod integrate;
 pub mod params;
+pub mod state_jacobian;
 pub mod workspace;
 
 pub use error::{Error, ErrorKind, Output, StateEntry};
+pub use integrate::IntegrateError;
 pub use params::{Given, ParamError};
+pub use state_jacobian::StateJacobian;
 pub use workspace::{Evaluation, Jacobians, StateLayout, Workspace};
 
 use maarco_generated::model::{

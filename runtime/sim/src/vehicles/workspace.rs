@@ -8,6 +8,7 @@
 //! model by name at run time.
 
 use super::error::{Error, Output, StateEntry};
+use super::integrate::{IntegrateError, Run};
 use super::params::{Given, resolve};
 use crate::dynamics::{MassSolver, euler_derivative, quaternion_derivative};
 use crate::mass;
@@ -209,15 +210,16 @@ trait Engine: Send + Sync {
         inputs: &[f64],
         ydot: &mut [f64],
     ) -> Result<(), Error>;
+    fn integrate(&mut self, run: Run<'_>) -> Result<(), IntegrateError>;
     fn clone_box(&self) -> Box<dyn Engine>;
 }
 
 /// The engine for the generated model `V`: its parameters, the cached configuration and
 /// factorization of `M`, and the inputs of the last call. Stack-only, no heap.
 pub(super) struct Core<V: Vehicle> {
-    rover: Rover<V>,
-    solver: MassSolver<V::Configuration>,
-    inputs: V::Inputs,
+    pub(super) rover: Rover<V>,
+    pub(super) solver: MassSolver<V::Configuration>,
+    pub(super) inputs: V::Inputs,
 }
 
 impl<V: Vehicle> Clone for Core<V> {
@@ -276,7 +278,7 @@ impl<V: Vehicle> Core<V> {
 
     /// Check and take the scalar inputs, then bring the configuration up to date; `Err`
     /// when an input is not finite or `M` is not symmetric positive definite.
-    fn load(&mut self, inputs: &[f64]) -> Result<(), Error> {
+    pub(super) fn load(&mut self, inputs: &[f64]) -> Result<(), Error> {
         let info = &V::INFO;
         let n = info.input_scalars.len();
         if inputs.len() != n {
@@ -437,6 +439,10 @@ impl<V: Vehicle> Engine for Core<V> {
         }
     }
 
+    fn integrate(&mut self, run: Run<'_>) -> Result<(), IntegrateError> {
+        Core::integrate_held(self, run)
+    }
+
     fn clone_box(&self) -> Box<dyn Engine> {
         Box::new(self.clone())
     }
@@ -553,6 +559,45 @@ impl Workspace {
         ydot: &mut [f64],
     ) -> Result<(), Error> {
         self.engine.derivative(layout, y, inputs, ydot)
+    }
+
+    /// Integrate the quaternion-layout state `y` (see [`StateLayout::Quaternion`]) from
+    /// `t0` to `t1` with the scalar inputs `inputs` held (a zero-order hold, as at an FMU's
+    /// communication points), by the simulator's integrator with `options` (and its
+    /// projection of the quaternion onto unit norm after every step); `y` becomes the
+    /// state at `t1`, `stats` gains this run's counters. The right-hand side is
+    /// `maarco simulate`'s, so a run agrees with the simulator's to its tolerance; the
+    /// integration starts afresh at `t0` (an integrator starts at order one there).
+    ///
+    /// Errors: arguments that [`Workspace::derivative`] refuses (and `t1 < t0`, or a
+    /// time that is not finite) as [`IntegrateError::Invalid`] with nothing done; a run
+    /// that fails midway as [`IntegrateError::Failed`], naming the time, the reason (`M`
+    /// not positive definite: which inputs and parameters) and the last good state, `y`
+    /// unchanged.
+    pub fn integrate(
+        &mut self,
+        t0: f64,
+        y: &mut [f64; 13],
+        t1: f64,
+        inputs: &[f64],
+        options: &maarco_ode::Options,
+        stats: &mut maarco_ode::Stats,
+    ) -> Result<(), IntegrateError> {
+        // The same checks as a derivative, with its messages.
+        let mut scratch = [0.0; 13];
+        self.derivative(StateLayout::Quaternion, y, inputs, &mut scratch)
+            .map_err(IntegrateError::Invalid)?;
+        if !(t0.is_finite() && t1.is_finite() && t1 >= t0) {
+            return Err(IntegrateError::Times { t0, t1 });
+        }
+        self.engine.integrate(Run {
+            t0,
+            y,
+            t1,
+            inputs,
+            options,
+            stats,
+        })
     }
 
     /// [`Workspace::eval`] at `q.len()` points, into `out` (as long as `q`): point `i` at
