@@ -82,6 +82,13 @@ pub const RULES: &[Rule] = &[
         never: &[],
     },
     Rule {
+        krate: "maarco-fmi",
+        ours: &["maarco-sim", "maarco-ode", "maarco-generated"],
+        ours_dev: &[],
+        direct: Some(&[]),
+        never: FORMATS,
+    },
+    Rule {
         krate: "maarco-tests",
         ours: &[],
         ours_dev: &["maarco-generated", "maarco-ode", "maarco-sim", "maarco-cli"],

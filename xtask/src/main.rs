@@ -13,6 +13,8 @@
 //! - `cargo xtask model-change-check`: a parameter and an input added to the model file
 //!   of a scratch copy of the workspace, and nothing else edited, reach `maarco models`,
 //!   `maarco eval` and `maarco simulate` ([`model_change`]).
+//! - `cargo xtask fmu [--model NAME] [--dev]`: the FMI 3.0 FMUs, `target/fmu/NAME.fmu`,
+//!   one per vehicle model by default ([`fmu`]).
 //! - `cargo xtask browser-test`: what `test` runs ([`browser::ci`]): a `maarco paper` and a
 //!   `maarco simulate` report in headless Chromium, and a faulty copy that must fail.
 //!   `cargo xtask browser-test [--out DIR] PAGE_DIR`: the page `PAGE_DIR/index.html`;
@@ -23,9 +25,12 @@
 
 mod browser;
 mod deps;
+mod fmu;
 mod json;
 mod model_change;
+mod python;
 mod steps;
+mod zip;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
@@ -179,7 +184,26 @@ fn browser_test(args: &[&str]) -> Result<(), String> {
 }
 
 const USAGE: &str = "usage: cargo xtask regenerate [--check] | cargo xtask check-deps | cargo xtask test | \
-cargo xtask model-change-check | cargo xtask browser-test [[--out DIR] PAGE_DIR]";
+cargo xtask model-change-check | cargo xtask browser-test [[--out DIR] PAGE_DIR] | \
+cargo xtask fmu [--model NAME] [--dev]";
+
+/// `cargo xtask fmu [--model NAME] [--dev]`.
+fn fmu_command(args: &[&str]) -> Result<(), String> {
+    let (mut model, mut dev) = (None, false);
+    let mut rest = args.iter();
+    while let Some(a) = rest.next() {
+        match *a {
+            "--model" => model = Some(*rest.next().ok_or("--model needs a model name")?),
+            "--dev" => dev = true,
+            other => {
+                return Err(format!(
+                    "cargo xtask fmu: unknown argument `{other}`\n{USAGE}"
+                ));
+            }
+        }
+    }
+    fmu::pack(model, dev).map(|_| ())
+}
 
 /// The generator's own target directory (`generator/` below the workspace's): only the
 /// generator and Symbolica build there, so `cargo xtask test` can build them beside the
@@ -433,6 +457,8 @@ fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
                 "-p",
                 "maarco-cli",
                 "-p",
+                "maarco-fmi",
+                "-p",
                 "maarco-tests",
             ])
             .env("RUSTDOCFLAGS", "-D warnings"))
@@ -456,6 +482,7 @@ fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
     s.run("cargo test (all but the generator)", || {
         run(cargo().args(["test", "--workspace", "--exclude", "maarco-generator"]))
     })?;
+    s.run("FMUs: FMPy and a C importer (dev build)", fmu::check)?;
     // Bare metal: no `std`, the `libm` feature; the library as a user builds it, then its
     // tests of the math against the standard library's.
     s.run("maarco-generated, bare metal (libm)", || {
@@ -502,6 +529,7 @@ fn main() -> ExitCode {
         ["test"] => test(),
         ["model-change-check"] => ensure_m4().and_then(|()| model_change::check(&root())),
         ["browser-test", rest @ ..] => browser_test(rest),
+        ["fmu", rest @ ..] => fmu_command(rest),
         _ => Err(USAGE.into()),
     };
     match result {
