@@ -29,8 +29,9 @@ import numpy as np
 from fmpy import read_model_description, simulate_fmu
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-CASES = ["forward_thrust", "rise_buoyancy", "yaw_thrust", "roll_buoyancy",
-         "roll_sliding_mass", "pitch_sliding_mass"]
+# The scenario files `maarco paper` embeds and runs.
+CASES = sorted(f[:-5] for f in os.listdir(os.path.join(ROOT, "runtime/cli/scenarios"))
+               if f.endswith(".toml"))
 
 
 def rows_of(path):

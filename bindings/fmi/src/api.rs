@@ -777,101 +777,35 @@ pub unsafe extern "C" fn fmi3ExitConfigurationMode(instance: fmi3Instance) -> fm
     }
 }
 
-/// The message of the clock functions.
-const NO_CLOCKS: &str = "this FMU has no clocks";
-
-/// `fmi3GetIntervalDecimal`: no clocks.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetIntervalDecimal(
-    instance: fmi3Instance,
-    _valueReferences: *const fmi3ValueReference,
-    _nValueReferences: usize,
-    _intervals: *mut fmi3Float64,
-    _qualifiers: *mut fmi3IntervalQualifier,
-) -> fmi3Status {
-    unsafe { not_here(instance, "fmi3GetIntervalDecimal", NO_CLOCKS) }
+/// The clock functions, all refused: this FMU has no clocks.
+macro_rules! no_clocks {
+    ($($name:ident($($arg:ident: $t:ty),*);)*) => {$(
+        #[doc = concat!("`", stringify!($name), "`: this FMU has no clocks.")]
+        #[unsafe(no_mangle)]
+        pub unsafe extern "C" fn $name(instance: fmi3Instance, $($arg: $t),*) -> fmi3Status {
+            $(let _ = $arg;)*
+            unsafe { not_here(instance, stringify!($name), "this FMU has no clocks") }
+        }
+    )*};
 }
 
-/// `fmi3GetIntervalFraction`: no clocks.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetIntervalFraction(
-    instance: fmi3Instance,
-    _valueReferences: *const fmi3ValueReference,
-    _nValueReferences: usize,
-    _counters: *mut fmi3UInt64,
-    _resolutions: *mut fmi3UInt64,
-    _qualifiers: *mut fmi3IntervalQualifier,
-) -> fmi3Status {
-    unsafe { not_here(instance, "fmi3GetIntervalFraction", NO_CLOCKS) }
-}
-
-/// `fmi3GetShiftDecimal`: no clocks.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetShiftDecimal(
-    instance: fmi3Instance,
-    _valueReferences: *const fmi3ValueReference,
-    _nValueReferences: usize,
-    _shifts: *mut fmi3Float64,
-) -> fmi3Status {
-    unsafe { not_here(instance, "fmi3GetShiftDecimal", NO_CLOCKS) }
-}
-
-/// `fmi3GetShiftFraction`: no clocks.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetShiftFraction(
-    instance: fmi3Instance,
-    _valueReferences: *const fmi3ValueReference,
-    _nValueReferences: usize,
-    _counters: *mut fmi3UInt64,
-    _resolutions: *mut fmi3UInt64,
-) -> fmi3Status {
-    unsafe { not_here(instance, "fmi3GetShiftFraction", NO_CLOCKS) }
-}
-
-/// `fmi3SetIntervalDecimal`: no clocks.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SetIntervalDecimal(
-    instance: fmi3Instance,
-    _valueReferences: *const fmi3ValueReference,
-    _nValueReferences: usize,
-    _intervals: *const fmi3Float64,
-) -> fmi3Status {
-    unsafe { not_here(instance, "fmi3SetIntervalDecimal", NO_CLOCKS) }
-}
-
-/// `fmi3SetIntervalFraction`: no clocks.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SetIntervalFraction(
-    instance: fmi3Instance,
-    _valueReferences: *const fmi3ValueReference,
-    _nValueReferences: usize,
-    _counters: *const fmi3UInt64,
-    _resolutions: *const fmi3UInt64,
-) -> fmi3Status {
-    unsafe { not_here(instance, "fmi3SetIntervalFraction", NO_CLOCKS) }
-}
-
-/// `fmi3SetShiftDecimal`: no clocks.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SetShiftDecimal(
-    instance: fmi3Instance,
-    _valueReferences: *const fmi3ValueReference,
-    _nValueReferences: usize,
-    _shifts: *const fmi3Float64,
-) -> fmi3Status {
-    unsafe { not_here(instance, "fmi3SetShiftDecimal", NO_CLOCKS) }
-}
-
-/// `fmi3SetShiftFraction`: no clocks.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SetShiftFraction(
-    instance: fmi3Instance,
-    _valueReferences: *const fmi3ValueReference,
-    _nValueReferences: usize,
-    _counters: *const fmi3UInt64,
-    _resolutions: *const fmi3UInt64,
-) -> fmi3Status {
-    unsafe { not_here(instance, "fmi3SetShiftFraction", NO_CLOCKS) }
+no_clocks! {
+    fmi3GetIntervalDecimal(valueReferences: *const fmi3ValueReference, nValueReferences: usize,
+        intervals: *mut fmi3Float64, qualifiers: *mut fmi3IntervalQualifier);
+    fmi3GetIntervalFraction(valueReferences: *const fmi3ValueReference, nValueReferences: usize,
+        counters: *mut fmi3UInt64, resolutions: *mut fmi3UInt64, qualifiers: *mut fmi3IntervalQualifier);
+    fmi3GetShiftDecimal(valueReferences: *const fmi3ValueReference, nValueReferences: usize,
+        shifts: *mut fmi3Float64);
+    fmi3GetShiftFraction(valueReferences: *const fmi3ValueReference, nValueReferences: usize,
+        counters: *mut fmi3UInt64, resolutions: *mut fmi3UInt64);
+    fmi3SetIntervalDecimal(valueReferences: *const fmi3ValueReference, nValueReferences: usize,
+        intervals: *const fmi3Float64);
+    fmi3SetIntervalFraction(valueReferences: *const fmi3ValueReference, nValueReferences: usize,
+        counters: *const fmi3UInt64, resolutions: *const fmi3UInt64);
+    fmi3SetShiftDecimal(valueReferences: *const fmi3ValueReference, nValueReferences: usize,
+        shifts: *const fmi3Float64);
+    fmi3SetShiftFraction(valueReferences: *const fmi3ValueReference, nValueReferences: usize,
+        counters: *const fmi3UInt64, resolutions: *const fmi3UInt64);
 }
 
 /// `fmi3EvaluateDiscreteStates`: not provided (`providesEvaluateDiscreteStates` is false).

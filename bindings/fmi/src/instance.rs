@@ -8,7 +8,7 @@ use crate::logger::{Category, Logger};
 use crate::point::{self, Point};
 use crate::structure::Structure;
 use crate::types::FMI3_OK;
-use crate::variables::{Causality, Initial, NX, Role, Variable, Variables};
+use crate::variables::{Initial, NX, Role, Variable, Variables};
 use maarco_ode::{Options, Stats};
 use maarco_sim::attitude::quaternion;
 use maarco_sim::vehicles::{ErrorKind, Given, StateJacobian, VehicleModel, Workspace};
@@ -697,10 +697,5 @@ impl Instance {
                 }
             )
         })
-    }
-
-    /// True if `v` is a parameter (for messages).
-    pub fn is_parameter(v: &Variable) -> bool {
-        v.causality == Causality::Parameter
     }
 }

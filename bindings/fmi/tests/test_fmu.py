@@ -32,14 +32,9 @@ CLI = os.environ.get("MAARCO_CLI", "maarco")
 IMPORTER = os.environ.get("MAARCO_FMU_IMPORTER")
 WORK = os.environ.get("MAARCO_FMU_WORK", "/tmp/maarco-fmu-work")
 
-CASES = [
-    "forward_thrust",
-    "rise_buoyancy",
-    "yaw_thrust",
-    "roll_buoyancy",
-    "roll_sliding_mass",
-    "pitch_sliding_mass",
-]
+# The paper's cases: the scenario files `maarco paper` embeds and runs.
+SCENARIOS = os.path.join(os.path.dirname(__file__), "..", "..", "..", "runtime", "cli", "scenarios")
+CASES = sorted(f[:-5] for f in os.listdir(SCENARIOS) if f.endswith(".toml"))
 
 # What the comparisons with `maarco paper` found, printed at the end (BENCHMARKS.md).
 FINDINGS = []
@@ -215,6 +210,10 @@ def test_paper_case(fmus, extracted, model, case, kind):
     assert pos <= 1e-6, f"position off by {pos} m"
     assert att <= 1e-6, f"attitude matrix off by {att}"
     assert ke <= 1e-6 * (1 + max(abs(r["kinetic_energy"]) for r in rows))
+
+
+def test_six_cases():
+    assert len(CASES) == 6 and "pitch_sliding_mass" in CASES, CASES
 
 
 def test_the_pitch_case_passes_ninety_degrees():
