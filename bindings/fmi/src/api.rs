@@ -312,141 +312,57 @@ fn no_such_type(i: &Instance, type_name: &str, vrs: &[fmi3ValueReference]) -> Re
 }
 
 /// Getters and setters of the types this FMU has no variables of: `fmi3OK` for no value
-/// references, else an error naming the first.
+/// references, else an error naming the first. After `instance`, `valueReferences` and
+/// `nValueReferences`, each takes the arguments listed (its values, and their sizes or
+/// count), which are not read.
 macro_rules! no_variables_of {
-    ($get:ident, $set:ident, $t:ty, $name:literal) => {
-        #[doc = concat!("`", stringify!($get), "`: this FMU has no ", $name, " variables.")]
+    ($($name:ident $type_name:literal ($($arg:ident: $t:ty),*);)*) => {$(
+        #[doc = concat!("`", stringify!($name), "`: this FMU has no ", $type_name, " variables.")]
         #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn $get(
+        pub unsafe extern "C" fn $name(
             instance: fmi3Instance,
             valueReferences: *const fmi3ValueReference,
             nValueReferences: usize,
-            _values: *mut $t,
-            _nValues: usize,
+            $($arg: $t),*
         ) -> fmi3Status {
+            $(let _ = $arg;)*
             unsafe {
-                call(instance, stringify!($get), |i| {
-                    no_such_type(
-                        i,
-                        $name,
-                        slice(valueReferences, nValueReferences, "valueReferences")?,
-                    )
+                call(instance, stringify!($name), |i| {
+                    let vrs = slice(valueReferences, nValueReferences, "valueReferences")?;
+                    no_such_type(i, $type_name, vrs)
                 })
             }
         }
-
-        #[doc = concat!("`", stringify!($set), "`: this FMU has no ", $name, " variables.")]
-        #[unsafe(no_mangle)]
-        pub unsafe extern "C" fn $set(
-            instance: fmi3Instance,
-            valueReferences: *const fmi3ValueReference,
-            nValueReferences: usize,
-            _values: *const $t,
-            _nValues: usize,
-        ) -> fmi3Status {
-            unsafe {
-                call(instance, stringify!($set), |i| {
-                    no_such_type(
-                        i,
-                        $name,
-                        slice(valueReferences, nValueReferences, "valueReferences")?,
-                    )
-                })
-            }
-        }
-    };
+    )*};
 }
 
-no_variables_of!(fmi3GetFloat32, fmi3SetFloat32, fmi3Float32, "Float32");
-no_variables_of!(fmi3GetInt8, fmi3SetInt8, fmi3Int8, "Int8");
-no_variables_of!(fmi3GetUInt8, fmi3SetUInt8, fmi3UInt8, "UInt8");
-no_variables_of!(fmi3GetInt16, fmi3SetInt16, fmi3Int16, "Int16");
-no_variables_of!(fmi3GetUInt16, fmi3SetUInt16, fmi3UInt16, "UInt16");
-no_variables_of!(fmi3GetInt32, fmi3SetInt32, fmi3Int32, "Int32");
-no_variables_of!(fmi3GetUInt32, fmi3SetUInt32, fmi3UInt32, "UInt32");
-no_variables_of!(fmi3GetInt64, fmi3SetInt64, fmi3Int64, "Int64");
-no_variables_of!(fmi3GetUInt64, fmi3SetUInt64, fmi3UInt64, "UInt64");
-no_variables_of!(fmi3GetBoolean, fmi3SetBoolean, fmi3Boolean, "Boolean");
-no_variables_of!(fmi3GetString, fmi3SetString, fmi3String, "String");
-
-/// `fmi3GetBinary`: this FMU has no Binary variables.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetBinary(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    _valueSizes: *mut usize,
-    _values: *mut fmi3Binary,
-    _nValues: usize,
-) -> fmi3Status {
-    unsafe {
-        call(instance, "fmi3GetBinary", |i| {
-            no_such_type(
-                i,
-                "Binary",
-                slice(valueReferences, nValueReferences, "valueReferences")?,
-            )
-        })
-    }
-}
-
-/// `fmi3SetBinary`: this FMU has no Binary variables.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SetBinary(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    _valueSizes: *const usize,
-    _values: *const fmi3Binary,
-    _nValues: usize,
-) -> fmi3Status {
-    unsafe {
-        call(instance, "fmi3SetBinary", |i| {
-            no_such_type(
-                i,
-                "Binary",
-                slice(valueReferences, nValueReferences, "valueReferences")?,
-            )
-        })
-    }
-}
-
-/// `fmi3GetClock`: this FMU has no clocks.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3GetClock(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    _values: *mut fmi3Clock,
-) -> fmi3Status {
-    unsafe {
-        call(instance, "fmi3GetClock", |i| {
-            no_such_type(
-                i,
-                "Clock",
-                slice(valueReferences, nValueReferences, "valueReferences")?,
-            )
-        })
-    }
-}
-
-/// `fmi3SetClock`: this FMU has no clocks.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi3SetClock(
-    instance: fmi3Instance,
-    valueReferences: *const fmi3ValueReference,
-    nValueReferences: usize,
-    _values: *const fmi3Clock,
-) -> fmi3Status {
-    unsafe {
-        call(instance, "fmi3SetClock", |i| {
-            no_such_type(
-                i,
-                "Clock",
-                slice(valueReferences, nValueReferences, "valueReferences")?,
-            )
-        })
-    }
+no_variables_of! {
+    fmi3GetFloat32 "Float32" (values: *mut fmi3Float32, nValues: usize);
+    fmi3SetFloat32 "Float32" (values: *const fmi3Float32, nValues: usize);
+    fmi3GetInt8 "Int8" (values: *mut fmi3Int8, nValues: usize);
+    fmi3SetInt8 "Int8" (values: *const fmi3Int8, nValues: usize);
+    fmi3GetUInt8 "UInt8" (values: *mut fmi3UInt8, nValues: usize);
+    fmi3SetUInt8 "UInt8" (values: *const fmi3UInt8, nValues: usize);
+    fmi3GetInt16 "Int16" (values: *mut fmi3Int16, nValues: usize);
+    fmi3SetInt16 "Int16" (values: *const fmi3Int16, nValues: usize);
+    fmi3GetUInt16 "UInt16" (values: *mut fmi3UInt16, nValues: usize);
+    fmi3SetUInt16 "UInt16" (values: *const fmi3UInt16, nValues: usize);
+    fmi3GetInt32 "Int32" (values: *mut fmi3Int32, nValues: usize);
+    fmi3SetInt32 "Int32" (values: *const fmi3Int32, nValues: usize);
+    fmi3GetUInt32 "UInt32" (values: *mut fmi3UInt32, nValues: usize);
+    fmi3SetUInt32 "UInt32" (values: *const fmi3UInt32, nValues: usize);
+    fmi3GetInt64 "Int64" (values: *mut fmi3Int64, nValues: usize);
+    fmi3SetInt64 "Int64" (values: *const fmi3Int64, nValues: usize);
+    fmi3GetUInt64 "UInt64" (values: *mut fmi3UInt64, nValues: usize);
+    fmi3SetUInt64 "UInt64" (values: *const fmi3UInt64, nValues: usize);
+    fmi3GetBoolean "Boolean" (values: *mut fmi3Boolean, nValues: usize);
+    fmi3SetBoolean "Boolean" (values: *const fmi3Boolean, nValues: usize);
+    fmi3GetString "String" (values: *mut fmi3String, nValues: usize);
+    fmi3SetString "String" (values: *const fmi3String, nValues: usize);
+    fmi3GetBinary "Binary" (valueSizes: *mut usize, values: *mut fmi3Binary, nValues: usize);
+    fmi3SetBinary "Binary" (valueSizes: *const usize, values: *const fmi3Binary, nValues: usize);
+    fmi3GetClock "Clock" (values: *mut fmi3Clock);
+    fmi3SetClock "Clock" (values: *const fmi3Clock);
 }
 
 // ---- variable dependencies ---------------------------------------------------------
