@@ -4,9 +4,9 @@ files, and compared with `maarco paper`'s rows. Prints a Markdown table (BENCHMA
 "FMUs").
 
     cargo build --release -p maarco-cli && cargo xtask fmu
-    target/venv/bin/python scripts/fmu_paper.py [--model maarco] [--runs 5]
+    target/python-venv/bin/python scripts/fmu_paper.py [--model maarco] [--runs 5]
 
-(`target/venv` is the virtualenv `cargo xtask test` makes; any Python with
+(`target/python-venv` is the virtualenv `cargo xtask test` makes; any Python with
 `pip install fmpy==0.3.32` will do.) Each time is the median of `--runs` runs: for the
 CLI the whole `maarco simulate -q` process (integration, CSV, figures, HTML report);
 for FMPy the `simulate_fmu` call in this process on the FMU already unzipped (its

@@ -11,7 +11,7 @@
 //! FMPy's validation, the six paper cases in both interface types against `maarco
 //! paper`, derivatives, states, bad calls, the C importer).
 
-use crate::python::Venv;
+use crate::python::{self, Venv};
 use crate::{cargo, describe, root, run};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -117,16 +117,25 @@ pub fn pack(model: Option<&str>, dev: bool) -> Result<Vec<PathBuf>, String> {
     Ok(written)
 }
 
+/// The directory of the installed Python package `name` in `venv`.
+fn package_dir(venv: &Venv, name: &str) -> Result<PathBuf, String> {
+    let dir = output(venv.python().args([
+        "-c",
+        &format!("import os, {name}; print(os.path.dirname({name}.__file__))"),
+    ]))?;
+    Ok(PathBuf::from(dir.trim()))
+}
+
 /// `cargo xtask test`'s FMU step: pack from the dev build, build the C importer, run the
-/// Python tests.
+/// Python tests (in the xtask's one virtualenv, [`python::venv`]).
 pub fn check() -> Result<(), String> {
     let fmus = pack(None, true)?;
     run(cargo().args(["build", "-p", "maarco-cli", "--bin", "maarco"]))?;
-    let venv = Venv::ensure()?;
     let root = root();
+    let venv = python::venv(&root)?;
     let target = crate::model_change::target_dir(&root);
     let dir = target.join("fmu/dev");
-    let headers = venv.package_dir("fmpy")?.join("c-code");
+    let headers = package_dir(&venv, "fmpy")?.join("c-code");
     let importer = dir.join("importer");
     run(Command::new("cc")
         .args([
@@ -144,7 +153,8 @@ pub fn check() -> Result<(), String> {
         .arg(&importer)
         .args(["-ldl", "-lm"]))?;
     let fmu_list: Vec<String> = fmus.iter().map(|p| p.display().to_string()).collect();
-    run(Command::new(venv.python())
+    run(venv
+        .python()
         .args(["-m", "pytest", "-q", "-p", "no:cacheprovider"])
         .arg(root.join("bindings/fmi/tests/test_fmu.py"))
         .env("MAARCO_FMUS", fmu_list.join(":"))

@@ -1,90 +1,139 @@
-//! The one virtualenv for every Python step of the xtask: `target/venv`, its packages
-//! from [`REQUIREMENTS`] (versions pinned), installed when the virtualenv is made and
-//! again only when that file changes (the virtualenv keeps a copy of the file it was
-//! installed from). Steps that need Python call [`Venv::ensure`] and run
-//! [`Venv::python`].
+//! The one Python virtualenv every Python step of the xtask uses (the `maarco` package's
+//! tests and example, FMPy for the FMUs): `target/python-venv`, made with the machine's
+//! `python3` (or `$PYTHON`), its packages from one pinned requirements file,
+//! [`REQUIREMENTS`]. Made once and reused while the requirements and the interpreter are
+//! unchanged (a stamp in the virtualenv records both); a change reinstalls.
 
-use crate::{apt_install, describe, root, run};
+use crate::model_change::target_dir;
+use crate::run;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// The requirements file, relative to the workspace root.
+/// The requirements file, relative to the workspace root: every package any Python step
+/// needs, pinned.
 pub const REQUIREMENTS: &str = "xtask/python-requirements.txt";
 
-/// A virtualenv with the requirements installed.
+/// The stamp file in the virtualenv: the interpreter's version and the requirements text
+/// it was made from.
+const STAMP: &str = ".maarco-requirements";
+
+/// A virtualenv ready to use.
 pub struct Venv {
     dir: PathBuf,
 }
 
 impl Venv {
-    /// The virtualenv under the target directory, made or updated as needed.
-    pub fn ensure() -> Result<Venv, String> {
-        let root = root();
-        let dir = crate::model_change::target_dir(&root).join("venv");
-        let venv = Venv { dir };
-        let wanted = root.join(REQUIREMENTS);
-        let wanted_text =
-            std::fs::read_to_string(&wanted).map_err(|e| format!("{}: {e}", wanted.display()))?;
-        let stamp = venv.dir.join("installed-requirements.txt");
-        if !venv.python().exists() {
-            venv.create()?;
+    /// A program of its `bin/` (`python`, `pip`, `pytest`), to run.
+    pub fn command(&self, program: &str) -> Command {
+        let bin = self.dir.join("bin");
+        let mut c = Command::new(bin.join(program));
+        // Its programs first on the PATH: the build backend runs `maturin` by name.
+        let path = std::env::var_os("PATH").unwrap_or_default();
+        let mut paths = vec![bin];
+        paths.extend(std::env::split_paths(&path));
+        if let Ok(joined) = std::env::join_paths(paths) {
+            c.env("PATH", joined);
         }
-        if std::fs::read_to_string(&stamp).ok().as_deref() != Some(wanted_text.as_str()) {
-            run(Command::new(venv.python())
-                .args([
-                    "-m",
-                    "pip",
-                    "install",
-                    "--quiet",
-                    "--disable-pip-version-check",
-                    "-r",
-                ])
-                .arg(&wanted))?;
-            std::fs::write(&stamp, &wanted_text)
-                .map_err(|e| format!("{}: {e}", stamp.display()))?;
-        }
-        Ok(venv)
+        c.env("VIRTUAL_ENV", &self.dir);
+        c
     }
 
-    /// `python3 -m venv`, installing Debian's `python3-venv` first if it is missing.
-    fn create(&self) -> Result<(), String> {
-        let make = |dir: &Path| {
-            let mut c = Command::new("python3");
-            c.args(["-m", "venv", "--clear"]).arg(dir);
-            c
-        };
-        let mut c = make(&self.dir);
-        eprintln!("$ {}", describe(&c));
-        let ok = c.status().map(|s| s.success()).unwrap_or(false);
-        if ok {
-            return Ok(());
-        }
-        apt_install("python3-venv", "the Python tests need a virtualenv")?;
-        run(&mut make(&self.dir)).map_err(|e| {
-            format!("{e}: Python 3 with its venv module is needed (Debian: `apt-get install python3-venv`)")
-        })
+    /// Its `python`.
+    pub fn python(&self) -> Command {
+        self.command("python")
     }
+}
 
-    /// Its interpreter.
-    pub fn python(&self) -> PathBuf {
-        self.dir.join("bin/python")
-    }
+/// The interpreter that makes the virtualenv.
+fn base_python() -> String {
+    std::env::var("PYTHON").unwrap_or_else(|_| "python3".into())
+}
 
-    /// The directory of an installed package's files (`import NAME; NAME.__file__`).
-    pub fn package_dir(&self, name: &str) -> Result<PathBuf, String> {
-        let out = Command::new(self.python())
-            .args([
-                "-c",
-                &format!("import os, {name}; print(os.path.dirname({name}.__file__))"),
-            ])
-            .output()
-            .map_err(|e| format!("{}: {e}", self.python().display()))?;
-        if !out.status.success() {
-            return Err(format!(
-                "the virtualenv has no package {name}: {}",
-                String::from_utf8_lossy(&out.stderr)
-            ));
-        }
-        Ok(PathBuf::from(String::from_utf8_lossy(&out.stdout).trim()))
+/// What `program` prints for `--version`, or an error saying it is missing.
+fn version(program: &str) -> Result<String, String> {
+    let out = Command::new(program)
+        .arg("--version")
+        .output()
+        .map_err(|e| {
+            format!(
+                "cannot run `{program} --version`: {e} (install Python 3.9 or later, or set PYTHON)"
+            )
+        })?;
+    Ok(format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout).trim(),
+        String::from_utf8_lossy(&out.stderr).trim()
+    ))
+}
+
+/// The virtualenv of the workspace at `root`, made or brought up to date.
+pub fn venv(root: &Path) -> Result<Venv, String> {
+    let dir = target_dir(root).join("python-venv");
+    let requirements = root.join(REQUIREMENTS);
+    let wanted = std::fs::read_to_string(&requirements)
+        .map_err(|e| format!("{}: {e}", requirements.display()))?;
+    let python = base_python();
+    let stamp = format!("{}\n{wanted}", version(&python)?);
+    let venv = Venv { dir };
+    let stamp_path = venv.dir.join(STAMP);
+    if std::fs::read_to_string(&stamp_path).ok().as_deref() == Some(stamp.as_str())
+        && venv.dir.join("bin/python").exists()
+    {
+        eprintln!(
+            "python: reusing {} (requirements unchanged)",
+            venv.dir.display()
+        );
+        return Ok(venv);
     }
+    if !venv.dir.join("bin/python").exists() {
+        let mut c = Command::new(&python);
+        c.args(["-m", "venv"]).arg(&venv.dir);
+        if let Err(e) = run(&mut c) {
+            // Debian's python3 keeps `venv` in a package of its own.
+            crate::apt_install("python3-venv", "the virtualenv needs it")?;
+            let _ = std::fs::remove_dir_all(&venv.dir);
+            run(&mut c).map_err(|again| format!("{e}; after installing python3-venv: {again}"))?;
+        }
+    }
+    let mut pip = venv.python();
+    pip.args([
+        "-m",
+        "pip",
+        "install",
+        "--disable-pip-version-check",
+        "--quiet",
+        "-r",
+    ])
+    .arg(&requirements);
+    run(&mut pip)?;
+    std::fs::write(&stamp_path, stamp).map_err(|e| format!("{}: {e}", stamp_path.display()))?;
+    Ok(venv)
+}
+
+/// Build and install the `maarco` package (`bindings/python`) into `venv` with pip, as a
+/// user does (`pip install ./bindings/python`), but without build isolation (maturin
+/// comes from the requirements) and in the `dev` profile with the workspace's target
+/// directory, so the crates `cargo test` built are reused (a release build compiles
+/// every dependency again; `cargo xtask test` tests the package, it does not time it).
+/// `env` is passed to the build (the clippy wrapper that lints the workspace's crates).
+pub fn install_package(root: &Path, venv: &Venv, env: &[(String, String)]) -> Result<(), String> {
+    let mut c = venv.python();
+    c.current_dir(root)
+        .args([
+            "-m",
+            "pip",
+            "install",
+            "--disable-pip-version-check",
+            "--quiet",
+            "--no-build-isolation",
+            "--no-deps",
+            "--force-reinstall",
+            "./bindings/python",
+        ])
+        .env("MATURIN_PEP517_ARGS", "--profile dev")
+        .env("CARGO_TARGET_DIR", target_dir(root));
+    for (k, v) in env {
+        c.env(k, v);
+    }
+    run(&mut c)
 }

@@ -25,14 +25,19 @@
 //!   derivative in either layout ([`Workspace::state_jacobian`]).
 //! - [`integrate`]: [`Workspace::integrate`], the simulator's integration of a state with
 //!   the inputs held (an FMU's `doStep`), [`IntegrateError`].
+//! - [`batch`]: [`Workspace::eval_batch`], `N` points in one call into caller-owned
+//!   arrays, every argument (parameters too) shared or per point: [`Batch`],
+//!   [`BatchOut`].
 //! - [`error`]: [`Error`] with its stable [`ErrorKind`] number.
 
+pub mod batch;
 pub mod error;
 pub mod integrate;
 pub mod params;
 pub mod state_jacobian;
 pub mod workspace;
 
+pub use batch::{Batch, BatchOut, Column, JacobianOut, Rows};
 pub use error::{Error, ErrorKind, Output, StateEntry};
 pub use integrate::IntegrateError;
 pub use params::{Given, ParamError};
