@@ -9,8 +9,8 @@
 //! involves the state and the fast inputs.
 
 use crate::expr::symbols_of;
+use crate::front::{Model, SymbolKind, SymbolKinds};
 use crate::kane::Equations;
-use crate::model::Model;
 use std::collections::HashSet;
 use symbolica::prelude::*;
 
@@ -42,14 +42,8 @@ pub fn configuration(
     }
     base.retain(|s| !named.contains(s) && *s != Symbol::PI && !is_param(*s));
     let mut symbols = HashSet::new();
-    let mut values: HashSet<String> = HashSet::new();
-    let is_input_value = |name: &str| {
-        // Only the value of an input (the first of its chain) qualifies.
-        model
-            .inputs
-            .iter()
-            .any(|i| !i.is_vector() && i.chain.first().map(String::as_str) == Some(name))
-    };
+    let mut values: HashSet<usize> = HashSet::new();
+    let kinds = SymbolKinds::of(model);
     for s in base {
         let angle = eq
             .trig
@@ -57,11 +51,11 @@ pub fn configuration(
             .find(|t| t.sin == s || t.cos == s)
             .map(|t| t.angle);
         for value in angle.map_or_else(|| vec![s], |a| base_angles(eq, a)) {
-            let name = crate::expr::name_of(value);
-            if !is_input_value(&name) {
+            // Only the value of a scalar input (the first of its chain) qualifies.
+            let Some(SymbolKind::Input { input, order: 0 }) = kinds.get(value) else {
                 return None;
-            }
-            values.insert(name);
+            };
+            values.insert(input);
             symbols.insert(value);
         }
         symbols.insert(s);
@@ -77,23 +71,18 @@ pub fn configuration(
             symbols.insert(t.cos);
         }
     }
-    let inputs = model
-        .inputs
-        .iter()
-        .filter(|i| values.contains(&i.name))
-        .map(|i| i.name.clone())
+    let inputs = (0..model.inputs.len())
+        .filter(|k| values.contains(k))
+        .map(|k| model.inputs[k].name.clone())
         .collect();
     Some(Configuration { symbols, inputs })
 }
 
-/// [`configuration`] of `model`'s `M` (its upper triangle), the parameters and `tiny`
-/// counting as parameters.
+/// [`configuration`] of `model`'s `M` (its upper triangle), the parameters and the
+/// constants counting as parameters.
 pub fn of_model(model: &Model, eq: &Equations) -> Option<Configuration> {
-    let is_param = |x: Symbol| {
-        let n = crate::expr::name_of(x);
-        n == crate::TINY || model.params.iter().any(|p| p.name == n)
-    };
-    configuration(model, eq, &eq.mass_upper(), &is_param)
+    let kinds = SymbolKinds::of(model);
+    configuration(model, eq, &eq.mass_upper(), &|x: Symbol| kinds.is_fixed(x))
 }
 
 /// The coordinates or inputs a (possibly derived) angle sums.

@@ -36,9 +36,6 @@ pub struct Sources {
     pub map: HashMap<String, TokenStream>,
     /// Sine/cosine symbol name to (angle source, is_sin).
     pub trig: HashMap<String, (String, bool)>,
-    /// Names of the model parameters (and constants such as `tiny`): what a
-    /// coefficient function may compute ahead of time.
-    pub params: Vec<String>,
     /// Derived angle name to `(previous, step)`: it is bound as
     /// `previous + step`, one addition, once `previous` is.
     pub sums: HashMap<String, (String, String)>,

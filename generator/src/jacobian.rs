@@ -15,16 +15,10 @@
 use crate::configuration::of_model;
 use crate::error::Result;
 use crate::expr::{name_of, sym};
+use crate::front::{Constant, Model};
 use crate::kane::{Equations, derive};
-use crate::model::Model;
 use crate::names::Simplify;
 use symbolica::prelude::*;
-
-/// Name of the guard constant of the derivatives (see [`Names::guard_roots`]):
-/// `1e-150`, so that its reciprocal square (`1e300`) stays finite.
-///
-/// [`Names::guard_roots`]: crate::names::Names::guard_roots
-pub const GUARD: &str = "tiny_d";
 
 /// The stage the derivatives' names are filed under (`Quantity::stage`).
 pub const STAGE: &str = "jacobians";
@@ -118,7 +112,7 @@ pub fn jacobians(model: &Model, eq: &mut Equations, configuration: &[String]) ->
             );
         }
     }
-    names.guard_roots(sym(crate::TINY), sym(GUARD));
+    names.guard_roots(Constant::Tiny.symbol(), Constant::Guard.symbol());
     let q: Vec<Symbol> = model.coordinates.iter().map(|c| sym(c)).collect();
     let u: Vec<Symbol> = model.speeds.iter().map(|c| sym(c)).collect();
     let w = input_scalars(model);

@@ -3,7 +3,8 @@
 //! with Symbolica, and emits them as flat, allocation-free `no_std` Rust.
 //!
 //! The pipeline, one module each:
-//! [`model`] (description) → [`kane`] (derivation, through [`names`] and
+//! [`front`] (the model vocabulary; the models in [`models`] import its prelude)
+//! → [`kane`] (derivation, through [`names`] and
 //! [`simplify`]) → [`hoist`] (parameter-only work out of the per-call part) →
 //! [`optimize`] (Symbolica's evaluator, then [`passes`] over its instruction
 //! list) → [`emit`], [`module`]
@@ -22,11 +23,11 @@ pub mod emit;
 pub mod error;
 pub mod expr;
 mod flatten;
+pub mod front;
 pub mod hoist;
 pub mod jacobian;
 pub mod kane;
 pub mod measure;
-pub mod model;
 pub mod models;
 pub mod module;
 pub mod names;
@@ -39,7 +40,3 @@ mod slots;
 pub mod snapshot;
 mod value_numbering;
 pub mod vector;
-
-/// The symbol of the smallest positive `f64`, added to a squared speed where it
-/// divides, so that zero relative velocity gives zero drag rather than `0/0`.
-pub const TINY: &str = "tiny";

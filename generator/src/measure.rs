@@ -30,7 +30,6 @@ pub fn count_with_trig(c: &Compiled, trig: &[crate::kane::Trig]) -> Result<OpCou
     let mut src = Sources {
         map,
         trig: HashMap::new(),
-        params: Vec::new(),
         sums: HashMap::new(),
     };
     for t in trig {

@@ -2,8 +2,8 @@
 
 use crate::emit::HEADER;
 use crate::error::{Error, Result};
+use crate::front::Model;
 use crate::jacobian::derive_with_jacobians;
-use crate::model::Model;
 use crate::module::{Formatting, generate};
 use crate::optimize::{OpCount, Settings};
 use crate::snapshot;
@@ -73,23 +73,6 @@ const MATH_RS: &str = include_str!("../templates/math.rs");
 /// its generated-file line.
 const MODEL_RS: &str = include_str!("../templates/model.rs");
 
-/// The models written to `generated/`, in order, each as the function that
-/// builds it. Building a model creates its symbols, and Symbolica orders terms
-/// by when their symbols were created; so each is built only when its turn
-/// comes, and a model added at the end leaves the files of those before it
-/// unchanged.
-pub fn shipped_models() -> Vec<Box<dyn Fn() -> Model>> {
-    use crate::models::{maarco, pendulum};
-    let mut models: Vec<Box<dyn Fn() -> Model>> = Vec::new();
-    for drag in maarco::DRAG_LAWS {
-        models.push(Box::new(move || maarco::model(maarco::Options { drag })));
-    }
-    for n in [2, 4] {
-        models.push(Box::new(move || pendulum::model(n)));
-    }
-    models
-}
-
 /// What one model produces.
 pub struct ModelOutput {
     /// The generated module's text, being formatted.
@@ -144,8 +127,8 @@ pub fn build(settings: Settings) -> Result<Output> {
     let mut mods = String::new();
     let mut vehicles = Vec::new();
     let mut pending = Vec::new();
-    for build_model in shipped_models() {
-        let model = build_model();
+    for shipped in crate::models::SHIPPED {
+        let model = (shipped.build)();
         let out = one_model(&model, settings)?;
         pending.push((
             files.len(),
@@ -259,7 +242,7 @@ fn model_lists(m: &Model) -> String {
             }
         }
     }
-    let derived: Vec<&crate::model::Param> = m.params.iter().filter(|p| p.derived).collect();
+    let derived: Vec<&crate::front::Param> = m.params.iter().filter(|p| p.derived).collect();
     if derived.is_empty() {
         t.push_str("\nNo parameter is derived from others.\n");
     } else {

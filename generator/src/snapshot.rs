@@ -2,8 +2,8 @@
 //! by stage, then its outputs. A model change shows up as a readable diff.
 
 use crate::expr::name_of;
+use crate::front::Model;
 use crate::kane::Equations;
-use crate::model::Model;
 use symbolica::prelude::*;
 
 /// The review text of one function (`mass_matrix`, `forcing`, `kinematics`).
@@ -98,9 +98,8 @@ pub fn profile(model: &Model, eq: &Equations, function: &str) -> Vec<(String, us
         _ => eq.forcing.clone(),
     };
     let mut rows: Vec<(String, usize, usize)> = Vec::new();
-    let is_param =
-        |s: Symbol| model.params.iter().any(|p| p.name == name_of(s)) || name_of(s) == crate::TINY;
-    let h = crate::hoist::hoist(&eq.names, &outs, &is_param, "k_");
+    let kinds = model.symbol_kinds();
+    let h = crate::hoist::hoist(&eq.names, &outs, &|s: Symbol| kinds.is_fixed(s), "k_");
     for (sym, def) in &h.aliases {
         let q = eq.names.get(*sym).expect("a name");
         let c = cost(def);

@@ -6,13 +6,15 @@
 //! against an independent implementation.
 
 use maarco_generator::expr::{frac, int, sym, var};
-use maarco_generator::kane::{cos_of, derive, sin_of};
-use maarco_generator::model::{Body, Domain, Model, Shape, angle, rx};
+use maarco_generator::front::prelude::{
+    Body, BodyKind, Domain, Model, Parameter, Shape, angle, cos_of, diag, rx, sin_of,
+};
+use maarco_generator::kane::derive;
+use maarco_generator::models::SHIPPED;
 use maarco_generator::names::{Names, Simplify};
 use maarco_generator::optimize::Settings;
-use maarco_generator::regenerate::{build, one_model, shipped_models};
+use maarco_generator::regenerate::{build, one_model};
 use maarco_generator::simplify::TrigPairs;
-use maarco_generator::vector::diag;
 use symbolica::prelude::*;
 
 #[test]
@@ -25,6 +27,25 @@ fn generator() {
     time_derivatives_go_through_names();
     undeclared_symbols_are_reported_by_name();
     missing_input_derivative_is_reported();
+    an_unreadable_default_is_reported_by_name();
+    parameter_defaults_are_read_exactly();
+}
+
+fn parameter_defaults_are_read_exactly() {
+    use maarco_generator::front::formula::read;
+    assert_eq!(read("998.2").unwrap(), frac(9982, 10));
+    assert_eq!(read("0.0127").unwrap(), frac(127, 10000));
+    let (rho, d1, l1) = (var("t_rho"), var("t_d1"), var("t_l1"));
+    let pi = Atom::var(Symbol::PI);
+    assert_eq!(
+        read("t_rho*pi*(t_d1/2)^2*t_l1").unwrap(),
+        &rho * &pi * (&d1 * frac(1, 2)).pow(int(2)) * &l1
+    );
+    assert_eq!(read("-t_d1^2 + 3").unwrap(), int(3) - d1.pow(int(2)));
+    assert_eq!(read("(t_l1 - t_d1)/4").unwrap(), (&l1 - &d1) * frac(1, 4));
+    for bad in ["2*(t_l1", "1.2.3", "t_l1 $ 2", "", "3 4", "2*"] {
+        assert!(read(bad).is_err(), "`{bad}` was read");
+    }
 }
 
 fn trig_reduction_is_canonical() {
@@ -62,7 +83,7 @@ fn time_derivatives_go_through_names() {
 
 fn one_body_model(extra: Atom) -> Model {
     let mut m = Model::new("probe", "A probe model.", "N");
-    let mass = m.param("mass", int(1), "kg", Domain::Positive, "mass");
+    let mass = m.parameter(Parameter::new("mass", "1", "kg", Domain::Positive, "mass"));
     let (_, u) = m.coordinates_and_speeds(&[("q1", "rad")], &[("u1", "rad/s")]);
     m.kinematics = vec![u[0].clone()];
     let f = m.frame("B", m.root(), vec![rx(angle("q1"))]);
@@ -76,7 +97,7 @@ fn one_body_model(extra: Atom) -> Model {
         volume: int(0),
         translational_mass: diag([mass.clone(), mass.clone(), mass]),
         inertia: diag([int(1), int(1), int(1)]),
-        kind: "probe".into(),
+        kind: BodyKind::Rod,
         shape: Shape::Ellipsoid([int(1), int(1), int(1)]),
     });
     m.constant_force("push", cm, f, [int(0), int(0), extra]);
@@ -90,6 +111,22 @@ fn undeclared_symbols_are_reported_by_name() {
         .expect("must fail");
     let err = err.to_string();
     assert!(err.contains("typo_force"), "{err}");
+}
+
+fn an_unreadable_default_is_reported_by_name() {
+    let mut m = one_body_model(int(1));
+    let _ = m.parameter(Parameter::new(
+        "broken",
+        "2*(mass",
+        "kg",
+        Domain::Positive,
+        "a default with an open parenthesis",
+    ));
+    let err = derive(&m).err().expect("must fail").to_string();
+    assert!(
+        err.contains("probe") && err.contains("broken") && err.contains("2*(mass"),
+        "{err}"
+    );
 }
 
 fn missing_input_derivative_is_reported() {
@@ -108,7 +145,7 @@ fn missing_input_derivative_is_reported() {
         volume: int(0),
         translational_mass: diag([int(1), int(1), int(1)]),
         inertia: diag([int(1), int(1), int(1)]),
-        kind: "probe".into(),
+        kind: BodyKind::Rod,
         shape: Shape::Ellipsoid([int(1), int(1), int(1)]),
     });
     let err = derive(&m).err().expect("needs theta's rate");
@@ -120,8 +157,8 @@ fn missing_input_derivative_is_reported() {
 fn equations_snapshots() {
     // Derived and emitted model by model, as `regenerate::build` does: the
     // emission creates symbols too, and Symbolica orders terms by creation.
-    for build_model in shipped_models() {
-        let model = build_model();
+    for shipped in SHIPPED {
+        let model = (shipped.build)();
         let out = one_model(&model, Settings::default()).expect("shipped models derive");
         for (f, text) in out.snapshots {
             let name = format!("{}_{f}", model.name);

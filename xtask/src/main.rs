@@ -11,9 +11,10 @@
 //!   generator's serially: Symbolica allows one thread), the browser test, `regenerate
 //!   --check` and the model-change check; at the end a table of the time each step took. Installs `m4` (needed to build GMP) and
 //!   `chromium` (the browser test) when missing.
-//! - `cargo xtask model-change-check`: a parameter and an input added to the model file
-//!   of a scratch copy of the workspace, and nothing else edited, reach `maarco models`,
-//!   `maarco eval` and `maarco simulate` ([`model_change`]).
+//! - `cargo xtask model-change-check`: `docs/writing-a-model.md` run in a scratch copy of
+//!   the workspace (its commands, its one edit of the model file, which adds a parameter
+//!   and an input), and the change checked to reach `maarco models`, `maarco eval` and
+//!   `maarco simulate` with nothing else edited ([`model_change`], [`tutorial`]).
 //! - `cargo xtask vendored-check`: `generated/` copied out of the workspace builds there with
 //!   `std` and with `libm` ([`vendored`]; part of `test`).
 //! - `cargo xtask browser-test`: what `test` runs ([`browser::ci`]): a `maarco paper` and a
@@ -29,6 +30,7 @@ mod deps;
 mod json;
 mod model_change;
 mod steps;
+mod tutorial;
 mod vendored;
 
 use std::path::{Path, PathBuf};
@@ -342,13 +344,21 @@ const GENERATOR_TEST: [&str; 6] = [
 /// unoptimized, minutes less to compile, seconds more to run).
 pub const GENERATOR_TESTS_PROFILE: &str = "generator-tests";
 
+/// The environment variable that names the profile the generator is built in, for a
+/// scratch copy's `cargo xtask regenerate` run by the model-change check: the profile of
+/// the Symbolica build it reuses.
+pub const GENERATOR_PROFILE_VAR: &str = "MAARCO_GENERATOR_PROFILE";
+
 /// The profile the generator is built in: [`GENERATOR_TESTS_PROFILE`] in `cargo xtask
-/// test`, else `release` (regeneration in seconds).
+/// test`, else the one [`GENERATOR_PROFILE_VAR`] names (`release` or
+/// [`GENERATOR_TESTS_PROFILE`]), else `release` (regeneration in seconds).
 pub fn generator_profile() -> &'static str {
     if CLIPPY_DRIVER.get().is_some() {
-        GENERATOR_TESTS_PROFILE
-    } else {
-        "release"
+        return GENERATOR_TESTS_PROFILE;
+    }
+    match std::env::var(GENERATOR_PROFILE_VAR).as_deref() {
+        Ok(GENERATOR_TESTS_PROFILE) => GENERATOR_TESTS_PROFILE,
+        _ => "release",
     }
 }
 

@@ -1,13 +1,14 @@
 //! `cargo xtask model-change-check`: the promise that a model change is one edit of the
-//! model file (issue 11), checked end to end.
+//! model file (issue 11), checked end to end, by the tutorial that teaches it.
 //!
 //! In a scratch copy of the workspace ([`SCRATCH`]: the sources, without `.git` and
-//! `target/`) the check edits only `generator/src/models/maarco.rs`: it inserts
-//! [`SNIPPET`] at the end of the function `model`, adding a parameter (`CD_axial`, an axial
-//! drag coefficient of the helical drives, used in a drag force on each drive) and an input
-//! (`F_ext`, an extra force on the chassis, a 3-vector in `O`). Then it regenerates with
-//! the scratch copy's generator, builds the scratch copy's `maarco`, and checks against the
-//! unchanged workspace's `maarco`:
+//! `target/`) the check does what `docs/writing-a-model.md` ([`TUTORIAL`]) tells a reader
+//! to do, step by step ([`crate::tutorial`]): its commands, each of which must print what
+//! the page shows, and its one edit of `generator/src/models/maarco.rs`, which adds a
+//! parameter (`CD_axial`, an axial drag coefficient of the helical drives, used in a drag
+//! force on each drive) and an input (`F_ext`, an extra force on the chassis, a 3-vector in
+//! `O`). The page regenerates with the scratch copy's generator and builds the scratch
+//! copy's `maarco`; then the check compares it with the unchanged workspace's `maarco`:
 //!
 //! - `maarco models` lists both new names with their unit, default and domain;
 //! - `maarco eval` with the new names set gives the change the physics says, and nothing
@@ -18,26 +19,26 @@
 //! - `maarco simulate` with a scenario setting both runs, writes the new input's columns,
 //!   and moves the rover as expected (more slowly with axial drag, further with a forward
 //!   `F_ext`, exactly as before with both neutral);
-//! - no file of the scratch copy but the model file, `generated/src/`, the equation
-//!   snapshots and the generated region of `docs/generated-api.md` differs from the
-//!   workspace.
+//! - no file of the scratch copy but the model file and what `cargo xtask regenerate`
+//!   writes ([`MAY_DIFFER`]) differs from the workspace.
 //!
-//! Nothing else is edited, so the check fails if anything else would have needed an edit.
+//! Nothing else is edited, so the check fails if anything else would have needed an edit;
+//! and the page fails it if it no longer says what the code does.
 //!
 //! The scratch copy builds into a target directory of its own ([`seed_target`]): cargo
 //! names a workspace crate's build by its path relative to the workspace root, so in a
 //! shared target directory the scratch copy's builds would replace the workspace's, and
 //! cargo would take them as up to date for the workspace. Every dependency's build is
 //! hard-linked from the workspace's target directory instead, so Symbolica and the rest
-//! are not rebuilt: only the generator (the model file is compiled into it) and
-//! the runtime crates with `maarco` (dev profile) are, each run.
+//! are not rebuilt: only the generator (the model file is compiled into it), the xtask
+//! and the runtime crates are, each run.
 //!
-//! The check runs the generator: never together with another generator process (Symbolica
-//! allows one thread per machine without a licence; run it under the same lock as the
-//! other generator runs, e.g. `flock /tmp/symbolica.lock cargo xtask model-change-check`).
+//! The page's `cargo xtask regenerate` takes the Symbolica lock itself; the check takes it
+//! only to list the models with the scratch generator.
 
 use crate::json::{self, Value};
 use crate::steps::Steps;
+use crate::tutorial::{self, Step};
 use std::fmt::Write as _;
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -47,122 +48,19 @@ use std::process::Command;
 const SCRATCH: &str = "model-change";
 /// The model file, relative to the workspace root: the only file the check edits.
 const MODEL_FILE: &str = "generator/src/models/maarco.rs";
-/// The function of [`MODEL_FILE`] the snippet goes into, by its first line's start.
-const MODEL_FN: &str = "pub fn model(";
-/// The end of that function: it returns the model `m`.
-const MODEL_FN_END: &str = "\n    m\n}\n";
-/// What may differ between the scratch copy and the workspace after regenerating.
-/// (`docs/generated-api.md` lists the inputs and derived parameters in a region `regenerate`
-/// writes.)
+/// The tutorial the check runs, relative to the workspace root.
+const TUTORIAL: &str = "docs/writing-a-model.md";
+/// What may differ between the scratch copy and the workspace after the tutorial: the
+/// model file and what `cargo xtask regenerate` writes (the generated crate, the
+/// snapshots, the generated region of `docs/generated-api.md` listing the inputs and
+/// derived parameters, the C header listing the parameters and inputs).
 const MAY_DIFFER: &[&str] = &[
     MODEL_FILE,
     "generated/src/",
     "generator/tests/snapshots/",
     "docs/generated-api.md",
+    "bindings/c/include/maarco.h",
 ];
-/// The vehicle models of the model file, as `maarco models` names them.
-const MODELS: [&str; 2] = ["maarco", "maarco_strip"];
-
-/// The model change: a parameter, an input, and the forces that use them, written with
-/// the model API only (bodies found by their `kind`, parameters and inputs by name), so
-/// it does not depend on the model file's local variable names.
-pub const SNIPPET: &str = r#"
-    // ---- Inserted by `cargo xtask model-change-check` (xtask/src/model_change.rs). ----
-    {
-        use crate::expr::{frac, var, zero};
-        use crate::model::{Domain, ForceContext, FrameId, Shape, pi};
-        use symbolica::prelude::*;
-        let cd_axial = m.param(
-            "CD_axial",
-            frac(1, 100),
-            "-",
-            Domain::NonNegative,
-            "axial drag coefficient of the helical drives, on their wetted area pi d l",
-        );
-        let f_ext = m.vector_input(
-            "F_ext",
-            "N",
-            "extra force on the chassis at its centre of mass, O-components",
-        );
-        let rho = var("rho");
-        let flow = m
-            .inputs
-            .iter()
-            .find(|i| i.name == "vF")
-            .expect("the model has the flow velocity vF")
-            .chain
-            .clone();
-        let flow = [var(&flow[0]), var(&flow[1]), var(&flow[2])];
-        let drives: Vec<(String, FrameId, crate::model::PointId, Shape)> = m
-            .bodies
-            .iter()
-            .filter(|b| b.kind == "drive")
-            .map(|b| (b.name.clone(), b.frame, b.cm, b.shape.clone()))
-            .collect();
-        assert!(!drives.is_empty(), "the model has drives");
-        for (name, frame, cm, shape) in drives {
-            let Shape::Cylinder { axis, radius, length } = shape else {
-                panic!("drive {name} is not a cylinder");
-            };
-            let area = pi() * frac(2, 1) * &radius * &length;
-            let (rho, cd, flow) = (rho.clone(), cd_axial.clone(), flow.clone());
-            m.force(
-                &format!("{name}_axial_drag"),
-                cm,
-                frame,
-                move |c: &mut dyn ForceContext| {
-                    let v = c.velocity(cm, frame);
-                    let vf = c.express(&flow, FrameId(0), frame);
-                    let dva = &v[axis] - &vf[axis];
-                    let mut f = [zero(), zero(), zero()];
-                    f[axis] = frac(-1, 2) * &rho * &cd * &area * (&dva * &dva).pow(frac(1, 2)) * &dva;
-                    f
-                },
-            );
-        }
-        let chassis = m
-            .bodies
-            .iter()
-            .find(|b| b.kind == "chassis")
-            .expect("the model has a chassis")
-            .cm;
-        let root = m.root();
-        m.constant_force("F_ext", chassis, root, f_ext);
-    }
-"#;
-
-/// Insert [`SNIPPET`] at the end of the model function of `source` (the text of
-/// [`MODEL_FILE`]); the error says which anchor is gone.
-pub fn edit_model(source: &str) -> Result<String, String> {
-    let starts: Vec<usize> = source
-        .match_indices(MODEL_FN)
-        .map(|(i, _)| i)
-        .filter(|&i| i == 0 || source.as_bytes()[i - 1] == b'\n')
-        .collect();
-    let start = match starts.as_slice() {
-        [i] => *i,
-        found => {
-            return Err(format!(
-                "{MODEL_FILE}: expected one line starting with `{MODEL_FN}` (the model function \
-                 the check adds a parameter and an input to), found {}; update MODEL_FN and \
-                 SNIPPET in xtask/src/model_change.rs",
-                found.len()
-            ));
-        }
-    };
-    let end = source[start..].find(MODEL_FN_END).ok_or_else(|| {
-        format!(
-            "{MODEL_FILE}: the function at `{MODEL_FN}` no longer ends with the line `    m` \
-             (returning the model) followed by `}}`; update MODEL_FN_END in \
-             xtask/src/model_change.rs"
-        )
-    })? + start;
-    let mut out = String::with_capacity(source.len() + SNIPPET.len());
-    out.push_str(&source[..end + 1]);
-    out.push_str(SNIPPET.trim_start_matches('\n'));
-    out.push_str(&source[end + 1..]);
-    Ok(out)
-}
 
 /// The check's stages, timed ([`Steps`]): each announced, its error prefixed with its name.
 struct Clock(Steps);
@@ -205,6 +103,21 @@ fn check_timed(root: &Path, clock: &mut Clock) -> Result<(), String> {
     let ws = base.join("ws");
     let bin = base.join("bin");
     let runs = base.join("runs");
+    let steps = clock.stage("read the tutorial", || {
+        let path = root.join(TUTORIAL);
+        let page = fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let steps = tutorial::steps(&page).map_err(|e| format!("{TUTORIAL}: {e}"))?;
+        let edits: Vec<&Step> = steps
+            .iter()
+            .filter(|s| matches!(s, Step::Edit { .. }))
+            .collect();
+        match edits.as_slice() {
+            [Step::Edit { file, .. }] if file == MODEL_FILE => Ok(steps),
+            _ => Err(format!(
+                "{TUTORIAL}: expected one edit, of {MODEL_FILE}; found {edits:?}"
+            )),
+        }
+    })?;
     clock.stage("copy the workspace", || {
         for d in [&ws, &runs, &bin] {
             if d.exists() {
@@ -215,44 +128,56 @@ fn check_timed(root: &Path, clock: &mut Clock) -> Result<(), String> {
         fs::create_dir_all(&bin).map_err(|e| format!("{}: {e}", bin.display()))?;
         fs::create_dir_all(&runs).map_err(|e| format!("{}: {e}", runs.display()))
     })?;
-    clock.stage("edit the model file", || {
-        let path = ws.join(MODEL_FILE);
-        let text = fs::read_to_string(&path)
-            .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-        fs::write(&path, edit_model(&text)?).map_err(|e| format!("{}: {e}", path.display()))
-    })?;
     let scratch_target = base.join("target");
+    let generator_target = scratch_target.join("generator");
     clock.stage("link the dependencies' builds", || {
         // The runtime's from the workspace's target directory, Symbolica's from the
-        // generator's own (`crate::generator_target`).
+        // generator's own (`crate::generator_target`), where the scratch copy's xtask
+        // builds the generator.
         seed_target(&target, &scratch_target)?;
-        seed_target(&crate::generator_target(), &scratch_target).map(|_| ())
+        seed_target(&crate::generator_target(), &generator_target).map(|_| ())
     })?;
     let profile = crate::generator_profile();
-    clock.stage("build the scratch generator", || {
-        build(
-            &ws,
-            &scratch_target,
-            &[
-                "--profile",
-                profile,
-                "-p",
-                "maarco-generator",
-                "--bin",
-                "maarco-generate",
-            ],
-        )?;
+    clock.stage("run the tutorial's commands and edit", || {
+        let env = [
+            ("CARGO_TARGET_DIR", scratch_target.as_path()),
+            (crate::GENERATOR_PROFILE_VAR, Path::new(profile)),
+        ];
+        for step in &steps {
+            tutorial::apply(step, &ws, &env).map_err(|e| format!("{TUTORIAL}: {e}"))?;
+        }
         copy_bin(
-            &scratch_target.join(profile).join("maarco-generate"),
-            &bin.join("maarco-generate"),
+            &scratch_target.join("debug/maarco"),
+            &bin.join("maarco-changed"),
         )
+        .map_err(|e| format!("{e} (the tutorial must run the changed `maarco`)"))
     })?;
-    clock.stage("regenerate the scratch copy", || {
-        let mut c = Command::new(bin.join("maarco-generate"));
-        c.arg("--root").arg(&ws).env("SYMBOLICA_HIDE_BANNER", "1");
+    let models = clock.stage("list the models of the model file", || {
+        let exe = generator_target.join(profile).join("maarco-generate");
+        let mut c = Command::new(&exe);
+        c.arg("models").env("SYMBOLICA_HIDE_BANNER", "1");
         let lock = crate::symbolica_lock()?;
-        crate::run(&mut c)?;
+        let out = c
+            .output()
+            .map_err(|e| format!("cannot run {}: {e}", exe.display()))?;
         drop(lock);
+        let text = String::from_utf8_lossy(&out.stdout);
+        let models: Vec<String> = text
+            .lines()
+            .filter_map(|l| l.split_once(' '))
+            .filter(|(_, file)| *file == MODEL_FILE)
+            .map(|(name, _)| name.to_string())
+            .collect();
+        if !out.status.success() || models.is_empty() {
+            return Err(format!(
+                "`{} models` listed no model of {MODEL_FILE} ({}): {text}",
+                exe.display(),
+                out.status
+            ));
+        }
+        Ok(models)
+    })?;
+    clock.stage("compare the files", || {
         let changed = differing(root, &ws, &target)?;
         let unexpected: Vec<&String> = changed
             .iter()
@@ -263,24 +188,13 @@ fn check_timed(root: &Path, clock: &mut Clock) -> Result<(), String> {
                 "files other than the model file and the generated ones differ: {unexpected:?}"
             ));
         }
-        for m in MODELS {
+        for m in &models {
             let p = format!("generated/src/{m}.rs");
             if !changed.contains(&p) {
                 return Err(format!("the generator did not change {p}"));
             }
         }
         Ok(())
-    })?;
-    clock.stage("build the scratch maarco (dev)", || {
-        build(
-            &ws,
-            &scratch_target,
-            &["-p", "maarco-cli", "--bin", "maarco"],
-        )?;
-        copy_bin(
-            &scratch_target.join("debug/maarco"),
-            &bin.join("maarco-changed"),
-        )
     })?;
     clock.stage("build the workspace's maarco (dev)", || {
         build(root, &target, &["-p", "maarco-cli", "--bin", "maarco"])?;
@@ -299,10 +213,11 @@ fn check_timed(root: &Path, clock: &mut Clock) -> Result<(), String> {
         base: bin.join("maarco-base"),
         changed: bin.join("maarco-changed"),
         runs,
+        models,
     };
     clock.stage("maarco models", || tools.models())?;
     clock.stage("maarco eval", || {
-        for m in MODELS {
+        for m in &tools.models {
             tools.eval(m)?;
         }
         Ok(())
@@ -486,13 +401,15 @@ fn copy_bin(from: &Path, to: &Path) -> Result<(), String> {
         .map_err(|e| format!("cannot copy {} to {}: {e}", from.display(), to.display()))
 }
 
-/// The two `maarco` binaries and where their runs go.
+/// The two `maarco` binaries, where their runs go, and the models of the model file.
 struct Tools {
     /// The unchanged workspace's.
     base: PathBuf,
     /// The changed model's.
     changed: PathBuf,
     runs: PathBuf,
+    /// The models the model file defines, as `maarco models` names them.
+    models: Vec<String>,
 }
 
 /// What one `maarco` run gave.
@@ -537,7 +454,7 @@ impl Tools {
         if old.contains("CD_axial") || old.contains("F_ext") {
             return Err("the unchanged model already lists CD_axial or F_ext".into());
         }
-        for model in MODELS {
+        for model in &self.models {
             let section = model_section(&text, model)?;
             let param = row(section, "CD_axial")?;
             if param.get(1..4) != Some(&["-", "non-negative", "0.01"][..]) {
@@ -718,7 +635,7 @@ impl Tools {
         };
         let neutral_in = "F_ext = [0, 0, 0]";
         let push = "F_ext = [5, 0, { step = [[0, 0], [1, 2]] }]";
-        for model in MODELS {
+        for model in &self.models {
             let base = self.run(
                 &self.base,
                 &format!("{model}-base"),
@@ -984,38 +901,37 @@ impl Csv {
 mod tests {
     use super::*;
 
-    fn model_file() -> String {
+    #[test]
+    fn the_tutorial_has_one_edit_of_the_model_file_and_commands() {
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
-        fs::read_to_string(root.join(MODEL_FILE)).unwrap()
-    }
-
-    #[test]
-    fn the_snippet_goes_at_the_end_of_the_model_function() {
-        let src = model_file();
-        let out = edit_model(&src).unwrap();
-        assert_eq!(
-            out.len(),
-            src.len() + SNIPPET.trim_start_matches('\n').len()
+        let page = fs::read_to_string(root.join(TUTORIAL)).unwrap();
+        let steps = tutorial::steps(&page).unwrap();
+        let edits: Vec<&Step> = steps
+            .iter()
+            .filter(|s| matches!(s, Step::Edit { .. }))
+            .collect();
+        assert!(
+            matches!(edits.as_slice(), [Step::Edit { file, .. }] if file == MODEL_FILE),
+            "{edits:?}"
         );
-        let at = out
-            .find("// ---- Inserted by `cargo xtask model-change-check`")
-            .unwrap();
-        let tail = &out[at..];
-        let end = tail.find(MODEL_FN_END).unwrap();
-        assert!(!tail[..end].contains("\nfn ") && !tail[..end].contains("\npub fn "));
-        // Everything else is unchanged.
-        assert_eq!(out.replacen(SNIPPET.trim_start_matches('\n'), "", 1), src);
-    }
-
-    #[test]
-    fn a_missing_anchor_is_named() {
-        let src = model_file();
-        let e = edit_model(&src.replace(MODEL_FN, "pub fn build(")).unwrap_err();
-        assert!(e.contains(MODEL_FILE) && e.contains("found 0"), "{e}");
-        let e = edit_model(&src.replace(MODEL_FN_END, "\n    return m;\n}\n")).unwrap_err();
-        assert!(e.contains("MODEL_FN_END"), "{e}");
-        let twice = format!("{src}\n{MODEL_FN}x: u8) {{}}\n");
-        assert!(edit_model(&twice).unwrap_err().contains("found 2"));
+        let model = fs::read_to_string(root.join(MODEL_FILE)).unwrap();
+        if let Step::Edit { function, text, .. } = edits[0] {
+            let edited = tutorial::insert_at_end_of(&model, function, text).unwrap();
+            assert_eq!(edited.len(), model.len() + text.len());
+        }
+        let commands: Vec<&str> = steps
+            .iter()
+            .filter_map(|s| match s {
+                Step::Run { command, .. } => Some(command.as_str()),
+                _ => None,
+            })
+            .collect();
+        assert!(
+            commands
+                .iter()
+                .any(|c| c.contains("cargo xtask regenerate"))
+        );
+        assert!(commands.iter().any(|c| c.contains("--bin maarco")));
     }
 
     #[test]

@@ -1,7 +1,8 @@
 //! `maarco-generate`: the generator's command line, run by `cargo xtask regenerate`.
 //!
 //! `maarco-generate [--check] [--root DIR]` writes (or checks) `generated/` and
-//! the equation snapshots; `maarco-generate scaling` times the N-link family;
+//! the equation snapshots; `maarco-generate models` lists the shipped models,
+//! one `NAME FILE` line each; `maarco-generate scaling` times the N-link family;
 //! `maarco-generate opcount` counts `M` and `f` from parameters, per level and
 //! as one program, for the comparison with SymPy (`scripts/sympy_pendulum_ops.py`).
 
@@ -22,6 +23,7 @@ fn main() -> ExitCode {
             "--check" => check = true,
             "scaling" => scaling = true,
             "profile" => return profile(),
+            "models" => return list_models(),
             "opcount" => return run_opcount(),
             "--root" => match it.next() {
                 Some(r) => root = PathBuf::from(r),
@@ -32,7 +34,7 @@ fn main() -> ExitCode {
             },
             other => {
                 eprintln!(
-                    "error: unknown argument `{other}` (expected --check, --root DIR, scaling, profile or opcount)"
+                    "error: unknown argument `{other}` (expected --check, --root DIR, models, scaling, profile or opcount)"
                 );
                 return ExitCode::from(2);
             }
@@ -97,9 +99,18 @@ fn main() -> ExitCode {
     }
 }
 
-/// Per-stage costs of the MAARCO variants' functions, as written (before CSE).
+/// The shipped models, `NAME FILE` a line, in the order of `generated/`.
+fn list_models() -> ExitCode {
+    for shipped in maarco_generator::models::SHIPPED {
+        println!("{} {}", (shipped.build)().name, shipped.file);
+    }
+    ExitCode::SUCCESS
+}
+
+/// Per-stage costs of the shipped models' functions, as written (before CSE).
 fn profile() -> ExitCode {
-    for model in maarco_generator::models::maarco::variants() {
+    for shipped in maarco_generator::models::SHIPPED {
+        let model = (shipped.build)();
         let eq = match maarco_generator::kane::derive(&model) {
             Ok(eq) => eq,
             Err(e) => {
@@ -187,11 +198,16 @@ fn run_opcount() -> ExitCode {
     let only: Vec<String> = std::env::var("MAARCO_MODELS")
         .map(|v| v.split(',').map(str::to_string).collect())
         .unwrap_or_default();
-    let mut models: Vec<maarco_generator::model::Model> = [2usize, 4, 8, 12, 16]
+    let mut models: Vec<maarco_generator::front::Model> = [2usize, 4, 8, 12, 16]
         .iter()
         .map(|&n| maarco_generator::models::pendulum::model(n))
         .collect();
-    models.extend(maarco_generator::models::maarco::variants());
+    for shipped in maarco_generator::models::SHIPPED {
+        let model = (shipped.build)();
+        if !models.iter().any(|m| m.name == model.name) {
+            models.push(model);
+        }
+    }
     println!(
         "| model | staged from Params | one program (emitted) | names as derived, one program | flat CSE | levels | derive+generate [s] |"
     );

@@ -9,7 +9,7 @@ use super::deriver::{Ctx, Deriver};
 use super::generalized::{Tagged, generalized_forces, generalized_forces_local};
 use super::local::{LocalAccelerations, LocalPartials, home_frame, partial_omegas, quadratic};
 use crate::expr::{int, zero};
-use crate::model::{FrameId, Model, PointId};
+use crate::front::{FrameId, Load, Model, PointId};
 use crate::names::Simplify;
 use crate::vector::{M3, V3, add, cross, dot, map_v, mul_v, scale, sub};
 use symbolica::prelude::*;
@@ -56,24 +56,52 @@ pub(super) fn resultants(
             res.push((p, f));
         }
     };
+    // Forces first (a wrench's force among them), then torques, each in declaration
+    // order: a wrench's law runs once, its torque kept for the second pass.
     let mut applied = Vec::new();
-    for f in &model.forces {
-        d.names.stage = format!("force {}", f.name);
-        let comps = (f.law)(&mut Ctx(d));
-        applied.push((f.point, f.frame, comps.clone()));
-        let in_w = d.express(&comps, f.frame, w);
-        let named = d.define_v(&format!("F_{}", f.name), &in_w, Simplify::Full);
-        add_at(f.point, named, &mut resultant);
+    let mut wrench_torques = Vec::new();
+    for load in &model.loads {
+        let (name, point, frame, comps) = match load {
+            Load::Force(f) => {
+                d.names.stage = format!("force {}", f.name);
+                let owner = owner_at(model, f.point);
+                (&f.name, f.point, f.frame, (f.law)(&mut Ctx::new(d, owner)))
+            }
+            Load::Wrench(w) => {
+                d.names.stage = format!("force {}", w.name);
+                let owner = owner_at(model, w.point);
+                let (force, torque) = (w.law)(&mut Ctx::new(d, owner));
+                wrench_torques.push(torque);
+                (&w.name, w.point, w.frame, force)
+            }
+            Load::Torque(_) => continue,
+        };
+        applied.push((point, frame, comps.clone()));
+        let in_w = d.express(&comps, frame, w);
+        let named = d.define_v(&format!("F_{name}"), &in_w, Simplify::Full);
+        add_at(point, named, &mut resultant);
     }
     let mut torques = Vec::new();
     let mut applied_torques = Vec::new();
-    for t in &model.torques {
-        d.names.stage = format!("torque {}", t.name);
-        let comps = (t.law)(&mut Ctx(d));
-        applied_torques.push((t.body, t.frame, comps.clone()));
-        let in_w = d.express(&comps, t.frame, w);
-        let named = d.define_v(&format!("T_{}", t.name), &in_w, Simplify::Full);
-        torques.push((t.body, named));
+    let mut wrench_torques = wrench_torques.into_iter();
+    for load in &model.loads {
+        let (name, body, frame, comps) = match load {
+            Load::Torque(t) => {
+                d.names.stage = format!("torque {}", t.name);
+                let owner = owner_of(model, t.body);
+                (&t.name, t.body, t.frame, (t.law)(&mut Ctx::new(d, owner)))
+            }
+            Load::Wrench(w) => {
+                d.names.stage = format!("torque {}", w.name);
+                let torque = wrench_torques.next().expect("one per wrench");
+                (&w.name, w.body, w.frame, torque)
+            }
+            Load::Force(_) => continue,
+        };
+        applied_torques.push((body, frame, comps.clone()));
+        let in_w = d.express(&comps, frame, w);
+        let named = d.define_v(&format!("T_{name}"), &in_w, Simplify::Full);
+        torques.push((body, named));
     }
     let mut particles = Vec::new();
     for p in &model.particles {
@@ -107,6 +135,23 @@ pub(super) fn resultants(
         applied_torques,
     };
     (res, particles)
+}
+
+/// Whose quantities a load at `point` names: the body centred there, else the point.
+fn owner_at(model: &Model, point: PointId) -> String {
+    model
+        .body_at(point)
+        .map_or_else(|| model.points[point.0].name.clone(), |b| b.name.clone())
+}
+
+/// Whose quantities a torque on the body of `frame` names: the first body of
+/// that frame, else the frame.
+fn owner_of(model: &Model, frame: FrameId) -> String {
+    model
+        .bodies
+        .iter()
+        .find(|b| b.frame == frame)
+        .map_or_else(|| model.frames[frame.0].name.clone(), |b| b.name.clone())
 }
 
 /// `f_r`: the resultants at their points, the applied torques, the spins'

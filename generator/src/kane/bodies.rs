@@ -4,7 +4,7 @@
 
 use super::deriver::{AXES, Deriver};
 use crate::expr::int;
-use crate::model::{FrameId, Model, PointId};
+use crate::front::{FrameId, Model, PointId};
 use crate::names::Simplify;
 use crate::vector::{M3, V3, cross, mul_v, scale, sub, v_zero};
 

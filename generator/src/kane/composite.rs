@@ -5,7 +5,7 @@
 
 use super::deriver::Deriver;
 use crate::expr::{int, name_of, sym, symbols_of, zero};
-use crate::model::{FrameId, Model, PointId};
+use crate::front::{FrameId, Model, PointId};
 use crate::names::Simplify;
 use crate::vector::{M3, V3, add, cross, map_v, mul_m, mul_tv, mul_v, scale, v_zero};
 use symbolica::prelude::*;
@@ -83,11 +83,11 @@ pub(super) fn composite_groups(d: &mut Deriver<'_>, model: &Model) -> Vec<Compos
 fn rigid_groups(d: &mut Deriver<'_>, model: &Model) -> Vec<RigidGroup> {
     let w = d.w;
     let speeds: Vec<Symbol> = model.speeds.iter().map(|s| sym(s)).collect();
-    let params: Vec<String> = model.params.iter().map(|p| p.name.clone()).collect();
+    let kinds = d.kinds.clone();
     let pure = |e: &Atom| {
         symbols_of(e)
             .iter()
-            .all(|s| *s == Symbol::PI || params.contains(&name_of(*s)))
+            .all(|s| *s == Symbol::PI || kinds.is_parameter(*s))
     };
     let w_w = d.omega[w.0].clone();
     let mut groups: Vec<RigidGroup> = Vec::new();

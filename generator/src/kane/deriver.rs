@@ -1,14 +1,16 @@
 //! The derivation's working state: DCMs between any two frames (through the
 //! chain, every composed entry named), positions and velocities of points,
-//! partial velocities, and the [`ForceContext`] force laws see.
+//! partial velocities, and the [`ForceContext`] load laws see.
 
 use super::Trig;
-use super::frames::{FrameKinematics, elementary, trig_names};
-use crate::expr::{int, name_of, sym, var, zero};
-use crate::model::{Angle, ForceContext, FrameId, Model, PointDef, PointId};
+use super::frames::FrameKinematics;
+use crate::expr::{int, name_of, sym, symbols_of, var, zero};
+use crate::front::frames::{elementary, trig_names};
+use crate::front::quadrature::Rule;
+use crate::front::{Angle, ForceContext, FrameId, Model, PointDef, PointId, Section, SymbolKinds};
 use crate::names::{Names, Simplify};
 use crate::vector::{
-    M3, V3, add, cross, m_identity, map_m, map_v, mul_m, mul_v, scale, transpose, v_zero,
+    M3, V3, add, cross, m_identity, map_m, map_v, mul_m, mul_v, scale, transpose, unit, v_zero,
 };
 use std::collections::HashMap;
 use symbolica::prelude::*;
@@ -20,6 +22,8 @@ pub(super) const AXES: [&str; 3] = ["x", "y", "z"];
 /// positions and velocities.
 pub(super) struct Deriver<'m> {
     pub(super) model: &'m Model,
+    /// What each of the model's symbols is.
+    pub(super) kinds: SymbolKinds,
     pub(super) names: Names,
     /// `F[C]parent` as used in the equations (attitude frames: symbols).
     to_parent: Vec<M3>,
@@ -38,6 +42,8 @@ pub(super) struct Deriver<'m> {
     /// Per point: position from its root point, W-components (names).
     position: HashMap<PointId, V3>,
     pub(super) w: FrameId,
+    /// What a load law asked that the model cannot give (reported by `derive`).
+    pub(super) problems: Vec<String>,
 }
 
 impl<'m> Deriver<'m> {
@@ -45,6 +51,7 @@ impl<'m> Deriver<'m> {
     pub(super) fn new(model: &'m Model, names: Names, frames: FrameKinematics) -> Deriver<'m> {
         Deriver {
             model,
+            kinds: model.symbol_kinds(),
             names,
             to_parent: frames.to_parent,
             omega: frames.omega,
@@ -56,6 +63,7 @@ impl<'m> Deriver<'m> {
             acceleration: HashMap::new(),
             position: HashMap::new(),
             w: model.working_frame,
+            problems: Vec::new(),
         }
     }
 
@@ -516,30 +524,110 @@ fn derived_angle_name(angles: &[String]) -> String {
     }
 }
 
-/// The force laws' view of the derivation.
-pub(super) struct Ctx<'a, 'm>(pub(super) &'a mut Deriver<'m>);
+/// The load laws' view of the derivation, for one load: the quantities its
+/// law names are `<what>_<owner>` (and `_<section>` inside [`ForceContext::along`]).
+pub(super) struct Ctx<'a, 'm> {
+    d: &'a mut Deriver<'m>,
+    owner: String,
+    section: Option<usize>,
+}
+
+impl<'a, 'm> Ctx<'a, 'm> {
+    /// The context of a load whose quantities belong to `owner`.
+    pub(super) fn new(d: &'a mut Deriver<'m>, owner: String) -> Ctx<'a, 'm> {
+        Ctx {
+            d,
+            owner,
+            section: None,
+        }
+    }
+
+    fn label(&self, what: &str) -> String {
+        match self.section {
+            Some(j) => format!("{what}_{}_{j}", self.owner),
+            None => format!("{what}_{}", self.owner),
+        }
+    }
+
+    /// The model's vector input whose components `v` are.
+    fn input_name(&self, v: &V3) -> Option<String> {
+        let AtomView::Var(first) = v[0].as_view() else {
+            return None;
+        };
+        let first = name_of(first.get_symbol());
+        self.d
+            .model
+            .inputs
+            .iter()
+            .find(|i| i.is_vector() && i.chain.first() == Some(&first))
+            .map(|i| i.name.clone())
+    }
+}
 
 impl ForceContext for Ctx<'_, '_> {
     fn velocity(&mut self, point: PointId, frame: FrameId) -> V3 {
-        let v = self.0.velocity(point);
-        let w = self.0.w;
-        self.0.express(&v, w, frame)
-    }
-    fn express(&mut self, v: &V3, from: FrameId, to: FrameId) -> V3 {
-        self.0.express_via_w(v, from, to)
-    }
-    fn vector_in(&mut self, name: &str, v: &V3, from: FrameId, to: FrameId) -> V3 {
-        let e = self.0.express_via_w(v, from, to);
-        self.0.define_v(name, &e, Simplify::Full)
-    }
-    fn simplify(&mut self, e: &Atom) -> Atom {
-        self.0.names.trig.simplify(e)
-    }
-    fn define(&mut self, name: &str, value: Atom) -> Atom {
-        self.0.names.define(name, &value, Simplify::AsWritten)
+        let v = self.d.velocity(point);
+        let w = self.d.w;
+        self.d.express(&v, w, frame)
     }
     fn angular_velocity(&mut self, frame: FrameId, components: FrameId) -> V3 {
-        let w = self.0.omega[frame.0].clone();
-        self.0.express(&w, frame, components)
+        let w = self.d.omega[frame.0].clone();
+        self.d.express(&w, frame, components)
+    }
+    fn express(&mut self, v: &V3, from: FrameId, to: FrameId) -> V3 {
+        self.d.express_via_w(v, from, to)
+    }
+    fn input_in(&mut self, input: &V3, frame: FrameId) -> V3 {
+        let name = self.input_name(input).unwrap_or_else(|| {
+            self.d.problems.push(format!(
+                "a load of `{}` asks for `{:?}` as a vector input, which it is not",
+                self.owner, input
+            ));
+            "input".into()
+        });
+        let e = self.d.express_via_w(input, self.d.model.root(), frame);
+        let name = format!("{name}_{}", self.d.model.frames[frame.0].name);
+        self.d.define_v(&name, &e, Simplify::Full)
+    }
+    fn axis_fixed_in(&mut self, frame: FrameId, axis: usize, other: FrameId) -> bool {
+        let row = self.d.dcm(frame, other)[axis].clone();
+        row.iter().all(|e| {
+            symbols_of(&self.d.names.flatten(e))
+                .into_iter()
+                .all(|s| s == Symbol::PI || self.d.kinds.is_fixed(s))
+        })
+    }
+    fn quantity(&mut self, what: &str, value: Atom) -> Atom {
+        let name = self.label(what);
+        self.d.names.define(&name, &value, Simplify::AsWritten)
+    }
+    fn vector(&mut self, what: &str, v: &V3) -> V3 {
+        let name = self.label(what);
+        std::array::from_fn(|i| {
+            self.d
+                .names
+                .define(&format!("{name}_{}", AXES[i]), &v[i], Simplify::AsWritten)
+        })
+    }
+    fn along(
+        &mut self,
+        axis: usize,
+        half_length: &Atom,
+        rule: &Rule,
+        section: &mut dyn FnMut(&mut dyn ForceContext, Section<'_>) -> V3,
+    ) -> (V3, V3) {
+        let e = unit(axis);
+        let (mut force, mut torque) = (v_zero(), v_zero());
+        for j in 0..rule.nodes.len() {
+            let (t, w) = rule.node(j);
+            self.section = Some(j);
+            let s = self.quantity("s", half_length * &t);
+            let ds = half_length * &w;
+            let df = section(self, Section { s: &s, ds: &ds });
+            torque = add(&torque, &cross(&scale(&s, &e), &df));
+            force = add(&force, &df);
+        }
+        self.section = None;
+        (force, torque)
     }
 }

@@ -3,75 +3,15 @@
 //! angular velocity (docs/model.md sections 1 and 2).
 
 use super::{Attitude, Trig};
-use crate::expr::{int, name_of, sym, symbols_of, var, zero};
-use crate::model::{Angle, AngularVelocity, Model, Rotation};
+use crate::expr::{name_of, sym, symbols_of, var, zero};
+use crate::front::frames::{angle_cs, dcm_of, elementary, trig_names};
+use crate::front::{Angle, AngularVelocity, Model};
 use crate::names::Names;
 use crate::simplify::TrigPairs;
 use crate::vector::{
     M3, V3, add, cross, m_identity, map_m, map_v, mul_m, mul_v, scale, unit, v_zero,
 };
 use symbolica::prelude::*;
-
-pub(super) fn trig_names(angle: &str) -> (String, String) {
-    (format!("s_{angle}"), format!("c_{angle}"))
-}
-
-/// The sine symbol of the angle `name`: use it in kinematic equations.
-pub fn sin_of(name: &str) -> Atom {
-    var(&trig_names(name).0)
-}
-
-/// The cosine symbol of the angle `name`.
-pub fn cos_of(name: &str) -> Atom {
-    var(&trig_names(name).1)
-}
-
-/// Elementary DCM `R_axis(angle)` per docs/model.md section 1, with `c`, `s` given.
-pub(super) fn elementary(axis: usize, c: &Atom, s: &Atom) -> M3 {
-    let (o, z) = (int(1), zero());
-    let ns = -s.clone();
-    match axis {
-        0 => [
-            [o, z.clone(), z.clone()],
-            [z.clone(), c.clone(), s.clone()],
-            [z, ns, c.clone()],
-        ],
-        1 => [
-            [c.clone(), z.clone(), ns],
-            [z.clone(), o, z.clone()],
-            [s.clone(), z, c.clone()],
-        ],
-        _ => [
-            [c.clone(), s.clone(), z.clone()],
-            [ns, c.clone(), z.clone()],
-            [z.clone(), z, o],
-        ],
-    }
-}
-
-/// `(cos, sin)` of an angle: exact for quarter turns, symbols otherwise.
-fn angle_cs(a: &Angle) -> (Atom, Atom) {
-    match a {
-        Angle::QuarterTurns(k) => match k.rem_euclid(4) {
-            0 => (int(1), int(0)),
-            1 => (int(0), int(1)),
-            2 => (int(-1), int(0)),
-            _ => (int(0), int(-1)),
-        },
-        Angle::Var(n) => {
-            let (s, c) = trig_names(n);
-            (var(&c), var(&s))
-        }
-    }
-}
-
-/// The DCM of a product of elementary rotations, in trigonometric symbols.
-pub fn dcm_of(rotations: &[Rotation]) -> M3 {
-    rotations.iter().fold(m_identity(), |m, r| {
-        let (c, s) = angle_cs(&r.angle);
-        mul_m(&m, &elementary(r.axis, &c, &s))
-    })
-}
 
 /// The sine/cosine pairs the equations need: every time-varying angle of the
 /// frames, and every angle whose sine or cosine the kinematic equations use.

@@ -12,7 +12,7 @@
 use super::deriver::Deriver;
 use super::local::home_frame;
 use crate::expr::{sym, zero};
-use crate::model::{FrameId, PointDef, PointId};
+use crate::front::{FrameId, PointDef, PointId};
 use crate::names::Simplify;
 use crate::vector::{V3, add, cross, dot, map_v, sub, v_zero};
 use symbolica::prelude::*;

@@ -12,7 +12,7 @@
 
 use super::deriver::Deriver;
 use crate::expr::{int, name_of, sym, zero};
-use crate::model::{FrameId, PointDef, PointId};
+use crate::front::{FrameId, PointDef, PointId};
 use crate::names::{Names, Simplify};
 use crate::vector::{V3, add, cross, map_v, mul_v, scale, v_zero};
 use std::collections::HashMap;

@@ -21,11 +21,9 @@ pub mod frames;
 mod generalized;
 mod local;
 
-pub use frames::{cos_of, dcm_of, sin_of};
-
 use crate::error::{Error, Result};
 use crate::expr::{name_of, symbols_of};
-use crate::model::{Model, PointDef};
+use crate::front::{Constant, Model, PointDef};
 use crate::names::Names;
 use crate::vector::{M3, V3};
 use symbolica::prelude::*;
@@ -134,6 +132,9 @@ pub fn derive(model: &Model) -> Result<Equations> {
     )?;
     if let Some(why) = d.names.missing.take() {
         return Err(model_error(model, why));
+    }
+    if let Some(why) = d.problems.first() {
+        return Err(model_error(model, why.clone()));
     }
     // After the equations: the layout's names never enter M or f.
     d.names.stage = "layout (for drawing)".into();
@@ -272,6 +273,9 @@ fn cost_as_written(names: &Names, entries: &[Atom]) -> usize {
 
 fn validate(model: &Model) -> Result<()> {
     let err = |m: String| Err(model_error(model, m));
+    if let Some(why) = model.problems.first() {
+        return err(why.clone());
+    }
     let mut seen = std::collections::HashSet::new();
     for n in model.declared_symbols() {
         if !seen.insert(n.clone()) {
@@ -337,7 +341,7 @@ fn check_symbols(model: &Model, eq: &Equations) -> Result<()> {
             }
         }
     }
-    known.push(crate::TINY.to_string());
+    known.extend(Constant::ALL.map(|c| c.name().to_string()));
     let mut outputs: Vec<Atom> = eq.forcing.clone();
     for row in &eq.mass_matrix {
         outputs.extend(row.iter().cloned());

@@ -1,4 +1,51 @@
-//! The models this generator ships.
+//! The models this generator ships, in one list ([`SHIPPED`]): what
+//! `cargo xtask regenerate` writes to `generated/` (in this order), what the
+//! binaries list (`maarco-generate models`), and, through that listing, what the
+//! xtask's model-change check knows of them. Adding a model is one entry here.
 
 pub mod maarco;
 pub mod pendulum;
+
+use crate::front::Model;
+
+/// A shipped model: the function that builds it, and its model file.
+pub struct Shipped {
+    /// Builds the model. Building creates its symbols, and Symbolica orders terms
+    /// by when their symbols were created: each model is built only when its turn
+    /// comes, so a model added at the end leaves the files of those before it
+    /// unchanged.
+    pub build: fn() -> Model,
+    /// Its model file, relative to the workspace root.
+    pub file: &'static str,
+}
+
+const MAARCO: &str = "generator/src/models/maarco.rs";
+const PENDULUM: &str = "generator/src/models/pendulum.rs";
+
+/// Every shipped model, in the order of `generated/`.
+pub const SHIPPED: &[Shipped] = &[
+    Shipped {
+        build: || {
+            maarco::model(maarco::Options {
+                drag: maarco::DragLaw::Point,
+            })
+        },
+        file: MAARCO,
+    },
+    Shipped {
+        build: || {
+            maarco::model(maarco::Options {
+                drag: maarco::DragLaw::Strip,
+            })
+        },
+        file: MAARCO,
+    },
+    Shipped {
+        build: || pendulum::model(2),
+        file: PENDULUM,
+    },
+    Shipped {
+        build: || pendulum::model(4),
+        file: PENDULUM,
+    },
+];

@@ -20,9 +20,8 @@ pub use unstaged::{from_params_aliases, mass_and_forcing};
 
 use crate::emit::{HEADER, format_text};
 use crate::error::Result;
-use crate::expr::name_of;
+use crate::front::Model;
 use crate::kane::Equations;
-use crate::model::Model;
 use crate::optimize::{OpCount, Settings};
 use functions::{AttitudeBodies, Items, MassLayout};
 use proc_macro2::TokenStream;
@@ -49,8 +48,9 @@ pub struct Module {
 pub fn generate(model: &Model, eq: &Equations, settings: Settings) -> Result<Module> {
     let src = sources::sources(model, eq);
     let (nq, nu) = (model.coordinates.len(), model.speeds.len());
-    let is_param = |x: Symbol| src.params.contains(&name_of(x));
-    let mut st = Stager::new(eq, &src, settings);
+    let kinds = model.symbol_kinds();
+    let is_param = |x: Symbol| kinds.is_fixed(x);
+    let mut st = Stager::new(eq, &src, kinds.clone(), settings);
 
     // M: the upper triangle, mirrored.
     let layout = MassLayout::new(nu);
@@ -248,8 +248,8 @@ fn layout_outputs(model: &Model, eq: &Equations) -> Vec<Atom> {
         outs.extend(eq.layout.positions[k].iter().cloned());
         outs.extend(eq.layout.rotations[k].iter().flatten().cloned());
         match &b.shape {
-            crate::model::Shape::Ellipsoid(axes) => outs.extend(axes.iter().cloned()),
-            crate::model::Shape::Cylinder { radius, length, .. } => {
+            crate::front::Shape::Ellipsoid(axes) => outs.extend(axes.iter().cloned()),
+            crate::front::Shape::Cylinder { radius, length, .. } => {
                 outs.extend([radius.clone(), length.clone(), Atom::num(0)])
             }
         }

@@ -3,8 +3,8 @@
 
 use crate::emit::Sources;
 use crate::expr::name_of;
+use crate::front::{Constant, Model};
 use crate::kane::Equations;
-use crate::model::Model;
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
 use std::collections::HashMap;
@@ -46,11 +46,10 @@ pub fn sources(model: &Model, eq: &Equations) -> Sources {
             }
         }
     }
-    map.insert(crate::TINY.to_string(), quote!(f64::MIN_POSITIVE));
-    map.insert(crate::jacobian::GUARD.to_string(), quote!(1e-150));
-    let mut params: Vec<String> = model.params.iter().map(|p| p.name.clone()).collect();
-    params.push(crate::TINY.to_string());
-    params.push(crate::jacobian::GUARD.to_string());
+    for c in Constant::ALL {
+        let value: TokenStream = c.rust().parse().expect("a Rust expression");
+        map.insert(c.name().to_string(), value);
+    }
     let mut trig = HashMap::new();
     let mut sums = HashMap::new();
     for t in &eq.trig {
@@ -61,10 +60,5 @@ pub fn sources(model: &Model, eq: &Equations) -> Sources {
             sums.insert(a, (name_of(prev), name_of(step)));
         }
     }
-    Sources {
-        map,
-        trig,
-        params,
-        sums,
-    }
+    Sources { map, trig, sums }
 }

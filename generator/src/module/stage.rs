@@ -7,6 +7,7 @@ use crate::configuration::Configuration;
 use crate::emit::{Sources, body, outputs};
 use crate::error::Result;
 use crate::expr::name_of;
+use crate::front::SymbolKinds;
 use crate::hoist::{Hoisted, hoist};
 use crate::kane::Equations;
 use crate::optimize::{Compiled, OpCount, Settings, compile, compile_aliased};
@@ -53,6 +54,9 @@ pub struct WithConfiguration {
 pub struct Stager<'a> {
     eq: &'a Equations,
     src: &'a Sources,
+    /// What each of the model's symbols is: the parameters and constants are what a
+    /// coefficient may hold.
+    kinds: SymbolKinds,
     settings: Settings,
     /// Operation count per compiled function and level, in compilation order.
     pub ops: Vec<(String, OpCount)>,
@@ -66,10 +70,16 @@ fn ident(s: &str) -> Ident {
 
 impl<'a> Stager<'a> {
     /// A compiler for the functions of `eq`.
-    pub fn new(eq: &'a Equations, src: &'a Sources, settings: Settings) -> Stager<'a> {
+    pub fn new(
+        eq: &'a Equations,
+        src: &'a Sources,
+        kinds: SymbolKinds,
+        settings: Settings,
+    ) -> Stager<'a> {
         Stager {
             eq,
             src,
+            kinds,
             settings,
             ops: Vec::new(),
             optimize: Duration::ZERO,
@@ -77,7 +87,7 @@ impl<'a> Stager<'a> {
     }
 
     fn is_param(&self, x: Symbol) -> bool {
-        self.src.params.contains(&name_of(x))
+        self.kinds.is_fixed(x)
     }
 
     /// The sources with each coefficient symbol read from `array[j]`.

@@ -3,7 +3,7 @@
 use crate::emit::{formula, lit, numeric};
 use crate::error::{Error, Result};
 use crate::expr::name_of;
-use crate::model::Model;
+use crate::front::Model;
 use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
 use symbolica::prelude::*;
@@ -341,9 +341,9 @@ pub fn info_tokens(model: &Model, configuration_inputs: &[String]) -> Result<Tok
                 quote!(crate::model::DefaultValue::Number(#v))
             };
             let domain = match p.domain {
-                crate::model::Domain::Positive => quote!(Positive),
-                crate::model::Domain::NonNegative => quote!(NonNegative),
-                crate::model::Domain::Any => quote!(Any),
+                crate::front::Domain::Positive => quote!(Positive),
+                crate::front::Domain::NonNegative => quote!(NonNegative),
+                crate::front::Domain::Any => quote!(Any),
             };
             Ok(quote! {
                 crate::model::ParamInfo {
@@ -364,11 +364,11 @@ pub fn info_tokens(model: &Model, configuration_inputs: &[String]) -> Result<Tok
             .ok_or_else(|| Error::emit(format!("input `{}`: default is not a number", i.name)))?;
         let first = scalars.len();
         let kind = match i.kind {
-            crate::model::InputKind::Applied => quote!(crate::model::InputKind::Applied),
-            crate::model::InputKind::Prescribed(d) => {
+            crate::front::InputKind::Applied => quote!(crate::model::InputKind::Applied),
+            crate::front::InputKind::Prescribed(d) => {
                 quote!(crate::model::InputKind::Prescribed { derivatives: #d })
             }
-            crate::model::InputKind::Vector => quote!(crate::model::InputKind::Vector),
+            crate::front::InputKind::Vector => quote!(crate::model::InputKind::Vector),
         };
         if i.is_vector() {
             for (k, axis) in ["x", "y", "z"].iter().enumerate() {
@@ -414,10 +414,10 @@ pub fn info_tokens(model: &Model, configuration_inputs: &[String]) -> Result<Tok
         .bodies
         .iter()
         .map(|b| {
-            let (name, kind) = (&b.name, &b.kind);
+            let (name, kind) = (&b.name, b.kind.as_str());
             let shape = match &b.shape {
-                crate::model::Shape::Ellipsoid(_) => quote!(crate::model::ShapeKind::Ellipsoid),
-                crate::model::Shape::Cylinder { axis, .. } => {
+                crate::front::Shape::Ellipsoid(_) => quote!(crate::model::ShapeKind::Ellipsoid),
+                crate::front::Shape::Cylinder { axis, .. } => {
                     quote!(crate::model::ShapeKind::Cylinder { axis: #axis })
                 }
             };
