@@ -166,12 +166,11 @@ pub fn quoted(source: &str, quote: &str) -> bool {
 /// else the first that is not.
 pub fn missing<'a>(output: &str, expect: &'a [String]) -> Option<&'a str> {
     let mut lines = output.lines().map(str::trim);
-    for want in expect.iter().filter(|w| w.as_str() != "...") {
-        if !lines.any(|l| l == want) {
-            return Some(want);
-        }
-    }
-    None
+    expect
+        .iter()
+        .filter(|w| w.as_str() != "...")
+        .find(|want| !lines.any(|l| l == want.as_str()))
+        .map(String::as_str)
 }
 
 /// Apply `step` in the workspace `root`; commands run with `env` added.
