@@ -13,11 +13,14 @@
 //!   `chromium` (the browser test) when missing.
 //!   The Python package (`bindings/python`) is built into the one virtualenv of the xtask
 //!   ([`python`]) and its pytest suite and example run.
-//! - `cargo xtask model-change-check`: a parameter and an input added to the model file
-//!   of a scratch copy of the workspace, and nothing else edited, reach `maarco models`,
-//!   `maarco eval` and `maarco simulate` ([`model_change`]).
+//! - `cargo xtask model-change-check`: `docs/writing-a-model.md` run in a scratch copy of
+//!   the workspace (its commands, its one edit of the model file, which adds a parameter
+//!   and an input), and the change checked to reach `maarco models`, `maarco eval` and
+//!   `maarco simulate` with nothing else edited ([`model_change`], [`tutorial`]).
 //! - `cargo xtask vendored-check`: `generated/` copied out of the workspace builds there with
 //!   `std` and with `libm` ([`vendored`]; part of `test`).
+//! - `cargo xtask fmu [--model NAME] [--dev]`: the FMI 3.0 FMUs, `target/fmu/NAME.fmu`,
+//!   one per vehicle model by default ([`fmu`]).
 //! - `cargo xtask browser-test`: what `test` runs ([`browser::ci`]): a `maarco paper` and a
 //!   `maarco simulate` report in headless Chromium, and a faulty copy that must fail.
 //!   `cargo xtask browser-test [--out DIR] PAGE_DIR`: the page `PAGE_DIR/index.html`;
@@ -28,11 +31,14 @@
 
 mod browser;
 mod deps;
+mod fmu;
 mod json;
 mod model_change;
 mod python;
 mod steps;
+mod tutorial;
 mod vendored;
+mod zip;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
@@ -200,7 +206,26 @@ fn browser_test(args: &[&str]) -> Result<(), String> {
 }
 
 const USAGE: &str = "usage: cargo xtask regenerate [--check] | cargo xtask check-deps | cargo xtask test | \
-cargo xtask model-change-check | cargo xtask vendored-check | cargo xtask browser-test [[--out DIR] PAGE_DIR]";
+cargo xtask model-change-check | cargo xtask vendored-check | cargo xtask browser-test [[--out DIR] PAGE_DIR] | \
+cargo xtask fmu [--model NAME] [--dev]";
+
+/// `cargo xtask fmu [--model NAME] [--dev]`.
+fn fmu_command(args: &[&str]) -> Result<(), String> {
+    let (mut model, mut dev) = (None, false);
+    let mut rest = args.iter();
+    while let Some(a) = rest.next() {
+        match *a {
+            "--model" => model = Some(*rest.next().ok_or("--model needs a model name")?),
+            "--dev" => dev = true,
+            other => {
+                return Err(format!(
+                    "cargo xtask fmu: unknown argument `{other}`\n{USAGE}"
+                ));
+            }
+        }
+    }
+    fmu::pack(model, dev).map(|_| ())
+}
 
 /// The generator's own target directory (`generator/` below the workspace's): only the
 /// generator and Symbolica build there, so `cargo xtask test` can build them beside the
@@ -359,13 +384,21 @@ const GENERATOR_TEST: [&str; 6] = [
 /// unoptimized, minutes less to compile, seconds more to run).
 pub const GENERATOR_TESTS_PROFILE: &str = "generator-tests";
 
+/// The environment variable that names the profile the generator is built in, for a
+/// scratch copy's `cargo xtask regenerate` run by the model-change check: the profile of
+/// the Symbolica build it reuses.
+pub const GENERATOR_PROFILE_VAR: &str = "MAARCO_GENERATOR_PROFILE";
+
 /// The profile the generator is built in: [`GENERATOR_TESTS_PROFILE`] in `cargo xtask
-/// test`, else `release` (regeneration in seconds).
+/// test`, else the one [`GENERATOR_PROFILE_VAR`] names (`release` or
+/// [`GENERATOR_TESTS_PROFILE`]), else `release` (regeneration in seconds).
 pub fn generator_profile() -> &'static str {
     if CLIPPY_DRIVER.get().is_some() {
-        GENERATOR_TESTS_PROFILE
-    } else {
-        "release"
+        return GENERATOR_TESTS_PROFILE;
+    }
+    match std::env::var(GENERATOR_PROFILE_VAR).as_deref() {
+        Ok(GENERATOR_TESTS_PROFILE) => GENERATOR_TESTS_PROFILE,
+        _ => "release",
     }
 }
 
@@ -484,6 +517,8 @@ fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
                 "-p",
                 "maarco-c",
                 "-p",
+                "maarco-fmi",
+                "-p",
                 "maarco-tests",
                 "-p",
                 PYTHON_CRATE,
@@ -534,6 +569,7 @@ fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
                 model_change::target_dir(&root()).join("debug/maarco"),
             ))
     })?;
+    s.run("FMUs: FMPy and a C importer (dev build)", fmu::check)?;
     // The generated crate as a user vendors it: copied out of the workspace, built with
     // `std` and on bare metal (`libm`), and the bare-metal math tested against `std`'s.
     s.run("maarco-generated vendored (std, libm)", vendored_check)?;
@@ -571,6 +607,7 @@ fn main() -> ExitCode {
         ["test"] => test(),
         ["model-change-check"] => ensure_m4().and_then(|()| model_change::check(&root())),
         ["browser-test", rest @ ..] => browser_test(rest),
+        ["fmu", rest @ ..] => fmu_command(rest),
         _ => Err(USAGE.into()),
     };
     match result {
