@@ -71,7 +71,7 @@ pub const RULES: &[Rule] = &[
         krate: "maarco-sim",
         ours: &["maarco-ode", "maarco-generated"],
         ours_dev: &[],
-        direct: Some(&["nalgebra", "thiserror"]),
+        direct: Some(&["nalgebra", "thiserror", "rand", "rand_chacha", "rand_distr"]),
         never: FORMATS,
     },
     Rule {

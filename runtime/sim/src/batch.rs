@@ -83,7 +83,11 @@ where
 }
 
 /// `run(k)` for `k` in `0..n` on up to `threads` threads, results in order.
-fn in_parallel<R: Send>(n: usize, threads: usize, run: impl Fn(usize) -> R + Sync) -> Vec<R> {
+pub(crate) fn in_parallel<R: Send>(
+    n: usize,
+    threads: usize,
+    run: impl Fn(usize) -> R + Sync,
+) -> Vec<R> {
     let threads = threads.clamp(1, n.max(1));
     if threads == 1 {
         return (0..n).map(run).collect();

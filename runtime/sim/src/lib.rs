@@ -22,6 +22,8 @@
 //! - [`control`]: a digital [`control::Controller`] in the loop of a run
 //!   ([`simulate_controlled`]): inputs held between its samples.
 //! - [`summary`]: the summary numbers of a run.
+//! - [`sweep`]: many runs of a scenario with parameters and constant inputs drawn or
+//!   stepped over a grid: the plan, the draws, shards, chunks and per-run metrics.
 //! - [`track`]: [`Track`], a bounded, evenly decimated record of a run for figures and views.
 //! - [`vehicles`]: the value-in/value-out core every front door uses (the CLI's `eval`,
 //!   the C library, the FMU, Python): the vehicle models by name, parameters resolved and
@@ -43,6 +45,7 @@ pub mod scenario;
 pub mod sim;
 pub mod spd6;
 pub mod summary;
+pub mod sweep;
 pub mod track;
 pub mod vehicles;
 
