@@ -98,6 +98,11 @@ pub enum Command {
     },
     /// List every model with its parameters and inputs: units, defaults, domains.
     Models,
+    /// Many runs of a scenario, its [sweep] table's parameters and constant inputs drawn
+    /// from laws or over a grid, into DIR/runs.parquet and DIR/index.html
+    /// (runtime/cli/SCENARIOS.md, "Sweeps"); `maarco sweep merge DIR` joins a job array's
+    /// shards.
+    Sweep(crate::sweep::SweepCli),
 }
 
 /// How the attitude is integrated, as `--attitude` and the scenario key `attitude` spell it

@@ -12,6 +12,8 @@
 //! - [`eval`]: `maarco eval`, `M`, `f` and `q'` (and their Jacobians) for JSON cases.
 //! - [`linear`]: `maarco linearize` and `maarco trim`, and the modes on the index page.
 //! - [`csv`]: one CSV file per run.
+//! - [`table`]: flat tables in Parquet files (the sweep's).
+//! - [`sweep`]: `maarco sweep` and `maarco sweep merge`.
 //! - [`plot`]: an SVG figure per run and the HTML index page.
 //! - [`outdir`]: output directories that never clobber user files or follow links, locked
 //!   per run, every file written to a temporary file and renamed into place.
@@ -31,6 +33,8 @@ pub mod plot;
 mod progress;
 mod run;
 pub mod scenario;
+pub mod sweep;
+pub mod table;
 pub mod text;
 
 pub use error::Error;

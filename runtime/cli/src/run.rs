@@ -305,6 +305,7 @@ fn dispatch(
             };
             return run_task(&file, Task::Trim, outputs);
         }
+        Command::Sweep(s) => return crate::sweep::dispatch(s, quiet, stderr, interrupt),
         Command::Models => {
             write!(stdout, "{}", crate::models::describe_all())
                 .and_then(|()| stdout.flush())

@@ -100,6 +100,10 @@ struct RawScenario {
     initial: Option<RawInitial>,
     params: Option<BTreeMap<String, Spanned<toml::Value>>>,
     inputs: Option<BTreeMap<String, Spanned<toml::Value>>>,
+    /// `maarco sweep`'s table, read by `crate::sweep::table` (every other command runs
+    /// the scenario as it is).
+    #[serde(rename = "sweep")]
+    _sweep: Option<serde::de::IgnoredAny>,
 }
 
 #[derive(Deserialize)]
@@ -110,7 +114,7 @@ struct RawInitial {
 }
 
 /// 1-based line and column of a byte offset.
-fn line_col(src: &str, offset: usize) -> (usize, usize) {
+pub(crate) fn line_col(src: &str, offset: usize) -> (usize, usize) {
     let offset = offset.min(src.len());
     let before = &src[..offset];
     let line = before.matches('\n').count() + 1;
@@ -118,13 +122,13 @@ fn line_col(src: &str, offset: usize) -> (usize, usize) {
     (line, col)
 }
 
-struct Ctx<'a> {
-    file: &'a str,
-    src: &'a str,
+pub(crate) struct Ctx<'a> {
+    pub(crate) file: &'a str,
+    pub(crate) src: &'a str,
 }
 
 impl Ctx<'_> {
-    fn err(&self, span: Range<usize>, key: &str, message: impl Into<String>) -> Error {
+    pub(crate) fn err(&self, span: Range<usize>, key: &str, message: impl Into<String>) -> Error {
         let (line, column) = line_col(self.src, span.start);
         // A key or value the user wrote is echoed cut, never whole (a 16 MB key).
         Error::Scenario {
@@ -145,7 +149,12 @@ impl Ctx<'_> {
         }
     }
 
-    fn number(&self, v: &toml::Value, span: Range<usize>, key: &str) -> Result<f64, Error> {
+    pub(crate) fn number(
+        &self,
+        v: &toml::Value,
+        span: Range<usize>,
+        key: &str,
+    ) -> Result<f64, Error> {
         let x = match v {
             toml::Value::Float(x) => *x,
             toml::Value::Integer(i) => *i as f64,
@@ -897,7 +906,7 @@ fn unknown_method(name: &str) -> String {
     }
 }
 
-fn toml_error(cx: &Ctx<'_>, e: &toml::de::Error, path: String) -> Error {
+pub(crate) fn toml_error(cx: &Ctx<'_>, e: &toml::de::Error, path: String) -> Error {
     let (line, column) = e.span().map_or((0, 0), |s| line_col(cx.src, s.start));
     let mut key = if path.is_empty() {
         "(top level)".to_string()
