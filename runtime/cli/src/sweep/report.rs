@@ -340,6 +340,23 @@ Scenario file XXH64 {}, binary XXH64 {}.</p>\n",
 
 type Draw<T> = Result<T, Box<dyn std::error::Error>>;
 
+/// A tick label on an axis spanning `range`: enough digits to tell ticks apart, in
+/// exponent form for very small or large numbers (plotters' default shows `0.0` for a
+/// range of 1e-14 rad).
+fn tick(v: f64, range: (f64, f64)) -> String {
+    let size = range.0.abs().max(range.1.abs());
+    let span = (range.1 - range.0).abs().max(f64::MIN_POSITIVE);
+    if v == 0.0 {
+        return "0".into();
+    }
+    if !(1e-3..1e5).contains(&size) || span < size * 1e-3 {
+        let digits = ((size / span).log10().ceil().max(0.0) as usize + 1).min(10);
+        return format!("{v:.digits$e}");
+    }
+    let decimals = (-(span / 5.0).log10().floor()).clamp(0.0, 10.0) as usize;
+    format!("{v:.decimals$}")
+}
+
 /// The figures' size in pixels.
 const W: u32 = 360;
 const H: u32 = 260;
@@ -369,6 +386,7 @@ fn histogram(
         ch.configure_mesh()
             .x_desc(printable(&format!("{name} [{unit}]")))
             .y_desc("runs")
+            .x_label_formatter(&|v| tick(*v, range))
             .label_style(("sans-serif", 11))
             .x_labels(5)
             .max_light_lines(0)
@@ -426,6 +444,8 @@ fn scatter(x: (&str, &str), y: (&str, &str), points: &[(f64, f64)]) -> Result<St
         ch.configure_mesh()
             .x_desc(printable(&format!("{} [{}]", x.0, x.1)))
             .y_desc(printable(&format!("{} [{}]", y.0, y.1)))
+            .x_label_formatter(&|v| tick(*v, xr))
+            .y_label_formatter(&|v| tick(*v, yr))
             .label_style(("sans-serif", 11))
             .x_labels(5)
             .y_labels(5)
