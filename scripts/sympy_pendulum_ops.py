@@ -9,7 +9,7 @@ and g, l_k, m_k symbolic. It takes the dynamic mass matrix and forcing
 (`kane.mass_matrix`, `kane.forcing`: the `M u' = f` of the speeds, which is
 what the generator's `mass_matrix` and `forcing` compute; not the `_full`
 ones with the kinematic rows), applies `sympy.cse` to the upper triangle of M
-and f together, and counts operations as `generator/src/optimize.rs::OpCount`
+and f together, and counts operations as `generator/src/cost.rs::OpCount`
 does (see `count` below). With `--check` it first evaluates SymPy's M and f
 against the generator's derivation of the double pendulum (the equation
 snapshots in `generator/tests/snapshots/`) at one state.

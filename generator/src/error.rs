@@ -47,7 +47,7 @@ pub enum Error {
         message: String,
     },
     /// A file the generator would write exists and was not written by it.
-    #[error("{}: exists and is not a generated file (no `{}` header); not overwriting it", .0.display(), crate::emit::HEADER)]
+    #[error("{}: exists and is not a generated file (its first line is not the generated-file line); not overwriting it", .0.display())]
     NotGenerated(PathBuf),
 }
 

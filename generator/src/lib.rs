@@ -2,41 +2,34 @@
 //! described in the vocabulary of the paper (frames, points, bodies, forces)
 //! with Symbolica, and emits them as flat, allocation-free `no_std` Rust.
 //!
-//! The pipeline, one module each:
-//! [`front`] (the model vocabulary; the models in [`models`] import its prelude)
-//! → [`kane`] (derivation, through [`names`] and
-//! [`simplify`]) → [`hoist`] (parameter-only work out of the per-call part) →
-//! [`optimize`] (Symbolica's evaluator, then [`passes`] over its instruction
-//! list) → [`emit`], [`module`]
-//! (Rust) → [`regenerate`] (files, `--check`). [`snapshot`] prints the
-//! equations for review.
+//! The crate is layered; a module uses only the layers below its own (`cargo
+//! xtask check-deps` checks it, and that no folder's modules use each other in
+//! a circle):
 //!
-//! All Symbolica work must run in one thread of one process (licence
-//! restriction without a key).
+//! 1. [`error`], [`algebra`]: the error type; expressions and 3-vectors.
+//! 2. [`front`]: the model vocabulary and the prelude a model file imports;
+//!    [`cost`]: the one cost model (operations as written, and as compiled).
+//! 3. [`models`]: the shipped model files and their registry,
+//!    [`models::SHIPPED`]; [`derive`]: Kane's method, through named quantities,
+//!    the configuration analysis and the Jacobians, offering candidate forms.
+//! 4. [`backend`]: the choice between those forms, hoisting, Symbolica's
+//!    optimizer and the passes over its instruction list, the emitted Rust.
+//! 5. [`review`]: the equation snapshots and the experiments of
+//!    `maarco-review` (operation counts, stage profiles).
+//! 6. [`regenerate`]: the files `cargo xtask regenerate` writes, and `--check`.
+//!
+//! Two binaries: `maarco-generate` (regenerate, `--check`, the model list) and
+//! `maarco-review` (the review experiments). All Symbolica work must run in one
+//! thread of one process (its licence without a key).
 
 #![warn(missing_docs)]
 
-mod common_factors;
-pub mod configuration;
-mod constant_folding;
-pub mod emit;
+pub mod algebra;
+pub mod backend;
+pub mod cost;
+pub mod derive;
 pub mod error;
-pub mod expr;
-mod flatten;
 pub mod front;
-pub mod hoist;
-pub mod jacobian;
-pub mod kane;
-pub mod measure;
 pub mod models;
-pub mod module;
-pub mod names;
-pub mod optimize;
-pub mod passes;
 pub mod regenerate;
-mod shared_pairs;
-pub mod simplify;
-mod slots;
-pub mod snapshot;
-mod value_numbering;
-pub mod vector;
+pub mod review;

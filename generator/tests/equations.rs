@@ -5,16 +5,16 @@
 //! they prove nothing about correctness, which `tests/` checks numerically
 //! against an independent implementation.
 
-use maarco_generator::expr::{frac, int, sym, var};
+use maarco_generator::algebra::expr::{frac, int, sym, var};
+use maarco_generator::backend::optimize::Settings;
+use maarco_generator::derive::kane::derive;
+use maarco_generator::derive::names::{Names, Simplify};
+use maarco_generator::derive::simplify::TrigPairs;
 use maarco_generator::front::prelude::{
     Body, BodyKind, Domain, Model, Parameter, Shape, angle, cos_of, diag, rx, sin_of,
 };
-use maarco_generator::kane::derive;
 use maarco_generator::models::SHIPPED;
-use maarco_generator::names::{Names, Simplify};
-use maarco_generator::optimize::Settings;
 use maarco_generator::regenerate::{build, one_model};
-use maarco_generator::simplify::TrigPairs;
 use symbolica::prelude::*;
 
 #[test]

@@ -3,7 +3,7 @@
 //! whose best form is known by hand, and all of them together on random lists,
 //! evaluated before and after. These touch no Symbolica state.
 
-use maarco_generator::passes::improve;
+use maarco_generator::backend::passes::improve;
 use symbolica::evaluate::{Instruction, Slot};
 
 #[test]

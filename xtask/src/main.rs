@@ -5,7 +5,8 @@
 //!   (`bindings/c/include/maarco.h`, by its own program), or, with `--check`, write
 //!   nothing and fail naming every stale file.
 //! - `cargo xtask check-deps`: the crate graph (`cargo metadata`) against the invariants
-//!   of ARCHITECTURE.md; fails naming every forbidden dependency chain ([`deps`]).
+//!   of ARCHITECTURE.md; fails naming every forbidden dependency chain ([`deps`]); then
+//!   the generator's modules: layers, no cycles, no function over 120 lines ([`layers`]).
 //! - `cargo xtask test`: every check CI runs (README's test command): the crate graph,
 //!   formatting, docs, all tests, each crate linted by clippy as it builds (the
 //!   generator's serially: Symbolica allows one thread), the browser test, `regenerate
@@ -30,6 +31,7 @@
 mod browser;
 mod deps;
 mod json;
+mod layers;
 mod model_change;
 mod python;
 mod steps;
@@ -326,7 +328,7 @@ fn check_deps() -> Result<(), String> {
                 "check-deps: {} workspace crates, {} packages: the crate graph matches ARCHITECTURE.md",
                 c.crates, c.packages
             );
-            Ok(())
+            generator_layers()
         }
         Err(errors) => {
             for e in &errors {
@@ -334,6 +336,32 @@ fn check_deps() -> Result<(), String> {
             }
             Err(format!(
                 "{} forbidden dependency edge(s); see ARCHITECTURE.md, Invariants",
+                errors.len()
+            ))
+        }
+    }
+}
+
+/// The generator's module layering, cycles and function lengths ([`layers`]).
+fn generator_layers() -> Result<(), String> {
+    let sources = layers::read_sources(&root().join("generator/src"))?;
+    match layers::check(&sources, layers::GENERATOR_LAYERS) {
+        Ok(c) => {
+            eprintln!(
+                "check-deps: the generator's {} modules keep their layers ({} uses of other modules, no cycle); none of its {} functions is over {} lines",
+                c.modules,
+                c.uses,
+                c.functions,
+                layers::MAX_FN_LINES
+            );
+            Ok(())
+        }
+        Err(errors) => {
+            for e in &errors {
+                eprintln!("generator: {e}");
+            }
+            Err(format!(
+                "{} problem(s) in the generator's modules; see xtask/src/layers.rs",
                 errors.len()
             ))
         }

@@ -1,7 +1,7 @@
 //! Rigid bodies and particles, with their mass properties and what they are.
 
+use crate::algebra::vector::M3;
 use crate::front::{FrameId, PointId};
-use crate::vector::M3;
 use symbolica::prelude::*;
 
 /// What a body is: for readers, figures (`INFO.bodies[k].kind`) and model

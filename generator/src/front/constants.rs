@@ -2,7 +2,7 @@
 //! own, so that the derivation keeps them apart from the model's quantities:
 //! they are fixed like parameters, but no user sets them.
 
-use crate::expr::{sym, var};
+use crate::algebra::expr::{sym, var};
 use symbolica::prelude::*;
 
 /// A constant of the equations.

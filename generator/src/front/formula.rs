@@ -3,7 +3,7 @@
 //! `f64`), formulas by a small recursive-descent reader (Symbolica's own parser
 //! reads decimals as floats).
 
-use crate::expr::{frac, var};
+use crate::algebra::expr::{frac, var};
 use symbolica::prelude::*;
 
 /// `text` as an expression: a decimal number, or a formula of names in

@@ -3,8 +3,8 @@
 //! every sine and cosine of a time-varying angle is a symbol of its own
 //! (`s_<angle>`, `c_<angle>`).
 
-use crate::expr::{int, var, zero};
-use crate::vector::{M3, V3, m_identity, mul_m};
+use crate::algebra::expr::{int, var, zero};
+use crate::algebra::vector::{M3, V3, m_identity, mul_m};
 use symbolica::prelude::*;
 
 /// Index of a frame in [`crate::front::Model::frames`].

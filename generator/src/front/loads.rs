@@ -2,9 +2,9 @@
 //! torque from one law, such as drag summed over a body's sections), with the
 //! view of the motion their laws get ([`ForceContext`]).
 
+use crate::algebra::vector::V3;
 use crate::front::quadrature::Rule;
 use crate::front::{FrameId, PointId};
-use crate::vector::V3;
 use symbolica::prelude::*;
 
 /// A section of a body in a law integrated along it ([`ForceContext::along`]):

@@ -5,7 +5,7 @@
 //! A model is plain data plus load laws. Nothing here knows about MAARCO; the
 //! models in [`crate::models`] import [`prelude`] and nothing else, so that a
 //! reviewer can hold them side by side with the paper. Nothing here derives
-//! anything either: the derivation (`crate::kane`) reads a [`Model`].
+//! anything either: the derivation (`crate::derive::kane`) reads a [`Model`].
 
 mod bodies;
 pub mod constants;

@@ -1,12 +1,12 @@
 //! A model and the methods a model file declares it with.
 
-use crate::expr::{int, var};
+use crate::algebra::expr::{int, var};
+use crate::algebra::vector::V3;
 use crate::front::formula;
 use crate::front::{
     AngularVelocity, Body, Force, ForceContext, Frame, FrameId, Input, InputKind, Load, Param,
     Parameter, Particle, Point, PointDef, PointId, Rotation, Torque, Wrench,
 };
-use crate::vector::V3;
 use symbolica::prelude::*;
 
 /// A complete model.

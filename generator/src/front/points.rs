@@ -1,8 +1,8 @@
 //! Points: fixed in the root frame, moved by generalized speeds, or offset from
 //! an earlier point in the components of a frame.
 
+use crate::algebra::vector::V3;
 use crate::front::FrameId;
-use crate::vector::V3;
 
 /// Index of a point in [`crate::front::Model::points`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]

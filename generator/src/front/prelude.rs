@@ -2,13 +2,13 @@
 //! vocabulary, expression and vector helpers, quadrature rules; nothing of the
 //! derivation.
 
-pub use crate::expr::{frac, int, zero};
+pub use crate::algebra::expr::{frac, int, zero};
+pub use crate::algebra::vector::{M3, V3, add, cross, diag, mul_tv, scale, sub, unit, v_zero};
 pub use crate::front::frames::{angle, cos_of, dcm_of, quarter_turns, rx, ry, rz, sin_of};
 pub use crate::front::quadrature::{GAUSS_CHEBYSHEV2_6, GAUSS_LEGENDRE_6, Rule};
 pub use crate::front::{
     Body, BodyKind, Domain, ForceContext, FrameId, Model, Parameter, PointId, Section, Shape,
 };
-pub use crate::vector::{M3, V3, add, cross, diag, mul_tv, scale, sub, unit, v_zero};
 pub use symbolica::prelude::Atom;
 
 use crate::front::Constant;
@@ -44,7 +44,7 @@ pub fn ratio_or_zero(num: Atom, den: Atom) -> Atom {
 /// The declared quantity (parameter, input, coordinate, speed) called `name`;
 /// a name the model does not declare is reported when the model is derived.
 pub fn symbol(name: &str) -> Atom {
-    crate::expr::var(name)
+    crate::algebra::expr::var(name)
 }
 
 /// [`symbol`] of each of `names`.

@@ -3,7 +3,7 @@
 //! rules rounded to `f64`, and enter the equations as the exact rationals those
 //! `f64` are, so they keep their binary value through the derivation.
 
-use crate::expr::frac;
+use crate::algebra::expr::frac;
 use symbolica::prelude::*;
 
 /// A rule `integral of f(t) w(t) dt over [-1, 1] ~ sum_j W_j f(t_j)`.

@@ -1,0 +1,161 @@
+//! What `cargo xtask regenerate` produces from the shipped models
+//! ([`crate::models::SHIPPED`]): each model's module of `generated/` and its
+//! review snapshots ([`one_model`]), the crate's other files ([`crate_root`]), the
+//! generated region of the API page ([`api_doc`]); and how it is written, or
+//! checked with `--check` ([`files`]).
+
+pub mod api_doc;
+pub mod crate_root;
+pub mod files;
+
+pub use files::{HEADER, OutFile, REGION_BEGIN, REGION_END, Region, rustfmt, stale, write};
+
+use crate::backend::module::{Formatting, generate};
+use crate::backend::optimize::Settings;
+use crate::cost::OpCount;
+use crate::error::Result;
+use crate::front::Model;
+use crate::review::snapshot;
+use files::generated;
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+/// Stage timings of one model.
+#[derive(Clone, Debug)]
+pub struct Timing {
+    /// Model name.
+    pub model: String,
+    /// Kane's method without simplification, and the choice of its forms.
+    pub derive: Duration,
+    /// Simplification.
+    pub simplify: Duration,
+    /// Symbolica's optimizer.
+    pub optimize: Duration,
+    /// Rust emission and formatting.
+    pub emit: Duration,
+}
+
+/// Everything one regeneration produces.
+pub struct Output {
+    /// Files.
+    pub files: Vec<OutFile>,
+    /// Regions of hand-written files.
+    pub regions: Vec<Region>,
+    /// Per model timings.
+    pub timings: Vec<Timing>,
+    /// Per model and function operation counts.
+    pub ops: Vec<(String, String, OpCount)>,
+}
+
+/// What one model produces.
+pub struct ModelOutput {
+    /// The generated module's text (without its generated-file line), being formatted.
+    pub module: Formatting,
+    /// The review snapshots: `(function, text)`.
+    pub snapshots: Vec<(String, String)>,
+    /// Stage timings.
+    pub timing: Timing,
+    /// Operation counts per function and level.
+    pub ops: Vec<(String, OpCount)>,
+    /// True when the module implements `model::Vehicle`.
+    pub vehicle: bool,
+}
+
+/// Derive, optimize and emit one model.
+pub fn one_model(model: &Model, settings: Settings) -> Result<ModelOutput> {
+    let t = Instant::now();
+    let (eq, jacobians) = crate::backend::equations(model, settings)?;
+    let total = t.elapsed();
+    let simplify = eq.names.trig.time.get();
+    let m = generate(model, &eq, jacobians.as_ref(), settings)
+        .map_err(|e| e.in_function(&format!("model `{}`", model.name)))?;
+    let mut snapshots: Vec<(String, String)> = ["mass_matrix", "forcing", "kinematics"]
+        .iter()
+        .map(|f| (f.to_string(), snapshot::text(model, &eq, f)))
+        .collect();
+    if let Some(j) = &jacobians {
+        let text = snapshot::jacobian_text(model, &eq, j);
+        snapshots.push(("jacobians".to_string(), text));
+    }
+    let timing = Timing {
+        model: model.name.clone(),
+        derive: total.saturating_sub(simplify),
+        simplify,
+        optimize: m.optimize,
+        emit: m.emit,
+    };
+    Ok(ModelOutput {
+        module: m.text,
+        snapshots,
+        timing,
+        ops: m.ops,
+        vehicle: m.vehicle,
+    })
+}
+
+/// Regenerate everything in memory.
+pub fn build(settings: Settings) -> Result<Output> {
+    let mut models = Vec::new();
+    let mut files = Vec::new();
+    let mut timings = Vec::new();
+    let mut ops = Vec::new();
+    let mut mods = String::new();
+    let mut vehicles = Vec::new();
+    let mut pending = Vec::new();
+    for shipped in crate::models::SHIPPED {
+        let model = (shipped.build)();
+        let out = one_model(&model, settings)?;
+        pending.push((
+            files.len(),
+            PathBuf::from(format!("generated/src/{}.rs", model.name)),
+            out.module,
+        ));
+        for (f, body) in out.snapshots {
+            let name = format!("{}_{f}", model.name);
+            files.push(OutFile {
+                path: PathBuf::from(format!("generator/tests/snapshots/equations__{name}.snap")),
+                contents: snapshot::insta_file(&name, &body),
+            });
+        }
+        if out.vehicle {
+            vehicles.push(model.name.clone());
+        }
+        timings.push(out.timing);
+        for (f, c) in out.ops {
+            ops.push((model.name.clone(), f, c));
+        }
+        // Formatted by prettyplease; rustfmt leaves it alone (and is slow on it).
+        mods.push_str(&format!("#[rustfmt::skip]\npub mod {};\n", model.name));
+        models.push(model);
+    }
+    // Each module where it was produced, before its snapshots.
+    for (k, (at, path, text)) in pending.into_iter().enumerate() {
+        let contents = generated(&text.wait()?);
+        files.insert(at + k, OutFile { path, contents });
+    }
+    let root = format!(
+        "{}{mods}{}",
+        crate_root::LIB_RS,
+        crate_root::registry(&models, &vehicles)
+    );
+    for (path, text) in [
+        ("generated/src/lib.rs", root.as_str()),
+        ("generated/src/model.rs", crate_root::MODEL_RS),
+        ("generated/src/math.rs", crate_root::MATH_RS),
+    ] {
+        files.push(OutFile {
+            path: PathBuf::from(path),
+            contents: rustfmt(&generated(text))?,
+        });
+    }
+    let regions = vec![Region {
+        path: PathBuf::from(api_doc::API_DOC),
+        text: api_doc::region(&models),
+    }];
+    Ok(Output {
+        files,
+        regions,
+        timings,
+        ops,
+    })
+}

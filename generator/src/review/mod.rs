@@ -1,0 +1,8 @@
+//! Review tooling: the equations as text for review ([`snapshot`]: what `cargo xtask
+//! regenerate` writes beside `generated/`), and the experiments of the second binary,
+//! `maarco-review` ([`measure`]: operation counts of alternative programs;
+//! [`profile`]: costs by stage).
+
+pub mod measure;
+pub mod profile;
+pub mod snapshot;

@@ -1,0 +1,135 @@
+//! Human-readable equations for review: every named quantity a function needs,
+//! by stage, then its outputs. A model change shows up as a readable diff.
+
+use crate::algebra::expr::name_of;
+use crate::derive::jacobian::Jacobians;
+use crate::derive::kane::Equations;
+use crate::front::Model;
+use symbolica::prelude::*;
+
+/// The review text of one function (`mass_matrix`, `forcing`, `kinematics`).
+pub fn text(model: &Model, eq: &Equations, function: &str) -> String {
+    let (outs, labels): (Vec<Atom>, Vec<String>) = match function {
+        "mass_matrix" => {
+            let mut o = Vec::new();
+            let mut l = Vec::new();
+            for (r, row) in eq.mass_matrix.iter().enumerate() {
+                for (s, e) in row.iter().enumerate().skip(r) {
+                    o.push(e.clone());
+                    l.push(format!("M[{}][{}]", r + 1, s + 1));
+                }
+            }
+            (o, l)
+        }
+        "forcing" => (
+            eq.forcing.clone(),
+            (1..=eq.forcing.len()).map(|r| format!("f[{r}]")).collect(),
+        ),
+        _ => (
+            eq.kinematics.clone(),
+            model.coordinates.iter().map(|q| format!("{q}'")).collect(),
+        ),
+    };
+    let mut t = format!(
+        "{} `{}` of model `{}`: named quantities in order of computation, then the outputs.\n",
+        match function {
+            "mass_matrix" => "Mass matrix",
+            "forcing" => "Forcing vector",
+            _ => "Kinematic equations",
+        },
+        function,
+        model.name
+    );
+    if function == "forcing"
+        && let Some(a) = &eq.attitude
+    {
+        t.push_str(&format!(
+            "The attitude {}[C]{} enters as C_{}_{}_ij.\n",
+            a.frames.0, a.frames.1, a.frames.0, a.frames.1
+        ));
+    }
+    let mut stage = String::new();
+    for i in eq.names.closure(&outs) {
+        let q = &eq.names.list[i];
+        if q.stage != stage {
+            stage = q.stage.clone();
+            t.push_str(&format!("\n# {stage}\n"));
+        }
+        t.push_str(&format!("{} = {}\n", name_of(q.sym), q.def));
+    }
+    t.push_str("\n# outputs\n");
+    for (l, o) in labels.iter().zip(&outs) {
+        t.push_str(&format!("{l} = {o}\n"));
+    }
+    t
+}
+
+/// The `source:` line of every snapshot file: how `regenerate` recognizes
+/// the snapshots it wrote.
+pub const SNAPSHOT_SOURCE: &str = "source: generator/tests/equations.rs";
+
+/// The snapshot file (insta format) around `body`.
+pub fn insta_file(name: &str, body: &str) -> String {
+    format!("---\n{SNAPSHOT_SOURCE}\nexpression: {name}\n---\n{body}")
+}
+
+/// The review text of a vehicle's Jacobians: the named derivatives (the names of
+/// `f`, `M` and `q'` they use are in those snapshots), then every non-zero entry.
+pub fn jacobian_text(model: &Model, eq: &Equations, j: &Jacobians) -> String {
+    let mut t = format!(
+        "Jacobians `jacobians` of model `{}`: the named derivatives in order of computation, then every non-zero entry (row = output component, column = variable); entries not listed are 0. `tiny_d` (1e-150) keeps derivatives of vanishing square roots finite.\n\n# jacobians\n",
+        model.name
+    );
+    let outs = j.outputs();
+    for i in eq.names.closure(&outs) {
+        let q = &eq.names.list[i];
+        if q.stage == crate::derive::jacobian::STAGE {
+            t.push_str(&format!("{} = {}\n", name_of(q.sym), q.def));
+        }
+    }
+    let w: Vec<String> = crate::derive::jacobian::input_scalars(model)
+        .into_iter()
+        .map(name_of)
+        .collect();
+    let c: Vec<String> = (1..=3)
+        .flat_map(|i| (1..=3).map(move |k| format!("C{i}{k}")))
+        .collect();
+    let nu = model.speeds.len();
+    let upper: Vec<String> = (1..=nu)
+        .flat_map(|r| (r..=nu).map(move |s| format!("M{r}{s}")))
+        .collect();
+    let section =
+        |t: &mut String, title: &str, m: &[Vec<Atom>], label: &dyn Fn(usize, usize) -> String| {
+            t.push_str(&format!("\n# {title}\n"));
+            for (r, row) in m.iter().enumerate() {
+                for (k, e) in row.iter().enumerate() {
+                    if !e.is_zero() {
+                        t.push_str(&format!("{} = {e}\n", label(r, k)));
+                    }
+                }
+            }
+        };
+    let (q, u) = (&model.coordinates, &model.speeds);
+    section(&mut t, "df/dq", &j.df_dq, &|r, k| {
+        format!("df{}/d{}", r + 1, q[k])
+    });
+    section(&mut t, "df/du", &j.df_du, &|r, k| {
+        format!("df{}/d{}", r + 1, u[k])
+    });
+    section(&mut t, "df/dw", &j.df_dw, &|r, k| {
+        format!("df{}/d{}", r + 1, w[k])
+    });
+    section(&mut t, "df/dC", &j.df_dattitude, &|r, k| {
+        format!("df{}/d{}", r + 1, c[k])
+    });
+    section(&mut t, "dM/dz", &j.dm_dz, &|n, k| {
+        format!("d{}/d{}", upper[k], j.configuration[n])
+    });
+    section(&mut t, "dq'/dq", &j.dqdot_dq, &|r, k| {
+        format!("d{}'/d{}", q[r], q[k])
+    });
+    section(&mut t, "dq'/du", &j.dqdot_du, &|r, k| {
+        format!("d{}'/d{}", q[r], u[k])
+    });
+    t
+}
