@@ -399,13 +399,15 @@ fn test() -> Result<(), String> {
 }
 
 /// The generator's tests, built with clippy as the compiler ([`lint_every_build`]).
-const GENERATOR_TEST: [&str; 6] = [
+/// `--bins` too: `maarco-review`, which no other step builds, is compiled and linted.
+const GENERATOR_TEST: [&str; 7] = [
     "test",
     "--profile",
     GENERATOR_TESTS_PROFILE,
     "-p",
     "maarco-generator",
     "--tests",
+    "--bins",
 ];
 
 /// The profile `cargo xtask test` builds the generator in (Cargo.toml: Symbolica

@@ -172,8 +172,8 @@ pub fn params_tokens(model: &Model) -> Result<TokenStream> {
     let mut fields = TokenStream::new();
     let mut resolve = TokenStream::new();
     let mut setters = TokenStream::new();
-    for k in 0..n {
-        let (field, default, setter) = param_items(model, k, &dependents[k])?;
+    for (k, dependents) in dependents.iter().enumerate() {
+        let (field, default, setter) = param_items(model, k, dependents)?;
         fields.extend(field);
         resolve.extend(default);
         setters.extend(setter);
