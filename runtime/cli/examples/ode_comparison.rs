@@ -25,7 +25,7 @@ use differential_equations::ode::ODE;
 use differential_equations::prelude::{ExplicitRungeKutta, IVP};
 use maarco_cli::paper::paper_cases;
 use maarco_generated::maarco::{Inputs, Model as Maarco};
-use maarco_ode::{Method, OdeSystem, Options, Stats, integrate, integrate_portable};
+use maarco_ode::{Integrator, Method, OdeSystem, Options, Sampled};
 use maarco_sim::dynamics::{InputSchedule, MassSolver, QuaternionSystem};
 use maarco_sim::sim::output_times;
 use maarco_sim::{Constant, Rover};
@@ -105,34 +105,16 @@ fn run(which: Which, c: &Case, rtol: f64, atol: f64) -> Outcome {
                 ..Options::default()
             };
             let mut pos = Vec::with_capacity(c.times.len());
-            let mut st = Stats::default();
             let out = |_: f64, y: &SVector<f64, 13>| pos.push([y[0], y[1], y[2]]);
+            let obs = Sampled::new(&c.times[..], out);
+            let mut run = Integrator::new(0.0, y0(), opts);
             let r = if matches!(which, Which::Ours(_)) {
-                integrate(
-                    &mut sys,
-                    0.0,
-                    y0(),
-                    t_end,
-                    &opts,
-                    &c.times[..],
-                    out,
-                    |_| {},
-                    &mut st,
-                )
+                run.advance_to(&mut sys, t_end, obs)
             } else {
-                integrate_portable(
-                    &mut sys,
-                    0.0,
-                    y0(),
-                    t_end,
-                    &opts,
-                    &c.times[..],
-                    out,
-                    |_| {},
-                    &mut st,
-                )
+                run.advance_to_portable(&mut sys, t_end, obs)
             };
             r.expect("integrates");
+            let st = run.stats();
             Outcome {
                 pos,
                 evals: st.evaluations,

@@ -25,9 +25,10 @@
 // it is printed there; index 0 is unused.
 #![allow(clippy::needless_range_loop)]
 
-use super::common::{Retries, Start, check_trial, fail, finite, start};
-use super::{
-    FailureKind, IntegrationError, OdeSystem, Options, OutputTimes, Projected, Stats, StepControl,
+use crate::common::{Retries, after_step, check_trial, fail, finite, first_step};
+use crate::integrator::{Core, Until};
+use crate::{
+    FailureKind, IntegrationError, Observe, OdeSystem, Options, Projected, Stats, StepInfo,
 };
 use nalgebra::SVector;
 
@@ -57,6 +58,7 @@ const P5EPS: f64 = 0.5;
 
 /// The integrator's memory between steps: the modified divided differences of the
 /// derivative (`phi`) and the coefficients of the variable-step formulas.
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct Table<const N: usize> {
     /// `phi[1..=k+2]`: modified divided differences; `phi[15]`, `phi[16]` carry the
     /// rounding corrections of the compensated sums.
@@ -84,6 +86,19 @@ struct Table<const N: usize> {
     nornd: bool,
     /// Consecutive failed attempts of the current step.
     ifail: usize,
+}
+
+/// The error estimates of a trial step ([`Table::estimate`]).
+struct Estimate<const N: usize> {
+    /// The derivative at the predicted solution minus `phi(1)`.
+    e: [f64; N],
+    /// The local error, against 1.
+    err: f64,
+    /// The estimates at orders k and k-1 (constant step).
+    erk: f64,
+    erkm1: f64,
+    /// The order for the next step by the estimates at k, k-1, k-2.
+    knew: usize,
 }
 
 /// What one attempt of [`Table::attempt`] did.
@@ -238,15 +253,72 @@ impl<const N: usize> Table<N> {
         stats: &mut Stats,
     ) -> Result<Attempt, IntegrationError> {
         self.coefficients(*h);
-        let k = self.k;
-        let (km1, kp1, kp2) = (k - 1, k + 1, k + 2);
-        let ns = self.ns;
-        let phi = &mut self.phi;
+        let p = self.predict(y, *h);
+        let x1 = x_end.unwrap_or(*x + *h);
+        let absh = h.abs();
+        let fp = sys.rhs(x1, &p);
+        stats.evaluations += 1;
+        if !finite(&p) || !finite(&fp) {
+            self.restore(*h);
+            return Ok(Attempt::NonFinite);
+        }
+        let est = self.estimate(&fp, inv_wt, absh);
+        if est.err > 1.0 {
+            self.reject(h, &est);
+            return Ok(Attempt::Rejected);
+        }
 
-        // Predict. Going down from k: phi*(i) = beta(i) phi(i) (beta is 1 up to ns), the
-        // predicted difference phi(i) = phi*(i) + phi(i+1) with phi(k+1) = 0, and the sum
-        // of g(i) phi*(i).
-        phi[kp2] = phi[kp1];
+        // Accepted: correct, evaluate, update the differences.
+        let temp1 = *h * self.g[self.k + 1];
+        let mut y1 = p;
+        // The rounding correction of the compensated sum, stored only once the step stands.
+        let mut carry = [0.0; N];
+        if self.nornd {
+            for l in 0..N {
+                y1[l] = p[l] + temp1 * est.e[l];
+            }
+        } else {
+            for l in 0..N {
+                let rho = temp1 * est.e[l] - self.phi[16][l];
+                y1[l] = p[l] + rho;
+                carry[l] = (y1[l] - p[l]) - rho;
+            }
+        }
+        let mut fy = sys.rhs(x1, &y1);
+        stats.evaluations += 1;
+        if !finite(&y1) || !finite(&fy) {
+            self.restore(*h);
+            return Ok(Attempt::NonFinite);
+        }
+        if !self.nornd {
+            self.phi[15] = carry;
+        }
+        if sys.project(&mut y1, &mut fy) == Projected::Changed {
+            fy = sys.rhs(x1, &y1);
+            stats.evaluations += 1;
+            if !finite(&fy) {
+                return Err(fail(FailureKind::NonFinite, x1, &y1));
+            }
+        }
+        let erkp1 = self.update(&fy, inv_wt);
+        self.kold = self.k;
+        self.hold = *h;
+        self.ifail = 0;
+        *x = x1;
+        *y = y1;
+        *yp = fy;
+        self.select(h, absh, x1, &est, erkp1);
+        Ok(Attempt::Accepted)
+    }
+
+    /// The predictor of a step `h` from `y` at order `k` (STEP's block 2). Going down from
+    /// k: phi*(i) = beta(i) phi(i) (beta is 1 up to ns), the predicted difference
+    /// phi(i) = phi*(i) + phi(i+1) with phi(k+1) = 0, and the sum of g(i) phi*(i).
+    #[inline(always)]
+    fn predict(&mut self, y: &SVector<f64, N>, h: f64) -> SVector<f64, N> {
+        let (k, ns) = (self.k, self.ns);
+        let phi = &mut self.phi;
+        phi[k + 2] = phi[k + 1];
         let mut acc = [0.0; N];
         let mut sum = [0.0; N];
         for i in (1..=k).rev() {
@@ -264,31 +336,30 @@ impl<const N: usize> Table<N> {
                 *r = *a;
             }
         }
-        phi[kp1] = [0.0; N];
+        phi[k + 1] = [0.0; N];
         let mut p = [0.0; N];
         if self.nornd {
             for l in 0..N {
-                p[l] = y[l] + *h * sum[l];
+                p[l] = y[l] + h * sum[l];
             }
         } else {
             for l in 0..N {
-                let tau = *h * sum[l] - phi[15][l];
+                let tau = h * sum[l] - phi[15][l];
                 p[l] = y[l] + tau;
                 phi[16][l] = (p[l] - y[l]) - tau;
             }
         }
-        let p = SVector::<f64, N>::from(p);
-        let x1 = x_end.unwrap_or(*x + *h);
-        let absh = h.abs();
-        let fp = sys.rhs(x1, &p);
-        stats.evaluations += 1;
-        if !finite(&p) || !finite(&fp) {
-            self.restore(*h);
-            return Ok(Attempt::NonFinite);
-        }
+        SVector::<f64, N>::from(p)
+    }
 
-        // Error estimates at orders k, k-1, k-2 as if the step had been constant (phi(0)
-        // is zero and only read for orders that do not use it).
+    /// The local error of the step and the error estimates at orders k, k-1, k-2 as if
+    /// the step had been constant, from the derivative `fp` at the predicted solution
+    /// (phi(0) is zero and only read for orders that do not use it); whether to lower the
+    /// order.
+    #[inline(always)]
+    fn estimate(&self, fp: &SVector<f64, N>, inv_wt: &[f64; N], absh: f64) -> Estimate<N> {
+        let (k, phi) = (self.k, &self.phi);
+        let (km1, kp1) = (k - 1, k + 1);
         let (mut sm2, mut sm1, mut s0) = ([0.0; N], [0.0; N], [0.0; N]);
         let mut e = [0.0; N];
         for l in 0..N {
@@ -311,7 +382,7 @@ impl<const N: usize> Table<N> {
         };
         let temp5 = absh * erk.sqrt();
         let err = temp5 * (self.g[k] - self.g[kp1]);
-        let mut erk = temp5 * self.sig[kp1] * GSTR[k];
+        let erk = temp5 * self.sig[kp1] * GSTR[k];
         let mut knew = k;
         if k >= 3 {
             if erkm1.max(erkm2) <= erk {
@@ -320,82 +391,67 @@ impl<const N: usize> Table<N> {
         } else if k == 2 && erkm1 <= 0.5 * erk {
             knew = km1;
         }
+        Estimate {
+            e,
+            err,
+            erk,
+            erkm1,
+            knew,
+        }
+    }
 
-        if err > 1.0 {
-            // Rejected: restore, halve the step; order one from the third failure on,
-            // and from the fourth the step the estimate asks for.
-            self.phase1 = false;
-            self.restore(*h);
-            self.ifail += 1;
-            let mut temp2 = 0.5;
-            if self.ifail > 3 && P5EPS < 0.25 * erk {
-                temp2 = (P5EPS / erk).sqrt();
-            }
-            if self.ifail >= 3 {
-                knew = 1;
-            }
-            *h *= temp2;
-            self.k = knew;
-            return Ok(Attempt::Rejected);
+    /// A rejected step (STEP's block 3): restore, halve the step; order one from the
+    /// third failure on, and from the fourth the step the estimate asks for.
+    #[inline(always)]
+    fn reject(&mut self, h: &mut f64, est: &Estimate<N>) {
+        self.phase1 = false;
+        self.restore(*h);
+        self.ifail += 1;
+        let mut temp2 = 0.5;
+        if self.ifail > 3 && P5EPS < 0.25 * est.erk {
+            temp2 = (P5EPS / est.erk).sqrt();
         }
+        let mut knew = est.knew;
+        if self.ifail >= 3 {
+            knew = 1;
+        }
+        *h *= temp2;
+        self.k = knew;
+    }
 
-        // Accepted: correct, evaluate, update the differences.
-        let temp1 = *h * self.g[kp1];
-        let mut y1 = p;
-        // The rounding correction of the compensated sum, stored only once the step stands.
-        let mut carry = [0.0; N];
-        if self.nornd {
-            for l in 0..N {
-                y1[l] = p[l] + temp1 * e[l];
-            }
-        } else {
-            for l in 0..N {
-                let rho = temp1 * e[l] - phi[16][l];
-                y1[l] = p[l] + rho;
-                carry[l] = (y1[l] - p[l]) - rho;
-            }
-        }
-        let mut fy = sys.rhs(x1, &y1);
-        stats.evaluations += 1;
-        if !finite(&y1) || !finite(&fy) {
-            self.restore(*h);
-            return Ok(Attempt::NonFinite);
-        }
-        if !self.nornd {
-            self.phi[15] = carry;
-        }
-        if sys.project(&mut y1, &mut fy) == Projected::Changed {
-            fy = sys.rhs(x1, &y1);
-            stats.evaluations += 1;
-            if !finite(&fy) {
-                return Err(fail(FailureKind::NonFinite, x1, &y1));
-            }
-        }
+    /// The differences after an accepted step with derivative `fy` at its end; returns
+    /// the (squared, scaled) estimate at order k+1.
+    #[inline(always)]
+    fn update(&mut self, fy: &SVector<f64, N>, inv_wt: &[f64; N]) -> f64 {
+        let k = self.k;
         let phi = &mut self.phi;
         let mut d = [0.0; N];
         let mut sp1 = [0.0; N];
         for l in 0..N {
             d[l] = fy[l] - phi[1][l];
-            let dd = d[l] - phi[kp2][l];
-            phi[kp2][l] = dd;
+            let dd = d[l] - phi[k + 2][l];
+            phi[k + 2][l] = dd;
             sp1[l] = (dd * inv_wt[l]).powi(2);
         }
-        let erkp1 = total(&sp1);
-        phi[kp1] = d;
+        phi[k + 1] = d;
         for row in &mut phi[1..=k] {
             for l in 0..N {
                 row[l] += d[l];
             }
         }
-        self.kold = k;
-        self.hold = *h;
-        self.ifail = 0;
-        *x = x1;
-        *y = y1;
-        *yp = fy;
+        total(&sp1)
+    }
 
-        // Order for the next step: raise while starting, else compare the estimates at
-        // k-1, k and k+1 (the last only when the step has been constant long enough).
+    /// The order and step for the next step after an accepted step `h` to `x` (STEP's
+    /// block 4): the order is raised while starting, else chosen from the estimates at
+    /// k-1, k and k+1 (the last only when the step has been constant long enough); the
+    /// step doubles while starting or far inside the tolerance, stays while inside it,
+    /// else shrinks (to between a half and 0.9).
+    #[inline(always)]
+    fn select(&mut self, h: &mut f64, absh: f64, x: f64, est: &Estimate<N>, erkp1: f64) {
+        let (k, ns) = (self.k, self.ns);
+        let (km1, kp1) = (k - 1, k + 1);
+        let (mut erk, erkm1, knew) = (est.erk, est.erkm1, est.knew);
         if knew == km1 || k == MAX_ORDER {
             self.phase1 = false;
         }
@@ -424,9 +480,6 @@ impl<const N: usize> Table<N> {
             self.k = km1;
             erk = erkm1;
         }
-
-        // Step for the next step: double while starting or far inside the tolerance,
-        // keep while inside it, else shrink (to between a half and 0.9).
         let k = self.k;
         let mut hnew = *h + *h;
         if !self.phase1 && P5EPS < erk * f64::from(1u32 << (k + 1)) {
@@ -438,7 +491,6 @@ impl<const N: usize> Table<N> {
             }
         }
         *h = hnew;
-        Ok(Attempt::Accepted)
     }
 
     /// The solution at `xout` in the last step, which ended at `(x, y)` (INTRP).
@@ -507,92 +559,111 @@ fn total<const N: usize>(v: &[f64; N]) -> f64 {
     (part[0] + part[1]) + (part[2] + part[3])
 }
 
-/// Integrate `sys` from `(t0, y0)` to `t_end` (`t_end >= t0`), with the same contract as
-/// [`super::dop853::integrate`]: outputs at `out_times` from the method's interpolating
-/// polynomial, `on_step(t)` after each accepted step, the state at `t_end` returned.
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-pub fn integrate<const N: usize, S: OdeSystem<N>, C: StepControl>(
+/// What an Adams run keeps between steps (and between calls).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct State<const N: usize> {
+    table: Table<N>,
+    /// The derivative at the current state.
+    yp: SVector<f64, N>,
+    /// The next step to try.
+    h: f64,
+    retries: Retries,
+}
+
+impl<const N: usize> State<N> {
+    /// The last accepted step: its size and order.
+    pub fn last_step(&self) -> Option<StepInfo> {
+        (self.table.kold > 0).then_some(StepInfo {
+            h: self.table.hold,
+            order: self.table.kold,
+        })
+    }
+}
+
+/// The start of a run from `core`'s state: the derivative there and the starting step,
+/// at most the distance to the first output (as Shampine & Gordon's driver DE, which
+/// starts with it: the bound that matters when the derivative is zero) or `h_init`.
+pub(crate) fn start<const N: usize, S: OdeSystem<N>>(
+    core: &mut Core<N>,
     sys: &mut S,
-    t0: f64,
-    y0: SVector<f64, N>,
     t_end: f64,
-    opts: &Options,
-    mut out_times: impl OutputTimes,
-    mut on_output: impl FnMut(f64, &SVector<f64, N>),
-    mut on_step: impl FnMut(f64) -> C,
-    stats: &mut Stats,
-) -> Result<SVector<f64, N>, IntegrationError> {
-    let (mut yp, h0) = match start(
-        sys,
-        t0,
-        &y0,
-        t_end,
-        opts,
-        &mut out_times,
-        &mut on_output,
-        stats,
-        None,
-    )? {
-        Start::Done(y) => return Ok(y),
-        Start::Go { k1, h } => (k1, h),
-    };
-    let mut x = t0;
-    let mut y = y0;
-    // Like Shampine & Gordon's driver DE, which starts with the distance to the first
-    // output: the bound that matters when the derivative at t0 is zero. An output within
-    // rounding of t0 (0.1 * 78 is one ulp above 7.8, a knot) cannot bound a step.
+    obs: &impl Observe<N>,
+) -> Result<State<N>, IntegrationError> {
+    let (yp, h0) = first_step(sys, core, t_end, None)?;
+    let t0 = core.t;
+    // An output within rounding of t0 (0.1 * 78 is one ulp above 7.8, a knot) cannot
+    // bound a step.
     let floor = 1e3 * f64::EPSILON * t0.abs().max(1.0);
-    let first_out = (0..)
-        .map_while(|k| out_times.peek(k))
-        .find(|&to| to - t0 > floor);
-    let h0 = match (opts.h_init, first_out) {
+    let first_out = (0..).map_while(|k| obs.peek(k)).find(|&to| to - t0 > floor);
+    let h0 = match (core.options.h_init, first_out) {
         (None, Some(to)) => h0.min(to - t0),
         _ => h0,
     };
-    let (mut table, mut h) = Table::new(&yp, &y, &inverse_weights(&y, opts), h0);
-    let mut retries = Retries::default();
+    let inv_wt = inverse_weights(&core.y, &core.options);
+    let (table, h) = Table::new(&yp, &core.y, &inv_wt, h0);
+    Ok(State {
+        table,
+        yp,
+        h,
+        retries: Retries::default(),
+    })
+}
+
+/// Integrate from `core`'s state towards `t_end` (`t_end > core.t`), resuming from
+/// `st`: outputs from the method's interpolating polynomial, until `t_end` or after one
+/// accepted step with [`Until::OneStep`]. Returns whether `t_end` was reached.
+#[inline(always)]
+pub(crate) fn advance<const N: usize, S: OdeSystem<N>>(
+    core: &mut Core<N>,
+    st: &mut State<N>,
+    sys: &mut S,
+    t_end: f64,
+    obs: &mut impl Observe<N>,
+    until: Until,
+) -> Result<bool, IntegrationError> {
     let mut attempts = 0usize;
     loop {
-        h = h.min(opts.h_max);
-        check_trial(attempts, opts, h, x, &y, &retries)?;
-        let last = x + 1.01 * h >= t_end;
+        st.h = st.h.min(core.options.h_max);
+        check_trial(attempts, core, st.h, &st.retries)?;
+        let last = core.t + 1.01 * st.h >= t_end;
         if last {
-            h = t_end - x;
+            st.h = t_end - core.t;
         }
         attempts += 1;
-        let inv_wt = inverse_weights(&y, opts);
+        let inv_wt = inverse_weights(&core.y, &core.options);
         let x_end = last.then_some(t_end);
-        match table.attempt(sys, &mut x, &mut y, &mut yp, &mut h, x_end, &inv_wt, stats)? {
+        let (x, y, yp) = (&mut core.t, &mut core.y, &mut st.yp);
+        let stats = &mut core.stats;
+        match st
+            .table
+            .attempt(sys, x, y, yp, &mut st.h, x_end, &inv_wt, stats)?
+        {
             Attempt::Accepted => {
-                retries.finite();
-                stats.accepted += 1;
-                while let Some(to) = out_times.peek(0)
-                    && to <= x
+                st.retries.finite();
+                core.stats.accepted += 1;
+                while let Some(to) = obs.peek(0)
+                    && to <= core.t
                 {
-                    if to == x {
-                        on_output(to, &y);
+                    if to == core.t {
+                        obs.sample(to, &core.y);
                     } else {
-                        on_output(to, &table.interpolate(x, &y, to));
+                        obs.sample(to, &st.table.interpolate(core.t, &core.y, to));
                     }
-                    out_times.advance();
+                    obs.advance();
                 }
-                if last {
-                    on_step(x);
-                    return Ok(y);
-                }
-                if on_step(x).stop() {
-                    return Err(fail(FailureKind::Stopped, x, &y));
+                if let Some(end) = after_step(obs, core, last, until) {
+                    return end;
                 }
             }
             Attempt::Rejected => {
-                retries.finite();
-                stats.rejected += 1;
+                st.retries.finite();
+                core.stats.rejected += 1;
             }
             Attempt::NonFinite => {
-                retries.nonfinite(&mut h, stats, x, &y)?;
-                table.k = 1;
-                table.phase1 = false;
+                st.retries
+                    .nonfinite(&mut st.h, &mut core.stats, core.t, &core.y)?;
+                st.table.k = 1;
+                st.table.phase1 = false;
             }
         }
     }

@@ -1,67 +1,80 @@
-//! What the integrators share: the start (outputs at `t0`, the first derivative,
-//! Hairer's automatic initial step HINIT), the guards before each trial step, the
-//! retries after non-finite trials, the projection after an accepted step and the next
-//! step size; the non-finite test and failure reports. Each integrator keeps its own
-//! stages, error norm, step-size factor and dense output.
+//! What the integrators share: the first derivative and Hairer's automatic initial step
+//! HINIT, the guards before each trial step, the retries after non-finite trials, the
+//! projection after an accepted step and the next step size; the non-finite test and
+//! failure reports. Each method keeps its own stages, error norm, step-size factor and
+//! dense output.
 
-use super::{FailureKind, IntegrationError, OdeSystem, Options, OutputTimes, Projected, Stats};
+use crate::integrator::{Core, Until};
+use crate::{FailureKind, IntegrationError, Observe, OdeSystem, Options, Projected, Stats};
 use nalgebra::SVector;
 
 /// After this many consecutive non-finite trial steps (each shrinking h tenfold) give up.
 const MAX_NONFINITE_RETRIES: usize = 12;
 
-/// How an integration begins.
-pub(super) enum Start<const N: usize> {
-    /// Nothing to integrate (`t_end <= t0`): the state at `t_end`.
-    Done(SVector<f64, N>),
-    /// The derivative at `t0` and the first step size.
-    Go { k1: SVector<f64, N>, h: f64 },
+/// Give the pending outputs at or before `t` (the state `y` there).
+#[inline(always)]
+pub(crate) fn outputs_due<const N: usize>(obs: &mut impl Observe<N>, t: f64, y: &SVector<f64, N>) {
+    while let Some(to) = obs.peek(0)
+        && to <= t
+    {
+        obs.sample(to, y);
+        obs.advance();
+    }
 }
 
-/// Give the outputs at `t0` (the initial state), then evaluate the first derivative and
-/// choose the first step: `opts.h_init`, else HINIT for a method of order `order`, or
-/// with `order` `None` (a method that picks its own first step) the whole interval, at
-/// most `h_max`. Fails on a non-finite initial state or derivative.
-#[allow(clippy::too_many_arguments)]
-pub(super) fn start<const N: usize, S: OdeSystem<N>>(
+/// After an accepted step to `core`'s state: the observer's call, and whether the call
+/// ends here: at `t_end` (the `last` step: `true`, the observer cannot stop what is done),
+/// on the observer's request ([`FailureKind::Stopped`]) or after one step with
+/// [`Until::OneStep`] (`false`); `None` to go on.
+#[inline(always)]
+pub(crate) fn after_step<const N: usize>(
+    obs: &mut impl Observe<N>,
+    core: &Core<N>,
+    last: bool,
+    until: Until,
+) -> Option<Result<bool, IntegrationError>> {
+    let stop = obs.step(core.t).is_break();
+    if last {
+        Some(Ok(true))
+    } else if stop {
+        Some(Err(fail(FailureKind::Stopped, core.t, &core.y)))
+    } else if until == Until::OneStep {
+        Some(Ok(false))
+    } else {
+        None
+    }
+}
+
+/// The start of a run from `core`'s state towards `t_end`: the derivative there and the
+/// first step: `h_init`, else HINIT for a method of order `order`, or with `order` `None`
+/// (a method that picks its own first step) the whole interval, at most `h_max`. Fails on
+/// a non-finite state or derivative.
+pub(crate) fn first_step<const N: usize, S: OdeSystem<N>>(
     sys: &mut S,
-    t0: f64,
-    y0: &SVector<f64, N>,
+    core: &mut Core<N>,
     t_end: f64,
-    opts: &Options,
-    out_times: &mut impl OutputTimes,
-    on_output: &mut impl FnMut(f64, &SVector<f64, N>),
-    stats: &mut Stats,
     order: Option<i32>,
-) -> Result<Start<N>, IntegrationError> {
-    while let Some(to) = out_times.peek(0)
-        && to <= t0
-    {
-        on_output(to, y0);
-        out_times.advance();
+) -> Result<(SVector<f64, N>, f64), IntegrationError> {
+    let (t0, y0, opts) = (core.t, core.y, core.options);
+    if !finite(&y0) {
+        return Err(fail(FailureKind::NonFinite, t0, &y0));
     }
-    if t_end <= t0 {
-        return Ok(Start::Done(*y0));
-    }
-    if !finite(y0) {
-        return Err(fail(FailureKind::NonFinite, t0, y0));
-    }
-    let k1 = sys.rhs(t0, y0);
-    stats.evaluations += 1;
+    let k1 = sys.rhs(t0, &y0);
+    core.stats.evaluations += 1;
     if !finite(&k1) {
-        return Err(fail(FailureKind::NonFinite, t0, y0));
+        return Err(fail(FailureKind::NonFinite, t0, &y0));
     }
     let h = match (opts.h_init, order) {
         (Some(h), _) if h > 0.0 => h.min(opts.h_max),
-        (_, Some(order)) => initial_step(sys, t0, y0, &k1, opts, stats, order),
+        (_, Some(order)) => initial_step(sys, t0, &y0, &k1, &opts, &mut core.stats, order),
         (_, None) => (t_end - t0).min(opts.h_max),
     };
-    Ok(Start::Go { k1, h })
+    Ok((k1, h))
 }
 
 /// Consecutive non-finite trial steps, and whether the last rejection was one.
-#[derive(Default)]
-pub(super) struct Retries {
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) struct Retries {
     count: usize,
     last_nonfinite: bool,
 }
@@ -93,16 +106,17 @@ impl Retries {
     }
 }
 
-/// The guards before each trial step at `(t, y)` with step `h`: the step budget, and a
-/// step too small to move `t` (reported as non-finite when NaNs caused the shrinking).
-pub(super) fn check_trial<const N: usize>(
+/// The guards before each trial step from `core`'s state with step `h`: the step budget
+/// of this call (`attempts` so far), and a step too small to move `t` (reported as
+/// non-finite when NaNs caused the shrinking).
+#[inline(always)]
+pub(crate) fn check_trial<const N: usize>(
     attempts: usize,
-    opts: &Options,
+    core: &Core<N>,
     h: f64,
-    t: f64,
-    y: &SVector<f64, N>,
     retries: &Retries,
 ) -> Result<(), IntegrationError> {
+    let (t, y, opts) = (core.t, &core.y, &core.options);
     if attempts >= opts.max_steps {
         return Err(fail(FailureKind::MaxSteps(opts.max_steps), t, y));
     }
@@ -119,7 +133,7 @@ pub(super) fn check_trial<const N: usize>(
 
 /// After an accepted step to `(t, y)` with FSAL derivative `k1`: let the system project
 /// the state, evaluating the derivative again when it could not map it.
-pub(super) fn project<const N: usize, S: OdeSystem<N>>(
+pub(crate) fn project<const N: usize, S: OdeSystem<N>>(
     sys: &mut S,
     t: f64,
     y: &mut SVector<f64, N>,
@@ -138,18 +152,18 @@ pub(super) fn project<const N: usize, S: OdeSystem<N>>(
 
 /// The step after an accepted step `h` whose controller proposes `h_new`: at most
 /// `h_max`, and no growth right after a rejection.
-pub(super) fn next_step(h_new: f64, h: f64, reject: bool, opts: &Options) -> f64 {
+pub(crate) fn next_step(h_new: f64, h: f64, reject: bool, opts: &Options) -> f64 {
     let h_new = h_new.min(opts.h_max);
     if reject { h_new.min(h) } else { h_new }
 }
 
 /// True if every component is finite.
-pub(super) fn finite<const N: usize>(v: &SVector<f64, N>) -> bool {
+pub(crate) fn finite<const N: usize>(v: &SVector<f64, N>) -> bool {
     v.iter().all(|x| x.is_finite())
 }
 
 /// The failure `kind` at the last accepted `(t, y)`.
-pub(super) fn fail<const N: usize>(
+pub(crate) fn fail<const N: usize>(
     kind: FailureKind,
     t: f64,
     y: &SVector<f64, N>,
@@ -163,7 +177,7 @@ pub(super) fn fail<const N: usize>(
 
 /// Hairer's automatic initial step size (HINIT) for a method of order `order`, forward
 /// in time; one evaluation.
-pub(super) fn initial_step<const N: usize, S: OdeSystem<N>>(
+pub(crate) fn initial_step<const N: usize, S: OdeSystem<N>>(
     sys: &mut S,
     t: f64,
     y: &SVector<f64, N>,
@@ -207,8 +221,8 @@ pub(super) fn initial_step<const N: usize, S: OdeSystem<N>>(
 
 /// Test fixtures and helpers the integrators' tests share.
 #[cfg(test)]
-pub(super) mod testing {
-    use crate::{Method, OdeSystem, Options, Stats, integrate};
+pub(crate) mod testing {
+    use crate::{Integrator, Method, OdeSystem, Options, Sampled, Stats};
     use nalgebra::{SVector, Vector2, Vector4};
 
     /// Harmonic oscillator y'' = -y: y = (cos t, -sin t).
@@ -246,8 +260,8 @@ pub(super) mod testing {
     /// Final state, output samples and counters of one run.
     pub type Run = (Vector2<f64>, Vec<(f64, Vector2<f64>)>, Stats);
 
-    /// `integrate` of `sys` from `(t0, y0)` to `t_end` with `opts`, sampled at `outs`:
-    /// final state, samples and counters; panics if the integration fails.
+    /// `sys` from `(t0, y0)` to `t_end` with `opts`, sampled at `outs`: final state,
+    /// samples and counters; panics if the integration fails.
     #[allow(clippy::type_complexity)]
     pub fn sampled<const N: usize, S: OdeSystem<N>>(
         sys: &mut S,
@@ -258,20 +272,11 @@ pub(super) mod testing {
         outs: &[f64],
     ) -> (SVector<f64, N>, Vec<(f64, SVector<f64, N>)>, Stats) {
         let mut samples = Vec::new();
-        let mut st = Stats::default();
-        let y = integrate(
-            sys,
-            t0,
-            y0,
-            t_end,
-            opts,
-            outs,
-            |t, y| samples.push((t, *y)),
-            |_| {},
-            &mut st,
-        )
-        .unwrap();
-        (y, samples, st)
+        let mut run = Integrator::new(t0, y0, *opts);
+        let y = run
+            .advance_to(sys, t_end, Sampled::new(outs, |t, y| samples.push((t, *y))))
+            .unwrap();
+        (y, samples, run.stats())
     }
 
     /// `method` at `rtol` with `atol = rtol * 1e-3`, the rest default.

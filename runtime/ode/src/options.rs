@@ -2,19 +2,19 @@
 
 use std::fmt;
 
-/// The method [`integrate`](crate::integrate()) uses.
+/// The integration method ([`Options::method`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Method {
     /// Dormand-Prince 5(4), Hairer's DOPRI5: 6 new evaluations per step, 4th-order dense
-    /// output for free ([`dopri5`](crate::dopri5)). The safer choice at loose tolerances.
+    /// output for free ([`rk::dopri5`](crate::rk::dopri5)). The safer choice at loose tolerances.
     Dopri5,
     /// Dormand-Prince 8(5,3), Hairer's DOP853: 12 new evaluations per accepted step (11 per
     /// rejected one), 7th-order dense output for 3 more on steps containing an output time
-    /// ([`dop853`](crate::dop853)). Fewer evaluations than DOPRI5 at tight tolerances.
+    /// ([`rk::dop853`](crate::rk::dop853)). Fewer evaluations than DOPRI5 at tight tolerances.
     Dop853,
     /// Adams-Bashforth-Moulton PECE of variable step and order 1-12 (Shampine & Gordon's
-    /// STEP, [`adams`](crate::adams)): 2 evaluations per accepted step (1 per rejected one) whatever the
-    /// order, interpolation for free. Fewest evaluations on long smooth stretches; restarts
+    /// STEP, [`adams`](crate::adams)): 2 evaluations per accepted step (1 per rejected
+    /// one) whatever the order, interpolation for free. Fewest evaluations on long smooth stretches; restarts
     /// at low order after kinks of the right-hand side. The default.
     #[default]
     Adams,

@@ -27,3 +27,14 @@ pub enum Projected {
     /// `y` changed; the integrator must evaluate the derivative again.
     Changed,
 }
+
+impl<const N: usize, S: OdeSystem<N> + ?Sized> OdeSystem<N> for &mut S {
+    #[inline(always)]
+    fn rhs(&mut self, t: f64, y: &SVector<f64, N>) -> SVector<f64, N> {
+        (**self).rhs(t, y)
+    }
+    #[inline(always)]
+    fn project(&mut self, y: &mut SVector<f64, N>, dy: &mut SVector<f64, N>) -> Projected {
+        (**self).project(y, dy)
+    }
+}

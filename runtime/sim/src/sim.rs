@@ -9,7 +9,7 @@ use crate::dynamics::{
 use crate::grid::OutputGrid;
 use crate::mass::{self, MassMatrixError, short};
 use crate::model::{Mat6, RoverModel, Vec6};
-use maarco_ode::{self as ode, FailureKind, IntegrationError, Options, Stats};
+use maarco_ode::{FailureKind, IntegrationError, Integrator, Options, Sampled, Stats};
 use nalgebra::SVector;
 use std::cell::{Cell, RefCell};
 use std::fmt;
@@ -392,25 +392,19 @@ fn run<M: RoverModel, S: InputSchedule<M>>(
             let mut ta = 0.0;
             for &tb in &bps {
                 segment.end.set(tb);
-                let r = ode::integrate(
-                    &mut sys,
-                    ta,
-                    y,
-                    tb,
-                    &cfg.options,
-                    seg_times(ta, tb),
-                    |t, y| {
-                        emit(
-                            t,
-                            [y[0], y[1], y[2]],
-                            None,
-                            Some([y[3], y[4], y[5], y[6]]),
-                            std::array::from_fn(|i| y[7 + i]),
-                        )
-                    },
-                    &progress,
-                    &mut stats,
-                );
+                let mut run = Integrator::new(ta, y, cfg.options);
+                let on_output = |t, y: &SVector<f64, 13>| {
+                    emit(
+                        t,
+                        [y[0], y[1], y[2]],
+                        None,
+                        Some([y[3], y[4], y[5], y[6]]),
+                        std::array::from_fn(|i| y[7 + i]),
+                    )
+                };
+                let obs = Sampled::new(seg_times(ta, tb), on_output).on_step(&progress);
+                let r = run.advance_to(&mut sys, tb, obs);
+                stats += run.stats();
                 match r {
                     Ok(y1) => y = y1,
                     Err(e) => {
@@ -440,25 +434,19 @@ fn run<M: RoverModel, S: InputSchedule<M>>(
             let mut ta = 0.0;
             for &tb in &bps {
                 segment.end.set(tb);
-                let r = ode::integrate(
-                    &mut sys,
-                    ta,
-                    y,
-                    tb,
-                    &cfg.options,
-                    seg_times(ta, tb),
-                    |t, y| {
-                        emit(
-                            t,
-                            [y[0], y[1], y[2]],
-                            Some([y[3], y[4], y[5]]),
-                            None,
-                            std::array::from_fn(|i| y[6 + i]),
-                        )
-                    },
-                    &progress,
-                    &mut stats,
-                );
+                let mut run = Integrator::new(ta, y, cfg.options);
+                let on_output = |t, y: &SVector<f64, 12>| {
+                    emit(
+                        t,
+                        [y[0], y[1], y[2]],
+                        Some([y[3], y[4], y[5]]),
+                        None,
+                        std::array::from_fn(|i| y[6 + i]),
+                    )
+                };
+                let obs = Sampled::new(seg_times(ta, tb), on_output).on_step(&progress);
+                let r = run.advance_to(&mut sys, tb, obs);
+                stats += run.stats();
                 match r {
                     Ok(y1) => y = y1,
                     Err(e) => {

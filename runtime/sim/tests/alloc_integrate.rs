@@ -5,7 +5,7 @@ mod common;
 
 use common::{allocations, assert_counter_works};
 use maarco_generated::maarco::{INFO, Model};
-use maarco_ode::{Method, Options, Stats, integrate};
+use maarco_ode::{Integrator, Method, Options, Sampled};
 use maarco_sim::dynamics::{MassSolver, QuaternionSystem};
 use maarco_sim::profiles::{InputProfiles, Profile};
 use maarco_sim::rover::Rover;
@@ -54,26 +54,17 @@ fn stepping_does_not_allocate() {
             method,
             ..Options::default()
         };
-        let mut stats = Stats::default();
         let mut steps = 0usize;
         let mut next = 0usize;
+        let mut run = Integrator::new(0.0, y0, opts);
+        let on_output = |_, y: &SVector<f64, 13>| {
+            xs[next] = y[0];
+            next += 1;
+        };
+        let obs = Sampled::new(&times[..], on_output).on_step(|_| steps += 1);
 
-        let (r, n) = allocations(|| {
-            integrate(
-                &mut sys,
-                0.0,
-                y0,
-                20.0,
-                &opts,
-                &times[..],
-                |_, y| {
-                    xs[next] = y[0];
-                    next += 1;
-                },
-                |_| steps += 1,
-                &mut stats,
-            )
-        });
+        let (r, n) = allocations(|| run.advance_to(&mut sys, 20.0, obs));
+        let stats = run.stats();
         let y = r.expect("integrates");
         assert!(
             y[0] > 1.0,

@@ -1,9 +1,10 @@
-//! `maarco_ode::integrate` runs an AVX2 build of the integrators (and of the inlined
-//! right-hand side) when the processor has it; its results must be bit for bit those of
-//! the baseline build, `integrate_portable`, for the rover's systems and every method.
+//! `maarco_ode::Integrator::advance_to` runs an AVX2 build of the integrators (and of the
+//! inlined right-hand side) when the processor has it; its results must be bit for bit
+//! those of the baseline build, `advance_to_portable`, for the rover's systems and every
+//! method, and on a processor with AVX2 the AVX2 build must be the one that ran.
 
 use maarco_generated::maarco::{INFO, Model};
-use maarco_ode::{Method, OdeSystem, Options, Stats, integrate, integrate_portable};
+use maarco_ode::{CodePath, Integrator, Method, OdeSystem, Options, Sampled, Stats};
 use maarco_sim::dynamics::{EulerSystem, MassSolver, QuaternionSystem};
 use maarco_sim::profiles::{InputProfiles, Profile};
 use maarco_sim::rover::Rover;
@@ -18,16 +19,31 @@ fn run<const N: usize, S: OdeSystem<N>>(
 ) -> (Vec<u64>, Stats) {
     let outs: Vec<f64> = (0..=40).map(|k| k as f64 * 0.1).collect();
     let mut bits = Vec::new();
-    let mut st = Stats::default();
     let on_out = |_: f64, y: &SVector<f64, N>| bits.extend(y.iter().map(|v| v.to_bits()));
+    let obs = Sampled::new(&outs[..], on_out);
+    let mut run = Integrator::new(0.0, y0, *o);
     let y = if portable {
-        integrate_portable(sys, 0.0, y0, 4.0, o, &outs[..], on_out, |_| {}, &mut st)
+        run.advance_to_portable(sys, 4.0, obs)
     } else {
-        integrate(sys, 0.0, y0, 4.0, o, &outs[..], on_out, |_| {}, &mut st)
+        run.advance_to(sys, 4.0, obs)
     }
     .expect("integrates");
     bits.extend(y.iter().map(|v| v.to_bits()));
-    (bits, st)
+    let expected = if portable || !avx2() {
+        CodePath::Portable
+    } else {
+        CodePath::Avx2
+    };
+    assert_eq!(run.code_path(), Some(expected), "portable: {portable}");
+    (bits, run.stats())
+}
+
+/// Whether this processor has AVX2 (the dispatch must then take the AVX2 build).
+fn avx2() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    return std::arch::is_x86_feature_detected!("avx2");
+    #[cfg(not(target_arch = "x86_64"))]
+    false
 }
 
 #[test]

@@ -1,29 +1,25 @@
-//! Adaptive explicit Runge-Kutta 8(5,3) of Dormand & Prince with 7th-order dense output:
-//! Hairer's code DOP853 (Hairer, Norsett & Wanner, *Solving Ordinary Differential
-//! Equations I*, 2nd ed., Springer 1993).
+//! Explicit Runge-Kutta 8(5,3) of Dormand & Prince with 7th-order dense output: Hairer's
+//! code DOP853 (Hairer, Norsett & Wanner, *Solving Ordinary Differential Equations I*, 2nd
+//! ed., Springer 1993), as a [`Tableau`] for the shared driver ([`super::driver`]).
 //!
-//! Same interface, callbacks, failures, projection hook and statistics as
-//! [`dopri5`](super::dopri5); see [`integrate`]. What differs is the method:
-//!
-//! - 12 stages, the last one at `t + h` on the new solution (FSAL): 11 new evaluations per
-//!   attempted step plus one more for the derivative at the new state when the step is
-//!   accepted (a rejected step does not need it, as in Hairer's code).
+//! - 12 stages, the last one at the step's end; the derivative at the new solution (FSAL)
+//!   is evaluated only for a step that passes the error test, as in Hairer's code: 11 new
+//!   evaluations per attempted step, one more per accepted one.
 //! - Error estimate combining the 5th- and the 3rd-order embedded solutions,
-//!   `err = |h| err5^2 / sqrt(N (err5^2 + 0.01 err3^2))` with `err5`, `err3` the
-//!   (unnormalized) Hairer norms of the two differences.
+//!   `err = |h| err5^2 / sqrt(N (err5^2 + 0.01 err3^2))` ([`Estimate::Combined`]).
 //! - Step control `h_new = h / clamp(err^(1/8) / 0.9, 1/6, 1/0.333)` (Hairer's DOP853
 //!   defaults: safety 0.9, fac1 0.333, fac2 6.0, beta 0, i.e. no Lund stabilization);
 //!   initial step from Hairer's HINIT with order 8.
 //! - Dense output: the 7th-order continuous extension, which needs three more stages
-//!   (k14..k16) per step. They are evaluated only on accepted steps with an output time
-//!   strictly inside the step (an output exactly at the step's end is the step's result).
+//!   (k14..k16). They are evaluated only on accepted steps with an output time strictly
+//!   inside the step (an output exactly at the step's end is the step's result).
 //!
 //! Coefficients copied with all their digits from Hairer's Fortran code `dop853.f` (version
 //! of April 25, 1996, as shipped in SciPy: `scipy/integrate/dop/dop853.f`) and checked
 //! against SciPy's `scipy/integrate/_ivp/dop853_coefficients.py`. The tests check the row
 //! sums and quadrature conditions, the local orders 9 (solution) and 8 (dense output) on a
 //! nonlinear problem, and bit-for-bit agreement with that Fortran code (steps, evaluation
-//! counts, final state) on a Kepler orbit.
+//! counts, final state and dense-output samples) on a Kepler orbit.
 //!
 //! Caveat: the dense output's error is not part of the error estimate, and is one order
 //! lower than the step's local error; on long steps (the 7th-order method takes steps of
@@ -34,9 +30,7 @@
 // them checkable against the source digit by digit (the compiler rounds them correctly).
 #![allow(clippy::excessive_precision)]
 
-use super::common::{Retries, Start, check_trial, fail, finite, next_step, project, start};
-use super::{FailureKind, IntegrationError, OdeSystem, Options, OutputTimes, Stats, StepControl};
-use nalgebra::SVector;
+use super::tableau::{Control, Dense, Estimate, Node, OneTerm, Stage, Tableau};
 
 // Nodes.
 const C2: f64 = 0.526001519587677318785587544488e-01;
@@ -211,384 +205,232 @@ const SAFE: f64 = 0.9;
 const FAC1: f64 = 0.333; // h may shrink to 0.333 h ...
 const FAC2: f64 = 6.0; // ... and grow at most sixfold per step
 const BETA: f64 = 0.0; // no Lund stabilization
-const EXPO1: f64 = 1.0 / 8.0 - BETA * 0.2;
 
-/// `y + h * sum(a_j k_j)`, with the sum in the order of Hairer's code.
-#[inline(always)]
-fn stage<const N: usize, const M: usize>(
-    y: &SVector<f64, N>,
-    h: f64,
-    terms: [(f64, &SVector<f64, N>); M],
-) -> SVector<f64, N> {
-    y + comb(terms) * h
-}
-
-/// `sum(a_j k_j)` in the order of the terms, over whole vectors (the same per-component
-/// sums as a loop over components, but SIMD-friendly).
-#[inline(always)]
-fn comb<const N: usize, const M: usize>(terms: [(f64, &SVector<f64, N>); M]) -> SVector<f64, N> {
-    let mut out = terms[0].1 * terms[0].0;
-    for (a, k) in &terms[1..] {
-        out += *k * *a;
-    }
-    out
-}
-
-/// Integrate `sys` from `(t0, y0)` to `t_end` (`t_end >= t0`) with DOP853.
-///
-/// Exactly the contract of [`dopri5::integrate`](super::dopri5::integrate): `out_times`
-/// (sorted, within `[t0, t_end]`) are sampled with the dense output and passed to
-/// `on_output(t, y)` (the output state is not projected: a system may do that itself);
-/// `t0` itself gives `y0`. `on_step(t)` is called after each accepted step (progress, and
-/// a `ControlFlow::Break` stops there with [`FailureKind::Stopped`]). After each accepted step `sys.project` is called; on [`Projected::Changed`](super::Projected::Changed) the
-/// derivative at the new state is evaluated again. `stats` counts every right-hand-side
-/// evaluation (initial derivative, HINIT, stages, dense-output stages, re-evaluations after
-/// projection). Returns the state at `t_end`.
-#[inline(always)]
-#[allow(clippy::too_many_arguments)]
-pub fn integrate<const N: usize, S: OdeSystem<N>, C: StepControl>(
-    sys: &mut S,
-    t0: f64,
-    y0: SVector<f64, N>,
-    t_end: f64,
-    opts: &Options,
-    mut out_times: impl OutputTimes,
-    mut on_output: impl FnMut(f64, &SVector<f64, N>),
-    mut on_step: impl FnMut(f64) -> C,
-    stats: &mut Stats,
-) -> Result<SVector<f64, N>, IntegrationError> {
-    let (mut k1, mut h) = match start(
-        sys,
-        t0,
-        &y0,
-        t_end,
-        opts,
-        &mut out_times,
-        &mut on_output,
-        stats,
-        Some(8),
-    )? {
-        Start::Done(y) => return Ok(y),
-        Start::Go { k1, h } => (k1, h),
-    };
-    let mut t = t0;
-    let mut y = y0;
-    let mut facold: f64 = 1e-4;
-    let mut reject = false;
-    let mut retries = Retries::default();
-    let mut attempts = 0usize;
-
-    loop {
-        check_trial(attempts, opts, h, t, &y, &retries)?;
-        let last = t + 1.01 * h >= t_end;
-        if last {
-            h = t_end - t;
-        }
-        attempts += 1;
-
-        // The twelve stages (k1 is the derivative at the step's start).
-        let k2 = sys.rhs(t + C2 * h, &stage(&y, h, [(A21, &k1)]));
-        let k3 = sys.rhs(t + C3 * h, &stage(&y, h, [(A31, &k1), (A32, &k2)]));
-        let k4 = sys.rhs(t + C4 * h, &stage(&y, h, [(A41, &k1), (A43, &k3)]));
-        let k5 = sys.rhs(
-            t + C5 * h,
-            &stage(&y, h, [(A51, &k1), (A53, &k3), (A54, &k4)]),
-        );
-        let k6 = sys.rhs(
-            t + C6 * h,
-            &stage(&y, h, [(A61, &k1), (A64, &k4), (A65, &k5)]),
-        );
-        let k7 = sys.rhs(
-            t + C7 * h,
-            &stage(&y, h, [(A71, &k1), (A74, &k4), (A75, &k5), (A76, &k6)]),
-        );
-        let k8 = sys.rhs(
-            t + C8 * h,
-            &stage(
-                &y,
-                h,
-                [(A81, &k1), (A84, &k4), (A85, &k5), (A86, &k6), (A87, &k7)],
-            ),
-        );
-        let k9 = sys.rhs(
-            t + C9 * h,
-            &stage(
-                &y,
-                h,
-                [
-                    (A91, &k1),
-                    (A94, &k4),
-                    (A95, &k5),
-                    (A96, &k6),
-                    (A97, &k7),
-                    (A98, &k8),
+/// DOP853 (indices: `k[0]` = k1 ... `k[11]` = k12, `k[12]` = k13 the FSAL stage,
+/// `k[13..16]` = k14..k16 the dense-output stages). A table of coefficients.
+pub(crate) const TABLEAU: Tableau = Tableau {
+    order: 8,
+    stages: &[
+        Stage {
+            node: Node::At(C2),
+            a: &[(0, A21)],
+        },
+        Stage {
+            node: Node::At(C3),
+            a: &[(0, A31), (1, A32)],
+        },
+        Stage {
+            node: Node::At(C4),
+            a: &[(0, A41), (2, A43)],
+        },
+        Stage {
+            node: Node::At(C5),
+            a: &[(0, A51), (2, A53), (3, A54)],
+        },
+        Stage {
+            node: Node::At(C6),
+            a: &[(0, A61), (3, A64), (4, A65)],
+        },
+        Stage {
+            node: Node::At(C7),
+            a: &[(0, A71), (3, A74), (4, A75), (5, A76)],
+        },
+        Stage {
+            node: Node::At(C8),
+            a: &[(0, A81), (3, A84), (4, A85), (5, A86), (6, A87)],
+        },
+        Stage {
+            node: Node::At(C9),
+            a: &[(0, A91), (3, A94), (4, A95), (5, A96), (6, A97), (7, A98)],
+        },
+        Stage {
+            node: Node::At(C10),
+            a: &[
+                (0, A101),
+                (3, A104),
+                (4, A105),
+                (5, A106),
+                (6, A107),
+                (7, A108),
+                (8, A109),
+            ],
+        },
+        Stage {
+            node: Node::At(C11),
+            a: &[
+                (0, A111),
+                (3, A114),
+                (4, A115),
+                (5, A116),
+                (6, A117),
+                (7, A118),
+                (8, A119),
+                (9, A1110),
+            ],
+        },
+        Stage {
+            node: Node::End,
+            a: &[
+                (0, A121),
+                (3, A124),
+                (4, A125),
+                (5, A126),
+                (6, A127),
+                (7, A128),
+                (8, A129),
+                (9, A1210),
+                (10, A1211),
+            ],
+        },
+    ],
+    b: &[
+        (0, B1),
+        (5, B6),
+        (6, B7),
+        (7, B8),
+        (8, B9),
+        (9, B10),
+        (10, B11),
+        (11, B12),
+    ],
+    estimate: Estimate::Combined {
+        e5: &[
+            (0, ER1),
+            (5, ER6),
+            (6, ER7),
+            (7, ER8),
+            (8, ER9),
+            (9, ER10),
+            (10, ER11),
+            (11, ER12),
+        ],
+        bhh: &[(0, BHH1), (8, BHH2), (11, BHH3)],
+    },
+    dense: Dense {
+        stages: &[
+            Stage {
+                node: Node::At(C14),
+                a: &[
+                    (0, A141),
+                    (6, A147),
+                    (7, A148),
+                    (8, A149),
+                    (9, A1410),
+                    (10, A1411),
+                    (11, A1412),
+                    (12, A1413),
                 ],
-            ),
-        );
-        let k10 = sys.rhs(
-            t + C10 * h,
-            &stage(
-                &y,
-                h,
-                [
-                    (A101, &k1),
-                    (A104, &k4),
-                    (A105, &k5),
-                    (A106, &k6),
-                    (A107, &k7),
-                    (A108, &k8),
-                    (A109, &k9),
+            },
+            Stage {
+                node: Node::At(C15),
+                a: &[
+                    (0, A151),
+                    (5, A156),
+                    (6, A157),
+                    (7, A158),
+                    (10, A1511),
+                    (11, A1512),
+                    (12, A1513),
+                    (13, A1514),
                 ],
-            ),
-        );
-        let k11 = sys.rhs(
-            t + C11 * h,
-            &stage(
-                &y,
-                h,
-                [
-                    (A111, &k1),
-                    (A114, &k4),
-                    (A115, &k5),
-                    (A116, &k6),
-                    (A117, &k7),
-                    (A118, &k8),
-                    (A119, &k9),
-                    (A1110, &k10),
+            },
+            Stage {
+                node: Node::At(C16),
+                a: &[
+                    (0, A161),
+                    (5, A166),
+                    (6, A167),
+                    (7, A168),
+                    (8, A169),
+                    (12, A1613),
+                    (13, A1614),
+                    (14, A1615),
                 ],
-            ),
-        );
-        let t1 = if last { t_end } else { t + h };
-        let k12 = sys.rhs(
-            t1,
-            &stage(
-                &y,
-                h,
-                [
-                    (A121, &k1),
-                    (A124, &k4),
-                    (A125, &k5),
-                    (A126, &k6),
-                    (A127, &k7),
-                    (A128, &k8),
-                    (A129, &k9),
-                    (A1210, &k10),
-                    (A1211, &k11),
-                ],
-            ),
-        );
-        stats.evaluations += 11;
-        // The 8th-order increment and solution.
-        let bk = comb([
-            (B1, &k1),
-            (B6, &k6),
-            (B7, &k7),
-            (B8, &k8),
-            (B9, &k9),
-            (B10, &k10),
-            (B11, &k11),
-            (B12, &k12),
-        ]);
-        let y1 = y + bk * h;
-
-        // Error estimate: 5th- and 3rd-order differences in Hairer's norm, combined.
-        // Whole-vector differences (SIMD-friendly), then the sums in component order.
-        let e3 = bk - k1 * BHH1 - k9 * BHH2 - k12 * BHH3;
-        let e5 = comb([
-            (ER1, &k1),
-            (ER6, &k6),
-            (ER7, &k7),
-            (ER8, &k8),
-            (ER9, &k9),
-            (ER10, &k10),
-            (ER11, &k11),
-            (ER12, &k12),
-        ]);
-        let mut err5 = 0.0;
-        let mut err3 = 0.0;
-        for i in 0..N {
-            let sk = opts.atol + opts.rtol * y[i].abs().max(y1[i].abs());
-            err3 += (e3[i] / sk).powi(2);
-            err5 += (e5[i] / sk).powi(2);
-        }
-        let mut deno = err5 + 0.01 * err3;
-        if deno <= 0.0 {
-            deno = 1.0;
-        }
-        let err = h.abs() * err5 * (1.0 / (N as f64 * deno)).sqrt();
-        let fac11 = err.powf(EXPO1);
-
-        // Accepted unless non-finite or too inaccurate. The derivative at the new state
-        // (FSAL) and, when an output time lies strictly inside the step, the three extra
-        // dense-output stages are evaluated only for a step that passes the error test.
-        let mut nonfinite_step = !err.is_finite() || !finite(&y1);
-        let mut fsal = None;
-        let mut extra = None;
-        if !nonfinite_step && err <= 1.0 {
-            let k13 = sys.rhs(t1, &y1);
-            stats.evaluations += 1;
-            if !finite(&k13) {
-                nonfinite_step = true;
-            } else if out_times.peek(0).is_some_and(|to| to < t1) {
-                let k14 = sys.rhs(
-                    t + C14 * h,
-                    &stage(
-                        &y,
-                        h,
-                        [
-                            (A141, &k1),
-                            (A147, &k7),
-                            (A148, &k8),
-                            (A149, &k9),
-                            (A1410, &k10),
-                            (A1411, &k11),
-                            (A1412, &k12),
-                            (A1413, &k13),
-                        ],
-                    ),
-                );
-                let k15 = sys.rhs(
-                    t + C15 * h,
-                    &stage(
-                        &y,
-                        h,
-                        [
-                            (A151, &k1),
-                            (A156, &k6),
-                            (A157, &k7),
-                            (A158, &k8),
-                            (A1511, &k11),
-                            (A1512, &k12),
-                            (A1513, &k13),
-                            (A1514, &k14),
-                        ],
-                    ),
-                );
-                let k16 = sys.rhs(
-                    t + C16 * h,
-                    &stage(
-                        &y,
-                        h,
-                        [
-                            (A161, &k1),
-                            (A166, &k6),
-                            (A167, &k7),
-                            (A168, &k8),
-                            (A169, &k9),
-                            (A1613, &k13),
-                            (A1614, &k14),
-                            (A1615, &k15),
-                        ],
-                    ),
-                );
-                stats.evaluations += 3;
-                if finite(&k14) && finite(&k15) && finite(&k16) {
-                    extra = Some((k14, k15, k16));
-                } else {
-                    nonfinite_step = true;
-                }
-            }
-            fsal = Some(k13);
-        }
-
-        if nonfinite_step {
-            retries.nonfinite(&mut h, stats, t, &y)?;
-            reject = true;
-            continue;
-        }
-        retries.finite();
-
-        if let Some(k13) = fsal {
-            // Accepted.
-            // x^0 = 1 exactly: skip the call while BETA is 0 (Hairer's DOP853 default).
-            let lund = if BETA == 0.0 { 1.0 } else { facold.powf(BETA) };
-            let fac = (fac11 / lund / SAFE).clamp(1.0 / FAC2, 1.0 / FAC1);
-            let h_new = h / fac;
-            facold = err.max(1e-4);
-            stats.accepted += 1;
-
-            if let Some((k14, k15, k16)) = extra {
-                // 7th-order continuous extension.
-                let ydiff = y1 - y;
-                let bspl = k1 * h - ydiff;
-                let r3 = ydiff - k13 * h - bspl;
-                let ks = [
-                    &k1, &k6, &k7, &k8, &k9, &k10, &k11, &k12, &k13, &k14, &k15, &k16,
-                ];
-                // Stage by stage over whole vectors (the same sums in the same order as a
-                // dot product per component, but across components: SIMD-friendly).
-                let poly = |d: [f64; 12]| {
-                    let mut r = ks[0] * d[0];
-                    for (dj, k) in d.iter().zip(ks).skip(1) {
-                        r += k * *dj;
-                    }
-                    r * h
-                };
-                let r4 = poly([
-                    D41, D46, D47, D48, D49, D410, D411, D412, D413, D414, D415, D416,
-                ]);
-                let r5 = poly([
-                    D51, D56, D57, D58, D59, D510, D511, D512, D513, D514, D515, D516,
-                ]);
-                let r6 = poly([
-                    D61, D66, D67, D68, D69, D610, D611, D612, D613, D614, D615, D616,
-                ]);
-                let r7 = poly([
-                    D71, D76, D77, D78, D79, D710, D711, D712, D713, D714, D715, D716,
-                ]);
-                while let Some(to) = out_times.peek(0)
-                    && to <= t1
-                {
-                    if to == t1 {
-                        on_output(to, &y1);
-                    } else {
-                        let s = (to - t) / h;
-                        let s1 = 1.0 - s;
-                        let conpar = r4 + (r5 + (r6 + r7 * s) * s1) * s;
-                        let yo = y + (ydiff + (bspl + (r3 + conpar * s1) * s) * s1) * s;
-                        on_output(to, &yo);
-                    }
-                    out_times.advance();
-                }
-            } else {
-                // Only outputs exactly at the step's end (if any).
-                while let Some(to) = out_times.peek(0)
-                    && to <= t1
-                {
-                    on_output(to, &y1);
-                    out_times.advance();
-                }
-            }
-
-            t = t1;
-            y = y1;
-            k1 = k13; // FSAL
-            project(sys, t, &mut y, &mut k1, stats)?;
-            if last {
-                on_step(t);
-                return Ok(y);
-            }
-            if on_step(t).stop() {
-                return Err(fail(FailureKind::Stopped, t, &y));
-            }
-            h = next_step(h_new, h, reject, opts);
-            reject = false;
-        } else {
-            h /= (1.0 / FAC1).min(fac11 / SAFE);
-            reject = true;
-            stats.rejected += 1;
-        }
-    }
-}
+            },
+        ],
+        rows: &[
+            &[
+                (0, D41),
+                (5, D46),
+                (6, D47),
+                (7, D48),
+                (8, D49),
+                (9, D410),
+                (10, D411),
+                (11, D412),
+                (12, D413),
+                (13, D414),
+                (14, D415),
+                (15, D416),
+            ],
+            &[
+                (0, D51),
+                (5, D56),
+                (6, D57),
+                (7, D58),
+                (8, D59),
+                (9, D510),
+                (10, D511),
+                (11, D512),
+                (12, D513),
+                (13, D514),
+                (14, D515),
+                (15, D516),
+            ],
+            &[
+                (0, D61),
+                (5, D66),
+                (6, D67),
+                (7, D68),
+                (8, D69),
+                (9, D610),
+                (10, D611),
+                (11, D612),
+                (12, D613),
+                (13, D614),
+                (14, D615),
+                (15, D616),
+            ],
+            &[
+                (0, D71),
+                (5, D76),
+                (6, D77),
+                (7, D78),
+                (8, D79),
+                (9, D710),
+                (10, D711),
+                (11, D712),
+                (12, D713),
+                (13, D714),
+                (14, D715),
+                (15, D716),
+            ],
+        ],
+    },
+    control: Control {
+        safe: SAFE,
+        shrink: 1.0 / FAC1,
+        grow: 1.0 / FAC2,
+        beta: BETA,
+        expo1: 1.0 / 8.0 - BETA * 0.2,
+    },
+    one_term: OneTerm::Combined,
+};
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dopri5;
-    use nalgebra::{Vector2, Vector4};
-
-    use crate::Method;
     use crate::common::testing::{Kepler, Run, kepler_exact, kepler0, osc_max_error, slope};
+    use crate::{Integrator, Method, OdeSystem, Options, Sampled};
+    use nalgebra::{SVector, Vector2, Vector4};
+
+    /// DOP853 with `opts` (whatever its method).
+    fn dop853(opts: Options) -> Options {
+        Options {
+            method: Method::Dop853,
+            ..opts
+        }
+    }
 
     fn run(rtol: f64, t_end: f64, outs: &[f64]) -> Run {
         crate::common::testing::run(Method::Dop853, rtol, t_end, outs)
@@ -702,24 +544,14 @@ mod tests {
             ),
         ];
         for (rtol, (acc, rej, nfcn), y_ref) in cases {
-            let o = Options {
+            let o = dop853(Options {
                 rtol,
                 atol: rtol * 1e-3,
                 ..Options::default()
-            };
-            let mut st = Stats::default();
-            let y = integrate(
-                &mut Kepler,
-                0.0,
-                kepler0(),
-                t_end,
-                &o,
-                &[] as &[f64],
-                |_, _| {},
-                |_| {},
-                &mut st,
-            )
-            .unwrap();
+            });
+            let mut run = Integrator::new(0.0, kepler0(), o);
+            let y = run.advance_to(&mut Kepler, t_end, ()).unwrap();
+            let st = run.stats();
             assert_eq!(
                 (st.accepted, st.rejected, st.evaluations),
                 (acc, rej, nfcn),
@@ -760,27 +592,20 @@ mod tests {
     /// Errors of one step of size `h` of the Kepler orbit from periapsis: at the step's end
     /// and the largest at 9 interior output times.
     fn kepler_one_step(h: f64) -> (f64, f64) {
-        let o = Options {
+        let o = dop853(Options {
             rtol: 1e-2,
             atol: 1e-2,
             h_init: Some(h),
             ..Options::default()
-        };
+        });
         let outs: Vec<f64> = (1..10).map(|k| k as f64 * h / 10.0).collect();
         let mut dense = 0.0f64;
-        let mut st = Stats::default();
-        let y = integrate(
-            &mut Kepler,
-            0.0,
-            kepler0(),
-            h,
-            &o,
-            &outs[..],
-            |t, y| dense = dense.max((y - kepler_exact(t)).norm()),
-            |_| {},
-            &mut st,
-        )
-        .unwrap();
+        let mut run = Integrator::new(0.0, kepler0(), o);
+        let obs = Sampled::new(&outs[..], |t, y| {
+            dense = dense.max((y - kepler_exact(t)).norm())
+        });
+        let y = run.advance_to(&mut Kepler, h, obs).unwrap();
+        let st = run.stats();
         assert_eq!((st.accepted, st.rejected), (1, 0), "h = {h}");
         // k1, HINIT not called (h_init given), 11 stages + FSAL, 3 dense stages.
         assert_eq!(st.evaluations, 1 + 12 + 3);
@@ -836,25 +661,19 @@ mod tests {
             }
         }
         let outs: Vec<f64> = (0..=40).map(|k| k as f64 * 0.05).collect();
-        let mut st = Stats::default();
         let mut worst = 0.0f64;
-        integrate(
-            &mut Poly,
-            0.0,
-            SVector::<f64, 1>::new(0.0),
-            2.0,
-            // Explicit: the step-count check below is for these, not for the defaults.
-            &Options {
-                rtol: 1e-8,
-                atol: 1e-10,
-                ..Options::default()
-            },
-            &outs[..],
-            |t, y| worst = worst.max((y[0] - t.powi(7)).abs() / t.powi(7).max(1.0)),
-            |_| {},
-            &mut st,
-        )
-        .unwrap();
+        // Explicit: the step-count check below is for these, not for the defaults.
+        let o = dop853(Options {
+            rtol: 1e-8,
+            atol: 1e-10,
+            ..Options::default()
+        });
+        let mut run = Integrator::new(0.0, SVector::<f64, 1>::new(0.0), o);
+        let obs = Sampled::new(&outs[..], |t, y: &SVector<f64, 1>| {
+            worst = worst.max((y[0] - t.powi(7)).abs() / t.powi(7).max(1.0))
+        });
+        run.advance_to(&mut Poly, 2.0, obs).unwrap();
+        let st = run.stats();
         assert!(st.accepted < outs.len() / 2, "{st:?}");
         assert!(worst < 1e-13, "relative error {worst:e} {st:?}");
     }
@@ -866,26 +685,17 @@ mod tests {
         // exactly at a step's end.
         let t_end = 6.0 * std::f64::consts::PI;
         let outs: Vec<f64> = (0..=188).map(|k| k as f64 * 0.1).chain([t_end]).collect();
-        let o = Options {
+        let o = dop853(Options {
             rtol: 1e-9,
             atol: 1e-12,
             ..Options::default()
-        };
-        let mut st = Stats::default();
+        });
         let mut steps = vec![0.0];
         let mut n_out = 0;
-        integrate(
-            &mut Kepler,
-            0.0,
-            kepler0(),
-            t_end,
-            &o,
-            &outs[..],
-            |_, _| n_out += 1,
-            |t| steps.push(t),
-            &mut st,
-        )
-        .unwrap();
+        let mut run = Integrator::new(0.0, kepler0(), o);
+        let obs = Sampled::new(&outs[..], |_, _| n_out += 1).on_step(|t| steps.push(t));
+        run.advance_to(&mut Kepler, t_end, obs).unwrap();
+        let st = run.stats();
         assert_eq!(n_out, outs.len());
         assert!(st.rejected > 0, "{st:?}");
         let dense_steps = steps
@@ -905,38 +715,36 @@ mod tests {
         // Three periods at rtol 1e-12 / atol 1e-14, sampled every 0.1 by both dense outputs.
         let t_end = 6.0 * std::f64::consts::PI;
         let outs: Vec<f64> = (0..=188).map(|k| k as f64 * 0.1).chain([t_end]).collect();
-        let o = Options {
+        let o = dop853(Options {
             rtol: 1e-12,
             atol: 1e-14,
             ..Options::default()
-        };
+        });
         let mut a = Vec::new();
         let mut b = Vec::new();
-        let (mut sa, mut sb) = (Stats::default(), Stats::default());
-        let ya = dopri5::integrate(
-            &mut Kepler,
-            0.0,
-            kepler0(),
-            t_end,
-            &o,
-            &outs[..],
-            |_, y| a.push(*y),
-            |_| {},
-            &mut sa,
-        )
-        .unwrap();
-        let yb = integrate(
-            &mut Kepler,
-            0.0,
-            kepler0(),
-            t_end,
-            &o,
-            &outs[..],
-            |_, y| b.push(*y),
-            |_| {},
-            &mut sb,
-        )
-        .unwrap();
+        let o5 = Options {
+            method: Method::Dopri5,
+            ..o
+        };
+        let (mut ra, mut rb) = (
+            Integrator::new(0.0, kepler0(), o5),
+            Integrator::new(0.0, kepler0(), o),
+        );
+        let ya = ra
+            .advance_to(
+                &mut Kepler,
+                t_end,
+                Sampled::new(&outs[..], |_, y| a.push(*y)),
+            )
+            .unwrap();
+        let yb = rb
+            .advance_to(
+                &mut Kepler,
+                t_end,
+                Sampled::new(&outs[..], |_, y| b.push(*y)),
+            )
+            .unwrap();
+        let (sa, sb) = (ra.stats(), rb.stats());
         assert_eq!((a.len(), b.len()), (outs.len(), outs.len()));
         let diff = a
             .iter()
@@ -975,25 +783,18 @@ mod tests {
             }
         }
         let h = 0.5;
-        let o = Options {
+        let o = dop853(Options {
             h_init: Some(h),
             ..Options::default()
-        };
-        let mut st = Stats::default();
+        });
         let mut outs = Vec::new();
         let mut sys = NanAtDense { h, hits: 0 };
-        let y = integrate(
-            &mut sys,
-            0.0,
-            SVector::<f64, 1>::new(1.0),
-            1.0,
-            &o,
-            &[0.25, 0.75][..],
-            |t, y| outs.push((t, y[0])),
-            |_| {},
-            &mut st,
-        )
-        .unwrap();
+        let mut run = Integrator::new(0.0, SVector::<f64, 1>::new(1.0), o);
+        let obs = Sampled::new(&[0.25, 0.75][..], |t, y: &SVector<f64, 1>| {
+            outs.push((t, y[0]))
+        });
+        let y = run.advance_to(&mut sys, 1.0, obs).unwrap();
+        let st = run.stats();
         // The first step passed the error test, then met the NaNs at its dense-output
         // stages (k14, k15; the retried step of h / 10 meets one more at its end).
         assert_eq!(sys.hits, 3);
