@@ -1,12 +1,12 @@
 //! Explicit Runge-Kutta 8(5,3) of Dormand & Prince with 7th-order dense output: Hairer's
 //! code DOP853 (Hairer, Norsett & Wanner, *Solving Ordinary Differential Equations I*, 2nd
-//! ed., Springer 1993), as a [`Tableau`] for the shared driver ([`super::driver`]).
+//! ed., Springer 1993), as a `Tableau` for the shared driver ([`super::driver`]).
 //!
 //! - 12 stages, the last one at the step's end; the derivative at the new solution (FSAL)
 //!   is evaluated only for a step that passes the error test, as in Hairer's code: 11 new
 //!   evaluations per attempted step, one more per accepted one.
 //! - Error estimate combining the 5th- and the 3rd-order embedded solutions,
-//!   `err = |h| err5^2 / sqrt(N (err5^2 + 0.01 err3^2))` ([`Estimate::Combined`]).
+//!   `err = |h| err5^2 / sqrt(N (err5^2 + 0.01 err3^2))` (`Estimate::Combined`).
 //! - Step control `h_new = h / clamp(err^(1/8) / 0.9, 1/6, 1/0.333)` (Hairer's DOP853
 //!   defaults: safety 0.9, fac1 0.333, fac2 6.0, beta 0, i.e. no Lund stabilization);
 //!   initial step from Hairer's HINIT with order 8.

@@ -1,4 +1,4 @@
-//! One step driver for every explicit embedded Runge-Kutta method of [`Tableau`]: the
+//! One step driver for every explicit embedded Runge-Kutta method of `Tableau`: the
 //! trial step (stages, new solution, error estimate), the step-size controller, the
 //! continuous extension at output times, first same as last, the projection hook.
 //!

@@ -1,5 +1,5 @@
 //! The explicit Runge-Kutta methods: one step driver ([`driver`]) for any embedded method
-//! written as a [`tableau::Tableau`], and the two Dormand-Prince methods as tables
+//! written as a `tableau::Tableau`, and the two Dormand-Prince methods as tables
 //! ([`dopri5`], [`dop853`]).
 
 pub mod dop853;

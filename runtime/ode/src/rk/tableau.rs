@@ -4,7 +4,7 @@
 //! [`super::dop853`] fill them in.
 //!
 //! Stage derivatives are numbered from 0: `k[0]` is the derivative at the start of the
-//! step, `k[1..s]` the stages of [`Tableau::stages`], `k[s]` the derivative at the new
+//! step, `k[1..s]` the stages of `Tableau::stages`, `k[s]` the derivative at the new
 //! solution (first same as last), then the extra stages of the continuous extension.
 
 /// The most stage derivatives a method here keeps (DOP853: 12 + FSAL + 3 for dense output).
