@@ -18,6 +18,8 @@
 //! being raised silently; a non-finite trial is retried tenfold smaller at order one; the
 //! state may be projected after each step ([`OdeSystem::project`]), before its derivative
 //! enters the difference table; the step is clamped to `h_max` and to the end time.
+//! Within those, every step and order is STEP's: `tests/pinned_adams.rs` holds six runs to
+//! a gfortran build of netlib's STEP, driven the same way, step for step.
 //!
 //! [`FailureKind::StepSizeUnderflow`]: super::FailureKind::StepSizeUnderflow
 
@@ -692,6 +694,84 @@ mod tests {
             .zip(b)
             .map(|(x, y)| (x.1 - y.1).amax())
             .fold(0.0, f64::max)
+    }
+
+    /// A table at order `k` past the start (phase 1 over) after `ns` steps of one size.
+    fn table_at(k: usize, ns: usize) -> Table<1> {
+        let one = SVector::<f64, 1>::new(1.0);
+        let (mut t, _) = Table::new(&one, &one, &[1.0], 1.0);
+        t.k = k;
+        t.ns = ns;
+        t.phase1 = false;
+        t
+    }
+
+    /// The estimates [`Table::select`] reads, with the error at order k.
+    fn estimate_with(erk: f64, knew: usize) -> Estimate<1> {
+        Estimate {
+            e: [0.0],
+            err: 0.1,
+            erk,
+            erkm1: 1.0,
+            knew,
+        }
+    }
+
+    #[test]
+    fn the_rules_of_steps_block_four_at_their_boundaries() {
+        // STEP's order and step rules where the pinned runs (tests/pinned_adams.rs) seldom
+        // or never go, each on both sides of its boundary, as netlib ode.f writes them:
+        // at order 1 raise only if erkp1 < 0.5 erk ("if(erkp1 .ge. 0.5d0*erk) go to 460");
+        // a shrinking step is r = (p5eps / erk)^(1/(k+1)) of the last, within [0.5, 0.9];
+        // keep it while erk <= p5eps, double it while erk 2^(k+1) <= p5eps.
+        let order_one_after = |ratio: f64| {
+            let mut t = table_at(1, 2);
+            let erk = 0.2;
+            // erkp1 enters as a sum of squares, scaled by |h| GSTR(2) after the root.
+            let raw = (ratio * erk / GSTR[2]).powi(2);
+            let mut h = 1.0;
+            t.select(&mut h, 1.0, 0.0, &estimate_with(erk, 1), raw);
+            t.k
+        };
+        assert_eq!(order_one_after(0.4), 2);
+        assert_eq!(order_one_after(0.7), 1);
+        let step_after = |erk: f64| {
+            let mut t = table_at(3, 1);
+            let mut h = 1.0;
+            t.select(&mut h, 1.0, 0.0, &estimate_with(erk, 3), 0.0);
+            (t.k, h)
+        };
+        assert_eq!(step_after(1000.0), (3, 0.5), "at most halved");
+        assert_eq!(step_after(0.51), (3, 0.9), "shrunk by at least 0.9");
+        let r = (P5EPS / 0.6f64).powf(0.25);
+        assert!(r > 0.9 && step_after(0.6).1 == 0.9);
+        let r = (P5EPS / 5.0f64).powf(0.25);
+        assert!((0.5..0.9).contains(&r) && step_after(5.0).1 == r);
+        assert_eq!(step_after(0.5).1, 1.0, "kept at erk = p5eps");
+        assert_eq!(
+            step_after(0.5 / 16.0).1,
+            2.0,
+            "doubled at erk 2^(k+1) = p5eps"
+        );
+        assert_eq!(step_after(0.5 / 15.0).1, 1.0);
+    }
+
+    #[test]
+    fn order_two_is_lowered_where_step_lowers_it() {
+        // STEP's block 2 at order 2: "if(erkm1 .le. 0.5d0*erk) knew = km1", with erkm1 the
+        // estimate at order 1 (|h| sig(2) gstr(1) |phi(2) + e|) and erk at order 2
+        // (|h| sig(3) gstr(2) |e|), on one component of unit weight.
+        let knew = |ratio: f64| {
+            let mut t = table_at(2, 1);
+            t.sig[2] = 1.0;
+            t.sig[3] = 1.0;
+            t.phi[1] = [0.0];
+            // e = fp - phi(1) = 1; erkm1 / erk = ratio.
+            t.phi[2] = [ratio * GSTR[2] / GSTR[1] - 1.0];
+            t.estimate(&SVector::<f64, 1>::new(1.0), &[1.0], 1.0).knew
+        };
+        assert_eq!(knew(0.45), 1);
+        assert_eq!(knew(0.55), 2);
     }
 
     #[test]
