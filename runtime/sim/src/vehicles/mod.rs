@@ -21,6 +21,10 @@
 //!   [`find`], [`at`] in registry order (`maarco_generated::VEHICLES`).
 //! - [`params`]: [`Given`] values resolved into a full parameter set, [`ParamError`].
 //! - [`workspace`]: [`Workspace`], [`Evaluation`], [`Jacobians`], [`StateLayout`].
+//! - [`state_jacobian`]: [`StateJacobian`], the derivatives of the simulator's state
+//!   derivative in either layout ([`Workspace::state_jacobian`]).
+//! - [`integrate`]: [`Workspace::integrate`], the simulator's integration of a state with
+//!   the inputs held (an FMU's `doStep`), [`IntegrateError`].
 //! - [`batch`]: [`Workspace::eval_batch`], `N` points in one call into caller-owned
 //!   arrays, every argument (parameters too) shared or per point: [`Batch`],
 //!   [`BatchOut`].
@@ -28,12 +32,16 @@
 
 pub mod batch;
 pub mod error;
+pub mod integrate;
 pub mod params;
+pub mod state_jacobian;
 pub mod workspace;
 
 pub use batch::{Batch, BatchOut, Column, JacobianOut, Rows};
 pub use error::{Error, ErrorKind, Output, StateEntry};
+pub use integrate::IntegrateError;
 pub use params::{Given, ParamError};
+pub use state_jacobian::StateJacobian;
 pub use workspace::{Evaluation, Jacobians, StateLayout, Workspace};
 
 use maarco_generated::model::{
