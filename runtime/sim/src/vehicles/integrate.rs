@@ -11,7 +11,7 @@ use crate::dynamics::{Constant, QuaternionSystem};
 use crate::mass;
 use crate::sim::SimFailure;
 use maarco_generated::model::Vehicle;
-use maarco_ode::{self as ode, FailureKind, Options, Stats};
+use maarco_ode::{FailureKind, Integrator, Options, Stats};
 use nalgebra::SVector;
 use std::fmt;
 
@@ -70,17 +70,9 @@ impl<V: Vehicle> Core<V> {
             solver: std::mem::take(&mut self.solver),
         };
         let y0 = SVector::<f64, 13>::from_column_slice(run.y);
-        let r = ode::integrate(
-            &mut sys,
-            run.t0,
-            y0,
-            run.t1,
-            run.options,
-            &[] as &[f64],
-            |_, _| {},
-            |_| {},
-            run.stats,
-        );
+        let mut integration = Integrator::new(run.t0, y0, *run.options);
+        let r = integration.advance_to(&mut sys, run.t1, ());
+        *run.stats += integration.stats();
         let solver = sys.solver;
         let r = match r {
             Ok(y1) => {
