@@ -599,6 +599,22 @@ fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
                 model_change::target_dir(&root()).join("debug/maarco"),
             ))
     })?;
+    // `maarco sweep`'s Parquet files read by pyarrow, the reader most users have.
+    s.run("python: pyarrow reads a sweep's Parquet", || {
+        run(venv
+            .python()
+            .current_dir(root())
+            .args([
+                "-m",
+                "pytest",
+                "-q",
+                "runtime/cli/tests/python/test_sweep_parquet.py",
+            ])
+            .env(
+                "MAARCO_BIN",
+                model_change::target_dir(&root()).join("debug/maarco"),
+            ))
+    })?;
     s.run("FMUs: FMPy and a C importer (dev build)", fmu::check)?;
     // The generated crate as a user vendors it: copied out of the workspace, built with
     // `std` and on bare metal (`libm`), and the bare-metal math tested against `std`'s.

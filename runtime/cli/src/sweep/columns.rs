@@ -76,8 +76,8 @@ pub fn runs_batch<V: Vehicle>(plan: &Plan, outputs: &[RunOutput<V::Inputs>]) -> 
         let r = &o.row;
         run.push(r.run as i64);
         draw.push(r.draw as i64);
-        for k in 0..swept {
-            doubles[k].push(r.values.get(k).copied());
+        for (k, col) in doubles[..swept].iter_mut().enumerate() {
+            col.push(r.values.get(k).copied());
         }
         let rest = &mut doubles[swept..];
         match &r.status {

@@ -376,7 +376,18 @@ fn histogram(
     let draw = |svg: &mut String| -> Draw<()> {
         let root = SVGBackend::with_string(svg, (W, H)).into_drawing_area();
         root.fill(&WHITE)?;
-        let top = counts.iter().copied().max().unwrap_or(0).max(1) as f64;
+        // Counts: at most one tick per whole number, labelled as whole numbers (a tick
+        // between two is left blank), never `-0.0`.
+        let top = counts.iter().copied().max().unwrap_or(0).max(1);
+        let ticks = (top as usize + 1).min(6);
+        let whole = |v: &f64| {
+            if (v - v.round()).abs() < 1e-9 {
+                format!("{}", v.round().abs() as u64)
+            } else {
+                String::new()
+            }
+        };
+        let top = top as f64;
         let mut ch = ChartBuilder::on(&root)
             .caption(printable(name), ("sans-serif", 16))
             .margin(8)
@@ -387,6 +398,8 @@ fn histogram(
             .x_desc(printable(&format!("{name} [{unit}]")))
             .y_desc("runs")
             .x_label_formatter(&|v| tick(*v, range))
+            .y_label_formatter(&whole)
+            .y_labels(ticks)
             .label_style(("sans-serif", 11))
             .x_labels(5)
             .max_light_lines(0)
@@ -421,9 +434,15 @@ fn scatter(x: (&str, &str), y: (&str, &str), points: &[(f64, f64)]) -> Result<St
         if !lo.is_finite() {
             return (0.0, 1.0);
         }
-        let pad = ((hi - lo) * 0.05)
-            .max(lo.abs().max(hi.abs()) * 1e-6)
-            .max(1e-12);
+        // 5 % of the values' span; a value alone gets 5 % of itself (1 for zero), so
+        // the round-off of a metric (|phi| ~ 1e-14 rad) spans the axis like any other.
+        let pad = if hi > lo {
+            (hi - lo) * 0.05
+        } else if lo != 0.0 {
+            lo.abs() * 0.05
+        } else {
+            1.0
+        };
         (lo - pad, hi + pad)
     };
     let xr = span(&mut points.iter().map(|p| p.0));

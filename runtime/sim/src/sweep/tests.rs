@@ -45,7 +45,9 @@ fn check_moments(what: &str, x: &[f64], mean: f64, var: f64, mu4: f64) {
     );
 }
 
-const N: u64 = 200_000;
+/// Draws per moment check. The tolerances are 5 standard errors at whatever n, so n sets
+/// only the smallest bias a check can see: about 5 / sqrt(n), 2.5 % of an sd here.
+const N: u64 = 40_000;
 
 #[test]
 fn normal_draws_have_the_laws_moments() {
