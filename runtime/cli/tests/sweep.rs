@@ -36,6 +36,12 @@ fn ok(args: &[&str]) -> String {
     err
 }
 
+/// `maarco sweep FILE --out OUT -q ARGS...`, which must succeed; its standard error.
+fn sweep(file: &Path, out: &Path, args: &[&str]) -> String {
+    let (f, o) = (file.to_str().unwrap(), out.to_str().unwrap());
+    ok(&[&["sweep", f, "--out", o, "-q"], args].concat())
+}
+
 /// The forward-thrust case (duration `duration`), with a sweep of `runs` draws per point
 /// of a two-value grid.
 fn scenario(dir: &Path, duration: f64, runs: u64) -> PathBuf {
@@ -123,16 +129,7 @@ fn shards_merged_equal_the_unsharded_sweep() {
     let file = scenario(tmp.path(), 2.0, 10);
     let f = file.to_str().unwrap();
     let whole = tmp.path().join("whole");
-    ok(&[
-        "sweep",
-        f,
-        "--out",
-        whole.to_str().unwrap(),
-        "--trajectories",
-        "--chunk",
-        "3",
-        "-q",
-    ]);
+    sweep(&file, &whole, &["--trajectories", "--chunk", "3"]);
     let sharded = tmp.path().join("sharded");
     let s = sharded.to_str().unwrap();
     // Three shards at once, into one folder, as a job array runs them.
@@ -235,16 +232,7 @@ fn shards_merged_equal_the_unsharded_sweep() {
     fs::write(&other_file, other).unwrap();
     fs::remove_file(sharded.join("runs.shard-1-of-3.parquet")).unwrap();
     fs::remove_file(sharded.join("trajectories.shard-1-of-3.parquet")).unwrap();
-    ok(&[
-        "sweep",
-        other_file.to_str().unwrap(),
-        "--out",
-        s,
-        "--shard",
-        "1/3",
-        "--trajectories",
-        "-q",
-    ]);
+    sweep(&other_file, &sharded, &["--shard", "1/3", "--trajectories"]);
     let out = run(&["sweep", "merge", s]);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
@@ -365,13 +353,7 @@ fn a_runs_row_is_maarco_simulate_of_its_values() {
     let tmp = tempfile::tempdir().unwrap();
     let file = scenario(tmp.path(), 6.0, 3);
     let out = tmp.path().join("sw");
-    ok(&[
-        "sweep",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "-q",
-    ]);
+    sweep(&file, &out, &[]);
     let (runs, meta) = read(&out.join("runs.parquet"));
     let doc: serde_json::Value = serde_json::from_str(&meta["maarco.sweep"]).unwrap();
     assert_eq!(doc["total_runs"], 6);
@@ -461,14 +443,7 @@ fn a_turning_runs_radius_is_the_circle_it_draws() {
     let file = tmp.path().join("yaw.toml");
     fs::write(&file, text).unwrap();
     let out = tmp.path().join("sw");
-    ok(&[
-        "sweep",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--trajectories",
-        "-q",
-    ]);
+    sweep(&file, &out, &["--trajectories"]);
     let (runs, _) = read(&out.join("runs.parquet"));
     let radius = dbl(&runs["turn_radius"])[0].expect("the yaw case turns");
     let (traj, _) = read(&out.join("trajectories.parquet"));

@@ -226,11 +226,7 @@ pub fn run_merge(
             stderr,
             "merged {count} shards, {} runs -> {}",
             merged.total,
-            written
-                .iter()
-                .map(|p| p.display().to_string())
-                .collect::<Vec<_>>()
-                .join(", ")
+            store::shown(&written)
         );
     }
     Ok(0)

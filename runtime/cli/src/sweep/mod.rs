@@ -468,11 +468,7 @@ fn sweep<V: Vehicle>(job: Job<'_>, stderr: &mut dyn Write) -> Result<i32, Error>
         let _ = writeln!(
             stderr,
             "{mine} runs -> {} ({computed} computed here in {secs:.1} s, {rate:.0} runs/s, {failed} of them failed: see their status)",
-            written
-                .iter()
-                .map(|p| p.display().to_string())
-                .collect::<Vec<_>>()
-                .join(", ")
+            store::shown(&written)
         );
     }
     Ok(0)

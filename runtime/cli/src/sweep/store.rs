@@ -51,6 +51,12 @@ impl Names {
     }
 }
 
+/// Paths as a message lists them.
+pub fn shown(paths: &[PathBuf]) -> String {
+    let names: Vec<String> = paths.iter().map(|p| p.display().to_string()).collect();
+    names.join(", ")
+}
+
 /// The name of the chunk of runs `r`.
 pub fn chunk_name(r: &Range<u64>) -> String {
     format!("chunk-{}-{}.parquet", r.start, r.end)
