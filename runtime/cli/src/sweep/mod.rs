@@ -71,7 +71,7 @@ pub struct SweepCli {
     /// `merge DIR`.
     #[command(subcommand)]
     pub merge: Option<SweepCommand>,
-    /// The scenario TOML file, with a [sweep] table.
+    /// The scenario TOML file, with its sweep table (SCENARIOS.md, "Sweeps").
     #[arg(required = true)]
     pub file: Option<PathBuf>,
     /// Output directory.
