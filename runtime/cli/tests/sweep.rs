@@ -11,8 +11,12 @@ use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
 fn maarco() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_maarco"));
-    // A test machine inside a job array must not shard these runs.
+    maarco_env(Command::new(env!("CARGO_BIN_EXE_maarco")))
+}
+
+/// `c` without the job array's variables: a test machine inside a job array must not
+/// shard these runs.
+fn maarco_env(mut c: Command) -> Command {
     for k in [
         "SLURM_ARRAY_TASK_ID",
         "SLURM_ARRAY_TASK_COUNT",
@@ -88,10 +92,23 @@ fn read(path: &Path) -> (BTreeMap<String, Values>, BTreeMap<String, String>) {
     (names.zip(cols).collect(), r.metadata())
 }
 
-/// Equal value for value (bit for bit: NaN never occurs, null is null).
+/// Equal value for value (bit for bit: NaN never occurs, null is null), and in metadata.
 fn assert_same(a: &Path, b: &Path) {
-    let (ca, ma) = read(a);
-    let (cb, mb) = read(b);
+    assert_same_but(a, b, &[]);
+}
+
+/// Equal value for value, and in metadata but for the sweep metadata's `keys` (such as
+/// `scenario`, the file's name as given on the command line).
+fn assert_same_but(a: &Path, b: &Path, keys: &[&str]) {
+    let (ca, mut ma) = read(a);
+    let (cb, mut mb) = read(b);
+    for m in [&mut ma, &mut mb] {
+        let mut doc: serde_json::Value = serde_json::from_str(&m["maarco.sweep"]).unwrap();
+        for k in keys {
+            doc.as_object_mut().unwrap().remove(*k);
+        }
+        m.insert("maarco.sweep".into(), doc.to_string());
+    }
     assert_eq!(ca.keys().collect::<Vec<_>>(), cb.keys().collect::<Vec<_>>());
     for (name, va) in &ca {
         assert!(
@@ -659,4 +676,160 @@ fn a_user_folder_is_never_written_into() {
         fs::read_to_string(out.join("runs.parquet")).unwrap(),
         "mine"
     );
+}
+
+/// The code block of `docs/cluster.md` whose info string names `file=NAME`.
+fn cluster_block(doc: &str, name: &str) -> String {
+    let open = doc
+        .lines()
+        .position(|l| l.starts_with("```") && l.ends_with(&format!("file={name}")))
+        .unwrap_or_else(|| panic!("docs/cluster.md has no block file={name}"));
+    doc.lines()
+        .skip(open + 1)
+        .take_while(|l| !l.starts_with("```"))
+        .map(|l| format!("{l}\n"))
+        .collect()
+}
+
+/// The JSON-style `command: [...]` of a manifest.
+fn manifest_command(yaml: &str) -> Vec<String> {
+    let line = yaml
+        .lines()
+        .find_map(|l| l.trim().strip_prefix("command:"))
+        .expect("a command");
+    serde_json::from_str(line.trim()).expect("the command is a flow sequence of strings")
+}
+
+/// The number after `key:` in a manifest.
+fn manifest_number(yaml: &str, key: &str) -> u64 {
+    yaml.lines()
+        .find_map(|l| l.trim().strip_prefix(&format!("{key}:")))
+        .and_then(|v| v.trim().parse().ok())
+        .unwrap_or_else(|| panic!("no {key}"))
+}
+
+/// `children`, all started, each waited for and required to succeed.
+fn all_succeed(children: Vec<std::process::Child>, what: &str) {
+    for c in children {
+        let out = c.wait_with_output().unwrap();
+        assert!(
+            out.status.success(),
+            "{what}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+}
+
+/// docs/cluster.md as written: the Slurm array script run by bash once per task with the
+/// variables Slurm sets, the Indexed Job's command once per completion index, each as a
+/// separate process at the same time, then each merge; both equal the unsharded sweep.
+#[test]
+fn the_cluster_recipes_run_as_written() {
+    let doc = fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../docs/cluster.md"
+    ))
+    .unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let file = scenario(tmp.path(), 1.0, 12);
+    let whole = tmp.path().join("whole");
+    sweep(&file, &whole, &[]);
+    let bin = Path::new(env!("CARGO_BIN_EXE_maarco")).parent().unwrap();
+    let path = format!(
+        "{}:{}",
+        bin.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+
+    // Slurm: the script, in the folder of sweep.toml.
+    let slurm = tmp.path().join("slurm");
+    fs::create_dir(&slurm).unwrap();
+    fs::copy(&file, slurm.join("sweep.toml")).unwrap();
+    let script = cluster_block(&doc, "maarco-sweep.sbatch");
+    fs::write(slurm.join("maarco-sweep.sbatch"), &script).unwrap();
+    let array = script
+        .lines()
+        .find_map(|l| l.strip_prefix("#SBATCH --array="))
+        .expect("an --array line");
+    let (lo, hi) = array.split_once('-').unwrap();
+    let (lo, hi): (u64, u64) = (lo.parse().unwrap(), hi.parse().unwrap());
+    let tasks: Vec<_> = (lo..=hi)
+        .map(|id| {
+            maarco_env(Command::new("bash"))
+                .arg("maarco-sweep.sbatch")
+                .current_dir(&slurm)
+                .env("PATH", &path)
+                .env("SLURM_ARRAY_TASK_ID", id.to_string())
+                .env("SLURM_ARRAY_TASK_COUNT", (hi - lo + 1).to_string())
+                .env("SLURM_ARRAY_TASK_MIN", lo.to_string())
+                .env("SLURM_ARRAY_TASK_MAX", hi.to_string())
+                .env("SLURM_ARRAY_TASK_STEP", "1")
+                .env("SLURM_CPUS_PER_TASK", "1")
+                .stderr(Stdio::piped())
+                .spawn()
+                .unwrap()
+        })
+        .collect();
+    all_succeed(tasks, "a Slurm array task");
+    let merge = doc
+        .lines()
+        .find_map(|l| {
+            l.split_once("--wrap '")
+                .map(|(_, w)| w.trim_end_matches('\''))
+        })
+        .expect("the merge's --wrap");
+    let out = maarco_env(Command::new("bash"))
+        .args(["-c", merge])
+        .current_dir(&slurm)
+        .env("PATH", &path)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let merged = slurm.join("sweep-out/runs.parquet");
+    assert_same_but(&whole.join("runs.parquet"), &merged, &["scenario"]);
+
+    // Kubernetes: /data is a folder of the test.
+    let data = tmp.path().join("data");
+    fs::create_dir(&data).unwrap();
+    fs::copy(&file, data.join("sweep.toml")).unwrap();
+    let job = cluster_block(&doc, "maarco-sweep-job.yaml");
+    let count = manifest_number(&job, "completions");
+    let on_volume = |args: Vec<String>| -> Vec<String> {
+        args.into_iter()
+            .map(|a| a.replacen("/data", data.to_str().unwrap(), 1))
+            .collect()
+    };
+    let command = on_volume(manifest_command(&job));
+    assert_eq!(command[0], "maarco");
+    let at = command
+        .iter()
+        .position(|a| a == "--shards")
+        .expect("--shards");
+    assert_eq!(
+        command[at + 1],
+        count.to_string(),
+        "--shards is completions"
+    );
+    let pods: Vec<_> = (0..count)
+        .map(|i| {
+            maarco()
+                .args(&command[1..])
+                .env("JOB_COMPLETION_INDEX", i.to_string())
+                .stderr(Stdio::piped())
+                .spawn()
+                .unwrap()
+        })
+        .collect();
+    all_succeed(pods, "a pod of the Indexed Job");
+    let merge = on_volume(manifest_command(&cluster_block(
+        &doc,
+        "maarco-sweep-merge.yaml",
+    )));
+    ok(&merge[1..].iter().map(String::as_str).collect::<Vec<_>>());
+    let merged = data.join("sweep-out/runs.parquet");
+    assert_same_but(&whole.join("runs.parquet"), &merged, &["scenario"]);
 }

@@ -233,7 +233,11 @@ pub fn page(meta: &SweepMeta, files: &[PathBuf]) -> Result<String, Error> {
 turn_radius counts only the runs that turn (heading change of at least 0.01 rad over the last quarter).</p>\n");
     h.push_str("<h2>Histograms (every run that reached its end)</h2>\n<div class=\"grid\">\n");
     for (k, (_, name, u)) in wanted.metrics.iter().enumerate() {
-        h.push_str(&histogram(name, u, &hist[k], stats[k].range())?);
+        if stats[k].n == 0 {
+            h.push_str(&no_values(name));
+        } else {
+            h.push_str(&histogram(name, u, &hist[k], stats[k].range())?);
+        }
     }
     h.push_str("</div>\n");
     for (j, (_, sname, su)) in wanted.swept.iter().enumerate() {
@@ -249,12 +253,26 @@ turn_radius counts only the runs that turn (heading change of at least 0.01 rad 
                 .map(|p| (p[nm + j], p[k]))
                 .filter(|(x, y)| x.is_finite() && y.is_finite())
                 .collect();
-            h.push_str(&scatter((sname, su), (name, u), &xy)?);
+            if xy.is_empty() {
+                h.push_str(&no_values(name));
+            } else {
+                h.push_str(&scatter((sname, su), (name, u), &xy)?);
+            }
         }
         h.push_str("</div>\n");
     }
     h.push_str("</body></html>\n");
     Ok(h)
+}
+
+/// In place of a figure of a metric no run has (no run turns): a line saying so.
+fn no_values(name: &str) -> String {
+    let why = if name == "turn_radius" {
+        "no run turns (heading change under 0.01 rad over the last quarter)"
+    } else {
+        "no run has a value"
+    };
+    format!("<p class=\"note empty\">{}: {why}.</p>\n", esc(name))
 }
 
 /// `(name, unit)` of every column, from the metadata.
@@ -278,7 +296,7 @@ fn head(meta: &SweepMeta, runs: u64, ok: u64, failures: &[(String, u64)]) -> Str
     let mut h = format!(
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\">\n\
 <meta http-equiv=\"Content-Security-Policy\" content=\"{CSP}\">\n<title>{t}</title>\n<style>\
-body{{font-family:sans-serif;margin:2em;max-width:1100px}} table{{border-collapse:collapse}} \
+body{{font-family:sans-serif;margin:2em;max-width:1100px}} h1{{overflow-wrap:anywhere}} table{{border-collapse:collapse}} \
 td,th{{border:1px solid #999;padding:4px 8px;text-align:right}} td:first-child{{text-align:left}} \
 .grid{{display:flex;flex-wrap:wrap;gap:8px}} .grid svg{{border:1px solid #ccc}} .bad{{color:#b00}} \
 .note{{color:#445;font-size:90%}}</style></head><body>\n<h1>{t}</h1>\n",
