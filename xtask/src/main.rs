@@ -12,7 +12,8 @@
 //!   --check` and the model-change check; at the end a table of the time each step took. Installs `m4` (needed to build GMP) and
 //!   `chromium` (the browser test) when missing.
 //!   The Python package (`bindings/python`) is built into the one virtualenv of the xtask
-//!   ([`python`]) and its pytest suite and example run.
+//!   ([`python`]) and its pytest suite and example run, with the CLI's Python checks
+//!   (`runtime/cli/tests/python`: a run's CSV read by NumPy and pandas).
 //! - `cargo xtask model-change-check`: `docs/writing-a-model.md` run in a scratch copy of
 //!   the workspace (its commands, its one edit of the model file, which adds a parameter
 //!   and an input), and the change checked to reach `maarco models`, `maarco eval` and
@@ -559,11 +560,19 @@ fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
     s.run("python: pip install ./bindings/python", || {
         python::install_package(&root(), &venv, &lint_env())
     })?;
-    s.run("python: pytest (with the example)", || {
+    // With the CLI's own Python checks: a run's CSV read by NumPy and pandas as
+    // SCENARIOS.md says.
+    s.run("python: pytest (with the example, the CSV readers)", || {
         run(venv
             .python()
             .current_dir(root())
-            .args(["-m", "pytest", "-q", "bindings/python/tests"])
+            .args([
+                "-m",
+                "pytest",
+                "-q",
+                "bindings/python/tests",
+                "runtime/cli/tests/python",
+            ])
             .env(
                 "MAARCO_BIN",
                 model_change::target_dir(&root()).join("debug/maarco"),

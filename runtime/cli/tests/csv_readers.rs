@@ -3,13 +3,12 @@
 //! plain `pandas.read_csv(f)` take it as it is (SCENARIOS.md gives the two lines); the
 //! metadata (model, units, completeness) is the `NAME.json` beside it.
 //!
-//! The plain-Rust check always runs. The NumPy and pandas ones run where a Python imports
-//! them (`$MAARCO_PYTHON`, the xtask's virtualenv in the target directory, `python3`), and
-//! say on stderr when they are skipped.
+//! This is the plain-Rust check. NumPy and pandas run the two lines of SCENARIOS.md in
+//! `runtime/cli/tests/python/test_csv_readers.py`, which `cargo xtask test` runs in its
+//! Python step (the virtualenv has both, `xtask/python-requirements.txt`).
 
 use std::fs;
 use std::path::Path;
-use std::process::Command;
 
 fn simulate(d: &Path) -> std::path::PathBuf {
     fs::write(
@@ -65,80 +64,4 @@ fn the_csv_is_a_header_and_rows() {
         .map(|c| c["name"].as_str().unwrap())
         .collect();
     assert_eq!(names, header, "the metadata names the CSV's columns");
-}
-
-/// The Pythons to try: `$MAARCO_PYTHON`, the virtualenv `cargo xtask test` keeps in the
-/// target directory (NumPy is in it), `python3`.
-fn pythons() -> Vec<std::path::PathBuf> {
-    let mut v: Vec<std::path::PathBuf> = std::env::var_os("MAARCO_PYTHON")
-        .map(Into::into)
-        .into_iter()
-        .collect();
-    // target/<profile>/deps/<this test>: the target directory is three up.
-    if let Some(target) = std::env::current_exe()
-        .ok()
-        .and_then(|e| e.ancestors().nth(3).map(Path::to_path_buf))
-    {
-        v.push(target.join("python-venv/bin/python"));
-    }
-    v.push("python3".into());
-    v
-}
-
-/// `python -c SCRIPT CSV` with the first of [`pythons`] that imports `module`, or `None`
-/// (said) when none does.
-fn python(module: &str, script: &str, csv: &Path) -> Option<String> {
-    let imports = |exe: &std::path::PathBuf| {
-        Command::new(exe)
-            .args(["-c", &format!("import {module}")])
-            .output()
-            .is_ok_and(|o| o.status.success())
-    };
-    let Some(exe) = pythons().into_iter().find(imports) else {
-        eprintln!("skipped: no Python here imports {module} (set MAARCO_PYTHON to one that does)");
-        return None;
-    };
-    let o = Command::new(&exe)
-        .args(["-c", script])
-        .arg(csv)
-        .output()
-        .unwrap();
-    assert!(
-        o.status.success(),
-        "{module}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    Some(String::from_utf8_lossy(&o.stdout).trim().to_string())
-}
-
-#[test]
-fn numpy_and_pandas_read_it_in_one_line() {
-    let sandbox = tempfile::tempdir().unwrap();
-    let csv = simulate(sandbox.path());
-    let text = fs::read_to_string(&csv).unwrap();
-    let header = text.lines().next().unwrap();
-    let last_t: f64 = text
-        .lines()
-        .last()
-        .unwrap()
-        .split(',')
-        .next()
-        .unwrap()
-        .parse()
-        .unwrap();
-    // The lines of SCENARIOS.md, then what they read.
-    let numpy = "import sys, numpy\n\
-                 d = numpy.genfromtxt(sys.argv[1], delimiter=',', names=True)\n\
-                 print(','.join(d.dtype.names)); print(len(d)); print(repr(float(d['t'][-1])))";
-    if let Some(out) = python("numpy", numpy, &csv) {
-        let lines: Vec<&str> = out.lines().collect();
-        assert_eq!(lines, [header, "21", &format!("{last_t:?}")], "numpy");
-    }
-    let pandas = "import sys, pandas\n\
-                  d = pandas.read_csv(sys.argv[1])\n\
-                  print(','.join(d.columns)); print(len(d)); print(repr(float(d['t'].iloc[-1])))";
-    if let Some(out) = python("pandas", pandas, &csv) {
-        let lines: Vec<&str> = out.lines().collect();
-        assert_eq!(lines, [header, "21", &format!("{last_t:?}")], "pandas");
-    }
 }
