@@ -2,7 +2,10 @@
 //! variants). No I/O and no
 //! file formats: a scenario comes in as values, samples go out as values.
 //!
-//! - [`model`]: [`RoverModel`], the interface the simulator needs from a model.
+//! - [`model`]: [`RoverModel`], the interface the simulator needs from a model, and the
+//!   types it speaks in (vectors, matrices, [`model::Jacobians`]).
+//! - [`params`]: a model's parameters given, defaulted or derived from their formulas,
+//!   each checked against its domain ([`params::Given`], [`ParamError`]).
 //! - [`rover`]: [`Rover`], that interface on any generated vehicle model
 //!   (`maarco_generated::model::Vehicle`), parameters checked against their domains.
 //! - [`attitude`]: Euler angles and unit quaternions; [`AttitudeMode`].
@@ -37,6 +40,7 @@ pub mod grid;
 pub mod linear;
 pub mod mass;
 pub mod model;
+pub mod params;
 pub mod profiles;
 pub mod rover;
 pub mod scenario;

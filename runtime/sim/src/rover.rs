@@ -2,13 +2,12 @@
 //! parameter set, as the [`RoverModel`] the simulator calls. The one adapter between
 //! the simulator and the generated code; it serves every generated vehicle model.
 
-use crate::linear::Jacobians;
-use crate::model::{Mat3, Mat6, RoverModel, Vec6};
-use crate::vehicles::params::{Given, resolve};
+use crate::model::{Jacobians, Mat3, Mat6, RoverModel, Vec6};
+use crate::params::{Given, resolve};
 use maarco_generated::model::{BodyPose, ModelInfo, Vehicle};
 use std::fmt;
 
-pub use crate::vehicles::params::ParamError;
+pub use crate::params::ParamError;
 
 /// The generated vehicle model `V` with one parameter set.
 pub struct Rover<V: Vehicle> {
@@ -50,7 +49,7 @@ impl<V: Vehicle> Rover<V> {
 
     /// The model with `values[i]` for `INFO.params[i]`, every `None` (and every missing
     /// entry) its default (derived ones from the others), every value checked against its
-    /// domain ([`crate::vehicles::params::resolve`]).
+    /// domain ([`crate::params::resolve`]).
     pub fn new(values: &[Option<f64>]) -> Result<Rover<V>, ParamError> {
         let mut resolved = vec![0.0; V::INFO.params.len()];
         resolve::<V>(Given::Values(values), &mut resolved).map(Rover::from_params)

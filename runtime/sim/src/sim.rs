@@ -10,7 +10,9 @@ use crate::dynamics::{
 use crate::grid::OutputGrid;
 use crate::mass::{self, MassMatrixError, short};
 use crate::model::{Mat6, RoverModel, Vec6};
-use maarco_ode::{self as ode, FailureKind, IntegrationError, Options, OutputTimes, Stats};
+use maarco_ode::{
+    self as ode, FailureKind, IntegrationError, OdeSystem, Options, OutputTimes, Stats,
+};
 use nalgebra::SVector;
 use std::cell::{Cell, RefCell};
 use std::fmt;
@@ -405,9 +407,6 @@ impl Attitudes {
     }
 }
 
-/// What writes an output row: time, position, Euler angles, quaternion, speeds.
-type RowFn<'a> = dyn FnMut(f64, [f64; 3], [f64; 3], [f64; 4], [f64; 6]) + 'a;
-
 /// A state vector's parts: position, attitude (one form), speeds.
 type Parts = ([f64; 3], Option<[f64; 3]>, Option<[f64; 4]>, [f64; 6]);
 
@@ -437,53 +436,74 @@ struct Loop<'a> {
     own: &'a dyn Fn(f64, &mut [f64]),
 }
 
-fn run<M: RoverModel, S: InputSchedule<M>>(
-    model: &M,
-    inputs: &S,
-    cfg: &SimConfig,
-    observer: &mut dyn Observer<M::Inputs>,
-    mut control: Option<Loop<'_>>,
-) -> RunReport {
-    let grid = OutputGrid::new(cfg.duration, cfg.output_interval);
-    let mut bps: Vec<f64> = inputs.breakpoints(0.0, cfg.duration);
-    bps.retain(|&b| b > 0.0 && b < cfg.duration);
-    bps.sort_by(f64::total_cmp);
-    bps.dedup();
-    bps.push(cfg.duration);
-    let mut samples = control
-        .as_ref()
-        .map(|c| SampleTimes::new(c.controller.interval(), cfg.duration));
-    let has_controller = control.is_some();
+/// A state layout's system as a run integrates it: its mass solver (which says why a
+/// state turned non-finite) and the parts of its state vector.
+trait Layout<M: RoverModel, const N: usize>: OdeSystem<N> {
+    /// The system's mass solver.
+    fn solver(&self) -> &MassSolver<M::Configuration>;
+    /// Position, attitude (in this layout's form) and speeds of `y`.
+    fn parts(y: &SVector<f64, N>) -> Parts;
+}
 
-    let observer = RefCell::new(observer);
-    let mut rows = 0;
-    let mut stats = Stats::default();
-    let mut solver = MassSolver::default();
-    // M for the output-time energies, kept while its configuration inputs are unchanged.
-    let mut mass: Option<(M::Configuration, Mat6)> = None;
-    let c0 = dcm_from_euler(cfg.q0[3], cfg.q0[4], cfg.q0[5]);
-    let attitudes = RefCell::new(Attitudes {
-        prev_euler: [cfg.q0[3], cfg.q0[4], cfg.q0[5]],
-        prev_quat: quaternion::from_dcm(&c0),
-    });
-    let mut failure = None;
-    let mut stopped_at = None;
-    let mut controller_stop = None;
+impl<M: RoverModel, S: InputSchedule<M>> Layout<M, 13> for QuaternionSystem<'_, M, S> {
+    fn solver(&self) -> &MassSolver<M::Configuration> {
+        &self.solver
+    }
+    fn parts(y: &SVector<f64, 13>) -> Parts {
+        (
+            [y[0], y[1], y[2]],
+            None,
+            Some([y[3], y[4], y[5], y[6]]),
+            std::array::from_fn(|i| y[7 + i]),
+        )
+    }
+}
 
-    // One output row from the observed attitude.
-    let mut row = |t: f64, pos: [f64; 3], e: [f64; 3], qt: [f64; 4], u: [f64; 6]| {
-        let inp = inputs.at(t);
-        let m = match &mass {
-            Some((c, m)) if M::is_for(c, &inp) => m,
-            _ => {
-                let c = model.configure(&inp);
-                let m = model.configured_mass_matrix(&c);
-                &mass.insert((c, Mat6::from_fn(|i, j| m[i][j]))).1
-            }
+impl<M: RoverModel, S: InputSchedule<M>> Layout<M, 12> for EulerSystem<'_, M, S> {
+    fn solver(&self) -> &MassSolver<M::Configuration> {
+        &self.solver
+    }
+    fn parts(y: &SVector<f64, 12>) -> Parts {
+        (
+            [y[0], y[1], y[2]],
+            Some([y[3], y[4], y[5]]),
+            None,
+            std::array::from_fn(|i| y[6 + i]),
+        )
+    }
+}
+
+/// The output rows of a run as its observer gets them: the inputs and `M` (for the
+/// kinetic energy) at the row's time, `M` kept while its configuration inputs are
+/// unchanged, and the attitude made continuous. Shared by the integrator's output and
+/// step callbacks, hence the cells.
+struct Rows<'a, M: RoverModel, S> {
+    model: &'a M,
+    inputs: &'a S,
+    observer: RefCell<&'a mut dyn Observer<M::Inputs>>,
+    count: Cell<usize>,
+    mass: RefCell<Option<(M::Configuration, Mat6)>>,
+    attitudes: RefCell<Attitudes>,
+}
+
+impl<M: RoverModel, S: InputSchedule<M>> Rows<'_, M, S> {
+    /// One output row from the observed attitude.
+    fn row(&self, t: f64, pos: [f64; 3], e: [f64; 3], qt: [f64; 4], u: [f64; 6]) {
+        let inp = self.inputs.at(t);
+        let ke = {
+            let mut mass = self.mass.borrow_mut();
+            let m = match &*mass {
+                Some((c, m)) if M::is_for(c, &inp) => m,
+                _ => {
+                    let c = self.model.configure(&inp);
+                    let m = self.model.configured_mass_matrix(&c);
+                    &mass.insert((c, Mat6::from_fn(|i, j| m[i][j]))).1
+                }
+            };
+            kinetic_energy(m, &Vec6::from(u))
         };
-        let ke = kinetic_energy(m, &Vec6::from(u));
-        rows += 1;
-        observer.borrow_mut().sample(&Sample {
+        self.count.set(self.count.get() + 1);
+        self.observer.borrow_mut().sample(&Sample {
             t,
             q: [pos[0], pos[1], pos[2], e[0], e[1], e[2]],
             quat: qt,
@@ -491,124 +511,212 @@ fn run<M: RoverModel, S: InputSchedule<M>>(
             inputs: inp,
             kinetic_energy: ke,
         });
-    };
-    let progress = |t: f64| observer.borrow_mut().progress(t);
+    }
 
-    // At a segment's start `ta`: a sample time calls the controller (with the state
-    // there), then gives the row at `ta` the integration left out; `Break` ends the run.
-    let mut input_values = vec![0.0; M::INFO.input_scalars.len()];
-    let mut start = |ta: f64,
-                     (pos, euler, quat, u): Parts,
-                     is_sample: bool,
-                     pending_row: bool,
-                     row: &mut RowFn<'_>|
-     -> ControlFlow<()> {
+    /// The row of a state given by its parts.
+    fn state(&self, t: f64, (pos, euler, quat, u): Parts) {
+        let (e, qt) = self.attitudes.borrow_mut().observe(euler, quat);
+        self.row(t, pos, e, qt, u)
+    }
+
+    fn progress(&self, t: f64) -> ControlFlow<()> {
+        self.observer.borrow_mut().progress(t)
+    }
+}
+
+/// The segments of a run: from breakpoint to breakpoint, and with a controller from
+/// sample to sample too; `(end, whether the end is a sample time)`.
+struct Segments {
+    breakpoints: Vec<f64>,
+    next: usize,
+    ta: f64,
+    samples: Option<SampleTimes>,
+}
+
+impl Iterator for Segments {
+    type Item = (f64, bool);
+    fn next(&mut self) -> Option<(f64, bool)> {
+        while self.next < self.breakpoints.len() && self.breakpoints[self.next] <= self.ta {
+            self.next += 1;
+        }
+        let bp = *self.breakpoints.get(self.next)?;
+        let tb = match self.samples.as_mut().and_then(|s| s.after(self.ta)) {
+            Some(s) if s <= bp => (s, true),
+            _ => (bp, false),
+        };
+        self.ta = tb.0;
+        Some(tb)
+    }
+}
+
+/// One run in progress: its rows, its controller, how it ended.
+struct Run<'a, 'c, M: RoverModel, S> {
+    cfg: &'a SimConfig,
+    grid: OutputGrid,
+    rows: Rows<'a, M, S>,
+    control: Option<Loop<'c>>,
+    /// The schedule's own inputs at a sample time, for the controller.
+    input_values: Vec<f64>,
+    stats: Stats,
+    failure: Option<SimFailure>,
+    stopped_at: Option<f64>,
+    controller_stop: Option<f64>,
+}
+
+impl<M: RoverModel, S: InputSchedule<M>> Run<'_, '_, M, S> {
+    /// At a segment's start `ta`: a sample time calls the controller (with the state
+    /// there), then gives the row at `ta` the integration left out; `Break` ends the run.
+    fn start(
+        &mut self,
+        ta: f64,
+        (pos, euler, quat, u): Parts,
+        is_sample: bool,
+        pending_row: bool,
+    ) -> ControlFlow<()> {
         if !is_sample && !pending_row {
             return ControlFlow::Continue(());
         }
-        let (e, qt) = attitudes.borrow_mut().observe(euler, quat);
-        if let (true, Some(c)) = (is_sample, control.as_mut()) {
-            (c.own)(ta, &mut input_values);
+        let (e, qt) = self.rows.attitudes.borrow_mut().observe(euler, quat);
+        if let (true, Some(c)) = (is_sample, self.control.as_mut()) {
+            (c.own)(ta, &mut self.input_values);
             let state = ControlState {
                 t: ta,
                 q: [pos[0], pos[1], pos[2], e[0], e[1], e[2]],
                 u,
                 quaternion: qt,
-                inputs: &input_values,
+                inputs: &self.input_values,
             };
             if c.hold.sample(c.controller, &state).is_break() {
-                controller_stop = Some(ta);
+                self.controller_stop = Some(ta);
                 return ControlFlow::Break(());
             }
         }
         if pending_row {
-            row(ta, pos, e, qt, u);
+            self.rows.row(ta, pos, e, qt, u);
         }
         ControlFlow::Continue(())
-    };
+    }
 
-    // Output times of each segment: (t_a, t_b], plus t = 0 in the first.
-    let seg_times = |ta: f64, tb: f64| grid.segment(ta, tb);
-    // How an integration error ends the run: a stop on request, or a failure (a
-    // non-finite state because M was not positive definite named as such).
-    let mut end = |e: IntegrationError,
-                   solver: &MassSolver<M::Configuration>,
-                   at: &dyn Fn(f64) -> M::Inputs| {
+    /// How an integration error ends the run: a stop on request, or a failure (a
+    /// non-finite state because M was not positive definite named as such; `at` gives
+    /// the inputs the integration saw).
+    fn end(
+        &mut self,
+        e: IntegrationError,
+        solver: &MassSolver<M::Configuration>,
+        at: &dyn Fn(f64) -> M::Inputs,
+    ) {
         if e.kind == FailureKind::Stopped {
-            stopped_at = Some(e.t);
+            self.stopped_at = Some(e.t);
             return;
         }
         let mass = match (&e.kind, solver.indefinite()) {
-            (FailureKind::NonFinite, Some(d)) => Some(mass::explain(model, &at(e.t), d)),
+            (FailureKind::NonFinite, Some(d)) => Some(mass::explain(self.rows.model, &at(e.t), d)),
             _ => None,
         };
-        let mut f = SimFailure::new::<M>(e, cfg.attitude);
+        let mut f = SimFailure::new::<M>(e, self.cfg.attitude);
         f.mass = mass;
-        failure = Some(f);
-    };
-    // The segments: from breakpoint to breakpoint, and with a controller from sample to
-    // sample too; `(end, whether the end is a sample time)`.
-    let mut segments = {
-        let mut next_bp = 0;
-        let mut ta = 0.0;
-        std::iter::from_fn(move || {
-            while next_bp < bps.len() && bps[next_bp] <= ta {
-                next_bp += 1;
-            }
-            let bp = *bps.get(next_bp)?;
-            let tb = match samples.as_mut().and_then(|s| s.after(ta)) {
-                Some(s) if s <= bp => (s, true),
-                _ => (bp, false),
-            };
-            ta = tb.0;
-            Some(tb)
-        })
-    };
-
-    macro_rules! segments_of {
-        ($sys:ident, $segment:ident, $y:ident, $parts:expr) => {{
-            let mut ta = 0.0;
-            let mut is_sample = has_controller;
-            let mut pending_row = false;
-            for (tb, sample_end) in &mut segments {
-                if start(ta, $parts(&$y), is_sample, pending_row, &mut row).is_break() {
-                    break;
-                }
-                $segment.end.set(tb);
-                let mut times = Before {
-                    times: seg_times(ta, tb),
-                    end: if sample_end { tb } else { f64::INFINITY },
-                };
-                let r = ode::integrate(
-                    &mut $sys,
-                    ta,
-                    $y,
-                    tb,
-                    &cfg.options,
-                    &mut times,
-                    |t, y| {
-                        let (pos, euler, quat, u) = $parts(y);
-                        let (e, qt) = attitudes.borrow_mut().observe(euler, quat);
-                        row(t, pos, e, qt, u)
-                    },
-                    &progress,
-                    &mut stats,
-                );
-                match r {
-                    Ok(y1) => $y = y1,
-                    Err(e) => {
-                        end(e, &$sys.solver, &|t| segment_at::<M, S>(&$segment, t));
-                        break;
-                    }
-                }
-                pending_row = sample_end && times.times.peek(0) == Some(tb);
-                is_sample = sample_end;
-                ta = tb;
-            }
-        }};
+        self.failure = Some(f);
     }
 
-    match cfg.attitude {
+    /// Integrate `sys` from the state `y` over `segments`, `segment` telling it where the
+    /// current one ends; output times of each segment are `(t_a, t_b]`, plus `t = 0` in
+    /// the first.
+    fn integrate<L: Layout<M, N>, const N: usize>(
+        &mut self,
+        sys: &mut L,
+        segment: &Segment<'_, S>,
+        mut y: SVector<f64, N>,
+        segments: Segments,
+    ) {
+        let mut ta = 0.0;
+        let mut is_sample = self.control.is_some();
+        let mut pending_row = false;
+        for (tb, sample_end) in segments {
+            if self
+                .start(ta, L::parts(&y), is_sample, pending_row)
+                .is_break()
+            {
+                break;
+            }
+            segment.end.set(tb);
+            let mut times = Before {
+                times: self.grid.segment(ta, tb),
+                end: if sample_end { tb } else { f64::INFINITY },
+            };
+            let rows = &self.rows;
+            let r = ode::integrate(
+                sys,
+                ta,
+                y,
+                tb,
+                &self.cfg.options,
+                &mut times,
+                |t, y| rows.state(t, L::parts(y)),
+                |t| rows.progress(t),
+                &mut self.stats,
+            );
+            match r {
+                Ok(y1) => y = y1,
+                Err(e) => {
+                    self.end(e, sys.solver(), &|t| segment_at::<M, S>(segment, t));
+                    break;
+                }
+            }
+            pending_row = sample_end && times.times.peek(0) == Some(tb);
+            is_sample = sample_end;
+            ta = tb;
+        }
+    }
+}
+
+fn run<M: RoverModel, S: InputSchedule<M>>(
+    model: &M,
+    inputs: &S,
+    cfg: &SimConfig,
+    observer: &mut dyn Observer<M::Inputs>,
+    control: Option<Loop<'_>>,
+) -> RunReport {
+    let mut breakpoints: Vec<f64> = inputs.breakpoints(0.0, cfg.duration);
+    breakpoints.retain(|&b| b > 0.0 && b < cfg.duration);
+    breakpoints.sort_by(f64::total_cmp);
+    breakpoints.dedup();
+    breakpoints.push(cfg.duration);
+    let segments = Segments {
+        breakpoints,
+        next: 0,
+        ta: 0.0,
+        samples: control
+            .as_ref()
+            .map(|c| SampleTimes::new(c.controller.interval(), cfg.duration)),
+    };
+    let c0 = dcm_from_euler(cfg.q0[3], cfg.q0[4], cfg.q0[5]);
+    let mut run = Run {
+        cfg,
+        grid: OutputGrid::new(cfg.duration, cfg.output_interval),
+        rows: Rows {
+            model,
+            inputs,
+            observer: RefCell::new(observer),
+            count: Cell::new(0),
+            mass: RefCell::new(None),
+            attitudes: RefCell::new(Attitudes {
+                prev_euler: [cfg.q0[3], cfg.q0[4], cfg.q0[5]],
+                prev_quat: quaternion::from_dcm(&c0),
+            }),
+        },
+        control,
+        input_values: vec![0.0; M::INFO.input_scalars.len()],
+        stats: Stats::default(),
+        failure: None,
+        stopped_at: None,
+        controller_stop: None,
+    };
+    let segment = Segment {
+        schedule: inputs,
+        end: Cell::new(cfg.duration),
+    };
+    let factorizations = match cfg.attitude {
         AttitudeMode::Quaternion => {
             let q = quaternion::from_dcm(&c0);
             let mut y = SVector::<f64, 13>::zeros();
@@ -621,25 +729,13 @@ fn run<M: RoverModel, S: InputSchedule<M>>(
             for i in 0..6 {
                 y[7 + i] = cfg.u0[i];
             }
-            let segment = Segment {
-                schedule: inputs,
-                end: Cell::new(cfg.duration),
-            };
             let mut sys = QuaternionSystem {
                 model,
                 inputs: &segment,
-                solver: std::mem::take(&mut solver),
+                solver: MassSolver::default(),
             };
-            let parts = |y: &SVector<f64, 13>| -> Parts {
-                (
-                    [y[0], y[1], y[2]],
-                    None,
-                    Some([y[3], y[4], y[5], y[6]]),
-                    std::array::from_fn(|i| y[7 + i]),
-                )
-            };
-            segments_of!(sys, segment, y, parts);
-            solver = sys.solver;
+            run.integrate(&mut sys, &segment, y, segments);
+            sys.solver.factorizations
         }
         AttitudeMode::Euler => {
             let mut y = SVector::<f64, 12>::zeros();
@@ -647,34 +743,22 @@ fn run<M: RoverModel, S: InputSchedule<M>>(
                 y[i] = cfg.q0[i];
                 y[6 + i] = cfg.u0[i];
             }
-            let segment = Segment {
-                schedule: inputs,
-                end: Cell::new(cfg.duration),
-            };
             let mut sys = EulerSystem {
                 model,
                 inputs: &segment,
-                solver: std::mem::take(&mut solver),
+                solver: MassSolver::default(),
             };
-            let parts = |y: &SVector<f64, 12>| -> Parts {
-                (
-                    [y[0], y[1], y[2]],
-                    Some([y[3], y[4], y[5]]),
-                    None,
-                    std::array::from_fn(|i| y[6 + i]),
-                )
-            };
-            segments_of!(sys, segment, y, parts);
-            solver = sys.solver;
+            run.integrate(&mut sys, &segment, y, segments);
+            sys.solver.factorizations
         }
-    }
+    };
     RunReport {
-        failure,
-        stopped_at,
-        controller_stop,
-        stats,
-        factorizations: solver.factorizations,
-        rows,
+        failure: run.failure,
+        stopped_at: run.stopped_at,
+        controller_stop: run.controller_stop,
+        stats: run.stats,
+        factorizations,
+        rows: run.rows.count.get(),
     }
 }
 

@@ -31,9 +31,8 @@ pub mod trim;
 
 use crate::attitude::euler::dcm_from_euler;
 use crate::mass::{self, MassMatrixError};
-use crate::model::{Mat3, Mat6, RoverModel, Vec6};
+use crate::model::{Jacobians, Mat3, Mat6, RoverModel, Vec6, non_finite};
 use crate::spd6::Spd6;
-use maarco_generated::model::VehicleJacobians;
 use nalgebra::{DMatrix, SMatrix};
 use std::fmt;
 
@@ -49,97 +48,21 @@ pub type Vec12 = SMatrix<f64, 12, 1>;
 /// rotations of the chassis about its own axes, the axes of the 4th, 5th and 6th speeds.
 pub const LOCAL_ROTATIONS: [&str; 3] = ["rot_1", "rot_2", "rot_3"];
 
-/// The first derivatives of a model's equations at one point (row = output component,
-/// column = variable), from the generated Jacobians.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Jacobians {
-    /// `df_r / dq_c`.
-    pub df_dq: Mat6,
-    /// `df_r / du_c`.
-    pub df_du: Mat6,
-    /// `df_r / dw_c`, 6 x `INFO.input_scalars.len()`.
-    pub df_dw: DMatrix<f64>,
-    /// `df_r / dC_ij` (column `3 i + j`) for the attitude `C = R[C]O`.
-    pub df_dattitude: SMatrix<f64, 6, 9>,
-    /// `dM / dz_n` for `z_n = INFO.configuration_inputs[n]`.
-    pub dm_dz: Vec<Mat6>,
-    /// `dq'_r / dq_c`.
-    pub dqdot_dq: Mat6,
-    /// `dq'_r / du_c`.
-    pub dqdot_du: Mat6,
-}
-
-impl Jacobians {
-    /// The generated Jacobians `j` as matrices.
-    pub fn from_generated<J: VehicleJacobians>(j: &J) -> Jacobians {
-        let m6 = |a: &[[f64; 6]; 6]| Mat6::from_fn(|r, c| a[r][c]);
-        let dw = j.df_dw();
-        // Six rows of one column per scalar input.
-        let n_w = dw.len() / 6;
-        Jacobians {
-            df_dq: m6(j.df_dq()),
-            df_du: m6(j.df_du()),
-            df_dw: DMatrix::from_row_slice(6, n_w, dw),
-            df_dattitude: SMatrix::from_fn(|r, c| j.df_dattitude()[r][c]),
-            dm_dz: j.dm_dz().iter().map(m6).collect(),
-            dqdot_dq: m6(j.dqdot_dq()),
-            dqdot_du: m6(j.dqdot_du()),
+/// `df/ddelta` (6x3) of the Jacobians `j` at the attitude `c0`: the derivative of `f` with
+/// respect to the local attitude coordinates, `C(delta) = (I - [delta x]) c0`.
+pub fn df_dlocal(j: &Jacobians, c0: &Mat3) -> SMatrix<f64, 6, 3> {
+    let mut out = SMatrix::<f64, 6, 3>::zeros();
+    for k in 0..3 {
+        let mut e = nalgebra::Vector3::zeros();
+        e[k] = 1.0;
+        let dc = -skew(&e) * c0;
+        for r in 0..6 {
+            out[(r, k)] = (0..9)
+                .map(|ij| j.df_dattitude[(r, ij)] * dc[(ij / 3, ij % 3)])
+                .sum();
         }
     }
-
-    /// The first entry that is not a finite number, as `name[row][column]` (`dm_dz[n][r][c]`).
-    pub fn first_non_finite(&self) -> Option<String> {
-        let six = [
-            ("df_dq", &self.df_dq),
-            ("df_du", &self.df_du),
-            ("dqdot_dq", &self.dqdot_dq),
-            ("dqdot_du", &self.dqdot_du),
-        ];
-        for (name, m) in six {
-            if let Some(at) = non_finite(m.nrows(), m.ncols(), |r, c| m[(r, c)]) {
-                return Some(format!("{name}{at}"));
-            }
-        }
-        let dw = &self.df_dw;
-        if let Some(at) = non_finite(dw.nrows(), dw.ncols(), |r, c| dw[(r, c)]) {
-            return Some(format!("df_dw{at}"));
-        }
-        let da = &self.df_dattitude;
-        if let Some(at) = non_finite(6, 9, |r, c| da[(r, c)]) {
-            return Some(format!("df_dattitude{at}"));
-        }
-        for (n, m) in self.dm_dz.iter().enumerate() {
-            if let Some(at) = non_finite(6, 6, |r, c| m[(r, c)]) {
-                return Some(format!("dm_dz[{n}]{at}"));
-            }
-        }
-        None
-    }
-
-    /// `df/ddelta` (6x3) at the attitude `c0`: the derivative of `f` with respect to the
-    /// local attitude coordinates, `C(delta) = (I - [delta x]) c0`.
-    pub fn df_dlocal(&self, c0: &Mat3) -> SMatrix<f64, 6, 3> {
-        let mut out = SMatrix::<f64, 6, 3>::zeros();
-        for k in 0..3 {
-            let mut e = nalgebra::Vector3::zeros();
-            e[k] = 1.0;
-            let dc = -skew(&e) * c0;
-            for r in 0..6 {
-                out[(r, k)] = (0..9)
-                    .map(|ij| self.df_dattitude[(r, ij)] * dc[(ij / 3, ij % 3)])
-                    .sum();
-            }
-        }
-        out
-    }
-}
-
-/// `[r][c]` of the first non-finite entry of an `rows x cols` matrix.
-fn non_finite(rows: usize, cols: usize, at: impl Fn(usize, usize) -> f64) -> Option<String> {
-    (0..rows)
-        .flat_map(|r| (0..cols).map(move |c| (r, c)))
-        .find(|&(r, c)| !at(r, c).is_finite())
-        .map(|(r, c)| format!("[{r}][{c}]"))
+    out
 }
 
 /// The cross-product matrix: `skew(a) b = a x b`.
@@ -315,7 +238,7 @@ pub fn state_space<M: RoverModel>(
             for c in 0..3 {
                 lower(&mut a, c, j.df_dq.column(c).into_owned());
             }
-            let dl = j.df_dlocal(&c0);
+            let dl = df_dlocal(&j, &c0);
             for k in 0..3 {
                 lower(&mut a, 3 + k, dl.column(k).into_owned());
             }

@@ -192,7 +192,7 @@ fn local_attitude_derivative_matches_forcing_at_rotated_attitudes() {
     let u = Vec6::new(0.3, -0.1, 0.2, 0.1, -0.2, 0.05);
     let j = m.jacobians(&q, &u, &inputs);
     let c0 = dcm_from_euler(q[3], q[4], q[5]);
-    let dl = j.df_dlocal(&c0);
+    let dl = df_dlocal(&j, &c0);
     let cfg = m.configure(&inputs);
     for k in 0..3 {
         let h = 1e-6;

@@ -139,14 +139,12 @@ pub fn trim<M: RoverModel>(
     let (m, _) = factor_mass(model, inputs)?;
     let cfg = model.configure(inputs);
     let force = |u: &Vec6| model.forcing_and_kinematics_in(q, u, inputs, &cfg).0;
-    let finite = |v: &Vec6| v.iter().all(|x| x.is_finite());
     let static_force = force(&Vec6::zeros()).norm();
     if !static_force.is_finite() {
         return Err(TrimError::NonFinite("f(q, 0)".into()));
     }
-    let mut u = *u0;
-    let mut f = force(&u);
-    if !finite(&f) {
+    let f = force(u0);
+    if !f.iter().all(|x| x.is_finite()) {
         return Err(TrimError::NonFinite("f at the starting speeds".into()));
     }
     let start = f.norm();
@@ -155,57 +153,26 @@ pub fn trim<M: RoverModel>(
         M::INFO.input_scalars.len(),
         (0..M::INFO.input_scalars.len()).map(|k| M::input(inputs, k)),
     );
-    let mut dt = opts.dt0;
-    // Newton's method until it cannot go on, then pseudo-transient continuation.
-    let mut continuing = false;
-    let (mut newton, mut continuation) = (0, 0);
-    let mut scale = static_force;
-    let not_found = |reason: String, it: usize, u: &Vec6, r: f64, s: f64| TrimError::NotFound {
-        reason,
-        iterations: it,
-        u: *u,
-        residual: r,
-        scale: s,
+    let mut run = Iteration {
+        u: *u0,
+        f,
+        scale: static_force,
+        dt: opts.dt0,
+        continuing: false,
+        newton: 0,
+        continuation: 0,
     };
     for it in 0..=opts.max_iterations {
-        let jac = model.jacobians(q, &u, inputs);
+        let jac = model.jacobians(q, &run.u, inputs);
         let j = jac.df_du;
         if !j.iter().all(|x| x.is_finite()) {
-            return Err(not_found(
-                "df/du is not finite".into(),
-                it,
-                &u,
-                f.norm(),
-                scale,
-            ));
+            return Err(run.not_found("df/du is not finite".into(), it, run.f.norm()));
         }
-        scale = force_scale(&m, &j, &jac.df_dw, &u, &w, floor);
-        let r = f.norm();
-        if r <= opts.rtol * scale || r == 0.0 {
-            // Converged: a few more plain Newton steps while they still halve |f|, down
-            // to rounding.
-            let mut polished = 0;
-            while polished < 3 && f.norm() > 0.0 {
-                let j = model.jacobians(q, &u, inputs).df_du;
-                let Some(du) = j.lu().solve(&(-f)) else { break };
-                let un = u + du;
-                let fnew = force(&un);
-                let halves = fnew.norm() < 0.5 * f.norm(); // false for NaN too
-                if !halves {
-                    break;
-                }
-                (u, f) = (un, fnew);
-                polished += 1;
-                newton += 1;
-            }
-            return Ok(Trim {
-                u,
-                residual: f,
-                scale,
-                iterations: it + polished,
-                newton_steps: newton,
-                continuation_steps: continuation,
-            });
+        run.scale = force_scale(&m, &j, &jac.df_dw, &run.u, &w, floor);
+        let r = run.f.norm();
+        if r <= opts.rtol * run.scale || r == 0.0 {
+            let polished = run.polish(&force, &|u| model.jacobians(q, u, inputs).df_du);
+            return Ok(run.trim(it + polished));
         }
         if it == opts.max_iterations {
             let why = if r >= 0.5 * start {
@@ -220,52 +187,123 @@ pub fn trim<M: RoverModel>(
                     opts.rtol
                 )
             };
-            return Err(not_found(why, it, &u, r, scale));
+            return Err(run.not_found(why, it, r));
         }
-        if !continuing {
-            match newton_step(&force, &j, &u, &f) {
-                Some((un, fnew)) => {
-                    // A step that gains less than a tenth is a Newton iteration stalling
-                    // at a local minimum of |f|^2, not at a trim point: continue from here
-                    // by pseudo-time steps, to the end.
-                    continuing = fnew.norm() > 0.9 * r;
-                    u = un;
-                    f = fnew;
-                    newton += 1;
-                    continue;
-                }
-                None => continuing = true,
-            }
-        }
-        match continuation_step(&force, &m, &j, &u, &f, &mut dt) {
-            Some((un, fnew)) => {
-                u = un;
-                f = fnew;
-                continuation += 1;
-            }
-            None => {
-                return Err(not_found(
-                    "neither a Newton step nor a pseudo-time step reduces the residual \
-                     (no equilibrium of the speeds near here)"
-                        .into(),
-                    it,
-                    &u,
-                    r,
-                    scale,
-                ));
-            }
-        }
-        if u.norm() > 1e8 * (1.0 + u0.norm()) {
-            return Err(not_found(
+        let Some(step) = run.step(&force, &m, &j) else {
+            return Err(run.not_found(
+                "neither a Newton step nor a pseudo-time step reduces the residual \
+                 (no equilibrium of the speeds near here)"
+                    .into(),
+                it,
+                r,
+            ));
+        };
+        if step == Step::PseudoTime && run.u.norm() > 1e8 * (1.0 + u0.norm()) {
+            let r = run.f.norm();
+            return Err(run.not_found(
                 "the speeds grow without bound (nothing balances the forces)".into(),
                 it,
-                &u,
-                f.norm(),
-                scale,
+                r,
             ));
         }
     }
     unreachable!("the loop returns at its last iteration")
+}
+
+/// The kind of step [`Iteration::step`] took.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Step {
+    Newton,
+    PseudoTime,
+}
+
+/// Where the iteration of [`trim`] is: Newton's method until it cannot go on, then
+/// pseudo-transient continuation.
+struct Iteration {
+    u: Vec6,
+    /// `f` at `u`.
+    f: Vec6,
+    /// The force scale at `u`.
+    scale: f64,
+    /// The pseudo-time step.
+    dt: f64,
+    /// Taking pseudo-time steps (to the end).
+    continuing: bool,
+    newton: usize,
+    continuation: usize,
+}
+
+impl Iteration {
+    /// One step from `u`, `j` the `df/du` there: a Newton step while they work, else a
+    /// pseudo-time step; `None` when neither reduces the residual.
+    fn step(&mut self, force: &dyn Fn(&Vec6) -> Vec6, m: &Mat6, j: &Mat6) -> Option<Step> {
+        if !self.continuing {
+            match newton_step(force, j, &self.u, &self.f) {
+                Some((un, fnew)) => {
+                    // A step that gains less than a tenth is a Newton iteration stalling
+                    // at a local minimum of |f|^2, not at a trim point: continue from here
+                    // by pseudo-time steps, to the end.
+                    self.continuing = fnew.norm() > 0.9 * self.f.norm();
+                    (self.u, self.f) = (un, fnew);
+                    self.newton += 1;
+                    return Some(Step::Newton);
+                }
+                None => self.continuing = true,
+            }
+        }
+        match continuation_step(force, m, j, &self.u, &self.f, &mut self.dt) {
+            Some((un, fnew)) => {
+                (self.u, self.f) = (un, fnew);
+                self.continuation += 1;
+                Some(Step::PseudoTime)
+            }
+            None => None,
+        }
+    }
+
+    /// Converged: a few more plain Newton steps while they still halve |f|, down to
+    /// rounding (`df_du` at the speeds given); the steps taken.
+    fn polish(&mut self, force: &dyn Fn(&Vec6) -> Vec6, df_du: &dyn Fn(&Vec6) -> Mat6) -> usize {
+        let mut polished = 0;
+        while polished < 3 && self.f.norm() > 0.0 {
+            let Some(du) = df_du(&self.u).lu().solve(&(-self.f)) else {
+                break;
+            };
+            let un = self.u + du;
+            let fnew = force(&un);
+            let halves = fnew.norm() < 0.5 * self.f.norm(); // false for NaN too
+            if !halves {
+                break;
+            }
+            (self.u, self.f) = (un, fnew);
+            polished += 1;
+            self.newton += 1;
+        }
+        polished
+    }
+
+    /// The trim point reached after `iterations`.
+    fn trim(&self, iterations: usize) -> Trim {
+        Trim {
+            u: self.u,
+            residual: self.f,
+            scale: self.scale,
+            iterations,
+            newton_steps: self.newton,
+            continuation_steps: self.continuation,
+        }
+    }
+
+    /// No trim point, for `reason`, after `iterations`, the residual `residual`.
+    fn not_found(&self, reason: String, iterations: usize, residual: f64) -> TrimError {
+        TrimError::NotFound {
+            reason,
+            iterations,
+            u: self.u,
+            residual,
+            scale: self.scale,
+        }
+    }
 }
 
 /// The force scale `S` at `u` (module docs): the largest of `floor` (the static

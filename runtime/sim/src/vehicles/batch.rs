@@ -7,8 +7,8 @@
 //! inputs change; nothing is allocated per point.
 
 use super::error::Error;
-use super::params::Given;
 use super::workspace::Workspace;
+use crate::params::Given;
 
 /// Parameters of a model fit in this many entries on the stack; larger models use one
 /// heap buffer per batch.

@@ -2,8 +2,8 @@
 //! [`ErrorKind`] for the bindings (the C library's codes, the FMU's status) and a message
 //! that names what is wrong and where.
 
-use super::params::ParamError;
 use crate::mass::MassMatrixError;
+use crate::params::ParamError;
 use maarco_generated::model::ModelInfo;
 use std::fmt;
 

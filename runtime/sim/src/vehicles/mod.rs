@@ -19,7 +19,8 @@
 //!
 //! - [`VehicleModel`]: one model, object-safe (`&'static dyn VehicleModel`); [`all`],
 //!   [`find`], [`at`] in registry order (`maarco_generated::VEHICLES`).
-//! - [`params`]: [`Given`] values resolved into a full parameter set, [`ParamError`].
+//! - [`Given`] values resolved into a full parameter set, [`ParamError`]: the crate's
+//!   [`crate::params`], which every model value is built with.
 //! - [`workspace`]: [`Workspace`], [`Evaluation`], [`Jacobians`], [`StateLayout`].
 //! - [`state_jacobian`]: [`StateJacobian`], the derivatives of the simulator's state
 //!   derivative in either layout ([`Workspace::state_jacobian`]).
@@ -33,14 +34,13 @@
 pub mod batch;
 pub mod error;
 pub mod integrate;
-pub mod params;
 pub mod state_jacobian;
 pub mod workspace;
 
+pub use crate::params::{Given, ParamError};
 pub use batch::{Batch, BatchOut, Column, JacobianOut, Rows};
 pub use error::{Error, ErrorKind, Output, StateEntry};
 pub use integrate::IntegrateError;
-pub use params::{Given, ParamError};
 pub use state_jacobian::StateJacobian;
 pub use workspace::{Evaluation, Jacobians, StateLayout, Workspace};
 

@@ -17,6 +17,7 @@
 use super::error::{Error, Output};
 use super::workspace::{Jacobians, StateLayout, Workspace};
 use crate::attitude::{euler::euler_from_dcm, quaternion};
+use crate::model::Mat3;
 use crate::spd6::Spd6;
 use maarco_generated::model::ModelInfo;
 
@@ -128,108 +129,12 @@ impl Workspace {
         };
         out.d_state.fill(0.0);
         out.d_inputs.fill(0.0);
-        let speed = n - 6;
-        let j = &out.jacobians;
-        // Columns of df/dy (6 rows) through the layout's attitude, and du'/dy = M^-1 of them.
-        let mut dfdy = [[0.0; 13]; 6];
-        match &c {
-            None => {
-                for r in 0..6 {
-                    for k in 0..6 {
-                        dfdy[r][k] = j.df_dq[r][k];
-                        dfdy[r][speed + k] = j.df_du[r][k];
-                    }
-                }
-            }
-            Some((quat, _)) => {
-                let dc = quaternion::dcm_derivative(quat);
-                for r in 0..6 {
-                    for (k, dck) in dc.iter().enumerate() {
-                        let mut s = 0.0;
-                        for a in 0..3 {
-                            for b in 0..3 {
-                                s += j.df_dattitude[r][3 * a + b] * dck[(a, b)];
-                            }
-                        }
-                        dfdy[r][3 + k] = s;
-                    }
-                    for k in 0..6 {
-                        dfdy[r][speed + k] = j.df_du[r][k];
-                    }
-                }
-            }
-        }
-        let mut column = [0.0; 6];
-        for col in 0..n {
-            for r in 0..6 {
-                column[r] = dfdy[r][col];
-            }
-            let x = spd.solve(&column);
-            for r in 0..6 {
-                out.set_state(speed + r, col, x[r]);
-            }
-        }
-        // du'/dw_k = M^-1 (df/dw_k - dM/dw_k u').
-        let info = self.info();
-        let udot: [f64; 6] = std::array::from_fn(|i| out.ydot[speed + i]);
-        for k in 0..info.input_scalars.len() {
-            for (r, entry) in column.iter_mut().enumerate() {
-                *entry = out.jacobians.df_dinput(r, k);
-            }
-            let name = info.input_scalars[k].name;
-            if let Some(n_cfg) = info.configuration_inputs.iter().position(|c| *c == name) {
-                let dm = &out.jacobians.dm_dinputs[n_cfg];
-                for (r, entry) in column.iter_mut().enumerate() {
-                    *entry -= (0..6).map(|c| dm[r][c] * udot[c]).sum::<f64>();
-                }
-            }
-            let x = spd.solve(&column);
-            for r in 0..6 {
-                out.set_input(speed + r, k, x[r]);
-            }
-        }
-        // The kinematics rows.
+        let dfdy = df_dstate(&out.jacobians, n - 6, c.as_ref().map(|(quat, _)| quat));
+        speed_rows(out, &spd, &dfdy);
+        input_columns(out, &spd, self.info());
         match c {
-            None => {
-                for r in 0..6 {
-                    for k in 0..6 {
-                        let (dq, du) = (out.jacobians.dqdot_dq[r][k], out.jacobians.dqdot_du[r][k]);
-                        out.set_state(r, k, dq);
-                        out.set_state(r, 6 + k, du);
-                    }
-                }
-            }
-            Some((quat, c)) => {
-                // p' = C^T v: dp'_r/dv_i = C_ir, dp'_r/dq_k = sum_i dC_ir/dq_k v_i.
-                let dc = quaternion::dcm_derivative(&quat);
-                for r in 0..3 {
-                    for i in 0..3 {
-                        out.set_state(r, 7 + i, c[(i, r)]);
-                    }
-                    for (k, dck) in dc.iter().enumerate() {
-                        let v: f64 = (0..3).map(|i| dck[(i, r)] * u[i]).sum();
-                        out.set_state(r, 3 + k, v);
-                    }
-                }
-                // q' = q (x) (0, w) / 2, written out in `quaternion::derivative`.
-                let [a, b, cq, d] = quat;
-                let [x, yw, z] = [u[3], u[4], u[5]];
-                let dq_dq = [
-                    [0.0, -x, -yw, -z],
-                    [x, 0.0, z, -yw],
-                    [yw, -z, 0.0, x],
-                    [z, yw, -x, 0.0],
-                ];
-                let dq_dw = [[-b, -cq, -d], [a, -d, cq], [d, a, -b], [-cq, b, a]];
-                for r in 0..4 {
-                    for k in 0..4 {
-                        out.set_state(3 + r, 3 + k, 0.5 * dq_dq[r][k]);
-                    }
-                    for k in 0..3 {
-                        out.set_state(3 + r, 10 + k, 0.5 * dq_dw[r][k]);
-                    }
-                }
-            }
+            None => euler_kinematics_rows(out),
+            Some((quat, c)) => quaternion_kinematics_rows(out, &quat, &c, &u),
         }
         // A derivative too large for a double (an extreme state) names the row of y' it is in.
         let bad = |values: &[f64], width: usize| {
@@ -244,6 +149,116 @@ impl Workspace {
                 output: Output::Ydot(row),
                 value,
             }),
+        }
+    }
+}
+
+/// The columns of `df/dy` (6 rows; the speeds from column `speed`) in the layout whose
+/// attitude is `quat` (a quaternion, `None` for the Euler angles of `q`).
+fn df_dstate(j: &Jacobians, speed: usize, quat: Option<&[f64; 4]>) -> [[f64; 13]; 6] {
+    let mut dfdy = [[0.0; 13]; 6];
+    let dc = quat.map(quaternion::dcm_derivative);
+    for r in 0..6 {
+        match &dc {
+            None => dfdy[r][..6].copy_from_slice(&j.df_dq[r]),
+            Some(dc) => {
+                for (k, dck) in dc.iter().enumerate() {
+                    let mut s = 0.0;
+                    for a in 0..3 {
+                        for b in 0..3 {
+                            s += j.df_dattitude[r][3 * a + b] * dck[(a, b)];
+                        }
+                    }
+                    dfdy[r][3 + k] = s;
+                }
+            }
+        }
+        dfdy[r][speed..speed + 6].copy_from_slice(&j.df_du[r]);
+    }
+    dfdy
+}
+
+/// The rows of the speeds in `dF/dy`: `du'/dy = M^-1 df/dy`.
+fn speed_rows(out: &mut StateJacobian, spd: &Spd6, dfdy: &[[f64; 13]; 6]) {
+    let n = out.layout.len();
+    let speed = n - 6;
+    let mut column = [0.0; 6];
+    for col in 0..n {
+        for r in 0..6 {
+            column[r] = dfdy[r][col];
+        }
+        let x = spd.solve(&column);
+        for r in 0..6 {
+            out.set_state(speed + r, col, x[r]);
+        }
+    }
+}
+
+/// `dF/dw`: `du'/dw_k = M^-1 (df/dw_k - dM/dw_k u')` (`dM/dw_k` zero but for the
+/// configuration inputs); the kinematics do not see the inputs.
+fn input_columns(out: &mut StateJacobian, spd: &Spd6, info: &ModelInfo) {
+    let speed = out.layout.len() - 6;
+    let udot: [f64; 6] = std::array::from_fn(|i| out.ydot[speed + i]);
+    let mut column = [0.0; 6];
+    for k in 0..info.input_scalars.len() {
+        for (r, entry) in column.iter_mut().enumerate() {
+            *entry = out.jacobians.df_dinput(r, k);
+        }
+        let name = info.input_scalars[k].name;
+        if let Some(n_cfg) = info.configuration_inputs.iter().position(|c| *c == name) {
+            let dm = &out.jacobians.dm_dinputs[n_cfg];
+            for (r, entry) in column.iter_mut().enumerate() {
+                *entry -= (0..6).map(|c| dm[r][c] * udot[c]).sum::<f64>();
+            }
+        }
+        let x = spd.solve(&column);
+        for r in 0..6 {
+            out.set_input(speed + r, k, x[r]);
+        }
+    }
+}
+
+/// The kinematics rows of the Euler-angle layout: the generated `dq'/dq`, `dq'/du`.
+fn euler_kinematics_rows(out: &mut StateJacobian) {
+    for r in 0..6 {
+        for k in 0..6 {
+            let (dq, du) = (out.jacobians.dqdot_dq[r][k], out.jacobians.dqdot_du[r][k]);
+            out.set_state(r, k, dq);
+            out.set_state(r, 6 + k, du);
+        }
+    }
+}
+
+/// The kinematics rows of the quaternion layout at the attitude `quat` (`c` its `R[C]O`)
+/// and the speeds `u`, differentiated by hand.
+fn quaternion_kinematics_rows(out: &mut StateJacobian, quat: &[f64; 4], c: &Mat3, u: &[f64; 6]) {
+    // p' = C^T v: dp'_r/dv_i = C_ir, dp'_r/dq_k = sum_i dC_ir/dq_k v_i.
+    let dc = quaternion::dcm_derivative(quat);
+    for r in 0..3 {
+        for i in 0..3 {
+            out.set_state(r, 7 + i, c[(i, r)]);
+        }
+        for (k, dck) in dc.iter().enumerate() {
+            let v: f64 = (0..3).map(|i| dck[(i, r)] * u[i]).sum();
+            out.set_state(r, 3 + k, v);
+        }
+    }
+    // q' = q (x) (0, w) / 2, written out in `quaternion::derivative`.
+    let [a, b, cq, d] = *quat;
+    let [x, yw, z] = [u[3], u[4], u[5]];
+    let dq_dq = [
+        [0.0, -x, -yw, -z],
+        [x, 0.0, z, -yw],
+        [yw, -z, 0.0, x],
+        [z, yw, -x, 0.0],
+    ];
+    let dq_dw = [[-b, -cq, -d], [a, -d, cq], [d, a, -b], [-cq, b, a]];
+    for r in 0..4 {
+        for k in 0..4 {
+            out.set_state(3 + r, 3 + k, 0.5 * dq_dq[r][k]);
+        }
+        for k in 0..3 {
+            out.set_state(3 + r, 10 + k, 0.5 * dq_dw[r][k]);
         }
     }
 }

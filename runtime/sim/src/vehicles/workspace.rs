@@ -9,9 +9,9 @@
 
 use super::error::{Error, Output, StateEntry};
 use super::integrate::{IntegrateError, Run};
-use super::params::{Given, resolve};
 use crate::dynamics::{MassSolver, euler_derivative, quaternion_derivative};
 use crate::mass;
+use crate::params::{Given, resolve};
 use crate::rover::Rover;
 use maarco_generated::model::{ModelInfo, Vehicle, VehicleJacobians};
 use nalgebra::SVector;

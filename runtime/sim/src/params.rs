@@ -2,6 +2,9 @@
 //! given or its default (derived ones from their formulas of the values given), every
 //! value checked against its domain. The error names the parameter, its value and its
 //! domain, and for a derived one the formula and the parameters it comes from.
+//!
+//! Below both of its users: the model adapter ([`crate::rover::Rover::new`]) and the
+//! value-in/value-out core ([`crate::vehicles`]) build their parameter sets with it.
 
 use maarco_generated::model::{DefaultValue, Domain, ModelInfo, Vehicle};
 use std::fmt;
