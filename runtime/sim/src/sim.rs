@@ -11,7 +11,7 @@ use crate::grid::OutputGrid;
 use crate::mass::{self, MassMatrixError, short};
 use crate::model::{Mat6, RoverModel, Vec6};
 use maarco_ode::{
-    self as ode, FailureKind, IntegrationError, OdeSystem, Options, OutputTimes, Stats,
+    FailureKind, IntegrationError, Integrator, OdeSystem, Options, OutputTimes, Sampled, Stats,
 };
 use nalgebra::SVector;
 use std::cell::{Cell, RefCell};
@@ -645,17 +645,11 @@ impl<M: RoverModel, S: InputSchedule<M>> Run<'_, '_, M, S> {
                 end: if sample_end { tb } else { f64::INFINITY },
             };
             let rows = &self.rows;
-            let r = ode::integrate(
-                sys,
-                ta,
-                y,
-                tb,
-                &self.cfg.options,
-                &mut times,
-                |t, y| rows.state(t, L::parts(y)),
-                |t| rows.progress(t),
-                &mut self.stats,
-            );
+            let mut integration = Integrator::new(ta, y, self.cfg.options);
+            let on_output = |t, y: &SVector<f64, N>| rows.state(t, L::parts(y));
+            let obs = Sampled::new(&mut times, on_output).on_step(|t| rows.progress(t));
+            let r = integration.advance_to(sys, tb, obs);
+            self.stats += integration.stats();
             match r {
                 Ok(y1) => y = y1,
                 Err(e) => {
