@@ -19,7 +19,8 @@
 //! against SciPy's `scipy/integrate/_ivp/dop853_coefficients.py`. The tests check the row
 //! sums and quadrature conditions, the local orders 9 (solution) and 8 (dense output) on a
 //! nonlinear problem, and bit-for-bit agreement with that Fortran code (steps, evaluation
-//! counts, final state and dense-output samples) on a Kepler orbit.
+//! counts, final state here; dense-output samples in `tests/pinned_dense.rs`) on a Kepler
+//! orbit.
 //!
 //! Caveat: the dense output's error is not part of the error estimate, and is one order
 //! lower than the step's local error; on long steps (the 7th-order method takes steps of
