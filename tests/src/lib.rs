@@ -6,8 +6,12 @@
 //!   generic over f64 and dual numbers, Kane's equations assembled numerically, both drag
 //!   laws and exact Jacobians, sharing no code with the Symbolica generator;
 //! - [`steady`]: closed-form terminal speeds of the paper's cases 5.1 and 5.2;
-//! - [`sampling`], [`linalg`], [`integrate`]: deterministic test points, small
-//!   dense algebra and RK4 for the test suites in `tests/`.
+//! - [`integrate`], [`simulate`]: the reference's own integrators (RK4, and an adaptive
+//!   Gragg-Bulirsch-Stoer extrapolation) and its simulation of a scenario (quaternion
+//!   attitude, input profiles with breakpoints, noisy synthetic data as CSV), sharing
+//!   nothing with the runtime;
+//! - [`sampling`], [`linalg`]: deterministic test points and small dense algebra for
+//!   the test suites in `tests/`.
 //!
 //! The cross-check against the generated crate lives in `tests/cross_check.rs`.
 
@@ -17,4 +21,5 @@ pub mod integrate;
 pub mod linalg;
 pub mod reference;
 pub mod sampling;
+pub mod simulate;
 pub mod steady;

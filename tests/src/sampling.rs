@@ -36,6 +36,12 @@ impl Rng {
     pub fn sym(&mut self, a: f64) -> f64 {
         self.range(-a, a)
     }
+    /// A standard normal value (Box-Muller from two uniform values).
+    pub fn normal(&mut self) -> f64 {
+        // 1 - unit() lies in (0, 1], so the logarithm is finite.
+        let (u1, u2) = (1.0 - self.unit(), self.unit());
+        (-2.0 * u1.ln()).sqrt() * (core::f64::consts::TAU * u2).cos()
+    }
     /// Three values uniform in `[-a, a)`.
     pub fn sym3(&mut self, a: f64) -> [f64; 3] {
         [self.sym(a), self.sym(a), self.sym(a)]
@@ -72,6 +78,56 @@ pub fn random_inputs(rng: &mut Rng) -> RefInputs {
         vF: rng.sym3(1.0),
         aF: rng.sym3(1.0),
     }
+}
+
+/// Parameters as a user might give them: each base parameter of `full` given with
+/// probability 1/2, each derived one (`b, a, m1..m6, m_rov`) with probability 1/4, the
+/// rest `None` (the default, or the formula).
+pub fn given_params(rng: &mut Rng, full: &RefParams) -> [Option<f64>; RefParams::COUNT] {
+    let v = full.to_array();
+    core::array::from_fn(|i| {
+        let keep = if RefParams::DERIVED[i] { 0.25 } else { 0.5 };
+        (rng.unit() < keep).then_some(v[i])
+    })
+}
+
+/// One point of the cross-checks: parameters, state and inputs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CheckPoint {
+    /// Parameters.
+    pub p: RefParams,
+    /// `q`.
+    pub q: [f64; 6],
+    /// `u`.
+    pub u: [f64; 6],
+    /// Inputs.
+    pub inp: RefInputs,
+}
+
+/// The cross-checks' 252 points: 240 seeded random ones (parameters within 30 % of their
+/// defaults, random states and inputs), then the paper's six cases at rest and at a
+/// random state each.
+pub fn cross_check_points() -> Vec<CheckPoint> {
+    let mut rng = Rng::new(0x4D41_4152_434F);
+    let mut pts = Vec::new();
+    for _ in 0..240 {
+        let p = perturbed_params(&mut rng, 0.3);
+        let (q, u) = random_state(&mut rng);
+        let inp = random_inputs(&mut rng);
+        pts.push(CheckPoint { p, q, u, inp });
+    }
+    let p = RefParams::default();
+    for inp in paper_inputs(&p) {
+        pts.push(CheckPoint {
+            p,
+            q: [0.0; 6],
+            u: [0.0; 6],
+            inp,
+        });
+        let (q, u) = random_state(&mut rng);
+        pts.push(CheckPoint { p, q, u, inp });
+    }
+    pts
 }
 
 /// Random `(q, u)`; pitch kept within `+-1.3` rad, clear of the Euler singularity.

@@ -9,71 +9,23 @@
 //! generated structs and the reference's by name (the generated metadata on one side, the
 //! reference's own name lists on the other), so a renamed or reordered field shows.
 
+mod support;
+
 use maarco_tests::integrate::rk4_step;
 use maarco_tests::linalg::{asymmetry, cholesky, flat, rel_err, solve_spd};
 use maarco_tests::reference::energy::{kinetic_energy, momentum};
-use maarco_tests::reference::inputs::INPUT_NAMES;
 use maarco_tests::reference::{self, DragLaw, RefInputs, RefParams};
-use maarco_tests::sampling::{Rng, perturbed_params, random_inputs, random_state};
+use maarco_tests::sampling::{
+    CheckPoint, Rng, cross_check_points, perturbed_params, random_inputs, random_state,
+};
+
+use support::{Worst, rel_err_floor};
 
 const TOL: f64 = 1e-9;
 
-/// The worst case seen so far, kept for the failure message.
-#[derive(Default)]
-struct Worst {
-    err: f64,
-    what: String,
-}
-
-impl Worst {
-    fn see(&mut self, err: f64, what: impl FnOnce() -> String) {
-        if err > self.err || err.is_nan() {
-            self.err = if err.is_nan() { f64::INFINITY } else { err };
-            self.what = what();
-        }
-    }
-    fn assert(&self, name: &str, tol: f64) {
-        eprintln!("{name}: worst relative error {:e}", self.err);
-        assert!(
-            self.err <= tol,
-            "{name}: max relative error (relative to the max-abs entry of the vector/matrix) \
-             {:e} exceeds {tol:e}; worst case: {}",
-            self.err,
-            self.what
-        );
-    }
-}
-
-/// One sampled point.
-struct Point {
-    p: RefParams,
-    q: [f64; 6],
-    u: [f64; 6],
-    inp: RefInputs,
-}
-
-/// >= 200 seeded random points plus the paper's cases at rest and moving.
-fn points() -> Vec<Point> {
-    let mut rng = Rng::new(0x4D41_4152_434F);
-    let mut pts = Vec::new();
-    for _ in 0..240 {
-        let p = perturbed_params(&mut rng, 0.3);
-        let (q, u) = random_state(&mut rng);
-        let inp = random_inputs(&mut rng);
-        pts.push(Point { p, q, u, inp });
-    }
-    let p = RefParams::default();
-    for inp in maarco_tests::sampling::paper_inputs(&p) {
-        pts.push(Point {
-            p,
-            q: [0.0; 6],
-            u: [0.0; 6],
-            inp,
-        });
-        let (q, u) = random_state(&mut rng);
-        pts.push(Point { p, q, u, inp });
-    }
-    pts
+/// The 252 points (`maarco_tests::sampling::cross_check_points`).
+fn points() -> Vec<CheckPoint> {
+    cross_check_points()
 }
 
 macro_rules! cross_check {
@@ -81,37 +33,19 @@ macro_rules! cross_check {
         mod $module {
             use super::*;
             use maarco_generated::$module::{
-                self as generated, Coefficients, Configuration, INFO, Inputs, Params,
+                self as generated, Coefficients, Configuration, Inputs, Params,
             };
 
             const LAW: DragLaw = $law;
 
             /// The reference's parameters as the generated struct, by name.
             fn gen_params(p: &RefParams) -> Params {
-                let v = p.to_array();
-                let a: [f64; Params::COUNT] = core::array::from_fn(|i| {
-                    let name = INFO.params[i].name;
-                    let j = RefParams::NAMES
-                        .iter()
-                        .position(|n| *n == name)
-                        .unwrap_or_else(|| panic!("{name} is not a reference parameter"));
-                    v[j]
-                });
-                Params::from_array(&a)
+                support::names::gen_params::<generated::Model>(p)
             }
 
             /// The reference's inputs as the generated struct, by scalar name.
             fn gen_inputs(i: &RefInputs) -> Inputs {
-                let v = i.to_array();
-                let mut g = Inputs::default();
-                for (k, s) in INFO.input_scalars.iter().enumerate() {
-                    let j = INPUT_NAMES
-                        .iter()
-                        .position(|n| *n == s.name)
-                        .unwrap_or_else(|| panic!("{} is not a reference input", s.name));
-                    g.set(k, v[j]);
-                }
-                g
+                support::names::gen_inputs::<generated::Model>(i)
             }
 
             #[test]
@@ -437,32 +371,7 @@ macro_rules! cross_check {
             /// `dm_dz` slices reordered by name (generated metadata against the
             /// reference's own name list).
             fn as_reference(j: &generated::Jacobians) -> reference::RefJacobians {
-                use maarco_tests::reference::inputs::CONFIGURATION;
-                let mut r = reference::RefJacobians {
-                    df_dq: j.df_dq,
-                    df_du: j.df_du,
-                    df_dw: [[f64::NAN; INPUT_NAMES.len()]; 6],
-                    dm_dz: [[[f64::NAN; 6]; 6]; 4],
-                    dqdot_dq: j.dqdot_dq,
-                    dqdot_du: j.dqdot_du,
-                };
-                for (k, s) in INFO.input_scalars.iter().enumerate() {
-                    let c = INPUT_NAMES
-                        .iter()
-                        .position(|n| *n == s.name)
-                        .unwrap_or_else(|| panic!("{} is not a reference input", s.name));
-                    for row in 0..6 {
-                        r.df_dw[row][c] = j.df_dw[row][k];
-                    }
-                }
-                for (n, z) in INFO.configuration_inputs.iter().enumerate() {
-                    let slot = CONFIGURATION
-                        .iter()
-                        .position(|&c| INPUT_NAMES[c] == *z)
-                        .unwrap_or_else(|| panic!("{z} is not a reference configuration input"));
-                    r.dm_dz[slot] = j.dm_dz[n];
-                }
-                r
+                support::names::jacobians_as_reference::<generated::Model>(j)
             }
 
             /// The largest entry of the `f` derivatives at a point: the scale below which
@@ -475,23 +384,9 @@ macro_rules! cross_check {
                     .fold(0.0f64, |m, x| m.max(x.abs()))
             }
 
-            /// [`rel_err`] with the scale at least `floor`.
-            fn rel_err_floor(a: &[f64], b: &[f64], floor: f64) -> f64 {
-                let scale = a.iter().chain(b).fold(floor, |m, x| m.max(x.abs()));
-                let diff = a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
-                diff / scale
-            }
-
             /// The arrays of a Jacobian, flattened, with their names.
             fn arrays(j: &reference::RefJacobians) -> [(&'static str, Vec<f64>); 6] {
-                [
-                    ("df_dq", flat(&j.df_dq)),
-                    ("df_du", flat(&j.df_du)),
-                    ("df_dw", j.df_dw.iter().flatten().copied().collect()),
-                    ("dm_dz", j.dm_dz.iter().flatten().flatten().copied().collect()),
-                    ("dqdot_dq", flat(&j.dqdot_dq)),
-                    ("dqdot_du", flat(&j.dqdot_du)),
-                ]
+                support::vehicle::jacobian_arrays(j)
             }
 
             #[test]

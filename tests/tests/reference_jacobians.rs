@@ -1,6 +1,6 @@
 //! The reference's Jacobians (`reference::jacobian`, dual numbers seeded one variable at
 //! a time) against central finite differences of the reference's own f64 functions,
-//! for both drag laws; at rest and near zero relative velocity, where the drag is only
+//! for every model variant (point and strip drag, Kirchhoff); at rest and near zero relative velocity, where the drag is only
 //! `C^1`.
 //!
 //! Finite differences: step `h = 1e-5 max(1, |x|)`; the error is the truncation
@@ -17,12 +17,12 @@ use maarco_tests::reference::inputs::{CONFIGURATION, Inputs, NW};
 use maarco_tests::reference::jacobian::NX;
 use maarco_tests::reference::kinematics::qdot;
 use maarco_tests::reference::{
-    DragLaw, RefInputs, RefJacobians, RefParams, attitude, forcing_with, jacobians, mass_matrix,
-    state_space,
+    DragLaw, Params, RefInputs, RefJacobians, RefParams, attitude, forcing_with, jacobians,
+    mass_matrix_with, state_space,
 };
 use maarco_tests::sampling::{Rng, paper_inputs, perturbed_params, random_inputs, random_state};
 
-const LAWS: [DragLaw; 2] = [DragLaw::Point, DragLaw::Strip];
+const LAWS: [DragLaw; 3] = DragLaw::ALL;
 
 /// Tolerance of dual vs central difference (module docs).
 const FD_TOL: f64 = 1e-7;
@@ -89,9 +89,9 @@ fn f_and_qdot(law: DragLaw, p: &RefParams, z: &[f64; 12 + NW]) -> [f64; 12] {
     core::array::from_fn(|i| if i < 6 { f[i] } else { qd[i - 6] })
 }
 
-fn m_flat(p: &RefParams, z: &[f64; 12 + NW]) -> [f64; 36] {
+fn m_flat(law: DragLaw, p: &RefParams, z: &[f64; 12 + NW]) -> [f64; 36] {
     let (q, _, inp) = split(z);
-    let m = mass_matrix(p, &q, &inp);
+    let m = mass_matrix_with(law, p, &q, &inp);
     core::array::from_fn(|i| m[i / 6][i % 6])
 }
 
@@ -107,7 +107,7 @@ fn fd_errors(
     let j = jacobians(law, p, q, u, inp);
     let z = flatten(q, u, inp);
     let d = central(&z, &|z| f_and_qdot(law, p, z));
-    let dm = central(&z, &|z| m_flat(p, z));
+    let dm = central(&z, &|z| m_flat(law, p, z));
     let flat6 = |m: &[[f64; 6]; 6]| block(m, 0..6, 0..6);
     let dm_fd: Vec<f64> = CONFIGURATION
         .iter()
@@ -121,7 +121,9 @@ fn fd_errors(
     let leak = others
         .flat_map(|c| (0..36).map(move |i| (c, i)))
         .fold(0.0f64, |a, (c, i)| a.max(dm[i][c].abs()));
-    let m_size = m_flat(p, &z).iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    let m_size = m_flat(law, p, &z)
+        .iter()
+        .fold(0.0f64, |a, x| a.max(x.abs()));
     assert!(
         leak <= 1e-8 * m_size,
         "M moves with a non-configuration variable ({leak:e})"
@@ -190,7 +192,7 @@ fn jacobians_match_central_differences() {
 /// finite differences of `A` and `B`.
 fn state_rhs(law: DragLaw, p: &RefParams, z: &[f64; 12 + NW]) -> [f64; NX] {
     let (q, u, inp) = split(z);
-    let m = mass_matrix(p, &q, &inp);
+    let m = mass_matrix_with(law, p, &q, &inp);
     let ud = solve_spd(&m, &forcing_with(law, p, &q, &u, &inp)).expect("M positive definite");
     let qd = qdot(&q, &u);
     core::array::from_fn(|i| if i < 6 { qd[i] } else { ud[i - 6] })
@@ -228,8 +230,9 @@ fn state_space_matches_central_differences_of_the_state_equation() {
 
 /// Proves the Jacobians come from the same code path as the plain reference: the value
 /// parts of a seeded dual evaluation of `f`, `M` and `q'` equal the f64 evaluation bit
-/// for bit (both laws, 50 random points, a random seeded variable each), so the
-/// generic refactor left the f64 reference unchanged in each operation.
+/// for bit (every law, 50 random points, a random seeded variable each, and a random
+/// seeded parameter), so the generic refactor left the f64 reference unchanged in each
+/// operation.
 #[test]
 fn dual_values_are_the_f64_reference_bit_for_bit() {
     let mut rng = Rng::new(0x1AC2);
@@ -244,12 +247,17 @@ fn dual_values_are_the_f64_reference_bit_for_bit() {
         let qd: [Dual<f64>; 6] = core::array::from_fn(|i| zd[i]);
         let ud: [Dual<f64>; 6] = core::array::from_fn(|i| zd[6 + i]);
         let wd: Inputs<Dual<f64>> = Inputs::from_array(&core::array::from_fn(|i| zd[12 + i]));
+        let pseed = (rng.unit() * RefParams::COUNT as f64) as usize;
+        let pv = p.to_array();
+        let pd = Params::from_array(&core::array::from_fn(|i| {
+            Dual::new(pv[i], if i == pseed { 1.0 } else { 0.0 })
+        }));
         for law in LAWS {
-            let f = forcing_with(law, &p, &qd, &ud, &wd).map(|x| x.re);
+            let f = forcing_with(law, &pd, &qd, &ud, &wd).map(|x| x.re);
             assert_eq!(f, forcing_with(law, &p, &q, &u, &inp), "{law:?} point {n}");
+            let m = mass_matrix_with(law, &pd, &qd, &wd).map(|row| row.map(|x| x.re));
+            assert_eq!(m, mass_matrix_with(law, &p, &q, &inp), "{law:?} point {n}");
         }
-        let m = mass_matrix(&p, &qd, &wd).map(|row| row.map(|x| x.re));
-        assert_eq!(m, mass_matrix(&p, &q, &inp), "point {n}");
         assert_eq!(qdot(&qd, &ud).map(|x| x.re), qdot(&q, &u), "point {n}");
     }
 }

@@ -5,9 +5,9 @@
 //!
 //! - **time** (velocities and accelerations, [`motion`](mod@super::motion)): a second-order
 //!   time jet [`Jet<S>`] `= Dual<Dual<S>>`, both levels seeded with the same time direction;
-//! - **one input direction** (Jacobians, [`jacobian`](super::jacobian)): the whole
-//!   reference evaluated with the scalar `S = Dual<f64>`, one state or input seeded with
-//!   `eps = 1`.
+//! - **one input direction** (Jacobians, [`jacobian`](super::jacobian), and parameter
+//!   derivatives, [`sensitivity`](super::sensitivity)): the whole reference evaluated
+//!   with the scalar `S = Dual<f64>`, one state, input or parameter seeded with `eps = 1`.
 //!
 //! The jet's coefficients are the scalar `S`, so with `S = Dual<f64>` a time jet is
 //! `Dual<Dual<Dual<f64>>>`: the algebra is the (commutative) product of the three
@@ -85,12 +85,20 @@ impl<T: Scalar> Dual<T> {
     pub fn new(re: T, eps: T) -> Self {
         Self { re, eps }
     }
+    /// The constant `x` (derivative part zero), keeping whatever derivatives `x` carries.
+    pub fn constant(x: T) -> Self {
+        Self::new(x, T::cst(0.0))
+    }
 }
 
 impl<S: Scalar> Jet<S> {
     /// The time jet of a quantity with value `x`, rate `xd` and acceleration `xdd`.
     pub fn jet(x: S, xd: S, xdd: S) -> Self {
         Dual::new(Dual::new(x, xd), Dual::new(xd, xdd))
+    }
+    /// A quantity constant in time (a parameter), with value `x`.
+    pub fn parameter(x: S) -> Self {
+        Self::jet(x, S::cst(0.0), S::cst(0.0))
     }
     /// Value `f(t0)`.
     pub fn val(self) -> S {

@@ -7,7 +7,7 @@
 
 use super::dual::Scalar;
 use super::frames::{M3, V3, add, l1_c_r, l4_c_r, mm, mtv, r_c_o};
-use super::params::RefParams;
+use super::params::Params;
 
 /// Number of rigid bodies (chassis + six links/drives).
 pub const NB: usize = 7;
@@ -35,21 +35,24 @@ pub fn body_c_r<T: Scalar>(cfg: &Config<T>) -> [M3<T>; NB] {
 }
 
 /// Centres of mass relative to the chassis centre, R-components
-/// (index 0 is the chassis itself, at the origin).
-pub fn cm_in_r<T: Scalar>(p: &RefParams, cfg: &Config<T>) -> [V3<T>; NB] {
+/// (index 0 is the chassis itself, at the origin). The parameters are of the same
+/// scalar as the configuration (constants in a time jet, or seeded for a parameter
+/// derivative).
+pub fn cm_in_r<T: Scalar>(p: &Params<T>, cfg: &Config<T>) -> [V3<T>; NB] {
     let c = |x: f64| T::cst(x);
     let z = c(0.0);
     let dcm = body_c_r(cfg);
     // A vector given in Lk components, rewritten in R components.
-    let in_r = |k: usize, v: [f64; 3]| mtv(&dcm[k], &[c(v[0]), c(v[1]), c(v[2])]);
-    let hinge_a = [c(-p.b), z, z];
-    let hinge_d = [c(p.b), z, z];
-    let cm1 = add(&hinge_a, &in_r(1, [0.0, -p.l1 / 2.0, 0.0]));
-    let cm2 = add(&cm1, &in_r(2, [p.d1 / 2.0 + p.l2 / 2.0, -p.l1 / 2.0, 0.0]));
-    let cm3 = add(&cm2, &in_r(3, [p.d3 / 2.0 + p.l2 / 2.0, p.l3 / 2.0, 0.0]));
-    let cm6 = add(&hinge_d, &in_r(6, [0.0, -p.l6 / 2.0, 0.0]));
-    let cm5 = add(&cm6, &in_r(5, [p.d6 / 2.0 + p.l5 / 2.0, -p.l6 / 2.0, 0.0]));
-    let cm4 = add(&cm5, &in_r(4, [p.d4 / 2.0 + p.l5 / 2.0, p.l4 / 2.0, 0.0]));
+    let in_r = |k: usize, v: [T; 3]| mtv(&dcm[k], &v);
+    let half = |x: T| x / c(2.0);
+    let hinge_a = [-p.b, z, z];
+    let hinge_d = [p.b, z, z];
+    let cm1 = add(&hinge_a, &in_r(1, [z, -p.l1 / c(2.0), z]));
+    let cm2 = add(&cm1, &in_r(2, [half(p.d1) + half(p.l2), -p.l1 / c(2.0), z]));
+    let cm3 = add(&cm2, &in_r(3, [half(p.d3) + half(p.l2), half(p.l3), z]));
+    let cm6 = add(&hinge_d, &in_r(6, [z, -p.l6 / c(2.0), z]));
+    let cm5 = add(&cm6, &in_r(5, [half(p.d6) + half(p.l5), -p.l6 / c(2.0), z]));
+    let cm4 = add(&cm5, &in_r(4, [half(p.d4) + half(p.l5), half(p.l4), z]));
     [[z, z, z], cm1, cm2, cm3, cm4, cm5, cm6]
 }
 
@@ -73,16 +76,25 @@ pub struct Layout<T> {
 }
 
 /// Place the rover at `q = (x, y, z, phi, theta, psi)` in configuration `cfg`.
-pub fn layout<T: Scalar>(p: &RefParams, q: &[T; 6], cfg: &Config<T>) -> Layout<T> {
-    let rco = r_c_o(q[3], q[4], q[5]);
-    let origin = [q[0], q[1], q[2]];
-    let to_o = |v: &V3<T>| add(&origin, &mtv(&rco, v));
+pub fn layout<T: Scalar>(p: &Params<T>, q: &[T; 6], cfg: &Config<T>) -> Layout<T> {
+    layout_at(p, &[q[0], q[1], q[2]], &r_c_o(q[3], q[4], q[5]), cfg)
+}
+
+/// Place the rover with its centre at `origin` (O-components) and the attitude
+/// `rco = R[C]O` in configuration `cfg`: [`layout`] without the Euler angles.
+pub fn layout_at<T: Scalar>(
+    p: &Params<T>,
+    origin: &V3<T>,
+    rco: &M3<T>,
+    cfg: &Config<T>,
+) -> Layout<T> {
+    let to_o = |v: &V3<T>| add(origin, &mtv(rco, v));
     let c_r = body_c_r(cfg);
     let cm_r = cm_in_r(p, cfg);
     let pr = particles_in_r(cfg);
     Layout {
-        r_c_o: rco,
-        c_o: core::array::from_fn(|k| mm(&c_r[k], &rco)),
+        r_c_o: *rco,
+        c_o: core::array::from_fn(|k| mm(&c_r[k], rco)),
         cm: core::array::from_fn(|k| to_o(&cm_r[k])),
         particles: [to_o(&pr[0]), to_o(&pr[1])],
     }

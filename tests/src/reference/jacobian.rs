@@ -23,7 +23,7 @@ use super::forces::DragLaw;
 use super::inputs::{CONFIGURATION, Inputs, NW, RefInputs};
 use super::kinematics::qdot;
 use super::params::RefParams;
-use super::{evaluate_with, forcing_with, mass_matrix};
+use super::{evaluate_with, forcing_with, mass_matrix_with};
 use crate::linalg::solve_spd;
 
 /// Number of states of the Euler state `x = (q, u)`.
@@ -124,6 +124,8 @@ pub fn jacobians(
         dqdot_dq: [[0.0; 6]; 6],
         dqdot_du: [[0.0; 6]; 6],
     };
+    // The parameters are constants of every pass.
+    let p = &p.map(Dual::constant);
     for c in 0..6 {
         for (seed, df, dqd) in [
             (Seed::Q(c), &mut j.df_dq, &mut j.dqdot_dq),
@@ -145,7 +147,7 @@ pub fn jacobians(
     }
     for (n, &c) in CONFIGURATION.iter().enumerate() {
         let (qs, _, is) = seeded(q, u, inp, Seed::W(c));
-        j.dm_dz[n] = mass_matrix(p, &qs, &is).map(|row| eps(&row));
+        j.dm_dz[n] = mass_matrix_with(law, p, &qs, &is).map(|row| eps(&row));
     }
     j
 }

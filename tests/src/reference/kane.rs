@@ -1,14 +1,17 @@
 //! MODEL.md section 8: partial velocities and Kane's `F_r`, `F*_r` (51); the drag
-//! torques of section 11 enter `F_r` through the partial angular velocities.
+//! torques of section 11 enter `F_r` through the partial angular velocities, and under
+//! section 13 (`maarco_kirchhoff`) `F*_r` has the bodies' own inertia and the fluid's
+//! force and moment of [`kirchhoff`](super::kirchhoff).
 
 use super::dual::Scalar;
 use super::forces::{DragLaw, applied};
 use super::frames::{V3, add, cross, diag_mul, dot, mv};
 use super::geometry::NB;
 use super::inputs::Inputs;
+use super::kirchhoff::fluid_inertia;
 use super::mass::{MassProps, mass_props};
-use super::motion::{Motion, motion};
-use super::params::RefParams;
+use super::motion::{BodyMotion, Motion, Pose, motion_at};
+use super::params::Params;
 
 /// Partial velocities for each generalized speed `r`.
 #[derive(Clone, Copy, Debug)]
@@ -29,7 +32,12 @@ pub fn unit<S: Scalar>(r: usize) -> [S; 6] {
 /// Velocities are linear in `u` plus a part from the prescribed rates; with
 /// the rates frozen at zero, the velocities at `u = e_r` are exactly the
 /// partial velocities.
-pub fn partials<S: Scalar>(p: &RefParams, q: &[S; 6], inp: &Inputs<S>) -> Partials<S> {
+pub fn partials<S: Scalar>(p: &Params<S>, q: &[S; 6], inp: &Inputs<S>) -> Partials<S> {
+    partials_at(p, &Pose::Euler(*q), inp)
+}
+
+/// [`partials`] in the pose `pose`.
+pub fn partials_at<S: Scalar>(p: &Params<S>, pose: &Pose<S>, inp: &Inputs<S>) -> Partials<S> {
     let frozen = inp.frozen();
     let z = [S::cst(0.0); 3];
     let mut out = Partials {
@@ -38,7 +46,7 @@ pub fn partials<S: Scalar>(p: &RefParams, q: &[S; 6], inp: &Inputs<S>) -> Partia
         vp: [[z; 2]; 6],
     };
     for r in 0..6 {
-        let mo = motion(p, q, &unit(r), &[S::cst(0.0); 6], &frozen);
+        let mo = motion_at(p, pose, &unit(r), &[S::cst(0.0); 6], &frozen);
         for k in 0..NB {
             out.v[r][k] = mo.bodies[k].v;
             out.w[r][k] = mo.bodies[k].w;
@@ -60,8 +68,8 @@ fn sum<S: Scalar>(xs: impl Iterator<Item = S>) -> S {
 /// (the torques `T_k` only under the strip law).
 pub fn active_forces<S: Scalar>(
     law: DragLaw,
-    p: &RefParams,
-    mp: &MassProps,
+    p: &Params<S>,
+    mp: &MassProps<S>,
     inp: &Inputs<S>,
     mo: &Motion<S>,
     pv: &Partials<S>,
@@ -77,16 +85,38 @@ pub fn active_forces<S: Scalar>(
     })
 }
 
-/// `F*_r` of (51): translational terms use `Mt_k` and `a_k` in the body frame
-/// (the paper's model: body-fixed dyadic times inertial acceleration).
-pub fn inertia_forces<S: Scalar>(mp: &MassProps, mo: &Motion<S>, pv: &Partials<S>) -> [S; 6] {
-    let c3 = |v: &V3<f64>| v.map(S::cst);
+/// `I . alpha + w x (I . w)` for the diagonal inertia `i` (body frame) of the body moving
+/// as `b`: the rate of its angular momentum.
+pub fn euler_moment<S: Scalar>(i: &V3<S>, b: &BodyMotion<S>) -> V3<S> {
+    add(&diag_mul(i, &b.alpha), &cross(&b.w, &diag_mul(i, &b.w)))
+}
+
+/// `F*_r` of the variant `law`. Sections 8 (51), point and strip laws: translational
+/// terms use `Mt_k` and `a_k` in the body frame (the paper's model: body-fixed dyadic
+/// times inertial acceleration). Section 13, `Kirchhoff`: the bodies' own mass and
+/// inertia, plus the fluid's force and moment (which read `vF`, `aF` from `inp`).
+pub fn inertia_forces<S: Scalar>(
+    law: DragLaw,
+    mp: &MassProps<S>,
+    mo: &Motion<S>,
+    pv: &Partials<S>,
+    inp: &Inputs<S>,
+) -> [S; 6] {
     let body_terms: [(V3<S>, V3<S>); NB] = core::array::from_fn(|k| {
         let b = &mo.bodies[k];
-        let lin = diag_mul(&c3(&mp.mt[k]), &mv(&b.c_o, &b.a));
-        let iw = diag_mul(&c3(&mp.inertia[k]), &b.w);
-        let rot = add(&diag_mul(&c3(&mp.inertia[k]), &b.alpha), &cross(&b.w, &iw));
-        (lin, rot)
+        let acc = mv(&b.c_o, &b.a);
+        if law.kirchhoff() {
+            // -F*: own mass times acceleration minus the fluid's force, likewise moments.
+            let (fa, ta) = fluid_inertia(mp, k, b, inp);
+            let rot = euler_moment(&mp.rigid_inertia[k], b);
+            let lin = acc.map(|x| mp.mass[k] * x);
+            (
+                core::array::from_fn(|i| lin[i] - fa[i]),
+                core::array::from_fn(|i| rot[i] - ta[i]),
+            )
+        } else {
+            (diag_mul(&mp.mt[k], &acc), euler_moment(&mp.inertia[k], b))
+        }
     });
     core::array::from_fn(|r| {
         let mut s = S::cst(0.0);
@@ -95,33 +125,44 @@ pub fn inertia_forces<S: Scalar>(mp: &MassProps, mo: &Motion<S>, pv: &Partials<S
             s = s + (dot(lin, &mv(c, &pv.v[r][k])) + dot(rot, &pv.w[r][k]));
         }
         for l in 0..2 {
-            s = s + S::cst(mp.particle_mass[l]) * dot(&mo.particles[l].a, &pv.vp[r][l]);
+            s = s + mp.particle_mass[l] * dot(&mo.particles[l].a, &pv.vp[r][l]);
         }
         -s
     })
 }
 
-/// `F_r` and `F*_r|_{u'=0}` at the state `(q, u)` with the drag law `law` (their sum
-/// is the forcing `f`).
+/// `F_r` and `F*_r|_{u'=0}` at the state `(q, u)` of the variant `law` (their sum is
+/// the forcing `f`).
 pub fn generalized_forces<S: Scalar>(
     law: DragLaw,
-    p: &RefParams,
+    p: &Params<S>,
     q: &[S; 6],
     u: &[S; 6],
     inp: &Inputs<S>,
 ) -> ([S; 6], [S; 6]) {
+    generalized_forces_at(law, p, &Pose::Euler(*q), u, inp)
+}
+
+/// [`generalized_forces`] in the pose `pose`.
+pub fn generalized_forces_at<S: Scalar>(
+    law: DragLaw,
+    p: &Params<S>,
+    pose: &Pose<S>,
+    u: &[S; 6],
+    inp: &Inputs<S>,
+) -> ([S; 6], [S; 6]) {
     let mp = mass_props(p);
-    let pv = partials(p, q, inp);
-    let mo = motion(p, q, u, &[S::cst(0.0); 6], inp);
+    let pv = partials_at(p, pose, inp);
+    let mo = motion_at(p, pose, u, &[S::cst(0.0); 6], inp);
     (
         active_forces(law, p, &mp, inp, &mo, &pv),
-        inertia_forces(&mp, &mo, &pv),
+        inertia_forces(law, &mp, &mo, &pv, inp),
     )
 }
 
 /// `F_r` at the state `(q, u)` with the point drag law.
 pub fn generalized_active_forces<S: Scalar>(
-    p: &RefParams,
+    p: &Params<S>,
     q: &[S; 6],
     u: &[S; 6],
     inp: &Inputs<S>,
@@ -129,14 +170,27 @@ pub fn generalized_active_forces<S: Scalar>(
     generalized_forces(DragLaw::Point, p, q, u, inp).0
 }
 
-/// `F*_r` at the state `(q, u)` with generalized accelerations `udot`.
+/// `F*_r` of model `maarco` at the state `(q, u)` with generalized accelerations `udot`.
 pub fn generalized_inertia_forces<S: Scalar>(
-    p: &RefParams,
+    p: &Params<S>,
     q: &[S; 6],
     u: &[S; 6],
     udot: &[S; 6],
     inp: &Inputs<S>,
 ) -> [S; 6] {
-    let mo = motion(p, q, u, udot, inp);
-    inertia_forces(&mass_props(p), &mo, &partials(p, q, inp))
+    generalized_inertia_forces_with(DragLaw::Point, p, q, u, udot, inp)
+}
+
+/// `F*_r` of the variant `law` at the state `(q, u)` with generalized accelerations
+/// `udot`.
+pub fn generalized_inertia_forces_with<S: Scalar>(
+    law: DragLaw,
+    p: &Params<S>,
+    q: &[S; 6],
+    u: &[S; 6],
+    udot: &[S; 6],
+    inp: &Inputs<S>,
+) -> [S; 6] {
+    let mo = motion_at(p, &Pose::Euler(*q), u, udot, inp);
+    inertia_forces(law, &mass_props(p), &mo, &partials(p, q, inp), inp)
 }

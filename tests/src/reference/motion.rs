@@ -7,11 +7,22 @@
 //! its derivative along a seeded state or input (see [`dual`](super::dual)).
 
 use super::dual::{Dual, Jet, Scalar};
-use super::frames::{M3, V3, mm, tr};
-use super::geometry::{Config, Layout, NB, layout};
+use super::frames::{M3, V3, add, cross, mm, mtv, tr};
+use super::geometry::{Config, Layout, NB, layout, layout_at};
 use super::inputs::Inputs;
 use super::kinematics::qdot;
-use super::params::RefParams;
+use super::params::Params;
+
+/// Where the chassis is and how it is turned.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Pose<S> {
+    /// `q = (x, y, z, phi, theta, psi)`, moving by the section 2 kinematics
+    /// (singular at `|theta| = pi/2`).
+    Euler([S; 6]),
+    /// The attitude `R[C]O` alone, moving by Poisson's equation `C' = -w~ C` (regular
+    /// everywhere); the chassis centre at the origin, since nothing depends on where it is.
+    Attitude(M3<S>),
+}
 
 /// State of motion of one rigid body.
 #[derive(Clone, Copy, Debug)]
@@ -95,16 +106,61 @@ fn omega<S: Scalar>(c: &M3<Jet<S>>) -> (V3<S>, V3<S>) {
     (w.map(|x| x.re), w.map(|x| x.eps))
 }
 
+/// Time jets of the attitude `C = R[C]O` and of the chassis centre (from the origin)
+/// when the chassis turns at `w = (u4, u5, u6)` and moves at `v = (u1, u2, u3)`
+/// (R-components): `C' = -w~ C`, `C'' = -w'~ C - w~ C'`, `r' = C^T v`,
+/// `r'' = C'^T v + C^T v'`.
+pub fn attitude_jets<S: Scalar>(c: &M3<S>, u: &[S; 6], udot: &[S; 6]) -> (V3<Jet<S>>, M3<Jet<S>>) {
+    let (v, w) = ([u[0], u[1], u[2]], [u[3], u[4], u[5]]);
+    let (vd, wd) = ([udot[0], udot[1], udot[2]], [udot[3], udot[4], udot[5]]);
+    // Column j of -w~ C is -(w x C e_j): the columns of C are O's unit vectors in R.
+    let col = |m: &M3<S>, j: usize| [m[0][j], m[1][j], m[2][j]];
+    let minus_cross = |a: &V3<S>, m: &M3<S>| -> M3<S> {
+        let cols: [V3<S>; 3] = core::array::from_fn(|j| cross(a, &col(m, j)));
+        core::array::from_fn(|i| core::array::from_fn(|j| -cols[j][i]))
+    };
+    let c1 = minus_cross(&w, c);
+    let (a, b) = (minus_cross(&wd, c), minus_cross(&w, &c1));
+    let c2: M3<S> = core::array::from_fn(|i| core::array::from_fn(|j| a[i][j] + b[i][j]));
+    let r1 = mtv(c, &v);
+    let r2 = add(&mtv(&c1, &v), &mtv(c, &vd));
+    let z = S::cst(0.0);
+    let origin = core::array::from_fn(|i| Jet::jet(z, r1[i], r2[i]));
+    let att =
+        core::array::from_fn(|i| core::array::from_fn(|j| Jet::jet(c[i][j], c1[i][j], c2[i][j])));
+    (origin, att)
+}
+
 /// Motion of every body and particle at `(q, u, u')` with the inputs' values,
 /// rates and accelerations.
 pub fn motion<S: Scalar>(
-    p: &RefParams,
+    p: &Params<S>,
     q: &[S; 6],
     u: &[S; 6],
     udot: &[S; 6],
     inp: &Inputs<S>,
 ) -> Motion<S> {
-    let lay: Layout<Jet<S>> = layout(p, &q_jets(q, u, udot), &config_jets(inp));
+    motion_at(p, &Pose::Euler(*q), u, udot, inp)
+}
+
+/// [`motion`] in the pose `pose`.
+pub fn motion_at<S: Scalar>(
+    p: &Params<S>,
+    pose: &Pose<S>,
+    u: &[S; 6],
+    udot: &[S; 6],
+    inp: &Inputs<S>,
+) -> Motion<S> {
+    // The parameters are constants in time: jets with zero rates.
+    let pj = p.map(Jet::parameter);
+    let cfg = config_jets(inp);
+    let lay: Layout<Jet<S>> = match pose {
+        Pose::Euler(q) => layout(&pj, &q_jets(q, u, udot), &cfg),
+        Pose::Attitude(c) => {
+            let (origin, att) = attitude_jets(c, u, udot);
+            layout_at(&pj, &origin, &att, &cfg)
+        }
+    };
     let bodies = core::array::from_fn(|k| {
         let (w, alpha) = omega(&lay.c_o[k]);
         BodyMotion {

@@ -24,7 +24,7 @@ use super::dual::Scalar;
 use super::forces::{chassis_drag, cylinder_drag};
 use super::frames::{V3, add, cross, scale};
 use super::mass::{KINDS, Kind};
-use super::params::RefParams;
+use super::params::Params;
 use super::quadrature::{Rule, gauss_chebyshev2, gauss_legendre};
 
 /// Gauss-Legendre (links, drives) and Gauss-Chebyshev-2 (chassis), computed once.
@@ -44,29 +44,30 @@ pub fn long_axis(k: usize) -> [f64; 3] {
 /// Strip drag on body `k` from the relative velocity of its centre of mass `dv`
 /// (`v_cm - vF`) and its angular velocity `w`, both in body components: the resultant
 /// force and the torque about the centre of mass, in body components.
-pub fn strip_drag<S: Scalar>(p: &RefParams, k: usize, dv: &V3<S>, w: &V3<S>) -> (V3<S>, V3<S>) {
+pub fn strip_drag<S: Scalar>(p: &Params<S>, k: usize, dv: &V3<S>, w: &V3<S>) -> (V3<S>, V3<S>) {
     let (legendre, chebyshev) = rules();
     let zero = [S::cst(0.0); 3];
     let (mut force, mut torque) = (zero, zero);
     let e = long_axis(k).map(S::cst);
-    let mut section = |s: f64, df: &dyn Fn(&V3<S>) -> V3<S>| {
-        let arm = scale(S::cst(s), &e);
+    let c = S::cst;
+    let mut section = |s: S, df: &dyn Fn(&V3<S>) -> V3<S>| {
+        let arm = scale(s, &e);
         let f = df(&add(dv, &cross(w, &arm)));
         force = add(&force, &f);
         torque = add(&torque, &cross(&arm, &f));
     };
     if KINDS[k] == Kind::Chassis {
         for (t, wt) in chebyshev.nodes.iter().zip(&chebyshev.weights) {
-            let area = 2.0 * p.a * p.b * wt;
-            section(p.b * t, &|v| chassis_drag(p, v, 0.0, area));
+            let area = c(2.0) * p.a * p.b * c(*wt);
+            section(p.b * c(*t), &|v| chassis_drag(p, v, c(0.0), area));
         }
         // The axial part stays at the centre (zero normal area: the axial term alone).
-        force = add(&force, &chassis_drag(p, dv, PI * p.a * p.a, 0.0));
+        force = add(&force, &chassis_drag(p, dv, c(PI) * p.a * p.a, c(0.0)));
     } else {
-        let (half, r) = (p.l(k) / 2.0, p.d(k) / 2.0);
+        let (half, r) = (p.l(k) / c(2.0), p.d(k) / c(2.0));
         for (x, wt) in legendre.nodes.iter().zip(&legendre.weights) {
-            let area = r * half * wt;
-            section(half * x, &|v| cylinder_drag(p, k, v, area));
+            let area = r * half * c(*wt);
+            section(half * c(*x), &|v| cylinder_drag(p, k, v, area));
         }
     }
     (force, torque)
