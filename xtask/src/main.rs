@@ -11,9 +11,14 @@
 //!   generator's serially: Symbolica allows one thread), the browser test, `regenerate
 //!   --check` and the model-change check; at the end a table of the time each step took. Installs `m4` (needed to build GMP) and
 //!   `chromium` (the browser test) when missing.
-//! - `cargo xtask model-change-check`: a parameter and an input added to the model file
-//!   of a scratch copy of the workspace, and nothing else edited, reach `maarco models`,
-//!   `maarco eval` and `maarco simulate` ([`model_change`]).
+//!   The Python package (`bindings/python`) is built into the one virtualenv of the xtask
+//!   ([`python`]) and its pytest suite and example run.
+//! - `cargo xtask model-change-check`: `docs/writing-a-model.md` run in a scratch copy of
+//!   the workspace (its commands, its one edit of the model file, which adds a parameter
+//!   and an input), and the change checked to reach `maarco models`, `maarco eval` and
+//!   `maarco simulate` with nothing else edited ([`model_change`], [`tutorial`]).
+//! - `cargo xtask vendored-check`: `generated/` copied out of the workspace builds there with
+//!   `std` and with `libm` ([`vendored`]; part of `test`).
 //! - `cargo xtask browser-test`: what `test` runs ([`browser::ci`]): a `maarco paper` and a
 //!   `maarco simulate` report in headless Chromium, and a faulty copy that must fail.
 //!   `cargo xtask browser-test [--out DIR] PAGE_DIR`: the page `PAGE_DIR/index.html`;
@@ -26,7 +31,10 @@ mod browser;
 mod deps;
 mod json;
 mod model_change;
+mod python;
 mod steps;
+mod tutorial;
+mod vendored;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
@@ -63,6 +71,20 @@ fn describe(cmd: &Command) -> String {
 /// Clippy's driver, once [`lint_every_build`] chose it: every [`cargo`] from then on
 /// compiles the workspace crates with it.
 static CLIPPY_DRIVER: OnceLock<PathBuf> = OnceLock::new();
+
+/// The Python package's crate: a PyO3 extension module that maturin builds (pip install),
+/// not `cargo test` (its library links against the interpreter only inside Python).
+const PYTHON_CRATE: &str = "maarco-python";
+
+/// The environment [`cargo`] adds for the clippy wrapper, for builds that other tools
+/// start (maturin, through pip).
+fn lint_env() -> Vec<(String, String)> {
+    let c = cargo();
+    c.get_envs()
+        .filter(|(k, _)| *k == "RUSTC_WORKSPACE_WRAPPER" || *k == "CLIPPY_ARGS")
+        .filter_map(|(k, v)| Some((k.to_str()?.to_string(), v?.to_str()?.to_string())))
+        .collect()
+}
 
 fn cargo() -> Command {
     let mut c = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
@@ -180,7 +202,7 @@ fn browser_test(args: &[&str]) -> Result<(), String> {
 }
 
 const USAGE: &str = "usage: cargo xtask regenerate [--check] | cargo xtask check-deps | cargo xtask test | \
-cargo xtask model-change-check | cargo xtask browser-test [[--out DIR] PAGE_DIR]";
+cargo xtask model-change-check | cargo xtask vendored-check | cargo xtask browser-test [[--out DIR] PAGE_DIR]";
 
 /// The generator's own target directory (`generator/` below the workspace's): only the
 /// generator and Symbolica build there, so `cargo xtask test` can build them beside the
@@ -275,6 +297,11 @@ fn c_header(check: bool) -> Result<(), String> {
     run(&mut c)
 }
 
+fn vendored_check() -> Result<(), String> {
+    let cargo = PathBuf::from(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()));
+    vendored::check(&root(), &cargo)
+}
+
 fn check_deps() -> Result<(), String> {
     let mut c = cargo();
     c.args(["metadata", "--format-version", "1"]);
@@ -334,13 +361,21 @@ const GENERATOR_TEST: [&str; 6] = [
 /// unoptimized, minutes less to compile, seconds more to run).
 pub const GENERATOR_TESTS_PROFILE: &str = "generator-tests";
 
+/// The environment variable that names the profile the generator is built in, for a
+/// scratch copy's `cargo xtask regenerate` run by the model-change check: the profile of
+/// the Symbolica build it reuses.
+pub const GENERATOR_PROFILE_VAR: &str = "MAARCO_GENERATOR_PROFILE";
+
 /// The profile the generator is built in: [`GENERATOR_TESTS_PROFILE`] in `cargo xtask
-/// test`, else `release` (regeneration in seconds).
+/// test`, else the one [`GENERATOR_PROFILE_VAR`] names (`release` or
+/// [`GENERATOR_TESTS_PROFILE`]), else `release` (regeneration in seconds).
 pub fn generator_profile() -> &'static str {
     if CLIPPY_DRIVER.get().is_some() {
-        GENERATOR_TESTS_PROFILE
-    } else {
-        "release"
+        return GENERATOR_TESTS_PROFILE;
+    }
+    match std::env::var(GENERATOR_PROFILE_VAR).as_deref() {
+        Ok(GENERATOR_TESTS_PROFILE) => GENERATOR_TESTS_PROFILE,
+        _ => "release",
     }
 }
 
@@ -460,6 +495,8 @@ fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
                 "maarco-c",
                 "-p",
                 "maarco-tests",
+                "-p",
+                PYTHON_CRATE,
             ])
             .env("RUSTDOCFLAGS", "-D warnings"))
     })?;
@@ -474,27 +511,42 @@ fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
                 "--workspace",
                 "--exclude",
                 "maarco-generator",
+                "--exclude",
+                PYTHON_CRATE,
                 "--all-targets",
                 "--no-run",
             ]))
         },
     )?;
     s.run("cargo test (all but the generator)", || {
-        run(cargo().args(["test", "--workspace", "--exclude", "maarco-generator"]))
+        run(cargo().args([
+            "test",
+            "--workspace",
+            "--exclude",
+            "maarco-generator",
+            "--exclude",
+            PYTHON_CRATE,
+        ]))
     })?;
-    // Bare metal: no `std`, the `libm` feature; the library as a user builds it, then its
-    // tests of the math against the standard library's.
-    s.run("maarco-generated, bare metal (libm)", || {
-        let bare = [
-            "-p",
-            "maarco-generated",
-            "--no-default-features",
-            "--features",
-            "libm",
-        ];
-        run(cargo().arg("build").args(bare))?;
-        run(cargo().arg("test").args(bare).arg("--lib"))
+    // The Python package as a user installs it (pip, maturin), linted as it builds, its
+    // tests against the `maarco` binary the step above built, its example.
+    let venv = s.run("python: virtualenv", || python::venv(&root()))?;
+    s.run("python: pip install ./bindings/python", || {
+        python::install_package(&root(), &venv, &lint_env())
     })?;
+    s.run("python: pytest (with the example)", || {
+        run(venv
+            .python()
+            .current_dir(root())
+            .args(["-m", "pytest", "-q", "bindings/python/tests"])
+            .env(
+                "MAARCO_BIN",
+                model_change::target_dir(&root()).join("debug/maarco"),
+            ))
+    })?;
+    // The generated crate as a user vendors it: copied out of the workspace, built with
+    // `std` and on bare metal (`libm`), and the bare-metal math tested against `std`'s.
+    s.run("maarco-generated vendored (std, libm)", vendored_check)?;
     s.run("browser test", || {
         if let Some(install) = chromium.as_mut() {
             install.wait()?;
@@ -525,6 +577,7 @@ fn main() -> ExitCode {
         ["regenerate"] => regenerate(false),
         ["regenerate", "--check"] => regenerate(true),
         ["check-deps"] => check_deps(),
+        ["vendored-check"] => vendored_check(),
         ["test"] => test(),
         ["model-change-check"] => ensure_m4().and_then(|()| model_change::check(&root())),
         ["browser-test", rest @ ..] => browser_test(rest),
