@@ -14,6 +14,7 @@ mod support;
 use maarco_tests::integrate::rk4_step;
 use maarco_tests::linalg::{asymmetry, cholesky, flat, rel_err, solve_spd};
 use maarco_tests::reference::energy::{kinetic_energy, momentum};
+use maarco_tests::reference::inputs::INPUT_NAMES;
 use maarco_tests::reference::{self, DragLaw, RefInputs, RefParams};
 use maarco_tests::sampling::{
     CheckPoint, Rng, cross_check_points, perturbed_params, random_inputs, random_state,
@@ -33,7 +34,7 @@ macro_rules! cross_check {
         mod $module {
             use super::*;
             use maarco_generated::$module::{
-                self as generated, Coefficients, Configuration, Inputs, Params,
+                self as generated, Coefficients, Configuration, INFO, Inputs, Params,
             };
 
             const LAW: DragLaw = $law;
