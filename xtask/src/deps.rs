@@ -82,6 +82,13 @@ pub const RULES: &[Rule] = &[
         never: &[],
     },
     Rule {
+        krate: "maarco-fmi",
+        ours: &["maarco-sim", "maarco-ode", "maarco-generated"],
+        ours_dev: &[],
+        direct: Some(&[]),
+        never: FORMATS,
+    },
+    Rule {
         krate: "maarco-c",
         ours: &["maarco-sim", "maarco-generated", "maarco-ode"],
         ours_dev: &["maarco-tests", "maarco-cli"],

@@ -6,8 +6,9 @@
 //! every model with its parameters and inputs). Parameter keys are the model's parameter
 //! names, any may be left out (default, or derived from the given ones). Input keys are
 //! the model's scalar inputs (for MAARCO `T2`, `x_p`, `x_p_d`, ...: a number each) and its
-//! vector inputs by name (`vF`, `aF`: 3 numbers, O-components); a left-out input takes its
-//! default. A key given twice is an error (JSON parsers differ on which one wins). Output
+//! vector inputs whole (`vF`, `aF`: 3 numbers, O-components) or by component (`vF_x`,
+//! `vF_y`, `vF_z`: the names the output and `maarco models` use; a vector given both ways
+//! is an error naming the two keys); a left-out input takes its default. A key given twice is an error (JSON parsers differ on which one wins). Output
 //! per case: `{"M": [[6] x 6], "f": [6], "qdot": [6]}` (a list for a list input).
 //!
 //! With `--jacobians` ([`EvalOptions::jacobians`]) each output object also has the first
@@ -24,6 +25,7 @@
 
 use crate::Error;
 use crate::models::{DEFAULT_MODEL, vehicle};
+use crate::text::{clip, clip_quoted};
 use maarco_generated::model::{InputKind, ModelInfo};
 use maarco_sim::vehicles::{self, Output};
 use serde::de::{self, DeserializeSeed, MapAccess, SeqAccess, Visitor};
@@ -51,18 +53,103 @@ pub struct EvalCase {
 /// lists of entries in file order, everything else as JSON values.
 #[derive(Default)]
 struct RawCase {
-    model: Option<Value>,
+    model: Option<ModelField>,
     params: Option<Vec<(String, Value)>>,
     q: Option<Value>,
     u: Option<Value>,
     inputs: Option<Vec<(String, Value)>>,
 }
 
+/// A case's error; the key and any quoted user text in the message are cut, never
+/// echoed whole.
 fn bad(case: usize, key: &str, message: impl Into<String>) -> Error {
     Error::Case {
         case,
-        key: key.to_string(),
-        message: message.into(),
+        key: clip(key).into_owned(),
+        message: clip_quoted(&message.into()),
+    }
+}
+
+/// The `model` of a case as read: a name (cut like a [`Key`] when longer than any model's
+/// name, so a 50 MB name is not kept whole), or the kind of what was found instead.
+enum ModelField {
+    Name(String),
+    Other(&'static str),
+}
+
+impl<'de> de::Deserialize<'de> for ModelField {
+    fn deserialize<D: de::Deserializer<'de>>(d: D) -> Result<ModelField, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = ModelField;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                write!(f, "a model name")
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<ModelField, E> {
+                let Key(name) = Key::from_str(v);
+                Ok(ModelField::Name(name))
+            }
+            fn visit_bool<E: de::Error>(self, _: bool) -> Result<ModelField, E> {
+                Ok(ModelField::Other("a boolean"))
+            }
+            fn visit_i64<E: de::Error>(self, _: i64) -> Result<ModelField, E> {
+                Ok(ModelField::Other("a number"))
+            }
+            fn visit_u64<E: de::Error>(self, _: u64) -> Result<ModelField, E> {
+                Ok(ModelField::Other("a number"))
+            }
+            fn visit_f64<E: de::Error>(self, _: f64) -> Result<ModelField, E> {
+                Ok(ModelField::Other("a number"))
+            }
+            fn visit_unit<E: de::Error>(self) -> Result<ModelField, E> {
+                Ok(ModelField::Other("null"))
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<ModelField, A::Error> {
+                while seq.next_element::<de::IgnoredAny>()?.is_some() {}
+                Ok(ModelField::Other("an array"))
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<ModelField, A::Error> {
+                while map
+                    .next_entry::<de::IgnoredAny, de::IgnoredAny>()?
+                    .is_some()
+                {}
+                Ok(ModelField::Other("an object"))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+/// An object key as read: whole when short, cut when longer than any name of a model
+/// ([`MAX_KEY`]), so a 200 MB key costs the parser's buffer and no copies.
+struct Key(String);
+
+/// Longer keys are nobody's name: kept cut, for the message.
+const MAX_KEY: usize = 256;
+
+impl<'de> de::Deserialize<'de> for Key {
+    fn deserialize<D: de::Deserializer<'de>>(d: D) -> Result<Key, D::Error> {
+        struct V;
+        impl Visitor<'_> for V {
+            type Value = Key;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                write!(f, "a key")
+            }
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<Key, E> {
+                Ok(Key::from_str(v))
+            }
+        }
+        d.deserialize_str(V)
+    }
+}
+
+impl Key {
+    fn from_str(v: &str) -> Key {
+        Key(if v.len() > MAX_KEY {
+            clip(v).into_owned()
+        } else {
+            v.to_string()
+        })
     }
 }
 
@@ -121,26 +208,87 @@ fn array<const N: usize>(case: usize, key: &str, v: &Value) -> Result<[f64; N], 
 }
 
 /// The names a user may write for the inputs of `info`: every scalar of a scalar input,
-/// every vector input by name.
+/// every vector input by name and by component (`vF` or `vF_x`, `vF_y`, `vF_z`, the names
+/// the output and `maarco models` use).
 fn input_keys(info: &ModelInfo) -> Vec<&'static str> {
     let mut keys = Vec::new();
     for i in info.inputs {
-        match i.kind {
-            InputKind::Vector => keys.push(i.name),
-            _ => keys.extend(
-                info.input_scalars[i.first_scalar..i.first_scalar + i.scalar_count]
-                    .iter()
-                    .map(|s| s.name),
-            ),
+        if i.kind == InputKind::Vector {
+            keys.push(i.name);
         }
+        keys.extend(
+            info.input_scalars[i.first_scalar..i.first_scalar + i.scalar_count]
+                .iter()
+                .map(|s| s.name),
+        );
     }
     keys
+}
+
+/// The inputs of a case: each key set, a vector input given whole (`"vF": [x, y, z]`) or
+/// by component (`"vF_x": x`), never both (an error naming the two keys).
+fn case_inputs(
+    case: usize,
+    model: &'static ModelInfo,
+    given: &[(String, Value)],
+) -> Result<Vec<f64>, Error> {
+    let mut inputs: Vec<f64> = model.input_scalars.iter().map(|s| s.default).collect();
+    // Per vector input, the key that gave it whole and a key that gave a component.
+    let mut forms: Vec<(Option<&str>, Option<&str>)> = vec![(None, None); model.inputs.len()];
+    for (name, x) in given {
+        let key = format!("inputs.{name}");
+        if let Some(n) = model
+            .inputs
+            .iter()
+            .position(|i| i.name == name && i.kind == InputKind::Vector)
+        {
+            let i = &model.inputs[n];
+            let v = array::<3>(case, &key, x)?;
+            inputs[i.first_scalar..i.first_scalar + 3].copy_from_slice(&v);
+            forms[n].0 = Some(name);
+            continue;
+        }
+        match model.scalar_index(name) {
+            Some(k) if input_keys(model).contains(&name.as_str()) => {
+                inputs[k] = number(case, &key, x)?;
+                let n = model.input_scalars[k].input;
+                if model.inputs[n].kind == InputKind::Vector {
+                    forms[n].1 = Some(name);
+                }
+            }
+            _ => {
+                return Err(bad(
+                    case,
+                    &key,
+                    format!(
+                        "unknown input of model {} (its inputs: {})",
+                        model.name,
+                        input_keys(model).join(", ")
+                    ),
+                ));
+            }
+        }
+    }
+    for (n, form) in forms.iter().enumerate() {
+        if let (Some(whole), Some(part)) = form {
+            let i = model.inputs[n].name;
+            return Err(bad(
+                case,
+                &format!("inputs.{part}"),
+                format!(
+                    "inputs.{whole} and inputs.{part} both give {i}: give it whole \
+                     (\"{i}\": [x, y, z]) or by component, not both"
+                ),
+            ));
+        }
+    }
+    Ok(inputs)
 }
 
 fn parse_case(case: usize, raw: &RawCase) -> Result<EvalCase, Error> {
     let model = match &raw.model {
         None => vehicle(DEFAULT_MODEL).expect("the default model exists"),
-        Some(Value::String(name)) => vehicle(name).ok_or_else(|| {
+        Some(ModelField::Name(name)) => vehicle(name).ok_or_else(|| {
             bad(
                 case,
                 "model",
@@ -150,11 +298,11 @@ fn parse_case(case: usize, raw: &RawCase) -> Result<EvalCase, Error> {
                 ),
             )
         })?,
-        Some(other) => {
+        Some(ModelField::Other(found)) => {
             return Err(bad(
                 case,
                 "model",
-                format!("expected a model name, found {}", kind(other)),
+                format!("expected a model name, found {found}"),
             ));
         }
     };
@@ -192,35 +340,7 @@ fn parse_case(case: usize, raw: &RawCase) -> Result<EvalCase, Error> {
         "u",
         raw.u.as_ref().ok_or_else(|| bad(case, "u", "missing"))?,
     )?;
-    let mut inputs: Vec<f64> = model.input_scalars.iter().map(|s| s.default).collect();
-    for (name, x) in raw.inputs.iter().flatten() {
-        let key = format!("inputs.{name}");
-        if let Some(i) = model
-            .inputs
-            .iter()
-            .find(|i| i.name == name && i.kind == InputKind::Vector)
-        {
-            let v = array::<3>(case, &key, x)?;
-            inputs[i.first_scalar..i.first_scalar + 3].copy_from_slice(&v);
-            continue;
-        }
-        match model.scalar_index(name) {
-            Some(k) if input_keys(model).contains(&name.as_str()) => {
-                inputs[k] = number(case, &key, x)?;
-            }
-            _ => {
-                return Err(bad(
-                    case,
-                    &key,
-                    format!(
-                        "unknown input of model {} (its inputs: {})",
-                        model.name,
-                        input_keys(model).join(", ")
-                    ),
-                ));
-            }
-        }
-    }
+    let inputs = case_inputs(case, model, raw.inputs.as_deref().unwrap_or_default())?;
     Ok(EvalCase {
         model,
         params,
@@ -238,7 +358,9 @@ struct Entries<'p> {
 impl<'de> DeserializeSeed<'de> for Entries<'_> {
     type Value = Vec<(String, Value)>;
     fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<Self::Value, D::Error> {
-        d.deserialize_map(self)
+        // `any`, not `map`: a string where the object goes then reaches `visit_str`,
+        // which cuts it, instead of being repeated whole in the parser's own message.
+        d.deserialize_any(self)
     }
 }
 
@@ -247,9 +369,12 @@ impl<'de> Visitor<'de> for Entries<'_> {
     fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "an object")
     }
+    fn visit_str<E: de::Error>(self, v: &str) -> Result<Self::Value, E> {
+        Err(E::invalid_type(de::Unexpected::Str(&clip(v)), &self))
+    }
     fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
         let mut out: Vec<(String, Value)> = Vec::new();
-        while let Some(k) = map.next_key::<String>()? {
+        while let Some(Key(k)) = map.next_key::<Key>()? {
             if out.iter().any(|(seen, _)| *seen == k) {
                 return Err(de::Error::custom(format!(
                     "duplicate key `{}{k}` (given twice: keep one)",
@@ -269,7 +394,8 @@ struct CaseSeed;
 impl<'de> DeserializeSeed<'de> for CaseSeed {
     type Value = RawCase;
     fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<RawCase, D::Error> {
-        d.deserialize_map(self)
+        // `any`, for `visit_str` (see `Entries`).
+        d.deserialize_any(self)
     }
 }
 
@@ -278,11 +404,14 @@ impl<'de> Visitor<'de> for CaseSeed {
     fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "an object (a case)")
     }
+    fn visit_str<E: de::Error>(self, v: &str) -> Result<RawCase, E> {
+        Err(E::invalid_type(de::Unexpected::Str(&clip(v)), &self))
+    }
     fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<RawCase, A::Error> {
         let mut c = RawCase::default();
         let dup =
             |k: &str| de::Error::custom(format!("duplicate key `{k}` (given twice: keep one)"));
-        while let Some(k) = map.next_key::<String>()? {
+        while let Some(Key(k)) = map.next_key::<Key>()? {
             match k.as_str() {
                 "model" if c.model.is_none() => c.model = Some(map.next_value()?),
                 "q" if c.q.is_none() => c.q = Some(map.next_value()?),
@@ -533,6 +662,13 @@ fn read_cases(
     opts: EvalOptions,
 ) -> Result<(Store, bool), Error> {
     let mut r = BufReader::new(input);
+    // A byte-order mark is no part of the JSON (scenario files are read the same way).
+    if r.fill_buf()
+        .map_err(|e| Error::message(format!("reading: {e}")))?
+        .starts_with(&[0xef, 0xbb, 0xbf])
+    {
+        r.consume(3);
+    }
     let (skipped, first) =
         skip_space(&mut r).map_err(|e| Error::message(format!("reading: {e}")))?;
     let list = match first {
@@ -568,7 +704,7 @@ fn read_cases(
         if let Some(mine) = failed.borrow_mut().take() {
             return Err(mine);
         }
-        let text = json_error(&e, skipped);
+        let text = clip_quoted(&json_error(&e, skipped));
         return Err(Error::Json(match current.get() {
             Some(i) => format!("case {i}: {text}"),
             None => text,
@@ -684,6 +820,24 @@ mod tests {
         assert_eq!(v[0]["f"][0].as_f64().unwrap(), f0);
         let theta_a = c.model.scalar_index("theta_A").unwrap();
         assert_eq!(c.inputs[theta_a], std::f64::consts::FRAC_PI_2);
+    }
+
+    /// A vector input by component, as the output (`df_dinputs`) and `maarco models` name
+    /// it, is the same input as the vector whole.
+    #[test]
+    fn a_vector_input_may_be_given_by_component() {
+        let base = r#""q": [0,0,0,0.1,0.2,0.3], "u": [1,0,0,0,0,0.5]"#;
+        let whole = run_eval(&format!(
+            r#"{{{base}, "inputs": {{"vF": [0.1, 0, -0.2]}}}}"#
+        ))
+        .unwrap();
+        let parts = run_eval(&format!(
+            r#"{{{base}, "inputs": {{"vF_x": 0.1, "vF_z": -0.2}}}}"#
+        ))
+        .unwrap();
+        assert_eq!(whole, parts);
+        let none = run_eval(&format!("{{{base}}}")).unwrap();
+        assert_ne!(whole, none, "the flow matters");
     }
 
     #[test]

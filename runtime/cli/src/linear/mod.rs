@@ -16,7 +16,7 @@ use crate::outdir::{OutFile, WRITTEN_BY, signature};
 use crate::paper::key_coordinate;
 use crate::plot::Section;
 use crate::plot::index::esc;
-use crate::scenario::{Overrides, parse_scenario_with};
+use crate::scenario::{Overrides, knot_times, parse_scenario_with, unresolved};
 use maarco_generated::model::{Vehicle, VehicleVisitor};
 use maarco_sim::dynamics::InputSchedule;
 use maarco_sim::linear::{TrimOptions, trim};
@@ -81,8 +81,9 @@ pub fn run_task(file: &Path, task: Task, outputs: Outputs<'_>) -> Result<i32, Er
             Ok(1)
         }
         Err(TaskError::Interrupted { t, at }) => Err(Error::Interrupted(format!(
-            "at t = {} while simulating to --at {at}",
-            short(t)
+            "at t = {} while simulating to --at {}",
+            short(t),
+            short(at)
         ))),
     }
 }
@@ -121,15 +122,12 @@ pub enum TaskError {
 /// `maarco trim` compute it (for `Task::Linearize { at }` with `at > 0`, after a run to
 /// `at` that `stop` may end): the entry point for the other front doors (Python).
 pub fn analyse(s: &Scenario, task: Task, stop: &dyn Fn() -> bool) -> Result<Analysis, TaskError> {
-    if let Task::Linearize { at } = task
-        && !(at.is_finite() && at >= 0.0 && at <= s.config.duration)
-    {
-        return Err(TaskError::Input(Error::message(format!(
-            "--at: must be a time of the run, between 0 and the scenario's duration {} s, \
-             found {at:?}",
-            s.config.duration
-        ))));
-    }
+    let task = match task {
+        Task::Linearize { at } => Task::Linearize {
+            at: check_at(at, s).map_err(TaskError::Input)?,
+        },
+        t => t,
+    };
     maarco_generated::with_vehicle(
         s.model,
         TaskVisitor {
@@ -144,6 +142,33 @@ pub fn analyse(s: &Scenario, task: Task, stop: &dyn Fn() -> bool) -> Result<Anal
             s.model
         ))))
     })
+}
+
+/// `--at T` as a time of the run of `s`: in `[0, duration]`, `-0` read as 0, and either 0
+/// (the initial state) or a time the run resolves, not closer to a knot of the inputs (or
+/// to the start) than [`crate::scenario::resolution`].
+fn check_at(at: f64, s: &Scenario) -> Result<f64, Error> {
+    let duration = s.config.duration;
+    if !(at.is_finite() && at >= 0.0 && at <= duration) {
+        return Err(Error::message(format!(
+            "--at: must be a time of the run, between 0 and the scenario's duration {duration:?} \
+             s, found {at:?}"
+        )));
+    }
+    if at == 0.0 {
+        return Ok(0.0);
+    }
+    let info = crate::models::vehicle(s.model).expect("a parsed scenario's model");
+    let (last, key, _) = knot_times(info, &s.inputs, at)
+        .into_iter()
+        .rfind(|k| k.0 < at)
+        .expect("the start of the run is before --at");
+    if let Some(why) = unresolved("its distance from the last knot before it", at - last, at) {
+        return Err(Error::message(format!(
+            "--at {at:?}: {why}: give 0 for the initial state, or a time further from {key}"
+        )));
+    }
+    Ok(at)
 }
 
 struct TaskVisitor<'s> {
@@ -177,13 +202,14 @@ impl VehicleVisitor for TaskVisitor<'_> {
                         }
                         Err(RunEnd::Failed(f)) => {
                             return Err(TaskError::Failed(format!(
-                                "the run to t = {at} failed: {f}"
+                                "the run to t = {} failed: {f}",
+                                short(at)
                             )));
                         }
                     }
                 };
                 let lin = linearize(&model, at, &q, &u, &inputs)
-                    .map_err(|e| TaskError::Failed(format!("at t = {at}: {e}")))?;
+                    .map_err(|e| TaskError::Failed(format!("at t = {}: {e}", short(at))))?;
                 let title = format!(
                     "{} (model {}): linearized at t = {} s",
                     s.name,
@@ -332,7 +358,10 @@ fn state_at<M: RoverModel>(
     }
     match obs.last {
         Some(smp) if smp.t == at => Ok(smp),
-        _ => Err(RunEnd::Failed(format!("the run did not reach t = {at}"))),
+        _ => Err(RunEnd::Failed(format!(
+            "the run did not reach t = {}",
+            short(at)
+        ))),
     }
 }
 
