@@ -10,7 +10,7 @@ use crate::dynamics::{
 use crate::grid::OutputGrid;
 use crate::mass::{self, MassMatrixError, short};
 use crate::model::{Mat6, RoverModel, Vec6};
-use maarco_ode::{self as ode, FailureKind, IntegrationError, Options, OutputTimes, Stats};
+use maarco_ode::{FailureKind, IntegrationError, Integrator, Options, OutputTimes, Sampled, Stats};
 use nalgebra::SVector;
 use std::cell::{Cell, RefCell};
 use std::fmt;
@@ -579,21 +579,15 @@ fn run<M: RoverModel, S: InputSchedule<M>>(
                     times: seg_times(ta, tb),
                     end: if sample_end { tb } else { f64::INFINITY },
                 };
-                let r = ode::integrate(
-                    &mut $sys,
-                    ta,
-                    $y,
-                    tb,
-                    &cfg.options,
-                    &mut times,
-                    |t, y| {
-                        let (pos, euler, quat, u) = $parts(y);
-                        let (e, qt) = attitudes.borrow_mut().observe(euler, quat);
-                        row(t, pos, e, qt, u)
-                    },
-                    &progress,
-                    &mut stats,
-                );
+                let mut run = Integrator::new(ta, $y, cfg.options);
+                let on_output = |t, y: &_| {
+                    let (pos, euler, quat, u) = $parts(y);
+                    let (e, qt) = attitudes.borrow_mut().observe(euler, quat);
+                    row(t, pos, e, qt, u)
+                };
+                let obs = Sampled::new(&mut times, on_output).on_step(&progress);
+                let r = run.advance_to(&mut $sys, tb, obs);
+                stats += run.stats();
                 match r {
                     Ok(y1) => $y = y1,
                     Err(e) => {
