@@ -31,13 +31,15 @@ fn an_interrupt_flag_set_in_process_ends_the_run_cleanly() {
         "{message}"
     );
     let csv = fs::read_to_string(d.join("out/s.csv")).unwrap();
-    let last = csv.lines().last().unwrap();
+    let meta = metadata(&d.join("out/s.json"));
     assert!(
-        last.starts_with("# incomplete: interrupted at t = "),
-        "{last}"
+        meta["incomplete"]
+            .as_str()
+            .is_some_and(|r| r.starts_with("interrupted at t = ")),
+        "{meta}"
     );
     assert!(
-        csv.lines().nth(2).unwrap().starts_with("0.0,"),
+        csv.lines().nth(1).unwrap().starts_with("0.0,"),
         "the row at t = 0"
     );
     let index = fs::read_to_string(d.join("out/index.html")).unwrap();
@@ -85,14 +87,10 @@ pub(super) fn long_child(d: &Path, name: &str) -> std::process::Child {
         "duration = 100000\noutput_interval = 0.01\n[inputs]\nT2 = 10\nT5 = 9\n",
     )
     .unwrap();
-    Command::new(env!("CARGO_BIN_EXE_maarco"))
-        .args(["simulate", &format!("{name}.toml"), "--out", "out", "-q"])
-        .current_dir(d)
-        .stdin(Stdio::null())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap()
+    spawn_in(
+        d,
+        &["simulate", &format!("{name}.toml"), "--out", "out", "-q"],
+    )
 }
 
 /// Wait until the child's CSV has rows on disk (it flushes every second), then signal it.
@@ -135,18 +133,17 @@ fn interrupt_child(signal: &str) {
         "{signal}: the rows so far are kept ({} lines)",
         lines.len()
     );
-    let last = lines.last().unwrap();
+    let meta = metadata(&d.join("out/long.json"));
     assert!(
-        last.starts_with("# incomplete: interrupted at t = "),
-        "{last}"
+        meta["incomplete"]
+            .as_str()
+            .is_some_and(|r| r.starts_with("interrupted at t = ")),
+        "{meta}"
     );
-    // Every row is whole: as many fields as the header.
-    let fields = lines[1].split(',').count();
-    assert!(
-        lines[2..lines.len() - 1]
-            .iter()
-            .all(|l| l.split(',').count() == fields)
-    );
+    assert_eq!(meta["rows"].as_u64().unwrap() as usize, lines.len() - 1);
+    // Every row is whole: as many fields as the header, the first line.
+    let fields = lines[0].split(',').count();
+    assert!(lines[1..].iter().all(|l| l.split(',').count() == fields));
     assert!(
         fs::read_to_string(d.join("out/index.html"))
             .unwrap()
@@ -189,14 +186,10 @@ fn two_processes_into_one_new_folder_both_land() {
         .unwrap();
     }
     let spawn = |name: &str| {
-        Command::new(env!("CARGO_BIN_EXE_maarco"))
-            .args(["simulate", &format!("{name}.toml"), "--out", "new", "-q"])
-            .current_dir(d)
-            .stdin(Stdio::null())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap()
+        spawn_in(
+            d,
+            &["simulate", &format!("{name}.toml"), "--out", "new", "-q"],
+        )
     };
     let before = snapshot(d, None);
     let a = spawn("a");
