@@ -9,7 +9,7 @@ use crate::point::{self, Point};
 use crate::structure::Structure;
 use crate::types::FMI3_OK;
 use crate::variables::{Initial, NX, Role, Variable, Variables};
-use maarco_ode::{Options, Stats};
+use maarco_ode::{Integrator, Options, Stats};
 use maarco_sim::attitude::quaternion;
 use maarco_sim::vehicles::{ErrorKind, Given, StateJacobian, VehicleModel, Workspace};
 use std::fmt;
@@ -83,6 +83,11 @@ pub struct Values {
     pub stop_time: Option<f64>,
     /// The Co-Simulation integrator's counters.
     pub stats: Stats,
+    /// The Co-Simulation integration, going on from one communication point to the next
+    /// while the inputs stay the same (`None`: start afresh at the next step).
+    pub run: Option<Integrator<13>>,
+    /// The inputs `run` last integrated with.
+    pub run_inputs: Vec<f64>,
 }
 
 impl Values {
@@ -102,6 +107,8 @@ impl Values {
             tolerance: None,
             stop_time: None,
             stats: Stats::default(),
+            run: None,
+            run_inputs: Vec::new(),
         }
     }
 }
@@ -573,18 +580,35 @@ impl Instance {
                 format!("a step to t = {end} goes beyond the stop time {stop}")
             })?;
         }
+        // The integration goes on from the last step while nothing but time moved; new
+        // inputs restart it here (the right-hand side jumps), a state put back from
+        // outside starts a new one.
         let options = self.options();
-        let (mut y, inputs) = (self.values.y, self.values.inputs.clone());
-        let mut stats = Stats::default();
+        let v = &mut self.values;
+        let mut run = match v.run.take() {
+            Some(r) if r.t() == now && r.y().as_slice() == v.y.as_slice() => r,
+            _ => maarco_sim::vehicles::integrate::integration(now, &v.y, options),
+        };
+        if v.run_inputs != v.inputs {
+            run.restart();
+        }
+        let before = run.stats();
+        let inputs = v.inputs.clone();
         let ws = self.workspace()?;
-        ws.integrate(now, &mut y, end, &inputs, &options, &mut stats)
+        ws.advance(&mut run, end, &inputs)
             .map_err(|e| e.to_string())?;
-        self.values.y = y;
-        self.values.time = end;
-        let total = &mut self.values.stats;
-        total.accepted += stats.accepted;
-        total.rejected += stats.rejected;
-        total.evaluations += stats.evaluations;
+        let after = run.stats();
+        let stats = Stats {
+            accepted: after.accepted - before.accepted,
+            rejected: after.rejected - before.rejected,
+            evaluations: after.evaluations - before.evaluations,
+        };
+        let v = &mut self.values;
+        v.y.copy_from_slice(run.y().as_slice());
+        v.time = end;
+        v.stats += stats;
+        v.run = Some(run);
+        v.run_inputs = inputs;
         self.changed();
         self.event(|| {
             format!(

@@ -2,9 +2,11 @@
 //! value, and serialized as bytes that name the model and the format, so a state of
 //! another model, another FMU version or a damaged buffer is refused, never misread.
 //!
-//! The integration starts afresh at every communication point (`Workspace::integrate`),
-//! so the values are the whole state: a restored instance continues exactly as the saved
-//! one would have.
+//! A saved state holds the Co-Simulation integration itself (a plain value), so an
+//! instance set to it continues bit for bit as the saved one did. Its serialized form
+//! holds everything but the integrator's memory (its step size and order, which have no
+//! serialized form): an instance set to a deserialized state starts its integration
+//! afresh there, and agrees with the saved run to the integration's tolerance.
 
 use crate::instance::{Mode, Values};
 use crate::variables::NX;
@@ -145,6 +147,8 @@ impl Snapshot {
                 tolerance,
                 stop_time,
                 stats,
+                run: None,
+                run_inputs: Vec::new(),
             },
         ))
     }
@@ -243,6 +247,8 @@ mod tests {
                 rejected: 2,
                 evaluations: 33,
             },
+            run: None,
+            run_inputs: Vec::new(),
         }
     }
 

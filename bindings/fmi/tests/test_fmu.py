@@ -440,10 +440,41 @@ def test_variable_steps_and_fmu_states(extracted):
     a = rerun(saved)
     b = rerun(saved)
     assert a == b, "the same steps from the same saved state give the same numbers"
+    # A serialized state has everything but the integrator's memory: it starts afresh.
     c = rerun(i.fmu.deserializeFMUState(serial))
-    assert c == a, "a deserialized state is the saved one"
+    assert max(abs(x - y) for x, y in zip(a, c)) <= 1e-8, (a, c)
     i.fmu.freeFMUState(saved)
     i.free()
+
+
+def test_small_steps_cost_what_one_run_costs(extracted):
+    """The integration goes on across communication points while the inputs stay: 1 ms
+    steps cost about what one 20 s step does; a changed input restarts it, and is felt."""
+    model = "maarco"
+    rows = paper_rows(model, "forward_thrust")
+    _, md = extracted[model]
+
+    def run(h, change_at=None):
+        i = cs_instance(extracted, model, start_values(md, rows[0]))
+        t = 0.0
+        while t < 2.0 - 1e-12:
+            if change_at is not None and abs(t - change_at) < 1e-9:
+                i.set(T2=0.0)
+            *_, t = i.fmu.doStep(t, min(h, 2.0 - t))
+        ev = sum(int(m.split(", ")[-1].split()[0]) for s, c, m in i.log if "evaluations" in m)
+        x = i.get("x", "u1")
+        i.free()
+        return ev, x
+
+    one, x_one = run(2.0)
+    small, x_small = run(0.001)
+    # Going on costs an Adams step (2 evaluations) per 1 ms; restarting at order one
+    # cost about 18 per step.
+    assert small < 3 * 2000, (one, small)
+    assert abs(x_one[0] - x_small[0]) < 1e-8
+    _, x_changed = run(0.001, change_at=1.0)
+    assert x_changed[1] < x_small[1] - 1e-3, "the thrust cut at t = 1 slows the rover"
+    FINDINGS.append(f"Co-Simulation evaluations over 2 s: one step {one}, 1 ms steps {small}")
 
 
 def test_the_importers_tolerance_reaches_the_integrator(extracted):

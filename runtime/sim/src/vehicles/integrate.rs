@@ -1,8 +1,9 @@
-//! [`Workspace::integrate`](super::Workspace::integrate): a vehicle's quaternion-layout
-//! state carried from one time to another with its inputs held, by the simulator's own
+//! [`Workspace::integrate`](super::Workspace::integrate) and
+//! [`Workspace::advance`](super::Workspace::advance): a vehicle's quaternion-layout state
+//! carried from one time to another with its inputs held, by the simulator's own
 //! integrator and right-hand side (`maarco simulate`'s `QuaternionSystem`, its projection
-//! onto a unit quaternion included). What an FMU's `doStep` and a controller holding its
-//! command between samples need; errors are values.
+//! onto a unit quaternion included), afresh or going on from the last call. What an FMU's
+//! `doStep` and a controller holding its command between samples need; errors are values.
 
 use super::error::Error;
 use super::workspace::Core;
@@ -11,7 +12,7 @@ use crate::dynamics::{Constant, QuaternionSystem};
 use crate::mass;
 use crate::sim::SimFailure;
 use maarco_generated::model::Vehicle;
-use maarco_ode::{FailureKind, Integrator, Options, Stats};
+use maarco_ode::{FailureKind, Integrator, Options};
 use nalgebra::SVector;
 use std::fmt;
 
@@ -48,14 +49,18 @@ impl fmt::Display for IntegrateError {
 
 impl std::error::Error for IntegrateError {}
 
+/// An integration of the quaternion-layout state `y` from `t0` with `options`, for
+/// [`Workspace::advance`](super::Workspace::advance) (the state as the plain array the
+/// bindings hold).
+pub fn integration(t0: f64, y: &[f64; 13], options: Options) -> Integrator<13> {
+    Integrator::new(t0, SVector::from_column_slice(y), options)
+}
+
 /// One call's arguments, checked by the workspace.
 pub(super) struct Run<'a> {
-    pub t0: f64,
-    pub y: &'a mut [f64; 13],
+    pub integrator: &'a mut Integrator<13>,
     pub t1: f64,
     pub inputs: &'a [f64],
-    pub options: &'a Options,
-    pub stats: &'a mut Stats,
 }
 
 impl<V: Vehicle> Core<V> {
@@ -69,16 +74,10 @@ impl<V: Vehicle> Core<V> {
             inputs: &held,
             solver: std::mem::take(&mut self.solver),
         };
-        let y0 = SVector::<f64, 13>::from_column_slice(run.y);
-        let mut integration = Integrator::new(run.t0, y0, *run.options);
-        let r = integration.advance_to(&mut sys, run.t1, ());
-        *run.stats += integration.stats();
+        let r = run.integrator.advance_to(&mut sys, run.t1, ());
         let solver = sys.solver;
         let r = match r {
-            Ok(y1) => {
-                run.y.copy_from_slice(y1.as_slice());
-                Ok(())
-            }
+            Ok(_) => Ok(()),
             Err(e) => {
                 let why = match (&e.kind, solver.indefinite()) {
                     (FailureKind::NonFinite, Some(d)) => {
@@ -154,6 +153,46 @@ mod tests {
         let mut d = [0.0; 13];
         ws.derivative(StateLayout::Quaternion, &stepped, &w, &mut d)
             .unwrap();
+    }
+
+    /// Going on across calls: the same end as one run to rounding, the step size and
+    /// memory kept (far fewer evaluations than restarting at every step).
+    #[test]
+    fn advance_goes_on_where_it_ended() {
+        let (w, model) = forward_thrust();
+        let mut ws = model.workspace(Given::Defaults).unwrap();
+        let o = Options::default();
+        let y0 = nalgebra::SVector::<f64, 13>::from_column_slice(&rest());
+        let mut whole = maarco_ode::Integrator::new(0.0, y0, o);
+        ws.advance(&mut whole, 5.0, &w).unwrap();
+        let mut stepped = maarco_ode::Integrator::new(0.0, y0, o);
+        let mut restarted = rest();
+        let mut st = Stats::default();
+        let mut t = 0.0;
+        while t < 5.0 - 1e-12 {
+            ws.advance(&mut stepped, t + 0.05, &w).unwrap();
+            ws.integrate(t, &mut restarted, t + 0.05, &w, &o, &mut st)
+                .unwrap();
+            t += 0.05;
+        }
+        for (i, (&a, &b)) in whole.y().iter().zip(stepped.y().iter()).enumerate() {
+            assert!((a - b).abs() < 1e-8, "{i}: one run {a}, stepped {b}");
+            assert!(
+                (restarted[i] - b).abs() < 1e-7,
+                "{i}: restarted {}",
+                restarted[i]
+            );
+        }
+        assert!(
+            3 * stepped.stats().evaluations < st.evaluations,
+            "going on: {:?}, restarting: {st:?}",
+            stepped.stats()
+        );
+        // A clone is a saved state: both go on identically.
+        let mut copy = stepped.clone();
+        ws.advance(&mut stepped, 6.0, &w).unwrap();
+        ws.advance(&mut copy, 6.0, &w).unwrap();
+        assert_eq!(stepped.y(), copy.y());
     }
 
     #[test]

@@ -23,8 +23,9 @@
 //! - [`workspace`]: [`Workspace`], [`Evaluation`], [`Jacobians`], [`StateLayout`].
 //! - [`state_jacobian`]: [`StateJacobian`], the derivatives of the simulator's state
 //!   derivative in either layout ([`Workspace::state_jacobian`]).
-//! - [`integrate`]: [`Workspace::integrate`], the simulator's integration of a state with
-//!   the inputs held (an FMU's `doStep`), [`IntegrateError`].
+//! - [`integrate`]: [`Workspace::integrate`] and [`Workspace::advance`], the simulator's
+//!   integration of a state with the inputs held, afresh or going on from the last call
+//!   (an FMU's `doStep`), [`IntegrateError`].
 //! - [`batch`]: [`Workspace::eval_batch`], `N` points in one call into caller-owned
 //!   arrays, every argument (parameters too) shared or per point: [`Batch`],
 //!   [`BatchOut`].

@@ -14,6 +14,7 @@ use crate::dynamics::{MassSolver, euler_derivative, quaternion_derivative};
 use crate::mass;
 use crate::rover::Rover;
 use maarco_generated::model::{ModelInfo, Vehicle, VehicleJacobians};
+use maarco_ode::Integrator;
 use nalgebra::SVector;
 
 /// True when every entry of `values` is finite: `x * 0` is 0 for a finite `x` and NaN
@@ -694,12 +695,12 @@ impl Workspace {
     }
 
     /// Integrate the quaternion-layout state `y` (see [`StateLayout::Quaternion`]) from
-    /// `t0` to `t1` with the scalar inputs `inputs` held (a zero-order hold, as at an FMU's
-    /// communication points), by the simulator's integrator with `options` (and its
-    /// projection of the quaternion onto unit norm after every step); `y` becomes the
-    /// state at `t1`, `stats` gains this run's counters. The right-hand side is
-    /// `maarco simulate`'s, so a run agrees with the simulator's to its tolerance; the
-    /// integration starts afresh at `t0` (an integrator starts at order one there).
+    /// `t0` to `t1` with the scalar inputs `inputs` held (a zero-order hold), by the
+    /// simulator's integrator with `options` (and its projection of the quaternion onto
+    /// unit norm after every step); `y` becomes the state at `t1`, `stats` gains this
+    /// run's counters. The right-hand side is `maarco simulate`'s, so a run agrees with the
+    /// simulator's to its tolerance; the integration starts afresh at `t0` (Adams at order
+    /// one). [`Workspace::advance`] goes on from where the last call ended instead.
     ///
     /// Errors: arguments that [`Workspace::derivative`] refuses (and `t1 < t0`, or a
     /// time that is not finite) as [`IntegrateError::Invalid`] with nothing done; a run
@@ -715,20 +716,51 @@ impl Workspace {
         options: &maarco_ode::Options,
         stats: &mut maarco_ode::Stats,
     ) -> Result<(), IntegrateError> {
+        if !(t0.is_finite() && t1.is_finite() && t1 >= t0) {
+            return Err(IntegrateError::Times { t0, t1 });
+        }
+        let mut run = Integrator::new(t0, SVector::from_column_slice(y), *options);
+        let r = self.advance(&mut run, t1, inputs);
+        *stats += run.stats();
+        if r.is_ok() {
+            y.copy_from_slice(run.y().as_slice());
+        }
+        r
+    }
+
+    /// Carry the integration `run` (a quaternion-layout state, [`StateLayout::Quaternion`],
+    /// at its time `run.t()`) on to `t1` with the scalar inputs `inputs` held, by the
+    /// simulator's right-hand side and projection: what an FMU's `fmi3DoStep` does. The
+    /// integrator keeps its step size and memory (Adams' order and differences), so
+    /// consecutive calls cost what one long run costs; after the inputs change, call
+    /// `run.restart()` first (the right-hand side jumps there, as at a breakpoint of
+    /// `maarco simulate`). `run` is a plain value: a clone is a saved state.
+    ///
+    /// Errors: as [`Workspace::integrate`]; after a failure `run` stays at its last good
+    /// state.
+    pub fn advance(
+        &mut self,
+        run: &mut Integrator<13>,
+        t1: f64,
+        inputs: &[f64],
+    ) -> Result<(), IntegrateError> {
         // The same checks as a derivative, with its messages.
         let mut scratch = [0.0; 13];
-        self.derivative(StateLayout::Quaternion, y, inputs, &mut scratch)
-            .map_err(IntegrateError::Invalid)?;
+        self.derivative(
+            StateLayout::Quaternion,
+            run.y().as_slice(),
+            inputs,
+            &mut scratch,
+        )
+        .map_err(IntegrateError::Invalid)?;
+        let t0 = run.t();
         if !(t0.is_finite() && t1.is_finite() && t1 >= t0) {
             return Err(IntegrateError::Times { t0, t1 });
         }
         self.engine.integrate(Run {
-            t0,
-            y,
+            integrator: run,
             t1,
             inputs,
-            options,
-            stats,
         })
     }
 
