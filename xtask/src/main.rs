@@ -14,7 +14,8 @@
 //!   `chromium` (the browser test) when missing.
 //!   The Python package (`bindings/python`) is built into the one virtualenv of the xtask
 //!   ([`python`]) and its pytest suite and example run, with the CLI's Python checks
-//!   (`runtime/cli/tests/python`: a run's CSV read by NumPy and pandas).
+//!   (`runtime/cli/tests/python`: a run's CSV read by NumPy and pandas, a sweep's Parquet
+//!   files by pyarrow).
 //! - `cargo xtask model-change-check`: `docs/writing-a-model.md` run in a scratch copy of
 //!   the workspace (its commands, its one edit of the model file, which adds a parameter
 //!   and an input), and the change checked to reach `maarco models`, `maarco eval` and
@@ -602,22 +603,6 @@ fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
                 "-q",
                 "bindings/python/tests",
                 "runtime/cli/tests/python",
-            ])
-            .env(
-                "MAARCO_BIN",
-                model_change::target_dir(&root()).join("debug/maarco"),
-            ))
-    })?;
-    // `maarco sweep`'s Parquet files read by pyarrow, the reader most users have.
-    s.run("python: pyarrow reads a sweep's Parquet", || {
-        run(venv
-            .python()
-            .current_dir(root())
-            .args([
-                "-m",
-                "pytest",
-                "-q",
-                "runtime/cli/tests/python/test_sweep_parquet.py",
             ])
             .env(
                 "MAARCO_BIN",
