@@ -9,7 +9,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 
 #[path = "common/settings.rs"]
 mod settings;
-use maarco_cli::paper::paper_cases;
+use maarco_cli::input::paper::paper_cases;
 use maarco_generated::maarco::{Inputs, Model as Maarco};
 use maarco_ode::{Method, Options};
 use maarco_sim::Scenario;

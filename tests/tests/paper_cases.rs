@@ -1,5 +1,5 @@
 //! The paper's simulation cases (MODEL.md section 10) through the runtime library
-//! (`maarco_sim::sim::simulate` on `maarco_cli::paper::paper_cases`), at the
+//! (`maarco_sim::sim::simulate` on `maarco_cli::input::paper::paper_cases`), at the
 //! scenarios' own settings (20 s, the runtime's default integrator tolerances
 //! `Options::default()`, quaternion attitude) unless a test says otherwise.
 //!
@@ -14,7 +14,7 @@ use core::f64::consts::{FRAC_PI_2, PI, TAU};
 use maarco_generated::maarco::{Inputs, Model as Maarco};
 use maarco_sim::model::RoverModel;
 
-use maarco_cli::paper::paper_cases;
+use maarco_cli::input::paper::paper_cases;
 use maarco_ode::Options;
 use maarco_sim::Scenario;
 use maarco_sim::rover::Rover;

@@ -7,7 +7,7 @@
 
 use core::f64::consts::{FRAC_PI_2, PI, TAU};
 
-use maarco_cli::scenario::parse_scenario;
+use maarco_cli::input::scenario::parse_scenario;
 use maarco_generated::maarco::Model as Maarco;
 use maarco_sim::rover::Rover;
 use maarco_sim::sim::simulate as runtime_simulate;
@@ -206,7 +206,7 @@ fn runtime_run(toml: &str) -> Vec<(f64, [f64; 6], [f64; 6])> {
 /// 5.5 passes through `|theta| = pi/2`.
 #[test]
 fn the_paper_cases_agree_with_the_runtime() {
-    for (name, (case, _, file)) in PAPER_CASES.iter().zip(maarco_cli::paper::CASES) {
+    for (name, (case, _, file)) in PAPER_CASES.iter().zip(maarco_cli::input::paper::CASES) {
         assert_eq!(*name, case, "paper case order");
         let toml = file
             .replace("integrator = \"adams\"", "integrator = \"dop853\"")

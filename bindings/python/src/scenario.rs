@@ -1,10 +1,10 @@
 //! A scenario argument: a TOML file's path or the TOML text, read and checked by the
-//! command-line tool's own scenario reader (`maarco_cli::scenario`), its errors as
+//! command-line tool's own scenario reader (`maarco_cli::input::scenario`), its errors as
 //! [`crate::errors::InputError`]s naming the file, the line and the key.
 
 use crate::errors::input_error;
 use maarco_cli::Error as CliError;
-use maarco_cli::scenario::parse_scenario_for;
+use maarco_cli::input::scenario::parse_scenario_for;
 use maarco_sim::Scenario;
 use pyo3::prelude::*;
 use std::path::PathBuf;
@@ -39,7 +39,7 @@ pub fn source_of(ob: &Bound<'_, PyAny>) -> PyResult<(String, String)> {
         )
     })?;
     let shown = path.display().to_string();
-    let text = maarco_cli::read_scenario(&path).map_err(|e| cli_error(py, &e))?;
+    let text = maarco_cli::input::read_scenario(&path).map_err(|e| cli_error(py, &e))?;
     Ok((shown, text))
 }
 

@@ -5,7 +5,7 @@
 
 use crate::errors::{input_error, simulation_error};
 use crate::scenario::{read, source_of};
-use maarco_cli::csv::{header, row};
+use maarco_cli::output::csv::{header, row};
 use maarco_generated::model::{InputKind, ModelInfo, Vehicle, VehicleVisitor};
 use maarco_sim::control::{ControlState, Controller};
 use maarco_sim::{

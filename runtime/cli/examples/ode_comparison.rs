@@ -23,7 +23,7 @@ mod common;
 
 use differential_equations::ode::ODE;
 use differential_equations::prelude::{ExplicitRungeKutta, IVP};
-use maarco_cli::paper::paper_cases;
+use maarco_cli::input::paper::paper_cases;
 use maarco_generated::maarco::{Inputs, Model as Maarco};
 use maarco_ode::{Integrator, Method, OdeSystem, Options, Sampled};
 use maarco_sim::dynamics::{InputSchedule, MassSolver, QuaternionSystem};
@@ -177,9 +177,42 @@ fn at(points: &[Point], target: f64, cost: impl Fn(&Point) -> f64) -> Option<(f6
     ))
 }
 
+/// The integrators compared, in the order of the tables.
+const WHICHS: [Which; 7] = [
+    Which::Ours(Method::Dopri5),
+    Which::LibDopri5,
+    Which::OursPortable(Method::Dopri5),
+    Which::Ours(Method::Dop853),
+    Which::LibDop853,
+    Which::OursPortable(Method::Dop853),
+    Which::Ours(Method::Adams),
+];
+
 fn main() {
     common::assert_counter_works();
-    let cases: Vec<Case> = paper_cases(None, None)
+    let cases = cases();
+    let refs = references(&cases);
+    let rtols: Vec<f64> = (10..=24).map(|k| 10f64.powf(-(k as f64) / 2.0)).collect();
+    // ladders[which][case] = points
+    let ladders: Vec<Vec<Vec<Point>>> = WHICHS
+        .iter()
+        .map(|&w| {
+            cases
+                .iter()
+                .zip(&refs)
+                .map(|(c, r)| ladder(w, c, r, &rtols))
+                .collect()
+        })
+        .collect();
+    equal_accuracy(&cases, &ladders);
+    ratios(&ladders);
+    at_defaults(&cases, &refs);
+    allocations(&cases);
+}
+
+/// The six paper cases with their constant inputs and output times.
+fn cases() -> Vec<Case> {
+    paper_cases(None, None)
         .into_iter()
         .map(|s| Case {
             rover: Rover::<Maarco>::new(&s.params).expect("valid parameters"),
@@ -190,20 +223,14 @@ fn main() {
             times: output_times(s.config.duration, s.config.output_interval),
             name: s.name,
         })
-        .collect();
-    let rtols: Vec<f64> = (10..=24).map(|k| 10f64.powf(-(k as f64) / 2.0)).collect();
-    let whichs = [
-        Which::Ours(Method::Dopri5),
-        Which::LibDopri5,
-        Which::OursPortable(Method::Dopri5),
-        Which::Ours(Method::Dop853),
-        Which::LibDop853,
-        Which::OursPortable(Method::Dop853),
-        Which::Ours(Method::Adams),
-    ];
+        .collect()
+}
 
+/// Each case's reference positions: our DOP853 at rtol 1e-13, checked against the
+/// library's at the same tolerances.
+fn references(cases: &[Case]) -> Vec<Vec<[f64; 3]>> {
     println!("references: our DOP853 at rtol 1e-13 / atol 1e-16");
-    let refs: Vec<Vec<[f64; 3]>> = cases
+    cases
         .iter()
         .map(|c| {
             let ours = run(Which::Ours(Method::Dop853), c, 1e-13, 1e-16);
@@ -216,45 +243,45 @@ fn main() {
             );
             ours.pos
         })
-        .collect();
+        .collect()
+}
 
-    // ladders[which][case] = points
-    let mut ladders: Vec<Vec<Vec<Point>>> = Vec::new();
-    for &w in &whichs {
-        let mut per_case = Vec::new();
-        for (c, r) in cases.iter().zip(&refs) {
-            let mut pts = Vec::new();
-            for &rtol in &rtols {
-                let atol = rtol * 1e-3;
-                let o = run(w, c, rtol, atol);
-                let mut time = f64::INFINITY;
-                for _ in 0..REPS {
-                    let t0 = Instant::now();
-                    std::hint::black_box(run(w, c, rtol, atol).evals);
-                    time = time.min(t0.elapsed().as_secs_f64());
-                }
-                pts.push(Point {
-                    err: max_diff(&o.pos, r),
-                    evals: o.evals as f64,
-                    time,
-                });
+/// Integrator `w` on case `c` at each of `rtols`: error against `r`, evaluations, best
+/// time of [`REPS`].
+fn ladder(w: Which, c: &Case, r: &[[f64; 3]], rtols: &[f64]) -> Vec<Point> {
+    rtols
+        .iter()
+        .map(|&rtol| {
+            let atol = rtol * 1e-3;
+            let o = run(w, c, rtol, atol);
+            let mut time = f64::INFINITY;
+            for _ in 0..REPS {
+                let t0 = Instant::now();
+                std::hint::black_box(run(w, c, rtol, atol).evals);
+                time = time.min(t0.elapsed().as_secs_f64());
             }
-            per_case.push(pts);
-        }
-        ladders.push(per_case);
-    }
+            Point {
+                err: max_diff(&o.pos, r),
+                evals: o.evals as f64,
+                time,
+            }
+        })
+        .collect()
+}
 
+/// The work each integrator needs at each target error, per case and in all.
+fn equal_accuracy(cases: &[Case], ladders: &[Vec<Vec<Point>>]) {
     println!(
         "\nwork at equal accuracy (position error vs the reference; '<' = the loosest rtol 1e-5 is already below the target)"
     );
     for &target in &TARGETS {
         println!("\ntarget error {target:.0e}:");
         print!("  {:<26}", "integrator");
-        for c in &cases {
+        for c in cases {
             print!(" {:>18}", c.name);
         }
         println!(" {:>22}", "all six");
-        for (w, per_case) in whichs.iter().zip(&ladders) {
+        for (w, per_case) in WHICHS.iter().zip(ladders) {
             print!("  {:<26}", w.name());
             let (mut ev_sum, mut t_sum, mut complete) = (0.0, 0.0, true);
             for pts in per_case {
@@ -278,7 +305,10 @@ fn main() {
             }
         }
     }
+}
 
+/// The library's work over ours at equal accuracy, all six cases.
+fn ratios(ladders: &[Vec<Vec<Point>>]) {
     println!("\nratios library / ours at equal accuracy, all six cases (evaluations, time):");
     for &target in &TARGETS {
         let total = |k: usize| -> Option<(f64, f64)> {
@@ -293,8 +323,8 @@ fn main() {
             if let (Some(l), Some(o), Some(p)) = (total(lib), total(ours), total(portable)) {
                 println!(
                     "  {target:.0e}: {:<11} / {:<11}: RHS {:.2}x, time {:.2}x (against our portable build {:.2}x)",
-                    whichs[lib].name(),
-                    whichs[ours].name(),
+                    WHICHS[lib].name(),
+                    WHICHS[ours].name(),
                     l.0 / o.0,
                     l.1 / o.1,
                     l.1 / p.1
@@ -302,13 +332,16 @@ fn main() {
             }
         }
     }
+}
 
+/// Each case at the defaults' tolerances: error, evaluations, steps.
+fn at_defaults(cases: &[Case], refs: &[Vec<[f64; 3]>]) {
     println!(
         "\nper case at the defaults' tolerances (rtol 3e-9 / atol 3e-12): error, RHS, accepted + rejected steps"
     );
-    for (c, r) in cases.iter().zip(&refs) {
+    for (c, r) in cases.iter().zip(refs) {
         print!("  {:<20}", c.name);
-        for &w in &whichs {
+        for &w in &WHICHS {
             let o = run(w, c, 3e-9, 3e-12);
             print!(
                 "  {}: {:.1e} {} ({}+{})",
@@ -321,11 +354,13 @@ fn main() {
         }
         println!();
     }
+}
 
-    // Allocations: the same run at two tolerances; what grows with the steps is per step.
+/// Allocations: the same run at two tolerances; what grows with the steps is per step.
+fn allocations(cases: &[Case]) {
     println!("\nheap allocations of one run (yaw_thrust, the most steps), loose vs tight:");
     let yaw = cases.iter().find(|c| c.name == "yaw_thrust").expect("case");
-    for &w in &whichs {
+    for &w in &WHICHS {
         let (a, na) = common::allocations(|| run(w, yaw, 1e-6, 1e-9));
         let (b, nb) = common::allocations(|| run(w, yaw, 1e-11, 1e-14));
         let (sa, sb) = (a.accepted + a.rejected, b.accepted + b.rejected);

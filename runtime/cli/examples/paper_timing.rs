@@ -6,7 +6,7 @@
 //! Run: `cargo run --release -p maarco-cli --example paper_timing -- [METHOD [RTOL ATOL]]`
 //! (default: the runtime's default method and tolerances).
 
-use maarco_cli::paper::paper_cases;
+use maarco_cli::input::paper::paper_cases;
 use maarco_generated::maarco::Model as Maarco;
 use maarco_ode::{Method, Options};
 use maarco_sim::rover::Rover;

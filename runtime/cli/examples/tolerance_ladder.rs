@@ -17,7 +17,7 @@
 //! [--method dopri5|dop853|adams] [--reference dopri5|dop853|adams] [--h-max S] [--steps yaw_thrust]
 //! [--perturbed 3e-9/3e-12 1e-9/3e-10]`
 
-use maarco_cli::paper::paper_cases;
+use maarco_cli::input::paper::paper_cases;
 use maarco_generated::maarco::{INFO, Inputs, Model as Maarco};
 use maarco_ode::{Method, Options};
 use maarco_sim::Scenario;

@@ -4,7 +4,7 @@
 //! 1, in every command). An integration failure is not one of them: its run's output is
 //! written, marked incomplete (exit code 1).
 
-use crate::outdir::MARKER;
+use crate::output::MARKER;
 use std::path::PathBuf;
 
 /// Bad input, an unusable output directory, or an I/O failure; the message names the

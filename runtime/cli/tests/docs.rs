@@ -100,7 +100,7 @@ fn no_document_or_runtime_source_lists_the_parameters_or_inputs_by_hand() {
         "README.md",
         "runtime/cli/SCENARIOS.md",
         "docs/generated-api.md",
-        "runtime/cli/src/eval.rs",
+        "runtime/cli/src/input/cases.rs",
     ] {
         assert!(files.contains(&root().join(f)), "{f} is not checked");
     }
@@ -141,8 +141,57 @@ fn the_scenario_example_is_a_valid_scenario() {
         .expect("SCENARIOS.md has a TOML example")
         + 8;
     let example = &doc[start..start + doc[start..].find("```").unwrap()];
-    let s = maarco_cli::scenario::parse_scenario("SCENARIOS.md", example)
+    let s = maarco_cli::input::scenario::parse_scenario("SCENARIOS.md", example)
         .unwrap_or_else(|e| panic!("the example of SCENARIOS.md: {e}"));
     assert_eq!(s.name, "my_case");
     assert!(example.contains("m_px = 0.5") && example.contains("vF = ["));
+}
+
+/// Every module of the runtime crates is named in its crate's section of ARCHITECTURE.md
+/// (as `` `name` `` or `` `name/` ``), so the code map a newcomer reads leaves none out.
+#[test]
+fn the_code_map_names_every_runtime_module() {
+    let root = root();
+    let map = fs::read_to_string(root.join("ARCHITECTURE.md")).unwrap();
+    let mut missing = Vec::new();
+    for krate in ["runtime/ode", "runtime/sim", "runtime/cli"] {
+        let heading = format!("### `{krate}/`");
+        let start = map.find(&heading).unwrap_or_else(|| panic!("no {heading}"));
+        let end = map[start + 1..]
+            .find("\n### ")
+            .map_or(map.len(), |e| start + 1 + e);
+        let section = &map[start..end];
+        let mut stack = vec![root.join(krate).join("src")];
+        while let Some(dir) = stack.pop() {
+            for e in fs::read_dir(&dir).unwrap() {
+                let path = e.unwrap().path();
+                if path.is_dir() {
+                    stack.push(path);
+                    continue;
+                }
+                let file = path.file_name().unwrap().to_string_lossy().into_owned();
+                let Some(stem) = file.strip_suffix(".rs") else {
+                    continue;
+                };
+                let name = if stem == "mod" {
+                    dir.file_name().unwrap().to_string_lossy().into_owned()
+                } else {
+                    stem.to_string()
+                };
+                if ["lib", "main", "tests"].contains(&name.as_str()) {
+                    continue;
+                }
+                if !section.contains(&format!("`{name}`"))
+                    && !section.contains(&format!("`{name}/`"))
+                {
+                    missing.push(format!("{krate}: {}", path.display()));
+                }
+            }
+        }
+    }
+    assert!(
+        missing.is_empty(),
+        "modules ARCHITECTURE.md does not name:\n{}",
+        missing.join("\n")
+    );
 }

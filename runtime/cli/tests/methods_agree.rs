@@ -3,7 +3,7 @@
 //! sliding-mass move and a swinging arm (M refactored along the way), a sine current, and
 //! a full 3-D motion. The paper cases are planar or symmetric; this one is neither.
 
-use maarco_cli::scenario::parse_scenario;
+use maarco_cli::input::scenario::parse_scenario;
 use maarco_generated::maarco::Model as Maarco;
 use maarco_ode::{Method, Options};
 use maarco_sim::rover::Rover;

@@ -1,7 +1,7 @@
 //! The simulator on the six paper cases (the embedded scenario files): the two attitude
 //! modes agree, and the default tolerances converge the positions.
 
-use maarco_cli::paper::paper_cases;
+use maarco_cli::input::paper::paper_cases;
 use maarco_generated::maarco::Model as Maarco;
 use maarco_ode::Options;
 use maarco_sim::{AttitudeMode, Rover, Sample, simulate};

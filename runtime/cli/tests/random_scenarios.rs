@@ -6,7 +6,7 @@
 //! are neither, and their knots fall where they may (one at 7.8 s, one ulp below the
 //! output time 0.1 * 78, made Adams fail before its first step ignored such an output).
 
-use maarco_cli::scenario::parse_scenario;
+use maarco_cli::input::scenario::parse_scenario;
 use maarco_generated::maarco::Model as Maarco;
 use maarco_ode::{Method, Options};
 use maarco_sim::rover::Rover;

@@ -22,9 +22,10 @@
 //!   drag's derivative is zero and the mode undamped, period 4.3717 s: 0.25 % short of the
 //!   run's, the size of the amplitude effects. Both within 2 %.
 
-use maarco_cli::linear::report::linearize;
-use maarco_cli::linear::{modes_section, ringing};
-use maarco_cli::paper::{key_coordinate, paper_cases};
+use maarco_cli::input::paper::{key_coordinate, paper_cases};
+use maarco_cli::linear::linearize;
+use maarco_cli::linear::ringing;
+use maarco_cli::output::report::modes::modes_section;
 use maarco_generated::maarco::{Inputs, Model};
 use maarco_sim::Rover;
 use maarco_sim::attitude::euler::kinematics;

@@ -13,7 +13,7 @@
 //! most: the angle's rate from the body rates, `d(angle)'/d(u4..u6)` (a row of the
 //! generated `dq'/du`), against each mode's share of the local rotations.
 
-use super::report::Linearized;
+use super::linearized::Linearized;
 use maarco_sim::Sample;
 use maarco_sim::linear::Mode;
 

@@ -57,7 +57,7 @@ fn interrupted_while_waiting_for_the_folder_writes_nothing() {
     let d = sandbox.path();
     fs::write(d.join("s.toml"), "duration = 0.1\n").unwrap();
     let out = d.join("out");
-    let held = maarco_cli::outdir::OutDir::open(&out, false, &[], &|| false, &mut |_| {}).unwrap();
+    let held = maarco_cli::output::OutDir::open(&out, false, &[], &|| false, &mut |_| {}).unwrap();
     let before = snapshot(d, None);
     let stop = Interrupt::manual();
     stop.flag().store(true, Ordering::SeqCst);

@@ -13,9 +13,9 @@
 use maarco_sim::Summary;
 
 /// The 3-D viewer, inlined into every page.
-const VIEWER_JS: &str = include_str!("../../assets/viewer.js");
+const VIEWER_JS: &str = include_str!("../../../assets/viewer.js");
 /// Its styles.
-const VIEWER_CSS: &str = include_str!("../../assets/viewer.css");
+const VIEWER_CSS: &str = include_str!("../../../assets/viewer.css");
 /// Nothing but inline code and the figures next to the page: no network at view time.
 const CSP: &str = "default-src 'none'; img-src 'self' file: data:; style-src 'unsafe-inline'; \
 script-src 'unsafe-inline'";

@@ -12,7 +12,7 @@
 //! Every name, unit and count comes from `M::INFO`; nothing here knows the MAARCO model.
 
 use super::figure::{Figure, PALETTE, Panel, PanelKind, Series, draw_figure};
-use crate::paper::key_coordinate;
+use crate::input::paper::key_coordinate;
 use maarco_sim::{RoverModel, Sample};
 
 /// Time axis label of every time panel.

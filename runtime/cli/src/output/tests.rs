@@ -1,5 +1,9 @@
+use super::atomic::{remove_stale, temp_name_of};
 use super::*;
-use std::time::Instant;
+use crate::Error;
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
 
 fn tmp(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("maarco-outdir-{}-{name}", std::process::id()));

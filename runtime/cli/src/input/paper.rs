@@ -3,7 +3,7 @@
 //! The cases ARE the scenario files in `runtime/cli/scenarios/`, embedded at build time, so
 //! `maarco paper` and `maarco simulate runtime/cli/scenarios/<case>.toml` cannot drift apart.
 
-use crate::scenario::{Overrides, parse_scenario_with};
+use super::scenario::{Overrides, parse_scenario_with};
 use maarco_sim::Scenario;
 
 /// `(name, file name, TOML source)` of each case, in paper order.
@@ -11,32 +11,32 @@ pub const CASES: [(&str, &str, &str); 6] = [
     (
         "forward_thrust",
         "forward_thrust.toml",
-        include_str!("../scenarios/forward_thrust.toml"),
+        include_str!("../../scenarios/forward_thrust.toml"),
     ),
     (
         "rise_buoyancy",
         "rise_buoyancy.toml",
-        include_str!("../scenarios/rise_buoyancy.toml"),
+        include_str!("../../scenarios/rise_buoyancy.toml"),
     ),
     (
         "yaw_thrust",
         "yaw_thrust.toml",
-        include_str!("../scenarios/yaw_thrust.toml"),
+        include_str!("../../scenarios/yaw_thrust.toml"),
     ),
     (
         "roll_buoyancy",
         "roll_buoyancy.toml",
-        include_str!("../scenarios/roll_buoyancy.toml"),
+        include_str!("../../scenarios/roll_buoyancy.toml"),
     ),
     (
         "roll_sliding_mass",
         "roll_sliding_mass.toml",
-        include_str!("../scenarios/roll_sliding_mass.toml"),
+        include_str!("../../scenarios/roll_sliding_mass.toml"),
     ),
     (
         "pitch_sliding_mass",
         "pitch_sliding_mass.toml",
-        include_str!("../scenarios/pitch_sliding_mass.toml"),
+        include_str!("../../scenarios/pitch_sliding_mass.toml"),
     ),
 ];
 

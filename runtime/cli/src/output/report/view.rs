@@ -17,7 +17,7 @@
 //! and the view says so.
 
 use super::figure::Figure;
-use maarco_generated::model::ShapeKind;
+use maarco_generated::model::{BodyPose, ShapeKind};
 use maarco_sim::attitude::quaternion::{self, Quat};
 use maarco_sim::model::Mat3;
 use maarco_sim::{RoverModel, Sample};
@@ -142,22 +142,56 @@ pub fn view_json<M: RoverModel>(
         .filter(|s| s.t.is_finite() && s.q.iter().chain(&s.quat).chain(&s.u).all(|x| x.is_finite()))
         .collect();
     let first = rows.first()?;
-    let local_of = |s: &Sample<M::Inputs>| {
-        let (bodies, points) = model.layout(&s.inputs);
-        Local {
-            pos: bodies.iter().map(|b| b.position).collect(),
-            quat: bodies
-                .iter()
-                .map(|b| quaternion::from_dcm(&Mat3::from_fn(|i, j| b.rotation[i][j])))
-                .collect(),
-            points,
-        }
+    let locals: Vec<Local> = rows.iter().map(|s| local_of(model, s)).collect();
+    let (keep, max_turn) = frames(&rows, &locals);
+    let (bodies0, _) = model.layout(&first.inputs);
+    // The viewer shows the title as text: control characters made visible there too.
+    let title = crate::text::printable(title);
+    let view = View {
+        version: VERSION,
+        name,
+        title: &title,
+        t: keep.iter().map(|&k| round([rows[k].t], 1e6)[0]).collect(),
+        pos: keep
+            .iter()
+            .map(|&k| round([rows[k].q[0], rows[k].q[1], rows[k].q[2]], 1e4))
+            .collect(),
+        quat: keep.iter().map(|&k| round(rows[k].quat, 1e5)).collect(),
+        bodies: bodies::<M>(&bodies0),
+        points: info.particles,
+        layout: layout(&locals, &keep),
+        flow: flow::<M>(&rows, &keep),
+        max_turn: round([max_turn], 1e3)[0],
+        figures: figures.iter().map(figure_axes).collect(),
     };
-    let locals: Vec<Local> = rows.iter().map(|s| local_of(s)).collect();
+    let json = serde_json::to_string(&view).ok()?;
+    // Only strings can hold these; escaped, the element cannot end early (`</script>`)
+    // nor open a comment (`<!--`).
+    Some(
+        json.replace('<', "\\u003c")
+            .replace('>', "\\u003e")
+            .replace('&', "\\u0026"),
+    )
+}
+
+/// The layout of the bodies and particles at sample `s`, body attitudes as quaternions.
+fn local_of<M: RoverModel>(model: &M, s: &Sample<M::Inputs>) -> Local {
+    let (bodies, points) = model.layout(&s.inputs);
+    Local {
+        pos: bodies.iter().map(|b| b.position).collect(),
+        quat: bodies
+            .iter()
+            .map(|b| quaternion::from_dcm(&Mat3::from_fn(|i, j| b.rotation[i][j])))
+            .collect(),
+        points,
+    }
+}
+
+/// The rows to draw (module docs) and the largest turn of any body between two of them.
+fn frames<I>(rows: &[&Sample<I>], locals: &[Local]) -> (Vec<usize>, f64) {
     // The chassis' turn so far, from its angular speed (u4..u6): two attitudes a whole
     // turn apart look alike, the integral of the speed does not.
-    let speed =
-        |s: &Sample<M::Inputs>| (s.u[3] * s.u[3] + s.u[4] * s.u[4] + s.u[5] * s.u[5]).sqrt();
+    let speed = |s: &Sample<I>| (s.u[3] * s.u[3] + s.u[4] * s.u[4] + s.u[5] * s.u[5]).sqrt();
     let mut spun = vec![0.0; rows.len()];
     for k in 1..rows.len() {
         let (a, b) = (rows[k - 1], rows[k]);
@@ -177,12 +211,16 @@ pub fn view_json<M: RoverModel>(
         .windows(2)
         .map(|w| turn_between(w[0], w[1]))
         .fold(0.0, f64::max);
+    (keep, max_turn)
+}
 
-    let (bodies0, _) = model.layout(&first.inputs);
-    let bodies = info
+/// Every body of model `M` as the viewer draws it: its shape and size from the layout
+/// `poses` (of the first row), its axis and role.
+fn bodies<M: RoverModel>(poses: &[BodyPose]) -> Vec<Body> {
+    M::INFO
         .bodies
         .iter()
-        .zip(&bodies0)
+        .zip(poses)
         .map(|(b, pose)| {
             let (shape, size, axis) = match b.shape {
                 ShapeKind::Ellipsoid => ("ellipsoid", pose.size.to_vec(), 0),
@@ -196,12 +234,15 @@ pub fn view_json<M: RoverModel>(
                 role: b.kind,
             }
         })
-        .collect();
+        .collect()
+}
 
+/// The layout at the kept rows, or once when it never changes.
+fn layout(locals: &[Local], keep: &[usize]) -> Layout {
     let moving = keep.iter().any(|&k| locals[k] != locals[keep[0]]);
     let mut layout = Layout::default();
     let mut prev: Option<Vec<Quat>> = None;
-    for &k in if moving { &keep[..] } else { &keep[..1] } {
+    for &k in if moving { keep } else { &keep[..1] } {
         let l = &locals[k];
         // Sign-continuous, like the chassis quaternion: q and -q are one attitude.
         let quat: Vec<Quat> = match &prev {
@@ -224,9 +265,13 @@ pub fn view_json<M: RoverModel>(
             .push(l.points.iter().map(|p| round(*p, 1e5)).collect());
         prev = Some(quat);
     }
+    layout
+}
 
-    let flow = info
-        .flow_velocity
+/// The current at the kept rows, if model `M` has one and it is not zero throughout.
+fn flow<M: RoverModel>(rows: &[&Sample<M::Inputs>], keep: &[usize]) -> Option<Vec<[f64; 3]>> {
+    let info = &M::INFO;
+    info.flow_velocity
         .map(|i| &info.inputs[i])
         .map(|i| {
             keep.iter()
@@ -238,57 +283,31 @@ pub fn view_json<M: RoverModel>(
                 })
                 .collect::<Vec<_>>()
         })
-        .filter(|f| f.iter().flatten().any(|v| *v != 0.0));
+        .filter(|f| f.iter().flatten().any(|v| *v != 0.0))
+}
 
-    // The viewer shows the title as text: control characters made visible there too.
-    let title = crate::text::printable(title);
-    let view = View {
-        version: VERSION,
-        name,
-        title: &title,
-        t: keep.iter().map(|&k| round([rows[k].t], 1e6)[0]).collect(),
-        pos: keep
+/// Where a figure's time axes are, in its SVG's pixels and the run's seconds.
+fn figure_axes<'a>(f: &FigureOnPage<'a>) -> FigureAxes<'a> {
+    FigureAxes {
+        id: f.id,
+        width: f.figure.width,
+        height: f.figure.height,
+        axes: f
+            .figure
+            .time_axes
             .iter()
-            .map(|&k| round([rows[k].q[0], rows[k].q[1], rows[k].q[2]], 1e4))
-            .collect(),
-        quat: keep.iter().map(|&k| round(rows[k].quat, 1e5)).collect(),
-        bodies,
-        points: info.particles,
-        layout,
-        flow,
-        max_turn: round([max_turn], 1e3)[0],
-        figures: figures
-            .iter()
-            .map(|f| FigureAxes {
-                id: f.id,
-                width: f.figure.width,
-                height: f.figure.height,
-                axes: f
-                    .figure
-                    .time_axes
-                    .iter()
-                    .map(|a| {
-                        [
-                            a.x0,
-                            a.x1,
-                            a.y0,
-                            a.y1,
-                            round([a.t0], 1e6)[0],
-                            round([a.t1], 1e6)[0],
-                        ]
-                    })
-                    .collect(),
+            .map(|a| {
+                [
+                    a.x0,
+                    a.x1,
+                    a.y0,
+                    a.y1,
+                    round([a.t0], 1e6)[0],
+                    round([a.t1], 1e6)[0],
+                ]
             })
             .collect(),
-    };
-    let json = serde_json::to_string(&view).ok()?;
-    // Only strings can hold these; escaped, the element cannot end early (`</script>`)
-    // nor open a comment (`<!--`).
-    Some(
-        json.replace('<', "\\u003c")
-            .replace('>', "\\u003e")
-            .replace('&', "\\u0026"),
-    )
+    }
 }
 
 #[cfg(test)]

@@ -1,20 +1,23 @@
-//! A run's CSV file and the metadata beside it.
+//! A run's CSV file, `NAME.csv`: the header on the first line, then one row per output
+//! time at full f64 precision (shortest round-trip form), nothing else, so any CSV reader
+//! takes it as it is (`numpy.genfromtxt(f, delimiter=",", names=True)`,
+//! `pandas.read_csv(f)`); what it holds and how it was made is the `NAME.json` beside it
+//! ([`super::json::metadata`]).
 //!
-//! `NAME.csv`: the header on the first line, then one row per output time at full f64
-//! precision (shortest round-trip form), nothing else, so any CSV reader takes it as it
-//! is (`numpy.genfromtxt(f, delimiter=",", names=True)`, `pandas.read_csv(f)`). Written as
-//! a small streaming writer: the header first, then rows as they come.
-//!
-//! `NAME.json` ([`metadata`]): what the CSV holds and how it was made: the model, each
-//! column's unit, the row count, the run's settings, and whether it is complete (the
-//! reason if not: an integration failure, an interruption).
+//! Written as a small streaming writer ([`CsvWriter`]: the header first, then rows as they
+//! come) and, in an output folder, as the [`Csv`] format: each run's rows streamed to a
+//! temporary file as the run produces them, flushed at least every second, put in place
+//! when the run ends.
 
-use crate::outdir::{WRITTEN_BY, signature};
+use super::atomic::{Pending, write_error};
+use super::folder::OutDir;
+use super::sink::{Broken, Finished, Format, RunSink, Staging};
+use crate::Error;
 use maarco_generated::model::ModelInfo;
 use maarco_sim::{RoverModel, Sample, Scenario};
-use serde_json::{Value, json};
 use std::fmt::Write as _;
-use std::io::{self, Write};
+use std::io::{self, BufWriter, Write};
+use std::path::PathBuf;
 
 /// The columns of a run of the model `info`, with their units: `t`, the coordinates, the
 /// speeds, the attitude quaternion `qw,qx,qy,qz`, every scalar input (with the prescribed
@@ -103,54 +106,79 @@ pub fn write_csv<M: RoverModel, W: Write>(out: W, samples: &[Sample<M::Inputs>])
     w.finish()
 }
 
-/// How a run's CSV came to be, for [`metadata`].
-pub struct RunRecord<'a> {
-    /// The command that wrote it (`simulate`, `paper`).
-    pub command: &'a str,
-    /// The scenario.
-    pub scenario: &'a Scenario,
-    /// The rows written.
-    pub rows: u64,
-    /// Why the run stopped early (an integration failure, an interruption), if it did.
-    pub incomplete: Option<&'a str>,
+/// The CSV format of an output folder: `NAME.csv` per run, its rows streamed as they come.
+pub struct Csv;
+
+impl<M: RoverModel> Format<M> for Csv {
+    fn files(&self, name: &str) -> Vec<String> {
+        vec![format!("{name}.csv")]
+    }
+
+    fn sink(&self, scenario: &Scenario, dir: &OutDir) -> Result<Box<dyn RunSink<M> + '_>, Error> {
+        let name = format!("{}.csv", scenario.name);
+        let path = dir.path().join(&name);
+        let file = dir.stream(&name)?;
+        let csv = CsvWriter::new(BufWriter::new(file), &header(&M::INFO))
+            .map_err(|source| write_error(&path, source))?;
+        Ok(Box::new(CsvSink {
+            path,
+            csv: Some(csv),
+            values: Vec::new(),
+            error: None,
+        }))
+    }
 }
 
-/// `NAME.json`, the metadata of the run's CSV of model `info`: `written_by`, `csv` (the
-/// file), `scenario`, `description`, `model` (`name`, `title`), `columns` (`name`,
-/// `unit` of each, in the CSV's order), `rows`, `complete`, `incomplete` (the reason, or
-/// null) and `settings` (`duration`, `output_interval`, `integrator`, `rtol`, `atol`,
-/// `max_steps`, `attitude`).
-pub fn metadata(info: &ModelInfo, r: &RunRecord<'_>) -> String {
-    let s = r.scenario;
-    let c = &s.config;
-    let columns: Vec<Value> = columns(info)
-        .iter()
-        .map(|(name, unit)| json!({"name": name, "unit": unit}))
-        .collect();
-    let doc = json!({
-        WRITTEN_BY: signature(r.command),
-        "csv": format!("{}.csv", s.name),
-        "scenario": s.name,
-        "description": s.description,
-        "model": {"name": info.name, "title": info.title},
-        "columns": columns,
-        "rows": r.rows,
-        "complete": r.incomplete.is_none(),
-        "incomplete": r.incomplete,
-        "settings": {
-            "duration": c.duration,
-            "output_interval": c.output_interval,
-            "integrator": c.options.method.name(),
-            "rtol": c.options.rtol,
-            "atol": c.options.atol,
-            "max_steps": c.options.max_steps,
-            "attitude": match c.attitude {
-                maarco_sim::AttitudeMode::Quaternion => "quaternion",
-                maarco_sim::AttitudeMode::Euler => "euler",
-            },
-        },
-    });
-    serde_json::to_string_pretty(&doc).expect("JSON of numbers and names") + "\n"
+/// What [`CsvSink`] says when its file cannot be written.
+const CSV_BROKEN: Broken = Broken("its CSV file");
+
+/// One run's CSV file: its rows written as they come (the first write error stops the
+/// run, and is the error of [`RunSink::finish`]).
+struct CsvSink {
+    path: PathBuf,
+    csv: Option<CsvWriter<BufWriter<Pending>>>,
+    values: Vec<f64>,
+    error: Option<io::Error>,
+}
+
+impl<M: RoverModel> RunSink<M> for CsvSink {
+    fn sample(&mut self, s: &Sample<M::Inputs>) -> Result<(), Broken> {
+        if self.error.is_some() {
+            return Err(CSV_BROKEN);
+        }
+        if let Some(csv) = &mut self.csv {
+            row::<M>(s, &mut self.values);
+            if let Err(e) = csv.write_row(&self.values) {
+                self.error = Some(e);
+                return Err(CSV_BROKEN);
+            }
+        }
+        Ok(())
+    }
+
+    fn flush(&mut self) -> Result<(), Broken> {
+        if let Some(Err(e)) = self.csv.as_mut().map(CsvWriter::flush) {
+            self.error = Some(e);
+            return Err(CSV_BROKEN);
+        }
+        Ok(())
+    }
+
+    fn finish(
+        mut self: Box<Self>,
+        _: &Finished<'_, M>,
+        staging: &mut Staging<'_>,
+    ) -> Result<(), Error> {
+        let path = std::mem::take(&mut self.path);
+        let io = |source| write_error(&path, source);
+        if let Some(e) = self.error.take() {
+            return Err(io(e));
+        }
+        let csv = self.csv.take().expect("finished once");
+        let w = csv.finish().map_err(io)?;
+        staging.add(w.into_inner().map_err(|e| io(e.into_error()))?);
+        Ok(())
+    }
 }
 
 #[cfg(test)]
@@ -196,43 +224,6 @@ mod tests {
         assert_eq!(row[7], 0.1 + 0.2);
         assert_eq!(row[27], std::f64::consts::FRAC_PI_2, "theta_A");
         assert_eq!(lines.next(), None);
-    }
-
-    #[test]
-    fn the_metadata_says_what_the_csv_holds() {
-        let scenario = crate::scenario::parse_scenario("x/run.toml", "duration = 2\n").unwrap();
-        let record = RunRecord {
-            command: "simulate",
-            scenario: &scenario,
-            rows: 41,
-            incomplete: Some("interrupted at t = 1.5"),
-        };
-        let v: Value = serde_json::from_str(&metadata(&INFO, &record)).unwrap();
-        assert!(v["written_by"].as_str().unwrap().starts_with("maarco "));
-        assert_eq!(
-            (v["csv"].as_str(), v["rows"].as_u64()),
-            (Some("run.csv"), Some(41))
-        );
-        assert_eq!(v["model"]["name"], "maarco");
-        assert_eq!(
-            (&v["complete"], &v["incomplete"]),
-            (&json!(false), &json!("interrupted at t = 1.5"))
-        );
-        let names: Vec<&str> = v["columns"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|c| c["name"].as_str().unwrap())
-            .collect();
-        assert_eq!(
-            names.join(","),
-            header(&INFO),
-            "the columns are the header's"
-        );
-        assert_eq!(v["columns"][1]["unit"], "m");
-        assert_eq!(v["columns"][0]["unit"], "s");
-        assert_eq!(v["settings"]["integrator"], "adams");
-        assert_eq!(v["settings"]["duration"], 2.0);
     }
 
     #[test]

@@ -1,0 +1,65 @@
+//! The subcommands, one module each with its arguments, over the shared input
+//! ([`crate::input`]) and output ([`crate::output`]) modules; [`crate::run`] only parses
+//! the command line and dispatches here.
+//!
+//! - [`paper`], [`simulate`]: runs into an output folder (both through `runs`).
+//! - [`eval`]: `M`, `f`, `q'` (and the Jacobians) of JSON cases.
+//! - [`linearize`], [`trim`]: a scenario's point, its linearization and modes.
+//! - [`models`]: every model's parameters and inputs.
+//!
+//! Each returns `Ok(exit code)` after running (0, 1 when a run failed or its output could
+//! not be written, 130 when interrupted) or `Err` for what stopped it before it had done
+//! anything (bad input: exit code 2).
+
+pub mod eval;
+pub mod linearize;
+pub mod models;
+pub mod paper;
+mod runs;
+pub mod simulate;
+pub mod trim;
+
+use crate::Error;
+use crate::interrupt::Interrupt;
+use crate::linear::{Analysis, TaskError};
+use crate::output::point::{Destination, emit};
+use maarco_sim::mass::short;
+use std::io::{Read, Write};
+
+/// What every command runs with: the process's streams, the stop flag, `--quiet`.
+pub struct Streams<'a> {
+    /// Standard input.
+    pub stdin: &'a mut dyn Read,
+    /// Standard output.
+    pub stdout: &'a mut dyn Write,
+    /// Standard error.
+    pub stderr: &'a mut dyn Write,
+    /// SIGINT and SIGTERM, as a flag a run polls.
+    pub interrupt: &'a Interrupt,
+    /// No progress bar or progress messages on stderr.
+    pub quiet: bool,
+}
+
+/// What `linearize` and `trim` report of the analysis `result` of the scenario `name`:
+/// its table and JSON where `dest` says (exit code 0), the failure on stderr (1), or
+/// the error.
+fn report_point(
+    result: Result<Analysis, TaskError>,
+    name: &str,
+    dest: &Destination,
+    io: Streams<'_>,
+) -> Result<i32, Error> {
+    match result {
+        Ok(a) => emit(&a.title, &a.linearized, &a.json, dest, io.stdout, io.stderr).map(|()| 0),
+        Err(TaskError::Input(e)) => Err(e),
+        Err(TaskError::Failed(what)) => {
+            let _ = writeln!(io.stderr, "error: {name}: {what}");
+            Ok(1)
+        }
+        Err(TaskError::Interrupted { t, at }) => Err(Error::Interrupted(format!(
+            "at t = {} while simulating to --at {}",
+            short(t),
+            short(at)
+        ))),
+    }
+}
