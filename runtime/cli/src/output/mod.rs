@@ -7,7 +7,7 @@
 //!   what a path may be to be replaced, the temporary files of killed runs ([`Stale`]).
 //! - [`folder`]: an output folder ([`OutDir`]): locked per command, a marker listing the
 //!   files maarco wrote there, a command's files put in place together.
-//! - [`file`]: one `--out FILE` ([`OutFile`]), replaced only if maarco wrote it.
+//! - [`mod@file`]: one `--out FILE` ([`OutFile`]), replaced only if maarco wrote it.
 //!
 //! The formats of a folder of runs, each a [`Format`] making a [`RunSink`] per run
 //! ([`sink`]: the traits, the per-run observer, how a run ended), written in the order

@@ -1,10 +1,10 @@
 //! Scenario TOML files into [`Scenario`] values, validated: the format is documented in
 //! `runtime/cli/SCENARIOS.md`; every error names the file, the key and the line.
 //!
-//! - [`syntax`]: the text into its raw shape, the parser's errors in the file's terms.
-//! - [`values`]: numbers, knots, profiles and state vectors, each checked where it is.
-//! - [`timing`]: the duration, the output interval, the rows and the inputs' knots.
-//! - [`model`]: the model, its parameters and inputs, and the physical rules.
+//! - `syntax`: the text into its raw shape, the parser's errors in the file's terms.
+//! - `values`: numbers, knots, profiles and state vectors, each checked where it is.
+//! - `timing`: the duration, the output interval, the rows and the inputs' knots.
+//! - `model`: the model, its parameters and inputs, and the physical rules.
 
 mod model;
 mod syntax;
