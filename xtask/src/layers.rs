@@ -8,7 +8,8 @@
 //!   directly or around a longer loop (a module's use of its parent, `super::X`, is no
 //!   edge: the parent is the folder's own file).
 //! - **Short functions.** No function longer than [`MAX_FN_LINES`] lines, unless a line
-//!   `// over 120 lines: REASON` stands in the comments above it.
+//!   `// over 120 lines: REASON` stands in the comments above it; checked in the runtime
+//!   crates too ([`check_lengths`]).
 //!
 //! A module's uses are the paths its code names that start with `crate::`, `super::` or
 //! `self::`, `use` trees with braces included, each resolved to the longest module path it
@@ -502,6 +503,25 @@ fn find_cycle(edges: &[BTreeSet<usize>]) -> Option<Vec<usize>> {
         }
     }
     None
+}
+
+/// The function lengths alone, for a crate with no layers checked here (the runtime's):
+/// the long functions, or how many were measured.
+pub fn check_lengths(sources: &[Source]) -> Result<usize, Vec<String>> {
+    let mut errors = Vec::new();
+    let mut functions = 0;
+    for s in sources {
+        let (long, n) = long_functions(&s.path, &s.text);
+        functions += n;
+        errors.extend(long.into_iter().map(|l| {
+            format!("{l}: over {MAX_FN_LINES} lines, with no `{LONG_REASON} REASON` above it")
+        }));
+    }
+    if errors.is_empty() {
+        Ok(functions)
+    } else {
+        Err(errors)
+    }
 }
 
 /// Every `.rs` file below `src`.

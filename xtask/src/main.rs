@@ -6,7 +6,8 @@
 //!   nothing and fail naming every stale file.
 //! - `cargo xtask check-deps`: the crate graph (`cargo metadata`) against the invariants
 //!   of ARCHITECTURE.md; fails naming every forbidden dependency chain ([`deps`]); then
-//!   the generator's modules: layers, no cycles, no function over 120 lines ([`layers`]).
+//!   the generator's modules: layers, no cycles, no function over 120 lines ([`layers`]);
+//!   and no function over 120 lines in the runtime crates either.
 //! - `cargo xtask test`: every check CI runs (README's test command): the crate graph,
 //!   formatting, docs, all tests, each crate linted by clippy as it builds (the
 //!   generator's serially: Symbolica allows one thread), the browser test, `regenerate
@@ -352,7 +353,8 @@ fn check_deps() -> Result<(), String> {
                 "check-deps: {} workspace crates, {} packages: the crate graph matches ARCHITECTURE.md",
                 c.crates, c.packages
             );
-            generator_layers()
+            generator_layers()?;
+            runtime_lengths()
         }
         Err(errors) => {
             for e in &errors {
@@ -390,6 +392,41 @@ fn generator_layers() -> Result<(), String> {
             ))
         }
     }
+}
+
+/// The runtime crates' function lengths outside their `tests.rs` modules
+/// ([`layers::check_lengths`]).
+fn runtime_lengths() -> Result<(), String> {
+    let mut errors = Vec::new();
+    let mut functions = 0;
+    for krate in ["runtime/ode", "runtime/sim", "runtime/cli"] {
+        let dir = root().join(krate).join("src");
+        let sources = layers::read_sources(&dir)?;
+        // Non-test code: a `tests.rs` module holds test cases, which may be long tables.
+        let sources: Vec<layers::Source> = sources
+            .into_iter()
+            .filter(|s| s.path != "tests.rs" && !s.path.ends_with("/tests.rs"))
+            .map(|s| layers::Source {
+                path: format!("{krate}/src/{}", s.path),
+                text: s.text,
+            })
+            .collect();
+        match layers::check_lengths(&sources) {
+            Ok(n) => functions += n,
+            Err(e) => errors.extend(e),
+        }
+    }
+    if errors.is_empty() {
+        eprintln!(
+            "check-deps: none of the runtime's {functions} functions is over {} lines",
+            layers::MAX_FN_LINES
+        );
+        return Ok(());
+    }
+    for e in &errors {
+        eprintln!("runtime: {e}");
+    }
+    Err(format!("{} long function(s) in the runtime", errors.len()))
 }
 
 fn test() -> Result<(), String> {
