@@ -40,6 +40,12 @@ contains
     case (5) ! a triangle wave and a decay: a kink of the solution every 0.16
       yp(1) = sign(1.0d0, sin(20.0d0 * t))
       yp(2) = -y(2)
+    case (6) ! van der Pol, mu = 1 (at a loose tolerance: low and middle orders)
+      yp(1) = y(2)
+      yp(2) = (1.0d0 - y(1) * y(1)) * y(2) - y(1)
+    case (7) ! van der Pol, mu = 3
+      yp(1) = y(2)
+      yp(2) = 3.0d0 * (1.0d0 - y(1) * y(1)) * y(2) - y(1)
     end select
   end subroutine f
 end module problems
@@ -62,6 +68,9 @@ program adams_reference
   ! Until 2.3: at 2.349 a step after four failures (sized by STEP to meet the tolerance
   ! exactly) ties with it to rounding, which the two codes round differently.
   call run('triangle_1e-6', 5, 2, [0.0d0, 1.0d0, 0.0d0, 0.0d0], 2.3d0, 1.0d-6, 1.0d-9)
+  ! Loose tolerances: orders 3 to 8, steps shrinking by the estimate's rule.
+  call run('vdp1_1e-4', 6, 2, [2.0d0, 0.0d0, 0.0d0, 0.0d0], 20.0d0, 1.0d-4, 1.0d-7)
+  call run('vdp3_1e-4', 7, 2, [2.0d0, 0.0d0, 0.0d0, 0.0d0], 20.0d0, 1.0d-4, 1.0d-7)
 contains
   subroutine run(name, problem, n, y0, t_end, rtol, atol)
     character(*), intent(in) :: name

@@ -733,8 +733,8 @@ mod tests {
             t.select(&mut h, 1.0, 0.0, &estimate_with(erk, 1), raw);
             t.k
         };
-        assert_eq!(order_one_after(0.4), 2);
-        assert_eq!(order_one_after(0.7), 1);
+        assert_eq!(order_one_after(0.45), 2);
+        assert_eq!(order_one_after(0.55), 1);
         let step_after = |erk: f64| {
             let mut t = table_at(3, 1);
             let mut h = 1.0;

@@ -14,7 +14,11 @@
 //! The orders must agree step for step, the counters exactly, the step sizes and the
 //! final state to rounding (1e-12 of the time and 1e-10): the two codes scale the norm by
 //! a reciprocal or by a division, and agree to the bit on the smooth problems.
-//! Seen to fail with GSTR(k) perturbed in the third digit (k = 3, 4, 9), the step's
+//! The problems: Kepler's orbit at two tolerances, a forced oscillator, an oscillator with
+//! quadratic drag (kinks), one under a square wave (jumps), a triangle wave (low orders) and
+//! van der Pol's oscillator at mu = 1 and 3 at a loose tolerance (middle orders, steps
+//! sized by the estimate, where GSTR(4) to GSTR(6) decide).
+//! Seen to fail with any one GSTR(k), k = 1 to 12, scaled by 1.001 or 1.01, the step's
 //! shrink factor capped at 0.8 instead of 0.9, the doubling threshold `2^(k+1)` as `2^k`
 //! or the doubling itself as 1.9, the halving after a failure as 0.6, order one from the
 //! fourth failure instead of the third, the square-root step from the fifth, half the
@@ -64,6 +68,14 @@ struct Triangle;
 impl OdeSystem<2> for Triangle {
     fn rhs(&mut self, t: f64, y: &SVector<f64, 2>) -> SVector<f64, 2> {
         SVector::from([1f64.copysign((20.0 * t).sin()), -y[1]])
+    }
+}
+
+/// Van der Pol's oscillator, `y'' = mu (1 - y^2) y' - y`.
+struct VanDerPol(f64);
+impl OdeSystem<2> for VanDerPol {
+    fn rhs(&mut self, _t: f64, y: &SVector<f64, 2>) -> SVector<f64, 2> {
+        SVector::from([y[1], self.0 * (1.0 - y[0] * y[0]) * y[1] - y[0]])
     }
 }
 
@@ -161,7 +173,7 @@ fn departure<const N: usize, S: OdeSystem<N>>(
 fn adams_takes_steps_own_steps_and_orders() {
     const ECC: f64 = 0.5;
     let cases = cases();
-    assert_eq!(cases.len(), 6);
+    assert_eq!(cases.len(), 8);
     let mut departures = Vec::new();
     for c in &cases {
         let kepler0 = [1.0 - ECC, 0.0, 0.0, ((1.0 + ECC) / (1.0 - ECC)).sqrt()];
@@ -171,6 +183,8 @@ fn adams_takes_steps_own_steps_and_orders() {
             "drag" => departure(&mut Drag, [1.0, 0.0], c),
             "square" => departure(&mut Square, [0.0, 0.0], c),
             "triangle" => departure(&mut Triangle, [0.0, 1.0], c),
+            "vdp1" => departure(&mut VanDerPol(1.0), [2.0, 0.0], c),
+            "vdp3" => departure(&mut VanDerPol(3.0), [2.0, 0.0], c),
             other => panic!("unknown problem {other}"),
         };
         departures.extend(d.map(|d| format!("{}: {d}", c.name)));

@@ -7,8 +7,8 @@
 //!
 //! The references (`data/dop853_dense.txt`, `data/dopri5_dense.txt`) are Hairer's
 //! `dop853.f` and `dopri5.f` (April 25, 1996), compiled with gfortran 12 (-O2, baseline
-//! x86-64) and run by our own drivers `scripts/fortran/dop853_reference.f90` and
-//! `dopri5_reference.f90` (none of Hairer's code is in this repository): ITOL = 0,
+//! x86-64) and run by our own driver `scripts/fortran/rk_dense_reference.F90`, built once
+//! per method (none of Hairer's code is in this repository): ITOL = 0,
 //! Hairer's default controllers, HINIT, HMAX = 1e300, IOUT = 2 with the dense output at
 //! the output times inside a step and the step's solution at its end.
 
