@@ -505,7 +505,7 @@ impl Drop for Background {
 }
 
 fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
-    s.run("check-deps (crate graph)", check_deps)?;
+    s.run("check-deps (crate graph, generator layers)", check_deps)?;
     s.run("m4 (GMP's build needs it)", ensure_m4)?;
     // A fresh machine downloads Chromium (the browser test's) while the builds run.
     let mut chromium = match (browser::Chromium::find(), apt_command("chromium")) {

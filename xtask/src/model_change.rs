@@ -103,21 +103,7 @@ fn check_timed(root: &Path, clock: &mut Clock) -> Result<(), String> {
     let ws = base.join("ws");
     let bin = base.join("bin");
     let runs = base.join("runs");
-    let steps = clock.stage("read the tutorial", || {
-        let path = root.join(TUTORIAL);
-        let page = fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-        let steps = tutorial::steps(&page).map_err(|e| format!("{TUTORIAL}: {e}"))?;
-        let edits: Vec<&Step> = steps
-            .iter()
-            .filter(|s| matches!(s, Step::Edit { .. }))
-            .collect();
-        match edits.as_slice() {
-            [Step::Edit { file, .. }] if file == MODEL_FILE => Ok(steps),
-            _ => Err(format!(
-                "{TUTORIAL}: expected one edit, of {MODEL_FILE}; found {edits:?}"
-            )),
-        }
-    })?;
+    let steps = clock.stage("read the tutorial", || tutorial_steps(root))?;
     clock.stage("copy the workspace", || {
         for d in [&ws, &runs, &bin] {
             if d.exists() {
@@ -153,29 +139,7 @@ fn check_timed(root: &Path, clock: &mut Clock) -> Result<(), String> {
         .map_err(|e| format!("{e} (the tutorial must run the changed `maarco`)"))
     })?;
     let models = clock.stage("list the models of the model file", || {
-        let exe = generator_target.join(profile).join("maarco-generate");
-        let mut c = Command::new(&exe);
-        c.arg("models").env("SYMBOLICA_HIDE_BANNER", "1");
-        let lock = crate::symbolica_lock()?;
-        let out = c
-            .output()
-            .map_err(|e| format!("cannot run {}: {e}", exe.display()))?;
-        drop(lock);
-        let text = String::from_utf8_lossy(&out.stdout);
-        let models: Vec<String> = text
-            .lines()
-            .filter_map(|l| l.split_once(' '))
-            .filter(|(_, file)| *file == MODEL_FILE)
-            .map(|(name, _)| name.to_string())
-            .collect();
-        if !out.status.success() || models.is_empty() {
-            return Err(format!(
-                "`{} models` listed no model of {MODEL_FILE} ({}): {text}",
-                exe.display(),
-                out.status
-            ));
-        }
-        Ok(models)
+        models_of_the_model_file(&generator_target.join(profile).join("maarco-generate"))
     })?;
     clock.stage("compare the files", || {
         let changed = differing(root, &ws, &target)?;
@@ -224,6 +188,50 @@ fn check_timed(root: &Path, clock: &mut Clock) -> Result<(), String> {
     })?;
     clock.stage("maarco simulate", || tools.simulate())?;
     Ok(())
+}
+
+/// The steps of the tutorial, which must edit the model file once and nothing else.
+fn tutorial_steps(root: &Path) -> Result<Vec<Step>, String> {
+    let path = root.join(TUTORIAL);
+    let page = fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let steps = tutorial::steps(&page).map_err(|e| format!("{TUTORIAL}: {e}"))?;
+    let edits: Vec<&Step> = steps
+        .iter()
+        .filter(|s| matches!(s, Step::Edit { .. }))
+        .collect();
+    match edits.as_slice() {
+        [Step::Edit { file, .. }] if file == MODEL_FILE => Ok(steps),
+        _ => Err(format!(
+            "{TUTORIAL}: expected one edit, of {MODEL_FILE}; found {edits:?}"
+        )),
+    }
+}
+
+/// The models built from [`MODEL_FILE`], as the generator's registry lists them
+/// (`maarco-generate models`: one `NAME FILE` line each): the xtask keeps no list.
+fn models_of_the_model_file(exe: &Path) -> Result<Vec<String>, String> {
+    let mut c = Command::new(exe);
+    c.arg("models").env("SYMBOLICA_HIDE_BANNER", "1");
+    let lock = crate::symbolica_lock()?;
+    let out = c
+        .output()
+        .map_err(|e| format!("cannot run {}: {e}", exe.display()))?;
+    drop(lock);
+    let text = String::from_utf8_lossy(&out.stdout);
+    let models: Vec<String> = text
+        .lines()
+        .filter_map(|l| l.split_once(' '))
+        .filter(|(_, file)| *file == MODEL_FILE)
+        .map(|(name, _)| name.to_string())
+        .collect();
+    if !out.status.success() || models.is_empty() {
+        return Err(format!(
+            "`{} models` listed no model of {MODEL_FILE} ({}): {text}",
+            exe.display(),
+            out.status
+        ));
+    }
+    Ok(models)
 }
 
 /// Copy the workspace at `from` to `to`: every file but `.git` and any `target`
@@ -625,14 +633,6 @@ impl Tools {
 
     /// `maarco simulate`: the scenario of the unchanged model, then with the new names.
     fn simulate(&self) -> Result<(), String> {
-        let scenario = |model: &str, params: &str, inputs: &str| {
-            format!(
-                "model = \"{model}\"\nname = \"run\"\nduration = 3.0\noutput_interval = 0.5\n\
-                 rtol = 1e-11\natol = 1e-13\n\
-                 [params]\nm_px = 0.5\n{params}\n\
-                 [inputs]\nT2 = 10\nT5 = 10\nB2 = 4.905\nB5 = 4.905\n{inputs}\n"
-            )
-        };
         let neutral_in = "F_ext = [0, 0, 0]";
         let push = "F_ext = [5, 0, { step = [[0, 0], [1, 2]] }]";
         for model in &self.models {
@@ -657,104 +657,42 @@ impl Tools {
                 &scenario(model, "CD_axial = 0", push),
             )?;
             let at = |what: &str| format!("model {model}, simulate ({what})");
-            // The new input's columns come last before the kinetic energy.
-            let mut expected = base.header.clone();
-            let ke = expected.pop().unwrap_or_default();
-            expected.extend(["F_ext_x", "F_ext_y", "F_ext_z"].map(String::from));
-            expected.push(ke);
-            for run in [&neutral, &drag, &pushed] {
-                if run.header != expected {
-                    return Err(format!(
-                        "{}: CSV header {:?}, expected {:?}",
-                        at("columns"),
-                        run.header,
-                        expected
-                    ));
-                }
-            }
-            let col = |run: &Csv, name: &str| -> Vec<f64> {
-                let k = run
-                    .header
-                    .iter()
-                    .position(|h| h == name)
-                    .expect("checked above");
-                run.rows.iter().map(|r| r[k]).collect()
-            };
-            for name in &base.header {
-                let (a, b) = (col(&base, name), col(&neutral, name));
-                if a.len() != b.len()
-                    || a.iter()
-                        .zip(&b)
-                        .any(|(x, y)| (x - y).abs() > 1e-9 * (1.0 + x.abs()))
-                {
-                    return Err(format!(
-                        "{}: column {name} differs: {a:?} against {b:?}",
-                        at("CD_axial = 0, F_ext = 0 against the unchanged model")
-                    ));
-                }
-            }
-            let (x0, x_drag, x_push) = (col(&base, "x"), col(&drag, "x"), col(&pushed, "x"));
-            let last = |v: &[f64]| v.last().copied().unwrap_or(f64::NAN);
-            let slower = last(&x_drag) < last(&x0) - 1e-3;
-            if !slower {
-                return Err(format!(
-                    "{}: x at the end {} with drag, {} without",
-                    at("CD_axial = 0.8"),
-                    last(&x_drag),
-                    last(&x0)
-                ));
-            }
-            let further = last(&x_push) > last(&x0) + 1e-2;
-            if !further {
-                return Err(format!(
-                    "{}: x at the end {} pushed, {} not",
-                    at("F_ext"),
-                    last(&x_push),
-                    last(&x0)
-                ));
-            }
-            let (t, fx, fz) = (
-                col(&pushed, "t"),
-                col(&pushed, "F_ext_x"),
-                col(&pushed, "F_ext_z"),
-            );
-            for k in 0..t.len() {
-                let z = if t[k] >= 1.0 { 2.0 } else { 0.0 };
-                if fx[k] != 5.0 || fz[k] != z {
-                    return Err(format!(
-                        "{}: at t = {} F_ext_x = {}, F_ext_z = {}; expected 5, {z}",
-                        at("F_ext columns"),
-                        t[k],
-                        fx[k],
-                        fz[k]
-                    ));
-                }
-            }
-            // The domain of the new parameter, in a scenario.
-            let file = self.runs.join(format!("{model}-negative.toml"));
-            fs::write(&file, scenario(model, "CD_axial = -1", ""))
-                .map_err(|e| format!("{}: {e}", file.display()))?;
-            let o = self.maarco(
-                &self.changed,
-                &[
-                    "simulate",
-                    &file.display().to_string(),
-                    "--out",
-                    "negative",
-                    "--quiet",
-                ],
-            )?;
-            if o.code != Some(2)
-                || !o.stderr.contains("params.CD_axial")
-                || !o.stderr.contains("non-negative")
-            {
-                return Err(format!(
-                    "{}: exit {:?}: {}",
-                    at("a negative CD_axial must be refused naming params.CD_axial"),
-                    o.code,
-                    o.stderr
-                ));
-            }
+            neutral_is_unchanged(&base, [&neutral, &drag, &pushed], &at)?;
+            drag_and_push_act(&base, &drag, &pushed, &at)?;
+            self.scenario_refuses_negative_drag(model, &at)?;
+        }
+        Ok(())
+    }
+
+    /// The domain of the new parameter, in a scenario.
+    fn scenario_refuses_negative_drag(
+        &self,
+        model: &str,
+        at: &dyn Fn(&str) -> String,
+    ) -> Result<(), String> {
+        let file = self.runs.join(format!("{model}-negative.toml"));
+        fs::write(&file, scenario(model, "CD_axial = -1", ""))
+            .map_err(|e| format!("{}: {e}", file.display()))?;
+        let o = self.maarco(
+            &self.changed,
+            &[
+                "simulate",
+                &file.display().to_string(),
+                "--out",
+                "negative",
+                "--quiet",
+            ],
+        )?;
+        if o.code != Some(2)
+            || !o.stderr.contains("params.CD_axial")
+            || !o.stderr.contains("non-negative")
+        {
+            return Err(format!(
+                "{}: exit {:?}: {}",
+                at("a negative CD_axial must be refused naming params.CD_axial"),
+                o.code,
+                o.stderr
+            ));
         }
         Ok(())
     }
@@ -862,6 +800,112 @@ fn same(what: &str, got: &Evaluated, want: &Evaluated, rel: f64) -> Result<(), S
 }
 
 /// A CSV file of `maarco simulate`: its header and numbers.
+/// The scenario the simulate checks run: `params` and `inputs` lines added to a fixed run.
+fn scenario(model: &str, params: &str, inputs: &str) -> String {
+    format!(
+        "model = \"{model}\"\nname = \"run\"\nduration = 3.0\noutput_interval = 0.5\n\
+         rtol = 1e-11\natol = 1e-13\n\
+         [params]\nm_px = 0.5\n{params}\n\
+         [inputs]\nT2 = 10\nT5 = 10\nB2 = 4.905\nB5 = 4.905\n{inputs}\n"
+    )
+}
+
+/// Column `name` of `run` (its presence checked before).
+fn column(run: &Csv, name: &str) -> Vec<f64> {
+    let k = run
+        .header
+        .iter()
+        .position(|h| h == name)
+        .expect("checked above");
+    run.rows.iter().map(|r| r[k]).collect()
+}
+
+/// The changed model's runs have the unchanged model's columns and the new input's, and
+/// the first of them (`CD_axial = 0`, `F_ext = 0`) the unchanged model's values.
+fn neutral_is_unchanged(
+    base: &Csv,
+    changed: [&Csv; 3],
+    at: &dyn Fn(&str) -> String,
+) -> Result<(), String> {
+    // The new input's columns come last before the kinetic energy.
+    let mut expected = base.header.clone();
+    let ke = expected.pop().unwrap_or_default();
+    expected.extend(["F_ext_x", "F_ext_y", "F_ext_z"].map(String::from));
+    expected.push(ke);
+    for run in changed {
+        if run.header != expected {
+            return Err(format!(
+                "{}: CSV header {:?}, expected {:?}",
+                at("columns"),
+                run.header,
+                expected
+            ));
+        }
+    }
+    for name in &base.header {
+        let (a, b) = (column(base, name), column(changed[0], name));
+        if a.len() != b.len()
+            || a.iter()
+                .zip(&b)
+                .any(|(x, y)| (x - y).abs() > 1e-9 * (1.0 + x.abs()))
+        {
+            return Err(format!(
+                "{}: column {name} differs: {a:?} against {b:?}",
+                at("CD_axial = 0, F_ext = 0 against the unchanged model")
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The axial drag slows the rover, the external force pushes it, and the force's columns
+/// follow its step.
+fn drag_and_push_act(
+    base: &Csv,
+    drag: &Csv,
+    pushed: &Csv,
+    at: &dyn Fn(&str) -> String,
+) -> Result<(), String> {
+    let (x0, x_drag, x_push) = (column(base, "x"), column(drag, "x"), column(pushed, "x"));
+    let last = |v: &[f64]| v.last().copied().unwrap_or(f64::NAN);
+    let slower = last(&x_drag) < last(&x0) - 1e-3;
+    if !slower {
+        return Err(format!(
+            "{}: x at the end {} with drag, {} without",
+            at("CD_axial = 0.8"),
+            last(&x_drag),
+            last(&x0)
+        ));
+    }
+    let further = last(&x_push) > last(&x0) + 1e-2;
+    if !further {
+        return Err(format!(
+            "{}: x at the end {} pushed, {} not",
+            at("F_ext"),
+            last(&x_push),
+            last(&x0)
+        ));
+    }
+    let (t, fx, fz) = (
+        column(pushed, "t"),
+        column(pushed, "F_ext_x"),
+        column(pushed, "F_ext_z"),
+    );
+    for k in 0..t.len() {
+        let z = if t[k] >= 1.0 { 2.0 } else { 0.0 };
+        if fx[k] != 5.0 || fz[k] != z {
+            return Err(format!(
+                "{}: at t = {} F_ext_x = {}, F_ext_z = {}; expected 5, {z}",
+                at("F_ext columns"),
+                t[k],
+                fx[k],
+                fz[k]
+            ));
+        }
+    }
+    Ok(())
+}
+
 struct Csv {
     header: Vec<String>,
     rows: Vec<Vec<f64>>,
