@@ -276,28 +276,28 @@ pub fn symbolica_lock() -> Result<std::fs::File, String> {
 /// its tests is reused).
 fn regenerate(check: bool) -> Result<(), String> {
     ensure_m4()?;
-    let mut c = generator_cargo(cargo());
-    c.args([
-        "run",
+    let profile = generator_profile();
+    // Built before the lock is taken: a first build of Symbolica takes minutes, and the
+    // lock is for running it (other worktrees' generators wait on it).
+    run(generator_cargo(cargo()).args([
+        "build",
         "--quiet",
         "--profile",
-        generator_profile(),
+        profile,
         "-p",
         "maarco-generator",
         "--bin",
         "maarco-generate",
-        "--",
-        "--root",
-    ]);
-    c.arg(root());
+    ]))?;
+    let mut c = Command::new(generator_target().join(profile).join("maarco-generate"));
+    c.arg("--root").arg(root());
     if check {
         c.arg("--check");
     }
-    // Cargo builds first, then runs: the lock is held for the build too, a build that is
-    // almost always up to date.
     let lock = symbolica_lock()?;
-    run(&mut c)?;
+    let ran = run(&mut c);
     drop(lock);
+    ran?;
     c_header(check)
 }
 
