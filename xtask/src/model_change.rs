@@ -1,5 +1,5 @@
 //! `cargo xtask model-change-check`: the promise that a model change is one edit of the
-//! model file (issue 11), checked end to end, by the tutorial that teaches it.
+//! model file, checked end to end, by the tutorial that teaches it.
 //!
 //! In a scratch copy of the workspace ([`SCRATCH`]: the sources, without `.git` and
 //! `target/`) the check does what `docs/writing-a-model.md` ([`TUTORIAL`]) tells a reader
