@@ -1,6 +1,6 @@
 /* MAARCO run viewer: a small hand-written WebGL 1 renderer, no library, no network.
  *
- * DATA FORMAT, version 2 (written by runtime/cli/src/plot/view.rs). One JSON script element
+ * DATA FORMAT, version 2 (written by runtime/cli/src/output/report/view.rs). One JSON script element
  * per run, placed where its view should appear: script type="application/json"
  * class="rv-data". This file is inlined into the page, so it must never contain the closing
  * script tag (the data escapes every "<" as \u003c). World frame O, metres, seconds, z = k_O up.
