@@ -291,7 +291,7 @@ fn resolve(
 }
 
 /// Every function longer than [`MAX_FN_LINES`] without a reason above it, as
-/// `path:line: fn name (n lines)`; and how many functions there were.
+/// `path:line: fn name (n lines): over ...`; and how many functions there were.
 fn long_functions(path: &str, text: &str) -> (Vec<String>, usize) {
     let lines: Vec<&str> = text.lines().collect();
     let mut long = Vec::new();
@@ -332,7 +332,11 @@ fn long_functions(path: &str, text: &str) -> (Vec<String>, usize) {
             .take_while(|l| l.starts_with("//") || l.starts_with("#["))
             .any(|l| l.starts_with(LONG_REASON));
         if !reason {
-            long.push(format!("{path}:{}: fn {name} ({n} lines)", i + 1));
+            long.push(format!(
+                "{path}:{}: fn {name} ({n} lines): over {MAX_FN_LINES} lines, with no \
+                 `{LONG_REASON} REASON` above it",
+                i + 1
+            ));
         }
     }
     (long, count)
@@ -369,9 +373,7 @@ pub fn check(sources: &[Source], layers: &[&[&str]]) -> Result<Counts, Vec<Strin
     for s in sources {
         let (long, n) = long_functions(&s.path, &s.text);
         functions += n;
-        errors.extend(long.into_iter().map(|l| {
-            format!("{l}: over {MAX_FN_LINES} lines, with no `{LONG_REASON} REASON` above it")
-        }));
+        errors.extend(long);
         let Some(here) = module_of(&s.path) else {
             continue;
         };
@@ -513,9 +515,7 @@ pub fn check_lengths(sources: &[Source]) -> Result<usize, Vec<String>> {
     for s in sources {
         let (long, n) = long_functions(&s.path, &s.text);
         functions += n;
-        errors.extend(long.into_iter().map(|l| {
-            format!("{l}: over {MAX_FN_LINES} lines, with no `{LONG_REASON} REASON` above it")
-        }));
+        errors.extend(long);
     }
     if errors.is_empty() {
         Ok(functions)
