@@ -318,7 +318,10 @@ impl Instance {
             Role::Param(i) => {
                 self.allow(&format!("setting the parameter {}", v.name), &before_init)?;
                 let info = &self.model.params()[i];
-                if value.is_nan() && info.derived {
+                // NaN, or exactly the start value the description gives (its value at the
+                // defaults): derived. Importers that write every parameter's start value
+                // back before initialization (as some do) then leave the formulas on.
+                if info.derived && (value.is_nan() || Some(value) == v.start) {
                     self.values.given[i] = None;
                 } else {
                     let mut given = self.values.given.clone();

@@ -361,8 +361,8 @@ impl Variables {
             if let DefaultValue::Formula(f) = p.default {
                 description.push_str(&format!(
                     "; derived: {f}, computed from the other parameters unless it is set \
-                     (setting it to NaN derives it again); the start value is its value at \
-                     the defaults"
+                     to another value (NaN or the start value, its value at the defaults, \
+                     derive it again)"
                 ));
             }
             match p.domain {

@@ -556,6 +556,33 @@ def test_bad_calls_are_errors_with_messages(extracted):
     i.free()
 
 
+def test_a_derived_parameter_follows_its_formula_unless_set(extracted):
+    """m2 = pi/4 rho d2^2 l2. An importer that writes every parameter's start value back
+    (the description's m2 is its value at the defaults) leaves it derived; another value
+    sets it; NaN derives it again."""
+    i = Instance(extracted, "maarco")
+    start = {v.name: float(v.start) for v in i.md.modelVariables if v.causality == "parameter"}
+    rho = start["rho"] * 1.025
+    i.set(rho=rho)
+    derived = start["m2"] * rho / start["rho"]
+    assert abs(i.get("m2")[0] - derived) <= 1e-15 * derived
+    i.set(m2=start["m2"])
+    assert abs(i.get("m2")[0] - derived) <= 1e-15 * derived
+    i.set(m2=1.5)
+    assert i.get("m2")[0] == 1.5
+    i.fmu.enterInitializationMode()
+    i.fmu.exitInitializationMode()
+    assert i.get("m2")[0] == 1.5
+    i.free()
+    i = Instance(extracted, "maarco")
+    i.set(rho=rho, m2=1.5)
+    i.set(m2=float("nan"))
+    i.fmu.enterInitializationMode()
+    i.fmu.exitInitializationMode()
+    assert abs(i.get("m2")[0] - derived) <= 1e-15 * derived
+    i.free()
+
+
 def test_an_indefinite_mass_matrix_is_an_error_naming_it(extracted):
     i = Instance(extracted, "maarco", kind="cs")
     i.set(m_px=1e20, m_rov=1e-20, x_p=0.02)
