@@ -276,9 +276,7 @@ pub fn symbolica_lock() -> Result<std::fs::File, String> {
 /// its tests is reused).
 fn regenerate(check: bool) -> Result<(), String> {
     ensure_m4()?;
-    let mut c = generator_cargo(cargo());
-    c.args([
-        "run",
+    let generator = [
         "--quiet",
         "--profile",
         generator_profile(),
@@ -286,15 +284,16 @@ fn regenerate(check: bool) -> Result<(), String> {
         "maarco-generator",
         "--bin",
         "maarco-generate",
-        "--",
-        "--root",
-    ]);
+    ];
+    // Built first, without the lock: a first build (Symbolica in release) takes minutes,
+    // and others' Symbolica runs must not wait for it. The run then finds it up to date.
+    run(generator_cargo(cargo()).arg("build").args(generator))?;
+    let mut c = generator_cargo(cargo());
+    c.arg("run").args(generator).args(["--", "--root"]);
     c.arg(root());
     if check {
         c.arg("--check");
     }
-    // Cargo builds first, then runs: the lock is held for the build too, a build that is
-    // almost always up to date.
     let lock = symbolica_lock()?;
     run(&mut c)?;
     drop(lock);
