@@ -6,7 +6,8 @@
 //!   nothing and fail naming every stale file.
 //! - `cargo xtask check-deps`: the crate graph (`cargo metadata`) against the invariants
 //!   of ARCHITECTURE.md; fails naming every forbidden dependency chain ([`deps`]); then
-//!   the generator's modules: layers, no cycles, no function over 120 lines ([`layers`]).
+//!   the generator's modules: layers, no cycles, no function over 120 lines ([`layers`]);
+//!   and no function over 120 lines in the runtime crates either.
 //! - `cargo xtask test`: every check CI runs (README's test command): the crate graph,
 //!   formatting, docs, all tests, each crate linted by clippy as it builds (the
 //!   generator's serially: Symbolica allows one thread), the browser test, `regenerate
@@ -277,27 +278,28 @@ pub fn symbolica_lock() -> Result<std::fs::File, String> {
 /// its tests is reused).
 fn regenerate(check: bool) -> Result<(), String> {
     ensure_m4()?;
-    let generator = [
+    let profile = generator_profile();
+    // Built before the lock is taken: a first build of Symbolica takes minutes, and the
+    // lock is for running it (other worktrees' generators wait on it).
+    run(generator_cargo(cargo()).args([
+        "build",
         "--quiet",
         "--profile",
-        generator_profile(),
+        profile,
         "-p",
         "maarco-generator",
         "--bin",
         "maarco-generate",
-    ];
-    // Built first, without the lock: a first build (Symbolica in release) takes minutes,
-    // and others' Symbolica runs must not wait for it. The run then finds it up to date.
-    run(generator_cargo(cargo()).arg("build").args(generator))?;
-    let mut c = generator_cargo(cargo());
-    c.arg("run").args(generator).args(["--", "--root"]);
-    c.arg(root());
+    ]))?;
+    let mut c = Command::new(generator_target().join(profile).join("maarco-generate"));
+    c.arg("--root").arg(root());
     if check {
         c.arg("--check");
     }
     let lock = symbolica_lock()?;
-    run(&mut c)?;
+    let ran = run(&mut c);
     drop(lock);
+    ran?;
     c_header(check)
 }
 
@@ -351,7 +353,8 @@ fn check_deps() -> Result<(), String> {
                 "check-deps: {} workspace crates, {} packages: the crate graph matches ARCHITECTURE.md",
                 c.crates, c.packages
             );
-            generator_layers()
+            generator_layers()?;
+            runtime_lengths()
         }
         Err(errors) => {
             for e in &errors {
@@ -389,6 +392,41 @@ fn generator_layers() -> Result<(), String> {
             ))
         }
     }
+}
+
+/// The runtime crates' function lengths outside their `tests.rs` modules
+/// ([`layers::check_lengths`]).
+fn runtime_lengths() -> Result<(), String> {
+    let mut errors = Vec::new();
+    let mut functions = 0;
+    for krate in ["runtime/ode", "runtime/sim", "runtime/cli"] {
+        let dir = root().join(krate).join("src");
+        let sources = layers::read_sources(&dir)?;
+        // Non-test code: a `tests.rs` module holds test cases, which may be long tables.
+        let sources: Vec<layers::Source> = sources
+            .into_iter()
+            .filter(|s| s.path != "tests.rs" && !s.path.ends_with("/tests.rs"))
+            .map(|s| layers::Source {
+                path: format!("{krate}/src/{}", s.path),
+                text: s.text,
+            })
+            .collect();
+        match layers::check_lengths(&sources) {
+            Ok(n) => functions += n,
+            Err(e) => errors.extend(e),
+        }
+    }
+    if errors.is_empty() {
+        eprintln!(
+            "check-deps: none of the runtime's {functions} functions is over {} lines",
+            layers::MAX_FN_LINES
+        );
+        return Ok(());
+    }
+    for e in &errors {
+        eprintln!("runtime: {e}");
+    }
+    Err(format!("{} long function(s) in the runtime", errors.len()))
 }
 
 fn test() -> Result<(), String> {
@@ -505,7 +543,7 @@ impl Drop for Background {
 }
 
 fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
-    s.run("check-deps (crate graph)", check_deps)?;
+    s.run("check-deps (crate graph, generator layers)", check_deps)?;
     s.run("m4 (GMP's build needs it)", ensure_m4)?;
     // A fresh machine downloads Chromium (the browser test's) while the builds run.
     let mut chromium = match (browser::Chromium::find(), apt_command("chromium")) {
