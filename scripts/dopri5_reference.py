@@ -1,8 +1,13 @@
 #!/usr/bin/env python3
-"""Reference runs of Hairer's Fortran DOPRI5 (through SciPy) that pin maarco-ode's DOPRI5.
+"""Reference runs of Hairer's DOPRI5 (as SciPy runs it) that pin maarco-ode's DOPRI5.
 
 SciPy's `scipy.integrate.ode(f).set_integrator('dopri5', ...)` calls Hairer's `dopri5.f`
-(version of April 25, 1996) compiled into SciPy. This script runs it on fixed problems
+(version of April 25, 1996): up to SciPy 1.16 the Fortran compiled into SciPy, from 1.17
+(the version the data file was made with, 1.17.1) SciPy's mechanical C translation of it
+(`scipy/integrate/_dop`, pull request 21683). Beware that SciPy 1.17.1's DOP853
+(`set_integrator('dop853')`) does not reproduce a gfortran build of `dop853.f` (125
+accepted steps against 93 on the Kepler orbit at rtol 1e-9), which is why DOP853 is
+pinned to the Fortran (scripts/fortran/). This script runs DOPRI5 on fixed problems
 and writes, for each run, the counters (accepted steps, all rejected steps, function
 evaluations), the end time of every accepted step and the final state, all floats in
 shortest round-trip form, to the file the test `runtime/ode/tests/pinned_dopri5.rs` reads:

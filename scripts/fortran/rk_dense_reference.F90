@@ -5,7 +5,10 @@
 ! component), written to standard output in the format runtime/ode/tests/data/dop853_dense.txt
 ! and dopri5_dense.txt hold: the counters (accepted steps, all rejected steps:
 ! NSTEP - NACCPT), the final state, and each sample (time and state). An output time at a
-! step's end is that step's solution, as in maarco-ode. Its only own code is this driver,
+! step's end is that step's solution, as in maarco-ode. Then a second run without output,
+! from a first step of 2 (10^4 times too long) at rtol 1e-10, atol 1e-13, whose
+! rejections the step-size factor's lower bound shrinks: its counters (accepted, all
+! rejected, evaluations: IWORK(17)) and final state. Its only own code is this driver,
 ! built once per method (the two codes both define HINIT, so they are not linked together),
 ! with gfortran 12 at -O2 for baseline x86-64 (no FMA), as the Rust code:
 !   gfortran -O2 -cpp -DRK_DOP853 rk_dense_reference.F90 dop853.f -o dop853_dense
@@ -85,4 +88,18 @@ program rk_dense_reference
   if (idid /= 1) stop 'failed'
   write (*, '(a, 2(1x, i0))') 'counts', iwork(19), iwork(18) - iwork(19)
   write (*, '(a, *(1x, es25.17e3))') 'final', y
+  x = 0.0d0
+  y = [1.0d0 - ecc, 0.0d0, 0.0d0, sqrt((1.0d0 + ecc) / (1.0d0 - ecc))]
+  rtol = 1.0d-10
+  atol = 1.0d-13
+  work = 0.0d0
+  work(6) = 1.0d300
+  work(7) = 2.0d0
+  iwork = 0
+  iwork(1) = 1000000
+  call METHOD(n, fcn, x, y, xend, rtol, atol, 0, solout, 0, work, lwork, iwork, liwork, &
+              rpar, ipar, idid)
+  if (idid /= 1) stop 'failed'
+  write (*, '(a, 3(1x, i0))') 'first_step_counts', iwork(19), iwork(18) - iwork(19), iwork(17)
+  write (*, '(a, *(1x, es25.17e3))') 'first_step_final', y
 end program rk_dense_reference

@@ -1,7 +1,10 @@
 //! The Runge-Kutta methods' dense output pinned to Hairer's Fortran codes: 188 samples of
 //! the Kepler orbit (every 0.1 over three periods at rtol 1e-9, atol 1e-12), the step
 //! counters and the final state, bit for bit, for DOP853 (CONTD8, 7th order, three extra
-//! stages) and DOPRI5 (CONTD5, 4th order). (Steps, evaluations and final states without
+//! stages) and DOPRI5 (CONTD5, 4th order); and, from the same builds, one run of each from
+//! a first step 10^4 times too long, counters and final state (the lower bound of the
+//! step-size factor, which the runs from HINIT never reach; for DOPRI5 it equals SciPy's
+//! run in `pinned_dopri5.rs`). (Steps, evaluations and final states without
 //! outputs are pinned in `src/rk/dop853.rs`, `reproduces_hairers_dop853`, and
 //! `pinned_dopri5.rs`.)
 //!
@@ -79,6 +82,47 @@ fn reproduces(method: Method, text: &str) {
     // The samples come from the continuous extension, not from a step's end.
     let inside = outs.iter().filter(|t| !ends.contains(t)).count();
     assert!(inside > 180, "{method}: {inside} samples inside steps");
+}
+
+/// `method` from a first step of 2 (10^4 times too long) at rtol 1e-10 against the
+/// reference `text`: its rejections are shrunk by the lower bound of the step-size factor
+/// (h / 3 for DOP853, h / 5 for DOPRI5), which the runs from HINIT never reach.
+fn shrinks_a_long_first_step(method: Method, text: &str) {
+    let line = |key: &str| text.lines().find(|l| l.starts_with(key)).unwrap();
+    let counts: Vec<usize> = line("first_step_counts ")
+        .split_whitespace()
+        .skip(1)
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let last: Vec<f64> = line("first_step_final ")
+        .split_whitespace()
+        .skip(1)
+        .map(|v| v.parse().unwrap())
+        .collect();
+    const ECC: f64 = 0.5;
+    let y0 = SVector::from([1.0 - ECC, 0.0, 0.0, ((1.0 + ECC) / (1.0 - ECC)).sqrt()]);
+    let o = Options {
+        method,
+        rtol: 1e-10,
+        atol: 1e-13,
+        h_init: Some(2.0),
+        ..Options::default()
+    };
+    let mut run = Integrator::new(0.0, y0, o);
+    let y = run
+        .advance_to(&mut Kepler, 6.0 * std::f64::consts::PI, ())
+        .unwrap();
+    let st = run.stats();
+    // Hairer's codes count HINIT's evaluation even when a first step is given.
+    let ours = vec![st.accepted, st.rejected, st.evaluations + 1];
+    assert_eq!(ours, counts, "{method}");
+    assert_eq!(y.iter().copied().collect::<Vec<f64>>(), last, "{method}");
+}
+
+#[test]
+fn both_shrink_a_long_first_step_as_hairers_codes() {
+    shrinks_a_long_first_step(Method::Dop853, include_str!("data/dop853_dense.txt"));
+    shrinks_a_long_first_step(Method::Dopri5, include_str!("data/dopri5_dense.txt"));
 }
 
 #[test]

@@ -1,8 +1,12 @@
-//! DOPRI5 pinned to Hairer's Fortran code: the counters, the end time of every accepted
-//! step and the final state of fixed problems, bit for bit.
+//! DOPRI5 pinned to Hairer's code: the counters, the end time of every accepted step and
+//! the final state of fixed problems, bit for bit.
 //!
 //! The reference (`data/dopri5_scipy.txt`) is Hairer's `dopri5.f` (April 25, 1996) as
-//! compiled into SciPy 1.17.1 (`scipy.integrate.ode(f).set_integrator('dopri5')`), run by
+//! SciPy 1.17.1 runs it (`scipy.integrate.ode(f).set_integrator('dopri5')`): since SciPy
+//! 1.17 a mechanical C translation of the Fortran (SciPy's `integrate/_dop`, pull request
+//! 21683), no longer the Fortran compiled. The Fortran itself, built here with gfortran,
+//! gives the same counters and final state on the run from a long first step and is the
+//! reference of `pinned_dense.rs`. The runs are made by
 //! `scripts/dopri5_reference.py`, whose docstring gives the options: scalar tolerances,
 //! Hairer's default controller (safety 0.9, step ratio in [0.2, 10], beta 0.04), HINIT,
 //! no step limit. The problems: an eccentric Kepler orbit over three periods at two
