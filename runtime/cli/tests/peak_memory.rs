@@ -6,7 +6,8 @@
 //! - a 50 MB key costs about its own size, once, and is echoed cut, never copied whole
 //!   (issue 28, item 6: a 200 MB key cost 980 MB);
 //! - a scenario of 1.6 million knots is refused before the TOML parser builds its tree
-//!   (about 200 bytes a value: 925 MB before).
+//!   (about 200 bytes a value: 925 MB before);
+//! - a sweep holds one chunk of runs, not all of them (issue 25).
 //!
 //! Linux counts the parent's resident set at the fork in a child's peak, so this is a test
 //! binary of its own, its one test measuring one child at a time, its inputs written to
@@ -176,6 +177,50 @@ fn a_scenario_of_a_million_knots_is_refused_before_it_is_parsed(d: &Path) {
     assert!(p.kb < 64 * 1024, "{} kB for a file of 9.6 MB", p.kb);
 }
 
+fn a_sweep_holds_one_chunk_not_its_runs(d: &Path) {
+    // Each run's trajectory is 501 rows of 41 doubles, 164 kB: 100 runs held at once
+    // would be 16 MB; a chunk of 10 is 1.6 MB (then its Parquet pages, then the next).
+    let sweep = |runs: u64, out: &str| {
+        fs::write(
+            d.join("sweep.toml"),
+            format!(
+                "duration = 1\noutput_interval = 0.002\n[inputs]\nT2 = 10\nT5 = 10\n\
+                 [sweep]\nruns = {runs}\n[sweep.params]\nCdn = {{ uniform = [1.0, 1.4] }}\n"
+            ),
+        )
+        .unwrap();
+        let p = peak(
+            d,
+            &[
+                "sweep",
+                "sweep.toml",
+                "--out",
+                out,
+                "--trajectories",
+                "--chunk",
+                "10",
+                "--jobs",
+                "2",
+                "-q",
+            ],
+            None,
+        );
+        assert_eq!(p.code, Some(0), "{}", p.stderr);
+        fs::remove_dir_all(d.join(out)).unwrap();
+        p.kb
+    };
+    let few = sweep(10, "few");
+    let many = sweep(100, "many");
+    eprintln!(
+        "peak resident set of a sweep with trajectories: 10 runs {few} kB, 100 runs {many} kB"
+    );
+    assert!(
+        many < few + 6 * 1024,
+        "ten times the runs took {many} kB against {few} kB: memory grows with the runs"
+    );
+    assert!(many < 50 * 1024, "100 runs took {many} kB");
+}
+
 /// One test, so one child runs at a time and the parent stays small.
 #[test]
 fn peak_memory_of_long_runs_huge_keys_and_huge_scenarios() {
@@ -184,6 +229,7 @@ fn peak_memory_of_long_runs_huge_keys_and_huge_scenarios() {
     a_long_run_stays_small_and_does_not_grow_with_its_duration(d);
     a_huge_key_costs_its_size_and_is_echoed_cut(d);
     a_scenario_of_a_million_knots_is_refused_before_it_is_parsed(d);
+    a_sweep_holds_one_chunk_not_its_runs(d);
     let own = own_peak();
     eprintln!("this test's own peak: {own} kB");
     assert!(

@@ -3,7 +3,7 @@
 //! (SIGINT) and resumed equals an uninterrupted one; a run's row equals `maarco simulate`
 //! of the same values; bad tables are refused by key; the page and the metadata.
 
-use maarco_cli::table::{TableReader, Values};
+use maarco_cli::output::parquet::{TableReader, Values};
 use std::collections::BTreeMap;
 use std::fs;
 use std::path::{Path, PathBuf};
