@@ -21,10 +21,14 @@ use crate::front::Model;
 use optimize::Settings;
 
 /// The equations of `model` (derived, the cheapest candidates chosen) and, for a
-/// vehicle, their first derivatives.
+/// vehicle, their first derivatives (with respect to the state, the inputs and the
+/// parameters).
 pub fn equations(model: &Model, settings: Settings) -> Result<(Equations, Option<Jacobians>)> {
     let derivation = derive(model)?;
     let mut eq = choose::choose(derivation, settings)?;
-    let jacobians = vehicle_jacobians(model, &mut eq);
+    let mut jacobians = vehicle_jacobians(model, &mut eq);
+    if let Some(j) = jacobians.as_mut() {
+        j.parameters = Some(crate::derive::sensitivity::sensitivities(model, &mut eq)?);
+    }
     Ok((eq, jacobians))
 }

@@ -41,6 +41,9 @@ pub struct Jacobians {
     pub dqdot_du: Vec<Vec<Atom>>,
     /// The configuration inputs `z`, by name.
     pub configuration: Vec<String>,
+    /// The derivatives with respect to the parameters
+    /// ([`sensitivity`](crate::derive::sensitivity)), for a vehicle.
+    pub parameters: Option<crate::derive::sensitivity::Sensitivities>,
 }
 
 impl Jacobians {
@@ -180,5 +183,6 @@ pub fn jacobians(model: &Model, eq: &mut Equations, configuration: &[String]) ->
         dqdot_dq,
         dqdot_du,
         configuration: configuration.to_vec(),
+        parameters: None,
     }
 }

@@ -47,6 +47,9 @@ pub struct Model {
     /// What was wrong in the declarations (a default that cannot be read):
     /// reported, naming the model, when it is derived.
     pub problems: Vec<String>,
+    /// The parameters a vehicle gets generated sensitivities `df/dp`, `dM/dp` for
+    /// ([`Model::sensitivity_parameters`]); empty: every parameter.
+    pub sensitivities: Vec<String>,
 }
 
 impl Model {
@@ -76,6 +79,7 @@ impl Model {
             speed_units: Vec::new(),
             working_frame: FrameId(0),
             problems: Vec::new(),
+            sensitivities: Vec::new(),
         }
     }
 
@@ -89,6 +93,15 @@ impl Model {
         for row in table {
             let _ = self.parameter(*row);
         }
+    }
+
+    /// Declare the parameters whose sensitivities `df/dp`, `dM/dp` a vehicle's module
+    /// carries (issue 26: what a tank run can identify), by name. Every derived parameter
+    /// whose formula uses one of them must be among them (the chain rule of the total
+    /// derivatives stays inside the set); the derivation checks it. Without this call,
+    /// every parameter.
+    pub fn sensitivity_parameters(&mut self, names: &[&str]) {
+        self.sensitivities = names.iter().map(|s| s.to_string()).collect();
     }
 
     /// Declare one parameter; returns its symbol.

@@ -69,6 +69,16 @@ const PARAMETERS: &[Parameter<'static>] = &[
     Parameter::new("k_add", "0.25", "-", NonNegative, "cylinder added-mass factor (43)"),
 ];
 
+/// The parameters a tank run can identify, with generated sensitivities `df/dp`,
+/// `dM/dp` (issue 26): the water density, the masses and the hydrodynamic
+/// coefficients. The geometry (`d1..d6`, `l1..l6`, `b`, `a`) is measured with a rule
+/// and `g` is known; leaving them out keeps the generated code small. `rho` moves the
+/// masses derived from it, so they are in the set too.
+const SENSITIVITY_PARAMETERS: &[&str] = &[
+    "rho", "m1", "m2", "m3", "m4", "m5", "m6", "m_rov", "m_px", "m_py", "CD_basic", "CA0",
+    "Cdn", "cm_x", "cm_y", "cm_z", "cI", "k_add",
+];
+
 /// Build the MAARCO model with `options`.
 pub fn model(options: Options) -> Model {
     let (name, title) = match options.drag {
@@ -83,6 +93,7 @@ pub fn model(options: Options) -> Model {
     };
     let mut m = Model::new(name, title, "O");
     m.parameters(PARAMETERS);
+    m.sensitivity_parameters(SENSITIVITY_PARAMETERS);
     let inputs = inputs(&mut m);
     let frames = frames(&mut m);
     let points = points(&mut m, &frames, &inputs);

@@ -76,6 +76,10 @@ pub fn one_model(model: &Model, settings: Settings) -> Result<ModelOutput> {
     if let Some(j) = &jacobians {
         let text = snapshot::jacobian_text(model, &eq, j);
         snapshots.push(("jacobians".to_string(), text));
+        if let Some(s) = &j.parameters {
+            let text = snapshot::sensitivity_text(model, &eq, s);
+            snapshots.push(("param_sensitivities".to_string(), text));
+        }
     }
     let timing = Timing {
         model: model.name.clone(),

@@ -133,3 +133,51 @@ pub fn jacobian_text(model: &Model, eq: &Equations, j: &Jacobians) -> String {
     });
     t
 }
+
+/// The review text of a vehicle's parameter sensitivities: the named derivatives,
+/// every non-zero entry of `df/dp` and `dM/dp` (partial: every parameter independent),
+/// then the derived parameters' formulas' derivatives the chain rule uses.
+pub fn sensitivity_text(
+    model: &Model,
+    eq: &Equations,
+    s: &crate::derive::sensitivity::Sensitivities,
+) -> String {
+    let mut t = format!(
+        "Parameter sensitivities `param_sensitivities` of model `{}` for {}: the named derivatives in order of computation, then every non-zero entry (partial derivatives: every parameter independent); entries not listed are 0. Then the chain rule of the total derivatives: each derived parameter's formula differentiated.\n\n# param_sensitivities\n",
+        model.name,
+        s.params.join(", ")
+    );
+    for i in eq.names.closure(&s.outputs()) {
+        let q = &eq.names.list[i];
+        if q.stage == crate::derive::sensitivity::STAGE {
+            t.push_str(&format!("{} = {}\n", name_of(q.sym), q.def));
+        }
+    }
+    let nu = model.speeds.len();
+    let upper: Vec<String> = (1..=nu)
+        .flat_map(|r| (r..=nu).map(move |c| format!("M{r}{c}")))
+        .collect();
+    t.push_str("\n# df/dp\n");
+    for (r, row) in s.df_dp.iter().enumerate() {
+        for (j, e) in row.iter().enumerate() {
+            if !e.is_zero() {
+                t.push_str(&format!("df{}/d{} = {e}\n", r + 1, s.params[j]));
+            }
+        }
+    }
+    t.push_str("\n# dM/dp\n");
+    for (j, m) in s.dm_dp.iter().enumerate() {
+        for (k, e) in m.iter().enumerate() {
+            if !e.is_zero() {
+                t.push_str(&format!("d{}/d{} = {e}\n", upper[k], s.params[j]));
+            }
+        }
+    }
+    t.push_str("\n# chain\n");
+    for c in &s.chain {
+        for (i, d) in &c.partials {
+            t.push_str(&format!("d{}/d{} = {d}\n", s.params[c.param], s.params[*i]));
+        }
+    }
+    t
+}

@@ -16,6 +16,8 @@
 //! - [`grid`]: [`OutputGrid`], the output times of a run, generated as needed.
 //! - [`profiles`]: [`Profile`] (one input over time) and [`InputProfiles`] (all of them).
 //! - [`scenario`]: [`Scenario`], one complete simulation setup.
+//! - [`sensitivity`]: forward sensitivities of a run, `dy/dp` integrated with the state
+//!   from the generated parameter sensitivities ([`simulate_sensitivities`]).
 //! - [`sim`]: [`simulate_with`] (one run, rows streamed to an [`Observer`] as they are
 //!   produced) and [`simulate()`](simulate()) (rows kept in memory).
 //! - [`batch`]: independent runs side by side on several threads.
@@ -40,6 +42,7 @@ pub mod model;
 pub mod profiles;
 pub mod rover;
 pub mod scenario;
+pub mod sensitivity;
 pub mod sim;
 pub mod spd6;
 pub mod summary;
@@ -55,6 +58,7 @@ pub use model::RoverModel;
 pub use profiles::{InputProfile, InputProfiles, Profile};
 pub use rover::{ParamError, Rover};
 pub use scenario::Scenario;
+pub use sensitivity::{SensitivityRun, SensitivitySample, simulate_sensitivities};
 pub use sim::{
     ControlError, Observer, RunReport, Sample, SimConfig, SimFailure, SimOutcome, simulate,
     simulate_controlled, simulate_with,

@@ -519,6 +519,11 @@ pub fn vehicle_items(n_params: usize) -> TokenStream {
             type Coefficients = Coefficients;
             type Configuration = Configuration;
             type Jacobians = Jacobians;
+            type SensitivityCoefficients = SensitivityCoefficients;
+            type SensitivityConfiguration = SensitivityConfiguration;
+            type Sensitivities = ParamSensitivities;
+            type ParamChain = ParamChain;
+            const SENSITIVITY_PARAMS: &'static [usize] = &SENSITIVITY_INDEX;
             fn params(values: &[Option<f64>]) -> Params {
                 let mut v = [None; #n_params];
                 for (slot, x) in v.iter_mut().zip(values) {
@@ -575,6 +580,28 @@ pub fn vehicle_items(n_params: usize) -> TokenStream {
             }
             fn jacobians(q: &[f64; 6], u: &[f64; 6], inputs: &Inputs, p: &Params) -> Jacobians {
                 jacobians(q, u, inputs, p)
+            }
+            fn sensitivity_coefficients(p: &Params) -> SensitivityCoefficients {
+                SensitivityCoefficients::new(p)
+            }
+            fn sensitivity_configuration(inputs: &Inputs, k: &SensitivityCoefficients) -> SensitivityConfiguration {
+                SensitivityConfiguration::new(inputs, k)
+            }
+            fn sensitivity_is_for(c: &SensitivityConfiguration, inputs: &Inputs) -> bool {
+                c.is_for(inputs)
+            }
+            fn param_sensitivities_in(c: &SensitivityConfiguration, q: &[f64; 6], u: &[f64; 6], inputs: &Inputs) -> ParamSensitivities {
+                c.param_sensitivities(q, u, inputs)
+            }
+            fn param_chain(given: &[bool], p: &Params) -> ParamChain {
+                let mut g = [false; #n_params];
+                for (slot, x) in g.iter_mut().zip(given) {
+                    *slot = *x;
+                }
+                ParamChain::new(&g, p)
+            }
+            fn total_sensitivities(chain: &ParamChain, s: &ParamSensitivities) -> ParamSensitivities {
+                chain.total(s)
             }
         }
     }

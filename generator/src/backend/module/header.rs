@@ -33,10 +33,12 @@ pub fn header(title: &str, ops: &[(String, OpCount)]) -> String {
 }
 
 /// The types holding a function's parameter-only and configuration-only
-/// work: the Jacobians have their own.
+/// work: the Jacobians and the parameter sensitivities have their own.
 fn level_types(function: &str) -> (&'static str, &'static str) {
     if function == "jacobians" {
         ("JacobianCoefficients", "JacobianConfiguration")
+    } else if function == "param_sensitivities" {
+        ("SensitivityCoefficients", "SensitivityConfiguration")
     } else {
         ("Coefficients", "Configuration")
     }

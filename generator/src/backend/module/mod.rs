@@ -10,6 +10,7 @@
 mod functions;
 mod header;
 mod jacobian_items;
+mod sensitivity_items;
 mod sources;
 mod stage;
 mod types;
@@ -232,7 +233,8 @@ fn forcing_items(
     ))
 }
 
-/// For a vehicle: the `model::Vehicle` impl and the Jacobians' items, and true.
+/// For a vehicle: the `model::Vehicle` impl, the Jacobians' and the parameter
+/// sensitivities' items, and true.
 fn vehicle_items(
     st: &mut Stager<'_>,
     model: &Model,
@@ -250,9 +252,23 @@ fn vehicle_items(
                 nw: crate::derive::jacobian::input_scalars(model).len(),
                 configuration: j.configuration.clone(),
             };
+            let jacobian_fns = jacobian_items::jacobian_items(&levels, &sizes);
+            let s = j.parameters.as_ref().ok_or_else(|| {
+                crate::error::Error::emit(format!(
+                    "model `{}`: a vehicle needs its parameter sensitivities",
+                    model.name
+                ))
+            })?;
+            let levels = st.levels("param_sensitivities", &s.outputs(), cfg)?;
+            let sensitivity_fns = sensitivity_items::sensitivity_items(
+                s,
+                &levels,
+                model.speeds.len(),
+                &j.configuration,
+            )?;
             Ok((
                 functions::vehicle_items(model.params.len()),
-                jacobian_items::jacobian_items(&levels, &sizes),
+                quote! { #jacobian_fns #sensitivity_fns },
                 true,
             ))
         }

@@ -1,0 +1,254 @@
+//! The generated parameter sensitivities' items (issue 26): `NS`, `SENSITIVITY_PARAMS`,
+//! `ParamSensitivities` (partial `df/dp`, `dM/dp`), `SensitivityCoefficients`,
+//! `SensitivityConfiguration` and `param_sensitivities` at its levels, and `ParamChain`,
+//! the chain rule through the derived parameters' formulas that turns the partial
+//! derivatives into total ones.
+
+use super::stage::Levels;
+use crate::backend::emit::{formula, outputs};
+use crate::derive::sensitivity::Sensitivities;
+use crate::error::Result;
+use proc_macro2::{Ident, Span, TokenStream};
+use quote::quote;
+
+fn ident(s: &str) -> Ident {
+    Ident::new(s, Span::call_site())
+}
+
+/// Every item of a vehicle's parameter sensitivities, `levels` compiled from
+/// [`Sensitivities::outputs`], `configuration` the inputs `M` depends on.
+pub fn sensitivity_items(
+    s: &Sensitivities,
+    levels: &Levels,
+    nu: usize,
+    configuration: &[String],
+) -> Result<TokenStream> {
+    let ns = s.params.len();
+    let n_out = nu * ns + ns * nu * (nu + 1) / 2;
+    let structure = struct_items(s, nu, n_out);
+    let levels = level_items(levels, configuration, n_out);
+    let chain = chain_items(s)?;
+    Ok(quote! {
+        #structure
+        #levels
+        #chain
+    })
+}
+
+/// `NS`, the names, `ParamSensitivities` and its unpacking.
+fn struct_items(s: &Sensitivities, nu: usize, n_out: usize) -> TokenStream {
+    let ns = s.params.len();
+    let names = &s.params;
+    let idx = &s.indices;
+    let listed = names
+        .iter()
+        .map(|n| format!("`{n}`"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let set_doc = format!(
+        " The parameters with generated sensitivities, in [`Params::NAMES`] order: {listed} (the model file's `sensitivity_parameters`)."
+    );
+    let _ = nu;
+    quote! {
+        /// Number of parameters with generated sensitivities ([`SENSITIVITY_PARAMS`]).
+        pub const NS: usize = #ns;
+        #[doc = #set_doc]
+        pub const SENSITIVITY_PARAMS: [&str; NS] = [#(#names),*];
+        /// The index in [`Params::NAMES`] of each of [`SENSITIVITY_PARAMS`].
+        pub const SENSITIVITY_INDEX: [usize; NS] = [#(#idx),*];
+        /// Derivatives of `f` and `M` with respect to the parameters [`SENSITIVITY_PARAMS`]
+        /// at one point, column `j` for parameter `SENSITIVITY_PARAMS[j]`. Exact (no step
+        /// size), finite where the equations are (at rest in still water too).
+        ///
+        /// [`param_sensitivities`] gives the **partial** derivatives: every parameter
+        /// independent, a derived one (`Params::DERIVED`) at its value.
+        /// [`ParamChain::total`] turns them into the **total** derivatives, where a derived
+        /// parameter that was not given follows its formula.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct ParamSensitivities {
+            /// `df_r/dp_j` as `df_dp[r][j]`.
+            pub df_dp: [[f64; NS]; NU],
+            /// `dM/dp_j` as `dm_dp[j][r][s]`.
+            pub dm_dp: [[[f64; NU]; NU]; NS],
+        }
+        impl ParamSensitivities {
+            /// Unpack the flat outputs (`df_dp` rows first, then `dm_dp` by upper triangles).
+            fn from_outputs(o: &[f64; #n_out]) -> ParamSensitivities {
+                let mut s = ParamSensitivities {
+                    df_dp: [[0.0; NS]; NU],
+                    dm_dp: [[[0.0; NU]; NU]; NS],
+                };
+                let mut k = 0;
+                for row in s.df_dp.iter_mut() { for x in row.iter_mut() { *x = o[k]; k += 1; } }
+                for m in s.dm_dp.iter_mut() {
+                    for r in 0..NU {
+                        for c in r..NU {
+                            m[r][c] = o[k];
+                            m[c][r] = o[k];
+                            k += 1;
+                        }
+                    }
+                }
+                debug_assert!(k == #n_out);
+                s
+            }
+        }
+        impl crate::model::VehicleSensitivities for ParamSensitivities {
+            fn df_dp(&self) -> &[f64] { self.df_dp.as_flattened() }
+            fn dm_dp(&self) -> &[[[f64; 6]; 6]] { &self.dm_dp }
+        }
+    }
+}
+
+/// `SensitivityCoefficients`, `SensitivityConfiguration`, the per-call program and
+/// `param_sensitivities` from `Params`.
+fn level_items(levels: &Levels, configuration: &[String], n_out: usize) -> TokenStream {
+    let key_ids: Vec<Ident> = configuration.iter().map(|s| ident(s)).collect();
+    let (kn, cn) = (levels.coefficients.len, levels.configuration.len);
+    let (kstmts, cstmts, call) = (
+        &levels.coefficients.stmts,
+        &levels.configuration.stmts,
+        &levels.call,
+    );
+    let outs = outputs(n_out);
+    quote! {
+        /// The parameter-only work of the [`ParamSensitivities`]: build once per parameter set.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct SensitivityCoefficients {
+            k: [f64; #kn],
+        }
+        impl SensitivityCoefficients {
+            /// The coefficients of the parameters `p`.
+            pub fn new(p: &Params) -> SensitivityCoefficients {
+                let _ = p;
+                SensitivityCoefficients { k: { #kstmts } }
+            }
+            /// The [`SensitivityConfiguration`] of `inputs`.
+            pub fn configuration(&self, inputs: &Inputs) -> SensitivityConfiguration {
+                SensitivityConfiguration::new(inputs, self)
+            }
+        }
+        /// The configuration-only work of the [`ParamSensitivities`] (it holds `dM/dp`):
+        /// build one when the configuration inputs change.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct SensitivityConfiguration {
+            key: [f64; NZ],
+            c: [f64; #cn],
+        }
+        impl SensitivityConfiguration {
+            fn key(inputs: &Inputs) -> [f64; NZ] {
+                [#(inputs.#key_ids),*]
+            }
+            /// The configuration of `inputs` (only its configuration inputs are read).
+            pub fn new(inputs: &Inputs, k: &SensitivityCoefficients) -> SensitivityConfiguration {
+                let k = &k.k;
+                let _ = (inputs, k);
+                let c = { #cstmts };
+                SensitivityConfiguration { key: SensitivityConfiguration::key(inputs), c }
+            }
+            /// True when this configuration was built for the configuration inputs of
+            /// `inputs` (bitwise equal values).
+            pub fn is_for(&self, inputs: &Inputs) -> bool {
+                let key = SensitivityConfiguration::key(inputs);
+                let mut same = true;
+                for i in 0..NZ {
+                    same &= key[i].to_bits() == self.key[i].to_bits();
+                }
+                same
+            }
+            /// The partial [`ParamSensitivities`] at `(q, u, inputs)`; `self` must be built
+            /// for the configuration inputs of `inputs` (checked in debug builds).
+            pub fn param_sensitivities(&self, q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs) -> ParamSensitivities {
+                debug_assert!(self.is_for(inputs), "configuration built for other inputs");
+                ParamSensitivities::from_outputs(&param_sensitivities_c(q, u, &attitude(q), inputs, &self.c))
+            }
+        }
+        fn param_sensitivities_c(q: &[f64; NQ], u: &[f64; NU], r_c_o: &[[f64; 3]; 3], inputs: &Inputs, c: &[f64; #cn]) -> [f64; #n_out] {
+            let _ = (q, u, r_c_o, inputs, c);
+            #call
+            [#(#outs),*]
+        }
+        /// The partial derivatives of `f` and `M` with respect to [`SENSITIVITY_PARAMS`] at
+        /// `(q, u, inputs)` ([`ParamSensitivities`]), from the parameters
+        /// ([`SensitivityConfiguration::param_sensitivities`] reuses its parts).
+        pub fn param_sensitivities(q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs, p: &Params) -> ParamSensitivities {
+            SensitivityCoefficients::new(p).configuration(inputs).param_sensitivities(q, u, inputs)
+        }
+    }
+}
+
+/// `ParamChain`: `D = d(resolved)/d(given)` within the set, from the derived
+/// parameters' formulas.
+fn chain_items(s: &Sensitivities) -> Result<TokenStream> {
+    let mut rows = Vec::new();
+    for c in &s.chain {
+        let (j, k) = (c.param, c.index);
+        let mut terms = Vec::new();
+        for (i, d) in &c.partials {
+            let e = formula(d, &|n| {
+                let id = ident(n);
+                quote!(p.#id)
+            })?;
+            terms.push(quote!(#e * d[#i][t]));
+        }
+        rows.push(quote! {
+            if !given[#k] {
+                for t in 0..NS {
+                    if t != #j {
+                        d[#j][t] = 0.0 #(+ #terms)*;
+                    }
+                }
+            }
+        });
+    }
+    Ok(quote! {
+        /// `D[i][j] = d p_i / d p_j` for `p_i`, `p_j` in [`SENSITIVITY_PARAMS`]: how the
+        /// resolved parameters move with the given ones ([`Params::from_partial`]). Column
+        /// `j` is a step in parameter `j` set to its value, every derived parameter that
+        /// was not given following its formula (a step in `rho` moves `m1..m6`, `m_rov`);
+        /// for a derived parameter `j` that was not given, the step sets it free.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct ParamChain {
+            d: [[f64; NS]; NS],
+        }
+        impl ParamChain {
+            /// The chain of the parameters `p`, resolved from those with `given[i]` true
+            /// (in [`Params::NAMES`] order; a derived parameter given is independent).
+            pub fn new(given: &[bool; Params::COUNT], p: &Params) -> ParamChain {
+                let _ = (given, p);
+                let mut d = [[0.0; NS]; NS];
+                for t in 0..NS {
+                    d[t][t] = 1.0;
+                }
+                #(#rows)*
+                ParamChain { d }
+            }
+            /// `D` as `d[i][j]`.
+            pub fn matrix(&self) -> &[[f64; NS]; NS] {
+                &self.d
+            }
+            /// The total derivatives from the partial ones: `df/dp . D`, `dM/dp . D`.
+            pub fn total(&self, s: &ParamSensitivities) -> ParamSensitivities {
+                let mut out = ParamSensitivities {
+                    df_dp: [[0.0; NS]; NU],
+                    dm_dp: [[[0.0; NU]; NU]; NS],
+                };
+                for t in 0..NS {
+                    for i in 0..NS {
+                        let w = self.d[i][t];
+                        if w == 0.0 {
+                            continue;
+                        }
+                        for r in 0..NU {
+                            out.df_dp[r][t] += s.df_dp[r][i] * w;
+                            for c in 0..NU {
+                                out.dm_dp[t][r][c] += s.dm_dp[i][r][c] * w;
+                            }
+                        }
+                    }
+                }
+                out
+            }
+        }
+    })
+}
