@@ -16,6 +16,9 @@
 //! - `jacobians`, per call with a `JacobianConfiguration` (`JacobianConfiguration::jacobians`): 5644 ops (2528 add/sub, 3075 mul, 21 div, 14 sqrt, 6 trig)
 //! - `jacobians`, its configuration part alone (what `JacobianCoefficients::jacobians` adds to every call; `JacobianConfiguration::new` computes it once): 246 ops (26 add/sub, 216 mul, 0 div, 0 sqrt, 4 trig)
 //! - `jacobians`, once per parameter set (in `JacobianCoefficients::new`): 864 ops (335 add/sub, 529 mul, 0 div, 0 sqrt, 0 trig)
+//! - `param_sensitivities`, per call with a `SensitivityConfiguration` (`SensitivityConfiguration::param_sensitivities`): 1679 ops (767 add/sub, 885 mul, 12 div, 15 sqrt, 0 trig)
+//! - `param_sensitivities`, its configuration part alone (what `SensitivityCoefficients::param_sensitivities` adds to every call; `SensitivityConfiguration::new` computes it once): 254 ops (62 add/sub, 180 mul, 0 div, 0 sqrt, 12 trig)
+//! - `param_sensitivities`, once per parameter set (in `SensitivityCoefficients::new`): 1037 ops (334 add/sub, 703 mul, 0 div, 0 sqrt, 0 trig)
 //! - `Coefficients::mass_matrix` and `Coefficients::forcing` together, per call: 800; with a `Configuration` reused (it holds `M`), `Configuration::forcing` alone: 699
 
 #![allow(
@@ -15535,6 +15538,6056 @@ pub fn jacobians(
 ) -> Jacobians {
     JacobianCoefficients::new(p).jacobians(q, u, inputs)
 }
+/// Number of parameters with generated sensitivities ([`SENSITIVITY_PARAMS`]).
+pub const NS: usize = 18usize;
+/// The parameters with generated sensitivities, in [`Params::NAMES`] order: `rho`, `m1`, `m2`, `m3`, `m4`, `m5`, `m6`, `m_rov`, `m_px`, `m_py`, `CD_basic`, `CA0`, `Cdn`, `cm_x`, `cm_y`, `cm_z`, `cI`, `k_add` (the model file's `sensitivity_parameters`).
+pub const SENSITIVITY_PARAMS: [&str; NS] = [
+    "rho",
+    "m1",
+    "m2",
+    "m3",
+    "m4",
+    "m5",
+    "m6",
+    "m_rov",
+    "m_px",
+    "m_py",
+    "CD_basic",
+    "CA0",
+    "Cdn",
+    "cm_x",
+    "cm_y",
+    "cm_z",
+    "cI",
+    "k_add",
+];
+/// The index in [`Params::NAMES`] of each of [`SENSITIVITY_PARAMS`].
+pub const SENSITIVITY_INDEX: [usize; NS] = [
+    0usize, 16usize, 17usize, 18usize, 19usize, 20usize, 21usize, 22usize, 23usize,
+    24usize, 25usize, 26usize, 27usize, 28usize, 29usize, 30usize, 31usize, 32usize,
+];
+/// Derivatives of `f` and `M` with respect to the parameters [`SENSITIVITY_PARAMS`]
+/// at one point, column `j` for parameter `SENSITIVITY_PARAMS[j]`. Exact (no step
+/// size), finite where the equations are (at rest in still water too).
+///
+/// [`param_sensitivities`] gives the **partial** derivatives: every parameter
+/// independent, a derived one (`Params::DERIVED`) at its value.
+/// [`ParamChain::total`] turns them into the **total** derivatives, where a derived
+/// parameter that was not given follows its formula.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParamSensitivities {
+    /// `df_r/dp_j` as `df_dp[r][j]`.
+    pub df_dp: [[f64; NS]; NU],
+    /// `dM/dp_j` as `dm_dp[j][r][s]`.
+    pub dm_dp: [[[f64; NU]; NU]; NS],
+}
+impl crate::model::VehicleSensitivities for ParamSensitivities {
+    fn df_dp(&self) -> &[f64] {
+        self.df_dp.as_flattened()
+    }
+    fn dm_dp(&self) -> &[[[f64; 6]; 6]] {
+        &self.dm_dp
+    }
+}
+/// The parameter-only work of the [`ParamSensitivities`]: build once per parameter set.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SensitivityCoefficients {
+    k0: [f64; 230usize],
+    k1: [f64; 44usize],
+    k2: [f64; 83usize],
+}
+impl SensitivityCoefficients {
+    /// The coefficients of the parameters `p`.
+    pub fn new(p: &Params) -> SensitivityCoefficients {
+        let _ = p;
+        SensitivityCoefficients {
+            k0: {
+                let CA0 = p.CA0;
+                let CD_basic = p.CD_basic;
+                let Cdn = p.Cdn;
+                let a = p.a;
+                let b = p.b;
+                let cI = p.cI;
+                let cm_x = p.cm_x;
+                let cm_y = p.cm_y;
+                let cm_z = p.cm_z;
+                let d1 = p.d1;
+                let d2 = p.d2;
+                let d3 = p.d3;
+                let d4 = p.d4;
+                let d5 = p.d5;
+                let d6 = p.d6;
+                let g = p.g;
+                let k_add = p.k_add;
+                let l1 = p.l1;
+                let l2 = p.l2;
+                let l3 = p.l3;
+                let l4 = p.l4;
+                let l5 = p.l5;
+                let l6 = p.l6;
+                let o0 = l1 * 0.5;
+                let o1 = o0;
+                let o2 = l3 * (-0.5);
+                let o3 = o2;
+                let o4 = l6 * (-0.5);
+                let o5 = l4 * 0.5;
+                let o6 = b;
+                let t0 = d1 + l2;
+                let o8 = 0.5 * t0;
+                let o9 = o8;
+                let t1 = d3 + l2;
+                let o10 = 0.5 * t1;
+                let o11 = o10;
+                let t1 = d6 + l5;
+                let o12 = (-0.5) * t1;
+                let o13 = o12;
+                let t2 = d4 + l5;
+                let o14 = (-0.5) * t2;
+                let o15 = o14;
+                let t2 = d3 * d3;
+                let t3 = l2 * 0.25;
+                let t4 = t3 * t2;
+                let t5 = d1 + d3;
+                let t6 = t2 * t5;
+                let t7 = 0.125 * t6;
+                let t8 = t4 + t7;
+                let t8 = l3 * t8;
+                let t9 = d1 * d1;
+                let t10 = l1 * t9;
+                let t11 = l3 * t2;
+                let t12 = t10 + t11;
+                let t13 = b * 0.25;
+                let t14 = t13 * t12;
+                let t14 = t8 - t14;
+                let t15 = k_add * 3.141592653589793;
+                let o16 = t15 * t14;
+                let t14 = t15 * 0.25;
+                let o17 = t12 * t14;
+                let t16 = 0.25 * t2;
+                let t17 = t16 * l1;
+                let t18 = 0.125 * t11;
+                let t19 = t18 - t17;
+                let t20 = l3 * t19;
+                let o78 = l1 * l1;
+                let t21 = t9 * o78;
+                let t21 = 0.125 * t21;
+                let t22 = t20 - t21;
+                let o18 = t15 * t22;
+                let t23 = d4 * d4;
+                let t24 = l4 * t23;
+                let t25 = d6 * d6;
+                let t26 = l6 * t25;
+                let t27 = t24 + t26;
+                let t28 = t13 * t27;
+                let t29 = l5 * 0.25;
+                let t30 = t29 * t24;
+                let t31 = d4 + d6;
+                let t32 = t24 * t31;
+                let t33 = 0.125 * t32;
+                let t28 = t30 + t33 - t28;
+                let o19 = t15 * t28;
+                let t28 = 0.125 * t24;
+                let t30 = 0.25 * t23;
+                let t34 = t30 * l6;
+                let t35 = t28 - t34;
+                let t36 = l4 * t35;
+                let o86 = l6 * l6;
+                let t37 = t25 * o86;
+                let t37 = 0.125 * t37;
+                let t38 = t36 - t37;
+                let o20 = t15 * t38;
+                let o21 = t14 * t27;
+                let t39 = a * a;
+                let t40 = b * 3.141592653589793;
+                let t41 = 1.3333333333333333 * t39;
+                let o25 = t41 * t40;
+                let o22 = cm_x * o25;
+                let o23 = CA0 * 3.141592653589793 * t39;
+                let o24 = g * o25;
+                let t41 = CD_basic * (-0.25);
+                let t42 = d1 * l1;
+                let o26 = t41 * t42;
+                let o28 = t10 * 0.7853981633974483;
+                let o27 = g * o28;
+                let t43 = d2 * d2;
+                let t44 = l2 * t43;
+                let o30 = 0.7853981633974483 * t44;
+                let o29 = g * o30;
+                let o31 = t41 * d3 * l3;
+                let o33 = t11 * 0.7853981633974483;
+                let o32 = g * o33;
+                let t45 = d6 * l6;
+                let o34 = t41 * t45;
+                let o36 = t26 * 0.7853981633974483;
+                let o35 = g * o36;
+                let o37 = t41 * d4 * l4;
+                let o39 = t24 * 0.7853981633974483;
+                let o38 = g * o39;
+                let t46 = d5 * d5;
+                let t47 = l5 * t46;
+                let o41 = 0.7853981633974483 * t47;
+                let o40 = g * o41;
+                let o42 = g;
+                let o43 = o8 - o6;
+                let o44 = l1;
+                let t48 = 0.5 * t5;
+                let o45 = l2 + t48 - o6;
+                let o46 = o3 + o44;
+                let t49 = 0.5 * t31;
+                let o47 = l5 + t49 - o6;
+                let o50 = l6;
+                let o48 = o5 - o50;
+                let t50 = o12;
+                let o49 = o6 + t50;
+                let t50 = d1 * t43;
+                let t51 = t44 + t50;
+                let t52 = l2 * t51;
+                let t52 = 0.125 * t52;
+                let t53 = t13 * t44;
+                let t54 = t52 - t53;
+                let o51 = t15 * t54;
+                let t54 = l1 * 0.25;
+                let t55 = t54 * t44;
+                let o52 = t15 * t55;
+                let o53 = t14 * t44;
+                let t12 = t12 + t44;
+                let t56 = t13 * t12;
+                let t52 = t52 - t56;
+                let t8 = t52 + t8;
+                let o54 = t15 * t8;
+                let o55 = t14 * t12;
+                let t8 = t22 - t55;
+                let o56 = t15 * t8;
+                let t12 = d6 * t46;
+                let t55 = t47 + t12;
+                let t57 = 0.125 * t55;
+                let t58 = t57 * l5;
+                let t59 = t13 * t47;
+                let t58 = t58 - t59;
+                let o57 = t15 * t58;
+                let t58 = l6 * 0.25;
+                let t58 = t58 * t47;
+                let o58 = t15 * t58;
+                let o59 = t14 * t47;
+                let t60 = 0.25 * t24;
+                let t61 = t57 + t60;
+                let t62 = l5 * t61;
+                let t63 = t27 + t47;
+                let t64 = t13 * t63;
+                let t65 = t33 + t62 - t64;
+                let o60 = t15 * t65;
+                let t66 = t38 - t58;
+                let o61 = t15 * t66;
+                let o62 = t14 * t63;
+                let o63 = cm_y * o25;
+                let o64 = t40 * Cdn * a;
+                let t63 = t3;
+                let o65 = t41 * d2 * l2;
+                let o66 = t41 * d5 * l5;
+                let o67 = cm_z * o25;
+                let t41 = l1 * t50;
+                let t67 = l1 * t44;
+                let t41 = t41 + t67;
+                let t41 = l2 * t41;
+                let t41 = 0.125 * t41;
+                let t68 = l2 * t2;
+                let t69 = 0.125 * t68;
+                let t70 = 0.0625 * t6;
+                let t71 = t69 + t70;
+                let t72 = l3 * t71;
+                let t54 = t54 * t68;
+                let t73 = d3 * l1;
+                let t73 = t42 + t73;
+                let t74 = t2 * t73;
+                let t74 = 0.125 * t74;
+                let t72 = t72 - t74;
+                let t54 = t72 - t54;
+                let t54 = l3 * t54;
+                let t18 = 0.25 * t67;
+                let t19 = t22;
+                let t19 = t18 - t19;
+                let t19 = b * t19;
+                let t19 = t54 + t19 - t41;
+                let o68 = t15 * t19;
+                let t10 = t10 * o78;
+                let t19 = l3 * l3;
+                let t20 = t11 * t19;
+                let t20 = t10 + t20;
+                let t21 = t15 * 0.020833333333333332;
+                let o69 = t20 * t21;
+                let t54 = 0.0625 * t11;
+                let t67 = t54 - t17;
+                let t74 = l3 * t67;
+                let t16 = t16 * o78;
+                let t75 = t74 + t16;
+                let t76 = l3 * t75;
+                let t77 = 0.0625 * t10;
+                let o76 = 0.25 * o78;
+                let t78 = t44 * o76;
+                let t76 = t76 + t77;
+                let t77 = t76 + t78;
+                let o70 = t15 * t77;
+                let t77 = 0.0625 * t32;
+                let t79 = d4 * l6;
+                let t79 = t45 + t79;
+                let t23 = t23 * t79;
+                let t23 = 0.125 * t23;
+                let t80 = t77 - t23;
+                let t81 = l4 * t80;
+                let t82 = l6 * t12;
+                let t83 = l6 * t47;
+                let t82 = t82 + t83;
+                let t82 = 0.125 * t82;
+                let t84 = t36 - t82;
+                let t85 = l5 * t84;
+                let t28 = t36;
+                let t35 = 0.25 * t47;
+                let t36 = t66;
+                let t36 = b * t36;
+                let t37 = t81 + t85 - t36;
+                let o71 = t15 * t37;
+                let t58 = 0.0625 * t24;
+                let t66 = t58 - t34;
+                let t86 = l4 * t66;
+                let t30 = t30 * o86;
+                let t87 = t86 + t30;
+                let t88 = l4 * t87;
+                let t35 = t35 * o86;
+                let t26 = t26 * o86;
+                let t89 = 0.0625 * t26;
+                let t88 = t88 + t89;
+                let t89 = t88 + t35;
+                let o72 = t15 * t89;
+                let t89 = l4 * l4;
+                let t90 = t24 * t89;
+                let t90 = t26 + t90;
+                let o73 = t21 * t90;
+                let t91 = b * l1;
+                let o74 = 0.5 * t91;
+                let o75 = 0.08333333333333333 * o78;
+                let o118 = o43;
+                let o77 = l1 * o118;
+                let t92 = l1 * l2;
+                let t93 = t92;
+                let t94 = l2 * 0.5;
+                let t95 = 0.25 * t5;
+                let t96 = t94 + t95;
+                let t97 = l3 * t96;
+                let o129 = o46;
+                let t98 = b * o129;
+                let t73 = 0.5 * t73;
+                let o79 = t97 + t98 - t93 - t73;
+                let t93 = l3 * 0.25;
+                let t99 = t93 - o44;
+                let t100 = l3 * t99;
+                let o80 = o78 + t100;
+                let o81 = 0.08333333333333333 * t19;
+                let t19 = l4 * t31;
+                let t19 = 0.25 * t19;
+                let t101 = l5 * o48;
+                let o206 = o48;
+                let t102 = b * o206;
+                let t79 = 0.5 * t79;
+                let o82 = t19 + t101 - t102 - t79;
+                let t103 = l4 * 0.25;
+                let t104 = t103 - o50;
+                let t105 = l4 * t104;
+                let o83 = o86 + t105;
+                let o84 = 0.08333333333333333 * t89;
+                let o139 = o49;
+                let o85 = l6 * o139;
+                let o115 = b * b;
+                let t89 = t39 * t39;
+                let t39 = t39 * o115;
+                let t39 = t39 + t89;
+                let t39 = cI * t39;
+                let t39 = t40 * t39;
+                let o87 = (-0.26666666666666666) * t39;
+                let t39 = t41;
+                let t4 = l1 * t4;
+                let t40 = t72;
+                let t4 = t4 - t40;
+                let t4 = l3 * t4;
+                let t8 = b * t8;
+                let t8 = t39 + t4 + t8;
+                let o88 = t15 * t8;
+                let t8 = 0.125 * t50;
+                let t39 = 0.0625 * t44;
+                let t40 = t8 + t39;
+                let t50 = l2 * t40;
+                let t69 = 0.0625 * t9;
+                let t43 = t69 * t43;
+                let t70 = t50 + t43;
+                let t71 = l2 * t70;
+                let t72 = t6 + t68;
+                let t72 = t3 * t72;
+                let t89 = d1 * 0.125;
+                let t106 = d3 * 0.0625;
+                let t107 = t89 + t106;
+                let t108 = d3 * t107;
+                let t109 = t69 + t108;
+                let t2 = t2 * t109;
+                let t110 = t72 + t2;
+                let t111 = l3 * t110;
+                let t3 = t3 * t51;
+                let t51 = 0.5 * t68;
+                let t6 = 0.25 * t6;
+                let t112 = t51 + t6;
+                let t113 = l3 * t112;
+                let t56 = t3 + t113 - t56;
+                let t114 = b * t56;
+                let t111 = t114 - t111;
+                let t114 = t111 - t71;
+                let o89 = t15 * t114;
+                let t68 = 0.25 * t68;
+                let t7 = t68 + t7;
+                let t7 = l3 * t7;
+                let t7 = t52 + t7;
+                let o90 = t15 * t7;
+                let t7 = l2 * l2;
+                let t52 = t44 * t7;
+                let t68 = t21;
+                let o91 = t52 * t68;
+                let o92 = o91;
+                let t18 = t18 * b;
+                let t18 = t18 - t41;
+                let o93 = t15 * t18;
+                let t18 = t43;
+                let t39 = t71;
+                let t3 = t3 - t53;
+                let t3 = b * t3;
+                let t39 = t39 - t3;
+                let o94 = t15 * t39;
+                let t22 = b * t22;
+                let t4 = t4 + t22;
+                let o95 = t15 * t4;
+                let o96 = o18;
+                let t4 = 0.020833333333333332 * t20;
+                let t22 = 0.020833333333333332 * t52;
+                let t4 = t22 - t4;
+                let o97 = t15 * t4;
+                let t4 = t20 + t52;
+                let o98 = t21 * t4;
+                let t4 = t76;
+                let o99 = t15 * t4;
+                let t4 = t60;
+                let t12 = 0.125 * t12;
+                let t20 = 0.0625 * t47;
+                let t4 = t4 + t12 + t20;
+                let t4 = l5 * t4;
+                let t22 = 0.25 * t32;
+                let t32 = 0.0625 * t25;
+                let t39 = t32 * t46;
+                let t4 = t4 + t22 + t39;
+                let t4 = l5 * t4;
+                let t40 = 0.25 * t55;
+                let t41 = 0.5 * t24;
+                let t43 = t40 + t41;
+                let t46 = l5 * t43;
+                let t50 = t46 + t22 - t64;
+                let t52 = b * t50;
+                let t53 = d4 * 0.0625;
+                let t54 = d6 * 0.125;
+                let t55 = t53 + t54;
+                let t67 = d4 * t55;
+                let t69 = t32 + t67;
+                let t70 = t24 * t69;
+                let t52 = t52 - t70;
+                let t4 = t52 - t4;
+                let o100 = t15 * t4;
+                let t4 = t81;
+                let o101 = o71;
+                let o102 = o60;
+                let t23 = l5 * l5;
+                let t33 = t47 * t23;
+                let o103 = t68 * t33;
+                let o104 = o103;
+                let t28 = l5 * t28;
+                let t36 = b * t38;
+                let t4 = t36 - t4 - t28;
+                let o105 = t15 * t4;
+                let t4 = t88;
+                let o106 = t15 * t4;
+                let t4 = 0.020833333333333332 * t90;
+                let t28 = 0.020833333333333332 * t33;
+                let t4 = t28 - t4;
+                let o107 = t15 * t4;
+                let t4 = t90 + t33;
+                let o108 = t21 * t4;
+                let t4 = t82 * l5;
+                let t13 = t13 * t83;
+                let t4 = t13 - t4;
+                let o109 = t15 * t4;
+                let t4 = t12;
+                let t12 = t20;
+                let t12 = t4 + t12;
+                let t12 = l5 * t12;
+                let t13 = t39;
+                let t12 = t12 + t13;
+                let t12 = l5 * t12;
+                let t20 = t40 * l5;
+                let t20 = t20 - t59;
+                let t20 = b * t20;
+                let t12 = t12 - t20;
+                let o110 = t15 * t12;
+                let o111 = o74;
+                let o112 = o115;
+                let o113 = o75;
+                let o114 = o76;
+                let o116 = o77;
+                let t12 = d1 * 0.5;
+                let t21 = t63 + t12;
+                let t28 = l2 * t21;
+                let t32 = t0 - o6;
+                let t33 = b * t32;
+                let t9 = (-0.25) * t9;
+                let o117 = t33 + t9 - t28;
+                let o119 = (-0.08333333333333333) * t7;
+                let o120 = o119;
+                let t7 = t12;
+                let t21 = t28;
+                let t28 = t33;
+                let t32 = t9;
+                let t28 = t28 + t32;
+                let o121 = t21 - t28;
+                let o123 = o78;
+                let t21 = d3 * 0.25;
+                let t12 = t12 + t21;
+                let t33 = d3 * t12;
+                let t0 = d3 + t0;
+                let t0 = t0 * l2;
+                let t36 = l2 * 2.0;
+                let t37 = t5 + t36 - o6;
+                let t38 = b * t37;
+                let t0 = t38 - t0;
+                let o124 = t0 + t9 - t33;
+                let o125 = o79;
+                let o126 = o45;
+                let o127 = o124;
+                let o128 = o80;
+                let o130 = o81;
+                let t0 = d4 * (-0.25);
+                let t5 = d6 * 0.5;
+                let t9 = t0 - t5;
+                let t12 = d4 * t9;
+                let t21 = d4 + t1;
+                let t21 = l5 * t21;
+                let t32 = t21;
+                let t33 = l5 * 2.0;
+                let t36 = t31 + t33 - o6;
+                let t37 = b * t36;
+                let t25 = 0.25 * t25;
+                let o131 = t12 + t37 - t32 - t25;
+                let o132 = o82;
+                let o133 = o47;
+                let t0 = t5;
+                let t19 = t25;
+                let o134 = o131;
+                let o143 = o86;
+                let o135 = o83;
+                let o136 = o84;
+                let t5 = t29 + t5;
+                let t9 = l5 * t5;
+                let t12 = t1 - o6;
+                let t21 = b * t12;
+                let o137 = t21 - t25 - t9;
+                let o138 = o85;
+                let o140 = (-0.08333333333333333) * t23;
+                let o141 = o140;
+                let t5 = t9;
+                let t1 = t21;
+                let t1 = t19 - t1;
+                let o142 = t5 + t1;
+                let o144 = o87;
+                let t5 = t14 * t27;
+                let o145 = o17 + o22 + t5;
+                let o146 = o18;
+                let o148 = o20;
+                let o147 = o20;
+                let o149 = o53 + o59 + o63;
+                let t5 = o53;
+                let o150 = o55 - t5;
+                let t5 = o59;
+                let o151 = o62 - t5;
+                let o152 = o151;
+                let o153 = o56;
+                let o154 = o61;
+                let o155 = o51 - o90;
+                let o156 = o57 - o102;
+                let t5 = o57;
+                let o157 = o51 - t5;
+                let o158 = o155;
+                let o159 = o55 + o62 + o67;
+                let o160 = o150;
+                let t5 = o60;
+                let o162 = t5 - o90;
+                let o163 = o156;
+                let t5 = 0.08333333333333333 * t11;
+                let t5 = t5 - t17;
+                let t5 = l3 * t5;
+                let t5 = t16 + t5;
+                let t5 = l3 * t5;
+                let t9 = 0.08333333333333333 * t10;
+                let t5 = t5 + t9;
+                let t9 = t78 + t5;
+                let t10 = 0.08333333333333333 * t24;
+                let t10 = t10 - t34;
+                let t10 = l4 * t10;
+                let t10 = t30 + t10;
+                let t10 = l4 * t10;
+                let t11 = 0.08333333333333333 * t26;
+                let t10 = t10 + t11;
+                let t11 = t35 + t10;
+                let t9 = t9 + t11;
+                let t9 = t15 * t9;
+                let o164 = t9;
+                let o165 = o88;
+                let o166 = o71;
+                let t9 = 0.08333333333333333 * t44;
+                let t8 = t8 + t9;
+                let t8 = l2 * t8;
+                let t8 = t18 + t8;
+                let t8 = l2 * t8;
+                let t2 = t111;
+                let t2 = t8 - t2;
+                let t2 = t15 * t2;
+                let t6 = 0.08333333333333333 * t47;
+                let t4 = t4 + t6;
+                let t6 = t60 + t4;
+                let t6 = l5 * t6;
+                let t6 = t22 + t13 + t6;
+                let t6 = l5 * t6;
+                let t9 = t52;
+                let t6 = t6 - t9;
+                let t6 = t15 * t6;
+                let o168 = t2 + t6 - o144;
+                let t3 = t5 + t8 - t3;
+                let t3 = t15 * t3;
+                let o169 = t3 - t2;
+                let t2 = t6;
+                let t4 = l5 * t4;
+                let t4 = t13 + t4;
+                let t4 = l5 * t4;
+                let t4 = t10 + t4 - t20;
+                let t4 = t15 * t4;
+                let o170 = t4 - t2;
+                let o171 = o170;
+                let o172 = t3 + t4 - o144;
+                let o173 = o169;
+                let o174 = 0.3333333333333333 * o78;
+                let o175 = o74;
+                let o179 = o115 + o174;
+                let o178 = o179 - o112;
+                let o180 = o178;
+                let o181 = o43 - o118;
+                let o183 = o181;
+                let t2 = t91;
+                let t3 = t42 + t92;
+                let t3 = 0.5 * t3;
+                let o187 = t3 - t2;
+                let o186 = o187;
+                let t2 = l2 * 0.3333333333333333;
+                let t2 = t7 + t2;
+                let t2 = l2 * t2;
+                let o188 = t2 - t28;
+                let t2 = o188;
+                let o190 = o78 + o188;
+                let o189 = o190 - t2;
+                let o191 = o189;
+                let o192 = o46;
+                let o193 = o46;
+                let o194 = o45 - o126;
+                let o196 = o194;
+                let t2 = l3 * 0.3333333333333333;
+                let t2 = t2 - o44;
+                let t2 = l3 * t2;
+                let o198 = o78 + t2;
+                let o199 = o79;
+                let t2 = o124;
+                let o203 = o198 - o127;
+                let o202 = t2 + o203;
+                let o204 = o202;
+                let o205 = o48;
+                let o207 = o48;
+                let o208 = o47 - o133;
+                let o209 = o47;
+                let o211 = o47;
+                let o212 = o208;
+                let t2 = l4 * 0.3333333333333333;
+                let t2 = t2 - o50;
+                let t2 = l4 * t2;
+                let o213 = o86 + t2;
+                let o214 = o82;
+                let t2 = o131;
+                let o218 = o213 - o134;
+                let o216 = t2 + o218;
+                let o217 = o216;
+                let o220 = o139 - o49;
+                let o221 = o49;
+                let o222 = o49;
+                let o223 = o220;
+                let t2 = l6 * o6;
+                let t3 = l5 * l6;
+                let t3 = t45 + t3;
+                let t3 = 0.5 * t3;
+                let t2 = t3 - t2;
+                let o225 = t2;
+                let t2 = l5 * 0.3333333333333333;
+                let t0 = t0 + t2;
+                let t0 = l5 * t0;
+                let o226 = t1 + t0;
+                let t0 = o226;
+                let o229 = o86 + o226;
+                let o227 = o229 - t0;
+                let o228 = o227;
+                let o7 = b;
+                let o122 = l1;
+                let o161 = o61;
+                let o167 = o88;
+                let o176 = o111;
+                let o177 = o115;
+                let o182 = o43;
+                let o184 = o118;
+                let o185 = o78;
+                let o195 = o45;
+                let o197 = o126;
+                let o200 = o125;
+                let o201 = o127;
+                let o210 = o48;
+                let o215 = o134;
+                let o219 = l6;
+                let o224 = o86;
+                let o1 = -o1;
+                let o3 = -o3;
+                let o6 = -o6;
+                let o9 = -o9;
+                let o11 = -o11;
+                let o13 = -o13;
+                let o15 = -o15;
+                let o21 = -o21;
+                let o42 = -o42;
+                let o44 = -o44;
+                let o46 = -o46;
+                let o49 = -o49;
+                let o50 = -o50;
+                let o52 = -o52;
+                let o58 = -o58;
+                let o77 = -o77;
+                let o90 = -o90;
+                let o91 = -o91;
+                let o96 = -o96;
+                let o99 = -o99;
+                let o101 = -o101;
+                let o102 = -o102;
+                let o103 = -o103;
+                let o106 = -o106;
+                let o111 = -o111;
+                let o112 = -o112;
+                let o113 = -o113;
+                let o114 = -o114;
+                let o118 = -o118;
+                let o120 = -o120;
+                let o123 = -o123;
+                let o125 = -o125;
+                let o126 = -o126;
+                let o127 = -o127;
+                let o128 = -o128;
+                let o130 = -o130;
+                let o132 = -o132;
+                let o133 = -o133;
+                let o134 = -o134;
+                let o135 = -o135;
+                let o136 = -o136;
+                let o138 = -o138;
+                let o141 = -o141;
+                let o143 = -o143;
+                let o144 = -o144;
+                let o148 = -o148;
+                let o152 = -o152;
+                let o153 = -o153;
+                let o154 = -o154;
+                let o158 = -o158;
+                let o160 = -o160;
+                let o163 = -o163;
+                let o165 = -o165;
+                let o171 = -o171;
+                let o173 = -o173;
+                let o176 = -o176;
+                let o180 = -o180;
+                let o183 = -o183;
+                let o184 = -o184;
+                let o186 = -o186;
+                let o191 = -o191;
+                let o192 = -o192;
+                let o196 = -o196;
+                let o197 = -o197;
+                let o200 = -o200;
+                let o201 = -o201;
+                let o204 = -o204;
+                let o206 = -o206;
+                let o207 = -o207;
+                let o209 = -o209;
+                let o212 = -o212;
+                let o215 = -o215;
+                let o217 = -o217;
+                let o222 = -o222;
+                let o223 = -o223;
+                let o225 = -o225;
+                let o228 = -o228;
+                [
+                    o0,
+                    o1,
+                    o2,
+                    o3,
+                    o4,
+                    o5,
+                    o6,
+                    o7,
+                    o8,
+                    o9,
+                    o10,
+                    o11,
+                    o12,
+                    o13,
+                    o14,
+                    o15,
+                    o16,
+                    o17,
+                    o18,
+                    o19,
+                    o20,
+                    o21,
+                    o22,
+                    o23,
+                    o24,
+                    o25,
+                    o26,
+                    o27,
+                    o28,
+                    o29,
+                    o30,
+                    o31,
+                    o32,
+                    o33,
+                    o34,
+                    o35,
+                    o36,
+                    o37,
+                    o38,
+                    o39,
+                    o40,
+                    o41,
+                    o42,
+                    o43,
+                    o44,
+                    o45,
+                    o46,
+                    o47,
+                    o48,
+                    o49,
+                    o50,
+                    o51,
+                    o52,
+                    o53,
+                    o54,
+                    o55,
+                    o56,
+                    o57,
+                    o58,
+                    o59,
+                    o60,
+                    o61,
+                    o62,
+                    o63,
+                    o64,
+                    o65,
+                    o66,
+                    o67,
+                    o68,
+                    o69,
+                    o70,
+                    o71,
+                    o72,
+                    o73,
+                    o74,
+                    o75,
+                    o76,
+                    o77,
+                    o78,
+                    o79,
+                    o80,
+                    o81,
+                    o82,
+                    o83,
+                    o84,
+                    o85,
+                    o86,
+                    o87,
+                    o88,
+                    o89,
+                    o90,
+                    o91,
+                    o92,
+                    o93,
+                    o94,
+                    o95,
+                    o96,
+                    o97,
+                    o98,
+                    o99,
+                    o100,
+                    o101,
+                    o102,
+                    o103,
+                    o104,
+                    o105,
+                    o106,
+                    o107,
+                    o108,
+                    o109,
+                    o110,
+                    o111,
+                    o112,
+                    o113,
+                    o114,
+                    o115,
+                    o116,
+                    o117,
+                    o118,
+                    o119,
+                    o120,
+                    o121,
+                    o122,
+                    o123,
+                    o124,
+                    o125,
+                    o126,
+                    o127,
+                    o128,
+                    o129,
+                    o130,
+                    o131,
+                    o132,
+                    o133,
+                    o134,
+                    o135,
+                    o136,
+                    o137,
+                    o138,
+                    o139,
+                    o140,
+                    o141,
+                    o142,
+                    o143,
+                    o144,
+                    o145,
+                    o146,
+                    o147,
+                    o148,
+                    o149,
+                    o150,
+                    o151,
+                    o152,
+                    o153,
+                    o154,
+                    o155,
+                    o156,
+                    o157,
+                    o158,
+                    o159,
+                    o160,
+                    o161,
+                    o162,
+                    o163,
+                    o164,
+                    o165,
+                    o166,
+                    o167,
+                    o168,
+                    o169,
+                    o170,
+                    o171,
+                    o172,
+                    o173,
+                    o174,
+                    o175,
+                    o176,
+                    o177,
+                    o178,
+                    o179,
+                    o180,
+                    o181,
+                    o182,
+                    o183,
+                    o184,
+                    o185,
+                    o186,
+                    o187,
+                    o188,
+                    o189,
+                    o190,
+                    o191,
+                    o192,
+                    o193,
+                    o194,
+                    o195,
+                    o196,
+                    o197,
+                    o198,
+                    o199,
+                    o200,
+                    o201,
+                    o202,
+                    o203,
+                    o204,
+                    o205,
+                    o206,
+                    o207,
+                    o208,
+                    o209,
+                    o210,
+                    o211,
+                    o212,
+                    o213,
+                    o214,
+                    o215,
+                    o216,
+                    o217,
+                    o218,
+                    o219,
+                    o220,
+                    o221,
+                    o222,
+                    o223,
+                    o224,
+                    o225,
+                    o226,
+                    o227,
+                    o228,
+                    o229,
+                ]
+            },
+            k1: {
+                let a = p.a;
+                let b = p.b;
+                let d1 = p.d1;
+                let d2 = p.d2;
+                let d3 = p.d3;
+                let d4 = p.d4;
+                let d5 = p.d5;
+                let d6 = p.d6;
+                let g = p.g;
+                let l1 = p.l1;
+                let l2 = p.l2;
+                let l3 = p.l3;
+                let l4 = p.l4;
+                let l5 = p.l5;
+                let l6 = p.l6;
+                let rho = p.rho;
+                let o0 = l1 * 0.5;
+                let o1 = o0;
+                let o2 = l3 * (-0.5);
+                let o3 = o2;
+                let o4 = l6 * (-0.5);
+                let o5 = l4 * 0.5;
+                let o6 = b;
+                let t0 = d1 + l2;
+                let o8 = 0.5 * t0;
+                let o9 = o8;
+                let t0 = d3 + l2;
+                let o10 = 0.5 * t0;
+                let o11 = o10;
+                let t0 = d6 + l5;
+                let o12 = (-0.5) * t0;
+                let o13 = o12;
+                let t0 = d4 + l5;
+                let o14 = (-0.5) * t0;
+                let o15 = o14;
+                let o16 = rho * (-0.5);
+                let o17 = g;
+                let t0 = rho * (-0.25);
+                let o18 = t0 * d1 * l1;
+                let o19 = t0 * d3 * l3;
+                let o20 = t0 * d6 * l6;
+                let o21 = t0 * d4 * l4;
+                let t1 = a * a;
+                let o22 = 3.141592653589793 * t1;
+                let o23 = t0 * d2 * l2;
+                let o24 = t0 * d5 * l5;
+                let o35 = o4;
+                let o25 = b * o35;
+                let t0 = l6 * l6;
+                let o26 = 0.08333333333333333 * t0;
+                let o27 = 0.25 * t0;
+                let o28 = o25;
+                let o32 = b * b;
+                let o29 = o32;
+                let o30 = o26;
+                let o31 = o27;
+                let t2 = (-0.2) * o32;
+                let t3 = 0.2 * t1;
+                let o33 = t2 + t3;
+                let o34 = o33;
+                let o36 = 0.3333333333333333 * t0;
+                let o37 = o25;
+                let o41 = o32 + o36;
+                let o39 = o41 - o29;
+                let o40 = o39;
+                let o42 = 0.4 * t1;
+                let t0 = t1 + o32;
+                let o43 = 0.2 * t0;
+                let o7 = b;
+                let o38 = o32;
+                let o1 = -o1;
+                let o3 = -o3;
+                let o6 = -o6;
+                let o9 = -o9;
+                let o11 = -o11;
+                let o13 = -o13;
+                let o15 = -o15;
+                let o17 = -o17;
+                let o25 = -o25;
+                let o29 = -o29;
+                let o30 = -o30;
+                let o31 = -o31;
+                let o34 = -o34;
+                let o35 = -o35;
+                let o37 = -o37;
+                let o40 = -o40;
+                [
+                    o0,
+                    o1,
+                    o2,
+                    o3,
+                    o4,
+                    o5,
+                    o6,
+                    o7,
+                    o8,
+                    o9,
+                    o10,
+                    o11,
+                    o12,
+                    o13,
+                    o14,
+                    o15,
+                    o16,
+                    o17,
+                    o18,
+                    o19,
+                    o20,
+                    o21,
+                    o22,
+                    o23,
+                    o24,
+                    o25,
+                    o26,
+                    o27,
+                    o28,
+                    o29,
+                    o30,
+                    o31,
+                    o32,
+                    o33,
+                    o34,
+                    o35,
+                    o36,
+                    o37,
+                    o38,
+                    o39,
+                    o40,
+                    o41,
+                    o42,
+                    o43,
+                ]
+            },
+            k2: {
+                let a = p.a;
+                let b = p.b;
+                let d1 = p.d1;
+                let d2 = p.d2;
+                let d3 = p.d3;
+                let d4 = p.d4;
+                let d5 = p.d5;
+                let d6 = p.d6;
+                let l1 = p.l1;
+                let l2 = p.l2;
+                let l3 = p.l3;
+                let l4 = p.l4;
+                let l5 = p.l5;
+                let l6 = p.l6;
+                let rho = p.rho;
+                let o0 = rho * 0.5;
+                let t0 = a * a;
+                let t1 = rho * 3.141592653589793;
+                let o1 = t1 * b * 1.3333333333333333 * t0;
+                let t2 = d1 * d1;
+                let t3 = l1 * t2;
+                let t4 = d3 * d3;
+                let t5 = l3 * t4;
+                let t6 = t3 + t5;
+                let t7 = b * 0.25;
+                let t8 = t7 * t6;
+                let t9 = d3 * l3;
+                let t10 = 0.125 * t9;
+                let t11 = d1 * 0.125;
+                let t12 = l2 * 0.25;
+                let t13 = t11 + t12;
+                let t14 = l3 * t13;
+                let t15 = t10 + t14;
+                let t16 = t4 * t15;
+                let t8 = t16 - t8;
+                let o2 = t1 * t8;
+                let t8 = t1 * 0.25;
+                let o3 = t6 * t8;
+                let t17 = l1 * l1;
+                let t18 = t2 * t17;
+                let t18 = 0.125 * t18;
+                let t19 = l1 * 0.25;
+                let t20 = l3 * 0.125;
+                let t21 = t20 - t19;
+                let t22 = t5 * t21;
+                let t23 = t22 - t18;
+                let o4 = t1 * t23;
+                let t24 = d4 * d4;
+                let t25 = l4 * t24;
+                let t26 = d6 * d6;
+                let t27 = l6 * t26;
+                let t28 = t25 + t27;
+                let t29 = t7 * t28;
+                let t30 = d4 * l4;
+                let t31 = 0.125 * t30;
+                let t32 = d6 * 0.125;
+                let t33 = l5 * 0.25;
+                let t34 = t32 + t33;
+                let t35 = l4 * t34;
+                let t36 = t31 + t35;
+                let t37 = t24 * t36;
+                let t29 = t37 - t29;
+                let o5 = t1 * t29;
+                let t29 = l4 * 0.125;
+                let t38 = l6 * 0.25;
+                let t39 = t29 - t38;
+                let t40 = t25 * t39;
+                let t41 = l6 * l6;
+                let t42 = t26 * t41;
+                let t42 = 0.125 * t42;
+                let t43 = t40 - t42;
+                let o6 = t1 * t43;
+                let o7 = t8 * t28;
+                let o8 = a * b * 3.141592653589793;
+                let t44 = d2 * d2;
+                let t45 = d1 * t44;
+                let t46 = l2 * t44;
+                let t47 = t45 + t46;
+                let t48 = l2 * t47;
+                let t48 = 0.125 * t48;
+                let t49 = t7 * t46;
+                let t50 = t48 - t49;
+                let o9 = t1 * t50;
+                let t50 = t19 * t46;
+                let o10 = t1 * t50;
+                let o11 = t8 * t46;
+                let t6 = t6 + t46;
+                let t51 = t7 * t6;
+                let t52 = t16 + t48 - t51;
+                let o12 = t1 * t52;
+                let o13 = t8 * t6;
+                let t6 = t23 - t50;
+                let o14 = t1 * t6;
+                let t53 = d5 * d5;
+                let t54 = d6 * t53;
+                let t55 = l5 * t53;
+                let t56 = t54 + t55;
+                let t57 = l5 * t56;
+                let t57 = 0.125 * t57;
+                let t58 = t7 * t55;
+                let t59 = t57 - t58;
+                let o15 = t1 * t59;
+                let t59 = t38 * t55;
+                let o16 = t1 * t59;
+                let o17 = t8 * t55;
+                let t60 = t28 + t55;
+                let t61 = t7 * t60;
+                let t62 = t37 + t57 - t61;
+                let o18 = t1 * t62;
+                let t63 = t43 - t59;
+                let o19 = t1 * t63;
+                let o20 = t8 * t60;
+                let t60 = t45 + t46;
+                let t60 = l1 * t60;
+                let t64 = l2 * 0.125;
+                let t60 = t64 * t60;
+                let t6 = b * t6;
+                let t18 = l1 * 0.125;
+                let t20 = l3 * 0.0625;
+                let t21 = t20 - t18;
+                let t22 = t9 * t21;
+                let t11 = t18 * d1;
+                let t50 = t19 * l2;
+                let t65 = d1 * 0.0625;
+                let t64 = t65 + t64;
+                let t66 = l3 * t64;
+                let t67 = t66 - t11 - t50;
+                let t68 = l3 * t67;
+                let t69 = t22 + t68;
+                let t70 = t4 * t69;
+                let t71 = t70 - t60 - t6;
+                let o21 = t1 * t71;
+                let t3 = t3 * t17;
+                let t72 = l3 * l3 * l3;
+                let t72 = t72 * t4;
+                let t72 = t3 + t72;
+                let t73 = t1 * 0.020833333333333332;
+                let o22 = t72 * t73;
+                let t74 = 0.0625 * t3;
+                let t17 = 0.25 * t17;
+                let t75 = t17 * t46;
+                let t76 = t20 - t19;
+                let t77 = l3 * t76;
+                let t78 = t17 + t77;
+                let t79 = t5 * t78;
+                let t74 = t74 + t79;
+                let t79 = t74 + t75;
+                let o23 = t1 * t79;
+                let t79 = t54 + t55;
+                let t79 = l6 * t79;
+                let t80 = l5 * 0.125;
+                let t79 = t80 * t79;
+                let t29 = t63;
+                let t29 = b * t29;
+                let t39 = l4 * 0.0625;
+                let t40 = l6 * 0.125;
+                let t42 = t39 - t40;
+                let t59 = t30 * t42;
+                let t32 = t40 * d6;
+                let t63 = d6 * 0.0625;
+                let t80 = t63 + t80;
+                let t81 = l4 * t80;
+                let t82 = t38 * l5;
+                let t83 = t81 - t32 - t82;
+                let t84 = l4 * t83;
+                let t85 = t59 + t84;
+                let t86 = t24 * t85;
+                let t87 = t86 - t79 - t29;
+                let o24 = t1 * t87;
+                let t88 = t39 - t38;
+                let t89 = l4 * t88;
+                let t90 = 0.25 * t41;
+                let t91 = t89 + t90;
+                let t92 = t25 * t91;
+                let t93 = t90 * t55;
+                let t27 = t27 * t41;
+                let t41 = 0.0625 * t27;
+                let t41 = t92 + t41;
+                let t92 = t41 + t93;
+                let o25 = t1 * t92;
+                let t92 = l4 * l4 * l4;
+                let t92 = t92 * t24;
+                let t92 = t27 + t92;
+                let o26 = t73 * t92;
+                let t94 = b * b;
+                let t94 = t94 + t0;
+                let t0 = t0 * t94;
+                let t0 = b * t0;
+                let t0 = t0 * t1;
+                let o27 = 0.26666666666666666 * t0;
+                let t0 = t70;
+                let o28 = o21;
+                let t6 = 0.125 * t45;
+                let t11 = 0.0625 * t46;
+                let t18 = t6 + t11;
+                let t20 = l2 * t18;
+                let t2 = 0.0625 * t2;
+                let t21 = t2 * t44;
+                let t22 = t20 + t21;
+                let t45 = l2 * t22;
+                let t47 = t12 * t47;
+                let t50 = 0.25 * t9;
+                let t64 = d1 * 0.25;
+                let t65 = l2 * 0.5;
+                let t66 = t64 + t65;
+                let t67 = l3 * t66;
+                let t68 = t50 + t67;
+                let t69 = t4 * t68;
+                let t70 = t47 + t69 - t51;
+                let t71 = b * t70;
+                let t9 = 0.0625 * t9;
+                let t13 = t14;
+                let t13 = t9 + t13;
+                let t14 = d3 * t13;
+                let t94 = d1 + l2;
+                let t12 = t12 * t94;
+                let t94 = t2 + t12;
+                let t95 = l3 * t94;
+                let t96 = t14 + t95;
+                let t4 = t4 * t96;
+                let t4 = t71 - t4;
+                let t71 = t4 - t45;
+                let o29 = t1 * t71;
+                let o30 = o12;
+                let t7 = l2 * l2 * l2;
+                let t7 = t7 * t44;
+                let t10 = t73;
+                let o31 = t7 * t10;
+                let o32 = o31;
+                let t15 = t49;
+                let t16 = l1 * t15;
+                let t16 = t16 - t60;
+                let o33 = t1 * t16;
+                let t2 = t21;
+                let t11 = t45;
+                let t16 = t47;
+                let t15 = t15 - t16;
+                let t15 = b * t15;
+                let t11 = t11 + t15;
+                let o34 = t1 * t11;
+                let t11 = b * t23;
+                let t0 = t11 - t0;
+                let o35 = t1 * t0;
+                let o36 = o4;
+                let t0 = 0.020833333333333332 * t72;
+                let t11 = 0.020833333333333332 * t7;
+                let t0 = t11 - t0;
+                let o37 = t1 * t0;
+                let t0 = t72 + t7;
+                let o38 = t73 * t0;
+                let t0 = t74;
+                let o39 = t1 * t0;
+                let t0 = 0.125 * t54;
+                let t7 = 0.0625 * t55;
+                let t11 = t0 + t7;
+                let t16 = l5 * t11;
+                let t18 = 0.0625 * t26;
+                let t20 = t18 * t53;
+                let t21 = t16 + t20;
+                let t22 = l5 * t21;
+                let t23 = t33 * t56;
+                let t26 = 0.25 * t30;
+                let t44 = d6 * 0.25;
+                let t45 = l5 * 0.5;
+                let t47 = t44 + t45;
+                let t48 = l4 * t47;
+                let t49 = t26 + t48;
+                let t51 = t24 * t49;
+                let t52 = t23 + t51 - t61;
+                let t54 = b * t52;
+                let t30 = 0.0625 * t30;
+                let t34 = t35;
+                let t34 = t30 + t34;
+                let t35 = d4 * t34;
+                let t56 = d6 + l5;
+                let t33 = t33 * t56;
+                let t56 = t18 + t33;
+                let t60 = l4 * t56;
+                let t71 = t35 + t60;
+                let t24 = t24 * t71;
+                let t24 = t54 - t24;
+                let t54 = t24 - t22;
+                let o40 = t1 * t54;
+                let t29 = t86;
+                let o41 = o24;
+                let o42 = o18;
+                let t31 = l5 * l5 * l5;
+                let t31 = t31 * t53;
+                let o43 = t10 * t31;
+                let o44 = o43;
+                let t10 = b * t43;
+                let t10 = t10 - t29;
+                let o45 = t1 * t10;
+                let t10 = t41;
+                let o46 = t1 * t10;
+                let t10 = 0.020833333333333332 * t92;
+                let t29 = 0.020833333333333332 * t31;
+                let t10 = t29 - t10;
+                let o47 = t1 * t10;
+                let t10 = t92 + t31;
+                let o48 = t73 * t10;
+                let t10 = t58;
+                let t29 = l6 * t10;
+                let t29 = t29 - t79;
+                let o49 = t1 * t29;
+                let t7 = t20;
+                let t11 = t22;
+                let t16 = t23;
+                let t10 = t10 - t16;
+                let t10 = b * t10;
+                let t11 = t11 + t10;
+                let o50 = t1 * t11;
+                let o51 = o27;
+                let t8 = t8 * t28;
+                let o54 = o3 + t8;
+                let o55 = o4;
+                let o57 = o6;
+                let o56 = o6;
+                let o58 = o11 + o17;
+                let t8 = o11;
+                let o59 = o13 - t8;
+                let t8 = o17;
+                let o60 = o20 - t8;
+                let o61 = o60;
+                let o62 = o14;
+                let o63 = o19;
+                let o64 = o9 - o30;
+                let o65 = o15 - o42;
+                let t8 = o15;
+                let o66 = o9 - t8;
+                let o67 = o64;
+                let o68 = o13 + o20;
+                let o69 = o59;
+                let t8 = o18;
+                let o71 = t8 - o30;
+                let o72 = o65;
+                let t3 = 0.08333333333333333 * t3;
+                let t8 = l3 * 0.08333333333333333;
+                let t8 = t8 - t19;
+                let t8 = l3 * t8;
+                let t8 = t17 + t8;
+                let t5 = t5 * t8;
+                let t3 = t3 + t5;
+                let t5 = t75 + t3;
+                let t8 = l4 * 0.08333333333333333;
+                let t8 = t8 - t38;
+                let t8 = l4 * t8;
+                let t8 = t90 + t8;
+                let t8 = t25 * t8;
+                let t11 = 0.08333333333333333 * t27;
+                let t8 = t8 + t11;
+                let t11 = t93 + t8;
+                let t5 = t5 + t11;
+                let t5 = t1 * t5;
+                let o73 = t5;
+                let o74 = o21;
+                let o75 = o24;
+                let t5 = 0.08333333333333333 * t46;
+                let t5 = t6 + t5;
+                let t5 = l2 * t5;
+                let t2 = t2 + t5;
+                let t2 = l2 * t2;
+                let t4 = t2 - t4;
+                let t4 = t1 * t4;
+                let t5 = 0.08333333333333333 * t55;
+                let t0 = t0 + t5;
+                let t0 = l5 * t0;
+                let t0 = t7 + t0;
+                let t0 = l5 * t0;
+                let t5 = t24;
+                let t5 = t0 - t5;
+                let t5 = t1 * t5;
+                let o77 = t4 + t5;
+                let t2 = t15 + t3 + t2;
+                let t2 = t1 * t2;
+                let o78 = t2 - t4;
+                let t3 = t5;
+                let t0 = t10 + t8 + t0;
+                let t0 = t1 * t0;
+                let o79 = t0 - t3;
+                let o80 = o79;
+                let o81 = t2 + t0;
+                let o82 = o78;
+                let o52 = o1;
+                let o53 = o51;
+                let o70 = o19;
+                let o76 = o28;
+                let o0 = -o0;
+                let o7 = -o7;
+                let o10 = -o10;
+                let o16 = -o16;
+                let o27 = -o27;
+                let o28 = -o28;
+                let o30 = -o30;
+                let o31 = -o31;
+                let o36 = -o36;
+                let o39 = -o39;
+                let o41 = -o41;
+                let o42 = -o42;
+                let o43 = -o43;
+                let o46 = -o46;
+                let o57 = -o57;
+                let o61 = -o61;
+                let o62 = -o62;
+                let o63 = -o63;
+                let o67 = -o67;
+                let o69 = -o69;
+                let o72 = -o72;
+                let o76 = -o76;
+                let o80 = -o80;
+                let o82 = -o82;
+                [
+                    o0,
+                    o1,
+                    o2,
+                    o3,
+                    o4,
+                    o5,
+                    o6,
+                    o7,
+                    o8,
+                    o9,
+                    o10,
+                    o11,
+                    o12,
+                    o13,
+                    o14,
+                    o15,
+                    o16,
+                    o17,
+                    o18,
+                    o19,
+                    o20,
+                    o21,
+                    o22,
+                    o23,
+                    o24,
+                    o25,
+                    o26,
+                    o27,
+                    o28,
+                    o29,
+                    o30,
+                    o31,
+                    o32,
+                    o33,
+                    o34,
+                    o35,
+                    o36,
+                    o37,
+                    o38,
+                    o39,
+                    o40,
+                    o41,
+                    o42,
+                    o43,
+                    o44,
+                    o45,
+                    o46,
+                    o47,
+                    o48,
+                    o49,
+                    o50,
+                    o51,
+                    o52,
+                    o53,
+                    o54,
+                    o55,
+                    o56,
+                    o57,
+                    o58,
+                    o59,
+                    o60,
+                    o61,
+                    o62,
+                    o63,
+                    o64,
+                    o65,
+                    o66,
+                    o67,
+                    o68,
+                    o69,
+                    o70,
+                    o71,
+                    o72,
+                    o73,
+                    o74,
+                    o75,
+                    o76,
+                    o77,
+                    o78,
+                    o79,
+                    o80,
+                    o81,
+                    o82,
+                ]
+            },
+        }
+    }
+    /// The [`SensitivityConfiguration`] of `inputs`.
+    pub fn configuration(&self, inputs: &Inputs) -> SensitivityConfiguration {
+        SensitivityConfiguration::new(inputs, self)
+    }
+}
+/// The configuration-only work of the [`ParamSensitivities`] (it holds `dM/dp`):
+/// build one when the configuration inputs change.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SensitivityConfiguration {
+    key: [f64; NZ],
+    c0: [f64; 249usize],
+    c1: [f64; 71usize],
+    c2: [f64; 80usize],
+}
+impl SensitivityConfiguration {
+    fn key(inputs: &Inputs) -> [f64; NZ] {
+        [inputs.x_p, inputs.y_p, inputs.theta_A, inputs.theta_C]
+    }
+    /// The configuration of `inputs` (only its configuration inputs are read).
+    pub fn new(
+        inputs: &Inputs,
+        coefficients: &SensitivityCoefficients,
+    ) -> SensitivityConfiguration {
+        let _ = inputs;
+        SensitivityConfiguration {
+            key: SensitivityConfiguration::key(inputs),
+            c0: {
+                let k = &coefficients.k0;
+                let _ = k;
+                let (s_theta_A, c_theta_A) = sin_cos(inputs.theta_A);
+                let (s_theta_C, c_theta_C) = sin_cos(inputs.theta_C);
+                let k_p0_0 = k[0usize];
+                let k_p0_1 = k[1usize];
+                let k_p0_10 = k[10usize];
+                let k_p0_100 = k[100usize];
+                let k_p0_101 = k[101usize];
+                let k_p0_102 = k[102usize];
+                let k_p0_103 = k[103usize];
+                let k_p0_104 = k[104usize];
+                let k_p0_105 = k[105usize];
+                let k_p0_106 = k[106usize];
+                let k_p0_107 = k[107usize];
+                let k_p0_108 = k[108usize];
+                let k_p0_109 = k[109usize];
+                let k_p0_11 = k[11usize];
+                let k_p0_110 = k[110usize];
+                let k_p0_111 = k[111usize];
+                let k_p0_112 = k[112usize];
+                let k_p0_113 = k[113usize];
+                let k_p0_114 = k[114usize];
+                let k_p0_115 = k[115usize];
+                let k_p0_116 = k[116usize];
+                let k_p0_117 = k[117usize];
+                let k_p0_118 = k[118usize];
+                let k_p0_119 = k[119usize];
+                let k_p0_12 = k[12usize];
+                let k_p0_120 = k[120usize];
+                let k_p0_121 = k[121usize];
+                let k_p0_122 = k[122usize];
+                let k_p0_123 = k[123usize];
+                let k_p0_124 = k[124usize];
+                let k_p0_125 = k[125usize];
+                let k_p0_126 = k[126usize];
+                let k_p0_127 = k[127usize];
+                let k_p0_128 = k[128usize];
+                let k_p0_129 = k[129usize];
+                let k_p0_13 = k[13usize];
+                let k_p0_130 = k[130usize];
+                let k_p0_131 = k[131usize];
+                let k_p0_132 = k[132usize];
+                let k_p0_133 = k[133usize];
+                let k_p0_134 = k[134usize];
+                let k_p0_135 = k[135usize];
+                let k_p0_136 = k[136usize];
+                let k_p0_137 = k[137usize];
+                let k_p0_138 = k[138usize];
+                let k_p0_139 = k[139usize];
+                let k_p0_14 = k[14usize];
+                let k_p0_140 = k[140usize];
+                let k_p0_141 = k[141usize];
+                let k_p0_142 = k[142usize];
+                let k_p0_143 = k[143usize];
+                let k_p0_144 = k[144usize];
+                let k_p0_145 = k[145usize];
+                let k_p0_146 = k[146usize];
+                let k_p0_147 = k[147usize];
+                let k_p0_148 = k[148usize];
+                let k_p0_149 = k[149usize];
+                let k_p0_15 = k[15usize];
+                let k_p0_150 = k[150usize];
+                let k_p0_151 = k[151usize];
+                let k_p0_152 = k[152usize];
+                let k_p0_153 = k[153usize];
+                let k_p0_154 = k[154usize];
+                let k_p0_155 = k[155usize];
+                let k_p0_156 = k[156usize];
+                let k_p0_157 = k[157usize];
+                let k_p0_158 = k[158usize];
+                let k_p0_159 = k[159usize];
+                let k_p0_16 = k[16usize];
+                let k_p0_160 = k[160usize];
+                let k_p0_161 = k[161usize];
+                let k_p0_162 = k[162usize];
+                let k_p0_163 = k[163usize];
+                let k_p0_164 = k[164usize];
+                let k_p0_165 = k[165usize];
+                let k_p0_166 = k[166usize];
+                let k_p0_167 = k[167usize];
+                let k_p0_168 = k[168usize];
+                let k_p0_169 = k[169usize];
+                let k_p0_17 = k[17usize];
+                let k_p0_170 = k[170usize];
+                let k_p0_171 = k[171usize];
+                let k_p0_172 = k[172usize];
+                let k_p0_173 = k[173usize];
+                let k_p0_174 = k[174usize];
+                let k_p0_175 = k[175usize];
+                let k_p0_176 = k[176usize];
+                let k_p0_177 = k[177usize];
+                let k_p0_178 = k[178usize];
+                let k_p0_179 = k[179usize];
+                let k_p0_18 = k[18usize];
+                let k_p0_180 = k[180usize];
+                let k_p0_181 = k[181usize];
+                let k_p0_182 = k[182usize];
+                let k_p0_183 = k[183usize];
+                let k_p0_184 = k[184usize];
+                let k_p0_185 = k[185usize];
+                let k_p0_186 = k[186usize];
+                let k_p0_187 = k[187usize];
+                let k_p0_188 = k[188usize];
+                let k_p0_189 = k[189usize];
+                let k_p0_19 = k[19usize];
+                let k_p0_190 = k[190usize];
+                let k_p0_191 = k[191usize];
+                let k_p0_192 = k[192usize];
+                let k_p0_193 = k[193usize];
+                let k_p0_194 = k[194usize];
+                let k_p0_195 = k[195usize];
+                let k_p0_196 = k[196usize];
+                let k_p0_197 = k[197usize];
+                let k_p0_198 = k[198usize];
+                let k_p0_199 = k[199usize];
+                let k_p0_2 = k[2usize];
+                let k_p0_20 = k[20usize];
+                let k_p0_200 = k[200usize];
+                let k_p0_201 = k[201usize];
+                let k_p0_202 = k[202usize];
+                let k_p0_203 = k[203usize];
+                let k_p0_204 = k[204usize];
+                let k_p0_205 = k[205usize];
+                let k_p0_206 = k[206usize];
+                let k_p0_207 = k[207usize];
+                let k_p0_208 = k[208usize];
+                let k_p0_209 = k[209usize];
+                let k_p0_21 = k[21usize];
+                let k_p0_210 = k[210usize];
+                let k_p0_211 = k[211usize];
+                let k_p0_212 = k[212usize];
+                let k_p0_213 = k[213usize];
+                let k_p0_214 = k[214usize];
+                let k_p0_215 = k[215usize];
+                let k_p0_216 = k[216usize];
+                let k_p0_217 = k[217usize];
+                let k_p0_218 = k[218usize];
+                let k_p0_219 = k[219usize];
+                let k_p0_22 = k[22usize];
+                let k_p0_220 = k[220usize];
+                let k_p0_221 = k[221usize];
+                let k_p0_222 = k[222usize];
+                let k_p0_223 = k[223usize];
+                let k_p0_224 = k[224usize];
+                let k_p0_225 = k[225usize];
+                let k_p0_226 = k[226usize];
+                let k_p0_227 = k[227usize];
+                let k_p0_228 = k[228usize];
+                let k_p0_229 = k[229usize];
+                let k_p0_23 = k[23usize];
+                let k_p0_24 = k[24usize];
+                let k_p0_25 = k[25usize];
+                let k_p0_26 = k[26usize];
+                let k_p0_27 = k[27usize];
+                let k_p0_28 = k[28usize];
+                let k_p0_29 = k[29usize];
+                let k_p0_3 = k[3usize];
+                let k_p0_30 = k[30usize];
+                let k_p0_31 = k[31usize];
+                let k_p0_32 = k[32usize];
+                let k_p0_33 = k[33usize];
+                let k_p0_34 = k[34usize];
+                let k_p0_35 = k[35usize];
+                let k_p0_36 = k[36usize];
+                let k_p0_37 = k[37usize];
+                let k_p0_38 = k[38usize];
+                let k_p0_39 = k[39usize];
+                let k_p0_4 = k[4usize];
+                let k_p0_40 = k[40usize];
+                let k_p0_41 = k[41usize];
+                let k_p0_42 = k[42usize];
+                let k_p0_43 = k[43usize];
+                let k_p0_44 = k[44usize];
+                let k_p0_45 = k[45usize];
+                let k_p0_46 = k[46usize];
+                let k_p0_47 = k[47usize];
+                let k_p0_48 = k[48usize];
+                let k_p0_49 = k[49usize];
+                let k_p0_5 = k[5usize];
+                let k_p0_50 = k[50usize];
+                let k_p0_51 = k[51usize];
+                let k_p0_52 = k[52usize];
+                let k_p0_53 = k[53usize];
+                let k_p0_54 = k[54usize];
+                let k_p0_55 = k[55usize];
+                let k_p0_56 = k[56usize];
+                let k_p0_57 = k[57usize];
+                let k_p0_58 = k[58usize];
+                let k_p0_59 = k[59usize];
+                let k_p0_6 = k[6usize];
+                let k_p0_60 = k[60usize];
+                let k_p0_61 = k[61usize];
+                let k_p0_62 = k[62usize];
+                let k_p0_63 = k[63usize];
+                let k_p0_64 = k[64usize];
+                let k_p0_65 = k[65usize];
+                let k_p0_66 = k[66usize];
+                let k_p0_67 = k[67usize];
+                let k_p0_68 = k[68usize];
+                let k_p0_69 = k[69usize];
+                let k_p0_7 = k[7usize];
+                let k_p0_70 = k[70usize];
+                let k_p0_71 = k[71usize];
+                let k_p0_72 = k[72usize];
+                let k_p0_73 = k[73usize];
+                let k_p0_74 = k[74usize];
+                let k_p0_75 = k[75usize];
+                let k_p0_76 = k[76usize];
+                let k_p0_77 = k[77usize];
+                let k_p0_78 = k[78usize];
+                let k_p0_79 = k[79usize];
+                let k_p0_8 = k[8usize];
+                let k_p0_80 = k[80usize];
+                let k_p0_81 = k[81usize];
+                let k_p0_82 = k[82usize];
+                let k_p0_83 = k[83usize];
+                let k_p0_84 = k[84usize];
+                let k_p0_85 = k[85usize];
+                let k_p0_86 = k[86usize];
+                let k_p0_87 = k[87usize];
+                let k_p0_88 = k[88usize];
+                let k_p0_89 = k[89usize];
+                let k_p0_9 = k[9usize];
+                let k_p0_90 = k[90usize];
+                let k_p0_91 = k[91usize];
+                let k_p0_92 = k[92usize];
+                let k_p0_93 = k[93usize];
+                let k_p0_94 = k[94usize];
+                let k_p0_95 = k[95usize];
+                let k_p0_96 = k[96usize];
+                let k_p0_97 = k[97usize];
+                let k_p0_98 = k[98usize];
+                let k_p0_99 = k[99usize];
+                let o2 = c_theta_A * k_p0_1;
+                let o5 = k_p0_0 * s_theta_A;
+                let o3 = o5;
+                let o4 = o2;
+                let o8 = c_theta_A * k_p0_3;
+                let o13 = k_p0_2 * s_theta_A;
+                let o9 = o13;
+                let o11 = o8;
+                let o14 = c_theta_C * k_p0_4;
+                let o17 = k_p0_4 * s_theta_C;
+                let o15 = o17;
+                let o16 = o14;
+                let o20 = c_theta_C * k_p0_5;
+                let o25 = k_p0_5 * s_theta_C;
+                let o21 = o25;
+                let o23 = o20;
+                let o26 = s_theta_A;
+                let o28 = c_theta_A;
+                let o32 = s_theta_C;
+                let o33 = c_theta_C;
+                let t0 = c_theta_A * k_p0_146;
+                let t1 = c_theta_C * k_p0_147;
+                let o166 = t0 + t1;
+                let t0 = k_p0_146 * s_theta_A;
+                let t1 = k_p0_148 * s_theta_C;
+                let o167 = t0 + t1;
+                let t0 = c_theta_A * c_theta_A;
+                let t1 = k_p0_150 * t0;
+                let t2 = c_theta_C * c_theta_C;
+                let t3 = k_p0_151 * t2;
+                let o168 = k_p0_149 + t1 + t3;
+                let t1 = c_theta_A * s_theta_A;
+                let t3 = k_p0_150 * t1;
+                let t4 = c_theta_C * s_theta_C;
+                let t5 = k_p0_152 * t4;
+                let o169 = t3 + t5;
+                let t3 = c_theta_A * k_p0_153;
+                let t5 = c_theta_C * k_p0_154;
+                let o170 = t3 + t5;
+                let t3 = k_p0_155 * t1;
+                let t5 = k_p0_156 * t4;
+                let o171 = t3 + t5;
+                let t3 = k_p0_158 * t0;
+                let t5 = k_p0_156 * t2;
+                let t3 = t3 + t5;
+                let o172 = k_p0_157 + t3;
+                let t5 = k_p0_160 * t0;
+                let t6 = k_p0_152 * t2;
+                let o173 = k_p0_159 + t5 + t6;
+                let t5 = k_p0_153 * s_theta_A;
+                let t6 = k_p0_161 * s_theta_C;
+                let o174 = t5 + t6;
+                let o175 = k_p0_162 + t3;
+                let t3 = k_p0_158 * t1;
+                let t5 = k_p0_163 * t4;
+                let o176 = t3 + t5;
+                let t3 = k_p0_165 * s_theta_A;
+                let t5 = k_p0_166 * s_theta_C;
+                let o178 = t3 + t5;
+                let t3 = c_theta_A * k_p0_167;
+                let t5 = c_theta_C * k_p0_166;
+                let o179 = t3 + t5;
+                let t3 = k_p0_169 * t0;
+                let t5 = k_p0_170 * t2;
+                let o180 = k_p0_168 + t3 + t5;
+                let t3 = k_p0_169 * t1;
+                let t5 = k_p0_171 * t4;
+                let o181 = t3 + t5;
+                let t3 = k_p0_173 * t0;
+                let t5 = k_p0_171 * t2;
+                let o182 = k_p0_172 + t3 + t5;
+                let o184 = k_p0_1 * s_theta_A;
+                let o185 = c_theta_A * k_p0_0;
+                let o188 = k_p0_175 * s_theta_A;
+                let o189 = c_theta_A * k_p0_176;
+                let t3 = k_p0_178 * t0;
+                let o190 = k_p0_177 + t3;
+                let o191 = k_p0_178 * t1;
+                let t3 = k_p0_180 * t0;
+                let o192 = k_p0_179 + t3;
+                let o193 = c_theta_A * k_p0_44;
+                let o194 = k_p0_44 * s_theta_A;
+                let o195 = c_theta_A * k_p0_122;
+                let o196 = k_p0_181 * t1;
+                let t3 = k_p0_183 * t0;
+                let o197 = k_p0_182 + t3;
+                let o198 = k_p0_122 * s_theta_A;
+                let o199 = k_p0_184 + t3;
+                let o200 = k_p0_183 * t1;
+                let o202 = k_p0_186 * s_theta_A;
+                let o203 = c_theta_A * k_p0_187;
+                let t3 = k_p0_189 * t0;
+                let o204 = k_p0_188 + t3;
+                let o205 = k_p0_189 * t1;
+                let t3 = k_p0_191 * t0;
+                let o206 = k_p0_190 + t3;
+                let o207 = c_theta_A * k_p0_192;
+                let o208 = k_p0_192 * s_theta_A;
+                let o209 = c_theta_A * k_p0_193;
+                let o210 = k_p0_194 * t1;
+                let t3 = k_p0_196 * t0;
+                let o211 = k_p0_195 + t3;
+                let o212 = k_p0_193 * s_theta_A;
+                let o213 = k_p0_197 + t3;
+                let o214 = k_p0_196 * t1;
+                let o216 = k_p0_199 * s_theta_A;
+                let o217 = c_theta_A * k_p0_200;
+                let t3 = k_p0_202 * t0;
+                let o218 = k_p0_201 + t3;
+                let o219 = k_p0_202 * t1;
+                let t0 = k_p0_204 * t0;
+                let o220 = k_p0_203 + t0;
+                let o221 = c_theta_C * k_p0_205;
+                let o222 = k_p0_206 * s_theta_C;
+                let o223 = c_theta_C * k_p0_207;
+                let o224 = k_p0_208 * t4;
+                let t0 = k_p0_208 * t2;
+                let o225 = k_p0_209 + t0;
+                let o226 = k_p0_210 * s_theta_C;
+                let o227 = k_p0_211 + t0;
+                let o228 = k_p0_212 * t4;
+                let o230 = k_p0_214 * s_theta_C;
+                let o231 = c_theta_C * k_p0_214;
+                let t0 = k_p0_216 * t2;
+                let o232 = k_p0_215 + t0;
+                let o233 = k_p0_217 * t4;
+                let t0 = k_p0_217 * t2;
+                let o234 = k_p0_218 + t0;
+                let o235 = c_theta_C * k_p0_50;
+                let o236 = k_p0_219 * s_theta_C;
+                let o237 = c_theta_C * k_p0_219;
+                let o238 = k_p0_220 * t4;
+                let t0 = k_p0_220 * t2;
+                let o239 = k_p0_221 + t0;
+                let o240 = k_p0_50 * s_theta_C;
+                let o241 = k_p0_222 + t0;
+                let o242 = k_p0_223 * t4;
+                let o244 = k_p0_225 * s_theta_C;
+                let o245 = c_theta_C * k_p0_225;
+                let t0 = k_p0_227 * t2;
+                let o246 = k_p0_226 + t0;
+                let o247 = k_p0_228 * t4;
+                let t0 = k_p0_228 * t2;
+                let o248 = k_p0_229 + t0;
+                let o0 = k_p0_6;
+                let o1 = k_p0_7;
+                let o6 = k_p0_8;
+                let o7 = k_p0_9;
+                let o10 = k_p0_10;
+                let o12 = k_p0_11;
+                let o18 = k_p0_12;
+                let o19 = k_p0_13;
+                let o22 = k_p0_14;
+                let o24 = k_p0_15;
+                let o27 = c_theta_A;
+                let o29 = s_theta_A;
+                let o30 = s_theta_C;
+                let o31 = c_theta_C;
+                let o34 = k_p0_16;
+                let o35 = k_p0_17;
+                let o36 = k_p0_18;
+                let o37 = k_p0_19;
+                let o38 = k_p0_20;
+                let o39 = k_p0_21;
+                let o40 = k_p0_22;
+                let o41 = k_p0_23;
+                let o42 = k_p0_24;
+                let o43 = k_p0_25;
+                let o44 = k_p0_26;
+                let o45 = k_p0_27;
+                let o46 = k_p0_28;
+                let o47 = k_p0_29;
+                let o48 = k_p0_30;
+                let o49 = k_p0_31;
+                let o50 = k_p0_32;
+                let o51 = k_p0_33;
+                let o52 = k_p0_34;
+                let o53 = k_p0_35;
+                let o54 = k_p0_36;
+                let o55 = k_p0_37;
+                let o56 = k_p0_38;
+                let o57 = k_p0_39;
+                let o58 = k_p0_40;
+                let o59 = k_p0_41;
+                let o60 = k_p0_1;
+                let o61 = k_p0_42;
+                let o62 = k_p0_43;
+                let o63 = k_p0_44;
+                let o64 = k_p0_45;
+                let o65 = k_p0_46;
+                let o66 = k_p0_47;
+                let o67 = k_p0_48;
+                let o68 = k_p0_49;
+                let o69 = k_p0_50;
+                let o70 = k_p0_51;
+                let o71 = k_p0_52;
+                let o72 = k_p0_53;
+                let o73 = k_p0_54;
+                let o74 = k_p0_55;
+                let o75 = k_p0_56;
+                let o76 = k_p0_57;
+                let o77 = k_p0_58;
+                let o78 = k_p0_59;
+                let o79 = k_p0_60;
+                let o80 = k_p0_61;
+                let o81 = k_p0_62;
+                let o82 = k_p0_63;
+                let o83 = k_p0_64;
+                let o84 = k_p0_65;
+                let o85 = k_p0_66;
+                let o86 = k_p0_67;
+                let o87 = k_p0_68;
+                let o88 = k_p0_69;
+                let o89 = k_p0_70;
+                let o90 = k_p0_71;
+                let o91 = k_p0_72;
+                let o92 = k_p0_73;
+                let o93 = k_p0_74;
+                let o94 = k_p0_75;
+                let o95 = k_p0_76;
+                let o96 = k_p0_77;
+                let o97 = k_p0_78;
+                let o98 = k_p0_79;
+                let o99 = k_p0_80;
+                let o100 = k_p0_81;
+                let o101 = k_p0_82;
+                let o102 = k_p0_83;
+                let o103 = k_p0_84;
+                let o104 = k_p0_85;
+                let o105 = k_p0_86;
+                let o106 = k_p0_87;
+                let o107 = k_p0_88;
+                let o108 = k_p0_89;
+                let o109 = k_p0_90;
+                let o110 = k_p0_91;
+                let o111 = k_p0_92;
+                let o112 = k_p0_93;
+                let o113 = k_p0_94;
+                let o114 = k_p0_95;
+                let o115 = k_p0_96;
+                let o116 = k_p0_97;
+                let o117 = k_p0_98;
+                let o118 = k_p0_99;
+                let o119 = k_p0_100;
+                let o120 = k_p0_101;
+                let o121 = k_p0_102;
+                let o122 = k_p0_103;
+                let o123 = k_p0_104;
+                let o124 = k_p0_105;
+                let o125 = k_p0_106;
+                let o126 = k_p0_107;
+                let o127 = k_p0_108;
+                let o128 = k_p0_109;
+                let o129 = k_p0_110;
+                let o130 = k_p0_111;
+                let o131 = k_p0_112;
+                let o132 = k_p0_0;
+                let o133 = k_p0_113;
+                let o134 = k_p0_114;
+                let o135 = k_p0_115;
+                let o136 = k_p0_116;
+                let o137 = k_p0_117;
+                let o138 = k_p0_118;
+                let o139 = k_p0_119;
+                let o140 = k_p0_120;
+                let o141 = k_p0_121;
+                let o142 = k_p0_122;
+                let o143 = k_p0_123;
+                let o144 = k_p0_124;
+                let o145 = k_p0_125;
+                let o146 = k_p0_126;
+                let o147 = k_p0_127;
+                let o148 = k_p0_128;
+                let o149 = k_p0_129;
+                let o150 = k_p0_130;
+                let o151 = k_p0_131;
+                let o152 = k_p0_132;
+                let o153 = k_p0_133;
+                let o154 = k_p0_134;
+                let o155 = k_p0_135;
+                let o156 = k_p0_136;
+                let o157 = k_p0_137;
+                let o158 = k_p0_138;
+                let o159 = k_p0_139;
+                let o160 = k_p0_140;
+                let o161 = k_p0_141;
+                let o162 = k_p0_142;
+                let o163 = k_p0_143;
+                let o164 = k_p0_144;
+                let o165 = k_p0_145;
+                let o177 = k_p0_164;
+                let o183 = o2;
+                let o186 = o5;
+                let o187 = k_p0_174;
+                let o201 = k_p0_185;
+                let o215 = k_p0_198;
+                let o229 = k_p0_213;
+                let o243 = k_p0_224;
+                let o3 = -o3;
+                let o4 = -o4;
+                let o9 = -o9;
+                let o11 = -o11;
+                let o15 = -o15;
+                let o16 = -o16;
+                let o21 = -o21;
+                let o23 = -o23;
+                let o26 = -o26;
+                let o28 = -o28;
+                let o32 = -o32;
+                let o33 = -o33;
+                [
+                    o0,
+                    o1,
+                    o2,
+                    o3,
+                    o4,
+                    o5,
+                    o6,
+                    o7,
+                    o8,
+                    o9,
+                    o10,
+                    o11,
+                    o12,
+                    o13,
+                    o14,
+                    o15,
+                    o16,
+                    o17,
+                    o18,
+                    o19,
+                    o20,
+                    o21,
+                    o22,
+                    o23,
+                    o24,
+                    o25,
+                    o26,
+                    o27,
+                    o28,
+                    o29,
+                    o30,
+                    o31,
+                    o32,
+                    o33,
+                    o34,
+                    o35,
+                    o36,
+                    o37,
+                    o38,
+                    o39,
+                    o40,
+                    o41,
+                    o42,
+                    o43,
+                    o44,
+                    o45,
+                    o46,
+                    o47,
+                    o48,
+                    o49,
+                    o50,
+                    o51,
+                    o52,
+                    o53,
+                    o54,
+                    o55,
+                    o56,
+                    o57,
+                    o58,
+                    o59,
+                    o60,
+                    o61,
+                    o62,
+                    o63,
+                    o64,
+                    o65,
+                    o66,
+                    o67,
+                    o68,
+                    o69,
+                    o70,
+                    o71,
+                    o72,
+                    o73,
+                    o74,
+                    o75,
+                    o76,
+                    o77,
+                    o78,
+                    o79,
+                    o80,
+                    o81,
+                    o82,
+                    o83,
+                    o84,
+                    o85,
+                    o86,
+                    o87,
+                    o88,
+                    o89,
+                    o90,
+                    o91,
+                    o92,
+                    o93,
+                    o94,
+                    o95,
+                    o96,
+                    o97,
+                    o98,
+                    o99,
+                    o100,
+                    o101,
+                    o102,
+                    o103,
+                    o104,
+                    o105,
+                    o106,
+                    o107,
+                    o108,
+                    o109,
+                    o110,
+                    o111,
+                    o112,
+                    o113,
+                    o114,
+                    o115,
+                    o116,
+                    o117,
+                    o118,
+                    o119,
+                    o120,
+                    o121,
+                    o122,
+                    o123,
+                    o124,
+                    o125,
+                    o126,
+                    o127,
+                    o128,
+                    o129,
+                    o130,
+                    o131,
+                    o132,
+                    o133,
+                    o134,
+                    o135,
+                    o136,
+                    o137,
+                    o138,
+                    o139,
+                    o140,
+                    o141,
+                    o142,
+                    o143,
+                    o144,
+                    o145,
+                    o146,
+                    o147,
+                    o148,
+                    o149,
+                    o150,
+                    o151,
+                    o152,
+                    o153,
+                    o154,
+                    o155,
+                    o156,
+                    o157,
+                    o158,
+                    o159,
+                    o160,
+                    o161,
+                    o162,
+                    o163,
+                    o164,
+                    o165,
+                    o166,
+                    o167,
+                    o168,
+                    o169,
+                    o170,
+                    o171,
+                    o172,
+                    o173,
+                    o174,
+                    o175,
+                    o176,
+                    o177,
+                    o178,
+                    o179,
+                    o180,
+                    o181,
+                    o182,
+                    o183,
+                    o184,
+                    o185,
+                    o186,
+                    o187,
+                    o188,
+                    o189,
+                    o190,
+                    o191,
+                    o192,
+                    o193,
+                    o194,
+                    o195,
+                    o196,
+                    o197,
+                    o198,
+                    o199,
+                    o200,
+                    o201,
+                    o202,
+                    o203,
+                    o204,
+                    o205,
+                    o206,
+                    o207,
+                    o208,
+                    o209,
+                    o210,
+                    o211,
+                    o212,
+                    o213,
+                    o214,
+                    o215,
+                    o216,
+                    o217,
+                    o218,
+                    o219,
+                    o220,
+                    o221,
+                    o222,
+                    o223,
+                    o224,
+                    o225,
+                    o226,
+                    o227,
+                    o228,
+                    o229,
+                    o230,
+                    o231,
+                    o232,
+                    o233,
+                    o234,
+                    o235,
+                    o236,
+                    o237,
+                    o238,
+                    o239,
+                    o240,
+                    o241,
+                    o242,
+                    o243,
+                    o244,
+                    o245,
+                    o246,
+                    o247,
+                    o248,
+                ]
+            },
+            c1: {
+                let k = &coefficients.k1;
+                let _ = k;
+                let (s_theta_A, c_theta_A) = sin_cos(inputs.theta_A);
+                let (s_theta_C, c_theta_C) = sin_cos(inputs.theta_C);
+                let k_p1_0 = k[0usize];
+                let k_p1_1 = k[1usize];
+                let k_p1_10 = k[10usize];
+                let k_p1_11 = k[11usize];
+                let k_p1_12 = k[12usize];
+                let k_p1_13 = k[13usize];
+                let k_p1_14 = k[14usize];
+                let k_p1_15 = k[15usize];
+                let k_p1_16 = k[16usize];
+                let k_p1_17 = k[17usize];
+                let k_p1_18 = k[18usize];
+                let k_p1_19 = k[19usize];
+                let k_p1_2 = k[2usize];
+                let k_p1_20 = k[20usize];
+                let k_p1_21 = k[21usize];
+                let k_p1_22 = k[22usize];
+                let k_p1_23 = k[23usize];
+                let k_p1_24 = k[24usize];
+                let k_p1_25 = k[25usize];
+                let k_p1_26 = k[26usize];
+                let k_p1_27 = k[27usize];
+                let k_p1_28 = k[28usize];
+                let k_p1_29 = k[29usize];
+                let k_p1_3 = k[3usize];
+                let k_p1_30 = k[30usize];
+                let k_p1_31 = k[31usize];
+                let k_p1_32 = k[32usize];
+                let k_p1_33 = k[33usize];
+                let k_p1_34 = k[34usize];
+                let k_p1_35 = k[35usize];
+                let k_p1_36 = k[36usize];
+                let k_p1_37 = k[37usize];
+                let k_p1_38 = k[38usize];
+                let k_p1_39 = k[39usize];
+                let k_p1_4 = k[4usize];
+                let k_p1_40 = k[40usize];
+                let k_p1_41 = k[41usize];
+                let k_p1_42 = k[42usize];
+                let k_p1_43 = k[43usize];
+                let k_p1_5 = k[5usize];
+                let k_p1_6 = k[6usize];
+                let k_p1_7 = k[7usize];
+                let k_p1_8 = k[8usize];
+                let k_p1_9 = k[9usize];
+                let x_p = inputs.x_p;
+                let y_p = inputs.y_p;
+                let o2 = c_theta_A * k_p1_1;
+                let o5 = k_p1_0 * s_theta_A;
+                let o3 = o5;
+                let o4 = o2;
+                let o8 = c_theta_A * k_p1_3;
+                let o13 = k_p1_2 * s_theta_A;
+                let o9 = o13;
+                let o11 = o8;
+                let o14 = c_theta_C * k_p1_4;
+                let o17 = k_p1_4 * s_theta_C;
+                let o15 = o17;
+                let o16 = o14;
+                let o20 = c_theta_C * k_p1_5;
+                let o25 = k_p1_5 * s_theta_C;
+                let o21 = o25;
+                let o23 = o20;
+                let o28 = s_theta_C;
+                let o29 = c_theta_C;
+                let o30 = s_theta_A;
+                let o32 = c_theta_A;
+                let o35 = x_p;
+                let o36 = y_p;
+                let o58 = k_p1_35 * s_theta_C;
+                let o59 = c_theta_C * k_p1_35;
+                let o62 = k_p1_37 * s_theta_C;
+                let o63 = c_theta_C * k_p1_37;
+                let t0 = c_theta_C * c_theta_C;
+                let t1 = k_p1_39 * t0;
+                let o64 = k_p1_38 + t1;
+                let o65 = c_theta_C * k_p1_40 * s_theta_C;
+                let t0 = k_p1_40 * t0;
+                let o66 = k_p1_41 + t0;
+                let o69 = x_p * x_p;
+                let o70 = y_p * y_p;
+                let o0 = k_p1_6;
+                let o1 = k_p1_7;
+                let o6 = k_p1_8;
+                let o7 = k_p1_9;
+                let o10 = k_p1_10;
+                let o12 = k_p1_11;
+                let o18 = k_p1_12;
+                let o19 = k_p1_13;
+                let o22 = k_p1_14;
+                let o24 = k_p1_15;
+                let o26 = s_theta_C;
+                let o27 = c_theta_C;
+                let o31 = c_theta_A;
+                let o33 = k_p1_16;
+                let o34 = x_p;
+                let o37 = y_p;
+                let o38 = k_p1_17;
+                let o39 = k_p1_4;
+                let o40 = k_p1_18;
+                let o41 = k_p1_19;
+                let o42 = k_p1_20;
+                let o43 = k_p1_21;
+                let o44 = k_p1_22;
+                let o45 = k_p1_23;
+                let o46 = k_p1_24;
+                let o47 = k_p1_25;
+                let o48 = k_p1_26;
+                let o49 = k_p1_27;
+                let o50 = k_p1_28;
+                let o51 = k_p1_29;
+                let o52 = k_p1_30;
+                let o53 = k_p1_31;
+                let o54 = k_p1_32;
+                let o55 = k_p1_33;
+                let o56 = k_p1_34;
+                let o57 = o14;
+                let o60 = o17;
+                let o61 = k_p1_36;
+                let o67 = k_p1_42;
+                let o68 = k_p1_43;
+                let o3 = -o3;
+                let o4 = -o4;
+                let o9 = -o9;
+                let o11 = -o11;
+                let o15 = -o15;
+                let o16 = -o16;
+                let o21 = -o21;
+                let o23 = -o23;
+                let o28 = -o28;
+                let o29 = -o29;
+                let o30 = -o30;
+                let o32 = -o32;
+                let o35 = -o35;
+                let o36 = -o36;
+                [
+                    o0,
+                    o1,
+                    o2,
+                    o3,
+                    o4,
+                    o5,
+                    o6,
+                    o7,
+                    o8,
+                    o9,
+                    o10,
+                    o11,
+                    o12,
+                    o13,
+                    o14,
+                    o15,
+                    o16,
+                    o17,
+                    o18,
+                    o19,
+                    o20,
+                    o21,
+                    o22,
+                    o23,
+                    o24,
+                    o25,
+                    o26,
+                    o27,
+                    o28,
+                    o29,
+                    o30,
+                    o31,
+                    o32,
+                    o33,
+                    o34,
+                    o35,
+                    o36,
+                    o37,
+                    o38,
+                    o39,
+                    o40,
+                    o41,
+                    o42,
+                    o43,
+                    o44,
+                    o45,
+                    o46,
+                    o47,
+                    o48,
+                    o49,
+                    o50,
+                    o51,
+                    o52,
+                    o53,
+                    o54,
+                    o55,
+                    o56,
+                    o57,
+                    o58,
+                    o59,
+                    o60,
+                    o61,
+                    o62,
+                    o63,
+                    o64,
+                    o65,
+                    o66,
+                    o67,
+                    o68,
+                    o69,
+                    o70,
+                ]
+            },
+            c2: {
+                let k = &coefficients.k2;
+                let _ = k;
+                let (s_theta_A, c_theta_A) = sin_cos(inputs.theta_A);
+                let (s_theta_C, c_theta_C) = sin_cos(inputs.theta_C);
+                let k_p2_0 = k[0usize];
+                let k_p2_1 = k[1usize];
+                let k_p2_10 = k[10usize];
+                let k_p2_11 = k[11usize];
+                let k_p2_12 = k[12usize];
+                let k_p2_13 = k[13usize];
+                let k_p2_14 = k[14usize];
+                let k_p2_15 = k[15usize];
+                let k_p2_16 = k[16usize];
+                let k_p2_17 = k[17usize];
+                let k_p2_18 = k[18usize];
+                let k_p2_19 = k[19usize];
+                let k_p2_2 = k[2usize];
+                let k_p2_20 = k[20usize];
+                let k_p2_21 = k[21usize];
+                let k_p2_22 = k[22usize];
+                let k_p2_23 = k[23usize];
+                let k_p2_24 = k[24usize];
+                let k_p2_25 = k[25usize];
+                let k_p2_26 = k[26usize];
+                let k_p2_27 = k[27usize];
+                let k_p2_28 = k[28usize];
+                let k_p2_29 = k[29usize];
+                let k_p2_3 = k[3usize];
+                let k_p2_30 = k[30usize];
+                let k_p2_31 = k[31usize];
+                let k_p2_32 = k[32usize];
+                let k_p2_33 = k[33usize];
+                let k_p2_34 = k[34usize];
+                let k_p2_35 = k[35usize];
+                let k_p2_36 = k[36usize];
+                let k_p2_37 = k[37usize];
+                let k_p2_38 = k[38usize];
+                let k_p2_39 = k[39usize];
+                let k_p2_4 = k[4usize];
+                let k_p2_40 = k[40usize];
+                let k_p2_41 = k[41usize];
+                let k_p2_42 = k[42usize];
+                let k_p2_43 = k[43usize];
+                let k_p2_44 = k[44usize];
+                let k_p2_45 = k[45usize];
+                let k_p2_46 = k[46usize];
+                let k_p2_47 = k[47usize];
+                let k_p2_48 = k[48usize];
+                let k_p2_49 = k[49usize];
+                let k_p2_5 = k[5usize];
+                let k_p2_50 = k[50usize];
+                let k_p2_51 = k[51usize];
+                let k_p2_52 = k[52usize];
+                let k_p2_53 = k[53usize];
+                let k_p2_54 = k[54usize];
+                let k_p2_55 = k[55usize];
+                let k_p2_56 = k[56usize];
+                let k_p2_57 = k[57usize];
+                let k_p2_58 = k[58usize];
+                let k_p2_59 = k[59usize];
+                let k_p2_6 = k[6usize];
+                let k_p2_60 = k[60usize];
+                let k_p2_61 = k[61usize];
+                let k_p2_62 = k[62usize];
+                let k_p2_63 = k[63usize];
+                let k_p2_64 = k[64usize];
+                let k_p2_65 = k[65usize];
+                let k_p2_66 = k[66usize];
+                let k_p2_67 = k[67usize];
+                let k_p2_68 = k[68usize];
+                let k_p2_69 = k[69usize];
+                let k_p2_7 = k[7usize];
+                let k_p2_70 = k[70usize];
+                let k_p2_71 = k[71usize];
+                let k_p2_72 = k[72usize];
+                let k_p2_73 = k[73usize];
+                let k_p2_74 = k[74usize];
+                let k_p2_75 = k[75usize];
+                let k_p2_76 = k[76usize];
+                let k_p2_77 = k[77usize];
+                let k_p2_78 = k[78usize];
+                let k_p2_79 = k[79usize];
+                let k_p2_8 = k[8usize];
+                let k_p2_80 = k[80usize];
+                let k_p2_81 = k[81usize];
+                let k_p2_82 = k[82usize];
+                let k_p2_9 = k[9usize];
+                let o0 = s_theta_A;
+                let o2 = c_theta_A;
+                let o6 = s_theta_C;
+                let o7 = c_theta_C;
+                let t0 = c_theta_A * k_p2_55;
+                let t1 = c_theta_C * k_p2_56;
+                let o63 = t0 + t1;
+                let t0 = k_p2_55 * s_theta_A;
+                let t1 = k_p2_57 * s_theta_C;
+                let o64 = t0 + t1;
+                let t0 = c_theta_A * c_theta_A;
+                let t1 = k_p2_59 * t0;
+                let t2 = c_theta_C * c_theta_C;
+                let t3 = k_p2_60 * t2;
+                let o65 = k_p2_58 + t1 + t3;
+                let t1 = c_theta_A * s_theta_A;
+                let t3 = k_p2_59 * t1;
+                let t4 = c_theta_C * s_theta_C;
+                let t5 = k_p2_61 * t4;
+                let o66 = t3 + t5;
+                let t3 = c_theta_A * k_p2_62;
+                let t5 = c_theta_C * k_p2_63;
+                let o67 = t3 + t5;
+                let t3 = k_p2_64 * t1;
+                let t5 = k_p2_65 * t4;
+                let o68 = t3 + t5;
+                let t3 = k_p2_67 * t0;
+                let t5 = k_p2_65 * t2;
+                let t3 = t3 + t5;
+                let o69 = k_p2_66 + t3;
+                let t5 = k_p2_69 * t0;
+                let t6 = k_p2_61 * t2;
+                let o70 = k_p2_68 + t5 + t6;
+                let t5 = k_p2_62 * s_theta_A;
+                let t6 = k_p2_70 * s_theta_C;
+                let o71 = t5 + t6;
+                let o72 = k_p2_71 + t3;
+                let t3 = k_p2_67 * t1;
+                let t5 = k_p2_72 * t4;
+                let o73 = t3 + t5;
+                let t3 = k_p2_74 * s_theta_A;
+                let t5 = k_p2_75 * s_theta_C;
+                let o75 = t3 + t5;
+                let t3 = c_theta_A * k_p2_76;
+                let t5 = c_theta_C * k_p2_75;
+                let o76 = t3 + t5;
+                let t3 = k_p2_78 * t0;
+                let t5 = k_p2_79 * t2;
+                let o77 = k_p2_77 + t3 + t5;
+                let t1 = k_p2_78 * t1;
+                let t3 = k_p2_80 * t4;
+                let o78 = t1 + t3;
+                let t0 = k_p2_82 * t0;
+                let t1 = k_p2_80 * t2;
+                let o79 = k_p2_81 + t0 + t1;
+                let o1 = c_theta_A;
+                let o3 = s_theta_A;
+                let o4 = s_theta_C;
+                let o5 = c_theta_C;
+                let o8 = k_p2_0;
+                let o9 = k_p2_1;
+                let o10 = k_p2_2;
+                let o11 = k_p2_3;
+                let o12 = k_p2_4;
+                let o13 = k_p2_5;
+                let o14 = k_p2_6;
+                let o15 = k_p2_7;
+                let o16 = k_p2_8;
+                let o17 = k_p2_9;
+                let o18 = k_p2_10;
+                let o19 = k_p2_11;
+                let o20 = k_p2_12;
+                let o21 = k_p2_13;
+                let o22 = k_p2_14;
+                let o23 = k_p2_15;
+                let o24 = k_p2_16;
+                let o25 = k_p2_17;
+                let o26 = k_p2_18;
+                let o27 = k_p2_19;
+                let o28 = k_p2_20;
+                let o29 = k_p2_21;
+                let o30 = k_p2_22;
+                let o31 = k_p2_23;
+                let o32 = k_p2_24;
+                let o33 = k_p2_25;
+                let o34 = k_p2_26;
+                let o35 = k_p2_27;
+                let o36 = k_p2_28;
+                let o37 = k_p2_29;
+                let o38 = k_p2_30;
+                let o39 = k_p2_31;
+                let o40 = k_p2_32;
+                let o41 = k_p2_33;
+                let o42 = k_p2_34;
+                let o43 = k_p2_35;
+                let o44 = k_p2_36;
+                let o45 = k_p2_37;
+                let o46 = k_p2_38;
+                let o47 = k_p2_39;
+                let o48 = k_p2_40;
+                let o49 = k_p2_41;
+                let o50 = k_p2_42;
+                let o51 = k_p2_43;
+                let o52 = k_p2_44;
+                let o53 = k_p2_45;
+                let o54 = k_p2_46;
+                let o55 = k_p2_47;
+                let o56 = k_p2_48;
+                let o57 = k_p2_49;
+                let o58 = k_p2_50;
+                let o59 = k_p2_51;
+                let o60 = k_p2_52;
+                let o61 = k_p2_53;
+                let o62 = k_p2_54;
+                let o74 = k_p2_73;
+                let o0 = -o0;
+                let o2 = -o2;
+                let o6 = -o6;
+                let o7 = -o7;
+                [
+                    o0,
+                    o1,
+                    o2,
+                    o3,
+                    o4,
+                    o5,
+                    o6,
+                    o7,
+                    o8,
+                    o9,
+                    o10,
+                    o11,
+                    o12,
+                    o13,
+                    o14,
+                    o15,
+                    o16,
+                    o17,
+                    o18,
+                    o19,
+                    o20,
+                    o21,
+                    o22,
+                    o23,
+                    o24,
+                    o25,
+                    o26,
+                    o27,
+                    o28,
+                    o29,
+                    o30,
+                    o31,
+                    o32,
+                    o33,
+                    o34,
+                    o35,
+                    o36,
+                    o37,
+                    o38,
+                    o39,
+                    o40,
+                    o41,
+                    o42,
+                    o43,
+                    o44,
+                    o45,
+                    o46,
+                    o47,
+                    o48,
+                    o49,
+                    o50,
+                    o51,
+                    o52,
+                    o53,
+                    o54,
+                    o55,
+                    o56,
+                    o57,
+                    o58,
+                    o59,
+                    o60,
+                    o61,
+                    o62,
+                    o63,
+                    o64,
+                    o65,
+                    o66,
+                    o67,
+                    o68,
+                    o69,
+                    o70,
+                    o71,
+                    o72,
+                    o73,
+                    o74,
+                    o75,
+                    o76,
+                    o77,
+                    o78,
+                    o79,
+                ]
+            },
+        }
+    }
+    /// True when this configuration was built for the configuration inputs of
+    /// `inputs` (bitwise equal values).
+    pub fn is_for(&self, inputs: &Inputs) -> bool {
+        let key = SensitivityConfiguration::key(inputs);
+        let mut same = true;
+        for i in 0..NZ {
+            same &= key[i].to_bits() == self.key[i].to_bits();
+        }
+        same
+    }
+    /// The partial [`ParamSensitivities`] at `(q, u, inputs)`; `self` must be built
+    /// for the configuration inputs of `inputs` (checked in debug builds).
+    pub fn param_sensitivities(
+        &self,
+        q: &[f64; NQ],
+        u: &[f64; NU],
+        inputs: &Inputs,
+    ) -> ParamSensitivities {
+        debug_assert!(self.is_for(inputs), "configuration built for other inputs");
+        let r_c_o = attitude(q);
+        let mut s = ParamSensitivities {
+            df_dp: [[0.0; NS]; NU],
+            dm_dp: [[[0.0; NU]; NU]; NS],
+        };
+        {
+            let o = param_sensitivities_c0(q, u, &r_c_o, inputs, &self.c0);
+            let mut k = 0;
+            for r in 0..NU {
+                for j in 0usize..6usize {
+                    s.df_dp[r][j] = o[k];
+                    k += 1;
+                }
+            }
+            for j in 0usize..6usize {
+                for r in 0..NU {
+                    for c in r..NU {
+                        s.dm_dp[j][r][c] = o[k];
+                        s.dm_dp[j][c][r] = o[k];
+                        k += 1;
+                    }
+                }
+            }
+            debug_assert!(k == 162usize);
+        }
+        {
+            let o = param_sensitivities_c1(q, u, &r_c_o, inputs, &self.c1);
+            let mut k = 0;
+            for r in 0..NU {
+                for j in 6usize..12usize {
+                    s.df_dp[r][j] = o[k];
+                    k += 1;
+                }
+            }
+            for j in 6usize..12usize {
+                for r in 0..NU {
+                    for c in r..NU {
+                        s.dm_dp[j][r][c] = o[k];
+                        s.dm_dp[j][c][r] = o[k];
+                        k += 1;
+                    }
+                }
+            }
+            debug_assert!(k == 162usize);
+        }
+        {
+            let o = param_sensitivities_c2(q, u, &r_c_o, inputs, &self.c2);
+            let mut k = 0;
+            for r in 0..NU {
+                for j in 12usize..18usize {
+                    s.df_dp[r][j] = o[k];
+                    k += 1;
+                }
+            }
+            for j in 12usize..18usize {
+                for r in 0..NU {
+                    for c in r..NU {
+                        s.dm_dp[j][r][c] = o[k];
+                        s.dm_dp[j][c][r] = o[k];
+                        k += 1;
+                    }
+                }
+            }
+            debug_assert!(k == 162usize);
+        }
+        s
+    }
+}
+fn param_sensitivities_c0(
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    r_c_o: &[[f64; 3]; 3],
+    inputs: &Inputs,
+    c: &[f64; 249usize],
+) -> [f64; 162usize] {
+    let _ = (q, u, r_c_o, inputs, c);
+    let C_R_O_11 = r_c_o[0usize][0usize];
+    let C_R_O_12 = r_c_o[0usize][1usize];
+    let C_R_O_13 = r_c_o[0usize][2usize];
+    let C_R_O_21 = r_c_o[1usize][0usize];
+    let C_R_O_22 = r_c_o[1usize][1usize];
+    let C_R_O_23 = r_c_o[1usize][2usize];
+    let C_R_O_31 = r_c_o[2usize][0usize];
+    let C_R_O_32 = r_c_o[2usize][1usize];
+    let C_R_O_33 = r_c_o[2usize][2usize];
+    let aF_0 = inputs.aF[0usize];
+    let aF_1 = inputs.aF[1usize];
+    let aF_2 = inputs.aF[2usize];
+    let c_p0_0 = c[0usize];
+    let c_p0_1 = c[1usize];
+    let c_p0_10 = c[10usize];
+    let c_p0_100 = c[100usize];
+    let c_p0_101 = c[101usize];
+    let c_p0_102 = c[102usize];
+    let c_p0_103 = c[103usize];
+    let c_p0_104 = c[104usize];
+    let c_p0_105 = c[105usize];
+    let c_p0_106 = c[106usize];
+    let c_p0_107 = c[107usize];
+    let c_p0_108 = c[108usize];
+    let c_p0_109 = c[109usize];
+    let c_p0_11 = c[11usize];
+    let c_p0_110 = c[110usize];
+    let c_p0_111 = c[111usize];
+    let c_p0_112 = c[112usize];
+    let c_p0_113 = c[113usize];
+    let c_p0_114 = c[114usize];
+    let c_p0_115 = c[115usize];
+    let c_p0_116 = c[116usize];
+    let c_p0_117 = c[117usize];
+    let c_p0_118 = c[118usize];
+    let c_p0_119 = c[119usize];
+    let c_p0_12 = c[12usize];
+    let c_p0_120 = c[120usize];
+    let c_p0_121 = c[121usize];
+    let c_p0_122 = c[122usize];
+    let c_p0_123 = c[123usize];
+    let c_p0_124 = c[124usize];
+    let c_p0_125 = c[125usize];
+    let c_p0_126 = c[126usize];
+    let c_p0_127 = c[127usize];
+    let c_p0_128 = c[128usize];
+    let c_p0_129 = c[129usize];
+    let c_p0_13 = c[13usize];
+    let c_p0_130 = c[130usize];
+    let c_p0_131 = c[131usize];
+    let c_p0_132 = c[132usize];
+    let c_p0_133 = c[133usize];
+    let c_p0_134 = c[134usize];
+    let c_p0_135 = c[135usize];
+    let c_p0_136 = c[136usize];
+    let c_p0_137 = c[137usize];
+    let c_p0_138 = c[138usize];
+    let c_p0_139 = c[139usize];
+    let c_p0_14 = c[14usize];
+    let c_p0_140 = c[140usize];
+    let c_p0_141 = c[141usize];
+    let c_p0_142 = c[142usize];
+    let c_p0_143 = c[143usize];
+    let c_p0_144 = c[144usize];
+    let c_p0_145 = c[145usize];
+    let c_p0_146 = c[146usize];
+    let c_p0_147 = c[147usize];
+    let c_p0_148 = c[148usize];
+    let c_p0_149 = c[149usize];
+    let c_p0_15 = c[15usize];
+    let c_p0_150 = c[150usize];
+    let c_p0_151 = c[151usize];
+    let c_p0_152 = c[152usize];
+    let c_p0_153 = c[153usize];
+    let c_p0_154 = c[154usize];
+    let c_p0_155 = c[155usize];
+    let c_p0_156 = c[156usize];
+    let c_p0_157 = c[157usize];
+    let c_p0_158 = c[158usize];
+    let c_p0_159 = c[159usize];
+    let c_p0_16 = c[16usize];
+    let c_p0_160 = c[160usize];
+    let c_p0_161 = c[161usize];
+    let c_p0_162 = c[162usize];
+    let c_p0_163 = c[163usize];
+    let c_p0_164 = c[164usize];
+    let c_p0_165 = c[165usize];
+    let c_p0_166 = c[166usize];
+    let c_p0_167 = c[167usize];
+    let c_p0_168 = c[168usize];
+    let c_p0_169 = c[169usize];
+    let c_p0_17 = c[17usize];
+    let c_p0_170 = c[170usize];
+    let c_p0_171 = c[171usize];
+    let c_p0_172 = c[172usize];
+    let c_p0_173 = c[173usize];
+    let c_p0_174 = c[174usize];
+    let c_p0_175 = c[175usize];
+    let c_p0_176 = c[176usize];
+    let c_p0_177 = c[177usize];
+    let c_p0_178 = c[178usize];
+    let c_p0_179 = c[179usize];
+    let c_p0_18 = c[18usize];
+    let c_p0_180 = c[180usize];
+    let c_p0_181 = c[181usize];
+    let c_p0_182 = c[182usize];
+    let c_p0_183 = c[183usize];
+    let c_p0_184 = c[184usize];
+    let c_p0_185 = c[185usize];
+    let c_p0_186 = c[186usize];
+    let c_p0_187 = c[187usize];
+    let c_p0_188 = c[188usize];
+    let c_p0_189 = c[189usize];
+    let c_p0_19 = c[19usize];
+    let c_p0_190 = c[190usize];
+    let c_p0_191 = c[191usize];
+    let c_p0_192 = c[192usize];
+    let c_p0_193 = c[193usize];
+    let c_p0_194 = c[194usize];
+    let c_p0_195 = c[195usize];
+    let c_p0_196 = c[196usize];
+    let c_p0_197 = c[197usize];
+    let c_p0_198 = c[198usize];
+    let c_p0_199 = c[199usize];
+    let c_p0_2 = c[2usize];
+    let c_p0_20 = c[20usize];
+    let c_p0_200 = c[200usize];
+    let c_p0_201 = c[201usize];
+    let c_p0_202 = c[202usize];
+    let c_p0_203 = c[203usize];
+    let c_p0_204 = c[204usize];
+    let c_p0_205 = c[205usize];
+    let c_p0_206 = c[206usize];
+    let c_p0_207 = c[207usize];
+    let c_p0_208 = c[208usize];
+    let c_p0_209 = c[209usize];
+    let c_p0_21 = c[21usize];
+    let c_p0_210 = c[210usize];
+    let c_p0_211 = c[211usize];
+    let c_p0_212 = c[212usize];
+    let c_p0_213 = c[213usize];
+    let c_p0_214 = c[214usize];
+    let c_p0_215 = c[215usize];
+    let c_p0_216 = c[216usize];
+    let c_p0_217 = c[217usize];
+    let c_p0_218 = c[218usize];
+    let c_p0_219 = c[219usize];
+    let c_p0_22 = c[22usize];
+    let c_p0_220 = c[220usize];
+    let c_p0_221 = c[221usize];
+    let c_p0_222 = c[222usize];
+    let c_p0_223 = c[223usize];
+    let c_p0_224 = c[224usize];
+    let c_p0_225 = c[225usize];
+    let c_p0_226 = c[226usize];
+    let c_p0_227 = c[227usize];
+    let c_p0_228 = c[228usize];
+    let c_p0_229 = c[229usize];
+    let c_p0_23 = c[23usize];
+    let c_p0_230 = c[230usize];
+    let c_p0_231 = c[231usize];
+    let c_p0_232 = c[232usize];
+    let c_p0_233 = c[233usize];
+    let c_p0_234 = c[234usize];
+    let c_p0_235 = c[235usize];
+    let c_p0_236 = c[236usize];
+    let c_p0_237 = c[237usize];
+    let c_p0_238 = c[238usize];
+    let c_p0_239 = c[239usize];
+    let c_p0_24 = c[24usize];
+    let c_p0_240 = c[240usize];
+    let c_p0_241 = c[241usize];
+    let c_p0_242 = c[242usize];
+    let c_p0_243 = c[243usize];
+    let c_p0_244 = c[244usize];
+    let c_p0_245 = c[245usize];
+    let c_p0_246 = c[246usize];
+    let c_p0_247 = c[247usize];
+    let c_p0_248 = c[248usize];
+    let c_p0_25 = c[25usize];
+    let c_p0_26 = c[26usize];
+    let c_p0_27 = c[27usize];
+    let c_p0_28 = c[28usize];
+    let c_p0_29 = c[29usize];
+    let c_p0_3 = c[3usize];
+    let c_p0_30 = c[30usize];
+    let c_p0_31 = c[31usize];
+    let c_p0_32 = c[32usize];
+    let c_p0_33 = c[33usize];
+    let c_p0_34 = c[34usize];
+    let c_p0_35 = c[35usize];
+    let c_p0_36 = c[36usize];
+    let c_p0_37 = c[37usize];
+    let c_p0_38 = c[38usize];
+    let c_p0_39 = c[39usize];
+    let c_p0_4 = c[4usize];
+    let c_p0_40 = c[40usize];
+    let c_p0_41 = c[41usize];
+    let c_p0_42 = c[42usize];
+    let c_p0_43 = c[43usize];
+    let c_p0_44 = c[44usize];
+    let c_p0_45 = c[45usize];
+    let c_p0_46 = c[46usize];
+    let c_p0_47 = c[47usize];
+    let c_p0_48 = c[48usize];
+    let c_p0_49 = c[49usize];
+    let c_p0_5 = c[5usize];
+    let c_p0_50 = c[50usize];
+    let c_p0_51 = c[51usize];
+    let c_p0_52 = c[52usize];
+    let c_p0_53 = c[53usize];
+    let c_p0_54 = c[54usize];
+    let c_p0_55 = c[55usize];
+    let c_p0_56 = c[56usize];
+    let c_p0_57 = c[57usize];
+    let c_p0_58 = c[58usize];
+    let c_p0_59 = c[59usize];
+    let c_p0_6 = c[6usize];
+    let c_p0_60 = c[60usize];
+    let c_p0_61 = c[61usize];
+    let c_p0_62 = c[62usize];
+    let c_p0_63 = c[63usize];
+    let c_p0_64 = c[64usize];
+    let c_p0_65 = c[65usize];
+    let c_p0_66 = c[66usize];
+    let c_p0_67 = c[67usize];
+    let c_p0_68 = c[68usize];
+    let c_p0_69 = c[69usize];
+    let c_p0_7 = c[7usize];
+    let c_p0_70 = c[70usize];
+    let c_p0_71 = c[71usize];
+    let c_p0_72 = c[72usize];
+    let c_p0_73 = c[73usize];
+    let c_p0_74 = c[74usize];
+    let c_p0_75 = c[75usize];
+    let c_p0_76 = c[76usize];
+    let c_p0_77 = c[77usize];
+    let c_p0_78 = c[78usize];
+    let c_p0_79 = c[79usize];
+    let c_p0_8 = c[8usize];
+    let c_p0_80 = c[80usize];
+    let c_p0_81 = c[81usize];
+    let c_p0_82 = c[82usize];
+    let c_p0_83 = c[83usize];
+    let c_p0_84 = c[84usize];
+    let c_p0_85 = c[85usize];
+    let c_p0_86 = c[86usize];
+    let c_p0_87 = c[87usize];
+    let c_p0_88 = c[88usize];
+    let c_p0_89 = c[89usize];
+    let c_p0_9 = c[9usize];
+    let c_p0_90 = c[90usize];
+    let c_p0_91 = c[91usize];
+    let c_p0_92 = c[92usize];
+    let c_p0_93 = c[93usize];
+    let c_p0_94 = c[94usize];
+    let c_p0_95 = c[95usize];
+    let c_p0_96 = c[96usize];
+    let c_p0_97 = c[97usize];
+    let c_p0_98 = c[98usize];
+    let c_p0_99 = c[99usize];
+    let theta_A_d = inputs.theta_A_d;
+    let theta_A_dd = inputs.theta_A_dd;
+    let theta_C_d = inputs.theta_C_d;
+    let theta_C_dd = inputs.theta_C_dd;
+    let tiny_d = 1e-150;
+    let u1 = u[0usize];
+    let u2 = u[1usize];
+    let u3 = u[2usize];
+    let u4 = u[3usize];
+    let u5 = u[4usize];
+    let u6 = u[5usize];
+    let vF_0 = inputs.vF[0usize];
+    let vF_1 = inputs.vF[1usize];
+    let vF_2 = inputs.vF[2usize];
+    let t0 = u2 * u6;
+    let t1 = u3 * u5;
+    let t0 = t1 - t0;
+    let t1 = c_p0_39 * t0;
+    let t2 = c_p0_30 * u5;
+    let t3 = c_p0_31 * u6;
+    let t2 = t2 + t3;
+    let t3 = t2 * t2;
+    let t4 = c_p0_31 * u5;
+    let t5 = c_p0_32 * u6;
+    let t4 = t4 + t5;
+    let t5 = t4 * t4;
+    let t3 = t3 + t5;
+    let t6 = c_p0_37 * t3;
+    let t7 = u4;
+    let t7 = theta_C_d - t7;
+    let t8 = t2 * t7;
+    let t9 = theta_C_d * u5;
+    let t10 = c_p0_32 * t9;
+    let t11 = theta_C_d * u6;
+    let t12 = c_p0_33 * t11;
+    let t10 = t10 + t12;
+    let t12 = t10;
+    let t12 = t8 - t12;
+    let t13 = c_p0_38 * t12;
+    let t1 = t1 + t13 - t6;
+    let t6 = C_R_O_11 * vF_0;
+    let t13 = C_R_O_12 * vF_1;
+    let t14 = C_R_O_13 * vF_2;
+    let t6 = t6 + t13 + t14;
+    let t13 = u1 - t6;
+    let t14 = t13 * t13;
+    let t15 = C_R_O_21 * vF_0;
+    let t16 = C_R_O_22 * vF_1;
+    let t17 = C_R_O_23 * vF_2;
+    let t15 = t15 + t16 + t17;
+    let t16 = u2 - t15;
+    let t17 = t16 * t16;
+    let t18 = C_R_O_31 * vF_0;
+    let t19 = C_R_O_32 * vF_1;
+    let t20 = C_R_O_33 * vF_2;
+    let t18 = t18 + t19 + t20;
+    let t19 = u3 - t18;
+    let t20 = t19 * t19;
+    let t14 = t14 + t17 + t20;
+    let t14 = sqrt(t14);
+    let t14 = 0.5 * t14;
+    let t13 = t14 * c_p0_41 * t13;
+    let t17 = C_R_O_13 * c_p0_42;
+    let t20 = C_R_O_11 * aF_0;
+    let t21 = C_R_O_12 * aF_1;
+    let t22 = C_R_O_13 * aF_2;
+    let t20 = t20 + t21 + t22;
+    let t21 = c_p0_43 * t20;
+    let t17 = t17 + t21;
+    let t13 = t17 - t13;
+    let t17 = c_p0_2 * u5;
+    let t21 = c_p0_3 * u6;
+    let t17 = t17 + t21;
+    let t21 = u1 + t17;
+    let t22 = t21 - t6;
+    let t23 = t22 * t22;
+    let t24 = c_p0_0 * u6;
+    let t24 = u2 + t24;
+    let t25 = theta_A_d + u4;
+    let t26 = c_p0_4 * t25;
+    let t24 = t24 + t26;
+    let t27 = t24 - t15;
+    let t28 = c_p0_28 * t27;
+    let t29 = c_p0_1 * u5;
+    let t29 = u3 + t29;
+    let t30 = c_p0_5 * t25;
+    let t29 = t29 + t30;
+    let t31 = t29 - t18;
+    let t32 = c_p0_26 * t31;
+    let t28 = t28 + t32;
+    let t32 = t28 * t28;
+    let t23 = t23 + t32;
+    let t32 = sqrt(t23) * t23;
+    let t27 = c_p0_26 * t27;
+    let t31 = c_p0_27 * t31;
+    let t27 = t27 + t31;
+    let t27 = t27 * t27;
+    let t23 = t23 + t27;
+    let t23 = t23 + tiny_d;
+    let t23 = 1.0 / (t23);
+    let t23 = c_p0_44 * t32 * t23;
+    let t22 = t22 * t23;
+    let t27 = C_R_O_13 * c_p0_45;
+    let t31 = c_p0_46 * t20;
+    let t27 = t27 + t31;
+    let t22 = t27 + t22;
+    let t27 = C_R_O_13 * c_p0_47;
+    let t31 = c_p0_48 * t20;
+    let t27 = t27 + t31;
+    let t31 = c_p0_8 * u5;
+    let t32 = c_p0_9 * u6;
+    let t17 = t17 + t21;
+    let t21 = t31 + t32 + t17;
+    let t21 = t21 - t6;
+    let t31 = t21 * t21;
+    let t32 = c_p0_10 * u6;
+    let t33 = c_p0_11 * t25;
+    let t34 = c_p0_6 * u6;
+    let t24 = t26 + t24 + t34;
+    let t26 = t32 + t33 + t24;
+    let t26 = t26 - t15;
+    let t32 = c_p0_28 * t26;
+    let t33 = c_p0_12 * u5;
+    let t34 = c_p0_13 * t25;
+    let t35 = c_p0_7 * u5;
+    let t29 = t30 + t29 + t35;
+    let t30 = t33 + t34 + t29;
+    let t30 = t30 - t18;
+    let t33 = c_p0_26 * t30;
+    let t32 = t32 + t33;
+    let t33 = t32 * t32;
+    let t31 = t31 + t33;
+    let t33 = sqrt(t31) * t31;
+    let t26 = c_p0_26 * t26;
+    let t30 = c_p0_27 * t30;
+    let t26 = t26 + t30;
+    let t26 = t26 * t26;
+    let t26 = t31 + t26;
+    let t26 = t26 + tiny_d;
+    let t26 = 1.0 / (t26);
+    let t26 = c_p0_49 * t33 * t26;
+    let t21 = t21 * t26;
+    let t30 = C_R_O_13 * c_p0_50;
+    let t31 = c_p0_51 * t20;
+    let t30 = t30 + t31;
+    let t21 = t30 + t21;
+    let t27 = t27 + t21;
+    let t22 = t22 + t27;
+    let t30 = c_p0_14 * u5;
+    let t31 = c_p0_15 * u6;
+    let t30 = t30 + t31;
+    let t31 = u1 + t30;
+    let t33 = t31 - t6;
+    let t34 = t33 * t33;
+    let t35 = c_p0_1 * u6;
+    let t35 = u2 + t35;
+    let t36 = t7;
+    let t37 = c_p0_16 * t36;
+    let t35 = t35 - t37;
+    let t38 = t35 - t15;
+    let t39 = c_p0_31 * t38;
+    let t40 = c_p0_0 * u5;
+    let t40 = u3 + t40;
+    let t41 = c_p0_17 * t36;
+    let t40 = t40 - t41;
+    let t42 = t40 - t18;
+    let t43 = c_p0_32 * t42;
+    let t39 = t39 + t43;
+    let t43 = t39 * t39;
+    let t34 = t34 + t43;
+    let t43 = sqrt(t34) * t34;
+    let t38 = c_p0_30 * t38;
+    let t42 = c_p0_31 * t42;
+    let t38 = t38 + t42;
+    let t38 = t38 * t38;
+    let t34 = t34 + t38;
+    let t34 = t34 + tiny_d;
+    let t34 = 1.0 / (t34);
+    let t34 = c_p0_52 * t43 * t34;
+    let t33 = t33 * t34;
+    let t38 = C_R_O_13 * c_p0_53;
+    let t42 = c_p0_54 * t20;
+    let t38 = t38 + t42;
+    let t33 = t38 + t33;
+    let t38 = c_p0_20 * u5;
+    let t42 = c_p0_21 * u6;
+    let t30 = t30 + t31;
+    let t31 = t38 + t42 + t30;
+    let t31 = t31 - t6;
+    let t38 = t31 * t31;
+    let t42 = c_p0_22 * u6;
+    let t43 = c_p0_23 * t36;
+    let t44 = c_p0_18 * u6;
+    let t35 = t35 + t44 - t37;
+    let t37 = t42 + t35 - t43;
+    let t37 = t37 - t15;
+    let t42 = c_p0_31 * t37;
+    let t43 = c_p0_24 * u5;
+    let t36 = c_p0_25 * t36;
+    let t44 = c_p0_19 * u5;
+    let t40 = t40 + t44 - t41;
+    let t36 = t43 + t40 - t36;
+    let t36 = t36 - t18;
+    let t41 = c_p0_32 * t36;
+    let t41 = t42 + t41;
+    let t42 = t41 * t41;
+    let t38 = t38 + t42;
+    let t42 = sqrt(t38) * t38;
+    let t37 = c_p0_30 * t37;
+    let t36 = c_p0_31 * t36;
+    let t36 = t37 + t36;
+    let t36 = t36 * t36;
+    let t36 = t38 + t36;
+    let t36 = t36 + tiny_d;
+    let t36 = 1.0 / (t36);
+    let t36 = c_p0_55 * t42 * t36;
+    let t31 = t31 * t36;
+    let t37 = C_R_O_13 * c_p0_56;
+    let t38 = c_p0_57 * t20;
+    let t37 = t37 + t38;
+    let t31 = t37 + t31;
+    let t37 = C_R_O_13 * c_p0_58;
+    let t20 = c_p0_59 * t20;
+    let t20 = t37 + t20;
+    let t20 = t20 + t31;
+    let t33 = t33 + t20;
+    let t37 = c_p0_35 * t0;
+    let t38 = c_p0_26 * u5;
+    let t42 = c_p0_27 * u6;
+    let t38 = t38 + t42;
+    let t42 = t38 * t38;
+    let t43 = c_p0_28 * u5;
+    let t44 = c_p0_26 * u6;
+    let t43 = t43 + t44;
+    let t44 = t43 * t43;
+    let t42 = t42 + t44;
+    let t45 = c_p0_34 * t42;
+    let t46 = t25 * t38;
+    let t47 = theta_A_d * u5;
+    let t48 = c_p0_29 * t47;
+    let t49 = theta_A_d * u6;
+    let t50 = c_p0_28 * t49;
+    let t48 = t48 + t50;
+    let t50 = t48;
+    let t50 = t46 - t50;
+    let t51 = c_p0_36 * t50;
+    let t37 = t37 + t51 - t45;
+    let t45 = c_p0_40 * t0;
+    let t37 = t37 + t45;
+    let o0 = t1 + t13 + t22 + t33 - t37;
+    let t1 = c_p0_0 * t42;
+    let t13 = c_p0_60 * t50;
+    let t1 = t0 + t13 - t1;
+    let t13 = C_R_O_13 * c_p0_61;
+    let o1 = t13 - t1;
+    let t1 = c_p0_62 * t42;
+    let t37 = c_p0_63 * t50;
+    let t1 = t0 + t37 - t1;
+    let o2 = t13 - t1;
+    let t1 = c_p0_64 * t42;
+    let t37 = c_p0_65 * t50;
+    let t1 = t0 + t37 - t1;
+    let o3 = t13 - t1;
+    let t1 = t0;
+    let t37 = c_p0_66 * t3;
+    let t45 = c_p0_67 * t12;
+    let t37 = t45 - t1 - t37;
+    let o4 = t37 + t13;
+    let t37 = c_p0_68 * t3;
+    let t45 = c_p0_69 * t12;
+    let t1 = t45 - t1 - t37;
+    let o5 = t1 + t13;
+    let t1 = u1 * u6;
+    let t37 = u3 * u4;
+    let t1 = t1 - t37;
+    let t37 = c_p0_26 * t1;
+    let t45 = u1 * u5;
+    let t51 = u2 * u4;
+    let t45 = t51 - t45;
+    let t51 = c_p0_27 * t45;
+    let t37 = t37 + t51;
+    let t51 = c_p0_72 * t37;
+    let t52 = t46 + t48;
+    let t53 = c_p0_70 * t52;
+    let t54 = t25 * t25;
+    let t44 = t44 + t54;
+    let t54 = c_p0_71 * t44;
+    let t51 = t51 + t53 - t54;
+    let t53 = c_p0_29 * t51;
+    let t54 = c_p0_28 * t1;
+    let t55 = c_p0_26 * t45;
+    let t54 = t54 + t55;
+    let t55 = c_p0_74 * t54;
+    let t25 = t25 * t43;
+    let t47 = c_p0_28 * t47;
+    let t49 = c_p0_26 * t49;
+    let t47 = t47 + t49;
+    let t49 = t47;
+    let t49 = t25 - t49;
+    let t56 = c_p0_73 * t49;
+    let t38 = t38 * t43;
+    let t43 = theta_A_dd + t38;
+    let t57 = c_p0_75 * t43;
+    let t55 = t55 + t56 + t57;
+    let t56 = c_p0_27 * t55;
+    let t53 = t53 + t56;
+    let t56 = c_p0_30 * t1;
+    let t57 = c_p0_31 * t45;
+    let t56 = t56 + t57;
+    let t57 = c_p0_78 * t56;
+    let t58 = t8 + t10;
+    let t59 = c_p0_76 * t58;
+    let t60 = t7 * t7;
+    let t5 = t5 + t60;
+    let t60 = c_p0_77 * t5;
+    let t57 = t57 + t59 - t60;
+    let t59 = c_p0_32 * t57;
+    let t60 = c_p0_31 * t1;
+    let t61 = c_p0_32 * t45;
+    let t60 = t60 + t61;
+    let t61 = c_p0_81 * t60;
+    let t7 = t4 * t7;
+    let t9 = c_p0_31 * t9;
+    let t11 = c_p0_32 * t11;
+    let t9 = t9 + t11;
+    let t11 = t9;
+    let t11 = t7 - t11;
+    let t62 = c_p0_79 * t11;
+    let t2 = t2 * t4;
+    let t4 = theta_C_dd + t2;
+    let t63 = c_p0_80 * t4;
+    let t61 = t61 + t62 + t63;
+    let t62 = c_p0_33 * t61;
+    let t59 = t59 + t62;
+    let t1 = c_p0_82 * t1;
+    let t14 = t14 * c_p0_83;
+    let t16 = t16 * t14;
+    let t62 = C_R_O_23 * c_p0_42;
+    let t63 = C_R_O_21 * aF_0;
+    let t64 = C_R_O_22 * aF_1;
+    let t65 = C_R_O_23 * aF_2;
+    let t63 = t63 + t64 + t65;
+    let t64 = c_p0_43 * t63;
+    let t62 = t62 + t64;
+    let t16 = t62 - t16;
+    let t23 = t28 * t23;
+    let t28 = c_p0_28 * t23;
+    let t62 = C_R_O_23 * c_p0_45;
+    let t64 = c_p0_46 * t63;
+    let t62 = t62 + t64;
+    let t28 = t62 + t28;
+    let t24 = t24 - t15;
+    let t62 = t24 * t24;
+    let t29 = t29 - t18;
+    let t64 = t29 * t29;
+    let t62 = t62 + t64;
+    let t64 = sqrt(t62) * t62;
+    let t17 = t17 - t6;
+    let t17 = t17 * t17;
+    let t17 = t62 + t17;
+    let t17 = t17 + tiny_d;
+    let t17 = 1.0 / (t17);
+    let t17 = c_p0_84 * t64 * t17;
+    let t24 = t24 * t17;
+    let t62 = C_R_O_23 * c_p0_47;
+    let t64 = c_p0_48 * t63;
+    let t62 = t62 + t64;
+    let t24 = t62 + t24;
+    let t26 = t32 * t26;
+    let t32 = c_p0_28 * t26;
+    let t62 = C_R_O_23 * c_p0_50;
+    let t64 = c_p0_51 * t63;
+    let t62 = t62 + t64;
+    let t32 = t62 + t32;
+    let t24 = t24 + t32;
+    let t28 = t28 + t24;
+    let t34 = t39 * t34;
+    let t39 = c_p0_31 * t34;
+    let t62 = C_R_O_23 * c_p0_53;
+    let t64 = c_p0_54 * t63;
+    let t62 = t62 + t64;
+    let t39 = t62 + t39;
+    let t36 = t41 * t36;
+    let t41 = c_p0_31 * t36;
+    let t62 = C_R_O_23 * c_p0_56;
+    let t64 = c_p0_57 * t63;
+    let t62 = t62 + t64;
+    let t41 = t62 + t41;
+    let t15 = t35 - t15;
+    let t35 = t15 * t15;
+    let t18 = t40 - t18;
+    let t40 = t18 * t18;
+    let t35 = t35 + t40;
+    let t40 = sqrt(t35) * t35;
+    let t6 = t30 - t6;
+    let t6 = t6 * t6;
+    let t6 = t35 + t6;
+    let t6 = t6 + tiny_d;
+    let t6 = 1.0 / (t6);
+    let t6 = c_p0_85 * t40 * t6;
+    let t15 = t15 * t6;
+    let t30 = C_R_O_23 * c_p0_58;
+    let t35 = c_p0_59 * t63;
+    let t30 = t30 + t35;
+    let t15 = t30 + t15;
+    let t15 = t15 + t41;
+    let t30 = t39 + t15;
+    let o6 = t59 + t53 + t16 + t28 + t30 - t1;
+    let t1 = c_p0_0 * t52;
+    let t16 = c_p0_60 * t44;
+    let t1 = t37 + t1 - t16;
+    let t16 = c_p0_29 * t1;
+    let t35 = c_p0_0 * t49;
+    let t39 = c_p0_60 * t43;
+    let t35 = t54 + t35 + t39;
+    let t39 = c_p0_27 * t35;
+    let t16 = t16 + t39;
+    let t39 = C_R_O_23 * c_p0_61;
+    let o7 = t16 + t39;
+    let t16 = c_p0_62 * t52;
+    let t40 = c_p0_63 * t44;
+    let t16 = t37 + t16 - t40;
+    let t40 = c_p0_29 * t16;
+    let t53 = c_p0_62 * t49;
+    let t59 = c_p0_63 * t43;
+    let t53 = t54 + t53 + t59;
+    let t59 = c_p0_27 * t53;
+    let t40 = t40 + t59;
+    let o8 = t40 + t39;
+    let t40 = c_p0_64 * t52;
+    let t59 = c_p0_65 * t44;
+    let t40 = t37 + t40 - t59;
+    let t59 = c_p0_29 * t40;
+    let t62 = c_p0_64 * t49;
+    let t63 = c_p0_65 * t43;
+    let t62 = t54 + t62 + t63;
+    let t63 = c_p0_27 * t62;
+    let t59 = t59 + t63;
+    let o9 = t59 + t39;
+    let t59 = c_p0_66 * t58;
+    let t63 = c_p0_67 * t5;
+    let t59 = t56 + t59 - t63;
+    let t63 = c_p0_32 * t59;
+    let t64 = c_p0_66 * t11;
+    let t65 = c_p0_67 * t4;
+    let t64 = t60 + t64 + t65;
+    let t65 = c_p0_33 * t64;
+    let t63 = t63 + t65;
+    let o10 = t63 + t39;
+    let t63 = c_p0_68 * t58;
+    let t65 = c_p0_69 * t5;
+    let t63 = t56 + t63 - t65;
+    let t65 = c_p0_32 * t63;
+    let t66 = c_p0_68 * t11;
+    let t67 = c_p0_69 * t4;
+    let t66 = t60 + t66 + t67;
+    let t67 = c_p0_33 * t66;
+    let t65 = t65 + t67;
+    let o11 = t65 + t39;
+    let t51 = c_p0_28 * t51;
+    let t55 = c_p0_29 * t55;
+    let t51 = t51 + t55;
+    let t55 = c_p0_33 * t57;
+    let t57 = c_p0_30 * t61;
+    let t55 = t55 + t57;
+    let t45 = c_p0_86 * t45;
+    let t14 = t19 * t14;
+    let t19 = C_R_O_33 * c_p0_42;
+    let t57 = C_R_O_31 * aF_0;
+    let t61 = C_R_O_32 * aF_1;
+    let t65 = C_R_O_33 * aF_2;
+    let t57 = t57 + t61 + t65;
+    let t61 = c_p0_43 * t57;
+    let t19 = t19 + t61;
+    let t14 = t19 - t14;
+    let t19 = c_p0_26 * t23;
+    let t23 = C_R_O_33 * c_p0_45;
+    let t61 = c_p0_46 * t57;
+    let t23 = t23 + t61;
+    let t19 = t23 + t19;
+    let t17 = t29 * t17;
+    let t23 = C_R_O_33 * c_p0_47;
+    let t29 = c_p0_48 * t57;
+    let t23 = t23 + t29;
+    let t17 = t23 + t17;
+    let t23 = c_p0_26 * t26;
+    let t26 = C_R_O_33 * c_p0_50;
+    let t29 = c_p0_51 * t57;
+    let t26 = t26 + t29;
+    let t23 = t26 + t23;
+    let t17 = t17 + t23;
+    let t19 = t19 + t17;
+    let t26 = c_p0_32 * t34;
+    let t29 = C_R_O_33 * c_p0_53;
+    let t34 = c_p0_54 * t57;
+    let t29 = t29 + t34;
+    let t26 = t29 + t26;
+    let t29 = c_p0_32 * t36;
+    let t34 = C_R_O_33 * c_p0_56;
+    let t36 = c_p0_57 * t57;
+    let t34 = t34 + t36;
+    let t29 = t34 + t29;
+    let t6 = t18 * t6;
+    let t18 = C_R_O_33 * c_p0_58;
+    let t34 = c_p0_59 * t57;
+    let t18 = t18 + t34;
+    let t6 = t18 + t6;
+    let t6 = t6 + t29;
+    let t18 = t26 + t6;
+    let o12 = t55 + t51 + t14 + t19 + t18 - t45;
+    let t1 = c_p0_28 * t1;
+    let t14 = c_p0_29 * t35;
+    let t1 = t1 + t14;
+    let t14 = C_R_O_33 * c_p0_61;
+    let o13 = t1 + t14;
+    let t1 = c_p0_28 * t16;
+    let t16 = c_p0_29 * t53;
+    let t1 = t1 + t16;
+    let o14 = t1 + t14;
+    let t1 = c_p0_28 * t40;
+    let t16 = c_p0_29 * t62;
+    let t1 = t1 + t16;
+    let o15 = t1 + t14;
+    let t1 = c_p0_33 * t59;
+    let t16 = c_p0_30 * t64;
+    let t1 = t1 + t16;
+    let o16 = t1 + t14;
+    let t1 = c_p0_33 * t63;
+    let t16 = c_p0_30 * t66;
+    let t1 = t1 + t16;
+    let o17 = t1 + t14;
+    let t1 = c_p0_75 * t54;
+    let t16 = c_p0_87 * t49;
+    let t26 = c_p0_89 * t43;
+    let t34 = theta_A_dd + t38;
+    let t34 = c_p0_88 * t34;
+    let t1 = t34 + t1 + t16 + t26;
+    let t16 = c_p0_80 * t60;
+    let t26 = c_p0_90 * t11;
+    let t34 = c_p0_91 * t4;
+    let t35 = theta_C_dd + t2;
+    let t35 = c_p0_92 * t35;
+    let t16 = t35 + t16 + t26 + t34;
+    let t26 = c_p0_11 * t32;
+    let t34 = c_p0_13 * t23;
+    let t26 = t26 + t34;
+    let t34 = c_p0_4 * t24;
+    let t35 = c_p0_5 * t17;
+    let t26 = t26 + t34 + t35;
+    let t34 = c_p0_4 * t28;
+    let t35 = c_p0_5 * t19;
+    let t26 = t26 + t34 + t35;
+    let t34 = c_p0_16 * t30;
+    let t35 = c_p0_17 * t18;
+    let t34 = t34 + t35;
+    let t35 = c_p0_16 * t15;
+    let t36 = c_p0_17 * t6;
+    let t34 = t34 + t35 + t36;
+    let t35 = c_p0_23 * t41;
+    let t36 = c_p0_25 * t29;
+    let t34 = t34 + t35 + t36;
+    let o18 = t16 + t26 + t34 - t1;
+    let t1 = c_p0_60 * t54;
+    let t16 = c_p0_93 * t49;
+    let t26 = c_p0_95 * t43;
+    let t34 = theta_A_dd + t38;
+    let t34 = c_p0_94 * t34;
+    let t1 = t34 + t1 + t16 + t26;
+    let t16 = c_p0_4 * t39;
+    let t26 = c_p0_5 * t14;
+    let t16 = t16 + t26;
+    let o19 = t16 - t1;
+    let t1 = c_p0_63 * t54;
+    let t26 = c_p0_96 * t49;
+    let t34 = c_p0_97 * t43;
+    let t1 = t1 + t26 + t34;
+    let t26 = t16 + t16;
+    let o20 = t26 - t1;
+    let t1 = c_p0_65 * t54;
+    let t26 = c_p0_98 * t49;
+    let t34 = c_p0_99 * t43;
+    let t35 = theta_A_dd + t38;
+    let t35 = c_p0_100 * t35;
+    let t1 = t35 + t1 + t26 + t34;
+    let t26 = c_p0_11 * t39;
+    let t34 = c_p0_13 * t14;
+    let t26 = t26 + t34;
+    let t26 = t26 + t16;
+    let t16 = t26 + t16;
+    let o21 = t16 - t1;
+    let t1 = c_p0_67 * t60;
+    let t16 = c_p0_101 * t11;
+    let t26 = c_p0_102 * t4;
+    let t2 = theta_C_dd + t2;
+    let t2 = c_p0_103 * t2;
+    let t1 = t2 + t1 + t16 + t26;
+    let t2 = c_p0_16 * t39;
+    let t16 = c_p0_17 * t14;
+    let t2 = t2 + t16;
+    let t2 = t2 + t2;
+    let t16 = c_p0_23 * t39;
+    let t26 = c_p0_25 * t14;
+    let t16 = t2 + t16 + t26;
+    let o22 = t16 + t1;
+    let t1 = c_p0_69 * t60;
+    let t16 = c_p0_104 * t11;
+    let t26 = c_p0_105 * t4;
+    let t1 = t1 + t16 + t26;
+    let o23 = t1 + t2;
+    let t1 = c_p0_106 * u4 * u6;
+    let t2 = c_p0_110 * t25;
+    let t16 = c_p0_111 * t47;
+    let t26 = c_p0_109 * t54;
+    let t34 = c_p0_108 * t49;
+    let t35 = c_p0_107 * t43;
+    let t2 = t2 + t16 + t26 + t34 + t35;
+    let t16 = c_p0_29 * t2;
+    let t26 = c_p0_116 * t46;
+    let t34 = c_p0_117 * t48;
+    let t35 = c_p0_115 * t0;
+    let t36 = c_p0_70 * t37;
+    let t38 = c_p0_118 * t50;
+    let t40 = c_p0_113 * t52;
+    let t45 = c_p0_114 * t42;
+    let t51 = c_p0_112 * t44;
+    let t45 = t45 + t51;
+    let t26 = t26 + t34 + t35 + t36 + t38 + t40 - t45;
+    let t34 = c_p0_27 * t26;
+    let t16 = t16 + t34;
+    let t34 = c_p0_122 * t7;
+    let t35 = c_p0_123 * t9;
+    let t36 = c_p0_121 * t60;
+    let t38 = c_p0_119 * t11;
+    let t40 = c_p0_120 * t4;
+    let t34 = t34 + t35 + t36 + t38 + t40;
+    let t35 = c_p0_32 * t34;
+    let t36 = c_p0_38 * t0;
+    let t38 = c_p0_126 * t8;
+    let t40 = c_p0_127 * t10;
+    let t45 = c_p0_76 * t56;
+    let t51 = c_p0_125 * t12;
+    let t53 = c_p0_129 * t58;
+    let t55 = c_p0_124 * t3;
+    let t57 = c_p0_128 * t5;
+    let t55 = t55 + t57;
+    let t36 = t36 + t38 + t40 + t45 + t51 + t53 - t55;
+    let t38 = c_p0_33 * t36;
+    let t35 = t35 + t38;
+    let t38 = c_p0_8 * t21;
+    let t23 = c_p0_12 * t23;
+    let t23 = t38 + t23;
+    let t38 = c_p0_2 * t27;
+    let t17 = c_p0_7 * t17;
+    let t17 = t23 + t38 + t17;
+    let t23 = c_p0_2 * t22;
+    let t17 = t17 + t23;
+    let t6 = c_p0_19 * t6;
+    let t23 = t33 + t20;
+    let t23 = c_p0_14 * t23;
+    let t6 = t23 + t6;
+    let t23 = c_p0_20 * t31;
+    let t29 = c_p0_24 * t29;
+    let t6 = t6 + t23 + t29;
+    let t19 = c_p0_1 * t19;
+    let t18 = c_p0_0 * t18;
+    let o24 = t16 + t35 + t17 + t6 + t19 + t18 - t1;
+    let t1 = c_p0_1 * t54;
+    let t6 = c_p0_131 * t49;
+    let t16 = c_p0_130 * t43;
+    let t1 = t1 + t6 + t16;
+    let t6 = c_p0_29 * t1;
+    let t16 = c_p0_133 * t46;
+    let t17 = c_p0_94 * t48;
+    let t18 = c_p0_132 * t0;
+    let t19 = c_p0_0 * t37;
+    let t23 = c_p0_134 * t50;
+    let t29 = c_p0_135 * t52;
+    let t35 = c_p0_130 * t42;
+    let t38 = c_p0_93 * t44;
+    let t35 = t35 + t38;
+    let t16 = t16 + t17 + t18 + t19 + t23 + t29 - t35;
+    let t17 = c_p0_27 * t16;
+    let t6 = t6 + t17;
+    let t17 = c_p0_2 * t13;
+    let t18 = c_p0_1 * t14;
+    let o25 = t6 + t17 + t18;
+    let t6 = c_p0_139 * t25;
+    let t19 = c_p0_140 * t47;
+    let t23 = c_p0_138 * t54;
+    let t25 = c_p0_137 * t49;
+    let t29 = c_p0_136 * t43;
+    let t6 = t6 + t19 + t23 + t25 + t29;
+    let t19 = c_p0_29 * t6;
+    let t23 = c_p0_142 * t0;
+    let t25 = c_p0_62 * t37;
+    let t29 = c_p0_143 * t50;
+    let t35 = c_p0_141 * t52;
+    let t38 = t46 + t48;
+    let t38 = c_p0_140 * t38;
+    let t40 = c_p0_136 * t42;
+    let t45 = c_p0_96 * t44;
+    let t40 = t40 + t45;
+    let t23 = t38 + t23 + t25 + t29 + t35 - t40;
+    let t25 = c_p0_27 * t23;
+    let t19 = t19 + t25;
+    let t25 = c_p0_7 * t14;
+    let t25 = t17 + t25;
+    let t29 = t17 + t25;
+    let o26 = t29 + t19 + t18;
+    let t19 = c_p0_146 * t54;
+    let t29 = c_p0_144 * t49;
+    let t35 = c_p0_145 * t43;
+    let t19 = t19 + t29 + t35;
+    let t29 = c_p0_29 * t19;
+    let t35 = c_p0_150 * t46;
+    let t38 = c_p0_100 * t48;
+    let t40 = c_p0_149 * t0;
+    let t37 = c_p0_64 * t37;
+    let t43 = c_p0_148 * t50;
+    let t45 = c_p0_147 * t52;
+    let t42 = c_p0_145 * t42;
+    let t44 = c_p0_98 * t44;
+    let t42 = t42 + t44;
+    let t35 = t35 + t38 + t40 + t37 + t43 + t45 - t42;
+    let t37 = c_p0_27 * t35;
+    let t29 = t29 + t37;
+    let t37 = c_p0_8 * t13;
+    let t38 = c_p0_12 * t14;
+    let t37 = t37 + t38;
+    let t25 = t37 + t25;
+    let t17 = t25 + t17;
+    let o27 = t29 + t17 + t18;
+    let t17 = c_p0_153 * t60;
+    let t18 = c_p0_151 * t11;
+    let t25 = c_p0_152 * t4;
+    let t17 = t17 + t18 + t25;
+    let t18 = c_p0_32 * t17;
+    let t25 = c_p0_67 * t0;
+    let t29 = c_p0_156 * t8;
+    let t37 = c_p0_103 * t10;
+    let t38 = c_p0_66 * t56;
+    let t40 = c_p0_155 * t12;
+    let t42 = c_p0_154 * t58;
+    let t43 = c_p0_152 * t3;
+    let t44 = c_p0_101 * t5;
+    let t43 = t43 + t44;
+    let t25 = t25 + t29 + t37 + t38 + t40 + t42 - t43;
+    let t29 = c_p0_33 * t25;
+    let t18 = t18 + t29;
+    let t29 = c_p0_14 * t13;
+    let t37 = c_p0_19 * t14;
+    let t29 = t29 + t29 + t37;
+    let t37 = c_p0_20 * t13;
+    let t38 = c_p0_24 * t14;
+    let t37 = t29 + t37 + t38;
+    let t14 = c_p0_0 * t14;
+    let o28 = t18 + t37 + t14;
+    let t7 = c_p0_160 * t7;
+    let t9 = c_p0_161 * t9;
+    let t18 = c_p0_159 * t60;
+    let t11 = c_p0_157 * t11;
+    let t4 = c_p0_158 * t4;
+    let t4 = t7 + t9 + t18 + t11 + t4;
+    let t7 = c_p0_32 * t4;
+    let t0 = c_p0_69 * t0;
+    let t9 = c_p0_68 * t56;
+    let t11 = c_p0_163 * t12;
+    let t12 = c_p0_162 * t58;
+    let t8 = t8 + t10;
+    let t8 = c_p0_161 * t8;
+    let t3 = c_p0_158 * t3;
+    let t5 = c_p0_104 * t5;
+    let t3 = t3 + t5;
+    let t0 = t8 + t0 + t9 + t11 + t12 - t3;
+    let t3 = c_p0_33 * t0;
+    let t3 = t7 + t3;
+    let o29 = t3 + t29 + t14;
+    let t3 = c_p0_164 * u4 * u5;
+    let t2 = c_p0_28 * t2;
+    let t5 = c_p0_29 * t26;
+    let t2 = t2 + t5;
+    let t5 = c_p0_33 * t34;
+    let t7 = c_p0_30 * t36;
+    let t5 = t5 + t7;
+    let t7 = c_p0_3 * t22;
+    let t8 = c_p0_3 * t27;
+    let t9 = c_p0_9 * t21;
+    let t10 = c_p0_10 * t32;
+    let t9 = t9 + t10;
+    let t10 = c_p0_6 * t24;
+    let t8 = t9 + t8 + t10;
+    let t7 = t8 + t7;
+    let t8 = c_p0_21 * t31;
+    let t9 = c_p0_18 * t15;
+    let t10 = t20 + t33;
+    let t10 = c_p0_15 * t10;
+    let t9 = t10 + t9;
+    let t10 = c_p0_22 * t41;
+    let t8 = t9 + t8 + t10;
+    let t9 = c_p0_0 * t28;
+    let t10 = c_p0_1 * t30;
+    let o30 = t2 + t5 + t7 + t8 + t9 + t10 - t3;
+    let t1 = c_p0_28 * t1;
+    let t2 = c_p0_29 * t16;
+    let t1 = t1 + t2;
+    let t2 = c_p0_3 * t13;
+    let t3 = c_p0_0 * t39;
+    let o31 = t1 + t2 + t3;
+    let t1 = c_p0_28 * t6;
+    let t5 = c_p0_29 * t23;
+    let t1 = t1 + t5;
+    let t5 = c_p0_6 * t39;
+    let t5 = t2 + t5;
+    let t6 = t2 + t5;
+    let o32 = t6 + t1 + t3;
+    let t1 = c_p0_28 * t19;
+    let t6 = c_p0_29 * t35;
+    let t1 = t1 + t6;
+    let t6 = c_p0_9 * t13;
+    let t7 = c_p0_10 * t39;
+    let t6 = t6 + t7;
+    let t5 = t6 + t5;
+    let t2 = t5 + t2;
+    let o33 = t1 + t2 + t3;
+    let t1 = c_p0_33 * t17;
+    let t2 = c_p0_30 * t25;
+    let t1 = t1 + t2;
+    let t2 = c_p0_21 * t13;
+    let t3 = c_p0_15 * t13;
+    let t5 = c_p0_18 * t39;
+    let t3 = t3 + t3 + t5;
+    let t5 = c_p0_22 * t39;
+    let t2 = t2 + t3 + t5;
+    let t5 = c_p0_1 * t39;
+    let o34 = t1 + t2 + t5;
+    let t1 = c_p0_33 * t4;
+    let t0 = c_p0_30 * t0;
+    let t0 = t1 + t0;
+    let o35 = t0 + t3 + t5;
+    let o36 = c_p0_165;
+    let o37 = 0.0;
+    let o38 = 0.0;
+    let o39 = 0.0;
+    let o40 = c_p0_166;
+    let o41 = c_p0_167;
+    let o42 = c_p0_168;
+    let o43 = c_p0_169;
+    let o44 = c_p0_170;
+    let o45 = c_p0_171;
+    let o46 = c_p0_172;
+    let o47 = c_p0_173;
+    let o48 = c_p0_174;
+    let o49 = c_p0_175;
+    let o50 = c_p0_176;
+    let o51 = c_p0_177;
+    let o52 = c_p0_178;
+    let o53 = c_p0_179;
+    let o54 = c_p0_180;
+    let o55 = c_p0_181;
+    let o56 = c_p0_182;
+    let o57 = 1.0;
+    let o58 = 0.0;
+    let o59 = 0.0;
+    let o60 = 0.0;
+    let o61 = c_p0_183;
+    let o62 = c_p0_184;
+    let o63 = 1.0;
+    let o64 = 0.0;
+    let o65 = c_p0_185;
+    let o66 = 0.0;
+    let o67 = c_p0_0;
+    let o68 = 1.0;
+    let o69 = c_p0_186;
+    let o70 = c_p0_1;
+    let o71 = 0.0;
+    let o72 = c_p0_187;
+    let o73 = c_p0_188;
+    let o74 = c_p0_189;
+    let o75 = c_p0_190;
+    let o76 = c_p0_191;
+    let o77 = c_p0_192;
+    let o78 = 1.0;
+    let o79 = 0.0;
+    let o80 = 0.0;
+    let o81 = 0.0;
+    let o82 = c_p0_193;
+    let o83 = c_p0_194;
+    let o84 = 1.0;
+    let o85 = 0.0;
+    let o86 = c_p0_195;
+    let o87 = c_p0_196;
+    let o88 = c_p0_197;
+    let o89 = 1.0;
+    let o90 = c_p0_198;
+    let o91 = c_p0_199;
+    let o92 = c_p0_200;
+    let o93 = c_p0_201;
+    let o94 = c_p0_202;
+    let o95 = c_p0_203;
+    let o96 = c_p0_204;
+    let o97 = c_p0_205;
+    let o98 = c_p0_206;
+    let o99 = 1.0;
+    let o100 = 0.0;
+    let o101 = 0.0;
+    let o102 = 0.0;
+    let o103 = c_p0_207;
+    let o104 = c_p0_208;
+    let o105 = 1.0;
+    let o106 = 0.0;
+    let o107 = c_p0_209;
+    let o108 = c_p0_210;
+    let o109 = c_p0_211;
+    let o110 = 1.0;
+    let o111 = c_p0_212;
+    let o112 = c_p0_213;
+    let o113 = c_p0_214;
+    let o114 = c_p0_215;
+    let o115 = c_p0_216;
+    let o116 = c_p0_217;
+    let o117 = c_p0_218;
+    let o118 = c_p0_219;
+    let o119 = c_p0_220;
+    let o120 = 1.0;
+    let o121 = 0.0;
+    let o122 = 0.0;
+    let o123 = 0.0;
+    let o124 = c_p0_221;
+    let o125 = c_p0_222;
+    let o126 = 1.0;
+    let o127 = 0.0;
+    let o128 = c_p0_223;
+    let o129 = c_p0_224;
+    let o130 = c_p0_225;
+    let o131 = 1.0;
+    let o132 = c_p0_226;
+    let o133 = c_p0_227;
+    let o134 = c_p0_228;
+    let o135 = c_p0_229;
+    let o136 = c_p0_230;
+    let o137 = c_p0_231;
+    let o138 = c_p0_232;
+    let o139 = c_p0_233;
+    let o140 = c_p0_234;
+    let o141 = 1.0;
+    let o142 = 0.0;
+    let o143 = 0.0;
+    let o144 = 0.0;
+    let o145 = c_p0_235;
+    let o146 = c_p0_236;
+    let o147 = 1.0;
+    let o148 = 0.0;
+    let o149 = c_p0_237;
+    let o150 = c_p0_238;
+    let o151 = c_p0_239;
+    let o152 = 1.0;
+    let o153 = c_p0_240;
+    let o154 = c_p0_241;
+    let o155 = c_p0_242;
+    let o156 = c_p0_243;
+    let o157 = c_p0_244;
+    let o158 = c_p0_245;
+    let o159 = c_p0_246;
+    let o160 = c_p0_247;
+    let o161 = c_p0_248;
+    [
+        o0,
+        o1,
+        o2,
+        o3,
+        o4,
+        o5,
+        o6,
+        o7,
+        o8,
+        o9,
+        o10,
+        o11,
+        o12,
+        o13,
+        o14,
+        o15,
+        o16,
+        o17,
+        o18,
+        o19,
+        o20,
+        o21,
+        o22,
+        o23,
+        o24,
+        o25,
+        o26,
+        o27,
+        o28,
+        o29,
+        o30,
+        o31,
+        o32,
+        o33,
+        o34,
+        o35,
+        o36,
+        o37,
+        o38,
+        o39,
+        o40,
+        o41,
+        o42,
+        o43,
+        o44,
+        o45,
+        o46,
+        o47,
+        o48,
+        o49,
+        o50,
+        o51,
+        o52,
+        o53,
+        o54,
+        o55,
+        o56,
+        o57,
+        o58,
+        o59,
+        o60,
+        o61,
+        o62,
+        o63,
+        o64,
+        o65,
+        o66,
+        o67,
+        o68,
+        o69,
+        o70,
+        o71,
+        o72,
+        o73,
+        o74,
+        o75,
+        o76,
+        o77,
+        o78,
+        o79,
+        o80,
+        o81,
+        o82,
+        o83,
+        o84,
+        o85,
+        o86,
+        o87,
+        o88,
+        o89,
+        o90,
+        o91,
+        o92,
+        o93,
+        o94,
+        o95,
+        o96,
+        o97,
+        o98,
+        o99,
+        o100,
+        o101,
+        o102,
+        o103,
+        o104,
+        o105,
+        o106,
+        o107,
+        o108,
+        o109,
+        o110,
+        o111,
+        o112,
+        o113,
+        o114,
+        o115,
+        o116,
+        o117,
+        o118,
+        o119,
+        o120,
+        o121,
+        o122,
+        o123,
+        o124,
+        o125,
+        o126,
+        o127,
+        o128,
+        o129,
+        o130,
+        o131,
+        o132,
+        o133,
+        o134,
+        o135,
+        o136,
+        o137,
+        o138,
+        o139,
+        o140,
+        o141,
+        o142,
+        o143,
+        o144,
+        o145,
+        o146,
+        o147,
+        o148,
+        o149,
+        o150,
+        o151,
+        o152,
+        o153,
+        o154,
+        o155,
+        o156,
+        o157,
+        o158,
+        o159,
+        o160,
+        o161,
+    ]
+}
+fn param_sensitivities_c1(
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    r_c_o: &[[f64; 3]; 3],
+    inputs: &Inputs,
+    c: &[f64; 71usize],
+) -> [f64; 162usize] {
+    let _ = (q, u, r_c_o, inputs, c);
+    let C_R_O_11 = r_c_o[0usize][0usize];
+    let C_R_O_12 = r_c_o[0usize][1usize];
+    let C_R_O_13 = r_c_o[0usize][2usize];
+    let C_R_O_21 = r_c_o[1usize][0usize];
+    let C_R_O_22 = r_c_o[1usize][1usize];
+    let C_R_O_23 = r_c_o[1usize][2usize];
+    let C_R_O_31 = r_c_o[2usize][0usize];
+    let C_R_O_32 = r_c_o[2usize][1usize];
+    let C_R_O_33 = r_c_o[2usize][2usize];
+    let c_p1_0 = c[0usize];
+    let c_p1_1 = c[1usize];
+    let c_p1_10 = c[10usize];
+    let c_p1_11 = c[11usize];
+    let c_p1_12 = c[12usize];
+    let c_p1_13 = c[13usize];
+    let c_p1_14 = c[14usize];
+    let c_p1_15 = c[15usize];
+    let c_p1_16 = c[16usize];
+    let c_p1_17 = c[17usize];
+    let c_p1_18 = c[18usize];
+    let c_p1_19 = c[19usize];
+    let c_p1_2 = c[2usize];
+    let c_p1_20 = c[20usize];
+    let c_p1_21 = c[21usize];
+    let c_p1_22 = c[22usize];
+    let c_p1_23 = c[23usize];
+    let c_p1_24 = c[24usize];
+    let c_p1_25 = c[25usize];
+    let c_p1_26 = c[26usize];
+    let c_p1_27 = c[27usize];
+    let c_p1_28 = c[28usize];
+    let c_p1_29 = c[29usize];
+    let c_p1_3 = c[3usize];
+    let c_p1_30 = c[30usize];
+    let c_p1_31 = c[31usize];
+    let c_p1_32 = c[32usize];
+    let c_p1_33 = c[33usize];
+    let c_p1_34 = c[34usize];
+    let c_p1_35 = c[35usize];
+    let c_p1_36 = c[36usize];
+    let c_p1_37 = c[37usize];
+    let c_p1_38 = c[38usize];
+    let c_p1_39 = c[39usize];
+    let c_p1_4 = c[4usize];
+    let c_p1_40 = c[40usize];
+    let c_p1_41 = c[41usize];
+    let c_p1_42 = c[42usize];
+    let c_p1_43 = c[43usize];
+    let c_p1_44 = c[44usize];
+    let c_p1_45 = c[45usize];
+    let c_p1_46 = c[46usize];
+    let c_p1_47 = c[47usize];
+    let c_p1_48 = c[48usize];
+    let c_p1_49 = c[49usize];
+    let c_p1_5 = c[5usize];
+    let c_p1_50 = c[50usize];
+    let c_p1_51 = c[51usize];
+    let c_p1_52 = c[52usize];
+    let c_p1_53 = c[53usize];
+    let c_p1_54 = c[54usize];
+    let c_p1_55 = c[55usize];
+    let c_p1_56 = c[56usize];
+    let c_p1_57 = c[57usize];
+    let c_p1_58 = c[58usize];
+    let c_p1_59 = c[59usize];
+    let c_p1_6 = c[6usize];
+    let c_p1_60 = c[60usize];
+    let c_p1_61 = c[61usize];
+    let c_p1_62 = c[62usize];
+    let c_p1_63 = c[63usize];
+    let c_p1_64 = c[64usize];
+    let c_p1_65 = c[65usize];
+    let c_p1_66 = c[66usize];
+    let c_p1_67 = c[67usize];
+    let c_p1_68 = c[68usize];
+    let c_p1_69 = c[69usize];
+    let c_p1_7 = c[7usize];
+    let c_p1_70 = c[70usize];
+    let c_p1_8 = c[8usize];
+    let c_p1_9 = c[9usize];
+    let theta_A_d = inputs.theta_A_d;
+    let theta_C_d = inputs.theta_C_d;
+    let theta_C_dd = inputs.theta_C_dd;
+    let tiny_d = 1e-150;
+    let u1 = u[0usize];
+    let u2 = u[1usize];
+    let u3 = u[2usize];
+    let u4 = u[3usize];
+    let u5 = u[4usize];
+    let u6 = u[5usize];
+    let vF_0 = inputs.vF[0usize];
+    let vF_1 = inputs.vF[1usize];
+    let vF_2 = inputs.vF[2usize];
+    let x_p_d = inputs.x_p_d;
+    let x_p_dd = inputs.x_p_dd;
+    let y_p_d = inputs.y_p_d;
+    let y_p_dd = inputs.y_p_dd;
+    let t0 = C_R_O_13 * c_p1_38;
+    let t1 = u2 * u6;
+    let t2 = u3 * u5;
+    let t1 = t2 - t1;
+    let t2 = t1;
+    let t3 = c_p1_26 * u5;
+    let t4 = c_p1_27 * u6;
+    let t3 = t3 + t4;
+    let t4 = t3 * t3;
+    let t5 = c_p1_27 * u5;
+    let t6 = c_p1_28 * u6;
+    let t5 = t5 + t6;
+    let t6 = t5 * t5;
+    let t4 = t4 + t6;
+    let t7 = c_p1_0 * t4;
+    let t8 = u4;
+    let t8 = theta_C_d - t8;
+    let t9 = t3 * t8;
+    let t10 = theta_C_d * u5;
+    let t11 = c_p1_28 * t10;
+    let t12 = theta_C_d * u6;
+    let t13 = c_p1_29 * t12;
+    let t11 = t11 + t13;
+    let t13 = t11;
+    let t13 = t9 - t13;
+    let t14 = c_p1_39 * t13;
+    let t7 = t14 - t2 - t7;
+    let o0 = t7 + t0;
+    let o1 = t0 - t2;
+    let t2 = c_p1_35 * u5;
+    let t7 = u5 * t2;
+    let t14 = c_p1_34 * u6;
+    let t15 = u6 * t14;
+    let t7 = x_p_dd + t1 + t7 - t15;
+    let o2 = t0 - t7;
+    let t7 = c_p1_37 * u4;
+    let t15 = u5 * t7;
+    let t16 = u6 * y_p_d * 2.0;
+    let t15 = t1 + t15 - t16;
+    let o3 = t0 - t15;
+    let t15 = c_p1_2 * u5;
+    let t16 = c_p1_3 * u6;
+    let t15 = t15 + t16;
+    let t16 = u1 + t15;
+    let t17 = C_R_O_11 * vF_0;
+    let t18 = C_R_O_12 * vF_1;
+    let t19 = C_R_O_13 * vF_2;
+    let t17 = t17 + t18 + t19;
+    let t18 = t16 - t17;
+    let t19 = t18 * t18;
+    let t20 = c_p1_0 * u6;
+    let t20 = u2 + t20;
+    let t21 = theta_A_d + u4;
+    let t22 = c_p1_4 * t21;
+    let t20 = t20 + t22;
+    let t23 = C_R_O_21 * vF_0;
+    let t24 = C_R_O_22 * vF_1;
+    let t25 = C_R_O_23 * vF_2;
+    let t23 = t23 + t24 + t25;
+    let t24 = t20 - t23;
+    let t25 = c_p1_32 * t24;
+    let t26 = c_p1_1 * u5;
+    let t26 = u3 + t26;
+    let t27 = c_p1_5 * t21;
+    let t26 = t26 + t27;
+    let t28 = C_R_O_31 * vF_0;
+    let t29 = C_R_O_32 * vF_1;
+    let t30 = C_R_O_33 * vF_2;
+    let t28 = t28 + t29 + t30;
+    let t29 = t26 - t28;
+    let t30 = c_p1_30 * t29;
+    let t25 = t25 + t30;
+    let t30 = t25 * t25;
+    let t19 = t19 + t30;
+    let t30 = sqrt(t19) * t19;
+    let t24 = c_p1_30 * t24;
+    let t29 = c_p1_31 * t29;
+    let t24 = t24 + t29;
+    let t24 = t24 * t24;
+    let t19 = t19 + t24;
+    let t19 = t19 + tiny_d;
+    let t19 = 1.0 / (t19);
+    let t19 = c_p1_40 * t30 * t19;
+    let t18 = t18 * t19;
+    let t24 = c_p1_8 * u5;
+    let t29 = c_p1_9 * u6;
+    let t15 = t15 + t16;
+    let t16 = t24 + t29 + t15;
+    let t16 = t16 - t17;
+    let t24 = t16 * t16;
+    let t29 = c_p1_10 * u6;
+    let t30 = c_p1_11 * t21;
+    let t31 = c_p1_6 * u6;
+    let t20 = t22 + t20 + t31;
+    let t22 = t29 + t30 + t20;
+    let t22 = t22 - t23;
+    let t29 = c_p1_32 * t22;
+    let t30 = c_p1_12 * u5;
+    let t21 = c_p1_13 * t21;
+    let t31 = c_p1_7 * u5;
+    let t26 = t27 + t26 + t31;
+    let t21 = t30 + t21 + t26;
+    let t21 = t21 - t28;
+    let t27 = c_p1_30 * t21;
+    let t27 = t29 + t27;
+    let t29 = t27 * t27;
+    let t24 = t24 + t29;
+    let t29 = sqrt(t24) * t24;
+    let t22 = c_p1_30 * t22;
+    let t21 = c_p1_31 * t21;
+    let t21 = t22 + t21;
+    let t21 = t21 * t21;
+    let t21 = t24 + t21;
+    let t21 = t21 + tiny_d;
+    let t21 = 1.0 / (t21);
+    let t21 = c_p1_41 * t29 * t21;
+    let t16 = t16 * t21;
+    let t18 = t18 + t16;
+    let t22 = c_p1_14 * u5;
+    let t24 = c_p1_15 * u6;
+    let t22 = t22 + t24;
+    let t24 = u1 + t22;
+    let t29 = t24 - t17;
+    let t30 = t29 * t29;
+    let t31 = c_p1_1 * u6;
+    let t31 = u2 + t31;
+    let t32 = t8;
+    let t33 = c_p1_16 * t32;
+    let t31 = t31 - t33;
+    let t34 = t31 - t23;
+    let t35 = c_p1_27 * t34;
+    let t36 = c_p1_0 * u5;
+    let t36 = u3 + t36;
+    let t37 = c_p1_17 * t32;
+    let t36 = t36 - t37;
+    let t38 = t36 - t28;
+    let t39 = c_p1_28 * t38;
+    let t35 = t35 + t39;
+    let t39 = t35 * t35;
+    let t30 = t30 + t39;
+    let t39 = sqrt(t30) * t30;
+    let t34 = c_p1_26 * t34;
+    let t38 = c_p1_27 * t38;
+    let t34 = t34 + t38;
+    let t34 = t34 * t34;
+    let t30 = t30 + t34;
+    let t30 = t30 + tiny_d;
+    let t30 = 1.0 / (t30);
+    let t30 = c_p1_42 * t39 * t30;
+    let t29 = t29 * t30;
+    let t34 = c_p1_20 * u5;
+    let t38 = c_p1_21 * u6;
+    let t22 = t22 + t24;
+    let t24 = t34 + t38 + t22;
+    let t24 = t24 - t17;
+    let t34 = t24 * t24;
+    let t38 = c_p1_22 * u6;
+    let t39 = c_p1_23 * t32;
+    let t40 = c_p1_18 * u6;
+    let t31 = t31 + t40 - t33;
+    let t33 = t38 + t31 - t39;
+    let t33 = t33 - t23;
+    let t38 = c_p1_27 * t33;
+    let t39 = c_p1_24 * u5;
+    let t32 = c_p1_25 * t32;
+    let t40 = c_p1_19 * u5;
+    let t36 = t36 + t40 - t37;
+    let t32 = t39 + t36 - t32;
+    let t32 = t32 - t28;
+    let t37 = c_p1_28 * t32;
+    let t37 = t38 + t37;
+    let t38 = t37 * t37;
+    let t34 = t34 + t38;
+    let t38 = sqrt(t34) * t34;
+    let t33 = c_p1_26 * t33;
+    let t32 = c_p1_27 * t32;
+    let t32 = t33 + t32;
+    let t32 = t32 * t32;
+    let t32 = t34 + t32;
+    let t32 = t32 + tiny_d;
+    let t32 = 1.0 / (t32);
+    let t32 = c_p1_43 * t38 * t32;
+    let t24 = t24 * t32;
+    let t29 = t29 + t24;
+    let o4 = t18 + t29;
+    let t33 = u1 - t17;
+    let t34 = t33 * t33;
+    let t38 = u2 - t23;
+    let t38 = t38 * t38;
+    let t39 = u3 - t28;
+    let t39 = t39 * t39;
+    let t34 = t34 + t38 + t39;
+    let t34 = sqrt(t34);
+    let t34 = c_p1_33 * t34;
+    let o5 = t34 * c_p1_44 * t33;
+    let t33 = C_R_O_23 * c_p1_38;
+    let t34 = u1 * u6;
+    let t38 = u3 * u4;
+    let t34 = t34 - t38;
+    let t38 = c_p1_26 * t34;
+    let t39 = u1 * u5;
+    let t40 = u2 * u4;
+    let t39 = t40 - t39;
+    let t40 = c_p1_27 * t39;
+    let t38 = t38 + t40;
+    let t40 = t9 + t11;
+    let t41 = c_p1_0 * t40;
+    let t42 = t8 * t8;
+    let t6 = t6 + t42;
+    let t42 = c_p1_39 * t6;
+    let t41 = t38 + t41 - t42;
+    let t42 = c_p1_28 * t41;
+    let t43 = c_p1_27 * t34;
+    let t44 = c_p1_28 * t39;
+    let t43 = t43 + t44;
+    let t8 = t5 * t8;
+    let t10 = c_p1_27 * t10;
+    let t12 = c_p1_28 * t12;
+    let t10 = t10 + t12;
+    let t8 = t8 - t10;
+    let t10 = c_p1_0 * t8;
+    let t3 = t3 * t5;
+    let t5 = theta_C_dd + t3;
+    let t12 = c_p1_39 * t5;
+    let t10 = t43 + t10 + t12;
+    let t12 = c_p1_29 * t10;
+    let t12 = t42 + t12;
+    let o6 = t12 + t33;
+    let t12 = t34;
+    let o7 = t33 - t12;
+    let t2 = u4 * t2;
+    let t12 = u6 * x_p_d * 2.0;
+    let t2 = t34 + t12 - t2;
+    let o8 = t33 - t2;
+    let t2 = u4 * t7;
+    let t7 = c_p1_36 * u6;
+    let t12 = u6 * t7;
+    let t2 = y_p_dd + t34 + t12 - t2;
+    let o9 = t33 - t2;
+    let t2 = t25 * t19;
+    let t12 = c_p1_32 * t2;
+    let t19 = t20 - t23;
+    let t20 = t19 * t19;
+    let t25 = t26 - t28;
+    let t26 = t25 * t25;
+    let t20 = t20 + t26;
+    let t26 = sqrt(t20) * t20;
+    let t15 = t15 - t17;
+    let t15 = t15 * t15;
+    let t15 = t20 + t15;
+    let t15 = t15 + tiny_d;
+    let t15 = 1.0 / (t15);
+    let t15 = c_p1_45 * t26 * t15;
+    let t19 = t19 * t15;
+    let t20 = t27 * t21;
+    let t21 = c_p1_32 * t20;
+    let t19 = t19 + t21;
+    let t12 = t12 + t19;
+    let t26 = t35 * t30;
+    let t27 = c_p1_27 * t26;
+    let t30 = t37 * t32;
+    let t32 = c_p1_27 * t30;
+    let t23 = t31 - t23;
+    let t31 = t23 * t23;
+    let t28 = t36 - t28;
+    let t34 = t28 * t28;
+    let t31 = t31 + t34;
+    let t34 = sqrt(t31) * t31;
+    let t17 = t22 - t17;
+    let t17 = t17 * t17;
+    let t17 = t31 + t17;
+    let t17 = t17 + tiny_d;
+    let t17 = 1.0 / (t17);
+    let t17 = c_p1_46 * t34 * t17;
+    let t22 = t23 * t17;
+    let t22 = t32 + t22;
+    let t23 = t27 + t22;
+    let o10 = t12 + t23;
+    let t27 = C_R_O_33 * c_p1_38;
+    let t31 = c_p1_29 * t41;
+    let t10 = c_p1_26 * t10;
+    let t10 = t31 + t10;
+    let o12 = t10 + t27;
+    let t10 = t39;
+    let o13 = t27 - t10;
+    let t10 = u4 * t14;
+    let t14 = u5 * x_p_d * 2.0;
+    let t10 = t39 + t10 - t14;
+    let o14 = t27 - t10;
+    let t10 = u4 * y_p_d * 2.0;
+    let t7 = u5 * t7;
+    let t7 = t39 + t10 - t7;
+    let o15 = t27 - t7;
+    let t7 = c_p1_28 * t26;
+    let t10 = c_p1_28 * t30;
+    let t14 = t28 * t17;
+    let t14 = t10 + t14;
+    let t7 = t7 + t14;
+    let t2 = c_p1_30 * t2;
+    let t15 = t25 * t15;
+    let t17 = c_p1_30 * t20;
+    let t15 = t15 + t17;
+    let t2 = t2 + t15;
+    let o16 = t7 + t2;
+    let t20 = c_p1_16 * t33;
+    let t25 = c_p1_17 * t27;
+    let t20 = t20 + t25;
+    let t25 = c_p1_39 * t43;
+    let t26 = c_p1_47 * t8;
+    let t28 = c_p1_49 * t5;
+    let t3 = theta_C_dd + t3;
+    let t3 = c_p1_48 * t3;
+    let t3 = t3 + t25 + t26 + t28;
+    let o18 = t20 + t3;
+    let o21 = c_p1_37 * o15;
+    let t3 = c_p1_11 * t21;
+    let t20 = c_p1_13 * t17;
+    let t3 = t3 + t20;
+    let t20 = c_p1_4 * t19;
+    let t25 = c_p1_5 * t15;
+    let t3 = t3 + t20 + t25;
+    let t20 = c_p1_4 * t12;
+    let t25 = c_p1_5 * t2;
+    let t3 = t3 + t20 + t25;
+    let t20 = c_p1_17 * t7;
+    let t25 = c_p1_16 * t23;
+    let t20 = t20 + t25;
+    let t25 = c_p1_16 * t22;
+    let t26 = c_p1_17 * t14;
+    let t20 = t20 + t25 + t26;
+    let t25 = c_p1_23 * t32;
+    let t26 = c_p1_25 * t10;
+    let t20 = t20 + t25 + t26;
+    let o22 = t3 + t20;
+    let t3 = c_p1_14 * t0;
+    let t20 = c_p1_1 * t43;
+    let t8 = c_p1_51 * t8;
+    let t5 = c_p1_50 * t5;
+    let t5 = t20 + t8 + t5;
+    let t8 = c_p1_28 * t5;
+    let t1 = c_p1_39 * t1;
+    let t9 = c_p1_52 * t9;
+    let t11 = c_p1_48 * t11;
+    let t20 = c_p1_0 * t38;
+    let t13 = c_p1_53 * t13;
+    let t25 = c_p1_54 * t40;
+    let t4 = c_p1_50 * t4;
+    let t6 = c_p1_47 * t6;
+    let t4 = t4 + t6;
+    let t1 = t1 + t9 + t11 + t20 + t13 + t25 - t4;
+    let t4 = c_p1_29 * t1;
+    let t4 = t8 + t4;
+    let t6 = c_p1_0 * t27;
+    let o24 = t4 + t3 + t6;
+    let t3 = c_p1_55 * u4 * u6;
+    let o25 = t3;
+    let o26 = c_p1_35 * o14;
+    let t3 = c_p1_0 * t7;
+    let t4 = c_p1_8 * t16;
+    let t6 = c_p1_12 * t17;
+    let t4 = t4 + t6;
+    let t6 = c_p1_2 * t16;
+    let t7 = c_p1_7 * t15;
+    let t4 = t4 + t6 + t7;
+    let t6 = c_p1_2 * t18;
+    let t4 = t4 + t6;
+    let t6 = c_p1_19 * t14;
+    let t7 = t29 + t24;
+    let t7 = c_p1_14 * t7;
+    let t6 = t7 + t6;
+    let t7 = c_p1_20 * t24;
+    let t8 = c_p1_24 * t10;
+    let t6 = t6 + t7 + t8;
+    let t2 = c_p1_1 * t2;
+    let o28 = t4 + t3 + t6 + t2;
+    let t0 = c_p1_15 * t0;
+    let t2 = c_p1_29 * t5;
+    let t1 = c_p1_26 * t1;
+    let t1 = t2 + t1;
+    let t2 = c_p1_1 * t33;
+    let o30 = t1 + t0 + t2;
+    let t0 = c_p1_56 * u4 * u5;
+    let o31 = t0;
+    let o32 = c_p1_34 * o8;
+    let o33 = c_p1_36 * o3;
+    let t0 = c_p1_3 * t18;
+    let t1 = c_p1_3 * t16;
+    let t2 = c_p1_9 * t16;
+    let t3 = c_p1_10 * t21;
+    let t2 = t2 + t3;
+    let t3 = c_p1_6 * t19;
+    let t1 = t2 + t1 + t3;
+    let t0 = t1 + t0;
+    let t1 = c_p1_21 * t24;
+    let t2 = c_p1_18 * t22;
+    let t3 = t24 + t29;
+    let t3 = c_p1_15 * t3;
+    let t2 = t3 + t2;
+    let t3 = c_p1_22 * t32;
+    let t1 = t2 + t1 + t3;
+    let t2 = c_p1_0 * t12;
+    let t3 = c_p1_1 * t23;
+    let o34 = t0 + t1 + t2 + t3;
+    let o11 = 0.0;
+    let o17 = 0.0;
+    let o19 = 0.0;
+    let o20 = 0.0;
+    let o23 = 0.0;
+    let o27 = 0.0;
+    let o29 = 0.0;
+    let o35 = 0.0;
+    let o36 = 1.0;
+    let o37 = 0.0;
+    let o38 = 0.0;
+    let o39 = 0.0;
+    let o40 = c_p1_57;
+    let o41 = c_p1_58;
+    let o42 = 1.0;
+    let o43 = 0.0;
+    let o44 = c_p1_59;
+    let o45 = 0.0;
+    let o46 = c_p1_1;
+    let o47 = 1.0;
+    let o48 = c_p1_60;
+    let o49 = c_p1_0;
+    let o50 = 0.0;
+    let o51 = c_p1_61;
+    let o52 = c_p1_62;
+    let o53 = c_p1_63;
+    let o54 = c_p1_64;
+    let o55 = c_p1_65;
+    let o56 = c_p1_66;
+    let o57 = 1.0;
+    let o58 = 0.0;
+    let o59 = 0.0;
+    let o60 = 0.0;
+    let o61 = 0.0;
+    let o62 = 0.0;
+    let o63 = 1.0;
+    let o64 = 0.0;
+    let o65 = 0.0;
+    let o66 = 0.0;
+    let o67 = 0.0;
+    let o68 = 1.0;
+    let o69 = 0.0;
+    let o70 = 0.0;
+    let o71 = 0.0;
+    let o72 = c_p1_67;
+    let o73 = 0.0;
+    let o74 = 0.0;
+    let o75 = c_p1_68;
+    let o76 = 0.0;
+    let o77 = c_p1_68;
+    let o78 = 1.0;
+    let o79 = 0.0;
+    let o80 = 0.0;
+    let o81 = 0.0;
+    let o82 = 0.0;
+    let o83 = 0.0;
+    let o84 = 1.0;
+    let o85 = 0.0;
+    let o86 = 0.0;
+    let o87 = 0.0;
+    let o88 = c_p1_34;
+    let o89 = 1.0;
+    let o90 = 0.0;
+    let o91 = c_p1_35;
+    let o92 = 0.0;
+    let o93 = 0.0;
+    let o94 = 0.0;
+    let o95 = 0.0;
+    let o96 = c_p1_69;
+    let o97 = 0.0;
+    let o98 = c_p1_69;
+    let o99 = 1.0;
+    let o100 = 0.0;
+    let o101 = 0.0;
+    let o102 = 0.0;
+    let o103 = 0.0;
+    let o104 = c_p1_36;
+    let o105 = 1.0;
+    let o106 = 0.0;
+    let o107 = 0.0;
+    let o108 = 0.0;
+    let o109 = 0.0;
+    let o110 = 1.0;
+    let o111 = c_p1_37;
+    let o112 = 0.0;
+    let o113 = 0.0;
+    let o114 = c_p1_70;
+    let o115 = 0.0;
+    let o116 = 0.0;
+    let o117 = 0.0;
+    let o118 = 0.0;
+    let o119 = c_p1_70;
+    let o120 = 0.0;
+    let o121 = 0.0;
+    let o122 = 0.0;
+    let o123 = 0.0;
+    let o124 = 0.0;
+    let o125 = 0.0;
+    let o126 = 0.0;
+    let o127 = 0.0;
+    let o128 = 0.0;
+    let o129 = 0.0;
+    let o130 = 0.0;
+    let o131 = 0.0;
+    let o132 = 0.0;
+    let o133 = 0.0;
+    let o134 = 0.0;
+    let o135 = 0.0;
+    let o136 = 0.0;
+    let o137 = 0.0;
+    let o138 = 0.0;
+    let o139 = 0.0;
+    let o140 = 0.0;
+    let o141 = 0.0;
+    let o142 = 0.0;
+    let o143 = 0.0;
+    let o144 = 0.0;
+    let o145 = 0.0;
+    let o146 = 0.0;
+    let o147 = 0.0;
+    let o148 = 0.0;
+    let o149 = 0.0;
+    let o150 = 0.0;
+    let o151 = 0.0;
+    let o152 = 0.0;
+    let o153 = 0.0;
+    let o154 = 0.0;
+    let o155 = 0.0;
+    let o156 = 0.0;
+    let o157 = 0.0;
+    let o158 = 0.0;
+    let o159 = 0.0;
+    let o160 = 0.0;
+    let o161 = 0.0;
+    let o25 = -o25;
+    let o31 = -o31;
+    [
+        o0,
+        o1,
+        o2,
+        o3,
+        o4,
+        o5,
+        o6,
+        o7,
+        o8,
+        o9,
+        o10,
+        o11,
+        o12,
+        o13,
+        o14,
+        o15,
+        o16,
+        o17,
+        o18,
+        o19,
+        o20,
+        o21,
+        o22,
+        o23,
+        o24,
+        o25,
+        o26,
+        o27,
+        o28,
+        o29,
+        o30,
+        o31,
+        o32,
+        o33,
+        o34,
+        o35,
+        o36,
+        o37,
+        o38,
+        o39,
+        o40,
+        o41,
+        o42,
+        o43,
+        o44,
+        o45,
+        o46,
+        o47,
+        o48,
+        o49,
+        o50,
+        o51,
+        o52,
+        o53,
+        o54,
+        o55,
+        o56,
+        o57,
+        o58,
+        o59,
+        o60,
+        o61,
+        o62,
+        o63,
+        o64,
+        o65,
+        o66,
+        o67,
+        o68,
+        o69,
+        o70,
+        o71,
+        o72,
+        o73,
+        o74,
+        o75,
+        o76,
+        o77,
+        o78,
+        o79,
+        o80,
+        o81,
+        o82,
+        o83,
+        o84,
+        o85,
+        o86,
+        o87,
+        o88,
+        o89,
+        o90,
+        o91,
+        o92,
+        o93,
+        o94,
+        o95,
+        o96,
+        o97,
+        o98,
+        o99,
+        o100,
+        o101,
+        o102,
+        o103,
+        o104,
+        o105,
+        o106,
+        o107,
+        o108,
+        o109,
+        o110,
+        o111,
+        o112,
+        o113,
+        o114,
+        o115,
+        o116,
+        o117,
+        o118,
+        o119,
+        o120,
+        o121,
+        o122,
+        o123,
+        o124,
+        o125,
+        o126,
+        o127,
+        o128,
+        o129,
+        o130,
+        o131,
+        o132,
+        o133,
+        o134,
+        o135,
+        o136,
+        o137,
+        o138,
+        o139,
+        o140,
+        o141,
+        o142,
+        o143,
+        o144,
+        o145,
+        o146,
+        o147,
+        o148,
+        o149,
+        o150,
+        o151,
+        o152,
+        o153,
+        o154,
+        o155,
+        o156,
+        o157,
+        o158,
+        o159,
+        o160,
+        o161,
+    ]
+}
+fn param_sensitivities_c2(
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    r_c_o: &[[f64; 3]; 3],
+    inputs: &Inputs,
+    c: &[f64; 80usize],
+) -> [f64; 162usize] {
+    let _ = (q, u, r_c_o, inputs, c);
+    let C_R_O_11 = r_c_o[0usize][0usize];
+    let C_R_O_12 = r_c_o[0usize][1usize];
+    let C_R_O_13 = r_c_o[0usize][2usize];
+    let C_R_O_21 = r_c_o[1usize][0usize];
+    let C_R_O_22 = r_c_o[1usize][1usize];
+    let C_R_O_23 = r_c_o[1usize][2usize];
+    let C_R_O_31 = r_c_o[2usize][0usize];
+    let C_R_O_32 = r_c_o[2usize][1usize];
+    let C_R_O_33 = r_c_o[2usize][2usize];
+    let c_p2_0 = c[0usize];
+    let c_p2_1 = c[1usize];
+    let c_p2_10 = c[10usize];
+    let c_p2_11 = c[11usize];
+    let c_p2_12 = c[12usize];
+    let c_p2_13 = c[13usize];
+    let c_p2_14 = c[14usize];
+    let c_p2_15 = c[15usize];
+    let c_p2_16 = c[16usize];
+    let c_p2_17 = c[17usize];
+    let c_p2_18 = c[18usize];
+    let c_p2_19 = c[19usize];
+    let c_p2_2 = c[2usize];
+    let c_p2_20 = c[20usize];
+    let c_p2_21 = c[21usize];
+    let c_p2_22 = c[22usize];
+    let c_p2_23 = c[23usize];
+    let c_p2_24 = c[24usize];
+    let c_p2_25 = c[25usize];
+    let c_p2_26 = c[26usize];
+    let c_p2_27 = c[27usize];
+    let c_p2_28 = c[28usize];
+    let c_p2_29 = c[29usize];
+    let c_p2_3 = c[3usize];
+    let c_p2_30 = c[30usize];
+    let c_p2_31 = c[31usize];
+    let c_p2_32 = c[32usize];
+    let c_p2_33 = c[33usize];
+    let c_p2_34 = c[34usize];
+    let c_p2_35 = c[35usize];
+    let c_p2_36 = c[36usize];
+    let c_p2_37 = c[37usize];
+    let c_p2_38 = c[38usize];
+    let c_p2_39 = c[39usize];
+    let c_p2_4 = c[4usize];
+    let c_p2_40 = c[40usize];
+    let c_p2_41 = c[41usize];
+    let c_p2_42 = c[42usize];
+    let c_p2_43 = c[43usize];
+    let c_p2_44 = c[44usize];
+    let c_p2_45 = c[45usize];
+    let c_p2_46 = c[46usize];
+    let c_p2_47 = c[47usize];
+    let c_p2_48 = c[48usize];
+    let c_p2_49 = c[49usize];
+    let c_p2_5 = c[5usize];
+    let c_p2_50 = c[50usize];
+    let c_p2_51 = c[51usize];
+    let c_p2_52 = c[52usize];
+    let c_p2_53 = c[53usize];
+    let c_p2_54 = c[54usize];
+    let c_p2_55 = c[55usize];
+    let c_p2_56 = c[56usize];
+    let c_p2_57 = c[57usize];
+    let c_p2_58 = c[58usize];
+    let c_p2_59 = c[59usize];
+    let c_p2_6 = c[6usize];
+    let c_p2_60 = c[60usize];
+    let c_p2_61 = c[61usize];
+    let c_p2_62 = c[62usize];
+    let c_p2_63 = c[63usize];
+    let c_p2_64 = c[64usize];
+    let c_p2_65 = c[65usize];
+    let c_p2_66 = c[66usize];
+    let c_p2_67 = c[67usize];
+    let c_p2_68 = c[68usize];
+    let c_p2_69 = c[69usize];
+    let c_p2_7 = c[7usize];
+    let c_p2_70 = c[70usize];
+    let c_p2_71 = c[71usize];
+    let c_p2_72 = c[72usize];
+    let c_p2_73 = c[73usize];
+    let c_p2_74 = c[74usize];
+    let c_p2_75 = c[75usize];
+    let c_p2_76 = c[76usize];
+    let c_p2_77 = c[77usize];
+    let c_p2_78 = c[78usize];
+    let c_p2_79 = c[79usize];
+    let c_p2_8 = c[8usize];
+    let c_p2_9 = c[9usize];
+    let theta_A_d = inputs.theta_A_d;
+    let theta_A_dd = inputs.theta_A_dd;
+    let theta_C_d = inputs.theta_C_d;
+    let theta_C_dd = inputs.theta_C_dd;
+    let u1 = u[0usize];
+    let u2 = u[1usize];
+    let u3 = u[2usize];
+    let u4 = u[3usize];
+    let u5 = u[4usize];
+    let u6 = u[5usize];
+    let vF_0 = inputs.vF[0usize];
+    let vF_1 = inputs.vF[1usize];
+    let vF_2 = inputs.vF[2usize];
+    let t0 = u2 * u6;
+    let t1 = u3 * u5;
+    let t0 = t1 - t0;
+    let t1 = c_p2_9 * t0;
+    let o1 = t1;
+    let t1 = c_p2_11 * t0;
+    let t2 = c_p2_0 * u5;
+    let t3 = c_p2_1 * u6;
+    let t2 = t2 + t3;
+    let t3 = t2 * t2;
+    let t4 = c_p2_2 * u5;
+    let t5 = c_p2_0 * u6;
+    let t4 = t4 + t5;
+    let t5 = t4 * t4;
+    let t3 = t3 + t5;
+    let t6 = c_p2_10 * t3;
+    let t7 = theta_A_d + u4;
+    let t8 = t2 * t7;
+    let t9 = theta_A_d * u5;
+    let t10 = c_p2_3 * t9;
+    let t11 = theta_A_d * u6;
+    let t12 = c_p2_2 * t11;
+    let t10 = t10 + t12;
+    let t12 = t10;
+    let t12 = t8 - t12;
+    let t13 = c_p2_12 * t12;
+    let t1 = t1 + t13 - t6;
+    let t6 = c_p2_15 * t0;
+    let t13 = c_p2_4 * u5;
+    let t14 = c_p2_5 * u6;
+    let t13 = t13 + t14;
+    let t14 = t13 * t13;
+    let t15 = c_p2_5 * u5;
+    let t16 = c_p2_6 * u6;
+    let t15 = t15 + t16;
+    let t16 = t15 * t15;
+    let t14 = t14 + t16;
+    let t17 = c_p2_13 * t14;
+    let t18 = u4;
+    let t18 = theta_C_d - t18;
+    let t19 = t13 * t18;
+    let t20 = theta_C_d * u5;
+    let t21 = c_p2_6 * t20;
+    let t22 = theta_C_d * u6;
+    let t23 = c_p2_7 * t22;
+    let t21 = t21 + t23;
+    let t23 = t21;
+    let t23 = t19 - t23;
+    let t24 = c_p2_14 * t23;
+    let t6 = t6 + t24 - t17;
+    let o5 = t6 - t1;
+    let t1 = C_R_O_21 * vF_0;
+    let t6 = C_R_O_22 * vF_1;
+    let t17 = C_R_O_23 * vF_2;
+    let t1 = t1 + t6 + t17;
+    let t1 = u2 - t1;
+    let t6 = C_R_O_11 * vF_0;
+    let t17 = C_R_O_12 * vF_1;
+    let t24 = C_R_O_13 * vF_2;
+    let t6 = t6 + t17 + t24;
+    let t6 = u1 - t6;
+    let t6 = t6 * t6;
+    let t17 = t1 * t1;
+    let t24 = C_R_O_31 * vF_0;
+    let t25 = C_R_O_32 * vF_1;
+    let t26 = C_R_O_33 * vF_2;
+    let t24 = t24 + t25 + t26;
+    let t24 = u3 - t24;
+    let t25 = t24 * t24;
+    let t6 = t6 + t17 + t25;
+    let t6 = sqrt(t6);
+    let t6 = c_p2_8 * t6;
+    let t6 = t6 * c_p2_16;
+    let o6 = t1 * t6;
+    let t1 = u1 * u6;
+    let t17 = u3 * u4;
+    let t1 = t1 - t17;
+    let t17 = c_p2_9 * t1;
+    let o8 = t17;
+    let t17 = c_p2_0 * t1;
+    let t25 = u1 * u5;
+    let t26 = u2 * u4;
+    let t25 = t26 - t25;
+    let t26 = c_p2_1 * t25;
+    let t17 = t17 + t26;
+    let t26 = c_p2_19 * t17;
+    let t27 = t8 + t10;
+    let t28 = c_p2_17 * t27;
+    let t29 = t7 * t7;
+    let t5 = t5 + t29;
+    let t29 = c_p2_18 * t5;
+    let t26 = t26 + t28 - t29;
+    let t28 = c_p2_3 * t26;
+    let t29 = c_p2_2 * t1;
+    let t30 = c_p2_0 * t25;
+    let t29 = t29 + t30;
+    let t30 = c_p2_21 * t29;
+    let t7 = t4 * t7;
+    let t9 = c_p2_2 * t9;
+    let t11 = c_p2_0 * t11;
+    let t9 = t9 + t11;
+    let t11 = t9;
+    let t11 = t7 - t11;
+    let t31 = c_p2_20 * t11;
+    let t2 = t2 * t4;
+    let t4 = theta_A_dd + t2;
+    let t32 = c_p2_22 * t4;
+    let t30 = t30 + t31 + t32;
+    let t31 = c_p2_1 * t30;
+    let t28 = t28 + t31;
+    let t31 = c_p2_4 * t1;
+    let t32 = c_p2_5 * t25;
+    let t31 = t31 + t32;
+    let t32 = c_p2_25 * t31;
+    let t33 = t19 + t21;
+    let t34 = c_p2_23 * t33;
+    let t35 = t18 * t18;
+    let t16 = t16 + t35;
+    let t35 = c_p2_24 * t16;
+    let t32 = t32 + t34 - t35;
+    let t34 = c_p2_6 * t32;
+    let t1 = c_p2_5 * t1;
+    let t35 = c_p2_6 * t25;
+    let t1 = t1 + t35;
+    let t35 = c_p2_28 * t1;
+    let t18 = t15 * t18;
+    let t20 = c_p2_5 * t20;
+    let t22 = c_p2_6 * t22;
+    let t20 = t20 + t22;
+    let t22 = t20;
+    let t22 = t18 - t22;
+    let t36 = c_p2_26 * t22;
+    let t13 = t13 * t15;
+    let t15 = theta_C_dd + t13;
+    let t37 = c_p2_27 * t15;
+    let t35 = t35 + t36 + t37;
+    let t36 = c_p2_7 * t35;
+    let t34 = t34 + t36;
+    let o11 = t34 + t28;
+    let o12 = t24 * t6;
+    let t6 = c_p2_9 * t25;
+    let o15 = t6;
+    let t6 = c_p2_2 * t26;
+    let t24 = c_p2_3 * t30;
+    let t6 = t6 + t24;
+    let t24 = c_p2_7 * t32;
+    let t25 = c_p2_4 * t35;
+    let t24 = t24 + t25;
+    let o17 = t24 + t6;
+    let t6 = c_p2_22 * t29;
+    let t24 = c_p2_29 * t11;
+    let t25 = c_p2_31 * t4;
+    let t2 = theta_A_dd + t2;
+    let t2 = c_p2_30 * t2;
+    let t2 = t2 + t6 + t24 + t25;
+    let t6 = c_p2_27 * t1;
+    let t24 = c_p2_32 * t22;
+    let t25 = c_p2_33 * t15;
+    let t13 = theta_C_dd + t13;
+    let t13 = c_p2_34 * t13;
+    let t6 = t13 + t6 + t24 + t25;
+    let o23 = t6 - t2;
+    let t2 = c_p2_35 * u4 * u6;
+    let o28 = t2;
+    let t2 = c_p2_39 * t7;
+    let t6 = c_p2_40 * t9;
+    let t7 = c_p2_38 * t29;
+    let t9 = c_p2_37 * t11;
+    let t4 = c_p2_36 * t4;
+    let t2 = t2 + t6 + t7 + t9 + t4;
+    let t4 = c_p2_3 * t2;
+    let t6 = c_p2_45 * t8;
+    let t7 = c_p2_46 * t10;
+    let t8 = c_p2_44 * t0;
+    let t9 = c_p2_17 * t17;
+    let t10 = c_p2_47 * t12;
+    let t11 = c_p2_42 * t27;
+    let t3 = c_p2_43 * t3;
+    let t5 = c_p2_41 * t5;
+    let t3 = t3 + t5;
+    let t3 = t6 + t7 + t8 + t9 + t10 + t11 - t3;
+    let t5 = c_p2_1 * t3;
+    let t4 = t4 + t5;
+    let t5 = c_p2_51 * t18;
+    let t6 = c_p2_52 * t20;
+    let t1 = c_p2_50 * t1;
+    let t7 = c_p2_48 * t22;
+    let t8 = c_p2_49 * t15;
+    let t1 = t5 + t6 + t1 + t7 + t8;
+    let t5 = c_p2_6 * t1;
+    let t0 = c_p2_14 * t0;
+    let t6 = c_p2_55 * t19;
+    let t7 = c_p2_56 * t21;
+    let t8 = c_p2_23 * t31;
+    let t9 = c_p2_54 * t23;
+    let t10 = c_p2_58 * t33;
+    let t11 = c_p2_53 * t14;
+    let t12 = c_p2_57 * t16;
+    let t11 = t11 + t12;
+    let t0 = t0 + t6 + t7 + t8 + t9 + t10 - t11;
+    let t6 = c_p2_7 * t0;
+    let t5 = t5 + t6;
+    let o29 = t5 + t4;
+    let t4 = c_p2_59 * u4 * u5;
+    let o34 = t4;
+    let t2 = c_p2_2 * t2;
+    let t3 = c_p2_3 * t3;
+    let t2 = t2 + t3;
+    let t1 = c_p2_7 * t1;
+    let t0 = c_p2_4 * t0;
+    let t0 = t1 + t0;
+    let o35 = t0 + t2;
+    let o0 = 0.0;
+    let o2 = 0.0;
+    let o3 = 0.0;
+    let o4 = 0.0;
+    let o7 = 0.0;
+    let o9 = 0.0;
+    let o10 = 0.0;
+    let o13 = 0.0;
+    let o14 = 0.0;
+    let o16 = 0.0;
+    let o18 = 0.0;
+    let o19 = 0.0;
+    let o20 = 0.0;
+    let o21 = 0.0;
+    let o22 = 0.0;
+    let o24 = 0.0;
+    let o25 = 0.0;
+    let o26 = 0.0;
+    let o27 = 0.0;
+    let o30 = 0.0;
+    let o31 = 0.0;
+    let o32 = 0.0;
+    let o33 = 0.0;
+    let o36 = 0.0;
+    let o37 = 0.0;
+    let o38 = 0.0;
+    let o39 = 0.0;
+    let o40 = 0.0;
+    let o41 = 0.0;
+    let o42 = 0.0;
+    let o43 = 0.0;
+    let o44 = 0.0;
+    let o45 = 0.0;
+    let o46 = 0.0;
+    let o47 = 0.0;
+    let o48 = 0.0;
+    let o49 = 0.0;
+    let o50 = 0.0;
+    let o51 = 0.0;
+    let o52 = 0.0;
+    let o53 = 0.0;
+    let o54 = 0.0;
+    let o55 = 0.0;
+    let o56 = 0.0;
+    let o57 = c_p2_60;
+    let o58 = 0.0;
+    let o59 = 0.0;
+    let o60 = 0.0;
+    let o61 = 0.0;
+    let o62 = 0.0;
+    let o63 = 0.0;
+    let o64 = 0.0;
+    let o65 = 0.0;
+    let o66 = 0.0;
+    let o67 = 0.0;
+    let o68 = 0.0;
+    let o69 = 0.0;
+    let o70 = 0.0;
+    let o71 = 0.0;
+    let o72 = 0.0;
+    let o73 = 0.0;
+    let o74 = 0.0;
+    let o75 = 0.0;
+    let o76 = 0.0;
+    let o77 = 0.0;
+    let o78 = 0.0;
+    let o79 = 0.0;
+    let o80 = 0.0;
+    let o81 = 0.0;
+    let o82 = 0.0;
+    let o83 = 0.0;
+    let o84 = c_p2_60;
+    let o85 = 0.0;
+    let o86 = 0.0;
+    let o87 = 0.0;
+    let o88 = 0.0;
+    let o89 = 0.0;
+    let o90 = 0.0;
+    let o91 = 0.0;
+    let o92 = 0.0;
+    let o93 = 0.0;
+    let o94 = 0.0;
+    let o95 = 0.0;
+    let o96 = 0.0;
+    let o97 = 0.0;
+    let o98 = 0.0;
+    let o99 = 0.0;
+    let o100 = 0.0;
+    let o101 = 0.0;
+    let o102 = 0.0;
+    let o103 = 0.0;
+    let o104 = 0.0;
+    let o105 = 0.0;
+    let o106 = 0.0;
+    let o107 = 0.0;
+    let o108 = 0.0;
+    let o109 = 0.0;
+    let o110 = c_p2_60;
+    let o111 = 0.0;
+    let o112 = 0.0;
+    let o113 = 0.0;
+    let o114 = 0.0;
+    let o115 = 0.0;
+    let o116 = 0.0;
+    let o117 = 0.0;
+    let o118 = 0.0;
+    let o119 = 0.0;
+    let o120 = 0.0;
+    let o121 = 0.0;
+    let o122 = 0.0;
+    let o123 = 0.0;
+    let o124 = 0.0;
+    let o125 = 0.0;
+    let o126 = 0.0;
+    let o127 = 0.0;
+    let o128 = 0.0;
+    let o129 = 0.0;
+    let o130 = 0.0;
+    let o131 = 0.0;
+    let o132 = 0.0;
+    let o133 = 0.0;
+    let o134 = 0.0;
+    let o135 = 0.0;
+    let o136 = 0.0;
+    let o137 = 0.0;
+    let o138 = c_p2_61;
+    let o139 = 0.0;
+    let o140 = c_p2_61;
+    let o141 = c_p2_62;
+    let o142 = 0.0;
+    let o143 = 0.0;
+    let o144 = 0.0;
+    let o145 = c_p2_63;
+    let o146 = c_p2_64;
+    let o147 = c_p2_65;
+    let o148 = c_p2_66;
+    let o149 = c_p2_67;
+    let o150 = c_p2_68;
+    let o151 = c_p2_69;
+    let o152 = c_p2_70;
+    let o153 = c_p2_71;
+    let o154 = c_p2_72;
+    let o155 = c_p2_73;
+    let o156 = c_p2_74;
+    let o157 = c_p2_75;
+    let o158 = c_p2_76;
+    let o159 = c_p2_77;
+    let o160 = c_p2_78;
+    let o161 = c_p2_79;
+    let o1 = -o1;
+    let o8 = -o8;
+    let o15 = -o15;
+    let o28 = -o28;
+    let o34 = -o34;
+    [
+        o0,
+        o1,
+        o2,
+        o3,
+        o4,
+        o5,
+        o6,
+        o7,
+        o8,
+        o9,
+        o10,
+        o11,
+        o12,
+        o13,
+        o14,
+        o15,
+        o16,
+        o17,
+        o18,
+        o19,
+        o20,
+        o21,
+        o22,
+        o23,
+        o24,
+        o25,
+        o26,
+        o27,
+        o28,
+        o29,
+        o30,
+        o31,
+        o32,
+        o33,
+        o34,
+        o35,
+        o36,
+        o37,
+        o38,
+        o39,
+        o40,
+        o41,
+        o42,
+        o43,
+        o44,
+        o45,
+        o46,
+        o47,
+        o48,
+        o49,
+        o50,
+        o51,
+        o52,
+        o53,
+        o54,
+        o55,
+        o56,
+        o57,
+        o58,
+        o59,
+        o60,
+        o61,
+        o62,
+        o63,
+        o64,
+        o65,
+        o66,
+        o67,
+        o68,
+        o69,
+        o70,
+        o71,
+        o72,
+        o73,
+        o74,
+        o75,
+        o76,
+        o77,
+        o78,
+        o79,
+        o80,
+        o81,
+        o82,
+        o83,
+        o84,
+        o85,
+        o86,
+        o87,
+        o88,
+        o89,
+        o90,
+        o91,
+        o92,
+        o93,
+        o94,
+        o95,
+        o96,
+        o97,
+        o98,
+        o99,
+        o100,
+        o101,
+        o102,
+        o103,
+        o104,
+        o105,
+        o106,
+        o107,
+        o108,
+        o109,
+        o110,
+        o111,
+        o112,
+        o113,
+        o114,
+        o115,
+        o116,
+        o117,
+        o118,
+        o119,
+        o120,
+        o121,
+        o122,
+        o123,
+        o124,
+        o125,
+        o126,
+        o127,
+        o128,
+        o129,
+        o130,
+        o131,
+        o132,
+        o133,
+        o134,
+        o135,
+        o136,
+        o137,
+        o138,
+        o139,
+        o140,
+        o141,
+        o142,
+        o143,
+        o144,
+        o145,
+        o146,
+        o147,
+        o148,
+        o149,
+        o150,
+        o151,
+        o152,
+        o153,
+        o154,
+        o155,
+        o156,
+        o157,
+        o158,
+        o159,
+        o160,
+        o161,
+    ]
+}
+/// The partial derivatives of `f` and `M` with respect to [`SENSITIVITY_PARAMS`] at
+/// `(q, u, inputs)` ([`ParamSensitivities`]), from the parameters
+/// ([`SensitivityConfiguration::param_sensitivities`] reuses its parts).
+pub fn param_sensitivities(
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    inputs: &Inputs,
+    p: &Params,
+) -> ParamSensitivities {
+    SensitivityCoefficients::new(p)
+        .configuration(inputs)
+        .param_sensitivities(q, u, inputs)
+}
+/// `D[i][j] = d p_i / d p_j` for `p_i`, `p_j` in [`SENSITIVITY_PARAMS`]: how the
+/// resolved parameters move with the given ones ([`Params::from_partial`]). Column
+/// `j` is a step in parameter `j` set to its value, every derived parameter that
+/// was not given following its formula (a step in `rho` moves `m1..m6`, `m_rov`);
+/// for a derived parameter `j` that was not given, the step sets it free.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParamChain {
+    d: [[f64; NS]; NS],
+}
+impl ParamChain {
+    /// The chain of the parameters `p`, resolved from those with `given[i]` true
+    /// (in [`Params::NAMES`] order; a derived parameter given is independent).
+    pub fn new(given: &[bool; Params::COUNT], p: &Params) -> ParamChain {
+        let _ = (given, p);
+        let mut d = [[0.0; NS]; NS];
+        for t in 0..NS {
+            d[t][t] = 1.0;
+        }
+        if !given[16usize] {
+            for t in 0..NS {
+                if t != 1usize {
+                    d[1usize][t] = 0.0
+                        + (0.25 * core::f64::consts::PI * (p.d1 * p.d1) * p.l1)
+                            * d[0usize][t];
+                }
+            }
+        }
+        if !given[17usize] {
+            for t in 0..NS {
+                if t != 2usize {
+                    d[2usize][t] = 0.0
+                        + (0.25 * core::f64::consts::PI * (p.d2 * p.d2) * p.l2)
+                            * d[0usize][t];
+                }
+            }
+        }
+        if !given[18usize] {
+            for t in 0..NS {
+                if t != 3usize {
+                    d[3usize][t] = 0.0
+                        + (0.25 * core::f64::consts::PI * (p.d3 * p.d3) * p.l3)
+                            * d[0usize][t];
+                }
+            }
+        }
+        if !given[19usize] {
+            for t in 0..NS {
+                if t != 4usize {
+                    d[4usize][t] = 0.0
+                        + (0.25 * core::f64::consts::PI * (p.d4 * p.d4) * p.l4)
+                            * d[0usize][t];
+                }
+            }
+        }
+        if !given[20usize] {
+            for t in 0..NS {
+                if t != 5usize {
+                    d[5usize][t] = 0.0
+                        + (0.25 * core::f64::consts::PI * (p.d5 * p.d5) * p.l5)
+                            * d[0usize][t];
+                }
+            }
+        }
+        if !given[21usize] {
+            for t in 0..NS {
+                if t != 6usize {
+                    d[6usize][t] = 0.0
+                        + (0.25 * core::f64::consts::PI * (p.d6 * p.d6) * p.l6)
+                            * d[0usize][t];
+                }
+            }
+        }
+        if !given[22usize] {
+            for t in 0..NS {
+                if t != 7usize {
+                    d[7usize][t] = 0.0
+                        + (1.3333333333333333 * core::f64::consts::PI * p.b
+                            * (p.a * p.a)) * d[0usize][t];
+                }
+            }
+        }
+        ParamChain { d }
+    }
+    /// `D` as `d[i][j]`.
+    pub fn matrix(&self) -> &[[f64; NS]; NS] {
+        &self.d
+    }
+    /// The total derivatives from the partial ones: `df/dp . D`, `dM/dp . D`.
+    pub fn total(&self, s: &ParamSensitivities) -> ParamSensitivities {
+        let mut out = ParamSensitivities {
+            df_dp: [[0.0; NS]; NU],
+            dm_dp: [[[0.0; NU]; NU]; NS],
+        };
+        for t in 0..NS {
+            for i in 0..NS {
+                let w = self.d[i][t];
+                if w == 0.0 {
+                    continue;
+                }
+                for r in 0..NU {
+                    out.df_dp[r][t] += s.df_dp[r][i] * w;
+                    for c in 0..NU {
+                        out.dm_dp[t][r][c] += s.dm_dp[i][r][c] * w;
+                    }
+                }
+            }
+        }
+        out
+    }
+}
 /// This model as a [`crate::model::Vehicle`]: for code generic over models.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Model;
@@ -15545,6 +21598,11 @@ impl crate::model::Vehicle for Model {
     type Coefficients = Coefficients;
     type Configuration = Configuration;
     type Jacobians = Jacobians;
+    type SensitivityCoefficients = SensitivityCoefficients;
+    type SensitivityConfiguration = SensitivityConfiguration;
+    type Sensitivities = ParamSensitivities;
+    type ParamChain = ParamChain;
+    const SENSITIVITY_PARAMS: &'static [usize] = &SENSITIVITY_INDEX;
     fn params(values: &[Option<f64>]) -> Params {
         let mut v = [None; 33usize];
         for (slot, x) in v.iter_mut().zip(values) {
@@ -15616,5 +21674,38 @@ impl crate::model::Vehicle for Model {
     }
     fn jacobians(q: &[f64; 6], u: &[f64; 6], inputs: &Inputs, p: &Params) -> Jacobians {
         jacobians(q, u, inputs, p)
+    }
+    fn sensitivity_coefficients(p: &Params) -> SensitivityCoefficients {
+        SensitivityCoefficients::new(p)
+    }
+    fn sensitivity_configuration(
+        inputs: &Inputs,
+        k: &SensitivityCoefficients,
+    ) -> SensitivityConfiguration {
+        SensitivityConfiguration::new(inputs, k)
+    }
+    fn sensitivity_is_for(c: &SensitivityConfiguration, inputs: &Inputs) -> bool {
+        c.is_for(inputs)
+    }
+    fn param_sensitivities_in(
+        c: &SensitivityConfiguration,
+        q: &[f64; 6],
+        u: &[f64; 6],
+        inputs: &Inputs,
+    ) -> ParamSensitivities {
+        c.param_sensitivities(q, u, inputs)
+    }
+    fn param_chain(given: &[bool], p: &Params) -> ParamChain {
+        let mut g = [false; 33usize];
+        for (slot, x) in g.iter_mut().zip(given) {
+            *slot = *x;
+        }
+        ParamChain::new(&g, p)
+    }
+    fn total_sensitivities(
+        chain: &ParamChain,
+        s: &ParamSensitivities,
+    ) -> ParamSensitivities {
+        chain.total(s)
     }
 }

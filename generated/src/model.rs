@@ -223,6 +223,17 @@ pub trait Vehicle: 'static {
     type Configuration: Copy + core::fmt::Debug + Send + Sync;
     /// The generated `Jacobians`.
     type Jacobians: VehicleJacobians + Copy + core::fmt::Debug + Send + Sync;
+    /// The generated `SensitivityCoefficients`.
+    type SensitivityCoefficients: Copy + core::fmt::Debug + Send + Sync;
+    /// The generated `SensitivityConfiguration`.
+    type SensitivityConfiguration: Copy + core::fmt::Debug + Send + Sync;
+    /// The generated `ParamSensitivities`.
+    type Sensitivities: VehicleSensitivities + Copy + core::fmt::Debug + Send + Sync;
+    /// The generated `ParamChain`.
+    type ParamChain: Copy + core::fmt::Debug + Send + Sync;
+    /// The parameters with generated sensitivities, by index in [`ModelInfo::params`]
+    /// (the columns of [`VehicleSensitivities`], in this order).
+    const SENSITIVITY_PARAMS: &'static [usize];
 
     /// Parameters from `values[i]` for [`ModelInfo::params`]`[i]`, every
     /// `None` (and every missing entry) replaced by its default; derived
@@ -284,6 +295,42 @@ pub trait Vehicle: 'static {
         inputs: &Self::Inputs,
         p: &Self::Params,
     ) -> Self::Jacobians;
+    /// The parameter-only work of the parameter sensitivities.
+    fn sensitivity_coefficients(p: &Self::Params) -> Self::SensitivityCoefficients;
+    /// The configuration-only work of the parameter sensitivities (it holds `dM/dp`).
+    fn sensitivity_configuration(
+        inputs: &Self::Inputs,
+        k: &Self::SensitivityCoefficients,
+    ) -> Self::SensitivityConfiguration;
+    /// True when `c` was built for the configuration inputs of `inputs`.
+    fn sensitivity_is_for(c: &Self::SensitivityConfiguration, inputs: &Self::Inputs) -> bool;
+    /// The partial derivatives of `f` and `M` with respect to the parameters
+    /// [`Vehicle::SENSITIVITY_PARAMS`] at `(q, u, inputs)`: every parameter independent.
+    fn param_sensitivities_in(
+        c: &Self::SensitivityConfiguration,
+        q: &[f64; 6],
+        u: &[f64; 6],
+        inputs: &Self::Inputs,
+    ) -> Self::Sensitivities;
+    /// The chain rule through the derived parameters' formulas for the parameters `p`
+    /// resolved from those with `given[i]` true ([`ModelInfo::params`] order; missing
+    /// entries false).
+    fn param_chain(given: &[bool], p: &Self::Params) -> Self::ParamChain;
+    /// The total derivatives from the partial ones `s`: each derived parameter that was
+    /// not given follows its formula.
+    fn total_sensitivities(
+        chain: &Self::ParamChain,
+        s: &Self::Sensitivities,
+    ) -> Self::Sensitivities;
+}
+
+/// The derivatives of a vehicle's `f` and `M` with respect to its parameters
+/// [`Vehicle::SENSITIVITY_PARAMS`] at one point (issue 26).
+pub trait VehicleSensitivities {
+    /// `df_r/dp_j` row by row: 6 rows of `SENSITIVITY_PARAMS.len()` columns.
+    fn df_dp(&self) -> &[f64];
+    /// `dM/dp_j` for each parameter `j`.
+    fn dm_dp(&self) -> &[[[f64; 6]; 6]];
 }
 
 /// The first derivatives of a vehicle's equations at one point (docs/model.md

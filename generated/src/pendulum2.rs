@@ -361,15 +361,15 @@ fn forcing_k(
     let s_th_q1_q2 = sin_cos(th_q1_q2).0;
     let u1 = u[0usize];
     let u2 = u[1usize];
-    let t0 = k_f_0 * s_th_q1_q2;
-    let t1 = u1 * u1;
-    let t1 = t1 * k_f_1 * s_q2;
-    let o1 = t0 + t1;
     let t0 = k_f_2 * s_q1;
     let t1 = u1 + u2;
     let t1 = t1 * t1;
     let t1 = t1 * k_f_3 * s_q2;
-    let o0 = o1 + t0 + t1;
+    let t2 = k_f_0 * s_th_q1_q2;
+    let t3 = u1 * u1;
+    let t3 = t3 * k_f_1 * s_q2;
+    let o1 = t2 + t3;
+    let o0 = t0 + t1 + o1;
     [o0, o1]
 }
 /// The forcing vector `f` of `M u' = f`, from the parameters

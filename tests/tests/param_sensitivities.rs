@@ -10,7 +10,9 @@ use maarco_generated::model::{Vehicle, VehicleSensitivities};
 use maarco_generated::{maarco, maarco_strip};
 use maarco_tests::reference::DragLaw;
 use maarco_tests::sampling::{CheckPoint, cross_check_points};
-use support::sensitivity::{Derivative, Sensitivities, SensitivityPoint, check_param_sensitivities};
+use support::sensitivity::{
+    Derivative, Sensitivities, SensitivityPoint, check_param_sensitivities,
+};
 
 /// Every `n`th cross-check point (each costs the reference two dual passes per parameter).
 fn every(n: usize) -> Vec<CheckPoint> {
@@ -35,7 +37,10 @@ fn generated<V: Vehicle>(
         .iter()
         .map(|n| {
             let k = V::INFO.param_index(n).expect("a parameter");
-            V::SENSITIVITY_PARAMS.iter().position(|&s| s == k).expect("with sensitivities")
+            V::SENSITIVITY_PARAMS
+                .iter()
+                .position(|&s| s == k)
+                .expect("with sensitivities")
         })
         .collect();
     move |pt: &SensitivityPoint<V>| {

@@ -50,14 +50,37 @@ pub struct Sensitivities {
     pub chain: Vec<Chain>,
 }
 
+/// Parameters per compiled part: one straight-line function for all of them nests
+/// one scope per statement, and past some 3000 statements (the strip model's 18
+/// parameters) LLVM's debug-info writer overflows rustc's stack in a debug build.
+pub const PART: usize = 6;
+
 impl Sensitivities {
-    /// Every entry in the order of the generated function's outputs: `df_dp` row by
-    /// row, then `dm_dp` parameter by parameter.
-    pub fn outputs(&self) -> Vec<Atom> {
-        self.df_dp
+    /// The parameters `cols`' entries in the order of a generated part's outputs:
+    /// `df_dp` row by row (those columns), then `dm_dp` parameter by parameter.
+    pub fn outputs_of(&self, cols: std::ops::Range<usize>) -> Vec<Atom> {
+        let mut out: Vec<Atom> = self
+            .df_dp
             .iter()
-            .chain(&self.dm_dp)
-            .flat_map(|v| v.iter().cloned())
+            .flat_map(|row| row[cols.clone()].iter().cloned())
+            .collect();
+        out.extend(self.dm_dp[cols].iter().flatten().cloned());
+        out
+    }
+
+    /// Every entry, part by part ([`Sensitivities::parts`]).
+    pub fn outputs(&self) -> Vec<Atom> {
+        self.parts()
+            .into_iter()
+            .flat_map(|c| self.outputs_of(c))
+            .collect()
+    }
+
+    /// The parameters' columns in parts of at most [`PART`].
+    pub fn parts(&self) -> Vec<std::ops::Range<usize>> {
+        let n = self.params.len();
+        (0..n.div_ceil(PART))
+            .map(|g| g * PART..((g + 1) * PART).min(n))
             .collect()
     }
 }
@@ -80,7 +103,9 @@ fn declared(model: &Model) -> Result<Vec<usize>> {
             .position(|p| &p.name == name)
             .ok_or_else(|| err(format!("sensitivity parameter `{name}` is not a parameter")))?;
         if chosen[k] {
-            return Err(err(format!("sensitivity parameter `{name}` declared twice")));
+            return Err(err(format!(
+                "sensitivity parameter `{name}` declared twice"
+            )));
         }
         chosen[k] = true;
     }

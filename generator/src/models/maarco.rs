@@ -75,8 +75,8 @@ const PARAMETERS: &[Parameter<'static>] = &[
 /// and `g` is known; leaving them out keeps the generated code small. `rho` moves the
 /// masses derived from it, so they are in the set too.
 const SENSITIVITY_PARAMETERS: &[&str] = &[
-    "rho", "m1", "m2", "m3", "m4", "m5", "m6", "m_rov", "m_px", "m_py", "CD_basic", "CA0",
-    "Cdn", "cm_x", "cm_y", "cm_z", "cI", "k_add",
+    "rho", "m1", "m2", "m3", "m4", "m5", "m6", "m_rov", "m_px", "m_py", "CD_basic", "CA0", "Cdn",
+    "cm_x", "cm_y", "cm_z", "cI", "k_add",
 ];
 
 /// Build the MAARCO model with `options`.

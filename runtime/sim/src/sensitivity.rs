@@ -17,14 +17,14 @@
 //! small change `dq` of the attitude is the rotation `dθ = 2 vec(q̄ (x) dq)` (chassis
 //! components), and the angles move by `W(angles) dθ`, the kinematics' own matrix.
 
+use crate::AttitudeMode;
 use crate::attitude::euler::{self, euler_from_dcm};
 use crate::attitude::quaternion;
 use crate::dynamics::InputSchedule;
+use crate::model::Vec6;
 use crate::rover::Rover;
 use crate::sim::{SimConfig, SimFailure};
 use crate::spd6::Spd6;
-use crate::AttitudeMode;
-use crate::model::Vec6;
 use maarco_generated::model::{Vehicle, VehicleJacobians, VehicleSensitivities};
 use maarco_ode::{Integrator, OdeSystem, Projected, Sampled, Stats};
 use nalgebra::SVector;
@@ -178,7 +178,10 @@ impl<V: Vehicle, S: InputSchedule<Rover<V>>, const P: usize> System<'_, V, S, P>
         &mut self,
         inp: &V::Inputs,
     ) -> Option<&(V::Configuration, V::SensitivityConfiguration, Spd6)> {
-        let same = self.cache.as_ref().is_some_and(|(c, _, _)| V::is_for(c, inp));
+        let same = self
+            .cache
+            .as_ref()
+            .is_some_and(|(c, _, _)| V::is_for(c, inp));
         if !same {
             let c = V::configuration(inp, &self.rover.coefficients);
             let sc = V::sensitivity_configuration(inp, &self.sk);

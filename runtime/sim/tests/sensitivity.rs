@@ -12,12 +12,24 @@ use maarco_sim::{Rover, RoverModel, SimConfig, simulate, simulate_sensitivities}
 fn scenario() -> (InputProfiles, SimConfig) {
     let c = Profile::Constant;
     let profiles = InputProfiles::defaults(&INFO)
-        .with_scalar(&INFO, "T2", Profile::Step(vec![(0.0, 6.0), (1.5, 2.0), (3.0, 5.0)]))
+        .with_scalar(
+            &INFO,
+            "T2",
+            Profile::Step(vec![(0.0, 6.0), (1.5, 2.0), (3.0, 5.0)]),
+        )
         .with_scalar(&INFO, "T5", Profile::Step(vec![(0.0, 4.0), (2.2, 7.0)]))
         .with_scalar(&INFO, "B2", c(0.3))
-        .with_scalar(&INFO, "theta_A", Profile::Smooth(vec![(0.5, 1.57), (2.5, 1.2)]))
+        .with_scalar(
+            &INFO,
+            "theta_A",
+            Profile::Smooth(vec![(0.5, 1.57), (2.5, 1.2)]),
+        )
         .with_scalar(&INFO, "x_p", Profile::Smooth(vec![(1.0, 0.0), (3.0, 0.04)]))
-        .with(&INFO, "vF", InputProfile::Vector([c(0.1), c(-0.05), c(0.0)]));
+        .with(
+            &INFO,
+            "vF",
+            InputProfile::Vector([c(0.1), c(-0.05), c(0.0)]),
+        );
     let cfg = SimConfig {
         duration: 4.0,
         output_interval: 0.5,
@@ -74,14 +86,18 @@ fn sensitivities_equal_central_differences_of_whole_runs() {
     let values = RoverModel::param_values(&rover);
     let mut worst = 0.0f64;
     for (j, &k) in free.iter().enumerate() {
-        let h = 1e-4 * values[k].abs();
-        let (plus, minus) = (
-            run_with(&base, k, values[k] + h, &times),
-            run_with(&base, k, values[k] - h, &times),
-        );
+        // Central differences with steps h and 2h, extrapolated (Richardson): the
+        // truncation error is O(h^4), and h large enough that the runs' own error
+        // (rtol 1e-11) divided by h stays far below 1e-6.
+        let h = 1e-3 * values[k].abs();
+        let at = |x: f64| run_with(&base, k, values[k] + x, &times);
+        let (p1, m1, p2, m2) = (at(h), at(-h), at(2.0 * h), at(-2.0 * h));
         for (n, s) in run.samples.iter().enumerate() {
-            // The scale of the column: its largest entry at this time.
-            let fd: [f64; 12] = std::array::from_fn(|i| (plus[n][i] - minus[n][i]) / (2.0 * h));
+            let fd: [f64; 12] = std::array::from_fn(|i| {
+                let d1 = (p1[n][i] - m1[n][i]) / (2.0 * h);
+                let d2 = (p2[n][i] - m2[n][i]) / (4.0 * h);
+                (4.0 * d1 - d2) / 3.0
+            });
             let scale = fd.iter().fold(0.0f64, |m, x| m.max(x.abs()));
             let err = (0..12)
                 .map(|i| (s.ds[j][i] - fd[i]).abs())
@@ -107,6 +123,9 @@ fn a_parameter_without_sensitivities_is_named() {
     let rover = Rover::<Model>::with_defaults();
     let l1 = INFO.param_index("l1").expect("a parameter");
     let e = simulate_sensitivities(&rover, &[], &[l1], &profiles, &cfg, &[1.0]).unwrap_err();
-    assert!(matches!(&e, SensitivityError::NoSensitivity { name, .. } if name == "l1"), "{e}");
+    assert!(
+        matches!(&e, SensitivityError::NoSensitivity { name, .. } if name == "l1"),
+        "{e}"
+    );
     assert!(e.to_string().contains("CD_basic"), "{e}");
 }

@@ -259,10 +259,10 @@ fn vehicle_items(
                     model.name
                 ))
             })?;
-            let levels = st.levels("param_sensitivities", &s.outputs(), cfg)?;
+            let parts = sensitivity_parts(st, s, cfg)?;
             let sensitivity_fns = sensitivity_items::sensitivity_items(
                 s,
-                &levels,
+                &parts,
                 model.speeds.len(),
                 &j.configuration,
             )?;
@@ -278,6 +278,34 @@ fn vehicle_items(
         ))),
         _ => Ok((TokenStream::new(), TokenStream::new(), false)),
     }
+}
+
+/// The parameter sensitivities compiled in parts ([`crate::derive::sensitivity::PART`]
+/// parameters each, `param_sensitivities_0`, `_1`, ...), their operation counts summed
+/// into one entry per level, `param_sensitivities`.
+fn sensitivity_parts(
+    st: &mut Stager<'_>,
+    s: &crate::derive::sensitivity::Sensitivities,
+    cfg: &crate::derive::configuration::Configuration,
+) -> Result<Vec<stage::Levels>> {
+    let first = st.ops.len();
+    let mut parts = Vec::new();
+    for (g, cols) in s.parts().into_iter().enumerate() {
+        parts.push(st.levels(
+            &format!("param_sensitivities_{g}"),
+            &s.outputs_of(cols),
+            cfg,
+        )?);
+    }
+    let compiled = st.ops.split_off(first);
+    for level in ["", " configuration", " coefficients"] {
+        let total = compiled
+            .iter()
+            .filter(|(n, _)| n.split_once(' ').map_or("", |(_, l)| l) == level.trim())
+            .fold(OpCount::default(), |a, (_, c)| a.plus(c));
+        st.ops.push((format!("param_sensitivities{level}"), total));
+    }
+    Ok(parts)
 }
 
 /// The module's items, as made.

@@ -15,18 +15,17 @@ fn ident(s: &str) -> Ident {
     Ident::new(s, Span::call_site())
 }
 
-/// Every item of a vehicle's parameter sensitivities, `levels` compiled from
-/// [`Sensitivities::outputs`], `configuration` the inputs `M` depends on.
+/// Every item of a vehicle's parameter sensitivities, `parts` compiled from
+/// [`Sensitivities::outputs_of`] of each of [`Sensitivities::parts`], `configuration`
+/// the inputs `M` depends on.
 pub fn sensitivity_items(
     s: &Sensitivities,
-    levels: &Levels,
+    parts: &[Levels],
     nu: usize,
     configuration: &[String],
 ) -> Result<TokenStream> {
-    let ns = s.params.len();
-    let n_out = nu * ns + ns * nu * (nu + 1) / 2;
-    let structure = struct_items(s, nu, n_out);
-    let levels = level_items(levels, configuration, n_out);
+    let structure = struct_items(s);
+    let levels = level_items(s, parts, nu, configuration);
     let chain = chain_items(s)?;
     Ok(quote! {
         #structure
@@ -35,8 +34,8 @@ pub fn sensitivity_items(
     })
 }
 
-/// `NS`, the names, `ParamSensitivities` and its unpacking.
-fn struct_items(s: &Sensitivities, nu: usize, n_out: usize) -> TokenStream {
+/// `NS`, the names, `ParamSensitivities`.
+fn struct_items(s: &Sensitivities) -> TokenStream {
     let ns = s.params.len();
     let names = &s.params;
     let idx = &s.indices;
@@ -48,7 +47,6 @@ fn struct_items(s: &Sensitivities, nu: usize, n_out: usize) -> TokenStream {
     let set_doc = format!(
         " The parameters with generated sensitivities, in [`Params::NAMES`] order: {listed} (the model file's `sensitivity_parameters`)."
     );
-    let _ = nu;
     quote! {
         /// Number of parameters with generated sensitivities ([`SENSITIVITY_PARAMS`]).
         pub const NS: usize = #ns;
@@ -71,28 +69,6 @@ fn struct_items(s: &Sensitivities, nu: usize, n_out: usize) -> TokenStream {
             /// `dM/dp_j` as `dm_dp[j][r][s]`.
             pub dm_dp: [[[f64; NU]; NU]; NS],
         }
-        impl ParamSensitivities {
-            /// Unpack the flat outputs (`df_dp` rows first, then `dm_dp` by upper triangles).
-            fn from_outputs(o: &[f64; #n_out]) -> ParamSensitivities {
-                let mut s = ParamSensitivities {
-                    df_dp: [[0.0; NS]; NU],
-                    dm_dp: [[[0.0; NU]; NU]; NS],
-                };
-                let mut k = 0;
-                for row in s.df_dp.iter_mut() { for x in row.iter_mut() { *x = o[k]; k += 1; } }
-                for m in s.dm_dp.iter_mut() {
-                    for r in 0..NU {
-                        for c in r..NU {
-                            m[r][c] = o[k];
-                            m[c][r] = o[k];
-                            k += 1;
-                        }
-                    }
-                }
-                debug_assert!(k == #n_out);
-                s
-            }
-        }
         impl crate::model::VehicleSensitivities for ParamSensitivities {
             fn df_dp(&self) -> &[f64] { self.df_dp.as_flattened() }
             fn dm_dp(&self) -> &[[[f64; 6]; 6]] { &self.dm_dp }
@@ -100,28 +76,75 @@ fn struct_items(s: &Sensitivities, nu: usize, n_out: usize) -> TokenStream {
     }
 }
 
-/// `SensitivityCoefficients`, `SensitivityConfiguration`, the per-call program and
-/// `param_sensitivities` from `Params`.
-fn level_items(levels: &Levels, configuration: &[String], n_out: usize) -> TokenStream {
+/// `SensitivityCoefficients`, `SensitivityConfiguration`, the per-call programs (one per
+/// part) and `param_sensitivities` from `Params`.
+fn level_items(
+    s: &Sensitivities,
+    parts: &[Levels],
+    nu: usize,
+    configuration: &[String],
+) -> TokenStream {
     let key_ids: Vec<Ident> = configuration.iter().map(|s| ident(s)).collect();
-    let (kn, cn) = (levels.coefficients.len, levels.configuration.len);
-    let (kstmts, cstmts, call) = (
-        &levels.coefficients.stmts,
-        &levels.configuration.stmts,
-        &levels.call,
-    );
-    let outs = outputs(n_out);
+    let ranges = s.parts();
+    let n = parts.len();
+    let k_ids: Vec<Ident> = (0..n).map(|g| ident(&format!("k{g}"))).collect();
+    let c_ids: Vec<Ident> = (0..n).map(|g| ident(&format!("c{g}"))).collect();
+    let fn_ids: Vec<Ident> = (0..n)
+        .map(|g| ident(&format!("param_sensitivities_c{g}")))
+        .collect();
+    let kn: Vec<usize> = parts.iter().map(|l| l.coefficients.len).collect();
+    let cn: Vec<usize> = parts.iter().map(|l| l.configuration.len).collect();
+    let kstmts: Vec<&TokenStream> = parts.iter().map(|l| &l.coefficients.stmts).collect();
+    let cstmts: Vec<&TokenStream> = parts.iter().map(|l| &l.configuration.stmts).collect();
+    let mut programs = Vec::new();
+    let mut unpack = Vec::new();
+    for (g, (l, r)) in parts.iter().zip(&ranges).enumerate() {
+        let n_out = nu * r.len() + r.len() * nu * (nu + 1) / 2;
+        let outs = outputs(n_out);
+        let (f, c, call) = (&fn_ids[g], &c_ids[g], &l.call);
+        let cng = cn[g];
+        programs.push(quote! {
+            fn #f(q: &[f64; NQ], u: &[f64; NU], r_c_o: &[[f64; 3]; 3], inputs: &Inputs, c: &[f64; #cng]) -> [f64; #n_out] {
+                let _ = (q, u, r_c_o, inputs, c);
+                #call
+                [#(#outs),*]
+            }
+        });
+        let (a, b) = (r.start, r.end);
+        unpack.push(quote! {
+            {
+                let o = #f(q, u, &r_c_o, inputs, &self.#c);
+                let mut k = 0;
+                for r in 0..NU {
+                    for j in #a..#b {
+                        s.df_dp[r][j] = o[k];
+                        k += 1;
+                    }
+                }
+                for j in #a..#b {
+                    for r in 0..NU {
+                        for c in r..NU {
+                            s.dm_dp[j][r][c] = o[k];
+                            s.dm_dp[j][c][r] = o[k];
+                            k += 1;
+                        }
+                    }
+                }
+                debug_assert!(k == #n_out);
+            }
+        });
+    }
     quote! {
         /// The parameter-only work of the [`ParamSensitivities`]: build once per parameter set.
         #[derive(Clone, Copy, Debug, PartialEq)]
         pub struct SensitivityCoefficients {
-            k: [f64; #kn],
+            #(#k_ids: [f64; #kn],)*
         }
         impl SensitivityCoefficients {
             /// The coefficients of the parameters `p`.
             pub fn new(p: &Params) -> SensitivityCoefficients {
                 let _ = p;
-                SensitivityCoefficients { k: { #kstmts } }
+                SensitivityCoefficients { #(#k_ids: { #kstmts },)* }
             }
             /// The [`SensitivityConfiguration`] of `inputs`.
             pub fn configuration(&self, inputs: &Inputs) -> SensitivityConfiguration {
@@ -133,18 +156,23 @@ fn level_items(levels: &Levels, configuration: &[String], n_out: usize) -> Token
         #[derive(Clone, Copy, Debug, PartialEq)]
         pub struct SensitivityConfiguration {
             key: [f64; NZ],
-            c: [f64; #cn],
+            #(#c_ids: [f64; #cn],)*
         }
         impl SensitivityConfiguration {
             fn key(inputs: &Inputs) -> [f64; NZ] {
                 [#(inputs.#key_ids),*]
             }
             /// The configuration of `inputs` (only its configuration inputs are read).
-            pub fn new(inputs: &Inputs, k: &SensitivityCoefficients) -> SensitivityConfiguration {
-                let k = &k.k;
-                let _ = (inputs, k);
-                let c = { #cstmts };
-                SensitivityConfiguration { key: SensitivityConfiguration::key(inputs), c }
+            pub fn new(inputs: &Inputs, coefficients: &SensitivityCoefficients) -> SensitivityConfiguration {
+                let _ = inputs;
+                SensitivityConfiguration {
+                    key: SensitivityConfiguration::key(inputs),
+                    #(#c_ids: {
+                        let k = &coefficients.#k_ids;
+                        let _ = k;
+                        #cstmts
+                    },)*
+                }
             }
             /// True when this configuration was built for the configuration inputs of
             /// `inputs` (bitwise equal values).
@@ -160,14 +188,16 @@ fn level_items(levels: &Levels, configuration: &[String], n_out: usize) -> Token
             /// for the configuration inputs of `inputs` (checked in debug builds).
             pub fn param_sensitivities(&self, q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs) -> ParamSensitivities {
                 debug_assert!(self.is_for(inputs), "configuration built for other inputs");
-                ParamSensitivities::from_outputs(&param_sensitivities_c(q, u, &attitude(q), inputs, &self.c))
+                let r_c_o = attitude(q);
+                let mut s = ParamSensitivities {
+                    df_dp: [[0.0; NS]; NU],
+                    dm_dp: [[[0.0; NU]; NU]; NS],
+                };
+                #(#unpack)*
+                s
             }
         }
-        fn param_sensitivities_c(q: &[f64; NQ], u: &[f64; NU], r_c_o: &[[f64; 3]; 3], inputs: &Inputs, c: &[f64; #cn]) -> [f64; #n_out] {
-            let _ = (q, u, r_c_o, inputs, c);
-            #call
-            [#(#outs),*]
-        }
+        #(#programs)*
         /// The partial derivatives of `f` and `M` with respect to [`SENSITIVITY_PARAMS`] at
         /// `(q, u, inputs)` ([`ParamSensitivities`]), from the parameters
         /// ([`SensitivityConfiguration::param_sensitivities`] reuses its parts).

@@ -301,9 +301,17 @@ fn compile_levels(
     ))
 }
 
-/// The prefix of a function's coefficient symbols at one level, e.g. `k_f_`.
+/// The prefix of a function's coefficient symbols at one level, e.g. `k_f_`; a
+/// function compiled in parts (`param_sensitivities_2`) keeps its part's number, so
+/// the parts' symbols differ (`k_p2_`).
 fn prefix(level: &str, function: &str) -> String {
-    format!("{level}_{}_", function.chars().next().unwrap_or('k'))
+    let first = function.chars().next().unwrap_or('k');
+    match function.rsplit_once('_') {
+        Some((_, n)) if !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()) => {
+            format!("{level}_{first}{n}_")
+        }
+        _ => format!("{level}_{first}_"),
+    }
 }
 
 /// The aliases of `M`'s hoisting and of a configuration part together: a name
