@@ -85,55 +85,14 @@ fn level_items(
     configuration: &[String],
 ) -> TokenStream {
     let key_ids: Vec<Ident> = configuration.iter().map(|s| ident(s)).collect();
-    let ranges = s.parts();
     let n = parts.len();
     let k_ids: Vec<Ident> = (0..n).map(|g| ident(&format!("k{g}"))).collect();
     let c_ids: Vec<Ident> = (0..n).map(|g| ident(&format!("c{g}"))).collect();
-    let fn_ids: Vec<Ident> = (0..n)
-        .map(|g| ident(&format!("param_sensitivities_c{g}")))
-        .collect();
     let kn: Vec<usize> = parts.iter().map(|l| l.coefficients.len).collect();
     let cn: Vec<usize> = parts.iter().map(|l| l.configuration.len).collect();
     let kstmts: Vec<&TokenStream> = parts.iter().map(|l| &l.coefficients.stmts).collect();
     let cstmts: Vec<&TokenStream> = parts.iter().map(|l| &l.configuration.stmts).collect();
-    let mut programs = Vec::new();
-    let mut unpack = Vec::new();
-    for (g, (l, r)) in parts.iter().zip(&ranges).enumerate() {
-        let n_out = nu * r.len() + r.len() * nu * (nu + 1) / 2;
-        let outs = outputs(n_out);
-        let (f, c, call) = (&fn_ids[g], &c_ids[g], &l.call);
-        let cng = cn[g];
-        programs.push(quote! {
-            fn #f(q: &[f64; NQ], u: &[f64; NU], r_c_o: &[[f64; 3]; 3], inputs: &Inputs, c: &[f64; #cng]) -> [f64; #n_out] {
-                let _ = (q, u, r_c_o, inputs, c);
-                #call
-                [#(#outs),*]
-            }
-        });
-        let (a, b) = (r.start, r.end);
-        unpack.push(quote! {
-            {
-                let o = #f(q, u, &r_c_o, inputs, &self.#c);
-                let mut k = 0;
-                for r in 0..NU {
-                    for j in #a..#b {
-                        s.df_dp[r][j] = o[k];
-                        k += 1;
-                    }
-                }
-                for j in #a..#b {
-                    for r in 0..NU {
-                        for c in r..NU {
-                            s.dm_dp[j][r][c] = o[k];
-                            s.dm_dp[j][c][r] = o[k];
-                            k += 1;
-                        }
-                    }
-                }
-                debug_assert!(k == #n_out);
-            }
-        });
-    }
+    let (programs, unpack) = part_programs(s, parts, nu, &cn);
     quote! {
         /// The parameter-only work of the [`ParamSensitivities`]: build once per parameter set.
         #[derive(Clone, Copy, Debug, PartialEq)]
@@ -205,6 +164,60 @@ fn level_items(
             SensitivityCoefficients::new(p).configuration(inputs).param_sensitivities(q, u, inputs)
         }
     }
+}
+
+/// Each part's per-call program and the code that unpacks its outputs into
+/// `ParamSensitivities` (`s`) in `SensitivityConfiguration::param_sensitivities`.
+fn part_programs(
+    s: &Sensitivities,
+    parts: &[Levels],
+    nu: usize,
+    cn: &[usize],
+) -> (Vec<TokenStream>, Vec<TokenStream>) {
+    let ranges = s.parts();
+    let fn_ids: Vec<Ident> = (0..parts.len())
+        .map(|g| ident(&format!("param_sensitivities_c{g}")))
+        .collect();
+    let c_ids: Vec<Ident> = (0..parts.len()).map(|g| ident(&format!("c{g}"))).collect();
+    let mut programs = Vec::new();
+    let mut unpack = Vec::new();
+    for (g, (l, r)) in parts.iter().zip(&ranges).enumerate() {
+        let n_out = nu * r.len() + r.len() * nu * (nu + 1) / 2;
+        let outs = outputs(n_out);
+        let (f, c, call) = (&fn_ids[g], &c_ids[g], &l.call);
+        let cng = cn[g];
+        programs.push(quote! {
+            fn #f(q: &[f64; NQ], u: &[f64; NU], r_c_o: &[[f64; 3]; 3], inputs: &Inputs, c: &[f64; #cng]) -> [f64; #n_out] {
+                let _ = (q, u, r_c_o, inputs, c);
+                #call
+                [#(#outs),*]
+            }
+        });
+        let (a, b) = (r.start, r.end);
+        unpack.push(quote! {
+            {
+                let o = #f(q, u, &r_c_o, inputs, &self.#c);
+                let mut k = 0;
+                for r in 0..NU {
+                    for j in #a..#b {
+                        s.df_dp[r][j] = o[k];
+                        k += 1;
+                    }
+                }
+                for j in #a..#b {
+                    for r in 0..NU {
+                        for c in r..NU {
+                            s.dm_dp[j][r][c] = o[k];
+                            s.dm_dp[j][c][r] = o[k];
+                            k += 1;
+                        }
+                    }
+                }
+                debug_assert!(k == #n_out);
+            }
+        });
+    }
+    (programs, unpack)
 }
 
 /// `ParamChain`: `D = d(resolved)/d(given)` within the set, from the derived
