@@ -9,7 +9,8 @@
 //! the dev build, a C importer built (`bindings/fmi/tests/importer.c`, against FMPy's copy
 //! of the standard's headers), and the Python tests (`bindings/fmi/tests/test_fmu.py`:
 //! FMPy's validation, the six paper cases in both interface types against `maarco
-//! paper`, derivatives, states, bad calls, the C importer).
+//! paper` and against the independent reference's own run of them
+//! (`tests/examples/paper_reference.rs`), derivatives, states, bad calls, the C importer).
 
 use crate::python::{self, Venv};
 use crate::{cargo, describe, root, run};
@@ -131,6 +132,13 @@ fn package_dir(venv: &Venv, name: &str) -> Result<PathBuf, String> {
 pub fn check() -> Result<(), String> {
     let fmus = pack(None, true)?;
     run(cargo().args(["build", "-p", "maarco-cli", "--bin", "maarco"]))?;
+    run(cargo().args([
+        "build",
+        "-p",
+        "maarco-tests",
+        "--example",
+        "paper_reference",
+    ]))?;
     let root = root();
     let venv = python::venv(&root)?;
     let target = crate::model_change::target_dir(&root);
@@ -159,6 +167,10 @@ pub fn check() -> Result<(), String> {
         .arg(root.join("bindings/fmi/tests/test_fmu.py"))
         .env("MAARCO_FMUS", fmu_list.join(":"))
         .env("MAARCO_CLI", target.join("debug/maarco"))
+        .env(
+            "MAARCO_PAPER_REFERENCE",
+            target.join("debug/examples/paper_reference"),
+        )
         .env("MAARCO_FMU_IMPORTER", &importer)
         .env("MAARCO_FMU_WORK", dir.join("work")))
 }

@@ -4,10 +4,14 @@ loads the binary with dlopen (importer.c). `cargo xtask test` runs this file wit
 
     MAARCO_FMUS          the FMUs, separated by ':'
     MAARCO_CLI           the `maarco` binary (its `paper` runs are the reference)
+    MAARCO_PAPER_REFERENCE  the independent reference's program for the same cases
+                         (tests/examples/paper_reference.rs: its own equations, inputs and
+                         integrator at 1e-12; nothing generated)
     MAARCO_FMU_IMPORTER  the compiled importer.c
     MAARCO_FMU_WORK      a scratch directory
 
-Every expected number comes from running `maarco paper` here, never from a copy.
+Every expected number comes from running `maarco paper` or the reference here, never from
+a copy.
 """
 
 import csv
@@ -30,6 +34,7 @@ from fmpy.validation import validate_fmu
 FMUS = [p for p in os.environ.get("MAARCO_FMUS", "").split(":") if p]
 CLI = os.environ.get("MAARCO_CLI", "maarco")
 IMPORTER = os.environ.get("MAARCO_FMU_IMPORTER")
+REFERENCE = os.environ.get("MAARCO_PAPER_REFERENCE")
 WORK = os.environ.get("MAARCO_FMU_WORK", "/tmp/maarco-fmu-work")
 
 # The paper's cases: the scenario files `maarco paper` embeds and runs.
@@ -73,6 +78,17 @@ def paper_rows(model, case):
     with open(os.path.join(d, case + ".csv")) as f:
         lines = [l for l in f if not l.startswith("#")]
     return [{k: float(v) for k, v in r.items()} for r in csv.DictReader(lines)]
+
+
+def reference_rows(model, case):
+    """The independent reference's rows of `case` (its program run once for all)."""
+    assert REFERENCE and os.path.exists(REFERENCE), "MAARCO_PAPER_REFERENCE names no program"
+    d = os.path.join(WORK, "reference")
+    if not os.path.exists(os.path.join(d, model, case + ".csv")):
+        shutil.rmtree(d, ignore_errors=True)
+        subprocess.run([REFERENCE, d], check=True, capture_output=True)
+    with open(os.path.join(d, model, case + ".csv")) as f:
+        return [{k: float(v) for k, v in r.items()} for r in csv.DictReader(f)]
 
 
 def dcm_from_euler(phi, theta, psi):
@@ -168,7 +184,7 @@ def test_model_description(extracted):
 
 def compare(md, result, rows, label):
     """Largest differences of position, attitude matrix and kinetic energy against the
-    CLI's rows, at the CLI's times."""
+    rows (the CLI's or the reference's), at their times."""
     t = result["time"]
     pos_err = att_err = ke_err = 0.0
     for r in rows:
@@ -210,6 +226,14 @@ def test_paper_case(fmus, extracted, model, case, kind):
     assert pos <= 1e-6, f"position off by {pos} m"
     assert att <= 1e-6, f"attitude matrix off by {att}"
     assert ke <= 1e-6 * (1 + max(abs(r["kinetic_energy"]) for r in rows))
+    # And against the independent reference (its own inputs for the case, its own
+    # integrator at 1e-12): the same bound, from a run that shares nothing with ours.
+    ref = reference_rows(model, case)
+    assert len(ref) == len(rows)
+    pos, att, ke = compare(md, result, ref, f"{model} {case} {kind} vs the reference")
+    assert pos <= 1e-6, f"position off the reference by {pos} m"
+    assert att <= 1e-6, f"attitude matrix off the reference by {att}"
+    assert ke <= 1e-6 * (1 + max(abs(r["kinetic_energy"]) for r in ref))
 
 
 def test_six_cases():
