@@ -6,7 +6,7 @@
 //! 1.17 a mechanical C translation of the Fortran (SciPy's `integrate/_dop`, pull request
 //! 21683), no longer the Fortran compiled. The Fortran itself, built here with gfortran,
 //! gives the same counters and final state on the run from a long first step and is the
-//! reference of `pinned_dense.rs`. The runs are made by
+//! reference of `pinned_rk.rs`. The runs are made by
 //! `scripts/dopri5_reference.py`, whose docstring gives the options: scalar tolerances,
 //! Hairer's default controller (safety 0.9, step ratio in [0.2, 10], beta 0.04), HINIT,
 //! no step limit. The problems: an eccentric Kepler orbit over three periods at two

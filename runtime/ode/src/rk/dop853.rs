@@ -18,9 +18,8 @@
 //! of April 25, 1996, as shipped in SciPy: `scipy/integrate/dop/dop853.f`) and checked
 //! against SciPy's `scipy/integrate/_ivp/dop853_coefficients.py`. The tests check the row
 //! sums and quadrature conditions, the local orders 9 (solution) and 8 (dense output) on a
-//! nonlinear problem, and bit-for-bit agreement with that Fortran code (steps, evaluation
-//! counts, final state here; dense-output samples in `tests/pinned_dense.rs`) on a Kepler
-//! orbit.
+//! nonlinear problem; `tests/pinned_rk.rs` pins the steps, evaluation counts, final states
+//! and dense-output samples bit for bit to a gfortran build of that Fortran code.
 //!
 //! Caveat: the dense output's error is not part of the error estimate, and is one order
 //! lower than the step's local error; on long steps (the 7th-order method takes steps of
@@ -423,7 +422,7 @@ mod tests {
     use super::*;
     use crate::common::testing::{Kepler, Run, kepler_exact, kepler0, osc_max_error, slope};
     use crate::{Integrator, Method, OdeSystem, Options, Sampled};
-    use nalgebra::{SVector, Vector2, Vector4};
+    use nalgebra::{SVector, Vector2};
 
     /// DOP853 with `opts` (whatever its method).
     fn dop853(opts: Options) -> Options {
@@ -502,63 +501,6 @@ mod tests {
         for k in 1..=5 {
             let q: f64 = ec.iter().map(|(e, c)| e * c.powi(k - 1)).sum();
             assert!(q.abs() < 1e-13, "error coefficients, order {k}: {q}");
-        }
-    }
-
-    /// Bit-for-bit agreement with Hairer's Fortran DP86CO/HINIT853 (dop853.f, compiled with
-    /// gfortran, ITOL = 0, HMAX = 1e300, default SAFE/FAC1/FAC2/BETA) on the Kepler orbit
-    /// over three periods: the same accepted and rejected steps, the same evaluations and
-    /// the same final state to the last bit (printed with 17 digits there).
-    #[test]
-    fn reproduces_hairers_dop853() {
-        let t_end = 6.0 * std::f64::consts::PI;
-        let cases = [
-            (
-                1e-6,
-                (46, 17, 741),
-                [
-                    5.0000034517732961e-01,
-                    6.8538767586445726e-05,
-                    -1.5713789740912087e-04,
-                    1.7320489416933200e+00,
-                ],
-            ),
-            (
-                1e-9,
-                (93, 29, 1437),
-                [
-                    4.9999999985056875e-01,
-                    1.0146632211521789e-07,
-                    -2.3542736557469190e-07,
-                    1.7320508057859760e+00,
-                ],
-            ),
-            (
-                1e-12,
-                (204, 29, 2769),
-                [
-                    4.9999999999924144e-01,
-                    -1.6499360905308791e-11,
-                    3.5889832772362240e-11,
-                    1.7320508075696743e+00,
-                ],
-            ),
-        ];
-        for (rtol, (acc, rej, nfcn), y_ref) in cases {
-            let o = dop853(Options {
-                rtol,
-                atol: rtol * 1e-3,
-                ..Options::default()
-            });
-            let mut run = Integrator::new(0.0, kepler0(), o);
-            let y = run.advance_to(&mut Kepler, t_end, ()).unwrap();
-            let st = run.stats();
-            assert_eq!(
-                (st.accepted, st.rejected, st.evaluations),
-                (acc, rej, nfcn),
-                "rtol {rtol:e}"
-            );
-            assert_eq!(y, Vector4::from(y_ref), "rtol {rtol:e}");
         }
     }
 

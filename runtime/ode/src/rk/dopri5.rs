@@ -5,7 +5,7 @@
 //! Lund-stabilized controller with Hairer's defaults (safety 0.9, `h` between 0.2 and 10
 //! times the last, beta 0.04). The coefficients are Hairer's `CDOPRI`; the tests pin the
 //! steps, evaluations and final states (`tests/pinned_dopri5.rs`) and the dense-output
-//! samples (`tests/pinned_dense.rs`) to that Fortran code, bit for bit.
+//! samples (`tests/pinned_rk.rs`) to that Fortran code, bit for bit.
 
 use super::tableau::{Control, Dense, Estimate, Node, OneTerm, Stage, Tableau};
 

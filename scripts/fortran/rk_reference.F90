@@ -1,18 +1,19 @@
 ! Reference runs of Hairer's DOP853 and DOPRI5 (`dop853.f`, `dopri5.f`, version of April 25,
-! 1996) that pin maarco-ode's dense output: the Kepler orbit of eccentricity 0.5 over three
-! periods at rtol 1e-9, atol 1e-12 (ITOL = 0, Hairer's default controller, HINIT,
-! HMAX = 1e300), sampled every 0.1 by CONTD8 or CONTD5 (IOUT = 2, dense output of every
-! component), written to standard output in the format runtime/ode/tests/data/dop853_dense.txt
-! and dopri5_dense.txt hold: the counters (accepted steps, all rejected steps:
+! 1996) that pin maarco-ode's two Runge-Kutta methods: the Kepler orbit of eccentricity 0.5
+! over three periods at rtol 1e-9, atol 1e-12 (ITOL = 0, Hairer's default controller,
+! HINIT, HMAX = 1e300), sampled every 0.1 by CONTD8 or CONTD5 (IOUT = 2, dense output of
+! every component), written to standard output in the format runtime/ode/tests/data/dop853_fortran.txt
+! and dopri5_fortran.txt hold: the counters (accepted steps, all rejected steps:
 ! NSTEP - NACCPT), the final state, and each sample (time and state). An output time at a
-! step's end is that step's solution, as in maarco-ode. Then a second run without output,
-! from a first step of 2 (10^4 times too long) at rtol 1e-10, atol 1e-13, whose
-! rejections the step-size factor's lower bound shrinks: its counters (accepted, all
-! rejected, evaluations: IWORK(17)) and final state. Its only own code is this driver,
+! step's end is that step's solution, as in maarco-ode. Then runs without output: from
+! HINIT at rtol 1e-6, 1e-9 and 1e-12 (atol 1e-3 rtol), and from a first step of 2 (10^4
+! times too long) at rtol 1e-10, atol 1e-13, whose rejections the step-size factor's lower
+! bound shrinks: for each, a line `LABEL_counts` (accepted, all rejected, evaluations:
+! IWORK(17)) and a line `LABEL_final` (the state at the end). Its only own code is this driver,
 ! built once per method (the two codes both define HINIT, so they are not linked together),
 ! with gfortran 12 at -O2 for baseline x86-64 (no FMA), as the Rust code:
-!   gfortran -O2 -cpp -DRK_DOP853 rk_dense_reference.F90 dop853.f -o dop853_dense
-!   gfortran -O2 -cpp          rk_dense_reference.F90 dopri5.f -o dopri5_dense
+!   gfortran -O2 -cpp -DRK_DOP853 rk_reference.F90 dop853.f -o dop853_reference
+!   gfortran -O2 -cpp          rk_reference.F90 dopri5.f -o dopri5_reference
 #ifdef RK_DOP853
 #define METHOD dop853
 #define NAME "DOP853 (dop853.f"
@@ -62,7 +63,7 @@ contains
   end subroutine solout
 end module kepler
 
-program rk_dense_reference
+program rk_reference
   use kepler
   implicit none
   integer, parameter :: n = 4, lwork = NSTAGES * n + NCON * n + 21, liwork = n + 21
@@ -81,25 +82,35 @@ program rk_dense_reference
   iwork(1) = 1000000
   iwork(5) = n
   write (*, '(a)') "# Hairer's " // NAME // &
-    ", April 25, 1996), driven by scripts/fortran/rk_dense_reference.F90"
+    ", April 25, 1996), driven by scripts/fortran/rk_reference.F90"
   write (*, '(a)') '# (gfortran 12, -O2, baseline x86-64): the Kepler orbit at rtol 1e-9, sampled every 0.1.'
   call METHOD(n, fcn, x, y, xend, rtol, atol, 0, solout, 2, work, lwork, iwork, liwork, &
               rpar, ipar, idid)
   if (idid /= 1) stop 'failed'
   write (*, '(a, 2(1x, i0))') 'counts', iwork(19), iwork(18) - iwork(19)
   write (*, '(a, *(1x, es25.17e3))') 'final', y
-  x = 0.0d0
-  y = [1.0d0 - ecc, 0.0d0, 0.0d0, sqrt((1.0d0 + ecc) / (1.0d0 - ecc))]
-  rtol = 1.0d-10
-  atol = 1.0d-13
-  work = 0.0d0
-  work(6) = 1.0d300
-  work(7) = 2.0d0
-  iwork = 0
-  iwork(1) = 1000000
-  call METHOD(n, fcn, x, y, xend, rtol, atol, 0, solout, 0, work, lwork, iwork, liwork, &
-              rpar, ipar, idid)
-  if (idid /= 1) stop 'failed'
-  write (*, '(a, 3(1x, i0))') 'first_step_counts', iwork(19), iwork(18) - iwork(19), iwork(17)
-  write (*, '(a, *(1x, es25.17e3))') 'first_step_final', y
-end program rk_dense_reference
+  call plain('hinit_1e-6', 1.0d-6, 1.0d-9, 0.0d0)
+  call plain('hinit_1e-9', 1.0d-9, 1.0d-12, 0.0d0)
+  call plain('hinit_1e-12', 1.0d-12, 1.0d-15, 0.0d0)
+  call plain('first_step', 1.0d-10, 1.0d-13, 2.0d0)
+contains
+  ! One run over the same interval without output, from a first step h0 (0: HINIT).
+  subroutine plain(label, rt, at, h0)
+    character(*), intent(in) :: label
+    double precision, intent(in) :: rt, at, h0
+    x = 0.0d0
+    y = [1.0d0 - ecc, 0.0d0, 0.0d0, sqrt((1.0d0 + ecc) / (1.0d0 - ecc))]
+    rtol = rt
+    atol = at
+    work = 0.0d0
+    work(6) = 1.0d300
+    work(7) = h0
+    iwork = 0
+    iwork(1) = 1000000
+    call METHOD(n, fcn, x, y, xend, rtol, atol, 0, solout, 0, work, lwork, iwork, liwork, &
+                rpar, ipar, idid)
+    if (idid /= 1) stop 'failed'
+    write (*, '(a, 3(1x, i0))') label // '_counts', iwork(19), iwork(18) - iwork(19), iwork(17)
+    write (*, '(a, *(1x, es25.17e3))') label // '_final', y
+  end subroutine plain
+end program rk_reference
