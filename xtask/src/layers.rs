@@ -8,7 +8,8 @@
 //!   directly or around a longer loop (a module's use of its parent, `super::X`, is no
 //!   edge: the parent is the folder's own file).
 //! - **Short functions.** No function longer than [`MAX_FN_LINES`] lines, unless a line
-//!   `// over 120 lines: REASON` stands in the comments above it.
+//!   `// over 120 lines: REASON` stands in the comments above it; checked in the runtime
+//!   crates too ([`check_lengths`]).
 //!
 //! A module's uses are the paths its code names that start with `crate::`, `super::` or
 //! `self::`, `use` trees with braces included, each resolved to the longest module path it
@@ -290,7 +291,7 @@ fn resolve(
 }
 
 /// Every function longer than [`MAX_FN_LINES`] without a reason above it, as
-/// `path:line: fn name (n lines)`; and how many functions there were.
+/// `path:line: fn name (n lines): over ...`; and how many functions there were.
 fn long_functions(path: &str, text: &str) -> (Vec<String>, usize) {
     let lines: Vec<&str> = text.lines().collect();
     let mut long = Vec::new();
@@ -331,7 +332,11 @@ fn long_functions(path: &str, text: &str) -> (Vec<String>, usize) {
             .take_while(|l| l.starts_with("//") || l.starts_with("#["))
             .any(|l| l.starts_with(LONG_REASON));
         if !reason {
-            long.push(format!("{path}:{}: fn {name} ({n} lines)", i + 1));
+            long.push(format!(
+                "{path}:{}: fn {name} ({n} lines): over {MAX_FN_LINES} lines, with no \
+                 `{LONG_REASON} REASON` above it",
+                i + 1
+            ));
         }
     }
     (long, count)
@@ -368,9 +373,7 @@ pub fn check(sources: &[Source], layers: &[&[&str]]) -> Result<Counts, Vec<Strin
     for s in sources {
         let (long, n) = long_functions(&s.path, &s.text);
         functions += n;
-        errors.extend(long.into_iter().map(|l| {
-            format!("{l}: over {MAX_FN_LINES} lines, with no `{LONG_REASON} REASON` above it")
-        }));
+        errors.extend(long);
         let Some(here) = module_of(&s.path) else {
             continue;
         };
@@ -502,6 +505,23 @@ fn find_cycle(edges: &[BTreeSet<usize>]) -> Option<Vec<usize>> {
         }
     }
     None
+}
+
+/// The function lengths alone, for a crate with no layers checked here (the runtime's):
+/// the long functions, or how many were measured.
+pub fn check_lengths(sources: &[Source]) -> Result<usize, Vec<String>> {
+    let mut errors = Vec::new();
+    let mut functions = 0;
+    for s in sources {
+        let (long, n) = long_functions(&s.path, &s.text);
+        functions += n;
+        errors.extend(long);
+    }
+    if errors.is_empty() {
+        Ok(functions)
+    } else {
+        Err(errors)
+    }
 }
 
 /// Every `.rs` file below `src`.
