@@ -76,6 +76,7 @@ fn dispatch(cli: Cli, io: Streams<'_>) -> Result<i32, Error> {
         Command::Eval(args) => commands::eval::run(args, io),
         Command::Linearize(args) => commands::linearize::run(args, io),
         Command::Trim(args) => commands::trim::run(args, io),
+        Command::Fit(args) => commands::fit::run(args, io),
         Command::Models => commands::models::run(io),
     }
 }

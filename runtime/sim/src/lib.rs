@@ -19,6 +19,9 @@
 //! - [`grid`]: [`OutputGrid`], the output times of a run, generated as needed.
 //! - [`profiles`]: [`Profile`] (one input over time) and [`InputProfiles`] (all of them).
 //! - [`scenario`]: [`Scenario`], one complete simulation setup.
+//! - [`fit`]: parameters of a run fitted to measured states (weighted, bounded
+//!   Levenberg-Marquardt on the exact sensitivities), their uncertainties and
+//!   identifiability.
 //! - [`sensitivity`]: forward sensitivities of a run, `dy/dp` integrated with the state
 //!   from the generated parameter sensitivities ([`simulate_sensitivities`]).
 //! - [`sim`]: [`simulate_with`] (one run, rows streamed to an [`Observer`] as they are
@@ -38,6 +41,7 @@ pub mod attitude;
 pub mod batch;
 pub mod control;
 pub mod dynamics;
+pub mod fit;
 pub mod grid;
 pub mod linear;
 pub mod mass;

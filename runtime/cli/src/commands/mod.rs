@@ -6,12 +6,14 @@
 //! - [`eval`]: `M`, `f`, `q'` (and the Jacobians) of JSON cases.
 //! - [`linearize`], [`trim`]: a scenario's point, its linearization and modes.
 //! - [`models`]: every model's parameters and inputs.
+//! - [`fit`]: parameters of a scenario fitted to a measured run.
 //!
 //! Each returns `Ok(exit code)` after running (0, 1 when a run failed or its output could
 //! not be written, 130 when interrupted) or `Err` for what stopped it before it had done
 //! anything (bad input: exit code 2).
 
 pub mod eval;
+pub mod fit;
 pub mod linearize;
 pub mod models;
 pub mod paper;
