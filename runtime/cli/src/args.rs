@@ -36,7 +36,7 @@ pub enum Command {
     /// The trim point u* (u' = 0) at the scenario's initial q with its inputs held at
     /// their t = 0 values, from its initial u, and the modes there.
     Trim(commands::trim::Args),
-    /// Fit parameters of a scenario (its [params] the first guess) to a measured run
+    /// Fit parameters of a scenario (its `[params]` the first guess) to a measured run
     /// (CSV of t and state columns): estimates, standard errors, correlations,
     /// identifiability; a table, and the JSON and a figure with --out.
     Fit(commands::fit::Args),

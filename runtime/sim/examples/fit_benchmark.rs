@@ -13,20 +13,16 @@ use maarco_sim::profiles::{InputProfile, InputProfiles, Profile};
 use maarco_sim::scenario::Scenario;
 use maarco_sim::{Rover, SimConfig, simulate};
 
-/// The 30 s tank run: thrust steps, the left arm turning, a weak current.
+/// The 30 s tank run: gentle thrust steps, the left arm turning a little, a weak current.
 fn scenario() -> Scenario {
     let c = Profile::Constant;
     let inputs = InputProfiles::defaults(&INFO)
         .with_scalar(
             &INFO,
             "T2",
-            Profile::Step(vec![(0.0, 8.0), (8.0, 3.0), (16.0, 6.0), (24.0, 2.0)]),
+            Profile::Step(vec![(0.0, 4.0), (10.0, 2.0), (20.0, 3.0)]),
         )
-        .with_scalar(
-            &INFO,
-            "T5",
-            Profile::Step(vec![(0.0, 5.0), (12.0, 9.0), (20.0, 4.0)]),
-        )
+        .with_scalar(&INFO, "T5", Profile::Step(vec![(0.0, 3.0), (15.0, 4.0)]))
         .with_scalar(&INFO, "B2", c(4.905))
         .with_scalar(&INFO, "B5", c(4.905))
         .with_scalar(

@@ -21,7 +21,7 @@ use std::path::{Path, PathBuf};
 /// `maarco fit`'s arguments.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// The scenario TOML file: the run's inputs, initial state and model; its [params]
+    /// The scenario TOML file: the run's inputs, initial state and model; its `[params]`
     /// are the first guess.
     pub file: PathBuf,
     /// The measured run: a CSV with `t` and any of the state columns (`#` comments).
