@@ -647,8 +647,12 @@ fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
     })?;
     s.run("FMUs: FMPy and a C importer (dev build)", fmu::check)?;
     // The generated crate as a user vendors it: copied out of the workspace, built with
-    // `std` and on bare metal (`libm`), and the bare-metal math tested against `std`'s.
-    s.run("maarco-generated vendored (std, libm)", vendored_check)?;
+    // `std` and on bare metal (`libm`), the bare-metal math tested against `std`'s, and
+    // refused with neither feature.
+    s.run(
+        "maarco-generated vendored (std, libm, neither)",
+        vendored_check,
+    )?;
     s.run("browser test", || {
         if let Some(install) = chromium.as_mut() {
             install.wait()?;

@@ -1,7 +1,8 @@
 //! The generated crate vendored: `generated/` copied out of the workspace, as a user copies
 //! it into a simulator of their own, must build there with each of its two math features
 //! (`std`, the default, and bare metal's `libm`), and the bare-metal math must pass its
-//! tests against the standard library's.
+//! tests against the standard library's. With neither feature the build must fail and
+//! say which to choose, as the crate's README promises.
 //!
 //! The copy goes to a folder of the temporary directory named after the workspace (two
 //! worktrees checking at once do not meet) and is removed afterwards; the workspace's
@@ -67,22 +68,50 @@ pub fn check(root: &Path, cargo: &Path) -> Result<(), String> {
         ),
     ];
     for (verb, args) in runs {
-        let mut c = Command::new(cargo);
-        c.arg(verb)
-            .args(args)
-            .arg("--manifest-path")
-            .arg(krate.join("Cargo.toml"))
-            .current_dir(&krate)
-            .env("CARGO_TARGET_DIR", &target)
-            // As a user builds it: not through the workspace's lint wrapper.
-            .env_remove("RUSTC_WORKSPACE_WRAPPER")
-            .env_remove("CLIPPY_ARGS");
-        crate::run(&mut c).map_err(|e| {
+        crate::run(&mut copied_cargo(cargo, &krate, &target, verb, args)).map_err(|e| {
             format!(
                 "the generated crate copied out of the workspace ({}) does not {verb}: {e}",
                 krate.display()
             )
         })?;
     }
+    neither_feature_is_refused(cargo, &krate, &target)?;
     fs::remove_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))
+}
+
+/// `cargo VERB ARGS` on the copy at `krate`, built into `target`, as a user builds it.
+fn copied_cargo(cargo: &Path, krate: &Path, target: &Path, verb: &str, args: &[&str]) -> Command {
+    let mut c = Command::new(cargo);
+    c.arg(verb)
+        .args(args)
+        .arg("--manifest-path")
+        .arg(krate.join("Cargo.toml"))
+        .current_dir(krate)
+        .env("CARGO_TARGET_DIR", target)
+        // As a user builds it: not through the workspace's lint wrapper.
+        .env_remove("RUSTC_WORKSPACE_WRAPPER")
+        .env_remove("CLIPPY_ARGS");
+    c
+}
+
+/// What a build with neither math feature must print: the feature to choose.
+const NEITHER_FEATURE_ERROR: &str = r#"features = ["libm"]"#;
+
+/// A build of the copy with neither `std` nor `libm` fails, and its error names the
+/// `libm` feature (generated/README.md says so).
+fn neither_feature_is_refused(cargo: &Path, krate: &Path, target: &Path) -> Result<(), String> {
+    let mut c = copied_cargo(cargo, krate, target, "build", &["--no-default-features"]);
+    eprintln!("$ {} (must fail)", crate::describe(&c));
+    let out = c
+        .output()
+        .map_err(|e| format!("cannot start `{}`: {e}", crate::describe(&c)))?;
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    if out.status.success() || !stderr.contains(NEITHER_FEATURE_ERROR) {
+        return Err(format!(
+            "the generated crate built with neither `std` nor `libm` should fail naming \
+             `{NEITHER_FEATURE_ERROR}`; it exited {} with: {stderr}",
+            out.status
+        ));
+    }
+    Ok(())
 }
