@@ -542,6 +542,34 @@ impl Drop for Background {
     }
 }
 
+/// The Python package as a user installs it (pip, maturin), linted as it builds, its
+/// tests against the `maarco` binary the workspace's test build made, its example.
+fn python_steps(s: &mut steps::Steps) -> Result<(), String> {
+    let venv = s.run("python: virtualenv", || python::venv(&root()))?;
+    s.run("python: pip install ./bindings/python", || {
+        python::install_package(&root(), &venv, &lint_env())
+    })?;
+    // With the CLI's own Python checks: a run's CSV read by NumPy and pandas as
+    // SCENARIOS.md says.
+    s.run("python: pytest (with the example, the CSV readers)", || {
+        run(venv
+            .python()
+            .current_dir(root())
+            .args([
+                "-m",
+                "pytest",
+                "-q",
+                "bindings/python/tests",
+                "runtime/cli/tests/python",
+            ])
+            .env(
+                "MAARCO_BIN",
+                model_change::target_dir(&root()).join("debug/maarco"),
+            ))
+    })?;
+    Ok(())
+}
+
 fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
     s.run("check-deps (crate graph, generator layers)", check_deps)?;
     s.run("m4 (GMP's build needs it)", ensure_m4)?;
@@ -621,30 +649,7 @@ fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
             PYTHON_CRATE,
         ]))
     })?;
-    // The Python package as a user installs it (pip, maturin), linted as it builds, its
-    // tests against the `maarco` binary the step above built, its example.
-    let venv = s.run("python: virtualenv", || python::venv(&root()))?;
-    s.run("python: pip install ./bindings/python", || {
-        python::install_package(&root(), &venv, &lint_env())
-    })?;
-    // With the CLI's own Python checks: a run's CSV read by NumPy and pandas as
-    // SCENARIOS.md says.
-    s.run("python: pytest (with the example, the CSV readers)", || {
-        run(venv
-            .python()
-            .current_dir(root())
-            .args([
-                "-m",
-                "pytest",
-                "-q",
-                "bindings/python/tests",
-                "runtime/cli/tests/python",
-            ])
-            .env(
-                "MAARCO_BIN",
-                model_change::target_dir(&root()).join("debug/maarco"),
-            ))
-    })?;
+    python_steps(s)?;
     s.run("FMUs: FMPy and a C importer (dev build)", fmu::check)?;
     // The generated crate as a user vendors it: copied out of the workspace, built with
     // `std` and on bare metal (`libm`), the bare-metal math tested against `std`'s, and
