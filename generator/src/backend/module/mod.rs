@@ -10,6 +10,7 @@
 mod functions;
 mod header;
 mod jacobian_items;
+mod sensitivity_items;
 mod sources;
 mod stage;
 mod types;
@@ -232,7 +233,8 @@ fn forcing_items(
     ))
 }
 
-/// For a vehicle: the `model::Vehicle` impl and the Jacobians' items, and true.
+/// For a vehicle: the `model::Vehicle` impl, the Jacobians' and the parameter
+/// sensitivities' items, and true.
 fn vehicle_items(
     st: &mut Stager<'_>,
     model: &Model,
@@ -250,9 +252,23 @@ fn vehicle_items(
                 nw: crate::derive::jacobian::input_scalars(model).len(),
                 configuration: j.configuration.clone(),
             };
+            let jacobian_fns = jacobian_items::jacobian_items(&levels, &sizes);
+            let s = j.parameters.as_ref().ok_or_else(|| {
+                crate::error::Error::emit(format!(
+                    "model `{}`: a vehicle needs its parameter sensitivities",
+                    model.name
+                ))
+            })?;
+            let parts = sensitivity_parts(st, s, cfg)?;
+            let sensitivity_fns = sensitivity_items::sensitivity_items(
+                s,
+                &parts,
+                model.speeds.len(),
+                &j.configuration,
+            )?;
             Ok((
                 functions::vehicle_items(model.params.len()),
-                jacobian_items::jacobian_items(&levels, &sizes),
+                quote! { #jacobian_fns #sensitivity_fns },
                 true,
             ))
         }
@@ -262,6 +278,34 @@ fn vehicle_items(
         ))),
         _ => Ok((TokenStream::new(), TokenStream::new(), false)),
     }
+}
+
+/// The parameter sensitivities compiled in parts ([`crate::derive::sensitivity::PART`]
+/// parameters each, `param_sensitivities_0`, `_1`, ...), their operation counts summed
+/// into one entry per level, `param_sensitivities`.
+fn sensitivity_parts(
+    st: &mut Stager<'_>,
+    s: &crate::derive::sensitivity::Sensitivities,
+    cfg: &crate::derive::configuration::Configuration,
+) -> Result<Vec<stage::Levels>> {
+    let first = st.ops.len();
+    let mut parts = Vec::new();
+    for (g, cols) in s.parts().into_iter().enumerate() {
+        parts.push(st.levels(
+            &format!("param_sensitivities_{g}"),
+            &s.outputs_of(cols),
+            cfg,
+        )?);
+    }
+    let compiled = st.ops.split_off(first);
+    for level in ["", " configuration", " coefficients"] {
+        let total = compiled
+            .iter()
+            .filter(|(n, _)| n.split_once(' ').map_or("", |(_, l)| l) == level.trim())
+            .fold(OpCount::default(), |a, (_, c)| a.plus(c));
+        st.ops.push((format!("param_sensitivities{level}"), total));
+    }
+    Ok(parts)
 }
 
 /// The module's items, as made.
