@@ -16,10 +16,12 @@ use std::f64::consts::FRAC_PI_2;
 #[test]
 fn a_run_of_the_independent_reference_is_fitted_back() {
     let truth = [("CD_basic", 1.45), ("Cdn", 0.9), ("cm_x", 0.3)];
-    let mut params = RefParams::default();
-    params.CD_basic = 1.45;
-    params.Cdn = 0.9;
-    params.cm_x = 0.3;
+    let params = RefParams {
+        CD_basic: 1.45,
+        Cdn: 0.9,
+        cm_x: 0.3,
+        ..RefParams::default()
+    };
     let mut inputs = RefProfiles::constant(&RefInputs::default());
     inputs.T2 = Profile::Step(vec![(0.0, 8.0), (2.0, 3.0), (4.0, 6.0)]);
     inputs.T5 = Profile::Step(vec![(0.0, 5.0), (3.0, 9.0)]);
