@@ -9,7 +9,7 @@
 //!   edge: the parent is the folder's own file).
 //! - **Short functions.** No function longer than [`MAX_FN_LINES`] lines, unless a line
 //!   `// over 120 lines: REASON` stands in the comments above it; checked in the runtime
-//!   crates too ([`check_lengths`]).
+//!   crates, the bindings and the xtask too ([`check_lengths`]).
 //!
 //! A module's uses are the paths its code names that start with `crate::`, `super::` or
 //! `self::`, `use` trees with braces included, each resolved to the longest module path it
@@ -507,7 +507,8 @@ fn find_cycle(edges: &[BTreeSet<usize>]) -> Option<Vec<usize>> {
     None
 }
 
-/// The function lengths alone, for a crate with no layers checked here (the runtime's):
+/// The function lengths alone, for a crate with no layers checked here (the runtime's, the
+/// bindings', the xtask's):
 /// the long functions, or how many were measured.
 pub fn check_lengths(sources: &[Source]) -> Result<usize, Vec<String>> {
     let mut errors = Vec::new();
@@ -522,6 +523,38 @@ pub fn check_lengths(sources: &[Source]) -> Result<usize, Vec<String>> {
     } else {
         Err(errors)
     }
+}
+
+/// The crates whose function lengths [`check_lengths`] checks (the generator's are checked
+/// with its layers, [`check`]): every hand-written crate but the generator and `tests/`.
+pub const LENGTH_CHECKED: &[&str] = &[
+    "runtime/ode",
+    "runtime/sim",
+    "runtime/cli",
+    "bindings/c",
+    "bindings/fmi",
+    "bindings/python",
+    "xtask",
+];
+
+/// The sources of the [`LENGTH_CHECKED`] crates below `root`, each path from `root`
+/// (`bindings/fmi/src/variables.rs`), without their `tests.rs` modules: those hold test
+/// cases, which may be long tables.
+pub fn read_length_checked(root: &Path) -> Result<Vec<Source>, String> {
+    let mut out = Vec::new();
+    for krate in LENGTH_CHECKED {
+        let sources = read_sources(&root.join(krate).join("src"))?;
+        out.extend(
+            sources
+                .into_iter()
+                .filter(|s| s.path != "tests.rs" && !s.path.ends_with("/tests.rs"))
+                .map(|s| Source {
+                    path: format!("{krate}/src/{}", s.path),
+                    text: s.text,
+                }),
+        );
+    }
+    Ok(out)
 }
 
 /// Every `.rs` file below `src`.
@@ -665,5 +698,27 @@ mod tests {
         derive.text.push_str("\nuse crate::backend::optimize;\n");
         let e = check(&sources, GENERATOR_LAYERS).unwrap_err();
         assert!(e.iter().any(|e| e.contains("uses `backend")), "{e:?}");
+    }
+
+    #[test]
+    fn the_other_crates_are_short_and_a_planted_long_function_fails() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap();
+        let mut sources = read_length_checked(root).unwrap();
+        check_lengths(&sources).unwrap();
+        let body = "    let _ = 0;\n".repeat(MAX_FN_LINES);
+        for krate in ["bindings/c", "bindings/fmi", "bindings/python", "xtask"] {
+            let s = sources
+                .iter_mut()
+                .find(|s| s.path.starts_with(&format!("{krate}/src/")))
+                .expect("the crate's sources are read");
+            s.text.push_str(&format!("\nfn planted() {{\n{body}}}\n"));
+            let path = format!("{}:", s.path);
+            let e = check_lengths(&sources).unwrap_err();
+            assert!(
+                e.iter()
+                    .any(|e| e.starts_with(&path) && e.contains("fn planted (122 lines)")),
+                "{krate}: {e:?}"
+            );
+        }
     }
 }

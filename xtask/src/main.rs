@@ -7,7 +7,8 @@
 //! - `cargo xtask check-deps`: the crate graph (`cargo metadata`) against the invariants
 //!   of ARCHITECTURE.md; fails naming every forbidden dependency chain ([`deps`]); then
 //!   the generator's modules: layers, no cycles, no function over 120 lines ([`layers`]);
-//!   and no function over 120 lines in the runtime crates either.
+//!   and no function over 120 lines in the runtime crates, the bindings and the xtask
+//!   either ([`layers::LENGTH_CHECKED`]).
 //! - `cargo xtask test`: every check CI runs (README's test command): the crate graph,
 //!   formatting, docs, all tests, each crate linted by clippy as it builds (the
 //!   generator's serially: Symbolica allows one thread), the browser test, `regenerate
@@ -354,7 +355,7 @@ fn check_deps() -> Result<(), String> {
                 c.crates, c.packages
             );
             generator_layers()?;
-            runtime_lengths()
+            crate_lengths()
         }
         Err(errors) => {
             for e in &errors {
@@ -394,39 +395,30 @@ fn generator_layers() -> Result<(), String> {
     }
 }
 
-/// The runtime crates' function lengths outside their `tests.rs` modules
-/// ([`layers::check_lengths`]).
-fn runtime_lengths() -> Result<(), String> {
-    let mut errors = Vec::new();
-    let mut functions = 0;
-    for krate in ["runtime/ode", "runtime/sim", "runtime/cli"] {
-        let dir = root().join(krate).join("src");
-        let sources = layers::read_sources(&dir)?;
-        // Non-test code: a `tests.rs` module holds test cases, which may be long tables.
-        let sources: Vec<layers::Source> = sources
-            .into_iter()
-            .filter(|s| s.path != "tests.rs" && !s.path.ends_with("/tests.rs"))
-            .map(|s| layers::Source {
-                path: format!("{krate}/src/{}", s.path),
-                text: s.text,
-            })
-            .collect();
-        match layers::check_lengths(&sources) {
-            Ok(n) => functions += n,
-            Err(e) => errors.extend(e),
+/// The function lengths of the [`layers::LENGTH_CHECKED`] crates outside their `tests.rs`
+/// modules ([`layers::check_lengths`]).
+fn crate_lengths() -> Result<(), String> {
+    let sources = layers::read_length_checked(&root())?;
+    match layers::check_lengths(&sources) {
+        Ok(functions) => {
+            eprintln!(
+                "check-deps: none of the {functions} functions of the runtime, the bindings \
+                 and the xtask is over {} lines",
+                layers::MAX_FN_LINES
+            );
+            Ok(())
+        }
+        Err(errors) => {
+            for e in &errors {
+                eprintln!("long function: {e}");
+            }
+            Err(format!(
+                "{} long function(s) in the runtime, the bindings or the xtask; see \
+                 xtask/src/layers.rs",
+                errors.len()
+            ))
         }
     }
-    if errors.is_empty() {
-        eprintln!(
-            "check-deps: none of the runtime's {functions} functions is over {} lines",
-            layers::MAX_FN_LINES
-        );
-        return Ok(());
-    }
-    for e in &errors {
-        eprintln!("runtime: {e}");
-    }
-    Err(format!("{} long function(s) in the runtime", errors.len()))
 }
 
 fn test() -> Result<(), String> {
@@ -542,6 +534,34 @@ impl Drop for Background {
     }
 }
 
+/// The Python package as a user installs it (pip, maturin), linted as it builds, its
+/// tests against the `maarco` binary the workspace's test build made, its example.
+fn python_steps(s: &mut steps::Steps) -> Result<(), String> {
+    let venv = s.run("python: virtualenv", || python::venv(&root()))?;
+    s.run("python: pip install ./bindings/python", || {
+        python::install_package(&root(), &venv, &lint_env())
+    })?;
+    // With the CLI's own Python checks: a run's CSV read by NumPy and pandas as
+    // SCENARIOS.md says.
+    s.run("python: pytest (with the example, the CSV readers)", || {
+        run(venv
+            .python()
+            .current_dir(root())
+            .args([
+                "-m",
+                "pytest",
+                "-q",
+                "bindings/python/tests",
+                "runtime/cli/tests/python",
+            ])
+            .env(
+                "MAARCO_BIN",
+                model_change::target_dir(&root()).join("debug/maarco"),
+            ))
+    })?;
+    Ok(())
+}
+
 fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
     s.run("check-deps (crate graph, generator layers)", check_deps)?;
     s.run("m4 (GMP's build needs it)", ensure_m4)?;
@@ -621,30 +641,7 @@ fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
             PYTHON_CRATE,
         ]))
     })?;
-    // The Python package as a user installs it (pip, maturin), linted as it builds, its
-    // tests against the `maarco` binary the step above built, its example.
-    let venv = s.run("python: virtualenv", || python::venv(&root()))?;
-    s.run("python: pip install ./bindings/python", || {
-        python::install_package(&root(), &venv, &lint_env())
-    })?;
-    // With the CLI's own Python checks: a run's CSV read by NumPy and pandas as
-    // SCENARIOS.md says.
-    s.run("python: pytest (with the example, the CSV readers)", || {
-        run(venv
-            .python()
-            .current_dir(root())
-            .args([
-                "-m",
-                "pytest",
-                "-q",
-                "bindings/python/tests",
-                "runtime/cli/tests/python",
-            ])
-            .env(
-                "MAARCO_BIN",
-                model_change::target_dir(&root()).join("debug/maarco"),
-            ))
-    })?;
+    python_steps(s)?;
     s.run("FMUs: FMPy and a C importer (dev build)", fmu::check)?;
     // The generated crate as a user vendors it: copied out of the workspace, built with
     // `std` and on bare metal (`libm`), and the bare-metal math tested against `std`'s.

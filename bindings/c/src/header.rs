@@ -5,7 +5,7 @@
 //! models give the same bytes.
 
 use crate::api::FUNCTIONS;
-use maarco_generated::model::{DefaultValue, Domain, InputKind};
+use maarco_generated::model::{DefaultValue, Domain, InputKind, ModelInfo, ScalarInfo};
 use maarco_sim::vehicles::{self, ErrorKind};
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
@@ -80,6 +80,20 @@ pub fn text() -> Result<String, String> {
     let mut h = String::from(PREAMBLE);
     h.push_str("#ifndef MAARCO_H\n#define MAARCO_H\n\n#include <stddef.h>\n\n");
     h.push_str("#ifdef __cplusplus\nextern \"C\" {\n#endif\n\n");
+    opaque_types(&mut h);
+    error_codes(&mut h);
+    domains(&mut h);
+    let mut defines = Defines::default();
+    for m in vehicles::all() {
+        model_constants(&mut h, &mut defines, m)?;
+    }
+    prototypes(&mut h);
+    h.push_str("#ifdef __cplusplus\n}\n#endif\n\n#endif /* MAARCO_H */\n");
+    Ok(h)
+}
+
+/// The typedefs of the opaque handles.
+fn opaque_types(h: &mut String) {
     h.push_str("/* A vehicle model (opaque, static lifetime). */\n");
     h.push_str("typedef struct maarco_model maarco_model;\n");
     h.push_str(
@@ -87,7 +101,10 @@ pub fn text() -> Result<String, String> {
          maarco_workspace_new,\n   maarco_workspace_free). */\n",
     );
     h.push_str("typedef struct maarco_workspace maarco_workspace;\n\n");
+}
 
+/// `MAARCO_OK`, one `MAARCO_ERR_*` per [`ErrorKind`], and `MAARCO_ERROR_KIND`.
+fn error_codes(h: &mut String) {
     h.push_str("/* Error codes: 0, or kind * 1000000 + where (see maarco_error_message). */\n");
     h.push_str("#define MAARCO_OK 0\n");
     for k in ErrorKind::ALL {
@@ -101,7 +118,10 @@ pub fn text() -> Result<String, String> {
     }
     h.push_str("/* The kind (MAARCO_ERR_*) of an error code. */\n");
     h.push_str("#define MAARCO_ERROR_KIND(code) ((code) / 1000000)\n\n");
+}
 
+/// The `MAARCO_DOMAIN_*` values of `maarco_param_domain`.
+fn domains(h: &mut String) {
     h.push_str("/* Parameter domains (maarco_param_domain); every value must be finite too. */\n");
     for (name, d, v) in [
         ("POSITIVE", Domain::Positive, 0),
@@ -111,10 +131,22 @@ pub fn text() -> Result<String, String> {
         let _ = writeln!(h, "#define MAARCO_DOMAIN_{name} {v} /* {} */", d.describe());
     }
     h.push('\n');
+}
 
-    let mut defined = BTreeSet::new();
-    let mut define = |h: &mut String, name: String, value: usize, note: String| {
-        if !defined.insert(name.clone()) {
+/// The per-model `#define`s written so far, so that none is written twice.
+#[derive(Default)]
+struct Defines(BTreeSet<String>);
+
+impl Defines {
+    /// `#define name value`, with `note` as its comment if there is one.
+    fn define(
+        &mut self,
+        h: &mut String,
+        name: String,
+        value: usize,
+        note: String,
+    ) -> Result<(), String> {
+        if !self.0.insert(name.clone()) {
             return Err(format!(
                 "{name} would be defined twice (names that differ only in case?)"
             ));
@@ -125,72 +157,89 @@ pub fn text() -> Result<String, String> {
             let _ = writeln!(h, "#define {name} {value} /* {} */", comment(&note));
         }
         Ok(())
-    };
-    for m in vehicles::all() {
-        let info = m.info();
-        let upper = info.name.to_ascii_uppercase();
-        let _ = writeln!(h, "/* Model {}: {} */", info.name, comment(info.title));
-        define(
-            &mut h,
-            format!("MAARCO_MODEL_{upper}"),
-            m.index(),
-            "maarco_model_at index".into(),
-        )?;
-        define(
-            &mut h,
-            format!("MAARCO_{upper}_PARAM_COUNT"),
-            info.params.len(),
-            String::new(),
-        )?;
-        for (i, p) in info.params.iter().enumerate() {
-            let default = match p.default {
-                DefaultValue::Number(x) => format!("default {x}"),
-                DefaultValue::Formula(f) => format!("default = {f}"),
-            };
-            let note = format!(
-                "[{}] {}; {}, {}",
-                p.unit,
-                p.description,
-                default,
-                p.domain.describe()
-            );
-            define(&mut h, format!("MAARCO_{upper}_PARAM_{}", p.name), i, note)?;
-        }
-        define(
-            &mut h,
-            format!("MAARCO_{upper}_INPUT_COUNT"),
-            info.input_scalars.len(),
-            String::new(),
-        )?;
-        for (i, s) in info.input_scalars.iter().enumerate() {
-            let input = &info.inputs[s.input];
-            let what = match (input.kind, s.index) {
-                (InputKind::Vector, c) => format!(
-                    "{}, {} component",
-                    input.description,
-                    ["x", "y", "z"][c.min(2)]
-                ),
-                (InputKind::Prescribed { .. }, 0) | (InputKind::Applied, _) => {
-                    input.description.to_string()
-                }
-                (InputKind::Prescribed { .. }, 1) => format!("rate of {}", input.name),
-                (InputKind::Prescribed { .. }, 2) => {
-                    format!("second derivative of {}", input.name)
-                }
-                (InputKind::Prescribed { .. }, k) => format!("derivative {k} of {}", input.name),
-            };
-            let note = format!("[{}] {what}; default {}", s.unit, s.default);
-            define(&mut h, format!("MAARCO_{upper}_INPUT_{}", s.name), i, note)?;
-        }
-        define(
-            &mut h,
-            format!("MAARCO_{upper}_CONFIGURATION_INPUT_COUNT"),
-            info.configuration_inputs.len(),
-            info.configuration_inputs.join(", "),
-        )?;
-        h.push('\n');
     }
+}
 
+/// Model `m`'s index and its parameters', scalar inputs' and counts' constants.
+fn model_constants(
+    h: &mut String,
+    defines: &mut Defines,
+    m: &dyn vehicles::VehicleModel,
+) -> Result<(), String> {
+    let info = m.info();
+    let upper = info.name.to_ascii_uppercase();
+    let _ = writeln!(h, "/* Model {}: {} */", info.name, comment(info.title));
+    defines.define(
+        h,
+        format!("MAARCO_MODEL_{upper}"),
+        m.index(),
+        "maarco_model_at index".into(),
+    )?;
+    defines.define(
+        h,
+        format!("MAARCO_{upper}_PARAM_COUNT"),
+        info.params.len(),
+        String::new(),
+    )?;
+    for (i, p) in info.params.iter().enumerate() {
+        let default = match p.default {
+            DefaultValue::Number(x) => format!("default {x}"),
+            DefaultValue::Formula(f) => format!("default = {f}"),
+        };
+        let note = format!(
+            "[{}] {}; {}, {}",
+            p.unit,
+            p.description,
+            default,
+            p.domain.describe()
+        );
+        defines.define(h, format!("MAARCO_{upper}_PARAM_{}", p.name), i, note)?;
+    }
+    defines.define(
+        h,
+        format!("MAARCO_{upper}_INPUT_COUNT"),
+        info.input_scalars.len(),
+        String::new(),
+    )?;
+    for (i, s) in info.input_scalars.iter().enumerate() {
+        let note = format!(
+            "[{}] {}; default {}",
+            s.unit,
+            input_what(info, s),
+            s.default
+        );
+        defines.define(h, format!("MAARCO_{upper}_INPUT_{}", s.name), i, note)?;
+    }
+    defines.define(
+        h,
+        format!("MAARCO_{upper}_CONFIGURATION_INPUT_COUNT"),
+        info.configuration_inputs.len(),
+        info.configuration_inputs.join(", "),
+    )?;
+    h.push('\n');
+    Ok(())
+}
+
+/// What scalar input `s` is: its input's description, component or derivative.
+fn input_what(info: &ModelInfo, s: &ScalarInfo) -> String {
+    let input = &info.inputs[s.input];
+    match (input.kind, s.index) {
+        (InputKind::Vector, c) => format!(
+            "{}, {} component",
+            input.description,
+            ["x", "y", "z"][c.min(2)]
+        ),
+        (InputKind::Prescribed { .. }, 0) | (InputKind::Applied, _) => {
+            input.description.to_string()
+        }
+        (InputKind::Prescribed { .. }, 1) => format!("rate of {}", input.name),
+        (InputKind::Prescribed { .. }, 2) => format!("second derivative of {}", input.name),
+        (InputKind::Prescribed { .. }, k) => format!("derivative {k} of {}", input.name),
+    }
+}
+
+/// Every function of [`FUNCTIONS`]: its documentation as a comment, then its prototype.
+fn prototypes(h: &mut String) {
     for f in FUNCTIONS {
         h.push_str("/*");
         for (k, line) in f.doc.iter().enumerate() {
@@ -202,9 +251,6 @@ pub fn text() -> Result<String, String> {
         h.push_str(" */\n");
         let _ = writeln!(h, "{};\n", wrapped(&f.prototype()));
     }
-
-    h.push_str("#ifdef __cplusplus\n}\n#endif\n\n#endif /* MAARCO_H */\n");
-    Ok(h)
 }
 
 #[cfg(test)]

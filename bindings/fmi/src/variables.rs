@@ -18,7 +18,7 @@
 //! simulate` computes its own initial quaternion.
 
 use crate::units::{self, UnitTable};
-use maarco_generated::model::{DefaultValue, Domain, ModelInfo};
+use maarco_generated::model::{DefaultValue, Domain, InputKind, ModelInfo, ParamInfo, StateInfo};
 use maarco_sim::vehicles::{Given, StateLayout, VehicleModel};
 
 /// What a variable is, for the code that reads or writes it.
@@ -182,45 +182,20 @@ impl Table<'_> {
         });
         Ok(vr)
     }
-}
 
-/// Ordinals for descriptions of derivatives.
-fn derivative_words(k: usize) -> String {
-    match k {
-        1 => "first time derivative".into(),
-        2 => "second time derivative".into(),
-        n => format!("time derivative of order {n}"),
+    /// Coordinate `i` of the model.
+    fn coordinate(&self, i: usize) -> Result<&'static StateInfo, String> {
+        self.info
+            .coordinates
+            .get(i)
+            .ok_or_else(|| "a vehicle model has six coordinates".to_string())
     }
-}
 
-impl Variables {
-    /// The variables of `model`'s FMU. Errors: a name clash between the model's names
-    /// and the FMU's own (`qw`, `time`, `phi_0`, ...), a unit that is not SI.
-    pub fn of(model: &dyn VehicleModel) -> Result<Variables, String> {
-        let info = model.info();
-        let layout = StateLayout::Quaternion;
-        let mut t = Table {
-            all: Vec::new(),
-            units: UnitTable::default(),
-            info,
-        };
-        t.push(
-            "time".into(),
-            Role::Time,
-            Causality::Independent,
-            None,
-            "s",
-            "simulation time".into(),
-            None,
-        )?;
-        let mut state = [0u32; NX];
-        let mut outputs = Vec::new();
-        let coord = |i: usize| info.coordinates.get(i).copied();
-        let angle_names: Vec<&str> = (3..6).filter_map(|i| coord(i).map(|c| c.name)).collect();
-        // x, y, z: outputs and states.
+    /// `x, y, z`: outputs and continuous states.
+    fn positions(&mut self, state: &mut [u32; NX], outputs: &mut Vec<u32>) -> Result<(), String> {
         for (i, slot) in state.iter_mut().enumerate().take(3) {
-            let c = coord(i).ok_or("a vehicle model has six coordinates")?;
-            *slot = t.push(
+            let c = self.coordinate(i)?;
+            *slot = self.push(
                 c.name.into(),
                 Role::State(i),
                 Causality::Output,
@@ -235,9 +210,14 @@ impl Variables {
             )?;
             outputs.push(*slot);
         }
-        for (i, name) in angle_names.iter().enumerate() {
-            let c = coord(3 + i).ok_or("a vehicle model has six coordinates")?;
-            let vr = t.push(
+        Ok(())
+    }
+
+    /// The Euler angles `angles`: outputs computed from the quaternion state.
+    fn angles(&mut self, angles: &[&str], outputs: &mut Vec<u32>) -> Result<(), String> {
+        for (i, name) in angles.iter().enumerate() {
+            let c = self.coordinate(3 + i)?;
+            let vr = self.push(
                 (*name).into(),
                 Role::Angle(i),
                 Causality::Output,
@@ -246,19 +226,24 @@ impl Variables {
                 format!(
                     "Euler angle {name} of the attitude C = Rx({}) Ry({}) Rz({}), from the \
                      quaternion state, principal branch (|{}| <= pi/2)",
-                    angle_names[0], angle_names[1], angle_names[2], angle_names[1]
+                    angles[0], angles[1], angles[2], angles[1]
                 ),
                 None,
             )?;
             outputs.push(vr);
         }
-        for (i, s) in info.speeds.iter().enumerate() {
+        Ok(())
+    }
+
+    /// The generalized speeds: outputs and continuous states.
+    fn speeds(&mut self, state: &mut [u32; NX], outputs: &mut Vec<u32>) -> Result<(), String> {
+        for (i, s) in self.info.speeds.iter().enumerate() {
             let what = if i < 3 {
                 "velocity of the chassis"
             } else {
                 "angular velocity of the chassis"
             };
-            let vr = t.push(
+            let vr = self.push(
                 s.name.into(),
                 Role::State(7 + i),
                 Causality::Output,
@@ -275,7 +260,12 @@ impl Variables {
             state[7 + i] = vr;
             outputs.push(vr);
         }
-        outputs.push(t.push(
+        Ok(())
+    }
+
+    /// `kinetic_energy`, an output.
+    fn kinetic_energy(&mut self) -> Result<u32, String> {
+        self.push(
             "kinetic_energy".into(),
             Role::KineticEnergy,
             Causality::Output,
@@ -283,10 +273,14 @@ impl Variables {
             "J",
             "kinetic energy u^T M u / 2 (the added mass of the water included)".into(),
             None,
-        )?);
+        )
+    }
+
+    /// The attitude quaternion `qw, qx, qy, qz`: local continuous states.
+    fn quaternion(&mut self, angles: &[&str], state: &mut [u32; NX]) -> Result<(), String> {
         for (i, slot) in state.iter_mut().enumerate().take(7).skip(3) {
-            let name = layout.entry_name(info, i);
-            *slot = t.push(
+            let name = StateLayout::Quaternion.entry_name(self.info, i);
+            *slot = self.push(
                 name.into(),
                 Role::State(i),
                 Causality::Local,
@@ -296,21 +290,26 @@ impl Variables {
                     "attitude quaternion, entry {name} (scalar first, the rotation from the \
                      chassis frame R to the inertial frame O; the attitude is built from q/|q|, \
                      so its norm need not be exactly 1); initially the rotation of {}, {}, {}",
-                    initial_name(angle_names[0]),
-                    initial_name(angle_names[1]),
-                    initial_name(angle_names[2])
+                    initial_name(angles[0]),
+                    initial_name(angles[1]),
+                    initial_name(angles[2])
                 ),
                 None,
             )?;
         }
+        Ok(())
+    }
+
+    /// `der(x)`..`der(u6)`, one per state entry, each naming its state.
+    fn derivatives(&mut self, state: &[u32; NX]) -> Result<[u32; NX], String> {
         let mut derivative = [0u32; NX];
         for i in 0..NX {
-            let of = &t.all[state[i] as usize];
+            let of = &self.all[state[i] as usize];
             let unit = units::per_second(of.unit.as_deref().unwrap_or("-"));
             let name = format!("der({})", of.name);
             let description = format!("time derivative of {}", of.name);
             let of_vr = of.vr;
-            let vr = t.push(
+            let vr = self.push(
                 name,
                 Role::Derivative(i),
                 Causality::Local,
@@ -319,9 +318,15 @@ impl Variables {
                 description,
                 None,
             )?;
-            t.all[vr as usize].derivative_of = Some(of_vr);
+            self.all[vr as usize].derivative_of = Some(of_vr);
             derivative[i] = vr;
         }
+        Ok(derivative)
+    }
+
+    /// Every scalar input (`INFO.input_scalars`).
+    fn inputs(&mut self) -> Result<Vec<u32>, String> {
+        let info = self.info;
         let mut inputs = Vec::new();
         for (k, s) in info.input_scalars.iter().enumerate() {
             let input = info
@@ -329,19 +334,19 @@ impl Variables {
                 .get(s.input)
                 .ok_or("an input scalar names its input")?;
             let what = match input.kind {
-                maarco_generated::model::InputKind::Vector => {
+                InputKind::Vector => {
                     format!(
                         "{}, {} component (inertial frame)",
                         input.description,
                         ["x", "y", "z"][s.index % 3]
                     )
                 }
-                maarco_generated::model::InputKind::Prescribed { .. } if s.index > 0 => {
+                InputKind::Prescribed { .. } if s.index > 0 => {
                     format!("{}: its {}", input.description, derivative_words(s.index))
                 }
                 _ => input.description.to_string(),
             };
-            inputs.push(t.push(
+            inputs.push(self.push(
                 s.name.into(),
                 Role::Input(k),
                 Causality::Input,
@@ -351,44 +356,42 @@ impl Variables {
                 Some(s.default),
             )?);
         }
+        Ok(inputs)
+    }
+
+    /// Every parameter (`INFO.params`), starting at `model`'s defaults.
+    fn params(&mut self, model: &dyn VehicleModel) -> Result<Vec<u32>, String> {
+        let info = self.info;
         let mut defaults = vec![0.0; info.params.len()];
         model
             .resolve_params(Given::Defaults, &mut defaults)
             .map_err(|e| format!("model {}: the default parameters: {e}", info.name))?;
         let mut params = Vec::new();
         for (i, p) in info.params.iter().enumerate() {
-            let mut description = p.description.to_string();
-            if let DefaultValue::Formula(f) = p.default {
-                description.push_str(&format!(
-                    "; derived: {f}, computed from the other parameters unless it is set \
-                     to another value (NaN or the start value, its value at the defaults, \
-                     derive it again)"
-                ));
-            }
-            match p.domain {
-                Domain::Positive => description.push_str("; must be positive"),
-                Domain::NonNegative => description.push_str("; must not be negative"),
-                Domain::Any => {}
-            }
-            let vr = t.push(
+            let vr = self.push(
                 p.name.into(),
                 Role::Param(i),
                 Causality::Parameter,
                 Some(Initial::Exact),
                 p.unit,
-                description,
+                param_description(p),
                 Some(defaults[i]),
             )?;
-            t.all[vr as usize].min = match p.domain {
+            self.all[vr as usize].min = match p.domain {
                 Domain::Positive | Domain::NonNegative => Some(0.0),
                 Domain::Any => None,
             };
             params.push(vr);
         }
+        Ok(params)
+    }
+
+    /// `phi_0, theta_0, psi_0`: the parameters that set the initial attitude.
+    fn initial_angles(&mut self, angles: &[&str]) -> Result<[u32; 3], String> {
         let mut initial_angles = [0u32; 3];
-        for (i, name) in angle_names.iter().enumerate() {
-            let c = coord(3 + i).ok_or("a vehicle model has six coordinates")?;
-            initial_angles[i] = t.push(
+        for (i, name) in angles.iter().enumerate() {
+            let c = self.coordinate(3 + i)?;
+            initial_angles[i] = self.push(
                 initial_name(name),
                 Role::InitialAngle(i),
                 Causality::Parameter,
@@ -397,11 +400,76 @@ impl Variables {
                 format!(
                     "initial Euler angle {name} (C = Rx({}) Ry({}) Rz({})): the quaternion \
                      state starts at this attitude",
-                    angle_names[0], angle_names[1], angle_names[2]
+                    angles[0], angles[1], angles[2]
                 ),
                 Some(0.0),
             )?;
         }
+        Ok(initial_angles)
+    }
+}
+
+/// A parameter's description: the model's, with how it is derived and its domain.
+fn param_description(p: &ParamInfo) -> String {
+    let mut description = p.description.to_string();
+    if let DefaultValue::Formula(f) = p.default {
+        description.push_str(&format!(
+            "; derived: {f}, computed from the other parameters unless it is set \
+             to another value (NaN or the start value, its value at the defaults, \
+             derive it again)"
+        ));
+    }
+    match p.domain {
+        Domain::Positive => description.push_str("; must be positive"),
+        Domain::NonNegative => description.push_str("; must not be negative"),
+        Domain::Any => {}
+    }
+    description
+}
+
+/// Ordinals for descriptions of derivatives.
+fn derivative_words(k: usize) -> String {
+    match k {
+        1 => "first time derivative".into(),
+        2 => "second time derivative".into(),
+        n => format!("time derivative of order {n}"),
+    }
+}
+
+impl Variables {
+    /// The variables of `model`'s FMU. Errors: a name clash between the model's names
+    /// and the FMU's own (`qw`, `time`, `phi_0`, ...), a unit that is not SI.
+    pub fn of(model: &dyn VehicleModel) -> Result<Variables, String> {
+        let info = model.info();
+        let mut t = Table {
+            all: Vec::new(),
+            units: UnitTable::default(),
+            info,
+        };
+        t.push(
+            "time".into(),
+            Role::Time,
+            Causality::Independent,
+            None,
+            "s",
+            "simulation time".into(),
+            None,
+        )?;
+        // The pushes below run in value-reference order (see the module's docs).
+        let angles: Vec<&str> = (3..6)
+            .filter_map(|i| info.coordinates.get(i).map(|c| c.name))
+            .collect();
+        let mut state = [0u32; NX];
+        let mut outputs = Vec::new();
+        t.positions(&mut state, &mut outputs)?;
+        t.angles(&angles, &mut outputs)?;
+        t.speeds(&mut state, &mut outputs)?;
+        outputs.push(t.kinetic_energy()?);
+        t.quaternion(&angles, &mut state)?;
+        let derivative = t.derivatives(&state)?;
+        let inputs = t.inputs()?;
+        let params = t.params(model)?;
+        let initial_angles = t.initial_angles(&angles)?;
         let Table { all, units, .. } = t;
         Ok(Variables {
             all,
