@@ -361,15 +361,15 @@ fn forcing_k(
     let s_th_q1_q2 = sin_cos(th_q1_q2).0;
     let u1 = u[0usize];
     let u2 = u[1usize];
-    let t0 = k_f_0 * s_th_q1_q2;
-    let t1 = u1 * u1;
-    let t1 = t1 * k_f_1 * s_q2;
-    let o1 = t0 + t1;
     let t0 = k_f_2 * s_q1;
     let t1 = u1 + u2;
     let t1 = t1 * t1;
     let t1 = t1 * k_f_3 * s_q2;
-    let o0 = o1 + t0 + t1;
+    let t2 = k_f_0 * s_th_q1_q2;
+    let t3 = u1 * u1;
+    let t3 = t3 * k_f_1 * s_q2;
+    let o1 = t2 + t3;
+    let o0 = t0 + t1 + o1;
     [o0, o1]
 }
 /// The forcing vector `f` of `M u' = f`, from the parameters
@@ -413,21 +413,21 @@ pub fn mass_matrix_and_forcing(
     let t2 = t2 * 0.5;
     let o2 = 0.3333333333333333 * t5;
     let o1 = t2 + o2;
+    let t2 = m1 * 0.5;
+    let t3 = m2;
+    let t2 = t2 + t3;
+    let t2 = g * l1 * t2;
+    let t2 = t2 * s_q1;
+    let t3 = u1 + u2;
+    let t3 = t3 * t3;
+    let t4 = s_q2 * t1;
+    let t3 = t4 * t3;
     let t0 = g * (-0.5) * t0;
     let t0 = t0 * s_th_q1_q2;
-    let t2 = u1 * u1;
-    let t1 = s_q2 * t1;
-    let t2 = t1 * t2;
-    let o4 = t0 - t2;
-    let t0 = m1 * 0.5;
-    let t2 = m2;
-    let t0 = t0 + t2;
-    let t0 = g * l1 * t0;
-    let t0 = t0 * s_q1;
-    let t2 = u1 + u2;
-    let t2 = t2 * t2;
-    let t1 = t1 * t2;
-    let o3 = o4 + t1 - t0;
+    let t5 = u1 * u1;
+    let t1 = t4 * t5;
+    let o4 = t0 - t1;
+    let o3 = t3 + o4 - t2;
     ([[o0, o1], [o1, o2]], [o3, o4])
 }
 /// The kinematic differential equations `q' = W(q) u`.
@@ -457,8 +457,8 @@ pub fn layout(
     let o0 = l1 * s_q1 * 0.5;
     let o1 = c_q1 * l1 * (-0.5);
     let o6 = s_q1;
-    let t0 = l2 * s_th_q1_q2 * 0.5;
-    let t1 = 2.0 * o0;
+    let t0 = 2.0 * o0;
+    let t1 = l2 * s_th_q1_q2 * 0.5;
     let o15 = t0 + t1;
     let t0 = 2.0 * o1;
     let t1 = c_th_q1_q2 * l2 * 0.5;

@@ -14,14 +14,13 @@ use maarco_generator::front::prelude::{
     Body, BodyKind, Domain, Model, Parameter, Shape, angle, cos_of, diag, rx, sin_of,
 };
 use maarco_generator::models::SHIPPED;
-use maarco_generator::regenerate::{build, one_model};
+use maarco_generator::regenerate::{build, one_model, shipped_model};
 use symbolica::prelude::*;
 
 #[test]
 fn generator() {
-    // Symbolica orders terms by symbol creation, so the shipped models are
-    // derived first, exactly as `cargo xtask regenerate` does in a fresh process.
     equations_snapshots();
+    local_names_and_order_do_not_matter();
     output_is_deterministic();
     trig_reduction_is_canonical();
     time_derivatives_go_through_names();
@@ -29,6 +28,70 @@ fn generator() {
     missing_input_derivative_is_reported();
     an_unreadable_default_is_reported_by_name();
     parameter_defaults_are_read_exactly();
+}
+
+/// A model file's local variable names, and the order in which it declares two
+/// independent parameters, change no snapshot line.
+fn local_names_and_order_do_not_matter() {
+    fn probe(renamed: bool) -> Model {
+        let mut m = Model::new("probe_order", "A probe model.", "N");
+        let (mass, stiffness) = if renamed {
+            let spring_k = m.parameter(Parameter::new("k_s", "2", "N/m", Domain::Positive, "k"));
+            let body_mass = m.parameter(Parameter::new("mass", "1", "kg", Domain::Positive, "m"));
+            (body_mass, spring_k)
+        } else {
+            let mass = m.parameter(Parameter::new("mass", "1", "kg", Domain::Positive, "m"));
+            let k = m.parameter(Parameter::new("k_s", "2", "N/m", Domain::Positive, "k"));
+            (mass, k)
+        };
+        let (q, u) = m.coordinates_and_speeds(
+            &[("q1", "rad"), ("q2", "rad")],
+            &[("u1", "rad/s"), ("u2", "rad/s")],
+        );
+        m.kinematics = u.to_vec();
+        let a = m.frame("A", m.root(), vec![rx(angle("q1"))]);
+        let b = m.frame("B", a, vec![rx(angle("q2"))]);
+        let o = m.fixed_point("o");
+        let hinge = m.point("hinge", o, a, [int(0), int(1), int(0)]);
+        for (name, frame, at) in [("A", a, o), ("B", b, hinge)] {
+            let cm = m.point(
+                &format!("cm_{name}"),
+                at,
+                frame,
+                [int(0), frac(1, 2), int(0)],
+            );
+            m.add_body(Body {
+                name: name.into(),
+                frame,
+                cm,
+                mass: mass.clone(),
+                volume: int(0),
+                translational_mass: diag([mass.clone(), mass.clone(), mass.clone()]),
+                inertia: diag([int(1), int(1), int(1)]),
+                kind: BodyKind::Rod,
+                shape: Shape::Ellipsoid([int(1), int(1), int(1)]),
+            });
+            let push = -(&stiffness * &q[0]) * sin_of("q2");
+            m.constant_force(&format!("push_{name}"), cm, frame, [int(0), int(0), push]);
+        }
+        m
+    }
+    let snapshots = |renamed: bool| {
+        maarco_generator::algebra::expr::in_own_namespace(|| {
+            one_model(&probe(renamed), Settings::default())
+                .expect("the probe derives")
+                .snapshots
+        })
+    };
+    let (a, b) = (snapshots(false), snapshots(true));
+    assert_eq!(a.len(), b.len());
+    for ((f, x), (_, y)) in a.iter().zip(&b) {
+        assert!(
+            x == y,
+            "{f} depends on the model file's local names or order:\n{}",
+            first_difference(x, y)
+        );
+    }
 }
 
 fn parameter_defaults_are_read_exactly() {
@@ -155,11 +218,10 @@ fn missing_input_derivative_is_reported() {
 }
 
 fn equations_snapshots() {
-    // Derived and emitted model by model, as `regenerate::build` does: the
-    // emission creates symbols too, and Symbolica orders terms by creation.
+    // Each model in a symbol namespace of its own, as `regenerate::build` does it.
     for shipped in SHIPPED {
-        let model = (shipped.build)();
-        let out = one_model(&model, Settings::default()).expect("shipped models derive");
+        let (model, out) =
+            shipped_model(shipped, Settings::default()).expect("shipped models derive");
         for (f, text) in out.snapshots {
             let name = format!("{}_{f}", model.name);
             insta::assert_snapshot!(name, text);
@@ -169,16 +231,8 @@ fn equations_snapshots() {
 
 fn output_is_deterministic() {
     let a = build(Settings::default()).expect("builds");
-    let b = build(Settings::default()).expect("builds");
-    assert_eq!(a.files.len(), b.files.len());
-    for (x, y) in a.files.iter().zip(&b.files) {
-        assert_eq!(x.path, y.path);
-        assert!(
-            x.contents == y.contents,
-            "{} differs between two runs",
-            x.path.display()
-        );
-    }
+    // A second build, in another order: the same files (`history_does_not_matter`).
+    history_does_not_matter(&a);
     let model = maarco_generator::models::pendulum::model(3);
     assert!(one_model(&model, Settings::default()).is_ok());
     never_overwrites_a_file_it_did_not_write(&a);
@@ -242,4 +296,51 @@ fn never_overwrites_a_file_it_did_not_write(out: &maarco_generator::regenerate::
         "{text}"
     );
     std::fs::remove_dir_all(&root).unwrap();
+}
+
+/// A model's generated module and snapshots are the same whichever models the
+/// process built before it, and the same in every build: the shipped models in
+/// the opposite order, with a model added before them and one after them, give
+/// the same files as `shipped`, the shipped models built in their order.
+fn history_does_not_matter(shipped: &maarco_generator::regenerate::Output) {
+    use maarco_generator::models::Shipped;
+    let extra = Shipped {
+        build: || maarco_generator::models::pendulum::model(3),
+        file: "generator/src/models/pendulum.rs",
+    };
+    let mut other: Vec<Shipped> = vec![extra];
+    other.extend(SHIPPED.iter().rev().copied());
+    other.push(extra);
+    let o =
+        maarco_generator::regenerate::build_models(&other, Settings::default()).expect("builds");
+    let mut compared = 0;
+    for f in &shipped.files {
+        if f.path.ends_with("lib.rs") {
+            continue; // the crate root lists the models, in their order
+        }
+        let g = o.files.iter().find(|g| g.path == f.path);
+        let g = g.unwrap_or_else(|| panic!("{} not built", f.path.display()));
+        assert!(
+            f.contents == g.contents,
+            "{} depends on the models built before it:\n{}",
+            f.path.display(),
+            first_difference(&f.contents, &g.contents)
+        );
+        compared += 1;
+    }
+    assert!(compared >= 4 * SHIPPED.len(), "{compared} files compared");
+}
+
+/// The first line where `a` and `b` differ.
+fn first_difference(a: &str, b: &str) -> String {
+    for (k, (x, y)) in a.lines().zip(b.lines()).enumerate() {
+        if x != y {
+            return format!("line {}:\n- {x}\n+ {y}", k + 1);
+        }
+    }
+    format!(
+        "{} lines and {} lines",
+        a.lines().count(),
+        b.lines().count()
+    )
 }

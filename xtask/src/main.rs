@@ -37,6 +37,7 @@ mod json;
 mod layers;
 mod model_change;
 mod python;
+mod reach;
 mod steps;
 mod tutorial;
 mod vendored;

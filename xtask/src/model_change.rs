@@ -20,7 +20,12 @@
 //!   and moves the rover as expected (more slowly with axial drag, further with a forward
 //!   `F_ext`, exactly as before with both neutral);
 //! - no file of the scratch copy but the model file and what `cargo xtask regenerate`
-//!   writes ([`MAY_DIFFER`]) differs from the workspace.
+//!   writes ([`MAY_DIFFER`]) differs from the workspace;
+//! - the diff reads as the edit (issue 22): no generated module or snapshot of a model
+//!   of another model file changed, and in the edited models' snapshots only lines the
+//!   edit reaches ([`crate::reach`]: the new forces, the sums they join, the entries of
+//!   `f` and of the Jacobians that read them); the changed-line count of every changed
+//!   file is printed.
 //!
 //! Nothing else is edited, so the check fails if anything else would have needed an edit;
 //! and the page fails it if it no longer says what the code does.
@@ -39,6 +44,7 @@
 use crate::json::{self, Value};
 use crate::steps::Steps;
 use crate::tutorial::{self, Step};
+use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -152,7 +158,7 @@ fn check_timed(root: &Path, clock: &mut Clock) -> Result<(), String> {
         )
         .map_err(|e| format!("{e} (the tutorial must run the changed `maarco`)"))
     })?;
-    let models = clock.stage("list the models of the model file", || {
+    let (models, others) = clock.stage("list the models of the model file", || {
         let exe = generator_target.join(profile).join("maarco-generate");
         let mut c = Command::new(&exe);
         c.arg("models").env("SYMBOLICA_HIDE_BANNER", "1");
@@ -162,11 +168,15 @@ fn check_timed(root: &Path, clock: &mut Clock) -> Result<(), String> {
             .map_err(|e| format!("cannot run {}: {e}", exe.display()))?;
         drop(lock);
         let text = String::from_utf8_lossy(&out.stdout);
-        let models: Vec<String> = text
+        let all: Vec<(String, String)> = text
             .lines()
             .filter_map(|l| l.split_once(' '))
-            .filter(|(_, file)| *file == MODEL_FILE)
-            .map(|(name, _)| name.to_string())
+            .map(|(name, file)| (name.to_string(), file.to_string()))
+            .collect();
+        let models: Vec<String> = all
+            .iter()
+            .filter(|(_, file)| file == MODEL_FILE)
+            .map(|(name, _)| name.clone())
             .collect();
         if !out.status.success() || models.is_empty() {
             return Err(format!(
@@ -175,7 +185,12 @@ fn check_timed(root: &Path, clock: &mut Clock) -> Result<(), String> {
                 out.status
             ));
         }
-        Ok(models)
+        let others: Vec<String> = all
+            .into_iter()
+            .filter(|(_, file)| file != MODEL_FILE)
+            .map(|(name, _)| name)
+            .collect();
+        Ok((models, others))
     })?;
     clock.stage("compare the files", || {
         let changed = differing(root, &ws, &target)?;
@@ -194,7 +209,7 @@ fn check_timed(root: &Path, clock: &mut Clock) -> Result<(), String> {
                 return Err(format!("the generator did not change {p}"));
             }
         }
-        Ok(())
+        review_diff(root, &ws, &changed, &models, &others)
     })?;
     clock.stage("build the workspace's maarco (dev)", || {
         build(root, &target, &["-p", "maarco-cli", "--bin", "maarco"])?;
@@ -224,6 +239,96 @@ fn check_timed(root: &Path, clock: &mut Clock) -> Result<(), String> {
     })?;
     clock.stage("maarco simulate", || tools.simulate())?;
     Ok(())
+}
+
+/// The edit's diff as a reviewer reads it (issue 22): the changed-line count of
+/// every changed file; no file of a model the edit does not touch changed; and
+/// in the edited models' snapshots only the lines the edit reaches
+/// ([`crate::reach`]).
+fn review_diff(
+    root: &Path,
+    ws: &Path,
+    changed: &[String],
+    models: &[String],
+    others: &[String],
+) -> Result<(), String> {
+    let of_model = |p: &str, m: &str| {
+        p == format!("generated/src/{m}.rs")
+            || p.strip_prefix(&format!("generator/tests/snapshots/equations__{m}_"))
+                .is_some_and(|f| SNAPSHOT_FUNCTIONS.iter().any(|s| f == format!("{s}.snap")))
+    };
+    eprintln!("model-change-check: changed lines (added + removed) per file:");
+    for p in changed {
+        let (added, removed) = line_diff(&root.join(p), &ws.join(p))?;
+        eprintln!("  {:>6} +{added} -{removed}  {p}", added + removed);
+    }
+    let untouched: Vec<&String> = changed
+        .iter()
+        .filter(|p| others.iter().any(|m| of_model(p, m)))
+        .collect();
+    if !untouched.is_empty() {
+        return Err(format!(
+            "files of models the edit does not touch changed: {untouched:?} (a model's files must depend on its model file alone)"
+        ));
+    }
+    let mut problems = Vec::new();
+    for m in models {
+        let read = |dir: &Path| -> Result<BTreeMap<String, String>, String> {
+            let mut out = BTreeMap::new();
+            for f in SNAPSHOT_FUNCTIONS {
+                let p = format!("generator/tests/snapshots/equations__{m}_{f}.snap");
+                if let Ok(t) = fs::read_to_string(dir.join(&p)) {
+                    out.insert(p, t);
+                }
+            }
+            Ok(out)
+        };
+        problems.extend(crate::reach::unreachable(&read(root)?, &read(ws)?));
+    }
+    if problems.is_empty() {
+        return Ok(());
+    }
+    let n = problems.len();
+    problems.truncate(20);
+    Err(format!(
+        "{n} snapshot lines changed that the edit cannot reach (noise a reviewer must read past), first {}:\n  {}",
+        problems.len(),
+        problems.join("\n  ")
+    ))
+}
+
+/// The functions a model's snapshots are of (`equations__MODEL_FUNCTION.snap`).
+const SNAPSHOT_FUNCTIONS: [&str; 4] = ["mass_matrix", "forcing", "kinematics", "jacobians"];
+
+/// Lines added and removed from `a` to `b`, as `git diff --numstat` counts them.
+fn line_diff(a: &Path, b: &Path) -> Result<(u64, u64), String> {
+    let null = Path::new("/dev/null");
+    let side = |p: &Path| {
+        if p.exists() {
+            p.to_path_buf()
+        } else {
+            null.to_path_buf()
+        }
+    };
+    let mut c = Command::new("git");
+    c.args(["diff", "--no-index", "--numstat", "--"])
+        .arg(side(a))
+        .arg(side(b));
+    let out = c
+        .output()
+        .map_err(|e| format!("cannot run git diff: {e}"))?;
+    let text = String::from_utf8_lossy(&out.stdout);
+    let mut it = text.split_whitespace();
+    match (it.next().map(str::parse), it.next().map(str::parse)) {
+        (Some(Ok(x)), Some(Ok(y))) => Ok((x, y)),
+        _ if text.is_empty() && out.status.success() => Ok((0, 0)),
+        _ => Err(format!(
+            "git diff --numstat {} {}: {text}{}",
+            a.display(),
+            b.display(),
+            String::from_utf8_lossy(&out.stderr)
+        )),
+    }
 }
 
 /// Copy the workspace at `from` to `to`: every file but `.git` and any `target`

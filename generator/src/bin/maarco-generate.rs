@@ -58,6 +58,8 @@ fn main() -> ExitCode {
         eprintln!("{m:<12} {f:<20} {c}");
     }
     eprintln!("total {:.3} s", start.elapsed().as_secs_f64());
+    // What changed, by equation, before the files are replaced (or `--check` fails).
+    let changes = maarco_generator::regenerate::summary::summary(&root, &out.files);
     if check {
         let s = match stale(&root, &out) {
             Ok(s) => s,
@@ -70,6 +72,7 @@ fn main() -> ExitCode {
             eprintln!("generated files are up to date");
             return ExitCode::SUCCESS;
         }
+        print_changes(&changes);
         for p in &s {
             eprintln!("stale: {} (run `cargo xtask regenerate`)", p.display());
         }
@@ -77,6 +80,9 @@ fn main() -> ExitCode {
     }
     match write(&root, &out) {
         Ok(changed) => {
+            if !changed.is_empty() {
+                print_changes(&changes);
+            }
             for p in &changed {
                 eprintln!("wrote {}", p.display());
             }
@@ -89,6 +95,14 @@ fn main() -> ExitCode {
             eprintln!("error: {e}");
             ExitCode::FAILURE
         }
+    }
+}
+
+/// The change summary, a table a reviewer reads before the diff.
+fn print_changes(lines: &[String]) {
+    eprintln!("changes by equation (entries whose text or named quantities changed):");
+    for l in lines {
+        eprintln!("  {l}");
     }
 }
 

@@ -35,9 +35,14 @@ fn main() -> ExitCode {
 /// Per-stage costs of the shipped models' functions, as written (before CSE).
 fn profile() -> ExitCode {
     for shipped in maarco_generator::models::SHIPPED {
-        let model = (shipped.build)();
-        let eq = match maarco_generator::backend::equations(&model, Settings::default()) {
-            Ok((eq, _)) => eq,
+        // In a namespace of its own, as `cargo xtask regenerate` derives it.
+        let derived = maarco_generator::algebra::expr::in_own_namespace(|| {
+            let model = (shipped.build)();
+            maarco_generator::backend::equations(&model, Settings::default())
+                .map(|(eq, _)| (model, eq))
+        });
+        let (model, eq) = match derived {
+            Ok(d) => d,
             Err(e) => {
                 eprintln!("error: {e}");
                 return ExitCode::FAILURE;

@@ -9,11 +9,13 @@ pub mod pendulum;
 use crate::front::Model;
 
 /// A shipped model: the function that builds it, and its model file.
+#[derive(Clone, Copy)]
 pub struct Shipped {
     /// Builds the model. Building creates its symbols, and Symbolica orders terms
-    /// by when their symbols were created: each model is built only when its turn
-    /// comes, so a model added at the end leaves the files of those before it
-    /// unchanged.
+    /// by when their symbols were created: `regenerate` builds and derives each
+    /// model in a symbol namespace of its own
+    /// ([`crate::algebra::expr::in_own_namespace`]), so its files do not depend
+    /// on the models before it.
     pub build: fn() -> Model,
     /// Its model file, relative to the workspace root.
     pub file: &'static str,

@@ -2,19 +2,23 @@
 //! ([`crate::models::SHIPPED`]): each model's module of `generated/` and its
 //! review snapshots ([`one_model`]), the crate's other files ([`crate_root`]), the
 //! generated region of the API page ([`api_doc`]); and how it is written, or
-//! checked with `--check` ([`files`]).
+//! checked with `--check` ([`files`]), and what changed, for a reviewer
+//! ([`summary`]).
 
 pub mod api_doc;
 pub mod crate_root;
 pub mod files;
+pub mod summary;
 
 pub use files::{HEADER, OutFile, REGION_BEGIN, REGION_END, Region, rustfmt, stale, write};
 
+use crate::algebra::expr::in_own_namespace;
 use crate::backend::module::{Formatting, generate};
 use crate::backend::optimize::Settings;
 use crate::cost::OpCount;
 use crate::error::Result;
 use crate::front::Model;
+use crate::models::Shipped;
 use crate::review::snapshot;
 use files::generated;
 use std::path::PathBuf;
@@ -93,8 +97,24 @@ pub fn one_model(model: &Model, settings: Settings) -> Result<ModelOutput> {
     })
 }
 
+/// Build, derive, optimize and emit one shipped model in a symbol namespace of
+/// its own ([`in_own_namespace`]), so that what it produces depends on its model
+/// file alone, not on the models built before it in this process.
+pub fn shipped_model(shipped: &Shipped, settings: Settings) -> Result<(Model, ModelOutput)> {
+    in_own_namespace(|| {
+        let model = (shipped.build)();
+        let out = one_model(&model, settings)?;
+        Ok((model, out))
+    })
+}
+
 /// Regenerate everything in memory.
 pub fn build(settings: Settings) -> Result<Output> {
+    build_models(crate::models::SHIPPED, settings)
+}
+
+/// Regenerate `shipped` (in this order) in memory, as [`build`] does the shipped models.
+pub fn build_models(shipped: &[Shipped], settings: Settings) -> Result<Output> {
     let mut models = Vec::new();
     let mut files = Vec::new();
     let mut timings = Vec::new();
@@ -102,9 +122,8 @@ pub fn build(settings: Settings) -> Result<Output> {
     let mut mods = String::new();
     let mut vehicles = Vec::new();
     let mut pending = Vec::new();
-    for shipped in crate::models::SHIPPED {
-        let model = (shipped.build)();
-        let out = one_model(&model, settings)?;
+    for shipped in shipped {
+        let (model, out) = shipped_model(shipped, settings)?;
         pending.push((
             files.len(),
             PathBuf::from(format!("generated/src/{}.rs", model.name)),

@@ -5,6 +5,7 @@ use crate::algebra::expr::name_of;
 use crate::derive::jacobian::Jacobians;
 use crate::derive::kane::Equations;
 use crate::front::Model;
+use crate::review::canonical::Printer;
 use symbolica::prelude::*;
 
 /// The review text of one function (`mass_matrix`, `forcing`, `kinematics`).
@@ -48,18 +49,37 @@ pub fn text(model: &Model, eq: &Equations, function: &str) -> String {
             a.frames.0, a.frames.1, a.frames.0, a.frames.1
         ));
     }
+    let closure = eq.names.closure(&outs);
+    let printer = Printer::new();
+    let mut body = String::new();
     let mut stage = String::new();
-    for i in eq.names.closure(&outs) {
+    for &i in &closure {
         let q = &eq.names.list[i];
         if q.stage != stage {
             stage = q.stage.clone();
-            t.push_str(&format!("\n# {stage}\n"));
+            body.push_str(&format!("\n# {stage}\n"));
         }
-        t.push_str(&format!("{} = {}\n", name_of(q.sym), q.def));
+        body.push_str(&format!("{} = {}\n", name_of(q.sym), printer.print(&q.def)));
     }
-    t.push_str("\n# outputs\n");
+    body.push_str("\n# outputs\n");
     for (l, o) in labels.iter().zip(&outs) {
-        t.push_str(&format!("{l} = {o}\n"));
+        body.push_str(&format!("{l} = {}\n", printer.print(o)));
+    }
+    t.push_str(&constants_section(&printer));
+    t.push_str(&body);
+    t
+}
+
+/// The named constants the text printed, with their values and sources (empty if none).
+fn constants_section(printer: &Printer) -> String {
+    let lines = printer.constants();
+    if lines.is_empty() {
+        return String::new();
+    }
+    let mut t = String::from("\n# constants (the f64 values the equations carry)\n");
+    for l in lines {
+        t.push_str(&l);
+        t.push('\n');
     }
     t
 }
@@ -81,11 +101,16 @@ pub fn jacobian_text(model: &Model, eq: &Equations, j: &Jacobians) -> String {
         model.name
     );
     let outs = j.outputs();
-    for i in eq.names.closure(&outs) {
+    let closure: Vec<usize> = eq
+        .names
+        .closure(&outs)
+        .into_iter()
+        .filter(|&i| eq.names.list[i].stage == crate::derive::jacobian::STAGE)
+        .collect();
+    let printer = Printer::new();
+    for &i in &closure {
         let q = &eq.names.list[i];
-        if q.stage == crate::derive::jacobian::STAGE {
-            t.push_str(&format!("{} = {}\n", name_of(q.sym), q.def));
-        }
+        t.push_str(&format!("{} = {}\n", name_of(q.sym), printer.print(&q.def)));
     }
     let w: Vec<String> = crate::derive::jacobian::input_scalars(model)
         .into_iter()
@@ -104,7 +129,7 @@ pub fn jacobian_text(model: &Model, eq: &Equations, j: &Jacobians) -> String {
             for (r, row) in m.iter().enumerate() {
                 for (k, e) in row.iter().enumerate() {
                     if !e.is_zero() {
-                        t.push_str(&format!("{} = {e}\n", label(r, k)));
+                        t.push_str(&format!("{} = {}\n", label(r, k), printer.print(e)));
                     }
                 }
             }
@@ -131,5 +156,12 @@ pub fn jacobian_text(model: &Model, eq: &Equations, j: &Jacobians) -> String {
     section(&mut t, "dq'/du", &j.dqdot_du, &|r, k| {
         format!("d{}'/d{}", q[r], u[k])
     });
-    t
+    // The constants after the title line, as in the other snapshots.
+    match t.split_once("\n\n# jacobians\n") {
+        Some((title, rest)) => format!(
+            "{title}\n{}\n# jacobians\n{rest}",
+            constants_section(&printer)
+        ),
+        None => t,
+    }
 }
