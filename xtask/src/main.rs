@@ -6,14 +6,16 @@
 //!   nothing and fail naming every stale file.
 //! - `cargo xtask check-deps`: the crate graph (`cargo metadata`) against the invariants
 //!   of ARCHITECTURE.md; fails naming every forbidden dependency chain ([`deps`]); then
-//!   the generator's modules: layers, no cycles, no function over 120 lines ([`layers`]).
+//!   the generator's modules: layers, no cycles, no function over 120 lines ([`layers`]);
+//!   and no function over 120 lines in the runtime crates either.
 //! - `cargo xtask test`: every check CI runs (README's test command): the crate graph,
 //!   formatting, docs, all tests, each crate linted by clippy as it builds (the
 //!   generator's serially: Symbolica allows one thread), the browser test, `regenerate
 //!   --check` and the model-change check; at the end a table of the time each step took. Installs `m4` (needed to build GMP) and
 //!   `chromium` (the browser test) when missing.
 //!   The Python package (`bindings/python`) is built into the one virtualenv of the xtask
-//!   ([`python`]) and its pytest suite and example run.
+//!   ([`python`]) and its pytest suite and example run, with the CLI's Python checks
+//!   (`runtime/cli/tests/python`: a run's CSV read by NumPy and pandas).
 //! - `cargo xtask model-change-check`: `docs/writing-a-model.md` run in a scratch copy of
 //!   the workspace (its commands, its one edit of the model file, which adds a parameter
 //!   and an input), and the change checked to reach `maarco models`, `maarco eval` and
@@ -277,28 +279,28 @@ pub fn symbolica_lock() -> Result<std::fs::File, String> {
 /// its tests is reused).
 fn regenerate(check: bool) -> Result<(), String> {
     ensure_m4()?;
-    let mut c = generator_cargo(cargo());
-    c.args([
-        "run",
+    let profile = generator_profile();
+    // Built before the lock is taken: a first build of Symbolica takes minutes, and the
+    // lock is for running it (other worktrees' generators wait on it).
+    run(generator_cargo(cargo()).args([
+        "build",
         "--quiet",
         "--profile",
-        generator_profile(),
+        profile,
         "-p",
         "maarco-generator",
         "--bin",
         "maarco-generate",
-        "--",
-        "--root",
-    ]);
-    c.arg(root());
+    ]))?;
+    let mut c = Command::new(generator_target().join(profile).join("maarco-generate"));
+    c.arg("--root").arg(root());
     if check {
         c.arg("--check");
     }
-    // Cargo builds first, then runs: the lock is held for the build too, a build that is
-    // almost always up to date.
     let lock = symbolica_lock()?;
-    run(&mut c)?;
+    let ran = run(&mut c);
     drop(lock);
+    ran?;
     c_header(check)
 }
 
@@ -352,7 +354,8 @@ fn check_deps() -> Result<(), String> {
                 "check-deps: {} workspace crates, {} packages: the crate graph matches ARCHITECTURE.md",
                 c.crates, c.packages
             );
-            generator_layers()
+            generator_layers()?;
+            runtime_lengths()
         }
         Err(errors) => {
             for e in &errors {
@@ -390,6 +393,41 @@ fn generator_layers() -> Result<(), String> {
             ))
         }
     }
+}
+
+/// The runtime crates' function lengths outside their `tests.rs` modules
+/// ([`layers::check_lengths`]).
+fn runtime_lengths() -> Result<(), String> {
+    let mut errors = Vec::new();
+    let mut functions = 0;
+    for krate in ["runtime/ode", "runtime/sim", "runtime/cli"] {
+        let dir = root().join(krate).join("src");
+        let sources = layers::read_sources(&dir)?;
+        // Non-test code: a `tests.rs` module holds test cases, which may be long tables.
+        let sources: Vec<layers::Source> = sources
+            .into_iter()
+            .filter(|s| s.path != "tests.rs" && !s.path.ends_with("/tests.rs"))
+            .map(|s| layers::Source {
+                path: format!("{krate}/src/{}", s.path),
+                text: s.text,
+            })
+            .collect();
+        match layers::check_lengths(&sources) {
+            Ok(n) => functions += n,
+            Err(e) => errors.extend(e),
+        }
+    }
+    if errors.is_empty() {
+        eprintln!(
+            "check-deps: none of the runtime's {functions} functions is over {} lines",
+            layers::MAX_FN_LINES
+        );
+        return Ok(());
+    }
+    for e in &errors {
+        eprintln!("runtime: {e}");
+    }
+    Err(format!("{} long function(s) in the runtime", errors.len()))
 }
 
 fn test() -> Result<(), String> {
@@ -506,7 +544,7 @@ impl Drop for Background {
 }
 
 fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
-    s.run("check-deps (crate graph)", check_deps)?;
+    s.run("check-deps (crate graph, generator layers)", check_deps)?;
     s.run("m4 (GMP's build needs it)", ensure_m4)?;
     // A fresh machine downloads Chromium (the browser test's) while the builds run.
     let mut chromium = match (browser::Chromium::find(), apt_command("chromium")) {
@@ -590,11 +628,19 @@ fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
     s.run("python: pip install ./bindings/python", || {
         python::install_package(&root(), &venv, &lint_env())
     })?;
-    s.run("python: pytest (with the example)", || {
+    // With the CLI's own Python checks: a run's CSV read by NumPy and pandas as
+    // SCENARIOS.md says.
+    s.run("python: pytest (with the example, the CSV readers)", || {
         run(venv
             .python()
             .current_dir(root())
-            .args(["-m", "pytest", "-q", "bindings/python/tests"])
+            .args([
+                "-m",
+                "pytest",
+                "-q",
+                "bindings/python/tests",
+                "runtime/cli/tests/python",
+            ])
             .env(
                 "MAARCO_BIN",
                 model_change::target_dir(&root()).join("debug/maarco"),
