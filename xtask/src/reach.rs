@@ -24,7 +24,7 @@ impl Snapshot {
     /// Read a snapshot file (insta header included).
     pub fn read(text: &str) -> Snapshot {
         let mut s = Snapshot::default();
-        let body = text.splitn(3, "\n---\n").nth(1).unwrap_or(text);
+        let body = text.split_once("\n---\n").map_or(text, |(_, b)| b);
         for line in body.lines() {
             match line.split_once(" = ") {
                 Some((l, r)) if !line.starts_with('#') => {

@@ -157,7 +157,7 @@ fn module_of(path: &Path) -> Option<String> {
 
 /// The body of a snapshot file (after its insta header).
 fn body(text: &str) -> &str {
-    text.splitn(3, "\n---\n").nth(1).unwrap_or(text)
+    text.split_once("\n---\n").map_or(text, |(_, b)| b)
 }
 
 /// Reads `files` (new) and the same paths under `root` (old) into per-model tables.

@@ -244,21 +244,20 @@ impl Printer {
     fn join(&self, p: Product) -> String {
         let mut out = String::new();
         let has_factors = !p.numerator.is_empty();
-        match (&p.coefficient, &p.coefficient_text) {
-            (Some(c), _) if c.is_one() && (has_factors || !p.denominator.is_empty()) => {
-                if !has_factors {
-                    out.push('1');
-                }
+        let one = p.coefficient.as_ref().is_none_or(|c| c.is_one());
+        let minus_one = p.coefficient.as_ref().is_some_and(|c| (-c.clone()).is_one());
+        let text = p.coefficient_text.as_deref().unwrap_or("1");
+        if has_factors {
+            if minus_one {
+                out.push('-');
+            } else if !one {
+                out.push_str(text);
+                out.push('*');
             }
-            (Some(c), _) if (-c.clone()).is_one() && has_factors => out.push('-'),
-            (_, Some(t)) => {
-                out.push_str(t);
-                if has_factors {
-                    out.push('*');
-                }
-            }
-            _ if !has_factors => out.push('1'),
-            _ => {}
+        } else if one {
+            out.push('1');
+        } else {
+            out.push_str(text);
         }
         out.push_str(&p.numerator.join("*"));
         match p.denominator.len() {
