@@ -245,7 +245,10 @@ impl Printer {
         let mut out = String::new();
         let has_factors = !p.numerator.is_empty();
         let one = p.coefficient.as_ref().is_none_or(|c| c.is_one());
-        let minus_one = p.coefficient.as_ref().is_some_and(|c| (-c.clone()).is_one());
+        let minus_one = p
+            .coefficient
+            .as_ref()
+            .is_some_and(|c| (-c.clone()).is_one());
         let text = p.coefficient_text.as_deref().unwrap_or("1");
         if has_factors {
             if minus_one {
