@@ -90,7 +90,10 @@ pub fn unreachable(old: &BTreeMap<String, String>, new: &BTreeMap<String, String
             if oe.get(lhs) == Some(rhs) {
                 continue;
             }
-            let named_after = identifiers(lhs).any(|t| fresh.contains(t));
+            // `df1/dF_ext_0`: a derivative by a new symbol.
+            let named_after = identifiers(lhs).any(|t| {
+                fresh.contains(t) || t.strip_prefix('d').is_some_and(|t| fresh.contains(t))
+            });
             if !named_after && !reaches(rhs, &new_defs, &fresh, &mut memo) {
                 messages.push(format!(
                     "{file}: `{lhs} = ...` changed, but reads nothing the edit added ({})",
@@ -174,6 +177,12 @@ mod tests {
             ),
         )]);
         assert_eq!(unreachable(&old, &good), Vec::<String>::new());
+        // A new Jacobian entry, by the new symbol, reads only old ones.
+        let mut jac = good.clone();
+        jac.insert("j.snap".into(), snap("\n# df/dw\ndf1/dk_new = -v\n"));
+        let mut jac_old = old.clone();
+        jac_old.insert("j.snap".into(), snap("\n# df/dw\n"));
+        assert_eq!(unreachable(&jac_old, &jac), Vec::<String>::new());
         // The same edit with an unrelated reordering of `v`: `v` and `f[2]` read
         // nothing new.
         let noisy = BTreeMap::from([(
