@@ -16,6 +16,9 @@
 //! - `jacobians`, per call with a `JacobianConfiguration` (`JacobianConfiguration::jacobians`): 23563 ops (11943 add/sub, 11411 mul, 117 div, 86 sqrt, 6 trig)
 //! - `jacobians`, its configuration part alone (what `JacobianCoefficients::jacobians` adds to every call; `JacobianConfiguration::new` computes it once): 1287 ops (284 add/sub, 999 mul, 0 div, 0 sqrt, 4 trig)
 //! - `jacobians`, once per parameter set (in `JacobianCoefficients::new`): 936 ops (320 add/sub, 616 mul, 0 div, 0 sqrt, 0 trig)
+//! - `param_sensitivities`, per call with a `SensitivityConfiguration` (`SensitivityConfiguration::param_sensitivities`): 3561 ops (1577 add/sub, 1826 mul, 72 div, 86 sqrt, 0 trig)
+//! - `param_sensitivities`, its configuration part alone (what `SensitivityCoefficients::param_sensitivities` adds to every call; `SensitivityConfiguration::new` computes it once): 398 ops (62 add/sub, 324 mul, 0 div, 0 sqrt, 12 trig)
+//! - `param_sensitivities`, once per parameter set (in `SensitivityCoefficients::new`): 1163 ops (338 add/sub, 825 mul, 0 div, 0 sqrt, 0 trig)
 //! - `Coefficients::mass_matrix` and `Coefficients::forcing` together, per call: 1814; with a `Configuration` reused (it holds `M`), `Configuration::forcing` alone: 1641
 
 #![allow(
@@ -35269,6 +35272,8692 @@ pub fn jacobians(
 ) -> Jacobians {
     JacobianCoefficients::new(p).jacobians(q, u, inputs)
 }
+/// Number of parameters with generated sensitivities ([`SENSITIVITY_PARAMS`]).
+pub const NS: usize = 18usize;
+/// The parameters with generated sensitivities, in [`Params::NAMES`] order: `rho`, `m1`, `m2`, `m3`, `m4`, `m5`, `m6`, `m_rov`, `m_px`, `m_py`, `CD_basic`, `CA0`, `Cdn`, `cm_x`, `cm_y`, `cm_z`, `cI`, `k_add` (the model file's `sensitivity_parameters`).
+pub const SENSITIVITY_PARAMS: [&str; NS] = [
+    "rho",
+    "m1",
+    "m2",
+    "m3",
+    "m4",
+    "m5",
+    "m6",
+    "m_rov",
+    "m_px",
+    "m_py",
+    "CD_basic",
+    "CA0",
+    "Cdn",
+    "cm_x",
+    "cm_y",
+    "cm_z",
+    "cI",
+    "k_add",
+];
+/// The index in [`Params::NAMES`] of each of [`SENSITIVITY_PARAMS`].
+pub const SENSITIVITY_INDEX: [usize; NS] = [
+    0usize, 16usize, 17usize, 18usize, 19usize, 20usize, 21usize, 22usize, 23usize,
+    24usize, 25usize, 26usize, 27usize, 28usize, 29usize, 30usize, 31usize, 32usize,
+];
+/// Derivatives of `f` and `M` with respect to the parameters [`SENSITIVITY_PARAMS`]
+/// at one point, column `j` for parameter `SENSITIVITY_PARAMS[j]`. Exact (no step
+/// size), finite where the equations are (at rest in still water too).
+///
+/// [`param_sensitivities`] gives the **partial** derivatives: every parameter
+/// independent, a derived one (`Params::DERIVED`) at its value.
+/// [`ParamChain::total`] turns them into the **total** derivatives, where a derived
+/// parameter that was not given follows its formula.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParamSensitivities {
+    /// `df_r/dp_j` as `df_dp[r][j]`.
+    pub df_dp: [[f64; NS]; NU],
+    /// `dM/dp_j` as `dm_dp[j][r][s]`.
+    pub dm_dp: [[[f64; NU]; NU]; NS],
+}
+impl crate::model::VehicleSensitivities for ParamSensitivities {
+    fn df_dp(&self) -> &[f64] {
+        self.df_dp.as_flattened()
+    }
+    fn dm_dp(&self) -> &[[[f64; 6]; 6]] {
+        &self.dm_dp
+    }
+}
+/// The parameter-only work of the [`ParamSensitivities`]: build once per parameter set.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SensitivityCoefficients {
+    k0: [f64; 286usize],
+    k1: [f64; 91usize],
+    k2: [f64; 90usize],
+}
+impl SensitivityCoefficients {
+    /// The coefficients of the parameters `p`.
+    pub fn new(p: &Params) -> SensitivityCoefficients {
+        let _ = p;
+        SensitivityCoefficients {
+            k0: {
+                let CA0 = p.CA0;
+                let CD_basic = p.CD_basic;
+                let Cdn = p.Cdn;
+                let a = p.a;
+                let b = p.b;
+                let cI = p.cI;
+                let cm_x = p.cm_x;
+                let cm_y = p.cm_y;
+                let cm_z = p.cm_z;
+                let d1 = p.d1;
+                let d2 = p.d2;
+                let d3 = p.d3;
+                let d4 = p.d4;
+                let d5 = p.d5;
+                let d6 = p.d6;
+                let g = p.g;
+                let k_add = p.k_add;
+                let l1 = p.l1;
+                let l2 = p.l2;
+                let l3 = p.l3;
+                let l4 = p.l4;
+                let l5 = p.l5;
+                let l6 = p.l6;
+                let o0 = l1 * 0.5;
+                let o1 = o0;
+                let o2 = l3 * (-0.5);
+                let o3 = o2;
+                let o4 = l6 * (-0.5);
+                let o5 = l4 * 0.5;
+                let o6 = b;
+                let t0 = d1 + l2;
+                let o8 = 0.5 * t0;
+                let o9 = o8;
+                let t1 = d3 + l2;
+                let o10 = 0.5 * t1;
+                let o11 = o10;
+                let t1 = d6 + l5;
+                let o12 = (-0.5) * t1;
+                let o13 = o12;
+                let t2 = d4 + l5;
+                let o14 = (-0.5) * t2;
+                let o15 = o14;
+                let o16 = l1 * 0.466234757101576;
+                let o17 = o16;
+                let o18 = l1 * 0.33060469323313224;
+                let o19 = o18;
+                let o20 = l1 * 0.11930959304159845;
+                let o21 = o20;
+                let o22 = l3 * 0.466234757101576;
+                let o23 = o22;
+                let o24 = l3 * 0.33060469323313224;
+                let o25 = o24;
+                let o26 = l3 * 0.11930959304159845;
+                let o27 = o26;
+                let o28 = l4 * 0.466234757101576;
+                let o29 = o28;
+                let o30 = l4 * 0.33060469323313224;
+                let o31 = o30;
+                let o32 = l4 * 0.11930959304159845;
+                let o33 = o32;
+                let o34 = l6 * 0.466234757101576;
+                let o35 = o34;
+                let o36 = l6 * 0.33060469323313224;
+                let o37 = o36;
+                let o38 = l6 * 0.11930959304159845;
+                let o39 = o38;
+                let o40 = l2 * (-0.466234757101576);
+                let o41 = o40;
+                let o42 = l2 * (-0.33060469323313224);
+                let o43 = o42;
+                let o44 = l2 * (-0.11930959304159845);
+                let o45 = o44;
+                let o46 = l5 * (-0.466234757101576);
+                let o47 = o46;
+                let o48 = l5 * (-0.33060469323313224);
+                let o49 = o48;
+                let o50 = l5 * (-0.11930959304159845);
+                let o51 = o50;
+                let o52 = b * 0.9009688679024191;
+                let o53 = o52;
+                let o54 = b * 0.6234898018587335;
+                let o55 = o54;
+                let o56 = b * 0.2225209339563144;
+                let o57 = o56;
+                let t2 = d3 * d3;
+                let t3 = l2 * 0.25;
+                let t4 = t3 * t2;
+                let t5 = d1 + d3;
+                let t6 = t2 * t5;
+                let t7 = 0.125 * t6;
+                let t4 = t4 + t7;
+                let t4 = l3 * t4;
+                let t8 = d1 * d1;
+                let t9 = l1 * t8;
+                let t10 = l3 * t2;
+                let t11 = t9 + t10;
+                let t12 = b * 0.25;
+                let t13 = t12 * t11;
+                let t13 = t4 - t13;
+                let t14 = k_add * 3.141592653589793;
+                let o58 = t14 * t13;
+                let t13 = t14 * 0.25;
+                let o59 = t11 * t13;
+                let t15 = l1 * t2;
+                let t16 = 0.25 * t15;
+                let t17 = 0.125 * t10;
+                let t18 = t17 - t16;
+                let t18 = l3 * t18;
+                let o134 = l1 * l1;
+                let t19 = t8 * o134;
+                let t19 = 0.125 * t19;
+                let t18 = t18 - t19;
+                let o60 = t14 * t18;
+                let t20 = d4 * d4;
+                let t21 = l4 * t20;
+                let t22 = d6 * d6;
+                let t23 = l6 * t22;
+                let t24 = t21 + t23;
+                let t25 = t12 * t24;
+                let t26 = l5 * 0.25;
+                let t27 = t26 * t21;
+                let t28 = d4 + d6;
+                let t29 = t21 * t28;
+                let t30 = 0.125 * t29;
+                let t25 = t27 + t30 - t25;
+                let o61 = t14 * t25;
+                let t25 = 0.125 * t21;
+                let t27 = 0.25 * t20;
+                let t31 = t27 * l6;
+                let t32 = t25 - t31;
+                let t33 = l4 * t32;
+                let o142 = l6 * l6;
+                let t34 = t22 * o142;
+                let t34 = 0.125 * t34;
+                let t35 = t33 - t34;
+                let o62 = t14 * t35;
+                let o63 = t13 * t24;
+                let t36 = a * a;
+                let t37 = b * 3.141592653589793;
+                let t38 = 1.3333333333333333 * t36;
+                let o66 = t38 * t37;
+                let o64 = cm_x * o66;
+                let o65 = CA0 * t36 * (-1.5707963267948966);
+                let o67 = g * o66;
+                let t38 = CD_basic * (-0.021415561547396295);
+                let t39 = d1 * l1;
+                let o68 = t38 * t39;
+                let t40 = CD_basic * (-0.045095196631017326);
+                let o69 = t40 * t39;
+                let t41 = CD_basic * (-0.05848924182158638);
+                let o70 = t41 * t39;
+                let o71 = t9 * 0.7853981633974483;
+                let o72 = g * o71;
+                let t42 = d2 * d2;
+                let t43 = l2 * t42;
+                let o73 = 0.7853981633974483 * t43;
+                let o74 = g * o73;
+                let t44 = d3 * l3;
+                let o75 = t38 * t44;
+                let o76 = t40 * t44;
+                let o77 = t41 * t44;
+                let o78 = t10 * 0.7853981633974483;
+                let o79 = g * o78;
+                let t44 = d6 * l6;
+                let o80 = t38 * t44;
+                let o81 = t40 * t44;
+                let o82 = t41 * t44;
+                let o83 = t23 * 0.7853981633974483;
+                let o84 = g * o83;
+                let t45 = d4 * l4;
+                let o85 = t38 * t45;
+                let o86 = t40 * t45;
+                let o87 = t41 * t45;
+                let o88 = t21 * 0.7853981633974483;
+                let o89 = g * o88;
+                let t45 = d5 * d5;
+                let t46 = l5 * t45;
+                let o90 = 0.7853981633974483 * t46;
+                let o91 = g * o90;
+                let o92 = g;
+                let o93 = o8 - o6;
+                let o94 = l1;
+                let t47 = 0.5 * t5;
+                let o95 = l2 + t47 - o6;
+                let o96 = o3 + o94;
+                let t48 = 0.5 * t28;
+                let o97 = l5 + t48 - o6;
+                let o100 = l6;
+                let o98 = o5 - o100;
+                let t49 = o12;
+                let o99 = o6 + t49;
+                let t49 = d1 * t42;
+                let t50 = t43 + t49;
+                let t51 = l2 * t50;
+                let t51 = 0.125 * t51;
+                let t52 = t12 * t43;
+                let t53 = t51 - t52;
+                let o101 = t14 * t53;
+                let t53 = l1 * 0.25;
+                let t54 = t53 * t43;
+                let o102 = t14 * t54;
+                let o103 = t13 * t43;
+                let t11 = t11 + t43;
+                let t55 = t12 * t11;
+                let t51 = t51 - t55;
+                let t4 = t51 + t4;
+                let o104 = t14 * t4;
+                let o105 = t13 * t11;
+                let t4 = t18 - t54;
+                let o106 = t14 * t4;
+                let t11 = d6 * t45;
+                let t54 = t46 + t11;
+                let t56 = 0.125 * t54;
+                let t57 = t56 * l5;
+                let t58 = t12 * t46;
+                let t57 = t57 - t58;
+                let o107 = t14 * t57;
+                let t57 = l6 * 0.25;
+                let t57 = t57 * t46;
+                let o108 = t14 * t57;
+                let o109 = t13 * t46;
+                let t59 = 0.25 * t21;
+                let t60 = t56 + t59;
+                let t61 = l5 * t60;
+                let t62 = t24 + t46;
+                let t63 = t12 * t62;
+                let t64 = t30 + t61 - t63;
+                let o110 = t14 * t64;
+                let t65 = t35 - t57;
+                let o111 = t14 * t65;
+                let o112 = t13 * t62;
+                let o113 = cm_y * o66;
+                let t62 = a * b;
+                let t62 = t62 * Cdn;
+                let o114 = (-0.08448869089158859) * t62;
+                let o115 = (-0.27433305606977787) * t62;
+                let o116 = (-0.42657641643608185) * t62;
+                let t62 = d2 * l2;
+                let o117 = t38 * t62;
+                let o118 = t40 * t62;
+                let o119 = t41 * t62;
+                let t62 = d5 * l5;
+                let o120 = t38 * t62;
+                let o121 = t40 * t62;
+                let o122 = t41 * t62;
+                let o123 = cm_z * o66;
+                let t38 = t39 * t42;
+                let t40 = l1 * t43;
+                let t38 = t38 + t40;
+                let t38 = l2 * t38;
+                let t38 = 0.125 * t38;
+                let t41 = l2 * t2;
+                let t62 = 0.125 * t41;
+                let t66 = 0.0625 * t6;
+                let t67 = t62 + t66;
+                let t68 = l3 * t67;
+                let t69 = t53 * t41;
+                let t70 = t7;
+                let t7 = t7 * l1;
+                let t7 = t68 - t7;
+                let t68 = t7 - t69;
+                let t68 = l3 * t68;
+                let t69 = 0.25 * t2;
+                let t53 = t53 * t2;
+                let t17 = t53 - t17;
+                let t17 = l3 * t17;
+                let t40 = 0.25 * t40;
+                let t17 = t17 + t19;
+                let t19 = t40 + t17;
+                let t19 = b * t19;
+                let t19 = t68 + t19 - t38;
+                let o124 = t14 * t19;
+                let t9 = t9 * o134;
+                let t19 = l3 * l3;
+                let t68 = t10 * t19;
+                let t68 = t9 + t68;
+                let t71 = t14 * 0.020833333333333332;
+                let o125 = t68 * t71;
+                let t72 = 0.0625 * t10;
+                let t73 = t72 - t16;
+                let t73 = l3 * t73;
+                let t69 = t69 * o134;
+                let t73 = t73 + t69;
+                let t73 = l3 * t73;
+                let t74 = 0.0625 * t9;
+                let o132 = 0.25 * o134;
+                let t75 = t43 * o132;
+                let t73 = t73 + t74 + t75;
+                let o126 = t14 * t73;
+                let t73 = 0.0625 * t29;
+                let t76 = d4 * l6;
+                let t76 = t44 + t76;
+                let t20 = t20 * t76;
+                let t20 = 0.125 * t20;
+                let t77 = t73 - t20;
+                let t78 = l4 * t77;
+                let t79 = t44 * t45;
+                let t80 = l6 * t46;
+                let t79 = t79 + t80;
+                let t79 = 0.125 * t79;
+                let t81 = t33 - t79;
+                let t82 = l5 * t81;
+                let t25 = t33;
+                let t32 = 0.25 * t46;
+                let t33 = t65;
+                let t33 = b * t33;
+                let t34 = t78 + t82 - t33;
+                let o127 = t14 * t34;
+                let t57 = 0.0625 * t21;
+                let t65 = t57 - t31;
+                let t83 = l4 * t65;
+                let t27 = t27 * o142;
+                let t84 = t83 + t27;
+                let t85 = l4 * t84;
+                let t32 = t32 * o142;
+                let t23 = t23 * o142;
+                let t86 = 0.0625 * t23;
+                let t85 = t85 + t86;
+                let t86 = t85 + t32;
+                let o128 = t14 * t86;
+                let t86 = l4 * l4;
+                let t87 = t21 * t86;
+                let t87 = t23 + t87;
+                let o129 = t71 * t87;
+                let t88 = b * l1;
+                let o130 = 0.5 * t88;
+                let o131 = 0.08333333333333333 * o134;
+                let o174 = o93;
+                let o133 = l1 * o174;
+                let t89 = l1 * l2;
+                let t90 = t89;
+                let t91 = l1 * t5;
+                let t91 = (-0.5) * t91;
+                let t92 = l2 * 0.5;
+                let t93 = 0.25 * t5;
+                let t94 = t92 + t93;
+                let t95 = l3 * t94;
+                let o185 = o96;
+                let t96 = b * o185;
+                let o135 = t91 + t95 + t96 - t90;
+                let t90 = l3 * 0.25;
+                let t97 = t90 - o94;
+                let t98 = l3 * t97;
+                let o136 = o134 + t98;
+                let o137 = 0.08333333333333333 * t19;
+                let t19 = l4 * t28;
+                let t19 = 0.25 * t19;
+                let t99 = l5 * o98;
+                let o262 = o98;
+                let t100 = b * o262;
+                let t76 = 0.5 * t76;
+                let o138 = t19 + t99 - t100 - t76;
+                let t101 = l4 * 0.25;
+                let t102 = t101 - o100;
+                let t103 = l4 * t102;
+                let o139 = o142 + t103;
+                let o140 = 0.08333333333333333 * t86;
+                let o195 = o99;
+                let o141 = l6 * o195;
+                let o171 = b * b;
+                let t86 = t36 * t36;
+                let t36 = t36 * o171;
+                let t36 = t36 + t86;
+                let t36 = cI * t36;
+                let t36 = t37 * t36;
+                let o143 = (-0.26666666666666666) * t36;
+                let t36 = t38;
+                let t15 = t3 * t15;
+                let t7 = t15 - t7;
+                let t7 = l3 * t7;
+                let t4 = b * t4;
+                let t4 = t36 + t7 + t4;
+                let o144 = t14 * t4;
+                let t4 = 0.125 * t49;
+                let t15 = 0.0625 * t43;
+                let t36 = t4 + t15;
+                let t37 = l2 * t36;
+                let t49 = 0.0625 * t8;
+                let t42 = t49 * t42;
+                let t62 = t37 + t42;
+                let t66 = l2 * t62;
+                let t67 = t6 + t41;
+                let t86 = t3;
+                let t67 = t3 * t67;
+                let t104 = d1 * 0.125;
+                let t105 = d3 * 0.0625;
+                let t106 = t104 + t105;
+                let t107 = d3 * t106;
+                let t108 = t49 + t107;
+                let t109 = t2 * t108;
+                let t110 = t67 + t109;
+                let t111 = l3 * t110;
+                let t3 = t3 * t50;
+                let t50 = 0.5 * t41;
+                let t6 = 0.25 * t6;
+                let t112 = t50 + t6;
+                let t113 = l3 * t112;
+                let t55 = t3 + t113 - t55;
+                let t114 = b * t55;
+                let t111 = t114 - t111;
+                let t114 = t111 - t66;
+                let o145 = t14 * t114;
+                let t41 = 0.25 * t41;
+                let t41 = t70 + t41;
+                let t41 = l3 * t41;
+                let t41 = t51 + t41;
+                let o146 = t14 * t41;
+                let t41 = l2 * l2;
+                let t51 = t43 * t41;
+                let t70 = t71;
+                let o147 = t51 * t70;
+                let o148 = o147;
+                let t40 = t40 * b;
+                let t38 = t40 - t38;
+                let o149 = t14 * t38;
+                let t15 = t42;
+                let t36 = t66;
+                let t3 = t3 - t52;
+                let t3 = b * t3;
+                let t36 = t36 - t3;
+                let o150 = t14 * t36;
+                let t18 = b * t18;
+                let t7 = t7 + t18;
+                let o151 = t14 * t7;
+                let o152 = t14 * t17;
+                let t7 = 0.020833333333333332 * t68;
+                let t17 = 0.020833333333333332 * t51;
+                let t7 = t17 - t7;
+                let o153 = t14 * t7;
+                let t7 = t68 + t51;
+                let o154 = t71 * t7;
+                let t7 = t72;
+                let t7 = t53 - t7;
+                let t7 = l3 * t7;
+                let o170 = o132;
+                let t2 = t2 * o170;
+                let t2 = t7 - t2;
+                let t2 = l3 * t2;
+                let t7 = t74;
+                let t2 = t2 - t7;
+                let o155 = t14 * t2;
+                let t2 = t59;
+                let t7 = 0.125 * t11;
+                let t11 = 0.0625 * t46;
+                let t2 = t2 + t7 + t11;
+                let t2 = l5 * t2;
+                let t17 = 0.25 * t29;
+                let t18 = 0.0625 * t22;
+                let t29 = t18 * t45;
+                let t2 = t2 + t17 + t29;
+                let t2 = l5 * t2;
+                let t36 = 0.25 * t54;
+                let t37 = 0.5 * t21;
+                let t38 = t36 + t37;
+                let t40 = l5 * t38;
+                let t42 = t40 + t17 - t63;
+                let t45 = b * t42;
+                let t49 = d4 * 0.0625;
+                let t51 = d6 * 0.125;
+                let t52 = t49 + t51;
+                let t53 = d4 * t52;
+                let t54 = t18 + t53;
+                let t62 = t21 * t54;
+                let t45 = t45 - t62;
+                let t2 = t45 - t2;
+                let o156 = t14 * t2;
+                let t2 = t78;
+                let o157 = o127;
+                let o158 = o110;
+                let t20 = l5 * l5;
+                let t30 = t46 * t20;
+                let o159 = t70 * t30;
+                let o160 = o159;
+                let t25 = l5 * t25;
+                let t33 = b * t35;
+                let t2 = t33 - t2 - t25;
+                let o161 = t14 * t2;
+                let t2 = t85;
+                let o162 = t14 * t2;
+                let t2 = 0.020833333333333332 * t87;
+                let t25 = 0.020833333333333332 * t30;
+                let t2 = t25 - t2;
+                let o163 = t14 * t2;
+                let t2 = t87 + t30;
+                let o164 = t71 * t2;
+                let t2 = t79 * l5;
+                let t12 = t12 * t80;
+                let t2 = t12 - t2;
+                let o165 = t14 * t2;
+                let t2 = t7;
+                let t7 = t11;
+                let t7 = t2 + t7;
+                let t7 = l5 * t7;
+                let t11 = t29;
+                let t7 = t7 + t11;
+                let t7 = l5 * t7;
+                let t12 = t26;
+                let t18 = t36 * l5;
+                let t18 = t18 - t58;
+                let t18 = b * t18;
+                let t7 = t7 - t18;
+                let o166 = t14 * t7;
+                let o167 = o130;
+                let o168 = o171;
+                let o169 = o131;
+                let o172 = o133;
+                let t7 = d1 * 0.5;
+                let t25 = t86 + t7;
+                let t26 = l2 * t25;
+                let t29 = t0 - o6;
+                let t30 = b * t29;
+                let t8 = (-0.25) * t8;
+                let o173 = t30 + t8 - t26;
+                let o175 = (-0.08333333333333333) * t41;
+                let o176 = o175;
+                let t33 = t7;
+                let t25 = t26;
+                let t26 = t30;
+                let t29 = t8;
+                let t26 = t26 + t29;
+                let o177 = t25 - t26;
+                let o179 = o134;
+                let t25 = d3 * 0.25;
+                let t7 = t7 + t25;
+                let t30 = d3 * t7;
+                let t0 = d3 + t0;
+                let t0 = t0 * l2;
+                let t34 = l2 * 2.0;
+                let t35 = t5 + t34 - o6;
+                let t41 = b * t35;
+                let t0 = t41 - t0;
+                let o180 = t0 + t8 - t30;
+                let o181 = o135;
+                let o182 = o95;
+                let o183 = o180;
+                let o184 = o136;
+                let o186 = o137;
+                let t0 = d4 * (-0.25);
+                let t5 = d6 * 0.5;
+                let t7 = t0 - t5;
+                let t8 = d4 * t7;
+                let t25 = d4 + t1;
+                let t25 = l5 * t25;
+                let t29 = t25;
+                let t30 = l5 * 2.0;
+                let t34 = t28 + t30 - o6;
+                let t35 = b * t34;
+                let t22 = 0.25 * t22;
+                let o187 = t8 + t35 - t29 - t22;
+                let o188 = o138;
+                let o189 = o97;
+                let t0 = t5;
+                let t19 = t22;
+                let o190 = o187;
+                let o199 = o142;
+                let o191 = o139;
+                let o192 = o140;
+                let t5 = t12 + t5;
+                let t7 = l5 * t5;
+                let t8 = t1 - o6;
+                let t12 = b * t8;
+                let o193 = t12 - t22 - t7;
+                let o194 = o141;
+                let o196 = (-0.08333333333333333) * t20;
+                let o197 = o196;
+                let t5 = t7;
+                let t1 = t12;
+                let t1 = t19 - t1;
+                let o198 = t5 + t1;
+                let o200 = o143;
+                let t5 = t13 * t24;
+                let o201 = o59 + o64 + t5;
+                let o202 = o152;
+                let o204 = o62;
+                let o203 = o62;
+                let o205 = o103 + o109 + o113;
+                let t5 = o103;
+                let o206 = o105 - t5;
+                let t5 = o109;
+                let o207 = o112 - t5;
+                let o208 = o207;
+                let o209 = o106;
+                let o210 = o111;
+                let o211 = o101 - o146;
+                let o212 = o107 - o158;
+                let t5 = o107;
+                let o213 = o101 - t5;
+                let o214 = o211;
+                let o215 = o105 + o112 + o123;
+                let o216 = o206;
+                let t5 = o110;
+                let o218 = t5 - o146;
+                let o219 = o212;
+                let t5 = 0.08333333333333333 * t10;
+                let t5 = t5 - t16;
+                let t5 = l3 * t5;
+                let t5 = t69 + t5;
+                let t5 = l3 * t5;
+                let t7 = 0.08333333333333333 * t9;
+                let t5 = t5 + t7;
+                let t7 = t75 + t5;
+                let t8 = 0.08333333333333333 * t21;
+                let t8 = t8 - t31;
+                let t8 = l4 * t8;
+                let t8 = t27 + t8;
+                let t8 = l4 * t8;
+                let t9 = 0.08333333333333333 * t23;
+                let t8 = t8 + t9;
+                let t9 = t32 + t8;
+                let t7 = t7 + t9;
+                let t7 = t14 * t7;
+                let o220 = t7;
+                let o221 = o144;
+                let o222 = o127;
+                let t7 = 0.08333333333333333 * t43;
+                let t4 = t4 + t7;
+                let t4 = l2 * t4;
+                let t4 = t15 + t4;
+                let t4 = l2 * t4;
+                let t6 = t111;
+                let t6 = t4 - t6;
+                let t6 = t14 * t6;
+                let t7 = 0.08333333333333333 * t46;
+                let t2 = t2 + t7;
+                let t7 = t59 + t2;
+                let t7 = l5 * t7;
+                let t7 = t17 + t11 + t7;
+                let t7 = l5 * t7;
+                let t9 = t45;
+                let t7 = t7 - t9;
+                let t7 = t14 * t7;
+                let o224 = t6 + t7 - o200;
+                let t3 = t5 + t4 - t3;
+                let t3 = t14 * t3;
+                let o225 = t3 - t6;
+                let t4 = t7;
+                let t2 = l5 * t2;
+                let t2 = t11 + t2;
+                let t2 = l5 * t2;
+                let t2 = t8 + t2 - t18;
+                let t2 = t14 * t2;
+                let o226 = t2 - t4;
+                let o227 = o226;
+                let o228 = t3 + t2 - o200;
+                let o229 = o225;
+                let o230 = 0.3333333333333333 * o134;
+                let o231 = o130;
+                let o235 = o171 + o230;
+                let o234 = o235 - o168;
+                let o236 = o234;
+                let o237 = o93 - o174;
+                let o239 = o237;
+                let t2 = t88;
+                let t3 = t39 + t89;
+                let t3 = 0.5 * t3;
+                let o243 = t3 - t2;
+                let o242 = o243;
+                let t2 = l2 * 0.3333333333333333;
+                let t2 = t33 + t2;
+                let t2 = l2 * t2;
+                let o244 = t2 - t26;
+                let t2 = o244;
+                let o246 = o134 + o244;
+                let o245 = o246 - t2;
+                let o247 = o245;
+                let o248 = o96;
+                let o249 = o96;
+                let o250 = o95 - o182;
+                let o252 = o250;
+                let t2 = l3 * 0.3333333333333333;
+                let t2 = t2 - o94;
+                let t2 = l3 * t2;
+                let o254 = o134 + t2;
+                let o255 = o135;
+                let t2 = o180;
+                let o259 = o254 - o183;
+                let o258 = t2 + o259;
+                let o260 = o258;
+                let o261 = o98;
+                let o263 = o98;
+                let o264 = o97 - o189;
+                let o265 = o97;
+                let o267 = o97;
+                let o268 = o264;
+                let t2 = l4 * 0.3333333333333333;
+                let t2 = t2 - o100;
+                let t2 = l4 * t2;
+                let o269 = o142 + t2;
+                let o270 = o138;
+                let t2 = o187;
+                let o274 = o269 - o190;
+                let o272 = t2 + o274;
+                let o273 = o272;
+                let o276 = o195 - o99;
+                let o277 = o99;
+                let o278 = o99;
+                let o279 = o276;
+                let t2 = l6 * o6;
+                let t3 = l5 * l6;
+                let t3 = t44 + t3;
+                let t3 = 0.5 * t3;
+                let t2 = t3 - t2;
+                let o281 = t2;
+                let t2 = l5 * 0.3333333333333333;
+                let t0 = t0 + t2;
+                let t0 = l5 * t0;
+                let o282 = t1 + t0;
+                let t0 = o282;
+                let o285 = o142 + o282;
+                let o283 = o285 - t0;
+                let o284 = o283;
+                let o7 = b;
+                let o178 = l1;
+                let o217 = o111;
+                let o223 = o144;
+                let o232 = o167;
+                let o233 = o171;
+                let o238 = o93;
+                let o240 = o174;
+                let o241 = o134;
+                let o251 = o95;
+                let o253 = o182;
+                let o256 = o181;
+                let o257 = o183;
+                let o266 = o98;
+                let o271 = o190;
+                let o275 = l6;
+                let o280 = o142;
+                let o1 = -o1;
+                let o3 = -o3;
+                let o6 = -o6;
+                let o9 = -o9;
+                let o11 = -o11;
+                let o13 = -o13;
+                let o15 = -o15;
+                let o17 = -o17;
+                let o19 = -o19;
+                let o21 = -o21;
+                let o23 = -o23;
+                let o25 = -o25;
+                let o27 = -o27;
+                let o29 = -o29;
+                let o31 = -o31;
+                let o33 = -o33;
+                let o35 = -o35;
+                let o37 = -o37;
+                let o39 = -o39;
+                let o41 = -o41;
+                let o43 = -o43;
+                let o45 = -o45;
+                let o47 = -o47;
+                let o49 = -o49;
+                let o51 = -o51;
+                let o53 = -o53;
+                let o55 = -o55;
+                let o57 = -o57;
+                let o63 = -o63;
+                let o92 = -o92;
+                let o94 = -o94;
+                let o96 = -o96;
+                let o99 = -o99;
+                let o100 = -o100;
+                let o102 = -o102;
+                let o108 = -o108;
+                let o133 = -o133;
+                let o146 = -o146;
+                let o147 = -o147;
+                let o157 = -o157;
+                let o158 = -o158;
+                let o159 = -o159;
+                let o162 = -o162;
+                let o167 = -o167;
+                let o168 = -o168;
+                let o169 = -o169;
+                let o170 = -o170;
+                let o174 = -o174;
+                let o176 = -o176;
+                let o179 = -o179;
+                let o181 = -o181;
+                let o182 = -o182;
+                let o183 = -o183;
+                let o184 = -o184;
+                let o186 = -o186;
+                let o188 = -o188;
+                let o189 = -o189;
+                let o190 = -o190;
+                let o191 = -o191;
+                let o192 = -o192;
+                let o194 = -o194;
+                let o197 = -o197;
+                let o199 = -o199;
+                let o200 = -o200;
+                let o202 = -o202;
+                let o204 = -o204;
+                let o208 = -o208;
+                let o209 = -o209;
+                let o210 = -o210;
+                let o214 = -o214;
+                let o216 = -o216;
+                let o219 = -o219;
+                let o221 = -o221;
+                let o227 = -o227;
+                let o229 = -o229;
+                let o232 = -o232;
+                let o236 = -o236;
+                let o239 = -o239;
+                let o240 = -o240;
+                let o242 = -o242;
+                let o247 = -o247;
+                let o248 = -o248;
+                let o252 = -o252;
+                let o253 = -o253;
+                let o256 = -o256;
+                let o257 = -o257;
+                let o260 = -o260;
+                let o262 = -o262;
+                let o263 = -o263;
+                let o265 = -o265;
+                let o268 = -o268;
+                let o271 = -o271;
+                let o273 = -o273;
+                let o278 = -o278;
+                let o279 = -o279;
+                let o281 = -o281;
+                let o284 = -o284;
+                [
+                    o0,
+                    o1,
+                    o2,
+                    o3,
+                    o4,
+                    o5,
+                    o6,
+                    o7,
+                    o8,
+                    o9,
+                    o10,
+                    o11,
+                    o12,
+                    o13,
+                    o14,
+                    o15,
+                    o16,
+                    o17,
+                    o18,
+                    o19,
+                    o20,
+                    o21,
+                    o22,
+                    o23,
+                    o24,
+                    o25,
+                    o26,
+                    o27,
+                    o28,
+                    o29,
+                    o30,
+                    o31,
+                    o32,
+                    o33,
+                    o34,
+                    o35,
+                    o36,
+                    o37,
+                    o38,
+                    o39,
+                    o40,
+                    o41,
+                    o42,
+                    o43,
+                    o44,
+                    o45,
+                    o46,
+                    o47,
+                    o48,
+                    o49,
+                    o50,
+                    o51,
+                    o52,
+                    o53,
+                    o54,
+                    o55,
+                    o56,
+                    o57,
+                    o58,
+                    o59,
+                    o60,
+                    o61,
+                    o62,
+                    o63,
+                    o64,
+                    o65,
+                    o66,
+                    o67,
+                    o68,
+                    o69,
+                    o70,
+                    o71,
+                    o72,
+                    o73,
+                    o74,
+                    o75,
+                    o76,
+                    o77,
+                    o78,
+                    o79,
+                    o80,
+                    o81,
+                    o82,
+                    o83,
+                    o84,
+                    o85,
+                    o86,
+                    o87,
+                    o88,
+                    o89,
+                    o90,
+                    o91,
+                    o92,
+                    o93,
+                    o94,
+                    o95,
+                    o96,
+                    o97,
+                    o98,
+                    o99,
+                    o100,
+                    o101,
+                    o102,
+                    o103,
+                    o104,
+                    o105,
+                    o106,
+                    o107,
+                    o108,
+                    o109,
+                    o110,
+                    o111,
+                    o112,
+                    o113,
+                    o114,
+                    o115,
+                    o116,
+                    o117,
+                    o118,
+                    o119,
+                    o120,
+                    o121,
+                    o122,
+                    o123,
+                    o124,
+                    o125,
+                    o126,
+                    o127,
+                    o128,
+                    o129,
+                    o130,
+                    o131,
+                    o132,
+                    o133,
+                    o134,
+                    o135,
+                    o136,
+                    o137,
+                    o138,
+                    o139,
+                    o140,
+                    o141,
+                    o142,
+                    o143,
+                    o144,
+                    o145,
+                    o146,
+                    o147,
+                    o148,
+                    o149,
+                    o150,
+                    o151,
+                    o152,
+                    o153,
+                    o154,
+                    o155,
+                    o156,
+                    o157,
+                    o158,
+                    o159,
+                    o160,
+                    o161,
+                    o162,
+                    o163,
+                    o164,
+                    o165,
+                    o166,
+                    o167,
+                    o168,
+                    o169,
+                    o170,
+                    o171,
+                    o172,
+                    o173,
+                    o174,
+                    o175,
+                    o176,
+                    o177,
+                    o178,
+                    o179,
+                    o180,
+                    o181,
+                    o182,
+                    o183,
+                    o184,
+                    o185,
+                    o186,
+                    o187,
+                    o188,
+                    o189,
+                    o190,
+                    o191,
+                    o192,
+                    o193,
+                    o194,
+                    o195,
+                    o196,
+                    o197,
+                    o198,
+                    o199,
+                    o200,
+                    o201,
+                    o202,
+                    o203,
+                    o204,
+                    o205,
+                    o206,
+                    o207,
+                    o208,
+                    o209,
+                    o210,
+                    o211,
+                    o212,
+                    o213,
+                    o214,
+                    o215,
+                    o216,
+                    o217,
+                    o218,
+                    o219,
+                    o220,
+                    o221,
+                    o222,
+                    o223,
+                    o224,
+                    o225,
+                    o226,
+                    o227,
+                    o228,
+                    o229,
+                    o230,
+                    o231,
+                    o232,
+                    o233,
+                    o234,
+                    o235,
+                    o236,
+                    o237,
+                    o238,
+                    o239,
+                    o240,
+                    o241,
+                    o242,
+                    o243,
+                    o244,
+                    o245,
+                    o246,
+                    o247,
+                    o248,
+                    o249,
+                    o250,
+                    o251,
+                    o252,
+                    o253,
+                    o254,
+                    o255,
+                    o256,
+                    o257,
+                    o258,
+                    o259,
+                    o260,
+                    o261,
+                    o262,
+                    o263,
+                    o264,
+                    o265,
+                    o266,
+                    o267,
+                    o268,
+                    o269,
+                    o270,
+                    o271,
+                    o272,
+                    o273,
+                    o274,
+                    o275,
+                    o276,
+                    o277,
+                    o278,
+                    o279,
+                    o280,
+                    o281,
+                    o282,
+                    o283,
+                    o284,
+                    o285,
+                ]
+            },
+            k1: {
+                let a = p.a;
+                let b = p.b;
+                let d1 = p.d1;
+                let d2 = p.d2;
+                let d3 = p.d3;
+                let d4 = p.d4;
+                let d5 = p.d5;
+                let d6 = p.d6;
+                let g = p.g;
+                let l1 = p.l1;
+                let l2 = p.l2;
+                let l3 = p.l3;
+                let l4 = p.l4;
+                let l5 = p.l5;
+                let l6 = p.l6;
+                let rho = p.rho;
+                let o0 = l1 * 0.5;
+                let o1 = o0;
+                let o2 = l3 * (-0.5);
+                let o3 = o2;
+                let o4 = l6 * (-0.5);
+                let o5 = l4 * 0.5;
+                let o6 = b;
+                let t0 = d1 + l2;
+                let o8 = 0.5 * t0;
+                let o9 = o8;
+                let t0 = d3 + l2;
+                let o10 = 0.5 * t0;
+                let o11 = o10;
+                let t0 = d6 + l5;
+                let o12 = (-0.5) * t0;
+                let o13 = o12;
+                let t0 = d4 + l5;
+                let o14 = (-0.5) * t0;
+                let o15 = o14;
+                let o16 = l1 * 0.466234757101576;
+                let o17 = o16;
+                let o18 = l1 * 0.33060469323313224;
+                let o19 = o18;
+                let o20 = l1 * 0.11930959304159845;
+                let o21 = o20;
+                let o22 = l3 * 0.466234757101576;
+                let o23 = o22;
+                let o24 = l3 * 0.33060469323313224;
+                let o25 = o24;
+                let o26 = l3 * 0.11930959304159845;
+                let o27 = o26;
+                let o28 = l4 * 0.466234757101576;
+                let o29 = o28;
+                let o30 = l4 * 0.33060469323313224;
+                let o31 = o30;
+                let o32 = l4 * 0.11930959304159845;
+                let o33 = o32;
+                let o34 = l6 * 0.466234757101576;
+                let o35 = o34;
+                let o36 = l6 * 0.33060469323313224;
+                let o37 = o36;
+                let o38 = l6 * 0.11930959304159845;
+                let o39 = o38;
+                let o40 = l2 * (-0.466234757101576);
+                let o41 = o40;
+                let o42 = l2 * (-0.33060469323313224);
+                let o43 = o42;
+                let o44 = l2 * (-0.11930959304159845);
+                let o45 = o44;
+                let o46 = l5 * (-0.466234757101576);
+                let o47 = o46;
+                let o48 = l5 * (-0.33060469323313224);
+                let o49 = o48;
+                let o50 = l5 * (-0.11930959304159845);
+                let o51 = o50;
+                let o52 = g;
+                let t0 = rho * (-0.021415561547396295);
+                let t1 = d1 * l1;
+                let o53 = t0 * t1;
+                let t2 = rho * (-0.045095196631017326);
+                let o54 = t2 * t1;
+                let t3 = rho * (-0.05848924182158638);
+                let o55 = t3 * t1;
+                let t1 = d3 * l3;
+                let o56 = t0 * t1;
+                let o57 = t2 * t1;
+                let o58 = t3 * t1;
+                let t1 = d6 * l6;
+                let o59 = t0 * t1;
+                let o60 = t2 * t1;
+                let o61 = t3 * t1;
+                let t1 = d4 * l4;
+                let o62 = t0 * t1;
+                let o63 = t2 * t1;
+                let o64 = t3 * t1;
+                let t1 = a * a;
+                let o65 = rho * t1 * (-1.5707963267948966);
+                let t4 = d2 * l2;
+                let o66 = t0 * t4;
+                let o67 = t2 * t4;
+                let o68 = t3 * t4;
+                let t4 = d5 * l5;
+                let o69 = t0 * t4;
+                let o70 = t2 * t4;
+                let o71 = t3 * t4;
+                let o82 = o4;
+                let o72 = b * o82;
+                let t0 = l6 * l6;
+                let o73 = 0.08333333333333333 * t0;
+                let o74 = 0.25 * t0;
+                let o75 = o72;
+                let o79 = b * b;
+                let o76 = o79;
+                let o77 = o73;
+                let o78 = o74;
+                let t2 = (-0.2) * o79;
+                let t3 = 0.2 * t1;
+                let o80 = t2 + t3;
+                let o81 = o80;
+                let o83 = 0.3333333333333333 * t0;
+                let o84 = o72;
+                let o88 = o79 + o83;
+                let o86 = o88 - o76;
+                let o87 = o86;
+                let o89 = 0.4 * t1;
+                let t0 = t1 + o79;
+                let o90 = 0.2 * t0;
+                let o7 = b;
+                let o85 = o79;
+                let o1 = -o1;
+                let o3 = -o3;
+                let o6 = -o6;
+                let o9 = -o9;
+                let o11 = -o11;
+                let o13 = -o13;
+                let o15 = -o15;
+                let o17 = -o17;
+                let o19 = -o19;
+                let o21 = -o21;
+                let o23 = -o23;
+                let o25 = -o25;
+                let o27 = -o27;
+                let o29 = -o29;
+                let o31 = -o31;
+                let o33 = -o33;
+                let o35 = -o35;
+                let o37 = -o37;
+                let o39 = -o39;
+                let o41 = -o41;
+                let o43 = -o43;
+                let o45 = -o45;
+                let o47 = -o47;
+                let o49 = -o49;
+                let o51 = -o51;
+                let o52 = -o52;
+                let o72 = -o72;
+                let o76 = -o76;
+                let o77 = -o77;
+                let o78 = -o78;
+                let o81 = -o81;
+                let o82 = -o82;
+                let o84 = -o84;
+                let o87 = -o87;
+                [
+                    o0,
+                    o1,
+                    o2,
+                    o3,
+                    o4,
+                    o5,
+                    o6,
+                    o7,
+                    o8,
+                    o9,
+                    o10,
+                    o11,
+                    o12,
+                    o13,
+                    o14,
+                    o15,
+                    o16,
+                    o17,
+                    o18,
+                    o19,
+                    o20,
+                    o21,
+                    o22,
+                    o23,
+                    o24,
+                    o25,
+                    o26,
+                    o27,
+                    o28,
+                    o29,
+                    o30,
+                    o31,
+                    o32,
+                    o33,
+                    o34,
+                    o35,
+                    o36,
+                    o37,
+                    o38,
+                    o39,
+                    o40,
+                    o41,
+                    o42,
+                    o43,
+                    o44,
+                    o45,
+                    o46,
+                    o47,
+                    o48,
+                    o49,
+                    o50,
+                    o51,
+                    o52,
+                    o53,
+                    o54,
+                    o55,
+                    o56,
+                    o57,
+                    o58,
+                    o59,
+                    o60,
+                    o61,
+                    o62,
+                    o63,
+                    o64,
+                    o65,
+                    o66,
+                    o67,
+                    o68,
+                    o69,
+                    o70,
+                    o71,
+                    o72,
+                    o73,
+                    o74,
+                    o75,
+                    o76,
+                    o77,
+                    o78,
+                    o79,
+                    o80,
+                    o81,
+                    o82,
+                    o83,
+                    o84,
+                    o85,
+                    o86,
+                    o87,
+                    o88,
+                    o89,
+                    o90,
+                ]
+            },
+            k2: {
+                let a = p.a;
+                let b = p.b;
+                let d1 = p.d1;
+                let d2 = p.d2;
+                let d3 = p.d3;
+                let d4 = p.d4;
+                let d5 = p.d5;
+                let d6 = p.d6;
+                let l1 = p.l1;
+                let l2 = p.l2;
+                let l3 = p.l3;
+                let l4 = p.l4;
+                let l5 = p.l5;
+                let l6 = p.l6;
+                let rho = p.rho;
+                let o0 = b * 0.9009688679024191;
+                let o1 = o0;
+                let o2 = b * 0.6234898018587335;
+                let o3 = o2;
+                let o4 = b * 0.2225209339563144;
+                let o5 = o4;
+                let t0 = a * a;
+                let t1 = rho * 3.141592653589793;
+                let o6 = t1 * b * 1.3333333333333333 * t0;
+                let t2 = d1 * d1;
+                let t3 = l1 * t2;
+                let t4 = d3 * d3;
+                let t5 = l3 * t4;
+                let t6 = t3 + t5;
+                let t7 = b * 0.25;
+                let t8 = t7 * t6;
+                let t9 = d3 * l3;
+                let t10 = 0.125 * t9;
+                let t11 = d1 * 0.125;
+                let t12 = l2 * 0.25;
+                let t13 = t11 + t12;
+                let t14 = l3 * t13;
+                let t15 = t10 + t14;
+                let t16 = t4 * t15;
+                let t8 = t16 - t8;
+                let o7 = t1 * t8;
+                let t8 = t1 * 0.25;
+                let o8 = t6 * t8;
+                let t17 = l1 * l1;
+                let t18 = t2 * t17;
+                let t18 = 0.125 * t18;
+                let t19 = l1 * 0.25;
+                let t20 = l3 * 0.125;
+                let t21 = t20 - t19;
+                let t22 = t5 * t21;
+                let t23 = t22 - t18;
+                let o9 = t1 * t23;
+                let t24 = d4 * d4;
+                let t25 = l4 * t24;
+                let t26 = d6 * d6;
+                let t27 = l6 * t26;
+                let t28 = t25 + t27;
+                let t29 = t7 * t28;
+                let t30 = d4 * l4;
+                let t31 = 0.125 * t30;
+                let t32 = d6 * 0.125;
+                let t33 = l5 * 0.25;
+                let t34 = t32 + t33;
+                let t35 = l4 * t34;
+                let t36 = t31 + t35;
+                let t37 = t24 * t36;
+                let t29 = t37 - t29;
+                let o10 = t1 * t29;
+                let t29 = l4 * 0.125;
+                let t38 = l6 * 0.25;
+                let t39 = t29 - t38;
+                let t40 = t25 * t39;
+                let t41 = l6 * l6;
+                let t42 = t26 * t41;
+                let t42 = 0.125 * t42;
+                let t43 = t40 - t42;
+                let o11 = t1 * t43;
+                let o12 = t8 * t28;
+                let t44 = b * rho;
+                let t44 = t44 * a;
+                let o13 = (-0.08448869089158859) * t44;
+                let o14 = (-0.27433305606977787) * t44;
+                let o15 = (-0.42657641643608185) * t44;
+                let t44 = d2 * d2;
+                let t45 = d1 * t44;
+                let t46 = l2 * t44;
+                let t47 = t45 + t46;
+                let t48 = l2 * t47;
+                let t48 = 0.125 * t48;
+                let t49 = t7 * t46;
+                let t50 = t48 - t49;
+                let o16 = t1 * t50;
+                let t50 = t19 * t46;
+                let o17 = t1 * t50;
+                let o18 = t8 * t46;
+                let t6 = t6 + t46;
+                let t51 = t7 * t6;
+                let t52 = t16 + t48 - t51;
+                let o19 = t1 * t52;
+                let o20 = t8 * t6;
+                let t6 = t23 - t50;
+                let o21 = t1 * t6;
+                let t53 = d5 * d5;
+                let t54 = d6 * t53;
+                let t55 = l5 * t53;
+                let t56 = t54 + t55;
+                let t57 = l5 * t56;
+                let t57 = 0.125 * t57;
+                let t58 = t7 * t55;
+                let t59 = t57 - t58;
+                let o22 = t1 * t59;
+                let t59 = t38 * t55;
+                let o23 = t1 * t59;
+                let o24 = t8 * t55;
+                let t60 = t28 + t55;
+                let t61 = t7 * t60;
+                let t62 = t37 + t57 - t61;
+                let o25 = t1 * t62;
+                let t63 = t43 - t59;
+                let o26 = t1 * t63;
+                let o27 = t8 * t60;
+                let t60 = t45 + t46;
+                let t60 = l1 * t60;
+                let t64 = l2 * 0.125;
+                let t60 = t64 * t60;
+                let t6 = b * t6;
+                let t18 = l1 * 0.125;
+                let t20 = l3 * 0.0625;
+                let t21 = t20 - t18;
+                let t22 = t9 * t21;
+                let t11 = t18 * d1;
+                let t50 = t19 * l2;
+                let t65 = d1 * 0.0625;
+                let t64 = t65 + t64;
+                let t66 = l3 * t64;
+                let t67 = t66 - t11 - t50;
+                let t68 = l3 * t67;
+                let t69 = t22 + t68;
+                let t70 = t4 * t69;
+                let t71 = t70 - t60 - t6;
+                let o28 = t1 * t71;
+                let t3 = t3 * t17;
+                let t72 = l3 * l3 * l3;
+                let t72 = t72 * t4;
+                let t72 = t3 + t72;
+                let t73 = t1 * 0.020833333333333332;
+                let o29 = t72 * t73;
+                let t74 = 0.0625 * t3;
+                let t17 = 0.25 * t17;
+                let t75 = t17 * t46;
+                let t76 = t20 - t19;
+                let t77 = l3 * t76;
+                let t78 = t17 + t77;
+                let t79 = t5 * t78;
+                let t74 = t74 + t79;
+                let t79 = t74 + t75;
+                let o30 = t1 * t79;
+                let t79 = t54 + t55;
+                let t79 = l6 * t79;
+                let t80 = l5 * 0.125;
+                let t79 = t80 * t79;
+                let t29 = t63;
+                let t29 = b * t29;
+                let t39 = l4 * 0.0625;
+                let t40 = l6 * 0.125;
+                let t42 = t39 - t40;
+                let t59 = t30 * t42;
+                let t32 = t40 * d6;
+                let t63 = d6 * 0.0625;
+                let t80 = t63 + t80;
+                let t81 = l4 * t80;
+                let t82 = t38 * l5;
+                let t83 = t81 - t32 - t82;
+                let t84 = l4 * t83;
+                let t85 = t59 + t84;
+                let t86 = t24 * t85;
+                let t87 = t86 - t79 - t29;
+                let o31 = t1 * t87;
+                let t88 = t39 - t38;
+                let t89 = l4 * t88;
+                let t90 = 0.25 * t41;
+                let t91 = t89 + t90;
+                let t92 = t25 * t91;
+                let t93 = t90 * t55;
+                let t27 = t27 * t41;
+                let t41 = 0.0625 * t27;
+                let t41 = t92 + t41;
+                let t92 = t41 + t93;
+                let o32 = t1 * t92;
+                let t92 = l4 * l4 * l4;
+                let t92 = t92 * t24;
+                let t92 = t27 + t92;
+                let o33 = t73 * t92;
+                let t94 = b * b;
+                let t94 = t94 + t0;
+                let t0 = t0 * t94;
+                let t0 = b * t0;
+                let t0 = t0 * t1;
+                let o34 = (-0.26666666666666666) * t0;
+                let t0 = t70;
+                let o35 = o28;
+                let t6 = 0.125 * t45;
+                let t11 = 0.0625 * t46;
+                let t18 = t6 + t11;
+                let t20 = l2 * t18;
+                let t2 = 0.0625 * t2;
+                let t21 = t2 * t44;
+                let t22 = t20 + t21;
+                let t45 = l2 * t22;
+                let t47 = t12 * t47;
+                let t50 = 0.25 * t9;
+                let t64 = d1 * 0.25;
+                let t65 = l2 * 0.5;
+                let t66 = t64 + t65;
+                let t67 = l3 * t66;
+                let t68 = t50 + t67;
+                let t69 = t4 * t68;
+                let t70 = t47 + t69 - t51;
+                let t71 = b * t70;
+                let t9 = 0.0625 * t9;
+                let t13 = t14;
+                let t13 = t9 + t13;
+                let t14 = d3 * t13;
+                let t94 = d1 + l2;
+                let t12 = t12 * t94;
+                let t94 = t2 + t12;
+                let t95 = l3 * t94;
+                let t96 = t14 + t95;
+                let t4 = t4 * t96;
+                let t4 = t71 - t4;
+                let t71 = t4 - t45;
+                let o36 = t1 * t71;
+                let o37 = o19;
+                let t7 = l2 * l2 * l2;
+                let t7 = t7 * t44;
+                let t10 = t73;
+                let o38 = t7 * t10;
+                let o39 = o38;
+                let t15 = t49;
+                let t16 = l1 * t15;
+                let t16 = t16 - t60;
+                let o40 = t1 * t16;
+                let t2 = t21;
+                let t11 = t45;
+                let t16 = t47;
+                let t15 = t15 - t16;
+                let t15 = b * t15;
+                let t11 = t11 + t15;
+                let o41 = t1 * t11;
+                let t11 = b * t23;
+                let t0 = t11 - t0;
+                let o42 = t1 * t0;
+                let o43 = o9;
+                let t0 = 0.020833333333333332 * t72;
+                let t11 = 0.020833333333333332 * t7;
+                let t0 = t11 - t0;
+                let o44 = t1 * t0;
+                let t0 = t72 + t7;
+                let o45 = t73 * t0;
+                let t0 = t74;
+                let o46 = t1 * t0;
+                let t0 = 0.125 * t54;
+                let t7 = 0.0625 * t55;
+                let t11 = t0 + t7;
+                let t16 = l5 * t11;
+                let t18 = 0.0625 * t26;
+                let t20 = t18 * t53;
+                let t21 = t16 + t20;
+                let t22 = l5 * t21;
+                let t23 = t33 * t56;
+                let t26 = 0.25 * t30;
+                let t44 = d6 * 0.25;
+                let t45 = l5 * 0.5;
+                let t47 = t44 + t45;
+                let t48 = l4 * t47;
+                let t49 = t26 + t48;
+                let t51 = t24 * t49;
+                let t52 = t23 + t51 - t61;
+                let t54 = b * t52;
+                let t30 = 0.0625 * t30;
+                let t34 = t35;
+                let t34 = t30 + t34;
+                let t35 = d4 * t34;
+                let t56 = d6 + l5;
+                let t33 = t33 * t56;
+                let t56 = t18 + t33;
+                let t60 = l4 * t56;
+                let t71 = t35 + t60;
+                let t24 = t24 * t71;
+                let t24 = t54 - t24;
+                let t54 = t24 - t22;
+                let o47 = t1 * t54;
+                let t29 = t86;
+                let o48 = o31;
+                let o49 = o25;
+                let t31 = l5 * l5 * l5;
+                let t31 = t31 * t53;
+                let o50 = t10 * t31;
+                let o51 = o50;
+                let t10 = b * t43;
+                let t10 = t10 - t29;
+                let o52 = t1 * t10;
+                let t10 = t41;
+                let o53 = t1 * t10;
+                let t10 = 0.020833333333333332 * t92;
+                let t29 = 0.020833333333333332 * t31;
+                let t10 = t29 - t10;
+                let o54 = t1 * t10;
+                let t10 = t92 + t31;
+                let o55 = t73 * t10;
+                let t10 = t58;
+                let t29 = l6 * t10;
+                let t29 = t29 - t79;
+                let o56 = t1 * t29;
+                let t7 = t20;
+                let t11 = t22;
+                let t16 = t23;
+                let t10 = t10 - t16;
+                let t10 = b * t10;
+                let t11 = t11 + t10;
+                let o57 = t1 * t11;
+                let o58 = o34;
+                let t8 = t8 * t28;
+                let o61 = o8 + t8;
+                let o62 = o9;
+                let o64 = o11;
+                let o63 = o11;
+                let o65 = o18 + o24;
+                let t8 = o18;
+                let o66 = o20 - t8;
+                let t8 = o24;
+                let o67 = o27 - t8;
+                let o68 = o67;
+                let o69 = o21;
+                let o70 = o26;
+                let o71 = o16 - o37;
+                let o72 = o22 - o49;
+                let t8 = o22;
+                let o73 = o16 - t8;
+                let o74 = o71;
+                let o75 = o20 + o27;
+                let o76 = o66;
+                let t8 = o25;
+                let o78 = t8 - o37;
+                let o79 = o72;
+                let t3 = 0.08333333333333333 * t3;
+                let t8 = l3 * 0.08333333333333333;
+                let t8 = t8 - t19;
+                let t8 = l3 * t8;
+                let t8 = t17 + t8;
+                let t5 = t5 * t8;
+                let t3 = t3 + t5;
+                let t5 = t75 + t3;
+                let t8 = l4 * 0.08333333333333333;
+                let t8 = t8 - t38;
+                let t8 = l4 * t8;
+                let t8 = t90 + t8;
+                let t8 = t25 * t8;
+                let t11 = 0.08333333333333333 * t27;
+                let t8 = t8 + t11;
+                let t11 = t93 + t8;
+                let t5 = t5 + t11;
+                let t5 = t1 * t5;
+                let o80 = t5;
+                let o81 = o28;
+                let o82 = o31;
+                let t5 = 0.08333333333333333 * t46;
+                let t5 = t6 + t5;
+                let t5 = l2 * t5;
+                let t2 = t2 + t5;
+                let t2 = l2 * t2;
+                let t4 = t2 - t4;
+                let t4 = t1 * t4;
+                let t5 = 0.08333333333333333 * t55;
+                let t0 = t0 + t5;
+                let t0 = l5 * t0;
+                let t0 = t7 + t0;
+                let t0 = l5 * t0;
+                let t5 = t24;
+                let t5 = t0 - t5;
+                let t5 = t1 * t5;
+                let o84 = t4 + t5;
+                let t2 = t15 + t3 + t2;
+                let t2 = t1 * t2;
+                let o85 = t2 - t4;
+                let t3 = t5;
+                let t0 = t10 + t8 + t0;
+                let t0 = t1 * t0;
+                let o86 = t0 - t3;
+                let o87 = o86;
+                let o88 = t2 + t0;
+                let o89 = o85;
+                let o59 = o6;
+                let o60 = o58;
+                let o77 = o26;
+                let o83 = o35;
+                let o1 = -o1;
+                let o3 = -o3;
+                let o5 = -o5;
+                let o12 = -o12;
+                let o17 = -o17;
+                let o23 = -o23;
+                let o35 = -o35;
+                let o37 = -o37;
+                let o38 = -o38;
+                let o43 = -o43;
+                let o46 = -o46;
+                let o48 = -o48;
+                let o49 = -o49;
+                let o50 = -o50;
+                let o53 = -o53;
+                let o58 = -o58;
+                let o60 = -o60;
+                let o64 = -o64;
+                let o68 = -o68;
+                let o69 = -o69;
+                let o70 = -o70;
+                let o74 = -o74;
+                let o76 = -o76;
+                let o79 = -o79;
+                let o83 = -o83;
+                let o87 = -o87;
+                let o89 = -o89;
+                [
+                    o0,
+                    o1,
+                    o2,
+                    o3,
+                    o4,
+                    o5,
+                    o6,
+                    o7,
+                    o8,
+                    o9,
+                    o10,
+                    o11,
+                    o12,
+                    o13,
+                    o14,
+                    o15,
+                    o16,
+                    o17,
+                    o18,
+                    o19,
+                    o20,
+                    o21,
+                    o22,
+                    o23,
+                    o24,
+                    o25,
+                    o26,
+                    o27,
+                    o28,
+                    o29,
+                    o30,
+                    o31,
+                    o32,
+                    o33,
+                    o34,
+                    o35,
+                    o36,
+                    o37,
+                    o38,
+                    o39,
+                    o40,
+                    o41,
+                    o42,
+                    o43,
+                    o44,
+                    o45,
+                    o46,
+                    o47,
+                    o48,
+                    o49,
+                    o50,
+                    o51,
+                    o52,
+                    o53,
+                    o54,
+                    o55,
+                    o56,
+                    o57,
+                    o58,
+                    o59,
+                    o60,
+                    o61,
+                    o62,
+                    o63,
+                    o64,
+                    o65,
+                    o66,
+                    o67,
+                    o68,
+                    o69,
+                    o70,
+                    o71,
+                    o72,
+                    o73,
+                    o74,
+                    o75,
+                    o76,
+                    o77,
+                    o78,
+                    o79,
+                    o80,
+                    o81,
+                    o82,
+                    o83,
+                    o84,
+                    o85,
+                    o86,
+                    o87,
+                    o88,
+                    o89,
+                ]
+            },
+        }
+    }
+    /// The [`SensitivityConfiguration`] of `inputs`.
+    pub fn configuration(&self, inputs: &Inputs) -> SensitivityConfiguration {
+        SensitivityConfiguration::new(inputs, self)
+    }
+}
+/// The configuration-only work of the [`ParamSensitivities`] (it holds `dM/dp`):
+/// build one when the configuration inputs change.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SensitivityConfiguration {
+    key: [f64; NZ],
+    c0: [f64; 377usize],
+    c1: [f64; 190usize],
+    c2: [f64; 87usize],
+}
+impl SensitivityConfiguration {
+    fn key(inputs: &Inputs) -> [f64; NZ] {
+        [inputs.x_p, inputs.y_p, inputs.theta_A, inputs.theta_C]
+    }
+    /// The configuration of `inputs` (only its configuration inputs are read).
+    pub fn new(
+        inputs: &Inputs,
+        coefficients: &SensitivityCoefficients,
+    ) -> SensitivityConfiguration {
+        let _ = inputs;
+        SensitivityConfiguration {
+            key: SensitivityConfiguration::key(inputs),
+            c0: {
+                let k = &coefficients.k0;
+                let _ = k;
+                let (s_theta_A, c_theta_A) = sin_cos(inputs.theta_A);
+                let (s_theta_C, c_theta_C) = sin_cos(inputs.theta_C);
+                let k_p0_0 = k[0usize];
+                let k_p0_1 = k[1usize];
+                let k_p0_10 = k[10usize];
+                let k_p0_100 = k[100usize];
+                let k_p0_101 = k[101usize];
+                let k_p0_102 = k[102usize];
+                let k_p0_103 = k[103usize];
+                let k_p0_104 = k[104usize];
+                let k_p0_105 = k[105usize];
+                let k_p0_106 = k[106usize];
+                let k_p0_107 = k[107usize];
+                let k_p0_108 = k[108usize];
+                let k_p0_109 = k[109usize];
+                let k_p0_11 = k[11usize];
+                let k_p0_110 = k[110usize];
+                let k_p0_111 = k[111usize];
+                let k_p0_112 = k[112usize];
+                let k_p0_113 = k[113usize];
+                let k_p0_114 = k[114usize];
+                let k_p0_115 = k[115usize];
+                let k_p0_116 = k[116usize];
+                let k_p0_117 = k[117usize];
+                let k_p0_118 = k[118usize];
+                let k_p0_119 = k[119usize];
+                let k_p0_12 = k[12usize];
+                let k_p0_120 = k[120usize];
+                let k_p0_121 = k[121usize];
+                let k_p0_122 = k[122usize];
+                let k_p0_123 = k[123usize];
+                let k_p0_124 = k[124usize];
+                let k_p0_125 = k[125usize];
+                let k_p0_126 = k[126usize];
+                let k_p0_127 = k[127usize];
+                let k_p0_128 = k[128usize];
+                let k_p0_129 = k[129usize];
+                let k_p0_13 = k[13usize];
+                let k_p0_130 = k[130usize];
+                let k_p0_131 = k[131usize];
+                let k_p0_132 = k[132usize];
+                let k_p0_133 = k[133usize];
+                let k_p0_134 = k[134usize];
+                let k_p0_135 = k[135usize];
+                let k_p0_136 = k[136usize];
+                let k_p0_137 = k[137usize];
+                let k_p0_138 = k[138usize];
+                let k_p0_139 = k[139usize];
+                let k_p0_14 = k[14usize];
+                let k_p0_140 = k[140usize];
+                let k_p0_141 = k[141usize];
+                let k_p0_142 = k[142usize];
+                let k_p0_143 = k[143usize];
+                let k_p0_144 = k[144usize];
+                let k_p0_145 = k[145usize];
+                let k_p0_146 = k[146usize];
+                let k_p0_147 = k[147usize];
+                let k_p0_148 = k[148usize];
+                let k_p0_149 = k[149usize];
+                let k_p0_15 = k[15usize];
+                let k_p0_150 = k[150usize];
+                let k_p0_151 = k[151usize];
+                let k_p0_152 = k[152usize];
+                let k_p0_153 = k[153usize];
+                let k_p0_154 = k[154usize];
+                let k_p0_155 = k[155usize];
+                let k_p0_156 = k[156usize];
+                let k_p0_157 = k[157usize];
+                let k_p0_158 = k[158usize];
+                let k_p0_159 = k[159usize];
+                let k_p0_16 = k[16usize];
+                let k_p0_160 = k[160usize];
+                let k_p0_161 = k[161usize];
+                let k_p0_162 = k[162usize];
+                let k_p0_163 = k[163usize];
+                let k_p0_164 = k[164usize];
+                let k_p0_165 = k[165usize];
+                let k_p0_166 = k[166usize];
+                let k_p0_167 = k[167usize];
+                let k_p0_168 = k[168usize];
+                let k_p0_169 = k[169usize];
+                let k_p0_17 = k[17usize];
+                let k_p0_170 = k[170usize];
+                let k_p0_171 = k[171usize];
+                let k_p0_172 = k[172usize];
+                let k_p0_173 = k[173usize];
+                let k_p0_174 = k[174usize];
+                let k_p0_175 = k[175usize];
+                let k_p0_176 = k[176usize];
+                let k_p0_177 = k[177usize];
+                let k_p0_178 = k[178usize];
+                let k_p0_179 = k[179usize];
+                let k_p0_18 = k[18usize];
+                let k_p0_180 = k[180usize];
+                let k_p0_181 = k[181usize];
+                let k_p0_182 = k[182usize];
+                let k_p0_183 = k[183usize];
+                let k_p0_184 = k[184usize];
+                let k_p0_185 = k[185usize];
+                let k_p0_186 = k[186usize];
+                let k_p0_187 = k[187usize];
+                let k_p0_188 = k[188usize];
+                let k_p0_189 = k[189usize];
+                let k_p0_19 = k[19usize];
+                let k_p0_190 = k[190usize];
+                let k_p0_191 = k[191usize];
+                let k_p0_192 = k[192usize];
+                let k_p0_193 = k[193usize];
+                let k_p0_194 = k[194usize];
+                let k_p0_195 = k[195usize];
+                let k_p0_196 = k[196usize];
+                let k_p0_197 = k[197usize];
+                let k_p0_198 = k[198usize];
+                let k_p0_199 = k[199usize];
+                let k_p0_2 = k[2usize];
+                let k_p0_20 = k[20usize];
+                let k_p0_200 = k[200usize];
+                let k_p0_201 = k[201usize];
+                let k_p0_202 = k[202usize];
+                let k_p0_203 = k[203usize];
+                let k_p0_204 = k[204usize];
+                let k_p0_205 = k[205usize];
+                let k_p0_206 = k[206usize];
+                let k_p0_207 = k[207usize];
+                let k_p0_208 = k[208usize];
+                let k_p0_209 = k[209usize];
+                let k_p0_21 = k[21usize];
+                let k_p0_210 = k[210usize];
+                let k_p0_211 = k[211usize];
+                let k_p0_212 = k[212usize];
+                let k_p0_213 = k[213usize];
+                let k_p0_214 = k[214usize];
+                let k_p0_215 = k[215usize];
+                let k_p0_216 = k[216usize];
+                let k_p0_217 = k[217usize];
+                let k_p0_218 = k[218usize];
+                let k_p0_219 = k[219usize];
+                let k_p0_22 = k[22usize];
+                let k_p0_220 = k[220usize];
+                let k_p0_221 = k[221usize];
+                let k_p0_222 = k[222usize];
+                let k_p0_223 = k[223usize];
+                let k_p0_224 = k[224usize];
+                let k_p0_225 = k[225usize];
+                let k_p0_226 = k[226usize];
+                let k_p0_227 = k[227usize];
+                let k_p0_228 = k[228usize];
+                let k_p0_229 = k[229usize];
+                let k_p0_23 = k[23usize];
+                let k_p0_230 = k[230usize];
+                let k_p0_231 = k[231usize];
+                let k_p0_232 = k[232usize];
+                let k_p0_233 = k[233usize];
+                let k_p0_234 = k[234usize];
+                let k_p0_235 = k[235usize];
+                let k_p0_236 = k[236usize];
+                let k_p0_237 = k[237usize];
+                let k_p0_238 = k[238usize];
+                let k_p0_239 = k[239usize];
+                let k_p0_24 = k[24usize];
+                let k_p0_240 = k[240usize];
+                let k_p0_241 = k[241usize];
+                let k_p0_242 = k[242usize];
+                let k_p0_243 = k[243usize];
+                let k_p0_244 = k[244usize];
+                let k_p0_245 = k[245usize];
+                let k_p0_246 = k[246usize];
+                let k_p0_247 = k[247usize];
+                let k_p0_248 = k[248usize];
+                let k_p0_249 = k[249usize];
+                let k_p0_25 = k[25usize];
+                let k_p0_250 = k[250usize];
+                let k_p0_251 = k[251usize];
+                let k_p0_252 = k[252usize];
+                let k_p0_253 = k[253usize];
+                let k_p0_254 = k[254usize];
+                let k_p0_255 = k[255usize];
+                let k_p0_256 = k[256usize];
+                let k_p0_257 = k[257usize];
+                let k_p0_258 = k[258usize];
+                let k_p0_259 = k[259usize];
+                let k_p0_26 = k[26usize];
+                let k_p0_260 = k[260usize];
+                let k_p0_261 = k[261usize];
+                let k_p0_262 = k[262usize];
+                let k_p0_263 = k[263usize];
+                let k_p0_264 = k[264usize];
+                let k_p0_265 = k[265usize];
+                let k_p0_266 = k[266usize];
+                let k_p0_267 = k[267usize];
+                let k_p0_268 = k[268usize];
+                let k_p0_269 = k[269usize];
+                let k_p0_27 = k[27usize];
+                let k_p0_270 = k[270usize];
+                let k_p0_271 = k[271usize];
+                let k_p0_272 = k[272usize];
+                let k_p0_273 = k[273usize];
+                let k_p0_274 = k[274usize];
+                let k_p0_275 = k[275usize];
+                let k_p0_276 = k[276usize];
+                let k_p0_277 = k[277usize];
+                let k_p0_278 = k[278usize];
+                let k_p0_279 = k[279usize];
+                let k_p0_28 = k[28usize];
+                let k_p0_280 = k[280usize];
+                let k_p0_281 = k[281usize];
+                let k_p0_282 = k[282usize];
+                let k_p0_283 = k[283usize];
+                let k_p0_284 = k[284usize];
+                let k_p0_285 = k[285usize];
+                let k_p0_29 = k[29usize];
+                let k_p0_3 = k[3usize];
+                let k_p0_30 = k[30usize];
+                let k_p0_31 = k[31usize];
+                let k_p0_32 = k[32usize];
+                let k_p0_33 = k[33usize];
+                let k_p0_34 = k[34usize];
+                let k_p0_35 = k[35usize];
+                let k_p0_36 = k[36usize];
+                let k_p0_37 = k[37usize];
+                let k_p0_38 = k[38usize];
+                let k_p0_39 = k[39usize];
+                let k_p0_4 = k[4usize];
+                let k_p0_40 = k[40usize];
+                let k_p0_41 = k[41usize];
+                let k_p0_42 = k[42usize];
+                let k_p0_43 = k[43usize];
+                let k_p0_44 = k[44usize];
+                let k_p0_45 = k[45usize];
+                let k_p0_46 = k[46usize];
+                let k_p0_47 = k[47usize];
+                let k_p0_48 = k[48usize];
+                let k_p0_49 = k[49usize];
+                let k_p0_5 = k[5usize];
+                let k_p0_50 = k[50usize];
+                let k_p0_51 = k[51usize];
+                let k_p0_52 = k[52usize];
+                let k_p0_53 = k[53usize];
+                let k_p0_54 = k[54usize];
+                let k_p0_55 = k[55usize];
+                let k_p0_56 = k[56usize];
+                let k_p0_57 = k[57usize];
+                let k_p0_58 = k[58usize];
+                let k_p0_59 = k[59usize];
+                let k_p0_6 = k[6usize];
+                let k_p0_60 = k[60usize];
+                let k_p0_61 = k[61usize];
+                let k_p0_62 = k[62usize];
+                let k_p0_63 = k[63usize];
+                let k_p0_64 = k[64usize];
+                let k_p0_65 = k[65usize];
+                let k_p0_66 = k[66usize];
+                let k_p0_67 = k[67usize];
+                let k_p0_68 = k[68usize];
+                let k_p0_69 = k[69usize];
+                let k_p0_7 = k[7usize];
+                let k_p0_70 = k[70usize];
+                let k_p0_71 = k[71usize];
+                let k_p0_72 = k[72usize];
+                let k_p0_73 = k[73usize];
+                let k_p0_74 = k[74usize];
+                let k_p0_75 = k[75usize];
+                let k_p0_76 = k[76usize];
+                let k_p0_77 = k[77usize];
+                let k_p0_78 = k[78usize];
+                let k_p0_79 = k[79usize];
+                let k_p0_8 = k[8usize];
+                let k_p0_80 = k[80usize];
+                let k_p0_81 = k[81usize];
+                let k_p0_82 = k[82usize];
+                let k_p0_83 = k[83usize];
+                let k_p0_84 = k[84usize];
+                let k_p0_85 = k[85usize];
+                let k_p0_86 = k[86usize];
+                let k_p0_87 = k[87usize];
+                let k_p0_88 = k[88usize];
+                let k_p0_89 = k[89usize];
+                let k_p0_9 = k[9usize];
+                let k_p0_90 = k[90usize];
+                let k_p0_91 = k[91usize];
+                let k_p0_92 = k[92usize];
+                let k_p0_93 = k[93usize];
+                let k_p0_94 = k[94usize];
+                let k_p0_95 = k[95usize];
+                let k_p0_96 = k[96usize];
+                let k_p0_97 = k[97usize];
+                let k_p0_98 = k[98usize];
+                let k_p0_99 = k[99usize];
+                let o2 = c_theta_A * k_p0_1;
+                let o5 = k_p0_0 * s_theta_A;
+                let o3 = o5;
+                let o4 = o2;
+                let o8 = c_theta_A * k_p0_3;
+                let o13 = k_p0_2 * s_theta_A;
+                let o9 = o13;
+                let o11 = o8;
+                let o14 = c_theta_C * k_p0_4;
+                let o17 = k_p0_4 * s_theta_C;
+                let o15 = o17;
+                let o16 = o14;
+                let o20 = c_theta_C * k_p0_5;
+                let o25 = k_p0_5 * s_theta_C;
+                let o21 = o25;
+                let o23 = o20;
+                let o26 = s_theta_A;
+                let o28 = c_theta_A;
+                let o32 = s_theta_C;
+                let o33 = c_theta_C;
+                let o186 = c_theta_A * k_p0_17;
+                let o187 = c_theta_A * k_p0_19;
+                let o188 = c_theta_A * k_p0_21;
+                let o189 = c_theta_A * k_p0_20;
+                let o190 = c_theta_A * k_p0_18;
+                let o191 = c_theta_A * k_p0_16;
+                let o192 = k_p0_41 * s_theta_A;
+                let o193 = k_p0_40 * s_theta_A;
+                let o194 = k_p0_42 * s_theta_A;
+                let o195 = k_p0_44 * s_theta_A;
+                let o196 = k_p0_45 * s_theta_A;
+                let o197 = k_p0_43 * s_theta_A;
+                let o198 = c_theta_A * k_p0_40;
+                let o199 = c_theta_A * k_p0_41;
+                let o200 = c_theta_A * k_p0_43;
+                let o201 = c_theta_A * k_p0_45;
+                let o202 = c_theta_A * k_p0_44;
+                let o203 = c_theta_A * k_p0_42;
+                let o204 = c_theta_A * k_p0_23;
+                let o205 = c_theta_A * k_p0_25;
+                let o206 = c_theta_A * k_p0_27;
+                let o207 = c_theta_A * k_p0_26;
+                let o208 = c_theta_A * k_p0_24;
+                let o209 = c_theta_A * k_p0_22;
+                let o210 = c_theta_C * k_p0_28;
+                let o211 = c_theta_C * k_p0_30;
+                let o212 = c_theta_C * k_p0_32;
+                let o213 = c_theta_C * k_p0_33;
+                let o214 = c_theta_C * k_p0_31;
+                let o215 = c_theta_C * k_p0_29;
+                let o216 = k_p0_47 * s_theta_C;
+                let o217 = k_p0_49 * s_theta_C;
+                let o218 = k_p0_51 * s_theta_C;
+                let o219 = k_p0_50 * s_theta_C;
+                let o220 = k_p0_48 * s_theta_C;
+                let o221 = k_p0_46 * s_theta_C;
+                let o222 = c_theta_C * k_p0_46;
+                let o223 = c_theta_C * k_p0_48;
+                let o224 = c_theta_C * k_p0_50;
+                let o225 = c_theta_C * k_p0_51;
+                let o226 = c_theta_C * k_p0_49;
+                let o227 = c_theta_C * k_p0_47;
+                let o228 = c_theta_C * k_p0_34;
+                let o229 = c_theta_C * k_p0_36;
+                let o230 = c_theta_C * k_p0_38;
+                let o231 = c_theta_C * k_p0_39;
+                let o232 = c_theta_C * k_p0_37;
+                let o233 = c_theta_C * k_p0_35;
+                let o269 = k_p0_17 * s_theta_A;
+                let o270 = k_p0_19 * s_theta_A;
+                let o271 = k_p0_21 * s_theta_A;
+                let o272 = k_p0_20 * s_theta_A;
+                let o273 = k_p0_18 * s_theta_A;
+                let o274 = k_p0_16 * s_theta_A;
+                let o275 = k_p0_23 * s_theta_A;
+                let o276 = k_p0_25 * s_theta_A;
+                let o277 = k_p0_27 * s_theta_A;
+                let o278 = k_p0_26 * s_theta_A;
+                let o279 = k_p0_24 * s_theta_A;
+                let o280 = k_p0_22 * s_theta_A;
+                let o281 = k_p0_29 * s_theta_C;
+                let o282 = k_p0_31 * s_theta_C;
+                let o283 = k_p0_33 * s_theta_C;
+                let o284 = k_p0_32 * s_theta_C;
+                let o285 = k_p0_30 * s_theta_C;
+                let o286 = k_p0_28 * s_theta_C;
+                let o287 = k_p0_35 * s_theta_C;
+                let o288 = k_p0_37 * s_theta_C;
+                let o289 = k_p0_39 * s_theta_C;
+                let o290 = k_p0_38 * s_theta_C;
+                let o291 = k_p0_36 * s_theta_C;
+                let o292 = k_p0_34 * s_theta_C;
+                let t0 = c_theta_A * k_p0_202;
+                let t1 = c_theta_C * k_p0_203;
+                let o294 = t0 + t1;
+                let t0 = k_p0_202 * s_theta_A;
+                let t1 = k_p0_204 * s_theta_C;
+                let o295 = t0 + t1;
+                let t0 = c_theta_A * c_theta_A;
+                let t1 = k_p0_206 * t0;
+                let t2 = c_theta_C * c_theta_C;
+                let t3 = k_p0_207 * t2;
+                let o296 = k_p0_205 + t1 + t3;
+                let t1 = c_theta_A * s_theta_A;
+                let t3 = k_p0_206 * t1;
+                let t4 = c_theta_C * s_theta_C;
+                let t5 = k_p0_208 * t4;
+                let o297 = t3 + t5;
+                let t3 = c_theta_A * k_p0_209;
+                let t5 = c_theta_C * k_p0_210;
+                let o298 = t3 + t5;
+                let t3 = k_p0_211 * t1;
+                let t5 = k_p0_212 * t4;
+                let o299 = t3 + t5;
+                let t3 = k_p0_214 * t0;
+                let t5 = k_p0_212 * t2;
+                let t3 = t3 + t5;
+                let o300 = k_p0_213 + t3;
+                let t5 = k_p0_216 * t0;
+                let t6 = k_p0_208 * t2;
+                let o301 = k_p0_215 + t5 + t6;
+                let t5 = k_p0_209 * s_theta_A;
+                let t6 = k_p0_217 * s_theta_C;
+                let o302 = t5 + t6;
+                let o303 = k_p0_218 + t3;
+                let t3 = k_p0_214 * t1;
+                let t5 = k_p0_219 * t4;
+                let o304 = t3 + t5;
+                let t3 = k_p0_221 * s_theta_A;
+                let t5 = k_p0_222 * s_theta_C;
+                let o306 = t3 + t5;
+                let t3 = c_theta_A * k_p0_223;
+                let t5 = c_theta_C * k_p0_222;
+                let o307 = t3 + t5;
+                let t3 = k_p0_225 * t0;
+                let t5 = k_p0_226 * t2;
+                let o308 = k_p0_224 + t3 + t5;
+                let t3 = k_p0_225 * t1;
+                let t5 = k_p0_227 * t4;
+                let o309 = t3 + t5;
+                let t3 = k_p0_229 * t0;
+                let t5 = k_p0_227 * t2;
+                let o310 = k_p0_228 + t3 + t5;
+                let o312 = k_p0_1 * s_theta_A;
+                let o313 = c_theta_A * k_p0_0;
+                let o316 = k_p0_231 * s_theta_A;
+                let o317 = c_theta_A * k_p0_232;
+                let t3 = k_p0_234 * t0;
+                let o318 = k_p0_233 + t3;
+                let o319 = k_p0_234 * t1;
+                let t3 = k_p0_236 * t0;
+                let o320 = k_p0_235 + t3;
+                let o321 = c_theta_A * k_p0_94;
+                let o322 = k_p0_94 * s_theta_A;
+                let o323 = c_theta_A * k_p0_178;
+                let o324 = k_p0_237 * t1;
+                let t3 = k_p0_239 * t0;
+                let o325 = k_p0_238 + t3;
+                let o326 = k_p0_178 * s_theta_A;
+                let o327 = k_p0_240 + t3;
+                let o328 = k_p0_239 * t1;
+                let o330 = k_p0_242 * s_theta_A;
+                let o331 = c_theta_A * k_p0_243;
+                let t3 = k_p0_245 * t0;
+                let o332 = k_p0_244 + t3;
+                let o333 = k_p0_245 * t1;
+                let t3 = k_p0_247 * t0;
+                let o334 = k_p0_246 + t3;
+                let o335 = c_theta_A * k_p0_248;
+                let o336 = k_p0_248 * s_theta_A;
+                let o337 = c_theta_A * k_p0_249;
+                let o338 = k_p0_250 * t1;
+                let t3 = k_p0_252 * t0;
+                let o339 = k_p0_251 + t3;
+                let o340 = k_p0_249 * s_theta_A;
+                let o341 = k_p0_253 + t3;
+                let o342 = k_p0_252 * t1;
+                let o344 = k_p0_255 * s_theta_A;
+                let o345 = c_theta_A * k_p0_256;
+                let t3 = k_p0_258 * t0;
+                let o346 = k_p0_257 + t3;
+                let o347 = k_p0_258 * t1;
+                let t0 = k_p0_260 * t0;
+                let o348 = k_p0_259 + t0;
+                let o349 = c_theta_C * k_p0_261;
+                let o350 = k_p0_262 * s_theta_C;
+                let o351 = c_theta_C * k_p0_263;
+                let o352 = k_p0_264 * t4;
+                let t0 = k_p0_264 * t2;
+                let o353 = k_p0_265 + t0;
+                let o354 = k_p0_266 * s_theta_C;
+                let o355 = k_p0_267 + t0;
+                let o356 = k_p0_268 * t4;
+                let o358 = k_p0_270 * s_theta_C;
+                let o359 = c_theta_C * k_p0_270;
+                let t0 = k_p0_272 * t2;
+                let o360 = k_p0_271 + t0;
+                let o361 = k_p0_273 * t4;
+                let t0 = k_p0_273 * t2;
+                let o362 = k_p0_274 + t0;
+                let o363 = c_theta_C * k_p0_100;
+                let o364 = k_p0_275 * s_theta_C;
+                let o365 = c_theta_C * k_p0_275;
+                let o366 = k_p0_276 * t4;
+                let t0 = k_p0_276 * t2;
+                let o367 = k_p0_277 + t0;
+                let o368 = k_p0_100 * s_theta_C;
+                let o369 = k_p0_278 + t0;
+                let o370 = k_p0_279 * t4;
+                let o372 = k_p0_281 * s_theta_C;
+                let o373 = c_theta_C * k_p0_281;
+                let t0 = k_p0_283 * t2;
+                let o374 = k_p0_282 + t0;
+                let o375 = k_p0_284 * t4;
+                let t0 = k_p0_284 * t2;
+                let o376 = k_p0_285 + t0;
+                let o0 = k_p0_6;
+                let o1 = k_p0_7;
+                let o6 = k_p0_8;
+                let o7 = k_p0_9;
+                let o10 = k_p0_10;
+                let o12 = k_p0_11;
+                let o18 = k_p0_12;
+                let o19 = k_p0_13;
+                let o22 = k_p0_14;
+                let o24 = k_p0_15;
+                let o27 = c_theta_A;
+                let o29 = s_theta_A;
+                let o30 = s_theta_C;
+                let o31 = c_theta_C;
+                let o34 = k_p0_16;
+                let o35 = k_p0_17;
+                let o36 = k_p0_18;
+                let o37 = k_p0_19;
+                let o38 = k_p0_20;
+                let o39 = k_p0_21;
+                let o40 = k_p0_22;
+                let o41 = k_p0_23;
+                let o42 = k_p0_24;
+                let o43 = k_p0_25;
+                let o44 = k_p0_26;
+                let o45 = k_p0_27;
+                let o46 = k_p0_28;
+                let o47 = k_p0_29;
+                let o48 = k_p0_30;
+                let o49 = k_p0_31;
+                let o50 = k_p0_32;
+                let o51 = k_p0_33;
+                let o52 = k_p0_34;
+                let o53 = k_p0_35;
+                let o54 = k_p0_36;
+                let o55 = k_p0_37;
+                let o56 = k_p0_38;
+                let o57 = k_p0_39;
+                let o58 = k_p0_40;
+                let o59 = k_p0_41;
+                let o60 = k_p0_42;
+                let o61 = k_p0_43;
+                let o62 = k_p0_44;
+                let o63 = k_p0_45;
+                let o64 = k_p0_46;
+                let o65 = k_p0_47;
+                let o66 = k_p0_48;
+                let o67 = k_p0_49;
+                let o68 = k_p0_50;
+                let o69 = k_p0_51;
+                let o70 = k_p0_52;
+                let o71 = k_p0_53;
+                let o72 = k_p0_54;
+                let o73 = k_p0_55;
+                let o74 = k_p0_56;
+                let o75 = k_p0_57;
+                let o76 = k_p0_58;
+                let o77 = k_p0_59;
+                let o78 = k_p0_60;
+                let o79 = k_p0_61;
+                let o80 = k_p0_62;
+                let o81 = k_p0_63;
+                let o82 = k_p0_64;
+                let o83 = k_p0_65;
+                let o84 = k_p0_66;
+                let o85 = k_p0_67;
+                let o86 = k_p0_68;
+                let o87 = k_p0_69;
+                let o88 = k_p0_70;
+                let o89 = k_p0_71;
+                let o90 = k_p0_72;
+                let o91 = k_p0_73;
+                let o92 = k_p0_74;
+                let o93 = k_p0_75;
+                let o94 = k_p0_76;
+                let o95 = k_p0_77;
+                let o96 = k_p0_78;
+                let o97 = k_p0_79;
+                let o98 = k_p0_80;
+                let o99 = k_p0_81;
+                let o100 = k_p0_82;
+                let o101 = k_p0_83;
+                let o102 = k_p0_84;
+                let o103 = k_p0_85;
+                let o104 = k_p0_86;
+                let o105 = k_p0_87;
+                let o106 = k_p0_88;
+                let o107 = k_p0_89;
+                let o108 = k_p0_90;
+                let o109 = k_p0_91;
+                let o110 = k_p0_1;
+                let o111 = k_p0_92;
+                let o112 = k_p0_93;
+                let o113 = k_p0_94;
+                let o114 = k_p0_95;
+                let o115 = k_p0_96;
+                let o116 = k_p0_97;
+                let o117 = k_p0_98;
+                let o118 = k_p0_99;
+                let o119 = k_p0_100;
+                let o120 = k_p0_101;
+                let o121 = k_p0_102;
+                let o122 = k_p0_103;
+                let o123 = k_p0_104;
+                let o124 = k_p0_105;
+                let o125 = k_p0_106;
+                let o126 = k_p0_107;
+                let o127 = k_p0_108;
+                let o128 = k_p0_109;
+                let o129 = k_p0_110;
+                let o130 = k_p0_111;
+                let o131 = k_p0_112;
+                let o132 = k_p0_113;
+                let o133 = k_p0_114;
+                let o134 = k_p0_115;
+                let o135 = k_p0_116;
+                let o136 = k_p0_117;
+                let o137 = k_p0_118;
+                let o138 = k_p0_119;
+                let o139 = k_p0_120;
+                let o140 = k_p0_121;
+                let o141 = k_p0_122;
+                let o142 = k_p0_123;
+                let o143 = k_p0_124;
+                let o144 = k_p0_125;
+                let o145 = k_p0_126;
+                let o146 = k_p0_127;
+                let o147 = k_p0_128;
+                let o148 = k_p0_129;
+                let o149 = k_p0_130;
+                let o150 = k_p0_131;
+                let o151 = k_p0_132;
+                let o152 = k_p0_133;
+                let o153 = k_p0_134;
+                let o154 = k_p0_135;
+                let o155 = k_p0_136;
+                let o156 = k_p0_137;
+                let o157 = k_p0_138;
+                let o158 = k_p0_139;
+                let o159 = k_p0_140;
+                let o160 = k_p0_141;
+                let o161 = k_p0_142;
+                let o162 = k_p0_143;
+                let o163 = k_p0_144;
+                let o164 = k_p0_145;
+                let o165 = k_p0_146;
+                let o166 = k_p0_147;
+                let o167 = k_p0_148;
+                let o168 = k_p0_149;
+                let o169 = k_p0_150;
+                let o170 = k_p0_151;
+                let o171 = k_p0_152;
+                let o172 = k_p0_153;
+                let o173 = k_p0_154;
+                let o174 = k_p0_155;
+                let o175 = k_p0_156;
+                let o176 = k_p0_157;
+                let o177 = k_p0_158;
+                let o178 = k_p0_159;
+                let o179 = k_p0_160;
+                let o180 = k_p0_161;
+                let o181 = k_p0_162;
+                let o182 = k_p0_163;
+                let o183 = k_p0_164;
+                let o184 = k_p0_165;
+                let o185 = k_p0_166;
+                let o234 = k_p0_167;
+                let o235 = k_p0_168;
+                let o236 = k_p0_0;
+                let o237 = k_p0_169;
+                let o238 = k_p0_170;
+                let o239 = k_p0_171;
+                let o240 = k_p0_172;
+                let o241 = k_p0_173;
+                let o242 = k_p0_174;
+                let o243 = k_p0_175;
+                let o244 = k_p0_176;
+                let o245 = k_p0_177;
+                let o246 = k_p0_178;
+                let o247 = k_p0_179;
+                let o248 = k_p0_180;
+                let o249 = k_p0_181;
+                let o250 = k_p0_182;
+                let o251 = k_p0_183;
+                let o252 = k_p0_184;
+                let o253 = k_p0_185;
+                let o254 = k_p0_186;
+                let o255 = k_p0_187;
+                let o256 = k_p0_188;
+                let o257 = k_p0_189;
+                let o258 = k_p0_190;
+                let o259 = k_p0_191;
+                let o260 = k_p0_192;
+                let o261 = k_p0_193;
+                let o262 = k_p0_194;
+                let o263 = k_p0_195;
+                let o264 = k_p0_196;
+                let o265 = k_p0_197;
+                let o266 = k_p0_198;
+                let o267 = k_p0_199;
+                let o268 = k_p0_200;
+                let o293 = k_p0_201;
+                let o305 = k_p0_220;
+                let o311 = o2;
+                let o314 = o5;
+                let o315 = k_p0_230;
+                let o329 = k_p0_241;
+                let o343 = k_p0_254;
+                let o357 = k_p0_269;
+                let o371 = k_p0_280;
+                let o3 = -o3;
+                let o4 = -o4;
+                let o9 = -o9;
+                let o11 = -o11;
+                let o15 = -o15;
+                let o16 = -o16;
+                let o21 = -o21;
+                let o23 = -o23;
+                let o26 = -o26;
+                let o28 = -o28;
+                let o32 = -o32;
+                let o33 = -o33;
+                [
+                    o0,
+                    o1,
+                    o2,
+                    o3,
+                    o4,
+                    o5,
+                    o6,
+                    o7,
+                    o8,
+                    o9,
+                    o10,
+                    o11,
+                    o12,
+                    o13,
+                    o14,
+                    o15,
+                    o16,
+                    o17,
+                    o18,
+                    o19,
+                    o20,
+                    o21,
+                    o22,
+                    o23,
+                    o24,
+                    o25,
+                    o26,
+                    o27,
+                    o28,
+                    o29,
+                    o30,
+                    o31,
+                    o32,
+                    o33,
+                    o34,
+                    o35,
+                    o36,
+                    o37,
+                    o38,
+                    o39,
+                    o40,
+                    o41,
+                    o42,
+                    o43,
+                    o44,
+                    o45,
+                    o46,
+                    o47,
+                    o48,
+                    o49,
+                    o50,
+                    o51,
+                    o52,
+                    o53,
+                    o54,
+                    o55,
+                    o56,
+                    o57,
+                    o58,
+                    o59,
+                    o60,
+                    o61,
+                    o62,
+                    o63,
+                    o64,
+                    o65,
+                    o66,
+                    o67,
+                    o68,
+                    o69,
+                    o70,
+                    o71,
+                    o72,
+                    o73,
+                    o74,
+                    o75,
+                    o76,
+                    o77,
+                    o78,
+                    o79,
+                    o80,
+                    o81,
+                    o82,
+                    o83,
+                    o84,
+                    o85,
+                    o86,
+                    o87,
+                    o88,
+                    o89,
+                    o90,
+                    o91,
+                    o92,
+                    o93,
+                    o94,
+                    o95,
+                    o96,
+                    o97,
+                    o98,
+                    o99,
+                    o100,
+                    o101,
+                    o102,
+                    o103,
+                    o104,
+                    o105,
+                    o106,
+                    o107,
+                    o108,
+                    o109,
+                    o110,
+                    o111,
+                    o112,
+                    o113,
+                    o114,
+                    o115,
+                    o116,
+                    o117,
+                    o118,
+                    o119,
+                    o120,
+                    o121,
+                    o122,
+                    o123,
+                    o124,
+                    o125,
+                    o126,
+                    o127,
+                    o128,
+                    o129,
+                    o130,
+                    o131,
+                    o132,
+                    o133,
+                    o134,
+                    o135,
+                    o136,
+                    o137,
+                    o138,
+                    o139,
+                    o140,
+                    o141,
+                    o142,
+                    o143,
+                    o144,
+                    o145,
+                    o146,
+                    o147,
+                    o148,
+                    o149,
+                    o150,
+                    o151,
+                    o152,
+                    o153,
+                    o154,
+                    o155,
+                    o156,
+                    o157,
+                    o158,
+                    o159,
+                    o160,
+                    o161,
+                    o162,
+                    o163,
+                    o164,
+                    o165,
+                    o166,
+                    o167,
+                    o168,
+                    o169,
+                    o170,
+                    o171,
+                    o172,
+                    o173,
+                    o174,
+                    o175,
+                    o176,
+                    o177,
+                    o178,
+                    o179,
+                    o180,
+                    o181,
+                    o182,
+                    o183,
+                    o184,
+                    o185,
+                    o186,
+                    o187,
+                    o188,
+                    o189,
+                    o190,
+                    o191,
+                    o192,
+                    o193,
+                    o194,
+                    o195,
+                    o196,
+                    o197,
+                    o198,
+                    o199,
+                    o200,
+                    o201,
+                    o202,
+                    o203,
+                    o204,
+                    o205,
+                    o206,
+                    o207,
+                    o208,
+                    o209,
+                    o210,
+                    o211,
+                    o212,
+                    o213,
+                    o214,
+                    o215,
+                    o216,
+                    o217,
+                    o218,
+                    o219,
+                    o220,
+                    o221,
+                    o222,
+                    o223,
+                    o224,
+                    o225,
+                    o226,
+                    o227,
+                    o228,
+                    o229,
+                    o230,
+                    o231,
+                    o232,
+                    o233,
+                    o234,
+                    o235,
+                    o236,
+                    o237,
+                    o238,
+                    o239,
+                    o240,
+                    o241,
+                    o242,
+                    o243,
+                    o244,
+                    o245,
+                    o246,
+                    o247,
+                    o248,
+                    o249,
+                    o250,
+                    o251,
+                    o252,
+                    o253,
+                    o254,
+                    o255,
+                    o256,
+                    o257,
+                    o258,
+                    o259,
+                    o260,
+                    o261,
+                    o262,
+                    o263,
+                    o264,
+                    o265,
+                    o266,
+                    o267,
+                    o268,
+                    o269,
+                    o270,
+                    o271,
+                    o272,
+                    o273,
+                    o274,
+                    o275,
+                    o276,
+                    o277,
+                    o278,
+                    o279,
+                    o280,
+                    o281,
+                    o282,
+                    o283,
+                    o284,
+                    o285,
+                    o286,
+                    o287,
+                    o288,
+                    o289,
+                    o290,
+                    o291,
+                    o292,
+                    o293,
+                    o294,
+                    o295,
+                    o296,
+                    o297,
+                    o298,
+                    o299,
+                    o300,
+                    o301,
+                    o302,
+                    o303,
+                    o304,
+                    o305,
+                    o306,
+                    o307,
+                    o308,
+                    o309,
+                    o310,
+                    o311,
+                    o312,
+                    o313,
+                    o314,
+                    o315,
+                    o316,
+                    o317,
+                    o318,
+                    o319,
+                    o320,
+                    o321,
+                    o322,
+                    o323,
+                    o324,
+                    o325,
+                    o326,
+                    o327,
+                    o328,
+                    o329,
+                    o330,
+                    o331,
+                    o332,
+                    o333,
+                    o334,
+                    o335,
+                    o336,
+                    o337,
+                    o338,
+                    o339,
+                    o340,
+                    o341,
+                    o342,
+                    o343,
+                    o344,
+                    o345,
+                    o346,
+                    o347,
+                    o348,
+                    o349,
+                    o350,
+                    o351,
+                    o352,
+                    o353,
+                    o354,
+                    o355,
+                    o356,
+                    o357,
+                    o358,
+                    o359,
+                    o360,
+                    o361,
+                    o362,
+                    o363,
+                    o364,
+                    o365,
+                    o366,
+                    o367,
+                    o368,
+                    o369,
+                    o370,
+                    o371,
+                    o372,
+                    o373,
+                    o374,
+                    o375,
+                    o376,
+                ]
+            },
+            c1: {
+                let k = &coefficients.k1;
+                let _ = k;
+                let (s_theta_A, c_theta_A) = sin_cos(inputs.theta_A);
+                let (s_theta_C, c_theta_C) = sin_cos(inputs.theta_C);
+                let k_p1_0 = k[0usize];
+                let k_p1_1 = k[1usize];
+                let k_p1_10 = k[10usize];
+                let k_p1_11 = k[11usize];
+                let k_p1_12 = k[12usize];
+                let k_p1_13 = k[13usize];
+                let k_p1_14 = k[14usize];
+                let k_p1_15 = k[15usize];
+                let k_p1_16 = k[16usize];
+                let k_p1_17 = k[17usize];
+                let k_p1_18 = k[18usize];
+                let k_p1_19 = k[19usize];
+                let k_p1_2 = k[2usize];
+                let k_p1_20 = k[20usize];
+                let k_p1_21 = k[21usize];
+                let k_p1_22 = k[22usize];
+                let k_p1_23 = k[23usize];
+                let k_p1_24 = k[24usize];
+                let k_p1_25 = k[25usize];
+                let k_p1_26 = k[26usize];
+                let k_p1_27 = k[27usize];
+                let k_p1_28 = k[28usize];
+                let k_p1_29 = k[29usize];
+                let k_p1_3 = k[3usize];
+                let k_p1_30 = k[30usize];
+                let k_p1_31 = k[31usize];
+                let k_p1_32 = k[32usize];
+                let k_p1_33 = k[33usize];
+                let k_p1_34 = k[34usize];
+                let k_p1_35 = k[35usize];
+                let k_p1_36 = k[36usize];
+                let k_p1_37 = k[37usize];
+                let k_p1_38 = k[38usize];
+                let k_p1_39 = k[39usize];
+                let k_p1_4 = k[4usize];
+                let k_p1_40 = k[40usize];
+                let k_p1_41 = k[41usize];
+                let k_p1_42 = k[42usize];
+                let k_p1_43 = k[43usize];
+                let k_p1_44 = k[44usize];
+                let k_p1_45 = k[45usize];
+                let k_p1_46 = k[46usize];
+                let k_p1_47 = k[47usize];
+                let k_p1_48 = k[48usize];
+                let k_p1_49 = k[49usize];
+                let k_p1_5 = k[5usize];
+                let k_p1_50 = k[50usize];
+                let k_p1_51 = k[51usize];
+                let k_p1_52 = k[52usize];
+                let k_p1_53 = k[53usize];
+                let k_p1_54 = k[54usize];
+                let k_p1_55 = k[55usize];
+                let k_p1_56 = k[56usize];
+                let k_p1_57 = k[57usize];
+                let k_p1_58 = k[58usize];
+                let k_p1_59 = k[59usize];
+                let k_p1_6 = k[6usize];
+                let k_p1_60 = k[60usize];
+                let k_p1_61 = k[61usize];
+                let k_p1_62 = k[62usize];
+                let k_p1_63 = k[63usize];
+                let k_p1_64 = k[64usize];
+                let k_p1_65 = k[65usize];
+                let k_p1_66 = k[66usize];
+                let k_p1_67 = k[67usize];
+                let k_p1_68 = k[68usize];
+                let k_p1_69 = k[69usize];
+                let k_p1_7 = k[7usize];
+                let k_p1_70 = k[70usize];
+                let k_p1_71 = k[71usize];
+                let k_p1_72 = k[72usize];
+                let k_p1_73 = k[73usize];
+                let k_p1_74 = k[74usize];
+                let k_p1_75 = k[75usize];
+                let k_p1_76 = k[76usize];
+                let k_p1_77 = k[77usize];
+                let k_p1_78 = k[78usize];
+                let k_p1_79 = k[79usize];
+                let k_p1_8 = k[8usize];
+                let k_p1_80 = k[80usize];
+                let k_p1_81 = k[81usize];
+                let k_p1_82 = k[82usize];
+                let k_p1_83 = k[83usize];
+                let k_p1_84 = k[84usize];
+                let k_p1_85 = k[85usize];
+                let k_p1_86 = k[86usize];
+                let k_p1_87 = k[87usize];
+                let k_p1_88 = k[88usize];
+                let k_p1_89 = k[89usize];
+                let k_p1_9 = k[9usize];
+                let k_p1_90 = k[90usize];
+                let x_p = inputs.x_p;
+                let y_p = inputs.y_p;
+                let o2 = c_theta_A * k_p1_1;
+                let o5 = k_p1_0 * s_theta_A;
+                let o3 = o5;
+                let o4 = o2;
+                let o8 = c_theta_A * k_p1_3;
+                let o13 = k_p1_2 * s_theta_A;
+                let o9 = o13;
+                let o11 = o8;
+                let o14 = c_theta_C * k_p1_4;
+                let o17 = k_p1_4 * s_theta_C;
+                let o15 = o17;
+                let o16 = o14;
+                let o20 = c_theta_C * k_p1_5;
+                let o25 = k_p1_5 * s_theta_C;
+                let o21 = o25;
+                let o23 = o20;
+                let o26 = s_theta_A;
+                let o28 = c_theta_A;
+                let o31 = s_theta_C;
+                let o32 = c_theta_C;
+                let o70 = x_p;
+                let o71 = y_p;
+                let o103 = c_theta_A * k_p1_17;
+                let o104 = c_theta_A * k_p1_19;
+                let o105 = c_theta_A * k_p1_21;
+                let o106 = c_theta_A * k_p1_20;
+                let o107 = c_theta_A * k_p1_18;
+                let o108 = c_theta_A * k_p1_16;
+                let o109 = k_p1_41 * s_theta_A;
+                let o110 = k_p1_40 * s_theta_A;
+                let o111 = k_p1_42 * s_theta_A;
+                let o112 = k_p1_44 * s_theta_A;
+                let o113 = k_p1_45 * s_theta_A;
+                let o114 = k_p1_43 * s_theta_A;
+                let o115 = c_theta_A * k_p1_40;
+                let o116 = c_theta_A * k_p1_41;
+                let o117 = c_theta_A * k_p1_43;
+                let o118 = c_theta_A * k_p1_45;
+                let o119 = c_theta_A * k_p1_44;
+                let o120 = c_theta_A * k_p1_42;
+                let o121 = c_theta_A * k_p1_23;
+                let o122 = c_theta_A * k_p1_25;
+                let o123 = c_theta_A * k_p1_27;
+                let o124 = c_theta_A * k_p1_26;
+                let o125 = c_theta_A * k_p1_24;
+                let o126 = c_theta_A * k_p1_22;
+                let o127 = c_theta_C * k_p1_28;
+                let o128 = c_theta_C * k_p1_30;
+                let o129 = c_theta_C * k_p1_32;
+                let o130 = c_theta_C * k_p1_33;
+                let o131 = c_theta_C * k_p1_31;
+                let o132 = c_theta_C * k_p1_29;
+                let o133 = k_p1_47 * s_theta_C;
+                let o134 = k_p1_49 * s_theta_C;
+                let o135 = k_p1_51 * s_theta_C;
+                let o136 = k_p1_50 * s_theta_C;
+                let o137 = k_p1_48 * s_theta_C;
+                let o138 = k_p1_46 * s_theta_C;
+                let o139 = c_theta_C * k_p1_46;
+                let o140 = c_theta_C * k_p1_48;
+                let o141 = c_theta_C * k_p1_50;
+                let o142 = c_theta_C * k_p1_51;
+                let o143 = c_theta_C * k_p1_49;
+                let o144 = c_theta_C * k_p1_47;
+                let o145 = c_theta_C * k_p1_34;
+                let o146 = c_theta_C * k_p1_36;
+                let o147 = c_theta_C * k_p1_38;
+                let o148 = c_theta_C * k_p1_39;
+                let o149 = c_theta_C * k_p1_37;
+                let o150 = c_theta_C * k_p1_35;
+                let o152 = k_p1_17 * s_theta_A;
+                let o153 = k_p1_19 * s_theta_A;
+                let o154 = k_p1_21 * s_theta_A;
+                let o155 = k_p1_20 * s_theta_A;
+                let o156 = k_p1_18 * s_theta_A;
+                let o157 = k_p1_16 * s_theta_A;
+                let o158 = k_p1_23 * s_theta_A;
+                let o159 = k_p1_25 * s_theta_A;
+                let o160 = k_p1_27 * s_theta_A;
+                let o161 = k_p1_26 * s_theta_A;
+                let o162 = k_p1_24 * s_theta_A;
+                let o163 = k_p1_22 * s_theta_A;
+                let o164 = k_p1_29 * s_theta_C;
+                let o165 = k_p1_31 * s_theta_C;
+                let o166 = k_p1_33 * s_theta_C;
+                let o167 = k_p1_32 * s_theta_C;
+                let o168 = k_p1_30 * s_theta_C;
+                let o169 = k_p1_28 * s_theta_C;
+                let o170 = k_p1_35 * s_theta_C;
+                let o171 = k_p1_37 * s_theta_C;
+                let o172 = k_p1_39 * s_theta_C;
+                let o173 = k_p1_38 * s_theta_C;
+                let o174 = k_p1_36 * s_theta_C;
+                let o175 = k_p1_34 * s_theta_C;
+                let o177 = k_p1_82 * s_theta_C;
+                let o178 = c_theta_C * k_p1_82;
+                let o181 = k_p1_84 * s_theta_C;
+                let o182 = c_theta_C * k_p1_84;
+                let t0 = c_theta_C * c_theta_C;
+                let t1 = k_p1_86 * t0;
+                let o183 = k_p1_85 + t1;
+                let o184 = c_theta_C * k_p1_87 * s_theta_C;
+                let t0 = k_p1_87 * t0;
+                let o185 = k_p1_88 + t0;
+                let o188 = x_p * x_p;
+                let o189 = y_p * y_p;
+                let o0 = k_p1_6;
+                let o1 = k_p1_7;
+                let o6 = k_p1_8;
+                let o7 = k_p1_9;
+                let o10 = k_p1_10;
+                let o12 = k_p1_11;
+                let o18 = k_p1_12;
+                let o19 = k_p1_13;
+                let o22 = k_p1_14;
+                let o24 = k_p1_15;
+                let o27 = c_theta_A;
+                let o29 = s_theta_C;
+                let o30 = c_theta_C;
+                let o33 = k_p1_16;
+                let o34 = k_p1_17;
+                let o35 = k_p1_18;
+                let o36 = k_p1_19;
+                let o37 = k_p1_20;
+                let o38 = k_p1_21;
+                let o39 = k_p1_22;
+                let o40 = k_p1_23;
+                let o41 = k_p1_24;
+                let o42 = k_p1_25;
+                let o43 = k_p1_26;
+                let o44 = k_p1_27;
+                let o45 = k_p1_28;
+                let o46 = k_p1_29;
+                let o47 = k_p1_30;
+                let o48 = k_p1_31;
+                let o49 = k_p1_32;
+                let o50 = k_p1_33;
+                let o51 = k_p1_34;
+                let o52 = k_p1_35;
+                let o53 = k_p1_36;
+                let o54 = k_p1_37;
+                let o55 = k_p1_38;
+                let o56 = k_p1_39;
+                let o57 = k_p1_40;
+                let o58 = k_p1_41;
+                let o59 = k_p1_42;
+                let o60 = k_p1_43;
+                let o61 = k_p1_44;
+                let o62 = k_p1_45;
+                let o63 = k_p1_46;
+                let o64 = k_p1_47;
+                let o65 = k_p1_48;
+                let o66 = k_p1_49;
+                let o67 = k_p1_50;
+                let o68 = k_p1_51;
+                let o69 = x_p;
+                let o72 = y_p;
+                let o73 = k_p1_52;
+                let o74 = k_p1_4;
+                let o75 = k_p1_53;
+                let o76 = k_p1_54;
+                let o77 = k_p1_55;
+                let o78 = k_p1_56;
+                let o79 = k_p1_57;
+                let o80 = k_p1_58;
+                let o81 = k_p1_59;
+                let o82 = k_p1_60;
+                let o83 = k_p1_61;
+                let o84 = k_p1_62;
+                let o85 = k_p1_63;
+                let o86 = k_p1_64;
+                let o87 = k_p1_65;
+                let o88 = k_p1_66;
+                let o89 = k_p1_67;
+                let o90 = k_p1_68;
+                let o91 = k_p1_69;
+                let o92 = k_p1_70;
+                let o93 = k_p1_71;
+                let o94 = k_p1_72;
+                let o95 = k_p1_73;
+                let o96 = k_p1_74;
+                let o97 = k_p1_75;
+                let o98 = k_p1_76;
+                let o99 = k_p1_77;
+                let o100 = k_p1_78;
+                let o101 = k_p1_79;
+                let o102 = k_p1_80;
+                let o151 = k_p1_81;
+                let o176 = o14;
+                let o179 = o17;
+                let o180 = k_p1_83;
+                let o186 = k_p1_89;
+                let o187 = k_p1_90;
+                let o3 = -o3;
+                let o4 = -o4;
+                let o9 = -o9;
+                let o11 = -o11;
+                let o15 = -o15;
+                let o16 = -o16;
+                let o21 = -o21;
+                let o23 = -o23;
+                let o26 = -o26;
+                let o28 = -o28;
+                let o31 = -o31;
+                let o32 = -o32;
+                let o70 = -o70;
+                let o71 = -o71;
+                [
+                    o0,
+                    o1,
+                    o2,
+                    o3,
+                    o4,
+                    o5,
+                    o6,
+                    o7,
+                    o8,
+                    o9,
+                    o10,
+                    o11,
+                    o12,
+                    o13,
+                    o14,
+                    o15,
+                    o16,
+                    o17,
+                    o18,
+                    o19,
+                    o20,
+                    o21,
+                    o22,
+                    o23,
+                    o24,
+                    o25,
+                    o26,
+                    o27,
+                    o28,
+                    o29,
+                    o30,
+                    o31,
+                    o32,
+                    o33,
+                    o34,
+                    o35,
+                    o36,
+                    o37,
+                    o38,
+                    o39,
+                    o40,
+                    o41,
+                    o42,
+                    o43,
+                    o44,
+                    o45,
+                    o46,
+                    o47,
+                    o48,
+                    o49,
+                    o50,
+                    o51,
+                    o52,
+                    o53,
+                    o54,
+                    o55,
+                    o56,
+                    o57,
+                    o58,
+                    o59,
+                    o60,
+                    o61,
+                    o62,
+                    o63,
+                    o64,
+                    o65,
+                    o66,
+                    o67,
+                    o68,
+                    o69,
+                    o70,
+                    o71,
+                    o72,
+                    o73,
+                    o74,
+                    o75,
+                    o76,
+                    o77,
+                    o78,
+                    o79,
+                    o80,
+                    o81,
+                    o82,
+                    o83,
+                    o84,
+                    o85,
+                    o86,
+                    o87,
+                    o88,
+                    o89,
+                    o90,
+                    o91,
+                    o92,
+                    o93,
+                    o94,
+                    o95,
+                    o96,
+                    o97,
+                    o98,
+                    o99,
+                    o100,
+                    o101,
+                    o102,
+                    o103,
+                    o104,
+                    o105,
+                    o106,
+                    o107,
+                    o108,
+                    o109,
+                    o110,
+                    o111,
+                    o112,
+                    o113,
+                    o114,
+                    o115,
+                    o116,
+                    o117,
+                    o118,
+                    o119,
+                    o120,
+                    o121,
+                    o122,
+                    o123,
+                    o124,
+                    o125,
+                    o126,
+                    o127,
+                    o128,
+                    o129,
+                    o130,
+                    o131,
+                    o132,
+                    o133,
+                    o134,
+                    o135,
+                    o136,
+                    o137,
+                    o138,
+                    o139,
+                    o140,
+                    o141,
+                    o142,
+                    o143,
+                    o144,
+                    o145,
+                    o146,
+                    o147,
+                    o148,
+                    o149,
+                    o150,
+                    o151,
+                    o152,
+                    o153,
+                    o154,
+                    o155,
+                    o156,
+                    o157,
+                    o158,
+                    o159,
+                    o160,
+                    o161,
+                    o162,
+                    o163,
+                    o164,
+                    o165,
+                    o166,
+                    o167,
+                    o168,
+                    o169,
+                    o170,
+                    o171,
+                    o172,
+                    o173,
+                    o174,
+                    o175,
+                    o176,
+                    o177,
+                    o178,
+                    o179,
+                    o180,
+                    o181,
+                    o182,
+                    o183,
+                    o184,
+                    o185,
+                    o186,
+                    o187,
+                    o188,
+                    o189,
+                ]
+            },
+            c2: {
+                let k = &coefficients.k2;
+                let _ = k;
+                let (s_theta_A, c_theta_A) = sin_cos(inputs.theta_A);
+                let (s_theta_C, c_theta_C) = sin_cos(inputs.theta_C);
+                let k_p2_0 = k[0usize];
+                let k_p2_1 = k[1usize];
+                let k_p2_10 = k[10usize];
+                let k_p2_11 = k[11usize];
+                let k_p2_12 = k[12usize];
+                let k_p2_13 = k[13usize];
+                let k_p2_14 = k[14usize];
+                let k_p2_15 = k[15usize];
+                let k_p2_16 = k[16usize];
+                let k_p2_17 = k[17usize];
+                let k_p2_18 = k[18usize];
+                let k_p2_19 = k[19usize];
+                let k_p2_2 = k[2usize];
+                let k_p2_20 = k[20usize];
+                let k_p2_21 = k[21usize];
+                let k_p2_22 = k[22usize];
+                let k_p2_23 = k[23usize];
+                let k_p2_24 = k[24usize];
+                let k_p2_25 = k[25usize];
+                let k_p2_26 = k[26usize];
+                let k_p2_27 = k[27usize];
+                let k_p2_28 = k[28usize];
+                let k_p2_29 = k[29usize];
+                let k_p2_3 = k[3usize];
+                let k_p2_30 = k[30usize];
+                let k_p2_31 = k[31usize];
+                let k_p2_32 = k[32usize];
+                let k_p2_33 = k[33usize];
+                let k_p2_34 = k[34usize];
+                let k_p2_35 = k[35usize];
+                let k_p2_36 = k[36usize];
+                let k_p2_37 = k[37usize];
+                let k_p2_38 = k[38usize];
+                let k_p2_39 = k[39usize];
+                let k_p2_4 = k[4usize];
+                let k_p2_40 = k[40usize];
+                let k_p2_41 = k[41usize];
+                let k_p2_42 = k[42usize];
+                let k_p2_43 = k[43usize];
+                let k_p2_44 = k[44usize];
+                let k_p2_45 = k[45usize];
+                let k_p2_46 = k[46usize];
+                let k_p2_47 = k[47usize];
+                let k_p2_48 = k[48usize];
+                let k_p2_49 = k[49usize];
+                let k_p2_5 = k[5usize];
+                let k_p2_50 = k[50usize];
+                let k_p2_51 = k[51usize];
+                let k_p2_52 = k[52usize];
+                let k_p2_53 = k[53usize];
+                let k_p2_54 = k[54usize];
+                let k_p2_55 = k[55usize];
+                let k_p2_56 = k[56usize];
+                let k_p2_57 = k[57usize];
+                let k_p2_58 = k[58usize];
+                let k_p2_59 = k[59usize];
+                let k_p2_6 = k[6usize];
+                let k_p2_60 = k[60usize];
+                let k_p2_61 = k[61usize];
+                let k_p2_62 = k[62usize];
+                let k_p2_63 = k[63usize];
+                let k_p2_64 = k[64usize];
+                let k_p2_65 = k[65usize];
+                let k_p2_66 = k[66usize];
+                let k_p2_67 = k[67usize];
+                let k_p2_68 = k[68usize];
+                let k_p2_69 = k[69usize];
+                let k_p2_7 = k[7usize];
+                let k_p2_70 = k[70usize];
+                let k_p2_71 = k[71usize];
+                let k_p2_72 = k[72usize];
+                let k_p2_73 = k[73usize];
+                let k_p2_74 = k[74usize];
+                let k_p2_75 = k[75usize];
+                let k_p2_76 = k[76usize];
+                let k_p2_77 = k[77usize];
+                let k_p2_78 = k[78usize];
+                let k_p2_79 = k[79usize];
+                let k_p2_8 = k[8usize];
+                let k_p2_80 = k[80usize];
+                let k_p2_81 = k[81usize];
+                let k_p2_82 = k[82usize];
+                let k_p2_83 = k[83usize];
+                let k_p2_84 = k[84usize];
+                let k_p2_85 = k[85usize];
+                let k_p2_86 = k[86usize];
+                let k_p2_87 = k[87usize];
+                let k_p2_88 = k[88usize];
+                let k_p2_89 = k[89usize];
+                let k_p2_9 = k[9usize];
+                let o0 = s_theta_A;
+                let o2 = c_theta_A;
+                let o6 = s_theta_C;
+                let o7 = c_theta_C;
+                let t0 = c_theta_A * k_p2_62;
+                let t1 = c_theta_C * k_p2_63;
+                let o70 = t0 + t1;
+                let t0 = k_p2_62 * s_theta_A;
+                let t1 = k_p2_64 * s_theta_C;
+                let o71 = t0 + t1;
+                let t0 = c_theta_A * c_theta_A;
+                let t1 = k_p2_66 * t0;
+                let t2 = c_theta_C * c_theta_C;
+                let t3 = k_p2_67 * t2;
+                let o72 = k_p2_65 + t1 + t3;
+                let t1 = c_theta_A * s_theta_A;
+                let t3 = k_p2_66 * t1;
+                let t4 = c_theta_C * s_theta_C;
+                let t5 = k_p2_68 * t4;
+                let o73 = t3 + t5;
+                let t3 = c_theta_A * k_p2_69;
+                let t5 = c_theta_C * k_p2_70;
+                let o74 = t3 + t5;
+                let t3 = k_p2_71 * t1;
+                let t5 = k_p2_72 * t4;
+                let o75 = t3 + t5;
+                let t3 = k_p2_74 * t0;
+                let t5 = k_p2_72 * t2;
+                let t3 = t3 + t5;
+                let o76 = k_p2_73 + t3;
+                let t5 = k_p2_76 * t0;
+                let t6 = k_p2_68 * t2;
+                let o77 = k_p2_75 + t5 + t6;
+                let t5 = k_p2_69 * s_theta_A;
+                let t6 = k_p2_77 * s_theta_C;
+                let o78 = t5 + t6;
+                let o79 = k_p2_78 + t3;
+                let t3 = k_p2_74 * t1;
+                let t5 = k_p2_79 * t4;
+                let o80 = t3 + t5;
+                let t3 = k_p2_81 * s_theta_A;
+                let t5 = k_p2_82 * s_theta_C;
+                let o82 = t3 + t5;
+                let t3 = c_theta_A * k_p2_83;
+                let t5 = c_theta_C * k_p2_82;
+                let o83 = t3 + t5;
+                let t3 = k_p2_85 * t0;
+                let t5 = k_p2_86 * t2;
+                let o84 = k_p2_84 + t3 + t5;
+                let t1 = k_p2_85 * t1;
+                let t3 = k_p2_87 * t4;
+                let o85 = t1 + t3;
+                let t0 = k_p2_89 * t0;
+                let t1 = k_p2_87 * t2;
+                let o86 = k_p2_88 + t0 + t1;
+                let o1 = c_theta_A;
+                let o3 = s_theta_A;
+                let o4 = s_theta_C;
+                let o5 = c_theta_C;
+                let o8 = k_p2_0;
+                let o9 = k_p2_1;
+                let o10 = k_p2_2;
+                let o11 = k_p2_3;
+                let o12 = k_p2_4;
+                let o13 = k_p2_5;
+                let o14 = k_p2_6;
+                let o15 = k_p2_7;
+                let o16 = k_p2_8;
+                let o17 = k_p2_9;
+                let o18 = k_p2_10;
+                let o19 = k_p2_11;
+                let o20 = k_p2_12;
+                let o21 = k_p2_13;
+                let o22 = k_p2_14;
+                let o23 = k_p2_15;
+                let o24 = k_p2_16;
+                let o25 = k_p2_17;
+                let o26 = k_p2_18;
+                let o27 = k_p2_19;
+                let o28 = k_p2_20;
+                let o29 = k_p2_21;
+                let o30 = k_p2_22;
+                let o31 = k_p2_23;
+                let o32 = k_p2_24;
+                let o33 = k_p2_25;
+                let o34 = k_p2_26;
+                let o35 = k_p2_27;
+                let o36 = k_p2_28;
+                let o37 = k_p2_29;
+                let o38 = k_p2_30;
+                let o39 = k_p2_31;
+                let o40 = k_p2_32;
+                let o41 = k_p2_33;
+                let o42 = k_p2_34;
+                let o43 = k_p2_35;
+                let o44 = k_p2_36;
+                let o45 = k_p2_37;
+                let o46 = k_p2_38;
+                let o47 = k_p2_39;
+                let o48 = k_p2_40;
+                let o49 = k_p2_41;
+                let o50 = k_p2_42;
+                let o51 = k_p2_43;
+                let o52 = k_p2_44;
+                let o53 = k_p2_45;
+                let o54 = k_p2_46;
+                let o55 = k_p2_47;
+                let o56 = k_p2_48;
+                let o57 = k_p2_49;
+                let o58 = k_p2_50;
+                let o59 = k_p2_51;
+                let o60 = k_p2_52;
+                let o61 = k_p2_53;
+                let o62 = k_p2_54;
+                let o63 = k_p2_55;
+                let o64 = k_p2_56;
+                let o65 = k_p2_57;
+                let o66 = k_p2_58;
+                let o67 = k_p2_59;
+                let o68 = k_p2_60;
+                let o69 = k_p2_61;
+                let o81 = k_p2_80;
+                let o0 = -o0;
+                let o2 = -o2;
+                let o6 = -o6;
+                let o7 = -o7;
+                [
+                    o0,
+                    o1,
+                    o2,
+                    o3,
+                    o4,
+                    o5,
+                    o6,
+                    o7,
+                    o8,
+                    o9,
+                    o10,
+                    o11,
+                    o12,
+                    o13,
+                    o14,
+                    o15,
+                    o16,
+                    o17,
+                    o18,
+                    o19,
+                    o20,
+                    o21,
+                    o22,
+                    o23,
+                    o24,
+                    o25,
+                    o26,
+                    o27,
+                    o28,
+                    o29,
+                    o30,
+                    o31,
+                    o32,
+                    o33,
+                    o34,
+                    o35,
+                    o36,
+                    o37,
+                    o38,
+                    o39,
+                    o40,
+                    o41,
+                    o42,
+                    o43,
+                    o44,
+                    o45,
+                    o46,
+                    o47,
+                    o48,
+                    o49,
+                    o50,
+                    o51,
+                    o52,
+                    o53,
+                    o54,
+                    o55,
+                    o56,
+                    o57,
+                    o58,
+                    o59,
+                    o60,
+                    o61,
+                    o62,
+                    o63,
+                    o64,
+                    o65,
+                    o66,
+                    o67,
+                    o68,
+                    o69,
+                    o70,
+                    o71,
+                    o72,
+                    o73,
+                    o74,
+                    o75,
+                    o76,
+                    o77,
+                    o78,
+                    o79,
+                    o80,
+                    o81,
+                    o82,
+                    o83,
+                    o84,
+                    o85,
+                    o86,
+                ]
+            },
+        }
+    }
+    /// True when this configuration was built for the configuration inputs of
+    /// `inputs` (bitwise equal values).
+    pub fn is_for(&self, inputs: &Inputs) -> bool {
+        let key = SensitivityConfiguration::key(inputs);
+        let mut same = true;
+        for i in 0..NZ {
+            same &= key[i].to_bits() == self.key[i].to_bits();
+        }
+        same
+    }
+    /// The partial [`ParamSensitivities`] at `(q, u, inputs)`; `self` must be built
+    /// for the configuration inputs of `inputs` (checked in debug builds).
+    pub fn param_sensitivities(
+        &self,
+        q: &[f64; NQ],
+        u: &[f64; NU],
+        inputs: &Inputs,
+    ) -> ParamSensitivities {
+        debug_assert!(self.is_for(inputs), "configuration built for other inputs");
+        let r_c_o = attitude(q);
+        let mut s = ParamSensitivities {
+            df_dp: [[0.0; NS]; NU],
+            dm_dp: [[[0.0; NU]; NU]; NS],
+        };
+        {
+            let o = param_sensitivities_c0(q, u, &r_c_o, inputs, &self.c0);
+            let mut k = 0;
+            for r in 0..NU {
+                for j in 0usize..6usize {
+                    s.df_dp[r][j] = o[k];
+                    k += 1;
+                }
+            }
+            for j in 0usize..6usize {
+                for r in 0..NU {
+                    for c in r..NU {
+                        s.dm_dp[j][r][c] = o[k];
+                        s.dm_dp[j][c][r] = o[k];
+                        k += 1;
+                    }
+                }
+            }
+            debug_assert!(k == 162usize);
+        }
+        {
+            let o = param_sensitivities_c1(q, u, &r_c_o, inputs, &self.c1);
+            let mut k = 0;
+            for r in 0..NU {
+                for j in 6usize..12usize {
+                    s.df_dp[r][j] = o[k];
+                    k += 1;
+                }
+            }
+            for j in 6usize..12usize {
+                for r in 0..NU {
+                    for c in r..NU {
+                        s.dm_dp[j][r][c] = o[k];
+                        s.dm_dp[j][c][r] = o[k];
+                        k += 1;
+                    }
+                }
+            }
+            debug_assert!(k == 162usize);
+        }
+        {
+            let o = param_sensitivities_c2(q, u, &r_c_o, inputs, &self.c2);
+            let mut k = 0;
+            for r in 0..NU {
+                for j in 12usize..18usize {
+                    s.df_dp[r][j] = o[k];
+                    k += 1;
+                }
+            }
+            for j in 12usize..18usize {
+                for r in 0..NU {
+                    for c in r..NU {
+                        s.dm_dp[j][r][c] = o[k];
+                        s.dm_dp[j][c][r] = o[k];
+                        k += 1;
+                    }
+                }
+            }
+            debug_assert!(k == 162usize);
+        }
+        s
+    }
+}
+fn param_sensitivities_c0(
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    r_c_o: &[[f64; 3]; 3],
+    inputs: &Inputs,
+    c: &[f64; 377usize],
+) -> [f64; 162usize] {
+    let _ = (q, u, r_c_o, inputs, c);
+    let C_R_O_11 = r_c_o[0usize][0usize];
+    let C_R_O_12 = r_c_o[0usize][1usize];
+    let C_R_O_13 = r_c_o[0usize][2usize];
+    let C_R_O_21 = r_c_o[1usize][0usize];
+    let C_R_O_22 = r_c_o[1usize][1usize];
+    let C_R_O_23 = r_c_o[1usize][2usize];
+    let C_R_O_31 = r_c_o[2usize][0usize];
+    let C_R_O_32 = r_c_o[2usize][1usize];
+    let C_R_O_33 = r_c_o[2usize][2usize];
+    let aF_0 = inputs.aF[0usize];
+    let aF_1 = inputs.aF[1usize];
+    let aF_2 = inputs.aF[2usize];
+    let c_p0_0 = c[0usize];
+    let c_p0_1 = c[1usize];
+    let c_p0_10 = c[10usize];
+    let c_p0_100 = c[100usize];
+    let c_p0_101 = c[101usize];
+    let c_p0_102 = c[102usize];
+    let c_p0_103 = c[103usize];
+    let c_p0_104 = c[104usize];
+    let c_p0_105 = c[105usize];
+    let c_p0_106 = c[106usize];
+    let c_p0_107 = c[107usize];
+    let c_p0_108 = c[108usize];
+    let c_p0_109 = c[109usize];
+    let c_p0_11 = c[11usize];
+    let c_p0_110 = c[110usize];
+    let c_p0_111 = c[111usize];
+    let c_p0_112 = c[112usize];
+    let c_p0_113 = c[113usize];
+    let c_p0_114 = c[114usize];
+    let c_p0_115 = c[115usize];
+    let c_p0_116 = c[116usize];
+    let c_p0_117 = c[117usize];
+    let c_p0_118 = c[118usize];
+    let c_p0_119 = c[119usize];
+    let c_p0_12 = c[12usize];
+    let c_p0_120 = c[120usize];
+    let c_p0_121 = c[121usize];
+    let c_p0_122 = c[122usize];
+    let c_p0_123 = c[123usize];
+    let c_p0_124 = c[124usize];
+    let c_p0_125 = c[125usize];
+    let c_p0_126 = c[126usize];
+    let c_p0_127 = c[127usize];
+    let c_p0_128 = c[128usize];
+    let c_p0_129 = c[129usize];
+    let c_p0_13 = c[13usize];
+    let c_p0_130 = c[130usize];
+    let c_p0_131 = c[131usize];
+    let c_p0_132 = c[132usize];
+    let c_p0_133 = c[133usize];
+    let c_p0_134 = c[134usize];
+    let c_p0_135 = c[135usize];
+    let c_p0_136 = c[136usize];
+    let c_p0_137 = c[137usize];
+    let c_p0_138 = c[138usize];
+    let c_p0_139 = c[139usize];
+    let c_p0_14 = c[14usize];
+    let c_p0_140 = c[140usize];
+    let c_p0_141 = c[141usize];
+    let c_p0_142 = c[142usize];
+    let c_p0_143 = c[143usize];
+    let c_p0_144 = c[144usize];
+    let c_p0_145 = c[145usize];
+    let c_p0_146 = c[146usize];
+    let c_p0_147 = c[147usize];
+    let c_p0_148 = c[148usize];
+    let c_p0_149 = c[149usize];
+    let c_p0_15 = c[15usize];
+    let c_p0_150 = c[150usize];
+    let c_p0_151 = c[151usize];
+    let c_p0_152 = c[152usize];
+    let c_p0_153 = c[153usize];
+    let c_p0_154 = c[154usize];
+    let c_p0_155 = c[155usize];
+    let c_p0_156 = c[156usize];
+    let c_p0_157 = c[157usize];
+    let c_p0_158 = c[158usize];
+    let c_p0_159 = c[159usize];
+    let c_p0_16 = c[16usize];
+    let c_p0_160 = c[160usize];
+    let c_p0_161 = c[161usize];
+    let c_p0_162 = c[162usize];
+    let c_p0_163 = c[163usize];
+    let c_p0_164 = c[164usize];
+    let c_p0_165 = c[165usize];
+    let c_p0_166 = c[166usize];
+    let c_p0_167 = c[167usize];
+    let c_p0_168 = c[168usize];
+    let c_p0_169 = c[169usize];
+    let c_p0_17 = c[17usize];
+    let c_p0_170 = c[170usize];
+    let c_p0_171 = c[171usize];
+    let c_p0_172 = c[172usize];
+    let c_p0_173 = c[173usize];
+    let c_p0_174 = c[174usize];
+    let c_p0_175 = c[175usize];
+    let c_p0_176 = c[176usize];
+    let c_p0_177 = c[177usize];
+    let c_p0_178 = c[178usize];
+    let c_p0_179 = c[179usize];
+    let c_p0_18 = c[18usize];
+    let c_p0_180 = c[180usize];
+    let c_p0_181 = c[181usize];
+    let c_p0_182 = c[182usize];
+    let c_p0_183 = c[183usize];
+    let c_p0_184 = c[184usize];
+    let c_p0_185 = c[185usize];
+    let c_p0_186 = c[186usize];
+    let c_p0_187 = c[187usize];
+    let c_p0_188 = c[188usize];
+    let c_p0_189 = c[189usize];
+    let c_p0_19 = c[19usize];
+    let c_p0_190 = c[190usize];
+    let c_p0_191 = c[191usize];
+    let c_p0_192 = c[192usize];
+    let c_p0_193 = c[193usize];
+    let c_p0_194 = c[194usize];
+    let c_p0_195 = c[195usize];
+    let c_p0_196 = c[196usize];
+    let c_p0_197 = c[197usize];
+    let c_p0_198 = c[198usize];
+    let c_p0_199 = c[199usize];
+    let c_p0_2 = c[2usize];
+    let c_p0_20 = c[20usize];
+    let c_p0_200 = c[200usize];
+    let c_p0_201 = c[201usize];
+    let c_p0_202 = c[202usize];
+    let c_p0_203 = c[203usize];
+    let c_p0_204 = c[204usize];
+    let c_p0_205 = c[205usize];
+    let c_p0_206 = c[206usize];
+    let c_p0_207 = c[207usize];
+    let c_p0_208 = c[208usize];
+    let c_p0_209 = c[209usize];
+    let c_p0_21 = c[21usize];
+    let c_p0_210 = c[210usize];
+    let c_p0_211 = c[211usize];
+    let c_p0_212 = c[212usize];
+    let c_p0_213 = c[213usize];
+    let c_p0_214 = c[214usize];
+    let c_p0_215 = c[215usize];
+    let c_p0_216 = c[216usize];
+    let c_p0_217 = c[217usize];
+    let c_p0_218 = c[218usize];
+    let c_p0_219 = c[219usize];
+    let c_p0_22 = c[22usize];
+    let c_p0_220 = c[220usize];
+    let c_p0_221 = c[221usize];
+    let c_p0_222 = c[222usize];
+    let c_p0_223 = c[223usize];
+    let c_p0_224 = c[224usize];
+    let c_p0_225 = c[225usize];
+    let c_p0_226 = c[226usize];
+    let c_p0_227 = c[227usize];
+    let c_p0_228 = c[228usize];
+    let c_p0_229 = c[229usize];
+    let c_p0_23 = c[23usize];
+    let c_p0_230 = c[230usize];
+    let c_p0_231 = c[231usize];
+    let c_p0_232 = c[232usize];
+    let c_p0_233 = c[233usize];
+    let c_p0_234 = c[234usize];
+    let c_p0_235 = c[235usize];
+    let c_p0_236 = c[236usize];
+    let c_p0_237 = c[237usize];
+    let c_p0_238 = c[238usize];
+    let c_p0_239 = c[239usize];
+    let c_p0_24 = c[24usize];
+    let c_p0_240 = c[240usize];
+    let c_p0_241 = c[241usize];
+    let c_p0_242 = c[242usize];
+    let c_p0_243 = c[243usize];
+    let c_p0_244 = c[244usize];
+    let c_p0_245 = c[245usize];
+    let c_p0_246 = c[246usize];
+    let c_p0_247 = c[247usize];
+    let c_p0_248 = c[248usize];
+    let c_p0_249 = c[249usize];
+    let c_p0_25 = c[25usize];
+    let c_p0_250 = c[250usize];
+    let c_p0_251 = c[251usize];
+    let c_p0_252 = c[252usize];
+    let c_p0_253 = c[253usize];
+    let c_p0_254 = c[254usize];
+    let c_p0_255 = c[255usize];
+    let c_p0_256 = c[256usize];
+    let c_p0_257 = c[257usize];
+    let c_p0_258 = c[258usize];
+    let c_p0_259 = c[259usize];
+    let c_p0_26 = c[26usize];
+    let c_p0_260 = c[260usize];
+    let c_p0_261 = c[261usize];
+    let c_p0_262 = c[262usize];
+    let c_p0_263 = c[263usize];
+    let c_p0_264 = c[264usize];
+    let c_p0_265 = c[265usize];
+    let c_p0_266 = c[266usize];
+    let c_p0_267 = c[267usize];
+    let c_p0_268 = c[268usize];
+    let c_p0_269 = c[269usize];
+    let c_p0_27 = c[27usize];
+    let c_p0_270 = c[270usize];
+    let c_p0_271 = c[271usize];
+    let c_p0_272 = c[272usize];
+    let c_p0_273 = c[273usize];
+    let c_p0_274 = c[274usize];
+    let c_p0_275 = c[275usize];
+    let c_p0_276 = c[276usize];
+    let c_p0_277 = c[277usize];
+    let c_p0_278 = c[278usize];
+    let c_p0_279 = c[279usize];
+    let c_p0_28 = c[28usize];
+    let c_p0_280 = c[280usize];
+    let c_p0_281 = c[281usize];
+    let c_p0_282 = c[282usize];
+    let c_p0_283 = c[283usize];
+    let c_p0_284 = c[284usize];
+    let c_p0_285 = c[285usize];
+    let c_p0_286 = c[286usize];
+    let c_p0_287 = c[287usize];
+    let c_p0_288 = c[288usize];
+    let c_p0_289 = c[289usize];
+    let c_p0_29 = c[29usize];
+    let c_p0_290 = c[290usize];
+    let c_p0_291 = c[291usize];
+    let c_p0_292 = c[292usize];
+    let c_p0_293 = c[293usize];
+    let c_p0_294 = c[294usize];
+    let c_p0_295 = c[295usize];
+    let c_p0_296 = c[296usize];
+    let c_p0_297 = c[297usize];
+    let c_p0_298 = c[298usize];
+    let c_p0_299 = c[299usize];
+    let c_p0_3 = c[3usize];
+    let c_p0_30 = c[30usize];
+    let c_p0_300 = c[300usize];
+    let c_p0_301 = c[301usize];
+    let c_p0_302 = c[302usize];
+    let c_p0_303 = c[303usize];
+    let c_p0_304 = c[304usize];
+    let c_p0_305 = c[305usize];
+    let c_p0_306 = c[306usize];
+    let c_p0_307 = c[307usize];
+    let c_p0_308 = c[308usize];
+    let c_p0_309 = c[309usize];
+    let c_p0_31 = c[31usize];
+    let c_p0_310 = c[310usize];
+    let c_p0_311 = c[311usize];
+    let c_p0_312 = c[312usize];
+    let c_p0_313 = c[313usize];
+    let c_p0_314 = c[314usize];
+    let c_p0_315 = c[315usize];
+    let c_p0_316 = c[316usize];
+    let c_p0_317 = c[317usize];
+    let c_p0_318 = c[318usize];
+    let c_p0_319 = c[319usize];
+    let c_p0_32 = c[32usize];
+    let c_p0_320 = c[320usize];
+    let c_p0_321 = c[321usize];
+    let c_p0_322 = c[322usize];
+    let c_p0_323 = c[323usize];
+    let c_p0_324 = c[324usize];
+    let c_p0_325 = c[325usize];
+    let c_p0_326 = c[326usize];
+    let c_p0_327 = c[327usize];
+    let c_p0_328 = c[328usize];
+    let c_p0_329 = c[329usize];
+    let c_p0_33 = c[33usize];
+    let c_p0_330 = c[330usize];
+    let c_p0_331 = c[331usize];
+    let c_p0_332 = c[332usize];
+    let c_p0_333 = c[333usize];
+    let c_p0_334 = c[334usize];
+    let c_p0_335 = c[335usize];
+    let c_p0_336 = c[336usize];
+    let c_p0_337 = c[337usize];
+    let c_p0_338 = c[338usize];
+    let c_p0_339 = c[339usize];
+    let c_p0_34 = c[34usize];
+    let c_p0_340 = c[340usize];
+    let c_p0_341 = c[341usize];
+    let c_p0_342 = c[342usize];
+    let c_p0_343 = c[343usize];
+    let c_p0_344 = c[344usize];
+    let c_p0_345 = c[345usize];
+    let c_p0_346 = c[346usize];
+    let c_p0_347 = c[347usize];
+    let c_p0_348 = c[348usize];
+    let c_p0_349 = c[349usize];
+    let c_p0_35 = c[35usize];
+    let c_p0_350 = c[350usize];
+    let c_p0_351 = c[351usize];
+    let c_p0_352 = c[352usize];
+    let c_p0_353 = c[353usize];
+    let c_p0_354 = c[354usize];
+    let c_p0_355 = c[355usize];
+    let c_p0_356 = c[356usize];
+    let c_p0_357 = c[357usize];
+    let c_p0_358 = c[358usize];
+    let c_p0_359 = c[359usize];
+    let c_p0_36 = c[36usize];
+    let c_p0_360 = c[360usize];
+    let c_p0_361 = c[361usize];
+    let c_p0_362 = c[362usize];
+    let c_p0_363 = c[363usize];
+    let c_p0_364 = c[364usize];
+    let c_p0_365 = c[365usize];
+    let c_p0_366 = c[366usize];
+    let c_p0_367 = c[367usize];
+    let c_p0_368 = c[368usize];
+    let c_p0_369 = c[369usize];
+    let c_p0_37 = c[37usize];
+    let c_p0_370 = c[370usize];
+    let c_p0_371 = c[371usize];
+    let c_p0_372 = c[372usize];
+    let c_p0_373 = c[373usize];
+    let c_p0_374 = c[374usize];
+    let c_p0_375 = c[375usize];
+    let c_p0_376 = c[376usize];
+    let c_p0_38 = c[38usize];
+    let c_p0_39 = c[39usize];
+    let c_p0_4 = c[4usize];
+    let c_p0_40 = c[40usize];
+    let c_p0_41 = c[41usize];
+    let c_p0_42 = c[42usize];
+    let c_p0_43 = c[43usize];
+    let c_p0_44 = c[44usize];
+    let c_p0_45 = c[45usize];
+    let c_p0_46 = c[46usize];
+    let c_p0_47 = c[47usize];
+    let c_p0_48 = c[48usize];
+    let c_p0_49 = c[49usize];
+    let c_p0_5 = c[5usize];
+    let c_p0_50 = c[50usize];
+    let c_p0_51 = c[51usize];
+    let c_p0_52 = c[52usize];
+    let c_p0_53 = c[53usize];
+    let c_p0_54 = c[54usize];
+    let c_p0_55 = c[55usize];
+    let c_p0_56 = c[56usize];
+    let c_p0_57 = c[57usize];
+    let c_p0_58 = c[58usize];
+    let c_p0_59 = c[59usize];
+    let c_p0_6 = c[6usize];
+    let c_p0_60 = c[60usize];
+    let c_p0_61 = c[61usize];
+    let c_p0_62 = c[62usize];
+    let c_p0_63 = c[63usize];
+    let c_p0_64 = c[64usize];
+    let c_p0_65 = c[65usize];
+    let c_p0_66 = c[66usize];
+    let c_p0_67 = c[67usize];
+    let c_p0_68 = c[68usize];
+    let c_p0_69 = c[69usize];
+    let c_p0_7 = c[7usize];
+    let c_p0_70 = c[70usize];
+    let c_p0_71 = c[71usize];
+    let c_p0_72 = c[72usize];
+    let c_p0_73 = c[73usize];
+    let c_p0_74 = c[74usize];
+    let c_p0_75 = c[75usize];
+    let c_p0_76 = c[76usize];
+    let c_p0_77 = c[77usize];
+    let c_p0_78 = c[78usize];
+    let c_p0_79 = c[79usize];
+    let c_p0_8 = c[8usize];
+    let c_p0_80 = c[80usize];
+    let c_p0_81 = c[81usize];
+    let c_p0_82 = c[82usize];
+    let c_p0_83 = c[83usize];
+    let c_p0_84 = c[84usize];
+    let c_p0_85 = c[85usize];
+    let c_p0_86 = c[86usize];
+    let c_p0_87 = c[87usize];
+    let c_p0_88 = c[88usize];
+    let c_p0_89 = c[89usize];
+    let c_p0_9 = c[9usize];
+    let c_p0_90 = c[90usize];
+    let c_p0_91 = c[91usize];
+    let c_p0_92 = c[92usize];
+    let c_p0_93 = c[93usize];
+    let c_p0_94 = c[94usize];
+    let c_p0_95 = c[95usize];
+    let c_p0_96 = c[96usize];
+    let c_p0_97 = c[97usize];
+    let c_p0_98 = c[98usize];
+    let c_p0_99 = c[99usize];
+    let theta_A_d = inputs.theta_A_d;
+    let theta_A_dd = inputs.theta_A_dd;
+    let theta_C_d = inputs.theta_C_d;
+    let theta_C_dd = inputs.theta_C_dd;
+    let tiny_d = 1e-150;
+    let u1 = u[0usize];
+    let u2 = u[1usize];
+    let u3 = u[2usize];
+    let u4 = u[3usize];
+    let u5 = u[4usize];
+    let u6 = u[5usize];
+    let vF_0 = inputs.vF[0usize];
+    let vF_1 = inputs.vF[1usize];
+    let vF_2 = inputs.vF[2usize];
+    let t0 = C_R_O_11 * vF_0;
+    let t1 = C_R_O_12 * vF_1;
+    let t2 = C_R_O_13 * vF_2;
+    let t0 = t0 + t1 + t2;
+    let t1 = c_p0_20 * u5;
+    let t2 = c_p0_21 * u6;
+    let t3 = c_p0_14 * u5;
+    let t4 = c_p0_15 * u6;
+    let t3 = t3 + t4;
+    let t4 = u1 + t3;
+    let t3 = t3 + t4;
+    let t1 = t1 + t2 + t3;
+    let t1 = t1 - t0;
+    let t2 = c_p0_31 * u5;
+    let t5 = c_p0_32 * u6;
+    let t2 = t2 + t5;
+    let t5 = c_p0_46 * t2;
+    let t5 = t5 - t1;
+    let t6 = t5 * t5;
+    let t7 = C_R_O_21 * vF_0;
+    let t8 = C_R_O_22 * vF_1;
+    let t9 = C_R_O_23 * vF_2;
+    let t7 = t7 + t8 + t9;
+    let t8 = c_p0_22 * u6;
+    let t9 = theta_C_d;
+    let t9 = u4 - t9;
+    let t10 = c_p0_23 * t9;
+    let t11 = c_p0_18 * u6;
+    let t12 = c_p0_16 * t9;
+    let t13 = c_p0_1 * u6;
+    let t13 = u2 + t13;
+    let t13 = t13 + t12;
+    let t11 = t11 + t12 + t13;
+    let t8 = t8 + t10 + t11;
+    let t8 = t8 - t7;
+    let t10 = c_p0_31 * t8;
+    let t12 = C_R_O_31 * vF_0;
+    let t14 = C_R_O_32 * vF_1;
+    let t15 = C_R_O_33 * vF_2;
+    let t12 = t12 + t14 + t15;
+    let t14 = c_p0_24 * u5;
+    let t15 = c_p0_25 * t9;
+    let t16 = c_p0_19 * u5;
+    let t17 = c_p0_17 * t9;
+    let t18 = c_p0_0 * u5;
+    let t18 = u3 + t18;
+    let t18 = t18 + t17;
+    let t16 = t16 + t17 + t18;
+    let t14 = t14 + t15 + t16;
+    let t14 = t14 - t12;
+    let t15 = c_p0_32 * t14;
+    let t10 = t10 + t15;
+    let t15 = c_p0_47 * t9;
+    let t15 = t10 - t15;
+    let t17 = t15 * t15;
+    let t6 = t6 + t17;
+    let t17 = sqrt(t6) * t6;
+    let t8 = c_p0_30 * t8;
+    let t14 = c_p0_31 * t14;
+    let t8 = t8 + t14;
+    let t8 = t8 * t8;
+    let t8 = tiny_d + t8;
+    let t6 = t6 + t8;
+    let t6 = 1.0 / (t6);
+    let t6 = c_p0_103 * t17 * t6;
+    let t5 = t5 * t6;
+    let t14 = c_p0_48 * t2;
+    let t14 = t14 - t1;
+    let t17 = t14 * t14;
+    let t19 = c_p0_49 * t9;
+    let t19 = t10 - t19;
+    let t20 = t19 * t19;
+    let t17 = t17 + t20;
+    let t20 = sqrt(t17) * t17;
+    let t17 = t8 + t17;
+    let t17 = 1.0 / (t17);
+    let t17 = c_p0_104 * t20 * t17;
+    let t14 = t14 * t17;
+    let t20 = c_p0_50 * t2;
+    let t20 = t20 - t1;
+    let t21 = t20 * t20;
+    let t22 = c_p0_51 * t9;
+    let t22 = t10 - t22;
+    let t23 = t22 * t22;
+    let t21 = t21 + t23;
+    let t23 = sqrt(t21) * t21;
+    let t21 = t8 + t21;
+    let t21 = 1.0 / (t21);
+    let t21 = c_p0_105 * t23 * t21;
+    let t20 = t20 * t21;
+    let t23 = c_p0_51 * t2;
+    let t23 = t23 - t1;
+    let t24 = t23 * t23;
+    let t25 = c_p0_50 * t9;
+    let t25 = t10 - t25;
+    let t26 = t25 * t25;
+    let t24 = t24 + t26;
+    let t26 = sqrt(t24) * t24;
+    let t24 = t8 + t24;
+    let t24 = 1.0 / (t24);
+    let t24 = c_p0_105 * t26 * t24;
+    let t23 = t23 * t24;
+    let t26 = c_p0_49 * t2;
+    let t26 = t26 - t1;
+    let t27 = t26 * t26;
+    let t28 = c_p0_48 * t9;
+    let t28 = t10 - t28;
+    let t29 = t28 * t28;
+    let t27 = t27 + t29;
+    let t29 = sqrt(t27) * t27;
+    let t27 = t8 + t27;
+    let t27 = 1.0 / (t27);
+    let t27 = c_p0_104 * t29 * t27;
+    let t26 = t26 * t27;
+    let t29 = c_p0_47 * t2;
+    let t1 = t29 - t1;
+    let t29 = t1 * t1;
+    let t30 = c_p0_46 * t9;
+    let t10 = t10 - t30;
+    let t30 = t10 * t10;
+    let t29 = t29 + t30;
+    let t30 = sqrt(t29) * t29;
+    let t8 = t8 + t29;
+    let t8 = 1.0 / (t8);
+    let t8 = c_p0_103 * t30 * t8;
+    let t1 = t1 * t8;
+    let t29 = t5 + t14 + t20 + t23 + t26 + t1;
+    let t30 = C_R_O_11 * aF_0;
+    let t31 = C_R_O_12 * aF_1;
+    let t32 = C_R_O_13 * aF_2;
+    let t30 = t30 + t31 + t32;
+    let t31 = c_p0_106 * t30;
+    let t32 = C_R_O_13 * c_p0_107;
+    let t31 = t31 + t32;
+    let t29 = t31 - t29;
+    let t31 = c_p0_108 * t30;
+    let t32 = C_R_O_13 * c_p0_109;
+    let t31 = t31 + t32;
+    let t31 = t31 + t29;
+    let t32 = c_p0_52 * t2;
+    let t4 = t4 - t0;
+    let t32 = t32 - t4;
+    let t33 = t32 * t32;
+    let t34 = c_p0_53 * t9;
+    let t13 = t13 - t7;
+    let t35 = c_p0_31 * t13;
+    let t18 = t18 - t12;
+    let t36 = c_p0_32 * t18;
+    let t35 = t35 + t36;
+    let t34 = t35 - t34;
+    let t36 = t34 * t34;
+    let t33 = t33 + t36;
+    let t36 = sqrt(t33) * t33;
+    let t13 = c_p0_30 * t13;
+    let t18 = c_p0_31 * t18;
+    let t13 = t13 + t18;
+    let t13 = t13 * t13;
+    let t13 = tiny_d + t13;
+    let t18 = t33 + t13;
+    let t18 = 1.0 / (t18);
+    let t18 = c_p0_98 * t36 * t18;
+    let t32 = t32 * t18;
+    let t33 = c_p0_54 * t2;
+    let t33 = t33 - t4;
+    let t36 = t33 * t33;
+    let t37 = c_p0_55 * t9;
+    let t37 = t35 - t37;
+    let t38 = t37 * t37;
+    let t36 = t36 + t38;
+    let t38 = sqrt(t36) * t36;
+    let t36 = t13 + t36;
+    let t36 = 1.0 / (t36);
+    let t36 = c_p0_99 * t38 * t36;
+    let t33 = t33 * t36;
+    let t38 = c_p0_56 * t2;
+    let t38 = t38 - t4;
+    let t39 = t38 * t38;
+    let t40 = c_p0_57 * t9;
+    let t40 = t35 - t40;
+    let t41 = t40 * t40;
+    let t39 = t39 + t41;
+    let t41 = sqrt(t39) * t39;
+    let t39 = t13 + t39;
+    let t39 = 1.0 / (t39);
+    let t39 = c_p0_100 * t41 * t39;
+    let t38 = t38 * t39;
+    let t41 = c_p0_57 * t2;
+    let t41 = t41 - t4;
+    let t42 = t41 * t41;
+    let t43 = c_p0_56 * t9;
+    let t43 = t35 - t43;
+    let t44 = t43 * t43;
+    let t42 = t42 + t44;
+    let t44 = sqrt(t42) * t42;
+    let t42 = t13 + t42;
+    let t42 = 1.0 / (t42);
+    let t42 = c_p0_100 * t44 * t42;
+    let t41 = t41 * t42;
+    let t44 = c_p0_55 * t2;
+    let t44 = t44 - t4;
+    let t45 = t44 * t44;
+    let t46 = c_p0_54 * t9;
+    let t46 = t35 - t46;
+    let t47 = t46 * t46;
+    let t45 = t45 + t47;
+    let t47 = sqrt(t45) * t45;
+    let t45 = t13 + t45;
+    let t45 = 1.0 / (t45);
+    let t45 = c_p0_99 * t47 * t45;
+    let t44 = t44 * t45;
+    let t47 = c_p0_53 * t2;
+    let t4 = t47 - t4;
+    let t47 = t4 * t4;
+    let t48 = c_p0_52 * t9;
+    let t35 = t35 - t48;
+    let t48 = t35 * t35;
+    let t47 = t47 + t48;
+    let t48 = sqrt(t47) * t47;
+    let t13 = t13 + t47;
+    let t13 = 1.0 / (t13);
+    let t13 = c_p0_98 * t48 * t13;
+    let t4 = t4 * t13;
+    let t47 = t32 + t33 + t38 + t41 + t44 + t4;
+    let t48 = c_p0_101 * t30;
+    let t49 = C_R_O_13 * c_p0_102;
+    let t48 = t48 + t49;
+    let t47 = t48 - t47;
+    let t47 = t47 + t31;
+    let t48 = u2 * u6;
+    let t49 = u3 * u5;
+    let t48 = t49 - t48;
+    let t49 = c_p0_81 * t48;
+    let t50 = c_p0_30 * u5;
+    let t51 = c_p0_31 * u6;
+    let t50 = t50 + t51;
+    let t51 = t50 * t50;
+    let t52 = t2 * t2;
+    let t51 = t51 + t52;
+    let t53 = c_p0_79 * t51;
+    let t54 = t9 * t50;
+    let t55 = theta_C_d * u5;
+    let t56 = c_p0_32 * t55;
+    let t57 = theta_C_d * u6;
+    let t58 = c_p0_33 * t57;
+    let t56 = t56 + t58;
+    let t58 = t56;
+    let t58 = t54 + t58;
+    let t59 = c_p0_80 * t58;
+    let t49 = t49 - t53 - t59;
+    let t53 = u1 - t0;
+    let t59 = t53 * t53;
+    let t60 = u2 - t7;
+    let t61 = t60 * t60;
+    let t62 = u3 - t12;
+    let t63 = t62 * t62;
+    let t61 = t59 + t61 + t63;
+    let t61 = sqrt(t61);
+    let t61 = c_p0_83 * t61;
+    let t53 = t61 * t53;
+    let t61 = c_p0_84 * t30;
+    let t63 = C_R_O_13 * c_p0_85;
+    let t61 = t61 + t63;
+    let t53 = t61 + t53;
+    let t61 = c_p0_2 * u5;
+    let t63 = c_p0_3 * u6;
+    let t61 = t61 + t63;
+    let t63 = u1 + t61;
+    let t64 = t63 - t0;
+    let t65 = c_p0_28 * u5;
+    let t66 = c_p0_26 * u6;
+    let t65 = t65 + t66;
+    let t66 = c_p0_34 * t65;
+    let t66 = t64 + t66;
+    let t67 = t66 * t66;
+    let t68 = theta_A_d + u4;
+    let t69 = c_p0_35 * t68;
+    let t70 = c_p0_0 * u6;
+    let t70 = u2 + t70;
+    let t71 = c_p0_4 * t68;
+    let t70 = t70 + t71;
+    let t72 = t70 - t7;
+    let t73 = c_p0_28 * t72;
+    let t74 = c_p0_1 * u5;
+    let t74 = u3 + t74;
+    let t75 = c_p0_5 * t68;
+    let t74 = t74 + t75;
+    let t76 = t74 - t12;
+    let t77 = c_p0_26 * t76;
+    let t73 = t73 + t77;
+    let t69 = t69 + t73;
+    let t77 = t69 * t69;
+    let t67 = t67 + t77;
+    let t77 = sqrt(t67) * t67;
+    let t72 = c_p0_26 * t72;
+    let t76 = c_p0_27 * t76;
+    let t72 = t72 + t76;
+    let t72 = t72 * t72;
+    let t72 = tiny_d + t72;
+    let t67 = t67 + t72;
+    let t67 = 1.0 / (t67);
+    let t67 = c_p0_86 * t77 * t67;
+    let t66 = t66 * t67;
+    let t76 = c_p0_36 * t65;
+    let t76 = t64 + t76;
+    let t77 = t76 * t76;
+    let t78 = c_p0_37 * t68;
+    let t78 = t73 + t78;
+    let t79 = t78 * t78;
+    let t77 = t77 + t79;
+    let t79 = sqrt(t77) * t77;
+    let t77 = t72 + t77;
+    let t77 = 1.0 / (t77);
+    let t77 = c_p0_87 * t79 * t77;
+    let t76 = t76 * t77;
+    let t79 = c_p0_38 * t65;
+    let t79 = t64 + t79;
+    let t80 = t79 * t79;
+    let t81 = c_p0_39 * t68;
+    let t81 = t73 + t81;
+    let t82 = t81 * t81;
+    let t80 = t80 + t82;
+    let t82 = sqrt(t80) * t80;
+    let t80 = t72 + t80;
+    let t80 = 1.0 / (t80);
+    let t80 = c_p0_88 * t82 * t80;
+    let t79 = t79 * t80;
+    let t82 = c_p0_39 * t65;
+    let t82 = t64 + t82;
+    let t83 = t82 * t82;
+    let t84 = c_p0_38 * t68;
+    let t84 = t73 + t84;
+    let t85 = t84 * t84;
+    let t83 = t83 + t85;
+    let t85 = sqrt(t83) * t83;
+    let t83 = t72 + t83;
+    let t83 = 1.0 / (t83);
+    let t83 = c_p0_88 * t85 * t83;
+    let t82 = t82 * t83;
+    let t85 = c_p0_37 * t65;
+    let t85 = t64 + t85;
+    let t86 = t85 * t85;
+    let t87 = c_p0_36 * t68;
+    let t87 = t73 + t87;
+    let t88 = t87 * t87;
+    let t86 = t86 + t88;
+    let t88 = sqrt(t86) * t86;
+    let t86 = t72 + t86;
+    let t86 = 1.0 / (t86);
+    let t86 = c_p0_87 * t88 * t86;
+    let t85 = t85 * t86;
+    let t88 = c_p0_35 * t65;
+    let t64 = t64 + t88;
+    let t88 = t64 * t64;
+    let t89 = c_p0_34 * t68;
+    let t73 = t73 + t89;
+    let t89 = t73 * t73;
+    let t88 = t88 + t89;
+    let t89 = sqrt(t88) * t88;
+    let t72 = t72 + t88;
+    let t72 = 1.0 / (t72);
+    let t72 = c_p0_86 * t89 * t72;
+    let t64 = t64 * t72;
+    let t88 = t66 + t76 + t79 + t82 + t85 + t64;
+    let t89 = c_p0_89 * t30;
+    let t90 = C_R_O_13 * c_p0_90;
+    let t89 = t89 + t90;
+    let t88 = t89 + t88;
+    let t89 = c_p0_91 * t30;
+    let t90 = C_R_O_13 * c_p0_92;
+    let t89 = t89 + t90;
+    let t90 = c_p0_8 * u5;
+    let t91 = c_p0_9 * u6;
+    let t61 = t61 + t63;
+    let t63 = t90 + t91 + t61;
+    let t63 = t63 - t0;
+    let t90 = c_p0_40 * t65;
+    let t90 = t63 + t90;
+    let t91 = t90 * t90;
+    let t92 = c_p0_41 * t68;
+    let t93 = c_p0_10 * u6;
+    let t94 = c_p0_11 * t68;
+    let t95 = c_p0_6 * u6;
+    let t70 = t71 + t70 + t95;
+    let t71 = t93 + t94 + t70;
+    let t71 = t71 - t7;
+    let t93 = c_p0_28 * t71;
+    let t94 = c_p0_12 * u5;
+    let t95 = c_p0_13 * t68;
+    let t96 = c_p0_7 * u5;
+    let t74 = t75 + t74 + t96;
+    let t75 = t94 + t95 + t74;
+    let t75 = t75 - t12;
+    let t94 = c_p0_26 * t75;
+    let t93 = t93 + t94;
+    let t92 = t92 + t93;
+    let t94 = t92 * t92;
+    let t91 = t91 + t94;
+    let t94 = sqrt(t91) * t91;
+    let t71 = c_p0_26 * t71;
+    let t75 = c_p0_27 * t75;
+    let t71 = t71 + t75;
+    let t71 = t71 * t71;
+    let t71 = tiny_d + t71;
+    let t75 = t91 + t71;
+    let t75 = 1.0 / (t75);
+    let t75 = c_p0_93 * t94 * t75;
+    let t90 = t90 * t75;
+    let t91 = c_p0_42 * t65;
+    let t91 = t63 + t91;
+    let t94 = t91 * t91;
+    let t95 = c_p0_43 * t68;
+    let t95 = t93 + t95;
+    let t96 = t95 * t95;
+    let t94 = t94 + t96;
+    let t96 = sqrt(t94) * t94;
+    let t94 = t71 + t94;
+    let t94 = 1.0 / (t94);
+    let t94 = c_p0_94 * t96 * t94;
+    let t91 = t91 * t94;
+    let t96 = c_p0_44 * t65;
+    let t96 = t63 + t96;
+    let t97 = t96 * t96;
+    let t98 = c_p0_45 * t68;
+    let t98 = t93 + t98;
+    let t99 = t98 * t98;
+    let t97 = t97 + t99;
+    let t99 = sqrt(t97) * t97;
+    let t97 = t71 + t97;
+    let t97 = 1.0 / (t97);
+    let t97 = c_p0_95 * t99 * t97;
+    let t96 = t96 * t97;
+    let t99 = c_p0_45 * t65;
+    let t99 = t63 + t99;
+    let t100 = t99 * t99;
+    let t101 = c_p0_44 * t68;
+    let t101 = t93 + t101;
+    let t102 = t101 * t101;
+    let t100 = t100 + t102;
+    let t102 = sqrt(t100) * t100;
+    let t100 = t71 + t100;
+    let t100 = 1.0 / (t100);
+    let t100 = c_p0_95 * t102 * t100;
+    let t99 = t99 * t100;
+    let t102 = c_p0_43 * t65;
+    let t102 = t63 + t102;
+    let t103 = t102 * t102;
+    let t104 = c_p0_42 * t68;
+    let t104 = t93 + t104;
+    let t105 = t104 * t104;
+    let t103 = t103 + t105;
+    let t105 = sqrt(t103) * t103;
+    let t103 = t71 + t103;
+    let t103 = 1.0 / (t103);
+    let t103 = c_p0_94 * t105 * t103;
+    let t102 = t102 * t103;
+    let t105 = c_p0_41 * t65;
+    let t63 = t63 + t105;
+    let t105 = t63 * t63;
+    let t106 = c_p0_40 * t68;
+    let t93 = t93 + t106;
+    let t106 = t93 * t93;
+    let t105 = t105 + t106;
+    let t106 = sqrt(t105) * t105;
+    let t71 = t71 + t105;
+    let t71 = 1.0 / (t71);
+    let t71 = c_p0_93 * t106 * t71;
+    let t63 = t63 * t71;
+    let t105 = t90 + t91 + t96 + t99 + t102 + t63;
+    let t30 = c_p0_96 * t30;
+    let t106 = C_R_O_13 * c_p0_97;
+    let t30 = t30 + t106;
+    let t30 = t30 + t105;
+    let t89 = t89 + t30;
+    let t88 = t88 + t89;
+    let t105 = c_p0_77 * t48;
+    let t106 = c_p0_26 * u5;
+    let t107 = c_p0_27 * u6;
+    let t106 = t106 + t107;
+    let t107 = t106 * t106;
+    let t108 = t65 * t65;
+    let t107 = t107 + t108;
+    let t109 = c_p0_76 * t107;
+    let t110 = t68 * t106;
+    let t111 = theta_A_d * u5;
+    let t112 = c_p0_29 * t111;
+    let t113 = theta_A_d * u6;
+    let t114 = c_p0_28 * t113;
+    let t112 = t112 + t114;
+    let t114 = t112;
+    let t114 = t110 - t114;
+    let t115 = c_p0_78 * t114;
+    let t105 = t105 + t115 - t109;
+    let t109 = c_p0_82 * t48;
+    let t105 = t105 + t109;
+    let o0 = t49 + t47 + t53 + t88 - t105;
+    let t49 = c_p0_0 * t107;
+    let t53 = c_p0_110 * t114;
+    let t49 = t48 + t53 - t49;
+    let t53 = C_R_O_13 * c_p0_111;
+    let o1 = t53 - t49;
+    let t49 = c_p0_112 * t107;
+    let t105 = c_p0_113 * t114;
+    let t49 = t48 + t105 - t49;
+    let o2 = t53 - t49;
+    let t49 = c_p0_114 * t107;
+    let t105 = c_p0_115 * t114;
+    let t49 = t48 + t105 - t49;
+    let o3 = t53 - t49;
+    let t49 = t48;
+    let t105 = c_p0_116 * t51;
+    let t109 = c_p0_117 * t58;
+    let t105 = t49 + t105 + t109;
+    let o4 = t53 - t105;
+    let t105 = c_p0_118 * t51;
+    let t109 = c_p0_119 * t58;
+    let t49 = t49 + t105 + t109;
+    let o5 = t53 - t49;
+    let t49 = u1 * u6;
+    let t105 = u3 * u4;
+    let t49 = t49 - t105;
+    let t105 = c_p0_26 * t49;
+    let t109 = u1 * u5;
+    let t115 = u2 * u4;
+    let t109 = t115 - t109;
+    let t115 = c_p0_27 * t109;
+    let t105 = t105 + t115;
+    let t115 = c_p0_122 * t105;
+    let t116 = t110 + t112;
+    let t117 = c_p0_120 * t116;
+    let t118 = t68 * t68;
+    let t108 = t108 + t118;
+    let t118 = c_p0_121 * t108;
+    let t115 = t115 + t117 - t118;
+    let t117 = c_p0_29 * t115;
+    let t118 = c_p0_28 * t49;
+    let t119 = c_p0_26 * t109;
+    let t118 = t118 + t119;
+    let t119 = c_p0_124 * t118;
+    let t68 = t65 * t68;
+    let t111 = c_p0_28 * t111;
+    let t113 = c_p0_26 * t113;
+    let t111 = t111 + t113;
+    let t113 = t111;
+    let t113 = t68 - t113;
+    let t120 = c_p0_123 * t113;
+    let t121 = t65 * t106;
+    let t122 = theta_A_dd + t121;
+    let t123 = c_p0_125 * t122;
+    let t119 = t119 + t120 + t123;
+    let t120 = c_p0_27 * t119;
+    let t117 = t117 + t120;
+    let t120 = c_p0_30 * t49;
+    let t123 = c_p0_31 * t109;
+    let t120 = t120 + t123;
+    let t123 = c_p0_128 * t120;
+    let t124 = t56 - t54;
+    let t125 = c_p0_126 * t124;
+    let t126 = t9 * t9;
+    let t52 = t52 + t126;
+    let t126 = c_p0_127 * t52;
+    let t123 = t123 + t125 - t126;
+    let t125 = c_p0_32 * t123;
+    let t126 = c_p0_31 * t49;
+    let t127 = c_p0_32 * t109;
+    let t126 = t126 + t127;
+    let t127 = c_p0_131 * t126;
+    let t9 = t2 * t9;
+    let t55 = c_p0_31 * t55;
+    let t57 = c_p0_32 * t57;
+    let t55 = t55 + t57;
+    let t57 = t55;
+    let t57 = t9 + t57;
+    let t128 = c_p0_129 * t57;
+    let t129 = t2 * t50;
+    let t130 = theta_C_dd + t129;
+    let t131 = c_p0_130 * t130;
+    let t127 = t127 + t131 - t128;
+    let t128 = c_p0_33 * t127;
+    let t125 = t125 + t128;
+    let t49 = c_p0_132 * t49;
+    let t128 = c_p0_70 * u6;
+    let t128 = t60 + t128;
+    let t131 = t128 * t128;
+    let t132 = c_p0_71 * u5;
+    let t132 = t62 + t132;
+    let t133 = t132 * t132;
+    let t131 = t59 + t131 + t133;
+    let t131 = sqrt(t131);
+    let t131 = c_p0_133 * t131;
+    let t128 = t128 * t131;
+    let t133 = c_p0_72 * u6;
+    let t133 = t60 + t133;
+    let t134 = t133 * t133;
+    let t135 = c_p0_73 * u5;
+    let t135 = t62 + t135;
+    let t136 = t135 * t135;
+    let t134 = t59 + t134 + t136;
+    let t134 = sqrt(t134);
+    let t134 = c_p0_134 * t134;
+    let t133 = t133 * t134;
+    let t136 = c_p0_74 * u6;
+    let t136 = t60 + t136;
+    let t137 = t136 * t136;
+    let t138 = c_p0_75 * u5;
+    let t138 = t62 + t138;
+    let t139 = t138 * t138;
+    let t137 = t59 + t137 + t139;
+    let t137 = sqrt(t137);
+    let t137 = c_p0_135 * t137;
+    let t136 = t136 * t137;
+    let t139 = c_p0_75 * u6;
+    let t139 = t60 + t139;
+    let t140 = t139 * t139;
+    let t141 = c_p0_74 * u5;
+    let t141 = t62 + t141;
+    let t142 = t141 * t141;
+    let t140 = t59 + t140 + t142;
+    let t140 = sqrt(t140);
+    let t140 = c_p0_135 * t140;
+    let t139 = t139 * t140;
+    let t142 = c_p0_73 * u6;
+    let t142 = t60 + t142;
+    let t143 = t142 * t142;
+    let t144 = c_p0_72 * u5;
+    let t144 = t62 + t144;
+    let t145 = t144 * t144;
+    let t143 = t59 + t143 + t145;
+    let t143 = sqrt(t143);
+    let t143 = c_p0_134 * t143;
+    let t142 = t142 * t143;
+    let t145 = c_p0_71 * u6;
+    let t60 = t60 + t145;
+    let t145 = t60 * t60;
+    let t146 = c_p0_70 * u5;
+    let t62 = t62 + t146;
+    let t146 = t62 * t62;
+    let t59 = t59 + t145 + t146;
+    let t59 = sqrt(t59);
+    let t59 = c_p0_133 * t59;
+    let t60 = t60 * t59;
+    let t145 = t128 + t133 + t136 + t139 + t142 + t60;
+    let t146 = C_R_O_21 * aF_0;
+    let t147 = C_R_O_22 * aF_1;
+    let t148 = C_R_O_23 * aF_2;
+    let t146 = t146 + t147 + t148;
+    let t147 = c_p0_84 * t146;
+    let t148 = C_R_O_23 * c_p0_85;
+    let t147 = t147 + t148;
+    let t145 = t147 + t145;
+    let t67 = t69 * t67;
+    let t69 = t78 * t77;
+    let t77 = t81 * t80;
+    let t78 = t84 * t83;
+    let t80 = t87 * t86;
+    let t72 = t73 * t72;
+    let t73 = t67 + t69;
+    let t73 = t73 + t77;
+    let t73 = t73 + t78;
+    let t73 = t73 + t80;
+    let t73 = t73 + t72;
+    let t73 = c_p0_28 * t73;
+    let t81 = c_p0_89 * t146;
+    let t83 = C_R_O_23 * c_p0_90;
+    let t81 = t81 + t83;
+    let t73 = t81 + t73;
+    let t81 = c_p0_59 * t65;
+    let t70 = t70 - t7;
+    let t83 = c_p0_26 * t70;
+    let t74 = t74 - t12;
+    let t84 = c_p0_27 * t74;
+    let t83 = t83 + t84;
+    let t81 = t81 + t83;
+    let t84 = t81 * t81;
+    let t86 = c_p0_58 * t106;
+    let t70 = c_p0_28 * t70;
+    let t74 = c_p0_26 * t74;
+    let t70 = t70 + t74;
+    let t74 = t86 + t70;
+    let t86 = t74 * t74;
+    let t84 = t84 + t86;
+    let t86 = sqrt(t84) * t84;
+    let t61 = t61 - t0;
+    let t61 = t61 * t61;
+    let t61 = tiny_d + t61;
+    let t84 = t84 + t61;
+    let t84 = 1.0 / (t84);
+    let t84 = c_p0_136 * t86 * t84;
+    let t81 = t81 * t84;
+    let t74 = t74 * t84;
+    let t84 = c_p0_58 * t65;
+    let t84 = t83 + t84;
+    let t86 = t84 * t84;
+    let t87 = c_p0_59 * t106;
+    let t87 = t70 + t87;
+    let t147 = t87 * t87;
+    let t86 = t86 + t147;
+    let t147 = sqrt(t86) * t86;
+    let t86 = t61 + t86;
+    let t86 = 1.0 / (t86);
+    let t86 = c_p0_136 * t147 * t86;
+    let t84 = t84 * t86;
+    let t86 = t87 * t86;
+    let t87 = c_p0_60 * t65;
+    let t87 = t83 + t87;
+    let t147 = t87 * t87;
+    let t148 = c_p0_61 * t106;
+    let t148 = t70 + t148;
+    let t149 = t148 * t148;
+    let t147 = t147 + t149;
+    let t149 = sqrt(t147) * t147;
+    let t147 = t61 + t147;
+    let t147 = 1.0 / (t147);
+    let t147 = c_p0_137 * t149 * t147;
+    let t87 = t87 * t147;
+    let t147 = t148 * t147;
+    let t148 = c_p0_62 * t65;
+    let t148 = t83 + t148;
+    let t149 = t148 * t148;
+    let t150 = c_p0_63 * t106;
+    let t150 = t70 + t150;
+    let t151 = t150 * t150;
+    let t149 = t149 + t151;
+    let t151 = sqrt(t149) * t149;
+    let t149 = t61 + t149;
+    let t149 = 1.0 / (t149);
+    let t149 = c_p0_138 * t151 * t149;
+    let t148 = t148 * t149;
+    let t149 = t150 * t149;
+    let t150 = c_p0_63 * t65;
+    let t150 = t83 + t150;
+    let t151 = t150 * t150;
+    let t152 = c_p0_62 * t106;
+    let t152 = t70 + t152;
+    let t153 = t152 * t152;
+    let t151 = t151 + t153;
+    let t153 = sqrt(t151) * t151;
+    let t151 = t61 + t151;
+    let t151 = 1.0 / (t151);
+    let t151 = c_p0_138 * t153 * t151;
+    let t150 = t150 * t151;
+    let t151 = t152 * t151;
+    let t65 = c_p0_61 * t65;
+    let t65 = t83 + t65;
+    let t83 = t65 * t65;
+    let t106 = c_p0_60 * t106;
+    let t70 = t70 + t106;
+    let t106 = t70 * t70;
+    let t83 = t83 + t106;
+    let t106 = sqrt(t83) * t83;
+    let t61 = t61 + t83;
+    let t61 = 1.0 / (t61);
+    let t61 = c_p0_137 * t106 * t61;
+    let t65 = t65 * t61;
+    let t61 = t70 * t61;
+    let t70 = t81 + t84;
+    let t70 = t70 + t87;
+    let t70 = t70 + t148;
+    let t70 = t70 + t150;
+    let t70 = t70 + t65;
+    let t70 = c_p0_26 * t70;
+    let t83 = t74 + t86;
+    let t83 = t83 + t147;
+    let t83 = t83 + t149;
+    let t83 = t83 + t151;
+    let t83 = t83 + t61;
+    let t83 = c_p0_28 * t83;
+    let t70 = t83 + t70;
+    let t83 = c_p0_91 * t146;
+    let t106 = C_R_O_23 * c_p0_92;
+    let t83 = t83 + t106;
+    let t70 = t83 + t70;
+    let t75 = t92 * t75;
+    let t83 = t95 * t94;
+    let t92 = t98 * t97;
+    let t94 = t101 * t100;
+    let t95 = t104 * t103;
+    let t71 = t93 * t71;
+    let t93 = t75 + t83;
+    let t93 = t93 + t92;
+    let t93 = t93 + t94;
+    let t93 = t93 + t95;
+    let t93 = t93 + t71;
+    let t93 = c_p0_28 * t93;
+    let t97 = c_p0_96 * t146;
+    let t98 = C_R_O_23 * c_p0_97;
+    let t97 = t97 + t98;
+    let t93 = t97 + t93;
+    let t70 = t70 + t93;
+    let t73 = t73 + t70;
+    let t18 = t34 * t18;
+    let t34 = t37 * t36;
+    let t36 = t40 * t39;
+    let t37 = t43 * t42;
+    let t39 = t46 * t45;
+    let t13 = t35 * t13;
+    let t35 = t18 + t34;
+    let t35 = t35 + t36;
+    let t35 = t35 + t37;
+    let t35 = t35 + t39;
+    let t35 = t35 + t13;
+    let t35 = c_p0_31 * t35;
+    let t40 = c_p0_101 * t146;
+    let t42 = C_R_O_23 * c_p0_102;
+    let t40 = t40 + t42;
+    let t35 = t40 + t35;
+    let t6 = t15 * t6;
+    let t15 = t19 * t17;
+    let t17 = t22 * t21;
+    let t19 = t25 * t24;
+    let t21 = t28 * t27;
+    let t8 = t10 * t8;
+    let t10 = t6 + t15;
+    let t10 = t10 + t17;
+    let t10 = t10 + t19;
+    let t10 = t10 + t21;
+    let t10 = t10 + t8;
+    let t10 = c_p0_31 * t10;
+    let t22 = c_p0_106 * t146;
+    let t24 = C_R_O_23 * c_p0_107;
+    let t22 = t22 + t24;
+    let t10 = t22 + t10;
+    let t7 = t11 - t7;
+    let t11 = c_p0_30 * t7;
+    let t12 = t16 - t12;
+    let t16 = c_p0_31 * t12;
+    let t11 = t11 + t16;
+    let t16 = c_p0_64 * t2;
+    let t16 = t11 + t16;
+    let t22 = t16 * t16;
+    let t7 = c_p0_31 * t7;
+    let t12 = c_p0_32 * t12;
+    let t7 = t7 + t12;
+    let t12 = c_p0_65 * t50;
+    let t12 = t7 + t12;
+    let t24 = t12 * t12;
+    let t22 = t22 + t24;
+    let t24 = sqrt(t22) * t22;
+    let t0 = t3 - t0;
+    let t0 = t0 * t0;
+    let t0 = tiny_d + t0;
+    let t3 = t22 + t0;
+    let t3 = 1.0 / (t3);
+    let t3 = c_p0_139 * t24 * t3;
+    let t16 = t16 * t3;
+    let t3 = t12 * t3;
+    let t12 = c_p0_66 * t2;
+    let t12 = t11 + t12;
+    let t22 = t12 * t12;
+    let t24 = c_p0_67 * t50;
+    let t24 = t7 + t24;
+    let t25 = t24 * t24;
+    let t22 = t22 + t25;
+    let t25 = sqrt(t22) * t22;
+    let t22 = t0 + t22;
+    let t22 = 1.0 / (t22);
+    let t22 = c_p0_140 * t25 * t22;
+    let t12 = t12 * t22;
+    let t22 = t24 * t22;
+    let t24 = c_p0_68 * t2;
+    let t24 = t11 + t24;
+    let t25 = t24 * t24;
+    let t27 = c_p0_69 * t50;
+    let t27 = t7 + t27;
+    let t28 = t27 * t27;
+    let t25 = t25 + t28;
+    let t28 = sqrt(t25) * t25;
+    let t25 = t0 + t25;
+    let t25 = 1.0 / (t25);
+    let t25 = c_p0_141 * t28 * t25;
+    let t24 = t24 * t25;
+    let t25 = t27 * t25;
+    let t27 = c_p0_69 * t2;
+    let t27 = t11 + t27;
+    let t28 = t27 * t27;
+    let t40 = c_p0_68 * t50;
+    let t40 = t7 + t40;
+    let t42 = t40 * t40;
+    let t28 = t28 + t42;
+    let t42 = sqrt(t28) * t28;
+    let t28 = t0 + t28;
+    let t28 = 1.0 / (t28);
+    let t28 = c_p0_141 * t42 * t28;
+    let t27 = t27 * t28;
+    let t28 = t40 * t28;
+    let t40 = c_p0_67 * t2;
+    let t40 = t11 + t40;
+    let t42 = t40 * t40;
+    let t43 = c_p0_66 * t50;
+    let t43 = t7 + t43;
+    let t45 = t43 * t43;
+    let t42 = t42 + t45;
+    let t45 = sqrt(t42) * t42;
+    let t42 = t0 + t42;
+    let t42 = 1.0 / (t42);
+    let t42 = c_p0_140 * t45 * t42;
+    let t40 = t40 * t42;
+    let t42 = t43 * t42;
+    let t2 = c_p0_65 * t2;
+    let t2 = t11 + t2;
+    let t11 = t2 * t2;
+    let t43 = c_p0_64 * t50;
+    let t7 = t7 + t43;
+    let t43 = t7 * t7;
+    let t11 = t11 + t43;
+    let t43 = sqrt(t11) * t11;
+    let t0 = t0 + t11;
+    let t0 = 1.0 / (t0);
+    let t0 = c_p0_139 * t43 * t0;
+    let t2 = t2 * t0;
+    let t0 = t7 * t0;
+    let t7 = t16 + t12;
+    let t7 = t7 + t24;
+    let t7 = t7 + t27;
+    let t7 = t7 + t40;
+    let t7 = t7 + t2;
+    let t7 = c_p0_30 * t7;
+    let t11 = t3 + t22;
+    let t11 = t11 + t25;
+    let t11 = t11 + t28;
+    let t11 = t11 + t42;
+    let t11 = t11 + t0;
+    let t11 = c_p0_31 * t11;
+    let t7 = t11 + t7;
+    let t11 = c_p0_108 * t146;
+    let t43 = C_R_O_23 * c_p0_109;
+    let t11 = t11 + t43;
+    let t7 = t11 + t7;
+    let t7 = t7 + t10;
+    let t11 = t35 + t7;
+    let o6 = t125 + t117 + t145 + t73 + t11 - t49;
+    let t35 = c_p0_0 * t116;
+    let t43 = c_p0_110 * t108;
+    let t35 = t105 + t35 - t43;
+    let t43 = c_p0_29 * t35;
+    let t45 = c_p0_0 * t113;
+    let t46 = c_p0_110 * t122;
+    let t45 = t118 + t45 + t46;
+    let t46 = c_p0_27 * t45;
+    let t43 = t43 + t46;
+    let t46 = C_R_O_23 * c_p0_111;
+    let o7 = t43 + t46;
+    let t43 = c_p0_112 * t116;
+    let t49 = c_p0_113 * t108;
+    let t43 = t105 + t43 - t49;
+    let t49 = c_p0_29 * t43;
+    let t50 = c_p0_112 * t113;
+    let t97 = c_p0_113 * t122;
+    let t50 = t118 + t50 + t97;
+    let t97 = c_p0_27 * t50;
+    let t49 = t49 + t97;
+    let o8 = t49 + t46;
+    let t49 = c_p0_114 * t116;
+    let t97 = c_p0_115 * t108;
+    let t49 = t105 + t49 - t97;
+    let t97 = c_p0_29 * t49;
+    let t98 = c_p0_114 * t113;
+    let t100 = c_p0_115 * t122;
+    let t98 = t118 + t98 + t100;
+    let t100 = c_p0_27 * t98;
+    let t97 = t97 + t100;
+    let o9 = t97 + t46;
+    let t97 = c_p0_116 * t124;
+    let t100 = c_p0_117 * t52;
+    let t97 = t120 + t97 - t100;
+    let t100 = c_p0_32 * t97;
+    let t101 = c_p0_116 * t57;
+    let t103 = c_p0_117 * t130;
+    let t101 = t126 + t103 - t101;
+    let t103 = c_p0_33 * t101;
+    let t100 = t100 + t103;
+    let o10 = t100 + t46;
+    let t100 = c_p0_118 * t124;
+    let t103 = c_p0_119 * t52;
+    let t100 = t120 + t100 - t103;
+    let t103 = c_p0_32 * t100;
+    let t104 = c_p0_118 * t57;
+    let t106 = c_p0_119 * t130;
+    let t104 = t126 + t106 - t104;
+    let t106 = c_p0_33 * t104;
+    let t103 = t103 + t106;
+    let o11 = t103 + t46;
+    let t103 = c_p0_28 * t115;
+    let t106 = c_p0_29 * t119;
+    let t103 = t103 + t106;
+    let t106 = c_p0_33 * t123;
+    let t115 = c_p0_30 * t127;
+    let t106 = t106 + t115;
+    let t109 = c_p0_142 * t109;
+    let t115 = t132 * t131;
+    let t117 = t135 * t134;
+    let t119 = t138 * t137;
+    let t123 = t141 * t140;
+    let t125 = t144 * t143;
+    let t59 = t62 * t59;
+    let t62 = t115 + t117 + t119 + t123 + t125 + t59;
+    let t127 = C_R_O_31 * aF_0;
+    let t131 = C_R_O_32 * aF_1;
+    let t132 = C_R_O_33 * aF_2;
+    let t127 = t127 + t131 + t132;
+    let t131 = c_p0_84 * t127;
+    let t132 = C_R_O_33 * c_p0_85;
+    let t131 = t131 + t132;
+    let t62 = t131 + t62;
+    let t131 = t67 + t69;
+    let t131 = t131 + t77;
+    let t131 = t131 + t78;
+    let t131 = t131 + t80;
+    let t131 = t131 + t72;
+    let t131 = c_p0_26 * t131;
+    let t132 = c_p0_89 * t127;
+    let t134 = C_R_O_33 * c_p0_90;
+    let t132 = t132 + t134;
+    let t131 = t132 + t131;
+    let t132 = t81 + t84;
+    let t132 = t132 + t87;
+    let t132 = t132 + t148;
+    let t132 = t132 + t150;
+    let t132 = t132 + t65;
+    let t132 = c_p0_27 * t132;
+    let t134 = t74 + t86;
+    let t134 = t134 + t147;
+    let t134 = t134 + t149;
+    let t134 = t134 + t151;
+    let t134 = t134 + t61;
+    let t134 = c_p0_26 * t134;
+    let t132 = t134 + t132;
+    let t134 = c_p0_91 * t127;
+    let t135 = C_R_O_33 * c_p0_92;
+    let t134 = t134 + t135;
+    let t132 = t134 + t132;
+    let t134 = t75 + t83;
+    let t134 = t134 + t92;
+    let t134 = t134 + t94;
+    let t134 = t134 + t95;
+    let t134 = t134 + t71;
+    let t134 = c_p0_26 * t134;
+    let t135 = c_p0_96 * t127;
+    let t137 = C_R_O_33 * c_p0_97;
+    let t135 = t135 + t137;
+    let t134 = t135 + t134;
+    let t132 = t132 + t134;
+    let t131 = t131 + t132;
+    let t135 = t18 + t34;
+    let t135 = t135 + t36;
+    let t135 = t135 + t37;
+    let t135 = t135 + t39;
+    let t135 = t135 + t13;
+    let t135 = c_p0_32 * t135;
+    let t137 = c_p0_101 * t127;
+    let t138 = C_R_O_33 * c_p0_102;
+    let t137 = t137 + t138;
+    let t135 = t137 + t135;
+    let t137 = t6 + t15;
+    let t137 = t137 + t17;
+    let t137 = t137 + t19;
+    let t137 = t137 + t21;
+    let t137 = t137 + t8;
+    let t137 = c_p0_32 * t137;
+    let t138 = c_p0_106 * t127;
+    let t140 = C_R_O_33 * c_p0_107;
+    let t138 = t138 + t140;
+    let t137 = t138 + t137;
+    let t138 = t16 + t12;
+    let t138 = t138 + t24;
+    let t138 = t138 + t27;
+    let t138 = t138 + t40;
+    let t138 = t138 + t2;
+    let t138 = c_p0_31 * t138;
+    let t140 = t3 + t22;
+    let t140 = t140 + t25;
+    let t140 = t140 + t28;
+    let t140 = t140 + t42;
+    let t140 = t140 + t0;
+    let t140 = c_p0_32 * t140;
+    let t138 = t140 + t138;
+    let t127 = c_p0_108 * t127;
+    let t140 = C_R_O_33 * c_p0_109;
+    let t127 = t127 + t140;
+    let t127 = t127 + t138;
+    let t127 = t127 + t137;
+    let t135 = t135 + t127;
+    let o12 = t106 + t103 + t62 + t131 + t135 - t109;
+    let t35 = c_p0_28 * t35;
+    let t45 = c_p0_29 * t45;
+    let t35 = t35 + t45;
+    let t45 = C_R_O_33 * c_p0_111;
+    let o13 = t35 + t45;
+    let t35 = c_p0_28 * t43;
+    let t43 = c_p0_29 * t50;
+    let t35 = t35 + t43;
+    let o14 = t35 + t45;
+    let t35 = c_p0_28 * t49;
+    let t43 = c_p0_29 * t98;
+    let t35 = t35 + t43;
+    let o15 = t35 + t45;
+    let t35 = c_p0_33 * t97;
+    let t43 = c_p0_30 * t101;
+    let t35 = t35 + t43;
+    let o16 = t35 + t45;
+    let t35 = c_p0_33 * t100;
+    let t43 = c_p0_30 * t104;
+    let t35 = t35 + t43;
+    let o17 = t35 + t45;
+    let t35 = c_p0_23 * t10;
+    let t43 = c_p0_25 * t137;
+    let t6 = c_p0_46 * t6;
+    let t15 = c_p0_48 * t15;
+    let t17 = c_p0_50 * t17;
+    let t19 = c_p0_51 * t19;
+    let t21 = c_p0_49 * t21;
+    let t8 = c_p0_47 * t8;
+    let t6 = t6 + t15 + t17 + t19 + t21 + t8;
+    let t8 = c_p0_16 * t7;
+    let t15 = c_p0_17 * t127;
+    let t17 = c_p0_16 * t11;
+    let t19 = c_p0_17 * t135;
+    let t18 = c_p0_52 * t18;
+    let t21 = c_p0_54 * t34;
+    let t34 = c_p0_56 * t36;
+    let t36 = c_p0_57 * t37;
+    let t37 = c_p0_55 * t39;
+    let t13 = c_p0_53 * t13;
+    let t13 = t18 + t21 + t34 + t36 + t37 + t13;
+    let t13 = t13 + t17 + t19;
+    let t8 = t8 + t15 + t13;
+    let t6 = t8 + t35 + t43 + t6;
+    let t8 = c_p0_125 * t118;
+    let t13 = c_p0_143 * t113;
+    let t15 = c_p0_145 * t122;
+    let t17 = theta_A_dd + t121;
+    let t17 = c_p0_144 * t17;
+    let t8 = t17 + t8 + t13 + t15;
+    let t13 = c_p0_130 * t126;
+    let t15 = c_p0_146 * t57;
+    let t17 = c_p0_147 * t130;
+    let t18 = theta_C_dd + t129;
+    let t18 = c_p0_148 * t18;
+    let t13 = t18 + t13 + t17 - t15;
+    let t15 = c_p0_4 * t73;
+    let t17 = c_p0_5 * t131;
+    let t18 = c_p0_35 * t67;
+    let t19 = c_p0_37 * t69;
+    let t21 = c_p0_39 * t77;
+    let t34 = c_p0_38 * t78;
+    let t35 = c_p0_36 * t80;
+    let t36 = c_p0_34 * t72;
+    let t18 = t18 + t19 + t21 + t34 + t35 + t36;
+    let t19 = c_p0_4 * t70;
+    let t21 = c_p0_5 * t132;
+    let t34 = c_p0_11 * t93;
+    let t35 = c_p0_13 * t134;
+    let t36 = c_p0_41 * t75;
+    let t37 = c_p0_43 * t83;
+    let t39 = c_p0_45 * t92;
+    let t43 = c_p0_44 * t94;
+    let t49 = c_p0_42 * t95;
+    let t50 = c_p0_40 * t71;
+    let t36 = t36 + t37 + t39 + t43 + t49 + t50;
+    let t34 = t36 + t34 + t35;
+    let t19 = t19 + t21 + t34;
+    let t15 = t19 + t15 + t17 + t18;
+    let o18 = t13 + t6 + t15 - t8;
+    let t6 = c_p0_110 * t118;
+    let t8 = c_p0_149 * t113;
+    let t13 = c_p0_151 * t122;
+    let t15 = theta_A_dd + t121;
+    let t15 = c_p0_150 * t15;
+    let t6 = t15 + t6 + t8 + t13;
+    let t8 = c_p0_4 * t46;
+    let t13 = c_p0_5 * t45;
+    let t8 = t8 + t13;
+    let o19 = t8 - t6;
+    let t6 = c_p0_113 * t118;
+    let t13 = c_p0_152 * t113;
+    let t15 = c_p0_153 * t122;
+    let t6 = t6 + t13 + t15;
+    let t13 = t8 + t8;
+    let o20 = t13 - t6;
+    let t6 = c_p0_115 * t118;
+    let t13 = c_p0_154 * t113;
+    let t15 = c_p0_155 * t122;
+    let t17 = theta_A_dd + t121;
+    let t17 = c_p0_156 * t17;
+    let t6 = t17 + t6 + t13 + t15;
+    let t13 = c_p0_11 * t46;
+    let t15 = c_p0_13 * t45;
+    let t13 = t13 + t15;
+    let t13 = t13 + t8;
+    let t8 = t13 + t8;
+    let o21 = t8 - t6;
+    let t6 = c_p0_117 * t126;
+    let t8 = c_p0_157 * t57;
+    let t13 = c_p0_158 * t130;
+    let t15 = theta_C_dd + t129;
+    let t15 = c_p0_159 * t15;
+    let t6 = t15 + t6 + t13 - t8;
+    let t8 = c_p0_16 * t46;
+    let t13 = c_p0_17 * t45;
+    let t8 = t8 + t13;
+    let t8 = t8 + t8;
+    let t13 = c_p0_23 * t46;
+    let t15 = c_p0_25 * t45;
+    let t13 = t8 + t13 + t15;
+    let o22 = t13 + t6;
+    let t6 = c_p0_119 * t126;
+    let t13 = c_p0_160 * t57;
+    let t15 = c_p0_161 * t130;
+    let t6 = t6 + t15 - t13;
+    let o23 = t6 + t8;
+    let t6 = c_p0_162 * u4 * u6;
+    let t8 = c_p0_166 * t68;
+    let t13 = c_p0_167 * t111;
+    let t15 = c_p0_165 * t118;
+    let t17 = c_p0_164 * t113;
+    let t18 = c_p0_163 * t122;
+    let t8 = t8 + t13 + t15 + t17 + t18;
+    let t13 = c_p0_29 * t8;
+    let t15 = c_p0_172 * t110;
+    let t17 = c_p0_173 * t112;
+    let t18 = c_p0_171 * t48;
+    let t19 = c_p0_120 * t105;
+    let t21 = c_p0_174 * t114;
+    let t34 = c_p0_169 * t116;
+    let t35 = c_p0_170 * t107;
+    let t36 = c_p0_168 * t108;
+    let t35 = t35 + t36;
+    let t15 = t15 + t17 + t18 + t19 + t21 + t34 - t35;
+    let t17 = c_p0_27 * t15;
+    let t13 = t13 + t17;
+    let t17 = c_p0_178 * t9;
+    let t18 = c_p0_179 * t55;
+    let t19 = c_p0_177 * t126;
+    let t21 = c_p0_175 * t57;
+    let t34 = c_p0_176 * t130;
+    let t17 = t18 + t19 + t34 - t17 - t21;
+    let t18 = c_p0_32 * t17;
+    let t19 = c_p0_80 * t48;
+    let t21 = c_p0_182 * t54;
+    let t34 = c_p0_183 * t56;
+    let t35 = c_p0_126 * t120;
+    let t36 = c_p0_181 * t58;
+    let t37 = c_p0_185 * t124;
+    let t39 = c_p0_180 * t51;
+    let t43 = c_p0_184 * t52;
+    let t39 = t39 + t43;
+    let t19 = t19 + t34 + t35 + t37 - t39 - t21 - t36;
+    let t21 = c_p0_33 * t19;
+    let t18 = t18 + t21;
+    let t21 = c_p0_71 * t115;
+    let t34 = c_p0_73 * t117;
+    let t35 = c_p0_75 * t119;
+    let t36 = c_p0_74 * t123;
+    let t37 = c_p0_72 * t125;
+    let t39 = c_p0_70 * t59;
+    let t21 = t21 + t34 + t35 + t36 + t37 + t39;
+    let t34 = c_p0_186 * t66;
+    let t35 = c_p0_187 * t76;
+    let t36 = c_p0_188 * t79;
+    let t37 = c_p0_189 * t82;
+    let t39 = c_p0_190 * t85;
+    let t43 = c_p0_191 * t64;
+    let t34 = t34 + t35 + t36 + t37 + t39 + t43;
+    let t35 = c_p0_198 * t81;
+    let t36 = c_p0_192 * t74;
+    let t37 = c_p0_199 * t84;
+    let t39 = c_p0_193 * t86;
+    let t43 = c_p0_200 * t87;
+    let t49 = c_p0_194 * t147;
+    let t50 = c_p0_201 * t148;
+    let t59 = c_p0_195 * t149;
+    let t62 = c_p0_202 * t150;
+    let t67 = c_p0_196 * t151;
+    let t69 = c_p0_203 * t65;
+    let t71 = c_p0_197 * t61;
+    let t35 = t35 + t36 + t37 + t39 + t43 + t49 + t50 + t59 + t62 + t67 + t69 + t71;
+    let t36 = c_p0_204 * t90;
+    let t37 = c_p0_205 * t91;
+    let t39 = c_p0_206 * t96;
+    let t43 = c_p0_207 * t99;
+    let t49 = c_p0_208 * t102;
+    let t50 = c_p0_209 * t63;
+    let t36 = t36 + t37 + t39 + t43 + t49 + t50;
+    let t37 = c_p0_12 * t134;
+    let t39 = c_p0_8 * t30;
+    let t36 = t36 + t37 + t39;
+    let t37 = c_p0_7 * t132;
+    let t39 = c_p0_2 * t89;
+    let t35 = t35 + t36 + t37 + t39;
+    let t36 = c_p0_2 * t88;
+    let t34 = t34 + t35 + t36;
+    let t35 = c_p0_20 * t29;
+    let t36 = c_p0_210 * t5;
+    let t37 = c_p0_211 * t14;
+    let t39 = c_p0_212 * t20;
+    let t43 = c_p0_213 * t23;
+    let t49 = c_p0_214 * t26;
+    let t50 = c_p0_215 * t1;
+    let t36 = t36 + t37 + t39 + t43 + t49 + t50;
+    let t37 = c_p0_14 * t31;
+    let t39 = c_p0_222 * t16;
+    let t43 = c_p0_216 * t3;
+    let t49 = c_p0_223 * t12;
+    let t50 = c_p0_217 * t22;
+    let t59 = c_p0_224 * t24;
+    let t62 = c_p0_218 * t25;
+    let t67 = c_p0_225 * t27;
+    let t69 = c_p0_219 * t28;
+    let t71 = c_p0_226 * t40;
+    let t72 = c_p0_220 * t42;
+    let t75 = c_p0_227 * t2;
+    let t77 = c_p0_221 * t0;
+    let t39 = t39 + t43 + t49 + t50 + t59 + t62 + t67 + t69 + t71 + t72 + t75 + t77;
+    let t43 = c_p0_14 * t47;
+    let t49 = c_p0_228 * t32;
+    let t50 = c_p0_229 * t33;
+    let t59 = c_p0_230 * t38;
+    let t62 = c_p0_231 * t41;
+    let t67 = c_p0_232 * t44;
+    let t69 = c_p0_233 * t4;
+    let t49 = t49 + t50 + t59 + t62 + t67 + t69;
+    let t43 = t49 + t43;
+    let t49 = c_p0_19 * t127;
+    let t37 = t37 + t39 + t43 + t49;
+    let t39 = c_p0_24 * t137;
+    let t35 = t37 + t35 + t36 + t39;
+    let t36 = c_p0_1 * t131;
+    let t37 = c_p0_0 * t135;
+    let o24 = t13 + t18 + t21 + t34 + t35 + t36 + t37 - t6;
+    let t6 = c_p0_1 * t118;
+    let t13 = c_p0_235 * t113;
+    let t18 = c_p0_234 * t122;
+    let t6 = t6 + t13 + t18;
+    let t13 = c_p0_29 * t6;
+    let t18 = c_p0_237 * t110;
+    let t21 = c_p0_150 * t112;
+    let t34 = c_p0_236 * t48;
+    let t35 = c_p0_0 * t105;
+    let t36 = c_p0_238 * t114;
+    let t37 = c_p0_239 * t116;
+    let t39 = c_p0_234 * t107;
+    let t43 = c_p0_149 * t108;
+    let t39 = t39 + t43;
+    let t18 = t18 + t21 + t34 + t35 + t36 + t37 - t39;
+    let t21 = c_p0_27 * t18;
+    let t13 = t13 + t21;
+    let t21 = c_p0_2 * t53;
+    let t34 = c_p0_1 * t45;
+    let o25 = t13 + t21 + t34;
+    let t13 = c_p0_243 * t68;
+    let t35 = c_p0_244 * t111;
+    let t36 = c_p0_242 * t118;
+    let t37 = c_p0_241 * t113;
+    let t39 = c_p0_240 * t122;
+    let t13 = t13 + t35 + t36 + t37 + t39;
+    let t35 = c_p0_29 * t13;
+    let t36 = c_p0_246 * t48;
+    let t37 = c_p0_112 * t105;
+    let t39 = c_p0_247 * t114;
+    let t43 = c_p0_245 * t116;
+    let t49 = t110 + t112;
+    let t49 = c_p0_244 * t49;
+    let t50 = c_p0_240 * t107;
+    let t59 = c_p0_152 * t108;
+    let t50 = t50 + t59;
+    let t36 = t49 + t36 + t37 + t39 + t43 - t50;
+    let t37 = c_p0_27 * t36;
+    let t35 = t35 + t37;
+    let t37 = c_p0_7 * t45;
+    let t37 = t21 + t37;
+    let t39 = t21 + t37;
+    let o26 = t39 + t35 + t34;
+    let t35 = c_p0_250 * t118;
+    let t39 = c_p0_248 * t113;
+    let t43 = c_p0_249 * t122;
+    let t35 = t35 + t39 + t43;
+    let t39 = c_p0_29 * t35;
+    let t43 = c_p0_254 * t110;
+    let t49 = c_p0_156 * t112;
+    let t50 = c_p0_253 * t48;
+    let t59 = c_p0_114 * t105;
+    let t62 = c_p0_252 * t114;
+    let t67 = c_p0_251 * t116;
+    let t68 = c_p0_249 * t107;
+    let t69 = c_p0_154 * t108;
+    let t68 = t68 + t69;
+    let t43 = t43 + t49 + t50 + t59 + t62 + t67 - t68;
+    let t49 = c_p0_27 * t43;
+    let t39 = t39 + t49;
+    let t49 = c_p0_8 * t53;
+    let t50 = c_p0_12 * t45;
+    let t49 = t49 + t50;
+    let t37 = t49 + t37;
+    let t21 = t37 + t21;
+    let o27 = t39 + t21 + t34;
+    let t21 = c_p0_257 * t126;
+    let t34 = c_p0_255 * t57;
+    let t37 = c_p0_256 * t130;
+    let t21 = t21 + t37 - t34;
+    let t34 = c_p0_32 * t21;
+    let t37 = c_p0_117 * t48;
+    let t39 = c_p0_260 * t54;
+    let t49 = c_p0_159 * t56;
+    let t50 = c_p0_116 * t120;
+    let t59 = c_p0_259 * t58;
+    let t62 = c_p0_258 * t124;
+    let t67 = c_p0_256 * t51;
+    let t68 = c_p0_157 * t52;
+    let t67 = t67 + t68;
+    let t37 = t37 + t49 + t50 + t62 - t67 - t39 - t59;
+    let t39 = c_p0_33 * t37;
+    let t34 = t34 + t39;
+    let t39 = c_p0_20 * t53;
+    let t49 = c_p0_14 * t53;
+    let t50 = c_p0_19 * t45;
+    let t49 = t49 + t49 + t50;
+    let t50 = c_p0_24 * t45;
+    let t39 = t39 + t49 + t50;
+    let t45 = c_p0_0 * t45;
+    let o28 = t34 + t39 + t45;
+    let t9 = c_p0_264 * t9;
+    let t34 = c_p0_265 * t55;
+    let t39 = c_p0_263 * t126;
+    let t50 = c_p0_261 * t57;
+    let t55 = c_p0_262 * t130;
+    let t9 = t34 + t39 + t55 - t9 - t50;
+    let t34 = c_p0_32 * t9;
+    let t39 = c_p0_119 * t48;
+    let t48 = c_p0_118 * t120;
+    let t50 = c_p0_267 * t58;
+    let t55 = c_p0_266 * t124;
+    let t54 = t56 - t54;
+    let t54 = c_p0_265 * t54;
+    let t51 = c_p0_262 * t51;
+    let t52 = c_p0_160 * t52;
+    let t51 = t51 + t52;
+    let t39 = t54 + t39 + t48 + t55 - t51 - t50;
+    let t48 = c_p0_33 * t39;
+    let t34 = t34 + t48;
+    let o29 = t34 + t49 + t45;
+    let t34 = c_p0_0 * t73;
+    let t45 = c_p0_268 * u4 * u5;
+    let t11 = c_p0_1 * t11;
+    let t8 = c_p0_28 * t8;
+    let t15 = c_p0_29 * t15;
+    let t8 = t8 + t15;
+    let t15 = c_p0_33 * t17;
+    let t17 = c_p0_30 * t19;
+    let t15 = t15 + t17;
+    let t17 = c_p0_70 * t128;
+    let t19 = c_p0_72 * t133;
+    let t48 = c_p0_74 * t136;
+    let t49 = c_p0_75 * t139;
+    let t50 = c_p0_73 * t142;
+    let t51 = c_p0_71 * t60;
+    let t17 = t17 + t19 + t48 + t49 + t50 + t51;
+    let t19 = c_p0_269 * t66;
+    let t48 = c_p0_270 * t76;
+    let t49 = c_p0_271 * t79;
+    let t50 = c_p0_272 * t82;
+    let t51 = c_p0_273 * t85;
+    let t52 = c_p0_274 * t64;
+    let t19 = t19 + t48 + t49 + t50 + t51 + t52;
+    let t48 = c_p0_6 * t70;
+    let t49 = c_p0_193 * t81;
+    let t50 = c_p0_198 * t74;
+    let t51 = c_p0_192 * t84;
+    let t52 = c_p0_199 * t86;
+    let t54 = c_p0_197 * t87;
+    let t55 = c_p0_200 * t147;
+    let t56 = c_p0_196 * t148;
+    let t57 = c_p0_201 * t149;
+    let t58 = c_p0_195 * t150;
+    let t59 = c_p0_202 * t151;
+    let t60 = c_p0_194 * t65;
+    let t61 = c_p0_203 * t61;
+    let t49 = t49 + t50 + t51 + t52 + t54 + t55 + t56 + t57 + t58 + t59 + t60 + t61;
+    let t50 = c_p0_10 * t93;
+    let t51 = c_p0_275 * t90;
+    let t52 = c_p0_276 * t91;
+    let t54 = c_p0_277 * t96;
+    let t55 = c_p0_278 * t99;
+    let t56 = c_p0_279 * t102;
+    let t57 = c_p0_280 * t63;
+    let t51 = t51 + t52 + t54 + t55 + t56 + t57;
+    let t30 = c_p0_9 * t30;
+    let t30 = t51 + t50 + t30;
+    let t50 = c_p0_3 * t89;
+    let t30 = t48 + t49 + t30 + t50;
+    let t48 = c_p0_3 * t88;
+    let t19 = t19 + t30 + t48;
+    let t29 = c_p0_21 * t29;
+    let t10 = c_p0_22 * t10;
+    let t5 = c_p0_281 * t5;
+    let t14 = c_p0_282 * t14;
+    let t20 = c_p0_283 * t20;
+    let t23 = c_p0_284 * t23;
+    let t26 = c_p0_285 * t26;
+    let t1 = c_p0_286 * t1;
+    let t1 = t5 + t14 + t20 + t23 + t26 + t1;
+    let t5 = c_p0_15 * t31;
+    let t7 = c_p0_18 * t7;
+    let t14 = c_p0_216 * t16;
+    let t3 = c_p0_227 * t3;
+    let t12 = c_p0_217 * t12;
+    let t16 = c_p0_226 * t22;
+    let t20 = c_p0_218 * t24;
+    let t22 = c_p0_225 * t25;
+    let t23 = c_p0_219 * t27;
+    let t24 = c_p0_224 * t28;
+    let t25 = c_p0_220 * t40;
+    let t26 = c_p0_223 * t42;
+    let t2 = c_p0_221 * t2;
+    let t0 = c_p0_222 * t0;
+    let t0 = t14 + t3 + t12 + t16 + t20 + t22 + t23 + t24 + t25 + t26 + t2 + t0;
+    let t2 = c_p0_15 * t47;
+    let t3 = c_p0_287 * t32;
+    let t12 = c_p0_288 * t33;
+    let t14 = c_p0_289 * t38;
+    let t16 = c_p0_290 * t41;
+    let t20 = c_p0_291 * t44;
+    let t4 = c_p0_292 * t4;
+    let t3 = t3 + t12 + t14 + t16 + t20 + t4;
+    let t2 = t3 + t2;
+    let t0 = t5 + t7 + t0 + t2;
+    let t0 = t0 + t29 + t10 + t1;
+    let o30 = t34 + t11 + t8 + t15 + t17 + t19 + t0 - t45;
+    let t0 = c_p0_0 * t46;
+    let t1 = c_p0_28 * t6;
+    let t2 = c_p0_29 * t18;
+    let t1 = t1 + t2;
+    let t2 = c_p0_3 * t53;
+    let o31 = t1 + t0 + t2;
+    let t1 = c_p0_28 * t13;
+    let t3 = c_p0_29 * t36;
+    let t1 = t1 + t3;
+    let t3 = c_p0_6 * t46;
+    let t3 = t2 + t3;
+    let t4 = t2 + t3;
+    let o32 = t4 + t1 + t0;
+    let t1 = c_p0_28 * t35;
+    let t4 = c_p0_29 * t43;
+    let t1 = t1 + t4;
+    let t4 = c_p0_9 * t53;
+    let t5 = c_p0_10 * t46;
+    let t4 = t4 + t5;
+    let t3 = t4 + t3;
+    let t2 = t3 + t2;
+    let o33 = t1 + t2 + t0;
+    let t0 = c_p0_1 * t46;
+    let t1 = c_p0_33 * t21;
+    let t2 = c_p0_30 * t37;
+    let t1 = t1 + t2;
+    let t2 = c_p0_21 * t53;
+    let t3 = c_p0_22 * t46;
+    let t4 = c_p0_15 * t53;
+    let t5 = c_p0_18 * t46;
+    let t4 = t4 + t4 + t5;
+    let t2 = t2 + t3 + t4;
+    let o34 = t1 + t2 + t0;
+    let t1 = c_p0_33 * t9;
+    let t2 = c_p0_30 * t39;
+    let t1 = t1 + t2;
+    let o35 = t1 + t0 + t4;
+    let o36 = c_p0_293;
+    let o37 = 0.0;
+    let o38 = 0.0;
+    let o39 = 0.0;
+    let o40 = c_p0_294;
+    let o41 = c_p0_295;
+    let o42 = c_p0_296;
+    let o43 = c_p0_297;
+    let o44 = c_p0_298;
+    let o45 = c_p0_299;
+    let o46 = c_p0_300;
+    let o47 = c_p0_301;
+    let o48 = c_p0_302;
+    let o49 = c_p0_303;
+    let o50 = c_p0_304;
+    let o51 = c_p0_305;
+    let o52 = c_p0_306;
+    let o53 = c_p0_307;
+    let o54 = c_p0_308;
+    let o55 = c_p0_309;
+    let o56 = c_p0_310;
+    let o57 = 1.0;
+    let o58 = 0.0;
+    let o59 = 0.0;
+    let o60 = 0.0;
+    let o61 = c_p0_311;
+    let o62 = c_p0_312;
+    let o63 = 1.0;
+    let o64 = 0.0;
+    let o65 = c_p0_313;
+    let o66 = 0.0;
+    let o67 = c_p0_0;
+    let o68 = 1.0;
+    let o69 = c_p0_314;
+    let o70 = c_p0_1;
+    let o71 = 0.0;
+    let o72 = c_p0_315;
+    let o73 = c_p0_316;
+    let o74 = c_p0_317;
+    let o75 = c_p0_318;
+    let o76 = c_p0_319;
+    let o77 = c_p0_320;
+    let o78 = 1.0;
+    let o79 = 0.0;
+    let o80 = 0.0;
+    let o81 = 0.0;
+    let o82 = c_p0_321;
+    let o83 = c_p0_322;
+    let o84 = 1.0;
+    let o85 = 0.0;
+    let o86 = c_p0_323;
+    let o87 = c_p0_324;
+    let o88 = c_p0_325;
+    let o89 = 1.0;
+    let o90 = c_p0_326;
+    let o91 = c_p0_327;
+    let o92 = c_p0_328;
+    let o93 = c_p0_329;
+    let o94 = c_p0_330;
+    let o95 = c_p0_331;
+    let o96 = c_p0_332;
+    let o97 = c_p0_333;
+    let o98 = c_p0_334;
+    let o99 = 1.0;
+    let o100 = 0.0;
+    let o101 = 0.0;
+    let o102 = 0.0;
+    let o103 = c_p0_335;
+    let o104 = c_p0_336;
+    let o105 = 1.0;
+    let o106 = 0.0;
+    let o107 = c_p0_337;
+    let o108 = c_p0_338;
+    let o109 = c_p0_339;
+    let o110 = 1.0;
+    let o111 = c_p0_340;
+    let o112 = c_p0_341;
+    let o113 = c_p0_342;
+    let o114 = c_p0_343;
+    let o115 = c_p0_344;
+    let o116 = c_p0_345;
+    let o117 = c_p0_346;
+    let o118 = c_p0_347;
+    let o119 = c_p0_348;
+    let o120 = 1.0;
+    let o121 = 0.0;
+    let o122 = 0.0;
+    let o123 = 0.0;
+    let o124 = c_p0_349;
+    let o125 = c_p0_350;
+    let o126 = 1.0;
+    let o127 = 0.0;
+    let o128 = c_p0_351;
+    let o129 = c_p0_352;
+    let o130 = c_p0_353;
+    let o131 = 1.0;
+    let o132 = c_p0_354;
+    let o133 = c_p0_355;
+    let o134 = c_p0_356;
+    let o135 = c_p0_357;
+    let o136 = c_p0_358;
+    let o137 = c_p0_359;
+    let o138 = c_p0_360;
+    let o139 = c_p0_361;
+    let o140 = c_p0_362;
+    let o141 = 1.0;
+    let o142 = 0.0;
+    let o143 = 0.0;
+    let o144 = 0.0;
+    let o145 = c_p0_363;
+    let o146 = c_p0_364;
+    let o147 = 1.0;
+    let o148 = 0.0;
+    let o149 = c_p0_365;
+    let o150 = c_p0_366;
+    let o151 = c_p0_367;
+    let o152 = 1.0;
+    let o153 = c_p0_368;
+    let o154 = c_p0_369;
+    let o155 = c_p0_370;
+    let o156 = c_p0_371;
+    let o157 = c_p0_372;
+    let o158 = c_p0_373;
+    let o159 = c_p0_374;
+    let o160 = c_p0_375;
+    let o161 = c_p0_376;
+    [
+        o0,
+        o1,
+        o2,
+        o3,
+        o4,
+        o5,
+        o6,
+        o7,
+        o8,
+        o9,
+        o10,
+        o11,
+        o12,
+        o13,
+        o14,
+        o15,
+        o16,
+        o17,
+        o18,
+        o19,
+        o20,
+        o21,
+        o22,
+        o23,
+        o24,
+        o25,
+        o26,
+        o27,
+        o28,
+        o29,
+        o30,
+        o31,
+        o32,
+        o33,
+        o34,
+        o35,
+        o36,
+        o37,
+        o38,
+        o39,
+        o40,
+        o41,
+        o42,
+        o43,
+        o44,
+        o45,
+        o46,
+        o47,
+        o48,
+        o49,
+        o50,
+        o51,
+        o52,
+        o53,
+        o54,
+        o55,
+        o56,
+        o57,
+        o58,
+        o59,
+        o60,
+        o61,
+        o62,
+        o63,
+        o64,
+        o65,
+        o66,
+        o67,
+        o68,
+        o69,
+        o70,
+        o71,
+        o72,
+        o73,
+        o74,
+        o75,
+        o76,
+        o77,
+        o78,
+        o79,
+        o80,
+        o81,
+        o82,
+        o83,
+        o84,
+        o85,
+        o86,
+        o87,
+        o88,
+        o89,
+        o90,
+        o91,
+        o92,
+        o93,
+        o94,
+        o95,
+        o96,
+        o97,
+        o98,
+        o99,
+        o100,
+        o101,
+        o102,
+        o103,
+        o104,
+        o105,
+        o106,
+        o107,
+        o108,
+        o109,
+        o110,
+        o111,
+        o112,
+        o113,
+        o114,
+        o115,
+        o116,
+        o117,
+        o118,
+        o119,
+        o120,
+        o121,
+        o122,
+        o123,
+        o124,
+        o125,
+        o126,
+        o127,
+        o128,
+        o129,
+        o130,
+        o131,
+        o132,
+        o133,
+        o134,
+        o135,
+        o136,
+        o137,
+        o138,
+        o139,
+        o140,
+        o141,
+        o142,
+        o143,
+        o144,
+        o145,
+        o146,
+        o147,
+        o148,
+        o149,
+        o150,
+        o151,
+        o152,
+        o153,
+        o154,
+        o155,
+        o156,
+        o157,
+        o158,
+        o159,
+        o160,
+        o161,
+    ]
+}
+fn param_sensitivities_c1(
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    r_c_o: &[[f64; 3]; 3],
+    inputs: &Inputs,
+    c: &[f64; 190usize],
+) -> [f64; 162usize] {
+    let _ = (q, u, r_c_o, inputs, c);
+    let C_R_O_11 = r_c_o[0usize][0usize];
+    let C_R_O_12 = r_c_o[0usize][1usize];
+    let C_R_O_13 = r_c_o[0usize][2usize];
+    let C_R_O_21 = r_c_o[1usize][0usize];
+    let C_R_O_22 = r_c_o[1usize][1usize];
+    let C_R_O_23 = r_c_o[1usize][2usize];
+    let C_R_O_31 = r_c_o[2usize][0usize];
+    let C_R_O_32 = r_c_o[2usize][1usize];
+    let C_R_O_33 = r_c_o[2usize][2usize];
+    let c_p1_0 = c[0usize];
+    let c_p1_1 = c[1usize];
+    let c_p1_10 = c[10usize];
+    let c_p1_100 = c[100usize];
+    let c_p1_101 = c[101usize];
+    let c_p1_102 = c[102usize];
+    let c_p1_103 = c[103usize];
+    let c_p1_104 = c[104usize];
+    let c_p1_105 = c[105usize];
+    let c_p1_106 = c[106usize];
+    let c_p1_107 = c[107usize];
+    let c_p1_108 = c[108usize];
+    let c_p1_109 = c[109usize];
+    let c_p1_11 = c[11usize];
+    let c_p1_110 = c[110usize];
+    let c_p1_111 = c[111usize];
+    let c_p1_112 = c[112usize];
+    let c_p1_113 = c[113usize];
+    let c_p1_114 = c[114usize];
+    let c_p1_115 = c[115usize];
+    let c_p1_116 = c[116usize];
+    let c_p1_117 = c[117usize];
+    let c_p1_118 = c[118usize];
+    let c_p1_119 = c[119usize];
+    let c_p1_12 = c[12usize];
+    let c_p1_120 = c[120usize];
+    let c_p1_121 = c[121usize];
+    let c_p1_122 = c[122usize];
+    let c_p1_123 = c[123usize];
+    let c_p1_124 = c[124usize];
+    let c_p1_125 = c[125usize];
+    let c_p1_126 = c[126usize];
+    let c_p1_127 = c[127usize];
+    let c_p1_128 = c[128usize];
+    let c_p1_129 = c[129usize];
+    let c_p1_13 = c[13usize];
+    let c_p1_130 = c[130usize];
+    let c_p1_131 = c[131usize];
+    let c_p1_132 = c[132usize];
+    let c_p1_133 = c[133usize];
+    let c_p1_134 = c[134usize];
+    let c_p1_135 = c[135usize];
+    let c_p1_136 = c[136usize];
+    let c_p1_137 = c[137usize];
+    let c_p1_138 = c[138usize];
+    let c_p1_139 = c[139usize];
+    let c_p1_14 = c[14usize];
+    let c_p1_140 = c[140usize];
+    let c_p1_141 = c[141usize];
+    let c_p1_142 = c[142usize];
+    let c_p1_143 = c[143usize];
+    let c_p1_144 = c[144usize];
+    let c_p1_145 = c[145usize];
+    let c_p1_146 = c[146usize];
+    let c_p1_147 = c[147usize];
+    let c_p1_148 = c[148usize];
+    let c_p1_149 = c[149usize];
+    let c_p1_15 = c[15usize];
+    let c_p1_150 = c[150usize];
+    let c_p1_151 = c[151usize];
+    let c_p1_152 = c[152usize];
+    let c_p1_153 = c[153usize];
+    let c_p1_154 = c[154usize];
+    let c_p1_155 = c[155usize];
+    let c_p1_156 = c[156usize];
+    let c_p1_157 = c[157usize];
+    let c_p1_158 = c[158usize];
+    let c_p1_159 = c[159usize];
+    let c_p1_16 = c[16usize];
+    let c_p1_160 = c[160usize];
+    let c_p1_161 = c[161usize];
+    let c_p1_162 = c[162usize];
+    let c_p1_163 = c[163usize];
+    let c_p1_164 = c[164usize];
+    let c_p1_165 = c[165usize];
+    let c_p1_166 = c[166usize];
+    let c_p1_167 = c[167usize];
+    let c_p1_168 = c[168usize];
+    let c_p1_169 = c[169usize];
+    let c_p1_17 = c[17usize];
+    let c_p1_170 = c[170usize];
+    let c_p1_171 = c[171usize];
+    let c_p1_172 = c[172usize];
+    let c_p1_173 = c[173usize];
+    let c_p1_174 = c[174usize];
+    let c_p1_175 = c[175usize];
+    let c_p1_176 = c[176usize];
+    let c_p1_177 = c[177usize];
+    let c_p1_178 = c[178usize];
+    let c_p1_179 = c[179usize];
+    let c_p1_18 = c[18usize];
+    let c_p1_180 = c[180usize];
+    let c_p1_181 = c[181usize];
+    let c_p1_182 = c[182usize];
+    let c_p1_183 = c[183usize];
+    let c_p1_184 = c[184usize];
+    let c_p1_185 = c[185usize];
+    let c_p1_186 = c[186usize];
+    let c_p1_187 = c[187usize];
+    let c_p1_188 = c[188usize];
+    let c_p1_189 = c[189usize];
+    let c_p1_19 = c[19usize];
+    let c_p1_2 = c[2usize];
+    let c_p1_20 = c[20usize];
+    let c_p1_21 = c[21usize];
+    let c_p1_22 = c[22usize];
+    let c_p1_23 = c[23usize];
+    let c_p1_24 = c[24usize];
+    let c_p1_25 = c[25usize];
+    let c_p1_26 = c[26usize];
+    let c_p1_27 = c[27usize];
+    let c_p1_28 = c[28usize];
+    let c_p1_29 = c[29usize];
+    let c_p1_3 = c[3usize];
+    let c_p1_30 = c[30usize];
+    let c_p1_31 = c[31usize];
+    let c_p1_32 = c[32usize];
+    let c_p1_33 = c[33usize];
+    let c_p1_34 = c[34usize];
+    let c_p1_35 = c[35usize];
+    let c_p1_36 = c[36usize];
+    let c_p1_37 = c[37usize];
+    let c_p1_38 = c[38usize];
+    let c_p1_39 = c[39usize];
+    let c_p1_4 = c[4usize];
+    let c_p1_40 = c[40usize];
+    let c_p1_41 = c[41usize];
+    let c_p1_42 = c[42usize];
+    let c_p1_43 = c[43usize];
+    let c_p1_44 = c[44usize];
+    let c_p1_45 = c[45usize];
+    let c_p1_46 = c[46usize];
+    let c_p1_47 = c[47usize];
+    let c_p1_48 = c[48usize];
+    let c_p1_49 = c[49usize];
+    let c_p1_5 = c[5usize];
+    let c_p1_50 = c[50usize];
+    let c_p1_51 = c[51usize];
+    let c_p1_52 = c[52usize];
+    let c_p1_53 = c[53usize];
+    let c_p1_54 = c[54usize];
+    let c_p1_55 = c[55usize];
+    let c_p1_56 = c[56usize];
+    let c_p1_57 = c[57usize];
+    let c_p1_58 = c[58usize];
+    let c_p1_59 = c[59usize];
+    let c_p1_6 = c[6usize];
+    let c_p1_60 = c[60usize];
+    let c_p1_61 = c[61usize];
+    let c_p1_62 = c[62usize];
+    let c_p1_63 = c[63usize];
+    let c_p1_64 = c[64usize];
+    let c_p1_65 = c[65usize];
+    let c_p1_66 = c[66usize];
+    let c_p1_67 = c[67usize];
+    let c_p1_68 = c[68usize];
+    let c_p1_69 = c[69usize];
+    let c_p1_7 = c[7usize];
+    let c_p1_70 = c[70usize];
+    let c_p1_71 = c[71usize];
+    let c_p1_72 = c[72usize];
+    let c_p1_73 = c[73usize];
+    let c_p1_74 = c[74usize];
+    let c_p1_75 = c[75usize];
+    let c_p1_76 = c[76usize];
+    let c_p1_77 = c[77usize];
+    let c_p1_78 = c[78usize];
+    let c_p1_79 = c[79usize];
+    let c_p1_8 = c[8usize];
+    let c_p1_80 = c[80usize];
+    let c_p1_81 = c[81usize];
+    let c_p1_82 = c[82usize];
+    let c_p1_83 = c[83usize];
+    let c_p1_84 = c[84usize];
+    let c_p1_85 = c[85usize];
+    let c_p1_86 = c[86usize];
+    let c_p1_87 = c[87usize];
+    let c_p1_88 = c[88usize];
+    let c_p1_89 = c[89usize];
+    let c_p1_9 = c[9usize];
+    let c_p1_90 = c[90usize];
+    let c_p1_91 = c[91usize];
+    let c_p1_92 = c[92usize];
+    let c_p1_93 = c[93usize];
+    let c_p1_94 = c[94usize];
+    let c_p1_95 = c[95usize];
+    let c_p1_96 = c[96usize];
+    let c_p1_97 = c[97usize];
+    let c_p1_98 = c[98usize];
+    let c_p1_99 = c[99usize];
+    let theta_A_d = inputs.theta_A_d;
+    let theta_C_d = inputs.theta_C_d;
+    let theta_C_dd = inputs.theta_C_dd;
+    let tiny_d = 1e-150;
+    let u1 = u[0usize];
+    let u2 = u[1usize];
+    let u3 = u[2usize];
+    let u4 = u[3usize];
+    let u5 = u[4usize];
+    let u6 = u[5usize];
+    let vF_0 = inputs.vF[0usize];
+    let vF_1 = inputs.vF[1usize];
+    let vF_2 = inputs.vF[2usize];
+    let x_p_d = inputs.x_p_d;
+    let x_p_dd = inputs.x_p_dd;
+    let y_p_d = inputs.y_p_d;
+    let y_p_dd = inputs.y_p_dd;
+    let t0 = C_R_O_13 * c_p1_73;
+    let t1 = u2 * u6;
+    let t2 = u3 * u5;
+    let t1 = t2 - t1;
+    let t2 = t1;
+    let t3 = c_p1_29 * u5;
+    let t4 = c_p1_30 * u6;
+    let t3 = t3 + t4;
+    let t4 = t3 * t3;
+    let t5 = c_p1_30 * u5;
+    let t6 = c_p1_31 * u6;
+    let t5 = t5 + t6;
+    let t6 = t5 * t5;
+    let t4 = t4 + t6;
+    let t7 = c_p1_0 * t4;
+    let t8 = u4;
+    let t8 = theta_C_d - t8;
+    let t9 = t3 * t8;
+    let t10 = theta_C_d * u5;
+    let t11 = c_p1_31 * t10;
+    let t12 = theta_C_d * u6;
+    let t13 = c_p1_32 * t12;
+    let t11 = t11 + t13;
+    let t13 = t11;
+    let t13 = t9 - t13;
+    let t14 = c_p1_74 * t13;
+    let t7 = t14 - t2 - t7;
+    let o0 = t7 + t0;
+    let o1 = t0 - t2;
+    let t2 = c_p1_70 * u5;
+    let t7 = u5 * t2;
+    let t14 = c_p1_69 * u6;
+    let t15 = u6 * t14;
+    let t7 = x_p_dd + t1 + t7 - t15;
+    let o2 = t0 - t7;
+    let t7 = c_p1_72 * u4;
+    let t15 = u5 * t7;
+    let t16 = u6 * y_p_d * 2.0;
+    let t15 = t1 + t15 - t16;
+    let o3 = t0 - t15;
+    let t15 = c_p1_2 * u5;
+    let t16 = c_p1_3 * u6;
+    let t15 = t15 + t16;
+    let t16 = u1 + t15;
+    let t17 = C_R_O_11 * vF_0;
+    let t18 = C_R_O_12 * vF_1;
+    let t19 = C_R_O_13 * vF_2;
+    let t17 = t17 + t18 + t19;
+    let t18 = t16 - t17;
+    let t19 = c_p1_28 * u5;
+    let t20 = c_p1_26 * u6;
+    let t19 = t19 + t20;
+    let t20 = c_p1_33 * t19;
+    let t20 = t18 + t20;
+    let t21 = t20 * t20;
+    let t22 = theta_A_d + u4;
+    let t23 = c_p1_34 * t22;
+    let t24 = c_p1_0 * u6;
+    let t24 = u2 + t24;
+    let t25 = c_p1_4 * t22;
+    let t24 = t24 + t25;
+    let t26 = C_R_O_21 * vF_0;
+    let t27 = C_R_O_22 * vF_1;
+    let t28 = C_R_O_23 * vF_2;
+    let t26 = t26 + t27 + t28;
+    let t27 = t24 - t26;
+    let t28 = c_p1_28 * t27;
+    let t29 = c_p1_1 * u5;
+    let t29 = u3 + t29;
+    let t30 = c_p1_5 * t22;
+    let t29 = t29 + t30;
+    let t31 = C_R_O_31 * vF_0;
+    let t32 = C_R_O_32 * vF_1;
+    let t33 = C_R_O_33 * vF_2;
+    let t31 = t31 + t32 + t33;
+    let t32 = t29 - t31;
+    let t33 = c_p1_26 * t32;
+    let t28 = t28 + t33;
+    let t23 = t23 + t28;
+    let t33 = t23 * t23;
+    let t21 = t21 + t33;
+    let t33 = sqrt(t21) * t21;
+    let t27 = c_p1_26 * t27;
+    let t32 = c_p1_27 * t32;
+    let t27 = t27 + t32;
+    let t27 = t27 * t27;
+    let t27 = tiny_d + t27;
+    let t21 = t21 + t27;
+    let t21 = 1.0 / (t21);
+    let t21 = c_p1_75 * t33 * t21;
+    let t20 = t20 * t21;
+    let t32 = c_p1_35 * t19;
+    let t32 = t18 + t32;
+    let t33 = t32 * t32;
+    let t34 = c_p1_36 * t22;
+    let t34 = t28 + t34;
+    let t35 = t34 * t34;
+    let t33 = t33 + t35;
+    let t35 = sqrt(t33) * t33;
+    let t33 = t27 + t33;
+    let t33 = 1.0 / (t33);
+    let t33 = c_p1_76 * t35 * t33;
+    let t32 = t32 * t33;
+    let t35 = c_p1_37 * t19;
+    let t35 = t18 + t35;
+    let t36 = t35 * t35;
+    let t37 = c_p1_38 * t22;
+    let t37 = t28 + t37;
+    let t38 = t37 * t37;
+    let t36 = t36 + t38;
+    let t38 = sqrt(t36) * t36;
+    let t36 = t27 + t36;
+    let t36 = 1.0 / (t36);
+    let t36 = c_p1_77 * t38 * t36;
+    let t35 = t35 * t36;
+    let t38 = c_p1_38 * t19;
+    let t38 = t18 + t38;
+    let t39 = t38 * t38;
+    let t40 = c_p1_37 * t22;
+    let t40 = t28 + t40;
+    let t41 = t40 * t40;
+    let t39 = t39 + t41;
+    let t41 = sqrt(t39) * t39;
+    let t39 = t27 + t39;
+    let t39 = 1.0 / (t39);
+    let t39 = c_p1_77 * t41 * t39;
+    let t38 = t38 * t39;
+    let t41 = c_p1_36 * t19;
+    let t41 = t18 + t41;
+    let t42 = t41 * t41;
+    let t43 = c_p1_35 * t22;
+    let t43 = t28 + t43;
+    let t44 = t43 * t43;
+    let t42 = t42 + t44;
+    let t44 = sqrt(t42) * t42;
+    let t42 = t27 + t42;
+    let t42 = 1.0 / (t42);
+    let t42 = c_p1_76 * t44 * t42;
+    let t41 = t41 * t42;
+    let t44 = c_p1_34 * t19;
+    let t18 = t18 + t44;
+    let t44 = t18 * t18;
+    let t45 = c_p1_33 * t22;
+    let t28 = t28 + t45;
+    let t45 = t28 * t28;
+    let t44 = t44 + t45;
+    let t45 = sqrt(t44) * t44;
+    let t27 = t27 + t44;
+    let t27 = 1.0 / (t27);
+    let t27 = c_p1_75 * t45 * t27;
+    let t18 = t18 * t27;
+    let t44 = t20 + t32 + t35 + t38 + t41 + t18;
+    let t45 = c_p1_8 * u5;
+    let t46 = c_p1_9 * u6;
+    let t15 = t15 + t16;
+    let t16 = t45 + t46 + t15;
+    let t16 = t16 - t17;
+    let t45 = c_p1_39 * t19;
+    let t45 = t16 + t45;
+    let t46 = t45 * t45;
+    let t47 = c_p1_40 * t22;
+    let t48 = c_p1_10 * u6;
+    let t49 = c_p1_11 * t22;
+    let t50 = c_p1_6 * u6;
+    let t24 = t25 + t24 + t50;
+    let t25 = t48 + t49 + t24;
+    let t25 = t25 - t26;
+    let t48 = c_p1_28 * t25;
+    let t49 = c_p1_12 * u5;
+    let t50 = c_p1_13 * t22;
+    let t51 = c_p1_7 * u5;
+    let t29 = t30 + t29 + t51;
+    let t30 = t49 + t50 + t29;
+    let t30 = t30 - t31;
+    let t49 = c_p1_26 * t30;
+    let t48 = t48 + t49;
+    let t47 = t47 + t48;
+    let t49 = t47 * t47;
+    let t46 = t46 + t49;
+    let t49 = sqrt(t46) * t46;
+    let t25 = c_p1_26 * t25;
+    let t30 = c_p1_27 * t30;
+    let t25 = t25 + t30;
+    let t25 = t25 * t25;
+    let t25 = tiny_d + t25;
+    let t30 = t46 + t25;
+    let t30 = 1.0 / (t30);
+    let t30 = c_p1_78 * t49 * t30;
+    let t45 = t45 * t30;
+    let t46 = c_p1_41 * t19;
+    let t46 = t16 + t46;
+    let t49 = t46 * t46;
+    let t50 = c_p1_42 * t22;
+    let t50 = t48 + t50;
+    let t51 = t50 * t50;
+    let t49 = t49 + t51;
+    let t51 = sqrt(t49) * t49;
+    let t49 = t25 + t49;
+    let t49 = 1.0 / (t49);
+    let t49 = c_p1_79 * t51 * t49;
+    let t46 = t46 * t49;
+    let t51 = c_p1_43 * t19;
+    let t51 = t16 + t51;
+    let t52 = t51 * t51;
+    let t53 = c_p1_44 * t22;
+    let t53 = t48 + t53;
+    let t54 = t53 * t53;
+    let t52 = t52 + t54;
+    let t54 = sqrt(t52) * t52;
+    let t52 = t25 + t52;
+    let t52 = 1.0 / (t52);
+    let t52 = c_p1_80 * t54 * t52;
+    let t51 = t51 * t52;
+    let t54 = c_p1_44 * t19;
+    let t54 = t16 + t54;
+    let t55 = t54 * t54;
+    let t56 = c_p1_43 * t22;
+    let t56 = t48 + t56;
+    let t57 = t56 * t56;
+    let t55 = t55 + t57;
+    let t57 = sqrt(t55) * t55;
+    let t55 = t25 + t55;
+    let t55 = 1.0 / (t55);
+    let t55 = c_p1_80 * t57 * t55;
+    let t54 = t54 * t55;
+    let t57 = c_p1_42 * t19;
+    let t57 = t16 + t57;
+    let t58 = t57 * t57;
+    let t59 = c_p1_41 * t22;
+    let t59 = t48 + t59;
+    let t60 = t59 * t59;
+    let t58 = t58 + t60;
+    let t60 = sqrt(t58) * t58;
+    let t58 = t25 + t58;
+    let t58 = 1.0 / (t58);
+    let t58 = c_p1_79 * t60 * t58;
+    let t57 = t57 * t58;
+    let t60 = c_p1_40 * t19;
+    let t16 = t16 + t60;
+    let t60 = t16 * t16;
+    let t22 = c_p1_39 * t22;
+    let t22 = t48 + t22;
+    let t48 = t22 * t22;
+    let t48 = t60 + t48;
+    let t60 = sqrt(t48) * t48;
+    let t25 = t25 + t48;
+    let t25 = 1.0 / (t25);
+    let t25 = c_p1_78 * t60 * t25;
+    let t16 = t16 * t25;
+    let t48 = t45 + t46 + t51 + t54 + t57 + t16;
+    let t44 = t44 + t48;
+    let t60 = c_p1_51 * t5;
+    let t61 = c_p1_14 * u5;
+    let t62 = c_p1_15 * u6;
+    let t61 = t61 + t62;
+    let t62 = u1 + t61;
+    let t63 = t62 - t17;
+    let t60 = t60 - t63;
+    let t64 = t60 * t60;
+    let t65 = c_p1_52 * t8;
+    let t66 = c_p1_1 * u6;
+    let t66 = u2 + t66;
+    let t67 = t8;
+    let t68 = c_p1_16 * t67;
+    let t66 = t66 - t68;
+    let t69 = t66 - t26;
+    let t70 = c_p1_30 * t69;
+    let t71 = c_p1_0 * u5;
+    let t71 = u3 + t71;
+    let t72 = c_p1_17 * t67;
+    let t71 = t71 - t72;
+    let t73 = t71 - t31;
+    let t74 = c_p1_31 * t73;
+    let t70 = t70 + t74;
+    let t65 = t65 + t70;
+    let t74 = t65 * t65;
+    let t64 = t64 + t74;
+    let t74 = sqrt(t64) * t64;
+    let t69 = c_p1_29 * t69;
+    let t73 = c_p1_30 * t73;
+    let t69 = t69 + t73;
+    let t69 = t69 * t69;
+    let t69 = tiny_d + t69;
+    let t64 = t64 + t69;
+    let t64 = 1.0 / (t64);
+    let t64 = c_p1_81 * t74 * t64;
+    let t60 = t60 * t64;
+    let t73 = c_p1_53 * t5;
+    let t73 = t73 - t63;
+    let t74 = t73 * t73;
+    let t75 = c_p1_54 * t8;
+    let t75 = t70 + t75;
+    let t76 = t75 * t75;
+    let t74 = t74 + t76;
+    let t76 = sqrt(t74) * t74;
+    let t74 = t69 + t74;
+    let t74 = 1.0 / (t74);
+    let t74 = c_p1_82 * t76 * t74;
+    let t73 = t73 * t74;
+    let t76 = c_p1_55 * t5;
+    let t76 = t76 - t63;
+    let t77 = t76 * t76;
+    let t78 = c_p1_56 * t8;
+    let t78 = t70 + t78;
+    let t79 = t78 * t78;
+    let t77 = t77 + t79;
+    let t79 = sqrt(t77) * t77;
+    let t77 = t69 + t77;
+    let t77 = 1.0 / (t77);
+    let t77 = c_p1_83 * t79 * t77;
+    let t76 = t76 * t77;
+    let t79 = c_p1_56 * t5;
+    let t79 = t79 - t63;
+    let t80 = t79 * t79;
+    let t81 = c_p1_55 * t8;
+    let t81 = t70 + t81;
+    let t82 = t81 * t81;
+    let t80 = t80 + t82;
+    let t82 = sqrt(t80) * t80;
+    let t80 = t69 + t80;
+    let t80 = 1.0 / (t80);
+    let t80 = c_p1_83 * t82 * t80;
+    let t79 = t79 * t80;
+    let t82 = c_p1_54 * t5;
+    let t82 = t82 - t63;
+    let t83 = t82 * t82;
+    let t84 = c_p1_53 * t8;
+    let t84 = t70 + t84;
+    let t85 = t84 * t84;
+    let t83 = t83 + t85;
+    let t85 = sqrt(t83) * t83;
+    let t83 = t69 + t83;
+    let t83 = 1.0 / (t83);
+    let t83 = c_p1_82 * t85 * t83;
+    let t82 = t82 * t83;
+    let t85 = c_p1_52 * t5;
+    let t63 = t85 - t63;
+    let t85 = t63 * t63;
+    let t86 = c_p1_51 * t8;
+    let t70 = t70 + t86;
+    let t86 = t70 * t70;
+    let t85 = t85 + t86;
+    let t86 = sqrt(t85) * t85;
+    let t69 = t69 + t85;
+    let t69 = 1.0 / (t69);
+    let t69 = c_p1_81 * t86 * t69;
+    let t63 = t63 * t69;
+    let t85 = t60 + t73 + t76 + t79 + t82 + t63;
+    let t86 = c_p1_20 * u5;
+    let t87 = c_p1_21 * u6;
+    let t61 = t61 + t62;
+    let t62 = t86 + t87 + t61;
+    let t62 = t62 - t17;
+    let t86 = c_p1_45 * t5;
+    let t86 = t86 - t62;
+    let t87 = t86 * t86;
+    let t88 = c_p1_22 * u6;
+    let t89 = c_p1_23 * t67;
+    let t90 = c_p1_18 * u6;
+    let t66 = t66 + t90 - t68;
+    let t68 = t88 + t66 - t89;
+    let t68 = t68 - t26;
+    let t88 = c_p1_30 * t68;
+    let t89 = c_p1_24 * u5;
+    let t67 = c_p1_25 * t67;
+    let t90 = c_p1_19 * u5;
+    let t71 = t71 + t90 - t72;
+    let t67 = t89 + t71 - t67;
+    let t67 = t67 - t31;
+    let t72 = c_p1_31 * t67;
+    let t72 = t88 + t72;
+    let t88 = c_p1_46 * t8;
+    let t88 = t72 + t88;
+    let t89 = t88 * t88;
+    let t87 = t87 + t89;
+    let t89 = sqrt(t87) * t87;
+    let t68 = c_p1_29 * t68;
+    let t67 = c_p1_30 * t67;
+    let t67 = t68 + t67;
+    let t67 = t67 * t67;
+    let t67 = tiny_d + t67;
+    let t68 = t87 + t67;
+    let t68 = 1.0 / (t68);
+    let t68 = c_p1_84 * t89 * t68;
+    let t86 = t86 * t68;
+    let t87 = c_p1_47 * t5;
+    let t87 = t87 - t62;
+    let t89 = t87 * t87;
+    let t90 = c_p1_48 * t8;
+    let t90 = t72 + t90;
+    let t91 = t90 * t90;
+    let t89 = t89 + t91;
+    let t91 = sqrt(t89) * t89;
+    let t89 = t67 + t89;
+    let t89 = 1.0 / (t89);
+    let t89 = c_p1_85 * t91 * t89;
+    let t87 = t87 * t89;
+    let t91 = c_p1_49 * t5;
+    let t91 = t91 - t62;
+    let t92 = t91 * t91;
+    let t93 = c_p1_50 * t8;
+    let t93 = t72 + t93;
+    let t94 = t93 * t93;
+    let t92 = t92 + t94;
+    let t94 = sqrt(t92) * t92;
+    let t92 = t67 + t92;
+    let t92 = 1.0 / (t92);
+    let t92 = c_p1_86 * t94 * t92;
+    let t91 = t91 * t92;
+    let t94 = c_p1_50 * t5;
+    let t94 = t94 - t62;
+    let t95 = t94 * t94;
+    let t96 = c_p1_49 * t8;
+    let t96 = t72 + t96;
+    let t97 = t96 * t96;
+    let t95 = t95 + t97;
+    let t97 = sqrt(t95) * t95;
+    let t95 = t67 + t95;
+    let t95 = 1.0 / (t95);
+    let t95 = c_p1_86 * t97 * t95;
+    let t94 = t94 * t95;
+    let t97 = c_p1_48 * t5;
+    let t97 = t97 - t62;
+    let t98 = t97 * t97;
+    let t99 = c_p1_47 * t8;
+    let t99 = t72 + t99;
+    let t100 = t99 * t99;
+    let t98 = t98 + t100;
+    let t100 = sqrt(t98) * t98;
+    let t98 = t67 + t98;
+    let t98 = 1.0 / (t98);
+    let t98 = c_p1_85 * t100 * t98;
+    let t97 = t97 * t98;
+    let t100 = c_p1_46 * t5;
+    let t62 = t100 - t62;
+    let t100 = t62 * t62;
+    let t101 = c_p1_45 * t8;
+    let t72 = t72 + t101;
+    let t101 = t72 * t72;
+    let t100 = t100 + t101;
+    let t101 = sqrt(t100) * t100;
+    let t67 = t67 + t100;
+    let t67 = 1.0 / (t67);
+    let t67 = c_p1_84 * t101 * t67;
+    let t62 = t62 * t67;
+    let t100 = t86 + t87 + t91 + t94 + t97 + t62;
+    let t85 = t85 + t100;
+    let o4 = t44 - t85;
+    let t101 = u1 - t17;
+    let t102 = t101 * t101;
+    let t103 = u2 - t26;
+    let t103 = t103 * t103;
+    let t104 = u3 - t31;
+    let t104 = t104 * t104;
+    let t102 = t102 + t103 + t104;
+    let t102 = sqrt(t102);
+    let t102 = c_p1_87 * t102;
+    let o5 = t102 * t101;
+    let t101 = C_R_O_23 * c_p1_73;
+    let t102 = u1 * u6;
+    let t103 = u3 * u4;
+    let t102 = t102 - t103;
+    let t103 = c_p1_29 * t102;
+    let t104 = u1 * u5;
+    let t105 = u2 * u4;
+    let t104 = t105 - t104;
+    let t105 = c_p1_30 * t104;
+    let t103 = t103 + t105;
+    let t105 = t9 + t11;
+    let t106 = c_p1_0 * t105;
+    let t107 = t8 * t8;
+    let t6 = t6 + t107;
+    let t107 = c_p1_74 * t6;
+    let t106 = t103 + t106 - t107;
+    let t107 = c_p1_31 * t106;
+    let t108 = c_p1_30 * t102;
+    let t109 = c_p1_31 * t104;
+    let t108 = t108 + t109;
+    let t8 = t5 * t8;
+    let t10 = c_p1_30 * t10;
+    let t12 = c_p1_31 * t12;
+    let t10 = t10 + t12;
+    let t8 = t8 - t10;
+    let t10 = c_p1_0 * t8;
+    let t12 = t3 * t5;
+    let t109 = theta_C_dd + t12;
+    let t110 = c_p1_74 * t109;
+    let t10 = t108 + t10 + t110;
+    let t110 = c_p1_32 * t10;
+    let t107 = t107 + t110;
+    let o6 = t107 + t101;
+    let t107 = t102;
+    let o7 = t101 - t107;
+    let t2 = u4 * t2;
+    let t107 = u6 * x_p_d * 2.0;
+    let t2 = t102 + t107 - t2;
+    let o8 = t101 - t2;
+    let t2 = u4 * t7;
+    let t7 = c_p1_71 * u6;
+    let t107 = u6 * t7;
+    let t2 = y_p_dd + t102 + t107 - t2;
+    let o9 = t101 - t2;
+    let t2 = t23 * t21;
+    let t21 = t34 * t33;
+    let t23 = t37 * t36;
+    let t33 = t40 * t39;
+    let t34 = t43 * t42;
+    let t27 = t28 * t27;
+    let t28 = t2 + t21;
+    let t28 = t28 + t23;
+    let t28 = t28 + t33;
+    let t28 = t28 + t34;
+    let t28 = t28 + t27;
+    let t28 = c_p1_28 * t28;
+    let t36 = c_p1_58 * t19;
+    let t24 = t24 - t26;
+    let t37 = c_p1_26 * t24;
+    let t29 = t29 - t31;
+    let t39 = c_p1_27 * t29;
+    let t37 = t37 + t39;
+    let t36 = t36 + t37;
+    let t39 = t36 * t36;
+    let t40 = c_p1_26 * u5;
+    let t42 = c_p1_27 * u6;
+    let t40 = t40 + t42;
+    let t42 = c_p1_57 * t40;
+    let t24 = c_p1_28 * t24;
+    let t29 = c_p1_26 * t29;
+    let t24 = t24 + t29;
+    let t29 = t42 + t24;
+    let t42 = t29 * t29;
+    let t39 = t39 + t42;
+    let t42 = sqrt(t39) * t39;
+    let t15 = t15 - t17;
+    let t15 = t15 * t15;
+    let t15 = tiny_d + t15;
+    let t39 = t39 + t15;
+    let t39 = 1.0 / (t39);
+    let t39 = c_p1_88 * t42 * t39;
+    let t36 = t36 * t39;
+    let t29 = t29 * t39;
+    let t39 = c_p1_57 * t19;
+    let t39 = t37 + t39;
+    let t42 = t39 * t39;
+    let t43 = c_p1_58 * t40;
+    let t43 = t24 + t43;
+    let t102 = t43 * t43;
+    let t42 = t42 + t102;
+    let t102 = sqrt(t42) * t42;
+    let t42 = t15 + t42;
+    let t42 = 1.0 / (t42);
+    let t42 = c_p1_88 * t102 * t42;
+    let t39 = t39 * t42;
+    let t42 = t43 * t42;
+    let t43 = c_p1_59 * t19;
+    let t43 = t37 + t43;
+    let t102 = t43 * t43;
+    let t107 = c_p1_60 * t40;
+    let t107 = t24 + t107;
+    let t110 = t107 * t107;
+    let t102 = t102 + t110;
+    let t110 = sqrt(t102) * t102;
+    let t102 = t15 + t102;
+    let t102 = 1.0 / (t102);
+    let t102 = c_p1_89 * t110 * t102;
+    let t43 = t43 * t102;
+    let t102 = t107 * t102;
+    let t107 = c_p1_61 * t19;
+    let t107 = t37 + t107;
+    let t110 = t107 * t107;
+    let t111 = c_p1_62 * t40;
+    let t111 = t24 + t111;
+    let t112 = t111 * t111;
+    let t110 = t110 + t112;
+    let t112 = sqrt(t110) * t110;
+    let t110 = t15 + t110;
+    let t110 = 1.0 / (t110);
+    let t110 = c_p1_90 * t112 * t110;
+    let t107 = t107 * t110;
+    let t110 = t111 * t110;
+    let t111 = c_p1_62 * t19;
+    let t111 = t37 + t111;
+    let t112 = t111 * t111;
+    let t113 = c_p1_61 * t40;
+    let t113 = t24 + t113;
+    let t114 = t113 * t113;
+    let t112 = t112 + t114;
+    let t114 = sqrt(t112) * t112;
+    let t112 = t15 + t112;
+    let t112 = 1.0 / (t112);
+    let t112 = c_p1_90 * t114 * t112;
+    let t111 = t111 * t112;
+    let t112 = t113 * t112;
+    let t19 = c_p1_60 * t19;
+    let t19 = t37 + t19;
+    let t37 = t19 * t19;
+    let t40 = c_p1_59 * t40;
+    let t24 = t24 + t40;
+    let t40 = t24 * t24;
+    let t37 = t37 + t40;
+    let t40 = sqrt(t37) * t37;
+    let t15 = t15 + t37;
+    let t15 = 1.0 / (t15);
+    let t15 = c_p1_89 * t40 * t15;
+    let t19 = t19 * t15;
+    let t15 = t24 * t15;
+    let t24 = t36 + t39;
+    let t24 = t24 + t43;
+    let t24 = t24 + t107;
+    let t24 = t24 + t111;
+    let t24 = t24 + t19;
+    let t24 = c_p1_26 * t24;
+    let t37 = t29 + t42;
+    let t37 = t37 + t102;
+    let t37 = t37 + t110;
+    let t37 = t37 + t112;
+    let t37 = t37 + t15;
+    let t37 = c_p1_28 * t37;
+    let t24 = t37 + t24;
+    let t30 = t47 * t30;
+    let t37 = t50 * t49;
+    let t40 = t53 * t52;
+    let t47 = t56 * t55;
+    let t49 = t59 * t58;
+    let t22 = t22 * t25;
+    let t25 = t30 + t37;
+    let t25 = t25 + t40;
+    let t25 = t25 + t47;
+    let t25 = t25 + t49;
+    let t25 = t25 + t22;
+    let t25 = c_p1_28 * t25;
+    let t24 = t24 + t25;
+    let t28 = t28 + t24;
+    let t50 = t65 * t64;
+    let t52 = t75 * t74;
+    let t53 = t78 * t77;
+    let t55 = t81 * t80;
+    let t56 = t84 * t83;
+    let t58 = t70 * t69;
+    let t59 = t50 + t52;
+    let t59 = t59 + t53;
+    let t59 = t59 + t55;
+    let t59 = t59 + t56;
+    let t59 = t59 + t58;
+    let t59 = c_p1_30 * t59;
+    let t64 = t88 * t68;
+    let t65 = t90 * t89;
+    let t68 = t93 * t92;
+    let t69 = t96 * t95;
+    let t70 = t99 * t98;
+    let t67 = t72 * t67;
+    let t72 = t64 + t65;
+    let t72 = t72 + t68;
+    let t72 = t72 + t69;
+    let t72 = t72 + t70;
+    let t72 = t72 + t67;
+    let t72 = c_p1_30 * t72;
+    let t26 = t66 - t26;
+    let t66 = c_p1_29 * t26;
+    let t31 = t71 - t31;
+    let t71 = c_p1_30 * t31;
+    let t66 = t66 + t71;
+    let t71 = c_p1_63 * t5;
+    let t71 = t66 + t71;
+    let t74 = t71 * t71;
+    let t26 = c_p1_30 * t26;
+    let t31 = c_p1_31 * t31;
+    let t26 = t26 + t31;
+    let t31 = c_p1_64 * t3;
+    let t31 = t26 + t31;
+    let t75 = t31 * t31;
+    let t74 = t74 + t75;
+    let t75 = sqrt(t74) * t74;
+    let t17 = t61 - t17;
+    let t17 = t17 * t17;
+    let t17 = tiny_d + t17;
+    let t61 = t74 + t17;
+    let t61 = 1.0 / (t61);
+    let t61 = c_p1_91 * t75 * t61;
+    let t71 = t71 * t61;
+    let t31 = t31 * t61;
+    let t61 = c_p1_65 * t5;
+    let t61 = t66 + t61;
+    let t74 = t61 * t61;
+    let t75 = c_p1_66 * t3;
+    let t75 = t26 + t75;
+    let t77 = t75 * t75;
+    let t74 = t74 + t77;
+    let t77 = sqrt(t74) * t74;
+    let t74 = t17 + t74;
+    let t74 = 1.0 / (t74);
+    let t74 = c_p1_92 * t77 * t74;
+    let t61 = t61 * t74;
+    let t74 = t75 * t74;
+    let t75 = c_p1_67 * t5;
+    let t75 = t66 + t75;
+    let t77 = t75 * t75;
+    let t78 = c_p1_68 * t3;
+    let t78 = t26 + t78;
+    let t80 = t78 * t78;
+    let t77 = t77 + t80;
+    let t80 = sqrt(t77) * t77;
+    let t77 = t17 + t77;
+    let t77 = 1.0 / (t77);
+    let t77 = c_p1_93 * t80 * t77;
+    let t75 = t75 * t77;
+    let t77 = t78 * t77;
+    let t78 = c_p1_68 * t5;
+    let t78 = t66 + t78;
+    let t80 = t78 * t78;
+    let t81 = c_p1_67 * t3;
+    let t81 = t26 + t81;
+    let t83 = t81 * t81;
+    let t80 = t80 + t83;
+    let t83 = sqrt(t80) * t80;
+    let t80 = t17 + t80;
+    let t80 = 1.0 / (t80);
+    let t80 = c_p1_93 * t83 * t80;
+    let t78 = t78 * t80;
+    let t80 = t81 * t80;
+    let t81 = c_p1_66 * t5;
+    let t81 = t66 + t81;
+    let t83 = t81 * t81;
+    let t84 = c_p1_65 * t3;
+    let t84 = t26 + t84;
+    let t88 = t84 * t84;
+    let t83 = t83 + t88;
+    let t88 = sqrt(t83) * t83;
+    let t83 = t17 + t83;
+    let t83 = 1.0 / (t83);
+    let t83 = c_p1_92 * t88 * t83;
+    let t81 = t81 * t83;
+    let t83 = t84 * t83;
+    let t5 = c_p1_64 * t5;
+    let t5 = t66 + t5;
+    let t66 = t5 * t5;
+    let t3 = c_p1_63 * t3;
+    let t3 = t26 + t3;
+    let t26 = t3 * t3;
+    let t26 = t66 + t26;
+    let t66 = sqrt(t26) * t26;
+    let t17 = t17 + t26;
+    let t17 = 1.0 / (t17);
+    let t17 = c_p1_91 * t66 * t17;
+    let t5 = t5 * t17;
+    let t3 = t3 * t17;
+    let t17 = t71 + t61;
+    let t17 = t17 + t75;
+    let t17 = t17 + t78;
+    let t17 = t17 + t81;
+    let t17 = t17 + t5;
+    let t17 = c_p1_29 * t17;
+    let t26 = t31 + t74;
+    let t26 = t26 + t77;
+    let t26 = t26 + t80;
+    let t26 = t26 + t83;
+    let t26 = t26 + t3;
+    let t26 = c_p1_30 * t26;
+    let t17 = t26 + t17;
+    let t17 = t72 + t17;
+    let t26 = t59 + t17;
+    let o10 = t28 + t26;
+    let t59 = C_R_O_33 * c_p1_73;
+    let t66 = c_p1_32 * t106;
+    let t10 = c_p1_29 * t10;
+    let t10 = t66 + t10;
+    let o12 = t10 + t59;
+    let t10 = t104;
+    let o13 = t59 - t10;
+    let t10 = u4 * t14;
+    let t14 = u5 * x_p_d * 2.0;
+    let t10 = t104 + t10 - t14;
+    let o14 = t59 - t10;
+    let t10 = u4 * y_p_d * 2.0;
+    let t7 = u5 * t7;
+    let t7 = t104 + t10 - t7;
+    let o15 = t59 - t7;
+    let t7 = t2 + t21;
+    let t7 = t7 + t23;
+    let t7 = t7 + t33;
+    let t7 = t7 + t34;
+    let t7 = t7 + t27;
+    let t7 = c_p1_26 * t7;
+    let t10 = t36 + t39;
+    let t10 = t10 + t43;
+    let t10 = t10 + t107;
+    let t10 = t10 + t111;
+    let t10 = t10 + t19;
+    let t10 = c_p1_27 * t10;
+    let t14 = t29 + t42;
+    let t14 = t14 + t102;
+    let t14 = t14 + t110;
+    let t14 = t14 + t112;
+    let t14 = t14 + t15;
+    let t14 = c_p1_26 * t14;
+    let t10 = t14 + t10;
+    let t14 = t30 + t37;
+    let t14 = t14 + t40;
+    let t14 = t14 + t47;
+    let t14 = t14 + t49;
+    let t14 = t14 + t22;
+    let t14 = c_p1_26 * t14;
+    let t10 = t10 + t14;
+    let t7 = t7 + t10;
+    let t66 = t50 + t52;
+    let t66 = t66 + t53;
+    let t66 = t66 + t55;
+    let t66 = t66 + t56;
+    let t66 = t66 + t58;
+    let t66 = c_p1_31 * t66;
+    let t84 = t64 + t65;
+    let t84 = t84 + t68;
+    let t84 = t84 + t69;
+    let t84 = t84 + t70;
+    let t84 = t84 + t67;
+    let t84 = c_p1_31 * t84;
+    let t88 = t71 + t61;
+    let t88 = t88 + t75;
+    let t88 = t88 + t78;
+    let t88 = t88 + t81;
+    let t88 = t88 + t5;
+    let t88 = c_p1_30 * t88;
+    let t89 = t31 + t74;
+    let t89 = t89 + t77;
+    let t89 = t89 + t80;
+    let t89 = t89 + t83;
+    let t89 = t89 + t3;
+    let t89 = c_p1_31 * t89;
+    let t88 = t89 + t88;
+    let t88 = t84 + t88;
+    let t66 = t66 + t88;
+    let o16 = t7 + t66;
+    let t89 = c_p1_16 * t101;
+    let t90 = c_p1_17 * t59;
+    let t89 = t89 + t90;
+    let t90 = c_p1_74 * t108;
+    let t92 = c_p1_94 * t8;
+    let t93 = c_p1_96 * t109;
+    let t12 = theta_C_dd + t12;
+    let t12 = c_p1_95 * t12;
+    let t12 = t12 + t90 + t92 + t93;
+    let o18 = t89 + t12;
+    let o21 = c_p1_72 * o15;
+    let t2 = c_p1_34 * t2;
+    let t12 = c_p1_36 * t21;
+    let t21 = c_p1_38 * t23;
+    let t23 = c_p1_37 * t33;
+    let t33 = c_p1_35 * t34;
+    let t27 = c_p1_33 * t27;
+    let t2 = t2 + t12 + t21 + t23 + t33 + t27;
+    let t12 = c_p1_40 * t30;
+    let t21 = c_p1_42 * t37;
+    let t23 = c_p1_44 * t40;
+    let t27 = c_p1_43 * t47;
+    let t30 = c_p1_41 * t49;
+    let t22 = c_p1_39 * t22;
+    let t12 = t12 + t21 + t23 + t27 + t30 + t22;
+    let t21 = c_p1_11 * t25;
+    let t22 = c_p1_13 * t14;
+    let t12 = t12 + t21 + t22;
+    let t21 = c_p1_4 * t24;
+    let t22 = c_p1_5 * t10;
+    let t12 = t12 + t21 + t22;
+    let t21 = c_p1_4 * t28;
+    let t22 = c_p1_5 * t7;
+    let t2 = t12 + t2 + t21 + t22;
+    let t12 = c_p1_45 * t64;
+    let t21 = c_p1_47 * t65;
+    let t22 = c_p1_49 * t68;
+    let t23 = c_p1_50 * t69;
+    let t27 = c_p1_48 * t70;
+    let t30 = c_p1_46 * t67;
+    let t12 = t12 + t21 + t22 + t23 + t27 + t30;
+    let t21 = c_p1_51 * t50;
+    let t22 = c_p1_53 * t52;
+    let t23 = c_p1_55 * t53;
+    let t27 = c_p1_56 * t55;
+    let t30 = c_p1_54 * t56;
+    let t33 = c_p1_52 * t58;
+    let t21 = t21 + t22 + t23 + t27 + t30 + t33;
+    let t22 = c_p1_16 * t26;
+    let t23 = c_p1_17 * t66;
+    let t21 = t21 + t22 + t23;
+    let t22 = c_p1_16 * t17;
+    let t23 = c_p1_17 * t88;
+    let t21 = t21 + t22 + t23;
+    let t22 = c_p1_23 * t72;
+    let t23 = c_p1_25 * t84;
+    let t12 = t21 + t12 + t22 + t23;
+    let o22 = t2 + t12;
+    let t2 = c_p1_14 * t0;
+    let t12 = c_p1_1 * t108;
+    let t8 = c_p1_98 * t8;
+    let t21 = c_p1_97 * t109;
+    let t8 = t12 + t8 + t21;
+    let t12 = c_p1_31 * t8;
+    let t1 = c_p1_74 * t1;
+    let t9 = c_p1_99 * t9;
+    let t11 = c_p1_95 * t11;
+    let t21 = c_p1_0 * t103;
+    let t13 = c_p1_100 * t13;
+    let t22 = c_p1_101 * t105;
+    let t4 = c_p1_97 * t4;
+    let t6 = c_p1_94 * t6;
+    let t4 = t4 + t6;
+    let t1 = t1 + t9 + t11 + t21 + t13 + t22 - t4;
+    let t4 = c_p1_32 * t1;
+    let t4 = t12 + t4;
+    let t6 = c_p1_0 * t59;
+    let o24 = t4 + t2 + t6;
+    let t2 = c_p1_102 * u4 * u6;
+    let o25 = t2;
+    let o26 = c_p1_70 * o14;
+    let t2 = c_p1_2 * t44;
+    let t4 = c_p1_103 * t20;
+    let t6 = c_p1_104 * t32;
+    let t9 = c_p1_105 * t35;
+    let t11 = c_p1_106 * t38;
+    let t12 = c_p1_107 * t41;
+    let t13 = c_p1_108 * t18;
+    let t4 = t4 + t6 + t9 + t11 + t12 + t13;
+    let t6 = c_p1_2 * t48;
+    let t9 = c_p1_115 * t36;
+    let t11 = c_p1_109 * t29;
+    let t12 = c_p1_116 * t39;
+    let t13 = c_p1_110 * t42;
+    let t21 = c_p1_117 * t43;
+    let t22 = c_p1_111 * t102;
+    let t23 = c_p1_118 * t107;
+    let t27 = c_p1_112 * t110;
+    let t30 = c_p1_119 * t111;
+    let t33 = c_p1_113 * t112;
+    let t34 = c_p1_120 * t19;
+    let t37 = c_p1_114 * t15;
+    let t9 = t9 + t11 + t12 + t13 + t21 + t22 + t23 + t27 + t30 + t33 + t34 + t37;
+    let t11 = c_p1_8 * t48;
+    let t12 = c_p1_121 * t45;
+    let t13 = c_p1_122 * t46;
+    let t21 = c_p1_123 * t51;
+    let t22 = c_p1_124 * t54;
+    let t23 = c_p1_125 * t57;
+    let t27 = c_p1_126 * t16;
+    let t12 = t12 + t13 + t21 + t22 + t23 + t27;
+    let t13 = c_p1_12 * t14;
+    let t11 = t12 + t11 + t13;
+    let t10 = c_p1_7 * t10;
+    let t6 = t6 + t9 + t11 + t10;
+    let t2 = t4 + t2 + t6;
+    let t4 = c_p1_20 * t100;
+    let t6 = c_p1_127 * t86;
+    let t9 = c_p1_128 * t87;
+    let t10 = c_p1_129 * t91;
+    let t11 = c_p1_130 * t94;
+    let t12 = c_p1_131 * t97;
+    let t13 = c_p1_132 * t62;
+    let t6 = t6 + t9 + t10 + t11 + t12 + t13;
+    let t9 = c_p1_14 * t100;
+    let t10 = c_p1_139 * t71;
+    let t11 = c_p1_133 * t31;
+    let t12 = c_p1_140 * t61;
+    let t13 = c_p1_134 * t74;
+    let t14 = c_p1_141 * t75;
+    let t21 = c_p1_135 * t77;
+    let t22 = c_p1_142 * t78;
+    let t23 = c_p1_136 * t80;
+    let t27 = c_p1_143 * t81;
+    let t30 = c_p1_137 * t83;
+    let t33 = c_p1_144 * t5;
+    let t34 = c_p1_138 * t3;
+    let t10 = t10 + t11 + t12 + t13 + t14 + t21 + t22 + t23 + t27 + t30 + t33 + t34;
+    let t11 = c_p1_14 * t85;
+    let t12 = c_p1_145 * t60;
+    let t13 = c_p1_146 * t73;
+    let t14 = c_p1_147 * t76;
+    let t21 = c_p1_148 * t79;
+    let t22 = c_p1_149 * t82;
+    let t23 = c_p1_150 * t63;
+    let t12 = t12 + t13 + t14 + t21 + t22 + t23;
+    let t11 = t12 - t11;
+    let t12 = c_p1_19 * t88;
+    let t9 = t10 + t11 + t12 - t9;
+    let t10 = c_p1_24 * t84;
+    let t4 = t9 + t6 + t10 - t4;
+    let t6 = c_p1_1 * t7;
+    let t7 = c_p1_0 * t66;
+    let o28 = t2 + t4 + t6 + t7;
+    let t2 = c_p1_1 * t101;
+    let t0 = c_p1_15 * t0;
+    let t4 = c_p1_32 * t8;
+    let t1 = c_p1_29 * t1;
+    let t1 = t4 + t1;
+    let o30 = t1 + t2 + t0;
+    let t0 = c_p1_151 * u4 * u5;
+    let o31 = t0;
+    let o32 = c_p1_69 * o8;
+    let o33 = c_p1_71 * o3;
+    let t0 = c_p1_0 * t28;
+    let t1 = c_p1_3 * t44;
+    let t2 = c_p1_152 * t20;
+    let t4 = c_p1_153 * t32;
+    let t6 = c_p1_154 * t35;
+    let t7 = c_p1_155 * t38;
+    let t8 = c_p1_156 * t41;
+    let t9 = c_p1_157 * t18;
+    let t2 = t2 + t4 + t6 + t7 + t8 + t9;
+    let t4 = c_p1_3 * t48;
+    let t6 = c_p1_6 * t24;
+    let t7 = c_p1_110 * t36;
+    let t8 = c_p1_115 * t29;
+    let t9 = c_p1_109 * t39;
+    let t10 = c_p1_116 * t42;
+    let t11 = c_p1_114 * t43;
+    let t12 = c_p1_117 * t102;
+    let t13 = c_p1_113 * t107;
+    let t14 = c_p1_118 * t110;
+    let t18 = c_p1_112 * t111;
+    let t20 = c_p1_119 * t112;
+    let t19 = c_p1_111 * t19;
+    let t15 = c_p1_120 * t15;
+    let t7 = t7 + t8 + t9 + t10 + t11 + t12 + t13 + t14 + t18 + t20 + t19 + t15;
+    let t8 = c_p1_9 * t48;
+    let t9 = c_p1_10 * t25;
+    let t10 = c_p1_158 * t45;
+    let t11 = c_p1_159 * t46;
+    let t12 = c_p1_160 * t51;
+    let t13 = c_p1_161 * t54;
+    let t14 = c_p1_162 * t57;
+    let t15 = c_p1_163 * t16;
+    let t10 = t10 + t11 + t12 + t13 + t14 + t15;
+    let t8 = t10 + t8 + t9;
+    let t4 = t4 + t6 + t7 + t8;
+    let t1 = t2 + t1 + t4;
+    let t2 = c_p1_1 * t26;
+    let t4 = c_p1_21 * t100;
+    let t6 = c_p1_22 * t72;
+    let t7 = c_p1_164 * t86;
+    let t8 = c_p1_165 * t87;
+    let t9 = c_p1_166 * t91;
+    let t10 = c_p1_167 * t94;
+    let t11 = c_p1_168 * t97;
+    let t12 = c_p1_169 * t62;
+    let t7 = t7 + t8 + t9 + t10 + t11 + t12;
+    let t8 = c_p1_15 * t100;
+    let t9 = c_p1_133 * t71;
+    let t10 = c_p1_144 * t31;
+    let t11 = c_p1_134 * t61;
+    let t12 = c_p1_143 * t74;
+    let t13 = c_p1_135 * t75;
+    let t14 = c_p1_142 * t77;
+    let t15 = c_p1_136 * t78;
+    let t16 = c_p1_141 * t80;
+    let t18 = c_p1_137 * t81;
+    let t19 = c_p1_140 * t83;
+    let t5 = c_p1_138 * t5;
+    let t3 = c_p1_139 * t3;
+    let t3 = t9 + t10 + t11 + t12 + t13 + t14 + t15 + t16 + t18 + t19 + t5 + t3;
+    let t5 = c_p1_15 * t85;
+    let t9 = c_p1_170 * t60;
+    let t10 = c_p1_171 * t73;
+    let t11 = c_p1_172 * t76;
+    let t12 = c_p1_173 * t79;
+    let t13 = c_p1_174 * t82;
+    let t14 = c_p1_175 * t63;
+    let t9 = t9 + t10 + t11 + t12 + t13 + t14;
+    let t5 = t9 - t5;
+    let t9 = c_p1_18 * t17;
+    let t3 = t3 + t5 + t9 - t8;
+    let t3 = t3 + t6 + t7 - t4;
+    let o34 = t0 + t1 + t2 + t3;
+    let o11 = 0.0;
+    let o17 = 0.0;
+    let o19 = 0.0;
+    let o20 = 0.0;
+    let o23 = 0.0;
+    let o27 = 0.0;
+    let o29 = 0.0;
+    let o35 = 0.0;
+    let o36 = 1.0;
+    let o37 = 0.0;
+    let o38 = 0.0;
+    let o39 = 0.0;
+    let o40 = c_p1_176;
+    let o41 = c_p1_177;
+    let o42 = 1.0;
+    let o43 = 0.0;
+    let o44 = c_p1_178;
+    let o45 = 0.0;
+    let o46 = c_p1_1;
+    let o47 = 1.0;
+    let o48 = c_p1_179;
+    let o49 = c_p1_0;
+    let o50 = 0.0;
+    let o51 = c_p1_180;
+    let o52 = c_p1_181;
+    let o53 = c_p1_182;
+    let o54 = c_p1_183;
+    let o55 = c_p1_184;
+    let o56 = c_p1_185;
+    let o57 = 1.0;
+    let o58 = 0.0;
+    let o59 = 0.0;
+    let o60 = 0.0;
+    let o61 = 0.0;
+    let o62 = 0.0;
+    let o63 = 1.0;
+    let o64 = 0.0;
+    let o65 = 0.0;
+    let o66 = 0.0;
+    let o67 = 0.0;
+    let o68 = 1.0;
+    let o69 = 0.0;
+    let o70 = 0.0;
+    let o71 = 0.0;
+    let o72 = c_p1_186;
+    let o73 = 0.0;
+    let o74 = 0.0;
+    let o75 = c_p1_187;
+    let o76 = 0.0;
+    let o77 = c_p1_187;
+    let o78 = 1.0;
+    let o79 = 0.0;
+    let o80 = 0.0;
+    let o81 = 0.0;
+    let o82 = 0.0;
+    let o83 = 0.0;
+    let o84 = 1.0;
+    let o85 = 0.0;
+    let o86 = 0.0;
+    let o87 = 0.0;
+    let o88 = c_p1_69;
+    let o89 = 1.0;
+    let o90 = 0.0;
+    let o91 = c_p1_70;
+    let o92 = 0.0;
+    let o93 = 0.0;
+    let o94 = 0.0;
+    let o95 = 0.0;
+    let o96 = c_p1_188;
+    let o97 = 0.0;
+    let o98 = c_p1_188;
+    let o99 = 1.0;
+    let o100 = 0.0;
+    let o101 = 0.0;
+    let o102 = 0.0;
+    let o103 = 0.0;
+    let o104 = c_p1_71;
+    let o105 = 1.0;
+    let o106 = 0.0;
+    let o107 = 0.0;
+    let o108 = 0.0;
+    let o109 = 0.0;
+    let o110 = 1.0;
+    let o111 = c_p1_72;
+    let o112 = 0.0;
+    let o113 = 0.0;
+    let o114 = c_p1_189;
+    let o115 = 0.0;
+    let o116 = 0.0;
+    let o117 = 0.0;
+    let o118 = 0.0;
+    let o119 = c_p1_189;
+    let o120 = 0.0;
+    let o121 = 0.0;
+    let o122 = 0.0;
+    let o123 = 0.0;
+    let o124 = 0.0;
+    let o125 = 0.0;
+    let o126 = 0.0;
+    let o127 = 0.0;
+    let o128 = 0.0;
+    let o129 = 0.0;
+    let o130 = 0.0;
+    let o131 = 0.0;
+    let o132 = 0.0;
+    let o133 = 0.0;
+    let o134 = 0.0;
+    let o135 = 0.0;
+    let o136 = 0.0;
+    let o137 = 0.0;
+    let o138 = 0.0;
+    let o139 = 0.0;
+    let o140 = 0.0;
+    let o141 = 0.0;
+    let o142 = 0.0;
+    let o143 = 0.0;
+    let o144 = 0.0;
+    let o145 = 0.0;
+    let o146 = 0.0;
+    let o147 = 0.0;
+    let o148 = 0.0;
+    let o149 = 0.0;
+    let o150 = 0.0;
+    let o151 = 0.0;
+    let o152 = 0.0;
+    let o153 = 0.0;
+    let o154 = 0.0;
+    let o155 = 0.0;
+    let o156 = 0.0;
+    let o157 = 0.0;
+    let o158 = 0.0;
+    let o159 = 0.0;
+    let o160 = 0.0;
+    let o161 = 0.0;
+    let o25 = -o25;
+    let o31 = -o31;
+    [
+        o0,
+        o1,
+        o2,
+        o3,
+        o4,
+        o5,
+        o6,
+        o7,
+        o8,
+        o9,
+        o10,
+        o11,
+        o12,
+        o13,
+        o14,
+        o15,
+        o16,
+        o17,
+        o18,
+        o19,
+        o20,
+        o21,
+        o22,
+        o23,
+        o24,
+        o25,
+        o26,
+        o27,
+        o28,
+        o29,
+        o30,
+        o31,
+        o32,
+        o33,
+        o34,
+        o35,
+        o36,
+        o37,
+        o38,
+        o39,
+        o40,
+        o41,
+        o42,
+        o43,
+        o44,
+        o45,
+        o46,
+        o47,
+        o48,
+        o49,
+        o50,
+        o51,
+        o52,
+        o53,
+        o54,
+        o55,
+        o56,
+        o57,
+        o58,
+        o59,
+        o60,
+        o61,
+        o62,
+        o63,
+        o64,
+        o65,
+        o66,
+        o67,
+        o68,
+        o69,
+        o70,
+        o71,
+        o72,
+        o73,
+        o74,
+        o75,
+        o76,
+        o77,
+        o78,
+        o79,
+        o80,
+        o81,
+        o82,
+        o83,
+        o84,
+        o85,
+        o86,
+        o87,
+        o88,
+        o89,
+        o90,
+        o91,
+        o92,
+        o93,
+        o94,
+        o95,
+        o96,
+        o97,
+        o98,
+        o99,
+        o100,
+        o101,
+        o102,
+        o103,
+        o104,
+        o105,
+        o106,
+        o107,
+        o108,
+        o109,
+        o110,
+        o111,
+        o112,
+        o113,
+        o114,
+        o115,
+        o116,
+        o117,
+        o118,
+        o119,
+        o120,
+        o121,
+        o122,
+        o123,
+        o124,
+        o125,
+        o126,
+        o127,
+        o128,
+        o129,
+        o130,
+        o131,
+        o132,
+        o133,
+        o134,
+        o135,
+        o136,
+        o137,
+        o138,
+        o139,
+        o140,
+        o141,
+        o142,
+        o143,
+        o144,
+        o145,
+        o146,
+        o147,
+        o148,
+        o149,
+        o150,
+        o151,
+        o152,
+        o153,
+        o154,
+        o155,
+        o156,
+        o157,
+        o158,
+        o159,
+        o160,
+        o161,
+    ]
+}
+fn param_sensitivities_c2(
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    r_c_o: &[[f64; 3]; 3],
+    inputs: &Inputs,
+    c: &[f64; 87usize],
+) -> [f64; 162usize] {
+    let _ = (q, u, r_c_o, inputs, c);
+    let C_R_O_11 = r_c_o[0usize][0usize];
+    let C_R_O_12 = r_c_o[0usize][1usize];
+    let C_R_O_13 = r_c_o[0usize][2usize];
+    let C_R_O_21 = r_c_o[1usize][0usize];
+    let C_R_O_22 = r_c_o[1usize][1usize];
+    let C_R_O_23 = r_c_o[1usize][2usize];
+    let C_R_O_31 = r_c_o[2usize][0usize];
+    let C_R_O_32 = r_c_o[2usize][1usize];
+    let C_R_O_33 = r_c_o[2usize][2usize];
+    let c_p2_0 = c[0usize];
+    let c_p2_1 = c[1usize];
+    let c_p2_10 = c[10usize];
+    let c_p2_11 = c[11usize];
+    let c_p2_12 = c[12usize];
+    let c_p2_13 = c[13usize];
+    let c_p2_14 = c[14usize];
+    let c_p2_15 = c[15usize];
+    let c_p2_16 = c[16usize];
+    let c_p2_17 = c[17usize];
+    let c_p2_18 = c[18usize];
+    let c_p2_19 = c[19usize];
+    let c_p2_2 = c[2usize];
+    let c_p2_20 = c[20usize];
+    let c_p2_21 = c[21usize];
+    let c_p2_22 = c[22usize];
+    let c_p2_23 = c[23usize];
+    let c_p2_24 = c[24usize];
+    let c_p2_25 = c[25usize];
+    let c_p2_26 = c[26usize];
+    let c_p2_27 = c[27usize];
+    let c_p2_28 = c[28usize];
+    let c_p2_29 = c[29usize];
+    let c_p2_3 = c[3usize];
+    let c_p2_30 = c[30usize];
+    let c_p2_31 = c[31usize];
+    let c_p2_32 = c[32usize];
+    let c_p2_33 = c[33usize];
+    let c_p2_34 = c[34usize];
+    let c_p2_35 = c[35usize];
+    let c_p2_36 = c[36usize];
+    let c_p2_37 = c[37usize];
+    let c_p2_38 = c[38usize];
+    let c_p2_39 = c[39usize];
+    let c_p2_4 = c[4usize];
+    let c_p2_40 = c[40usize];
+    let c_p2_41 = c[41usize];
+    let c_p2_42 = c[42usize];
+    let c_p2_43 = c[43usize];
+    let c_p2_44 = c[44usize];
+    let c_p2_45 = c[45usize];
+    let c_p2_46 = c[46usize];
+    let c_p2_47 = c[47usize];
+    let c_p2_48 = c[48usize];
+    let c_p2_49 = c[49usize];
+    let c_p2_5 = c[5usize];
+    let c_p2_50 = c[50usize];
+    let c_p2_51 = c[51usize];
+    let c_p2_52 = c[52usize];
+    let c_p2_53 = c[53usize];
+    let c_p2_54 = c[54usize];
+    let c_p2_55 = c[55usize];
+    let c_p2_56 = c[56usize];
+    let c_p2_57 = c[57usize];
+    let c_p2_58 = c[58usize];
+    let c_p2_59 = c[59usize];
+    let c_p2_6 = c[6usize];
+    let c_p2_60 = c[60usize];
+    let c_p2_61 = c[61usize];
+    let c_p2_62 = c[62usize];
+    let c_p2_63 = c[63usize];
+    let c_p2_64 = c[64usize];
+    let c_p2_65 = c[65usize];
+    let c_p2_66 = c[66usize];
+    let c_p2_67 = c[67usize];
+    let c_p2_68 = c[68usize];
+    let c_p2_69 = c[69usize];
+    let c_p2_7 = c[7usize];
+    let c_p2_70 = c[70usize];
+    let c_p2_71 = c[71usize];
+    let c_p2_72 = c[72usize];
+    let c_p2_73 = c[73usize];
+    let c_p2_74 = c[74usize];
+    let c_p2_75 = c[75usize];
+    let c_p2_76 = c[76usize];
+    let c_p2_77 = c[77usize];
+    let c_p2_78 = c[78usize];
+    let c_p2_79 = c[79usize];
+    let c_p2_8 = c[8usize];
+    let c_p2_80 = c[80usize];
+    let c_p2_81 = c[81usize];
+    let c_p2_82 = c[82usize];
+    let c_p2_83 = c[83usize];
+    let c_p2_84 = c[84usize];
+    let c_p2_85 = c[85usize];
+    let c_p2_86 = c[86usize];
+    let c_p2_9 = c[9usize];
+    let theta_A_d = inputs.theta_A_d;
+    let theta_A_dd = inputs.theta_A_dd;
+    let theta_C_d = inputs.theta_C_d;
+    let theta_C_dd = inputs.theta_C_dd;
+    let u1 = u[0usize];
+    let u2 = u[1usize];
+    let u3 = u[2usize];
+    let u4 = u[3usize];
+    let u5 = u[4usize];
+    let u6 = u[5usize];
+    let vF_0 = inputs.vF[0usize];
+    let vF_1 = inputs.vF[1usize];
+    let vF_2 = inputs.vF[2usize];
+    let t0 = u2 * u6;
+    let t1 = u3 * u5;
+    let t0 = t1 - t0;
+    let t1 = c_p2_14 * t0;
+    let o1 = t1;
+    let t1 = c_p2_16 * t0;
+    let t2 = c_p2_0 * u5;
+    let t3 = c_p2_1 * u6;
+    let t2 = t2 + t3;
+    let t3 = t2 * t2;
+    let t4 = c_p2_2 * u5;
+    let t5 = c_p2_0 * u6;
+    let t4 = t4 + t5;
+    let t5 = t4 * t4;
+    let t3 = t3 + t5;
+    let t6 = c_p2_15 * t3;
+    let t7 = theta_A_d + u4;
+    let t8 = t2 * t7;
+    let t9 = theta_A_d * u5;
+    let t10 = c_p2_3 * t9;
+    let t11 = theta_A_d * u6;
+    let t12 = c_p2_2 * t11;
+    let t10 = t10 + t12;
+    let t12 = t10;
+    let t12 = t8 - t12;
+    let t13 = c_p2_17 * t12;
+    let t1 = t1 + t13 - t6;
+    let t6 = c_p2_20 * t0;
+    let t13 = c_p2_4 * u5;
+    let t14 = c_p2_5 * u6;
+    let t13 = t13 + t14;
+    let t14 = t13 * t13;
+    let t15 = c_p2_5 * u5;
+    let t16 = c_p2_6 * u6;
+    let t15 = t15 + t16;
+    let t16 = t15 * t15;
+    let t14 = t14 + t16;
+    let t17 = c_p2_18 * t14;
+    let t18 = u4;
+    let t18 = theta_C_d - t18;
+    let t19 = t13 * t18;
+    let t20 = theta_C_d * u5;
+    let t21 = c_p2_6 * t20;
+    let t22 = theta_C_d * u6;
+    let t23 = c_p2_7 * t22;
+    let t21 = t21 + t23;
+    let t23 = t21;
+    let t23 = t19 - t23;
+    let t24 = c_p2_19 * t23;
+    let t6 = t6 + t24 - t17;
+    let o5 = t6 - t1;
+    let t1 = C_R_O_21 * vF_0;
+    let t6 = C_R_O_22 * vF_1;
+    let t17 = C_R_O_23 * vF_2;
+    let t1 = t1 + t6 + t17;
+    let t1 = u2 - t1;
+    let t6 = c_p2_8 * u6;
+    let t6 = t1 + t6;
+    let t17 = C_R_O_11 * vF_0;
+    let t24 = C_R_O_12 * vF_1;
+    let t25 = C_R_O_13 * vF_2;
+    let t17 = t17 + t24 + t25;
+    let t17 = u1 - t17;
+    let t17 = t17 * t17;
+    let t24 = t6 * t6;
+    let t25 = C_R_O_31 * vF_0;
+    let t26 = C_R_O_32 * vF_1;
+    let t27 = C_R_O_33 * vF_2;
+    let t25 = t25 + t26 + t27;
+    let t25 = u3 - t25;
+    let t26 = c_p2_9 * u5;
+    let t26 = t25 + t26;
+    let t27 = t26 * t26;
+    let t24 = t17 + t24 + t27;
+    let t24 = sqrt(t24);
+    let t24 = c_p2_21 * t24;
+    let t6 = t6 * t24;
+    let t27 = c_p2_10 * u6;
+    let t27 = t1 + t27;
+    let t28 = t27 * t27;
+    let t29 = c_p2_11 * u5;
+    let t29 = t25 + t29;
+    let t30 = t29 * t29;
+    let t28 = t17 + t28 + t30;
+    let t28 = sqrt(t28);
+    let t28 = c_p2_22 * t28;
+    let t27 = t27 * t28;
+    let t30 = c_p2_12 * u6;
+    let t30 = t1 + t30;
+    let t31 = t30 * t30;
+    let t32 = c_p2_13 * u5;
+    let t32 = t25 + t32;
+    let t33 = t32 * t32;
+    let t31 = t17 + t31 + t33;
+    let t31 = sqrt(t31);
+    let t31 = c_p2_23 * t31;
+    let t30 = t30 * t31;
+    let t33 = c_p2_13 * u6;
+    let t33 = t1 + t33;
+    let t34 = t33 * t33;
+    let t35 = c_p2_12 * u5;
+    let t35 = t25 + t35;
+    let t36 = t35 * t35;
+    let t34 = t17 + t34 + t36;
+    let t34 = sqrt(t34);
+    let t34 = c_p2_23 * t34;
+    let t33 = t33 * t34;
+    let t36 = c_p2_11 * u6;
+    let t36 = t1 + t36;
+    let t37 = t36 * t36;
+    let t38 = c_p2_10 * u5;
+    let t38 = t25 + t38;
+    let t39 = t38 * t38;
+    let t37 = t17 + t37 + t39;
+    let t37 = sqrt(t37);
+    let t37 = c_p2_22 * t37;
+    let t36 = t36 * t37;
+    let t39 = c_p2_9 * u6;
+    let t1 = t1 + t39;
+    let t39 = t1 * t1;
+    let t40 = c_p2_8 * u5;
+    let t25 = t25 + t40;
+    let t40 = t25 * t25;
+    let t17 = t17 + t39 + t40;
+    let t17 = sqrt(t17);
+    let t17 = c_p2_21 * t17;
+    let t1 = t1 * t17;
+    let o6 = t6 + t27 + t30 + t33 + t36 + t1;
+    let t39 = u1 * u6;
+    let t40 = u3 * u4;
+    let t39 = t39 - t40;
+    let t40 = c_p2_14 * t39;
+    let o8 = t40;
+    let t40 = c_p2_0 * t39;
+    let t41 = u1 * u5;
+    let t42 = u2 * u4;
+    let t41 = t42 - t41;
+    let t42 = c_p2_1 * t41;
+    let t40 = t40 + t42;
+    let t42 = c_p2_26 * t40;
+    let t43 = t8 + t10;
+    let t44 = c_p2_24 * t43;
+    let t45 = t7 * t7;
+    let t5 = t5 + t45;
+    let t45 = c_p2_25 * t5;
+    let t42 = t42 + t44 - t45;
+    let t44 = c_p2_3 * t42;
+    let t45 = c_p2_2 * t39;
+    let t46 = c_p2_0 * t41;
+    let t45 = t45 + t46;
+    let t46 = c_p2_28 * t45;
+    let t7 = t4 * t7;
+    let t9 = c_p2_2 * t9;
+    let t11 = c_p2_0 * t11;
+    let t9 = t9 + t11;
+    let t11 = t9;
+    let t11 = t7 - t11;
+    let t47 = c_p2_27 * t11;
+    let t2 = t2 * t4;
+    let t4 = theta_A_dd + t2;
+    let t48 = c_p2_29 * t4;
+    let t46 = t46 + t47 + t48;
+    let t47 = c_p2_1 * t46;
+    let t44 = t44 + t47;
+    let t47 = c_p2_4 * t39;
+    let t48 = c_p2_5 * t41;
+    let t47 = t47 + t48;
+    let t48 = c_p2_32 * t47;
+    let t49 = t19 + t21;
+    let t50 = c_p2_30 * t49;
+    let t51 = t18 * t18;
+    let t16 = t16 + t51;
+    let t51 = c_p2_31 * t16;
+    let t48 = t48 + t50 - t51;
+    let t50 = c_p2_6 * t48;
+    let t39 = c_p2_5 * t39;
+    let t51 = c_p2_6 * t41;
+    let t39 = t39 + t51;
+    let t51 = c_p2_35 * t39;
+    let t18 = t15 * t18;
+    let t20 = c_p2_5 * t20;
+    let t22 = c_p2_6 * t22;
+    let t20 = t20 + t22;
+    let t22 = t20;
+    let t22 = t18 - t22;
+    let t52 = c_p2_33 * t22;
+    let t13 = t13 * t15;
+    let t15 = theta_C_dd + t13;
+    let t53 = c_p2_34 * t15;
+    let t51 = t51 + t52 + t53;
+    let t52 = c_p2_7 * t51;
+    let t50 = t50 + t52;
+    let o11 = t50 + t44;
+    let t24 = t26 * t24;
+    let t26 = t29 * t28;
+    let t28 = t32 * t31;
+    let t29 = t35 * t34;
+    let t31 = t38 * t37;
+    let t17 = t25 * t17;
+    let o12 = t24 + t26 + t28 + t29 + t31 + t17;
+    let t25 = c_p2_14 * t41;
+    let o15 = t25;
+    let t25 = c_p2_2 * t42;
+    let t32 = c_p2_3 * t46;
+    let t25 = t25 + t32;
+    let t32 = c_p2_7 * t48;
+    let t34 = c_p2_4 * t51;
+    let t32 = t32 + t34;
+    let o17 = t32 + t25;
+    let t25 = c_p2_29 * t45;
+    let t32 = c_p2_36 * t11;
+    let t34 = c_p2_38 * t4;
+    let t2 = theta_A_dd + t2;
+    let t2 = c_p2_37 * t2;
+    let t2 = t2 + t25 + t32 + t34;
+    let t25 = c_p2_34 * t39;
+    let t32 = c_p2_39 * t22;
+    let t34 = c_p2_40 * t15;
+    let t13 = theta_C_dd + t13;
+    let t13 = c_p2_41 * t13;
+    let t13 = t13 + t25 + t32 + t34;
+    let o23 = t13 - t2;
+    let t2 = c_p2_9 * t24;
+    let t13 = c_p2_11 * t26;
+    let t24 = c_p2_13 * t28;
+    let t25 = c_p2_12 * t29;
+    let t26 = c_p2_10 * t31;
+    let t17 = c_p2_8 * t17;
+    let o24 = t2 + t13 + t24 + t25 + t26 + t17;
+    let t2 = c_p2_42 * u4 * u6;
+    let o28 = t2;
+    let t2 = c_p2_46 * t7;
+    let t7 = c_p2_47 * t9;
+    let t9 = c_p2_45 * t45;
+    let t11 = c_p2_44 * t11;
+    let t4 = c_p2_43 * t4;
+    let t2 = t2 + t7 + t9 + t11 + t4;
+    let t4 = c_p2_3 * t2;
+    let t7 = c_p2_52 * t8;
+    let t8 = c_p2_53 * t10;
+    let t9 = c_p2_51 * t0;
+    let t10 = c_p2_24 * t40;
+    let t11 = c_p2_54 * t12;
+    let t12 = c_p2_49 * t43;
+    let t3 = c_p2_50 * t3;
+    let t5 = c_p2_48 * t5;
+    let t3 = t3 + t5;
+    let t3 = t7 + t8 + t9 + t10 + t11 + t12 - t3;
+    let t5 = c_p2_1 * t3;
+    let t4 = t4 + t5;
+    let t5 = c_p2_58 * t18;
+    let t7 = c_p2_59 * t20;
+    let t8 = c_p2_57 * t39;
+    let t9 = c_p2_55 * t22;
+    let t10 = c_p2_56 * t15;
+    let t5 = t5 + t7 + t8 + t9 + t10;
+    let t7 = c_p2_6 * t5;
+    let t0 = c_p2_19 * t0;
+    let t8 = c_p2_62 * t19;
+    let t9 = c_p2_63 * t21;
+    let t10 = c_p2_30 * t47;
+    let t11 = c_p2_61 * t23;
+    let t12 = c_p2_65 * t49;
+    let t13 = c_p2_60 * t14;
+    let t14 = c_p2_64 * t16;
+    let t13 = t13 + t14;
+    let t0 = t0 + t8 + t9 + t10 + t11 + t12 - t13;
+    let t8 = c_p2_7 * t0;
+    let t7 = t7 + t8;
+    let o29 = t7 + t4;
+    let t4 = c_p2_8 * t6;
+    let t6 = c_p2_10 * t27;
+    let t7 = c_p2_12 * t30;
+    let t8 = c_p2_13 * t33;
+    let t9 = c_p2_11 * t36;
+    let t1 = c_p2_9 * t1;
+    let o30 = t4 + t6 + t7 + t8 + t9 + t1;
+    let t1 = c_p2_66 * u4 * u5;
+    let o34 = t1;
+    let t1 = c_p2_2 * t2;
+    let t2 = c_p2_3 * t3;
+    let t1 = t1 + t2;
+    let t2 = c_p2_7 * t5;
+    let t0 = c_p2_4 * t0;
+    let t0 = t2 + t0;
+    let o35 = t0 + t1;
+    let o0 = 0.0;
+    let o2 = 0.0;
+    let o3 = 0.0;
+    let o4 = 0.0;
+    let o7 = 0.0;
+    let o9 = 0.0;
+    let o10 = 0.0;
+    let o13 = 0.0;
+    let o14 = 0.0;
+    let o16 = 0.0;
+    let o18 = 0.0;
+    let o19 = 0.0;
+    let o20 = 0.0;
+    let o21 = 0.0;
+    let o22 = 0.0;
+    let o25 = 0.0;
+    let o26 = 0.0;
+    let o27 = 0.0;
+    let o31 = 0.0;
+    let o32 = 0.0;
+    let o33 = 0.0;
+    let o36 = 0.0;
+    let o37 = 0.0;
+    let o38 = 0.0;
+    let o39 = 0.0;
+    let o40 = 0.0;
+    let o41 = 0.0;
+    let o42 = 0.0;
+    let o43 = 0.0;
+    let o44 = 0.0;
+    let o45 = 0.0;
+    let o46 = 0.0;
+    let o47 = 0.0;
+    let o48 = 0.0;
+    let o49 = 0.0;
+    let o50 = 0.0;
+    let o51 = 0.0;
+    let o52 = 0.0;
+    let o53 = 0.0;
+    let o54 = 0.0;
+    let o55 = 0.0;
+    let o56 = 0.0;
+    let o57 = c_p2_67;
+    let o58 = 0.0;
+    let o59 = 0.0;
+    let o60 = 0.0;
+    let o61 = 0.0;
+    let o62 = 0.0;
+    let o63 = 0.0;
+    let o64 = 0.0;
+    let o65 = 0.0;
+    let o66 = 0.0;
+    let o67 = 0.0;
+    let o68 = 0.0;
+    let o69 = 0.0;
+    let o70 = 0.0;
+    let o71 = 0.0;
+    let o72 = 0.0;
+    let o73 = 0.0;
+    let o74 = 0.0;
+    let o75 = 0.0;
+    let o76 = 0.0;
+    let o77 = 0.0;
+    let o78 = 0.0;
+    let o79 = 0.0;
+    let o80 = 0.0;
+    let o81 = 0.0;
+    let o82 = 0.0;
+    let o83 = 0.0;
+    let o84 = c_p2_67;
+    let o85 = 0.0;
+    let o86 = 0.0;
+    let o87 = 0.0;
+    let o88 = 0.0;
+    let o89 = 0.0;
+    let o90 = 0.0;
+    let o91 = 0.0;
+    let o92 = 0.0;
+    let o93 = 0.0;
+    let o94 = 0.0;
+    let o95 = 0.0;
+    let o96 = 0.0;
+    let o97 = 0.0;
+    let o98 = 0.0;
+    let o99 = 0.0;
+    let o100 = 0.0;
+    let o101 = 0.0;
+    let o102 = 0.0;
+    let o103 = 0.0;
+    let o104 = 0.0;
+    let o105 = 0.0;
+    let o106 = 0.0;
+    let o107 = 0.0;
+    let o108 = 0.0;
+    let o109 = 0.0;
+    let o110 = c_p2_67;
+    let o111 = 0.0;
+    let o112 = 0.0;
+    let o113 = 0.0;
+    let o114 = 0.0;
+    let o115 = 0.0;
+    let o116 = 0.0;
+    let o117 = 0.0;
+    let o118 = 0.0;
+    let o119 = 0.0;
+    let o120 = 0.0;
+    let o121 = 0.0;
+    let o122 = 0.0;
+    let o123 = 0.0;
+    let o124 = 0.0;
+    let o125 = 0.0;
+    let o126 = 0.0;
+    let o127 = 0.0;
+    let o128 = 0.0;
+    let o129 = 0.0;
+    let o130 = 0.0;
+    let o131 = 0.0;
+    let o132 = 0.0;
+    let o133 = 0.0;
+    let o134 = 0.0;
+    let o135 = 0.0;
+    let o136 = 0.0;
+    let o137 = 0.0;
+    let o138 = c_p2_68;
+    let o139 = 0.0;
+    let o140 = c_p2_68;
+    let o141 = c_p2_69;
+    let o142 = 0.0;
+    let o143 = 0.0;
+    let o144 = 0.0;
+    let o145 = c_p2_70;
+    let o146 = c_p2_71;
+    let o147 = c_p2_72;
+    let o148 = c_p2_73;
+    let o149 = c_p2_74;
+    let o150 = c_p2_75;
+    let o151 = c_p2_76;
+    let o152 = c_p2_77;
+    let o153 = c_p2_78;
+    let o154 = c_p2_79;
+    let o155 = c_p2_80;
+    let o156 = c_p2_81;
+    let o157 = c_p2_82;
+    let o158 = c_p2_83;
+    let o159 = c_p2_84;
+    let o160 = c_p2_85;
+    let o161 = c_p2_86;
+    let o1 = -o1;
+    let o8 = -o8;
+    let o15 = -o15;
+    let o28 = -o28;
+    let o34 = -o34;
+    [
+        o0,
+        o1,
+        o2,
+        o3,
+        o4,
+        o5,
+        o6,
+        o7,
+        o8,
+        o9,
+        o10,
+        o11,
+        o12,
+        o13,
+        o14,
+        o15,
+        o16,
+        o17,
+        o18,
+        o19,
+        o20,
+        o21,
+        o22,
+        o23,
+        o24,
+        o25,
+        o26,
+        o27,
+        o28,
+        o29,
+        o30,
+        o31,
+        o32,
+        o33,
+        o34,
+        o35,
+        o36,
+        o37,
+        o38,
+        o39,
+        o40,
+        o41,
+        o42,
+        o43,
+        o44,
+        o45,
+        o46,
+        o47,
+        o48,
+        o49,
+        o50,
+        o51,
+        o52,
+        o53,
+        o54,
+        o55,
+        o56,
+        o57,
+        o58,
+        o59,
+        o60,
+        o61,
+        o62,
+        o63,
+        o64,
+        o65,
+        o66,
+        o67,
+        o68,
+        o69,
+        o70,
+        o71,
+        o72,
+        o73,
+        o74,
+        o75,
+        o76,
+        o77,
+        o78,
+        o79,
+        o80,
+        o81,
+        o82,
+        o83,
+        o84,
+        o85,
+        o86,
+        o87,
+        o88,
+        o89,
+        o90,
+        o91,
+        o92,
+        o93,
+        o94,
+        o95,
+        o96,
+        o97,
+        o98,
+        o99,
+        o100,
+        o101,
+        o102,
+        o103,
+        o104,
+        o105,
+        o106,
+        o107,
+        o108,
+        o109,
+        o110,
+        o111,
+        o112,
+        o113,
+        o114,
+        o115,
+        o116,
+        o117,
+        o118,
+        o119,
+        o120,
+        o121,
+        o122,
+        o123,
+        o124,
+        o125,
+        o126,
+        o127,
+        o128,
+        o129,
+        o130,
+        o131,
+        o132,
+        o133,
+        o134,
+        o135,
+        o136,
+        o137,
+        o138,
+        o139,
+        o140,
+        o141,
+        o142,
+        o143,
+        o144,
+        o145,
+        o146,
+        o147,
+        o148,
+        o149,
+        o150,
+        o151,
+        o152,
+        o153,
+        o154,
+        o155,
+        o156,
+        o157,
+        o158,
+        o159,
+        o160,
+        o161,
+    ]
+}
+/// The partial derivatives of `f` and `M` with respect to [`SENSITIVITY_PARAMS`] at
+/// `(q, u, inputs)` ([`ParamSensitivities`]), from the parameters
+/// ([`SensitivityConfiguration::param_sensitivities`] reuses its parts).
+pub fn param_sensitivities(
+    q: &[f64; NQ],
+    u: &[f64; NU],
+    inputs: &Inputs,
+    p: &Params,
+) -> ParamSensitivities {
+    SensitivityCoefficients::new(p)
+        .configuration(inputs)
+        .param_sensitivities(q, u, inputs)
+}
+/// `D[i][j] = d p_i / d p_j` for `p_i`, `p_j` in [`SENSITIVITY_PARAMS`]: how the
+/// resolved parameters move with the given ones ([`Params::from_partial`]). Column
+/// `j` is a step in parameter `j` set to its value, every derived parameter that
+/// was not given following its formula (a step in `rho` moves `m1..m6`, `m_rov`);
+/// for a derived parameter `j` that was not given, the step sets it free.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParamChain {
+    d: [[f64; NS]; NS],
+}
+impl ParamChain {
+    /// The chain of the parameters `p`, resolved from those with `given[i]` true
+    /// (in [`Params::NAMES`] order; a derived parameter given is independent).
+    pub fn new(given: &[bool; Params::COUNT], p: &Params) -> ParamChain {
+        let _ = (given, p);
+        let mut d = [[0.0; NS]; NS];
+        for t in 0..NS {
+            d[t][t] = 1.0;
+        }
+        if !given[16usize] {
+            for t in 0..NS {
+                if t != 1usize {
+                    d[1usize][t] = 0.0
+                        + (0.25 * core::f64::consts::PI * (p.d1 * p.d1) * p.l1)
+                            * d[0usize][t];
+                }
+            }
+        }
+        if !given[17usize] {
+            for t in 0..NS {
+                if t != 2usize {
+                    d[2usize][t] = 0.0
+                        + (0.25 * core::f64::consts::PI * (p.d2 * p.d2) * p.l2)
+                            * d[0usize][t];
+                }
+            }
+        }
+        if !given[18usize] {
+            for t in 0..NS {
+                if t != 3usize {
+                    d[3usize][t] = 0.0
+                        + (0.25 * core::f64::consts::PI * (p.d3 * p.d3) * p.l3)
+                            * d[0usize][t];
+                }
+            }
+        }
+        if !given[19usize] {
+            for t in 0..NS {
+                if t != 4usize {
+                    d[4usize][t] = 0.0
+                        + (0.25 * core::f64::consts::PI * (p.d4 * p.d4) * p.l4)
+                            * d[0usize][t];
+                }
+            }
+        }
+        if !given[20usize] {
+            for t in 0..NS {
+                if t != 5usize {
+                    d[5usize][t] = 0.0
+                        + (0.25 * core::f64::consts::PI * (p.d5 * p.d5) * p.l5)
+                            * d[0usize][t];
+                }
+            }
+        }
+        if !given[21usize] {
+            for t in 0..NS {
+                if t != 6usize {
+                    d[6usize][t] = 0.0
+                        + (0.25 * core::f64::consts::PI * (p.d6 * p.d6) * p.l6)
+                            * d[0usize][t];
+                }
+            }
+        }
+        if !given[22usize] {
+            for t in 0..NS {
+                if t != 7usize {
+                    d[7usize][t] = 0.0
+                        + (1.3333333333333333 * core::f64::consts::PI * p.b
+                            * (p.a * p.a)) * d[0usize][t];
+                }
+            }
+        }
+        ParamChain { d }
+    }
+    /// `D` as `d[i][j]`.
+    pub fn matrix(&self) -> &[[f64; NS]; NS] {
+        &self.d
+    }
+    /// The total derivatives from the partial ones: `df/dp . D`, `dM/dp . D`.
+    pub fn total(&self, s: &ParamSensitivities) -> ParamSensitivities {
+        let mut out = ParamSensitivities {
+            df_dp: [[0.0; NS]; NU],
+            dm_dp: [[[0.0; NU]; NU]; NS],
+        };
+        for t in 0..NS {
+            for i in 0..NS {
+                let w = self.d[i][t];
+                if w == 0.0 {
+                    continue;
+                }
+                for r in 0..NU {
+                    out.df_dp[r][t] += s.df_dp[r][i] * w;
+                    for c in 0..NU {
+                        out.dm_dp[t][r][c] += s.dm_dp[i][r][c] * w;
+                    }
+                }
+            }
+        }
+        out
+    }
+}
 /// This model as a [`crate::model::Vehicle`]: for code generic over models.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Model;
@@ -35279,6 +43968,11 @@ impl crate::model::Vehicle for Model {
     type Coefficients = Coefficients;
     type Configuration = Configuration;
     type Jacobians = Jacobians;
+    type SensitivityCoefficients = SensitivityCoefficients;
+    type SensitivityConfiguration = SensitivityConfiguration;
+    type Sensitivities = ParamSensitivities;
+    type ParamChain = ParamChain;
+    const SENSITIVITY_PARAMS: &'static [usize] = &SENSITIVITY_INDEX;
     fn params(values: &[Option<f64>]) -> Params {
         let mut v = [None; 33usize];
         for (slot, x) in v.iter_mut().zip(values) {
@@ -35350,5 +44044,38 @@ impl crate::model::Vehicle for Model {
     }
     fn jacobians(q: &[f64; 6], u: &[f64; 6], inputs: &Inputs, p: &Params) -> Jacobians {
         jacobians(q, u, inputs, p)
+    }
+    fn sensitivity_coefficients(p: &Params) -> SensitivityCoefficients {
+        SensitivityCoefficients::new(p)
+    }
+    fn sensitivity_configuration(
+        inputs: &Inputs,
+        k: &SensitivityCoefficients,
+    ) -> SensitivityConfiguration {
+        SensitivityConfiguration::new(inputs, k)
+    }
+    fn sensitivity_is_for(c: &SensitivityConfiguration, inputs: &Inputs) -> bool {
+        c.is_for(inputs)
+    }
+    fn param_sensitivities_in(
+        c: &SensitivityConfiguration,
+        q: &[f64; 6],
+        u: &[f64; 6],
+        inputs: &Inputs,
+    ) -> ParamSensitivities {
+        c.param_sensitivities(q, u, inputs)
+    }
+    fn param_chain(given: &[bool], p: &Params) -> ParamChain {
+        let mut g = [false; 33usize];
+        for (slot, x) in g.iter_mut().zip(given) {
+            *slot = *x;
+        }
+        ParamChain::new(&g, p)
+    }
+    fn total_sensitivities(
+        chain: &ParamChain,
+        s: &ParamSensitivities,
+    ) -> ParamSensitivities {
+        chain.total(s)
     }
 }
