@@ -40,6 +40,7 @@ mod json;
 mod layers;
 mod model_change;
 mod python;
+mod reach;
 mod steps;
 mod tutorial;
 mod vendored;
@@ -644,8 +645,12 @@ fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
     python_steps(s)?;
     s.run("FMUs: FMPy and a C importer (dev build)", fmu::check)?;
     // The generated crate as a user vendors it: copied out of the workspace, built with
-    // `std` and on bare metal (`libm`), and the bare-metal math tested against `std`'s.
-    s.run("maarco-generated vendored (std, libm)", vendored_check)?;
+    // `std` and on bare metal (`libm`), the bare-metal math tested against `std`'s, and
+    // refused with neither feature.
+    s.run(
+        "maarco-generated vendored (std, libm, neither)",
+        vendored_check,
+    )?;
     s.run("browser test", || {
         if let Some(install) = chromium.as_mut() {
             install.wait()?;
