@@ -212,12 +212,8 @@ fn example_in_the_docs(j: &Value, truth: &[(&str, f64)], svg: &Path) {
             )
         })
         .collect();
-    table.push_str(&format!(
-        "\nConverged in {} iterations ({} runs with sensitivities); residual RMS: {}.\n",
-        j["iterations"],
-        j["evaluations"],
-        rms.join(", ")
-    ));
+    // No iteration counts: they follow the last bits of the generated arithmetic.
+    table.push_str(&format!("\nConverged; residual RMS: {}.\n", rms.join(", ")));
     let doc_path = root.join("docs/identification.md");
     let doc = std::fs::read_to_string(&doc_path).expect("docs/identification.md");
     let (start, end) = ("<!-- fit-example:start -->\n", "<!-- fit-example:end -->");
