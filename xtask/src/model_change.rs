@@ -20,7 +20,12 @@
 //!   and moves the rover as expected (more slowly with axial drag, further with a forward
 //!   `F_ext`, exactly as before with both neutral);
 //! - no file of the scratch copy but the model file and what `cargo xtask regenerate`
-//!   writes ([`MAY_DIFFER`]) differs from the workspace.
+//!   writes ([`MAY_DIFFER`]) differs from the workspace;
+//! - the diff reads as the edit (issue 22): no generated module or snapshot of a model
+//!   of another model file changed, and in the edited models' snapshots only lines the
+//!   edit reaches ([`crate::reach`]: the new forces, the sums they join, the entries of
+//!   `f` and of the Jacobians that read them); the changed-line count of every changed
+//!   file is printed.
 //!
 //! Nothing else is edited, so the check fails if anything else would have needed an edit;
 //! and the page fails it if it no longer says what the code does.
@@ -39,6 +44,7 @@
 use crate::json::{self, Value};
 use crate::steps::Steps;
 use crate::tutorial::{self, Step};
+use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -138,7 +144,7 @@ fn check_timed(root: &Path, clock: &mut Clock) -> Result<(), String> {
         )
         .map_err(|e| format!("{e} (the tutorial must run the changed `maarco`)"))
     })?;
-    let models = clock.stage("list the models of the model file", || {
+    let (models, others) = clock.stage("list the models of the model file", || {
         models_of_the_model_file(&generator_target.join(profile).join("maarco-generate"))
     })?;
     clock.stage("compare the files", || {
@@ -158,7 +164,7 @@ fn check_timed(root: &Path, clock: &mut Clock) -> Result<(), String> {
                 return Err(format!("the generator did not change {p}"));
             }
         }
-        Ok(())
+        review_diff(root, &ws, &changed, &models, &others)
     })?;
     clock.stage("build the workspace's maarco (dev)", || {
         build(root, &target, &["-p", "maarco-cli", "--bin", "maarco"])?;
@@ -190,6 +196,96 @@ fn check_timed(root: &Path, clock: &mut Clock) -> Result<(), String> {
     Ok(())
 }
 
+/// The edit's diff as a reviewer reads it (issue 22): the changed-line count of
+/// every changed file; no file of a model the edit does not touch changed; and
+/// in the edited models' snapshots only the lines the edit reaches
+/// ([`crate::reach`]).
+fn review_diff(
+    root: &Path,
+    ws: &Path,
+    changed: &[String],
+    models: &[String],
+    others: &[String],
+) -> Result<(), String> {
+    let of_model = |p: &str, m: &str| {
+        p == format!("generated/src/{m}.rs")
+            || p.strip_prefix(&format!("generator/tests/snapshots/equations__{m}_"))
+                .is_some_and(|f| SNAPSHOT_FUNCTIONS.iter().any(|s| f == format!("{s}.snap")))
+    };
+    eprintln!("model-change-check: changed lines (added + removed) per file:");
+    for p in changed {
+        let (added, removed) = line_diff(&root.join(p), &ws.join(p))?;
+        eprintln!("  {:>6} +{added} -{removed}  {p}", added + removed);
+    }
+    let untouched: Vec<&String> = changed
+        .iter()
+        .filter(|p| others.iter().any(|m| of_model(p, m)))
+        .collect();
+    if !untouched.is_empty() {
+        return Err(format!(
+            "files of models the edit does not touch changed: {untouched:?} (a model's files must depend on its model file alone)"
+        ));
+    }
+    let mut problems = Vec::new();
+    for m in models {
+        let read = |dir: &Path| -> Result<BTreeMap<String, String>, String> {
+            let mut out = BTreeMap::new();
+            for f in SNAPSHOT_FUNCTIONS {
+                let p = format!("generator/tests/snapshots/equations__{m}_{f}.snap");
+                if let Ok(t) = fs::read_to_string(dir.join(&p)) {
+                    out.insert(p, t);
+                }
+            }
+            Ok(out)
+        };
+        problems.extend(crate::reach::unreachable(&read(root)?, &read(ws)?));
+    }
+    if problems.is_empty() {
+        return Ok(());
+    }
+    let n = problems.len();
+    problems.truncate(20);
+    Err(format!(
+        "{n} snapshot lines changed that the edit cannot reach (noise a reviewer must read past), first {}:\n  {}",
+        problems.len(),
+        problems.join("\n  ")
+    ))
+}
+
+/// The functions a model's snapshots are of (`equations__MODEL_FUNCTION.snap`).
+const SNAPSHOT_FUNCTIONS: [&str; 4] = ["mass_matrix", "forcing", "kinematics", "jacobians"];
+
+/// Lines added and removed from `a` to `b`, as `git diff --numstat` counts them.
+fn line_diff(a: &Path, b: &Path) -> Result<(u64, u64), String> {
+    let null = Path::new("/dev/null");
+    let side = |p: &Path| {
+        if p.exists() {
+            p.to_path_buf()
+        } else {
+            null.to_path_buf()
+        }
+    };
+    let mut c = Command::new("git");
+    c.args(["diff", "--no-index", "--numstat", "--"])
+        .arg(side(a))
+        .arg(side(b));
+    let out = c
+        .output()
+        .map_err(|e| format!("cannot run git diff: {e}"))?;
+    let text = String::from_utf8_lossy(&out.stdout);
+    let mut it = text.split_whitespace();
+    match (it.next().map(str::parse), it.next().map(str::parse)) {
+        (Some(Ok(x)), Some(Ok(y))) => Ok((x, y)),
+        _ if text.is_empty() && out.status.success() => Ok((0, 0)),
+        _ => Err(format!(
+            "git diff --numstat {} {}: {text}{}",
+            a.display(),
+            b.display(),
+            String::from_utf8_lossy(&out.stderr)
+        )),
+    }
+}
+
 /// The steps of the tutorial, which must edit the model file once and nothing else.
 fn tutorial_steps(root: &Path) -> Result<Vec<Step>, String> {
     let path = root.join(TUTORIAL);
@@ -208,8 +304,9 @@ fn tutorial_steps(root: &Path) -> Result<Vec<Step>, String> {
 }
 
 /// The models built from [`MODEL_FILE`], as the generator's registry lists them
-/// (`maarco-generate models`: one `NAME FILE` line each): the xtask keeps no list.
-fn models_of_the_model_file(exe: &Path) -> Result<Vec<String>, String> {
+/// (`maarco-generate models`: one `NAME FILE` line each; the xtask keeps no list),
+/// and the models of other model files.
+fn models_of_the_model_file(exe: &Path) -> Result<(Vec<String>, Vec<String>), String> {
     let mut c = Command::new(exe);
     c.arg("models").env("SYMBOLICA_HIDE_BANNER", "1");
     let lock = crate::symbolica_lock()?;
@@ -218,9 +315,9 @@ fn models_of_the_model_file(exe: &Path) -> Result<Vec<String>, String> {
         .map_err(|e| format!("cannot run {}: {e}", exe.display()))?;
     drop(lock);
     let text = String::from_utf8_lossy(&out.stdout);
-    let models: Vec<String> = text
-        .lines()
-        .filter_map(|l| l.split_once(' '))
+    let all: Vec<(&str, &str)> = text.lines().filter_map(|l| l.split_once(' ')).collect();
+    let models: Vec<String> = all
+        .iter()
         .filter(|(_, file)| *file == MODEL_FILE)
         .map(|(name, _)| name.to_string())
         .collect();
@@ -231,7 +328,12 @@ fn models_of_the_model_file(exe: &Path) -> Result<Vec<String>, String> {
             out.status
         ));
     }
-    Ok(models)
+    let others = all
+        .iter()
+        .filter(|(_, file)| *file != MODEL_FILE)
+        .map(|(name, _)| name.to_string())
+        .collect();
+    Ok((models, others))
 }
 
 /// Copy the workspace at `from` to `to`: every file but `.git` and any `target`
