@@ -33,23 +33,27 @@ pub mod maarco_strip;
 pub mod pendulum2;
 #[rustfmt::skip]
 pub mod pendulum4;
+#[rustfmt::skip]
+pub mod maarco_kirchhoff;
 
 /// Every model of this crate.
-pub const MODELS: [&model::ModelInfo; 4] = [
+pub const MODELS: [&model::ModelInfo; 5] = [
     &maarco::INFO,
     &maarco_strip::INFO,
     &pendulum2::INFO,
     &pendulum4::INFO,
+    &maarco_kirchhoff::INFO,
 ];
 
 /// The vehicle models (those implementing [`model::Vehicle`]), by name.
-pub const VEHICLES: [&str; 2] = ["maarco", "maarco_strip"];
+pub const VEHICLES: [&str; 3] = ["maarco", "maarco_strip", "maarco_kirchhoff"];
 
 /// Run `visitor` with the vehicle model called `name`; `None` when there is no such model.
 pub fn with_vehicle<V: model::VehicleVisitor>(name: &str, visitor: V) -> Option<V::Output> {
     match name {
         "maarco" => Some(visitor.visit::<maarco::Model>()),
         "maarco_strip" => Some(visitor.visit::<maarco_strip::Model>()),
+        "maarco_kirchhoff" => Some(visitor.visit::<maarco_kirchhoff::Model>()),
         _ => None,
     }
 }

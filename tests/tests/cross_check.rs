@@ -1,11 +1,12 @@
-//! Cross-check of the generated vehicle models (`maarco_generated::maarco` and
-//! `maarco_generated::maarco_strip`, the point and strip drag laws of docs/model.md) against
-//! the independent numeric reference, at every API level.
+//! Cross-check of the generated vehicle models (`maarco_generated::maarco`,
+//! `maarco_generated::maarco_strip` and `maarco_generated::maarco_kirchhoff`: the point and
+//! strip drag laws and the Kirchhoff added mass of docs/model.md) against the independent
+//! numeric reference, at every API level.
 //!
 //! Tolerance: max |generated - reference| over the entries of a vector or matrix, divided
 //! by the max-abs entry of that vector or matrix, must be at most 1e-9.
 //!
-//! The same tests run for both models (`cross_check!` below); values cross between the
+//! The same tests run for every model (`cross_check!` below); values cross between the
 //! generated structs and the reference's by name (the generated metadata on one side, the
 //! reference's own name lists on the other), so a renamed or reordered field shows.
 
@@ -574,3 +575,4 @@ macro_rules! cross_check {
 
 cross_check!(maarco, DragLaw::Point);
 cross_check!(maarco_strip, DragLaw::Strip);
+cross_check!(maarco_kirchhoff, DragLaw::Kirchhoff);

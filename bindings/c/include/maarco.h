@@ -200,6 +200,67 @@ typedef struct maarco_workspace maarco_workspace;
 #define MAARCO_MAARCO_STRIP_INPUT_aF_z 21 /* [m/s^2] flow acceleration, O-components, z component; default 0 */
 #define MAARCO_MAARCO_STRIP_CONFIGURATION_INPUT_COUNT 4 /* x_p, y_p, theta_A, theta_C */
 
+/* Model maarco_kirchhoff: MAARCO amphibious rover, underwater dynamics (Kane's method, docs/model.md), point drag forces (27), added mass as the fluid's impulse with Munk's moment (Kirchhoff, docs/model.md section 13). */
+#define MAARCO_MODEL_MAARCO_KIRCHHOFF 2 /* maarco_model_at index */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_COUNT 33
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_rho 0 /* [kg/m^3] water density; default 998.2, positive */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_g 1 /* [m/s^2] gravitational acceleration; default 9.81, non-negative */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_d1 2 /* [m] diameter of body L1 (left arm link); default 0.0127, positive */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_d2 3 /* [m] diameter of body L2 (left arm helical drive); default 0.0635, positive */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_d3 4 /* [m] diameter of body L3 (left arm link); default 0.0127, positive */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_d4 5 /* [m] diameter of body L4 (right arm link); default 0.0127, positive */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_d5 6 /* [m] diameter of body L5 (right arm helical drive); default 0.0635, positive */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_d6 7 /* [m] diameter of body L6 (right arm link); default 0.0127, positive */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_l1 8 /* [m] length of body L1 (left arm link); default 0.254, positive */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_l2 9 /* [m] length of body L2 (left arm helical drive); default 0.3175, positive */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_l3 10 /* [m] length of body L3 (left arm link); default 0.254, positive */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_l4 11 /* [m] length of body L4 (right arm link); default 0.254, positive */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_l5 12 /* [m] length of body L5 (right arm helical drive); default 0.3175, positive */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_l6 13 /* [m] length of body L6 (right arm link); default 0.254, positive */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_b 14 /* [m] chassis semi-major axis along i_R, (d1/2 + l2 + d3/2)/2; default = 1/2*(1/2*d1+1/2*d3+l2), positive */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_a 15 /* [m] chassis semi-minor axis along j_R, k_R, b/2; default = 1/2*b, positive */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_m1 16 /* [kg] mass of body L1, rho pi (d1/2)^2 l1; default = 1/4*pi*rho*d1^2*l1, positive */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_m2 17 /* [kg] mass of body L2, rho pi (d2/2)^2 l2; default = 1/4*pi*rho*d2^2*l2, positive */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_m3 18 /* [kg] mass of body L3, rho pi (d3/2)^2 l3; default = 1/4*pi*rho*d3^2*l3, positive */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_m4 19 /* [kg] mass of body L4, rho pi (d4/2)^2 l4; default = 1/4*pi*rho*d4^2*l4, positive */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_m5 20 /* [kg] mass of body L5, rho pi (d5/2)^2 l5; default = 1/4*pi*rho*d5^2*l5, positive */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_m6 21 /* [kg] mass of body L6, rho pi (d6/2)^2 l6; default = 1/4*pi*rho*d6^2*l6, positive */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_m_rov 22 /* [kg] chassis mass, rho (4/3) pi a^2 b; default = 4/3*pi*rho*b*a^2, positive */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_m_px 23 /* [kg] x-direction sliding mass; default 0.5, non-negative */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_m_py 24 /* [kg] y-direction sliding mass; default 0.5, non-negative */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_CD_basic 25 /* [-] cylinder cross-flow drag coefficient; default 1.1, non-negative */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_CA0 26 /* [-] ellipsoid axial drag coefficient; default 0.25, non-negative */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_Cdn 27 /* [-] ellipsoid cross-flow drag coefficient; default 1.2, non-negative */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_cm_x 28 /* [-] chassis added-mass coefficient along i_R; default 0.225, non-negative */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_cm_y 29 /* [-] chassis added-mass coefficient along j_R; default 0.7, non-negative */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_cm_z 30 /* [-] chassis added-mass coefficient along k_R; default 0.7, non-negative */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_cI 31 /* [-] chassis added-inertia coefficient; default 0.225, non-negative */
+#define MAARCO_MAARCO_KIRCHHOFF_PARAM_k_add 32 /* [-] cylinder added-mass factor (43); default 0.25, non-negative */
+#define MAARCO_MAARCO_KIRCHHOFF_INPUT_COUNT 22
+#define MAARCO_MAARCO_KIRCHHOFF_INPUT_T2 0 /* [N] net thrust of drive 2 (left arm) along +i_R; default 0 */
+#define MAARCO_MAARCO_KIRCHHOFF_INPUT_T5 1 /* [N] net thrust of drive 5 (right arm) along +i_R; default 0 */
+#define MAARCO_MAARCO_KIRCHHOFF_INPUT_B2 2 /* [N] net ballast buoyancy of drive 2 (left arm) along +k_O; default 0 */
+#define MAARCO_MAARCO_KIRCHHOFF_INPUT_B5 3 /* [N] net ballast buoyancy of drive 5 (right arm) along +k_O; default 0 */
+#define MAARCO_MAARCO_KIRCHHOFF_INPUT_x_p 4 /* [m] x-direction sliding-mass position along i_R; default 0 */
+#define MAARCO_MAARCO_KIRCHHOFF_INPUT_x_p_d 5 /* [m/s] rate of x_p; default 0 */
+#define MAARCO_MAARCO_KIRCHHOFF_INPUT_x_p_dd 6 /* [m/s^2] second derivative of x_p; default 0 */
+#define MAARCO_MAARCO_KIRCHHOFF_INPUT_y_p 7 /* [m] y-direction sliding-mass position along j_R; default 0 */
+#define MAARCO_MAARCO_KIRCHHOFF_INPUT_y_p_d 8 /* [m/s] rate of y_p; default 0 */
+#define MAARCO_MAARCO_KIRCHHOFF_INPUT_y_p_dd 9 /* [m/s^2] second derivative of y_p; default 0 */
+#define MAARCO_MAARCO_KIRCHHOFF_INPUT_theta_A 10 /* [rad] left arm angle (the A-B arm, drive 2); default 1.5707963267948966 */
+#define MAARCO_MAARCO_KIRCHHOFF_INPUT_theta_A_d 11 /* [rad/s] rate of theta_A; default 0 */
+#define MAARCO_MAARCO_KIRCHHOFF_INPUT_theta_A_dd 12 /* [rad/s^2] second derivative of theta_A; default 0 */
+#define MAARCO_MAARCO_KIRCHHOFF_INPUT_theta_C 13 /* [rad] right arm angle (the C-D arm, drive 5); default 1.5707963267948966 */
+#define MAARCO_MAARCO_KIRCHHOFF_INPUT_theta_C_d 14 /* [rad/s] rate of theta_C; default 0 */
+#define MAARCO_MAARCO_KIRCHHOFF_INPUT_theta_C_dd 15 /* [rad/s^2] second derivative of theta_C; default 0 */
+#define MAARCO_MAARCO_KIRCHHOFF_INPUT_vF_x 16 /* [m/s] flow velocity, O-components, x component; default 0 */
+#define MAARCO_MAARCO_KIRCHHOFF_INPUT_vF_y 17 /* [m/s] flow velocity, O-components, y component; default 0 */
+#define MAARCO_MAARCO_KIRCHHOFF_INPUT_vF_z 18 /* [m/s] flow velocity, O-components, z component; default 0 */
+#define MAARCO_MAARCO_KIRCHHOFF_INPUT_aF_x 19 /* [m/s^2] flow acceleration, O-components, x component; default 0 */
+#define MAARCO_MAARCO_KIRCHHOFF_INPUT_aF_y 20 /* [m/s^2] flow acceleration, O-components, y component; default 0 */
+#define MAARCO_MAARCO_KIRCHHOFF_INPUT_aF_z 21 /* [m/s^2] flow acceleration, O-components, z component; default 0 */
+#define MAARCO_MAARCO_KIRCHHOFF_CONFIGURATION_INPUT_COUNT 4 /* x_p, y_p, theta_A, theta_C */
+
 /* The library's version (the crate's, e.g. "0.1.0"), a static string. */
 const char *maarco_version(void);
 

@@ -1,6 +1,7 @@
 //! The model vocabulary: what a model file is written in. Parameters, inputs,
 //! coordinates and speeds; frames, points, bodies and particles; loads (forces,
-//! torques, and wrenches that give both from one law).
+//! torques, and wrenches that give both from one law); the fluid's added mass and
+//! the law it acts by.
 //!
 //! A model is plain data plus load laws. Nothing here knows about MAARCO; the
 //! models in [`crate::models`] import [`prelude`] and nothing else, so that a
@@ -9,6 +10,7 @@
 
 mod bodies;
 pub mod constants;
+mod fluid;
 pub mod formula;
 pub mod frames;
 mod inputs;
@@ -22,6 +24,7 @@ mod symbols;
 
 pub use bodies::{Body, BodyKind, Particle, Shape};
 pub use constants::Constant;
+pub use fluid::{AddedMass, AddedMassLaw, FluidMotion};
 pub use frames::{Angle, AngularVelocity, Frame, FrameId, Rotation};
 pub use inputs::{Input, InputKind};
 pub use loads::{Force, ForceContext, ForceLaw, Load, Section, Torque, Wrench, WrenchLaw};

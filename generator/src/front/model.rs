@@ -4,7 +4,7 @@ use crate::algebra::expr::{int, var};
 use crate::algebra::vector::V3;
 use crate::front::formula;
 use crate::front::{
-    AngularVelocity, Body, Force, ForceContext, Frame, FrameId, Input, InputKind, Load, Param,
+    AddedMass, AddedMassLaw, AngularVelocity, Body, FluidMotion, Force, ForceContext, Frame, FrameId, Input, InputKind, Load, Param,
     Parameter, Particle, Point, PointDef, PointId, Rotation, Torque, Wrench,
 };
 use symbolica::prelude::*;
@@ -271,6 +271,58 @@ impl Model {
     /// Add a rigid body.
     pub fn add_body(&mut self, body: Body) {
         self.bodies.push(body);
+    }
+
+    /// Declare the fluid's added mass of the body called `body` (added before):
+    /// its dyadics gain `added.mass` and `added.inertia` (body-frame components),
+    /// which is all `M` sees under either law. Under [`AddedMassLaw::Kirchhoff`]
+    /// the fluid also acts by a wrench `<body>_added_mass` at the centre of mass
+    /// with the impulse terms ([`AddedMass::kirchhoff_wrench`]), its components in
+    /// `frame`: `fluid` gives the law the body's relative velocity and the fluid's
+    /// acceleration there. Where `frame` is not the body's, the law works in it
+    /// only if `A` has the same components there (a cylinder's, about an axis
+    /// that stays fixed in `frame`); otherwise it rotates the motion into the
+    /// body's frame and the wrench back.
+    pub fn added_mass(
+        &mut self,
+        body: &str,
+        added: AddedMass,
+        law: AddedMassLaw,
+        frame: FrameId,
+        fluid: impl Fn(&mut dyn ForceContext) -> FluidMotion + 'static,
+    ) {
+        let Some(b) = self.bodies.iter_mut().find(|b| b.name == body) else {
+            self.problems
+                .push(format!("added mass of `{body}`: the model has no such body"));
+            return;
+        };
+        let sum = |own: &[[Atom; 3]; 3], fluid: &[[Atom; 3]; 3]| {
+            std::array::from_fn(|i| std::array::from_fn(|j| &own[i][j] + &fluid[i][j]))
+        };
+        b.translational_mass = sum(&b.translational_mass, &added.mass);
+        b.inertia = sum(&b.inertia, &added.inertia);
+        let (cm, own) = (b.cm, b.frame);
+        if law == AddedMassLaw::Kirchhoff {
+            let name = format!("{body}_added_mass");
+            self.wrench(&name, cm, own, frame, move |c| {
+                let motion = fluid(c);
+                let same = frame == own
+                    || added
+                        .symmetry_axis()
+                        .is_some_and(|k| c.axis_fixed_in(own, k, frame));
+                if same {
+                    let w = c.angular_velocity(own, frame);
+                    return added.kirchhoff_wrench(&motion, &w);
+                }
+                let in_body = FluidMotion {
+                    relative_velocity: c.express(&motion.relative_velocity, frame, own),
+                    acceleration: c.express(&motion.acceleration, frame, own),
+                };
+                let w = c.angular_velocity(own, own);
+                let (force, moment) = added.kirchhoff_wrench(&in_body, &w);
+                (c.express(&force, own, frame), c.express(&moment, own, frame))
+            });
+        }
     }
 
     /// Add a particle.

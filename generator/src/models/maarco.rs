@@ -3,9 +3,12 @@
 //! that document: every parameter, frame, point, body and force there has its
 //! line here, in the order of its headings.
 //!
-//! One model file, two variants ([`DragLaw`]): `maarco` with the paper's point
-//! drag forces (27), `maarco_strip` with the drag integrated along each body (26)
-//! by fixed quadrature rules (docs/model.md, "The strip drag law").
+//! One model file, three variants: by the drag law ([`DragLaw`]), `maarco` with
+//! the paper's point drag forces (27) and `maarco_strip` with the drag integrated
+//! along each body (26) by fixed quadrature rules (docs/model.md, "The strip drag
+//! law"); by the law of the fluid's inertia ([`AddedMassLaw`]), `maarco_kirchhoff`
+//! with the added mass as the fluid's impulse and Munk's moment (docs/model.md,
+//! "The Kirchhoff variant").
 
 use crate::front::prelude::*;
 
@@ -24,6 +27,9 @@ pub enum DragLaw {
 pub struct Options {
     /// The drag law.
     pub drag: DragLaw,
+    /// How the fluid's inertia (the added mass) acts: as the paper's (51), or
+    /// Kirchhoff's.
+    pub added_mass: AddedMassLaw,
 }
 
 use Domain::{NonNegative, Positive};
@@ -71,24 +77,43 @@ const PARAMETERS: &[Parameter<'static>] = &[
 
 /// Build the MAARCO model with `options`.
 pub fn model(options: Options) -> Model {
-    let (name, title) = match options.drag {
-        DragLaw::Point => (
-            "maarco",
-            "MAARCO amphibious rover, underwater dynamics (Kane's method, docs/model.md), point drag forces (27).",
-        ),
-        DragLaw::Strip => (
-            "maarco_strip",
-            "MAARCO amphibious rover, underwater dynamics (Kane's method, docs/model.md), drag integrated along each body (26).",
-        ),
-    };
-    let mut m = Model::new(name, title, "O");
+    let (name, title) = name_and_title(options);
+    let mut m = Model::new(&name, &title, "O");
     m.parameters(PARAMETERS);
     let inputs = inputs(&mut m);
     let frames = frames(&mut m);
     let points = points(&mut m, &frames, &inputs);
-    bodies(&mut m, &frames, &points);
-    loads(&mut m, options.drag, &inputs, &frames, &points);
+    let water = Water {
+        rho: symbol("rho"),
+        flow: inputs.flow_velocity.clone(),
+        flow_acceleration: inputs.flow_acceleration.clone(),
+        chassis: frames.r,
+    };
+    bodies(&mut m, options.added_mass, &water, &frames, &points);
+    loads(&mut m, options.drag, &water, &inputs, &frames, &points);
     m
+}
+
+/// The generated module's name and its title: the variant is in both.
+fn name_and_title(options: Options) -> (String, String) {
+    let drag = match options.drag {
+        DragLaw::Point => ("", "point drag forces (27)"),
+        DragLaw::Strip => ("_strip", "drag integrated along each body (26)"),
+    };
+    let fluid = match options.added_mass {
+        AddedMassLaw::Inertial => ("", ""),
+        AddedMassLaw::Kirchhoff => (
+            "_kirchhoff",
+            ", added mass as the fluid's impulse with Munk's moment (Kirchhoff, docs/model.md section 13)",
+        ),
+    };
+    (
+        format!("maarco{}{}", drag.0, fluid.0),
+        format!(
+            "MAARCO amphibious rover, underwater dynamics (Kane's method, docs/model.md), {}{}.",
+            drag.1, fluid.1
+        ),
+    )
 }
 
 /// The inputs' symbols the laws use.
@@ -300,60 +325,66 @@ fn chassis_volume() -> Atom {
     frac(4, 3) * pi() * sq(&symbol("a")) * symbol("b")
 }
 
-/// docs/model.md "Mass properties" (sections 3 and 6).
-fn bodies(m: &mut Model, f: &Frames, p: &Points) {
+/// docs/model.md "Mass properties" (sections 3 and 6; section 13's table): each
+/// body's own mass and inertia, and apart from them the fluid's added mass and
+/// inertia, acting by `law`.
+fn bodies(m: &mut Model, law: AddedMassLaw, water: &Water, f: &Frames, p: &Points) {
     let [rho, k_add, m_rov] = symbols(["rho", "k_add", "m_rov"]);
     for (kind, ks) in [(BodyKind::Link, &LINKS[..]), (BodyKind::Drive, &DRIVES[..])] {
         for &k in ks {
             let (radius, length, volume) = cylinder(k);
             let mass = symbol(&format!("m{}", k + 1));
-            let mk = &mass + &k_add * &rho * &volume; // M_k (45, 46)
-            let i_t = &mk * sq(&length) * frac(1, 12);
-            // A link's axis is j (45), a drive's is i (46).
-            let (translational_mass, inertia, axis) = match kind {
-                BodyKind::Link => (
-                    diag([mk.clone(), mass.clone(), mk]),
-                    diag([i_t.clone(), zero(), i_t]),
-                    1,
-                ),
-                _ => (
-                    diag([mass.clone(), mk.clone(), mk]),
-                    diag([zero(), i_t.clone(), i_t]),
-                    0,
-                ),
-            };
+            let dm = &k_add * &rho * &volume; // M_k - m_k (45, 46)
+            let of = |m: &Atom| m * sq(&length) * frac(1, 12);
+            // A link's axis is j (45), a drive's is i (46): no added mass along it.
+            let axis = if kind == BodyKind::Link { 1 } else { 0 };
+            let across = |x: &Atom| diag(std::array::from_fn(|i| if i == axis { zero() } else { x.clone() }));
+            let name = format!("L{}", k + 1);
             m.add_body(Body {
-                name: format!("L{}", k + 1),
+                name: name.clone(),
                 frame: f.l[k],
                 cm: p.cm[k],
-                mass,
+                mass: mass.clone(),
                 volume,
-                translational_mass,
-                inertia,
+                translational_mass: diag([mass.clone(), mass.clone(), mass.clone()]),
+                inertia: across(&of(&mass)),
                 kind,
                 shape: Shape::Cylinder {
                     axis,
                     radius,
-                    length,
+                    length: length.clone(),
                 },
             });
+            let added = AddedMass {
+                mass: across(&dm),
+                inertia: across(&of(&dm)),
+            };
+            // A drive's A is symmetric about its axis, which stays along i_R: the
+            // law works in R, where the relative velocity is formed; a link's in its own frame.
+            let frame = if kind == BodyKind::Drive { f.r } else { f.l[k] };
+            m.added_mass(&name, added, law, frame, water.at(p.cm[k], frame));
         }
     }
     let [a, b, c_i] = symbols(["a", "b", "cI"]);
     let v_rov = chassis_volume();
-    let added = |c: &str| &m_rov + &rho * &v_rov * symbol(c); // (48)
-    let i_yz = (&m_rov + &rho * &v_rov * &c_i) * (sq(&a) + sq(&b)) * frac(1, 5); // (50)
+    let fluid = &rho * &v_rov; // rho V
+    let i_yz = |m: &Atom| m * (sq(&a) + sq(&b)) * frac(1, 5); // (50)
     m.add_body(Body {
         name: "R".into(),
         frame: f.r,
         cm: p.r_star,
         mass: m_rov.clone(),
         volume: v_rov.clone(),
-        translational_mass: diag([added("cm_x"), added("cm_y"), added("cm_z")]),
-        inertia: diag([&m_rov * frac(2, 5) * sq(&a), i_yz.clone(), i_yz]),
+        translational_mass: diag([m_rov.clone(), m_rov.clone(), m_rov.clone()]),
+        inertia: diag([&m_rov * frac(2, 5) * sq(&a), i_yz(&m_rov), i_yz(&m_rov)]),
         kind: BodyKind::Chassis,
-        shape: Shape::Ellipsoid([b, a.clone(), a]),
+        shape: Shape::Ellipsoid([b.clone(), a.clone(), a.clone()]),
     });
+    let added = AddedMass {
+        mass: diag(["cm_x", "cm_y", "cm_z"].map(|c| &fluid * symbol(c))), // (48)
+        inertia: diag([zero(), i_yz(&(&fluid * &c_i)), i_yz(&(&fluid * &c_i))]),
+    };
+    m.added_mass("R", added, law, f.r, water.at(p.r_star, f.r));
     m.particle("px", p.p_x, symbol("m_px")); // (30-33)
     m.particle("py", p.p_y, symbol("m_py"));
 }
@@ -364,6 +395,8 @@ struct Water {
     rho: Atom,
     /// Flow velocity, O-components.
     flow: V3,
+    /// Flow acceleration, O-components.
+    flow_acceleration: V3,
     /// The chassis frame, where relative velocities are formed.
     chassis: FrameId,
 }
@@ -379,10 +412,20 @@ impl Water {
         let dv = c.express(&dv_r, r, frame);
         (dv_r, dv)
     }
+
+    /// The fluid's motion at the centre `cm` of a body, components in `frame`,
+    /// as the added-mass law reads it.
+    fn at(&self, cm: PointId, frame: FrameId) -> impl Fn(&mut dyn ForceContext) -> FluidMotion + 'static {
+        let water = self.clone();
+        move |c| FluidMotion {
+            relative_velocity: water.relative_velocity(c, cm, frame).1,
+            acceleration: c.input_in(&water.flow_acceleration, frame),
+        }
+    }
 }
 
 /// docs/model.md "Forces" (section 7; section 11 for the strip drag).
-fn loads(m: &mut Model, drag: DragLaw, inputs: &Inputs, f: &Frames, p: &Points) {
+fn loads(m: &mut Model, drag: DragLaw, water: &Water, inputs: &Inputs, f: &Frames, p: &Points) {
     let (o, r) = (f.o, f.r);
     let k_o: V3 = unit(2);
     let [rho, g] = symbols(["rho", "g"]);
@@ -403,21 +446,16 @@ fn loads(m: &mut Model, drag: DragLaw, inputs: &Inputs, f: &Frames, p: &Points) 
         });
     }
     // Drag of links and drives (26-28), against the relative velocity; of the chassis (37-40).
-    let water = Water {
-        rho,
-        flow: inputs.flow_velocity.clone(),
-        chassis: r,
-    };
     for k in LINKS.into_iter().chain(DRIVES) {
         let cyl = Cylinder::of(k, f.l[k], p.cm[k]);
         match drag {
-            DragLaw::Point => point_cylinder_drag(m, &water, cyl),
-            DragLaw::Strip => strip_cylinder_drag(m, &water, cyl),
+            DragLaw::Point => point_cylinder_drag(m, water, cyl),
+            DragLaw::Strip => strip_cylinder_drag(m, water, cyl),
         }
     }
     match drag {
-        DragLaw::Point => point_chassis_drag(m, &water, p.r_star),
-        DragLaw::Strip => strip_chassis_drag(m, &water, p.r_star),
+        DragLaw::Point => point_chassis_drag(m, water, p.r_star),
+        DragLaw::Strip => strip_chassis_drag(m, water, p.r_star),
     }
     // Net thrust along +i_R and ballast buoyancy along +k_O of drives 2 and 5 (23).
     let [t2, t5] = inputs.thrust.clone();

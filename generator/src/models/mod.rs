@@ -6,7 +6,7 @@
 pub mod maarco;
 pub mod pendulum;
 
-use crate::front::Model;
+use crate::front::{AddedMassLaw, Model};
 
 /// A shipped model: the function that builds it, and its model file.
 pub struct Shipped {
@@ -28,6 +28,7 @@ pub const SHIPPED: &[Shipped] = &[
         build: || {
             maarco::model(maarco::Options {
                 drag: maarco::DragLaw::Point,
+                added_mass: AddedMassLaw::Inertial,
             })
         },
         file: MAARCO,
@@ -36,6 +37,7 @@ pub const SHIPPED: &[Shipped] = &[
         build: || {
             maarco::model(maarco::Options {
                 drag: maarco::DragLaw::Strip,
+                added_mass: AddedMassLaw::Inertial,
             })
         },
         file: MAARCO,
@@ -47,5 +49,14 @@ pub const SHIPPED: &[Shipped] = &[
     Shipped {
         build: || pendulum::model(4),
         file: PENDULUM,
+    },
+    Shipped {
+        build: || {
+            maarco::model(maarco::Options {
+                drag: maarco::DragLaw::Point,
+                added_mass: AddedMassLaw::Kirchhoff,
+            })
+        },
+        file: MAARCO,
     },
 ];
