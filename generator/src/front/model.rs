@@ -305,13 +305,20 @@ impl Model {
         if law == AddedMassLaw::Kirchhoff {
             let name = format!("{body}_added_mass");
             self.wrench(&name, cm, own, frame, move |c| {
+                // Named, so that the law's products stay products of these
+                // components, not of the rotations they came through.
                 let motion = fluid(c);
+                let motion = FluidMotion {
+                    relative_velocity: c.vector("dv", &motion.relative_velocity),
+                    acceleration: motion.acceleration,
+                };
                 let same = frame == own
                     || added
                         .symmetry_axis()
                         .is_some_and(|k| c.axis_fixed_in(own, k, frame));
                 if same {
                     let w = c.angular_velocity(own, frame);
+                    let w = c.vector("wb", &w);
                     return added.kirchhoff_wrench(&motion, &w);
                 }
                 let in_body = FluidMotion {
