@@ -116,8 +116,18 @@ fn translation_along_a_principal_axis_gives_maarcos_forcing() {
         u[n % 3] += rng.sym(2.0);
         let f = |u: &[f64; 6]| {
             (
-                kirchhoff::forcing(&q, u, &gen_inputs::<Kirchhoff>(&inp), &gen_params::<Kirchhoff>(&p)),
-                point::forcing(&q, u, &gen_inputs::<Maarco>(&inp), &gen_params::<Maarco>(&p)),
+                kirchhoff::forcing(
+                    &q,
+                    u,
+                    &gen_inputs::<Kirchhoff>(&inp),
+                    &gen_params::<Kirchhoff>(&p),
+                ),
+                point::forcing(
+                    &q,
+                    u,
+                    &gen_inputs::<Maarco>(&inp),
+                    &gen_params::<Maarco>(&p),
+                ),
             )
         };
         let (fk, fm) = f(&u);
@@ -158,7 +168,10 @@ fn the_paper_cases_under_kirchhoff_agree_with_the_reference() {
                 .replace("atol = 3e-12", "atol = 1e-14")
                 .replace("duration = 20.0", &format!("duration = {until:.1}"))
         );
-        assert!(toml.contains("rtol = 1e-12") && toml.contains(&format!("duration = {until:.1}")), "{name}");
+        assert!(
+            toml.contains("rtol = 1e-12") && toml.contains(&format!("duration = {until:.1}")),
+            "{name}"
+        );
         let mut s = RefScenario::paper(name, DragLaw::Kirchhoff).expect("a paper case");
         s.duration = until;
         let run = simulate(&s);
@@ -167,7 +180,11 @@ fn the_paper_cases_under_kirchhoff_agree_with_the_reference() {
         assert_eq!(run.samples.len(), rt.len(), "{name}: sample counts");
         let mut g = [0.0f64; 3];
         for (x, (t, q, u)) in run.samples.iter().zip(&rt) {
-            assert!((x.t - t).abs() <= 1e-12 * t.max(1.0), "{name}: times {} vs {t}", x.t);
+            assert!(
+                (x.t - t).abs() <= 1e-12 * t.max(1.0),
+                "{name}: times {} vs {t}",
+                x.t
+            );
             for i in 0..3 {
                 g[0] = g[0].max((x.q[i] - q[i]).abs());
                 g[1] = g[1].max((x.q[3 + i] - q[3 + i]).abs());

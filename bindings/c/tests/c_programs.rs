@@ -126,14 +126,14 @@ fn points() -> Vec<Point> {
     let mut rng = Rng::new(0xC0FF_EE00_0023);
     let mut out = Vec::new();
     for k in 0..60 {
-        let (model, law) = if k % 2 == 0 {
-            ("maarco", DragLaw::Point)
-        } else {
-            ("maarco_strip", DragLaw::Strip)
+        let (model, law) = match k % 3 {
+            0 => ("maarco", DragLaw::Point),
+            1 => ("maarco_strip", DragLaw::Strip),
+            _ => ("maarco_kirchhoff", DragLaw::Kirchhoff),
         };
-        // Every third point at the defaults: the C side leaves each parameter NAN and
+        // Every fourth point at the defaults: the C side leaves each parameter NAN and
         // the library derives the derived ones.
-        let params = (k % 3 != 0).then(|| perturbed_params(&mut rng, 0.3));
+        let params = (k % 4 != 0).then(|| perturbed_params(&mut rng, 0.3));
         let (q, u) = random_state(&mut rng);
         out.push(Point {
             model,

@@ -126,7 +126,7 @@ def test_every_vehicle_model_has_an_fmu(fmus):
     listed = subprocess.run([CLI, "models"], check=True, capture_output=True, text=True).stdout
     for name in fmus:
         assert name in listed
-    assert {"maarco", "maarco_strip"} <= set(fmus)
+    assert {"maarco", "maarco_strip", "maarco_kirchhoff"} <= set(fmus)
 
 
 @pytest.mark.parametrize("index", range(2))
@@ -293,7 +293,7 @@ def derivatives(i):
     return np.array(d)
 
 
-@pytest.mark.parametrize("model", ["maarco", "maarco_strip"])
+@pytest.mark.parametrize("model", ["maarco", "maarco_strip", "maarco_kirchhoff"])
 def test_directional_derivatives_are_the_central_differences(extracted, model):
     _, md = extracted[model]
     inputs, x = a_point(md, 7)

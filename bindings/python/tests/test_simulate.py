@@ -72,6 +72,12 @@ def test_model_override_and_euler(root, cli, tmp_path):
     point = maarco.simulate(path)
     assert strip["u1"][-1] != point["u1"][-1]
     assert strip["u1"][-1] == pytest.approx(point["u1"][-1], rel=0.2)
+    # Surge along a principal axis: the Kirchhoff variant moves as maarco at first
+    # (docs/kirchhoff.md), before Munk's moment turns it.
+    kirchhoff = maarco.simulate(path, model="maarco_kirchhoff")
+    assert kirchhoff["t"][40] == 2.0
+    assert kirchhoff["u1"][40] == pytest.approx(point["u1"][40], rel=1e-6)
+    assert max(abs(x) for x in kirchhoff["theta"]) > 1.0 > max(abs(x) for x in point["theta"])
 
 
 def test_a_constant_controller_is_the_scenario(root):

@@ -74,9 +74,7 @@ impl AddedMass {
         let d = |i: usize, j: usize| &a[i][i] - &a[j][j];
         let force = std::array::from_fn(|x| {
             let (y, z) = ((x + 1) % 3, (x + 2) % 3);
-            &a[x][x] * &motion.acceleration[x]
-                + d(x, z) * &w[y] * &dv[z]
-                + d(y, x) * &w[z] * &dv[y]
+            &a[x][x] * &motion.acceleration[x] + d(x, z) * &w[y] * &dv[z] + d(y, x) * &w[z] * &dv[y]
         });
         let moment = std::array::from_fn(|x| {
             let (y, z) = ((x + 1) % 3, (x + 2) % 3);

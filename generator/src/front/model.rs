@@ -4,8 +4,9 @@ use crate::algebra::expr::{int, var};
 use crate::algebra::vector::V3;
 use crate::front::formula;
 use crate::front::{
-    AddedMass, AddedMassLaw, AngularVelocity, Body, FluidMotion, Force, ForceContext, Frame, FrameId, Input, InputKind, Load, Param,
-    Parameter, Particle, Point, PointDef, PointId, Rotation, Torque, Wrench,
+    AddedMass, AddedMassLaw, AngularVelocity, Body, FluidMotion, Force, ForceContext, Frame,
+    FrameId, Input, InputKind, Load, Param, Parameter, Particle, Point, PointDef, PointId,
+    Rotation, Torque, Wrench,
 };
 use symbolica::prelude::*;
 
@@ -292,8 +293,9 @@ impl Model {
         fluid: impl Fn(&mut dyn ForceContext) -> FluidMotion + 'static,
     ) {
         let Some(b) = self.bodies.iter_mut().find(|b| b.name == body) else {
-            self.problems
-                .push(format!("added mass of `{body}`: the model has no such body"));
+            self.problems.push(format!(
+                "added mass of `{body}`: the model has no such body"
+            ));
             return;
         };
         let sum = |own: &[[Atom; 3]; 3], fluid: &[[Atom; 3]; 3]| {
@@ -327,7 +329,10 @@ impl Model {
                 };
                 let w = c.angular_velocity(own, own);
                 let (force, moment) = added.kirchhoff_wrench(&in_body, &w);
-                (c.express(&force, own, frame), c.express(&moment, own, frame))
+                (
+                    c.express(&force, own, frame),
+                    c.express(&moment, own, frame),
+                )
             });
         }
     }

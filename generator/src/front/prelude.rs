@@ -7,7 +7,8 @@ pub use crate::algebra::vector::{M3, V3, add, cross, diag, mul_tv, scale, sub, u
 pub use crate::front::frames::{angle, cos_of, dcm_of, quarter_turns, rx, ry, rz, sin_of};
 pub use crate::front::quadrature::{GAUSS_CHEBYSHEV2_6, GAUSS_LEGENDRE_6, Rule};
 pub use crate::front::{
-    AddedMass, AddedMassLaw, Body, BodyKind, Domain, FluidMotion, ForceContext, FrameId, Model, Parameter, PointId, Section, Shape,
+    AddedMass, AddedMassLaw, Body, BodyKind, Domain, FluidMotion, ForceContext, FrameId, Model,
+    Parameter, PointId, Section, Shape,
 };
 pub use symbolica::prelude::Atom;
 

@@ -338,7 +338,11 @@ fn bodies(m: &mut Model, law: AddedMassLaw, water: &Water, f: &Frames, p: &Point
             let of = |m: &Atom| m * sq(&length) * frac(1, 12);
             // A link's axis is j (45), a drive's is i (46): no added mass along it.
             let axis = if kind == BodyKind::Link { 1 } else { 0 };
-            let across = |x: &Atom| diag(std::array::from_fn(|i| if i == axis { zero() } else { x.clone() }));
+            let across = |x: &Atom| {
+                diag(std::array::from_fn(|i| {
+                    if i == axis { zero() } else { x.clone() }
+                }))
+            };
             let name = format!("L{}", k + 1);
             m.add_body(Body {
                 name: name.clone(),
@@ -415,7 +419,11 @@ impl Water {
 
     /// The fluid's motion at the centre `cm` of a body, components in `frame`,
     /// as the added-mass law reads it.
-    fn at(&self, cm: PointId, frame: FrameId) -> impl Fn(&mut dyn ForceContext) -> FluidMotion + 'static {
+    fn at(
+        &self,
+        cm: PointId,
+        frame: FrameId,
+    ) -> impl Fn(&mut dyn ForceContext) -> FluidMotion + 'static {
         let water = self.clone();
         move |c| FluidMotion {
             relative_velocity: water.relative_velocity(c, cm, frame).1,
