@@ -12,7 +12,7 @@
 
 mod support;
 
-use maarco_cli::scenario::parse_scenario;
+use maarco_cli::input::scenario::parse_scenario;
 use maarco_generated::maarco::{self as point, Model as Maarco};
 use maarco_generated::maarco_kirchhoff::{self as kirchhoff, Model as Kirchhoff};
 use maarco_generated::model::Vehicle;
@@ -158,7 +158,7 @@ fn runtime_run(toml: &str) -> Vec<(f64, [f64; 6], [f64; 6])> {
 /// round-off-seeded tumble.
 #[test]
 fn the_paper_cases_under_kirchhoff_agree_with_the_reference() {
-    for (name, (case, _, file)) in PAPER_CASES.iter().zip(maarco_cli::paper::CASES) {
+    for (name, (case, _, file)) in PAPER_CASES.iter().zip(maarco_cli::input::paper::CASES) {
         assert_eq!(*name, case, "paper case order");
         let until = if *name == "forward_thrust" { 3.0 } else { 20.0 };
         let toml = format!(

@@ -9,7 +9,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use maarco_cli::scenario::parse_scenario_for;
+use maarco_cli::input::scenario::parse_scenario_for;
 use maarco_generated::maarco::Model as Maarco;
 use maarco_generated::maarco_kirchhoff::Model as Kirchhoff;
 use maarco_generated::model::Vehicle;
@@ -258,7 +258,7 @@ const CASES: [Case; 6] = [
 /// The modes table of `maarco trim FILE` (in-process), with its trim speed.
 fn trim_modes(model: &str, dir: &Path) -> (f64, Vec<String>) {
     let file = dir.join(format!("{model}.toml"));
-    let src = maarco_cli::paper::CASES[0].2;
+    let src = maarco_cli::input::paper::CASES[0].2;
     std::fs::write(&file, format!("model = \"{model}\"\n{src}")).unwrap();
     let out = dir.join(format!("{model}.json"));
     let (mut stdout, mut stderr) = (Vec::new(), Vec::new());
@@ -333,7 +333,7 @@ fn the_kirchhoff_page_is_what_the_runs_give() {
     );
     let mut notes = String::new();
     let mut figures: Vec<(String, String)> = Vec::new();
-    for (case, (name, file, src)) in CASES.iter().zip(maarco_cli::paper::CASES) {
+    for (case, (name, file, src)) in CASES.iter().zip(maarco_cli::input::paper::CASES) {
         assert_eq!(case.name, name);
         let m = run::<Maarco>(file, src);
         let k = run::<Kirchhoff>(file, src);
