@@ -877,13 +877,22 @@ fn drag_and_push_act(
             last(&x0)
         ));
     }
-    let further = last(&x_push) > last(&x0) + 1e-2;
+    // Compared at t = 1 s, before the push's vertical step: a vertical force pitches a
+    // model whose forward motion is unstable (maarco_kirchhoff, Munk's moment), which may
+    // then end behind; the push along i_O alone carries any model further.
+    let times = column(pushed, "t");
+    let k1 = times
+        .iter()
+        .position(|t| (t - 1.0).abs() < 1e-9)
+        .unwrap_or(0);
+    let at_1 = |v: &[f64]| v.get(k1).copied().unwrap_or(f64::NAN);
+    let further = at_1(&x_push) > at_1(&x0) + 1e-2;
     if !further {
         return Err(format!(
-            "{}: x at the end {} pushed, {} not",
+            "{}: x at t = 1 s {} pushed, {} not",
             at("F_ext"),
-            last(&x_push),
-            last(&x0)
+            at_1(&x_push),
+            at_1(&x0)
         ));
     }
     let (t, fx, fz) = (
