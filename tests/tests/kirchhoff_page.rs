@@ -301,7 +301,10 @@ fn trim_modes(model: &str, dir: &Path) -> (f64, Vec<String>) {
                 .map(|(k, x)| (k, x.as_f64().unwrap()))
                 .filter(|(_, x)| *x >= 0.3)
                 .collect();
-            shares.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(b.0)));
+            // By the amplitude as printed, then by name: ties (a position and its speed,
+            // both 1.00) in a fixed order whatever the last bits say.
+            let shown = |x: f64| (x * 100.0).round() as i64;
+            shares.sort_by(|a, b| shown(b.1).cmp(&shown(a.1)).then(a.0.cmp(b.0)));
             let moves: Vec<String> = shares.iter().map(|(k, x)| format!("{k} {x:.2}")).collect();
             let stable = if re > 0.0 { "**grows**" } else { "decays" };
             let time = m["time_constant"].as_f64().map_or("-".into(), num);

@@ -7,7 +7,7 @@
 mod support;
 
 use maarco_generated::model::{Vehicle, VehicleSensitivities};
-use maarco_generated::{maarco, maarco_strip};
+use maarco_generated::{maarco, maarco_kirchhoff, maarco_strip};
 use maarco_tests::reference::DragLaw;
 use maarco_tests::sampling::{CheckPoint, cross_check_points};
 use support::sensitivity::{
@@ -78,6 +78,11 @@ fn maarco_parameter_sensitivities_match_the_reference() {
 #[test]
 fn maarco_strip_parameter_sensitivities_match_the_reference() {
     check::<maarco_strip::Model>(DragLaw::Strip, &every(6));
+}
+
+#[test]
+fn maarco_kirchhoff_parameter_sensitivities_match_the_reference() {
+    check::<maarco_kirchhoff::Model>(DragLaw::Kirchhoff, &every(4));
 }
 
 /// The partial derivatives offered as total ones fail the check: the chain rule through
