@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""PyDy's model of MAARCO underwater, for issue 15's comparison with PyDy's generated C.
+"""PyDy's model of MAARCO underwater, to compare with PyDy's generated C (BENCHMARKS.md).
 
 Derives the model of docs/model.md (the `maarco` variant: point drag forces) with
 `sympy.physics.mechanics.KanesMethod`, independently of the generator: frames,

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""SymPy's operation count for the N-link pendulum, for issue 15's comparison table.
+"""SymPy's operation count for the N-link pendulum, for BENCHMARKS.md's table against SymPy.
 
 Derives the model of `generator/src/models/pendulum.rs` with
 `sympy.physics.mechanics.KanesMethod`: uniform rods, link k turned by the

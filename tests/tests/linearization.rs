@@ -1,4 +1,4 @@
-//! The runtime's linearization and trim (issue 13) against independent results:
+//! The runtime's linearization and trim against independent results:
 //!
 //! - `maarco trim` on the paper's forward-thrust (5.1) and rise (5.2) scenario files gives
 //!   the hand-derived terminal speeds of `maarco_tests::steady` (closed form from MODEL.md

@@ -253,7 +253,7 @@ fn the_fluid_inertia_does_no_work() {
 /// `rtol = 1e-12` with the reference's extrapolation integrator: the kinetic energy
 /// over every accepted step stays within 1e-8 of its start under section 13 (MODEL.md
 /// reports 5e-11), while the paper's added mass takes it from 0.5038 J up to 0.6226 J
-/// and down to 0.4922 J (issue 27), about 26 % of spread.
+/// and down to 0.4922 J, about 26 % of spread.
 #[test]
 fn kinetic_energy_is_conserved_in_the_ideal_fluid() {
     let spread = |law| {

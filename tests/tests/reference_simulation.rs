@@ -228,7 +228,7 @@ fn the_paper_cases_agree_with_the_runtime() {
     }
 }
 
-/// A tank run as issue 26's fit would see it: non-default coefficients and masses, every
+/// A tank run as `maarco fit` would see it: non-default coefficients and masses, every
 /// kind of input profile (thrust steps and a table, a sine ballast, a smooth sliding mass
 /// and arm, a sine current), a 3-D motion from a moving start.
 const TANK: &str = r#"
@@ -367,7 +367,7 @@ fn a_synthetic_tank_run_agrees_with_the_runtime_and_becomes_noisy_csv() {
 
 /// Case 5.1 under section 13: pure surge along a principal axis, so it follows
 /// `maarco`'s 5.1 exactly at first; but forward motion is unstable in pitch under
-/// Munk's moment (issue 27), and the round-off of the computation seeds a tumble.
+/// Munk's moment, and the round-off of the computation seeds a tumble.
 /// Any two correct implementations agree only over the first seconds.
 #[test]
 fn case_5_1_under_kirchhoff_follows_maarco_then_tumbles() {

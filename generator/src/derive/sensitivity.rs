@@ -1,4 +1,4 @@
-//! Parameter sensitivities (issue 26): `df/dp` and `dM/dp` of a vehicle for the
+//! Parameter sensitivities: `df/dp` and `dM/dp` of a vehicle for the
 //! parameters its model file declares (`Model::sensitivity_parameters`; every
 //! parameter without a declaration), by forward mode through the names as
 //! [`jacobian`](crate::derive::jacobian) does for the state: a named quantity's

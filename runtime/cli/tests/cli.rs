@@ -140,7 +140,7 @@ fn paper_writes_everything_and_matches_scenario_files() {
         6
     );
     assert!(index.contains("DATA FORMAT, version 2") && !index.contains("src=\"http"));
-    // Every case's modes at its final state (issue 13).
+    // Every case's modes at its final state.
     assert_eq!(index.matches("<h3>Modes at the final state").count(), 6);
     for c in CASES {
         for f in [format!("{c}.svg"), format!("{c}.dynamics.svg")] {
@@ -406,7 +406,7 @@ fn bad_usage_exits_non_zero_without_panic() {
     assert!(!d.join("paper-out").exists());
 }
 
-/// The folder's page lists every run in the folder (issue 28, item 9): a second
+/// The folder's page lists every run in the folder: a second
 /// `simulate` and a `paper` into the same folder add theirs, a run run again keeps its
 /// place, a run whose CSV is gone leaves the page, and a run from a page that kept no
 /// summaries (an older version's) is listed by its files.
@@ -478,7 +478,7 @@ fn the_index_lists_every_run_in_the_folder() {
     fs::remove_dir_all(&d).unwrap();
 }
 
-/// `maarco models` says where a first scenario goes (issue 28, item 9): the net vertical
+/// `maarco models` says where a first scenario goes: the net vertical
 /// force at rest with the defaults, the speed it sinks at, and the ballast that balances
 /// it, each computed from the model; followed, the advice holds: that ballast makes the
 /// rover neutral, and the sinking speed is what a run reaches.

@@ -1,4 +1,4 @@
-//! A run's CSV as other tools read it (issue 28, item 9): the header is the first line
+//! A run's CSV as other tools read it: the header is the first line
 //! and nothing but rows follows, so `numpy.genfromtxt(f, delimiter=",", names=True)` and a
 //! plain `pandas.read_csv(f)` take it as it is (SCENARIOS.md gives the two lines); the
 //! metadata (model, units, completeness) is the `NAME.json` beside it.

@@ -1,6 +1,6 @@
 //! The documents and the runtime crates' sources keep no list of the models' parameter or input
 //! names: those come from the generated metadata (`INFO`, printed by `maarco models`), so a
-//! model change needs no edit of them (issue 11). The physics document (`docs/model.md`),
+//! model change needs no edit of them. The physics document (`docs/model.md`),
 //! the history notebooks, the generator, the generated crate and the independent reference
 //! in `tests/` are the places that may name them all.
 
@@ -147,14 +147,26 @@ fn the_scenario_example_is_a_valid_scenario() {
     assert!(example.contains("m_px = 0.5") && example.contains("vF = ["));
 }
 
-/// Every module of the runtime crates is named in its crate's section of ARCHITECTURE.md
+/// Every module of every workspace crate is named in its crate's section of ARCHITECTURE.md
 /// (as `` `name` `` or `` `name/` ``), so the code map a newcomer reads leaves none out.
 #[test]
-fn the_code_map_names_every_runtime_module() {
+fn the_code_map_names_every_module() {
     let root = root();
     let map = fs::read_to_string(root.join("ARCHITECTURE.md")).unwrap();
     let mut missing = Vec::new();
-    for krate in ["runtime/ode", "runtime/sim", "runtime/cli"] {
+    for krate in [
+        "generator",
+        "generated",
+        "runtime/ode",
+        "runtime/sim",
+        "runtime/cli",
+        "bindings/c",
+        "bindings/fmi",
+        "bindings/python",
+        "examples",
+        "tests",
+        "xtask",
+    ] {
         let heading = format!("### `{krate}/`");
         let start = map.find(&heading).unwrap_or_else(|| panic!("no {heading}"));
         let end = map[start + 1..]

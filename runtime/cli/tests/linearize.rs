@@ -111,7 +111,7 @@ fn trim_writes_the_trim_point() {
     fs::remove_dir_all(&d).unwrap();
 }
 
-/// The simplest equilibria (issue 28, item 4), as a user writes them: neutral ballast at
+/// The simplest equilibria, as a user writes them: neutral ballast at
 /// rest and from a moving start, for both drag laws. Each is a trim point at rest whose
 /// force scale is the size of the forces that cancel, not their rounding-level sum.
 #[test]

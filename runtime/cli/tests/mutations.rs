@@ -1,4 +1,4 @@
-//! Property tests (issue 12): the shipped scenario files and valid `eval` input, mutated
+//! Property tests: the shipped scenario files and valid `eval` input, mutated
 //! (hostile numbers, deleted, doubled, swapped and foreign lines, stray characters,
 //! truncation), never make `maarco` panic or hang, and end with exit code 0 or 2 (or 1
 //! for a valid scenario whose integration fails, with the documented message and the CSV

@@ -1,12 +1,11 @@
 //! Memory, measured as the peak resident set of a `maarco` child process (`wait4`'s
-//! `ru_maxrss`), never as time (issues 12 and 28):
+//! `ru_maxrss`), never as time:
 //!
 //! - a 10^5 s run stays under 50 MB and does not grow with its duration (BENCHMARKS.md's
 //!   claim);
-//! - a 50 MB key costs about its own size, once, and is echoed cut, never copied whole
-//!   (issue 28, item 6: a 200 MB key cost 980 MB);
+//! - a 50 MB key costs about its own size, once, and is echoed cut, never copied whole;
 //! - a scenario of 1.6 million knots is refused before the TOML parser builds its tree
-//!   (about 200 bytes a value: 925 MB before).
+//!   (the tree takes about 200 bytes a value).
 //!
 //! Linux counts the parent's resident set at the fork in a child's peak, so this is a test
 //! binary of its own, its one test measuring one child at a time, its inputs written to

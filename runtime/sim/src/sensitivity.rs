@@ -1,4 +1,4 @@
-//! Forward sensitivities of a run (issue 26): the derivatives of the state with respect
+//! Forward sensitivities of a run: the derivatives of the state with respect
 //! to chosen parameters, integrated with the state by the simulator's integrator.
 //!
 //! The state is the quaternion layout `y = [x, y, z, qw, qx, qy, qz, u1..u6]` and

@@ -1,4 +1,4 @@
-//! Forward sensitivities of a run (issue 26) against central differences of whole runs:
+//! Forward sensitivities of a run against central differences of whole runs:
 //! a MAARCO run with thrust steps (input breakpoints), a current, a turning arm and a
 //! tilted start, its state's derivatives with respect to drag, added-mass and mass
 //! parameters (and `rho`, which moves the derived masses), to 1e-6 relative.

@@ -1,4 +1,4 @@
-//! Exact first derivatives of `M`, `f` and `q'` (issue 13), by running the generic
+//! Exact first derivatives of `M`, `f` and `q'`, by running the generic
 //! reference with the scalar `Dual<f64>`: one pass per column, with that state or input
 //! seeded (`eps = 1`) and every other one constant. Inside each pass the time jets are
 //! `Jet<Dual<f64>>` (see [`dual`](super::dual)), so velocities and accelerations carry

@@ -1,4 +1,4 @@
-//! Derivatives of `f` and `M` with respect to the parameters (issue 26), by running the
+//! Derivatives of `f` and `M` with respect to the parameters, by running the
 //! generic reference with the scalar `Dual<f64>` and one parameter seeded per pass, as
 //! [`jacobian`](super::jacobian) seeds a state or an input. No step size: the results
 //! are the derivatives of the f64 reference to rounding.

@@ -1,5 +1,5 @@
 //! A run's samples as a measured data set: Gaussian noise of a given standard deviation
-//! per column, and the CSV a tank log is written as (`maarco fit`'s `DATA.csv`, issue 26:
+//! per column, and the CSV a tank log is written as (`maarco fit`'s `DATA.csv`:
 //! `#` comment lines, a header `t` and state columns of `maarco simulate`'s names).
 
 use super::RefSample;

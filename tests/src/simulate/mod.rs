@@ -1,4 +1,4 @@
-//! The reference's own simulation of a scenario (issue 26's synthetic tank runs, the
+//! The reference's own simulation of a scenario (synthetic tank runs for `maarco fit`, the
 //! paper's cases under any variant): `M u' = f` of the reference
 //! ([`crate::reference`]) integrated by the reference's extrapolation method
 //! ([`crate::integrate::Extrapolation`]), with nothing from the runtime.

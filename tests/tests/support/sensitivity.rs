@@ -1,5 +1,5 @@
 //! [`check_param_sensitivities`]: a generated model's derivatives with respect to its
-//! parameters (issue 26) against the reference's dual numbers
+//! parameters against the reference's dual numbers
 //! (`maarco_tests::reference::sensitivity`), partial or total.
 
 use maarco_generated::model::Vehicle;
@@ -53,7 +53,7 @@ pub struct Sensitivities {
 /// `s_j = max(|p_j|, |default_j|)` (so `s_j df/dp_j` is in the unit of `f`), and the
 /// max-abs difference of the scaled columns is divided by the larger of the max-abs
 /// scaled entry and the max-abs entry of `f` (or `M`). The worst case names the
-/// parameter. Issue 26 asks 1e-9: `.assert_within(1e-9)`.
+/// parameter. The requirement is 1e-9: `.assert_within(1e-9)`.
 pub fn check_param_sensitivities<V: Vehicle>(
     law: DragLaw,
     kind: Derivative,

@@ -1,4 +1,4 @@
-//! The generated parameter sensitivities' items (issue 26): `NS`, `SENSITIVITY_PARAMS`,
+//! The generated parameter sensitivities' items: `NS`, `SENSITIVITY_PARAMS`,
 //! `ParamSensitivities` (partial `df/dp`, `dM/dp`), `SensitivityCoefficients`,
 //! `SensitivityConfiguration` and `param_sensitivities` at its levels, and `ParamChain`,
 //! the chain rule through the derived parameters' formulas that turns the partial

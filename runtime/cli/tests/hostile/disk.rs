@@ -1,4 +1,4 @@
-//! A disk that fills up (issue 28, item 3): a run whose files cannot all be written puts
+//! A disk that fills up: a run whose files cannot all be written puts
 //! none of them in place, says which one failed and that the folder keeps the previous
 //! run's files, leaves no temporary file and exits 1 (as every command does when it
 //! cannot write its output).

@@ -1,4 +1,4 @@
-//! User text on its way out (issue 28, items 5-8): control characters never reach a
+//! User text on its way out: control characters never reach a
 //! figure or the page as they are (both SVGs stay well-formed XML), a user's long name is
 //! echoed cut, and `--at -0` is the initial state, shown as 0.
 

@@ -1,4 +1,4 @@
-//! A run killed with SIGKILL (issue 28, item 2): the folder it was writing stays maarco's
+//! A run killed with SIGKILL: the folder it was writing stays maarco's
 //! (its marker is written before the first row), the rows it had written are in its
 //! temporary file, and the next run into the folder is accepted, removes that file and
 //! says so.

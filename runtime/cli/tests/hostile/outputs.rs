@@ -1,4 +1,4 @@
-//! What `--out` may replace, in every command that writes (issue 28, item 1): only a
+//! What `--out` may replace, in every command that writes: only a
 //! regular file maarco wrote there. A FIFO, a device node, a user's file, the scenario
 //! being read, a folder's marker, a directory or a link is refused with nothing computed
 //! or written (the table cases), for `linearize` and `trim` (`--out FILE`) and for

@@ -1,4 +1,4 @@
-//! Standard output closed, or its reader gone (issue 28, item 8): every command that
+//! Standard output closed, or its reader gone: every command that
 //! prints exits 1 with one plain line (no "os error", no panic), never 0 having written
 //! nothing; a command that prints nothing on stdout (`simulate`) is not disturbed.
 

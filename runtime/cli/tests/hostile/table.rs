@@ -1,4 +1,4 @@
-//! The table of hostile inputs (issue 12): scenario files, command-line flags, `eval`
+//! The table of hostile inputs: scenario files, command-line flags, `eval`
 //! input and output folders, each with its exit code and what the message must name.
 
 use super::*;
@@ -662,8 +662,8 @@ pub fn cases() -> Vec<Case> {
         .file("s.toml", "duration = 0.1\n")
         .setup(|d| fs::create_dir(d.join("out")).unwrap())
         .out("out"),
-        // --- times a run cannot resolve (issue 28, item 7): refused up front, the
-        // number readable (never 320 digits) ------------------------------------------
+        // --- times a run cannot resolve: refused up front, the number readable (never
+        // 320 digits) -------------------------------------------------------------------
         scenario(
             "a subnormal duration",
             "duration = 1e-320\n",
@@ -739,7 +739,7 @@ pub fn cases() -> Vec<Case> {
             "s.toml",
             "duration = 1\n[inputs]\nT2 = { step = [[0.5, 1]] }\n",
         ),
-        // --- eval takes a vector input whole or by component (issue 28, item 9) --------
+        // --- eval takes a vector input whole or by component ----------------------------
         eval(
             "vF by component, as the output names it",
             r#"{"q": [0,0,0,0,0,0], "u": [0,0,0,0,0,0], "inputs": {"vF_x": 0.1, "aF_z": 0.5}}"#,
@@ -758,7 +758,7 @@ pub fn cases() -> Vec<Case> {
             2,
             &["inputs.T2_x", "unknown input", "vF_x"],
         ),
-        // --- the smaller inconsistencies (issue 28, item 8) ---------------------------
+        // --- the smaller inconsistencies ----------------------------------------------
         eval(
             "JSON with a byte-order mark (as TOML with one)",
             &format!("\u{feff}{OK_CASE}"),
@@ -789,7 +789,7 @@ pub fn cases() -> Vec<Case> {
             2,
             &["`max_steps`", "expected an integer, found string"],
         ),
-        // --- a scenario that holds too much (issue 28, item 6) ------------------------
+        // --- a scenario that holds too much -------------------------------------------
         scenario(
             "a million knots (memory)",
             &format!(

@@ -340,7 +340,7 @@ fn trim_without_drag_is_an_error() {
     assert!(matches!(e, TrimError::NotFound { .. }), "{e:?}");
 }
 
-/// The trim points that need no search (issue 28, item 4): the rover already in
+/// The trim points that need no search: the rover already in
 /// equilibrium, where `f(q, 0)` is rounding noise (1e-15 N) and a scale taken from it
 /// would ask for 1e-27 N. Each must be found at once or by decaying speeds, with the
 /// scale the size of the forces that cancel.
