@@ -6,7 +6,7 @@
 pub mod maarco;
 pub mod pendulum;
 
-use crate::front::Model;
+use crate::front::{AddedMassLaw, Model};
 
 /// A shipped model: the function that builds it, and its model file.
 #[derive(Clone, Copy)]
@@ -30,6 +30,7 @@ pub const SHIPPED: &[Shipped] = &[
         build: || {
             maarco::model(maarco::Options {
                 drag: maarco::DragLaw::Point,
+                added_mass: AddedMassLaw::Inertial,
             })
         },
         file: MAARCO,
@@ -38,6 +39,7 @@ pub const SHIPPED: &[Shipped] = &[
         build: || {
             maarco::model(maarco::Options {
                 drag: maarco::DragLaw::Strip,
+                added_mass: AddedMassLaw::Inertial,
             })
         },
         file: MAARCO,
@@ -49,5 +51,14 @@ pub const SHIPPED: &[Shipped] = &[
     Shipped {
         build: || pendulum::model(4),
         file: PENDULUM,
+    },
+    Shipped {
+        build: || {
+            maarco::model(maarco::Options {
+                drag: maarco::DragLaw::Point,
+                added_mass: AddedMassLaw::Kirchhoff,
+            })
+        },
+        file: MAARCO,
     },
 ];
