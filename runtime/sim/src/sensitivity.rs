@@ -299,33 +299,9 @@ fn state_matrix(
             a[7 + r][col] = x[r];
         }
     }
-    // p' = C^T v.
-    for r in 0..3 {
-        for i in 0..3 {
-            a[r][7 + i] = c[(i, r)];
-        }
-        for (k, dck) in dc.iter().enumerate() {
-            a[r][3 + k] = (0..3).map(|i| dck[(i, r)] * u[i]).sum();
-        }
-    }
-    // q' = q (x) (0, w) / 2.
-    let [qa, qb, qc, qd] = *quat;
-    let [x, yw, z] = [u[3], u[4], u[5]];
-    let dq_dq = [
-        [0.0, -x, -yw, -z],
-        [x, 0.0, z, -yw],
-        [yw, -z, 0.0, x],
-        [z, yw, -x, 0.0],
-    ];
-    let dq_dw = [[-qb, -qc, -qd], [qa, -qd, qc], [qd, qa, -qb], [-qc, qb, qa]];
-    for r in 0..4 {
-        for k in 0..4 {
-            a[3 + r][3 + k] = 0.5 * dq_dq[r][k];
-        }
-        for k in 0..3 {
-            a[3 + r][10 + k] = 0.5 * dq_dw[r][k];
-        }
-    }
+    // p' = C^T v and q' = q (x) (0, w) / 2: the rows the state Jacobian writes.
+    let kinematics = crate::vehicles::state_jacobian::quaternion_kinematics(quat, c, u);
+    a[..7].copy_from_slice(&kinematics);
     a
 }
 

@@ -230,21 +230,39 @@ fn euler_kinematics_rows(out: &mut StateJacobian) {
 }
 
 /// The kinematics rows of the quaternion layout at the attitude `quat` (`c` its `R[C]O`)
-/// and the speeds `u`, differentiated by hand.
+/// and the speeds `u`, as [`quaternion_kinematics`] gives them.
 fn quaternion_kinematics_rows(out: &mut StateJacobian, quat: &[f64; 4], c: &Mat3, u: &[f64; 6]) {
+    let rows = quaternion_kinematics(quat, c, u);
+    for r in 0..3 {
+        for k in (3..7).chain(7..10) {
+            out.set_state(r, k, rows[r][k]);
+        }
+    }
+    for r in 3..7 {
+        for k in (3..7).chain(10..13) {
+            out.set_state(r, k, rows[r][k]);
+        }
+    }
+}
+
+/// Rows 0..7 (`p'`, `q'`) of `dF/dy` in the quaternion layout
+/// `[x, y, z, qw, qx, qy, qz, u1..u6]` at the attitude `quat` (`c` its `R[C]O`) and the
+/// speeds `u`, differentiated by hand; the entries not written are 0. Shared with the
+/// forward sensitivities ([`crate::sensitivity`]).
+pub(crate) fn quaternion_kinematics(quat: &[f64; 4], c: &Mat3, u: &[f64; 6]) -> [[f64; 13]; 7] {
+    let mut a = [[0.0; 13]; 7];
     // p' = C^T v: dp'_r/dv_i = C_ir, dp'_r/dq_k = sum_i dC_ir/dq_k v_i.
     let dc = quaternion::dcm_derivative(quat);
     for r in 0..3 {
         for i in 0..3 {
-            out.set_state(r, 7 + i, c[(i, r)]);
+            a[r][7 + i] = c[(i, r)];
         }
         for (k, dck) in dc.iter().enumerate() {
-            let v: f64 = (0..3).map(|i| dck[(i, r)] * u[i]).sum();
-            out.set_state(r, 3 + k, v);
+            a[r][3 + k] = (0..3).map(|i| dck[(i, r)] * u[i]).sum();
         }
     }
     // q' = q (x) (0, w) / 2, written out in `quaternion::derivative`.
-    let [a, b, cq, d] = *quat;
+    let [qa, qb, qc, qd] = *quat;
     let [x, yw, z] = [u[3], u[4], u[5]];
     let dq_dq = [
         [0.0, -x, -yw, -z],
@@ -252,15 +270,16 @@ fn quaternion_kinematics_rows(out: &mut StateJacobian, quat: &[f64; 4], c: &Mat3
         [yw, -z, 0.0, x],
         [z, yw, -x, 0.0],
     ];
-    let dq_dw = [[-b, -cq, -d], [a, -d, cq], [d, a, -b], [-cq, b, a]];
+    let dq_dw = [[-qb, -qc, -qd], [qa, -qd, qc], [qd, qa, -qb], [-qc, qb, qa]];
     for r in 0..4 {
         for k in 0..4 {
-            out.set_state(3 + r, 3 + k, 0.5 * dq_dq[r][k]);
+            a[3 + r][3 + k] = 0.5 * dq_dq[r][k];
         }
         for k in 0..3 {
-            out.set_state(3 + r, 10 + k, 0.5 * dq_dw[r][k]);
+            a[3 + r][10 + k] = 0.5 * dq_dw[r][k];
         }
     }
+    a
 }
 
 #[cfg(test)]
