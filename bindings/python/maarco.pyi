@@ -114,11 +114,26 @@ class Model:
         inputs: Optional[Mapping[str, ArrayLike]] = None,
         params: Optional[Mapping[str, ArrayLike]] = None,
         jacobians: bool = False,
+        threads: Optional[int] = None,
+        copy_m: bool = False,
     ) -> Dict[str, Any]:
         """`M`, `f`, `qdot` (and with `jacobians=True` `df_dq`, `df_du`, `dqdot_dq`,
         `dqdot_du`, `df_dinputs`, `dM_dinputs`) at one point, `q`, `u` of shape (6,), or
         at N points, (N, 6); `inputs` and `params` map names to a number or an (N,)
-        array. Bit for bit `maarco eval`'s numbers. Raises `InputError`."""
+        array. Bit for bit `maarco eval`'s numbers. Raises `InputError` (for a batch, at
+        the lowest failing point).
+
+        When the parameters and the configuration inputs (`configuration_inputs`) are
+        shared by every point, `M` and each `dM_dinputs` entry are the same at every
+        point: computed once and returned as a read-only (N, 6, 6) view of one 6x6
+        matrix (stride 0 along N, as `numpy.broadcast_to` makes; indexing and
+        `np.linalg.solve(M, f[..., None])` work as on a full array). `copy_m=True`
+        returns N writable copies instead.
+
+        The batch runs without the interpreter on several threads, contiguous chunks of
+        points: `threads=None` or 0 is automatic (one thread per 4096 points, up to the
+        cores) unless the environment variable `MAARCO_THREADS` gives a number; the
+        results are the same bits whatever the count."""
 
 def simulate(
     scenario: Scenario,

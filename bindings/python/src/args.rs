@@ -1,99 +1,113 @@
 //! Python arguments into the core's values: states of shape `(6,)` or `(N, 6)`, and
 //! dictionaries from a parameter's or an input's name to a number or an `(N,)` array,
 //! every name and shape checked against the model's metadata. The leading axis `N` is
-//! common to every batched argument; one without it is shared by every point.
+//! common to every batched argument; one without it is shared by every point. A NumPy
+//! float64 array in C order is read in place (no copy); anything else is converted once.
 
 use crate::errors::input_error;
 use maarco_generated::model::{InputKind, ModelInfo};
 use maarco_sim::vehicles::{Column, Rows};
-use numpy::{AllowTypeChange, PyArrayLikeDyn};
+use numpy::{AllowTypeChange, PyArrayLikeDyn, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
+/// A float64 array as the caller gave it (a NumPy array of float64 in C order is read in
+/// place, no copy; anything else was converted once).
+pub type Array<'py> = PyArrayLikeDyn<'py, f64, AllowTypeChange>;
+
 /// A scalar argument as given: one number, or one per point.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Values {
+#[derive(Debug)]
+pub enum Values<'py> {
     /// The same value at every point.
     Shared(f64),
-    /// One per point.
+    /// One per point, copied.
     PerPoint(Vec<f64>),
+    /// One per point, the caller's contiguous `(N,)` array read in place.
+    Borrowed(Array<'py>),
 }
 
-impl Values {
+impl Values<'_> {
     /// As the core's column.
     pub fn column(&self) -> Column<'_> {
         match self {
             Values::Shared(x) => Column::Shared(*x),
             Values::PerPoint(v) => Column::PerPoint(v),
+            Values::Borrowed(a) => Column::PerPoint(a.as_slice().unwrap_or_default()),
+        }
+    }
+
+    /// The value at point `i` (`None` past the end).
+    pub fn at(&self, i: usize) -> Option<f64> {
+        match self.column() {
+            Column::Shared(x) => Some(x),
+            Column::PerPoint(v) => v.get(i).copied(),
         }
     }
 
     fn len(&self) -> Option<usize> {
-        match self {
-            Values::Shared(_) => None,
-            Values::PerPoint(v) => Some(v.len()),
+        match self.column() {
+            Column::Shared(_) => None,
+            Column::PerPoint(v) => Some(v.len()),
         }
     }
 }
 
 /// A 6-vector argument: one, or one per point.
-#[derive(Clone, Debug, PartialEq)]
-pub enum States {
+#[derive(Debug)]
+pub enum States<'py> {
     /// The same at every point.
     Shared([f64; 6]),
-    /// One per point.
+    /// One per point, copied.
     PerPoint(Vec<[f64; 6]>),
+    /// One per point, the caller's contiguous `(N, 6)` array read in place.
+    Borrowed(Array<'py>),
 }
 
-impl States {
+impl States<'_> {
     /// As the core's rows.
     pub fn rows(&self) -> Rows<'_> {
         match self {
             States::Shared(x) => Rows::Shared(x),
             States::PerPoint(v) => Rows::PerPoint(v),
+            States::Borrowed(a) => Rows::PerPoint(a.as_slice().unwrap_or_default().as_chunks().0),
         }
     }
 
     fn len(&self) -> Option<usize> {
-        match self {
-            States::Shared(_) => None,
-            States::PerPoint(v) => Some(v.len()),
+        match self.rows() {
+            Rows::Shared(_) => None,
+            Rows::PerPoint(v) => Some(v.len()),
         }
     }
 }
 
 /// `ob` as a float64 array (lists, tuples, NumPy arrays of any real dtype), or an
 /// [`crate::errors::InputError`] naming `key`.
-fn array<'py>(
-    ob: &Bound<'py, PyAny>,
-    key: &str,
-    expected: &str,
-) -> PyResult<PyArrayLikeDyn<'py, f64, AllowTypeChange>> {
-    ob.extract::<PyArrayLikeDyn<'py, f64, AllowTypeChange>>()
-        .map_err(|e| {
-            let shown = ob
-                .repr()
-                .map(|r| r.to_string())
-                .unwrap_or_else(|_| "?".into());
-            let shown = if shown.chars().count() > 60 {
-                format!("{}...", shown.chars().take(57).collect::<String>())
-            } else {
-                shown
-            };
-            input_error(
-                ob.py(),
-                key,
-                None,
-                &format!(
-                    "{key}: expected {expected}, found {shown} ({})",
-                    e.value(ob.py())
-                ),
-            )
-        })
+fn array<'py>(ob: &Bound<'py, PyAny>, key: &str, expected: &str) -> PyResult<Array<'py>> {
+    ob.extract::<Array<'py>>().map_err(|e| {
+        let shown = ob
+            .repr()
+            .map(|r| r.to_string())
+            .unwrap_or_else(|_| "?".into());
+        let shown = if shown.chars().count() > 60 {
+            format!("{}...", shown.chars().take(57).collect::<String>())
+        } else {
+            shown
+        };
+        input_error(
+            ob.py(),
+            key,
+            None,
+            &format!(
+                "{key}: expected {expected}, found {shown} ({})",
+                e.value(ob.py())
+            ),
+        )
+    })
 }
 
 /// A state argument (`q`, `u`): shape `(6,)` or `(N, 6)`.
-pub fn states(ob: &Bound<'_, PyAny>, key: &str) -> PyResult<States> {
+pub fn states<'py>(ob: &Bound<'py, PyAny>, key: &str) -> PyResult<States<'py>> {
     let expected = "6 numbers, or an (N, 6) array";
     let a = array(ob, key, expected)?;
     let v = a.as_array();
@@ -101,6 +115,10 @@ pub fn states(ob: &Bound<'_, PyAny>, key: &str) -> PyResult<States> {
     let bad = |what: String| input_error(ob.py(), key, None, &format!("{key}: {what}"));
     match shape.as_slice() {
         [6] => Ok(States::Shared(std::array::from_fn(|i| v[[i]]))),
+        [_, 6] if a.is_c_contiguous() => {
+            drop(v);
+            Ok(States::Borrowed(a))
+        }
         [n, 6] => Ok(States::PerPoint(
             (0..*n)
                 .map(|r| std::array::from_fn(|c| v[[r, c]]))
@@ -114,12 +132,16 @@ pub fn states(ob: &Bound<'_, PyAny>, key: &str) -> PyResult<States> {
 }
 
 /// A scalar argument (`params.rho`, `inputs.T2`): a number or an `(N,)` array.
-fn values(ob: &Bound<'_, PyAny>, key: &str) -> PyResult<Values> {
+fn values<'py>(ob: &Bound<'py, PyAny>, key: &str) -> PyResult<Values<'py>> {
     let expected = "a number, or an (N,) array";
     let a = array(ob, key, expected)?;
     let v = a.as_array();
     match v.shape() {
         [] => Ok(Values::Shared(v.iter().copied().next().unwrap_or(f64::NAN))),
+        [_] if a.as_slice().is_ok() => {
+            drop(v);
+            Ok(Values::Borrowed(a))
+        }
         [_] => Ok(Values::PerPoint(v.iter().copied().collect())),
         shape => Err(input_error(
             ob.py(),
@@ -202,8 +224,11 @@ fn near<'a>(name: &str, names: impl Iterator<Item = &'a str>) -> Option<&'a str>
 }
 
 /// `params`: one entry per parameter of `info` (`None`: its default, or its formula).
-pub fn params(info: &ModelInfo, ob: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<Option<Values>>> {
-    let mut out: Vec<Option<Values>> = vec![None; info.params.len()];
+pub fn params<'py>(
+    info: &ModelInfo,
+    ob: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Vec<Option<Values<'py>>>> {
+    let mut out: Vec<Option<Values<'py>>> = (0..info.params.len()).map(|_| None).collect();
     for (name, v) in entries(ob, "params")? {
         let key = format!("params.{name}");
         let Some(i) = info.param_index(&name) else {
@@ -230,9 +255,9 @@ pub fn params(info: &ModelInfo, ob: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<O
 /// `inputs`: one column per scalar input of `info`, the left-out ones at their defaults.
 /// A scalar input by its name (`T2`, `x_p_d`, `vF_x`); a vector input also by its own
 /// name (`vF`) with 3 numbers or an `(N, 3)` array; no scalar twice.
-pub fn inputs(info: &ModelInfo, ob: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<Values>> {
-    let mut out: Vec<Option<Values>> = vec![None; info.input_scalars.len()];
-    let mut set = |py: Python<'_>, k: usize, key: &str, v: Values| -> PyResult<()> {
+pub fn inputs<'py>(info: &ModelInfo, ob: Option<&Bound<'py, PyAny>>) -> PyResult<Vec<Values<'py>>> {
+    let mut out: Vec<Option<Values<'py>>> = (0..info.input_scalars.len()).map(|_| None).collect();
+    let mut set = |py: Python<'_>, k: usize, key: &str, v: Values<'py>| -> PyResult<()> {
         if out[k].is_some() {
             return Err(input_error(
                 py,

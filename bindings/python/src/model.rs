@@ -34,6 +34,24 @@ pub struct Model {
     model: &'static dyn VehicleModel,
 }
 
+/// A float64 array of `shape` and a writable view of its data, its entries not
+/// initialized (no pass over the memory before the batch writes it; the pages are first
+/// touched by the thread that fills them).
+///
+/// # Safety
+/// The caller writes every entry before Python sees the array, or drops it unseen.
+unsafe fn uninit<'py>(
+    py: Python<'py>,
+    shape: &[usize],
+) -> PyResult<(Bound<'py, PyAny>, PyReadwriteArray1<'py, f64>)> {
+    let len: usize = shape.iter().product();
+    // SAFETY: the caller's promise above; f64 has no invalid bit patterns.
+    let flat = unsafe { PyArray1::<f64>::new(py, [len], false) };
+    let view = flat.readwrite();
+    let shaped = flat.reshape(shape.to_vec())?.into_any();
+    Ok((shaped, view))
+}
+
 /// A zeroed float64 array of `shape` and a writable view of its data.
 fn zeros<'py>(
     py: Python<'py>,
@@ -44,6 +62,54 @@ fn zeros<'py>(
     let view = flat.readwrite();
     let shaped = flat.reshape(shape.to_vec())?.into_any();
     Ok((shaped, view))
+}
+
+/// A matrix output of a batch: one per point, or (when it is the same at every point
+/// and no copy is wanted) one 6x6 matrix, returned as a read-only view broadcast to
+/// `(N, 6, 6)` (stride 0 along N, as `numpy.broadcast_to` makes).
+fn matrix_output<'py>(
+    py: Python<'py>,
+    lead: &[usize],
+    single: bool,
+) -> PyResult<(Bound<'py, PyAny>, PyReadwriteArray1<'py, f64>)> {
+    if !single {
+        // SAFETY: the batch writes every entry of a per-point output, or fails.
+        return unsafe { uninit(py, &[lead, &[6, 6]].concat()) };
+    }
+    let (one, data) = zeros(py, &[6, 6])?;
+    let shape: Vec<usize> = [lead, &[6, 6]].concat();
+    let view = py
+        .import("numpy")?
+        .getattr("broadcast_to")?
+        .call1((one, pyo3::types::PyTuple::new(py, shape)?))?;
+    Ok((view, data))
+}
+
+/// The number of threads for a batch: `threads` (0 or None: automatic), else the
+/// environment's `MAARCO_THREADS`, else automatic; an error naming the key for anything
+/// but a non-negative integer.
+fn thread_count(py: Python<'_>, threads: Option<i64>) -> PyResult<usize> {
+    let bad = |key: &str, found: &str| {
+        input_error(
+            py,
+            key,
+            None,
+            &format!(
+                "{key}: expected a number of threads (1 or more; 0 for automatic), \
+                 found {found}"
+            ),
+        )
+    };
+    if let Some(t) = threads {
+        return usize::try_from(t).map_err(|_| bad("threads", &t.to_string()));
+    }
+    match std::env::var("MAARCO_THREADS") {
+        Ok(v) if !v.trim().is_empty() => v
+            .trim()
+            .parse::<usize>()
+            .map_err(|_| bad("MAARCO_THREADS", &format!("{v:?}"))),
+        _ => Ok(0),
+    }
 }
 
 /// The data of a new (contiguous) array.
@@ -196,13 +262,26 @@ impl Model {
     /// `df_dq`, `df_du`, `dqdot_dq`, `dqdot_du` `(N, 6, 6)`, `df_dinputs` (a dict from
     /// every scalar input to `(N, 6)`) and `dM_dinputs` (a dict from every
     /// configuration input to `(N, 6, 6)`), row = output component, as `maarco eval
-    /// --jacobians`. The loop runs in Rust with the interpreter released.
+    /// --jacobians`.
+    ///
+    /// When the parameters and the configuration inputs (`Model.configuration_inputs`)
+    /// are shared by every point, `M` (and each `dM_dinputs` entry) is the same at every
+    /// point: it is computed once and returned as a read-only `(N, 6, 6)` view of one
+    /// 6x6 matrix (stride 0 along N, as `numpy.broadcast_to` makes), which indexing,
+    /// `np.linalg.solve(M, f[..., None])` and every reading use as they would a full
+    /// array; `copy_m=True` returns a writable array of N copies instead.
+    ///
+    /// The loop runs in Rust with the interpreter released, the points split into
+    /// contiguous chunks on several threads: `threads=None` (or 0) is automatic (one per
+    /// 4096 points, up to the cores), unless the environment variable `MAARCO_THREADS`
+    /// says otherwise; the numbers are the same bit for bit whatever the count.
     ///
     /// Raises `maarco.InputError` (a ValueError) naming the key (and the point of a
-    /// batch): an unknown name, a wrong shape, a parameter outside its domain, a
-    /// non-finite state or input, an `M` that is not positive definite, a non-finite
-    /// result.
-    #[pyo3(signature = (q, u, inputs = None, params = None, jacobians = false))]
+    /// batch, the lowest failing one): an unknown name, a wrong shape, a parameter
+    /// outside its domain, a non-finite state or input, an `M` that is not positive
+    /// definite, a non-finite result.
+    #[pyo3(signature = (q, u, inputs = None, params = None, jacobians = false, threads = None, copy_m = false))]
+    #[allow(clippy::too_many_arguments)] // Python's keyword arguments
     fn eval<'py>(
         &self,
         py: Python<'py>,
@@ -211,6 +290,8 @@ impl Model {
         inputs: Option<&Bound<'py, PyAny>>,
         params: Option<&Bound<'py, PyAny>>,
         jacobians: bool,
+        threads: Option<i64>,
+        copy_m: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
         let info = self.info();
         let q = args::states(q, "q")?;
@@ -218,58 +299,10 @@ impl Model {
         let params = args::params(info, params)?;
         let inputs = args::inputs(info, inputs)?;
         let batched = args::points(py, info, &q, &u, &params, &inputs)?;
+        let threads = thread_count(py, threads)?;
         let n = batched.unwrap_or(1);
-        let lead = |rest: &[usize]| -> Vec<usize> {
-            batched
-                .map(|n| vec![n])
-                .unwrap_or_default()
-                .into_iter()
-                .chain(rest.iter().copied())
-                .collect()
-        };
-        let out = PyDict::new(py);
-        let (m, mut m_data) = zeros(py, &lead(&[6, 6]))?;
-        let (f, mut f_data) = zeros(py, &lead(&[6]))?;
-        let (qdot, mut qdot_data) = zeros(py, &lead(&[6]))?;
-        out.set_item("M", m)?;
-        out.set_item("f", f)?;
-        out.set_item("qdot", qdot)?;
-        let mut six = Vec::new();
-        let mut dw = Vec::new();
-        let mut dm = Vec::new();
-        if jacobians {
-            for name in ["df_dq", "df_du", "dqdot_dq", "dqdot_du"] {
-                let (a, data) = zeros(py, &lead(&[6, 6]))?;
-                out.set_item(name, a)?;
-                six.push(data);
-            }
-            let d = PyDict::new(py);
-            for s in info.input_scalars {
-                let (a, data) = zeros(py, &lead(&[6]))?;
-                d.set_item(s.name, a)?;
-                dw.push(data);
-            }
-            out.set_item("df_dinputs", d)?;
-            let d = PyDict::new(py);
-            for name in info.configuration_inputs {
-                let (a, data) = zeros(py, &lead(&[6, 6]))?;
-                d.set_item(*name, a)?;
-                dm.push(data);
-            }
-            out.set_item("dM_dinputs", d)?;
-        }
-        let given: Vec<Option<f64>> = params
-            .iter()
-            .map(|p| match p {
-                Some(Values::Shared(x)) => Some(*x),
-                Some(Values::PerPoint(v)) => v.first().copied(),
-                None => None,
-            })
-            .collect();
-        let mut ws = self
-            .model
-            .workspace(Given::Defaults)
-            .map_err(|e| core_error(py, info, &[], None, &e))?;
+        let lead: Vec<usize> = batched.into_iter().collect();
+        let with = |rest: &[usize]| [&lead[..], rest].concat();
         let columns: Vec<Column<'_>> = inputs.iter().map(Values::column).collect();
         let param_columns: Vec<Option<Column<'_>>> = params
             .iter()
@@ -282,6 +315,44 @@ impl Model {
             inputs: &columns,
             params: &param_columns,
         };
+        let single = batched.is_some() && !copy_m && batch.m_is_shared(info);
+        let out = PyDict::new(py);
+        let (m, mut m_data) = matrix_output(py, &lead, single)?;
+        // SAFETY (f, qdot and the Jacobians): the batch writes every entry, or fails and
+        // the arrays are dropped unseen.
+        let (f, mut f_data) = unsafe { uninit(py, &with(&[6]))? };
+        let (qdot, mut qdot_data) = unsafe { uninit(py, &with(&[6]))? };
+        out.set_item("M", m)?;
+        out.set_item("f", f)?;
+        out.set_item("qdot", qdot)?;
+        let mut six = Vec::new();
+        let mut dw = Vec::new();
+        let mut dm = Vec::new();
+        if jacobians {
+            for name in ["df_dq", "df_du", "dqdot_dq", "dqdot_du"] {
+                let (a, data) = unsafe { uninit(py, &with(&[6, 6]))? };
+                out.set_item(name, a)?;
+                six.push(data);
+            }
+            let d = PyDict::new(py);
+            for s in info.input_scalars {
+                let (a, data) = unsafe { uninit(py, &with(&[6]))? };
+                d.set_item(s.name, a)?;
+                dw.push(data);
+            }
+            out.set_item("df_dinputs", d)?;
+            let d = PyDict::new(py);
+            for name in info.configuration_inputs {
+                let (a, data) = matrix_output(py, &lead, single)?;
+                d.set_item(*name, a)?;
+                dm.push(data);
+            }
+            out.set_item("dM_dinputs", d)?;
+        }
+        let mut ws = self
+            .model
+            .workspace(Given::Defaults)
+            .map_err(|e| core_error(py, info, &[], None, &e))?;
         let mut dw_slices: Vec<&mut [[f64; 6]]> = dw.iter_mut().map(|v| sixes(slice(v))).collect();
         let mut dm_slices: Vec<&mut [[[f64; 6]; 6]]> =
             dm.iter_mut().map(|v| matrices(slice(v))).collect();
@@ -302,16 +373,12 @@ impl Model {
             qdot: sixes(slice(&mut qdot_data)),
             jacobians: jac,
         };
-        let r = py.detach(|| ws.eval_batch(&batch, &mut results));
+        let r = py.detach(|| ws.eval_batch_on(&batch, &mut results, threads));
         if let Err((i, e)) = r {
             // The parameters of the failing point, for the key of an indefinite `M`.
             let at: Vec<Option<f64>> = params
                 .iter()
-                .zip(&given)
-                .map(|(p, g)| match p {
-                    Some(Values::PerPoint(v)) => v.get(i).copied(),
-                    _ => *g,
-                })
+                .map(|p| p.as_ref().and_then(|v| v.at(i)))
                 .collect();
             return Err(core_error(py, info, &at, batched.map(|_| i), &e));
         }

@@ -168,3 +168,95 @@ def test_the_interpreter_is_released_during_a_batch():
     during = [x for x in ticks if start < x < end]
     # With the interpreter held for the whole call, the other thread could not run.
     assert end - start < 0.02 or len(during) >= 2, (end - start, len(during))
+
+
+def test_a_shared_m_is_one_matrix_broadcast(cli_eval):
+    """Parameters and configuration inputs shared: `M` and `dM_dinputs` are one matrix
+    seen at every point (read-only, stride 0), the numbers `maarco eval` gives at each;
+    `copy_m=True` gives N writable copies of the same bits."""
+    model = maarco.Model()
+    q, u, _, _ = random_points(model, 12, seed=4)
+    inputs = {"T2": np.linspace(0.0, 12.0, 12), "vF_x": np.linspace(-0.2, 0.2, 12), "x_p": 0.01}
+    got = model.eval(q, u, inputs=inputs, jacobians=True)
+    m = got["M"]
+    assert m.shape == (12, 6, 6) and m.strides[0] == 0 and not m.flags.writeable
+    with pytest.raises(ValueError):
+        m[0, 0, 0] = 1.0
+    dm = got["dM_dinputs"]["x_p"]
+    assert dm.shape == (12, 6, 6) and dm.strides[0] == 0
+    ins = {
+        d["name"]: np.broadcast_to(inputs.get(d["name"], d["default"]), (12,))
+        for d in model.input_details
+    }
+    want = cli_eval(cases(model, q, u, ins, {}), jacobians=True)
+    assert bits(m) == bits([w["M"] for w in want])
+    assert bits(dm) == bits([w["dM_dinputs"]["x_p"] for w in want])
+    assert bits(got["f"]) == bits([w["f"] for w in want])
+    # NumPy's own idiom works on the view: u' at every point.
+    udot = np.linalg.solve(m, got["f"][..., None])[..., 0]
+    assert np.allclose(np.einsum("nij,nj->ni", m, udot), got["f"], rtol=1e-12, atol=1e-9)
+    copied = model.eval(q, u, inputs=inputs, jacobians=True, copy_m=True)
+    c = copied["M"]
+    assert c.flags.writeable and c.flags.c_contiguous and bits(c) == bits(m)
+    assert copied["dM_dinputs"]["x_p"].flags.writeable
+    assert bits(copied["dM_dinputs"]["x_p"]) == bits(dm)
+    # A configuration input per point: M per point, a plain array.
+    moving = model.eval(q, u, inputs={"x_p": np.linspace(0.0, 0.02, 12)})
+    assert moving["M"].strides[0] != 0 and moving["M"].flags.writeable
+
+
+def test_threads_change_no_bit():
+    """Any number of threads (the keyword, the environment variable) gives the same bits;
+    the failing point reported is the lowest one, whichever thread found it."""
+    import os
+    import subprocess
+    import sys
+
+    model = maarco.Model()
+    q, u, inputs, params = random_points(model, 300, seed=5)
+    one = model.eval(q, u, inputs=inputs, params=params, jacobians=True, threads=1)
+    for t in [2, 3, 8, 0, None]:
+        many = model.eval(q, u, inputs=inputs, params=params, jacobians=True, threads=t)
+        for key in ["M", "f", "qdot", "df_dq", "dqdot_du"]:
+            assert bits(many[key]) == bits(one[key]), (t, key)
+        for s in model.inputs:
+            assert bits(many["df_dinputs"][s]) == bits(one["df_dinputs"][s]), (t, s)
+    bad = q.copy()
+    bad[250, 3] = np.nan
+    bad[40, 1] = np.inf
+    bad[41, 0] = np.nan
+    for t in [1, 4]:
+        with pytest.raises(maarco.InputError) as e:
+            model.eval(bad, u, inputs=inputs, threads=t)
+        assert e.value.point == 40 and e.value.key == "q[1]", (t, str(e.value))
+    with pytest.raises(maarco.InputError) as e:
+        model.eval(q, u, threads=-2)
+    assert e.value.key == "threads" and "0 for automatic" in str(e.value)
+    # The environment variable, read by each call (in a child: the variable is global).
+    code = (
+        "import maarco, numpy as np\n"
+        "try:\n"
+        "    maarco.Model().eval(np.zeros((3, 6)), np.zeros(6))\n"
+        "except maarco.InputError as e:\n"
+        "    print(e.key)\n"
+        "print(maarco.Model().eval(np.zeros((3, 6)), np.zeros(6), threads=2)['f'].shape)\n"
+    )
+    env = dict(os.environ, MAARCO_THREADS="many")
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+    assert out.stdout.split() == ["MAARCO_THREADS", "(3,", "6)"], (out.stdout, out.stderr)
+
+
+def test_any_layout_of_the_states_is_read():
+    """C-order float64 arrays are read in place; other orders, strides and types are
+    converted: the same bits."""
+    model = maarco.Model()
+    q, u, inputs, _ = random_points(model, 20, seed=6)
+    want = model.eval(q, u, inputs=inputs)
+    fortran = model.eval(np.asfortranarray(q), u[::1], inputs=inputs)
+    strided = np.repeat(q, 2, axis=0)[::2]
+    as_f32 = model.eval(q.astype(np.float32), u, inputs=inputs)
+    view = model.eval(strided, u, inputs={k: np.repeat(v, 2)[::2] for k, v in inputs.items()})
+    for got in [fortran, view]:
+        assert bits(got["f"]) == bits(want["f"]) and bits(got["qdot"]) == bits(want["qdot"])
+    q32 = q.astype(np.float32).astype(np.float64)
+    assert bits(as_f32["f"]) == bits(model.eval(q32, u, inputs=inputs)["f"])

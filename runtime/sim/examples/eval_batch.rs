@@ -1,12 +1,14 @@
 //! The Rust loop `Model.eval` is measured against (BENCHMARKS.md, "Python"): `M`, `f` and
-//! `q'` at N states through `Workspace::eval_batch` into preallocated arrays, the
-//! parameters and inputs shared (the defaults, `T2` = 10 N), the states those the Python
-//! benchmark makes (uniform in [-0.5, 0.5] for q and [-0.4, 0.4] for u, a fixed seed).
-//! With `varying`, every scalar input differs per state too (its default plus a uniform
-//! deviation of 0.05, T2 around 10 N): the configuration, and so `M`, is rebuilt at every
-//! state. Prints the best of the repetitions in ns per state.
+//! `q'` at N states through `Workspace::eval_batch_on` into fresh arrays, the parameters
+//! and inputs shared (the defaults, `T2` = 10 N), the states those the Python benchmark
+//! makes (uniform in [-0.5, 0.5] for q and [-0.4, 0.4] for u, a fixed seed). `M` is then
+//! the same at every state and written once, as `Model.eval` returns it (a broadcast
+//! view). With `varying`, every scalar input differs per state too (its default plus a
+//! uniform deviation of 0.05, T2 around 10 N): the configuration, and so `M`, is rebuilt
+//! and tested at every state and written per state. `THREADS`: 0 (the default) for
+//! automatic, as `Model.eval`. Prints the best of the repetitions in ns per state.
 //!
-//!     cargo run --release -p maarco-sim --example eval_batch -- [N] [REPS] [varying]
+//!     cargo run --release -p maarco-sim --example eval_batch -- [N] [REPS] [shared|varying] [THREADS]
 
 use maarco_sim::vehicles::{self, Batch, BatchOut, Column, Given, Rows};
 use std::time::Instant;
@@ -33,6 +35,7 @@ fn main() {
         .unwrap_or(1_000_000);
     let reps: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(5);
     let varying = args.next().is_some_and(|a| a == "varying");
+    let threads: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(0);
     let model = vehicles::find("maarco").expect("a shipped model");
     let info = model.info();
     let t2 = info.scalar_index("T2").expect("an input");
@@ -67,8 +70,9 @@ fn main() {
     };
     let mut best = f64::INFINITY;
     for _ in 0..reps {
-        // Fresh outputs each time, as `Model.eval` allocates its arrays.
-        let mut m = vec![[[0.0; 6]; 6]; n];
+        // Fresh outputs each time, as `Model.eval` allocates its arrays (zeroed pages
+        // from the system: first touched by the loop, as NumPy's uninitialized arrays).
+        let mut m = vec![[[0.0; 6]; 6]; if batch.m_is_shared(info) { 1 } else { n }];
         let mut f = vec![[0.0; 6]; n];
         let mut qdot = vec![[0.0; 6]; n];
         let mut ws = model
@@ -81,13 +85,18 @@ fn main() {
             qdot: &mut qdot,
             jacobians: None,
         };
-        ws.eval_batch(&batch, &mut out).expect("valid states");
+        ws.eval_batch_on(&batch, &mut out, threads)
+            .expect("valid states");
         best = best.min(start.elapsed().as_secs_f64());
         std::hint::black_box(&f);
     }
     println!(
-        "eval_batch, {n} states{}: {:.1} ns per state (best of {reps})",
+        "eval_batch, {n} states{}, {}: {:.1} ns per state (best of {reps})",
         if varying { ", inputs per state" } else { "" },
+        match threads {
+            0 => "threads automatic".to_string(),
+            t => format!("{t} thread(s)"),
+        },
         best * 1e9 / n as f64
     );
 }

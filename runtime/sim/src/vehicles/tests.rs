@@ -2,6 +2,7 @@
 //! generated functions, the ODE systems): the same numbers, bit for bit, and every error
 //! by kind and name.
 
+use super::batch::tests::Outs;
 use super::*;
 use crate::attitude::{euler::dcm_from_euler, quaternion};
 use crate::dynamics::{Constant, EulerSystem, QuaternionSystem};
@@ -382,50 +383,6 @@ fn a_batch_is_its_points() {
     );
 }
 
-/// The outputs of a batch of `points` points of `info`'s model, zeroed.
-struct Outs {
-    m: Vec<[[f64; 6]; 6]>,
-    f: Vec<[f64; 6]>,
-    qdot: Vec<[f64; 6]>,
-    six: [Vec<[[f64; 6]; 6]>; 4],
-    dw: Vec<Vec<[f64; 6]>>,
-    dm: Vec<Vec<[[f64; 6]; 6]>>,
-}
-
-impl Outs {
-    fn new(info: &ModelInfo, points: usize) -> Outs {
-        let z6 = vec![[[0.0; 6]; 6]; points];
-        Outs {
-            m: z6.clone(),
-            f: vec![[0.0; 6]; points],
-            qdot: vec![[0.0; 6]; points],
-            six: [z6.clone(), z6.clone(), z6.clone(), z6.clone()],
-            dw: vec![vec![[0.0; 6]; points]; info.input_scalars.len()],
-            dm: vec![z6; info.configuration_inputs.len()],
-        }
-    }
-
-    fn run(&mut self, ws: &mut Workspace, b: &Batch<'_>, jac: bool) -> Result<(), (usize, Error)> {
-        let [a, bq, c, d] = &mut self.six;
-        let mut dw: Vec<&mut [[f64; 6]]> = self.dw.iter_mut().map(|v| &mut v[..]).collect();
-        let mut dm: Vec<&mut [[[f64; 6]; 6]]> = self.dm.iter_mut().map(|v| &mut v[..]).collect();
-        let mut out = BatchOut {
-            m: &mut self.m,
-            f: &mut self.f,
-            qdot: &mut self.qdot,
-            jacobians: jac.then_some(JacobianOut {
-                df_dq: a,
-                df_du: bq,
-                dqdot_dq: c,
-                dqdot_du: d,
-                df_dinputs: &mut dw,
-                dm_dinputs: &mut dm,
-            }),
-        };
-        ws.eval_batch(b, &mut out)
-    }
-}
-
 #[test]
 fn an_evaluated_batch_is_its_points_bit_for_bit() {
     for model in all() {
@@ -463,9 +420,9 @@ fn an_evaluated_batch_is_its_points_bit_for_bit() {
             inputs: &inputs,
             params: &params,
         };
-        let mut outs = Outs::new(info, points);
+        let mut outs = Outs::new(info, points, points);
         let mut ws = model.workspace(Given::Defaults).unwrap();
-        outs.run(&mut ws, &batch, true).unwrap();
+        outs.run(&mut ws, &batch, true, 0).unwrap();
         for i in 0..points {
             let mut given = vec![None; info.params.len()];
             given[index(info, "rho")] = Some(rhos[i]);
@@ -500,7 +457,7 @@ fn an_evaluated_batch_is_its_points_bit_for_bit() {
             params: &[],
             ..batch
         };
-        outs.run(&mut ws, &shared, false).unwrap();
+        outs.run(&mut ws, &shared, false, 0).unwrap();
         let mut w = base.clone();
         w[y_p] = y_ps[4];
         assert_eq!(outs.f[4], ws.eval(&Q, &U, &w).unwrap().f);
@@ -515,6 +472,7 @@ fn an_evaluated_batch_is_its_points_bit_for_bit() {
                     ..batch
                 },
                 false,
+                0,
             )
             .unwrap_err();
         assert_eq!((e.0, e.1.kind()), (3, ErrorKind::NonFiniteState));
@@ -530,6 +488,7 @@ fn an_evaluated_batch_is_its_points_bit_for_bit() {
                     ..batch
                 },
                 false,
+                0,
             )
             .unwrap_err();
         assert_eq!((e.0, e.1.kind()), (5, ErrorKind::ParamDomain));
@@ -543,6 +502,7 @@ fn an_evaluated_batch_is_its_points_bit_for_bit() {
                     ..batch
                 },
                 false,
+                0,
             )
             .unwrap_err();
         assert_eq!(e.1.kind(), ErrorKind::Length);
@@ -554,6 +514,7 @@ fn an_evaluated_batch_is_its_points_bit_for_bit() {
                     ..batch
                 },
                 false,
+                0,
             )
             .unwrap_err();
         assert_eq!(e.1.kind(), ErrorKind::Length);

@@ -7,6 +7,7 @@
 //! Vehicle`; a workspace holds it behind an object-safe trait, so the bindings choose the
 //! model by name at run time.
 
+use super::batch::{Batch, BatchOut, staged};
 use super::error::{Error, Output, StateEntry};
 use super::integrate::{IntegrateError, Run};
 use crate::dynamics::{MassSolver, euler_derivative, quaternion_derivative};
@@ -220,7 +221,7 @@ impl StateLayout {
 
 /// What a [`Workspace`] does, object-safe: one implementation, [`Core`], generic over
 /// the generated vehicle models.
-trait Engine: Send + Sync {
+pub(super) trait Engine: Send + Sync {
     fn info(&self) -> &'static ModelInfo;
     fn set_params(&mut self, given: Given<'_>) -> Result<(), Error>;
     fn param_values(&self, out: &mut [f64]);
@@ -246,6 +247,12 @@ trait Engine: Send + Sync {
         ydot: &mut [f64],
     ) -> Result<(), Error>;
     fn integrate(&mut self, run: Run<'_>) -> Result<(), IntegrateError>;
+    fn eval_batch(
+        &mut self,
+        batch: &Batch<'_>,
+        out: &mut BatchOut<'_>,
+        threads: usize,
+    ) -> Result<(), (usize, Error)>;
     fn clone_box(&self) -> Box<dyn Engine>;
 }
 
@@ -275,7 +282,7 @@ impl<V: Vehicle> Clone for Core<V> {
 }
 
 /// `Err` unless `inputs` has one finite value per scalar input of `info`.
-fn check_inputs(info: &ModelInfo, inputs: &[f64]) -> Result<(), Error> {
+pub(super) fn check_inputs(info: &ModelInfo, inputs: &[f64]) -> Result<(), Error> {
     let n = info.input_scalars.len();
     if inputs.len() != n {
         return Err(Error::InputCount {
@@ -346,7 +353,7 @@ pub(super) fn eval_once<V: Vehicle>(
 }
 
 /// `Err` naming the first entry of `values` that is not finite.
-fn check_state(info: &ModelInfo, q: &[f64; 6], u: &[f64; 6]) -> Result<(), Error> {
+pub(super) fn check_state(info: &ModelInfo, q: &[f64; 6], u: &[f64; 6]) -> Result<(), Error> {
     if all_finite(q) && all_finite(u) {
         return Ok(());
     }
@@ -563,6 +570,15 @@ impl<V: Vehicle> Engine for Core<V> {
         Core::integrate_held(self, run)
     }
 
+    fn eval_batch(
+        &mut self,
+        batch: &Batch<'_>,
+        out: &mut BatchOut<'_>,
+        threads: usize,
+    ) -> Result<(), (usize, Error)> {
+        staged::eval_batch(self, batch, out, threads)
+    }
+
     fn clone_box(&self) -> Box<dyn Engine> {
         Box::new(self.clone())
     }
@@ -607,6 +623,16 @@ impl Workspace {
     /// The model's metadata.
     pub fn info(&self) -> &'static ModelInfo {
         self.engine.info()
+    }
+
+    /// The engine's staged batch ([`Workspace::eval_batch_on`], lengths checked).
+    pub(super) fn engine_eval_batch(
+        &mut self,
+        batch: &Batch<'_>,
+        out: &mut BatchOut<'_>,
+        threads: usize,
+    ) -> Result<(), (usize, Error)> {
+        self.engine.eval_batch(batch, out, threads)
     }
 
     /// Replace the parameters (checked as when the workspace was made; on an error the

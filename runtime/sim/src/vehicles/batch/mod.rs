@@ -2,17 +2,23 @@
 //! argument shared by every point or given per point, the parameters too (a parameter
 //! sweep is one call). The results go into caller-owned arrays, one array per result
 //! (the layout NumPy's `(N, 6, 6)` and `(N, 6)` arrays have), so a binding hands them
-//! over without a copy. One [`Workspace`] does every point: the parameter work is redone
-//! only where the parameters change, the configuration only where the configuration
-//! inputs change; nothing is allocated per point.
+//! over without a copy.
+//!
+//! The work is staged ([`staged`]): the arguments are checked once, over whole arrays,
+//! before any point is evaluated; the parameter work is done once when the parameters are
+//! shared, the configuration (and `M` with its test) once when the configuration inputs
+//! are shared too, and per point only what depends on the point. The points are split
+//! into contiguous chunks run on several threads ([`parallel`]); every point's numbers
+//! are those of [`Workspace::eval`], bit for bit, whatever the number of threads.
+
+mod parallel;
+pub(super) mod staged;
 
 use super::error::Error;
 use super::workspace::Workspace;
-use crate::params::Given;
+use maarco_generated::model::ModelInfo;
 
-/// Parameters of a model fit in this many entries on the stack; larger models use one
-/// heap buffer per batch.
-const ON_STACK: usize = 64;
+pub use parallel::{MAX_THREADS, MIN_CHUNK};
 
 /// One scalar argument of a batch: a value for every point, or one value per point.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -51,8 +57,9 @@ pub enum Rows<'a> {
 }
 
 impl Rows<'_> {
+    /// The vector at point `i`.
     #[inline]
-    fn at(&self, i: usize) -> &[f64; 6] {
+    pub fn at(&self, i: usize) -> &[f64; 6] {
         match self {
             Rows::Shared(x) => x,
             Rows::PerPoint(v) => &v[i],
@@ -85,7 +92,8 @@ pub struct Batch<'a> {
 }
 
 /// Where the first derivatives go (row = output component, column = variable), one
-/// entry per point in each array.
+/// entry per point in each array; `dm_dinputs` may hold a single entry each when `M` is
+/// the same at every point ([`Batch::m_is_shared`]).
 #[derive(Debug)]
 pub struct JacobianOut<'a> {
     /// `df/dq`.
@@ -99,14 +107,16 @@ pub struct JacobianOut<'a> {
     /// `df/dw_k` for every scalar input `k` (`INFO.input_scalars` order): one array each.
     pub df_dinputs: &'a mut [&'a mut [[f64; 6]]],
     /// `dM/dz_n` for every configuration input `z_n` (`INFO.configuration_inputs`
-    /// order): one array each.
+    /// order): one array each, one entry per point, or a single entry when
+    /// [`Batch::m_is_shared`] (it depends on what `M` depends on).
     pub dm_dinputs: &'a mut [&'a mut [[[f64; 6]; 6]]],
 }
 
-/// Where the results go: one entry per point in each array.
+/// Where the results go: one entry per point in each array (`M` may be a single one).
 #[derive(Debug)]
 pub struct BatchOut<'a> {
-    /// `M`, rows as rows.
+    /// `M`, rows as rows: one per point, or a single one when [`Batch::m_is_shared`] (the
+    /// same `M` at every point, written once).
     pub m: &'a mut [[[f64; 6]; 6]],
     /// `f`.
     pub f: &'a mut [[f64; 6]],
@@ -132,10 +142,23 @@ fn length(what: &'static str, expected: usize, found: usize) -> Result<(), (usiz
     }
 }
 
+/// [`length`] of an array of `M` or `dM/dz`: `n` entries, or 1 when `shared`.
+fn matrix_length(
+    what: &'static str,
+    n: usize,
+    shared: bool,
+    found: usize,
+) -> Result<(), (usize, Error)> {
+    if shared && found == 1 {
+        Ok(())
+    } else {
+        length(what, n, found)
+    }
+}
+
 impl Batch<'_> {
-    /// Every length checked against the model of `ws` and the outputs.
-    fn check(&self, ws: &Workspace, out: &BatchOut<'_>) -> Result<(), (usize, Error)> {
-        let info = ws.info();
+    /// Every length checked against the model `info` and the outputs.
+    fn check(&self, info: &ModelInfo, out: &BatchOut<'_>) -> Result<(), (usize, Error)> {
         let n = self.points;
         for (what, len) in [("q", self.q.len()), ("u", self.u.len())] {
             if let Some(len) = len {
@@ -156,7 +179,8 @@ impl Batch<'_> {
                 length("a parameter column", n, len)?;
             }
         }
-        length("M", n, out.m.len())?;
+        let shared = self.m_is_shared(info);
+        matrix_length("M", n, shared, out.m.len())?;
         length("f", n, out.f.len())?;
         length("qdot", n, out.qdot.len())?;
         if let Some(j) = &out.jacobians {
@@ -178,7 +202,7 @@ impl Batch<'_> {
                 j.dm_dinputs.len(),
             )?;
             for a in j.dm_dinputs.iter() {
-                length("a dM_dinputs array", n, a.len())?;
+                matrix_length("a dM_dinputs array", n, shared, a.len())?;
             }
         }
         Ok(())
@@ -191,70 +215,64 @@ impl Batch<'_> {
             .flatten()
             .any(|c| matches!(c, Column::PerPoint(_)))
     }
+
+    /// True when `M` (and `dM/dz`) is the same at every point of the batch for the model
+    /// `info`: the parameters and every configuration input (`INFO.configuration_inputs`,
+    /// all that `M` depends on) are shared. Then [`BatchOut::m`] (and each array of
+    /// [`JacobianOut::dm_dinputs`]) may have a single entry, written once.
+    pub fn m_is_shared(&self, info: &ModelInfo) -> bool {
+        !self.params_vary()
+            && info.configuration_inputs.iter().all(|name| {
+                info.scalar_index(name)
+                    .and_then(|k| self.inputs.get(k))
+                    .is_some_and(|c| matches!(c, Column::Shared(_)))
+            })
+    }
 }
 
 impl Workspace {
     /// [`Workspace::eval`] (and, with `out.jacobians`, [`Workspace::jacobians`]) at every
-    /// point of `batch`, into `out`. Where the batch gives parameters, the workspace takes
-    /// them first (once for shared ones; at every point where a per-point one changes)
-    /// and keeps the last point's. The first error stops it, with the index of its point
-    /// (0 for a length that does not fit). No allocation per point (none at all for a
-    /// model of up to 64 parameters and inputs).
+    /// point of `batch`, into `out`, on as many threads as pay
+    /// ([`Workspace::eval_batch_on`] with `threads` 0).
     pub fn eval_batch(
         &mut self,
         batch: &Batch<'_>,
         out: &mut BatchOut<'_>,
     ) -> Result<(), (usize, Error)> {
-        batch.check(self, out)?;
-        let info = self.info();
-        let (np, nw) = (info.params.len(), info.input_scalars.len());
-        let mut param_stack = [None; ON_STACK];
-        let mut param_heap = Vec::new();
-        let given: &mut [Option<f64>] = if np <= ON_STACK {
-            &mut param_stack[..np]
-        } else {
-            param_heap.resize(np, None);
-            &mut param_heap
-        };
-        let mut input_stack = [0.0; ON_STACK];
-        let mut input_heap = Vec::new();
-        let w: &mut [f64] = if nw <= ON_STACK {
-            &mut input_stack[..nw]
-        } else {
-            input_heap.resize(nw, 0.0);
-            &mut input_heap
-        };
-        let with_params = !batch.params.is_empty();
-        let vary = batch.params_vary();
-        for i in 0..batch.points {
-            if with_params && (i == 0 || vary) {
-                for (slot, c) in given.iter_mut().zip(batch.params) {
-                    *slot = c.map(|c| c.at(i));
-                }
-                self.set_params(Given::Values(given)).map_err(|e| (i, e))?;
-            }
-            for (slot, c) in w.iter_mut().zip(batch.inputs) {
-                *slot = c.at(i);
-            }
-            let (q, u) = (batch.q.at(i), batch.u.at(i));
-            let e = self.eval(q, u, w).map_err(|e| (i, e))?;
-            out.m[i] = e.m;
-            out.f[i] = e.f;
-            out.qdot[i] = e.qdot;
-            if let Some(jo) = &mut out.jacobians {
-                let j = self.jacobians(q, u, w).map_err(|e| (i, e))?;
-                jo.df_dq[i] = j.df_dq;
-                jo.df_du[i] = j.df_du;
-                jo.dqdot_dq[i] = j.dqdot_dq;
-                jo.dqdot_du[i] = j.dqdot_du;
-                for (k, a) in jo.df_dinputs.iter_mut().enumerate() {
-                    a[i] = std::array::from_fn(|r| j.df_dinput(r, k));
-                }
-                for (a, m) in jo.dm_dinputs.iter_mut().zip(&j.dm_dinputs) {
-                    a[i] = *m;
-                }
-            }
-        }
-        Ok(())
+        self.eval_batch_on(batch, out, 0)
+    }
+
+    /// [`Workspace::eval`] (and, with `out.jacobians`, [`Workspace::jacobians`]) at every
+    /// point of `batch`, into `out`: the same numbers bit for bit, whatever `threads`.
+    ///
+    /// Staged: the lengths, and the finiteness of every state and input, are checked
+    /// over whole arrays first; shared parameters are resolved once, and when `M` is the
+    /// same at every point ([`Batch::m_is_shared`]) the configuration is built and `M`
+    /// tested once; per point only `f`, `q'` (and the Jacobians) are computed, their
+    /// finiteness checked. Where the batch gives parameters, the workspace takes them
+    /// (and keeps the last point's, or the failing point's).
+    ///
+    /// `threads`: 0 for automatic (one thread per [`MIN_CHUNK`] points, up to
+    /// [`std::thread::available_parallelism`] and [`MAX_THREADS`]), else that many
+    /// (at most one per point and [`MAX_THREADS`]); contiguous chunks of points, one per
+    /// thread, the calling thread running the first.
+    ///
+    /// Errors: the error of the failing point of lowest index, with that index (0 for a
+    /// length that does not fit), exactly as [`Workspace::eval`] or
+    /// [`Workspace::jacobians`] reports it there. One thread allocates nothing (for a
+    /// model of up to 64 parameters and inputs); more threads allocate a few small
+    /// buffers per thread (the threads themselves, the chunks' views of the outputs),
+    /// never per point.
+    pub fn eval_batch_on(
+        &mut self,
+        batch: &Batch<'_>,
+        out: &mut BatchOut<'_>,
+        threads: usize,
+    ) -> Result<(), (usize, Error)> {
+        batch.check(self.info(), out)?;
+        self.engine_eval_batch(batch, out, threads)
     }
 }
+
+#[cfg(test)]
+pub(super) mod tests;
