@@ -9,7 +9,10 @@ package's import time: the figures of BENCHMARKS.md, "Python", in one run.
 Every figure is the best of `--reps` repetitions, in ns per state. The states: q uniform
 in [-0.5, 0.5], u in [-0.4, 0.4] (the Rust example makes the same distribution), the
 default parameters, T2 = 10 N, the other inputs at their defaults. `Model.eval`
-allocates its outputs (M, f, qdot) on every call, as the Rust loop does. SymPy's
+allocates its outputs (M, f, qdot) on every call, as the Rust loop does; with the inputs
+shared, `M` is one matrix (a broadcast view in Python, one entry in Rust). Both run on
+the automatic number of threads and on one (`threads=1`, the example's last argument).
+SymPy's
 `lambdify` (modules="numpy", cse=True) gets the states as arrays, one per coordinate
 and speed, and the inputs and parameters as numbers: NumPy evaluates each operation over
 all states at once. Without SymPy and PyDy that column is left out; `--lambdify-max N`
@@ -57,12 +60,14 @@ def import_time(reps):
     return min(out), np_t
 
 
-def rust_loop(n, reps, varying):
+def rust_loop(n, reps, varying, threads):
     exe = ROOT / "target" / "release" / "examples" / "eval_batch"
     if not exe.exists():
         return None
-    extra = ["varying"] if varying else []
-    r = subprocess.run([str(exe), str(n), str(reps), *extra], capture_output=True, text=True, check=True)
+    mode = "varying" if varying else "shared"
+    r = subprocess.run(
+        [str(exe), str(n), str(reps), mode, str(threads)], capture_output=True, text=True, check=True
+    )
     return float(re.search(r"([0-9.]+) ns per state", r.stdout).group(1))
 
 
@@ -112,7 +117,10 @@ def main():
 
     m = maarco.Model("maarco")
     lam = lambdified()
-    print(f"{'N':>9} {'Model.eval':>12} {'Rust loop':>10} {'ratio':>6} {'lambdify':>10} {'speed-up':>9}   (ns per state)")
+    print(
+        f"{'N':>9} {'Model.eval':>11} {'(1 thread)':>11} {'Rust loop':>10} {'(1 thread)':>11} "
+        f"{'ratio':>6} {'lambdify':>10} {'speed-up':>9}   (ns per state)"
+    )
     for varying in [False, True]:
         print("inputs per state (M at every state):" if varying else "inputs shared (M once):")
         for n in a.sizes:
@@ -125,15 +133,19 @@ def main():
                     for d in m.input_details
                 }
             ours = best(lambda: m.eval(q, u, inputs=inputs), a.reps) / n * 1e9
-            rust = rust_loop(n, a.reps, varying)
+            ours1 = best(lambda: m.eval(q, u, inputs=inputs, threads=1), a.reps) / n * 1e9
+            rust = rust_loop(n, a.reps, varying, 0)
+            rust1 = rust_loop(n, a.reps, varying, 1)
             sym = None
             if lam is not None and n <= a.lambdify_max:
                 arg = inputs if varying else None
                 sym = best(lambda: lam(q, u, arg), max(1, min(a.reps, 3))) / n * 1e9
             ratio = f"{ours / rust:6.2f}" if rust else "     -"
+            nan = float("nan")
             print(
-                f"{n:>9} {ours:>12.1f} {rust if rust else float('nan'):>10.1f} {ratio} "
-                f"{sym if sym else float('nan'):>10.1f} {(sym / ours) if sym else float('nan'):>8.1f}x"
+                f"{n:>9} {ours:>11.1f} {ours1:>11.1f} {rust if rust else nan:>10.1f} "
+                f"{rust1 if rust1 else nan:>11.1f} {ratio} "
+                f"{sym if sym else nan:>10.1f} {(sym / ours) if sym else nan:>8.1f}x"
             )
     if lam is not None:
         # The two agree (lambdify's f against ours at a few of the states).

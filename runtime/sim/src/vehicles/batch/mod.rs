@@ -4,11 +4,11 @@
 //! (the layout NumPy's `(N, 6, 6)` and `(N, 6)` arrays have), so a binding hands them
 //! over without a copy.
 //!
-//! The work is staged ([`staged`]): the arguments are checked once, over whole arrays,
+//! The work is staged (`staged`): the arguments are checked once, over whole arrays,
 //! before any point is evaluated; the parameter work is done once when the parameters are
 //! shared, the configuration (and `M` with its test) once when the configuration inputs
 //! are shared too, and per point only what depends on the point. The points are split
-//! into contiguous chunks run on several threads ([`parallel`]); every point's numbers
+//! into contiguous chunks run on several threads (`parallel`); every point's numbers
 //! are those of [`Workspace::eval`], bit for bit, whatever the number of threads.
 
 mod parallel;
