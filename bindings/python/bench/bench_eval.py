@@ -9,9 +9,11 @@ package's import time: the figures of BENCHMARKS.md, "Python", in one run.
 Every figure is the best of `--reps` repetitions, in ns per state. The states: q uniform
 in [-0.5, 0.5], u in [-0.4, 0.4] (the Rust example makes the same distribution), the
 default parameters, T2 = 10 N, the other inputs at their defaults. `Model.eval`
-allocates its outputs (M, f, qdot) on every call, as the Rust loop does; with the inputs
-shared, `M` is one matrix (a broadcast view in Python, one entry in Rust). Both run on
-the automatic number of threads and on one (`threads=1`, the example's last argument).
+allocates its outputs (M, f, qdot) on every call; the Rust loop writes into arrays it
+reuses (its own cost, no page faults). With the inputs shared, `M` is one matrix (a
+broadcast view in Python, one entry in Rust). Both run on the automatic number of
+threads and on one (`threads=1`, the example's last argument); `speed-up` is lambdify's
+time over `Model.eval`'s on the automatic threads.
 SymPy's
 `lambdify` (modules="numpy", cse=True) gets the states as arrays, one per coordinate
 and speed, and the inputs and parameters as numbers: NumPy evaluates each operation over
@@ -147,6 +149,14 @@ def main():
                 f"{rust1 if rust1 else nan:>11.1f} {ratio} "
                 f"{sym if sym else nan:>10.1f} {(sym / ours) if sym else nan:>8.1f}x"
             )
+    # The Jacobians too (no SymPy column: lambdify of them is out of reach), at the
+    # smallest size.
+    n = min(a.sizes)
+    q, u = states(n)
+    jac = best(lambda: m.eval(q, u, inputs={"T2": 10.0}, jacobians=True), a.reps) / n * 1e9
+    jac1 = best(lambda: m.eval(q, u, inputs={"T2": 10.0}, jacobians=True, threads=1), a.reps)
+    print(f"Model.eval(jacobians=True), {n} states, inputs shared: {jac:.0f} ns per state "
+          f"({jac1 / n * 1e9:.0f} on one thread)")
     if lam is not None:
         # The two agree (lambdify's f against ours at a few of the states).
         q, u = states(5, seed=3)

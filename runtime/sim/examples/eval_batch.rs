@@ -1,12 +1,14 @@
 //! The Rust loop `Model.eval` is measured against (BENCHMARKS.md, "Python"): `M`, `f` and
-//! `q'` at N states through `Workspace::eval_batch_on` into fresh arrays, the parameters
-//! and inputs shared (the defaults, `T2` = 10 N), the states those the Python benchmark
-//! makes (uniform in [-0.5, 0.5] for q and [-0.4, 0.4] for u, a fixed seed). `M` is then
-//! the same at every state and written once, as `Model.eval` returns it (a broadcast
-//! view). With `varying`, every scalar input differs per state too (its default plus a
-//! uniform deviation of 0.05, T2 around 10 N): the configuration, and so `M`, is rebuilt
-//! and tested at every state and written per state. `THREADS`: 0 (the default) for
-//! automatic, as `Model.eval`. Prints the best of the repetitions in ns per state.
+//! `q'` at N states through `Workspace::eval_batch_on`, into arrays reused between the
+//! repetitions (the loop's own cost, no page faults: the floor `Model.eval`, which
+//! allocates its arrays on every call, is held to). The parameters and inputs shared
+//! (the defaults, `T2` = 10 N), the states those the Python benchmark makes (uniform in
+//! [-0.5, 0.5] for q and [-0.4, 0.4] for u, a fixed seed); `M` is then the same at every
+//! state and written once, as `Model.eval` returns it (a broadcast view). With `varying`,
+//! every scalar input differs per state too (its default plus a uniform deviation of
+//! 0.05, T2 around 10 N): the configuration, and so `M`, is rebuilt and tested at every
+//! state and written per state. `THREADS`: 0 (the default) for automatic, as
+//! `Model.eval`. Prints the best of the repetitions in ns per state.
 //!
 //!     cargo run --release -p maarco-sim --example eval_batch -- [N] [REPS] [shared|varying] [THREADS]
 
@@ -69,12 +71,11 @@ fn main() {
         params: &[],
     };
     let mut best = f64::INFINITY;
+    // Allocated once: after the first repetition the pages are mapped.
+    let mut m = vec![[[0.0; 6]; 6]; if batch.m_is_shared(info) { 1 } else { n }];
+    let mut f = vec![[0.0; 6]; n];
+    let mut qdot = vec![[0.0; 6]; n];
     for _ in 0..reps {
-        // Fresh outputs each time, as `Model.eval` allocates its arrays (zeroed pages
-        // from the system: first touched by the loop, as NumPy's uninitialized arrays).
-        let mut m = vec![[[0.0; 6]; 6]; if batch.m_is_shared(info) { 1 } else { n }];
-        let mut f = vec![[0.0; 6]; n];
-        let mut qdot = vec![[0.0; 6]; n];
         let mut ws = model
             .workspace(Given::Defaults)
             .expect("the defaults are valid");
