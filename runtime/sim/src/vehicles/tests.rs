@@ -66,7 +66,12 @@ impl VehicleVisitor for SameAsRover {
         let e = ws.eval(&Q, &U, &w).unwrap();
         let m = rover.mass_matrix(&inputs);
         let f = rover.forcing(&Vec6::from(Q), &Vec6::from(U), &inputs);
-        let qd = rover.kinematics(&Vec6::from(Q), &Vec6::from(U));
+        // q' is the Euler layout's (the generated function sharing the trigonometry with
+        // f), within rounding of the standalone `kinematics`.
+        let cfg = rover.configure(&inputs);
+        let (_, qd) =
+            rover.forcing_and_kinematics_in(&Vec6::from(Q), &Vec6::from(U), &inputs, &cfg);
+        let alone = rover.kinematics(&Vec6::from(Q), &Vec6::from(U));
         for r in 0..6 {
             assert_eq!(e.f[r].to_bits(), f[r].to_bits(), "{} f[{r}]", info.name);
             assert_eq!(
@@ -75,6 +80,7 @@ impl VehicleVisitor for SameAsRover {
                 "{} qdot[{r}]",
                 info.name
             );
+            assert!((qd[r] - alone[r]).abs() <= 1e-15 * (1.0 + alone[r].abs()));
             for c in 0..6 {
                 assert_eq!(e.m[r][c].to_bits(), m[(r, c)].to_bits(), "{} M", info.name);
             }

@@ -302,9 +302,10 @@ pub(super) fn check_inputs(info: &ModelInfo, inputs: &[f64]) -> Result<(), Error
 }
 
 /// `M`, `f`, `q'` of `V` at `(q, u, inputs)` with the configuration `cfg` built for
-/// `inputs`, into `out`; `Err` naming the first non-finite result. `f` as the simulator's
-/// Euler layout computes it, `q'` by the generated `kinematics`: the numbers `maarco
-/// eval` has always printed.
+/// `inputs`, into `out`; `Err` naming the first non-finite result. `f` and `q'` as the
+/// simulator's Euler layout computes them, by the one generated function that shares the
+/// attitude's sines and cosines between them (the standalone `kinematics` computes them
+/// again, a fifth of a point's cost, and rounds `q'` differently in the last bit).
 #[inline]
 fn evaluate<V: Vehicle>(
     q: &[f64; 6],
@@ -314,8 +315,7 @@ fn evaluate<V: Vehicle>(
     out: &mut Evaluation,
 ) -> Result<(), Error> {
     out.m = V::mass_matrix(cfg);
-    out.f = V::forcing_and_kinematics(q, u, inputs, cfg).0;
-    out.qdot = V::kinematics(q, u);
+    (out.f, out.qdot) = V::forcing_and_kinematics(q, u, inputs, cfg);
     match out.first_non_finite() {
         None => Ok(()),
         Some((output, value)) => Err(Error::NonFiniteResult { output, value }),

@@ -248,8 +248,8 @@ impl<'b, V: Vehicle> Stage<'b, V> {
                 }
             };
             let (q, u) = (batch.q.at(i), batch.u.at(i));
-            let f = V::forcing_and_kinematics(q, u, &inputs, &cfg.config).0;
-            let qdot = V::kinematics(q, u);
+            // What `eval` computes (`workspace::evaluate`), in the same calls.
+            let (f, qdot) = V::forcing_and_kinematics(q, u, &inputs, &cfg.config);
             if !(cfg.m_finite && all_finite(&f) && all_finite(&qdot)) {
                 let e = Evaluation { m: cfg.m, f, qdot };
                 let e = match e.first_non_finite() {
