@@ -253,7 +253,13 @@ fn review_diff(
 }
 
 /// The functions a model's snapshots are of (`equations__MODEL_FUNCTION.snap`).
-const SNAPSHOT_FUNCTIONS: [&str; 4] = ["mass_matrix", "forcing", "kinematics", "jacobians"];
+const SNAPSHOT_FUNCTIONS: [&str; 5] = [
+    "mass_matrix",
+    "forcing",
+    "kinematics",
+    "jacobians",
+    "param_sensitivities",
+];
 
 /// Lines added and removed from `a` to `b`, as `git diff --numstat` counts them.
 fn line_diff(a: &Path, b: &Path) -> Result<(u64, u64), String> {

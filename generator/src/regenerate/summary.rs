@@ -16,16 +16,19 @@ use std::path::Path;
 
 /// The functions whose snapshots the summary reads, with the name of their
 /// entries in the table.
-const FUNCTIONS: [(&str, &str); 4] = [
+const FUNCTIONS: [(&str, &str); 5] = [
     ("mass_matrix", "M"),
     ("forcing", "f"),
     ("kinematics", "q'"),
     ("jacobians", "jacobians"),
+    ("param_sensitivities", "sensitivities"),
 ];
 
-/// The sections of a snapshot whose lines are entries (the rest are named quantities).
+/// The sections of a snapshot whose lines are entries (the rest are named
+/// quantities): the outputs, the Jacobians' and sensitivities' `d.../d...`, and
+/// the sensitivities' chain rule of the derived parameters.
 fn is_entry_section(title: &str) -> bool {
-    title == "outputs" || (title.starts_with('d') && title.contains('/'))
+    title == "outputs" || title == "chain" || (title.starts_with('d') && title.contains('/'))
 }
 
 /// One model's equations as read from its snapshots.
