@@ -105,45 +105,57 @@ fn run_scaling() -> ExitCode {
 /// `mass_matrix_and_forcing`, and, for comparison, a CSE of the flattened
 /// equations (small models only: it grows fast). `MAARCO_MODELS=a,b` picks models.
 fn run_opcount() -> ExitCode {
+    use maarco_generator::algebra::expr::in_own_namespace;
     use maarco_generator::review::measure;
     let only: Vec<String> = std::env::var("MAARCO_MODELS")
         .map(|v| v.split(',').map(str::to_string).collect())
         .unwrap_or_default();
-    let mut models: Vec<maarco_generator::front::Model> = [2usize, 4, 8, 12, 16]
-        .iter()
-        .map(|&n| maarco_generator::models::pendulum::model(n))
-        .collect();
+    // Builders, not models: each is built and derived in a symbol namespace of its
+    // own, as `cargo xtask regenerate` does, so its counts do not depend on the others.
+    let mut builders: Vec<(String, Box<dyn Fn() -> maarco_generator::front::Model>)> =
+        [2usize, 4, 8, 12, 16]
+            .iter()
+            .map(|&n| {
+                let build: Box<dyn Fn() -> _> =
+                    Box::new(move || maarco_generator::models::pendulum::model(n));
+                (format!("pendulum{n}"), build)
+            })
+            .collect();
     for shipped in maarco_generator::models::SHIPPED {
-        let model = (shipped.build)();
-        if !models.iter().any(|m| m.name == model.name) {
-            models.push(model);
+        let name = in_own_namespace(|| (shipped.build)().name);
+        if !builders.iter().any(|(n, _)| *n == name) {
+            builders.push((name, Box::new(shipped.build)));
         }
     }
     println!(
         "| model | staged from Params | one program (emitted) | names as derived, one program | flat CSE | levels | derive+generate [s] |"
     );
     println!("|---|---:|---:|---:|---:|---|---:|");
-    for model in &models {
-        if !only.is_empty() && !only.contains(&model.name) {
+    for (name, build) in &builders {
+        if !only.is_empty() && !only.contains(name) {
             continue;
         }
         let t = Instant::now();
         let settings = Settings::default();
-        let result = maarco_generator::backend::equations(model, settings).and_then(|(eq, j)| {
-            let m = maarco_generator::backend::module::generate(model, &eq, j.as_ref(), settings)?;
-            let t_gen = t.elapsed().as_secs_f64();
-            let joint = measure::joint(&eq, Settings::default())?.total();
-            let flat = if model.speeds.len() <= 4 {
-                measure::flat(&eq, Settings::default())?.total().to_string()
-            } else {
-                "-".into()
-            };
-            Ok((m, t_gen, joint, flat))
+        let result = in_own_namespace(|| {
+            let model = build();
+            maarco_generator::backend::equations(&model, settings).and_then(|(eq, j)| {
+                let m =
+                    maarco_generator::backend::module::generate(&model, &eq, j.as_ref(), settings)?;
+                let t_gen = t.elapsed().as_secs_f64();
+                let joint = measure::joint(&eq, Settings::default())?.total();
+                let flat = if model.speeds.len() <= 4 {
+                    measure::flat(&eq, Settings::default())?.total().to_string()
+                } else {
+                    "-".into()
+                };
+                Ok((m, t_gen, joint, flat))
+            })
         });
         let (m, t_gen, joint, flat) = match result {
             Ok(r) => r,
             Err(e) => {
-                eprintln!("error: {}: {e}", model.name);
+                eprintln!("error: {name}: {e}");
                 return ExitCode::FAILURE;
             }
         };
@@ -171,8 +183,7 @@ fn run_opcount() -> ExitCode {
             .map(|(f, c)| format!("{f} {}", c.total()))
             .collect();
         println!(
-            "| {} | {staged} | {} | {joint} | {flat} | {} | {t_gen:.3} |",
-            model.name,
+            "| {name} | {staged} | {} | {joint} | {flat} | {} | {t_gen:.3} |",
             get("mass_matrix_and_forcing"),
             levels.join("; ")
         );

@@ -46,9 +46,13 @@ fn scenario() -> (InputProfiles, SimConfig) {
 }
 
 /// The state rows `(q, u)` of a whole run with the parameter `k` set to `value`, the
-/// others given as `base`.
+/// others given as `base`, at rtol 1e-13: at the scenario's 1e-11 the runs' error over
+/// a step of 1e-3 of `cm_x` moved the differences by 5e-7 (of 0.36) at 3 s, between
+/// runs whose atol differed in the last bit.
 fn run_with(base: &[Option<f64>], k: usize, value: f64, times: &[f64]) -> Vec<[f64; 12]> {
-    let (profiles, cfg) = scenario();
+    let (profiles, mut cfg) = scenario();
+    cfg.options.rtol = 1e-13;
+    cfg.options.atol = 1e-15;
     let mut given = base.to_vec();
     given[k] = Some(value);
     let rover = Rover::<Model>::new(&given).expect("valid parameters");
@@ -87,8 +91,8 @@ fn sensitivities_equal_central_differences_of_whole_runs() {
     let mut worst = 0.0f64;
     for (j, &k) in free.iter().enumerate() {
         // Central differences with steps h and 2h, extrapolated (Richardson): the
-        // truncation error is O(h^4), and h large enough that the runs' own error
-        // (rtol 1e-11) divided by h stays far below 1e-6.
+        // truncation error is O(h^4), and the runs' own error divided by h far below
+        // 1e-6 because they run at rtol 1e-13 ([`run_with`]).
         let h = 1e-3 * values[k].abs();
         let at = |x: f64| run_with(&base, k, values[k] + x, &times);
         let (p1, m1, p2, m2) = (at(h), at(-h), at(2.0 * h), at(-2.0 * h));
