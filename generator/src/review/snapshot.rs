@@ -179,10 +179,13 @@ pub fn sensitivity_text(
         model.name,
         s.params.join(", ")
     );
+    // The canonical printer, as the other snapshots: terms in an order of their own
+    // text, not Symbolica's, which follows when symbols were created.
+    let printer = Printer::new();
     for i in eq.names.closure(&s.outputs()) {
         let q = &eq.names.list[i];
         if q.stage == crate::derive::sensitivity::STAGE {
-            t.push_str(&format!("{} = {}\n", name_of(q.sym), q.def));
+            t.push_str(&format!("{} = {}\n", name_of(q.sym), printer.print(&q.def)));
         }
     }
     let nu = model.speeds.len();
@@ -193,6 +196,7 @@ pub fn sensitivity_text(
     for (r, row) in s.df_dp.iter().enumerate() {
         for (j, e) in row.iter().enumerate() {
             if !e.is_zero() {
+                let e = printer.print(e);
                 t.push_str(&format!("df{}/d{} = {e}\n", r + 1, s.params[j]));
             }
         }
@@ -201,6 +205,7 @@ pub fn sensitivity_text(
     for (j, m) in s.dm_dp.iter().enumerate() {
         for (k, e) in m.iter().enumerate() {
             if !e.is_zero() {
+                let e = printer.print(e);
                 t.push_str(&format!("d{}/d{} = {e}\n", upper[k], s.params[j]));
             }
         }
@@ -208,8 +213,16 @@ pub fn sensitivity_text(
     t.push_str("\n# chain\n");
     for c in &s.chain {
         for (i, d) in &c.partials {
+            let d = printer.print(d);
             t.push_str(&format!("d{}/d{} = {d}\n", s.params[c.param], s.params[*i]));
         }
     }
-    t
+    // The constants after the title line, as in the other snapshots.
+    match t.split_once("\n\n# param_sensitivities\n") {
+        Some((title, rest)) => format!(
+            "{title}\n{}\n# param_sensitivities\n{rest}",
+            constants_section(&printer)
+        ),
+        None => t,
+    }
 }

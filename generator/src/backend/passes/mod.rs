@@ -41,39 +41,17 @@ pub fn improve(instructions: Vec<Instruction>, constants: &mut Vec<f64>) -> Vec<
     let list = fold_constants(list, constants);
     // Flat products and sums, so the numbering can regroup their operands.
     let list = flatten(list);
-    let mut list = deduplicate(list, constants);
-    // Factoring and pair sharing make values that were different the same
-    // (`d4 + d6` twice): repeated while a round removes operations.
-    let mut cost = operations(&list);
-    for _ in 0..ROUNDS {
-        let next = factor(list.clone(), constants);
-        // The factoring can leave constants to combine (`x/12 + x/4`).
-        let next = fold_constants(next, constants);
-        let next = share_pairs(next, constants);
-        let next = deduplicate(next, constants);
-        let c = operations(&next);
-        if c >= cost {
-            break;
-        }
-        (list, cost) = (next, c);
-    }
+    let list = deduplicate(list, constants);
+    let list = factor(list, constants);
+    // The factoring can leave constants to combine (`x/12 + x/4`).
+    let list = fold_constants(list, constants);
+    let list = share_pairs(list, constants);
+    // Factoring and pair sharing make values equal that were not (`d4 + d6`
+    // twice in the strip model): numbered once more. Repeating the three while
+    // they remove operations gained only once-per-parameter-set ones (up to 11
+    // of 575) for 4% more regeneration time.
+    let list = deduplicate(list, constants);
     // Temporaries reused once dead (long bodies declare them once), then the
     // copies nothing reads dropped.
     drop_dead(reallocate(list))
-}
-
-/// At most this many rounds of factoring, pair sharing and numbering.
-const ROUNDS: usize = 4;
-
-/// The operations of a straight-line list, as a measure of progress: an
-/// `n`-operand sum or product costs `n - 1`, any other computation one.
-fn operations(instructions: &[Instruction]) -> usize {
-    instructions
-        .iter()
-        .map(|i| match i {
-            Instruction::Add(_, a, _) | Instruction::Mul(_, a, _) => a.len().saturating_sub(1),
-            Instruction::Assign(..) => 0,
-            _ => 1,
-        })
-        .sum()
 }
