@@ -46,6 +46,11 @@ pub fn improve(instructions: Vec<Instruction>, constants: &mut Vec<f64>) -> Vec<
     // The factoring can leave constants to combine (`x/12 + x/4`).
     let list = fold_constants(list, constants);
     let list = share_pairs(list, constants);
+    // Factoring and pair sharing make values equal that were not (`d4 + d6`
+    // twice in the strip model): numbered once more. Repeating the three while
+    // they remove operations gained only once-per-parameter-set ones (up to 11
+    // of 575) for 4% more regeneration time.
+    let list = deduplicate(list, constants);
     // Temporaries reused once dead (long bodies declare them once), then the
     // copies nothing reads dropped.
     drop_dead(reallocate(list))
