@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The anchor of `maarco sweep`'s benchmark (issue 25): the same sweep driven from Python,
+"""The anchor of `maarco sweep`'s benchmark: the same sweep driven from Python,
 SciPy's `solve_ivp` on PyDy's generated right-hand side, timed over a few runs and
 extrapolated; and, as it goes, an independent re-integration of those runs.
 

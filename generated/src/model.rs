@@ -325,7 +325,7 @@ pub trait Vehicle: 'static {
 }
 
 /// The derivatives of a vehicle's `f` and `M` with respect to its parameters
-/// [`Vehicle::SENSITIVITY_PARAMS`] at one point (issue 26).
+/// [`Vehicle::SENSITIVITY_PARAMS`] at one point.
 pub trait VehicleSensitivities {
     /// `df_r/dp_j` row by row: 6 rows of `SENSITIVITY_PARAMS.len()` columns.
     fn df_dp(&self) -> &[f64];

@@ -1,4 +1,4 @@
-//! `maarco_sim::fit` on a tank run it did not make (issue 26): the independent reference's
+//! `maarco_sim::fit` on a tank run it did not make: the independent reference's
 //! own integration (`maarco_tests::simulate`, its equations and integrator, no shared
 //! code) with drag and added-mass coefficients away from the defaults and noise on the
 //! pose, fitted from the defaults. Each estimate must lie within 4 standard errors of the

@@ -1,4 +1,4 @@
-//! The generated parameter sensitivities (issue 26) against the independent reference's
+//! The generated parameter sensitivities against the independent reference's
 //! dual numbers (`maarco_tests::reference::sensitivity`): partial derivatives (every
 //! parameter independent) and total ones (derived parameters that were not given follow
 //! their formulas, through the generated `ParamChain`), for both MAARCO variants, to

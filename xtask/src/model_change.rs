@@ -21,7 +21,7 @@
 //!   `F_ext`, exactly as before with both neutral);
 //! - no file of the scratch copy but the model file and what `cargo xtask regenerate`
 //!   writes ([`MAY_DIFFER`]) differs from the workspace;
-//! - the diff reads as the edit (issue 22): no generated module or snapshot of a model
+//! - the diff reads as the edit: no generated module or snapshot of a model
 //!   of another model file changed, and in the edited models' snapshots only lines the
 //!   edit reaches ([`crate::reach`]: the new forces, the sums they join, the entries of
 //!   `f` and of the Jacobians that read them); the changed-line count of every changed
@@ -196,7 +196,7 @@ fn check_timed(root: &Path, clock: &mut Clock) -> Result<(), String> {
     Ok(())
 }
 
-/// The edit's diff as a reviewer reads it (issue 22): the changed-line count of
+/// The edit's diff as a reviewer reads it: the changed-line count of
 /// every changed file; no file of a model the edit does not touch changed; and
 /// in the edited models' snapshots only the lines the edit reaches
 /// ([`crate::reach`]).

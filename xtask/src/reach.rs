@@ -1,5 +1,5 @@
 //! Which lines of an edited model's snapshots a model edit may change
-//! (`cargo xtask model-change-check`, issue 22): the edit's new symbols (its
+//! (`cargo xtask model-change-check`): the edit's new symbols (its
 //! parameters and inputs), the named quantities and entries whose definition
 //! reads them directly or through other names (the new forces, the sums they
 //! join, the entries of `f` and of the Jacobians that depend on them), and new

@@ -97,7 +97,7 @@ impl Model {
     }
 
     /// Declare the parameters whose sensitivities `df/dp`, `dM/dp` a vehicle's module
-    /// carries (issue 26: what a tank run can identify), by name. Every derived parameter
+    /// carries (what a tank run can identify), by name. Every derived parameter
     /// whose formula uses one of them must be among them (the chain rule of the total
     /// derivatives stays inside the set); the derivation checks it. Without this call,
     /// every parameter.

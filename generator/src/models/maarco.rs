@@ -76,7 +76,7 @@ const PARAMETERS: &[Parameter<'static>] = &[
 ];
 
 /// The parameters a tank run can identify, with generated sensitivities `df/dp`,
-/// `dM/dp` (issue 26): the water density, the masses and the hydrodynamic
+/// `dM/dp`: the water density, the masses and the hydrodynamic
 /// coefficients. The geometry (`d1..d6`, `l1..l6`, `b`, `a`) is measured with a rule
 /// and `g` is known; leaving them out keeps the generated code small. `rho` moves the
 /// masses derived from it, so they are in the set too.

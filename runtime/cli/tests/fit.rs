@@ -1,4 +1,4 @@
-//! `maarco fit` (issue 26): synthetic tank runs made by `maarco simulate` with known
+//! `maarco fit`: synthetic tank runs made by `maarco simulate` with known
 //! coefficients and noise, fitted back from the defaults; two coefficients that act only
 //! together reported not identifiable; bad input refused by name.
 

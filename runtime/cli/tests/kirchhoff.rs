@@ -1,7 +1,7 @@
 //! `maarco_kirchhoff` (docs/model.md section 13) through every command that chooses a
 //! model: `models` lists it with its title, `eval` takes `"model"`, a scenario's `model`
-//! key runs it in `simulate`, `linearize` and `trim`, and `paper --model` runs the six
-//! cases with it. Nothing in the CLI names it: the registry of generated models carries it.
+//! key or the `--model` flag runs it in `simulate`, `linearize` and `trim`, and
+//! `paper --model` runs the six cases with it. Nothing in the CLI names it: the registry of generated models carries it.
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -82,6 +82,85 @@ fn every_command_that_chooses_a_model_runs_maarco_kirchhoff() {
         let text = out.to_string();
         assert!(text.contains("maarco_kirchhoff"), "{command}: {text:.400}");
     }
+
+    // --model in place of the file's key (or of no key): simulate, linearize and trim.
+    let plain = scenario.replacen("model = \"maarco_kirchhoff\"\n", "model = \"maarco\"\n", 1);
+    fs::write(d.join("p.toml"), &plain).unwrap();
+    fs::write(
+        d.join("n.toml"),
+        scenario.replacen("model = \"maarco_kirchhoff\"\n", "", 1),
+    )
+    .unwrap();
+    for file in ["p.toml", "n.toml"] {
+        let out = format!("sim-{file}");
+        maarco(
+            &[
+                "simulate",
+                file,
+                "--model",
+                "maarco_kirchhoff",
+                "--out",
+                &out,
+            ],
+            &d,
+            None,
+        );
+        let stem = file.trim_end_matches(".toml");
+        let meta: serde_json::Value =
+            serde_json::from_slice(&fs::read(d.join(format!("{out}/{stem}.json"))).unwrap())
+                .unwrap();
+        assert_eq!(meta["model"]["name"], "maarco_kirchhoff", "{file}");
+        // The same rows as the file that names the model.
+        assert_eq!(
+            fs::read(d.join(format!("{out}/{stem}.csv"))).unwrap(),
+            fs::read(d.join("sim/k.csv")).unwrap(),
+            "{file}"
+        );
+    }
+    for command in ["linearize", "trim"] {
+        let by_flag = json(&maarco(
+            &[
+                command,
+                "p.toml",
+                "--model",
+                "maarco_kirchhoff",
+                "--out",
+                "-",
+                "--quiet",
+            ],
+            &d,
+            None,
+        ));
+        let by_key = json(&maarco(
+            &[command, "k.toml", "--out", "-", "--quiet"],
+            &d,
+            None,
+        ));
+        assert_eq!(by_flag["A"], by_key["A"], "{command}");
+        assert_eq!(by_flag["eigenvalues"], by_key["eigenvalues"], "{command}");
+    }
+    let bad = Command::new(env!("CARGO_BIN_EXE_maarco"))
+        .args([
+            "simulate",
+            "p.toml",
+            "--model",
+            "maarco_wide",
+            "--out",
+            "wide",
+        ])
+        .current_dir(&d)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert_eq!(bad.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("--model") && err.contains("maarco_kirchhoff"),
+        "{err}"
+    );
+    assert!(
+        !d.join("wide").exists(),
+        "nothing written for a refused model"
+    );
 
     // paper --model: the six cases, the model on the page and in every run's metadata.
     maarco(

@@ -1,4 +1,4 @@
-//! `maarco sweep` (issue 25), run as a user runs it (the binary, one process per shard):
+//! `maarco sweep`, run as a user runs it (the binary, one process per shard):
 //! shards merged equal the unsharded table; a sweep killed (SIGKILL) or interrupted
 //! (SIGINT) and resumed equals an uninterrupted one; a run's row equals `maarco simulate`
 //! of the same values; bad tables are refused by key; the page and the metadata.

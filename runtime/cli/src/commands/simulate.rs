@@ -22,6 +22,10 @@ pub struct Args {
     /// Override the scenario's output interval [s].
     #[arg(long, allow_negative_numbers = true)]
     pub dt: Option<f64>,
+    /// Run with this model instead of the scenario's `model` key (`maarco models` lists
+    /// them); the file's parameters and inputs are checked against it.
+    #[arg(long)]
+    pub model: Option<String>,
     /// Write into an existing directory that maarco did not create.
     #[arg(long)]
     pub force: bool,
@@ -34,7 +38,7 @@ pub fn run(args: &Args, io: Streams<'_>) -> Result<i32, Error> {
         output_interval: args.dt,
         interval_is_default: false,
     };
-    let s = scenario_file(&args.file, &overrides)?;
+    let s = scenario_file(&args.file, args.model.as_deref(), &overrides)?;
     let title = format!("MAARCO scenario {} (model {})", s.name, s.model);
     let job = Job {
         command: "simulate",

@@ -59,11 +59,16 @@ pub fn read_scenario(file: &Path) -> Result<String, Error> {
     })
 }
 
-/// The scenario file `file` read and parsed, with `overrides` (the command line's
-/// `--duration` and `--dt`) in place of its values; messages name it as given.
-pub fn scenario_file(file: &Path, overrides: &Overrides) -> Result<Scenario, Error> {
+/// The scenario file `file` read and parsed, with `model` (the command line's
+/// `--model`) and `overrides` (its `--duration` and `--dt`) in place of the file's
+/// values; messages name it as given.
+pub fn scenario_file(
+    file: &Path,
+    model: Option<&str>,
+    overrides: &Overrides,
+) -> Result<Scenario, Error> {
     let src = read_scenario(file)?;
-    parse_scenario_with(&file.display().to_string(), &src, None, overrides)
+    parse_scenario_with(&file.display().to_string(), &src, model, overrides)
 }
 
 /// `maarco eval`'s input: the file `file`, or `stdin` when there is none; read as a

@@ -1,4 +1,4 @@
-//! Hostile input and misuse (issues 12 and 28): scenario files, `eval` input, command-line
+//! Hostile input and misuse: scenario files, `eval` input, command-line
 //! flags, output paths of every command that writes, interruption, killed runs, full
 //! disks, closed pipes and concurrency. Every case asserts the exit code, that the message
 //! names the key or the path at fault, and that nothing outside `--out` changed (the whole

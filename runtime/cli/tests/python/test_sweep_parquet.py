@@ -1,4 +1,4 @@
-"""`maarco sweep`'s Parquet files as pyarrow reads them (issue 25).
+"""`maarco sweep`'s Parquet files as pyarrow reads them.
 
 The tables are written by the `parquet` crate's own column writers (no Arrow layer on
 the Rust side), so this is the check that a standard reader takes them: the column

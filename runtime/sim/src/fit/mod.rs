@@ -1,4 +1,4 @@
-//! Identification from a measured run (issue 26): the parameters that make a scenario's
+//! Identification from a measured run: the parameters that make a scenario's
 //! run reproduce measured states, by weighted least squares on the exact sensitivities
 //! ([`crate::sensitivity`]), with their uncertainties and what the data cannot tell apart.
 //!

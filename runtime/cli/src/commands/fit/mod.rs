@@ -1,5 +1,5 @@
 //! `maarco fit FILE.toml --data DATA.csv --free NAME[,NAME...] [--sigma COL=V,...]
-//! [--out FIT.json]` (issue 26): the parameters of a scenario's run that reproduce measured
+//! [--out FIT.json]`: the parameters of a scenario's run that reproduce measured
 //! states, by [`maarco_sim::fit`]. A table on stdout; with `--out` the JSON and, beside it,
 //! the figure `FIT.svg` (measured and fitted columns against time, and the residuals).
 //! The format is in runtime/cli/SCENARIOS.md, "Fitting parameters to a measured run".
@@ -34,6 +34,10 @@ pub struct Args {
     /// residuals).
     #[arg(long, value_delimiter = ',')]
     pub sigma: Vec<String>,
+    /// Run with this model instead of the scenario's `model` key (`maarco models` lists
+    /// them); the file's parameters and inputs are checked against it.
+    #[arg(long)]
+    pub model: Option<String>,
     /// Write the JSON here (replaced atomically), and the figure beside it (`.svg`).
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -47,7 +51,7 @@ pub fn run(a: &Args, io: Streams<'_>) -> Result<i32, Error> {
         Some(p) => Some(Targets::check(p, &[&a.file, &a.data])?),
         None => None,
     };
-    let s = scenario_file(&a.file, &Overrides::default())?;
+    let s = scenario_file(&a.file, a.model.as_deref(), &Overrides::default())?;
     let text = read_data(&a.data)?;
     maarco_generated::with_vehicle(
         s.model,

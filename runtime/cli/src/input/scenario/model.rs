@@ -13,8 +13,8 @@ use maarco_sim::profiles::InputProfiles;
 use maarco_sim::{InputSchedule, Rover};
 use std::ops::Range;
 
-/// The model of the scenario: `model` when given (`maarco paper --model`), else the
-/// file's, else the default.
+/// The model of the scenario: `model` when given (the command line's `--model`), else
+/// the file's, else the default.
 pub(super) fn choose(
     cx: &Ctx<'_>,
     raw: &RawScenario,
@@ -23,7 +23,7 @@ pub(super) fn choose(
     Ok(match (model, &raw.model) {
         (Some(name), _) => vehicle(name).ok_or_else(|| {
             Error::message(clip_quoted(&format!(
-                "unknown model \"{name}\" (models: {})",
+                "--model: unknown model \"{name}\" (models: {}; `maarco models` describes them)",
                 names().join(", ")
             )))
         })?,
