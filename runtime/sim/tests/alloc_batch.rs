@@ -1,6 +1,7 @@
 //! A batch of points through the value-in/value-out core (`Workspace::eval_batch`) does
 //! not touch the heap: parameters and a configuration input per point, the Jacobians
-//! too (its own binary: the counter is global, one `#[test]` per file).
+//! too (its own binary: the counter is global, one `#[test]` per file); on threads, a
+//! few allocations per thread, none per point.
 
 mod common;
 
@@ -68,5 +69,43 @@ fn a_batch_allocates_nothing_per_point_or_at_all() {
         let (r, n) = allocations(|| ws.eval_batch(&batch, &mut out));
         assert!(r.is_ok(), "{r:?}");
         assert_eq!(n, 0, "{} eval_batch allocated {n} times", info.name);
+        // On threads: a few allocations per thread (the threads, the chunks' views of the
+        // outputs), as many for 4 times the points.
+        let mut on_threads = |points: usize| {
+            let qs: Vec<[f64; 6]> = (0..points).map(|i| q[i % q.len()]).collect();
+            let inputs: Vec<Column<'_>> = info
+                .input_scalars
+                .iter()
+                .map(|s| Column::Shared(s.default))
+                .collect();
+            let b = Batch {
+                points,
+                q: Rows::PerPoint(&qs),
+                u: Rows::Shared(&U),
+                inputs: &inputs,
+                params: &[],
+            };
+            let (mut m, mut f, mut qd) = (
+                vec![[[0.0; 6]; 6]; 1],
+                vec![[0.0; 6]; points],
+                vec![[0.0; 6]; points],
+            );
+            let mut out = BatchOut {
+                m: &mut m,
+                f: &mut f,
+                qdot: &mut qd,
+                jacobians: None,
+            };
+            let (r, n) = allocations(|| ws.eval_batch_on(&b, &mut out, 2));
+            assert!(r.is_ok(), "{r:?}");
+            n
+        };
+        on_threads(points);
+        let (few, many) = (on_threads(points), on_threads(4 * points));
+        assert!(
+            few > 0 && few <= 16 && many == few,
+            "{}: {few} and {many}",
+            info.name
+        );
     }
 }
