@@ -112,34 +112,35 @@ fn run_opcount() -> ExitCode {
         .unwrap_or_default();
     // Builders, not models: each is built and derived in a symbol namespace of its
     // own, as `cargo xtask regenerate` does, so its counts do not depend on the others.
-    let mut builders: Vec<(String, Box<dyn Fn() -> maarco_generator::front::Model>)> =
-        [2usize, 4, 8, 12, 16]
+    // The shipped pendulums come again after the family; the second is skipped.
+    let mut builders: Vec<Box<dyn Fn() -> maarco_generator::front::Model>> = [2usize, 4, 8, 12, 16]
+        .iter()
+        .map(|&n| -> Box<dyn Fn() -> _> {
+            Box::new(move || maarco_generator::models::pendulum::model(n))
+        })
+        .collect();
+    builders.extend(
+        maarco_generator::models::SHIPPED
             .iter()
-            .map(|&n| {
-                let build: Box<dyn Fn() -> _> =
-                    Box::new(move || maarco_generator::models::pendulum::model(n));
-                (format!("pendulum{n}"), build)
-            })
-            .collect();
-    for shipped in maarco_generator::models::SHIPPED {
-        let name = in_own_namespace(|| (shipped.build)().name);
-        if !builders.iter().any(|(n, _)| *n == name) {
-            builders.push((name, Box::new(shipped.build)));
-        }
-    }
+            .map(|s| -> Box<dyn Fn() -> _> { Box::new(s.build) }),
+    );
+    let mut seen: Vec<String> = Vec::new();
     println!(
         "| model | staged from Params | one program (emitted) | names as derived, one program | flat CSE | levels | derive+generate [s] |"
     );
     println!("|---|---:|---:|---:|---:|---|---:|");
-    for (name, build) in &builders {
-        if !only.is_empty() && !only.contains(name) {
-            continue;
-        }
+    for build in &builders {
         let t = Instant::now();
         let settings = Settings::default();
         let result = in_own_namespace(|| {
             let model = build();
-            maarco_generator::backend::equations(&model, settings).and_then(|(eq, j)| {
+            let skip =
+                seen.contains(&model.name) || (!only.is_empty() && !only.contains(&model.name));
+            seen.push(model.name.clone());
+            if skip {
+                return None;
+            }
+            let r = maarco_generator::backend::equations(&model, settings).and_then(|(eq, j)| {
                 let m =
                     maarco_generator::backend::module::generate(&model, &eq, j.as_ref(), settings)?;
                 let t_gen = t.elapsed().as_secs_f64();
@@ -150,8 +151,12 @@ fn run_opcount() -> ExitCode {
                     "-".into()
                 };
                 Ok((m, t_gen, joint, flat))
-            })
+            });
+            Some((model.name.clone(), r))
         });
+        let Some((name, result)) = result else {
+            continue;
+        };
         let (m, t_gen, joint, flat) = match result {
             Ok(r) => r,
             Err(e) => {

@@ -156,13 +156,19 @@ pub fn jacobian_text(model: &Model, eq: &Equations, j: &Jacobians) -> String {
     section(&mut t, "dq'/du", &j.dqdot_du, &|r, k| {
         format!("d{}'/d{}", q[r], u[k])
     });
-    // The constants after the title line, as in the other snapshots.
-    match t.split_once("\n\n# jacobians\n") {
-        Some((title, rest)) => format!(
-            "{title}\n{}\n# jacobians\n{rest}",
-            constants_section(&printer)
-        ),
-        None => t,
+    constants_after_title(t, "jacobians", &printer)
+}
+
+/// `text` (a title line, then its first section `# first`) with the named constants
+/// `printer` printed placed after the title, as in the other snapshots: the
+/// constants are known only once everything is printed.
+fn constants_after_title(text: String, first: &str, printer: &Printer) -> String {
+    let head = format!("\n\n# {first}\n");
+    match text.split_once(&head) {
+        Some((title, rest)) => {
+            format!("{title}\n{}\n# {first}\n{rest}", constants_section(printer))
+        }
+        None => text,
     }
 }
 
@@ -217,12 +223,5 @@ pub fn sensitivity_text(
             t.push_str(&format!("d{}/d{} = {d}\n", s.params[c.param], s.params[*i]));
         }
     }
-    // The constants after the title line, as in the other snapshots.
-    match t.split_once("\n\n# param_sensitivities\n") {
-        Some((title, rest)) => format!(
-            "{title}\n{}\n# param_sensitivities\n{rest}",
-            constants_section(&printer)
-        ),
-        None => t,
-    }
+    constants_after_title(t, "param_sensitivities", &printer)
 }

@@ -2,7 +2,7 @@
 //! time `T` of its run, and its modes ([`crate::linear`]): a table on stdout, everything
 //! as JSON with `--out`.
 
-use super::{Streams, report_point};
+use super::{ModelChoice, Streams, report_point};
 use crate::Error;
 use crate::input::{scenario::Overrides, scenario_file};
 use crate::linear::{Task, analyse};
@@ -19,10 +19,9 @@ pub struct Args {
     /// scenario's settings; 0, the default, is the initial state).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub at: f64,
-    /// Run with this model instead of the scenario's `model` key (`maarco models` lists
-    /// them); the file's parameters and inputs are checked against it.
-    #[arg(long)]
-    pub model: Option<String>,
+    /// The model in place of the file's (`--model`).
+    #[command(flatten)]
+    pub model: ModelChoice,
     /// Write the JSON here (replaced atomically; `-` for stdout, the table then goes
     /// to stderr).
     #[arg(long)]
@@ -35,7 +34,7 @@ pub fn run(args: &Args, io: Streams<'_>) -> Result<i32, Error> {
     // Where the JSON goes is checked before any work: a path maarco may not replace is
     // refused with nothing computed.
     let dest = Destination::check(args.out.as_deref(), &[&args.file])?;
-    let s = scenario_file(&args.file, args.model.as_deref(), &Overrides::default())?;
+    let s = scenario_file(&args.file, args.model.name(), &Overrides::default())?;
     if args.at > 0.0 && args.at <= s.config.duration {
         io.interrupt.arm();
     }

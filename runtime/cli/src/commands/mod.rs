@@ -31,6 +31,23 @@ use crate::output::point::{Destination, emit};
 use maarco_sim::mass::short;
 use std::io::{Read, Write};
 
+/// `--model NAME` of the commands that run a scenario file (`simulate`, `linearize`,
+/// `trim`, `fit`): the model in place of the file's `model` key.
+#[derive(clap::Args, Debug, Default)]
+pub struct ModelChoice {
+    /// Run with this model instead of the scenario's `model` key (`maarco models` lists
+    /// them); the file's parameters and inputs are checked against it.
+    #[arg(long)]
+    pub model: Option<String>,
+}
+
+impl ModelChoice {
+    /// The model given, if any.
+    pub fn name(&self) -> Option<&str> {
+        self.model.as_deref()
+    }
+}
+
 /// What every command runs with: the process's streams, the stop flag, `--quiet`.
 pub struct Streams<'a> {
     /// Standard input.

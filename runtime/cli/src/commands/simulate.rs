@@ -1,8 +1,8 @@
 //! `maarco simulate FILE`: one scenario file (format: runtime/cli/SCENARIOS.md) run into
 //! an output folder: its CSV, metadata and SVG figures, and the folder's `index.html`.
 
-use super::Streams;
 use super::runs::{Job, run_scenarios};
+use super::{ModelChoice, Streams};
 use crate::Error;
 use crate::input::{scenario::Overrides, scenario_file};
 use std::path::PathBuf;
@@ -22,10 +22,9 @@ pub struct Args {
     /// Override the scenario's output interval [s].
     #[arg(long, allow_negative_numbers = true)]
     pub dt: Option<f64>,
-    /// Run with this model instead of the scenario's `model` key (`maarco models` lists
-    /// them); the file's parameters and inputs are checked against it.
-    #[arg(long)]
-    pub model: Option<String>,
+    /// The model in place of the file's (`--model`).
+    #[command(flatten)]
+    pub model: ModelChoice,
     /// Write into an existing directory that maarco did not create.
     #[arg(long)]
     pub force: bool,
@@ -38,7 +37,7 @@ pub fn run(args: &Args, io: Streams<'_>) -> Result<i32, Error> {
         output_interval: args.dt,
         interval_is_default: false,
     };
-    let s = scenario_file(&args.file, args.model.as_deref(), &overrides)?;
+    let s = scenario_file(&args.file, args.model.name(), &overrides)?;
     let title = format!("MAARCO scenario {} (model {})", s.name, s.model);
     let job = Job {
         command: "simulate",

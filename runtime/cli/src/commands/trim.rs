@@ -2,7 +2,7 @@
 //! its inputs held at their `t = 0` values, from its initial `u`, and the modes there
 //! ([`crate::linear`]): a table on stdout, everything as JSON with `--out`.
 
-use super::{Streams, report_point};
+use super::{ModelChoice, Streams, report_point};
 use crate::Error;
 use crate::input::{scenario::Overrides, scenario_file};
 use crate::linear::{Task, analyse};
@@ -14,10 +14,9 @@ use std::path::PathBuf;
 pub struct Args {
     /// The scenario TOML file.
     pub file: PathBuf,
-    /// Run with this model instead of the scenario's `model` key (`maarco models` lists
-    /// them); the file's parameters and inputs are checked against it.
-    #[arg(long)]
-    pub model: Option<String>,
+    /// The model in place of the file's (`--model`).
+    #[command(flatten)]
+    pub model: ModelChoice,
     /// Write the JSON here (replaced atomically; `-` for stdout, the table then goes
     /// to stderr).
     #[arg(long)]
@@ -28,7 +27,7 @@ pub struct Args {
 pub fn run(args: &Args, io: Streams<'_>) -> Result<i32, Error> {
     // Where the JSON goes is checked before any work.
     let dest = Destination::check(args.out.as_deref(), &[&args.file])?;
-    let s = scenario_file(&args.file, args.model.as_deref(), &Overrides::default())?;
+    let s = scenario_file(&args.file, args.model.name(), &Overrides::default())?;
     let interrupt = io.interrupt;
     let result = analyse(&s, Task::Trim, &|| interrupt.is_set());
     report_point(result, &s.name, &dest, io)

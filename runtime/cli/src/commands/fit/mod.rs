@@ -8,7 +8,7 @@ pub mod data;
 mod figure;
 mod report;
 
-use super::Streams;
+use super::{ModelChoice, Streams};
 use crate::Error;
 use crate::input::{scenario::Overrides, scenario_file};
 use crate::output::OutFile;
@@ -34,10 +34,9 @@ pub struct Args {
     /// residuals).
     #[arg(long, value_delimiter = ',')]
     pub sigma: Vec<String>,
-    /// Run with this model instead of the scenario's `model` key (`maarco models` lists
-    /// them); the file's parameters and inputs are checked against it.
-    #[arg(long)]
-    pub model: Option<String>,
+    /// The model in place of the file's (`--model`).
+    #[command(flatten)]
+    pub model: ModelChoice,
     /// Write the JSON here (replaced atomically), and the figure beside it (`.svg`).
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -51,7 +50,7 @@ pub fn run(a: &Args, io: Streams<'_>) -> Result<i32, Error> {
         Some(p) => Some(Targets::check(p, &[&a.file, &a.data])?),
         None => None,
     };
-    let s = scenario_file(&a.file, a.model.as_deref(), &Overrides::default())?;
+    let s = scenario_file(&a.file, a.model.name(), &Overrides::default())?;
     let text = read_data(&a.data)?;
     maarco_generated::with_vehicle(
         s.model,
