@@ -30,7 +30,7 @@
     unused_assignments
 )]
 #[allow(unused_imports)]
-use crate::math::{sin_cos, sqrt};
+use crate::math::{Lanes, Real, sin_cos, sqrt};
 /// Number of generalized coordinates: `q = (x, y, z, phi, theta, psi)`.
 pub const NQ: usize = 6usize;
 /// Number of generalized speeds: `u = (u1, u2, u3, u4, u5, u6)`.
@@ -3031,6 +3031,26 @@ impl Configuration {
         debug_assert!(self.is_for(inputs), "configuration built for other inputs");
         forcing_c(r_c_o, u, inputs, &self.forcing)
     }
+    /// [`Configuration::forcing_at_attitude`] in the number type `R`: with `f64`
+    /// the same function, with [`Lanes`] (or a vector-register type) several
+    /// states at once, lane `i` of every argument and of the result state `i`'s,
+    /// bit for bit its `f64` result (the inputs and this configuration shared).
+    #[inline(always)]
+    pub fn forcing_at_attitude_lanes<R: Real>(
+        &self,
+        r_c_o: &[[R; 3]; 3],
+        u: &[R; NU],
+        inputs: &Inputs,
+    ) -> [R; NU]
+    where
+        f64: core::ops::Add<R, Output = R> + core::ops::Sub<R, Output = R>
+            + core::ops::Mul<R, Output = R> + core::ops::Div<R, Output = R>
+            + core::ops::Add<Output = f64> + core::ops::Sub<Output = f64>
+            + core::ops::Mul<Output = f64> + core::ops::Div<Output = f64>,
+    {
+        debug_assert!(self.is_for(inputs), "configuration built for other inputs");
+        forcing_c(r_c_o, u, inputs, &self.forcing)
+    }
     /// [`forcing`] with the configuration-only work already done (see
     /// [`Configuration::forcing_at_attitude`]).
     pub fn forcing(&self, q: &[f64; NQ], u: &[f64; NU], inputs: &Inputs) -> [f64; NU] {
@@ -4807,12 +4827,19 @@ pub fn attitude(q: &[f64; NQ]) -> [[f64; 3]; 3] {
     let o2 = -o2;
     [[o0, o1, o2], [o3, o4, o5], [o6, o7, o8]]
 }
-fn forcing_c(
-    r_c_o: &[[f64; 3]; 3],
-    u: &[f64; NU],
+#[inline(always)]
+fn forcing_c<R: Real>(
+    r_c_o: &[[R; 3]; 3],
+    u: &[R; NU],
     inputs: &Inputs,
     c: &[f64; 244usize],
-) -> [f64; NU] {
+) -> [R; NU]
+where
+    f64: core::ops::Add<R, Output = R> + core::ops::Sub<R, Output = R>
+        + core::ops::Mul<R, Output = R> + core::ops::Div<R, Output = R>
+        + core::ops::Add<Output = f64> + core::ops::Sub<Output = f64>
+        + core::ops::Mul<Output = f64> + core::ops::Div<Output = f64>,
+{
     let _ = (r_c_o, u, inputs, c);
     let B2 = inputs.B2;
     let B5 = inputs.B5;
@@ -6387,7 +6414,7 @@ fn forcing_c(
     let t5 = t5 + t6;
     let t6 = c_f_85 * u4 * u5;
     let o5 = t1 + t2 + t3 + t4 + t7 + t8 + t9 + t0 + t5 - t6;
-    [o0, o1, o2, o3, o4, o5]
+    [o0.into(), o1.into(), o2.into(), o3.into(), o4.into(), o5.into()]
 }
 /// The forcing vector `f` with the attitude `R[C]O` given instead of read from `q`: `forcing(q, ..) == forcing_at_attitude(&attitude(q), ..)`. Use it to integrate the attitude as a quaternion.
 pub fn forcing_at_attitude(
@@ -42621,6 +42648,24 @@ impl crate::model::Vehicle for Model {
         c: &Configuration,
     ) -> ([f64; 6], [f64; 6]) {
         c.forcing_and_kinematics(q, u, inputs)
+    }
+    #[inline(always)]
+    fn forcing_at_attitude_lanes<R: Real>(
+        r_c_o: &[[R; 3]; 3],
+        u: &[R; 6],
+        inputs: &Inputs,
+        c: &Configuration,
+    ) -> [R; 6]
+    where
+        f64: core::ops::Add<R, Output = R> + core::ops::Sub<R, Output = R>
+            + core::ops::Mul<R, Output = R> + core::ops::Div<R, Output = R>
+            + core::ops::Add<Output = f64> + core::ops::Sub<Output = f64>
+            + core::ops::Mul<Output = f64> + core::ops::Div<Output = f64>,
+    {
+        c.forcing_at_attitude_lanes(r_c_o, u, inputs)
+    }
+    fn attitude_and_kinematics(q: &[f64; 6], u: &[f64; 6]) -> ([[f64; 3]; 3], [f64; 6]) {
+        attitude_and_kinematics(q, u)
     }
     fn kinematics(q: &[f64; 6], u: &[f64; 6]) -> [f64; 6] {
         kinematics(q, u)

@@ -20,7 +20,7 @@
     unused_assignments
 )]
 #[allow(unused_imports)]
-use crate::math::{sin_cos, sqrt};
+use crate::math::{Lanes, Real, sin_cos, sqrt};
 /// Number of generalized coordinates: `q = (q1, q2, q3, q4)`.
 pub const NQ: usize = 4usize;
 /// Number of generalized speeds: `u = (u1, u2, u3, u4)`.

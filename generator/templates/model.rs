@@ -5,6 +5,9 @@
 //! vehicle model implements, so that a simulator can be generic over models.
 //! Everything here comes from the model file: nothing is kept by hand.
 
+use crate::math::Real;
+use core::ops::{Add, Div, Mul, Sub};
+
 /// Where a parameter's value is physically meaningful.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Domain {
@@ -268,6 +271,24 @@ pub trait Vehicle: 'static {
         inputs: &Self::Inputs,
         c: &Self::Configuration,
     ) -> ([f64; 6], [f64; 6]);
+    /// [`Vehicle::forcing_at_attitude`] in the number type `R`: with `f64` the same
+    /// function; with [`Lanes`](crate::math::Lanes), or a type of the caller's over
+    /// vector registers, several states at once: lane `i` of every argument and of
+    /// the result is state `i`'s, bit for bit its `f64` result (the inputs and the
+    /// configuration shared by every lane). Inlined always, so that a caller's function
+    /// compiled for vector instructions (AVX2) compiles the body with them.
+    fn forcing_at_attitude_lanes<R: Real>(
+        r_c_o: &[[R; 3]; 3],
+        u: &[R; 6],
+        inputs: &Self::Inputs,
+        c: &Self::Configuration,
+    ) -> [R; 6]
+    where
+        f64: Add<R, Output = R> + Sub<R, Output = R> + Mul<R, Output = R> + Div<R, Output = R>
+            + Add<Output = f64> + Sub<Output = f64> + Mul<Output = f64> + Div<Output = f64>;
+    /// `R[C]O` and `q'` from the Euler angles in `q`, sharing their trigonometry (the
+    /// first part of [`Vehicle::forcing_and_kinematics`]).
+    fn attitude_and_kinematics(q: &[f64; 6], u: &[f64; 6]) -> ([[f64; 3]; 3], [f64; 6]);
     /// `q' = W(q) u`.
     fn kinematics(q: &[f64; 6], u: &[f64; 6]) -> [f64; 6];
     /// `R[C]O` from the Euler angles in `q`.

@@ -1,7 +1,8 @@
 //! A batch of points through the value-in/value-out core (`Workspace::eval_batch`) does
 //! not touch the heap: parameters and a configuration input per point, the Jacobians
-//! too (its own binary: the counter is global, one `#[test]` per file); on threads, a
-//! few allocations per thread, none per point.
+//! too (its own binary: the counter is global, one `#[test]` per file), and with the
+//! inputs shared (`f` by groups of points); on threads, a few allocations per thread,
+//! none per point.
 
 mod common;
 
@@ -71,7 +72,7 @@ fn a_batch_allocates_nothing_per_point_or_at_all() {
         assert_eq!(n, 0, "{} eval_batch allocated {n} times", info.name);
         // On threads: a few allocations per thread (the threads, the chunks' views of the
         // outputs), as many for 4 times the points.
-        let mut on_threads = |points: usize| {
+        let mut on_threads = |points: usize, threads: usize| {
             let qs: Vec<[f64; 6]> = (0..points).map(|i| q[i % q.len()]).collect();
             let inputs: Vec<Column<'_>> = info
                 .input_scalars
@@ -96,12 +97,15 @@ fn a_batch_allocates_nothing_per_point_or_at_all() {
                 qdot: &mut qd,
                 jacobians: None,
             };
-            let (r, n) = allocations(|| ws.eval_batch_on(&b, &mut out, 2));
+            let (r, n) = allocations(|| ws.eval_batch_on(&b, &mut out, threads));
             assert!(r.is_ok(), "{r:?}");
             n
         };
-        on_threads(points);
-        let (few, many) = (on_threads(points), on_threads(4 * points));
+        on_threads(points, 2);
+        // The inputs shared: `f` by groups of points (`lanes`), on one thread nothing.
+        let one = on_threads(4 * points + 3, 1);
+        assert_eq!(one, 0, "{}: shared inputs, one thread", info.name);
+        let (few, many) = (on_threads(points, 2), on_threads(4 * points, 2));
         assert!(
             few > 0 && few <= 16 && many == few,
             "{}: {few} and {many}",

@@ -263,26 +263,50 @@ pub struct ForcingCore {
     pub from_p: TokenStream,
 }
 
-/// The first argument of the per-call forcing: the attitude, or the coordinates.
-fn first_argument(attitude: bool) -> (TokenStream, TokenStream) {
+/// The first argument of the per-call forcing: the attitude, or the coordinates, of
+/// the number type `r` (`f64`, or the generic one).
+fn first_argument(attitude: bool, r: TokenStream) -> (TokenStream, TokenStream) {
     if attitude {
-        (quote!(r_c_o), quote!(&[[f64; 3]; 3]))
+        (quote!(r_c_o), quote!(&[[#r; 3]; 3]))
     } else {
-        (quote!(q), quote!(&[f64; NQ]))
+        (quote!(q), quote!(&[#r; NQ]))
     }
 }
 
-/// The per-call forcing reading the configuration part (`c`).
+/// The bound a body generic over `R: Real` needs besides `R: Real`: `f64` (inputs,
+/// coefficients, literals) combined with `R`, and `f64`'s own operations, which the
+/// clause would otherwise hide from the `f64`-only work.
+fn f64_with_real() -> TokenStream {
+    quote! {
+        f64: core::ops::Add<R, Output = R> + core::ops::Sub<R, Output = R>
+            + core::ops::Mul<R, Output = R> + core::ops::Div<R, Output = R>
+            + core::ops::Add<Output = f64> + core::ops::Sub<Output = f64>
+            + core::ops::Mul<Output = f64> + core::ops::Div<Output = f64>,
+    }
+}
+
+/// The per-call forcing reading the configuration part (`c`): one body, generic over
+/// the number type `R` of the state (`f64`, or `Lanes` of several states; the inputs
+/// and the configuration stay `f64`), so the lanes cost no second copy of the body.
+/// Each `let` takes its type from its operands: the work on inputs and coefficients
+/// alone stays `f64`, done once for every lane. Inlined always: the batch compiles
+/// the lanes into a function built for the CPU's vector registers, which only an
+/// inlined body takes on.
 pub fn forcing_core_configured(f: &WithConfiguration, attitude: bool, nu: usize) -> ForcingCore {
-    let (first, first_ty) = first_argument(attitude);
+    let (first, first_ty) = first_argument(attitude, quote!(R));
+    let f64_with_r = f64_with_real();
     let cn = f.configuration.len;
     let body = &f.call;
     let outs = outputs(nu);
     let core = quote! {
-        fn forcing_c(#first: #first_ty, u: &[f64; NU], inputs: &Inputs, c: &[f64; #cn]) -> [f64; NU] {
+        #[inline(always)]
+        fn forcing_c<R: Real>(#first: #first_ty, u: &[R; NU], inputs: &Inputs, c: &[f64; #cn]) -> [R; NU]
+        where
+            #f64_with_r
+        {
             let _ = (#first, u, inputs, c);
             #body
-            [#(#outs),*]
+            [#(#outs.into()),*]
         }
     };
     let from =
@@ -301,7 +325,7 @@ pub fn forcing_core_plain(
     attitude: bool,
     nu: usize,
 ) -> ForcingCore {
-    let (first, first_ty) = first_argument(attitude);
+    let (first, first_ty) = first_argument(attitude, quote!(f64));
     let outs = outputs(nu);
     let core = quote! {
         fn forcing_k(#first: #first_ty, u: &[f64; NU], inputs: &Inputs, k: &[f64; #f_n]) -> [f64; NU] {
@@ -356,6 +380,7 @@ pub fn forcing_items_at_attitude(
         .collect();
     let (a_body, ak_body) = (&att.attitude, &att.attitude_and_kinematics);
     let (forcing_core, from_p, from_k) = (&core.core, &core.from_p, &core.from_k);
+    let f64_with_r = f64_with_real();
     let mut items = Items {
         free: quote! {
             #[doc = #att_doc]
@@ -401,6 +426,18 @@ pub fn forcing_items_at_attitude(
             /// `self` must be built for the configuration inputs of `inputs`
             /// ([`Configuration::is_for`], checked in debug builds).
             pub fn forcing_at_attitude(&self, r_c_o: &[[f64; 3]; 3], u: &[f64; NU], inputs: &Inputs) -> [f64; NU] {
+                debug_assert!(self.is_for(inputs), "configuration built for other inputs");
+                forcing_c(r_c_o, u, inputs, &self.forcing)
+            }
+            /// [`Configuration::forcing_at_attitude`] in the number type `R`: with `f64`
+            /// the same function, with [`Lanes`] (or a vector-register type) several
+            /// states at once, lane `i` of every argument and of the result state `i`'s,
+            /// bit for bit its `f64` result (the inputs and this configuration shared).
+            #[inline(always)]
+            pub fn forcing_at_attitude_lanes<R: Real>(&self, r_c_o: &[[R; 3]; 3], u: &[R; NU], inputs: &Inputs) -> [R; NU]
+            where
+                #f64_with_r
+            {
                 debug_assert!(self.is_for(inputs), "configuration built for other inputs");
                 forcing_c(r_c_o, u, inputs, &self.forcing)
             }
@@ -508,6 +545,7 @@ pub fn layout_item(body: &TokenStream, nb: usize, np: usize) -> TokenStream {
 /// `Model`, the zero-sized handle that implements `crate::model::Vehicle` with
 /// this module's functions.
 pub fn vehicle_items(n_params: usize) -> TokenStream {
+    let f64_with_r = f64_with_real();
     quote! {
         /// This model as a [`crate::model::Vehicle`]: for code generic over models.
         #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -562,6 +600,16 @@ pub fn vehicle_items(n_params: usize) -> TokenStream {
             }
             fn forcing_and_kinematics(q: &[f64; 6], u: &[f64; 6], inputs: &Inputs, c: &Configuration) -> ([f64; 6], [f64; 6]) {
                 c.forcing_and_kinematics(q, u, inputs)
+            }
+            #[inline(always)]
+            fn forcing_at_attitude_lanes<R: Real>(r_c_o: &[[R; 3]; 3], u: &[R; 6], inputs: &Inputs, c: &Configuration) -> [R; 6]
+            where
+                #f64_with_r
+            {
+                c.forcing_at_attitude_lanes(r_c_o, u, inputs)
+            }
+            fn attitude_and_kinematics(q: &[f64; 6], u: &[f64; 6]) -> ([[f64; 3]; 3], [f64; 6]) {
+                attitude_and_kinematics(q, u)
             }
             fn kinematics(q: &[f64; 6], u: &[f64; 6]) -> [f64; 6] {
                 kinematics(q, u)

@@ -347,7 +347,7 @@ fn file_tokens(model: &Model, p: Pieces) -> Result<TokenStream> {
     Ok(quote! {
         #![allow(non_snake_case, clippy::all, clippy::pedantic, unused_parens, unused_mut, unused_assignments)]
         #[allow(unused_imports)]
-        use crate::math::{sin_cos, sqrt};
+        use crate::math::{Lanes, Real, sin_cos, sqrt};
         #[doc = #q_doc]
         pub const NQ: usize = #nq;
         #[doc = #u_doc]

@@ -9,8 +9,11 @@
 //! shared, the configuration (and `M` with its test) once when the configuration inputs
 //! are shared too, and per point only what depends on the point. The points are split
 //! into contiguous chunks run on several threads (`parallel`); every point's numbers
-//! are those of [`Workspace::eval`], bit for bit, whatever the number of threads.
+//! are those of [`Workspace::eval`], bit for bit, whatever the number of threads. With
+//! the configuration and the inputs shared, `f` is computed for groups of points at once
+//! (`lanes`: vector registers, AVX2 when the CPU has it), bit for bit each point's own.
 
+mod lanes;
 mod parallel;
 pub(super) mod staged;
 

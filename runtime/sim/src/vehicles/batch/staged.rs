@@ -5,7 +5,7 @@
 //! order, so a batch is its points bit for bit; every error is the one `eval` (or
 //! `jacobians`) gives at the failing point.
 
-use super::{Batch, BatchOut, Column, Rows, parallel};
+use super::{Batch, BatchOut, Column, Rows, lanes, parallel};
 use crate::mass::{self, Defect};
 use crate::params::Given;
 use crate::rover::Rover;
@@ -204,6 +204,37 @@ impl<'b, V: Vehicle> Stage<'b, V> {
         Ok(false)
     }
 
+    /// The leading points of `start..start + len` that [`lanes::run`] evaluates (`f` for
+    /// several points at once) into `out`: when the configuration and `inputs` are shared
+    /// by every point, `M` is finite and no Jacobians are asked for (else none). The
+    /// number of points written; the rest is left to the point-by-point loop.
+    fn run_lanes(
+        &self,
+        start: usize,
+        len: usize,
+        inputs: &V::Inputs,
+        out: &mut BatchOut<'_>,
+    ) -> usize {
+        let Some(cfg) = &self.shared else {
+            return 0;
+        };
+        if self.inputs_vary || out.jacobians.is_some() || !cfg.m_finite {
+            return 0;
+        }
+        let shared = lanes::Shared::<V> {
+            q: self.batch.q,
+            u: self.batch.u,
+            start,
+            inputs,
+            config: &cfg.config,
+        };
+        let done = lanes::run(&shared, &mut out.f[..len], &mut out.qdot[..len]);
+        for slot in out.m.iter_mut().take(done) {
+            *slot = cfg.m;
+        }
+        done
+    }
+
     /// Points `start..start + len` into `out`, whose entry 0 is point `start` (an array of
     /// `M` or `dM/dz` shorter than `len`, a shared one, is written where it has entries).
     /// Stops at the first failing point, with its index and error.
@@ -223,7 +254,8 @@ impl<'b, V: Vehicle> Stage<'b, V> {
         let mut inputs = self.inputs_at(start);
         let mut own: Option<Configured<V::Configuration>> = None;
         let mut built = false;
-        for o in 0..len {
+        let lanes_done = self.run_lanes(start, len, &inputs, out);
+        for o in lanes_done..len {
             let i = start + o;
             if self.params_vary {
                 let changed = self

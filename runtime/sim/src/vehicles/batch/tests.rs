@@ -325,3 +325,142 @@ fn the_lowest_failing_point_is_reported_whatever_the_threads() {
         }
     }
 }
+
+/// The shared-input batch of `n` points of `model` (the defaults, `T2` = 10 N): its `f`
+/// and `q'` (by groups of points, `lanes`) against `Workspace::eval` at every point, bit
+/// for bit, on 1, 2 and 3 threads.
+fn lanes_match_eval(model: &'static dyn crate::vehicles::VehicleModel, n: usize) {
+    let info = model.info();
+    let (q, u) = (states(n, 0.5, 6), states(n, 0.4, 7));
+    let k_t2 = info.scalar_index("T2").unwrap();
+    let w: Vec<f64> = info
+        .input_scalars
+        .iter()
+        .enumerate()
+        .map(|(k, s)| if k == k_t2 { 10.0 } else { s.default })
+        .collect();
+    let inputs: Vec<Column<'_>> = w.iter().map(|&x| Column::Shared(x)).collect();
+    let batch = Batch {
+        points: n,
+        q: Rows::PerPoint(&q),
+        u: Rows::PerPoint(&u),
+        inputs: &inputs,
+        params: &[],
+    };
+    let mut ws = model.workspace(Given::Defaults).unwrap();
+    let mut fresh = model.workspace(Given::Defaults).unwrap();
+    let alone: Vec<_> = (0..n)
+        .map(|i| fresh.eval(&q[i], &u[i], &w).unwrap())
+        .collect();
+    for threads in [1, 2, 3] {
+        let mut o = Outs::new(info, n, 1);
+        o.run(&mut ws, &batch, false, threads).unwrap();
+        for (i, e) in alone.iter().enumerate() {
+            let bits = |a: &[f64; 6]| a.map(f64::to_bits);
+            assert_eq!(
+                (bits(&o.f[i]), bits(&o.qdot[i])),
+                (bits(&e.f), bits(&e.qdot)),
+                "{} point {i}, {threads} threads",
+                info.name
+            );
+        }
+        assert_eq!(o.m[0], alone[0].m);
+    }
+}
+
+#[test]
+fn lanes_are_each_point_bit_for_bit() {
+    for model in all() {
+        // Not a multiple of the group: the remainder goes point by point.
+        lanes_match_eval(model, 4 * 61 + 3);
+    }
+}
+
+/// The generic body in the portable `Lanes` of 3 and 4 (whatever the CPU) against the
+/// `f64` one: the same bits in every lane.
+fn portable_lanes_match<V: maarco_generated::model::Vehicle>() {
+    use super::lanes::{Shared, groups};
+    use maarco_generated::math::Lanes;
+    let n = 4 * 25 + 2;
+    let (q, u) = (states(n, 0.5, 8), states(n, 0.4, 9));
+    let inputs = V::Inputs::default();
+    let config = V::configuration(&inputs, &V::coefficients(&V::params(&[])));
+    let s = Shared::<V> {
+        q: Rows::PerPoint(&q),
+        u: Rows::PerPoint(&u),
+        start: 0,
+        inputs: &inputs,
+        config: &config,
+    };
+    let scalar: Vec<_> = (0..n)
+        .map(|i| V::forcing_and_kinematics(&q[i], &u[i], &inputs, &config))
+        .collect();
+    let check = |done: usize, f: &[[f64; 6]], qd: &[[f64; 6]], lanes: usize| {
+        assert_eq!(done, n - n % lanes, "{}: {lanes} lanes", V::INFO.name);
+        for i in 0..done {
+            let bits = |a: &[f64; 6]| a.map(f64::to_bits);
+            let (sf, sq) = &scalar[i];
+            assert_eq!(
+                (bits(&f[i]), bits(&qd[i])),
+                (bits(sf), bits(sq)),
+                "point {i}"
+            );
+        }
+    };
+    let (mut f, mut qd) = (vec![[0.0; 6]; n], vec![[0.0; 6]; n]);
+    check(groups::<V, Lanes<4>>(&s, &mut f, &mut qd), &f, &qd, 4);
+    check(groups::<V, Lanes<3>>(&s, &mut f, &mut qd), &f, &qd, 3);
+    // With AVX2, the dispatched groups (else none).
+    let done = super::lanes::run(&s, &mut f, &mut qd);
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        check(done, &f, &qd, 4);
+        return;
+    }
+    assert_eq!(done, 0);
+}
+
+#[test]
+fn portable_lanes_are_the_f64_body_bit_for_bit() {
+    portable_lanes_match::<maarco_generated::maarco::Model>();
+    portable_lanes_match::<maarco_generated::maarco_strip::Model>();
+    portable_lanes_match::<maarco_generated::maarco_kirchhoff::Model>();
+}
+
+#[test]
+fn a_non_finite_lane_reports_the_lowest_failing_point() {
+    for model in all() {
+        let info = model.info();
+        let n = 4 * 9 + 1;
+        let (q, mut u) = (states(n, 0.5, 10), states(n, 0.4, 11));
+        // Finite states whose `f` is not finite (the drag of 1e200 m/s overflows), in
+        // the middle of a group and in a later one.
+        u[6][0] = 1e200;
+        u[13][1] = 1e200;
+        let w: Vec<f64> = info.input_scalars.iter().map(|s| s.default).collect();
+        let inputs: Vec<Column<'_>> = w.iter().map(|&x| Column::Shared(x)).collect();
+        let batch = Batch {
+            points: n,
+            q: Rows::PerPoint(&q),
+            u: Rows::PerPoint(&u),
+            inputs: &inputs,
+            params: &[],
+        };
+        let mut ws = model.workspace(Given::Defaults).unwrap();
+        let alone = ws.eval(&q[6], &u[6], &w).unwrap_err();
+        assert_eq!(alone.kind(), ErrorKind::NonFiniteResult, "{}", info.name);
+        for threads in [1, 2, 3] {
+            let mut o = Outs::new(info, n, 1);
+            let e = o.run(&mut ws, &batch, false, threads).unwrap_err();
+            assert_eq!(
+                (e.0, e.1.to_string()),
+                (6, alone.to_string()),
+                "{}, {threads} threads",
+                info.name
+            );
+            // The points before it were written, as one at a time would.
+            let first = ws.eval(&q[5], &u[5], &w).unwrap();
+            assert_eq!(o.f[5], first.f);
+        }
+    }
+}
