@@ -6,9 +6,10 @@
 //! is generic over its number type, [`Real`]; every operation is the `f64` one, lane by
 //! lane, none fused).
 //!
-//! On x86-64 with AVX2 (asked of the CPU at run time, once) the groups are [`F64x4`]s,
-//! one `ymm` register each, in a function compiled for AVX2 into which the generated
-//! body is inlined. Elsewhere the point-by-point loop does all: the portable
+//! On x86-64 with AVX-512 (asked of the CPU at run time) the groups are 8 points, one
+//! `zmm` register per value, in a function compiled for AVX-512 into which the generated
+//! body is inlined; with AVX2 only, 4 points in `ymm` registers. Elsewhere the
+//! point-by-point loop does all: the portable
 //! [`Lanes`](maarco_generated::math::Lanes) gives the same bits but, compiled lane by
 //! lane, no speed (the tests run it as the reference of the generic body).
 
@@ -58,22 +59,50 @@ pub(super) struct Shared<'a, V: Vehicle> {
 }
 
 /// `f` and `q'` of the points `start..start + f.len()` into `f` and `qdot`, by groups of
-/// points: the number of leading points written. It stops before the first group with a
-/// non-finite result and leaves the rest (the remainder after the last whole group too)
-/// to the point-by-point loop, which reports the failing point as `eval` does. 0 where
-/// the CPU has no AVX2.
+/// points ([`code_path`]): the number of leading points written. It stops before the
+/// first group with a non-finite result and leaves the rest (the remainder after the
+/// last whole group too) to the point-by-point loop, which reports the failing point as
+/// `eval` does. 0 where the CPU has neither AVX-512 nor AVX2.
 pub(super) fn run<V: Vehicle>(
     s: &Shared<'_, V>,
     f: &mut [[f64; 6]],
     qdot: &mut [[f64; 6]],
 ) -> usize {
-    #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU has AVX2 (asked just above).
-        return unsafe { avx::groups_avx2(s, f, qdot) };
+    match code_path() {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: the CPU has AVX-512F and DQ (`code_path` asked it).
+        CodePath::Avx512 => unsafe { avx512::groups_avx512(s, f, qdot) },
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: the CPU has AVX2 (`code_path` asked it).
+        CodePath::Avx2 => unsafe { avx::groups_avx2(s, f, qdot) },
+        _ => 0,
     }
-    let _ = (s, f, qdot);
-    0
+}
+
+/// Which groups [`run`] takes on this CPU.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum CodePath {
+    /// 8 points per group, `zmm` registers (AVX-512F and DQ).
+    Avx512,
+    /// 4 points per group, `ymm` registers (AVX2).
+    Avx2,
+    /// None: point by point.
+    Scalar,
+}
+
+/// [`run`]'s groups on this CPU (the answer is cached by `std`).
+pub(super) fn code_path() -> CodePath {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::is_x86_feature_detected as has;
+        if has!("avx512f") && has!("avx512dq") {
+            return CodePath::Avx512;
+        }
+        if has!("avx2") {
+            return CodePath::Avx2;
+        }
+    }
+    CodePath::Scalar
 }
 
 /// [`run`]'s loop over groups of `G::N` points (inlined into the function compiled for
@@ -127,109 +156,164 @@ where
     o
 }
 
-/// The AVX2 groups.
+/// A vector-register type of `$n` doubles (`$v`, the instructions of `$feature`), its
+/// operations the `f64` ones lane by lane, and [`groups`] of it compiled for `$feature`.
 #[cfg(target_arch = "x86_64")]
-mod avx {
-    use super::{Group, MAX_LANES, Shared, groups};
-    use core::arch::x86_64::{
-        __m256d, _mm256_add_pd, _mm256_div_pd, _mm256_loadu_pd, _mm256_mul_pd, _mm256_set1_pd,
-        _mm256_sqrt_pd, _mm256_storeu_pd, _mm256_sub_pd, _mm256_xor_pd,
+macro_rules! simd_group {
+    (
+        $module:ident, $ty:ident, $v:ident, $n:literal, $feature:literal, $groups:ident,
+        [$set1:ident, $load:ident, $store:ident, $xor:ident, $sqrt:ident,
+         $add:ident, $sub:ident, $mul:ident, $div:ident]
+    ) => {
+        /// The groups of the
+        #[doc = $feature]
+        /// instructions.
+        pub(super) mod $module {
+            use super::{Group, MAX_LANES, Shared, groups};
+            use core::arch::x86_64::{
+                $add, $div, $load, $mul, $set1, $sqrt, $store, $sub, $v, $xor,
+            };
+            use core::ops::{Add, Div, Mul, Neg, Sub};
+            use maarco_generated::math::Real;
+            use maarco_generated::model::Vehicle;
+
+            /// [`groups`] of this module's type, compiled for its instructions (the
+            /// generated body inlined into it).
+            ///
+            /// # Safety
+            /// The CPU must have the instructions (`is_x86_feature_detected!`).
+            #[target_feature(enable = $feature)]
+            pub(in crate::vehicles::batch) unsafe fn $groups<V: Vehicle>(
+                s: &Shared<'_, V>,
+                f: &mut [[f64; 6]],
+                qdot: &mut [[f64; 6]],
+            ) -> usize {
+                groups::<V, $ty>(s, f, qdot)
+            }
+
+            /// Doubles in one vector register, each operation the vector instruction of
+            /// the `f64` one (IEEE, the same rounding: bit for bit the scalar result per
+            /// lane). Private to this module and made only under the groups function,
+            /// which runs only on a CPU with its instructions: that is what makes the
+            /// intrinsics of its (safe) operations sound.
+            #[derive(Clone, Copy, Debug)]
+            #[repr(transparent)]
+            pub(super) struct $ty($v);
+
+            impl From<f64> for $ty {
+                #[inline(always)]
+                fn from(x: f64) -> $ty {
+                    // SAFETY: see the type (made only under the groups function).
+                    $ty(unsafe { $set1(x) })
+                }
+            }
+
+            impl Neg for $ty {
+                type Output = $ty;
+                #[inline(always)]
+                fn neg(self) -> $ty {
+                    // The sign bit flipped, as `-x` does for an `f64` (NaN too).
+                    // SAFETY: see the type.
+                    $ty(unsafe { $xor(self.0, $set1(-0.0)) })
+                }
+            }
+
+            /// `T op T`, `T op f64` and `f64 op T` by the vector instruction.
+            macro_rules! op {
+                ($trait:ident, $method:ident, $intrinsic:ident) => {
+                    impl $trait for $ty {
+                        type Output = $ty;
+                        #[inline(always)]
+                        fn $method(self, b: $ty) -> $ty {
+                            // SAFETY: see the type.
+                            $ty(unsafe { $intrinsic(self.0, b.0) })
+                        }
+                    }
+                    impl $trait<f64> for $ty {
+                        type Output = $ty;
+                        #[inline(always)]
+                        fn $method(self, b: f64) -> $ty {
+                            self.$method($ty::from(b))
+                        }
+                    }
+                    impl $trait<$ty> for f64 {
+                        type Output = $ty;
+                        #[inline(always)]
+                        fn $method(self, b: $ty) -> $ty {
+                            $ty::from(self).$method(b)
+                        }
+                    }
+                };
+            }
+
+            op!(Add, add, $add);
+            op!(Sub, sub, $sub);
+            op!(Mul, mul, $mul);
+            op!(Div, div, $div);
+
+            impl Real for $ty {
+                #[inline(always)]
+                fn sqrt(self) -> $ty {
+                    // SAFETY: see the type.
+                    $ty(unsafe { $sqrt(self.0) })
+                }
+            }
+
+            impl Group for $ty {
+                const N: usize = $n;
+                #[inline(always)]
+                fn load(x: &[f64; MAX_LANES]) -> $ty {
+                    // SAFETY: see the type; `x` holds at least `N` doubles.
+                    $ty(unsafe { $load(x.as_ptr()) })
+                }
+                #[inline(always)]
+                fn store(self, out: &mut [f64; MAX_LANES]) {
+                    // SAFETY: see the type; `out` has room for `N` doubles.
+                    unsafe { $store(out.as_mut_ptr(), self.0) }
+                }
+            }
+        }
     };
-    use core::ops::{Add, Div, Mul, Neg, Sub};
-    use maarco_generated::math::Real;
-    use maarco_generated::model::Vehicle;
-
-    /// [`groups`] of [`F64x4`]s, compiled for AVX2 (the generated body inlined into it).
-    ///
-    /// # Safety
-    /// The CPU must have AVX2.
-    #[target_feature(enable = "avx2")]
-    pub(super) unsafe fn groups_avx2<V: Vehicle>(
-        s: &Shared<'_, V>,
-        f: &mut [[f64; 6]],
-        qdot: &mut [[f64; 6]],
-    ) -> usize {
-        groups::<V, F64x4>(s, f, qdot)
-    }
-
-    /// Four doubles in a `ymm` register, each operation the AVX instruction of the
-    /// `f64` one (IEEE, the same rounding: bit for bit the scalar result per lane).
-    /// Private to this module and made only under [`groups_avx2`], which runs only on a
-    /// CPU with AVX2: that is what makes its (safe) operations' intrinsics sound.
-    #[derive(Clone, Copy, Debug)]
-    #[repr(transparent)]
-    pub(super) struct F64x4(__m256d);
-
-    impl From<f64> for F64x4 {
-        #[inline(always)]
-        fn from(x: f64) -> F64x4 {
-            // SAFETY: see `F64x4` (only under `groups_avx2`).
-            F64x4(unsafe { _mm256_set1_pd(x) })
-        }
-    }
-
-    impl Neg for F64x4 {
-        type Output = F64x4;
-        #[inline(always)]
-        fn neg(self) -> F64x4 {
-            // The sign bit flipped, as `-x` does for an `f64` (NaN too).
-            // SAFETY: see `F64x4`.
-            F64x4(unsafe { _mm256_xor_pd(self.0, _mm256_set1_pd(-0.0)) })
-        }
-    }
-
-    /// `F64x4 op F64x4`, `F64x4 op f64` and `f64 op F64x4` by the AVX instruction.
-    macro_rules! avx_op {
-        ($trait:ident, $method:ident, $intrinsic:ident) => {
-            impl $trait for F64x4 {
-                type Output = F64x4;
-                #[inline(always)]
-                fn $method(self, b: F64x4) -> F64x4 {
-                    // SAFETY: see `F64x4`.
-                    F64x4(unsafe { $intrinsic(self.0, b.0) })
-                }
-            }
-            impl $trait<f64> for F64x4 {
-                type Output = F64x4;
-                #[inline(always)]
-                fn $method(self, b: f64) -> F64x4 {
-                    self.$method(F64x4::from(b))
-                }
-            }
-            impl $trait<F64x4> for f64 {
-                type Output = F64x4;
-                #[inline(always)]
-                fn $method(self, b: F64x4) -> F64x4 {
-                    F64x4::from(self).$method(b)
-                }
-            }
-        };
-    }
-
-    avx_op!(Add, add, _mm256_add_pd);
-    avx_op!(Sub, sub, _mm256_sub_pd);
-    avx_op!(Mul, mul, _mm256_mul_pd);
-    avx_op!(Div, div, _mm256_div_pd);
-
-    impl Real for F64x4 {
-        #[inline(always)]
-        fn sqrt(self) -> F64x4 {
-            // SAFETY: see `F64x4`.
-            F64x4(unsafe { _mm256_sqrt_pd(self.0) })
-        }
-    }
-
-    impl Group for F64x4 {
-        const N: usize = 4;
-        #[inline(always)]
-        fn load(x: &[f64; MAX_LANES]) -> F64x4 {
-            // SAFETY: see `F64x4`; `x` has at least 4 doubles.
-            F64x4(unsafe { _mm256_loadu_pd(x.as_ptr()) })
-        }
-        #[inline(always)]
-        fn store(self, out: &mut [f64; MAX_LANES]) {
-            // SAFETY: see `F64x4`; `out` has room for 4 doubles.
-            unsafe { _mm256_storeu_pd(out.as_mut_ptr(), self.0) }
-        }
-    }
 }
+
+#[cfg(target_arch = "x86_64")]
+simd_group!(
+    avx,
+    F64x4,
+    __m256d,
+    4,
+    "avx2",
+    groups_avx2,
+    [
+        _mm256_set1_pd,
+        _mm256_loadu_pd,
+        _mm256_storeu_pd,
+        _mm256_xor_pd,
+        _mm256_sqrt_pd,
+        _mm256_add_pd,
+        _mm256_sub_pd,
+        _mm256_mul_pd,
+        _mm256_div_pd
+    ]
+);
+
+#[cfg(target_arch = "x86_64")]
+simd_group!(
+    avx512,
+    F64x8,
+    __m512d,
+    8,
+    "avx512f,avx512dq",
+    groups_avx512,
+    [
+        _mm512_set1_pd,
+        _mm512_loadu_pd,
+        _mm512_storeu_pd,
+        _mm512_xor_pd,
+        _mm512_sqrt_pd,
+        _mm512_add_pd,
+        _mm512_sub_pd,
+        _mm512_mul_pd,
+        _mm512_div_pd
+    ]
+);

@@ -410,21 +410,45 @@ fn portable_lanes_match<V: maarco_generated::model::Vehicle>() {
     let (mut f, mut qd) = (vec![[0.0; 6]; n], vec![[0.0; 6]; n]);
     check(groups::<V, Lanes<4>>(&s, &mut f, &mut qd), &f, &qd, 4);
     check(groups::<V, Lanes<3>>(&s, &mut f, &mut qd), &f, &qd, 3);
-    // With AVX2, the dispatched groups (else none).
-    let done = super::lanes::run(&s, &mut f, &mut qd);
+    // Each vector build this CPU has, and the dispatched one (else none).
+    use super::lanes::CodePath;
+    let path = super::lanes::code_path();
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        check(done, &f, &qd, 4);
-        return;
+    {
+        if path == CodePath::Avx512 {
+            // SAFETY: the CPU has AVX-512F and DQ (`code_path`).
+            let done = unsafe { super::lanes::avx512::groups_avx512(&s, &mut f, &mut qd) };
+            check(done, &f, &qd, 8);
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2.
+            let done = unsafe { super::lanes::avx::groups_avx2(&s, &mut f, &mut qd) };
+            check(done, &f, &qd, 4);
+        }
     }
-    assert_eq!(done, 0);
+    let done = super::lanes::run(&s, &mut f, &mut qd);
+    let lanes = match path {
+        CodePath::Avx512 => 8,
+        CodePath::Avx2 => 4,
+        CodePath::Scalar => n + 1,
+    };
+    check(done, &f, &qd, lanes);
 }
 
 #[test]
 fn portable_lanes_are_the_f64_body_bit_for_bit() {
-    portable_lanes_match::<maarco_generated::maarco::Model>();
-    portable_lanes_match::<maarco_generated::maarco_strip::Model>();
-    portable_lanes_match::<maarco_generated::maarco_kirchhoff::Model>();
+    // Unoptimized, the body in `Lanes` keeps every temporary in a stack slot of its own:
+    // over 2 MB for `maarco_strip` (the dispatched types need under 1 MB).
+    std::thread::Builder::new()
+        .stack_size(16 << 20)
+        .spawn(|| {
+            portable_lanes_match::<maarco_generated::maarco::Model>();
+            portable_lanes_match::<maarco_generated::maarco_strip::Model>();
+            portable_lanes_match::<maarco_generated::maarco_kirchhoff::Model>();
+        })
+        .unwrap()
+        .join()
+        .unwrap();
 }
 
 #[test]
