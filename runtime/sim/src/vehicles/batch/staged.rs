@@ -82,8 +82,12 @@ fn mass_defect(m: &[[f64; 6]; 6], first: bool) -> Option<Defect> {
     }
 }
 
-/// A configuration with its `M`, tested.
+/// A configuration with its `M`, tested. Aligned to a cache line: its place on the stack
+/// (a point-by-point batch builds it at every point) otherwise depends on the caller's
+/// stack, and some places made the whole per-point loop 1.7x slower (measured in the
+/// Python package's `Model.eval` with the inputs per state).
 #[derive(Clone, Copy)]
+#[repr(align(64))]
 struct Configured<C> {
     config: C,
     m: [[f64; 6]; 6],
