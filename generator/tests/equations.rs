@@ -77,7 +77,7 @@ fn local_names_and_order_do_not_matter() {
         m
     }
     let snapshots = |renamed: bool| {
-        maarco_generator::algebra::expr::in_own_namespace(|| {
+        maarco_generator::algebra::expr::with_fresh_symbols(|| {
             one_model(&probe(renamed), Settings::default())
                 .expect("the probe derives")
                 .snapshots
@@ -218,7 +218,7 @@ fn missing_input_derivative_is_reported() {
 }
 
 fn equations_snapshots() {
-    // Each model in a symbol namespace of its own, as `regenerate::build` does it.
+    // Each model on a fresh symbol table, as `regenerate::build` does it.
     for shipped in SHIPPED {
         let (model, out) =
             shipped_model(shipped, Settings::default()).expect("shipped models derive");

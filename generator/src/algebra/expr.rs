@@ -2,61 +2,46 @@
 //! trivial expressions. Everything symbolic in the generator goes through here,
 //! so the rest of the crate reads like algebra rather than like an API.
 
-use std::cell::RefCell;
 use symbolica::prelude::*;
 
-thread_local! {
-    /// The namespace [`sym`] creates symbols in ([`in_own_namespace`]).
-    static NAMESPACE: RefCell<Option<String>> = const { RefCell::new(None) };
-}
-
-/// The namespaces handed out so far in this process ([`in_own_namespace`]).
-static NAMESPACES: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-
 /// The symbol called `name` (created on first use; the same name is the same
-/// symbol), in the namespace of the enclosing [`in_own_namespace`] if any.
+/// symbol until the next [`with_fresh_symbols`]).
 pub fn sym(name: &str) -> Symbol {
-    NAMESPACE.with(|ns| match ns.borrow().as_deref() {
-        Some(ns) if !symbolica::state::State::is_builtin(name) => {
-            symbol!(&format!("{ns}::{name}"))
-        }
-        _ => symbol!(name),
-    })
+    symbol!(name)
 }
 
-/// Runs `f` with every symbol it creates by name ([`sym`]) in a namespace of its
-/// own, new to this process, whose symbols' numbers start at a multiple of
-/// [`NAMESPACE_BLOCK`]. Symbolica orders terms by the bytes of their symbols'
-/// numbers, which count up from the first symbol the process created; a model
-/// built and derived inside `f` therefore gets the same order, the same
-/// equations and the same code whichever models the process built before it
-/// (they share names such as `u1` or `rho`, but no longer symbols), as long as
-/// it creates fewer than [`NAMESPACE_BLOCK`] symbols. Printed names carry no
-/// namespace ([`name_of`]).
-pub fn in_own_namespace<T>(f: impl FnOnce() -> T) -> T {
-    let n = NAMESPACES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    let ns = format!("maarco_model_{n}");
-    // Skip to the next block: the numbers below it stay unused.
-    let first = symbol!(&format!("{ns}::__first")).get_id();
-    for k in first + 1..(first / NAMESPACE_BLOCK + 1) * NAMESPACE_BLOCK {
-        let _ = symbol!(&format!("{ns}::__{k}"));
+/// Runs `f` on a symbol table of its own: Symbolica's table is reset to its
+/// built-in symbols first, so `f` numbers its symbols exactly as a fresh process
+/// would. Symbolica orders terms by the bytes of their symbols' numbers, which
+/// count up in creation order; a model built and derived inside `f` therefore
+/// gets the same order, the same equations and the same code whichever models
+/// the process built before it (they share names such as `u1` or `rho`).
+///
+/// Every atom created before the call is stale inside `f` and after it, and
+/// `f`'s own atoms stay valid until the next call: build the model inside `f`,
+/// and turn what must outlive the next model into text before it. (A stale atom
+/// cannot corrupt memory, since Symbolica looks its symbols up with bounds
+/// checks, but it would print other symbols' names.)
+pub fn with_fresh_symbols<T>(f: impl FnOnce() -> T) -> T {
+    // SAFETY: Symbolica marks `reset` unsafe because it invalidates the atoms
+    // that exist; by this function's contract none of them is used again.
+    unsafe { symbolica::state::State::reset() };
+    // Numbered from `FIRST_SYMBOL` on: see there.
+    let mut id = symbol!("__maarco_first").get_id();
+    while id + 1 < FIRST_SYMBOL {
+        id = symbol!(&format!("__maarco_{id}")).get_id();
     }
-    let outer = NAMESPACE.with(|cell| cell.replace(Some(ns)));
-    // Restored on unwinding too, so a failed model leaves no namespace behind.
-    struct Restore(Option<String>);
-    impl Drop for Restore {
-        fn drop(&mut self) {
-            let outer = self.0.take();
-            NAMESPACE.with(|ns| *ns.borrow_mut() = outer);
-        }
-    }
-    let _restore = Restore(outer);
     f()
 }
 
-/// The symbols of one [`in_own_namespace`] start at a multiple of this: its
-/// symbols' numbers then have the same low bytes whatever came before.
-pub const NAMESPACE_BLOCK: u32 = 1 << 16;
+/// A model's symbols are numbered from this one on. Symbolica writes a symbol's
+/// number in one byte below 256 and in two from 256 on, low byte first, and
+/// compares atoms by those bytes; from 256 on, a model's terms come in the order
+/// they came in when each model started at a multiple of 2^16 (as the generator
+/// numbered them before it reset the table), so the shipped models' optimized
+/// code, tuned under that order, is unchanged. (Numbered on from the built-ins,
+/// the order changes, and one operation count grew by 2.)
+const FIRST_SYMBOL: u32 = 256;
 
 /// The variable `name` as an expression.
 pub fn var(name: &str) -> Atom {

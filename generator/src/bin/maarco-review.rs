@@ -35,8 +35,8 @@ fn main() -> ExitCode {
 /// Per-stage costs of the shipped models' functions, as written (before CSE).
 fn profile() -> ExitCode {
     for shipped in maarco_generator::models::SHIPPED {
-        // In a namespace of its own, as `cargo xtask regenerate` derives it.
-        let derived = maarco_generator::algebra::expr::in_own_namespace(|| {
+        // On a fresh symbol table, as `cargo xtask regenerate` derives it.
+        let derived = maarco_generator::algebra::expr::with_fresh_symbols(|| {
             let model = (shipped.build)();
             maarco_generator::backend::equations(&model, Settings::default())
                 .map(|(eq, _)| (model, eq))
@@ -105,13 +105,13 @@ fn run_scaling() -> ExitCode {
 /// `mass_matrix_and_forcing`, and, for comparison, a CSE of the flattened
 /// equations (small models only: it grows fast). `MAARCO_MODELS=a,b` picks models.
 fn run_opcount() -> ExitCode {
-    use maarco_generator::algebra::expr::in_own_namespace;
+    use maarco_generator::algebra::expr::with_fresh_symbols;
     use maarco_generator::review::measure;
     let only: Vec<String> = std::env::var("MAARCO_MODELS")
         .map(|v| v.split(',').map(str::to_string).collect())
         .unwrap_or_default();
-    // Builders, not models: each is built and derived in a symbol namespace of its
-    // own, as `cargo xtask regenerate` does, so its counts do not depend on the others.
+    // Builders, not models: each is built and derived on a fresh symbol table,
+    // as `cargo xtask regenerate` does, so its counts do not depend on the others.
     // The shipped pendulums come again after the family; the second is skipped.
     let mut builders: Vec<Box<dyn Fn() -> maarco_generator::front::Model>> = [2usize, 4, 8, 12, 16]
         .iter()
@@ -132,7 +132,7 @@ fn run_opcount() -> ExitCode {
     for build in &builders {
         let t = Instant::now();
         let settings = Settings::default();
-        let result = in_own_namespace(|| {
+        let result = with_fresh_symbols(|| {
             let model = build();
             let skip =
                 seen.contains(&model.name) || (!only.is_empty() && !only.contains(&model.name));

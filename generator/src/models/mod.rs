@@ -13,9 +13,8 @@ use crate::front::{AddedMassLaw, Model};
 pub struct Shipped {
     /// Builds the model. Building creates its symbols, and Symbolica orders terms
     /// by when their symbols were created: `regenerate` builds and derives each
-    /// model in a symbol namespace of its own
-    /// ([`crate::algebra::expr::in_own_namespace`]), so its files do not depend
-    /// on the models before it.
+    /// model on a fresh symbol table ([`crate::algebra::expr::with_fresh_symbols`]),
+    /// so its files do not depend on the models before it.
     pub build: fn() -> Model,
     /// Its model file, relative to the workspace root.
     pub file: &'static str,

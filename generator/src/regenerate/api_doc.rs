@@ -8,16 +8,15 @@ use symbolica::prelude::*;
 /// parameters are a generated region.
 pub const API_DOC: &str = "docs/generated-api.md";
 
-/// The generated region of [`API_DOC`]: per model, the fields of its `Inputs`
-/// and its derived parameters with their formulas; models with the same lists
-/// share one entry.
-pub fn region(models: &[Model]) -> String {
+/// The generated region of [`API_DOC`] from each model's name and
+/// [`model_lists`]: per model, the fields of its `Inputs` and its derived
+/// parameters with their formulas; models with the same lists share one entry.
+pub fn region(lists: &[(String, String)]) -> String {
     let mut entries: Vec<(Vec<String>, String)> = Vec::new();
-    for m in models {
-        let text = model_lists(m);
-        match entries.iter_mut().find(|(_, t)| *t == text) {
-            Some((names, _)) => names.push(m.name.clone()),
-            None => entries.push((vec![m.name.clone()], text)),
+    for (name, text) in lists {
+        match entries.iter_mut().find(|(_, t)| t == text) {
+            Some((names, _)) => names.push(name.clone()),
+            None => entries.push((vec![name.clone()], text.clone())),
         }
     }
     let mut out = String::new();
@@ -30,7 +29,7 @@ pub fn region(models: &[Model]) -> String {
 }
 
 /// One model's `Inputs` fields and derived parameters, as Markdown.
-fn model_lists(m: &Model) -> String {
+pub fn model_lists(m: &Model) -> String {
     let shown = |e: &Atom| e.to_string().replace('𝜋', "pi");
     let mut t = String::new();
     if m.inputs.is_empty() {

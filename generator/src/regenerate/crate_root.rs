@@ -2,8 +2,6 @@
 //! templates' text, the model modules, the list of every model and the dispatch to a
 //! vehicle model by name), the metadata types and the math.
 
-use crate::front::Model;
-
 /// The crate root of `generated/`, after its generated-file line; the model
 /// modules are appended. A real file, so editors and rustfmt see Rust.
 pub const LIB_RS: &str = include_str!("../../templates/lib.rs");
@@ -13,12 +11,10 @@ pub const MATH_RS: &str = include_str!("../../templates/math.rs");
 /// its generated-file line.
 pub const MODEL_RS: &str = include_str!("../../templates/model.rs");
 
-/// The crate root's list of every model and the dispatch to a vehicle model by name.
-pub fn registry(models: &[Model], vehicles: &[String]) -> String {
-    let infos: Vec<String> = models
-        .iter()
-        .map(|m| format!("&{}::INFO", m.name))
-        .collect();
+/// The crate root's list of every model (`models`, by name) and the dispatch to a
+/// vehicle model by name.
+pub fn registry(models: &[String], vehicles: &[String]) -> String {
+    let infos: Vec<String> = models.iter().map(|m| format!("&{m}::INFO")).collect();
     let arms: String = vehicles
         .iter()
         .map(|v| format!("        \"{v}\" => Some(visitor.visit::<{v}::Model>()),\n"))

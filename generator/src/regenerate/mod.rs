@@ -12,7 +12,7 @@ pub mod summary;
 
 pub use files::{HEADER, OutFile, REGION_BEGIN, REGION_END, Region, rustfmt, stale, write};
 
-use crate::algebra::expr::in_own_namespace;
+use crate::algebra::expr::with_fresh_symbols;
 use crate::backend::module::{Formatting, generate};
 use crate::backend::optimize::Settings;
 use crate::cost::OpCount;
@@ -101,11 +101,12 @@ pub fn one_model(model: &Model, settings: Settings) -> Result<ModelOutput> {
     })
 }
 
-/// Build, derive, optimize and emit one shipped model in a symbol namespace of
-/// its own ([`in_own_namespace`]), so that what it produces depends on its model
-/// file alone, not on the models built before it in this process.
+/// Build, derive, optimize and emit one shipped model on a fresh symbol table
+/// ([`with_fresh_symbols`]), so that what it produces depends on its model file
+/// alone, not on the models built before it in this process. The model's atoms
+/// stay valid until the next model is built.
 pub fn shipped_model(shipped: &Shipped, settings: Settings) -> Result<(Model, ModelOutput)> {
-    in_own_namespace(|| {
+    with_fresh_symbols(|| {
         let model = (shipped.build)();
         let out = one_model(&model, settings)?;
         Ok((model, out))
@@ -119,7 +120,8 @@ pub fn build(settings: Settings) -> Result<Output> {
 
 /// Regenerate `shipped` (in this order) in memory, as [`build`] does the shipped models.
 pub fn build_models(shipped: &[Shipped], settings: Settings) -> Result<Output> {
-    let mut models = Vec::new();
+    let mut names = Vec::new();
+    let mut lists = Vec::new();
     let mut files = Vec::new();
     let mut timings = Vec::new();
     let mut ops = Vec::new();
@@ -149,7 +151,9 @@ pub fn build_models(shipped: &[Shipped], settings: Settings) -> Result<Output> {
         }
         // Formatted by prettyplease; rustfmt leaves it alone (and is slow on it).
         mods.push_str(&format!("#[rustfmt::skip]\npub mod {};\n", model.name));
-        models.push(model);
+        // As text now: the next model's fresh symbol table makes this one's atoms stale.
+        lists.push((model.name.clone(), api_doc::model_lists(&model)));
+        names.push(model.name);
     }
     // Each module where it was produced, before its snapshots.
     for (k, (at, path, text)) in pending.into_iter().enumerate() {
@@ -159,7 +163,7 @@ pub fn build_models(shipped: &[Shipped], settings: Settings) -> Result<Output> {
     let root = format!(
         "{}{mods}{}",
         crate_root::LIB_RS,
-        crate_root::registry(&models, &vehicles)
+        crate_root::registry(&names, &vehicles)
     );
     for (path, text) in [
         ("generated/src/lib.rs", root.as_str()),
@@ -173,7 +177,7 @@ pub fn build_models(shipped: &[Shipped], settings: Settings) -> Result<Output> {
     }
     let regions = vec![Region {
         path: PathBuf::from(api_doc::API_DOC),
-        text: api_doc::region(&models),
+        text: api_doc::region(&lists),
     }];
     Ok(Output {
         files,
