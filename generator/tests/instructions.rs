@@ -1,8 +1,10 @@
 //! The passes over the optimizer's instruction list (value numbering, constant
 //! folding, flattening, common factors, shared pairs): each on a small list
 //! whose best form is known by hand, and all of them together on random lists,
-//! evaluated before and after. These touch no Symbolica state.
+//! evaluated before and after; and the placing of the emitted statements' text
+//! into the formatted module. These touch no Symbolica state.
 
+use maarco_generator::backend::lines::Lines;
 use maarco_generator::backend::passes::improve;
 use symbolica::evaluate::{Instruction, Slot};
 
@@ -267,4 +269,48 @@ fn the_passes_keep_the_values_of_random_lists() {
             }
         }
     }
+}
+
+/// The statements a placeholder holds take its place, at its indentation.
+#[test]
+fn placeholders_become_their_statements() {
+    let mut lines = Lines::default();
+    let a = lines.hold(vec!["let t0 = a * b;".into(), "let o0 = t0 + c;".into()]);
+    let file = quote::quote!(fn f(a: f64, b: f64, c: f64) -> f64 { #a o0 });
+    let formatted = prettyplease::unparse(&syn::parse2(file).unwrap());
+    let placed = lines.place(&formatted).unwrap();
+    assert_eq!(
+        placed,
+        "fn f(a: f64, b: f64, c: f64) -> f64 {\n    let t0 = a * b;\n    let o0 = t0 + c;\n    o0\n}\n"
+    );
+}
+
+/// A statement too long for its line is broken exactly as prettyplease breaks it
+/// in place, at every indentation the modules use.
+#[test]
+fn a_long_statement_is_broken_as_prettyplease_breaks_it() {
+    let terms: Vec<String> = (100..130).map(|i| format!("t{i}")).collect();
+    let stmt = format!("t1 = {};", terms.join(" + "));
+    for depth in 0..4 {
+        let (open, close) = ("{ ".repeat(depth), " }".repeat(depth));
+        let whole: syn::File =
+            syn::parse_str(&format!("fn f() {{ {open}{stmt}{close} }}")).unwrap();
+        let expected = prettyplease::unparse(&whole);
+        let mut lines = Lines::default();
+        let p = lines.hold(vec![stmt.clone()]);
+        let text = format!("fn f() {{ {open}{p}{close} }}");
+        let formatted = prettyplease::unparse(&syn::parse_str(&text).unwrap());
+        assert_eq!(lines.place(&formatted).unwrap(), expected);
+        assert!(expected.lines().count() > 2 * depth + 3, "{expected}");
+    }
+}
+
+/// A placeholder without its statements is an error, not a line left behind.
+#[test]
+fn an_unknown_placeholder_is_an_error() {
+    let lines = Lines::default();
+    let err = lines
+        .place("fn f() {\n    __maarco_lines!(3);\n}\n")
+        .unwrap_err();
+    assert!(err.to_string().contains("placeholder"), "{err}");
 }

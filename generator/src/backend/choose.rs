@@ -69,5 +69,5 @@ pub fn count(c: &Compiled, trig: &[Trig]) -> Result<OpCount> {
             src.sums.insert(a, (name_of(*prev), name_of(*step)));
         }
     }
-    Ok(body(c, &src)?.1)
+    Ok(body(c, &src, &mut crate::backend::lines::Lines::default())?.1)
 }

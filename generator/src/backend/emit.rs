@@ -1,7 +1,10 @@
 //! Rust emission: the optimizer's instruction lists become straight-line `f64`
-//! code with `quote`, checked by `syn` and formatted by `prettyplease`.
+//! code: the bindings of a body's symbols with `quote` (checked by `syn` and
+//! formatted by `prettyplease` with the module), its assignments as text, put in
+//! place after the formatting ([`Lines`]).
 
 use crate::algebra::expr::name_of;
+use crate::backend::lines::Lines;
 use crate::backend::optimize::{Compiled, OpCount};
 use crate::backend::passes::slots::{is_scale, is_sign, reads};
 use crate::error::{Error, Result};
@@ -23,6 +26,16 @@ pub fn lit(v: f64) -> TokenStream {
         quote!((-#l))
     } else {
         quote!(#l)
+    }
+}
+
+/// [`lit`] as text, as prettyplease prints it.
+fn lit_text(v: f64) -> String {
+    let l = Literal::f64_unsuffixed(v.abs()).to_string();
+    if v.is_sign_negative() {
+        format!("(-{l})")
+    } else {
+        l
     }
 }
 
@@ -65,34 +78,28 @@ fn angle_tokens(
     Ok(quote!(#id))
 }
 
-fn slot_tokens(s: &Slot, c: &Compiled) -> TokenStream {
+/// The text that reads slot `s`.
+fn slot_text(s: &Slot, c: &Compiled) -> String {
     match s {
-        Slot::Param(i) => {
-            let id = ident(&name_of(c.params[*i]));
-            quote!(#id)
-        }
-        Slot::Const(i) => lit(c.constants[*i]),
-        Slot::Temp(i) => {
-            let id = ident(&format!("t{i}"));
-            quote!(#id)
-        }
-        Slot::Out(i) => {
-            let id = ident(&format!("o{i}"));
-            quote!(#id)
-        }
+        Slot::Param(i) => name_of(c.params[*i]),
+        Slot::Const(i) => lit_text(c.constants[*i]),
+        Slot::Temp(i) => format!("t{i}"),
+        Slot::Out(i) => format!("o{i}"),
     }
 }
 
-fn lhs(s: &Slot) -> Result<Ident> {
+/// The name a statement assigns slot `s` to.
+fn lhs(s: &Slot) -> Result<String> {
     match s {
-        Slot::Temp(i) => Ok(ident(&format!("t{i}"))),
-        Slot::Out(i) => Ok(ident(&format!("o{i}"))),
+        Slot::Temp(i) => Ok(format!("t{i}")),
+        Slot::Out(i) => Ok(format!("o{i}")),
         other => Err(Error::emit(format!("cannot assign to {other}"))),
     }
 }
 
-/// The statements of a compiled body, binding its base symbols first.
-pub fn body(c: &Compiled, src: &Sources) -> Result<(TokenStream, OpCount)> {
+/// The statements of a compiled body, binding its base symbols first; its
+/// assignments are held in `lines` (the tokens stand for them).
+pub fn body(c: &Compiled, src: &Sources, lines: &mut Lines) -> Result<(TokenStream, OpCount)> {
     let mut stmts = TokenStream::new();
     let mut n = OpCount::default();
     let mut trig_done: Vec<String> = Vec::new();
@@ -146,34 +153,34 @@ pub fn body(c: &Compiled, src: &Sources) -> Result<(TokenStream, OpCount)> {
     };
     let total = n.plus(&pass.ops);
     let assignments = pass.assignments;
+    let mut text = Vec::new();
     if assignments.len() <= MAX_LETS {
         for (id, st) in assignments {
-            stmts.extend(quote!(let #id = #st;));
+            text.push(format!("let {id} = {st};"));
         }
     } else {
         // Each `let` opens a scope, and rustc's debug info nests them: tens of
         // thousands crash it (SIGSEGV). Declared once, assigned after.
         let mut seen = std::collections::HashSet::new();
-        let mut declared: Vec<Ident> = Vec::new();
         for (id, _) in &assignments {
-            if seen.insert(id.to_string()) {
-                declared.push(id.clone());
+            if seen.insert(id.clone()) {
+                text.push(format!("let mut {id}: f64;"));
             }
         }
-        for id in &declared {
-            stmts.extend(quote!(let mut #id: f64;));
-        }
         for (id, st) in assignments {
-            stmts.extend(quote!(#id = #st;));
+            text.push(format!("{id} = {st};"));
         }
+    }
+    if !text.is_empty() {
+        stmts.extend(lines.hold(text));
     }
     Ok((stmts, total))
 }
 
 /// One emission of an instruction list.
 struct Pass {
-    /// The statements, in order.
-    assignments: Vec<(Ident, TokenStream)>,
+    /// The statements, in order: the name assigned and the expression's text.
+    assignments: Vec<(String, String)>,
     /// Their operations (without the parameters' sines and cosines).
     ops: OpCount,
     /// Per instruction, the instruction whose value each operand read (as
@@ -220,14 +227,14 @@ struct Signs<'c> {
 }
 
 impl Signs<'_> {
-    /// The tokens that read `s` and whether they hold its negation.
-    fn operand(&self, s: &Slot) -> (TokenStream, bool) {
+    /// The text that reads `s` and whether it holds its negation.
+    fn operand(&self, s: &Slot) -> (String, bool) {
         let c = self.c;
         match s {
-            Slot::Const(i) => (lit(c.constants[*i].abs()), c.constants[*i] < 0.0),
-            Slot::Param(_) => (slot_tokens(s, c), false),
+            Slot::Const(i) => (lit_text(c.constants[*i].abs()), c.constants[*i] < 0.0),
+            Slot::Param(_) => (slot_text(s, c), false),
             _ => (
-                slot_tokens(s, c),
+                slot_text(s, c),
                 self.negated.get(s).copied().unwrap_or(false),
             ),
         }
@@ -235,35 +242,30 @@ impl Signs<'_> {
 
     /// A sum, positive terms first so that no term needs a unary minus; negated
     /// when every term is.
-    fn sum(&self, a: &[Slot], n: &mut OpCount) -> (TokenStream, bool) {
-        let ops: Vec<(TokenStream, bool)> = a.iter().map(|s| self.operand(s)).collect();
+    fn sum(&self, a: &[Slot], n: &mut OpCount) -> (String, bool) {
+        let ops: Vec<(String, bool)> = a.iter().map(|s| self.operand(s)).collect();
         n.add += ops.len().saturating_sub(1);
         let all_neg = ops.iter().all(|(_, f)| *f);
-        let mut e = TokenStream::new();
-        let mut first = true;
+        let mut e = String::new();
         for (t, f) in ops
             .iter()
             .filter(|(_, f)| !*f || all_neg)
             .chain(ops.iter().filter(|(_, f)| *f && !all_neg))
         {
-            if first {
-                e.extend(t.clone());
-                first = false;
-            } else if *f && !all_neg {
-                e.extend(quote!(- #t));
-            } else {
-                e.extend(quote!(+ #t));
+            if !e.is_empty() {
+                e.push_str(if *f && !all_neg { " - " } else { " + " });
             }
+            e.push_str(t);
         }
         (e, all_neg)
     }
 
     /// A product; with `flip`, a constant factor carries the sign, so that the
     /// binding holds the true value.
-    fn product(&self, a: &[Slot], flip: bool, n: &mut OpCount) -> (TokenStream, bool) {
+    fn product(&self, a: &[Slot], flip: bool, n: &mut OpCount) -> (String, bool) {
         let c = self.c;
         let mut parity = false;
-        let mut f: Vec<TokenStream> = Vec::new();
+        let mut f: Vec<String> = Vec::new();
         for s in a {
             if is_sign(s, &c.constants) {
                 parity ^= matches!(s, Slot::Const(i) if c.constants[*i] < 0.0);
@@ -276,67 +278,64 @@ impl Signs<'_> {
         n.mul += f.len().saturating_sub(1);
         let constant = a.iter().find(|s| is_scale(s, &c.constants));
         if let (true, true, Some(Slot::Const(i))) = (parity, flip, constant) {
-            let k = lit(c.constants[*i].abs());
-            if let Some(at) = f.iter().position(|t| t.to_string() == k.to_string()) {
-                f[at] = quote!((-#k));
+            let k = lit_text(c.constants[*i].abs());
+            if let Some(at) = f.iter().position(|t| *t == k) {
+                f[at] = format!("(-{k})");
                 parity = false;
             }
         }
         let prod = if f.is_empty() {
-            quote!(1.0)
+            "1.0".to_string()
         } else {
-            product(&f)
+            f.join(" * ")
         };
         (prod, parity)
     }
 
     /// `b^e` for an integer `e`, as a product (a quotient for `e < 0`).
-    fn power(&self, b: &Slot, e: i64, n: &mut OpCount) -> (TokenStream, bool) {
+    fn power(&self, b: &Slot, e: i64, n: &mut OpCount) -> (String, bool) {
         let (b, fl) = self.operand(b);
         let k = e.unsigned_abs() as usize;
-        let f: Vec<TokenStream> = (0..k.max(1)).map(|_| b.clone()).collect();
-        let prod = product(&f);
+        let prod = vec![b; k.max(1)].join(" * ");
         n.mul += k.saturating_sub(1);
         let odd = fl && k % 2 == 1;
         if e < 0 {
             n.div += 1;
-            (quote!(1.0 / (#prod)), odd)
+            (format!("1.0 / ({prod})"), odd)
         } else if e == 0 {
-            (quote!(1.0), false)
+            ("1.0".to_string(), false)
         } else {
             (prod, odd)
         }
     }
 
     /// `b^(k/2)` for odd `k`: `sqrt(b)` times an integer power of `b`.
-    fn half_power(&self, b: &Slot, e: &Slot, n: &mut OpCount) -> Result<(TokenStream, bool)> {
+    fn half_power(&self, b: &Slot, e: &Slot, n: &mut OpCount) -> Result<(String, bool)> {
         let k = half_integer_power(e, self.c)?;
         let b = self.true_value(b, n);
         n.sqrt += 1;
         let whole = (k - 1) / 2;
-        let f: Vec<TokenStream> = (0..whole.unsigned_abs()).map(|_| b.clone()).collect();
+        let f = vec![b.clone(); whole.unsigned_abs() as usize];
         let e = if whole > 0 {
             n.mul += f.len();
-            let pr = product(&f);
-            quote!(sqrt(#b) * #pr)
+            format!("sqrt({b}) * {}", f.join(" * "))
         } else if whole < 0 {
             n.div += 1;
             n.mul += f.len() - 1;
-            let pr = product(&f);
-            quote!(sqrt(#b) / (#pr))
+            format!("sqrt({b}) / ({})", f.join(" * "))
         } else {
-            quote!(sqrt(#b))
+            format!("sqrt({b})")
         };
         Ok((e, false))
     }
 
     /// The operand `s` with its true sign (a negation where its binding holds
     /// the negated value).
-    fn true_value(&self, s: &Slot, n: &mut OpCount) -> TokenStream {
+    fn true_value(&self, s: &Slot, n: &mut OpCount) -> String {
         let (b, fl) = self.operand(s);
         if fl {
             n.mul += 1;
-            quote!((-#b))
+            format!("(-{b})")
         } else {
             b
         }
@@ -353,7 +352,7 @@ fn instructions(c: &Compiled, flip: &HashSet<usize>) -> Result<Pass> {
     let mut total = OpCount::default();
     let mut producer: HashMap<Slot, usize> = HashMap::new();
     let mut sources: Vec<Vec<Option<usize>>> = Vec::new();
-    let mut assignments: Vec<(Ident, TokenStream)> = Vec::new();
+    let mut assignments: Vec<(String, String)> = Vec::new();
     for (index, ins) in c.instructions.iter().enumerate() {
         let mut n = OpCount::default();
         sources.push(
@@ -374,7 +373,7 @@ fn instructions(c: &Compiled, flip: &HashSet<usize>) -> Result<Pass> {
                 }
                 let b = signs.true_value(&f.2[0], &mut n);
                 n.sqrt += 1;
-                (o, (quote!(sqrt(#b)), false))
+                (o, (format!("sqrt({b})"), false))
             }
             Instruction::Assign(o, v) => (o, signs.operand(v)),
             other => return Err(Error::emit(format!("unsupported instruction `{other}`"))),
@@ -384,7 +383,7 @@ fn instructions(c: &Compiled, flip: &HashSet<usize>) -> Result<Pass> {
         producer.insert(*o, index);
         total = total.plus(&n);
         // A copy of a slot to itself (the optimizer's register reuse) is no statement.
-        if id != st.to_string() {
+        if id != st {
             assignments.push((id, st));
         }
     }
@@ -394,7 +393,7 @@ fn instructions(c: &Compiled, flip: &HashSet<usize>) -> Result<Pass> {
         if signs.negated.get(&o).copied().unwrap_or(false) {
             let id = lhs(&o)?;
             total.mul += 1;
-            assignments.push((id.clone(), quote!(-#id)));
+            assignments.push((id.clone(), format!("-{id}")));
             negated.extend(producer.get(&o).copied());
         }
     }

@@ -2,7 +2,8 @@
 //! candidate forms ([`choose`]), hoists the work that depends on parameters only (or
 //! on the configuration) out of the per-call part ([`hoist`]), compiles with
 //! Symbolica's evaluator ([`optimize`]) and improves its instruction list ([`passes`]),
-//! writes the statements ([`emit`]) and the model's module ([`module`]).
+//! writes the statements ([`emit`], their text placed by [`lines`]) and the model's
+//! module ([`module`]).
 //!
 //! [`equations`] runs the derivation and the choice for a model: what the module, the
 //! snapshots and the review tooling start from.
@@ -10,6 +11,7 @@
 pub mod choose;
 pub mod emit;
 pub mod hoist;
+pub mod lines;
 pub mod module;
 pub mod optimize;
 pub mod passes;

@@ -20,6 +20,7 @@ pub use types::doc_text;
 pub use unstaged::{from_params_aliases, mass_and_forcing};
 
 use crate::backend::emit::format_text;
+use crate::backend::lines::Lines;
 use crate::backend::optimize::{OpCount, Settings};
 use crate::derive::jacobian::Jacobians;
 use crate::derive::kane::Equations;
@@ -109,7 +110,7 @@ pub fn generate(
     };
     let file = file_tokens(model, pieces)?;
     let header = header::header(&model.doc, &st.ops);
-    let text = Formatting::start(format!("{header}\n"), file);
+    let text = Formatting::start(format!("{header}\n"), file, std::mem::take(&mut st.lines));
     Ok(Module {
         text,
         ops: st.ops,
@@ -372,11 +373,11 @@ fn file_tokens(model: &Model, p: Pieces) -> Result<TokenStream> {
 pub struct Formatting(std::thread::JoinHandle<Result<String>>);
 
 impl Formatting {
-    fn start(head: String, file: TokenStream) -> Formatting {
+    fn start(head: String, file: TokenStream, lines: Lines) -> Formatting {
         // Tokens are not `Send`; their text is.
         let tokens = file.to_string();
         Formatting(std::thread::spawn(move || {
-            let text = format_text(&tokens)?;
+            let text = lines.place(&format_text(&tokens)?)?;
             Ok(format!("{head}{text}"))
         }))
     }

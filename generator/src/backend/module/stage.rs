@@ -6,6 +6,7 @@
 use crate::algebra::expr::name_of;
 use crate::backend::emit::{Sources, body, outputs};
 use crate::backend::hoist::{Hoisted, hoist};
+use crate::backend::lines::Lines;
 use crate::backend::optimize::{Compiled, OpCount, Settings, compile, compile_aliased};
 use crate::derive::configuration::Configuration;
 use crate::derive::kane::Equations;
@@ -62,6 +63,8 @@ pub struct Stager<'a> {
     pub ops: Vec<(String, OpCount)>,
     /// Time spent in Symbolica's optimizer and in the hoisting.
     pub optimize: Duration,
+    /// The emitted assignments the statements' placeholders stand for.
+    pub lines: Lines,
 }
 
 fn ident(s: &str) -> Ident {
@@ -83,6 +86,7 @@ impl<'a> Stager<'a> {
             settings,
             ops: Vec::new(),
             optimize: Duration::ZERO,
+            lines: Lines::default(),
         }
     }
 
@@ -106,8 +110,8 @@ impl<'a> Stager<'a> {
     }
 
     /// The statements of `c` and their operation count, nothing recorded.
-    pub fn emit_only(&self, label: &str, c: &Compiled) -> Result<(TokenStream, OpCount)> {
-        body(c, self.src).map_err(|e| e.in_function(label))
+    pub fn emit_only(&mut self, label: &str, c: &Compiled) -> Result<(TokenStream, OpCount)> {
+        body(c, self.src, &mut self.lines).map_err(|e| e.in_function(label))
     }
 
     fn emitted(
@@ -116,7 +120,7 @@ impl<'a> Stager<'a> {
         c: &crate::backend::optimize::Compiled,
         src: &Sources,
     ) -> Result<TokenStream> {
-        let (stmts, n) = body(c, src).map_err(|e| e.in_function(&label))?;
+        let (stmts, n) = body(c, src, &mut self.lines).map_err(|e| e.in_function(&label))?;
         self.ops.push((label, n));
         Ok(stmts)
     }
