@@ -160,7 +160,12 @@ fn apt_command(pkg: &str) -> Option<Command> {
     let mut c = Command::new("sh");
     c.args([
         "-c",
-        &format!("{sudo}apt-get update -qq && {sudo}apt-get install -y -qq {pkg}"),
+        // Waiting for the dpkg lock: another install of this run may hold it (Chromium's
+        // runs in the background).
+        &format!(
+            "{sudo}apt-get -o DPkg::Lock::Timeout=600 update -qq && \
+             {sudo}apt-get -o DPkg::Lock::Timeout=600 install -y -qq {pkg}"
+        ),
     ]);
     Some(c)
 }
@@ -538,8 +543,15 @@ impl Drop for Background {
 
 /// The Python package as a user installs it (pip, maturin), linted as it builds, its
 /// tests against the `maarco` binary the workspace's test build made, its example.
-fn python_steps(s: &mut steps::Steps) -> Result<(), String> {
-    let venv = s.run("python: virtualenv", || python::venv(&root()))?;
+/// The Python steps, with the virtualenv being made by `venv` (beside the builds).
+fn python_steps(
+    s: &mut steps::Steps,
+    venv: std::thread::JoinHandle<Result<python::Venv, String>>,
+) -> Result<(), String> {
+    let venv = s.run("python: virtualenv (made beside the builds)", || {
+        venv.join()
+            .unwrap_or_else(|_| Err("the virtualenv's thread panicked".into()))
+    })?;
     s.run("python: pip install ./bindings/python", || {
         python::install_package(&root(), &venv, &lint_env())
     })?;
@@ -576,6 +588,8 @@ fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
         _ => None,
     };
     lint_every_build()?;
+    // The virtualenv's downloads and installs (I/O, mostly) run beside the builds.
+    let venv = std::thread::spawn(|| python::venv(&root()));
     // Symbolica is the longest build and nothing else needs it: the generator's test
     // build starts now, in its own target directory, beside the steps below.
     let mut background = Background::start(
@@ -643,7 +657,7 @@ fn test_steps(s: &mut steps::Steps) -> Result<(), String> {
             PYTHON_CRATE,
         ]))
     })?;
-    python_steps(s)?;
+    python_steps(s, venv)?;
     s.run("FMUs: FMPy and a C importer (dev build)", fmu::check)?;
     // The generated crate as a user vendors it: copied out of the workspace, built with
     // `std` and on bare metal (`libm`), the bare-metal math tested against `std`'s, and
