@@ -326,6 +326,21 @@ fn the_lowest_failing_point_is_reported_whatever_the_threads() {
     }
 }
 
+/// A batch of the states `q[i]`, `u[i]` with `inputs`, the workspace's parameters.
+fn per_point_states<'a>(
+    q: &'a [[f64; 6]],
+    u: &'a [[f64; 6]],
+    inputs: &'a [Column<'a>],
+) -> Batch<'a> {
+    Batch {
+        points: q.len(),
+        q: Rows::PerPoint(q),
+        u: Rows::PerPoint(u),
+        inputs,
+        params: &[],
+    }
+}
+
 /// The shared-input batch of `n` points of `model` (the defaults, `T2` = 10 N): its `f`
 /// and `q'` (by groups of points, `lanes`) against `Workspace::eval` at every point, bit
 /// for bit, on 1, 2 and 3 threads.
@@ -340,13 +355,7 @@ fn lanes_match_eval(model: &'static dyn crate::vehicles::VehicleModel, n: usize)
         .map(|(k, s)| if k == k_t2 { 10.0 } else { s.default })
         .collect();
     let inputs: Vec<Column<'_>> = w.iter().map(|&x| Column::Shared(x)).collect();
-    let batch = Batch {
-        points: n,
-        q: Rows::PerPoint(&q),
-        u: Rows::PerPoint(&u),
-        inputs: &inputs,
-        params: &[],
-    };
+    let batch = per_point_states(&q, &u, &inputs);
     let mut ws = model.workspace(Given::Defaults).unwrap();
     let mut fresh = model.workspace(Given::Defaults).unwrap();
     let alone: Vec<_> = (0..n)
@@ -463,13 +472,7 @@ fn a_non_finite_lane_reports_the_lowest_failing_point() {
         u[13][1] = 1e200;
         let w: Vec<f64> = info.input_scalars.iter().map(|s| s.default).collect();
         let inputs: Vec<Column<'_>> = w.iter().map(|&x| Column::Shared(x)).collect();
-        let batch = Batch {
-            points: n,
-            q: Rows::PerPoint(&q),
-            u: Rows::PerPoint(&u),
-            inputs: &inputs,
-            params: &[],
-        };
+        let batch = per_point_states(&q, &u, &inputs);
         let mut ws = model.workspace(Given::Defaults).unwrap();
         let alone = ws.eval(&q[6], &u[6], &w).unwrap_err();
         assert_eq!(alone.kind(), ErrorKind::NonFiniteResult, "{}", info.name);
