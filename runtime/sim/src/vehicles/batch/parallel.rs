@@ -1,7 +1,9 @@
-//! A batch's points on several threads: contiguous chunks, one per thread
-//! (`std::thread::scope`), each writing its own part of the outputs. The error reported is
-//! the one of the lowest failing point: each chunk stops at its first failure, and the
-//! first chunk (in point order) that failed holds it.
+//! A batch's points on several threads (`std::thread::scope`): contiguous chunks, a few
+//! per thread, handed out in point order to whichever thread is free (so a thread that
+//! gets no core for a while holds up only its chunk), each writing its own part of the
+//! outputs. The error reported is the one of the lowest failing point: each chunk stops
+//! at its first failure, the first chunk (in point order) that failed holds it, and no
+//! chunk after a failed one is started.
 
 use super::{BatchOut, JacobianOut};
 use crate::vehicles::error::Error;
@@ -12,6 +14,17 @@ pub const MIN_CHUNK: usize = 4096;
 
 /// The most threads a batch runs on.
 pub const MAX_THREADS: usize = 64;
+
+/// The chunks per thread, where the points allow chunks of [`MIN_PIECE`].
+const CHUNKS_PER_THREAD: usize = 4;
+
+/// The fewest points of a chunk beyond one per thread.
+const MIN_PIECE: usize = 1024;
+
+/// The number of chunks `end` points on `t` threads are cut into.
+pub(super) fn chunk_count(end: usize, t: usize) -> usize {
+    (t * CHUNKS_PER_THREAD).min((end / MIN_PIECE).max(t))
+}
 
 /// A 6-vector per point.
 type Sixes<'r> = &'r mut [[f64; 6]];
@@ -80,8 +93,9 @@ struct JacobianParts<'r> {
 
 /// The first `end` points of the batch written by `chunk(start, len, part)`, `part`'s
 /// entry 0 being point `start`, on [`thread_count`]`(end, threads)` threads, the calling
-/// thread running the first chunk; the error of the lowest failing point. One thread
-/// allocates nothing; a thread's panic is resumed on the caller.
+/// thread one of them; the error of the lowest failing point. One thread allocates
+/// nothing, several a few times, however many the points; a thread's panic is resumed
+/// on the caller.
 pub(super) fn run<F>(
     end: usize,
     threads: usize,
@@ -95,8 +109,9 @@ where
     if t == 1 {
         return chunk(0, end, out);
     }
-    // Chunk c: points c * end / t .. (c + 1) * end / t (sizes differ by at most one).
-    let bounds: Vec<usize> = (0..=t).map(|c| c * end / t).collect();
+    // Chunk c: points c * end / k .. (c + 1) * end / k (sizes differ by at most one).
+    let k = chunk_count(end, t);
+    let bounds: Vec<usize> = (0..=k).map(|c| c * end / k).collect();
     let mut m = cut(out.m, &bounds).into_iter();
     let mut f = cut(out.f, &bounds).into_iter();
     let mut qdot = cut(out.qdot, &bounds).into_iter();
@@ -110,7 +125,7 @@ where
         dw: cut_each(j.df_dinputs, &bounds),
         dm: cut_each(j.dm_dinputs, &bounds),
     });
-    let mut parts: Vec<BatchOut<'_>> = Vec::with_capacity(t);
+    let mut parts: Vec<BatchOut<'_>> = Vec::with_capacity(k);
     let mut jac_iters = jac.as_mut().map(|j| {
         (
             j.six.each_mut().map(|v| std::mem::take(v).into_iter()),
@@ -118,7 +133,7 @@ where
             j.dm.iter_mut(),
         )
     });
-    for _ in 0..t {
+    for _ in 0..k {
         let jacobians = jac_iters
             .as_mut()
             .map(|([a, b, c, d], dw, dm)| JacobianOut {
@@ -136,25 +151,36 @@ where
             jacobians,
         });
     }
-    let chunk = &chunk;
-    std::thread::scope(|s| {
-        let mut parts = parts.into_iter().enumerate();
-        let Some((_, mut first)) = parts.next() else {
-            return Ok(());
-        };
-        let handles: Vec<_> = parts
-            .map(|(c, mut part)| {
-                let (start, len) = (bounds[c], bounds[c + 1] - bounds[c]);
-                s.spawn(move || chunk(start, len, &mut part))
-            })
-            .collect();
-        let mut result = chunk(0, bounds[1], &mut first);
-        for h in handles {
-            let r = h.join().unwrap_or_else(|p| std::panic::resume_unwind(p));
-            if result.is_ok() {
-                result = r;
+    // The chunks in point order, each taken by the next free thread.
+    let queue = std::sync::Mutex::new(parts.into_iter().enumerate());
+    // The lowest chunk that failed so far: no later one is started.
+    let failed = std::sync::atomic::AtomicUsize::new(usize::MAX);
+    let work = || -> Option<(usize, (usize, Error))> {
+        loop {
+            let next = queue.lock().unwrap_or_else(|p| p.into_inner()).next();
+            let (c, mut part) = next?;
+            if c > failed.load(std::sync::atomic::Ordering::Acquire) {
+                return None;
+            }
+            if let Err(e) = chunk(bounds[c], bounds[c + 1] - bounds[c], &mut part) {
+                failed.fetch_min(c, std::sync::atomic::Ordering::AcqRel);
+                // Chunks come in order: this thread's first failure is its lowest.
+                return Some((c, e));
             }
         }
-        result
+    };
+    let work = &work;
+    std::thread::scope(|s| {
+        let handles: Vec<_> = (1..t).map(|_| s.spawn(work)).collect();
+        let mut lowest = work();
+        for h in handles {
+            let r = h.join().unwrap_or_else(|p| std::panic::resume_unwind(p));
+            if let Some((c, e)) = r
+                && lowest.as_ref().is_none_or(|(l, _)| c < *l)
+            {
+                lowest = Some((c, e));
+            }
+        }
+        lowest.map_or(Ok(()), |(_, e)| Err(e))
     })
 }

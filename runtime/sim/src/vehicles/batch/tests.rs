@@ -3,7 +3,7 @@
 //! written once when it is shared, and the error of the lowest failing point whichever
 //! chunk finds it.
 
-use super::parallel::thread_count;
+use super::parallel::{chunk_count, thread_count};
 use super::*;
 use crate::vehicles::{ErrorKind, Given, all, find};
 
@@ -489,5 +489,65 @@ fn a_non_finite_lane_reports_the_lowest_failing_point() {
             let first = ws.eval(&q[5], &u[5], &w).unwrap();
             assert_eq!(o.f[5], first.f);
         }
+    }
+}
+
+/// Enough points for several chunks per thread: each thread takes the next chunk when
+/// it is free, and the batch is still its one-thread bits, with the error of the lowest
+/// failing point (in a chunk after others that succeed, before others that fail).
+#[test]
+fn several_chunks_per_thread_keep_the_bits_and_the_lowest_failure() {
+    assert_eq!(
+        chunk_count(1000, 2),
+        2,
+        "one chunk per thread for few points"
+    );
+    assert_eq!(chunk_count(4096, 2), 4);
+    assert_eq!(chunk_count(100_000, 2), 8);
+    assert_eq!(chunk_count(100_000, 64), 97);
+    let model = find("maarco").unwrap();
+    let info = model.info();
+    let n = 4096;
+    let (q, u) = (states(n, 0.5, 8), states(n, 0.4, 9));
+    let w: Vec<f64> = info.input_scalars.iter().map(|s| s.default).collect();
+    let inputs: Vec<Column<'_>> = w.iter().map(|&x| Column::Shared(x)).collect();
+    let mut ws = model.workspace(Given::Defaults).unwrap();
+    let mut one = Outs::new(info, n, 1);
+    one.run(&mut ws, &per_point_states(&q, &u, &inputs), false, 1)
+        .unwrap();
+    for threads in [2, 3] {
+        let mut many = Outs::new(info, n, 1);
+        many.run(&mut ws, &per_point_states(&q, &u, &inputs), false, threads)
+            .unwrap();
+        assert!(many.bits() == one.bits(), "{threads} threads");
+    }
+    // Four chunks of 1024: failures at the end of the second (found last in it), at the
+    // start of the third (found at once by the thread that took it) and in the fourth;
+    // found in the chunks (a parameter out of its domain), not by the check of the
+    // arguments before them.
+    let k_rho = info.param_index("rho").unwrap();
+    let rho = model.workspace(Given::Defaults).unwrap().params()[k_rho];
+    let mut rhos = vec![rho; n];
+    for i in [3500, 2048, 2047] {
+        rhos[i] = -1.0;
+    }
+    let mut params = vec![None; info.params.len()];
+    params[k_rho] = Some(Column::PerPoint(&rhos));
+    let batch = Batch {
+        params: &params,
+        ..per_point_states(&q, &u, &inputs)
+    };
+    let mut given = vec![None; info.params.len()];
+    given[k_rho] = Some(-1.0);
+    let alone = model.workspace(Given::Values(&given)).unwrap_err();
+    for threads in [1, 2, 3] {
+        let e = Outs::new(info, n, n)
+            .run(&mut ws, &batch, false, threads)
+            .unwrap_err();
+        assert_eq!(
+            (e.0, e.1.to_string()),
+            (2047, alone.to_string()),
+            "{threads} threads"
+        );
     }
 }
