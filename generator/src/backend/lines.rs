@@ -106,7 +106,12 @@ fn wrapped(stmt: &str, indent: usize) -> Result<String> {
     // The function's line and `depth` block openings before, as many closings after.
     let inner = lines
         .get(1 + depth..lines.len().saturating_sub(1 + depth))
-        .unwrap_or_default();
+        .filter(|inner| !inner.is_empty())
+        .ok_or_else(|| {
+            Error::emit(format!(
+                "prettyplease printed a statement in an unexpected shape: `{stmt}`"
+            ))
+        })?;
     let mut out = String::new();
     for l in inner {
         out.push_str(l);
