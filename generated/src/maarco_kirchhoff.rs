@@ -2946,8 +2946,7 @@ impl Configuration {
         u: &[f64; NU],
         inputs: &Inputs,
     ) -> [f64; NU] {
-        debug_assert!(self.is_for(inputs), "configuration built for other inputs");
-        forcing_c(r_c_o, u, inputs, &self.forcing)
+        self.forcing_at_attitude_lanes(r_c_o, u, inputs)
     }
     /// [`Configuration::forcing_at_attitude`] in the number type `R`: with `f64`
     /// the same function, with [`Lanes`] (or a vector-register type) several
