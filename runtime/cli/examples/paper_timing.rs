@@ -50,11 +50,12 @@ fn main() {
             )
         })
         .collect();
-    let mut evaluations = 0;
+    let (mut evaluations, mut accepted) = (0, 0);
     for (s, (m, c)) in cases.iter().zip(&prepared) {
         let o = simulate(m, &s.inputs, c, &mut |_| {});
         assert!(o.failure.is_none(), "{}", s.name);
         evaluations += o.stats.evaluations;
+        accepted += o.stats.accepted;
     }
     let mut ms: Vec<f64> = (0..400)
         .map(|_| {
@@ -67,8 +68,8 @@ fn main() {
         .collect();
     ms.sort_by(f64::total_cmp);
     println!(
-        "{method} rtol {rtol:e} atol {atol:e}: {evaluations} RHS evaluations; \
-         all six on one thread: min {:.3} ms, p10 {:.3} ms, median {:.3} ms",
+        "{method} rtol {rtol:e} atol {atol:e}: {evaluations} RHS evaluations, {accepted} \
+         accepted steps; all six on one thread: min {:.3} ms, p10 {:.3} ms, median {:.3} ms",
         ms[0], ms[40], ms[200]
     );
 }
